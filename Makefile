@@ -1,0 +1,25 @@
+# footmark: the two commands are `make demo` and `make test`.
+CARGO ?= cargo
+export FOOTMARK_SHARED ?= $(abspath ../shared)
+
+.PHONY: demo test deps build bench fmt
+
+deps:
+	bash scripts/install-deps.sh
+
+demo: deps
+	$(CARGO) run --release -p footmark -- demo --out out/demo
+
+test: deps
+	$(CARGO) fmt --all --check
+	$(CARGO) clippy --workspace --all-targets --all-features -- -D warnings
+	$(CARGO) test --workspace --all-features
+
+build: deps
+	$(CARGO) build --release -p footmark
+
+bench: deps
+	$(CARGO) bench --workspace
+
+fmt:
+	$(CARGO) fmt --all

@@ -1,0 +1,1 @@
+//! footmark-benchmark

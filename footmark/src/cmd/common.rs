@@ -1,0 +1,72 @@
+//! Helpers shared by the subcommands: IMU input options and JSON output.
+
+use anyhow::Context;
+use footmark_ins::io::{AccelUnit, CsvOptions, GyroUnit, TimeUnit};
+use footmark_ins::ImuLog;
+use std::path::Path;
+
+/// Options for reading an IMU file (CSV units; .mat files ignore them).
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct ImuInput {
+    /// Specific-force unit of CSV input: `mps2` or `g` (default: from the header, else m/s^2)
+    #[arg(long, value_parser = parse_accel_unit)]
+    pub accel_unit: Option<AccelUnit>,
+    /// Angular-rate unit of CSV input: `rad` (rad/s) or `deg` (deg/s) (default: from the header, else rad/s)
+    #[arg(long, value_parser = parse_gyro_unit)]
+    pub gyro_unit: Option<GyroUnit>,
+    /// Time unit of CSV input: s, ms, us, ns (default: from the header, else s)
+    #[arg(long, value_parser = parse_time_unit)]
+    pub time_unit: Option<TimeUnit>,
+    /// Sample rate [Hz] for CSV files that have no time column
+    #[arg(long = "rate", value_name = "HZ")]
+    pub rate_hz: Option<f64>,
+}
+
+impl ImuInput {
+    pub fn csv_options(&self) -> CsvOptions {
+        CsvOptions {
+            accel_unit: self.accel_unit,
+            gyro_unit: self.gyro_unit,
+            time_unit: self.time_unit,
+            rate_hz: self.rate_hz,
+        }
+    }
+
+    /// Reads an IMU file (.mat in pyshoe layout, else CSV).
+    pub fn read(&self, path: &Path) -> anyhow::Result<ImuLog> {
+        footmark_ins::io::read_imu(path, &self.csv_options())
+            .with_context(|| format!("reading IMU file {}", path.display()))
+    }
+}
+
+fn parse_accel_unit(s: &str) -> Result<AccelUnit, String> {
+    match s.to_ascii_lowercase().as_str() {
+        "mps2" | "m/s^2" | "m/s2" | "si" => Ok(AccelUnit::MetersPerSecond2),
+        "g" => Ok(AccelUnit::G),
+        _ => Err(format!("'{s}': expected mps2 or g")),
+    }
+}
+
+fn parse_gyro_unit(s: &str) -> Result<GyroUnit, String> {
+    match s.to_ascii_lowercase().as_str() {
+        "rad" | "rad/s" | "radps" => Ok(GyroUnit::RadPerSecond),
+        "deg" | "deg/s" | "degps" | "dps" => Ok(GyroUnit::DegPerSecond),
+        _ => Err(format!("'{s}': expected rad or deg")),
+    }
+}
+
+fn parse_time_unit(s: &str) -> Result<TimeUnit, String> {
+    match s {
+        "s" => Ok(TimeUnit::Seconds),
+        "ms" => Ok(TimeUnit::Milliseconds),
+        "us" => Ok(TimeUnit::Microseconds),
+        "ns" => Ok(TimeUnit::Nanoseconds),
+        _ => Err(format!("'{s}': expected s, ms, us or ns")),
+    }
+}
+
+/// Prints one JSON object on stdout (the `--json` contract).
+pub fn print_json(value: &serde_json::Value) -> anyhow::Result<()> {
+    println!("{}", serde_json::to_string_pretty(value)?);
+    Ok(())
+}

@@ -1,0 +1,434 @@
+//! IMU samples from CSV files with a header row.
+//!
+//! Columns are found by name in any order: time (`t`, `time`, `timestamp`, ...), specific
+//! force (`ax`, `acc_x`, `AccX`, `accel_x`, ...), angular rate (`gx`, `gyr_x`, `GyroX`,
+//! `wx`, ...) and optional truth positions (`px`, `pos_x`, `gt_x`, ...). Case, spaces,
+//! `_`, `-` and `.` are ignored, and a unit in brackets (`acc_x [g]`, `gyr_x (deg/s)`,
+//! `time [ms]`) is honoured unless an option overrides it. Lines starting with `#` are
+//! comments. The delimiter (`,`, `;` or tab) is detected from the header.
+
+use super::ReadError;
+use crate::ImuLog;
+use nalgebra::Vector3;
+use std::path::Path;
+
+/// Unit of the specific-force columns.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AccelUnit {
+    /// metres per second squared
+    MetersPerSecond2,
+    /// standard gravities (9.80665 m/s^2)
+    G,
+}
+
+/// Unit of the angular-rate columns.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GyroUnit {
+    RadPerSecond,
+    DegPerSecond,
+}
+
+/// Unit of the time column.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TimeUnit {
+    Seconds,
+    Milliseconds,
+    Microseconds,
+    Nanoseconds,
+}
+
+impl TimeUnit {
+    fn to_seconds(self) -> f64 {
+        match self {
+            TimeUnit::Seconds => 1.0,
+            TimeUnit::Milliseconds => 1e-3,
+            TimeUnit::Microseconds => 1e-6,
+            TimeUnit::Nanoseconds => 1e-9,
+        }
+    }
+}
+
+/// Options of [`read_csv`]. `None` units mean: from the header's unit annotation, else SI.
+#[derive(Debug, Clone, Default)]
+pub struct CsvOptions {
+    pub accel_unit: Option<AccelUnit>,
+    pub gyro_unit: Option<GyroUnit>,
+    pub time_unit: Option<TimeUnit>,
+    /// Sample rate [Hz] for files without a time column (required then).
+    pub rate_hz: Option<f64>,
+}
+
+/// Standard gravity [m/s^2] used for `g` units.
+pub const STANDARD_GRAVITY: f64 = 9.80665;
+
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum Col {
+    T,
+    A(usize),
+    G(usize),
+    P(usize),
+}
+
+const TIME_NAMES: &[&str] = &[
+    "t",
+    "time",
+    "times",
+    "timestamp",
+    "timestamps",
+    "ts",
+    "sec",
+    "secs",
+    "seconds",
+    "times",
+    "timesec",
+    "timestampsec",
+    "timestamps",
+    "stamp",
+];
+const ACC_PREFIX: &[&str] = &[
+    "a",
+    "acc",
+    "accel",
+    "accl",
+    "acceleration",
+    "accelerometer",
+    "f",
+    "sf",
+    "specificforce",
+    "imuacc",
+    "imuaccel",
+    "linacc",
+];
+const GYR_PREFIX: &[&str] = &[
+    "g",
+    "gyr",
+    "gyro",
+    "gyroscope",
+    "w",
+    "omega",
+    "rate",
+    "angvel",
+    "angularrate",
+    "angularvelocity",
+    "imugyro",
+    "imugyr",
+];
+const POS_PREFIX: &[&str] = &[
+    "p", "pos", "position", "gt", "gtpos", "truth", "mocap", "vicon",
+];
+
+/// Splits "acc_x [m/s^2]" into ("accx", Some("m/s^2")).
+fn normalise(h: &str) -> (String, Option<String>) {
+    let mut unit = None;
+    let mut name = h.trim().to_string();
+    for (open, close) in [('[', ']'), ('(', ')'), ('{', '}')] {
+        if let (Some(a), Some(b)) = (name.find(open), name.rfind(close)) {
+            if b > a {
+                unit = Some(name[a + 1..b].trim().to_ascii_lowercase());
+                name = format!("{}{}", &name[..a], &name[b + 1..]);
+            }
+        }
+    }
+    let key: String = name
+        .chars()
+        .filter(|c| c.is_ascii_alphanumeric())
+        .map(|c| c.to_ascii_lowercase())
+        .collect();
+    (key, unit)
+}
+
+fn classify(key: &str) -> Option<Col> {
+    if TIME_NAMES.contains(&key) {
+        return Some(Col::T);
+    }
+    let axis = match key.chars().last()? {
+        'x' => 0,
+        'y' => 1,
+        'z' => 2,
+        _ => return None,
+    };
+    let stem = &key[..key.len() - 1];
+    if ACC_PREFIX.contains(&stem) {
+        Some(Col::A(axis))
+    } else if GYR_PREFIX.contains(&stem) {
+        Some(Col::G(axis))
+    } else if POS_PREFIX.contains(&stem) {
+        Some(Col::P(axis))
+    } else {
+        None
+    }
+}
+
+fn accel_unit_from(u: &str) -> Option<AccelUnit> {
+    match u.replace(' ', "").as_str() {
+        "g" => Some(AccelUnit::G),
+        "m/s^2" | "m/s2" | "ms^-2" | "ms-2" | "m/s/s" | "mps2" => Some(AccelUnit::MetersPerSecond2),
+        _ => None,
+    }
+}
+
+fn gyro_unit_from(u: &str) -> Option<GyroUnit> {
+    match u.replace(' ', "").as_str() {
+        "deg/s" | "dps" | "°/s" | "degs^-1" | "degree/s" | "degrees/s" => {
+            Some(GyroUnit::DegPerSecond)
+        }
+        "rad/s" | "rads^-1" | "rps" => Some(GyroUnit::RadPerSecond),
+        _ => None,
+    }
+}
+
+fn time_unit_from(u: &str) -> Option<TimeUnit> {
+    match u {
+        "s" | "sec" | "seconds" => Some(TimeUnit::Seconds),
+        "ms" => Some(TimeUnit::Milliseconds),
+        "us" | "µs" => Some(TimeUnit::Microseconds),
+        "ns" => Some(TimeUnit::Nanoseconds),
+        _ => None,
+    }
+}
+
+/// Reads an IMU CSV file into a validated [`ImuLog`] (SI units, sensor frame).
+pub fn read_csv(path: &Path, opts: &CsvOptions) -> Result<ImuLog, ReadError> {
+    let text = std::fs::read_to_string(path).map_err(|e| ReadError::io(path, e))?;
+    parse_csv(path, &text, opts)
+}
+
+fn parse_csv(path: &Path, text: &str, opts: &CsvOptions) -> Result<ImuLog, ReadError> {
+    let p = || path.to_path_buf();
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| (i as u64 + 1, l.trim_end_matches('\r')))
+        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
+    let Some((header_line, header)) = lines.next() else {
+        return Err(ReadError::Empty { path: p() });
+    };
+    let delim = [',', ';', '\t']
+        .into_iter()
+        .max_by_key(|d| header.matches(*d).count())
+        .unwrap_or(',');
+    let names: Vec<&str> = header.split(delim).collect();
+    let mut cols: Vec<Option<Col>> = Vec::with_capacity(names.len());
+    let mut slot: [Option<usize>; 10] = [None; 10];
+    let mut units: [Option<String>; 3] = [None, None, None];
+    for (j, raw) in names.iter().enumerate() {
+        let (key, unit) = normalise(raw);
+        let c = classify(&key);
+        if let Some(c) = c {
+            let (s, kind) = match c {
+                Col::T => (0, 0),
+                Col::A(a) => (1 + a, 1),
+                Col::G(a) => (4 + a, 2),
+                Col::P(a) => (7 + a, 3),
+            };
+            if let Some(prev) = slot[s] {
+                return Err(ReadError::Header {
+                    path: p(),
+                    msg: format!(
+                        "columns '{}' and '{}' both name the same quantity",
+                        names[prev].trim(),
+                        raw.trim()
+                    ),
+                });
+            }
+            slot[s] = Some(j);
+            if kind < 3 && unit.is_some() {
+                units[kind] = unit;
+            }
+        }
+        cols.push(c);
+    }
+    let required = [
+        (1, "ax"),
+        (2, "ay"),
+        (3, "az"),
+        (4, "gx"),
+        (5, "gy"),
+        (6, "gz"),
+    ];
+    let missing: Vec<&str> = required
+        .iter()
+        .filter(|(s, _)| slot[*s].is_none())
+        .map(|(_, n)| *n)
+        .collect();
+    if !missing.is_empty() {
+        return Err(ReadError::Header {
+            path: p(),
+            msg: format!(
+                "missing column(s) {} (line {header_line}: '{}'); expected t, ax, ay, az, gx, gy, gz and optional px, py, pz",
+                missing.join(", "),
+                header.trim()
+            ),
+        });
+    }
+    let npos = (7..10).filter(|&s| slot[s].is_some()).count();
+    if npos != 0 && npos != 3 {
+        return Err(ReadError::Header {
+            path: p(),
+            msg: "truth position needs all of px, py, pz".into(),
+        });
+    }
+    let has_time = slot[0].is_some();
+    if !has_time {
+        match opts.rate_hz {
+            Some(r) if r.is_finite() && r > 0.0 => {}
+            Some(r) => {
+                return Err(ReadError::Header {
+                    path: p(),
+                    msg: format!("no time column, and the sample rate {r} Hz is not positive"),
+                })
+            }
+            None => {
+                return Err(ReadError::Header {
+                    path: p(),
+                    msg: "no time column (t, time, timestamp); give the sample rate with --rate HZ"
+                        .into(),
+                })
+            }
+        }
+    }
+    let unit_err = |what: &str, u: &str| ReadError::Header {
+        path: p(),
+        msg: format!("unknown {what} unit '{u}' in the header"),
+    };
+    let accel_scale = match opts.accel_unit {
+        Some(u) => u,
+        None => match &units[1] {
+            Some(u) => accel_unit_from(u).ok_or_else(|| unit_err("specific-force", u))?,
+            None => AccelUnit::MetersPerSecond2,
+        },
+    };
+    let accel_scale = if accel_scale == AccelUnit::G {
+        STANDARD_GRAVITY
+    } else {
+        1.0
+    };
+    let gyro_scale = match opts.gyro_unit {
+        Some(u) => u,
+        None => match &units[2] {
+            Some(u) => gyro_unit_from(u).ok_or_else(|| unit_err("angular-rate", u))?,
+            None => GyroUnit::RadPerSecond,
+        },
+    };
+    let gyro_scale = if gyro_scale == GyroUnit::DegPerSecond {
+        std::f64::consts::PI / 180.0
+    } else {
+        1.0
+    };
+    let time_scale = match opts.time_unit {
+        Some(u) => u,
+        None => match &units[0] {
+            Some(u) => time_unit_from(u).ok_or_else(|| unit_err("time", u))?,
+            None => TimeUnit::Seconds,
+        },
+    }
+    .to_seconds();
+
+    let mut t = Vec::new();
+    let mut acc = Vec::new();
+    let mut gyr = Vec::new();
+    let mut pos = Vec::new();
+    let mut row = [0.0f64; 10];
+    for (line, l) in lines {
+        let cells: Vec<&str> = l.split(delim).collect();
+        if cells.len() != names.len() {
+            return Err(ReadError::Line {
+                path: p(),
+                line,
+                msg: format!("{} columns, the header has {}", cells.len(), names.len()),
+            });
+        }
+        for (s, j) in slot.iter().enumerate() {
+            let Some(j) = *j else { continue };
+            let cell = cells[j].trim();
+            let v: f64 = cell.parse().map_err(|_| ReadError::Cell {
+                path: p(),
+                line,
+                column: names[j].trim().to_string(),
+                msg: format!("'{cell}' is not a number"),
+            })?;
+            // Truth may be NaN (capture dropout); everything else must be finite.
+            let nan_ok = s >= 7 && v.is_nan();
+            if !v.is_finite() && !nan_ok {
+                return Err(ReadError::Cell {
+                    path: p(),
+                    line,
+                    column: names[j].trim().to_string(),
+                    msg: format!("'{cell}' is not finite"),
+                });
+            }
+            row[s] = v;
+        }
+        let ti = if has_time {
+            row[0] * time_scale
+        } else {
+            t.len() as f64 / opts.rate_hz.unwrap_or(1.0)
+        };
+        if let Some(&prev) = t.last() {
+            if ti <= prev {
+                return Err(ReadError::Cell {
+                    path: p(),
+                    line,
+                    column: names[slot[0].unwrap_or(0)].trim().to_string(),
+                    msg: format!("time {ti} s is not after the previous row's {prev} s"),
+                });
+            }
+        }
+        t.push(ti);
+        acc.push(Vector3::new(row[1], row[2], row[3]) * accel_scale);
+        gyr.push(Vector3::new(row[4], row[5], row[6]) * gyro_scale);
+        if npos == 3 {
+            pos.push(Vector3::new(row[7], row[8], row[9]));
+        }
+    }
+    if t.is_empty() {
+        return Err(ReadError::Empty { path: p() });
+    }
+    ImuLog::new(t, acc, gyr, (npos == 3).then_some(pos))
+        .map_err(|source| ReadError::Invalid { path: p(), source })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(text: &str, opts: &CsvOptions) -> Result<ImuLog, ReadError> {
+        parse_csv(Path::new("x.csv"), text, opts)
+    }
+
+    #[test]
+    fn any_order_and_spellings() {
+        let text = "AccX,AccY,AccZ,GyrX,GyrY,GyrZ,Timestamp\n0,0,1,0,0,90,0\n0,0,1,0,0,90,0.01\n";
+        let o = CsvOptions {
+            accel_unit: Some(AccelUnit::G),
+            gyro_unit: Some(GyroUnit::DegPerSecond),
+            ..Default::default()
+        };
+        let l = parse(text, &o).unwrap();
+        assert!((l.accel()[0].z - 9.80665).abs() < 1e-12);
+        assert!((l.gyro()[1].z - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+        assert!((l.rate_hz() - 100.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn units_from_header() {
+        let text = "time [ms];acc_x [g];acc_y [g];acc_z [g];gyr_x (deg/s);gyr_y (deg/s);gyr_z (deg/s)\n0;0;0;-1;180;0;0\n5;0;0;-1;180;0;0\n";
+        let l = parse(text, &CsvOptions::default()).unwrap();
+        assert!((l.t()[1] - 0.005).abs() < 1e-15);
+        assert!((l.accel()[0].z + 9.80665).abs() < 1e-12);
+        assert!((l.gyro()[0].x - std::f64::consts::PI).abs() < 1e-12);
+    }
+
+    #[test]
+    fn no_time_column_needs_rate() {
+        let text = "ax,ay,az,gx,gy,gz\n0,0,9.8,0,0,0\n0,0,9.8,0,0,0\n";
+        let e = parse(text, &CsvOptions::default()).unwrap_err().to_string();
+        assert!(e.contains("--rate"), "{e}");
+        let o = CsvOptions {
+            rate_hz: Some(125.0),
+            ..Default::default()
+        };
+        let l = parse(text, &o).unwrap();
+        assert!((l.rate_hz() - 125.0).abs() < 1e-9);
+    }
+}

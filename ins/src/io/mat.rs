@@ -1,0 +1,267 @@
+//! MATLAB level-5 files in pyshoe's layout (reading) and a small level-5 writer.
+
+use super::{write_atomic, ReadError};
+use crate::ImuLog;
+use nalgebra::Vector3;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// A pyshoe trial file: the IMU log and whatever pyshoe stored beside it.
+#[derive(Debug, Clone)]
+pub struct PyshoeTrial {
+    /// IMU samples; truth = `gt` [m] when `gt` has one row per sample.
+    pub log: ImuLog,
+    /// Stored zero-velocity flags per field name (`zv_shoe_opt`, ...), one per sample.
+    pub zv: BTreeMap<String, Vec<bool>>,
+    /// Stored scalar thresholds per field name (`G_shoe_opt`, ...).
+    pub gammas: BTreeMap<String, f64>,
+    /// `trial_error` (pyshoe's stored 2D RMSE per detector [m]) when present.
+    pub trial_error: Option<Vec<f64>>,
+    /// Sparse ground truth (pyshoe hallway layout): `gt_idx` sample indices (0-based)
+    /// and the `gt` positions [m] at them, when `gt` does not have one row per sample.
+    pub sparse_truth: Option<(Vec<usize>, Vec<Vector3<f64>>)>,
+}
+
+/// A numeric array of a level-5 file for [`write_mat`]; data in column-major order.
+#[derive(Debug, Clone)]
+pub enum MatValue {
+    Double {
+        rows: usize,
+        cols: usize,
+        data: Vec<f64>,
+    },
+    Int64 {
+        rows: usize,
+        cols: usize,
+        data: Vec<i64>,
+    },
+}
+
+struct Arrays<'a> {
+    path: &'a Path,
+    file: matfile::MatFile,
+}
+
+impl Arrays<'_> {
+    /// A real numeric field as (rows, cols, column-major f64 data).
+    fn get(&self, field: &str) -> Result<Option<(usize, usize, Vec<f64>)>, ReadError> {
+        let Some(a) = self.file.find_by_name(field) else {
+            return Ok(None);
+        };
+        let size = a.size();
+        if size.len() != 2 {
+            return Err(self.field(
+                field,
+                format!("expected a 2-D matrix, found {} dimensions", size.len()),
+            ));
+        }
+        use matfile::NumericData as D;
+        let data: Vec<f64> = match a.data() {
+            D::Double { real, .. } => real.clone(),
+            D::Single { real, .. } => real.iter().map(|&x| x as f64).collect(),
+            D::Int8 { real, .. } => real.iter().map(|&x| x as f64).collect(),
+            D::UInt8 { real, .. } => real.iter().map(|&x| x as f64).collect(),
+            D::Int16 { real, .. } => real.iter().map(|&x| x as f64).collect(),
+            D::UInt16 { real, .. } => real.iter().map(|&x| x as f64).collect(),
+            D::Int32 { real, .. } => real.iter().map(|&x| x as f64).collect(),
+            D::UInt32 { real, .. } => real.iter().map(|&x| x as f64).collect(),
+            D::Int64 { real, .. } => real.iter().map(|&x| x as f64).collect(),
+            D::UInt64 { real, .. } => real.iter().map(|&x| x as f64).collect(),
+        };
+        if data.len() != size[0] * size[1] {
+            return Err(self.field(field, "data length does not match its dimensions".into()));
+        }
+        Ok(Some((size[0], size[1], data)))
+    }
+
+    fn require(&self, field: &str) -> Result<(usize, usize, Vec<f64>), ReadError> {
+        self.get(field)?
+            .ok_or_else(|| self.field(field, "missing (a pyshoe trial needs imu and ts)".into()))
+    }
+
+    fn field(&self, field: &str, msg: String) -> ReadError {
+        ReadError::Field {
+            path: self.path.to_path_buf(),
+            field: field.to_string(),
+            msg,
+        }
+    }
+}
+
+/// Reads a pyshoe trial: `imu` (N x 6: specific force [m/s^2] then angular rate [rad/s],
+/// sensor frame), `ts` (1 x N or N x 1 [s]), optional `gt` (N x 3 [m]; or M x 3 with
+/// `gt_idx`), `zv_*` flags, `G_*` thresholds and `trial_error`.
+pub fn read_pyshoe_mat(path: &Path) -> Result<PyshoeTrial, ReadError> {
+    let bytes = std::fs::read(path).map_err(|e| ReadError::io(path, e))?;
+    if bytes.is_empty() {
+        return Err(ReadError::Empty {
+            path: path.to_path_buf(),
+        });
+    }
+    if bytes.len() < 128 || !bytes[..116].is_ascii() || !bytes.starts_with(b"MATLAB 5.0") {
+        return Err(ReadError::Mat {
+            path: path.to_path_buf(),
+            msg: "no MATLAB 5.0 header".into(),
+        });
+    }
+    let file = matfile::MatFile::parse(&bytes[..]).map_err(|e| ReadError::Mat {
+        path: path.to_path_buf(),
+        msg: e.to_string(),
+    })?;
+    let arrays = Arrays { path, file };
+    let (r, c, imu) = arrays.require("imu")?;
+    if c != 6 {
+        return Err(arrays.field("imu", format!("expected N x 6, found {r} x {c}")));
+    }
+    let n = r;
+    let (tr, tc, ts) = arrays.require("ts")?;
+    if !(tr == 1 || tc == 1) || ts.len() != n {
+        return Err(arrays.field(
+            "ts",
+            format!("expected 1 x {n} (one time per imu row), found {tr} x {tc}"),
+        ));
+    }
+    let col = |j: usize, i: usize| imu[j * n + i];
+    let accel = (0..n)
+        .map(|i| Vector3::new(col(0, i), col(1, i), col(2, i)))
+        .collect();
+    let gyro = (0..n)
+        .map(|i| Vector3::new(col(3, i), col(4, i), col(5, i)))
+        .collect();
+    let mut truth = None;
+    let mut sparse_truth = None;
+    if let Some((gr, gc, gt)) = arrays.get("gt")? {
+        if gc != 3 {
+            return Err(arrays.field("gt", format!("expected N x 3, found {gr} x {gc}")));
+        }
+        let pts: Vec<Vector3<f64>> = (0..gr)
+            .map(|i| Vector3::new(gt[i], gt[gr + i], gt[2 * gr + i]))
+            .collect();
+        if let Some((_, _, idx)) = arrays.get("gt_idx")? {
+            if idx.len() != gr {
+                return Err(
+                    arrays.field("gt_idx", format!("{} indices for {gr} gt rows", idx.len()))
+                );
+            }
+            let mut out = Vec::with_capacity(idx.len());
+            for &k in &idx {
+                if !(k >= 0.0 && k.fract() == 0.0 && (k as usize) < n) {
+                    return Err(arrays.field(
+                        "gt_idx",
+                        format!("index {k} is not a sample index below {n}"),
+                    ));
+                }
+                out.push(k as usize);
+            }
+            sparse_truth = Some((out, pts));
+        } else if gr == n {
+            truth = Some(pts);
+        } else {
+            return Err(arrays.field(
+                "gt",
+                format!(
+                    "expected {n} x 3 (one row per imu sample), found {gr} x {gc}, and no gt_idx"
+                ),
+            ));
+        }
+    }
+    let log = ImuLog::new(ts, accel, gyro, truth).map_err(|source| ReadError::Invalid {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let mut zv = BTreeMap::new();
+    let mut gammas = BTreeMap::new();
+    for a in arrays.file.arrays() {
+        let name = a.name();
+        if name.starts_with("zv_") {
+            let (_, _, v) = arrays.require(name)?;
+            if v.len() != n {
+                return Err(arrays.field(name, format!("{} flags for {n} samples", v.len())));
+            }
+            if let Some(bad) = v.iter().position(|&x| x != 0.0 && x != 1.0) {
+                return Err(arrays.field(name, format!("element {bad} is {}, not 0 or 1", v[bad])));
+            }
+            zv.insert(name.to_string(), v.iter().map(|&x| x == 1.0).collect());
+        } else if name.starts_with("G_") {
+            let (_, _, v) = arrays.require(name)?;
+            if v.len() != 1 || !v[0].is_finite() {
+                return Err(arrays.field(name, "expected one finite number".into()));
+            }
+            gammas.insert(name.to_string(), v[0]);
+        }
+    }
+    let trial_error = arrays.get("trial_error")?.map(|(_, _, v)| v);
+    Ok(PyshoeTrial {
+        log,
+        zv,
+        gammas,
+        trial_error,
+        sparse_truth,
+    })
+}
+
+/// Writes numeric arrays as an uncompressed MATLAB level-5 file (atomically), readable by
+/// MATLAB, scipy.io.loadmat and [`read_pyshoe_mat`].
+pub fn write_mat(path: &Path, arrays: &[(&str, MatValue)]) -> std::io::Result<()> {
+    let mut buf: Vec<u8> = Vec::new();
+    let mut header = format!(
+        "MATLAB 5.0 MAT-file, Platform: footmark, Created by footmark-ins {}",
+        env!("CARGO_PKG_VERSION")
+    )
+    .into_bytes();
+    header.resize(116, b' ');
+    buf.extend_from_slice(&header);
+    buf.extend_from_slice(&[0u8; 8]);
+    buf.extend_from_slice(&0x0100u16.to_le_bytes());
+    buf.extend_from_slice(b"IM");
+    for (name, value) in arrays {
+        let (class, rows, cols, dtype, payload): (u32, usize, usize, u32, Vec<u8>) = match value {
+            MatValue::Double { rows, cols, data } => (
+                6,
+                *rows,
+                *cols,
+                9,
+                data.iter().flat_map(|x| x.to_le_bytes()).collect(),
+            ),
+            MatValue::Int64 { rows, cols, data } => (
+                14,
+                *rows,
+                *cols,
+                12,
+                data.iter().flat_map(|x| x.to_le_bytes()).collect(),
+            ),
+        };
+        if rows * cols * 8 != payload.len() {
+            return Err(std::io::Error::new(
+                std::io::ErrorKind::InvalidInput,
+                format!("array '{name}': {rows} x {cols} does not match its data"),
+            ));
+        }
+        let mut body = Vec::new();
+        sub_element(
+            &mut body,
+            6,
+            &[class.to_le_bytes(), 0u32.to_le_bytes()].concat(),
+        );
+        sub_element(
+            &mut body,
+            5,
+            &[(rows as i32).to_le_bytes(), (cols as i32).to_le_bytes()].concat(),
+        );
+        sub_element(&mut body, 1, name.as_bytes());
+        sub_element(&mut body, dtype, &payload);
+        buf.extend_from_slice(&14u32.to_le_bytes());
+        buf.extend_from_slice(&(body.len() as u32).to_le_bytes());
+        buf.extend_from_slice(&body);
+    }
+    write_atomic(path, |w| w.write_all(&buf))
+}
+
+fn sub_element(out: &mut Vec<u8>, dtype: u32, data: &[u8]) {
+    out.extend_from_slice(&dtype.to_le_bytes());
+    out.extend_from_slice(&(data.len() as u32).to_le_bytes());
+    out.extend_from_slice(data);
+    while out.len() % 8 != 0 {
+        out.push(0);
+    }
+}

@@ -1,0 +1,33 @@
+//! Readers and writers: pyshoe's MATLAB files, CSV, trajectories (CSV and TUM).
+//!
+//! Every reader names the file and the row, column or field of any defect; every writer
+//! writes atomically (a temporary file in the same folder, then a rename).
+
+mod atomic;
+mod csv_imu;
+mod error;
+mod mat;
+mod traj_out;
+
+pub use atomic::write_atomic;
+pub use csv_imu::{read_csv, AccelUnit, CsvOptions, GyroUnit, TimeUnit};
+pub use error::ReadError;
+pub use mat::{read_pyshoe_mat, write_mat, MatValue, PyshoeTrial};
+pub use traj_out::{
+    write_trajectory, write_trajectory_csv, write_trajectory_tum, TrajectoryFormat,
+};
+
+use crate::ImuLog;
+use std::path::Path;
+
+/// Reads an IMU file by its extension: `.mat` (pyshoe layout) or anything else as CSV.
+pub fn read_imu(path: &Path, csv: &CsvOptions) -> Result<ImuLog, ReadError> {
+    let is_mat = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("mat"));
+    if is_mat {
+        Ok(read_pyshoe_mat(path)?.log)
+    } else {
+        read_csv(path, csv)
+    }
+}

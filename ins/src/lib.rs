@@ -1,0 +1,14 @@
+//! footmark-ins: a zero-velocity-aided inertial navigation system for a foot-mounted IMU.
+//!
+//! Pure Rust, no system library. Conventions used throughout:
+//! - SI units (m, s, rad, m/s^2); time stamps in seconds as `f64`.
+//! - Navigation frame z-up, gravity along -z; body frame = the sensor's axes.
+//! - Hamilton quaternions; `q` rotates body-frame vectors into the navigation frame.
+
+pub mod imu;
+pub mod io;
+pub mod shared;
+pub mod traj;
+
+pub use imu::{Gap, ImuError, ImuLog};
+pub use traj::{NavState, Trajectory};
