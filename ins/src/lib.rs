@@ -5,10 +5,17 @@
 //! - Navigation frame z-up, gravity along -z; body frame = the sensor's axes.
 //! - Hamilton quaternions; `q` rotates body-frame vectors into the navigation frame.
 
+pub mod adaptive;
+pub mod classify;
+pub mod detect;
+pub mod ekf;
+pub mod eval;
 pub mod imu;
 pub mod io;
 pub mod shared;
+pub mod sim;
 pub mod traj;
+pub mod tune;
 
 pub use imu::{Gap, ImuError, ImuLog};
 pub use traj::{NavState, Trajectory};

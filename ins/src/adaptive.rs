@@ -1,0 +1,1 @@
+//! The adaptive INS: mean filter of the classifier output and the per-sample threshold.

@@ -1,0 +1,1 @@
+//! Motion classification: windows, features, RBF SVM, models.

@@ -1,0 +1,1 @@
+//! Zero-velocity detectors: SHOE, ARED, AMVD, MBGTD (sliding and block windows).

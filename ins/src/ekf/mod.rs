@@ -1,0 +1,1 @@
+//! Error-state EKF (position, velocity, attitude) with zero-velocity updates.

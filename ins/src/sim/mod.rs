@@ -1,0 +1,1 @@
+//! Simulator: foot-mounted IMU, motion capture and hallway campaigns with known truth.

@@ -1,0 +1,1 @@
+//! Zero-velocity truth from motion capture, precision/recall and F-beta threshold sweeps.
