@@ -1,0 +1,1 @@
+//! footmark-tags: AprilTag markers (sheets, detection, camera ground truth).
