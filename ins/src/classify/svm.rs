@@ -1,0 +1,581 @@
+//! An RBF-kernel support vector machine: C-SVC trained by SMO with second-order working
+//! set selection (Fan, Chen and Lin 2005, as libsvm) and an LRU kernel-column cache;
+//! several classes by one-vs-one voting (as libsvm and scikit-learn's `SVC`).
+//!
+//! Kernel: `K(x, z) = exp(-gamma * |x - z|^2)` on feature vectors (dimensionless after
+//! normalisation; `gamma` is in the inverse squared unit of the features).
+
+use super::matrix::FeatureMatrix;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// Parameters of the C-SVC (named as libsvm / scikit-learn).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SvmParams {
+    /// Box constraint `C` (> 0): the penalty of a margin violation.
+    pub c: f64,
+    /// RBF kernel width `gamma` (> 0), in the inverse squared unit of the features.
+    pub gamma: f64,
+    /// Stopping tolerance on the maximal KKT violation (libsvm's `eps`, default 1e-3).
+    pub tol: f64,
+    /// Kernel cache size [MiB] per binary problem (libsvm / scikit-learn default 200).
+    pub cache_mib: usize,
+    /// Iteration limit of one binary problem (0: no limit but libsvm's `max(10^7, 100 n)`).
+    pub max_iter: usize,
+}
+
+impl Default for SvmParams {
+    /// scikit-learn's defaults for `C` and `tol`, pyshoe's `gamma = 0.001`.
+    fn default() -> Self {
+        Self {
+            c: 1.0,
+            gamma: 1e-3,
+            tol: 1e-3,
+            cache_mib: 200,
+            max_iter: 0,
+        }
+    }
+}
+
+/// Why training or prediction cannot run.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SvmError {
+    /// `C`, `gamma` or `tol` not finite and positive.
+    #[error("SVM parameter {name} = {value} must be finite and > 0")]
+    BadParam { name: &'static str, value: f64 },
+    /// Fewer than two classes have training samples.
+    #[error("training needs samples of at least 2 classes, found {0}")]
+    TooFewClasses(usize),
+    /// A label outside `0..n_classes` or a length mismatch.
+    #[error("label {label} at row {row} is not below the number of classes {n_classes}")]
+    BadLabel {
+        row: usize,
+        label: usize,
+        n_classes: usize,
+    },
+    /// Labels and rows differ in number.
+    #[error("{rows} feature rows but {labels} labels")]
+    LengthMismatch { rows: usize, labels: usize },
+    /// A feature vector of the wrong length at prediction.
+    #[error("feature vector has {found} values, the model expects {expected}")]
+    DimensionMismatch { expected: usize, found: usize },
+    /// A class has no training sample.
+    #[error("class {0} has no training sample")]
+    EmptyClass(usize),
+}
+
+/// Dot product with 8 independent accumulators (lets the compiler vectorise).
+#[inline]
+pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut acc = [0.0f64; 8];
+    let chunks = n / 8;
+    for c in 0..chunks {
+        let (x, y) = (&a[c * 8..c * 8 + 8], &b[c * 8..c * 8 + 8]);
+        for k in 0..8 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    let mut s = 0.0;
+    for k in chunks * 8..n {
+        s += a[k] * b[k];
+    }
+    ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7])) + s
+}
+
+/// `exp(-gamma * |x - z|^2)` from the squared norms and the dot product.
+#[inline]
+fn rbf(gamma: f64, nx: f64, nz: f64, xz: f64) -> f64 {
+    (-gamma * (nx + nz - 2.0 * xz).max(0.0)).exp()
+}
+
+/// One trained binary C-SVC: `f(x) = sum_i coef_i K(sv_i, x) - rho`, positive for the
+/// first class of its pair.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BinarySolution {
+    /// Row indices (into the training rows of the two classes) of the support vectors.
+    pub sv_rows: Vec<usize>,
+    /// `alpha_i * y_i` of each support vector.
+    pub coef: Vec<f64>,
+    /// Offset `rho` of the decision function.
+    pub rho: f64,
+    /// SMO iterations used.
+    pub iterations: usize,
+}
+
+/// LRU cache of kernel columns (f32, as libsvm's `Qfloat`).
+struct KernelCache<'a> {
+    x: &'a FeatureMatrix,
+    rows: &'a [usize],
+    norms: Vec<f64>,
+    gamma: f64,
+    cols: Vec<Option<Box<[f32]>>>,
+    last_use: Vec<u64>,
+    clock: u64,
+    cached: usize,
+    capacity: usize,
+}
+
+impl<'a> KernelCache<'a> {
+    fn new(x: &'a FeatureMatrix, rows: &'a [usize], gamma: f64, cache_mib: usize) -> Self {
+        let n = rows.len();
+        let norms = rows
+            .iter()
+            .map(|&r| {
+                let v = x.row(r);
+                dot(v, v)
+            })
+            .collect();
+        let bytes = cache_mib.max(1) * (1 << 20);
+        let capacity = (bytes / (4 * n.max(1))).max(2);
+        Self {
+            x,
+            rows,
+            norms,
+            gamma,
+            cols: vec![None; n],
+            last_use: vec![0; n],
+            clock: 0,
+            cached: 0,
+            capacity,
+        }
+    }
+
+    /// Makes sure column `i` is cached (evicting the least recently used one if full).
+    fn ensure(&mut self, i: usize) {
+        self.clock += 1;
+        self.last_use[i] = self.clock;
+        if self.cols[i].is_some() {
+            return;
+        }
+        if self.cached >= self.capacity {
+            let victim = (0..self.cols.len())
+                .filter(|&k| k != i && self.cols[k].is_some())
+                .min_by_key(|&k| self.last_use[k]);
+            if let Some(v) = victim {
+                self.cols[v] = None;
+                self.cached -= 1;
+            }
+        }
+        let xi = self.x.row(self.rows[i]);
+        let ni = self.norms[i];
+        let (x, rows, norms, gamma) = (self.x, self.rows, &self.norms, self.gamma);
+        let mut col = vec![0.0f32; rows.len()];
+        let work = |(k, out): (usize, &mut f32)| {
+            *out = rbf(gamma, ni, norms[k], dot(xi, x.row(rows[k]))) as f32;
+        };
+        if rows.len() * x.dim() > 200_000 {
+            col.par_iter_mut()
+                .enumerate()
+                .with_min_len(64)
+                .for_each(work);
+        } else {
+            col.iter_mut().enumerate().for_each(work);
+        }
+        self.cols[i] = Some(col.into_boxed_slice());
+        self.cached += 1;
+    }
+
+    fn col(&self, i: usize) -> &[f32] {
+        self.cols[i].as_deref().unwrap_or(&[])
+    }
+}
+
+/// Solves one binary C-SVC on `rows` of `x` with labels `y` (+1 / -1), by SMO.
+pub(crate) fn solve_binary(
+    x: &FeatureMatrix,
+    rows: &[usize],
+    y: &[i8],
+    p: &SvmParams,
+) -> BinarySolution {
+    let n = rows.len();
+    let c = p.c;
+    let mut alpha = vec![0.0f64; n];
+    let mut g = vec![-1.0f64; n];
+    let yf: Vec<f64> = y.iter().map(|&v| f64::from(v)).collect();
+    let mut cache = KernelCache::new(x, rows, p.gamma, p.cache_mib);
+    // K(x, x) = 1 for the RBF kernel.
+    let qd = 1.0f64;
+    const TAU: f64 = 1e-12;
+    let max_iter = if p.max_iter > 0 {
+        p.max_iter
+    } else {
+        (100 * n).max(10_000_000)
+    };
+    let upper = |a: f64| a >= c;
+    let lower = |a: f64| a <= 0.0;
+    let mut iter = 0;
+    while iter < max_iter {
+        // Working set selection (WSS 3 of Fan, Chen and Lin).
+        let mut gmax = f64::NEG_INFINITY;
+        let mut imax = usize::MAX;
+        for t in 0..n {
+            let v = -yf[t] * g[t];
+            let in_up = if y[t] > 0 {
+                !upper(alpha[t])
+            } else {
+                !lower(alpha[t])
+            };
+            if in_up && v >= gmax {
+                gmax = v;
+                imax = t;
+            }
+        }
+        if imax == usize::MAX {
+            break;
+        }
+        let i = imax;
+        cache.ensure(i);
+        let mut gmax2 = f64::NEG_INFINITY;
+        let mut jmin = usize::MAX;
+        let mut obj_min = f64::INFINITY;
+        {
+            let ki = cache.col(i);
+            for t in 0..n {
+                let in_low = if y[t] > 0 {
+                    !lower(alpha[t])
+                } else {
+                    !upper(alpha[t])
+                };
+                if !in_low {
+                    continue;
+                }
+                let v = yf[t] * g[t];
+                if v >= gmax2 {
+                    gmax2 = v;
+                }
+                let grad_diff = gmax + v;
+                if grad_diff > 0.0 {
+                    // quad = K_ii + K_tt - 2 K_it
+                    let quad = qd + qd - 2.0 * f64::from(ki[t]);
+                    let quad = if quad > 0.0 { quad } else { TAU };
+                    let obj = -(grad_diff * grad_diff) / quad;
+                    if obj <= obj_min {
+                        obj_min = obj;
+                        jmin = t;
+                    }
+                }
+            }
+        }
+        if gmax + gmax2 < p.tol || jmin == usize::MAX {
+            break;
+        }
+        let j = jmin;
+        iter += 1;
+        cache.ensure(j);
+        cache.ensure(i);
+        let kij = f64::from(cache.col(i)[j]);
+        let (old_ai, old_aj) = (alpha[i], alpha[j]);
+        // Q_ij = y_i y_j K_ij
+        let qij = yf[i] * yf[j] * kij;
+        if y[i] != y[j] {
+            let quad = qd + qd + 2.0 * qij;
+            let quad = if quad > 0.0 { quad } else { TAU };
+            let delta = (-g[i] - g[j]) / quad;
+            let diff = alpha[i] - alpha[j];
+            alpha[i] += delta;
+            alpha[j] += delta;
+            if diff > 0.0 {
+                if alpha[j] < 0.0 {
+                    alpha[j] = 0.0;
+                    alpha[i] = diff;
+                }
+            } else if alpha[i] < 0.0 {
+                alpha[i] = 0.0;
+                alpha[j] = -diff;
+            }
+            if diff > 0.0 {
+                if alpha[i] > c {
+                    alpha[i] = c;
+                    alpha[j] = c - diff;
+                }
+            } else if alpha[j] > c {
+                alpha[j] = c;
+                alpha[i] = c + diff;
+            }
+        } else {
+            let quad = qd + qd - 2.0 * qij;
+            let quad = if quad > 0.0 { quad } else { TAU };
+            let delta = (g[i] - g[j]) / quad;
+            let sum = alpha[i] + alpha[j];
+            alpha[i] -= delta;
+            alpha[j] += delta;
+            if sum > c {
+                if alpha[i] > c {
+                    alpha[i] = c;
+                    alpha[j] = sum - c;
+                }
+            } else if alpha[j] < 0.0 {
+                alpha[j] = 0.0;
+                alpha[i] = sum;
+            }
+            if sum > c {
+                if alpha[j] > c {
+                    alpha[j] = c;
+                    alpha[i] = sum - c;
+                }
+            } else if alpha[i] < 0.0 {
+                alpha[i] = 0.0;
+                alpha[j] = sum;
+            }
+        }
+        let dai = alpha[i] - old_ai;
+        let daj = alpha[j] - old_aj;
+        // G_t += Q_ti dA_i + Q_tj dA_j, with Q_ti = y_t y_i K_ti.
+        let si = yf[i] * dai;
+        let sj = yf[j] * daj;
+        let (ki, kj) = (cache.col(i), cache.col(j));
+        for t in 0..n {
+            g[t] += yf[t] * (si * f64::from(ki[t]) + sj * f64::from(kj[t]));
+        }
+    }
+    // Offset rho (libsvm's calculate_rho).
+    let (mut ub, mut lb) = (f64::INFINITY, f64::NEG_INFINITY);
+    let (mut nfree, mut sfree) = (0usize, 0.0f64);
+    for t in 0..n {
+        let yg = yf[t] * g[t];
+        if upper(alpha[t]) {
+            if y[t] < 0 {
+                ub = ub.min(yg);
+            } else {
+                lb = lb.max(yg);
+            }
+        } else if lower(alpha[t]) {
+            if y[t] > 0 {
+                ub = ub.min(yg);
+            } else {
+                lb = lb.max(yg);
+            }
+        } else {
+            nfree += 1;
+            sfree += yg;
+        }
+    }
+    let rho = if nfree > 0 {
+        sfree / nfree as f64
+    } else {
+        (ub + lb) / 2.0
+    };
+    let mut sv_rows = Vec::new();
+    let mut coef = Vec::new();
+    for t in 0..n {
+        if alpha[t] > 0.0 {
+            sv_rows.push(rows[t]);
+            coef.push(alpha[t] * yf[t]);
+        }
+    }
+    BinarySolution {
+        sv_rows,
+        coef,
+        rho,
+        iterations: iter,
+    }
+}
+
+/// A trained multi-class RBF SVM (one-vs-one). Support vectors shared by several binary
+/// machines are stored once.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Svm {
+    /// Number of classes (labels `0..n_classes`).
+    pub n_classes: usize,
+    /// Kernel width used in training.
+    pub gamma: f64,
+    /// Feature dimension.
+    pub dim: usize,
+    /// Support vectors, row-major `n_sv x dim`.
+    pub support: Vec<f64>,
+    /// Class label of each support vector.
+    pub sv_class: Vec<usize>,
+    /// Squared norm of each support vector.
+    pub sv_norm2: Vec<f64>,
+    /// One binary machine per class pair `(a, b)`, `a < b`, in libsvm's order.
+    pub pairs: Vec<PairMachine>,
+}
+
+/// The binary machine of one class pair: positive decision votes for `a`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PairMachine {
+    /// First class (the positive side).
+    pub a: usize,
+    /// Second class.
+    pub b: usize,
+    /// Indices into [`Svm::support`] of this machine's support vectors.
+    pub sv: Vec<usize>,
+    /// `alpha_i * y_i` per support vector.
+    pub coef: Vec<f64>,
+    /// Offset `rho`.
+    pub rho: f64,
+    /// SMO iterations used in training.
+    pub iterations: usize,
+}
+
+impl Svm {
+    /// Trains a one-vs-one C-SVC on the rows of `x` with labels `y` in `0..n_classes`.
+    /// Class pairs are solved in parallel (rayon); the result does not depend on the
+    /// number of threads.
+    pub fn train(
+        x: &FeatureMatrix,
+        y: &[usize],
+        n_classes: usize,
+        p: &SvmParams,
+    ) -> Result<Self, SvmError> {
+        for (name, value) in [("C", p.c), ("gamma", p.gamma), ("tol", p.tol)] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(SvmError::BadParam { name, value });
+            }
+        }
+        if x.rows() != y.len() {
+            return Err(SvmError::LengthMismatch {
+                rows: x.rows(),
+                labels: y.len(),
+            });
+        }
+        if let Some((row, &label)) = y.iter().enumerate().find(|(_, &l)| l >= n_classes) {
+            return Err(SvmError::BadLabel {
+                row,
+                label,
+                n_classes,
+            });
+        }
+        let mut by_class: Vec<Vec<usize>> = vec![Vec::new(); n_classes];
+        for (r, &l) in y.iter().enumerate() {
+            by_class[l].push(r);
+        }
+        let present = by_class.iter().filter(|v| !v.is_empty()).count();
+        if present < 2 {
+            return Err(SvmError::TooFewClasses(present));
+        }
+        if let Some(k) = by_class.iter().position(|v| v.is_empty()) {
+            return Err(SvmError::EmptyClass(k));
+        }
+        let pairs: Vec<(usize, usize)> = (0..n_classes)
+            .flat_map(|a| (a + 1..n_classes).map(move |b| (a, b)))
+            .collect();
+        let sols: Vec<BinarySolution> = pairs
+            .par_iter()
+            .map(|&(a, b)| {
+                let rows: Vec<usize> = by_class[a].iter().chain(&by_class[b]).copied().collect();
+                let yy: Vec<i8> = by_class[a]
+                    .iter()
+                    .map(|_| 1i8)
+                    .chain(by_class[b].iter().map(|_| -1i8))
+                    .collect();
+                solve_binary(x, &rows, &yy, p)
+            })
+            .collect();
+        // Unique support vectors, in training-row order.
+        let mut is_sv = vec![false; x.rows()];
+        for s in &sols {
+            for &r in &s.sv_rows {
+                is_sv[r] = true;
+            }
+        }
+        let mut index_of = vec![usize::MAX; x.rows()];
+        let mut support = Vec::new();
+        let mut sv_class = Vec::new();
+        let mut sv_norm2 = Vec::new();
+        for r in 0..x.rows() {
+            if is_sv[r] {
+                index_of[r] = sv_class.len();
+                let v = x.row(r);
+                support.extend_from_slice(v);
+                sv_class.push(y[r]);
+                sv_norm2.push(dot(v, v));
+            }
+        }
+        let pairs = pairs
+            .iter()
+            .zip(sols)
+            .map(|(&(a, b), s)| PairMachine {
+                a,
+                b,
+                sv: s.sv_rows.iter().map(|&r| index_of[r]).collect(),
+                coef: s.coef,
+                rho: s.rho,
+                iterations: s.iterations,
+            })
+            .collect();
+        Ok(Self {
+            n_classes,
+            gamma: p.gamma,
+            dim: x.dim(),
+            support,
+            sv_class,
+            sv_norm2,
+            pairs,
+        })
+    }
+
+    /// Number of distinct support vectors.
+    pub fn n_support(&self) -> usize {
+        self.sv_class.len()
+    }
+
+    fn check_dim(&self, v: &[f64]) -> Result<(), SvmError> {
+        if v.len() != self.dim {
+            Err(SvmError::DimensionMismatch {
+                expected: self.dim,
+                found: v.len(),
+            })
+        } else {
+            Ok(())
+        }
+    }
+
+    /// Decision values of every class pair for one feature vector (order of
+    /// [`Svm::pairs`]); positive favours the pair's first class.
+    pub fn decision(&self, v: &[f64]) -> Result<Vec<f64>, SvmError> {
+        self.check_dim(v)?;
+        let nv = dot(v, v);
+        let k: Vec<f64> = self
+            .support
+            .chunks_exact(self.dim.max(1))
+            .zip(&self.sv_norm2)
+            .map(|(s, &ns)| rbf(self.gamma, ns, nv, dot(s, v)))
+            .collect();
+        Ok(self
+            .pairs
+            .iter()
+            .map(|m| {
+                m.sv.iter()
+                    .zip(&m.coef)
+                    .map(|(&i, &c)| c * k[i])
+                    .sum::<f64>()
+                    - m.rho
+            })
+            .collect())
+    }
+
+    /// The predicted class of one feature vector: one-vs-one majority vote, ties to the
+    /// lower class index (as libsvm).
+    pub fn predict_one(&self, v: &[f64]) -> Result<usize, SvmError> {
+        let d = self.decision(v)?;
+        let mut votes = vec![0usize; self.n_classes];
+        for (m, &dv) in self.pairs.iter().zip(&d) {
+            if dv > 0.0 {
+                votes[m.a] += 1;
+            } else {
+                votes[m.b] += 1;
+            }
+        }
+        let mut best = 0;
+        for (c, &n) in votes.iter().enumerate() {
+            if n > votes[best] {
+                best = c;
+            }
+        }
+        Ok(best)
+    }
+
+    /// Predicted classes of every row of `x` (rows in parallel).
+    pub fn predict(&self, x: &FeatureMatrix) -> Result<Vec<usize>, SvmError> {
+        if x.rows() > 0 {
+            self.check_dim(x.row(0))?;
+        }
+        (0..x.rows())
+            .into_par_iter()
+            .map(|r| self.predict_one(x.row(r)))
+            .collect()
+    }
+}
