@@ -1,1 +1,456 @@
-//! Error-state EKF (position, velocity, attitude) with zero-velocity updates.
+//! Error-state extended Kalman filter with zero-velocity updates (the paper's section III-A).
+//!
+//! Nominal state: position `p` [m], velocity `v` [m/s] (navigation frame, z-up, gravity
+//! along -z) and attitude `q` (Hamilton, body to navigation). Error state (9, or 15 with
+//! biases): position, velocity and a navigation-frame small attitude angle `δθ` [rad]
+//! with `R_true = (I + [δθ]×) R̂` (pyshoe's convention), then optionally the accelerometer
+//! bias [m/s^2] and gyroscope bias [rad/s].
+//!
+//! - Propagation: the paper's equation 2 (or a variant, [`Integration`]), process noise
+//!   from white accelerometer and gyroscope noise (`sigma_acc`, `sigma_gyro`).
+//! - Zero-velocity update (ZUPT): the velocity pseudo-measurement `0 = v + n`,
+//!   `n ~ N(0, sigma_zupt^2 I)`, with a Joseph-form covariance update (symmetric
+//!   positive definite by construction).
+//! - The 9-state filter uses the block structure of the transition matrix (3x3 blocks,
+//!   no dense 9x9 product); the bias filter uses dense matrices.
+//!
+//! Streaming: [`Ekf::new`] then [`Ekf::push`] per sample (constant memory). Batch: [`run`].
+
+mod align;
+mod blockcov;
+mod densecov;
+mod error;
+
+pub use align::{initial_attitude, initial_state};
+pub use error::InsError;
+
+use crate::{ImuLog, NavState, Trajectory};
+use nalgebra::{DMatrix, Matrix3, UnitQuaternion, Vector3};
+
+/// How the nominal state is integrated over one sample period `dt` (k-1 to k).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Integration {
+    /// The paper's equation 2: `p += v dt`, `v += (R(q_{k-1}) a_k - g) dt`,
+    /// `q = q_{k-1} ⊗ exp(ω_k dt)` (backward zeroth-order integration).
+    Paper,
+    /// pyshoe's order: `q = q_{k-1} ⊗ exp(ω_k dt)` first, then `v += (R(q_k) a_k - g) dt`
+    /// and `p += v_k dt + a dt^2 / 2`; its transition matrix uses `R(q_{k-1})`, and its
+    /// attitude correction orthonormalises `(I + [δθ]×) R`.
+    Pyshoe,
+    /// Midpoint (first-order) rule: `q = q_{k-1} ⊗ exp((ω_{k-1} + ω_k) dt / 2)`,
+    /// `a = (R(q_{k-1}) a_{k-1} + R(q_k) a_k) / 2 - g`, `p += v dt + a dt^2 / 2`, `v += a dt`.
+    Midpoint,
+}
+
+/// Where the sample period `dt` [s] comes from in [`run`].
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub enum DtSource {
+    /// `t[k] - t[k-1]` from the log's time stamps.
+    Timestamps,
+    /// A fixed period [s] (pyshoe uses 1/200 s on the vicon data).
+    Fixed(f64),
+}
+
+/// How the initial roll and pitch are found in [`run`] (yaw is 0).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Alignment {
+    /// Mean specific force of the first `n` samples (pyshoe: 20).
+    FirstSamples(usize),
+    /// Mean specific force of the leading run of zero-velocity samples (at most `n`;
+    /// at least the first sample).
+    LeadingStance(usize),
+}
+
+/// Optional bias states (random walks).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct BiasConfig {
+    /// Accelerometer bias random walk [m/s^2 / sqrt(s)].
+    pub accel_walk: f64,
+    /// Gyroscope bias random walk [rad/s / sqrt(s)].
+    pub gyro_walk: f64,
+    /// Initial accelerometer bias standard deviation [m/s^2].
+    pub accel_init_std: f64,
+    /// Initial gyroscope bias standard deviation [rad/s].
+    pub gyro_init_std: f64,
+}
+
+/// Covariance arithmetic of the 9-state filter.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum CovarianceMath {
+    /// 3x3 blocks exploiting the structure of the transition matrix (fast).
+    Block,
+    /// Dense matrices (reference; always used with bias states).
+    Dense,
+}
+
+/// Parameters of the EKF.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct EkfConfig {
+    /// Accelerometer white noise standard deviation [m/s^2] (process noise).
+    pub sigma_acc: f64,
+    /// Gyroscope white noise standard deviation [rad/s] (process noise).
+    pub sigma_gyro: f64,
+    /// Zero-velocity pseudo-measurement noise standard deviation [m/s].
+    pub sigma_zupt: f64,
+    /// Magnitude of gravity [m/s^2] (gravity vector `-g e_z` in the navigation frame).
+    pub gravity: f64,
+    /// Initial position standard deviation [m].
+    pub init_std_p: f64,
+    /// Initial velocity standard deviation [m/s].
+    pub init_std_v: f64,
+    /// Initial attitude standard deviation [rad] (each axis).
+    pub init_std_att: f64,
+    pub alignment: Alignment,
+    pub dt: DtSource,
+    pub integration: Integration,
+    /// Bias states (15-state filter) when `Some`; off by default, as in the paper.
+    pub biases: Option<BiasConfig>,
+    pub covariance: CovarianceMath,
+}
+
+impl EkfConfig {
+    /// pyshoe's EKF on the vicon data: process noise 0.5 m/s^2 and 0.5 deg/s, ZUPT noise
+    /// 0.01 m/s, g = 9.8029, initial std 1e-5 m, 1e-5 m/s, 0.1 deg; attitude from the mean
+    /// of the first 20 samples; fixed dt = 1/200 s; pyshoe's integration order.
+    pub fn pyshoe() -> Self {
+        Self {
+            sigma_acc: 0.5,
+            sigma_gyro: 0.5f64.to_radians(),
+            sigma_zupt: 0.01,
+            gravity: crate::detect::PYSHOE_GRAVITY,
+            init_std_p: 1e-5,
+            init_std_v: 1e-5,
+            init_std_att: 0.1f64.to_radians(),
+            alignment: Alignment::FirstSamples(20),
+            dt: DtSource::Fixed(1.0 / 200.0),
+            integration: Integration::Pyshoe,
+            biases: None,
+            covariance: CovarianceMath::Block,
+        }
+    }
+
+    /// The paper's filter: pyshoe's noise values, equation 2 as written, dt from the
+    /// time stamps.
+    pub fn paper() -> Self {
+        Self {
+            dt: DtSource::Timestamps,
+            integration: Integration::Paper,
+            ..Self::pyshoe()
+        }
+    }
+
+    /// footmark's tuned default (chosen on the 44 vicon trials; see docs/benchmarks/ins.md):
+    /// midpoint integration, alignment on the leading stance, dt from the time stamps.
+    pub fn footmark() -> Self {
+        Self {
+            alignment: Alignment::LeadingStance(200),
+            dt: DtSource::Timestamps,
+            integration: Integration::Midpoint,
+            ..Self::pyshoe()
+        }
+    }
+
+    /// Checks that every parameter is usable.
+    pub fn validate(&self) -> Result<(), InsError> {
+        let mut checks = vec![
+            ("sigma_acc", self.sigma_acc),
+            ("sigma_gyro", self.sigma_gyro),
+            ("sigma_zupt", self.sigma_zupt),
+            ("gravity", self.gravity),
+            ("init_std_p", self.init_std_p),
+            ("init_std_v", self.init_std_v),
+            ("init_std_att", self.init_std_att),
+        ];
+        if let DtSource::Fixed(dt) = self.dt {
+            checks.push(("dt", dt));
+        }
+        if let Some(b) = &self.biases {
+            checks.extend([
+                ("accel_walk", b.accel_walk),
+                ("gyro_walk", b.gyro_walk),
+                ("accel_init_std", b.accel_init_std),
+                ("gyro_init_std", b.gyro_init_std),
+            ]);
+        }
+        for (name, value) in checks {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(InsError::BadParameter { name, value });
+            }
+        }
+        match self.alignment {
+            Alignment::FirstSamples(0) | Alignment::LeadingStance(0) => {
+                Err(InsError::BadParameter {
+                    name: "alignment samples",
+                    value: 0.0,
+                })
+            }
+            _ => Ok(()),
+        }
+    }
+}
+
+impl Default for EkfConfig {
+    /// [`EkfConfig::footmark`].
+    fn default() -> Self {
+        Self::footmark()
+    }
+}
+
+enum Cov {
+    Block(blockcov::BlockCov),
+    Dense(DMatrix<f64>),
+}
+
+/// The streaming filter: push one sample at a time, read the state; constant memory.
+pub struct Ekf {
+    cfg: EkfConfig,
+    state: NavState,
+    accel_bias: Vector3<f64>,
+    gyro_bias: Vector3<f64>,
+    cov: Cov,
+    prev: Option<(Vector3<f64>, Vector3<f64>)>,
+    next_index: usize,
+}
+
+/// What one propagation step hands to the covariance update.
+pub(crate) struct Step {
+    pub dt: f64,
+    /// Navigation-frame specific force [m/s^2] in the velocity-attitude block.
+    pub f_nav: Vector3<f64>,
+    /// Body-to-navigation rotation for the bias blocks.
+    pub rot: Matrix3<f64>,
+}
+
+impl Ekf {
+    /// A filter at `initial` (the state at sample 0) with the initial covariance of `cfg`.
+    /// Call [`EkfConfig::validate`] first for parameters from users.
+    pub fn new(cfg: EkfConfig, initial: NavState) -> Self {
+        let (sp, sv, sa) = (cfg.init_std_p, cfg.init_std_v, cfg.init_std_att);
+        let cov = match (cfg.biases, cfg.covariance) {
+            (None, CovarianceMath::Block) => {
+                Cov::Block(blockcov::BlockCov::diagonal(sp * sp, sv * sv, sa * sa))
+            }
+            (b, _) => {
+                let mut d = vec![sp * sp; 3];
+                d.extend([sv * sv; 3]);
+                d.extend([sa * sa; 3]);
+                if let Some(b) = b {
+                    d.extend([b.accel_init_std.powi(2); 3]);
+                    d.extend([b.gyro_init_std.powi(2); 3]);
+                }
+                Cov::Dense(DMatrix::from_diagonal(&nalgebra::DVector::from_vec(d)))
+            }
+        };
+        Self {
+            cfg,
+            state: initial,
+            accel_bias: Vector3::zeros(),
+            gyro_bias: Vector3::zeros(),
+            cov,
+            prev: None,
+            next_index: 1,
+        }
+    }
+
+    /// Records the IMU sample at the initial state (sample 0), used by
+    /// [`Integration::Midpoint`] in the first step; without it the first step uses the
+    /// first pushed sample for both ends.
+    pub fn set_initial_sample(&mut self, accel: Vector3<f64>, gyro: Vector3<f64>) {
+        self.prev = Some((accel, gyro));
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &EkfConfig {
+        &self.cfg
+    }
+
+    /// The current navigation state.
+    pub fn state(&self) -> NavState {
+        self.state
+    }
+
+    /// Estimated accelerometer bias [m/s^2] (zero without bias states).
+    pub fn accel_bias(&self) -> Vector3<f64> {
+        self.accel_bias
+    }
+
+    /// Estimated gyroscope bias [rad/s] (zero without bias states).
+    pub fn gyro_bias(&self) -> Vector3<f64> {
+        self.gyro_bias
+    }
+
+    /// Index of the next sample [`Ekf::push`] expects (the initial state is sample 0).
+    pub fn next_index(&self) -> usize {
+        self.next_index
+    }
+
+    /// Error-state covariance (9x9, or 15x15 with biases): order position [m], velocity
+    /// [m/s], attitude [rad], accelerometer bias [m/s^2], gyroscope bias [rad/s].
+    pub fn covariance(&self) -> DMatrix<f64> {
+        match &self.cov {
+            Cov::Block(b) => b.to_dense(),
+            Cov::Dense(d) => d.clone(),
+        }
+    }
+
+    /// Propagates by `dt` [s] with one IMU sample (specific force [m/s^2], angular rate
+    /// [rad/s], body frame), then applies a zero-velocity update when `zv`.
+    /// Errors (non-finite input, `dt <= 0`) name the sample index and leave the state as
+    /// it was.
+    pub fn push(
+        &mut self,
+        dt: f64,
+        accel: Vector3<f64>,
+        gyro: Vector3<f64>,
+        zv: bool,
+    ) -> Result<(), InsError> {
+        let index = self.next_index;
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(InsError::BadDt { index, dt });
+        }
+        for (channel, v) in [("accel", &accel), ("gyro", &gyro)] {
+            if let Some(&value) = v.iter().find(|x| !x.is_finite()) {
+                return Err(InsError::NonFinite {
+                    index,
+                    channel,
+                    value,
+                });
+            }
+        }
+        let step = self.propagate_nominal(dt, accel, gyro);
+        let q = (self.cfg.sigma_acc * dt).powi(2);
+        let qg = (self.cfg.sigma_gyro * dt).powi(2);
+        match &mut self.cov {
+            Cov::Block(b) => b.propagate(&step, q, qg),
+            Cov::Dense(d) => densecov::propagate(d, &step, q, qg, self.cfg.biases.as_ref()),
+        }
+        if zv {
+            self.zupt(index)?;
+        }
+        self.next_index += 1;
+        Ok(())
+    }
+
+    fn propagate_nominal(&mut self, dt: f64, accel: Vector3<f64>, gyro: Vector3<f64>) -> Step {
+        let f1 = accel - self.accel_bias;
+        let w1 = gyro - self.gyro_bias;
+        let (f0, w0) = match self.prev {
+            Some((a, g)) => (a - self.accel_bias, g - self.gyro_bias),
+            None => (f1, w1),
+        };
+        self.prev = Some((accel, gyro));
+        let g = Vector3::new(0.0, 0.0, self.cfg.gravity);
+        let s = &mut self.state;
+        let r0 = s.q.to_rotation_matrix().into_inner();
+        match self.cfg.integration {
+            Integration::Paper => {
+                let f_nav = r0 * f1;
+                let a = f_nav - g;
+                s.p += s.v * dt;
+                s.v += a * dt;
+                s.q = renorm(s.q * UnitQuaternion::from_scaled_axis(w1 * dt));
+                Step { dt, f_nav, rot: r0 }
+            }
+            Integration::Pyshoe => {
+                s.q = renorm(s.q * UnitQuaternion::from_scaled_axis(w1 * dt));
+                let r1 = s.q.to_rotation_matrix().into_inner();
+                let a = r1 * f1 - g;
+                s.v += a * dt;
+                s.p += s.v * dt + a * (0.5 * dt * dt);
+                Step {
+                    dt,
+                    f_nav: r0 * f1,
+                    rot: r0,
+                }
+            }
+            Integration::Midpoint => {
+                s.q = renorm(s.q * UnitQuaternion::from_scaled_axis((w0 + w1) * (0.5 * dt)));
+                let r1 = s.q.to_rotation_matrix().into_inner();
+                let f_nav = (r0 * f0 + r1 * f1) * 0.5;
+                let a = f_nav - g;
+                s.p += s.v * dt + a * (0.5 * dt * dt);
+                s.v += a * dt;
+                Step {
+                    dt,
+                    f_nav,
+                    rot: (r0 + r1) * 0.5,
+                }
+            }
+        }
+    }
+
+    fn zupt(&mut self, index: usize) -> Result<(), InsError> {
+        let r2 = self.cfg.sigma_zupt * self.cfg.sigma_zupt;
+        let z = -self.state.v;
+        let dx = match &mut self.cov {
+            Cov::Block(b) => b.zupt(&z, r2),
+            Cov::Dense(d) => densecov::zupt(d, &z, r2),
+        }
+        .ok_or(InsError::Singular { index })?;
+        let s = &mut self.state;
+        s.p += dx.p;
+        s.v += dx.v;
+        let dtheta = if self.cfg.integration == Integration::Pyshoe {
+            // pyshoe: q = mat2quat((I + [δθ]×) R), the nearest rotation of which turns by
+            // atan|δθ| about δθ.
+            let n = dx.att.norm();
+            if n > 0.0 {
+                dx.att * (n.atan() / n)
+            } else {
+                dx.att
+            }
+        } else {
+            dx.att
+        };
+        s.q = renorm(UnitQuaternion::from_scaled_axis(dtheta) * s.q);
+        if let Some((ba, bg)) = dx.biases {
+            self.accel_bias += ba;
+            self.gyro_bias += bg;
+        }
+        Ok(())
+    }
+}
+
+/// Error-state correction of a ZUPT.
+pub(crate) struct Correction {
+    pub p: Vector3<f64>,
+    pub v: Vector3<f64>,
+    pub att: Vector3<f64>,
+    pub biases: Option<(Vector3<f64>, Vector3<f64>)>,
+}
+
+fn renorm(q: UnitQuaternion<f64>) -> UnitQuaternion<f64> {
+    UnitQuaternion::new_unchecked(q.into_inner().normalize())
+}
+
+/// Runs the filter over a whole log with zero-velocity flags `zv` (one per sample; the
+/// flag of sample 0 is unused, the initial state being aligned): the initial attitude
+/// from [`initial_state`], then one [`Ekf::push`] per sample. The trajectory has one
+/// state per sample, at the log's time stamps.
+pub fn run(log: &ImuLog, zv: &[bool], cfg: &EkfConfig) -> Result<Trajectory, InsError> {
+    cfg.validate()?;
+    if zv.len() != log.len() {
+        return Err(InsError::ZvLength {
+            expected: log.len(),
+            found: zv.len(),
+        });
+    }
+    let (t, a, w) = (log.t(), log.accel(), log.gyro());
+    let mut ekf = Ekf::new(*cfg, initial_state(log, zv, cfg));
+    ekf.set_initial_sample(a[0], w[0]);
+    let mut states = Vec::with_capacity(log.len());
+    states.push(ekf.state());
+    for k in 1..log.len() {
+        let dt = match cfg.dt {
+            DtSource::Timestamps => t[k] - t[k - 1],
+            DtSource::Fixed(dt) => dt,
+        };
+        ekf.push(dt, a[k], w[k], zv[k])?;
+        states.push(ekf.state());
+    }
+    Ok(Trajectory {
+        t: t.to_vec(),
+        states,
+    })
+}

@@ -1,0 +1,107 @@
+//! The 9x9 error covariance as six 3x3 blocks (upper triangle), propagated with the block
+//! structure of the transition matrix
+//! `F = [[I, dt I, 0], [0, I, -dt [f]×], [0, 0, I]]`, `f` the navigation-frame specific force.
+
+use super::{Correction, Step};
+use nalgebra::{DMatrix, Matrix3, Vector3};
+
+#[derive(Debug, Clone)]
+pub(crate) struct BlockCov {
+    pp: Matrix3<f64>,
+    pv: Matrix3<f64>,
+    pa: Matrix3<f64>,
+    vv: Matrix3<f64>,
+    va: Matrix3<f64>,
+    aa: Matrix3<f64>,
+}
+
+fn sym(m: Matrix3<f64>) -> Matrix3<f64> {
+    (m + m.transpose()) * 0.5
+}
+
+impl BlockCov {
+    pub fn diagonal(p: f64, v: f64, a: f64) -> Self {
+        let z = Matrix3::zeros();
+        Self {
+            pp: Matrix3::from_diagonal_element(p),
+            pv: z,
+            pa: z,
+            vv: Matrix3::from_diagonal_element(v),
+            va: z,
+            aa: Matrix3::from_diagonal_element(a),
+        }
+    }
+
+    pub fn to_dense(&self) -> DMatrix<f64> {
+        let mut m = DMatrix::zeros(9, 9);
+        let blocks = [
+            (0, 0, self.pp),
+            (0, 3, self.pv),
+            (0, 6, self.pa),
+            (3, 3, self.vv),
+            (3, 6, self.va),
+            (6, 6, self.aa),
+        ];
+        for (r, c, b) in blocks {
+            m.fixed_view_mut::<3, 3>(r, c).copy_from(&b);
+            if r != c {
+                m.fixed_view_mut::<3, 3>(c, r).copy_from(&b.transpose());
+            }
+        }
+        m
+    }
+
+    /// `P = F P F^T + G Q G^T`; `qa = (sigma_acc dt)^2`, `qg = (sigma_gyro dt)^2` (isotropic
+    /// noise, so the rotation in `G` cancels).
+    pub fn propagate(&mut self, step: &Step, qa: f64, qg: f64) {
+        let dt = step.dt;
+        let s = step.f_nav.cross_matrix() * dt; // dt [f]x
+                                                // A = F P (rows p and v; row a is unchanged)
+        let a_pp = self.pp + self.pv.transpose() * dt;
+        let a_pv = self.pv + self.vv * dt;
+        let a_pa = self.pa + self.va * dt;
+        let a_vv = self.vv - s * self.va.transpose();
+        let a_va = self.va - s * self.aa;
+        // P' = A F^T
+        let st = s.transpose();
+        self.pp = sym(a_pp + a_pv * dt);
+        self.pv = a_pv - a_pa * st;
+        self.pa = a_pa;
+        self.vv = sym(a_vv - a_va * st + Matrix3::from_diagonal_element(qa));
+        self.va = a_va;
+        self.aa = sym(self.aa + Matrix3::from_diagonal_element(qg));
+    }
+
+    /// Velocity pseudo-measurement with innovation `z` [m/s] and noise variance `r2`:
+    /// Joseph-form update; `None` when the innovation covariance is not positive definite.
+    pub fn zupt(&mut self, z: &Vector3<f64>, r2: f64) -> Option<Correction> {
+        let s = self.vv + Matrix3::from_diagonal_element(r2);
+        let s_inv = s.cholesky()?.inverse();
+        let (vp, av) = (self.pv.transpose(), self.va.transpose());
+        let kp = self.pv * s_inv;
+        let kv = self.vv * s_inv;
+        let ka = av * s_inv;
+        let dx = Correction {
+            p: kp * z,
+            v: kv * z,
+            att: ka * z,
+            biases: None,
+        };
+        // C = (I - K H) P, rows i, columns j; N_ij = C_ij - C_iv K_j^T + r2 K_i K_j^T.
+        let c_pp = self.pp - kp * vp;
+        let c_pv = self.pv - kp * self.vv;
+        let c_pa = self.pa - kp * self.va;
+        let c_vv = self.vv - kv * self.vv;
+        let c_va = self.va - kv * self.va;
+        let c_av = av - ka * self.vv;
+        let c_aa = self.aa - ka * self.va;
+        let (kpt, kvt, kat) = (kp.transpose(), kv.transpose(), ka.transpose());
+        self.pp = sym(c_pp - c_pv * kpt + kp * kpt * r2);
+        self.pv = c_pv - c_pv * kvt + kp * kvt * r2;
+        self.pa = c_pa - c_pv * kat + kp * kat * r2;
+        self.vv = sym(c_vv - c_vv * kvt + kv * kvt * r2);
+        self.va = c_va - c_vv * kat + kv * kat * r2;
+        self.aa = sym(c_aa - c_av * kat + ka * kat * r2);
+        Some(dx)
+    }
+}

@@ -1,0 +1,71 @@
+//! Dense covariance arithmetic (9 states, or 15 with biases): the reference for the block
+//! version and the bias filter.
+
+use super::{BiasConfig, Correction, Step};
+use nalgebra::{DMatrix, Matrix3, Vector3};
+
+fn put(m: &mut DMatrix<f64>, r: usize, c: usize, b: &Matrix3<f64>) {
+    m.fixed_view_mut::<3, 3>(r, c).copy_from(b);
+}
+
+/// `P = F P F^T + Q_d`.
+pub(crate) fn propagate(
+    p: &mut DMatrix<f64>,
+    step: &Step,
+    qa: f64,
+    qg: f64,
+    biases: Option<&BiasConfig>,
+) {
+    let n = p.nrows();
+    let dt = step.dt;
+    let mut f = DMatrix::identity(n, n);
+    put(&mut f, 0, 3, &Matrix3::from_diagonal_element(dt));
+    put(&mut f, 3, 6, &(step.f_nav.cross_matrix() * -dt));
+    let mut q = DMatrix::zeros(n, n);
+    put(&mut q, 3, 3, &Matrix3::from_diagonal_element(qa));
+    put(&mut q, 6, 6, &Matrix3::from_diagonal_element(qg));
+    if let (Some(b), true) = (biases, n == 15) {
+        put(&mut f, 3, 9, &(step.rot * -dt));
+        put(&mut f, 6, 12, &(step.rot * -dt));
+        put(
+            &mut q,
+            9,
+            9,
+            &Matrix3::from_diagonal_element(b.accel_walk * b.accel_walk * dt),
+        );
+        put(
+            &mut q,
+            12,
+            12,
+            &Matrix3::from_diagonal_element(b.gyro_walk * b.gyro_walk * dt),
+        );
+    }
+    let fp = &f * &*p;
+    let mut np = &fp * f.transpose() + q;
+    np = (&np + np.transpose()) * 0.5;
+    *p = np;
+}
+
+/// Joseph-form ZUPT; `None` when the innovation covariance is not positive definite.
+pub(crate) fn zupt(p: &mut DMatrix<f64>, z: &Vector3<f64>, r2: f64) -> Option<Correction> {
+    let n = p.nrows();
+    let mut h = DMatrix::zeros(3, n);
+    h.fixed_view_mut::<3, 3>(0, 3)
+        .copy_from(&Matrix3::identity());
+    let r = DMatrix::from_diagonal_element(3, 3, r2);
+    let s = &h * &*p * h.transpose() + &r;
+    let s_inv = s.cholesky()?.inverse();
+    let k = &*p * h.transpose() * s_inv;
+    let dx = &k * nalgebra::DVector::from_column_slice(z.as_slice());
+    let ikh = DMatrix::identity(n, n) - &k * &h;
+    let mut np = &ikh * &*p * ikh.transpose() + &k * r * k.transpose();
+    np = (&np + np.transpose()) * 0.5;
+    *p = np;
+    let v3 = |i: usize| Vector3::new(dx[i], dx[i + 1], dx[i + 2]);
+    Some(Correction {
+        p: v3(0),
+        v: v3(3),
+        att: v3(6),
+        biases: (n == 15).then(|| (v3(9), v3(12))),
+    })
+}

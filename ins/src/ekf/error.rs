@@ -1,0 +1,18 @@
+/// Errors of the EKF. Sample indices are 0-based (the initial state is sample 0).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum InsError {
+    #[error("sample {index}: {channel} is not finite ({value})")]
+    NonFinite {
+        index: usize,
+        channel: &'static str,
+        value: f64,
+    },
+    #[error("sample {index}: time step {dt} s is not positive and finite")]
+    BadDt { index: usize, dt: f64 },
+    #[error("{found} zero-velocity flags for {expected} samples")]
+    ZvLength { expected: usize, found: usize },
+    #[error("EKF parameter {name} = {value} must be finite and positive")]
+    BadParameter { name: &'static str, value: f64 },
+    #[error("sample {index}: the zero-velocity innovation covariance is not positive definite")]
+    Singular { index: usize },
+}
