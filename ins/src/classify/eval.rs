@@ -67,7 +67,8 @@ impl ConfusionMatrix {
 
 /// Fold of each row for k-fold cross-validation. With `groups` (e.g. the trial of each
 /// window, so that overlapping windows of one trial never straddle folds) the distinct
-/// groups are shuffled with `seed` and dealt to folds in turn; otherwise the rows of each
+/// groups are shuffled with `seed`, ordered by class (stable) and dealt to folds in turn;
+/// otherwise the rows of each
 /// class are shuffled and dealt (stratified folds).
 pub fn fold_assignment(
     y: &[usize],
@@ -80,13 +81,26 @@ pub fn fold_assignment(
     let mut fold = vec![0; y.len()];
     match groups {
         Some(g) => {
-            let mut distinct: Vec<usize> = g.to_vec();
+            // Groups are dealt per class (a group's class: the label of its first row) so
+            // that every fold's training part keeps each class when possible.
+            let mut distinct: Vec<(usize, usize)> = Vec::new();
+            for (r, &gr) in g.iter().enumerate() {
+                if !distinct.iter().any(|&(d, _)| d == gr) {
+                    distinct.push((gr, y.get(r).copied().unwrap_or(0)));
+                }
+            }
             distinct.sort_unstable();
-            distinct.dedup();
             distinct.shuffle(&mut rng);
+            distinct.sort_by_key(|&(_, c)| c);
+            let mut fold_of = Vec::with_capacity(distinct.len());
+            for (i, &(gr, _)) in distinct.iter().enumerate() {
+                fold_of.push((gr, i % folds));
+            }
             for (r, gr) in g.iter().enumerate() {
-                let pos = distinct.iter().position(|d| d == gr).unwrap_or(0);
-                fold[r] = pos % folds;
+                fold[r] = fold_of
+                    .iter()
+                    .find(|(d, _)| d == gr)
+                    .map_or(0, |&(_, f)| f);
             }
         }
         None => {
