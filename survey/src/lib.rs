@@ -1,1 +1,22 @@
-//! footmark-survey
+//! footmark-survey: ground-truth maps of floor markers from total-station observations
+//! (Wagstaff et al. 2017, section IV-C-1).
+//!
+//! Flow: observations per station ([`obs`]) -> Umeyama fit of each marker's nominal
+//! points ([`layout`], [`umeyama`]) -> marker-to-marker transforms chained into the
+//! frame of marker 1, forward and backward, with the loop closure ([`chain`]) ->
+//! optional pose-graph relaxation with a global-optimality certificate ([`relax`]) ->
+//! [`map::MarkerMap`] (JSON/CSV), with Monte Carlo uncertainty ([`uncertainty`]).
+//! [`sim`] simulates the paper's hallway campaign.
+//!
+//! Frames: every station has its own frame (instrument frame, metres); every marker has
+//! a frame with origin at the tag's bottom-left corner, x and y along its edges, z up;
+//! the navigation frame is the frame of the origin marker.
+
+pub mod atomic;
+pub mod error;
+pub mod map;
+pub mod role;
+
+pub use error::{Result, SurveyError};
+pub use map::{Marker, MarkerMap};
+pub use role::Role;
