@@ -6,16 +6,25 @@
 //! frame of marker 1, forward and backward, with the loop closure ([`chain`]) ->
 //! optional pose-graph relaxation with a global-optimality certificate ([`relax`]) ->
 //! [`map::MarkerMap`] (JSON/CSV), with Monte Carlo uncertainty ([`uncertainty`]).
-//! [`sim`] simulates the paper's hallway campaign.
+//! [`pipeline::Surveyor`] runs it all; [`sim`] simulates the paper's hallway campaign.
 //!
-//! Frames: every station has its own frame (instrument frame, metres); every marker has
-//! a frame with origin at the tag's bottom-left corner, x and y along its edges, z up;
-//! the navigation frame is the frame of the origin marker.
+//! Frames: every station has its own frame (instrument at its origin, z up, metres);
+//! every marker has a frame with origin at the tag's bottom-left corner, x and y along
+//! its edges, z up; the navigation frame is the frame of the origin marker.
 
 pub mod atomic;
+pub mod chain;
 pub mod error;
+pub mod instrument;
+pub mod layout;
 pub mod map;
+pub mod obs;
+pub mod pipeline;
+pub mod relax;
 pub mod role;
+pub mod sim;
+pub mod umeyama;
+pub mod uncertainty;
 
 pub use error::{Result, SurveyError};
 pub use map::{Marker, MarkerMap};

@@ -1,0 +1,103 @@
+//! The whole survey computation as one value: fit, chain, loop closure, optional
+//! relaxation and Monte Carlo uncertainty.
+
+use crate::chain::{self, MarkerFitter};
+use crate::error::Result;
+use crate::map::{MapMethod, MarkerMap};
+use crate::obs::Survey;
+use crate::relax::PoseGraphRelaxation;
+use crate::uncertainty::MonteCarlo;
+
+/// Survey processing parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Surveyor {
+    /// Marker fits (layout, SE(3)/Sim(3), residual tolerance).
+    pub fitter: MarkerFitter,
+    /// Marker whose frame is the navigation frame (marker 1 by default).
+    pub origin: u32,
+    /// Combine all measurements by SDP pose-graph relaxation instead of using the
+    /// forward chain.
+    pub relax: bool,
+    /// Route length out and back for the loop-closure percentage [m]; `None`: twice the
+    /// polyline through the forward chain's markers.
+    pub path_length_m: Option<f64>,
+    /// Monte Carlo uncertainty of marker positions; `None`: zero covariances.
+    pub monte_carlo: Option<MonteCarlo>,
+}
+
+/// Everything a survey run produces.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SurveyResult {
+    /// The final map (forward chain, or relaxed), with loop closure, residuals and
+    /// covariances.
+    pub map: MarkerMap,
+    /// The forward-only chain map (no covariances).
+    pub forward_map: MarkerMap,
+}
+
+impl Surveyor {
+    /// Default processing with `fitter`: origin marker 1, forward chain, no Monte Carlo.
+    pub fn new(fitter: MarkerFitter) -> Self {
+        Surveyor {
+            fitter,
+            origin: 1,
+            relax: false,
+            path_length_m: None,
+            monte_carlo: None,
+        }
+    }
+
+    /// The map only (no loop closure, residuals or covariances), from the forward pass
+    /// and optionally a backward pass: used for each Monte Carlo sample.
+    fn poses(&self, forward: &Survey, backward: Option<&Survey>) -> Result<MarkerMap> {
+        let mut edges = chain::edges(&self.fitter.fit_survey(forward)?);
+        let fwd = chain::compound(&edges, self.origin)?;
+        if self.relax {
+            if let Some(b) = backward {
+                edges.extend(chain::edges(&self.fitter.fit_survey(b)?));
+            }
+            PoseGraphRelaxation::new(self.origin).relax(&edges)
+        } else {
+            Ok(chain::chain_to_map(&fwd, MapMethod::Forward))
+        }
+    }
+
+    /// Runs the survey computation on a forward pass and an optional backward pass.
+    pub fn run(&self, forward: &Survey, backward: Option<&Survey>) -> Result<SurveyResult> {
+        let ffits = self.fitter.fit_survey(forward)?;
+        let fedges = chain::edges(&ffits);
+        let fchain = chain::compound(&fedges, self.origin)?;
+        let forward_map = chain::chain_to_map(&fchain, MapMethod::Forward);
+        let mut residuals = self.fitter.residuals(&ffits, "forward");
+        let mut all_edges = fedges.clone();
+        let mut loop_closure = None;
+        if let Some(b) = backward {
+            let bfits = self.fitter.fit_survey(b)?;
+            residuals.extend(self.fitter.residuals(&bfits, "backward"));
+            let bedges = chain::edges(&bfits);
+            let far = *fchain.order.last().unwrap_or(&self.origin);
+            let bchain = chain::compound(&bedges, far)?;
+            loop_closure = Some(chain::loop_closure(&fchain, &bchain, self.path_length_m)?);
+            all_edges.extend(bedges);
+        }
+        let mut map = if self.relax {
+            PoseGraphRelaxation::new(self.origin).relax(&all_edges)?
+        } else {
+            forward_map.clone()
+        };
+        map.loop_closure = loop_closure;
+        map.residuals = residuals;
+        if let Some(mc) = &self.monte_carlo {
+            let passes: Vec<Survey> = std::iter::once(forward.clone())
+                .chain(backward.cloned())
+                .collect();
+            let cov = mc.propagate(&passes, |p| self.poses(&p[0], p.get(1)))?;
+            for m in &mut map.markers {
+                if let Some(c) = cov.get(&m.id) {
+                    m.covariance = *c;
+                }
+            }
+        }
+        Ok(SurveyResult { map, forward_map })
+    }
+}

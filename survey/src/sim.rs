@@ -1,0 +1,155 @@
+//! Simulated survey of the paper's hallway (the canonical hallway shared with the IMU
+//! simulator and the benchmark): six floor markers, a station between each consecutive
+//! pair, forward (1 -> 6) and backward (6 -> 1) passes, noise from the instrument
+//! specification.
+
+use crate::error::{Result, SurveyError};
+use crate::instrument::InstrumentSpec;
+use crate::layout::Layout;
+use crate::map::{MapMethod, Marker, MarkerMap};
+use crate::obs::{write_csv, Observation, Station, Survey};
+use crate::role::Role;
+use nalgebra::{Isometry3, Matrix3, Point3, Translation3, UnitQuaternion, Vector3};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::path::Path;
+
+/// Nominal marker positions of the canonical hallway, nav frame of marker 1 [m]:
+/// (id, position, yaw [rad]).
+pub fn hallway_markers() -> [(u32, Vector3<f64>, f64); 6] {
+    let r = -std::f64::consts::FRAC_PI_2;
+    [
+        (1, Vector3::new(0.0, 0.0, 0.0), 0.0),
+        (2, Vector3::new(15.0, 0.0, 0.0), 0.0),
+        (3, Vector3::new(30.0, 0.0, 0.0), 0.0),
+        (4, Vector3::new(45.0, 0.0, 0.0), 0.0),
+        (5, Vector3::new(50.0, -10.0, 0.0), r),
+        (6, Vector3::new(50.0, -20.0, 0.0), r),
+    ]
+}
+
+/// Route length of the canonical hallway out and back through the corner (50, 0, 0) [m].
+pub const HALLWAY_ROUTE_LENGTH_M: f64 = 140.0;
+
+/// A simulated campaign.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SurveySim {
+    /// Forward pass: stations S1..S5 between markers (1,2) .. (5,6).
+    pub forward: Survey,
+    /// Backward pass: stations S6..S10 between markers (6,5) .. (2,1).
+    pub backward: Survey,
+    /// The nominal point layout used (the default 28 cm tag).
+    pub layout: Layout,
+    /// The true markers (method `truth`, frame of marker 1).
+    pub truth: MarkerMap,
+    /// True pose of every station frame in the nav frame, by station name.
+    pub stations: Vec<(String, Isometry3<f64>)>,
+    /// Route length out and back [m].
+    pub route_length_m: f64,
+}
+
+/// Simulates the canonical hallway survey with `spec` noise and seed `seed`: marker
+/// truth perturbed from nominal by up to 2 deg yaw and 5 mm (marker 1 exact, it defines
+/// the frame), stations ~1 m beside the midpoint of each pair, instrument 1.5 m high,
+/// random heading of each station frame.
+pub fn simulate_hallway_survey(seed: u64, spec: &InstrumentSpec) -> SurveySim {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let layout = Layout::default();
+    let mut markers = Vec::new();
+    for (id, p, yaw) in hallway_markers() {
+        let (dp, dyaw) = if id == 1 {
+            (Vector3::zeros(), 0.0)
+        } else {
+            (
+                Vector3::new(
+                    rng.gen_range(-0.0035..0.0035),
+                    rng.gen_range(-0.0035..0.0035),
+                    0.0,
+                ),
+                rng.gen_range(-2.0f64..2.0).to_radians(),
+            )
+        };
+        markers.push(Marker {
+            id,
+            t_nav_marker: Isometry3::from_parts(
+                Translation3::from(p + dp),
+                UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw + dyaw),
+            ),
+            covariance: Matrix3::zeros(),
+        });
+    }
+    let mut stations = Vec::new();
+    let mut make_pass =
+        |pairs: &[(usize, usize)], first: usize, side: f64, rng: &mut ChaCha8Rng| {
+            let mut survey = Survey::default();
+            for (k, &(a, b)) in pairs.iter().enumerate() {
+                let pa = markers[a].t_nav_marker.translation.vector;
+                let pb = markers[b].t_nav_marker.translation.vector;
+                let along = (pb - pa).normalize();
+                let left = Vector3::new(-along.y, along.x, 0.0);
+                let pos = (pa + pb) / 2.0
+                    + left * side * rng.gen_range(0.7..1.3)
+                    + along * rng.gen_range(-0.5..0.5)
+                    + Vector3::new(0.0, 0.0, 1.5 + rng.gen_range(-0.1..0.1));
+                let heading = rng.gen_range(0.0..std::f64::consts::TAU);
+                let t_nav_station = Isometry3::from_parts(
+                    Translation3::from(pos),
+                    UnitQuaternion::from_axis_angle(&Vector3::z_axis(), heading),
+                );
+                let name = format!("S{}", first + k);
+                let inv = t_nav_station.inverse();
+                let mut points = Vec::new();
+                for m in [a, b] {
+                    for role in Role::ALL {
+                        let nominal = layout
+                            .nominal(markers[m].id, role)
+                            .unwrap_or_else(Point3::origin);
+                        let p_station = inv * (markers[m].t_nav_marker * nominal);
+                        points.push(Observation {
+                            marker: markers[m].id,
+                            role,
+                            p_station: spec.measure(&p_station, rng),
+                        });
+                    }
+                }
+                survey.stations.push(Station {
+                    name: name.clone(),
+                    points,
+                });
+                stations.push((name, t_nav_station));
+            }
+            survey
+        };
+    let fwd_pairs: Vec<(usize, usize)> = (0..5).map(|i| (i, i + 1)).collect();
+    let bwd_pairs: Vec<(usize, usize)> = (0..5).rev().map(|i| (i + 1, i)).collect();
+    let forward = make_pass(&fwd_pairs, 1, 1.0, &mut rng);
+    let backward = make_pass(&bwd_pairs, 6, -1.0, &mut rng);
+    SurveySim {
+        forward,
+        backward,
+        layout,
+        truth: MarkerMap {
+            origin: 1,
+            method: MapMethod::Truth,
+            markers,
+            loop_closure: None,
+            residuals: Vec::new(),
+            certificate: None,
+        },
+        stations,
+        route_length_m: HALLWAY_ROUTE_LENGTH_M,
+    }
+}
+
+/// Writes `forward.csv`, `backward.csv`, `layout.json` and `truth.json` into `dir`
+/// (created if missing), each atomically.
+pub fn write_survey_sim(sim: &SurveySim, dir: &Path) -> Result<()> {
+    std::fs::create_dir_all(dir).map_err(|source| SurveyError::Io {
+        path: dir.to_path_buf(),
+        source,
+    })?;
+    write_csv(&sim.forward, &dir.join("forward.csv"))?;
+    write_csv(&sim.backward, &dir.join("backward.csv"))?;
+    sim.layout.save(&dir.join("layout.json"))?;
+    sim.truth.save(&dir.join("truth.json"))
+}
