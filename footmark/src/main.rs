@@ -23,12 +23,24 @@ struct Cli {
 enum Command {
     /// Summarise an IMU file (samples, duration, rate, gaps, ground truth)
     Info(cmd::info::Args),
+    /// Zero-velocity detector statistic and decisions per sample (SHOE, ARED, AMVD, MBGTD)
+    Detect(cmd::detect::Args),
+    /// Zero-velocity-aided INS (error-state EKF) on one IMU file
+    Ins(cmd::ins::Args),
+    /// INS on every pyshoe-vicon trial of a folder, scored as pyshoe does (ARMSE) and by RMSE
+    ViconEval(cmd::vicon_eval::Args),
+    /// Train a motion classifier (RBF SVM) on labelled recordings
+    Train(cmd::train::Args),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Info(a) => cmd::info::run(a),
+        Command::Detect(a) => cmd::detect::run(a),
+        Command::Ins(a) => cmd::ins::run(a),
+        Command::ViconEval(a) => cmd::vicon_eval::run(a),
+        Command::Train(a) => cmd::train::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -2,3 +2,7 @@
 
 pub mod common;
 pub mod info;
+pub mod train;
+pub mod detect;
+pub mod ins;
+pub mod vicon_eval;
