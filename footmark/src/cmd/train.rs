@@ -55,8 +55,8 @@ pub struct Args {
     /// Windows per half trial (training half, test half)
     #[arg(long, default_value_t = 1000)]
     pub windows: usize,
-    /// Kernel cache per binary problem [MiB]
-    #[arg(long, default_value_t = 200)]
+    /// Kernel storage per binary problem [MiB] (the whole kernel matrix when it fits)
+    #[arg(long, default_value_t = 1024)]
     pub cache_mib: usize,
     /// Also write the normalised training and test windows (and footmark's test
     /// predictions) to this MATLAB file, for the scikit-learn side-by-side

@@ -18,7 +18,8 @@ pub struct SvmParams {
     pub gamma: f64,
     /// Stopping tolerance on the maximal KKT violation (libsvm's `eps`, default 1e-3).
     pub tol: f64,
-    /// Kernel cache size [MiB] per binary problem (libsvm / scikit-learn default 200).
+    /// Kernel storage [MiB] per binary problem (scikit-learn's default is 200; ours is
+    /// 1024 so that 16 000 windows get the whole kernel matrix at once).
     pub cache_mib: usize,
     /// Iteration limit of one binary problem (0: no limit but libsvm's `max(10^7, 100 n)`).
     pub max_iter: usize,
@@ -31,7 +32,7 @@ impl Default for SvmParams {
             c: 1.0,
             gamma: 1e-3,
             tol: 1e-3,
-            cache_mib: 200,
+            cache_mib: 1024,
             max_iter: 0,
         }
     }
@@ -84,6 +85,27 @@ pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
     ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7])) + s
 }
 
+/// Single-precision dot product with 16 independent accumulators, summed in f64.
+#[inline]
+pub(crate) fn dot32(a: &[f32], b: &[f32]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut acc = [0.0f32; 16];
+    let ca = a.chunks_exact(16);
+    let cb = b.chunks_exact(16);
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for k in 0..16 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    let mut s: f64 = ra.iter().zip(rb).map(|(x, y)| f64::from(x * y)).sum();
+    for v in acc {
+        s += f64::from(v);
+    }
+    s
+}
+
 /// `exp(-gamma * |x - z|^2)` from the squared norms and the dot product.
 #[inline]
 fn rbf(gamma: f64, nx: f64, nz: f64, xz: f64) -> f64 {
@@ -104,12 +126,15 @@ pub struct BinarySolution {
     pub iterations: usize,
 }
 
-/// LRU cache of kernel columns (f32, as libsvm's `Qfloat`).
+/// Kernel columns (f32, as libsvm's `Qfloat`): the whole kernel matrix, computed at once
+/// with a blocked single-precision matrix product, when it fits in the cache budget;
+/// otherwise an LRU cache of columns computed on demand.
 struct KernelCache<'a> {
     x: &'a FeatureMatrix,
     rows: &'a [usize],
     norms: Vec<f64>,
     gamma: f64,
+    full: Option<Vec<f32>>,
     cols: Vec<Option<Box<[f32]>>>,
     last_use: Vec<u64>,
     clock: u64,
@@ -120,7 +145,7 @@ struct KernelCache<'a> {
 impl<'a> KernelCache<'a> {
     fn new(x: &'a FeatureMatrix, rows: &'a [usize], gamma: f64, cache_mib: usize) -> Self {
         let n = rows.len();
-        let norms = rows
+        let norms: Vec<f64> = rows
             .iter()
             .map(|&r| {
                 let v = x.row(r);
@@ -129,11 +154,13 @@ impl<'a> KernelCache<'a> {
             .collect();
         let bytes = cache_mib.max(1) * (1 << 20);
         let capacity = (bytes / (4 * n.max(1))).max(2);
+        let full = (capacity >= n && n > 0).then(|| full_kernel(x, rows, &norms, gamma));
         Self {
             x,
             rows,
             norms,
             gamma,
+            full,
             cols: vec![None; n],
             last_use: vec![0; n],
             clock: 0,
@@ -144,6 +171,9 @@ impl<'a> KernelCache<'a> {
 
     /// Makes sure column `i` is cached (evicting the least recently used one if full).
     fn ensure(&mut self, i: usize) {
+        if self.full.is_some() {
+            return;
+        }
         self.clock += 1;
         self.last_use[i] = self.clock;
         if self.cols[i].is_some() {
@@ -166,10 +196,7 @@ impl<'a> KernelCache<'a> {
             *out = rbf(gamma, ni, norms[k], dot(xi, x.row(rows[k]))) as f32;
         };
         if rows.len() * x.dim() > 200_000 {
-            col.par_iter_mut()
-                .enumerate()
-                .with_min_len(64)
-                .for_each(work);
+            col.par_iter_mut().enumerate().with_min_len(64).for_each(work);
         } else {
             col.iter_mut().enumerate().for_each(work);
         }
@@ -178,11 +205,42 @@ impl<'a> KernelCache<'a> {
     }
 
     fn col(&self, i: usize) -> &[f32] {
-        self.cols[i].as_deref().unwrap_or(&[])
+        match &self.full {
+            Some(f) => {
+                let n = self.rows.len();
+                &f[i * n..(i + 1) * n]
+            }
+            None => self.cols[i].as_deref().unwrap_or(&[]),
+        }
     }
 }
 
+/// The whole `n x n` RBF kernel matrix of `rows` (symmetric, row-major), from the Gram
+/// matrix `X X^T` computed in single precision (matrixmultiply's blocked sgemm).
+fn full_kernel(x: &FeatureMatrix, rows: &[usize], norms: &[f64], gamma: f64) -> Vec<f32> {
+    let n = rows.len();
+    let d = x.dim();
+    let mut xt = nalgebra::DMatrix::<f32>::zeros(d, n);
+    for (c, &r) in rows.iter().enumerate() {
+        for (dst, &v) in xt.column_mut(c).iter_mut().zip(x.row(r)) {
+            *dst = v as f32;
+        }
+    }
+    let gram = xt.transpose() * &xt;
+    // gram is column-major n x n and symmetric: column j is row j.
+    let mut k: Vec<f32> = gram.as_slice().to_vec();
+    drop(gram);
+    k.par_chunks_mut(n.max(1)).enumerate().for_each(|(j, col)| {
+        for (i, v) in col.iter_mut().enumerate() {
+            *v = rbf(gamma, norms[i], norms[j], f64::from(*v)) as f32;
+        }
+    });
+    k
+}
+
 /// Solves one binary C-SVC on `rows` of `x` with labels `y` (+1 / -1), by SMO.
+/// `cache_mib` bounds the kernel storage; when the whole kernel matrix fits it is
+/// computed at once (one matrix product), else columns are computed on demand.
 pub(crate) fn solve_binary(
     x: &FeatureMatrix,
     rows: &[usize],
@@ -383,8 +441,8 @@ pub struct Svm {
     pub gamma: f64,
     /// Feature dimension.
     pub dim: usize,
-    /// Support vectors, row-major `n_sv x dim`.
-    pub support: Vec<f64>,
+    /// Support vectors, row-major `n_sv x dim`, in single precision (prediction speed).
+    pub support: Vec<f32>,
     /// Class label of each support vector.
     pub sv_class: Vec<usize>,
     /// Squared norm of each support vector.
@@ -479,9 +537,10 @@ impl Svm {
             if is_sv[r] {
                 index_of[r] = sv_class.len();
                 let v = x.row(r);
-                support.extend_from_slice(v);
+                support.extend(v.iter().map(|&e| e as f32));
                 sv_class.push(y[r]);
-                sv_norm2.push(dot(v, v));
+                let v32: Vec<f32> = v.iter().map(|&e| e as f32).collect();
+                sv_norm2.push(dot32(&v32, &v32));
             }
         }
         let pairs = pairs
@@ -527,12 +586,13 @@ impl Svm {
     /// [`Svm::pairs`]); positive favours the pair's first class.
     pub fn decision(&self, v: &[f64]) -> Result<Vec<f64>, SvmError> {
         self.check_dim(v)?;
-        let nv = dot(v, v);
+        let v32: Vec<f32> = v.iter().map(|&e| e as f32).collect();
+        let nv = dot32(&v32, &v32);
         let k: Vec<f64> = self
             .support
             .chunks_exact(self.dim.max(1))
             .zip(&self.sv_norm2)
-            .map(|(s, &ns)| rbf(self.gamma, ns, nv, dot(s, v)))
+            .map(|(s, &ns)| rbf(self.gamma, ns, nv, dot32(s, &v32)))
             .collect();
         Ok(self
             .pairs
