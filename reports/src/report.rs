@@ -1,0 +1,498 @@
+//! The assembled report: every figure as SVG, PDF and PNG, every table as Markdown, CSV
+//! and LaTeX, one multi-page `report.pdf` (header page listing inputs, version and
+//! seeds; each figure and table with its caption) and an `index.html` showing the SVGs.
+
+use crate::classification::ClassificationFigure;
+use crate::confusion::ConfusionFigure;
+use crate::error::ReportError;
+use crate::figure::Figure;
+use crate::fscore::{FscoreFigure, ThresholdSweep};
+use crate::hallway::HallwayFigure;
+use crate::mocap::MocapFigure;
+use crate::pdf::{Page, Placed, Renderer};
+use crate::precision_recall::PrecisionRecallFigure;
+use crate::speed::SpeedFigure;
+use crate::survey_map::SurveyMapFigure;
+use crate::tables::{self, Table, Table2Row};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// Everything a report can show; every part is optional (absent parts are listed as
+/// missing in the header page). This is also the JSON schema of `report-input.json`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ReportInput {
+    /// Report title.
+    pub title: String,
+    /// Software version that produced the results.
+    pub version: String,
+    /// Input files or data sets, as the reader should see them.
+    pub inputs: Vec<String>,
+    /// Random seeds by purpose (simulation, training, ...).
+    pub seeds: BTreeMap<String, u64>,
+    /// Free-form notes printed on the header page.
+    pub notes: Vec<String>,
+    /// Fig. 4b-d.
+    pub hallway: Option<HallwayFigure>,
+    /// Fig. 5a.
+    pub mocap: Option<MocapFigure>,
+    /// Fig. 5b.
+    pub speed: Option<SpeedFigure>,
+    /// Fig. 5c, 5d and Table I.
+    pub sweeps: Vec<ThresholdSweep>,
+    /// Fig. 6.
+    pub confusion: Option<ConfusionFigure>,
+    /// Fig. 3.
+    pub classification: Option<ClassificationFigure>,
+    /// Survey map and summary table.
+    pub survey: Option<SurveyMapFigure>,
+    /// Table II rows.
+    pub table2: Vec<Table2Row>,
+}
+
+/// Files written for one figure.
+#[derive(Debug, Clone, Serialize)]
+pub struct FigureFiles {
+    /// The figure (title, labels, caption).
+    #[serde(flatten)]
+    pub figure: Figure,
+    /// SVG file.
+    pub svg: PathBuf,
+    /// One-page PDF.
+    pub pdf: PathBuf,
+    /// PNG preview.
+    pub png: PathBuf,
+}
+
+/// Files written for one table.
+#[derive(Debug, Clone, Serialize)]
+pub struct TableFiles {
+    /// Table name.
+    pub name: String,
+    /// Markdown file.
+    pub markdown: PathBuf,
+    /// CSV file.
+    pub csv: PathBuf,
+    /// LaTeX file.
+    pub latex: PathBuf,
+}
+
+/// What [`write_report`] wrote.
+#[derive(Debug, Clone, Serialize)]
+pub struct ReportOutput {
+    /// The report PDF.
+    pub pdf: PathBuf,
+    /// The HTML index.
+    pub index_html: PathBuf,
+    /// Per-figure files.
+    pub figures: Vec<FigureFiles>,
+    /// Per-table files.
+    pub tables: Vec<TableFiles>,
+    /// Parts of the input that were absent.
+    pub missing: Vec<String>,
+    /// Pages of the report PDF.
+    pub pages: usize,
+}
+
+/// Renders every figure and table present in `input`; also returns the names of the
+/// absent parts.
+pub fn render_all(input: &ReportInput) -> Result<(Vec<Figure>, Vec<Table>, Vec<String>), ReportError> {
+    let mut figs = Vec::new();
+    let mut tabs = Vec::new();
+    let mut missing = Vec::new();
+    macro_rules! part {
+        ($opt:expr, $name:expr) => {
+            match &$opt {
+                Some(f) => figs.push(f.render()?),
+                None => missing.push($name.to_string()),
+            }
+        };
+    }
+    part!(input.classification, "Fig. 3 (classification)");
+    part!(input.hallway, "Fig. 4b-d (hallway trajectories)");
+    part!(input.mocap, "Fig. 5a (motion-capture trajectory)");
+    part!(input.speed, "Fig. 5b (foot speed)");
+    if input.sweeps.is_empty() {
+        missing.push("Fig. 5c, 5d and Table I (threshold sweeps)".into());
+    } else {
+        figs.push(
+            FscoreFigure {
+                sweeps: input.sweeps.clone(),
+            }
+            .render()?,
+        );
+        figs.push(
+            PrecisionRecallFigure {
+                sweeps: input.sweeps.clone(),
+            }
+            .render()?,
+        );
+        tabs.push(tables::table1_optimal_gamma(&input.sweeps)?);
+    }
+    part!(input.confusion, "Fig. 6 (confusion matrix)");
+    match &input.survey {
+        Some(s) => {
+            figs.push(s.render()?);
+            tabs.push(tables::survey_summary(s)?);
+        }
+        None => missing.push("survey map and summary".into()),
+    }
+    if input.table2.is_empty() {
+        missing.push("Table II (benchmark)".into());
+    } else {
+        tabs.push(tables::table2_errors(&input.table2)?);
+    }
+    Ok((figs, tabs, missing))
+}
+
+fn write_file(path: &Path, bytes: &[u8]) -> Result<(), ReportError> {
+    footmark_ins::io::write_atomic(path, |w| w.write_all(bytes)).map_err(|source| ReportError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+fn xml(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// Wraps `text` into lines of at most `width` characters (words kept whole).
+fn wrap(text: &str, width: usize) -> Vec<String> {
+    let mut lines = Vec::new();
+    let mut cur = String::new();
+    for word in text.split_whitespace() {
+        if !cur.is_empty() && cur.chars().count() + 1 + word.chars().count() > width {
+            lines.push(std::mem::take(&mut cur));
+        }
+        if !cur.is_empty() {
+            cur.push(' ');
+        }
+        cur.push_str(word);
+    }
+    if !cur.is_empty() {
+        lines.push(cur);
+    }
+    lines
+}
+
+/// An SVG text block of `width` pt: lines (text, font size, bold), returns (svg, height).
+fn text_block(width: f64, lines: &[(String, f64, bool)]) -> (String, f64) {
+    let mut y = 0.0;
+    let mut body = String::new();
+    for (t, size, bold) in lines {
+        y += size * 1.35;
+        body.push_str(&format!(
+            "<text x=\"0\" y=\"{y:.1}\" font-family=\"sans-serif\" font-size=\"{size}\"{}>{}</text>\n",
+            if *bold { " font-weight=\"bold\"" } else { "" },
+            xml(t)
+        ));
+    }
+    let h = y + 6.0;
+    (
+        format!(
+            "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{width}\" height=\"{h:.1}\" viewBox=\"0 0 {width} {h:.1}\">\n{body}</svg>\n"
+        ),
+        h,
+    )
+}
+
+const PAGE_W: f64 = 595.0;
+const PAGE_H: f64 = 842.0;
+const MARGIN: f64 = 48.0;
+const CAPTION_SIZE: f64 = 10.0;
+/// Characters per caption line at [`CAPTION_SIZE`] across the text width.
+const CAPTION_CHARS: usize = 92;
+
+fn caption_lines(label: &str, caption: &str) -> Vec<(String, f64, bool)> {
+    wrap(&format!("{label}. {caption}"), CAPTION_CHARS)
+        .into_iter()
+        .map(|l| (l, CAPTION_SIZE, false))
+        .collect()
+}
+
+fn header_page(input: &ReportInput, figs: &[Figure], tabs: &[Table], missing: &[String]) -> Page {
+    let text_w = PAGE_W - 2.0 * MARGIN;
+    let mut lines: Vec<(String, f64, bool)> = vec![
+        (
+            if input.title.is_empty() {
+                "footmark report".to_string()
+            } else {
+                input.title.clone()
+            },
+            18.0,
+            true,
+        ),
+        (format!("footmark version {}", input.version), 11.0, false),
+        (String::new(), 8.0, false),
+        ("Inputs".into(), 12.0, true),
+    ];
+    if input.inputs.is_empty() {
+        lines.push(("(none listed)".into(), 10.0, false));
+    }
+    for i in &input.inputs {
+        for l in wrap(i, CAPTION_CHARS) {
+            lines.push((l, 10.0, false));
+        }
+    }
+    lines.push(("Seeds".into(), 12.0, true));
+    if input.seeds.is_empty() {
+        lines.push(("(none: no random step)".into(), 10.0, false));
+    }
+    for (k, v) in &input.seeds {
+        lines.push((format!("{k}: {v}"), 10.0, false));
+    }
+    lines.push(("Contents".into(), 12.0, true));
+    for f in figs {
+        lines.push((format!("figure: {}", f.title), 10.0, false));
+    }
+    for t in tabs {
+        lines.push((format!("table: {}", t.name), 10.0, false));
+    }
+    if !missing.is_empty() {
+        lines.push(("Not in these results".into(), 12.0, true));
+        for m in missing {
+            lines.push((m.clone(), 10.0, false));
+        }
+    }
+    if !input.notes.is_empty() {
+        lines.push(("Notes".into(), 12.0, true));
+        for n in &input.notes {
+            for l in wrap(n, CAPTION_CHARS) {
+                lines.push((l, 10.0, false));
+            }
+        }
+    }
+    let (svg, h) = text_block(text_w, &lines);
+    Page {
+        width_pt: PAGE_W,
+        height_pt: PAGE_H,
+        items: vec![Placed {
+            name: "header".into(),
+            svg,
+            x_pt: MARGIN,
+            y_pt: MARGIN,
+            width_pt: text_w,
+            height_pt: h,
+        }],
+    }
+}
+
+/// Lays out the report pages: header, then one page per figure (figure then caption),
+/// then one page per table (caption then table).
+pub fn report_pages(
+    r: &Renderer,
+    input: &ReportInput,
+    figs: &[Figure],
+    tabs: &[Table],
+    missing: &[String],
+) -> Result<Vec<Page>, ReportError> {
+    let text_w = PAGE_W - 2.0 * MARGIN;
+    let mut pages = vec![header_page(input, figs, tabs, missing)];
+    for (i, f) in figs.iter().enumerate() {
+        let (w, h) = crate::pdf::svg_size(r, &f.name, &f.svg)?;
+        let scale = (text_w / w).min(560.0 / h);
+        let (fw, fh) = (w * scale, h * scale);
+        let (cap, ch) = text_block(text_w, &caption_lines(&format!("Figure {}", i + 1), &f.caption));
+        pages.push(Page {
+            width_pt: PAGE_W,
+            height_pt: PAGE_H,
+            items: vec![
+                Placed {
+                    name: f.name.clone(),
+                    svg: f.svg.clone(),
+                    x_pt: MARGIN + (text_w - fw) / 2.0,
+                    y_pt: MARGIN,
+                    width_pt: fw,
+                    height_pt: fh,
+                },
+                Placed {
+                    name: format!("{} caption", f.name),
+                    svg: cap,
+                    x_pt: MARGIN,
+                    y_pt: MARGIN + fh + 10.0,
+                    width_pt: text_w,
+                    height_pt: ch,
+                },
+            ],
+        });
+    }
+    for t in tabs {
+        let (cap, ch) = text_block(text_w, &caption_lines(&t.name, &t.caption));
+        let (tsvg, th) = t.to_svg(text_w);
+        let scale = ((PAGE_H - 2.0 * MARGIN - ch - 10.0) / th).min(1.0);
+        pages.push(Page {
+            width_pt: PAGE_W,
+            height_pt: PAGE_H,
+            items: vec![
+                Placed {
+                    name: format!("{} caption", t.name),
+                    svg: cap,
+                    x_pt: MARGIN,
+                    y_pt: MARGIN,
+                    width_pt: text_w,
+                    height_pt: ch,
+                },
+                Placed {
+                    name: t.name.clone(),
+                    svg: tsvg,
+                    x_pt: MARGIN,
+                    y_pt: MARGIN + ch + 10.0,
+                    width_pt: text_w * scale,
+                    height_pt: th * scale,
+                },
+            ],
+        });
+    }
+    Ok(pages)
+}
+
+fn index_html(input: &ReportInput, figs: &[Figure], tabs: &[Table]) -> String {
+    let title = if input.title.is_empty() {
+        "footmark report"
+    } else {
+        input.title.as_str()
+    };
+    let mut s = format!(
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>{t}</title>\n\
+         <style>body{{font-family:sans-serif;max-width:60em;margin:2em auto;}}figure{{margin:2em 0;}}\
+         img{{max-width:100%;border:1px solid #ddd;}}table{{border-collapse:collapse;}}\
+         td,th{{border:1px solid #ccc;padding:0.2em 0.5em;text-align:right;}}</style>\n</head>\n<body>\n\
+         <h1>{t}</h1>\n<p>footmark version {v}. Full report: <a href=\"report.pdf\">report.pdf</a>.</p>\n",
+        t = xml(title),
+        v = xml(&input.version)
+    );
+    if !input.inputs.is_empty() {
+        s.push_str("<h2>Inputs</h2>\n<ul>\n");
+        for i in &input.inputs {
+            s.push_str(&format!("<li>{}</li>\n", xml(i)));
+        }
+        s.push_str("</ul>\n");
+    }
+    if !input.seeds.is_empty() {
+        s.push_str("<h2>Seeds</h2>\n<ul>\n");
+        for (k, v) in &input.seeds {
+            s.push_str(&format!("<li>{}: {v}</li>\n", xml(k)));
+        }
+        s.push_str("</ul>\n");
+    }
+    s.push_str("<h2>Figures</h2>\n");
+    for (i, f) in figs.iter().enumerate() {
+        s.push_str(&format!(
+            "<figure id=\"{n}\">\n<img src=\"figures/{n}.svg\" alt=\"{a}\">\n<figcaption>Figure {k}. {c} \
+             [<a href=\"figures/{n}.pdf\">PDF</a>, <a href=\"figures/{n}.png\">PNG</a>]</figcaption>\n</figure>\n",
+            n = xml(&f.name),
+            a = xml(&f.title),
+            k = i + 1,
+            c = xml(&f.caption)
+        ));
+    }
+    s.push_str("<h2>Tables</h2>\n");
+    for t in tabs {
+        s.push_str(&format!("<h3 id=\"{}\">{}</h3>\n<table>\n<tr>", xml(&t.name), xml(&t.caption)));
+        for h in &t.header {
+            s.push_str(&format!("<th>{}</th>", xml(h)));
+        }
+        s.push_str("</tr>\n");
+        for row in &t.rows {
+            s.push_str("<tr>");
+            for c in row {
+                s.push_str(&format!("<td>{}</td>", xml(&c.display())));
+            }
+            s.push_str("</tr>\n");
+        }
+        s.push_str(&format!(
+            "</table>\n<p>[<a href=\"tables/{n}.md\">Markdown</a>, <a href=\"tables/{n}.csv\">CSV</a>, \
+             <a href=\"tables/{n}.tex\">LaTeX</a>]</p>\n",
+            n = xml(&t.name)
+        ));
+    }
+    s.push_str("</body>\n</html>\n");
+    s
+}
+
+/// Writes the report into `out` (created if needed): `figures/`, `tables/`,
+/// `report.pdf`, `index.html` and `report.json` (what was written). PNGs are drawn at
+/// `png_scale` pixels per pt.
+pub fn write_report(input: &ReportInput, out: &Path, png_scale: f32) -> Result<ReportOutput, ReportError> {
+    let io = |path: &Path| {
+        let path = path.to_path_buf();
+        move |source| ReportError::Io { path, source }
+    };
+    let fig_dir = out.join("figures");
+    let tab_dir = out.join("tables");
+    std::fs::create_dir_all(&fig_dir).map_err(io(&fig_dir))?;
+    std::fs::create_dir_all(&tab_dir).map_err(io(&tab_dir))?;
+    let r = Renderer::new()?;
+    let (figs, tabs, missing) = render_all(input)?;
+    let mut fig_files = Vec::new();
+    for f in &figs {
+        let svg = fig_dir.join(format!("{}.svg", f.name));
+        let pdf = fig_dir.join(format!("{}.pdf", f.name));
+        let png = fig_dir.join(format!("{}.png", f.name));
+        write_file(&svg, f.svg.as_bytes())?;
+        write_file(&pdf, &r.svg_to_pdf(&f.name, &f.svg)?)?;
+        write_file(&png, &r.svg_to_png(&f.name, &f.svg, png_scale)?)?;
+        fig_files.push(FigureFiles {
+            figure: f.clone(),
+            svg,
+            pdf,
+            png,
+        });
+    }
+    let mut tab_files = Vec::new();
+    for t in &tabs {
+        let markdown = tab_dir.join(format!("{}.md", t.name));
+        let csv = tab_dir.join(format!("{}.csv", t.name));
+        let latex = tab_dir.join(format!("{}.tex", t.name));
+        write_file(&markdown, t.to_markdown().as_bytes())?;
+        write_file(&csv, t.to_csv().as_bytes())?;
+        write_file(&latex, t.to_latex().as_bytes())?;
+        tab_files.push(TableFiles {
+            name: t.name.clone(),
+            markdown,
+            csv,
+            latex,
+        });
+    }
+    let pages = report_pages(&r, input, &figs, &tabs, &missing)?;
+    let title = if input.title.is_empty() {
+        "footmark report"
+    } else {
+        input.title.as_str()
+    };
+    let pdf_path = out.join("report.pdf");
+    write_file(&pdf_path, &r.document(title, &pages)?)?;
+    let index = out.join("index.html");
+    write_file(&index, index_html(input, &figs, &tabs).as_bytes())?;
+    let output = ReportOutput {
+        pdf: pdf_path,
+        index_html: index,
+        figures: fig_files,
+        tables: tab_files,
+        missing,
+        pages: pages.len(),
+    };
+    let manifest = out.join("report.json");
+    let json = serde_json::to_vec_pretty(&output).map_err(|source| ReportError::Json {
+        path: manifest.clone(),
+        source,
+    })?;
+    write_file(&manifest, &json)?;
+    Ok(output)
+}
+
+/// Reads a [`ReportInput`] JSON file.
+pub fn read_input(path: &Path) -> Result<ReportInput, ReportError> {
+    let text = std::fs::read_to_string(path).map_err(|source| ReportError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    serde_json::from_str(&text).map_err(|source| ReportError::Json {
+        path: path.to_path_buf(),
+        source,
+    })
+}

@@ -1,0 +1,354 @@
+//! The paper's Tables I and II and the survey summary, as Markdown, CSV and LaTeX (and
+//! as an SVG page for the report PDF).
+//!
+//! CSV cells hold numbers at full precision (shortest round-trip form) so that they equal
+//! the result JSON they came from; Markdown, LaTeX and SVG round them for reading.
+
+use crate::error::ReportError;
+use crate::fscore::ThresholdSweep;
+use crate::style::Motion;
+use crate::survey_map::SurveyMapFigure;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// A table cell.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub enum Cell {
+    /// Text.
+    Text(String),
+    /// A number shown with `decimals` digits after the point (full precision in CSV).
+    Num {
+        /// The value.
+        value: f64,
+        /// Digits after the decimal point in Markdown, LaTeX and SVG.
+        decimals: usize,
+    },
+    /// No value.
+    Empty,
+}
+
+impl Cell {
+    fn num(value: f64, decimals: usize) -> Cell {
+        Cell::Num { value, decimals }
+    }
+
+    fn opt(value: Option<f64>, decimals: usize) -> Cell {
+        value.map_or(Cell::Empty, |v| Cell::num(v, decimals))
+    }
+
+    /// Rounded text of the cell.
+    pub fn display(&self) -> String {
+        match self {
+            Cell::Text(s) => s.clone(),
+            Cell::Num { value, decimals } => format!("{value:.decimals$}"),
+            Cell::Empty => "–".into(),
+        }
+    }
+
+    /// Full-precision text of the cell (CSV).
+    pub fn exact(&self) -> String {
+        match self {
+            Cell::Text(s) => s.clone(),
+            Cell::Num { value, .. } => format!("{value}"),
+            Cell::Empty => String::new(),
+        }
+    }
+}
+
+/// A rendered table.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Table {
+    /// File stem, e.g. `table1_optimal_gamma`.
+    pub name: String,
+    /// Caption.
+    pub caption: String,
+    /// Column headers (may contain γ, σ, β, which LaTeX gets as math).
+    pub header: Vec<String>,
+    /// Rows of cells, each as long as the header.
+    pub rows: Vec<Vec<Cell>>,
+}
+
+fn latex_escape(s: &str) -> String {
+    let mut out = String::new();
+    for ch in s.chars() {
+        match ch {
+            '\\' => out.push_str("\\textbackslash{}"),
+            '&' | '%' | '$' | '#' | '_' | '{' | '}' => {
+                out.push('\\');
+                out.push(ch);
+            }
+            '~' => out.push_str("\\textasciitilde{}"),
+            '^' => out.push_str("\\textasciicircum{}"),
+            'γ' => out.push_str("$\\gamma$"),
+            'σ' => out.push_str("$\\sigma$"),
+            'β' => out.push_str("$\\beta$"),
+            '×' => out.push_str("$\\times$"),
+            '–' => out.push_str("--"),
+            _ => out.push(ch),
+        }
+    }
+    out
+}
+
+fn xml_escape(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+}
+
+impl Table {
+    /// GitHub-flavoured Markdown, caption as a leading bold line.
+    pub fn to_markdown(&self) -> String {
+        let mut s = format!("**{}**\n\n", self.caption);
+        s.push_str(&format!("| {} |\n", self.header.join(" | ")));
+        s.push_str(&format!(
+            "|{}\n",
+            self.header.iter().map(|_| "---|").collect::<String>()
+        ));
+        for row in &self.rows {
+            let cells: Vec<String> = row.iter().map(|c| c.display().replace('|', "\\|")).collect();
+            s.push_str(&format!("| {} |\n", cells.join(" | ")));
+        }
+        s
+    }
+
+    /// CSV with a header row; numbers at full precision.
+    pub fn to_csv(&self) -> String {
+        fn field(s: &str) -> String {
+            if s.contains([',', '"', '\n']) {
+                format!("\"{}\"", s.replace('"', "\"\""))
+            } else {
+                s.to_string()
+            }
+        }
+        let mut s = self.header.iter().map(|h| field(h)).collect::<Vec<_>>().join(",");
+        s.push('\n');
+        for row in &self.rows {
+            s.push_str(&row.iter().map(|c| field(&c.exact())).collect::<Vec<_>>().join(","));
+            s.push('\n');
+        }
+        s
+    }
+
+    /// A LaTeX `table` with booktabs rules.
+    pub fn to_latex(&self) -> String {
+        let mut s = String::from("\\begin{table}[t]\n\\centering\n");
+        s.push_str(&format!("\\caption{{{}}}\n", latex_escape(&self.caption)));
+        s.push_str(&format!("\\label{{tab:{}}}\n", self.name));
+        s.push_str(&format!("\\begin{{tabular}}{{l{}}}\n\\toprule\n", "r".repeat(self.header.len().saturating_sub(1))));
+        s.push_str(&self.header.iter().map(|h| latex_escape(h)).collect::<Vec<_>>().join(" & "));
+        s.push_str(" \\\\\n\\midrule\n");
+        for row in &self.rows {
+            s.push_str(&row.iter().map(|c| latex_escape(&c.display())).collect::<Vec<_>>().join(" & "));
+            s.push_str(" \\\\\n");
+        }
+        s.push_str("\\bottomrule\n\\end{tabular}\n\\end{table}\n");
+        s
+    }
+
+    /// The table drawn as an SVG of `width` user units (pt), for the report PDF.
+    /// Returns the SVG and its height.
+    pub fn to_svg(&self, width: f64) -> (String, f64) {
+        let ncol = self.header.len().max(1);
+        let row_h = 18.0;
+        let font = 11.0;
+        let h = row_h * (self.rows.len() + 1) as f64 + 12.0;
+        let colw = width / ncol as f64;
+        let mut s = format!(
+            "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{width}\" height=\"{h}\" viewBox=\"0 0 {width} {h}\">\n<rect width=\"{width}\" height=\"{h}\" fill=\"white\"/>\n"
+        );
+        let text = |s: &mut String, x: f64, y: f64, t: &str, bold: bool| {
+            s.push_str(&format!(
+                "<text x=\"{x:.1}\" y=\"{y:.1}\" font-family=\"sans-serif\" font-size=\"{font}\"{}>{}</text>\n",
+                if bold { " font-weight=\"bold\"" } else { "" },
+                xml_escape(t)
+            ));
+        };
+        for (j, hd) in self.header.iter().enumerate() {
+            text(&mut s, 4.0 + colw * j as f64, row_h - 4.0, hd, true);
+        }
+        s.push_str(&format!(
+            "<line x1=\"0\" y1=\"{y:.1}\" x2=\"{width}\" y2=\"{y:.1}\" stroke=\"black\" stroke-width=\"0.8\"/>\n",
+            y = row_h + 1.0
+        ));
+        for (i, row) in self.rows.iter().enumerate() {
+            let y = row_h * (i + 2) as f64 - 2.0;
+            for (j, c) in row.iter().enumerate() {
+                text(&mut s, 4.0 + colw * j as f64, y, &c.display(), false);
+            }
+        }
+        s.push_str("</svg>\n");
+        (s, h)
+    }
+}
+
+fn mean(v: &[f64]) -> Option<f64> {
+    let f: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
+    if f.is_empty() {
+        None
+    } else {
+        Some(f.iter().sum::<f64>() / f.len() as f64)
+    }
+}
+
+/// Table I: the optimal walking and running gamma of each subject (argmax of F_beta of
+/// its sweeps) and their means. Gamma is the dimensionless detector threshold, shown
+/// in units of 10^5 as in the paper.
+pub fn table1_optimal_gamma(sweeps: &[ThresholdSweep]) -> Result<Table, ReportError> {
+    const NAME: &str = "table1_optimal_gamma";
+    let mut by_subject: BTreeMap<String, (Option<f64>, Option<f64>)> = BTreeMap::new();
+    for s in sweeps {
+        s.validate(NAME)?;
+        let e = by_subject.entry(s.subject.clone()).or_default();
+        let g = s.best_gamma();
+        match s.motion {
+            Motion::Walk => e.0 = g,
+            Motion::Run => e.1 = g,
+        }
+    }
+    if by_subject.is_empty() {
+        return Err(ReportError::invalid(NAME, "no threshold sweep"));
+    }
+    let scale = 1e-5;
+    let mut rows: Vec<Vec<Cell>> = by_subject
+        .iter()
+        .map(|(subj, (w, r))| {
+            vec![
+                Cell::Text(subj.clone()),
+                Cell::opt(w.map(|g| g * scale), 2),
+                Cell::opt(r.map(|g| g * scale), 2),
+            ]
+        })
+        .collect();
+    let walks: Vec<f64> = by_subject.values().filter_map(|v| v.0).collect();
+    let runs: Vec<f64> = by_subject.values().filter_map(|v| v.1).collect();
+    rows.push(vec![
+        Cell::Text("Mean".into()),
+        Cell::opt(mean(&walks).map(|g| g * scale), 2),
+        Cell::opt(mean(&runs).map(|g| g * scale), 2),
+    ]);
+    Ok(Table {
+        name: NAME.into(),
+        caption: "Table I. Optimal walking and running zero-velocity thresholds γ (×10^5), found by \
+                  maximising the F_β score against the motion-capture zero-velocity truth."
+            .into(),
+        header: vec!["Subject".into(), "γ_walk (×10^5)".into(), "γ_run (×10^5)".into()],
+        rows,
+    })
+}
+
+/// One row of Table II: a trial's classifier accuracy and the furthest-point error of
+/// each INS variant.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Table2Row {
+    /// Trial type: `walking`, `running` or `run/walk`.
+    pub trial: String,
+    /// Subject label.
+    pub subject: String,
+    /// SVM accuracy on the trial [%], if classified.
+    pub svm_accuracy_pct: Option<f64>,
+    /// Furthest-point error with fixed gamma_walk [m].
+    pub error_walk_m: Option<f64>,
+    /// Furthest-point error with fixed gamma_run [m].
+    pub error_run_m: Option<f64>,
+    /// Furthest-point error with the adaptive gamma [m].
+    pub error_adaptive_m: Option<f64>,
+}
+
+/// Table II: per trial type, one row per subject and a mean row.
+pub fn table2_errors(rows: &[Table2Row]) -> Result<Table, ReportError> {
+    const NAME: &str = "table2_furthest_point_error";
+    if rows.is_empty() {
+        return Err(ReportError::invalid(NAME, "no rows"));
+    }
+    let mut groups: Vec<(String, Vec<&Table2Row>)> = Vec::new();
+    for r in rows {
+        match groups.iter_mut().find(|(t, _)| *t == r.trial) {
+            Some((_, g)) => g.push(r),
+            None => groups.push((r.trial.clone(), vec![r])),
+        }
+    }
+    let mut out = Vec::new();
+    for (trial, g) in &groups {
+        for r in g {
+            out.push(vec![
+                Cell::Text(trial.clone()),
+                Cell::Text(r.subject.clone()),
+                Cell::opt(r.svm_accuracy_pct, 2),
+                Cell::opt(r.error_walk_m, 2),
+                Cell::opt(r.error_run_m, 2),
+                Cell::opt(r.error_adaptive_m, 2),
+            ]);
+        }
+        let col = |f: fn(&Table2Row) -> Option<f64>| mean(&g.iter().filter_map(|r| f(r)).collect::<Vec<_>>());
+        out.push(vec![
+            Cell::Text(trial.clone()),
+            Cell::Text("Mean".into()),
+            Cell::opt(col(|r| r.svm_accuracy_pct), 2),
+            Cell::opt(col(|r| r.error_walk_m), 2),
+            Cell::opt(col(|r| r.error_run_m), 2),
+            Cell::opt(col(|r| r.error_adaptive_m), 2),
+        ]);
+    }
+    Ok(Table {
+        name: NAME.into(),
+        caption: "Table II. SVM classification accuracy and furthest-point position error for walking, \
+                  running and combined trials, for the INS with fixed γ_walk, fixed γ_run and adaptive γ."
+            .into(),
+        header: vec![
+            "Trial".into(),
+            "Subject".into(),
+            "SVM accuracy [%]".into(),
+            "error γ_walk [m]".into(),
+            "error γ_run [m]".into(),
+            "error γ_adapt [m]".into(),
+        ],
+        rows: out,
+    })
+}
+
+/// The survey summary: each marker's position and 1-sigma horizontal uncertainty, and
+/// the loop closure.
+pub fn survey_summary(map: &SurveyMapFigure) -> Result<Table, ReportError> {
+    const NAME: &str = "survey_summary";
+    if map.markers.is_empty() {
+        return Err(ReportError::invalid(NAME, "markers is empty"));
+    }
+    let mut rows: Vec<Vec<Cell>> = map
+        .markers
+        .iter()
+        .map(|m| {
+            vec![
+                Cell::Text(m.id.to_string()),
+                Cell::num(m.p_nav.x, 3),
+                Cell::num(m.p_nav.y, 3),
+                Cell::num(m.p_nav.z, 3),
+                Cell::num(m.cov_xy[(0, 0)].max(0.0).sqrt(), 4),
+                Cell::num(m.cov_xy[(1, 1)].max(0.0).sqrt(), 4),
+            ]
+        })
+        .collect();
+    rows.push(vec![
+        Cell::Text("loop closure".into()),
+        Cell::num(map.loop_closure_error_m, 3),
+        Cell::Text(format!("over {:.1} m", map.path_length_m)),
+        Cell::Empty,
+        Cell::Empty,
+        Cell::Empty,
+    ]);
+    Ok(Table {
+        name: NAME.into(),
+        caption: format!(
+            "Survey of {}: marker positions in the map frame and their 1-sigma horizontal uncertainty; \
+             last row: loop-closure error [m] of the chained transforms.",
+            map.campaign
+        ),
+        header: vec![
+            "Marker".into(),
+            "x [m]".into(),
+            "y [m]".into(),
+            "z [m]".into(),
+            "σx [m]".into(),
+            "σy [m]".into(),
+        ],
+        rows,
+    })
+}

@@ -1,0 +1,175 @@
+//! Synthetic inputs with known closed forms, shared by the report tests.
+#![allow(dead_code)]
+
+use footmark_reports::classification::ClassificationFigure;
+use footmark_reports::confusion::ConfusionFigure;
+use footmark_reports::fscore::ThresholdSweep;
+use footmark_reports::hallway::{HallwayFigure, MapMarker, VariantTrack};
+use footmark_reports::mocap::MocapFigure;
+use footmark_reports::report::ReportInput;
+use footmark_reports::speed::SpeedFigure;
+use footmark_reports::survey_map::{SurveyMapFigure, SurveyMarker};
+use footmark_reports::tables::Table2Row;
+use footmark_reports::{InsVariant, Motion};
+use nalgebra::{Matrix2, Vector3};
+
+/// An L-shaped out-and-back hallway: 50 m along x, then 20 m along -y.
+pub fn hallway_path(n: usize, scale: f64) -> Vec<Vector3<f64>> {
+    (0..n)
+        .map(|k| {
+            let s = 140.0 * k as f64 / (n - 1) as f64;
+            let s = if s > 70.0 { 140.0 - s } else { s } * scale;
+            if s <= 50.0 {
+                Vector3::new(s, 0.0, 0.0)
+            } else {
+                Vector3::new(50.0, -(s - 50.0), 0.0)
+            }
+        })
+        .collect()
+}
+
+pub fn markers() -> Vec<MapMarker> {
+    [(0.0, 0.0), (15.0, 0.0), (30.0, 0.0), (45.0, 0.0), (50.0, -10.0), (50.0, -20.0)]
+        .iter()
+        .enumerate()
+        .map(|(i, &(x, y))| MapMarker {
+            id: i as u32,
+            p_nav: Vector3::new(x, y, 0.0),
+        })
+        .collect()
+}
+
+/// A sweep whose F_beta peaks exactly at `g_star` (a grid point): a Gaussian in log gamma.
+pub fn sweep(subject: &str, motion: Motion, g_star: f64) -> ThresholdSweep {
+    let gamma: Vec<f64> = (-20..=20).map(|k| g_star * 10f64.powf(k as f64 / 10.0)).collect();
+    let f: Vec<f64> = gamma
+        .iter()
+        .map(|g| 0.95 * (-(g / g_star).log10().powi(2)).exp())
+        .collect();
+    let recall: Vec<f64> = gamma.iter().map(|g| 1.0 - (-g / g_star).exp()).collect();
+    let precision: Vec<f64> = gamma.iter().map(|g| (-(g / g_star) / 4.0).exp()).collect();
+    ThresholdSweep {
+        subject: subject.into(),
+        motion,
+        beta2: 0.16,
+        gamma,
+        precision,
+        recall,
+        f_beta: f,
+    }
+}
+
+pub fn survey() -> SurveyMapFigure {
+    SurveyMapFigure {
+        campaign: "synthetic hallway".into(),
+        markers: markers()
+            .into_iter()
+            .map(|m| SurveyMarker {
+                id: m.id,
+                p_nav: m.p_nav,
+                cov_xy: Matrix2::new(1e-4 * (1.0 + m.id as f64), 0.0, 0.0, 4e-4),
+            })
+            .collect(),
+        backward: markers().iter().map(|m| m.p_nav + Vector3::new(0.05, 0.02, 0.0)).collect(),
+        loop_closure_error_m: 0.31,
+        path_length_m: 130.6,
+    }
+}
+
+pub fn input() -> ReportInput {
+    let truth: Vec<Vector3<f64>> = (0..600)
+        .map(|k| {
+            let a = k as f64 * 0.02;
+            Vector3::new(1.2 * a.cos(), 1.2 * a.sin(), 0.0)
+        })
+        .collect();
+    let estimate: Vec<Vector3<f64>> = truth.iter().map(|p| p * 1.05).collect();
+    let t: Vec<f64> = (0..400).map(|k| k as f64 * 0.005).collect();
+    let speed: Vec<f64> = t
+        .iter()
+        .map(|t| 1.5 * (std::f64::consts::PI * t).sin().powi(2))
+        .collect();
+    let tw: Vec<f64> = (0..120).map(|k| k as f64).collect();
+    let truth_c: Vec<usize> = tw.iter().map(|t| usize::from(*t >= 60.0)).collect();
+    let unf: Vec<usize> = truth_c
+        .iter()
+        .enumerate()
+        .map(|(i, c)| if i % 7 == 3 { 1 - c } else { *c })
+        .collect();
+    ReportInput {
+        title: "footmark synthetic report".into(),
+        version: "0.1.0".into(),
+        inputs: vec!["synthetic test input".into()],
+        seeds: [("simulation".to_string(), 7u64)].into_iter().collect(),
+        notes: vec![],
+        hallway: Some(HallwayFigure {
+            trial: "subject 1, run/walk".into(),
+            markers: markers(),
+            tracks: InsVariant::ALL
+                .iter()
+                .enumerate()
+                .map(|(i, v)| VariantTrack {
+                    variant: *v,
+                    positions: hallway_path(500, 1.0 - 0.02 * i as f64),
+                })
+                .collect(),
+        }),
+        mocap: Some(MocapFigure {
+            trial: "2017-11-22-11-22-03".into(),
+            truth,
+            estimate,
+            variant: InsVariant::Walk,
+        }),
+        speed: Some(SpeedFigure {
+            trial: "subject 5, walk".into(),
+            t,
+            speed_mps: speed,
+            speed_threshold_mps: 0.1,
+        }),
+        sweeps: vec![
+            sweep("1", Motion::Walk, 0.9e5),
+            sweep("1", Motion::Run, 5.96e5),
+            sweep("2", Motion::Walk, 1.2e5),
+            sweep("2", Motion::Run, 6.55e5),
+        ],
+        confusion: Some(ConfusionFigure {
+            classes: vec!["walk".into(), "run".into(), "stairs".into()],
+            counts: vec![vec![90, 10, 0], vec![5, 95, 0], vec![0, 20, 80]],
+        }),
+        classification: Some(ClassificationFigure {
+            trial: "subject 1, run/walk".into(),
+            classes: vec!["walk".into(), "run".into()],
+            t: tw,
+            filtered: truth_c.clone(),
+            unfiltered: unf,
+            truth: truth_c,
+        }),
+        survey: Some(survey()),
+        table2: vec![
+            Table2Row {
+                trial: "walking".into(),
+                subject: "1".into(),
+                svm_accuracy_pct: Some(99.01),
+                error_walk_m: Some(2.17),
+                error_run_m: Some(3.68),
+                error_adaptive_m: Some(2.24),
+            },
+            Table2Row {
+                trial: "walking".into(),
+                subject: "2".into(),
+                svm_accuracy_pct: Some(97.93),
+                error_walk_m: Some(1.33),
+                error_run_m: Some(2.32),
+                error_adaptive_m: Some(1.26),
+            },
+            Table2Row {
+                trial: "running".into(),
+                subject: "1".into(),
+                svm_accuracy_pct: Some(95.56),
+                error_walk_m: Some(18.37),
+                error_run_m: Some(3.93),
+                error_adaptive_m: Some(3.541_234_567),
+            },
+        ],
+    }
+}
