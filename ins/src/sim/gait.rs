@@ -1,0 +1,397 @@
+//! Footprints along a path and the C2 foot pose between them.
+//!
+//! Each stride of the instrumented foot: heel rock (rotation about the heel contact from
+//! toe-up to flat), mid-stance (flat, truly still), toe rock (rotation about the toe from
+//! flat to toe-down) and swing (quintic Hermite in position and pitch, matching position,
+//! velocity and acceleration at both ends, plus a C2 height bump). Every piece is C2 in
+//! position and attitude, so specific force and angular rate follow exactly.
+
+use super::jet::{bump, hermite5, unit_time, Jet};
+use super::{MotionType, PathPlan, SimError, Subject};
+use nalgebra::{Matrix3, Vector3};
+use rand::Rng;
+use rand_distr::StandardNormal;
+
+/// Sensor height [m] above the floor when the foot is flat.
+pub const SENSOR_HEIGHT_M: f64 = 0.05;
+/// Heel contact [m] behind the sensor (foot frame x).
+pub const HEEL_BEHIND_M: f64 = 0.10;
+/// Toe (ball of the foot) contact [m] ahead of the sensor.
+pub const TOE_AHEAD_M: f64 = 0.12;
+
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Footprint {
+    /// Sensor position at mid-stance [m].
+    pub p: Vector3<f64>,
+    pub yaw: f64,
+    /// Motion of the swing arriving here (the first: of the first leg).
+    pub motion: MotionType,
+    pub pause_s: f64,
+    pub marker: Option<usize>,
+}
+
+fn wrap(a: f64) -> f64 {
+    let t = std::f64::consts::TAU;
+    let mut x = a.rem_euclid(t);
+    if x > std::f64::consts::PI {
+        x -= t;
+    }
+    x
+}
+
+/// Footprints along `plan` for `subject`.
+pub(crate) fn footprints(plan: &PathPlan, subject: &Subject) -> Result<Vec<Footprint>, SimError> {
+    plan.validate()?;
+    let up = Vector3::new(0.0, 0.0, SENSOR_HEIGHT_M);
+    let nlegs = plan.legs.len();
+    let leg_yaw = |i: usize| {
+        let leg = &plan.legs[i];
+        leg.facing_yaw_rad.unwrap_or_else(|| {
+            let d = plan.point(i + 1) - plan.point(i);
+            if d.xy().norm() < 1e-9 {
+                0.0
+            } else {
+                d.y.atan2(d.x)
+            }
+        })
+    };
+    // Knots: waypoints that get a footprint exactly.
+    let mut knot = vec![false; nlegs + 1];
+    knot[0] = true;
+    knot[nlegs] = true;
+    for i in 1..nlegs {
+        let w = &plan.waypoints[i];
+        let turn = wrap(leg_yaw(i) - leg_yaw(i - 1)).abs();
+        knot[i] = w.marker.is_some()
+            || w.pause_s > 0.0
+            || plan.legs[i].motion != plan.legs[i - 1].motion
+            || plan.legs[i].facing_yaw_rad != plan.legs[i - 1].facing_yaw_rad
+            || turn > std::f64::consts::FRAC_PI_4;
+    }
+    let w0 = &plan.waypoints[0];
+    let mut out = vec![Footprint {
+        p: plan.start + up,
+        yaw: leg_yaw(0),
+        motion: plan.legs[0].motion,
+        pause_s: w0.pause_s,
+        marker: w0.marker,
+    }];
+    let mut i = 0;
+    while i < nlegs {
+        // Section from knot i to the next knot j.
+        let mut j = i + 1;
+        while !knot[j] {
+            j += 1;
+        }
+        let lens: Vec<f64> = (i..j)
+            .map(|k| (plan.point(k + 1) - plan.point(k)).norm())
+            .collect();
+        let total: f64 = lens.iter().sum();
+        let motion = plan.legs[i].motion;
+        let gait = subject.gait(motion);
+        gait.validate()?;
+        let n = ((total / gait.stride_m).round() as usize).max(1);
+        for s in 1..=n {
+            let target = total * s as f64 / n as f64;
+            // Locate the leg containing arc length `target`.
+            let mut acc = 0.0;
+            let mut k = 0;
+            while k + 1 < lens.len() && acc + lens[k] < target - 1e-9 {
+                acc += lens[k];
+                k += 1;
+            }
+            let a = plan.point(i + k);
+            let b = plan.point(i + k + 1);
+            let f = ((target - acc) / lens[k]).clamp(0.0, 1.0);
+            let p = a + (b - a) * f + up;
+            let yaw = leg_yaw(i + k);
+            let (pause_s, marker) = if s == n {
+                (plan.waypoints[j].pause_s, plan.waypoints[j].marker)
+            } else {
+                (0.0, None)
+            };
+            // Sharp heading reversals: turn on the spot first, at most 90 degrees a step.
+            if let Some(prev) = out.last().copied() {
+                let d = wrap(yaw - prev.yaw);
+                let steps = (d.abs() / std::f64::consts::FRAC_PI_2 - 1e-9).ceil() as usize;
+                if d.abs() > 1.75 && steps >= 2 {
+                    for q in 1..steps {
+                        out.push(Footprint {
+                            yaw: prev.yaw + d * q as f64 / steps as f64,
+                            motion,
+                            pause_s: 0.0,
+                            marker: None,
+                            ..prev
+                        });
+                    }
+                }
+            }
+            out.push(Footprint {
+                p,
+                yaw,
+                motion,
+                pause_s,
+                marker,
+            });
+        }
+        i = j;
+    }
+    Ok(out)
+}
+
+/// A piece of the foot's motion on `[t0, t0 + dur)`.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Phase {
+    pub t0: f64,
+    pub dur: f64,
+    pub kind: Kind,
+    /// Motion label of samples in this phase.
+    pub motion: MotionType,
+}
+
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Kind {
+    Still {
+        fp: usize,
+    },
+    /// Rotation about a contact point: pitch from `a` to `b`.
+    Rock {
+        fp: usize,
+        contact: Vector3<f64>,
+        a: Jet,
+        b: Jet,
+    },
+    Swing {
+        pa: [Jet; 3],
+        pb: [Jet; 3],
+        tha: Jet,
+        thb: Jet,
+        yaw_a: f64,
+        dyaw: f64,
+        height: f64,
+    },
+}
+
+/// Foot pose jets: position [m] of the sensor, yaw and pitch [rad] of the foot.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Pose {
+    pub p: [Jet; 3],
+    pub yaw: Jet,
+    pub pitch: Jet,
+}
+
+/// Rz(yaw) Ry(pitch) as a matrix (body -> nav), pitch positive = toe down.
+pub(crate) fn rot(yaw: f64, pitch: f64) -> Matrix3<f64> {
+    let (sy, cy) = yaw.sin_cos();
+    let (sp, cp) = pitch.sin_cos();
+    Matrix3::new(cy, -sy, 0.0, sy, cy, 0.0, 0.0, 0.0, 1.0)
+        * Matrix3::new(cp, 0.0, sp, 0.0, 1.0, 0.0, -sp, 0.0, cp)
+}
+
+/// The whole motion: footprints and their phases in time order.
+#[derive(Debug, Clone)]
+pub(crate) struct Timeline {
+    pub fps: Vec<Footprint>,
+    pub phases: Vec<Phase>,
+}
+
+impl Timeline {
+    pub fn build<R: Rng>(
+        plan: &PathPlan,
+        subject: &Subject,
+        rng: &mut R,
+    ) -> Result<Self, SimError> {
+        let fps = footprints(plan, subject)?;
+        let n = fps.len();
+        let mut phases: Vec<Phase> = Vec::with_capacity(4 * n);
+        let mut t = 0.0;
+        let heel_off = Vector3::new(-HEEL_BEHIND_M, 0.0, -SENSOR_HEIGHT_M);
+        let toe_off = Vector3::new(TOE_AHEAD_M, 0.0, -SENSOR_HEIGHT_M);
+        // Timing of every stride (jittered), drawn in order for determinism.
+        let mut pending_heel: Option<(f64, Jet)> = None; // (duration, start pitch jet) for stance k
+        for k in 0..n {
+            let fp = fps[k];
+            let incoming = subject.gait(fp.motion);
+            let outgoing_motion = if k + 1 < n {
+                fps[k + 1].motion
+            } else {
+                fp.motion
+            };
+            let out_g = subject.gait(outgoing_motion);
+            // Heel rock (not at the first footprint).
+            if let Some((dur, start)) = pending_heel.take() {
+                phases.push(Phase {
+                    t0: t,
+                    dur,
+                    kind: Kind::Rock {
+                        fp: k,
+                        contact: fp.p + rot(fp.yaw, 0.0) * heel_off,
+                        a: start,
+                        b: Jet::constant(0.0),
+                    },
+                    motion: fp.motion,
+                });
+                t += dur;
+            }
+            // Mid-stance (plus any pause), split at its middle between the two motions.
+            let mid = if k == 0 || k + 1 == n {
+                0.5 * (incoming.mid_stance_s + out_g.mid_stance_s).max(0.2)
+            } else {
+                0.5 * (incoming.mid_stance_s + out_g.mid_stance_s)
+            } + fp.pause_s;
+            let mid = mid.max(1e-3);
+            phases.push(Phase {
+                t0: t,
+                dur: 0.5 * mid,
+                kind: Kind::Still { fp: k },
+                motion: fp.motion,
+            });
+            phases.push(Phase {
+                t0: t + 0.5 * mid,
+                dur: 0.5 * mid,
+                kind: Kind::Still { fp: k },
+                motion: outgoing_motion,
+            });
+            t += mid;
+            if k + 1 == n {
+                break;
+            }
+            let next = fps[k + 1];
+            let g = out_g;
+            let jitter: f64 = rng.sample::<f64, _>(StandardNormal).clamp(-3.0, 3.0);
+            let stride_t = g.stride_time_s() * (1.0 + g.stride_time_jitter * jitter);
+            let stance_t = g.stance_fraction * stride_t;
+            let rock_t = (stance_t - g.mid_stance_s).max(0.02);
+            let heel_t = g.heel_rock_share * rock_t;
+            let toe_t = rock_t - heel_t;
+            let swing_t = stride_t - stance_t;
+            let in_place = (next.p - fp.p).norm() < 1e-6;
+            let scale = if in_place { 0.4 } else { 1.0 };
+            let th_to = g.toe_off_pitch_rad * scale;
+            let th_hs = g.heel_strike_pitch_rad * scale;
+            let w_to = 2.0 * th_to / toe_t;
+            let w_hs = 1.5 * th_hs / heel_t;
+            // Toe rock.
+            let toe_start = t;
+            let toe_end_pitch = Jet::new(th_to, w_to, 0.0);
+            let toe_phase = Phase {
+                t0: toe_start,
+                dur: toe_t,
+                kind: Kind::Rock {
+                    fp: k,
+                    contact: fp.p + rot(fp.yaw, 0.0) * toe_off,
+                    a: Jet::constant(0.0),
+                    b: toe_end_pitch,
+                },
+                motion: outgoing_motion,
+            };
+            phases.push(toe_phase);
+            t += toe_t;
+            let pa = eval_phase(&toe_phase, &fps, toe_start + toe_t).p;
+            // Heel strike pose at the next footprint.
+            let heel_start_pitch = Jet::new(-th_hs, w_hs, 0.0);
+            let heel_phase = Phase {
+                t0: 0.0,
+                dur: heel_t,
+                kind: Kind::Rock {
+                    fp: k + 1,
+                    contact: next.p + rot(next.yaw, 0.0) * heel_off,
+                    a: heel_start_pitch,
+                    b: Jet::constant(0.0),
+                },
+                motion: next.motion,
+            };
+            let pb = eval_phase(&heel_phase, &fps, 0.0).p;
+            let height = g.swing_height_m * if in_place { 0.3 } else { 1.0 };
+            phases.push(Phase {
+                t0: t,
+                dur: swing_t,
+                kind: Kind::Swing {
+                    pa,
+                    pb,
+                    tha: toe_end_pitch,
+                    thb: heel_start_pitch,
+                    yaw_a: fp.yaw,
+                    dyaw: wrap(next.yaw - fp.yaw),
+                    height,
+                },
+                motion: next.motion,
+            });
+            t += swing_t;
+            pending_heel = Some((heel_t, heel_start_pitch));
+        }
+        Ok(Self { fps, phases })
+    }
+
+    /// End time [s] of the motion.
+    pub fn duration_s(&self) -> f64 {
+        self.phases.last().map_or(0.0, |p| p.t0 + p.dur)
+    }
+}
+
+/// Pose jets of `phase` at time `t` [s] (clamped into the phase).
+pub(crate) fn eval_phase(phase: &Phase, fps: &[Footprint], t: f64) -> Pose {
+    let tt = t.clamp(phase.t0, phase.t0 + phase.dur);
+    match phase.kind {
+        Kind::Still { fp } => {
+            let f = &fps[fp];
+            Pose {
+                p: [
+                    Jet::constant(f.p.x),
+                    Jet::constant(f.p.y),
+                    Jet::constant(f.p.z),
+                ],
+                yaw: Jet::constant(f.yaw),
+                pitch: Jet::constant(0.0),
+            }
+        }
+        Kind::Rock { fp, contact, a, b } => {
+            let f = &fps[fp];
+            let u = unit_time(tt, phase.t0, phase.dur);
+            let th = hermite5(a, b, u, phase.dur);
+            // Sensor relative to the contact, foot frame, flat foot.
+            let r = f.p - contact;
+            let rz = rot(f.yaw, 0.0);
+            let r_flat = rz.transpose() * r;
+            let (s, c) = (th.sin(), th.cos());
+            // Ry(th) * r_flat (r_flat.y is 0 up to rounding; kept).
+            let bx = c.scale(r_flat.x) + s.scale(r_flat.z);
+            let by = Jet::constant(r_flat.y);
+            let bz = c.scale(r_flat.z) - s.scale(r_flat.x);
+            let p = [
+                Jet::constant(contact.x) + bx.scale(rz[(0, 0)]) + by.scale(rz[(0, 1)]),
+                Jet::constant(contact.y) + bx.scale(rz[(1, 0)]) + by.scale(rz[(1, 1)]),
+                Jet::constant(contact.z) + bz,
+            ];
+            Pose {
+                p,
+                yaw: Jet::constant(f.yaw),
+                pitch: th,
+            }
+        }
+        Kind::Swing {
+            pa,
+            pb,
+            tha,
+            thb,
+            yaw_a,
+            dyaw,
+            height,
+        } => {
+            let u = unit_time(tt, phase.t0, phase.dur);
+            let d = phase.dur;
+            let mut p = [
+                hermite5(pa[0], pb[0], u, d),
+                hermite5(pa[1], pb[1], u, d),
+                hermite5(pa[2], pb[2], u, d),
+            ];
+            p[2] = p[2] + bump(u).scale(height);
+            let s = hermite5(Jet::constant(0.0), Jet::constant(1.0), u, d);
+            Pose {
+                p,
+                yaw: Jet::constant(yaw_a) + s.scale(dyaw),
+                pitch: hermite5(tha, thb, u, d),
+            }
+        }
+    }
+}

@@ -1,0 +1,257 @@
+//! Motion types, their gait parameters and seeded per-subject variation.
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+/// The six motion types of the paper's Fig. 1b, in the paper's label order (0..=5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MotionType {
+    Walking,
+    Jogging,
+    Running,
+    Sprinting,
+    CrouchWalking,
+    LadderClimbing,
+}
+
+/// A motion name that [`MotionType::from_str`](std::str::FromStr) does not know.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown motion type '{0}': expected walking, jogging, running, sprinting, crouch_walking or ladder_climbing")]
+pub struct UnknownMotion(pub String);
+
+impl MotionType {
+    /// All six, in label order.
+    pub const ALL: [MotionType; 6] = [
+        MotionType::Walking,
+        MotionType::Jogging,
+        MotionType::Running,
+        MotionType::Sprinting,
+        MotionType::CrouchWalking,
+        MotionType::LadderClimbing,
+    ];
+
+    /// Stable lower-case name (`walking`, ..., `crouch_walking`, `ladder_climbing`).
+    pub fn name(self) -> &'static str {
+        match self {
+            MotionType::Walking => "walking",
+            MotionType::Jogging => "jogging",
+            MotionType::Running => "running",
+            MotionType::Sprinting => "sprinting",
+            MotionType::CrouchWalking => "crouch_walking",
+            MotionType::LadderClimbing => "ladder_climbing",
+        }
+    }
+
+    /// The paper's integer label (0 walking ... 5 ladder climbing).
+    pub fn label(self) -> usize {
+        self as usize
+    }
+
+    /// Population-mean gait of this motion (see [`GaitParams`] for units).
+    pub fn default_gait(self) -> GaitParams {
+        // cadence [steps/min], stride [m], stance fraction, mid-stance [s], swing height [m],
+        // toe-off pitch [deg], heel-strike pitch [deg]
+        let (cadence, stride, stance, mid, height, toe, heel) = match self {
+            MotionType::Walking => (108.0, 1.35, 0.60, 0.30, 0.13, 55.0, 22.0),
+            MotionType::Jogging => (150.0, 1.9, 0.42, 0.07, 0.17, 60.0, 14.0),
+            MotionType::Running => (166.0, 2.5, 0.36, 0.04, 0.22, 65.0, 10.0),
+            MotionType::Sprinting => (190.0, 3.4, 0.27, 0.016, 0.30, 70.0, 5.0),
+            MotionType::CrouchWalking => (80.0, 0.8, 0.68, 0.35, 0.08, 35.0, 10.0),
+            MotionType::LadderClimbing => (70.0, 0.55, 0.62, 0.40, 0.06, 15.0, 5.0),
+        };
+        GaitParams {
+            cadence_spm: cadence,
+            stride_m: stride,
+            stance_fraction: stance,
+            mid_stance_s: mid,
+            swing_height_m: height,
+            toe_off_pitch_rad: f64::to_radians(toe),
+            heel_strike_pitch_rad: f64::to_radians(heel),
+            heel_rock_share: 0.3,
+            stride_time_jitter: 0.02,
+        }
+    }
+}
+
+impl std::fmt::Display for MotionType {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for MotionType {
+    type Err = UnknownMotion;
+    /// Accepts the names of [`MotionType::name`], case-insensitive, with `-`/space for `_`,
+    /// and the short forms `walk`, `jog`, `run`, `sprint`, `crouch`, `ladder`.
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let k = s.trim().to_ascii_lowercase().replace(['-', ' '], "_");
+        Ok(match k.as_str() {
+            "walking" | "walk" => MotionType::Walking,
+            "jogging" | "jog" => MotionType::Jogging,
+            "running" | "run" => MotionType::Running,
+            "sprinting" | "sprint" => MotionType::Sprinting,
+            "crouch_walking" | "crouchwalking" | "crouch" => MotionType::CrouchWalking,
+            "ladder_climbing" | "ladderclimbing" | "ladder" => MotionType::LadderClimbing,
+            _ => return Err(UnknownMotion(s.to_string())),
+        })
+    }
+}
+
+/// Gait of one motion type for one subject.
+///
+/// A stride is one full cycle of the instrumented foot: stance (heel rock about the heel,
+/// mid-stance flat and truly still, toe rock about the toe) then swing.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct GaitParams {
+    /// Cadence [steps/min, both feet]; the instrumented foot's stride time is 120 / cadence [s].
+    pub cadence_spm: f64,
+    /// Stride length [m]: distance between consecutive footprints of the same foot.
+    pub stride_m: f64,
+    /// Fraction of the stride time the foot is on the ground (0..1).
+    pub stance_fraction: f64,
+    /// Duration [s] of the truly still, foot-flat part of stance.
+    pub mid_stance_s: f64,
+    /// Extra rise [m] of the sensor at mid-swing above the straight toe-off to heel-strike path.
+    pub swing_height_m: f64,
+    /// Foot pitch at toe-off [rad], toe down (heel raised).
+    pub toe_off_pitch_rad: f64,
+    /// Foot pitch at heel strike [rad], toe up.
+    pub heel_strike_pitch_rad: f64,
+    /// Share of the non-still stance spent rocking on the heel (the rest on the toe).
+    pub heel_rock_share: f64,
+    /// Relative standard deviation of the stride time from stride to stride.
+    pub stride_time_jitter: f64,
+}
+
+impl GaitParams {
+    /// Stride time [s].
+    pub fn stride_time_s(&self) -> f64 {
+        120.0 / self.cadence_spm
+    }
+
+    /// Mean speed [m/s].
+    pub fn speed_mps(&self) -> f64 {
+        self.stride_m / self.stride_time_s()
+    }
+
+    /// Checks that the phases fit in a stride; names the offending field.
+    pub fn validate(&self) -> Result<(), super::SimError> {
+        let bad = |name: &'static str, value: f64| Err(super::SimError::Parameter { name, value });
+        if !(self.cadence_spm.is_finite() && self.cadence_spm > 0.0) {
+            return bad("cadence_spm", self.cadence_spm);
+        }
+        if !(self.stride_m.is_finite() && self.stride_m > 0.0) {
+            return bad("stride_m", self.stride_m);
+        }
+        if !(self.stance_fraction > 0.05 && self.stance_fraction < 0.95) {
+            return bad("stance_fraction", self.stance_fraction);
+        }
+        let stance = self.stance_fraction * self.stride_time_s();
+        if !(self.mid_stance_s >= 0.0 && self.mid_stance_s < 0.9 * stance) {
+            return bad("mid_stance_s", self.mid_stance_s);
+        }
+        for (name, v) in [
+            ("swing_height_m", self.swing_height_m),
+            ("toe_off_pitch_rad", self.toe_off_pitch_rad),
+            ("heel_strike_pitch_rad", self.heel_strike_pitch_rad),
+        ] {
+            if !(v.is_finite() && (0.0..1.6).contains(&v)) {
+                return bad(name, v);
+            }
+        }
+        if !(self.heel_rock_share > 0.0 && self.heel_rock_share < 1.0) {
+            return bad("heel_rock_share", self.heel_rock_share);
+        }
+        if !(self.stride_time_jitter >= 0.0 && self.stride_time_jitter < 0.2) {
+            return bad("stride_time_jitter", self.stride_time_jitter);
+        }
+        Ok(())
+    }
+}
+
+/// One simulated person: seeded, persistent deviations from the population gait.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Subject {
+    /// Subject number (1-based in campaigns).
+    pub id: usize,
+    /// Multiplier of cadence.
+    pub cadence_scale: f64,
+    /// Multiplier of stride length.
+    pub stride_scale: f64,
+    /// Added to the stance fraction.
+    pub stance_offset: f64,
+    /// Multiplier of the mid-stance duration.
+    pub mid_stance_scale: f64,
+    /// Multiplier of the swing height.
+    pub swing_height_scale: f64,
+    /// Multiplier of toe-off and heel-strike pitch.
+    pub pitch_scale: f64,
+    /// Reaction time [s] of the handheld trigger after passing a marker (mean).
+    pub trigger_delay_s: f64,
+}
+
+impl Subject {
+    /// The population-mean subject (no variation).
+    pub fn average(id: usize) -> Self {
+        Self {
+            id,
+            cadence_scale: 1.0,
+            stride_scale: 1.0,
+            stance_offset: 0.0,
+            mid_stance_scale: 1.0,
+            swing_height_scale: 1.0,
+            pitch_scale: 1.0,
+            trigger_delay_s: 0.25,
+        }
+    }
+
+    /// A subject drawn from `seed` and `id` (same inputs, same subject): cadence +-5 %,
+    /// stride +-8 %, stance fraction +-0.02, mid-stance +-20 %, swing height +-15 %,
+    /// pitch +-10 % (uniform), trigger delay 0.15..0.35 s.
+    pub fn seeded(id: usize, seed: u64) -> Self {
+        let mut r = ChaCha8Rng::seed_from_u64(mix(seed, 0x5b_1ec7 ^ id as u64));
+        let mut u = |a: f64| 1.0 + r.gen_range(-a..a);
+        let cadence_scale = u(0.05);
+        let stride_scale = u(0.08);
+        let stance_offset = u(0.02) - 1.0;
+        let mid_stance_scale = u(0.2);
+        let swing_height_scale = u(0.15);
+        let pitch_scale = u(0.10);
+        let trigger_delay_s = 0.25 * u(0.4);
+        Self {
+            id,
+            cadence_scale,
+            stride_scale,
+            stance_offset,
+            mid_stance_scale,
+            swing_height_scale,
+            pitch_scale,
+            trigger_delay_s,
+        }
+    }
+
+    /// This subject's gait for `motion`.
+    pub fn gait(&self, motion: MotionType) -> GaitParams {
+        let g = motion.default_gait();
+        GaitParams {
+            cadence_spm: g.cadence_spm * self.cadence_scale,
+            stride_m: g.stride_m * self.stride_scale,
+            stance_fraction: g.stance_fraction + self.stance_offset,
+            mid_stance_s: g.mid_stance_s * self.mid_stance_scale,
+            swing_height_m: g.swing_height_m * self.swing_height_scale,
+            toe_off_pitch_rad: g.toe_off_pitch_rad * self.pitch_scale,
+            heel_strike_pitch_rad: g.heel_strike_pitch_rad * self.pitch_scale,
+            ..g
+        }
+    }
+}
+
+/// Mixes a user seed with a stream number into an independent 64-bit seed (splitmix64).
+pub(crate) fn mix(seed: u64, stream: u64) -> u64 {
+    let mut z = seed ^ stream.wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}

@@ -1,0 +1,211 @@
+//! Scenario builders: the paper's hallway campaign, motion-capture circle sessions and
+//! the six-motion classifier sessions. Builders return cheap specifications; each
+//! `simulate` call produces one trial (so campaigns can run in parallel, in any order,
+//! with identical results).
+
+use super::motion::mix;
+use super::{
+    simulate, MocapModel, MotionType, PathPlan, SimError, SimOptions, SimTrial, Subject,
+    HALLWAY_MARKERS, HALLWAY_VISITS,
+};
+use nalgebra::Vector3;
+use serde::Serialize;
+
+/// Motion of a hallway trial.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum HallwayKind {
+    Walk,
+    Run,
+    /// Alternating per marker segment, starting with walking and ending with running.
+    RunWalk,
+}
+
+impl HallwayKind {
+    /// `walk`, `run` or `run_walk`.
+    pub fn name(self) -> &'static str {
+        match self {
+            HallwayKind::Walk => "walk",
+            HallwayKind::Run => "run",
+            HallwayKind::RunWalk => "run_walk",
+        }
+    }
+
+    /// Motion of each of the 10 marker-to-marker segments.
+    pub fn segments(self) -> [MotionType; 10] {
+        let mut m = [MotionType::Walking; 10];
+        for (k, x) in m.iter_mut().enumerate() {
+            *x = match self {
+                HallwayKind::Walk => MotionType::Walking,
+                HallwayKind::Run => MotionType::Running,
+                HallwayKind::RunWalk if k % 2 == 0 => MotionType::Walking,
+                HallwayKind::RunWalk => MotionType::Running,
+            };
+        }
+        m
+    }
+}
+
+/// Standing time [s] at M1 at the start and the end of a hallway trial.
+pub const HALLWAY_END_PAUSE_S: f64 = 5.0;
+/// Standing time [s] at the furthest marker M6 before turning back.
+pub const HALLWAY_TURN_PAUSE_S: f64 = 2.0;
+
+/// One hallway trial to simulate.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HallwayTrialSpec {
+    pub subject: Subject,
+    pub kind: HallwayKind,
+    /// Trial number for this subject and kind (1-based).
+    pub number: usize,
+    /// Seed of this trial (derived from the campaign seed).
+    pub seed: u64,
+    pub plan: PathPlan,
+}
+
+impl HallwayTrialSpec {
+    /// File stem, e.g. `s1_walk_2`.
+    pub fn name(&self) -> String {
+        format!("s{}_{}_{}", self.subject.id, self.kind.name(), self.number)
+    }
+
+    /// Runs the trial (exact truth positions, no motion capture in a hallway).
+    pub fn simulate(&self, options: &SimOptions) -> Result<SimTrial, SimError> {
+        simulate(&self.plan, &self.subject, options, self.seed)
+    }
+}
+
+/// One circle (or ladder) session of one subject and motion.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SessionTrial {
+    pub subject: Subject,
+    pub motion: MotionType,
+    pub seed: u64,
+    pub plan: PathPlan,
+}
+
+impl SessionTrial {
+    /// File stem, e.g. `s1_running`.
+    pub fn name(&self) -> String {
+        format!("s{}_{}", self.subject.id, self.motion.name())
+    }
+
+    /// Runs the session.
+    pub fn simulate(&self, options: &SimOptions) -> Result<SimTrial, SimError> {
+        simulate(&self.plan, &self.subject, options, self.seed)
+    }
+}
+
+/// The paper's hallway campaign: `subjects` x {walk, run, run/walk} x 3 trials along
+/// [`PathPlan::hallway`], plus per subject about 1 minute each of walking and running on
+/// the 3 m circle (classifier training data).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HallwayCampaign {
+    pub seed: u64,
+    pub subjects: Vec<Subject>,
+    pub trials: Vec<HallwayTrialSpec>,
+    pub training: Vec<SessionTrial>,
+    /// True marker positions M1..M6 [m], navigation frame.
+    pub markers: Vec<Vector3<f64>>,
+    /// Marker visit sequence of every trial.
+    pub visits: Vec<usize>,
+}
+
+/// Trials per subject and kind in the paper's campaign.
+pub const HALLWAY_TRIALS_PER_KIND: usize = 3;
+
+/// Builds the hallway campaign (see [`HallwayCampaign`]); subjects are
+/// [`Subject::seeded`]`(id, seed)` with ids 1..=subjects.
+pub fn hallway_campaign(subjects: usize, seed: u64) -> HallwayCampaign {
+    let subs: Vec<Subject> = (1..=subjects).map(|id| Subject::seeded(id, seed)).collect();
+    let mut trials = Vec::new();
+    let mut training = Vec::new();
+    for s in &subs {
+        for (ki, kind) in [HallwayKind::Walk, HallwayKind::Run, HallwayKind::RunWalk]
+            .into_iter()
+            .enumerate()
+        {
+            for number in 1..=HALLWAY_TRIALS_PER_KIND {
+                let stream = 1_000_000 + (s.id as u64) * 1000 + (ki as u64) * 10 + number as u64;
+                trials.push(HallwayTrialSpec {
+                    subject: *s,
+                    kind,
+                    number,
+                    seed: mix(seed, stream),
+                    plan: PathPlan::hallway(
+                        &kind.segments(),
+                        HALLWAY_END_PAUSE_S,
+                        HALLWAY_TURN_PAUSE_S,
+                    ),
+                });
+            }
+        }
+        for (mi, motion) in [MotionType::Walking, MotionType::Running]
+            .into_iter()
+            .enumerate()
+        {
+            let g = s.gait(motion);
+            let laps = ((60.0 * g.speed_mps()) / (std::f64::consts::TAU * CIRCLE_RADIUS_M))
+                .ceil()
+                .max(1.0) as usize;
+            training.push(SessionTrial {
+                subject: *s,
+                motion,
+                seed: mix(seed, 2_000_000 + (s.id as u64) * 10 + mi as u64),
+                plan: PathPlan::circle(Vector3::zeros(), CIRCLE_RADIUS_M, laps, motion, 3.0),
+            });
+        }
+    }
+    HallwayCampaign {
+        seed,
+        subjects: subs,
+        trials,
+        training,
+        markers: HALLWAY_MARKERS.to_vec(),
+        visits: HALLWAY_VISITS.to_vec(),
+    }
+}
+
+/// Radius [m] of the motion-capture circle (the paper's section IV-A: about 3 m).
+pub const CIRCLE_RADIUS_M: f64 = 3.0;
+/// Laps per motion-capture session (the paper's 10).
+pub const CIRCLE_LAPS: usize = 10;
+/// Height [m] of the step ladder of the ladder-climbing sessions.
+pub const LADDER_HEIGHT_M: f64 = 1.0;
+
+/// A motion-capture session: `subject` performing `motion` for 10 laps of the 3 m circle
+/// (ladder climbing: up and down a step ladder 10 times), standing 3 s at both ends. Run it
+/// with a [`MocapModel`] in the options to get capture-like truth.
+pub fn mocap_session(subject: &Subject, motion: MotionType, seed: u64) -> SessionTrial {
+    let plan = match motion {
+        MotionType::LadderClimbing => {
+            PathPlan::ladder(Vector3::zeros(), LADDER_HEIGHT_M, CIRCLE_LAPS, 3.0)
+        }
+        m => PathPlan::circle(Vector3::zeros(), CIRCLE_RADIUS_M, CIRCLE_LAPS, m, 3.0),
+    };
+    SessionTrial {
+        subject: *subject,
+        motion,
+        seed: mix(
+            seed,
+            3_000_000 + (subject.id as u64) * 10 + motion.label() as u64,
+        ),
+        plan,
+    }
+}
+
+/// The classifier's data of one subject: a [`mocap_session`] of each of the six motions.
+pub fn classifier_session(subject: &Subject, seed: u64) -> Vec<SessionTrial> {
+    MotionType::ALL
+        .iter()
+        .map(|&m| mocap_session(subject, m, seed))
+        .collect()
+}
+
+/// Default options of motion-capture sessions: the default sensor and a Vicon-like capture.
+pub fn mocap_options() -> SimOptions {
+    SimOptions {
+        mocap: Some(MocapModel::default()),
+        ..SimOptions::default()
+    }
+}
