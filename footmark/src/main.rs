@@ -33,6 +33,8 @@ enum Command {
     Train(cmd::train::Args),
 }
 
+    /// Classify the motion of a recording with a trained model
+    Classify(cmd::classify::Args),
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
@@ -44,6 +46,7 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        Command::Classify(a) => cmd::classify::run(a),
         Err(e) => {
             eprintln!("footmark: error: {e:#}");
             ExitCode::FAILURE

@@ -1,5 +1,6 @@
 //! One module per subcommand. Shared helpers for argument types and JSON output.
 
+pub mod classify;
 pub mod common;
 pub mod info;
 pub mod train;
