@@ -4,7 +4,7 @@ use super::DetectError;
 use crate::ImuLog;
 
 /// Speed [m/s] of the truth positions smoothed by a centred moving average of `window`
-/// samples (shrunk at the ends), by forward differences over the time stamps; the last
+/// samples (shrunk symmetrically at the ends), by forward differences over the time stamps; the last
 /// sample repeats the previous speed. A sample next to a dropout (NaN truth row) gets
 /// `+inf` (never stationary). Compare with a threshold in m/s.
 pub fn truth_speed(log: &ImuLog, window: usize) -> Result<Vec<f64>, DetectError> {
@@ -14,8 +14,8 @@ pub fn truth_speed(log: &ImuLog, window: usize) -> Result<Vec<f64>, DetectError>
     let half = window.max(1) / 2;
     let smooth: Vec<_> = (0..n)
         .map(|i| {
-            let lo = i.saturating_sub(half);
-            let hi = (i + half + 1).min(n);
+            let h = half.min(i).min(n - 1 - i);
+            let (lo, hi) = (i - h, i + h + 1);
             let s = p[lo..hi]
                 .iter()
                 .fold(nalgebra::Vector3::zeros(), |s, x| s + x);
