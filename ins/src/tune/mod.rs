@@ -16,15 +16,19 @@
 //! statistic is strictly below `gamma` (`T_n < gamma`).
 
 mod error;
+mod labels;
 mod mocap;
 mod motion;
 mod score;
 mod sweep;
 mod table;
+mod trials;
 
 pub use error::TuneError;
+pub use labels::{parse_labels, read_labels, LabelsError};
 pub use mocap::{MocapDetector, MocapTruth, Smoothing};
 pub use motion::{Motion, TuneDefaults};
 pub use score::{f_beta, Confusion, OperatingPoint};
 pub use sweep::{write_curve_csv, LogGrid, Sweep};
 pub use table::{GammaTable, SubjectGammas};
+pub use trials::{leave_one_out, per_trial, pooled, Search, TrialScores};
