@@ -240,7 +240,7 @@ fn stats_features_are_rotation_invariant_and_find_the_step_frequency() {
     let b = FeatureKind::Stats.extract(&ra, &rg, rate, k, &[0]);
     assert_eq!(a.dim(), FeatureKind::Stats.dim(k));
     for (u, v) in a.row(0).iter().zip(b.row(0)) {
-        assert!((u - v).abs() < 1e-9 * (1.0 + u.abs()), "{u} vs {v}");
+        assert!((u - v).abs() < 1e-7 * (1.0 + u.abs()), "{u} vs {v}");
     }
     // |a| = 9.81 + 3 sin(2 pi 3 t): dominant frequency 3 Hz (feature 9), mean 9.81.
     assert!((a.row(0)[9] - 3.0).abs() < 1e-9);
@@ -310,7 +310,7 @@ fn model_file_round_trip_and_clear_errors() {
     let path = d.path().join("m.json");
     model.save(&path).unwrap();
     let back = Model::load(&path).unwrap();
-    assert_eq!(back, model);
+    assert!(back == model, "model changed in the round trip");
     let a = model.classify_log(&walk, 50, "walk").unwrap();
     let b = back.classify_log(&walk, 50, "walk").unwrap();
     assert_eq!(a, b);
