@@ -29,6 +29,8 @@ enum Command {
     Ins(cmd::ins::Args),
     /// INS on every pyshoe-vicon trial of a folder, scored as pyshoe does (ARMSE) and by RMSE
     ViconEval(cmd::vicon_eval::Args),
+    /// F-beta-optimal zero-velocity threshold against motion-capture truth (paper IV-A)
+    Tune(cmd::tune::Args),
     /// Train a motion classifier (RBF SVM) on labelled recordings
     Train(cmd::train::Args),
 }
@@ -42,6 +44,7 @@ fn main() -> ExitCode {
         Command::Detect(a) => cmd::detect::run(a),
         Command::Ins(a) => cmd::ins::run(a),
         Command::ViconEval(a) => cmd::vicon_eval::run(a),
+        Command::Tune(a) => cmd::tune::run(a),
         Command::Train(a) => cmd::train::run(a),
     };
     match result {

@@ -7,3 +7,4 @@ pub mod train;
 pub mod detect;
 pub mod ins;
 pub mod vicon_eval;
+pub mod tune;
