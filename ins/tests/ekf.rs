@@ -78,6 +78,7 @@ fn constant_acceleration_and_rotation_match_closed_forms() {
     let (n, dt, acc) = (1001, 0.005, 0.5);
     let log = synthetic(n, dt, Vector3::new(acc, 0.0, G), Vector3::zeros());
     let mut cfg = EkfConfig::footmark();
+    cfg.integration = Integration::Midpoint;
     cfg.alignment = footmark_ins::ekf::Alignment::FirstSamples(1);
     let mut q0 = log.clone();
     // align on a level sample: the first sample is at rest

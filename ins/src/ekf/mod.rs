@@ -140,13 +140,15 @@ impl EkfConfig {
         }
     }
 
-    /// footmark's tuned default (chosen on the 44 vicon trials; see docs/benchmarks/ins.md):
-    /// midpoint integration, alignment on the leading stance, dt from the time stamps.
+    /// footmark's default, chosen on the 44 vicon trials (docs/benchmarks/ins.md):
+    /// pyshoe's noise values and integration order (the midpoint rule and the paper's
+    /// order both score worse with pyshoe's stored flags), dt from the time stamps
+    /// instead of a nominal 1/200 s, and roll/pitch from the whole leading stance (up to
+    /// 400 samples) instead of the first 20 samples.
     pub fn footmark() -> Self {
         Self {
-            alignment: Alignment::LeadingStance(200),
+            alignment: Alignment::LeadingStance(400),
             dt: DtSource::Timestamps,
-            integration: Integration::Midpoint,
             ..Self::pyshoe()
         }
     }
