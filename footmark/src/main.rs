@@ -23,6 +23,8 @@ struct Cli {
 enum Command {
     /// Summarise an IMU file (samples, duration, rate, gaps, ground truth)
     Info(cmd::info::Args),
+    /// Marker map from total-station observations: chain, loop closure, SDP relaxation
+    Survey(cmd::survey::Args),
     /// Zero-velocity detector statistic and decisions per sample (SHOE, ARED, AMVD, MBGTD)
     Detect(cmd::detect::Args),
     /// Zero-velocity-aided INS (error-state EKF) on one IMU file
@@ -41,6 +43,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Info(a) => cmd::info::run(a),
+        Command::Survey(a) => cmd::survey::run(a),
         Command::Detect(a) => cmd::detect::run(a),
         Command::Ins(a) => cmd::ins::run(a),
         Command::ViconEval(a) => cmd::vicon_eval::run(a),

@@ -1,0 +1,249 @@
+//! `footmark survey`: a marker map from total-station observations (forward and
+//! optionally backward pass), with loop closure, residuals, optional SDP relaxation and
+//! Monte Carlo uncertainty.
+
+use super::common::print_json;
+use anyhow::Context;
+use footmark_survey::chain::{position_errors, MarkerFitter};
+use footmark_survey::instrument::{InstrumentSpec, ARC_SECOND_RAD};
+use footmark_survey::layout::{Layout, MarkerLayout};
+use footmark_survey::obs::read_observations;
+use footmark_survey::pipeline::Surveyor;
+use footmark_survey::uncertainty::{Ellipse, MonteCarlo};
+use footmark_survey::MarkerMap;
+use serde_json::json;
+use std::path::PathBuf;
+
+#[derive(clap::Args, Debug)]
+#[command(
+    after_help = "Example:\n  footmark simulate --scenario survey --seed 1 --out sim/\n  footmark survey sim/forward.csv --backward sim/backward.csv --layout sim/layout.json --relax --out map.json --truth sim/truth.json --json"
+)]
+pub struct Args {
+    /// Forward-pass observations: CSV (station,marker,role,x_m,y_m,z_m) or Leica GSI-16 (.gsi)
+    pub forward: PathBuf,
+    /// Backward-pass observations (same formats); enables the loop closure
+    #[arg(long)]
+    pub backward: Option<PathBuf>,
+    /// Layout JSON of the nominal marker points (default: 28 cm tag, see docs/survey.md)
+    #[arg(long)]
+    pub layout: Option<PathBuf>,
+    /// Tag side [m] of the default layout when no --layout is given
+    #[arg(long, default_value_t = 0.28, value_name = "M")]
+    pub tag_size_m: f64,
+    /// Combine all measurements by SDP pose-graph relaxation (else: forward chain)
+    #[arg(long)]
+    pub relax: bool,
+    /// Fit markers with Sim(3) (estimate a scale) instead of SE(3)
+    #[arg(long)]
+    pub sim3: bool,
+    /// Marker whose frame is the navigation frame
+    #[arg(long, default_value_t = 1)]
+    pub origin: u32,
+    /// Residual tolerance [mm] above which a point is flagged
+    #[arg(long, default_value_t = 3.0, value_name = "MM")]
+    pub tolerance_mm: f64,
+    /// Route length out and back [m] for the loop-closure percentage (default: twice the
+    /// polyline through the forward chain's markers)
+    #[arg(long, value_name = "M")]
+    pub path_length_m: Option<f64>,
+    /// Monte Carlo samples for marker covariances (0: none)
+    #[arg(long, default_value_t = 200)]
+    pub mc_samples: usize,
+    /// Seed of the Monte Carlo generator
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Instrument angle accuracy [arc seconds] (Leica MS50: 1)
+    #[arg(long, default_value_t = 1.0, value_name = "ARCSEC")]
+    pub sigma_angle_arcsec: f64,
+    /// Instrument distance accuracy, constant part [mm] (MS50: 1)
+    #[arg(long, default_value_t = 1.0, value_name = "MM")]
+    pub sigma_distance_mm: f64,
+    /// Instrument distance accuracy, proportional part [ppm] (MS50: 1.5)
+    #[arg(long, default_value_t = 1.5, value_name = "PPM")]
+    pub sigma_ppm: f64,
+    /// True map (JSON) to report position errors of the map and of the forward chain
+    #[arg(long)]
+    pub truth: Option<PathBuf>,
+    /// Output map JSON
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Also write the markers as CSV
+    #[arg(long)]
+    pub csv: Option<PathBuf>,
+    /// Print one JSON object on stdout
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn check_nonneg(name: &str, v: f64) -> anyhow::Result<()> {
+    anyhow::ensure!(
+        v.is_finite() && v >= 0.0,
+        "--{name} must be a finite number >= 0, got {v}"
+    );
+    Ok(())
+}
+
+pub fn run(a: Args) -> anyhow::Result<()> {
+    check_nonneg("tolerance-mm", a.tolerance_mm)?;
+    check_nonneg("sigma-angle-arcsec", a.sigma_angle_arcsec)?;
+    check_nonneg("sigma-distance-mm", a.sigma_distance_mm)?;
+    check_nonneg("sigma-ppm", a.sigma_ppm)?;
+    anyhow::ensure!(
+        a.tag_size_m.is_finite() && a.tag_size_m > 0.0,
+        "--tag-size-m must be > 0, got {}",
+        a.tag_size_m
+    );
+    if let Some(l) = a.path_length_m {
+        anyhow::ensure!(
+            l.is_finite() && l > 0.0,
+            "--path-length-m must be > 0, got {l}"
+        );
+    }
+    let forward = read_observations(&a.forward)
+        .with_context(|| format!("reading forward observations {}", a.forward.display()))?;
+    let backward = match &a.backward {
+        Some(p) => Some(
+            read_observations(p)
+                .with_context(|| format!("reading backward observations {}", p.display()))?,
+        ),
+        None => None,
+    };
+    let layout = match &a.layout {
+        Some(p) => Layout::load(p).with_context(|| format!("reading layout {}", p.display()))?,
+        None => Layout {
+            default: MarkerLayout::square_tag(a.tag_size_m),
+            markers: Default::default(),
+        },
+    };
+    let mut fitter = MarkerFitter::new(layout);
+    fitter.umeyama.with_scale = a.sim3;
+    fitter.tolerance_m = a.tolerance_mm * 1e-3;
+    let mut surveyor = Surveyor::new(fitter);
+    surveyor.origin = a.origin;
+    surveyor.relax = a.relax;
+    surveyor.path_length_m = a.path_length_m;
+    if a.mc_samples > 0 {
+        surveyor.monte_carlo = Some(MonteCarlo {
+            spec: InstrumentSpec {
+                sigma_angle_rad: a.sigma_angle_arcsec * ARC_SECOND_RAD,
+                sigma_distance_m: a.sigma_distance_mm * 1e-3,
+                sigma_distance_ppm: a.sigma_ppm,
+            },
+            samples: a.mc_samples.max(2),
+            seed: a.seed,
+        });
+    }
+    let result = surveyor
+        .run(&forward, backward.as_ref())
+        .context("computing the survey")?;
+    let map = &result.map;
+    map.save(&a.out)
+        .with_context(|| format!("writing map {}", a.out.display()))?;
+    if let Some(c) = &a.csv {
+        map.save_csv(c)
+            .with_context(|| format!("writing map CSV {}", c.display()))?;
+    }
+    let truth_errors = match &a.truth {
+        Some(p) => {
+            let truth =
+                MarkerMap::load(p).with_context(|| format!("reading truth {}", p.display()))?;
+            let e = position_errors(map, &truth).context("comparing with the truth")?;
+            let ef =
+                position_errors(&result.forward_map, &truth).context("comparing with the truth")?;
+            let stats = |v: &[(u32, f64)]| {
+                let n = v.len().max(1) as f64;
+                json!({
+                    "mean_m": v.iter().map(|x| x.1).sum::<f64>() / n,
+                    "max_m": v.iter().map(|x| x.1).fold(0.0, f64::max),
+                    "per_marker_m": v.iter().map(|(id, x)| json!({"id": id, "error_m": x})).collect::<Vec<_>>(),
+                })
+            };
+            Some(json!({ "map": stats(&e), "forward_only": stats(&ef) }))
+        }
+        None => None,
+    };
+    let lc = map.loop_closure;
+    let largest = map.largest_residual();
+    let flagged: Vec<_> = map
+        .residuals
+        .iter()
+        .filter(|r| r.flagged)
+        .map(|r| {
+            json!({"station": r.station, "pass": r.pass, "marker": r.marker, "role": r.role, "norm_m": r.norm_m})
+        })
+        .collect();
+    let v = json!({
+        "out": a.out.display().to_string(),
+        "method": map.method,
+        "markers": map.markers.iter().map(|m| {
+            let p = m.position();
+            json!({"id": m.id, "position": [p.x, p.y, p.z], "yaw_deg": m.yaw().to_degrees(),
+                   "sigma_ellipse": Ellipse::from_covariance(&m.covariance)})
+        }).collect::<Vec<_>>(),
+        "loop_closure_m": lc.map(|l| l.translation_m),
+        "loop_closure_deg": lc.map(|l| l.rotation_deg),
+        "loop_closure_percent": lc.map(|l| l.percent),
+        "path_length_m": lc.map(|l| l.path_length_m),
+        "largest_residual_m": largest.map(|r| r.norm_m),
+        "largest_residual": largest.map(|r| json!({"station": r.station, "pass": r.pass, "marker": r.marker, "role": r.role})),
+        "flagged_points": flagged,
+        "certificate": map.certificate,
+        "truth_errors": truth_errors,
+    });
+    if a.json {
+        return print_json(&v);
+    }
+    println!("map ({:?}) written to {}", map.method, a.out.display());
+    for m in &map.markers {
+        let p = m.position();
+        let e = Ellipse::from_covariance(&m.covariance);
+        println!(
+            "  marker {:>3}  ({:9.4}, {:9.4}, {:7.4}) m  yaw {:8.3} deg  1-sigma {:.1} x {:.1} mm",
+            m.id,
+            p.x,
+            p.y,
+            p.z,
+            m.yaw().to_degrees(),
+            e.semi_major_m * 1e3,
+            e.semi_minor_m * 1e3
+        );
+    }
+    if let Some(l) = lc {
+        println!(
+            "  loop closure {:.4} m, {:.3} deg over {:.1} m ({:.3} %)",
+            l.translation_m, l.rotation_deg, l.path_length_m, l.percent
+        );
+    }
+    if let Some(r) = largest {
+        println!(
+            "  largest residual {:.2} mm (marker {} {} at {})",
+            r.norm_m * 1e3,
+            r.marker,
+            r.role,
+            r.station
+        );
+    }
+    for f in map.residuals.iter().filter(|r| r.flagged) {
+        println!(
+            "  FLAGGED: marker {} {} at {} ({}): {:.2} mm",
+            f.marker,
+            f.role,
+            f.station,
+            f.pass,
+            f.norm_m * 1e3
+        );
+    }
+    if let Some(c) = map.certificate {
+        println!(
+            "  relaxation: SDP {:.3e}, rounded {:.3e}, duality gap {:.2e}",
+            c.sdp_cost, c.rounded_cost, c.duality_gap
+        );
+    }
+    if let Some(t) = truth_errors {
+        println!(
+            "  vs truth: map mean {:.4} m, forward-only mean {:.4} m",
+            t["map"]["mean_m"], t["forward_only"]["mean_m"]
+        );
+    }
+    Ok(())
+}
