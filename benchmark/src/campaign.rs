@@ -6,7 +6,7 @@
 use crate::align::FrameAlignment;
 use crate::error::BenchError;
 use crate::triggers::ClockMode;
-use nalgebra::{Isometry3, Vector3};
+use nalgebra::Vector3;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -56,7 +56,7 @@ impl Motion {
             Motion::Running => 1,
             Motion::RunWalk => {
                 // the last segment is run; alternate backwards
-                ((segments - 1 - k.min(segments - 1)) % 2 == 0) as u8
+                (segments - 1 - k.min(segments - 1)).is_multiple_of(2) as u8
             }
         }
     }
@@ -105,7 +105,7 @@ pub enum GammaChoice {
 }
 
 /// An INS variant: a detector, a threshold rule and EKF settings.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Variant {
     /// Column name (`gamma_walk`, `gamma_run`, `gamma_adapt` for Table II).
     pub name: String,
@@ -278,36 +278,18 @@ struct RawVariant {
     ekf: Option<EkfChoice>,
 }
 
-#[derive(Deserialize)]
-struct MapFile {
-    markers: Vec<MapFileMarker>,
-}
-
-#[derive(Deserialize)]
-struct MapFileMarker {
-    id: u32,
-    t_nav_marker: Isometry3<f64>,
-}
-
-/// Reads marker positions [m] from a footmark MarkerMap JSON file (`markers`, each with
-/// `id` and `t_nav_marker`, an Isometry3 whose translation is the marker point).
+/// Reads marker positions [m] (navigation frame, z-up) from a footmark-survey
+/// `MarkerMap` JSON file: the translation of each marker's `t_nav_marker`.
 pub fn read_map_json(path: &Path) -> Result<BTreeMap<u32, Vector3<f64>>, BenchError> {
-    let text = std::fs::read_to_string(path).map_err(|e| BenchError::io(path, e))?;
-    let m: MapFile = serde_json::from_str(&text).map_err(|e| BenchError::Manifest {
+    let map = footmark_survey::MarkerMap::load(path).map_err(|e| BenchError::Manifest {
         path: path.to_path_buf(),
         msg: format!("not a marker map: {e}"),
     })?;
-    let mut out = BTreeMap::new();
-    for mk in m.markers {
-        let p = mk.t_nav_marker.translation.vector;
-        if out.insert(mk.id, p).is_some() {
-            return Err(BenchError::Manifest {
-                path: path.to_path_buf(),
-                msg: format!("marker {} appears twice", mk.id),
-            });
-        }
-    }
-    Ok(out)
+    Ok(map
+        .markers
+        .iter()
+        .map(|m| (m.id, m.t_nav_marker.translation.vector))
+        .collect())
 }
 
 impl Campaign {
@@ -452,12 +434,14 @@ impl Campaign {
                 toml::Value::String(s) if s == "adapt" => GammaChoice::Adapt,
                 toml::Value::Float(g) if g.is_finite() && *g > 0.0 => GammaChoice::Fixed(*g),
                 toml::Value::Integer(g) if *g > 0 => GammaChoice::Fixed(*g as f64),
-                other => return Err(field(
-                    format!("variants[{i}] ('{}').gamma", v.name),
-                    format!(
+                other => {
+                    return Err(field(
+                        format!("variants[{i}] ('{}').gamma", v.name),
+                        format!(
                         "expected \"walk\", \"run\", \"adapt\" or a positive number, found {other}"
                     ),
-                )),
+                    ))
+                }
             };
             if gamma == GammaChoice::Adapt {
                 if let Some(s) = subjects.values().find(|s| s.model.is_none()) {

@@ -13,6 +13,7 @@
 pub mod align;
 pub mod campaign;
 pub mod error;
+pub mod run;
 pub mod score;
 pub mod tables;
 pub mod triggers;
@@ -20,5 +21,6 @@ pub mod triggers;
 pub use align::{FrameAlignment, PlanarTransform};
 pub use campaign::{Campaign, Motion};
 pub use error::BenchError;
+pub use run::{run_campaign, write_results, CampaignResult, RunOptions};
 pub use score::{score_trajectory, TrialScore, Visit, VisitError};
 pub use tables::{Table2, Table2Block, Table2Row};

@@ -152,7 +152,7 @@ impl Table2 {
         };
         for m in Self::MOTIONS {
             let b = self.block(m);
-            let mut rows: Vec<(String, Option<f64>, [Option<f64>; 3], bool)> = b
+            let mut rows: Vec<MdRow> = b
                 .per_subject
                 .iter()
                 .map(|r| {
@@ -247,11 +247,14 @@ impl Table2 {
     }
 }
 
+/// (subject, accuracy, errors, is the mean row)
+type MdRow = (String, Option<f64>, [Option<f64>; 3], bool);
+
 fn argmin_opt(v: &[Option<f64>; 3]) -> Option<usize> {
     let mut best: Option<usize> = None;
     for (i, x) in v.iter().enumerate() {
         if let Some(x) = x {
-            if best.map_or(true, |b| v[b].map_or(true, |y| *x < y)) {
+            if best.is_none_or(|b| v[b].is_none_or(|y| *x < y)) {
                 best = Some(i);
             }
         }

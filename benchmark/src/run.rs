@@ -1,0 +1,753 @@
+//! Running a campaign: every INS variant on every trial, in parallel (rayon), with a
+//! progress bar on stderr (hidden when stderr is not a terminal); then trigger clock
+//! estimation, frame alignment, scoring and the tables.
+
+use crate::campaign::{
+    Campaign, DetectorChoice, EkfChoice, GammaChoice, Layout, Motion, TrialSpec, Variant,
+};
+use crate::error::BenchError;
+use crate::score::{score_trajectory, TrialScore, Visit};
+use crate::tables::{Table2, Table2Block, Table2Row};
+use crate::triggers::{
+    check_count, estimate_clock, read_triggers, route_distances, ClockMode, ClockModel, PathLength,
+};
+use crate::FrameAlignment;
+use footmark_ins::adaptive::{AdaptiveSchedule, AdaptiveThreshold, MeanFilter};
+use footmark_ins::classify::Model;
+use footmark_ins::detect::{decide, Detector, DetectorKind, Threshold};
+use footmark_ins::ekf::{run as ekf_run, EkfConfig};
+use footmark_ins::io::{read_imu, read_pyshoe_mat, CsvOptions};
+use footmark_ins::{ImuLog, Trajectory};
+use nalgebra::Vector3;
+use rayon::prelude::*;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// Options of [`run_campaign`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunOptions {
+    /// Show a progress bar on stderr (it stays hidden anyway when stderr is no terminal).
+    pub progress: bool,
+    /// Keep the aligned horizontal track of every variant (decimated to `track_hz`).
+    pub tracks: bool,
+    /// Rate of the kept tracks [Hz].
+    pub track_hz: f64,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        Self {
+            progress: true,
+            tracks: true,
+            track_hz: 5.0,
+        }
+    }
+}
+
+/// One variant on one trial.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct VariantResult {
+    /// Variant name.
+    pub variant: String,
+    /// Scores, one per frame alignment of the campaign (same order), when it ran.
+    pub scores: Vec<TrialScore>,
+    /// Share of samples flagged zero-velocity.
+    pub zero_velocity_share: f64,
+    /// Why the variant could not be scored, when it could not.
+    pub error: Option<String>,
+    /// Aligned (first alignment) horizontal positions [m], map frame, decimated.
+    pub track_xy: Vec<[f64; 2]>,
+}
+
+/// One trial's results.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct TrialResult {
+    /// Trial id.
+    pub id: String,
+    /// Subject id.
+    pub subject: String,
+    /// Motion.
+    pub motion: Motion,
+    /// Samples and duration [s].
+    pub samples: usize,
+    /// Duration [s].
+    pub duration_s: f64,
+    /// The trigger clock model used (identity for the same clock).
+    pub clock: ClockModel,
+    /// How the clock was obtained.
+    pub clock_mode: ClockMode,
+    /// The marker visits on the IMU clock.
+    pub visits: Vec<Visit>,
+    /// SVM accuracy [%] of the filtered walk/run output against the trial's true motion
+    /// per marker segment (between the first and last visit), when a model was given.
+    pub svm_accuracy: Option<f64>,
+    /// Per variant, in campaign order.
+    pub variants: Vec<VariantResult>,
+}
+
+/// Mean scores of one variant over the trials of one subject and motion.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SummaryRow {
+    /// Motion.
+    pub motion: Motion,
+    /// Subject id, or `all` for the mean over subjects.
+    pub subject: String,
+    /// Variant name.
+    pub variant: String,
+    /// Frame alignment.
+    pub alignment: FrameAlignment,
+    /// Trials scored.
+    pub trials: usize,
+    /// Mean furthest-point 2D error [m].
+    pub furthest_point_error_m: f64,
+    /// Mean RMSE over the markers [m].
+    pub rmse_m: f64,
+    /// Mean loop closure [m].
+    pub loop_closure_m: f64,
+    /// Mean loop closure [% of path length].
+    pub loop_closure_pct: f64,
+}
+
+/// What the campaign shows, measured from its Table II (first alignment).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Findings {
+    /// Mean furthest-point error [m] on run/walk: (gamma_walk, gamma_run, gamma_adapt).
+    pub run_walk_m: [Option<f64>; 3],
+    /// gamma_adapt's mean is below both fixed thresholds' on run/walk trials.
+    pub adaptive_beats_fixed_on_run_walk: bool,
+    /// Mean furthest-point error [m] on running: (gamma_walk, gamma_run).
+    pub running_m: [Option<f64>; 2],
+    /// gamma_walk fails on running: its mean error is at least 3 times gamma_run's.
+    pub walk_threshold_fails_on_running: bool,
+}
+
+/// The result of a campaign (serde; the JSON `footmark bench --json` prints).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct CampaignResult {
+    /// Campaign name.
+    pub name: String,
+    /// Manifest file.
+    pub manifest: String,
+    /// Variants run.
+    pub variants: Vec<Variant>,
+    /// Frame alignments scored (the first is the headline, used by `table2`).
+    pub alignments: Vec<FrameAlignment>,
+    /// Table II with the first alignment.
+    pub table2: Table2,
+    /// Table II with every alignment (same order as `alignments`).
+    pub table2_by_alignment: Vec<Table2>,
+    /// Per subject and motion (and `all`), every variant and alignment.
+    pub summary: Vec<SummaryRow>,
+    /// What the results show.
+    pub findings: Findings,
+    /// Per trial.
+    pub trials: Vec<TrialResult>,
+}
+
+/// Loaded inputs of one trial.
+struct Loaded {
+    log: ImuLog,
+    presses: Vec<f64>,
+    /// Visited marker ids and positions (map frame).
+    visited: Vec<(u32, Vector3<f64>)>,
+}
+
+/// Per-trial data shared by its variants.
+struct Prepared {
+    loaded: Loaded,
+    /// Statistic per detector choice.
+    statistics: BTreeMap<&'static str, Vec<f64>>,
+    schedule: Option<AdaptiveSchedule>,
+}
+
+fn detector_of(c: DetectorChoice) -> Detector {
+    match c {
+        DetectorChoice::Paper => Detector::paper(),
+        DetectorChoice::Pyshoe => Detector::pyshoe(),
+        DetectorChoice::Ared => Detector::paper().with_kind(DetectorKind::Ared),
+        DetectorChoice::Amvd => Detector::paper().with_kind(DetectorKind::Amvd),
+        DetectorChoice::Mbgtd => Detector::paper().with_kind(DetectorKind::Mbgtd),
+    }
+}
+
+fn detector_key(c: DetectorChoice) -> &'static str {
+    match c {
+        DetectorChoice::Paper => "paper",
+        DetectorChoice::Pyshoe => "pyshoe",
+        DetectorChoice::Ared => "ared",
+        DetectorChoice::Amvd => "amvd",
+        DetectorChoice::Mbgtd => "mbgtd",
+    }
+}
+
+fn ekf_of(c: EkfChoice) -> EkfConfig {
+    match c {
+        EkfChoice::Paper => EkfConfig::paper(),
+        EkfChoice::Pyshoe => EkfConfig::pyshoe(),
+    }
+}
+
+/// Reads a trial's IMU file and marker visits (presses on the trigger clock).
+fn load_trial(c: &Campaign, t: &TrialSpec) -> Result<Loaded, BenchError> {
+    match t.layout {
+        Layout::Footmark => {
+            let log = read_imu(&t.imu, &CsvOptions::default())
+                .map_err(|e| BenchError::Input(format!("trial '{}': {e}", t.id)))?;
+            let trig = t
+                .triggers
+                .as_deref()
+                .ok_or_else(|| BenchError::Input(format!("trial '{}': no trigger file", t.id)))?;
+            let presses = read_triggers(trig)?;
+            check_count(&presses, t.visits.len()).map_err(|e| {
+                BenchError::Input(format!("trial '{}' ({}): {e}", t.id, trig.display()))
+            })?;
+            let mut visited = Vec::with_capacity(t.visits.len());
+            for &id in &t.visits {
+                let p = c
+                    .markers
+                    .get(&id)
+                    .ok_or_else(|| BenchError::UnknownMarker {
+                        id,
+                        known: crate::campaign::known(&c.markers),
+                    })?;
+                visited.push((id, *p));
+            }
+            Ok(Loaded {
+                log,
+                presses,
+                visited,
+            })
+        }
+        Layout::PyshoeHallway => {
+            let tr = read_pyshoe_mat(&t.imu)
+                .map_err(|e| BenchError::Input(format!("trial '{}': {e}", t.id)))?;
+            let (idx, gt) = tr.sparse_truth.ok_or_else(|| {
+                BenchError::Input(format!(
+                    "trial '{}': {}: the pyshoe hallway layout needs `gt` and `gt_idx`",
+                    t.id,
+                    t.imu.display()
+                ))
+            })?;
+            let (visited, presses) = pyshoe_visits(&tr.log, &idx, &gt);
+            if visited.len() < 2 {
+                return Err(BenchError::Input(format!(
+                    "trial '{}': {}: needs at least 2 ground-truth markers, found {}",
+                    t.id,
+                    t.imu.display(),
+                    visited.len()
+                )));
+            }
+            Ok(Loaded {
+                log: tr.log,
+                presses,
+                visited,
+            })
+        }
+    }
+}
+
+/// Marker visits of pyshoe's hallway layout: marker `k` is the ground-truth row `k`; rows
+/// within 1 cm of an earlier one are the same marker (a revisit) and share its id, ids
+/// numbered 1, 2, ... in order of first appearance. Times are `ts[gt_idx[k]]`.
+pub fn pyshoe_visits(
+    log: &ImuLog,
+    idx: &[usize],
+    gt: &[Vector3<f64>],
+) -> (Vec<(u32, Vector3<f64>)>, Vec<f64>) {
+    let mut ids: Vec<Vector3<f64>> = Vec::new();
+    let mut visited = Vec::new();
+    let mut times = Vec::new();
+    for (&i, p) in idx.iter().zip(gt) {
+        let id = match ids.iter().position(|q| (q - p).norm() < 0.01) {
+            Some(k) => k,
+            None => {
+                ids.push(*p);
+                ids.len() - 1
+            }
+        };
+        visited.push((id as u32 + 1, *p));
+        times.push(log.t()[i]);
+    }
+    (visited, times)
+}
+
+fn prepare(
+    c: &Campaign,
+    t: &TrialSpec,
+    models: &BTreeMap<String, Model>,
+) -> Result<Prepared, BenchError> {
+    let loaded = load_trial(c, t)?;
+    let mut statistics = BTreeMap::new();
+    for v in &c.variants {
+        let key = detector_key(v.detector);
+        if !statistics.contains_key(key) {
+            let det = detector_of(v.detector);
+            let s = det
+                .try_statistic(&loaded.log)
+                .map_err(|e| BenchError::Ins {
+                    trial: t.id.clone(),
+                    variant: v.name.clone(),
+                    msg: e.to_string(),
+                })?;
+            statistics.insert(key, s);
+        }
+    }
+    let needs_schedule =
+        c.variants.iter().any(|v| v.gamma == GammaChoice::Adapt) || models.contains_key(&t.subject);
+    let schedule = match (needs_schedule, models.get(&t.subject)) {
+        (true, Some(model)) => {
+            let sub = &c.subjects[&t.subject];
+            let walk_class = ["walk", "walking"]
+                .iter()
+                .find(|n| model.class_index(n).is_some())
+                .unwrap_or(&"walk")
+                .to_string();
+            let p = AdaptiveThreshold {
+                gamma_walk: sub.gamma_walk,
+                gamma_run: sub.gamma_run,
+                filter: MeanFilter::default(),
+                hop: (model.features.window.k / 5).max(1),
+                walk_class,
+            };
+            Some(
+                AdaptiveSchedule::compute(model, &loaded.log, &p, &t.id)
+                    .map_err(|e| BenchError::Input(format!("trial '{}': classifier: {e}", t.id)))?,
+            )
+        }
+        (true, None) if c.variants.iter().any(|v| v.gamma == GammaChoice::Adapt) => {
+            return Err(BenchError::Input(format!(
+                "trial '{}': subject '{}' has no classifier model for gamma_adapt",
+                t.id, t.subject
+            )))
+        }
+        _ => None,
+    };
+    Ok(Prepared {
+        loaded,
+        statistics,
+        schedule,
+    })
+}
+
+/// Zero-velocity flags and trajectory of one variant on one prepared trial.
+fn run_variant(
+    c: &Campaign,
+    t: &TrialSpec,
+    p: &Prepared,
+    v: &Variant,
+) -> Result<(Trajectory, f64), BenchError> {
+    let err = |msg: String| BenchError::Ins {
+        trial: t.id.clone(),
+        variant: v.name.clone(),
+        msg,
+    };
+    let sub = &c.subjects[&t.subject];
+    let gamma = match v.gamma {
+        GammaChoice::Walk => Threshold::Fixed(sub.gamma_walk),
+        GammaChoice::Run => Threshold::Fixed(sub.gamma_run),
+        GammaChoice::Fixed(g) => Threshold::Fixed(g),
+        GammaChoice::Adapt => match &p.schedule {
+            Some(s) => Threshold::PerSample(s.gamma.clone()),
+            None => return Err(err("no adaptive schedule (no classifier model)".into())),
+        },
+    };
+    let stat = p
+        .statistics
+        .get(detector_key(v.detector))
+        .ok_or_else(|| err("detector statistic missing".into()))?;
+    let zv = decide(stat, &gamma).map_err(|e| err(e.to_string()))?;
+    let share = zv.iter().filter(|&&z| z).count() as f64 / zv.len().max(1) as f64;
+    let traj = ekf_run(&p.loaded.log, &zv, &ekf_of(v.ekf)).map_err(|e| err(e.to_string()))?;
+    Ok((traj, share))
+}
+
+/// SVM accuracy [%]: the filtered run flag of each sample between the first and last
+/// visit against the true class of its marker segment.
+fn svm_accuracy(
+    log: &ImuLog,
+    visits_t: &[f64],
+    motion: Motion,
+    schedule: &AdaptiveSchedule,
+) -> Option<f64> {
+    let segs = visits_t.len().checked_sub(1).filter(|&s| s > 0)?;
+    let (mut right, mut total) = (0usize, 0usize);
+    for (i, &ti) in log.t().iter().enumerate() {
+        if ti < visits_t[0] || ti >= visits_t[segs] {
+            continue;
+        }
+        let k = visits_t.partition_point(|&v| v <= ti).saturating_sub(1);
+        let truth = motion.segment_class(k, segs) == 1;
+        total += 1;
+        if schedule.sample_run.get(i) == Some(&truth) {
+            right += 1;
+        }
+    }
+    (total > 0).then(|| 100.0 * right as f64 / total as f64)
+}
+
+fn progress_bar(n: usize, show: bool) -> indicatif::ProgressBar {
+    if !show {
+        return indicatif::ProgressBar::hidden();
+    }
+    let pb = indicatif::ProgressBar::new(n as u64);
+    if let Ok(style) =
+        indicatif::ProgressStyle::with_template("{prefix} [{bar:40}] {pos}/{len} {msg} ({elapsed})")
+    {
+        pb.set_style(style.progress_chars("=> "));
+    }
+    pb.set_prefix("bench");
+    pb
+}
+
+/// Runs every variant on every trial of the manifest at `manifest` and scores them.
+pub fn run_campaign(manifest: &Path, opts: &RunOptions) -> Result<CampaignResult, BenchError> {
+    let c = Campaign::load(manifest)?;
+    run_loaded(&c, opts)
+}
+
+/// [`run_campaign`] on an already loaded campaign.
+pub fn run_loaded(c: &Campaign, opts: &RunOptions) -> Result<CampaignResult, BenchError> {
+    let mut models = BTreeMap::new();
+    for s in c.subjects.values() {
+        if let Some(m) = &s.model {
+            let model = Model::load(m).map_err(|e| {
+                BenchError::Input(format!("subject '{}': model {}: {e}", s.id, m.display()))
+            })?;
+            models.insert(s.id.clone(), model);
+        }
+    }
+    let jobs = c.trials.len() * (c.variants.len() + 1);
+    let pb = progress_bar(jobs, opts.progress);
+    pb.set_message("reading and classifying");
+    let prepared: Vec<Prepared> = c
+        .trials
+        .par_iter()
+        .map(|t| {
+            let r = prepare(c, t, &models);
+            pb.inc(1);
+            r
+        })
+        .collect::<Result<_, _>>()?;
+    pb.set_message("navigating");
+    let pairs: Vec<(usize, usize)> = (0..c.trials.len())
+        .flat_map(|i| (0..c.variants.len()).map(move |j| (i, j)))
+        .collect();
+    let runs: Vec<Result<(Trajectory, f64), BenchError>> = pairs
+        .par_iter()
+        .map(|&(i, j)| {
+            let r = run_variant(c, &c.trials[i], &prepared[i], &c.variants[j]);
+            pb.inc(1);
+            r
+        })
+        .collect();
+    pb.finish_and_clear();
+    let mut runs = runs.into_iter();
+    let mut trials = Vec::with_capacity(c.trials.len());
+    for (i, t) in c.trials.iter().enumerate() {
+        let per: Vec<Result<(Trajectory, f64), BenchError>> =
+            runs.by_ref().take(c.variants.len()).collect();
+        trials.push(score_trial(c, t, &prepared[i], per, opts)?);
+    }
+    let table2_by_alignment: Vec<Table2> = (0..c.alignments.len())
+        .map(|a| table2(c, &trials, a))
+        .collect();
+    let table2 = table2_by_alignment[0].clone();
+    let findings = findings(&table2);
+    Ok(CampaignResult {
+        name: c.name.clone(),
+        manifest: c.path.display().to_string(),
+        variants: c.variants.clone(),
+        alignments: c.alignments.clone(),
+        summary: summary(c, &trials),
+        table2,
+        table2_by_alignment,
+        findings,
+        trials,
+    })
+}
+
+fn score_trial(
+    c: &Campaign,
+    t: &TrialSpec,
+    p: &Prepared,
+    runs: Vec<Result<(Trajectory, f64), BenchError>>,
+    opts: &RunOptions,
+) -> Result<TrialResult, BenchError> {
+    let loaded = &p.loaded;
+    let visited_p: Vec<Vector3<f64>> = loaded.visited.iter().map(|v| v.1).collect();
+    let route_m = route_distances(&visited_p, c.route.as_deref());
+    let path_length = route_m.last().copied().unwrap_or(0.0);
+    let mode = if t.layout == Layout::PyshoeHallway {
+        ClockMode::Same
+    } else {
+        t.clock
+    };
+    let clock = if mode == ClockMode::Same {
+        ClockModel::identity()
+    } else {
+        let j = c
+            .variants
+            .iter()
+            .position(|v| v.name == c.clock_reference)
+            .unwrap_or(0);
+        let traj = match &runs[j] {
+            Ok((tr, _)) => tr,
+            Err(e) => {
+                return Err(BenchError::Alignment(format!(
+                    "trial '{}': the clock reference variant failed: {e}",
+                    t.id
+                )))
+            }
+        };
+        let path = PathLength::new(&traj.t, &traj.positions());
+        estimate_clock(&loaded.presses, &route_m, &path, mode)
+            .map_err(|e| BenchError::Alignment(format!("trial '{}': {e}", t.id)))?
+    };
+    let visits: Vec<Visit> = loaded
+        .visited
+        .iter()
+        .zip(&loaded.presses)
+        .map(|(&(marker, p_map), &tp)| Visit {
+            marker,
+            t_s: clock.apply(tp),
+            p_map,
+        })
+        .collect();
+    let visit_t: Vec<f64> = visits.iter().map(|v| v.t_s).collect();
+    let svm = p
+        .schedule
+        .as_ref()
+        .and_then(|s| svm_accuracy(&loaded.log, &visit_t, t.motion, s));
+    let mut variants = Vec::with_capacity(runs.len());
+    for (v, r) in c.variants.iter().zip(runs) {
+        let mut vr = VariantResult {
+            variant: v.name.clone(),
+            scores: Vec::new(),
+            zero_velocity_share: 0.0,
+            error: None,
+            track_xy: Vec::new(),
+        };
+        match r {
+            Err(e) => vr.error = Some(e.to_string()),
+            Ok((traj, share)) => {
+                vr.zero_velocity_share = share;
+                let mut scores = Vec::new();
+                for &a in &c.alignments {
+                    match score_trajectory(&traj, &visits, a, path_length) {
+                        Ok(s) => scores.push(s),
+                        Err(e) => {
+                            vr.error = Some(e.to_string());
+                            break;
+                        }
+                    }
+                }
+                if vr.error.is_none() {
+                    if opts.tracks {
+                        let step = ((loaded.log.rate_hz() / opts.track_hz).round() as usize).max(1);
+                        let tf = &scores[0].transform;
+                        vr.track_xy = traj
+                            .states
+                            .iter()
+                            .step_by(step)
+                            .map(|s| {
+                                let q = tf.apply(&s.p);
+                                [q.x, q.y]
+                            })
+                            .collect();
+                    }
+                    vr.scores = scores;
+                }
+            }
+        }
+        variants.push(vr);
+    }
+    Ok(TrialResult {
+        id: t.id.clone(),
+        subject: t.subject.clone(),
+        motion: t.motion,
+        samples: loaded.log.len(),
+        duration_s: loaded.log.duration_s(),
+        clock,
+        clock_mode: mode,
+        visits,
+        svm_accuracy: svm,
+        variants,
+    })
+}
+
+fn mean(v: &[f64]) -> Option<f64> {
+    (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+}
+
+/// Table II for alignment number `a` of the campaign.
+fn table2(c: &Campaign, trials: &[TrialResult], a: usize) -> Table2 {
+    let col = |name: &str| c.variants.iter().position(|v| v.name == name);
+    let cols = [col("gamma_walk"), col("gamma_run"), col("gamma_adapt")];
+    let block = |m: Motion| {
+        let mut rows = Vec::new();
+        for s in c.subjects.keys() {
+            let ts: Vec<&TrialResult> = trials
+                .iter()
+                .filter(|t| t.motion == m && &t.subject == s)
+                .collect();
+            if ts.is_empty() {
+                continue;
+            }
+            let err = |j: Option<usize>| -> Option<f64> {
+                let j = j?;
+                let v: Vec<f64> = ts
+                    .iter()
+                    .filter_map(|t| t.variants[j].scores.get(a))
+                    .map(|s| s.furthest_point_error_m)
+                    .collect();
+                mean(&v)
+            };
+            let acc: Vec<f64> = ts.iter().filter_map(|t| t.svm_accuracy).collect();
+            rows.push(Table2Row {
+                subject: s.clone(),
+                trials: ts.len(),
+                svm_accuracy: mean(&acc),
+                gamma_walk: err(cols[0]),
+                gamma_run: err(cols[1]),
+                gamma_adapt: err(cols[2]),
+            });
+        }
+        Table2Block::from_rows(rows)
+    };
+    Table2 {
+        alignment: c.alignments[a].label().to_string(),
+        walking: block(Motion::Walking),
+        running: block(Motion::Running),
+        run_walk: block(Motion::RunWalk),
+    }
+}
+
+fn summary(c: &Campaign, trials: &[TrialResult]) -> Vec<SummaryRow> {
+    let mut out = Vec::new();
+    for m in [Motion::Walking, Motion::Running, Motion::RunWalk] {
+        let mut subjects: Vec<Option<&String>> = c.subjects.keys().map(Some).collect();
+        subjects.push(None);
+        for s in subjects {
+            for (j, v) in c.variants.iter().enumerate() {
+                for (a, al) in c.alignments.iter().enumerate() {
+                    let sc: Vec<&TrialScore> = trials
+                        .iter()
+                        .filter(|t| t.motion == m && s.is_none_or(|s| &t.subject == s))
+                        .filter_map(|t| t.variants[j].scores.get(a))
+                        .collect();
+                    if sc.is_empty() {
+                        continue;
+                    }
+                    let f = |g: &dyn Fn(&TrialScore) -> f64| {
+                        mean(&sc.iter().map(|x| g(x)).collect::<Vec<_>>()).unwrap_or(f64::NAN)
+                    };
+                    out.push(SummaryRow {
+                        motion: m,
+                        subject: s.cloned().unwrap_or_else(|| "all".into()),
+                        variant: v.name.clone(),
+                        alignment: *al,
+                        trials: sc.len(),
+                        furthest_point_error_m: f(&|x| x.furthest_point_error_m),
+                        rmse_m: f(&|x| x.rmse_m),
+                        loop_closure_m: f(&|x| x.loop_closure_m),
+                        loop_closure_pct: f(&|x| x.loop_closure_pct),
+                    });
+                }
+            }
+        }
+    }
+    out
+}
+
+fn findings(t: &Table2) -> Findings {
+    let rw = [
+        t.run_walk.gamma_walk,
+        t.run_walk.gamma_run,
+        t.run_walk.gamma_adapt,
+    ];
+    let beats = match rw {
+        [Some(w), Some(r), Some(a)] => a < w && a < r,
+        _ => false,
+    };
+    let run = [t.running.gamma_walk, t.running.gamma_run];
+    let fails = match run {
+        [Some(w), Some(r)] => w >= 3.0 * r,
+        _ => false,
+    };
+    Findings {
+        run_walk_m: rw,
+        adaptive_beats_fixed_on_run_walk: beats,
+        running_m: run,
+        walk_threshold_fails_on_running: fails,
+    }
+}
+
+/// Writes `results.json`, `table2.{csv,md,tex}` (first alignment),
+/// `table2-<alignment>.{csv,md,tex}` for the others and `trials.csv` (one row per trial,
+/// variant and alignment) into `dir` (created), atomically.
+pub fn write_results(r: &CampaignResult, dir: &Path) -> Result<(), BenchError> {
+    std::fs::create_dir_all(dir).map_err(|e| BenchError::write(dir, e))?;
+    let put = |name: &str, bytes: &[u8]| -> Result<(), BenchError> {
+        let p = dir.join(name);
+        footmark_ins::io::write_atomic(&p, |w| w.write_all(bytes))
+            .map_err(|e| BenchError::write(&p, e))
+    };
+    let json = serde_json::to_vec_pretty(r).map_err(|e| BenchError::Input(e.to_string()))?;
+    put("results.json", &json)?;
+    for (i, (t, a)) in r.table2_by_alignment.iter().zip(&r.alignments).enumerate() {
+        let stem = if i == 0 {
+            "table2".to_string()
+        } else {
+            match a {
+                FrameAlignment::Causal => "table2-causal".into(),
+                FrameAlignment::Umeyama2d => "table2-umeyama-2d".into(),
+            }
+        };
+        put(&format!("{stem}.csv"), t.to_csv().as_bytes())?;
+        put(&format!("{stem}.md"), t.to_markdown().as_bytes())?;
+        put(&format!("{stem}.tex"), t.to_latex().as_bytes())?;
+    }
+    let mut csv = String::from(
+        "trial,subject,motion,variant,alignment,svm_accuracy_pct,furthest_point_error_m,rmse_m,loop_closure_m,loop_closure_pct,zero_velocity_share,error\n",
+    );
+    for t in &r.trials {
+        for v in &t.variants {
+            let acc = t
+                .svm_accuracy
+                .map(|a| format!("{a:.4}"))
+                .unwrap_or_default();
+            if v.scores.is_empty() {
+                csv.push_str(&format!(
+                    "{},{},{},{},,{},,,,,{:.6},\"{}\"\n",
+                    t.id,
+                    t.subject,
+                    t.motion.name(),
+                    v.variant,
+                    acc,
+                    v.zero_velocity_share,
+                    v.error.clone().unwrap_or_default().replace('"', "\"\"")
+                ));
+            }
+            for s in &v.scores {
+                csv.push_str(&format!(
+                    "{},{},{},{},{},{},{:.6},{:.6},{:.6},{:.6},{:.6},\n",
+                    t.id,
+                    t.subject,
+                    t.motion.name(),
+                    v.variant,
+                    match s.alignment {
+                        FrameAlignment::Causal => "causal",
+                        FrameAlignment::Umeyama2d => "umeyama-2d",
+                    },
+                    acc,
+                    s.furthest_point_error_m,
+                    s.rmse_m,
+                    s.loop_closure_m,
+                    s.loop_closure_pct,
+                    v.zero_velocity_share
+                ));
+            }
+        }
+    }
+    put("trials.csv", csv.as_bytes())
+}
