@@ -1,0 +1,211 @@
+//! Camera ground truth: per frame, the camera pose in the navigation frame from the
+//! detected tags, the camera intrinsics and the surveyed marker map; written as TUM.
+
+use crate::camera::CameraIntrinsics;
+use crate::detect::{TagDetection, TagDetector};
+use crate::error::{Result, TagsError};
+use crate::frames::FrameSource;
+use crate::pose::{marker_corners, reprojection_rms, PoseEstimator};
+use nalgebra::{Isometry3, Point2, Point3};
+use serde::Serialize;
+use std::collections::{BTreeMap, BTreeSet};
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// Camera pose of one frame.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CameraPose {
+    /// Time [s].
+    pub t: f64,
+    /// Frame label (file name or `video frame k`).
+    pub label: String,
+    /// Camera frame (OpenCV: x right, y down, z forward) -> navigation frame [m].
+    pub t_nav_cam: Isometry3<f64>,
+    /// Mapped tag ids used.
+    pub ids: Vec<u32>,
+    /// RMS reprojection error of all used corners [px].
+    pub reprojection_rms_px: f64,
+}
+
+/// Result of a run over many frames.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CameraTrajectory {
+    /// One pose per frame with at least one mapped tag, in time order.
+    pub poses: Vec<CameraPose>,
+    /// Frames read.
+    pub frames: usize,
+    /// Labels of frames without any tag.
+    pub frames_without_tags: Vec<String>,
+    /// Ids seen that the map does not hold.
+    pub unmapped_ids: BTreeSet<u32>,
+}
+
+/// Camera pose from tags: the tag size and the map, one call per frame or sequence.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CameraGroundTruth {
+    /// Per-marker pose estimator (tag size).
+    pub estimator: PoseEstimator,
+    /// Marker frame -> navigation frame, per tag id [m].
+    pub t_nav_marker: BTreeMap<u32, Isometry3<f64>>,
+}
+
+impl CameraGroundTruth {
+    /// Pose of the camera from one frame's detections.
+    ///
+    /// Every mapped tag gets an IPPE pose; the one with the smallest reprojection error
+    /// starts a joint Levenberg-Marquardt refinement over all mapped corners.
+    pub fn frame_pose(
+        &self,
+        t: f64,
+        label: &str,
+        detections: &[TagDetection],
+        intr: &CameraIntrinsics,
+    ) -> Result<CameraPose> {
+        if detections.is_empty() {
+            return Err(TagsError::NoTagFound {
+                frame: label.to_string(),
+            });
+        }
+        let mapped: Vec<(&TagDetection, &Isometry3<f64>)> = detections
+            .iter()
+            .filter_map(|d| self.t_nav_marker.get(&d.id).map(|m| (d, m)))
+            .collect();
+        if mapped.is_empty() {
+            return Err(TagsError::MarkerNotInMap {
+                frame: label.to_string(),
+                ids: detections.iter().map(|d| d.id as usize).collect(),
+                map_ids: self.t_nav_marker.keys().copied().collect(),
+            });
+        }
+        let with_frame = |e: TagsError| match e {
+            TagsError::PoseFailed { reason, .. } => TagsError::PoseFailed {
+                frame: label.to_string(),
+                reason,
+            },
+            e => e,
+        };
+        let mut best: Option<(f64, Isometry3<f64>)> = None;
+        let mut points: Vec<Point3<f64>> = Vec::new();
+        let mut pixels: Vec<Point2<f64>> = Vec::new();
+        for (d, t_nav_marker) in &mapped {
+            let mp = self.estimator.marker_pose(d, intr).map_err(with_frame)?;
+            let t_cam_nav = mp.t_cam_marker * t_nav_marker.inverse();
+            let better = match &best {
+                None => true,
+                Some(b) => mp.reprojection_rms_px < b.0,
+            };
+            if better {
+                best = Some((mp.reprojection_rms_px, t_cam_nav));
+            }
+            for (c, px) in marker_corners(self.estimator.size_m)
+                .iter()
+                .zip(&d.corners_cv())
+            {
+                points.push(*t_nav_marker * c);
+                pixels.push(*px);
+            }
+        }
+        let (_, mut t_cam_nav) = best.ok_or_else(|| TagsError::PoseFailed {
+            frame: label.to_string(),
+            reason: "no marker pose".into(),
+        })?;
+        if mapped.len() > 1 {
+            t_cam_nav = self
+                .estimator
+                .refine(&points, &pixels, &t_cam_nav, intr)
+                .map_err(with_frame)?;
+        }
+        let rms = reprojection_rms(&points, &pixels, &t_cam_nav, intr)?;
+        let mut ids: Vec<u32> = mapped.iter().map(|(d, _)| d.id).collect();
+        ids.sort_unstable();
+        ids.dedup();
+        Ok(CameraPose {
+            t,
+            label: label.to_string(),
+            t_nav_cam: t_cam_nav.inverse(),
+            ids,
+            reprojection_rms_px: rms,
+        })
+    }
+
+    /// Run over every frame of `source`. Frames without tags are skipped and listed;
+    /// a frame whose tags are all missing from the map is an error, as is a sequence
+    /// that yields no pose. `progress` is called after each frame with (done, total hint).
+    pub fn run(
+        &self,
+        source: &mut FrameSource,
+        detector: &mut TagDetector,
+        intr: &CameraIntrinsics,
+        mut progress: impl FnMut(usize),
+    ) -> Result<CameraTrajectory> {
+        let mut out = CameraTrajectory {
+            poses: Vec::new(),
+            frames: 0,
+            frames_without_tags: Vec::new(),
+            unmapped_ids: BTreeSet::new(),
+        };
+        let mut last_label = String::new();
+        source.for_each(|frame| {
+            out.frames += 1;
+            last_label.clone_from(&frame.label);
+            let dets = detector.detect(&frame.image)?;
+            for d in &dets {
+                if !self.t_nav_marker.contains_key(&d.id) {
+                    out.unmapped_ids.insert(d.id);
+                }
+            }
+            if dets.is_empty() {
+                out.frames_without_tags.push(frame.label);
+            } else {
+                out.poses
+                    .push(self.frame_pose(frame.t, &frame.label, &dets, intr)?);
+            }
+            progress(out.frames);
+            Ok(())
+        })?;
+        if out.poses.is_empty() {
+            return Err(TagsError::NoTagFound {
+                frame: if out.frames == 1 {
+                    last_label
+                } else {
+                    format!("any of the {} frames", out.frames)
+                },
+            });
+        }
+        out.poses.sort_by(|a, b| a.t.total_cmp(&b.t));
+        Ok(out)
+    }
+}
+
+impl CameraTrajectory {
+    /// The poses as TUM text: `t x y z qx qy qz qw` per line (camera in the navigation
+    /// frame, Hamilton quaternion camera -> navigation).
+    pub fn to_tum(&self) -> String {
+        let mut s = String::from("# timestamp tx ty tz qx qy qz qw (camera in navigation frame)\n");
+        for p in &self.poses {
+            let t = p.t_nav_cam.translation.vector;
+            let q = p.t_nav_cam.rotation;
+            let _ = writeln!(
+                s,
+                "{:.6} {:.9} {:.9} {:.9} {:.9} {:.9} {:.9} {:.9}",
+                p.t, t.x, t.y, t.z, q.i, q.j, q.k, q.w
+            );
+        }
+        s
+    }
+
+    /// Write [`Self::to_tum`] atomically.
+    pub fn write_tum(&self, path: &Path) -> Result<()> {
+        crate::io::write_atomic(path, self.to_tum().as_bytes())
+    }
+}
+
+impl CameraGroundTruth {
+    /// From a surveyed marker map (footmark-survey) and the tag size [m].
+    pub fn from_map(map: &footmark_survey::MarkerMap, size_m: f64) -> Result<Self> {
+        Ok(Self {
+            estimator: PoseEstimator::new(size_m)?,
+            t_nav_marker: map.markers.iter().map(|m| (m.id, m.t_nav_marker)).collect(),
+        })
+    }
+}
