@@ -277,11 +277,19 @@ fn disconnected_markers_are_a_graph_error() {
 
 #[test]
 fn layout_errors() {
-    assert!(err(Layout::from_json_str(
-        "{\"default\": {\"origin\": [0,0]}}",
-        Path::new("l.json")
-    ))
-    .starts_with("l.json: invalid JSON:"));
+    let e = Layout::from_json_str("{\"default\": {\"origin\": [0,0]}}", Path::new("l.json"))
+        .unwrap_err();
+    assert_eq!(e.to_string(), "l.json: invalid JSON");
+    assert!(std::error::Error::source(&e)
+        .unwrap()
+        .to_string()
+        .contains("line 1 column"));
+    let e = read_observations(Path::new("/nonexistent/obs.csv")).unwrap_err();
+    assert_eq!(e.to_string(), "/nonexistent/obs.csv");
+    assert_eq!(
+        std::error::Error::source(&e).unwrap().to_string(),
+        "No such file or directory (os error 2)"
+    );
     let l = Layout::from_json_str(
         r#"{"default": {"origin": [0,0,0], "x1": [0.1,0,0], "y1": [0,0.1,0]}, "markers": {"7": {"origin": [0,0,0], "x2": [0.5,0,0], "y2": [0,0.5,0]}}}"#,
         Path::new("l.json"),
