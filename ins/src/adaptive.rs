@@ -241,12 +241,14 @@ impl<'m> StreamingClassifier<'m> {
         self.gyro.push_back(gyro);
         self.seen += 1;
         let mut window_class = None;
-        if self.seen >= k && (self.seen - k) % self.params.hop == 0 {
+        if self.seen >= k && (self.seen - k).is_multiple_of(self.params.hop) {
             self.scratch_a.clear();
             self.scratch_a.extend(self.accel.iter());
             self.scratch_w.clear();
             self.scratch_w.extend(self.gyro.iter());
-            let c = self.model.predict_window(&self.scratch_a, &self.scratch_w)?;
+            let c = self
+                .model
+                .predict_window(&self.scratch_a, &self.scratch_w)?;
             window_class = Some(c);
             self.recent.push_back(self.is_run[c]);
             if self.recent.len() > self.params.filter.w_s + 1 {

@@ -27,7 +27,10 @@ fn window_length_follows_the_rate() {
     assert_eq!(sliding_starts(10, 4, 3), vec![0, 3, 6]);
     assert!(sliding_starts(3, 4, 1).is_empty());
     // pyshoe's split_data offsets: floor(i (len - k) / n)
-    assert_eq!(spaced_starts(10, 30, 5, 4, "x").unwrap(), vec![10, 13, 17, 21]);
+    assert_eq!(
+        spaced_starts(10, 30, 5, 4, "x").unwrap(),
+        vec![10, 13, 17, 21]
+    );
     let e = spaced_starts(0, 3, 5, 4, "trial A").unwrap_err();
     assert_eq!(
         e.to_string(),
@@ -146,11 +149,11 @@ fn smo_satisfies_kkt_and_beats_random_feasible_points() {
         // project onto sum a y = 0 by scaling the larger side down
         let pos: f64 = (0..n).filter(|&i| yy[i] > 0.0).map(|i| a[i]).sum();
         let neg: f64 = (0..n).filter(|&i| yy[i] < 0.0).map(|i| a[i]).sum();
-        for i in 0..n {
-            if yy[i] > 0.0 && pos > neg {
-                a[i] *= neg / pos;
-            } else if yy[i] < 0.0 && neg > pos {
-                a[i] *= pos / neg;
+        for (ai, &yi) in a.iter_mut().zip(&yy) {
+            if yi > 0.0 && pos > neg {
+                *ai *= neg / pos;
+            } else if yi < 0.0 && neg > pos {
+                *ai *= pos / neg;
             }
         }
         assert!(dual_objective(&x, &yy, &a, p.gamma) >= best - 1e-9);
@@ -169,23 +172,47 @@ fn three_class_vote_separates_blobs() {
         x.push(&[cx + r.gen_range(-1.0..1.0), cy + r.gen_range(-1.0..1.0)]);
         y.push(c);
     }
-    let svm = Svm::train(&x, &y, 3, &SvmParams { gamma: 0.5, ..SvmParams::default() }).unwrap();
+    let svm = Svm::train(
+        &x,
+        &y,
+        3,
+        &SvmParams {
+            gamma: 0.5,
+            ..SvmParams::default()
+        },
+    )
+    .unwrap();
     assert_eq!(svm.pairs.len(), 3);
     for (c, &(cx, cy)) in centres.iter().enumerate() {
         assert_eq!(svm.predict_one(&[cx, cy]).unwrap(), c);
     }
     assert_eq!(svm.predict(&x).unwrap(), y);
     let e = svm.predict_one(&[1.0]).unwrap_err();
-    assert_eq!(e.to_string(), "feature vector has 1 values, the model expects 2");
+    assert_eq!(
+        e.to_string(),
+        "feature vector has 1 values, the model expects 2"
+    );
 }
 
 #[test]
 fn bad_parameters_and_labels_are_errors() {
     let x = FeatureMatrix::from_data(1, vec![0.0, 1.0]).unwrap();
-    let e = Svm::train(&x, &[0, 1], 2, &SvmParams { c: -1.0, ..SvmParams::default() }).unwrap_err();
+    let e = Svm::train(
+        &x,
+        &[0, 1],
+        2,
+        &SvmParams {
+            c: -1.0,
+            ..SvmParams::default()
+        },
+    )
+    .unwrap_err();
     assert_eq!(e.to_string(), "SVM parameter C = -1 must be finite and > 0");
     let e = Svm::train(&x, &[0, 0], 2, &SvmParams::default()).unwrap_err();
-    assert_eq!(e.to_string(), "training needs samples of at least 2 classes, found 1");
+    assert_eq!(
+        e.to_string(),
+        "training needs samples of at least 2 classes, found 1"
+    );
     let e = Svm::train(&x, &[0, 5], 2, &SvmParams::default()).unwrap_err();
     assert_eq!(
         e.to_string(),
@@ -199,7 +226,9 @@ fn normaliser_matches_brute_force_per_channel() {
     let k = 4;
     let mut x = FeatureMatrix::new(6 * k);
     for _ in 0..5 {
-        let row: Vec<f64> = (0..6 * k).map(|j| j as f64 % 6.0 * 3.0 + r.gen_range(-1.0..1.0)).collect();
+        let row: Vec<f64> = (0..6 * k)
+            .map(|j| j as f64 % 6.0 * 3.0 + r.gen_range(-1.0..1.0))
+            .collect();
         x.push(&row);
     }
     let n = Normaliser::fit(FeatureKind::Paper, k, &x);
@@ -227,7 +256,11 @@ fn stats_features_are_rotation_invariant_and_find_the_step_frequency() {
     let accel: Vec<Vector3<f64>> = (0..k)
         .map(|i| {
             let t = i as f64 / rate;
-            Vector3::new(0.0, 0.0, 9.81 + 3.0 * (2.0 * std::f64::consts::PI * f0 * t).sin())
+            Vector3::new(
+                0.0,
+                0.0,
+                9.81 + 3.0 * (2.0 * std::f64::consts::PI * f0 * t).sin(),
+            )
         })
         .collect();
     let gyro: Vec<Vector3<f64>> = (0..k)
@@ -317,7 +350,10 @@ fn model_file_round_trip_and_clear_errors() {
     // Same model -> byte-identical file.
     let path2 = d.path().join("m2.json");
     back.save(&path2).unwrap();
-    assert_eq!(std::fs::read(&path).unwrap(), std::fs::read(&path2).unwrap());
+    assert_eq!(
+        std::fs::read(&path).unwrap(),
+        std::fs::read(&path2).unwrap()
+    );
 
     let text = std::fs::read_to_string(&path).unwrap();
     let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();

@@ -20,7 +20,10 @@ fn six_motion_classes_on_simulated_subjects() {
             trials.push((s.name(), s.motion.label(), t.log));
         }
     }
-    let names: Vec<String> = MotionType::ALL.iter().map(|m| m.name().to_string()).collect();
+    let names: Vec<String> = MotionType::ALL
+        .iter()
+        .map(|m| m.name().to_string())
+        .collect();
     assert_eq!(names.len(), 6);
     let rate = trials[0].2.rate_hz();
     let p = PaperProtocol {
@@ -32,7 +35,10 @@ fn six_motion_classes_on_simulated_subjects() {
             kind,
             window: WindowConfig::paper(rate).unwrap(),
         };
-        let (mut xtr, mut xte) = (FeatureMatrix::new(spec.dim()), FeatureMatrix::new(spec.dim()));
+        let (mut xtr, mut xte) = (
+            FeatureMatrix::new(spec.dim()),
+            FeatureMatrix::new(spec.dim()),
+        );
         let (mut ytr, mut yte) = (Vec::new(), Vec::new());
         for (name, label, log) in &trials {
             let (tr, te) = p.split(log.len(), spec.window.k, name).unwrap();

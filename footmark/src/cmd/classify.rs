@@ -94,7 +94,11 @@ pub fn run(a: Args) -> anyhow::Result<()> {
                 .zip(&sched.sample_class)
                 .zip(&sched.sample_run)
             {
-                let f = if r { run_name.as_str() } else { a.walk_class.as_str() };
+                let f = if r {
+                    run_name.as_str()
+                } else {
+                    a.walk_class.as_str()
+                };
                 writeln!(w, "{t:.6},{},{f}", model.classes[c])?;
             }
             Ok(())
@@ -116,7 +120,11 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     if a.json {
         print_json(&v)
     } else {
-        println!("{}: {} windows of {k} samples every {hop}", what, sched.windows.class.len());
+        println!(
+            "{}: {} windows of {k} samples every {hop}",
+            what,
+            sched.windows.class.len()
+        );
         for (c, n) in &counts {
             println!("  {c:<12} {n}");
         }

@@ -14,7 +14,9 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 #[derive(clap::Args, Debug)]
-#[command(after_help = "Example:\n  D=../shared/data/pyshoe-vicon\n  footmark train --class walk=$D/2017-11-22-11-22-03.mat,$D/2017-11-22-11-22-46.mat \\\n    --class run=$D/2017-11-22-11-44-47.mat,$D/2017-11-27-11-11-24.mat --out model.json --json")]
+#[command(
+    after_help = "Example:\n  D=../shared/data/pyshoe-vicon\n  footmark train --class walk=$D/2017-11-22-11-22-03.mat,$D/2017-11-22-11-22-46.mat \\\n    --class run=$D/2017-11-22-11-44-47.mat,$D/2017-11-27-11-11-24.mat --out model.json --json"
+)]
 pub struct Args {
     /// A class and its recordings: NAME=FILE[,FILE...] (repeat for each class)
     #[arg(long = "class", value_name = "NAME=FILES", required = true)]
@@ -202,7 +204,11 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let mut cv_accuracy = None;
     if a.folds >= 2 {
         let grid = GridSearch {
-            c: if a.grid_c.is_empty() { vec![params.c] } else { a.grid_c.clone() },
+            c: if a.grid_c.is_empty() {
+                vec![params.c]
+            } else {
+                a.grid_c.clone()
+            },
             gamma: if a.grid_gamma.is_empty() {
                 vec![params.gamma]
             } else {
@@ -248,8 +254,16 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     if let Some(path) = &a.export {
         let mut xte_n = xte.clone();
         model.normaliser.apply(&mut xte_n);
-        export_mat(path, &xtr_n_from(&model, &xtr), &ytr, &xte_n, &yte, &pred, &params)
-            .with_context(|| format!("writing {}", path.display()))?;
+        export_mat(
+            path,
+            &xtr_n_from(&model, &xtr),
+            &ytr,
+            &xte_n,
+            &yte,
+            &pred,
+            &params,
+        )
+        .with_context(|| format!("writing {}", path.display()))?;
     }
     let count = |y: &[usize]| -> serde_json::Map<String, serde_json::Value> {
         classes
@@ -280,12 +294,21 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     if a.json {
         print_json(&v)
     } else {
-        println!("model {} ({} classes, {} support vectors)", a.out.display(), classes.len(), model.svm.n_support());
+        println!(
+            "model {} ({} classes, {} support vectors)",
+            a.out.display(),
+            classes.len(),
+            model.svm.n_support()
+        );
         println!("  training windows   {:?}", count(&ytr));
         if let Some(cv) = cv_accuracy {
             println!("  cross-validated    {:.2} %", 100.0 * cv);
         }
-        println!("  test accuracy      {:.2} % (mean per class {:.2} %)", 100.0 * cm.accuracy(), 100.0 * cm.mean_accuracy());
+        println!(
+            "  test accuracy      {:.2} % (mean per class {:.2} %)",
+            100.0 * cm.accuracy(),
+            100.0 * cm.mean_accuracy()
+        );
         println!("  training time      {train_s:.2} s");
         Ok(())
     }

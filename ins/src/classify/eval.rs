@@ -97,10 +97,7 @@ pub fn fold_assignment(
                 fold_of.push((gr, i % folds));
             }
             for (r, gr) in g.iter().enumerate() {
-                fold[r] = fold_of
-                    .iter()
-                    .find(|(d, _)| d == gr)
-                    .map_or(0, |&(_, f)| f);
+                fold[r] = fold_of.iter().find(|(d, _)| d == gr).map_or(0, |&(_, f)| f);
             }
         }
         None => {

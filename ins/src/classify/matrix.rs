@@ -22,7 +22,7 @@ impl FeatureMatrix {
     /// Builds a matrix from row-major data; `None` when `data.len()` is not a multiple of
     /// `dim` (or `dim` is 0 with data).
     pub fn from_data(dim: usize, data: Vec<f64>) -> Option<Self> {
-        if (dim == 0 && !data.is_empty()) || (dim > 0 && data.len() % dim != 0) {
+        if (dim == 0 && !data.is_empty()) || (dim > 0 && !data.len().is_multiple_of(dim)) {
             None
         } else {
             Some(Self { dim, data })

@@ -196,7 +196,10 @@ impl<'a> KernelCache<'a> {
             *out = rbf(gamma, ni, norms[k], dot(xi, x.row(rows[k]))) as f32;
         };
         if rows.len() * x.dim() > 200_000 {
-            col.par_iter_mut().enumerate().with_min_len(64).for_each(work);
+            col.par_iter_mut()
+                .enumerate()
+                .with_min_len(64)
+                .for_each(work);
         } else {
             col.iter_mut().enumerate().for_each(work);
         }
