@@ -55,15 +55,25 @@ impl ClassificationFigure {
             ("filtered", &self.filtered),
         ] {
             require_same_len(NAME, ("t", self.t.len()), (name, v.len()))?;
-            if let Some((i, c)) = v.iter().enumerate().find(|(_, c)| **c >= self.classes.len()) {
+            if let Some((i, c)) = v
+                .iter()
+                .enumerate()
+                .find(|(_, c)| **c >= self.classes.len())
+            {
                 return Err(ReportError::invalid(
                     NAME,
-                    format!("{name}[{i}] = {c} but there are {} classes", self.classes.len()),
+                    format!(
+                        "{name}[{i}] = {c} but there are {} classes",
+                        self.classes.len()
+                    ),
                 ));
             }
         }
         if let Some((i, t)) = self.t.iter().enumerate().find(|(_, t)| !t.is_finite()) {
-            return Err(ReportError::invalid(NAME, format!("t[{i}] = {t} is not finite")));
+            return Err(ReportError::invalid(
+                NAME,
+                format!("t[{i}] = {t} is not finite"),
+            ));
         }
         Ok(())
     }
@@ -75,14 +85,17 @@ impl ClassificationFigure {
         let (t0, t1) = self
             .t
             .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &t| (a.min(t), b.max(t)));
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &t| {
+                (a.min(t), b.max(t))
+            });
         let t1 = if t1 > t0 { t1 } else { t0 + 1.0 };
         let title = format!("Motion classification, {}", self.trial);
         let (xl, yl) = ("time [s]".to_string(), "motion class".to_string());
         let truth = decimate(&steps(&self.t, &self.truth), MAX_POINTS);
         let mut svg = String::new();
         {
-            let root = SVGBackend::with_string(&mut svg, (style::WIDTH, style::HEIGHT + 120)).into_drawing_area();
+            let root = SVGBackend::with_string(&mut svg, (style::WIDTH, style::HEIGHT + 120))
+                .into_drawing_area();
             root.fill(&WHITE).map_err(|e| de(NAME, e))?;
             let root = root
                 .titled(&title, (style::FONT, style::TITLE_SIZE))
@@ -124,16 +137,26 @@ impl ClassificationFigure {
                     .draw()
                     .map_err(|e| de(NAME, e))?;
                 chart
-                    .draw_series(LineSeries::new(truth.clone(), style::TRUTH.mix(0.35).stroke_width(6)))
+                    .draw_series(LineSeries::new(
+                        truth.clone(),
+                        style::TRUTH.mix(0.35).stroke_width(6),
+                    ))
                     .map_err(|e| de(NAME, e))?
                     .label("true motion")
-                    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style::TRUTH.mix(0.35).stroke_width(6)));
+                    .legend(|(x, y)| {
+                        PathElement::new(
+                            vec![(x, y), (x + 20, y)],
+                            style::TRUTH.mix(0.35).stroke_width(6),
+                        )
+                    });
                 let pts = decimate(&steps(&self.t, pred), MAX_POINTS);
                 chart
                     .draw_series(LineSeries::new(pts, colour.stroke_width(style::LINE_WIDTH)))
                     .map_err(|e| de(NAME, e))?
                     .label(label)
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3)));
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3))
+                    });
                 chart
                     .configure_series_labels()
                     .label_font((style::FONT, style::TICK_SIZE))

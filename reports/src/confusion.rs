@@ -57,13 +57,19 @@ impl ConfusionFigure {
         if self.counts.len() != n {
             return Err(ReportError::invalid(
                 NAME,
-                format!("counts has {} rows but there are {n} classes", self.counts.len()),
+                format!(
+                    "counts has {} rows but there are {n} classes",
+                    self.counts.len()
+                ),
             ));
         }
         if let Some((i, row)) = self.counts.iter().enumerate().find(|(_, r)| r.len() != n) {
             return Err(ReportError::invalid(
                 NAME,
-                format!("counts row {i} has {} columns but there are {n} classes", row.len()),
+                format!(
+                    "counts row {i} has {} columns but there are {n} classes",
+                    row.len()
+                ),
             ));
         }
         Ok(())

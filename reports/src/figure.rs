@@ -93,7 +93,12 @@ impl Bounds {
 }
 
 /// Checks that `series` has at least `min` samples; names the field otherwise.
-pub(crate) fn require_len(figure: &str, field: &str, len: usize, min: usize) -> Result<(), ReportError> {
+pub(crate) fn require_len(
+    figure: &str,
+    field: &str,
+    len: usize,
+    min: usize,
+) -> Result<(), ReportError> {
     if len < min {
         return Err(ReportError::invalid(
             figure,

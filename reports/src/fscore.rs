@@ -54,9 +54,18 @@ impl ThresholdSweep {
             ("recall", self.recall.len()),
             ("f_beta", self.f_beta.len()),
         ] {
-            require_same_len(figure, (&format!("{id}: gamma"), self.gamma.len()), (&format!("{id}: {name}"), len))?;
+            require_same_len(
+                figure,
+                (&format!("{id}: gamma"), self.gamma.len()),
+                (&format!("{id}: {name}"), len),
+            )?;
         }
-        if let Some((i, g)) = self.gamma.iter().enumerate().find(|(_, g)| !(g.is_finite() && **g > 0.0)) {
+        if let Some((i, g)) = self
+            .gamma
+            .iter()
+            .enumerate()
+            .find(|(_, g)| !(g.is_finite() && **g > 0.0))
+        {
             return Err(ReportError::invalid(
                 figure,
                 format!("{id}: gamma[{i}] = {g} must be finite and > 0"),
@@ -110,10 +119,14 @@ impl FscoreFigure {
         }
         let (g0, g1) = (b.x0 / 1.2, b.x1 * 1.2);
         let title = "F_β score against zero-velocity threshold".to_string();
-        let (xl, yl) = ("threshold γ (log scale)".to_string(), "F_β score".to_string());
+        let (xl, yl) = (
+            "threshold γ (log scale)".to_string(),
+            "F_β score".to_string(),
+        );
         let mut svg = String::new();
         {
-            let root = SVGBackend::with_string(&mut svg, (style::WIDTH, style::HEIGHT)).into_drawing_area();
+            let root = SVGBackend::with_string(&mut svg, (style::WIDTH, style::HEIGHT))
+                .into_drawing_area();
             root.fill(&WHITE).map_err(|e| de(NAME, e))?;
             let mut chart = ChartBuilder::on(&root)
                 .caption(&title, (style::FONT, style::TITLE_SIZE))
@@ -147,7 +160,9 @@ impl FscoreFigure {
                     .draw_series(LineSeries::new(pts, colour.stroke_width(style::LINE_WIDTH)))
                     .map_err(|e| de(NAME, e))?
                     .label(s.label())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3)));
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3))
+                    });
                 if let Some(i) = s.best_index() {
                     let at = (s.gamma[i], s.f_beta[i]);
                     chart

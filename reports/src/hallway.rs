@@ -2,7 +2,7 @@
 //! INS variant, one panel per variant, seen from above (x-y plane of the nav frame).
 
 use crate::error::ReportError;
-use crate::figure::{decimate, de, finite_runs, Bounds, Figure};
+use crate::figure::{de, decimate, finite_runs, Bounds, Figure};
 use crate::style::{self, InsVariant};
 use nalgebra::Vector3;
 use plotters::prelude::*;
@@ -70,7 +70,8 @@ impl HallwayFigure {
         let (xl, yl) = ("x [m]".to_string(), "y [m]".to_string());
         let mut svg = String::new();
         {
-            let root = SVGBackend::with_string(&mut svg, (pw * n as u32, ph + 40)).into_drawing_area();
+            let root =
+                SVGBackend::with_string(&mut svg, (pw * n as u32, ph + 40)).into_drawing_area();
             root.fill(&WHITE).map_err(|e| de(NAME, e))?;
             let root = root
                 .titled(&title, (style::FONT, style::TITLE_SIZE))
@@ -95,7 +96,10 @@ impl HallwayFigure {
                     .map_err(|e| de(NAME, e))?;
                 let colour = track.variant.colour();
                 let pts = decimate(&track.positions, MAX_POINTS);
-                for (i, run) in finite_runs(pts.iter().map(|p| (p.x, p.y))).into_iter().enumerate() {
+                for (i, run) in finite_runs(pts.iter().map(|p| (p.x, p.y)))
+                    .into_iter()
+                    .enumerate()
+                {
                     let s = chart
                         .draw_series(LineSeries::new(run, colour.stroke_width(style::LINE_WIDTH)))
                         .map_err(|e| de(NAME, e))?;
@@ -106,18 +110,25 @@ impl HallwayFigure {
                     }
                 }
                 chart
-                    .draw_series(self.markers.iter().filter(|m| m.p_nav.x.is_finite() && m.p_nav.y.is_finite()).map(|m| {
-                        EmptyElement::at((m.p_nav.x, m.p_nav.y))
-                            + Rectangle::new([(-5, -5), (5, 5)], style::TRUTH.filled())
-                            + Text::new(
-                                format!("{}", m.id),
-                                (7, -18),
-                                (style::FONT, style::TICK_SIZE).into_font(),
-                            )
-                    }))
+                    .draw_series(
+                        self.markers
+                            .iter()
+                            .filter(|m| m.p_nav.x.is_finite() && m.p_nav.y.is_finite())
+                            .map(|m| {
+                                EmptyElement::at((m.p_nav.x, m.p_nav.y))
+                                    + Rectangle::new([(-5, -5), (5, 5)], style::TRUTH.filled())
+                                    + Text::new(
+                                        format!("{}", m.id),
+                                        (7, -18),
+                                        (style::FONT, style::TICK_SIZE).into_font(),
+                                    )
+                            }),
+                    )
                     .map_err(|e| de(NAME, e))?
                     .label("surveyed marker")
-                    .legend(|(x, y)| Rectangle::new([(x + 5, y - 5), (x + 15, y + 5)], style::TRUTH.filled()));
+                    .legend(|(x, y)| {
+                        Rectangle::new([(x + 5, y - 5), (x + 15, y + 5)], style::TRUTH.filled())
+                    });
                 chart
                     .configure_series_labels()
                     .label_font((style::FONT, style::TICK_SIZE))

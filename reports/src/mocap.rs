@@ -28,7 +28,10 @@ impl MocapFigure {
     /// Draws the figure with equal-aspect axes.
     pub fn render(&self) -> Result<Figure, ReportError> {
         let mut b = Bounds::empty();
-        self.truth.iter().chain(&self.estimate).for_each(|p| b.add_xy(p));
+        self.truth
+            .iter()
+            .chain(&self.estimate)
+            .for_each(|p| b.add_xy(p));
         if b.is_empty() {
             return Err(ReportError::invalid(
                 NAME,

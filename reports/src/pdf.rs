@@ -111,7 +111,10 @@ impl Renderer {
     /// One-page PDF of an SVG (page size = SVG size, 1 user unit = 1 pt).
     pub fn svg_to_pdf(&self, name: &str, svg: &str) -> Result<Vec<u8>, ReportError> {
         let tree = self.parse(name, svg)?;
-        let (w, h) = (f64::from(tree.size().width()), f64::from(tree.size().height()));
+        let (w, h) = (
+            f64::from(tree.size().width()),
+            f64::from(tree.size().height()),
+        );
         self.document(
             name,
             &[Page {
@@ -151,8 +154,42 @@ impl Renderer {
         pixmap.encode_png().map_err(|e| png_err(e.to_string()))
     }
 
-    /// A multi-page PDF: each placed SVG becomes a form XObject drawn at its place.
-    /// Deterministic (no dates, no random ids).
+    /// One SVG document of the whole page: every placed SVG nested as an `<svg>` element
+    /// at its place (a single XObject per page, so the page shares one font subset).
+    pub fn compose_page(&self, page: &Page) -> Result<String, ReportError> {
+        let mut out = format!(
+            "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\">\n\
+             <rect width=\"{w}\" height=\"{h}\" fill=\"white\"/>\n",
+            w = page.width_pt,
+            h = page.height_pt
+        );
+        for item in &page.items {
+            let tree = self.parse(&item.name, &item.svg)?;
+            let (w, h) = (tree.size().width(), tree.size().height());
+            let bad = || ReportError::Svg {
+                name: item.name.clone(),
+                message: "no <svg> root element".into(),
+            };
+            let start = item.svg.find("<svg").ok_or_else(bad)?;
+            let open_end = start + item.svg[start..].find('>').ok_or_else(bad)?;
+            let close = item.svg.rfind("</svg>").ok_or_else(bad)?;
+            if close < open_end {
+                return Err(bad());
+            }
+            out.push_str(&format!(
+                "<svg x=\"{:.3}\" y=\"{:.3}\" width=\"{:.3}\" height=\"{:.3}\" viewBox=\"0 0 {w} {h}\" preserveAspectRatio=\"none\">",
+                item.x_pt, item.y_pt, item.width_pt, item.height_pt
+            ));
+            out.push_str(&item.svg[open_end + 1..close]);
+            out.push_str("</svg>\n");
+        }
+        out.push_str("</svg>\n");
+        Ok(out)
+    }
+
+    /// A multi-page PDF: each page is composed into one SVG ([`Self::compose_page`]) and
+    /// converted into one form XObject filling the page. Deterministic (no dates, no
+    /// random ids).
     pub fn document(&self, title: &str, pages: &[Page]) -> Result<Vec<u8>, ReportError> {
         let mut alloc = Ref::new(1);
         let catalog_id = alloc.bump();
@@ -170,40 +207,41 @@ impl Renderer {
             .producer(TextStr("footmark-reports (svg2pdf)"));
         let mut chunks = Vec::new();
         for (k, page) in pages.iter().enumerate() {
-            let mut names = Vec::new();
-            let mut content = Content::new();
-            for (i, item) in page.items.iter().enumerate() {
-                let tree = self.parse(&item.name, &item.svg)?;
-                let (chunk, id) =
-                    svg2pdf::to_chunk(&tree, svg2pdf::ConversionOptions::default()).map_err(|e| {
-                        ReportError::Pdf {
-                            name: item.name.clone(),
-                            message: e.to_string(),
-                        }
-                    })?;
-                let mut map = HashMap::new();
-                let chunk = chunk.renumber(|old| *map.entry(old).or_insert_with(|| alloc.bump()));
-                let id = *map.get(&id).ok_or_else(|| ReportError::Pdf {
-                    name: item.name.clone(),
-                    message: "svg2pdf returned an XObject outside its chunk".into(),
+            let name = format!("{title}, page {}", k + 1);
+            let svg = self.compose_page(page)?;
+            let tree = self.parse(&name, &svg)?;
+            let (chunk, id) = svg2pdf::to_chunk(&tree, svg2pdf::ConversionOptions::default())
+                .map_err(|e| ReportError::Pdf {
+                    name: name.clone(),
+                    message: e.to_string(),
                 })?;
-                let xname = format!("S{i}");
-                content.save_state();
-                content.transform([
-                    item.width_pt as f32,
-                    0.0,
-                    0.0,
-                    item.height_pt as f32,
-                    item.x_pt as f32,
-                    (page.height_pt - item.y_pt - item.height_pt) as f32,
-                ]);
-                content.x_object(Name(xname.as_bytes()));
-                content.restore_state();
-                names.push((xname, id));
-                chunks.push(chunk);
-            }
+            let mut map = HashMap::new();
+            let chunk = chunk.renumber(|old| *map.entry(old).or_insert_with(|| alloc.bump()));
+            let id = *map.get(&id).ok_or_else(|| ReportError::Pdf {
+                name: name.clone(),
+                message: "svg2pdf returned an XObject outside its chunk".into(),
+            })?;
+            let mut content = Content::new();
+            content.save_state();
+            content.transform([
+                page.width_pt as f32,
+                0.0,
+                0.0,
+                page.height_pt as f32,
+                0.0,
+                0.0,
+            ]);
+            content.x_object(Name(b"S0"));
+            content.restore_state();
+            chunks.push(chunk);
+            let names = [("S0".to_string(), id)];
             let mut p = pdf.page(page_ids[k]);
-            p.media_box(Rect::new(0.0, 0.0, page.width_pt as f32, page.height_pt as f32));
+            p.media_box(Rect::new(
+                0.0,
+                0.0,
+                page.width_pt as f32,
+                page.height_pt as f32,
+            ));
             p.parent(tree_id);
             p.contents(content_ids[k]);
             let mut res = p.resources();
@@ -219,6 +257,77 @@ impl Renderer {
         for c in &chunks {
             pdf.extend(c);
         }
-        Ok(pdf.finish())
+        Ok(canonical_resource_order(pdf.finish()))
+    }
+}
+
+/// True for a resource-dictionary entry line such as `      /xo12 61 0 R`.
+fn is_resource_entry(line: &[u8]) -> bool {
+    let t = line.trim_ascii_start();
+    if t.len() == line.len() || !t.starts_with(b"/") || !t.ends_with(b" 0 R") {
+        return false;
+    }
+    let body = &t[1..t.len() - 4];
+    let Some(sp) = body.iter().position(|&b| b == b' ') else {
+        return false;
+    };
+    let (name, num) = (&body[..sp], &body[sp + 1..]);
+    !name.is_empty()
+        && name.iter().all(|b| b.is_ascii_alphanumeric())
+        && !num.is_empty()
+        && num.iter().all(|b| b.is_ascii_digit())
+}
+
+/// svg2pdf writes the entries of each resource dictionary in hash order, so two runs
+/// give different (equivalent) bytes. Sorting every run of consecutive entry lines
+/// outside streams makes the output byte-identical; line lengths are unchanged, so the
+/// cross-reference offsets stay valid.
+pub fn canonical_resource_order(pdf: Vec<u8>) -> Vec<u8> {
+    let mut out = Vec::with_capacity(pdf.len());
+    let mut pos = 0;
+    while pos < pdf.len() {
+        // The next stream body is copied verbatim.
+        const START: &[u8] = b">>\nstream\n";
+        let next_stream = find(&pdf[pos..], START).map(|i| pos + i + START.len());
+        let text_end = next_stream.unwrap_or(pdf.len());
+        sort_entry_runs(&pdf[pos..text_end], &mut out);
+        match next_stream {
+            Some(body) => {
+                let end = find(&pdf[body..], b"\nendstream")
+                    .map(|i| body + i)
+                    .unwrap_or(pdf.len());
+                out.extend_from_slice(&pdf[body..end]);
+                pos = end;
+            }
+            None => pos = pdf.len(),
+        }
+    }
+    out
+}
+
+fn find(hay: &[u8], needle: &[u8]) -> Option<usize> {
+    hay.windows(needle.len()).position(|w| w == needle)
+}
+
+fn sort_entry_runs(text: &[u8], out: &mut Vec<u8>) {
+    let lines: Vec<&[u8]> = text.split_inclusive(|&b| b == b'\n').collect();
+    let mut i = 0;
+    while i < lines.len() {
+        let entry = |l: &[u8]| l.ends_with(b"\n") && is_resource_entry(&l[..l.len() - 1]);
+        if entry(lines[i]) {
+            let mut j = i;
+            while j < lines.len() && entry(lines[j]) {
+                j += 1;
+            }
+            let mut run: Vec<&[u8]> = lines[i..j].to_vec();
+            run.sort();
+            for l in run {
+                out.extend_from_slice(l);
+            }
+            i = j;
+        } else {
+            out.extend_from_slice(lines[i]);
+            i += 1;
+        }
     }
 }

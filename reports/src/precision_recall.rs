@@ -30,7 +30,8 @@ impl PrecisionRecallFigure {
         let (xl, yl) = ("recall".to_string(), "precision".to_string());
         let mut svg = String::new();
         {
-            let root = SVGBackend::with_string(&mut svg, (style::WIDTH, style::HEIGHT)).into_drawing_area();
+            let root = SVGBackend::with_string(&mut svg, (style::WIDTH, style::HEIGHT))
+                .into_drawing_area();
             root.fill(&WHITE).map_err(|e| de(NAME, e))?;
             let mut chart = ChartBuilder::on(&root)
                 .caption(&title, (style::FONT, style::TITLE_SIZE))
@@ -61,7 +62,9 @@ impl PrecisionRecallFigure {
                     .draw_series(LineSeries::new(pts, colour.stroke_width(style::LINE_WIDTH)))
                     .map_err(|e| de(NAME, e))?
                     .label(s.label())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3)));
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3))
+                    });
                 if let Some(i) = s.best_index() {
                     if s.recall[i].is_finite() && s.precision[i].is_finite() {
                         chart

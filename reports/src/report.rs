@@ -13,7 +13,7 @@ use crate::pdf::{Page, Placed, Renderer};
 use crate::precision_recall::PrecisionRecallFigure;
 use crate::speed::SpeedFigure;
 use crate::survey_map::SurveyMapFigure;
-use crate::tables::{self, Table, Table2Row};
+use crate::tables::{self, SubjectGamma, Table, Table2Row, ViconEvalRow};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -39,8 +39,10 @@ pub struct ReportInput {
     pub mocap: Option<MocapFigure>,
     /// Fig. 5b.
     pub speed: Option<SpeedFigure>,
-    /// Fig. 5c, 5d and Table I.
+    /// Fig. 5c, 5d and (unless `table1` is given) Table I.
     pub sweeps: Vec<ThresholdSweep>,
+    /// Table I as tuned (takes precedence over the optima of `sweeps`).
+    pub table1: Vec<SubjectGamma>,
     /// Fig. 6.
     pub confusion: Option<ConfusionFigure>,
     /// Fig. 3.
@@ -49,6 +51,8 @@ pub struct ReportInput {
     pub survey: Option<SurveyMapFigure>,
     /// Table II rows.
     pub table2: Vec<Table2Row>,
+    /// Motion-capture evaluation per trial (`footmark vicon-eval`).
+    pub vicon_eval: Vec<ViconEvalRow>,
 }
 
 /// Files written for one figure.
@@ -97,7 +101,9 @@ pub struct ReportOutput {
 
 /// Renders every figure and table present in `input`; also returns the names of the
 /// absent parts.
-pub fn render_all(input: &ReportInput) -> Result<(Vec<Figure>, Vec<Table>, Vec<String>), ReportError> {
+pub fn render_all(
+    input: &ReportInput,
+) -> Result<(Vec<Figure>, Vec<Table>, Vec<String>), ReportError> {
     let mut figs = Vec::new();
     let mut tabs = Vec::new();
     let mut missing = Vec::new();
@@ -113,8 +119,14 @@ pub fn render_all(input: &ReportInput) -> Result<(Vec<Figure>, Vec<Table>, Vec<S
     part!(input.hallway, "Fig. 4b-d (hallway trajectories)");
     part!(input.mocap, "Fig. 5a (motion-capture trajectory)");
     part!(input.speed, "Fig. 5b (foot speed)");
+    if !input.table1.is_empty() {
+        tabs.push(tables::table1_from_gammas(&input.table1)?);
+    }
     if input.sweeps.is_empty() {
-        missing.push("Fig. 5c, 5d and Table I (threshold sweeps)".into());
+        missing.push("Fig. 5c and 5d (threshold sweeps)".into());
+        if input.table1.is_empty() {
+            missing.push("Table I (optimal gamma)".into());
+        }
     } else {
         figs.push(
             FscoreFigure {
@@ -128,7 +140,9 @@ pub fn render_all(input: &ReportInput) -> Result<(Vec<Figure>, Vec<Table>, Vec<S
             }
             .render()?,
         );
-        tabs.push(tables::table1_optimal_gamma(&input.sweeps)?);
+        if input.table1.is_empty() {
+            tabs.push(tables::table1_optimal_gamma(&input.sweeps)?);
+        }
     }
     part!(input.confusion, "Fig. 6 (confusion matrix)");
     match &input.survey {
@@ -142,6 +156,9 @@ pub fn render_all(input: &ReportInput) -> Result<(Vec<Figure>, Vec<Table>, Vec<S
         missing.push("Table II (benchmark)".into());
     } else {
         tabs.push(tables::table2_errors(&input.table2)?);
+    }
+    if !input.vicon_eval.is_empty() {
+        tabs.push(tables::vicon_eval_table(&input.vicon_eval)?);
     }
     Ok((figs, tabs, missing))
 }
@@ -179,7 +196,9 @@ fn wrap(text: &str, width: usize) -> Vec<String> {
     lines
 }
 
-/// An SVG text block of `width` pt: lines (text, font size, bold), returns (svg, height).
+/// An SVG text block of `width` pt: lines (text, font size, heading), returns (svg, height).
+/// Headings are coloured, not bold: one font face per page keeps the PDF byte-identical
+/// between runs (svg2pdf writes several fonts in hash order).
 fn text_block(width: f64, lines: &[(String, f64, bool)]) -> (String, f64) {
     let mut y = 0.0;
     let mut body = String::new();
@@ -187,7 +206,7 @@ fn text_block(width: f64, lines: &[(String, f64, bool)]) -> (String, f64) {
         y += size * 1.35;
         body.push_str(&format!(
             "<text x=\"0\" y=\"{y:.1}\" font-family=\"sans-serif\" font-size=\"{size}\"{}>{}</text>\n",
-            if *bold { " font-weight=\"bold\"" } else { "" },
+            if *bold { " fill=\"#1f3a68\"" } else { "" },
             xml(t)
         ));
     }
@@ -296,7 +315,10 @@ pub fn report_pages(
         let (w, h) = crate::pdf::svg_size(r, &f.name, &f.svg)?;
         let scale = (text_w / w).min(560.0 / h);
         let (fw, fh) = (w * scale, h * scale);
-        let (cap, ch) = text_block(text_w, &caption_lines(&format!("Figure {}", i + 1), &f.caption));
+        let (cap, ch) = text_block(
+            text_w,
+            &caption_lines(&format!("Figure {}", i + 1), &f.caption),
+        );
         pages.push(Page {
             width_pt: PAGE_W,
             height_pt: PAGE_H,
@@ -392,7 +414,11 @@ fn index_html(input: &ReportInput, figs: &[Figure], tabs: &[Table]) -> String {
     }
     s.push_str("<h2>Tables</h2>\n");
     for t in tabs {
-        s.push_str(&format!("<h3 id=\"{}\">{}</h3>\n<table>\n<tr>", xml(&t.name), xml(&t.caption)));
+        s.push_str(&format!(
+            "<h3 id=\"{}\">{}</h3>\n<table>\n<tr>",
+            xml(&t.name),
+            xml(&t.caption)
+        ));
         for h in &t.header {
             s.push_str(&format!("<th>{}</th>", xml(h)));
         }
@@ -417,7 +443,11 @@ fn index_html(input: &ReportInput, figs: &[Figure], tabs: &[Table]) -> String {
 /// Writes the report into `out` (created if needed): `figures/`, `tables/`,
 /// `report.pdf`, `index.html` and `report.json` (what was written). PNGs are drawn at
 /// `png_scale` pixels per pt.
-pub fn write_report(input: &ReportInput, out: &Path, png_scale: f32) -> Result<ReportOutput, ReportError> {
+pub fn write_report(
+    input: &ReportInput,
+    out: &Path,
+    png_scale: f32,
+) -> Result<ReportOutput, ReportError> {
     let io = |path: &Path| {
         let path = path.to_path_buf();
         move |source| ReportError::Io { path, source }

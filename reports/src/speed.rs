@@ -26,7 +26,11 @@ impl SpeedFigure {
     /// Draws the speed trace, the threshold line, and marks the stationary samples.
     pub fn render(&self) -> Result<Figure, ReportError> {
         require_len(NAME, "t", self.t.len(), 2)?;
-        require_same_len(NAME, ("t", self.t.len()), ("speed_mps", self.speed_mps.len()))?;
+        require_same_len(
+            NAME,
+            ("t", self.t.len()),
+            ("speed_mps", self.speed_mps.len()),
+        )?;
         if !self.speed_threshold_mps.is_finite() || self.speed_threshold_mps < 0.0 {
             return Err(ReportError::invalid(
                 NAME,
@@ -50,7 +54,8 @@ impl SpeedFigure {
         let (xl, yl) = ("time [s]".to_string(), "foot speed [m/s]".to_string());
         let mut svg = String::new();
         {
-            let root = SVGBackend::with_string(&mut svg, (style::WIDTH, style::HEIGHT)).into_drawing_area();
+            let root = SVGBackend::with_string(&mut svg, (style::WIDTH, style::HEIGHT))
+                .into_drawing_area();
             root.fill(&WHITE).map_err(|e| de(NAME, e))?;
             let mut chart = ChartBuilder::on(&root)
                 .caption(&title, (style::FONT, style::TITLE_SIZE))
@@ -68,7 +73,12 @@ impl SpeedFigure {
                 .light_line_style(WHITE.mix(0.0))
                 .draw()
                 .map_err(|e| de(NAME, e))?;
-            let pairs: Vec<(f64, f64)> = self.t.iter().copied().zip(self.speed_mps.iter().copied()).collect();
+            let pairs: Vec<(f64, f64)> = self
+                .t
+                .iter()
+                .copied()
+                .zip(self.speed_mps.iter().copied())
+                .collect();
             let pairs = decimate(&pairs, MAX_POINTS);
             let line = RGBColor(0, 114, 178);
             for (i, run) in finite_runs(pairs.iter().copied()).into_iter().enumerate() {
@@ -76,9 +86,10 @@ impl SpeedFigure {
                     .draw_series(LineSeries::new(run, line.stroke_width(style::LINE_WIDTH)))
                     .map_err(|e| de(NAME, e))?;
                 if i == 0 {
-                    s.label("foot speed (motion capture)").legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 20, y)], line.stroke_width(3))
-                    });
+                    s.label("foot speed (motion capture)")
+                        .legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 20, y)], line.stroke_width(3))
+                        });
                 }
             }
             let thr = self.speed_threshold_mps;
@@ -91,7 +102,9 @@ impl SpeedFigure {
                 ))
                 .map_err(|e| de(NAME, e))?
                 .label(format!("zero-velocity threshold {thr:.2} m/s"))
-                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style::REFERENCE.stroke_width(2)));
+                .legend(|(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], style::REFERENCE.stroke_width(2))
+                });
             let stationary = RGBColor(213, 94, 0);
             chart
                 .draw_series(

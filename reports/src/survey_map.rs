@@ -39,15 +39,26 @@ const NAME: &str = "survey_map";
 
 /// Points [m] of the 1-sigma ellipse of `cov` around (cx, cy), scaled by `scale`.
 /// Returns `None` when `cov` is not a finite symmetric positive semi-definite matrix.
-pub fn ellipse_points(cx: f64, cy: f64, cov: &Matrix2<f64>, scale: f64, n: usize) -> Option<Vec<(f64, f64)>> {
-    if !cov.iter().all(|v| v.is_finite()) || (cov[(0, 1)] - cov[(1, 0)]).abs() > 1e-9 * cov.abs().max().max(1e-30) {
+pub fn ellipse_points(
+    cx: f64,
+    cy: f64,
+    cov: &Matrix2<f64>,
+    scale: f64,
+    n: usize,
+) -> Option<Vec<(f64, f64)>> {
+    if !cov.iter().all(|v| v.is_finite())
+        || (cov[(0, 1)] - cov[(1, 0)]).abs() > 1e-9 * cov.abs().max().max(1e-30)
+    {
         return None;
     }
     let eig = SymmetricEigen::new(*cov);
     if eig.eigenvalues.iter().any(|l| *l < -1e-12) {
         return None;
     }
-    let (a, b) = (eig.eigenvalues[0].max(0.0).sqrt(), eig.eigenvalues[1].max(0.0).sqrt());
+    let (a, b) = (
+        eig.eigenvalues[0].max(0.0).sqrt(),
+        eig.eigenvalues[1].max(0.0).sqrt(),
+    );
     let (u, v) = (eig.eigenvectors.column(0), eig.eigenvectors.column(1));
     Some(
         (0..=n)
@@ -63,14 +74,20 @@ pub fn ellipse_points(cx: f64, cy: f64, cov: &Matrix2<f64>, scale: f64, n: usize
 /// Largest 1-sigma semi-axis [m] of `cov` (0 if it is not a valid covariance).
 pub fn max_sigma(cov: &Matrix2<f64>) -> f64 {
     let eig = SymmetricEigen::new(*cov);
-    eig.eigenvalues.iter().fold(0.0f64, |m, l| m.max(l.max(0.0).sqrt()))
+    eig.eigenvalues
+        .iter()
+        .fold(0.0f64, |m, l| m.max(l.max(0.0).sqrt()))
 }
 
 impl SurveyMapFigure {
     /// The exaggeration applied to the ellipses so the largest is visible (a power of
     /// ten, 1 when they are already large enough).
     pub fn ellipse_scale(&self, span_m: f64) -> f64 {
-        let s = self.markers.iter().map(|m| max_sigma(&m.cov_xy)).fold(0.0f64, f64::max);
+        let s = self
+            .markers
+            .iter()
+            .map(|m| max_sigma(&m.cov_xy))
+            .fold(0.0f64, f64::max);
         if s <= 0.0 || !s.is_finite() {
             return 1.0;
         }
@@ -136,7 +153,10 @@ impl SurveyMapFigure {
                 let Some(pts) = ellipse_points(m.p_nav.x, m.p_nav.y, &m.cov_xy, scale, 72) else {
                     return Err(ReportError::invalid(
                         NAME,
-                        format!("marker {}: cov_xy is not a symmetric positive semi-definite matrix", m.id),
+                        format!(
+                            "marker {}: cov_xy is not a symmetric positive semi-definite matrix",
+                            m.id
+                        ),
                     ));
                 };
                 let s = chart
@@ -148,17 +168,27 @@ impl SurveyMapFigure {
                     } else {
                         "1σ ellipse".to_string()
                     };
-                    s.label(label)
-                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], ell.stroke_width(2)));
+                    s.label(label).legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], ell.stroke_width(2))
+                    });
                     first = false;
                 }
             }
             chart
-                .draw_series(self.markers.iter().filter(|m| m.p_nav.x.is_finite() && m.p_nav.y.is_finite()).map(|m| {
-                    EmptyElement::at((m.p_nav.x, m.p_nav.y))
-                        + Circle::new((0, 0), 4, style::TRUTH.filled())
-                        + Text::new(format!("{}", m.id), (7, -20), (style::FONT, style::TICK_SIZE).into_font())
-                }))
+                .draw_series(
+                    self.markers
+                        .iter()
+                        .filter(|m| m.p_nav.x.is_finite() && m.p_nav.y.is_finite())
+                        .map(|m| {
+                            EmptyElement::at((m.p_nav.x, m.p_nav.y))
+                                + Circle::new((0, 0), 4, style::TRUTH.filled())
+                                + Text::new(
+                                    format!("{}", m.id),
+                                    (7, -20),
+                                    (style::FONT, style::TICK_SIZE).into_font(),
+                                )
+                        }),
+                )
                 .map_err(|e| de(NAME, e))?
                 .label("marker (forward chain)")
                 .legend(|(x, y)| Circle::new((x + 10, y), 4, style::TRUTH.filled()));

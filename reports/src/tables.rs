@@ -91,7 +91,9 @@ fn latex_escape(s: &str) -> String {
 }
 
 fn xml_escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
 }
 
 impl Table {
@@ -104,7 +106,10 @@ impl Table {
             self.header.iter().map(|_| "---|").collect::<String>()
         ));
         for row in &self.rows {
-            let cells: Vec<String> = row.iter().map(|c| c.display().replace('|', "\\|")).collect();
+            let cells: Vec<String> = row
+                .iter()
+                .map(|c| c.display().replace('|', "\\|"))
+                .collect();
             s.push_str(&format!("| {} |\n", cells.join(" | ")));
         }
         s
@@ -119,10 +124,20 @@ impl Table {
                 s.to_string()
             }
         }
-        let mut s = self.header.iter().map(|h| field(h)).collect::<Vec<_>>().join(",");
+        let mut s = self
+            .header
+            .iter()
+            .map(|h| field(h))
+            .collect::<Vec<_>>()
+            .join(",");
         s.push('\n');
         for row in &self.rows {
-            s.push_str(&row.iter().map(|c| field(&c.exact())).collect::<Vec<_>>().join(","));
+            s.push_str(
+                &row.iter()
+                    .map(|c| field(&c.exact()))
+                    .collect::<Vec<_>>()
+                    .join(","),
+            );
             s.push('\n');
         }
         s
@@ -133,11 +148,26 @@ impl Table {
         let mut s = String::from("\\begin{table}[t]\n\\centering\n");
         s.push_str(&format!("\\caption{{{}}}\n", latex_escape(&self.caption)));
         s.push_str(&format!("\\label{{tab:{}}}\n", self.name));
-        s.push_str(&format!("\\begin{{tabular}}{{l{}}}\n\\toprule\n", "r".repeat(self.header.len().saturating_sub(1))));
-        s.push_str(&self.header.iter().map(|h| latex_escape(h)).collect::<Vec<_>>().join(" & "));
+        s.push_str(&format!(
+            "\\begin{{tabular}}{{l{}}}\n\\toprule\n",
+            "r".repeat(self.header.len().saturating_sub(1))
+        ));
+        s.push_str(
+            &self
+                .header
+                .iter()
+                .map(|h| latex_escape(h))
+                .collect::<Vec<_>>()
+                .join(" & "),
+        );
         s.push_str(" \\\\\n\\midrule\n");
         for row in &self.rows {
-            s.push_str(&row.iter().map(|c| latex_escape(&c.display())).collect::<Vec<_>>().join(" & "));
+            s.push_str(
+                &row.iter()
+                    .map(|c| latex_escape(&c.display()))
+                    .collect::<Vec<_>>()
+                    .join(" & "),
+            );
             s.push_str(" \\\\\n");
         }
         s.push_str("\\bottomrule\n\\end{tabular}\n\\end{table}\n");
@@ -158,7 +188,7 @@ impl Table {
         let text = |s: &mut String, x: f64, y: f64, t: &str, bold: bool| {
             s.push_str(&format!(
                 "<text x=\"{x:.1}\" y=\"{y:.1}\" font-family=\"sans-serif\" font-size=\"{font}\"{}>{}</text>\n",
-                if bold { " font-weight=\"bold\"" } else { "" },
+                if bold { " fill=\"#1f3a68\"" } else { "" },
                 xml_escape(t)
             ));
         };
@@ -225,14 +255,9 @@ pub fn table1_optimal_gamma(sweeps: &[ThresholdSweep]) -> Result<Table, ReportEr
         Cell::opt(mean(&walks).map(|g| g * scale), 2),
         Cell::opt(mean(&runs).map(|g| g * scale), 2),
     ]);
-    Ok(Table {
-        name: NAME.into(),
-        caption: "Table I. Optimal walking and running zero-velocity thresholds γ (×10^5), found by \
-                  maximising the F_β score against the motion-capture zero-velocity truth."
-            .into(),
-        header: vec!["Subject".into(), "γ_walk (×10^5)".into(), "γ_run (×10^5)".into()],
-        rows,
-    })
+    let mut t = table1_optimal_gamma_header();
+    t.rows = rows;
+    Ok(t)
 }
 
 /// One row of Table II: a trial's classifier accuracy and the furthest-point error of
@@ -278,7 +303,9 @@ pub fn table2_errors(rows: &[Table2Row]) -> Result<Table, ReportError> {
                 Cell::opt(r.error_adaptive_m, 2),
             ]);
         }
-        let col = |f: fn(&Table2Row) -> Option<f64>| mean(&g.iter().filter_map(|r| f(r)).collect::<Vec<_>>());
+        let col = |f: fn(&Table2Row) -> Option<f64>| {
+            mean(&g.iter().filter_map(|r| f(r)).collect::<Vec<_>>())
+        };
         out.push(vec![
             Cell::Text(trial.clone()),
             Cell::Text("Mean".into()),
@@ -351,4 +378,137 @@ pub fn survey_summary(map: &SurveyMapFigure) -> Result<Table, ReportError> {
         ],
         rows,
     })
+}
+
+/// One trial of a motion-capture evaluation (the `trials` entries of
+/// `footmark vicon-eval --json`): errors [m] after pyshoe's alignment.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ViconEvalRow {
+    /// Trial name.
+    pub name: String,
+    /// pyshoe's 2D ARMSE [m] (mean over samples of the RMS over x, y).
+    pub armse_2d: f64,
+    /// pyshoe's 3D ARMSE [m].
+    pub armse_3d: f64,
+    /// Usual 2D RMSE [m].
+    pub rmse_2d: f64,
+    /// Usual 3D RMSE [m].
+    pub rmse_3d: f64,
+    /// pyshoe's own 2D ARMSE [m] of the same trial, when known.
+    #[serde(default)]
+    pub pyshoe_armse_2d: Option<f64>,
+}
+
+/// Per-trial motion-capture errors and their mean.
+pub fn vicon_eval_table(rows: &[ViconEvalRow]) -> Result<Table, ReportError> {
+    const NAME: &str = "vicon_eval_errors";
+    if rows.is_empty() {
+        return Err(ReportError::invalid(NAME, "no trials"));
+    }
+    let mut out: Vec<Vec<Cell>> = rows
+        .iter()
+        .map(|r| {
+            vec![
+                Cell::Text(r.name.clone()),
+                Cell::num(r.armse_2d, 4),
+                Cell::num(r.armse_3d, 4),
+                Cell::num(r.rmse_2d, 4),
+                Cell::num(r.rmse_3d, 4),
+                Cell::opt(r.pyshoe_armse_2d, 3),
+            ]
+        })
+        .collect();
+    let col = |f: fn(&ViconEvalRow) -> Option<f64>| {
+        let v: Vec<f64> = rows.iter().filter_map(f).collect();
+        if v.len() == rows.len() {
+            mean(&v)
+        } else {
+            None
+        }
+    };
+    out.push(vec![
+        Cell::Text("Mean".into()),
+        Cell::opt(col(|r| Some(r.armse_2d)), 4),
+        Cell::opt(col(|r| Some(r.armse_3d)), 4),
+        Cell::opt(col(|r| Some(r.rmse_2d)), 4),
+        Cell::opt(col(|r| Some(r.rmse_3d)), 4),
+        Cell::opt(col(|r| r.pyshoe_armse_2d), 4),
+    ]);
+    Ok(Table {
+        name: NAME.into(),
+        caption: format!(
+            "Position error of the INS on {} motion-capture trials after pyshoe's alignment: pyshoe's \
+             ARMSE (mean over samples of the RMS over axes) and the usual RMSE, 2D and 3D, with pyshoe's \
+             own 2D ARMSE where known.",
+            rows.len()
+        ),
+        header: vec![
+            "Trial".into(),
+            "ARMSE 2D [m]".into(),
+            "ARMSE 3D [m]".into(),
+            "RMSE 2D [m]".into(),
+            "RMSE 3D [m]".into(),
+            "pyshoe ARMSE 2D [m]".into(),
+        ],
+        rows: out,
+    })
+}
+
+/// One subject's optimal thresholds as the tuning step reports them (the `subjects`
+/// entries of the tune JSON): gamma is the dimensionless detector threshold.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SubjectGamma {
+    /// Subject (or trial) label.
+    pub subject: String,
+    /// Optimal walking gamma, if tuned.
+    #[serde(default)]
+    pub walk: Option<f64>,
+    /// Optimal running gamma, if tuned.
+    #[serde(default)]
+    pub run: Option<f64>,
+}
+
+/// Table I from already-tuned thresholds (same layout as [`table1_optimal_gamma`]).
+pub fn table1_from_gammas(subjects: &[SubjectGamma]) -> Result<Table, ReportError> {
+    const NAME: &str = "table1_optimal_gamma";
+    if subjects.is_empty() {
+        return Err(ReportError::invalid(NAME, "no subject"));
+    }
+    let scale = 1e-5;
+    let mut rows: Vec<Vec<Cell>> = subjects
+        .iter()
+        .map(|s| {
+            vec![
+                Cell::Text(s.subject.clone()),
+                Cell::opt(s.walk.map(|g| g * scale), 2),
+                Cell::opt(s.run.map(|g| g * scale), 2),
+            ]
+        })
+        .collect();
+    let walks: Vec<f64> = subjects.iter().filter_map(|s| s.walk).collect();
+    let runs: Vec<f64> = subjects.iter().filter_map(|s| s.run).collect();
+    rows.push(vec![
+        Cell::Text("Mean".into()),
+        Cell::opt(mean(&walks).map(|g| g * scale), 2),
+        Cell::opt(mean(&runs).map(|g| g * scale), 2),
+    ]);
+    let mut t = table1_optimal_gamma_header();
+    t.rows = rows;
+    Ok(t)
+}
+
+fn table1_optimal_gamma_header() -> Table {
+    Table {
+        name: "table1_optimal_gamma".into(),
+        caption:
+            "Table I. Optimal walking and running zero-velocity thresholds γ (×10^5), found by \
+                  maximising the F_β score against the motion-capture zero-velocity truth."
+                .into(),
+        header: vec![
+            "Subject".into(),
+            "γ_walk (×10^5)".into(),
+            "γ_run (×10^5)".into(),
+        ],
+        rows: Vec::new(),
+    }
 }

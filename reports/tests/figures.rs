@@ -7,8 +7,13 @@ use footmark_reports::pdf::Renderer;
 use footmark_reports::report::render_all;
 use footmark_reports::Figure;
 
+/// Text without whitespace, typographic ligatures (which the PDF font may use) spelled out.
 fn squash(s: &str) -> String {
-    s.chars().filter(|c| !c.is_whitespace()).collect()
+    s.replace('\u{fb01}', "fi")
+        .replace('\u{fb02}', "fl")
+        .chars()
+        .filter(|c| !c.is_whitespace())
+        .collect()
 }
 
 fn pdf_text(pdf: &[u8]) -> String {
@@ -57,10 +62,19 @@ fn all_eight_figures_render() {
 fn svg_has_title_axis_labels_and_drawing() {
     for f in figures() {
         let text = svg_text(&f.svg);
-        assert!(text.contains(&f.title), "{}: title {:?} not in SVG text", f.name, f.title);
+        assert!(
+            text.contains(&f.title),
+            "{}: title {:?} not in SVG text",
+            f.name,
+            f.title
+        );
         assert_eq!(f.axis_labels.len(), 2, "{}", f.name);
         for l in &f.axis_labels {
-            assert!(text.contains(l.as_str()), "{}: axis label {l:?} not in SVG text", f.name);
+            assert!(
+                text.contains(l.as_str()),
+                "{}: axis label {l:?} not in SVG text",
+                f.name
+            );
         }
         // Non-empty: data drawn as polylines, circles or rectangles beyond the frame.
         let marks = f.svg.matches("<polyline").count()
@@ -103,10 +117,15 @@ fn png_is_a_png_of_the_expected_size() {
 #[test]
 fn missing_fonts_is_an_error_not_silent_text_loss() {
     let dir = tempfile::tempdir().unwrap();
-    let e = Renderer::with_font_dir(dir.path()).err().expect("must fail");
+    let e = Renderer::with_font_dir(dir.path())
+        .err()
+        .expect("must fail");
     assert_eq!(
         e.to_string(),
-        format!("no fonts found in {}: install fonts-dejavu-core", dir.path().display())
+        format!(
+            "no fonts found in {}: install fonts-dejavu-core",
+            dir.path().display()
+        )
     );
 }
 

@@ -5,8 +5,13 @@ mod common;
 
 use footmark_reports::report::{read_input, write_report};
 
+/// Text without whitespace, typographic ligatures (which the PDF font may use) spelled out.
 fn squash(s: &str) -> String {
-    s.chars().filter(|c| !c.is_whitespace()).collect()
+    s.replace('\u{fb01}', "fi")
+        .replace('\u{fb02}', "fl")
+        .chars()
+        .filter(|c| !c.is_whitespace())
+        .collect()
 }
 
 #[test]
@@ -33,13 +38,28 @@ fn report_directory_is_complete_and_deterministic() {
     // The PDF has one page per part; its text holds the header and every caption start.
     let pdf = std::fs::read(&out.pdf).unwrap();
     let text = squash(&pdf_extract::extract_text_from_mem(&pdf).unwrap());
-    for needle in ["footmarksyntheticreport", "footmarkversion0.1.0", "simulation:7", "synthetictestinput"] {
+    for needle in [
+        "footmarksyntheticreport",
+        "footmarkversion0.1.0",
+        "simulation:7",
+        "synthetictestinput",
+    ] {
         assert!(text.contains(needle), "{needle} not in report text");
     }
     for (i, f) in out.figures.iter().enumerate() {
-        let head: String = format!("Figure {}. {}", i + 1, f.figure.caption).chars().take(40).collect();
-        assert!(text.contains(&squash(&head)), "caption {head:?} not in report text");
-        assert!(text.contains(&squash(&f.figure.title)), "title {:?} not in report", f.figure.title);
+        let head: String = format!("Figure {}. {}", i + 1, f.figure.caption)
+            .chars()
+            .take(40)
+            .collect();
+        assert!(
+            text.contains(&squash(&head)),
+            "caption {head:?} not in report text"
+        );
+        assert!(
+            text.contains(&squash(&f.figure.title)),
+            "title {:?} not in report",
+            f.figure.title
+        );
     }
     let doc_pages = count_pages(&pdf);
     assert_eq!(doc_pages, 12);
@@ -55,12 +75,16 @@ fn report_directory_is_complete_and_deterministic() {
 
     // Same input -> byte-identical files.
     write_report(&input, b.path(), 1.0).unwrap();
-    for rel in ["report.pdf", "index.html", "figures/survey_map.svg", "figures/survey_map.png", "tables/table2_furthest_point_error.csv"] {
-        assert_eq!(
-            std::fs::read(a.path().join(rel)).unwrap(),
-            std::fs::read(b.path().join(rel)).unwrap(),
-            "{rel} differs between two runs"
-        );
+    for rel in [
+        "report.pdf",
+        "index.html",
+        "figures/survey_map.svg",
+        "figures/survey_map.png",
+        "tables/table2_furthest_point_error.csv",
+    ] {
+        let same = std::fs::read(a.path().join(rel)).unwrap()
+            == std::fs::read(b.path().join(rel)).unwrap();
+        assert!(same, "{rel} differs between two runs");
     }
 }
 
@@ -68,7 +92,12 @@ fn report_directory_is_complete_and_deterministic() {
 fn count_pages(pdf: &[u8]) -> usize {
     let s = String::from_utf8_lossy(pdf);
     let i = s.find("/Count ").expect("page tree count");
-    s[i + 7..].chars().take_while(|c| c.is_ascii_digit()).collect::<String>().parse().unwrap()
+    s[i + 7..]
+        .chars()
+        .take_while(|c| c.is_ascii_digit())
+        .collect::<String>()
+        .parse()
+        .unwrap()
 }
 
 #[test]
@@ -78,12 +107,22 @@ fn absent_parts_are_listed_and_input_json_errors_name_the_file() {
     input.table2.clear();
     let d = tempfile::tempdir().unwrap();
     let out = write_report(&input, d.path(), 1.0).unwrap();
-    assert_eq!(out.missing, ["Fig. 6 (confusion matrix)", "Table II (benchmark)"]);
-    let text = squash(&pdf_extract::extract_text_from_mem(&std::fs::read(&out.pdf).unwrap()).unwrap());
+    assert_eq!(
+        out.missing,
+        ["Fig. 6 (confusion matrix)", "Table II (benchmark)"]
+    );
+    let text =
+        squash(&pdf_extract::extract_text_from_mem(&std::fs::read(&out.pdf).unwrap()).unwrap());
     assert!(text.contains("Notintheseresults"));
 
     let bad = d.path().join("report-input.json");
     std::fs::write(&bad, "{\"sweeps\": 3}").unwrap();
     let e = read_input(&bad).unwrap_err().to_string();
-    assert!(e.starts_with(&format!("{}: invalid type: integer `3`, expected a sequence", bad.display())), "{e}");
+    assert!(
+        e.starts_with(&format!(
+            "{}: invalid type: integer `3`, expected a sequence",
+            bad.display()
+        )),
+        "{e}"
+    );
 }

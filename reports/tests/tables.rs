@@ -7,10 +7,13 @@ use footmark_reports::tables::{survey_summary, table1_optimal_gamma, table2_erro
 use footmark_reports::Motion;
 
 fn csv_rows(t: &Table) -> Vec<Vec<String>> {
-    let mut r = csv::Reader::from_reader(t.to_csv().as_bytes());
+    let text = t.to_csv();
+    let mut r = csv::Reader::from_reader(text.as_bytes());
     let header: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
     assert_eq!(header, t.header);
-    r.records().map(|x| x.unwrap().iter().map(String::from).collect()).collect()
+    r.records()
+        .map(|x| x.unwrap().iter().map(String::from).collect())
+        .collect()
 }
 
 #[test]
@@ -27,16 +30,26 @@ fn table2_csv_numbers_equal_the_json_they_came_from() {
     for (row, j) in subject_rows.iter().zip(src) {
         assert_eq!(row[0], j["trial"].as_str().unwrap());
         assert_eq!(row[1], j["subject"].as_str().unwrap());
-        for (col, key) in [(2, "svm_accuracy_pct"), (3, "error_walk_m"), (4, "error_run_m"), (5, "error_adaptive_m")] {
+        for (col, key) in [
+            (2, "svm_accuracy_pct"),
+            (3, "error_walk_m"),
+            (4, "error_run_m"),
+            (5, "error_adaptive_m"),
+        ] {
             let v: f64 = row[col].parse().unwrap();
             assert_eq!(v, j[key].as_f64().unwrap(), "{key}");
         }
     }
     // Mean rows: the walking mean of the adaptive errors is (2.24 + 1.26) / 2.
-    let mean_walk = rows.iter().find(|r| r[0] == "walking" && r[1] == "Mean").unwrap();
+    let mean_walk = rows
+        .iter()
+        .find(|r| r[0] == "walking" && r[1] == "Mean")
+        .unwrap();
     assert!((mean_walk[5].parse::<f64>().unwrap() - 1.75).abs() < 1e-12);
     // Markdown rounds to two decimals.
-    assert!(t.to_markdown().contains("| running | 1 | 95.56 | 18.37 | 3.93 | 3.54 |"));
+    assert!(t
+        .to_markdown()
+        .contains("| running | 1 | 95.56 | 18.37 | 3.93 | 3.54 |"));
 }
 
 #[test]
@@ -76,7 +89,10 @@ fn survey_summary_sigmas_are_square_roots_of_the_covariance() {
 fn latex_escapes_and_uses_math_for_greek() {
     let t = table1_optimal_gamma(&common::input().sweeps).unwrap();
     let tex = t.to_latex();
-    assert!(tex.contains("$\\gamma$\\_walk ($\\times$10\\textasciicircum{}5)"), "{tex}");
+    assert!(
+        tex.contains("$\\gamma$\\_walk ($\\times$10\\textasciicircum{}5)"),
+        "{tex}"
+    );
     assert!(tex.contains("\\label{tab:table1_optimal_gamma}"));
     assert!(tex.contains("\\begin{tabular}{lrr}"));
     assert!(tex.contains("Mean & 1.05 & "), "{tex}");

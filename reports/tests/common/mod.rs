@@ -29,19 +29,28 @@ pub fn hallway_path(n: usize, scale: f64) -> Vec<Vector3<f64>> {
 }
 
 pub fn markers() -> Vec<MapMarker> {
-    [(0.0, 0.0), (15.0, 0.0), (30.0, 0.0), (45.0, 0.0), (50.0, -10.0), (50.0, -20.0)]
-        .iter()
-        .enumerate()
-        .map(|(i, &(x, y))| MapMarker {
-            id: i as u32,
-            p_nav: Vector3::new(x, y, 0.0),
-        })
-        .collect()
+    [
+        (0.0, 0.0),
+        (15.0, 0.0),
+        (30.0, 0.0),
+        (45.0, 0.0),
+        (50.0, -10.0),
+        (50.0, -20.0),
+    ]
+    .iter()
+    .enumerate()
+    .map(|(i, &(x, y))| MapMarker {
+        id: i as u32,
+        p_nav: Vector3::new(x, y, 0.0),
+    })
+    .collect()
 }
 
 /// A sweep whose F_beta peaks exactly at `g_star` (a grid point): a Gaussian in log gamma.
 pub fn sweep(subject: &str, motion: Motion, g_star: f64) -> ThresholdSweep {
-    let gamma: Vec<f64> = (-20..=20).map(|k| g_star * 10f64.powf(k as f64 / 10.0)).collect();
+    let gamma: Vec<f64> = (-20..=20)
+        .map(|k| g_star * 10f64.powf(k as f64 / 10.0))
+        .collect();
     let f: Vec<f64> = gamma
         .iter()
         .map(|g| 0.95 * (-(g / g_star).log10().powi(2)).exp())
@@ -70,7 +79,10 @@ pub fn survey() -> SurveyMapFigure {
                 cov_xy: Matrix2::new(1e-4 * (1.0 + m.id as f64), 0.0, 0.0, 4e-4),
             })
             .collect(),
-        backward: markers().iter().map(|m| m.p_nav + Vector3::new(0.05, 0.02, 0.0)).collect(),
+        backward: markers()
+            .iter()
+            .map(|m| m.p_nav + Vector3::new(0.05, 0.02, 0.0))
+            .collect(),
         loop_closure_error_m: 0.31,
         path_length_m: 130.6,
     }
@@ -102,6 +114,8 @@ pub fn input() -> ReportInput {
         inputs: vec!["synthetic test input".into()],
         seeds: [("simulation".to_string(), 7u64)].into_iter().collect(),
         notes: vec![],
+        table1: vec![],
+        vicon_eval: vec![],
         hallway: Some(HallwayFigure {
             trial: "subject 1, run/walk".into(),
             markers: markers(),
