@@ -18,6 +18,10 @@ pub const SENSOR_HEIGHT_M: f64 = 0.05;
 pub const HEEL_BEHIND_M: f64 = 0.10;
 /// Toe (ball of the foot) contact [m] ahead of the sensor.
 pub const TOE_AHEAD_M: f64 = 0.12;
+/// Pitch rate at toe-off as a multiple of the mean rate of the toe rock.
+const TOE_OFF_RATE_FACTOR: f64 = 1.0;
+/// Pitch rate at heel strike as a multiple of the mean rate of the heel rock.
+const HEEL_STRIKE_RATE_FACTOR: f64 = 1.0;
 
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Footprint {
@@ -269,8 +273,8 @@ impl Timeline {
             let scale = if in_place { 0.4 } else { 1.0 };
             let th_to = g.toe_off_pitch_rad * scale;
             let th_hs = g.heel_strike_pitch_rad * scale;
-            let w_to = 2.0 * th_to / toe_t;
-            let w_hs = 1.5 * th_hs / heel_t;
+            let w_to = TOE_OFF_RATE_FACTOR * th_to / toe_t;
+            let w_hs = HEEL_STRIKE_RATE_FACTOR * th_hs / heel_t;
             // Toe rock.
             let toe_start = t;
             let toe_end_pitch = Jet::new(th_to, w_to, 0.0);

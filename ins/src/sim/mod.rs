@@ -31,7 +31,8 @@ pub use path::{
 pub use scenario::{
     classifier_session, hallway_campaign, mocap_options, mocap_session, HallwayCampaign,
     HallwayKind, HallwayTrialSpec, SessionTrial, CIRCLE_LAPS, CIRCLE_RADIUS_M, HALLWAY_END_PAUSE_S,
-    HALLWAY_TRIALS_PER_KIND, HALLWAY_TURN_PAUSE_S, LADDER_HEIGHT_M,
+    HALLWAY_TRIALS_PER_KIND, HALLWAY_TURN_PAUSE_S, LADDER_HEIGHT_M, vicon_options, vicon_session,
+    VICON_MOVING_S, VICON_RADIUS_M, VICON_STAND_S,
 };
 pub use sensor::{MocapModel, SensorModel};
 pub use trial::{simulate, SimOptions, SimTrial, TRIGGER_JITTER_S};

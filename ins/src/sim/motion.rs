@@ -54,12 +54,12 @@ impl MotionType {
         // cadence [steps/min], stride [m], stance fraction, mid-stance [s], swing height [m],
         // toe-off pitch [deg], heel-strike pitch [deg]
         let (cadence, stride, stance, mid, height, toe, heel) = match self {
-            MotionType::Walking => (108.0, 1.35, 0.60, 0.30, 0.13, 55.0, 22.0),
-            MotionType::Jogging => (150.0, 1.9, 0.42, 0.07, 0.17, 60.0, 14.0),
-            MotionType::Running => (166.0, 2.5, 0.36, 0.04, 0.22, 65.0, 10.0),
-            MotionType::Sprinting => (190.0, 3.4, 0.27, 0.016, 0.30, 70.0, 5.0),
-            MotionType::CrouchWalking => (80.0, 0.8, 0.68, 0.35, 0.08, 35.0, 10.0),
-            MotionType::LadderClimbing => (70.0, 0.55, 0.62, 0.40, 0.06, 15.0, 5.0),
+            MotionType::Walking => (100.0, 1.2, 0.50, 0.35, 0.04, 38.0, 15.0),
+            MotionType::Jogging => (135.0, 1.4, 0.40, 0.12, 0.05, 38.0, 10.0),
+            MotionType::Running => (150.0, 1.5, 0.36, 0.12, 0.06, 36.0, 8.0),
+            MotionType::Sprinting => (180.0, 2.6, 0.25, 0.03, 0.10, 50.0, 5.0),
+            MotionType::CrouchWalking => (80.0, 0.8, 0.60, 0.35, 0.04, 30.0, 10.0),
+            MotionType::LadderClimbing => (70.0, 0.55, 0.62, 0.40, 0.04, 15.0, 5.0),
         };
         GaitParams {
             cadence_spm: cadence,

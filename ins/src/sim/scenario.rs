@@ -209,3 +209,38 @@ pub fn mocap_options() -> SimOptions {
         ..SimOptions::default()
     }
 }
+
+/// Radius [m] of the loop of a [`vicon_session`] (inside a ~3 x 3 m capture volume).
+pub const VICON_RADIUS_M: f64 = 1.2;
+/// Moving time [s] of a [`vicon_session`] (the real pyshoe-vicon trials last 16-96 s).
+pub const VICON_MOVING_S: f64 = 24.0;
+/// Standing time [s] at the start and the end of a [`vicon_session`].
+pub const VICON_STAND_S: f64 = 2.0;
+
+/// A session shaped like the real pyshoe-vicon captures (for realism comparisons): laps
+/// of a 1.2 m circle for about 22 s, standing 3 s at both ends. Run it with
+/// [`vicon_options`] (200 Hz IMU and capture, as the real data).
+pub fn vicon_session(subject: &Subject, motion: MotionType, seed: u64) -> SessionTrial {
+    let g = subject.gait(motion);
+    let laps = (VICON_MOVING_S * g.speed_mps() / (std::f64::consts::TAU * VICON_RADIUS_M))
+        .round()
+        .max(1.0) as usize;
+    SessionTrial {
+        subject: *subject,
+        motion,
+        seed: mix(seed, 4_000_000 + (subject.id as u64) * 10 + motion.label() as u64),
+        plan: PathPlan::circle(Vector3::zeros(), VICON_RADIUS_M, laps, motion, VICON_STAND_S),
+    }
+}
+
+/// Options matching the real pyshoe-vicon recordings: the default sensor at 200 Hz and a
+/// 200 Hz capture.
+pub fn vicon_options() -> SimOptions {
+    SimOptions {
+        sensor: super::SensorModel {
+            sample_rate_hz: 200.0,
+            ..super::SensorModel::default()
+        },
+        mocap: Some(MocapModel::default()),
+    }
+}

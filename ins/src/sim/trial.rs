@@ -38,7 +38,8 @@ pub struct SimTrial {
     pub triggers: Vec<f64>,
     /// Marker numbers (1-based) in the order of `triggers`.
     pub marker_visits: Vec<usize>,
-    /// True times [s] the foot stood on each visited marker (the instant a perfect trigger fires).
+    /// True times [s] the foot stands on each visited marker (arrival; at the start marker,
+    /// shortly before leaving): the instant a perfect trigger would fire.
     pub marker_pass_s: Vec<f64>,
 }
 
@@ -151,7 +152,7 @@ pub fn simulate(
         let start = first.t0;
         let end = last.t0 + last.dur;
         let pass = if fi == 0 {
-            end
+            end - (0.5 * (end - start)).min(0.15)
         } else {
             start + 0.5 * (end - start).min(0.3)
         };
