@@ -49,11 +49,11 @@ impl Surveyor {
 
     /// The map only (no loop closure, residuals or covariances), from the forward pass
     /// and optionally a backward pass: used for each Monte Carlo sample.
-    fn poses(&self, forward: &Survey, backward: Option<&Survey>) -> Result<MarkerMap> {
+    fn poses(&self, forward: &Survey, others: &[Survey]) -> Result<MarkerMap> {
         let mut edges = chain::edges(&self.fitter.fit_survey(forward)?);
         let fwd = chain::compound(&edges, self.origin)?;
         if self.relax {
-            if let Some(b) = backward {
+            for b in others {
                 edges.extend(chain::edges(&self.fitter.fit_survey(b)?));
             }
             PoseGraphRelaxation::new(self.origin).relax(&edges)
@@ -64,6 +64,17 @@ impl Surveyor {
 
     /// Runs the survey computation on a forward pass and an optional backward pass.
     pub fn run(&self, forward: &Survey, backward: Option<&Survey>) -> Result<SurveyResult> {
+        self.run_all(forward, backward, &[])
+    }
+
+    /// As [`Surveyor::run`], with further redundant passes `extra` that only the
+    /// relaxation uses (their residuals are reported with pass names `extra1`, ...).
+    pub fn run_all(
+        &self,
+        forward: &Survey,
+        backward: Option<&Survey>,
+        extra: &[Survey],
+    ) -> Result<SurveyResult> {
         let ffits = self.fitter.fit_survey(forward)?;
         let fedges = chain::edges(&ffits);
         let fchain = chain::compound(&fedges, self.origin)?;
@@ -80,6 +91,11 @@ impl Surveyor {
             loop_closure = Some(chain::loop_closure(&fchain, &bchain, self.path_length_m)?);
             all_edges.extend(bedges);
         }
+        for (k, x) in extra.iter().enumerate() {
+            let xfits = self.fitter.fit_survey(x)?;
+            residuals.extend(self.fitter.residuals(&xfits, &format!("extra{}", k + 1)));
+            all_edges.extend(chain::edges(&xfits));
+        }
         let mut map = if self.relax {
             PoseGraphRelaxation::new(self.origin).relax(&all_edges)?
         } else {
@@ -90,8 +106,9 @@ impl Surveyor {
         if let Some(mc) = &self.monte_carlo {
             let passes: Vec<Survey> = std::iter::once(forward.clone())
                 .chain(backward.cloned())
+                .chain(extra.iter().cloned())
                 .collect();
-            let cov = mc.propagate(&passes, |p| self.poses(&p[0], p.get(1)))?;
+            let cov = mc.propagate(&passes, |p| self.poses(&p[0], &p[1..]))?;
             for m in &mut map.markers {
                 if let Some(c) = cov.get(&m.id) {
                     m.covariance = *c;

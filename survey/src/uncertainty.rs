@@ -8,6 +8,7 @@ use nalgebra::{Matrix2, Matrix3, Vector3};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::collections::BTreeMap;
+use std::io::IsTerminal;
 
 /// Monte Carlo propagation: re-measure every point `samples` times with the
 /// instrument noise (about the measured value), rerun the pipeline, and take the sample
@@ -20,6 +21,8 @@ pub struct MonteCarlo {
     pub samples: usize,
     /// Seed of the ChaCha8 generator.
     pub seed: u64,
+    /// Show a progress bar on stderr (hidden anyway when stderr is not a terminal).
+    pub progress: bool,
 }
 
 /// A 1-sigma horizontal error ellipse (nav x-y plane).
@@ -77,7 +80,13 @@ impl MonteCarlo {
         }
         let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
         let mut draws: BTreeMap<u32, Vec<Vector3<f64>>> = BTreeMap::new();
+        let bar = if self.progress && std::io::stderr().is_terminal() {
+            indicatif::ProgressBar::new(self.samples as u64)
+        } else {
+            indicatif::ProgressBar::hidden()
+        };
         for _ in 0..self.samples {
+            bar.inc(1);
             let perturbed: Vec<Survey> = passes
                 .iter()
                 .map(|s| {
@@ -98,6 +107,7 @@ impl MonteCarlo {
                     .push(m.t_nav_marker.translation.vector);
             }
         }
+        bar.finish_and_clear();
         Ok(draws
             .into_iter()
             .map(|(id, v)| {

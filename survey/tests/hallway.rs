@@ -137,6 +137,7 @@ fn monte_carlo_covariance_scales_with_the_instrument_variance() {
             },
             samples: 100,
             seed: 9,
+            progress: false,
         });
         s.run(&sim.forward, None).unwrap().map
     };
@@ -169,4 +170,30 @@ fn ellipse_of_a_rotated_diagonal_covariance() {
     assert!((e.semi_major_m - 2.0).abs() < 1e-12);
     assert!((e.semi_minor_m - 1.0).abs() < 1e-12);
     assert!((e.orientation_deg - 30.0).abs() < 1e-9, "{e:?}");
+}
+
+#[test]
+fn redundant_passes_enter_the_relaxation_only() {
+    let sim = simulate_hallway_survey(5, &InstrumentSpec::ms50());
+    let extra = [sim.forward.clone()];
+    let r = surveyor(true)
+        .run_all(&sim.forward, Some(&sim.backward), &extra)
+        .unwrap();
+    assert_eq!(r.map.certificate.unwrap().edges, 15);
+    assert_eq!(
+        r.map
+            .residuals
+            .iter()
+            .filter(|p| p.pass == "extra1")
+            .count(),
+        50
+    );
+    // The forward-only map ignores them.
+    let f = surveyor(false)
+        .run_all(&sim.forward, Some(&sim.backward), &extra)
+        .unwrap();
+    let f0 = surveyor(false)
+        .run(&sim.forward, Some(&sim.backward))
+        .unwrap();
+    assert_eq!(f.map.markers, f0.map.markers);
 }

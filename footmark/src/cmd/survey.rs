@@ -24,6 +24,9 @@ pub struct Args {
     /// Backward-pass observations (same formats); enables the loop closure
     #[arg(long)]
     pub backward: Option<PathBuf>,
+    /// Further redundant passes, used by --relax only (repeatable)
+    #[arg(long, value_name = "FILE")]
+    pub extra: Vec<PathBuf>,
     /// Layout JSON of the nominal marker points (default: 28 cm tag, see docs/survey.md)
     #[arg(long)]
     pub layout: Option<PathBuf>,
@@ -46,7 +49,7 @@ pub struct Args {
     /// polyline through the forward chain's markers)
     #[arg(long, value_name = "M")]
     pub path_length_m: Option<f64>,
-    /// Monte Carlo samples for marker covariances (0: none)
+    /// Monte Carlo samples for marker covariances (0: none, else at least 2)
     #[arg(long, default_value_t = 200)]
     pub mc_samples: usize,
     /// Seed of the Monte Carlo generator
@@ -108,6 +111,13 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         ),
         None => None,
     };
+    let mut extra = Vec::with_capacity(a.extra.len());
+    for p in &a.extra {
+        extra.push(
+            read_observations(p)
+                .with_context(|| format!("reading extra observations {}", p.display()))?,
+        );
+    }
     let layout = match &a.layout {
         Some(p) => Layout::load(p).with_context(|| format!("reading layout {}", p.display()))?,
         None => Layout {
@@ -129,12 +139,13 @@ pub fn run(a: Args) -> anyhow::Result<()> {
                 sigma_distance_m: a.sigma_distance_mm * 1e-3,
                 sigma_distance_ppm: a.sigma_ppm,
             },
-            samples: a.mc_samples.max(2),
+            samples: a.mc_samples,
             seed: a.seed,
+            progress: true,
         });
     }
     let result = surveyor
-        .run(&forward, backward.as_ref())
+        .run_all(&forward, backward.as_ref(), &extra)
         .context("computing the survey")?;
     let map = &result.map;
     map.save(&a.out)
