@@ -149,7 +149,7 @@ pub(crate) fn decimate<T: Copy>(v: &[T], max: usize) -> Vec<T> {
     }
     let step = v.len().div_ceil(max);
     let mut out: Vec<T> = v.iter().step_by(step).copied().collect();
-    if (v.len() - 1) % step != 0 {
+    if !(v.len() - 1).is_multiple_of(step) {
         out.push(v[v.len() - 1]);
     }
     out

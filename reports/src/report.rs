@@ -99,11 +99,19 @@ pub struct ReportOutput {
     pub pages: usize,
 }
 
-/// Renders every figure and table present in `input`; also returns the names of the
-/// absent parts.
-pub fn render_all(
-    input: &ReportInput,
-) -> Result<(Vec<Figure>, Vec<Table>, Vec<String>), ReportError> {
+/// The figures and tables of a report input, and what it lacks.
+#[derive(Debug, Clone)]
+pub struct Rendered {
+    /// Figures in report order.
+    pub figures: Vec<Figure>,
+    /// Tables in report order.
+    pub tables: Vec<Table>,
+    /// Names of the absent parts.
+    pub missing: Vec<String>,
+}
+
+/// Renders every figure and table present in `input`; also lists the absent parts.
+pub fn render_all(input: &ReportInput) -> Result<Rendered, ReportError> {
     let mut figs = Vec::new();
     let mut tabs = Vec::new();
     let mut missing = Vec::new();
@@ -160,7 +168,11 @@ pub fn render_all(
     if !input.vicon_eval.is_empty() {
         tabs.push(tables::vicon_eval_table(&input.vicon_eval)?);
     }
-    Ok((figs, tabs, missing))
+    Ok(Rendered {
+        figures: figs,
+        tables: tabs,
+        missing,
+    })
 }
 
 fn write_file(path: &Path, bytes: &[u8]) -> Result<(), ReportError> {
@@ -457,7 +469,11 @@ pub fn write_report(
     std::fs::create_dir_all(&fig_dir).map_err(io(&fig_dir))?;
     std::fs::create_dir_all(&tab_dir).map_err(io(&tab_dir))?;
     let r = Renderer::new()?;
-    let (figs, tabs, missing) = render_all(input)?;
+    let Rendered {
+        figures: figs,
+        tables: tabs,
+        missing,
+    } = render_all(input)?;
     let mut fig_files = Vec::new();
     for f in &figs {
         let svg = fig_dir.join(format!("{}.svg", f.name));

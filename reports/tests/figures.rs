@@ -35,9 +35,9 @@ fn svg_text(svg: &str) -> String {
 }
 
 fn figures() -> Vec<Figure> {
-    let (figs, _, missing) = render_all(&common::input()).expect("render");
-    assert!(missing.is_empty(), "missing parts: {missing:?}");
-    figs
+    let r = render_all(&common::input()).expect("render");
+    assert!(r.missing.is_empty(), "missing parts: {:?}", r.missing);
+    r.figures
 }
 
 #[test]
