@@ -15,6 +15,7 @@ pub mod campaign;
 pub mod error;
 pub mod run;
 pub mod score;
+pub mod simulated;
 pub mod tables;
 pub mod triggers;
 
@@ -23,4 +24,5 @@ pub use campaign::{Campaign, Motion};
 pub use error::BenchError;
 pub use run::{run_campaign, write_results, CampaignResult, RunOptions};
 pub use score::{score_trajectory, TrialScore, Visit, VisitError};
+pub use simulated::SimulatedCampaign;
 pub use tables::{Table2, Table2Block, Table2Row};

@@ -35,6 +35,8 @@ enum Command {
     Tune(cmd::tune::Args),
     /// Train a motion classifier (RBF SVM) on labelled recordings
     Train(cmd::train::Args),
+    /// Hallway benchmark of a campaign manifest: trigger and frame alignment, furthest-point error, Table II
+    Bench(cmd::bench::Args),
 }
 
     /// Classify the motion of a recording with a trained model
@@ -49,6 +51,7 @@ fn main() -> ExitCode {
         Command::ViconEval(a) => cmd::vicon_eval::run(a),
         Command::Tune(a) => cmd::tune::run(a),
         Command::Train(a) => cmd::train::run(a),
+        Command::Bench(a) => cmd::bench::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -9,3 +9,4 @@ pub mod detect;
 pub mod ins;
 pub mod vicon_eval;
 pub mod tune;
+pub mod bench;

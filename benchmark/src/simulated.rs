@@ -1,0 +1,195 @@
+//! The simulated campaign of the paper (five subjects; walking, running and run/walk;
+//! three trials each) written as files and a manifest: simulated hallway trials (the
+//! simulator of footmark-ins), per-subject thresholds tuned by F-beta on simulated
+//! motion-capture sessions (footmark-ins `tune`), and per-subject walk/run classifiers
+//! trained on the campaign's training sessions (footmark-ins `classify`).
+
+use crate::campaign::{ManifestWriter, Motion};
+use crate::error::BenchError;
+use crate::triggers::ClockMode;
+use footmark_ins::classify::{sliding_starts, FeatureKind, FeatureMatrix, Model, SvmParams};
+use footmark_ins::classify::{FeatureSpec, WindowConfig};
+use footmark_ins::detect::Detector;
+use footmark_ins::sim::{
+    hallway_campaign, mocap_options, mocap_session, write_imu_csv, write_triggers_csv, HallwayKind,
+    MotionType, SimOptions, Subject,
+};
+use footmark_ins::tune::{LogGrid, MocapDetector, Motion as TuneMotion, Sweep};
+use rayon::prelude::*;
+use std::collections::BTreeMap;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// What to simulate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimulatedCampaign {
+    /// Subjects (1..=5 in the paper).
+    pub subjects: usize,
+    /// Seed of every random step.
+    pub seed: u64,
+    /// Trials per subject and motion (at most 3, the paper's).
+    pub trials_per_kind: usize,
+}
+
+impl Default for SimulatedCampaign {
+    fn default() -> Self {
+        Self {
+            subjects: 5,
+            seed: 2017,
+            trials_per_kind: 3,
+        }
+    }
+}
+
+fn err(msg: String) -> BenchError {
+    BenchError::Input(msg)
+}
+
+/// F-beta optimal gamma of a subject and motion from a simulated motion-capture session.
+fn tune_gamma(
+    subject: &Subject,
+    m: MotionType,
+    tm: TuneMotion,
+    seed: u64,
+) -> Result<f64, BenchError> {
+    let session = mocap_session(subject, m, seed);
+    let sim = session
+        .simulate(&mocap_options())
+        .map_err(|e| err(format!("simulating {}: {e}", session.name())))?;
+    let d = tm.defaults();
+    let truth = MocapDetector::new(d.speed_threshold_mps)
+        .and_then(|det| det.truth(&sim.log))
+        .map_err(|e| err(format!("motion-capture truth of {}: {e}", session.name())))?;
+    let stat = Detector::paper()
+        .try_statistic(&sim.log)
+        .map_err(|e| err(format!("statistic of {}: {e}", session.name())))?;
+    let sweep = Sweep::new(&stat, &truth.zv, d.beta2)
+        .map_err(|e| err(format!("F-beta sweep of {}: {e}", session.name())))?;
+    let best = sweep
+        .grid_optimum(&LogGrid::paper())
+        .map_err(|e| err(format!("F-beta optimum of {}: {e}", session.name())))?;
+    Ok(best.gamma)
+}
+
+impl SimulatedCampaign {
+    /// Simulates, tunes, trains and writes everything into `dir`; returns the manifest
+    /// path (`dir/campaign.toml`). Deterministic for a given value of `self`.
+    pub fn write(&self, dir: &Path) -> Result<PathBuf, BenchError> {
+        std::fs::create_dir_all(dir).map_err(|e| BenchError::write(dir, e))?;
+        let camp = hallway_campaign(self.subjects, self.seed);
+        let opts = SimOptions {
+            mocap: None,
+            ..mocap_options()
+        };
+        // thresholds and classifiers per subject
+        let subjects: Vec<(String, f64, f64, Option<PathBuf>)> = camp
+            .subjects
+            .par_iter()
+            .map(|s| -> Result<_, BenchError> {
+                let gw = tune_gamma(s, MotionType::Walking, TuneMotion::Walk, self.seed)?;
+                let gr = tune_gamma(s, MotionType::Running, TuneMotion::Run, self.seed)?;
+                let training: Vec<_> = camp
+                    .training
+                    .iter()
+                    .filter(|t| t.subject.id == s.id)
+                    .collect();
+                let mut logs = Vec::new();
+                for t in &training {
+                    let sim = t
+                        .simulate(&opts)
+                        .map_err(|e| err(format!("simulating {}: {e}", t.name())))?;
+                    let class = usize::from(t.motion != MotionType::Walking);
+                    logs.push((sim.log, class));
+                }
+                let rate = logs.first().map(|l| l.0.rate_hz()).unwrap_or(125.0);
+                let window = WindowConfig::paper(rate)
+                    .map_err(|e| err(format!("classifier window: {e}")))?;
+                let spec = FeatureSpec {
+                    kind: FeatureKind::Paper,
+                    window,
+                };
+                let mut x = FeatureMatrix::new(spec.dim());
+                let mut y = Vec::new();
+                for (log, class) in &logs {
+                    let starts = sliding_starts(log.len(), window.k, window.k / 2);
+                    x.append(&spec.extract(log, &starts));
+                    y.extend(std::iter::repeat_n(*class, starts.len()));
+                }
+                let params = SvmParams {
+                    gamma: 1.0 / spec.dim() as f64,
+                    ..SvmParams::default()
+                };
+                let model = Model::train(vec!["walk".into(), "run".into()], spec, &x, &y, &params)
+                    .map_err(|e| {
+                        err(format!("training the classifier of subject {}: {e}", s.id))
+                    })?;
+                let rel = PathBuf::from(format!("models/subject{}.json", s.id));
+                let path = dir.join(&rel);
+                std::fs::create_dir_all(dir.join("models"))
+                    .map_err(|e| BenchError::write(&dir.join("models"), e))?;
+                model
+                    .save(&path)
+                    .map_err(|e| err(format!("{}: {e}", path.display())))?;
+                Ok((format!("{}", s.id), gw, gr, Some(rel)))
+            })
+            .collect::<Result<_, _>>()?;
+        // hallway trials
+        let specs: Vec<_> = camp
+            .trials
+            .iter()
+            .filter(|t| t.number <= self.trials_per_kind)
+            .collect();
+        std::fs::create_dir_all(dir.join("trials"))
+            .map_err(|e| BenchError::write(&dir.join("trials"), e))?;
+        let trials: Vec<(String, String, Motion, PathBuf, PathBuf)> = specs
+            .par_iter()
+            .map(|spec| -> Result<_, BenchError> {
+                let sim = spec
+                    .simulate(&opts)
+                    .map_err(|e| err(format!("simulating {}: {e}", spec.name())))?;
+                let name = spec.name();
+                let imu = PathBuf::from(format!("trials/{name}.csv"));
+                let trig = PathBuf::from(format!("trials/{name}-triggers.csv"));
+                write_imu_csv(&dir.join(&imu), &sim)
+                    .map_err(|e| BenchError::write(&dir.join(&imu), e))?;
+                write_triggers_csv(&dir.join(&trig), &sim)
+                    .map_err(|e| BenchError::write(&dir.join(&trig), e))?;
+                let motion = match spec.kind {
+                    HallwayKind::Walk => Motion::Walking,
+                    HallwayKind::Run => Motion::Running,
+                    HallwayKind::RunWalk => Motion::RunWalk,
+                };
+                Ok((name, format!("{}", spec.subject.id), motion, imu, trig))
+            })
+            .collect::<Result<_, _>>()?;
+        let markers: BTreeMap<u32, _> = camp
+            .markers
+            .iter()
+            .enumerate()
+            .map(|(i, p)| (i as u32 + 1, *p))
+            .collect();
+        let c = footmark_ins::sim::HALLWAY_CORNER;
+        let route: Vec<[f64; 2]> = [camp.markers.first(), Some(&c), camp.markers.last()]
+            .into_iter()
+            .flatten()
+            .map(|p| [p.x, p.y])
+            .collect();
+        let w = ManifestWriter {
+            name: format!(
+                "simulated hallway ({} subjects, seed {})",
+                self.subjects, self.seed
+            ),
+            map_file: None,
+            markers,
+            route: Some(route),
+            subjects,
+            trials,
+            clock: ClockMode::Same,
+        };
+        let path = dir.join("campaign.toml");
+        let text = w.to_toml();
+        footmark_ins::io::write_atomic(&path, |f| f.write_all(text.as_bytes()))
+            .map_err(|e| BenchError::write(&path, e))?;
+        Ok(path)
+    }
+}

@@ -1,0 +1,77 @@
+//! `footmark bench`: the hallway benchmark of a campaign manifest (Table II).
+
+use super::common::print_json;
+use anyhow::Context;
+use footmark_benchmark::{run_campaign, write_results, RunOptions};
+use serde_json::json;
+use std::path::PathBuf;
+
+#[derive(clap::Args, Debug)]
+#[command(
+    after_help = "Runs every INS variant (gamma_walk, gamma_run, gamma_adapt, or the manifest's) on every trial,\naligns triggers and trajectories to the marker map and scores them (docs/campaign.md).\n\nExample:\n  footmark bench out/sim/hallway/campaign.toml --out out/bench --json"
+)]
+pub struct Args {
+    /// Campaign manifest (TOML, docs/campaign.md)
+    pub campaign: PathBuf,
+    /// Output folder: results.json, table2.{csv,md,tex}, table2-umeyama-2d.*, trials.csv
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Do not keep the decimated aligned tracks in results.json
+    #[arg(long)]
+    pub no_tracks: bool,
+    /// Print one JSON object on stdout
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn run(a: Args) -> anyhow::Result<()> {
+    let opts = RunOptions {
+        tracks: !a.no_tracks,
+        ..RunOptions::default()
+    };
+    let r = run_campaign(&a.campaign, &opts)
+        .with_context(|| format!("benchmark of {}", a.campaign.display()))?;
+    write_results(&r, &a.out).with_context(|| format!("writing into {}", a.out.display()))?;
+    let failed: Vec<String> = r
+        .trials
+        .iter()
+        .flat_map(|t| {
+            t.variants.iter().filter_map(move |v| {
+                v.error
+                    .as_ref()
+                    .map(|e| format!("{} {}: {e}", t.id, v.variant))
+            })
+        })
+        .collect();
+    if a.json {
+        print_json(&json!({
+            "campaign": r.name,
+            "manifest": r.manifest,
+            "out": a.out.display().to_string(),
+            "results": a.out.join("results.json").display().to_string(),
+            "trials": r.trials.len(),
+            "variants": r.variants.iter().map(|v| v.name.clone()).collect::<Vec<_>>(),
+            "alignment": r.table2.alignment,
+            "table2": r.table2,
+            "table2_by_alignment": r.table2_by_alignment,
+            "findings": r.findings,
+            "failed": failed,
+        }))
+    } else {
+        print!("{}", r.table2.to_markdown());
+        println!();
+        println!(
+            "adaptive beats both fixed thresholds on run/walk: {}",
+            r.findings.adaptive_beats_fixed_on_run_walk
+        );
+        println!(
+            "fixed walking threshold fails on running:        {}",
+            r.findings.walk_threshold_fails_on_running
+        );
+        for f in &failed {
+            eprintln!("footmark bench: {f}");
+        }
+        println!("results: {}", a.out.join("results.json").display());
+        Ok(())
+    }
+}
