@@ -200,7 +200,7 @@ impl Default for EkfConfig {
 }
 
 enum Cov {
-    Block(blockcov::BlockCov),
+    Block(Box<blockcov::BlockCov>),
     Dense(DMatrix<f64>),
 }
 
@@ -231,7 +231,7 @@ impl Ekf {
         let (sp, sv, sa) = (cfg.init_std_p, cfg.init_std_v, cfg.init_std_att);
         let cov = match (cfg.biases, cfg.covariance) {
             (None, CovarianceMath::Block) => {
-                Cov::Block(blockcov::BlockCov::diagonal(sp * sp, sv * sv, sa * sa))
+                Cov::Block(Box::new(blockcov::BlockCov::diagonal(sp * sp, sv * sv, sa * sa)))
             }
             (b, _) => {
                 let mut d = vec![sp * sp; 3];
