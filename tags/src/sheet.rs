@@ -36,8 +36,8 @@ pub struct SheetSpec {
     pub margin_m: f64,
     /// Length of the scale bar [m]. Default 0.1.
     pub scale_bar_m: f64,
-    /// Survey points in the marker frame; default: the origin corner and two points on
-    /// each of the x and y edges at a quarter and three quarters of the size.
+    /// Survey points in the marker frame; default: footmark-survey's default layout (origin
+    /// corner O, x1 and y1 at the edge midpoints, x2 and y2 at the far corners).
     pub survey_points: Vec<SurveyPoint>,
 }
 
@@ -59,23 +59,36 @@ pub struct SheetFiles {
 }
 
 impl SheetSpec {
-    /// The default sheet for a tag of black-square edge `size_m` [m].
+    /// The default sheet for a tag of black-square edge `size_m` [m], with the survey
+    /// points of footmark-survey's default layout for that size.
     pub fn with_size(size_m: f64) -> Self {
-        let pt = |label: &str, x: f64, y: f64| SurveyPoint {
-            label: label.into(),
-            p_marker: Vector2::new(x, y),
-        };
+        Self::with_layout(
+            size_m,
+            &footmark_survey::layout::MarkerLayout::square_tag(size_m),
+        )
+    }
+
+    /// A sheet whose survey points are those of a footmark-survey marker layout (the
+    /// x and y of each role's nominal point, marker frame [m]; labels O, X1, X2, Y1, Y2).
+    pub fn with_layout(size_m: f64, layout: &footmark_survey::layout::MarkerLayout) -> Self {
+        use footmark_survey::Role;
+        let survey_points = Role::ALL
+            .iter()
+            .filter_map(|&role| {
+                layout.point(role).map(|p| SurveyPoint {
+                    label: match role {
+                        Role::Origin => "O".to_string(),
+                        r => r.name().to_ascii_uppercase(),
+                    },
+                    p_marker: Vector2::new(p.x, p.y),
+                })
+            })
+            .collect();
         Self {
             size_m,
             margin_m: 0.02,
             scale_bar_m: 0.1,
-            survey_points: vec![
-                pt("O", 0.0, 0.0),
-                pt("X1", 0.25 * size_m, 0.0),
-                pt("X2", 0.75 * size_m, 0.0),
-                pt("Y1", 0.0, 0.25 * size_m),
-                pt("Y2", 0.0, 0.75 * size_m),
-            ],
+            survey_points,
         }
     }
 
