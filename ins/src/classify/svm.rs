@@ -86,17 +86,52 @@ pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
 }
 
 /// Single-precision dot product with 16 independent accumulators, summed in f64.
+/// Uses AVX2 + FMA when the processor has them (checked at run time, once).
 #[inline]
 pub(crate) fn dot32(a: &[f32], b: &[f32]) -> f64 {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::sync::OnceLock;
+        static HAS_AVX2_FMA: OnceLock<bool> = OnceLock::new();
+        let fast = *HAS_AVX2_FMA.get_or_init(|| {
+            std::arch::is_x86_feature_detected!("avx2")
+                && std::arch::is_x86_feature_detected!("fma")
+        });
+        if fast {
+            // SAFETY: the processor supports avx2 and fma (checked above), the only
+            // requirement of calling a function compiled with these target features.
+            return unsafe { dot32_avx2(a, b) };
+        }
+    }
+    dot32_portable(a, b)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn dot32_avx2(a: &[f32], b: &[f32]) -> f64 {
+    dot32_body::<true>(a, b)
+}
+
+fn dot32_portable(a: &[f32], b: &[f32]) -> f64 {
+    dot32_body::<false>(a, b)
+}
+
+/// `FMA`: fused multiply-add (only where the hardware has it; else it is a slow call).
+#[inline(always)]
+fn dot32_body<const FMA: bool>(a: &[f32], b: &[f32]) -> f64 {
     let n = a.len().min(b.len());
     let (a, b) = (&a[..n], &b[..n]);
-    let mut acc = [0.0f32; 16];
-    let ca = a.chunks_exact(16);
-    let cb = b.chunks_exact(16);
+    let mut acc = [0.0f32; 32];
+    let ca = a.chunks_exact(32);
+    let cb = b.chunks_exact(32);
     let (ra, rb) = (ca.remainder(), cb.remainder());
     for (x, y) in ca.zip(cb) {
-        for k in 0..16 {
-            acc[k] += x[k] * y[k];
+        for k in 0..32 {
+            acc[k] = if FMA {
+                x[k].mul_add(y[k], acc[k])
+            } else {
+                acc[k] + x[k] * y[k]
+            };
         }
     }
     let mut s: f64 = ra.iter().zip(rb).map(|(x, y)| f64::from(x * y)).sum();
