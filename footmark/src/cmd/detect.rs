@@ -1,0 +1,121 @@
+//! `footmark detect`: a zero-velocity detector's statistic and decisions per sample.
+
+use super::common::{print_json, ImuInput};
+use anyhow::Context;
+use footmark_ins::detect::{decide, Detector, DetectorKind, Threshold, WindowMode};
+use serde_json::json;
+use std::path::{Path, PathBuf};
+
+/// Detector options shared by `detect`, `ins` and `vicon-eval`. Unset values take the
+/// command's preset (the paper's sliding SHOE, or pyshoe's block SHOE for stored thresholds).
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct DetectorArgs {
+    /// Detector: shoe, ared, amvd or mbgtd
+    #[arg(long, value_parser = parse_kind)]
+    pub detector: Option<DetectorKind>,
+    /// Window mode: sliding (every sample's window) or block (pyshoe's blocks)
+    #[arg(long, value_parser = parse_mode)]
+    pub mode: Option<WindowMode>,
+    /// Window length W [samples]
+    #[arg(long)]
+    pub window: Option<usize>,
+    /// Accelerometer noise std sigma_a [m/s^2] (SHOE)
+    #[arg(long)]
+    pub sigma_a: Option<f64>,
+    /// Gyroscope noise std sigma_w [rad/s] (SHOE)
+    #[arg(long)]
+    pub sigma_w: Option<f64>,
+    /// Gravity magnitude g [m/s^2] (SHOE)
+    #[arg(long)]
+    pub gravity: Option<f64>,
+}
+
+impl DetectorArgs {
+    /// The detector: `base` with the options that were given, validated for `samples`.
+    pub fn build(&self, base: Detector, samples: usize) -> anyhow::Result<Detector> {
+        let d = Detector {
+            kind: self.detector.unwrap_or(base.kind),
+            mode: self.mode.unwrap_or(base.mode),
+            window: self.window.unwrap_or(base.window),
+            sigma_a: self.sigma_a.unwrap_or(base.sigma_a),
+            sigma_w: self.sigma_w.unwrap_or(base.sigma_w),
+            gravity: self.gravity.unwrap_or(base.gravity),
+        };
+        d.validate(samples).context("detector options")?;
+        Ok(d)
+    }
+}
+
+fn parse_kind(s: &str) -> Result<DetectorKind, String> {
+    s.parse()
+        .map_err(|e: footmark_ins::detect::DetectError| e.to_string())
+}
+
+fn parse_mode(s: &str) -> Result<WindowMode, String> {
+    s.parse()
+        .map_err(|e: footmark_ins::detect::DetectError| e.to_string())
+}
+
+#[derive(clap::Args, Debug)]
+#[command(
+    after_help = "Example:\n  footmark detect ../shared/data/pyshoe-vicon/2017-11-22-11-22-03.mat --detector shoe \\\n    --mode block --sigma-a 0.00098 --sigma-w 8.7266463e-5 --gamma 2.75e6 --out zv.csv --json"
+)]
+pub struct Args {
+    /// IMU file: pyshoe .mat, or CSV with a header (t, ax, ay, az, gx, gy, gz[, px, py, pz])
+    pub file: PathBuf,
+    #[command(flatten)]
+    pub input: ImuInput,
+    #[command(flatten)]
+    pub det: DetectorArgs,
+    /// Threshold gamma (units of the statistic; paper's SHOE walking value 1e7 is a start)
+    #[arg(long)]
+    pub gamma: f64,
+    /// Output CSV: t,statistic,zv (one row per sample, zv 0 or 1)
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Print one JSON object on stdout
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Writes `t,statistic,zv` rows atomically.
+pub fn write_zv_csv(path: &Path, t: &[f64], stat: &[f64], zv: &[bool]) -> anyhow::Result<()> {
+    footmark_ins::io::write_atomic(path, |w| {
+        writeln!(w, "t,statistic,zv")?;
+        for ((t, s), z) in t.iter().zip(stat).zip(zv) {
+            writeln!(w, "{t},{s},{}", u8::from(*z))?;
+        }
+        Ok(())
+    })
+    .with_context(|| format!("writing {}", path.display()))
+}
+
+pub fn run(a: Args) -> anyhow::Result<()> {
+    let log = a.input.read(&a.file)?;
+    let det = a.det.build(Detector::paper(), log.len())?;
+    let stat = det.try_statistic(&log)?;
+    let zv = decide(&stat, &Threshold::Fixed(a.gamma))?;
+    write_zv_csv(&a.out, log.t(), &stat, &zv)?;
+    let stationary = zv.iter().filter(|&&z| z).count();
+    if a.json {
+        print_json(&json!({
+            "file": a.file.display().to_string(),
+            "out": a.out.display().to_string(),
+            "detector": det,
+            "gamma": a.gamma,
+            "samples": log.len(),
+            "zero_velocity_samples": stationary,
+            "zero_velocity_fraction": stationary as f64 / log.len() as f64,
+        }))
+    } else {
+        eprintln!(
+            "{}: {} of {} samples stationary ({:.1} %), written to {}",
+            a.file.display(),
+            stationary,
+            log.len(),
+            100.0 * stationary as f64 / log.len() as f64,
+            a.out.display()
+        );
+        Ok(())
+    }
+}

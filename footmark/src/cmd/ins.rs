@@ -1,0 +1,206 @@
+//! `footmark ins`: the zero-velocity-aided INS on one IMU file.
+
+use super::common::{print_json, ImuInput};
+use super::detect::DetectorArgs;
+use anyhow::{bail, Context};
+use footmark_ins::detect::{decide, Detector, Threshold};
+use footmark_ins::ekf::{self, BiasConfig, EkfConfig};
+use footmark_ins::ImuLog;
+use serde_json::json;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// EKF options shared by `ins` and `vicon-eval`.
+#[derive(clap::Args, Debug, Clone)]
+pub struct EkfArgs {
+    /// EKF preset: footmark (tuned), paper (equation 2) or pyshoe (pyshoe's code)
+    #[arg(long, default_value = "footmark", value_parser = ["footmark", "paper", "pyshoe"])]
+    pub ekf: String,
+    /// Accelerometer process noise std [m/s^2] (default: the preset's)
+    #[arg(long)]
+    pub sigma_acc: Option<f64>,
+    /// Gyroscope process noise std [rad/s] (default: the preset's)
+    #[arg(long)]
+    pub sigma_gyro: Option<f64>,
+    /// Zero-velocity measurement noise std [m/s] (default: the preset's)
+    #[arg(long)]
+    pub sigma_zupt: Option<f64>,
+    /// Add accelerometer and gyroscope bias states (15-state filter)
+    #[arg(long)]
+    pub biases: bool,
+}
+
+impl EkfArgs {
+    pub fn config(&self) -> anyhow::Result<EkfConfig> {
+        let mut c = match self.ekf.as_str() {
+            "paper" => EkfConfig::paper(),
+            "pyshoe" => EkfConfig::pyshoe(),
+            _ => EkfConfig::footmark(),
+        };
+        if let Some(x) = self.sigma_acc {
+            c.sigma_acc = x;
+        }
+        if let Some(x) = self.sigma_gyro {
+            c.sigma_gyro = x;
+        }
+        if let Some(x) = self.sigma_zupt {
+            c.sigma_zupt = x;
+        }
+        if self.biases {
+            c.biases = Some(BiasConfig {
+                accel_walk: 1e-3,
+                gyro_walk: 1e-4,
+                accel_init_std: 0.05,
+                gyro_init_std: 0.005,
+            });
+        }
+        c.validate().context("EKF options")?;
+        Ok(c)
+    }
+}
+
+#[derive(clap::Args, Debug)]
+#[command(
+    after_help = "Examples:\n  footmark ins ../shared/data/pyshoe-vicon/2017-11-22-11-22-03.mat --detector shoe --gamma 1e7 --out traj.csv --json\n  footmark detect walk.mat --gamma 1e7 --out zv.csv && footmark ins walk.mat --zv zv.csv --out traj.tum"
+)]
+pub struct Args {
+    /// IMU file: pyshoe .mat, or CSV with a header (t, ax, ay, az, gx, gy, gz[, px, py, pz])
+    pub file: PathBuf,
+    #[command(flatten)]
+    pub input: ImuInput,
+    /// Zero-velocity flags: a CSV with a `zv` column (0/1), one row per sample (as `detect` writes)
+    #[arg(long, conflicts_with_all = ["detector", "gamma"])]
+    pub zv: Option<PathBuf>,
+    #[command(flatten)]
+    pub det: DetectorArgs,
+    /// Detector threshold gamma (default 1e7: the paper's walking SHOE value)
+    #[arg(long)]
+    pub gamma: Option<f64>,
+    /// Adaptive threshold: a motion classifier (`footmark train`) picks gamma per sample
+    #[arg(long, value_name = "MODEL", requires_all = ["gamma_walk", "gamma_run"], conflicts_with = "gamma")]
+    pub adaptive: Option<PathBuf>,
+    /// Threshold while walking (with --adaptive)
+    #[arg(long, requires = "adaptive")]
+    pub gamma_walk: Option<f64>,
+    /// Threshold while running or any non-walk class (with --adaptive)
+    #[arg(long, requires = "adaptive")]
+    pub gamma_run: Option<f64>,
+    #[command(flatten)]
+    pub ekf: EkfArgs,
+    /// Output trajectory: .csv (t,p,v,q) or .tum (for evo)
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Print one JSON object on stdout
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// The per-sample threshold for `log` from the options (extension point for adaptive
+/// thresholds, which produce a `Threshold::PerSample`).
+pub fn threshold(a: &Args, log: &ImuLog) -> anyhow::Result<Threshold> {
+    if let (Some(m), Some(gw), Some(gr)) = (&a.adaptive, a.gamma_walk, a.gamma_run) {
+        let what = a.file.display().to_string();
+        return super::classify::adaptive_threshold(m, log, gw, gr, &what);
+    }
+    Ok(Threshold::Fixed(a.gamma.unwrap_or(1e7)))
+}
+
+/// Reads the `zv` column (0/1, or true/false) of a CSV with a header.
+pub fn read_zv_csv(path: &Path) -> anyhow::Result<Vec<bool>> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let mut lines = text.lines().enumerate();
+    let Some((_, header)) = lines.next() else {
+        bail!("{}: empty file", path.display());
+    };
+    let col = header
+        .split(',')
+        .position(|h| h.trim().eq_ignore_ascii_case("zv"))
+        .with_context(|| format!("{}: header has no 'zv' column", path.display()))?;
+    let mut out = Vec::new();
+    for (i, line) in lines {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let field = line.split(',').nth(col).map(str::trim);
+        let v = match field {
+            Some("1") | Some("true") => true,
+            Some("0") | Some("false") => false,
+            other => bail!(
+                "{} line {}: zv must be 0 or 1, found {:?}",
+                path.display(),
+                i + 1,
+                other.unwrap_or("")
+            ),
+        };
+        out.push(v);
+    }
+    Ok(out)
+}
+
+pub fn run(a: Args) -> anyhow::Result<()> {
+    let start = Instant::now();
+    let log = a.input.read(&a.file)?;
+    let cfg = a.ekf.config()?;
+    let (zv, source) = match &a.zv {
+        Some(p) => {
+            let zv = read_zv_csv(p)?;
+            if zv.len() != log.len() {
+                bail!(
+                    "{}: {} zero-velocity flags for {} IMU samples",
+                    p.display(),
+                    zv.len(),
+                    log.len()
+                );
+            }
+            (zv, json!({ "file": p.display().to_string() }))
+        }
+        None => {
+            let det = a.det.build(Detector::paper(), log.len())?;
+            let gamma = threshold(&a, &log)?;
+            let zv = decide(&det.try_statistic(&log)?, &gamma)?;
+            let g = match &gamma {
+                Threshold::Fixed(g) => json!(g),
+                Threshold::PerSample(_) => json!("per-sample"),
+            };
+            (zv, json!({ "detector": det, "gamma": g }))
+        }
+    };
+    let traj = ekf::run(&log, &zv, &cfg).with_context(|| format!("EKF on {}", a.file.display()))?;
+    footmark_ins::io::write_trajectory(&a.out, &traj)
+        .with_context(|| format!("writing {}", a.out.display()))?;
+    let elapsed = start.elapsed().as_secs_f64();
+    let last = traj.states.last().map(|s| s.p).unwrap_or_default();
+    let path_m: f64 = traj
+        .states
+        .windows(2)
+        .map(|w| (w[1].p - w[0].p).norm())
+        .sum();
+    let stationary = zv.iter().filter(|&&z| z).count();
+    if a.json {
+        print_json(&json!({
+            "file": a.file.display().to_string(),
+            "out": a.out.display().to_string(),
+            "samples": log.len(),
+            "zero_velocity": source,
+            "zero_velocity_fraction": stationary as f64 / log.len() as f64,
+            "ekf": cfg,
+            "final_position_m": [last.x, last.y, last.z],
+            "path_length_m": path_m,
+            "elapsed_s": elapsed,
+            "samples_per_s": log.len() as f64 / elapsed,
+        }))
+    } else {
+        eprintln!(
+            "{}: {} samples, path {:.2} m, end ({:.3}, {:.3}, {:.3}) m, written to {}",
+            a.file.display(),
+            log.len(),
+            path_m,
+            last.x,
+            last.y,
+            last.z,
+            a.out.display()
+        );
+        Ok(())
+    }
+}
