@@ -76,7 +76,7 @@ impl BlockCov {
     /// Joseph-form update; `None` when the innovation covariance is not positive definite.
     pub fn zupt(&mut self, z: &Vector3<f64>, r2: f64) -> Option<Correction> {
         let s = self.vv + Matrix3::from_diagonal_element(r2);
-        let s_inv = s.cholesky()?.inverse();
+        let s_inv = spd_inverse(&s)?;
         let (vp, av) = (self.pv.transpose(), self.va.transpose());
         let kp = self.pv * s_inv;
         let kv = self.vv * s_inv;
@@ -104,4 +104,23 @@ impl BlockCov {
         self.aa = sym(c_aa - c_av * kat + ka * kat * r2);
         Some(dx)
     }
+}
+
+/// Inverse of a symmetric 3x3 matrix by its adjugate; `None` unless positive definite
+/// (Sylvester's criterion on the leading minors).
+fn spd_inverse(s: &Matrix3<f64>) -> Option<Matrix3<f64>> {
+    let (a, b, c) = (s[(0, 0)], s[(0, 1)], s[(0, 2)]);
+    let (d, e, f) = (s[(1, 1)], s[(1, 2)], s[(2, 2)]);
+    let c00 = d * f - e * e;
+    let c01 = c * e - b * f;
+    let c02 = b * e - c * d;
+    let det = a * c00 + b * c01 + c * c02;
+    let minor2 = a * d - b * b;
+    if !(a > 0.0 && minor2 > 0.0 && det > 0.0 && det.is_finite()) {
+        return None;
+    }
+    let c11 = a * f - c * c;
+    let c12 = b * c - a * e;
+    let inv = 1.0 / det;
+    Some(Matrix3::new(c00, c01, c02, c01, c11, c12, c02, c12, minor2) * inv)
 }
