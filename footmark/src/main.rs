@@ -37,6 +37,15 @@ enum Command {
     Train(cmd::train::Args),
     /// Hallway benchmark of a campaign manifest: trigger and frame alignment, furthest-point error, Table II
     Bench(cmd::bench::Args),
+    /// Printable AprilTag (tag36h11) sheets, SVG and PDF at true size
+    #[cfg(feature = "vision")]
+    Tags(cmd::tags::Args),
+    /// AprilTag detections (id, corners, margin) in a JPEG or PNG image
+    #[cfg(feature = "vision")]
+    DetectTags(cmd::detect_tags::Args),
+    /// Camera poses in the navigation frame from AprilTags and a marker map (TUM output)
+    #[cfg(feature = "vision")]
+    CameraGt(cmd::camera_gt::Args),
 }
 
     /// Classify the motion of a recording with a trained model
@@ -52,6 +61,12 @@ fn main() -> ExitCode {
         Command::Tune(a) => cmd::tune::run(a),
         Command::Train(a) => cmd::train::run(a),
         Command::Bench(a) => cmd::bench::run(a),
+        #[cfg(feature = "vision")]
+        Command::Tags(a) => cmd::tags::run(a),
+        #[cfg(feature = "vision")]
+        Command::DetectTags(a) => cmd::detect_tags::run(a),
+        #[cfg(feature = "vision")]
+        Command::CameraGt(a) => cmd::camera_gt::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -10,3 +10,9 @@ pub mod ins;
 pub mod vicon_eval;
 pub mod tune;
 pub mod bench;
+#[cfg(feature = "vision")]
+pub mod camera_gt;
+#[cfg(feature = "vision")]
+pub mod detect_tags;
+#[cfg(feature = "vision")]
+pub mod tags;
