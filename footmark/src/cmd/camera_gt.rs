@@ -40,7 +40,8 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
-    let map = MarkerMap::load(&a.map).with_context(|| format!("reading marker map {}", a.map.display()))?;
+    let map = MarkerMap::load(&a.map)
+        .with_context(|| format!("reading marker map {}", a.map.display()))?;
     let intr = CameraIntrinsics::read(&a.intrinsics)?;
     let gt = CameraGroundTruth::from_map(&map, a.size)?;
     let mut det = a.detector.build(true)?;
@@ -56,7 +57,10 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let median = rms.get(rms.len() / 2).copied().unwrap_or(f64::NAN);
     let max = rms.last().copied().unwrap_or(f64::NAN);
     if !traj.unmapped_ids.is_empty() {
-        eprintln!("footmark: warning: tag ids not in the map were ignored: {:?}", traj.unmapped_ids);
+        eprintln!(
+            "footmark: warning: tag ids not in the map were ignored: {:?}",
+            traj.unmapped_ids
+        );
     }
     if a.json {
         print_json(&json!({

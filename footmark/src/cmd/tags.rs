@@ -44,7 +44,10 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         for f in &files {
             println!("tag {:>3}: {}  {}", f.id, f.svg.display(), f.pdf.display());
         }
-        println!("page {w:.1} x {h:.1} mm, black square {:.1} mm", a.size * 1000.0);
+        println!(
+            "page {w:.1} x {h:.1} mm, black square {:.1} mm",
+            a.size * 1000.0
+        );
         Ok(())
     }
 }
