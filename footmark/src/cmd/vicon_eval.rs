@@ -17,6 +17,9 @@ use std::path::{Path, PathBuf};
 pub enum GammaChoice {
     /// The trial's stored `G_<detector>_opt` (pyshoe's per-trial grid search).
     Stored,
+    /// F-beta-optimal gamma against the trials' own Vicon zero-velocity truth (`footmark tune`):
+    /// per trial (`fscore`), one pooled gamma (`fscore-global`) or leave-one-out (`fscore-loo`).
+    Fscore(super::tune::FscoreMode),
 }
 
 impl GammaChoice {
@@ -24,6 +27,7 @@ impl GammaChoice {
     pub fn threshold(&self, trial: &PyshoeTrial, det: &Detector) -> anyhow::Result<Threshold> {
         match self {
             GammaChoice::Stored => Ok(Threshold::Fixed(stored_gamma(trial, det)?)),
+            GammaChoice::Fscore(m) => bail!("--gamma {} is tuned over all trials first", m.name()),
         }
     }
 }
@@ -31,13 +35,18 @@ impl GammaChoice {
 fn parse_gamma(s: &str) -> Result<GammaChoice, String> {
     match s {
         "stored" => Ok(GammaChoice::Stored),
-        _ => Err(format!("'{s}': expected stored")),
+        "fscore" => Ok(GammaChoice::Fscore(super::tune::FscoreMode::PerTrial)),
+        "fscore-global" => Ok(GammaChoice::Fscore(super::tune::FscoreMode::Global)),
+        "fscore-loo" => Ok(GammaChoice::Fscore(super::tune::FscoreMode::LeaveOneOut)),
+        _ => Err(format!(
+            "'{s}': expected stored, fscore, fscore-global or fscore-loo"
+        )),
     }
 }
 
 #[derive(clap::Args, Debug)]
 #[command(
-    after_help = "Examples:\n  footmark vicon-eval ../shared/data/pyshoe-vicon --zv stored --json\n  footmark vicon-eval ../shared/data/pyshoe-vicon --detector shoe --gamma stored --ekf pyshoe --json"
+    after_help = "Examples:\n  footmark vicon-eval ../shared/data/pyshoe-vicon --zv stored --json\n  footmark vicon-eval ../shared/data/pyshoe-vicon --detector shoe --gamma stored --ekf pyshoe --json\n  footmark vicon-eval ../shared/data/pyshoe-vicon --gamma fscore --json"
 )]
 pub struct Args {
     /// Folder of pyshoe-vicon .mat trials
@@ -47,7 +56,9 @@ pub struct Args {
     pub zv: Option<String>,
     #[command(flatten)]
     pub det: DetectorArgs,
-    /// Threshold choice when recomputing the detector: stored (G_<detector>_opt)
+    /// Threshold choice when recomputing the detector: stored (G_<detector>_opt), fscore
+    /// (each trial's F-beta optimum vs its Vicon truth), fscore-global (one pooled gamma) or
+    /// fscore-loo (tuned on the other trials); motions from DIR/labels.csv, else walking
     #[arg(long, value_parser = parse_gamma)]
     pub gamma: Option<GammaChoice>,
     #[command(flatten)]
@@ -108,6 +119,16 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         (None, Some(_)) => None,
         (None, None) => bail!("give --zv stored, or --detector ... --gamma stored"),
     };
+    let tuned = match (&zv_field, a.gamma) {
+        (None, Some(GammaChoice::Fscore(m))) => Some(super::tune::fscore_gammas(
+            &a.dir,
+            &files,
+            &a.det,
+            Detector::pyshoe(),
+            m,
+        )?),
+        _ => None,
+    };
     let refs = reference(&a.dir);
     let bar = progress(files.len());
     let mut rows = Vec::new();
@@ -123,7 +144,15 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             (None, Some(choice)) => {
                 let det = a.det.build(Detector::pyshoe(), trial.log.len())?;
                 detector_used = Some(det);
-                ZvSource::Detector(det, choice.threshold(&trial, &det)?)
+                let gamma = match &tuned {
+                    Some(t) => Threshold::Fixed(
+                        *t.gammas
+                            .get(&name)
+                            .with_context(|| format!("no tuned gamma for {name}"))?,
+                    ),
+                    None => choice.threshold(&trial, &det)?,
+                };
+                ZvSource::Detector(det, gamma)
             }
             (None, None) => unreachable!("checked above"),
         };
@@ -155,7 +184,12 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         "dir": a.dir.display().to_string(),
         "zero_velocity": match &zv_field {
             Some(f) => json!({ "stored": f }),
-            None => json!({ "detector": detector_used, "gamma": "stored" }),
+            None => match (&tuned, a.gamma) {
+                (Some(t), Some(GammaChoice::Fscore(m))) => json!({
+                    "detector": detector_used, "gamma": m.name(), "tuning": t.summary,
+                }),
+                _ => json!({ "detector": detector_used, "gamma": "stored" }),
+            },
         },
         "ekf": cfg,
         "trials": trials,

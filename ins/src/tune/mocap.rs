@@ -197,7 +197,7 @@ fn run_speed(t: &[f64], p: &[Vector3<f64>], smoothing: Smoothing, out: &mut [f64
                 .collect()
         }
     };
-    for k in 0..m {
+    for (k, o) in out.iter_mut().enumerate().take(m) {
         let (a, b) = if k == 0 {
             (0, 1)
         } else if k == m - 1 {
@@ -205,7 +205,7 @@ fn run_speed(t: &[f64], p: &[Vector3<f64>], smoothing: Smoothing, out: &mut [f64
         } else {
             (k - 1, k + 1)
         };
-        out[k] = (smoothed[b] - smoothed[a]).norm() / (t[b] - t[a]);
+        *o = (smoothed[b] - smoothed[a]).norm() / (t[b] - t[a]);
     }
 }
 

@@ -247,7 +247,7 @@ mod tests {
         for x in [0.0, 1.0, -1.0, 1e300, -5e-324, 3.5] {
             let y = next_up(x);
             assert!(y > x);
-            assert_eq!((x + y) / 2.0 == x || (x + y) / 2.0 == y, true);
+            assert!((x + y) / 2.0 == x || (x + y) / 2.0 == y);
         }
     }
 
