@@ -6,7 +6,6 @@ use anyhow::Context;
 use footmark_ins::adaptive::{AdaptiveSchedule, AdaptiveThreshold, MeanFilter};
 use footmark_ins::classify::Model;
 use serde_json::json;
-use std::io::Write;
 use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]

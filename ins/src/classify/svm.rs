@@ -189,7 +189,10 @@ impl<'a> KernelCache<'a> {
             .collect();
         let bytes = cache_mib.max(1) * (1 << 20);
         let capacity = (bytes / (4 * n.max(1))).max(2);
-        let full = (capacity >= n && n > 0).then(|| full_kernel(x, rows, &norms, gamma));
+        // The whole matrix pays n^2 exponentials up front: worth it for long feature
+        // vectors (where a column costs n d multiply-adds), not for short ones.
+        let full = (capacity >= n && n > 0 && x.dim() >= FULL_KERNEL_MIN_DIM)
+            .then(|| full_kernel(x, rows, &norms, gamma));
         Self {
             x,
             rows,
@@ -252,6 +255,9 @@ impl<'a> KernelCache<'a> {
         }
     }
 }
+
+/// Feature length from which the whole kernel matrix is computed at once (when it fits).
+const FULL_KERNEL_MIN_DIM: usize = 128;
 
 /// The whole `n x n` RBF kernel matrix of `rows` (symmetric, row-major), from the Gram
 /// matrix `X X^T` computed in single precision (matrixmultiply's blocked sgemm).
