@@ -70,8 +70,8 @@ fn block_statistic_is_constant_per_block_and_zero_on_the_tail() {
     let (a, w) = (log.accel(), log.gyro());
     for b in 0..200 {
         let v = brute(&d, &a[5 * b..5 * b + 5], &w[5 * b..5 * b + 5]);
-        for k in 5 * b..5 * b + 5 {
-            assert!((s[k] - v).abs() <= 1e-9 * v, "k={k}");
+        for (k, x) in s.iter().enumerate().skip(5 * b).take(5) {
+            assert!((x - v).abs() <= 1e-9 * v, "k={k}");
         }
     }
     assert_eq!(&s[1000..], &[0.0, 0.0, 0.0]);

@@ -41,7 +41,7 @@ fn for_each_window(
     let n = a.len();
     let mut s = Sums::over(&a[..win], &w[..win]);
     for k in 0..=(n - win) {
-        if k % REFRESH == 0 && k > 0 {
+        if k > 0 && k.is_multiple_of(REFRESH) {
             s = Sums::over(&a[k..k + win], &w[k..k + win]);
         }
         out.push(f(&s));

@@ -229,21 +229,22 @@ impl Ekf {
     /// Call [`EkfConfig::validate`] first for parameters from users.
     pub fn new(cfg: EkfConfig, initial: NavState) -> Self {
         let (sp, sv, sa) = (cfg.init_std_p, cfg.init_std_v, cfg.init_std_att);
-        let cov = match (cfg.biases, cfg.covariance) {
-            (None, CovarianceMath::Block) => {
-                Cov::Block(Box::new(blockcov::BlockCov::diagonal(sp * sp, sv * sv, sa * sa)))
-            }
-            (b, _) => {
-                let mut d = vec![sp * sp; 3];
-                d.extend([sv * sv; 3]);
-                d.extend([sa * sa; 3]);
-                if let Some(b) = b {
-                    d.extend([b.accel_init_std.powi(2); 3]);
-                    d.extend([b.gyro_init_std.powi(2); 3]);
+        let cov =
+            match (cfg.biases, cfg.covariance) {
+                (None, CovarianceMath::Block) => Cov::Block(Box::new(
+                    blockcov::BlockCov::diagonal(sp * sp, sv * sv, sa * sa),
+                )),
+                (b, _) => {
+                    let mut d = vec![sp * sp; 3];
+                    d.extend([sv * sv; 3]);
+                    d.extend([sa * sa; 3]);
+                    if let Some(b) = b {
+                        d.extend([b.accel_init_std.powi(2); 3]);
+                        d.extend([b.gyro_init_std.powi(2); 3]);
+                    }
+                    Cov::Dense(DMatrix::from_diagonal(&nalgebra::DVector::from_vec(d)))
                 }
-                Cov::Dense(DMatrix::from_diagonal(&nalgebra::DVector::from_vec(d)))
-            }
-        };
+            };
         Self {
             cfg,
             state: initial,
