@@ -1,0 +1,215 @@
+//! `footmark demo`: the whole pipeline on simulated data (no files needed): motion-capture
+//! sessions -> threshold tuning (Fig. 5a-d, Table I) -> classifier training (Fig. 3, 6)
+//! -> survey (map, summary) -> hallway benchmark (Fig. 4, Table II) -> report.
+//! Every step calls the libraries directly; results are seeded and deterministic.
+
+use super::common::print_json;
+use super::report::output_json;
+use anyhow::Context;
+use footmark_ins::detect::Detector;
+use footmark_ins::sim::{mocap_options, mocap_session, MotionType, Subject};
+use footmark_ins::tune::{LogGrid, MocapDetector, Motion as TuneMotion, Sweep};
+use footmark_reports::fscore::ThresholdSweep;
+use footmark_reports::mocap::MocapFigure;
+use footmark_reports::report::{write_report, ReportInput};
+use footmark_reports::speed::SpeedFigure;
+use footmark_reports::survey_map::{SurveyMapFigure, SurveyMarker};
+use footmark_reports::tables::SubjectGamma;
+use footmark_reports::{InsVariant, Motion};
+use serde_json::json;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+#[derive(clap::Args, Debug)]
+#[command(
+    after_help = "Example:\n  footmark demo --out out/demo\n  footmark demo --out out/demo --subjects 2 --seed 7 --json"
+)]
+pub struct Args {
+    /// Output folder: results/ (JSON) and report/ (figures, tables, report.pdf, index.html)
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Simulated subjects
+    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u32).range(1..=5))]
+    pub subjects: u32,
+    /// Seed of every random step
+    #[arg(long, default_value_t = 2017)]
+    pub seed: u64,
+    /// Print one JSON object on stdout
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn step(name: &str, t0: Instant) {
+    eprintln!("demo: {name} done ({:.1} s)", t0.elapsed().as_secs_f64());
+}
+
+/// Motion-capture sessions per subject and motion: foot speed truth, SHOE statistic,
+/// F_beta sweeps (Fig. 5c, 5d), optimal gamma (Table I), foot speed (Fig. 5b) and one
+/// INS trajectory against the truth (Fig. 5a).
+fn tune_part(input: &mut ReportInput, subjects: u32, seed: u64) -> anyhow::Result<()> {
+    let det = Detector::paper();
+    let grid = LogGrid::paper();
+    let options = mocap_options();
+    for id in 1..=subjects as usize {
+        let subject = Subject::seeded(id, seed);
+        let mut gammas = SubjectGamma {
+            subject: id.to_string(),
+            walk: None,
+            run: None,
+        };
+        for (motion, tm, mt) in [
+            (Motion::Walk, TuneMotion::Walk, MotionType::Walk),
+            (Motion::Run, TuneMotion::Run, MotionType::Run),
+        ] {
+            let session = mocap_session(&subject, mt, seed);
+            let sim = session
+                .simulate(&options)
+                .with_context(|| format!("simulating {}", session.name()))?;
+            let d = tm.defaults();
+            let truth = MocapDetector::new(d.speed_threshold_mps)?
+                .truth(&sim.log)
+                .with_context(|| format!("motion-capture truth of {}", session.name()))?;
+            let stat = det
+                .try_statistic(&sim.log)
+                .with_context(|| format!("SHOE statistic of {}", session.name()))?;
+            let sweep = Sweep::new(&stat, &truth.zv, d.beta2)?;
+            let pts = sweep.grid(&grid)?;
+            let best = sweep.grid_optimum(&grid)?;
+            match motion {
+                Motion::Walk => gammas.walk = Some(best.gamma),
+                Motion::Run => gammas.run = Some(best.gamma),
+            }
+            input.sweeps.push(ThresholdSweep {
+                subject: id.to_string(),
+                motion,
+                beta2: d.beta2,
+                gamma: pts.iter().map(|p| p.gamma).collect(),
+                precision: pts.iter().map(|p| p.precision).collect(),
+                recall: pts.iter().map(|p| p.recall).collect(),
+                f_beta: pts.iter().map(|p| p.f_beta).collect(),
+            });
+            if id == 1 && motion == Motion::Walk {
+                let t = sim.log.t();
+                let t0 = t.first().copied().unwrap_or(0.0);
+                let n = t.iter().take_while(|x| **x - t0 <= 8.0).count();
+                input.speed = Some(SpeedFigure {
+                    trial: format!("simulated subject {id}, walk"),
+                    t: t[..n].to_vec(),
+                    speed_mps: truth.speed_mps[..n].to_vec(),
+                    speed_threshold_mps: d.speed_threshold_mps,
+                });
+                let zv = footmark_ins::detect::decide(
+                    &stat,
+                    &footmark_ins::detect::Threshold::Fixed(best.gamma),
+                )?;
+                let traj =
+                    footmark_ins::ekf::run(&sim.log, &zv, &footmark_ins::ekf::EkfConfig::paper())
+                        .context("INS on the motion-capture walk")?;
+                let est: Vec<_> = traj.states.iter().map(|s| s.p).collect();
+                let truth_p = sim.log.truth().map(|p| p.to_vec()).unwrap_or_default();
+                let al = footmark_ins::eval::pyshoe_align(&est, &truth_p)?;
+                input.mocap = Some(MocapFigure {
+                    trial: format!("simulated subject {id}, walk"),
+                    truth: al.truth,
+                    estimate: al.estimate,
+                    variant: InsVariant::Walk,
+                });
+            }
+        }
+        input.table1.push(gammas);
+    }
+    Ok(())
+}
+
+/// The simulated hallway survey (forward and backward passes, MS50 noise): marker map
+/// with Monte Carlo 1-sigma ellipses and the loop closure (survey map, summary table).
+fn survey_part(input: &mut ReportInput, seed: u64) -> anyhow::Result<()> {
+    use footmark_survey::chain::MarkerFitter;
+    use footmark_survey::instrument::InstrumentSpec;
+    use footmark_survey::pipeline::Surveyor;
+    use footmark_survey::uncertainty::MonteCarlo;
+    let spec = InstrumentSpec::ms50();
+    let sim = footmark_survey::sim::simulate_hallway_survey(seed, &spec);
+    let mut surveyor = Surveyor::new(MarkerFitter::new(sim.layout.clone()));
+    surveyor.path_length_m = Some(sim.route_length_m);
+    surveyor.monte_carlo = Some(MonteCarlo {
+        spec,
+        samples: 200,
+        seed,
+        progress: false,
+    });
+    let res = surveyor
+        .run(&sim.forward, Some(&sim.backward))
+        .context("survey of the simulated hallway")?;
+    let lc = res
+        .map
+        .loop_closure
+        .as_ref()
+        .context("the survey gave no loop closure")?;
+    input.survey = Some(SurveyMapFigure {
+        campaign: "simulated UTIAS hallway".into(),
+        markers: res
+            .map
+            .markers
+            .iter()
+            .map(|m| SurveyMarker {
+                id: m.id,
+                p_nav: m.t_nav_marker.translation.vector,
+                cov_xy: m.covariance.fixed_view::<2, 2>(0, 0).into_owned(),
+            })
+            .collect(),
+        backward: Vec::new(),
+        loop_closure_error_m: lc.translation_m,
+        path_length_m: lc.path_length_m,
+    });
+    input
+        .inputs
+        .push("simulated: hallway survey, MS50 noise, 200 Monte Carlo samples".into());
+    Ok(())
+}
+
+fn write_json(path: &Path, v: &serde_json::Value) -> anyhow::Result<()> {
+    let bytes = serde_json::to_vec_pretty(v)?;
+    footmark_ins::io::write_atomic(path, |w| w.write_all(&bytes))
+        .with_context(|| format!("writing {}", path.display()))
+}
+
+pub fn run(a: Args) -> anyhow::Result<()> {
+    let start = Instant::now();
+    let results = a.out.join("results");
+    std::fs::create_dir_all(&results).with_context(|| format!("creating {}", results.display()))?;
+    let mut input = ReportInput {
+        title: "footmark demo (simulated data)".into(),
+        version: env!("CARGO_PKG_VERSION").into(),
+        inputs: vec![format!(
+            "simulated: {} subjects, motion-capture sessions (walk, run)",
+            a.subjects
+        )],
+        seeds: [("demo".to_string(), a.seed)].into_iter().collect(),
+        ..ReportInput::default()
+    };
+    tune_part(&mut input, a.subjects, a.seed)?;
+    step("simulate + tune", start);
+    survey_part(&mut input, a.seed)?;
+    step("survey", start);
+    let input_path = results.join("report-input.json");
+    write_json(&input_path, &serde_json::to_value(&input)?)?;
+    let report_dir = a.out.join("report");
+    let out = write_report(&input, &report_dir, 2.0)
+        .with_context(|| format!("writing the report into {}", report_dir.display()))?;
+    step("report", start);
+    let elapsed = start.elapsed().as_secs_f64();
+    if a.json {
+        let mut v = output_json(&out);
+        v["results"] = json!(input_path.display().to_string());
+        v["elapsed_s"] = json!(elapsed);
+        v["table1"] = serde_json::to_value(&input.table1)?;
+        v["table2"] = serde_json::to_value(&input.table2)?;
+        print_json(&v)
+    } else {
+        println!("report: {} ({} pages)", out.pdf.display(), out.pages);
+        println!("index:  {}", out.index_html.display());
+        println!("demo took {elapsed:.1} s");
+        Ok(())
+    }
+}
