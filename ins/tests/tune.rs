@@ -256,12 +256,12 @@ fn speed_threshold_truth_on_a_closed_form_trajectory_with_known_stance() {
         let det = det.with_smoothing(smoothing);
         let tr = det.truth_from_positions(&t, &p, &[]).unwrap();
         let mut stance = 0;
-        for i in 0..n {
+        for (i, &ti) in t.iter().enumerate() {
             if (1200..1230).contains(&i) {
                 assert_eq!(tr.zv[i], None, "dropout sample {i}");
                 continue;
             }
-            let exact = gait(t[i]).1;
+            let exact = gait(ti).1;
             let z = tr.zv[i].unwrap();
             // Central differences of a C2 curve: O(h^2) error, tiny next to the thresholds.
             let tol = 0.02;
@@ -275,7 +275,7 @@ fn speed_threshold_truth_on_a_closed_form_trajectory_with_known_stance() {
             } else if exact - tol > det.speed_threshold_mps {
                 assert!(!z, "sample {i} should be moving");
             }
-            let tau = t[i] % 1.0;
+            let tau = ti % 1.0;
             if tau < 0.4 && !(1195..1235).contains(&i) {
                 // Known stance, away from stance edges by one sample: always stationary.
                 if tau > 0.006 && tau < 0.394 {
