@@ -12,6 +12,9 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write as _;
 use std::path::Path;
 
+/// Default largest accepted RMS reprojection error of a frame [px].
+pub const DEFAULT_MAX_REPROJECTION_PX: f64 = 5.0;
+
 /// Camera pose of one frame.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CameraPose {
@@ -38,6 +41,8 @@ pub struct CameraTrajectory {
     pub frames_without_tags: Vec<String>,
     /// Ids seen that the map does not hold.
     pub unmapped_ids: BTreeSet<u32>,
+    /// Frames whose pose was rejected, with the reason (duplicate ids, reprojection error).
+    pub rejected_frames: Vec<String>,
 }
 
 /// Camera pose from tags: the tag size and the map, one call per frame or sequence.
@@ -47,11 +52,15 @@ pub struct CameraGroundTruth {
     pub estimator: PoseEstimator,
     /// Marker frame -> navigation frame, per tag id [m].
     pub t_nav_marker: BTreeMap<u32, Isometry3<f64>>,
+    /// Largest accepted RMS reprojection error of a frame's corners [px].
+    pub max_reprojection_px: f64,
 }
 
 impl CameraGroundTruth {
     /// Pose of the camera from one frame's detections.
     ///
+    /// Ids seen more than once in the frame are ambiguous and left out; a pose whose
+    /// reprojection RMS exceeds `max_reprojection_px` is rejected (`PoseFailed`).
     /// Every mapped tag gets an IPPE pose; the one with the smallest reprojection error
     /// starts a joint Levenberg-Marquardt refinement over all mapped corners.
     pub fn frame_pose(
@@ -66,10 +75,28 @@ impl CameraGroundTruth {
                 frame: label.to_string(),
             });
         }
+        let mut count: BTreeMap<u32, usize> = BTreeMap::new();
+        for d in detections {
+            *count.entry(d.id).or_default() += 1;
+        }
         let mapped: Vec<(&TagDetection, &Isometry3<f64>)> = detections
             .iter()
+            .filter(|d| count.get(&d.id) == Some(&1))
             .filter_map(|d| self.t_nav_marker.get(&d.id).map(|m| (d, m)))
             .collect();
+        let duplicated: Vec<u32> = count
+            .iter()
+            .filter(|(id, n)| **n > 1 && self.t_nav_marker.contains_key(id))
+            .map(|(id, _)| *id)
+            .collect();
+        if mapped.is_empty() && !duplicated.is_empty() {
+            return Err(TagsError::PoseFailed {
+                frame: label.to_string(),
+                reason: format!(
+                    "tag id(s) {duplicated:?} seen more than once: a marker id must be unique"
+                ),
+            });
+        }
         if mapped.is_empty() {
             return Err(TagsError::MarkerNotInMap {
                 frame: label.to_string(),
@@ -109,13 +136,27 @@ impl CameraGroundTruth {
             frame: label.to_string(),
             reason: "no marker pose".into(),
         })?;
+        let mut rms = reprojection_rms(&points, &pixels, &t_cam_nav, intr)?;
         if mapped.len() > 1 {
-            t_cam_nav = self
+            let refined = self
                 .estimator
                 .refine(&points, &pixels, &t_cam_nav, intr)
                 .map_err(with_frame)?;
+            let r = reprojection_rms(&points, &pixels, &refined, intr)?;
+            if r <= rms {
+                t_cam_nav = refined;
+                rms = r;
+            }
         }
-        let rms = reprojection_rms(&points, &pixels, &t_cam_nav, intr)?;
+        if rms.is_nan() || rms > self.max_reprojection_px {
+            return Err(TagsError::PoseFailed {
+                frame: label.to_string(),
+                reason: format!(
+                    "reprojection RMS {rms:.2} px exceeds {:.2} px (wrong map, size or intrinsics?)",
+                    self.max_reprojection_px
+                ),
+            });
+        }
         let mut ids: Vec<u32> = mapped.iter().map(|(d, _)| d.id).collect();
         ids.sort_unstable();
         ids.dedup();
@@ -130,7 +171,7 @@ impl CameraGroundTruth {
 
     /// Run over every frame of `source`. Frames without tags are skipped and listed;
     /// a frame whose tags are all missing from the map is an error, as is a sequence
-    /// that yields no pose. `progress` is called after each frame with (done, total hint).
+    /// that yields no pose; frames whose pose fails are listed in `rejected_frames`. `progress` is called after each frame with (done, total hint).
     pub fn run(
         &self,
         source: &mut FrameSource,
@@ -143,6 +184,7 @@ impl CameraGroundTruth {
             frames: 0,
             frames_without_tags: Vec::new(),
             unmapped_ids: BTreeSet::new(),
+            rejected_frames: Vec::new(),
         };
         let mut last_label = String::new();
         source.for_each(|frame| {
@@ -157,12 +199,23 @@ impl CameraGroundTruth {
             if dets.is_empty() {
                 out.frames_without_tags.push(frame.label);
             } else {
-                out.poses
-                    .push(self.frame_pose(frame.t, &frame.label, &dets, intr)?);
+                match self.frame_pose(frame.t, &frame.label, &dets, intr) {
+                    Ok(p) => out.poses.push(p),
+                    Err(TagsError::PoseFailed { frame, reason }) => {
+                        out.rejected_frames.push(format!("{frame}: {reason}"))
+                    }
+                    Err(e) => return Err(e),
+                }
             }
             progress(out.frames);
             Ok(())
         })?;
+        if out.poses.is_empty() && !out.rejected_frames.is_empty() {
+            return Err(TagsError::PoseFailed {
+                frame: format!("all {} frames", out.frames),
+                reason: out.rejected_frames.join("; "),
+            });
+        }
         if out.poses.is_empty() {
             return Err(TagsError::NoTagFound {
                 frame: if out.frames == 1 {
@@ -206,6 +259,7 @@ impl CameraGroundTruth {
         Ok(Self {
             estimator: PoseEstimator::new(size_m)?,
             t_nav_marker: map.markers.iter().map(|m| (m.id, m.t_nav_marker)).collect(),
+            max_reprojection_px: DEFAULT_MAX_REPROJECTION_PX,
         })
     }
 }

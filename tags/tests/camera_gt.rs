@@ -74,6 +74,7 @@ fn two_markers_in_one_view_give_the_camera_pose() {
     let gt = CameraGroundTruth {
         estimator: PoseEstimator::new(SIZE).unwrap(),
         t_nav_marker: map(),
+        max_reprojection_px: footmark_tags::gt::DEFAULT_MAX_REPROJECTION_PX,
     };
     let mut det = TagDetector::new(DetectorConfig {
         subpixel: true,
@@ -135,6 +136,7 @@ fn video_file_round_trip_gives_a_tum_trajectory() {
     let gt = CameraGroundTruth {
         estimator: PoseEstimator::new(SIZE).unwrap(),
         t_nav_marker: map(),
+        max_reprojection_px: footmark_tags::gt::DEFAULT_MAX_REPROJECTION_PX,
     };
     let mut det = TagDetector::new(DetectorConfig {
         subpixel: true,

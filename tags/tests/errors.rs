@@ -41,6 +41,7 @@ fn gt_for(ids: &[u32]) -> CameraGroundTruth {
             .iter()
             .map(|&i| (i, Isometry3::identity()))
             .collect::<BTreeMap<_, _>>(),
+        max_reprojection_px: footmark_tags::gt::DEFAULT_MAX_REPROJECTION_PX,
     }
 }
 
@@ -82,9 +83,14 @@ fn no_tag_and_unmapped_marker() {
         .unwrap_err();
     assert!(e.to_string().starts_with("tag id(s) [0"), "{e}");
     let mut src = FrameSource::open(dir.path(), 30.0).unwrap();
-    let traj = gt_for(&[0]).run(&mut src, &mut det, &intr, |_| {}).unwrap();
-    assert_eq!(traj.poses.len(), 1);
-    assert!(traj.poses[0].reprojection_rms_px.is_finite());
+    // the photo's many tags 0 are different physical tags: ambiguous, rejected
+    let e = gt_for(&[0])
+        .run(&mut src, &mut det, &intr, |_| {})
+        .unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "pose estimation failed in all 1 frames: a.jpg: tag id(s) [0] seen more than once: a marker id must be unique"
+    );
     // an empty folder and a file that is neither image nor video
     let empty = tempfile::tempdir().unwrap();
     let e = FrameSource::open(empty.path(), 30.0)

@@ -29,6 +29,9 @@ pub struct Args {
     /// Edge of the tags' black square [m]
     #[arg(long, default_value_t = 0.28)]
     pub size: f64,
+    /// Largest accepted RMS reprojection error of a frame [px]; worse frames are rejected
+    #[arg(long, default_value_t = footmark_tags::gt::DEFAULT_MAX_REPROJECTION_PX)]
+    pub max_reprojection: f64,
     /// Frame rate [Hz] for image folders whose file names are not times
     #[arg(long, default_value_t = 30.0)]
     pub fps: f64,
@@ -43,7 +46,8 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let map = MarkerMap::load(&a.map)
         .with_context(|| format!("reading marker map {}", a.map.display()))?;
     let intr = CameraIntrinsics::read(&a.intrinsics)?;
-    let gt = CameraGroundTruth::from_map(&map, a.size)?;
+    let mut gt = CameraGroundTruth::from_map(&map, a.size)?;
+    gt.max_reprojection_px = a.max_reprojection;
     let mut det = a.detector.build(true)?;
     let mut src = FrameSource::open(&a.input, a.fps)?;
     let bar = footmark_tags::progress::bar(src.len_hint(), "camera-gt");
@@ -56,6 +60,9 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     rms.sort_by(f64::total_cmp);
     let median = rms.get(rms.len() / 2).copied().unwrap_or(f64::NAN);
     let max = rms.last().copied().unwrap_or(f64::NAN);
+    for r in &traj.rejected_frames {
+        eprintln!("footmark: warning: frame rejected: {r}");
+    }
     if !traj.unmapped_ids.is_empty() {
         eprintln!(
             "footmark: warning: tag ids not in the map were ignored: {:?}",
@@ -70,6 +77,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             "poses": traj.poses.len(),
             "frames_without_tags": traj.frames_without_tags.len(),
             "unmapped_ids": traj.unmapped_ids,
+            "rejected_frames": traj.rejected_frames,
             "reprojection_rms_px": { "median": median, "max": max },
         }))
     } else {
