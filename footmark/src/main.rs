@@ -35,6 +35,8 @@ enum Command {
     Tune(cmd::tune::Args),
     /// Train a motion classifier (RBF SVM) on labelled recordings
     Train(cmd::train::Args),
+    /// Classify the motion of a recording with a trained model
+    Classify(cmd::classify::Args),
     /// Hallway benchmark of a campaign manifest: trigger and frame alignment, furthest-point error, Table II
     Bench(cmd::bench::Args),
     /// Printable AprilTag (tag36h11) sheets, SVG and PDF at true size
@@ -48,8 +50,6 @@ enum Command {
     CameraGt(cmd::camera_gt::Args),
 }
 
-    /// Classify the motion of a recording with a trained model
-    Classify(cmd::classify::Args),
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
@@ -60,6 +60,7 @@ fn main() -> ExitCode {
         Command::ViconEval(a) => cmd::vicon_eval::run(a),
         Command::Tune(a) => cmd::tune::run(a),
         Command::Train(a) => cmd::train::run(a),
+        Command::Classify(a) => cmd::classify::run(a),
         Command::Bench(a) => cmd::bench::run(a),
         #[cfg(feature = "vision")]
         Command::Tags(a) => cmd::tags::run(a),
@@ -70,7 +71,6 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
-        Command::Classify(a) => cmd::classify::run(a),
         Err(e) => {
             eprintln!("footmark: error: {e:#}");
             ExitCode::FAILURE
