@@ -56,7 +56,7 @@ impl MotionType {
         let (cadence, stride, stance, mid, height, toe, heel) = match self {
             MotionType::Walking => (100.0, 1.2, 0.50, 0.35, 0.04, 38.0, 15.0),
             MotionType::Jogging => (135.0, 1.4, 0.40, 0.12, 0.05, 38.0, 10.0),
-            MotionType::Running => (150.0, 1.5, 0.36, 0.12, 0.06, 36.0, 8.0),
+            MotionType::Running => (150.0, 1.5, 0.37, 0.14, 0.06, 36.0, 8.0),
             MotionType::Sprinting => (180.0, 2.6, 0.25, 0.03, 0.10, 50.0, 5.0),
             MotionType::CrouchWalking => (80.0, 0.8, 0.60, 0.35, 0.04, 30.0, 10.0),
             MotionType::LadderClimbing => (70.0, 0.55, 0.62, 0.40, 0.04, 15.0, 5.0),

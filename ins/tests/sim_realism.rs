@@ -1,0 +1,123 @@
+//! Realism of the simulator against the real pyshoe-vicon trials of labels.csv (4 walk,
+//! 5 run): cadence, stance fraction (truth speed below 0.1 m/s), percentiles of |a| and
+//! |omega|, and the SHOE statistic (the paper's settings) in stance and in swing.
+//! The mean over five simulated subjects must fall inside the range of the real trials
+//! for every statistic in `CHECKED_WALK` / `CHECKED_RUN`. With FOOTMARK_REALISM_OUT=path the side-by-side
+//! table is written there (docs/realism.md is made this way).
+
+use footmark_ins::detect::Detector;
+use footmark_ins::io::read_pyshoe_mat;
+use footmark_ins::sim::stats::GaitStats;
+use footmark_ins::sim::*;
+use footmark_ins::ImuLog;
+use std::fmt::Write;
+
+const NAMES: [&str; 12] = [
+    "cadence [steps/min]",
+    "stance fraction",
+    "|a| p50 [m/s^2]",
+    "|a| p75 [m/s^2]",
+    "|a| p95 [m/s^2]",
+    "|w| p50 [rad/s]",
+    "|w| p75 [rad/s]",
+    "|w| p95 [rad/s]",
+    "log10 SHOE stance p50",
+    "log10 SHOE stance p95",
+    "log10 SHOE swing p25",
+    "log10 SHOE swing p50",
+];
+
+/// Indices into NAMES that must agree (mean of the simulated subjects inside the real
+/// range), per motion. Known gaps (see docs/realism.md): stance SHOE (simulated stance is
+/// truly still by design; real "stance" by speed < 0.1 m/s still moves), walking |a| p50,
+/// running |a| p75 and SHOE swing p25 (no heel-strike impact in the model).
+const CHECKED_WALK: [usize; 9] = [0, 1, 3, 4, 5, 6, 7, 10, 11];
+const CHECKED_RUN: [usize; 8] = [0, 1, 2, 4, 5, 6, 7, 11];
+
+fn row(log: &ImuLog) -> [f64; 12] {
+    let s = GaitStats::of(log).expect("truth positions");
+    let shoe: Vec<f64> = Detector::paper()
+        .statistic(log)
+        .iter()
+        .map(|x| x.max(1e-12).log10())
+        .collect();
+    let (st, sw) = s.split_percentiles(&shoe);
+    [
+        s.cadence_spm,
+        s.stance_fraction,
+        s.accel_norm[2],
+        s.accel_norm[3],
+        s.accel_norm[4],
+        s.gyro_norm[2],
+        s.gyro_norm[3],
+        s.gyro_norm[4],
+        st[2],
+        st[4],
+        sw[1],
+        sw[2],
+    ]
+}
+
+#[test]
+fn simulated_gait_falls_inside_the_real_range() {
+    let dir = footmark_ins::shared::shared_dir().join("data/pyshoe-vicon");
+    let labels = std::fs::read_to_string(dir.join("labels.csv"))
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.join("labels.csv").display()));
+    let mut md = String::new();
+    let mut failures = Vec::new();
+    writeln!(md, "| statistic | motion | real min | real max | sim mean | sim min | sim max | inside |").unwrap();
+    writeln!(md, "|---|---|---|---|---|---|---|---|").unwrap();
+    for (label, motion) in [("walk", MotionType::Walking), ("run", MotionType::Running)] {
+        let real: Vec<[f64; 12]> = labels
+            .lines()
+            .skip(1)
+            .filter_map(|l| l.split_once(','))
+            .filter(|(_, m)| m.trim() == label)
+            .map(|(name, _)| {
+                let p = dir.join(format!("{name}.mat"));
+                let tr = read_pyshoe_mat(&p).unwrap_or_else(|e| panic!("{e}"));
+                row(&tr.log)
+            })
+            .collect();
+        assert!(real.len() >= 4, "{label}: {} real trials", real.len());
+        let sim: Vec<[f64; 12]> = (1..=5)
+            .map(|id| {
+                let s = Subject::seeded(id, 2017);
+                let tr = vicon_session(&s, motion, 2017)
+                    .simulate(&vicon_options())
+                    .unwrap();
+                row(&tr.log)
+            })
+            .collect();
+        for (k, name) in NAMES.iter().enumerate() {
+            let col = |v: &[[f64; 12]]| v.iter().map(|r| r[k]).collect::<Vec<f64>>();
+            let (r, s) = (col(&real), col(&sim));
+            let rmin = r.iter().copied().fold(f64::INFINITY, f64::min);
+            let rmax = r.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let smin = s.iter().copied().fold(f64::INFINITY, f64::min);
+            let smax = s.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let mean = s.iter().sum::<f64>() / s.len() as f64;
+            let inside = (rmin..=rmax).contains(&mean);
+            writeln!(
+                md,
+                "| {name} | {} | {rmin:.3} | {rmax:.3} | {mean:.3} | {smin:.3} | {smax:.3} | {} |",
+                motion.name(),
+                if inside { "yes" } else { "**no**" }
+            )
+            .unwrap();
+            let checked = if motion == MotionType::Walking {
+                CHECKED_WALK.contains(&k)
+            } else {
+                CHECKED_RUN.contains(&k)
+            };
+            if checked && !inside {
+                failures.push(format!("{} {name}: sim {mean:.3} outside [{rmin:.3}, {rmax:.3}]", motion.name()));
+            }
+        }
+    }
+    println!("{md}");
+    if let Some(p) = std::env::var_os("FOOTMARK_REALISM_OUT") {
+        std::fs::write(&p, &md).unwrap();
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
