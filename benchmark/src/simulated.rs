@@ -17,7 +17,6 @@ use footmark_ins::sim::{
 use footmark_ins::tune::{LogGrid, MocapDetector, Motion as TuneMotion, Sweep};
 use rayon::prelude::*;
 use std::collections::BTreeMap;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// What to simulate.

@@ -1,0 +1,113 @@
+//! The simulated campaign end to end: simulate, tune, train, write the manifest, run
+//! every variant, and check what the paper found (measured, not assumed).
+
+use footmark_benchmark::triggers::ClockMode;
+use footmark_benchmark::{run_campaign, write_results, Campaign, RunOptions, SimulatedCampaign};
+
+#[test]
+fn simulated_campaign_runs_scores_and_reports_findings() {
+    let dir = tempfile::tempdir().unwrap();
+    let sim = SimulatedCampaign {
+        subjects: 1,
+        seed: 2017,
+        trials_per_kind: 1,
+    };
+    let manifest = sim.write(dir.path()).unwrap();
+    let opts = RunOptions {
+        progress: false,
+        ..RunOptions::default()
+    };
+    let r = run_campaign(&manifest, &opts).unwrap();
+    eprintln!("{}", r.table2.to_markdown());
+    eprintln!("{}", serde_json::to_string_pretty(&r.findings).unwrap());
+    assert_eq!(r.trials.len(), 3);
+    for t in &r.trials {
+        for v in &t.variants {
+            assert!(v.error.is_none(), "{} {}: {:?}", t.id, v.variant, v.error);
+        }
+    }
+    let t2 = &r.table2;
+    assert!(t2.alignment.starts_with("causal"));
+    // SVM accuracy on pure trials is high
+    assert!(t2.walking.svm_accuracy.unwrap() > 90.0, "{:?}", t2.walking);
+    assert!(t2.running.svm_accuracy.unwrap() > 90.0, "{:?}", t2.running);
+    // the findings are what the table says (whether the paper's hold is reported, not assumed)
+    let rw = &t2.run_walk;
+    let (w, run, a) = (
+        rw.gamma_walk.unwrap(),
+        rw.gamma_run.unwrap(),
+        rw.gamma_adapt.unwrap(),
+    );
+    assert_eq!(
+        r.findings.adaptive_beats_fixed_on_run_walk,
+        a < w && a < run
+    );
+    let (w, run) = (
+        t2.running.gamma_walk.unwrap(),
+        t2.running.gamma_run.unwrap(),
+    );
+    assert_eq!(r.findings.walk_threshold_fails_on_running, w >= 3.0 * run);
+    // per-subject means equal the per-trial scores they came from (one trial each)
+    let fp: Vec<f64> = r
+        .trials
+        .iter()
+        .filter(|t| t.motion == footmark_benchmark::Motion::RunWalk)
+        .map(|t| t.variants[0].scores[0].furthest_point_error_m)
+        .collect();
+    assert_eq!(t2.run_walk.per_subject[0].gamma_walk, Some(fp[0]));
+    let walk = &r.trials[0].variants[0].scores[0];
+    assert!(walk.loop_closure_m.is_finite() && walk.rmse_m <= walk.max_error_m);
+    // outputs
+    let out = dir.path().join("bench");
+    write_results(&r, &out).unwrap();
+    for f in [
+        "results.json",
+        "table2.csv",
+        "table2.md",
+        "table2.tex",
+        "trials.csv",
+        "table2-umeyama-2d.md",
+    ] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    let j: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("results.json")).unwrap()).unwrap();
+    for k in ["walking", "running", "run_walk"] {
+        for f in [
+            "svm_accuracy",
+            "gamma_walk",
+            "gamma_run",
+            "gamma_adapt",
+            "per_subject",
+        ] {
+            assert!(j["table2"][k].get(f).is_some(), "table2.{k}.{f}");
+        }
+    }
+    // the trigger clock: shift one trial's presses by a known offset and estimate it back
+    let c = Campaign::load(&manifest).unwrap();
+    let t = &c.trials[2];
+    let trig = t.triggers.clone().unwrap();
+    let text = std::fs::read_to_string(&trig).unwrap();
+    let shifted: String = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| {
+            if i == 0 {
+                format!("{l}\n")
+            } else {
+                let (a, b) = l.split_once(',').unwrap();
+                format!("{},{b}\n", a.parse::<f64>().unwrap() - 1234.5)
+            }
+        })
+        .collect();
+    std::fs::write(&trig, shifted).unwrap();
+    let mut c2 = c.clone();
+    c2.trials = vec![t.clone()];
+    c2.trials[0].clock = ClockMode::EstimateOffset;
+    let r2 = footmark_benchmark::run::run_loaded(&c2, &opts).unwrap();
+    let off = r2.trials[0].clock.offset_s;
+    assert!((off - 1234.5).abs() < 0.5, "estimated offset {off}");
+    let a = r.trials[2].variants[2].scores[0].furthest_point_error_m;
+    let b = r2.trials[0].variants[2].scores[0].furthest_point_error_m;
+    assert!((a - b).abs() < 0.5, "{a} vs {b}");
+}
