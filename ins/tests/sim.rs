@@ -417,7 +417,10 @@ fn bad_inputs_give_named_errors() {
         1,
     )
     .unwrap_err();
-    assert_eq!(e.to_string(), "parameter stance_fraction = 1 is out of range");
+    assert_eq!(
+        e.to_string(),
+        "parameter stance_fraction = 1 is out of range"
+    );
     let o = SimOptions {
         mocap: Some(MocapModel {
             dropout_prob: 1.0,

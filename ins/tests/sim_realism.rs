@@ -65,7 +65,11 @@ fn simulated_gait_falls_inside_the_real_range() {
         .unwrap_or_else(|e| panic!("{}: {e}", dir.join("labels.csv").display()));
     let mut md = String::new();
     let mut failures = Vec::new();
-    writeln!(md, "| statistic | motion | real min | real max | sim mean | sim min | sim max | inside |").unwrap();
+    writeln!(
+        md,
+        "| statistic | motion | real min | real max | sim mean | sim min | sim max | inside |"
+    )
+    .unwrap();
     writeln!(md, "|---|---|---|---|---|---|---|---|").unwrap();
     for (label, motion) in [("walk", MotionType::Walking), ("run", MotionType::Running)] {
         let real: Vec<[f64; 12]> = labels
@@ -111,7 +115,10 @@ fn simulated_gait_falls_inside_the_real_range() {
                 CHECKED_RUN.contains(&k)
             };
             if checked && !inside {
-                failures.push(format!("{} {name}: sim {mean:.3} outside [{rmin:.3}, {rmax:.3}]", motion.name()));
+                failures.push(format!(
+                    "{} {name}: sim {mean:.3} outside [{rmin:.3}, {rmax:.3}]",
+                    motion.name()
+                ));
             }
         }
     }

@@ -63,6 +63,7 @@ pub(crate) fn footprints(plan: &PathPlan, subject: &Subject) -> Result<Vec<Footp
     let mut knot = vec![false; nlegs + 1];
     knot[0] = true;
     knot[nlegs] = true;
+    #[allow(clippy::needless_range_loop)]
     for i in 1..nlegs {
         let w = &plan.waypoints[i];
         let turn = wrap(leg_yaw(i) - leg_yaw(i - 1)).abs();

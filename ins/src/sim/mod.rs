@@ -29,10 +29,10 @@ pub use path::{
     HALLWAY_VISITS,
 };
 pub use scenario::{
-    classifier_session, hallway_campaign, mocap_options, mocap_session, HallwayCampaign,
-    HallwayKind, HallwayTrialSpec, SessionTrial, CIRCLE_LAPS, CIRCLE_RADIUS_M, HALLWAY_END_PAUSE_S,
-    HALLWAY_TRIALS_PER_KIND, HALLWAY_TURN_PAUSE_S, LADDER_HEIGHT_M, vicon_options, vicon_session,
-    VICON_MOVING_S, VICON_RADIUS_M, VICON_STAND_S,
+    classifier_session, hallway_campaign, mocap_options, mocap_session, vicon_options,
+    vicon_session, HallwayCampaign, HallwayKind, HallwayTrialSpec, SessionTrial, CIRCLE_LAPS,
+    CIRCLE_RADIUS_M, HALLWAY_END_PAUSE_S, HALLWAY_TRIALS_PER_KIND, HALLWAY_TURN_PAUSE_S,
+    LADDER_HEIGHT_M, VICON_MOVING_S, VICON_RADIUS_M, VICON_STAND_S,
 };
 pub use sensor::{MocapModel, SensorModel};
 pub use trial::{simulate, SimOptions, SimTrial, TRIGGER_JITTER_S};

@@ -228,8 +228,17 @@ pub fn vicon_session(subject: &Subject, motion: MotionType, seed: u64) -> Sessio
     SessionTrial {
         subject: *subject,
         motion,
-        seed: mix(seed, 4_000_000 + (subject.id as u64) * 10 + motion.label() as u64),
-        plan: PathPlan::circle(Vector3::zeros(), VICON_RADIUS_M, laps, motion, VICON_STAND_S),
+        seed: mix(
+            seed,
+            4_000_000 + (subject.id as u64) * 10 + motion.label() as u64,
+        ),
+        plan: PathPlan::circle(
+            Vector3::zeros(),
+            VICON_RADIUS_M,
+            laps,
+            motion,
+            VICON_STAND_S,
+        ),
     }
 }
 

@@ -104,10 +104,10 @@ impl SensorModel {
                 return bad(name, v);
             }
         }
-        if !(self.accel_range > 0.0) {
+        if self.accel_range.is_nan() || self.accel_range <= 0.0 {
             return bad("accel_range", self.accel_range);
         }
-        if !(self.gyro_range > 0.0) {
+        if self.gyro_range.is_nan() || self.gyro_range <= 0.0 {
             return bad("gyro_range", self.gyro_range);
         }
         if !(self.time_jitter_s >= 0.0 && self.time_jitter_s < 0.25 / self.sample_rate_hz) {
