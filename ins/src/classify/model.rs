@@ -17,8 +17,8 @@ pub const MODEL_VERSION: u32 = 1;
 /// Why a model cannot be trained, saved, loaded or applied.
 #[derive(Debug, thiserror::Error)]
 pub enum ModelError {
-    /// Reading or writing the model file failed.
-    #[error("{path}: {source}")]
+    /// Reading or writing the model file failed (the cause is the error's source).
+    #[error("model file {path}")]
     Io {
         path: PathBuf,
         source: std::io::Error,
