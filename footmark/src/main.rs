@@ -37,6 +37,8 @@ enum Command {
     Train(cmd::train::Args),
     /// Classify the motion of a recording with a trained model
     Classify(cmd::classify::Args),
+    /// Simulated campaigns with known truth: hallway, mocap circle, classifier, survey
+    Simulate(cmd::simulate::Args),
     /// Hallway benchmark of a campaign manifest: trigger and frame alignment, furthest-point error, Table II
     Bench(cmd::bench::Args),
     /// Printable AprilTag (tag36h11) sheets, SVG and PDF at true size
@@ -61,6 +63,7 @@ fn main() -> ExitCode {
         Command::Tune(a) => cmd::tune::run(a),
         Command::Train(a) => cmd::train::run(a),
         Command::Classify(a) => cmd::classify::run(a),
+        Command::Simulate(a) => cmd::simulate::run(a),
         Command::Bench(a) => cmd::bench::run(a),
         #[cfg(feature = "vision")]
         Command::Tags(a) => cmd::tags::run(a),

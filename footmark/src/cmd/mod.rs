@@ -3,6 +3,7 @@
 pub mod classify;
 pub mod common;
 pub mod info;
+pub mod simulate;
 pub mod survey;
 pub mod train;
 pub mod detect;
