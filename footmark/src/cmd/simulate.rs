@@ -296,20 +296,19 @@ fn sessions(a: &Args, sensor: SensorModel, all_motions: bool) -> anyhow::Result<
         .collect();
     let jobs: Vec<Job<'_>> = specs
         .iter()
-        .map(|s| {
+        .map(|s| -> Job<'_> {
             let extra = json!({
                 "subject": s.subject.id,
                 "motion": s.motion.name(),
                 "label": s.motion.label(),
                 "seed": s.seed,
             });
-            let job: Job<'_> = (
+            (
                 "trials",
                 s.name(),
                 extra,
                 Box::new(move || s.simulate(&opts)),
-            );
-            job
+            )
         })
         .collect();
     let entries = run_jobs(&a.out, jobs)?;
