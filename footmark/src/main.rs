@@ -39,6 +39,10 @@ enum Command {
     Classify(cmd::classify::Args),
     /// Simulated campaigns with known truth: hallway, mocap circle, classifier, survey
     Simulate(cmd::simulate::Args),
+    /// Figures, tables, report PDF and index.html from a folder of result JSON files
+    Report(cmd::report::Args),
+    /// The whole pipeline on simulated data, ending in a report (`make demo`)
+    Demo(cmd::demo::Args),
     /// Hallway benchmark of a campaign manifest: trigger and frame alignment, furthest-point error, Table II
     Bench(cmd::bench::Args),
     /// Printable AprilTag (tag36h11) sheets, SVG and PDF at true size
@@ -64,6 +68,8 @@ fn main() -> ExitCode {
         Command::Train(a) => cmd::train::run(a),
         Command::Classify(a) => cmd::classify::run(a),
         Command::Simulate(a) => cmd::simulate::run(a),
+        Command::Report(a) => cmd::report::run(a),
+        Command::Demo(a) => cmd::demo::run(a),
         Command::Bench(a) => cmd::bench::run(a),
         #[cfg(feature = "vision")]
         Command::Tags(a) => cmd::tags::run(a),

@@ -58,8 +58,8 @@ fn tune_part(input: &mut ReportInput, subjects: u32, seed: u64) -> anyhow::Resul
             run: None,
         };
         for (motion, tm, mt) in [
-            (Motion::Walk, TuneMotion::Walk, MotionType::Walk),
-            (Motion::Run, TuneMotion::Run, MotionType::Run),
+            (Motion::Walk, TuneMotion::Walk, MotionType::Walking),
+            (Motion::Run, TuneMotion::Run, MotionType::Running),
         ] {
             let session = mocap_session(&subject, mt, seed);
             let sim = session

@@ -10,6 +10,8 @@ pub mod detect;
 pub mod ins;
 pub mod vicon_eval;
 pub mod tune;
+pub mod report;
+pub mod demo;
 pub mod bench;
 #[cfg(feature = "vision")]
 pub mod camera_gt;
