@@ -1,3 +1,4 @@
+#![allow(clippy::needless_range_loop)] // index loops read as the maths in these tests
 //! Facts about the classifier: SVM vs closed forms and brute force, normaliser, windows,
 //! model files, mean filter, streaming vs batch, and the paper's protocol on the real
 //! labelled trials.

@@ -1,3 +1,4 @@
+#![allow(clippy::needless_range_loop)] // index loops read as the maths in these tests
 //! The paper's protocol on the real labelled pyshoe trials (labels.csv: 4 walk, 5 run):
 //! held-out accuracy against the labels, for the paper's features and the rotation-
 //! invariant statistics, on the second halves of the trials and on whole unseen trials.

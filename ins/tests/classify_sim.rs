@@ -1,3 +1,4 @@
+#![allow(clippy::needless_range_loop)] // index loops read as the maths in these tests
 //! Six-class evaluation on simulated data (the paper's section III-B protocol): three
 //! simulated subjects perform the six motions of `sim::MotionType`; 1000 samples dropped
 //! at each end, first half for training, second half for testing; the test confusion

@@ -1,3 +1,4 @@
+#![allow(clippy::needless_range_loop)] // index loops read as the maths in these tests
 //! Detector statistics vs brute-force formulas, window end behaviour, thresholds.
 
 use footmark_ins::detect::{

@@ -1,3 +1,4 @@
+#![allow(clippy::needless_range_loop)] // index loops read as the maths in these tests
 //! EKF facts: closed-form motion, alignment for any mounting, streaming = batch,
 //! block = dense covariance, errors naming the sample, and ten hours in constant memory
 //! with a symmetric positive definite covariance and a unit quaternion.
@@ -160,12 +161,10 @@ fn block_covariance_equals_dense_covariance() {
     // and the covariances themselves, after a mixed stretch of the trial
     let init = footmark_ins::ekf::initial_state(&t.log, &zv, &block);
     let (mut e1, mut e2) = (Ekf::new(block, init), Ekf::new(dense, init));
-    for k in 1..2000 {
+    for (k, &z) in zv.iter().enumerate().take(2000).skip(1) {
         let dt = t.log.t()[k] - t.log.t()[k - 1];
-        e1.push(dt, t.log.accel()[k], t.log.gyro()[k], zv[k])
-            .unwrap();
-        e2.push(dt, t.log.accel()[k], t.log.gyro()[k], zv[k])
-            .unwrap();
+        e1.push(dt, t.log.accel()[k], t.log.gyro()[k], z).unwrap();
+        e2.push(dt, t.log.accel()[k], t.log.gyro()[k], z).unwrap();
     }
     let (p1, p2) = (e1.covariance(), e2.covariance());
     assert!(

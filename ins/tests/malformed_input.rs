@@ -1,3 +1,4 @@
+#![allow(clippy::needless_range_loop)] // index loops read as the maths in these tests
 //! Every reader rejects malformed input with an error naming the file and the place.
 
 use footmark_ins::io::{read_csv, read_imu, read_pyshoe_mat, write_mat, CsvOptions, MatValue};

@@ -1,3 +1,4 @@
+#![allow(clippy::needless_range_loop)] // index loops read as the maths in these tests
 //! footmark's pyshoe-compatible configuration reproduces pyshoe bit for bit (statistic),
 //! sample for sample (decisions, 44 trials) and to 1 mm (trajectory).
 

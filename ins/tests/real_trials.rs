@@ -1,3 +1,4 @@
+#![allow(clippy::needless_range_loop)] // index loops read as the maths in these tests
 //! The 44 real pyshoe-vicon trials load, at 200 +- 1 Hz, with ground truth.
 
 use footmark_ins::io::read_pyshoe_mat;

@@ -1,3 +1,4 @@
+#![allow(clippy::needless_range_loop)] // index loops read as the maths in these tests
 //! Simulator facts: exact kinematics, still stance, determinism, hallway geometry and
 //! triggers, file round trips, sensor and capture error statistics, error messages.
 

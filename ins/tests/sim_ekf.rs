@@ -1,3 +1,4 @@
+#![allow(clippy::needless_range_loop)] // index loops read as the maths in these tests
 //! The INS with perfect zero-velocity updates on noise-free simulated data on a 100 m
 //! loop: the closure error is pure discretisation error of the filter, so it must shrink
 //! as the sample rate grows. Measured (seed 1): 3.3 cm at 250 Hz, 8.3 mm at 1 kHz. The

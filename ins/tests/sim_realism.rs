@@ -1,3 +1,4 @@
+#![allow(clippy::needless_range_loop)] // index loops read as the maths in these tests
 //! Realism of the simulator against the real pyshoe-vicon trials of labels.csv (4 walk,
 //! 5 run): cadence, stance fraction (truth speed below 0.1 m/s), percentiles of |a| and
 //! |omega|, and the SHOE statistic (the paper's settings) in stance and in swing.

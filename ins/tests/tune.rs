@@ -1,3 +1,4 @@
+#![allow(clippy::needless_range_loop)] // index loops read as the maths in these tests
 //! Facts about the tuning module: hand-computed scores, exact sweep vs brute force,
 //! pooling, mocap truth on a closed-form trajectory with known stance, Table I writers.
 

@@ -1,3 +1,4 @@
+#![allow(clippy::needless_range_loop)] // index loops read as the maths in these tests
 //! The tuning module on real pyshoe-vicon trials (fails when ../shared is missing).
 
 use footmark_ins::detect::Detector;

@@ -1,3 +1,4 @@
+#![allow(clippy::needless_range_loop)] // index loops read as the maths in these tests
 //! F-score-tuned thresholds on the 44 real pyshoe-vicon trials: the INS error with each
 //! trial's F-beta-optimal gamma (against its own Vicon zero-velocity truth), one pooled
 //! global gamma, and leave-one-out gammas, against pyshoe's stored error-optimal gammas.

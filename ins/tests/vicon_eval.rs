@@ -1,3 +1,4 @@
+#![allow(clippy::needless_range_loop)] // index loops read as the maths in these tests
 //! The INS on the 44 real vicon trials, scored as pyshoe scores them: pyshoe's
 //! configuration is no worse than pyshoe's own reference error, footmark's beats it.
 

@@ -261,7 +261,7 @@ fn sub_element(out: &mut Vec<u8>, dtype: u32, data: &[u8]) {
     out.extend_from_slice(&dtype.to_le_bytes());
     out.extend_from_slice(&(data.len() as u32).to_le_bytes());
     out.extend_from_slice(data);
-    while out.len() % 8 != 0 {
+    while !out.len().is_multiple_of(8) {
         out.push(0);
     }
 }
