@@ -98,7 +98,7 @@ fn unseen_trials_are_classified_and_the_schedule_follows() {
         .partition(|(n, _, _)| n != "2017-11-22-11-40-44" && n != "2017-11-27-11-13-10");
     assert_eq!((train.len(), test.len()), (7, 2));
     let rate = trials[0].1.rate_hz();
-    // pyshoe's unit-vector features generalise best to unseen trials (docs/benchmarks/svm.md).
+    // pyshoe's unit-vector features generalise best to unseen trials (BENCHMARKS.md, classifier section).
     let spec = FeatureSpec {
         kind: FeatureKind::UnitVectors,
         window: WindowConfig::paper(rate).unwrap(),

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # scikit-learn's SVC on exactly the windows footmark trained on (the side-by-side of
-# docs/benchmarks/svm.md). Makes a virtual environment (default /tmp/footmark-sklearn-venv,
+# BENCHMARKS.md, classifier section). Makes a virtual environment (default /tmp/footmark-sklearn-venv,
 # override with VENV=...), installs scikit-learn from PyPI, exports the windows with
 # `footmark train --export`, and runs svc.py on them.
 #

@@ -168,6 +168,151 @@ fn survey_part(input: &mut ReportInput, seed: u64) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// The six-class classifier on simulated subjects with the paper's protocol (1000 samples
+/// dropped at each end, first half for training, second half for testing): Fig. 6.
+fn classifier_part(input: &mut ReportInput, subjects: u32, seed: u64) -> anyhow::Result<f64> {
+    use footmark_ins::classify::{
+        ConfusionMatrix, FeatureKind, FeatureMatrix, FeatureSpec, Model, PaperProtocol, SvmParams,
+        WindowConfig,
+    };
+    use footmark_ins::sim::{classifier_session, SimOptions};
+    use footmark_reports::confusion::ConfusionFigure;
+    let opts = SimOptions::default();
+    let names: Vec<String> = MotionType::ALL
+        .iter()
+        .map(|m| m.name().to_string())
+        .collect();
+    let protocol = PaperProtocol {
+        crop: 1000,
+        windows_per_half: 200,
+    };
+    let mut spec = None;
+    let (mut xtr, mut xte, mut ytr, mut yte) = (None, None, Vec::new(), Vec::new());
+    for id in 1..=subjects as usize {
+        let subject = Subject::seeded(id, seed);
+        for s in classifier_session(&subject, seed) {
+            let t = s
+                .simulate(&opts)
+                .with_context(|| format!("simulating {}", s.name()))?;
+            let sp = *spec.get_or_insert(FeatureSpec {
+                kind: FeatureKind::Paper,
+                window: WindowConfig::paper(t.log.rate_hz())?,
+            });
+            let (tr, te) = protocol.split(t.log.len(), sp.window.k, &s.name())?;
+            xtr.get_or_insert_with(|| FeatureMatrix::new(sp.dim()))
+                .append(&sp.extract(&t.log, &tr));
+            xte.get_or_insert_with(|| FeatureMatrix::new(sp.dim()))
+                .append(&sp.extract(&t.log, &te));
+            ytr.extend(std::iter::repeat_n(s.motion.label(), tr.len()));
+            yte.extend(std::iter::repeat_n(s.motion.label(), te.len()));
+        }
+    }
+    let (Some(spec), Some(xtr), Some(xte)) = (spec, xtr, xte) else {
+        anyhow::bail!("no classifier sessions were simulated");
+    };
+    let params = SvmParams {
+        gamma: 1.0 / spec.dim() as f64,
+        c: 10.0,
+        ..SvmParams::default()
+    };
+    let model = Model::train(names.clone(), spec, &xtr, &ytr, &params)?;
+    let pred = model.predict(&xte)?;
+    let cm = ConfusionMatrix::new(names.clone(), &yte, &pred);
+    input.confusion = Some(ConfusionFigure {
+        classes: names,
+        counts: cm
+            .counts
+            .iter()
+            .map(|r| r.iter().map(|&c| c as u64).collect())
+            .collect(),
+    });
+    input.inputs.push(format!(
+        "simulated: six-class classifier sessions, {subjects} subjects, paper features (K = {})",
+        spec.window.k
+    ));
+    Ok(cm.mean_accuracy())
+}
+
+/// The simulated hallway campaign (per-subject thresholds from motion-capture sessions,
+/// per-subject classifiers, walking / running / run-walk trials): Table II and Fig. 4b-d.
+fn bench_part(
+    input: &mut ReportInput,
+    subjects: u32,
+    seed: u64,
+    dir: &Path,
+) -> anyhow::Result<footmark_benchmark::CampaignResult> {
+    use footmark_reports::hallway::{HallwayFigure, MapMarker, VariantTrack};
+    use footmark_reports::tables::Table2Row;
+    let campaign = footmark_benchmark::SimulatedCampaign {
+        subjects: subjects as usize,
+        seed,
+        trials_per_kind: 1,
+    };
+    let manifest = campaign
+        .write(&dir.join("campaign"))
+        .context("simulating the hallway campaign")?;
+    let opts = footmark_benchmark::RunOptions::default();
+    let res = footmark_benchmark::run_campaign(&manifest, &opts)
+        .with_context(|| format!("benchmark of {}", manifest.display()))?;
+    for (name, block) in [
+        ("walking", &res.table2.walking),
+        ("running", &res.table2.running),
+        ("run/walk", &res.table2.run_walk),
+    ] {
+        for r in &block.per_subject {
+            input.table2.push(Table2Row {
+                trial: name.into(),
+                subject: r.subject.clone(),
+                svm_accuracy_pct: r.svm_accuracy,
+                error_walk_m: r.gamma_walk,
+                error_run_m: r.gamma_run,
+                error_adaptive_m: r.gamma_adapt,
+            });
+        }
+    }
+    let loaded = footmark_benchmark::Campaign::load(&manifest)?;
+    let shown = res
+        .trials
+        .iter()
+        .find(|t| t.motion == footmark_benchmark::Motion::RunWalk)
+        .or(res.trials.first());
+    if let Some(t) = shown {
+        let tracks = t
+            .variants
+            .iter()
+            .filter_map(|v| {
+                let variant = match v.variant.as_str() {
+                    "gamma_walk" => InsVariant::Walk,
+                    "gamma_run" => InsVariant::Run,
+                    "gamma_adapt" => InsVariant::Adaptive,
+                    _ => return None,
+                };
+                let positions = v
+                    .track_xy
+                    .iter()
+                    .map(|p| nalgebra::Vector3::new(p[0], p[1], 0.0))
+                    .collect();
+                Some(VariantTrack { variant, positions })
+            })
+            .collect();
+        input.hallway = Some(HallwayFigure {
+            trial: format!("subject {}, {}", t.subject, t.id),
+            markers: loaded
+                .markers
+                .iter()
+                .map(|(id, p)| MapMarker { id: *id, p_nav: *p })
+                .collect(),
+            tracks,
+        });
+    }
+    write_json(&dir.join("bench.json"), &serde_json::to_value(&res)?)?;
+    input.inputs.push(format!(
+        "simulated: hallway campaign, {subjects} subjects x walking, running, run/walk ({})",
+        manifest.display()
+    ));
+    Ok(res)
+}
+
 fn write_json(path: &Path, v: &serde_json::Value) -> anyhow::Result<()> {
     let bytes = serde_json::to_vec_pretty(v)?;
     footmark_ins::io::write_atomic(path, |w| w.write_all(&bytes))
@@ -192,6 +337,10 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     step("simulate + tune", start);
     survey_part(&mut input, a.seed)?;
     step("survey", start);
+    let six_class_accuracy = classifier_part(&mut input, a.subjects, a.seed)?;
+    step("six-class classifier", start);
+    let bench = bench_part(&mut input, a.subjects, a.seed, &results)?;
+    step("simulate + tune + train + bench", start);
     let input_path = results.join("report-input.json");
     write_json(&input_path, &serde_json::to_value(&input)?)?;
     let report_dir = a.out.join("report");
@@ -204,7 +353,9 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         v["results"] = json!(input_path.display().to_string());
         v["elapsed_s"] = json!(elapsed);
         v["table1"] = serde_json::to_value(&input.table1)?;
-        v["table2"] = serde_json::to_value(&input.table2)?;
+        v["table2"] = serde_json::to_value(&bench.table2)?;
+        v["findings"] = serde_json::to_value(&bench.findings)?;
+        v["six_class_mean_accuracy"] = json!(six_class_accuracy);
         print_json(&v)
     } else {
         println!("report: {} ({} pages)", out.pdf.display(), out.pages);

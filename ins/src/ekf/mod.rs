@@ -140,7 +140,7 @@ impl EkfConfig {
         }
     }
 
-    /// footmark's default, chosen on the 44 vicon trials (docs/benchmarks/ins.md):
+    /// footmark's default, chosen on the 44 vicon trials (BENCHMARKS.md, INS section):
     /// pyshoe's noise values and integration order (the midpoint rule and the paper's
     /// order both score worse with pyshoe's stored flags), dt from the time stamps
     /// instead of a nominal 1/200 s, and roll/pitch from the whole leading stance (up to
