@@ -232,6 +232,9 @@ fn mat_truncated() {
         std::fs::write(&p, &bytes[..cut]).unwrap();
         let e = read_pyshoe_mat(&p).unwrap_err().to_string();
         assert!(e.contains("cut.mat"), "{e}");
+        if cut >= 200 {
+            assert!(e.contains("truncated"), "{e}");
+        }
     }
 }
 

@@ -154,7 +154,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
                 };
                 ZvSource::Detector(det, gamma)
             }
-            (None, None) => unreachable!("checked above"),
+            (None, None) => anyhow::bail!("give --zv FIELD or --gamma CHOICE"),
         };
         let e: TrialErrors = evaluate_trial(&trial, &source, &cfg)
             .with_context(|| format!("evaluating {}", f.display()))?;

@@ -104,6 +104,7 @@ pub fn read_pyshoe_mat(path: &Path) -> Result<PyshoeTrial, ReadError> {
             msg: "no MATLAB 5.0 header".into(),
         });
     }
+    check_elements(path, &bytes)?;
     let file = matfile::MatFile::parse(&bytes[..]).map_err(|e| ReadError::Mat {
         path: path.to_path_buf(),
         msg: e.to_string(),
@@ -198,6 +199,36 @@ pub fn read_pyshoe_mat(path: &Path) -> Result<PyshoeTrial, ReadError> {
         trial_error,
         sparse_truth,
     })
+}
+
+/// Walks the top-level data elements: a tag whose length runs past the end of the file
+/// means the file was cut short (matfile would silently drop that element).
+fn check_elements(path: &Path, bytes: &[u8]) -> Result<(), ReadError> {
+    let mut at = 128usize;
+    while at < bytes.len() {
+        let tag = bytes.get(at..at + 8).ok_or_else(|| ReadError::Mat {
+            path: path.to_path_buf(),
+            msg: format!("truncated: a partial element tag at byte {at}"),
+        })?;
+        let n = u32::from_le_bytes([tag[4], tag[5], tag[6], tag[7]]) as usize;
+        let end = at + 8 + n;
+        if end > bytes.len() {
+            return Err(ReadError::Mat {
+                path: path.to_path_buf(),
+                msg: format!(
+                    "truncated: the element at byte {at} needs {n} bytes, {} remain",
+                    bytes.len() - at - 8
+                ),
+            });
+        }
+        // Uncompressed elements are padded to 8 bytes; compressed ones are not.
+        at = if u32::from_le_bytes([tag[0], tag[1], tag[2], tag[3]]) == 15 {
+            end
+        } else {
+            end.div_ceil(8) * 8
+        };
+    }
+    Ok(())
 }
 
 /// Writes numeric arrays as an uncompressed MATLAB level-5 file (atomically), readable by
