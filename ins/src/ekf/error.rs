@@ -13,6 +13,8 @@ pub enum InsError {
     ZvLength { expected: usize, found: usize },
     #[error("EKF parameter {name} = {value} must be finite and positive")]
     BadParameter { name: &'static str, value: f64 },
+    #[error("EKF parameter gyro_lag = {value} sample periods must be between 0 and 0.5")]
+    BadGyroLag { value: f64 },
     #[error("sample {index}: the zero-velocity innovation covariance is not positive definite")]
     Singular { index: usize },
 }

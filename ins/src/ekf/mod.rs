@@ -38,8 +38,13 @@ pub enum Integration {
     /// and `p += v_k dt + a dt^2 / 2`; its transition matrix uses `R(q_{k-1})`, and its
     /// attitude correction orthonormalises `(I + [δθ]×) R`.
     Pyshoe,
-    /// Midpoint (first-order) rule: `q = q_{k-1} ⊗ exp((ω_{k-1} + ω_k) dt / 2)`,
-    /// `a = (R(q_{k-1}) a_{k-1} + R(q_k) a_k) / 2 - g`, `p += v dt + a dt^2 / 2`, `v += a dt`.
+    /// Second-order rule (global error O(dt^2)): the rotation by the midpoint rule,
+    /// `q = q_{k-1} ⊗ exp(ω(t_{k-1/2}) dt)` with the rate at mid-interval interpolated from
+    /// the samples allowing for [`EkfConfig::gyro_lag`] λ:
+    /// `ω(t_{k-1/2}) = (1/2 - λ) ω_{k-1} + (1/2 + λ) ω_k` (λ = 0: the trapezoid rule for
+    /// instantaneous samples; λ = 1/2: `ω_k`, for a gyroscope whose sample k is the mean
+    /// rate over `(t_{k-1}, t_k]`); then the trapezoid rule for the acceleration
+    /// `a = (R(q_{k-1}) f_{k-1} + R(q_k) f_k) / 2 - g`, `p += v dt + a dt^2 / 2`, `v += a dt`.
     Midpoint,
 }
 
@@ -104,6 +109,13 @@ pub struct EkfConfig {
     pub alignment: Alignment,
     pub dt: DtSource,
     pub integration: Integration,
+    /// Delay of the gyroscope samples behind the accelerometer samples [sample periods],
+    /// in `[0, 1/2]`: gyroscope sample k holds the rate at `t_k - gyro_lag dt` (1/2 also
+    /// describes a gyroscope that reports the mean rate over each sample period). Used by
+    /// [`Integration::Midpoint`] only. 0 for an ideal, instantaneously sampled sensor; the
+    /// pyshoe vicon data (VectorNav VN-100, 200 Hz) fit 1/2 best (docs/benchmarks/ins.md).
+    #[serde(default)]
+    pub gyro_lag: f64,
     /// Bias states (15-state filter) when `Some`; off by default, as in the paper.
     pub biases: Option<BiasConfig>,
     pub covariance: CovarianceMath,
@@ -125,6 +137,7 @@ impl EkfConfig {
             alignment: Alignment::FirstSamples(20),
             dt: DtSource::Fixed(1.0 / 200.0),
             integration: Integration::Pyshoe,
+            gyro_lag: 0.0,
             biases: None,
             covariance: CovarianceMath::Block,
         }
@@ -141,14 +154,17 @@ impl EkfConfig {
     }
 
     /// footmark's default, chosen on the 44 vicon trials (BENCHMARKS.md, INS section):
-    /// pyshoe's noise values and integration order (the midpoint rule and the paper's
-    /// order both score worse with pyshoe's stored flags), dt from the time stamps
-    /// instead of a nominal 1/200 s, and roll/pitch from the whole leading stance (up to
-    /// 400 samples) instead of the first 20 samples.
+    /// pyshoe's noise values; the second-order [`Integration::Midpoint`] rule with the
+    /// gyroscope lag of the vicon data's sensor (`gyro_lag` = 1/2 sample; set 0 for an
+    /// instantaneously sampled sensor such as the simulator's ideal one); dt from the time
+    /// stamps instead of a nominal 1/200 s; roll/pitch from the whole leading stance (up
+    /// to 400 samples) instead of the first 20 samples.
     pub fn footmark() -> Self {
         Self {
             alignment: Alignment::LeadingStance(400),
             dt: DtSource::Timestamps,
+            integration: Integration::Midpoint,
+            gyro_lag: 0.5,
             ..Self::pyshoe()
         }
     }
@@ -179,6 +195,11 @@ impl EkfConfig {
             if !(value.is_finite() && value > 0.0) {
                 return Err(InsError::BadParameter { name, value });
             }
+        }
+        if !(0.0..=0.5).contains(&self.gyro_lag) {
+            return Err(InsError::BadGyroLag {
+                value: self.gyro_lag,
+            });
         }
         match self.alignment {
             Alignment::FirstSamples(0) | Alignment::LeadingStance(0) => {
@@ -368,7 +389,9 @@ impl Ekf {
                 }
             }
             Integration::Midpoint => {
-                s.q = renorm(s.q * UnitQuaternion::from_scaled_axis((w0 + w1) * (0.5 * dt)));
+                let lag = self.cfg.gyro_lag;
+                let w_mid = w0 * (0.5 - lag) + w1 * (0.5 + lag);
+                s.q = renorm(s.q * UnitQuaternion::from_scaled_axis(w_mid * dt));
                 let r1 = s.q.to_rotation_matrix().into_inner();
                 let f_nav = (r0 * f0 + r1 * f1) * 0.5;
                 let a = f_nav - g;
