@@ -1,7 +1,7 @@
 //! Paper Fig. 6: the confusion matrix of the SVM motion classifier.
 
 use crate::error::ReportError;
-use crate::figure::{de, Figure};
+use crate::figure::{Figure, Frame, Plot};
 use crate::style;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -81,98 +81,81 @@ impl ConfusionFigure {
         self.validate()?;
         let n = self.classes.len();
         let rates = self.rates();
-        let title = format!(
-            "SVM confusion matrix (mean accuracy {:.1} %)",
-            100.0 * self.mean_class_accuracy()
+        let plot = Plot::new(
+            NAME,
+            format!(
+                "SVM confusion matrix (mean accuracy {:.1} %)",
+                100.0 * self.mean_class_accuracy()
+            ),
+            "predicted motion",
+            "true motion",
         );
-        let (xl, yl) = ("predicted motion".to_string(), "true motion".to_string());
         let ni = n as i32;
-        let class_x = self.classes.clone();
-        let class_y = self.classes.clone();
         // Segment k of the y axis (counted from the bottom) shows true class n-1-k, so the
         // first class is the top row.
-        let label_x = move |v: &SegmentValue<i32>| -> String {
-            match v {
-                SegmentValue::CenterOf(k) if *k >= 0 && (*k as usize) < class_x.len() => {
-                    class_x[*k as usize].clone()
+        let name = |k: &SegmentValue<i32>, from_top: bool| -> String {
+            match k {
+                SegmentValue::CenterOf(k) if (0..ni).contains(k) => {
+                    let k = if from_top { ni - 1 - *k } else { *k };
+                    self.classes[k as usize].clone()
                 }
                 _ => String::new(),
             }
         };
-        let label_y = move |v: &SegmentValue<i32>| -> String {
-            match v {
-                SegmentValue::CenterOf(k) if *k >= 0 && (*k as usize) < class_y.len() => {
-                    class_y[class_y.len() - 1 - *k as usize].clone()
-                }
-                _ => String::new(),
-            }
-        };
-        let mut svg = String::new();
-        {
-            let side = style::HEIGHT + 60;
-            let root = SVGBackend::with_string(&mut svg, (side + 40, side)).into_drawing_area();
-            root.fill(&WHITE).map_err(|e| de(NAME, e))?;
-            let mut chart = ChartBuilder::on(&root)
-                .caption(&title, (style::FONT, style::TITLE_SIZE))
-                .margin(12)
-                .x_label_area_size(50)
-                .y_label_area_size(80)
-                .build_cartesian_2d((0..ni).into_segmented(), (0..ni).into_segmented())
-                .map_err(|e| de(NAME, e))?;
-            chart
-                .configure_mesh()
+        let (label_x, label_y) = (|k: &_| name(k, false), |k: &_| name(k, true));
+        let side = style::HEIGHT + 60;
+        let svg = plot.draw((side + 40, side), false, |root| {
+            let frame = Frame {
+                x_area: 50,
+                y_area: 80,
+                ..Frame::titled(&plot.title)
+            };
+            let axis = || (0..ni).into_segmented();
+            let mut chart = plot.chart(root, frame, axis(), axis())?;
+            plot.mesh(&mut chart)
                 .disable_mesh()
-                .x_desc(xl.as_str())
-                .y_desc(yl.as_str())
                 .x_labels(n)
                 .y_labels(n)
                 .x_label_formatter(&label_x)
                 .y_label_formatter(&label_y)
-                .label_style((style::FONT, style::TICK_SIZE))
-                .axis_desc_style((style::FONT, style::LABEL_SIZE))
                 .draw()
-                .map_err(|e| de(NAME, e))?;
+                .map_err(|e| plot.err(e))?;
             for (i, row) in rates.iter().enumerate() {
                 for (j, &r) in row.iter().enumerate() {
-                    let y = ni - 1 - i as i32;
-                    let x = j as i32;
+                    let (x, y) = (j as i32, ni - 1 - i as i32);
                     let fill = RGBColor(
                         (255.0 * (1.0 - 0.75 * r)) as u8,
                         (255.0 * (1.0 - 0.45 * r)) as u8,
                         255,
                     );
-                    chart
-                        .draw_series(std::iter::once(Rectangle::new(
-                            [
-                                (SegmentValue::Exact(x), SegmentValue::Exact(y)),
-                                (SegmentValue::Exact(x + 1), SegmentValue::Exact(y + 1)),
-                            ],
-                            fill.filled(),
-                        )))
-                        .map_err(|e| de(NAME, e))?;
+                    let cell = [
+                        (SegmentValue::Exact(x), SegmentValue::Exact(y)),
+                        (SegmentValue::Exact(x + 1), SegmentValue::Exact(y + 1)),
+                    ];
                     let text_colour = if r > 0.6 { WHITE } else { BLACK };
+                    let font = (style::FONT, style::TICK_SIZE)
+                        .into_font()
+                        .color(&text_colour)
+                        .pos(Pos::new(HPos::Center, VPos::Center));
+                    let centre = (SegmentValue::CenterOf(x), SegmentValue::CenterOf(y));
+                    chart
+                        .draw_series(std::iter::once(Rectangle::new(cell, fill.filled())))
+                        .map_err(|e| plot.err(e))?;
                     chart
                         .draw_series(std::iter::once(Text::new(
                             format!("{:.1}", 100.0 * r),
-                            (SegmentValue::CenterOf(x), SegmentValue::CenterOf(y)),
-                            (style::FONT, style::TICK_SIZE)
-                                .into_font()
-                                .color(&text_colour)
-                                .pos(Pos::new(HPos::Center, VPos::Center)),
+                            centre,
+                            font,
                         )))
-                        .map_err(|e| de(NAME, e))?;
+                        .map_err(|e| plot.err(e))?;
                 }
             }
-            root.present().map_err(|e| de(NAME, e))?;
-        }
-        Ok(Figure {
-            name: NAME.into(),
-            title,
-            axis_labels: vec![xl, yl],
-            caption: "Confusion matrix of the SVM motion classifier on the test windows: each row is a true \
-                      motion, each cell the percentage of its windows given each predicted motion (paper Fig. 6)."
-                .into(),
-            svg,
-        })
+            Ok(())
+        })?;
+        let caption = "Confusion matrix of the SVM motion classifier on the test windows: each row is a \
+                       true motion, each cell the percentage of its windows given each predicted motion \
+                       (paper Fig. 6)."
+            .to_string();
+        Ok(plot.finish(caption, svg))
     }
 }

@@ -3,8 +3,11 @@
 //! shared with Fig. 5d and Table I.
 
 use crate::error::ReportError;
-use crate::figure::{de, require_len, require_same_len, Bounds, Figure};
+use crate::figure::{
+    data_line, line_key, require_len, require_same_len, Bounds, Chart, Figure, Frame, Plot,
+};
 use crate::style::{self, Motion};
+use plotters::coord::ranged1d::Ranged;
 use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -90,7 +93,7 @@ pub struct FscoreFigure {
 const NAME: &str = "fig5c_fbeta_vs_gamma";
 
 /// Marker of a motion: circles for walking, triangles for running.
-pub(crate) fn motion_marker<DB: DrawingBackend>(
+fn motion_marker<DB: DrawingBackend>(
     motion: Motion,
     at: (f64, f64),
     colour: RGBColor,
@@ -101,15 +104,68 @@ pub(crate) fn motion_marker<DB: DrawingBackend>(
     }
 }
 
+/// Draws every sweep as a line through `point(sweep, i)` in gamma order (solid: walk,
+/// dashed: run; one colour per subject), its optimum (largest F_beta) marked.
+pub(crate) fn draw_sweeps<X, Y>(
+    plot: &Plot,
+    chart: &mut Chart<'_, X, Y>,
+    sweeps: &[ThresholdSweep],
+    point: impl Fn(&ThresholdSweep, usize) -> (f64, f64),
+) -> Result<(), ReportError>
+where
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    let mut subjects: Vec<&str> = Vec::new();
+    for s in sweeps {
+        let k = match subjects.iter().position(|x| *x == s.subject) {
+            Some(k) => k,
+            None => {
+                subjects.push(&s.subject);
+                subjects.len() - 1
+            }
+        };
+        let colour = style::palette(k);
+        let line = data_line(colour);
+        let mut idx: Vec<usize> = (0..s.gamma.len()).collect();
+        idx.sort_by(|&a, &b| s.gamma[a].total_cmp(&s.gamma[b]));
+        let pts: Vec<(f64, f64)> = idx
+            .iter()
+            .map(|&i| point(s, i))
+            .filter(|(x, y)| x.is_finite() && y.is_finite())
+            .collect();
+        let anno = match s.motion {
+            Motion::Walk => chart.draw_series(LineSeries::new(pts, line)),
+            Motion::Run => chart.draw_series(DashedLineSeries::new(pts, 10, 6, line)),
+        };
+        anno.map_err(|e| plot.err(e))?
+            .label(s.label())
+            .legend(line_key(line));
+        if let Some(at) = s.best_index().map(|i| point(s, i)) {
+            if at.0.is_finite() && at.1.is_finite() {
+                chart
+                    .draw_series(std::iter::once(motion_marker(s.motion, at, colour)))
+                    .map_err(|e| plot.err(e))?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Checks every sweep of a figure (at least one).
+pub(crate) fn validate_sweeps(figure: &str, sweeps: &[ThresholdSweep]) -> Result<(), ReportError> {
+    if sweeps.is_empty() {
+        return Err(ReportError::invalid(figure, "sweeps is empty"));
+    }
+    sweeps.iter().try_for_each(|s| s.validate(figure))
+}
+
 impl FscoreFigure {
     /// Draws one line per sweep on a logarithmic gamma axis, the maximum of each marked.
     pub fn render(&self) -> Result<Figure, ReportError> {
-        if self.sweeps.is_empty() {
-            return Err(ReportError::invalid(NAME, "sweeps is empty"));
-        }
+        validate_sweeps(NAME, &self.sweeps)?;
         let mut b = Bounds::empty();
         for s in &self.sweeps {
-            s.validate(NAME)?;
             for (g, f) in s.gamma.iter().zip(&s.f_beta) {
                 b.add(*g, *f);
             }
@@ -118,77 +174,28 @@ impl FscoreFigure {
             return Err(ReportError::invalid(NAME, "no finite F_beta value"));
         }
         let (g0, g1) = (b.x0 / 1.2, b.x1 * 1.2);
-        let title = "F_β score against zero-velocity threshold".to_string();
-        let (xl, yl) = (
-            "threshold γ (log scale)".to_string(),
-            "F_β score".to_string(),
+        let plot = Plot::new(
+            NAME,
+            "F_β score against zero-velocity threshold",
+            "threshold γ (log scale)",
+            "F_β score",
         );
-        let mut svg = String::new();
-        {
-            let root = SVGBackend::with_string(&mut svg, (style::WIDTH, style::HEIGHT))
-                .into_drawing_area();
-            root.fill(&WHITE).map_err(|e| de(NAME, e))?;
-            let mut chart = ChartBuilder::on(&root)
-                .caption(&title, (style::FONT, style::TITLE_SIZE))
-                .margin(12)
-                .x_label_area_size(45)
-                .y_label_area_size(60)
-                .build_cartesian_2d((g0..g1).log_scale(), 0.0..1.05)
-                .map_err(|e| de(NAME, e))?;
-            chart
-                .configure_mesh()
-                .x_desc(xl.as_str())
-                .y_desc(yl.as_str())
+        let svg = plot.draw((style::WIDTH, style::HEIGHT), false, |root| {
+            let frame = Frame::titled(&plot.title);
+            let mut chart = plot.chart(root, frame, (g0..g1).log_scale(), 0.0..1.05)?;
+            plot.mesh(&mut chart)
                 .x_label_formatter(&|v| format!("{v:.0e}"))
-                .label_style((style::FONT, style::TICK_SIZE))
-                .axis_desc_style((style::FONT, style::LABEL_SIZE))
-                .light_line_style(WHITE.mix(0.0))
                 .draw()
-                .map_err(|e| de(NAME, e))?;
-            for (k, s) in self.sweeps.iter().enumerate() {
-                let colour = style::palette(k);
-                let mut pts: Vec<(f64, f64)> = s
-                    .gamma
-                    .iter()
-                    .copied()
-                    .zip(s.f_beta.iter().copied())
-                    .filter(|(_, f)| f.is_finite())
-                    .collect();
-                pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-                let motion = s.motion;
-                chart
-                    .draw_series(LineSeries::new(pts, colour.stroke_width(style::LINE_WIDTH)))
-                    .map_err(|e| de(NAME, e))?
-                    .label(s.label())
-                    .legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3))
-                    });
-                if let Some(i) = s.best_index() {
-                    let at = (s.gamma[i], s.f_beta[i]);
-                    chart
-                        .draw_series(std::iter::once(motion_marker(motion, at, colour)))
-                        .map_err(|e| de(NAME, e))?;
-                }
-            }
-            chart
-                .configure_series_labels()
-                .label_font((style::FONT, style::TICK_SIZE - 2))
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .position(SeriesLabelPosition::LowerLeft)
-                .draw()
-                .map_err(|e| de(NAME, e))?;
-            root.present().map_err(|e| de(NAME, e))?;
-        }
-        Ok(Figure {
-            name: NAME.into(),
-            title,
-            axis_labels: vec![xl, yl],
-            caption: "F_β scores over a range of thresholds γ for every subject's walking and running \
-                      trials; the maximum of each curve (circle: walk, triangle: run) gives the optimal γ \
-                      of Table I (paper Fig. 5c)."
-                .into(),
-            svg,
-        })
+                .map_err(|e| plot.err(e))?;
+            draw_sweeps(&plot, &mut chart, &self.sweeps, |s, i| {
+                (s.gamma[i], s.f_beta[i])
+            })?;
+            plot.legend(&mut chart, SeriesLabelPosition::LowerLeft, true)
+        })?;
+        let caption = "F_β scores over a range of thresholds γ for every subject's walking (solid) and \
+                       running (dashed) trials; the maximum of each curve (circle: walk, triangle: run) \
+                       gives the optimal γ of Table I (paper Fig. 5c)."
+            .to_string();
+        Ok(plot.finish(caption, svg))
     }
 }

@@ -2,10 +2,10 @@
 //! INS variant, one panel per variant, seen from above (x-y plane of the nav frame).
 
 use crate::error::ReportError;
-use crate::figure::{de, decimate, finite_runs, Bounds, Figure};
+use crate::figure::{data_line, xy_runs, Bounds, Figure, Frame, Plot, PointShape};
 use crate::style::{self, InsVariant};
 use nalgebra::Vector3;
-use plotters::prelude::*;
+use plotters::prelude::SeriesLabelPosition;
 use serde::{Deserialize, Serialize};
 
 /// A surveyed marker [m, nav frame].
@@ -66,90 +66,32 @@ impl HallwayFigure {
         let b = b
             .padded(0.06, 1.0)
             .equal_aspect(f64::from(pw - 80), f64::from(ph - 110));
-        let title = format!("Hallway trajectories ({})", self.trial);
-        let (xl, yl) = ("x [m]".to_string(), "y [m]".to_string());
-        let mut svg = String::new();
-        {
-            let root =
-                SVGBackend::with_string(&mut svg, (pw * n as u32, ph + 40)).into_drawing_area();
-            root.fill(&WHITE).map_err(|e| de(NAME, e))?;
-            let root = root
-                .titled(&title, (style::FONT, style::TITLE_SIZE))
-                .map_err(|e| de(NAME, e))?;
-            let panels = root.split_evenly((1, n));
-            for (panel, track) in panels.iter().zip(&self.tracks) {
-                let mut chart = ChartBuilder::on(panel)
-                    .caption(track.variant.label(), (style::FONT, style::LABEL_SIZE))
-                    .margin(8)
-                    .x_label_area_size(42)
-                    .y_label_area_size(52)
-                    .build_cartesian_2d(b.x0..b.x1, b.y0..b.y1)
-                    .map_err(|e| de(NAME, e))?;
-                chart
-                    .configure_mesh()
-                    .x_desc(xl.as_str())
-                    .y_desc(yl.as_str())
-                    .label_style((style::FONT, style::TICK_SIZE))
-                    .axis_desc_style((style::FONT, style::LABEL_SIZE))
-                    .light_line_style(WHITE.mix(0.0))
-                    .draw()
-                    .map_err(|e| de(NAME, e))?;
-                let colour = track.variant.colour();
-                let pts = decimate(&track.positions, MAX_POINTS);
-                for (i, run) in finite_runs(pts.iter().map(|p| (p.x, p.y)))
-                    .into_iter()
-                    .enumerate()
-                {
-                    let s = chart
-                        .draw_series(LineSeries::new(run, colour.stroke_width(style::LINE_WIDTH)))
-                        .map_err(|e| de(NAME, e))?;
-                    if i == 0 {
-                        s.label(track.variant.label()).legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3))
-                        });
-                    }
-                }
-                chart
-                    .draw_series(
-                        self.markers
-                            .iter()
-                            .filter(|m| m.p_nav.x.is_finite() && m.p_nav.y.is_finite())
-                            .map(|m| {
-                                EmptyElement::at((m.p_nav.x, m.p_nav.y))
-                                    + Rectangle::new([(-5, -5), (5, 5)], style::TRUTH.filled())
-                                    + Text::new(
-                                        format!("{}", m.id),
-                                        (7, -18),
-                                        (style::FONT, style::TICK_SIZE).into_font(),
-                                    )
-                            }),
-                    )
-                    .map_err(|e| de(NAME, e))?
-                    .label("surveyed marker")
-                    .legend(|(x, y)| {
-                        Rectangle::new([(x + 5, y - 5), (x + 15, y + 5)], style::TRUTH.filled())
-                    });
-                chart
-                    .configure_series_labels()
-                    .label_font((style::FONT, style::TICK_SIZE))
-                    .background_style(WHITE.mix(0.85))
-                    .border_style(BLACK)
-                    .position(SeriesLabelPosition::LowerRight)
-                    .draw()
-                    .map_err(|e| de(NAME, e))?;
+        let plot = Plot::new(
+            NAME,
+            format!("Hallway trajectories ({})", self.trial),
+            "x [m]",
+            "y [m]",
+        );
+        let svg = plot.draw((pw * n as u32, ph + 40), true, |root| {
+            for (panel, track) in root.split_evenly((1, n)).iter().zip(&self.tracks) {
+                let label = track.variant.label();
+                let frame = Frame::panel(label, 52);
+                let mut chart = plot.chart(panel, frame, b.x0..b.x1, b.y0..b.y1)?;
+                plot.axes(&mut chart)?;
+                let runs = xy_runs(&track.positions, MAX_POINTS);
+                let line = data_line(track.variant.colour());
+                plot.lines(&mut chart, runs, line, Some(label))?;
+                let markers = self.markers.iter().map(|m| (m.id, m.p_nav));
+                plot.labelled_points(&mut chart, markers, PointShape::Square, "surveyed marker")?;
+                plot.legend(&mut chart, SeriesLabelPosition::LowerRight, false)?;
             }
-            root.present().map_err(|e| de(NAME, e))?;
-        }
-        Ok(Figure {
-            name: NAME.into(),
-            title,
-            axis_labels: vec![xl, yl],
-            caption: format!(
-                "Hallway course seen from above with the surveyed ground-truth markers (black squares, \
-                 labelled by id) and the trajectory of each INS variant on {} (paper Fig. 4b-d).",
-                self.trial
-            ),
-            svg,
-        })
+            Ok(())
+        })?;
+        let caption = format!(
+            "Hallway course seen from above with the surveyed ground-truth markers (black squares, \
+             labelled by id) and the trajectory of each INS variant on {} (paper Fig. 4b-d).",
+            self.trial
+        );
+        Ok(plot.finish(caption, svg))
     }
 }

@@ -1,10 +1,10 @@
 //! Paper Fig. 5a: a motion-capture trajectory against the INS, top-down (x-y plane).
 
 use crate::error::ReportError;
-use crate::figure::{de, decimate, finite_runs, Bounds, Figure};
+use crate::figure::{data_line, xy_runs, Bounds, Figure, Frame, Plot};
 use crate::style::{self, InsVariant};
 use nalgebra::Vector3;
-use plotters::prelude::*;
+use plotters::prelude::{RGBColor, SeriesLabelPosition};
 use serde::{Deserialize, Serialize};
 
 /// Input of Fig. 5a: ground truth and one INS estimate of the same trial, both in the
@@ -42,69 +42,31 @@ impl MocapFigure {
         let b = b
             .padded(0.05, 0.1)
             .equal_aspect(f64::from(w - 90), f64::from(h - 110));
-        let title = format!("Top-down trajectory, {}", self.trial);
-        let (xl, yl) = ("x [m]".to_string(), "y [m]".to_string());
-        let mut svg = String::new();
-        {
-            let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
-            root.fill(&WHITE).map_err(|e| de(NAME, e))?;
-            let mut chart = ChartBuilder::on(&root)
-                .caption(&title, (style::FONT, style::TITLE_SIZE))
-                .margin(10)
-                .x_label_area_size(45)
-                .y_label_area_size(60)
-                .build_cartesian_2d(b.x0..b.x1, b.y0..b.y1)
-                .map_err(|e| de(NAME, e))?;
-            chart
-                .configure_mesh()
-                .x_desc(xl.as_str())
-                .y_desc(yl.as_str())
-                .label_style((style::FONT, style::TICK_SIZE))
-                .axis_desc_style((style::FONT, style::LABEL_SIZE))
-                .light_line_style(WHITE.mix(0.0))
-                .draw()
-                .map_err(|e| de(NAME, e))?;
+        let plot = Plot::new(
+            NAME,
+            format!("Top-down trajectory, {}", self.trial),
+            "x [m]",
+            "y [m]",
+        );
+        let svg = plot.draw((w, h), false, |root| {
+            let mut chart = plot.chart(root, Frame::titled(&plot.title), b.x0..b.x1, b.y0..b.y1)?;
+            plot.axes(&mut chart)?;
             let series: [(&[Vector3<f64>], RGBColor, &str); 2] = [
                 (&self.truth, style::TRUTH, "motion capture (truth)"),
                 (&self.estimate, self.variant.colour(), self.variant.label()),
             ];
             for (pts, colour, label) in series {
-                let pts = decimate(pts, MAX_POINTS);
-                for (i, run) in finite_runs(pts.iter().map(|p| (p.x, p.y)))
-                    .into_iter()
-                    .enumerate()
-                {
-                    let s = chart
-                        .draw_series(LineSeries::new(run, colour.stroke_width(style::LINE_WIDTH)))
-                        .map_err(|e| de(NAME, e))?;
-                    if i == 0 {
-                        s.label(label).legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3))
-                        });
-                    }
-                }
+                let runs = xy_runs(pts, MAX_POINTS);
+                plot.lines(&mut chart, runs, data_line(colour), Some(label))?;
             }
-            chart
-                .configure_series_labels()
-                .label_font((style::FONT, style::TICK_SIZE))
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .position(SeriesLabelPosition::UpperRight)
-                .draw()
-                .map_err(|e| de(NAME, e))?;
-            root.present().map_err(|e| de(NAME, e))?;
-        }
-        Ok(Figure {
-            name: NAME.into(),
-            title,
-            axis_labels: vec![xl, yl],
-            caption: format!(
-                "Top-down projection of trial {} in the motion-capture volume: ground truth (black) \
-                 and the zero-velocity-aided INS ({}) after alignment (paper Fig. 5a).",
-                self.trial,
-                self.variant.label()
-            ),
-            svg,
-        })
+            plot.legend(&mut chart, SeriesLabelPosition::UpperRight, false)
+        })?;
+        let caption = format!(
+            "Top-down projection of trial {} in the motion-capture volume: ground truth (black) \
+             and the zero-velocity-aided INS ({}) after alignment (paper Fig. 5a).",
+            self.trial,
+            self.variant.label()
+        );
+        Ok(plot.finish(caption, svg))
     }
 }

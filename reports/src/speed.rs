@@ -1,7 +1,10 @@
 //! Paper Fig. 5b: foot speed from motion capture with the zero-velocity threshold.
 
 use crate::error::ReportError;
-use crate::figure::{de, decimate, finite_runs, require_len, require_same_len, Bounds, Figure};
+use crate::figure::{
+    data_line, decimate, finite_runs, line_key, require_len, require_same_len, Bounds, Figure,
+    Frame, Plot,
+};
 use crate::style;
 use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -50,92 +53,57 @@ impl SpeedFigure {
         }
         let (x0, x1) = (b.x0, if b.x1 > b.x0 { b.x1 } else { b.x0 + 1.0 });
         let y1 = (b.y1.max(self.speed_threshold_mps) * 1.08).max(0.1);
-        let title = format!("Foot speed, {}", self.trial);
-        let (xl, yl) = ("time [s]".to_string(), "foot speed [m/s]".to_string());
-        let mut svg = String::new();
-        {
-            let root = SVGBackend::with_string(&mut svg, (style::WIDTH, style::HEIGHT))
-                .into_drawing_area();
-            root.fill(&WHITE).map_err(|e| de(NAME, e))?;
-            let mut chart = ChartBuilder::on(&root)
-                .caption(&title, (style::FONT, style::TITLE_SIZE))
-                .margin(10)
-                .x_label_area_size(45)
-                .y_label_area_size(60)
-                .build_cartesian_2d(x0..x1, 0.0..y1)
-                .map_err(|e| de(NAME, e))?;
-            chart
-                .configure_mesh()
-                .x_desc(xl.as_str())
-                .y_desc(yl.as_str())
-                .label_style((style::FONT, style::TICK_SIZE))
-                .axis_desc_style((style::FONT, style::LABEL_SIZE))
-                .light_line_style(WHITE.mix(0.0))
-                .draw()
-                .map_err(|e| de(NAME, e))?;
-            let pairs: Vec<(f64, f64)> = self
-                .t
-                .iter()
-                .copied()
-                .zip(self.speed_mps.iter().copied())
-                .collect();
-            let pairs = decimate(&pairs, MAX_POINTS);
-            let line = RGBColor(0, 114, 178);
-            for (i, run) in finite_runs(pairs.iter().copied()).into_iter().enumerate() {
-                let s = chart
-                    .draw_series(LineSeries::new(run, line.stroke_width(style::LINE_WIDTH)))
-                    .map_err(|e| de(NAME, e))?;
-                if i == 0 {
-                    s.label("foot speed (motion capture)")
-                        .legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 20, y)], line.stroke_width(3))
-                        });
-                }
-            }
-            let thr = self.speed_threshold_mps;
+        let plot = Plot::new(
+            NAME,
+            format!("Foot speed, {}", self.trial),
+            "time [s]",
+            "foot speed [m/s]",
+        );
+        let thr = self.speed_threshold_mps;
+        let pairs: Vec<(f64, f64)> = self
+            .t
+            .iter()
+            .copied()
+            .zip(self.speed_mps.iter().copied())
+            .collect();
+        let pairs = decimate(&pairs, MAX_POINTS);
+        let svg = plot.draw((style::WIDTH, style::HEIGHT), false, |root| {
+            let frame = Frame {
+                margin: 10,
+                ..Frame::titled(&plot.title)
+            };
+            let mut chart = plot.chart(root, frame, x0..x1, 0.0..y1)?;
+            plot.axes(&mut chart)?;
+            let runs = finite_runs(pairs.iter().copied());
+            let line = data_line(style::MEASURED);
+            plot.lines(&mut chart, runs, line, Some("foot speed (motion capture)"))?;
+            let dashed = style::REFERENCE.stroke_width(2);
             chart
                 .draw_series(DashedLineSeries::new(
                     vec![(x0, thr), (x1, thr)],
                     8,
                     5,
-                    style::REFERENCE.stroke_width(2),
+                    dashed,
                 ))
-                .map_err(|e| de(NAME, e))?
+                .map_err(|e| plot.err(e))?
                 .label(format!("zero-velocity threshold {thr:.2} m/s"))
-                .legend(|(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], style::REFERENCE.stroke_width(2))
-                });
-            let stationary = RGBColor(213, 94, 0);
+                .legend(line_key(dashed));
+            let stationary = style::HIGHLIGHT.filled();
+            let still = pairs
+                .iter()
+                .filter(|(t, v)| t.is_finite() && v.is_finite() && *v < thr);
             chart
-                .draw_series(
-                    pairs
-                        .iter()
-                        .filter(|(t, v)| t.is_finite() && v.is_finite() && *v < thr)
-                        .map(|&(t, v)| Circle::new((t, v), 2, stationary.filled())),
-                )
-                .map_err(|e| de(NAME, e))?
+                .draw_series(still.map(|&p| Circle::new(p, 2, stationary)))
+                .map_err(|e| plot.err(e))?
                 .label("stationary (below threshold)")
-                .legend(move |(x, y)| Circle::new((x + 10, y), 3, stationary.filled()));
-            chart
-                .configure_series_labels()
-                .label_font((style::FONT, style::TICK_SIZE))
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .position(SeriesLabelPosition::UpperRight)
-                .draw()
-                .map_err(|e| de(NAME, e))?;
-            root.present().map_err(|e| de(NAME, e))?;
-        }
-        Ok(Figure {
-            name: NAME.into(),
-            title,
-            axis_labels: vec![xl, yl],
-            caption: format!(
-                "Foot speed from numerically differentiated motion-capture positions on trial {}; \
-                 samples below the {:.2} m/s threshold count as midstance (paper Fig. 5b).",
-                self.trial, self.speed_threshold_mps
-            ),
-            svg,
-        })
+                .legend(move |(x, y)| Circle::new((x + 10, y), 3, stationary));
+            plot.legend(&mut chart, SeriesLabelPosition::UpperRight, false)
+        })?;
+        let caption = format!(
+            "Foot speed from numerically differentiated motion-capture positions on trial {}; \
+             samples below the {:.2} m/s threshold count as midstance (paper Fig. 5b).",
+            self.trial, self.speed_threshold_mps
+        );
+        Ok(plot.finish(caption, svg))
     }
 }

@@ -92,17 +92,21 @@ impl Motion {
     }
 }
 
-/// A palette for series that are not INS variants (subjects, classes).
+/// Colour of measured, non-INS data such as the motion-capture foot speed.
+pub const MEASURED: RGBColor = RGBColor(86, 180, 233);
+/// Colour of highlighted samples and uncertainty ellipses.
+pub const HIGHLIGHT: RGBColor = RGBColor(204, 121, 167);
+
+/// A palette for series that are not INS variants (subjects, classifier outputs,
+/// evaluation runs). It holds none of the [`InsVariant`] colours, so those stay unique.
 pub fn palette(i: usize) -> RGBColor {
-    const P: [RGBColor; 8] = [
-        RGBColor(0, 114, 178),
-        RGBColor(213, 94, 0),
-        RGBColor(0, 158, 115),
-        RGBColor(204, 121, 167),
+    const P: [RGBColor; 6] = [
         RGBColor(230, 159, 0),
+        RGBColor(204, 121, 167),
         RGBColor(86, 180, 233),
-        RGBColor(150, 150, 0),
-        RGBColor(90, 90, 90),
+        RGBColor(120, 120, 0),
+        RGBColor(140, 86, 75),
+        RGBColor(148, 103, 189),
     ];
     P[i % P.len()]
 }

@@ -2,7 +2,7 @@
 //! and the loop-closure error of the forward/backward chains.
 
 use crate::error::ReportError;
-use crate::figure::{de, Bounds, Figure};
+use crate::figure::{finite_runs, Bounds, Figure, Frame, Plot, PointShape};
 use crate::style;
 use nalgebra::{Matrix2, SymmetricEigen, Vector3};
 use plotters::prelude::*;
@@ -116,136 +116,90 @@ impl SurveyMapFigure {
         let b = b
             .padded(0.08, 1.0)
             .equal_aspect(f64::from(w - 90), f64::from(h - 110));
-        let title = format!("Survey map, {}", self.campaign);
-        let (xl, yl) = ("x [m]".to_string(), "y [m]".to_string());
-        let mut svg = String::new();
-        {
-            let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
-            root.fill(&WHITE).map_err(|e| de(NAME, e))?;
-            let mut chart = ChartBuilder::on(&root)
-                .caption(&title, (style::FONT, style::TITLE_SIZE))
-                .margin(10)
-                .x_label_area_size(45)
-                .y_label_area_size(60)
-                .build_cartesian_2d(b.x0..b.x1, b.y0..b.y1)
-                .map_err(|e| de(NAME, e))?;
-            chart
-                .configure_mesh()
-                .x_desc(xl.as_str())
-                .y_desc(yl.as_str())
-                .label_style((style::FONT, style::TICK_SIZE))
-                .axis_desc_style((style::FONT, style::LABEL_SIZE))
-                .light_line_style(WHITE.mix(0.0))
-                .draw()
-                .map_err(|e| de(NAME, e))?;
-            let path: Vec<(f64, f64)> = self
-                .markers
-                .iter()
-                .map(|m| (m.p_nav.x, m.p_nav.y))
-                .filter(|(x, y)| x.is_finite() && y.is_finite())
-                .collect();
-            chart
-                .draw_series(LineSeries::new(path, style::REFERENCE.stroke_width(1)))
-                .map_err(|e| de(NAME, e))?;
-            let ell = RGBColor(213, 94, 0);
-            let mut first = true;
-            for m in &self.markers {
-                let Some(pts) = ellipse_points(m.p_nav.x, m.p_nav.y, &m.cov_xy, scale, 72) else {
-                    return Err(ReportError::invalid(
+        let plot = Plot::new(
+            NAME,
+            format!("Survey map, {}", self.campaign),
+            "x [m]",
+            "y [m]",
+        );
+        let mut ellipses = Vec::with_capacity(self.markers.len());
+        for m in &self.markers {
+            let pts =
+                ellipse_points(m.p_nav.x, m.p_nav.y, &m.cov_xy, scale, 72).ok_or_else(|| {
+                    ReportError::invalid(
                         NAME,
                         format!(
                             "marker {}: cov_xy is not a symmetric positive semi-definite matrix",
                             m.id
                         ),
-                    ));
-                };
-                let s = chart
-                    .draw_series(LineSeries::new(pts, ell.stroke_width(2)))
-                    .map_err(|e| de(NAME, e))?;
-                if first {
-                    let label = if scale > 1.0 {
-                        format!("1σ ellipse (×{scale:.0})")
-                    } else {
-                        "1σ ellipse".to_string()
-                    };
-                    s.label(label).legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 20, y)], ell.stroke_width(2))
-                    });
-                    first = false;
-                }
-            }
-            chart
-                .draw_series(
-                    self.markers
-                        .iter()
-                        .filter(|m| m.p_nav.x.is_finite() && m.p_nav.y.is_finite())
-                        .map(|m| {
-                            EmptyElement::at((m.p_nav.x, m.p_nav.y))
-                                + Circle::new((0, 0), 4, style::TRUTH.filled())
-                                + Text::new(
-                                    format!("{}", m.id),
-                                    (7, -20),
-                                    (style::FONT, style::TICK_SIZE).into_font(),
-                                )
-                        }),
-                )
-                .map_err(|e| de(NAME, e))?
-                .label("marker (forward chain)")
-                .legend(|(x, y)| Circle::new((x + 10, y), 4, style::TRUTH.filled()));
-            if !self.backward.is_empty() {
-                chart
-                    .draw_series(
-                        self.backward
-                            .iter()
-                            .filter(|p| p.x.is_finite() && p.y.is_finite())
-                            .map(|p| Circle::new((p.x, p.y), 6, style::REFERENCE.stroke_width(2))),
                     )
-                    .map_err(|e| de(NAME, e))?
-                    .label("marker (backward chain)")
-                    .legend(|(x, y)| Circle::new((x + 10, y), 6, style::REFERENCE.stroke_width(2)));
-            }
-            let pct = if self.path_length_m > 0.0 {
-                100.0 * self.loop_closure_error_m / self.path_length_m
-            } else {
-                f64::NAN
-            };
-            chart
-                .draw_series(std::iter::once(Text::new(
-                    format!(
-                        "loop closure {:.3} m over {:.1} m ({:.2} %)",
-                        self.loop_closure_error_m, self.path_length_m, pct
-                    ),
-                    (b.x0 + 0.03 * (b.x1 - b.x0), b.y1 - 0.04 * (b.y1 - b.y0)),
-                    (style::FONT, style::TICK_SIZE).into_font(),
-                )))
-                .map_err(|e| de(NAME, e))?;
-            chart
-                .configure_series_labels()
-                .label_font((style::FONT, style::TICK_SIZE))
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .position(SeriesLabelPosition::LowerRight)
-                .draw()
-                .map_err(|e| de(NAME, e))?;
-            root.present().map_err(|e| de(NAME, e))?;
+                })?;
+            ellipses.push(pts);
         }
-        Ok(Figure {
-            name: NAME.into(),
-            title,
-            axis_labels: vec![xl, yl],
-            caption: format!(
-                "Surveyed marker map of {} with 1-sigma horizontal uncertainty ellipses{}; the loop-closure \
-                 error of the chained transforms is {:.3} m over a {:.1} m path.",
-                self.campaign,
-                if scale > 1.0 {
-                    format!(" (exaggerated {scale:.0} times)")
-                } else {
-                    String::new()
-                },
-                self.loop_closure_error_m,
-                self.path_length_m
-            ),
-            svg,
-        })
+        let ellipse_label = if scale > 1.0 {
+            format!("1σ ellipse (×{scale:.0})")
+        } else {
+            "1σ ellipse".to_string()
+        };
+        let pct = if self.path_length_m > 0.0 {
+            100.0 * self.loop_closure_error_m / self.path_length_m
+        } else {
+            f64::NAN
+        };
+        let note = format!(
+            "loop closure {:.3} m over {:.1} m ({:.2} %)",
+            self.loop_closure_error_m, self.path_length_m, pct
+        );
+        let svg = plot.draw((w, h), false, |root| {
+            let frame = Frame {
+                margin: 10,
+                ..Frame::titled(&plot.title)
+            };
+            let mut chart = plot.chart(root, frame, b.x0..b.x1, b.y0..b.y1)?;
+            plot.axes(&mut chart)?;
+            let path = self.markers.iter().map(|m| (m.p_nav.x, m.p_nav.y));
+            let path = finite_runs(path);
+            plot.lines(&mut chart, path, style::REFERENCE.stroke_width(1), None)?;
+            let ell = style::HIGHLIGHT.stroke_width(2);
+            plot.lines(&mut chart, ellipses, ell, Some(&ellipse_label))?;
+            let markers = self.markers.iter().map(|m| (m.id, m.p_nav));
+            plot.labelled_points(
+                &mut chart,
+                markers,
+                PointShape::Dot,
+                "marker (forward chain)",
+            )?;
+            if !self.backward.is_empty() {
+                let hollow = style::REFERENCE.stroke_width(2);
+                let pts = self
+                    .backward
+                    .iter()
+                    .filter(|p| p.x.is_finite() && p.y.is_finite());
+                chart
+                    .draw_series(pts.map(|p| Circle::new((p.x, p.y), 6, hollow)))
+                    .map_err(|e| plot.err(e))?
+                    .label("marker (backward chain)")
+                    .legend(move |(x, y)| Circle::new((x + 10, y), 6, hollow));
+            }
+            let at = (b.x0 + 0.03 * (b.x1 - b.x0), b.y1 - 0.04 * (b.y1 - b.y0));
+            let font = (style::FONT, style::TICK_SIZE).into_font();
+            chart
+                .draw_series(std::iter::once(Text::new(note.clone(), at, font)))
+                .map_err(|e| plot.err(e))?;
+            plot.legend(&mut chart, SeriesLabelPosition::LowerRight, false)
+        })?;
+        let caption = format!(
+            "Surveyed marker map of {} with 1-sigma horizontal uncertainty ellipses{}; the loop-closure \
+             error of the chained transforms is {:.3} m over a {:.1} m path.",
+            self.campaign,
+            if scale > 1.0 {
+                format!(" (exaggerated {scale:.0} times)")
+            } else {
+                String::new()
+            },
+            self.loop_closure_error_m,
+            self.path_length_m
+        );
+        Ok(plot.finish(caption, svg))
     }
 }
