@@ -6,6 +6,8 @@
 #
 # Usage: benchmark/peers/sklearn/run.sh [FEATURES] [EXTRA footmark train ARGS...]
 #   FEATURES: unit_vectors (pyshoe's, default), paper or stats.
+# TRAIN_STRIDE=M trains scikit-learn on every M-th training window only (the subsets of
+# benchmark/peers/rust-svm/run.sh). The load average is printed to stderr before each step.
 # Needs: a built footmark (FOOTMARK=path, default target/release/footmark) and the
 # shared data (FOOTMARK_SHARED, default ../shared beside the workspace).
 set -euo pipefail
@@ -37,7 +39,11 @@ done < "$d/labels.csv"
 
 gamma_args=()
 [ "$features" = unit_vectors ] && gamma_args=(--gamma 0.001)
+echo "# before footmark train: $(uptime)" >&2
 "$footmark" train --class "walk=$walk" --class "run=$run" --features "$features" \
   "${gamma_args[@]}" --folds 0 --out "$out/model-$features.json" \
   --export "$out/windows-$features.mat" --json "$@" > "$out/footmark-$features.json"
-"$venv/bin/python" "$here/svc.py" "$out/windows-$features.mat" "$out/footmark-$features.json"
+echo "# before scikit-learn: $(uptime)" >&2
+"$venv/bin/python" "$here/svc.py" "$out/windows-$features.mat" "$out/footmark-$features.json" \
+  --train-stride "${TRAIN_STRIDE:-1}"
+echo "# after: $(uptime)" >&2

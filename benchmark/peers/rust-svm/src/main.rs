@@ -120,6 +120,29 @@ fn strided(x: &[f64], y: &[usize], dim: usize, m: usize) -> (Vec<f64>, Vec<usize
     (xs, ys)
 }
 
+/// CPU time of this process (all threads) [s]: less sensitive than wall time to other
+/// work on a shared machine.
+fn cpu_s() -> f64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: clock_gettime writes one timespec through a valid pointer.
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut ts) };
+    if rc == 0 {
+        ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+    } else {
+        f64::NAN
+    }
+}
+
+/// Wall and CPU time of `f` [s].
+fn timed<T>(f: impl FnOnce() -> T) -> (T, f64, f64) {
+    let (c0, t0) = (cpu_s(), Instant::now());
+    let v = f();
+    (v, t0.elapsed().as_secs_f64(), cpu_s() - c0)
+}
+
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     if v.is_empty() {
@@ -133,9 +156,11 @@ fn median(mut v: Vec<f64>) -> f64 {
 struct Measured {
     version: &'static str,
     fit_s: f64,
+    fit_cpu_s: f64,
     n_support: Option<usize>,
     pred: Vec<usize>,
     batch_s: f64,
+    batch_cpu_s: f64,
     single_s: Vec<f64>,
     notes: String,
 }
@@ -162,12 +187,10 @@ fn run_footmark(p: &Problem) -> Result<Measured> {
         tol: p.tol,
         ..SvmParams::default()
     };
-    let t0 = Instant::now();
-    let svm = Svm::train(&x, p.ytr, 2, &params)?;
-    let fit_s = t0.elapsed().as_secs_f64();
-    let t0 = Instant::now();
-    let pred = svm.predict(&xte)?;
-    let batch_s = t0.elapsed().as_secs_f64();
+    let (svm, fit_s, fit_cpu_s) = timed(|| Svm::train(&x, p.ytr, 2, &params));
+    let svm = svm?;
+    let (pred, batch_s, batch_cpu_s) = timed(|| svm.predict(&xte));
+    let pred = pred?;
     let mut single_s = Vec::new();
     for r in 0..p.n_single.min(p.nte) {
         let t0 = Instant::now();
@@ -177,9 +200,11 @@ fn run_footmark(p: &Problem) -> Result<Measured> {
     Ok(Measured {
         version: "footmark-ins (workspace)",
         fit_s,
+        fit_cpu_s,
         n_support: Some(svm.n_support()),
         pred,
         batch_s,
+        batch_cpu_s,
         single_s,
         notes: "own SMO, WSS3, f32 kernel; cache 1024 MiB".into(),
     })
@@ -195,19 +220,18 @@ fn run_linfa(p: &Problem) -> Result<Measured> {
     let targets: Array1<bool> = p.ytr.iter().map(|&l| l == 1).collect();
     let data = Dataset::new(records, targets);
     let test = Array2::from_shape_vec((p.nte, p.dim), p.xte.to_vec())?;
-    let t0 = Instant::now();
     // linfa's Gaussian kernel is exp(-|x - z|^2 / eps): eps = 1 / gamma. libsvm and
     // scikit-learn shrink by default; so do we here.
-    let model = LSvm::<f64, bool>::params()
-        .pos_neg_weights(p.c, p.c)
-        .gaussian_kernel(1.0 / p.gamma)
-        .eps(p.tol)
-        .shrinking(true)
-        .fit(&data)?;
-    let fit_s = t0.elapsed().as_secs_f64();
-    let t0 = Instant::now();
-    let pred_b = model.predict(&test);
-    let batch_s = t0.elapsed().as_secs_f64();
+    let (model, fit_s, fit_cpu_s) = timed(|| {
+        LSvm::<f64, bool>::params()
+            .pos_neg_weights(p.c, p.c)
+            .gaussian_kernel(1.0 / p.gamma)
+            .eps(p.tol)
+            .shrinking(true)
+            .fit(&data)
+    });
+    let model = model?;
+    let (pred_b, batch_s, batch_cpu_s) = timed(|| model.predict(&test));
     let pred = pred_b.iter().map(|&b| usize::from(b)).collect();
     let mut single_s = Vec::new();
     for r in 0..p.n_single.min(p.nte) {
@@ -219,9 +243,11 @@ fn run_linfa(p: &Problem) -> Result<Measured> {
     Ok(Measured {
         version: "linfa-svm 0.7.2",
         fit_s,
+        fit_cpu_s,
         n_support: Some(model.nsupport()),
         pred,
         batch_s,
+        batch_cpu_s,
         single_s,
         notes: "dense f64 kernel matrix (n x n), shrinking on".into(),
     })
@@ -257,14 +283,10 @@ fn run_smartcore(p: &Problem) -> Result<Measured> {
         .with_tol(p.tol)
         .with_kernel(Kernels::rbf().with_gamma(p.gamma))
         .with_seed(Some(0));
-    let t0 = Instant::now();
-    let model = SVC::fit(&x, &y, &params).map_err(|e| anyhow::anyhow!("smartcore fit: {e}"))?;
-    let fit_s = t0.elapsed().as_secs_f64();
-    let t0 = Instant::now();
-    let pred_f = model
-        .predict(&test)
-        .map_err(|e| anyhow::anyhow!("smartcore predict: {e}"))?;
-    let batch_s = t0.elapsed().as_secs_f64();
+    let (model, fit_s, fit_cpu_s) = timed(|| SVC::fit(&x, &y, &params));
+    let model = model.map_err(|e| anyhow::anyhow!("smartcore fit: {e}"))?;
+    let (pred_f, batch_s, batch_cpu_s) = timed(|| model.predict(&test));
+    let pred_f = pred_f.map_err(|e| anyhow::anyhow!("smartcore predict: {e}"))?;
     let pred = pred_f.iter().map(|&v| usize::from(v > 0.5)).collect();
     let mut single_s = Vec::new();
     for s in &singles {
@@ -279,9 +301,11 @@ fn run_smartcore(p: &Problem) -> Result<Measured> {
     Ok(Measured {
         version: "smartcore 0.4.10",
         fit_s,
+        fit_cpu_s,
         n_support: None,
         pred,
         batch_s,
+        batch_cpu_s,
         single_s,
         notes: "LASVM-style online solver, 2 epochs (default), seed 0; \
                 support vector count not exposed by its API"
@@ -370,8 +394,10 @@ fn main() -> Result<()> {
         "gamma": w.gamma,
         "tol": p.tol,
         "fit_s": m.fit_s,
+        "fit_cpu_s": m.fit_cpu_s,
         "n_support": m.n_support,
         "predict_batch_s_per_window": m.batch_s / nte,
+        "predict_batch_cpu_s_per_window": m.batch_cpu_s / nte,
         "predict_single_median_s": median(m.single_s),
         "test_accuracy": correct as f64 / nte,
         "agreement_with_footmark_export": (train_stride == 1).then(|| agree as f64 / nte),
