@@ -77,9 +77,13 @@ impl ThresholdSweep {
         Ok(())
     }
 
-    /// Legend label: `subject 1, walk`.
+    /// Legend label: `subject 1, walk` for a numbered subject, else `<subject>, walk`.
     pub fn label(&self) -> String {
-        format!("subject {}, {}", self.subject, self.motion.name())
+        if !self.subject.is_empty() && self.subject.chars().all(|c| c.is_ascii_digit()) {
+            format!("subject {}, {}", self.subject, self.motion.name())
+        } else {
+            format!("{}, {}", self.subject, self.motion.name())
+        }
     }
 }
 
@@ -198,4 +202,60 @@ impl FscoreFigure {
             .to_string();
         Ok(plot.finish(caption, svg))
     }
+}
+
+/// Reads a threshold-sweep curve as `footmark tune --curves` writes it (CSV with the
+/// header `gamma,precision,recall,f_beta`, one operating point per line). Errors name the
+/// file and the line.
+pub fn read_curves_csv(
+    path: &std::path::Path,
+    subject: &str,
+    motion: Motion,
+    beta2: f64,
+) -> Result<ThresholdSweep, ReportError> {
+    let what = path.display().to_string();
+    let bad = |message: String| ReportError::invalid(&what, message);
+    let mut r = csv::Reader::from_path(path).map_err(|e| bad(e.to_string()))?;
+    let header: Vec<String> = r
+        .headers()
+        .map_err(|e| bad(e.to_string()))?
+        .iter()
+        .map(str::to_string)
+        .collect();
+    const WANT: [&str; 4] = ["gamma", "precision", "recall", "f_beta"];
+    if header != WANT {
+        return Err(bad(format!(
+            "header is {:?}, expected gamma,precision,recall,f_beta",
+            header.join(",")
+        )));
+    }
+    let mut s = ThresholdSweep {
+        subject: subject.to_string(),
+        motion,
+        beta2,
+        gamma: Vec::new(),
+        precision: Vec::new(),
+        recall: Vec::new(),
+        f_beta: Vec::new(),
+    };
+    for (i, rec) in r.records().enumerate() {
+        let line = i + 2;
+        let rec = rec.map_err(|e| bad(format!("line {line}: {e}")))?;
+        let mut v = [0.0; 4];
+        for (k, x) in v.iter_mut().enumerate() {
+            let cell = rec.get(k).unwrap_or("");
+            *x = cell.trim().parse().map_err(|_| {
+                bad(format!(
+                    "line {line}: {} = '{cell}' is not a number",
+                    WANT[k]
+                ))
+            })?;
+        }
+        s.gamma.push(v[0]);
+        s.precision.push(v[1]);
+        s.recall.push(v[2]);
+        s.f_beta.push(v[3]);
+    }
+    s.validate(&what)?;
+    Ok(s)
 }

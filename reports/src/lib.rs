@@ -9,6 +9,7 @@
 //! fonts mapped (so text survives as real, extractable text), and [`report`] writes the
 //! whole report directory.
 
+pub mod armse;
 pub mod classification;
 pub mod confusion;
 pub mod error;

@@ -2,6 +2,7 @@
 //! and LaTeX, one multi-page `report.pdf` (header page listing inputs, version and
 //! seeds; each figure and table with its caption) and an `index.html` showing the SVGs.
 
+use crate::armse::ArmseFigure;
 use crate::classification::ClassificationFigure;
 use crate::confusion::ConfusionFigure;
 use crate::error::ReportError;
@@ -13,7 +14,7 @@ use crate::pdf::{Page, Placed, Renderer};
 use crate::precision_recall::PrecisionRecallFigure;
 use crate::speed::SpeedFigure;
 use crate::survey_map::SurveyMapFigure;
-use crate::tables::{self, SubjectGamma, Table, Table2Row, ViconEvalRow};
+use crate::tables::{self, SubjectGamma, Table, Table2Row, ViconEvalSet};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -51,8 +52,9 @@ pub struct ReportInput {
     pub survey: Option<SurveyMapFigure>,
     /// Table II rows.
     pub table2: Vec<Table2Row>,
-    /// Motion-capture evaluation per trial (`footmark vicon-eval`).
-    pub vicon_eval: Vec<ViconEvalRow>,
+    /// Motion-capture evaluations (`footmark vicon-eval` runs), per trial: their tables
+    /// and the per-trial ARMSE figure.
+    pub vicon_eval: Vec<ViconEvalSet>,
 }
 
 /// Files written for one figure.
@@ -166,7 +168,15 @@ pub fn render_all(input: &ReportInput) -> Result<Rendered, ReportError> {
         tabs.push(tables::table2_errors(&input.table2)?);
     }
     if !input.vicon_eval.is_empty() {
-        tabs.push(tables::vicon_eval_table(&input.vicon_eval)?);
+        figs.push(
+            ArmseFigure {
+                sets: input.vicon_eval.clone(),
+            }
+            .render()?,
+        );
+    }
+    for set in &input.vicon_eval {
+        tabs.push(tables::vicon_eval_table(set)?);
     }
     Ok(Rendered {
         figures: figs,
@@ -464,16 +474,18 @@ pub fn write_report(
         let path = path.to_path_buf();
         move |source| ReportError::Io { path, source }
     };
-    let fig_dir = out.join("figures");
-    let tab_dir = out.join("tables");
-    std::fs::create_dir_all(&fig_dir).map_err(io(&fig_dir))?;
-    std::fs::create_dir_all(&tab_dir).map_err(io(&tab_dir))?;
+    // Everything that can fail on the input happens before anything is written.
     let r = Renderer::new()?;
     let Rendered {
         figures: figs,
         tables: tabs,
         missing,
     } = render_all(input)?;
+    let pages = report_pages(&r, input, &figs, &tabs, &missing)?;
+    let fig_dir = out.join("figures");
+    let tab_dir = out.join("tables");
+    std::fs::create_dir_all(&fig_dir).map_err(io(&fig_dir))?;
+    std::fs::create_dir_all(&tab_dir).map_err(io(&tab_dir))?;
     let mut fig_files = Vec::new();
     for f in &figs {
         let svg = fig_dir.join(format!("{}.svg", f.name));
@@ -504,7 +516,6 @@ pub fn write_report(
             latex,
         });
     }
-    let pages = report_pages(&r, input, &figs, &tabs, &missing)?;
     let title = if input.title.is_empty() {
         "footmark report"
     } else {

@@ -90,6 +90,11 @@ fn latex_escape(s: &str) -> String {
     out
 }
 
+/// The items joined by `sep`.
+fn join(items: impl Iterator<Item = String>, sep: &str) -> String {
+    items.collect::<Vec<_>>().join(sep)
+}
+
 fn xml_escape(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
@@ -124,20 +129,10 @@ impl Table {
                 s.to_string()
             }
         }
-        let mut s = self
-            .header
-            .iter()
-            .map(|h| field(h))
-            .collect::<Vec<_>>()
-            .join(",");
+        let mut s = join(self.header.iter().map(|h| field(h)), ",");
         s.push('\n');
         for row in &self.rows {
-            s.push_str(
-                &row.iter()
-                    .map(|c| field(&c.exact()))
-                    .collect::<Vec<_>>()
-                    .join(","),
-            );
+            s.push_str(&join(row.iter().map(|c| field(&c.exact())), ","));
             s.push('\n');
         }
         s
@@ -152,22 +147,10 @@ impl Table {
             "\\begin{{tabular}}{{l{}}}\n\\toprule\n",
             "r".repeat(self.header.len().saturating_sub(1))
         ));
-        s.push_str(
-            &self
-                .header
-                .iter()
-                .map(|h| latex_escape(h))
-                .collect::<Vec<_>>()
-                .join(" & "),
-        );
+        s.push_str(&join(self.header.iter().map(|h| latex_escape(h)), " & "));
         s.push_str(" \\\\\n\\midrule\n");
         for row in &self.rows {
-            s.push_str(
-                &row.iter()
-                    .map(|c| latex_escape(&c.display()))
-                    .collect::<Vec<_>>()
-                    .join(" & "),
-            );
+            s.push_str(&join(row.iter().map(|c| latex_escape(&c.display())), " & "));
             s.push_str(" \\\\\n");
         }
         s.push_str("\\bottomrule\n\\end{tabular}\n\\end{table}\n");
@@ -223,41 +206,23 @@ fn mean(v: &[f64]) -> Option<f64> {
 /// its sweeps) and their means. Gamma is the dimensionless detector threshold, shown
 /// in units of 10^5 as in the paper.
 pub fn table1_optimal_gamma(sweeps: &[ThresholdSweep]) -> Result<Table, ReportError> {
-    const NAME: &str = "table1_optimal_gamma";
-    let mut by_subject: BTreeMap<String, (Option<f64>, Option<f64>)> = BTreeMap::new();
+    let mut by_subject: BTreeMap<String, SubjectGamma> = BTreeMap::new();
     for s in sweeps {
-        s.validate(NAME)?;
-        let e = by_subject.entry(s.subject.clone()).or_default();
+        s.validate(TABLE1)?;
+        let e = by_subject
+            .entry(s.subject.clone())
+            .or_insert_with(|| SubjectGamma {
+                subject: s.subject.clone(),
+                walk: None,
+                run: None,
+            });
         let g = s.best_gamma();
         match s.motion {
-            Motion::Walk => e.0 = g,
-            Motion::Run => e.1 = g,
+            Motion::Walk => e.walk = g,
+            Motion::Run => e.run = g,
         }
     }
-    if by_subject.is_empty() {
-        return Err(ReportError::invalid(NAME, "no threshold sweep"));
-    }
-    let scale = 1e-5;
-    let mut rows: Vec<Vec<Cell>> = by_subject
-        .iter()
-        .map(|(subj, (w, r))| {
-            vec![
-                Cell::Text(subj.clone()),
-                Cell::opt(w.map(|g| g * scale), 2),
-                Cell::opt(r.map(|g| g * scale), 2),
-            ]
-        })
-        .collect();
-    let walks: Vec<f64> = by_subject.values().filter_map(|v| v.0).collect();
-    let runs: Vec<f64> = by_subject.values().filter_map(|v| v.1).collect();
-    rows.push(vec![
-        Cell::Text("Mean".into()),
-        Cell::opt(mean(&walks).map(|g| g * scale), 2),
-        Cell::opt(mean(&runs).map(|g| g * scale), 2),
-    ]);
-    let mut t = table1_optimal_gamma_header();
-    t.rows = rows;
-    Ok(t)
+    table1_from_gammas(&by_subject.into_values().collect::<Vec<_>>())
 }
 
 /// One row of Table II: a trial's classifier accuracy and the furthest-point error of
@@ -399,11 +364,37 @@ pub struct ViconEvalRow {
     pub pyshoe_armse_2d: Option<f64>,
 }
 
-/// Per-trial motion-capture errors and their mean.
-pub fn vicon_eval_table(rows: &[ViconEvalRow]) -> Result<Table, ReportError> {
-    const NAME: &str = "vicon_eval_errors";
+/// One `footmark vicon-eval` run: how its zero-velocity flags were chosen and its trials.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ViconEvalSet {
+    /// Short name of the run, e.g. `stored zv_shoe_opt` or `fscore` (legend, table name).
+    pub label: String,
+    /// Per-trial errors.
+    pub trials: Vec<ViconEvalRow>,
+}
+
+impl ViconEvalSet {
+    /// The label as a file-name part: lower-case letters, digits and `_`.
+    pub fn slug(&self) -> String {
+        let words: Vec<String> = self
+            .label
+            .split(|c: char| !c.is_ascii_alphanumeric())
+            .filter(|w| !w.is_empty())
+            .map(str::to_ascii_lowercase)
+            .collect();
+        words.join("_")
+    }
+}
+
+/// Per-trial motion-capture errors of one evaluation run and their mean.
+pub fn vicon_eval_table(set: &ViconEvalSet) -> Result<Table, ReportError> {
+    let name = match set.slug() {
+        s if s.is_empty() => "vicon_eval_errors".to_string(),
+        s => format!("vicon_eval_errors_{s}"),
+    };
+    let rows = &set.trials;
     if rows.is_empty() {
-        return Err(ReportError::invalid(NAME, "no trials"));
+        return Err(ReportError::invalid(&name, "no trials"));
     }
     let mut out: Vec<Vec<Cell>> = rows
         .iter()
@@ -435,11 +426,12 @@ pub fn vicon_eval_table(rows: &[ViconEvalRow]) -> Result<Table, ReportError> {
         Cell::opt(col(|r| r.pyshoe_armse_2d), 4),
     ]);
     Ok(Table {
-        name: NAME.into(),
+        name,
         caption: format!(
-            "Position error of the INS on {} motion-capture trials after pyshoe's alignment: pyshoe's \
-             ARMSE (mean over samples of the RMS over axes) and the usual RMSE, 2D and 3D, with pyshoe's \
-             own 2D ARMSE where known.",
+            "Position error of the INS ({}) on {} motion-capture trials after pyshoe's alignment: \
+             pyshoe's ARMSE (mean over samples of the RMS over axes) and the usual RMSE, 2D and 3D, \
+             with pyshoe's own 2D ARMSE where known.",
+            set.label,
             rows.len()
         ),
         header: vec![
@@ -470,36 +462,26 @@ pub struct SubjectGamma {
 
 /// Table I from already-tuned thresholds (same layout as [`table1_optimal_gamma`]).
 pub fn table1_from_gammas(subjects: &[SubjectGamma]) -> Result<Table, ReportError> {
-    const NAME: &str = "table1_optimal_gamma";
     if subjects.is_empty() {
-        return Err(ReportError::invalid(NAME, "no subject"));
+        return Err(ReportError::invalid(TABLE1, "no subject"));
     }
     let scale = 1e-5;
+    let row = |name: String, w: Option<f64>, r: Option<f64>| {
+        vec![
+            Cell::Text(name),
+            Cell::opt(w.map(|g| g * scale), 2),
+            Cell::opt(r.map(|g| g * scale), 2),
+        ]
+    };
     let mut rows: Vec<Vec<Cell>> = subjects
         .iter()
-        .map(|s| {
-            vec![
-                Cell::Text(s.subject.clone()),
-                Cell::opt(s.walk.map(|g| g * scale), 2),
-                Cell::opt(s.run.map(|g| g * scale), 2),
-            ]
-        })
+        .map(|s| row(s.subject.clone(), s.walk, s.run))
         .collect();
     let walks: Vec<f64> = subjects.iter().filter_map(|s| s.walk).collect();
     let runs: Vec<f64> = subjects.iter().filter_map(|s| s.run).collect();
-    rows.push(vec![
-        Cell::Text("Mean".into()),
-        Cell::opt(mean(&walks).map(|g| g * scale), 2),
-        Cell::opt(mean(&runs).map(|g| g * scale), 2),
-    ]);
-    let mut t = table1_optimal_gamma_header();
-    t.rows = rows;
-    Ok(t)
-}
-
-fn table1_optimal_gamma_header() -> Table {
-    Table {
-        name: "table1_optimal_gamma".into(),
+    rows.push(row("Mean".into(), mean(&walks), mean(&runs)));
+    Ok(Table {
+        name: TABLE1.into(),
         caption:
             "Table I. Optimal walking and running zero-velocity thresholds γ (×10^5), found by \
                   maximising the F_β score against the motion-capture zero-velocity truth."
@@ -509,6 +491,8 @@ fn table1_optimal_gamma_header() -> Table {
             "γ_walk (×10^5)".into(),
             "γ_run (×10^5)".into(),
         ],
-        rows: Vec::new(),
-    }
+        rows,
+    })
 }
+
+const TABLE1: &str = "table1_optimal_gamma";

@@ -2,27 +2,39 @@
 
 use super::common::print_json;
 use anyhow::{bail, Context};
+use footmark_reports::fscore::{read_curves_csv, ThresholdSweep};
 use footmark_reports::report::{write_report, ReportInput, ReportOutput};
-use footmark_reports::tables::{SubjectGamma, Table2Row, ViconEvalRow};
+use footmark_reports::tables::{SubjectGamma, Table2Row, ViconEvalRow, ViconEvalSet};
+use footmark_reports::{InsVariant, Motion};
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args, Debug)]
 #[command(
-    after_help = "Reads every *.json in RESULTS_DIR and recognises by content:\n  \
+    after_help = "Reads every *.json and *.csv in RESULTS_DIR and recognises by content:\n  \
                   report-input.json (the full report input, as `footmark demo` writes it),\n  \
-                  `footmark vicon-eval --json` output (per-trial errors table),\n  \
-                  tune output with `subjects` (Table I) and/or `sweeps` (Fig. 5c, 5d),\n  \
-                  benchmark output with `table2` (Table II).\n\n\
+                  `footmark vicon-eval --json` output (per-trial error table and the ARMSE chart),\n  \
+                  `footmark tune --json` output: `table.subjects` (Table I), `sweeps`, and the\n    \
+                  `--curves` CSV it names (Fig. 5c, 5d; walk or run by its speed threshold),\n  \
+                  curve CSVs (gamma,precision,recall,f_beta; `run` in the name = running),\n  \
+                  benchmark output with `table2` (Table II).\n\
+                  --trial FILE.mat adds Fig. 5a and 5b of a real trial: the INS with the detector\n\
+                  and gamma of the walking tune result against its Vicon truth.\n\n\
                   Examples:\n  footmark vicon-eval ../shared/data/pyshoe-vicon --zv stored --json > out/real/vicon-eval.json\n  \
                   footmark report out/real --out out/real/report\n  footmark report out/demo/results --out out/demo/report --json"
 )]
 pub struct Args {
-    /// Folder of result JSON files
+    /// Folder of result JSON (and curve CSV) files
     pub results_dir: PathBuf,
     /// Output folder (figures/, tables/, report.pdf, index.html)
     #[arg(long)]
     pub out: PathBuf,
+    /// A pyshoe-vicon trial (.mat) to draw Fig. 5a (Vicon vs INS) and 5b (foot speed) of
+    #[arg(long, value_name = "MAT")]
+    pub trial: Option<PathBuf>,
+    /// Threshold for --trial (default: the walking tune result's gamma)
+    #[arg(long, value_name = "G")]
+    pub trial_gamma: Option<f64>,
     /// PNG resolution [pixels per pt]
     #[arg(long, default_value_t = 2.0)]
     pub png_scale: f32,
@@ -31,18 +43,63 @@ pub struct Args {
     pub json: bool,
 }
 
-/// Builds the report input from the JSON files of `dir` (sorted by name, so the result
-/// does not depend on directory order).
-pub fn collect(dir: &Path) -> anyhow::Result<ReportInput> {
+/// A tune result's detector, threshold and truth settings (for `--trial`).
+#[derive(Debug, Clone, Copy)]
+pub struct TuneResult {
+    pub detector: footmark_ins::detect::Detector,
+    pub gamma: f64,
+    pub speed_threshold_mps: f64,
+    pub motion: Motion,
+}
+
+/// The report input gathered from a results folder, and the walking tune result in it.
+pub struct Collected {
+    pub input: ReportInput,
+    pub walk_tune: Option<TuneResult>,
+}
+
+/// The motion whose default speed threshold is nearest to `mps`.
+fn motion_of_speed(mps: f64) -> Motion {
+    let walk = footmark_ins::tune::Motion::Walk
+        .defaults()
+        .speed_threshold_mps;
+    let run = footmark_ins::tune::Motion::Run
+        .defaults()
+        .speed_threshold_mps;
+    if (mps - run).abs() < (mps - walk).abs() {
+        Motion::Run
+    } else {
+        Motion::Walk
+    }
+}
+
+fn file_stem(p: &Path) -> String {
+    p.file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default()
+}
+
+/// True when `p` is a curve CSV (`footmark tune --curves` header).
+fn is_curve_csv(p: &Path) -> bool {
+    std::fs::read_to_string(p)
+        .ok()
+        .and_then(|t| {
+            t.lines()
+                .next()
+                .map(|l| l.trim() == "gamma,precision,recall,f_beta")
+        })
+        .unwrap_or(false)
+}
+
+/// Builds the report input from the files of `dir` (sorted by name, so the result does
+/// not depend on directory order).
+pub fn collect(dir: &Path) -> anyhow::Result<Collected> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
         .with_context(|| format!("reading results folder {}", dir.display()))?
         .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .filter(|p| p.extension().is_some_and(|x| x == "json" || x == "csv"))
         .collect();
     files.sort();
-    if files.is_empty() {
-        bail!("{}: no *.json result files", dir.display());
-    }
     let base = dir.join("report-input.json");
     let mut input = if base.is_file() {
         footmark_reports::report::read_input(&base)?
@@ -55,12 +112,18 @@ pub fn collect(dir: &Path) -> anyhow::Result<ReportInput> {
     if input.version.is_empty() {
         input.version = env!("CARGO_PKG_VERSION").to_string();
     }
-    for f in files.iter().filter(|f| **f != base) {
+    let mut known = usize::from(base.is_file());
+    let mut used_csv: Vec<PathBuf> = Vec::new();
+    let mut walk_tune = None;
+    for f in files
+        .iter()
+        .filter(|f| **f != base && f.extension().is_some_and(|x| x == "json"))
+    {
         let text =
             std::fs::read_to_string(f).with_context(|| format!("reading {}", f.display()))?;
         let v: Value =
             serde_json::from_str(&text).with_context(|| format!("parsing {}", f.display()))?;
-        let used = absorb(&mut input, &v)
+        let used = absorb(&mut input, &v, f, dir, &mut used_csv, &mut walk_tune)
             .with_context(|| format!("reading results of {}", f.display()))?;
         if used.is_empty() {
             eprintln!(
@@ -68,16 +131,81 @@ pub fn collect(dir: &Path) -> anyhow::Result<ReportInput> {
                 f.display()
             );
         } else {
+            known += 1;
             input
                 .inputs
                 .push(format!("{} ({})", f.display(), used.join(", ")));
         }
     }
-    Ok(input)
+    for f in files
+        .iter()
+        .filter(|f| f.extension().is_some_and(|x| x == "csv"))
+    {
+        if used_csv.iter().any(|u| same_file(u, f)) || !is_curve_csv(f) {
+            continue;
+        }
+        let stem = file_stem(f);
+        let motion = if stem.contains("run") {
+            Motion::Run
+        } else {
+            Motion::Walk
+        };
+        let beta2 = match motion {
+            Motion::Walk => footmark_ins::tune::Motion::Walk.defaults().beta2,
+            Motion::Run => footmark_ins::tune::Motion::Run.defaults().beta2,
+        };
+        input.sweeps.push(read_curves_csv(f, &stem, motion, beta2)?);
+        input.inputs.push(format!(
+            "{} (threshold sweep, {})",
+            f.display(),
+            motion.name()
+        ));
+        known += 1;
+    }
+    if known == 0 {
+        bail!(
+            "{}: no known result files (report-input.json, vicon-eval, tune or benchmark JSON, curve CSV)",
+            dir.display()
+        );
+    }
+    Ok(Collected { input, walk_tune })
 }
 
-/// Takes what it recognises from one result object; returns what it took.
-fn absorb(input: &mut ReportInput, v: &Value) -> anyhow::Result<Vec<&'static str>> {
+fn same_file(a: &Path, b: &Path) -> bool {
+    match (a.canonicalize(), b.canonicalize()) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => a == b,
+    }
+}
+
+/// The label of a vicon-eval run from its `zero_velocity` field: `stored zv_shoe_opt`,
+/// `shoe, γ fscore`, ...
+fn vicon_label(v: &Value, file: &Path) -> String {
+    let zv = &v["zero_velocity"];
+    if let Some(f) = zv.get("stored").and_then(Value::as_str) {
+        return format!("stored {f}");
+    }
+    match (
+        zv.get("detector")
+            .and_then(|d| d.get("kind"))
+            .and_then(Value::as_str),
+        zv.get("gamma").and_then(Value::as_str),
+    ) {
+        (Some(d), Some(g)) => format!("{d}, γ {g}"),
+        (None, Some(g)) => format!("γ {g}"),
+        _ => file_stem(file),
+    }
+}
+
+/// Takes what it recognises from one result object of `file`; returns what it took.
+fn absorb(
+    input: &mut ReportInput,
+    v: &Value,
+    file: &Path,
+    dir: &Path,
+    used_csv: &mut Vec<PathBuf>,
+    walk_tune: &mut Option<TuneResult>,
+) -> anyhow::Result<Vec<&'static str>> {
     let mut used = Vec::new();
     let is_vicon = v
         .get("trials")
@@ -85,12 +213,19 @@ fn absorb(input: &mut ReportInput, v: &Value) -> anyhow::Result<Vec<&'static str
         .and_then(|a| a.first())
         .is_some_and(|t| t.get("armse_2d").is_some());
     if is_vicon {
-        let rows: Vec<ViconEvalRow> =
+        let trials: Vec<ViconEvalRow> =
             serde_json::from_value(v["trials"].clone()).context("field `trials`")?;
         if let Some(d) = v.get("dir").and_then(Value::as_str) {
-            input.inputs.push(format!("motion-capture trials: {d}"));
+            let line = format!("motion-capture trials: {d}");
+            if !input.inputs.contains(&line) {
+                input.inputs.push(line);
+            }
         }
-        input.vicon_eval.extend(rows);
+        let mut label = vicon_label(v, file);
+        if input.vicon_eval.iter().any(|s| s.label == label) {
+            label = format!("{label} ({})", file_stem(file));
+        }
+        input.vicon_eval.push(ViconEvalSet { label, trials });
         used.push("vicon-eval");
     }
     let table1 = v
@@ -104,10 +239,53 @@ fn absorb(input: &mut ReportInput, v: &Value) -> anyhow::Result<Vec<&'static str
     }
     if let Some(s) = v.get("sweeps").filter(|s| s.is_array()) {
         let rows =
-            serde_json::from_value::<Vec<footmark_reports::fscore::ThresholdSweep>>(s.clone())
-                .context("field `sweeps`")?;
+            serde_json::from_value::<Vec<ThresholdSweep>>(s.clone()).context("field `sweeps`")?;
         input.sweeps.extend(rows);
         used.push("threshold sweeps");
+    }
+    if let Some(c) = v.get("curves").and_then(Value::as_str) {
+        let num = |k: &str| {
+            v.get(k)
+                .and_then(Value::as_f64)
+                .with_context(|| format!("field `{k}`: expected a number next to `curves`"))
+        };
+        let (speed, beta2) = (num("speed_threshold_mps")?, num("beta2")?);
+        let motion = motion_of_speed(speed);
+        let given = PathBuf::from(c);
+        let path = if given.is_file() {
+            given
+        } else {
+            let beside = dir.join(given.file_name().unwrap_or_default());
+            if !beside.is_file() {
+                bail!(
+                    "field `curves`: {} not found (nor {})",
+                    given.display(),
+                    beside.display()
+                );
+            }
+            beside
+        };
+        let n = v.get("files").and_then(Value::as_u64).unwrap_or(0);
+        let subject = format!("{} ({n} trials)", file_stem(file));
+        input
+            .sweeps
+            .push(read_curves_csv(&path, &subject, motion, beta2)?);
+        used_csv.push(path);
+        used.push("threshold sweep (curves)");
+        let det = v
+            .get("detector")
+            .cloned()
+            .map(serde_json::from_value::<footmark_ins::detect::Detector>)
+            .transpose()
+            .context("field `detector`")?;
+        if let (Motion::Walk, Some(detector), Ok(gamma)) = (motion, det, num("gamma")) {
+            walk_tune.get_or_insert(TuneResult {
+                detector,
+                gamma,
+                speed_threshold_mps: speed,
+                motion,
+            });
+        }
     }
     if let Some(s) = v.get("table2").filter(|s| s.is_array()) {
         let rows: Vec<Table2Row> = serde_json::from_value(s.clone()).context("field `table2`")?;
@@ -118,6 +296,62 @@ fn absorb(input: &mut ReportInput, v: &Value) -> anyhow::Result<Vec<&'static str
         input.seeds.insert("seed".into(), seed);
     }
     Ok(used)
+}
+
+/// Fig. 5a and 5b of a real trial: the INS (footmark EKF preset) with `detector` and
+/// `gamma` against the trial's Vicon positions after pyshoe's alignment, and the first
+/// 10 s of the Vicon foot speed with the speed threshold.
+fn real_trial(
+    input: &mut ReportInput,
+    path: &Path,
+    tune: &TuneResult,
+    gamma: f64,
+) -> anyhow::Result<()> {
+    use footmark_ins::detect::{decide, Threshold};
+    use footmark_reports::mocap::MocapFigure;
+    use footmark_reports::speed::SpeedFigure;
+    let trial = footmark_ins::io::read_pyshoe_mat(path)
+        .with_context(|| format!("reading {}", path.display()))?;
+    let log = &trial.log;
+    let name = file_stem(path);
+    let truth = footmark_ins::tune::MocapDetector::new(tune.speed_threshold_mps)?
+        .truth(log)
+        .with_context(|| format!("Vicon foot speed of {}", path.display()))?;
+    let stat = tune
+        .detector
+        .try_statistic(log)
+        .with_context(|| format!("detector statistic of {}", path.display()))?;
+    let zv = decide(&stat, &Threshold::Fixed(gamma))?;
+    let traj = footmark_ins::ekf::run(log, &zv, &footmark_ins::ekf::EkfConfig::footmark())
+        .with_context(|| format!("INS on {}", path.display()))?;
+    let est: Vec<_> = traj.states.iter().map(|s| s.p).collect();
+    let truth_p = log
+        .truth()
+        .with_context(|| format!("{} has no Vicon positions", path.display()))?
+        .to_vec();
+    let al = footmark_ins::eval::pyshoe_align(&est, &truth_p)
+        .with_context(|| format!("aligning {}", path.display()))?;
+    input.mocap = Some(MocapFigure {
+        trial: name.clone(),
+        truth: al.truth,
+        estimate: al.estimate,
+        variant: InsVariant::Walk,
+    });
+    let t = log.t();
+    let t0 = t.first().copied().unwrap_or(0.0);
+    let n = t.iter().take_while(|x| **x - t0 <= 10.0).count();
+    input.speed = Some(SpeedFigure {
+        trial: name,
+        t: t[..n].to_vec(),
+        speed_mps: truth.speed_mps[..n].to_vec(),
+        speed_threshold_mps: tune.speed_threshold_mps,
+    });
+    input.inputs.push(format!(
+        "{} (Fig. 5a, 5b: {} detector, fixed γ_walk = {gamma:.6e}, footmark EKF)",
+        path.display(),
+        tune.motion.name()
+    ));
+    Ok(())
 }
 
 /// The `--json` object describing a written report.
@@ -139,7 +373,21 @@ pub fn output_json(out: &ReportOutput) -> Value {
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
-    let input = collect(&a.results_dir)?;
+    let Collected {
+        mut input,
+        walk_tune,
+    } = collect(&a.results_dir)?;
+    if let Some(path) = &a.trial {
+        let tune = walk_tune.with_context(|| {
+            format!(
+                "--trial needs a walking `footmark tune --curves ... --json` result in {} \
+                 (its detector and gamma)",
+                a.results_dir.display()
+            )
+        })?;
+        let gamma = a.trial_gamma.unwrap_or(tune.gamma);
+        real_trial(&mut input, path, &tune, gamma)?;
+    }
     let out = write_report(&input, &a.out, a.png_scale)
         .with_context(|| format!("writing the report into {}", a.out.display()))?;
     if a.json {
