@@ -49,7 +49,7 @@ impl ArmseFigure {
         };
         rows.sort_by(|a, b| key(a).total_cmp(&key(b)).then(a.name.cmp(&b.name)));
         let by = if all_ref {
-            "pyshoe's ARMSE".to_string()
+            "pyshoe ARMSE".to_string()
         } else {
             format!("ARMSE of {}", self.sets[0].label)
         };

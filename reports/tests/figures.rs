@@ -17,7 +17,7 @@ fn squash(s: &str) -> String {
 }
 
 fn pdf_text(pdf: &[u8]) -> String {
-    pdf_extract::extract_text_from_mem(pdf).expect("PDF text extraction")
+    footmark_reports::pdf::extract_text("figure", pdf).expect("PDF text extraction")
 }
 
 fn svg_text(svg: &str) -> String {
@@ -41,7 +41,7 @@ fn figures() -> Vec<Figure> {
 }
 
 #[test]
-fn all_eight_figures_render() {
+fn all_nine_figures_render() {
     let names: Vec<String> = figures().into_iter().map(|f| f.name).collect();
     assert_eq!(
         names,
@@ -53,7 +53,8 @@ fn all_eight_figures_render() {
             "fig5c_fbeta_vs_gamma",
             "fig5d_precision_recall",
             "fig6_confusion_matrix",
-            "survey_map"
+            "survey_map",
+            "vicon_armse_per_trial"
         ]
     );
 }
@@ -154,5 +155,71 @@ fn invalid_inputs_name_the_field() {
     assert_eq!(
         sv.render().unwrap_err().to_string(),
         "survey_map: marker 2: cov_xy is not a symmetric positive semi-definite matrix"
+    );
+}
+
+#[test]
+fn armse_figure_orders_trials_by_pyshoe_and_draws_every_point() {
+    use footmark_reports::armse::ArmseFigure;
+    let sets = common::vicon_sets();
+    let f = ArmseFigure { sets: sets.clone() }.render().unwrap();
+    assert_eq!(f.axis_labels[0], "trial (sorted by pyshoe ARMSE)");
+    assert_eq!(f.axis_labels[1], "2D ARMSE [m] (log scale)");
+    // Filled circles: 5 trials of the first run + its legend key; triangles (polygons):
+    // 4 trials of the second run + key. Crosses are two lines each: 5 trials + key.
+    assert_eq!(f.svg.matches("<circle").count(), 5 + 1);
+    assert_eq!(f.svg.matches("<polygon").count(), 4 + 1);
+    assert!(f.caption.contains("stored zv_shoe_opt, shoe, γ fscore"));
+    let e = ArmseFigure { sets: vec![] }.render().unwrap_err();
+    assert_eq!(e.to_string(), "vicon_armse_per_trial: sets is empty");
+}
+
+#[test]
+fn curves_csv_round_trips_through_the_tune_writer() {
+    use footmark_ins::tune::{write_curve_csv, OperatingPoint};
+    use footmark_reports::fscore::read_curves_csv;
+    use footmark_reports::Motion;
+    let d = tempfile::tempdir().unwrap();
+    let p = d.path().join("curves-run.csv");
+    let pts: Vec<OperatingPoint> = (1..=30)
+        .map(|k| {
+            let g = 1e3 * 1.3f64.powi(k);
+            let (precision, recall) = (1.0 / (1.0 + g * 1e-6), 1.0 - 1.0 / (1.0 + g * 1e-4));
+            OperatingPoint {
+                gamma: g,
+                precision,
+                recall,
+                f_beta: 1.4 * precision * recall / (0.4 * precision + recall),
+                counts: Default::default(),
+            }
+        })
+        .collect();
+    write_curve_csv(&p, &pts).unwrap();
+    let s = read_curves_csv(&p, "pooled", Motion::Run, 0.4).unwrap();
+    assert_eq!(s.gamma, pts.iter().map(|p| p.gamma).collect::<Vec<_>>());
+    assert_eq!(s.f_beta, pts.iter().map(|p| p.f_beta).collect::<Vec<_>>());
+    assert_eq!(s.recall, pts.iter().map(|p| p.recall).collect::<Vec<_>>());
+    let best = (0..pts.len())
+        .max_by(|&a, &b| pts[a].f_beta.total_cmp(&pts[b].f_beta))
+        .unwrap();
+    assert_eq!(s.best_gamma(), Some(pts[best].gamma));
+    assert_eq!(s.label(), "pooled, run");
+
+    std::fs::write(
+        &p,
+        "gamma,precision,recall,f_beta\n100,0.5,0.5,0.5\n200,0.5,x,0.5\n",
+    )
+    .unwrap();
+    let e = read_curves_csv(&p, "pooled", Motion::Run, 0.4).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        format!("{}: line 3: recall = 'x' is not a number", p.display())
+    );
+    std::fs::write(&p, "g,p,r,f\n1,1,1,1\n").unwrap();
+    let e = read_curves_csv(&p, "pooled", Motion::Run, 0.4).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("expected gamma,precision,recall,f_beta"),
+        "{e}"
     );
 }

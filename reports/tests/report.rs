@@ -21,9 +21,9 @@ fn report_directory_is_complete_and_deterministic() {
     let b = tempfile::tempdir().unwrap();
     let out = write_report(&input, a.path(), 1.0).unwrap();
     assert!(out.missing.is_empty(), "{:?}", out.missing);
-    assert_eq!(out.figures.len(), 8);
-    assert_eq!(out.tables.len(), 3);
-    assert_eq!(out.pages, 1 + 8 + 3);
+    assert_eq!(out.figures.len(), 9);
+    assert_eq!(out.tables.len(), 5);
+    assert_eq!(out.pages, 1 + 9 + 5);
     for f in &out.figures {
         for p in [&f.svg, &f.pdf, &f.png] {
             assert!(std::fs::metadata(p).unwrap().len() > 500, "{}", p.display());
@@ -37,7 +37,7 @@ fn report_directory_is_complete_and_deterministic() {
 
     // The PDF has one page per part; its text holds the header and every caption start.
     let pdf = std::fs::read(&out.pdf).unwrap();
-    let text = squash(&pdf_extract::extract_text_from_mem(&pdf).unwrap());
+    let text = squash(&footmark_reports::pdf::extract_text("report", &pdf).unwrap());
     for needle in [
         "footmarksyntheticreport",
         "footmarkversion0.1.0",
@@ -62,7 +62,7 @@ fn report_directory_is_complete_and_deterministic() {
         );
     }
     let doc_pages = count_pages(&pdf);
-    assert_eq!(doc_pages, 12);
+    assert_eq!(doc_pages, 15);
 
     // index.html shows every SVG and links every table.
     let html = std::fs::read_to_string(&out.index_html).unwrap();
@@ -111,8 +111,9 @@ fn absent_parts_are_listed_and_input_json_errors_name_the_file() {
         out.missing,
         ["Fig. 6 (confusion matrix)", "Table II (benchmark)"]
     );
-    let text =
-        squash(&pdf_extract::extract_text_from_mem(&std::fs::read(&out.pdf).unwrap()).unwrap());
+    let text = squash(
+        &footmark_reports::pdf::extract_text("report", &std::fs::read(&out.pdf).unwrap()).unwrap(),
+    );
     assert!(text.contains("Notintheseresults"));
 
     let bad = d.path().join("report-input.json");

@@ -9,7 +9,7 @@ use footmark_reports::mocap::MocapFigure;
 use footmark_reports::report::ReportInput;
 use footmark_reports::speed::SpeedFigure;
 use footmark_reports::survey_map::{SurveyMapFigure, SurveyMarker};
-use footmark_reports::tables::Table2Row;
+use footmark_reports::tables::{Table2Row, ViconEvalRow, ViconEvalSet};
 use footmark_reports::{InsVariant, Motion};
 use nalgebra::{Matrix2, Vector3};
 
@@ -115,7 +115,7 @@ pub fn input() -> ReportInput {
         seeds: [("simulation".to_string(), 7u64)].into_iter().collect(),
         notes: vec![],
         table1: vec![],
-        vicon_eval: vec![],
+        vicon_eval: vicon_sets(),
         hallway: Some(HallwayFigure {
             trial: "subject 1, run/walk".into(),
             markers: markers(),
@@ -186,4 +186,27 @@ pub fn input() -> ReportInput {
             },
         ],
     }
+}
+
+/// Two evaluation runs of five trials; pyshoe's ARMSE is known for every trial, and in
+/// the second run the third trial is missing.
+pub fn vicon_sets() -> Vec<ViconEvalSet> {
+    let row = |i: usize, scale: f64| ViconEvalRow {
+        name: format!("trial-{i}"),
+        armse_2d: scale * (0.05 + 0.01 * i as f64),
+        armse_3d: scale * (0.06 + 0.01 * i as f64),
+        rmse_2d: scale * 0.07,
+        rmse_3d: scale * 0.08,
+        pyshoe_armse_2d: Some(0.2 - 0.03 * i as f64),
+    };
+    vec![
+        ViconEvalSet {
+            label: "stored zv_shoe_opt".into(),
+            trials: (0..5).map(|i| row(i, 1.0)).collect(),
+        },
+        ViconEvalSet {
+            label: "shoe, γ fscore".into(),
+            trials: (0..5).filter(|i| *i != 2).map(|i| row(i, 3.0)).collect(),
+        },
+    ]
 }
