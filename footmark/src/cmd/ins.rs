@@ -141,6 +141,7 @@ pub fn read_zv_csv(path: &Path) -> anyhow::Result<Vec<bool>> {
 pub fn run(a: Args) -> anyhow::Result<()> {
     let start = Instant::now();
     let log = a.input.read(&a.file)?;
+    let t_read = start.elapsed().as_secs_f64();
     let cfg = a.ekf.config()?;
     let (zv, source) = match &a.zv {
         Some(p) => {
@@ -166,7 +167,9 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             (zv, json!({ "detector": det, "gamma": g }))
         }
     };
+    let t_zv = start.elapsed().as_secs_f64();
     let traj = ekf::run(&log, &zv, &cfg).with_context(|| format!("EKF on {}", a.file.display()))?;
+    let t_ekf = start.elapsed().as_secs_f64();
     footmark_ins::io::write_trajectory(&a.out, &traj)
         .with_context(|| format!("writing {}", a.out.display()))?;
     let elapsed = start.elapsed().as_secs_f64();
@@ -188,6 +191,12 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             "final_position_m": [last.x, last.y, last.z],
             "path_length_m": path_m,
             "elapsed_s": elapsed,
+            "phases_s": {
+                "read": t_read,
+                "zero_velocity": t_zv - t_read,
+                "ekf": t_ekf - t_zv,
+                "write": elapsed - t_ekf,
+            },
             "samples_per_s": log.len() as f64 / elapsed,
         }))
     } else {

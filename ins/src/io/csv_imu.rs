@@ -199,7 +199,7 @@ fn parse_csv(path: &Path, text: &str, opts: &CsvOptions) -> Result<ImuLog, ReadE
         .lines()
         .enumerate()
         .map(|(i, l)| (i as u64 + 1, l.trim_end_matches('\r')))
-        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
+        .filter(|(_, l)| is_content(l));
     let Some((header_line, header)) = lines.next() else {
         return Err(ReadError::Empty { path: p() });
     };
@@ -324,13 +324,24 @@ fn parse_csv(path: &Path, text: &str, opts: &CsvOptions) -> Result<ImuLog, ReadE
     }
     .to_seconds();
 
-    let mut t = Vec::new();
-    let mut acc = Vec::new();
-    let mut gyr = Vec::new();
-    let mut pos = Vec::new();
+    // Rows to come, at most: reserve once instead of growing the vectors.
+    let rows = text.bytes().filter(|&b| b == b'\n').count() + 1;
+    let mut t = Vec::with_capacity(rows);
+    let mut acc = Vec::with_capacity(rows);
+    let mut gyr = Vec::with_capacity(rows);
+    let mut pos = Vec::with_capacity(if npos == 3 { rows } else { 0 });
+    let used: Vec<(usize, usize)> = slot
+        .iter()
+        .enumerate()
+        .filter_map(|(s, j)| j.map(|j| (s, j)))
+        .collect();
     let mut row = [0.0f64; 10];
+    // One buffer of cell slices for the whole file (no allocation per line).
+    let mut cells: Vec<&str> = Vec::with_capacity(names.len());
+    let delim_byte = delim as u8; // one of , ; tab: ASCII
     for (line, l) in lines {
-        let cells: Vec<&str> = l.split(delim).collect();
+        cells.clear();
+        split_into(l, delim_byte, &mut cells);
         if cells.len() != names.len() {
             return Err(ReadError::Line {
                 path: p(),
@@ -338,14 +349,13 @@ fn parse_csv(path: &Path, text: &str, opts: &CsvOptions) -> Result<ImuLog, ReadE
                 msg: format!("{} columns, the header has {}", cells.len(), names.len()),
             });
         }
-        for (s, j) in slot.iter().enumerate() {
-            let Some(j) = *j else { continue };
-            let cell = cells[j].trim();
-            let v: f64 = cell.parse().map_err(|_| ReadError::Cell {
+        for &(s, j) in &used {
+            let cell = cells[j];
+            let v = parse_number(cell).ok_or_else(|| ReadError::Cell {
                 path: p(),
                 line,
                 column: names[j].trim().to_string(),
-                msg: format!("'{cell}' is not a number"),
+                msg: format!("'{}' is not a number", cell.trim()),
             })?;
             // Truth may be NaN (capture dropout); everything else must be finite.
             let nan_ok = s >= 7 && v.is_nan();
@@ -354,7 +364,7 @@ fn parse_csv(path: &Path, text: &str, opts: &CsvOptions) -> Result<ImuLog, ReadE
                     path: p(),
                     line,
                     column: names[j].trim().to_string(),
-                    msg: format!("'{cell}' is not finite"),
+                    msg: format!("'{}' is not finite", cell.trim()),
                 });
             }
             row[s] = v;
@@ -388,12 +398,135 @@ fn parse_csv(path: &Path, text: &str, opts: &CsvOptions) -> Result<ImuLog, ReadE
         .map_err(|source| ReadError::Invalid { path: p(), source })
 }
 
+/// A line that holds data: not blank and not a `#` comment.
+fn is_content(l: &str) -> bool {
+    match l.as_bytes().first() {
+        // the common case, decided by one byte
+        Some(b'0'..=b'9' | b'-' | b'.' | b'+') => true,
+        _ => {
+            let t = l.trim_start();
+            !t.is_empty() && !t.starts_with('#')
+        }
+    }
+}
+
+/// Splits `line` at the ASCII byte `delim` into `cells` (which it appends to).
+fn split_into<'a>(line: &'a str, delim: u8, cells: &mut Vec<&'a str>) {
+    let mut start = 0;
+    for (i, &b) in line.as_bytes().iter().enumerate() {
+        if b == delim {
+            cells.push(&line[start..i]);
+            start = i + 1;
+        }
+    }
+    cells.push(&line[start..]);
+}
+
+/// Powers of ten that are exact in `f64`.
+const POW10: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+/// Parses a number cell (surrounding whitespace allowed) exactly as `str::parse::<f64>`
+/// does: plain decimals such as `-2.781892` take a fast path (digits into an integer
+/// `m` <= 2^53 and one division by an exact power of ten <= 1e22, which IEEE rounds
+/// correctly, hence the same bits as any correct parser); anything else (exponents, long
+/// mantissas, `NaN`, `inf`, spaces) goes to `str::parse`.
+fn parse_number(cell: &str) -> Option<f64> {
+    parse_plain_decimal(cell.as_bytes()).or_else(|| cell.trim().parse().ok())
+}
+
+fn parse_plain_decimal(b: &[u8]) -> Option<f64> {
+    let (neg, digits) = match b.first()? {
+        b'-' => (true, &b[1..]),
+        _ => (false, b),
+    };
+    let (mut m, mut n_digits, mut frac, mut dot) = (0u64, 0u32, 0usize, false);
+    for &c in digits {
+        match c {
+            b'0'..=b'9' => {
+                if n_digits == 19 {
+                    return None;
+                }
+                m = m * 10 + u64::from(c - b'0');
+                n_digits += 1;
+                frac += usize::from(dot);
+            }
+            b'.' if !dot => dot = true,
+            _ => return None,
+        }
+    }
+    if n_digits == 0 || m > 1 << 53 {
+        return None;
+    }
+    let v = m as f64 / *POW10.get(frac)?;
+    Some(if neg { -v } else { v })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     fn parse(text: &str, opts: &CsvOptions) -> Result<ImuLog, ReadError> {
         parse_csv(Path::new("x.csv"), text, opts)
+    }
+
+    #[test]
+    fn number_parsing_matches_std_bit_for_bit() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let mut cells: Vec<String> = [
+            "0",
+            "-0",
+            "-0.0",
+            "5.",
+            ".5",
+            "-.5",
+            "1e3",
+            "1E-3",
+            " 2.5 ",
+            "+1.5",
+            "NaN",
+            "inf",
+            "-inf",
+            "",
+            ".",
+            "-",
+            "1.2.3",
+            "12a",
+            "0x10",
+            "9007199254740993",
+            "9007199254740992.0",
+            "0.1000000000000000055511151231257827",
+            "123456789012345678901",
+            "1.7976931348623157e308",
+            "0.00000000000000000000001",
+            "0.0000000000000000000001",
+            "\u{a0}1",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        for _ in 0..20_000 {
+            let digits = rng.gen_range(1..=18);
+            let m: u64 = rng.gen_range(0..10u64.pow(digits));
+            let frac = rng.gen_range(0..=digits as usize + 4);
+            let s = format!("{m:0w$}", w = frac.max(1));
+            let (i, f) = s.split_at(s.len() - frac.min(s.len()));
+            let sign = if rng.gen_bool(0.5) { "-" } else { "" };
+            cells.push(format!("{sign}{i}.{f}"));
+            cells.push(format!("{:.6}", rng.gen_range(-100.0..100.0)));
+            cells.push(format!(
+                "{}",
+                rng.gen::<f64>() * 10f64.powi(rng.gen_range(-30..30))
+            ));
+        }
+        for c in &cells {
+            let want = c.trim().parse::<f64>().ok();
+            let got = parse_number(c);
+            assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "'{c}'");
+        }
     }
 
     #[test]

@@ -1,7 +1,13 @@
 //! Trajectory writers: footmark CSV and TUM (for evo).
+//!
+//! Numbers are written in the shortest form that reads back to the same `f64` (zmij's
+//! Schubfach formatting: `0.25`, `1.0`, `-3.5e-7`), so a file read back with any correct
+//! float parser (Rust, Python, NumPy) gives the trajectory bit for bit, and the same
+//! trajectory always gives the same bytes. Rows are formatted into a large buffer, with no
+//! per-number allocation.
 
 use super::write_atomic;
-use crate::Trajectory;
+use crate::{NavState, Trajectory};
 use std::path::Path;
 
 /// Output layout of a trajectory file.
@@ -31,38 +37,144 @@ pub fn write_trajectory(path: &Path, traj: &Trajectory) -> std::io::Result<()> {
     }
 }
 
-/// Writes `t,px,py,pz,vx,vy,vz,qw,qx,qy,qz` rows (navigation frame z-up), atomically.
-/// Numbers use Rust's shortest round-trip formatting, so reading them back is exact.
+/// Header line of [`write_trajectory_csv`].
+const CSV_HEADER: &str = "t,px,py,pz,vx,vy,vz,qw,qx,qy,qz";
+
+/// Writes `t,px,py,pz,vx,vy,vz,qw,qx,qy,qz` rows (time [s], position [m], velocity [m/s],
+/// navigation frame z-up; quaternion body to navigation, Hamilton), atomically, numbers in
+/// shortest round-trip form.
 pub fn write_trajectory_csv(path: &Path, traj: &Trajectory) -> std::io::Result<()> {
-    write_atomic(path, |w| {
-        writeln!(w, "t,px,py,pz,vx,vy,vz,qw,qx,qy,qz")?;
-        for (t, s) in traj.t.iter().zip(&traj.states) {
-            let q = s.q.quaternion();
-            writeln!(
-                w,
-                "{t},{},{},{},{},{},{},{},{},{},{}",
-                s.p.x, s.p.y, s.p.z, s.v.x, s.v.y, s.v.z, q.w, q.i, q.j, q.k
-            )?;
-        }
-        Ok(())
+    write_rows(path, CSV_HEADER, traj, b',', |t, s| {
+        let q = s.q.quaternion();
+        [
+            t, s.p.x, s.p.y, s.p.z, s.v.x, s.v.y, s.v.z, q.w, q.i, q.j, q.k,
+        ]
     })
 }
 
-/// Writes TUM rows `t x y z qx qy qz qw`, atomically.
+/// Writes TUM rows `t x y z qx qy qz qw` (time [s], position [m], quaternion body to
+/// navigation), atomically, numbers in shortest round-trip form.
 pub fn write_trajectory_tum(path: &Path, traj: &Trajectory) -> std::io::Result<()> {
-    write_atomic(path, |w| {
-        writeln!(
-            w,
-            "# timestamp tx ty tz qx qy qz qw (footmark; navigation frame z-up)"
-        )?;
-        for (t, s) in traj.t.iter().zip(&traj.states) {
+    write_rows(
+        path,
+        "# timestamp tx ty tz qx qy qz qw (footmark; navigation frame z-up)",
+        traj,
+        b' ',
+        |t, s| {
             let q = s.q.quaternion();
-            writeln!(
-                w,
-                "{t} {} {} {} {} {} {} {}",
-                s.p.x, s.p.y, s.p.z, q.i, q.j, q.k, q.w
-            )?;
+            [t, s.p.x, s.p.y, s.p.z, q.i, q.j, q.k, q.w]
+        },
+    )
+}
+
+/// Bytes gathered before each write to the file.
+const CHUNK: usize = 1 << 20;
+
+fn write_rows<const N: usize>(
+    path: &Path,
+    header: &str,
+    traj: &Trajectory,
+    sep: u8,
+    row: impl Fn(f64, &NavState) -> [f64; N],
+) -> std::io::Result<()> {
+    write_atomic(path, |w| {
+        let mut out = Vec::with_capacity(CHUNK + 64 * N);
+        out.extend_from_slice(header.as_bytes());
+        out.push(b'\n');
+        let mut num = zmij::Buffer::new();
+        for (&t, s) in traj.t.iter().zip(&traj.states) {
+            for (i, x) in row(t, s).into_iter().enumerate() {
+                if i > 0 {
+                    out.push(sep);
+                }
+                out.extend_from_slice(num.format(x).as_bytes());
+            }
+            out.push(b'\n');
+            if out.len() >= CHUNK {
+                w.write_all(&out)?;
+                out.clear();
+            }
         }
-        Ok(())
+        w.write_all(&out)
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{UnitQuaternion, Vector3};
+
+    fn traj() -> Trajectory {
+        let values = [
+            0.1,
+            -0.0,
+            1.0,
+            1e-300,
+            -2.5e17,
+            1.0 / 3.0,
+            6.02214076e23,
+            5e-324,
+        ];
+        let states = values
+            .iter()
+            .enumerate()
+            .map(|(i, &x)| NavState {
+                p: Vector3::new(x, -x, i as f64),
+                v: Vector3::new(x * 7.0, 0.0, f64::MAX),
+                q: UnitQuaternion::from_euler_angles(x.clamp(-1.0, 1.0), 0.3, -2.0 * i as f64),
+            })
+            .collect();
+        Trajectory {
+            t: values
+                .iter()
+                .enumerate()
+                .map(|(i, _)| i as f64 * 0.005)
+                .collect(),
+            states,
+        }
+    }
+
+    #[test]
+    fn csv_round_trips_bit_for_bit_and_is_deterministic() {
+        let d = tempfile::tempdir().unwrap();
+        let (a, b) = (d.path().join("a.csv"), d.path().join("b.csv"));
+        let tr = traj();
+        write_trajectory(&a, &tr).unwrap();
+        write_trajectory(&b, &tr).unwrap();
+        let text = std::fs::read_to_string(&a).unwrap();
+        assert_eq!(text.as_bytes(), std::fs::read(&b).unwrap());
+        let mut lines = text.lines();
+        assert_eq!(lines.next(), Some(CSV_HEADER));
+        for (k, line) in lines.enumerate() {
+            let f: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+            let (s, q) = (&tr.states[k], tr.states[k].q.quaternion());
+            let want = [
+                tr.t[k], s.p.x, s.p.y, s.p.z, s.v.x, s.v.y, s.v.z, q.w, q.i, q.j, q.k,
+            ];
+            for (x, y) in f.iter().zip(want) {
+                assert_eq!(x.to_bits(), y.to_bits(), "row {k}: {line}");
+            }
+        }
+        assert_eq!(text.lines().count(), tr.t.len() + 1);
+    }
+
+    #[test]
+    fn tum_round_trips_bit_for_bit() {
+        let d = tempfile::tempdir().unwrap();
+        let p = d.path().join("a.tum");
+        let tr = traj();
+        write_trajectory(&p, &tr).unwrap();
+        let text = std::fs::read_to_string(&p).unwrap();
+        let rows: Vec<_> = text.lines().filter(|l| !l.starts_with('#')).collect();
+        assert_eq!(rows.len(), tr.t.len());
+        for (k, line) in rows.iter().enumerate() {
+            let f: Vec<f64> = line.split(' ').map(|x| x.parse().unwrap()).collect();
+            let (s, q) = (&tr.states[k], tr.states[k].q.quaternion());
+            let want = [tr.t[k], s.p.x, s.p.y, s.p.z, q.i, q.j, q.k, q.w];
+            assert_eq!(f.len(), 8);
+            for (x, y) in f.iter().zip(want) {
+                assert_eq!(x.to_bits(), y.to_bits(), "row {k}: {line}");
+            }
+        }
+    }
 }
