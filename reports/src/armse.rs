@@ -3,7 +3,7 @@
 //! thresholds) next to pyshoe's own published ARMSE, trial by trial.
 
 use crate::error::ReportError;
-use crate::figure::{Bounds, Figure, Frame, Plot};
+use crate::figure::{Bounds, Figure, Plot};
 use crate::style;
 use crate::tables::ViconEvalSet;
 use plotters::prelude::*;
@@ -106,10 +106,8 @@ impl ArmseFigure {
         );
         let (y0, y1) = (b.y0 / 1.5, b.y1 * 1.5);
         let x1 = names.len() as f64 + 1.0;
-        let svg = plot.draw((style::WIDTH, style::HEIGHT), false, |root| {
-            let frame = Frame::titled(&plot.title);
-            let mut chart = plot.chart(root, frame, 0.0..x1, (y0..y1).log_scale())?;
-            plot.mesh(&mut chart)
+        let svg = plot.single(0.0..x1, (y0..y1).log_scale(), |chart| {
+            plot.mesh(chart)
                 .x_label_formatter(&|v| format!("{v:.0}"))
                 .y_label_formatter(&|v| format!("{v:.2}"))
                 .draw()
@@ -121,7 +119,7 @@ impl ArmseFigure {
                     .label(label)
                     .legend(move |(x, y)| marker(k, (x + 10, y), colour));
             }
-            plot.legend(&mut chart, SeriesLabelPosition::UpperLeft, false)
+            plot.legend(chart, SeriesLabelPosition::UpperLeft, false)
         })?;
         let labels: Vec<&str> = self.sets.iter().map(|s| s.label.as_str()).collect();
         let caption = format!(

@@ -101,6 +101,25 @@ impl Plot {
         }
     }
 
+    /// A top-down map in the navigation frame: axes `x [m]` and `y [m]`.
+    pub fn map(name: &'static str, title: impl Into<String>) -> Self {
+        Plot::new(name, title, "x [m]", "y [m]")
+    }
+
+    /// A single chart on the standard [`style::WIDTH`] x [`style::HEIGHT`] canvas:
+    /// `draw` gets the chart area below the title.
+    pub fn single<X: AsRangedCoord, Y: AsRangedCoord>(
+        &self,
+        x: X,
+        y: Y,
+        draw: impl FnOnce(&mut Chart<'_, X::CoordDescType, Y::CoordDescType>) -> Result<(), ReportError>,
+    ) -> Result<String, ReportError> {
+        self.draw((style::WIDTH, style::HEIGHT), false, |root| {
+            let mut chart = self.chart(root, Frame::titled(&self.title), x, y)?;
+            draw(&mut chart)
+        })
+    }
+
     /// Maps a plotters error to [`ReportError::Draw`] naming this figure.
     pub fn err<E: std::fmt::Debug>(&self, e: E) -> ReportError {
         de(self.name, e)
@@ -333,6 +352,14 @@ impl Bounds {
             y0: self.y0 - py,
             y1: self.y1 + py,
         }
+    }
+
+    /// The view of a top-down map: padded by `frac` (at least `min_pad` [m]) and widened
+    /// to equal aspect in a `size` canvas less the axis areas and title.
+    pub fn map_view(self, frac: f64, min_pad: f64, size: (u32, u32), axes: (u32, u32)) -> Self {
+        let (w, h) = (size.0.saturating_sub(axes.0), size.1.saturating_sub(axes.1));
+        self.padded(frac, min_pad)
+            .equal_aspect(f64::from(w.max(1)), f64::from(h.max(1)))
     }
 
     /// Widens one axis so that one unit has the same length on both axes in a plot

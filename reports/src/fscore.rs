@@ -4,7 +4,7 @@
 
 use crate::error::ReportError;
 use crate::figure::{
-    data_line, line_key, require_len, require_same_len, Bounds, Chart, Figure, Frame, Plot,
+    data_line, line_key, require_len, require_same_len, Bounds, Chart, Figure, Plot,
 };
 use crate::style::{self, Motion};
 use plotters::coord::ranged1d::Ranged;
@@ -184,17 +184,13 @@ impl FscoreFigure {
             "threshold γ (log scale)",
             "F_β score",
         );
-        let svg = plot.draw((style::WIDTH, style::HEIGHT), false, |root| {
-            let frame = Frame::titled(&plot.title);
-            let mut chart = plot.chart(root, frame, (g0..g1).log_scale(), 0.0..1.05)?;
-            plot.mesh(&mut chart)
+        let svg = plot.single((g0..g1).log_scale(), 0.0..1.05, |chart| {
+            plot.mesh(chart)
                 .x_label_formatter(&|v| format!("{v:.0e}"))
                 .draw()
                 .map_err(|e| plot.err(e))?;
-            draw_sweeps(&plot, &mut chart, &self.sweeps, |s, i| {
-                (s.gamma[i], s.f_beta[i])
-            })?;
-            plot.legend(&mut chart, SeriesLabelPosition::LowerLeft, true)
+            draw_sweeps(&plot, chart, &self.sweeps, |s, i| (s.gamma[i], s.f_beta[i]))?;
+            plot.legend(chart, SeriesLabelPosition::LowerLeft, true)
         })?;
         let caption = "F_β scores over a range of thresholds γ for every subject's walking (solid) and \
                        running (dashed) trials; the maximum of each curve (circle: walk, triangle: run) \

@@ -63,15 +63,8 @@ impl HallwayFigure {
         }
         let n = self.tracks.len();
         let (pw, ph) = (400u32, style::HEIGHT);
-        let b = b
-            .padded(0.06, 1.0)
-            .equal_aspect(f64::from(pw - 80), f64::from(ph - 110));
-        let plot = Plot::new(
-            NAME,
-            format!("Hallway trajectories ({})", self.trial),
-            "x [m]",
-            "y [m]",
-        );
+        let b = b.map_view(0.06, 1.0, (pw, ph), (80, 110));
+        let plot = Plot::map(NAME, format!("Hallway trajectories ({})", self.trial));
         let svg = plot.draw((pw * n as u32, ph + 40), true, |root| {
             for (panel, track) in root.split_evenly((1, n)).iter().zip(&self.tracks) {
                 let label = track.variant.label();

@@ -39,15 +39,8 @@ impl MocapFigure {
             ));
         }
         let (w, h) = (style::WIDTH, style::HEIGHT);
-        let b = b
-            .padded(0.05, 0.1)
-            .equal_aspect(f64::from(w - 90), f64::from(h - 110));
-        let plot = Plot::new(
-            NAME,
-            format!("Top-down trajectory, {}", self.trial),
-            "x [m]",
-            "y [m]",
-        );
+        let b = b.map_view(0.05, 0.1, (w, h), (90, 110));
+        let plot = Plot::map(NAME, format!("Top-down trajectory, {}", self.trial));
         let svg = plot.draw((w, h), false, |root| {
             let mut chart = plot.chart(root, Frame::titled(&plot.title), b.x0..b.x1, b.y0..b.y1)?;
             plot.axes(&mut chart)?;

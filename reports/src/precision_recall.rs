@@ -2,9 +2,8 @@
 //! of the optimal threshold (largest F_beta) marked.
 
 use crate::error::ReportError;
-use crate::figure::{Figure, Frame, Plot};
+use crate::figure::{Figure, Plot};
 use crate::fscore::{draw_sweeps, validate_sweeps, ThresholdSweep};
-use crate::style;
 use plotters::prelude::SeriesLabelPosition;
 use serde::{Deserialize, Serialize};
 
@@ -27,14 +26,12 @@ impl PrecisionRecallFigure {
             "recall",
             "precision",
         );
-        let svg = plot.draw((style::WIDTH, style::HEIGHT), false, |root| {
-            let frame = Frame::titled(&plot.title);
-            let mut chart = plot.chart(root, frame, 0.0..1.02, 0.0..1.02)?;
-            plot.axes(&mut chart)?;
-            draw_sweeps(&plot, &mut chart, &self.sweeps, |s, i| {
+        let svg = plot.single(0.0..1.02, 0.0..1.02, |chart| {
+            plot.axes(chart)?;
+            draw_sweeps(&plot, chart, &self.sweeps, |s, i| {
                 (s.recall[i], s.precision[i])
             })?;
-            plot.legend(&mut chart, SeriesLabelPosition::LowerLeft, true)
+            plot.legend(chart, SeriesLabelPosition::LowerLeft, true)
         })?;
         let caption = "Precision-recall curves of zero-velocity detection for every subject's walking \
                        (solid) and running (dashed) trials as γ varies; the marked points are the optimal \

@@ -113,15 +113,8 @@ impl SurveyMapFigure {
         let span = (b.x1 - b.x0).max(b.y1 - b.y0).max(1.0);
         let scale = self.ellipse_scale(span);
         let (w, h) = (style::WIDTH, style::HEIGHT);
-        let b = b
-            .padded(0.08, 1.0)
-            .equal_aspect(f64::from(w - 90), f64::from(h - 110));
-        let plot = Plot::new(
-            NAME,
-            format!("Survey map, {}", self.campaign),
-            "x [m]",
-            "y [m]",
-        );
+        let b = b.map_view(0.08, 1.0, (w, h), (90, 110));
+        let plot = Plot::map(NAME, format!("Survey map, {}", self.campaign));
         let mut ellipses = Vec::with_capacity(self.markers.len());
         for m in &self.markers {
             let pts =
