@@ -234,7 +234,12 @@ fn absorb(
     if let Some(s) = table1.filter(|s| s.is_array()) {
         let rows: Vec<SubjectGamma> =
             serde_json::from_value(s.clone()).context("field `subjects`")?;
-        input.table1.extend(rows);
+        // `tune --table t1.json --json > tune.json` holds the same rows twice.
+        for r in rows {
+            if !input.table1.contains(&r) {
+                input.table1.push(r);
+            }
+        }
         used.push("Table I");
     }
     if let Some(s) = v.get("sweeps").filter(|s| s.is_array()) {
