@@ -73,7 +73,9 @@ impl ArmseFigure {
         }
         let (names, pyshoe, by) = self.order();
         let at = |name: &str| names.iter().position(|n| n == name).map(|i| i as f64 + 1.0);
-        let mut series: Vec<(String, Option<usize>, RGBColor, Vec<(f64, f64)>)> = Vec::new();
+        // (legend label, marker index (None: pyshoe), colour, points)
+        type Series = (String, Option<usize>, RGBColor, Vec<(f64, f64)>);
+        let mut series: Vec<Series> = Vec::new();
         for (k, s) in self.sets.iter().enumerate() {
             let pts = s
                 .trials
