@@ -98,7 +98,7 @@ impl SimulatedCampaign {
                         .simulate(&opts)
                         .map_err(|e| err(format!("simulating {}: {e}", t.name())))?;
                     let class = usize::from(t.motion != MotionType::Walking);
-                    logs.push((sim.log, class));
+                    logs.push((sim.log, sim.stance, class));
                 }
                 let rate = logs.first().map(|l| l.0.rate_hz()).unwrap_or(125.0);
                 let window = WindowConfig::paper(rate)
@@ -109,10 +109,19 @@ impl SimulatedCampaign {
                 };
                 let mut x = FeatureMatrix::new(spec.dim());
                 let mut y = Vec::new();
-                for (log, class) in &logs {
+                for (log, still, class) in &logs {
                     let starts = sliding_starts(log.len(), window.k, window.k / 2);
                     x.append(&spec.extract(log, &starts));
-                    y.extend(std::iter::repeat_n(*class, starts.len()));
+                    // Standing (a window with the foot still throughout) is walking's
+                    // class in both sessions: either threshold detects it, and one label
+                    // keeps the classes apart.
+                    y.extend(starts.iter().map(|&s| {
+                        if still[s..s + window.k].iter().all(|&z| z) {
+                            0
+                        } else {
+                            *class
+                        }
+                    }));
                 }
                 let params = SvmParams {
                     gamma: 1.0 / spec.dim() as f64,

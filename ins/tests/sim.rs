@@ -81,11 +81,28 @@ fn stance_is_truly_still_and_reads_gravity() {
     let n_still = tr.stance.iter().filter(|s| **s).count();
     assert!(n_still > 250, "stance samples: {n_still}");
     assert!(tr.stance.iter().any(|s| !s));
+    // The sensor's position is still in stance; its attitude wobbles (the residual
+    // rotation of a real foot), so the specific force still reads exactly gravity.
+    let mut w2 = 0.0;
     for i in (0..tr.log.len()).filter(|&i| tr.stance[i]) {
         assert!(tr.truth.states[i].v.norm() < 1e-12);
-        assert!(tr.log.gyro()[i].norm() < 1e-12);
+        w2 += tr.log.gyro()[i].norm_squared();
         let f = tr.truth.states[i].q * tr.log.accel()[i];
         assert!((f - Vector3::new(0.0, 0.0, g)).norm() < 1e-9);
+    }
+    let w_rms = (w2 / n_still as f64).sqrt();
+    assert!(w_rms > 0.05 && w_rms < 3.0, "stance wobble {w_rms} rad/s");
+    // Without the wobble the stance is truly still: no rotation at all.
+    let smooth = simulate(
+        &l_path(MotionType::Running),
+        &Subject::seeded(2, 3).smooth(),
+        &ideal(125.0),
+        1,
+    )
+    .unwrap();
+    for i in (0..smooth.log.len()).filter(|&i| smooth.stance[i]) {
+        assert!(smooth.truth.states[i].v.norm() < 1e-12);
+        assert!(smooth.log.gyro()[i].norm() < 1e-12);
     }
     // Moving samples never read exactly still.
     let moving_max = (0..tr.log.len())

@@ -35,7 +35,7 @@ fn simulate_loop(rate: f64) -> (SimTrial, f64) {
         sensor: SensorModel::ideal(rate),
         mocap: None,
     };
-    let tr = simulate(&plan, &Subject::seeded(1, 1), &opts, 1).unwrap();
+    let tr = simulate(&plan, &Subject::seeded(1, 1).smooth(), &opts, 1).unwrap();
     (tr, opts.sensor.gravity_mps2)
 }
 

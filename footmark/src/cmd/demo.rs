@@ -22,15 +22,18 @@ use std::time::Instant;
 
 #[derive(clap::Args, Debug)]
 #[command(
-    after_help = "Example:\n  footmark demo --out out/demo\n  footmark demo --out out/demo --subjects 2 --seed 7 --json"
+    after_help = "Example:\n  footmark demo --out out/demo\n  footmark demo --out out/demo --subjects 2 --trials 1 --seed 7 --json"
 )]
 pub struct Args {
     /// Output folder: results/ (JSON) and report/ (figures, tables, report.pdf, index.html)
     #[arg(long)]
     pub out: PathBuf,
-    /// Simulated subjects
-    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u32).range(1..=5))]
+    /// Simulated subjects (the paper's campaign: 5)
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..=5))]
     pub subjects: u32,
+    /// Hallway trials per subject and kind (walking, running, run/walk; the paper's: 3)
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=3))]
+    pub trials: u32,
     /// Seed of every random step
     #[arg(long, default_value_t = 2017)]
     pub seed: u64,
@@ -295,6 +298,7 @@ fn classifier_part(input: &mut ReportInput, subjects: u32, seed: u64) -> anyhow:
 fn bench_part(
     input: &mut ReportInput,
     subjects: u32,
+    trials: u32,
     seed: u64,
     dir: &Path,
 ) -> anyhow::Result<footmark_benchmark::CampaignResult> {
@@ -303,7 +307,7 @@ fn bench_part(
     let campaign = footmark_benchmark::SimulatedCampaign {
         subjects: subjects as usize,
         seed,
-        trials_per_kind: 1,
+        trials_per_kind: trials as usize,
     };
     let manifest = campaign
         .write(&dir.join("campaign"))
@@ -396,7 +400,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     step("survey", start);
     let six_class_accuracy = classifier_part(&mut input, a.subjects, a.seed)?;
     step("six-class classifier", start);
-    let bench = bench_part(&mut input, a.subjects, a.seed, &results)?;
+    let bench = bench_part(&mut input, a.subjects, a.trials, a.seed, &results)?;
     step("simulate + tune + train + bench", start);
     let input_path = results.join("report-input.json");
     write_json(&input_path, &serde_json::to_value(&input)?)?;

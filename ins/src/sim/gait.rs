@@ -6,22 +6,27 @@
 //! velocity and acceleration at both ends, plus a C2 height bump). Every piece is C2 in
 //! position and attitude, so specific force and angular rate follow exactly.
 
-use super::jet::{bump, hermite5, unit_time, Jet};
+use super::jet::{bump, bump4, hermite5, unit_time, Jet};
 use super::{MotionType, PathPlan, SimError, Subject};
 use nalgebra::{Matrix3, Vector3};
 use rand::Rng;
 use rand_distr::StandardNormal;
 
 /// Sensor height [m] above the floor when the foot is flat.
-pub const SENSOR_HEIGHT_M: f64 = 0.05;
+pub const SENSOR_HEIGHT_M: f64 = 0.08;
 /// Heel contact [m] behind the sensor (foot frame x).
-pub const HEEL_BEHIND_M: f64 = 0.10;
+pub const HEEL_BEHIND_M: f64 = 0.14;
 /// Toe (ball of the foot) contact [m] ahead of the sensor.
 pub const TOE_AHEAD_M: f64 = 0.12;
 /// Pitch rate at toe-off as a multiple of the mean rate of the toe rock.
 const TOE_OFF_RATE_FACTOR: f64 = 1.0;
 /// Pitch rate at heel strike as a multiple of the mean rate of the heel rock.
 const HEEL_STRIKE_RATE_FACTOR: f64 = 1.0;
+/// Time [s] in which the foot's pitch rate would reverse after toe-off (and before heel
+/// strike) at the angular acceleration it has there: the real foot's sagittal rate
+/// crosses zero soon after toe-off and shortly before heel strike, while the foot is
+/// still slow, rather than in mid-swing.
+const PITCH_REVERSAL_S: f64 = 0.05;
 
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Footprint {
@@ -174,15 +179,63 @@ pub(crate) enum Kind {
         yaw_a: f64,
         dyaw: f64,
         height: f64,
+        /// Peak roll excursion [rad] (foot inversion) at mid-swing.
+        roll: f64,
     },
 }
 
-/// Foot pose jets: position [m] of the sensor, yaw and pitch [rad] of the foot.
+/// Foot pose jets: position [m] of the sensor, yaw, pitch and roll [rad] of the foot
+/// (`Rz(yaw) Ry(pitch) Rx(roll)`, body -> nav).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Pose {
     pub p: [Jet; 3],
     pub yaw: Jet,
     pub pitch: Jet,
+    pub roll: Jet,
+}
+
+/// The residual rotation of a foot in stance: the real foot never stops rotating while it
+/// is on the ground (per-stance minimum of the paper's SHOE statistic on the real Vicon
+/// trials: 4e3-2e4 walking, 5e4-3e5 running, against a noise floor of ~80 when standing).
+/// A sum of two sinusoids in roll and pitch about the sensor's own origin (so the sensor's
+/// position, and the zero-velocity truth, stay exactly still), faded in over the heel rock
+/// and out over the toe rock with C2 quintic ramps so the pose stays C2.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Wobble {
+    /// Start [s] of the heel rock and end [s] of the toe rock.
+    pub t0: f64,
+    pub t1: f64,
+    /// Ramp-in and ramp-out durations [s].
+    pub ramp_in: f64,
+    pub ramp_out: f64,
+    /// Per axis (roll, pitch): angle amplitude [rad], angular frequency [rad/s], phase [rad].
+    pub axes: [(f64, f64, f64); 2],
+}
+
+/// Quintic smoothstep `10u^3 - 15u^4 + 6u^5` of a time jet (C2, 0 -> 1).
+fn smoothstep(u: Jet) -> Jet {
+    let u2 = u * u;
+    let u3 = u2 * u;
+    u3.scale(10.0) - (u3 * u).scale(15.0) + (u3 * u2).scale(6.0)
+}
+
+impl Wobble {
+    /// Roll and pitch offsets [rad] at time `t` [s] (zero outside the stance).
+    pub fn eval(&self, t: f64) -> (Jet, Jet) {
+        if !(t > self.t0 && t < self.t1) {
+            return (Jet::default(), Jet::default());
+        }
+        let mut w = Jet::constant(1.0);
+        if t < self.t0 + self.ramp_in {
+            w = smoothstep(unit_time(t, self.t0, self.ramp_in));
+        } else if t > self.t1 - self.ramp_out {
+            w = smoothstep(Jet::constant(1.0) - unit_time(t, self.t1 - self.ramp_out, self.ramp_out));
+        }
+        let axis = |(a, om, ph): (f64, f64, f64)| {
+            (w * Jet::new(om * (t - self.t0) + ph, om, 0.0).sin()).scale(a)
+        };
+        (axis(self.axes[0]), axis(self.axes[1]))
+    }
 }
 
 /// Rz(yaw) Ry(pitch) as a matrix (body -> nav), pitch positive = toe down.
@@ -198,7 +251,14 @@ pub(crate) fn rot(yaw: f64, pitch: f64) -> Matrix3<f64> {
 pub(crate) struct Timeline {
     pub fps: Vec<Footprint>,
     pub phases: Vec<Phase>,
+    /// Stance wobble per footprint (none at the first and last footprint and at pauses).
+    pub wobbles: Vec<Option<Wobble>>,
+    /// Heel-strike impacts: (time of heel strike [s], height [m]), in time order.
+    pub impacts: Vec<(f64, f64)>,
 }
+
+/// Half width [s] of the heel-strike impact bounce.
+pub const IMPACT_HALF_WIDTH_S: f64 = 0.015;
 
 impl Timeline {
     pub fn build<R: Rng>(
@@ -214,7 +274,11 @@ impl Timeline {
         let toe_off = Vector3::new(TOE_AHEAD_M, 0.0, -SENSOR_HEIGHT_M);
         // Timing of every stride (jittered), drawn in order for determinism.
         let mut pending_heel: Option<(f64, Jet)> = None; // (duration, start pitch jet) for stance k
+        let mut wobbles = vec![None; n];
+        let mut impacts = Vec::new();
         for k in 0..n {
+            let stance_start = t;
+            let heel_dur = pending_heel.map_or(0.0, |(d, _)| d);
             let fp = fps[k];
             let incoming = subject.gait(fp.motion);
             let outgoing_motion = if k + 1 < n {
@@ -278,7 +342,7 @@ impl Timeline {
             let w_hs = HEEL_STRIKE_RATE_FACTOR * th_hs / heel_t;
             // Toe rock.
             let toe_start = t;
-            let toe_end_pitch = Jet::new(th_to, w_to, 0.0);
+            let toe_end_pitch = Jet::new(th_to, w_to, -w_to / PITCH_REVERSAL_S);
             let toe_phase = Phase {
                 t0: toe_start,
                 dur: toe_t,
@@ -292,9 +356,25 @@ impl Timeline {
             };
             phases.push(toe_phase);
             t += toe_t;
+            if k > 0 && fp.pause_s == 0.0 && incoming.stance_wobble_rad_s > 0.0 {
+                // Two axes, each with RMS rate ~ rms / sqrt(2): angle amplitude rms / omega.
+                let mut axis = || {
+                    let om = std::f64::consts::TAU * rng.gen_range(3.0..8.0);
+                    let ph = rng.gen_range(0.0..std::f64::consts::TAU);
+                    (incoming.stance_wobble_rad_s / om, om, ph)
+                };
+                let axes = [axis(), axis()];
+                wobbles[k] = Some(Wobble {
+                    t0: stance_start,
+                    t1: t,
+                    ramp_in: heel_dur.max(1e-3),
+                    ramp_out: toe_t,
+                    axes,
+                });
+            }
             let pa = eval_phase(&toe_phase, &fps, toe_start + toe_t).p;
             // Heel strike pose at the next footprint.
-            let heel_start_pitch = Jet::new(-th_hs, w_hs, 0.0);
+            let heel_start_pitch = Jet::new(-th_hs, w_hs, w_hs / PITCH_REVERSAL_S);
             let heel_phase = Phase {
                 t0: 0.0,
                 dur: heel_t,
@@ -319,13 +399,47 @@ impl Timeline {
                     yaw_a: fp.yaw,
                     dyaw: wrap(next.yaw - fp.yaw),
                     height,
+                    roll: g.swing_roll_rad * scale,
                 },
                 motion: next.motion,
             });
             t += swing_t;
+            if !in_place && subject.gait(next.motion).impact_m > 0.0 {
+                impacts.push((t, subject.gait(next.motion).impact_m));
+            }
             pending_heel = Some((heel_t, heel_start_pitch));
         }
-        Ok(Self { fps, phases })
+        Ok(Self {
+            fps,
+            phases,
+            wobbles,
+            impacts,
+        })
+    }
+
+    /// Pose of phase `k` at time `t` [s], with the stance wobble of its footprint.
+    pub fn pose(&self, k: usize, t: f64) -> Pose {
+        let ph = &self.phases[k];
+        let mut pose = eval_phase(ph, &self.fps, t);
+        let fp = match ph.kind {
+            Kind::Still { fp } | Kind::Rock { fp, .. } => Some(fp),
+            Kind::Swing { .. } => None,
+        };
+        if let Some(w) = fp.and_then(|i| self.wobbles[i]) {
+            let (roll, pitch) = w.eval(t);
+            pose.roll = roll;
+            pose.pitch = pose.pitch + pitch;
+        }
+        let i = self
+            .impacts
+            .partition_point(|&(ths, _)| ths + IMPACT_HALF_WIDTH_S <= t);
+        if let Some(&(ths, h)) = self.impacts.get(i) {
+            if t > ths - IMPACT_HALF_WIDTH_S {
+                let u = unit_time(t, ths - IMPACT_HALF_WIDTH_S, 2.0 * IMPACT_HALF_WIDTH_S);
+                pose.p[2] = pose.p[2] + bump4(u).scale(h);
+            }
+        }
+        pose
     }
 
     /// End time [s] of the motion.
@@ -348,6 +462,7 @@ pub(crate) fn eval_phase(phase: &Phase, fps: &[Footprint], t: f64) -> Pose {
                 ],
                 yaw: Jet::constant(f.yaw),
                 pitch: Jet::constant(0.0),
+                roll: Jet::default(),
             }
         }
         Kind::Rock { fp, contact, a, b } => {
@@ -372,6 +487,7 @@ pub(crate) fn eval_phase(phase: &Phase, fps: &[Footprint], t: f64) -> Pose {
                 p,
                 yaw: Jet::constant(f.yaw),
                 pitch: th,
+                roll: Jet::default(),
             }
         }
         Kind::Swing {
@@ -382,6 +498,7 @@ pub(crate) fn eval_phase(phase: &Phase, fps: &[Footprint], t: f64) -> Pose {
             yaw_a,
             dyaw,
             height,
+            roll,
         } => {
             let u = unit_time(tt, phase.t0, phase.dur);
             let d = phase.dur;
@@ -396,6 +513,7 @@ pub(crate) fn eval_phase(phase: &Phase, fps: &[Footprint], t: f64) -> Pose {
                 p,
                 yaw: Jet::constant(yaw_a) + s.scale(dyaw),
                 pitch: hermite5(tha, thb, u, d),
+                roll: bump(u).scale(roll),
             }
         }
     }

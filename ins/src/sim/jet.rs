@@ -107,6 +107,15 @@ pub(crate) fn bump(u: Jet) -> Jet {
     (x * x * x).scale(64.0)
 }
 
+/// The C3 bump `256 u^4 (1-u)^4`: 0 with zero rate, acceleration and jerk at both ends,
+/// 1 at u = 1/2, second derivative -32 there.
+pub(crate) fn bump4(u: Jet) -> Jet {
+    let w = Jet::constant(1.0) - u;
+    let x = u * w;
+    let x2 = x * x;
+    (x2 * x2).scale(256.0)
+}
+
 /// The normalised time jet of `t` [s] on a segment starting at `t0` of `duration` [s].
 pub(crate) fn unit_time(t: f64, t0: f64, duration: f64) -> Jet {
     Jet::new((t - t0) / duration, 1.0 / duration, 0.0)

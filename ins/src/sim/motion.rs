@@ -4,6 +4,9 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
+/// Default peak swing roll [rad].
+pub const SWING_ROLL_RAD: f64 = 0.0;
+
 /// The six motion types of the paper's Fig. 1b, in the paper's label order (0..=5).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -53,13 +56,14 @@ impl MotionType {
     pub fn default_gait(self) -> GaitParams {
         // cadence [steps/min], stride [m], stance fraction, mid-stance [s], swing height [m],
         // toe-off pitch [deg], heel-strike pitch [deg]
-        let (cadence, stride, stance, mid, height, toe, heel) = match self {
-            MotionType::Walking => (100.0, 1.2, 0.50, 0.35, 0.04, 38.0, 15.0),
-            MotionType::Jogging => (135.0, 1.4, 0.40, 0.12, 0.05, 38.0, 10.0),
-            MotionType::Running => (150.0, 1.5, 0.37, 0.14, 0.06, 36.0, 8.0),
-            MotionType::Sprinting => (180.0, 2.6, 0.25, 0.03, 0.10, 50.0, 5.0),
-            MotionType::CrouchWalking => (80.0, 0.8, 0.60, 0.35, 0.04, 30.0, 10.0),
-            MotionType::LadderClimbing => (70.0, 0.55, 0.62, 0.40, 0.04, 15.0, 5.0),
+        // toe-off pitch [deg], heel-strike pitch [deg], stance wobble [rad/s], impact [m]
+        let (cadence, stride, stance, mid, height, toe, heel, wobble, impact) = match self {
+            MotionType::Walking => (100.0, 1.2, 0.50, 0.35, 0.04, 38.0, 15.0, 0.35, 0.002),
+            MotionType::Jogging => (135.0, 1.4, 0.40, 0.12, 0.05, 38.0, 10.0, 0.5, 0.003),
+            MotionType::Running => (155.0, 1.7, 0.38, 0.08, 0.06, 36.0, 8.0, 1.6, 0.004),
+            MotionType::Sprinting => (180.0, 2.6, 0.25, 0.03, 0.10, 50.0, 5.0, 1.2, 0.006),
+            MotionType::CrouchWalking => (80.0, 0.8, 0.60, 0.35, 0.04, 30.0, 10.0, 0.3, 0.001),
+            MotionType::LadderClimbing => (70.0, 0.55, 0.62, 0.40, 0.04, 15.0, 5.0, 0.3, 0.001),
         };
         GaitParams {
             cadence_spm: cadence,
@@ -71,6 +75,9 @@ impl MotionType {
             heel_strike_pitch_rad: f64::to_radians(heel),
             heel_rock_share: 0.3,
             stride_time_jitter: 0.02,
+            stance_wobble_rad_s: wobble,
+            swing_roll_rad: SWING_ROLL_RAD,
+            impact_m: impact,
         }
     }
 }
@@ -123,6 +130,19 @@ pub struct GaitParams {
     pub heel_rock_share: f64,
     /// Relative standard deviation of the stride time from stride to stride.
     pub stride_time_jitter: f64,
+    /// RMS angular rate [rad/s] of the foot's residual rotation in stance (roll and pitch
+    /// about the sensor, so the sensor's position stays still); 0 = a truly still stance.
+    #[serde(default)]
+    pub stance_wobble_rad_s: f64,
+    /// Peak roll excursion [rad] of the foot at mid-swing (inversion; C2 bump, zero at
+    /// toe-off and heel strike): the real swing is not planar.
+    #[serde(default)]
+    pub swing_roll_rad: f64,
+    /// Heel-strike impact [m]: height of a short vertical C3 bounce of the sensor centred
+    /// on heel strike (30 ms wide, peak deceleration 32 h / (30 ms)^2, i.e. ~14 g for 4 mm),
+    /// the shock a real shoe-mounted IMU sees at every foot strike; 0 = none.
+    #[serde(default)]
+    pub impact_m: f64,
 }
 
 impl GaitParams {
@@ -167,6 +187,15 @@ impl GaitParams {
         if !(self.stride_time_jitter >= 0.0 && self.stride_time_jitter < 0.2) {
             return bad("stride_time_jitter", self.stride_time_jitter);
         }
+        if !(self.impact_m >= 0.0 && self.impact_m < 0.05) {
+            return bad("impact_m", self.impact_m);
+        }
+        if !(self.swing_roll_rad.is_finite() && self.swing_roll_rad.abs() < 1.0) {
+            return bad("swing_roll_rad", self.swing_roll_rad);
+        }
+        if !(self.stance_wobble_rad_s >= 0.0 && self.stance_wobble_rad_s < 5.0) {
+            return bad("stance_wobble_rad_s", self.stance_wobble_rad_s);
+        }
         Ok(())
     }
 }
@@ -190,9 +219,29 @@ pub struct Subject {
     pub pitch_scale: f64,
     /// Reaction time [s] of the handheld trigger after passing a marker (mean).
     pub trigger_delay_s: f64,
+    /// Multiplier of the stance wobble (0 = a truly still stance).
+    #[serde(default = "one")]
+    pub wobble_scale: f64,
+    /// Multiplier of the heel-strike impact (0 = none).
+    #[serde(default = "one")]
+    pub impact_scale: f64,
+}
+
+fn one() -> f64 {
+    1.0
 }
 
 impl Subject {
+    /// This subject with a truly still stance and no heel-strike impact (the smooth
+    /// kinematics of discretisation tests).
+    pub fn smooth(self) -> Self {
+        Self {
+            wobble_scale: 0.0,
+            impact_scale: 0.0,
+            ..self
+        }
+    }
+
     /// The population-mean subject (no variation).
     pub fn average(id: usize) -> Self {
         Self {
@@ -204,6 +253,8 @@ impl Subject {
             swing_height_scale: 1.0,
             pitch_scale: 1.0,
             trigger_delay_s: 0.25,
+            wobble_scale: 1.0,
+            impact_scale: 1.0,
         }
     }
 
@@ -229,6 +280,8 @@ impl Subject {
             swing_height_scale,
             pitch_scale,
             trigger_delay_s,
+            wobble_scale: 1.0,
+            impact_scale: 1.0,
         }
     }
 
@@ -243,6 +296,8 @@ impl Subject {
             swing_height_m: g.swing_height_m * self.swing_height_scale,
             toe_off_pitch_rad: g.toe_off_pitch_rad * self.pitch_scale,
             heel_strike_pitch_rad: g.heel_strike_pitch_rad * self.pitch_scale,
+            stance_wobble_rad_s: g.stance_wobble_rad_s * self.wobble_scale,
+            impact_m: g.impact_m * self.impact_scale,
             ..g
         }
     }

@@ -152,7 +152,7 @@ pub fn hallway_campaign(subjects: usize, seed: u64) -> HallwayCampaign {
                 subject: *s,
                 motion,
                 seed: mix(seed, 2_000_000 + (s.id as u64) * 10 + mi as u64),
-                plan: PathPlan::circle(Vector3::zeros(), CIRCLE_RADIUS_M, laps, motion, 3.0),
+                plan: training_plan(laps, motion),
             });
         }
     }
@@ -164,6 +164,24 @@ pub fn hallway_campaign(subjects: usize, seed: u64) -> HallwayCampaign {
         markers: HALLWAY_MARKERS.to_vec(),
         visits: HALLWAY_VISITS.to_vec(),
     }
+}
+
+/// A classifier training walk of the hallway campaign: `laps` of the 3 m circle, then
+/// the turns a hallway has (twice round a 6 m square with 90-degree corners, and 10 m out
+/// and back with a 180-degree turn on the spot), standing 3 s at both ends and at the far
+/// end of the out-and-back.
+fn training_plan(laps: usize, motion: MotionType) -> PathPlan {
+    let mut plan = PathPlan::circle(Vector3::zeros(), CIRCLE_RADIUS_M, laps, motion, 3.0);
+    let o = Vector3::new(CIRCLE_RADIUS_M, 0.0, 0.0);
+    for _ in 0..2 {
+        for c in [(6.0, 0.0), (6.0, -6.0), (0.0, -6.0), (0.0, 0.0)] {
+            plan = plan.to(o + Vector3::new(c.0, c.1, 0.0), motion);
+        }
+    }
+    plan.to(o + Vector3::new(10.0, 0.0, 0.0), motion)
+        .pause(3.0)
+        .to(o, motion)
+        .pause(3.0)
 }
 
 /// Radius [m] of the motion-capture circle (the paper's section IV-A: about 3 m).

@@ -1,6 +1,6 @@
 //! Running a plan: exact kinematics, then the sensor and motion-capture models.
 
-use super::gait::{eval_phase, Kind, Timeline};
+use super::gait::{Kind, Timeline};
 use super::motion::mix;
 use super::sensor::SensorErrors;
 use super::{MocapModel, MotionType, PathPlan, SensorModel, SimError, Subject};
@@ -96,12 +96,19 @@ pub fn simulate(
             k += 1;
         }
         let ph = &tl.phases[k];
-        let pose = eval_phase(ph, &tl.fps, t);
-        let (yaw, pitch) = (pose.yaw, pose.pitch);
-        let q_foot = UnitQuaternion::from_euler_angles(0.0, pitch.v, yaw.v);
+        let pose = tl.pose(k, t);
+        let (yaw, pitch, roll) = (pose.yaw, pose.pitch, pose.roll);
+        let q_foot = UnitQuaternion::from_euler_angles(roll.v, pitch.v, yaw.v);
         let (sp, cp) = pitch.v.sin_cos();
-        // Foot-frame angular rate: Ry(pitch)^T (0, 0, yaw') + (0, pitch', 0).
-        let w_foot = Vector3::new(-sp * yaw.d, pitch.d, cp * yaw.d);
+        let (sr, cr) = roll.v.sin_cos();
+        // Foot-frame angular rate of Rz(yaw) Ry(pitch) Rx(roll):
+        // (roll' - yaw' sin(pitch), pitch' cos(roll) + yaw' cos(pitch) sin(roll),
+        //  -pitch' sin(roll) + yaw' cos(pitch) cos(roll)).
+        let w_foot = Vector3::new(
+            roll.d - sp * yaw.d,
+            pitch.d * cr + cp * sr * yaw.d,
+            -pitch.d * sr + cp * cr * yaw.d,
+        );
         let w_s = r_mount.transpose() * w_foot;
         let q = q_foot * mount;
         let a_nav = Vector3::new(pose.p[0].dd, pose.p[1].dd, pose.p[2].dd + g);
@@ -230,7 +237,7 @@ fn mocap_positions<R: Rng>(
         while k + 1 < tl.phases.len() && tl.phases[k].t0 + tl.phases[k].dur <= tf {
             k += 1;
         }
-        let pose = eval_phase(&tl.phases[k], &tl.fps, tf);
+        let pose = tl.pose(k, tf);
         let noise = gauss3(rng) * m.noise_std_m;
         let u: f64 = rng.gen();
         if tf >= dropout_until && u < m.dropout_prob {
