@@ -73,6 +73,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("trials: {}", files.len());
     println!("stored G_shoe_opt: {:.4} m", sum_stored / n);
     println!("best fixed setting: {best_fixed:.4} m");
-    println!("post-hoc oracle (best of the 25 settings per trial): {:.4} m", sum_oracle / n);
+    println!(
+        "post-hoc oracle (best of the 25 settings per trial): {:.4} m",
+        sum_oracle / n
+    );
     Ok(())
 }

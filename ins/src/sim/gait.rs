@@ -229,7 +229,9 @@ impl Wobble {
         if t < self.t0 + self.ramp_in {
             w = smoothstep(unit_time(t, self.t0, self.ramp_in));
         } else if t > self.t1 - self.ramp_out {
-            w = smoothstep(Jet::constant(1.0) - unit_time(t, self.t1 - self.ramp_out, self.ramp_out));
+            w = smoothstep(
+                Jet::constant(1.0) - unit_time(t, self.t1 - self.ramp_out, self.ramp_out),
+            );
         }
         let axis = |(a, om, ph): (f64, f64, f64)| {
             (w * Jet::new(om * (t - self.t0) + ph, om, 0.0).sin()).scale(a)
