@@ -25,6 +25,11 @@ pub struct EkfArgs {
     /// Zero-velocity measurement noise std [m/s] (default: the preset's)
     #[arg(long)]
     pub sigma_zupt: Option<f64>,
+    /// Gyroscope lag behind the accelerometer [sample periods, 0 to 0.5] for the midpoint
+    /// rule (default: the preset's; footmark: 0.5, as the vicon data's sensor; 0 for an
+    /// instantaneously sampled IMU)
+    #[arg(long, value_name = "SAMPLES")]
+    pub gyro_lag: Option<f64>,
     /// Add accelerometer and gyroscope bias states (15-state filter)
     #[arg(long)]
     pub biases: bool,
@@ -45,6 +50,9 @@ impl EkfArgs {
         }
         if let Some(x) = self.sigma_zupt {
             c.sigma_zupt = x;
+        }
+        if let Some(x) = self.gyro_lag {
+            c.gyro_lag = x;
         }
         if self.biases {
             c.biases = Some(BiasConfig {

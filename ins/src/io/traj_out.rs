@@ -3,8 +3,8 @@
 //! Numbers are written in the shortest form that reads back to the same `f64` (zmij's
 //! Schubfach formatting: `0.25`, `1.0`, `-3.5e-7`), so a file read back with any correct
 //! float parser (Rust, Python, NumPy) gives the trajectory bit for bit, and the same
-//! trajectory always gives the same bytes. Rows are formatted into a large buffer, with no
-//! per-number allocation.
+//! trajectory always gives the same bytes. Rows are formatted in pieces of 16,384 rows on
+//! rayon's threads, with no per-number allocation, and written in order.
 
 use super::write_atomic;
 use crate::{NavState, Trajectory};
@@ -67,22 +67,25 @@ pub fn write_trajectory_tum(path: &Path, traj: &Trajectory) -> std::io::Result<(
     )
 }
 
-/// Bytes gathered before each write to the file.
-const CHUNK: usize = 1 << 20;
+/// Rows formatted by one task, and tasks per round (a round's text is then written in
+/// order, so the output is the same bytes as a sequential writer's, on any thread count).
+const ROWS_PER_PIECE: usize = 16_384;
+const PIECES_PER_ROUND: usize = 16;
 
 fn write_rows<const N: usize>(
     path: &Path,
     header: &str,
     traj: &Trajectory,
     sep: u8,
-    row: impl Fn(f64, &NavState) -> [f64; N],
+    row: impl Fn(f64, &NavState) -> [f64; N] + Sync,
 ) -> std::io::Result<()> {
-    write_atomic(path, |w| {
-        let mut out = Vec::with_capacity(CHUNK + 64 * N);
-        out.extend_from_slice(header.as_bytes());
-        out.push(b'\n');
+    use rayon::prelude::*;
+    let n = traj.t.len().min(traj.states.len());
+    let piece = |start: usize| {
+        let end = (start + ROWS_PER_PIECE).min(n);
+        let mut out = Vec::with_capacity((end - start) * (20 * N + 1));
         let mut num = zmij::Buffer::new();
-        for (&t, s) in traj.t.iter().zip(&traj.states) {
+        for (&t, s) in traj.t[start..end].iter().zip(&traj.states[start..end]) {
             for (i, x) in row(t, s).into_iter().enumerate() {
                 if i > 0 {
                     out.push(sep);
@@ -90,12 +93,21 @@ fn write_rows<const N: usize>(
                 out.extend_from_slice(num.format(x).as_bytes());
             }
             out.push(b'\n');
-            if out.len() >= CHUNK {
-                w.write_all(&out)?;
-                out.clear();
+        }
+        out
+    };
+    write_atomic(path, |w| {
+        w.write_all(header.as_bytes())?;
+        w.write_all(b"\n")?;
+        for round in (0..n).step_by(ROWS_PER_PIECE * PIECES_PER_ROUND) {
+            let end = (round + ROWS_PER_PIECE * PIECES_PER_ROUND).min(n);
+            let starts: Vec<usize> = (round..end).step_by(ROWS_PER_PIECE).collect();
+            let pieces: Vec<Vec<u8>> = starts.into_par_iter().map(piece).collect();
+            for p in &pieces {
+                w.write_all(p)?;
             }
         }
-        w.write_all(&out)
+        Ok(())
     })
 }
 
@@ -156,6 +168,34 @@ mod tests {
             }
         }
         assert_eq!(text.lines().count(), tr.t.len() + 1);
+    }
+
+    #[test]
+    fn rows_stay_in_order_across_pieces_and_rounds() {
+        // one full round of pieces and a partial one, every row distinct
+        let n = ROWS_PER_PIECE * PIECES_PER_ROUND + 3;
+        let tr = Trajectory {
+            t: (0..n).map(|k| k as f64 * 1e-3).collect(),
+            states: (0..n)
+                .map(|k| NavState {
+                    p: Vector3::new(k as f64, (k as f64).sqrt(), -(k as f64) / 7.0),
+                    ..NavState::default()
+                })
+                .collect(),
+        };
+        let d = tempfile::tempdir().unwrap();
+        let p = d.path().join("big.csv");
+        write_trajectory_csv(&p, &tr).unwrap();
+        let text = std::fs::read_to_string(&p).unwrap();
+        let mut count = 0;
+        for (k, line) in text.lines().skip(1).enumerate() {
+            let mut f = line.split(',').map(|x| x.parse::<f64>().unwrap());
+            assert_eq!(f.next().map(f64::to_bits), Some(tr.t[k].to_bits()));
+            let y = f.nth(1).unwrap();
+            assert_eq!(y.to_bits(), tr.states[k].p.y.to_bits(), "row {k}");
+            count += 1;
+        }
+        assert_eq!(count, n);
     }
 
     #[test]
