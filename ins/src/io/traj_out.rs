@@ -3,7 +3,7 @@
 //! Numbers are written in the shortest form that reads back to the same `f64` (zmij's
 //! Schubfach formatting: `0.25`, `1.0`, `-3.5e-7`), so a file read back with any correct
 //! float parser (Rust, Python, NumPy) gives the trajectory bit for bit, and the same
-//! trajectory always gives the same bytes. Rows are formatted in pieces of 16,384 rows on
+//! trajectory always gives the same bytes. Rows are formatted in pieces of 8,192 rows on
 //! rayon's threads, with no per-number allocation, and written in order.
 
 use super::write_atomic;
@@ -69,8 +69,8 @@ pub fn write_trajectory_tum(path: &Path, traj: &Trajectory) -> std::io::Result<(
 
 /// Rows formatted by one task, and tasks per round (a round's text is then written in
 /// order, so the output is the same bytes as a sequential writer's, on any thread count).
-const ROWS_PER_PIECE: usize = 16_384;
-const PIECES_PER_ROUND: usize = 16;
+const ROWS_PER_PIECE: usize = 8_192;
+const PIECES_PER_ROUND: usize = 8;
 
 fn write_rows<const N: usize>(
     path: &Path,
