@@ -80,8 +80,9 @@ pub fn max_sigma(cov: &Matrix2<f64>) -> f64 {
 }
 
 impl SurveyMapFigure {
-    /// The exaggeration applied to the ellipses so the largest is visible (a power of
-    /// ten, 1 when they are already large enough).
+    /// The exaggeration applied to the ellipses so the largest is visible: the smallest
+    /// power of ten that makes its largest semi-axis at least 3 % of `span_m` (1 when it
+    /// already is).
     pub fn ellipse_scale(&self, span_m: f64) -> f64 {
         let s = self
             .markers
@@ -95,7 +96,7 @@ impl SurveyMapFigure {
         if s >= want {
             1.0
         } else {
-            10f64.powf((want / s).log10().floor().max(0.0))
+            10f64.powf((want / s).log10().ceil().max(0.0))
         }
     }
 

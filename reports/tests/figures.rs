@@ -223,3 +223,18 @@ fn curves_csv_round_trips_through_the_tune_writer() {
         "{e}"
     );
 }
+
+#[test]
+fn survey_ellipses_are_exaggerated_by_the_smallest_power_of_ten_that_shows_them() {
+    let s = common::survey();
+    // Largest 1-sigma semi-axis: sqrt(6e-4) = 0.0245 m; 3 % of a 50 m span is 1.5 m, so
+    // x10 is too little (0.245 m) and x100 (2.45 m) is the smallest power that shows it.
+    assert_eq!(s.ellipse_scale(50.0), 100.0);
+    assert_eq!(s.ellipse_scale(0.5), 1.0);
+    let f = s.render().unwrap();
+    assert!(
+        f.svg.contains("1σ ellipse (×100)"),
+        "legend names the exaggeration"
+    );
+    assert!(f.caption.contains("exaggerated 100 times"));
+}
