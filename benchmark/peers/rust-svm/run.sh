@@ -15,6 +15,9 @@
 #   LINFA_STRIDE, SMARTCORE_STRIDE, FOOTMARK_STRIDE: train on every M-th window
 #                      (default 1 = all 9000) for an implementation too slow for all
 #   THREADS            rayon threads for footmark (default 1)
+#   LINFA_ARGS         extra arguments for linfa, e.g. --no-shrinking (linfa-svm 0.7.2's
+#                      shrinking returns a wrong model on the paper features: see
+#                      docs/benchmarks/classifier.md)
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../../.." && pwd)"
@@ -57,5 +60,7 @@ for impl in "${impls[@]}"; do
     *) echo "unknown implementation $impl (footmark, linfa, smartcore)" >&2; exit 2 ;;
   esac
   echo "# $(uptime)" >&2
-  "$bin" "$windows" --impl "$impl" --train-stride "$stride" --threads "${THREADS:-1}"
+  extra=()
+  [ "$impl" = linfa ] && [ -n "${LINFA_ARGS:-}" ] && read -r -a extra <<< "$LINFA_ARGS"
+  "$bin" "$windows" --impl "$impl" --train-stride "$stride" --threads "${THREADS:-1}" "${extra[@]}"
 done

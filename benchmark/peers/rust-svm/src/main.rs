@@ -9,6 +9,7 @@
 //!   trial keeps 1/M of its windows.
 //! - `--test-stride M`: predict every M-th test window (default 1).
 //! - `--single N`: one-window predictions timed for the median (default 200).
+//! - `--no-shrinking`: linfa's shrinking off (default on, as libsvm).
 //! - `--threads T`: rayon threads (default 1; linfa and smartcore are single-threaded,
 //!   as scikit-learn's libsvm is, so one thread compares like with like).
 //!
@@ -176,6 +177,8 @@ struct Problem<'a> {
     gamma: f64,
     tol: f64,
     n_single: usize,
+    /// linfa only: its `shrinking` option (libsvm's default is on).
+    shrinking: bool,
 }
 
 fn run_footmark(p: &Problem) -> Result<Measured> {
@@ -221,13 +224,13 @@ fn run_linfa(p: &Problem) -> Result<Measured> {
     let data = Dataset::new(records, targets);
     let test = Array2::from_shape_vec((p.nte, p.dim), p.xte.to_vec())?;
     // linfa's Gaussian kernel is exp(-|x - z|^2 / eps): eps = 1 / gamma. libsvm and
-    // scikit-learn shrink by default; so do we here.
+    // scikit-learn shrink by default; so do we here unless --no-shrinking.
     let (model, fit_s, fit_cpu_s) = timed(|| {
         LSvm::<f64, bool>::params()
             .pos_neg_weights(p.c, p.c)
             .gaussian_kernel(1.0 / p.gamma)
             .eps(p.tol)
-            .shrinking(true)
+            .shrinking(p.shrinking)
             .fit(&data)
     });
     let model = model?;
@@ -249,7 +252,10 @@ fn run_linfa(p: &Problem) -> Result<Measured> {
         batch_s,
         batch_cpu_s,
         single_s,
-        notes: "dense f64 kernel matrix (n x n), shrinking on".into(),
+        notes: format!(
+            "dense f64 kernel matrix (n x n), shrinking {}; solver: {model}",
+            if p.shrinking { "on" } else { "off" }
+        ),
     })
 }
 
@@ -318,6 +324,7 @@ fn main() -> Result<()> {
     let mut path = None;
     let mut which = String::from("footmark");
     let (mut train_stride, mut test_stride, mut n_single, mut threads) = (1, 1, 200, 1);
+    let mut shrinking = true;
     while let Some(a) = args.next() {
         let mut value = |name: &str| -> Result<String> {
             args.next().with_context(|| format!("{name} needs a value"))
@@ -332,6 +339,7 @@ fn main() -> Result<()> {
             "--test-stride" => test_stride = num("--test-stride", value("--test-stride")?)?,
             "--single" => n_single = num("--single", value("--single")?)?,
             "--threads" => threads = num("--threads", value("--threads")?)?,
+            "--no-shrinking" => shrinking = false,
             s if s.starts_with("--") => bail!("unknown option {s}"),
             _ => path = Some(PathBuf::from(a)),
         }
@@ -363,6 +371,7 @@ fn main() -> Result<()> {
         gamma: w.gamma,
         tol: 1e-3,
         n_single,
+        shrinking,
     };
     eprintln!(
         "{which}: training on {} windows of {} features, testing on {} (C = {}, gamma = {})",
