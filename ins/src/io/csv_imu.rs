@@ -324,71 +324,63 @@ fn parse_csv(path: &Path, text: &str, opts: &CsvOptions) -> Result<ImuLog, ReadE
     }
     .to_seconds();
 
-    // Rows to come, at most: reserve once instead of growing the vectors.
-    let rows = text.bytes().filter(|&b| b == b'\n').count() + 1;
+    // The data lines after the header, parsed in chunks on rayon's threads; the chunks are
+    // joined in order and the first defect in file order is reported, as a sequential read.
+    let header_end = header.as_ptr() as usize - text.as_ptr() as usize + header.len();
+    let body_start = text.as_bytes()[header_end..]
+        .iter()
+        .position(|&b| b == b'\n')
+        .map_or(text.len(), |i| header_end + i + 1);
+    let body = &text[body_start..];
+    let ctx = RowContext {
+        path,
+        names: &names,
+        used: slot
+            .iter()
+            .enumerate()
+            .filter_map(|(s, j)| j.map(|j| (s, j)))
+            .collect(),
+        delim: delim as u8, // one of , ; tab: ASCII
+        has_time,
+        time_scale,
+        accel_scale,
+        gyro_scale,
+        truth: npos == 3,
+        time_column: names[slot[0].unwrap_or(0)].trim(),
+    };
+    let chunks = split_chunks(body, header_line + 1);
+    let parsed: Vec<Chunk> = {
+        use rayon::prelude::*;
+        chunks
+            .par_iter()
+            .map(|&(text, first_line)| ctx.parse_rows(text, first_line))
+            .collect()
+    };
+    let rows: usize = parsed.iter().map(|c| c.t.len()).sum();
     let mut t = Vec::with_capacity(rows);
     let mut acc = Vec::with_capacity(rows);
     let mut gyr = Vec::with_capacity(rows);
-    let mut pos = Vec::with_capacity(if npos == 3 { rows } else { 0 });
-    let used: Vec<(usize, usize)> = slot
-        .iter()
-        .enumerate()
-        .filter_map(|(s, j)| j.map(|j| (s, j)))
-        .collect();
-    let mut row = [0.0f64; 10];
-    // One buffer of cell slices for the whole file (no allocation per line).
-    let mut cells: Vec<&str> = Vec::with_capacity(names.len());
-    let delim_byte = delim as u8; // one of , ; tab: ASCII
-    for (line, l) in lines {
-        cells.clear();
-        split_into(l, delim_byte, &mut cells);
-        if cells.len() != names.len() {
-            return Err(ReadError::Line {
-                path: p(),
-                line,
-                msg: format!("{} columns, the header has {}", cells.len(), names.len()),
-            });
-        }
-        for &(s, j) in &used {
-            let cell = cells[j];
-            let v = parse_number(cell).ok_or_else(|| ReadError::Cell {
-                path: p(),
-                line,
-                column: names[j].trim().to_string(),
-                msg: format!("'{}' is not a number", cell.trim()),
-            })?;
-            // Truth may be NaN (capture dropout); everything else must be finite.
-            let nan_ok = s >= 7 && v.is_nan();
-            if !v.is_finite() && !nan_ok {
-                return Err(ReadError::Cell {
-                    path: p(),
-                    line,
-                    column: names[j].trim().to_string(),
-                    msg: format!("'{}' is not finite", cell.trim()),
-                });
-            }
-            row[s] = v;
-        }
-        let ti = if has_time {
-            row[0] * time_scale
-        } else {
-            t.len() as f64 / opts.rate_hz.unwrap_or(1.0)
-        };
-        if let Some(&prev) = t.last() {
-            if ti <= prev {
-                return Err(ReadError::Cell {
-                    path: p(),
-                    line,
-                    column: names[slot[0].unwrap_or(0)].trim().to_string(),
-                    msg: format!("time {ti} s is not after the previous row's {prev} s"),
-                });
+    let mut pos = Vec::with_capacity(if ctx.truth { rows } else { 0 });
+    for c in parsed {
+        if let (Some(&prev), Some(&first)) = (t.last(), c.t.first()) {
+            if ctx.has_time && first <= prev {
+                return Err(ctx.time_error(c.first_row_line, first, prev));
             }
         }
-        t.push(ti);
-        acc.push(Vector3::new(row[1], row[2], row[3]) * accel_scale);
-        gyr.push(Vector3::new(row[4], row[5], row[6]) * gyro_scale);
-        if npos == 3 {
-            pos.push(Vector3::new(row[7], row[8], row[9]));
+        // (a defect in the chunk's first row leaves `c.t` empty: it comes first, as the
+        // cells are checked before the time; any other defect is on a later line)
+        if let Some(e) = c.error {
+            return Err(e);
+        }
+        t.extend_from_slice(&c.t);
+        acc.extend_from_slice(&c.acc);
+        gyr.extend_from_slice(&c.gyr);
+        pos.extend_from_slice(&c.pos);
+    }
+    if !has_time {
+        let rate = opts.rate_hz.unwrap_or(1.0);
+        for (i, ti) in t.iter_mut().enumerate() {
+            *ti = i as f64 / rate;
         }
     }
     if t.is_empty() {
@@ -396,6 +388,152 @@ fn parse_csv(path: &Path, text: &str, opts: &CsvOptions) -> Result<ImuLog, ReadE
     }
     ImuLog::new(t, acc, gyr, (npos == 3).then_some(pos))
         .map_err(|source| ReadError::Invalid { path: p(), source })
+}
+
+/// What parsing a data row needs from the header.
+struct RowContext<'a> {
+    path: &'a Path,
+    names: &'a [&'a str],
+    /// (slot, column): slots 0 time, 1-3 accel, 4-6 gyro, 7-9 truth
+    used: Vec<(usize, usize)>,
+    delim: u8,
+    has_time: bool,
+    time_scale: f64,
+    accel_scale: f64,
+    gyro_scale: f64,
+    truth: bool,
+    time_column: &'a str,
+}
+
+/// The rows of one chunk of lines, up to its first defect.
+struct Chunk {
+    t: Vec<f64>,
+    acc: Vec<Vector3<f64>>,
+    gyr: Vec<Vector3<f64>>,
+    pos: Vec<Vector3<f64>>,
+    /// Line of the first data row (for the time check against the previous chunk).
+    first_row_line: u64,
+    error: Option<ReadError>,
+}
+
+/// Bytes per chunk of lines parsed by one task.
+const CHUNK_BYTES: usize = 1 << 20;
+
+/// `body` cut after newlines into pieces of about [`CHUNK_BYTES`], each with the line
+/// number of its first line.
+fn split_chunks(body: &str, first_line: u64) -> Vec<(&str, u64)> {
+    let mut out = Vec::new();
+    let (mut rest, mut line) = (body, first_line);
+    while !rest.is_empty() {
+        let cut = if rest.len() <= CHUNK_BYTES {
+            rest.len()
+        } else {
+            rest.as_bytes()[CHUNK_BYTES..]
+                .iter()
+                .position(|&b| b == b'\n')
+                .map_or(rest.len(), |i| CHUNK_BYTES + i + 1)
+        };
+        let (piece, tail) = rest.split_at(cut);
+        out.push((piece, line));
+        line += piece.bytes().filter(|&b| b == b'\n').count() as u64;
+        rest = tail;
+    }
+    out
+}
+
+impl RowContext<'_> {
+    fn time_error(&self, line: u64, ti: f64, prev: f64) -> ReadError {
+        ReadError::Cell {
+            path: self.path.to_path_buf(),
+            line,
+            column: self.time_column.to_string(),
+            msg: format!("time {ti} s is not after the previous row's {prev} s"),
+        }
+    }
+
+    /// Parses the data lines of `text` (line numbers from `first_line`). Without a time
+    /// column `t` holds the chunk's row index (the caller numbers the rows).
+    fn parse_rows(&self, text: &str, first_line: u64) -> Chunk {
+        let rows = text.bytes().filter(|&b| b == b'\n').count() + 1;
+        let mut c = Chunk {
+            t: Vec::with_capacity(rows),
+            acc: Vec::with_capacity(rows),
+            gyr: Vec::with_capacity(rows),
+            pos: Vec::with_capacity(if self.truth { rows } else { 0 }),
+            first_row_line: 0,
+            error: None,
+        };
+        if let Err(e) = self.parse_into(text, first_line, &mut c) {
+            c.error = Some(e);
+        }
+        c
+    }
+
+    fn parse_into(&self, text: &str, first_line: u64, c: &mut Chunk) -> Result<(), ReadError> {
+        let p = || self.path.to_path_buf();
+        let names = self.names;
+        let mut row = [0.0f64; 10];
+        // One buffer of cell slices for the whole chunk (no allocation per line).
+        let mut cells: Vec<&str> = Vec::with_capacity(names.len());
+        let lines = text
+            .lines()
+            .enumerate()
+            .map(|(i, l)| (first_line + i as u64, l.trim_end_matches('\r')))
+            .filter(|(_, l)| is_content(l));
+        for (line, l) in lines {
+            if c.t.is_empty() {
+                c.first_row_line = line;
+            }
+            cells.clear();
+            split_into(l, self.delim, &mut cells);
+            if cells.len() != names.len() {
+                return Err(ReadError::Line {
+                    path: p(),
+                    line,
+                    msg: format!("{} columns, the header has {}", cells.len(), names.len()),
+                });
+            }
+            for &(s, j) in &self.used {
+                let cell = cells[j];
+                let v = parse_number(cell).ok_or_else(|| ReadError::Cell {
+                    path: p(),
+                    line,
+                    column: names[j].trim().to_string(),
+                    msg: format!("'{}' is not a number", cell.trim()),
+                })?;
+                // Truth may be NaN (capture dropout); everything else must be finite.
+                let nan_ok = s >= 7 && v.is_nan();
+                if !v.is_finite() && !nan_ok {
+                    return Err(ReadError::Cell {
+                        path: p(),
+                        line,
+                        column: names[j].trim().to_string(),
+                        msg: format!("'{}' is not finite", cell.trim()),
+                    });
+                }
+                row[s] = v;
+            }
+            let ti = if self.has_time {
+                row[0] * self.time_scale
+            } else {
+                c.t.len() as f64
+            };
+            if let Some(&prev) = c.t.last() {
+                if self.has_time && ti <= prev {
+                    return Err(self.time_error(line, ti, prev));
+                }
+            }
+            c.t.push(ti);
+            c.acc
+                .push(Vector3::new(row[1], row[2], row[3]) * self.accel_scale);
+            c.gyr
+                .push(Vector3::new(row[4], row[5], row[6]) * self.gyro_scale);
+            if self.truth {
+                c.pos.push(Vector3::new(row[7], row[8], row[9]));
+            }
+        }
+        Ok(())
+    }
 }
 
 /// A line that holds data: not blank and not a `#` comment.
@@ -470,6 +608,86 @@ mod tests {
 
     fn parse(text: &str, opts: &CsvOptions) -> Result<ImuLog, ReadError> {
         parse_csv(Path::new("x.csv"), text, opts)
+    }
+
+    /// A CSV of `n` rows (several chunks) with comments and blank lines sprinkled in.
+    fn many_rows(n: usize) -> (String, Vec<u64>) {
+        let mut text = String::from("# logger v1\nt,ax,ay,az,gx,gy,gz\n");
+        let mut data_lines = Vec::new();
+        let mut line = 2;
+        for k in 0..n {
+            if k % 997 == 5 {
+                text.push_str("# note\n\n");
+                line += 2;
+            }
+            let x = (k as f64 * 0.37).sin();
+            text.push_str(&format!(
+                "{:.5},{x:.6},{:.6},9.81,{:.6},0.001,-0.002\r\n",
+                k as f64 * 0.005,
+                -x,
+                x * 0.5
+            ));
+            line += 1;
+            data_lines.push(line);
+        }
+        (text, data_lines)
+    }
+
+    #[test]
+    fn chunked_parse_keeps_rows_in_order_and_reports_the_first_defect() {
+        let n = 60_000;
+        let (text, lines) = many_rows(n);
+        assert!(split_chunks(&text, 1).len() >= 3, "{} bytes", text.len());
+        let l = parse(&text, &CsvOptions::default()).unwrap();
+        assert_eq!(l.len(), n);
+        for k in [0, 1, 12_345, n - 1] {
+            let x = (k as f64 * 0.37).sin();
+            let want: f64 = format!("{:.5}", k as f64 * 0.005).parse().unwrap();
+            assert_eq!(l.t()[k], want);
+            assert_eq!(l.accel()[k].x, format!("{x:.6}").parse::<f64>().unwrap());
+        }
+        // a bad cell in a late chunk and a time step back at a chunk's first row: the
+        // earlier one in the file is reported, with its line
+        let rows: Vec<&str> = text.split_inclusive('\n').collect();
+        let boundary_chunk = split_chunks(&text, 1)[1];
+        let boundary_line = lines
+            .iter()
+            .copied()
+            .find(|&ln| ln >= boundary_chunk.1)
+            .unwrap();
+        let late = lines[n - 10];
+        let with = |edits: &[(u64, &str)]| {
+            let mut r: Vec<String> = rows.iter().map(|s| s.to_string()).collect();
+            for &(ln, new) in edits {
+                // same length as the row it replaces: the chunk boundaries stay put
+                let old = &mut r[ln as usize - 1];
+                *old = format!("{new:<w$}\r\n", w = old.len() - 2);
+            }
+            parse(&r.concat(), &CsvOptions::default())
+                .unwrap_err()
+                .to_string()
+        };
+        let back = "0.001,0,0,9.81,0,0,0";
+        let bad = "299.9,0,zz,9.81,0,0,0";
+        assert_eq!(
+            with(&[(late, bad)]),
+            format!("x.csv: line {late}, column 'ay': 'zz' is not a number")
+        );
+        let prev_t = {
+            let i = lines.iter().position(|&ln| ln == boundary_line).unwrap();
+            l.t()[i - 1]
+        };
+        assert_eq!(
+            with(&[(late, bad), (boundary_line, back)]),
+            format!(
+                "x.csv: line {boundary_line}, column 't': time 0.001 s is not after the previous row's {prev_t} s"
+            )
+        );
+        // the cell check of a row comes before its time check
+        assert_eq!(
+            with(&[(boundary_line, "0.001,0,zz,9.81,0,0,0")]),
+            format!("x.csv: line {boundary_line}, column 'ay': 'zz' is not a number")
+        );
     }
 
     #[test]
