@@ -136,17 +136,7 @@ mod tests {
     use super::*;
 
     fn markers() -> Vec<Vector3<f64>> {
-        [
-            (0.0, 0.0),
-            (15.0, 0.0),
-            (30.0, 0.0),
-            (45.0, 0.0),
-            (50.0, -10.0),
-            (50.0, -20.0),
-        ]
-        .iter()
-        .map(|&(x, y)| Vector3::new(x, y, 0.0))
-        .collect()
+        footmark_ins::sim::HALLWAY_MARKERS.to_vec()
     }
 
     /// The map moved into an arbitrary INS frame: both alignments recover it exactly.

@@ -700,20 +700,11 @@ mod tests {
     }
 
     fn writer() -> ManifestWriter {
-        let mut markers = BTreeMap::new();
-        for (i, (x, y)) in [
-            (0.0, 0.0),
-            (15.0, 0.0),
-            (30.0, 0.0),
-            (45.0, 0.0),
-            (50.0, -10.0),
-            (50.0, -20.0),
-        ]
-        .iter()
-        .enumerate()
-        {
-            markers.insert(i as u32 + 1, Vector3::new(*x, *y, 0.0));
-        }
+        let markers: BTreeMap<u32, Vector3<f64>> = footmark_ins::sim::HALLWAY_MARKERS
+            .iter()
+            .enumerate()
+            .map(|(i, p)| (i as u32 + 1, *p))
+            .collect();
         ManifestWriter {
             name: "test".into(),
             map_file: None,

@@ -158,21 +158,14 @@ mod tests {
     use nalgebra::Rotation2;
 
     fn hallway_visits() -> Vec<Visit> {
-        let m = [
-            (0.0, 0.0),
-            (15.0, 0.0),
-            (30.0, 0.0),
-            (45.0, 0.0),
-            (50.0, -10.0),
-            (50.0, -20.0),
-        ];
+        let m = footmark_ins::sim::HALLWAY_MARKERS;
         [0usize, 1, 2, 3, 4, 5, 4, 3, 2, 1, 0]
             .iter()
             .enumerate()
             .map(|(k, &i)| Visit {
                 marker: i as u32 + 1,
                 t_s: 10.0 * k as f64,
-                p_map: Vector3::new(m[i].0, m[i].1, 0.0),
+                p_map: m[i],
             })
             .collect()
     }

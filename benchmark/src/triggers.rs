@@ -436,17 +436,7 @@ mod tests {
     /// A foot moving along the hallway route at a constant speed with stance pauses.
     fn hallway_path(speed: f64, rate: f64) -> (Vec<f64>, Vec<Vector3<f64>>, Vec<f64>) {
         let route = [[0.0, 0.0], [50.0, 0.0], [50.0, -20.0]];
-        let markers: Vec<Vector3<f64>> = [
-            (0.0, 0.0),
-            (15.0, 0.0),
-            (30.0, 0.0),
-            (45.0, 0.0),
-            (50.0, -10.0),
-            (50.0, -20.0),
-        ]
-        .iter()
-        .map(|&(x, y)| Vector3::new(x, y, 0.0))
-        .collect();
+        let markers: Vec<Vector3<f64>> = footmark_ins::sim::HALLWAY_MARKERS.to_vec();
         let visits = [0, 1, 2, 3, 4, 5, 4, 3, 2, 1, 0];
         let visited: Vec<_> = visits.iter().map(|&i| markers[i]).collect();
         let d = route_distances(&visited, Some(&route));

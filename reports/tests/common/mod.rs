@@ -29,21 +29,14 @@ pub fn hallway_path(n: usize, scale: f64) -> Vec<Vector3<f64>> {
 }
 
 pub fn markers() -> Vec<MapMarker> {
-    [
-        (0.0, 0.0),
-        (15.0, 0.0),
-        (30.0, 0.0),
-        (45.0, 0.0),
-        (50.0, -10.0),
-        (50.0, -20.0),
-    ]
-    .iter()
-    .enumerate()
-    .map(|(i, &(x, y))| MapMarker {
-        id: i as u32,
-        p_nav: Vector3::new(x, y, 0.0),
-    })
-    .collect()
+    footmark_ins::sim::HALLWAY_MARKERS
+        .iter()
+        .enumerate()
+        .map(|(i, p)| MapMarker {
+            id: i as u32,
+            p_nav: *p,
+        })
+        .collect()
 }
 
 /// A sweep whose F_beta peaks exactly at `g_star` (a grid point): a Gaussian in log gamma.
