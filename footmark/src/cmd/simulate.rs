@@ -249,6 +249,21 @@ fn hallway(a: &Args, sensor: SensorModel) -> anyhow::Result<Value> {
     }
     let n_trials = camp.trials.len();
     let mut entries = run_jobs(&a.out, jobs)?;
+    // The benchmark campaign (thresholds tuned on simulated motion capture, classifiers
+    // trained, manifest for `footmark bench`), on the default sensor the tuning assumes.
+    let campaign = if sensor == SensorModel::default() {
+        let dir = a.out.join("campaign");
+        let manifest = footmark_benchmark::SimulatedCampaign {
+            subjects: a.subjects,
+            trials_per_kind: sim::HALLWAY_TRIALS_PER_KIND,
+            seed: a.seed,
+        }
+        .write(&dir)
+        .with_context(|| format!("writing the campaign in {}", dir.display()))?;
+        json!(manifest.display().to_string())
+    } else {
+        json!(null)
+    };
     let training = entries.split_off(n_trials);
     let markers: Vec<Value> = camp
         .markers
@@ -262,7 +277,7 @@ fn hallway(a: &Args, sensor: SensorModel) -> anyhow::Result<Value> {
         "seed": a.seed,
         "rate_hz": sensor.sample_rate_hz,
         "sensor": sensor,
-        "frame": "navigation frame of marker 1, z-up, metres; truth = sensor position (5 cm above the floor at mid-stance)",
+        "frame": "navigation frame of marker 1, z-up, metres; truth = sensor position (8 cm above the floor at mid-stance)",
         "markers": markers,
         "corner": vec3(&sim::HALLWAY_CORNER),
         "visits": camp.visits,
@@ -270,6 +285,7 @@ fn hallway(a: &Args, sensor: SensorModel) -> anyhow::Result<Value> {
         "subjects": camp.subjects.iter().map(subject_json).collect::<Vec<_>>(),
         "trials": entries,
         "training": training,
+        "campaign": campaign,
     }))
 }
 
