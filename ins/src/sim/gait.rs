@@ -179,8 +179,6 @@ pub(crate) enum Kind {
         yaw_a: f64,
         dyaw: f64,
         height: f64,
-        /// Peak roll excursion [rad] (foot inversion) at mid-swing.
-        roll: f64,
     },
 }
 
@@ -401,7 +399,6 @@ impl Timeline {
                     yaw_a: fp.yaw,
                     dyaw: wrap(next.yaw - fp.yaw),
                     height,
-                    roll: g.swing_roll_rad * scale,
                 },
                 motion: next.motion,
             });
@@ -500,7 +497,6 @@ pub(crate) fn eval_phase(phase: &Phase, fps: &[Footprint], t: f64) -> Pose {
             yaw_a,
             dyaw,
             height,
-            roll,
         } => {
             let u = unit_time(tt, phase.t0, phase.dur);
             let d = phase.dur;
@@ -515,7 +511,7 @@ pub(crate) fn eval_phase(phase: &Phase, fps: &[Footprint], t: f64) -> Pose {
                 p,
                 yaw: Jet::constant(yaw_a) + s.scale(dyaw),
                 pitch: hermite5(tha, thb, u, d),
-                roll: bump(u).scale(roll),
+                roll: Jet::default(),
             }
         }
     }

@@ -4,9 +4,6 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-/// Default peak swing roll [rad].
-pub const SWING_ROLL_RAD: f64 = 0.0;
-
 /// The six motion types of the paper's Fig. 1b, in the paper's label order (0..=5).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -76,7 +73,6 @@ impl MotionType {
             heel_rock_share: 0.3,
             stride_time_jitter: 0.02,
             stance_wobble_rad_s: wobble,
-            swing_roll_rad: SWING_ROLL_RAD,
             impact_m: impact,
         }
     }
@@ -134,10 +130,6 @@ pub struct GaitParams {
     /// about the sensor, so the sensor's position stays still); 0 = a truly still stance.
     #[serde(default)]
     pub stance_wobble_rad_s: f64,
-    /// Peak roll excursion [rad] of the foot at mid-swing (inversion; C2 bump, zero at
-    /// toe-off and heel strike): the real swing is not planar.
-    #[serde(default)]
-    pub swing_roll_rad: f64,
     /// Heel-strike impact [m]: height of a short vertical C3 bounce of the sensor centred
     /// on heel strike (30 ms wide, peak deceleration 32 h / (30 ms)^2, i.e. ~14 g for 4 mm),
     /// the shock a real shoe-mounted IMU sees at every foot strike; 0 = none.
@@ -189,9 +181,6 @@ impl GaitParams {
         }
         if !(self.impact_m >= 0.0 && self.impact_m < 0.05) {
             return bad("impact_m", self.impact_m);
-        }
-        if !(self.swing_roll_rad.is_finite() && self.swing_roll_rad.abs() < 1.0) {
-            return bad("swing_roll_rad", self.swing_roll_rad);
         }
         if !(self.stance_wobble_rad_s >= 0.0 && self.stance_wobble_rad_s < 5.0) {
             return bad("stance_wobble_rad_s", self.stance_wobble_rad_s);
