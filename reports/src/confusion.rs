@@ -104,13 +104,17 @@ impl ConfusionFigure {
         };
         let (label_x, label_y) = (|k: &_| name(k, false), |k: &_| name(k, true));
         let side = style::HEIGHT + 60;
-        let svg = plot.draw((side + 40, side), false, |root| {
+        // Room for the longest class names: on the y axis at the left, and one name per
+        // column on the x axis.
+        let y_area = 130;
+        let svg = plot.draw((side + y_area + 220, side), false, |root| {
             let frame = Frame {
                 x_area: 50,
-                y_area: 80,
+                y_area,
                 ..Frame::titled(&plot.title)
             };
-            let axis = || (0..ni).into_segmented();
+            // `a..b` segmented has one segment per value of a..=b: n classes need 0..n-1.
+            let axis = || (0..ni - 1).into_segmented();
             let mut chart = plot.chart(root, frame, axis(), axis())?;
             plot.mesh(&mut chart)
                 .disable_mesh()
