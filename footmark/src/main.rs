@@ -2,6 +2,8 @@
 //! one module per subcommand under `cmd/`, each a thin shell over the libraries.
 
 mod cmd;
+mod json_out;
+mod vision;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -45,20 +47,23 @@ enum Command {
     Demo(cmd::demo::Args),
     /// Hallway benchmark of a campaign manifest: trigger and frame alignment, furthest-point error, Table II
     Bench(cmd::bench::Args),
-    /// Printable AprilTag (tag36h11) sheets, SVG and PDF at true size
-    #[cfg(feature = "vision")]
-    Tags(cmd::tags::Args),
-    /// AprilTag detections (id, corners, margin) in a JPEG or PNG image
-    #[cfg(feature = "vision")]
-    DetectTags(cmd::detect_tags::Args),
-    /// Camera poses in the navigation frame from AprilTags and a marker map (TUM output)
-    #[cfg(feature = "vision")]
-    CameraGt(cmd::camera_gt::Args),
+    /// Printable AprilTag (tag36h11) sheets, SVG and PDF at true size (runs footmark-vision)
+    #[command(disable_help_flag = true)]
+    Tags(vision::Forwarded),
+    /// AprilTag detections (id, corners, margin) in a JPEG or PNG image (runs footmark-vision)
+    #[command(disable_help_flag = true)]
+    DetectTags(vision::Forwarded),
+    /// Camera poses in the navigation frame from AprilTags and a marker map, TUM output (runs footmark-vision)
+    #[command(disable_help_flag = true)]
+    CameraGt(vision::Forwarded),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::Tags(f) => return exit(vision::forward("tags", f)),
+        Command::DetectTags(f) => return exit(vision::forward("detect-tags", f)),
+        Command::CameraGt(f) => return exit(vision::forward("camera-gt", f)),
         Command::Info(a) => cmd::info::run(a),
         Command::Survey(a) => cmd::survey::run(a),
         Command::Detect(a) => cmd::detect::run(a),
@@ -71,18 +76,14 @@ fn main() -> ExitCode {
         Command::Report(a) => cmd::report::run(a),
         Command::Demo(a) => cmd::demo::run(a),
         Command::Bench(a) => cmd::bench::run(a),
-        #[cfg(feature = "vision")]
-        Command::Tags(a) => cmd::tags::run(a),
-        #[cfg(feature = "vision")]
-        Command::DetectTags(a) => cmd::detect_tags::run(a),
-        #[cfg(feature = "vision")]
-        Command::CameraGt(a) => cmd::camera_gt::run(a),
     };
-    match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("footmark: error: {e:#}");
-            ExitCode::FAILURE
-        }
-    }
+    exit(result.map(|()| ExitCode::SUCCESS))
+}
+
+/// The exit code of a command, its error (if any) printed on stderr.
+fn exit(result: anyhow::Result<ExitCode>) -> ExitCode {
+    result.unwrap_or_else(|e| {
+        eprintln!("footmark: error: {e:#}");
+        ExitCode::FAILURE
+    })
 }

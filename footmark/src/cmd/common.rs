@@ -65,8 +65,4 @@ fn parse_time_unit(s: &str) -> Result<TimeUnit, String> {
     }
 }
 
-/// Prints one JSON object on stdout (the `--json` contract).
-pub fn print_json(value: &serde_json::Value) -> anyhow::Result<()> {
-    println!("{}", serde_json::to_string_pretty(value)?);
-    Ok(())
-}
+pub use crate::json_out::print_json;

@@ -5,7 +5,8 @@ use super::detect::DetectorArgs;
 use anyhow::{bail, Context};
 use footmark_ins::detect::{decide, Detector, Threshold};
 use footmark_ins::ekf::{self, BiasConfig, EkfConfig};
-use footmark_ins::ImuLog;
+use footmark_ins::{ImuLog, NavState};
+use nalgebra::Vector3;
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -176,17 +177,23 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         }
     };
     let t_zv = start.elapsed().as_secs_f64();
-    let traj = ekf::run(&log, &zv, &cfg).with_context(|| format!("EKF on {}", a.file.display()))?;
-    let t_ekf = start.elapsed().as_secs_f64();
-    footmark_ins::io::write_trajectory(&a.out, &traj)
-        .with_context(|| format!("writing {}", a.out.display()))?;
+    // The EKF runs on this thread while a second one formats and writes finished chunks.
+    let mut prev: Option<Vector3<f64>> = None;
+    let mut path_m = 0.0;
+    footmark_ins::io::write_trajectory_streamed(&a.out, log.t(), |sink| {
+        ekf::run_chunked(&log, &zv, &cfg, 1 << 16, |states: Vec<NavState>| {
+            for s in &states {
+                if let Some(p) = prev {
+                    path_m += (s.p - p).norm();
+                }
+                prev = Some(s.p);
+            }
+            sink(states).map_err(anyhow::Error::from)
+        })
+        .with_context(|| format!("EKF on {}", a.file.display()))
+    })?;
+    let last = prev.unwrap_or_default();
     let elapsed = start.elapsed().as_secs_f64();
-    let last = traj.states.last().map(|s| s.p).unwrap_or_default();
-    let path_m: f64 = traj
-        .states
-        .windows(2)
-        .map(|w| (w[1].p - w[0].p).norm())
-        .sum();
     let stationary = zv.iter().filter(|&&z| z).count();
     if a.json {
         print_json(&json!({
@@ -202,8 +209,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             "phases_s": {
                 "read": t_read,
                 "zero_velocity": t_zv - t_read,
-                "ekf": t_ekf - t_zv,
-                "write": elapsed - t_ekf,
+                "ekf_and_write": elapsed - t_zv,
             },
             "samples_per_s": log.len() as f64 / elapsed,
         }))

@@ -455,19 +455,50 @@ fn renorm(q: UnitQuaternion<f64>) -> UnitQuaternion<f64> {
 /// from [`initial_state`], then one [`Ekf::push`] per sample. The trajectory has one
 /// state per sample, at the log's time stamps.
 pub fn run(log: &ImuLog, zv: &[bool], cfg: &EkfConfig) -> Result<Trajectory, InsError> {
+    let mut states = Vec::with_capacity(log.len());
+    run_chunked(log, zv, cfg, log.len().max(1), |chunk| {
+        states.extend(chunk);
+        Ok::<(), InsError>(())
+    })?;
+    Ok(Trajectory {
+        t: log.t().to_vec(),
+        states,
+    })
+}
+
+/// [`run`] without keeping the trajectory: the states (one per sample, at the log's time
+/// stamps) are handed to `sink` in consecutive chunks of `chunk` states (the last may be
+/// shorter; `chunk` 0 counts as 1), so a caller can write them out while the filter goes
+/// on. The states are exactly those of [`run`]. Stops at the first error of the filter or
+/// of `sink`.
+pub fn run_chunked<E: From<InsError>>(
+    log: &ImuLog,
+    zv: &[bool],
+    cfg: &EkfConfig,
+    chunk: usize,
+    mut sink: impl FnMut(Vec<NavState>) -> Result<(), E>,
+) -> Result<(), E> {
     cfg.validate()?;
     if zv.len() != log.len() {
         return Err(InsError::ZvLength {
             expected: log.len(),
             found: zv.len(),
-        });
+        }
+        .into());
     }
+    if log.is_empty() {
+        return Ok(());
+    }
+    let chunk = chunk.max(1);
     let (t, a, w) = (log.t(), log.accel(), log.gyro());
     let mut ekf = Ekf::new(*cfg, initial_state(log, zv, cfg));
     ekf.set_initial_sample(a[0], w[0]);
-    let mut states = Vec::with_capacity(log.len());
+    let mut states = Vec::with_capacity(chunk.min(log.len()));
     states.push(ekf.state());
     for k in 1..log.len() {
+        if states.len() == chunk {
+            sink(std::mem::replace(&mut states, Vec::with_capacity(chunk)))?;
+        }
         let dt = match cfg.dt {
             DtSource::Timestamps => t[k] - t[k - 1],
             DtSource::Fixed(dt) => dt,
@@ -475,8 +506,5 @@ pub fn run(log: &ImuLog, zv: &[bool], cfg: &EkfConfig) -> Result<Trajectory, Ins
         ekf.push(dt, a[k], w[k], zv[k])?;
         states.push(ekf.state());
     }
-    Ok(Trajectory {
-        t: t.to_vec(),
-        states,
-    })
+    sink(states)
 }

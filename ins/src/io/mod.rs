@@ -14,7 +14,8 @@ pub use csv_imu::{read_csv, AccelUnit, CsvOptions, GyroUnit, TimeUnit};
 pub use error::ReadError;
 pub use mat::{read_pyshoe_mat, write_mat, MatValue, PyshoeTrial};
 pub use traj_out::{
-    write_trajectory, write_trajectory_csv, write_trajectory_tum, TrajectoryFormat,
+    write_trajectory, write_trajectory_csv, write_trajectory_streamed, write_trajectory_tum,
+    TrajectoryFormat,
 };
 
 use crate::ImuLog;

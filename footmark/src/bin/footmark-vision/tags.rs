@@ -1,6 +1,6 @@
 //! `footmark tags`: printable tag36h11 sheets (SVG and PDF at true size).
 
-use super::common::print_json;
+use crate::json_out::print_json;
 use anyhow::Context;
 use footmark_tags::family::parse_id_list;
 use footmark_tags::SheetSpec;

@@ -1,6 +1,6 @@
 //! `footmark detect-tags`: AprilTag (tag36h11) detections in a JPEG or PNG image.
 
-use super::common::print_json;
+use crate::json_out::print_json;
 use anyhow::Context;
 use footmark_tags::{DetectorConfig, GrayImage, TagDetector, TagsError};
 use serde_json::json;

@@ -1,8 +1,8 @@
 //! `footmark camera-gt`: camera poses in the navigation frame from AprilTags and a
 //! surveyed marker map, written as a TUM trajectory.
 
-use super::common::print_json;
-use super::detect_tags::DetectorArgs;
+use crate::detect_tags::DetectorArgs;
+use crate::json_out::print_json;
 use anyhow::Context;
 use footmark_survey::MarkerMap;
 use footmark_tags::frames::FrameSource;
