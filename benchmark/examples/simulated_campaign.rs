@@ -2,7 +2,9 @@
 //!
 //! `cargo run --release -p footmark-benchmark --example simulated_campaign -- DIR [SUBJECTS] [TRIALS_PER_KIND] [SEED]`
 
-use footmark_benchmark::{run_campaign, write_results, RunOptions, SimulatedCampaign};
+use footmark_benchmark::campaign::{GammaChoice, Variant};
+use footmark_benchmark::run::run_loaded;
+use footmark_benchmark::{write_results, Campaign, Motion, RunOptions, SimulatedCampaign};
 use std::path::PathBuf;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -30,9 +32,37 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         manifest.display(),
         t0.elapsed().as_secs_f64()
     );
-    let r = run_campaign(&manifest, &RunOptions::default())?;
+    // Table II's variants plus the diagnostic oracle (true motion per marker segment).
+    let mut c = Campaign::load(&manifest)?;
+    let base = c.variants[0].clone();
+    c.variants.push(Variant {
+        name: "gamma_oracle".into(),
+        gamma: GammaChoice::Oracle,
+        ..base
+    });
+    let r = run_loaded(&c, &RunOptions::default())?;
     write_results(&r, &dir.join("bench"))?;
     println!("{}", r.table2.to_markdown());
+    println!("Mean furthest-point error [m] per variant (causal alignment):\n");
+    println!("| variant | walking | running | run/walk |\n|---|---:|---:|---:|");
+    for v in &c.variants {
+        let cell = |m: Motion| {
+            r.summary
+                .iter()
+                .find(|s| s.motion == m && s.subject == "all" && s.variant == v.name)
+                .map_or("-".to_string(), |s| {
+                    format!("{:.2}", s.furthest_point_error_m)
+                })
+        };
+        println!(
+            "| {} | {} | {} | {} |",
+            v.name,
+            cell(Motion::Walking),
+            cell(Motion::Running),
+            cell(Motion::RunWalk)
+        );
+    }
+    println!();
     println!("{}", serde_json::to_string_pretty(&r.findings)?);
     eprintln!("total {:.1} s", t0.elapsed().as_secs_f64());
     Ok(())

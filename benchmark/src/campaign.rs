@@ -100,6 +100,11 @@ pub enum GammaChoice {
     /// The adaptive threshold: the subject's classifier picks `gamma_walk` or `gamma_run`
     /// per sample (mean filter w_s, threshold 0.2 as the paper).
     Adapt,
+    /// The true motion of each marker segment picks `gamma_walk` or `gamma_run` (segments
+    /// between trigger presses): the adaptive threshold with a perfect classifier, a
+    /// diagnostic bound for `gamma_adapt`. Needs the triggers on the IMU clock
+    /// (`clock = "same"`).
+    Oracle,
     /// One fixed threshold for every subject (dimensionless detector statistic).
     Fixed(f64),
 }
@@ -432,13 +437,14 @@ impl Campaign {
                 toml::Value::String(s) if s == "walk" => GammaChoice::Walk,
                 toml::Value::String(s) if s == "run" => GammaChoice::Run,
                 toml::Value::String(s) if s == "adapt" => GammaChoice::Adapt,
+                toml::Value::String(s) if s == "oracle" => GammaChoice::Oracle,
                 toml::Value::Float(g) if g.is_finite() && *g > 0.0 => GammaChoice::Fixed(*g),
                 toml::Value::Integer(g) if *g > 0 => GammaChoice::Fixed(*g as f64),
                 other => {
                     return Err(field(
                         format!("variants[{i}] ('{}').gamma", v.name),
                         format!(
-                        "expected \"walk\", \"run\", \"adapt\" or a positive number, found {other}"
+                        "expected \"walk\", \"run\", \"adapt\", \"oracle\" or a positive number, found {other}"
                     ),
                     ))
                 }
@@ -790,7 +796,7 @@ mod tests {
             &format!(
                 "{good}\n[[variants]]\nname = \"x\"\ngamma = \"fast\"\n"
             ),
-            "variants[0] ('x').gamma: expected \"walk\", \"run\", \"adapt\" or a positive number, found \"fast\"",
+            "variants[0] ('x').gamma: expected \"walk\", \"run\", \"adapt\", \"oracle\" or a positive number, found \"fast\"",
         );
     }
 }

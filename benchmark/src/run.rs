@@ -346,6 +346,21 @@ fn run_variant(
         GammaChoice::Walk => Threshold::Fixed(sub.gamma_walk),
         GammaChoice::Run => Threshold::Fixed(sub.gamma_run),
         GammaChoice::Fixed(g) => Threshold::Fixed(g),
+        GammaChoice::Oracle => {
+            if t.layout != Layout::PyshoeHallway && t.clock != ClockMode::Same {
+                return Err(err(
+                    "gamma \"oracle\" needs the triggers on the IMU clock (clock = \"same\")"
+                        .into(),
+                ));
+            }
+            Threshold::PerSample(oracle_gamma(
+                p.loaded.log.t(),
+                &p.loaded.presses,
+                t.motion,
+                sub.gamma_walk,
+                sub.gamma_run,
+            ))
+        }
         GammaChoice::Adapt => match &p.schedule {
             Some(s) => Threshold::PerSample(s.gamma.clone()),
             None => return Err(err("no adaptive schedule (no classifier model)".into())),
@@ -359,6 +374,22 @@ fn run_variant(
     let share = zv.iter().filter(|&&z| z).count() as f64 / zv.len().max(1) as f64;
     let traj = ekf_run(&p.loaded.log, &zv, &ekf_of(v.ekf)).map_err(|e| err(e.to_string()))?;
     Ok((traj, share))
+}
+
+/// Per-sample threshold from the true motion of the marker segment each time stamp `t`
+/// [s] falls in (segments start at the trigger `presses` [s], same clock; before the first
+/// press the first segment, after the last the last one).
+fn oracle_gamma(t: &[f64], presses: &[f64], motion: Motion, walk: f64, run: f64) -> Vec<f64> {
+    let segs = presses.len().saturating_sub(1).max(1);
+    t.iter()
+        .map(|&ti| {
+            let k = presses.partition_point(|&v| v <= ti).saturating_sub(1);
+            match motion.segment_class(k.min(segs - 1), segs) {
+                1 => run,
+                _ => walk,
+            }
+        })
+        .collect()
 }
 
 /// SVM accuracy [%]: the filtered run flag of each sample between the first and last

@@ -1,8 +1,22 @@
 //! The simulated campaign end to end: simulate, tune, train, write the manifest, run
 //! every variant, and check what the paper found (measured, not assumed).
 
+use footmark_benchmark::campaign::{GammaChoice, Variant};
+use footmark_benchmark::run::run_loaded;
 use footmark_benchmark::triggers::ClockMode;
-use footmark_benchmark::{run_campaign, write_results, Campaign, RunOptions, SimulatedCampaign};
+use footmark_benchmark::{
+    run_campaign, write_results, Campaign, Motion, RunOptions, SimulatedCampaign,
+};
+
+fn with_oracle(mut c: Campaign) -> Campaign {
+    let base = c.variants[0].clone();
+    c.variants.push(Variant {
+        name: "gamma_oracle".into(),
+        gamma: GammaChoice::Oracle,
+        ..base
+    });
+    c
+}
 
 #[test]
 fn simulated_campaign_runs_scores_and_reports_findings() {
@@ -83,6 +97,27 @@ fn simulated_campaign_runs_scores_and_reports_findings() {
             assert!(j["table2"][k].get(f).is_some(), "table2.{k}.{f}");
         }
     }
+    // the oracle threshold (true motion per segment) is gamma_walk on walking, gamma_run on
+    // running, and in between on run/walk (decisions are monotone in the threshold)
+    let r3 = run_loaded(&with_oracle(Campaign::load(&manifest).unwrap()), &opts).unwrap();
+    for t in &r3.trials {
+        let var = |name: &str| t.variants.iter().find(|v| v.variant == name).unwrap();
+        let fp = |name: &str| var(name).scores[0].furthest_point_error_m;
+        match t.motion {
+            Motion::Walking => assert_eq!(fp("gamma_oracle"), fp("gamma_walk")),
+            Motion::Running => assert_eq!(fp("gamma_oracle"), fp("gamma_run")),
+            Motion::RunWalk => {
+                let z = |name: &str| var(name).zero_velocity_share;
+                assert!(
+                    z("gamma_walk") < z("gamma_oracle") && z("gamma_oracle") < z("gamma_run"),
+                    "{} {} {}",
+                    z("gamma_walk"),
+                    z("gamma_oracle"),
+                    z("gamma_run")
+                );
+            }
+        }
+    }
     // the trigger clock: shift one trial's presses by a known offset and estimate it back
     let c = Campaign::load(&manifest).unwrap();
     let t = &c.trials[2];
@@ -110,4 +145,8 @@ fn simulated_campaign_runs_scores_and_reports_findings() {
     let a = r.trials[2].variants[2].scores[0].furthest_point_error_m;
     let b = r2.trials[0].variants[2].scores[0].furthest_point_error_m;
     assert!((a - b).abs() < 0.5, "{a} vs {b}");
+    // the oracle needs the presses on the IMU clock
+    let r4 = run_loaded(&with_oracle(c2), &opts).unwrap();
+    let e = r4.trials[0].variants[3].error.clone().unwrap_or_default();
+    assert!(e.contains("clock = \"same\""), "{e}");
 }
