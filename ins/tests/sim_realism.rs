@@ -34,7 +34,7 @@ const NAMES: [&str; 12] = [
 /// fraction, |a| p50/p75, |w| p95 and SHOE in stance and swing p25 (the simulated run is
 /// faster and harder than the real captures' slow runs in a 3 x 3 m volume).
 const CHECKED_WALK: [usize; 6] = [0, 1, 3, 4, 10, 11];
-const CHECKED_RUN: [usize; 5] = [0, 4, 5, 6, 11];
+const CHECKED_RUN: [usize; 6] = [0, 4, 5, 6, 8, 11];
 
 fn row(log: &ImuLog) -> [f64; 12] {
     let s = GaitStats::of(log).expect("truth positions");
@@ -127,6 +127,80 @@ fn simulated_gait_falls_inside_the_real_range() {
     println!("{md}");
     if let Some(p) = std::env::var_os("FOOTMARK_REALISM_OUT") {
         std::fs::write(&p, &md).unwrap();
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// Median horizontal drift [m] that `t_len` seconds without zero-velocity updates add,
+/// against the same filter with all its updates: gaps start every 3 s from 4 s in to 3 s
+/// before the end. The EKF is the paper's; real trials use their stored `zv_shoe_opt`,
+/// simulated ones their true stance (`cargo run --release -p footmark-ins --example
+/// running_drift` prints the pooled table of docs/realism.md).
+fn median_gap_drift(log: &ImuLog, zv: &[bool], t_len: f64) -> f64 {
+    use footmark_ins::ekf::{self, EkfConfig};
+    let cfg = EkfConfig::paper();
+    let t = log.t();
+    let base = ekf::run(log, zv, &cfg).unwrap().positions();
+    let mut out = Vec::new();
+    let mut ta = t[0] + 4.0;
+    while ta < t[t.len() - 1] - 3.0 - t_len {
+        let (i0, i1) = (
+            t.partition_point(|&x| x < ta),
+            t.partition_point(|&x| x < ta + t_len),
+        );
+        let mut z = zv.to_vec();
+        z[i0..i1].iter_mut().for_each(|f| *f = false);
+        let p = ekf::run(log, &z, &cfg).unwrap().positions();
+        out.push((p[i1] - base[i1]).xy().norm());
+        ta += 3.0;
+    }
+    out.sort_by(f64::total_cmp);
+    out[out.len() / 2]
+}
+
+/// 6 s without zero-velocity updates: the mean over the simulated subjects of the median
+/// drift lies inside the range of the real trials' medians for running (real running
+/// drifts about ten times faster than real walking). Walking is printed, not checked: its
+/// simulated drift (0.97 m) is above the 4 real walks' range (0.30-0.81 m), a known gap in
+/// docs/realism.md.
+#[test]
+fn drift_without_zero_velocity_updates_falls_inside_the_real_range() {
+    let dir = footmark_ins::shared::shared_dir().join("data/pyshoe-vicon");
+    let labels = std::fs::read_to_string(dir.join("labels.csv"))
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.join("labels.csv").display()));
+    let mut failures = Vec::new();
+    for (label, motion) in [("walk", MotionType::Walking), ("run", MotionType::Running)] {
+        let real: Vec<f64> = labels
+            .lines()
+            .skip(1)
+            .filter_map(|l| l.split_once(','))
+            .filter(|(_, m)| m.trim() == label)
+            .map(|(name, _)| {
+                let tr = read_pyshoe_mat(&dir.join(format!("{name}.mat"))).unwrap();
+                median_gap_drift(&tr.log, &tr.zv["zv_shoe_opt"], 6.0)
+            })
+            .collect();
+        let sim: Vec<f64> = (1..=5)
+            .map(|id| {
+                let st = vicon_session(&Subject::seeded(id, 2017), motion, 2017)
+                    .simulate(&vicon_options())
+                    .unwrap();
+                median_gap_drift(&st.log, &st.stance, 6.0)
+            })
+            .collect();
+        let lo = real.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = real.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let mean = sim.iter().sum::<f64>() / sim.len() as f64;
+        println!(
+            "{}: real per-trial medians {real:.3?}, simulated {sim:.3?} (mean {mean:.3})",
+            motion.name()
+        );
+        if motion == MotionType::Running && !(lo..=hi).contains(&mean) {
+            failures.push(format!(
+                "{}: simulated {mean:.3} m outside [{lo:.3}, {hi:.3}]",
+                motion.name()
+            ));
+        }
     }
     assert!(failures.is_empty(), "{failures:#?}");
 }

@@ -10,7 +10,9 @@ use serde::Serialize;
 /// 0.00174 rad/s = 0.1 deg/s per sample), turn-on biases typical of consumer MEMS
 /// (0.05 m/s^2, 0.2 deg/s), slow bias random walks, 0.3 % scale factor, 0.1 deg axis
 /// misalignment, ranges of +-16 g and +-2000 deg/s (the MPU-9250 class), and 0.1 ms of
-/// time-stamp jitter (Bluetooth packets are re-stamped by the sensor's own clock).
+/// time-stamp jitter (Bluetooth packets are re-stamped by the sensor's own clock), and a
+/// vibration-rectification bias (0.5 m/s^2 per g^2 above a 1 g knee) calibrated so that
+/// 6 s without zero-velocity updates drift as on the real walks and runs.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SensorModel {
     /// Sample rate [Hz].
@@ -29,6 +31,16 @@ pub struct SensorModel {
     pub gyro_bias_walk: f64,
     /// Standard deviation of the scale-factor error per axis (dimensionless, both sensors).
     pub scale_factor: f64,
+    /// Vibration rectification of the accelerometer [m/s^2 per g^2]: a bias of this size
+    /// times the recent mean (first-order low pass, 0.5 s) of the squared excess of
+    /// | |f| - g | over `vibration_knee_g` (in g), along a direction drawn per sensor.
+    /// MEMS accelerometers rectify shocks and vibration into a bias; the impacts of running
+    /// make it large, walking barely shows it. The updates of a zero-velocity-aided INS
+    /// absorb it into the attitude; without them it drifts as the real running trials do
+    /// (docs/realism.md).
+    pub vibration_rectification: f64,
+    /// Specific-force excursion [g] below which motion does not count as vibration.
+    pub vibration_knee_g: f64,
     /// Standard deviation of each axis misalignment angle [rad] (both sensors).
     pub misalignment_rad: f64,
     /// Accelerometer range [m/s^2] per axis (readings saturate there).
@@ -54,6 +66,8 @@ impl Default for SensorModel {
             accel_bias_walk: 2e-4,
             gyro_bias_walk: 2e-5,
             scale_factor: 0.003,
+            vibration_rectification: 0.5,
+            vibration_knee_g: 1.0,
             misalignment_rad: 0.1f64.to_radians(),
             accel_range: 16.0 * 9.80665,
             gyro_range: 2000f64.to_radians(),
@@ -76,6 +90,7 @@ impl SensorModel {
             accel_bias_walk: 0.0,
             gyro_bias_walk: 0.0,
             scale_factor: 0.0,
+            vibration_rectification: 0.0,
             misalignment_rad: 0.0,
             accel_range: f64::INFINITY,
             gyro_range: f64::INFINITY,
@@ -98,6 +113,8 @@ impl SensorModel {
             ("accel_bias_walk", self.accel_bias_walk),
             ("gyro_bias_walk", self.gyro_bias_walk),
             ("scale_factor", self.scale_factor),
+            ("vibration_rectification", self.vibration_rectification),
+            ("vibration_knee_g", self.vibration_knee_g),
             ("misalignment_rad", self.misalignment_rad),
         ] {
             if !(v.is_finite() && v >= 0.0) {
@@ -173,4 +190,5 @@ pub(crate) struct SensorErrors {
     pub m_gyro: Matrix3<f64>,
     pub b_accel: Vector3<f64>,
     pub b_gyro: Vector3<f64>,
+    pub u_vre: Vector3<f64>,
 }

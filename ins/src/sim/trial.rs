@@ -90,6 +90,7 @@ pub fn simulate(
     let walk_w = sensor.gyro_bias_walk * dt.sqrt();
     let mut k = 0usize;
     let mut prev_stamp = f64::NEG_INFINITY;
+    let mut vib = 0.0;
     for i in 0..n {
         let t = i as f64 * dt;
         while k + 1 < tl.phases.len() && tl.phases[k].t0 + tl.phases[k].dur <= t {
@@ -124,7 +125,12 @@ pub fn simulate(
         let ra = gauss3(&mut rng_noise);
         let rw = gauss3(&mut rng_noise);
         let jitter: f64 = rng_noise.sample(StandardNormal);
-        let am = errs.m_accel * f_s + b_a + na * sensor.sigma_a;
+        let x = (((f_s.norm() - g) / g).abs() - sensor.vibration_knee_g)
+            .max(0.0)
+            .powi(2);
+        vib += (x - vib) * (dt / VRE_TIME_CONSTANT_S).min(1.0);
+        let b_vre = errs.u_vre * (sensor.vibration_rectification * vib);
+        let am = errs.m_accel * f_s + b_a + b_vre + na * sensor.sigma_a;
         let wm = errs.m_gyro * w_s + b_w + nw * sensor.sigma_w;
         b_a += ra * walk_a;
         b_w += rw * walk_w;
@@ -183,6 +189,9 @@ pub fn simulate(
     })
 }
 
+/// Time constant [s] of the vibration level behind the rectification bias.
+const VRE_TIME_CONSTANT_S: f64 = 0.5;
+
 fn gauss3<R: Rng>(r: &mut R) -> Vector3<f64> {
     Vector3::new(
         r.sample(StandardNormal),
@@ -215,6 +224,10 @@ fn draw_errors<R: Rng>(s: &SensorModel, r: &mut R) -> SensorErrors {
         m_gyro,
         b_accel: gauss3(r) * s.accel_bias,
         b_gyro: gauss3(r) * s.gyro_bias,
+        u_vre: {
+            let u = gauss3(r);
+            u / u.norm().max(1e-12)
+        },
     }
 }
 
