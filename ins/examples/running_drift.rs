@@ -11,35 +11,11 @@
 //! `cargo run --release -p footmark-ins --example running_drift` (FOOTMARK_SHARED overrides
 //! the data folder).
 
-use footmark_ins::ekf::{self, EkfConfig};
+use footmark_ins::ekf::EkfConfig;
 use footmark_ins::io::read_pyshoe_mat;
+use footmark_ins::sim::stats::update_gap_drift;
 use footmark_ins::sim::{vicon_options, vicon_session, MotionType, Subject};
 use footmark_ins::ImuLog;
-
-/// Drift [m] of every gap of `t_len` seconds in one recording.
-fn gap_drift(
-    log: &ImuLog,
-    zv: &[bool],
-    t_len: f64,
-) -> Result<Vec<f64>, Box<dyn std::error::Error>> {
-    let cfg = EkfConfig::paper();
-    let t = log.t();
-    let base = ekf::run(log, zv, &cfg)?.positions();
-    let mut out = Vec::new();
-    let mut ta = t[0] + 4.0;
-    while ta < t[t.len() - 1] - 3.0 - t_len {
-        let (i0, i1) = (
-            t.partition_point(|&x| x < ta),
-            t.partition_point(|&x| x < ta + t_len),
-        );
-        let mut z = zv.to_vec();
-        z[i0..i1].iter_mut().for_each(|f| *f = false);
-        let p = ekf::run(log, &z, &cfg)?.positions();
-        out.push((p[i1] - base[i1]).xy().norm());
-        ta += 3.0;
-    }
-    Ok(out)
-}
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
@@ -80,7 +56,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 |set: &[(ImuLog, Vec<bool>)]| -> Result<Vec<f64>, Box<dyn std::error::Error>> {
                     let mut all = Vec::new();
                     for (log, zv) in set {
-                        all.extend(gap_drift(log, zv, t_len)?);
+                        all.extend(update_gap_drift(log, zv, t_len, &EkfConfig::paper())?);
                     }
                     Ok(all)
                 };

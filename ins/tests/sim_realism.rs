@@ -8,7 +8,7 @@
 
 use footmark_ins::detect::Detector;
 use footmark_ins::io::read_pyshoe_mat;
-use footmark_ins::sim::stats::GaitStats;
+use footmark_ins::sim::stats::{update_gap_drift, GaitStats};
 use footmark_ins::sim::*;
 use footmark_ins::ImuLog;
 use std::fmt::Write;
@@ -131,29 +131,12 @@ fn simulated_gait_falls_inside_the_real_range() {
     assert!(failures.is_empty(), "{failures:#?}");
 }
 
-/// Median horizontal drift [m] that `t_len` seconds without zero-velocity updates add,
-/// against the same filter with all its updates: gaps start every 3 s from 4 s in to 3 s
-/// before the end. The EKF is the paper's; real trials use their stored `zv_shoe_opt`,
-/// simulated ones their true stance (`cargo run --release -p footmark-ins --example
-/// running_drift` prints the pooled table of docs/realism.md).
+/// Median of [`update_gap_drift`] (the paper's EKF) for gaps of `t_len` seconds: real
+/// trials use their stored `zv_shoe_opt`, simulated ones their true stance (`cargo run
+/// --release -p footmark-ins --example running_drift` prints the pooled table of
+/// docs/realism.md).
 fn median_gap_drift(log: &ImuLog, zv: &[bool], t_len: f64) -> f64 {
-    use footmark_ins::ekf::{self, EkfConfig};
-    let cfg = EkfConfig::paper();
-    let t = log.t();
-    let base = ekf::run(log, zv, &cfg).unwrap().positions();
-    let mut out = Vec::new();
-    let mut ta = t[0] + 4.0;
-    while ta < t[t.len() - 1] - 3.0 - t_len {
-        let (i0, i1) = (
-            t.partition_point(|&x| x < ta),
-            t.partition_point(|&x| x < ta + t_len),
-        );
-        let mut z = zv.to_vec();
-        z[i0..i1].iter_mut().for_each(|f| *f = false);
-        let p = ekf::run(log, &z, &cfg).unwrap().positions();
-        out.push((p[i1] - base[i1]).xy().norm());
-        ta += 3.0;
-    }
+    let mut out = update_gap_drift(log, zv, t_len, &footmark_ins::ekf::EkfConfig::paper()).unwrap();
     out.sort_by(f64::total_cmp);
     out[out.len() / 2]
 }

@@ -133,3 +133,67 @@ impl GaitStats {
         (pcts(&s), pcts(&m))
     }
 }
+
+/// Drift [m] of a zero-velocity-aided INS when its updates stop: for gaps of `gap_s`
+/// seconds starting every 3 s, from 4 s after the first sample to 3 s before the last,
+/// the horizontal distance at the gap's end between the filter run without the updates
+/// of the gap and the same filter with all of `zv`. One value per gap, in time order
+/// (empty when the log is too short). A realism probe: how fast a sensor's errors grow
+/// without updates (docs/realism.md).
+pub fn update_gap_drift(
+    log: &ImuLog,
+    zv: &[bool],
+    gap_s: f64,
+    cfg: &crate::ekf::EkfConfig,
+) -> Result<Vec<f64>, crate::ekf::InsError> {
+    let t = log.t();
+    let base = crate::ekf::run(log, zv, cfg)?.positions();
+    let (Some(&first), Some(&last)) = (t.first(), t.last()) else {
+        return Ok(Vec::new());
+    };
+    let mut out = Vec::new();
+    let mut ta = first + 4.0;
+    while ta < last - 3.0 - gap_s {
+        let i0 = t.partition_point(|&x| x < ta);
+        let i1 = t.partition_point(|&x| x < ta + gap_s);
+        let mut z = zv.to_vec();
+        z[i0..i1].iter_mut().for_each(|f| *f = false);
+        let p = crate::ekf::run(log, &z, cfg)?.positions();
+        out.push((p[i1] - base[i1]).xy().norm());
+        ta += 3.0;
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ekf::EkfConfig;
+    use crate::sim::{vicon_session, MotionType, SensorModel, SimOptions, Subject};
+
+    #[test]
+    fn gap_drift_is_zero_for_empty_gaps_and_small_for_a_perfect_sensor() {
+        let s = Subject::seeded(1, 7).smooth();
+        let opts = SimOptions {
+            sensor: SensorModel::ideal(200.0),
+            mocap: None,
+        };
+        let tr = vicon_session(&s, MotionType::Walking, 7)
+            .simulate(&opts)
+            .unwrap();
+        let cfg = EkfConfig::footmark();
+        let none = update_gap_drift(&tr.log, &tr.stance, 0.0, &cfg).unwrap();
+        assert!(
+            none.len() >= 5 && none.iter().all(|&d| d == 0.0),
+            "{none:?}"
+        );
+        // without errors only the integration rule drifts: millimetres in 2 s
+        let cfg = EkfConfig {
+            gyro_lag: 0.0,
+            ..cfg
+        };
+        let d = update_gap_drift(&tr.log, &tr.stance, 2.0, &cfg).unwrap();
+        assert!(d.iter().all(|&x| x < 0.01), "{d:?}");
+        assert!(update_gap_drift(&tr.log, &tr.stance[1..], 2.0, &cfg).is_err());
+    }
+}
