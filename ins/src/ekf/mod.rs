@@ -455,9 +455,14 @@ fn renorm(q: UnitQuaternion<f64>) -> UnitQuaternion<f64> {
 /// from [`initial_state`], then one [`Ekf::push`] per sample. The trajectory has one
 /// state per sample, at the log's time stamps.
 pub fn run(log: &ImuLog, zv: &[bool], cfg: &EkfConfig) -> Result<Trajectory, InsError> {
-    let mut states = Vec::with_capacity(log.len());
+    // One chunk of the whole length: it is moved, not copied.
+    let mut states = Vec::new();
     run_chunked(log, zv, cfg, log.len().max(1), |chunk| {
-        states.extend(chunk);
+        if states.is_empty() {
+            states = chunk;
+        } else {
+            states.extend(chunk);
+        }
         Ok::<(), InsError>(())
     })?;
     Ok(Trajectory {
