@@ -33,7 +33,7 @@ const NAMES: [&str; 12] = [
 /// docs/realism.md: walking |a| p50, |w| percentiles and SHOE in stance; running stance
 /// fraction, |a| p50/p75, |w| p95 and SHOE in stance and swing p25 (the simulated run is
 /// faster and harder than the real captures' slow runs in a 3 x 3 m volume).
-const CHECKED_WALK: [usize; 6] = [0, 1, 3, 4, 10, 11];
+const CHECKED_WALK: [usize; 9] = [0, 1, 3, 4, 5, 6, 7, 10, 11];
 const CHECKED_RUN: [usize; 6] = [0, 4, 5, 6, 8, 11];
 
 fn row(log: &ImuLog) -> [f64; 12] {

@@ -55,7 +55,7 @@ impl MotionType {
         // toe-off pitch [deg], heel-strike pitch [deg]
         // toe-off pitch [deg], heel-strike pitch [deg], stance wobble [rad/s], impact [m]
         let (cadence, stride, stance, mid, height, toe, heel, wobble, impact) = match self {
-            MotionType::Walking => (100.0, 1.2, 0.50, 0.35, 0.04, 38.0, 15.0, 0.35, 0.002),
+            MotionType::Walking => (100.0, 1.2, 0.50, 0.35, 0.04, 50.0, 18.0, 0.35, 0.002),
             MotionType::Jogging => (135.0, 1.4, 0.40, 0.12, 0.05, 38.0, 10.0, 0.8, 0.003),
             MotionType::Running => (155.0, 1.7, 0.38, 0.08, 0.06, 36.0, 8.0, 1.6, 0.004),
             MotionType::Sprinting => (180.0, 2.6, 0.25, 0.03, 0.10, 50.0, 5.0, 2.0, 0.006),
