@@ -60,6 +60,15 @@ impl Motion {
             }
         }
     }
+
+    /// The true motion class at time `t` [s] between marker visits at `visits_t` [s]
+    /// (increasing; segment k runs from visit k to visit k + 1). Before the first visit
+    /// the first segment's class, after the last visit the last segment's.
+    pub fn class_at(&self, visits_t: &[f64], t: f64) -> u8 {
+        let segments = visits_t.len().saturating_sub(1).max(1);
+        let k = visits_t.partition_point(|&v| v <= t).saturating_sub(1);
+        self.segment_class(k.min(segments - 1), segments)
+    }
 }
 
 /// Which zero-velocity detector a variant uses (parameters in footmark-ins).

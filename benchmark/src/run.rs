@@ -380,14 +380,10 @@ fn run_variant(
 /// [s] falls in (segments start at the trigger `presses` [s], same clock; before the first
 /// press the first segment, after the last the last one).
 fn oracle_gamma(t: &[f64], presses: &[f64], motion: Motion, walk: f64, run: f64) -> Vec<f64> {
-    let segs = presses.len().saturating_sub(1).max(1);
     t.iter()
-        .map(|&ti| {
-            let k = presses.partition_point(|&v| v <= ti).saturating_sub(1);
-            match motion.segment_class(k.min(segs - 1), segs) {
-                1 => run,
-                _ => walk,
-            }
+        .map(|&ti| match motion.class_at(presses, ti) {
+            1 => run,
+            _ => walk,
         })
         .collect()
 }
@@ -406,8 +402,7 @@ fn svm_accuracy(
         if ti < visits_t[0] || ti >= visits_t[segs] {
             continue;
         }
-        let k = visits_t.partition_point(|&v| v <= ti).saturating_sub(1);
-        let truth = motion.segment_class(k, segs) == 1;
+        let truth = motion.class_at(visits_t, ti) == 1;
         total += 1;
         if schedule.sample_run.get(i) == Some(&truth) {
             right += 1;

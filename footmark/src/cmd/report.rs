@@ -79,16 +79,15 @@ fn file_stem(p: &Path) -> String {
         .unwrap_or_default()
 }
 
-/// True when `p` is a curve CSV (`footmark tune --curves` header).
+/// True when `p` is a curve CSV (`footmark tune --curves` header; only the first line
+/// is read).
 fn is_curve_csv(p: &Path) -> bool {
-    std::fs::read_to_string(p)
-        .ok()
-        .and_then(|t| {
-            t.lines()
-                .next()
-                .map(|l| l.trim() == "gamma,precision,recall,f_beta")
-        })
+    use std::io::BufRead;
+    let mut first = String::new();
+    std::fs::File::open(p)
+        .map(|f| std::io::BufReader::new(f).read_line(&mut first).is_ok())
         .unwrap_or(false)
+        && first.trim() == "gamma,precision,recall,f_beta"
 }
 
 /// Builds the report input from the files of `dir` (sorted by name, so the result does

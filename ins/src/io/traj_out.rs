@@ -68,8 +68,7 @@ where
     std::thread::scope(|scope| {
         let writer = scope.spawn(move || {
             write_atomic(path, |w| {
-                w.write_all(header(format).as_bytes())?;
-                w.write_all(b"\n")?;
+                write_header(w, format)?;
                 let mut done = 0;
                 for states in rx {
                     let end = done + states.len();
@@ -121,20 +120,21 @@ const PIECES_PER_ROUND: usize = 8;
 /// Header line of the CSV layout.
 const CSV_HEADER: &str = "t,px,py,pz,vx,vy,vz,qw,qx,qy,qz";
 
-fn header(format: TrajectoryFormat) -> &'static str {
-    match format {
+/// Writes the header line of `format`.
+fn write_header(w: &mut dyn Write, format: TrajectoryFormat) -> std::io::Result<()> {
+    let header = match format {
         TrajectoryFormat::Csv => CSV_HEADER,
         TrajectoryFormat::Tum => {
             "# timestamp tx ty tz qx qy qz qw (footmark; navigation frame z-up)"
         }
-    }
+    };
+    writeln!(w, "{header}")
 }
 
 fn write_as(path: &Path, format: TrajectoryFormat, traj: &Trajectory) -> std::io::Result<()> {
     let n = traj.t.len().min(traj.states.len());
     write_atomic(path, |w| {
-        w.write_all(header(format).as_bytes())?;
-        w.write_all(b"\n")?;
+        write_header(w, format)?;
         write_block(w, format, &traj.t[..n], &traj.states[..n])
     })
 }
