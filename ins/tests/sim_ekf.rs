@@ -109,13 +109,16 @@ fn midpoint_rule_closes_the_loop_to_a_millimetre_with_second_order_convergence()
 
 #[test]
 fn rectangle_rules_converge_only_to_first_order() {
-    // guards the test above against a motion too gentle to tell the orders apart
+    // guards the test above against a motion too gentle to tell the orders apart; the
+    // largest error along the loop, since the closure of a rectangle partly cancels
     for integration in [Integration::Paper, Integration::Pyshoe] {
-        let (c1000, _) = instantaneous(1000.0, integration, 0.0);
-        let (c250, _) = instantaneous(250.0, integration, 0.0);
-        eprintln!("{integration:?}: 250 Hz {c250} m, 1000 Hz {c1000} m");
-        assert!(c1000 > 3e-3, "{integration:?}: {c1000} m at 1 kHz");
-        assert!(c250 / c1000 < 6.0, "{integration:?}: {c250} m vs {c1000} m");
+        let (c1000, w1000) = instantaneous(1000.0, integration, 0.0);
+        let (c250, w250) = instantaneous(250.0, integration, 0.0);
+        eprintln!(
+            "{integration:?}: closure 250 Hz {c250} m, 1000 Hz {c1000} m; largest error {w250} m, {w1000} m"
+        );
+        assert!(w1000 > 3e-3, "{integration:?}: {w1000} m at 1 kHz");
+        assert!(w250 / w1000 < 6.0, "{integration:?}: {w250} m vs {w1000} m");
     }
 }
 

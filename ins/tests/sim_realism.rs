@@ -3,8 +3,8 @@
 //! 5 run): cadence, stance fraction (truth speed below 0.1 m/s), percentiles of |a| and
 //! |omega|, and the SHOE statistic (the paper's settings) in stance and in swing.
 //! The mean over five simulated subjects must fall inside the range of the real trials
-//! for every statistic in `CHECKED_WALK` / `CHECKED_RUN`. With FOOTMARK_REALISM_OUT=path the side-by-side
-//! table is written there (docs/realism.md is made this way).
+//! for every statistic. With FOOTMARK_REALISM_OUT=path the side-by-side table is written
+//! there (docs/realism.md is made this way).
 
 use footmark_ins::detect::Detector;
 use footmark_ins::io::read_pyshoe_mat;
@@ -27,14 +27,6 @@ const NAMES: [&str; 12] = [
     "log10 SHOE swing p25",
     "log10 SHOE swing p50",
 ];
-
-/// Indices into NAMES that must agree (mean of the simulated subjects inside the real
-/// range), per motion. The rest are known gaps, stated with their numbers in
-/// docs/realism.md: walking |a| p50, |w| percentiles and SHOE in stance; running stance
-/// fraction, |a| p50/p75, |w| p95 and SHOE in stance and swing p25 (the simulated run is
-/// faster and harder than the real captures' slow runs in a 3 x 3 m volume).
-const CHECKED_WALK: [usize; 9] = [0, 1, 3, 4, 5, 6, 7, 10, 11];
-const CHECKED_RUN: [usize; 6] = [0, 4, 5, 6, 8, 11];
 
 fn row(log: &ImuLog) -> [f64; 12] {
     let s = GaitStats::of(log).expect("truth positions");
@@ -111,12 +103,7 @@ fn simulated_gait_falls_inside_the_real_range() {
                 if inside { "yes" } else { "**no**" }
             )
             .unwrap();
-            let checked = if motion == MotionType::Walking {
-                CHECKED_WALK.contains(&k)
-            } else {
-                CHECKED_RUN.contains(&k)
-            };
-            if checked && !inside {
+            if !inside {
                 failures.push(format!(
                     "{} {name}: sim {mean:.3} outside [{rmin:.3}, {rmax:.3}]",
                     motion.name()

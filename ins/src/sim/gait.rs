@@ -197,7 +197,8 @@ pub(crate) struct Pose {
 /// trials: 4e3-2e4 walking, 5e4-3e5 running, against a noise floor of ~80 when standing).
 /// A sum of two sinusoids in roll and pitch about the sensor's own origin (so the sensor's
 /// position, and the zero-velocity truth, stay exactly still), faded in over the heel rock
-/// and out over the toe rock with C2 quintic ramps so the pose stays C2.
+/// and out over the toe rock with C2 quintic ramps so the pose stays C2. Its envelope may
+/// dip in mid-stance ([`super::GaitParams::stance_wobble_mid_share`]).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Wobble {
     /// Start [s] of the heel rock and end [s] of the toe rock.
@@ -208,6 +209,8 @@ pub(crate) struct Wobble {
     pub ramp_out: f64,
     /// Per axis (roll, pitch): angle amplitude [rad], angular frequency [rad/s], phase [rad].
     pub axes: [(f64, f64, f64); 2],
+    /// Envelope in mid-stance as a share of the envelope at the ends.
+    pub mid_share: f64,
 }
 
 /// Quintic smoothstep `10u^3 - 15u^4 + 6u^5` of a time jet (C2, 0 -> 1).
@@ -231,6 +234,10 @@ impl Wobble {
                 Jet::constant(1.0) - unit_time(t, self.t1 - self.ramp_out, self.ramp_out),
             );
         }
+        // Envelope over the stance: 1 at its ends, `mid_share` in its middle.
+        let u = unit_time(t, self.t0, self.t1 - self.t0);
+        let edge = Jet::constant(1.0) - (u * (Jet::constant(1.0) - u)).scale(4.0);
+        let w = w * (Jet::constant(self.mid_share) + edge.scale(1.0 - self.mid_share));
         let axis = |(a, om, ph): (f64, f64, f64)| {
             (w * Jet::new(om * (t - self.t0) + ph, om, 0.0).sin()).scale(a)
         };
@@ -370,6 +377,7 @@ impl Timeline {
                     ramp_in: heel_dur.max(1e-3),
                     ramp_out: toe_t,
                     axes,
+                    mid_share: incoming.stance_wobble_mid_share,
                 });
             }
             let pa = eval_phase(&toe_phase, &fps, toe_start + toe_t).p;

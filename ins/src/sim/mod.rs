@@ -32,7 +32,8 @@ pub use scenario::{
     classifier_session, hallway_campaign, mocap_options, mocap_session, vicon_options,
     vicon_session, HallwayCampaign, HallwayKind, HallwayTrialSpec, SessionTrial, CIRCLE_LAPS,
     CIRCLE_RADIUS_M, HALLWAY_END_PAUSE_S, HALLWAY_TRIALS_PER_KIND, HALLWAY_TURN_PAUSE_S,
-    LADDER_HEIGHT_M, VICON_MOVING_S, VICON_RADIUS_M, VICON_STAND_S,
+    LADDER_HEIGHT_M, VICON_LATERAL_ACCEL_MPS2, VICON_MOVING_RUN_S, VICON_MOVING_WALK_S,
+    VICON_RADIUS_M, VICON_STAND_S,
 };
 pub use sensor::{MocapModel, SensorModel};
 pub use trial::{simulate, SimOptions, SimTrial, TRIGGER_JITTER_S};

@@ -52,15 +52,39 @@ impl MotionType {
     /// Population-mean gait of this motion (see [`GaitParams`] for units).
     pub fn default_gait(self) -> GaitParams {
         // cadence [steps/min], stride [m], stance fraction, mid-stance [s], swing height [m],
-        // toe-off pitch [deg], heel-strike pitch [deg]
-        // toe-off pitch [deg], heel-strike pitch [deg], stance wobble [rad/s], impact [m]
-        let (cadence, stride, stance, mid, height, toe, heel, wobble, impact) = match self {
-            MotionType::Walking => (100.0, 1.2, 0.50, 0.35, 0.04, 50.0, 18.0, 0.35, 0.002),
-            MotionType::Jogging => (135.0, 1.4, 0.40, 0.12, 0.05, 38.0, 10.0, 0.8, 0.003),
-            MotionType::Running => (155.0, 1.7, 0.38, 0.08, 0.06, 36.0, 8.0, 1.6, 0.004),
-            MotionType::Sprinting => (180.0, 2.6, 0.25, 0.03, 0.10, 50.0, 5.0, 2.0, 0.006),
-            MotionType::CrouchWalking => (80.0, 0.8, 0.60, 0.35, 0.04, 30.0, 10.0, 0.3, 0.001),
-            MotionType::LadderClimbing => (70.0, 0.55, 0.62, 0.40, 0.04, 15.0, 5.0, 0.3, 0.001),
+        // toe-off pitch [deg], heel-strike pitch [deg], stance wobble [rad/s], impact [m],
+        // heel-rock share, mid-stance wobble share
+        let (
+            cadence,
+            stride,
+            stance,
+            mid,
+            height,
+            toe,
+            heel,
+            wobble,
+            impact,
+            heel_share,
+            mid_share,
+        ) = match self {
+            MotionType::Walking => (
+                100.0, 1.2, 0.50, 0.25, 0.04, 50.0, 18.0, 2.0, 0.002, 0.6, 0.12,
+            ),
+            MotionType::Jogging => (
+                135.0, 1.4, 0.40, 0.12, 0.05, 38.0, 10.0, 0.8, 0.003, 0.3, 1.0,
+            ),
+            MotionType::Running => (
+                150.0, 1.7, 0.32, 0.08, 0.06, 50.0, 15.0, 1.3, 0.004, 0.3, 1.0,
+            ),
+            MotionType::Sprinting => (
+                180.0, 2.6, 0.25, 0.03, 0.10, 50.0, 5.0, 2.0, 0.006, 0.3, 1.0,
+            ),
+            MotionType::CrouchWalking => (
+                80.0, 0.8, 0.60, 0.35, 0.04, 30.0, 10.0, 0.3, 0.001, 0.3, 1.0,
+            ),
+            MotionType::LadderClimbing => (
+                70.0, 0.55, 0.62, 0.40, 0.04, 15.0, 5.0, 0.3, 0.001, 0.3, 1.0,
+            ),
         };
         GaitParams {
             cadence_spm: cadence,
@@ -70,13 +94,22 @@ impl MotionType {
             swing_height_m: height,
             toe_off_pitch_rad: f64::to_radians(toe),
             heel_strike_pitch_rad: f64::to_radians(heel),
-            heel_rock_share: 0.3,
+            heel_rock_share: heel_share,
             stride_time_jitter: 0.02,
             stance_wobble_rad_s: wobble,
+            stance_wobble_mid_share: mid_share,
             impact_m: impact,
         }
     }
 }
+
+/// Exponent of the speed in the stance wobble: [`Subject::gait`] multiplies
+/// [`GaitParams::stance_wobble_rad_s`] by `(speed / default speed)^3`. It is fitted at two
+/// speeds: the real pyshoe-vicon runs, slow in a small capture volume (1.55 m/s here: SHOE in
+/// stance and the error against the threshold, docs/realism.md), and the paper's hallway
+/// runs (2.2 m/s), whose stances a walking threshold misses. The five real runs alone (1.5-2.2
+/// m/s) suggest a weaker growth (stance minima of SHOE ~ v^2.5, i.e. rate ~ v^1.25).
+pub const WOBBLE_SPEED_EXPONENT: f64 = 3.0;
 
 impl std::fmt::Display for MotionType {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -127,7 +160,9 @@ pub struct GaitParams {
     /// Relative standard deviation of the stride time from stride to stride.
     pub stride_time_jitter: f64,
     /// RMS angular rate [rad/s] of the foot's residual rotation in stance (roll and pitch
-    /// about the sensor, so the sensor's position stays still); 0 = a truly still stance.
+    /// about the sensor, so the sensor's position stays still) at the ends of the stance,
+    /// for the motion's default speed ([`Subject::gait`] scales it by the cube of the speed
+    /// ratio, [`WOBBLE_SPEED_EXPONENT`]); 0 = a truly still stance.
     #[serde(default)]
     pub stance_wobble_rad_s: f64,
     /// Heel-strike impact [m]: height of a short vertical C3 bounce of the sensor centred
@@ -135,6 +170,13 @@ pub struct GaitParams {
     /// the shock a real shoe-mounted IMU sees at every foot strike; 0 = none.
     #[serde(default)]
     pub impact_m: f64,
+    /// Stance wobble in mid-stance as a share of its rate at the ends of the stance
+    /// (envelope `m + (1 - m) (1 - 4u(1-u))` over the stance, u in 0..1): 1 = constant.
+    /// Walking: 0.12, a calm foot-flat phase between the settling after heel strike and the
+    /// heel lift before toe-off (real walks: |omega| in stance p50 0.09-0.19 rad/s, p95
+    /// 0.66-0.72 rad/s).
+    #[serde(default = "one")]
+    pub stance_wobble_mid_share: f64,
 }
 
 impl GaitParams {
@@ -184,6 +226,9 @@ impl GaitParams {
         }
         if !(self.stance_wobble_rad_s >= 0.0 && self.stance_wobble_rad_s < 5.0) {
             return bad("stance_wobble_rad_s", self.stance_wobble_rad_s);
+        }
+        if !(0.0..=1.0).contains(&self.stance_wobble_mid_share) {
+            return bad("stance_wobble_mid_share", self.stance_wobble_mid_share);
         }
         Ok(())
     }
@@ -274,10 +319,11 @@ impl Subject {
         }
     }
 
-    /// This subject's gait for `motion`.
+    /// This subject's gait for `motion`: the default gait scaled by this subject's factors,
+    /// with the stance wobble scaled by `(speed / default speed)^`[`WOBBLE_SPEED_EXPONENT`].
     pub fn gait(&self, motion: MotionType) -> GaitParams {
         let g = motion.default_gait();
-        GaitParams {
+        let mut out = GaitParams {
             cadence_spm: g.cadence_spm * self.cadence_scale,
             stride_m: g.stride_m * self.stride_scale,
             stance_fraction: g.stance_fraction + self.stance_offset,
@@ -288,7 +334,9 @@ impl Subject {
             stance_wobble_rad_s: g.stance_wobble_rad_s * self.wobble_scale,
             impact_m: g.impact_m * self.impact_scale,
             ..g
-        }
+        };
+        out.stance_wobble_rad_s *= (out.speed_mps() / g.speed_mps()).powf(WOBBLE_SPEED_EXPONENT);
+        out
     }
 }
 

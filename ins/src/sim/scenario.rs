@@ -230,21 +230,45 @@ pub fn mocap_options() -> SimOptions {
 
 /// Radius [m] of the loop of a [`vicon_session`] (inside a ~3 x 3 m capture volume).
 pub const VICON_RADIUS_M: f64 = 1.2;
-/// Moving time [s] of a [`vicon_session`] (the real pyshoe-vicon trials last 16-96 s).
-pub const VICON_MOVING_S: f64 = 24.0;
-/// Standing time [s] at the start and the end of a [`vicon_session`].
-pub const VICON_STAND_S: f64 = 2.0;
+/// Moving time [s] of a [`vicon_session`] of walking: the real pyshoe-vicon walks last
+/// 27-51 s in all, standing included.
+pub const VICON_MOVING_WALK_S: f64 = 30.0;
+/// Moving time [s] of a [`vicon_session`] of any other motion: the real runs last 21-28 s
+/// in all, standing included.
+pub const VICON_MOVING_RUN_S: f64 = 18.0;
+/// Standing time [s] at the start and the end of a [`vicon_session`]: the real trials
+/// stand still for 4.9-8.9 s in all (truth speed below 0.1 m/s for more than 0.5 s).
+pub const VICON_STAND_S: f64 = 3.0;
+/// Largest lateral (centripetal) acceleration [m/s^2] a subject holds on the loop of a
+/// [`vicon_session`]: the speed is capped at `sqrt(a R)` (1.55 m/s on the 1.2 m loop) by
+/// shortening the stride at the subject's cadence. The real runs in the capture volume move
+/// at 1.46-2.17 m/s while off the ground (mean 1.85 m/s,
+/// [`super::stats::GaitStats::moving_speed_mps`]; the capped simulated runs: 1.71-1.77),
+/// slower than a hallway run (2.1 m/s stride-averaged, default running gait).
+pub const VICON_LATERAL_ACCEL_MPS2: f64 = 2.0;
 
-/// A session shaped like the real pyshoe-vicon captures (for realism comparisons): laps
-/// of a 1.2 m circle for about 22 s, standing 3 s at both ends. Run it with
-/// [`vicon_options`] (200 Hz IMU and capture, as the real data).
+/// A session shaped like the real pyshoe-vicon captures (for realism comparisons): laps of
+/// a 1.2 m circle for [`VICON_MOVING_WALK_S`] or [`VICON_MOVING_RUN_S`], standing
+/// [`VICON_STAND_S`] at both ends, at most as fast as [`VICON_LATERAL_ACCEL_MPS2`] allows.
+/// Run it with [`vicon_options`] (200 Hz IMU and capture, as the real data).
 pub fn vicon_session(subject: &Subject, motion: MotionType, seed: u64) -> SessionTrial {
     let g = subject.gait(motion);
-    let laps = (VICON_MOVING_S * g.speed_mps() / (std::f64::consts::TAU * VICON_RADIUS_M))
+    let v_max = (VICON_LATERAL_ACCEL_MPS2 * VICON_RADIUS_M).sqrt();
+    let subject = Subject {
+        stride_scale: subject.stride_scale * (v_max / g.speed_mps()).min(1.0),
+        ..*subject
+    };
+    let moving_s = if motion == MotionType::Walking {
+        VICON_MOVING_WALK_S
+    } else {
+        VICON_MOVING_RUN_S
+    };
+    let speed = subject.gait(motion).speed_mps();
+    let laps = (moving_s * speed / (std::f64::consts::TAU * VICON_RADIUS_M))
         .round()
         .max(1.0) as usize;
     SessionTrial {
-        subject: *subject,
+        subject,
         motion,
         seed: mix(
             seed,
@@ -260,12 +284,21 @@ pub fn vicon_session(subject: &Subject, motion: MotionType, seed: u64) -> Sessio
     }
 }
 
-/// Options matching the real pyshoe-vicon recordings: the default sensor at 200 Hz and a
-/// 200 Hz capture.
+/// White accelerometer noise [m/s^2 per sample] of [`vicon_options`].
+pub const VICON_SIGMA_A: f64 = 0.03;
+/// White gyroscope noise [rad/s per sample] of [`vicon_options`].
+pub const VICON_SIGMA_W: f64 = 0.0085;
+
+/// Options matching the real pyshoe-vicon recordings: the default sensor at 200 Hz with the
+/// white noise of the real recordings' sensor, and a 200 Hz capture. The noise is measured
+/// on the real trials' standing periods (first differences / sqrt 2, per axis): 0.02-0.04
+/// m/s^2 and 0.0075-0.009 rad/s per sample, about 3 and 5 times the paper's detector noise.
 pub fn vicon_options() -> SimOptions {
     SimOptions {
         sensor: super::SensorModel {
             sample_rate_hz: 200.0,
+            sigma_a: VICON_SIGMA_A,
+            sigma_w: VICON_SIGMA_W,
             ..super::SensorModel::default()
         },
         mocap: Some(MocapModel::default()),
