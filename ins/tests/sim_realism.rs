@@ -174,3 +174,129 @@ fn drift_without_zero_velocity_updates_falls_inside_the_real_range() {
     }
     assert!(failures.is_empty(), "{failures:#?}");
 }
+
+/// Thresholds of the sweep in [`error_against_the_threshold_follows_the_real_trials`].
+const SWEEP: [f64; 7] = [1e4, 3e4, 1e5, 3e5, 1e6, 3e6, 1e7];
+
+/// 2D RMSE [m] after the best 2D rigid alignment of the paper's EKF with the paper's SHOE
+/// at each threshold of [`SWEEP`]. Real trials are scored in pyshoe's output frame
+/// ([`footmark_ins::eval::score`]), simulated ones in their own z-up frame.
+fn sweep(log: &ImuLog, real: bool) -> Vec<f64> {
+    use footmark_ins::detect::{decide, Threshold};
+    use footmark_ins::eval::{rmse, score, umeyama_2d, Dims};
+    let stat = Detector::paper().statistic(log);
+    let truth = log.truth().expect("truth positions");
+    SWEEP
+        .iter()
+        .map(|&g| {
+            let zv = decide(&stat, &Threshold::Fixed(g)).unwrap();
+            let est = footmark_ins::ekf::run(log, &zv, &footmark_ins::ekf::EkfConfig::paper())
+                .unwrap()
+                .positions();
+            if real {
+                return score(&est, truth).unwrap().rmse_2d_umeyama;
+            }
+            let (e, t): (Vec<_>, Vec<_>) = est
+                .iter()
+                .zip(truth)
+                .filter(|(_, t)| t.x.is_finite())
+                .map(|(e, t)| (*e, *t))
+                .unzip();
+            let u = umeyama_2d(&e, &t).unwrap();
+            rmse(&u.apply(&e), &t, Dims::Two).unwrap()
+        })
+        .collect()
+}
+
+fn argmin(v: &[f64]) -> usize {
+    (0..v.len()).fold(0, |b, i| if v[i] < v[b] { i } else { b })
+}
+
+/// The INS error against the detector threshold, real against simulated (the curve the
+/// paper's thresholds are picked on): per motion, the threshold with the smallest mean
+/// simulated error lies within the real trials' best thresholds, and that smallest error
+/// within the real trials' smallest errors. The whole table is printed (and written to
+/// FOOTMARK_SWEEP_OUT; docs/realism.md).
+#[test]
+fn error_against_the_threshold_follows_the_real_trials() {
+    let dir = footmark_ins::shared::shared_dir().join("data/pyshoe-vicon");
+    let labels = std::fs::read_to_string(dir.join("labels.csv"))
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.join("labels.csv").display()));
+    let mut md = String::from("| motion | gamma |");
+    for g in SWEEP {
+        write!(md, " {g:.0e} |").unwrap();
+    }
+    md.push_str("\n|---|---|");
+    md.push_str(&"---:|".repeat(SWEEP.len()));
+    md.push('\n');
+    let mut failures = Vec::new();
+    for (label, motion) in [("walk", MotionType::Walking), ("run", MotionType::Running)] {
+        let real: Vec<Vec<f64>> = labels
+            .lines()
+            .skip(1)
+            .filter_map(|l| l.split_once(','))
+            .filter(|(_, m)| m.trim() == label)
+            .map(|(name, _)| {
+                sweep(
+                    &read_pyshoe_mat(&dir.join(format!("{name}.mat")))
+                        .unwrap()
+                        .log,
+                    true,
+                )
+            })
+            .collect();
+        let sim: Vec<Vec<f64>> = (1..=5)
+            .map(|id| {
+                let tr = vicon_session(&Subject::seeded(id, 2017), motion, 2017)
+                    .simulate(&vicon_options())
+                    .unwrap();
+                sweep(&tr.log, false)
+            })
+            .collect();
+        let mean: Vec<f64> = (0..SWEEP.len())
+            .map(|k| sim.iter().map(|r| r[k]).sum::<f64>() / sim.len() as f64)
+            .collect();
+        let col = |k: usize| real.iter().map(|r| r[k]).collect::<Vec<f64>>();
+        let lo = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = |v: &[f64]| v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let mut line = |name: &str, f: &dyn Fn(usize) -> String| {
+            write!(md, "| {} | {name} |", motion.name()).unwrap();
+            for k in 0..SWEEP.len() {
+                write!(md, " {} |", f(k)).unwrap();
+            }
+            md.push('\n');
+        };
+        line("real range [m]", &|k| {
+            format!("{:.3}-{:.3}", lo(&col(k)), hi(&col(k)))
+        });
+        line("sim mean [m]", &|k| {
+            let inside = (lo(&col(k))..=hi(&col(k))).contains(&mean[k]);
+            format!("{:.3}{}", mean[k], if inside { "" } else { " (out)" })
+        });
+        let best_real: Vec<f64> = real.iter().map(|r| SWEEP[argmin(r)]).collect();
+        let min_real: Vec<f64> = real.iter().map(|r| lo(r)).collect();
+        let best_sim = SWEEP[argmin(&mean)];
+        let min_sim = lo(&mean);
+        println!(
+            "{}: best gamma real {best_real:?}, simulated {best_sim:.0e}; smallest error real {min_real:.3?} m, simulated {min_sim:.3} m",
+            motion.name()
+        );
+        if !(lo(&best_real)..=hi(&best_real)).contains(&best_sim) {
+            failures.push(format!(
+                "{}: best gamma {best_sim:.0e} outside the real {best_real:?}",
+                motion.name()
+            ));
+        }
+        if !(lo(&min_real)..=hi(&min_real)).contains(&min_sim) {
+            failures.push(format!(
+                "{}: smallest error {min_sim:.3} m outside the real {min_real:.3?}",
+                motion.name()
+            ));
+        }
+    }
+    println!("{md}");
+    if let Some(p) = std::env::var_os("FOOTMARK_SWEEP_OUT") {
+        std::fs::write(&p, &md).unwrap();
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}

@@ -179,6 +179,8 @@ pub(crate) enum Kind {
         yaw_a: f64,
         dyaw: f64,
         height: f64,
+        /// Footprint the swing leaves.
+        from: usize,
     },
 }
 
@@ -260,9 +262,15 @@ pub(crate) struct Timeline {
     pub phases: Vec<Phase>,
     /// Stance wobble per footprint (none at the first and last footprint and at pauses).
     pub wobbles: Vec<Option<Wobble>>,
+    /// Swing wobble per footprint the swing leaves (none for steps on the spot).
+    pub swing_wobbles: Vec<Option<Wobble>>,
     /// Heel-strike impacts: (time of heel strike [s], height [m]), in time order.
     pub impacts: Vec<(f64, f64)>,
 }
+
+/// Share of the swing over which the swing wobble fades in (after toe-off) and out
+/// (before heel strike), with C2 quintic ramps.
+pub const SWING_WOBBLE_RAMP: f64 = 0.15;
 
 /// Half width [s] of the heel-strike impact bounce.
 pub const IMPACT_HALF_WIDTH_S: f64 = 0.015;
@@ -282,6 +290,7 @@ impl Timeline {
         // Timing of every stride (jittered), drawn in order for determinism.
         let mut pending_heel: Option<(f64, Jet)> = None; // (duration, start pitch jet) for stance k
         let mut wobbles = vec![None; n];
+        let mut swing_wobbles = vec![None; n];
         let mut impacts = Vec::new();
         for k in 0..n {
             let stance_start = t;
@@ -396,6 +405,22 @@ impl Timeline {
             };
             let pb = eval_phase(&heel_phase, &fps, 0.0).p;
             let height = g.swing_height_m * if in_place { 0.3 } else { 1.0 };
+            if !in_place && g.swing_wobble_rad_s > 0.0 {
+                let mut axis = || {
+                    let om = std::f64::consts::TAU * rng.gen_range(3.0..6.0);
+                    let ph = rng.gen_range(0.0..std::f64::consts::TAU);
+                    (g.swing_wobble_rad_s / om, om, ph)
+                };
+                let axes = [axis(), axis()];
+                swing_wobbles[k] = Some(Wobble {
+                    t0: t,
+                    t1: t + swing_t,
+                    ramp_in: SWING_WOBBLE_RAMP * swing_t,
+                    ramp_out: SWING_WOBBLE_RAMP * swing_t,
+                    axes,
+                    mid_share: 1.0,
+                });
+            }
             phases.push(Phase {
                 t0: t,
                 dur: swing_t,
@@ -407,6 +432,7 @@ impl Timeline {
                     yaw_a: fp.yaw,
                     dyaw: wrap(next.yaw - fp.yaw),
                     height,
+                    from: k,
                 },
                 motion: next.motion,
             });
@@ -420,6 +446,7 @@ impl Timeline {
             fps,
             phases,
             wobbles,
+            swing_wobbles,
             impacts,
         })
     }
@@ -428,11 +455,11 @@ impl Timeline {
     pub fn pose(&self, k: usize, t: f64) -> Pose {
         let ph = &self.phases[k];
         let mut pose = eval_phase(ph, &self.fps, t);
-        let fp = match ph.kind {
-            Kind::Still { fp } | Kind::Rock { fp, .. } => Some(fp),
-            Kind::Swing { .. } => None,
+        let wobble = match ph.kind {
+            Kind::Still { fp } | Kind::Rock { fp, .. } => self.wobbles[fp],
+            Kind::Swing { from, .. } => self.swing_wobbles[from],
         };
-        if let Some(w) = fp.and_then(|i| self.wobbles[i]) {
+        if let Some(w) = wobble {
             let (roll, pitch) = w.eval(t);
             pose.roll = roll;
             pose.pitch = pose.pitch + pitch;
@@ -505,6 +532,7 @@ pub(crate) fn eval_phase(phase: &Phase, fps: &[Footprint], t: f64) -> Pose {
             yaw_a,
             dyaw,
             height,
+            ..
         } => {
             let u = unit_time(tt, phase.t0, phase.dur);
             let d = phase.dur;

@@ -86,6 +86,12 @@ impl MotionType {
                 70.0, 0.55, 0.62, 0.40, 0.04, 15.0, 5.0, 0.3, 0.001, 0.3, 1.0,
             ),
         };
+        // Swing wobble [rad/s]: walking only (its swing's pitch reversals at 0.5-1 m/s).
+        let swing_wobble = if self == MotionType::Walking {
+            1.5
+        } else {
+            0.0
+        };
         GaitParams {
             cadence_spm: cadence,
             stride_m: stride,
@@ -98,6 +104,7 @@ impl MotionType {
             stride_time_jitter: 0.02,
             stance_wobble_rad_s: wobble,
             stance_wobble_mid_share: mid_share,
+            swing_wobble_rad_s: swing_wobble,
             impact_m: impact,
         }
     }
@@ -177,6 +184,12 @@ pub struct GaitParams {
     /// 0.66-0.72 rad/s).
     #[serde(default = "one")]
     pub stance_wobble_mid_share: f64,
+    /// RMS angular rate [rad/s] of the foot's rotation in swing besides its pitch (roll and
+    /// pitch oscillations about the sensor, 3-6 Hz, faded in after toe-off and out before
+    /// heel strike): the real foot's sagittal rate reverses after toe-off and before heel
+    /// strike while the other axes keep turning; 0 = a planar swing.
+    #[serde(default)]
+    pub swing_wobble_rad_s: f64,
 }
 
 impl GaitParams {
@@ -226,6 +239,9 @@ impl GaitParams {
         }
         if !(self.stance_wobble_rad_s >= 0.0 && self.stance_wobble_rad_s < 5.0) {
             return bad("stance_wobble_rad_s", self.stance_wobble_rad_s);
+        }
+        if !(self.swing_wobble_rad_s >= 0.0 && self.swing_wobble_rad_s < 10.0) {
+            return bad("swing_wobble_rad_s", self.swing_wobble_rad_s);
         }
         if !(0.0..=1.0).contains(&self.stance_wobble_mid_share) {
             return bad("stance_wobble_mid_share", self.stance_wobble_mid_share);
@@ -332,6 +348,7 @@ impl Subject {
             toe_off_pitch_rad: g.toe_off_pitch_rad * self.pitch_scale,
             heel_strike_pitch_rad: g.heel_strike_pitch_rad * self.pitch_scale,
             stance_wobble_rad_s: g.stance_wobble_rad_s * self.wobble_scale,
+            swing_wobble_rad_s: g.swing_wobble_rad_s * self.wobble_scale,
             impact_m: g.impact_m * self.impact_scale,
             ..g
         };
