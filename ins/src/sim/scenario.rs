@@ -289,16 +289,26 @@ pub const VICON_SIGMA_A: f64 = 0.03;
 /// White gyroscope noise [rad/s per sample] of [`vicon_options`].
 pub const VICON_SIGMA_W: f64 = 0.0085;
 
+/// Constant accelerometer bias [m/s^2 per axis, standard deviation] of [`vicon_options`]:
+/// on the real trials' standing periods, |mean specific force| - g lies within +-0.02 m/s^2.
+pub const VICON_ACCEL_BIAS: f64 = 0.01;
+/// Constant gyroscope bias [rad/s per axis, standard deviation] of [`vicon_options`]
+/// (0.05 deg/s): the stillest real standing periods average 0.04-0.14 deg/s in |omega|.
+pub const VICON_GYRO_BIAS: f64 = 0.05 * std::f64::consts::PI / 180.0;
+
 /// Options matching the real pyshoe-vicon recordings: the default sensor at 200 Hz with the
-/// white noise of the real recordings' sensor, and a 200 Hz capture. The noise is measured
-/// on the real trials' standing periods (first differences / sqrt 2, per axis): 0.02-0.04
-/// m/s^2 and 0.0075-0.009 rad/s per sample, about 3 and 5 times the paper's detector noise.
+/// white noise and constant biases of the real recordings' sensor, and a 200 Hz capture.
+/// The noise is measured on the real trials' standing periods (first differences / sqrt 2,
+/// per axis): 0.02-0.04 m/s^2 and 0.0075-0.009 rad/s per sample, about 3 and 5 times the
+/// paper's detector noise. The biases: [`VICON_ACCEL_BIAS`], [`VICON_GYRO_BIAS`].
 pub fn vicon_options() -> SimOptions {
     SimOptions {
         sensor: super::SensorModel {
             sample_rate_hz: 200.0,
             sigma_a: VICON_SIGMA_A,
             sigma_w: VICON_SIGMA_W,
+            accel_bias: VICON_ACCEL_BIAS,
+            gyro_bias: VICON_GYRO_BIAS,
             ..super::SensorModel::default()
         },
         mocap: Some(MocapModel::default()),
