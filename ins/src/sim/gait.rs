@@ -451,7 +451,8 @@ impl Timeline {
         })
     }
 
-    /// Pose of phase `k` at time `t` [s], with the stance wobble of its footprint.
+    /// Pose of phase `k` at time `t` [s], with the stance wobble of its footprint or the
+    /// swing wobble of its swing.
     pub fn pose(&self, k: usize, t: f64) -> Pose {
         let ph = &self.phases[k];
         let mut pose = eval_phase(ph, &self.fps, t);

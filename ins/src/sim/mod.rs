@@ -2,13 +2,16 @@
 //!
 //! - [`MotionType`], [`GaitParams`], [`Subject`]: the six motion types of the paper's
 //!   Fig. 1b, their gait (cadence, stride, stance fraction, mid-stance, swing height, foot
-//!   pitch at toe-off and heel strike) and seeded per-subject variation.
+//!   pitch at toe-off and heel strike, stance and swing wobble, heel-strike impact) and
+//!   seeded per-subject variation.
 //! - [`PathPlan`]: polylines with a motion per leg, markers, pauses; the paper's hallway,
 //!   the motion-capture circle and a step ladder.
-//! - [`simulate`]: a C2 foot pose (stance truly still), specific force
+//! - [`simulate`]: a C2 foot pose (the sensor's position truly still in stance), specific force
 //!   `a_b = R^T (p'' - g)` and angular rate from `R'` computed exactly (second-order jets),
 //!   then [`SensorModel`] errors and an optional [`MocapModel`].
-//! - scenarios: [`hallway_campaign`], [`mocap_session`], [`classifier_session`].
+//! - scenarios: [`hallway_campaign`], [`mocap_session`], [`classifier_session`], and
+//!   [`vicon_session`] with [`vicon_options`] shaped like the real pyshoe-vicon captures
+//!   (docs/realism.md compares them).
 //!
 //! Navigation frame z-up, gravity along -z, metres, seconds, radians.
 
@@ -23,7 +26,7 @@ mod trial;
 mod write;
 
 pub use gait::{HEEL_BEHIND_M, SENSOR_HEIGHT_M, TOE_AHEAD_M};
-pub use motion::{GaitParams, MotionType, Subject, UnknownMotion};
+pub use motion::{GaitParams, MotionType, Subject, UnknownMotion, WOBBLE_SPEED_EXPONENT};
 pub use path::{
     Leg, PathPlan, Waypoint, HALLWAY_CORNER, HALLWAY_MARKERS, HALLWAY_MARKER_YAW_RAD,
     HALLWAY_VISITS,

@@ -269,7 +269,7 @@ pub struct Subject {
     pub pitch_scale: f64,
     /// Reaction time [s] of the handheld trigger after passing a marker (mean).
     pub trigger_delay_s: f64,
-    /// Multiplier of the stance wobble (0 = a truly still stance).
+    /// Multiplier of the stance and swing wobble (0 = a truly still stance, a planar swing).
     #[serde(default = "one")]
     pub wobble_scale: f64,
     /// Multiplier of the heel-strike impact (0 = none).
@@ -282,7 +282,7 @@ fn one() -> f64 {
 }
 
 impl Subject {
-    /// This subject with a truly still stance and no heel-strike impact (the smooth
+    /// This subject with a truly still stance, a planar swing and no heel-strike impact (the smooth
     /// kinematics of discretisation tests).
     pub fn smooth(self) -> Self {
         Self {
