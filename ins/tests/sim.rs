@@ -437,7 +437,7 @@ fn bad_inputs_give_named_errors() {
     .unwrap_err();
     assert_eq!(
         e.to_string(),
-        "parameter stance_fraction = 1 is out of range"
+        "parameter stance_fraction = 1.04 is out of range"
     );
     let o = SimOptions {
         mocap: Some(MocapModel {

@@ -3,7 +3,7 @@
 //! 5 run): cadence, stance fraction (truth speed below 0.1 m/s), percentiles of |a| and
 //! |omega|, and the SHOE statistic (the paper's settings) in stance and in swing.
 //! The mean over five simulated subjects must fall inside the range of the real trials
-//! for every statistic. With FOOTMARK_REALISM_OUT=path the side-by-side table is written
+//! for every statistic, for seed 2017 and for two other seeds. With FOOTMARK_REALISM_OUT=path the side-by-side table is written
 //! there (docs/realism.md is made this way).
 
 use footmark_ins::detect::Detector;
@@ -52,6 +52,21 @@ fn row(log: &ImuLog) -> [f64; 12] {
     ]
 }
 
+/// Seeds checked besides 2017 (whose table docs/realism.md shows).
+const OTHER_SEEDS: [u64; 2] = [1, 42];
+
+/// [`row`] of subjects 1..5 of `seed` in a [`vicon_session`] of `motion`.
+fn sim_rows(motion: MotionType, seed: u64) -> Vec<[f64; 12]> {
+    (1..=5)
+        .map(|id| {
+            let tr = vicon_session(&Subject::seeded(id, seed), motion, seed)
+                .simulate(&vicon_options())
+                .unwrap();
+            row(&tr.log)
+        })
+        .collect()
+}
+
 #[test]
 fn simulated_gait_falls_inside_the_real_range() {
     let dir = footmark_ins::shared::shared_dir().join("data/pyshoe-vicon");
@@ -78,14 +93,11 @@ fn simulated_gait_falls_inside_the_real_range() {
             })
             .collect();
         assert!(real.len() >= 4, "{label}: {} real trials", real.len());
-        let sim: Vec<[f64; 12]> = (1..=5)
-            .map(|id| {
-                let s = Subject::seeded(id, 2017);
-                let tr = vicon_session(&s, motion, 2017)
-                    .simulate(&vicon_options())
-                    .unwrap();
-                row(&tr.log)
-            })
+        let sim = sim_rows(motion, 2017);
+        // Other seeds (other subjects) must agree too: the mean of each seed's five.
+        let others: Vec<(u64, Vec<[f64; 12]>)> = OTHER_SEEDS
+            .iter()
+            .map(|&seed| (seed, sim_rows(motion, seed)))
             .collect();
         for (k, name) in NAMES.iter().enumerate() {
             let col = |v: &[[f64; 12]]| v.iter().map(|r| r[k]).collect::<Vec<f64>>();
@@ -108,6 +120,15 @@ fn simulated_gait_falls_inside_the_real_range() {
                     "{} {name}: sim {mean:.3} outside [{rmin:.3}, {rmax:.3}]",
                     motion.name()
                 ));
+            }
+            for (seed, rows) in &others {
+                let m = col(rows).iter().sum::<f64>() / rows.len() as f64;
+                if !(rmin..=rmax).contains(&m) {
+                    failures.push(format!(
+                        "{} {name}, seed {seed}: sim {m:.3} outside [{rmin:.3}, {rmax:.3}]",
+                        motion.name()
+                    ));
+                }
             }
         }
     }

@@ -68,13 +68,13 @@ impl MotionType {
             mid_share,
         ) = match self {
             MotionType::Walking => (
-                100.0, 1.2, 0.50, 0.25, 0.04, 50.0, 18.0, 2.0, 0.002, 0.6, 0.12,
+                100.0, 1.2, 0.54, 0.25, 0.02, 43.0, 24.0, 3.0, 0.0015, 0.65, 0.06,
             ),
             MotionType::Jogging => (
                 135.0, 1.4, 0.40, 0.12, 0.05, 38.0, 10.0, 0.8, 0.003, 0.3, 1.0,
             ),
             MotionType::Running => (
-                150.0, 1.7, 0.32, 0.08, 0.06, 50.0, 15.0, 1.3, 0.004, 0.3, 1.0,
+                150.0, 1.7, 0.32, 0.08, 0.06, 46.0, 15.0, 1.3, 0.004, 0.3, 1.0,
             ),
             MotionType::Sprinting => (
                 180.0, 2.6, 0.25, 0.03, 0.10, 50.0, 5.0, 2.0, 0.006, 0.3, 1.0,
@@ -179,7 +179,7 @@ pub struct GaitParams {
     pub impact_m: f64,
     /// Stance wobble in mid-stance as a share of its rate at the ends of the stance
     /// (envelope `m + (1 - m) (1 - 4u(1-u))` over the stance, u in 0..1): 1 = constant.
-    /// Walking: 0.12, a calm foot-flat phase between the settling after heel strike and the
+    /// Walking: 0.06, a calm foot-flat phase between the settling after heel strike and the
     /// heel lift before toe-off (real walks: |omega| in stance p50 0.09-0.19 rad/s, p95
     /// 0.66-0.72 rad/s).
     #[serde(default = "one")]
