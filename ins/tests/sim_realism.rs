@@ -7,7 +7,7 @@
 //! there (docs/realism.md is made this way).
 
 use footmark_ins::detect::Detector;
-use footmark_ins::io::read_pyshoe_mat;
+use footmark_ins::io::{read_pyshoe_mat, PyshoeTrial};
 use footmark_ins::sim::stats::{update_gap_drift, GaitStats};
 use footmark_ins::sim::*;
 use footmark_ins::ImuLog;
@@ -52,6 +52,24 @@ fn row(log: &ImuLog) -> [f64; 12] {
     ]
 }
 
+/// The real trials of labels.csv labelled `label` ("walk" or "run"); at least 4.
+fn real_trials(label: &str) -> Vec<PyshoeTrial> {
+    let dir = footmark_ins::shared::shared_dir().join("data/pyshoe-vicon");
+    let labels = std::fs::read_to_string(dir.join("labels.csv"))
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.join("labels.csv").display()));
+    let trials: Vec<PyshoeTrial> = labels
+        .lines()
+        .skip(1)
+        .filter_map(|l| l.split_once(','))
+        .filter(|(_, m)| m.trim() == label)
+        .map(|(name, _)| {
+            read_pyshoe_mat(&dir.join(format!("{name}.mat"))).unwrap_or_else(|e| panic!("{e}"))
+        })
+        .collect();
+    assert!(trials.len() >= 4, "{label}: {} real trials", trials.len());
+    trials
+}
+
 /// Seeds checked besides 2017 (whose table docs/realism.md shows).
 const OTHER_SEEDS: [u64; 2] = [1, 42];
 
@@ -69,9 +87,6 @@ fn sim_rows(motion: MotionType, seed: u64) -> Vec<[f64; 12]> {
 
 #[test]
 fn simulated_gait_falls_inside_the_real_range() {
-    let dir = footmark_ins::shared::shared_dir().join("data/pyshoe-vicon");
-    let labels = std::fs::read_to_string(dir.join("labels.csv"))
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.join("labels.csv").display()));
     let mut md = String::new();
     let mut failures = Vec::new();
     writeln!(
@@ -81,18 +96,7 @@ fn simulated_gait_falls_inside_the_real_range() {
     .unwrap();
     writeln!(md, "|---|---|---|---|---|---|---|---|").unwrap();
     for (label, motion) in [("walk", MotionType::Walking), ("run", MotionType::Running)] {
-        let real: Vec<[f64; 12]> = labels
-            .lines()
-            .skip(1)
-            .filter_map(|l| l.split_once(','))
-            .filter(|(_, m)| m.trim() == label)
-            .map(|(name, _)| {
-                let p = dir.join(format!("{name}.mat"));
-                let tr = read_pyshoe_mat(&p).unwrap_or_else(|e| panic!("{e}"));
-                row(&tr.log)
-            })
-            .collect();
-        assert!(real.len() >= 4, "{label}: {} real trials", real.len());
+        let real: Vec<[f64; 12]> = real_trials(label).iter().map(|t| row(&t.log)).collect();
         let sim = sim_rows(motion, 2017);
         // Other seeds (other subjects) must agree too: the mean of each seed's five.
         let others: Vec<(u64, Vec<[f64; 12]>)> = OTHER_SEEDS
@@ -154,20 +158,11 @@ fn median_gap_drift(log: &ImuLog, zv: &[bool], t_len: f64) -> f64 {
 /// about ten times faster than real walking).
 #[test]
 fn drift_without_zero_velocity_updates_falls_inside_the_real_range() {
-    let dir = footmark_ins::shared::shared_dir().join("data/pyshoe-vicon");
-    let labels = std::fs::read_to_string(dir.join("labels.csv"))
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.join("labels.csv").display()));
     let mut failures = Vec::new();
     for (label, motion) in [("walk", MotionType::Walking), ("run", MotionType::Running)] {
-        let real: Vec<f64> = labels
-            .lines()
-            .skip(1)
-            .filter_map(|l| l.split_once(','))
-            .filter(|(_, m)| m.trim() == label)
-            .map(|(name, _)| {
-                let tr = read_pyshoe_mat(&dir.join(format!("{name}.mat"))).unwrap();
-                median_gap_drift(&tr.log, &tr.zv["zv_shoe_opt"], 6.0)
-            })
+        let real: Vec<f64> = real_trials(label)
+            .iter()
+            .map(|t| median_gap_drift(&t.log, &t.zv["zv_shoe_opt"], 6.0))
             .collect();
         let sim: Vec<f64> = (1..=5)
             .map(|id| {
@@ -238,9 +233,6 @@ fn argmin(v: &[f64]) -> usize {
 /// docs/realism.md).
 #[test]
 fn error_against_the_threshold_follows_the_real_trials() {
-    let dir = footmark_ins::shared::shared_dir().join("data/pyshoe-vicon");
-    let labels = std::fs::read_to_string(dir.join("labels.csv"))
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.join("labels.csv").display()));
     let mut md = String::from("| motion | gamma |");
     for g in SWEEP {
         write!(md, " {g:.0e} |").unwrap();
@@ -250,19 +242,9 @@ fn error_against_the_threshold_follows_the_real_trials() {
     md.push('\n');
     let mut failures = Vec::new();
     for (label, motion) in [("walk", MotionType::Walking), ("run", MotionType::Running)] {
-        let real: Vec<Vec<f64>> = labels
-            .lines()
-            .skip(1)
-            .filter_map(|l| l.split_once(','))
-            .filter(|(_, m)| m.trim() == label)
-            .map(|(name, _)| {
-                sweep(
-                    &read_pyshoe_mat(&dir.join(format!("{name}.mat")))
-                        .unwrap()
-                        .log,
-                    true,
-                )
-            })
+        let real: Vec<Vec<f64>> = real_trials(label)
+            .iter()
+            .map(|t| sweep(&t.log, true))
             .collect();
         let sim: Vec<Vec<f64>> = (1..=5)
             .map(|id| {

@@ -223,6 +223,17 @@ fn smoothstep(u: Jet) -> Jet {
 }
 
 impl Wobble {
+    /// Roll and pitch sinusoids of rate amplitude `rms` [rad/s] each (angle amplitude
+    /// rms / omega), frequencies drawn in `hz` [Hz], phases uniform.
+    fn draw_axes<R: Rng>(rng: &mut R, rms: f64, hz: std::ops::Range<f64>) -> [(f64, f64, f64); 2] {
+        let mut axis = || {
+            let om = std::f64::consts::TAU * rng.gen_range(hz.clone());
+            let ph = rng.gen_range(0.0..std::f64::consts::TAU);
+            (rms / om, om, ph)
+        };
+        [axis(), axis()]
+    }
+
     /// Roll and pitch offsets [rad] at time `t` [s] (zero outside the stance).
     pub fn eval(&self, t: f64) -> (Jet, Jet) {
         if !(t > self.t0 && t < self.t1) {
@@ -373,13 +384,7 @@ impl Timeline {
             phases.push(toe_phase);
             t += toe_t;
             if k > 0 && fp.pause_s == 0.0 && incoming.stance_wobble_rad_s > 0.0 {
-                // Two axes, each with RMS rate ~ rms / sqrt(2): angle amplitude rms / omega.
-                let mut axis = || {
-                    let om = std::f64::consts::TAU * rng.gen_range(3.0..8.0);
-                    let ph = rng.gen_range(0.0..std::f64::consts::TAU);
-                    (incoming.stance_wobble_rad_s / om, om, ph)
-                };
-                let axes = [axis(), axis()];
+                let axes = Wobble::draw_axes(rng, incoming.stance_wobble_rad_s, 3.0..8.0);
                 wobbles[k] = Some(Wobble {
                     t0: stance_start,
                     t1: t,
@@ -406,12 +411,7 @@ impl Timeline {
             let pb = eval_phase(&heel_phase, &fps, 0.0).p;
             let height = g.swing_height_m * if in_place { 0.3 } else { 1.0 };
             if !in_place && g.swing_wobble_rad_s > 0.0 {
-                let mut axis = || {
-                    let om = std::f64::consts::TAU * rng.gen_range(3.0..6.0);
-                    let ph = rng.gen_range(0.0..std::f64::consts::TAU);
-                    (g.swing_wobble_rad_s / om, om, ph)
-                };
-                let axes = [axis(), axis()];
+                let axes = Wobble::draw_axes(rng, g.swing_wobble_rad_s, 3.0..6.0);
                 swing_wobbles[k] = Some(Wobble {
                     t0: t,
                     t1: t + swing_t,
