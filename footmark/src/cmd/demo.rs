@@ -180,55 +180,6 @@ fn classifier_part(input: &mut ReportInput, subjects: u32, seed: u64) -> anyhow:
     };
     use footmark_ins::sim::{classifier_session, SimOptions};
     use footmark_reports::confusion::ConfusionFigure;
-    /// Fig. 3: `model` on subject 1's simulated run/walk hallway trial. The running gaits
-    /// (jogging, running, sprinting) count as run, the others as walk; raw window classes
-    /// and the paper's mean filter (footmark_ins::adaptive::MeanFilter, w_s = 15, 0.2)
-    /// against the simulated motion at each window centre.
-    fn run_walk_classification(
-        model: &Model,
-        seed: u64,
-        opts: &SimOptions,
-    ) -> anyhow::Result<footmark_reports::classification::ClassificationFigure> {
-        use footmark_ins::adaptive::MeanFilter;
-        use footmark_ins::sim::{hallway_campaign, HallwayKind};
-        let running = |m: MotionType| {
-            matches!(
-                m,
-                MotionType::Jogging | MotionType::Running | MotionType::Sprinting
-            )
-        };
-        let spec = hallway_campaign(1, seed)
-            .trials
-            .into_iter()
-            .find(|t| t.kind == HallwayKind::RunWalk)
-            .context("the simulated campaign has no run/walk trial")?;
-        let trial = spec
-            .simulate(opts)
-            .with_context(|| format!("simulating {}", spec.name()))?;
-        let is_run: Vec<bool> = MotionType::ALL.iter().map(|&m| running(m)).collect();
-        let hop = (model.features.window.k / 5).max(1);
-        let w = model.classify_log(&trial.log, hop, &spec.name())?;
-        let raw: Vec<bool> = w
-            .class
-            .iter()
-            .map(|&c| is_run.get(c).copied().unwrap_or(false))
-            .collect();
-        let filtered = MeanFilter::default().apply(&raw);
-        let last = trial.log.len().saturating_sub(1);
-        let centres: Vec<usize> = w.starts.iter().map(|&s| (s + w.k / 2).min(last)).collect();
-        let t = trial.log.t();
-        Ok(footmark_reports::classification::ClassificationFigure {
-            trial: format!("simulated subject 1, run/walk ({})", spec.name()),
-            classes: vec!["walk".into(), "run".into()],
-            t: centres.iter().map(|&c| t[c]).collect(),
-            truth: centres
-                .iter()
-                .map(|&c| usize::from(running(trial.motion[c])))
-                .collect(),
-            unfiltered: raw.iter().map(|&r| usize::from(r)).collect(),
-            filtered: filtered.iter().map(|&r| usize::from(r)).collect(),
-        })
-    }
     let opts = SimOptions::default();
     let names: Vec<String> = MotionType::ALL
         .iter()
@@ -282,15 +233,62 @@ fn classifier_part(input: &mut ReportInput, subjects: u32, seed: u64) -> anyhow:
         "simulated: six-class classifier sessions, {subjects} subjects, paper features (K = {})",
         spec.window.k
     ));
-    input.classification = Some(
-        run_walk_classification(&model, seed, &opts)
-            .context("Fig. 3: classifying the simulated run/walk trial")?,
-    );
-    input.inputs.push(
-        "simulated: subject 1 run/walk hallway trial, six-class model (jogging, running, sprinting = run) and the paper's mean filter (Fig. 3)"
-            .into(),
-    );
     Ok(cm.mean_accuracy())
+}
+
+/// Fig. 3: `model` (the campaign's walk/run classifier of subject 1, as the paper's
+/// binary classifier) on subject 1's simulated run/walk hallway trial. Classes named run,
+/// jogging, running or sprinting count as run, the others as walk; raw window classes
+/// and the paper's mean filter (footmark_ins::adaptive::MeanFilter, w_s = 15, 0.2)
+/// against the simulated motion at each window centre.
+fn run_walk_classification(
+    model: &footmark_ins::classify::Model,
+    seed: u64,
+    opts: &footmark_ins::sim::SimOptions,
+) -> anyhow::Result<footmark_reports::classification::ClassificationFigure> {
+    use footmark_ins::adaptive::MeanFilter;
+    use footmark_ins::sim::{hallway_campaign, HallwayKind};
+    let running = |m: MotionType| {
+        matches!(
+            m,
+            MotionType::Jogging | MotionType::Running | MotionType::Sprinting
+        )
+    };
+    let spec = hallway_campaign(1, seed)
+        .trials
+        .into_iter()
+        .find(|t| t.kind == HallwayKind::RunWalk)
+        .context("the simulated campaign has no run/walk trial")?;
+    let trial = spec
+        .simulate(opts)
+        .with_context(|| format!("simulating {}", spec.name()))?;
+    let is_run: Vec<bool> = model
+        .classes
+        .iter()
+        .map(|c| matches!(c.as_str(), "run" | "jogging" | "running" | "sprinting"))
+        .collect();
+    let hop = (model.features.window.k / 5).max(1);
+    let w = model.classify_log(&trial.log, hop, &spec.name())?;
+    let raw: Vec<bool> = w
+        .class
+        .iter()
+        .map(|&c| is_run.get(c).copied().unwrap_or(false))
+        .collect();
+    let filtered = MeanFilter::default().apply(&raw);
+    let last = trial.log.len().saturating_sub(1);
+    let centres: Vec<usize> = w.starts.iter().map(|&s| (s + w.k / 2).min(last)).collect();
+    let t = trial.log.t();
+    Ok(footmark_reports::classification::ClassificationFigure {
+        trial: format!("simulated subject 1, run/walk ({})", spec.name()),
+        classes: vec!["walk".into(), "run".into()],
+        t: centres.iter().map(|&c| t[c]).collect(),
+        truth: centres
+            .iter()
+            .map(|&c| usize::from(running(trial.motion[c])))
+            .collect(),
+        unfiltered: raw.iter().map(|&r| usize::from(r)).collect(),
+        filtered: filtered.iter().map(|&r| usize::from(r)).collect(),
+    })
 }
 
 /// The simulated hallway campaign (per-subject thresholds from motion-capture sessions,
@@ -332,6 +330,21 @@ fn bench_part(
         }
     }
     let loaded = footmark_benchmark::Campaign::load(&manifest)?;
+    let model_path = loaded
+        .subjects
+        .get("1")
+        .and_then(|s| s.model.clone())
+        .context("the simulated campaign has no classifier for subject 1")?;
+    let model = footmark_ins::classify::Model::load(&model_path)
+        .with_context(|| format!("reading {}", model_path.display()))?;
+    input.classification = Some(
+        run_walk_classification(&model, seed, &footmark_ins::sim::SimOptions::default())
+            .context("Fig. 3: classifying the simulated run/walk trial")?,
+    );
+    input.inputs.push(
+        "simulated: subject 1 run/walk hallway trial, the campaign's walk/run classifier of subject 1 and the paper's mean filter (Fig. 3)"
+            .into(),
+    );
     let shown = res
         .trials
         .iter()
