@@ -1,28 +1,14 @@
 //! `footmark info` end to end, through the built binary.
 
-use std::process::Command;
-
-fn footmark() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_footmark"))
-}
+mod common;
+use common::{footmark, run_err, run_json};
 
 #[test]
 fn info_json_on_every_real_trial() {
     let trials = footmark_ins::shared::pyshoe_vicon_trials().expect("shared data");
     assert_eq!(trials.len(), 44);
     for p in trials {
-        let out = footmark()
-            .arg("info")
-            .arg(&p)
-            .arg("--json")
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let v = run_json(footmark().arg("info").arg(&p).arg("--json"));
         let rate = v["rate_hz"].as_f64().unwrap();
         assert!((rate - 200.0).abs() <= 1.0, "{}: {rate}", p.display());
         assert!(v["samples"].as_u64().unwrap() > 3000);
@@ -59,16 +45,12 @@ fn info_without_time_column_needs_rate() {
         "AccX,AccY,AccZ,GyroX,GyroY,GyroZ\n0,0,1,0,0,0\n0,0,1,0,0,0\n0,0,1,0,0,0\n",
     )
     .unwrap();
-    let out = footmark().arg("info").arg(&p).output().unwrap();
-    assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("--rate HZ"));
-    let out = footmark()
-        .args(["info", "--rate", "125", "--accel-unit", "g", "--json"])
-        .arg(&p)
-        .output()
-        .unwrap();
-    assert!(out.status.success());
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(run_err(footmark().arg("info").arg(&p)).contains("--rate HZ"));
+    let v = run_json(
+        footmark()
+            .args(["info", "--rate", "125", "--accel-unit", "g", "--json"])
+            .arg(&p),
+    );
     assert!((v["rate_hz"].as_f64().unwrap() - 125.0).abs() < 1e-9);
     assert_eq!(v["samples"], 3);
 }

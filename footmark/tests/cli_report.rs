@@ -4,20 +4,8 @@
 
 use serde_json::Value;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn footmark() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_footmark"))
-}
-
-fn ok(out: &Output) {
-    assert!(
-        out.status.success(),
-        "exit {:?}\n{}",
-        out.status,
-        String::from_utf8_lossy(&out.stderr)
-    );
-}
+mod common;
+use common::{footmark, run_json, run_ok};
 
 /// Text without whitespace, typographic ligatures (which the PDF font may use) spelled
 /// out, and the XML escapes of SVG text resolved.
@@ -122,13 +110,11 @@ const DEMO_FIGURES: [&str; 8] = [
 #[test]
 fn demo_json_figures_and_table2_equal_the_bench_json() {
     let d = tempfile::tempdir().unwrap();
-    let out = footmark()
-        .args(["demo", "--subjects", "1", "--json", "--out"])
-        .arg(d.path())
-        .output()
-        .unwrap();
-    ok(&out);
-    let v: Value = serde_json::from_slice(&out.stdout).expect("one JSON object on stdout");
+    let v = run_json(
+        footmark()
+            .args(["demo", "--subjects", "1", "--json", "--out"])
+            .arg(d.path()),
+    );
     for block in ["walking", "running", "run_walk"] {
         let b = &v["table2"][block];
         for key in ["svm_accuracy", "gamma_walk", "gamma_run", "gamma_adapt"] {
@@ -211,38 +197,34 @@ fn real_data_report_draws_curves_armse_and_a_trial() {
     let d = tempfile::tempdir().unwrap();
     let res = d.path().join("real");
     std::fs::create_dir(&res).unwrap();
-    let out = footmark()
-        .args(["tune", "--motion", "walk", "--grid", "--json", "--curves"])
-        .arg(res.join("curves-walk.csv"))
-        .args(&walks)
-        .output()
-        .unwrap();
-    ok(&out);
+    let out = run_ok(
+        footmark()
+            .args(["tune", "--motion", "walk", "--grid", "--json", "--curves"])
+            .arg(res.join("curves-walk.csv"))
+            .args(&walks),
+    );
     std::fs::write(res.join("tune-walk.json"), &out.stdout).unwrap();
     let tune: Value = serde_json::from_slice(&out.stdout).unwrap();
-    let out = footmark()
-        .arg("vicon-eval")
-        .arg(&dir)
-        .args(["--zv", "stored", "--json"])
-        .output()
-        .unwrap();
-    ok(&out);
+    let out = run_ok(
+        footmark()
+            .arg("vicon-eval")
+            .arg(&dir)
+            .args(["--zv", "stored", "--json"]),
+    );
     std::fs::write(res.join("vicon-eval-stored.json"), &out.stdout).unwrap();
     let ve: Value = serde_json::from_slice(&out.stdout).unwrap();
 
     let report = d.path().join("report");
-    let out = footmark()
-        .arg("report")
-        .arg(&res)
-        .arg("--out")
-        .arg(&report)
-        .arg("--trial")
-        .arg(&walks[0])
-        .arg("--json")
-        .output()
-        .unwrap();
-    ok(&out);
-    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = run_json(
+        footmark()
+            .arg("report")
+            .arg(&res)
+            .arg("--out")
+            .arg(&report)
+            .arg("--trial")
+            .arg(&walks[0])
+            .arg("--json"),
+    );
     let names: Vec<&str> = v["figures"]
         .as_array()
         .unwrap()

@@ -200,10 +200,12 @@ pub(crate) struct Pose {
 /// A sum of two sinusoids in roll and pitch about the sensor's own origin (so the sensor's
 /// position, and the zero-velocity truth, stay exactly still), faded in over the heel rock
 /// and out over the toe rock with C2 quintic ramps so the pose stays C2. Its envelope may
-/// dip in mid-stance ([`super::GaitParams::stance_wobble_mid_share`]).
+/// dip in mid-stance ([`super::GaitParams::stance_wobble_mid_share`]). The same motion,
+/// faded in after toe-off and out before heel strike, is the swing wobble
+/// ([`super::GaitParams::swing_wobble_rad_s`]).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Wobble {
-    /// Start [s] of the heel rock and end [s] of the toe rock.
+    /// Start and end [s]: of the heel rock and the toe rock (stance), or of the swing.
     pub t0: f64,
     pub t1: f64,
     /// Ramp-in and ramp-out durations [s].
@@ -211,7 +213,7 @@ pub(crate) struct Wobble {
     pub ramp_out: f64,
     /// Per axis (roll, pitch): angle amplitude [rad], angular frequency [rad/s], phase [rad].
     pub axes: [(f64, f64, f64); 2],
-    /// Envelope in mid-stance as a share of the envelope at the ends.
+    /// Envelope in the middle of `t0..t1` as a share of the envelope at its ends.
     pub mid_share: f64,
 }
 
@@ -234,7 +236,7 @@ impl Wobble {
         [axis(), axis()]
     }
 
-    /// Roll and pitch offsets [rad] at time `t` [s] (zero outside the stance).
+    /// Roll and pitch offsets [rad] at time `t` [s] (zero outside `t0..t1`).
     pub fn eval(&self, t: f64) -> (Jet, Jet) {
         if !(t > self.t0 && t < self.t1) {
             return (Jet::default(), Jet::default());
@@ -247,7 +249,7 @@ impl Wobble {
                 Jet::constant(1.0) - unit_time(t, self.t1 - self.ramp_out, self.ramp_out),
             );
         }
-        // Envelope over the stance: 1 at its ends, `mid_share` in its middle.
+        // Envelope over `t0..t1`: 1 at its ends, `mid_share` in its middle.
         let u = unit_time(t, self.t0, self.t1 - self.t0);
         let edge = Jet::constant(1.0) - (u * (Jet::constant(1.0) - u)).scale(4.0);
         let w = w * (Jet::constant(self.mid_share) + edge.scale(1.0 - self.mid_share));

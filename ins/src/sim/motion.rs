@@ -53,7 +53,8 @@ impl MotionType {
     pub fn default_gait(self) -> GaitParams {
         // cadence [steps/min], stride [m], stance fraction, mid-stance [s], swing height [m],
         // toe-off pitch [deg], heel-strike pitch [deg], stance wobble [rad/s], impact [m],
-        // heel-rock share, mid-stance wobble share
+        // heel-rock share, mid-stance wobble share, swing wobble [rad/s] (walking only: its
+        // swing's pitch reversals at 0.5-1 m/s)
         let (
             cadence,
             stride,
@@ -66,31 +67,26 @@ impl MotionType {
             impact,
             heel_share,
             mid_share,
+            swing_wobble,
         ) = match self {
             MotionType::Walking => (
-                100.0, 1.2, 0.54, 0.25, 0.02, 43.0, 24.0, 3.0, 0.0015, 0.65, 0.06,
+                100.0, 1.2, 0.54, 0.25, 0.02, 43.0, 24.0, 3.0, 0.0015, 0.65, 0.06, 1.5,
             ),
             MotionType::Jogging => (
-                135.0, 1.4, 0.40, 0.12, 0.05, 38.0, 10.0, 0.8, 0.003, 0.3, 1.0,
+                135.0, 1.4, 0.40, 0.12, 0.05, 38.0, 10.0, 0.8, 0.003, 0.3, 1.0, 0.0,
             ),
             MotionType::Running => (
-                150.0, 1.7, 0.32, 0.08, 0.06, 46.0, 15.0, 1.3, 0.004, 0.3, 1.0,
+                150.0, 1.7, 0.32, 0.08, 0.06, 46.0, 15.0, 1.3, 0.004, 0.3, 1.0, 0.0,
             ),
             MotionType::Sprinting => (
-                180.0, 2.6, 0.25, 0.03, 0.10, 50.0, 5.0, 2.0, 0.006, 0.3, 1.0,
+                180.0, 2.6, 0.25, 0.03, 0.10, 50.0, 5.0, 2.0, 0.006, 0.3, 1.0, 0.0,
             ),
             MotionType::CrouchWalking => (
-                80.0, 0.8, 0.60, 0.35, 0.04, 30.0, 10.0, 0.3, 0.001, 0.3, 1.0,
+                80.0, 0.8, 0.60, 0.35, 0.04, 30.0, 10.0, 0.3, 0.001, 0.3, 1.0, 0.0,
             ),
             MotionType::LadderClimbing => (
-                70.0, 0.55, 0.62, 0.40, 0.04, 15.0, 5.0, 0.3, 0.001, 0.3, 1.0,
+                70.0, 0.55, 0.62, 0.40, 0.04, 15.0, 5.0, 0.3, 0.001, 0.3, 1.0, 0.0,
             ),
-        };
-        // Swing wobble [rad/s]: walking only (its swing's pitch reversals at 0.5-1 m/s).
-        let swing_wobble = if self == MotionType::Walking {
-            1.5
-        } else {
-            0.0
         };
         GaitParams {
             cadence_spm: cadence,

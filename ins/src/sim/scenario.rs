@@ -252,10 +252,10 @@ pub const VICON_LATERAL_ACCEL_MPS2: f64 = 2.0;
 /// [`VICON_STAND_S`] at both ends, at most as fast as [`VICON_LATERAL_ACCEL_MPS2`] allows.
 /// Run it with [`vicon_options`] (200 Hz IMU and capture, as the real data).
 pub fn vicon_session(subject: &Subject, motion: MotionType, seed: u64) -> SessionTrial {
-    let g = subject.gait(motion);
     let v_max = (VICON_LATERAL_ACCEL_MPS2 * VICON_RADIUS_M).sqrt();
+    let speed = subject.gait(motion).speed_mps();
     let subject = Subject {
-        stride_scale: subject.stride_scale * (v_max / g.speed_mps()).min(1.0),
+        stride_scale: subject.stride_scale * (v_max / speed).min(1.0),
         ..*subject
     };
     let moving_s = if motion == MotionType::Walking {
@@ -263,8 +263,7 @@ pub fn vicon_session(subject: &Subject, motion: MotionType, seed: u64) -> Sessio
     } else {
         VICON_MOVING_RUN_S
     };
-    let speed = subject.gait(motion).speed_mps();
-    let laps = (moving_s * speed / (std::f64::consts::TAU * VICON_RADIUS_M))
+    let laps = (moving_s * speed.min(v_max) / (std::f64::consts::TAU * VICON_RADIUS_M))
         .round()
         .max(1.0) as usize;
     SessionTrial {
