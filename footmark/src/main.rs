@@ -27,6 +27,8 @@ enum Command {
     Info(cmd::info::Args),
     /// Marker map from total-station observations: chain, loop closure, SDP relaxation
     Survey(cmd::survey::Args),
+    /// What a survey file (GSI-8/16, LandXML, CSV) says, point by point, before a survey run
+    Points(cmd::points::Args),
     /// Zero-velocity detector statistic and decisions per sample (SHOE, ARED, AMVD, MBGTD)
     Detect(cmd::detect::Args),
     /// Zero-velocity-aided INS (error-state EKF) on one IMU file
@@ -66,6 +68,7 @@ fn main() -> ExitCode {
         Command::CameraGt(f) => return exit(vision::forward("camera-gt", f)),
         Command::Info(a) => cmd::info::run(a),
         Command::Survey(a) => cmd::survey::run(a),
+        Command::Points(a) => cmd::points::run(a),
         Command::Detect(a) => cmd::detect::run(a),
         Command::Ins(a) => cmd::ins::run(a),
         Command::ViconEval(a) => cmd::vicon_eval::run(a),

@@ -1,6 +1,7 @@
 //! Total-station measurement model: polar measurement (slope distance, horizontal
 //! direction, zenith angle) from the instrument at the station-frame origin.
 
+use crate::obs::{Observation, Polar, PolarDistance};
 use nalgebra::Point3;
 use rand::Rng;
 use rand_distr::StandardNormal;
@@ -61,5 +62,36 @@ impl InstrumentSpec {
             d2 * zen2.sin() * hz2.sin(),
             d2 * zen2.cos(),
         )
+    }
+
+    /// A noisy copy of a raw polar observation: direction and zenith angle perturbed by
+    /// the angle sigma, distances by the distance sigma, each divided by the square root
+    /// of the number of shots averaged.
+    pub fn perturb_polar<R: Rng>(&self, p: &Polar, rng: &mut R) -> Polar {
+        let k = 1.0 / (p.shots.max(1) as f64).sqrt();
+        let mut n = || -> f64 { rng.sample::<f64, _>(StandardNormal) * k };
+        let mut q = *p;
+        q.hz_rad += self.sigma_angle_rad * n();
+        q.distance = match p.distance {
+            PolarDistance::Slope { sd_m, v_rad } => PolarDistance::Slope {
+                sd_m: sd_m + self.sigma_distance_at(sd_m) * n(),
+                v_rad: v_rad + self.sigma_angle_rad * n(),
+            },
+            PolarDistance::Horizontal { hd_m, dh_m } => PolarDistance::Horizontal {
+                hd_m: hd_m + self.sigma_distance_at(hd_m) * n(),
+                dh_m: dh_m + self.sigma_distance_at(dh_m.abs()) * n(),
+            },
+        };
+        q
+    }
+
+    /// A noisy copy of an observed point [m], station frame: from its raw polar
+    /// observation when it has one (the instrument wherever the file put it, e.g. on a
+    /// known point), else by [`InstrumentSpec::measure`] about the station-frame origin.
+    pub fn perturb_observation<R: Rng>(&self, o: &Observation, rng: &mut R) -> Point3<f64> {
+        match &o.polar {
+            Some(p) => o.p_station + (self.perturb_polar(p, rng).offset() - p.offset()),
+            None => self.measure(&o.p_station, rng),
+        }
     }
 }

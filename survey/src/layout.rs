@@ -40,8 +40,10 @@ impl MarkerLayout {
     }
 }
 
-/// Layout of every marker: a default plus per-marker overrides.
+/// Layout of every marker: a default plus per-marker overrides. Unknown keys are an
+/// error.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Layout {
     /// Layout of markers without an override.
     pub default: MarkerLayout,
@@ -73,6 +75,7 @@ impl Layout {
     /// Parses a layout JSON text (`{"default": {"origin": [x,y,z], ...}, "markers":
     /// {"5": {...}}}`, metres); `path` names the source in errors.
     pub fn from_json_str(text: &str, path: &Path) -> Result<Layout> {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let l: Layout = serde_json::from_str(text).map_err(|source| SurveyError::Json {
             path: path.to_path_buf(),
             source,

@@ -15,11 +15,14 @@
 pub mod atomic;
 pub mod chain;
 pub mod error;
+pub mod gsi;
 pub mod instrument;
+pub mod landxml;
 pub mod layout;
 pub mod map;
 pub mod obs;
 pub mod pipeline;
+pub mod points;
 pub mod relax;
 pub mod role;
 pub mod sim;

@@ -1,11 +1,13 @@
 //! Total-station observations: stations, each with the surveyed points of the markers it
-//! sees, in the station (instrument) frame [m]. Readers and writers for the documented
-//! CSV and for Leica GSI-16 (see docs/survey.md).
+//! sees, in the station frame [m]. Readers and writers for the documented CSV and for
+//! Leica GSI (see docs/survey.md; GSI-8, polar observations, naming schemes and LandXML
+//! are read by [`crate::points`]).
 
 use crate::atomic::write_atomic;
 use crate::error::{Result, SurveyError};
 use crate::role::Role;
-use nalgebra::Point3;
+use nalgebra::{Point3, Vector3};
+use serde::Serialize;
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -18,6 +20,125 @@ pub struct Observation {
     pub role: Role,
     /// Measured coordinates in the station frame [m] (x = easting, y = northing, z = height).
     pub p_station: Point3<f64>,
+    /// The raw polar observation the coordinates were reduced from, when the file had one
+    /// (the Monte Carlo then perturbs it instead of the coordinates).
+    pub polar: Option<Polar>,
+}
+
+/// The distance part of a polar observation.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PolarDistance {
+    /// Slope distance [m] and zenith angle [rad].
+    Slope {
+        /// Slope distance [m].
+        sd_m: f64,
+        /// Zenith angle [rad] (face II: above pi).
+        v_rad: f64,
+    },
+    /// Horizontal distance [m] and height difference from the instrument's tilting axis
+    /// to the reflector [m].
+    Horizontal {
+        /// Horizontal distance [m].
+        hd_m: f64,
+        /// Height difference [m].
+        dh_m: f64,
+    },
+}
+
+/// A polar observation from an instrument: horizontal direction (clockwise from the
+/// instrument's zero direction, which is the station frame's +y = north) and a distance.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Polar {
+    /// Horizontal direction [rad].
+    pub hz_rad: f64,
+    /// The distance and its vertical part.
+    pub distance: PolarDistance,
+    /// Number of shots this observation is the mean of (>= 1).
+    pub shots: u32,
+}
+
+impl Polar {
+    /// The reflector's offset from the instrument's tilting axis, station frame
+    /// (easting, northing, height) [m].
+    pub fn offset(&self) -> Vector3<f64> {
+        let (s, c) = self.hz_rad.sin_cos();
+        match self.distance {
+            PolarDistance::Slope { sd_m, v_rad } => {
+                let h = sd_m * v_rad.sin();
+                Vector3::new(h * s, h * c, sd_m * v_rad.cos())
+            }
+            PolarDistance::Horizontal { hd_m, dh_m } => Vector3::new(hd_m * s, hd_m * c, dh_m),
+        }
+    }
+
+    /// The same observation in face I (zenith angle in [0, pi], direction turned by pi
+    /// when it was face II); the offset is unchanged.
+    pub fn face_one(&self) -> Polar {
+        use std::f64::consts::{PI, TAU};
+        let mut p = *self;
+        if let PolarDistance::Slope { sd_m, v_rad } = p.distance {
+            let v = v_rad.rem_euclid(TAU);
+            if v > PI {
+                p.distance = PolarDistance::Slope {
+                    sd_m,
+                    v_rad: TAU - v,
+                };
+                p.hz_rad += PI;
+            }
+        }
+        p.hz_rad = p.hz_rad.rem_euclid(TAU);
+        p
+    }
+
+    /// The mean of observations of one point (in face I; directions averaged on the
+    /// circle); `None` when they are empty or mix slope and horizontal distances.
+    pub fn mean<'a>(obs: impl Iterator<Item = &'a Polar>) -> Option<Polar> {
+        let v: Vec<Polar> = obs.map(Polar::face_one).collect();
+        let first = v.first()?;
+        let n = v.len() as f64;
+        let (s, c) = v.iter().fold((0.0, 0.0), |a, p| {
+            (a.0 + p.hz_rad.sin(), a.1 + p.hz_rad.cos())
+        });
+        let hz = s.atan2(c).rem_euclid(std::f64::consts::TAU);
+        let distance = match first.distance {
+            PolarDistance::Slope { .. } => {
+                let mut sd = 0.0;
+                let mut vz = 0.0;
+                for p in &v {
+                    let PolarDistance::Slope { sd_m, v_rad } = p.distance else {
+                        return None;
+                    };
+                    sd += sd_m;
+                    vz += v_rad;
+                }
+                PolarDistance::Slope {
+                    sd_m: sd / n,
+                    v_rad: vz / n,
+                }
+            }
+            PolarDistance::Horizontal { .. } => {
+                let mut hd = 0.0;
+                let mut dh = 0.0;
+                for p in &v {
+                    let PolarDistance::Horizontal { hd_m, dh_m } = p.distance else {
+                        return None;
+                    };
+                    hd += hd_m;
+                    dh += dh_m;
+                }
+                PolarDistance::Horizontal {
+                    hd_m: hd / n,
+                    dh_m: dh / n,
+                }
+            }
+        };
+        Some(Polar {
+            hz_rad: hz,
+            distance,
+            shots: v.iter().map(|p| p.shots).sum(),
+        })
+    }
 }
 
 /// One instrument set-up and everything measured from it.
@@ -56,7 +177,7 @@ pub struct Survey {
 }
 
 impl Survey {
-    fn push(&mut self, station: &str, obs: Observation) {
+    pub(crate) fn push(&mut self, station: &str, obs: Observation) {
         match self.stations.iter_mut().find(|s| s.name == station) {
             Some(s) => s.points.push(obs),
             None => self.stations.push(Station {
@@ -75,6 +196,21 @@ impl Survey {
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
+
+    /// Checks that every station measured at least two markers (a station with one
+    /// marker links nothing and would be dropped silently); the message names the
+    /// station and the marker.
+    pub fn check_links(&self) -> std::result::Result<(), String> {
+        for s in &self.stations {
+            if let [only] = s.markers()[..] {
+                return Err(format!(
+                    "station {} measured only marker {only}: a station must measure at least two markers to link them",
+                    s.name
+                ));
+            }
+        }
+        Ok(())
+    }
 }
 
 /// Length unit of CSV coordinates, from the column names (`x_m` or `x_mm`).
@@ -84,30 +220,31 @@ enum CsvUnit {
     Millimetre,
 }
 
-/// Reads observations from a file: GSI-16 when the extension is `.gsi` or the first
-/// non-blank line starts with `*`, else CSV.
+/// Reads observations from a file with the numeric point-id convention: GSI-8 or GSI-16
+/// (from the content, or the `.gsi` extension), LandXML, else CSV. Repeated points of
+/// GSI and LandXML files are averaged; CSV rows are kept as they are. For naming schemes
+/// and the spread of repeats use [`crate::points::load_survey`].
 pub fn read_observations(path: &Path) -> Result<Survey> {
     let text = std::fs::read_to_string(path).map_err(|source| SurveyError::Io {
         path: path.to_path_buf(),
         source,
     })?;
-    let is_gsi = path
+    let body = text.strip_prefix('\u{feff}').unwrap_or(&text);
+    let gsi_ext = path
         .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("gsi"))
-        || text
-            .lines()
-            .find(|l| !l.trim().is_empty())
-            .is_some_and(|l| l.trim_start().starts_with('*'));
-    if is_gsi {
-        parse_gsi(&text, path)
+        .is_some_and(|e| e.eq_ignore_ascii_case("gsi"));
+    if crate::points::sniff(body) == "csv" && !gsi_ext {
+        parse_csv(body, path)
     } else {
-        parse_csv(&text, path)
+        let pf = crate::points::parse_point_text(body, path)?;
+        Ok(crate::points::assemble(&pf, &crate::points::AssembleOptions::default())?.survey)
     }
 }
 
 /// Parses the observation CSV: a header `station,marker,role,x_m,y_m,z_m` (or
 /// `x_mm,y_mm,z_mm`), then one point per line. Lines starting with `#` are comments.
 pub fn parse_csv(text: &str, path: &Path) -> Result<Survey> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let perr = |line: usize, message: String| SurveyError::Parse {
         path: path.to_path_buf(),
         line,
@@ -115,7 +252,10 @@ pub fn parse_csv(text: &str, path: &Path) -> Result<Survey> {
     };
     let mut survey = Survey::default();
     let mut header: Option<(usize, usize, usize, [usize; 3], CsvUnit)> = None;
-    for (i, raw) in text.lines().enumerate() {
+    // When both x_m.. and x_mm.. are present: the millimetre columns, checked against
+    // the metre ones.
+    let mut both: Option<[usize; 3]> = None;
+    for (i, raw) in crate::gsi::split_lines(text).into_iter().enumerate() {
         let line = i + 1;
         let l = raw.trim();
         if l.is_empty() || l.starts_with('#') {
@@ -133,6 +273,9 @@ pub fn parse_csv(text: &str, path: &Path) -> Result<Survey> {
                 })
             };
             let (s, m, r) = (need("station")?, need("marker")?, need("role")?);
+            if let (Some(x), Some(y), Some(z)) = (find("x_mm"), find("y_mm"), find("z_mm")) {
+                both = Some([x, y, z]);
+            }
             let (xyz, unit) = match (find("x_m"), find("y_m"), find("z_m")) {
                 (Some(x), Some(y), Some(z)) => ([x, y, z], CsvUnit::Metre),
                 _ => match (find("x_mm"), find("y_mm"), find("z_mm")) {
@@ -146,11 +289,15 @@ pub fn parse_csv(text: &str, path: &Path) -> Result<Survey> {
                     }
                 },
             };
+            if unit == CsvUnit::Millimetre {
+                both = None;
+            }
             header = Some((s, m, r, xyz, unit));
             continue;
         };
         let width = 1 + [ci_s, ci_m, ci_r, ci_xyz[0], ci_xyz[1], ci_xyz[2]]
             .into_iter()
+            .chain(both.iter().flatten().copied())
             .max()
             .unwrap_or(0);
         if cols.len() < width {
@@ -183,6 +330,19 @@ pub fn parse_csv(text: &str, path: &Path) -> Result<Survey> {
                 CsvUnit::Metre => v,
                 CsvUnit::Millimetre => v * 1e-3,
             };
+            crate::points::check_coordinate(axis, xyz[k]).map_err(|m| perr(line, m))?;
+            if let Some(mm) = both {
+                let t = cols[mm[k]];
+                let w: f64 = t
+                    .parse()
+                    .map_err(|_| perr(line, format!("{axis}_mm '{t}' is not a number")))?;
+                if !(w * 1e-3 - xyz[k]).abs().le(&1e-6) {
+                    return Err(perr(
+                        line,
+                        format!("{axis}_m {s} and {axis}_mm {t} disagree (by {:.6} m): give one set of columns", (w * 1e-3 - xyz[k]).abs()),
+                    ));
+                }
+            }
         }
         survey.push(
             station,
@@ -190,6 +350,7 @@ pub fn parse_csv(text: &str, path: &Path) -> Result<Survey> {
                 marker,
                 role,
                 p_station: Point3::new(xyz[0], xyz[1], xyz[2]),
+                polar: None,
             },
         );
     }
@@ -229,19 +390,6 @@ pub fn write_csv(survey: &Survey, path: &Path) -> Result<()> {
     })
 }
 
-/// Scale [m per count] of a GSI distance unit code (position 6 of a word).
-fn gsi_unit_scale(code: char) -> Option<f64> {
-    const FT: f64 = 0.3048;
-    match code {
-        '0' => Some(1e-3),
-        '1' => Some(1e-3 * FT),
-        '6' => Some(1e-4),
-        '7' => Some(1e-4 * FT),
-        '8' => Some(1e-5),
-        _ => None,
-    }
-}
-
 /// Splits a GSI point id into (station number, marker id, role): the id read as a
 /// decimal number is `station * 100000 + marker * 10 + role` (last digit the role 0..4,
 /// the four digits before it the marker id, any leading digits the station number).
@@ -273,97 +421,13 @@ pub fn encode_point_id(station: u32, marker: u32, role: Role) -> Option<u64> {
     (marker < 10_000).then(|| station as u64 * 100_000 + marker as u64 * 10 + role.code() as u64)
 }
 
-/// Parses Leica GSI-16: one block per line starting with `*`, words separated by blanks,
-/// each word `WI` (2 digits) + 4 information characters (the 4th is the unit code) +
-/// sign + 16 data characters. Word 11 is the point id (see [`decode_point_id`]),
-/// 81/82/83 the easting/northing/height (x, y, z of the station frame). Other words are
-/// ignored. Station names are `S<station number>`.
+/// Parses Leica GSI-8 or GSI-16 text (format from the content) with the numeric point-id
+/// convention (see [`decode_point_id`]): coordinates from words 81-83, or reduced from
+/// polar observations (see [`crate::points`]); stations `S<station number>`, or from
+/// station blocks. Repeated points are averaged.
 pub fn parse_gsi(text: &str, path: &Path) -> Result<Survey> {
-    let perr = |line: usize, message: String| SurveyError::Parse {
-        path: path.to_path_buf(),
-        line,
-        message,
-    };
-    let mut survey = Survey::default();
-    for (i, raw) in text.lines().enumerate() {
-        let line = i + 1;
-        let l = raw.trim();
-        if l.is_empty() {
-            continue;
-        }
-        let Some(body) = l.strip_prefix('*') else {
-            return Err(perr(
-                line,
-                "GSI-16 block must start with '*' (GSI-8 is not supported)".to_string(),
-            ));
-        };
-        let mut id: Option<String> = None;
-        let mut enh: [Option<f64>; 3] = [None; 3];
-        for word in body.split_whitespace() {
-            if word.len() != 23 || !word.is_ascii() {
-                return Err(perr(
-                    line,
-                    format!(
-                        "word '{word}' is not 23 characters (GSI-16: WI, 4 info, sign, 16 data)"
-                    ),
-                ));
-            }
-            let wi = &word[0..2];
-            let unit = word.as_bytes()[5] as char;
-            let sign = word.as_bytes()[6] as char;
-            let data = &word[7..23];
-            match wi {
-                "11" => id = Some(data.trim_start_matches('0').to_string()),
-                "81" | "82" | "83" => {
-                    let k = (wi.as_bytes()[1] - b'1') as usize;
-                    let scale = gsi_unit_scale(unit).ok_or_else(|| {
-                        perr(
-                            line,
-                            format!("word {wi}: unit code '{unit}' is not a length unit (0, 1, 6, 7, 8)"),
-                        )
-                    })?;
-                    let counts: i64 = data.parse().map_err(|_| {
-                        perr(line, format!("word {wi}: data '{data}' is not a number"))
-                    })?;
-                    let s = match sign {
-                        '+' => 1.0,
-                        '-' => -1.0,
-                        _ => {
-                            return Err(perr(
-                                line,
-                                format!("word {wi}: sign '{sign}' is not + or -"),
-                            ))
-                        }
-                    };
-                    enh[k] = Some(s * counts as f64 * scale);
-                }
-                _ => {}
-            }
-        }
-        let id = id.ok_or_else(|| perr(line, "block has no point id (word 11)".to_string()))?;
-        let id_for_decode = if id.is_empty() { "0".to_string() } else { id };
-        let (station, marker, role) = decode_point_id(&id_for_decode).map_err(|m| perr(line, m))?;
-        let names = ["81 (easting)", "82 (northing)", "83 (height)"];
-        let mut xyz = [0.0; 3];
-        for k in 0..3 {
-            xyz[k] = enh[k].ok_or_else(|| perr(line, format!("block has no word {}", names[k])))?;
-        }
-        survey.push(
-            &format!("S{station}"),
-            Observation {
-                marker,
-                role,
-                p_station: Point3::new(xyz[0], xyz[1], xyz[2]),
-            },
-        );
-    }
-    if survey.is_empty() {
-        return Err(SurveyError::Content {
-            path: path.to_path_buf(),
-            message: "no GSI-16 blocks".to_string(),
-        });
-    }
-    Ok(survey)
+    let pf = crate::points::parse_gsi_points(text, path)?;
+    Ok(crate::points::assemble(&pf, &crate::points::AssembleOptions::default())?.survey)
 }
 
 /// Writes observations as GSI-16 with unit code 8 (1/100 mm), atomically. Station names

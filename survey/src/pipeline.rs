@@ -2,7 +2,7 @@
 //! relaxation and Monte Carlo uncertainty.
 
 use crate::chain::{self, MarkerFitter};
-use crate::error::Result;
+use crate::error::{Result, SurveyError};
 use crate::map::{MapMethod, MarkerMap};
 use crate::obs::Survey;
 use crate::relax::PoseGraphRelaxation;
@@ -75,6 +75,20 @@ impl Surveyor {
         backward: Option<&Survey>,
         extra: &[Survey],
     ) -> Result<SurveyResult> {
+        let names = ["forward".to_string(), "backward".to_string()];
+        let passes = std::iter::once((&names[0], forward))
+            .chain(backward.map(|b| (&names[1], b)))
+            .map(|(n, s)| (n.clone(), s))
+            .chain(
+                extra
+                    .iter()
+                    .enumerate()
+                    .map(|(k, s)| (format!("extra{}", k + 1), s)),
+            );
+        for (name, s) in passes {
+            s.check_links()
+                .map_err(|m| SurveyError::Graph(format!("{name} pass: {m}")))?;
+        }
         let ffits = self.fitter.fit_survey(forward)?;
         let fedges = chain::edges(&ffits);
         let fchain = chain::compound(&fedges, self.origin)?;

@@ -4,10 +4,11 @@
 //! specification.
 
 use crate::error::{Result, SurveyError};
+use crate::gsi::{write_polar, GsiFormat, PolarSetup, PolarShot};
 use crate::instrument::InstrumentSpec;
 use crate::layout::Layout;
 use crate::map::{MapMethod, Marker, MarkerMap};
-use crate::obs::{write_csv, Observation, Station, Survey};
+use crate::obs::{encode_point_id, write_csv, Observation, Station, Survey};
 use crate::role::Role;
 use nalgebra::{Isometry3, Matrix3, Point3, Translation3, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
@@ -109,6 +110,7 @@ pub fn simulate_hallway_survey(seed: u64, spec: &InstrumentSpec) -> SurveySim {
                             marker: markers[m].id,
                             role,
                             p_station: spec.measure(&p_station, rng),
+                            polar: None,
                         });
                     }
                 }
@@ -152,4 +154,78 @@ pub fn write_survey_sim(sim: &SurveySim, dir: &Path) -> Result<()> {
     write_csv(&sim.backward, &dir.join("backward.csv"))?;
     sim.layout.save(&dir.join("layout.json"))?;
     sim.truth.save(&dir.join("truth.json"))
+}
+
+/// The polar observations of a pass as GSI set-ups: per station a set-up block (name,
+/// station point at E, N, H = 0 on the floor below the instrument, instrument height
+/// from the simulated station pose) and one face-I shot per point (numeric point ids,
+/// see [`encode_point_id`]; reflector height 0). With `both_faces`, every point is
+/// also shot in face II (direction + 180 degrees, zenith angle 360 degrees - V).
+pub fn polar_setups(sim: &SurveySim, pass: &Survey, both_faces: bool) -> Result<Vec<PolarSetup>> {
+    use std::f64::consts::{PI, TAU};
+    let mut out = Vec::new();
+    for (k, st) in pass.stations.iter().enumerate() {
+        let hi = sim
+            .stations
+            .iter()
+            .find(|s| s.0 == st.name)
+            .map_or(0.0, |s| s.1.translation.vector.z);
+        let number: u32 = st
+            .name
+            .trim_start_matches('S')
+            .parse()
+            .unwrap_or(k as u32 + 1);
+        let mut shots = Vec::new();
+        for p in &st.points {
+            let id = encode_point_id(number, p.marker, p.role).ok_or_else(|| {
+                SurveyError::Parameter {
+                    name: "marker",
+                    reason: format!("marker id {} does not fit the numeric convention", p.marker),
+                }
+            })?;
+            let q = p.p_station.coords;
+            let sd = q.norm();
+            let hz = q.x.atan2(q.y).rem_euclid(TAU);
+            let v = (q.z / sd).clamp(-1.0, 1.0).acos();
+            shots.push(PolarShot {
+                id: id.to_string(),
+                hz_rad: hz,
+                v_rad: v,
+                sd_m: sd,
+                target_height_m: 0.0,
+            });
+            if both_faces {
+                shots.push(PolarShot {
+                    id: id.to_string(),
+                    hz_rad: (hz + PI).rem_euclid(TAU),
+                    v_rad: TAU - v,
+                    sd_m: sd,
+                    target_height_m: 0.0,
+                });
+            }
+        }
+        out.push(PolarSetup {
+            name: st.name.clone(),
+            enh_m: [0.0; 3],
+            instrument_height_m: hi,
+            shots,
+        });
+    }
+    Ok(out)
+}
+
+/// Writes `forward.gsi` and `backward.gsi` into `dir`: the passes as GSI-16 polar
+/// observations with the instrument's rounding (0.1 mgon, 0.1 mm), face I, atomically.
+pub fn write_survey_gsi(sim: &SurveySim, dir: &Path) -> Result<()> {
+    for (pass, name) in [
+        (&sim.forward, "forward.gsi"),
+        (&sim.backward, "backward.gsi"),
+    ] {
+        write_polar(
+            &polar_setups(sim, pass, false)?,
+            GsiFormat::Gsi16,
+            &dir.join(name),
+        )?;
+    }
+    Ok(())
 }

@@ -11,8 +11,9 @@ use std::collections::BTreeMap;
 use std::io::IsTerminal;
 
 /// Monte Carlo propagation: re-measure every point `samples` times with the
-/// instrument noise (about the measured value), rerun the pipeline, and take the sample
-/// covariance of every marker position.
+/// instrument noise (about the measured value; from the raw angles and distances where
+/// the file had them, see [`InstrumentSpec::perturb_observation`]), rerun the pipeline,
+/// and take the sample covariance of every marker position.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MonteCarlo {
     /// Instrument accuracy.
@@ -93,7 +94,7 @@ impl MonteCarlo {
                     let mut s = s.clone();
                     for st in &mut s.stations {
                         for p in &mut st.points {
-                            p.p_station = self.spec.measure(&p.p_station, &mut rng);
+                            p.p_station = self.spec.perturb_observation(p, &mut rng);
                         }
                     }
                     s

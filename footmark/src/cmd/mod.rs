@@ -7,6 +7,7 @@ pub mod demo;
 pub mod detect;
 pub mod info;
 pub mod ins;
+pub mod points;
 pub mod report;
 pub mod simulate;
 pub mod survey;

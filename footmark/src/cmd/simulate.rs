@@ -347,11 +347,13 @@ fn survey(a: &Args) -> anyhow::Result<Value> {
     let s = footmark_survey::sim::simulate_hallway_survey(a.seed, &spec);
     footmark_survey::sim::write_survey_sim(&s, &a.out)
         .with_context(|| format!("writing the survey into {}", a.out.display()))?;
+    footmark_survey::sim::write_survey_gsi(&s, &a.out)
+        .with_context(|| format!("writing the survey into {}", a.out.display()))?;
     Ok(json!({
         "scenario": "survey",
         "seed": a.seed,
         "instrument": "Leica Nova MS50 (1 arc second, 1 mm + 1.5 ppm)",
-        "files": ["forward.csv", "backward.csv", "layout.json", "truth.json"],
+        "files": ["forward.csv", "backward.csv", "layout.json", "truth.json", "forward.gsi", "backward.gsi"],
         "route_length_m": s.route_length_m,
     }))
 }

@@ -7,8 +7,9 @@ use anyhow::Context;
 use footmark_survey::chain::{position_errors, MarkerFitter};
 use footmark_survey::instrument::{InstrumentSpec, ARC_SECOND_RAD};
 use footmark_survey::layout::{Layout, MarkerLayout};
-use footmark_survey::obs::read_observations;
+use footmark_survey::obs::Survey;
 use footmark_survey::pipeline::Surveyor;
+use footmark_survey::points::{load_survey, AssembleOptions, Repeat, Unmatched};
 use footmark_survey::uncertainty::{Ellipse, MonteCarlo};
 use footmark_survey::MarkerMap;
 use serde_json::json;
@@ -19,7 +20,8 @@ use std::path::PathBuf;
     after_help = "Example:\n  footmark simulate --scenario survey --seed 1 --out sim/\n  footmark survey sim/forward.csv --backward sim/backward.csv --layout sim/layout.json --relax --out map.json --truth sim/truth.json --json"
 )]
 pub struct Args {
-    /// Forward-pass observations: CSV (station,marker,role,x_m,y_m,z_m) or Leica GSI-16 (.gsi)
+    /// Forward-pass observations: CSV (station,marker,role,x_m,y_m,z_m), Leica GSI-8 or
+    /// GSI-16 (coordinates or polar observations), or LandXML
     pub forward: PathBuf,
     /// Backward-pass observations (same formats); enables the loop closure
     #[arg(long)]
@@ -73,9 +75,39 @@ pub struct Args {
     /// Also write the markers as CSV
     #[arg(long)]
     pub csv: Option<PathBuf>,
+    #[command(flatten)]
+    pub naming: super::points::Naming,
+    /// List points that match no naming scheme and go on without them (else an error)
+    #[arg(long)]
+    pub skip_unmatched: bool,
+    /// Spread [mm] of repeated shots of one point above which they are flagged
+    /// (default: --tolerance-mm)
+    #[arg(long, value_name = "MM")]
+    pub repeat_tolerance_mm: Option<f64>,
     /// Print one JSON object on stdout
     #[arg(long)]
     pub json: bool,
+}
+
+/// One pass read: the survey, with its repeats and unmatched points labelled by pass.
+fn load(
+    path: &std::path::Path,
+    pass: &str,
+    opt: &AssembleOptions,
+    repeats: &mut Vec<(String, Repeat)>,
+    unmatched: &mut Vec<(String, String, Unmatched)>,
+) -> anyhow::Result<Survey> {
+    let a = load_survey(path, opt)?;
+    a.survey
+        .check_links()
+        .map_err(|m| anyhow::anyhow!("{}: {m}", path.display()))?;
+    repeats.extend(a.repeats.into_iter().map(|r| (pass.to_string(), r)));
+    unmatched.extend(
+        a.unmatched
+            .into_iter()
+            .map(|u| (pass.to_string(), path.display().to_string(), u)),
+    );
+    Ok(a.survey)
 }
 
 fn check_nonneg(name: &str, v: f64) -> anyhow::Result<()> {
@@ -102,24 +134,28 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             "--path-length-m must be > 0, got {l}"
         );
     }
-    let forward = read_observations(&a.forward)
-        .with_context(|| format!("reading forward observations {}", a.forward.display()))?;
+    if let Some(t) = a.repeat_tolerance_mm {
+        check_nonneg("repeat-tolerance-mm", t)?;
+    }
+    let opt = AssembleOptions {
+        scheme: a.naming.scheme()?,
+        allow_unmatched: a.skip_unmatched,
+        repeat_tolerance_m: a.repeat_tolerance_mm.unwrap_or(a.tolerance_mm) * 1e-3,
+    };
+    let mut repeats = Vec::new();
+    let mut unmatched = Vec::new();
+    let forward = load(&a.forward, "forward", &opt, &mut repeats, &mut unmatched)?;
     let backward = match &a.backward {
-        Some(p) => Some(
-            read_observations(p)
-                .with_context(|| format!("reading backward observations {}", p.display()))?,
-        ),
+        Some(p) => Some(load(p, "backward", &opt, &mut repeats, &mut unmatched)?),
         None => None,
     };
     let mut extra = Vec::with_capacity(a.extra.len());
-    for p in &a.extra {
-        extra.push(
-            read_observations(p)
-                .with_context(|| format!("reading extra observations {}", p.display()))?,
-        );
+    for (k, p) in a.extra.iter().enumerate() {
+        let pass = format!("extra{}", k + 1);
+        extra.push(load(p, &pass, &opt, &mut repeats, &mut unmatched)?);
     }
     let layout = match &a.layout {
-        Some(p) => Layout::load(p).with_context(|| format!("reading layout {}", p.display()))?,
+        Some(p) => Layout::load(p)?,
         None => Layout {
             default: MarkerLayout::square_tag(a.tag_size_m),
             markers: Default::default(),
@@ -156,8 +192,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     }
     let truth_errors = match &a.truth {
         Some(p) => {
-            let truth =
-                MarkerMap::load(p).with_context(|| format!("reading truth {}", p.display()))?;
+            let truth = MarkerMap::load(p)?;
             let e = position_errors(map, &truth).context("comparing with the truth")?;
             let ef =
                 position_errors(&result.forward_map, &truth).context("comparing with the truth")?;
@@ -200,6 +235,8 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         "flagged_points": flagged,
         "certificate": map.certificate,
         "truth_errors": truth_errors,
+        "repeated_points": repeats.iter().map(|(pass, r)| json!({"pass": pass, "station": r.station, "marker": r.marker, "role": r.role, "shots": r.shots, "spread_m": r.spread_m, "flagged": r.flagged})).collect::<Vec<_>>(),
+        "unmatched_points": unmatched.iter().map(|(pass, file, u)| json!({"pass": pass, "file": file, "line": u.line, "id": u.id, "reason": u.reason})).collect::<Vec<_>>(),
     });
     if a.json {
         return print_json(&v);
@@ -243,6 +280,25 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             f.pass,
             f.norm_m * 1e3
         );
+    }
+    for (pass, r) in repeats.iter().filter(|(_, r)| r.flagged) {
+        println!(
+            "  REPEATS DISAGREE: marker {} {} at {} ({pass}): {} shots, spread {:.2} mm",
+            r.marker,
+            r.role,
+            r.station,
+            r.shots,
+            r.spread_m * 1e3
+        );
+    }
+    if !repeats.is_empty() {
+        println!(
+            "  {} point(s) measured more than once, averaged",
+            repeats.len()
+        );
+    }
+    for (pass, file, u) in &unmatched {
+        println!("  SKIPPED ({pass}) {file}:{}: {}", u.line, u.reason);
     }
     if let Some(c) = map.certificate {
         println!(

@@ -1,0 +1,964 @@
+//! What a survey file says, point by point: set-ups (stations), measured points with their
+//! raw observations and reduced coordinates, direction-only shots, attributes and ignored
+//! words; the naming schemes that turn point ids into (station, marker, role); and the
+//! assembly of a [`Survey`] with repeated measurements averaged.
+//!
+//! Frames: a station frame has x = easting, y = northing, z = height [m]. When the file
+//! gives the station's coordinates (words 84-86) they are its origin's coordinates;
+//! otherwise the station point is at the origin. Polar reduction (angles in rad):
+//! `E = E0 + SD sin V sin Hz`, `N = N0 + SD sin V cos Hz`, `H = H0 + hi + SD cos V - ht`
+//! (Hz clockwise from the instrument's zero direction, V the zenith angle), or with a
+//! horizontal distance and height difference `E = E0 + HD sin Hz`, `N = N0 + HD cos Hz`,
+//! `H = H0 + hi + dH - ht`.
+
+use crate::error::{Result, SurveyError};
+use crate::gsi::{self, Value};
+use crate::obs::{Observation, Polar, PolarDistance, Station, Survey};
+use crate::role::Role;
+use nalgebra::{Point3, Vector3};
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::f64::consts::PI;
+use std::path::{Path, PathBuf};
+
+/// Largest plausible coordinate magnitude [m]: beyond it a value is an input error (a
+/// northing on Earth is below 1e7 m).
+pub const MAX_COORDINATE_M: f64 = 1e8;
+
+/// One instrument set-up read from a file.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Setup {
+    /// Station name: the set-up block's point id, or `S<k>` (k-th set-up).
+    pub name: String,
+    /// 1-based line of the set-up block.
+    pub line: usize,
+    /// Station point coordinates E0, N0, H0 [m] (zero when not given).
+    pub enh_m: [f64; 3],
+    /// True when the file gave the station's coordinates (a set-up on a known point).
+    pub known: bool,
+    /// Instrument height above the station point [m] (word 88; 0 when not given).
+    pub instrument_height_m: f64,
+}
+
+/// Raw observations of one shot, as read (angles [rad], lengths [m]).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct RawShot {
+    /// Horizontal direction [rad] (word 21).
+    pub hz_rad: Option<f64>,
+    /// Zenith angle [rad] (word 22).
+    pub v_rad: Option<f64>,
+    /// Slope distance [m] (word 31).
+    pub sd_m: Option<f64>,
+    /// Horizontal distance [m] (word 32).
+    pub hd_m: Option<f64>,
+    /// Height difference from the instrument's tilting axis to the reflector [m] (word 33).
+    pub dh_m: Option<f64>,
+    /// Reflector height [m] (word 87, kept from block to block until changed).
+    pub target_height_m: f64,
+}
+
+/// What a record is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Kind {
+    /// A point with coordinates (given by words 81-83, or reduced from polar observations).
+    Point,
+    /// A direction only (no distance, or a distance of 0: backsight, orientation shot).
+    Direction,
+    /// A block with neither coordinates nor angles (kept for its attributes).
+    Empty,
+}
+
+/// One point block of a file.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Record {
+    /// 1-based line.
+    pub line: usize,
+    /// 1-based column of the block's first word.
+    pub column: usize,
+    /// Point id as written (leading zeros removed).
+    pub id: String,
+    /// What the record is.
+    pub kind: Kind,
+    /// Index into [`PointFile::setups`] of the set-up in effect, if any.
+    pub setup: Option<usize>,
+    /// Raw observations.
+    pub raw: RawShot,
+    /// Coordinates in the station frame [m]: given (words 81-83) or reduced; `None` for
+    /// directions.
+    pub enh_m: Option<[f64; 3]>,
+    /// True when the coordinates were reduced from angles and distances.
+    pub reduced: bool,
+    /// Telescope face: 1, or 2 when the zenith angle exceeds 180 degrees.
+    pub face: Option<u8>,
+    /// Code (41-49) and remark (71-79) words: (word index, text).
+    pub attributes: Vec<(u8, String)>,
+}
+
+/// Everything read from one survey file.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PointFile {
+    /// The file.
+    pub path: PathBuf,
+    /// `GSI-8`, `GSI-16`, `LandXML` or `CSV`.
+    pub format: String,
+    /// Set-ups in file order.
+    pub setups: Vec<Setup>,
+    /// Point, direction and empty records in file order.
+    pub records: Vec<Record>,
+    /// Word indices that were ignored, with their counts.
+    pub ignored_words: BTreeMap<u8, usize>,
+}
+
+impl PointFile {
+    fn perr(&self, line: usize, message: String) -> SurveyError {
+        SurveyError::Parse {
+            path: self.path.clone(),
+            line,
+            message,
+        }
+    }
+}
+
+/// The polar reduction of one shot from a set-up, station frame [m]; `None` for a
+/// direction only (no distance or a distance of 0).
+pub fn reduce(
+    setup: Option<&Setup>,
+    raw: &RawShot,
+) -> Option<std::result::Result<[f64; 3], String>> {
+    let (e0, n0, h0, hi) = match setup {
+        Some(s) => (s.enh_m[0], s.enh_m[1], s.enh_m[2], s.instrument_height_m),
+        None => (0.0, 0.0, 0.0, 0.0),
+    };
+    let ht = raw.target_height_m;
+    if let Some(sd) = raw.sd_m.filter(|d| *d != 0.0) {
+        let (Some(hz), Some(v)) = (raw.hz_rad, raw.v_rad) else {
+            return Some(Err(
+                "slope distance (word 31) needs a horizontal direction (21) and a zenith angle (22)"
+                    .to_string(),
+            ));
+        };
+        return Some(Ok([
+            e0 + sd * v.sin() * hz.sin(),
+            n0 + sd * v.sin() * hz.cos(),
+            h0 + hi + sd * v.cos() - ht,
+        ]));
+    }
+    if let Some(hd) = raw.hd_m.filter(|d| *d != 0.0) {
+        let (Some(hz), Some(dh)) = (raw.hz_rad, raw.dh_m) else {
+            return Some(Err(
+                "horizontal distance (word 32) needs a horizontal direction (21) and a height difference (33)"
+                    .to_string(),
+            ));
+        };
+        return Some(Ok([
+            e0 + hd * hz.sin(),
+            n0 + hd * hz.cos(),
+            h0 + hi + dh - ht,
+        ]));
+    }
+    None
+}
+
+/// Checks that a coordinate is finite and plausible; `what` names it.
+pub fn check_coordinate(what: &str, v: f64) -> std::result::Result<(), String> {
+    if !v.is_finite() {
+        return Err(format!("{what} {v} is not finite"));
+    }
+    if v.abs() > MAX_COORDINATE_M {
+        return Err(format!(
+            "{what} {v:e} m is beyond +-{MAX_COORDINATE_M:e} m: not a survey coordinate"
+        ));
+    }
+    Ok(())
+}
+
+/// Reads a GSI-8 or GSI-16 file's text (format from the content); `path` names it in
+/// errors, which give the line and the word.
+pub fn parse_gsi_points(text: &str, path: &Path) -> Result<PointFile> {
+    let (format, blocks) = gsi::tokenize(text, path)?;
+    let mut pf = PointFile {
+        path: path.to_path_buf(),
+        format: format.name().to_string(),
+        setups: Vec::new(),
+        records: Vec::new(),
+        ignored_words: BTreeMap::new(),
+    };
+    let mut target_height = 0.0;
+    let mut pending_attrs: Vec<(u8, String)> = Vec::new();
+    for b in &blocks {
+        let mut id: Option<String> = None;
+        let mut raw = RawShot::default();
+        let mut target: [Option<f64>; 3] = [None; 3];
+        let mut station: [Option<f64>; 3] = [None; 3];
+        let mut hi: Option<f64> = None;
+        let mut attrs = Vec::new();
+        let mut seen = Vec::new();
+        for w in &b.words {
+            let v = gsi::decode_word(w).map_err(|m| pf.perr(b.line, m))?;
+            if !matches!(v, Value::Ignored) {
+                if seen.contains(&w.wi) {
+                    return Err(pf.perr(
+                        b.line,
+                        format!(
+                            "word {:02} (column {}): a second word {:02} in one block",
+                            w.wi, w.column, w.wi
+                        ),
+                    ));
+                }
+                seen.push(w.wi);
+            }
+            let len_checked = |what: &str, x: f64| -> Result<f64> {
+                check_coordinate(what, x).map(|()| x).map_err(|m| {
+                    pf.perr(
+                        b.line,
+                        format!("word {:02} (column {}): {m}", w.wi, w.column),
+                    )
+                })
+            };
+            match (w.wi, v) {
+                (11, Value::PointId(s)) => id = Some(s),
+                (21, Value::Angle(a)) => raw.hz_rad = Some(a),
+                (22, Value::Angle(a)) => raw.v_rad = Some(a),
+                (31, Value::Length(x)) => raw.sd_m = Some(len_checked("slope distance", x)?),
+                (32, Value::Length(x)) => raw.hd_m = Some(len_checked("horizontal distance", x)?),
+                (33, Value::Length(x)) => raw.dh_m = Some(len_checked("height difference", x)?),
+                (81..=83, Value::Length(x)) => {
+                    target[(w.wi - 81) as usize] = Some(len_checked("coordinate", x)?)
+                }
+                (84..=86, Value::Length(x)) => {
+                    station[(w.wi - 84) as usize] = Some(len_checked("station coordinate", x)?)
+                }
+                (87, Value::Length(x)) => target_height = len_checked("reflector height", x)?,
+                (88, Value::Length(x)) => hi = Some(len_checked("instrument height", x)?),
+                (wi, Value::Text(t)) => attrs.push((wi, t)),
+                (wi, _) => *pf.ignored_words.entry(wi).or_default() += 1,
+            }
+        }
+        raw.target_height_m = target_height;
+        let has_measurement = raw.hz_rad.is_some()
+            || raw.v_rad.is_some()
+            || raw.sd_m.is_some()
+            || raw.hd_m.is_some()
+            || target.iter().any(Option::is_some);
+        let has_station = station.iter().any(Option::is_some) || hi.is_some();
+        if id.is_none() && !has_measurement && !has_station {
+            // A code block (41 ...): attributes of the point before it, or of the next.
+            match pf.records.last_mut() {
+                Some(r) => r.attributes.extend(attrs),
+                None => pending_attrs.extend(attrs),
+            }
+            continue;
+        }
+        if has_station {
+            if station.iter().any(Option::is_some) && station.iter().any(Option::is_none) {
+                let missing = (0..3).find(|k| station[*k].is_none()).unwrap_or(0);
+                return Err(pf.perr(
+                    b.line,
+                    format!("block at column {}: station coordinates need words 84, 85 and 86; word {} is missing", b.column, 84 + missing),
+                ));
+            }
+            let enh = [
+                station[0].unwrap_or(0.0),
+                station[1].unwrap_or(0.0),
+                station[2].unwrap_or(0.0),
+            ];
+            let known = station[0].is_some();
+            let hi = hi.unwrap_or(0.0);
+            let same = pf
+                .setups
+                .last()
+                .is_some_and(|s| has_measurement && s.enh_m == enh && s.instrument_height_m == hi);
+            if !same {
+                let name = if has_measurement {
+                    format!("S{}", pf.setups.len() + 1)
+                } else {
+                    id.clone()
+                        .unwrap_or_else(|| format!("S{}", pf.setups.len() + 1))
+                };
+                pf.setups.push(Setup {
+                    name,
+                    line: b.line,
+                    enh_m: enh,
+                    known,
+                    instrument_height_m: hi,
+                });
+            }
+            if !has_measurement {
+                continue;
+            }
+        }
+        let Some(id) = id else {
+            return Err(pf.perr(
+                b.line,
+                format!("block at column {}: no point id (word 11)", b.column),
+            ));
+        };
+        let setup = pf.setups.len().checked_sub(1);
+        let face = raw
+            .v_rad
+            .map(|v| if v.rem_euclid(2.0 * PI) > PI { 2 } else { 1 });
+        let (kind, enh, reduced) = if target.iter().any(Option::is_some) {
+            let names = ["81 (easting)", "82 (northing)", "83 (height)"];
+            let mut xyz = [0.0; 3];
+            for k in 0..3 {
+                xyz[k] = target[k].ok_or_else(|| {
+                    pf.perr(
+                        b.line,
+                        format!("block at column {}: no word {}", b.column, names[k]),
+                    )
+                })?;
+            }
+            (Kind::Point, Some(xyz), false)
+        } else {
+            match reduce(setup.map(|k| &pf.setups[k]), &raw) {
+                Some(Ok(xyz)) => {
+                    for (k, v) in xyz.iter().enumerate() {
+                        check_coordinate(["easting", "northing", "height"][k], *v).map_err(
+                            |m| {
+                                pf.perr(
+                                    b.line,
+                                    format!("block at column {}: reduced {m}", b.column),
+                                )
+                            },
+                        )?;
+                    }
+                    (Kind::Point, Some(xyz), true)
+                }
+                Some(Err(m)) => {
+                    return Err(pf.perr(b.line, format!("block at column {}: {m}", b.column)))
+                }
+                None if raw.hz_rad.is_some() || raw.v_rad.is_some() => {
+                    (Kind::Direction, None, false)
+                }
+                None => (Kind::Empty, None, false),
+            }
+        };
+        let mut attributes = std::mem::take(&mut pending_attrs);
+        attributes.extend(attrs);
+        pf.records.push(Record {
+            line: b.line,
+            column: b.column,
+            id,
+            kind,
+            setup,
+            raw,
+            enh_m: enh,
+            reduced,
+            face,
+            attributes,
+        });
+    }
+    if pf.records.is_empty() && pf.setups.is_empty() {
+        return Err(SurveyError::Content {
+            path: path.to_path_buf(),
+            message: format!("no {} point blocks", format.name()),
+        });
+    }
+    Ok(pf)
+}
+
+/// How point ids become (station, marker, role).
+#[derive(Debug, Clone, PartialEq)]
+pub enum NameScheme {
+    /// The numeric convention: id = station * 100000 + marker * 10 + role digit (see
+    /// [`crate::obs::decode_point_id`]).
+    Numeric,
+    /// A pattern such as `M{marker}-{role}` or `{station}.{marker}{role}`.
+    Pattern(NamePattern),
+    /// A mapping from point id to (station or none, marker, role).
+    Mapping(BTreeMap<String, (Option<String>, u32, Role)>),
+}
+
+/// A point-name pattern: literal text and the fields `{station}`, `{marker}` (digits)
+/// and `{role}` (one of the role spellings), matched case-insensitively.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NamePattern {
+    /// The pattern as given.
+    pub pattern: String,
+    parts: Vec<Part>,
+    /// Spellings of origin, x1, x2, y1, y2 (in that order).
+    pub roles: [String; 5],
+}
+
+#[derive(Debug, Clone, PartialEq)]
+enum Part {
+    Lit(String),
+    Station,
+    Marker,
+    Role,
+}
+
+/// The default role spellings of a pattern: `O,X1,X2,Y1,Y2`.
+pub const DEFAULT_ROLE_SPELLINGS: &str = "O,X1,X2,Y1,Y2";
+
+impl NamePattern {
+    /// Parses a pattern and the comma-separated role spellings (origin, x1, x2, y1, y2).
+    pub fn new(pattern: &str, roles: &str) -> std::result::Result<NamePattern, String> {
+        let mut parts = Vec::new();
+        let mut rest = pattern;
+        while !rest.is_empty() {
+            if let Some(r) = rest.strip_prefix('{') {
+                let end = r
+                    .find('}')
+                    .ok_or_else(|| format!("pattern '{pattern}': '{{' without '}}'"))?;
+                parts.push(match &r[..end] {
+                    "station" => Part::Station,
+                    "marker" => Part::Marker,
+                    "role" => Part::Role,
+                    f => {
+                        return Err(format!(
+                            "pattern '{pattern}': unknown field '{{{f}}}' (expected {{station}}, {{marker}}, {{role}})"
+                        ))
+                    }
+                });
+                rest = &r[end + 1..];
+            } else {
+                let end = rest.find('{').unwrap_or(rest.len());
+                parts.push(Part::Lit(rest[..end].to_ascii_uppercase()));
+                rest = &rest[end..];
+            }
+        }
+        for (f, n) in [(Part::Marker, "{marker}"), (Part::Role, "{role}")] {
+            match parts.iter().filter(|p| **p == f).count() {
+                1 => {}
+                0 => return Err(format!("pattern '{pattern}' has no {n} field")),
+                _ => return Err(format!("pattern '{pattern}' has {n} more than once")),
+            }
+        }
+        if parts.iter().filter(|p| **p == Part::Station).count() > 1 {
+            return Err(format!(
+                "pattern '{pattern}' has {{station}} more than once"
+            ));
+        }
+        let spell: Vec<String> = roles
+            .split(',')
+            .map(|s| s.trim().to_ascii_uppercase())
+            .collect();
+        if spell.len() != 5 || spell.iter().any(String::is_empty) {
+            return Err(format!(
+                "role spellings '{roles}': expected five comma-separated names (origin, x1, x2, y1, y2)"
+            ));
+        }
+        for i in 0..5 {
+            if spell[i + 1..].contains(&spell[i]) {
+                return Err(format!(
+                    "role spellings '{roles}': '{}' is given twice",
+                    spell[i]
+                ));
+            }
+        }
+        Ok(NamePattern {
+            pattern: pattern.to_string(),
+            parts,
+            roles: [
+                spell[0].clone(),
+                spell[1].clone(),
+                spell[2].clone(),
+                spell[3].clone(),
+                spell[4].clone(),
+            ],
+        })
+    }
+
+    /// Matches a point id: (station if the pattern has one, marker, role).
+    pub fn matches(&self, id: &str) -> Option<(Option<String>, u32, Role)> {
+        let up = id.to_ascii_uppercase();
+        let mut out = (None, None, None);
+        self.match_from(&up, 0, &mut out).then(|| {
+            (
+                out.0.clone(),
+                out.1.unwrap_or(0),
+                out.2.unwrap_or(Role::Origin),
+            )
+        })
+    }
+
+    fn match_from(
+        &self,
+        s: &str,
+        k: usize,
+        out: &mut (Option<String>, Option<u32>, Option<Role>),
+    ) -> bool {
+        let Some(part) = self.parts.get(k) else {
+            return s.is_empty();
+        };
+        match part {
+            Part::Lit(l) => s
+                .strip_prefix(l.as_str())
+                .is_some_and(|r| self.match_from(r, k + 1, out)),
+            Part::Marker => {
+                let n = s.bytes().take_while(u8::is_ascii_digit).count();
+                for len in (1..=n.min(9)).rev() {
+                    if let Ok(m) = s[..len].parse::<u32>() {
+                        let save = out.clone();
+                        out.1 = Some(m);
+                        if self.match_from(&s[len..], k + 1, out) {
+                            return true;
+                        }
+                        *out = save;
+                    }
+                }
+                false
+            }
+            Part::Role => {
+                // Longest spelling first, so that `X1` wins over `X`.
+                let mut order: Vec<usize> = (0..5).collect();
+                order.sort_by_key(|i| std::cmp::Reverse(self.roles[*i].len()));
+                for i in order {
+                    if let Some(r) = s.strip_prefix(self.roles[i].as_str()) {
+                        let save = out.clone();
+                        out.2 = Some(Role::ALL[i]);
+                        if self.match_from(r, k + 1, out) {
+                            return true;
+                        }
+                        *out = save;
+                    }
+                }
+                false
+            }
+            Part::Station => {
+                for len in (1..=s.len()).rev() {
+                    if !s.is_char_boundary(len) {
+                        continue;
+                    }
+                    let save = out.clone();
+                    out.0 = Some(s[..len].to_string());
+                    if self.match_from(&s[len..], k + 1, out) {
+                        return true;
+                    }
+                    *out = save;
+                }
+                false
+            }
+        }
+    }
+}
+
+impl NameScheme {
+    /// Reads a mapping CSV: header `point_id,marker,role` (optionally `station`), one
+    /// point per line; `#` comments; a leading byte-order mark is skipped.
+    pub fn load_mapping(path: &Path) -> Result<NameScheme> {
+        let text = std::fs::read_to_string(path).map_err(|source| SurveyError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+        let perr = |line: usize, message: String| SurveyError::Parse {
+            path: path.to_path_buf(),
+            line,
+            message,
+        };
+        let mut map = BTreeMap::new();
+        let mut header: Option<(usize, usize, usize, Option<usize>)> = None;
+        for (i, raw) in gsi::split_lines(text).into_iter().enumerate() {
+            let line = i + 1;
+            let l = raw.trim();
+            if l.is_empty() || l.starts_with('#') {
+                continue;
+            }
+            let cols: Vec<&str> = l.split(',').map(str::trim).collect();
+            let Some((ci, cm, cr, cs)) = header else {
+                let find = |n: &str| cols.iter().position(|c| c.eq_ignore_ascii_case(n));
+                let need = |n: &str| {
+                    find(n).ok_or_else(|| {
+                        perr(line, format!("header has no column '{n}' (expected point_id,marker,role[,station])"))
+                    })
+                };
+                header = Some((
+                    need("point_id")?,
+                    need("marker")?,
+                    need("role")?,
+                    find("station"),
+                ));
+                continue;
+            };
+            let width = 1 + [ci, cm, cr, cs.unwrap_or(0)].into_iter().max().unwrap_or(0);
+            if cols.len() < width {
+                return Err(perr(
+                    line,
+                    format!("expected at least {width} fields, found {}", cols.len()),
+                ));
+            }
+            let id = cols[ci].trim_start_matches('0');
+            let id = if id.is_empty() { "0" } else { id }.to_ascii_uppercase();
+            let marker: u32 = cols[cm]
+                .parse()
+                .map_err(|_| perr(line, format!("marker '{}' is not an integer id", cols[cm])))?;
+            let role: Role = cols[cr].parse().map_err(|e: String| perr(line, e))?;
+            let station = cs.map(|k| cols[k].to_string()).filter(|s| !s.is_empty());
+            if map.insert(id.clone(), (station, marker, role)).is_some() {
+                return Err(perr(line, format!("point id '{id}' is mapped twice")));
+            }
+        }
+        if map.is_empty() {
+            return Err(SurveyError::Content {
+                path: path.to_path_buf(),
+                message: "no mappings".to_string(),
+            });
+        }
+        Ok(NameScheme::Mapping(map))
+    }
+
+    /// (station if the scheme gives one, marker, role) of a point id, or why it matches
+    /// nothing.
+    pub fn resolve(&self, id: &str) -> std::result::Result<(Option<String>, u32, Role), String> {
+        match self {
+            NameScheme::Numeric => {
+                let (s, m, r) = crate::obs::decode_point_id(id)?;
+                Ok(((s > 0).then(|| format!("S{s}")), m, r))
+            }
+            NameScheme::Pattern(p) => p.matches(id).ok_or_else(|| {
+                format!(
+                    "point id '{id}' does not match the pattern '{}' (roles {})",
+                    p.pattern,
+                    p.roles.join(",")
+                )
+            }),
+            NameScheme::Mapping(m) => m
+                .get(&id.to_ascii_uppercase())
+                .cloned()
+                .ok_or_else(|| format!("point id '{id}' is not in the mapping")),
+        }
+    }
+}
+
+/// A point that no naming scheme matched.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Unmatched {
+    /// 1-based line.
+    pub line: usize,
+    /// Point id.
+    pub id: String,
+    /// Why.
+    pub reason: String,
+}
+
+/// A point measured more than once at one station: the shots are averaged.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Repeat {
+    /// Station name.
+    pub station: String,
+    /// Marker id.
+    pub marker: u32,
+    /// Role.
+    pub role: Role,
+    /// Number of shots averaged.
+    pub shots: usize,
+    /// Largest distance of a shot from the mean [m].
+    pub spread_m: f64,
+    /// True when the spread exceeds the tolerance.
+    pub flagged: bool,
+}
+
+/// A survey pass assembled from a file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Assembled {
+    /// The points, one per (station, marker, role), repeats averaged.
+    pub survey: Survey,
+    /// Points no scheme matched (only when allowed; else they are an error).
+    pub unmatched: Vec<Unmatched>,
+    /// Points measured more than once.
+    pub repeats: Vec<Repeat>,
+}
+
+/// Options of [`assemble`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct AssembleOptions {
+    /// How point ids become (station, marker, role).
+    pub scheme: NameScheme,
+    /// List unmatched points instead of failing on the first.
+    pub allow_unmatched: bool,
+    /// Spread of repeated shots above which they are flagged [m].
+    pub repeat_tolerance_m: f64,
+}
+
+impl Default for AssembleOptions {
+    fn default() -> Self {
+        AssembleOptions {
+            scheme: NameScheme::Numeric,
+            allow_unmatched: false,
+            repeat_tolerance_m: crate::chain::DEFAULT_TOLERANCE_M,
+        }
+    }
+}
+
+/// The polar observation of a record (face I equivalent), if it has one.
+fn polar_of(r: &Record) -> Option<Polar> {
+    let (hz, v) = (r.raw.hz_rad?, r.raw.v_rad);
+    let distance = match (r.raw.sd_m.filter(|d| *d != 0.0), r.raw.hd_m, r.raw.dh_m, v) {
+        (Some(sd), _, _, Some(v)) => PolarDistance::Slope { sd_m: sd, v_rad: v },
+        (None, Some(hd), Some(dh), _) if hd != 0.0 => {
+            PolarDistance::Horizontal { hd_m: hd, dh_m: dh }
+        }
+        _ => return None,
+    };
+    Some(Polar {
+        hz_rad: hz,
+        distance,
+        shots: 1,
+    })
+}
+
+/// Station name of a record: the scheme's, else the set-up's, else `S1`.
+fn station_name(pf: &PointFile, r: &Record, from_scheme: Option<String>) -> String {
+    from_scheme
+        .or_else(|| r.setup.map(|k| pf.setups[k].name.clone()))
+        .unwrap_or_else(|| "S1".to_string())
+}
+
+/// Builds a survey pass from a file's point records: names resolved by the scheme,
+/// repeated shots of one (station, marker, role) averaged (spread reported), direction
+/// records left out. Errors: a point matching no scheme (unless allowed), a set-up with
+/// no measured point.
+pub fn assemble(pf: &PointFile, opt: &AssembleOptions) -> Result<Assembled> {
+    let mut unmatched = Vec::new();
+    // (station, marker, role) -> shots, in order of first appearance.
+    let mut groups: Vec<((String, u32, Role), Vec<(Point3<f64>, Option<Polar>)>)> = Vec::new();
+    let mut used_setups = vec![false; pf.setups.len()];
+    for r in &pf.records {
+        let Some(enh) = r.enh_m else { continue };
+        match opt.scheme.resolve(&r.id) {
+            Ok((st, marker, role)) => {
+                if let Some(k) = r.setup {
+                    used_setups[k] = true;
+                }
+                let key = (station_name(pf, r, st), marker, role);
+                let shot = (Point3::new(enh[0], enh[1], enh[2]), polar_of(r));
+                match groups.iter_mut().find(|g| g.0 == key) {
+                    Some(g) => g.1.push(shot),
+                    None => groups.push((key, vec![shot])),
+                }
+            }
+            Err(reason) => {
+                if !opt.allow_unmatched {
+                    let place = if pf.format.starts_with("GSI") {
+                        format!("word 11 (column {})", r.column)
+                    } else {
+                        "point".to_string()
+                    };
+                    return Err(pf.perr(r.line, format!("{place}: {reason}")));
+                }
+                unmatched.push(Unmatched {
+                    line: r.line,
+                    id: r.id.clone(),
+                    reason,
+                });
+            }
+        }
+    }
+    for (k, s) in pf.setups.iter().enumerate() {
+        if !used_setups[k] {
+            return Err(pf.perr(
+                s.line,
+                format!("station '{}' has no measured point (only directions, or nothing, before the next station)", s.name),
+            ));
+        }
+    }
+    let mut survey = Survey::default();
+    let mut repeats = Vec::new();
+    for ((station, marker, role), shots) in groups {
+        let n = shots.len();
+        let mean = Point3::from(shots.iter().map(|s| s.0.coords).sum::<Vector3<f64>>() / n as f64);
+        let polar = if shots.iter().all(|s| s.1.is_some()) {
+            Polar::mean(shots.iter().filter_map(|s| s.1.as_ref()))
+        } else {
+            None
+        };
+        if n > 1 {
+            let spread = shots
+                .iter()
+                .map(|s| (s.0 - mean).norm())
+                .fold(0.0, f64::max);
+            repeats.push(Repeat {
+                station: station.clone(),
+                marker,
+                role,
+                shots: n,
+                spread_m: spread,
+                flagged: spread > opt.repeat_tolerance_m,
+            });
+        }
+        let obs = Observation {
+            marker,
+            role,
+            p_station: mean,
+            polar,
+        };
+        match survey.stations.iter_mut().find(|s| s.name == station) {
+            Some(s) => s.points.push(obs),
+            None => survey.stations.push(Station {
+                name: station,
+                points: vec![obs],
+            }),
+        }
+    }
+    if survey.is_empty() {
+        return Err(SurveyError::Content {
+            path: pf.path.clone(),
+            message: "no measured points".to_string(),
+        });
+    }
+    Ok(Assembled {
+        survey,
+        unmatched,
+        repeats,
+    })
+}
+
+/// Reads any supported survey file into a [`PointFile`]: GSI-8 or GSI-16 (from the
+/// content), LandXML (text starting with `<`), else the observation CSV (each row a point
+/// whose id is `<marker>.<role>`, coordinates given).
+pub fn read_point_file(path: &Path) -> Result<PointFile> {
+    let text = read_text(path)?;
+    parse_point_text(&text, path)
+}
+
+fn read_text(path: &Path) -> Result<String> {
+    std::fs::read_to_string(path).map_err(|source| SurveyError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+fn is_gsi_path(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("gsi"))
+}
+
+/// [`read_point_file`] on a text; `path` names it in errors.
+pub fn parse_point_text(text: &str, path: &Path) -> Result<PointFile> {
+    let body = text.strip_prefix('\u{feff}').unwrap_or(text);
+    match sniff(body) {
+        "landxml" => crate::landxml::parse_landxml(body, path),
+        "gsi" => parse_gsi_points(body, path),
+        _ if is_gsi_path(path) => parse_gsi_points(body, path),
+        _ => {
+            let s = crate::obs::parse_csv(body, path)?;
+            Ok(from_survey(&s, path, "CSV"))
+        }
+    }
+}
+
+/// A [`PointFile`] view of an already assembled survey (ids `<marker>.<role>`).
+pub fn from_survey(s: &Survey, path: &Path, format: &str) -> PointFile {
+    let mut pf = PointFile {
+        path: path.to_path_buf(),
+        format: format.to_string(),
+        setups: Vec::new(),
+        records: Vec::new(),
+        ignored_words: BTreeMap::new(),
+    };
+    for st in &s.stations {
+        pf.setups.push(Setup {
+            name: st.name.clone(),
+            line: 0,
+            enh_m: [0.0; 3],
+            known: false,
+            instrument_height_m: 0.0,
+        });
+        for p in &st.points {
+            pf.records.push(Record {
+                line: 0,
+                column: 0,
+                id: format!("{}.{}", p.marker, p.role),
+                kind: Kind::Point,
+                setup: Some(pf.setups.len() - 1),
+                raw: RawShot::default(),
+                enh_m: Some([p.p_station.x, p.p_station.y, p.p_station.z]),
+                reduced: false,
+                face: None,
+                attributes: Vec::new(),
+            });
+        }
+    }
+    pf
+}
+
+/// The format of a file's content: `gsi`, `landxml` or `csv`.
+pub fn sniff(text: &str) -> &'static str {
+    let body = text.strip_prefix('\u{feff}').unwrap_or(text);
+    if body.trim_start().starts_with('<') {
+        "landxml"
+    } else if gsi::looks_like_gsi(body) {
+        "gsi"
+    } else {
+        "csv"
+    }
+}
+
+/// Reads a survey pass from any supported file: CSV rows as they are (a repeated point
+/// averaged), GSI and LandXML through `opt` (naming scheme, repeats).
+pub fn load_survey(path: &Path, opt: &AssembleOptions) -> Result<Assembled> {
+    let text = read_text(path)?;
+    let body = text.strip_prefix('\u{feff}').unwrap_or(&text);
+    if sniff(body) == "csv" && !is_gsi_path(path) {
+        let s = crate::obs::parse_csv(body, path)?;
+        let (survey, repeats) = average_repeats(&s, opt.repeat_tolerance_m);
+        return Ok(Assembled {
+            survey,
+            unmatched: Vec::new(),
+            repeats,
+        });
+    }
+    assemble(&parse_point_text(body, path)?, opt)
+}
+
+/// Averages repeated (station, marker, role) points of a survey; returns the averaged
+/// survey (first-appearance order) and the repeats with their spread.
+pub fn average_repeats(s: &Survey, tolerance_m: f64) -> (Survey, Vec<Repeat>) {
+    let mut out = Survey::default();
+    let mut repeats = Vec::new();
+    for st in &s.stations {
+        let mut groups: Vec<(u32, Role, Vec<Observation>)> = Vec::new();
+        for p in &st.points {
+            match groups.iter_mut().find(|g| g.0 == p.marker && g.1 == p.role) {
+                Some(g) => g.2.push(*p),
+                None => groups.push((p.marker, p.role, vec![*p])),
+            }
+        }
+        let mut points = Vec::new();
+        for (marker, role, shots) in groups {
+            if shots.len() == 1 {
+                points.push(shots[0]);
+                continue;
+            }
+            let n = shots.len();
+            let mean = Point3::from(
+                shots
+                    .iter()
+                    .map(|s| s.p_station.coords)
+                    .sum::<Vector3<f64>>()
+                    / n as f64,
+            );
+            let spread = shots
+                .iter()
+                .map(|s| (s.p_station - mean).norm())
+                .fold(0.0, f64::max);
+            repeats.push(Repeat {
+                station: st.name.clone(),
+                marker,
+                role,
+                shots: n,
+                spread_m: spread,
+                flagged: spread > tolerance_m,
+            });
+            let polar = if shots.iter().all(|s| s.polar.is_some()) {
+                Polar::mean(shots.iter().filter_map(|s| s.polar.as_ref()))
+            } else {
+                None
+            };
+            points.push(Observation {
+                marker,
+                role,
+                p_station: mean,
+                polar,
+            });
+        }
+        out.stations.push(Station {
+            name: st.name.clone(),
+            points,
+        });
+    }
+    (out, repeats)
+}
