@@ -103,32 +103,40 @@ fn gsi16_reads_words_81_to_83_with_unit_codes() {
 }
 
 #[test]
-fn gsi16_errors() {
+fn gsi_errors() {
+    // GSI-8 (no '*') is read now; the errors name the file, the line and the word.
     let p = Path::new("a.gsi");
     let e = |t: &str| err(obs::parse_gsi(t, p));
     assert_eq!(
         e("110001+00000010 81..10+00012345\n"),
-        "a.gsi:1: GSI-16 block must start with '*' (GSI-8 is not supported)"
+        "a.gsi:1: block at column 1: no word 82 (northing)"
     );
+    let g8 = obs::parse_gsi(
+        "110001+00300123 81..10+00012345 82..10+00012345 83..10+00012345\n",
+        p,
+    )
+    .unwrap();
+    assert_eq!(g8.stations[0].name, "S3");
+    assert_eq!(g8.stations[0].points[0].p_station.x, 12.345);
     assert_eq!(
         e("*110001+0000000000000010 81..12+0000000000012345 82..10+0000000000012345 83..10+0000000000012345\n"),
-        "a.gsi:1: word 81: unit code '2' is not a length unit (0, 1, 6, 7, 8)"
+        "a.gsi:1: word 81 (column 26): unit code '2' is not a length unit (0, 1, 6, 7, 8)"
     );
     assert_eq!(
         e("*110001+0000000000000010 81..10+0000000000012345 82..10+0000000000012345\n"),
-        "a.gsi:1: block has no word 83 (height)"
+        "a.gsi:1: block at column 2: no word 83 (height)"
     );
     assert_eq!(
         e("*81..10+0000000000012345 82..10+0000000000012345 83..10+0000000000012345\n"),
-        "a.gsi:1: block has no point id (word 11)"
+        "a.gsi:1: block at column 2: no point id (word 11)"
     );
     assert_eq!(
         e("*110001+0000000000000010 81..10+000000000012345\n"),
-        "a.gsi:1: word '81..10+000000000012345' is not 23 characters (GSI-16: WI, 4 info, sign, 16 data)"
+        "a.gsi:1: word 81 (column 26): 22 characters, a GSI-16 word has 23 (index, 4 information characters, sign, 16 data)"
     );
     assert_eq!(
-        e("*110001+00000000000000A0 81..10+0000000000012345\n"),
-        "a.gsi:1: point id 'A0' is not numeric (expected station*100000 + marker*10 + role)"
+        e("*110001+00000000000000A0 81..10+0000000000012345 82..10+0000000000012345 83..10+0000000000012345\n"),
+        "a.gsi:1: word 11 (column 2): point id 'A0' is not numeric (expected station*100000 + marker*10 + role)"
     );
 }
 

@@ -1,0 +1,126 @@
+//! `footmark survey` and `footmark points` on real instrument formats, as a user runs them.
+
+mod common;
+use common::{footmark, run_err, run_json};
+
+#[test]
+fn simulated_gsi16_polar_job_gives_the_csv_survey_and_points_lists_it() {
+    let d = tempfile::tempdir().unwrap();
+    let dir = d.path();
+    let sim = run_json(footmark().args(["simulate", "--scenario", "survey", "--seed", "4", "--json", "--out"]).arg(dir));
+    assert!(sim["files"].as_array().unwrap().iter().any(|f| f == "forward.gsi"));
+    let survey = |f: &str, b: &str, out: &str| {
+        run_json(
+            footmark()
+                .arg("survey")
+                .arg(dir.join(f))
+                .arg("--backward")
+                .arg(dir.join(b))
+                .args(["--mc-samples", "0", "--json", "--out"])
+                .arg(dir.join(out)),
+        )
+    };
+    let c = survey("forward.csv", "backward.csv", "c.json");
+    let g = survey("forward.gsi", "backward.gsi", "g.json");
+    let (mc, mg) = (c["markers"].as_array().unwrap(), g["markers"].as_array().unwrap());
+    assert_eq!(mc.len(), 6);
+    assert_eq!(mg.len(), 6);
+    for (a, b) in mc.iter().zip(mg) {
+        let d: f64 = (0..3)
+            .map(|k| (a["position"][k].as_f64().unwrap() - b["position"][k].as_f64().unwrap()).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        // The rounding (0.1 mgon, 0.1 mm) propagated through the chain: a few mm at most
+        // (survey/tests/gsi.rs bounds it by Monte Carlo).
+        assert!(d < 0.01, "marker {}: {d} m", a["id"]);
+    }
+    assert_eq!(g["repeated_points"].as_array().unwrap().len(), 0);
+    assert_eq!(g["unmatched_points"].as_array().unwrap().len(), 0);
+    let csv = dir.join("points.csv");
+    let p = run_json(footmark().arg("points").arg(dir.join("forward.gsi")).arg("--out").arg(&csv).arg("--json"));
+    assert_eq!(p["format"], "GSI-16");
+    assert_eq!(p["stations"].as_array().unwrap().len(), 5);
+    assert_eq!(p["points"], 50);
+    assert_eq!(p["records"][0]["station"], "S1");
+    assert_eq!(p["records"][0]["reduced"], true);
+    assert_eq!(p["survey_problem"], serde_json::Value::Null);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(text.lines().count(), 51);
+    assert!(text.starts_with("line,id,kind,station,marker,role,e_m,n_m,h_m,"));
+}
+
+#[test]
+fn survey_errors_name_the_file_and_place_once() {
+    let d = tempfile::tempdir().unwrap();
+    let bad = d.path().join("bad.csv");
+    std::fs::write(&bad, "station,marker,role,x_m,y_m,z_m\nA,1,origin,1e308,0,0\n").unwrap();
+    let out = d.path().join("m.json");
+    let e = run_err(footmark().arg("survey").arg(&bad).arg("--out").arg(&out));
+    let name = bad.display().to_string();
+    assert_eq!(
+        e,
+        format!("footmark: error: {name}:2: x 1e308 m is beyond +-1e8 m: not a survey coordinate\n")
+    );
+    let missing = d.path().join("missing.gsi");
+    let e = run_err(footmark().arg("survey").arg(&missing).arg("--out").arg(&out));
+    assert_eq!(e.matches(&missing.display().to_string()).count(), 1, "{e}");
+    assert!(e.contains("No such file"), "{e}");
+    // A marker alone at a station.
+    let lone = d.path().join("lone.csv");
+    let mut t = "station,marker,role,x_m,y_m,z_m\n".to_string();
+    for (st, m, dx) in [("A", 1, 0.0), ("A", 2, 2.0), ("B", 3, 0.0)] {
+        for (r, x, y) in [("origin", 0.0, 0.0), ("x1", 0.14, 0.0), ("y1", 0.0, 0.14)] {
+            t.push_str(&format!("{st},{m},{r},{},{y},0\n", x + dx));
+        }
+    }
+    std::fs::write(&lone, t).unwrap();
+    let e = run_err(footmark().arg("survey").arg(&lone).arg("--out").arg(&out));
+    assert_eq!(
+        e,
+        format!("footmark: error: {}: station B measured only marker 3: a station must measure at least two markers to link them\n", lone.display())
+    );
+    // An unknown layout key.
+    let layout = d.path().join("l.json");
+    std::fs::write(&layout, "{\"default\": {\"origin\": [0,0,0]}, \"size\": 1}").unwrap();
+    let e = run_err(footmark().arg("survey").arg(&lone).arg("--layout").arg(&layout).arg("--out").arg(&out));
+    assert!(e.starts_with(&format!("footmark: error: {}: invalid JSON: unknown field `size`", layout.display())), "{e}");
+    assert_eq!(e.matches("l.json").count(), 1, "{e}");
+    assert!(!out.exists());
+}
+
+#[test]
+fn a_named_gsi8_job_needs_its_naming_scheme() {
+    let d = tempfile::tempdir().unwrap();
+    let job = d.path().join("job.gsi");
+    // Two markers, three points each, GSI-8 coordinates, names M<marker>-<role>.
+    let mut t = String::new();
+    for (k, (name, x, y)) in [
+        ("M1-O", 0, 0), ("M1-X1", 140, 0), ("M1-Y1", 0, 140),
+        ("M2-O", 2000, 0), ("M2-X1", 2140, 0), ("M2-Y1", 2000, 140),
+    ]
+    .iter()
+    .enumerate()
+    {
+        t.push_str(&format!("11{:04}+{name:0>8} 81..00+{x:08} 82..00+{y:08} 83..00+00000000 \n", k + 1));
+    }
+    std::fs::write(&job, t).unwrap();
+    let out = d.path().join("m.json");
+    let e = run_err(footmark().arg("survey").arg(&job).arg("--out").arg(&out));
+    assert_eq!(
+        e,
+        format!("footmark: error: {}:1: word 11 (column 1): point id 'M1-O' is not numeric (expected station*100000 + marker*10 + role)\n", job.display())
+    );
+    let v = run_json(
+        footmark()
+            .arg("survey")
+            .arg(&job)
+            .args(["--names", "M{marker}-{role}", "--mc-samples", "20", "--json", "--out"])
+            .arg(&out),
+    );
+    let m = v["markers"].as_array().unwrap();
+    assert_eq!(m.len(), 2);
+    assert!((m[1]["position"][0].as_f64().unwrap() - 2.0).abs() < 1e-9);
+    let p = run_json(footmark().arg("points").arg(&job).args(["--json"]));
+    assert_eq!(p["format"], "GSI-8");
+    assert_eq!(p["unmatched"].as_array().unwrap().len(), 6);
+}

@@ -1,0 +1,123 @@
+//! Survey readers on hostile input (issue 19): byte-order marks, lone markers,
+//! inconsistent unit columns, unknown layout keys, absurd coordinates.
+
+use footmark_survey::chain::MarkerFitter;
+use footmark_survey::layout::Layout;
+use footmark_survey::obs::{parse_csv, read_observations};
+use footmark_survey::pipeline::Surveyor;
+use footmark_survey::points::{load_survey, AssembleOptions};
+use footmark_survey::{Role, SurveyError};
+use std::path::Path;
+
+fn err<T: std::fmt::Debug>(r: Result<T, SurveyError>) -> String {
+    match r {
+        Ok(v) => panic!("expected an error, got {v:?}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+const H: &str = "station,marker,role,x_m,y_m,z_m\n";
+
+fn marker(station: &str, m: u32, dx: f64) -> String {
+    let l = Layout::default();
+    Role::ALL
+        .iter()
+        .map(|r| {
+            let p = l.nominal(m, *r).unwrap();
+            format!("{station},{m},{r},{},{},{}\n", p.x + dx, p.y, p.z)
+        })
+        .collect()
+}
+
+#[test]
+fn a_byte_order_mark_is_accepted_by_csv_gsi_and_layout_readers() {
+    let dir = tempfile::tempdir().unwrap();
+    let c = dir.path().join("o.csv");
+    std::fs::write(&c, format!("\u{feff}{H}A,1,origin,1,2,3\n")).unwrap();
+    assert_eq!(read_observations(&c).unwrap().len(), 1);
+    let g = dir.path().join("o.gsi");
+    std::fs::write(
+        &g,
+        "\u{feff}*110001+0000000000000010 81..10+0000000000012345 82..10+0000000000012345 83..10+0000000000012345\n",
+    )
+    .unwrap();
+    assert_eq!(read_observations(&g).unwrap().len(), 1);
+    let l = dir.path().join("l.json");
+    std::fs::write(&l, "\u{feff}{\"default\": {\"origin\": [0,0,0]}}").unwrap();
+    assert_eq!(Layout::load(&l).unwrap().nominal(1, Role::Origin).unwrap().x, 0.0);
+}
+
+#[test]
+fn a_marker_alone_at_a_station_is_an_error() {
+    let s = parse_csv(
+        &format!("{H}{}{}{}", marker("A", 1, 0.0), marker("A", 2, 2.0), marker("B", 2, 0.0)),
+        Path::new("o.csv"),
+    )
+    .unwrap();
+    assert_eq!(
+        s.check_links().unwrap_err(),
+        "station B measured only marker 2: a station must measure at least two markers to link them"
+    );
+    assert_eq!(
+        err(Surveyor::new(MarkerFitter::new(Layout::default())).run(&s, None)),
+        "survey graph: forward pass: station B measured only marker 2: a station must measure at least two markers to link them"
+    );
+}
+
+#[test]
+fn inconsistent_metre_and_millimetre_columns_are_an_error() {
+    let p = Path::new("o.csv");
+    let h = "station,marker,role,x_m,y_m,z_m,x_mm,y_mm,z_mm\n";
+    assert_eq!(
+        parse_csv(&format!("{h}A,1,origin,1.5,2,3,1500,2000,3000\n"), p)
+            .unwrap()
+            .len(),
+        1
+    );
+    assert_eq!(
+        err(parse_csv(&format!("{h}A,1,origin,1.5,2,3,1500,2100,3000\n"), p)),
+        "o.csv:2: y_m 2 and y_mm 2100 disagree (by 0.100000 m): give one set of columns"
+    );
+}
+
+#[test]
+fn unknown_layout_keys_are_an_error() {
+    let e = Layout::from_json_str(
+        r#"{"default": {"origin": [0,0,0]}, "marker": {}}"#,
+        Path::new("l.json"),
+    )
+    .unwrap_err();
+    assert_eq!(e.to_string(), "l.json: invalid JSON");
+    let cause = std::error::Error::source(&e).unwrap().to_string();
+    assert!(cause.starts_with("unknown field `marker`"), "{cause}");
+    assert!(cause.contains("line 1 column"), "{cause}");
+}
+
+#[test]
+fn absurd_coordinates_name_the_place_not_collinear_points() {
+    let p = Path::new("o.csv");
+    assert_eq!(
+        err(parse_csv(&format!("{H}A,1,origin,1e308,2,3\n"), p)),
+        "o.csv:2: x 1e308 m is beyond +-1e8 m: not a survey coordinate"
+    );
+    assert_eq!(
+        err(parse_csv(&format!("{H}A,1,origin,1,inf,3\n"), p)),
+        "o.csv:2: y 'inf' is not finite"
+    );
+}
+
+#[test]
+fn repeated_csv_rows_are_averaged_with_their_spread() {
+    let dir = tempfile::tempdir().unwrap();
+    let c = dir.path().join("o.csv");
+    let body = marker("A", 1, 0.0) + &marker("A", 2, 2.0) + "A,2,x1,2.14,0,0.002\n";
+    std::fs::write(&c, format!("{H}{body}")).unwrap();
+    let a = load_survey(&c, &AssembleOptions::default()).unwrap();
+    assert_eq!(a.survey.len(), 10);
+    assert_eq!(a.repeats.len(), 1);
+    assert!((a.repeats[0].spread_m - 0.001).abs() < 1e-12);
+    assert!(!a.repeats[0].flagged);
+    let x1 = a.survey.stations[0].points_of(2)[1];
+    assert_eq!(x1.role, Role::X1);
+    assert!((x1.p_station.z - 0.001).abs() < 1e-12);
+}
