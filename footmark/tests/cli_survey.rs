@@ -7,37 +7,92 @@ use common::{footmark, run_err, run_json};
 fn simulated_gsi16_polar_job_gives_the_csv_survey_and_points_lists_it() {
     let d = tempfile::tempdir().unwrap();
     let dir = d.path();
-    let sim = run_json(footmark().args(["simulate", "--scenario", "survey", "--seed", "4", "--json", "--out"]).arg(dir));
-    assert!(sim["files"].as_array().unwrap().iter().any(|f| f == "forward.gsi"));
-    let survey = |f: &str, b: &str, out: &str| {
+    run_json(
+        footmark()
+            .args([
+                "simulate",
+                "--scenario",
+                "survey",
+                "--seed",
+                "4",
+                "--json",
+                "--out",
+            ])
+            .arg(dir),
+    );
+    let index: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("survey.json")).unwrap()).unwrap();
+    assert!(
+        index["files"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|f| f == "forward.gsi"),
+        "{index}"
+    );
+    let survey = |f: &str, b: &str, out: &str, mc: &[&str]| {
         run_json(
             footmark()
                 .arg("survey")
                 .arg(dir.join(f))
                 .arg("--backward")
                 .arg(dir.join(b))
-                .args(["--mc-samples", "0", "--json", "--out"])
+                .args(mc)
+                .args(["--json", "--out"])
                 .arg(dir.join(out)),
         )
     };
-    let c = survey("forward.csv", "backward.csv", "c.json");
-    let g = survey("forward.gsi", "backward.gsi", "g.json");
-    let (mc, mg) = (c["markers"].as_array().unwrap(), g["markers"].as_array().unwrap());
+    // The CSV survey with the instrument's rounding as its noise (uniform over 0.1 mgon
+    // = 0.324 arc seconds and 0.1 mm: sigma = step / sqrt(12)), to bound its effect.
+    let rounding = [
+        "--mc-samples",
+        "200",
+        "--sigma-angle-arcsec",
+        "0.0935",
+        "--sigma-distance-mm",
+        "0.02887",
+        "--sigma-ppm",
+        "0",
+    ];
+    let c = survey("forward.csv", "backward.csv", "c.json", &rounding);
+    let g = survey(
+        "forward.gsi",
+        "backward.gsi",
+        "g.json",
+        &["--mc-samples", "0"],
+    );
+    let (mc, mg) = (
+        c["markers"].as_array().unwrap(),
+        g["markers"].as_array().unwrap(),
+    );
     assert_eq!(mc.len(), 6);
     assert_eq!(mg.len(), 6);
     for (a, b) in mc.iter().zip(mg) {
-        let d: f64 = (0..3)
-            .map(|k| (a["position"][k].as_f64().unwrap() - b["position"][k].as_f64().unwrap()).powi(2))
-            .sum::<f64>()
-            .sqrt();
-        // The rounding (0.1 mgon, 0.1 mm) propagated through the chain: a few mm at most
-        // (survey/tests/gsi.rs bounds it by Monte Carlo).
-        assert!(d < 0.01, "marker {}: {d} m", a["id"]);
+        let d = |k: usize| a["position"][k].as_f64().unwrap() - b["position"][k].as_f64().unwrap();
+        let dxy = d(0).hypot(d(1));
+        let e = &a["sigma_ellipse"];
+        let sxy = e["semi_major_m"]
+            .as_f64()
+            .unwrap()
+            .hypot(e["semi_minor_m"].as_f64().unwrap());
+        assert!(sxy < 0.01, "marker {}: rounding sigma {sxy} m", a["id"]);
+        assert!(
+            dxy <= 4.0 * sxy + 1e-9,
+            "marker {}: {dxy} m against {sxy} m",
+            a["id"]
+        );
     }
     assert_eq!(g["repeated_points"].as_array().unwrap().len(), 0);
     assert_eq!(g["unmatched_points"].as_array().unwrap().len(), 0);
     let csv = dir.join("points.csv");
-    let p = run_json(footmark().arg("points").arg(dir.join("forward.gsi")).arg("--out").arg(&csv).arg("--json"));
+    let p = run_json(
+        footmark()
+            .arg("points")
+            .arg(dir.join("forward.gsi"))
+            .arg("--out")
+            .arg(&csv)
+            .arg("--json"),
+    );
     assert_eq!(p["format"], "GSI-16");
     assert_eq!(p["stations"].as_array().unwrap().len(), 5);
     assert_eq!(p["points"], 50);
@@ -53,16 +108,28 @@ fn simulated_gsi16_polar_job_gives_the_csv_survey_and_points_lists_it() {
 fn survey_errors_name_the_file_and_place_once() {
     let d = tempfile::tempdir().unwrap();
     let bad = d.path().join("bad.csv");
-    std::fs::write(&bad, "station,marker,role,x_m,y_m,z_m\nA,1,origin,1e308,0,0\n").unwrap();
+    std::fs::write(
+        &bad,
+        "station,marker,role,x_m,y_m,z_m\nA,1,origin,1e308,0,0\n",
+    )
+    .unwrap();
     let out = d.path().join("m.json");
     let e = run_err(footmark().arg("survey").arg(&bad).arg("--out").arg(&out));
     let name = bad.display().to_string();
     assert_eq!(
         e,
-        format!("footmark: error: {name}:2: x 1e308 m is beyond +-1e8 m: not a survey coordinate\n")
+        format!(
+            "footmark: error: {name}:2: x 1e308 m is beyond +-1e8 m: not a survey coordinate\n"
+        )
     );
     let missing = d.path().join("missing.gsi");
-    let e = run_err(footmark().arg("survey").arg(&missing).arg("--out").arg(&out));
+    let e = run_err(
+        footmark()
+            .arg("survey")
+            .arg(&missing)
+            .arg("--out")
+            .arg(&out),
+    );
     assert_eq!(e.matches(&missing.display().to_string()).count(), 1, "{e}");
     assert!(e.contains("No such file"), "{e}");
     // A marker alone at a station.
@@ -80,10 +147,34 @@ fn survey_errors_name_the_file_and_place_once() {
         format!("footmark: error: {}: station B measured only marker 3: a station must measure at least two markers to link them\n", lone.display())
     );
     // An unknown layout key.
+    let good = d.path().join("good.csv");
+    let t = std::fs::read_to_string(&lone).unwrap();
+    std::fs::write(
+        &good,
+        t.lines()
+            .filter(|l| !l.starts_with("B,"))
+            .map(|l| format!("{l}\n"))
+            .collect::<String>(),
+    )
+    .unwrap();
     let layout = d.path().join("l.json");
     std::fs::write(&layout, "{\"default\": {\"origin\": [0,0,0]}, \"size\": 1}").unwrap();
-    let e = run_err(footmark().arg("survey").arg(&lone).arg("--layout").arg(&layout).arg("--out").arg(&out));
-    assert!(e.starts_with(&format!("footmark: error: {}: invalid JSON: unknown field `size`", layout.display())), "{e}");
+    let e = run_err(
+        footmark()
+            .arg("survey")
+            .arg(&good)
+            .arg("--layout")
+            .arg(&layout)
+            .arg("--out")
+            .arg(&out),
+    );
+    assert!(
+        e.starts_with(&format!(
+            "footmark: error: {}: invalid JSON: unknown field `size`",
+            layout.display()
+        )),
+        "{e}"
+    );
     assert_eq!(e.matches("l.json").count(), 1, "{e}");
     assert!(!out.exists());
 }
@@ -95,13 +186,20 @@ fn a_named_gsi8_job_needs_its_naming_scheme() {
     // Two markers, three points each, GSI-8 coordinates, names M<marker>-<role>.
     let mut t = String::new();
     for (k, (name, x, y)) in [
-        ("M1-O", 0, 0), ("M1-X1", 140, 0), ("M1-Y1", 0, 140),
-        ("M2-O", 2000, 0), ("M2-X1", 2140, 0), ("M2-Y1", 2000, 140),
+        ("M1-O", 0, 0),
+        ("M1-X1", 140, 0),
+        ("M1-Y1", 0, 140),
+        ("M2-O", 2000, 0),
+        ("M2-X1", 2140, 0),
+        ("M2-Y1", 2000, 140),
     ]
     .iter()
     .enumerate()
     {
-        t.push_str(&format!("11{:04}+{name:0>8} 81..00+{x:08} 82..00+{y:08} 83..00+00000000 \n", k + 1));
+        t.push_str(&format!(
+            "11{:04}+{name:0>8} 81..00+{x:08} 82..00+{y:08} 83..00+00000000 \n",
+            k + 1
+        ));
     }
     std::fs::write(&job, t).unwrap();
     let out = d.path().join("m.json");
@@ -114,7 +212,14 @@ fn a_named_gsi8_job_needs_its_naming_scheme() {
         footmark()
             .arg("survey")
             .arg(&job)
-            .args(["--names", "M{marker}-{role}", "--mc-samples", "20", "--json", "--out"])
+            .args([
+                "--names",
+                "M{marker}-{role}",
+                "--mc-samples",
+                "20",
+                "--json",
+                "--out",
+            ])
             .arg(&out),
     );
     let m = v["markers"].as_array().unwrap();

@@ -700,11 +700,20 @@ fn polar_of(r: &Record) -> Option<Polar> {
     })
 }
 
-/// Station name of a record: the scheme's, else the set-up's, else `S1`.
-fn station_name(pf: &PointFile, r: &Record, from_scheme: Option<String>) -> String {
+/// Station name of a record: the scheme's, else the set-up's, else `S0` (numeric
+/// convention, station digits 0) or `S1` (other schemes).
+pub fn station_name(
+    pf: &PointFile,
+    r: &Record,
+    from_scheme: Option<String>,
+    scheme: &NameScheme,
+) -> String {
     from_scheme
         .or_else(|| r.setup.map(|k| pf.setups[k].name.clone()))
-        .unwrap_or_else(|| "S1".to_string())
+        .unwrap_or_else(|| match scheme {
+            NameScheme::Numeric => "S0".to_string(),
+            _ => "S1".to_string(),
+        })
 }
 
 /// Builds a survey pass from a file's point records: names resolved by the scheme,
@@ -723,7 +732,7 @@ pub fn assemble(pf: &PointFile, opt: &AssembleOptions) -> Result<Assembled> {
                 if let Some(k) = r.setup {
                     used_setups[k] = true;
                 }
-                let key = (station_name(pf, r, st), marker, role);
+                let key = (station_name(pf, r, st, &opt.scheme), marker, role);
                 let shot = (Point3::new(enh[0], enh[1], enh[2]), polar_of(r));
                 match groups.iter_mut().find(|g| g.0 == key) {
                     Some(g) => g.1.push(shot),

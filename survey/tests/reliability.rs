@@ -44,13 +44,25 @@ fn a_byte_order_mark_is_accepted_by_csv_gsi_and_layout_readers() {
     assert_eq!(read_observations(&g).unwrap().len(), 1);
     let l = dir.path().join("l.json");
     std::fs::write(&l, "\u{feff}{\"default\": {\"origin\": [0,0,0]}}").unwrap();
-    assert_eq!(Layout::load(&l).unwrap().nominal(1, Role::Origin).unwrap().x, 0.0);
+    assert_eq!(
+        Layout::load(&l)
+            .unwrap()
+            .nominal(1, Role::Origin)
+            .unwrap()
+            .x,
+        0.0
+    );
 }
 
 #[test]
 fn a_marker_alone_at_a_station_is_an_error() {
     let s = parse_csv(
-        &format!("{H}{}{}{}", marker("A", 1, 0.0), marker("A", 2, 2.0), marker("B", 2, 0.0)),
+        &format!(
+            "{H}{}{}{}",
+            marker("A", 1, 0.0),
+            marker("A", 2, 2.0),
+            marker("B", 2, 0.0)
+        ),
         Path::new("o.csv"),
     )
     .unwrap();
@@ -75,7 +87,10 @@ fn inconsistent_metre_and_millimetre_columns_are_an_error() {
         1
     );
     assert_eq!(
-        err(parse_csv(&format!("{h}A,1,origin,1.5,2,3,1500,2100,3000\n"), p)),
+        err(parse_csv(
+            &format!("{h}A,1,origin,1.5,2,3,1500,2100,3000\n"),
+            p
+        )),
         "o.csv:2: y_m 2 and y_mm 2100 disagree (by 0.100000 m): give one set of columns"
     );
 }

@@ -83,9 +83,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
                 ));
             }
             let (st, m, role) = scheme.resolve(&r.id).ok()?;
-            let st = st
-                .or_else(|| r.setup.map(|k| pf.setups[k].name.clone()))
-                .unwrap_or_else(|| "S1".to_string());
+            let st = footmark_survey::points::station_name(&pf, r, st, &scheme);
             Some((st, m, role.to_string()))
         })
         .collect();
