@@ -716,6 +716,11 @@ pub fn station_name(
         })
 }
 
+/// (station, marker, role) of an assembled point.
+type PointKey = (String, u32, Role);
+/// One shot of a point: coordinates [m] and its polar observation.
+type Shot = (Point3<f64>, Option<Polar>);
+
 /// Builds a survey pass from a file's point records: names resolved by the scheme,
 /// repeated shots of one (station, marker, role) averaged (spread reported), direction
 /// records left out. Errors: a point matching no scheme (unless allowed), a set-up with
@@ -723,7 +728,7 @@ pub fn station_name(
 pub fn assemble(pf: &PointFile, opt: &AssembleOptions) -> Result<Assembled> {
     let mut unmatched = Vec::new();
     // (station, marker, role) -> shots, in order of first appearance.
-    let mut groups: Vec<((String, u32, Role), Vec<(Point3<f64>, Option<Polar>)>)> = Vec::new();
+    let mut groups: Vec<(PointKey, Vec<Shot>)> = Vec::new();
     let mut used_setups = vec![false; pf.setups.len()];
     for r in &pf.records {
         let Some(enh) = r.enh_m else { continue };

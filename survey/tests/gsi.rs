@@ -377,8 +377,12 @@ fn monte_carlo_from_raw_observations_handles_set_ups_on_known_points() {
             certificate: None,
         })
     };
-    let c_near = mc.propagate(&[near.clone()], first_point).unwrap()[&1];
-    let c_far = mc.propagate(&[far.clone()], first_point).unwrap()[&1];
+    let c_near = mc
+        .propagate(std::slice::from_ref(&near), first_point)
+        .unwrap()[&1];
+    let c_far = mc
+        .propagate(std::slice::from_ref(&far), first_point)
+        .unwrap()[&1];
     assert!((c_near - c_far).norm() < 1e-12, "{c_near} vs {c_far}");
     // 1 mm + 1.5 ppm at 5 m: about 1 mm along the line of sight (east here).
     assert!(
