@@ -119,6 +119,7 @@ pub fn tokenize(text: &str, path: &Path) -> Result<(GsiFormat, Vec<Block>)> {
         let line = i + 1;
         let mut current: Option<Block> = None;
         let mut pos = 0usize;
+        let (mut counted, mut chars_before) = (0usize, 0usize);
         let bytes = raw.as_bytes();
         while pos < bytes.len() {
             if bytes[pos] == b' ' || bytes[pos] == b'\t' {
@@ -129,8 +130,11 @@ pub fn tokenize(text: &str, path: &Path) -> Result<(GsiFormat, Vec<Block>)> {
             while pos < bytes.len() && bytes[pos] != b' ' && bytes[pos] != b'\t' {
                 pos += 1;
             }
+            // Columns count characters; computed incrementally (lines can be long).
+            chars_before += raw[counted..start].chars().count();
+            counted = start;
             let mut tok = &raw[start..pos];
-            let mut column = raw[..start].chars().count() + 1;
+            let mut column = chars_before + 1;
             if let Some(t) = tok.strip_prefix('*') {
                 tok = t;
                 column += 1;

@@ -97,7 +97,13 @@ impl Tag<'_> {
 
 /// Parses LandXML text; `path` names the file in errors (which give the line).
 pub fn parse_landxml(text: &str, path: &Path) -> Result<PointFile> {
-    let line_of = |off: usize| text[..off].bytes().filter(|b| *b == b'\n').count() + 1;
+    let newlines: Vec<usize> = text
+        .bytes()
+        .enumerate()
+        .filter(|(_, b)| *b == b'\n')
+        .map(|(k, _)| k)
+        .collect();
+    let line_of = |off: usize| newlines.partition_point(|&k| k < off) + 1;
     let perr = |off: usize, message: String| SurveyError::Parse {
         path: path.to_path_buf(),
         line: line_of(off),

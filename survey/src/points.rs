@@ -729,6 +729,7 @@ pub fn assemble(pf: &PointFile, opt: &AssembleOptions) -> Result<Assembled> {
     let mut unmatched = Vec::new();
     // (station, marker, role) -> shots, in order of first appearance.
     let mut groups: Vec<(PointKey, Vec<Shot>)> = Vec::new();
+    let mut index: BTreeMap<PointKey, usize> = BTreeMap::new();
     let mut used_setups = vec![false; pf.setups.len()];
     for r in &pf.records {
         let Some(enh) = r.enh_m else { continue };
@@ -739,9 +740,12 @@ pub fn assemble(pf: &PointFile, opt: &AssembleOptions) -> Result<Assembled> {
                 }
                 let key = (station_name(pf, r, st, &opt.scheme), marker, role);
                 let shot = (Point3::new(enh[0], enh[1], enh[2]), polar_of(r));
-                match groups.iter_mut().find(|g| g.0 == key) {
-                    Some(g) => g.1.push(shot),
-                    None => groups.push((key, vec![shot])),
+                match index.get(&key) {
+                    Some(&k) => groups[k].1.push(shot),
+                    None => {
+                        index.insert(key.clone(), groups.len());
+                        groups.push((key, vec![shot]));
+                    }
                 }
             }
             Err(reason) => {
@@ -770,6 +774,7 @@ pub fn assemble(pf: &PointFile, opt: &AssembleOptions) -> Result<Assembled> {
         }
     }
     let mut survey = Survey::default();
+    let mut station_index: BTreeMap<String, usize> = BTreeMap::new();
     let mut repeats = Vec::new();
     for ((station, marker, role), shots) in groups {
         let n = shots.len();
@@ -799,12 +804,15 @@ pub fn assemble(pf: &PointFile, opt: &AssembleOptions) -> Result<Assembled> {
             p_station: mean,
             polar,
         };
-        match survey.stations.iter_mut().find(|s| s.name == station) {
-            Some(s) => s.points.push(obs),
-            None => survey.stations.push(Station {
-                name: station,
-                points: vec![obs],
-            }),
+        match station_index.get(&station) {
+            Some(&k) => survey.stations[k].points.push(obs),
+            None => {
+                station_index.insert(station.clone(), survey.stations.len());
+                survey.stations.push(Station {
+                    name: station,
+                    points: vec![obs],
+                });
+            }
         }
     }
     if survey.is_empty() {
@@ -925,10 +933,14 @@ pub fn average_repeats(s: &Survey, tolerance_m: f64) -> (Survey, Vec<Repeat>) {
     let mut repeats = Vec::new();
     for st in &s.stations {
         let mut groups: Vec<(u32, Role, Vec<Observation>)> = Vec::new();
+        let mut index: BTreeMap<(u32, Role), usize> = BTreeMap::new();
         for p in &st.points {
-            match groups.iter_mut().find(|g| g.0 == p.marker && g.1 == p.role) {
-                Some(g) => g.2.push(*p),
-                None => groups.push((p.marker, p.role, vec![*p])),
+            match index.get(&(p.marker, p.role)) {
+                Some(&k) => groups[k].2.push(*p),
+                None => {
+                    index.insert((p.marker, p.role), groups.len());
+                    groups.push((p.marker, p.role, vec![*p]));
+                }
             }
         }
         let mut points = Vec::new();

@@ -136,3 +136,69 @@ fn repeated_csv_rows_are_averaged_with_their_spread() {
     assert_eq!(x1.role, Role::X1);
     assert!((x1.p_station.z - 0.001).abs() < 1e-12);
 }
+
+#[test]
+fn mutated_gsi_and_landxml_files_never_panic_nor_give_non_finite_points() {
+    use footmark_survey::instrument::InstrumentSpec;
+    use footmark_survey::points::{assemble, parse_point_text};
+    use footmark_survey::sim::{polar_setups, simulate_hallway_survey};
+    use rand::{Rng, SeedableRng};
+    let sim = simulate_hallway_survey(1, &InstrumentSpec::ms50());
+    let dir = tempfile::tempdir().unwrap();
+    let mut seeds = Vec::new();
+    for (k, format) in [
+        footmark_survey::gsi::GsiFormat::Gsi16,
+        footmark_survey::gsi::GsiFormat::Gsi8,
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let p = dir.path().join(format!("{k}.gsi"));
+        footmark_survey::gsi::write_polar(
+            &polar_setups(&sim, &sim.forward, true).unwrap(),
+            format,
+            &p,
+        )
+        .unwrap();
+        seeds.push(std::fs::read(&p).unwrap());
+    }
+    seeds.push(
+        br#"<?xml version="1.0"?><LandXML><CgPoints><CgPoint name="M1-O">1 1 0</CgPoint><CgPoint name="M1-X1">1 1.14 0</CgPoint></CgPoints><Survey><InstrumentSetup id="a" stationName="S"><InstrumentPoint pntRef="S"/><RawObservation><TargetPoint pntRef="M1-O"/></RawObservation></InstrumentSetup></Survey></LandXML>"#
+            .to_vec(),
+    );
+    let alphabet = b"0123456789+-*. \n\r<>/=\"'abcXYZ\xff\xfe\xc3";
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(19);
+    let mut oks = 0;
+    for round in 0..1500 {
+        let mut bytes = seeds[round % seeds.len()].clone();
+        for _ in 0..rng.gen_range(1..6) {
+            let at = rng.gen_range(0..bytes.len());
+            match rng.gen_range(0..3) {
+                0 => bytes[at] = alphabet[rng.gen_range(0..alphabet.len())],
+                1 => {
+                    bytes.remove(at);
+                }
+                _ => bytes.insert(at, alphabet[rng.gen_range(0..alphabet.len())]),
+            }
+        }
+        let text = String::from_utf8_lossy(&bytes);
+        if let Ok(pf) = parse_point_text(&text, Path::new("m.gsi")) {
+            for r in &pf.records {
+                if let Some(p) = r.enh_m {
+                    assert!(p.iter().all(|v| v.is_finite()), "round {round}: {p:?}");
+                }
+            }
+            if let Ok(a) = assemble(&pf, &AssembleOptions::default()) {
+                oks += 1;
+                for s in &a.survey.stations {
+                    assert!(s
+                        .points
+                        .iter()
+                        .all(|p| p.p_station.iter().all(|v| v.is_finite())));
+                }
+            }
+        }
+    }
+    // Some mutations hit only ignored places and still read.
+    assert!(oks > 0);
+}
