@@ -244,6 +244,12 @@ pub fn read_observations(path: &Path) -> Result<Survey> {
 /// Parses the observation CSV: a header `station,marker,role,x_m,y_m,z_m` (or
 /// `x_mm,y_mm,z_mm`), then one point per line. Lines starting with `#` are comments.
 pub fn parse_csv(text: &str, path: &Path) -> Result<Survey> {
+    parse_csv_lines(text, path).map(|x| x.0)
+}
+
+/// [`parse_csv`], also giving the 1-based line of every point (per station, in order).
+pub fn parse_csv_lines(text: &str, path: &Path) -> Result<(Survey, Vec<Vec<usize>>)> {
+    let mut lines: Vec<Vec<usize>> = Vec::new();
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let perr = |line: usize, message: String| SurveyError::Parse {
         path: path.to_path_buf(),
@@ -353,6 +359,15 @@ pub fn parse_csv(text: &str, path: &Path) -> Result<Survey> {
                 polar: None,
             },
         );
+        let k = survey
+            .stations
+            .iter()
+            .position(|s| s.name == station)
+            .unwrap_or(0);
+        if lines.len() <= k {
+            lines.resize(k + 1, Vec::new());
+        }
+        lines[k].push(line);
     }
     if header.is_none() {
         return Err(SurveyError::Content {
@@ -366,7 +381,7 @@ pub fn parse_csv(text: &str, path: &Path) -> Result<Survey> {
             message: "no observations".to_string(),
         });
     }
-    Ok(survey)
+    Ok((survey, lines))
 }
 
 /// Writes observations as CSV (metres, 6 decimals = micrometres), atomically.

@@ -856,13 +856,18 @@ pub fn parse_point_text(text: &str, path: &Path) -> Result<PointFile> {
         "gsi" => parse_gsi_points(body, path),
         _ if is_gsi_path(path) => parse_gsi_points(body, path),
         _ => {
-            let s = crate::obs::parse_csv(body, path)?;
-            Ok(from_survey(&s, path, "CSV"))
+            let (s, lines) = crate::obs::parse_csv_lines(body, path)?;
+            let mut pf = from_survey(&s, path, "CSV");
+            let flat = lines.iter().flatten();
+            for (r, l) in pf.records.iter_mut().zip(flat) {
+                r.line = *l;
+            }
+            Ok(pf)
         }
     }
 }
 
-/// A [`PointFile`] view of an already assembled survey (ids `<marker>.<role>`).
+/// A [`PointFile`] view of an already assembled survey (ids `<marker>.<role>`, lines 0).
 pub fn from_survey(s: &Survey, path: &Path, format: &str) -> PointFile {
     let mut pf = PointFile {
         path: path.to_path_buf(),
