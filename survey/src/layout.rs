@@ -89,6 +89,16 @@ impl Layout {
                     message: format!("{name}: coordinates must be finite"),
                 });
             }
+            for (role, p) in &ml.0 {
+                for v in p {
+                    crate::points::check_coordinate(&format!("{name} {role}"), *v).map_err(
+                        |message| SurveyError::Content {
+                            path: path.to_path_buf(),
+                            message,
+                        },
+                    )?;
+                }
+            }
         }
         Ok(l)
     }

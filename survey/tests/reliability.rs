@@ -119,6 +119,13 @@ fn absurd_coordinates_name_the_place_not_collinear_points() {
         err(parse_csv(&format!("{H}A,1,origin,1,inf,3\n"), p)),
         "o.csv:2: y 'inf' is not finite"
     );
+    assert_eq!(
+        err(Layout::from_json_str(
+            r#"{"default": {"origin": [0,0,0], "x1": [1e308,0,0]}}"#,
+            Path::new("l.json")
+        )),
+        "l.json: default x1 1e308 m is beyond +-1e8 m: not a survey coordinate"
+    );
 }
 
 #[test]
