@@ -684,7 +684,33 @@ impl Default for AssembleOptions {
 }
 
 /// The polar observation of a record (face I equivalent), if it has one.
-fn polar_of(r: &Record) -> Option<Polar> {
+///
+/// A point given only by coordinates from a set-up on a known point (GSI 81-83 with
+/// 84-86, LandXML CgPoints of an instrument set-up on a CgPoint) gets the polar
+/// observation that the instrument (station point + instrument height) would have made,
+/// so that the Monte Carlo perturbs about the instrument, not about the frame's origin.
+fn polar_of(r: &Record, setup: Option<&Setup>) -> Option<Polar> {
+    if r.raw.hz_rad.is_none() {
+        let s = setup.filter(|s| s.known)?;
+        let p = r.enh_m?;
+        let d = Vector3::new(
+            p[0] - s.enh_m[0],
+            p[1] - s.enh_m[1],
+            p[2] - s.enh_m[2] - s.instrument_height_m,
+        );
+        let sd = d.norm();
+        if sd == 0.0 {
+            return None;
+        }
+        return Some(Polar {
+            hz_rad: d.x.atan2(d.y),
+            distance: PolarDistance::Slope {
+                sd_m: sd,
+                v_rad: (d.z / sd).clamp(-1.0, 1.0).acos(),
+            },
+            shots: 1,
+        });
+    }
     let (hz, v) = (r.raw.hz_rad?, r.raw.v_rad);
     let distance = match (r.raw.sd_m.filter(|d| *d != 0.0), r.raw.hd_m, r.raw.dh_m, v) {
         (Some(sd), _, _, Some(v)) => PolarDistance::Slope { sd_m: sd, v_rad: v },
@@ -739,7 +765,8 @@ pub fn assemble(pf: &PointFile, opt: &AssembleOptions) -> Result<Assembled> {
                     used_setups[k] = true;
                 }
                 let key = (station_name(pf, r, st, &opt.scheme), marker, role);
-                let shot = (Point3::new(enh[0], enh[1], enh[2]), polar_of(r));
+                let setup = r.setup.map(|k| &pf.setups[k]);
+                let shot = (Point3::new(enh[0], enh[1], enh[2]), polar_of(r, setup));
                 match index.get(&key) {
                     Some(&k) => groups[k].1.push(shot),
                     None => {

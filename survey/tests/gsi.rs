@@ -501,6 +501,22 @@ fn landxml_cgpoints_and_instrument_setups() {
     assert_eq!(f.records[1].line, 6);
     assert_eq!(f.records[0].setup, Some(0));
     assert_eq!(f.records[2].setup, None);
+    // Points of a set-up on a known point carry the polar observation from the
+    // instrument (station + 1.55 m), for the Monte Carlo.
+    let opt = AssembleOptions {
+        scheme: NameScheme::Pattern(NamePattern::new("M{marker}-{role}", "O,X1,X2,Y1,Y2").unwrap()),
+        ..AssembleOptions::default()
+    };
+    let a = assemble(&f, &opt).unwrap();
+    let stn = &a.survey.stations[0];
+    assert_eq!(stn.name, "STN1");
+    let o = stn.points[0];
+    let off = o.polar.unwrap().offset();
+    assert!(
+        (off - nalgebra::Vector3::new(1.0, 1.0, -1.55)).norm() < 1e-12,
+        "{off}"
+    );
+    assert!(a.survey.stations[1].points[0].polar.is_none());
     let bad = xml.replace("1001.140 2001.000 10.000", "1001.140 1e308 10.000");
     assert_eq!(
         err(parse_point_text(&bad, Path::new("job.xml"))),
