@@ -268,3 +268,343 @@ impl<'m> StreamingClassifier<'m> {
         })
     }
 }
+
+/// Errors of [`AutoThreshold`].
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum AutoThresholdError {
+    #[error("automatic threshold: parameter {name} = {value} is out of range ({range})")]
+    BadParameter {
+        name: &'static str,
+        value: f64,
+        range: &'static str,
+    },
+    #[error("automatic threshold: sample rate {0} Hz is not finite and positive")]
+    BadRate(f64),
+    #[error("automatic threshold: the statistic has no positive finite value")]
+    NoStatistic,
+}
+
+/// Which samples the local range of [`AutoThreshold`] looks at.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum AutoWindow {
+    /// The `window_s` centred on the sample (batch; lag `window_s / 2` in a stream).
+    Centred,
+    /// The `window_s` ending at the sample (causal: no lag, usable sample by sample).
+    Trailing,
+}
+
+/// A zero-velocity threshold chosen from the recording itself, with no motion capture and
+/// no training ("thresholds without motion capture"; design in docs/results/real-thresholds.md).
+///
+/// A zero-velocity statistic (SHOE, any units) swings over several decades within every
+/// stride: low in stance, high in swing. Working in `log10` of the statistic, the
+/// threshold at each sample sits a fixed `fraction` of the way from the local floor
+/// (the minimum over `window_s` seconds, about two strides) to the local ceiling (the
+/// maximum over the same window):
+/// `log10 gamma_k = lo_k + fraction (max(hi_k, lo_k + min_range_dec) - lo_k)`.
+/// Scaling the statistic by any constant (other `sigma_a`, `sigma_w`, a noisier sensor)
+/// moves floor, ceiling and threshold together, so the decisions do not depend on the
+/// detector's noise figures; running (a higher stance floor, a higher ceiling) raises the
+/// threshold as the paper's adaptive INS does, without a classifier. `min_range_dec` keeps
+/// long standing periods (floor and ceiling both at the noise level) stationary.
+/// Non-positive or non-finite statistic values (pyshoe's block tail) are ignored in the
+/// floor and ceiling.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct AutoThreshold {
+    /// Length of the local window [s] (> 0).
+    pub window_s: f64,
+    /// Position of the threshold between floor and ceiling in log space (0 to 1).
+    pub fraction: f64,
+    /// Smallest floor-to-ceiling range used [decades of the statistic] (>= 0).
+    pub min_range_dec: f64,
+    /// Centred (batch) or trailing (causal) window.
+    pub window: AutoWindow,
+}
+
+impl Default for AutoThreshold {
+    /// Window 1 s, fraction 0.2, smallest range 2 decades, centred: chosen on simulated
+    /// walks and runs at 100 to 400 Hz (`examples/sim_thresholds.rs`), then measured on the
+    /// 44 real vicon trials (`examples/real_thresholds.rs`; docs/results/real-thresholds.md).
+    fn default() -> Self {
+        Self {
+            window_s: 1.0,
+            fraction: 0.2,
+            min_range_dec: 2.0,
+            window: AutoWindow::Centred,
+        }
+    }
+}
+
+impl AutoThreshold {
+    /// Checks the parameters.
+    pub fn validate(&self) -> Result<(), AutoThresholdError> {
+        let bad = |name, value, range| AutoThresholdError::BadParameter { name, value, range };
+        if !(self.window_s.is_finite() && self.window_s > 0.0) {
+            return Err(bad("window_s", self.window_s, "> 0 s"));
+        }
+        if !(0.0..=1.0).contains(&self.fraction) {
+            return Err(bad("fraction", self.fraction, "0 to 1"));
+        }
+        if !(self.min_range_dec.is_finite() && self.min_range_dec >= 0.0) {
+            return Err(bad("min_range_dec", self.min_range_dec, ">= 0 decades"));
+        }
+        Ok(())
+    }
+
+    /// Window length in samples at `rate_hz` (at least 1).
+    pub fn window_samples(&self, rate_hz: f64) -> usize {
+        ((self.window_s * rate_hz).round() as usize).max(1)
+    }
+
+    /// The per-sample threshold for `statistic` sampled at `rate_hz` [Hz] (units of the
+    /// statistic). Linear time (monotonic queues).
+    pub fn thresholds(
+        &self,
+        statistic: &[f64],
+        rate_hz: f64,
+    ) -> Result<Vec<f64>, AutoThresholdError> {
+        self.validate()?;
+        if !(rate_hz.is_finite() && rate_hz > 0.0) {
+            return Err(AutoThresholdError::BadRate(rate_hz));
+        }
+        let logs: Vec<f64> = statistic
+            .iter()
+            .map(|&s| {
+                if s.is_finite() && s > 0.0 {
+                    s.log10()
+                } else {
+                    f64::NAN
+                }
+            })
+            .collect();
+        if logs.iter().all(|x| x.is_nan()) {
+            return Err(AutoThresholdError::NoStatistic);
+        }
+        let n = logs.len();
+        let w = self.window_samples(rate_hz);
+        // window of sample k: [k - back, k + ahead]
+        let (back, ahead) = match self.window {
+            AutoWindow::Centred => (w / 2, w - 1 - w / 2),
+            AutoWindow::Trailing => (w - 1, 0),
+        };
+        let lo = sliding_extreme(&logs, back, ahead, |a, b| a < b);
+        let hi = sliding_extreme(&logs, back, ahead, |a, b| a > b);
+        // Samples whose whole window has no valid value take the nearest valid threshold.
+        let mut out = vec![f64::NAN; n];
+        for k in 0..n {
+            if let (Some(l), Some(h)) = (lo[k], hi[k]) {
+                let h = h.max(l + self.min_range_dec);
+                out[k] = 10f64.powf(l + self.fraction * (h - l));
+            }
+        }
+        fill_nan_nearest(&mut out);
+        Ok(out)
+    }
+}
+
+/// Share of zero-velocity flags of a recording, overall and while the foot moves.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ZvShare {
+    /// Flagged samples / all samples.
+    pub overall: f64,
+    /// Flagged samples / samples "while moving": those whose centred 1 s window of the
+    /// statistic spans at least [`MOVING_RANGE_DEC`] decades (a stride in it); `None` when
+    /// no sample moves.
+    pub while_moving: Option<f64>,
+    /// Number of samples while moving.
+    pub moving_samples: usize,
+}
+
+/// Floor-to-ceiling range [decades] of the statistic over 1 s above which the foot counts
+/// as moving in [`ZvShare`] (a stride spans 3 to 6 decades of SHOE; standing, under 1).
+pub const MOVING_RANGE_DEC: f64 = 2.0;
+/// Below this overall share of zero-velocity flags [`ZvShare::warning`] warns.
+pub const ZV_SHARE_MIN: f64 = 0.05;
+/// Above this share of zero-velocity flags while moving [`ZvShare::warning`] warns.
+pub const ZV_SHARE_MAX_MOVING: f64 = 0.70;
+
+impl ZvShare {
+    /// The shares of `zv` (one flag per sample) for a statistic sampled at `rate_hz` [Hz].
+    pub fn measure(statistic: &[f64], zv: &[bool], rate_hz: f64) -> Self {
+        let n = zv.len().min(statistic.len());
+        let flagged = zv.iter().take(n).filter(|&&z| z).count();
+        let logs: Vec<f64> = statistic[..n]
+            .iter()
+            .map(|&s| if s.is_finite() && s > 0.0 { s.log10() } else { f64::NAN })
+            .collect();
+        let w = if rate_hz.is_finite() && rate_hz > 0.0 {
+            (rate_hz.round() as usize).max(1)
+        } else {
+            1
+        };
+        let (back, ahead) = (w / 2, w - 1 - w / 2);
+        let (lo, hi) = if n > 0 {
+            (
+                sliding_extreme(&logs, back, ahead, |a, b| a < b),
+                sliding_extreme(&logs, back, ahead, |a, b| a > b),
+            )
+        } else {
+            (Vec::new(), Vec::new())
+        };
+        let (mut moving, mut moving_zv) = (0usize, 0usize);
+        for k in 0..n {
+            if let (Some(l), Some(h)) = (lo[k], hi[k]) {
+                if h - l >= MOVING_RANGE_DEC {
+                    moving += 1;
+                    moving_zv += usize::from(zv[k]);
+                }
+            }
+        }
+        Self {
+            overall: flagged as f64 / n.max(1) as f64,
+            while_moving: (moving > 0).then(|| moving_zv as f64 / moving as f64),
+            moving_samples: moving,
+        }
+    }
+
+    /// A warning when the share is implausible for foot-mounted walking or running: under
+    /// [`ZV_SHARE_MIN`] of all samples (hardly any update: the threshold is too low for
+    /// this sensor), or over [`ZV_SHARE_MAX_MOVING`] of the samples while moving (swing
+    /// taken for stance: the threshold is too high).
+    pub fn warning(&self) -> Option<String> {
+        if self.overall < ZV_SHARE_MIN {
+            return Some(format!(
+                "only {:.1} % of the samples are zero velocity (expected at least {:.0} %): the threshold is probably too low for this sensor",
+                100.0 * self.overall,
+                100.0 * ZV_SHARE_MIN
+            ));
+        }
+        match self.while_moving {
+            Some(m) if m > ZV_SHARE_MAX_MOVING => Some(format!(
+                "{:.1} % of the samples while the foot moves are zero velocity (expected at most {:.0} %): the threshold is probably too high for this sensor",
+                100.0 * m,
+                100.0 * ZV_SHARE_MAX_MOVING
+            )),
+            _ => None,
+        }
+    }
+}
+
+/// For each `k`, the extreme (by `better`) of the non-NaN `x[j]`, `j` in
+/// `[k - back, k + ahead]` clipped to the data; `None` when all are NaN.
+fn sliding_extreme(
+    x: &[f64],
+    back: usize,
+    ahead: usize,
+    better: impl Fn(f64, f64) -> bool,
+) -> Vec<Option<f64>> {
+    let n = x.len();
+    let mut q: VecDeque<usize> = VecDeque::new();
+    let mut out = Vec::with_capacity(n);
+    let mut next = 0; // next index to enter the queue
+    for k in 0..n {
+        let end = (k + ahead).min(n - 1);
+        while next <= end {
+            if !x[next].is_nan() {
+                while let Some(&b) = q.back() {
+                    if better(x[next], x[b]) || x[next] == x[b] {
+                        q.pop_back();
+                    } else {
+                        break;
+                    }
+                }
+                q.push_back(next);
+            }
+            next += 1;
+        }
+        let start = k.saturating_sub(back);
+        while let Some(&f) = q.front() {
+            if f < start {
+                q.pop_front();
+            } else {
+                break;
+            }
+        }
+        out.push(q.front().map(|&i| x[i]));
+    }
+    out
+}
+
+fn fill_nan_nearest(v: &mut [f64]) {
+    let Some(first) = v.iter().position(|x| !x.is_nan()) else {
+        return;
+    };
+    let mut last = v[first];
+    for x in v.iter_mut() {
+        if x.is_nan() {
+            *x = last;
+        } else {
+            last = *x;
+        }
+    }
+}
+
+#[cfg(test)]
+mod auto_tests {
+    use super::*;
+
+    /// A square-wave statistic: stance at 1e2, swing at 1e8, 0.5 s each at 100 Hz.
+    fn square(scale: f64) -> Vec<f64> {
+        (0..1000)
+            .map(|k| if (k / 50) % 2 == 0 { 1e2 } else { 1e8 } * scale)
+            .collect()
+    }
+
+    #[test]
+    fn threshold_is_the_fraction_of_the_local_log_range() {
+        let a = AutoThreshold::default();
+        let g = a.thresholds(&square(1.0), 100.0).unwrap();
+        // every 1 s window holds stance and swing: 10^(2 + 0.2 * 6)
+        for &x in &g {
+            assert!((x.log10() - 3.2).abs() < 1e-9, "{x}");
+        }
+    }
+
+    #[test]
+    fn decisions_do_not_depend_on_the_statistic_scale() {
+        let a = AutoThreshold::default();
+        for scale in [1e-3, 1.0, 37.0, 1e5] {
+            let s = square(scale);
+            let g = a.thresholds(&s, 100.0).unwrap();
+            let zv: Vec<bool> = s.iter().zip(&g).map(|(s, g)| s < g).collect();
+            let want: Vec<bool> = (0..1000).map(|k| (k / 50) % 2 == 0).collect();
+            assert_eq!(zv, want, "scale {scale}");
+        }
+    }
+
+    #[test]
+    fn standing_keeps_the_minimum_range_and_stays_stationary() {
+        // pure standing: the statistic within a factor 3 of 10
+        let s: Vec<f64> = (0..500).map(|k| 10.0 * (1.0 + 2.0 * ((k * 7) % 11) as f64 / 10.0)).collect();
+        let g = AutoThreshold::default().thresholds(&s, 100.0).unwrap();
+        assert!(s.iter().zip(&g).all(|(s, g)| s < g));
+    }
+
+    #[test]
+    fn trailing_window_is_causal() {
+        let a = AutoThreshold {
+            window: AutoWindow::Trailing,
+            ..AutoThreshold::default()
+        };
+        let s = square(1.0);
+        let full = a.thresholds(&s, 100.0).unwrap();
+        let part = a.thresholds(&s[..321], 100.0).unwrap();
+        assert_eq!(&full[..321], &part[..]);
+    }
+
+    #[test]
+    fn zeros_are_ignored_and_bad_parameters_rejected() {
+        let mut s = square(1.0);
+        s[999] = 0.0;
+        let g = AutoThreshold::default().thresholds(&s, 100.0).unwrap();
+        assert!(g.iter().all(|x| x.is_finite()));
+        assert!(AutoThreshold::default().thresholds(&[0.0; 10], 100.0).is_err());
+        assert!(AutoThreshold::default().thresholds(&s, 0.0).is_err());
+        let bad = AutoThreshold {
+            fraction: 1.5,
+            ..AutoThreshold::default()
+        };
+        assert!(bad.thresholds(&s, 100.0).is_err());
+    }
+}

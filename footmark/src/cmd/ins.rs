@@ -82,7 +82,9 @@ pub struct Args {
     pub zv: Option<PathBuf>,
     #[command(flatten)]
     pub det: DetectorArgs,
-    /// Detector threshold gamma (default 1e7: the paper's walking SHOE value)
+    /// Detector threshold gamma (units of the statistic). Default: chosen from the
+    /// recording itself, per sample (footmark_ins::adaptive::AutoThreshold: 20 % of the way
+    /// up the statistic's local log range over 1 s; no motion capture, no training)
     #[arg(long)]
     pub gamma: Option<f64>,
     /// Adaptive threshold: a motion classifier (`footmark train`) picks gamma per sample
@@ -104,14 +106,21 @@ pub struct Args {
     pub json: bool,
 }
 
-/// The per-sample threshold for `log` from the options (extension point for adaptive
-/// thresholds, which produce a `Threshold::PerSample`).
-pub fn threshold(a: &Args, log: &ImuLog) -> anyhow::Result<Threshold> {
+/// The per-sample threshold for `log` (detector `statistic`) from the options: `--gamma`,
+/// `--adaptive`, or by default the automatic threshold chosen from the recording.
+pub fn threshold(a: &Args, log: &ImuLog, statistic: &[f64]) -> anyhow::Result<Threshold> {
     if let (Some(m), Some(gw), Some(gr)) = (&a.adaptive, a.gamma_walk, a.gamma_run) {
         let what = a.file.display().to_string();
         return super::classify::adaptive_threshold(m, log, gw, gr, &what);
     }
-    Ok(Threshold::Fixed(a.gamma.unwrap_or(1e7)))
+    match a.gamma {
+        Some(g) => Ok(Threshold::Fixed(g)),
+        None => Ok(Threshold::PerSample(
+            footmark_ins::adaptive::AutoThreshold::default()
+                .thresholds(statistic, log.rate_hz())
+                .with_context(|| format!("{}: automatic threshold", a.file.display()))?,
+        )),
+    }
 }
 
 /// Reads the `zv` column (0/1, or true/false) of a CSV with a header.
@@ -152,6 +161,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let log = a.input.read(&a.file)?;
     let t_read = start.elapsed().as_secs_f64();
     let cfg = a.ekf.config()?;
+    let mut statistic = None;
     let (zv, source) = match &a.zv {
         Some(p) => {
             let zv = read_zv_csv(p)?;
@@ -167,15 +177,27 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         }
         None => {
             let det = a.det.build(Detector::paper(), log.len())?;
-            let gamma = threshold(&a, &log)?;
-            let zv = decide(&det.try_statistic(&log)?, &gamma)?;
-            let g = match &gamma {
-                Threshold::Fixed(g) => json!(g),
-                Threshold::PerSample(_) => json!("per-sample"),
+            let stat = det.try_statistic(&log)?;
+            let gamma = threshold(&a, &log, &stat)?;
+            let zv = decide(&stat, &gamma)?;
+            let g = match (&gamma, a.adaptive.is_some()) {
+                (Threshold::Fixed(g), _) => json!(g),
+                (Threshold::PerSample(_), true) => json!("adaptive"),
+                (Threshold::PerSample(_), false) => json!({
+                    "auto": footmark_ins::adaptive::AutoThreshold::default()
+                }),
             };
+            statistic = Some(stat);
             (zv, json!({ "detector": det, "gamma": g }))
         }
     };
+    let share = statistic
+        .as_deref()
+        .map(|s| footmark_ins::adaptive::ZvShare::measure(s, &zv, log.rate_hz()));
+    let warning = share.as_ref().and_then(|s| s.warning());
+    if let Some(w) = &warning {
+        eprintln!("warning: {}: {w}", a.file.display());
+    }
     let t_zv = start.elapsed().as_secs_f64();
     // The EKF runs on this thread while a second one formats and writes finished chunks.
     let mut prev: Option<Vector3<f64>> = None;
@@ -202,6 +224,8 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             "samples": log.len(),
             "zero_velocity": source,
             "zero_velocity_fraction": stationary as f64 / log.len() as f64,
+            "zero_velocity_share": share,
+            "warnings": warning.iter().collect::<Vec<_>>(),
             "ekf": cfg,
             "final_position_m": [last.x, last.y, last.z],
             "path_length_m": path_m,

@@ -53,8 +53,12 @@ pub enum Integration {
 pub enum DtSource {
     /// `t[k] - t[k-1]` from the log's time stamps.
     Timestamps,
-    /// A fixed period [s] (pyshoe uses 1/200 s on the vicon data).
+    /// A fixed period [s] (pyshoe's code uses 1/200 s, the vicon data's rate).
     Fixed(f64),
+    /// One constant period for the whole log: its median time-stamp step
+    /// ([`ImuLog::median_period_s`]), so a 100 Hz file integrates with 1/100 s. pyshoe's
+    /// preset uses it: on the 200 Hz vicon data it is pyshoe's 1/200 s.
+    MedianPeriod,
 }
 
 /// How the initial roll and pitch are found in [`run`] (yaw is 0).
@@ -124,7 +128,9 @@ pub struct EkfConfig {
 impl EkfConfig {
     /// pyshoe's EKF on the vicon data: process noise 0.5 m/s^2 and 0.5 deg/s, ZUPT noise
     /// 0.01 m/s, g = 9.8029, initial std 1e-5 m, 1e-5 m/s, 0.1 deg; attitude from the mean
-    /// of the first 20 samples; fixed dt = 1/200 s; pyshoe's integration order.
+    /// of the first 20 samples; one constant dt, the file's median time-stamp step
+    /// ([`DtSource::MedianPeriod`]; pyshoe's code fixes 1/200 s, the vicon data's rate);
+    /// pyshoe's integration order.
     pub fn pyshoe() -> Self {
         Self {
             sigma_acc: 0.5,
@@ -135,7 +141,7 @@ impl EkfConfig {
             init_std_v: 1e-5,
             init_std_att: 0.1f64.to_radians(),
             alignment: Alignment::FirstSamples(20),
-            dt: DtSource::Fixed(1.0 / 200.0),
+            dt: DtSource::MedianPeriod,
             integration: Integration::Pyshoe,
             gyro_lag: 0.0,
             biases: None,
@@ -500,6 +506,10 @@ pub fn run_chunked<E: From<InsError>>(
     ekf.set_initial_sample(a[0], w[0]);
     let mut states = Vec::with_capacity(chunk.min(log.len()));
     states.push(ekf.state());
+    let median_dt = match cfg.dt {
+        DtSource::MedianPeriod => log.median_period_s(),
+        _ => 0.0,
+    };
     for k in 1..log.len() {
         if states.len() == chunk {
             sink(std::mem::replace(&mut states, Vec::with_capacity(chunk)))?;
@@ -507,6 +517,7 @@ pub fn run_chunked<E: From<InsError>>(
         let dt = match cfg.dt {
             DtSource::Timestamps => t[k] - t[k - 1],
             DtSource::Fixed(dt) => dt,
+            DtSource::MedianPeriod => median_dt,
         };
         ekf.push(dt, a[k], w[k], zv[k])?;
         states.push(ekf.state());

@@ -1,0 +1,132 @@
+//! Thresholds on the 44 real pyshoe-vicon trials: fixed gammas and the automatic
+//! threshold ([`footmark_ins::adaptive::AutoThreshold`]) over a grid of its parameters,
+//! scored with pyshoe's alignment and 2D ARMSE (`EkfConfig::footmark()`, pyshoe's block
+//! SHOE). Prints, per setting, the mean over all trials, the 9 labelled trials, the other
+//! 35 and each recording day; then two honest choices of the setting: on the labelled
+//! trials (reported on the other 35), and leave-one-out over the 44 trials (each trial
+//! scored with the setting that is best on the other 43).
+//!
+//! `cargo run --release -p footmark-ins --example real_thresholds`
+
+use footmark_ins::adaptive::{AutoThreshold, AutoWindow};
+use footmark_ins::detect::{decide, Detector, Threshold};
+use footmark_ins::ekf::{self, EkfConfig};
+use footmark_ins::eval::score;
+use footmark_ins::io::read_pyshoe_mat;
+use footmark_ins::shared::{pyshoe_vicon_dir, pyshoe_vicon_trials};
+use rayon::prelude::*;
+
+struct T {
+    name: String,
+    labelled: bool,
+    log: footmark_ins::ImuLog,
+    stat: Vec<f64>,
+}
+
+fn armse(t: &T, gamma: &Threshold, cfg: &EkfConfig) -> f64 {
+    let zv = decide(&t.stat, gamma).unwrap();
+    let traj = ekf::run(&t.log, &zv, cfg).unwrap();
+    score(&traj.positions(), t.log.truth().unwrap())
+        .unwrap()
+        .armse_2d
+}
+
+fn mean_where(trials: &[T], e: &[f64], f: &dyn Fn(&T) -> bool) -> f64 {
+    let v: Vec<f64> = trials
+        .iter()
+        .zip(e)
+        .filter(|(t, _)| f(t))
+        .map(|(_, e)| *e)
+        .collect();
+    v.iter().sum::<f64>() / v.len().max(1) as f64
+}
+
+fn report(label: &str, trials: &[T], e: &[f64]) {
+    let m = |f: &dyn Fn(&T) -> bool| mean_where(trials, e, f);
+    println!(
+        "{label:<40} all {:.4} labelled {:.4} other {:.4} 2017-11-22 {:.4} 2017-11-27 {:.4} 2018-02-09 {:.4}",
+        m(&|_| true),
+        m(&|t| t.labelled),
+        m(&|t| !t.labelled),
+        m(&|t| t.name.starts_with("2017-11-22")),
+        m(&|t| t.name.starts_with("2017-11-27")),
+        m(&|t| t.name.starts_with("2018-02-09")),
+    );
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let dir = pyshoe_vicon_dir()?;
+    let labels = footmark_ins::tune::read_labels(&dir.join("labels.csv"))?;
+    let det = Detector::pyshoe();
+    let cfg = EkfConfig::footmark();
+    let trials: Vec<T> = pyshoe_vicon_trials()?
+        .par_iter()
+        .map(|p| {
+            let tr = read_pyshoe_mat(p).unwrap();
+            let name = p.file_stem().unwrap().to_string_lossy().into_owned();
+            T {
+                labelled: labels.contains_key(&name),
+                stat: det.try_statistic(&tr.log).unwrap(),
+                name,
+                log: tr.log,
+            }
+        })
+        .collect();
+    for g in [1e7, 3e7, 1e8] {
+        let e: Vec<f64> = trials
+            .par_iter()
+            .map(|t| armse(t, &Threshold::Fixed(g), &cfg))
+            .collect();
+        report(&format!("fixed {g:e}"), &trials, &e);
+    }
+    let mut grid: Vec<(AutoThreshold, Vec<f64>)> = Vec::new();
+    for window in [AutoWindow::Centred, AutoWindow::Trailing] {
+        for window_s in [1.0, 1.5, 2.0, 3.0] {
+            for fraction in [0.15, 0.2, 0.25, 0.3, 0.35, 0.4] {
+                for min_range_dec in [1.0, 2.0, 3.0] {
+                    let a = AutoThreshold {
+                        window_s,
+                        fraction,
+                        min_range_dec,
+                        window,
+                    };
+                    let e: Vec<f64> = trials
+                        .par_iter()
+                        .map(|t| {
+                            let g = a.thresholds(&t.stat, t.log.rate_hz()).unwrap();
+                            armse(t, &Threshold::PerSample(g), &cfg)
+                        })
+                        .collect();
+                    report(
+                        &format!("auto {window:?} w {window_s} f {fraction} r {min_range_dec}"),
+                        &trials,
+                        &e,
+                    );
+                    grid.push((a, e));
+                }
+            }
+        }
+    }
+    for mode in [AutoWindow::Centred, AutoWindow::Trailing] {
+        let g: Vec<&(AutoThreshold, Vec<f64>)> =
+            grid.iter().filter(|(a, _)| a.window == mode).collect();
+        let best_on = |f: &dyn Fn(usize) -> bool| {
+            g.iter()
+                .min_by(|x, y| {
+                    let s = |e: &Vec<f64>| {
+                        (0..e.len()).filter(|&i| f(i)).map(|i| e[i]).sum::<f64>()
+                    };
+                    s(&x.1).total_cmp(&s(&y.1))
+                })
+                .unwrap()
+        };
+        let (a, e) = best_on(&|i| trials[i].labelled);
+        println!("{mode:?}: chosen on the labelled trials: {a:?}");
+        report("  that setting", &trials, e);
+        let loo: Vec<f64> = (0..trials.len())
+            .map(|i| best_on(&|j| j != i).1[i])
+            .collect();
+        report("  leave-one-out choice", &trials, &loo);
+    }
+    Ok(())
+}
