@@ -1,6 +1,7 @@
 #![allow(clippy::needless_range_loop)] // index loops read as the maths in these tests
 //! The INS on the 44 real vicon trials, scored as pyshoe scores them: pyshoe's
-//! configuration is no worse than pyshoe's own reference error, footmark's beats it.
+//! configuration matches pyshoe's own reference error (`pyshoe_process_armse2d/3d` of
+//! reference-pyshoe.csv: pyshoe's pipeline as it is, 0.0558 / 0.1299 m), footmark's beats it.
 
 use footmark_ins::ekf::EkfConfig;
 use footmark_ins::eval::{evaluate_trial, score, TrialErrors, ZvSource};
@@ -22,15 +23,15 @@ fn mean(v: &[TrialErrors], f: fn(&TrialErrors) -> f64) -> f64 {
     v.iter().map(f).sum::<f64>() / v.len() as f64
 }
 
-/// Mean of `pyshoe_armse2d_zv_shoe_opt` in reference-pyshoe.csv.
-fn reference_mean_2d() -> f64 {
+/// Mean of column `col` of reference-pyshoe.csv.
+fn reference_mean(col: &str) -> f64 {
     let p = pyshoe_vicon_dir().unwrap().join("reference-pyshoe.csv");
     let text = std::fs::read_to_string(p).unwrap();
     let mut l = text.lines();
     let h: Vec<&str> = l.next().unwrap().split(',').collect();
     let c = h
         .iter()
-        .position(|x| *x == "pyshoe_armse2d_zv_shoe_opt")
+        .position(|x| *x == col)
         .unwrap();
     let v: Vec<f64> = l
         .map(|r| r.split(',').nth(c).unwrap().parse().unwrap())
@@ -41,16 +42,25 @@ fn reference_mean_2d() -> f64 {
 
 #[test]
 fn pyshoe_config_is_no_worse_than_pyshoe_and_footmark_beats_it() {
-    let reference = reference_mean_2d();
-    assert!((reference - 0.0674).abs() < 5e-5, "{reference}");
+    let reference = reference_mean("pyshoe_process_armse2d");
+    let reference_3d = reference_mean("pyshoe_process_armse3d");
+    assert!((reference - 0.0558).abs() < 5e-5, "{reference}");
+    assert!((reference_3d - 0.1299).abs() < 5e-5, "{reference_3d}");
     let py = per_trial(&EkfConfig::pyshoe());
     let fm = per_trial(&EkfConfig::footmark());
     let (py2, fm2) = (mean(&py, |e| e.armse_2d), mean(&fm, |e| e.armse_2d));
+    let py3 = mean(&py, |e| e.armse_3d);
+    // pyshoe rounds each trial's error to 3 decimals: the means agree within 0.5 mm.
     assert!(
-        py2 <= reference,
-        "pyshoe config {py2} > reference {reference}"
+        (py2 - reference).abs() < 5e-4,
+        "pyshoe config {py2} vs reference {reference}"
+    );
+    assert!(
+        (py3 - reference_3d).abs() < 5e-4,
+        "pyshoe config 3D {py3} vs reference {reference_3d}"
     );
     assert!(fm2 < py2, "footmark {fm2} not below pyshoe config {py2}");
+    assert!(fm2 < reference, "footmark {fm2} not below pyshoe {reference}");
     // the usual RMSE is larger than ARMSE (RMSE >= mean error >= ARMSE in 2D)
     for e in &py {
         assert!(e.rmse_2d >= e.armse_2d && e.rmse_3d >= e.armse_3d);

@@ -359,7 +359,9 @@ pub struct ViconEvalRow {
     pub rmse_2d: f64,
     /// Usual 3D RMSE [m].
     pub rmse_3d: f64,
-    /// pyshoe's own 2D ARMSE [m] of the same trial, when known.
+    /// pyshoe's own 2D ARMSE [m] of the same trial, when known: `footmark vicon-eval`
+    /// takes it from column `pyshoe_process_armse2d` of reference-pyshoe.csv (pyshoe's
+    /// pipeline as it is, against the translated truth; mean 0.0558 m over the 44 trials).
     #[serde(default)]
     pub pyshoe_armse_2d: Option<f64>,
 }

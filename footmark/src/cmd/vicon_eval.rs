@@ -5,6 +5,7 @@ use super::common::print_json;
 use super::detect::DetectorArgs;
 use super::ins::EkfArgs;
 use anyhow::{bail, Context};
+use footmark_ins::adaptive::AutoThreshold;
 use footmark_ins::detect::{Detector, Threshold};
 use footmark_ins::eval::{evaluate_trial, stored_gamma, TrialErrors, ZvSource};
 use footmark_ins::io::{read_pyshoe_mat, PyshoeTrial};
@@ -13,20 +14,43 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// How a trial's detector threshold is chosen.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum GammaChoice {
-    /// The trial's stored `G_<detector>_opt` (pyshoe's per-trial grid search).
+    /// The trial's stored `G_<detector>_opt` (pyshoe's per-trial grid search; uses the
+    /// trial's own truth: an oracle).
     Stored,
+    /// One fixed gamma for every trial (units of the statistic).
+    Value(f64),
+    /// The automatic threshold from the recording itself
+    /// (`footmark_ins::adaptive::AutoThreshold::default()`, no truth, no training).
+    Auto,
     /// F-beta-optimal gamma against the trials' own Vicon zero-velocity truth (`footmark tune`):
     /// per trial (`fscore`), one pooled gamma (`fscore-global`) or leave-one-out (`fscore-loo`).
     Fscore(super::tune::FscoreMode),
 }
 
 impl GammaChoice {
+    /// The name recorded in the JSON output.
+    pub fn name(&self) -> serde_json::Value {
+        match self {
+            GammaChoice::Stored => json!("stored"),
+            GammaChoice::Value(g) => json!(g),
+            GammaChoice::Auto => json!({ "auto": AutoThreshold::default() }),
+            GammaChoice::Fscore(m) => json!(m.name()),
+        }
+    }
+
     /// The threshold for one trial.
     pub fn threshold(&self, trial: &PyshoeTrial, det: &Detector) -> anyhow::Result<Threshold> {
         match self {
             GammaChoice::Stored => Ok(Threshold::Fixed(stored_gamma(trial, det)?)),
+            GammaChoice::Value(g) => Ok(Threshold::Fixed(*g)),
+            GammaChoice::Auto => {
+                let stat = det.try_statistic(&trial.log)?;
+                Ok(Threshold::PerSample(
+                    AutoThreshold::default().thresholds(&stat, trial.log.rate_hz())?,
+                ))
+            }
             GammaChoice::Fscore(m) => bail!("--gamma {} is tuned over all trials first", m.name()),
         }
     }
@@ -38,15 +62,19 @@ fn parse_gamma(s: &str) -> Result<GammaChoice, String> {
         "fscore" => Ok(GammaChoice::Fscore(super::tune::FscoreMode::PerTrial)),
         "fscore-global" => Ok(GammaChoice::Fscore(super::tune::FscoreMode::Global)),
         "fscore-loo" => Ok(GammaChoice::Fscore(super::tune::FscoreMode::LeaveOneOut)),
-        _ => Err(format!(
-            "'{s}': expected stored, fscore, fscore-global or fscore-loo"
-        )),
+        "auto" => Ok(GammaChoice::Auto),
+        _ => match s.parse::<f64>() {
+            Ok(g) if g.is_finite() && g > 0.0 => Ok(GammaChoice::Value(g)),
+            _ => Err(format!(
+                "'{s}': expected a positive number, stored, auto, fscore, fscore-global or fscore-loo"
+            )),
+        },
     }
 }
 
 #[derive(clap::Args, Debug)]
 #[command(
-    after_help = "Examples:\n  footmark vicon-eval ../shared/data/pyshoe-vicon --zv stored --json\n  footmark vicon-eval ../shared/data/pyshoe-vicon --detector shoe --gamma stored --ekf pyshoe --json\n  footmark vicon-eval ../shared/data/pyshoe-vicon --gamma fscore --json"
+    after_help = "Examples:\n  footmark vicon-eval ../shared/data/pyshoe-vicon --zv stored --json\n  footmark vicon-eval ../shared/data/pyshoe-vicon --detector shoe --gamma stored --ekf pyshoe --json\n  footmark vicon-eval ../shared/data/pyshoe-vicon --gamma fscore --json\n  footmark vicon-eval ../shared/data/pyshoe-vicon --gamma auto --json\n  footmark vicon-eval ../shared/data/pyshoe-vicon --gamma 1e8 --json\n  footmark vicon-eval ../shared/data/pyshoe-vicon --adaptive model.json --gamma-walk 2e7 --gamma-run 2e8 --json"
 )]
 pub struct Args {
     /// Folder of pyshoe-vicon .mat trials
@@ -56,11 +84,23 @@ pub struct Args {
     pub zv: Option<String>,
     #[command(flatten)]
     pub det: DetectorArgs,
-    /// Threshold choice when recomputing the detector: stored (G_<detector>_opt), fscore
-    /// (each trial's F-beta optimum vs its Vicon truth), fscore-global (one pooled gamma) or
-    /// fscore-loo (tuned on the other trials); motions from DIR/labels.csv, else walking
-    #[arg(long, value_parser = parse_gamma)]
+    /// Threshold choice when recomputing the detector: a number (one gamma for every
+    /// trial), auto (chosen from each recording, no truth: footmark ins's default), stored
+    /// (G_<detector>_opt, an oracle), fscore (each trial's F-beta optimum vs its Vicon
+    /// truth), fscore-global (one pooled gamma) or fscore-loo (tuned on the other trials);
+    /// motions from DIR/labels.csv, else walking
+    #[arg(long, value_parser = parse_gamma, conflicts_with = "adaptive")]
     pub gamma: Option<GammaChoice>,
+    /// Adaptive threshold: a motion classifier (`footmark train`) picks gamma per sample
+    /// (with --gamma-walk and --gamma-run, as `footmark ins --adaptive`)
+    #[arg(long, value_name = "MODEL", requires_all = ["gamma_walk", "gamma_run"], conflicts_with = "zv")]
+    pub adaptive: Option<PathBuf>,
+    /// Threshold while walking (with --adaptive)
+    #[arg(long, requires = "adaptive")]
+    pub gamma_walk: Option<f64>,
+    /// Threshold while running or any non-walk class (with --adaptive)
+    #[arg(long, requires = "adaptive")]
+    pub gamma_run: Option<f64>,
     #[command(flatten)]
     pub ekf: EkfArgs,
     /// Print one JSON object on stdout
@@ -68,7 +108,8 @@ pub struct Args {
     pub json: bool,
 }
 
-/// pyshoe's own 2D ARMSE per trial from `reference-pyshoe.csv` in `dir`, when present.
+/// pyshoe's own 2D ARMSE per trial (`pyshoe_process_armse2d`: pyshoe's pipeline as it is,
+/// scored against the translated truth) from `reference-pyshoe.csv` in `dir`, when present.
 fn reference(dir: &Path) -> BTreeMap<String, f64> {
     let mut m = BTreeMap::new();
     let Ok(text) = std::fs::read_to_string(dir.join("reference-pyshoe.csv")) else {
@@ -80,7 +121,7 @@ fn reference(dir: &Path) -> BTreeMap<String, f64> {
     };
     let Some(col) = header
         .split(',')
-        .position(|h| h == "pyshoe_armse2d_zv_shoe_opt")
+        .position(|h| h == "pyshoe_process_armse2d")
     else {
         return m;
     };
@@ -102,6 +143,13 @@ fn progress(n: usize) -> indicatif::ProgressBar {
     }
 }
 
+/// Where the thresholds of a run come from.
+enum Source {
+    Gamma(GammaChoice),
+    /// Classifier model, gamma walk, gamma run.
+    Adaptive(PathBuf, f64, f64),
+}
+
 pub fn run(a: Args) -> anyhow::Result<()> {
     let cfg = a.ekf.config()?;
     let mut files: Vec<PathBuf> = std::fs::read_dir(&a.dir)
@@ -113,19 +161,23 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     if files.is_empty() {
         bail!("{}: no .mat trials", a.dir.display());
     }
-    let zv_field = match (&a.zv, a.gamma) {
+    let gamma = match (&a.adaptive, a.gamma_walk, a.gamma_run) {
+        (Some(m), Some(gw), Some(gr)) => Some(Source::Adaptive(m.clone(), gw, gr)),
+        _ => a.gamma.map(Source::Gamma),
+    };
+    let zv_field = match (&a.zv, &gamma) {
         (Some(z), _) if z == "stored" => Some("zv_shoe_opt".to_string()),
         (Some(z), _) => Some(z.clone()),
         (None, Some(_)) => None,
-        (None, None) => bail!("give --zv stored, or --detector ... --gamma stored"),
+        (None, None) => bail!("give --zv stored, --gamma CHOICE or --adaptive MODEL"),
     };
-    let tuned = match (&zv_field, a.gamma) {
-        (None, Some(GammaChoice::Fscore(m))) => Some(super::tune::fscore_gammas(
+    let tuned = match (&zv_field, &gamma) {
+        (None, Some(Source::Gamma(GammaChoice::Fscore(m)))) => Some(super::tune::fscore_gammas(
             &a.dir,
             &files,
             &a.det,
             Detector::pyshoe(),
-            m,
+            *m,
         )?),
         _ => None,
     };
@@ -139,9 +191,16 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default();
         let trial = read_pyshoe_mat(f).with_context(|| format!("reading {}", f.display()))?;
-        let source = match (&zv_field, a.gamma) {
+        let source = match (&zv_field, &gamma) {
             (Some(field), _) => ZvSource::Stored(field.clone()),
-            (None, Some(choice)) => {
+            (None, Some(Source::Adaptive(m, gw, gr))) => {
+                let det = a.det.build(Detector::pyshoe(), trial.log.len())?;
+                detector_used = Some(det);
+                let what = f.display().to_string();
+                let g = super::classify::adaptive_threshold(m, &trial.log, *gw, *gr, &what)?;
+                ZvSource::Detector(det, g)
+            }
+            (None, Some(Source::Gamma(choice))) => {
                 let det = a.det.build(Detector::pyshoe(), trial.log.len())?;
                 detector_used = Some(det);
                 let gamma = match &tuned {
@@ -183,12 +242,27 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let v = json!({
         "dir": a.dir.display().to_string(),
         "zero_velocity": match &zv_field {
-            Some(f) => json!({ "stored": f }),
-            None => match (&tuned, a.gamma) {
-                (Some(t), Some(GammaChoice::Fscore(m))) => json!({
-                    "detector": detector_used, "gamma": m.name(), "tuning": t.summary,
+            Some(f) => json!({ "stored": f, "threshold_source": "stored flags (oracle)" }),
+            None => match (&tuned, &gamma) {
+                (Some(t), Some(Source::Gamma(c))) => json!({
+                    "detector": detector_used, "gamma": c.name(), "tuning": t.summary,
+                    "threshold_source": "fscore",
                 }),
-                _ => json!({ "detector": detector_used, "gamma": "stored" }),
+                (_, Some(Source::Adaptive(m, gw, gr))) => json!({
+                    "detector": detector_used, "gamma": "adaptive",
+                    "threshold_source": "adaptive",
+                    "adaptive": { "model": m.display().to_string(), "gamma_walk": gw, "gamma_run": gr },
+                }),
+                (_, Some(Source::Gamma(c))) => json!({
+                    "detector": detector_used, "gamma": c.name(),
+                    "threshold_source": match c {
+                        GammaChoice::Stored => "stored gamma (oracle)",
+                        GammaChoice::Value(_) => "fixed",
+                        GammaChoice::Auto => "auto",
+                        GammaChoice::Fscore(_) => "fscore",
+                    },
+                }),
+                _ => serde_json::Value::Null,
             },
         },
         "ekf": cfg,
