@@ -5,7 +5,9 @@ use super::common::print_json;
 use super::detect::DetectorArgs;
 use super::ins::EkfArgs;
 use anyhow::{bail, Context};
-use footmark_ins::adaptive::AutoThreshold;
+use footmark_ins::adaptive::{AutoThreshold, MeanFilter};
+use footmark_ins::tune::{read_labels, ClassGammaRule, FittedAdaptive, LabelledSet, LooOptions};
+use rayon::prelude::*;
 use footmark_ins::detect::{Detector, Threshold};
 use footmark_ins::eval::{evaluate_trial, stored_gamma, TrialErrors, ZvSource};
 use footmark_ins::io::{read_pyshoe_mat, PyshoeTrial};
@@ -92,9 +94,15 @@ pub struct Args {
     #[arg(long, value_parser = parse_gamma, conflicts_with = "adaptive")]
     pub gamma: Option<GammaChoice>,
     /// Adaptive threshold: a motion classifier (`footmark train`) picks gamma per sample
-    /// (with --gamma-walk and --gamma-run, as `footmark ins --adaptive`)
-    #[arg(long, value_name = "MODEL", requires_all = ["gamma_walk", "gamma_run"], conflicts_with = "zv")]
+    /// (with --gamma-walk and --gamma-run, as `footmark ins --adaptive`); or `loo`: a
+    /// walk/run classifier trained on DIR/labels.csv's trials and each class's gamma from
+    /// that class's labelled trials (--class-gamma), leaving the scored trial out
+    #[arg(long, value_name = "MODEL|loo", conflicts_with = "zv")]
     pub adaptive: Option<PathBuf>,
+    /// With --adaptive loo: each class's gamma from its labelled trials, fscore (mean of
+    /// their F-beta optima, the paper's Table I) or error-optimal (least mean 2D ARMSE)
+    #[arg(long, value_enum, default_value = "fscore")]
+    pub class_gamma: ClassGammaArg,
     /// Threshold while walking (with --adaptive)
     #[arg(long, requires = "adaptive")]
     pub gamma_walk: Option<f64>,
@@ -143,11 +151,57 @@ fn progress(n: usize) -> indicatif::ProgressBar {
     }
 }
 
+/// `--class-gamma`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ClassGammaArg {
+    /// Mean of the class's F-beta optima (paper Table I)
+    Fscore,
+    /// The gamma of least mean 2D ARMSE over the class's trials
+    ErrorOptimal,
+}
+
+impl From<ClassGammaArg> for ClassGammaRule {
+    fn from(a: ClassGammaArg) -> Self {
+        match a {
+            ClassGammaArg::Fscore => ClassGammaRule::Fscore,
+            ClassGammaArg::ErrorOptimal => ClassGammaRule::ErrorOptimal,
+        }
+    }
+}
+
 /// Where the thresholds of a run come from.
 enum Source {
     Gamma(GammaChoice),
     /// Classifier model, gamma walk, gamma run.
     Adaptive(PathBuf, f64, f64),
+    /// Leave-one-out over the labelled trials.
+    Loo(ClassGammaRule),
+}
+
+/// The labelled trials of `dir/labels.csv`, prepared for `--adaptive loo`.
+fn labelled_set(
+    dir: &Path,
+    det: Detector,
+    cfg: footmark_ins::ekf::EkfConfig,
+    rule: ClassGammaRule,
+) -> anyhow::Result<LabelledSet> {
+    let labels_path = dir.join("labels.csv");
+    let labels = read_labels(&labels_path)?;
+    let mut trials = Vec::new();
+    for (name, motion) in &labels {
+        let p = dir.join(format!("{name}.mat"));
+        let t = read_pyshoe_mat(&p).with_context(|| {
+            format!("{}: trial {name} of {}", p.display(), labels_path.display())
+        })?;
+        trials.push((name.clone(), *motion, t.log));
+    }
+    let o = LooOptions {
+        detector: det,
+        ekf: cfg,
+        rule,
+        ..LooOptions::default()
+    };
+    LabelledSet::prepare(trials, o).with_context(|| format!("preparing {}", labels_path.display()))
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
@@ -162,8 +216,29 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         bail!("{}: no .mat trials", a.dir.display());
     }
     let gamma = match (&a.adaptive, a.gamma_walk, a.gamma_run) {
+        (Some(m), None, None) if m.as_os_str() == "loo" => Some(Source::Loo(a.class_gamma.into())),
+        (Some(m), _, _) if m.as_os_str() == "loo" => {
+            bail!("--adaptive loo takes its gammas from the labelled trials: drop --gamma-walk and --gamma-run")
+        }
         (Some(m), Some(gw), Some(gr)) => Some(Source::Adaptive(m.clone(), gw, gr)),
+        (Some(_), _, _) => bail!("--adaptive MODEL needs --gamma-walk and --gamma-run"),
         _ => a.gamma.map(Source::Gamma),
+    };
+    let loo = match &gamma {
+        Some(Source::Loo(rule)) => {
+            let det = a.det.build(Detector::pyshoe(), usize::MAX)?;
+            let set = labelled_set(&a.dir, det, cfg, *rule)?;
+            // one fit without each labelled trial, and one on all of them
+            let mut excl: Vec<Option<String>> =
+                set.trials.iter().map(|t| Some(t.name.clone())).collect();
+            excl.push(None);
+            let fits: Vec<(Option<String>, FittedAdaptive)> = excl
+                .into_par_iter()
+                .map(|e| set.fit(e.as_deref()).map(|f| (e, f)))
+                .collect::<Result<_, _>>()?;
+            Some((fits, serde_json::to_value(set.options())?))
+        }
+        _ => None,
     };
     let zv_field = match (&a.zv, &gamma) {
         (Some(z), _) if z == "stored" => Some("zv_shoe_opt".to_string()),
@@ -185,6 +260,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let bar = progress(files.len());
     let mut rows = Vec::new();
     let mut detector_used = None;
+    let mut loo_rows = Vec::new();
     for f in &files {
         let name = f
             .file_stem()
@@ -198,6 +274,24 @@ pub fn run(a: Args) -> anyhow::Result<()> {
                 detector_used = Some(det);
                 let what = f.display().to_string();
                 let g = super::classify::adaptive_threshold(m, &trial.log, *gw, *gr, &what)?;
+                ZvSource::Detector(det, g)
+            }
+            (None, Some(Source::Loo(_))) => {
+                let det = a.det.build(Detector::pyshoe(), trial.log.len())?;
+                detector_used = Some(det);
+                let fits = &loo.as_ref().context("leave-one-out fits")?.0;
+                let fit = fits
+                    .iter()
+                    .find(|(e, _)| e.as_deref() == Some(name.as_str()))
+                    .or_else(|| fits.iter().find(|(e, _)| e.is_none()))
+                    .map(|(_, f)| f)
+                    .context("no leave-one-out fit")?;
+                let what = f.display().to_string();
+                let g = fit.thresholds(&trial.log, MeanFilter::default(), &what)?;
+                loo_rows.push(json!({
+                    "name": name, "gamma_walk": fit.gamma_walk, "gamma_run": fit.gamma_run,
+                    "trained_on": fit.trained_on.len(),
+                }));
                 ZvSource::Detector(det, g)
             }
             (None, Some(Source::Gamma(choice))) => {
@@ -221,6 +315,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         bar.inc(1);
     }
     bar.finish_and_clear();
+    let loo_options = loo.as_ref().map(|l| l.1.clone());
     let n = rows.len() as f64;
     let mean = |g: fn(&TrialErrors) -> f64| rows.iter().map(|(_, e)| g(e)).sum::<f64>() / n;
     let trials: Vec<_> = rows
@@ -252,6 +347,15 @@ pub fn run(a: Args) -> anyhow::Result<()> {
                     "detector": detector_used, "gamma": "adaptive",
                     "threshold_source": "adaptive",
                     "adaptive": { "model": m.display().to_string(), "gamma_walk": gw, "gamma_run": gr },
+                }),
+                (_, Some(Source::Loo(rule))) => json!({
+                    "detector": detector_used, "gamma": "adaptive",
+                    "threshold_source": "adaptive-loo",
+                    "adaptive": {
+                        "class_gamma": rule,
+                        "options": loo_options,
+                        "per_trial": loo_rows,
+                    },
                 }),
                 (_, Some(Source::Gamma(c))) => json!({
                     "detector": detector_used, "gamma": c.name(),

@@ -17,6 +17,7 @@
 
 mod error;
 mod labels;
+mod loo;
 mod mocap;
 mod motion;
 mod score;
@@ -26,6 +27,7 @@ mod trials;
 
 pub use error::TuneError;
 pub use labels::{parse_labels, read_labels, LabelsError};
+pub use loo::{ClassGammaRule, FittedAdaptive, LabelledSet, LabelledTrial, LooError, LooOptions};
 pub use mocap::{MocapDetector, MocapTruth, Smoothing};
 pub use motion::{Motion, TuneDefaults};
 pub use score::{f_beta, Confusion, OperatingPoint};

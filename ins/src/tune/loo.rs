@@ -1,0 +1,312 @@
+//! The adaptive INS trained on labelled trials only (`footmark vicon-eval --adaptive loo`):
+//! a walk/run classifier trained on the labelled trials, and each class's zero-velocity
+//! threshold taken from that class's labelled trials, leaving the scored trial out when
+//! it is one of them. No trial's own truth is used for its own thresholds.
+//!
+//! Per-class gammas ([`ClassGammaRule`]):
+//! - [`ClassGammaRule::Fscore`]: the mean over the class's trials of each trial's
+//!   F-beta-optimal gamma against its motion-capture zero-velocity truth, with the paper's
+//!   speed threshold and beta^2 per class ([`Motion::defaults`]): the paper's Table I.
+//! - [`ClassGammaRule::ErrorOptimal`]: the gamma of a log grid with the least mean 2D
+//!   ARMSE (pyshoe's alignment) of the INS over the class's trials.
+
+use super::{per_trial, Motion, MocapDetector, Search, TrialScores, TuneError};
+use crate::adaptive::{AdaptiveSchedule, AdaptiveThreshold, MeanFilter};
+use crate::classify::{
+    FeatureKind, FeatureMatrix, FeatureSpec, Model, ModelError, PaperProtocol, SvmParams,
+    WindowConfig, WindowError,
+};
+use crate::detect::{decide, DetectError, Detector, Threshold};
+use crate::ekf::{self, EkfConfig, InsError};
+use crate::eval::{score, EvalError};
+use crate::ImuLog;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// How each class's threshold is taken from its labelled trials.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ClassGammaRule {
+    /// Mean of the trials' F-beta optima (the paper's Table I).
+    Fscore,
+    /// The grid gamma of least mean 2D ARMSE over the trials.
+    ErrorOptimal,
+}
+
+/// Errors of the leave-one-out adaptive INS.
+#[derive(Debug, thiserror::Error)]
+pub enum LooError {
+    #[error("trial {trial}: {source}")]
+    Tune {
+        trial: String,
+        #[source]
+        source: TuneError,
+    },
+    #[error("trial {trial}: {source}")]
+    Window {
+        trial: String,
+        #[source]
+        source: WindowError,
+    },
+    #[error("trial {trial}: {source}")]
+    Eval {
+        trial: String,
+        #[source]
+        source: EvalError,
+    },
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    #[error(transparent)]
+    Detect(#[from] DetectError),
+    #[error(transparent)]
+    Ins(#[from] InsError),
+    #[error("labelled trials: {0}")]
+    Labels(String),
+}
+
+/// Settings of the leave-one-out adaptive INS.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LooOptions {
+    /// The zero-velocity detector whose threshold adapts.
+    pub detector: Detector,
+    /// The EKF (for [`ClassGammaRule::ErrorOptimal`]).
+    pub ekf: EkfConfig,
+    /// Classifier features.
+    pub features: FeatureKind,
+    /// Classifier window [s] (paper: 1 s).
+    pub window_s: f64,
+    /// Training windows per trial: both halves of the paper's protocol.
+    pub protocol: PaperProtocol,
+    /// SVM parameters (`gamma` 0: 1 / number of features).
+    pub svm: SvmParams,
+    pub rule: ClassGammaRule,
+    /// Candidate gammas of [`ClassGammaRule::ErrorOptimal`].
+    pub grid: Vec<f64>,
+    /// The mean filter of the classes.
+    pub filter: MeanFilter,
+}
+
+impl Default for LooOptions {
+    /// pyshoe's block SHOE, footmark's EKF, the paper's features and 1 s window, 100
+    /// windows per half trial (fast; the classes of these trials separate easily), the
+    /// paper's mean filter, Table I's rule, and a grid of 1e6 .. 1e9 at 4 points per decade.
+    fn default() -> Self {
+        Self {
+            detector: Detector::pyshoe(),
+            ekf: EkfConfig::footmark(),
+            features: FeatureKind::Paper,
+            window_s: 1.0,
+            protocol: PaperProtocol {
+                crop: 1000,
+                windows_per_half: 100,
+            },
+            svm: SvmParams {
+                c: 1.0,
+                gamma: 0.0,
+                ..SvmParams::default()
+            },
+            rule: ClassGammaRule::Fscore,
+            grid: (0..=12).map(|i| 10f64.powf(6.0 + i as f64 / 4.0)).collect(),
+            filter: MeanFilter::default(),
+        }
+    }
+}
+
+/// One labelled trial, prepared: its windows' features, its F-beta optimum and its error at
+/// every grid gamma.
+pub struct LabelledTrial {
+    pub name: String,
+    pub motion: Motion,
+    features: FeatureMatrix,
+    /// The trial's own F-beta-optimal gamma (used only for the *other* trials).
+    pub fscore_gamma: f64,
+    /// 2D ARMSE [m] at each gamma of [`LooOptions::grid`].
+    pub grid_armse: Vec<f64>,
+}
+
+/// The labelled trials, prepared once.
+pub struct LabelledSet {
+    pub trials: Vec<LabelledTrial>,
+    spec: FeatureSpec,
+    options: LooOptions,
+}
+
+/// A classifier and per-class gammas fitted without some trial.
+pub struct FittedAdaptive {
+    pub model: Model,
+    pub gamma_walk: f64,
+    pub gamma_run: f64,
+    /// Names of the trials it was fitted on.
+    pub trained_on: Vec<String>,
+}
+
+impl LabelledSet {
+    /// Prepares `(name, motion, log with truth)` triples (all at one rate).
+    pub fn prepare(
+        trials: Vec<(String, Motion, ImuLog)>,
+        options: LooOptions,
+    ) -> Result<Self, LooError> {
+        let first = trials
+            .first()
+            .ok_or_else(|| LooError::Labels("no labelled trial".into()))?;
+        for m in [Motion::Walk, Motion::Run] {
+            if !trials.iter().any(|t| t.1 == m) {
+                return Err(LooError::Labels(format!("no trial labelled {m}")));
+            }
+        }
+        let rate = first.2.rate_hz();
+        let window = WindowConfig::from_rate(rate, options.window_s).map_err(|source| {
+            LooError::Window {
+                trial: first.0.clone(),
+                source,
+            }
+        })?;
+        let spec = FeatureSpec {
+            kind: options.features,
+            window,
+        };
+        let prepared: Result<Vec<LabelledTrial>, LooError> = trials
+            .into_par_iter()
+            .map(|(name, motion, log)| prepare_one(name, motion, &log, &spec, &options))
+            .collect();
+        Ok(Self {
+            trials: prepared?,
+            spec,
+            options,
+        })
+    }
+
+    /// Fits the classifier and the per-class gammas on every labelled trial but `exclude`.
+    pub fn fit(&self, exclude: Option<&str>) -> Result<FittedAdaptive, LooError> {
+        let used: Vec<&LabelledTrial> = self
+            .trials
+            .iter()
+            .filter(|t| Some(t.name.as_str()) != exclude)
+            .collect();
+        let classes = vec![Motion::Walk.name().to_string(), Motion::Run.name().to_string()];
+        let mut x = FeatureMatrix::new(self.spec.dim());
+        let mut y = Vec::new();
+        for t in &used {
+            x.append(&t.features);
+            y.extend(std::iter::repeat_n(
+                usize::from(t.motion == Motion::Run),
+                t.features.rows(),
+            ));
+        }
+        let mut params = self.options.svm;
+        if params.gamma <= 0.0 {
+            params.gamma = 1.0 / self.spec.dim() as f64;
+        }
+        let model = Model::train(classes, self.spec, &x, &y, &params)?;
+        let gamma_of = |m: Motion| -> Result<f64, LooError> {
+            let of: Vec<&&LabelledTrial> = used.iter().filter(|t| t.motion == m).collect();
+            if of.is_empty() {
+                return Err(LooError::Labels(format!(
+                    "no {m} trial left once {} is left out",
+                    exclude.unwrap_or("nothing")
+                )));
+            }
+            Ok(match self.options.rule {
+                ClassGammaRule::Fscore => {
+                    of.iter().map(|t| t.fscore_gamma).sum::<f64>() / of.len() as f64
+                }
+                ClassGammaRule::ErrorOptimal => {
+                    let mean = |i: usize| of.iter().map(|t| t.grid_armse[i]).sum::<f64>();
+                    let best = (0..self.options.grid.len())
+                        .min_by(|&a, &b| mean(a).total_cmp(&mean(b)))
+                        .ok_or_else(|| LooError::Labels("empty gamma grid".into()))?;
+                    self.options.grid[best]
+                }
+            })
+        };
+        Ok(FittedAdaptive {
+            model,
+            gamma_walk: gamma_of(Motion::Walk)?,
+            gamma_run: gamma_of(Motion::Run)?,
+            trained_on: used.iter().map(|t| t.name.clone()).collect(),
+        })
+    }
+
+    /// The options the set was prepared with.
+    pub fn options(&self) -> &LooOptions {
+        &self.options
+    }
+}
+
+impl FittedAdaptive {
+    /// The per-sample threshold of `log` (batch schedule, hop K / 5, walking class "walk").
+    pub fn thresholds(
+        &self,
+        log: &ImuLog,
+        filter: MeanFilter,
+        what: &str,
+    ) -> Result<Threshold, ModelError> {
+        let k = self.model.features.window.k;
+        let p = AdaptiveThreshold {
+            gamma_walk: self.gamma_walk,
+            gamma_run: self.gamma_run,
+            filter,
+            hop: (k / 5).max(1),
+            walk_class: Motion::Walk.name().to_string(),
+        };
+        Ok(Threshold::PerSample(
+            AdaptiveSchedule::compute(&self.model, log, &p, what)?.gamma,
+        ))
+    }
+}
+
+fn prepare_one(
+    name: String,
+    motion: Motion,
+    log: &ImuLog,
+    spec: &FeatureSpec,
+    o: &LooOptions,
+) -> Result<LabelledTrial, LooError> {
+    let (train, test) = o
+        .protocol
+        .split(log.len(), spec.window.k, &name)
+        .map_err(|source| LooError::Window {
+            trial: name.clone(),
+            source,
+        })?;
+    let starts: Vec<usize> = train.into_iter().chain(test).collect();
+    let features = spec.extract(log, &starts);
+    let stat = o.detector.try_statistic(log)?;
+    let tune_err = |source| LooError::Tune {
+        trial: name.clone(),
+        source,
+    };
+    let d = motion.defaults();
+    let truth = MocapDetector::new(d.speed_threshold_mps)
+        .and_then(|m| m.truth(log))
+        .map_err(tune_err)?;
+    let scores = TrialScores {
+        name: name.clone(),
+        statistic: stat.clone(),
+        truth: truth.zv,
+    };
+    let fscore_gamma = per_trial(std::slice::from_ref(&scores), d.beta2, Search::Exact)
+        .map_err(tune_err)?[0]
+        .gamma;
+    let truth_p = log.truth().ok_or(LooError::Tune {
+        trial: name.clone(),
+        source: TuneError::NoTruth,
+    })?;
+    let mut grid_armse = Vec::with_capacity(o.grid.len());
+    for &g in &o.grid {
+        let zv = decide(&stat, &Threshold::Fixed(g))?;
+        let traj = ekf::run(log, &zv, &o.ekf)?;
+        let e = score(&traj.positions(), truth_p).map_err(|source| LooError::Eval {
+            trial: name.clone(),
+            source,
+        })?;
+        grid_armse.push(e.armse_2d);
+    }
+    Ok(LabelledTrial {
+        name,
+        motion,
+        features,
+        fscore_gamma,
+        grid_armse,
+    })
+}
