@@ -107,6 +107,33 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
         }
     }
+    // `footmark ins FILE` with no threshold flags: the paper's sliding SHOE, footmark's EKF
+    for (label, auto) in [("fixed 1e7 (old default)", false), ("auto (new default)", true)] {
+        let e: Vec<f64> = trials
+            .par_iter()
+            .map(|t| {
+                let stat = Detector::paper().try_statistic(&t.log).unwrap();
+                let g = if auto {
+                    Threshold::PerSample(
+                        AutoThreshold::default()
+                            .thresholds(&stat, t.log.rate_hz())
+                            .unwrap(),
+                    )
+                } else {
+                    Threshold::Fixed(1e7)
+                };
+                let p = T {
+                    name: t.name.clone(),
+                    labelled: t.labelled,
+                    log: t.log.clone(),
+                    stat,
+                };
+                armse(&p, &g, &cfg)
+            })
+            .collect();
+        report(&format!("footmark ins, paper SHOE, {label}"), &trials, &e);
+    }
+    hybrid(&trials, &dir, &labels, &cfg)?;
     for mode in [AutoWindow::Centred, AutoWindow::Trailing] {
         let g: Vec<&(AutoThreshold, Vec<f64>)> =
             grid.iter().filter(|(a, _)| a.window == mode).collect();
@@ -127,6 +154,95 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .map(|i| best_on(&|j| j != i).1[i])
             .collect();
         report("  leave-one-out choice", &trials, &loo);
+    }
+    Ok(())
+}
+
+/// The classifier (leave-one-out over the labelled trials) picks the automatic threshold's
+/// fraction per sample (walk / run), or bounds it by the class gamma.
+fn hybrid(
+    trials: &[T],
+    dir: &std::path::Path,
+    labels: &std::collections::BTreeMap<String, footmark_ins::tune::Motion>,
+    cfg: &EkfConfig,
+) -> Result<(), Box<dyn std::error::Error>> {
+    use footmark_ins::adaptive::MeanFilter;
+    use footmark_ins::tune::{ClassGammaRule, LabelledSet, LooOptions};
+    let lab: Vec<_> = labels
+        .iter()
+        .map(|(n, m)| {
+            let t = read_pyshoe_mat(&dir.join(format!("{n}.mat"))).unwrap();
+            (n.clone(), *m, t.log)
+        })
+        .collect();
+    let set = LabelledSet::prepare(
+        lab,
+        LooOptions {
+            rule: ClassGammaRule::ErrorOptimal,
+            ..LooOptions::default()
+        },
+    )?;
+    let fits: Vec<_> = trials
+        .par_iter()
+        .map(|t| set.fit(t.labelled.then_some(t.name.as_str())).unwrap())
+        .collect();
+    let run: Vec<Vec<bool>> = trials
+        .par_iter()
+        .zip(&fits)
+        .map(|(t, f)| match f.thresholds(&t.log, MeanFilter::default(), &t.name).unwrap() {
+            Threshold::PerSample(g) => g.iter().map(|&x| x == f.gamma_run).collect(),
+            Threshold::Fixed(_) => vec![false; t.log.len()],
+        })
+        .collect();
+    let e: Vec<f64> = trials
+        .par_iter()
+        .zip(&fits)
+        .zip(&run)
+        .map(|((t, f), r)| {
+            let g = r.iter().map(|&r| if r { f.gamma_run } else { f.gamma_walk }).collect();
+            armse(t, &Threshold::PerSample(g), cfg)
+        })
+        .collect();
+    report("classifier loo, error-optimal gammas", trials, &e);
+    for fw in [0.15, 0.2, 0.25] {
+        for fr in [0.1, 0.15, 0.2, 0.25, 0.3] {
+            let e: Vec<f64> = trials
+                .par_iter()
+                .zip(&run)
+                .map(|(t, r)| {
+                    let rate = t.log.rate_hz();
+                    let aw = AutoThreshold { fraction: fw, ..AutoThreshold::default() };
+                    let ar = AutoThreshold { fraction: fr, ..AutoThreshold::default() };
+                    let gw = aw.thresholds(&t.stat, rate).unwrap();
+                    let gr = ar.thresholds(&t.stat, rate).unwrap();
+                    let g = (0..gw.len()).map(|k| if r[k] { gr[k] } else { gw[k] }).collect();
+                    armse(t, &Threshold::PerSample(g), cfg)
+                })
+                .collect();
+            report(&format!("classifier picks auto fraction {fw}/{fr}"), trials, &e);
+        }
+    }
+    for (label, op) in [("min", 0), ("max", 1), ("geo", 2)] {
+        let e: Vec<f64> = trials
+            .par_iter()
+            .zip(&fits)
+            .zip(&run)
+            .map(|((t, f), r)| {
+                let ga = AutoThreshold::default().thresholds(&t.stat, t.log.rate_hz()).unwrap();
+                let g = (0..ga.len())
+                    .map(|k| {
+                        let c = if r[k] { f.gamma_run } else { f.gamma_walk };
+                        match op {
+                            0 => ga[k].min(c),
+                            1 => ga[k].max(c),
+                            _ => (ga[k] * c).sqrt(),
+                        }
+                    })
+                    .collect();
+                armse(t, &Threshold::PerSample(g), cfg)
+            })
+            .collect();
+        report(&format!("auto {label} class gamma"), trials, &e);
     }
     Ok(())
 }
