@@ -128,7 +128,9 @@ fn streaming_equals_batch_bit_for_bit() {
             let dt = match cfg.dt {
                 footmark_ins::ekf::DtSource::Fixed(d) => d,
                 footmark_ins::ekf::DtSource::Timestamps => ts[k] - ts[k - 1],
-                footmark_ins::ekf::DtSource::MedianPeriod => t.log.median_period_s(),
+                footmark_ins::ekf::DtSource::NominalRate => {
+                    footmark_ins::ekf::nominal_period_s(&t.log)
+                }
             };
             ekf.push(dt, a[k], w[k], zv[k]).unwrap();
             assert_eq!(

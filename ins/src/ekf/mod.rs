@@ -55,10 +55,12 @@ pub enum DtSource {
     Timestamps,
     /// A fixed period [s] (pyshoe's code uses 1/200 s, the vicon data's rate).
     Fixed(f64),
-    /// One constant period for the whole log: its median time-stamp step
-    /// ([`ImuLog::median_period_s`]), so a 100 Hz file integrates with 1/100 s. pyshoe's
-    /// preset uses it: on the 200 Hz vicon data it is pyshoe's 1/200 s.
-    MedianPeriod,
+    /// One constant period for the whole log, `1 / f` with `f` the log's nominal rate: its
+    /// median-step rate ([`ImuLog::rate_hz`]) rounded to a whole Hz (sensors run at whole
+    /// rates; their clocks and stamps drift by a fraction of a percent). A 100 Hz file
+    /// integrates with 1/100 s; on the vicon data (200.07 Hz by their stamps) it is
+    /// pyshoe's 1/200 s. pyshoe's preset uses it.
+    NominalRate,
 }
 
 /// How the initial roll and pitch are found in [`run`] (yaw is 0).
@@ -128,8 +130,8 @@ pub struct EkfConfig {
 impl EkfConfig {
     /// pyshoe's EKF on the vicon data: process noise 0.5 m/s^2 and 0.5 deg/s, ZUPT noise
     /// 0.01 m/s, g = 9.8029, initial std 1e-5 m, 1e-5 m/s, 0.1 deg; attitude from the mean
-    /// of the first 20 samples; one constant dt, the file's median time-stamp step
-    /// ([`DtSource::MedianPeriod`]; pyshoe's code fixes 1/200 s, the vicon data's rate);
+    /// of the first 20 samples; one constant dt from the file's nominal rate
+    /// ([`DtSource::NominalRate`]: 1/200 s on the vicon data, as pyshoe's code fixes it);
     /// pyshoe's integration order.
     pub fn pyshoe() -> Self {
         Self {
@@ -141,7 +143,7 @@ impl EkfConfig {
             init_std_v: 1e-5,
             init_std_att: 0.1f64.to_radians(),
             alignment: Alignment::FirstSamples(20),
-            dt: DtSource::MedianPeriod,
+            dt: DtSource::NominalRate,
             integration: Integration::Pyshoe,
             gyro_lag: 0.0,
             biases: None,
@@ -456,6 +458,18 @@ fn renorm(q: UnitQuaternion<f64>) -> UnitQuaternion<f64> {
     UnitQuaternion::new_unchecked(q.into_inner().normalize())
 }
 
+/// The period [s] of [`DtSource::NominalRate`]: `1 / round(rate)` (the median-step rate
+/// when it rounds to 0 Hz, i.e. below 0.5 Hz). The log needs at least 2 samples.
+pub fn nominal_period_s(log: &ImuLog) -> f64 {
+    let r = log.rate_hz();
+    let f = r.round();
+    if f >= 1.0 {
+        1.0 / f
+    } else {
+        1.0 / r
+    }
+}
+
 /// Runs the filter over a whole log with zero-velocity flags `zv` (one per sample; the
 /// flag of sample 0 is unused, the initial state being aligned): the initial attitude
 /// from [`initial_state`], then one [`Ekf::push`] per sample. The trajectory has one
@@ -506,8 +520,8 @@ pub fn run_chunked<E: From<InsError>>(
     ekf.set_initial_sample(a[0], w[0]);
     let mut states = Vec::with_capacity(chunk.min(log.len()));
     states.push(ekf.state());
-    let median_dt = match cfg.dt {
-        DtSource::MedianPeriod => log.median_period_s(),
+    let nominal_dt = match cfg.dt {
+        DtSource::NominalRate if log.len() >= 2 => nominal_period_s(log),
         _ => 0.0,
     };
     for k in 1..log.len() {
@@ -517,7 +531,7 @@ pub fn run_chunked<E: From<InsError>>(
         let dt = match cfg.dt {
             DtSource::Timestamps => t[k] - t[k - 1],
             DtSource::Fixed(dt) => dt,
-            DtSource::MedianPeriod => median_dt,
+            DtSource::NominalRate => nominal_dt,
         };
         ekf.push(dt, a[k], w[k], zv[k])?;
         states.push(ekf.state());
