@@ -34,11 +34,17 @@ fn trial_path(name: &str) -> PathBuf {
 fn folder() -> tempfile::TempDir {
     let d = tempfile::tempdir().unwrap();
     let mut labels = String::from("trial,motion\n");
-    for (n, m) in WALK.iter().map(|n| (n, "walk")).chain(RUN.iter().map(|n| (n, "run"))) {
+    for (n, m) in WALK
+        .iter()
+        .map(|n| (n, "walk"))
+        .chain(RUN.iter().map(|n| (n, "run")))
+    {
         std::os::unix::fs::symlink(trial_path(n), d.path().join(format!("{n}.mat"))).unwrap();
         labels.push_str(&format!("{n},{m}\n"));
     }
     std::fs::write(d.path().join("labels.csv"), labels).unwrap();
+    let reference = pyshoe_vicon_dir().unwrap().join("reference-pyshoe.csv");
+    std::os::unix::fs::symlink(reference, d.path().join("reference-pyshoe.csv")).unwrap();
     d
 }
 
@@ -94,6 +100,10 @@ fn fixed_and_automatic_gammas_match_footmark_ins_runs() {
         );
         let source = v["zero_velocity"]["threshold_source"].as_str().unwrap();
         assert_eq!(source, if gamma == "auto" { "auto" } else { "fixed" });
+        // pyshoe's own figure: column pyshoe_process_armse2d (0.030 m on this trial; the
+        // old untranslated-truth column said 0.046)
+        assert_eq!(v["trials"][0]["name"], WALK[0]);
+        assert_eq!(v["trials"][0]["pyshoe_armse_2d"].as_f64(), Some(0.030));
         let rows = per_trial(&v);
         assert_eq!(rows.len(), 4);
         for (name, e) in rows {
@@ -102,7 +112,10 @@ fn fixed_and_automatic_gammas_match_footmark_ins_runs() {
                 args.extend(["--gamma", g]);
             }
             let by_hand = ins_armse(&name, &args, tmp.path());
-            assert!((e - by_hand).abs() < 1e-9, "{gamma} {name}: {e} vs {by_hand}");
+            assert!(
+                (e - by_hand).abs() < 1e-9,
+                "{gamma} {name}: {e} vs {by_hand}"
+            );
         }
     }
 }
@@ -139,7 +152,14 @@ fn adaptive_model_matches_footmark_ins_adaptive() {
     for (name, e) in per_trial(&v) {
         let mut args: Vec<&str> = PYSHOE_SHOE.to_vec();
         let m = model.display().to_string();
-        args.extend(["--adaptive", &m, "--gamma-walk", "2e7", "--gamma-run", "2e8"]);
+        args.extend([
+            "--adaptive",
+            &m,
+            "--gamma-walk",
+            "2e7",
+            "--gamma-run",
+            "2e8",
+        ]);
         let by_hand = ins_armse(&name, &args, tmp.path());
         assert!((e - by_hand).abs() < 1e-9, "{name}: {e} vs {by_hand}");
     }
@@ -149,12 +169,13 @@ fn adaptive_model_matches_footmark_ins_adaptive() {
 fn leave_one_out_leaves_the_scored_trial_out() {
     let d = folder();
     for rule in ["fscore", "error-optimal"] {
-        let v = run_json(
-            footmark()
-                .arg("vicon-eval")
-                .arg(d.path())
-                .args(["--adaptive", "loo", "--class-gamma", rule, "--json"]),
-        );
+        let v = run_json(footmark().arg("vicon-eval").arg(d.path()).args([
+            "--adaptive",
+            "loo",
+            "--class-gamma",
+            rule,
+            "--json",
+        ]));
         let z = &v["zero_velocity"];
         assert_eq!(z["threshold_source"], "adaptive-loo");
         let rows = z["adaptive"]["per_trial"].as_array().unwrap();
@@ -171,14 +192,17 @@ fn leave_one_out_leaves_the_scored_trial_out() {
             assert_eq!(g(0, "gamma_run"), g(1, "gamma_run"));
         }
         let mean = v["mean_armse_2d"].as_f64().unwrap();
-        assert!(mean.is_finite() && mean > 0.0 && mean < 1.0, "{rule}: {mean}");
+        assert!(
+            mean.is_finite() && mean > 0.0 && mean < 1.0,
+            "{rule}: {mean}"
+        );
     }
-    let e = run_err(
-        footmark()
-            .arg("vicon-eval")
-            .arg(d.path())
-            .args(["--adaptive", "loo", "--class-gamma", "best"]),
-    );
+    let e = run_err(footmark().arg("vicon-eval").arg(d.path()).args([
+        "--adaptive",
+        "loo",
+        "--class-gamma",
+        "best",
+    ]));
     assert!(e.contains("best"), "{e}");
     let e = run_err(
         footmark()

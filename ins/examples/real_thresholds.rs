@@ -108,7 +108,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     }
     // `footmark ins FILE` with no threshold flags: the paper's sliding SHOE, footmark's EKF
-    for (label, auto) in [("fixed 1e7 (old default)", false), ("auto (new default)", true)] {
+    for (label, auto) in [
+        ("fixed 1e7 (old default)", false),
+        ("auto (new default)", true),
+    ] {
         let e: Vec<f64> = trials
             .par_iter()
             .map(|t| {
@@ -140,9 +143,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let best_on = |f: &dyn Fn(usize) -> bool| {
             g.iter()
                 .min_by(|x, y| {
-                    let s = |e: &Vec<f64>| {
-                        (0..e.len()).filter(|&i| f(i)).map(|i| e[i]).sum::<f64>()
-                    };
+                    let s =
+                        |e: &Vec<f64>| (0..e.len()).filter(|&i| f(i)).map(|i| e[i]).sum::<f64>();
                     s(&x.1).total_cmp(&s(&y.1))
                 })
                 .unwrap()
@@ -189,9 +191,14 @@ fn hybrid(
     let run: Vec<Vec<bool>> = trials
         .par_iter()
         .zip(&fits)
-        .map(|(t, f)| match f.thresholds(&t.log, MeanFilter::default(), &t.name).unwrap() {
-            Threshold::PerSample(g) => g.iter().map(|&x| x == f.gamma_run).collect(),
-            Threshold::Fixed(_) => vec![false; t.log.len()],
+        .map(|(t, f)| {
+            match f
+                .thresholds(&t.log, MeanFilter::default(), &t.name)
+                .unwrap()
+            {
+                Threshold::PerSample(g) => g.iter().map(|&x| x == f.gamma_run).collect(),
+                Threshold::Fixed(_) => vec![false; t.log.len()],
+            }
         })
         .collect();
     let e: Vec<f64> = trials
@@ -199,7 +206,10 @@ fn hybrid(
         .zip(&fits)
         .zip(&run)
         .map(|((t, f), r)| {
-            let g = r.iter().map(|&r| if r { f.gamma_run } else { f.gamma_walk }).collect();
+            let g = r
+                .iter()
+                .map(|&r| if r { f.gamma_run } else { f.gamma_walk })
+                .collect();
             armse(t, &Threshold::PerSample(g), cfg)
         })
         .collect();
@@ -211,15 +221,27 @@ fn hybrid(
                 .zip(&run)
                 .map(|(t, r)| {
                     let rate = t.log.rate_hz();
-                    let aw = AutoThreshold { fraction: fw, ..AutoThreshold::default() };
-                    let ar = AutoThreshold { fraction: fr, ..AutoThreshold::default() };
+                    let aw = AutoThreshold {
+                        fraction: fw,
+                        ..AutoThreshold::default()
+                    };
+                    let ar = AutoThreshold {
+                        fraction: fr,
+                        ..AutoThreshold::default()
+                    };
                     let gw = aw.thresholds(&t.stat, rate).unwrap();
                     let gr = ar.thresholds(&t.stat, rate).unwrap();
-                    let g = (0..gw.len()).map(|k| if r[k] { gr[k] } else { gw[k] }).collect();
+                    let g = (0..gw.len())
+                        .map(|k| if r[k] { gr[k] } else { gw[k] })
+                        .collect();
                     armse(t, &Threshold::PerSample(g), cfg)
                 })
                 .collect();
-            report(&format!("classifier picks auto fraction {fw}/{fr}"), trials, &e);
+            report(
+                &format!("classifier picks auto fraction {fw}/{fr}"),
+                trials,
+                &e,
+            );
         }
     }
     for (label, op) in [("min", 0), ("max", 1), ("geo", 2)] {
@@ -228,7 +250,9 @@ fn hybrid(
             .zip(&fits)
             .zip(&run)
             .map(|((t, f), r)| {
-                let ga = AutoThreshold::default().thresholds(&t.stat, t.log.rate_hz()).unwrap();
+                let ga = AutoThreshold::default()
+                    .thresholds(&t.stat, t.log.rate_hz())
+                    .unwrap();
                 let g = (0..ga.len())
                     .map(|k| {
                         let c = if r[k] { f.gamma_run } else { f.gamma_walk };

@@ -431,7 +431,13 @@ impl ZvShare {
         let flagged = zv.iter().take(n).filter(|&&z| z).count();
         let logs: Vec<f64> = statistic[..n]
             .iter()
-            .map(|&s| if s.is_finite() && s > 0.0 { s.log10() } else { f64::NAN })
+            .map(|&s| {
+                if s.is_finite() && s > 0.0 {
+                    s.log10()
+                } else {
+                    f64::NAN
+                }
+            })
             .collect();
         let w = if rate_hz.is_finite() && rate_hz > 0.0 {
             (rate_hz.round() as usize).max(1)
@@ -576,7 +582,9 @@ mod auto_tests {
     #[test]
     fn standing_keeps_the_minimum_range_and_stays_stationary() {
         // pure standing: the statistic within a factor 3 of 10
-        let s: Vec<f64> = (0..500).map(|k| 10.0 * (1.0 + 2.0 * ((k * 7) % 11) as f64 / 10.0)).collect();
+        let s: Vec<f64> = (0..500)
+            .map(|k| 10.0 * (1.0 + 2.0 * ((k * 7) % 11) as f64 / 10.0))
+            .collect();
         let g = AutoThreshold::default().thresholds(&s, 100.0).unwrap();
         assert!(s.iter().zip(&g).all(|(s, g)| s < g));
     }
@@ -599,7 +607,9 @@ mod auto_tests {
         s[999] = 0.0;
         let g = AutoThreshold::default().thresholds(&s, 100.0).unwrap();
         assert!(g.iter().all(|x| x.is_finite()));
-        assert!(AutoThreshold::default().thresholds(&[0.0; 10], 100.0).is_err());
+        assert!(AutoThreshold::default()
+            .thresholds(&[0.0; 10], 100.0)
+            .is_err());
         assert!(AutoThreshold::default().thresholds(&s, 0.0).is_err());
         let bad = AutoThreshold {
             fraction: 1.5,

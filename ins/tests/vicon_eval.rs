@@ -29,10 +29,7 @@ fn reference_mean(col: &str) -> f64 {
     let text = std::fs::read_to_string(p).unwrap();
     let mut l = text.lines();
     let h: Vec<&str> = l.next().unwrap().split(',').collect();
-    let c = h
-        .iter()
-        .position(|x| *x == col)
-        .unwrap();
+    let c = h.iter().position(|x| *x == col).unwrap();
     let v: Vec<f64> = l
         .map(|r| r.split(',').nth(c).unwrap().parse().unwrap())
         .collect();
@@ -60,7 +57,10 @@ fn pyshoe_config_is_no_worse_than_pyshoe_and_footmark_beats_it() {
         "pyshoe config 3D {py3} vs reference {reference_3d}"
     );
     assert!(fm2 < py2, "footmark {fm2} not below pyshoe config {py2}");
-    assert!(fm2 < reference, "footmark {fm2} not below pyshoe {reference}");
+    assert!(
+        fm2 < reference,
+        "footmark {fm2} not below pyshoe {reference}"
+    );
     // the usual RMSE is larger than ARMSE (RMSE >= mean error >= ARMSE in 2D)
     for e in &py {
         assert!(e.rmse_2d >= e.armse_2d && e.rmse_3d >= e.armse_3d);

@@ -6,11 +6,11 @@ use super::detect::DetectorArgs;
 use super::ins::EkfArgs;
 use anyhow::{bail, Context};
 use footmark_ins::adaptive::{AutoThreshold, MeanFilter};
-use footmark_ins::tune::{read_labels, ClassGammaRule, FittedAdaptive, LabelledSet, LooOptions};
-use rayon::prelude::*;
 use footmark_ins::detect::{Detector, Threshold};
 use footmark_ins::eval::{evaluate_trial, stored_gamma, TrialErrors, ZvSource};
 use footmark_ins::io::{read_pyshoe_mat, PyshoeTrial};
+use footmark_ins::tune::{read_labels, ClassGammaRule, FittedAdaptive, LabelledSet, LooOptions};
+use rayon::prelude::*;
 use serde_json::json;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -246,16 +246,13 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         (None, Some(_)) => None,
         (None, None) => bail!("give --zv stored, --gamma CHOICE or --adaptive MODEL"),
     };
-    let tuned = match (&zv_field, &gamma) {
-        (None, Some(Source::Gamma(GammaChoice::Fscore(m)))) => Some(super::tune::fscore_gammas(
-            &a.dir,
-            &files,
-            &a.det,
-            Detector::pyshoe(),
-            *m,
-        )?),
-        _ => None,
-    };
+    let tuned =
+        match (&zv_field, &gamma) {
+            (None, Some(Source::Gamma(GammaChoice::Fscore(m)))) => Some(
+                super::tune::fscore_gammas(&a.dir, &files, &a.det, Detector::pyshoe(), *m)?,
+            ),
+            _ => None,
+        };
     let refs = reference(&a.dir);
     let bar = progress(files.len());
     let mut rows = Vec::new();

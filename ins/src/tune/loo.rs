@@ -10,7 +10,7 @@
 //! - [`ClassGammaRule::ErrorOptimal`]: the gamma of a log grid with the least mean 2D
 //!   ARMSE (pyshoe's alignment) of the INS over the class's trials.
 
-use super::{per_trial, Motion, MocapDetector, Search, TrialScores, TuneError};
+use super::{per_trial, MocapDetector, Motion, Search, TrialScores, TuneError};
 use crate::adaptive::{AdaptiveSchedule, AdaptiveThreshold, MeanFilter};
 use crate::classify::{
     FeatureKind, FeatureMatrix, FeatureSpec, Model, ModelError, PaperProtocol, SvmParams,
@@ -155,12 +155,11 @@ impl LabelledSet {
             }
         }
         let rate = first.2.rate_hz();
-        let window = WindowConfig::from_rate(rate, options.window_s).map_err(|source| {
-            LooError::Window {
+        let window =
+            WindowConfig::from_rate(rate, options.window_s).map_err(|source| LooError::Window {
                 trial: first.0.clone(),
                 source,
-            }
-        })?;
+            })?;
         let spec = FeatureSpec {
             kind: options.features,
             window,
@@ -183,7 +182,10 @@ impl LabelledSet {
             .iter()
             .filter(|t| Some(t.name.as_str()) != exclude)
             .collect();
-        let classes = vec![Motion::Walk.name().to_string(), Motion::Run.name().to_string()];
+        let classes = vec![
+            Motion::Walk.name().to_string(),
+            Motion::Run.name().to_string(),
+        ];
         let mut x = FeatureMatrix::new(self.spec.dim());
         let mut y = Vec::new();
         for t in &used {
