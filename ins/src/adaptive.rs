@@ -492,6 +492,69 @@ impl ZvShare {
     }
 }
 
+/// [`AutoThreshold`] sample by sample, causal ([`AutoWindow::Trailing`] whatever the
+/// parameters say): push each sample's statistic, get its threshold at once (no lag).
+/// Amortised O(1) per sample, memory O(window). Gives exactly
+/// `AutoThreshold { window: Trailing, .. }.thresholds(..)` for every sample from the first
+/// valid statistic on; before it (no positive finite value yet), `None`.
+#[derive(Debug, Clone)]
+pub struct AutoThresholdStream {
+    p: AutoThreshold,
+    w: usize,
+    seen: usize,
+    lo: VecDeque<(usize, f64)>,
+    hi: VecDeque<(usize, f64)>,
+}
+
+impl AutoThresholdStream {
+    /// A stream for a statistic sampled at `rate_hz` [Hz].
+    pub fn new(p: AutoThreshold, rate_hz: f64) -> Result<Self, AutoThresholdError> {
+        p.validate()?;
+        if !(rate_hz.is_finite() && rate_hz > 0.0) {
+            return Err(AutoThresholdError::BadRate(rate_hz));
+        }
+        Ok(Self {
+            w: p.window_samples(rate_hz),
+            p: AutoThreshold {
+                window: AutoWindow::Trailing,
+                ..p
+            },
+            seen: 0,
+            lo: VecDeque::new(),
+            hi: VecDeque::new(),
+        })
+    }
+
+    /// The threshold of the sample whose statistic is `s` (units of the statistic), from
+    /// the last `window_s` of samples; `None` while no positive finite value has been seen
+    /// in the window.
+    pub fn push(&mut self, s: f64) -> Option<f64> {
+        let k = self.seen;
+        self.seen += 1;
+        if s.is_finite() && s > 0.0 {
+            let x = s.log10();
+            while self.lo.back().is_some_and(|&(_, b)| x <= b) {
+                self.lo.pop_back();
+            }
+            self.lo.push_back((k, x));
+            while self.hi.back().is_some_and(|&(_, b)| x >= b) {
+                self.hi.pop_back();
+            }
+            self.hi.push_back((k, x));
+        }
+        let start = (k + 1).saturating_sub(self.w);
+        while self.lo.front().is_some_and(|&(i, _)| i < start) {
+            self.lo.pop_front();
+        }
+        while self.hi.front().is_some_and(|&(i, _)| i < start) {
+            self.hi.pop_front();
+        }
+        let (l, h) = (self.lo.front()?.1, self.hi.front()?.1);
+        let h = h.max(l + self.p.min_range_dec);
+        Some(10f64.powf(l + self.p.fraction * (h - l)))
+    }
+}
+
 /// For each `k`, the extreme (by `better`) of the non-NaN `x[j]`, `j` in
 /// `[k - back, k + ahead]` clipped to the data; `None` when all are NaN.
 fn sliding_extreme(
@@ -561,10 +624,12 @@ mod auto_tests {
     fn threshold_is_the_fraction_of_the_local_log_range() {
         let a = AutoThreshold::default();
         let g = a.thresholds(&square(1.0), 100.0).unwrap();
-        // every 1 s window holds stance and swing: 10^(2 + 0.2 * 6)
-        for &x in &g {
+        // every full 1 s window holds stance and swing: 10^(2 + 0.2 * 6)
+        for &x in &g[50..950] {
             assert!((x.log10() - 3.2).abs() < 1e-9, "{x}");
         }
+        // the first window, [0, 50), is all stance: the minimum range applies
+        assert!((g[0].log10() - (2.0 + 0.2 * 2.0)).abs() < 1e-9, "{}", g[0]);
     }
 
     #[test]
@@ -581,12 +646,16 @@ mod auto_tests {
 
     #[test]
     fn standing_keeps_the_minimum_range_and_stays_stationary() {
-        // pure standing: the statistic within a factor 3 of 10
+        // standing: the statistic within a factor 2 of its floor, below the threshold
+        // 10^(0.2 * 2) = 2.5 times the floor
         let s: Vec<f64> = (0..500)
-            .map(|k| 10.0 * (1.0 + 2.0 * ((k * 7) % 11) as f64 / 10.0))
+            .map(|k| 10.0 * (1.0 + ((k * 7) % 11) as f64 / 10.0))
             .collect();
         let g = AutoThreshold::default().thresholds(&s, 100.0).unwrap();
         assert!(s.iter().zip(&g).all(|(s, g)| s < g));
+        for g in &g {
+            assert!((g / 10.0 - 10f64.powf(0.4)).abs() < 1e-9, "{g}");
+        }
     }
 
     #[test]
@@ -599,6 +668,27 @@ mod auto_tests {
         let full = a.thresholds(&s, 100.0).unwrap();
         let part = a.thresholds(&s[..321], 100.0).unwrap();
         assert_eq!(&full[..321], &part[..]);
+    }
+
+    #[test]
+    fn the_stream_gives_the_trailing_batch_thresholds() {
+        let a = AutoThreshold {
+            window: AutoWindow::Trailing,
+            ..AutoThreshold::default()
+        };
+        let s: Vec<f64> = square(1.0)
+            .iter()
+            .enumerate()
+            .map(|(k, x)| x * (1.0 + 0.37 * ((k * 13) % 7) as f64))
+            .collect();
+        let batch = a.thresholds(&s, 100.0).unwrap();
+        let mut st = AutoThresholdStream::new(AutoThreshold::default(), 100.0).unwrap();
+        for (k, &x) in s.iter().enumerate() {
+            assert_eq!(st.push(x), Some(batch[k]), "sample {k}");
+        }
+        let mut st = AutoThresholdStream::new(AutoThreshold::default(), 100.0).unwrap();
+        assert_eq!(st.push(0.0), None);
+        assert!(st.push(5.0).is_some());
     }
 
     #[test]
