@@ -1,7 +1,9 @@
-//! Atomic file output: write to a temporary file in the same folder, then rename.
+//! Atomic file output: the suite's shared writer (`footmark-fsutil`: temporary file in the
+//! same folder, then rename; removed on failure and on SIGINT/SIGTERM/SIGHUP; ordinary
+//! file mode, umask respected).
 
 use crate::error::{Result, SurveyError};
-use std::io::{BufWriter, Write};
+use std::io::Write;
 use std::path::Path;
 
 /// Writes `path` atomically: `fill` writes into a temporary file beside `path`, which is
@@ -11,21 +13,8 @@ pub fn write_atomic<F>(path: &Path, fill: F) -> Result<()>
 where
     F: FnOnce(&mut dyn Write) -> std::io::Result<()>,
 {
-    let io = |source| SurveyError::Io {
+    footmark_fsutil::write_atomic(path, fill).map_err(|source| SurveyError::Io {
         path: path.to_path_buf(),
         source,
-    };
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => std::path::PathBuf::from("."),
-    };
-    let tmp = tempfile::NamedTempFile::new_in(&dir).map_err(io)?;
-    {
-        let mut w = BufWriter::new(tmp.as_file());
-        fill(&mut w).map_err(io)?;
-        w.flush().map_err(io)?;
-    }
-    tmp.as_file().sync_all().map_err(io)?;
-    tmp.persist(path).map_err(|e| io(e.error))?;
-    Ok(())
+    })
 }
