@@ -25,6 +25,50 @@ pub enum ImuError {
     /// Time stamps must be strictly increasing.
     #[error("sample {index}: time {t} s is not after the previous time {prev} s")]
     NonIncreasingTime { index: usize, prev: f64, t: f64 },
+    /// A value no sensor of its kind can produce (see [`ACCEL_LIMIT`], [`GYRO_LIMIT`]).
+    #[error("sample {index}: {channel} {value} {unit} is beyond any sensor (limit {limit} {unit})")]
+    Impossible {
+        index: usize,
+        channel: &'static str,
+        value: f64,
+        unit: &'static str,
+        limit: f64,
+    },
+}
+
+/// Largest specific-force component any accelerometer reports [m/s^2] (about 1,000 g;
+/// shock sensors aside, MEMS ranges end at 400 g). Larger values are rejected.
+pub const ACCEL_LIMIT: f64 = 1e4;
+
+/// Largest angular-rate component any gyroscope reports [rad/s] (MEMS ranges end near
+/// 70 rad/s; this leaves room for deg/s read as rad/s, which is flagged as a warning).
+pub const GYRO_LIMIT: f64 = 1e4;
+
+/// Lowest and highest plausible sample rates of an IMU recording [Hz].
+pub const RATE_RANGE_HZ: (f64, f64) = (5.0, 1e5);
+
+/// Longest interval between two samples accepted in a recording [s]: across a longer
+/// one the filter would integrate the last reading for hours.
+pub const MAX_GAP_S: f64 = 3600.0;
+
+/// How bad a [`Finding`] is: an error stops a command; a warning is printed (stderr and
+/// JSON) and becomes an error under `--strict`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Severity {
+    Error,
+    Warning,
+}
+
+/// One result of [`ImuLog::plausibility`]: a property of the data no IMU recording has
+/// (error) or that usually means a unit mistake (warning), with the sample it was found at.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Finding {
+    pub severity: Severity,
+    /// 0-based sample index, when the finding is about one sample.
+    pub sample: Option<usize>,
+    /// The cause, with the remedy when there is one.
+    pub message: String,
 }
 
 /// A gap in the time stamps: an interval longer than 1.5 times the median sample period.
@@ -97,6 +141,8 @@ impl ImuLog {
         }
         check_finite(&accel, "accel", false)?;
         check_finite(&gyro, "gyro", false)?;
+        check_magnitude(&accel, "accel", "m/s^2", ACCEL_LIMIT)?;
+        check_magnitude(&gyro, "gyro", "rad/s", GYRO_LIMIT)?;
         if let Some(p) = &truth {
             check_finite(p, "truth", true)?;
         }
@@ -178,6 +224,121 @@ impl ImuLog {
             .collect()
     }
 
+    /// Physical plausibility of the recording as a whole, beyond what [`ImuLog::new`]
+    /// enforces (finite values within sensor limits, increasing time):
+    ///
+    /// - errors: a median rate outside [`RATE_RANGE_HZ`] (time stamps in ms or ns read as
+    ///   s), an interval longer than [`MAX_GAP_S`], a specific force that is exactly zero
+    ///   throughout (no accelerometer records that: gravity is always there);
+    /// - warnings (a unit mistake a user may still mean): a median specific-force
+    ///   magnitude near 1 (the unit is g) or far from 9.81 m/s^2 otherwise, angular rates
+    ///   above 35 rad/s (the unit is deg/s), intervals longer than 1 s.
+    pub fn plausibility(&self) -> Vec<Finding> {
+        let mut out = Vec::new();
+        let err = |sample, message| Finding {
+            severity: Severity::Error,
+            sample,
+            message,
+        };
+        let warn = |sample, message| Finding {
+            severity: Severity::Warning,
+            sample,
+            message,
+        };
+        let rate = self.rate_hz();
+        let (lo, hi) = RATE_RANGE_HZ;
+        if !(lo..=hi).contains(&rate) {
+            let hint = if rate < lo && (lo..=hi).contains(&(rate * 1e3)) {
+                " (time stamps in ms? give the unit: --time-unit ms, or `time [ms]` in the header)"
+            } else if rate < lo && (lo..=hi).contains(&(rate * 1e6)) {
+                " (time stamps in us? give the unit: --time-unit us)"
+            } else if rate < lo && (lo..=hi).contains(&(rate * 1e9)) {
+                " (time stamps in ns? give the unit: --time-unit ns)"
+            } else {
+                ""
+            };
+            out.push(err(
+                None,
+                format!(
+                    "median sample rate {rate:.6} Hz is outside the {lo}-{hi} Hz of an IMU{hint}"
+                ),
+            ));
+        }
+        let mut worst: Option<(usize, f64)> = None;
+        let mut longest = 1.0;
+        for (i, w) in self.t.windows(2).enumerate() {
+            let d = w[1] - w[0];
+            if d > longest {
+                longest = d;
+                worst = Some((i + 1, d));
+            }
+        }
+        if let Some((i, d)) = worst {
+            if d > MAX_GAP_S {
+                out.push(err(
+                    Some(i),
+                    format!(
+                        "a gap of {d} s in the time stamps (longer than {MAX_GAP_S} s): the \
+                         filter would integrate across it; split the recording"
+                    ),
+                ));
+            } else {
+                out.push(warn(
+                    Some(i),
+                    format!("a gap of {d:.3} s in the time stamps: the filter integrates across it"),
+                ));
+            }
+        }
+        if self.accel.iter().all(|a| *a == Vector3::zeros()) {
+            out.push(err(
+                None,
+                "the specific force is zero in every sample: no accelerometer at rest or in \
+                 motion reads that (gravity is always there)"
+                    .into(),
+            ));
+        } else {
+            let mut m: Vec<f64> = self.accel.iter().map(|a| a.norm()).collect();
+            let mid = m.len() / 2;
+            let (_, med, _) = m.select_nth_unstable_by(mid, f64::total_cmp);
+            let med = *med;
+            if (0.5..=2.0).contains(&med) {
+                out.push(warn(
+                    None,
+                    format!(
+                        "median specific-force magnitude {med:.3} is near 1: the unit looks \
+                         like g, not m/s^2 (give --accel-unit g, or `ax [g]` in the header)"
+                    ),
+                ));
+            } else if !(4.0..=25.0).contains(&med) {
+                out.push(warn(
+                    None,
+                    format!(
+                        "median specific-force magnitude {med:.3} m/s^2 is far from gravity \
+                         (9.81 m/s^2): check the unit and the data"
+                    ),
+                ));
+            }
+        }
+        if let Some((i, w)) = self
+            .gyro
+            .iter()
+            .enumerate()
+            .map(|(i, g)| (i, g.amax()))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+        {
+            if w > 35.0 {
+                out.push(warn(
+                    Some(i),
+                    format!(
+                        "angular rate {w:.1} rad/s is beyond a human foot (about 35 rad/s): \
+                         the unit looks like deg/s (give --gyro-unit deg, or `gx [deg/s]`)"
+                    ),
+                ));
+            }
+        }
+        out
+    }
+
     /// A copy of samples `range` (truth included), for windows and train/test splits.
     pub fn slice(&self, range: std::ops::Range<usize>) -> Result<Self, ImuError> {
         let r = range.start.min(self.len())..range.end.min(self.len());
@@ -210,6 +371,26 @@ fn check_finite(v: &[Vector3<f64>], channel: &'static str, nan_ok: bool) -> Resu
                     value: c,
                 });
             }
+        }
+    }
+    Ok(())
+}
+
+fn check_magnitude(
+    v: &[Vector3<f64>],
+    channel: &'static str,
+    unit: &'static str,
+    limit: f64,
+) -> Result<(), ImuError> {
+    for (i, x) in v.iter().enumerate() {
+        if let Some(&c) = x.iter().find(|c| c.abs() > limit) {
+            return Err(ImuError::Impossible {
+                index: i,
+                channel,
+                value: c,
+                unit,
+                limit,
+            });
         }
     }
     Ok(())
@@ -250,6 +431,85 @@ mod tests {
             log(vec![0.0, 1.0, 1.0]),
             Err(ImuError::NonIncreasingTime { index: 2, .. })
         ));
+    }
+
+    fn walk(n: usize, dt: f64, a: f64, w: f64) -> ImuLog {
+        ImuLog::new(
+            (0..n).map(|i| i as f64 * dt).collect(),
+            (0..n)
+                .map(|i| Vector3::new(0.1 * (i as f64).sin(), 0.0, a))
+                .collect(),
+            (0..n).map(|_| Vector3::new(w, 0.0, 0.0)).collect(),
+            None,
+        )
+        .unwrap()
+    }
+
+    fn severities(l: &ImuLog) -> Vec<(Severity, String)> {
+        l.plausibility()
+            .into_iter()
+            .map(|f| (f.severity, f.message))
+            .collect()
+    }
+
+    #[test]
+    fn plausible_recording_has_no_findings() {
+        assert!(walk(400, 0.005, 9.81, 1.0).plausibility().is_empty());
+    }
+
+    #[test]
+    fn impossible_magnitudes_are_errors_at_construction() {
+        let t = vec![0.0, 0.005];
+        let z = vec![Vector3::zeros(); 2];
+        let g = vec![Vector3::zeros(), Vector3::new(0.0, 1e308, 0.0)];
+        assert!(matches!(
+            ImuLog::new(t, z.clone(), g, None),
+            Err(ImuError::Impossible {
+                index: 1,
+                channel: "gyro",
+                ..
+            })
+        ));
+    }
+
+    #[test]
+    fn unit_mistakes_are_found() {
+        // time in ms read as s: 0.2 Hz
+        let f = severities(&walk(100, 5.0, 9.81, 1.0));
+        assert!(f
+            .iter()
+            .any(|(s, m)| *s == Severity::Error && m.contains("--time-unit ms")));
+        // ns read as s
+        let f = severities(&walk(100, 5e6, 9.81, 1.0));
+        assert!(f.iter().any(|(_, m)| m.contains("--time-unit ns")), "{f:?}");
+        // accel in g
+        let f = severities(&walk(400, 0.005, 1.0, 1.0));
+        assert_eq!(f.len(), 1);
+        assert_eq!(f[0].0, Severity::Warning);
+        assert!(f[0].1.contains("looks like g"));
+        // gyro in deg/s
+        let f = severities(&walk(400, 0.005, 9.81, 200.0));
+        assert!(f[0].1.contains("deg/s"), "{f:?}");
+        // all-zero specific force
+        let f = severities(&walk(400, 0.005, 0.0, 0.0));
+        assert!(f.iter().any(|(s, m)| *s == Severity::Error && m.contains("zero")));
+    }
+
+    #[test]
+    fn long_gap_is_an_error_short_one_a_warning() {
+        let mut l = walk(400, 0.005, 9.81, 1.0);
+        for x in l.t.iter_mut().skip(200) {
+            *x += 1e6;
+        }
+        let f = l.plausibility();
+        assert_eq!(f.len(), 1);
+        assert_eq!(f[0].severity, Severity::Error);
+        assert_eq!(f[0].sample, Some(200));
+        let mut l = walk(400, 0.005, 9.81, 1.0);
+        for x in l.t.iter_mut().skip(200) {
+            *x += 2.0;
+        }
+        assert_eq!(l.plausibility()[0].severity, Severity::Warning);
     }
 
     #[test]

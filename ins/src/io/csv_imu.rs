@@ -188,9 +188,48 @@ fn time_unit_from(u: &str) -> Option<TimeUnit> {
 }
 
 /// Reads an IMU CSV file into a validated [`ImuLog`] (SI units, sensor frame).
+///
+/// A UTF-8 byte-order mark is skipped; lines may end in LF, CR LF or CR alone (old Mac
+/// files). Data no IMU records ([`ImuLog::plausibility`] errors) are rejected.
 pub fn read_csv(path: &Path, opts: &CsvOptions) -> Result<ImuLog, ReadError> {
-    let text = std::fs::read_to_string(path).map_err(|e| ReadError::io(path, e))?;
-    parse_csv(path, &text, opts)
+    if let Some(r) = opts.rate_hz {
+        let (lo, hi) = crate::imu::RATE_RANGE_HZ;
+        if !(r.is_finite() && r > 0.0) {
+            return Err(ReadError::Option {
+                path: path.to_path_buf(),
+                option: "--rate",
+                msg: format!("the sample rate {r} Hz is not finite and positive"),
+            });
+        }
+        if !(lo..=hi).contains(&r) {
+            return Err(ReadError::Option {
+                path: path.to_path_buf(),
+                option: "--rate",
+                msg: format!("the sample rate {r} Hz is outside the {lo}-{hi} Hz of an IMU"),
+            });
+        }
+    }
+    let bytes = std::fs::read(path).map_err(|e| ReadError::io(path, e))?;
+    let text = match String::from_utf8(bytes) {
+        Ok(t) => t,
+        Err(e) => {
+            let at = e.utf8_error().valid_up_to();
+            let b = e.as_bytes();
+            let line = 1 + b[..at].iter().filter(|&&c| c == b'\n').count() as u64;
+            return Err(ReadError::Line {
+                path: path.to_path_buf(),
+                line,
+                msg: format!("byte {at} of the file is not UTF-8 text (a binary file?)"),
+            });
+        }
+    };
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+    let log = if !text.contains('\n') && text.contains('\r') {
+        parse_csv(path, &text.replace('\r', "\n"), opts)?
+    } else {
+        parse_csv(path, text, opts)?
+    };
+    Ok(super::check_plausible(path, log, false)?.0)
 }
 
 fn parse_csv(path: &Path, text: &str, opts: &CsvOptions) -> Result<ImuLog, ReadError> {
@@ -509,6 +548,22 @@ impl RowContext<'_> {
                         line,
                         column: names[j].trim().to_string(),
                         msg: format!("'{}' is not finite", cell.trim()),
+                    });
+                }
+                let (scale, limit, unit) = match s {
+                    1..=3 => (self.accel_scale, crate::imu::ACCEL_LIMIT, "m/s^2"),
+                    4..=6 => (self.gyro_scale, crate::imu::GYRO_LIMIT, "rad/s"),
+                    _ => (1.0, f64::INFINITY, ""),
+                };
+                if (v * scale).abs() > limit {
+                    return Err(ReadError::Cell {
+                        path: p(),
+                        line,
+                        column: names[j].trim().to_string(),
+                        msg: format!(
+                            "'{}' is beyond any sensor (|value| above {limit} {unit})",
+                            cell.trim()
+                        ),
                     });
                 }
                 row[s] = v;

@@ -37,6 +37,48 @@ pub enum ReadError {
     Mat { path: PathBuf, msg: String },
     #[error("{path}: {source}")]
     Invalid { path: PathBuf, source: ImuError },
+    /// The data are readable but no IMU recording looks like that (see
+    /// [`crate::ImuLog::plausibility`]), or a warning under `--strict`.
+    #[error("{path}: {}{msg}", sample.map(|i| format!("sample {i}: ")).unwrap_or_default())]
+    Implausible {
+        path: PathBuf,
+        sample: Option<usize>,
+        msg: String,
+    },
+    /// A reading option is out of range (e.g. a sample rate that is not finite and positive).
+    #[error("{path}: option {option}: {msg}")]
+    Option {
+        path: PathBuf,
+        option: &'static str,
+        msg: String,
+    },
+}
+
+/// Returns `log` unless [`crate::ImuLog::plausibility`] finds an error in it (or, with
+/// `strict`, a warning), as a [`ReadError::Implausible`] naming `path` and the sample.
+/// The warnings are returned beside the log.
+pub fn check_plausible(
+    path: &std::path::Path,
+    log: crate::ImuLog,
+    strict: bool,
+) -> Result<(crate::ImuLog, Vec<crate::imu::Finding>), ReadError> {
+    let findings = log.plausibility();
+    if let Some(f) = findings
+        .iter()
+        .find(|f| strict || f.severity == crate::imu::Severity::Error)
+    {
+        let strict_note = if f.severity == crate::imu::Severity::Warning {
+            " (a warning, an error under --strict)"
+        } else {
+            ""
+        };
+        return Err(ReadError::Implausible {
+            path: path.to_path_buf(),
+            sample: f.sample,
+            msg: format!("{}{strict_note}", f.message),
+        });
+    }
+    Ok((log, findings))
 }
 
 impl ReadError {

@@ -98,16 +98,65 @@ pub fn read_pyshoe_mat(path: &Path) -> Result<PyshoeTrial, ReadError> {
             path: path.to_path_buf(),
         });
     }
+    if bytes.starts_with(b"MATLAB 7.3") || bytes.get(512..516) == Some(b"\x89HDF") {
+        return Err(ReadError::Mat {
+            path: path.to_path_buf(),
+            msg: "a MATLAB v7.3 file (HDF5), which footmark does not read: re-save it as \
+                  level 5 with `save(FILE, '-v7')` in MATLAB (or scipy.io.savemat)"
+                .into(),
+        });
+    }
     if bytes.len() < 128 || !bytes[..116].is_ascii() || !bytes.starts_with(b"MATLAB 5.0") {
         return Err(ReadError::Mat {
             path: path.to_path_buf(),
             msg: "no MATLAB 5.0 header".into(),
         });
     }
-    check_elements(path, &bytes)?;
+    let big_endian = match &bytes[126..128] {
+        b"IM" => false,
+        b"MI" => true,
+        _ => {
+            return Err(ReadError::Mat {
+                path: path.to_path_buf(),
+                msg: "bytes 126-127 are neither 'IM' nor 'MI' (endianness indicator)".into(),
+            })
+        }
+    };
+    let classes = check_elements(path, &bytes, big_endian)?;
+    for field in ["imu", "ts", "gt", "gt_idx"] {
+        if let Some(&(class, complex)) = classes.get(field) {
+            let what = match class {
+                1 => Some("a cell array"),
+                2 => Some("a struct"),
+                3 => Some("an object"),
+                4 => Some("a character array (text)"),
+                5 => Some("a sparse matrix"),
+                12 => Some("an int32 array (store it as double: `double(x)`)"),
+                6..=15 => None,
+                _ => Some("an array of unknown class"),
+            };
+            if let Some(what) = what {
+                return Err(ReadError::Field {
+                    path: path.to_path_buf(),
+                    field: field.into(),
+                    msg: format!("is {what}; expected a real numeric (double) matrix"),
+                });
+            }
+            if complex {
+                return Err(ReadError::Field {
+                    path: path.to_path_buf(),
+                    field: field.into(),
+                    msg: "is complex-valued; expected a real matrix".into(),
+                });
+            }
+        }
+    }
     let file = matfile::MatFile::parse(&bytes[..]).map_err(|e| ReadError::Mat {
         path: path.to_path_buf(),
-        msg: e.to_string(),
+        msg: match e {
+            matfile::Error::ConversionError => "an array's data type does not match its class".into(),
+            _ => "an array element is malformed".into(),
+        },
     })?;
     let arrays = Arrays { path, file };
     let (r, c, imu) = arrays.require("imu")?;
@@ -170,6 +219,7 @@ pub fn read_pyshoe_mat(path: &Path) -> Result<PyshoeTrial, ReadError> {
         path: path.to_path_buf(),
         source,
     })?;
+    let (log, _warnings) = super::check_plausible(path, log, false)?;
     let mut zv = BTreeMap::new();
     let mut gammas = BTreeMap::new();
     for a in arrays.file.arrays() {
@@ -188,6 +238,12 @@ pub fn read_pyshoe_mat(path: &Path) -> Result<PyshoeTrial, ReadError> {
             if v.len() != 1 || !v[0].is_finite() {
                 return Err(arrays.field(name, "expected one finite number".into()));
             }
+            if v[0] <= 0.0 {
+                return Err(arrays.field(
+                    name,
+                    format!("threshold {} is not positive (a detector threshold is > 0)", v[0]),
+                ));
+            }
             gammas.insert(name.to_string(), v[0]);
         }
     }
@@ -201,34 +257,112 @@ pub fn read_pyshoe_mat(path: &Path) -> Result<PyshoeTrial, ReadError> {
     })
 }
 
-/// Walks the top-level data elements: a tag whose length runs past the end of the file
-/// means the file was cut short (matfile would silently drop that element).
-fn check_elements(path: &Path, bytes: &[u8]) -> Result<(), ReadError> {
+/// Walks the top-level data elements (in the file's byte order) and returns the class
+/// and complex flag of each named array. A tag whose length runs past the end of the file
+/// means the file was cut short (matfile would silently drop that element); a compressed
+/// element that does not inflate is corrupt (matfile would print a debug line).
+fn check_elements(
+    path: &Path,
+    bytes: &[u8],
+    big_endian: bool,
+) -> Result<BTreeMap<String, (u8, bool)>, ReadError> {
+    let bad = |msg: String| ReadError::Mat {
+        path: path.to_path_buf(),
+        msg,
+    };
+    let u32_at = |b: &[u8], at: usize| -> Option<u32> {
+        let w: [u8; 4] = b.get(at..at + 4)?.try_into().ok()?;
+        Some(if big_endian {
+            u32::from_be_bytes(w)
+        } else {
+            u32::from_le_bytes(w)
+        })
+    };
+    let mut classes = BTreeMap::new();
     let mut at = 128usize;
     while at < bytes.len() {
-        let tag = bytes.get(at..at + 8).ok_or_else(|| ReadError::Mat {
-            path: path.to_path_buf(),
-            msg: format!("truncated: a partial element tag at byte {at}"),
-        })?;
-        let n = u32::from_le_bytes([tag[4], tag[5], tag[6], tag[7]]) as usize;
+        let (Some(dtype), Some(n)) = (u32_at(bytes, at), u32_at(bytes, at + 4)) else {
+            return Err(bad(format!("truncated: a partial element tag at byte {at}")));
+        };
+        let n = n as usize;
         let end = at + 8 + n;
         if end > bytes.len() {
-            return Err(ReadError::Mat {
-                path: path.to_path_buf(),
-                msg: format!(
-                    "truncated: the element at byte {at} needs {n} bytes, {} remain",
-                    bytes.len() - at - 8
-                ),
-            });
+            return Err(bad(format!(
+                "truncated: the element at byte {at} needs {n} bytes, {} remain",
+                bytes.len() - at - 8
+            )));
+        }
+        let body = &bytes[at + 8..end];
+        let info = match dtype {
+            14 => matrix_info(body, big_endian),
+            15 => {
+                use std::io::Read;
+                let mut inner = Vec::new();
+                let inflated = libflate::zlib::Decoder::new(body)
+                    .and_then(|mut d| d.read_to_end(&mut inner));
+                if inflated.is_err() {
+                    return Err(bad(format!(
+                        "the compressed element at byte {at} is corrupt (it does not inflate)"
+                    )));
+                }
+                match (u32_at(&inner, 0), u32_at(&inner, 4)) {
+                    (Some(14), Some(m)) if 8 + m as usize <= inner.len() => {
+                        matrix_info(&inner[8..8 + m as usize], big_endian)
+                    }
+                    _ => {
+                        return Err(bad(format!(
+                            "the compressed element at byte {at} does not hold a matrix"
+                        )))
+                    }
+                }
+            }
+            _ => {
+                return Err(bad(format!(
+                    "the element at byte {at} has data type {dtype}, not a matrix (14) or \
+                     compressed (15)"
+                )))
+            }
+        };
+        if let Some((name, class, complex)) = info {
+            classes.insert(name, (class, complex));
         }
         // Uncompressed elements are padded to 8 bytes; compressed ones are not.
-        at = if u32::from_le_bytes([tag[0], tag[1], tag[2], tag[3]]) == 15 {
+        at = if dtype == 15 {
             end
         } else {
             end.div_ceil(8) * 8
         };
     }
-    Ok(())
+    Ok(classes)
+}
+
+/// (name, class, complex) of a miMATRIX element body: array flags, dimensions, name.
+fn matrix_info(body: &[u8], big_endian: bool) -> Option<(String, u8, bool)> {
+    let u32_at = |at: usize| -> Option<u32> {
+        let w: [u8; 4] = body.get(at..at + 4)?.try_into().ok()?;
+        Some(if big_endian {
+            u32::from_be_bytes(w)
+        } else {
+            u32::from_le_bytes(w)
+        })
+    };
+    // Flags sub-element: tag (miUINT32, 8 bytes), then flags and nzmax.
+    let flags = u32_at(8)?;
+    let class = (flags & 0xFF) as u8;
+    let complex = flags & 0x0800 != 0;
+    // Dimensions sub-element at byte 16: long format, padded to 8.
+    let dims_len = u32_at(20)? as usize;
+    let name_at = 24 + dims_len.div_ceil(8) * 8;
+    let first = u32_at(name_at)?;
+    let name_bytes = if first >> 16 != 0 {
+        // small element: size in the upper half, data in the next 4 bytes
+        let len = (first >> 16) as usize;
+        body.get(name_at + 4..name_at + 4 + len.min(4))?
+    } else {
+        let len = u32_at(name_at + 4)? as usize;
+        body.get(name_at + 8..name_at + 8 + len)?
+    };
+    Some((String::from_utf8_lossy(name_bytes).into_owned(), class, complex))
 }
 
 /// Writes numeric arrays as an uncompressed MATLAB level-5 file (atomically), readable by

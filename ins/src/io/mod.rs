@@ -11,7 +11,7 @@ mod traj_out;
 
 pub use atomic::write_atomic;
 pub use csv_imu::{read_csv, AccelUnit, CsvOptions, GyroUnit, TimeUnit};
-pub use error::ReadError;
+pub use error::{check_plausible, ReadError};
 pub use mat::{read_pyshoe_mat, write_mat, MatValue, PyshoeTrial};
 pub use traj_out::{
     write_trajectory, write_trajectory_csv, write_trajectory_streamed, write_trajectory_tum,
@@ -22,13 +22,25 @@ use crate::ImuLog;
 use std::path::Path;
 
 /// Reads an IMU file by its extension: `.mat` (pyshoe layout) or anything else as CSV.
+/// Both readers reject data no IMU records ([`crate::ImuLog::plausibility`] errors).
 pub fn read_imu(path: &Path, csv: &CsvOptions) -> Result<ImuLog, ReadError> {
+    Ok(read_imu_checked(path, csv, false)?.0)
+}
+
+/// [`read_imu`], with the plausibility warnings (unit mistakes a user may mean) returned
+/// beside the log, or, with `strict`, turned into errors.
+pub fn read_imu_checked(
+    path: &Path,
+    csv: &CsvOptions,
+    strict: bool,
+) -> Result<(ImuLog, Vec<crate::imu::Finding>), ReadError> {
     let is_mat = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("mat"));
-    if is_mat {
-        Ok(read_pyshoe_mat(path)?.log)
+    let log = if is_mat {
+        read_pyshoe_mat(path)?.log
     } else {
-        read_csv(path, csv)
-    }
+        read_csv(path, csv)?
+    };
+    check_plausible(path, log, strict)
 }
