@@ -59,6 +59,7 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    json_out::default_sigpipe();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Tags(f) => return exit(vision::forward("tags", f)),

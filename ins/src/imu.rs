@@ -490,8 +490,16 @@ mod tests {
         // gyro in deg/s
         let f = severities(&walk(400, 0.005, 9.81, 200.0));
         assert!(f[0].1.contains("deg/s"), "{f:?}");
-        // all-zero specific force
-        let f = severities(&walk(400, 0.005, 0.0, 0.0));
+        // all-zero IMU
+        let n = 400;
+        let zero = ImuLog::new(
+            (0..n).map(|i| i as f64 * 0.005).collect(),
+            vec![Vector3::zeros(); n],
+            vec![Vector3::zeros(); n],
+            None,
+        )
+        .unwrap();
+        let f = severities(&zero);
         assert!(f.iter().any(|(s, m)| *s == Severity::Error && m.contains("zero")));
     }
 

@@ -149,6 +149,14 @@ impl TagDetector {
                 reason: "empty image or size mismatch",
             });
         }
+        // The AprilTag library crashes (SIGSEGV) on images 2 px high or less.
+        if img.width < crate::image::MIN_FRAME_PX || img.height < crate::image::MIN_FRAME_PX {
+            return Err(TagsError::BadParameter {
+                name: "image",
+                value: format!("{}x{}", img.width, img.height),
+                reason: "smaller than a tag could be (8 x 8 px at least)",
+            });
+        }
         let mut im = apriltag::Image::zeros_with_alignment(
             img.width,
             img.height,

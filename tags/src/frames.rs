@@ -47,6 +47,15 @@ pub enum FrameSource {
     },
 }
 
+/// A frame that could not be used: its label and why.
+#[derive(Debug)]
+pub struct BadFrame {
+    /// File name, or "video frame N".
+    pub label: String,
+    /// The cause (names the file).
+    pub error: TagsError,
+}
+
 impl FrameSource {
     /// Open `path`: a folder of JPEG/PNG images, one image, or a video. `fps` [Hz] times
     /// image folders whose names are not numbers.
@@ -136,21 +145,39 @@ impl FrameSource {
         }
     }
 
-    /// Visit every frame in order; `f` may stop early by returning an error.
+    /// Visit every frame in order; `f` may stop early by returning an error. An
+    /// unreadable frame ends the visit with its error (see [`FrameSource::for_each_checked`]).
     pub fn for_each(&mut self, mut f: impl FnMut(Frame) -> Result<()>) -> Result<()> {
+        self.for_each_checked(crate::image::DEFAULT_MAX_PIXELS, |r| match r {
+            Ok(frame) => f(frame),
+            Err(BadFrame { error, .. }) => Err(error),
+        })
+    }
+
+    /// Visit every frame in order, each decoded within `max_pixels` (and at least
+    /// [`crate::image::MIN_FRAME_PX`] in both dimensions); a frame that cannot be read or
+    /// is out of those bounds is passed to `f` as a [`BadFrame`], so that the caller can
+    /// report and skip it. `f` may stop early by returning an error.
+    pub fn for_each_checked(
+        &mut self,
+        max_pixels: u64,
+        mut f: impl FnMut(std::result::Result<Frame, BadFrame>) -> Result<()>,
+    ) -> Result<()> {
         match self {
             Self::Images(v) => {
                 for (t, p) in v.iter() {
-                    let image = GrayImage::read(p)?;
                     let label = p
                         .file_name()
                         .map(|n| n.to_string_lossy().into_owned())
                         .unwrap_or_else(|| p.display().to_string());
-                    f(Frame {
-                        t: *t,
-                        label,
-                        image,
-                    })?;
+                    match GrayImage::read_limited(p, max_pixels) {
+                        Ok(image) => f(Ok(Frame {
+                            t: *t,
+                            label,
+                            image,
+                        }))?,
+                        Err(error) => f(Err(BadFrame { label, error }))?,
+                    }
                 }
                 Ok(())
             }
@@ -170,11 +197,25 @@ impl FrameSource {
                     if !ok || m.empty() {
                         return Ok(());
                     }
-                    let image = GrayImage::from_mat(&m)?;
                     let t = *index as f64 / *fps;
                     let label = format!("{name} frame {index}");
                     *index += 1;
-                    f(Frame { t, label, image })?;
+                    let checked = GrayImage::from_mat(&m).and_then(|image| {
+                        crate::image::check_frame_size(
+                            image.width as u64,
+                            image.height as u64,
+                            max_pixels,
+                        )
+                        .map(|()| image)
+                        .map_err(|reason| TagsError::UnreadableImage {
+                            path: path.clone(),
+                            reason: format!("{label}: {reason}"),
+                        })
+                    });
+                    match checked {
+                        Ok(image) => f(Ok(Frame { t, label, image }))?,
+                        Err(error) => f(Err(BadFrame { label, error }))?,
+                    }
                 }
             }
         }

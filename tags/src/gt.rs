@@ -43,6 +43,9 @@ pub struct CameraTrajectory {
     pub unmapped_ids: BTreeSet<u32>,
     /// Frames whose pose was rejected, with the reason (duplicate ids, reprojection error).
     pub rejected_frames: Vec<String>,
+    /// Frames that could not be read (corrupt, smaller than a tag, above the pixel
+    /// budget), with the reason; skipped.
+    pub unreadable_frames: Vec<String>,
 }
 
 /// Camera pose from tags: the tag size and the map, one call per frame or sequence.
@@ -54,6 +57,8 @@ pub struct CameraGroundTruth {
     pub t_nav_marker: BTreeMap<u32, Isometry3<f64>>,
     /// Largest accepted RMS reprojection error of a frame's corners [px].
     pub max_reprojection_px: f64,
+    /// Pixel budget of one frame (width x height); larger frames are skipped unread.
+    pub max_pixels: u64,
 }
 
 impl CameraGroundTruth {
@@ -185,10 +190,21 @@ impl CameraGroundTruth {
             frames_without_tags: Vec::new(),
             unmapped_ids: BTreeSet::new(),
             rejected_frames: Vec::new(),
+            unreadable_frames: Vec::new(),
         };
         let mut last_label = String::new();
-        source.for_each(|frame| {
+        let mut first_bad: Option<TagsError> = None;
+        source.for_each_checked(self.max_pixels, |frame| {
             out.frames += 1;
+            let frame = match frame {
+                Ok(frame) => frame,
+                Err(bad) => {
+                    out.unreadable_frames.push(format!("{}: {}", bad.label, bad.error));
+                    first_bad.get_or_insert(bad.error);
+                    progress(out.frames);
+                    return Ok(());
+                }
+            };
             last_label.clone_from(&frame.label);
             let dets = detector.detect(&frame.image)?;
             for d in &dets {
@@ -210,6 +226,11 @@ impl CameraGroundTruth {
             progress(out.frames);
             Ok(())
         })?;
+        if out.unreadable_frames.len() == out.frames {
+            if let Some(e) = first_bad {
+                return Err(e);
+            }
+        }
         if out.poses.is_empty() && !out.rejected_frames.is_empty() {
             return Err(TagsError::PoseFailed {
                 frame: format!("all {} frames", out.frames),
@@ -260,6 +281,7 @@ impl CameraGroundTruth {
             estimator: PoseEstimator::new(size_m)?,
             t_nav_marker: map.markers.iter().map(|m| (m.id, m.t_nav_marker)).collect(),
             max_reprojection_px: DEFAULT_MAX_REPROJECTION_PX,
+            max_pixels: crate::image::DEFAULT_MAX_PIXELS,
         })
     }
 }

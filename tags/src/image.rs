@@ -17,9 +17,44 @@ pub struct GrayImage {
     pub data: Vec<u8>,
 }
 
+/// Smallest width and height of a frame that can hold a tag36h11 marker [px]: its
+/// 8 x 8 cells (black border included) need at least one pixel each. Smaller frames are
+/// refused (the AprilTag library crashes on images 2 px high or less).
+pub const MIN_FRAME_PX: usize = 8;
+
+/// Default pixel budget of one image: width x height above this is refused before the
+/// image is decoded (a 50 MP photo fits; 20000 x 20000 would need 400 MB of grey pixels).
+pub const DEFAULT_MAX_PIXELS: u64 = 64_000_000;
+
+/// Checks `width x height` against [`MIN_FRAME_PX`] and `max_pixels`; the reason if not.
+pub fn check_frame_size(width: u64, height: u64, max_pixels: u64) -> std::result::Result<(), String> {
+    let min = MIN_FRAME_PX as u64;
+    if width < min || height < min {
+        return Err(format!(
+            "{width} x {height} px is smaller than a tag could be ({min} x {min} px at least)"
+        ));
+    }
+    if width.saturating_mul(height) > max_pixels {
+        return Err(format!(
+            "{width} x {height} px = {} pixels is above the pixel budget of {max_pixels} \
+             (raise it with --max-pixels)",
+            width.saturating_mul(height)
+        ));
+    }
+    Ok(())
+}
+
 impl GrayImage {
-    /// Read a JPEG or PNG file (anything OpenCV's imgcodecs decodes) as grey.
+    /// Read a JPEG or PNG file (anything OpenCV's imgcodecs decodes) as grey, within the
+    /// default pixel budget ([`DEFAULT_MAX_PIXELS`]).
     pub fn read(path: &Path) -> Result<Self> {
+        Self::read_limited(path, DEFAULT_MAX_PIXELS)
+    }
+
+    /// Read a JPEG or PNG file as grey. The dimensions are read from the file header
+    /// first: an image smaller than [`MIN_FRAME_PX`] or with more than `max_pixels`
+    /// pixels is refused before it is decoded.
+    pub fn read_limited(path: &Path, max_pixels: u64) -> Result<Self> {
         let bad = |reason: String| TagsError::UnreadableImage {
             path: path.to_path_buf(),
             reason,
@@ -28,6 +63,9 @@ impl GrayImage {
         if !meta.is_file() {
             return Err(bad("not a file".into()));
         }
+        let dims = imagesize::size(path)
+            .map_err(|e| bad(format!("no image header (JPEG or PNG expected): {e}")))?;
+        check_frame_size(dims.width as u64, dims.height as u64, max_pixels).map_err(bad)?;
         let name = path
             .to_str()
             .ok_or_else(|| bad("path is not valid UTF-8".into()))?;
@@ -36,7 +74,9 @@ impl GrayImage {
         if mat.empty() {
             return Err(bad("not a decodable image (JPEG or PNG expected)".into()));
         }
-        Self::from_mat(&mat).map_err(|e| bad(e.to_string()))
+        let img = Self::from_mat(&mat).map_err(|e| bad(e.to_string()))?;
+        check_frame_size(img.width as u64, img.height as u64, max_pixels).map_err(bad)?;
+        Ok(img)
     }
 
     /// Convert an OpenCV 8-bit matrix with 1, 3 (BGR) or 4 (BGRA) channels to grey.

@@ -75,6 +75,7 @@ fn two_markers_in_one_view_give_the_camera_pose() {
         estimator: PoseEstimator::new(SIZE).unwrap(),
         t_nav_marker: map(),
         max_reprojection_px: footmark_tags::gt::DEFAULT_MAX_REPROJECTION_PX,
+        max_pixels: footmark_tags::image::DEFAULT_MAX_PIXELS,
     };
     let mut det = TagDetector::new(DetectorConfig {
         subpixel: true,
@@ -137,6 +138,7 @@ fn video_file_round_trip_gives_a_tum_trajectory() {
         estimator: PoseEstimator::new(SIZE).unwrap(),
         t_nav_marker: map(),
         max_reprojection_px: footmark_tags::gt::DEFAULT_MAX_REPROJECTION_PX,
+        max_pixels: footmark_tags::image::DEFAULT_MAX_PIXELS,
     };
     let mut det = TagDetector::new(DetectorConfig {
         subpixel: true,
@@ -170,4 +172,54 @@ fn video_file_round_trip_gives_a_tum_trajectory() {
         &truths[1],
     );
     assert!(dp < 0.02 && da < 1.0);
+}
+
+/// A PNG of `w x h` grey pixels.
+fn write_png(path: &std::path::Path, w: u32, h: u32) {
+    let m = GrayImage {
+        width: w as usize,
+        height: h as usize,
+        data: vec![128; (w * h) as usize],
+    }
+    .to_mat()
+    .unwrap();
+    let ok = opencv::imgcodecs::imwrite_def(path.to_str().unwrap(), &m).unwrap();
+    assert!(ok);
+}
+
+#[test]
+fn bad_frames_in_a_folder_are_reported_and_skipped() {
+    let intr = CameraIntrinsics::pinhole(1000.0, 1000.0, 639.5, 479.5);
+    let dir = tempfile::tempdir().unwrap();
+    let truth = t_nav_cam(Point3::new(1.2, -0.3, 1.5), Point3::new(2.45, 1.2, 0.0));
+    let m = render_frame(&intr, &truth).to_mat().unwrap();
+    for name in ["0.0.png", "0.2.png"] {
+        let p = dir.path().join(name);
+        assert!(opencv::imgcodecs::imwrite_def(p.to_str().unwrap(), &m).unwrap());
+    }
+    // 2 px high: crashed the AprilTag library (SIGSEGV) before
+    write_png(&dir.path().join("0.1.png"), 100, 2);
+    // not an image at all
+    std::fs::write(dir.path().join("0.3.png"), b"not a png").unwrap();
+    let mut gt = CameraGroundTruth {
+        estimator: PoseEstimator::new(SIZE).unwrap(),
+        t_nav_marker: map(),
+        max_reprojection_px: footmark_tags::gt::DEFAULT_MAX_REPROJECTION_PX,
+        max_pixels: 2_000_000,
+    };
+    let mut det = TagDetector::new(DetectorConfig::default()).unwrap();
+    let mut src = FrameSource::open(dir.path(), 30.0).unwrap();
+    let traj = gt.run(&mut src, &mut det, &intr, |_| {}).unwrap();
+    assert_eq!(traj.frames, 4);
+    assert_eq!(traj.poses.len(), 2);
+    assert_eq!(traj.unreadable_frames.len(), 2, "{:?}", traj.unreadable_frames);
+    assert!(traj.unreadable_frames[0].starts_with("0.1.png: "));
+    assert!(traj.unreadable_frames[0].contains("100 x 2 px is smaller than a tag"));
+    assert!(traj.unreadable_frames[1].starts_with("0.3.png: "));
+
+    // a frame above the pixel budget is refused from its header, before decoding
+    gt.max_pixels = 1_000_000;
+    let mut src = FrameSource::open(dir.path(), 30.0).unwrap();
+    let err = gt.run(&mut src, &mut det, &intr, |_| {}).unwrap_err().to_string();
+    assert!(err.contains("0.0.png") && err.contains("pixel budget"), "{err}");
 }

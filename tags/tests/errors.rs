@@ -42,6 +42,7 @@ fn gt_for(ids: &[u32]) -> CameraGroundTruth {
             .map(|&i| (i, Isometry3::identity()))
             .collect::<BTreeMap<_, _>>(),
         max_reprojection_px: footmark_tags::gt::DEFAULT_MAX_REPROJECTION_PX,
+        max_pixels: footmark_tags::image::DEFAULT_MAX_PIXELS,
     }
 }
 

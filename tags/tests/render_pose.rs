@@ -83,6 +83,7 @@ fn rendered_views_at_two_metres_give_the_pose() {
             estimator: est.clone(),
             t_nav_marker: BTreeMap::from([(id, t_nav_marker)]),
             max_reprojection_px: footmark_tags::gt::DEFAULT_MAX_REPROJECTION_PX,
+            max_pixels: footmark_tags::image::DEFAULT_MAX_PIXELS,
         };
         let pose = gt.frame_pose(0.0, "render", &found, &intr).unwrap();
         let truth = t_nav_marker * t_cam_marker.inverse();

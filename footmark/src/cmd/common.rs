@@ -1,6 +1,5 @@
 //! Helpers shared by the subcommands: IMU input options and JSON output.
 
-use anyhow::Context;
 use footmark_ins::io::{AccelUnit, CsvOptions, GyroUnit, TimeUnit};
 use footmark_ins::ImuLog;
 use std::path::Path;
@@ -20,6 +19,10 @@ pub struct ImuInput {
     /// Sample rate [Hz] for CSV files that have no time column
     #[arg(long = "rate", value_name = "HZ")]
     pub rate_hz: Option<f64>,
+    /// Treat plausibility warnings about the IMU data (specific force near 1 = g, rates
+    /// above 35 rad/s = deg/s, gaps over 1 s) as errors
+    #[arg(long)]
+    pub strict: bool,
 }
 
 impl ImuInput {
@@ -32,10 +35,31 @@ impl ImuInput {
         }
     }
 
-    /// Reads an IMU file (.mat in pyshoe layout, else CSV).
+    /// Reads an IMU file (.mat in pyshoe layout, else CSV), validated once here: data no
+    /// IMU records are errors; likely unit mistakes are warnings, printed on stderr and
+    /// added to the `--json` object ("warnings"), or errors under `--strict`. The error
+    /// names the file and the place itself (no added context: it would repeat the file).
     pub fn read(&self, path: &Path) -> anyhow::Result<ImuLog> {
-        footmark_ins::io::read_imu(path, &self.csv_options())
-            .with_context(|| format!("reading IMU file {}", path.display()))
+        let (log, findings) =
+            footmark_ins::io::read_imu_checked(path, &self.csv_options(), self.strict)?;
+        for f in findings {
+            let place = f.sample.map(|i| format!("sample {i}: ")).unwrap_or_default();
+            crate::json_out::warn(format!("{}: {place}{}", path.display(), f.message));
+        }
+        Ok(log)
+    }
+}
+
+/// A clap parser for parameters that must be finite and > 0 (thresholds, rates).
+pub fn parse_positive(s: &str) -> Result<f64, String> {
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{s}' is not a number"))?;
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("{v} is not a finite number above 0"))
     }
 }
 

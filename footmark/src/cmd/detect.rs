@@ -68,7 +68,7 @@ pub struct Args {
     #[command(flatten)]
     pub det: DetectorArgs,
     /// Threshold gamma (units of the statistic; paper's SHOE walking value 1e7 is a start)
-    #[arg(long)]
+    #[arg(long, value_parser = super::common::parse_positive)]
     pub gamma: f64,
     /// Output CSV: t,statistic,zv (one row per sample, zv 0 or 1)
     #[arg(long)]

@@ -83,16 +83,16 @@ pub struct Args {
     #[command(flatten)]
     pub det: DetectorArgs,
     /// Detector threshold gamma (default 1e7: the paper's walking SHOE value)
-    #[arg(long)]
+    #[arg(long, value_parser = super::common::parse_positive)]
     pub gamma: Option<f64>,
     /// Adaptive threshold: a motion classifier (`footmark train`) picks gamma per sample
     #[arg(long, value_name = "MODEL", requires_all = ["gamma_walk", "gamma_run"], conflicts_with = "gamma")]
     pub adaptive: Option<PathBuf>,
     /// Threshold while walking (with --adaptive)
-    #[arg(long, requires = "adaptive")]
+    #[arg(long, requires = "adaptive", value_parser = super::common::parse_positive)]
     pub gamma_walk: Option<f64>,
     /// Threshold while running or any non-walk class (with --adaptive)
-    #[arg(long, requires = "adaptive")]
+    #[arg(long, requires = "adaptive", value_parser = super::common::parse_positive)]
     pub gamma_run: Option<f64>,
     #[command(flatten)]
     pub ekf: EkfArgs,

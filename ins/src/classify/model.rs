@@ -44,6 +44,13 @@ pub enum ModelError {
     /// Class names are empty or repeated, or do not match the labels.
     #[error("classes: {0}")]
     Classes(String),
+    /// A model file whose content is broken (a field out of range or inconsistent).
+    #[error("{path}: {field}: {msg}")]
+    Invalid {
+        path: PathBuf,
+        field: String,
+        msg: String,
+    },
 }
 
 /// How a model turns a window of samples into features.
@@ -237,7 +244,7 @@ impl Model {
             path: path.to_path_buf(),
             source,
         })?;
-        Self::from_json(&text, path)
+        Self::from_json(text.strip_prefix('\u{feff}').unwrap_or(&text), path)
     }
 
     /// Parses model JSON (`path` only names the source in errors).
@@ -269,9 +276,21 @@ impl Model {
         }
         let m: Model = serde_json::from_value(v).map_err(|e| parse(e.to_string()))?;
         m.check().map_err(|e| match e {
-            ModelError::FeatureMismatch(s) => {
-                ModelError::FeatureMismatch(format!("{}: {s}", path.display()))
-            }
+            ModelError::FeatureMismatch(s) => ModelError::Invalid {
+                path: path.to_path_buf(),
+                field: "svm".into(),
+                msg: s,
+            },
+            ModelError::Classes(s) => ModelError::Invalid {
+                path: path.to_path_buf(),
+                field: "classes".into(),
+                msg: s,
+            },
+            ModelError::Invalid { field, msg, .. } => ModelError::Invalid {
+                path: path.to_path_buf(),
+                field,
+                msg,
+            },
             other => other,
         })?;
         Ok(m)
@@ -312,6 +331,76 @@ impl Model {
             return Err(ModelError::FeatureMismatch(
                 "support vectors, coefficients or normaliser have inconsistent sizes".to_string(),
             ));
+        }
+        let invalid = |field: &str, msg: String| ModelError::Invalid {
+            path: PathBuf::new(),
+            field: field.to_string(),
+            msg,
+        };
+        if !(svm.gamma.is_finite() && svm.gamma > 0.0) {
+            return Err(invalid(
+                "svm.gamma",
+                format!("kernel width {} is not finite and > 0", svm.gamma),
+            ));
+        }
+        let p = &self.params;
+        if !(p.gamma.is_finite() && p.gamma > 0.0 && p.c.is_finite() && p.c > 0.0) {
+            return Err(invalid(
+                "params",
+                format!("C = {} and gamma = {} must be finite and > 0", p.c, p.gamma),
+            ));
+        }
+        if let Some(i) = self
+            .normaliser
+            .scale
+            .iter()
+            .position(|s| !(s.is_finite() && *s > 0.0))
+        {
+            return Err(invalid(
+                "normaliser.scale",
+                format!("element {i} is {}, not finite and > 0", self.normaliser.scale[i]),
+            ));
+        }
+        if let Some(i) = self.normaliser.mean.iter().position(|m| !m.is_finite()) {
+            return Err(invalid(
+                "normaliser.mean",
+                format!("element {i} is not finite"),
+            ));
+        }
+        if let Some(i) = svm.sv_class.iter().position(|&c| c >= svm.n_classes) {
+            return Err(invalid(
+                "svm.sv_class",
+                format!(
+                    "support vector {i} has class {}, but the model has {} classes",
+                    svm.sv_class[i], svm.n_classes
+                ),
+            ));
+        }
+        let n = svm.n_classes;
+        for a in 0..n {
+            for b in a + 1..n {
+                if !svm.pairs.iter().any(|q| q.a == a && q.b == b) {
+                    return Err(invalid(
+                        "svm.pairs",
+                        format!(
+                            "no machine for classes {a} and {b} ({} pairs for {n} classes, {} needed)",
+                            svm.pairs.len(),
+                            n * (n - 1) / 2
+                        ),
+                    ));
+                }
+            }
+        }
+        for (k, q) in svm.pairs.iter().enumerate() {
+            if q.a == q.b || !q.rho.is_finite() || q.coef.iter().any(|c| !c.is_finite()) {
+                return Err(invalid(
+                    "svm.pairs",
+                    format!("pair {k} ({} vs {}) is degenerate or not finite", q.a, q.b),
+                ));
+            }
+        }
+        if svm.support.iter().any(|x| !x.is_finite()) || svm.sv_norm2.iter().any(|x| !x.is_finite()) {
+            return Err(invalid("svm.support", "a support vector is not finite".into()));
         }
         Ok(())
     }

@@ -48,6 +48,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let intr = CameraIntrinsics::read(&a.intrinsics)?;
     let mut gt = CameraGroundTruth::from_map(&map, a.size)?;
     gt.max_reprojection_px = a.max_reprojection;
+    gt.max_pixels = a.detector.max_pixels;
     let mut det = a.detector.build(true)?;
     let mut src = FrameSource::open(&a.input, a.fps)?;
     let bar = footmark_tags::progress::bar(src.len_hint(), "camera-gt");
@@ -62,6 +63,9 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let max = rms.last().copied().unwrap_or(f64::NAN);
     for r in &traj.rejected_frames {
         eprintln!("footmark: warning: frame rejected: {r}");
+    }
+    for r in &traj.unreadable_frames {
+        eprintln!("footmark: warning: frame skipped: {r}");
     }
     if !traj.unmapped_ids.is_empty() {
         eprintln!(
@@ -78,15 +82,17 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             "frames_without_tags": traj.frames_without_tags.len(),
             "unmapped_ids": traj.unmapped_ids,
             "rejected_frames": traj.rejected_frames,
+            "unreadable_frames": traj.unreadable_frames,
             "reprojection_rms_px": { "median": median, "max": max },
         }))
     } else {
         println!(
-            "{}: {} poses from {} frames ({} without tags), reprojection RMS median {median:.3} px, max {max:.3} px",
+            "{}: {} poses from {} frames ({} without tags, {} unreadable), reprojection RMS median {median:.3} px, max {max:.3} px",
             a.out.display(),
             traj.poses.len(),
             traj.frames,
-            traj.frames_without_tags.len()
+            traj.frames_without_tags.len(),
+            traj.unreadable_frames.len()
         );
         Ok(())
     }

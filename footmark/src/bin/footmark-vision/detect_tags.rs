@@ -27,6 +27,10 @@ pub struct DetectorArgs {
     /// Bit errors corrected (0-3)
     #[arg(long, default_value_t = 2)]
     pub max_hamming: usize,
+    /// Pixel budget of one image (width x height, read from the file header before
+    /// decoding); larger images are refused. The default fits a 50 MP photo.
+    #[arg(long, default_value_t = footmark_tags::image::DEFAULT_MAX_PIXELS)]
+    pub max_pixels: u64,
 }
 
 impl DetectorArgs {
@@ -68,7 +72,7 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
-    let img = GrayImage::read(&a.image)?;
+    let img = GrayImage::read_limited(&a.image, a.detector.max_pixels)?;
     let mut det = a.detector.build(false)?;
     let found = det
         .detect(&img)

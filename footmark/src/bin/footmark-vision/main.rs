@@ -35,6 +35,7 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    json_out::default_sigpipe();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Tags(a) => tags::run(a),
