@@ -492,6 +492,39 @@ pub fn run_loaded(c: &Campaign, opts: &RunOptions) -> Result<CampaignResult, Ben
     })
 }
 
+/// Every visit must fall inside the IMU recording (on the IMU clock): a press after the
+/// recording ends (or before it starts) would be scored at the frozen first or last
+/// position. Tolerance: one second beyond either end (clock-fit residuals).
+fn check_visits_in_recording(
+    t: &TrialSpec,
+    imu_t: &[f64],
+    visits: &[Visit],
+) -> Result<(), BenchError> {
+    let (Some(&t0), Some(&t1)) = (imu_t.first(), imu_t.last()) else {
+        return Ok(());
+    };
+    const SLACK_S: f64 = 1.0;
+    let outside: Vec<String> = visits
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| !(v.t_s >= t0 - SLACK_S && v.t_s <= t1 + SLACK_S))
+        .map(|(k, v)| format!("press {} (marker {}) at {:.2} s", k + 1, v.marker, v.t_s))
+        .collect();
+    if outside.is_empty() {
+        return Ok(());
+    }
+    Err(BenchError::Alignment(format!(
+        "trial '{}': {}: the IMU recording covers {t0:.2}-{t1:.2} s but {} of {} trigger \
+         presses fall outside it ({}); the IMU file ends early or the trigger file belongs \
+         to another recording",
+        t.id,
+        t.imu.display(),
+        outside.len(),
+        visits.len(),
+        outside.join(", ")
+    )))
+}
+
 fn score_trial(
     c: &Campaign,
     t: &TrialSpec,
@@ -539,6 +572,7 @@ fn score_trial(
             p_map,
         })
         .collect();
+    check_visits_in_recording(t, loaded.log.t(), &visits)?;
     let visit_t: Vec<f64> = visits.iter().map(|v| v.t_s).collect();
     let svm = p
         .schedule

@@ -10,10 +10,7 @@ static WARNINGS: Mutex<Vec<String>> = Mutex::new(Vec::new());
 #[allow(dead_code)] // footmark-vision has no IMU input
 pub fn warn(msg: String) {
     eprintln!("footmark: warning: {msg}");
-    WARNINGS
-        .lock()
-        .unwrap_or_else(|e| e.into_inner())
-        .push(msg);
+    WARNINGS.lock().unwrap_or_else(|e| e.into_inner()).push(msg);
 }
 
 /// Prints one JSON object on stdout (logs and progress go to stderr), with the run's

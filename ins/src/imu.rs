@@ -26,7 +26,9 @@ pub enum ImuError {
     #[error("sample {index}: time {t} s is not after the previous time {prev} s")]
     NonIncreasingTime { index: usize, prev: f64, t: f64 },
     /// A value no sensor of its kind can produce (see [`ACCEL_LIMIT`], [`GYRO_LIMIT`]).
-    #[error("sample {index}: {channel} {value} {unit} is beyond any sensor (limit {limit} {unit})")]
+    #[error(
+        "sample {index}: {channel} {value} {unit} is beyond any sensor (limit {limit} {unit})"
+    )]
     Impossible {
         index: usize,
         channel: &'static str,
@@ -285,7 +287,9 @@ impl ImuLog {
             } else {
                 out.push(warn(
                     Some(i),
-                    format!("a gap of {d:.3} s in the time stamps: the filter integrates across it"),
+                    format!(
+                        "a gap of {d:.3} s in the time stamps: the filter integrates across it"
+                    ),
                 ));
             }
         }
@@ -500,7 +504,9 @@ mod tests {
         )
         .unwrap();
         let f = severities(&zero);
-        assert!(f.iter().any(|(s, m)| *s == Severity::Error && m.contains("zero")));
+        assert!(f
+            .iter()
+            .any(|(s, m)| *s == Severity::Error && m.contains("zero")));
     }
 
     #[test]

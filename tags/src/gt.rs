@@ -199,7 +199,8 @@ impl CameraGroundTruth {
             let frame = match frame {
                 Ok(frame) => frame,
                 Err(bad) => {
-                    out.unreadable_frames.push(format!("{}: {}", bad.label, bad.error));
+                    out.unreadable_frames
+                        .push(format!("{}: {}", bad.label, bad.error));
                     first_bad.get_or_insert(bad.error);
                     progress(out.frames);
                     return Ok(());

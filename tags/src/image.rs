@@ -27,7 +27,11 @@ pub const MIN_FRAME_PX: usize = 8;
 pub const DEFAULT_MAX_PIXELS: u64 = 64_000_000;
 
 /// Checks `width x height` against [`MIN_FRAME_PX`] and `max_pixels`; the reason if not.
-pub fn check_frame_size(width: u64, height: u64, max_pixels: u64) -> std::result::Result<(), String> {
+pub fn check_frame_size(
+    width: u64,
+    height: u64,
+    max_pixels: u64,
+) -> std::result::Result<(), String> {
     let min = MIN_FRAME_PX as u64;
     if width < min || height < min {
         return Err(format!(
@@ -64,7 +68,7 @@ impl GrayImage {
             return Err(bad("not a file".into()));
         }
         let dims = imagesize::size(path)
-            .map_err(|e| bad(format!("no image header (JPEG or PNG expected): {e}")))?;
+            .map_err(|_| bad("not a decodable image (JPEG or PNG expected)".into()))?;
         check_frame_size(dims.width as u64, dims.height as u64, max_pixels).map_err(bad)?;
         let name = path
             .to_str()

@@ -212,7 +212,12 @@ fn bad_frames_in_a_folder_are_reported_and_skipped() {
     let traj = gt.run(&mut src, &mut det, &intr, |_| {}).unwrap();
     assert_eq!(traj.frames, 4);
     assert_eq!(traj.poses.len(), 2);
-    assert_eq!(traj.unreadable_frames.len(), 2, "{:?}", traj.unreadable_frames);
+    assert_eq!(
+        traj.unreadable_frames.len(),
+        2,
+        "{:?}",
+        traj.unreadable_frames
+    );
     assert!(traj.unreadable_frames[0].starts_with("0.1.png: "));
     assert!(traj.unreadable_frames[0].contains("100 x 2 px is smaller than a tag"));
     assert!(traj.unreadable_frames[1].starts_with("0.3.png: "));
@@ -220,6 +225,12 @@ fn bad_frames_in_a_folder_are_reported_and_skipped() {
     // a frame above the pixel budget is refused from its header, before decoding
     gt.max_pixels = 1_000_000;
     let mut src = FrameSource::open(dir.path(), 30.0).unwrap();
-    let err = gt.run(&mut src, &mut det, &intr, |_| {}).unwrap_err().to_string();
-    assert!(err.contains("0.0.png") && err.contains("pixel budget"), "{err}");
+    let err = gt
+        .run(&mut src, &mut det, &intr, |_| {})
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("0.0.png") && err.contains("pixel budget"),
+        "{err}"
+    );
 }

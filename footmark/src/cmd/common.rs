@@ -43,7 +43,10 @@ impl ImuInput {
         let (log, findings) =
             footmark_ins::io::read_imu_checked(path, &self.csv_options(), self.strict)?;
         for f in findings {
-            let place = f.sample.map(|i| format!("sample {i}: ")).unwrap_or_default();
+            let place = f
+                .sample
+                .map(|i| format!("sample {i}: "))
+                .unwrap_or_default();
             crate::json_out::warn(format!("{}: {place}{}", path.display(), f.message));
         }
         Ok(log)

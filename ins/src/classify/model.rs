@@ -358,7 +358,10 @@ impl Model {
         {
             return Err(invalid(
                 "normaliser.scale",
-                format!("element {i} is {}, not finite and > 0", self.normaliser.scale[i]),
+                format!(
+                    "element {i} is {}, not finite and > 0",
+                    self.normaliser.scale[i]
+                ),
             ));
         }
         if let Some(i) = self.normaliser.mean.iter().position(|m| !m.is_finite()) {
@@ -399,8 +402,12 @@ impl Model {
                 ));
             }
         }
-        if svm.support.iter().any(|x| !x.is_finite()) || svm.sv_norm2.iter().any(|x| !x.is_finite()) {
-            return Err(invalid("svm.support", "a support vector is not finite".into()));
+        if svm.support.iter().any(|x| !x.is_finite()) || svm.sv_norm2.iter().any(|x| !x.is_finite())
+        {
+            return Err(invalid(
+                "svm.support",
+                "a support vector is not finite".into(),
+            ));
         }
         Ok(())
     }

@@ -154,7 +154,9 @@ pub fn read_pyshoe_mat(path: &Path) -> Result<PyshoeTrial, ReadError> {
     let file = matfile::MatFile::parse(&bytes[..]).map_err(|e| ReadError::Mat {
         path: path.to_path_buf(),
         msg: match e {
-            matfile::Error::ConversionError => "an array's data type does not match its class".into(),
+            matfile::Error::ConversionError => {
+                "an array's data type does not match its class".into()
+            }
             _ => "an array element is malformed".into(),
         },
     })?;
@@ -241,7 +243,10 @@ pub fn read_pyshoe_mat(path: &Path) -> Result<PyshoeTrial, ReadError> {
             if v[0] <= 0.0 {
                 return Err(arrays.field(
                     name,
-                    format!("threshold {} is not positive (a detector threshold is > 0)", v[0]),
+                    format!(
+                        "threshold {} is not positive (a detector threshold is > 0)",
+                        v[0]
+                    ),
                 ));
             }
             gammas.insert(name.to_string(), v[0]);
@@ -282,7 +287,9 @@ fn check_elements(
     let mut at = 128usize;
     while at < bytes.len() {
         let (Some(dtype), Some(n)) = (u32_at(bytes, at), u32_at(bytes, at + 4)) else {
-            return Err(bad(format!("truncated: a partial element tag at byte {at}")));
+            return Err(bad(format!(
+                "truncated: a partial element tag at byte {at}"
+            )));
         };
         let n = n as usize;
         let end = at + 8 + n;
@@ -298,8 +305,8 @@ fn check_elements(
             15 => {
                 use std::io::Read;
                 let mut inner = Vec::new();
-                let inflated = libflate::zlib::Decoder::new(body)
-                    .and_then(|mut d| d.read_to_end(&mut inner));
+                let inflated =
+                    libflate::zlib::Decoder::new(body).and_then(|mut d| d.read_to_end(&mut inner));
                 if inflated.is_err() {
                     return Err(bad(format!(
                         "the compressed element at byte {at} is corrupt (it does not inflate)"
@@ -362,7 +369,11 @@ fn matrix_info(body: &[u8], big_endian: bool) -> Option<(String, u8, bool)> {
         let len = u32_at(name_at + 4)? as usize;
         body.get(name_at + 8..name_at + 8 + len)?
     };
-    Some((String::from_utf8_lossy(name_bytes).into_owned(), class, complex))
+    Some((
+        String::from_utf8_lossy(name_bytes).into_owned(),
+        class,
+        complex,
+    ))
 }
 
 /// Writes numeric arrays as an uncompressed MATLAB level-5 file (atomically), readable by
