@@ -82,12 +82,12 @@ pub enum TagsError {
         reason: String,
     },
     /// Writing an output file failed.
-    #[error("cannot write {path}: {source}")]
+    #[error("cannot write {path}: {cause}")]
     Write {
         /// The output path.
         path: PathBuf,
-        /// The I/O error.
-        source: std::io::Error,
+        /// The I/O error (in the message, not repeated as a source).
+        cause: std::io::Error,
     },
     /// SVG to PDF conversion failed.
     #[error("cannot convert sheet of tag {id} to PDF: {reason}")]
@@ -101,12 +101,12 @@ pub enum TagsError {
     #[error("AprilTag library: {0}")]
     AprilTag(String),
     /// An OpenCV call failed.
-    #[error("OpenCV {context}: {source}")]
+    #[error("OpenCV {context}: {cause}")]
     OpenCv {
         /// What was being done.
         context: String,
-        /// The OpenCV error.
-        source: opencv::Error,
+        /// The OpenCV error (in the message, not repeated as a source).
+        cause: opencv::Error,
     },
 }
 
@@ -115,8 +115,8 @@ pub type Result<T> = std::result::Result<T, TagsError>;
 
 /// Attach context to an OpenCV error.
 pub(crate) fn cv<T>(r: opencv::Result<T>, context: impl Into<String>) -> Result<T> {
-    r.map_err(|source| TagsError::OpenCv {
+    r.map_err(|cause| TagsError::OpenCv {
         context: context.into(),
-        source,
+        cause,
     })
 }

@@ -7,8 +7,8 @@ use std::path::Path;
 
 /// Write `bytes` to `path` atomically: readers see the old file or the whole new one.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    footmark_fsutil::write_bytes_atomic(path, bytes).map_err(|source| TagsError::Write {
+    footmark_fsutil::write_bytes_atomic(path, bytes).map_err(|cause| TagsError::Write {
         path: path.to_path_buf(),
-        source,
+        cause,
     })
 }

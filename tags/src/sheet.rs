@@ -311,9 +311,9 @@ impl SheetSpec {
     /// Write `tag36h11-<id>.svg` and `.pdf` for every id into `dir` (created if needed),
     /// each file atomically.
     pub fn write(&self, ids: &[u32], dir: &Path) -> Result<Vec<SheetFiles>> {
-        std::fs::create_dir_all(dir).map_err(|source| TagsError::Write {
+        std::fs::create_dir_all(dir).map_err(|cause| TagsError::Write {
             path: dir.to_path_buf(),
-            source,
+            cause,
         })?;
         let mut files = Vec::with_capacity(ids.len());
         for &id in ids {

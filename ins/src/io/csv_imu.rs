@@ -192,24 +192,19 @@ fn time_unit_from(u: &str) -> Option<TimeUnit> {
 /// A UTF-8 byte-order mark is skipped; lines may end in LF, CR LF or CR alone (old Mac
 /// files). Data no IMU records ([`ImuLog::plausibility`] errors) are rejected.
 pub fn read_csv(path: &Path, opts: &CsvOptions) -> Result<ImuLog, ReadError> {
-    if let Some(r) = opts.rate_hz {
-        let (lo, hi) = crate::imu::RATE_RANGE_HZ;
-        if !(r.is_finite() && r > 0.0) {
-            return Err(ReadError::Option {
-                path: path.to_path_buf(),
-                option: "--rate",
-                msg: format!("the sample rate {r} Hz is not finite and positive"),
-            });
-        }
-        if !(lo..=hi).contains(&r) {
-            return Err(ReadError::Option {
-                path: path.to_path_buf(),
-                option: "--rate",
-                msg: format!("the sample rate {r} Hz is outside the {lo}-{hi} Hz of an IMU"),
-            });
-        }
-    }
+    check_rate_option(path, opts)?;
     let bytes = std::fs::read(path).map_err(|e| ReadError::io(path, e))?;
+    parse_csv_bytes(path, bytes, opts)
+}
+
+/// [`read_csv`] on the bytes of a file (`path` only names it in errors; for fuzzing and
+/// in-memory data).
+pub fn parse_csv_bytes(
+    path: &Path,
+    bytes: Vec<u8>,
+    opts: &CsvOptions,
+) -> Result<ImuLog, ReadError> {
+    check_rate_option(path, opts)?;
     let text = match String::from_utf8(bytes) {
         Ok(t) => t,
         Err(e) => {
@@ -230,6 +225,28 @@ pub fn read_csv(path: &Path, opts: &CsvOptions) -> Result<ImuLog, ReadError> {
         parse_csv(path, text, opts)?
     };
     Ok(super::check_plausible(path, log, false)?.0)
+}
+
+/// `--rate`, when given, must be a finite rate within [`crate::imu::RATE_RANGE_HZ`].
+fn check_rate_option(path: &Path, opts: &CsvOptions) -> Result<(), ReadError> {
+    if let Some(r) = opts.rate_hz {
+        let (lo, hi) = crate::imu::RATE_RANGE_HZ;
+        if !(r.is_finite() && r > 0.0) {
+            return Err(ReadError::Option {
+                path: path.to_path_buf(),
+                option: "--rate",
+                msg: format!("the sample rate {r} Hz is not finite and positive"),
+            });
+        }
+        if !(lo..=hi).contains(&r) {
+            return Err(ReadError::Option {
+                path: path.to_path_buf(),
+                option: "--rate",
+                msg: format!("the sample rate {r} Hz is outside the {lo}-{hi} Hz of an IMU"),
+            });
+        }
+    }
+    Ok(())
 }
 
 fn parse_csv(path: &Path, text: &str, opts: &CsvOptions) -> Result<ImuLog, ReadError> {
@@ -426,7 +443,7 @@ fn parse_csv(path: &Path, text: &str, opts: &CsvOptions) -> Result<ImuLog, ReadE
         return Err(ReadError::Empty { path: p() });
     }
     ImuLog::new(t, acc, gyr, (npos == 3).then_some(pos))
-        .map_err(|source| ReadError::Invalid { path: p(), source })
+        .map_err(|cause| ReadError::Invalid { path: p(), cause })
 }
 
 /// What parsing a data row needs from the header.

@@ -5,10 +5,11 @@ use std::path::PathBuf;
 /// lines of the file as a text editor shows them.
 #[derive(Debug, thiserror::Error)]
 pub enum ReadError {
-    #[error("{path}: cannot read: {source}")]
+    #[error("{path}: cannot read: {cause}")]
     Io {
         path: PathBuf,
-        source: std::io::Error,
+        /// The I/O error (in the message, not repeated as a source).
+        cause: std::io::Error,
     },
     #[error("{path}: the file is empty")]
     Empty { path: PathBuf },
@@ -35,8 +36,12 @@ pub enum ReadError {
     },
     #[error("{path}: not a readable MATLAB level-5 file (truncated or malformed): {msg}")]
     Mat { path: PathBuf, msg: String },
-    #[error("{path}: {source}")]
-    Invalid { path: PathBuf, source: ImuError },
+    #[error("{path}: {cause}")]
+    Invalid {
+        path: PathBuf,
+        /// Why the samples are invalid (in the message, not repeated as a source).
+        cause: ImuError,
+    },
     /// The data are readable but no IMU recording looks like that (see
     /// [`crate::ImuLog::plausibility`]), or a warning under `--strict`.
     #[error("{path}: {}{msg}", sample.map(|i| format!("sample {i}: ")).unwrap_or_default())]
@@ -82,10 +87,10 @@ pub fn check_plausible(
 }
 
 impl ReadError {
-    pub(crate) fn io(path: &std::path::Path, source: std::io::Error) -> Self {
+    pub(crate) fn io(path: &std::path::Path, cause: std::io::Error) -> Self {
         Self::Io {
             path: path.to_path_buf(),
-            source,
+            cause,
         }
     }
 }

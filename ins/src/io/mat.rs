@@ -93,6 +93,12 @@ impl Arrays<'_> {
 /// `gt_idx`), `zv_*` flags, `G_*` thresholds and `trial_error`.
 pub fn read_pyshoe_mat(path: &Path) -> Result<PyshoeTrial, ReadError> {
     let bytes = std::fs::read(path).map_err(|e| ReadError::io(path, e))?;
+    parse_pyshoe_mat(path, &bytes)
+}
+
+/// [`read_pyshoe_mat`] on the bytes of a file (`path` only names it in errors; for
+/// fuzzing and in-memory data).
+pub fn parse_pyshoe_mat(path: &Path, bytes: &[u8]) -> Result<PyshoeTrial, ReadError> {
     if bytes.is_empty() {
         return Err(ReadError::Empty {
             path: path.to_path_buf(),
@@ -122,7 +128,7 @@ pub fn read_pyshoe_mat(path: &Path) -> Result<PyshoeTrial, ReadError> {
             })
         }
     };
-    let classes = check_elements(path, &bytes, big_endian)?;
+    let classes = check_elements(path, bytes, big_endian)?;
     for field in ["imu", "ts", "gt", "gt_idx"] {
         if let Some(&(class, complex)) = classes.get(field) {
             let what = match class {
@@ -151,7 +157,7 @@ pub fn read_pyshoe_mat(path: &Path) -> Result<PyshoeTrial, ReadError> {
             }
         }
     }
-    let file = matfile::MatFile::parse(&bytes[..]).map_err(|e| ReadError::Mat {
+    let file = matfile::MatFile::parse(bytes).map_err(|e| ReadError::Mat {
         path: path.to_path_buf(),
         msg: match e {
             matfile::Error::ConversionError => {
@@ -217,9 +223,9 @@ pub fn read_pyshoe_mat(path: &Path) -> Result<PyshoeTrial, ReadError> {
             ));
         }
     }
-    let log = ImuLog::new(ts, accel, gyro, truth).map_err(|source| ReadError::Invalid {
+    let log = ImuLog::new(ts, accel, gyro, truth).map_err(|cause| ReadError::Invalid {
         path: path.to_path_buf(),
-        source,
+        cause,
     })?;
     let (log, _warnings) = super::check_plausible(path, log, false)?;
     let mut zv = BTreeMap::new();
@@ -330,8 +336,15 @@ fn check_elements(
                 )))
             }
         };
-        if let Some((name, class, complex)) = info {
-            classes.insert(name, (class, complex));
+        match info {
+            Some((name, class, complex)) => {
+                classes.insert(name, (class, complex));
+            }
+            None => {
+                return Err(bad(format!(
+                    "the array at byte {at} has a malformed header (flags, dimensions or name)"
+                )))
+            }
         }
         // Uncompressed elements are padded to 8 bytes; compressed ones are not.
         at = if dtype == 15 {
@@ -359,6 +372,11 @@ fn matrix_info(body: &[u8], big_endian: bool) -> Option<(String, u8, bool)> {
     let complex = flags & 0x0800 != 0;
     // Dimensions sub-element at byte 16: long format, padded to 8.
     let dims_len = u32_at(20)? as usize;
+    // matfile multiplies the dimensions as i32 (and panics on overflow in debug builds)
+    (0..dims_len / 4).try_fold(1i32, |count, k| {
+        let d = u32_at(24 + 4 * k)? as i32;
+        count.checked_mul(d).filter(|c| *c >= 0)
+    })?;
     let name_at = 24 + dims_len.div_ceil(8) * 8;
     let first = u32_at(name_at)?;
     let name_bytes = if first >> 16 != 0 {

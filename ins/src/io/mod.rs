@@ -10,9 +10,9 @@ mod mat;
 mod traj_out;
 
 pub use atomic::write_atomic;
-pub use csv_imu::{read_csv, AccelUnit, CsvOptions, GyroUnit, TimeUnit};
+pub use csv_imu::{parse_csv_bytes, read_csv, AccelUnit, CsvOptions, GyroUnit, TimeUnit};
 pub use error::{check_plausible, ReadError};
-pub use mat::{read_pyshoe_mat, write_mat, MatValue, PyshoeTrial};
+pub use mat::{parse_pyshoe_mat, read_pyshoe_mat, write_mat, MatValue, PyshoeTrial};
 pub use traj_out::{
     write_trajectory, write_trajectory_csv, write_trajectory_streamed, write_trajectory_tum,
     TrajectoryFormat,
