@@ -2,7 +2,7 @@
 CARGO ?= cargo
 export FOOTMARK_SHARED ?= $(abspath ../shared)
 
-.PHONY: demo test deps build bench fmt
+.PHONY: demo test deps build bench fmt fuzz
 
 deps:
 	bash scripts/install-deps.sh
@@ -23,3 +23,9 @@ bench: deps
 
 fmt:
 	$(CARGO) fmt --all
+
+# Longer stable fuzzing of the readers (`make test` runs the same harness for 3 s per
+# reader); coverage-guided nightly targets: docs/fuzzing.md.
+FUZZ_SECONDS ?= 120
+fuzz: deps
+	FOOTMARK_FUZZ_SECONDS=$(FUZZ_SECONDS) $(CARGO) test --release -p footmark-ins --test fuzz_readers -- --nocapture
