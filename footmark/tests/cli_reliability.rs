@@ -286,13 +286,14 @@ impl Mat {
         out.extend_from_slice(&self.u32(dtype));
         out.extend_from_slice(&self.u32(data.len() as u32));
         out.extend_from_slice(data);
-        while out.len() % 8 != 0 {
+        while !out.len().is_multiple_of(8) {
             out.push(0);
         }
     }
 
     /// An array element: `class` (6 double, 12 int32, 4 char, 5 sparse, 1 cell), data of
     /// type `dtype` already in the file's byte order; `imag` makes it complex.
+    #[allow(clippy::too_many_arguments)] // the fields of a MATLAB array header
     fn array(
         &mut self,
         name: &str,
@@ -381,7 +382,9 @@ fn mat_imu_of_another_class_or_complex_is_named_exactly() {
     let d = tempfile::tempdir().unwrap();
     let n = 400;
     let (imu, ts) = Mat::imu_columns(n);
-    let cases: Vec<(&str, u32, u32, Vec<u8>, bool, &str)> = vec![
+    // (name, class, data type, data, complex, expected cause)
+    type Case = (&'static str, u32, u32, Vec<u8>, bool, &'static str);
+    let cases: Vec<Case> = vec![
         (
             "int32",
             12,
@@ -757,4 +760,17 @@ fn a_killed_ins_leaves_no_temporary_and_the_old_output() {
         names.sort();
         assert_eq!(names, vec!["long.csv", "traj.csv"], "SIG{sig}: litter");
     }
+}
+
+#[test]
+fn a_missing_file_is_named_once_with_its_cause_once() {
+    let d = tempfile::tempdir().unwrap();
+    let p = d.path().join("missing.csv");
+    let err = run_err(footmark().arg("info").arg(&p));
+    names_file_once(&err, &p);
+    assert_eq!(err.matches("os error 2").count(), 1, "{err}");
+    let p = d.path().join("missing.mat");
+    let err = run_err(footmark().arg("ins").arg(&p).args(out_arg(d.path(), "ins")));
+    names_file_once(&err, &p);
+    assert_eq!(err.matches("os error 2").count(), 1, "{err}");
 }

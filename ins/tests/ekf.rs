@@ -309,3 +309,28 @@ fn ten_hours_in_constant_memory_with_spd_covariance_and_unit_quaternion() {
     }
     assert_eq!(pushed_bytes, 0, "push allocated {pushed_bytes} bytes");
 }
+
+#[test]
+fn a_diverging_state_stops_the_run_at_its_sample() {
+    // finite but absurd specific force (the reader would refuse it; the filter API takes
+    // raw samples): the velocity overflows to infinity and the run stops there
+    let cfg = EkfConfig::footmark();
+    let mut ekf = Ekf::new(cfg, NavState::default());
+    let g = Vector3::new(0.0, 0.0, 9.81);
+    ekf.push(0.005, g, Vector3::zeros(), false).unwrap();
+    let huge = Vector3::new(1e308, 0.0, 9.81);
+    let mut err = None;
+    for k in 0..10 {
+        if let Err(e) = ekf.push(0.005, huge, Vector3::zeros(), false) {
+            err = Some((k, e));
+            break;
+        }
+    }
+    let (k, e) = err.expect("the filter ran on in NaN");
+    assert!(k < 3, "stopped only after {k} samples");
+    let msg = e.to_string();
+    assert!(
+        msg.starts_with(&format!("sample {}: the ", k + 2)) && msg.contains("diverged"),
+        "{msg}"
+    );
+}

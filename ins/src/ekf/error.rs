@@ -17,4 +17,11 @@ pub enum InsError {
     BadGyroLag { value: f64 },
     #[error("sample {index}: the zero-velocity innovation covariance is not positive definite")]
     Singular { index: usize },
+    /// The state stopped being finite (the run is stopped there, not continued in NaN).
+    #[error("sample {index}: the {what} became {value} (the filter diverged; check the units and magnitudes of the IMU data)")]
+    Diverged {
+        index: usize,
+        what: &'static str,
+        value: f64,
+    },
 }

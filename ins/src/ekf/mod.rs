@@ -352,6 +352,19 @@ impl Ekf {
         if zv {
             self.zupt(index)?;
         }
+        let s = &self.state;
+        for (what, v) in [("position", &s.p), ("velocity", &s.v)] {
+            if let Some(&value) = v.iter().find(|x| !x.is_finite()) {
+                return Err(InsError::Diverged { index, what, value });
+            }
+        }
+        if let Some(&value) = s.q.coords.iter().find(|x| !x.is_finite()) {
+            return Err(InsError::Diverged {
+                index,
+                what: "attitude quaternion",
+                value,
+            });
+        }
         self.next_index += 1;
         Ok(())
     }
