@@ -378,6 +378,26 @@ fn big_endian_mat_reads_like_little_endian() {
 }
 
 #[test]
+fn mat_ts_in_ms_is_an_error() {
+    let d = tempfile::tempdir().unwrap();
+    let n = 400;
+    let (imu, ts) = Mat::imu_columns(n);
+    let mut m = Mat::new(false);
+    let imu = m.doubles(&imu);
+    m.array("imu", 6, n, 6, 9, &imu, None);
+    let ms: Vec<f64> = ts.iter().map(|t| t * 1e3).collect();
+    let ms = m.doubles(&ms);
+    m.array("ts", 6, 1, n, 9, &ms, None);
+    let p = m.save(d.path(), "ms.mat");
+    let err = run_err(footmark().arg("ins").arg(&p).args(out_arg(d.path(), "ins")));
+    names_file_once(&err, &p);
+    assert!(
+        err.contains("in ms?") && err.contains("store ts in s"),
+        "{err}"
+    );
+}
+
+#[test]
 fn mat_imu_of_another_class_or_complex_is_named_exactly() {
     let d = tempfile::tempdir().unwrap();
     let n = 400;
@@ -716,6 +736,7 @@ fn a_killed_ins_leaves_no_temporary_and_the_old_output() {
     }
     let csv = write(d.path(), "long.csv", &s);
     drop(s);
+    let mut killed = 0;
     for (sig, num) in [("TERM", 15), ("INT", 2), ("HUP", 1)] {
         let out = d.path().join("traj.csv");
         std::fs::write(&out, "old").unwrap();
@@ -755,11 +776,13 @@ fn a_killed_ins_leaves_no_temporary_and_the_old_output() {
         } else {
             assert_eq!(status.signal(), Some(num), "SIG{sig}: {status:?}");
             assert_eq!(std::fs::read_to_string(&out).unwrap(), "old", "SIG{sig}");
+            killed += 1;
         }
         let mut names = names;
         names.sort();
         assert_eq!(names, vec!["long.csv", "traj.csv"], "SIG{sig}: litter");
     }
+    assert!(killed >= 2, "only {killed} of 3 runs were caught writing");
 }
 
 #[test]

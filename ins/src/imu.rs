@@ -251,11 +251,11 @@ impl ImuLog {
         let (lo, hi) = RATE_RANGE_HZ;
         if !(lo..=hi).contains(&rate) {
             let hint = if rate < lo && (lo..=hi).contains(&(rate * 1e3)) {
-                " (time stamps in ms? give the unit: --time-unit ms, or `time [ms]` in the header)"
+                " (time stamps in ms? CSV: give --time-unit ms or `time [ms]` in the header; .mat: store ts in s)"
             } else if rate < lo && (lo..=hi).contains(&(rate * 1e6)) {
-                " (time stamps in us? give the unit: --time-unit us)"
+                " (time stamps in us? CSV: give --time-unit us; .mat: store ts in s)"
             } else if rate < lo && (lo..=hi).contains(&(rate * 1e9)) {
-                " (time stamps in ns? give the unit: --time-unit ns)"
+                " (time stamps in ns? CSV: give --time-unit ns; .mat: store ts in s)"
             } else {
                 ""
             };

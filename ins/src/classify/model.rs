@@ -276,11 +276,9 @@ impl Model {
         }
         let m: Model = serde_json::from_value(v).map_err(|e| parse(e.to_string()))?;
         m.check().map_err(|e| match e {
-            ModelError::FeatureMismatch(s) => ModelError::Invalid {
-                path: path.to_path_buf(),
-                field: "svm".into(),
-                msg: s,
-            },
+            ModelError::FeatureMismatch(s) => {
+                ModelError::FeatureMismatch(format!("{}: {s}", path.display()))
+            }
             ModelError::Classes(s) => ModelError::Invalid {
                 path: path.to_path_buf(),
                 field: "classes".into(),
