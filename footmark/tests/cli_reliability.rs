@@ -797,3 +797,39 @@ fn a_missing_file_is_named_once_with_its_cause_once() {
     names_file_once(&err, &p);
     assert_eq!(err.matches("os error 2").count(), 1, "{err}");
 }
+
+#[test]
+fn an_impossible_gyro_in_a_mat_stops_ins_and_vicon_eval_naming_the_sample() {
+    let d = tempfile::tempdir().unwrap();
+    let n = 400;
+    let (mut imu, ts) = Mat::imu_columns(n);
+    imu[4 * n + 123] = 1e308; // gyro y of sample 123
+    let mut m = Mat::new(false);
+    let imu = m.doubles(&imu);
+    m.array("imu", 6, n, 6, 9, &imu, None);
+    let ts = m.doubles(&ts);
+    m.array("ts", 6, 1, n, 9, &ts, None);
+    let dir = d.path().join("trials");
+    std::fs::create_dir(&dir).unwrap();
+    let p = m.save(&dir, "2017-11-22-00-00-00.mat");
+    for args in [
+        vec![
+            "vicon-eval".into(),
+            dir.clone().into_os_string(),
+            "--zv".into(),
+            "stored".into(),
+        ],
+        {
+            let mut v: Vec<std::ffi::OsString> = vec!["ins".into(), p.clone().into_os_string()];
+            v.extend(out_arg(d.path(), "ins"));
+            v
+        },
+    ] {
+        let err = run_err(footmark().args(&args));
+        names_file_once(&err, &p);
+        assert!(
+            err.contains("sample 123: gyro 1e308 rad/s is beyond any sensor"),
+            "{err}"
+        );
+    }
+}

@@ -27,7 +27,7 @@ pub enum ImuError {
     NonIncreasingTime { index: usize, prev: f64, t: f64 },
     /// A value no sensor of its kind can produce (see [`ACCEL_LIMIT`], [`GYRO_LIMIT`]).
     #[error(
-        "sample {index}: {channel} {value} {unit} is beyond any sensor (limit {limit} {unit})"
+        "sample {index}: {channel} {value:e} {unit} is beyond any sensor (limit {limit:e} {unit})"
     )]
     Impossible {
         index: usize,

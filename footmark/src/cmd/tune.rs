@@ -323,8 +323,7 @@ pub fn fscore_gammas(
     let mut unlabelled = Vec::new();
     for f in files {
         let name = stem(f);
-        let trial = footmark_ins::io::read_pyshoe_mat(f)
-            .with_context(|| format!("reading {}", f.display()))?;
+        let trial = footmark_ins::io::read_pyshoe_mat(f)?; // the error names the file
         let motion = match labels.get(&name) {
             Some(m) => *m,
             None => {

@@ -138,7 +138,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default();
-        let trial = read_pyshoe_mat(f).with_context(|| format!("reading {}", f.display()))?;
+        let trial = read_pyshoe_mat(f)?; // the error names the file
         let source = match (&zv_field, a.gamma) {
             (Some(field), _) => ZvSource::Stored(field.clone()),
             (None, Some(choice)) => {
