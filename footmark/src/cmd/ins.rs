@@ -85,16 +85,16 @@ pub struct Args {
     /// Detector threshold gamma (units of the statistic). Default: chosen from the
     /// recording itself, per sample (footmark_ins::adaptive::AutoThreshold: 20 % of the way
     /// up the statistic's local log range over 1 s; no motion capture, no training)
-    #[arg(long)]
+    #[arg(long, value_parser = super::common::parse_positive)]
     pub gamma: Option<f64>,
     /// Adaptive threshold: a motion classifier (`footmark train`) picks gamma per sample
     #[arg(long, value_name = "MODEL", requires_all = ["gamma_walk", "gamma_run"], conflicts_with = "gamma")]
     pub adaptive: Option<PathBuf>,
     /// Threshold while walking (with --adaptive)
-    #[arg(long, requires = "adaptive")]
+    #[arg(long, requires = "adaptive", value_parser = super::common::parse_positive)]
     pub gamma_walk: Option<f64>,
     /// Threshold while running or any non-walk class (with --adaptive)
-    #[arg(long, requires = "adaptive")]
+    #[arg(long, requires = "adaptive", value_parser = super::common::parse_positive)]
     pub gamma_run: Option<f64>,
     #[command(flatten)]
     pub ekf: EkfArgs,

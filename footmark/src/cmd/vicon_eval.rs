@@ -104,10 +104,10 @@ pub struct Args {
     #[arg(long, value_enum, default_value = "fscore")]
     pub class_gamma: ClassGammaArg,
     /// Threshold while walking (with --adaptive)
-    #[arg(long, requires = "adaptive")]
+    #[arg(long, requires = "adaptive", value_parser = super::common::parse_positive)]
     pub gamma_walk: Option<f64>,
     /// Threshold while running or any non-walk class (with --adaptive)
-    #[arg(long, requires = "adaptive")]
+    #[arg(long, requires = "adaptive", value_parser = super::common::parse_positive)]
     pub gamma_run: Option<f64>,
     #[command(flatten)]
     pub ekf: EkfArgs,
@@ -263,7 +263,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default();
-        let trial = read_pyshoe_mat(f).with_context(|| format!("reading {}", f.display()))?;
+        let trial = read_pyshoe_mat(f)?; // the error names the file
         let source = match (&zv_field, &gamma) {
             (Some(field), _) => ZvSource::Stored(field.clone()),
             (None, Some(Source::Adaptive(m, gw, gr))) => {
