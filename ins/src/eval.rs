@@ -253,6 +253,16 @@ pub fn evaluate_trial(
     zv: &ZvSource,
     cfg: &EkfConfig,
 ) -> Result<TrialErrors, EvalError> {
+    evaluate_trial_with(trial, zv, cfg, ekf::Smoother::None)
+}
+
+/// [`evaluate_trial`] with the forward filter's or the RTS smoother's estimate.
+pub fn evaluate_trial_with(
+    trial: &PyshoeTrial,
+    zv: &ZvSource,
+    cfg: &EkfConfig,
+    smoother: ekf::Smoother,
+) -> Result<TrialErrors, EvalError> {
     let truth = trial.log.truth().ok_or(EvalError::NoTruth)?;
     let flags = match zv {
         ZvSource::Stored(name) => trial
@@ -262,7 +272,7 @@ pub fn evaluate_trial(
             .ok_or_else(|| EvalError::MissingZv(name.clone()))?,
         ZvSource::Detector(d, gamma) => decide(&d.try_statistic(&trial.log)?, gamma)?,
     };
-    let traj = ekf::run(&trial.log, &flags, cfg)?;
+    let traj = ekf::smoother::run_with(&trial.log, &flags, cfg, smoother)?;
     score(&traj.positions(), truth)
 }
 

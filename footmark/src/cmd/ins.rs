@@ -34,6 +34,32 @@ pub struct EkfArgs {
     /// Add accelerometer and gyroscope bias states (15-state filter)
     #[arg(long)]
     pub biases: bool,
+    /// Zero-angular-rate updates during stances with this noise std [rad/s] (needs --biases)
+    #[arg(long, value_name = "RAD_PER_S", requires = "biases")]
+    pub zaru_sigma: Option<f64>,
+    /// Estimate: none (forward filter, streaming) or rts (fixed-interval RTS smoother, batch:
+    /// the whole recording in memory, checked up front)
+    #[arg(long, value_enum, default_value_t = SmootherArg::None)]
+    pub smoother: SmootherArg,
+}
+
+/// `--smoother` values.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SmootherArg {
+    /// The forward (causal) filter
+    None,
+    /// Rauch-Tung-Striebel smoother over the forward filter
+    Rts,
+}
+
+impl EkfArgs {
+    /// The library's smoother choice.
+    pub fn smoother(&self) -> ekf::Smoother {
+        match self.smoother {
+            SmootherArg::None => ekf::Smoother::None,
+            SmootherArg::Rts => ekf::Smoother::Rts,
+        }
+    }
 }
 
 impl EkfArgs {
@@ -62,6 +88,9 @@ impl EkfArgs {
                 accel_init_std: 0.05,
                 gyro_init_std: 0.005,
             });
+        }
+        if let Some(sigma) = self.zaru_sigma {
+            c.zaru = Some(ekf::ZaruConfig { sigma });
         }
         c.validate().context("EKF options")?;
         Ok(c)
@@ -181,7 +210,8 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let mut prev: Option<Vector3<f64>> = None;
     let mut path_m = 0.0;
     footmark_ins::io::write_trajectory_streamed(&a.out, log.t(), |sink| {
-        ekf::run_chunked(&log, &zv, &cfg, 1 << 16, |states: Vec<NavState>| {
+        let smoother = a.ekf.smoother();
+        ekf::smoother::run_chunked_with(&log, &zv, &cfg, smoother, 1 << 16, |states: Vec<NavState>| {
             for s in &states {
                 if let Some(p) = prev {
                     path_m += (s.p - p).norm();
@@ -203,6 +233,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             "zero_velocity": source,
             "zero_velocity_fraction": stationary as f64 / log.len() as f64,
             "ekf": cfg,
+            "smoother": a.ekf.smoother(),
             "final_position_m": [last.x, last.y, last.z],
             "path_length_m": path_m,
             "elapsed_s": elapsed,

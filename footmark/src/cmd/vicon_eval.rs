@@ -6,7 +6,7 @@ use super::detect::DetectorArgs;
 use super::ins::EkfArgs;
 use anyhow::{bail, Context};
 use footmark_ins::detect::{Detector, Threshold};
-use footmark_ins::eval::{evaluate_trial, stored_gamma, TrialErrors, ZvSource};
+use footmark_ins::eval::{evaluate_trial_with, stored_gamma, TrialErrors, ZvSource};
 use footmark_ins::io::{read_pyshoe_mat, PyshoeTrial};
 use serde_json::json;
 use std::collections::BTreeMap;
@@ -156,7 +156,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             }
             (None, None) => anyhow::bail!("give --zv FIELD or --gamma CHOICE"),
         };
-        let e: TrialErrors = evaluate_trial(&trial, &source, &cfg)
+        let e: TrialErrors = evaluate_trial_with(&trial, &source, &cfg, a.ekf.smoother())
             .with_context(|| format!("evaluating {}", f.display()))?;
         rows.push((name, e));
         bar.inc(1);
@@ -192,6 +192,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             },
         },
         "ekf": cfg,
+        "smoother": a.ekf.smoother(),
         "trials": trials,
         "mean_armse_2d": mean(|e| e.armse_2d),
         "mean_armse_3d": mean(|e| e.armse_3d),

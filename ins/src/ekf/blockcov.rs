@@ -5,14 +5,24 @@
 use super::{Correction, Step};
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Copy)]
 pub(crate) struct BlockCov {
-    pp: Matrix3<f64>,
-    pv: Matrix3<f64>,
-    pa: Matrix3<f64>,
-    vv: Matrix3<f64>,
-    va: Matrix3<f64>,
-    aa: Matrix3<f64>,
+    pub pp: Matrix3<f64>,
+    pub pv: Matrix3<f64>,
+    pub pa: Matrix3<f64>,
+    pub vv: Matrix3<f64>,
+    pub va: Matrix3<f64>,
+    pub aa: Matrix3<f64>,
+}
+
+/// Kalman gain blocks of a ZUPT (`K = [kp; kv; ka]`) and the inverse innovation
+/// covariance, as the smoother needs them.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct BlockGain {
+    pub kp: Matrix3<f64>,
+    pub kv: Matrix3<f64>,
+    pub ka: Matrix3<f64>,
+    pub s_inv: Matrix3<f64>,
 }
 
 fn sym(m: Matrix3<f64>) -> Matrix3<f64> {
@@ -74,7 +84,7 @@ impl BlockCov {
 
     /// Velocity pseudo-measurement with innovation `z` [m/s] and noise variance `r2`:
     /// Joseph-form update; `None` when the innovation covariance is not positive definite.
-    pub fn zupt(&mut self, z: &Vector3<f64>, r2: f64) -> Option<Correction> {
+    pub fn zupt(&mut self, z: &Vector3<f64>, r2: f64) -> Option<(Correction, BlockGain)> {
         let s = self.vv + Matrix3::from_diagonal_element(r2);
         let s_inv = spd_inverse(&s)?;
         let (vp, av) = (self.pv.transpose(), self.va.transpose());
@@ -102,7 +112,15 @@ impl BlockCov {
         self.vv = sym(c_vv - c_vv * kvt + kv * kvt * r2);
         self.va = c_va - c_vv * kat + kv * kat * r2;
         self.aa = sym(c_aa - c_av * kat + ka * kat * r2);
-        Some(dx)
+        Some((
+            dx,
+            BlockGain {
+                kp,
+                kv,
+                ka,
+                s_inv,
+            },
+        ))
     }
 }
 

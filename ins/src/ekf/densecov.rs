@@ -46,26 +46,63 @@ pub(crate) fn propagate(
     *p = np;
 }
 
-/// Joseph-form ZUPT; `None` when the innovation covariance is not positive definite.
-pub(crate) fn zupt(p: &mut DMatrix<f64>, z: &Vector3<f64>, r2: f64) -> Option<Correction> {
+/// Which 3 error states a pseudo-measurement observes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Observed {
+    /// ZUPT: `H = [0 I 0 ...]` (velocity, columns 3..6).
+    Velocity,
+    /// ZARU: `H = [0 0 0 0 -I]` (gyroscope bias, columns 12..15; the measured rate minus
+    /// the bias).
+    GyroBias,
+}
+
+impl Observed {
+    /// First column and sign of the identity block of `H`.
+    pub fn column_sign(self) -> (usize, f64) {
+        match self {
+            Observed::Velocity => (3, 1.0),
+            Observed::GyroBias => (12, -1.0),
+        }
+    }
+}
+
+/// Gain `K` (n x 3) and inverse innovation covariance of a dense update.
+pub(crate) struct DenseGain {
+    pub k: DMatrix<f64>,
+    pub s_inv: Matrix3<f64>,
+}
+
+/// Joseph-form update with innovation `z` and noise variance `r2` of the 3 states
+/// `what`; `None` when the innovation covariance is not positive definite.
+pub(crate) fn update(
+    p: &mut DMatrix<f64>,
+    what: Observed,
+    z: &Vector3<f64>,
+    r2: f64,
+) -> Option<(Correction, DenseGain)> {
     let n = p.nrows();
+    let (col, sign) = what.column_sign();
     let mut h = DMatrix::zeros(3, n);
-    h.fixed_view_mut::<3, 3>(0, 3)
-        .copy_from(&Matrix3::identity());
+    h.fixed_view_mut::<3, 3>(0, col)
+        .copy_from(&Matrix3::from_diagonal_element(sign));
     let r = DMatrix::from_diagonal_element(3, 3, r2);
     let s = &h * &*p * h.transpose() + &r;
     let s_inv = s.cholesky()?.inverse();
-    let k = &*p * h.transpose() * s_inv;
+    let k = &*p * h.transpose() * &s_inv;
     let dx = &k * nalgebra::DVector::from_column_slice(z.as_slice());
     let ikh = DMatrix::identity(n, n) - &k * &h;
     let mut np = &ikh * &*p * ikh.transpose() + &k * r * k.transpose();
     np = (&np + np.transpose()) * 0.5;
     *p = np;
     let v3 = |i: usize| Vector3::new(dx[i], dx[i + 1], dx[i + 2]);
-    Some(Correction {
-        p: v3(0),
-        v: v3(3),
-        att: v3(6),
-        biases: (n == 15).then(|| (v3(9), v3(12))),
-    })
+    let s_inv = Matrix3::from_iterator(s_inv.iter().copied());
+    Some((
+        Correction {
+            p: v3(0),
+            v: v3(3),
+            att: v3(6),
+            biases: (n == 15).then(|| (v3(9), v3(12))),
+        },
+        DenseGain { k, s_inv },
+    ))
 }

@@ -17,4 +17,14 @@ pub enum InsError {
     BadGyroLag { value: f64 },
     #[error("sample {index}: the zero-velocity innovation covariance is not positive definite")]
     Singular { index: usize },
+    #[error("zero-angular-rate updates (zaru) need the bias states (biases)")]
+    ZaruNeedsBiases,
+    #[error(
+        "the smoother needs {needed} bytes for {samples} samples but only {available} bytes are available (use the forward filter, which streams in constant memory, or split the recording)"
+    )]
+    OutOfMemory {
+        samples: usize,
+        needed: u64,
+        available: u64,
+    },
 }

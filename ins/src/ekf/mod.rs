@@ -20,9 +20,11 @@ mod align;
 mod blockcov;
 mod densecov;
 mod error;
+pub mod smoother;
 
 pub use align::{initial_attitude, initial_state};
 pub use error::InsError;
+pub use smoother::{smooth, Smoothed, Smoother, SmootherOptions};
 
 use crate::{ImuLog, NavState, Trajectory};
 use nalgebra::{DMatrix, Matrix3, UnitQuaternion, Vector3};
@@ -80,6 +82,18 @@ pub struct BiasConfig {
     pub gyro_init_std: f64,
 }
 
+/// Zero-angular-rate update (ZARU) during detected stances: the pseudo-measurement
+/// `0 = ω_meas - b_g + n`, `n ~ N(0, sigma^2 I)` [rad/s], applied after the ZUPT of every
+/// zero-velocity sample. It observes the gyroscope bias only, so it needs the bias states
+/// ([`EkfConfig::biases`]); off by default.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ZaruConfig {
+    /// Standard deviation of the foot's angular rate during a stance [rad/s] (the
+    /// measurement noise of the ZARU).
+    pub sigma: f64,
+}
+
 /// Covariance arithmetic of the 9-state filter.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum CovarianceMath {
@@ -119,6 +133,10 @@ pub struct EkfConfig {
     /// Bias states (15-state filter) when `Some`; off by default, as in the paper.
     pub biases: Option<BiasConfig>,
     pub covariance: CovarianceMath,
+    /// Zero-angular-rate updates during stances when `Some` (needs `biases`); off by
+    /// default.
+    #[serde(default)]
+    pub zaru: Option<ZaruConfig>,
 }
 
 impl EkfConfig {
@@ -140,6 +158,7 @@ impl EkfConfig {
             gyro_lag: 0.0,
             biases: None,
             covariance: CovarianceMath::Block,
+            zaru: None,
         }
     }
 
@@ -182,6 +201,12 @@ impl EkfConfig {
         ];
         if let DtSource::Fixed(dt) = self.dt {
             checks.push(("dt", dt));
+        }
+        if let Some(z) = &self.zaru {
+            if self.biases.is_none() {
+                return Err(InsError::ZaruNeedsBiases);
+            }
+            checks.push(("zaru sigma", z.sigma));
         }
         if let Some(b) = &self.biases {
             checks.extend([
@@ -329,6 +354,18 @@ impl Ekf {
         gyro: Vector3<f64>,
         zv: bool,
     ) -> Result<(), InsError> {
+        self.step(dt, accel, gyro, zv, None)
+    }
+
+    /// [`Ekf::push`], handing what the smoother needs to `rec` when given.
+    pub(crate) fn step(
+        &mut self,
+        dt: f64,
+        accel: Vector3<f64>,
+        gyro: Vector3<f64>,
+        zv: bool,
+        mut rec: Option<&mut smoother::Record>,
+    ) -> Result<(), InsError> {
         let index = self.next_index;
         if !(dt.is_finite() && dt > 0.0) {
             return Err(InsError::BadDt { index, dt });
@@ -349,8 +386,17 @@ impl Ekf {
             Cov::Block(b) => b.propagate(&step, q, qg),
             Cov::Dense(d) => densecov::propagate(d, &step, q, qg, self.cfg.biases.as_ref()),
         }
+        if let Some(r) = rec.as_deref_mut() {
+            r.push_step(&step, self.cfg.biases.is_some());
+        }
         if zv {
-            self.zupt(index)?;
+            self.zupt(index, rec.as_deref_mut())?;
+            if let Some(z) = self.cfg.zaru {
+                self.zaru(index, gyro, z.sigma, rec.as_deref_mut())?;
+            }
+        }
+        if let Some(r) = rec {
+            r.push_posterior(self);
         }
         self.next_index += 1;
         Ok(())
@@ -406,14 +452,56 @@ impl Ekf {
         }
     }
 
-    fn zupt(&mut self, index: usize) -> Result<(), InsError> {
+    fn zupt(
+        &mut self,
+        index: usize,
+        rec: Option<&mut smoother::Record>,
+    ) -> Result<(), InsError> {
         let r2 = self.cfg.sigma_zupt * self.cfg.sigma_zupt;
         let z = -self.state.v;
         let dx = match &mut self.cov {
-            Cov::Block(b) => b.zupt(&z, r2),
-            Cov::Dense(d) => densecov::zupt(d, &z, r2),
+            Cov::Block(b) => {
+                let (dx, gain) = b.zupt(&z, r2).ok_or(InsError::Singular { index })?;
+                if let Some(r) = rec {
+                    r.push_block_update(index, &z, &gain);
+                }
+                dx
+            }
+            Cov::Dense(d) => {
+                let (dx, gain) = densecov::update(d, densecov::Observed::Velocity, &z, r2)
+                    .ok_or(InsError::Singular { index })?;
+                if let Some(r) = rec {
+                    r.push_dense_update(index, densecov::Observed::Velocity, &z, &gain);
+                }
+                dx
+            }
+        };
+        self.apply(dx);
+        Ok(())
+    }
+
+    /// Zero-angular-rate update with the raw gyroscope sample `gyro` [rad/s].
+    fn zaru(
+        &mut self,
+        index: usize,
+        gyro: Vector3<f64>,
+        sigma: f64,
+        rec: Option<&mut smoother::Record>,
+    ) -> Result<(), InsError> {
+        let Cov::Dense(d) = &mut self.cov else {
+            return Err(InsError::ZaruNeedsBiases);
+        };
+        let z = -(gyro - self.gyro_bias);
+        let (dx, gain) = densecov::update(d, densecov::Observed::GyroBias, &z, sigma * sigma)
+            .ok_or(InsError::Singular { index })?;
+        if let Some(r) = rec {
+            r.push_dense_update(index, densecov::Observed::GyroBias, &z, &gain);
         }
-        .ok_or(InsError::Singular { index })?;
+        self.apply(dx);
+        Ok(())
+    }
+
+    fn apply(&mut self, dx: Correction) {
         let s = &mut self.state;
         s.p += dx.p;
         s.v += dx.v;
@@ -434,7 +522,6 @@ impl Ekf {
             self.accel_bias += ba;
             self.gyro_bias += bg;
         }
-        Ok(())
     }
 }
 
