@@ -470,3 +470,83 @@ fn transition(n: usize, st: &StepRec, rot: Option<&Matrix3<f64>>) -> DMatrix<f64
     }
     f
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ekf::CovarianceMath;
+
+    /// The backward pass equals the textbook RTS recursion on the same forward pass:
+    /// `δ_k = C_k (δ_{k+1} + K_{k+1} y_{k+1})`, `C_k = P_k|k F_{k+1}^T P_{k+1|k}^{-1}`,
+    /// `P_{k+1|k} = F P_k|k F^T + Q` (the filter's own prediction, recomputed here).
+    #[test]
+    fn backward_pass_equals_the_textbook_rts_recursion() {
+        let path = crate::shared::shared_dir().join("data/pyshoe-vicon/2017-11-22-11-22-03.mat");
+        let trial = crate::io::read_pyshoe_mat(&path)
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let n_s = 1500;
+        let log = ImuLog::new(
+            trial.log.t()[..n_s].to_vec(),
+            trial.log.accel()[..n_s].to_vec(),
+            trial.log.gyro()[..n_s].to_vec(),
+            None,
+        )
+        .unwrap();
+        let zv = &trial.zv["zv_shoe_opt"][..n_s];
+        for covariance in [CovarianceMath::Block, CovarianceMath::Dense] {
+            let cfg = EkfConfig {
+                covariance,
+                ..EkfConfig::footmark()
+            };
+            let stances = zv.iter().filter(|&&z| z).count();
+            let mut rec = Record::with_capacity(9, n_s, stances, false);
+            let mut ekf = Ekf::new(cfg, initial_state(&log, zv, &cfg));
+            ekf.set_initial_sample(log.accel()[0], log.gyro()[0]);
+            rec.push_posterior(&ekf);
+            for k in 1..n_s {
+                let dt = log.t()[k] - log.t()[k - 1];
+                ekf.step(dt, log.accel()[k], log.gyro()[k], zv[k], Some(&mut rec))
+                    .unwrap();
+            }
+            // textbook RTS on the recorded forward pass
+            let m = packed_len(9);
+            let post = |k: usize| unpack(&rec.post[k * m..(k + 1) * m], 9);
+            let mut correction = vec![nalgebra::DVector::<f64>::zeros(9); n_s];
+            for (u, up) in rec.updates.iter().enumerate() {
+                let kmat = DMatrix::from_row_slice(9, 3, &rec.gains[u * 27..(u + 1) * 27]);
+                correction[up.index] =
+                    kmat * nalgebra::DVector::from_column_slice(up.y.as_slice());
+            }
+            let mut delta = vec![nalgebra::DVector::<f64>::zeros(9); n_s];
+            for k in (0..n_s - 1).rev() {
+                let st = &rec.steps[k];
+                let f = transition(9, st, None);
+                let mut q = DMatrix::zeros(9, 9);
+                for i in 3..6 {
+                    q[(i, i)] = (cfg.sigma_acc * st.dt).powi(2);
+                }
+                for i in 6..9 {
+                    q[(i, i)] = (cfg.sigma_gyro * st.dt).powi(2);
+                }
+                let pk = post(k);
+                let pred = &f * &pk * f.transpose() + q;
+                let c = &pk * f.transpose() * pred.try_inverse().unwrap();
+                delta[k] = c * (&delta[k + 1] + &correction[k + 1]);
+            }
+            let forward = rec.states.clone();
+            let sm = backward(rec, log.t(), &cfg, &SmootherOptions::default());
+            let mut worst = 0.0f64;
+            for k in 0..n_s {
+                let dp = sm.trajectory.states[k].p - forward[k].p;
+                let dv = sm.trajectory.states[k].v - forward[k].v;
+                for i in 0..3 {
+                    worst = worst.max((dp[i] - delta[k][i]).abs());
+                    worst = worst.max((dv[i] - delta[k][3 + i]).abs());
+                }
+            }
+            let biggest = delta.iter().map(|d| d.amax()).fold(0.0, f64::max);
+            assert!(biggest > 1e-3, "the smoother moved nothing ({biggest})");
+            assert!(worst < 1e-9, "{covariance:?}: {worst} m vs textbook RTS");
+        }
+    }
+}
