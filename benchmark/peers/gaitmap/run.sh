@@ -7,6 +7,10 @@
 # after a warm-up run that compiles gaitmap's numba code).
 #
 # Usage: benchmark/peers/gaitmap/run.sh [RUNS]        (default 15)
+#        benchmark/peers/gaitmap/run.sh accuracy      RtsKalman on all 44 trials with the
+#          stored zv_shoe_opt flags: pyshoe-style ARMSE per trial, halves A/B, and speed in
+#          one run (accuracy.py; footmark's side: cargo run --release -p footmark-ins
+#          --example smoother_split, and footmark vicon-eval ... --smoother rts)
 # Needs: python3 with venv, PyPI, and the shared data (FOOTMARK_SHARED, default ../shared
 # beside the workspace). The footmark side: cargo bench -p footmark-ins --bench ins_speed
 set -euo pipefail
@@ -24,5 +28,8 @@ if [ ! -x "$venv/bin/python" ]; then
 fi
 if ! "$venv/bin/python" -c "import gaitmap" 2>/dev/null; then
   "$venv/bin/pip" install --quiet "gaitmap==${GAITMAP_VERSION:-2.6.0}" scipy
+fi
+if [ "$runs" = accuracy ]; then
+  exec "$venv/bin/python" "$here/accuracy.py" "$shared/data/pyshoe-vicon"
 fi
 exec "$venv/bin/python" "$here/bench.py" "$trial" "$runs"

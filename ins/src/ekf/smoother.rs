@@ -86,13 +86,18 @@ pub(crate) struct Record {
     n: usize,
     states: Vec<NavState>,
     biases: Vec<(Vector3<f64>, Vector3<f64>)>,
-    /// Upper triangles of the posterior covariances, row by row, `n(n+1)/2` per sample.
+    /// Posterior covariances of the 9-state block filter (six 3x3 blocks per sample).
+    post_block: Vec<BlockCov>,
+    /// Upper triangles of the dense filter's posterior covariances, row by row,
+    /// `n(n+1)/2` per sample.
     post: Vec<f64>,
     /// Step k (sample k-1 to k) at `k - 1`.
     steps: Vec<StepRec>,
     rots: Vec<Matrix3<f64>>,
     updates: Vec<UpdateRec>,
-    /// Gains, `3n` numbers per update (row i, column j at `3 i + j`).
+    /// Gains of the block filter's ZUPTs.
+    gains_block: Vec<BlockGain>,
+    /// Gains of the dense filter, `3n` numbers per update (row i, column j at `3 i + j`).
     gains: Vec<f64>,
 }
 
@@ -101,17 +106,51 @@ fn packed_len(n: usize) -> usize {
 }
 
 impl Record {
-    fn with_capacity(n: usize, samples: usize, updates: usize, biases: bool) -> Self {
+    fn with_capacity(
+        n: usize,
+        samples: usize,
+        updates: usize,
+        biases: bool,
+        block: bool,
+    ) -> Self {
         let nb = if biases { samples } else { 0 };
+        let (sb, sd) = if block { (samples, 0) } else { (0, samples) };
         Self {
             n,
             states: Vec::with_capacity(samples),
             biases: Vec::with_capacity(nb),
-            post: Vec::with_capacity(samples * packed_len(n)),
+            post_block: Vec::with_capacity(sb),
+            post: Vec::with_capacity(sd * packed_len(n)),
             steps: Vec::with_capacity(samples.saturating_sub(1)),
             rots: Vec::with_capacity(nb.saturating_sub(1)),
             updates: Vec::with_capacity(updates),
-            gains: Vec::with_capacity(updates * 3 * n),
+            gains_block: Vec::with_capacity(if block { updates } else { 0 }),
+            gains: Vec::with_capacity(if block { 0 } else { updates * 3 * n }),
+        }
+    }
+
+    /// Posterior covariance of sample `k` (dense).
+    fn posterior(&self, k: usize) -> DMatrix<f64> {
+        if self.post_block.is_empty() {
+            let m = packed_len(self.n);
+            unpack(&self.post[k * m..(k + 1) * m], self.n)
+        } else {
+            self.post_block[k].to_dense()
+        }
+    }
+
+    /// Gain of update `u` (n x 3).
+    fn gain(&self, u: usize) -> DMatrix<f64> {
+        if self.gains_block.is_empty() {
+            let n = self.n;
+            DMatrix::from_row_slice(n, 3, &self.gains[u * 3 * n..(u + 1) * 3 * n])
+        } else {
+            let g = &self.gains_block[u];
+            let mut k = DMatrix::zeros(9, 3);
+            for (r, b) in [(0, &g.kp), (3, &g.kv), (6, &g.ka)] {
+                k.fixed_view_mut::<3, 3>(r, 0).copy_from(b);
+            }
+            k
         }
     }
 
@@ -126,13 +165,7 @@ impl Record {
     }
 
     pub(crate) fn push_block_update(&mut self, index: usize, y: &Vector3<f64>, g: &BlockGain) {
-        for k in [&g.kp, &g.kv, &g.ka] {
-            for i in 0..3 {
-                for j in 0..3 {
-                    self.gains.push(k[(i, j)]);
-                }
-            }
-        }
+        self.gains_block.push(*g);
         self.updates.push(UpdateRec {
             index,
             what: Observed::Velocity,
@@ -168,7 +201,7 @@ impl Record {
             self.biases.push((ekf.accel_bias, ekf.gyro_bias));
         }
         match &ekf.cov {
-            Cov::Block(b) => push_block_packed(&mut self.post, b),
+            Cov::Block(b) => self.post_block.push(**b),
             Cov::Dense(d) => {
                 for i in 0..d.nrows() {
                     for j in i..d.ncols() {
@@ -176,18 +209,6 @@ impl Record {
                     }
                 }
             }
-        }
-    }
-}
-
-fn push_block_packed(out: &mut Vec<f64>, b: &BlockCov) {
-    let row = [[&b.pp, &b.pv, &b.pa], [&b.pv, &b.vv, &b.va], [&b.pa, &b.va, &b.aa]];
-    for i in 0..9 {
-        for j in i..9 {
-            let (bi, bj) = (i / 3, j / 3);
-            let m = row[bi][bj];
-            // blocks below the diagonal are never read (j >= i means bj >= bi)
-            out.push(m[(i % 3, j % 3)]);
         }
     }
 }
@@ -235,8 +256,14 @@ pub fn error_states(cfg: &EkfConfig) -> usize {
 pub fn memory_bytes(samples: usize, stances: usize, cfg: &EkfConfig, opts: &SmootherOptions) -> u64 {
     let n = error_states(cfg) as u64;
     let s = samples as u64;
+    let block = cfg.biases.is_none() && cfg.covariance == super::CovarianceMath::Block;
+    let cov = if block {
+        std::mem::size_of::<BlockCov>() as u64
+    } else {
+        8 * packed_len(n as usize) as u64
+    };
     let mut per_sample = std::mem::size_of::<NavState>() as u64
-        + 8 * packed_len(n as usize) as u64
+        + cov
         + std::mem::size_of::<StepRec>() as u64
         + 8;
     if cfg.biases.is_some() {
@@ -246,7 +273,12 @@ pub fn memory_bytes(samples: usize, stances: usize, cfg: &EkfConfig, opts: &Smoo
         per_sample += 8 * n * n + std::mem::size_of::<DMatrix<f64>>() as u64;
     }
     let updates = stances as u64 * if cfg.zaru.is_some() { 2 } else { 1 };
-    let per_update = std::mem::size_of::<UpdateRec>() as u64 + 8 * 3 * n;
+    let gain = if block {
+        std::mem::size_of::<BlockGain>() as u64
+    } else {
+        8 * 3 * n
+    };
+    let per_update = std::mem::size_of::<UpdateRec>() as u64 + gain;
     s * per_sample + updates * per_update
 }
 
@@ -288,7 +320,8 @@ pub fn smooth(
     }
     let n = error_states(cfg);
     let updates = stances * if cfg.zaru.is_some() { 2 } else { 1 };
-    let mut rec = Record::with_capacity(n, log.len(), updates, cfg.biases.is_some());
+    let block = cfg.biases.is_none() && cfg.covariance == super::CovarianceMath::Block;
+    let mut rec = Record::with_capacity(n, log.len(), updates, cfg.biases.is_some(), block);
     let (t, a, w) = (log.t(), log.accel(), log.gyro());
     let mut ekf = Ekf::new(*cfg, initial_state(log, zv, cfg));
     ekf.set_initial_sample(a[0], w[0]);
@@ -339,17 +372,21 @@ pub fn run_chunked_with<E: From<InsError>>(
     }
 }
 
-fn backward(rec: Record, t: &[f64], cfg: &EkfConfig, opts: &SmootherOptions) -> Smoothed {
+fn backward(mut rec: Record, t: &[f64], cfg: &EkfConfig, opts: &SmootherOptions) -> Smoothed {
+    let n = rec.n;
+    let mut states = std::mem::take(&mut rec.states);
+    let mut biases = std::mem::take(&mut rec.biases);
     let Record {
-        n,
-        mut states,
-        mut biases,
+        post_block,
         post,
         steps,
         rots,
         updates,
+        gains_block,
         gains,
-    } = rec;
+        ..
+    } = &rec;
+    let block = !post_block.is_empty();
     let has_biases = cfg.biases.is_some();
     let integration_pyshoe = cfg.integration == super::Integration::Pyshoe;
     let m = packed_len(n);
@@ -359,9 +396,16 @@ fn backward(rec: Record, t: &[f64], cfg: &EkfConfig, opts: &SmootherOptions) -> 
     let mut covs = Vec::with_capacity(if opts.covariance { states.len() } else { 0 });
     let mut u = updates.len();
     for k in (0..states.len()).rev() {
-        let p = &post[k * m..(k + 1) * m];
         if lam[..n].iter().any(|&x| x != 0.0) {
-            packed_mul(p, n, &lam, &mut dx);
+            if block {
+                let b = &post_block[k];
+                let (lp, lv, la) = (v3_of(&lam, 0), v3_of(&lam, 3), v3_of(&lam, 6));
+                set_v3(&mut dx, 0, &(b.pp * lp + b.pv * lv + b.pa * la));
+                set_v3(&mut dx, 3, &(b.pv.tr_mul(&lp) + b.vv * lv + b.va * la));
+                set_v3(&mut dx, 6, &(b.pa.tr_mul(&lp) + b.va.tr_mul(&lv) + b.aa * la));
+            } else {
+                packed_mul(&post[k * m..(k + 1) * m], n, &lam, &mut dx);
+            }
             let v3 = |i: usize| -Vector3::new(dx[i], dx[i + 1], dx[i + 2]);
             let s = &mut states[k];
             s.p += v3(0);
@@ -389,7 +433,7 @@ fn backward(rec: Record, t: &[f64], cfg: &EkfConfig, opts: &SmootherOptions) -> 
             }
         }
         if let Some(l) = &big {
-            let pk = unpack(p, n);
+            let pk = rec.posterior(k);
             covs.push(&pk - &pk * l * &pk);
         }
         if k == 0 {
@@ -398,20 +442,26 @@ fn backward(rec: Record, t: &[f64], cfg: &EkfConfig, opts: &SmootherOptions) -> 
         while u > 0 && updates[u - 1].index == k {
             u -= 1;
             let up = &updates[u];
-            let g = &gains[u * 3 * n..(u + 1) * 3 * n];
             let (col, sign) = up.what.column_sign();
             // c = S^-1 y + K^T λ
             let mut c = up.s_inv * up.y;
-            for i in 0..n {
-                for j in 0..3 {
-                    c[j] += g[3 * i + j] * lam[i];
+            if block {
+                let g = &gains_block[u];
+                let (lp, lv, la) = (v3_of(&lam, 0), v3_of(&lam, 3), v3_of(&lam, 6));
+                c += g.kp.tr_mul(&lp) + g.kv.tr_mul(&lv) + g.ka.tr_mul(&la);
+            } else {
+                let g = &gains[u * 3 * n..(u + 1) * 3 * n];
+                for i in 0..n {
+                    for j in 0..3 {
+                        c[j] += g[3 * i + j] * lam[i];
+                    }
                 }
             }
             for j in 0..3 {
                 lam[col + j] -= sign * c[j];
             }
             if let Some(l) = &mut big {
-                let kmat = DMatrix::from_row_slice(n, 3, g);
+                let kmat = rec.gain(u);
                 let mut h = DMatrix::zeros(3, n);
                 h.fixed_view_mut::<3, 3>(0, col)
                     .copy_from(&Matrix3::from_diagonal_element(sign));
@@ -499,7 +549,8 @@ mod tests {
                 ..EkfConfig::footmark()
             };
             let stances = zv.iter().filter(|&&z| z).count();
-            let mut rec = Record::with_capacity(9, n_s, stances, false);
+            let block = covariance == CovarianceMath::Block;
+            let mut rec = Record::with_capacity(9, n_s, stances, false, block);
             let mut ekf = Ekf::new(cfg, initial_state(&log, zv, &cfg));
             ekf.set_initial_sample(log.accel()[0], log.gyro()[0]);
             rec.push_posterior(&ekf);
@@ -509,11 +560,10 @@ mod tests {
                     .unwrap();
             }
             // textbook RTS on the recorded forward pass
-            let m = packed_len(9);
-            let post = |k: usize| unpack(&rec.post[k * m..(k + 1) * m], 9);
+            let post = |k: usize| rec.posterior(k);
             let mut correction = vec![nalgebra::DVector::<f64>::zeros(9); n_s];
             for (u, up) in rec.updates.iter().enumerate() {
-                let kmat = DMatrix::from_row_slice(9, 3, &rec.gains[u * 27..(u + 1) * 27]);
+                let kmat = rec.gain(u);
                 correction[up.index] =
                     kmat * nalgebra::DVector::from_column_slice(up.y.as_slice());
             }
