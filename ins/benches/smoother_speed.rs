@@ -5,7 +5,9 @@
 //! benchmark/peers/gaitmap/run.sh (BENCHMARKS.md, smoother section).
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
-use footmark_ins::ekf::{run, smooth, BiasConfig, EkfConfig, SmootherOptions, ZaruConfig};
+use footmark_ins::ekf::{
+    run, smooth, BiasConfig, EkfConfig, LevelConfig, SmootherOptions, ZaruConfig,
+};
 use footmark_ins::io::read_pyshoe_mat;
 use footmark_ins::shared::shared_dir;
 
@@ -33,14 +35,33 @@ fn bench(c: &mut Criterion) {
     g.bench_function("rts_footmark", |b| {
         b.iter(|| black_box(smooth(black_box(log), zv, &cfg, &SmootherOptions::default()).unwrap()))
     });
+    let level = EkfConfig {
+        level: Some(LevelConfig { sigma: 0.01 }),
+        ..cfg
+    };
+    g.bench_function("rts_footmark_level", |b| {
+        b.iter(|| {
+            black_box(smooth(black_box(log), zv, &level, &SmootherOptions::default()).unwrap())
+        })
+    });
     g.sample_size(10);
     g.bench_function("rts_footmark_with_covariance", |b| {
         b.iter(|| {
-            black_box(smooth(black_box(log), zv, &cfg, &SmootherOptions { covariance: true }).unwrap())
+            black_box(
+                smooth(
+                    black_box(log),
+                    zv,
+                    &cfg,
+                    &SmootherOptions { covariance: true },
+                )
+                .unwrap(),
+            )
         })
     });
     g.bench_function("rts_biases_zaru", |b| {
-        b.iter(|| black_box(smooth(black_box(log), zv, &biased, &SmootherOptions::default()).unwrap()))
+        b.iter(|| {
+            black_box(smooth(black_box(log), zv, &biased, &SmootherOptions::default()).unwrap())
+        })
     });
     g.finish();
 }

@@ -9,7 +9,7 @@
 //! `cargo run --release -p footmark-ins --example smoother_split [-- --json]`
 //! (FOOTMARK_SHARED as for the tests).
 
-use footmark_ins::ekf::{BiasConfig, EkfConfig, Smoother, ZaruConfig};
+use footmark_ins::ekf::{BiasConfig, EkfConfig, LevelConfig, Smoother, ZaruConfig};
 use footmark_ins::eval::{evaluate_trial_with, TrialErrors, ZvSource};
 use footmark_ins::io::{read_pyshoe_mat, PyshoeTrial};
 use footmark_ins::shared::shared_dir;
@@ -35,6 +35,9 @@ fn describe(c: &Candidate) -> String {
     if let Some(z) = k.zaru {
         s += &format!(" zaru {}", z.sigma);
     }
+    if let Some(l) = k.level {
+        s += &format!(" level {}", l.sigma);
+    }
     s
 }
 
@@ -57,41 +60,48 @@ fn mean(trials: &[&PyshoeTrial], c: &Candidate) -> (f64, f64) {
 fn candidates() -> Vec<Candidate> {
     let base = EkfConfig::footmark();
     let mut out = vec![];
-    for smoother in [Smoother::None, Smoother::Rts] {
-        for sigma_zupt in [0.005, 0.01, 0.02, 0.03] {
-            for sigma_acc in [0.25, 0.5, 1.0] {
-                for sigma_gyro in [0.25f64, 0.5, 1.0] {
-                    out.push(Candidate {
-                        smoother,
-                        cfg: EkfConfig {
-                            sigma_zupt,
-                            sigma_acc,
-                            sigma_gyro: sigma_gyro.to_radians(),
-                            ..base
-                        },
-                    });
+    for level in [None, Some(0.003), Some(0.01), Some(0.03)] {
+        for smoother in [Smoother::None, Smoother::Rts] {
+            for sigma_zupt in [0.005, 0.01, 0.02, 0.03] {
+                for sigma_acc in [0.25, 0.5, 1.0] {
+                    for sigma_gyro in [0.25f64, 0.5, 1.0] {
+                        out.push(Candidate {
+                            smoother,
+                            cfg: EkfConfig {
+                                sigma_zupt,
+                                sigma_acc,
+                                sigma_gyro: sigma_gyro.to_radians(),
+                                level: level.map(|sigma| LevelConfig { sigma }),
+                                ..base
+                            },
+                        });
+                    }
                 }
             }
         }
     }
-    // bias states (and ZARU), smoother on, the preset's noise
-    for gyro_init_std in [1e-4, 1e-3, 5e-3] {
-        for accel_init_std in [1e-3, 0.01, 0.05] {
-            for zaru in [None, Some(0.05), Some(0.2), Some(1.0)] {
-                out.push(Candidate {
-                    smoother: Smoother::Rts,
-                    cfg: EkfConfig {
-                        biases: Some(BiasConfig {
-                            accel_walk: 1e-4,
-                            gyro_walk: 1e-5,
-                            accel_init_std,
-                            gyro_init_std,
-                        }),
-                        zaru: zaru.map(|sigma| ZaruConfig { sigma }),
-                        covariance: footmark_ins::ekf::CovarianceMath::Dense,
-                        ..base
-                    },
-                });
+    // bias states (and ZARU), smoother on, the preset's noise, with and without the level
+    // floor
+    for level in [None, Some(0.01)] {
+        for gyro_init_std in [1e-4, 1e-3, 5e-3] {
+            for accel_init_std in [1e-3, 0.01, 0.05] {
+                for zaru in [None, Some(0.05), Some(0.2), Some(1.0)] {
+                    out.push(Candidate {
+                        smoother: Smoother::Rts,
+                        cfg: EkfConfig {
+                            biases: Some(BiasConfig {
+                                accel_walk: 1e-4,
+                                gyro_walk: 1e-5,
+                                accel_init_std,
+                                gyro_init_std,
+                            }),
+                            zaru: zaru.map(|sigma| ZaruConfig { sigma }),
+                            level: level.map(|sigma| LevelConfig { sigma }),
+                            covariance: footmark_ins::ekf::CovarianceMath::Dense,
+                            ..base
+                        },
+                    });
+                }
             }
         }
     }
@@ -120,7 +130,9 @@ fn main() {
     for c in candidates() {
         let (e2, e3) = mean(&a, &c);
         eprintln!("A {e2:.4} {e3:.4}  {}", describe(&c));
-        rows.push(serde_json::json!({"candidate": describe(&c), "a_armse_2d": e2, "a_armse_3d": e3}));
+        rows.push(
+            serde_json::json!({"candidate": describe(&c), "a_armse_2d": e2, "a_armse_3d": e3}),
+        );
         if best.as_ref().is_none_or(|(s, _)| e2 + e3 < *s) {
             best = Some((e2 + e3, c));
         }
@@ -136,10 +148,18 @@ fn main() {
         smoother: Smoother::Rts,
         ..default
     };
+    let rts_level = Candidate {
+        smoother: Smoother::Rts,
+        cfg: EkfConfig {
+            level: Some(LevelConfig { sigma: 0.01 }),
+            ..EkfConfig::footmark()
+        },
+    };
     let mut report = vec![];
     for (name, c) in [
         ("forward, footmark preset", default),
         ("rts, footmark preset", rts_default),
+        ("rts + level 0.01 m", rts_level),
         ("chosen on A", chosen),
     ] {
         let (a2, a3) = mean(&a, &c);

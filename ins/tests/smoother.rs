@@ -8,7 +8,7 @@
 
 use footmark_ins::ekf::smoother::{memory_bytes, run_chunked_with, run_with};
 use footmark_ins::ekf::{
-    run, smooth, BiasConfig, CovarianceMath, Ekf, EkfConfig, InsError, Smoother,
+    run, smooth, BiasConfig, CovarianceMath, Ekf, EkfConfig, InsError, LevelConfig, Smoother,
     SmootherOptions, ZaruConfig,
 };
 use footmark_ins::io::read_pyshoe_mat;
@@ -114,14 +114,24 @@ fn smoothed_walk_is_closer_to_the_truth_than_the_forward_walk() {
         eprintln!(
             "seed {seed}: drift between stances: forward {fd3:.4} m (height {fdz:.4}), smoothed {sd3:.4} m (height {sdz:.4}); plain error: forward {f3:.4} m (height {fz:.4}), smoothed {s3:.4} m (height {sz:.4})"
         );
-        assert!(sdz < fdz, "seed {seed}: height drift {sdz} m not below {fdz} m");
+        assert!(
+            sdz < fdz,
+            "seed {seed}: height drift {sdz} m not below {fdz} m"
+        );
         plain_f += f3;
         plain_s += s3;
         drift_f += fd3;
         drift_s += sd3;
     }
-    assert!(drift_s < 0.95 * drift_f, "drift {drift_s} m vs forward {drift_f} m (sums)");
-    eprintln!("plain mean error over the seeds: forward {:.4} m, smoothed {:.4} m", plain_f / 6.0, plain_s / 6.0);
+    assert!(
+        drift_s < 0.95 * drift_f,
+        "drift {drift_s} m vs forward {drift_f} m (sums)"
+    );
+    eprintln!(
+        "plain mean error over the seeds: forward {:.4} m, smoothed {:.4} m",
+        plain_f / 6.0,
+        plain_s / 6.0
+    );
 }
 
 #[test]
@@ -133,6 +143,15 @@ fn smoothed_final_state_is_the_forward_final_state() {
         EkfConfig::pyshoe(),
         biased(EkfConfig::footmark()),
         EkfConfig {
+            zaru: Some(ZaruConfig { sigma: 0.05 }),
+            ..biased(EkfConfig::footmark())
+        },
+        EkfConfig {
+            level: Some(LevelConfig { sigma: 0.01 }),
+            ..EkfConfig::footmark()
+        },
+        EkfConfig {
+            level: Some(LevelConfig { sigma: 0.01 }),
             zaru: Some(ZaruConfig { sigma: 0.05 }),
             ..biased(EkfConfig::footmark())
         },
@@ -169,7 +188,10 @@ fn smoothed_final_state_is_the_forward_final_state() {
             }
         }
         assert_eq!(covs.last().unwrap(), &ekf.covariance());
-        assert!(worst_ratio <= 1.0 + 1e-9, "smoothed/forward variance {worst_ratio}");
+        assert!(
+            worst_ratio <= 1.0 + 1e-9,
+            "smoothed/forward variance {worst_ratio}"
+        );
     }
 }
 
@@ -193,6 +215,10 @@ fn streaming_forward_output_is_bit_identical_to_batch() {
         EkfConfig {
             zaru: Some(ZaruConfig { sigma: 0.05 }),
             ..biased(EkfConfig::footmark())
+        },
+        EkfConfig {
+            level: Some(LevelConfig { sigma: 0.01 }),
+            ..EkfConfig::footmark()
         },
     ] {
         let batch = run(&t.log, zv, &cfg).unwrap();
@@ -230,7 +256,10 @@ fn streaming_forward_output_is_bit_identical_to_batch() {
 fn block_and_dense_covariance_smooth_alike() {
     let t = trial();
     let zv = &t.zv["zv_shoe_opt"];
-    let block = EkfConfig::footmark();
+    let block = EkfConfig {
+        level: Some(LevelConfig { sigma: 0.01 }),
+        ..EkfConfig::footmark()
+    };
     let dense = EkfConfig {
         covariance: CovarianceMath::Dense,
         ..block
@@ -292,7 +321,10 @@ fn zaru_needs_bias_states() {
     };
     assert!(matches!(
         bad.validate(),
-        Err(InsError::BadParameter { name: "zaru sigma", .. })
+        Err(InsError::BadParameter {
+            name: "zaru sigma",
+            ..
+        })
     ));
 }
 
@@ -310,7 +342,12 @@ fn smoother_names_parse_strictly() {
 fn ten_hours_fit_in_24_gib() {
     let n = 10 * 3600 * 200;
     let gib = (1u64 << 30) as f64;
-    let nine = memory_bytes(n, n / 2, &EkfConfig::footmark(), &SmootherOptions::default());
+    let nine = memory_bytes(
+        n,
+        n / 2,
+        &EkfConfig::footmark(),
+        &SmootherOptions::default(),
+    );
     let zaru = EkfConfig {
         zaru: Some(ZaruConfig { sigma: 0.05 }),
         ..biased(EkfConfig::footmark())
@@ -323,7 +360,12 @@ fn ten_hours_fit_in_24_gib() {
     );
     assert!((nine as f64) < 6.0 * gib && (fifteen as f64) < 16.0 * gib);
     // linear in the samples
-    let half = memory_bytes(n / 2, n / 4, &EkfConfig::footmark(), &SmootherOptions::default());
+    let half = memory_bytes(
+        n / 2,
+        n / 4,
+        &EkfConfig::footmark(),
+        &SmootherOptions::default(),
+    );
     assert_eq!(2 * half, nine);
 }
 
@@ -344,7 +386,8 @@ fn smoothed_rest_with_flag_gaps_is_closer_to_the_truth() {
     };
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
     let (na, nw) = (Normal::new(0.0, sa).unwrap(), Normal::new(0.0, sw).unwrap());
-    let mut v3 = |d: &Normal<f64>| Vector3::new(d.sample(&mut rng), d.sample(&mut rng), d.sample(&mut rng));
+    let mut v3 =
+        |d: &Normal<f64>| Vector3::new(d.sample(&mut rng), d.sample(&mut rng), d.sample(&mut rng));
     let f = Vector3::new(0.0, 0.0, 9.8029);
     let accel: Vec<_> = (0..n).map(|_| f + v3(&na)).collect();
     let gyro: Vec<_> = (0..n).map(|_| v3(&nw)).collect();
@@ -358,4 +401,53 @@ fn smoothed_rest_with_flag_gaps_is_closer_to_the_truth() {
     let (s3, sz) = errors(&sm.trajectory.states, &truth);
     eprintln!("rest: forward {f3:.5} m (height {fz:.5}), smoothed {s3:.5} m (height {sz:.5})");
     assert!(s3 < f3 && sz < fz);
+}
+
+/// A foot at rest whose accelerometer reads 0.05 m/s^2 too much upwards, flags only 0.3 s
+/// of every 1.2 s: with ZUPTs alone the height drifts between the flags and steps up at
+/// every stance; the level-floor update holds the stances at the initial height.
+#[test]
+fn level_floor_holds_the_stance_height() {
+    let n = 200 * 30;
+    let t: Vec<f64> = (0..n).map(|k| k as f64 * 0.005).collect();
+    let f = Vector3::new(0.0, 0.0, 9.8029 + 0.05);
+    let log = ImuLog::new(t, vec![f; n], vec![Vector3::zeros(); n], None).unwrap();
+    let zv: Vec<bool> = (0..n).map(|k| k % 240 < 60).collect();
+    let plain = EkfConfig {
+        alignment: footmark_ins::ekf::Alignment::FirstSamples(20),
+        ..EkfConfig::footmark()
+    };
+    let level = EkfConfig {
+        level: Some(LevelConfig { sigma: 0.001 }),
+        ..plain
+    };
+    let worst_stance = |s: &[NavState]| {
+        s.iter()
+            .zip(&zv)
+            .filter(|(_, &z)| z)
+            .map(|(s, _)| s.p.z.abs())
+            .fold(0.0, f64::max)
+    };
+    let a = run(&log, &zv, &plain).unwrap();
+    let b = run(&log, &zv, &level).unwrap();
+    let c = smooth(&log, &zv, &level, &SmootherOptions::default()).unwrap();
+    let (wa, wb, wc) = (
+        worst_stance(&a.states),
+        worst_stance(&b.states),
+        worst_stance(&c.trajectory.states),
+    );
+    eprintln!("stance height: zupt only {wa:.4} m, level {wb:.4} m, level smoothed {wc:.4} m");
+    assert!(wa > 0.004, "{wa}");
+    assert!(wb < wa / 20.0 && wc < wa / 20.0, "{wb} {wc}");
+    let bad = EkfConfig {
+        level: Some(LevelConfig { sigma: 0.0 }),
+        ..plain
+    };
+    assert!(matches!(
+        bad.validate(),
+        Err(InsError::BadParameter {
+            name: "level sigma",
+            ..
+        })
+    ));
 }

@@ -37,6 +37,10 @@ pub struct EkfArgs {
     /// Zero-angular-rate updates during stances with this noise std [rad/s] (needs --biases)
     #[arg(long, value_name = "RAD_PER_S", requires = "biases")]
     pub zaru_sigma: Option<f64>,
+    /// Level-floor height updates during stances with this noise std [m]: assumes every
+    /// stance is at the starting height (flat floor; wrong on stairs or ramps)
+    #[arg(long, value_name = "M")]
+    pub level_sigma: Option<f64>,
     /// Estimate: none (forward filter, streaming) or rts (fixed-interval RTS smoother, batch:
     /// the whole recording in memory, checked up front)
     #[arg(long, value_enum, default_value_t = SmootherArg::None)]
@@ -91,6 +95,9 @@ impl EkfArgs {
         }
         if let Some(sigma) = self.zaru_sigma {
             c.zaru = Some(ekf::ZaruConfig { sigma });
+        }
+        if let Some(sigma) = self.level_sigma {
+            c.level = Some(ekf::LevelConfig { sigma });
         }
         c.validate().context("EKF options")?;
         Ok(c)
@@ -211,15 +218,22 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let mut path_m = 0.0;
     footmark_ins::io::write_trajectory_streamed(&a.out, log.t(), |sink| {
         let smoother = a.ekf.smoother();
-        ekf::smoother::run_chunked_with(&log, &zv, &cfg, smoother, 1 << 16, |states: Vec<NavState>| {
-            for s in &states {
-                if let Some(p) = prev {
-                    path_m += (s.p - p).norm();
+        ekf::smoother::run_chunked_with(
+            &log,
+            &zv,
+            &cfg,
+            smoother,
+            1 << 16,
+            |states: Vec<NavState>| {
+                for s in &states {
+                    if let Some(p) = prev {
+                        path_m += (s.p - p).norm();
+                    }
+                    prev = Some(s.p);
                 }
-                prev = Some(s.p);
-            }
-            sink(states).map_err(anyhow::Error::from)
-        })
+                sink(states).map_err(anyhow::Error::from)
+            },
+        )
         .with_context(|| format!("EKF on {}", a.file.display()))
     })?;
     let last = prev.unwrap_or_default();

@@ -112,12 +112,44 @@ impl BlockCov {
         self.vv = sym(c_vv - c_vv * kvt + kv * kvt * r2);
         self.va = c_va - c_vv * kat + kv * kat * r2;
         self.aa = sym(c_aa - c_av * kat + ka * kat * r2);
+        Some((dx, BlockGain { kp, kv, ka, s_inv }))
+    }
+}
+
+impl BlockCov {
+    /// Scalar measurement of the position height (`H = e_z^T`) with innovation `y` [m] and
+    /// noise variance `r2`: `K = P e_z / S`, `P ← P - S K K^T` (the optimal-gain form,
+    /// equal to the Joseph form for this gain); the gain as the first column of 3x3
+    /// blocks. `None` when `S` is not positive.
+    pub fn height(&mut self, y: f64, r2: f64) -> Option<(Correction, BlockGain)> {
+        let s = self.pp[(2, 2)] + r2;
+        if !(s > 0.0 && s.is_finite()) {
+            return None;
+        }
+        let kp = self.pp.column(2) / s;
+        let kv = self.pv.row(2).transpose() / s;
+        let ka = self.pa.row(2).transpose() / s;
+        self.pp = sym(self.pp - kp * kp.transpose() * s);
+        self.pv -= kp * kv.transpose() * s;
+        self.pa -= kp * ka.transpose() * s;
+        self.vv = sym(self.vv - kv * kv.transpose() * s);
+        self.va -= kv * ka.transpose() * s;
+        self.aa = sym(self.aa - ka * ka.transpose() * s);
+        let first =
+            |k: Vector3<f64>| Matrix3::from_columns(&[k, Vector3::zeros(), Vector3::zeros()]);
+        let mut s_inv = Matrix3::zeros();
+        s_inv[(0, 0)] = 1.0 / s;
         Some((
-            dx,
+            Correction {
+                p: kp * y,
+                v: kv * y,
+                att: ka * y,
+                biases: None,
+            },
             BlockGain {
-                kp,
-                kv,
-                ka,
+                kp: first(kp),
+                kv: first(kv),
+                ka: first(ka),
                 s_inv,
             },
         ))

@@ -54,6 +54,9 @@ pub(crate) enum Observed {
     /// ZARU: `H = [0 0 0 0 -I]` (gyroscope bias, columns 12..15; the measured rate minus
     /// the bias).
     GyroBias,
+    /// Level floor: `H = e_z^T` (position z, column 2), a scalar measurement stored as the
+    /// first row of a 3-row one (gain columns 1, 2 and the other entries of `S^-1` zero).
+    Height,
 }
 
 impl Observed {
@@ -62,6 +65,7 @@ impl Observed {
         match self {
             Observed::Velocity => (3, 1.0),
             Observed::GyroBias => (12, -1.0),
+            Observed::Height => (2, 1.0),
         }
     }
 }
@@ -104,5 +108,42 @@ pub(crate) fn update(
             biases: (n == 15).then(|| (v3(9), v3(12))),
         },
         DenseGain { k, s_inv },
+    ))
+}
+
+/// Joseph-form scalar update of the position height with innovation `y` [m] and noise
+/// variance `r2`; the gain and inverse innovation covariance in the 3-row form of
+/// [`Observed::Height`]. `None` when the innovation variance is not positive.
+pub(crate) fn update_height(
+    p: &mut DMatrix<f64>,
+    y: f64,
+    r2: f64,
+) -> Option<(Correction, (Vector3<f64>, DenseGain))> {
+    let n = p.nrows();
+    let s = p[(2, 2)] + r2;
+    if !(s > 0.0 && s.is_finite()) {
+        return None;
+    }
+    let k = p.column(2).into_owned() / s;
+    let dx = &k * y;
+    let mut h = DMatrix::zeros(1, n);
+    h[(0, 2)] = 1.0;
+    let ikh = DMatrix::identity(n, n) - &k * &h;
+    let mut np = &ikh * &*p * ikh.transpose() + &k * k.transpose() * r2;
+    np = (&np + np.transpose()) * 0.5;
+    *p = np;
+    let v3 = |i: usize| Vector3::new(dx[i], dx[i + 1], dx[i + 2]);
+    let mut k3 = DMatrix::zeros(n, 3);
+    k3.column_mut(0).copy_from(&k);
+    let mut s_inv = Matrix3::zeros();
+    s_inv[(0, 0)] = 1.0 / s;
+    Some((
+        Correction {
+            p: v3(0),
+            v: v3(3),
+            att: v3(6),
+            biases: (n == 15).then(|| (v3(9), v3(12))),
+        },
+        (Vector3::new(y, 0.0, 0.0), DenseGain { k: k3, s_inv }),
     ))
 }

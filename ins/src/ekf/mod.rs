@@ -94,6 +94,17 @@ pub struct ZaruConfig {
     pub sigma: f64,
 }
 
+/// Level-floor height update during stances: the pseudo-measurement `z_0 = p_z + n`,
+/// `n ~ N(0, sigma^2)` [m], at every zero-velocity sample, `z_0` the initial height
+/// (gaitmap's `level_walking`). It assumes every stance is on the floor the recording
+/// starts on: wrong on stairs, ramps or steps; off by default.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LevelConfig {
+    /// Standard deviation of the stance height about the initial height [m].
+    pub sigma: f64,
+}
+
 /// Covariance arithmetic of the 9-state filter.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum CovarianceMath {
@@ -137,6 +148,9 @@ pub struct EkfConfig {
     /// default.
     #[serde(default)]
     pub zaru: Option<ZaruConfig>,
+    /// Level-floor height updates during stances when `Some`; off by default.
+    #[serde(default)]
+    pub level: Option<LevelConfig>,
 }
 
 impl EkfConfig {
@@ -159,6 +173,7 @@ impl EkfConfig {
             biases: None,
             covariance: CovarianceMath::Block,
             zaru: None,
+            level: None,
         }
     }
 
@@ -207,6 +222,9 @@ impl EkfConfig {
                 return Err(InsError::ZaruNeedsBiases);
             }
             checks.push(("zaru sigma", z.sigma));
+        }
+        if let Some(l) = &self.level {
+            checks.push(("level sigma", l.sigma));
         }
         if let Some(b) = &self.biases {
             checks.extend([
@@ -259,6 +277,8 @@ pub struct Ekf {
     cov: Cov,
     prev: Option<(Vector3<f64>, Vector3<f64>)>,
     next_index: usize,
+    /// Height of the initial state [m] (the level-floor reference).
+    floor_z: f64,
 }
 
 /// What one propagation step hands to the covariance update.
@@ -299,6 +319,7 @@ impl Ekf {
             cov,
             prev: None,
             next_index: 1,
+            floor_z: initial.p.z,
         }
     }
 
@@ -394,6 +415,9 @@ impl Ekf {
             if let Some(z) = self.cfg.zaru {
                 self.zaru(index, gyro, z.sigma, rec.as_deref_mut())?;
             }
+            if let Some(l) = self.cfg.level {
+                self.level(index, l.sigma, rec.as_deref_mut())?;
+            }
         }
         if let Some(r) = rec {
             r.push_posterior(self);
@@ -452,11 +476,7 @@ impl Ekf {
         }
     }
 
-    fn zupt(
-        &mut self,
-        index: usize,
-        rec: Option<&mut smoother::Record>,
-    ) -> Result<(), InsError> {
+    fn zupt(&mut self, index: usize, rec: Option<&mut smoother::Record>) -> Result<(), InsError> {
         let r2 = self.cfg.sigma_zupt * self.cfg.sigma_zupt;
         let z = -self.state.v;
         let dx = match &mut self.cov {
@@ -497,6 +517,37 @@ impl Ekf {
         if let Some(r) = rec {
             r.push_dense_update(index, densecov::Observed::GyroBias, &z, &gain);
         }
+        self.apply(dx);
+        Ok(())
+    }
+
+    /// Level-floor height update (scalar).
+    fn level(
+        &mut self,
+        index: usize,
+        sigma: f64,
+        rec: Option<&mut smoother::Record>,
+    ) -> Result<(), InsError> {
+        let y = self.floor_z - self.state.p.z;
+        let dx = match &mut self.cov {
+            Cov::Block(b) => {
+                let (dx, gain) = b
+                    .height(y, sigma * sigma)
+                    .ok_or(InsError::Singular { index })?;
+                if let Some(r) = rec {
+                    r.push_block_height(index, y, &gain);
+                }
+                dx
+            }
+            Cov::Dense(d) => {
+                let (dx, gain) = densecov::update_height(d, y, sigma * sigma)
+                    .ok_or(InsError::Singular { index })?;
+                if let Some(r) = rec {
+                    r.push_dense_update(index, densecov::Observed::Height, &gain.0, &gain.1);
+                }
+                dx
+            }
+        };
         self.apply(dx);
         Ok(())
     }

@@ -6,7 +6,7 @@
 //! (Bierman 1973), which is algebraically the RTS smoother but needs no inverse of the
 //! predicted covariance: with the adjoint `λ̂_N = 0` at the last sample,
 //!
-//! - at each update (ZUPT, ZARU) of sample k, in reverse order:
+//! - at each update (ZUPT, ZARU, level floor) of sample k, in reverse order:
 //!   `λ ← (I - K H)^T λ - H^T S^{-1} y` (`y` the innovation, `S` its covariance);
 //! - the smoothed error state `δx_k = -P_k|k λ̂_k` is added to the forward (posterior)
 //!   nominal state of sample k: `p += δp`, `v += δv`, `q ← exp(δθ) ⊗ q` (the filter's
@@ -106,13 +106,7 @@ fn packed_len(n: usize) -> usize {
 }
 
 impl Record {
-    fn with_capacity(
-        n: usize,
-        samples: usize,
-        updates: usize,
-        biases: bool,
-        block: bool,
-    ) -> Self {
+    fn with_capacity(n: usize, samples: usize, updates: usize, biases: bool, block: bool) -> Self {
         let nb = if biases { samples } else { 0 };
         let (sb, sd) = if block { (samples, 0) } else { (0, samples) };
         Self {
@@ -170,6 +164,16 @@ impl Record {
             index,
             what: Observed::Velocity,
             y: *y,
+            s_inv: g.s_inv,
+        });
+    }
+
+    pub(crate) fn push_block_height(&mut self, index: usize, y: f64, g: &BlockGain) {
+        self.gains_block.push(*g);
+        self.updates.push(UpdateRec {
+            index,
+            what: Observed::Height,
+            y: Vector3::new(y, 0.0, 0.0),
             s_inv: g.s_inv,
         });
     }
@@ -251,9 +255,20 @@ pub fn error_states(cfg: &EkfConfig) -> usize {
     }
 }
 
+/// Updates per zero-velocity sample: the ZUPT, then the ZARU and the level-floor update
+/// when configured.
+fn updates_per_stance(cfg: &EkfConfig) -> usize {
+    1 + cfg.zaru.is_some() as usize + cfg.level.is_some() as usize
+}
+
 /// Bytes [`smooth`] allocates for a log of `samples` samples of which `stances` carry a
 /// zero-velocity flag (an upper bound: the log and the flags themselves are not counted).
-pub fn memory_bytes(samples: usize, stances: usize, cfg: &EkfConfig, opts: &SmootherOptions) -> u64 {
+pub fn memory_bytes(
+    samples: usize,
+    stances: usize,
+    cfg: &EkfConfig,
+    opts: &SmootherOptions,
+) -> u64 {
     let n = error_states(cfg) as u64;
     let s = samples as u64;
     let block = cfg.biases.is_none() && cfg.covariance == super::CovarianceMath::Block;
@@ -262,17 +277,15 @@ pub fn memory_bytes(samples: usize, stances: usize, cfg: &EkfConfig, opts: &Smoo
     } else {
         8 * packed_len(n as usize) as u64
     };
-    let mut per_sample = std::mem::size_of::<NavState>() as u64
-        + cov
-        + std::mem::size_of::<StepRec>() as u64
-        + 8;
+    let mut per_sample =
+        std::mem::size_of::<NavState>() as u64 + cov + std::mem::size_of::<StepRec>() as u64 + 8;
     if cfg.biases.is_some() {
         per_sample += 72 + 48;
     }
     if opts.covariance {
         per_sample += 8 * n * n + std::mem::size_of::<DMatrix<f64>>() as u64;
     }
-    let updates = stances as u64 * if cfg.zaru.is_some() { 2 } else { 1 };
+    let updates = stances as u64 * updates_per_stance(cfg) as u64;
     let gain = if block {
         std::mem::size_of::<BlockGain>() as u64
     } else {
@@ -319,7 +332,7 @@ pub fn smooth(
         }
     }
     let n = error_states(cfg);
-    let updates = stances * if cfg.zaru.is_some() { 2 } else { 1 };
+    let updates = stances * updates_per_stance(cfg);
     let block = cfg.biases.is_none() && cfg.covariance == super::CovarianceMath::Block;
     let mut rec = Record::with_capacity(n, log.len(), updates, cfg.biases.is_some(), block);
     let (t, a, w) = (log.t(), log.accel(), log.gyro());
@@ -402,7 +415,11 @@ fn backward(mut rec: Record, t: &[f64], cfg: &EkfConfig, opts: &SmootherOptions)
                 let (lp, lv, la) = (v3_of(&lam, 0), v3_of(&lam, 3), v3_of(&lam, 6));
                 set_v3(&mut dx, 0, &(b.pp * lp + b.pv * lv + b.pa * la));
                 set_v3(&mut dx, 3, &(b.pv.tr_mul(&lp) + b.vv * lv + b.va * la));
-                set_v3(&mut dx, 6, &(b.pa.tr_mul(&lp) + b.va.tr_mul(&lv) + b.aa * la));
+                set_v3(
+                    &mut dx,
+                    6,
+                    &(b.pa.tr_mul(&lp) + b.va.tr_mul(&lv) + b.aa * la),
+                );
             } else {
                 packed_mul(&post[k * m..(k + 1) * m], n, &lam, &mut dx);
             }
@@ -532,8 +549,8 @@ mod tests {
     #[test]
     fn backward_pass_equals_the_textbook_rts_recursion() {
         let path = crate::shared::shared_dir().join("data/pyshoe-vicon/2017-11-22-11-22-03.mat");
-        let trial = crate::io::read_pyshoe_mat(&path)
-            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let trial =
+            crate::io::read_pyshoe_mat(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         let n_s = 1500;
         let log = ImuLog::new(
             trial.log.t()[..n_s].to_vec(),
@@ -564,8 +581,7 @@ mod tests {
             let mut correction = vec![nalgebra::DVector::<f64>::zeros(9); n_s];
             for (u, up) in rec.updates.iter().enumerate() {
                 let kmat = rec.gain(u);
-                correction[up.index] =
-                    kmat * nalgebra::DVector::from_column_slice(up.y.as_slice());
+                correction[up.index] = kmat * nalgebra::DVector::from_column_slice(up.y.as_slice());
             }
             let mut delta = vec![nalgebra::DVector::<f64>::zeros(9); n_s];
             for k in (0..n_s - 1).rev() {
