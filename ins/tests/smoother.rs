@@ -1,3 +1,4 @@
+#![allow(clippy::needless_range_loop)] // index loops read as the maths in these tests
 //! RTS smoother and ZARU facts: on a simulated walk with perfect zero-velocity flags the
 //! smoothed track is closer to the truth than the forward one (mean over samples and in
 //! height); the last smoothed state is the forward last state (the RTS boundary

@@ -5,7 +5,7 @@
 use super::{Correction, Step};
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub(crate) struct BlockCov {
     pub pp: Matrix3<f64>,
     pub pv: Matrix3<f64>,

@@ -205,7 +205,7 @@ impl Record {
             self.biases.push((ekf.accel_bias, ekf.gyro_bias));
         }
         match &ekf.cov {
-            Cov::Block(b) => self.post_block.push(**b),
+            Cov::Block(b) => self.post_block.push((**b).clone()),
             Cov::Dense(d) => {
                 for i in 0..d.nrows() {
                     for j in i..d.ncols() {
@@ -539,6 +539,7 @@ fn transition(n: usize, st: &StepRec, rot: Option<&Matrix3<f64>>) -> DMatrix<f64
 }
 
 #[cfg(test)]
+#[allow(clippy::needless_range_loop)] // index loops read as the recursions
 mod tests {
     use super::*;
     use crate::ekf::CovarianceMath;
