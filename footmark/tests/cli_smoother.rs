@@ -64,7 +64,7 @@ fn bad_smoother_options_are_refused() {
     assert!(err.contains("--biases"), "{err}");
     let err = run_err(footmark().args(["ins"]).arg(&trial).args([
         "--level-sigma",
-        "-1",
+        "0",
         "--out",
         "/tmp/x.csv",
     ]));

@@ -20,14 +20,15 @@
 //! Boundary conditions hold exactly: the last smoothed state is the forward last state
 //! (`λ̂_N = 0`), and a run without any update is returned unchanged (`λ` stays 0).
 //!
-//! Memory (stated by [`memory_bytes`], checked by [`smooth`] before it starts): per
-//! sample the forward state (80 B), the posterior covariance as its upper triangle
-//! (45 numbers for 9 states, 120 with biases: 360 / 960 B), the transition parameters
-//! (dt and the navigation-frame specific force, 32 B; with biases also the rotation,
-//! 72 B, and the biases, 48 B) and the time stamp of the output (8 B); per update the
-//! gain (`3n` numbers), the inverse innovation covariance and the innovation (~ 300-450
-//! B). No predicted covariance and no dense transition matrix is kept. A 10-hour
-//! recording at 200 Hz (7.2 M samples) needs about 5 GB with the 9-state filter.
+//! Memory (stated by [`memory_bytes`], checked by [`smooth`] before it allocates): per
+//! sample the forward state (80 B), the posterior covariance (9 states: its six 3x3
+//! blocks, 432 B; with biases or dense covariance: the upper triangle, 120 numbers, 960
+//! B), the transition parameters (dt and the navigation-frame specific force, 32 B; with
+//! biases also the rotation, 72 B, and the biases, 48 B) and the output time stamp (8 B);
+//! per update (ZUPT, ZARU, level floor) the gain (3x3 blocks, 288 B; dense: `3n`
+//! numbers), the inverse innovation covariance and the innovation (112 B). No predicted
+//! covariance and no dense transition matrix is kept. A 10-hour recording at 200 Hz
+//! (7.2 M samples, 79 % in stance) ran in 6.5 GB with the 9-state filter.
 
 use super::blockcov::{BlockCov, BlockGain};
 use super::densecov::{DenseGain, Observed};
