@@ -7,12 +7,22 @@ use nalgebra::{DMatrix, Matrix3, Vector3};
 
 #[derive(Debug, Clone)]
 pub(crate) struct BlockCov {
-    pp: Matrix3<f64>,
-    pv: Matrix3<f64>,
-    pa: Matrix3<f64>,
-    vv: Matrix3<f64>,
-    va: Matrix3<f64>,
-    aa: Matrix3<f64>,
+    pub pp: Matrix3<f64>,
+    pub pv: Matrix3<f64>,
+    pub pa: Matrix3<f64>,
+    pub vv: Matrix3<f64>,
+    pub va: Matrix3<f64>,
+    pub aa: Matrix3<f64>,
+}
+
+/// Kalman gain blocks of a ZUPT (`K = [kp; kv; ka]`) and the inverse innovation
+/// covariance, as the smoother needs them.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct BlockGain {
+    pub kp: Matrix3<f64>,
+    pub kv: Matrix3<f64>,
+    pub ka: Matrix3<f64>,
+    pub s_inv: Matrix3<f64>,
 }
 
 fn sym(m: Matrix3<f64>) -> Matrix3<f64> {
@@ -74,7 +84,7 @@ impl BlockCov {
 
     /// Velocity pseudo-measurement with innovation `z` [m/s] and noise variance `r2`:
     /// Joseph-form update; `None` when the innovation covariance is not positive definite.
-    pub fn zupt(&mut self, z: &Vector3<f64>, r2: f64) -> Option<Correction> {
+    pub fn zupt(&mut self, z: &Vector3<f64>, r2: f64) -> Option<(Correction, BlockGain)> {
         let s = self.vv + Matrix3::from_diagonal_element(r2);
         let s_inv = spd_inverse(&s)?;
         let (vp, av) = (self.pv.transpose(), self.va.transpose());
@@ -102,7 +112,47 @@ impl BlockCov {
         self.vv = sym(c_vv - c_vv * kvt + kv * kvt * r2);
         self.va = c_va - c_vv * kat + kv * kat * r2;
         self.aa = sym(c_aa - c_av * kat + ka * kat * r2);
-        Some(dx)
+        Some((dx, BlockGain { kp, kv, ka, s_inv }))
+    }
+}
+
+impl BlockCov {
+    /// Scalar measurement of the position height (`H = e_z^T`) with innovation `y` [m] and
+    /// noise variance `r2`: `K = P e_z / S`, `P ← P - S K K^T` (the optimal-gain form,
+    /// equal to the Joseph form for this gain); the gain as the first column of 3x3
+    /// blocks. `None` when `S` is not positive.
+    pub fn height(&mut self, y: f64, r2: f64) -> Option<(Correction, BlockGain)> {
+        let s = self.pp[(2, 2)] + r2;
+        if !(s > 0.0 && s.is_finite()) {
+            return None;
+        }
+        let kp = self.pp.column(2) / s;
+        let kv = self.pv.row(2).transpose() / s;
+        let ka = self.pa.row(2).transpose() / s;
+        self.pp = sym(self.pp - kp * kp.transpose() * s);
+        self.pv -= kp * kv.transpose() * s;
+        self.pa -= kp * ka.transpose() * s;
+        self.vv = sym(self.vv - kv * kv.transpose() * s);
+        self.va -= kv * ka.transpose() * s;
+        self.aa = sym(self.aa - ka * ka.transpose() * s);
+        let first =
+            |k: Vector3<f64>| Matrix3::from_columns(&[k, Vector3::zeros(), Vector3::zeros()]);
+        let mut s_inv = Matrix3::zeros();
+        s_inv[(0, 0)] = 1.0 / s;
+        Some((
+            Correction {
+                p: kp * y,
+                v: kv * y,
+                att: ka * y,
+                biases: None,
+            },
+            BlockGain {
+                kp: first(kp),
+                kv: first(kv),
+                ka: first(ka),
+                s_inv,
+            },
+        ))
     }
 }
 

@@ -24,4 +24,14 @@ pub enum InsError {
         what: &'static str,
         value: f64,
     },
+    #[error("zero-angular-rate updates (zaru) need the bias states (biases)")]
+    ZaruNeedsBiases,
+    #[error(
+        "the smoother needs {needed} bytes for {samples} samples but only {available} bytes are available (use the forward filter, which streams in constant memory, or split the recording)"
+    )]
+    OutOfMemory {
+        samples: usize,
+        needed: u64,
+        available: u64,
+    },
 }

@@ -20,9 +20,11 @@ mod align;
 mod blockcov;
 mod densecov;
 mod error;
+pub mod smoother;
 
 pub use align::{initial_attitude, initial_state};
 pub use error::InsError;
+pub use smoother::{smooth, Smoothed, Smoother, SmootherOptions};
 
 use crate::{ImuLog, NavState, Trajectory};
 use nalgebra::{DMatrix, Matrix3, UnitQuaternion, Vector3};
@@ -86,6 +88,29 @@ pub struct BiasConfig {
     pub gyro_init_std: f64,
 }
 
+/// Zero-angular-rate update (ZARU) during detected stances: the pseudo-measurement
+/// `0 = ω_meas - b_g + n`, `n ~ N(0, sigma^2 I)` [rad/s], applied after the ZUPT of every
+/// zero-velocity sample. It observes the gyroscope bias only, so it needs the bias states
+/// ([`EkfConfig::biases`]); off by default.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ZaruConfig {
+    /// Standard deviation of the foot's angular rate during a stance [rad/s] (the
+    /// measurement noise of the ZARU).
+    pub sigma: f64,
+}
+
+/// Level-floor height update during stances: the pseudo-measurement `z_0 = p_z + n`,
+/// `n ~ N(0, sigma^2)` [m], at every zero-velocity sample, `z_0` the initial height
+/// (gaitmap's `level_walking`). It assumes every stance is on the floor the recording
+/// starts on: wrong on stairs, ramps or steps; off by default.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LevelConfig {
+    /// Standard deviation of the stance height about the initial height [m].
+    pub sigma: f64,
+}
+
 /// Covariance arithmetic of the 9-state filter.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum CovarianceMath {
@@ -125,6 +150,13 @@ pub struct EkfConfig {
     /// Bias states (15-state filter) when `Some`; off by default, as in the paper.
     pub biases: Option<BiasConfig>,
     pub covariance: CovarianceMath,
+    /// Zero-angular-rate updates during stances when `Some` (needs `biases`); off by
+    /// default.
+    #[serde(default)]
+    pub zaru: Option<ZaruConfig>,
+    /// Level-floor height updates during stances when `Some`; off by default.
+    #[serde(default)]
+    pub level: Option<LevelConfig>,
 }
 
 impl EkfConfig {
@@ -148,6 +180,8 @@ impl EkfConfig {
             gyro_lag: 0.0,
             biases: None,
             covariance: CovarianceMath::Block,
+            zaru: None,
+            level: None,
         }
     }
 
@@ -190,6 +224,15 @@ impl EkfConfig {
         ];
         if let DtSource::Fixed(dt) = self.dt {
             checks.push(("dt", dt));
+        }
+        if let Some(z) = &self.zaru {
+            if self.biases.is_none() {
+                return Err(InsError::ZaruNeedsBiases);
+            }
+            checks.push(("zaru sigma", z.sigma));
+        }
+        if let Some(l) = &self.level {
+            checks.push(("level sigma", l.sigma));
         }
         if let Some(b) = &self.biases {
             checks.extend([
@@ -242,6 +285,8 @@ pub struct Ekf {
     cov: Cov,
     prev: Option<(Vector3<f64>, Vector3<f64>)>,
     next_index: usize,
+    /// Height of the initial state [m] (the level-floor reference).
+    floor_z: f64,
 }
 
 /// What one propagation step hands to the covariance update.
@@ -282,6 +327,7 @@ impl Ekf {
             cov,
             prev: None,
             next_index: 1,
+            floor_z: initial.p.z,
         }
     }
 
@@ -337,6 +383,18 @@ impl Ekf {
         gyro: Vector3<f64>,
         zv: bool,
     ) -> Result<(), InsError> {
+        self.step(dt, accel, gyro, zv, None)
+    }
+
+    /// [`Ekf::push`], handing what the smoother needs to `rec` when given.
+    pub(crate) fn step(
+        &mut self,
+        dt: f64,
+        accel: Vector3<f64>,
+        gyro: Vector3<f64>,
+        zv: bool,
+        mut rec: Option<&mut smoother::Record>,
+    ) -> Result<(), InsError> {
         let index = self.next_index;
         if !(dt.is_finite() && dt > 0.0) {
             return Err(InsError::BadDt { index, dt });
@@ -357,8 +415,20 @@ impl Ekf {
             Cov::Block(b) => b.propagate(&step, q, qg),
             Cov::Dense(d) => densecov::propagate(d, &step, q, qg, self.cfg.biases.as_ref()),
         }
+        if let Some(r) = rec.as_deref_mut() {
+            r.push_step(&step, self.cfg.biases.is_some());
+        }
         if zv {
-            self.zupt(index)?;
+            self.zupt(index, rec.as_deref_mut())?;
+            if let Some(z) = self.cfg.zaru {
+                self.zaru(index, gyro, z.sigma, rec.as_deref_mut())?;
+            }
+            if let Some(l) = self.cfg.level {
+                self.level(index, l.sigma, rec.as_deref_mut())?;
+            }
+        }
+        if let Some(r) = rec {
+            r.push_posterior(self);
         }
         let s = &self.state;
         for (what, v) in [("position", &s.p), ("velocity", &s.v)] {
@@ -427,14 +497,83 @@ impl Ekf {
         }
     }
 
-    fn zupt(&mut self, index: usize) -> Result<(), InsError> {
+    fn zupt(&mut self, index: usize, rec: Option<&mut smoother::Record>) -> Result<(), InsError> {
         let r2 = self.cfg.sigma_zupt * self.cfg.sigma_zupt;
         let z = -self.state.v;
         let dx = match &mut self.cov {
-            Cov::Block(b) => b.zupt(&z, r2),
-            Cov::Dense(d) => densecov::zupt(d, &z, r2),
+            Cov::Block(b) => {
+                let (dx, gain) = b.zupt(&z, r2).ok_or(InsError::Singular { index })?;
+                if let Some(r) = rec {
+                    r.push_block_update(index, &z, &gain);
+                }
+                dx
+            }
+            Cov::Dense(d) => {
+                let (dx, gain) = densecov::update(d, densecov::Observed::Velocity, &z, r2)
+                    .ok_or(InsError::Singular { index })?;
+                if let Some(r) = rec {
+                    r.push_dense_update(index, densecov::Observed::Velocity, &z, &gain);
+                }
+                dx
+            }
+        };
+        self.apply(dx);
+        Ok(())
+    }
+
+    /// Zero-angular-rate update with the raw gyroscope sample `gyro` [rad/s].
+    fn zaru(
+        &mut self,
+        index: usize,
+        gyro: Vector3<f64>,
+        sigma: f64,
+        rec: Option<&mut smoother::Record>,
+    ) -> Result<(), InsError> {
+        let Cov::Dense(d) = &mut self.cov else {
+            return Err(InsError::ZaruNeedsBiases);
+        };
+        let z = -(gyro - self.gyro_bias);
+        let (dx, gain) = densecov::update(d, densecov::Observed::GyroBias, &z, sigma * sigma)
+            .ok_or(InsError::Singular { index })?;
+        if let Some(r) = rec {
+            r.push_dense_update(index, densecov::Observed::GyroBias, &z, &gain);
         }
-        .ok_or(InsError::Singular { index })?;
+        self.apply(dx);
+        Ok(())
+    }
+
+    /// Level-floor height update (scalar).
+    fn level(
+        &mut self,
+        index: usize,
+        sigma: f64,
+        rec: Option<&mut smoother::Record>,
+    ) -> Result<(), InsError> {
+        let y = self.floor_z - self.state.p.z;
+        let dx = match &mut self.cov {
+            Cov::Block(b) => {
+                let (dx, gain) = b
+                    .height(y, sigma * sigma)
+                    .ok_or(InsError::Singular { index })?;
+                if let Some(r) = rec {
+                    r.push_block_height(index, y, &gain);
+                }
+                dx
+            }
+            Cov::Dense(d) => {
+                let (dx, gain) = densecov::update_height(d, y, sigma * sigma)
+                    .ok_or(InsError::Singular { index })?;
+                if let Some(r) = rec {
+                    r.push_dense_update(index, densecov::Observed::Height, &gain.0, &gain.1);
+                }
+                dx
+            }
+        };
+        self.apply(dx);
+        Ok(())
+    }
+
+    fn apply(&mut self, dx: Correction) {
         let s = &mut self.state;
         s.p += dx.p;
         s.v += dx.v;
@@ -455,7 +594,6 @@ impl Ekf {
             self.accel_bias += ba;
             self.gyro_bias += bg;
         }
-        Ok(())
     }
 }
 
@@ -480,6 +618,22 @@ pub fn nominal_period_s(log: &ImuLog) -> f64 {
         1.0 / f
     } else {
         1.0 / r
+    }
+}
+
+impl DtSource {
+    /// The period [s] of step `k - 1 -> k` (`k >= 1`) of `log`, as a function of `k`.
+    pub(crate) fn periods(self, log: &ImuLog) -> impl Fn(usize) -> f64 + '_ {
+        let nominal = match self {
+            DtSource::NominalRate if log.len() >= 2 => nominal_period_s(log),
+            _ => 0.0,
+        };
+        let t = log.t();
+        move |k| match self {
+            DtSource::Timestamps => t[k] - t[k - 1],
+            DtSource::Fixed(dt) => dt,
+            DtSource::NominalRate => nominal,
+        }
     }
 }
 
@@ -528,25 +682,17 @@ pub fn run_chunked<E: From<InsError>>(
         return Ok(());
     }
     let chunk = chunk.max(1);
-    let (t, a, w) = (log.t(), log.accel(), log.gyro());
+    let (a, w) = (log.accel(), log.gyro());
     let mut ekf = Ekf::new(*cfg, initial_state(log, zv, cfg));
     ekf.set_initial_sample(a[0], w[0]);
     let mut states = Vec::with_capacity(chunk.min(log.len()));
     states.push(ekf.state());
-    let nominal_dt = match cfg.dt {
-        DtSource::NominalRate if log.len() >= 2 => nominal_period_s(log),
-        _ => 0.0,
-    };
+    let dt = cfg.dt.periods(log);
     for k in 1..log.len() {
         if states.len() == chunk {
             sink(std::mem::replace(&mut states, Vec::with_capacity(chunk)))?;
         }
-        let dt = match cfg.dt {
-            DtSource::Timestamps => t[k] - t[k - 1],
-            DtSource::Fixed(dt) => dt,
-            DtSource::NominalRate => nominal_dt,
-        };
-        ekf.push(dt, a[k], w[k], zv[k])?;
+        ekf.push(dt(k), a[k], w[k], zv[k])?;
         states.push(ekf.state());
     }
     sink(states)
