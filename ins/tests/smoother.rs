@@ -175,10 +175,7 @@ fn smoothed_final_state_is_the_forward_final_state() {
         assert_eq!(covs.len(), t.log.len());
         let mut ekf = Ekf::new(cfg, fwd.states[0]);
         ekf.set_initial_sample(t.log.accel()[0], t.log.gyro()[0]);
-        let dt = |k: usize| match cfg.dt {
-            footmark_ins::ekf::DtSource::Timestamps => t.log.t()[k] - t.log.t()[k - 1],
-            footmark_ins::ekf::DtSource::Fixed(d) => d,
-        };
+        let dt = cfg.dt.periods(&t.log);
         let mut worst_ratio = 0.0f64;
         for k in 1..t.log.len() {
             ekf.push(dt(k), t.log.accel()[k], t.log.gyro()[k], zv[k])

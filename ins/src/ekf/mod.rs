@@ -623,7 +623,7 @@ pub fn nominal_period_s(log: &ImuLog) -> f64 {
 
 impl DtSource {
     /// The period [s] of step `k - 1 -> k` (`k >= 1`) of `log`, as a function of `k`.
-    pub(crate) fn periods(self, log: &ImuLog) -> impl Fn(usize) -> f64 + '_ {
+    pub fn periods(self, log: &ImuLog) -> impl Fn(usize) -> f64 + '_ {
         let nominal = match self {
             DtSource::NominalRate if log.len() >= 2 => nominal_period_s(log),
             _ => 0.0,
