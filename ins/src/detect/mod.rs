@@ -18,8 +18,10 @@
 mod block;
 mod mbgtd;
 mod sliding;
+mod stream;
 mod truth;
 
+pub use stream::StreamingDetector;
 pub use truth::truth_speed;
 
 use crate::ImuLog;

@@ -193,16 +193,47 @@ pub fn read_csv(path: &Path, opts: &CsvOptions) -> Result<ImuLog, ReadError> {
     parse_csv(path, &text, opts)
 }
 
-fn parse_csv(path: &Path, text: &str, opts: &CsvOptions) -> Result<ImuLog, ReadError> {
+/// What the header line of an IMU CSV says: the columns, their units and the delimiter
+/// (shared by [`read_csv`] and the streaming reader, `csv_stream`).
+pub(super) struct Header {
+    names: Vec<String>,
+    /// (slot, column): slots 0 time, 1-3 accel, 4-6 gyro, 7-9 truth
+    used: Vec<(usize, usize)>,
+    delim: u8,
+    pub(super) has_time: bool,
+    time_scale: f64,
+    accel_scale: f64,
+    gyro_scale: f64,
+    pub(super) truth: bool,
+    time_column: usize,
+}
+
+impl Header {
+    /// The row parser of this header for the file `path`.
+    pub(super) fn rows<'a>(&'a self, path: &'a Path) -> RowContext<'a> {
+        RowContext {
+            path,
+            names: &self.names,
+            used: self.used.clone(),
+            delim: self.delim,
+            has_time: self.has_time,
+            time_scale: self.time_scale,
+            accel_scale: self.accel_scale,
+            gyro_scale: self.gyro_scale,
+            truth: self.truth,
+            time_column: self.names[self.time_column].trim(),
+        }
+    }
+}
+
+/// Parses the header line `header` (line `header_line` of `path`) with `opts`.
+pub(super) fn parse_header(
+    path: &Path,
+    header_line: u64,
+    header: &str,
+    opts: &CsvOptions,
+) -> Result<Header, ReadError> {
     let p = || path.to_path_buf();
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .map(|(i, l)| (i as u64 + 1, l.trim_end_matches('\r')))
-        .filter(|(_, l)| is_content(l));
-    let Some((header_line, header)) = lines.next() else {
-        return Err(ReadError::Empty { path: p() });
-    };
     let delim = [',', ';', '\t']
         .into_iter()
         .max_by_key(|d| header.matches(*d).count())
@@ -324,17 +355,8 @@ fn parse_csv(path: &Path, text: &str, opts: &CsvOptions) -> Result<ImuLog, ReadE
     }
     .to_seconds();
 
-    // The data lines after the header, parsed in chunks on rayon's threads; the chunks are
-    // joined in order and the first defect in file order is reported, as a sequential read.
-    let header_end = header.as_ptr() as usize - text.as_ptr() as usize + header.len();
-    let body_start = text.as_bytes()[header_end..]
-        .iter()
-        .position(|&b| b == b'\n')
-        .map_or(text.len(), |i| header_end + i + 1);
-    let body = &text[body_start..];
-    let ctx = RowContext {
-        path,
-        names: &names,
+    Ok(Header {
+        names: names.iter().map(|s| s.to_string()).collect(),
         used: slot
             .iter()
             .enumerate()
@@ -346,8 +368,32 @@ fn parse_csv(path: &Path, text: &str, opts: &CsvOptions) -> Result<ImuLog, ReadE
         accel_scale,
         gyro_scale,
         truth: npos == 3,
-        time_column: names[slot[0].unwrap_or(0)].trim(),
+        time_column: slot[0].unwrap_or(0),
+    })
+}
+
+fn parse_csv(path: &Path, text: &str, opts: &CsvOptions) -> Result<ImuLog, ReadError> {
+    let p = || path.to_path_buf();
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| (i as u64 + 1, l.trim_end_matches('\r')))
+        .filter(|(_, l)| is_content(l));
+    let Some((header_line, header)) = lines.next() else {
+        return Err(ReadError::Empty { path: p() });
     };
+    let h = parse_header(path, header_line, header, opts)?;
+    let (has_time, npos) = (h.has_time, if h.truth { 3 } else { 0 });
+
+    // The data lines after the header, parsed in chunks on rayon's threads; the chunks are
+    // joined in order and the first defect in file order is reported, as a sequential read.
+    let header_end = header.as_ptr() as usize - text.as_ptr() as usize + header.len();
+    let body_start = text.as_bytes()[header_end..]
+        .iter()
+        .position(|&b| b == b'\n')
+        .map_or(text.len(), |i| header_end + i + 1);
+    let body = &text[body_start..];
+    let ctx = h.rows(path);
     let chunks = split_chunks(body, header_line + 1);
     let parsed: Vec<Chunk> = {
         use rayon::prelude::*;
@@ -391,9 +437,9 @@ fn parse_csv(path: &Path, text: &str, opts: &CsvOptions) -> Result<ImuLog, ReadE
 }
 
 /// What parsing a data row needs from the header.
-struct RowContext<'a> {
+pub(super) struct RowContext<'a> {
     path: &'a Path,
-    names: &'a [&'a str],
+    names: &'a [String],
     /// (slot, column): slots 0 time, 1-3 accel, 4-6 gyro, 7-9 truth
     used: Vec<(usize, usize)>,
     delim: u8,
@@ -406,14 +452,14 @@ struct RowContext<'a> {
 }
 
 /// The rows of one chunk of lines, up to its first defect.
-struct Chunk {
-    t: Vec<f64>,
-    acc: Vec<Vector3<f64>>,
-    gyr: Vec<Vector3<f64>>,
-    pos: Vec<Vector3<f64>>,
+pub(super) struct Chunk {
+    pub(super) t: Vec<f64>,
+    pub(super) acc: Vec<Vector3<f64>>,
+    pub(super) gyr: Vec<Vector3<f64>>,
+    pub(super) pos: Vec<Vector3<f64>>,
     /// Line of the first data row (for the time check against the previous chunk).
-    first_row_line: u64,
-    error: Option<ReadError>,
+    pub(super) first_row_line: u64,
+    pub(super) error: Option<ReadError>,
 }
 
 /// Bytes per chunk of lines parsed by one task.
@@ -442,7 +488,7 @@ fn split_chunks(body: &str, first_line: u64) -> Vec<(&str, u64)> {
 }
 
 impl RowContext<'_> {
-    fn time_error(&self, line: u64, ti: f64, prev: f64) -> ReadError {
+    pub(super) fn time_error(&self, line: u64, ti: f64, prev: f64) -> ReadError {
         ReadError::Cell {
             path: self.path.to_path_buf(),
             line,
@@ -453,7 +499,7 @@ impl RowContext<'_> {
 
     /// Parses the data lines of `text` (line numbers from `first_line`). Without a time
     /// column `t` holds the chunk's row index (the caller numbers the rows).
-    fn parse_rows(&self, text: &str, first_line: u64) -> Chunk {
+    pub(super) fn parse_rows(&self, text: &str, first_line: u64) -> Chunk {
         let rows = text.bytes().filter(|&b| b == b'\n').count() + 1;
         let mut c = Chunk {
             t: Vec::with_capacity(rows),
@@ -537,7 +583,7 @@ impl RowContext<'_> {
 }
 
 /// A line that holds data: not blank and not a `#` comment.
-fn is_content(l: &str) -> bool {
+pub(super) fn is_content(l: &str) -> bool {
     match l.as_bytes().first() {
         // the common case, decided by one byte
         Some(b'0'..=b'9' | b'-' | b'.' | b'+') => true,

@@ -5,18 +5,22 @@
 
 mod atomic;
 mod csv_imu;
+mod csv_stream;
 mod error;
 mod mat;
 mod traj_out;
+mod traj_stream;
 
 pub use atomic::write_atomic;
 pub use csv_imu::{read_csv, AccelUnit, CsvOptions, GyroUnit, TimeUnit};
+pub use csv_stream::{CsvStream, SampleBlock};
 pub use error::ReadError;
 pub use mat::{read_pyshoe_mat, write_mat, MatValue, PyshoeTrial};
 pub use traj_out::{
     write_trajectory, write_trajectory_csv, write_trajectory_streamed, write_trajectory_tum,
     TrajectoryFormat,
 };
+pub use traj_stream::{write_trajectory_blocks, StateBlock, TrajectoryLines};
 
 use crate::ImuLog;
 use std::path::Path;

@@ -121,7 +121,7 @@ const PIECES_PER_ROUND: usize = 8;
 const CSV_HEADER: &str = "t,px,py,pz,vx,vy,vz,qw,qx,qy,qz";
 
 /// Writes the header line of `format`.
-fn write_header(w: &mut dyn Write, format: TrajectoryFormat) -> std::io::Result<()> {
+pub(super) fn write_header(w: &mut dyn Write, format: TrajectoryFormat) -> std::io::Result<()> {
     let header = match format {
         TrajectoryFormat::Csv => CSV_HEADER,
         TrajectoryFormat::Tum => {
@@ -141,7 +141,7 @@ fn write_as(path: &Path, format: TrajectoryFormat, traj: &Trajectory) -> std::io
 
 /// Writes the rows of `t` and `states` (same length), formatted in pieces on rayon's
 /// threads, in order.
-fn write_block(
+pub(super) fn write_block(
     w: &mut dyn Write,
     format: TrajectoryFormat,
     t: &[f64],
@@ -167,7 +167,7 @@ fn write_block(
 }
 
 /// The text of the rows of `t` and `states` (same length).
-fn format_rows(format: TrajectoryFormat, t: &[f64], states: &[NavState]) -> Vec<u8> {
+pub(super) fn format_rows(format: TrajectoryFormat, t: &[f64], states: &[NavState]) -> Vec<u8> {
     let mut out = Vec::with_capacity(t.len() * 201);
     let mut num = zmij::Buffer::new();
     for (&t, s) in t.iter().zip(states) {
