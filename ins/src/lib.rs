@@ -14,6 +14,7 @@ pub mod imu;
 pub mod io;
 pub mod shared;
 pub mod sim;
+pub mod stream;
 pub mod traj;
 pub mod tune;
 
