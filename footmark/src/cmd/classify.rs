@@ -142,14 +142,7 @@ pub fn adaptive_threshold(
     what: &str,
 ) -> anyhow::Result<footmark_ins::detect::Threshold> {
     let model = Model::load(model_path)?;
-    let k = model.features.window.k;
-    let p = AdaptiveThreshold {
-        gamma_walk,
-        gamma_run,
-        filter: MeanFilter::default(),
-        hop: (k / 5).max(1),
-        walk_class: "walk".to_string(),
-    };
+    let p = super::ins::adaptive_params(&model, gamma_walk, gamma_run);
     let s = AdaptiveSchedule::compute(&model, log, &p, what)
         .with_context(|| format!("classifying {what} with {}", model_path.display()))?;
     Ok(footmark_ins::detect::Threshold::PerSample(s.gamma))

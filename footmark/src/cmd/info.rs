@@ -1,6 +1,13 @@
 //! `footmark info`: a summary of an IMU file.
+//!
+//! A CSV is read in blocks in constant memory (the median period and the gaps from a count
+//! of the distinct periods, `footmark_ins::stream::PeriodStats`, equal to the in-memory
+//! figures); a `.mat` file is read whole (the format is not streamable).
 
 use super::common::{print_json, ImuInput};
+use anyhow::Context;
+use footmark_ins::io::CsvStream;
+use footmark_ins::stream::PeriodStats;
 use serde_json::json;
 use std::path::PathBuf;
 
@@ -18,33 +25,77 @@ pub struct Args {
     pub json: bool,
 }
 
+/// What `info` reports (time [s], rate [Hz]).
+struct Summary {
+    samples: usize,
+    duration_s: f64,
+    rate_hz: f64,
+    gaps: usize,
+    largest_gap_s: f64,
+    has_ground_truth: bool,
+}
+
+fn summarise(a: &Args) -> anyhow::Result<Summary> {
+    let is_mat = a
+        .file
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("mat"));
+    if is_mat {
+        let log = a.input.read(&a.file)?;
+        let gaps = log.gaps();
+        return Ok(Summary {
+            samples: log.len(),
+            duration_s: log.duration_s(),
+            rate_hz: log.rate_hz(),
+            gaps: gaps.len(),
+            largest_gap_s: gaps.iter().map(|g| g.duration_s).fold(0.0, f64::max),
+            has_ground_truth: log.truth().is_some(),
+        });
+    }
+    let ctx = || format!("reading IMU file {}", a.file.display());
+    let mut csv = CsvStream::open(&a.file, &a.input.csv_options()).with_context(ctx)?;
+    let mut p = PeriodStats::new();
+    while let Some(b) = csv.next_block(4 << 20).with_context(ctx)? {
+        for &t in &b.t {
+            p.push(t);
+        }
+    }
+    csv.finish().with_context(ctx)?;
+    let (gaps, largest_gap_s) = p.gaps();
+    Ok(Summary {
+        samples: csv.samples(),
+        duration_s: p.duration_s(),
+        rate_hz: p.rate_hz(),
+        gaps,
+        largest_gap_s,
+        has_ground_truth: csv.has_truth(),
+    })
+}
+
 pub fn run(a: Args) -> anyhow::Result<()> {
-    let log = a.input.read(&a.file)?;
-    let gaps = log.gaps();
-    let largest = gaps.iter().map(|g| g.duration_s).fold(0.0, f64::max);
+    let s = summarise(&a)?;
     let v = json!({
         "file": a.file.display().to_string(),
-        "samples": log.len(),
-        "duration_s": log.duration_s(),
-        "rate_hz": log.rate_hz(),
-        "gaps": { "count": gaps.len(), "largest_s": largest },
-        "has_ground_truth": log.truth().is_some(),
+        "samples": s.samples,
+        "duration_s": s.duration_s,
+        "rate_hz": s.rate_hz,
+        "gaps": { "count": s.gaps, "largest_s": s.largest_gap_s },
+        "has_ground_truth": s.has_ground_truth,
     });
     if a.json {
         print_json(&v)
     } else {
         println!("{}", a.file.display());
-        println!("  samples          {}", log.len());
-        println!("  duration         {:.3} s", log.duration_s());
-        println!("  rate (median)    {:.3} Hz", log.rate_hz());
+        println!("  samples          {}", s.samples);
+        println!("  duration         {:.3} s", s.duration_s);
+        println!("  rate (median)    {:.3} Hz", s.rate_hz);
         println!(
             "  gaps (>1.5 T)    {} (largest {:.4} s)",
-            gaps.len(),
-            largest
+            s.gaps, s.largest_gap_s
         );
         println!(
             "  ground truth     {}",
-            if log.truth().is_some() { "yes" } else { "no" }
+            if s.has_ground_truth { "yes" } else { "no" }
         );
         Ok(())
     }

@@ -1,13 +1,31 @@
 //! `footmark ins`: the zero-velocity-aided INS on one IMU file.
 
+//!
+//! The file is organised as flags ([`Args`]) -> one library configuration ([`Plan`],
+//! built in [`Plan::from_args`]) -> a library call (batch, streamed or live) -> the printed
+//! result ([`report`]). A new option adds a flag, a field of [`Plan`] and, if it needs the
+//! whole recording at once (a smoother, a threshold chosen from the whole recording), a
+//! reason in [`Plan::batch_reason`].
+//!
+//! Paths: a CSV is streamed in constant memory (`footmark_ins::stream::run_csv`: read,
+//! detect, filter and write in blocks, outputs byte-identical to the batch path); `--stream`
+//! reads samples line by line (standard input with `-`) and prints each state as soon as it
+//! is known; a `.mat` file (not a streamable format), `--zv FILE` and `--in-memory` take the
+//! batch path (the whole recording in memory).
+
 use super::common::{print_json, ImuInput};
 use super::detect::DetectorArgs;
 use anyhow::{bail, Context};
+use footmark_ins::adaptive::{AdaptiveThreshold, MeanFilter};
+use footmark_ins::classify::Model;
 use footmark_ins::detect::{decide, Detector, Threshold};
 use footmark_ins::ekf::{self, BiasConfig, EkfConfig};
+use footmark_ins::io::{StateBlock, TrajectoryFormat, TrajectoryLines};
+use footmark_ins::stream::{self, InsStream, InsSummary, StreamThreshold, ZvSource};
 use footmark_ins::{ImuLog, NavState};
 use nalgebra::Vector3;
-use serde_json::json;
+use serde_json::{json, Value};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -70,10 +88,11 @@ impl EkfArgs {
 
 #[derive(clap::Args, Debug)]
 #[command(
-    after_help = "Examples:\n  footmark ins ../shared/data/pyshoe-vicon/2017-11-22-11-22-03.mat --detector shoe --gamma 1e7 --out traj.csv --json\n  footmark detect walk.mat --gamma 1e7 --out zv.csv && footmark ins walk.mat --zv zv.csv --out traj.tum"
+    after_help = "Examples:\n  footmark ins ../shared/data/pyshoe-vicon/2017-11-22-11-22-03.mat --detector shoe --gamma 1e7 --out traj.csv --json\n  footmark detect walk.mat --gamma 1e7 --out zv.csv && footmark ins walk.mat --zv zv.csv --out traj.tum\n  sensor-driver | footmark ins - --stream --rate 200 > states.csv"
 )]
 pub struct Args {
-    /// IMU file: pyshoe .mat, or CSV with a header (t, ax, ay, az, gx, gy, gz[, px, py, pz])
+    /// IMU file: pyshoe .mat, or CSV with a header (t, ax, ay, az, gx, gy, gz[, px, py, pz]);
+    /// `-` reads CSV from standard input (with --stream)
     pub file: PathBuf,
     #[command(flatten)]
     pub input: ImuInput,
@@ -96,24 +115,230 @@ pub struct Args {
     pub gamma_run: Option<f64>,
     #[command(flatten)]
     pub ekf: EkfArgs,
-    /// Output trajectory: .csv (t,p,v,q) or .tum (for evo)
+    /// Output trajectory: .csv (t,p,v,q) or .tum (for evo); `-` for standard output
+    /// (the default with --stream)
+    #[arg(long, required_unless_present = "stream")]
+    pub out: Option<PathBuf>,
+    /// Real time: read samples line by line as a sensor driver writes them (FILE `-`:
+    /// standard input) and write each state as soon as it is known; the lag of the states
+    /// behind the input is reported on stderr (and in the JSON summary, which goes to
+    /// stderr when the states go to standard output)
+    #[arg(long, conflicts_with_all = ["zv", "in_memory"])]
+    pub stream: bool,
+    /// With --stream: flush the output every N states (1: every line)
+    #[arg(long, value_name = "N", default_value_t = 1, requires = "stream")]
+    pub flush_every: usize,
+    /// Read the whole recording into memory first (the batch path; always used for .mat
+    /// and --zv); by default a CSV is streamed in constant memory with the same output
     #[arg(long)]
-    pub out: PathBuf,
+    pub in_memory: bool,
     /// Print one JSON object on stdout
     #[arg(long)]
     pub json: bool,
 }
 
-/// The per-sample threshold for `log` from the options (extension point for adaptive
-/// thresholds, which produce a `Threshold::PerSample`).
-pub fn threshold(a: &Args, log: &ImuLog) -> anyhow::Result<Threshold> {
-    if let (Some(m), Some(gw), Some(gr)) = (&a.adaptive, a.gamma_walk, a.gamma_run) {
-        let what = a.file.display().to_string();
-        return super::classify::adaptive_threshold(m, log, gw, gr, &what);
-    }
-    Ok(Threshold::Fixed(a.gamma.unwrap_or(1e7)))
+/// Where the zero-velocity flags come from (library terms).
+pub enum ZvPlan {
+    /// A `zv` column of a CSV file.
+    File(PathBuf),
+    /// A detector (its window checked against the recording's length when it is known)
+    /// and a fixed threshold.
+    Fixed { detector: Detector, gamma: f64 },
+    /// A detector and the adaptive threshold of a classifier.
+    Adaptive {
+        detector: Detector,
+        model_path: PathBuf,
+        model: Box<Model>,
+        params: AdaptiveThreshold,
+    },
 }
 
+/// How the command runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    /// The whole recording in memory (`.mat`, `--zv`, `--in-memory`).
+    Batch,
+    /// A CSV streamed in blocks in constant memory (the default for CSV files).
+    Blocks,
+    /// Line by line with each state written as soon as it is known (`--stream`).
+    Live { flush_every: usize },
+}
+
+/// Everything the run needs, from the flags, in one place.
+pub struct Plan {
+    pub file: PathBuf,
+    /// `None`: standard output.
+    pub out: Option<PathBuf>,
+    pub ekf: EkfConfig,
+    pub zv: ZvPlan,
+    pub mode: Mode,
+    pub json: bool,
+}
+
+/// The classifier settings of the adaptive threshold for `model` (windows every K/5
+/// samples, the paper's mean filter, class `walk` walking, every other class running).
+pub fn adaptive_params(model: &Model, gamma_walk: f64, gamma_run: f64) -> AdaptiveThreshold {
+    let k = model.features.window.k;
+    AdaptiveThreshold {
+        gamma_walk,
+        gamma_run,
+        filter: MeanFilter::default(),
+        hop: (k / 5).max(1),
+        walk_class: "walk".to_string(),
+    }
+}
+
+impl Plan {
+    pub fn from_args(a: &Args) -> anyhow::Result<Self> {
+        let ekf = a.ekf.config()?;
+        let zv = if let Some(p) = &a.zv {
+            ZvPlan::File(p.clone())
+        } else {
+            // the window is checked against the recording's length when it is known
+            let detector = a.det.build(Detector::paper(), usize::MAX)?;
+            match (&a.adaptive, a.gamma_walk, a.gamma_run) {
+                (Some(m), Some(gw), Some(gr)) => {
+                    let model = Model::load(m)?;
+                    let params = adaptive_params(&model, gw, gr);
+                    ZvPlan::Adaptive {
+                        detector,
+                        model_path: m.clone(),
+                        model: Box::new(model),
+                        params,
+                    }
+                }
+                _ => ZvPlan::Fixed {
+                    detector,
+                    gamma: a.gamma.unwrap_or(1e7),
+                },
+            }
+        };
+        let stdin = a.file.as_os_str() == "-";
+        let mode = if a.stream {
+            Mode::Live {
+                flush_every: a.flush_every.max(1),
+            }
+        } else if stdin {
+            bail!("reading standard input (`-`) needs --stream");
+        } else {
+            Mode::Blocks
+        };
+        let out = match &a.out {
+            Some(p) if p.as_os_str() == "-" => None,
+            Some(p) => Some(p.clone()),
+            None => None,
+        };
+        let mut plan = Self {
+            file: a.file.clone(),
+            out,
+            ekf,
+            zv,
+            mode,
+            json: a.json,
+        };
+        if plan.mode == Mode::Blocks && (a.in_memory || plan.batch_reason().is_some()) {
+            plan.mode = Mode::Batch;
+        }
+        if matches!(plan.mode, Mode::Live { .. }) {
+            if let Some(why) = plan.batch_reason() {
+                bail!("--stream cannot be used with {why}");
+            }
+        }
+        Ok(plan)
+    }
+
+    /// Why this run needs the whole recording in memory, if it does.
+    pub fn batch_reason(&self) -> Option<&'static str> {
+        let is_mat = self
+            .file
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("mat"));
+        if is_mat {
+            Some("a .mat file (MATLAB files are not streamable)")
+        } else if matches!(self.zv, ZvPlan::File(_)) {
+            Some("--zv")
+        } else {
+            None
+        }
+    }
+
+    fn out_name(&self) -> String {
+        self.out
+            .as_ref()
+            .map_or("-".to_string(), |p| p.display().to_string())
+    }
+
+    /// The zero-velocity source for the streaming library.
+    fn zv_source(&self) -> ZvSource<'_> {
+        match &self.zv {
+            ZvPlan::Fixed { detector, gamma } => ZvSource::Detect {
+                detector: *detector,
+                threshold: StreamThreshold::Fixed(*gamma),
+            },
+            ZvPlan::Adaptive {
+                detector,
+                model,
+                params,
+                ..
+            } => ZvSource::Detect {
+                detector: *detector,
+                threshold: StreamThreshold::Adaptive {
+                    model,
+                    params: params.clone(),
+                },
+            },
+            ZvPlan::File(_) => ZvSource::Given,
+        }
+    }
+
+    /// The `zero_velocity` object of the JSON output.
+    fn zv_json(&self) -> Value {
+        match &self.zv {
+            ZvPlan::File(p) => json!({ "file": p.display().to_string() }),
+            ZvPlan::Fixed { detector, gamma } => json!({ "detector": detector, "gamma": gamma }),
+            ZvPlan::Adaptive {
+                detector,
+                model_path,
+                params,
+                ..
+            } => json!({
+                "detector": detector,
+                "gamma": "per-sample",
+                "adaptive": {
+                    "model": model_path.display().to_string(),
+                    "gamma_walk": params.gamma_walk,
+                    "gamma_run": params.gamma_run,
+                    "hop": params.hop,
+                    "filter": params.filter,
+                },
+            }),
+        }
+    }
+}
+
+/// The per-sample threshold for `log` (batch path).
+pub fn threshold(plan: &Plan, log: &ImuLog) -> anyhow::Result<(Detector, Threshold)> {
+    let what = plan.file.display().to_string();
+    match &plan.zv {
+        ZvPlan::Fixed { detector, gamma } => Ok((*detector, Threshold::Fixed(*gamma))),
+        ZvPlan::Adaptive {
+            detector,
+            model_path,
+            params,
+            ..
+        } => {
+            let g = super::classify::adaptive_threshold(
+                model_path,
+                log,
+                params.gamma_walk,
+                params.gamma_run,
+                &what,
+            )?;
+            Ok((*detector, g))
+        }
+        ZvPlan::File(_) => bail!("no detector with --zv"),
+    }
+}
 /// Reads the `zv` column (0/1, or true/false) of a CSV with a header.
 pub fn read_zv_csv(path: &Path) -> anyhow::Result<Vec<bool>> {
     let text =
@@ -147,13 +372,56 @@ pub fn read_zv_csv(path: &Path) -> anyhow::Result<Vec<bool>> {
     Ok(out)
 }
 
+/// What a run did, for the report.
+struct Outcome {
+    summary: InsSummary,
+    mode: &'static str,
+    rate_hz: f64,
+    nominal_lag_samples: Option<usize>,
+    phases: Value,
+}
+
 pub fn run(a: Args) -> anyhow::Result<()> {
     let start = Instant::now();
-    let log = a.input.read(&a.file)?;
+    let plan = Plan::from_args(&a)?;
+    let outcome = match plan.mode {
+        Mode::Batch => run_batch(&plan, &a.input, start)?,
+        Mode::Blocks => run_blocks(&plan, &a.input)?,
+        Mode::Live { flush_every } => run_live(&plan, &a.input, flush_every)?,
+    };
+    report(&plan, &outcome, start.elapsed().as_secs_f64())
+}
+
+/// Writes the trajectory to `plan.out` (atomically) or standard output while `produce`
+/// computes it in blocks.
+fn write_blocks<T>(
+    plan: &Plan,
+    produce: impl FnOnce(&mut dyn FnMut(StateBlock) -> std::io::Result<()>) -> anyhow::Result<T>,
+) -> anyhow::Result<T> {
+    match &plan.out {
+        Some(p) => Ok(footmark_ins::io::write_trajectory_blocks(p, produce)?.0),
+        None => {
+            let stdout = std::io::stdout().lock();
+            let w = std::io::BufWriter::with_capacity(1 << 16, stdout);
+            let mut lines = TrajectoryLines::new(w, TrajectoryFormat::Csv, usize::MAX)?;
+            let mut sink = |b: StateBlock| {
+                for (t, s) in b.t.iter().zip(&b.states) {
+                    lines.push(*t, s)?;
+                }
+                Ok(())
+            };
+            let v = produce(&mut sink)?;
+            lines.finish()?;
+            Ok(v)
+        }
+    }
+}
+
+fn run_batch(plan: &Plan, input: &ImuInput, start: Instant) -> anyhow::Result<Outcome> {
+    let log = input.read(&plan.file)?;
     let t_read = start.elapsed().as_secs_f64();
-    let cfg = a.ekf.config()?;
-    let (zv, source) = match &a.zv {
-        Some(p) => {
+    let zv = match &plan.zv {
+        ZvPlan::File(p) => {
             let zv = read_zv_csv(p)?;
             if zv.len() != log.len() {
                 bail!(
@@ -163,67 +431,308 @@ pub fn run(a: Args) -> anyhow::Result<()> {
                     log.len()
                 );
             }
-            (zv, json!({ "file": p.display().to_string() }))
+            zv
         }
-        None => {
-            let det = a.det.build(Detector::paper(), log.len())?;
-            let gamma = threshold(&a, &log)?;
-            let zv = decide(&det.try_statistic(&log)?, &gamma)?;
-            let g = match &gamma {
-                Threshold::Fixed(g) => json!(g),
-                Threshold::PerSample(_) => json!("per-sample"),
+        _ => {
+            let det = match &plan.zv {
+                ZvPlan::Fixed { detector, .. } | ZvPlan::Adaptive { detector, .. } => *detector,
+                ZvPlan::File(_) => unreachable!("handled above"),
             };
-            (zv, json!({ "detector": det, "gamma": g }))
+            det.validate(log.len()).context("detector options")?;
+            let (det, gamma) = threshold(plan, &log)?;
+            decide(&det.try_statistic(&log)?, &gamma)?
         }
     };
     let t_zv = start.elapsed().as_secs_f64();
     // The EKF runs on this thread while a second one formats and writes finished chunks.
+    let mut summary = InsSummary {
+        samples: log.len(),
+        zero_velocity_samples: zv.iter().filter(|&&z| z).count(),
+        ..InsSummary::default()
+    };
     let mut prev: Option<Vector3<f64>> = None;
-    let mut path_m = 0.0;
-    footmark_ins::io::write_trajectory_streamed(&a.out, log.t(), |sink| {
-        ekf::run_chunked(&log, &zv, &cfg, 1 << 16, |states: Vec<NavState>| {
+    let t = log.t();
+    let mut done = 0;
+    write_blocks(plan, |sink| {
+        ekf::run_chunked(&log, &zv, &plan.ekf, 1 << 16, |states: Vec<NavState>| {
             for s in &states {
                 if let Some(p) = prev {
-                    path_m += (s.p - p).norm();
+                    summary.path_length_m += (s.p - p).norm();
                 }
                 prev = Some(s.p);
             }
-            sink(states).map_err(anyhow::Error::from)
+            let n = states.len();
+            let b = StateBlock {
+                t: t[done..done + n].to_vec(),
+                states,
+            };
+            done += n;
+            sink(b).map_err(anyhow::Error::from)
         })
-        .with_context(|| format!("EKF on {}", a.file.display()))
+        .with_context(|| format!("EKF on {}", plan.file.display()))
     })?;
     let last = prev.unwrap_or_default();
+    summary.final_position_m = [last.x, last.y, last.z];
     let elapsed = start.elapsed().as_secs_f64();
-    let stationary = zv.iter().filter(|&&z| z).count();
-    if a.json {
-        print_json(&json!({
-            "file": a.file.display().to_string(),
-            "out": a.out.display().to_string(),
-            "samples": log.len(),
-            "zero_velocity": source,
-            "zero_velocity_fraction": stationary as f64 / log.len() as f64,
-            "ekf": cfg,
-            "final_position_m": [last.x, last.y, last.z],
-            "path_length_m": path_m,
+    Ok(Outcome {
+        summary,
+        mode: "batch",
+        rate_hz: log.rate_hz(),
+        nominal_lag_samples: None,
+        phases: json!({
+            "read": t_read,
+            "zero_velocity": t_zv - t_read,
+            "ekf_and_write": elapsed - t_zv,
+        }),
+    })
+}
+
+fn run_blocks(plan: &Plan, input: &ImuInput) -> anyhow::Result<Outcome> {
+    let opts = stream::CsvRun {
+        csv: input.csv_options(),
+        ..stream::CsvRun::default()
+    };
+    let what = plan.file.display().to_string();
+    let s = write_blocks(plan, |sink| {
+        stream::run_csv(&plan.file, &opts, plan.ekf, plan.zv_source(), sink)
+            .map_err(|e| stream_error(plan, e, &what))
+    })?;
+    Ok(Outcome {
+        summary: s.ins,
+        mode: "streamed",
+        rate_hz: s.rate_hz,
+        nominal_lag_samples: Some(s.nominal_lag_samples),
+        phases: Value::Null,
+    })
+}
+
+/// A library error of the streamed paths with the command's context.
+fn stream_error(plan: &Plan, e: stream::StreamError, what: &str) -> anyhow::Error {
+    use stream::StreamError as E;
+    match (e, &plan.zv) {
+        (E::Read(e), _) => anyhow::Error::new(e).context(format!("reading IMU file {what}")),
+        (E::Model(e), ZvPlan::Adaptive { model_path, .. }) => anyhow::Error::new(e)
+            .context(format!("classifying {what} with {}", model_path.display())),
+        (E::Detect(e), _) => anyhow::Error::new(e).context("detector options"),
+        (E::Ins(e), _) => anyhow::Error::new(e).context(format!("EKF on {what}")),
+        (e, _) => anyhow::Error::new(e).context(what.to_string()),
+    }
+}
+
+fn run_live(plan: &Plan, input: &ImuInput, flush_every: usize) -> anyhow::Result<Outcome> {
+    let stdin = plan.file.as_os_str() == "-";
+    let what = if stdin {
+        "<stdin>".to_string()
+    } else {
+        plan.file.display().to_string()
+    };
+    let name = PathBuf::from(&what);
+    let reader: Box<dyn std::io::Read + Send> = if stdin {
+        Box::new(std::io::stdin())
+    } else {
+        Box::new(
+            std::fs::File::open(&plan.file)
+                .with_context(|| format!("reading IMU file {what}"))?,
+        )
+    };
+    let opts = input.csv_options();
+    let mut csv = footmark_ins::io::CsvStream::from_reader(&name, reader, &opts)
+        .map_err(|e| stream_error(plan, e.into(), &what))?;
+    let mut ins = InsStream::new(plan.ekf, plan.zv_source(), &what)
+        .map_err(|e| stream_error(plan, e, &what))?;
+    let lag = ins.nominal_lag_samples();
+    eprintln!(
+        "{what}: streaming; each state comes out {lag} samples after its sample ({}), the first after the alignment",
+        lag_parts(plan)
+    );
+    let model = match &plan.zv {
+        ZvPlan::Adaptive { model, .. } => Some(model.as_ref()),
+        _ => None,
+    };
+    let mut periods = stream::PeriodStats::new();
+    let mut rate_checked = false;
+    let mut go = |lines: &mut dyn FnMut(&StateBlock) -> std::io::Result<()>| -> anyhow::Result<InsSummary> {
+        let mut out = StateBlock::default();
+        loop {
+            let b = csv.next_line().map_err(|e| stream_error(plan, e.into(), &what))?;
+            let Some(b) = b else { break };
+            for i in 0..b.len() {
+                periods.push(b.t[i]);
+                ins.push(b.t[i], b.accel[i], b.gyro[i], None, &mut out)
+                    .map_err(|e| stream_error(plan, e, &what))?;
+            }
+            // fail fast on a model made for another rate (checked again at the end)
+            if let (Some(m), false) = (model, rate_checked) {
+                if periods.samples() as usize > m.features.window.k {
+                    stream::check_rate(m, periods.rate_hz(), &what)
+                        .map_err(|e| stream_error(plan, e.into(), &what))?;
+                    rate_checked = true;
+                }
+            }
+            if !out.is_empty() {
+                lines(&out)?;
+                out.t.clear();
+                out.states.clear();
+            }
+        }
+        csv.finish().map_err(|e| stream_error(plan, e.into(), &what))?;
+        if let Some(m) = model {
+            stream::check_rate(m, periods.rate_hz(), &what)
+                .map_err(|e| stream_error(plan, e.into(), &what))?;
+        }
+        let s = ins.finish(&mut out).map_err(|e| stream_error(plan, e, &what))?;
+        lines(&out)?;
+        Ok(s)
+    };
+    let format = plan
+        .out
+        .as_deref()
+        .map_or(TrajectoryFormat::Csv, TrajectoryFormat::from_path);
+    let summary = match &plan.out {
+        None => {
+            let stdout = std::io::stdout().lock();
+            let mut w = TrajectoryLines::new(stdout, format, flush_every)?;
+            let s = go(&mut |b: &StateBlock| {
+                for (t, s) in b.t.iter().zip(&b.states) {
+                    w.push(*t, s)?;
+                }
+                Ok(())
+            })?;
+            drop(w.finish()?);
+            s
+        }
+        Some(p) => {
+            let mut result = None;
+            footmark_ins::io::write_atomic(p, |w: &mut dyn Write| {
+                let mut w = TrajectoryLines::new(w, format, flush_every)?;
+                let r = go(&mut |b: &StateBlock| {
+                    for (t, s) in b.t.iter().zip(&b.states) {
+                        w.push(*t, s)?;
+                    }
+                    Ok(())
+                });
+                w.finish()?;
+                match r {
+                    Ok(s) => {
+                        result = Some(Ok(s));
+                        Ok(())
+                    }
+                    Err(e) => {
+                        let msg = format!("{e:#}");
+                        result = Some(Err(e));
+                        Err(std::io::Error::other(msg))
+                    }
+                }
+            })
+            .or_else(|e| match &result {
+                Some(Err(_)) => Ok(()),
+                _ => Err(e),
+            })
+            .with_context(|| format!("writing {}", p.display()))?;
+            match result {
+                Some(r) => r?,
+                None => bail!("writing {}: nothing was written", p.display()),
+            }
+        }
+    };
+    let rate = periods.rate_hz();
+    eprintln!(
+        "{what}: lag of the states behind the input: at most {} samples ({:.3} s), mean {:.1} samples ({:.3} s at {:.1} Hz); {} of {} states came out before the input ended",
+        summary.lag_max_samples,
+        summary.lag_max_s,
+        summary.lag_mean_samples,
+        summary.lag_mean_samples / rate,
+        rate,
+        summary.live_states,
+        summary.samples
+    );
+    Ok(Outcome {
+        summary,
+        mode: "live",
+        rate_hz: rate,
+        nominal_lag_samples: Some(lag),
+        phases: Value::Null,
+    })
+}
+
+/// Where the steady-state lag comes from, in words.
+fn lag_parts(plan: &Plan) -> String {
+    let det = |d: &Detector| format!("detector window W - 1 = {}", d.window - 1);
+    match &plan.zv {
+        ZvPlan::Fixed { detector, .. } => det(detector),
+        ZvPlan::Adaptive { detector, model, params, .. } => format!(
+            "{}; classifier K/2 + w_s hop + hop/2 with K = {}, w_s = {}, hop = {}",
+            det(detector),
+            model.features.window.k,
+            params.filter.w_s,
+            params.hop
+        ),
+        ZvPlan::File(_) => "given flags".into(),
+    }
+}
+
+/// Prints the result: one JSON object (stdout; stderr when the states went to stdout in
+/// live mode) or one line on stderr.
+fn report(plan: &Plan, o: &Outcome, elapsed: f64) -> anyhow::Result<()> {
+    let s = &o.summary;
+    let [x, y, z] = s.final_position_m;
+    if plan.json {
+        let rate = o.rate_hz;
+        let mut v = json!({
+            "file": plan.file.display().to_string(),
+            "out": plan.out_name(),
+            "mode": o.mode,
+            "samples": s.samples,
+            "zero_velocity": plan.zv_json(),
+            "zero_velocity_fraction": s.zero_velocity_samples as f64 / s.samples.max(1) as f64,
+            "ekf": plan.ekf,
+            "final_position_m": [x, y, z],
+            "path_length_m": s.path_length_m,
             "elapsed_s": elapsed,
-            "phases_s": {
-                "read": t_read,
-                "zero_velocity": t_zv - t_read,
-                "ekf_and_write": elapsed - t_zv,
-            },
-            "samples_per_s": log.len() as f64 / elapsed,
-        }))
+            "samples_per_s": s.samples as f64 / elapsed,
+            "rate_hz": rate,
+            "peak_rss_bytes": peak_rss_bytes(),
+        });
+        if !o.phases.is_null() {
+            v["phases_s"] = o.phases.clone();
+        }
+        if let Some(lag) = o.nominal_lag_samples {
+            v["lag"] = json!({
+                "nominal_samples": lag,
+                "nominal_s": lag as f64 / rate,
+                "max_samples": s.lag_max_samples,
+                "max_s": s.lag_max_s,
+                "mean_samples": s.lag_mean_samples,
+                "mean_s": s.lag_mean_samples / rate,
+                "max_live_samples": s.lag_max_live_samples,
+                "live_states": s.live_states,
+            });
+        }
+        if matches!(plan.mode, Mode::Live { .. }) && plan.out.is_none() {
+            eprintln!("{}", serde_json::to_string(&v)?);
+            Ok(())
+        } else {
+            print_json(&v)
+        }
     } else {
         eprintln!(
             "{}: {} samples, path {:.2} m, end ({:.3}, {:.3}, {:.3}) m, written to {}",
-            a.file.display(),
-            log.len(),
-            path_m,
-            last.x,
-            last.y,
-            last.z,
-            a.out.display()
+            plan.file.display(),
+            s.samples,
+            s.path_length_m,
+            x,
+            y,
+            z,
+            plan.out_name()
         );
         Ok(())
     }
+}
+
+/// Peak resident memory of this process [bytes] (Linux: VmHWM of /proc/self/status).
+pub fn peak_rss_bytes() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = text.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
 }

@@ -242,6 +242,22 @@ impl<R: BufRead> CsvStream<R> {
         if let Some(&last) = out.t.last() {
             self.prev_t = Some(last);
         }
+        // a truth row is all NaN (a dropout) or finite, as ImuLog checks it
+        if let Some(i) = c
+            .pos
+            .iter()
+            .position(|p| p.iter().any(|x| x.is_nan()) && !p.iter().all(|x| x.is_nan()))
+        {
+            let value = c.pos[i].iter().copied().find(|x| !x.is_finite()).unwrap_or(f64::NAN);
+            return Err(ReadError::Invalid {
+                path: self.path.clone(),
+                source: crate::ImuError::NonFinite {
+                    index: start + i,
+                    channel: "truth",
+                    value,
+                },
+            });
+        }
         out.accel.extend_from_slice(&c.acc);
         out.gyro.extend_from_slice(&c.gyr);
         out.truth.extend_from_slice(&c.pos);

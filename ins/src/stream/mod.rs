@@ -13,7 +13,7 @@
 //!
 //! # Memory
 //! Only the samples inside the lag are held, plus the detector's and classifier's windows.
-//! [`run_csv`] adds a reader thread (blocks of about 4 MiB of text) and a writer thread (a
+//! [`run_csv`] adds a reader thread (blocks of about 1 MiB of text) and a writer thread (a
 //! temporary file renamed into place at the end), so a recording of any length runs in a
 //! few tens of MB.
 
@@ -385,6 +385,9 @@ impl<'m> InsStream<'m> {
     }
 }
 
+/// States handed to the sink of [`run_csv`] at a time.
+const BLOCK_STATES: usize = 16_384;
+
 /// Options of [`run_csv`].
 #[derive(Debug, Clone)]
 pub struct CsvRun {
@@ -398,7 +401,7 @@ impl Default for CsvRun {
     fn default() -> Self {
         Self {
             csv: CsvOptions::default(),
-            block_bytes: 4 << 20,
+            block_bytes: 1 << 20,
         }
     }
 }
@@ -458,7 +461,7 @@ pub fn run_csv(
             }
         });
         let mut periods = PeriodStats::new();
-        let mut out = StateBlock::with_capacity(1 << 16);
+        let mut out = StateBlock::with_capacity(BLOCK_STATES);
         let mut ended = false;
         for b in rx.iter() {
             let Some(b) = b? else {
@@ -468,8 +471,8 @@ pub fn run_csv(
             for i in 0..b.len() {
                 periods.push(b.t[i]);
                 ins.push(b.t[i], b.accel[i], b.gyro[i], None, &mut out)?;
-                if out.len() >= 1 << 16 {
-                    sink(std::mem::replace(&mut out, StateBlock::with_capacity(1 << 16)))?;
+                if out.len() >= BLOCK_STATES {
+                    sink(std::mem::replace(&mut out, StateBlock::with_capacity(BLOCK_STATES)))?;
                 }
             }
         }
