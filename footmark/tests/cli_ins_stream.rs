@@ -98,7 +98,7 @@ fn adaptive_streamed_and_piped_equal_the_batch_run() {
     let model = d.path().join("m.json");
     run_ok(
         footmark()
-            .args(["train", "--folds", "0", "--windows-per-half", "60"])
+            .args(["train", "--folds", "0", "--windows", "60"])
             .arg("--class")
             .arg(format!("walk={}", trial_path(WALK).display()))
             .arg("--class")
