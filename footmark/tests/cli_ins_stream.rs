@@ -68,10 +68,24 @@ fn streamed_csv_writes_the_batch_bytes() {
     for (extra, ext) in [
         (vec![], "csv"),
         (
-            vec!["--ekf", "pyshoe", "--mode", "block", "--sigma-a", "0.00098", "--sigma-w", "8.7266463e-5", "--gamma", "2.75e6"],
+            vec![
+                "--ekf",
+                "pyshoe",
+                "--mode",
+                "block",
+                "--sigma-a",
+                "0.00098",
+                "--sigma-w",
+                "8.7266463e-5",
+                "--gamma",
+                "2.75e6",
+            ],
             "tum",
         ),
-        (vec!["--detector", "ared", "--gamma", "0.1", "--biases"], "csv"),
+        (
+            vec!["--detector", "ared", "--gamma", "0.1", "--biases"],
+            "csv",
+        ),
     ] {
         let batch = d.path().join(format!("batch.{ext}"));
         let b = ins(&trial_path(WALK), &batch, &extra);
@@ -85,7 +99,12 @@ fn streamed_csv_writes_the_batch_bytes() {
         let want = std::fs::read(&batch).unwrap();
         assert!(std::fs::read(&streamed).unwrap() == want, "{extra:?}");
         assert!(std::fs::read(&mem).unwrap() == want, "{extra:?}");
-        for k in ["samples", "path_length_m", "final_position_m", "zero_velocity_fraction"] {
+        for k in [
+            "samples",
+            "path_length_m",
+            "final_position_m",
+            "zero_velocity_fraction",
+        ] {
             assert_eq!(s[k], b[k], "{k} {extra:?}");
         }
         assert_eq!(s["lag"]["nominal_samples"], 4, "W - 1");
@@ -132,7 +151,11 @@ fn adaptive_streamed_and_piped_equal_the_batch_run() {
         .stdin(std::fs::File::open(&csv).unwrap())
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert!(out.stdout == want, "piped states differ from the batch run");
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("720 samples after its sample"), "{err}");
@@ -202,7 +225,13 @@ fn info_streamed_equals_the_in_memory_summary() {
     let csv = trial_csv(WALK, d.path());
     let a = run_json(footmark().arg("info").arg(&csv).arg("--json"));
     let b = run_json(footmark().arg("info").arg(trial_path(WALK)).arg("--json"));
-    for k in ["samples", "duration_s", "rate_hz", "gaps", "has_ground_truth"] {
+    for k in [
+        "samples",
+        "duration_s",
+        "rate_hz",
+        "gaps",
+        "has_ground_truth",
+    ] {
         assert_eq!(a[k], b[k], "{k}");
     }
 }
@@ -219,9 +248,16 @@ fn streamed_errors_name_the_file_and_the_line() {
     std::fs::write(&p, &text).unwrap();
     let out = d.path().join("t.csv");
     let e = run_err(footmark().arg("ins").arg(&p).arg("--out").arg(&out));
-    assert!(e.contains("bad.csv: line 102, column 'ay': 'x' is not a number"), "{e}");
+    assert!(
+        e.contains("bad.csv: line 102, column 'ay': 'x' is not a number"),
+        "{e}"
+    );
     assert!(!out.exists());
-    assert_eq!(std::fs::read_dir(d.path()).unwrap().count(), 1, "no temporary left");
+    assert_eq!(
+        std::fs::read_dir(d.path()).unwrap().count(),
+        1,
+        "no temporary left"
+    );
     let e = run_err(
         footmark()
             .args(["ins", "-", "--stream"])
@@ -231,9 +267,20 @@ fn streamed_errors_name_the_file_and_the_line() {
     let e = run_err(footmark().args(["ins", "-", "--out", "x.csv"]));
     assert!(e.contains("needs --stream"), "{e}");
     // too short for the detector's window, as the batch path says it
-    std::fs::write(&p, "t,ax,ay,az,gx,gy,gz\n0,0,0,9.8,0,0,0\n0.005,0,0,9.8,0,0,0\n").unwrap();
+    std::fs::write(
+        &p,
+        "t,ax,ay,az,gx,gy,gz\n0,0,0,9.8,0,0,0\n0.005,0,0,9.8,0,0,0\n",
+    )
+    .unwrap();
     let e = run_err(footmark().arg("ins").arg(&p).arg("--out").arg(&out));
-    let f = run_err(footmark().arg("ins").arg(&p).arg("--out").arg(&out).arg("--in-memory"));
+    let f = run_err(
+        footmark()
+            .arg("ins")
+            .arg(&p)
+            .arg("--out")
+            .arg(&out)
+            .arg("--in-memory"),
+    );
     assert!(e.contains("window W = 5 is invalid for 2 samples"), "{e}");
     assert_eq!(e, f);
 }

@@ -1,8 +1,10 @@
 //! Per-sample compute time of the streaming INS (`footmark ins --stream`'s core): every
 //! `InsStream::push` timed on its own, over real trials (FOOTMARK_SHARED), with a fixed
 //! threshold and with the adaptive one (a walk/run classifier trained here on two trials,
-//! as ins/tests/stream.rs does). Prints the median, the 99th and 99.9th percentiles and the
-//! worst case [µs]; the figures are in BENCHMARKS.md.
+//! as ins/tests/stream.rs does). Prints the mean, the median, the 99th and 99.9th
+//! percentiles and the worst case [µs]; the figures are in BENCHMARKS.md. With the adaptive
+//! threshold the work comes in bursts: a push that completes a classifier window (every
+//! `hop` samples) runs the SVM and releases `hop` states into the filter at once.
 //!
 //! `cargo bench -p footmark-ins --bench stream_latency`
 
@@ -69,9 +71,11 @@ fn time_pushes(logs: &[ImuLog], zv: ZvSource<'_>) -> Vec<f64> {
 fn report(name: &str, mut us: Vec<f64>) {
     us.sort_by(f64::total_cmp);
     let q = |p: f64| us[((us.len() - 1) as f64 * p).round() as usize];
+    let mean = us.iter().sum::<f64>() / us.len() as f64;
     println!(
-        "{name:<28} {:>9} samples  median {:>6.2} µs  p99 {:>7.2} µs  p99.9 {:>8.2} µs  worst {:>9.2} µs",
+        "{name:<28} {:>9} samples  mean {:>5.2} µs  median {:>6.2} µs  p99 {:>7.2} µs  p99.9 {:>8.2} µs  worst {:>9.2} µs",
         us.len(),
+        mean,
         q(0.5),
         q(0.99),
         q(0.999),
@@ -87,8 +91,10 @@ fn main() {
         "2017-11-27-11-11-24",
         "2017-11-22-11-25-20",
     ];
+    // the four trials, five times over (about 108,000 samples)
     let logs: Vec<ImuLog> = names.iter().map(|n| trial(n)).collect();
     let m = model(&logs[0], &logs[1]);
+    let logs: Vec<ImuLog> = (0..5).flat_map(|_| logs.iter().cloned()).collect();
     let det = Detector::paper();
     let fixed = || ZvSource::Detect {
         detector: det,

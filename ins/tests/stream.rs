@@ -124,7 +124,10 @@ fn adaptive_threshold_bit_for_bit_with_its_lag() {
             let p = AdaptiveThreshold {
                 gamma_walk: 2e7,
                 gamma_run: 2e8,
-                filter: MeanFilter { w_s, threshold: 0.2 },
+                filter: MeanFilter {
+                    w_s,
+                    threshold: 0.2,
+                },
                 hop,
                 walk_class: "walk".into(),
             };
@@ -141,7 +144,11 @@ fn adaptive_threshold_bit_for_bit_with_its_lag() {
             };
             let mut s = InsStream::new(cfg, zv, name).unwrap();
             let lag = s.nominal_lag_samples();
-            assert_eq!(lag, 100 + w_s * hop + hop.div_ceil(2), "K/2 + w_s hop + hop/2");
+            assert_eq!(
+                lag,
+                100 + w_s * hop + hop.div_ceil(2),
+                "K/2 + w_s hop + hop/2"
+            );
             let mut out = StateBlock::default();
             for k in 0..log.len() {
                 s.push(log.t()[k], log.accel()[k], log.gyro()[k], None, &mut out)
@@ -153,7 +160,11 @@ fn adaptive_threshold_bit_for_bit_with_its_lag() {
                 t: out.t,
                 states: out.states,
             };
-            assert_same(&got, &want, &format!("{name} hop {hop} w_s {w_s} ({runs} run)"));
+            assert_same(
+                &got,
+                &want,
+                &format!("{name} hop {hop} w_s {w_s} ({runs} run)"),
+            );
         }
     }
     assert!(both > 0, "no trial switched between the thresholds");

@@ -531,8 +531,7 @@ fn run_live(plan: &Plan, input: &ImuInput, flush_every: usize) -> anyhow::Result
         Box::new(std::io::stdin())
     } else {
         Box::new(
-            std::fs::File::open(&plan.file)
-                .with_context(|| format!("reading IMU file {what}"))?,
+            std::fs::File::open(&plan.file).with_context(|| format!("reading IMU file {what}"))?,
         )
     };
     let opts = input.csv_options();
@@ -551,39 +550,45 @@ fn run_live(plan: &Plan, input: &ImuInput, flush_every: usize) -> anyhow::Result
     };
     let mut periods = stream::PeriodStats::new();
     let mut rate_checked = false;
-    let mut go = |lines: &mut dyn FnMut(&StateBlock) -> std::io::Result<()>| -> anyhow::Result<InsSummary> {
-        let mut out = StateBlock::default();
-        loop {
-            let b = csv.next_line().map_err(|e| stream_error(plan, e.into(), &what))?;
-            let Some(b) = b else { break };
-            for i in 0..b.len() {
-                periods.push(b.t[i]);
-                ins.push(b.t[i], b.accel[i], b.gyro[i], None, &mut out)
-                    .map_err(|e| stream_error(plan, e, &what))?;
-            }
-            // fail fast on a model made for another rate (checked again at the end)
-            if let (Some(m), false) = (model, rate_checked) {
-                if periods.samples() as usize > m.features.window.k {
-                    stream::check_rate(m, periods.rate_hz(), &what)
-                        .map_err(|e| stream_error(plan, e.into(), &what))?;
-                    rate_checked = true;
+    let mut go =
+        |lines: &mut dyn FnMut(&StateBlock) -> std::io::Result<()>| -> anyhow::Result<InsSummary> {
+            let mut out = StateBlock::default();
+            loop {
+                let b = csv
+                    .next_line()
+                    .map_err(|e| stream_error(plan, e.into(), &what))?;
+                let Some(b) = b else { break };
+                for i in 0..b.len() {
+                    periods.push(b.t[i]);
+                    ins.push(b.t[i], b.accel[i], b.gyro[i], None, &mut out)
+                        .map_err(|e| stream_error(plan, e, &what))?;
+                }
+                // fail fast on a model made for another rate (checked again at the end)
+                if let (Some(m), false) = (model, rate_checked) {
+                    if periods.samples() as usize > m.features.window.k {
+                        stream::check_rate(m, periods.rate_hz(), &what)
+                            .map_err(|e| stream_error(plan, e.into(), &what))?;
+                        rate_checked = true;
+                    }
+                }
+                if !out.is_empty() {
+                    lines(&out)?;
+                    out.t.clear();
+                    out.states.clear();
                 }
             }
-            if !out.is_empty() {
-                lines(&out)?;
-                out.t.clear();
-                out.states.clear();
-            }
-        }
-        csv.finish().map_err(|e| stream_error(plan, e.into(), &what))?;
-        if let Some(m) = model {
-            stream::check_rate(m, periods.rate_hz(), &what)
+            csv.finish()
                 .map_err(|e| stream_error(plan, e.into(), &what))?;
-        }
-        let s = ins.finish(&mut out).map_err(|e| stream_error(plan, e, &what))?;
-        lines(&out)?;
-        Ok(s)
-    };
+            if let Some(m) = model {
+                stream::check_rate(m, periods.rate_hz(), &what)
+                    .map_err(|e| stream_error(plan, e.into(), &what))?;
+            }
+            let s = ins
+                .finish(&mut out)
+                .map_err(|e| stream_error(plan, e, &what))?;
+            lines(&out)?;
+            Ok(s)
+        };
     let format = plan
         .out
         .as_deref()
@@ -660,7 +665,12 @@ fn lag_parts(plan: &Plan) -> String {
     let det = |d: &Detector| format!("detector window W - 1 = {}", d.window - 1);
     match &plan.zv {
         ZvPlan::Fixed { detector, .. } => det(detector),
-        ZvPlan::Adaptive { detector, model, params, .. } => format!(
+        ZvPlan::Adaptive {
+            detector,
+            model,
+            params,
+            ..
+        } => format!(
             "{}; classifier K/2 + w_s hop + hop/2 with K = {}, w_s = {}, hop = {}",
             det(detector),
             model.features.window.k,

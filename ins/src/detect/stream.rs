@@ -192,9 +192,6 @@ mod tests {
         for (a, w) in l.accel().iter().zip(l.gyro()) {
             s.push(*a, *w, &mut out);
         }
-        assert_eq!(
-            s.finish(&mut out).unwrap_err(),
-            d.validate(3).unwrap_err()
-        );
+        assert_eq!(s.finish(&mut out).unwrap_err(), d.validate(3).unwrap_err());
     }
 }

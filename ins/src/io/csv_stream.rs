@@ -39,7 +39,7 @@ impl SampleBlock {
 }
 
 /// Bytes of text parsed by one task of [`CsvStream::next_block`].
-const TASK_BYTES: usize = 1 << 20;
+const TASK_BYTES: usize = 1 << 18;
 
 /// A CSV of IMU samples read piece by piece (see the module documentation).
 pub struct CsvStream<R> {
@@ -52,8 +52,10 @@ pub struct CsvStream<R> {
     /// Samples returned so far.
     samples: usize,
     prev_t: Option<f64>,
-    /// Reused line buffer.
+    /// Reused line buffer ([`CsvStream::next_line`]).
     bytes: Vec<u8>,
+    /// The text after the last newline of the previous block ([`CsvStream::next_block`]).
+    carry: Vec<u8>,
     eof: bool,
 }
 
@@ -100,7 +102,8 @@ impl<R: BufRead> CsvStream<R> {
             next_line: header_line + 1,
             samples: 0,
             prev_t: None,
-            bytes,
+            bytes: Vec::new(),
+            carry: Vec::new(),
             eof: false,
         })
     }
@@ -120,24 +123,39 @@ impl<R: BufRead> CsvStream<R> {
         self.samples
     }
 
-    /// The next block of about `bytes` bytes of text (whole lines; parsed on rayon's
-    /// threads in pieces of 1 MiB), or `None` at the end of the input. A block may hold
+    /// The next block of about `bytes` bytes of text (do not mix with
+    /// [`CsvStream::next_line`] on one stream) (whole lines; parsed on rayon's
+    /// threads in pieces of 256 KiB), or `None` at the end of the input. A block may hold
     /// no sample (comment lines only). The first defect in file order is reported, as
     /// [`super::read_csv`] reports it. After the end, call [`CsvStream::finish`].
     pub fn next_block(&mut self, bytes: usize) -> Result<Option<SampleBlock>, ReadError> {
         if self.eof {
             return Ok(None);
         }
-        let mut text: Vec<u8> = Vec::with_capacity(bytes + 256);
-        while text.len() < bytes {
-            let n = self
-                .reader
-                .read_until(b'\n', &mut text)
+        // whole lines: read about `bytes`, keep what follows the last newline for the next
+        // block (no per-line read calls)
+        let mut text = std::mem::take(&mut self.carry);
+        text.reserve(bytes.saturating_sub(text.len()) + 1);
+        loop {
+            let want = match bytes.saturating_sub(text.len()) {
+                0 => bytes.max(1),
+                n => n,
+            } as u64;
+            let n = (&mut self.reader)
+                .take(want)
+                .read_to_end(&mut text)
                 .map_err(|e| ReadError::io(&self.path, e))?;
             if n == 0 {
                 self.eof = true;
                 break;
             }
+            if text.len() >= bytes && text.contains(&b'\n') {
+                break;
+            }
+        }
+        if !self.eof {
+            let cut = text.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+            self.carry = text.split_off(cut);
         }
         if text.is_empty() {
             return Ok(None);
@@ -248,7 +266,11 @@ impl<R: BufRead> CsvStream<R> {
             .iter()
             .position(|p| p.iter().any(|x| x.is_nan()) && !p.iter().all(|x| x.is_nan()))
         {
-            let value = c.pos[i].iter().copied().find(|x| !x.is_finite()).unwrap_or(f64::NAN);
+            let value = c.pos[i]
+                .iter()
+                .copied()
+                .find(|x| !x.is_finite())
+                .unwrap_or(f64::NAN);
             return Err(ReadError::Invalid {
                 path: self.path.clone(),
                 source: crate::ImuError::NonFinite {

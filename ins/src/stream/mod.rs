@@ -13,7 +13,8 @@
 //!
 //! # Memory
 //! Only the samples inside the lag are held, plus the detector's and classifier's windows.
-//! [`run_csv`] adds a reader thread (blocks of about 1 MiB of text) and a writer thread (a
+//! [`run_csv`] adds a reader thread (blocks of about 2 MiB of text, parsed on two
+//! threads) and a writer thread (a
 //! temporary file renamed into place at the end), so a recording of any length runs in a
 //! few tens of MB.
 
@@ -306,12 +307,7 @@ impl<'m> InsStream<'m> {
             }
         }
         .clamp(1, self.seen);
-        let mean = self
-            .a
-            .iter()
-            .take(n)
-            .fold(Vector3::zeros(), |s, x| s + x)
-            / n as f64;
+        let mean = self.a.iter().take(n).fold(Vector3::zeros(), |s, x| s + x) / n as f64;
         Some(NavState {
             q: initial_attitude(mean),
             ..NavState::default()
@@ -401,7 +397,7 @@ impl Default for CsvRun {
     fn default() -> Self {
         Self {
             csv: CsvOptions::default(),
-            block_bytes: 1 << 20,
+            block_bytes: 2 << 20,
         }
     }
 }
@@ -472,7 +468,10 @@ pub fn run_csv(
                 periods.push(b.t[i]);
                 ins.push(b.t[i], b.accel[i], b.gyro[i], None, &mut out)?;
                 if out.len() >= BLOCK_STATES {
-                    sink(std::mem::replace(&mut out, StateBlock::with_capacity(BLOCK_STATES)))?;
+                    sink(std::mem::replace(
+                        &mut out,
+                        StateBlock::with_capacity(BLOCK_STATES),
+                    ))?;
                 }
             }
         }

@@ -19,6 +19,9 @@ pub struct PeriodStats {
     prev: Option<f64>,
     first: Option<f64>,
     n: u64,
+    /// The last period and how many times in a row it came, not yet in `counts` (most
+    /// periods repeat the previous one: one comparison instead of a map update).
+    run: Option<(u64, u64)>,
 }
 
 impl PeriodStats {
@@ -30,7 +33,16 @@ impl PeriodStats {
     /// Adds the next time stamp [s] (after the previous one).
     pub fn push(&mut self, t: f64) {
         if let Some(p) = self.prev {
-            *self.counts.entry((t - p).to_bits()).or_insert(0) += 1;
+            let bits = (t - p).to_bits();
+            match &mut self.run {
+                Some((b, c)) if *b == bits => *c += 1,
+                run => {
+                    if let Some((b, c)) = run.take() {
+                        *self.counts.entry(b).or_insert(0) += c;
+                    }
+                    *run = Some((bits, 1));
+                }
+            }
         } else {
             self.first = Some(t);
         }
@@ -45,7 +57,19 @@ impl PeriodStats {
 
     /// Distinct periods seen (the memory this count uses).
     pub fn distinct_periods(&self) -> usize {
-        self.counts.len()
+        self.merged().len()
+    }
+
+    /// The counts with the pending run added.
+    fn merged(&self) -> std::borrow::Cow<'_, BTreeMap<u64, u64>> {
+        match self.run {
+            None => std::borrow::Cow::Borrowed(&self.counts),
+            Some((b, c)) => {
+                let mut m = self.counts.clone();
+                *m.entry(b).or_insert(0) += c;
+                std::borrow::Cow::Owned(m)
+            }
+        }
     }
 
     /// Last minus first time stamp [s] (0 before two samples).
@@ -57,9 +81,9 @@ impl PeriodStats {
     }
 
     /// The period of rank `r` (0-based) in sorted order.
-    fn nth(&self, r: u64) -> f64 {
+    fn nth(counts: &BTreeMap<u64, u64>, r: u64) -> f64 {
         let mut seen = 0;
-        for (&bits, &c) in &self.counts {
+        for (&bits, &c) in counts {
             seen += c;
             if seen > r {
                 return f64::from_bits(bits);
@@ -75,12 +99,13 @@ impl PeriodStats {
         if m == 0 {
             return f64::NAN;
         }
+        let counts = self.merged();
         let mid = m / 2;
-        let upper = self.nth(mid);
+        let upper = Self::nth(&counts, mid);
         if m % 2 == 1 {
             upper
         } else {
-            0.5 * (self.nth(mid - 1) + upper)
+            0.5 * (Self::nth(&counts, mid - 1) + upper)
         }
     }
 
@@ -95,7 +120,7 @@ impl PeriodStats {
         let limit = 1.5 * self.median_period_s();
         let mut count = 0;
         let mut largest = 0.0f64;
-        for (&bits, &c) in self.counts.iter().rev() {
+        for (&bits, &c) in self.merged().iter().rev() {
             let d = f64::from_bits(bits);
             if d > limit {
                 count += c as usize;
@@ -134,7 +159,10 @@ mod tests {
             for &x in &t {
                 p.push(x);
             }
-            assert_eq!(p.median_period_s().to_bits(), log.median_period_s().to_bits());
+            assert_eq!(
+                p.median_period_s().to_bits(),
+                log.median_period_s().to_bits()
+            );
             let g = log.gaps();
             let largest = g.iter().map(|g| g.duration_s).fold(0.0, f64::max);
             assert_eq!(p.gaps(), (g.len(), largest), "n = {n}");
