@@ -28,8 +28,8 @@ fn trial_csv(name: &str, dir: &Path) -> PathBuf {
         .log;
     let mut text = String::from("# converted from the .mat\nt,ax,ay,az,gx,gy,gz,px,py,pz\n");
     let truth = log.truth().unwrap();
-    for k in 0..log.len() {
-        let (a, w, p) = (log.accel()[k], log.gyro()[k], truth[k]);
+    for (k, p) in truth.iter().enumerate() {
+        let (a, w) = (log.accel()[k], log.gyro()[k]);
         text.push_str(&format!(
             "{},{},{},{},{},{},{},{},{},{}\n",
             log.t()[k],

@@ -81,7 +81,7 @@ impl<'m> StreamingSchedule<'m> {
     /// (before the end of the input): `K/2 + w_s hop + hop/2`, rounded up.
     pub fn lag_samples(&self) -> usize {
         let hop = self.p.hop;
-        (self.k + 1) / 2 + self.p.filter.w_s * hop + hop.div_ceil(2)
+        self.k.div_ceil(2) + self.p.filter.w_s * hop + hop.div_ceil(2)
     }
 
     /// Feeds one sample (specific force [m/s^2], angular rate [rad/s], sensor frame) and
