@@ -122,7 +122,7 @@ pub struct Args {
     /// Real time: read samples line by line as a sensor driver writes them (FILE `-`:
     /// standard input) and write each state as soon as it is known; the lag of the states
     /// behind the input is reported on stderr (and in the JSON summary, which goes to
-    /// stderr when the states go to standard output)
+    /// stderr when the states go to standard output, `--out -`)
     #[arg(long, conflicts_with_all = ["zv", "in_memory"])]
     pub stream: bool,
     /// With --stream: flush the output every N states (1: every line)
@@ -681,8 +681,8 @@ fn lag_parts(plan: &Plan) -> String {
     }
 }
 
-/// Prints the result: one JSON object (stdout; stderr when the states went to stdout in
-/// live mode) or one line on stderr.
+/// Prints the result: one JSON object (stdout; stderr when the states went to stdout)
+/// or one line on stderr.
 fn report(plan: &Plan, o: &Outcome, elapsed: f64) -> anyhow::Result<()> {
     let s = &o.summary;
     let [x, y, z] = s.final_position_m;
@@ -718,7 +718,8 @@ fn report(plan: &Plan, o: &Outcome, elapsed: f64) -> anyhow::Result<()> {
                 "live_states": s.live_states,
             });
         }
-        if matches!(plan.mode, Mode::Live { .. }) && plan.out.is_none() {
+        if plan.out.is_none() {
+            // the states are on stdout: keep it one CSV
             eprintln!("{}", serde_json::to_string(&v)?);
             Ok(())
         } else {
