@@ -67,7 +67,18 @@ pub fn check_plausible(
     log: crate::ImuLog,
     strict: bool,
 ) -> Result<(crate::ImuLog, Vec<crate::imu::Finding>), ReadError> {
-    let findings = log.plausibility();
+    let findings = check_findings(path, log.plausibility(), strict)?;
+    Ok((log, findings))
+}
+
+/// The error of the first finding that is an error (every finding under `strict`), else
+/// the findings (warnings) unchanged: the one verdict of [`check_plausible`] and of the
+/// streamed readers, which check block by block.
+pub fn check_findings(
+    path: &std::path::Path,
+    findings: Vec<crate::imu::Finding>,
+    strict: bool,
+) -> Result<Vec<crate::imu::Finding>, ReadError> {
     if let Some(f) = findings
         .iter()
         .find(|f| strict || f.severity == crate::imu::Severity::Error)
@@ -83,7 +94,7 @@ pub fn check_plausible(
             msg: format!("{}{strict_note}", f.message),
         });
     }
-    Ok((log, findings))
+    Ok(findings)
 }
 
 impl ReadError {
