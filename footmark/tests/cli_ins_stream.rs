@@ -66,11 +66,11 @@ fn streamed_csv_writes_the_batch_bytes() {
     let d = tempfile::tempdir().unwrap();
     let csv = trial_csv(WALK, d.path());
     for (extra, ext) in [
-        (vec![], "csv"),
+        (vec!["--gamma", "1e7"], "csv"),
         (
             vec![
                 "--ekf",
-                "pyshoe",
+                "paper",
                 "--mode",
                 "block",
                 "--sigma-a",
@@ -174,7 +174,7 @@ fn live_states_come_out_before_the_input_ends() {
     let text = std::fs::read_to_string(&csv).unwrap();
     let lines: Vec<&str> = text.lines().collect();
     let mut child = footmark()
-        .args(["ins", "-", "--stream"])
+        .args(["ins", "-", "--stream", "--gamma", "1e7"])
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
@@ -213,7 +213,7 @@ fn live_states_come_out_before_the_input_ends() {
     assert!(child.wait().unwrap().success());
     // the same states as the batch run
     let batch = d.path().join("batch.csv");
-    ins(&trial_path(WALK), &batch, &[]);
+    ins(&trial_path(WALK), &batch, &["--gamma", "1e7"]);
     let want = std::fs::read_to_string(&batch).unwrap();
     assert_eq!(got.len(), want.lines().count());
     assert!(got.iter().map(String::as_str).eq(want.lines()));
@@ -260,7 +260,7 @@ fn streamed_errors_name_the_file_and_the_line() {
     );
     let e = run_err(
         footmark()
-            .args(["ins", "-", "--stream"])
+            .args(["ins", "-", "--stream", "--gamma", "1e7"])
             .stdin(std::fs::File::open(&p).unwrap()),
     );
     assert!(e.contains("<stdin>: line 102, column 'ay'"), "{e}");

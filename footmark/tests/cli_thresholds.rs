@@ -233,7 +233,7 @@ fn ins_defaults_to_the_automatic_threshold_and_warns_on_implausible_shares() {
     };
     let (v, err) = run(&[]);
     assert!(v["zero_velocity"]["gamma"]["auto"].is_object(), "{v}");
-    assert_eq!(v["warnings"].as_array().unwrap().len(), 0, "{v}");
+    assert!(v.get("warnings").is_none(), "{v}");
     assert!(!err.contains("warning"), "{err}");
     let f = v["zero_velocity_fraction"].as_f64().unwrap();
     assert!((0.1..0.6).contains(&f), "{f}");

@@ -56,7 +56,16 @@ fn fixed_thresholds_every_detector_and_preset_bit_for_bit() {
     let log = trial(WALK);
     let cases = [
         (Detector::paper(), 1e7, EkfConfig::footmark()),
-        (Detector::pyshoe(), 2.75e6, EkfConfig::pyshoe()),
+        // pyshoe's integration; its preset's step from the whole file's rate cannot be
+        // streamed, so the step given as a constant (its value on this 200 Hz file)
+        (
+            Detector::pyshoe(),
+            2.75e6,
+            EkfConfig {
+                dt: footmark_ins::ekf::DtSource::Fixed(1.0 / 200.0),
+                ..EkfConfig::pyshoe()
+            },
+        ),
         (Detector::paper(), 1e8, EkfConfig::paper()),
         (
             Detector::paper().with_kind(DetectorKind::Ared),
@@ -220,4 +229,16 @@ fn run_csv_in_small_blocks_writes_the_batch_bytes() {
             "blocks of {block} bytes"
         );
     }
+}
+
+#[test]
+fn the_pyshoe_preset_is_refused_by_the_stream() {
+    let zv = ZvSource::Detect {
+        detector: Detector::pyshoe(),
+        threshold: footmark_ins::stream::StreamThreshold::Fixed(1e6),
+    };
+    let e = InsStream::new(EkfConfig::pyshoe(), zv, "trial")
+        .err()
+        .unwrap();
+    assert!(e.to_string().contains("whole recording"), "{e}");
 }

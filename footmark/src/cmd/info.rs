@@ -40,7 +40,8 @@ fn summarise(a: &Args) -> anyhow::Result<Summary> {
         .file
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("mat"));
-    if is_mat {
+    let cr_only = !is_mat && footmark_ins::io::is_cr_only(&a.file)?;
+    if is_mat || cr_only {
         let log = a.input.read(&a.file)?;
         let gaps = log.gaps();
         return Ok(Summary {
@@ -52,15 +53,27 @@ fn summarise(a: &Args) -> anyhow::Result<Summary> {
             has_ground_truth: log.truth().is_some(),
         });
     }
-    let ctx = || format!("reading IMU file {}", a.file.display());
-    let mut csv = CsvStream::open(&a.file, &a.input.csv_options()).with_context(ctx)?;
+    // the errors name the file and the place themselves
+    let mut csv = CsvStream::open(&a.file, &a.input.csv_options())?;
     let mut p = PeriodStats::new();
-    while let Some(b) = csv.next_block(4 << 20).with_context(ctx)? {
+    let (mut prev, mut warnings) = (None, Vec::new());
+    while let Some(b) = csv.next_block(4 << 20)? {
+        footmark_ins::stream::check_block(&a.file, prev, &b, a.input.strict, &mut warnings)?;
+        if let Some(i) = b.len().checked_sub(1) {
+            prev = Some((b.t[i], b.accel[i], b.gyro[i]));
+        }
         for &t in &b.t {
             p.push(t);
         }
     }
-    csv.finish().with_context(ctx)?;
+    csv.finish()?;
+    for f in &warnings {
+        let place = f
+            .sample
+            .map(|i| format!("sample {i}: "))
+            .unwrap_or_default();
+        crate::json_out::warn(format!("{}: {place}{}", a.file.display(), f.message));
+    }
     let (gaps, largest_gap_s) = p.gaps();
     Ok(Summary {
         samples: csv.samples(),

@@ -312,6 +312,8 @@ impl Plan {
             Some("the automatic threshold (chosen from the whole recording: give --gamma or --adaptive to stream)")
         } else if self.smoother != ekf::Smoother::None {
             Some("--smoother (a backward pass over the whole recording)")
+        } else if footmark_ins::io::is_cr_only(&self.file).unwrap_or(false) {
+            Some("a file whose lines end in CR alone")
         } else if self.ekf.dt == ekf::DtSource::NominalRate {
             Some("the pyshoe preset (its step is 1 / the whole file's nominal rate)")
         } else {
@@ -575,10 +577,19 @@ fn run_blocks(plan: &Plan, input: &ImuInput) -> anyhow::Result<Outcome> {
             .unwrap_or_default();
         crate::json_out::warn(format!("{what}: {place}{}", f.message));
     }
+    // the share while moving needs the whole statistic: streamed, the overall share only
+    let share = ZvShare {
+        overall: s.ins.zero_velocity_samples as f64 / s.ins.samples.max(1) as f64,
+        while_moving: None,
+        moving_samples: 0,
+    };
+    if let Some(w) = share.warning() {
+        crate::json_out::warn(format!("{what}: {w}"));
+    }
     Ok(Outcome {
         summary: s.ins,
         mode: "streamed",
-        zv_share: None,
+        zv_share: Some(share),
         rate_hz: s.rate_hz,
         nominal_lag_samples: Some(s.nominal_lag_samples),
         phases: Value::Null,
@@ -589,7 +600,8 @@ fn run_blocks(plan: &Plan, input: &ImuInput) -> anyhow::Result<Outcome> {
 fn stream_error(plan: &Plan, e: stream::StreamError, what: &str) -> anyhow::Error {
     use stream::StreamError as E;
     match (e, &plan.zv) {
-        (E::Read(e), _) => anyhow::Error::new(e).context(format!("reading IMU file {what}")),
+        // the reader's errors name the file and the place themselves
+        (E::Read(e), _) => anyhow::Error::new(e),
         (E::Model(e), ZvPlan::Adaptive { model_path, .. }) => anyhow::Error::new(e)
             .context(format!("classifying {what} with {}", model_path.display())),
         (E::Detect(e), _) => anyhow::Error::new(e).context("detector options"),

@@ -228,7 +228,7 @@ pub fn parse_csv_bytes(
 }
 
 /// `--rate`, when given, must be a finite rate within [`crate::imu::RATE_RANGE_HZ`].
-fn check_rate_option(path: &Path, opts: &CsvOptions) -> Result<(), ReadError> {
+pub(crate) fn check_rate_option(path: &Path, opts: &CsvOptions) -> Result<(), ReadError> {
     if let Some(r) = opts.rate_hz {
         let (lo, hi) = crate::imu::RATE_RANGE_HZ;
         if !(r.is_finite() && r > 0.0) {

@@ -62,6 +62,15 @@ pub struct CsvStream<R> {
 impl CsvStream<BufReader<std::fs::File>> {
     /// Opens `path` and parses its header.
     pub fn open(path: &Path, opts: &CsvOptions) -> Result<Self, ReadError> {
+        if is_cr_only(path)? {
+            return Err(ReadError::Line {
+                path: path.to_path_buf(),
+                line: 1,
+                msg: "the lines end in CR alone (classic Mac text): read it whole (`read_csv`, \
+                      `footmark ins --in-memory`) or convert it"
+                    .into(),
+            });
+        }
         let f = std::fs::File::open(path).map_err(|e| ReadError::io(path, e))?;
         Self::new(path, BufReader::with_capacity(1 << 20, f), opts)
     }
@@ -71,6 +80,7 @@ impl<R: BufRead> CsvStream<R> {
     /// A stream over `reader`, named `path` in errors (`-` or `<stdin>` for standard
     /// input); reads up to and including the header line.
     pub fn new(path: &Path, mut reader: R, opts: &CsvOptions) -> Result<Self, ReadError> {
+        super::csv_imu::check_rate_option(path, opts)?;
         let mut bytes = Vec::new();
         let mut line = 0u64;
         let (header_line, header) = loop {
@@ -85,6 +95,11 @@ impl<R: BufRead> CsvStream<R> {
             }
             line += 1;
             let text = utf8(path, &bytes)?;
+            let text = if line == 1 {
+                text.strip_prefix('\u{feff}').unwrap_or(text)
+            } else {
+                text
+            };
             let l = text
                 .strip_suffix('\n')
                 .unwrap_or(text)
@@ -297,6 +312,17 @@ impl CsvStream<BufReader<Box<dyn Read + Send>>> {
     ) -> Result<Self, ReadError> {
         Self::new(path, BufReader::with_capacity(1 << 16, reader), opts)
     }
+}
+
+/// Whether the text file `path` ends its lines in CR alone (a CR and no LF in its first
+/// 64 KiB): such files are read whole ([`crate::io::read_csv`] handles them), not streamed.
+pub fn is_cr_only(path: &Path) -> Result<bool, ReadError> {
+    use std::io::Read as _;
+    let mut head = Vec::with_capacity(1 << 16);
+    std::fs::File::open(path)
+        .and_then(|f| f.take(1 << 16).read_to_end(&mut head))
+        .map_err(|e| ReadError::io(path, e))?;
+    Ok(head.contains(&b'\r') && !head.contains(&b'\n'))
 }
 
 fn utf8_error(path: &Path) -> ReadError {

@@ -13,7 +13,7 @@ mod traj_stream;
 
 pub use atomic::write_atomic;
 pub use csv_imu::{parse_csv_bytes, read_csv, AccelUnit, CsvOptions, GyroUnit, TimeUnit};
-pub use csv_stream::{CsvStream, SampleBlock};
+pub use csv_stream::{is_cr_only, CsvStream, SampleBlock};
 pub use error::{check_findings, check_plausible, ReadError};
 pub use mat::{parse_pyshoe_mat, read_pyshoe_mat, write_mat, MatValue, PyshoeTrial};
 pub use traj_out::{

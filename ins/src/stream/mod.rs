@@ -433,7 +433,7 @@ pub struct CsvRunSummary {
 /// [`crate::ImuLog::plausibility`] of one block (with the last sample of the block before
 /// it, so that the interval between blocks is checked too): errors fail the run
 /// ([`crate::io::check_findings`]), warnings new in kind are added to `warnings`.
-fn check_block(
+pub fn check_block(
     path: &Path,
     prev: Option<(f64, Vector3<f64>, Vector3<f64>)>,
     b: &crate::io::SampleBlock,
@@ -461,7 +461,10 @@ fn check_block(
     }
     let kind = |m: &str| m.chars().filter(|c| c.is_alphabetic()).collect::<String>();
     for f in crate::io::check_findings(path, found, strict)? {
-        if !warnings.iter().any(|g| kind(&g.message) == kind(&f.message)) {
+        if !warnings
+            .iter()
+            .any(|g| kind(&g.message) == kind(&f.message))
+        {
             warnings.push(f);
         }
     }
