@@ -5,7 +5,6 @@
 //! figures); a `.mat` file is read whole (the format is not streamable).
 
 use super::common::{print_json, ImuInput};
-use anyhow::Context;
 use footmark_ins::io::CsvStream;
 use footmark_ins::stream::PeriodStats;
 use serde_json::json;
