@@ -16,7 +16,7 @@ use footmark_ins::adaptive::{AdaptiveSchedule, AdaptiveThreshold, MeanFilter};
 use footmark_ins::classify::Model;
 use footmark_ins::detect::{decide, Detector, DetectorKind, Threshold};
 use footmark_ins::ekf::{run as ekf_run, EkfConfig};
-use footmark_ins::io::{read_imu, read_pyshoe_mat, CsvOptions};
+use footmark_ins::io::{finding_text, read_imu_checked, read_pyshoe_mat_checked, CsvOptions};
 use footmark_ins::{ImuLog, Trajectory};
 use nalgebra::Vector3;
 use rayon::prelude::*;
@@ -32,6 +32,9 @@ pub struct RunOptions {
     pub tracks: bool,
     /// Rate of the kept tracks [Hz].
     pub track_hz: f64,
+    /// Treat plausibility warnings about a trial's IMU data (likely unit mistakes, see
+    /// [`footmark_ins::ImuLog::plausibility`]) as errors.
+    pub strict: bool,
 }
 
 impl Default for RunOptions {
@@ -40,6 +43,7 @@ impl Default for RunOptions {
             progress: true,
             tracks: true,
             track_hz: 5.0,
+            strict: false,
         }
     }
 }
@@ -83,6 +87,10 @@ pub struct TrialResult {
     pub svm_accuracy: Option<f64>,
     /// Per variant, in campaign order.
     pub variants: Vec<VariantResult>,
+    /// Plausibility warnings about the trial's IMU file (each names the file and the
+    /// sample), absent when there are none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
 }
 
 /// Mean scores of one variant over the trials of one subject and motion.
@@ -147,6 +155,8 @@ pub struct CampaignResult {
 /// Loaded inputs of one trial.
 struct Loaded {
     log: ImuLog,
+    /// Plausibility warnings about the IMU file, as one-line messages.
+    warnings: Vec<String>,
     presses: Vec<f64>,
     /// Visited marker ids and positions (map frame).
     visited: Vec<(u32, Vector3<f64>)>,
@@ -188,10 +198,13 @@ fn ekf_of(c: EkfChoice) -> EkfConfig {
 }
 
 /// Reads a trial's IMU file and marker visits (presses on the trigger clock).
-fn load_trial(c: &Campaign, t: &TrialSpec) -> Result<Loaded, BenchError> {
+fn load_trial(c: &Campaign, t: &TrialSpec, strict: bool) -> Result<Loaded, BenchError> {
+    let text = |f: Vec<footmark_ins::imu::Finding>| -> Vec<String> {
+        f.iter().map(|f| finding_text(&t.imu, f)).collect()
+    };
     match t.layout {
         Layout::Footmark => {
-            let log = read_imu(&t.imu, &CsvOptions::default())
+            let (log, findings) = read_imu_checked(&t.imu, &CsvOptions::default(), strict)
                 .map_err(|e| BenchError::Input(format!("trial '{}': {e}", t.id)))?;
             let trig = t
                 .triggers
@@ -214,12 +227,13 @@ fn load_trial(c: &Campaign, t: &TrialSpec) -> Result<Loaded, BenchError> {
             }
             Ok(Loaded {
                 log,
+                warnings: text(findings),
                 presses,
                 visited,
             })
         }
         Layout::PyshoeHallway => {
-            let tr = read_pyshoe_mat(&t.imu)
+            let (tr, findings) = read_pyshoe_mat_checked(&t.imu, strict)
                 .map_err(|e| BenchError::Input(format!("trial '{}': {e}", t.id)))?;
             let (idx, gt) = tr.sparse_truth.ok_or_else(|| {
                 BenchError::Input(format!(
@@ -239,6 +253,7 @@ fn load_trial(c: &Campaign, t: &TrialSpec) -> Result<Loaded, BenchError> {
             }
             Ok(Loaded {
                 log: tr.log,
+                warnings: text(findings),
                 presses,
                 visited,
             })
@@ -275,8 +290,9 @@ fn prepare(
     c: &Campaign,
     t: &TrialSpec,
     models: &BTreeMap<String, Model>,
+    strict: bool,
 ) -> Result<Prepared, BenchError> {
-    let loaded = load_trial(c, t)?;
+    let loaded = load_trial(c, t, strict)?;
     let mut statistics = BTreeMap::new();
     for v in &c.variants {
         let key = detector_key(v.detector);
@@ -449,7 +465,7 @@ pub fn run_loaded(c: &Campaign, opts: &RunOptions) -> Result<CampaignResult, Ben
         .trials
         .par_iter()
         .map(|t| {
-            let r = prepare(c, t, &models);
+            let r = prepare(c, t, &models, opts.strict);
             pb.inc(1);
             r
         })
@@ -632,6 +648,7 @@ fn score_trial(
         visits,
         svm_accuracy: svm,
         variants,
+        warnings: loaded.warnings.clone(),
     })
 }
 

@@ -6,11 +6,15 @@ use std::sync::Mutex;
 
 static WARNINGS: Mutex<Vec<String>> = Mutex::new(Vec::new());
 
-/// Prints `msg` on stderr as a warning and keeps it for the `--json` object's "warnings".
+/// Prints `msg` on stderr as a warning and keeps it for the `--json` object's "warnings",
+/// once: a file read twice in a run (vicon-eval's tuning, then scoring) warns once.
 #[allow(dead_code)] // footmark-vision has no IMU input
 pub fn warn(msg: String) {
-    eprintln!("footmark: warning: {msg}");
-    WARNINGS.lock().unwrap_or_else(|e| e.into_inner()).push(msg);
+    let mut w = WARNINGS.lock().unwrap_or_else(|e| e.into_inner());
+    if !w.contains(&msg) {
+        eprintln!("footmark: warning: {msg}");
+        w.push(msg);
+    }
 }
 
 /// Prints one JSON object on stdout (logs and progress go to stderr), with the run's

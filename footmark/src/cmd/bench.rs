@@ -19,6 +19,10 @@ pub struct Args {
     /// Do not keep the decimated aligned tracks in results.json
     #[arg(long)]
     pub no_tracks: bool,
+    /// Treat plausibility warnings about a trial's IMU data (specific force near 1 = g,
+    /// rates above 35 rad/s = deg/s, gaps over 1 s) as errors
+    #[arg(long)]
+    pub strict: bool,
     /// Print one JSON object on stdout
     #[arg(long)]
     pub json: bool,
@@ -27,10 +31,14 @@ pub struct Args {
 pub fn run(a: Args) -> anyhow::Result<()> {
     let opts = RunOptions {
         tracks: !a.no_tracks,
+        strict: a.strict,
         ..RunOptions::default()
     };
     let r = run_campaign(&a.campaign, &opts)
         .with_context(|| format!("benchmark of {}", a.campaign.display()))?;
+    for w in r.trials.iter().flat_map(|t| &t.warnings) {
+        crate::json_out::warn(w.clone());
+    }
     write_results(&r, &a.out).with_context(|| format!("writing into {}", a.out.display()))?;
     let failed: Vec<String> = r
         .trials

@@ -42,15 +42,26 @@ impl ImuInput {
     pub fn read(&self, path: &Path) -> anyhow::Result<ImuLog> {
         let (log, findings) =
             footmark_ins::io::read_imu_checked(path, &self.csv_options(), self.strict)?;
-        for f in findings {
-            let place = f
-                .sample
-                .map(|i| format!("sample {i}: "))
-                .unwrap_or_default();
-            crate::json_out::warn(format!("{}: {place}{}", path.display(), f.message));
-        }
+        warn_findings(path, &findings);
         Ok(log)
     }
+}
+
+/// Prints the plausibility warnings of the file at `path` on stderr and keeps them for
+/// the `--json` object ("warnings").
+pub fn warn_findings(path: &Path, findings: &[footmark_ins::imu::Finding]) {
+    for f in findings {
+        crate::json_out::warn(footmark_ins::io::finding_text(path, f));
+    }
+}
+
+/// Reads a pyshoe .mat trial, validated like [`ImuInput::read`]: implausible data are
+/// errors, likely unit mistakes warnings (errors under `strict`). The error names the file
+/// and the place itself.
+pub fn read_trial(path: &Path, strict: bool) -> anyhow::Result<footmark_ins::io::PyshoeTrial> {
+    let (trial, findings) = footmark_ins::io::read_pyshoe_mat_checked(path, strict)?;
+    warn_findings(path, &findings);
+    Ok(trial)
 }
 
 /// A clap parser for parameters that must be finite and > 0 (thresholds, rates).

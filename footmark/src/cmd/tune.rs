@@ -302,12 +302,14 @@ pub struct FscoreGammas {
 /// defaults apply (reported in `summary.unlabelled`). Each trial's truth uses its motion's
 /// speed threshold; per-trial tuning uses its motion's beta2, the pooled and leave-one-out
 /// modes pool all trials with the walking beta2 = 0.16 (most trials are walking or mixed).
+/// Each file is checked for plausibility (warnings; errors under `strict`).
 pub fn fscore_gammas(
     dir: &Path,
     files: &[PathBuf],
     det_args: &DetectorArgs,
     base: Detector,
     mode: FscoreMode,
+    strict: bool,
 ) -> anyhow::Result<FscoreGammas> {
     use footmark_ins::tune::{leave_one_out, per_trial, pooled, Search, TrialScores};
     let labels_path = dir.join("labels.csv");
@@ -323,7 +325,7 @@ pub fn fscore_gammas(
     let mut unlabelled = Vec::new();
     for f in files {
         let name = stem(f);
-        let trial = footmark_ins::io::read_pyshoe_mat(f)?; // the error names the file
+        let trial = super::common::read_trial(f, strict)?; // the error names the file
         let motion = match labels.get(&name) {
             Some(m) => *m,
             None => {

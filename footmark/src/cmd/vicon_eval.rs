@@ -8,7 +8,8 @@ use anyhow::{bail, Context};
 use footmark_ins::adaptive::{AutoThreshold, MeanFilter};
 use footmark_ins::detect::{Detector, Threshold};
 use footmark_ins::eval::{evaluate_trial_with, stored_gamma, TrialErrors, ZvSource};
-use footmark_ins::io::{read_pyshoe_mat, PyshoeTrial};
+use super::common::read_trial;
+use footmark_ins::io::PyshoeTrial;
 use footmark_ins::tune::{read_labels, ClassGammaRule, FittedAdaptive, LabelledSet, LooOptions};
 use rayon::prelude::*;
 use serde_json::json;
@@ -111,6 +112,10 @@ pub struct Args {
     pub gamma_run: Option<f64>,
     #[command(flatten)]
     pub ekf: EkfArgs,
+    /// Treat plausibility warnings about the IMU data (specific force near 1 = g, rates
+    /// above 35 rad/s = deg/s, gaps over 1 s) as errors
+    #[arg(long)]
+    pub strict: bool,
     /// Print one JSON object on stdout
     #[arg(long)]
     pub json: bool,
@@ -184,15 +189,14 @@ fn labelled_set(
     det: Detector,
     cfg: footmark_ins::ekf::EkfConfig,
     rule: ClassGammaRule,
+    strict: bool,
 ) -> anyhow::Result<LabelledSet> {
     let labels_path = dir.join("labels.csv");
     let labels = read_labels(&labels_path)?;
     let mut trials = Vec::new();
     for (name, motion) in &labels {
         let p = dir.join(format!("{name}.mat"));
-        let t = read_pyshoe_mat(&p).with_context(|| {
-            format!("{}: trial {name} of {}", p.display(), labels_path.display())
-        })?;
+        let t = read_trial(&p, strict)?; // the error names the file
         trials.push((name.clone(), *motion, t.log));
     }
     let o = LooOptions {
@@ -227,7 +231,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let loo = match &gamma {
         Some(Source::Loo(rule)) => {
             let det = a.det.build(Detector::pyshoe(), usize::MAX)?;
-            let set = labelled_set(&a.dir, det, cfg, *rule)?;
+            let set = labelled_set(&a.dir, det, cfg, *rule, a.strict)?;
             // one fit without each labelled trial, and one on all of them
             let mut excl: Vec<Option<String>> =
                 set.trials.iter().map(|t| Some(t.name.clone())).collect();
@@ -249,7 +253,14 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let tuned =
         match (&zv_field, &gamma) {
             (None, Some(Source::Gamma(GammaChoice::Fscore(m)))) => Some(
-                super::tune::fscore_gammas(&a.dir, &files, &a.det, Detector::pyshoe(), *m)?,
+                super::tune::fscore_gammas(
+                    &a.dir,
+                    &files,
+                    &a.det,
+                    Detector::pyshoe(),
+                    *m,
+                    a.strict,
+                )?,
             ),
             _ => None,
         };
@@ -263,7 +274,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default();
-        let trial = read_pyshoe_mat(f)?; // the error names the file
+        let trial = read_trial(f, a.strict)?; // the error names the file
         let source = match (&zv_field, &gamma) {
             (Some(field), _) => ZvSource::Stored(field.clone()),
             (None, Some(Source::Adaptive(m, gw, gr))) => {

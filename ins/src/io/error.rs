@@ -86,6 +86,28 @@ pub fn check_plausible(
     Ok((log, findings))
 }
 
+/// A plausibility warning of the file at `path` as one line: the file, the sample when
+/// there is one, then the cause (the style of every reader error).
+pub fn finding_text(path: &std::path::Path, f: &crate::imu::Finding) -> String {
+    let place = f
+        .sample
+        .map(|i| format!("sample {i}: "))
+        .unwrap_or_default();
+    format!("{}: {place}{}", path.display(), f.message)
+}
+
+/// [`crate::io::read_pyshoe_mat`], then [`check_plausible`] on its IMU log: the trial and
+/// its plausibility warnings (errors under `strict`).
+pub fn read_pyshoe_mat_checked(
+    path: &std::path::Path,
+    strict: bool,
+) -> Result<(crate::io::PyshoeTrial, Vec<crate::imu::Finding>), ReadError> {
+    let mut trial = crate::io::read_pyshoe_mat(path)?;
+    let (log, findings) = check_plausible(path, trial.log, strict)?;
+    trial.log = log;
+    Ok((trial, findings))
+}
+
 impl ReadError {
     pub(crate) fn io(path: &std::path::Path, cause: std::io::Error) -> Self {
         Self::Io {

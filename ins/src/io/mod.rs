@@ -11,7 +11,7 @@ mod traj_out;
 
 pub use atomic::write_atomic;
 pub use csv_imu::{parse_csv_bytes, read_csv, AccelUnit, CsvOptions, GyroUnit, TimeUnit};
-pub use error::{check_plausible, ReadError};
+pub use error::{check_plausible, finding_text, read_pyshoe_mat_checked, ReadError};
 pub use mat::{parse_pyshoe_mat, read_pyshoe_mat, write_mat, MatValue, PyshoeTrial};
 pub use traj_out::{
     write_trajectory, write_trajectory_csv, write_trajectory_streamed, write_trajectory_tum,
