@@ -18,6 +18,12 @@ use std::path::Path;
 /// Times must be finite and strictly increasing.
 pub fn read_triggers(path: &Path) -> Result<Vec<f64>, BenchError> {
     let text = std::fs::read_to_string(path).map_err(|e| BenchError::io(path, e))?;
+    parse_triggers(&text, path)
+}
+
+/// [`read_triggers`] on the text of a file (`path` only names it in errors; for fuzzing
+/// and in-memory data). Press times [s] on the trigger clock.
+pub fn parse_triggers(text: &str, path: &Path) -> Result<Vec<f64>, BenchError> {
     let mut out: Vec<f64> = Vec::new();
     let mut seen_data = false;
     for (i, raw) in text.lines().enumerate() {

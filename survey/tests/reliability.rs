@@ -209,3 +209,74 @@ fn mutated_gsi_and_landxml_files_never_panic_nor_give_non_finite_points() {
     // Some mutations hit only ignored places and still read.
     assert!(oks > 0);
 }
+
+/// Seeded byte mutations of a valid observation CSV and a layout JSON (issue 19's stable
+/// fuzz harness for the survey's own readers; GSI and LandXML are above): never a panic,
+/// accepted points finite, rejections one line that leads with the file, once.
+#[test]
+fn mutated_observation_csv_and_layout_files_never_panic_nor_give_non_finite_points() {
+    use rand::{Rng, SeedableRng};
+    let csv = format!("{H}{}{}", marker("A", 1, 0.0), marker("A", 2, 1.5));
+    let layout = r#"{"default": {"origin": [0,0,0], "x1": [0.1,0,0], "y1": [0,0.1,0]}, "markers": {"5": {"origin": [0,0,0.01]}}}"#;
+    assert!(parse_csv(&csv, Path::new("o.csv")).is_ok());
+    assert!(Layout::from_json_str(layout, Path::new("l.json")).is_ok());
+    let alphabet = b"0123456789+-.eE,{}[]:\" \n\r#abxyz\xef\xbb\xbf\xff";
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(19);
+    let (mut ok_csv, mut ok_layout, mut rounds) = (0, 0, 0);
+    let start = std::time::Instant::now();
+    while rounds < 400 || start.elapsed().as_secs_f64() < 1.0 {
+        let is_csv = rounds % 2 == 0;
+        let mut bytes = if is_csv { csv.clone() } else { layout.to_string() }.into_bytes();
+        for _ in 0..rng.gen_range(1..6) {
+            let at = rng.gen_range(0..bytes.len().max(1));
+            match rng.gen_range(0..3) {
+                0 if at < bytes.len() => bytes[at] = alphabet[rng.gen_range(0..alphabet.len())],
+                1 if at < bytes.len() => {
+                    bytes.remove(at);
+                }
+                _ => bytes.insert(
+                    at.min(bytes.len()),
+                    alphabet[rng.gen_range(0..alphabet.len())],
+                ),
+            }
+        }
+        let text = String::from_utf8_lossy(&bytes);
+        let (name, r) = if is_csv {
+            let r = std::panic::catch_unwind(|| parse_csv(&text, Path::new("o.csv")).map(|s| {
+                s.stations
+                    .iter()
+                    .flat_map(|st| st.points.iter().map(|p| p.p_station))
+                    .collect::<Vec<_>>()
+            }));
+            ("o.csv", r)
+        } else {
+            let r = std::panic::catch_unwind(|| {
+                Layout::from_json_str(&text, Path::new("l.json")).map(|l| {
+                    [1, 5]
+                        .iter()
+                        .flat_map(|&m| Role::ALL.iter().filter_map(move |&r| l.nominal(m, r)))
+                        .collect::<Vec<_>>()
+                })
+            });
+            ("l.json", r)
+        };
+        match r {
+            Ok(Ok(points)) => {
+                *if is_csv { &mut ok_csv } else { &mut ok_layout } += 1;
+                assert!(
+                    points.iter().all(|p| p.iter().all(|v| v.is_finite())),
+                    "{text:?}"
+                );
+            }
+            Ok(Err(e)) => {
+                let msg = e.to_string();
+                assert!(msg.starts_with(&format!("{name}: ")), "{msg}");
+                assert_eq!(msg.matches(name).count(), 1, "{msg}");
+                assert_eq!(msg.lines().count(), 1, "{msg}");
+            }
+            Err(_) => panic!("{name} reader panicked on {text:?}"),
+        }
+        rounds += 1;
+    }
+    assert!(ok_csv > 0 && ok_layout > 0, "{ok_csv} {ok_layout} of {rounds}");
+}

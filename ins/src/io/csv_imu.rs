@@ -219,8 +219,13 @@ pub fn parse_csv_bytes(
         }
     };
     let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
-    let log = if !text.contains('\n') && text.contains('\r') {
-        parse_csv(path, &text.replace('\r', "\n"), opts)?
+    // Old-Mac CR-only line ends, alone or mixed with LF/CRLF lines (files pasted together):
+    // every CR not followed by LF ends a line too, so line numbers count each line end.
+    let lone_cr = text
+        .match_indices('\r')
+        .any(|(i, _)| text.as_bytes().get(i + 1) != Some(&b'\n'));
+    let log = if lone_cr {
+        parse_csv(path, &text.replace("\r\n", "\n").replace('\r', "\n"), opts)?
     } else {
         parse_csv(path, text, opts)?
     };

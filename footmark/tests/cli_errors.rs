@@ -1,0 +1,490 @@
+//! Issue #19, second round, through the built binaries: plausibility warnings in
+//! vicon-eval, bench and vicon-eval's F-beta tuning (`--strict` makes them errors); one
+//! error style in every command (the file, once, first, on one line); a closed stdout in
+//! every computing command; CSV files with mixed line endings.
+
+mod common;
+use common::{footmark, run_err, run_json, run_ok};
+use footmark_ins::io::{read_pyshoe_mat, write_mat, MatValue};
+use std::ffi::OsString;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+/// `footmark`, forwarding the vision commands to the built `footmark-vision`.
+fn footmark_vision() -> Command {
+    let mut c = footmark();
+    c.env("FOOTMARK_VISION", env!("CARGO_BIN_EXE_footmark-vision"));
+    c
+}
+
+fn shared() -> PathBuf {
+    let d = PathBuf::from(std::env::var("FOOTMARK_SHARED").unwrap_or_else(|_| "../shared".into()));
+    let d = if d.is_relative() {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(d)
+    } else {
+        d
+    };
+    assert!(
+        d.join("data").is_dir(),
+        "shared data missing at {} (set FOOTMARK_SHARED)",
+        d.display()
+    );
+    d
+}
+
+fn trial() -> PathBuf {
+    shared().join("data/pyshoe-vicon/2017-11-22-11-22-03.mat")
+}
+
+fn photo() -> PathBuf {
+    shared().join("data/apriltag-photos/33369213973_9d9bb4cc96_c.jpg")
+}
+
+/// A plausible IMU CSV text: `n` samples at 200 Hz at rest, gravity on z, a slow yaw.
+fn csv_text(n: usize) -> String {
+    let mut s = String::from("t,ax,ay,az,gx,gy,gz\n");
+    for i in 0..n {
+        let wobble = 0.01 * ((i as f64) * 0.1).sin();
+        s.push_str(&format!("{},{wobble},0,9.81,0,0,0.01\n", i as f64 * 0.005));
+    }
+    s
+}
+
+/// The message names `file` exactly once, first, on one line.
+fn leads_with_file_once(err: &str, file: &Path, what: &str) {
+    let name = file.display().to_string();
+    let msg = err.trim_end();
+    assert_eq!(msg.lines().count(), 1, "{what}: one line expected: {err}");
+    assert_eq!(
+        msg.matches(&name).count(),
+        1,
+        "{what}: file not named exactly once: {err}"
+    );
+    let body = msg.strip_prefix("footmark: error: ").unwrap_or(msg);
+    assert!(
+        body.starts_with(&name),
+        "{what}: message does not lead with the file: {err}"
+    );
+}
+
+/// The real trial with its specific force divided by g (a file recorded in g, read as m/s^2).
+fn trial_in_g(dir: &Path) -> PathBuf {
+    let t = read_pyshoe_mat(&trial()).unwrap();
+    let log = &t.log;
+    let n = log.len();
+    let mut imu = Vec::with_capacity(6 * n);
+    for c in 0..3 {
+        imu.extend(log.accel().iter().map(|a| a[c] / 9.80665));
+    }
+    for c in 0..3 {
+        imu.extend(log.gyro().iter().map(|g| g[c]));
+    }
+    let truth = log.truth().expect("the trial has truth");
+    let mut gt = Vec::with_capacity(3 * n);
+    for c in 0..3 {
+        gt.extend(truth.iter().map(|p| p[c]));
+    }
+    let zv: Vec<f64> = t.zv["zv_shoe_opt"]
+        .iter()
+        .map(|&z| f64::from(u8::from(z)))
+        .collect();
+    let p = dir.join("2017-11-22-11-22-03.mat");
+    let d = |rows, cols, data| MatValue::Double { rows, cols, data };
+    write_mat(
+        &p,
+        &[
+            ("imu", d(n, 6, imu)),
+            ("ts", d(1, n, log.t().to_vec())),
+            ("gt", d(n, 3, gt)),
+            ("zv_shoe_opt", d(1, n, zv)),
+            ("G_shoe_opt", d(1, 1, vec![t.gammas["G_shoe_opt"]])),
+        ],
+    )
+    .unwrap();
+    p
+}
+
+#[test]
+fn vicon_eval_and_its_fscore_tuning_warn_about_g_units_and_fail_under_strict() {
+    let d = tempfile::tempdir().unwrap();
+    let dir = d.path().join("trials");
+    std::fs::create_dir(&dir).unwrap();
+    let p = trial_in_g(&dir);
+    let out = run_ok(
+        footmark()
+            .arg("vicon-eval")
+            .arg(&dir)
+            .args(["--zv", "stored", "--json"]),
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("warning") && err.contains("looks like g"),
+        "{err}"
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let w = v["warnings"].as_array().expect("warnings in the JSON");
+    assert_eq!(w.len(), 1, "{w:?}");
+    let w = w[0].as_str().unwrap();
+    assert!(w.starts_with(&p.display().to_string()), "{w}");
+    assert!(w.contains("--accel-unit g") || w.contains("looks like g"), "{w}");
+    for gamma in [None, Some("fscore"), Some("fscore-global")] {
+        let mut c = footmark();
+        c.arg("vicon-eval").arg(&dir).arg("--strict");
+        match gamma {
+            Some(g) => c.args(["--gamma", g]),
+            None => c.args(["--zv", "stored"]),
+        };
+        let err = run_err(&mut c);
+        leads_with_file_once(&err, &p, &format!("vicon-eval --strict {gamma:?}"));
+        assert!(
+            err.contains("looks like g") && err.contains("--strict"),
+            "{err}"
+        );
+    }
+    // the original trial: no warning
+    let v = run_json(
+        footmark()
+            .arg("vicon-eval")
+            .arg(trial().parent().unwrap())
+            .args(["--zv", "stored", "--strict", "--json"]),
+    );
+    assert!(v.get("warnings").is_none(), "{v}");
+}
+
+/// A one-trial campaign simulated into `dir`; returns the manifest and the trial's IMU CSV.
+fn one_trial_campaign(dir: &Path) -> (PathBuf, PathBuf) {
+    run_ok(
+        footmark()
+            .args([
+                "simulate",
+                "--scenario",
+                "hallway",
+                "--subjects",
+                "1",
+                "--seed",
+                "5",
+            ])
+            .arg("--out")
+            .arg(dir),
+    );
+    let manifest = dir.join("campaign/campaign.toml");
+    let text = std::fs::read_to_string(&manifest).unwrap();
+    // keep the first trial only
+    let first = text.find("[[trials]]").unwrap();
+    let second = text[first + 1..]
+        .find("[[trials]]")
+        .map_or(text.len(), |k| first + 1 + k);
+    std::fs::write(&manifest, &text[..second]).unwrap();
+    (manifest, dir.join("campaign/trials/s1_walk_1.csv"))
+}
+
+#[test]
+fn bench_warns_about_g_units_and_fails_under_strict() {
+    let d = tempfile::tempdir().unwrap();
+    let (manifest, imu) = one_trial_campaign(d.path());
+    let text = std::fs::read_to_string(&imu).unwrap();
+    let mut out = String::new();
+    for (i, l) in text.lines().enumerate() {
+        if i == 0 {
+            out.push_str(l);
+        } else {
+            let c: Vec<&str> = l.split(',').collect();
+            let g = |k: usize| c[k].parse::<f64>().unwrap() / 9.80665;
+            out.push_str(&format!(
+                "{},{},{},{},{}",
+                c[0],
+                g(1),
+                g(2),
+                g(3),
+                c[4..].join(",")
+            ));
+        }
+        out.push('\n');
+    }
+    std::fs::write(&imu, out).unwrap();
+    let o = run_ok(
+        footmark()
+            .arg("bench")
+            .arg(&manifest)
+            .arg("--out")
+            .arg(d.path().join("bench"))
+            .arg("--json"),
+    );
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let w = v["warnings"].as_array().expect("warnings in the JSON");
+    assert_eq!(w.len(), 1, "{w:?}");
+    let w = w[0].as_str().unwrap();
+    assert!(
+        w.starts_with(&imu.display().to_string()) && w.contains("looks like g"),
+        "{w}"
+    );
+    let err = run_err(
+        footmark()
+            .arg("bench")
+            .arg(&manifest)
+            .arg("--out")
+            .arg(d.path().join("bench2"))
+            .arg("--strict"),
+    );
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert_eq!(
+        err.matches(&imu.display().to_string()).count(),
+        1,
+        "{err}"
+    );
+    assert!(
+        err.contains("looks like g") && err.contains("--strict"),
+        "{err}"
+    );
+}
+
+#[test]
+fn mixed_line_endings_read_as_the_plain_file_and_errors_name_the_line() {
+    let d = tempfile::tempdir().unwrap();
+    let text = csv_text(400);
+    let ends = ["\r", "\n", "\r\n"];
+    let mixed = |text: &str| -> String {
+        text.lines()
+            .enumerate()
+            .map(|(i, l)| format!("{l}{}", ends[i % 3]))
+            .collect()
+    };
+    let plain = d.path().join("plain.csv");
+    std::fs::write(&plain, &text).unwrap();
+    let mix = d.path().join("mixed.csv");
+    std::fs::write(&mix, mixed(&text)).unwrap();
+    let want = run_json(footmark().arg("info").arg(&plain).arg("--json"));
+    let got = run_json(footmark().arg("info").arg(&mix).arg("--json"));
+    for k in ["samples", "rate_hz", "duration_s"] {
+        assert_eq!(got[k], want[k], "{k}");
+    }
+    // a bad cell on line 150 (after a CR-only line end and before one) is found there
+    let bad: String = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| if i == 149 { "0.74,x,0,9.81,0,0,0.01" } else { l })
+        .collect::<Vec<_>>()
+        .join("\n");
+    let p = d.path().join("bad.csv");
+    std::fs::write(&p, mixed(&bad)).unwrap();
+    let err = run_err(footmark().arg("info").arg(&p));
+    leads_with_file_once(&err, &p, "mixed");
+    assert!(err.contains("line 150"), "{err}");
+}
+
+/// (command and arguments, needs footmark-vision)
+fn computing_commands(d: &Path) -> Vec<(Vec<OsString>, bool)> {
+    let csv = d.join("ok.csv");
+    std::fs::write(&csv, csv_text(400)).unwrap();
+    let (manifest, _) = one_trial_campaign(&d.join("sim"));
+    let model = d.join("sim/campaign/models/subject1.json");
+    run_ok(
+        footmark()
+            .args(["simulate", "--scenario", "survey", "--seed", "3", "--out"])
+            .arg(d.join("svy")),
+    );
+    let vicon = d.join("vicon");
+    std::fs::create_dir(&vicon).unwrap();
+    std::fs::copy(trial(), vicon.join("2017-11-22-11-22-03.mat")).unwrap();
+    let o = |s: &str| OsString::from(s);
+    let p = |p: PathBuf| p.into_os_string();
+    vec![
+        (vec![o("info"), p(csv.clone())], false),
+        (
+            vec![
+                o("survey"),
+                p(d.join("svy/forward.csv")),
+                o("--mc-samples"),
+                o("0"),
+                o("--out"),
+                p(d.join("map.json")),
+            ],
+            false,
+        ),
+        (vec![o("classify"), p(model), p(trial())], false),
+        (vec![o("detect-tags"), p(photo())], true),
+        (vec![o("tune"), p(trial())], false),
+        (
+            vec![o("tags"), o("--ids"), o("1"), o("--out"), p(d.join("tags"))],
+            true,
+        ),
+        (
+            vec![
+                o("simulate"),
+                o("--scenario"),
+                o("survey"),
+                o("--out"),
+                p(d.join("svy2")),
+            ],
+            false,
+        ),
+        (vec![o("vicon-eval"), p(vicon), o("--zv"), o("stored")], false),
+        (
+            vec![o("bench"), p(manifest), o("--out"), p(d.join("bench"))],
+            false,
+        ),
+        (
+            vec![
+                o("demo"),
+                o("--subjects"),
+                o("1"),
+                o("--trials"),
+                o("1"),
+                o("--out"),
+                p(d.join("demo")),
+            ],
+            false,
+        ),
+    ]
+}
+
+#[test]
+fn every_computing_command_ends_quietly_on_a_closed_stdout() {
+    use std::os::unix::process::ExitStatusExt;
+    let d = tempfile::tempdir().unwrap();
+    for (args, vision) in computing_commands(d.path()) {
+        for json in [false, true] {
+            let mut c = if vision { footmark_vision() } else { footmark() };
+            c.args(&args);
+            if json {
+                c.arg("--json");
+            }
+            let mut child = c
+                .stdout(Stdio::piped())
+                .stderr(Stdio::piped())
+                .spawn()
+                .unwrap();
+            drop(child.stdout.take()); // the reader is gone before anything is printed
+            let out = child.wait_with_output().unwrap();
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert!(
+                !err.contains("panicked") && !err.contains("Broken pipe"),
+                "{args:?} json {json}: {err}"
+            );
+            assert!(
+                out.status.signal() == Some(13) || out.status.success(),
+                "{args:?} json {json}: {:?}\n{err}",
+                out.status
+            );
+        }
+    }
+}
+
+/// Every command that reads a file, with a missing, an empty and a malformed one: the
+/// error leads with the file, names it once and is one line.
+#[test]
+fn every_command_names_a_bad_file_once_first_on_one_line() {
+    let d = tempfile::tempdir().unwrap();
+    let dp = d.path();
+    let empty = dp.join("empty.txt");
+    std::fs::write(&empty, "").unwrap();
+    let good_csv = dp.join("ok.csv");
+    std::fs::write(&good_csv, csv_text(400)).unwrap();
+    let good_svy = dp.join("svy");
+    run_ok(
+        footmark()
+            .args(["simulate", "--scenario", "survey", "--seed", "3", "--out"])
+            .arg(&good_svy),
+    );
+    // (name, extension, malformed content)
+    let kinds: [(&str, &str, &[u8]); 5] = [
+        ("csv", "csv", b"t,ax,ay,az,gx,gy,gz\n0,1,2\n"),
+        ("mat", "mat", b"MATLAB 5.0 MAT-file, nothing else"),
+        ("json", "json", b"{\"classes\": [1, 2"),
+        ("image", "png", b"\x89PNG\r\n\x1a\nnot an image"),
+        ("toml", "toml", b"format = \"footmark-campaign\"\nversion = [\n"),
+    ];
+    let file = |kind: &str, bad: &str| -> PathBuf {
+        let (_, ext, content) = kinds.iter().find(|k| k.0 == kind).unwrap();
+        let p = dp.join(format!("{bad}-{kind}.{ext}"));
+        match bad {
+            "missing" => {}
+            "empty" => std::fs::write(&p, "").unwrap(),
+            _ => std::fs::write(&p, content).unwrap(),
+        }
+        p
+    };
+    let out = dp.join("out");
+    // (command words before the file, words after, kind of the file, vision)
+    type Case = (Vec<OsString>, Vec<OsString>, &'static str, bool);
+    let o = |s: &str| OsString::from(s);
+    let cases: Vec<Case> = vec![
+        (vec![o("info")], vec![], "csv", false),
+        (vec![o("info")], vec![], "mat", false),
+        (
+            vec![o("ins")],
+            vec![o("--out"), out.join("t.csv").into()],
+            "csv",
+            false,
+        ),
+        (vec![o("detect")], vec![], "csv", false),
+        (vec![o("tune")], vec![], "mat", false),
+        (vec![o("tune")], vec![], "csv", false),
+        (
+            vec![o("classify")],
+            vec![good_csv.clone().into()],
+            "json",
+            false,
+        ),
+        (
+            vec![o("survey")],
+            vec![o("--out"), out.join("m.json").into()],
+            "csv",
+            false,
+        ),
+        (
+            vec![
+                o("survey"),
+                good_svy.join("forward.csv").into(),
+                o("--out"),
+                out.join("m.json").into(),
+                o("--layout"),
+            ],
+            vec![],
+            "json",
+            false,
+        ),
+        (vec![o("points")], vec![], "csv", false),
+        (
+            vec![o("bench")],
+            vec![o("--out"), out.join("b").into()],
+            "toml",
+            false,
+        ),
+        (vec![o("detect-tags")], vec![], "image", true),
+    ];
+    let mut failures = Vec::new();
+    for (before, after, kind, vision) in &cases {
+        for bad in ["missing", "empty", "malformed"] {
+            let p = file(kind, bad);
+            let mut c = if *vision { footmark_vision() } else { footmark() };
+            c.args(before).arg(&p).args(after);
+            let o = c.output().unwrap();
+            let err = String::from_utf8_lossy(&o.stderr).into_owned();
+            let what = format!("{before:?} {bad} {kind}");
+            if o.status.success() {
+                failures.push(format!("{what}: succeeded"));
+                continue;
+            }
+            if let Err(e) = std::panic::catch_unwind(|| leads_with_file_once(&err, &p, &what)) {
+                let m = e
+                    .downcast_ref::<String>()
+                    .cloned()
+                    .unwrap_or_else(|| "?".into());
+                failures.push(m);
+            }
+            if !err.is_empty() && err.trim_end().lines().count() == 1 {
+                // the cause once: no part of the message after the file repeats
+                let body = err.trim_end();
+                let parts: Vec<&str> = body.split(": ").collect();
+                for w in parts.windows(2) {
+                    if w[0] == w[1] {
+                        failures.push(format!("{what}: repeated '{}': {body}", w[0]));
+                    }
+                }
+            }
+        }
+    }
+    let _ = empty;
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
