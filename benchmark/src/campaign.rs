@@ -318,7 +318,7 @@ impl Campaign {
     pub fn parse(text: &str, path: &Path) -> Result<Self, BenchError> {
         let raw: RawManifest = toml::from_str(text).map_err(|e| BenchError::Manifest {
             path: path.to_path_buf(),
-            msg: e.to_string().trim_end().to_string(),
+            msg: toml_message(text, &e),
         })?;
         let field = |field: String, msg: String| BenchError::Field {
             path: path.to_path_buf(),
@@ -807,5 +807,20 @@ mod tests {
             ),
             "variants[0] ('x').gamma: expected \"walk\", \"run\", \"adapt\", \"oracle\" or a positive number, found \"fast\"",
         );
+    }
+}
+
+/// A TOML parse error on one line: `line L, column C: cause` (toml's own text spans
+/// several lines with a snippet of the file).
+pub(crate) fn toml_message(text: &str, e: &toml::de::Error) -> String {
+    let cause = e.message().trim_end().replace('\n', " ");
+    match e.span() {
+        Some(span) => {
+            let before = &text.as_bytes()[..span.start.min(text.len())];
+            let line = 1 + before.iter().filter(|&&c| c == b'\n').count();
+            let col = 1 + before.iter().rev().take_while(|&&c| c != b'\n').count();
+            format!("line {line}, column {col}: {cause}")
+        }
+        None => cause,
     }
 }

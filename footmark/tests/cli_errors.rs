@@ -50,21 +50,31 @@ fn csv_text(n: usize) -> String {
     s
 }
 
-/// The message names `file` exactly once, first, on one line.
-fn leads_with_file_once(err: &str, file: &Path, what: &str) {
+/// What is wrong with the style of `err` (one line, naming `file` once, first, no part
+/// repeated), if anything.
+fn style_problem(err: &str, file: &Path) -> Option<String> {
     let name = file.display().to_string();
     let msg = err.trim_end();
-    assert_eq!(msg.lines().count(), 1, "{what}: one line expected: {err}");
-    assert_eq!(
-        msg.matches(&name).count(),
-        1,
-        "{what}: file not named exactly once: {err}"
-    );
     let body = msg.strip_prefix("footmark: error: ").unwrap_or(msg);
-    assert!(
-        body.starts_with(&name),
-        "{what}: message does not lead with the file: {err}"
-    );
+    let parts: Vec<&str> = body.split(": ").collect();
+    if msg.lines().count() != 1 {
+        Some("not one line".into())
+    } else if msg.matches(&name).count() != 1 {
+        Some("file not named exactly once".into())
+    } else if !body.starts_with(&name) {
+        Some("does not lead with the file".into())
+    } else if let Some(w) = parts.windows(2).find(|w| w[0] == w[1]) {
+        Some(format!("'{}' repeated", w[0]))
+    } else {
+        None
+    }
+}
+
+/// The message names `file` exactly once, first, on one line.
+fn leads_with_file_once(err: &str, file: &Path, what: &str) {
+    if let Some(p) = style_problem(err, file) {
+        panic!("{what}: {p}: {err}");
+    }
 }
 
 /// The real trial with its specific force divided by g (a file recorded in g, read as m/s^2).
@@ -301,7 +311,14 @@ fn computing_commands(d: &Path) -> Vec<(Vec<OsString>, bool)> {
             ],
             false,
         ),
-        (vec![o("classify"), p(model), p(trial())], false),
+        (
+            vec![
+                o("classify"),
+                p(model),
+                p(d.join("sim/campaign/trials/s1_walk_1.csv")),
+            ],
+            false,
+        ),
         (vec![o("detect-tags"), p(photo())], true),
         (vec![o("tune"), p(trial())], false),
         (
@@ -376,8 +393,6 @@ fn every_computing_command_ends_quietly_on_a_closed_stdout() {
 fn every_command_names_a_bad_file_once_first_on_one_line() {
     let d = tempfile::tempdir().unwrap();
     let dp = d.path();
-    let empty = dp.join("empty.txt");
-    std::fs::write(&empty, "").unwrap();
     let good_csv = dp.join("ok.csv");
     std::fs::write(&good_csv, csv_text(400)).unwrap();
     let good_svy = dp.join("svy");
@@ -417,7 +432,12 @@ fn every_command_names_a_bad_file_once_first_on_one_line() {
             "csv",
             false,
         ),
-        (vec![o("detect")], vec![], "csv", false),
+        (
+            vec![o("detect")],
+            vec![o("--gamma"), o("1e5"), o("--out"), out.join("d.csv").into()],
+            "csv",
+            false,
+        ),
         (vec![o("tune")], vec![], "mat", false),
         (vec![o("tune")], vec![], "csv", false),
         (
@@ -466,25 +486,10 @@ fn every_command_names_a_bad_file_once_first_on_one_line() {
                 failures.push(format!("{what}: succeeded"));
                 continue;
             }
-            if let Err(e) = std::panic::catch_unwind(|| leads_with_file_once(&err, &p, &what)) {
-                let m = e
-                    .downcast_ref::<String>()
-                    .cloned()
-                    .unwrap_or_else(|| "?".into());
-                failures.push(m);
-            }
-            if !err.is_empty() && err.trim_end().lines().count() == 1 {
-                // the cause once: no part of the message after the file repeats
-                let body = err.trim_end();
-                let parts: Vec<&str> = body.split(": ").collect();
-                for w in parts.windows(2) {
-                    if w[0] == w[1] {
-                        failures.push(format!("{what}: repeated '{}': {body}", w[0]));
-                    }
-                }
+            if let Some(problem) = style_problem(&err, &p) {
+                failures.push(format!("{what}: {problem}: {err}"));
             }
         }
     }
-    let _ = empty;
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

@@ -252,10 +252,11 @@ fn mutated_observation_csv_and_layout_files_never_panic_nor_give_non_finite_poin
         } else {
             let r = std::panic::catch_unwind(|| {
                 Layout::from_json_str(&text, Path::new("l.json")).map(|l| {
-                    [1, 5]
-                        .iter()
-                        .flat_map(|&m| Role::ALL.iter().filter_map(move |&r| l.nominal(m, r)))
-                        .collect::<Vec<_>>()
+                    let mut v = Vec::new();
+                    for m in [1, 5] {
+                        v.extend(Role::ALL.iter().filter_map(|&r| l.nominal(m, r)));
+                    }
+                    v
                 })
             });
             ("l.json", r)

@@ -32,7 +32,7 @@ pub enum TagsError {
         reason: &'static str,
     },
     /// An image file that could not be read or decoded.
-    #[error("cannot read image {path}: {reason}")]
+    #[error("{path}: cannot read the image: {reason}")]
     UnreadableImage {
         /// The file.
         path: PathBuf,

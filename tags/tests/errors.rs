@@ -22,14 +22,14 @@ fn unreadable_images() {
     assert_eq!(
         e,
         format!(
-            "cannot read image {}: not a decodable image (JPEG or PNG expected)",
+            "{}: cannot read the image: not a decodable image (JPEG or PNG expected)",
             fake.display()
         )
     );
     let missing = dir.path().join("missing.png");
     let e = GrayImage::read(&missing).unwrap_err().to_string();
     assert!(
-        e.starts_with(&format!("cannot read image {}: ", missing.display())),
+        e.starts_with(&format!("{}: cannot read the image: ", missing.display())),
         "{e}"
     );
 }

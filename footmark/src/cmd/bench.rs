@@ -34,8 +34,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         strict: a.strict,
         ..RunOptions::default()
     };
-    let r = run_campaign(&a.campaign, &opts)
-        .with_context(|| format!("benchmark of {}", a.campaign.display()))?;
+    let r = run_campaign(&a.campaign, &opts)?; // the errors name the file
     for w in r.trials.iter().flat_map(|t| &t.warnings) {
         crate::json_out::warn(w.clone());
     }

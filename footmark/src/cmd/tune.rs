@@ -118,7 +118,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         grid.gammas().context("--grid-lo/--grid-hi/--grid-points")?;
     }
     let labels = match &a.labels {
-        Some(p) => Some(read_labels(p).with_context(|| format!("reading labels {}", p.display()))?),
+        Some(p) => Some(read_labels(p)?), // the error names the file
         None => None,
     };
     let base = if a.preset == "pyshoe" {
@@ -314,8 +314,7 @@ pub fn fscore_gammas(
     use footmark_ins::tune::{leave_one_out, per_trial, pooled, Search, TrialScores};
     let labels_path = dir.join("labels.csv");
     let labels = if labels_path.is_file() {
-        read_labels(&labels_path)
-            .with_context(|| format!("reading labels {}", labels_path.display()))?
+        read_labels(&labels_path)? // the error names the file
     } else {
         Default::default()
     };

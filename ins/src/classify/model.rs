@@ -17,11 +17,12 @@ pub const MODEL_VERSION: u32 = 1;
 /// Why a model cannot be trained, saved, loaded or applied.
 #[derive(Debug, thiserror::Error)]
 pub enum ModelError {
-    /// Reading or writing the model file failed (the cause is the error's source).
-    #[error("model file {path}")]
+    /// Reading or writing the model file failed.
+    #[error("{path}: {cause}")]
     Io {
         path: PathBuf,
-        source: std::io::Error,
+        /// The I/O error (in the message, not repeated as a source).
+        cause: std::io::Error,
     },
     /// The file is not JSON or lacks a field.
     #[error("{path}: not a footmark classifier model: {msg}")]
@@ -232,17 +233,17 @@ impl Model {
             serde_json::to_writer(&mut *w, self).map_err(std::io::Error::other)?;
             w.write_all(b"\n")
         })
-        .map_err(|source| ModelError::Io {
+        .map_err(|cause| ModelError::Io {
             path: path.to_path_buf(),
-            source,
+            cause,
         })
     }
 
     /// Reads a model file, checking its format, version and internal consistency.
     pub fn load(path: &Path) -> Result<Self, ModelError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ModelError::Io {
+        let text = std::fs::read_to_string(path).map_err(|cause| ModelError::Io {
             path: path.to_path_buf(),
-            source,
+            cause,
         })?;
         Self::from_json(text.strip_prefix('\u{feff}').unwrap_or(&text), path)
     }

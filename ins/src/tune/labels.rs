@@ -8,11 +8,11 @@ use std::path::Path;
 #[derive(Debug, thiserror::Error)]
 pub enum LabelsError {
     /// The file cannot be opened or read.
-    #[error("{path}: {source}")]
+    #[error("{path}: {cause}")]
     Io {
         path: String,
-        #[source]
-        source: std::io::Error,
+        /// The I/O error (in the message, not repeated as a source).
+        cause: std::io::Error,
     },
     /// A malformed row (1-based line number).
     #[error("{path}, line {line}: {message}")]
@@ -27,9 +27,9 @@ pub enum LabelsError {
 /// trial name (file stem, e.g. `2017-11-22-11-22-03`) to motion.
 pub fn read_labels(path: &Path) -> Result<BTreeMap<String, Motion>, LabelsError> {
     let p = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|source| LabelsError::Io {
+    let text = std::fs::read_to_string(path).map_err(|cause| LabelsError::Io {
         path: p.clone(),
-        source,
+        cause,
     })?;
     parse_labels(&text, &p)
 }
