@@ -420,6 +420,8 @@ fn every_command_names_a_bad_file_once_first_on_one_line() {
         p
     };
     let out = dp.join("out");
+    let (_, _) = one_trial_campaign(&dp.join("sim"));
+    let good_model = dp.join("sim/campaign/models/subject1.json");
     // (command words before the file, words after, kind of the file, vision)
     type Case = (Vec<OsString>, Vec<OsString>, &'static str, bool);
     let o = |s: &str| OsString::from(s);
@@ -472,13 +474,71 @@ fn every_command_names_a_bad_file_once_first_on_one_line() {
             false,
         ),
         (vec![o("detect-tags")], vec![], "image", true),
+        (
+            vec![o("classify"), good_model.clone().into()],
+            vec![],
+            "csv",
+            false,
+        ),
+        (
+            vec![
+                o("survey"),
+                good_svy.join("forward.csv").into(),
+                o("--out"),
+                out.join("m.json").into(),
+                o("--backward"),
+            ],
+            vec![],
+            "csv",
+            false,
+        ),
+        (
+            vec![o("tune"), trial().into(), o("--labels")],
+            vec![],
+            "csv",
+            false,
+        ),
+        (
+            vec![o("train"), o("--out"), out.join("model.json").into()],
+            vec![],
+            "walk=csv",
+            false,
+        ),
+        (
+            vec![
+                o("camera-gt"),
+                photo().into(),
+                o("--intrinsics"),
+                o("640,480,500,500,320,240"),
+                o("--out"),
+                out.join("cam.tum").into(),
+                o("--map"),
+            ],
+            vec![],
+            "json",
+            true,
+        ),
     ];
     let mut failures = Vec::new();
     for (before, after, kind, vision) in &cases {
         for bad in ["missing", "empty", "malformed"] {
-            let p = file(kind, bad);
             let mut c = if *vision { footmark_vision() } else { footmark() };
-            c.args(before).arg(&p).args(after);
+            c.args(before);
+            let p = match kind.strip_prefix("walk=") {
+                Some(k) => {
+                    let p = file(k, bad);
+                    let mut arg = OsString::from("--class=walk=");
+                    arg.push(&p);
+                    c.arg(arg);
+                    p
+                }
+                None => {
+                    let p = file(kind, bad);
+                    c.arg(&p);
+                    p
+                }
+            };
+            c.args(after);
             let o = c.output().unwrap();
             let err = String::from_utf8_lossy(&o.stderr).into_owned();
             let what = format!("{before:?} {bad} {kind}");
@@ -489,6 +549,47 @@ fn every_command_names_a_bad_file_once_first_on_one_line() {
             if let Some(problem) = style_problem(&err, &p) {
                 failures.push(format!("{what}: {problem}: {err}"));
             }
+        }
+    }
+    // commands on a folder: a bad file in it is named
+    for (cmd, name, content) in [
+        ("report", "vicon-eval.json", &b"{\"trials\": [1"[..]),
+        ("report", "vicon-eval.json", b""),
+        ("vicon-eval", "2017-11-22-00-00-00.mat", b""),
+        ("vicon-eval", "2017-11-22-00-00-00.mat", b"MATLAB 5.0 MAT-file, nothing else"),
+    ] {
+        let dir = dp.join(format!("dir-{cmd}"));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir(&dir).unwrap();
+        let p = dir.join(name);
+        std::fs::write(&p, content).unwrap();
+        let mut c = footmark();
+        c.arg(cmd).arg(&dir);
+        if cmd == "report" {
+            c.arg("--out").arg(out.join("report"));
+        } else {
+            c.args(["--zv", "stored"]);
+        }
+        let o = c.output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr).into_owned();
+        if o.status.success() {
+            failures.push(format!("{cmd} {name} {content:?}: succeeded"));
+        } else if let Some(problem) = style_problem(&err, &p) {
+            failures.push(format!("{cmd} {name}: {problem}: {err}"));
+        }
+    }
+    // a missing folder is named once, first
+    for cmd in ["report", "vicon-eval"] {
+        let dir = dp.join("no-such-folder");
+        let o = footmark()
+            .arg(cmd)
+            .arg(&dir)
+            .args(["--out", "x", "--zv", "stored"].iter().skip(usize::from(cmd != "report") * 2).take(2))
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr).into_owned();
+        if let Some(problem) = style_problem(&err, &dir) {
+            failures.push(format!("{cmd} missing folder: {problem}: {err}"));
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));

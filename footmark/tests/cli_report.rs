@@ -284,7 +284,7 @@ fn report_on_a_missing_or_garbled_results_dir_fails_naming_it_and_writes_nothing
     let missing = d.path().join("no-such-results");
     let err = report_fails(&missing);
     assert!(
-        err.contains(&format!("reading results folder {}", missing.display())),
+        err.starts_with(&format!("footmark: error: {}: ", missing.display())),
         "{err}"
     );
 
@@ -301,7 +301,10 @@ fn report_on_a_missing_or_garbled_results_dir_fails_naming_it_and_writes_nothing
     let bad = garbled.join("vicon-eval.json");
     std::fs::write(&bad, "{\"trials\": [{\"name\": \"a\", \"armse_2d\": ").unwrap();
     let err = report_fails(&garbled);
-    assert!(err.contains(&format!("parsing {}", bad.display())), "{err}");
+    assert!(
+        err.starts_with(&format!("footmark: error: {}: not JSON", bad.display())),
+        "{err}"
+    );
 
     std::fs::write(
         &bad,
@@ -310,8 +313,7 @@ fn report_on_a_missing_or_garbled_results_dir_fails_naming_it_and_writes_nothing
     .unwrap();
     let err = report_fails(&garbled);
     assert!(
-        err.contains(&format!("reading results of {}", bad.display()))
-            && err.contains("field `trials`")
+        err.starts_with(&format!("footmark: error: {}: field `trials`", bad.display()))
             && err.contains("invalid type: string \"x\", expected f64"),
         "{err}"
     );

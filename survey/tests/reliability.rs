@@ -271,7 +271,8 @@ fn mutated_observation_csv_and_layout_files_never_panic_nor_give_non_finite_poin
             }
             Ok(Err(e)) => {
                 let msg = e.to_string();
-                assert!(msg.starts_with(&format!("{name}: ")), "{msg}");
+                // `o.csv: cause` or `o.csv:LINE: cause`
+                assert!(msg.starts_with(&format!("{name}:")), "{msg}");
                 assert_eq!(msg.matches(name).count(), 1, "{msg}");
                 assert_eq!(msg.lines().count(), 1, "{msg}");
             }

@@ -331,8 +331,7 @@ fn bench_part(
         .get("1")
         .and_then(|s| s.model.clone())
         .context("the simulated campaign has no classifier for subject 1")?;
-    let model = footmark_ins::classify::Model::load(&model_path)
-        .with_context(|| format!("reading {}", model_path.display()))?;
+    let model = footmark_ins::classify::Model::load(&model_path)?; // names the file
     input.classification = Some(
         run_walk_classification(&model, seed, &footmark_ins::sim::SimOptions::default())
             .context("Fig. 3: classifying the simulated run/walk trial")?,

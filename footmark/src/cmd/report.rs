@@ -94,7 +94,7 @@ fn is_curve_csv(p: &Path) -> bool {
 /// not depend on directory order).
 pub fn collect(dir: &Path) -> anyhow::Result<Collected> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-        .with_context(|| format!("reading results folder {}", dir.display()))?
+        .with_context(|| dir.display().to_string())?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|x| x == "json" || x == "csv"))
         .collect();
@@ -119,11 +119,11 @@ pub fn collect(dir: &Path) -> anyhow::Result<Collected> {
         .filter(|f| **f != base && f.extension().is_some_and(|x| x == "json"))
     {
         let text =
-            std::fs::read_to_string(f).with_context(|| format!("reading {}", f.display()))?;
+            std::fs::read_to_string(f).with_context(|| f.display().to_string())?;
         let v: Value =
-            serde_json::from_str(&text).with_context(|| format!("parsing {}", f.display()))?;
+            serde_json::from_str(&text).with_context(|| format!("{}: not JSON", f.display()))?;
         let used = absorb(&mut input, &v, f, dir, &mut used_csv, &mut walk_tune)
-            .with_context(|| format!("reading results of {}", f.display()))?;
+            .with_context(|| f.display().to_string())?;
         if used.is_empty() {
             eprintln!(
                 "footmark report: {}: no known result in it, ignored",
@@ -314,27 +314,26 @@ fn real_trial(
     use footmark_ins::detect::{decide, Threshold};
     use footmark_reports::mocap::MocapFigure;
     use footmark_reports::speed::SpeedFigure;
-    let trial = footmark_ins::io::read_pyshoe_mat(path)
-        .with_context(|| format!("reading {}", path.display()))?;
+    let trial = footmark_ins::io::read_pyshoe_mat(path)?; // the error names the file
     let log = &trial.log;
     let name = file_stem(path);
     let truth = footmark_ins::tune::MocapDetector::new(tune.speed_threshold_mps)?
         .truth(log)
-        .with_context(|| format!("Vicon foot speed of {}", path.display()))?;
+        .with_context(|| format!("{}: Vicon foot speed", path.display()))?;
     let stat = tune
         .detector
         .try_statistic(log)
-        .with_context(|| format!("detector statistic of {}", path.display()))?;
+        .with_context(|| format!("{}: detector statistic", path.display()))?;
     let zv = decide(&stat, &Threshold::Fixed(gamma))?;
     let traj = footmark_ins::ekf::run(log, &zv, &footmark_ins::ekf::EkfConfig::footmark())
-        .with_context(|| format!("INS on {}", path.display()))?;
+        .with_context(|| format!("{}: INS", path.display()))?;
     let est: Vec<_> = traj.states.iter().map(|s| s.p).collect();
     let truth_p = log
         .truth()
         .with_context(|| format!("{} has no Vicon positions", path.display()))?
         .to_vec();
     let al = footmark_ins::eval::pyshoe_align(&est, &truth_p)
-        .with_context(|| format!("aligning {}", path.display()))?;
+        .with_context(|| format!("{}: aligning to the Vicon truth", path.display()))?;
     input.mocap = Some(MocapFigure {
         trial: name.clone(),
         truth: al.truth,

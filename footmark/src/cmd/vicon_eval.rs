@@ -211,7 +211,7 @@ fn labelled_set(
 pub fn run(a: Args) -> anyhow::Result<()> {
     let cfg = a.ekf.config()?;
     let mut files: Vec<PathBuf> = std::fs::read_dir(&a.dir)
-        .with_context(|| format!("reading folder {}", a.dir.display()))?
+        .with_context(|| a.dir.display().to_string())?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|x| x == "mat"))
         .collect();

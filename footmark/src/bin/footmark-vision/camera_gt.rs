@@ -43,8 +43,7 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
-    let map = MarkerMap::load(&a.map)
-        .with_context(|| format!("reading marker map {}", a.map.display()))?;
+    let map = MarkerMap::load(&a.map)?; // the error names the file
     let intr = CameraIntrinsics::read(&a.intrinsics)?;
     let mut gt = CameraGroundTruth::from_map(&map, a.size)?;
     gt.max_reprojection_px = a.max_reprojection;
