@@ -205,7 +205,7 @@ fn load_trial(c: &Campaign, t: &TrialSpec, strict: bool) -> Result<Loaded, Bench
     match t.layout {
         Layout::Footmark => {
             let (log, findings) = read_imu_checked(&t.imu, &CsvOptions::default(), strict)
-                .map_err(|e| BenchError::Input(format!("trial '{}': {e}", t.id)))?;
+                .map_err(|e| BenchError::Input(format!("{e} (trial '{}')", t.id)))?;
             let trig = t
                 .triggers
                 .as_deref()
@@ -234,7 +234,7 @@ fn load_trial(c: &Campaign, t: &TrialSpec, strict: bool) -> Result<Loaded, Bench
         }
         Layout::PyshoeHallway => {
             let (tr, findings) = read_pyshoe_mat_checked(&t.imu, strict)
-                .map_err(|e| BenchError::Input(format!("trial '{}': {e}", t.id)))?;
+                .map_err(|e| BenchError::Input(format!("{e} (trial '{}')", t.id)))?;
             let (idx, gt) = tr.sparse_truth.ok_or_else(|| {
                 BenchError::Input(format!(
                     "trial '{}': {}: the pyshoe hallway layout needs `gt` and `gt_idx`",
@@ -452,9 +452,8 @@ pub fn run_loaded(c: &Campaign, opts: &RunOptions) -> Result<CampaignResult, Ben
     let mut models = BTreeMap::new();
     for s in c.subjects.values() {
         if let Some(m) = &s.model {
-            let model = Model::load(m).map_err(|e| {
-                BenchError::Input(format!("subject '{}': model {}: {e}", s.id, m.display()))
-            })?;
+            let model = Model::load(m)
+                .map_err(|e| BenchError::Input(format!("{e} (model of subject '{}')", s.id)))?;
             models.insert(s.id.clone(), model);
         }
     }

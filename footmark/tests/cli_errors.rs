@@ -136,7 +136,10 @@ fn vicon_eval_and_its_fscore_tuning_warn_about_g_units_and_fail_under_strict() {
     assert_eq!(w.len(), 1, "{w:?}");
     let w = w[0].as_str().unwrap();
     assert!(w.starts_with(&p.display().to_string()), "{w}");
-    assert!(w.contains("--accel-unit g") || w.contains("looks like g"), "{w}");
+    assert!(
+        w.contains("--accel-unit g") || w.contains("looks like g"),
+        "{w}"
+    );
     for gamma in [None, Some("fscore"), Some("fscore-global")] {
         let mut c = footmark();
         c.arg("vicon-eval").arg(&dir).arg("--strict");
@@ -236,14 +239,9 @@ fn bench_warns_about_g_units_and_fails_under_strict() {
             .arg(d.path().join("bench2"))
             .arg("--strict"),
     );
-    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
-    assert_eq!(
-        err.matches(&imu.display().to_string()).count(),
-        1,
-        "{err}"
-    );
+    leads_with_file_once(&err, &imu, "bench --strict");
     assert!(
-        err.contains("looks like g") && err.contains("--strict"),
+        err.contains("looks like g") && err.contains("--strict") && err.contains("s1_walk_1'"),
         "{err}"
     );
 }
@@ -272,7 +270,13 @@ fn mixed_line_endings_read_as_the_plain_file_and_errors_name_the_line() {
     let bad: String = text
         .lines()
         .enumerate()
-        .map(|(i, l)| if i == 149 { "0.74,x,0,9.81,0,0,0.01" } else { l })
+        .map(|(i, l)| {
+            if i == 149 {
+                "0.74,x,0,9.81,0,0,0.01"
+            } else {
+                l
+            }
+        })
         .collect::<Vec<_>>()
         .join("\n");
     let p = d.path().join("bad.csv");
@@ -335,7 +339,10 @@ fn computing_commands(d: &Path) -> Vec<(Vec<OsString>, bool)> {
             ],
             false,
         ),
-        (vec![o("vicon-eval"), p(vicon), o("--zv"), o("stored")], false),
+        (
+            vec![o("vicon-eval"), p(vicon), o("--zv"), o("stored")],
+            false,
+        ),
         (
             vec![o("bench"), p(manifest), o("--out"), p(d.join("bench"))],
             false,
@@ -361,7 +368,11 @@ fn every_computing_command_ends_quietly_on_a_closed_stdout() {
     let d = tempfile::tempdir().unwrap();
     for (args, vision) in computing_commands(d.path()) {
         for json in [false, true] {
-            let mut c = if vision { footmark_vision() } else { footmark() };
+            let mut c = if vision {
+                footmark_vision()
+            } else {
+                footmark()
+            };
             c.args(&args);
             if json {
                 c.arg("--json");
@@ -407,7 +418,11 @@ fn every_command_names_a_bad_file_once_first_on_one_line() {
         ("mat", "mat", b"MATLAB 5.0 MAT-file, nothing else"),
         ("json", "json", b"{\"classes\": [1, 2"),
         ("image", "png", b"\x89PNG\r\n\x1a\nnot an image"),
-        ("toml", "toml", b"format = \"footmark-campaign\"\nversion = [\n"),
+        (
+            "toml",
+            "toml",
+            b"format = \"footmark-campaign\"\nversion = [\n",
+        ),
     ];
     let file = |kind: &str, bad: &str| -> PathBuf {
         let (_, ext, content) = kinds.iter().find(|k| k.0 == kind).unwrap();
@@ -522,7 +537,11 @@ fn every_command_names_a_bad_file_once_first_on_one_line() {
     let mut failures = Vec::new();
     for (before, after, kind, vision) in &cases {
         for bad in ["missing", "empty", "malformed"] {
-            let mut c = if *vision { footmark_vision() } else { footmark() };
+            let mut c = if *vision {
+                footmark_vision()
+            } else {
+                footmark()
+            };
             c.args(before);
             let p = match kind.strip_prefix("walk=") {
                 Some(k) => {
@@ -556,7 +575,11 @@ fn every_command_names_a_bad_file_once_first_on_one_line() {
         ("report", "vicon-eval.json", &b"{\"trials\": [1"[..]),
         ("report", "vicon-eval.json", b""),
         ("vicon-eval", "2017-11-22-00-00-00.mat", b""),
-        ("vicon-eval", "2017-11-22-00-00-00.mat", b"MATLAB 5.0 MAT-file, nothing else"),
+        (
+            "vicon-eval",
+            "2017-11-22-00-00-00.mat",
+            b"MATLAB 5.0 MAT-file, nothing else",
+        ),
     ] {
         let dir = dp.join(format!("dir-{cmd}"));
         let _ = std::fs::remove_dir_all(&dir);
@@ -584,7 +607,12 @@ fn every_command_names_a_bad_file_once_first_on_one_line() {
         let o = footmark()
             .arg(cmd)
             .arg(&dir)
-            .args(["--out", "x", "--zv", "stored"].iter().skip(usize::from(cmd != "report") * 2).take(2))
+            .args(
+                ["--out", "x", "--zv", "stored"]
+                    .iter()
+                    .skip(usize::from(cmd != "report") * 2)
+                    .take(2),
+            )
             .output()
             .unwrap();
         let err = String::from_utf8_lossy(&o.stderr).into_owned();

@@ -313,8 +313,10 @@ fn report_on_a_missing_or_garbled_results_dir_fails_naming_it_and_writes_nothing
     .unwrap();
     let err = report_fails(&garbled);
     assert!(
-        err.starts_with(&format!("footmark: error: {}: field `trials`", bad.display()))
-            && err.contains("invalid type: string \"x\", expected f64"),
+        err.starts_with(&format!(
+            "footmark: error: {}: field `trials`",
+            bad.display()
+        )) && err.contains("invalid type: string \"x\", expected f64"),
         "{err}"
     );
 

@@ -226,7 +226,12 @@ fn mutated_observation_csv_and_layout_files_never_panic_nor_give_non_finite_poin
     let start = std::time::Instant::now();
     while rounds < 400 || start.elapsed().as_secs_f64() < 1.0 {
         let is_csv = rounds % 2 == 0;
-        let mut bytes = if is_csv { csv.clone() } else { layout.to_string() }.into_bytes();
+        let mut bytes = if is_csv {
+            csv.clone()
+        } else {
+            layout.to_string()
+        }
+        .into_bytes();
         for _ in 0..rng.gen_range(1..6) {
             let at = rng.gen_range(0..bytes.len().max(1));
             match rng.gen_range(0..3) {
@@ -242,12 +247,14 @@ fn mutated_observation_csv_and_layout_files_never_panic_nor_give_non_finite_poin
         }
         let text = String::from_utf8_lossy(&bytes);
         let (name, r) = if is_csv {
-            let r = std::panic::catch_unwind(|| parse_csv(&text, Path::new("o.csv")).map(|s| {
-                s.stations
-                    .iter()
-                    .flat_map(|st| st.points.iter().map(|p| p.p_station))
-                    .collect::<Vec<_>>()
-            }));
+            let r = std::panic::catch_unwind(|| {
+                parse_csv(&text, Path::new("o.csv")).map(|s| {
+                    s.stations
+                        .iter()
+                        .flat_map(|st| st.points.iter().map(|p| p.p_station))
+                        .collect::<Vec<_>>()
+                })
+            });
             ("o.csv", r)
         } else {
             let r = std::panic::catch_unwind(|| {
@@ -280,5 +287,8 @@ fn mutated_observation_csv_and_layout_files_never_panic_nor_give_non_finite_poin
         }
         rounds += 1;
     }
-    assert!(ok_csv > 0 && ok_layout > 0, "{ok_csv} {ok_layout} of {rounds}");
+    assert!(
+        ok_csv > 0 && ok_layout > 0,
+        "{ok_csv} {ok_layout} of {rounds}"
+    );
 }

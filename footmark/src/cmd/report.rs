@@ -118,8 +118,7 @@ pub fn collect(dir: &Path) -> anyhow::Result<Collected> {
         .iter()
         .filter(|f| **f != base && f.extension().is_some_and(|x| x == "json"))
     {
-        let text =
-            std::fs::read_to_string(f).with_context(|| f.display().to_string())?;
+        let text = std::fs::read_to_string(f).with_context(|| f.display().to_string())?;
         let v: Value =
             serde_json::from_str(&text).with_context(|| format!("{}: not JSON", f.display()))?;
         let used = absorb(&mut input, &v, f, dir, &mut used_csv, &mut walk_tune)

@@ -2,13 +2,13 @@
 //! pyshoe scores it (heading alignment, ARMSE) and with the usual RMSE.
 
 use super::common::print_json;
+use super::common::read_trial;
 use super::detect::DetectorArgs;
 use super::ins::EkfArgs;
 use anyhow::{bail, Context};
 use footmark_ins::adaptive::{AutoThreshold, MeanFilter};
 use footmark_ins::detect::{Detector, Threshold};
 use footmark_ins::eval::{evaluate_trial_with, stored_gamma, TrialErrors, ZvSource};
-use super::common::read_trial;
 use footmark_ins::io::PyshoeTrial;
 use footmark_ins::tune::{read_labels, ClassGammaRule, FittedAdaptive, LabelledSet, LooOptions};
 use rayon::prelude::*;
@@ -250,20 +250,17 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         (None, Some(_)) => None,
         (None, None) => bail!("give --zv stored, --gamma CHOICE or --adaptive MODEL"),
     };
-    let tuned =
-        match (&zv_field, &gamma) {
-            (None, Some(Source::Gamma(GammaChoice::Fscore(m)))) => Some(
-                super::tune::fscore_gammas(
-                    &a.dir,
-                    &files,
-                    &a.det,
-                    Detector::pyshoe(),
-                    *m,
-                    a.strict,
-                )?,
-            ),
-            _ => None,
-        };
+    let tuned = match (&zv_field, &gamma) {
+        (None, Some(Source::Gamma(GammaChoice::Fscore(m)))) => Some(super::tune::fscore_gammas(
+            &a.dir,
+            &files,
+            &a.det,
+            Detector::pyshoe(),
+            *m,
+            a.strict,
+        )?),
+        _ => None,
+    };
     let refs = reference(&a.dir);
     let bar = progress(files.len());
     let mut rows = Vec::new();
