@@ -701,6 +701,21 @@ impl ManifestWriter {
     }
 }
 
+/// A TOML parse error on one line: `line L, column C: cause` (toml's own text spans
+/// several lines with a snippet of the file).
+pub(crate) fn toml_message(text: &str, e: &toml::de::Error) -> String {
+    let cause = e.message().trim_end().replace('\n', " ");
+    match e.span() {
+        Some(span) => {
+            let before = &text.as_bytes()[..span.start.min(text.len())];
+            let line = 1 + before.iter().filter(|&&c| c == b'\n').count();
+            let col = 1 + before.iter().rev().take_while(|&&c| c != b'\n').count();
+            format!("line {line}, column {col}: {cause}")
+        }
+        None => cause,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -807,20 +822,5 @@ mod tests {
             ),
             "variants[0] ('x').gamma: expected \"walk\", \"run\", \"adapt\", \"oracle\" or a positive number, found \"fast\"",
         );
-    }
-}
-
-/// A TOML parse error on one line: `line L, column C: cause` (toml's own text spans
-/// several lines with a snippet of the file).
-pub(crate) fn toml_message(text: &str, e: &toml::de::Error) -> String {
-    let cause = e.message().trim_end().replace('\n', " ");
-    match e.span() {
-        Some(span) => {
-            let before = &text.as_bytes()[..span.start.min(text.len())];
-            let line = 1 + before.iter().filter(|&&c| c == b'\n').count();
-            let col = 1 + before.iter().rev().take_while(|&&c| c != b'\n').count();
-            format!("line {line}, column {col}: {cause}")
-        }
-        None => cause,
     }
 }

@@ -63,10 +63,11 @@ fn style_problem(err: &str, file: &Path) -> Option<String> {
         Some("file not named exactly once".into())
     } else if !body.starts_with(&name) {
         Some("does not lead with the file".into())
-    } else if let Some(w) = parts.windows(2).find(|w| w[0] == w[1]) {
-        Some(format!("'{}' repeated", w[0]))
     } else {
-        None
+        parts
+            .windows(2)
+            .find(|w| w[0] == w[1])
+            .map(|w| format!("'{}' repeated", w[0]))
     }
 }
 

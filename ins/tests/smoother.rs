@@ -178,6 +178,7 @@ fn smoothed_final_state_is_the_forward_final_state() {
         let dt = |k: usize| match cfg.dt {
             footmark_ins::ekf::DtSource::Timestamps => t.log.t()[k] - t.log.t()[k - 1],
             footmark_ins::ekf::DtSource::Fixed(d) => d,
+            footmark_ins::ekf::DtSource::NominalRate => footmark_ins::ekf::nominal_period_s(&t.log),
         };
         let mut worst_ratio = 0.0f64;
         for k in 1..t.log.len() {
