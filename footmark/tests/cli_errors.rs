@@ -602,6 +602,42 @@ fn every_command_names_a_bad_file_once_first_on_one_line() {
             failures.push(format!("{cmd} {name}: {problem}: {err}"));
         }
     }
+    // an output that cannot be written (its folder is a file): named once, first
+    let blocker = dp.join("a-file");
+    std::fs::write(&blocker, "").unwrap();
+    let target = blocker.join("out.csv");
+    let runs: Vec<Vec<OsString>> = vec![
+        vec![
+            o("survey"),
+            good_svy.join("forward.csv").into(),
+            o("--mc-samples"),
+            o("0"),
+            o("--out"),
+        ],
+        vec![o("points"), good_svy.join("forward.csv").into(), o("--out")],
+        vec![
+            o("detect"),
+            good_csv.clone().into(),
+            o("--gamma"),
+            o("1e5"),
+            o("--out"),
+        ],
+        vec![
+            o("classify"),
+            good_model.clone().into(),
+            dp.join("sim/campaign/trials/s1_walk_1.csv").into(),
+            o("--out"),
+        ],
+    ];
+    for args in runs {
+        let o = footmark().args(&args).arg(&target).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr).into_owned();
+        if o.status.success() {
+            failures.push(format!("{args:?} writing into a file: succeeded"));
+        } else if let Some(problem) = style_problem(&err, &target) {
+            failures.push(format!("{args:?} output: {problem}: {err}"));
+        }
+    }
     // a missing folder is named once, first
     for cmd in ["report", "vicon-eval"] {
         let dir = dp.join("no-such-folder");

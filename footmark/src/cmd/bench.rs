@@ -1,7 +1,7 @@
 //! `footmark bench`: the hallway benchmark of a campaign manifest (Table II).
 
 use super::common::print_json;
-use anyhow::Context;
+use super::common::NameFile;
 use footmark_benchmark::{run_campaign, write_results, RunOptions};
 use serde_json::json;
 use std::path::PathBuf;
@@ -38,7 +38,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     for w in r.trials.iter().flat_map(|t| &t.warnings) {
         crate::json_out::warn(w.clone());
     }
-    write_results(&r, &a.out).with_context(|| format!("writing into {}", a.out.display()))?;
+    write_results(&r, &a.out).name_file(&a.out)?;
     let failed: Vec<String> = r
         .trials
         .iter()

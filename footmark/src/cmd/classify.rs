@@ -1,6 +1,7 @@
 //! `footmark classify`: label sliding windows of a recording with a trained motion
 //! classifier; optionally write per-sample raw and mean-filtered classes.
 
+use super::common::NameFile;
 use super::common::{print_json, ImuInput};
 use anyhow::Context;
 use footmark_ins::adaptive::{AdaptiveSchedule, AdaptiveThreshold, MeanFilter};
@@ -102,7 +103,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             }
             Ok(())
         })
-        .with_context(|| format!("writing {}", out.display()))?;
+        .name_file(&out)?;
     }
     let v = json!({
         "file": what,

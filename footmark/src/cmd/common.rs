@@ -104,3 +104,23 @@ fn parse_time_unit(s: &str) -> Result<TimeUnit, String> {
 }
 
 pub use crate::json_out::print_json;
+
+/// Names a file in an error once, first: `path: cause`, unless the error already names
+/// it (the readers and writers of the libraries do), so that no message repeats the file.
+pub trait NameFile<T> {
+    fn name_file(self, path: &Path) -> anyhow::Result<T>;
+}
+
+impl<T, E: Into<anyhow::Error>> NameFile<T> for Result<T, E> {
+    fn name_file(self, path: &Path) -> anyhow::Result<T> {
+        self.map_err(|e| {
+            let e: anyhow::Error = e.into();
+            let name = path.display().to_string();
+            if format!("{e:#}").contains(&name) {
+                e
+            } else {
+                e.context(name)
+            }
+        })
+    }
+}

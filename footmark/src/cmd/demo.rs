@@ -4,6 +4,7 @@
 //! Every step calls the libraries directly; results are seeded and deterministic.
 
 use super::common::print_json;
+use super::common::NameFile;
 use super::report::output_json;
 use anyhow::Context;
 use footmark_ins::detect::Detector;
@@ -384,8 +385,7 @@ fn bench_part(
 
 fn write_json(path: &Path, v: &serde_json::Value) -> anyhow::Result<()> {
     let bytes = serde_json::to_vec_pretty(v)?;
-    footmark_ins::io::write_atomic(path, |w| w.write_all(&bytes))
-        .with_context(|| format!("writing {}", path.display()))
+    footmark_ins::io::write_atomic(path, |w| w.write_all(&bytes)).name_file(&path)
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
@@ -413,8 +413,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let input_path = results.join("report-input.json");
     write_json(&input_path, &serde_json::to_value(&input)?)?;
     let report_dir = a.out.join("report");
-    let out = write_report(&input, &report_dir, 2.0)
-        .with_context(|| format!("writing the report into {}", report_dir.display()))?;
+    let out = write_report(&input, &report_dir, 2.0).name_file(&report_dir)?;
     step("report", start);
     let elapsed = start.elapsed().as_secs_f64();
     if a.json {

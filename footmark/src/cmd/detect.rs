@@ -1,5 +1,6 @@
 //! `footmark detect`: a zero-velocity detector's statistic and decisions per sample.
 
+use super::common::NameFile;
 use super::common::{print_json, ImuInput};
 use anyhow::Context;
 use footmark_ins::detect::{decide, Detector, DetectorKind, Threshold, WindowMode};
@@ -87,7 +88,7 @@ pub fn write_zv_csv(path: &Path, t: &[f64], stat: &[f64], zv: &[bool]) -> anyhow
         }
         Ok(())
     })
-    .with_context(|| format!("writing {}", path.display()))
+    .name_file(&path)
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {

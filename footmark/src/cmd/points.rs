@@ -4,7 +4,7 @@
 //! `footmark survey`.
 
 use super::common::print_json;
-use anyhow::Context;
+use super::common::NameFile;
 use footmark_survey::atomic::write_atomic;
 use footmark_survey::points::{
     read_point_file, AssembleOptions, Kind, NamePattern, NameScheme, DEFAULT_ROLE_SPELLINGS,
@@ -152,7 +152,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             }
             Ok(())
         })
-        .with_context(|| format!("writing {}", out.display()))?;
+        .name_file(&out)?;
     }
     let points = pf.records.iter().filter(|r| r.kind == Kind::Point).count();
     let directions = pf

@@ -1,6 +1,7 @@
 //! `footmark report`: figures, tables, report PDF and index.html from a results folder.
 
 use super::common::print_json;
+use super::common::NameFile;
 use anyhow::{bail, Context};
 use footmark_reports::fscore::{read_curves_csv, ThresholdSweep};
 use footmark_reports::report::{write_report, ReportInput, ReportOutput};
@@ -390,8 +391,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         let gamma = a.trial_gamma.unwrap_or(tune.gamma);
         real_trial(&mut input, path, &tune, gamma)?;
     }
-    let out = write_report(&input, &a.out, a.png_scale)
-        .with_context(|| format!("writing the report into {}", a.out.display()))?;
+    let out = write_report(&input, &a.out, a.png_scale).name_file(&a.out)?;
     if a.json {
         print_json(&output_json(&out))
     } else {

@@ -1,6 +1,7 @@
 //! `footmark simulate`: simulated campaigns with known truth (IMU, triggers, labels, survey).
 
 use super::common::print_json;
+use super::common::NameFile;
 use anyhow::Context;
 use footmark_ins::sim::{
     self, classifier_session, hallway_campaign, mocap_options, mocap_session, MotionType,
@@ -79,15 +80,13 @@ fn write_trial(root: &Path, sub: &str, stem: &str, trial: &SimTrial) -> anyhow::
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
     let rel = |suffix: &str| format!("{sub}/{stem}{suffix}");
     let csv = dir.join(format!("{stem}.csv"));
-    sim::write_imu_csv(&csv, trial).with_context(|| format!("writing {}", csv.display()))?;
+    sim::write_imu_csv(&csv, trial).name_file(&csv)?;
     let mat = dir.join(format!("{stem}.mat"));
-    sim::write_pyshoe_mat(&mat, trial).with_context(|| format!("writing {}", mat.display()))?;
+    sim::write_pyshoe_mat(&mat, trial).name_file(&mat)?;
     let motion = dir.join(format!("{stem}_motion.csv"));
-    sim::write_motion_csv(&motion, trial)
-        .with_context(|| format!("writing {}", motion.display()))?;
+    sim::write_motion_csv(&motion, trial).name_file(&motion)?;
     let truth = dir.join(format!("{stem}_truth.csv"));
-    footmark_ins::io::write_trajectory_csv(&truth, &trial.truth)
-        .with_context(|| format!("writing {}", truth.display()))?;
+    footmark_ins::io::write_trajectory_csv(&truth, &trial.truth).name_file(&truth)?;
     let mut v = json!({
         "imu_csv": rel(".csv"),
         "imu_mat": rel(".mat"),
@@ -99,8 +98,7 @@ fn write_trial(root: &Path, sub: &str, stem: &str, trial: &SimTrial) -> anyhow::
     });
     if !trial.triggers.is_empty() {
         let trig = dir.join(format!("{stem}_triggers.csv"));
-        sim::write_triggers_csv(&trig, trial)
-            .with_context(|| format!("writing {}", trig.display()))?;
+        sim::write_triggers_csv(&trig, trial).name_file(&trig)?;
         v["triggers"] = json!(rel("_triggers.csv"));
         v["triggers_s"] = json!(trial.triggers);
         v["marker_pass_s"] = json!(trial.marker_pass_s);
@@ -119,7 +117,7 @@ fn write_index(path: &Path, v: &Value) -> anyhow::Result<()> {
         w.write_all(text.as_bytes())?;
         w.write_all(b"\n")
     })
-    .with_context(|| format!("writing {}", path.display()))
+    .name_file(&path)
 }
 
 fn subject_json(s: &Subject) -> Value {
@@ -259,7 +257,7 @@ fn hallway(a: &Args, sensor: SensorModel) -> anyhow::Result<Value> {
             seed: a.seed,
         }
         .write(&dir)
-        .with_context(|| format!("writing the campaign in {}", dir.display()))?;
+        .name_file(&dir)?;
         json!(manifest.display().to_string())
     } else {
         json!(null)
@@ -345,10 +343,8 @@ fn survey(a: &Args) -> anyhow::Result<Value> {
     use footmark_survey::instrument::InstrumentSpec;
     let spec = InstrumentSpec::ms50();
     let s = footmark_survey::sim::simulate_hallway_survey(a.seed, &spec);
-    footmark_survey::sim::write_survey_sim(&s, &a.out)
-        .with_context(|| format!("writing the survey into {}", a.out.display()))?;
-    footmark_survey::sim::write_survey_gsi(&s, &a.out)
-        .with_context(|| format!("writing the survey into {}", a.out.display()))?;
+    footmark_survey::sim::write_survey_sim(&s, &a.out).name_file(&a.out)?;
+    footmark_survey::sim::write_survey_gsi(&s, &a.out).name_file(&a.out)?;
     Ok(json!({
         "scenario": "survey",
         "seed": a.seed,

@@ -3,6 +3,7 @@
 //! Monte Carlo uncertainty.
 
 use super::common::print_json;
+use super::common::NameFile;
 use anyhow::Context;
 use footmark_survey::chain::{position_errors, MarkerFitter};
 use footmark_survey::instrument::{InstrumentSpec, ARC_SECOND_RAD};
@@ -184,11 +185,9 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         .run_all(&forward, backward.as_ref(), &extra)
         .context("computing the survey")?;
     let map = &result.map;
-    map.save(&a.out)
-        .with_context(|| format!("writing map {}", a.out.display()))?;
+    map.save(&a.out).name_file(&a.out)?;
     if let Some(c) = &a.csv {
-        map.save_csv(c)
-            .with_context(|| format!("writing map CSV {}", c.display()))?;
+        map.save_csv(c).name_file(&c)?;
     }
     let truth_errors = match &a.truth {
         Some(p) => {

@@ -1,6 +1,7 @@
 //! `footmark train`: train a motion classifier (RBF SVM) on labelled recordings with the
 //! paper's protocol, report held-out and cross-validated accuracy, save the model.
 
+use super::common::NameFile;
 use super::common::{print_json, ImuInput};
 use anyhow::{bail, Context};
 use footmark_ins::classify::{
@@ -263,7 +264,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             &pred,
             &params,
         )
-        .with_context(|| format!("writing {}", path.display()))?;
+        .name_file(&path)?;
     }
     let count = |y: &[usize]| -> serde_json::Map<String, serde_json::Value> {
         classes

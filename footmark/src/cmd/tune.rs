@@ -1,6 +1,7 @@
 //! `footmark tune`: the F-beta-optimal zero-velocity threshold `gamma` of a detector
 //! against motion-capture zero-velocity truth (paper section IV-A).
 
+use super::common::NameFile;
 use super::common::{print_json, ImuInput};
 use super::detect::DetectorArgs;
 use anyhow::{bail, Context};
@@ -180,7 +181,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         } else {
             pooled.exact()
         };
-        write_curve_csv(path, &pts).with_context(|| format!("writing {}", path.display()))?;
+        write_curve_csv(path, &pts).name_file(&path)?;
     }
     let mut per_file = Vec::new();
     for f in &files {
@@ -223,8 +224,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
                     .unwrap_or_default()
             );
         }
-        t.write(path)
-            .with_context(|| format!("writing table {}", path.display()))?;
+        t.write(path).name_file(&path)?;
         table_json = t.to_json();
     }
 
