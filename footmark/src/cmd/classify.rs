@@ -103,7 +103,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             }
             Ok(())
         })
-        .name_file(&out)?;
+        .name_file(out)?;
     }
     let v = json!({
         "file": what,

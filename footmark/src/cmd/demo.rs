@@ -385,7 +385,7 @@ fn bench_part(
 
 fn write_json(path: &Path, v: &serde_json::Value) -> anyhow::Result<()> {
     let bytes = serde_json::to_vec_pretty(v)?;
-    footmark_ins::io::write_atomic(path, |w| w.write_all(&bytes)).name_file(&path)
+    footmark_ins::io::write_atomic(path, |w| w.write_all(&bytes)).name_file(path)
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {

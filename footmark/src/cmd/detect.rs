@@ -88,7 +88,7 @@ pub fn write_zv_csv(path: &Path, t: &[f64], stat: &[f64], zv: &[bool]) -> anyhow
         }
         Ok(())
     })
-    .name_file(&path)
+    .name_file(path)
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {

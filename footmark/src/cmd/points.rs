@@ -152,7 +152,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             }
             Ok(())
         })
-        .name_file(&out)?;
+        .name_file(out)?;
     }
     let points = pf.records.iter().filter(|r| r.kind == Kind::Point).count();
     let directions = pf

@@ -117,7 +117,7 @@ fn write_index(path: &Path, v: &Value) -> anyhow::Result<()> {
         w.write_all(text.as_bytes())?;
         w.write_all(b"\n")
     })
-    .name_file(&path)
+    .name_file(path)
 }
 
 fn subject_json(s: &Subject) -> Value {

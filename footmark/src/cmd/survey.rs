@@ -187,7 +187,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let map = &result.map;
     map.save(&a.out).name_file(&a.out)?;
     if let Some(c) = &a.csv {
-        map.save_csv(c).name_file(&c)?;
+        map.save_csv(c).name_file(c)?;
     }
     let truth_errors = match &a.truth {
         Some(p) => {

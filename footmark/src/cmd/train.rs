@@ -264,7 +264,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             &pred,
             &params,
         )
-        .name_file(&path)?;
+        .name_file(path)?;
     }
     let count = |y: &[usize]| -> serde_json::Map<String, serde_json::Value> {
         classes

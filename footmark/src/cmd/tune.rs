@@ -181,7 +181,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         } else {
             pooled.exact()
         };
-        write_curve_csv(path, &pts).name_file(&path)?;
+        write_curve_csv(path, &pts).name_file(path)?;
     }
     let mut per_file = Vec::new();
     for f in &files {
@@ -224,7 +224,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
                     .unwrap_or_default()
             );
         }
-        t.write(path).name_file(&path)?;
+        t.write(path).name_file(path)?;
         table_json = t.to_json();
     }
 
