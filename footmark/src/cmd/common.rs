@@ -42,15 +42,26 @@ impl ImuInput {
     pub fn read(&self, path: &Path) -> anyhow::Result<ImuLog> {
         let (log, findings) =
             footmark_ins::io::read_imu_checked(path, &self.csv_options(), self.strict)?;
-        for f in findings {
-            let place = f
-                .sample
-                .map(|i| format!("sample {i}: "))
-                .unwrap_or_default();
-            crate::json_out::warn(format!("{}: {place}{}", path.display(), f.message));
-        }
+        warn_findings(path, &findings);
         Ok(log)
     }
+}
+
+/// Prints the plausibility warnings of the file at `path` on stderr and keeps them for
+/// the `--json` object ("warnings").
+pub fn warn_findings(path: &Path, findings: &[footmark_ins::imu::Finding]) {
+    for f in findings {
+        crate::json_out::warn(footmark_ins::io::finding_text(path, f));
+    }
+}
+
+/// Reads a pyshoe .mat trial, validated like [`ImuInput::read`]: implausible data are
+/// errors, likely unit mistakes warnings (errors under `strict`). The error names the file
+/// and the place itself.
+pub fn read_trial(path: &Path, strict: bool) -> anyhow::Result<footmark_ins::io::PyshoeTrial> {
+    let (trial, findings) = footmark_ins::io::read_pyshoe_mat_checked(path, strict)?;
+    warn_findings(path, &findings);
+    Ok(trial)
 }
 
 /// A clap parser for parameters that must be finite and > 0 (thresholds, rates).
@@ -93,3 +104,23 @@ fn parse_time_unit(s: &str) -> Result<TimeUnit, String> {
 }
 
 pub use crate::json_out::print_json;
+
+/// Names a file in an error once, first: `path: cause`, unless the error already names
+/// it (the readers and writers of the libraries do), so that no message repeats the file.
+pub trait NameFile<T> {
+    fn name_file(self, path: &Path) -> anyhow::Result<T>;
+}
+
+impl<T, E: Into<anyhow::Error>> NameFile<T> for Result<T, E> {
+    fn name_file(self, path: &Path) -> anyhow::Result<T> {
+        self.map_err(|e| {
+            let e: anyhow::Error = e.into();
+            let name = path.display().to_string();
+            if format!("{e:#}").contains(&name) {
+                e
+            } else {
+                e.context(name)
+            }
+        })
+    }
+}

@@ -66,13 +66,7 @@ fn summarise(a: &Args) -> anyhow::Result<Summary> {
         }
     }
     csv.finish()?;
-    for f in &warnings {
-        let place = f
-            .sample
-            .map(|i| format!("sample {i}: "))
-            .unwrap_or_default();
-        crate::json_out::warn(format!("{}: {place}{}", a.file.display(), f.message));
-    }
+    super::common::warn_findings(&a.file, &warnings);
     let (gaps, largest_gap_s) = p.gaps();
     Ok(Summary {
         samples: csv.samples(),

@@ -570,13 +570,7 @@ fn run_blocks(plan: &Plan, input: &ImuInput) -> anyhow::Result<Outcome> {
         stream::run_csv(&plan.file, &opts, plan.ekf, plan.zv_source(), sink)
             .map_err(|e| stream_error(plan, e, &what))
     })?;
-    for f in &s.warnings {
-        let place = f
-            .sample
-            .map(|i| format!("sample {i}: "))
-            .unwrap_or_default();
-        crate::json_out::warn(format!("{what}: {place}{}", f.message));
-    }
+    super::common::warn_findings(&plan.file, &s.warnings);
     // the share while moving needs the whole statistic: streamed, the overall share only
     let share = ZvShare {
         overall: s.ins.zero_velocity_samples as f64 / s.ins.samples.max(1) as f64,

@@ -1,6 +1,7 @@
 //! `footmark tune`: the F-beta-optimal zero-velocity threshold `gamma` of a detector
 //! against motion-capture zero-velocity truth (paper section IV-A).
 
+use super::common::NameFile;
 use super::common::{print_json, ImuInput};
 use super::detect::DetectorArgs;
 use anyhow::{bail, Context};
@@ -118,7 +119,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         grid.gammas().context("--grid-lo/--grid-hi/--grid-points")?;
     }
     let labels = match &a.labels {
-        Some(p) => Some(read_labels(p).with_context(|| format!("reading labels {}", p.display()))?),
+        Some(p) => Some(read_labels(p)?), // the error names the file
         None => None,
     };
     let base = if a.preset == "pyshoe" {
@@ -180,7 +181,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         } else {
             pooled.exact()
         };
-        write_curve_csv(path, &pts).with_context(|| format!("writing {}", path.display()))?;
+        write_curve_csv(path, &pts).name_file(path)?;
     }
     let mut per_file = Vec::new();
     for f in &files {
@@ -223,8 +224,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
                     .unwrap_or_default()
             );
         }
-        t.write(path)
-            .with_context(|| format!("writing table {}", path.display()))?;
+        t.write(path).name_file(path)?;
         table_json = t.to_json();
     }
 
@@ -302,18 +302,19 @@ pub struct FscoreGammas {
 /// defaults apply (reported in `summary.unlabelled`). Each trial's truth uses its motion's
 /// speed threshold; per-trial tuning uses its motion's beta2, the pooled and leave-one-out
 /// modes pool all trials with the walking beta2 = 0.16 (most trials are walking or mixed).
+/// Each file is checked for plausibility (warnings; errors under `strict`).
 pub fn fscore_gammas(
     dir: &Path,
     files: &[PathBuf],
     det_args: &DetectorArgs,
     base: Detector,
     mode: FscoreMode,
+    strict: bool,
 ) -> anyhow::Result<FscoreGammas> {
     use footmark_ins::tune::{leave_one_out, per_trial, pooled, Search, TrialScores};
     let labels_path = dir.join("labels.csv");
     let labels = if labels_path.is_file() {
-        read_labels(&labels_path)
-            .with_context(|| format!("reading labels {}", labels_path.display()))?
+        read_labels(&labels_path)? // the error names the file
     } else {
         Default::default()
     };
@@ -323,7 +324,7 @@ pub fn fscore_gammas(
     let mut unlabelled = Vec::new();
     for f in files {
         let name = stem(f);
-        let trial = footmark_ins::io::read_pyshoe_mat(f)?; // the error names the file
+        let trial = super::common::read_trial(f, strict)?; // the error names the file
         let motion = match labels.get(&name) {
             Some(m) => *m,
             None => {
