@@ -39,8 +39,16 @@ fn summarise(a: &Args) -> anyhow::Result<Summary> {
         .file
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("mat"));
-    let cr_only = !is_mat && footmark_ins::io::is_cr_only(&a.file)?;
-    if is_mat || cr_only {
+    let streamed = if is_mat {
+        None
+    } else {
+        match CsvStream::open(&a.file, &a.input.csv_options()) {
+            // lines ending in CR alone: the file is read whole instead
+            Err(footmark_ins::io::ReadError::BareCr { .. }) => None,
+            r => Some(r?),
+        }
+    };
+    let Some(mut csv) = streamed else {
         let log = a.input.read(&a.file)?;
         let gaps = log.gaps();
         return Ok(Summary {
@@ -51,9 +59,8 @@ fn summarise(a: &Args) -> anyhow::Result<Summary> {
             largest_gap_s: gaps.iter().map(|g| g.duration_s).fold(0.0, f64::max),
             has_ground_truth: log.truth().is_some(),
         });
-    }
+    };
     // the errors name the file and the place themselves
-    let mut csv = CsvStream::open(&a.file, &a.input.csv_options())?;
     let mut p = PeriodStats::new();
     let (mut prev, mut warnings) = (None, Vec::new());
     while let Some(b) = csv.next_block(4 << 20)? {

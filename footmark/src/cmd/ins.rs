@@ -312,8 +312,6 @@ impl Plan {
             Some("the automatic threshold (chosen from the whole recording: give --gamma or --adaptive to stream)")
         } else if self.smoother != ekf::Smoother::None {
             Some("--smoother (a backward pass over the whole recording)")
-        } else if footmark_ins::io::is_cr_only(&self.file).unwrap_or(false) {
-            Some("a file whose lines end in CR alone")
         } else if self.ekf.dt == ekf::DtSource::NominalRate {
             Some("the pyshoe preset (its step is 1 / the whole file's nominal rate)")
         } else {
@@ -450,7 +448,11 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let plan = Plan::from_args(&a)?;
     let outcome = match plan.mode {
         Mode::Batch => run_batch(&plan, &a.input, start)?,
-        Mode::Blocks => run_blocks(&plan, &a.input)?,
+        Mode::Blocks => match run_blocks(&plan, &a.input) {
+            // lines ending in CR alone: the file is read whole instead
+            Err(e) if is_bare_cr(&e) => run_batch(&plan, &a.input, start)?,
+            r => r?,
+        },
         Mode::Live { flush_every } => run_live(&plan, &a.input, flush_every)?,
     };
     report(&plan, &outcome, start.elapsed().as_secs_f64())
@@ -588,6 +590,14 @@ fn run_blocks(plan: &Plan, input: &ImuInput) -> anyhow::Result<Outcome> {
         nominal_lag_samples: Some(s.nominal_lag_samples),
         phases: Value::Null,
     })
+}
+
+/// Whether `e` is the streamed reader's refusal of a file with lines ending in CR alone.
+fn is_bare_cr(e: &anyhow::Error) -> bool {
+    matches!(
+        e.downcast_ref::<footmark_ins::io::ReadError>(),
+        Some(footmark_ins::io::ReadError::BareCr { .. })
+    )
 }
 
 /// A library error of the streamed paths with the command's context.

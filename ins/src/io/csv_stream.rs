@@ -63,12 +63,8 @@ impl CsvStream<BufReader<std::fs::File>> {
     /// Opens `path` and parses its header.
     pub fn open(path: &Path, opts: &CsvOptions) -> Result<Self, ReadError> {
         if is_cr_only(path)? {
-            return Err(ReadError::Line {
+            return Err(ReadError::BareCr {
                 path: path.to_path_buf(),
-                line: 1,
-                msg: "the lines end in CR alone (classic Mac text): read it whole (`read_csv`, \
-                      `footmark ins --in-memory`) or convert it"
-                    .into(),
             });
         }
         let f = std::fs::File::open(path).map_err(|e| ReadError::io(path, e))?;
@@ -314,15 +310,33 @@ impl CsvStream<BufReader<Box<dyn Read + Send>>> {
     }
 }
 
-/// Whether the text file `path` ends its lines in CR alone (a CR and no LF in its first
-/// 64 KiB): such files are read whole ([`crate::io::read_csv`] handles them), not streamed.
+/// Whether the text file `path` ends some of its lines in CR alone (classic Mac text, or
+/// a mix of CR, LF and CRLF): such files are read whole ([`crate::io::read_csv`] handles
+/// them), not streamed, whose lines end at LF. One pass over the file's bytes.
 pub fn is_cr_only(path: &Path) -> Result<bool, ReadError> {
     use std::io::Read as _;
-    let mut head = Vec::with_capacity(1 << 16);
-    std::fs::File::open(path)
-        .and_then(|f| f.take(1 << 16).read_to_end(&mut head))
-        .map_err(|e| ReadError::io(path, e))?;
-    Ok(head.contains(&b'\r') && !head.contains(&b'\n'))
+    let mut f = std::fs::File::open(path).map_err(|e| ReadError::io(path, e))?;
+    let mut buf = vec![0u8; 1 << 20];
+    let mut cr_last = false; // the previous buffer ended in CR
+    loop {
+        let n = f.read(&mut buf).map_err(|e| ReadError::io(path, e))?;
+        if n == 0 {
+            return Ok(cr_last);
+        }
+        let b = &buf[..n];
+        if cr_last && b[0] != b'\n' {
+            return Ok(true);
+        }
+        let mut i = 0;
+        while let Some(p) = b[i..].iter().position(|&c| c == b'\r') {
+            let k = i + p;
+            if k + 1 < n && b[k + 1] != b'\n' {
+                return Ok(true);
+            }
+            i = k + 1;
+        }
+        cr_last = b[n - 1] == b'\r';
+    }
 }
 
 fn utf8_error(path: &Path) -> ReadError {

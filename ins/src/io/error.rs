@@ -13,6 +13,10 @@ pub enum ReadError {
     },
     #[error("{path}: the file is empty")]
     Empty { path: PathBuf },
+    /// Some lines end in CR alone: the streamed reader (lines end at LF) refuses the file,
+    /// which [`crate::io::read_csv`] reads whole.
+    #[error("{path}: some lines end in CR alone (classic Mac text, or mixed line ends): read the file whole (`footmark ins --in-memory`) or convert it")]
+    BareCr { path: PathBuf },
     #[error("{path}: line {line}: {msg}")]
     Line {
         path: PathBuf,
