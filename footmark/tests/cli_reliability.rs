@@ -3,36 +3,10 @@
 //! the place (line, column, field, sample) and the cause, once.
 
 mod common;
-use common::{footmark, run_err, run_json, run_ok};
+use common::{footmark, footmark_vision, run_err, run_json, run_ok, shared, trial};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
-
-/// `footmark`, forwarding the vision commands to the built `footmark-vision`.
-fn footmark_vision() -> Command {
-    let mut c = footmark();
-    c.env("FOOTMARK_VISION", env!("CARGO_BIN_EXE_footmark-vision"));
-    c
-}
-
-fn shared() -> PathBuf {
-    let d = PathBuf::from(std::env::var("FOOTMARK_SHARED").unwrap_or_else(|_| "../shared".into()));
-    let d = if d.is_relative() {
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(d)
-    } else {
-        d
-    };
-    assert!(
-        d.join("data").is_dir(),
-        "shared data missing at {} (set FOOTMARK_SHARED)",
-        d.display()
-    );
-    d
-}
-
-fn trial() -> PathBuf {
-    shared().join("data/pyshoe-vicon/2017-11-22-11-22-03.mat")
-}
 
 /// A plausible IMU CSV: `n` samples at 200 Hz, at rest with gravity on z, a slow yaw.
 fn csv_text(n: usize, time: impl Fn(usize) -> String, accel_z: f64, gyro_x: f64) -> String {

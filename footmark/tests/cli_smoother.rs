@@ -3,23 +3,7 @@
 //! the JSON names the choice, unknown values and ZARU without bias states are refused.
 
 mod common;
-use common::{footmark, run_err, run_json};
-use std::path::PathBuf;
-
-fn shared() -> PathBuf {
-    let p = PathBuf::from(std::env::var("FOOTMARK_SHARED").unwrap_or_else(|_| "../shared".into()));
-    let p = if p.is_relative() {
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..").join(p)
-    } else {
-        p
-    };
-    assert!(
-        p.join("data/pyshoe-vicon").is_dir(),
-        "{}: no shared data (set FOOTMARK_SHARED)",
-        p.display()
-    );
-    p
-}
+use common::{footmark, run_err, run_json, shared};
 
 #[test]
 fn ins_smoother_rts_keeps_the_last_state_and_names_itself() {

@@ -2,11 +2,41 @@
 #![allow(dead_code)] // each test crate uses its own part
 
 use serde_json::Value;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 /// The built `footmark`.
 pub fn footmark() -> Command {
     Command::new(env!("CARGO_BIN_EXE_footmark"))
+}
+
+/// `footmark`, forwarding the vision commands to the built `footmark-vision`.
+pub fn footmark_vision() -> Command {
+    let mut c = footmark();
+    c.env("FOOTMARK_VISION", env!("CARGO_BIN_EXE_footmark-vision"));
+    c
+}
+
+/// The shared data folder (`FOOTMARK_SHARED`, default `../shared` beside the workspace);
+/// fails, never skips, when it is missing.
+pub fn shared() -> PathBuf {
+    let d = PathBuf::from(std::env::var("FOOTMARK_SHARED").unwrap_or_else(|_| "../shared".into()));
+    let d = if d.is_relative() {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(d)
+    } else {
+        d
+    };
+    assert!(
+        d.join("data/pyshoe-vicon").is_dir(),
+        "shared data missing at {} (set FOOTMARK_SHARED)",
+        d.display()
+    );
+    d
+}
+
+/// The real walking trial most tests use.
+pub fn trial() -> PathBuf {
+    shared().join("data/pyshoe-vicon/2017-11-22-11-22-03.mat")
 }
 
 /// Runs `cmd`, asserts that it succeeded (showing its exit status and stderr otherwise)
