@@ -403,6 +403,158 @@ impl AutoThreshold {
     }
 }
 
+/// Periods the automatic threshold's rate is measured over: [`auto_rate_hz`] uses the
+/// first `AUTO_RATE_PERIODS` sample periods (about 5 s at 200 Hz), so that a stream knows
+/// it after `AUTO_RATE_PERIODS + 1` samples and the batch path computes the same value.
+pub const AUTO_RATE_PERIODS: usize = 1024;
+
+/// The sample rate [Hz] that sizes [`AutoThreshold`]'s window, from the time stamps `t`
+/// [s] (strictly increasing): the inverse of the median of the first [`AUTO_RATE_PERIODS`]
+/// periods (all of them when there are fewer; the mean of the two middle ones for an even
+/// count, as [`crate::ImuLog::median_period_s`]). NaN with fewer than two time stamps. The
+/// batch path ([`AutoThreshold::thresholds`] with this rate) and the stream
+/// ([`AutoThresholdCentredStream`], [`crate::stream::StreamThreshold::Auto`]) use this one
+/// definition, so their thresholds are equal bit for bit.
+pub fn auto_rate_hz(t: &[f64]) -> f64 {
+    let t = &t[..t.len().min(AUTO_RATE_PERIODS + 1)];
+    if t.len() < 2 {
+        return f64::NAN;
+    }
+    let mut dt: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+    let mid = dt.len() / 2;
+    let (_, m, _) = dt.select_nth_unstable_by(mid, f64::total_cmp);
+    let upper = *m;
+    let period = if dt.len() % 2 == 1 {
+        upper
+    } else {
+        let lower = dt[..mid].iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        0.5 * (lower + upper)
+    };
+    1.0 / period
+}
+
+/// [`AutoThreshold`] sample by sample with its own window ([`AutoWindow::Centred`], the
+/// default, or [`AutoWindow::Trailing`]), equal bit for bit to
+/// [`AutoThreshold::thresholds`] of the whole statistic at the same rate: push each
+/// sample's statistic; the threshold of sample `k` comes out when the statistic of sample
+/// `k + ahead` has been pushed ([`Self::lag_samples`]: `w - 1 - w/2` samples for the
+/// centred window of `w` samples, 0 for the trailing one), the last ones at
+/// [`Self::finish`] (the window clipped to the data, as the batch form does). Samples
+/// whose window holds no positive finite value take the nearest valid threshold as the
+/// batch form does: the first valid one for leading samples (they come out with it), the
+/// last one otherwise. Amortised O(1) per sample; memory O(window).
+#[derive(Debug, Clone)]
+pub struct AutoThresholdCentredStream {
+    p: AutoThreshold,
+    back: usize,
+    ahead: usize,
+    /// Statistic values pushed.
+    seen: usize,
+    /// Thresholds decided (emitted or waiting in `leading`).
+    done: usize,
+    lo: VecDeque<(usize, f64)>,
+    hi: VecDeque<(usize, f64)>,
+    /// Leading samples with no valid value in their window yet.
+    leading: usize,
+    last: Option<f64>,
+}
+
+impl AutoThresholdCentredStream {
+    /// A stream for a statistic sampled at `rate_hz` [Hz] (use [`auto_rate_hz`] to match
+    /// the command's batch path).
+    pub fn new(p: AutoThreshold, rate_hz: f64) -> Result<Self, AutoThresholdError> {
+        p.validate()?;
+        if !(rate_hz.is_finite() && rate_hz > 0.0) {
+            return Err(AutoThresholdError::BadRate(rate_hz));
+        }
+        let w = p.window_samples(rate_hz);
+        let (back, ahead) = match p.window {
+            AutoWindow::Centred => (w / 2, w - 1 - w / 2),
+            AutoWindow::Trailing => (w - 1, 0),
+        };
+        Ok(Self {
+            p,
+            back,
+            ahead,
+            seen: 0,
+            done: 0,
+            lo: VecDeque::new(),
+            hi: VecDeque::new(),
+            leading: 0,
+            last: None,
+        })
+    }
+
+    /// Lag of a threshold behind the newest statistic [samples].
+    pub fn lag_samples(&self) -> usize {
+        self.ahead
+    }
+
+    /// Pushes the next sample's statistic (units of the statistic) and appends the
+    /// thresholds that became known to `out`, in sample order.
+    pub fn push(&mut self, s: f64, out: &mut impl Extend<f64>) {
+        let j = self.seen;
+        self.seen += 1;
+        if s.is_finite() && s > 0.0 {
+            let x = s.log10();
+            // as `sliding_extreme`: an equal value replaces the older one
+            while self.lo.back().is_some_and(|&(_, b)| x < b || x == b) {
+                self.lo.pop_back();
+            }
+            self.lo.push_back((j, x));
+            while self.hi.back().is_some_and(|&(_, b)| x > b || x == b) {
+                self.hi.pop_back();
+            }
+            self.hi.push_back((j, x));
+        }
+        if let Some(k) = j.checked_sub(self.ahead) {
+            self.decide(k, out);
+        }
+    }
+
+    /// The end of the statistic: the thresholds of the last samples (their windows
+    /// clipped to the data). Fails, as the batch form, when no value was positive and
+    /// finite.
+    pub fn finish(&mut self, out: &mut impl Extend<f64>) -> Result<(), AutoThresholdError> {
+        while self.done < self.seen {
+            self.decide(self.done, out);
+        }
+        if self.last.is_none() {
+            return Err(AutoThresholdError::NoStatistic);
+        }
+        Ok(())
+    }
+
+    /// The threshold of sample `k` = `self.done` (every value of its window pushed).
+    fn decide(&mut self, k: usize, out: &mut impl Extend<f64>) {
+        debug_assert_eq!(k, self.done);
+        self.done += 1;
+        let start = k.saturating_sub(self.back);
+        while self.lo.front().is_some_and(|&(i, _)| i < start) {
+            self.lo.pop_front();
+        }
+        while self.hi.front().is_some_and(|&(i, _)| i < start) {
+            self.hi.pop_front();
+        }
+        match (self.lo.front(), self.hi.front()) {
+            (Some(&(_, l)), Some(&(_, h))) => {
+                let h = h.max(l + self.p.min_range_dec);
+                let g = 10f64.powf(l + self.p.fraction * (h - l));
+                if self.leading > 0 {
+                    out.extend(std::iter::repeat_n(g, self.leading));
+                    self.leading = 0;
+                }
+                out.extend(std::iter::once(g));
+                self.last = Some(g);
+            }
+            _ => match self.last {
+                Some(g) => out.extend(std::iter::once(g)),
+                None => self.leading += 1,
+            },
+        }
+    }
+}
+
 /// Share of zero-velocity flags of a recording, overall and while the foot moves.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ZvShare {
@@ -706,5 +858,163 @@ mod auto_tests {
             ..AutoThreshold::default()
         };
         assert!(bad.thresholds(&s, 100.0).is_err());
+    }
+
+    /// The centred stream over `s`, checking the lag: after `j + 1` pushes exactly
+    /// `j + 1 - ahead` thresholds are out.
+    fn centred_stream(
+        p: AutoThreshold,
+        rate_hz: f64,
+        s: &[f64],
+    ) -> Result<Vec<f64>, AutoThresholdError> {
+        let mut st = AutoThresholdCentredStream::new(p, rate_hz)?;
+        let ahead = st.lag_samples();
+        let mut out = Vec::new();
+        let mut first_valid = None;
+        for (j, &x) in s.iter().enumerate() {
+            st.push(x, &mut out);
+            if first_valid.is_none() && x.is_finite() && x > 0.0 {
+                first_valid = Some(j);
+            }
+            // leading samples come out with the first valid threshold
+            if first_valid.is_some_and(|f| j >= f + ahead) {
+                assert_eq!(out.len(), (j + 1).saturating_sub(ahead), "push {j}");
+            }
+        }
+        st.finish(&mut out)?;
+        assert_eq!(out.len(), s.len());
+        Ok(out)
+    }
+
+    /// A jittery square wave with ties (repeated values) and several levels.
+    fn jittery(n: usize) -> Vec<f64> {
+        (0..n)
+            .map(|k| {
+                let base = if (k / 37) % 2 == 0 { 1e2 } else { 1e8 };
+                base * (1.0 + 0.37 * ((k * 13) % 7) as f64)
+            })
+            .collect()
+    }
+
+    fn same_bits(a: &[f64], b: &[f64], what: &str) {
+        assert_eq!(a.len(), b.len(), "{what}");
+        for (k, (x, y)) in a.iter().zip(b).enumerate() {
+            assert_eq!(x.to_bits(), y.to_bits(), "{what}: sample {k}: {x} vs {y}");
+        }
+    }
+
+    #[test]
+    fn the_centred_stream_gives_the_batch_thresholds_bit_for_bit() {
+        let s = jittery(2000);
+        for window in [AutoWindow::Centred, AutoWindow::Trailing] {
+            // w = 100, 101 (odd), 1, 2, 37 samples, and one longer than the data
+            for (window_s, rate) in [(1.0, 100.0), (1.01, 100.0), (0.001, 100.0)] {
+                for (window_s, rate) in [
+                    (window_s, rate),
+                    (0.02, 100.0),
+                    (0.37, 100.0),
+                    (30.0, 100.0),
+                ] {
+                    let p = AutoThreshold {
+                        window_s,
+                        window,
+                        ..AutoThreshold::default()
+                    };
+                    let want = p.thresholds(&s, rate).unwrap();
+                    let got = centred_stream(p, rate, &s).unwrap();
+                    same_bits(
+                        &got,
+                        &want,
+                        &format!("{window:?} {window_s} s at {rate} Hz"),
+                    );
+                }
+            }
+        }
+        let st = AutoThresholdCentredStream::new(AutoThreshold::default(), 200.0).unwrap();
+        assert_eq!(st.lag_samples(), 200 - 1 - 100);
+    }
+
+    #[test]
+    fn the_centred_stream_handles_short_and_invalid_inputs() {
+        let p = AutoThreshold::default();
+        let nan = f64::NAN;
+        let mut cases: Vec<(&str, Vec<f64>)> = vec![
+            ("one sample", vec![3e4]),
+            ("shorter than the window", jittery(17)),
+            ("shorter than half the window", jittery(40)),
+        ];
+        // leading invalid values, longer than the window
+        let mut lead = jittery(1000);
+        for (k, x) in lead.iter_mut().take(250).enumerate() {
+            *x = [0.0, nan, -1.0, f64::INFINITY][k % 4];
+        }
+        cases.push(("leading invalid", lead));
+        // trailing invalid values, longer than the window
+        let mut trail = jittery(1000);
+        for x in trail.iter_mut().skip(700) {
+            *x = 0.0;
+        }
+        cases.push(("trailing invalid", trail));
+        // invalid values in the middle, some shorter and one longer than the window
+        let mut mid = jittery(3000);
+        for k in (500..530).chain(1000..1400) {
+            mid[k] = nan;
+        }
+        cases.push(("invalid inside", mid));
+        // a single valid value among invalid ones
+        let mut one = vec![0.0; 500];
+        one[260] = 5e5;
+        cases.push(("one valid value", one));
+        for (what, s) in &cases {
+            let want = p.thresholds(s, 100.0).unwrap();
+            let got = centred_stream(p, 100.0, s).unwrap();
+            same_bits(&got, &want, what);
+        }
+        // no valid value at all: the batch error, at the end
+        for s in [vec![], vec![0.0; 10], vec![nan; 300]] {
+            assert_eq!(
+                p.thresholds(&s, 100.0),
+                Err(AutoThresholdError::NoStatistic)
+            );
+            assert_eq!(
+                centred_stream(p, 100.0, &s),
+                Err(AutoThresholdError::NoStatistic)
+            );
+        }
+        for rate in [f64::NAN, 0.0, -5.0] {
+            assert!(matches!(
+                AutoThresholdCentredStream::new(p, rate),
+                Err(AutoThresholdError::BadRate(_))
+            ));
+        }
+    }
+
+    #[test]
+    fn the_rate_is_the_median_of_the_first_periods() {
+        // 200 Hz (period 1/200 s as a difference of multiples of 1/200)
+        let t: Vec<f64> = (0..5000).map(|k| k as f64 / 200.0).collect();
+        let r = auto_rate_hz(&t);
+        assert!((r - 200.0).abs() < 1e-6, "{r}");
+        // only the first AUTO_RATE_PERIODS periods count: 100 Hz, then 400 Hz
+        let mut t: Vec<f64> = (0..=AUTO_RATE_PERIODS).map(|k| k as f64 * 0.01).collect();
+        let t0 = t[AUTO_RATE_PERIODS];
+        t.extend((1..5000).map(|k| t0 + k as f64 * 0.0025));
+        assert!(
+            (auto_rate_hz(&t) - 100.0).abs() < 1e-6,
+            "{}",
+            auto_rate_hz(&t)
+        );
+        let head = crate::ImuLog::new(
+            t[..=AUTO_RATE_PERIODS].to_vec(),
+            vec![nalgebra::Vector3::new(0.0, 0.0, 9.8); AUTO_RATE_PERIODS + 1],
+            vec![nalgebra::Vector3::zeros(); AUTO_RATE_PERIODS + 1],
+            None,
+        )
+        .unwrap();
+        assert_eq!(auto_rate_hz(&t).to_bits(), head.rate_hz().to_bits());
+        // an even count of periods: the mean of the two middle ones
+        assert_eq!(auto_rate_hz(&[0.0, 1.0, 3.0, 6.0, 10.0]), 1.0 / 2.5);
+        assert!(auto_rate_hz(&[1.0]).is_nan());
+        assert!(auto_rate_hz(&[]).is_nan());
     }
 }

@@ -16,7 +16,9 @@
 use super::common::{print_json, ImuInput};
 use super::detect::DetectorArgs;
 use anyhow::{bail, Context};
-use footmark_ins::adaptive::{AdaptiveThreshold, AutoThreshold, MeanFilter, ZvShare};
+use footmark_ins::adaptive::{
+    auto_rate_hz, AdaptiveThreshold, AutoThreshold, MeanFilter, ZvShare, AUTO_RATE_PERIODS,
+};
 use footmark_ins::classify::Model;
 use footmark_ins::detect::{decide, Detector, Threshold};
 use footmark_ins::ekf::{self, BiasConfig, EkfConfig};
@@ -181,7 +183,7 @@ pub enum ZvPlan {
     /// and a fixed threshold.
     Fixed { detector: Detector, gamma: f64 },
     /// A detector and the automatic threshold chosen from the recording's own statistic
-    /// (the default; batch: it looks at the whole recording).
+    /// (the default; streamed with a lag of half its window, batch and streamed equal).
     Auto {
         detector: Detector,
         params: AutoThreshold,
@@ -308,8 +310,6 @@ impl Plan {
             Some("a .mat file (MATLAB files are not streamable)")
         } else if matches!(self.zv, ZvPlan::File(_)) {
             Some("--zv")
-        } else if matches!(self.zv, ZvPlan::Auto { .. }) {
-            Some("the automatic threshold (chosen from the whole recording: give --gamma or --adaptive to stream)")
         } else if self.smoother != ekf::Smoother::None {
             Some("--smoother (a backward pass over the whole recording)")
         } else if self.ekf.dt == ekf::DtSource::NominalRate {
@@ -344,7 +344,11 @@ impl Plan {
                     params: params.clone(),
                 },
             },
-            ZvPlan::File(_) | ZvPlan::Auto { .. } => ZvSource::Given,
+            ZvPlan::Auto { detector, params } => ZvSource::Detect {
+                detector: *detector,
+                threshold: StreamThreshold::Auto(*params),
+            },
+            ZvPlan::File(_) => ZvSource::Given,
         }
     }
 
@@ -384,8 +388,8 @@ pub fn threshold(plan: &Plan, log: &ImuLog, statistic: &[f64]) -> anyhow::Result
         ZvPlan::Fixed { gamma, .. } => Ok(Threshold::Fixed(*gamma)),
         ZvPlan::Auto { params, .. } => Ok(Threshold::PerSample(
             params
-                .thresholds(statistic, log.rate_hz())
-                .with_context(|| format!("{what}: automatic threshold"))?,
+                .thresholds(statistic, auto_rate_hz(log.t()))
+                .with_context(|| what.clone())?,
         )),
         ZvPlan::Adaptive {
             model_path, params, ..
@@ -619,8 +623,12 @@ fn run_live(plan: &Plan, input: &ImuInput, flush_every: usize) -> anyhow::Result
     let mut ins = InsStream::new(plan.ekf, plan.zv_source(), &what)
         .map_err(|e| stream_error(plan, e, &what))?;
     let lag = ins.nominal_lag_samples();
+    let lag_words = match plan.zv {
+        ZvPlan::Auto { .. } => format!("{lag} + (w - 1 - w/2)"),
+        _ => lag.to_string(),
+    };
     eprintln!(
-        "{what}: streaming; each state comes out {lag} samples after its sample ({}), the first after the alignment",
+        "{what}: streaming; each state comes out {lag_words} samples after its sample ({}), the first after the alignment",
         lag_parts(plan)
     );
     let model = match &plan.zv {
@@ -735,7 +743,8 @@ fn run_live(plan: &Plan, input: &ImuInput, flush_every: usize) -> anyhow::Result
         mode: "live",
         zv_share: None,
         rate_hz: rate,
-        nominal_lag_samples: Some(lag),
+        // the automatic threshold's part is known once its rate is
+        nominal_lag_samples: Some(ins.nominal_lag_samples().max(lag)),
         phases: Value::Null,
     })
 }
@@ -757,7 +766,13 @@ fn lag_parts(plan: &Plan) -> String {
             params.filter.w_s,
             params.hop
         ),
-        ZvPlan::File(_) | ZvPlan::Auto { .. } => "given flags".into(),
+        ZvPlan::Auto { detector, params } => format!(
+            "{}; automatic threshold w - 1 - w/2 with w = round({} s x rate), the rate known after the first {} samples",
+            det(detector),
+            params.window_s,
+            AUTO_RATE_PERIODS + 1
+        ),
+        ZvPlan::File(_) => "given flags".into(),
     }
 }
 

@@ -5,7 +5,7 @@ use super::common::print_json;
 use super::detect::DetectorArgs;
 use super::ins::EkfArgs;
 use anyhow::{bail, Context};
-use footmark_ins::adaptive::{AutoThreshold, MeanFilter};
+use footmark_ins::adaptive::{auto_rate_hz, AutoThreshold, MeanFilter};
 use footmark_ins::detect::{Detector, Threshold};
 use footmark_ins::eval::{evaluate_trial_with, stored_gamma, TrialErrors, ZvSource};
 use footmark_ins::io::{read_pyshoe_mat, PyshoeTrial};
@@ -50,7 +50,7 @@ impl GammaChoice {
             GammaChoice::Auto => {
                 let stat = det.try_statistic(&trial.log)?;
                 Ok(Threshold::PerSample(
-                    AutoThreshold::default().thresholds(&stat, trial.log.rate_hz())?,
+                    AutoThreshold::default().thresholds(&stat, auto_rate_hz(trial.log.t()))?,
                 ))
             }
             GammaChoice::Fscore(m) => bail!("--gamma {} is tuned over all trials first", m.name()),

@@ -5,26 +5,32 @@
 //! # Lag
 //! A state waits for its zero-velocity flag, which waits for the detector's window (`W-1`
 //! samples for sliding windows, up to `W-1` for blocks) and, with the adaptive threshold,
-//! for the classifier's window and mean filter ([`adaptive`]); the first state also waits
-//! for the alignment (the leading stance, up to 400 samples with footmark's preset, or the
+//! for the classifier's window and mean filter ([`adaptive`]), or, with the automatic
+//! threshold (the default), for the statistic `w - 1 - w/2` samples ahead (half its
+//! centred window of `w` samples: 100 at 200 Hz; [`auto`]); the first state also waits
+//! for the alignment and, with the automatic threshold, for the rate that sizes its
+//! window (the first [`crate::adaptive::AUTO_RATE_PERIODS`] + 1 samples) (the leading stance, up to 400 samples with footmark's preset, or the
 //! first 20 with pyshoe's). [`InsStream::nominal_lag_samples`] is the steady-state figure;
 //! [`InsSummary`] reports the lag measured on every output (samples between a state and the
 //! newest input sample when it came out, and the time between them [s]).
 //!
 //! # Memory
-//! Only the samples inside the lag are held, plus the detector's and classifier's windows.
+//! Only the samples inside the lag are held, plus the detector's, classifier's and
+//! automatic threshold's windows.
 //! [`run_csv`] adds a reader thread (blocks of about 2 MiB of text, parsed on two
 //! threads) and a writer thread (a
 //! temporary file renamed into place at the end), so a recording of any length runs in a
 //! few tens of MB.
 
 pub mod adaptive;
+pub mod auto;
 pub mod period;
 
 pub use adaptive::StreamingSchedule;
+pub use auto::AutoStream;
 pub use period::PeriodStats;
 
-use crate::adaptive::AdaptiveThreshold;
+use crate::adaptive::{AdaptiveThreshold, AutoThreshold, AutoThresholdError};
 use crate::classify::{Model, ModelError};
 use crate::detect::{DetectError, Detector, StreamingDetector};
 use crate::ekf::{initial_attitude, Alignment, DtSource, Ekf, EkfConfig, InsError};
@@ -45,6 +51,10 @@ pub enum StreamThreshold<'m> {
         model: &'m Model,
         params: AdaptiveThreshold,
     },
+    /// The automatic threshold from the recording's own statistic (the batch
+    /// [`AutoThreshold::thresholds`] at [`crate::adaptive::auto_rate_hz`] of the time
+    /// stamps, reproduced exactly; see [`auto`]).
+    Auto(AutoThreshold),
 }
 
 /// Where the zero-velocity flags come from.
@@ -68,6 +78,8 @@ pub enum StreamError {
     Detect(#[from] DetectError),
     #[error("classifier: {0}")]
     Model(#[from] ModelError),
+    #[error(transparent)]
+    Auto(#[from] AutoThresholdError),
     #[error("EKF: {0}")]
     Ins(#[from] InsError),
     #[error("sample {index}: no zero-velocity flag given")]
@@ -107,6 +119,7 @@ pub struct InsSummary {
 enum Thr<'m> {
     Fixed(f64),
     Adaptive(Box<StreamingSchedule<'m>>),
+    Auto(Box<AutoStream>),
     Given,
 }
 
@@ -160,6 +173,7 @@ impl<'m> InsStream<'m> {
                     StreamThreshold::Adaptive { model, params } => {
                         Thr::Adaptive(Box::new(StreamingSchedule::new(model, &params)?))
                     }
+                    StreamThreshold::Auto(p) => Thr::Auto(Box::new(AutoStream::new(p)?)),
                 };
                 (Some(StreamingDetector::new(detector)?), thr)
             }
@@ -192,14 +206,17 @@ impl<'m> InsStream<'m> {
 
     /// Steady-state lag of a state behind the input [samples]: the detector's window and
     /// the adaptive classifier's window and filter (the alignment delays the first state
-    /// only).
+    /// only); with the automatic threshold, the detector's window plus the threshold's
+    /// `w - 1 - w/2` samples, that part counted once its rate is known (after
+    /// [`crate::adaptive::AUTO_RATE_PERIODS`] + 1 samples, which the first states wait
+    /// for).
     pub fn nominal_lag_samples(&self) -> usize {
         let d = self.det.as_ref().map_or(0, |d| d.lag_samples());
-        let c = match &self.thr {
-            Thr::Adaptive(s) => s.lag_samples(),
-            _ => 0,
-        };
-        d.max(c)
+        match &self.thr {
+            Thr::Adaptive(s) => d.max(s.lag_samples()),
+            Thr::Auto(s) => d + s.lag_samples().unwrap_or(0),
+            _ => d,
+        }
     }
 
     /// Samples pushed so far.
@@ -230,12 +247,19 @@ impl<'m> InsStream<'m> {
         self.t.push_back(t);
         self.a.push_back(a);
         self.w.push_back(w);
+        let before = self.stats.len();
         if let Some(d) = &mut self.det {
             d.push(a, w, &mut self.stats);
         }
         match &mut self.thr {
             Thr::Fixed(g) => self.gammas.push_back(*g),
             Thr::Adaptive(s) => s.push(a, w, &mut self.gammas)?,
+            Thr::Auto(s) => {
+                s.push_time(t, &mut self.gammas)?;
+                for &x in self.stats.range(before..) {
+                    s.push_statistic(x, &mut self.gammas);
+                }
+            }
             Thr::Given => {
                 let z = zv.ok_or(StreamError::MissingZv { index })?;
                 self.zv.push_back(z);
@@ -248,11 +272,19 @@ impl<'m> InsStream<'m> {
     /// The end of the input: the states of the remaining samples. Fails when the input
     /// is too short for the detector or the classifier, as the batch path does.
     pub fn finish(&mut self, out: &mut StateBlock) -> Result<InsSummary, StreamError> {
+        let before = self.stats.len();
         if let Some(d) = &mut self.det {
             d.finish(&mut self.stats)?;
         }
-        if let Thr::Adaptive(s) = &mut self.thr {
-            s.finish(&self.what, &mut self.gammas)?;
+        match &mut self.thr {
+            Thr::Adaptive(s) => s.finish(&self.what, &mut self.gammas)?,
+            Thr::Auto(s) => {
+                for &x in self.stats.range(before..) {
+                    s.push_statistic(x, &mut self.gammas);
+                }
+                s.finish(&mut self.gammas)?;
+            }
+            _ => {}
         }
         self.decide();
         self.finished = true;
@@ -461,7 +493,10 @@ fn check_block(
     }
     let kind = |m: &str| m.chars().filter(|c| c.is_alphabetic()).collect::<String>();
     for f in crate::io::check_findings(path, found, strict)? {
-        if !warnings.iter().any(|g| kind(&g.message) == kind(&f.message)) {
+        if !warnings
+            .iter()
+            .any(|g| kind(&g.message) == kind(&f.message))
+        {
             warnings.push(f);
         }
     }
