@@ -107,8 +107,63 @@ fn streamed_csv_writes_the_batch_bytes() {
         ] {
             assert_eq!(s[k], b[k], "{k} {extra:?}");
         }
-        assert_eq!(s["lag"]["nominal_samples"], 4, "W - 1");
+        // W - 1; with the automatic threshold (no flag) also w - 1 - w/2 = 99 at 200 Hz
+        let lag = if extra.is_empty() { 4 + 99 } else { 4 };
+        assert_eq!(s["lag"]["nominal_samples"], lag, "{extra:?}");
     }
+}
+
+#[test]
+fn default_threshold_streams_with_the_batch_bytes() {
+    let d = tempfile::tempdir().unwrap();
+    let csv = trial_csv(RUN, d.path());
+    // no threshold flag: the automatic threshold, streamed in blocks
+    let streamed = d.path().join("streamed.csv");
+    let s = ins(&csv, &streamed, &[]);
+    assert_eq!(s["mode"], "streamed");
+    assert!(s["zero_velocity"]["gamma"]["auto"].is_object(), "{s}");
+    assert_eq!(s["lag"]["nominal_samples"], 4 + 99);
+    let mem = d.path().join("mem.csv");
+    let m = ins(&csv, &mem, &["--in-memory"]);
+    assert_eq!(m["mode"], "batch");
+    let mat = d.path().join("mat.csv");
+    ins(&trial_path(RUN), &mat, &[]);
+    let want = std::fs::read(&mem).unwrap();
+    assert!(
+        std::fs::read(&streamed).unwrap() == want,
+        "streamed vs --in-memory"
+    );
+    assert!(std::fs::read(&mat).unwrap() == want, ".mat vs --in-memory");
+    for k in [
+        "samples",
+        "path_length_m",
+        "final_position_m",
+        "zero_velocity_fraction",
+    ] {
+        assert_eq!(s[k], m[k], "{k}");
+    }
+    // live from a pipe with the default threshold
+    let out = footmark()
+        .args(["ins", "-", "--stream", "--json"])
+        .stdin(std::fs::File::open(&csv).unwrap())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(out.stdout == want, "piped states differ from the batch run");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("4 + (w - 1 - w/2) samples after its sample"),
+        "{err}"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(err.lines().last().unwrap()).expect("JSON summary on stderr");
+    assert_eq!(summary["mode"], "live");
+    assert_eq!(summary["lag"]["nominal_samples"], 4 + 99);
+    assert_eq!(summary["path_length_m"], m["path_length_m"]);
 }
 
 #[test]

@@ -1,13 +1,15 @@
 //! The streaming INS against the batch path, bit for bit, on real trials (FOOTMARK_SHARED;
 //! the tests fail when the data are missing).
 
-use footmark_ins::adaptive::{AdaptiveSchedule, AdaptiveThreshold, MeanFilter};
+use footmark_ins::adaptive::{
+    auto_rate_hz, AdaptiveSchedule, AdaptiveThreshold, AutoThreshold, MeanFilter, AUTO_RATE_PERIODS,
+};
 use footmark_ins::classify::{FeatureKind, FeatureMatrix, FeatureSpec, Model, SvmParams};
 use footmark_ins::classify::{PaperProtocol, WindowConfig};
 use footmark_ins::detect::{decide, Detector, DetectorKind, Threshold, WindowMode};
 use footmark_ins::ekf::{self, EkfConfig};
 use footmark_ins::io::{read_pyshoe_mat, write_trajectory_csv, StateBlock};
-use footmark_ins::stream::{run_csv, CsvRun, InsStream, StreamThreshold, ZvSource};
+use footmark_ins::stream::{run_csv, AutoStream, CsvRun, InsStream, StreamThreshold, ZvSource};
 use footmark_ins::{ImuLog, Trajectory};
 
 fn trial(name: &str) -> ImuLog {
@@ -56,7 +58,16 @@ fn fixed_thresholds_every_detector_and_preset_bit_for_bit() {
     let log = trial(WALK);
     let cases = [
         (Detector::paper(), 1e7, EkfConfig::footmark()),
-        (Detector::pyshoe(), 2.75e6, EkfConfig::pyshoe()),
+        // pyshoe's preset takes its step from the whole file's rate (1 / round(rate)),
+        // which the stream refuses (below): the same filter with that step given
+        (
+            Detector::pyshoe(),
+            2.75e6,
+            EkfConfig {
+                dt: ekf::DtSource::Fixed(ekf::nominal_period_s(&log)),
+                ..EkfConfig::pyshoe()
+            },
+        ),
         (Detector::paper(), 1e8, EkfConfig::paper()),
         (
             Detector::paper().with_kind(DetectorKind::Ared),
@@ -73,6 +84,35 @@ fn fixed_thresholds_every_detector_and_preset_bit_for_bit() {
             EkfConfig::footmark(),
         ),
     ];
+    let zv = ZvSource::Detect {
+        detector: Detector::pyshoe(),
+        threshold: StreamThreshold::Fixed(2.75e6),
+    };
+    assert!(matches!(
+        InsStream::new(EkfConfig::pyshoe(), zv, "trial"),
+        Err(footmark_ins::stream::StreamError::NeedsWholeRecording)
+    ));
+    let nominal = EkfConfig {
+        dt: ekf::DtSource::Fixed(ekf::nominal_period_s(&log)),
+        ..EkfConfig::pyshoe()
+    };
+    assert!(
+        batch(
+            &log,
+            &Detector::pyshoe(),
+            &Threshold::Fixed(2.75e6),
+            &nominal
+        )
+        .states
+            == batch(
+                &log,
+                &Detector::pyshoe(),
+                &Threshold::Fixed(2.75e6),
+                &EkfConfig::pyshoe()
+            )
+            .states,
+        "the nominal-rate step is 1 / the file's rate"
+    );
     for (det, g, cfg) in cases {
         let want = batch(&log, &det, &Threshold::Fixed(g), &cfg);
         let got = streamed(
@@ -219,5 +259,102 @@ fn run_csv_in_small_blocks_writes_the_batch_bytes() {
             std::fs::read(&out).unwrap() == std::fs::read(&want_path).unwrap(),
             "blocks of {block} bytes"
         );
+    }
+}
+
+/// The automatic threshold of `stat` streamed ([`AutoStream`]: time stamps and statistic
+/// values pushed as they come), bits of every threshold.
+fn auto_streamed(log: &ImuLog, stat: &[f64]) -> Vec<f64> {
+    let mut s = AutoStream::new(AutoThreshold::default()).unwrap();
+    let mut out = Vec::new();
+    for (k, &t) in log.t().iter().enumerate() {
+        s.push_time(t, &mut out).unwrap();
+        s.push_statistic(stat[k], &mut out);
+    }
+    s.finish(&mut out).unwrap();
+    out
+}
+
+#[test]
+fn automatic_threshold_streamed_bit_for_bit_on_every_trial() {
+    let trials = footmark_ins::shared::pyshoe_vicon_trials().expect("FOOTMARK_SHARED data");
+    assert_eq!(trials.len(), 44, "the 44 vicon trials");
+    for path in &trials {
+        let log = read_pyshoe_mat(path).unwrap().log;
+        let name = path.display().to_string();
+        // the early rate sizes the same window as the whole file's median rate: the
+        // batch thresholds (and vicon-eval --gamma auto) are unchanged by the definition
+        let a = AutoThreshold::default();
+        let rate = auto_rate_hz(log.t());
+        assert_eq!(
+            a.window_samples(rate),
+            a.window_samples(log.rate_hz()),
+            "{name}: {rate} Hz vs {} Hz",
+            log.rate_hz()
+        );
+        for det in [Detector::paper(), Detector::pyshoe()] {
+            let stat = det.try_statistic(&log).unwrap();
+            let want = a.thresholds(&stat, rate).unwrap();
+            let got = auto_streamed(&log, &stat);
+            assert_eq!(got.len(), want.len(), "{name}");
+            for (k, (x, y)) in got.iter().zip(&want).enumerate() {
+                assert_eq!(x.to_bits(), y.to_bits(), "{name} {det:?}: sample {k}");
+            }
+        }
+    }
+}
+
+#[test]
+fn automatic_threshold_ins_streamed_bit_for_bit() {
+    let cfg = EkfConfig::footmark();
+    let det = Detector::paper();
+    for name in [WALK, RUN] {
+        let full = trial(name);
+        // the whole trial, and a head shorter than the rate's periods (rate known only at
+        // the end of the input)
+        for log in [full.clone(), full.slice(0..700).unwrap()] {
+            let stat = det.try_statistic(&log).unwrap();
+            let gamma = AutoThreshold::default()
+                .thresholds(&stat, auto_rate_hz(log.t()))
+                .unwrap();
+            let want = batch(&log, &det, &Threshold::PerSample(gamma), &cfg);
+            let zv = ZvSource::Detect {
+                detector: det,
+                threshold: StreamThreshold::Auto(AutoThreshold::default()),
+            };
+            let mut s = InsStream::new(cfg, zv, name).unwrap();
+            let mut out = StateBlock::default();
+            let mut steady = 0;
+            for k in 0..log.len() {
+                s.push(log.t()[k], log.accel()[k], log.gyro()[k], None, &mut out)
+                    .unwrap();
+                // constant memory: until the rate is known, its samples; then the lag
+                assert!(
+                    s.pending() <= AUTO_RATE_PERIODS + 1 + 402,
+                    "{} pending at {k}",
+                    s.pending()
+                );
+                if k > 2 * (AUTO_RATE_PERIODS + 402) {
+                    // W - 1 = 4, and w - 1 - w/2 = 99 at 200 Hz
+                    assert_eq!(s.nominal_lag_samples(), 4 + 99);
+                    assert!(s.pending() <= 4 + 99 + 1, "{} pending at {k}", s.pending());
+                    steady += 1;
+                }
+            }
+            let sum = s.finish(&mut out).unwrap();
+            assert_eq!(sum.samples, log.len());
+            if log.len() == full.len() {
+                assert!(steady > 1000, "{name}: {steady} samples in steady state");
+                assert!(
+                    sum.lag_max_live_samples <= AUTO_RATE_PERIODS + 402,
+                    "{sum:?}"
+                );
+            }
+            let got = Trajectory {
+                t: out.t,
+                states: out.states,
+            };
+            assert_same(&got, &want, &format!("{name}, {} samples", log.len()));
+        }
     }
 }
