@@ -92,7 +92,13 @@ fn streamed_csv_writes_the_batch_bytes() {
         assert_eq!(b["mode"], "batch");
         let streamed = d.path().join(format!("streamed.{ext}"));
         let s = ins(&csv, &streamed, &extra);
-        assert_eq!(s["mode"], "streamed");
+        // pyshoe's preset takes its step from the whole file's rate: the batch path
+        let pyshoe = extra.contains(&"pyshoe");
+        assert_eq!(
+            s["mode"],
+            if pyshoe { "batch" } else { "streamed" },
+            "{extra:?}"
+        );
         let mem = d.path().join(format!("mem.{ext}"));
         let m = ins(&csv, &mem, &[extra.clone(), vec!["--in-memory"]].concat());
         assert_eq!(m["mode"], "batch");
@@ -109,7 +115,9 @@ fn streamed_csv_writes_the_batch_bytes() {
         }
         // W - 1; with the automatic threshold (no flag) also w - 1 - w/2 = 99 at 200 Hz
         let lag = if extra.is_empty() { 4 + 99 } else { 4 };
-        assert_eq!(s["lag"]["nominal_samples"], lag, "{extra:?}");
+        if !pyshoe {
+            assert_eq!(s["lag"]["nominal_samples"], lag, "{extra:?}");
+        }
     }
 }
 
