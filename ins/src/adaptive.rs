@@ -498,11 +498,11 @@ impl AutoThresholdCentredStream {
         if s.is_finite() && s > 0.0 {
             let x = s.log10();
             // as `sliding_extreme`: an equal value replaces the older one
-            while self.lo.back().is_some_and(|&(_, b)| x < b || x == b) {
+            while self.lo.back().is_some_and(|&(_, b)| x <= b) {
                 self.lo.pop_back();
             }
             self.lo.push_back((j, x));
-            while self.hi.back().is_some_and(|&(_, b)| x > b || x == b) {
+            while self.hi.back().is_some_and(|&(_, b)| x >= b) {
                 self.hi.pop_back();
             }
             self.hi.push_back((j, x));
