@@ -358,7 +358,9 @@ impl AutoThreshold {
     }
 
     /// The per-sample threshold for `statistic` sampled at `rate_hz` [Hz] (units of the
-    /// statistic). Linear time (monotonic queues).
+    /// statistic). Linear time (monotonic queues). `footmark ins` and `vicon-eval` pass
+    /// [`auto_rate_hz`] of the time stamps, which a stream knows early
+    /// ([`AutoThresholdCentredStream`] gives the same values sample by sample).
     pub fn thresholds(
         &self,
         statistic: &[f64],

@@ -4,7 +4,7 @@
 //! The file is organised as flags ([`Args`]) -> one library configuration ([`Plan`],
 //! built in [`Plan::from_args`]) -> a library call (batch, streamed or live) -> the printed
 //! result ([`report`]). A new option adds a flag, a field of [`Plan`] and, if it needs the
-//! whole recording at once (a smoother, a threshold chosen from the whole recording), a
+//! whole recording at once (a smoother, a step from the whole file's rate), a
 //! reason in [`Plan::batch_reason`].
 //!
 //! Paths: a CSV is streamed in constant memory (`footmark_ins::stream::run_csv`: read,
@@ -593,7 +593,8 @@ fn run_blocks(plan: &Plan, input: &ImuInput) -> anyhow::Result<Outcome> {
 fn stream_error(plan: &Plan, e: stream::StreamError, what: &str) -> anyhow::Error {
     use stream::StreamError as E;
     match (e, &plan.zv) {
-        (E::Read(e), _) => anyhow::Error::new(e).context(format!("reading IMU file {what}")),
+        // the reader's errors name the file themselves, as on the batch path
+        (E::Read(e), _) => anyhow::Error::new(e),
         (E::Model(e), ZvPlan::Adaptive { model_path, .. }) => anyhow::Error::new(e)
             .context(format!("classifying {what} with {}", model_path.display())),
         (E::Detect(e), _) => anyhow::Error::new(e).context("detector options"),
