@@ -405,8 +405,8 @@ pub fn threshold(plan: &Plan, log: &ImuLog, statistic: &[f64]) -> anyhow::Result
 }
 /// Reads the `zv` column (0/1, or true/false) of a CSV with a header.
 pub fn read_zv_csv(path: &Path) -> anyhow::Result<Vec<bool>> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| anyhow::anyhow!("{}: cannot read: {e}", path.display()))?;
     let mut lines = text.lines().enumerate();
     let Some((_, header)) = lines.next() else {
         bail!("{}: empty file", path.display());
