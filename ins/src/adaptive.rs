@@ -646,69 +646,6 @@ impl ZvShare {
     }
 }
 
-/// [`AutoThreshold`] sample by sample, causal ([`AutoWindow::Trailing`] whatever the
-/// parameters say): push each sample's statistic, get its threshold at once (no lag).
-/// Amortised O(1) per sample, memory O(window). Gives exactly
-/// `AutoThreshold { window: Trailing, .. }.thresholds(..)` for every sample from the first
-/// valid statistic on; before it (no positive finite value yet), `None`.
-#[derive(Debug, Clone)]
-pub struct AutoThresholdStream {
-    p: AutoThreshold,
-    w: usize,
-    seen: usize,
-    lo: VecDeque<(usize, f64)>,
-    hi: VecDeque<(usize, f64)>,
-}
-
-impl AutoThresholdStream {
-    /// A stream for a statistic sampled at `rate_hz` [Hz].
-    pub fn new(p: AutoThreshold, rate_hz: f64) -> Result<Self, AutoThresholdError> {
-        p.validate()?;
-        if !(rate_hz.is_finite() && rate_hz > 0.0) {
-            return Err(AutoThresholdError::BadRate(rate_hz));
-        }
-        Ok(Self {
-            w: p.window_samples(rate_hz),
-            p: AutoThreshold {
-                window: AutoWindow::Trailing,
-                ..p
-            },
-            seen: 0,
-            lo: VecDeque::new(),
-            hi: VecDeque::new(),
-        })
-    }
-
-    /// The threshold of the sample whose statistic is `s` (units of the statistic), from
-    /// the last `window_s` of samples; `None` while no positive finite value has been seen
-    /// in the window.
-    pub fn push(&mut self, s: f64) -> Option<f64> {
-        let k = self.seen;
-        self.seen += 1;
-        if s.is_finite() && s > 0.0 {
-            let x = s.log10();
-            while self.lo.back().is_some_and(|&(_, b)| x <= b) {
-                self.lo.pop_back();
-            }
-            self.lo.push_back((k, x));
-            while self.hi.back().is_some_and(|&(_, b)| x >= b) {
-                self.hi.pop_back();
-            }
-            self.hi.push_back((k, x));
-        }
-        let start = (k + 1).saturating_sub(self.w);
-        while self.lo.front().is_some_and(|&(i, _)| i < start) {
-            self.lo.pop_front();
-        }
-        while self.hi.front().is_some_and(|&(i, _)| i < start) {
-            self.hi.pop_front();
-        }
-        let (l, h) = (self.lo.front()?.1, self.hi.front()?.1);
-        let h = h.max(l + self.p.min_range_dec);
-        Some(10f64.powf(l + self.p.fraction * (h - l)))
-    }
-}
-
 /// For each `k`, the extreme (by `better`) of the non-NaN `x[j]`, `j` in
 /// `[k - back, k + ahead]` clipped to the data; `None` when all are NaN.
 fn sliding_extreme(
@@ -836,13 +773,17 @@ mod auto_tests {
             .map(|(k, x)| x * (1.0 + 0.37 * ((k * 13) % 7) as f64))
             .collect();
         let batch = a.thresholds(&s, 100.0).unwrap();
-        let mut st = AutoThresholdStream::new(AutoThreshold::default(), 100.0).unwrap();
+        let mut st = AutoThresholdCentredStream::new(a, 100.0).unwrap();
+        assert_eq!(st.lag_samples(), 0, "causal: no lag");
+        let mut got = Vec::new();
         for (k, &x) in s.iter().enumerate() {
-            assert_eq!(st.push(x), Some(batch[k]), "sample {k}");
+            st.push(x, &mut got);
+            assert_eq!(got.len(), k + 1, "sample {k} at once");
         }
-        let mut st = AutoThresholdStream::new(AutoThreshold::default(), 100.0).unwrap();
-        assert_eq!(st.push(0.0), None);
-        assert!(st.push(5.0).is_some());
+        assert!(got
+            .iter()
+            .zip(&batch)
+            .all(|(x, y)| x.to_bits() == y.to_bits()));
     }
 
     #[test]
