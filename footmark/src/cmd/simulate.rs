@@ -202,11 +202,14 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     if a.json {
         print_json(&summary)
     } else {
+        let what = match index["files"].as_array() {
+            // a survey writes files, no IMU trials
+            Some(files) if trials == 0 => format!("{} files", files.len()),
+            _ => format!("{trials} trials, {samples} samples"),
+        };
         println!(
-            "{}: {} trials, {} samples, index {} ({:.1} s)",
+            "{}: {what}, index {} ({:.1} s)",
             index["scenario"].as_str().unwrap_or(""),
-            trials,
-            samples,
             index_path.display(),
             started.elapsed().as_secs_f64()
         );
