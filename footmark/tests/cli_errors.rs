@@ -4,7 +4,9 @@
 //! every computing command; CSV files with mixed line endings.
 
 mod common;
-use common::{footmark, footmark_vision, run_err, run_json, run_ok, shared, trial};
+use common::{
+    footmark, footmark_vision, run_err, run_json, run_ok, shared, simulate_hallway, trial,
+};
 use footmark_ins::io::{read_pyshoe_mat, write_mat, MatValue};
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
@@ -141,20 +143,7 @@ fn vicon_eval_and_its_fscore_tuning_warn_about_g_units_and_fail_under_strict() {
 
 /// A one-trial campaign simulated into `dir`; returns the manifest and the trial's IMU CSV.
 fn one_trial_campaign(dir: &Path) -> (PathBuf, PathBuf) {
-    run_ok(
-        footmark()
-            .args([
-                "simulate",
-                "--scenario",
-                "hallway",
-                "--subjects",
-                "1",
-                "--seed",
-                "5",
-            ])
-            .arg("--out")
-            .arg(dir),
-    );
+    simulate_hallway(dir);
     let manifest = dir.join("campaign/campaign.toml");
     let text = std::fs::read_to_string(&manifest).unwrap();
     // keep the first trial only

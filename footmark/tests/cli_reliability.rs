@@ -3,7 +3,9 @@
 //! the place (line, column, field, sample) and the cause, once.
 
 mod common;
-use common::{footmark, footmark_vision, run_err, run_json, run_ok, shared, trial};
+use common::{
+    footmark, footmark_vision, run_err, run_json, run_ok, shared, simulate_hallway, trial,
+};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -600,20 +602,7 @@ fn tiny_and_huge_images_are_refused_before_decoding() {
 #[test]
 fn broken_classifier_models_are_rejected_at_load() {
     let d = tempfile::tempdir().unwrap();
-    run_ok(
-        footmark()
-            .args([
-                "simulate",
-                "--scenario",
-                "hallway",
-                "--subjects",
-                "1",
-                "--seed",
-                "5",
-            ])
-            .arg("--out")
-            .arg(d.path()),
-    );
+    simulate_hallway(d.path());
     let model_path = d.path().join("campaign/models/subject1.json");
     let good: serde_json::Value =
         serde_json::from_slice(&std::fs::read(&model_path).unwrap()).unwrap();
@@ -659,20 +648,7 @@ fn broken_classifier_models_are_rejected_at_load() {
 #[test]
 fn bench_fails_when_the_imu_ends_before_the_last_trigger() {
     let d = tempfile::tempdir().unwrap();
-    run_ok(
-        footmark()
-            .args([
-                "simulate",
-                "--scenario",
-                "hallway",
-                "--subjects",
-                "1",
-                "--seed",
-                "5",
-            ])
-            .arg("--out")
-            .arg(d.path()),
-    );
+    simulate_hallway(d.path());
     let imu = d.path().join("campaign/trials/s1_walk_1.csv");
     let text = std::fs::read_to_string(&imu).unwrap();
     let lines: Vec<&str> = text.lines().collect();

@@ -34,6 +34,25 @@ pub fn shared() -> PathBuf {
     d
 }
 
+/// `footmark simulate --scenario hallway` for one subject (seed 5) into `dir`: a campaign
+/// with its manifest, trials, triggers and classifier models.
+pub fn simulate_hallway(dir: &Path) {
+    run_ok(
+        footmark()
+            .args([
+                "simulate",
+                "--scenario",
+                "hallway",
+                "--subjects",
+                "1",
+                "--seed",
+                "5",
+            ])
+            .arg("--out")
+            .arg(dir),
+    );
+}
+
 /// The real walking trial most tests use.
 pub fn trial() -> PathBuf {
     shared().join("data/pyshoe-vicon/2017-11-22-11-22-03.mat")
