@@ -37,7 +37,7 @@ fn biased(cfg: EkfConfig) -> EkfConfig {
 
 /// A simulated 20 x 10 m rectangle walked with the realistic 200 Hz sensor of the vicon
 /// data (noise, biases), its true stance flags and true positions.
-fn simulated_walk(seed: u64) -> (ImuLog, Vec<bool>, Vec<Vector3<f64>>, f64) {
+fn simulated_walk(seed: u64) -> (ImuLog, Vec<bool>, Vec<Vector3<f64>>, f64, Vec<NavState>) {
     let w = MotionType::Walking;
     let plan = PathPlan::new(Vector3::zeros())
         .pause(3.0)
@@ -52,7 +52,13 @@ fn simulated_walk(seed: u64) -> (ImuLog, Vec<bool>, Vec<Vector3<f64>>, f64) {
     };
     let tr = simulate(&plan, &Subject::seeded(1, 1), &opts, seed).unwrap();
     let truth = tr.truth.states.iter().map(|s| s.p).collect();
-    (tr.log, tr.stance, truth, opts.sensor.gravity_mps2)
+    (
+        tr.log,
+        tr.stance,
+        truth,
+        opts.sensor.gravity_mps2,
+        tr.truth.states,
+    )
 }
 
 /// Mean 3D position error [m] and mean absolute height error [m] against the truth, both
@@ -89,17 +95,39 @@ fn swing_drift(est: &[NavState], truth: &[Vector3<f64>], zv: &[bool]) -> (f64, f
     (s3 / n, sz / n)
 }
 
-/// The drift between stances (what the backward pass pulls back) is smaller in height at
-/// every seed and in 3D on the mean over the six seeds (not at every seed: seed 6 is
-/// 0.022 m smoothed against 0.018 m forward). The plain mean error over samples is reported (stderr) but
-/// not asserted per seed: it is dominated by the stance-to-stance random walk of position
-/// and heading that no zero-velocity data observe, and the smoother is not better there
-/// at every seed (docs/results/smoother.md).
+/// Mean velocity error [m/s], tilt (roll/pitch) error [rad] and yaw error [rad] against
+/// the true states.
+fn state_errors(est: &[NavState], truth: &[NavState]) -> (f64, f64, f64) {
+    let n = est.len() as f64;
+    let (mut v, mut tilt, mut yaw) = (0.0, 0.0, 0.0);
+    for (e, t) in est.iter().zip(truth) {
+        v += (e.v - t.v).norm();
+        let d = (e.q * t.q.inverse()).scaled_axis();
+        tilt += d.xy().norm();
+        yaw += d.z.abs();
+    }
+    (v / n, tilt / n, yaw / n)
+}
+
+/// On the simulated walk with true stance flags, what the zero-velocity updates observe
+/// is better smoothed than forward at every seed: the velocity and the tilt (roll,
+/// pitch) by at least 10 % (velocity 16-62 %, tilt 13-61 %), and the height drift between
+/// stances; the 3D drift between stances on the sum over the seeds (not at every seed:
+/// seed 6 is 0.022 m smoothed against 0.018 m forward). What nothing observes is left
+/// about as it was: the yaw error is the forward one within 10 % (either sign, 1-8 %), and
+/// the plain position error (both tracks from their first sample) within 5 % (1-3 %),
+/// which the stance-to-stance random walk of position and heading dominates; it is not
+/// smaller at every seed, and it is not expected to be: the smoother lowers the expected
+/// squared error by the squared size of its own correction, which is small against that
+/// unobservable walk. A second, deterministic part of that error comes from integrating
+/// the simulated gait at 200 Hz (a perfect sensor leaves 5 mm RMS over 15 m, 0.1 mm at
+/// 800 Hz): the filter models it as white acceleration noise, which it is not
+/// (docs/results/smoother.md, "Simulated walk").
 #[test]
 fn smoothed_walk_is_closer_to_the_truth_than_the_forward_walk() {
-    let (mut plain_f, mut plain_s, mut drift_f, mut drift_s) = (0.0, 0.0, 0.0, 0.0);
+    let (mut drift_f, mut drift_s) = (0.0, 0.0);
     for seed in 1..=6 {
-        let (log, stance, truth, g) = simulated_walk(seed);
+        let (log, stance, truth, g, states) = simulated_walk(seed);
         // the simulator samples instantaneously: no gyroscope lag
         let cfg = EkfConfig {
             gravity: g,
@@ -112,26 +140,28 @@ fn smoothed_walk_is_closer_to_the_truth_than_the_forward_walk() {
         let (s3, sz) = errors(&sm.trajectory.states, &truth);
         let (fd3, fdz) = swing_drift(&fwd.states, &truth, &stance);
         let (sd3, sdz) = swing_drift(&sm.trajectory.states, &truth, &stance);
+        let (fv, ft, fy) = state_errors(&fwd.states, &states);
+        let (sv, st, sy) = state_errors(&sm.trajectory.states, &states);
         eprintln!(
-            "seed {seed}: drift between stances: forward {fd3:.4} m (height {fdz:.4}), smoothed {sd3:.4} m (height {sdz:.4}); plain error: forward {f3:.4} m (height {fz:.4}), smoothed {s3:.4} m (height {sz:.4})"
+            "seed {seed}: velocity {fv:.4} -> {sv:.4} m/s, tilt {ft:.5} -> {st:.5} rad, yaw {fy:.5} -> {sy:.5} rad; drift between stances {fd3:.4} -> {sd3:.4} m (height {fdz:.4} -> {sdz:.4}); plain error {f3:.4} -> {s3:.4} m (height {fz:.4} -> {sz:.4})"
+        );
+        assert!(sv < 0.9 * fv, "seed {seed}: velocity {sv} vs {fv} m/s");
+        assert!(st < 0.9 * ft, "seed {seed}: tilt {st} vs {ft} rad");
+        assert!(sdz < fdz, "seed {seed}: height drift {sdz} vs {fdz} m");
+        assert!(
+            (sy - fy).abs() < 0.1 * fy,
+            "seed {seed}: yaw {sy} vs {fy} rad"
         );
         assert!(
-            sdz < fdz,
-            "seed {seed}: height drift {sdz} m not below {fdz} m"
+            (s3 - f3).abs() < 0.05 * f3,
+            "seed {seed}: plain {s3} vs {f3} m"
         );
-        plain_f += f3;
-        plain_s += s3;
         drift_f += fd3;
         drift_s += sd3;
     }
     assert!(
         drift_s < 0.95 * drift_f,
         "drift {drift_s} m vs forward {drift_f} m (sums)"
-    );
-    eprintln!(
-        "plain mean error over the seeds: forward {:.4} m, smoothed {:.4} m",
-        plain_f / 6.0,
-        plain_s / 6.0
     );
 }
 
