@@ -60,21 +60,12 @@ fn main() {
                 gyro_lag: 0.0,
                 ..EkfConfig::footmark()
             };
-            if mode == "ideal-lag" {
-                cfg.gyro_lag = 0.5;
-            }
             if mode.ends_with("matched") {
                 cfg.sigma_acc = opts.sensor.sigma_a;
                 cfg.sigma_gyro = opts.sensor.sigma_w;
             }
             let fwd = run(&tr.log, &tr.stance, &cfg).unwrap();
             let sm = smooth(&tr.log, &tr.stance, &cfg, &SmootherOptions::default()).unwrap();
-            if seed == 1 {
-                eprintln!(
-                    "truth initial yaw {yaw0:.4} rad, est {:.4}",
-                    fwd.states[0].q.euler_angles().2
-                );
-            }
             for k in 0..truth.len() {
                 let t = &truth[k];
                 let ef = fwd.states[k];
