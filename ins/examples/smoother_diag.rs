@@ -11,7 +11,11 @@
 //!   ("heading oracle"), and with only the fitted linear heading drift removed
 //!   ("linear-drift oracle");
 //! - the leading stance (samples, s) and its mean angular rate along gravity [deg/s],
-//!   what an initial-stand-still gyro bias would remove.
+//!   what an initial-stand-still gyro bias would remove; the net and total yaw turned
+//!   [deg]; the error on stance and on swing samples;
+//! - oracles (truth used, diagnostics only): the best constant rotation of the aligned
+//!   track, the least-squares rotation + scale about the start and scale alone (the
+//!   per-trial alignment angle, extra rotation and scale on stderr).
 //!
 //! `cargo run --release -p footmark-ins --example smoother_diag [-- rts|none]`
 
@@ -89,10 +93,10 @@ fn main() {
         .collect();
     files.sort();
     let cfg = EkfConfig::footmark();
-    let mut sums = [0.0f64; 8];
+    let mut sums = [0.0f64; 11];
     println!(
-        "{:<22} {:>5} {:>6} {:>7} {:>7} {:>8} {:>8} {:>8} {:>6} {:>9} {:>9} {:>8} {:>8} {:>8} {:>7} {:>7} {:>4} {:>7}",
-        "trial", "half", "dur_s", "fwd2d", "est2d", "hdg_orc", "lin_orc", "drift", "rms_hd", "lead_s", "lead_wz", "net_yaw", "tot_yaw", "hd_err", "stance", "swing", "lag", "lag_2d"
+        "{:<22} {:>5} {:>6} {:>7} {:>7} {:>8} {:>8} {:>8} {:>6} {:>9} {:>9} {:>8} {:>8} {:>8} {:>7} {:>7}",
+        "trial", "half", "dur_s", "fwd2d", "est2d", "hdg_orc", "lin_orc", "drift", "rms_hd", "lead_s", "lead_wz", "net_yaw", "tot_yaw", "hd_err", "stance", "swing" 
     );
     for (pos, f) in files.iter().enumerate() {
         let t = read_pyshoe_mat(f).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
@@ -143,6 +147,39 @@ fn main() {
             let tm = 0.5 * (time[mids[i]] + time[mids[i + 1]]);
             icpt + slope * tm
         });
+        let mean_angle = if pts.is_empty() {
+            0.0
+        } else {
+            pts.iter().map(|p| p.1).sum::<f64>() / pts.len() as f64
+        };
+        let cst = rebuilt(&al.estimate, &mids, |_| mean_angle);
+        sums[8] += armse(&cst, &al.truth, Dims::Two).expect("armse");
+        // least-squares complex factor c (rotation and scale about the origin) and the
+        // real one (scale only) taking the aligned estimate's xy onto the truth's
+        let (mut num_re, mut num_im, mut den) = (0.0, 0.0, 0.0);
+        for (e, t) in al.estimate.iter().zip(&al.truth) {
+            if t.iter().all(|x| x.is_finite()) {
+                num_re += e.x * t.x + e.y * t.y;
+                num_im += e.x * t.y - e.y * t.x;
+                den += e.x * e.x + e.y * e.y;
+            }
+        }
+        let apply = |re: f64, im: f64| -> Vec<Vector3<f64>> {
+            al.estimate
+                .iter()
+                .map(|e| Vector3::new(re * e.x - im * e.y, im * e.x + re * e.y, e.z))
+                .collect()
+        };
+        let (cre, cim) = (num_re / den, num_im / den);
+        sums[9] += armse(&apply(cre, cim), &al.truth, Dims::Two).expect("armse");
+        sums[10] += armse(&apply(cre, 0.0), &al.truth, Dims::Two).expect("armse");
+        eprintln!(
+            "{} alignment angle {:.2} deg, best extra rotation {:.2} deg, scale {:.4}",
+            f.display(),
+            al.angle_rad.to_degrees(),
+            cim.atan2(cre).to_degrees(),
+            (cre * cre + cim * cim).sqrt()
+        );
         let o2 = armse(&orc, &al.truth, Dims::Two).expect("armse");
         let l2 = armse(&lin, &al.truth, Dims::Two).expect("armse");
         // leading stance and its rate along gravity
@@ -163,7 +200,7 @@ fn main() {
             net += w_nav.z;
             total += w_nav.z.abs();
         }
-        // error on stance and on swing samples, and with the truth shifted in time
+        // error on stance and on swing samples
         let err2 = |k: usize, d: isize| -> Option<f64> {
             let j = k as isize + d;
             if j < 0 || j as usize >= al.truth.len() {
@@ -180,56 +217,15 @@ fn main() {
         };
         let st2 = mean_of(&mut (0..zv.len()).filter(|&k| zv[k]).filter_map(|k| err2(k, 0)));
         let sw2 = mean_of(&mut (0..zv.len()).filter(|&k| !zv[k]).filter_map(|k| err2(k, 0)));
-        let (best_d, best_e) = (-10isize..=10)
-            .map(|d| (d, mean_of(&mut (0..zv.len()).filter_map(|k| err2(k, d)))))
-            .min_by(|a, b| a.1.total_cmp(&b.1))
-            .unwrap_or((0, 0.0));
-        // lever arm (oracle): the body-frame point r whose track best fits the truth,
-        // truth_k - est_k = Rz(angle) F (R_k - R_0) r (F the frame flip of pyshoe's output)
-        let flip = nalgebra::Matrix3::from_diagonal(&Vector3::new(1.0, -1.0, 1.0));
-        let rz =
-            nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), al.angle_rad).into_inner();
-        let r0 = est.states[0].q.to_rotation_matrix().into_inner();
-        let (mut ata, mut atb) = (nalgebra::Matrix3::zeros(), Vector3::zeros());
-        let mut amat = Vec::with_capacity(zv.len());
-        for k in 0..zv.len() {
-            let a = rz * flip * (est.states[k].q.to_rotation_matrix().into_inner() - r0);
-            amat.push(a);
-            let tr = al.truth[k];
-            if tr.iter().all(|x| x.is_finite()) {
-                ata += a.transpose() * a;
-                atb += a.transpose() * (tr - al.estimate[k]);
-            }
-        }
-        let lever = ata.try_inverse().map_or(Vector3::zeros(), |m| m * atb);
-        let moved: Vec<Vector3<f64>> = al
-            .estimate
-            .iter()
-            .zip(&amat)
-            .map(|(p, a)| p + a * lever)
-            .collect();
-        let lev2 = armse(&moved, &al.truth, Dims::Two).expect("armse");
-        sums[7] += lev2;
-        eprintln!(
-            "{} lever {:.4} {:.4} {:.4} |r| {:.4} 2d {:.4} -> {:.4}",
-            f.display(),
-            lever.x,
-            lever.y,
-            lever.z,
-            lever.norm(),
-            e2,
-            lev2
-        );
         sums[4] += st2;
         sums[5] += sw2;
-        sums[6] += best_e;
         let half = if pos % 2 == 0 { "A" } else { "B" };
         let name = f
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default();
         println!(
-            "{name:<22} {half:>5} {:>6.1} {f2:>7.4} {e2:>7.4} {o2:>8.4} {l2:>8.4} {:>8.4} {:>6.2} {:>9.2} {:>9.4} {:>8.0} {:>8.0} {:>8.2} {st2:>7.4} {sw2:>7.4} {best_d:>4} {best_e:>7.4}",
+            "{name:<22} {half:>5} {:>6.1} {f2:>7.4} {e2:>7.4} {o2:>8.4} {l2:>8.4} {:>8.4} {:>6.2} {:>9.2} {:>9.4} {:>8.0} {:>8.0} {:>8.2} {st2:>7.4} {sw2:>7.4}",
             t.log.duration_s(),
             slope.to_degrees(),
             rms_hd.to_degrees(),
@@ -246,14 +242,15 @@ fn main() {
     }
     let n = files.len() as f64;
     println!(
-        "mean: forward {:.4}  {smoother:?} {:.4}  heading oracle {:.4}  linear-drift oracle {:.4}  stance {:.4} swing {:.4}  truth shifted (oracle) {:.4}  lever-arm oracle {:.4}",
+        "mean: forward {:.4}  {smoother:?} {:.4}  heading oracle {:.4}  linear-drift oracle {:.4}  stance {:.4} swing {:.4}  constant-rotation oracle {:.4}  rotation+scale oracle {:.4}  scale oracle {:.4}",
         sums[0] / n,
         sums[1] / n,
         sums[2] / n,
         sums[3] / n,
         sums[4] / n,
         sums[5] / n,
-        sums[6] / n,
-        sums[7] / n
+        sums[8] / n,
+        sums[9] / n,
+        sums[10] / n
     );
 }
