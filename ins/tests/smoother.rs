@@ -1,7 +1,8 @@
 #![allow(clippy::needless_range_loop)] // index loops read as the maths in these tests
 //! RTS smoother and ZARU facts: on a simulated walk with perfect zero-velocity flags the
-//! smoothed track is closer to the truth than the forward one (mean over samples and in
-//! height); the last smoothed state is the forward last state (the RTS boundary
+//! smoothed velocity, tilt and height drift between stances are closer to the truth than
+//! the forward ones at every seed, the unobserved yaw and plain position error about the
+//! same; the last smoothed state is the forward last state (the RTS boundary
 //! condition); a run without any update is left unchanged; the streaming forward filter
 //! stays bit-identical to the batch run; block and dense covariance smooth alike; the
 //! smoothed covariance is no larger than the forward one; ZARU observes the yaw gyro
@@ -114,12 +115,12 @@ fn state_errors(est: &[NavState], truth: &[NavState]) -> (f64, f64, f64) {
 /// pitch) by at least 10 % (velocity 16-62 %, tilt 13-61 %), and the height drift between
 /// stances; the 3D drift between stances on the sum over the seeds (not at every seed:
 /// seed 6 is 0.022 m smoothed against 0.018 m forward). What nothing observes is left
-/// about as it was: the yaw error is the forward one within 10 % (either sign, 1-8 %), and
-/// the plain position error (both tracks from their first sample) within 5 % (1-3 %),
-/// which the stance-to-stance random walk of position and heading dominates; it is not
-/// smaller at every seed, and it is not expected to be: the smoother lowers the expected
-/// squared error by the squared size of its own correction, which is small against that
-/// unobservable walk. A second, deterministic part of that error comes from integrating
+/// about as it was: the yaw error is the forward one within 10 % (either sign,
+/// 0.8-7.5 %), and the plain position error (both tracks from their first sample) within
+/// 5 % (0.6-3.3 %), which the stance-to-stance random walk of position and heading
+/// dominates; it is not smaller at every seed, and it is not expected to be: the
+/// smoother lowers the expected squared error by the squared size of its own correction,
+/// which is small against that unobservable walk. A second, deterministic part of that error comes from integrating
 /// the simulated gait at 200 Hz (a perfect sensor leaves 5 mm RMS over 15 m, 0.1 mm at
 /// 800 Hz): the filter models it as white acceleration noise, which it is not
 /// (docs/results/smoother.md, "Simulated walk").
