@@ -78,7 +78,7 @@ fn main() {
                 };
                 let i = tr.stance[k] as usize;
                 cnt[i] += 1;
-                acc[0 + i] += dp(&ef);
+                acc[i] += dp(&ef);
                 acc[2 + i] += dp(&es);
                 acc[4] += dv(&ef);
                 acc[5] += dv(&es);
