@@ -174,8 +174,10 @@ fn main() {
         sums[9] += armse(&apply(cre, cim), &al.truth, Dims::Two).expect("armse");
         sums[10] += armse(&apply(cre, 0.0), &al.truth, Dims::Two).expect("armse");
         eprintln!(
-            "{} alignment angle {:.2} deg, best extra rotation {:.2} deg, scale {:.4}",
+            "{} alignment sample {} ({}), angle {:.2} deg, best extra rotation {:.2} deg, scale {:.4}",
             f.display(),
+            al.align_index,
+            if zv[al.align_index] { "stance" } else { "swing" },
             al.angle_rad.to_degrees(),
             cim.atan2(cre).to_degrees(),
             (cre * cre + cim * cim).sqrt()
