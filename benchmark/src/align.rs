@@ -136,7 +136,7 @@ mod tests {
     use super::*;
 
     fn markers() -> Vec<Vector3<f64>> {
-        footmark_ins::sim::HALLWAY_MARKERS.to_vec()
+        footmark_sim::HALLWAY_MARKERS.to_vec()
     }
 
     /// The map moved into an arbitrary INS frame: both alignments recover it exactly.

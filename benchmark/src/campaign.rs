@@ -730,7 +730,7 @@ mod tests {
     }
 
     fn writer() -> ManifestWriter {
-        let markers: BTreeMap<u32, Vector3<f64>> = footmark_ins::sim::HALLWAY_MARKERS
+        let markers: BTreeMap<u32, Vector3<f64>> = footmark_sim::HALLWAY_MARKERS
             .iter()
             .enumerate()
             .map(|(i, p)| (i as u32 + 1, *p))

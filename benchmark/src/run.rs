@@ -13,11 +13,11 @@ use crate::triggers::{
 };
 use crate::FrameAlignment;
 use footmark_ins::adaptive::{AdaptiveSchedule, AdaptiveThreshold, MeanFilter};
-use footmark_ins::classify::Model;
+use footmark_classify::Model;
 use footmark_ins::detect::{decide, Detector, DetectorKind, Threshold};
 use footmark_ins::ekf::{run as ekf_run, EkfConfig};
-use footmark_ins::io::{finding_text, read_imu_checked, read_pyshoe_mat_checked, CsvOptions};
-use footmark_ins::{ImuLog, Trajectory};
+use footmark_io::{finding_text, read_imu_checked, read_pyshoe_mat_checked, CsvOptions};
+use footmark_core::{ImuLog, Trajectory};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 use std::collections::BTreeMap;
@@ -33,7 +33,7 @@ pub struct RunOptions {
     /// Rate of the kept tracks [Hz].
     pub track_hz: f64,
     /// Treat plausibility warnings about a trial's IMU data (likely unit mistakes, see
-    /// [`footmark_ins::ImuLog::plausibility`]) as errors.
+    /// [`footmark_core::ImuLog::plausibility`]) as errors.
     pub strict: bool,
 }
 
@@ -199,7 +199,7 @@ fn ekf_of(c: EkfChoice) -> EkfConfig {
 
 /// Reads a trial's IMU file and marker visits (presses on the trigger clock).
 fn load_trial(c: &Campaign, t: &TrialSpec, strict: bool) -> Result<Loaded, BenchError> {
-    let text = |f: Vec<footmark_ins::imu::Finding>| -> Vec<String> {
+    let text = |f: Vec<footmark_core::imu::Finding>| -> Vec<String> {
         f.iter().map(|f| finding_text(&t.imu, f)).collect()
     };
     match t.layout {
@@ -765,7 +765,7 @@ pub fn write_results(r: &CampaignResult, dir: &Path) -> Result<(), BenchError> {
     std::fs::create_dir_all(dir).map_err(|e| BenchError::write(dir, e))?;
     let put = |name: &str, bytes: &[u8]| -> Result<(), BenchError> {
         let p = dir.join(name);
-        footmark_ins::io::write_atomic(&p, |w| w.write_all(bytes))
+        footmark_core::atomic::write_atomic(&p, |w| w.write_all(bytes))
             .map_err(|e| BenchError::write(&p, e))
     };
     let json = serde_json::to_vec_pretty(r).map_err(|e| BenchError::Input(e.to_string()))?;

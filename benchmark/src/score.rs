@@ -4,7 +4,7 @@
 use crate::align::{align, FrameAlignment, PlanarTransform};
 use crate::error::BenchError;
 use crate::triggers::interp;
-use footmark_ins::Trajectory;
+use footmark_core::Trajectory;
 use nalgebra::Vector3;
 
 /// One marker visit: which marker, when (IMU clock), and where it is in the map.
@@ -154,11 +154,11 @@ pub fn score_trajectory(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use footmark_ins::NavState;
+    use footmark_core::NavState;
     use nalgebra::Rotation2;
 
     fn hallway_visits() -> Vec<Visit> {
-        let m = footmark_ins::sim::HALLWAY_MARKERS;
+        let m = footmark_sim::HALLWAY_MARKERS;
         [0usize, 1, 2, 3, 4, 5, 4, 3, 2, 1, 0]
             .iter()
             .enumerate()

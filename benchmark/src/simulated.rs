@@ -7,10 +7,10 @@
 use crate::campaign::{ManifestWriter, Motion};
 use crate::error::BenchError;
 use crate::triggers::ClockMode;
-use footmark_ins::classify::{sliding_starts, FeatureKind, FeatureMatrix, Model, SvmParams};
-use footmark_ins::classify::{FeatureSpec, WindowConfig};
+use footmark_classify::{sliding_starts, FeatureKind, FeatureMatrix, Model, SvmParams};
+use footmark_classify::{FeatureSpec, WindowConfig};
 use footmark_ins::detect::Detector;
-use footmark_ins::sim::{
+use footmark_sim::{
     hallway_campaign, mocap_options, mocap_session, write_imu_csv, write_triggers_csv, HallwayKind,
     MotionType, SimOptions, Subject,
 };
@@ -176,7 +176,7 @@ impl SimulatedCampaign {
             .enumerate()
             .map(|(i, p)| (i as u32 + 1, *p))
             .collect();
-        let c = footmark_ins::sim::HALLWAY_CORNER;
+        let c = footmark_sim::HALLWAY_CORNER;
         let route: Vec<[f64; 2]> = [camp.markers.first(), Some(&c), camp.markers.last()]
             .into_iter()
             .flatten()
@@ -196,7 +196,7 @@ impl SimulatedCampaign {
         };
         let path = dir.join("campaign.toml");
         let text = w.to_toml();
-        footmark_ins::io::write_atomic(&path, |f| f.write_all(text.as_bytes()))
+        footmark_core::atomic::write_atomic(&path, |f| f.write_all(text.as_bytes()))
             .map_err(|e| BenchError::write(&path, e))?;
         Ok(path)
     }

@@ -3,8 +3,8 @@
 
 use footmark_benchmark::campaign::HALLWAY_VISITS;
 use footmark_benchmark::{run_campaign, RunOptions, SimulatedCampaign};
-use footmark_ins::io::{write_mat, MatValue};
-use footmark_ins::sim::{hallway_campaign, mocap_options, SimOptions, HALLWAY_MARKERS};
+use footmark_io::{write_mat, MatValue};
+use footmark_sim::{hallway_campaign, mocap_options, SimOptions, HALLWAY_MARKERS};
 
 #[test]
 fn pyshoe_hallway_layout_scores_like_triggers() {

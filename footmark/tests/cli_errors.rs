@@ -7,7 +7,7 @@ mod common;
 use common::{
     footmark, footmark_vision, run_err, run_json, run_ok, shared, simulate_hallway, trial,
 };
-use footmark_ins::io::{read_pyshoe_mat, write_mat, MatValue};
+use footmark_io::{read_pyshoe_mat, write_mat, MatValue};
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 use std::process::Stdio;

@@ -5,7 +5,7 @@ use common::{footmark, run_err, run_json};
 
 #[test]
 fn info_json_on_every_real_trial() {
-    let trials = footmark_ins::shared::pyshoe_vicon_trials().expect("shared data");
+    let trials = footmark_testdata::pyshoe_vicon_trials().expect("shared data");
     assert_eq!(trials.len(), 44);
     for p in trials {
         let v = run_json(footmark().arg("info").arg(&p).arg("--json"));

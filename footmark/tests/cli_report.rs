@@ -184,7 +184,7 @@ fn demo_json_figures_and_table2_equal_the_bench_json() {
 
 #[test]
 fn real_data_report_draws_curves_armse_and_a_trial() {
-    let dir = footmark_ins::shared::shared_dir().join("data/pyshoe-vicon");
+    let dir = footmark_testdata::shared_dir().join("data/pyshoe-vicon");
     assert!(dir.is_dir(), "{} missing", dir.display());
     let labels = std::fs::read_to_string(dir.join("labels.csv")).unwrap();
     let walks: Vec<PathBuf> = labels

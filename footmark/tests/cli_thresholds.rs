@@ -5,8 +5,8 @@
 mod common;
 use common::{footmark, run_err, run_json};
 use footmark_ins::eval::score;
-use footmark_ins::io::read_pyshoe_mat;
-use footmark_ins::shared::pyshoe_vicon_dir;
+use footmark_io::read_pyshoe_mat;
+use footmark_testdata::pyshoe_vicon_dir;
 use nalgebra::Vector3;
 use std::path::{Path, PathBuf};
 

@@ -7,7 +7,7 @@ fuzz_target!(|data: &[u8]| {
         return;
     };
     let path = std::path::Path::new("fuzz.json");
-    if let Ok(m) = footmark_ins::classify::Model::from_json(text, path) {
+    if let Ok(m) = footmark_classify::Model::from_json(text, path) {
         assert!(m.svm.gamma > 0.0);
         assert!(m.normaliser.scale.iter().all(|s| *s > 0.0));
         assert!(m.svm.sv_class.iter().all(|&c| c < m.classes.len()));

@@ -1,12 +1,12 @@
 //! IMU CSV reader: no panic; an accepted log is finite and plausible.
 #![no_main]
-use footmark_ins::imu::Severity;
+use footmark_core::imu::Severity;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
     let path = std::path::Path::new("fuzz.csv");
-    let opts = footmark_ins::io::CsvOptions::default();
-    if let Ok(log) = footmark_ins::io::parse_csv_bytes(path, data.to_vec(), &opts) {
+    let opts = footmark_io::CsvOptions::default();
+    if let Ok(log) = footmark_io::parse_csv_bytes(path, data.to_vec(), &opts) {
         assert!(log.t().iter().all(|t| t.is_finite()));
         assert!(log
             .accel()

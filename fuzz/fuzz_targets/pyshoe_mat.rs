@@ -4,7 +4,7 @@ use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
     let path = std::path::Path::new("fuzz.mat");
-    if let Ok(trial) = footmark_ins::io::parse_pyshoe_mat(path, data) {
+    if let Ok(trial) = footmark_io::parse_pyshoe_mat(path, data) {
         let log = &trial.log;
         assert!(log
             .accel()

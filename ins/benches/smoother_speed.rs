@@ -8,8 +8,8 @@ use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughpu
 use footmark_ins::ekf::{
     run, smooth, BiasConfig, EkfConfig, LevelConfig, SmootherOptions, ZaruConfig,
 };
-use footmark_ins::io::read_pyshoe_mat;
-use footmark_ins::shared::shared_dir;
+use footmark_io::read_pyshoe_mat;
+use footmark_testdata::shared_dir;
 
 fn bench(c: &mut Criterion) {
     let path = shared_dir().join("data/pyshoe-vicon/2017-11-22-11-22-03.mat");

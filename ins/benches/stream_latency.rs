@@ -9,17 +9,17 @@
 //! `cargo bench -p footmark-ins --bench stream_latency`
 
 use footmark_ins::adaptive::{AdaptiveThreshold, MeanFilter};
-use footmark_ins::classify::{FeatureKind, FeatureMatrix, FeatureSpec, Model, SvmParams};
-use footmark_ins::classify::{PaperProtocol, WindowConfig};
+use footmark_classify::{FeatureKind, FeatureMatrix, FeatureSpec, Model, SvmParams};
+use footmark_classify::{PaperProtocol, WindowConfig};
 use footmark_ins::detect::Detector;
 use footmark_ins::ekf::EkfConfig;
-use footmark_ins::io::{read_pyshoe_mat, StateBlock};
+use footmark_io::{read_pyshoe_mat, StateBlock};
 use footmark_ins::stream::{InsStream, StreamThreshold, ZvSource};
 use footmark_ins::ImuLog;
 use std::time::Instant;
 
 fn trial(name: &str) -> ImuLog {
-    let dir = footmark_ins::shared::pyshoe_vicon_dir().expect("FOOTMARK_SHARED data");
+    let dir = footmark_testdata::pyshoe_vicon_dir().expect("FOOTMARK_SHARED data");
     read_pyshoe_mat(&dir.join(format!("{name}.mat")))
         .expect("trial reads")
         .log

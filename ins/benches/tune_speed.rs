@@ -5,8 +5,8 @@
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use footmark_ins::detect::Detector;
-use footmark_ins::io::read_pyshoe_mat;
-use footmark_ins::shared::pyshoe_vicon_trials;
+use footmark_io::read_pyshoe_mat;
+use footmark_testdata::pyshoe_vicon_trials;
 use footmark_ins::tune::{Confusion, LogGrid, MocapDetector, Sweep};
 
 fn load() -> (Vec<f64>, Vec<Option<bool>>) {

@@ -14,14 +14,14 @@
 use footmark_ins::detect::{Detector, Threshold};
 use footmark_ins::ekf::EkfConfig;
 use footmark_ins::eval::{evaluate_trial, stored_gamma, ZvSource};
-use footmark_ins::io::read_pyshoe_mat;
+use footmark_io::read_pyshoe_mat;
 use footmark_ins::tune::{per_trial, MocapDetector, Search, TrialScores};
 
 const SPEEDS: [f64; 5] = [0.05, 0.1, 0.15, 0.25, 0.4];
 const BETA2: [f64; 5] = [0.05, 0.16, 0.4, 1.0, 2.0];
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let dir = footmark_ins::shared::pyshoe_vicon_dir()?;
+    let dir = footmark_testdata::pyshoe_vicon_dir()?;
     let mut files: Vec<_> = std::fs::read_dir(&dir)?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|x| x == "mat"))

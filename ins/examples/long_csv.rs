@@ -13,7 +13,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if args.len() != 4 {
         return Err("usage: long_csv TRIAL.mat SAMPLES OUT.csv".into());
     }
-    let log = footmark_ins::io::read_pyshoe_mat(std::path::Path::new(&args[1]))?.log;
+    let log = footmark_io::read_pyshoe_mat(std::path::Path::new(&args[1]))?.log;
     let n: usize = args[2].parse()?;
     let rate = log.rate_hz().round();
     let f = std::fs::File::create(&args[3])?;

@@ -12,8 +12,8 @@ use footmark_ins::adaptive::{AutoThreshold, AutoWindow};
 use footmark_ins::detect::{decide, Detector, Threshold};
 use footmark_ins::ekf::{self, EkfConfig};
 use footmark_ins::eval::score;
-use footmark_ins::io::read_pyshoe_mat;
-use footmark_ins::shared::{pyshoe_vicon_dir, pyshoe_vicon_trials};
+use footmark_io::read_pyshoe_mat;
+use footmark_testdata::{pyshoe_vicon_dir, pyshoe_vicon_trials};
 use rayon::prelude::*;
 
 struct T {

@@ -12,9 +12,9 @@
 //! the data folder).
 
 use footmark_ins::ekf::EkfConfig;
-use footmark_ins::io::read_pyshoe_mat;
-use footmark_ins::sim::stats::update_gap_drift;
-use footmark_ins::sim::{vicon_options, vicon_session, MotionType, Subject};
+use footmark_io::read_pyshoe_mat;
+use footmark_sim::stats::update_gap_drift;
+use footmark_sim::{vicon_options, vicon_session, MotionType, Subject};
 use footmark_ins::ImuLog;
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -23,7 +23,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let dir = footmark_ins::shared::shared_dir().join("data/pyshoe-vicon");
+    let dir = footmark_testdata::shared_dir().join("data/pyshoe-vicon");
     let labels_path = dir.join("labels.csv");
     let labels = std::fs::read_to_string(&labels_path)
         .map_err(|e| format!("{}: {e}", labels_path.display()))?;

@@ -13,7 +13,7 @@ use footmark_ins::adaptive::AutoThreshold;
 use footmark_ins::detect::{decide, Detector, Threshold};
 use footmark_ins::ekf::{self, EkfConfig};
 use footmark_ins::eval::{armse, pyshoe_align, Dims};
-use footmark_ins::sim::{vicon_session, MotionType, SensorModel, SimOptions, Subject};
+use footmark_sim::{vicon_session, MotionType, SensorModel, SimOptions, Subject};
 use rayon::prelude::*;
 
 /// (name, sigma_a [m/s^2], sigma_w [rad/s], accel bias [m/s^2], gyro bias [rad/s]).

@@ -11,8 +11,8 @@
 
 use footmark_ins::ekf::{BiasConfig, EkfConfig, LevelConfig, Smoother, ZaruConfig};
 use footmark_ins::eval::{evaluate_trial_with, TrialErrors, ZvSource};
-use footmark_ins::io::{read_pyshoe_mat, PyshoeTrial};
-use footmark_ins::shared::shared_dir;
+use footmark_io::{read_pyshoe_mat, PyshoeTrial};
+use footmark_testdata::shared_dir;
 
 #[derive(Clone, Copy)]
 struct Candidate {

@@ -16,7 +16,7 @@
 //!   700 samples = 3.5 s); the paper notes the K-sample part ("classification requires
 //!   1 second of data"). A smaller `hop` shortens it.
 
-use crate::classify::{Model, ModelError, WindowClasses};
+use footmark_classify::{Model, ModelError, WindowClasses};
 use crate::ImuLog;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};

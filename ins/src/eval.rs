@@ -5,9 +5,10 @@
 //! sample. Truth rows that are NaN (capture dropouts) are skipped everywhere: they
 //! contribute to no mean and are never chosen as an alignment origin or sample.
 
-use crate::detect::{decide, Detector, Threshold};
+use crate::detect::{Detector, Threshold};
 use crate::ekf::{self, EkfConfig, InsError};
-use crate::io::PyshoeTrial;
+#[cfg(feature = "io")]
+use footmark_io::PyshoeTrial;
 use nalgebra::{Matrix2, Rotation2, Vector2, Vector3};
 
 /// Errors of the evaluation.
@@ -247,6 +248,7 @@ pub enum ZvSource {
     Detector(Detector, Threshold),
 }
 
+#[cfg(feature = "io")]
 /// Runs the EKF on one trial with flags from `zv` and scores it against the trial's truth.
 pub fn evaluate_trial(
     trial: &PyshoeTrial,
@@ -256,6 +258,7 @@ pub fn evaluate_trial(
     evaluate_trial_with(trial, zv, cfg, ekf::Smoother::None)
 }
 
+#[cfg(feature = "io")]
 /// [`evaluate_trial`] with the forward filter's or the RTS smoother's estimate.
 pub fn evaluate_trial_with(
     trial: &PyshoeTrial,
@@ -270,12 +273,13 @@ pub fn evaluate_trial_with(
             .get(name)
             .cloned()
             .ok_or_else(|| EvalError::MissingZv(name.clone()))?,
-        ZvSource::Detector(d, gamma) => decide(&d.try_statistic(&trial.log)?, gamma)?,
+        ZvSource::Detector(d, gamma) => crate::detect::decide(&d.try_statistic(&trial.log)?, gamma)?,
     };
     let traj = ekf::smoother::run_with(&trial.log, &flags, cfg, smoother)?;
     score(&traj.positions(), truth)
 }
 
+#[cfg(feature = "io")]
 /// The stored threshold `G_<detector>_opt` of a trial.
 pub fn stored_gamma(trial: &PyshoeTrial, d: &Detector) -> Result<f64, EvalError> {
     let name = format!("G_{}_opt", d.kind.name());

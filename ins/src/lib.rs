@@ -4,19 +4,22 @@
 //! - SI units (m, s, rad, m/s^2); time stamps in seconds as `f64`.
 //! - Navigation frame z-up, gravity along -z; body frame = the sensor's axes.
 //! - Hamilton quaternions; `q` rotates body-frame vectors into the navigation frame.
+//!
+//! The IMU log and trajectory types come from `footmark-core` (re-exported here). The
+//! navigation core ([`detect`], [`ekf`], [`eval`]'s metrics) needs no reader: with
+//! `default-features = false` this crate depends on `footmark-core`, nalgebra, serde and
+//! thiserror only. Feature `io` (default) adds the trial evaluation of files read by
+//! `footmark-io`; feature `adaptive` (default) adds the motion-adaptive schedule, streaming
+//! navigation and threshold tuning, which use the classifier (`footmark-classify`).
 
+#[cfg(feature = "adaptive")]
 pub mod adaptive;
-pub mod classify;
 pub mod detect;
 pub mod ekf;
 pub mod eval;
-pub mod imu;
-pub mod io;
-pub mod shared;
-pub mod sim;
+#[cfg(feature = "adaptive")]
 pub mod stream;
-pub mod traj;
+#[cfg(feature = "adaptive")]
 pub mod tune;
 
-pub use imu::{Gap, ImuError, ImuLog};
-pub use traj::{NavState, Trajectory};
+pub use footmark_core::{Gap, ImuError, ImuLog, NavState, Trajectory};

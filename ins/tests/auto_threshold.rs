@@ -7,7 +7,7 @@ use footmark_ins::adaptive::{AutoThreshold, ZvShare};
 use footmark_ins::detect::{decide, Detector, Threshold};
 use footmark_ins::ekf::{self, EkfConfig};
 use footmark_ins::eval::{armse, pyshoe_align, Dims};
-use footmark_ins::sim::{vicon_session, MotionType, SensorModel, SimOptions, SimTrial, Subject};
+use footmark_sim::{vicon_session, MotionType, SensorModel, SimOptions, SimTrial, Subject};
 
 fn error(t: &SimTrial, zv: &[bool]) -> f64 {
     let traj = ekf::run(&t.log, zv, &EkfConfig::footmark()).unwrap();

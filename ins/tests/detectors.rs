@@ -4,12 +4,12 @@
 use footmark_ins::detect::{
     decide, truth_speed, DetectError, Detector, DetectorKind, Threshold, WindowMode,
 };
-use footmark_ins::io::read_pyshoe_mat;
-use footmark_ins::shared::{pyshoe_vicon_trials, shared_dir};
+use footmark_io::read_pyshoe_mat;
+use footmark_testdata::{pyshoe_vicon_trials, shared_dir};
 use footmark_ins::ImuLog;
 use nalgebra::Vector3;
 
-fn trial() -> footmark_ins::io::PyshoeTrial {
+fn trial() -> footmark_io::PyshoeTrial {
     read_pyshoe_mat(&shared_dir().join("data/pyshoe-vicon/2017-11-22-11-22-03.mat"))
         .expect("shared trial")
 }

@@ -7,8 +7,8 @@ use footmark_ins::detect::{decide, Detector, Threshold};
 use footmark_ins::ekf::{
     initial_attitude, run, BiasConfig, CovarianceMath, Ekf, EkfConfig, InsError, Integration,
 };
-use footmark_ins::io::read_pyshoe_mat;
-use footmark_ins::shared::shared_dir;
+use footmark_io::read_pyshoe_mat;
+use footmark_testdata::shared_dir;
 use footmark_ins::{ImuLog, NavState};
 use nalgebra::{UnitQuaternion, Vector3};
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -36,7 +36,7 @@ static GLOBAL: Counting = Counting;
 
 const G: f64 = 9.8029;
 
-fn trial() -> footmark_ins::io::PyshoeTrial {
+fn trial() -> footmark_io::PyshoeTrial {
     read_pyshoe_mat(&shared_dir().join("data/pyshoe-vicon/2017-11-22-11-22-03.mat"))
         .expect("shared trial")
 }

@@ -3,7 +3,7 @@
 
 use footmark_ins::ekf::{self, DtSource, EkfConfig};
 use footmark_ins::eval::{armse, pyshoe_align, Dims};
-use footmark_ins::sim::{vicon_session, MotionType, SensorModel, SimOptions, Subject};
+use footmark_sim::{vicon_session, MotionType, SensorModel, SimOptions, Subject};
 use nalgebra::Vector3;
 
 /// Length [m] of the polyline through every 10th position (0.1 s at 100 Hz), so the small

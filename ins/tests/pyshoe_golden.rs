@@ -4,8 +4,8 @@
 
 use footmark_ins::detect::{decide, Detector, DetectorKind, Threshold};
 use footmark_ins::ekf::{run, EkfConfig};
-use footmark_ins::io::read_pyshoe_mat;
-use footmark_ins::shared::{pyshoe_vicon_trials, shared_dir};
+use footmark_io::read_pyshoe_mat;
+use footmark_testdata::{pyshoe_vicon_trials, shared_dir};
 use nalgebra::Vector3;
 
 const GOLDEN_TRIAL: &str = "data/pyshoe-vicon/2017-11-22-11-22-03.mat";

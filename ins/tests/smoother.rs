@@ -12,13 +12,13 @@ use footmark_ins::ekf::{
     run, smooth, BiasConfig, CovarianceMath, Ekf, EkfConfig, InsError, LevelConfig, Smoother,
     SmootherOptions, ZaruConfig,
 };
-use footmark_ins::io::read_pyshoe_mat;
-use footmark_ins::shared::shared_dir;
-use footmark_ins::sim::*;
+use footmark_io::read_pyshoe_mat;
+use footmark_testdata::shared_dir;
+use footmark_sim::*;
 use footmark_ins::{ImuLog, NavState};
 use nalgebra::Vector3;
 
-fn trial() -> footmark_ins::io::PyshoeTrial {
+fn trial() -> footmark_io::PyshoeTrial {
     let p = shared_dir().join("data/pyshoe-vicon/2017-11-22-11-22-03.mat");
     read_pyshoe_mat(&p).unwrap_or_else(|e| panic!("{}: {e} (set FOOTMARK_SHARED)", p.display()))
 }

@@ -4,16 +4,16 @@
 use footmark_ins::adaptive::{
     auto_rate_hz, AdaptiveSchedule, AdaptiveThreshold, AutoThreshold, MeanFilter, AUTO_RATE_PERIODS,
 };
-use footmark_ins::classify::{FeatureKind, FeatureMatrix, FeatureSpec, Model, SvmParams};
-use footmark_ins::classify::{PaperProtocol, WindowConfig};
+use footmark_classify::{FeatureKind, FeatureMatrix, FeatureSpec, Model, SvmParams};
+use footmark_classify::{PaperProtocol, WindowConfig};
 use footmark_ins::detect::{decide, Detector, DetectorKind, Threshold, WindowMode};
 use footmark_ins::ekf::{self, EkfConfig};
-use footmark_ins::io::{read_pyshoe_mat, write_trajectory_csv, StateBlock};
+use footmark_io::{read_pyshoe_mat, write_trajectory_csv, StateBlock};
 use footmark_ins::stream::{run_csv, AutoStream, CsvRun, InsStream, StreamThreshold, ZvSource};
 use footmark_ins::{ImuLog, Trajectory};
 
 fn trial(name: &str) -> ImuLog {
-    let dir = footmark_ins::shared::pyshoe_vicon_dir().expect("FOOTMARK_SHARED data");
+    let dir = footmark_testdata::pyshoe_vicon_dir().expect("FOOTMARK_SHARED data");
     read_pyshoe_mat(&dir.join(format!("{name}.mat")))
         .expect("trial reads")
         .log
@@ -237,7 +237,7 @@ fn run_csv_in_small_blocks_writes_the_batch_bytes() {
     write_trajectory_csv(&want_path, &want).unwrap();
     for block in [1, 1000, 1 << 16, 1 << 30] {
         let out = d.path().join("got.csv");
-        let ((), rows) = footmark_ins::io::write_trajectory_blocks(&out, |sink| {
+        let ((), rows) = footmark_io::write_trajectory_blocks(&out, |sink| {
             run_csv(
                 &csv,
                 &CsvRun {
@@ -277,7 +277,7 @@ fn auto_streamed(log: &ImuLog, stat: &[f64]) -> Vec<f64> {
 
 #[test]
 fn automatic_threshold_streamed_bit_for_bit_on_every_trial() {
-    let trials = footmark_ins::shared::pyshoe_vicon_trials().expect("FOOTMARK_SHARED data");
+    let trials = footmark_testdata::pyshoe_vicon_trials().expect("FOOTMARK_SHARED data");
     assert_eq!(trials.len(), 44, "the 44 vicon trials");
     for path in &trials {
         let log = read_pyshoe_mat(path).unwrap().log;

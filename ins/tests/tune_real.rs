@@ -2,8 +2,8 @@
 //! The tuning module on real pyshoe-vicon trials (fails when ../shared is missing).
 
 use footmark_ins::detect::Detector;
-use footmark_ins::io::read_pyshoe_mat;
-use footmark_ins::shared::pyshoe_vicon_dir;
+use footmark_io::read_pyshoe_mat;
+use footmark_testdata::pyshoe_vicon_dir;
 use footmark_ins::tune::{read_labels, Confusion, LogGrid, MocapDetector, Motion, Sweep};
 
 #[test]

@@ -5,8 +5,8 @@
 
 use footmark_ins::ekf::EkfConfig;
 use footmark_ins::eval::{evaluate_trial, score, TrialErrors, ZvSource};
-use footmark_ins::io::read_pyshoe_mat;
-use footmark_ins::shared::{pyshoe_vicon_dir, pyshoe_vicon_trials, shared_dir};
+use footmark_io::read_pyshoe_mat;
+use footmark_testdata::{pyshoe_vicon_dir, pyshoe_vicon_trials, shared_dir};
 use nalgebra::Vector3;
 
 fn per_trial(cfg: &EkfConfig) -> Vec<TrialErrors> {

@@ -1,4 +1,4 @@
-//! Atomic file output: the suite's shared writer (`footmark-fsutil`: temporary file in the
+//! Atomic file output: the suite's shared writer (`footmark_core::atomic`: temporary file in the
 //! same folder, then rename; removed on failure and on SIGINT/SIGTERM/SIGHUP; ordinary
 //! file mode, umask respected).
 
@@ -13,7 +13,7 @@ pub fn write_atomic<F>(path: &Path, fill: F) -> Result<()>
 where
     F: FnOnce(&mut dyn Write) -> std::io::Result<()>,
 {
-    footmark_fsutil::write_atomic(path, fill).map_err(|source| SurveyError::Io {
+    footmark_core::atomic::write_atomic(path, fill).map_err(|source| SurveyError::Io {
         path: path.to_path_buf(),
         source,
     })

@@ -5,7 +5,7 @@ use super::common::NameFile;
 use super::common::{print_json, ImuInput};
 use anyhow::Context;
 use footmark_ins::adaptive::{AdaptiveSchedule, AdaptiveThreshold, MeanFilter};
-use footmark_ins::classify::Model;
+use footmark_classify::Model;
 use serde_json::json;
 use std::path::PathBuf;
 
@@ -86,7 +86,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         .collect();
     let filtered_run = sched.window_run.iter().filter(|&&b| b).count();
     if let Some(out) = &a.out {
-        footmark_ins::io::write_atomic(out, |w| {
+        footmark_core::atomic::write_atomic(out, |w| {
             writeln!(w, "t,raw,filtered")?;
             for ((t, &c), &r) in log
                 .t()
@@ -137,7 +137,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
 /// filter threshold 0.2, walking class "walk").
 pub fn adaptive_threshold(
     model_path: &std::path::Path,
-    log: &footmark_ins::ImuLog,
+    log: &footmark_core::ImuLog,
     gamma_walk: f64,
     gamma_run: f64,
     what: &str,

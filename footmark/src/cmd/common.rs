@@ -1,7 +1,7 @@
 //! Helpers shared by the subcommands: IMU input options and JSON output.
 
-use footmark_ins::io::{AccelUnit, CsvOptions, GyroUnit, TimeUnit};
-use footmark_ins::ImuLog;
+use footmark_io::{AccelUnit, CsvOptions, GyroUnit, TimeUnit};
+use footmark_core::ImuLog;
 use std::path::Path;
 
 /// Options for reading an IMU file (CSV units; .mat files ignore them).
@@ -41,7 +41,7 @@ impl ImuInput {
     /// names the file and the place itself (no added context: it would repeat the file).
     pub fn read(&self, path: &Path) -> anyhow::Result<ImuLog> {
         let (log, findings) =
-            footmark_ins::io::read_imu_checked(path, &self.csv_options(), self.strict)?;
+            footmark_io::read_imu_checked(path, &self.csv_options(), self.strict)?;
         warn_findings(path, &findings);
         Ok(log)
     }
@@ -49,17 +49,17 @@ impl ImuInput {
 
 /// Prints the plausibility warnings of the file at `path` on stderr and keeps them for
 /// the `--json` object ("warnings").
-pub fn warn_findings(path: &Path, findings: &[footmark_ins::imu::Finding]) {
+pub fn warn_findings(path: &Path, findings: &[footmark_core::imu::Finding]) {
     for f in findings {
-        crate::json_out::warn(footmark_ins::io::finding_text(path, f));
+        crate::json_out::warn(footmark_io::finding_text(path, f));
     }
 }
 
 /// Reads a pyshoe .mat trial, validated like [`ImuInput::read`]: implausible data are
 /// errors, likely unit mistakes warnings (errors under `strict`). The error names the file
 /// and the place itself.
-pub fn read_trial(path: &Path, strict: bool) -> anyhow::Result<footmark_ins::io::PyshoeTrial> {
-    let (trial, findings) = footmark_ins::io::read_pyshoe_mat_checked(path, strict)?;
+pub fn read_trial(path: &Path, strict: bool) -> anyhow::Result<footmark_io::PyshoeTrial> {
+    let (trial, findings) = footmark_io::read_pyshoe_mat_checked(path, strict)?;
     warn_findings(path, &findings);
     Ok(trial)
 }

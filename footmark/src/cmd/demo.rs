@@ -8,7 +8,7 @@ use super::common::NameFile;
 use super::report::output_json;
 use anyhow::Context;
 use footmark_ins::detect::Detector;
-use footmark_ins::sim::{mocap_options, mocap_session, MotionType, Subject};
+use footmark_sim::{mocap_options, mocap_session, MotionType, Subject};
 use footmark_ins::tune::{LogGrid, MocapDetector, Motion as TuneMotion, Sweep};
 use footmark_reports::fscore::ThresholdSweep;
 use footmark_reports::mocap::MocapFigure;
@@ -175,11 +175,11 @@ fn survey_part(input: &mut ReportInput, seed: u64) -> anyhow::Result<()> {
 /// The six-class classifier on simulated subjects with the paper's protocol (1000 samples
 /// dropped at each end, first half for training, second half for testing): Fig. 6.
 fn classifier_part(input: &mut ReportInput, subjects: u32, seed: u64) -> anyhow::Result<f64> {
-    use footmark_ins::classify::{
+    use footmark_classify::{
         ConfusionMatrix, FeatureKind, FeatureMatrix, FeatureSpec, Model, PaperProtocol, SvmParams,
         WindowConfig,
     };
-    use footmark_ins::sim::{classifier_session, SimOptions};
+    use footmark_sim::{classifier_session, SimOptions};
     use footmark_reports::confusion::ConfusionFigure;
     let opts = SimOptions::default();
     let names: Vec<String> = MotionType::ALL
@@ -243,12 +243,12 @@ fn classifier_part(input: &mut ReportInput, subjects: u32, seed: u64) -> anyhow:
 /// against the simulated motion at each window centre (jogging, running and sprinting
 /// count as run).
 fn run_walk_classification(
-    model: &footmark_ins::classify::Model,
+    model: &footmark_classify::Model,
     seed: u64,
-    opts: &footmark_ins::sim::SimOptions,
+    opts: &footmark_sim::SimOptions,
 ) -> anyhow::Result<footmark_reports::classification::ClassificationFigure> {
     use footmark_ins::adaptive::MeanFilter;
-    use footmark_ins::sim::{hallway_campaign, HallwayKind};
+    use footmark_sim::{hallway_campaign, HallwayKind};
     let running = |m: MotionType| {
         matches!(
             m,
@@ -332,9 +332,9 @@ fn bench_part(
         .get("1")
         .and_then(|s| s.model.clone())
         .context("the simulated campaign has no classifier for subject 1")?;
-    let model = footmark_ins::classify::Model::load(&model_path)?; // names the file
+    let model = footmark_classify::Model::load(&model_path)?; // names the file
     input.classification = Some(
-        run_walk_classification(&model, seed, &footmark_ins::sim::SimOptions::default())
+        run_walk_classification(&model, seed, &footmark_sim::SimOptions::default())
             .context("Fig. 3: classifying the simulated run/walk trial")?,
     );
     input.inputs.push(
@@ -385,7 +385,7 @@ fn bench_part(
 
 fn write_json(path: &Path, v: &serde_json::Value) -> anyhow::Result<()> {
     let bytes = serde_json::to_vec_pretty(v)?;
-    footmark_ins::io::write_atomic(path, |w| w.write_all(&bytes)).name_file(path)
+    footmark_core::atomic::write_atomic(path, |w| w.write_all(&bytes)).name_file(path)
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {

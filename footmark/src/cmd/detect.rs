@@ -81,7 +81,7 @@ pub struct Args {
 
 /// Writes `t,statistic,zv` rows atomically.
 pub fn write_zv_csv(path: &Path, t: &[f64], stat: &[f64], zv: &[bool]) -> anyhow::Result<()> {
-    footmark_ins::io::write_atomic(path, |w| {
+    footmark_core::atomic::write_atomic(path, |w| {
         writeln!(w, "t,statistic,zv")?;
         for ((t, s), z) in t.iter().zip(stat).zip(zv) {
             writeln!(w, "{t},{s},{}", u8::from(*z))?;

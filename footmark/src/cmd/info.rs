@@ -5,7 +5,7 @@
 //! figures); a `.mat` file is read whole (the format is not streamable).
 
 use super::common::{print_json, ImuInput};
-use footmark_ins::io::CsvStream;
+use footmark_io::CsvStream;
 use footmark_ins::stream::PeriodStats;
 use serde_json::json;
 use std::path::PathBuf;
@@ -44,7 +44,7 @@ fn summarise(a: &Args) -> anyhow::Result<Summary> {
     } else {
         match CsvStream::open(&a.file, &a.input.csv_options()) {
             // lines ending in CR alone: the file is read whole instead
-            Err(footmark_ins::io::ReadError::BareCr { .. }) => None,
+            Err(footmark_io::ReadError::BareCr { .. }) => None,
             r => Some(r?),
         }
     };

@@ -19,12 +19,12 @@ use anyhow::{bail, Context};
 use footmark_ins::adaptive::{
     auto_rate_hz, AdaptiveThreshold, AutoThreshold, MeanFilter, ZvShare, AUTO_RATE_PERIODS,
 };
-use footmark_ins::classify::Model;
+use footmark_classify::Model;
 use footmark_ins::detect::{decide, Detector, Threshold};
 use footmark_ins::ekf::{self, BiasConfig, EkfConfig};
-use footmark_ins::io::{StateBlock, TrajectoryFormat, TrajectoryLines};
+use footmark_io::{StateBlock, TrajectoryFormat, TrajectoryLines};
 use footmark_ins::stream::{self, InsStream, InsSummary, StreamThreshold, ZvSource};
-use footmark_ins::{ImuLog, NavState};
+use footmark_core::{ImuLog, NavState};
 use nalgebra::Vector3;
 use serde_json::{json, Value};
 use std::io::Write;
@@ -469,7 +469,7 @@ fn write_blocks<T>(
     produce: impl FnOnce(&mut dyn FnMut(StateBlock) -> std::io::Result<()>) -> anyhow::Result<T>,
 ) -> anyhow::Result<T> {
     match &plan.out {
-        Some(p) => Ok(footmark_ins::io::write_trajectory_blocks(p, produce)?.0),
+        Some(p) => Ok(footmark_io::write_trajectory_blocks(p, produce)?.0),
         None => {
             let stdout = std::io::stdout().lock();
             let w = std::io::BufWriter::with_capacity(1 << 16, stdout);
@@ -599,8 +599,8 @@ fn run_blocks(plan: &Plan, input: &ImuInput) -> anyhow::Result<Outcome> {
 /// Whether `e` is the streamed reader's refusal of a file with lines ending in CR alone.
 fn is_bare_cr(e: &anyhow::Error) -> bool {
     matches!(
-        e.downcast_ref::<footmark_ins::io::ReadError>(),
-        Some(footmark_ins::io::ReadError::BareCr { .. })
+        e.downcast_ref::<footmark_io::ReadError>(),
+        Some(footmark_io::ReadError::BareCr { .. })
     )
 }
 
@@ -634,7 +634,7 @@ fn run_live(plan: &Plan, input: &ImuInput, flush_every: usize) -> anyhow::Result
         )
     };
     let opts = input.csv_options();
-    let mut csv = footmark_ins::io::CsvStream::from_reader(&name, reader, &opts)
+    let mut csv = footmark_io::CsvStream::from_reader(&name, reader, &opts)
         .map_err(|e| stream_error(plan, e.into(), &what))?;
     let mut ins = InsStream::new(plan.ekf, plan.zv_source(), &what)
         .map_err(|e| stream_error(plan, e, &what))?;
@@ -711,7 +711,7 @@ fn run_live(plan: &Plan, input: &ImuInput, flush_every: usize) -> anyhow::Result
         }
         Some(p) => {
             let mut result = None;
-            footmark_ins::io::write_atomic(p, |w: &mut dyn Write| {
+            footmark_core::atomic::write_atomic(p, |w: &mut dyn Write| {
                 let mut w = TrajectoryLines::new(w, format, flush_every)?;
                 let r = go(&mut |b: &StateBlock| {
                     for (t, s) in b.t.iter().zip(&b.states) {

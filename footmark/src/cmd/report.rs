@@ -314,7 +314,7 @@ fn real_trial(
     use footmark_ins::detect::{decide, Threshold};
     use footmark_reports::mocap::MocapFigure;
     use footmark_reports::speed::SpeedFigure;
-    let trial = footmark_ins::io::read_pyshoe_mat(path)?; // the error names the file
+    let trial = footmark_io::read_pyshoe_mat(path)?; // the error names the file
     let log = &trial.log;
     let name = file_stem(path);
     let truth = footmark_ins::tune::MocapDetector::new(tune.speed_threshold_mps)?

@@ -3,8 +3,8 @@
 use super::common::print_json;
 use super::common::NameFile;
 use anyhow::Context;
-use footmark_ins::sim::{
-    self, classifier_session, hallway_campaign, mocap_options, mocap_session, MotionType,
+use footmark_sim::{
+    self as sim, classifier_session, hallway_campaign, mocap_options, mocap_session, MotionType,
     SensorModel, SimOptions, SimTrial, Subject,
 };
 use rayon::prelude::*;
@@ -86,7 +86,7 @@ fn write_trial(root: &Path, sub: &str, stem: &str, trial: &SimTrial) -> anyhow::
     let motion = dir.join(format!("{stem}_motion.csv"));
     sim::write_motion_csv(&motion, trial).name_file(&motion)?;
     let truth = dir.join(format!("{stem}_truth.csv"));
-    footmark_ins::io::write_trajectory_csv(&truth, &trial.truth).name_file(&truth)?;
+    footmark_io::write_trajectory_csv(&truth, &trial.truth).name_file(&truth)?;
     let mut v = json!({
         "imu_csv": rel(".csv"),
         "imu_mat": rel(".mat"),
@@ -113,7 +113,7 @@ fn vec3(p: &nalgebra::Vector3<f64>) -> Value {
 
 fn write_index(path: &Path, v: &Value) -> anyhow::Result<()> {
     let text = serde_json::to_string_pretty(v)?;
-    footmark_ins::io::write_atomic(path, |w| {
+    footmark_core::atomic::write_atomic(path, |w| {
         w.write_all(text.as_bytes())?;
         w.write_all(b"\n")
     })

@@ -4,12 +4,12 @@
 use super::common::NameFile;
 use super::common::{print_json, ImuInput};
 use anyhow::{bail, Context};
-use footmark_ins::classify::{
+use footmark_classify::{
     spaced_starts, ConfusionMatrix, FeatureKind, FeatureMatrix, FeatureSpec, GridSearch, Model,
     PaperProtocol, SvmParams, WindowConfig,
 };
-use footmark_ins::io::MatValue;
-use footmark_ins::ImuLog;
+use footmark_io::MatValue;
+use footmark_core::ImuLog;
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -198,7 +198,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         ..SvmParams::default()
     };
     // Cross-validation (and the grid search) on normalised training windows.
-    let norm = footmark_ins::classify::Normaliser::fit(spec.kind, window.k, &xtr);
+    let norm = footmark_classify::Normaliser::fit(spec.kind, window.k, &xtr);
     let mut xtr_n = xtr.clone();
     norm.apply(&mut xtr_n);
     let mut grid_json = serde_json::Value::Null;
@@ -364,7 +364,7 @@ fn export_mat(
         cols: 1,
         data: vec![v],
     };
-    footmark_ins::io::write_mat(
+    footmark_io::write_mat(
         path,
         &[
             ("train_x", mat_matrix(xtr)),

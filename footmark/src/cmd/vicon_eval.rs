@@ -9,7 +9,7 @@ use anyhow::{bail, Context};
 use footmark_ins::adaptive::{auto_rate_hz, AutoThreshold, MeanFilter};
 use footmark_ins::detect::{Detector, Threshold};
 use footmark_ins::eval::{evaluate_trial_with, stored_gamma, TrialErrors, ZvSource};
-use footmark_ins::io::PyshoeTrial;
+use footmark_io::PyshoeTrial;
 use footmark_ins::tune::{read_labels, ClassGammaRule, FittedAdaptive, LabelledSet, LooOptions};
 use rayon::prelude::*;
 use serde_json::json;

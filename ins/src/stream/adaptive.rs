@@ -12,7 +12,7 @@
 //! what exists, as the batch filter does.
 
 use crate::adaptive::{run_classes, AdaptiveThreshold};
-use crate::classify::{Model, ModelError};
+use footmark_classify::{Model, ModelError};
 use nalgebra::Vector3;
 use std::collections::VecDeque;
 

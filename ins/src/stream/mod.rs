@@ -31,10 +31,10 @@ pub use auto::AutoStream;
 pub use period::PeriodStats;
 
 use crate::adaptive::{AdaptiveThreshold, AutoThreshold, AutoThresholdError};
-use crate::classify::{Model, ModelError};
+use footmark_classify::{Model, ModelError};
 use crate::detect::{DetectError, Detector, StreamingDetector};
 use crate::ekf::{initial_attitude, Alignment, DtSource, Ekf, EkfConfig, InsError};
-use crate::io::{CsvOptions, CsvStream, ReadError, StateBlock};
+use footmark_io::{CsvOptions, CsvStream, ReadError, StateBlock};
 use crate::NavState;
 use nalgebra::Vector3;
 use std::collections::VecDeque;
@@ -459,18 +459,18 @@ pub struct CsvRunSummary {
     /// Plausibility warnings of the data (one per kind, the first found; sample indices
     /// in the whole file).
     #[serde(skip)]
-    pub warnings: Vec<crate::imu::Finding>,
+    pub warnings: Vec<footmark_core::imu::Finding>,
 }
 
 /// [`crate::ImuLog::plausibility`] of one block (with the last sample of the block before
 /// it, so that the interval between blocks is checked too): errors fail the run
-/// ([`crate::io::check_findings`]), warnings new in kind are added to `warnings`.
+/// ([`footmark_io::check_findings`]), warnings new in kind are added to `warnings`.
 pub fn check_block(
     path: &Path,
     prev: Option<(f64, Vector3<f64>, Vector3<f64>)>,
-    b: &crate::io::SampleBlock,
+    b: &footmark_io::SampleBlock,
     strict: bool,
-    warnings: &mut Vec<crate::imu::Finding>,
+    warnings: &mut Vec<footmark_core::imu::Finding>,
 ) -> Result<(), StreamError> {
     let (mut t, mut a, mut w) = (Vec::new(), Vec::new(), Vec::new());
     let mut first = b.first_index;
@@ -492,7 +492,7 @@ pub fn check_block(
         f.sample = f.sample.map(|i| i + first);
     }
     let kind = |m: &str| m.chars().filter(|c| c.is_alphabetic()).collect::<String>();
-    for f in crate::io::check_findings(path, found, strict)? {
+    for f in footmark_io::check_findings(path, found, strict)? {
         if !warnings
             .iter()
             .any(|g| kind(&g.message) == kind(&f.message))
@@ -525,7 +525,7 @@ pub fn run_csv(
     let mut ins = InsStream::new(cfg, zv, &what)?;
     let mut reader = CsvStream::open(path, &opts.csv)?;
     let block_bytes = opts.block_bytes.max(1);
-    type Msg = Result<Option<crate::io::SampleBlock>, ReadError>;
+    type Msg = Result<Option<footmark_io::SampleBlock>, ReadError>;
     let (tx, rx) = std::sync::mpsc::sync_channel::<Msg>(2);
     std::thread::scope(|scope| {
         scope.spawn(move || loop {

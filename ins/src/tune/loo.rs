@@ -12,7 +12,7 @@
 
 use super::{per_trial, MocapDetector, Motion, Search, TrialScores, TuneError};
 use crate::adaptive::{AdaptiveSchedule, AdaptiveThreshold, MeanFilter};
-use crate::classify::{
+use footmark_classify::{
     FeatureKind, FeatureMatrix, FeatureSpec, Model, ModelError, PaperProtocol, SvmParams,
     WindowConfig, WindowError,
 };

@@ -218,7 +218,7 @@ impl Sweep {
 /// Writes a curve atomically as CSV `gamma,precision,recall,f_beta` (one row per point,
 /// full precision), for the precision-recall and F-beta plots.
 pub fn write_curve_csv(path: &std::path::Path, points: &[OperatingPoint]) -> std::io::Result<()> {
-    crate::io::write_atomic(path, |w| {
+    footmark_core::atomic::write_atomic(path, |w| {
         writeln!(w, "gamma,precision,recall,f_beta")?;
         for p in points {
             writeln!(w, "{},{},{},{}", p.gamma, p.precision, p.recall, p.f_beta)?;

@@ -1,7 +1,7 @@
 //! Table I of the paper: optimal walking and running thresholds per subject, and means.
 
 use super::TuneError;
-use crate::io::write_atomic;
+use footmark_core::atomic::write_atomic;
 use serde::Serialize;
 use std::path::Path;
 

@@ -18,7 +18,7 @@
 //! test predictions (only when trained on the whole training set).
 
 use anyhow::{bail, Context, Result};
-use footmark_ins::classify::{FeatureMatrix, Svm, SvmParams};
+use footmark_classify::{FeatureMatrix, Svm, SvmParams};
 use std::path::PathBuf;
 use std::time::Instant;
 

@@ -1,0 +1,17 @@
+//! footmark-core: the vocabulary every footmark crate shares.
+//!
+//! - [`ImuLog`] (module [`imu`]): validated inertial samples, SI units (m/s^2, rad/s),
+//!   time stamps in seconds as `f64`, body frame = the sensor's axes.
+//! - [`Trajectory`], [`NavState`] (module [`traj`]): navigation states; navigation frame
+//!   z-up, gravity along -z; Hamilton quaternions rotating body vectors into the
+//!   navigation frame.
+//! - [`atomic`]: the one atomic file writer (temporary file beside the target, then a
+//!   rename; removed on failure, panic, SIGINT, SIGTERM and SIGHUP; ordinary file mode,
+//!   0666 less the umask).
+
+pub mod atomic;
+pub mod imu;
+pub mod traj;
+
+pub use imu::{Gap, ImuError, ImuLog};
+pub use traj::{NavState, Trajectory};

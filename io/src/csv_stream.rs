@@ -1,0 +1,463 @@
+//! IMU CSV read in pieces, in constant memory: from a file or from standard input as a
+//! sensor driver writes it.
+//!
+//! The header and the rows are parsed by the same code as [`super::read_csv`] (same column
+//! names, units, comments, delimiters, numbers bit for bit, and the same error for the same
+//! defect, naming the file, the line and the column), but the samples come out in blocks
+//! ([`CsvStream::next_block`]) or one line at a time ([`CsvStream::next_line`]) instead of
+//! as one [`footmark_core::ImuLog`]. Only the block being parsed is held in memory.
+
+use super::csv_imu::{is_content, parse_header, Chunk, Header};
+use super::{CsvOptions, ReadError};
+use nalgebra::Vector3;
+use std::io::{BufRead, BufReader, Read};
+use std::path::{Path, PathBuf};
+
+/// Consecutive samples of a [`CsvStream`]: time [s], specific force [m/s^2] and angular
+/// rate [rad/s] in the sensor frame, SI units after the header's or the options' units.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SampleBlock {
+    /// Index of the first sample in the whole stream (0-based).
+    pub first_index: usize,
+    pub t: Vec<f64>,
+    pub accel: Vec<Vector3<f64>>,
+    pub gyro: Vec<Vector3<f64>>,
+    /// Truth positions [m] when the file has them (NaN rows: dropouts), else empty.
+    pub truth: Vec<Vector3<f64>>,
+}
+
+impl SampleBlock {
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.t.len()
+    }
+
+    /// True when the block has no sample.
+    pub fn is_empty(&self) -> bool {
+        self.t.is_empty()
+    }
+}
+
+/// Bytes of text parsed by one task of [`CsvStream::next_block`].
+const TASK_BYTES: usize = 1 << 18;
+
+/// A CSV of IMU samples read piece by piece (see the module documentation).
+pub struct CsvStream<R> {
+    path: PathBuf,
+    reader: R,
+    header: Header,
+    rate_hz: Option<f64>,
+    /// Line number of the next line to read (1-based).
+    next_line: u64,
+    /// Samples returned so far.
+    samples: usize,
+    prev_t: Option<f64>,
+    /// Reused line buffer ([`CsvStream::next_line`]).
+    bytes: Vec<u8>,
+    /// The text after the last newline of the previous block ([`CsvStream::next_block`]).
+    carry: Vec<u8>,
+    eof: bool,
+}
+
+impl CsvStream<BufReader<std::fs::File>> {
+    /// Opens `path` and parses its header.
+    pub fn open(path: &Path, opts: &CsvOptions) -> Result<Self, ReadError> {
+        if is_cr_only(path)? {
+            return Err(ReadError::BareCr {
+                path: path.to_path_buf(),
+            });
+        }
+        let f = std::fs::File::open(path).map_err(|e| ReadError::io(path, e))?;
+        Self::new(path, BufReader::with_capacity(1 << 20, f), opts)
+    }
+}
+
+impl<R: BufRead> CsvStream<R> {
+    /// A stream over `reader`, named `path` in errors (`-` or `<stdin>` for standard
+    /// input); reads up to and including the header line.
+    pub fn new(path: &Path, mut reader: R, opts: &CsvOptions) -> Result<Self, ReadError> {
+        super::csv_imu::check_rate_option(path, opts)?;
+        let mut bytes = Vec::new();
+        let mut line = 0u64;
+        let (header_line, header) = loop {
+            bytes.clear();
+            let n = reader
+                .read_until(b'\n', &mut bytes)
+                .map_err(|e| ReadError::io(path, e))?;
+            if n == 0 {
+                return Err(ReadError::Empty {
+                    path: path.to_path_buf(),
+                });
+            }
+            line += 1;
+            let text = utf8(path, &bytes)?;
+            let text = if line == 1 {
+                text.strip_prefix('\u{feff}').unwrap_or(text)
+            } else {
+                text
+            };
+            let l = text
+                .strip_suffix('\n')
+                .unwrap_or(text)
+                .trim_end_matches('\r');
+            if is_content(l) {
+                break (line, l.to_string());
+            }
+        };
+        let header = parse_header(path, header_line, &header, opts)?;
+        Ok(Self {
+            path: path.to_path_buf(),
+            reader,
+            header,
+            rate_hz: opts.rate_hz,
+            next_line: header_line + 1,
+            samples: 0,
+            prev_t: None,
+            bytes: Vec::new(),
+            carry: Vec::new(),
+            eof: false,
+        })
+    }
+
+    /// The file's name as errors give it.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// True when the file has truth positions (px, py, pz).
+    pub fn has_truth(&self) -> bool {
+        self.header.truth
+    }
+
+    /// Samples returned so far.
+    pub fn samples(&self) -> usize {
+        self.samples
+    }
+
+    /// The next block of about `bytes` bytes of text (do not mix with
+    /// [`CsvStream::next_line`] on one stream) (whole lines; parsed on rayon's
+    /// threads in pieces of 256 KiB), or `None` at the end of the input. A block may hold
+    /// no sample (comment lines only). The first defect in file order is reported, as
+    /// [`super::read_csv`] reports it. After the end, call [`CsvStream::finish`].
+    pub fn next_block(&mut self, bytes: usize) -> Result<Option<SampleBlock>, ReadError> {
+        if self.eof {
+            return Ok(None);
+        }
+        // whole lines: read about `bytes`, keep what follows the last newline for the next
+        // block (no per-line read calls)
+        let mut text = std::mem::take(&mut self.carry);
+        text.reserve(bytes.saturating_sub(text.len()) + 1);
+        loop {
+            let want = match bytes.saturating_sub(text.len()) {
+                0 => bytes.max(1),
+                n => n,
+            } as u64;
+            let n = (&mut self.reader)
+                .take(want)
+                .read_to_end(&mut text)
+                .map_err(|e| ReadError::io(&self.path, e))?;
+            if n == 0 {
+                self.eof = true;
+                break;
+            }
+            if text.len() >= bytes && text.contains(&b'\n') {
+                break;
+            }
+        }
+        if !self.eof {
+            let cut = text.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+            self.carry = text.split_off(cut);
+        }
+        if text.is_empty() {
+            return Ok(None);
+        }
+        let text = String::from_utf8(text).map_err(|_| utf8_error(&self.path))?;
+        let pieces = split_lines(&text, TASK_BYTES, self.next_line);
+        self.next_line += text.bytes().filter(|&b| b == b'\n').count() as u64;
+        let ctx = self.header.rows(&self.path);
+        let parsed: Vec<Chunk> = if pieces.len() == 1 {
+            vec![ctx.parse_rows(pieces[0].0, pieces[0].1)]
+        } else {
+            use rayon::prelude::*;
+            pieces
+                .par_iter()
+                .map(|&(p, line)| ctx.parse_rows(p, line))
+                .collect()
+        };
+        let mut out = SampleBlock {
+            first_index: self.samples,
+            ..SampleBlock::default()
+        };
+        for c in parsed {
+            self.take(c, &mut out)?;
+        }
+        Ok(Some(out))
+    }
+
+    /// The next sample, read line by line (comment and blank lines skipped), or `None`
+    /// at the end of the input: for a live sensor stream, where a block would wait for
+    /// more lines than have been written.
+    pub fn next_line(&mut self) -> Result<Option<SampleBlock>, ReadError> {
+        loop {
+            if self.eof {
+                return Ok(None);
+            }
+            self.bytes.clear();
+            let n = self
+                .reader
+                .read_until(b'\n', &mut self.bytes)
+                .map_err(|e| ReadError::io(&self.path, e))?;
+            if n == 0 {
+                self.eof = true;
+                return Ok(None);
+            }
+            let line = self.next_line;
+            self.next_line += 1;
+            let bytes = std::mem::take(&mut self.bytes);
+            let text = utf8(&self.path, &bytes)?;
+            let l = text.strip_suffix('\n').unwrap_or(text);
+            if !is_content(l.trim_end_matches('\r')) {
+                self.bytes = bytes;
+                continue;
+            }
+            let c = self.header.rows(&self.path).parse_rows(l, line);
+            let mut out = SampleBlock {
+                first_index: self.samples,
+                ..SampleBlock::default()
+            };
+            self.take(c, &mut out)?;
+            self.bytes = bytes;
+            return Ok(Some(out));
+        }
+    }
+
+    /// Checks the end of the input as [`super::read_csv`] checks a whole file: no data
+    /// row is [`ReadError::Empty`], a single one too few samples.
+    pub fn finish(&self) -> Result<(), ReadError> {
+        match self.samples {
+            0 => Err(ReadError::Empty {
+                path: self.path.clone(),
+            }),
+            1 => Err(ReadError::Invalid {
+                path: self.path.clone(),
+                cause: footmark_core::ImuError::TooFewSamples(1),
+            }),
+            _ => Ok(()),
+        }
+    }
+
+    /// Appends the rows of `c` to `out` after the checks across pieces (time order), in
+    /// the order [`super::read_csv`] makes them.
+    fn take(&mut self, c: Chunk, out: &mut SampleBlock) -> Result<(), ReadError> {
+        let ctx = self.header.rows(&self.path);
+        if let (Some(prev), Some(&first)) = (self.prev_t, c.t.first()) {
+            if self.header.has_time && first <= prev {
+                return Err(ctx.time_error(c.first_row_line, first, prev));
+            }
+        }
+        if let Some(e) = c.error {
+            return Err(e);
+        }
+        let start = self.samples;
+        if self.header.has_time {
+            out.t.extend_from_slice(&c.t);
+        } else {
+            // the batch reader's numbering: sample i at i / rate
+            let rate = self.rate_hz.unwrap_or(1.0);
+            out.t
+                .extend((0..c.t.len()).map(|i| (start + i) as f64 / rate));
+        }
+        self.samples += c.t.len();
+        if let Some(&last) = out.t.last() {
+            self.prev_t = Some(last);
+        }
+        // a truth row is all NaN (a dropout) or finite, as ImuLog checks it
+        if let Some(i) = c
+            .pos
+            .iter()
+            .position(|p| p.iter().any(|x| x.is_nan()) && !p.iter().all(|x| x.is_nan()))
+        {
+            let value = c.pos[i]
+                .iter()
+                .copied()
+                .find(|x| !x.is_finite())
+                .unwrap_or(f64::NAN);
+            return Err(ReadError::Invalid {
+                path: self.path.clone(),
+                cause: footmark_core::ImuError::NonFinite {
+                    index: start + i,
+                    channel: "truth",
+                    value,
+                },
+            });
+        }
+        out.accel.extend_from_slice(&c.acc);
+        out.gyro.extend_from_slice(&c.gyr);
+        out.truth.extend_from_slice(&c.pos);
+        Ok(())
+    }
+}
+
+impl CsvStream<BufReader<Box<dyn Read + Send>>> {
+    /// A stream over any reader (standard input: `Box::new(std::io::stdin())`), with a
+    /// small buffer so that lines are parsed as they arrive.
+    pub fn from_reader(
+        path: &Path,
+        reader: Box<dyn Read + Send>,
+        opts: &CsvOptions,
+    ) -> Result<Self, ReadError> {
+        Self::new(path, BufReader::with_capacity(1 << 16, reader), opts)
+    }
+}
+
+/// Whether the text file `path` ends some of its lines in CR alone (classic Mac text, or
+/// a mix of CR, LF and CRLF): such files are read whole ([`crate::read_csv`] handles
+/// them), not streamed, whose lines end at LF. One pass over the file's bytes.
+pub fn is_cr_only(path: &Path) -> Result<bool, ReadError> {
+    use std::io::Read as _;
+    let mut f = std::fs::File::open(path).map_err(|e| ReadError::io(path, e))?;
+    let mut buf = vec![0u8; 1 << 20];
+    let mut cr_last = false; // the previous buffer ended in CR
+    loop {
+        let n = f.read(&mut buf).map_err(|e| ReadError::io(path, e))?;
+        if n == 0 {
+            return Ok(cr_last);
+        }
+        let b = &buf[..n];
+        if cr_last && b[0] != b'\n' {
+            return Ok(true);
+        }
+        let mut i = 0;
+        while let Some(p) = b[i..].iter().position(|&c| c == b'\r') {
+            let k = i + p;
+            if k + 1 < n && b[k + 1] != b'\n' {
+                return Ok(true);
+            }
+            i = k + 1;
+        }
+        cr_last = b[n - 1] == b'\r';
+    }
+}
+
+fn utf8_error(path: &Path) -> ReadError {
+    ReadError::io(
+        path,
+        std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            "stream did not contain valid UTF-8",
+        ),
+    )
+}
+
+fn utf8<'a>(path: &Path, b: &'a [u8]) -> Result<&'a str, ReadError> {
+    std::str::from_utf8(b).map_err(|_| utf8_error(path))
+}
+
+/// `text` (whole lines) cut after newlines into pieces of about `size` bytes, each with
+/// the line number of its first line.
+fn split_lines(text: &str, size: usize, first_line: u64) -> Vec<(&str, u64)> {
+    let mut out = Vec::new();
+    let (mut rest, mut line) = (text, first_line);
+    while !rest.is_empty() {
+        let cut = if rest.len() <= size {
+            rest.len()
+        } else {
+            rest.as_bytes()[size..]
+                .iter()
+                .position(|&b| b == b'\n')
+                .map_or(rest.len(), |i| size + i + 1)
+        };
+        let (piece, tail) = rest.split_at(cut);
+        out.push((piece, line));
+        line += piece.bytes().filter(|&b| b == b'\n').count() as u64;
+        rest = tail;
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn csv(n: usize) -> String {
+        let mut s = String::from("# comment\n\nt [ms],ax,ay,az,gx,gy,gz\n");
+        for k in 0..n {
+            if k % 37 == 3 {
+                s.push_str("# note\n");
+            }
+            let x = (k as f64 * 0.37).sin();
+            s.push_str(&format!(
+                "{},{x},{},9.81,{},0.001,-0.002\r\n",
+                k * 5,
+                -x,
+                x * 1e-3
+            ));
+        }
+        s
+    }
+
+    fn read_all(text: &str, block: Option<usize>) -> Result<SampleBlock, ReadError> {
+        let r: Box<dyn Read + Send> = Box::new(std::io::Cursor::new(text.as_bytes().to_vec()));
+        let mut s = CsvStream::from_reader(Path::new("x.csv"), r, &CsvOptions::default())?;
+        let mut all = SampleBlock::default();
+        loop {
+            let b = match block {
+                Some(n) => s.next_block(n)?,
+                None => s.next_line()?,
+            };
+            let Some(b) = b else { break };
+            assert_eq!(b.first_index, all.len());
+            all.t.extend(b.t);
+            all.accel.extend(b.accel);
+            all.gyro.extend(b.gyro);
+        }
+        s.finish()?;
+        Ok(all)
+    }
+
+    #[test]
+    fn blocks_and_lines_give_the_batch_reader_samples_bit_for_bit() {
+        let text = csv(3000);
+        let d = tempfile::tempdir().unwrap();
+        let p = d.path().join("x.csv");
+        std::fs::write(&p, &text).unwrap();
+        let log = super::super::read_csv(&p, &CsvOptions::default()).unwrap();
+        for block in [Some(1), Some(100), Some(4096), Some(1 << 30), None] {
+            let s = read_all(&text, block).unwrap();
+            assert_eq!(s.t, log.t(), "{block:?}");
+            assert_eq!(s.accel, log.accel());
+            assert_eq!(s.gyro, log.gyro());
+        }
+    }
+
+    #[test]
+    fn defects_are_reported_as_the_batch_reader_reports_them() {
+        let good = csv(500);
+        let mut lines: Vec<String> = good.lines().map(String::from).collect();
+        // a step back in time, then a bad cell later
+        lines[200] = "5,0,0,9.81,0,0,0".into();
+        lines[300] = "9999999,0,zz,9.81,0,0,0".into();
+        let text = lines.join("\n") + "\n";
+        let d = tempfile::tempdir().unwrap();
+        let p = d.path().join("x.csv");
+        std::fs::write(&p, &text).unwrap();
+        let want = super::super::read_csv(&p, &CsvOptions::default())
+            .unwrap_err()
+            .to_string()
+            .replace(&format!("{}/", d.path().display()), "");
+        assert!(want.contains("line 201"), "{want}");
+        for block in [Some(1), Some(64), Some(1 << 20), None] {
+            assert_eq!(read_all(&text, block).unwrap_err().to_string(), want);
+        }
+        for (text, want) in [
+            ("", "x.csv: the file is empty"),
+            ("t,ax,ay,az,gx,gy,gz\n", "x.csv: the file is empty"),
+            (
+                "t,ax,ay,az,gx,gy,gz\n0,0,0,0,0,0,0\n",
+                "x.csv: at least 2 samples are needed, found 1",
+            ),
+        ] {
+            assert_eq!(read_all(text, Some(10)).unwrap_err().to_string(), want);
+        }
+    }
+}

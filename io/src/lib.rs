@@ -1,0 +1,52 @@
+//! footmark-io: readers and writers of the footmark suite: pyshoe's MATLAB files, IMU CSV
+//! (whole and streamed), trajectories (CSV and TUM).
+//!
+//! Every reader names the file and the row, column or field of any defect; every writer
+//! writes atomically (`footmark_core::atomic`: a temporary file in the same folder, then a
+//! rename). Units SI (m/s^2, rad/s, s, m) once read; frames as in `footmark-core`.
+
+mod csv_imu;
+mod csv_stream;
+mod error;
+mod mat;
+mod traj_out;
+mod traj_stream;
+
+pub use csv_imu::{parse_csv_bytes, read_csv, AccelUnit, CsvOptions, GyroUnit, TimeUnit};
+pub use csv_stream::{is_cr_only, CsvStream, SampleBlock};
+pub use error::{
+    check_findings, check_plausible, finding_text, read_pyshoe_mat_checked, ReadError,
+};
+pub use mat::{parse_pyshoe_mat, read_pyshoe_mat, write_mat, MatValue, PyshoeTrial};
+pub use traj_out::{
+    write_trajectory, write_trajectory_csv, write_trajectory_streamed, write_trajectory_tum,
+    TrajectoryFormat,
+};
+pub use traj_stream::{write_trajectory_blocks, StateBlock, TrajectoryLines};
+
+use footmark_core::ImuLog;
+use std::path::Path;
+
+/// Reads an IMU file by its extension: `.mat` (pyshoe layout) or anything else as CSV.
+/// Both readers reject data no IMU records ([`footmark_core::ImuLog::plausibility`] errors).
+pub fn read_imu(path: &Path, csv: &CsvOptions) -> Result<ImuLog, ReadError> {
+    Ok(read_imu_checked(path, csv, false)?.0)
+}
+
+/// [`read_imu`], with the plausibility warnings (unit mistakes a user may mean) returned
+/// beside the log, or, with `strict`, turned into errors.
+pub fn read_imu_checked(
+    path: &Path,
+    csv: &CsvOptions,
+    strict: bool,
+) -> Result<(ImuLog, Vec<footmark_core::imu::Finding>), ReadError> {
+    let is_mat = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("mat"));
+    let log = if is_mat {
+        read_pyshoe_mat(path)?.log
+    } else {
+        read_csv(path, csv)?
+    };
+    check_plausible(path, log, strict)
+}

@@ -1,0 +1,352 @@
+//! Stable-Rust fuzzing of the readers (run by `make test` through `cargo test`): seeded
+//! random mutations of real sample files (shared/data) and of simulated ones, each reader
+//! for a bounded time (`FOOTMARK_FUZZ_SECONDS`, default 3 s per reader). A reader must
+//! never panic, and what it accepts must be finite and plausible. Longer, coverage-guided
+//! runs: see docs/fuzzing.md (cargo-fuzz targets in fuzz/).
+
+use footmark_classify::Model;
+use footmark_core::imu::Severity;
+use footmark_io::{parse_csv_bytes, parse_pyshoe_mat, write_mat, CsvOptions, MatValue};
+use footmark_core::ImuLog;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::panic::AssertUnwindSafe;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+fn budget() -> Duration {
+    let s: f64 = std::env::var("FOOTMARK_FUZZ_SECONDS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(3.0);
+    Duration::from_secs_f64(s)
+}
+
+fn shared() -> PathBuf {
+    let d = PathBuf::from(std::env::var("FOOTMARK_SHARED").unwrap_or_else(|_| "../shared".into()));
+    let d = if d.is_relative() {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(d)
+    } else {
+        d
+    };
+    assert!(
+        d.join("data/pyshoe-vicon").is_dir(),
+        "shared data missing at {} (set FOOTMARK_SHARED)",
+        d.display()
+    );
+    d
+}
+
+/// Tokens that readers have got wrong before: huge, non-finite, unit-shaped numbers,
+/// line endings, byte-order marks, delimiters.
+const TOKENS: &[&[u8]] = &[
+    b"1e308",
+    b"-1e308",
+    b"NaN",
+    b"inf",
+    b"-0",
+    b"0",
+    b"",
+    b"\r",
+    b"\r\n",
+    b"\n",
+    b"\xef\xbb\xbf",
+    b",",
+    b";",
+    b"\t",
+    b"#",
+    b"1e-320",
+    b"99999999999999999999",
+    b"[ms]",
+    b"[g]",
+    b"(deg/s)",
+];
+
+/// One random mutation of `seed_bytes`.
+fn mutate(rng: &mut ChaCha8Rng, seed_bytes: &[u8]) -> Vec<u8> {
+    let mut b = seed_bytes.to_vec();
+    let rounds = rng.gen_range(1..=4);
+    for _ in 0..rounds {
+        if b.is_empty() {
+            b.push(rng.gen());
+            continue;
+        }
+        let at = rng.gen_range(0..b.len());
+        match rng.gen_range(0..7) {
+            0 => b[at] ^= 1 << rng.gen_range(0..8),
+            1 => b[at] = rng.gen(),
+            2 => {
+                let end = (at + rng.gen_range(1..64)).min(b.len());
+                b.drain(at..end);
+            }
+            3 => {
+                let t = TOKENS[rng.gen_range(0..TOKENS.len())];
+                b.splice(at..at, t.iter().copied());
+            }
+            4 => {
+                // replace a run with a token (a number becomes 1e308, NaN, ...)
+                let end = (at + rng.gen_range(1..12)).min(b.len());
+                let t = TOKENS[rng.gen_range(0..TOKENS.len())];
+                b.splice(at..end, t.iter().copied());
+            }
+            5 => b.truncate(at),
+            _ => {
+                // duplicate a chunk
+                let end = (at + rng.gen_range(1..256)).min(b.len());
+                let chunk = b[at..end].to_vec();
+                let to = rng.gen_range(0..b.len());
+                b.splice(to..to, chunk);
+            }
+        }
+    }
+    b
+}
+
+fn check_log(log: &ImuLog, what: &str) {
+    assert!(log.len() >= 2, "{what}");
+    assert!(log.t().iter().all(|t| t.is_finite()), "{what}: time");
+    assert!(
+        log.accel()
+            .iter()
+            .chain(log.gyro())
+            .all(|v| v.iter().all(|x| x.is_finite())),
+        "{what}: non-finite sample accepted"
+    );
+    assert!(
+        log.plausibility()
+            .iter()
+            .all(|f| f.severity != Severity::Error),
+        "{what}: implausible log accepted"
+    );
+    assert!(log.rate_hz().is_finite() && log.rate_hz() > 0.0, "{what}");
+    assert!(log.duration_s().is_finite(), "{what}");
+}
+
+/// Runs `read` on mutations of every seed for the budget; returns (runs, accepted).
+fn fuzz(name: &str, seeds: &[Vec<u8>], mut read: impl FnMut(&[u8]) -> bool) -> (usize, usize) {
+    assert!(!seeds.is_empty());
+    let mut rng = ChaCha8Rng::seed_from_u64(0x19);
+    let start = Instant::now();
+    let (mut runs, mut accepted) = (0, 0);
+    // the seeds themselves first: they must be accepted
+    for s in seeds {
+        assert!(read(s), "{name}: an unmutated seed was rejected");
+    }
+    while start.elapsed() < budget() || runs < 50 {
+        let seed = &seeds[runs % seeds.len()];
+        let input = mutate(&mut rng, seed);
+        let r = std::panic::catch_unwind(AssertUnwindSafe(|| read(&input)));
+        match r {
+            Ok(ok) => accepted += usize::from(ok),
+            Err(_) => {
+                let dump = std::env::temp_dir().join(format!("footmark-fuzz-{name}-crash.bin"));
+                let _ = std::fs::write(&dump, &input);
+                panic!(
+                    "{name}: reader panicked on input saved to {}",
+                    dump.display()
+                );
+            }
+        }
+        runs += 1;
+    }
+    eprintln!("fuzz {name}: {runs} inputs, {accepted} accepted");
+    (runs, accepted)
+}
+
+/// A simulated CSV: `n` samples at 100 Hz of walking-like motion, with truth columns.
+fn simulated_csv(n: usize, header: &str) -> Vec<u8> {
+    let mut s = format!("# simulated\n{header}\n");
+    for i in 0..n {
+        let t = i as f64 * 0.01;
+        let w = (t * 6.0).sin();
+        s.push_str(&format!(
+            "{t},{:.5},{:.5},{:.5},{:.5},{:.5},{:.5},{:.4},0,0.1\n",
+            0.5 * w,
+            0.1 * w,
+            9.81 + w,
+            0.2 * w,
+            2.0 * w,
+            0.05,
+            0.01 * t
+        ));
+    }
+    s.into_bytes()
+}
+
+#[test]
+fn fuzz_csv_reader() {
+    let seeds = vec![
+        simulated_csv(300, "t,ax,ay,az,gx,gy,gz,px,py,pz"),
+        simulated_csv(
+            200,
+            "time [s];acc_x [m/s^2];acc_y;acc_z;gyr_x (rad/s);gyr_y;gyr_z;pos_x;pos_y;pos_z",
+        )
+        .iter()
+        .map(|&c| if c == b',' { b';' } else { c })
+        .collect(),
+    ];
+    let path = Path::new("fuzz.csv");
+    let (runs, accepted) = fuzz("csv", &seeds, |b| {
+        match parse_csv_bytes(path, b.to_vec(), &CsvOptions::default()) {
+            Ok(log) => {
+                check_log(&log, "csv");
+                true
+            }
+            Err(e) => {
+                let msg = e.to_string();
+                assert!(
+                    msg.starts_with("fuzz.csv: "),
+                    "error does not name the file: {msg}"
+                );
+                assert!(!msg.contains("fuzz.csv: fuzz.csv"), "repeated: {msg}");
+                false
+            }
+        }
+    });
+    assert!(runs >= 50 && accepted > 0 && accepted < runs);
+}
+
+#[test]
+fn fuzz_mat_reader() {
+    // a real trial, cut to its first 2 s (the fuzzer's speed), and a simulated one
+    let real = footmark_io::read_pyshoe_mat(
+        &shared().join("data/pyshoe-vicon/2017-11-22-11-22-03.mat"),
+    )
+    .unwrap()
+    .log;
+    let dir = tempfile::tempdir().unwrap();
+    let mut seeds = Vec::new();
+    for (k, n) in [(0usize, 400usize), (1, 150)] {
+        let log = real.slice(0..n).unwrap();
+        let mut imu = Vec::with_capacity(6 * n);
+        for c in 0..6 {
+            for i in 0..n {
+                imu.push(if c < 3 {
+                    log.accel()[i][c]
+                } else {
+                    log.gyro()[i][c - 3]
+                });
+            }
+        }
+        let t: Vec<f64> = if k == 0 {
+            log.t().to_vec()
+        } else {
+            (0..n).map(|i| i as f64 / 100.0).collect()
+        };
+        let p = dir.path().join(format!("seed{k}.mat"));
+        write_mat(
+            &p,
+            &[
+                (
+                    "imu",
+                    MatValue::Double {
+                        rows: n,
+                        cols: 6,
+                        data: imu,
+                    },
+                ),
+                (
+                    "ts",
+                    MatValue::Double {
+                        rows: 1,
+                        cols: n,
+                        data: t,
+                    },
+                ),
+                (
+                    "G_shoe_opt",
+                    MatValue::Double {
+                        rows: 1,
+                        cols: 1,
+                        data: vec![2.5e6],
+                    },
+                ),
+                (
+                    "zv_shoe_opt",
+                    MatValue::Int64 {
+                        rows: 1,
+                        cols: n,
+                        data: vec![1; n],
+                    },
+                ),
+            ],
+        )
+        .unwrap();
+        seeds.push(std::fs::read(&p).unwrap());
+    }
+    let path = Path::new("fuzz.mat");
+    let (runs, _) = fuzz("mat", &seeds, |b| match parse_pyshoe_mat(path, b) {
+        Ok(trial) => {
+            check_log(&trial.log, "mat");
+            assert!(trial.gammas.values().all(|g| g.is_finite() && *g > 0.0));
+            true
+        }
+        Err(e) => {
+            let msg = e.to_string();
+            assert!(
+                msg.starts_with("fuzz.mat: "),
+                "error does not name the file: {msg}"
+            );
+            false
+        }
+    });
+    assert!(runs >= 50);
+}
+
+#[test]
+fn fuzz_model_reader() {
+    // a small model trained here on simulated windows
+    use footmark_classify::{FeatureKind, FeatureSpec, SvmParams, WindowConfig};
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let spec = FeatureSpec {
+        kind: FeatureKind::Stats,
+        window: WindowConfig {
+            k: 50,
+            rate_hz: 100.0,
+        },
+    };
+    let n = 24;
+    let mut raw = footmark_classify::FeatureMatrix::new(spec.dim());
+    for i in 0..n {
+        let row: Vec<f64> = (0..spec.dim())
+            .map(|_| rng.gen::<f64>() + if i % 2 == 0 { 0.0 } else { 3.0 })
+            .collect();
+        assert!(raw.push(&row));
+    }
+    let y: Vec<usize> = (0..n).map(|i| i % 2).collect();
+    let model = Model::train(
+        vec!["walk".into(), "run".into()],
+        spec,
+        &raw,
+        &y,
+        &SvmParams::default(),
+    )
+    .unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("m.json");
+    model.save(&p).unwrap();
+    let seeds = vec![std::fs::read(&p).unwrap()];
+    let path = Path::new("fuzz.json");
+    let (runs, _) = fuzz("model", &seeds, |b| {
+        let Ok(text) = std::str::from_utf8(b) else {
+            return false;
+        };
+        match Model::from_json(text, path) {
+            Ok(m) => {
+                assert!(m.svm.gamma > 0.0 && m.normaliser.scale.iter().all(|s| *s > 0.0));
+                assert!(m.svm.sv_class.iter().all(|&c| c < m.classes.len()));
+                // an accepted model predicts without panicking
+                let _ = m.predict(&raw);
+                true
+            }
+            Err(e) => {
+                assert!(
+                    e.to_string().contains("fuzz.json"),
+                    "error does not name the file: {e}"
+                );
+                false
+            }
+        }
+    });
+    assert!(runs >= 50);
+}
