@@ -28,4 +28,4 @@ fmt:
 # reader); coverage-guided nightly targets: docs/fuzzing.md.
 FUZZ_SECONDS ?= 120
 fuzz: deps
-	FOOTMARK_FUZZ_SECONDS=$(FUZZ_SECONDS) $(CARGO) test --release -p footmark-ins --test fuzz_readers -- --nocapture
+	FOOTMARK_FUZZ_SECONDS=$(FUZZ_SECONDS) $(CARGO) test --release -p footmark-io --test fuzz_readers -- --nocapture

@@ -5,7 +5,9 @@
 //! no alignment and z is left alone.
 
 use crate::error::BenchError;
-use nalgebra::{Rotation2, Vector2, Vector3};
+pub use footmark_core::geometry::PlanarTransform;
+use footmark_core::geometry::{umeyama_planar, wrap_angle, GeometryError};
+use nalgebra::{Rotation2, Vector3};
 
 /// How the trajectory is put into the map frame. Every table says which was used.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -41,24 +43,6 @@ impl FrameAlignment {
     }
 }
 
-/// A planar rigid transform from the INS frame to the map frame:
-/// `p_map.xy = R(yaw_rad) p_ins.xy + translation_m`, z unchanged.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct PlanarTransform {
-    /// Rotation about z [rad], counter-clockwise positive (z-up).
-    pub yaw_rad: f64,
-    /// Translation [m] in the map's xy plane.
-    pub translation_m: Vector2<f64>,
-}
-
-impl PlanarTransform {
-    /// Applies the transform to a navigation-frame position [m].
-    pub fn apply(&self, p: &Vector3<f64>) -> Vector3<f64> {
-        let q = Rotation2::new(self.yaw_rad) * p.xy() + self.translation_m;
-        Vector3::new(q.x, q.y, p.z)
-    }
-}
-
 /// Finds the transform of `alignment` from INS positions at the visits (`ins`, [m]) to
 /// the visited markers' map positions (`map`, [m]); both in visit order.
 pub fn align(
@@ -91,52 +75,26 @@ pub fn align(
             let yaw = dm.y.atan2(dm.x) - di.y.atan2(di.x);
             let r = Rotation2::new(yaw);
             Ok(PlanarTransform {
-                yaw_rad: wrap(yaw),
+                yaw_rad: wrap_angle(yaw),
                 translation_m: map[0].xy() - r * ins[0].xy(),
             })
         }
-        FrameAlignment::Umeyama2d => {
-            let n = ins.len() as f64;
-            let ci = ins.iter().map(|p| p.xy()).sum::<Vector2<f64>>() / n;
-            let cm = map.iter().map(|p| p.xy()).sum::<Vector2<f64>>() / n;
-            // maximise sum (R a_i) . b_i: yaw = atan2(sum a x b, sum a . b)
-            let (mut s_cross, mut s_dot) = (0.0, 0.0);
-            for (p, q) in ins.iter().zip(map) {
-                let a = p.xy() - ci;
-                let b = q.xy() - cm;
-                s_cross += a.x * b.y - a.y * b.x;
-                s_dot += a.dot(&b);
-            }
-            if s_cross == 0.0 && s_dot == 0.0 {
-                return Err(BenchError::Alignment(
-                    "Umeyama alignment: the positions at the visits do not spread".into(),
-                ));
-            }
-            let yaw = s_cross.atan2(s_dot);
-            Ok(PlanarTransform {
-                yaw_rad: yaw,
-                translation_m: cm - Rotation2::new(yaw) * ci,
-            })
-        }
-    }
-}
-
-fn wrap(a: f64) -> f64 {
-    let t = std::f64::consts::TAU;
-    let r = a.rem_euclid(t);
-    if r > std::f64::consts::PI {
-        r - t
-    } else {
-        r
+        FrameAlignment::Umeyama2d => umeyama_planar(ins, map).map_err(|e| match e {
+            GeometryError::Degenerate(_) => BenchError::Alignment(
+                "Umeyama alignment: the positions at the visits do not spread".into(),
+            ),
+            other => BenchError::Alignment(format!("Umeyama alignment: {other}")),
+        }),
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::Vector2;
 
     fn markers() -> Vec<Vector3<f64>> {
-        footmark_sim::HALLWAY_MARKERS.to_vec()
+        footmark_core::hallway::MARKERS.to_vec()
     }
 
     /// The map moved into an arbitrary INS frame: both alignments recover it exactly.

@@ -17,7 +17,7 @@ pub const MANIFEST_VERSION: u32 = 1;
 pub const MANIFEST_FORMAT: &str = "footmark-campaign";
 
 /// The paper's visit sequence on the hallway: out and back over six markers.
-pub const HALLWAY_VISITS: [u32; 11] = [1, 2, 3, 4, 5, 6, 5, 4, 3, 2, 1];
+pub use footmark_core::hallway::VISITS as HALLWAY_VISITS;
 
 /// The motion of a trial (the rows of the paper's Table II).
 #[derive(
@@ -730,7 +730,7 @@ mod tests {
     }
 
     fn writer() -> ManifestWriter {
-        let markers: BTreeMap<u32, Vector3<f64>> = footmark_sim::HALLWAY_MARKERS
+        let markers: BTreeMap<u32, Vector3<f64>> = footmark_core::hallway::MARKERS
             .iter()
             .enumerate()
             .map(|(i, p)| (i as u32 + 1, *p))

@@ -12,12 +12,12 @@ use crate::triggers::{
     check_count, estimate_clock, read_triggers, route_distances, ClockMode, ClockModel, PathLength,
 };
 use crate::FrameAlignment;
-use footmark_ins::adaptive::{AdaptiveSchedule, AdaptiveThreshold, MeanFilter};
 use footmark_classify::Model;
+use footmark_core::{ImuLog, Trajectory};
+use footmark_ins::adaptive::{AdaptiveSchedule, AdaptiveThreshold, MeanFilter};
 use footmark_ins::detect::{decide, Detector, DetectorKind, Threshold};
 use footmark_ins::ekf::{run as ekf_run, EkfConfig};
 use footmark_io::{finding_text, read_imu_checked, read_pyshoe_mat_checked, CsvOptions};
-use footmark_core::{ImuLog, Trajectory};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 use std::collections::BTreeMap;
@@ -428,15 +428,10 @@ fn svm_accuracy(
 }
 
 fn progress_bar(n: usize, show: bool) -> indicatif::ProgressBar {
-    if !show {
-        return indicatif::ProgressBar::hidden();
-    }
-    let pb = indicatif::ProgressBar::new(n as u64);
-    if let Ok(style) =
-        indicatif::ProgressStyle::with_template("{prefix} [{bar:40}] {pos}/{len} {msg} ({elapsed})")
-    {
-        pb.set_style(style.progress_chars("=> "));
-    }
+    let pb = footmark_core::progress::with_template(
+        footmark_core::progress::bar_if(show, Some(n)),
+        "{prefix} [{bar:40}] {pos}/{len} {msg} ({elapsed})",
+    );
     pb.set_prefix("bench");
     pb
 }

@@ -158,7 +158,7 @@ mod tests {
     use nalgebra::Rotation2;
 
     fn hallway_visits() -> Vec<Visit> {
-        let m = footmark_sim::HALLWAY_MARKERS;
+        let m = footmark_core::hallway::MARKERS;
         [0usize, 1, 2, 3, 4, 5, 4, 3, 2, 1, 0]
             .iter()
             .enumerate()

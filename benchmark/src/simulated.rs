@@ -10,11 +10,11 @@ use crate::triggers::ClockMode;
 use footmark_classify::{sliding_starts, FeatureKind, FeatureMatrix, Model, SvmParams};
 use footmark_classify::{FeatureSpec, WindowConfig};
 use footmark_ins::detect::Detector;
+use footmark_ins::tune::{LogGrid, MocapDetector, Motion as TuneMotion, Sweep};
 use footmark_sim::{
     hallway_campaign, mocap_options, mocap_session, write_imu_csv, write_triggers_csv, HallwayKind,
     MotionType, SimOptions, Subject,
 };
-use footmark_ins::tune::{LogGrid, MocapDetector, Motion as TuneMotion, Sweep};
 use rayon::prelude::*;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -176,7 +176,7 @@ impl SimulatedCampaign {
             .enumerate()
             .map(|(i, p)| (i as u32 + 1, *p))
             .collect();
-        let c = footmark_sim::HALLWAY_CORNER;
+        let c = footmark_core::hallway::CORNER;
         let route: Vec<[f64; 2]> = [camp.markers.first(), Some(&c), camp.markers.last()]
             .into_iter()
             .flatten()

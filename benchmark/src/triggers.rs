@@ -442,7 +442,7 @@ mod tests {
     /// A foot moving along the hallway route at a constant speed with stance pauses.
     fn hallway_path(speed: f64, rate: f64) -> (Vec<f64>, Vec<Vector3<f64>>, Vec<f64>) {
         let route = [[0.0, 0.0], [50.0, 0.0], [50.0, -20.0]];
-        let markers: Vec<Vector3<f64>> = footmark_sim::HALLWAY_MARKERS.to_vec();
+        let markers: Vec<Vector3<f64>> = footmark_core::hallway::MARKERS.to_vec();
         let visits = [0, 1, 2, 3, 4, 5, 4, 3, 2, 1, 0];
         let visited: Vec<_> = visits.iter().map(|&i| markers[i]).collect();
         let d = route_distances(&visited, Some(&route));

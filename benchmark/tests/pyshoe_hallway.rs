@@ -3,8 +3,9 @@
 
 use footmark_benchmark::campaign::HALLWAY_VISITS;
 use footmark_benchmark::{run_campaign, RunOptions, SimulatedCampaign};
+use footmark_core::hallway::MARKERS as HALLWAY_MARKERS;
 use footmark_io::{write_mat, MatValue};
-use footmark_sim::{hallway_campaign, mocap_options, SimOptions, HALLWAY_MARKERS};
+use footmark_sim::{hallway_campaign, mocap_options, SimOptions};
 
 #[test]
 fn pyshoe_hallway_layout_scores_like_triggers() {
@@ -47,7 +48,7 @@ fn pyshoe_hallway_layout_scores_like_triggers() {
     let m = idx.len();
     let mut gt = vec![0.0; 3 * m];
     for (k, &v) in t.marker_visits.iter().enumerate() {
-        let p = HALLWAY_MARKERS[v - 1];
+        let p = HALLWAY_MARKERS[v as usize - 1];
         for c in 0..3 {
             gt[c * m + k] = p[c];
         }

@@ -21,8 +21,7 @@ fn labelled() -> Vec<(ImuLog, usize)> {
         .skip(1)
         .filter_map(|l| l.split_once(','))
         .map(|(trial, motion)| {
-            let t = footmark_io::read_pyshoe_mat(&dir.join(format!("{trial}.mat")))
-                .expect("trial");
+            let t = footmark_io::read_pyshoe_mat(&dir.join(format!("{trial}.mat"))).expect("trial");
             (t.log, usize::from(motion.trim() == "run"))
         })
         .collect()

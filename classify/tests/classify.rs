@@ -3,15 +3,15 @@
 //! model files, mean filter, streaming vs batch, and the paper's protocol on the real
 //! labelled trials.
 
-use footmark_ins::adaptive::{
-    gamma_schedule, window_of_sample, AdaptiveSchedule, AdaptiveThreshold, MeanFilter,
-    StreamingClassifier,
-};
 use footmark_classify::{
     fold_assignment, sliding_starts, spaced_starts, ConfusionMatrix, FeatureKind, FeatureMatrix,
     FeatureSpec, Model, ModelError, Normaliser, PaperProtocol, Svm, SvmParams, WindowConfig,
 };
 use footmark_core::ImuLog;
+use footmark_ins::adaptive::{
+    gamma_schedule, window_of_sample, AdaptiveSchedule, AdaptiveThreshold, MeanFilter,
+    StreamingClassifier,
+};
 use nalgebra::Vector3;
 use rand::{Rng, SeedableRng};
 

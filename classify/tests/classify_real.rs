@@ -4,12 +4,12 @@
 //! invariant statistics, on the second halves of the trials and on whole unseen trials.
 //! Fails (never skips) when the shared data are missing.
 
-use footmark_ins::adaptive::{AdaptiveSchedule, AdaptiveThreshold, MeanFilter};
 use footmark_classify::{
     ConfusionMatrix, FeatureKind, FeatureMatrix, FeatureSpec, Model, PaperProtocol, SvmParams,
     WindowConfig,
 };
 use footmark_core::ImuLog;
+use footmark_ins::adaptive::{AdaptiveSchedule, AdaptiveThreshold, MeanFilter};
 
 fn labelled() -> Vec<(String, ImuLog, usize)> {
     let dir = footmark_testdata::pyshoe_vicon_dir().unwrap();

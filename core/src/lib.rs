@@ -8,9 +8,15 @@
 //! - [`atomic`]: the one atomic file writer (temporary file beside the target, then a
 //!   rename; removed on failure, panic, SIGINT, SIGTERM and SIGHUP; ordinary file mode,
 //!   0666 less the umask).
+//! - [`geometry`]: the one Umeyama fit (SE(3), Sim(3), planar) and [`geometry::PlanarTransform`].
+//! - [`progress`]: the one progress helper (stderr, hidden off a terminal).
+//! - [`hallway`]: the paper's hallway (markers, corner, visit sequence; marker ids `u32`).
 
 pub mod atomic;
+pub mod geometry;
+pub mod hallway;
 pub mod imu;
+pub mod progress;
 pub mod traj;
 
 pub use imu::{Gap, ImuError, ImuLog};

@@ -23,9 +23,7 @@ const RUN: &str = "2017-11-22-11-44-47";
 /// The trial as a CSV (numbers in shortest round-trip form: the same f64 values), with
 /// a comment and the truth columns.
 fn trial_csv(name: &str, dir: &Path) -> PathBuf {
-    let log = footmark_io::read_pyshoe_mat(&trial_path(name))
-        .unwrap()
-        .log;
+    let log = footmark_io::read_pyshoe_mat(&trial_path(name)).unwrap().log;
     let mut text = String::from("# converted from the .mat\nt,ax,ay,az,gx,gy,gz,px,py,pz\n");
     let truth = log.truth().unwrap();
     for (k, p) in truth.iter().enumerate() {

@@ -8,9 +8,9 @@
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
 use footmark_ins::detect::{Detector, WindowMode};
 use footmark_ins::ekf::{run, EkfConfig};
+use footmark_ins::ImuLog;
 use footmark_io::{read_csv, read_pyshoe_mat, write_trajectory_csv, CsvOptions};
 use footmark_testdata::shared_dir;
-use footmark_ins::ImuLog;
 use std::io::Write;
 use std::path::Path;
 

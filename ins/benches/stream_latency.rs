@@ -8,14 +8,14 @@
 //!
 //! `cargo bench -p footmark-ins --bench stream_latency`
 
-use footmark_ins::adaptive::{AdaptiveThreshold, MeanFilter};
 use footmark_classify::{FeatureKind, FeatureMatrix, FeatureSpec, Model, SvmParams};
 use footmark_classify::{PaperProtocol, WindowConfig};
+use footmark_ins::adaptive::{AdaptiveThreshold, MeanFilter};
 use footmark_ins::detect::Detector;
 use footmark_ins::ekf::EkfConfig;
-use footmark_io::{read_pyshoe_mat, StateBlock};
 use footmark_ins::stream::{InsStream, StreamThreshold, ZvSource};
 use footmark_ins::ImuLog;
+use footmark_io::{read_pyshoe_mat, StateBlock};
 use std::time::Instant;
 
 fn trial(name: &str) -> ImuLog {

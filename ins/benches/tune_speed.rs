@@ -5,9 +5,9 @@
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use footmark_ins::detect::Detector;
+use footmark_ins::tune::{Confusion, LogGrid, MocapDetector, Sweep};
 use footmark_io::read_pyshoe_mat;
 use footmark_testdata::pyshoe_vicon_trials;
-use footmark_ins::tune::{Confusion, LogGrid, MocapDetector, Sweep};
 
 fn load() -> (Vec<f64>, Vec<Option<bool>>) {
     let files = pyshoe_vicon_trials().unwrap_or_else(|e| panic!("{e}"));

@@ -14,8 +14,8 @@
 use footmark_ins::detect::{Detector, Threshold};
 use footmark_ins::ekf::EkfConfig;
 use footmark_ins::eval::{evaluate_trial, stored_gamma, ZvSource};
-use footmark_io::read_pyshoe_mat;
 use footmark_ins::tune::{per_trial, MocapDetector, Search, TrialScores};
+use footmark_io::read_pyshoe_mat;
 
 const SPEEDS: [f64; 5] = [0.05, 0.1, 0.15, 0.25, 0.4];
 const BETA2: [f64; 5] = [0.05, 0.16, 0.4, 1.0, 2.0];

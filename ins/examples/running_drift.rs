@@ -12,10 +12,10 @@
 //! the data folder).
 
 use footmark_ins::ekf::EkfConfig;
+use footmark_ins::ImuLog;
 use footmark_io::read_pyshoe_mat;
 use footmark_sim::stats::update_gap_drift;
 use footmark_sim::{vicon_options, vicon_session, MotionType, Subject};
-use footmark_ins::ImuLog;
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);

@@ -16,8 +16,8 @@
 //!   700 samples = 3.5 s); the paper notes the K-sample part ("classification requires
 //!   1 second of data"). A smaller `hop` shortens it.
 
-use footmark_classify::{Model, ModelError, WindowClasses};
 use crate::ImuLog;
+use footmark_classify::{Model, ModelError, WindowClasses};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;

@@ -7,9 +7,10 @@
 
 use crate::detect::{Detector, Threshold};
 use crate::ekf::{self, EkfConfig, InsError};
+use footmark_core::geometry::{umeyama_planar, GeometryError, PlanarTransform};
 #[cfg(feature = "io")]
 use footmark_io::PyshoeTrial;
-use nalgebra::{Matrix2, Rotation2, Vector2, Vector3};
+use nalgebra::{Rotation2, Vector3};
 
 /// Errors of the evaluation.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -26,6 +27,8 @@ pub enum EvalError {
     Detect(#[from] crate::detect::DetectError),
     #[error(transparent)]
     Ins(#[from] InsError),
+    #[error("2D Umeyama alignment: {0}")]
+    Geometry(#[from] GeometryError),
 }
 
 fn finite(p: &Vector3<f64>) -> bool {
@@ -159,52 +162,21 @@ pub fn rmse(est: &[Vector3<f64>], truth: &[Vector3<f64>], dims: Dims) -> Result<
     Ok((s / n as f64).sqrt())
 }
 
-/// A planar rigid transform `xy -> R xy + t` (z untouched).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Umeyama2d {
-    /// Rotation about z [rad].
-    pub angle_rad: f64,
-    /// Translation [m].
-    pub translation: Vector2<f64>,
-}
-
-impl Umeyama2d {
-    /// Applies the transform to positions [m].
-    pub fn apply(&self, p: &[Vector3<f64>]) -> Vec<Vector3<f64>> {
-        let r = Rotation2::new(self.angle_rad);
-        p.iter()
-            .map(|p| {
-                let xy = r * p.xy() + self.translation;
-                Vector3::new(xy.x, xy.y, p.z)
-            })
-            .collect()
-    }
-}
-
-/// The least-squares rotation and translation in xy (Umeyama 1991, no scale) taking the
-/// estimate onto the truth, over samples with finite truth.
-pub fn umeyama_2d(est: &[Vector3<f64>], truth: &[Vector3<f64>]) -> Result<Umeyama2d, EvalError> {
+/// The least-squares rotation about z and xy translation (Umeyama 1991, no scale) taking
+/// the estimate onto the truth [m], over samples with finite truth
+/// ([`footmark_core::geometry::umeyama_planar`]).
+pub fn umeyama_2d(
+    est: &[Vector3<f64>],
+    truth: &[Vector3<f64>],
+) -> Result<PlanarTransform, EvalError> {
     check(est, truth)?;
-    let pairs: Vec<(Vector2<f64>, Vector2<f64>)> = est
+    let (e, t): (Vec<Vector3<f64>>, Vec<Vector3<f64>>) = est
         .iter()
         .zip(truth)
         .filter(|(_, t)| finite(t))
-        .map(|(e, t)| (e.xy(), t.xy()))
-        .collect();
-    let n = pairs.len() as f64;
-    let me = pairs.iter().fold(Vector2::zeros(), |s, (e, _)| s + e) / n;
-    let mt = pairs.iter().fold(Vector2::zeros(), |s, (_, t)| s + t) / n;
-    let mut c = Matrix2::zeros();
-    for (e, t) in &pairs {
-        c += (t - mt) * (e - me).transpose();
-    }
-    // For 2D the optimal angle maximises tr(R^T C): atan2(C10 - C01, C00 + C11).
-    let angle = (c[(1, 0)] - c[(0, 1)]).atan2(c[(0, 0)] + c[(1, 1)]);
-    let translation = mt - Rotation2::new(angle) * me;
-    Ok(Umeyama2d {
-        angle_rad: angle,
-        translation,
-    })
+        .map(|(e, t)| (*e, *t))
+        .unzip();
+    Ok(umeyama_planar(&e, &t)?)
 }
 
 /// Errors of one trial [m], all after pyshoe's alignment except `rmse_2d_umeyama`.
@@ -235,7 +207,7 @@ pub fn score(est: &[Vector3<f64>], truth: &[Vector3<f64>]) -> Result<TrialErrors
         armse_3d: armse(&a.estimate, &a.truth, Dims::Three)?,
         rmse_2d: rmse(&a.estimate, &a.truth, Dims::Two)?,
         rmse_3d: rmse(&a.estimate, &a.truth, Dims::Three)?,
-        rmse_2d_umeyama: rmse(&u.apply(&est), truth, Dims::Two)?,
+        rmse_2d_umeyama: rmse(&u.apply_all(&est), truth, Dims::Two)?,
     })
 }
 
@@ -273,7 +245,9 @@ pub fn evaluate_trial_with(
             .get(name)
             .cloned()
             .ok_or_else(|| EvalError::MissingZv(name.clone()))?,
-        ZvSource::Detector(d, gamma) => crate::detect::decide(&d.try_statistic(&trial.log)?, gamma)?,
+        ZvSource::Detector(d, gamma) => {
+            crate::detect::decide(&d.try_statistic(&trial.log)?, gamma)?
+        }
     };
     let traj = ekf::smoother::run_with(&trial.log, &flags, cfg, smoother)?;
     score(&traj.positions(), truth)

@@ -4,9 +4,9 @@
 use footmark_ins::detect::{
     decide, truth_speed, DetectError, Detector, DetectorKind, Threshold, WindowMode,
 };
+use footmark_ins::ImuLog;
 use footmark_io::read_pyshoe_mat;
 use footmark_testdata::{pyshoe_vicon_trials, shared_dir};
-use footmark_ins::ImuLog;
 use nalgebra::Vector3;
 
 fn trial() -> footmark_io::PyshoeTrial {

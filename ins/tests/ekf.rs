@@ -7,9 +7,9 @@ use footmark_ins::detect::{decide, Detector, Threshold};
 use footmark_ins::ekf::{
     initial_attitude, run, BiasConfig, CovarianceMath, Ekf, EkfConfig, InsError, Integration,
 };
+use footmark_ins::{ImuLog, NavState};
 use footmark_io::read_pyshoe_mat;
 use footmark_testdata::shared_dir;
-use footmark_ins::{ImuLog, NavState};
 use nalgebra::{UnitQuaternion, Vector3};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;

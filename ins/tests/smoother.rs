@@ -12,10 +12,10 @@ use footmark_ins::ekf::{
     run, smooth, BiasConfig, CovarianceMath, Ekf, EkfConfig, InsError, LevelConfig, Smoother,
     SmootherOptions, ZaruConfig,
 };
-use footmark_io::read_pyshoe_mat;
-use footmark_testdata::shared_dir;
-use footmark_sim::*;
 use footmark_ins::{ImuLog, NavState};
+use footmark_io::read_pyshoe_mat;
+use footmark_sim::*;
+use footmark_testdata::shared_dir;
 use nalgebra::Vector3;
 
 fn trial() -> footmark_io::PyshoeTrial {

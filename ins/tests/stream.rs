@@ -1,16 +1,16 @@
 //! The streaming INS against the batch path, bit for bit, on real trials (FOOTMARK_SHARED;
 //! the tests fail when the data are missing).
 
+use footmark_classify::{FeatureKind, FeatureMatrix, FeatureSpec, Model, SvmParams};
+use footmark_classify::{PaperProtocol, WindowConfig};
 use footmark_ins::adaptive::{
     auto_rate_hz, AdaptiveSchedule, AdaptiveThreshold, AutoThreshold, MeanFilter, AUTO_RATE_PERIODS,
 };
-use footmark_classify::{FeatureKind, FeatureMatrix, FeatureSpec, Model, SvmParams};
-use footmark_classify::{PaperProtocol, WindowConfig};
 use footmark_ins::detect::{decide, Detector, DetectorKind, Threshold, WindowMode};
 use footmark_ins::ekf::{self, EkfConfig};
-use footmark_io::{read_pyshoe_mat, write_trajectory_csv, StateBlock};
 use footmark_ins::stream::{run_csv, AutoStream, CsvRun, InsStream, StreamThreshold, ZvSource};
 use footmark_ins::{ImuLog, Trajectory};
+use footmark_io::{read_pyshoe_mat, write_trajectory_csv, StateBlock};
 
 fn trial(name: &str) -> ImuLog {
     let dir = footmark_testdata::pyshoe_vicon_dir().expect("FOOTMARK_SHARED data");

@@ -2,9 +2,9 @@
 //! The tuning module on real pyshoe-vicon trials (fails when ../shared is missing).
 
 use footmark_ins::detect::Detector;
+use footmark_ins::tune::{read_labels, Confusion, LogGrid, MocapDetector, Motion, Sweep};
 use footmark_io::read_pyshoe_mat;
 use footmark_testdata::pyshoe_vicon_dir;
-use footmark_ins::tune::{read_labels, Confusion, LogGrid, MocapDetector, Motion, Sweep};
 
 #[test]
 fn stored_pyshoe_flags_are_one_point_of_the_exact_sweep() {

@@ -7,11 +7,11 @@
 use footmark_ins::detect::{Detector, Threshold};
 use footmark_ins::ekf::EkfConfig;
 use footmark_ins::eval::{evaluate_trial, ZvSource};
-use footmark_io::read_pyshoe_mat;
-use footmark_testdata::{pyshoe_vicon_dir, pyshoe_vicon_trials};
 use footmark_ins::tune::{
     leave_one_out, per_trial, pooled, read_labels, MocapDetector, Motion, Search, TrialScores,
 };
+use footmark_io::read_pyshoe_mat;
+use footmark_testdata::{pyshoe_vicon_dir, pyshoe_vicon_trials};
 
 fn tuned(stat: &[f64], log: &footmark_ins::ImuLog, m: Motion) -> (f64, Vec<Option<bool>>) {
     let d = m.defaults();

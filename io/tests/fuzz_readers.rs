@@ -6,8 +6,8 @@
 
 use footmark_classify::Model;
 use footmark_core::imu::Severity;
-use footmark_io::{parse_csv_bytes, parse_pyshoe_mat, write_mat, CsvOptions, MatValue};
 use footmark_core::ImuLog;
+use footmark_io::{parse_csv_bytes, parse_pyshoe_mat, write_mat, CsvOptions, MatValue};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::panic::AssertUnwindSafe;
@@ -209,11 +209,10 @@ fn fuzz_csv_reader() {
 #[test]
 fn fuzz_mat_reader() {
     // a real trial, cut to its first 2 s (the fuzzer's speed), and a simulated one
-    let real = footmark_io::read_pyshoe_mat(
-        &shared().join("data/pyshoe-vicon/2017-11-22-11-22-03.mat"),
-    )
-    .unwrap()
-    .log;
+    let real =
+        footmark_io::read_pyshoe_mat(&shared().join("data/pyshoe-vicon/2017-11-22-11-22-03.mat"))
+            .unwrap()
+            .log;
     let dir = tempfile::tempdir().unwrap();
     let mut seeds = Vec::new();
     for (k, n) in [(0usize, 400usize), (1, 150)] {

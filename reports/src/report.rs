@@ -186,9 +186,11 @@ pub fn render_all(input: &ReportInput) -> Result<Rendered, ReportError> {
 }
 
 fn write_file(path: &Path, bytes: &[u8]) -> Result<(), ReportError> {
-    footmark_core::atomic::write_atomic(path, |w| w.write_all(bytes)).map_err(|source| ReportError::Io {
-        path: path.to_path_buf(),
-        source,
+    footmark_core::atomic::write_atomic(path, |w| w.write_all(bytes)).map_err(|source| {
+        ReportError::Io {
+            path: path.to_path_buf(),
+            source,
+        }
     })
 }
 

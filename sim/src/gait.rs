@@ -36,7 +36,7 @@ pub(crate) struct Footprint {
     /// Motion of the swing arriving here (the first: of the first leg).
     pub motion: MotionType,
     pub pause_s: f64,
-    pub marker: Option<usize>,
+    pub marker: Option<footmark_core::hallway::MarkerId>,
 }
 
 fn wrap(a: f64) -> f64 {

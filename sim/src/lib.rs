@@ -27,10 +27,7 @@ mod write;
 
 pub use gait::{HEEL_BEHIND_M, SENSOR_HEIGHT_M, TOE_AHEAD_M};
 pub use motion::{GaitParams, MotionType, Subject, UnknownMotion, WOBBLE_SPEED_EXPONENT};
-pub use path::{
-    Leg, PathPlan, Waypoint, HALLWAY_CORNER, HALLWAY_MARKERS, HALLWAY_MARKER_YAW_RAD,
-    HALLWAY_VISITS,
-};
+pub use path::{Leg, PathPlan, Waypoint};
 pub use scenario::{
     classifier_session, hallway_campaign, mocap_options, mocap_session, vicon_options,
     vicon_session, HallwayCampaign, HallwayKind, HallwayTrialSpec, SessionTrial, CIRCLE_LAPS,

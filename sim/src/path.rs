@@ -1,6 +1,7 @@
 //! Paths: polylines on the floor with a motion type per leg, markers and pauses.
 
 use super::{MotionType, SimError};
+use footmark_core::hallway::{self, MarkerId};
 use nalgebra::Vector3;
 use serde::Serialize;
 
@@ -21,7 +22,7 @@ pub struct Leg {
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
 pub struct Waypoint {
     /// Marker number (1-based) whose trigger is pressed when the foot is on this waypoint.
-    pub marker: Option<usize>,
+    pub marker: Option<MarkerId>,
     /// Time [s] standing still on this waypoint (at least one mid-stance otherwise).
     pub pause_s: f64,
 }
@@ -72,7 +73,7 @@ impl PathPlan {
     }
 
     /// Marks the last waypoint with marker number `id` (a trigger press there).
-    pub fn marker(mut self, id: usize) -> Self {
+    pub fn marker(mut self, id: MarkerId) -> Self {
         if let Some(w) = self.waypoints.last_mut() {
             w.marker = Some(id);
         }
@@ -104,7 +105,7 @@ impl PathPlan {
     }
 
     /// Marker numbers in visiting order.
-    pub fn marker_visits(&self) -> Vec<usize> {
+    pub fn marker_visits(&self) -> Vec<MarkerId> {
         self.waypoints.iter().filter_map(|w| w.marker).collect()
     }
 
@@ -139,13 +140,13 @@ impl PathPlan {
         Ok(())
     }
 
-    /// The paper's hallway (see [`HALLWAY_MARKERS`]): out along +x to the corner, right to
+    /// The paper's hallway (see [`footmark_core::hallway`]): out along +x to the corner, right to
     /// M6, back the same way; `motions[k]` is the motion between the k-th and (k+1)-th
     /// marker visit (10 segments), `pause_s` standing at M1 at both ends and at M6.
     pub fn hallway(motions: &[MotionType; 10], end_pause_s: f64, turn_pause_s: f64) -> Self {
-        let m = HALLWAY_MARKERS;
-        let visits = HALLWAY_VISITS;
-        let corner = HALLWAY_CORNER;
+        let m = hallway::MARKERS;
+        let visits = hallway::VISITS;
+        let corner = hallway::CORNER;
         let mut plan = PathPlan::new(m[0]).marker(1).pause(end_pause_s);
         for k in 0..visits.len() - 1 {
             let (a, b) = (visits[k], visits[k + 1]);
@@ -154,7 +155,7 @@ impl PathPlan {
             if (a == 4 && b == 5) || (a == 5 && b == 4) {
                 plan = plan.to(corner, motion);
             }
-            plan = plan.to(m[b - 1], motion).marker(b);
+            plan = plan.to(m[b as usize - 1], motion).marker(b);
             if b == 6 {
                 plan = plan.pause(turn_pause_s);
             }
@@ -199,29 +200,3 @@ impl PathPlan {
         plan.pause(pause_s)
     }
 }
-
-/// The canonical hallway's six floor markers M1..M6 [m], navigation frame of M1 (z-up).
-pub const HALLWAY_MARKERS: [Vector3<f64>; 6] = [
-    Vector3::new(0.0, 0.0, 0.0),
-    Vector3::new(15.0, 0.0, 0.0),
-    Vector3::new(30.0, 0.0, 0.0),
-    Vector3::new(45.0, 0.0, 0.0),
-    Vector3::new(50.0, -10.0, 0.0),
-    Vector3::new(50.0, -20.0, 0.0),
-];
-
-/// Marker yaw [rad] of M1..M6 (marker x axis: +x for M1..M4, -y for M5, M6).
-pub const HALLWAY_MARKER_YAW_RAD: [f64; 6] = [
-    0.0,
-    0.0,
-    0.0,
-    0.0,
-    -std::f64::consts::FRAC_PI_2,
-    -std::f64::consts::FRAC_PI_2,
-];
-
-/// The hallway's corner [m] (the 90-degree right turn).
-pub const HALLWAY_CORNER: Vector3<f64> = Vector3::new(50.0, 0.0, 0.0);
-
-/// Marker visit sequence out and back (11 trigger presses).
-pub const HALLWAY_VISITS: [usize; 11] = [1, 2, 3, 4, 5, 6, 5, 4, 3, 2, 1];

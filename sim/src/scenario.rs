@@ -4,10 +4,8 @@
 //! with identical results).
 
 use super::motion::mix;
-use super::{
-    simulate, MocapModel, MotionType, PathPlan, SimError, SimOptions, SimTrial, Subject,
-    HALLWAY_MARKERS, HALLWAY_VISITS,
-};
+use super::{simulate, MocapModel, MotionType, PathPlan, SimError, SimOptions, SimTrial, Subject};
+use footmark_core::hallway::{self, MarkerId};
 use nalgebra::Vector3;
 use serde::Serialize;
 
@@ -108,7 +106,7 @@ pub struct HallwayCampaign {
     /// True marker positions M1..M6 [m], navigation frame.
     pub markers: Vec<Vector3<f64>>,
     /// Marker visit sequence of every trial.
-    pub visits: Vec<usize>,
+    pub visits: Vec<MarkerId>,
 }
 
 /// Trials per subject and kind in the paper's campaign.
@@ -161,8 +159,8 @@ pub fn hallway_campaign(subjects: usize, seed: u64) -> HallwayCampaign {
         subjects: subs,
         trials,
         training,
-        markers: HALLWAY_MARKERS.to_vec(),
-        visits: HALLWAY_VISITS.to_vec(),
+        markers: hallway::MARKERS.to_vec(),
+        visits: hallway::VISITS.to_vec(),
     }
 }
 

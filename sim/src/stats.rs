@@ -168,8 +168,8 @@ pub fn update_gap_drift(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use footmark_ins::ekf::EkfConfig;
     use crate::{vicon_session, MotionType, SensorModel, SimOptions, Subject};
+    use footmark_ins::ekf::EkfConfig;
 
     #[test]
     fn gap_drift_is_zero_for_empty_gaps_and_small_for_a_perfect_sensor() {

@@ -37,7 +37,7 @@ pub struct SimTrial {
     /// Trigger press times [s] (log time base): marker pass plus human delay and jitter.
     pub triggers: Vec<f64>,
     /// Marker numbers (1-based) in the order of `triggers`.
-    pub marker_visits: Vec<usize>,
+    pub marker_visits: Vec<footmark_core::hallway::MarkerId>,
     /// True times [s] the foot stands on each visited marker (arrival; at the start marker,
     /// shortly before leaving): the instant a perfect trigger would fire.
     pub marker_pass_s: Vec<f64>,

@@ -2,6 +2,7 @@
 //! Simulator facts: exact kinematics, still stance, determinism, hallway geometry and
 //! triggers, file round trips, sensor and capture error statistics, error messages.
 
+use footmark_core::hallway::{MARKERS as HALLWAY_MARKERS, VISITS as HALLWAY_VISITS};
 use footmark_io::{read_csv, read_pyshoe_mat, CsvOptions};
 use footmark_sim::stats::GaitStats;
 use footmark_sim::*;
@@ -151,7 +152,7 @@ fn hallway_geometry_triggers_and_motion_labels() {
         // The foot stands on the marker at the pass time.
         let i = t_true.partition_point(|&t| t < pass).min(t_true.len() - 1);
         let p = tr.truth.states[i].p;
-        let m = HALLWAY_MARKERS[id - 1];
+        let m = HALLWAY_MARKERS[id as usize - 1];
         assert!((p.xy() - m.xy()).norm() < 1e-9, "visit {k}: {p:?} vs {m:?}");
         assert!((p.z - SENSOR_HEIGHT_M).abs() < 1e-9);
         assert!(tr.stance[i]);

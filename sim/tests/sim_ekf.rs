@@ -15,9 +15,9 @@
 //! (first order, ratio about 4). Without the ZUPT position corrections through `P_pv` the
 //! midpoint rule gives 0.53 mm at 1 kHz: they do not set the order.
 
+use footmark_core::ImuLog;
 use footmark_ins::ekf::{self, EkfConfig, Integration};
 use footmark_sim::*;
-use footmark_core::ImuLog;
 use nalgebra::Vector3;
 
 /// A noise-free simulated 30 x 20 m rectangle walked at `rate` Hz.

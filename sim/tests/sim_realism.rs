@@ -6,11 +6,11 @@
 //! for every statistic, for seed 2017 and for two other seeds. With FOOTMARK_REALISM_OUT=path the side-by-side table is written
 //! there (docs/realism.md is made this way).
 
+use footmark_core::ImuLog;
 use footmark_ins::detect::Detector;
 use footmark_io::{read_pyshoe_mat, PyshoeTrial};
 use footmark_sim::stats::{update_gap_drift, GaitStats};
 use footmark_sim::*;
-use footmark_core::ImuLog;
 use std::fmt::Write;
 
 const NAMES: [&str; 12] = [
@@ -217,7 +217,7 @@ fn sweep(log: &ImuLog, real: bool) -> Vec<f64> {
                 .map(|(e, t)| (*e, *t))
                 .unzip();
             let u = umeyama_2d(&e, &t).unwrap();
-            rmse(&u.apply(&e), &t, Dims::Two).unwrap()
+            rmse(&u.apply_all(&e), &t, Dims::Two).unwrap()
         })
         .collect()
 }

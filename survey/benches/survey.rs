@@ -2,12 +2,12 @@
 //! relaxation, and one Umeyama fit.
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use footmark_core::geometry::Umeyama;
 use footmark_survey::chain::MarkerFitter;
 use footmark_survey::instrument::InstrumentSpec;
 use footmark_survey::layout::Layout;
 use footmark_survey::pipeline::Surveyor;
 use footmark_survey::sim::simulate_hallway_survey;
-use footmark_survey::umeyama::Umeyama;
 use footmark_survey::Role;
 use std::hint::black_box;
 

@@ -6,7 +6,7 @@ use crate::layout::Layout;
 use crate::map::{LoopClosure, MapMethod, Marker, MarkerMap, PointResidual};
 use crate::obs::{Station, Survey};
 use crate::role::Role;
-use crate::umeyama::Umeyama;
+use footmark_core::geometry::Umeyama;
 use nalgebra::{Isometry3, Matrix3, Point3};
 use std::collections::BTreeMap;
 
@@ -86,12 +86,12 @@ impl MarkerFitter {
                 src.push(nominal);
                 dst.push(p.p_station);
             }
-            let a = self.umeyama.align(&src, &dst).map_err(|e| match e {
-                SurveyError::DegeneratePoints(m) => degenerate(
-                    m.replace("source", "nominal points")
+            let a = self.umeyama.align(&src, &dst).map_err(|e| {
+                degenerate(
+                    e.to_string()
+                        .replace("source", "nominal points")
                         .replace("destination", "measured points"),
-                ),
-                other => other,
+                )
             })?;
             out.push(MarkerFit {
                 station: station.name.clone(),

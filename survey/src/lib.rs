@@ -2,7 +2,7 @@
 //! (Wagstaff et al. 2017, section IV-C-1).
 //!
 //! Flow: observations per station ([`obs`]) -> Umeyama fit of each marker's nominal
-//! points ([`layout`], [`umeyama`]) -> marker-to-marker transforms chained into the
+//! points ([`layout`], `footmark_core::geometry::Umeyama`) -> marker-to-marker transforms chained into the
 //! frame of marker 1, forward and backward, with the loop closure ([`chain`]) ->
 //! optional pose-graph relaxation with a global-optimality certificate ([`relax`]) ->
 //! [`map::MarkerMap`] (JSON/CSV), with Monte Carlo uncertainty ([`uncertainty`]).
@@ -26,7 +26,6 @@ pub mod points;
 pub mod relax;
 pub mod role;
 pub mod sim;
-pub mod umeyama;
 pub mod uncertainty;
 
 pub use error::{Result, SurveyError};

@@ -16,21 +16,12 @@ use rand_chacha::ChaCha8Rng;
 use std::path::Path;
 
 /// Nominal marker positions of the canonical hallway, nav frame of marker 1 [m]:
-/// (id, position, yaw [rad]).
-pub fn hallway_markers() -> [(u32, Vector3<f64>, f64); 6] {
-    let r = -std::f64::consts::FRAC_PI_2;
-    [
-        (1, Vector3::new(0.0, 0.0, 0.0), 0.0),
-        (2, Vector3::new(15.0, 0.0, 0.0), 0.0),
-        (3, Vector3::new(30.0, 0.0, 0.0), 0.0),
-        (4, Vector3::new(45.0, 0.0, 0.0), 0.0),
-        (5, Vector3::new(50.0, -10.0, 0.0), r),
-        (6, Vector3::new(50.0, -20.0, 0.0), r),
-    ]
-}
+/// (id, position, yaw [rad]) ([`footmark_core::hallway::markers`]).
+pub use footmark_core::hallway::markers as hallway_markers;
 
-/// Route length of the canonical hallway out and back through the corner (50, 0, 0) [m].
-pub const HALLWAY_ROUTE_LENGTH_M: f64 = 140.0;
+/// Route length of the canonical hallway out and back through the corner (50, 0, 0) [m]
+/// ([`footmark_core::hallway::ROUTE_LENGTH_M`]).
+pub use footmark_core::hallway::ROUTE_LENGTH_M as HALLWAY_ROUTE_LENGTH_M;
 
 /// A simulated campaign.
 #[derive(Debug, Clone, PartialEq)]

@@ -8,7 +8,6 @@ use nalgebra::{Matrix2, Matrix3, Vector3};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::collections::BTreeMap;
-use std::io::IsTerminal;
 
 /// Monte Carlo propagation: re-measure every point `samples` times with the
 /// instrument noise (about the measured value; from the raw angles and distances where
@@ -81,11 +80,7 @@ impl MonteCarlo {
         }
         let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
         let mut draws: BTreeMap<u32, Vec<Vector3<f64>>> = BTreeMap::new();
-        let bar = if self.progress && std::io::stderr().is_terminal() {
-            indicatif::ProgressBar::new(self.samples as u64)
-        } else {
-            indicatif::ProgressBar::hidden()
-        };
+        let bar = footmark_core::progress::bar_if(self.progress, Some(self.samples));
         for _ in 0..self.samples {
             bar.inc(1);
             let perturbed: Vec<Survey> = passes

@@ -1,23 +1,15 @@
-//! Progress bars for long runs: on stderr, hidden when stderr is not a terminal.
+//! Progress bars for long runs: on stderr, hidden when stderr is not a terminal
+//! (`footmark_core::progress`).
 
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use std::io::IsTerminal;
+use indicatif::ProgressBar;
 
-/// A bar over `len` items (a spinner when `len` is unknown), drawn on stderr only when
-/// stderr is a terminal.
+/// A bar over `len` items (a spinner when `len` is unknown) labelled `what`, drawn on
+/// stderr only when stderr is a terminal.
 pub fn bar(len: Option<usize>, what: &str) -> ProgressBar {
-    let pb = match len {
-        Some(n) => ProgressBar::new(n as u64),
-        None => ProgressBar::new_spinner(),
-    };
-    if std::io::stderr().is_terminal() {
-        pb.set_draw_target(ProgressDrawTarget::stderr());
-    } else {
-        pb.set_draw_target(ProgressDrawTarget::hidden());
-    }
-    if let Ok(style) = ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} ({eta})") {
-        pb.set_style(style.progress_chars("=> "));
-    }
+    let pb = footmark_core::progress::with_template(
+        footmark_core::progress::bar(len),
+        "{msg} [{bar:40}] {pos}/{len} ({eta})",
+    );
     pb.set_message(what.to_string());
     pb
 }

@@ -4,8 +4,8 @@
 use super::common::NameFile;
 use super::common::{print_json, ImuInput};
 use anyhow::Context;
-use footmark_ins::adaptive::{AdaptiveSchedule, AdaptiveThreshold, MeanFilter};
 use footmark_classify::Model;
+use footmark_ins::adaptive::{AdaptiveSchedule, AdaptiveThreshold, MeanFilter};
 use serde_json::json;
 use std::path::PathBuf;
 

@@ -1,7 +1,7 @@
 //! Helpers shared by the subcommands: IMU input options and JSON output.
 
-use footmark_io::{AccelUnit, CsvOptions, GyroUnit, TimeUnit};
 use footmark_core::ImuLog;
+use footmark_io::{AccelUnit, CsvOptions, GyroUnit, TimeUnit};
 use std::path::Path;
 
 /// Options for reading an IMU file (CSV units; .mat files ignore them).

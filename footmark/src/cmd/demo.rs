@@ -8,7 +8,6 @@ use super::common::NameFile;
 use super::report::output_json;
 use anyhow::Context;
 use footmark_ins::detect::Detector;
-use footmark_sim::{mocap_options, mocap_session, MotionType, Subject};
 use footmark_ins::tune::{LogGrid, MocapDetector, Motion as TuneMotion, Sweep};
 use footmark_reports::fscore::ThresholdSweep;
 use footmark_reports::mocap::MocapFigure;
@@ -17,6 +16,7 @@ use footmark_reports::speed::SpeedFigure;
 use footmark_reports::survey_map::{SurveyMapFigure, SurveyMarker};
 use footmark_reports::tables::SubjectGamma;
 use footmark_reports::{InsVariant, Motion};
+use footmark_sim::{mocap_options, mocap_session, MotionType, Subject};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -179,8 +179,8 @@ fn classifier_part(input: &mut ReportInput, subjects: u32, seed: u64) -> anyhow:
         ConfusionMatrix, FeatureKind, FeatureMatrix, FeatureSpec, Model, PaperProtocol, SvmParams,
         WindowConfig,
     };
-    use footmark_sim::{classifier_session, SimOptions};
     use footmark_reports::confusion::ConfusionFigure;
+    use footmark_sim::{classifier_session, SimOptions};
     let opts = SimOptions::default();
     let names: Vec<String> = MotionType::ALL
         .iter()

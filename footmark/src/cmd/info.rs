@@ -5,8 +5,8 @@
 //! figures); a `.mat` file is read whole (the format is not streamable).
 
 use super::common::{print_json, ImuInput};
-use footmark_io::CsvStream;
 use footmark_ins::stream::PeriodStats;
+use footmark_io::CsvStream;
 use serde_json::json;
 use std::path::PathBuf;
 

@@ -16,15 +16,15 @@
 use super::common::{print_json, ImuInput};
 use super::detect::DetectorArgs;
 use anyhow::{bail, Context};
+use footmark_classify::Model;
+use footmark_core::{ImuLog, NavState};
 use footmark_ins::adaptive::{
     auto_rate_hz, AdaptiveThreshold, AutoThreshold, MeanFilter, ZvShare, AUTO_RATE_PERIODS,
 };
-use footmark_classify::Model;
 use footmark_ins::detect::{decide, Detector, Threshold};
 use footmark_ins::ekf::{self, BiasConfig, EkfConfig};
-use footmark_io::{StateBlock, TrajectoryFormat, TrajectoryLines};
 use footmark_ins::stream::{self, InsStream, InsSummary, StreamThreshold, ZvSource};
-use footmark_core::{ImuLog, NavState};
+use footmark_io::{StateBlock, TrajectoryFormat, TrajectoryLines};
 use nalgebra::Vector3;
 use serde_json::{json, Value};
 use std::io::Write;

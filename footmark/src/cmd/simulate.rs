@@ -63,15 +63,6 @@ fn sensor(a: &Args) -> SensorModel {
     }
 }
 
-fn progress(n: usize) -> indicatif::ProgressBar {
-    use std::io::IsTerminal;
-    if std::io::stderr().is_terminal() {
-        indicatif::ProgressBar::new(n as u64)
-    } else {
-        indicatif::ProgressBar::hidden()
-    }
-}
-
 /// Writes one trial's files into `dir` as `<stem>.csv`, `<stem>.mat`, `<stem>_motion.csv`,
 /// `<stem>_truth.csv` and (when it has markers) `<stem>_triggers.csv`; returns its index
 /// entry with paths relative to `root`.
@@ -138,7 +129,7 @@ type Job<'a> = (
 );
 
 fn run_jobs(root: &Path, jobs: Vec<Job<'_>>) -> anyhow::Result<Vec<Value>> {
-    let bar = progress(jobs.len());
+    let bar = footmark_core::progress::bar(Some(jobs.len()));
     let out: Vec<anyhow::Result<Value>> = jobs
         .par_iter()
         .map(|(sub, stem, extra, runner)| {
@@ -269,7 +260,7 @@ fn hallway(a: &Args, sensor: SensorModel) -> anyhow::Result<Value> {
     let markers: Vec<Value> = camp
         .markers
         .iter()
-        .zip(sim::HALLWAY_MARKER_YAW_RAD)
+        .zip(footmark_core::hallway::MARKER_YAW_RAD)
         .enumerate()
         .map(|(i, (p, yaw))| json!({ "id": i + 1, "position": vec3(p), "yaw_rad": yaw }))
         .collect();
@@ -280,7 +271,7 @@ fn hallway(a: &Args, sensor: SensorModel) -> anyhow::Result<Value> {
         "sensor": sensor,
         "frame": "navigation frame of marker 1, z-up, metres; truth = sensor position (8 cm above the floor at mid-stance)",
         "markers": markers,
-        "corner": vec3(&sim::HALLWAY_CORNER),
+        "corner": vec3(&footmark_core::hallway::CORNER),
         "visits": camp.visits,
         "path_length_m": sim::PathPlan::hallway(&sim::HallwayKind::Walk.segments(), 0.0, 0.0).length_m(),
         "subjects": camp.subjects.iter().map(subject_json).collect::<Vec<_>>(),

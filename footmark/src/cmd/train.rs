@@ -8,8 +8,8 @@ use footmark_classify::{
     spaced_starts, ConfusionMatrix, FeatureKind, FeatureMatrix, FeatureSpec, GridSearch, Model,
     PaperProtocol, SvmParams, WindowConfig,
 };
-use footmark_io::MatValue;
 use footmark_core::ImuLog;
+use footmark_io::MatValue;
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::time::Instant;

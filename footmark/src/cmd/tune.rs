@@ -71,15 +71,6 @@ pub struct Args {
     pub json: bool,
 }
 
-fn progress(n: usize) -> indicatif::ProgressBar {
-    use std::io::IsTerminal;
-    if std::io::stderr().is_terminal() {
-        indicatif::ProgressBar::new(n as u64)
-    } else {
-        indicatif::ProgressBar::hidden()
-    }
-}
-
 /// One file's statistic and truth, for both motions' speed thresholds when needed.
 struct FileScores {
     name: String,
@@ -127,7 +118,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     } else {
         Detector::paper()
     };
-    let bar = progress(a.files.len());
+    let bar = footmark_core::progress::bar(Some(a.files.len()));
     let mut files = Vec::with_capacity(a.files.len());
     let mut detector_used = None;
     for f in &a.files {
@@ -318,7 +309,7 @@ pub fn fscore_gammas(
     } else {
         Default::default()
     };
-    let bar = progress(files.len());
+    let bar = footmark_core::progress::bar(Some(files.len()));
     let mut trials = Vec::with_capacity(files.len());
     let mut motions = Vec::with_capacity(files.len());
     let mut unlabelled = Vec::new();

@@ -9,8 +9,8 @@ use anyhow::{bail, Context};
 use footmark_ins::adaptive::{auto_rate_hz, AutoThreshold, MeanFilter};
 use footmark_ins::detect::{Detector, Threshold};
 use footmark_ins::eval::{evaluate_trial_with, stored_gamma, TrialErrors, ZvSource};
-use footmark_io::PyshoeTrial;
 use footmark_ins::tune::{read_labels, ClassGammaRule, FittedAdaptive, LabelledSet, LooOptions};
+use footmark_io::PyshoeTrial;
 use rayon::prelude::*;
 use serde_json::json;
 use std::collections::BTreeMap;
@@ -147,15 +147,6 @@ fn reference(dir: &Path) -> BTreeMap<String, f64> {
     m
 }
 
-fn progress(n: usize) -> indicatif::ProgressBar {
-    use std::io::IsTerminal;
-    if std::io::stderr().is_terminal() {
-        indicatif::ProgressBar::new(n as u64)
-    } else {
-        indicatif::ProgressBar::hidden()
-    }
-}
-
 /// `--class-gamma`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum ClassGammaArg {
@@ -262,7 +253,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         _ => None,
     };
     let refs = reference(&a.dir);
-    let bar = progress(files.len());
+    let bar = footmark_core::progress::bar(Some(files.len()));
     let mut rows = Vec::new();
     let mut detector_used = None;
     let mut loo_rows = Vec::new();

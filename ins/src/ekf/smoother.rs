@@ -547,9 +547,10 @@ mod tests {
     /// `P_{k+1|k} = F P_k|k F^T + Q` (the filter's own prediction, recomputed here).
     #[test]
     fn backward_pass_equals_the_textbook_rts_recursion() {
-        let path = footmark_testdata::shared_dir().join("data/pyshoe-vicon/2017-11-22-11-22-03.mat");
-        let trial =
-            footmark_io::read_pyshoe_mat(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let path =
+            footmark_testdata::shared_dir().join("data/pyshoe-vicon/2017-11-22-11-22-03.mat");
+        let trial = footmark_io::read_pyshoe_mat(&path)
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         let n_s = 1500;
         let log = ImuLog::new(
             trial.log.t()[..n_s].to_vec(),

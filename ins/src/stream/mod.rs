@@ -31,11 +31,11 @@ pub use auto::AutoStream;
 pub use period::PeriodStats;
 
 use crate::adaptive::{AdaptiveThreshold, AutoThreshold, AutoThresholdError};
-use footmark_classify::{Model, ModelError};
 use crate::detect::{DetectError, Detector, StreamingDetector};
 use crate::ekf::{initial_attitude, Alignment, DtSource, Ekf, EkfConfig, InsError};
-use footmark_io::{CsvOptions, CsvStream, ReadError, StateBlock};
 use crate::NavState;
+use footmark_classify::{Model, ModelError};
+use footmark_io::{CsvOptions, CsvStream, ReadError, StateBlock};
 use nalgebra::Vector3;
 use std::collections::VecDeque;
 use std::path::Path;

@@ -12,14 +12,14 @@
 
 use super::{per_trial, MocapDetector, Motion, Search, TrialScores, TuneError};
 use crate::adaptive::{AdaptiveSchedule, AdaptiveThreshold, MeanFilter};
-use footmark_classify::{
-    FeatureKind, FeatureMatrix, FeatureSpec, Model, ModelError, PaperProtocol, SvmParams,
-    WindowConfig, WindowError,
-};
 use crate::detect::{decide, DetectError, Detector, Threshold};
 use crate::ekf::{self, EkfConfig, InsError};
 use crate::eval::{score, EvalError};
 use crate::ImuLog;
+use footmark_classify::{
+    FeatureKind, FeatureMatrix, FeatureSpec, Model, ModelError, PaperProtocol, SvmParams,
+    WindowConfig, WindowError,
+};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 

@@ -29,7 +29,7 @@ pub fn hallway_path(n: usize, scale: f64) -> Vec<Vector3<f64>> {
 }
 
 pub fn markers() -> Vec<MapMarker> {
-    footmark_sim::HALLWAY_MARKERS
+    footmark_core::hallway::MARKERS
         .iter()
         .enumerate()
         .map(|(i, p)| MapMarker {

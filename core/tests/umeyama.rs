@@ -1,7 +1,6 @@
 //! Umeyama alignment against closed forms and its degenerate-geometry errors.
 
-use footmark_survey::umeyama::Umeyama;
-use footmark_survey::SurveyError;
+use footmark_core::geometry::Umeyama;
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
 fn pts(v: &[[f64; 3]]) -> Vec<Point3<f64>> {
@@ -74,8 +73,8 @@ fn stretched_cross_has_the_closed_form_scale_and_residuals() {
 fn degenerate_point_sets_are_errors() {
     let u = Umeyama::default();
     let msg = |src: &[[f64; 3]], dst: &[[f64; 3]]| match u.align(&pts(src), &pts(dst)) {
-        Err(SurveyError::DegeneratePoints(m)) => m,
-        other => panic!("expected a degenerate-points error, got {other:?}"),
+        Err(e) => e.to_string(),
+        Ok(a) => panic!("expected a degenerate-points error, got {a:?}"),
     };
     let two = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]];
     assert_eq!(msg(&two, &two), "source: 2 point(s), at least 3 needed");
