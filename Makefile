@@ -13,6 +13,8 @@ demo: deps
 test: deps
 	$(CARGO) fmt --all --check
 	$(CARGO) clippy --workspace --all-targets --all-features -- -D warnings
+	# the EKF alone (no readers, classifier, rand or rayon) keeps building
+	$(CARGO) clippy -p footmark-ins --no-default-features --lib -- -D warnings
 	$(CARGO) test --workspace --all-features
 
 build: deps

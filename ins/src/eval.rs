@@ -6,7 +6,9 @@
 //! contribute to no mean and are never chosen as an alignment origin or sample.
 
 use crate::detect::{Detector, Threshold};
-use crate::ekf::{self, EkfConfig, InsError};
+use crate::ekf::InsError;
+#[cfg(feature = "io")]
+use crate::ekf::{self, EkfConfig};
 use footmark_core::geometry::{umeyama_planar, GeometryError, PlanarTransform};
 #[cfg(feature = "io")]
 use footmark_io::PyshoeTrial;
