@@ -21,8 +21,8 @@
 
 use footmark_ins::ekf::{self, EkfConfig, Smoother};
 use footmark_ins::eval::{armse, pyshoe_align, to_pyshoe_output_frame, Dims};
-use footmark_ins::io::read_pyshoe_mat;
-use footmark_ins::shared::shared_dir;
+use footmark_io::read_pyshoe_mat;
+use footmark_testdata::shared_dir;
 use nalgebra::{Rotation2, Vector2, Vector3};
 
 /// Midpoints of the runs of zero-velocity samples.

@@ -13,11 +13,10 @@
 
 use footmark_ins::ekf::{smoother::run_with, EkfConfig, LevelConfig, Smoother};
 use footmark_ins::eval::score;
-use footmark_ins::io::{read_pyshoe_mat, PyshoeTrial};
-use footmark_ins::shared::shared_dir;
 use footmark_ins::ImuLog;
+use footmark_io::{read_pyshoe_mat, PyshoeTrial};
+use footmark_testdata::shared_dir;
 use nalgebra::Vector3;
-use rayon::prelude::*;
 
 #[derive(Clone, Copy, Debug)]
 enum Bias {
@@ -187,7 +186,7 @@ fn main() {
         ] {
             let cfg = EkfConfig { level, ..*cfg };
             let e: Vec<(f64, f64)> = trials
-                .par_iter()
+                .iter()
                 .map(|t| armse(t, *scale, *bias, &cfg, sm))
                 .collect();
             let half = |odd: bool| {

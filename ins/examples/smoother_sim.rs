@@ -9,7 +9,7 @@
 //! `cargo run --release -p footmark-ins --example smoother_sim`
 
 use footmark_ins::ekf::{run, smooth, EkfConfig, SmootherOptions};
-use footmark_ins::sim::*;
+use footmark_sim::*;
 use nalgebra::Vector3;
 
 fn main() {
