@@ -8,6 +8,7 @@ mod csv_imu;
 mod csv_stream;
 mod error;
 mod mat;
+mod traj_in;
 mod traj_out;
 mod traj_stream;
 
@@ -18,6 +19,9 @@ pub use error::{
     check_findings, check_plausible, finding_text, read_pyshoe_mat_checked, ReadError,
 };
 pub use mat::{parse_pyshoe_mat, read_pyshoe_mat, write_mat, MatValue, PyshoeTrial};
+pub use traj_in::{
+    parse_trajectory, read_trajectory, ExternalTrajectory, TrajFrame, TrajInFormat, TrajReadOptions,
+};
 pub use traj_out::{
     write_trajectory, write_trajectory_csv, write_trajectory_streamed, write_trajectory_tum,
     TrajectoryFormat,
