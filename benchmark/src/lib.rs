@@ -12,6 +12,7 @@
 
 pub mod align;
 pub mod campaign;
+pub mod dense;
 pub mod error;
 pub mod run;
 pub mod score;
