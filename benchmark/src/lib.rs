@@ -17,6 +17,7 @@ pub mod error;
 pub mod run;
 pub mod score;
 pub mod simulated;
+pub mod single;
 pub mod tables;
 pub mod triggers;
 

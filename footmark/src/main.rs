@@ -47,6 +47,8 @@ enum Command {
     Report(cmd::report::Args),
     /// The whole pipeline on simulated data, ending in a report (`make demo`)
     Demo(cmd::demo::Args),
+    /// One trajectory (TUM, CSV, pyshoe .mat) against a dense truth or a marker map: APE, ARMSE, drift per 10 m
+    Score(cmd::score::Args),
     /// Hallway benchmark of a campaign manifest: trigger and frame alignment, furthest-point error, Table II
     Bench(cmd::bench::Args),
     /// Printable AprilTag (tag36h11) sheets, SVG and PDF at true size (runs footmark-vision)
@@ -80,6 +82,7 @@ fn main() -> ExitCode {
         Command::Report(a) => cmd::report::run(a),
         Command::Demo(a) => cmd::demo::run(a),
         Command::Bench(a) => cmd::bench::run(a),
+        Command::Score(a) => cmd::score::run(a),
     };
     exit(result.map(|()| ExitCode::SUCCESS))
 }

@@ -20,6 +20,7 @@ pub mod mocap;
 pub mod pdf;
 pub mod precision_recall;
 pub mod report;
+pub mod score_track;
 pub mod speed;
 pub mod style;
 pub mod survey_map;

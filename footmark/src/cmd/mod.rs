@@ -9,6 +9,7 @@ pub mod info;
 pub mod ins;
 pub mod points;
 pub mod report;
+pub mod score;
 pub mod simulate;
 pub mod survey;
 pub mod train;
