@@ -24,8 +24,7 @@
 use crate::error::BenchError;
 use footmark_ins::eval::{pyshoe_align, umeyama_2d};
 use footmark_ins::Trajectory;
-use footmark_survey::umeyama::Umeyama;
-use nalgebra::{Point3, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
 /// How the estimate is put into the truth's frame before its errors are measured.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -369,18 +368,7 @@ fn fit(
             Ok(SimTransform::new(q, t0 - q * e0, 1.0))
         }
         DenseAlignment::Se3 | DenseAlignment::Sim3 => {
-            let src: Vec<Point3<f64>> = pairs.iter().map(|(e, _)| Point3::from(*e)).collect();
-            let dst: Vec<Point3<f64>> = pairs.iter().map(|(_, t)| Point3::from(*t)).collect();
-            let u = Umeyama {
-                with_scale: alignment == DenseAlignment::Sim3,
-                ..Umeyama::default()
-            };
-            let a = u.align(&src, &dst).map_err(|e| err(e.to_string()))?;
-            Ok(SimTransform::new(
-                a.transform.rotation,
-                a.transform.translation.vector,
-                a.scale,
-            ))
+            umeyama_3d(&pairs, alignment == DenseAlignment::Sim3).map_err(err)
         }
         DenseAlignment::Planar => {
             let (e, t): (Vec<_>, Vec<_>) = pairs.iter().copied().unzip();
@@ -401,6 +389,55 @@ fn fit(
             Ok(SimTransform::new(q, truth[i0] - q * est[i0], 1.0))
         }
     }
+}
+
+/// Umeyama's closed form (1991) taking the first of each pair onto the second, with scale
+/// for Sim(3). The same algebra as `footmark_survey::umeyama::Umeyama::align`, without its
+/// pairwise duplicate check: that check is quadratic in the number of points and refuses
+/// coinciding points, which a foot standing still produces by the hundred.
+fn umeyama_3d(
+    pairs: &[(Vector3<f64>, Vector3<f64>)],
+    with_scale: bool,
+) -> Result<SimTransform, String> {
+    let n = pairs.len() as f64;
+    if pairs.len() < 3 {
+        return Err(format!("{} sample(s), at least 3 needed", pairs.len()));
+    }
+    let mu_s = pairs.iter().map(|p| p.0).sum::<Vector3<f64>>() / n;
+    let mu_d = pairs.iter().map(|p| p.1).sum::<Vector3<f64>>() / n;
+    let var_s = pairs
+        .iter()
+        .map(|p| (p.0 - mu_s).norm_squared())
+        .sum::<f64>()
+        / n;
+    let sigma = pairs
+        .iter()
+        .map(|(s, d)| (d - mu_d) * (s - mu_s).transpose())
+        .sum::<Matrix3<f64>>()
+        / n;
+    let svd = sigma.svd(true, true);
+    let (Some(u), Some(v_t)) = (svd.u, svd.v_t) else {
+        return Err("the SVD of the cross-covariance failed".into());
+    };
+    // the second singular value vanishes when either track is a line (or a point)
+    let sv = svd.singular_values;
+    let mut order: Vec<f64> = sv.iter().copied().collect();
+    order.sort_by(|a, b| b.total_cmp(a));
+    if !(order[1] > 1e-12 * order[0].max(1e-300)) || var_s <= 0.0 {
+        return Err("the tracks are collinear or do not move: the rotation is undetermined".into());
+    }
+    let mut d = Matrix3::identity();
+    if u.determinant() * v_t.determinant() < 0.0 {
+        d[(2, 2)] = -1.0;
+    }
+    let r = u * d * v_t;
+    let scale = if with_scale {
+        (sv[0] * d[(0, 0)] + sv[1] * d[(1, 1)] + sv[2] * d[(2, 2)]) / var_s
+    } else {
+        1.0
+    };
+    let q = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r));
+    Ok(SimTransform::new(q, mu_d - q * (mu_s * scale), scale))
 }
 
 /// Cumulative 3D path length [m] of `p`, NaN rows adding nothing.
@@ -482,11 +519,12 @@ fn offset_cost(
     (n > 0).then(|| ((s / n as f64).sqrt(), n))
 }
 
-/// Estimates the offset [s] minimising the RMS 3D error after `alignment` (`planar` for
+/// Estimates the offset [s] minimising the RMS 3D error after `alignment` (`se3` for
 /// the alignments anchored on one or two samples): a grid at the estimate's median
-/// sample period over `guess +- max_abs`, among offsets associating at least half as many
-/// samples as the best-covered offset, then a golden-section refinement within one
-/// period of the best grid point.
+/// sample period over `guess +- max_abs` on at most 600 of the estimate's samples, among
+/// offsets associating at least half as many samples as the best-covered offset; then
+/// that grid on all samples within 3 periods of the best; then a golden-section
+/// refinement within one period of the best grid point.
 fn estimate_offset(
     est: &Trajectory,
     truth: &Trajectory,
@@ -495,7 +533,7 @@ fn estimate_offset(
     alignment: DenseAlignment,
 ) -> Result<f64, BenchError> {
     let alignment = match alignment {
-        DenseAlignment::FirstPose | DenseAlignment::Pyshoe => DenseAlignment::Planar,
+        DenseAlignment::FirstPose | DenseAlignment::Pyshoe => DenseAlignment::Se3,
         a => a,
     };
     let dt = median_period(&est.t);
@@ -504,30 +542,46 @@ fn estimate_offset(
             "estimating a time offset needs at least two estimate samples".into(),
         ));
     }
+    // coarse: every grid step (one estimate period) on at most COARSE_SAMPLES samples
+    const COARSE_SAMPLES: usize = 600;
+    let every = est.len().div_ceil(COARSE_SAMPLES).max(1);
+    let coarse = Trajectory {
+        t: est.t.iter().step_by(every).copied().collect(),
+        states: est.states.iter().step_by(every).copied().collect(),
+    };
     let steps = (max_abs / dt).ceil() as i64;
-    let grid: Vec<(f64, Option<(f64, usize)>)> = (-steps..=steps)
-        .map(|k| {
-            let off = guess + (k as f64 * dt).clamp(-max_abs, max_abs);
-            (off, offset_cost(est, truth, off, alignment))
-        })
-        .collect();
-    let most = grid
-        .iter()
-        .filter_map(|(_, c)| c.map(|c| c.1))
-        .max()
-        .unwrap_or(0);
+    let grid_cost = |traj: &Trajectory, offsets: &mut dyn Iterator<Item = f64>| {
+        offsets
+            .map(|off| (off, offset_cost(traj, truth, off, alignment)))
+            .collect::<Vec<_>>()
+    };
+    let pick = |grid: &[(f64, Option<(f64, usize)>)]| -> Option<(f64, usize)> {
+        let most = grid.iter().filter_map(|(_, c)| c.map(|c| c.1)).max()?;
+        grid.iter()
+            .filter_map(|(o, c)| c.filter(|c| 2 * c.1 >= most).map(|c| (*o, c.0)))
+            .fold(None, |b: Option<(f64, f64)>, (o, c)| match b {
+                Some((_, bc)) if bc <= c => b,
+                _ => Some((o, c)),
+            })
+            .map(|(o, _)| (o, most))
+    };
+    let at = |k: i64| guess + (k as f64 * dt).clamp(-max_abs, max_abs);
+    let g = grid_cost(&coarse, &mut (-steps..=steps).map(at));
+    let (coarse_best, _) = pick(&g).ok_or_else(|| {
+        BenchError::Alignment(format!(
+            "no time offset within {guess} +- {max_abs} s associates the estimate with the truth"
+        ))
+    })?;
+    // fine: the full estimate, 3 periods either side of the coarse optimum
+    let g = grid_cost(est, &mut (-3..=3).map(|k| coarse_best + k as f64 * dt));
+    let (best, most) = pick(&g).ok_or_else(|| {
+        BenchError::Alignment("the time offset search found no associated samples".into())
+    })?;
     if most < 3 {
         return Err(BenchError::Alignment(format!(
             "no time offset within {guess} +- {max_abs} s associates 3 estimate samples with the truth"
         )));
     }
-    let (best, _) = grid
-        .iter()
-        .filter_map(|(o, c)| c.filter(|c| 2 * c.1 >= most).map(|c| (*o, c.0)))
-        .fold(
-            (guess, f64::INFINITY),
-            |b, (o, c)| if c < b.1 { (o, c) } else { b },
-        );
     let cost = |o: f64| {
         offset_cost(est, truth, o, alignment)
             .filter(|c| 2 * c.1 >= most)

@@ -8,7 +8,9 @@ use crate::align::FrameAlignment;
 use crate::dense::DenseScore;
 use crate::error::BenchError;
 use crate::score::{score_trajectory, TrialScore, Visit};
-use crate::triggers::{check_count, estimate_clock, route_distances, ClockMode, ClockModel, PathLength};
+use crate::triggers::{
+    check_count, estimate_clock, route_distances, ClockMode, ClockModel, PathLength,
+};
 use footmark_ins::Trajectory;
 use nalgebra::Vector3;
 
@@ -152,8 +154,7 @@ mod tests {
     fn markers_with_an_estimated_clock() {
         let m = footmark_ins::sim::HALLWAY_MARKERS;
         let seq = [0usize, 1, 2, 3, 4, 5, 4, 3, 2, 1, 0];
-        let visited: Vec<(u32, Vector3<f64>)> =
-            seq.iter().map(|&i| (i as u32 + 1, m[i])).collect();
+        let visited: Vec<(u32, Vector3<f64>)> = seq.iter().map(|&i| (i as u32 + 1, m[i])).collect();
         // walk at 1 m/s along straight lines, 200 Hz
         let mut traj = Trajectory::default();
         let mut presses = Vec::new();

@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{footmark, run_err, run_json, run_ok, shared, simulate_hallway, trial};
+use common::{footmark, run_err, run_json, run_ok, simulate_hallway, trial};
 use nalgebra::{UnitQuaternion, Vector3};
 use serde_json::Value;
 use std::fmt::Write as _;
@@ -103,7 +103,10 @@ fn simulated_offset_and_transform_recovered_by_each_alignment() {
         let s = &v["dense"];
         assert_eq!(s["alignment"], align);
         let off = f(&s["time"]["offset_s"]);
-        assert!((off - OFFSET).abs() < 1.0 / EST_RATE, "{align}: offset {off}");
+        assert!(
+            (off - OFFSET).abs() < 1.0 / EST_RATE,
+            "{align}: offset {off}"
+        );
         assert!((off - OFFSET).abs() < 1e-4, "{align}: offset {off}");
         let x = &s["transform"];
         let w: Vec<f64> = (0..4).map(|k| f(&x["rotation_wxyz"][k])).collect();
@@ -177,8 +180,21 @@ fn round_trip_reproduces_vicon_eval_armse() {
         "--ekf",
         "pyshoe",
     ];
-    run_ok(footmark().arg("ins").arg(&mat).args(flags).arg("--out").arg(&est));
-    let ve = run_json(footmark().arg("vicon-eval").arg(&vicon).args(flags).arg("--json"));
+    run_ok(
+        footmark()
+            .arg("ins")
+            .arg(&mat)
+            .args(flags)
+            .arg("--out")
+            .arg(&est),
+    );
+    let ve = run_json(
+        footmark()
+            .arg("vicon-eval")
+            .arg(&vicon)
+            .args(flags)
+            .arg("--json"),
+    );
     let row = &ve["trials"][0];
     let v = run_json(
         footmark()
@@ -199,7 +215,14 @@ fn round_trip_reproduces_vicon_eval_armse() {
     // its 2D RMSE is vicon-eval's too (the usual RMSE after the same alignment)
     assert!((f(&s["ape_2d"]["rmse_m"]) - f(&row["rmse_2d"])).abs() < 1e-12);
     // and the default (planar) alignment, optimistic, scores it no worse in 3D RMSE
-    let p = run_json(footmark().arg("score").arg(&est).arg("--truth").arg(&mat).arg("--json"));
+    let p = run_json(
+        footmark()
+            .arg("score")
+            .arg(&est)
+            .arg("--truth")
+            .arg(&mat)
+            .arg("--json"),
+    );
     assert!(f(&p["dense"]["ape_3d"]["rmse_m"]) <= f(&s["ape_3d"]["rmse_m"]) + 1e-12);
     assert!(f(&p["dense"]["ape_2d"]["rmse_m"]) < 0.5, "{}", p["dense"]);
 }
@@ -286,34 +309,67 @@ fn plot_svg_and_pdf() {
     assert!(err.contains("expected a .svg or .pdf file"), "{err}");
 }
 
-/// Against the markers of a simulated hallway trial: `footmark ins`'s trajectory scored
-/// at the trigger presses, as the campaign scores it.
+/// Against the markers of a simulated hallway trial: `footmark ins`'s trajectory with the
+/// settings of the campaign's `gamma_walk` variant, scored at the trigger presses, scores
+/// exactly (bit for bit) as `footmark bench` scores that variant.
 #[test]
-fn markers_of_a_simulated_hallway_trial() {
+fn markers_score_as_the_campaign_does() {
     let d = tempfile::tempdir().unwrap();
     simulate_hallway(d.path());
-    let c = footmark_benchmark::Campaign::load(&d.path().join("campaign/campaign.toml")).unwrap();
-    let t = c
-        .trials
-        .iter()
-        .find(|t| t.motion == footmark_benchmark::Motion::Walk)
-        .unwrap();
+    let manifest = d.path().join("campaign/campaign.toml");
+    let c = footmark_benchmark::Campaign::load(&manifest).unwrap();
+    let t = &c.trials[0];
+    let gamma = c.subjects[&t.subject].gamma_walk;
     let est = d.path().join("est.csv");
-    run_ok(footmark().arg("ins").arg(&t.imu).arg("--out").arg(&est));
+    run_ok(
+        footmark()
+            .arg("ins")
+            .arg(&t.imu)
+            .args(["--gamma", &gamma.to_string(), "--ekf", "paper", "--out"])
+            .arg(&est),
+    );
     let v = run_json(
         footmark()
             .arg("score")
             .arg(&est)
             .arg("--campaign")
-            .arg(&c.path)
+            .arg(&manifest)
             .args(["--trial", &t.id, "--json"]),
     );
-    assert_eq!(v["marker_score"]["clock_mode"], serde_json::to_value(t.clock).unwrap());
     let s = &v["marker_score"]["score"];
     assert_eq!(s["alignment"], "causal");
     assert_eq!(s["visits"].as_array().unwrap().len(), t.visits.len());
-    // a walking trial with footmark's defaults closes within a few percent of the route
-    assert!(f(&s["loop_closure_pct"]) < 5.0, "{s}");
-    assert!(f(&s["furthest_point_error_m"]) < 3.0, "{s}");
-    let _ = shared();
+    let out = d.path().join("bench");
+    run_ok(
+        footmark()
+            .arg("bench")
+            .arg(&manifest)
+            .arg("--out")
+            .arg(&out),
+    );
+    let r: Value =
+        serde_json::from_slice(&std::fs::read(out.join("results.json")).unwrap()).unwrap();
+    let trial = r["trials"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|x| x["id"] == t.id.as_str())
+        .unwrap();
+    let walk = trial["variants"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|x| x["variant"] == "gamma_walk")
+        .unwrap();
+    let b = &walk["scores"][0];
+    for k in [
+        "furthest_point_error_m",
+        "rmse_m",
+        "mean_error_m",
+        "max_error_m",
+        "loop_closure_m",
+        "path_length_m",
+    ] {
+        assert_eq!(s[k], b[k], "{k}");
+    }
 }

@@ -49,11 +49,21 @@ impl ScoreTrackFigure {
             plot.axes(&mut chart)?;
             if !self.truth.is_empty() {
                 let runs = xy_runs(&self.truth, MAX_POINTS);
-                plot.lines(&mut chart, runs, data_line(style::TRUTH), Some("ground truth"))?;
+                plot.lines(
+                    &mut chart,
+                    runs,
+                    data_line(style::TRUTH),
+                    Some("ground truth"),
+                )?;
             }
             let runs = xy_runs(&self.estimate, MAX_POINTS);
             let colour = InsVariant::Walk.colour();
-            plot.lines(&mut chart, runs, data_line(colour), Some("estimate (aligned)"))?;
+            plot.lines(
+                &mut chart,
+                runs,
+                data_line(colour),
+                Some("estimate (aligned)"),
+            )?;
             if !self.markers.is_empty() {
                 let m = self.markers.iter().copied();
                 plot.labelled_points(&mut chart, m, PointShape::Square, "surveyed marker")?;
@@ -83,7 +93,10 @@ mod tests {
         let truth: Vec<_> = (0..100)
             .map(|i| Vector3::new(i as f64 * 0.1, (i as f64 * 0.1).sin(), 0.0))
             .collect();
-        let estimate: Vec<_> = truth.iter().map(|p| p + Vector3::new(0.0, 0.2, 0.0)).collect();
+        let estimate: Vec<_> = truth
+            .iter()
+            .map(|p| p + Vector3::new(0.0, 0.2, 0.0))
+            .collect();
         let f = ScoreTrackFigure {
             title: "est.tum".into(),
             alignment: "planar".into(),

@@ -9,11 +9,14 @@ use footmark_benchmark::single::{
 };
 use footmark_benchmark::triggers::{read_triggers, ClockMode};
 use footmark_benchmark::FrameAlignment;
-use footmark_ins::io::{read_trajectory, ExternalTrajectory, TrajFrame, TrajInFormat, TrajReadOptions};
+use footmark_ins::io::{
+    read_trajectory, ExternalTrajectory, TrajFrame, TrajInFormat, TrajReadOptions,
+};
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args, Debug)]
-#[command(after_help = "Against a dense truth (the default alignment is planar: yaw and translation):\n  \
+#[command(
+    after_help = "Against a dense truth (the default alignment is planar: yaw and translation):\n  \
 footmark score est.tum --truth mocap.tum\n  \
 footmark score est.csv --truth ../shared/data/pyshoe-vicon/2017-11-22-11-22-03.mat --align pyshoe --json\n  \
 footmark score est.csv --truth gt.csv --truth-rate 100 --time-offset estimate --align se3 --plot aligned.svg\n\
@@ -21,7 +24,8 @@ Against surveyed markers and trigger presses (the campaign's scores):\n  \
 footmark score est.csv --map map.json --triggers presses.csv --visits 1,2,3,4,5,6,5,4,3,2,1 --clock estimate-offset\n\n\
 Formats: TUM (t x y z qx qy qz qw), CSV with a header naming x,y,z (and t, else --rate),\n\
 footmark's trajectory CSV, pyshoe .mat (gt at ts). Frames: z-up (default), z-down (NED:\n\
-(x, y, z) -> (x, -y, -z)), pyshoe (y mirrored, the default of .mat).")]
+(x, y, z) -> (x, -y, -z)), pyshoe (y mirrored, the default of .mat)."
+)]
 pub struct Args {
     /// The trajectory to score (TUM, CSV, or a pyshoe .mat's gt)
     pub estimate: PathBuf,
@@ -71,7 +75,12 @@ pub struct Args {
     pub align: Option<String>,
     /// Clock offset [s] of the truth against the estimate (t_truth = t_estimate + offset),
     /// or `estimate` (default 0: the same clock)
-    #[arg(long, value_name = "S|estimate", default_value = "0", allow_hyphen_values = true)]
+    #[arg(
+        long,
+        value_name = "S|estimate",
+        default_value = "0",
+        allow_hyphen_values = true
+    )]
     pub time_offset: String,
     /// Search range [s] of --time-offset estimate, around 0 (or around the difference of
     /// the start times when the two time spans do not overlap)
@@ -144,7 +153,10 @@ fn dense_options(a: &Args) -> anyhow::Result<DenseOptions> {
     let time_offset = match a.time_offset.as_str() {
         "estimate" => {
             if !(a.max_offset.is_finite() && a.max_offset >= 0.0) {
-                bail!("--max-offset {}: expected a finite number >= 0", a.max_offset);
+                bail!(
+                    "--max-offset {}: expected a finite number >= 0",
+                    a.max_offset
+                );
             }
             TimeOffset::Estimate {
                 max_abs_s: a.max_offset,
@@ -165,8 +177,9 @@ fn dense_options(a: &Args) -> anyhow::Result<DenseOptions> {
 fn marker_alignment(a: &Args) -> anyhow::Result<FrameAlignment> {
     match &a.align {
         None => Ok(FrameAlignment::default()),
-        Some(s) => FrameAlignment::parse(s)
-            .with_context(|| format!("--align {s}: against markers, expected causal or umeyama-2d")),
+        Some(s) => FrameAlignment::parse(s).with_context(|| {
+            format!("--align {s}: against markers, expected causal or umeyama-2d")
+        }),
     }
 }
 
@@ -214,13 +227,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             m.clock,
             alignment,
         )
-        .with_context(|| {
-            format!(
-                "scoring {} at {}",
-                a.estimate.display(),
-                m.source.triggers
-            )
-        })?;
+        .with_context(|| format!("scoring {} at {}", a.estimate.display(), m.source.triggers))?;
         let visited = m.visited;
         report.markers = Some(m.source);
         let tr = s.score.transform;
@@ -260,13 +267,25 @@ fn marker_inputs(a: &Args) -> anyhow::Result<MarkerInputs> {
             let c = footmark_benchmark::Campaign::load(cp)?; // names the file
             let t = c.trials.iter().find(|t| &t.id == id).with_context(|| {
                 let ids: Vec<&str> = c.trials.iter().map(|t| t.id.as_str()).collect();
-                format!("{}: no trial '{id}' (trials: {})", cp.display(), ids.join(", "))
+                format!(
+                    "{}: no trial '{id}' (trials: {})",
+                    cp.display(),
+                    ids.join(", ")
+                )
             })?;
-            let trig = t.triggers.clone().with_context(|| {
-                format!("{}: trial '{id}' has no trigger file", cp.display())
-            })?;
+            let trig = t
+                .triggers
+                .clone()
+                .with_context(|| format!("{}: trial '{id}' has no trigger file", cp.display()))?;
             let map_name = format!("{} (trial {id})", cp.display());
-            (c.markers.clone(), trig, t.visits.clone(), c.route.clone(), t.clock, map_name)
+            (
+                c.markers.clone(),
+                trig,
+                t.visits.clone(),
+                c.route.clone(),
+                t.clock,
+                map_name,
+            )
         }
         _ => {
             let (Some(map), Some(trig)) = (&a.map, &a.triggers) else {
@@ -274,7 +293,14 @@ fn marker_inputs(a: &Args) -> anyhow::Result<MarkerInputs> {
             };
             let markers = footmark_benchmark::campaign::read_map_json(map)?; // names the file
             let name = map.display().to_string();
-            (markers, trig.clone(), a.visits.clone(), None, ClockMode::Same, name)
+            (
+                markers,
+                trig.clone(),
+                a.visits.clone(),
+                None,
+                ClockMode::Same,
+                name,
+            )
         }
     };
     let presses = read_triggers(&trig)?; // names the file
