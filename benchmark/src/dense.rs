@@ -423,7 +423,7 @@ fn umeyama_3d(
     let sv = svd.singular_values;
     let mut order: Vec<f64> = sv.iter().copied().collect();
     order.sort_by(|a, b| b.total_cmp(a));
-    if !(order[1] > 1e-12 * order[0].max(1e-300)) || var_s <= 0.0 {
+    if order[1].is_nan() || order[1] <= 1e-12 * order[0].max(1e-300) || var_s <= 0.0 {
         return Err("the tracks are collinear or do not move: the rotation is undetermined".into());
     }
     let mut d = Matrix3::identity();
