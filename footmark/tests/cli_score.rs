@@ -372,4 +372,56 @@ fn markers_score_as_the_campaign_does() {
     ] {
         assert_eq!(s[k], b[k], "{k}");
     }
+    // the same through --map, --triggers and --visits, the markers in a map file
+    let markers: Vec<String> = c
+        .markers
+        .iter()
+        .map(|(id, p)| {
+            format!(
+                "{{\"id\": {id}, \"position\": [{:?}, {:?}, {:?}], \"rotation\": {{\"w\": 1.0, \"x\": 0.0, \"y\": 0.0, \"z\": 0.0}}}}",
+                p.x, p.y, p.z
+            )
+        })
+        .collect();
+    let map = d.path().join("map.json");
+    std::fs::write(
+        &map,
+        format!(
+            "{{\"schema_version\": 1, \"origin_marker\": 1, \"method\": \"truth\", \"markers\": [{}]}}",
+            markers.join(", ")
+        ),
+    )
+    .unwrap();
+    let visits: Vec<String> = t.visits.iter().map(|v| v.to_string()).collect();
+    let m = run_json(
+        footmark()
+            .arg("score")
+            .arg(&est)
+            .arg("--map")
+            .arg(&map)
+            .arg("--triggers")
+            .arg(t.triggers.as_ref().unwrap())
+            .arg("--visits")
+            .arg(visits.join(","))
+            .arg("--json"),
+    );
+    let ms = &m["marker_score"]["score"];
+    for k in ["furthest_point_error_m", "rmse_m", "visits"] {
+        assert_eq!(ms[k], s[k], "{k}");
+    }
+    // the simulated route is not straight between markers: the path length is the
+    // straight lines' without the campaign's route polyline
+    assert!(f(&ms["path_length_m"]) > 0.0);
+    // a marker the map does not have
+    let err = run_err(
+        footmark()
+            .arg("score")
+            .arg(&est)
+            .arg("--map")
+            .arg(&map)
+            .arg("--triggers")
+            .arg(t.triggers.as_ref().unwrap())
+            .args(["--visits", "1,99"]),
+    );
+    assert!(err.contains("visits: marker 99 is not in"), "{err}");
 }
