@@ -3,7 +3,7 @@
 //! know, absolute position errors and the drift over travelled distance.
 //!
 //! No file access: the caller reads both trajectories (e.g. with
-//! `footmark_ins::io::read_trajectory`) into footmark's navigation frame (z-up) first.
+//! `footmark_io::read_trajectory`) into footmark's navigation frame (z-up) first.
 //!
 //! # Time association
 //! The estimate's sample at `t` [s] is compared with the truth at `t + offset_s`, the
@@ -22,8 +22,9 @@
 //! the two xy displacements at the first sample 0.8 m from the start).
 
 use crate::error::BenchError;
-use footmark_ins::eval::{pyshoe_align, umeyama_2d};
-use footmark_ins::Trajectory;
+use footmark_core::geometry::umeyama_planar;
+use footmark_core::Trajectory;
+use footmark_ins::eval::pyshoe_align;
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
 /// How the estimate is put into the truth's frame before its errors are measured.
@@ -372,12 +373,12 @@ fn fit(
         }
         DenseAlignment::Planar => {
             let (e, t): (Vec<_>, Vec<_>) = pairs.iter().copied().unzip();
-            let u = umeyama_2d(&e, &t).map_err(|e| err(e.to_string()))?;
+            let u = umeyama_planar(&e, &t).map_err(|e| err(e.to_string()))?;
             let dz = pairs.iter().map(|(e, t)| t.z - e.z).sum::<f64>() / pairs.len() as f64;
-            let q = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), u.angle_rad);
+            let q = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), u.yaw_rad);
             Ok(SimTransform::new(
                 q,
-                Vector3::new(u.translation.x, u.translation.y, dz),
+                Vector3::new(u.translation_m.x, u.translation_m.y, dz),
                 1.0,
             ))
         }
@@ -392,9 +393,10 @@ fn fit(
 }
 
 /// Umeyama's closed form (1991) taking the first of each pair onto the second, with scale
-/// for Sim(3). The same algebra as `footmark_survey::umeyama::Umeyama::align`, without its
-/// pairwise duplicate check: that check is quadratic in the number of points and refuses
-/// coinciding points, which a foot standing still produces by the hundred.
+/// for Sim(3). The same algebra as `footmark_core::geometry::Umeyama::align`, without its
+/// pairwise duplicate check: that check is quadratic in the number of points (a 20,000
+/// sample trial: 2e8 distances per fit, and the offset search fits dozens of times) and
+/// refuses coinciding points, which a foot standing still produces by the hundred.
 fn umeyama_3d(
     pairs: &[(Vector3<f64>, Vector3<f64>)],
     with_scale: bool,
@@ -715,7 +717,7 @@ pub fn score_dense(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use footmark_ins::NavState;
+    use footmark_core::NavState;
 
     /// A wandering 3D track sampled at 100 Hz for 30 s.
     fn track(t: &[f64]) -> Trajectory {

@@ -11,7 +11,7 @@ use crate::score::{score_trajectory, TrialScore, Visit};
 use crate::triggers::{
     check_count, estimate_clock, route_distances, ClockMode, ClockModel, PathLength,
 };
-use footmark_ins::Trajectory;
+use footmark_core::Trajectory;
 use nalgebra::Vector3;
 
 /// The `format` of [`ScoreReport`].
@@ -144,7 +144,7 @@ pub struct ScoreReport {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use footmark_ins::NavState;
+    use footmark_core::NavState;
     use nalgebra::Rotation2;
 
     /// A trajectory along the hallway markers in an INS frame turned by 0.5 rad, on a clock
@@ -152,7 +152,7 @@ mod tests {
     /// same clock assumed when presses fall outside.
     #[test]
     fn markers_with_an_estimated_clock() {
-        let m = footmark_ins::sim::HALLWAY_MARKERS;
+        let m = footmark_core::hallway::MARKERS;
         let seq = [0usize, 1, 2, 3, 4, 5, 4, 3, 2, 1, 0];
         let visited: Vec<(u32, Vector3<f64>)> = seq.iter().map(|&i| (i as u32 + 1, m[i])).collect();
         // walk at 1 m/s along straight lines, 200 Hz

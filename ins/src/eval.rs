@@ -5,10 +5,14 @@
 //! sample. Truth rows that are NaN (capture dropouts) are skipped everywhere: they
 //! contribute to no mean and are never chosen as an alignment origin or sample.
 
-use crate::detect::{decide, Detector, Threshold};
-use crate::ekf::{self, EkfConfig, InsError};
-use crate::io::PyshoeTrial;
-use nalgebra::{Matrix2, Rotation2, Vector2, Vector3};
+use crate::detect::{Detector, Threshold};
+use crate::ekf::InsError;
+#[cfg(feature = "io")]
+use crate::ekf::{self, EkfConfig};
+use footmark_core::geometry::{umeyama_planar, GeometryError, PlanarTransform};
+#[cfg(feature = "io")]
+use footmark_io::PyshoeTrial;
+use nalgebra::{Rotation2, Vector3};
 
 /// Errors of the evaluation.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -25,6 +29,8 @@ pub enum EvalError {
     Detect(#[from] crate::detect::DetectError),
     #[error(transparent)]
     Ins(#[from] InsError),
+    #[error("2D Umeyama alignment: {0}")]
+    Geometry(#[from] GeometryError),
 }
 
 fn finite(p: &Vector3<f64>) -> bool {
@@ -158,52 +164,21 @@ pub fn rmse(est: &[Vector3<f64>], truth: &[Vector3<f64>], dims: Dims) -> Result<
     Ok((s / n as f64).sqrt())
 }
 
-/// A planar rigid transform `xy -> R xy + t` (z untouched).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Umeyama2d {
-    /// Rotation about z [rad].
-    pub angle_rad: f64,
-    /// Translation [m].
-    pub translation: Vector2<f64>,
-}
-
-impl Umeyama2d {
-    /// Applies the transform to positions [m].
-    pub fn apply(&self, p: &[Vector3<f64>]) -> Vec<Vector3<f64>> {
-        let r = Rotation2::new(self.angle_rad);
-        p.iter()
-            .map(|p| {
-                let xy = r * p.xy() + self.translation;
-                Vector3::new(xy.x, xy.y, p.z)
-            })
-            .collect()
-    }
-}
-
-/// The least-squares rotation and translation in xy (Umeyama 1991, no scale) taking the
-/// estimate onto the truth, over samples with finite truth.
-pub fn umeyama_2d(est: &[Vector3<f64>], truth: &[Vector3<f64>]) -> Result<Umeyama2d, EvalError> {
+/// The least-squares rotation about z and xy translation (Umeyama 1991, no scale) taking
+/// the estimate onto the truth [m], over samples with finite truth
+/// ([`footmark_core::geometry::umeyama_planar`]).
+pub fn umeyama_2d(
+    est: &[Vector3<f64>],
+    truth: &[Vector3<f64>],
+) -> Result<PlanarTransform, EvalError> {
     check(est, truth)?;
-    let pairs: Vec<(Vector2<f64>, Vector2<f64>)> = est
+    let (e, t): (Vec<Vector3<f64>>, Vec<Vector3<f64>>) = est
         .iter()
         .zip(truth)
         .filter(|(_, t)| finite(t))
-        .map(|(e, t)| (e.xy(), t.xy()))
-        .collect();
-    let n = pairs.len() as f64;
-    let me = pairs.iter().fold(Vector2::zeros(), |s, (e, _)| s + e) / n;
-    let mt = pairs.iter().fold(Vector2::zeros(), |s, (_, t)| s + t) / n;
-    let mut c = Matrix2::zeros();
-    for (e, t) in &pairs {
-        c += (t - mt) * (e - me).transpose();
-    }
-    // For 2D the optimal angle maximises tr(R^T C): atan2(C10 - C01, C00 + C11).
-    let angle = (c[(1, 0)] - c[(0, 1)]).atan2(c[(0, 0)] + c[(1, 1)]);
-    let translation = mt - Rotation2::new(angle) * me;
-    Ok(Umeyama2d {
-        angle_rad: angle,
-        translation,
-    })
+        .map(|(e, t)| (*e, *t))
+        .unzip();
+    Ok(umeyama_planar(&e, &t)?)
 }
 
 /// Errors of one trial [m], all after pyshoe's alignment except `rmse_2d_umeyama`.
@@ -234,7 +209,7 @@ pub fn score(est: &[Vector3<f64>], truth: &[Vector3<f64>]) -> Result<TrialErrors
         armse_3d: armse(&a.estimate, &a.truth, Dims::Three)?,
         rmse_2d: rmse(&a.estimate, &a.truth, Dims::Two)?,
         rmse_3d: rmse(&a.estimate, &a.truth, Dims::Three)?,
-        rmse_2d_umeyama: rmse(&u.apply(&est), truth, Dims::Two)?,
+        rmse_2d_umeyama: rmse(&u.apply_all(&est), truth, Dims::Two)?,
     })
 }
 
@@ -247,6 +222,7 @@ pub enum ZvSource {
     Detector(Detector, Threshold),
 }
 
+#[cfg(feature = "io")]
 /// Runs the EKF on one trial with flags from `zv` and scores it against the trial's truth.
 pub fn evaluate_trial(
     trial: &PyshoeTrial,
@@ -256,6 +232,7 @@ pub fn evaluate_trial(
     evaluate_trial_with(trial, zv, cfg, ekf::Smoother::None)
 }
 
+#[cfg(feature = "io")]
 /// [`evaluate_trial`] with the forward filter's or the RTS smoother's estimate.
 pub fn evaluate_trial_with(
     trial: &PyshoeTrial,
@@ -270,12 +247,15 @@ pub fn evaluate_trial_with(
             .get(name)
             .cloned()
             .ok_or_else(|| EvalError::MissingZv(name.clone()))?,
-        ZvSource::Detector(d, gamma) => decide(&d.try_statistic(&trial.log)?, gamma)?,
+        ZvSource::Detector(d, gamma) => {
+            crate::detect::decide(&d.try_statistic(&trial.log)?, gamma)?
+        }
     };
     let traj = ekf::smoother::run_with(&trial.log, &flags, cfg, smoother)?;
     score(&traj.positions(), truth)
 }
 
+#[cfg(feature = "io")]
 /// The stored threshold `G_<detector>_opt` of a trial.
 pub fn stored_gamma(trial: &PyshoeTrial, d: &Detector) -> Result<f64, EvalError> {
     let name = format!("G_{}_opt", d.kind.name());

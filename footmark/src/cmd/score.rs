@@ -9,9 +9,7 @@ use footmark_benchmark::single::{
 };
 use footmark_benchmark::triggers::{read_triggers, ClockMode};
 use footmark_benchmark::FrameAlignment;
-use footmark_ins::io::{
-    read_trajectory, ExternalTrajectory, TrajFrame, TrajInFormat, TrajReadOptions,
-};
+use footmark_io::{read_trajectory, ExternalTrajectory, TrajFrame, TrajInFormat, TrajReadOptions};
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args, Debug)]
@@ -352,7 +350,7 @@ fn write_plot(
             .context("converting the plot to PDF")?,
         _ => bail!("--plot {}: expected a .svg or .pdf file", path.display()),
     };
-    footmark_ins::io::write_atomic(path, |w| w.write_all(&bytes)).name_file(path)
+    footmark_core::atomic::write_atomic(path, |w| w.write_all(&bytes)).name_file(path)
 }
 
 fn print_text(r: &ScoreReport) {
