@@ -12,10 +12,12 @@
 
 pub mod align;
 pub mod campaign;
+pub mod dense;
 pub mod error;
 pub mod run;
 pub mod score;
 pub mod simulated;
+pub mod single;
 pub mod tables;
 pub mod triggers;
 
