@@ -89,6 +89,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                         fraction,
                         min_range_dec,
                         window,
+                        gentle: None,
                     };
                     let e: Vec<f64> = trials
                         .par_iter()

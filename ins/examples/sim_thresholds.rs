@@ -39,6 +39,10 @@ fn main() {
     if let Some(w) = std::env::var("AUTO_W").ok().and_then(|s| s.parse().ok()) {
         auto.window_s = w;
     }
+    // AUTO_GENTLE=off: the plain floor-to-ceiling rule (no gentle-motion cap)
+    if std::env::var("AUTO_GENTLE").is_ok_and(|v| v == "off") {
+        auto.gentle = None;
+    }
     let mut cases = Vec::new();
     for rate in [100.0, 125.0, 200.0, 400.0] {
         for g in GRADES {

@@ -320,19 +320,62 @@ pub struct AutoThreshold {
     pub min_range_dec: f64,
     /// Centred (batch) or trailing (causal) window.
     pub window: AutoWindow,
+    /// The cap on the threshold while the foot moves gently (see [`GentleCap`]); `None`
+    /// for the plain floor-to-ceiling rule. Absent in JSON = `None`.
+    #[serde(default)]
+    pub gentle: Option<GentleCap>,
+}
+
+/// A cap on [`AutoThreshold`] while the foot moves without a stance (shuffling, sliding,
+/// a foot that keeps moving slowly for seconds): there the local floor is the moving
+/// foot's own dips, and a threshold a fraction above it flags a foot moving at walking
+/// speed as still. Such motion is gentle: its local ceiling `hi_k` stays less than
+/// `range_dec` decades above the quietest level seen so far, `q_k` = the least local
+/// ceiling of samples `0 ..= k` (standing: the sensor's noise level, measured on the
+/// recording, so the rule moves with the sensor's noise). While `hi_k - q_k < range_dec`
+/// the threshold is at most `q_k + cap_dec` (log10 units), i.e. only samples near the
+/// standing level count as still. Walking and running swings reach 5 decades or more above
+/// standing on the VN-100 data and are not affected.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GentleCap {
+    /// Ceiling-above-standing range below which the motion counts as gentle [decades of
+    /// the statistic] (> 0).
+    pub range_dec: f64,
+    /// Largest threshold above the standing level while gentle [decades] (>= 0).
+    pub cap_dec: f64,
 }
 
 impl Default for AutoThreshold {
     /// Window 1 s, fraction 0.2, smallest range 2 decades, centred: chosen on simulated
     /// walks and runs at 100 to 400 Hz (`examples/sim_thresholds.rs`), then measured on the
     /// 44 real vicon trials (`examples/real_thresholds.rs`; docs/results/real-thresholds.md).
+    /// The gentle-motion cap (4.5 decades, 2 decades): chosen on the 44 real trials
+    /// (`examples/gentle_cap.rs`; how honestly, in docs/results/real-thresholds.md) and
+    /// checked on the simulated sensors.
     fn default() -> Self {
         Self {
             window_s: 1.0,
             fraction: 0.2,
             min_range_dec: 2.0,
             window: AutoWindow::Centred,
+            gentle: Some(GentleCap {
+                range_dec: 4.5,
+                cap_dec: 2.0,
+            }),
         }
+    }
+}
+
+/// The threshold rule of one sample in log10 units: `lo`, `hi` the local floor and ceiling,
+/// `q` the quietest ceiling so far (updated here with `hi`).
+fn auto_log_threshold(p: &AutoThreshold, lo: f64, hi: f64, q: &mut f64) -> f64 {
+    *q = q.min(hi);
+    let h = hi.max(lo + p.min_range_dec);
+    let t = lo + p.fraction * (h - lo);
+    match p.gentle {
+        Some(g) if hi - *q < g.range_dec => t.min(*q + g.cap_dec),
+        _ => t,
     }
 }
 
@@ -348,6 +391,14 @@ impl AutoThreshold {
         }
         if !(self.min_range_dec.is_finite() && self.min_range_dec >= 0.0) {
             return Err(bad("min_range_dec", self.min_range_dec, ">= 0 decades"));
+        }
+        if let Some(g) = self.gentle {
+            if !(g.range_dec.is_finite() && g.range_dec > 0.0) {
+                return Err(bad("gentle.range_dec", g.range_dec, "> 0 decades"));
+            }
+            if !(g.cap_dec.is_finite() && g.cap_dec >= 0.0) {
+                return Err(bad("gentle.cap_dec", g.cap_dec, ">= 0 decades"));
+            }
         }
         Ok(())
     }
@@ -394,10 +445,10 @@ impl AutoThreshold {
         let hi = sliding_extreme(&logs, back, ahead, |a, b| a > b);
         // Samples whose whole window has no valid value take the nearest valid threshold.
         let mut out = vec![f64::NAN; n];
+        let mut q = f64::INFINITY;
         for k in 0..n {
             if let (Some(l), Some(h)) = (lo[k], hi[k]) {
-                let h = h.max(l + self.min_range_dec);
-                out[k] = 10f64.powf(l + self.fraction * (h - l));
+                out[k] = 10f64.powf(auto_log_threshold(self, l, h, &mut q));
             }
         }
         fill_nan_nearest(&mut out);
@@ -459,6 +510,8 @@ pub struct AutoThresholdCentredStream {
     /// Leading samples with no valid value in their window yet.
     leading: usize,
     last: Option<f64>,
+    /// Quietest local ceiling so far (log10; [`GentleCap`]).
+    quiet: f64,
 }
 
 impl AutoThresholdCentredStream {
@@ -484,6 +537,7 @@ impl AutoThresholdCentredStream {
             hi: VecDeque::new(),
             leading: 0,
             last: None,
+            quiet: f64::INFINITY,
         })
     }
 
@@ -540,8 +594,7 @@ impl AutoThresholdCentredStream {
         }
         match (self.lo.front(), self.hi.front()) {
             (Some(&(_, l)), Some(&(_, h))) => {
-                let h = h.max(l + self.p.min_range_dec);
-                let g = 10f64.powf(l + self.p.fraction * (h - l));
+                let g = 10f64.powf(auto_log_threshold(&self.p, l, h, &mut self.quiet));
                 if self.leading > 0 {
                     out.extend(std::iter::repeat_n(g, self.leading));
                     self.leading = 0;
@@ -786,6 +839,84 @@ mod auto_tests {
             .all(|(x, y)| x.to_bits() == y.to_bits()));
     }
 
+    /// At 100 Hz: 2 s standing (statistic 1e4 to 2e4), then `secs` s of motion alternating
+    /// every 0.25 s between a dip at `10^dip` and a swing at `10^swing`, then 2 s standing.
+    fn stand_move_stand(dip: f64, swing: f64, secs: usize) -> Vec<f64> {
+        let stand = |k: usize| 1e4 * (1.0 + ((k * 7) % 11) as f64 / 10.0);
+        let mut s: Vec<f64> = (0..200).map(stand).collect();
+        s.extend((0..100 * secs).map(|k| 10f64.powf(if (k / 25) % 2 == 0 { dip } else { swing })));
+        s.extend((0..200).map(stand));
+        s
+    }
+
+    #[test]
+    fn gentle_motion_without_a_stance_is_not_flagged() {
+        // dips 2.5 decades above standing, ceiling 4 decades above it (< range_dec 4.5):
+        // the plain rule flags every dip (threshold 0.4 decades above the local floor), the
+        // cap keeps the threshold within 2 decades of standing
+        let s = stand_move_stand(6.5, 8.0, 4);
+        let capped = AutoThreshold::default();
+        assert_eq!(
+            capped.gentle,
+            Some(GentleCap {
+                range_dec: 4.5,
+                cap_dec: 2.0
+            })
+        );
+        let plain = AutoThreshold {
+            gentle: None,
+            ..capped
+        };
+        let moving = 300..500; // well inside the motion: every 1 s window is motion only
+        let flags = |a: &AutoThreshold| {
+            let g = a.thresholds(&s, 100.0).unwrap();
+            moving.clone().filter(|&k| s[k] < g[k]).count()
+        };
+        assert_eq!(flags(&plain), 100, "plain rule: every dip sample");
+        assert_eq!(flags(&capped), 0, "capped: none");
+        // standing stays stationary with the cap
+        let g = capped.thresholds(&s, 100.0).unwrap();
+        assert!((0..150).chain(s.len() - 150..s.len()).all(|k| s[k] < g[k]));
+        // the quietest ceiling is the standing maximum, 2e4: the cap is 2 decades above it
+        for k in moving {
+            assert!(g[k].log10() <= 2e4f64.log10() + 2.0 + 1e-9, "{k}: {}", g[k]);
+        }
+    }
+
+    #[test]
+    fn the_cap_leaves_walking_and_running_alone() {
+        // stance at the standing level or 3 decades above it, swing 5.5 decades above it
+        for dip in [4.2, 7.0] {
+            let s = stand_move_stand(dip, 9.5, 4);
+            let capped = AutoThreshold::default().thresholds(&s, 100.0).unwrap();
+            let plain = AutoThreshold {
+                gentle: None,
+                ..AutoThreshold::default()
+            }
+            .thresholds(&s, 100.0)
+            .unwrap();
+            assert_eq!(capped, plain, "dip 1e{dip}");
+        }
+    }
+
+    #[test]
+    fn the_centred_stream_gives_the_capped_batch_thresholds_bit_for_bit() {
+        let mut s = stand_move_stand(6.5, 8.0, 3);
+        s.extend(stand_move_stand(5.0, 9.5, 3));
+        s.extend(stand_move_stand(6.8, 8.2, 2));
+        for window in [AutoWindow::Centred, AutoWindow::Trailing] {
+            let p = AutoThreshold {
+                window,
+                ..AutoThreshold::default()
+            };
+            let want = p.thresholds(&s, 100.0).unwrap();
+            let got = centred_stream(p, 100.0, &s).unwrap();
+            same_bits(&got, &want, &format!("{window:?}"));
+            let plain = AutoThreshold { gentle: None, ..p }.thresholds(&s, 100.0).unwrap();
+            assert_ne!(want, plain, "{window:?}: the cap binds somewhere");
+        }
+    }
+
     #[test]
     fn zeros_are_ignored_and_bad_parameters_rejected() {
         let mut s = square(1.0);
@@ -801,6 +932,19 @@ mod auto_tests {
             ..AutoThreshold::default()
         };
         assert!(bad.thresholds(&s, 100.0).is_err());
+        for (range_dec, cap_dec) in [(0.0, 2.0), (f64::NAN, 2.0), (4.5, -1.0)] {
+            let bad = AutoThreshold {
+                gentle: Some(GentleCap { range_dec, cap_dec }),
+                ..AutoThreshold::default()
+            };
+            assert!(
+                matches!(
+                    bad.thresholds(&s, 100.0),
+                    Err(AutoThresholdError::BadParameter { .. })
+                ),
+                "{range_dec} {cap_dec}"
+            );
+        }
     }
 
     /// The centred stream over `s`, checking the lag: after `j + 1` pushes exactly
