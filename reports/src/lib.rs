@@ -19,6 +19,7 @@ pub mod hallway;
 pub mod mocap;
 pub mod pdf;
 pub mod precision_recall;
+pub mod real_findings;
 pub mod report;
 pub mod speed;
 pub mod style;

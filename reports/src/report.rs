@@ -175,6 +175,9 @@ pub fn render_all(input: &ReportInput) -> Result<Rendered, ReportError> {
             .render()?,
         );
     }
+    if let Some(t) = crate::real_findings::real_thresholds_table(&input.vicon_eval)? {
+        tabs.push(t);
+    }
     for set in &input.vicon_eval {
         tabs.push(tables::vicon_eval_table(set)?);
     }

@@ -364,6 +364,9 @@ pub struct ViconEvalRow {
     /// pipeline as it is, against the translated truth; mean 0.0558 m over the 44 trials).
     #[serde(default)]
     pub pyshoe_armse_2d: Option<f64>,
+    /// The trial's labelled motion (`walk`, `run`) when the folder's labels.csv names it.
+    #[serde(default)]
+    pub motion: Option<String>,
 }
 
 /// One `footmark vicon-eval` run: how its zero-velocity flags were chosen and its trials.
@@ -373,6 +376,13 @@ pub struct ViconEvalSet {
     pub label: String,
     /// Per-trial errors.
     pub trials: Vec<ViconEvalRow>,
+    /// Where the thresholds came from (vicon-eval's `threshold_source`: `fixed`, `auto`,
+    /// `adaptive-loo`, `stored flags (oracle)`, ...), when known.
+    #[serde(default)]
+    pub threshold_source: Option<String>,
+    /// True when each trial's thresholds used that trial's own truth (an oracle).
+    #[serde(default)]
+    pub oracle: bool,
 }
 
 impl ViconEvalSet {

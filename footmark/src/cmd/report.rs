@@ -192,7 +192,17 @@ fn vicon_label(v: &Value, file: &Path) -> String {
     ) {
         (Some(d), Some(g)) => format!("{d}, γ {g}"),
         (None, Some(g)) => format!("γ {g}"),
-        _ => file_stem(file),
+        _ => match (
+            zv.get("detector")
+                .and_then(|d| d.get("kind"))
+                .and_then(Value::as_str),
+            zv.get("gamma").and_then(Value::as_f64),
+            zv.get("gamma").is_some_and(|g| g.get("auto").is_some()),
+        ) {
+            (Some(d), Some(g), _) => format!("{d}, γ {g:e}"),
+            (Some(d), None, true) => format!("{d}, γ auto"),
+            _ => file_stem(file),
+        },
     }
 }
 
@@ -224,7 +234,22 @@ fn absorb(
         if input.vicon_eval.iter().any(|s| s.label == label) {
             label = format!("{label} ({})", file_stem(file));
         }
-        input.vicon_eval.push(ViconEvalSet { label, trials });
+        let zv = &v["zero_velocity"];
+        let threshold_source = zv
+            .get("threshold_source")
+            .and_then(Value::as_str)
+            .map(str::to_string);
+        let oracle = zv.get("oracle").and_then(Value::as_bool).unwrap_or_else(|| {
+            threshold_source
+                .as_deref()
+                .is_some_and(|s| s.contains("oracle"))
+        });
+        input.vicon_eval.push(ViconEvalSet {
+            label,
+            trials,
+            threshold_source,
+            oracle,
+        });
         used.push("vicon-eval");
     }
     let table1 = v

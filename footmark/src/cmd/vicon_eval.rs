@@ -262,6 +262,13 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         _ => None,
     };
     let refs = reference(&a.dir);
+    // the labelled motions, when the folder has labels.csv (recorded per trial)
+    let labels_path = a.dir.join("labels.csv");
+    let motions = if labels_path.is_file() {
+        read_labels(&labels_path)?
+    } else {
+        BTreeMap::new()
+    };
     let bar = progress(files.len());
     let mut rows = Vec::new();
     let mut detector_used = None;
@@ -334,6 +341,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
                 "rmse_3d": e.rmse_3d,
                 "rmse_2d_umeyama": e.rmse_2d_umeyama,
                 "pyshoe_armse_2d": refs.get(name),
+                "motion": motions.get(name).map(|m| m.name()),
             })
         })
         .collect();
@@ -342,20 +350,24 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let v = json!({
         "dir": a.dir.display().to_string(),
         "zero_velocity": match &zv_field {
-            Some(f) => json!({ "stored": f, "threshold_source": "stored flags (oracle)" }),
+            Some(f) => json!({
+                "stored": f, "threshold_source": "stored flags (oracle)", "oracle": true,
+            }),
             None => match (&tuned, &gamma) {
                 (Some(t), Some(Source::Gamma(c))) => json!({
                     "detector": detector_used, "gamma": c.name(), "tuning": t.summary,
                     "threshold_source": "fscore",
+                    // per trial and pooled over all trials, each trial's own truth is used
+                    "oracle": !matches!(c, GammaChoice::Fscore(super::tune::FscoreMode::LeaveOneOut)),
                 }),
                 (_, Some(Source::Adaptive(m, gw, gr))) => json!({
                     "detector": detector_used, "gamma": "adaptive",
-                    "threshold_source": "adaptive",
+                    "threshold_source": "adaptive", "oracle": false,
                     "adaptive": { "model": m.display().to_string(), "gamma_walk": gw, "gamma_run": gr },
                 }),
                 (_, Some(Source::Loo(rule))) => json!({
                     "detector": detector_used, "gamma": "adaptive",
-                    "threshold_source": "adaptive-loo",
+                    "threshold_source": "adaptive-loo", "oracle": false,
                     "adaptive": {
                         "class_gamma": rule,
                         "options": loo_options,
@@ -370,6 +382,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
                         GammaChoice::Auto => "auto",
                         GammaChoice::Fscore(_) => "fscore",
                     },
+                    "oracle": matches!(c, GammaChoice::Stored),
                 }),
                 _ => serde_json::Value::Null,
             },

@@ -191,15 +191,20 @@ pub fn vicon_sets() -> Vec<ViconEvalSet> {
         rmse_2d: scale * 0.07,
         rmse_3d: scale * 0.08,
         pyshoe_armse_2d: Some(0.2 - 0.03 * i as f64),
+        motion: None,
     };
     vec![
         ViconEvalSet {
             label: "stored zv_shoe_opt".into(),
             trials: (0..5).map(|i| row(i, 1.0)).collect(),
+            threshold_source: None,
+            oracle: false,
         },
         ViconEvalSet {
             label: "shoe, γ fscore".into(),
             trials: (0..5).filter(|i| *i != 2).map(|i| row(i, 3.0)).collect(),
+            threshold_source: None,
+            oracle: false,
         },
     ]
 }
