@@ -69,3 +69,48 @@ fn implausible_zero_velocity_shares_are_warned_about() {
     let w = ZvShare::measure(&stat, &none, 100.0).warning().unwrap();
     assert!(w.contains("too low"), "{w}");
 }
+
+/// The automatic threshold on the 44 real pyshoe-vicon trials (pyshoe's block SHOE,
+/// footmark's EKF, as `footmark vicon-eval --gamma auto`): its mean 2D ARMSE is within
+/// 1.5 times that of the stored per-trial optimum (an oracle using each trial's own
+/// truth), and the gentle-motion cap is what brings it there: without it the mean is
+/// over 1.6 times the oracle, most of it on the 2018-02-09 trials.
+#[test]
+fn auto_threshold_on_the_real_trials_is_within_one_and_a_half_times_the_oracle() {
+    use footmark_ins::eval::{evaluate_trial, ZvSource};
+    use footmark_ins::io::read_pyshoe_mat;
+    let paths = footmark_ins::shared::pyshoe_vicon_trials().unwrap();
+    assert_eq!(paths.len(), 44);
+    let det = Detector::pyshoe();
+    let cfg = EkfConfig::footmark();
+    let plain = AutoThreshold {
+        gentle: None,
+        ..AutoThreshold::default()
+    };
+    let (mut oracle, mut auto, mut uncapped) = (Vec::new(), Vec::new(), Vec::new());
+    let mut day = Vec::new();
+    for p in &paths {
+        let t = read_pyshoe_mat(p).unwrap();
+        let stat = det.try_statistic(&t.log).unwrap();
+        let rate = footmark_ins::adaptive::auto_rate_hz(t.log.t());
+        let score = |a: &AutoThreshold| {
+            let g = a.thresholds(&stat, rate).unwrap();
+            let src = ZvSource::Detector(det, Threshold::PerSample(g));
+            evaluate_trial(&t, &src, &cfg).unwrap().armse_2d
+        };
+        auto.push(score(&AutoThreshold::default()));
+        uncapped.push(score(&plain));
+        let stored = ZvSource::Stored("zv_shoe_opt".into());
+        oracle.push(evaluate_trial(&t, &stored, &cfg).unwrap().armse_2d);
+        day.push(p.file_stem().unwrap().to_string_lossy().starts_with("2018-02-09"));
+    }
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let (o, a, u) = (mean(&oracle), mean(&auto), mean(&uncapped));
+    assert!(a <= 1.5 * o, "auto {a} m, oracle {o} m");
+    assert!(u > 1.6 * o, "without the cap {u} m, oracle {o} m");
+    let on_day = |v: &[f64]| {
+        let x: Vec<f64> = v.iter().zip(&day).filter(|(_, d)| **d).map(|(e, _)| *e).collect();
+        mean(&x)
+    };
+    assert!(on_day(&auto) < 0.5 * on_day(&uncapped), "2018-02-09: {} vs {}", on_day(&auto), on_day(&uncapped));
+}
