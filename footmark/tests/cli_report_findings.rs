@@ -29,7 +29,7 @@ fn report_states_the_real_threshold_findings_from_vicon_eval_runs() {
             footmark()
                 .arg("vicon-eval")
                 .arg(&dir)
-                .args(&args)
+                .args(args)
                 .arg("--json"),
         );
         std::fs::write(res.join(file), &out.stdout).unwrap();
@@ -91,7 +91,11 @@ fn report_states_the_real_threshold_findings_from_vicon_eval_runs() {
     assert_eq!(rows[0][2], "yes");
     let oracle_mean = stored["mean_armse_2d"].as_f64().unwrap();
     let by_source = |src: &str| rows.iter().find(|r| r[1] == src).unwrap();
-    for (run, src) in [(stored, "stored flags (oracle)"), (auto, "auto"), (fixed, "fixed")] {
+    for (run, src) in [
+        (stored, "stored flags (oracle)"),
+        (auto, "auto"),
+        (fixed, "fixed"),
+    ] {
         let row = by_source(src);
         let trials = run["trials"].as_array().unwrap();
         let e = |keep: &dyn Fn(&Value) -> bool| {
@@ -105,24 +109,37 @@ fn report_states_the_real_threshold_findings_from_vicon_eval_runs() {
         let num = |s: &str| s.parse::<f64>().unwrap();
         let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs();
         assert_eq!(row[3], "44");
-        assert!(close(num(row[4]), run["mean_armse_2d"].as_f64().unwrap()), "{row:?}");
-        assert!(close(num(row[5]), e(&|t| t["motion"].is_string())), "{row:?}");
+        assert!(
+            close(num(row[4]), run["mean_armse_2d"].as_f64().unwrap()),
+            "{row:?}"
+        );
+        assert!(
+            close(num(row[5]), e(&|t| t["motion"].is_string())),
+            "{row:?}"
+        );
         assert!(close(num(row[6]), e(&|t| t["motion"].is_null())), "{row:?}");
-        for (i, day) in ["2017-11-22", "2017-11-27", "2018-02-09"].iter().enumerate() {
+        for (i, day) in ["2017-11-22", "2017-11-27", "2018-02-09"]
+            .iter()
+            .enumerate()
+        {
             let want = e(&|t| t["name"].as_str().unwrap().starts_with(day));
             assert!(close(num(row[7 + i]), want), "{day}: {row:?}");
         }
-        assert!(close(num(row[10]), run["mean_armse_2d"].as_f64().unwrap() / oracle_mean));
+        assert!(close(
+            num(row[10]),
+            run["mean_armse_2d"].as_f64().unwrap() / oracle_mean
+        ));
         let pyshoe = run["pyshoe_mean_armse_2d"].as_f64().unwrap();
-        assert!(close(num(row[11]), run["mean_armse_2d"].as_f64().unwrap() / pyshoe));
+        assert!(close(
+            num(row[11]),
+            run["mean_armse_2d"].as_f64().unwrap() / pyshoe
+        ));
     }
 
     // the caption states the best source without own truth against the oracle
     let md = std::fs::read_to_string(report.join("tables/real_thresholds.md")).unwrap();
     let caption = md.lines().next().unwrap();
-    assert!(
-        auto["mean_armse_2d"].as_f64().unwrap() < fixed["mean_armse_2d"].as_f64().unwrap()
-    );
+    assert!(auto["mean_armse_2d"].as_f64().unwrap() < fixed["mean_armse_2d"].as_f64().unwrap());
     let m = auto["mean_armse_2d"].as_f64().unwrap();
     let ratio = m / oracle_mean;
     let want = format!(
@@ -130,8 +147,14 @@ fn report_states_the_real_threshold_findings_from_vicon_eval_runs() {
         if ratio <= 1.5 { "met" } else { "not met" }
     );
     assert!(caption.contains(&want), "{caption}\nwant: {want}");
-    assert!(caption.contains("Its worst recording day against the oracle: "), "{caption}");
-    assert!(caption.contains("The best single fixed threshold, shoe, γ 1e8, scores"), "{caption}");
+    assert!(
+        caption.contains("Its worst recording day against the oracle: "),
+        "{caption}"
+    );
+    assert!(
+        caption.contains("The best single fixed threshold, shoe, γ 1e8, scores"),
+        "{caption}"
+    );
     // the PDF has the table's page
     assert!(v["pages"].as_u64().unwrap() >= 4, "{v}");
 }

@@ -912,7 +912,9 @@ mod auto_tests {
             let want = p.thresholds(&s, 100.0).unwrap();
             let got = centred_stream(p, 100.0, &s).unwrap();
             same_bits(&got, &want, &format!("{window:?}"));
-            let plain = AutoThreshold { gentle: None, ..p }.thresholds(&s, 100.0).unwrap();
+            let plain = AutoThreshold { gentle: None, ..p }
+                .thresholds(&s, 100.0)
+                .unwrap();
             assert_ne!(want, plain, "{window:?}: the cap binds somewhere");
         }
     }

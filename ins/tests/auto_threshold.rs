@@ -102,15 +102,30 @@ fn auto_threshold_on_the_real_trials_is_within_one_and_a_half_times_the_oracle()
         uncapped.push(score(&plain));
         let stored = ZvSource::Stored("zv_shoe_opt".into());
         oracle.push(evaluate_trial(&t, &stored, &cfg).unwrap().armse_2d);
-        day.push(p.file_stem().unwrap().to_string_lossy().starts_with("2018-02-09"));
+        day.push(
+            p.file_stem()
+                .unwrap()
+                .to_string_lossy()
+                .starts_with("2018-02-09"),
+        );
     }
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
     let (o, a, u) = (mean(&oracle), mean(&auto), mean(&uncapped));
     assert!(a <= 1.5 * o, "auto {a} m, oracle {o} m");
     assert!(u > 1.6 * o, "without the cap {u} m, oracle {o} m");
     let on_day = |v: &[f64]| {
-        let x: Vec<f64> = v.iter().zip(&day).filter(|(_, d)| **d).map(|(e, _)| *e).collect();
+        let x: Vec<f64> = v
+            .iter()
+            .zip(&day)
+            .filter(|(_, d)| **d)
+            .map(|(e, _)| *e)
+            .collect();
         mean(&x)
     };
-    assert!(on_day(&auto) < 0.5 * on_day(&uncapped), "2018-02-09: {} vs {}", on_day(&auto), on_day(&uncapped));
+    assert!(
+        on_day(&auto) < 0.5 * on_day(&uncapped),
+        "2018-02-09: {} vs {}",
+        on_day(&auto),
+        on_day(&uncapped)
+    );
 }

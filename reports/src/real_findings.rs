@@ -23,10 +23,13 @@ pub const TARGET_VS_ORACLE: f64 = 1.5;
 pub fn recording_day(name: &str) -> String {
     let b = name.as_bytes();
     let is_day = b.len() >= 10
-        && b[..10]
-            .iter()
-            .enumerate()
-            .all(|(i, c)| if i == 4 || i == 7 { *c == b'-' } else { c.is_ascii_digit() });
+        && b[..10].iter().enumerate().all(|(i, c)| {
+            if i == 4 || i == 7 {
+                *c == b'-'
+            } else {
+                c.is_ascii_digit()
+            }
+        });
     if is_day {
         name[..10].to_string()
     } else {
@@ -129,7 +132,9 @@ impl Findings {
     /// The table (one row per run; the caption holds the statements).
     pub fn table(&self) -> Table {
         let best_oracle = self.runs.iter().find(|r| r.oracle).map(|r| r.mean);
-        let num = |v: Option<f64>, d: usize| v.map_or(Cell::Empty, |value| Cell::Num { value, decimals: d });
+        let num = |v: Option<f64>, d: usize| {
+            v.map_or(Cell::Empty, |value| Cell::Num { value, decimals: d })
+        };
         let mut header: Vec<String> = vec![
             "Thresholds".into(),
             "Source".into(),
@@ -288,7 +293,12 @@ mod tests {
         let sets = vec![
             set("γ 1e8", "fixed", false, [0.10, 0.20, 0.60]),
             set("auto", "auto", false, [0.04, 0.02, 0.09]),
-            set("stored zv_shoe_opt", "stored flags (oracle)", true, [0.03, 0.01, 0.05]),
+            set(
+                "stored zv_shoe_opt",
+                "stored flags (oracle)",
+                true,
+                [0.03, 0.01, 0.05],
+            ),
         ];
         let f = Findings::from_sets(&sets).unwrap().unwrap();
         assert_eq!(f.days, ["2017-11-22", "2018-02-09"]);
@@ -305,8 +315,16 @@ mod tests {
         let s = f.statements.join(" ");
         assert!(s.contains("Best without the trials' own truth: auto (auto), 0.0500 m, 1.67 × the oracle stored zv_shoe_opt (0.0300 m): the 1.5 × target is not met."), "{s}");
         assert!(s.contains("worst recording day against the oracle: 2018-02-09, 0.0900 m against 0.0500 m (1.80 ×)"), "{s}");
-        assert!(s.contains("The best single fixed threshold, γ 1e8, scores 0.3000 m: 6.00 × the best source."), "{s}");
-        assert!(s.contains("pyshoe's own pipeline (its per-trial optimal thresholds) scores 0.0300 m"), "{s}");
+        assert!(
+            s.contains(
+                "The best single fixed threshold, γ 1e8, scores 0.3000 m: 6.00 × the best source."
+            ),
+            "{s}"
+        );
+        assert!(
+            s.contains("pyshoe's own pipeline (its per-trial optimal thresholds) scores 0.0300 m"),
+            "{s}"
+        );
         let t = f.table();
         assert_eq!(t.name, "real_thresholds");
         assert_eq!(t.header.len(), 7 + 2 + 2);
@@ -314,7 +332,9 @@ mod tests {
         assert_eq!(t.rows[1][4].exact(), format!("{}", auto.mean));
         assert_eq!(t.rows[1][9].display(), "1.67");
         assert_eq!(t.rows[0][2].exact(), "yes");
-        assert!(t.caption.contains("3 motion-capture trials (2 recording days)"));
+        assert!(t
+            .caption
+            .contains("3 motion-capture trials (2 recording days)"));
     }
 
     #[test]
@@ -325,7 +345,11 @@ mod tests {
         ];
         let f = Findings::from_sets(&sets).unwrap().unwrap();
         assert!(f.statements[0].contains("1.20 ×"), "{:?}", f.statements);
-        assert!(f.statements[0].ends_with("target is met."), "{:?}", f.statements);
+        assert!(
+            f.statements[0].ends_with("target is met."),
+            "{:?}",
+            f.statements
+        );
     }
 
     #[test]
@@ -338,6 +362,9 @@ mod tests {
         let mut s = set("auto", "auto", false, [0.04, f64::NAN, 0.06]);
         s.trials[0].armse_2d = 0.01;
         let e = real_thresholds_table(&[s]).unwrap_err().to_string();
-        assert!(e.contains("2017-11-22-11-23-25: ARMSE is not finite"), "{e}");
+        assert!(
+            e.contains("2017-11-22-11-23-25: ARMSE is not finite"),
+            "{e}"
+        );
     }
 }

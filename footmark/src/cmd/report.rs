@@ -239,11 +239,14 @@ fn absorb(
             .get("threshold_source")
             .and_then(Value::as_str)
             .map(str::to_string);
-        let oracle = zv.get("oracle").and_then(Value::as_bool).unwrap_or_else(|| {
-            threshold_source
-                .as_deref()
-                .is_some_and(|s| s.contains("oracle"))
-        });
+        let oracle = zv
+            .get("oracle")
+            .and_then(Value::as_bool)
+            .unwrap_or_else(|| {
+                threshold_source
+                    .as_deref()
+                    .is_some_and(|s| s.contains("oracle"))
+            });
         input.vicon_eval.push(ViconEvalSet {
             label,
             trials,
