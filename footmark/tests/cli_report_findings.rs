@@ -8,6 +8,21 @@ use serde_json::Value;
 mod common;
 use common::{footmark, run_json, run_ok, shared};
 
+/// The fields of one CSV line (fields with a comma are in double quotes, as the tables
+/// write them; no quote inside a field here).
+fn fields(line: &str) -> Vec<String> {
+    let (mut out, mut cur, mut quoted) = (Vec::new(), String::new(), false);
+    for c in line.chars() {
+        match c {
+            '"' => quoted = !quoted,
+            ',' if !quoted => out.push(std::mem::take(&mut cur)),
+            _ => cur.push(c),
+        }
+    }
+    out.push(cur);
+    out
+}
+
 fn mean(v: &[f64]) -> f64 {
     v.iter().sum::<f64>() / v.len() as f64
 }
@@ -67,7 +82,7 @@ fn report_states_the_real_threshold_findings_from_vicon_eval_runs() {
 
     let text = std::fs::read_to_string(report.join("tables/real_thresholds.csv")).unwrap();
     let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let header = fields(lines.next().unwrap());
     assert_eq!(
         header,
         [
@@ -85,7 +100,7 @@ fn report_states_the_real_threshold_findings_from_vicon_eval_runs() {
             "× pyshoe"
         ]
     );
-    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let rows: Vec<Vec<String>> = lines.map(fields).collect();
     assert_eq!(rows.len(), 3);
     // oracle first, then by mean
     assert_eq!(rows[0][2], "yes");
@@ -110,28 +125,31 @@ fn report_states_the_real_threshold_findings_from_vicon_eval_runs() {
         let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs();
         assert_eq!(row[3], "44");
         assert!(
-            close(num(row[4]), run["mean_armse_2d"].as_f64().unwrap()),
+            close(num(&row[4]), run["mean_armse_2d"].as_f64().unwrap()),
             "{row:?}"
         );
         assert!(
-            close(num(row[5]), e(&|t| t["motion"].is_string())),
+            close(num(&row[5]), e(&|t| t["motion"].is_string())),
             "{row:?}"
         );
-        assert!(close(num(row[6]), e(&|t| t["motion"].is_null())), "{row:?}");
+        assert!(
+            close(num(&row[6]), e(&|t| t["motion"].is_null())),
+            "{row:?}"
+        );
         for (i, day) in ["2017-11-22", "2017-11-27", "2018-02-09"]
             .iter()
             .enumerate()
         {
             let want = e(&|t| t["name"].as_str().unwrap().starts_with(day));
-            assert!(close(num(row[7 + i]), want), "{day}: {row:?}");
+            assert!(close(num(&row[7 + i]), want), "{day}: {row:?}");
         }
         assert!(close(
-            num(row[10]),
+            num(&row[10]),
             run["mean_armse_2d"].as_f64().unwrap() / oracle_mean
         ));
         let pyshoe = run["pyshoe_mean_armse_2d"].as_f64().unwrap();
         assert!(close(
-            num(row[11]),
+            num(&row[11]),
             run["mean_armse_2d"].as_f64().unwrap() / pyshoe
         ));
     }

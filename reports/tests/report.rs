@@ -22,8 +22,10 @@ fn report_directory_is_complete_and_deterministic() {
     let out = write_report(&input, a.path(), 1.0).unwrap();
     assert!(out.missing.is_empty(), "{:?}", out.missing);
     assert_eq!(out.figures.len(), 9);
-    assert_eq!(out.tables.len(), 5);
-    assert_eq!(out.pages, 1 + 9 + 5);
+    // Tables I, II, the survey summary, the real-data findings of the two vicon-eval runs
+    // (reports::real_findings) and the two runs' per-trial tables
+    assert_eq!(out.tables.len(), 6);
+    assert_eq!(out.pages, 1 + 9 + 6);
     for f in &out.figures {
         for p in [&f.svg, &f.pdf, &f.png] {
             assert!(std::fs::metadata(p).unwrap().len() > 500, "{}", p.display());
@@ -62,7 +64,7 @@ fn report_directory_is_complete_and_deterministic() {
         );
     }
     let doc_pages = count_pages(&pdf);
-    assert_eq!(doc_pages, 15);
+    assert_eq!(doc_pages, 16);
 
     // index.html shows every SVG and links every table.
     let html = std::fs::read_to_string(&out.index_html).unwrap();
