@@ -14,7 +14,8 @@ use std::path::{Path, PathBuf};
 #[command(
     after_help = "Reads every *.json and *.csv in RESULTS_DIR and recognises by content:\n  \
                   report-input.json (the full report input, as `footmark demo` writes it),\n  \
-                  `footmark vicon-eval --json` output (per-trial error table and the ARMSE chart),\n  \
+                  `footmark vicon-eval --json` output (per-trial error table, the ARMSE chart and,\n    \
+                  over all such runs, the real-data findings table real_thresholds),\n  \
                   `footmark tune --json` output: `table.subjects` (Table I), `sweeps`, and the\n    \
                   `--curves` CSV it names (Fig. 5c, 5d; walk or run by its speed threshold),\n  \
                   curve CSVs (gamma,precision,recall,f_beta; `run` in the name = running),\n  \
