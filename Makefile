@@ -13,6 +13,8 @@ demo: deps
 test: deps
 	$(CARGO) fmt --all --check
 	$(CARGO) clippy --workspace --all-targets --all-features -- -D warnings
+	# the EKF alone (no readers, classifier, rand or rayon) keeps building
+	$(CARGO) clippy -p footmark-ins --no-default-features --lib -- -D warnings
 	$(CARGO) test --workspace --all-features
 
 build: deps
@@ -28,4 +30,4 @@ fmt:
 # reader); coverage-guided nightly targets: docs/fuzzing.md.
 FUZZ_SECONDS ?= 120
 fuzz: deps
-	FOOTMARK_FUZZ_SECONDS=$(FUZZ_SECONDS) $(CARGO) test --release -p footmark-ins --test fuzz_readers -- --nocapture
+	FOOTMARK_FUZZ_SECONDS=$(FUZZ_SECONDS) $(CARGO) test --release -p footmark-io --test fuzz_readers -- --nocapture

@@ -7,7 +7,7 @@ use footmark_ins::adaptive::{AutoThreshold, ZvShare};
 use footmark_ins::detect::{decide, Detector, Threshold};
 use footmark_ins::ekf::{self, EkfConfig};
 use footmark_ins::eval::{armse, pyshoe_align, Dims};
-use footmark_ins::sim::{vicon_session, MotionType, SensorModel, SimOptions, SimTrial, Subject};
+use footmark_sim::{vicon_session, MotionType, SensorModel, SimOptions, SimTrial, Subject};
 
 fn error(t: &SimTrial, zv: &[bool]) -> f64 {
     let traj = ekf::run(&t.log, zv, &EkfConfig::footmark()).unwrap();
@@ -78,8 +78,8 @@ fn implausible_zero_velocity_shares_are_warned_about() {
 #[test]
 fn auto_threshold_on_the_real_trials_is_within_one_and_a_half_times_the_oracle() {
     use footmark_ins::eval::{evaluate_trial, ZvSource};
-    use footmark_ins::io::read_pyshoe_mat;
-    let paths = footmark_ins::shared::pyshoe_vicon_trials().unwrap();
+    use footmark_io::read_pyshoe_mat;
+    let paths = footmark_testdata::pyshoe_vicon_trials().unwrap();
     assert_eq!(paths.len(), 44);
     let det = Detector::pyshoe();
     let cfg = EkfConfig::footmark();
