@@ -2,7 +2,7 @@
 //!
 //! `cargo run --release -p footmark-benchmark --example simulated_campaign -- DIR [SUBJECTS] [TRIALS_PER_KIND] [SEED]`
 
-use footmark_benchmark::campaign::{GammaChoice, Variant};
+use footmark_benchmark::campaign::{GammaChoice, VariantSource};
 use footmark_benchmark::run::run_loaded;
 use footmark_benchmark::{write_results, Campaign, Motion, RunOptions, SimulatedCampaign};
 use std::path::PathBuf;
@@ -34,12 +34,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     // Table II's variants plus the diagnostic oracle (true motion per marker segment).
     let mut c = Campaign::load(&manifest)?;
-    let base = c.variants[0].clone();
-    c.variants.push(Variant {
-        name: "gamma_oracle".into(),
-        gamma: GammaChoice::Oracle,
-        ..base
-    });
+    let mut oracle = c.variants[0].clone();
+    oracle.name = "gamma_oracle".into();
+    if let VariantSource::Ins(i) = &mut oracle.source {
+        i.gamma = GammaChoice::Oracle;
+    }
+    c.variants.push(oracle);
     let r = run_loaded(&c, &RunOptions::default())?;
     write_results(&r, &dir.join("bench"))?;
     println!("{}", r.table2.to_markdown());

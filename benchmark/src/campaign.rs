@@ -5,6 +5,10 @@
 
 use crate::align::FrameAlignment;
 use crate::error::BenchError;
+pub use crate::manifest::ManifestWriter;
+use crate::manifest::{
+    toml_message, RawDefaults, RawManifest, RawMap, RawSubject, RawTrial, RawVariant,
+};
 use crate::triggers::ClockMode;
 use nalgebra::Vector3;
 use serde::Deserialize;
@@ -118,11 +122,31 @@ pub enum GammaChoice {
     Fixed(f64),
 }
 
-/// An INS variant: a detector, a threshold rule and EKF settings.
+/// An INS variant: footmark's own EKF run (a detector, a threshold rule and EKF settings)
+/// or an external trajectory read from files. Serialises flat: `name` and the source's
+/// fields.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Variant {
     /// Column name (`gamma_walk`, `gamma_run`, `gamma_adapt` for Table II).
     pub name: String,
+    /// Where the trajectory comes from.
+    #[serde(flatten)]
+    pub source: VariantSource,
+}
+
+/// Where a variant's trajectory comes from.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(untagged)]
+pub enum VariantSource {
+    /// footmark's zero-velocity-aided EKF on the trial's IMU file.
+    Ins(InsVariant),
+    /// Another estimator's trajectory, one file per trial.
+    External(ExternalTrajectory),
+}
+
+/// footmark's own INS: detector, threshold and EKF settings.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct InsVariant {
     /// Detector.
     pub detector: DetectorChoice,
     /// Threshold.
@@ -131,6 +155,110 @@ pub struct Variant {
     pub ekf: EkfChoice,
 }
 
+impl Variant {
+    /// A footmark INS variant.
+    pub fn ins(name: &str, detector: DetectorChoice, gamma: GammaChoice, ekf: EkfChoice) -> Self {
+        Self {
+            name: name.into(),
+            source: VariantSource::Ins(InsVariant {
+                detector,
+                gamma,
+                ekf,
+            }),
+        }
+    }
+
+    /// The threshold rule of a footmark INS variant (None for external trajectories).
+    pub fn gamma(&self) -> Option<GammaChoice> {
+        match &self.source {
+            VariantSource::Ins(i) => Some(i.gamma),
+            VariantSource::External(_) => None,
+        }
+    }
+
+    /// The external trajectory, when the variant is one.
+    pub fn external(&self) -> Option<&ExternalTrajectory> {
+        match &self.source {
+            VariantSource::External(e) => Some(e),
+            VariantSource::Ins(_) => None,
+        }
+    }
+}
+
+/// File layout of an external trajectory.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TrajectoryFileFormat {
+    /// TUM (as evo): `timestamp x y z [qx qy qz qw]`, whitespace separated, `#` comments.
+    Tum,
+    /// CSV with a header: footmark's trajectory CSV (`t,px,py,pz,...`) or any CSV naming
+    /// its position columns `x,y,z` (or `px,py,pz`, `p_x,...`, `pos_x,...`) and either a
+    /// time column (`t`, `time`, `timestamp`) or a rate (`rate_hz`).
+    Csv,
+}
+
+/// The vertical axis of an external trajectory's frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, Deserialize)]
+pub enum ZAxis {
+    /// z up (footmark's navigation frame): positions are used as they are.
+    #[default]
+    #[serde(rename = "z-up")]
+    ZUp,
+    /// z down (NED-like, pyshoe's navigation frame): `(x, y, z)` becomes `(x, -y, -z)`,
+    /// the 180-degree turn about x that keeps the frame right-handed.
+    #[serde(rename = "z-down")]
+    ZDown,
+}
+
+/// How an external trajectory's clock relates to the IMU's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TrajectoryClock {
+    /// The file's times plus `clock_offset_s` (default 0: the same clock) are IMU times.
+    #[default]
+    Same,
+    /// The offset is estimated by matching the trajectory's horizontal speed profile to the
+    /// clock reference variant's (grid search, 10 ms), as trigger clocks are estimated
+    /// from a reference trajectory.
+    EstimateOffset,
+}
+
+/// An external trajectory variant: one file per trial.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ExternalTrajectory {
+    /// Path pattern with `{trial}` standing for the trial id (resolved against the
+    /// manifest's folder).
+    pub trajectory: String,
+    /// File layout.
+    pub format: TrajectoryFileFormat,
+    /// Vertical axis of the file's frame.
+    pub frame: ZAxis,
+    /// Clock relation.
+    pub clock: TrajectoryClock,
+    /// Given offset [s]: `t_imu = t_file + clock_offset_s` (with `clock = "same"`).
+    pub clock_offset_s: f64,
+    /// Sample rate [Hz] for CSV files without a time column (time 0 at the first row).
+    pub rate_hz: Option<f64>,
+}
+
+impl ExternalTrajectory {
+    /// The file of trial `trial`.
+    pub fn path_for(&self, trial: &str) -> PathBuf {
+        PathBuf::from(self.trajectory.replace("{trial}", trial))
+    }
+}
+
+/// What a trial is scored against.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum GroundTruth {
+    /// Surveyed markers visited at trigger presses (the paper's hallway).
+    #[default]
+    Markers,
+    /// The trial ends where it started: start and end are the leading and trailing stand
+    /// still; no triggers, no map.
+    Loop,
+}
 /// A subject: thresholds and the optional classifier model.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Subject {
@@ -175,6 +303,19 @@ pub struct TrialSpec {
     pub visits: Vec<u32>,
     /// How the trigger clock relates to the IMU clock.
     pub clock: ClockMode,
+    /// What the trial is scored against.
+    #[serde(skip_serializing_if = "is_markers")]
+    pub ground_truth: GroundTruth,
+    /// Length of the walked route [m] (loop ground truth), when known.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub route_length_m: Option<f64>,
+    /// IMU sample rate [Hz] for an IMU file without a time column.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rate_hz: Option<f64>,
+}
+
+fn is_markers(g: &GroundTruth) -> bool {
+    *g == GroundTruth::Markers
 }
 
 /// A loaded and validated campaign.
@@ -196,100 +337,12 @@ pub struct Campaign {
     pub variants: Vec<Variant>,
     /// Frame alignments to score with (the first is the headline one).
     pub alignments: Vec<FrameAlignment>,
-    /// The variant whose trajectory estimates unknown trigger clocks.
+    /// The variant whose trajectory estimates unknown trigger clocks (and the clocks of
+    /// external trajectories with `clock = "estimate-offset"`).
     pub clock_reference: String,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawManifest {
-    format: String,
-    version: u32,
-    #[serde(default)]
-    name: Option<String>,
-    #[serde(default)]
-    map: Option<RawMap>,
-    #[serde(default)]
-    defaults: RawDefaults,
-    #[serde(default)]
-    subjects: Vec<RawSubject>,
-    #[serde(default)]
-    trials: Vec<RawTrial>,
-    #[serde(default)]
-    variants: Vec<RawVariant>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawMap {
-    #[serde(default)]
-    file: Option<PathBuf>,
-    #[serde(default)]
-    markers: Vec<RawMarker>,
-    #[serde(default)]
-    route: Option<Vec<[f64; 2]>>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawMarker {
-    id: u32,
-    p_nav: [f64; 3],
-}
-
-#[derive(Deserialize, Default)]
-#[serde(deny_unknown_fields)]
-struct RawDefaults {
-    #[serde(default)]
-    visits: Option<Vec<u32>>,
-    #[serde(default)]
-    clock: Option<ClockMode>,
-    #[serde(default)]
-    alignments: Option<Vec<String>>,
-    #[serde(default)]
-    detector: Option<DetectorChoice>,
-    #[serde(default)]
-    ekf: Option<EkfChoice>,
-    #[serde(default)]
-    clock_reference: Option<String>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawSubject {
-    id: String,
-    gamma_walk: f64,
-    gamma_run: f64,
-    #[serde(default)]
-    model: Option<PathBuf>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawTrial {
-    id: String,
-    subject: String,
-    motion: Motion,
-    imu: PathBuf,
-    #[serde(default)]
-    triggers: Option<PathBuf>,
-    #[serde(default)]
-    visits: Option<Vec<u32>>,
-    #[serde(default)]
-    clock: Option<ClockMode>,
-    #[serde(default)]
-    layout: Layout,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawVariant {
-    name: String,
-    gamma: toml::Value,
-    #[serde(default)]
-    detector: Option<DetectorChoice>,
-    #[serde(default)]
-    ekf: Option<EkfChoice>,
+    /// The default detector (`defaults.detector`): with a subject's `gamma_walk`, it finds
+    /// the leading and trailing stand-still of loop trials.
+    pub detector: DetectorChoice,
 }
 
 /// Reads marker positions [m] (navigation frame, z-up) from a footmark-survey
@@ -306,6 +359,52 @@ pub fn read_map_json(path: &Path) -> Result<BTreeMap<u32, Vector3<f64>>, BenchEr
         .collect())
 }
 
+/// Paths and error context of one manifest being parsed.
+struct Ctx<'a> {
+    path: &'a Path,
+    base: PathBuf,
+}
+
+impl Ctx<'_> {
+    fn field(&self, field: impl Into<String>, msg: impl Into<String>) -> BenchError {
+        BenchError::Field {
+            path: self.path.to_path_buf(),
+            field: field.into(),
+            msg: msg.into(),
+        }
+    }
+
+    fn resolve(&self, p: &Path) -> PathBuf {
+        if p.is_absolute() {
+            p.to_path_buf()
+        } else {
+            self.base.join(p)
+        }
+    }
+
+    fn must_exist(&self, field: String, p: &Path) -> Result<PathBuf, BenchError> {
+        let r = self.resolve(p);
+        if r.is_file() {
+            Ok(r)
+        } else {
+            Err(BenchError::MissingFile {
+                path: self.path.to_path_buf(),
+                field,
+                file: r,
+            })
+        }
+    }
+
+    fn positive(&self, field: String, v: Option<f64>) -> Result<Option<f64>, BenchError> {
+        match v {
+            Some(x) if !(x.is_finite() && x > 0.0) => {
+                Err(self.field(field, format!("must be a positive number, found {x}")))
+            }
+            _ => Ok(v),
+        }
+    }
+}
+
 impl Campaign {
     /// Reads and validates a manifest. Errors name the manifest, the field (with its
     /// trial or subject) and, for TOML syntax, the line and column.
@@ -320,277 +419,18 @@ impl Campaign {
             path: path.to_path_buf(),
             msg: toml_message(text, &e),
         })?;
-        let field = |field: String, msg: String| BenchError::Field {
-            path: path.to_path_buf(),
-            field,
-            msg,
+        let cx = Ctx {
+            path,
+            base: path.parent().unwrap_or(Path::new("")).to_path_buf(),
         };
-        if raw.format != MANIFEST_FORMAT {
-            return Err(field(
-                "format".into(),
-                format!("expected \"{MANIFEST_FORMAT}\", found \"{}\"", raw.format),
-            ));
-        }
-        if raw.version != MANIFEST_VERSION {
-            return Err(field(
-                "version".into(),
-                format!(
-                    "version {} is not supported (this footmark reads version {MANIFEST_VERSION})",
-                    raw.version
-                ),
-            ));
-        }
-        let base = path.parent().unwrap_or(Path::new("")).to_path_buf();
-        let resolve = |p: &Path| -> PathBuf {
-            if p.is_absolute() {
-                p.to_path_buf()
-            } else {
-                base.join(p)
-            }
-        };
-        let must_exist = |name: String, p: &Path| -> Result<PathBuf, BenchError> {
-            let r = resolve(p);
-            if r.is_file() {
-                Ok(r)
-            } else {
-                Err(BenchError::MissingFile {
-                    path: path.to_path_buf(),
-                    field: name,
-                    file: r,
-                })
-            }
-        };
-        // map
-        let mut markers = BTreeMap::new();
-        let mut route = None;
-        if let Some(map) = &raw.map {
-            if let Some(f) = &map.file {
-                let p = must_exist("map.file".into(), f)?;
-                markers = read_map_json(&p)?;
-            }
-            for (i, m) in map.markers.iter().enumerate() {
-                if !m.p_nav.iter().all(|v| v.is_finite()) {
-                    return Err(field(
-                        format!("map.markers[{i}].p_nav"),
-                        "not finite".into(),
-                    ));
-                }
-                if markers.insert(m.id, Vector3::from(m.p_nav)).is_some() {
-                    return Err(field(
-                        format!("map.markers[{i}].id"),
-                        format!("marker {} is defined twice", m.id),
-                    ));
-                }
-            }
-            if let Some(r) = &map.route {
-                if r.len() < 2 || r.iter().flatten().any(|v| !v.is_finite()) {
-                    return Err(field(
-                        "map.route".into(),
-                        "needs at least 2 finite [x, y] points".into(),
-                    ));
-                }
-                route = Some(r.clone());
-            }
-        }
-        // subjects
-        let mut subjects = BTreeMap::new();
-        for (i, s) in raw.subjects.iter().enumerate() {
-            for (name, g) in [("gamma_walk", s.gamma_walk), ("gamma_run", s.gamma_run)] {
-                if !(g.is_finite() && g > 0.0) {
-                    return Err(field(
-                        format!("subjects[{i}] ('{}').{name}", s.id),
-                        format!("must be a positive number, found {g}"),
-                    ));
-                }
-            }
-            let model = match &s.model {
-                Some(m) => Some(must_exist(format!("subjects[{i}] ('{}').model", s.id), m)?),
-                None => None,
-            };
-            let sub = Subject {
-                id: s.id.clone(),
-                gamma_walk: s.gamma_walk,
-                gamma_run: s.gamma_run,
-                model,
-            };
-            if subjects.insert(s.id.clone(), sub).is_some() {
-                return Err(field(
-                    format!("subjects[{i}].id"),
-                    format!("subject '{}' is defined twice", s.id),
-                ));
-            }
-        }
-        // variants
-        let det = raw.defaults.detector.unwrap_or(DetectorChoice::Paper);
-        let ekf = raw.defaults.ekf.unwrap_or_default();
-        let mut variants = Vec::new();
-        if raw.variants.is_empty() {
-            for (name, gamma) in [
-                ("gamma_walk", GammaChoice::Walk),
-                ("gamma_run", GammaChoice::Run),
-                ("gamma_adapt", GammaChoice::Adapt),
-            ] {
-                if gamma == GammaChoice::Adapt && subjects.values().any(|s| s.model.is_none()) {
-                    continue;
-                }
-                variants.push(Variant {
-                    name: name.into(),
-                    detector: det,
-                    gamma,
-                    ekf,
-                });
-            }
-        }
-        for (i, v) in raw.variants.iter().enumerate() {
-            let gamma = match &v.gamma {
-                toml::Value::String(s) if s == "walk" => GammaChoice::Walk,
-                toml::Value::String(s) if s == "run" => GammaChoice::Run,
-                toml::Value::String(s) if s == "adapt" => GammaChoice::Adapt,
-                toml::Value::String(s) if s == "oracle" => GammaChoice::Oracle,
-                toml::Value::Float(g) if g.is_finite() && *g > 0.0 => GammaChoice::Fixed(*g),
-                toml::Value::Integer(g) if *g > 0 => GammaChoice::Fixed(*g as f64),
-                other => {
-                    return Err(field(
-                        format!("variants[{i}] ('{}').gamma", v.name),
-                        format!(
-                        "expected \"walk\", \"run\", \"adapt\", \"oracle\" or a positive number, found {other}"
-                    ),
-                    ))
-                }
-            };
-            if gamma == GammaChoice::Adapt {
-                if let Some(s) = subjects.values().find(|s| s.model.is_none()) {
-                    return Err(field(
-                        format!("variants[{i}] ('{}').gamma", v.name),
-                        format!("\"adapt\" needs a classifier model for every subject; subject '{}' has none", s.id),
-                    ));
-                }
-            }
-            if variants.iter().any(|x: &Variant| x.name == v.name) {
-                return Err(field(
-                    format!("variants[{i}].name"),
-                    format!("variant '{}' is defined twice", v.name),
-                ));
-            }
-            variants.push(Variant {
-                name: v.name.clone(),
-                detector: v.detector.unwrap_or(det),
-                gamma,
-                ekf: v.ekf.unwrap_or(ekf),
-            });
-        }
-        if variants.is_empty() {
-            return Err(field("variants".into(), "no INS variant to run".into()));
-        }
-        // alignments
-        let mut alignments = Vec::new();
-        for (i, a) in raw
-            .defaults
-            .alignments
-            .clone()
-            .unwrap_or_else(|| vec!["causal".into(), "umeyama-2d".into()])
-            .iter()
-            .enumerate()
-        {
-            let al = FrameAlignment::parse(a).ok_or_else(|| {
-                field(
-                    format!("defaults.alignments[{i}]"),
-                    format!("expected \"causal\" or \"umeyama-2d\", found \"{a}\""),
-                )
-            })?;
-            if !alignments.contains(&al) {
-                alignments.push(al);
-            }
-        }
-        if alignments.is_empty() {
-            return Err(field("defaults.alignments".into(), "is empty".into()));
-        }
-        let clock_reference = match &raw.defaults.clock_reference {
-            Some(c) => {
-                if !variants.iter().any(|v| &v.name == c) {
-                    return Err(field(
-                        "defaults.clock_reference".into(),
-                        format!("no variant named '{c}'"),
-                    ));
-                }
-                c.clone()
-            }
-            None => variants
-                .iter()
-                .find(|v| v.gamma == GammaChoice::Adapt)
-                .unwrap_or(&variants[0])
-                .name
-                .clone(),
-        };
-        // trials
-        let default_visits = raw
-            .defaults
-            .visits
-            .clone()
-            .unwrap_or_else(|| HALLWAY_VISITS.to_vec());
-        let default_clock = raw.defaults.clock.unwrap_or(ClockMode::Same);
-        let mut trials: Vec<TrialSpec> = Vec::new();
-        for (i, t) in raw.trials.iter().enumerate() {
-            let at = |f: &str| format!("trials[{i}] ('{}').{f}", t.id);
-            if trials.iter().any(|x| x.id == t.id) {
-                return Err(field(
-                    format!("trials[{i}].id"),
-                    format!("trial '{}' is defined twice", t.id),
-                ));
-            }
-            if !subjects.contains_key(&t.subject) {
-                return Err(field(
-                    at("subject"),
-                    format!(
-                        "no subject '{}' (subjects: {})",
-                        t.subject,
-                        subjects.keys().cloned().collect::<Vec<_>>().join(", ")
-                    ),
-                ));
-            }
-            let imu = must_exist(at("imu"), &t.imu)?;
-            let visits = t.visits.clone().unwrap_or_else(|| default_visits.clone());
-            let triggers = match t.layout {
-                Layout::Footmark => {
-                    let Some(tr) = &t.triggers else {
-                        return Err(field(
-                            at("triggers"),
-                            "missing (the footmark layout needs a trigger file)".into(),
-                        ));
-                    };
-                    if visits.len() < 2 {
-                        return Err(field(
-                            at("visits"),
-                            format!("needs at least 2 visits, found {}", visits.len()),
-                        ));
-                    }
-                    if let Some(id) = visits.iter().find(|id| !markers.contains_key(id)) {
-                        return Err(field(
-                            at("visits"),
-                            format!(
-                                "marker {id} is not in the map (map has {})",
-                                known(&markers)
-                            ),
-                        ));
-                    }
-                    Some(must_exist(at("triggers"), tr)?)
-                }
-                Layout::PyshoeHallway => None,
-            };
-            trials.push(TrialSpec {
-                id: t.id.clone(),
-                subject: t.subject.clone(),
-                motion: t.motion,
-                layout: t.layout,
-                imu,
-                triggers,
-                visits,
-                clock: t.clock.unwrap_or(default_clock),
-            });
-        }
-        if trials.is_empty() {
-            return Err(field("trials".into(), "the campaign has no trials".into()));
-        }
+        check_header(&cx, &raw)?;
+        let (markers, route) = parse_map(&cx, raw.map.as_ref())?;
+        let subjects = parse_subjects(&cx, &raw.subjects)?;
+        let variants = parse_variants(&cx, &raw.defaults, &raw.variants, &subjects)?;
+        let alignments = parse_alignments(&cx, &raw.defaults)?;
+        let clock_reference = parse_clock_reference(&cx, &raw.defaults, &variants)?;
+        let trials = parse_trials(&cx, &raw, &markers, &subjects)?;
+        check_external_files(&cx, &variants, &trials)?;
         Ok(Campaign {
             path: path.to_path_buf(),
             name: raw.name.unwrap_or_else(|| "campaign".into()),
@@ -601,10 +441,465 @@ impl Campaign {
             variants,
             alignments,
             clock_reference,
+            detector: raw.defaults.detector.unwrap_or(DetectorChoice::Paper),
         })
+    }
+
+    /// The ground truth of the campaign's trials (all trials share one).
+    pub fn ground_truth(&self) -> GroundTruth {
+        self.trials
+            .first()
+            .map(|t| t.ground_truth)
+            .unwrap_or_default()
     }
 }
 
+fn check_header(cx: &Ctx, raw: &RawManifest) -> Result<(), BenchError> {
+    if raw.format != MANIFEST_FORMAT {
+        return Err(cx.field(
+            "format",
+            format!("expected \"{MANIFEST_FORMAT}\", found \"{}\"", raw.format),
+        ));
+    }
+    if raw.version != MANIFEST_VERSION {
+        return Err(cx.field(
+            "version",
+            format!(
+                "version {} is not supported (this footmark reads version {MANIFEST_VERSION})",
+                raw.version
+            ),
+        ));
+    }
+    Ok(())
+}
+
+type Markers = BTreeMap<u32, Vector3<f64>>;
+
+fn parse_map(
+    cx: &Ctx,
+    map: Option<&RawMap>,
+) -> Result<(Markers, Option<Vec<[f64; 2]>>), BenchError> {
+    let mut markers = BTreeMap::new();
+    let Some(map) = map else {
+        return Ok((markers, None));
+    };
+    if let Some(f) = &map.file {
+        markers = read_map_json(&cx.must_exist("map.file".into(), f)?)?;
+    }
+    for (i, m) in map.markers.iter().enumerate() {
+        if !m.p_nav.iter().all(|v| v.is_finite()) {
+            return Err(cx.field(format!("map.markers[{i}].p_nav"), "not finite"));
+        }
+        if markers.insert(m.id, Vector3::from(m.p_nav)).is_some() {
+            return Err(cx.field(
+                format!("map.markers[{i}].id"),
+                format!("marker {} is defined twice", m.id),
+            ));
+        }
+    }
+    if let Some(r) = &map.route {
+        if r.len() < 2 || r.iter().flatten().any(|v| !v.is_finite()) {
+            return Err(cx.field("map.route", "needs at least 2 finite [x, y] points"));
+        }
+    }
+    Ok((markers, map.route.clone()))
+}
+
+fn parse_subjects(cx: &Ctx, raw: &[RawSubject]) -> Result<BTreeMap<String, Subject>, BenchError> {
+    let mut subjects = BTreeMap::new();
+    for (i, s) in raw.iter().enumerate() {
+        for (name, g) in [("gamma_walk", s.gamma_walk), ("gamma_run", s.gamma_run)] {
+            cx.positive(format!("subjects[{i}] ('{}').{name}", s.id), Some(g))?;
+        }
+        let model = match &s.model {
+            Some(m) => Some(cx.must_exist(format!("subjects[{i}] ('{}').model", s.id), m)?),
+            None => None,
+        };
+        let sub = Subject {
+            id: s.id.clone(),
+            gamma_walk: s.gamma_walk,
+            gamma_run: s.gamma_run,
+            model,
+        };
+        if subjects.insert(s.id.clone(), sub).is_some() {
+            return Err(cx.field(
+                format!("subjects[{i}].id"),
+                format!("subject '{}' is defined twice", s.id),
+            ));
+        }
+    }
+    Ok(subjects)
+}
+
+/// The default variants when the manifest names none: gamma_walk, gamma_run and, when
+/// every subject has a classifier, gamma_adapt.
+fn default_variants(d: &RawDefaults, subjects: &BTreeMap<String, Subject>) -> Vec<Variant> {
+    let det = d.detector.unwrap_or(DetectorChoice::Paper);
+    let ekf = d.ekf.unwrap_or_default();
+    let all_models = subjects.values().all(|s| s.model.is_some());
+    [
+        ("gamma_walk", GammaChoice::Walk),
+        ("gamma_run", GammaChoice::Run),
+        ("gamma_adapt", GammaChoice::Adapt),
+    ]
+    .into_iter()
+    .filter(|(_, g)| *g != GammaChoice::Adapt || all_models)
+    .map(|(name, g)| Variant::ins(name, det, g, ekf))
+    .collect()
+}
+
+fn parse_variants(
+    cx: &Ctx,
+    d: &RawDefaults,
+    raw: &[RawVariant],
+    subjects: &BTreeMap<String, Subject>,
+) -> Result<Vec<Variant>, BenchError> {
+    let mut variants = if raw.is_empty() {
+        default_variants(d, subjects)
+    } else {
+        Vec::new()
+    };
+    for (i, v) in raw.iter().enumerate() {
+        let at = |f: &str| format!("variants[{i}] ('{}').{f}", v.name);
+        if variants.iter().any(|x| x.name == v.name) {
+            return Err(cx.field(
+                format!("variants[{i}].name"),
+                format!("variant '{}' is defined twice", v.name),
+            ));
+        }
+        let source = match (&v.gamma, &v.trajectory) {
+            (Some(g), None) => VariantSource::Ins(parse_ins_variant(cx, d, v, *g, &at, subjects)?),
+            (None, Some(pattern)) => VariantSource::External(parse_external(cx, v, pattern, &at)?),
+            (Some(_), Some(_)) => {
+                return Err(cx.field(
+                    at("trajectory"),
+                    "a variant is footmark's INS (`gamma`) or an external trajectory (`trajectory`), not both",
+                ))
+            }
+            (None, None) => {
+                return Err(cx.field(
+                    at("gamma"),
+                    "missing: give `gamma` (footmark's INS) or `trajectory` (an external estimate)",
+                ))
+            }
+        };
+        variants.push(Variant {
+            name: v.name.clone(),
+            source,
+        });
+    }
+    if variants.is_empty() {
+        return Err(cx.field("variants", "no INS variant to run"));
+    }
+    Ok(variants)
+}
+
+fn parse_ins_variant(
+    cx: &Ctx,
+    d: &RawDefaults,
+    v: &RawVariant,
+    gamma: GammaChoice,
+    at: &dyn Fn(&str) -> String,
+    subjects: &BTreeMap<String, Subject>,
+) -> Result<InsVariant, BenchError> {
+    let external_keys = [
+        ("format", v.format.is_some()),
+        ("frame", v.frame.is_some()),
+        ("clock", v.clock.is_some()),
+        ("clock_offset_s", v.clock_offset_s.is_some()),
+        ("rate_hz", v.rate_hz.is_some()),
+    ];
+    if let Some((k, _)) = external_keys.iter().find(|(_, set)| *set) {
+        return Err(cx.field(at(k), "only for external trajectories (`trajectory = ...`)"));
+    }
+    if gamma == GammaChoice::Adapt {
+        if let Some(s) = subjects.values().find(|s| s.model.is_none()) {
+            return Err(cx.field(
+                at("gamma"),
+                format!(
+                    "\"adapt\" needs a classifier model for every subject; subject '{}' has none",
+                    s.id
+                ),
+            ));
+        }
+    }
+    Ok(InsVariant {
+        detector: v.detector.or(d.detector).unwrap_or(DetectorChoice::Paper),
+        gamma,
+        ekf: v.ekf.or(d.ekf).unwrap_or_default(),
+    })
+}
+
+fn parse_external(
+    cx: &Ctx,
+    v: &RawVariant,
+    pattern: &str,
+    at: &dyn Fn(&str) -> String,
+) -> Result<ExternalTrajectory, BenchError> {
+    if let Some(k) = [("detector", v.detector.is_some()), ("ekf", v.ekf.is_some())]
+        .iter()
+        .find(|(_, set)| *set)
+    {
+        return Err(cx.field(at(k.0), "only for footmark's INS variants (`gamma = ...`)"));
+    }
+    if !pattern.contains("{trial}") {
+        return Err(cx.field(
+            at("trajectory"),
+            format!("\"{pattern}\" has no {{trial}}: one file per trial is needed"),
+        ));
+    }
+    let format = match v.format {
+        Some(f) => f,
+        None => format_from_extension(pattern).ok_or_else(|| {
+            cx.field(
+                at("format"),
+                format!("cannot tell the layout of \"{pattern}\" from its extension: give format = \"tum\" or \"csv\""),
+            )
+        })?,
+    };
+    let clock = v.clock.unwrap_or_default();
+    if clock == TrajectoryClock::EstimateOffset && v.clock_offset_s.is_some() {
+        return Err(cx.field(
+            at("clock_offset_s"),
+            "a given offset and clock = \"estimate-offset\" exclude each other",
+        ));
+    }
+    if let Some(o) = v.clock_offset_s.filter(|o| !o.is_finite()) {
+        return Err(cx.field(at("clock_offset_s"), format!("not finite: {o}")));
+    }
+    Ok(ExternalTrajectory {
+        trajectory: cx
+            .resolve(Path::new(pattern))
+            .to_string_lossy()
+            .into_owned(),
+        format,
+        frame: v.frame.unwrap_or_default(),
+        clock,
+        clock_offset_s: v.clock_offset_s.unwrap_or(0.0),
+        rate_hz: cx.positive(at("rate_hz"), v.rate_hz)?,
+    })
+}
+
+/// `.tum` and `.txt` are TUM, `.csv` CSV.
+fn format_from_extension(pattern: &str) -> Option<TrajectoryFileFormat> {
+    let ext = Path::new(pattern)
+        .extension()?
+        .to_str()?
+        .to_ascii_lowercase();
+    match ext.as_str() {
+        "tum" | "txt" => Some(TrajectoryFileFormat::Tum),
+        "csv" => Some(TrajectoryFileFormat::Csv),
+        _ => None,
+    }
+}
+
+fn parse_alignments(cx: &Ctx, d: &RawDefaults) -> Result<Vec<FrameAlignment>, BenchError> {
+    let given = d
+        .alignments
+        .clone()
+        .unwrap_or_else(|| vec![FrameAlignment::Causal, FrameAlignment::Umeyama2d]);
+    let mut alignments = Vec::new();
+    for a in given {
+        if !alignments.contains(&a) {
+            alignments.push(a);
+        }
+    }
+    if alignments.is_empty() {
+        return Err(cx.field("defaults.alignments", "is empty"));
+    }
+    Ok(alignments)
+}
+
+/// The named reference, else the adaptive variant, else the first footmark INS variant,
+/// else the first variant. It must not itself need a reference for its clock.
+fn parse_clock_reference(
+    cx: &Ctx,
+    d: &RawDefaults,
+    variants: &[Variant],
+) -> Result<String, BenchError> {
+    let chosen = match &d.clock_reference {
+        Some(c) => variants.iter().find(|v| &v.name == c).ok_or_else(|| {
+            cx.field(
+                "defaults.clock_reference",
+                format!("no variant named '{c}'"),
+            )
+        })?,
+        None => variants
+            .iter()
+            .find(|v| v.gamma() == Some(GammaChoice::Adapt))
+            .or_else(|| variants.iter().find(|v| v.gamma().is_some()))
+            .unwrap_or(&variants[0]),
+    };
+    if chosen.external().map(|e| e.clock) == Some(TrajectoryClock::EstimateOffset) {
+        return Err(cx.field(
+            "defaults.clock_reference",
+            format!(
+                "'{}' estimates its own clock from the reference: it cannot be the reference",
+                chosen.name
+            ),
+        ));
+    }
+    Ok(chosen.name.clone())
+}
+
+fn parse_trials(
+    cx: &Ctx,
+    raw: &RawManifest,
+    markers: &Markers,
+    subjects: &BTreeMap<String, Subject>,
+) -> Result<Vec<TrialSpec>, BenchError> {
+    let mut trials: Vec<TrialSpec> = Vec::new();
+    for (i, t) in raw.trials.iter().enumerate() {
+        if trials.iter().any(|x| x.id == t.id) {
+            return Err(cx.field(
+                format!("trials[{i}].id"),
+                format!("trial '{}' is defined twice", t.id),
+            ));
+        }
+        let spec = parse_trial(cx, i, t, &raw.defaults, markers, subjects)?;
+        if let Some(first) = trials
+            .first()
+            .filter(|f| f.ground_truth != spec.ground_truth)
+        {
+            return Err(cx.field(
+                format!("trials[{i}] ('{}').ground_truth", t.id),
+                format!(
+                    "a campaign scores all its trials one way; trial '{}' has {:?}, this one {:?}",
+                    first.id, first.ground_truth, spec.ground_truth
+                ),
+            ));
+        }
+        trials.push(spec);
+    }
+    if trials.is_empty() {
+        return Err(cx.field("trials", "the campaign has no trials"));
+    }
+    Ok(trials)
+}
+
+fn parse_trial(
+    cx: &Ctx,
+    i: usize,
+    t: &RawTrial,
+    d: &RawDefaults,
+    markers: &Markers,
+    subjects: &BTreeMap<String, Subject>,
+) -> Result<TrialSpec, BenchError> {
+    let at = |f: &str| format!("trials[{i}] ('{}').{f}", t.id);
+    if !subjects.contains_key(&t.subject) {
+        return Err(cx.field(
+            at("subject"),
+            format!(
+                "no subject '{}' (subjects: {})",
+                t.subject,
+                subjects.keys().cloned().collect::<Vec<_>>().join(", ")
+            ),
+        ));
+    }
+    let imu = cx.must_exist(at("imu"), &t.imu)?;
+    let ground_truth = t.ground_truth.or(d.ground_truth).unwrap_or_default();
+    let visits = t
+        .visits
+        .clone()
+        .or_else(|| d.visits.clone())
+        .unwrap_or_else(|| HALLWAY_VISITS.to_vec());
+    let triggers = match (ground_truth, t.layout) {
+        (GroundTruth::Loop, _) => {
+            check_loop_trial(cx, t, &at)?;
+            None
+        }
+        (GroundTruth::Markers, Layout::Footmark) => {
+            Some(check_marker_trial(cx, t, &visits, markers, &at)?)
+        }
+        (GroundTruth::Markers, Layout::PyshoeHallway) => None,
+    };
+    let route_length_m =
+        cx.positive(at("route_length_m"), t.route_length_m.or(d.route_length_m))?;
+    if ground_truth == GroundTruth::Markers && t.route_length_m.is_some() {
+        return Err(cx.field(at("route_length_m"), "only for ground_truth = \"loop\""));
+    }
+    Ok(TrialSpec {
+        id: t.id.clone(),
+        subject: t.subject.clone(),
+        motion: t.motion,
+        layout: t.layout,
+        imu,
+        triggers,
+        visits,
+        clock: t.clock.or(d.clock).unwrap_or(ClockMode::Same),
+        ground_truth,
+        route_length_m: route_length_m.filter(|_| ground_truth == GroundTruth::Loop),
+        rate_hz: cx.positive(at("rate_hz"), t.rate_hz.or(d.rate_hz))?,
+    })
+}
+
+/// A loop trial has no triggers, visits, trigger clock or pyshoe layout.
+fn check_loop_trial(cx: &Ctx, t: &RawTrial, at: &dyn Fn(&str) -> String) -> Result<(), BenchError> {
+    let unused = [
+        ("triggers", t.triggers.is_some()),
+        ("visits", t.visits.is_some()),
+        ("clock", t.clock.is_some()),
+        ("layout", t.layout != Layout::Footmark),
+    ];
+    match unused.iter().find(|(_, set)| *set) {
+        Some((k, _)) => Err(cx.field(
+            at(k),
+            "not used with ground_truth = \"loop\" (start and end are the stand-stills)",
+        )),
+        None => Ok(()),
+    }
+}
+
+/// The footmark layout needs a trigger file and at least 2 visits of mapped markers.
+fn check_marker_trial(
+    cx: &Ctx,
+    t: &RawTrial,
+    visits: &[u32],
+    markers: &Markers,
+    at: &dyn Fn(&str) -> String,
+) -> Result<PathBuf, BenchError> {
+    let Some(tr) = &t.triggers else {
+        return Err(cx.field(
+            at("triggers"),
+            "missing (the footmark layout needs a trigger file)",
+        ));
+    };
+    if visits.len() < 2 {
+        return Err(cx.field(
+            at("visits"),
+            format!("needs at least 2 visits, found {}", visits.len()),
+        ));
+    }
+    if let Some(id) = visits.iter().find(|id| !markers.contains_key(id)) {
+        return Err(cx.field(
+            at("visits"),
+            format!("marker {id} is not in the map (map has {})", known(markers)),
+        ));
+    }
+    cx.must_exist(at("triggers"), tr)
+}
+
+/// Every external variant has a file for every trial.
+fn check_external_files(
+    cx: &Ctx,
+    variants: &[Variant],
+    trials: &[TrialSpec],
+) -> Result<(), BenchError> {
+    for (i, v) in variants.iter().enumerate() {
+        let Some(e) = v.external() else { continue };
+        for t in trials {
+            let f = e.path_for(&t.id);
+            if !f.is_file() {
+                return Err(BenchError::MissingFile {
+                    path: cx.path.to_path_buf(),
+                    field: format!("variants[{i}] ('{}').trajectory (trial '{}')", v.name, t.id),
+                    file: f,
+                });
+            }
+        }
+    }
+    Ok(())
+}
 /// The ids of a map, comma-separated ("none" when empty).
 pub(crate) fn known(markers: &BTreeMap<u32, Vector3<f64>>) -> String {
     if markers.is_empty() {
@@ -615,104 +910,6 @@ pub(crate) fn known(markers: &BTreeMap<u32, Vector3<f64>>) -> String {
             .map(|k| k.to_string())
             .collect::<Vec<_>>()
             .join(", ")
-    }
-}
-
-/// Writes a manifest for the simulated hallway layout written by `footmark simulate
-/// --scenario hallway`: one entry per trial. Used by the simulator's command.
-#[derive(Debug, Clone)]
-pub struct ManifestWriter {
-    /// Campaign name.
-    pub name: String,
-    /// Map file (relative to the manifest) or inline markers.
-    pub map_file: Option<PathBuf>,
-    /// Inline markers [m] by id, map frame.
-    pub markers: BTreeMap<u32, Vector3<f64>>,
-    /// Route polyline [m].
-    pub route: Option<Vec<[f64; 2]>>,
-    /// (id, gamma_walk, gamma_run, model file).
-    pub subjects: Vec<(String, f64, f64, Option<PathBuf>)>,
-    /// (id, subject, motion, imu, triggers).
-    pub trials: Vec<(String, String, Motion, PathBuf, PathBuf)>,
-    /// Default trigger clock handling.
-    pub clock: ClockMode,
-}
-
-impl ManifestWriter {
-    /// The manifest as TOML text (deterministic: fields in a fixed order).
-    pub fn to_toml(&self) -> String {
-        use std::fmt::Write;
-        let mut s = String::new();
-        let q = |p: &Path| toml::Value::String(p.to_string_lossy().into_owned()).to_string();
-        let qs = |p: &str| toml::Value::String(p.to_string()).to_string();
-        let _ = writeln!(s, "# footmark campaign manifest (docs/campaign.md)");
-        let _ = writeln!(s, "format = \"{MANIFEST_FORMAT}\"");
-        let _ = writeln!(s, "version = {MANIFEST_VERSION}");
-        let _ = writeln!(s, "name = {}", qs(&self.name));
-        let _ = writeln!(s, "\n[defaults]");
-        let v: Vec<String> = HALLWAY_VISITS.iter().map(|v| v.to_string()).collect();
-        let _ = writeln!(s, "visits = [{}]", v.join(", "));
-        let clock = match self.clock {
-            ClockMode::Same => "same",
-            ClockMode::EstimateOffset => "estimate-offset",
-            ClockMode::EstimateDrift => "estimate-drift",
-        };
-        let _ = writeln!(s, "clock = \"{clock}\"");
-        let _ = writeln!(s, "\n[map]");
-        if let Some(f) = &self.map_file {
-            let _ = writeln!(s, "file = {}", q(f));
-        }
-        if let Some(r) = &self.route {
-            let pts: Vec<String> = r
-                .iter()
-                .map(|p| format!("[{:?}, {:?}]", p[0], p[1]))
-                .collect();
-            let _ = writeln!(s, "route = [{}]", pts.join(", "));
-        }
-        for (id, p) in &self.markers {
-            let _ = writeln!(
-                s,
-                "\n[[map.markers]]\nid = {id}\np_nav = [{:?}, {:?}, {:?}]",
-                p.x, p.y, p.z
-            );
-        }
-        for (id, gw, gr, model) in &self.subjects {
-            let _ = writeln!(
-                s,
-                "\n[[subjects]]\nid = {}\ngamma_walk = {gw:?}\ngamma_run = {gr:?}",
-                qs(id)
-            );
-            if let Some(m) = model {
-                let _ = writeln!(s, "model = {}", q(m));
-            }
-        }
-        for (id, sub, motion, imu, trig) in &self.trials {
-            let _ = writeln!(
-                s,
-                "\n[[trials]]\nid = {}\nsubject = {}\nmotion = \"{}\"\nimu = {}\ntriggers = {}",
-                qs(id),
-                qs(sub),
-                motion.name(),
-                q(imu),
-                q(trig)
-            );
-        }
-        s
-    }
-}
-
-/// A TOML parse error on one line: `line L, column C: cause` (toml's own text spans
-/// several lines with a snippet of the file).
-pub(crate) fn toml_message(text: &str, e: &toml::de::Error) -> String {
-    let cause = e.message().trim_end().replace('\n', " ");
-    match e.span() {
-        Some(span) => {
-            let before = &text.as_bytes()[..span.start.min(text.len())];
-            let line = 1 + before.iter().filter(|&&c| c == b'\n').count();
-            let col = 1 + before.iter().rev().take_while(|&&c| c != b'\n').count();
-            format!("line {line}, column {col}: {cause}")
-        }
-        None => cause,
     }
 }
 
@@ -820,7 +1017,7 @@ mod tests {
             &format!(
                 "{good}\n[[variants]]\nname = \"x\"\ngamma = \"fast\"\n"
             ),
-            "variants[0] ('x').gamma: expected \"walk\", \"run\", \"adapt\", \"oracle\" or a positive number, found \"fast\"",
+            "line 52, column 9: variants[0].gamma: expected \"walk\", \"run\", \"adapt\", \"oracle\" or a positive number, found \"fast\"",
         );
     }
 }

@@ -13,6 +13,9 @@
 pub mod align;
 pub mod campaign;
 pub mod error;
+pub mod external;
+pub mod loops;
+pub mod manifest;
 pub mod run;
 pub mod score;
 pub mod simulated;
@@ -25,4 +28,4 @@ pub use error::BenchError;
 pub use run::{run_campaign, write_results, CampaignResult, RunOptions};
 pub use score::{score_trajectory, TrialScore, Visit, VisitError};
 pub use simulated::SimulatedCampaign;
-pub use tables::{Table2, Table2Block, Table2Row};
+pub use tables::{Table2, Table2Block, Table2Metric, Table2Row};

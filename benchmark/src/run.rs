@@ -3,15 +3,18 @@
 //! estimation, frame alignment, scoring and the tables.
 
 use crate::campaign::{
-    Campaign, DetectorChoice, EkfChoice, GammaChoice, Layout, Motion, TrialSpec, Variant,
+    Campaign, DetectorChoice, EkfChoice, GammaChoice, GroundTruth, InsVariant, Layout, Motion,
+    TrajectoryClock, TrialSpec, Variant, VariantSource,
 };
 use crate::error::BenchError;
+use crate::external::{estimate_offset, read_external};
+use crate::loops::{find_loop_window, score_loop, LoopScore, LoopWindow, PercentOf};
 use crate::score::{score_trajectory, TrialScore, Visit};
-use crate::tables::{Table2, Table2Block, Table2Row};
+use crate::tables::{Table2, Table2Block, Table2Metric, Table2Row};
 use crate::triggers::{
     check_count, estimate_clock, read_triggers, route_distances, ClockMode, ClockModel, PathLength,
 };
-use crate::FrameAlignment;
+use crate::{FrameAlignment, PlanarTransform};
 use footmark_ins::adaptive::{AdaptiveSchedule, AdaptiveThreshold, MeanFilter};
 use footmark_ins::classify::Model;
 use footmark_ins::detect::{decide, Detector, DetectorKind, Threshold};
@@ -55,12 +58,20 @@ pub struct VariantResult {
     pub variant: String,
     /// Scores, one per frame alignment of the campaign (same order), when it ran.
     pub scores: Vec<TrialScore>,
-    /// Share of samples flagged zero-velocity.
-    pub zero_velocity_share: f64,
+    /// Share of samples flagged zero-velocity (footmark's INS variants; None for external
+    /// trajectories).
+    pub zero_velocity_share: Option<f64>,
     /// Why the variant could not be scored, when it could not.
     pub error: Option<String>,
-    /// Aligned (first alignment) horizontal positions [m], map frame, decimated.
+    /// Aligned (first alignment) horizontal positions [m], map frame, decimated; for loop
+    /// trials the trajectory's own frame translated to start at the origin.
     pub track_xy: Vec<[f64; 2]>,
+    /// Loop-closure scores (loop ground truth).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub loop_score: Option<LoopScore>,
+    /// The clock offset [s] added to an external trajectory's times (given or estimated).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub clock_offset_s: Option<f64>,
 }
 
 /// One trial's results.
@@ -91,6 +102,35 @@ pub struct TrialResult {
     /// sample), absent when there are none.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub warnings: Vec<String>,
+    /// The start and end of a loop trial (loop ground truth).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub loop_window: Option<LoopWindow>,
+}
+
+/// Mean loop-closure scores of one variant over the loop trials of one subject and motion.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct LoopSummaryRow {
+    /// Motion.
+    pub motion: Motion,
+    /// Subject id, or `all` for the mean over subjects' trials.
+    pub subject: String,
+    /// Variant name.
+    pub variant: String,
+    /// Trials scored.
+    pub trials: usize,
+    /// Mean loop-closure error [m] (horizontal).
+    pub loop_closure_m: f64,
+    /// Mean loop-closure error [%] of the route length, or of the estimated path length
+    /// when a trial gives no route length (see `percent_of`).
+    pub loop_closure_pct: f64,
+    /// `route_length` when every trial gave its route length, else
+    /// `estimated_path_length` (some or all percentages are of the estimate).
+    pub percent_of: PercentOf,
+    /// Mean estimated path length [m].
+    pub estimated_path_length_m: f64,
+    /// Mean estimated path length minus route length [m], over the trials with a route
+    /// length.
+    pub path_length_error_m: Option<f64>,
 }
 
 /// Mean scores of one variant over the trials of one subject and motion.
@@ -150,6 +190,10 @@ pub struct CampaignResult {
     pub findings: Findings,
     /// Per trial.
     pub trials: Vec<TrialResult>,
+    /// Per subject and motion (and `all`), every variant: loop-closure scores (loop
+    /// campaigns; `summary` is then empty).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub loop_summary: Vec<LoopSummaryRow>,
 }
 
 /// Loaded inputs of one trial.
@@ -168,6 +212,17 @@ struct Prepared {
     /// Statistic per detector choice.
     statistics: BTreeMap<&'static str, Vec<f64>>,
     schedule: Option<AdaptiveSchedule>,
+    /// Start and end of a loop trial.
+    loop_window: Option<LoopWindow>,
+}
+
+/// A variant's trajectory on one trial.
+struct Run {
+    traj: Trajectory,
+    /// Share of zero-velocity samples (footmark's INS).
+    share: Option<f64>,
+    /// Offset added to an external trajectory's clock [s].
+    offset_s: Option<f64>,
 }
 
 fn detector_of(c: DetectorChoice) -> Detector {
@@ -202,9 +257,23 @@ fn load_trial(c: &Campaign, t: &TrialSpec, strict: bool) -> Result<Loaded, Bench
     let text = |f: Vec<footmark_ins::imu::Finding>| -> Vec<String> {
         f.iter().map(|f| finding_text(&t.imu, f)).collect()
     };
+    let csv = CsvOptions {
+        rate_hz: t.rate_hz,
+        ..CsvOptions::default()
+    };
     match t.layout {
+        Layout::Footmark if t.ground_truth == GroundTruth::Loop => {
+            let (log, findings) = read_imu_checked(&t.imu, &csv, strict)
+                .map_err(|e| BenchError::Input(format!("{e} (trial '{}')", t.id)))?;
+            Ok(Loaded {
+                log,
+                warnings: text(findings),
+                presses: Vec::new(),
+                visited: Vec::new(),
+            })
+        }
         Layout::Footmark => {
-            let (log, findings) = read_imu_checked(&t.imu, &CsvOptions::default(), strict)
+            let (log, findings) = read_imu_checked(&t.imu, &csv, strict)
                 .map_err(|e| BenchError::Input(format!("{e} (trial '{}')", t.id)))?;
             let trig = t
                 .triggers
@@ -293,24 +362,64 @@ fn prepare(
     strict: bool,
 ) -> Result<Prepared, BenchError> {
     let loaded = load_trial(c, t, strict)?;
+    let mut detectors: Vec<(DetectorChoice, &str)> = c
+        .variants
+        .iter()
+        .filter_map(|v| match &v.source {
+            VariantSource::Ins(i) => Some((i.detector, v.name.as_str())),
+            VariantSource::External(_) => None,
+        })
+        .collect();
+    if t.ground_truth == GroundTruth::Loop {
+        detectors.push((c.detector, "(stand-still detection)"));
+    }
     let mut statistics = BTreeMap::new();
-    for v in &c.variants {
-        let key = detector_key(v.detector);
+    for (d, name) in detectors {
+        let key = detector_key(d);
         if !statistics.contains_key(key) {
-            let det = detector_of(v.detector);
-            let s = det
+            let s = detector_of(d)
                 .try_statistic(&loaded.log)
                 .map_err(|e| BenchError::Ins {
                     trial: t.id.clone(),
-                    variant: v.name.clone(),
+                    variant: name.to_string(),
                     msg: e.to_string(),
                 })?;
             statistics.insert(key, s);
         }
     }
-    let needs_schedule =
-        c.variants.iter().any(|v| v.gamma == GammaChoice::Adapt) || models.contains_key(&t.subject);
-    let schedule = match (needs_schedule, models.get(&t.subject)) {
+    let loop_window = match t.ground_truth {
+        GroundTruth::Loop => {
+            let stat = &statistics[detector_key(c.detector)];
+            let gamma = c.subjects[&t.subject].gamma_walk;
+            Some(find_loop_window(loaded.log.t(), stat, gamma).map_err(|e| {
+                BenchError::Alignment(format!("trial '{}': {}: {e}", t.id, t.imu.display()))
+            })?)
+        }
+        GroundTruth::Markers => None,
+    };
+    let schedule = schedule(c, t, &loaded, models)?;
+    Ok(Prepared {
+        loaded,
+        statistics,
+        schedule,
+        loop_window,
+    })
+}
+
+/// The adaptive threshold schedule of a trial, when a variant needs it or the subject has
+/// a classifier (for the SVM accuracy).
+fn schedule(
+    c: &Campaign,
+    t: &TrialSpec,
+    loaded: &Loaded,
+    models: &BTreeMap<String, Model>,
+) -> Result<Option<AdaptiveSchedule>, BenchError> {
+    let adapt = c
+        .variants
+        .iter()
+        .any(|v| v.gamma() == Some(GammaChoice::Adapt));
+    let needs_schedule = adapt || models.contains_key(&t.subject);
+    Ok(match (needs_schedule, models.get(&t.subject)) {
         (true, Some(model)) => {
             let sub = &c.subjects[&t.subject];
             let walk_class = ["walk", "walking"]
@@ -330,31 +439,40 @@ fn prepare(
                     .map_err(|e| BenchError::Input(format!("trial '{}': classifier: {e}", t.id)))?,
             )
         }
-        (true, None) if c.variants.iter().any(|v| v.gamma == GammaChoice::Adapt) => {
+        (true, None) if adapt => {
             return Err(BenchError::Input(format!(
                 "trial '{}': subject '{}' has no classifier model for gamma_adapt",
                 t.id, t.subject
             )))
         }
         _ => None,
-    };
-    Ok(Prepared {
-        loaded,
-        statistics,
-        schedule,
     })
 }
 
-/// Zero-velocity flags and trajectory of one variant on one prepared trial.
-fn run_variant(
+/// The trajectory of one variant on one prepared trial: footmark's INS, or the external
+/// file (its clock offset applied when given; estimated ones come later).
+fn run_variant(c: &Campaign, t: &TrialSpec, p: &Prepared, v: &Variant) -> Result<Run, BenchError> {
+    match &v.source {
+        VariantSource::Ins(ins) => run_ins(c, t, p, &v.name, ins),
+        VariantSource::External(e) => Ok(Run {
+            traj: read_external(e, &t.id)?,
+            share: None,
+            offset_s: Some(e.clock_offset_s),
+        }),
+    }
+}
+
+/// Zero-velocity flags and trajectory of footmark's INS on one prepared trial.
+fn run_ins(
     c: &Campaign,
     t: &TrialSpec,
     p: &Prepared,
-    v: &Variant,
-) -> Result<(Trajectory, f64), BenchError> {
+    name: &str,
+    v: &InsVariant,
+) -> Result<Run, BenchError> {
     let err = |msg: String| BenchError::Ins {
         trial: t.id.clone(),
-        variant: v.name.clone(),
+        variant: name.to_string(),
         msg,
     };
     let sub = &c.subjects[&t.subject];
@@ -363,6 +481,11 @@ fn run_variant(
         GammaChoice::Run => Threshold::Fixed(sub.gamma_run),
         GammaChoice::Fixed(g) => Threshold::Fixed(g),
         GammaChoice::Oracle => {
+            if t.ground_truth == GroundTruth::Loop && t.motion == Motion::RunWalk {
+                return Err(err(
+                    "gamma \"oracle\" needs marker segments: a run/walk loop trial has none".into(),
+                ));
+            }
             if t.layout != Layout::PyshoeHallway && t.clock != ClockMode::Same {
                 return Err(err(
                     "gamma \"oracle\" needs the triggers on the IMU clock (clock = \"same\")"
@@ -389,7 +512,48 @@ fn run_variant(
     let zv = decide(stat, &gamma).map_err(|e| err(e.to_string()))?;
     let share = zv.iter().filter(|&&z| z).count() as f64 / zv.len().max(1) as f64;
     let traj = ekf_run(&p.loaded.log, &zv, &ekf_of(v.ekf)).map_err(|e| err(e.to_string()))?;
-    Ok((traj, share))
+    Ok(Run {
+        traj,
+        share: Some(share),
+        offset_s: None,
+    })
+}
+
+/// Puts the external trajectories with `clock = "estimate-offset"` on the IMU clock: the
+/// offset that best matches their speed profile to the clock reference variant's.
+fn estimate_external_clocks(c: &Campaign, t: &TrialSpec, runs: &mut [Result<Run, BenchError>]) {
+    let Some(j) = c.variants.iter().position(|v| v.name == c.clock_reference) else {
+        return;
+    };
+    for (k, v) in c.variants.iter().enumerate() {
+        let estimate = v.external().map(|e| e.clock) == Some(TrajectoryClock::EstimateOffset);
+        if !estimate || runs[k].is_err() {
+            continue;
+        }
+        let found = match &runs[j] {
+            Ok(r) => runs[k]
+                .as_ref()
+                .map_err(|_| String::new())
+                .and_then(|x| estimate_offset(&r.traj, &x.traj)),
+            Err(e) => Err(format!("the clock reference variant failed: {e}")),
+        };
+        runs[k] = match (
+            std::mem::replace(&mut runs[k], Err(BenchError::Input(String::new()))),
+            found,
+        ) {
+            (Ok(mut run), Ok(off)) => {
+                run.traj.t.iter_mut().for_each(|x| *x += off);
+                run.offset_s = Some(off);
+                Ok(run)
+            }
+            (_, Err(e)) => Err(BenchError::Ins {
+                trial: t.id.clone(),
+                variant: v.name.clone(),
+                msg: format!("estimating the trajectory's clock offset: {e}"),
+            }),
+            (Err(e), _) => Err(e),
+        };
+    }
 }
 
 /// Per-sample threshold from the true motion of the marker segment each time stamp `t`
@@ -473,7 +637,7 @@ pub fn run_loaded(c: &Campaign, opts: &RunOptions) -> Result<CampaignResult, Ben
     let pairs: Vec<(usize, usize)> = (0..c.trials.len())
         .flat_map(|i| (0..c.variants.len()).map(move |j| (i, j)))
         .collect();
-    let runs: Vec<Result<(Trajectory, f64), BenchError>> = pairs
+    let runs: Vec<Result<Run, BenchError>> = pairs
         .par_iter()
         .map(|&(i, j)| {
             let r = run_variant(c, &c.trials[i], &prepared[i], &c.variants[j]);
@@ -485,21 +649,31 @@ pub fn run_loaded(c: &Campaign, opts: &RunOptions) -> Result<CampaignResult, Ben
     let mut runs = runs.into_iter();
     let mut trials = Vec::with_capacity(c.trials.len());
     for (i, t) in c.trials.iter().enumerate() {
-        let per: Vec<Result<(Trajectory, f64), BenchError>> =
-            runs.by_ref().take(c.variants.len()).collect();
+        let mut per: Vec<Result<Run, BenchError>> = runs.by_ref().take(c.variants.len()).collect();
+        estimate_external_clocks(c, t, &mut per);
         trials.push(score_trial(c, t, &prepared[i], per, opts)?);
     }
-    let table2_by_alignment: Vec<Table2> = (0..c.alignments.len())
-        .map(|a| table2(c, &trials, a))
-        .collect();
+    let loops = c.ground_truth() == GroundTruth::Loop;
+    let table2_by_alignment: Vec<Table2> = if loops {
+        vec![table2(c, &trials, None)]
+    } else {
+        (0..c.alignments.len())
+            .map(|a| table2(c, &trials, Some(a)))
+            .collect()
+    };
     let table2 = table2_by_alignment[0].clone();
     let findings = findings(&table2);
     Ok(CampaignResult {
         name: c.name.clone(),
         manifest: c.path.display().to_string(),
         variants: c.variants.clone(),
-        alignments: c.alignments.clone(),
+        alignments: if loops {
+            Vec::new()
+        } else {
+            c.alignments.clone()
+        },
         summary: summary(c, &trials),
+        loop_summary: loop_summary(c, &trials),
         table2,
         table2_by_alignment,
         findings,
@@ -544,13 +718,115 @@ fn score_trial(
     c: &Campaign,
     t: &TrialSpec,
     p: &Prepared,
-    runs: Vec<Result<(Trajectory, f64), BenchError>>,
+    runs: Vec<Result<Run, BenchError>>,
     opts: &RunOptions,
 ) -> Result<TrialResult, BenchError> {
     let loaded = &p.loaded;
+    let (clock, mode, visits) = match p.loop_window {
+        Some(_) => (ClockModel::identity(), ClockMode::Same, Vec::new()),
+        None => marker_visits(c, t, loaded, &runs)?,
+    };
+    let step = ((loaded.log.rate_hz() / opts.track_hz).round() as usize).max(1);
+    let svm = svm_window(t, &visits, p.loop_window.as_ref()).and_then(|w| {
+        p.schedule
+            .as_ref()
+            .and_then(|s| svm_accuracy(&loaded.log, &w, t.motion, s))
+    });
+    let route_m: Vec<Vector3<f64>> = loaded.visited.iter().map(|v| v.1).collect();
+    let path_length = route_distances(&route_m, c.route.as_deref())
+        .last()
+        .copied()
+        .unwrap_or(0.0);
+    let variants = c
+        .variants
+        .iter()
+        .zip(runs)
+        .map(|(v, r)| {
+            let mut vr = VariantResult {
+                variant: v.name.clone(),
+                scores: Vec::new(),
+                zero_velocity_share: None,
+                error: None,
+                track_xy: Vec::new(),
+                loop_score: None,
+                clock_offset_s: None,
+            };
+            match r {
+                Err(e) => vr.error = Some(e.to_string()),
+                Ok(run) => {
+                    vr.zero_velocity_share = run.share;
+                    vr.clock_offset_s = run.offset_s;
+                    let external = v.external().map(|e| e.path_for(&t.id));
+                    let scored = match &p.loop_window {
+                        Some(w) => score_loop_variant(&run.traj, w, t, external.as_deref()),
+                        None => score_marker_variant(
+                            c,
+                            &run.traj,
+                            &visits,
+                            path_length,
+                            external.as_deref(),
+                        ),
+                    };
+                    match scored {
+                        Err(e) => vr.error = Some(e),
+                        Ok((scores, loop_score, tf)) => {
+                            if opts.tracks {
+                                vr.track_xy = run
+                                    .traj
+                                    .states
+                                    .iter()
+                                    .step_by(step)
+                                    .map(|s| {
+                                        let q = tf.apply(&s.p);
+                                        [q.x, q.y]
+                                    })
+                                    .collect();
+                            }
+                            vr.scores = scores;
+                            vr.loop_score = loop_score;
+                        }
+                    }
+                }
+            }
+            vr
+        })
+        .collect();
+    Ok(TrialResult {
+        id: t.id.clone(),
+        subject: t.subject.clone(),
+        motion: t.motion,
+        samples: loaded.log.len(),
+        duration_s: loaded.log.duration_s(),
+        clock,
+        clock_mode: mode,
+        visits,
+        svm_accuracy: svm,
+        variants,
+        warnings: loaded.warnings.clone(),
+        loop_window: p.loop_window,
+    })
+}
+
+/// The span the SVM accuracy is measured on: the marker visits, or for pure loop trials
+/// the loop window (a run/walk loop trial has no segments to compare with).
+fn svm_window(t: &TrialSpec, visits: &[Visit], w: Option<&LoopWindow>) -> Option<Vec<f64>> {
+    match w {
+        None => Some(visits.iter().map(|v| v.t_s).collect()),
+        Some(_) if t.motion == Motion::RunWalk => None,
+        Some(w) => Some(vec![w.t_start_s, w.t_end_s]),
+    }
+}
+
+/// The trigger clock (estimated from the clock reference variant unless the same) and
+/// the marker visits on the IMU clock.
+fn marker_visits(
+    c: &Campaign,
+    t: &TrialSpec,
+    loaded: &Loaded,
+    runs: &[Result<Run, BenchError>],
+) -> Result<(ClockModel, ClockMode, Vec<Visit>), BenchError> {
     let visited_p: Vec<Vector3<f64>> = loaded.visited.iter().map(|v| v.1).collect();
     let route_m = route_distances(&visited_p, c.route.as_deref());
-    let path_length = route_m.last().copied().unwrap_or(0.0);
     let mode = if t.layout == Layout::PyshoeHallway {
         ClockMode::Same
     } else {
@@ -565,7 +841,7 @@ fn score_trial(
             .position(|v| v.name == c.clock_reference)
             .unwrap_or(0);
         let traj = match &runs[j] {
-            Ok((tr, _)) => tr,
+            Ok(r) => &r.traj,
             Err(e) => {
                 return Err(BenchError::Alignment(format!(
                     "trial '{}': the clock reference variant failed: {e}",
@@ -588,75 +864,70 @@ fn score_trial(
         })
         .collect();
     check_visits_in_recording(t, loaded.log.t(), &visits)?;
-    let visit_t: Vec<f64> = visits.iter().map(|v| v.t_s).collect();
-    let svm = p
-        .schedule
-        .as_ref()
-        .and_then(|s| svm_accuracy(&loaded.log, &visit_t, t.motion, s));
-    let mut variants = Vec::with_capacity(runs.len());
-    for (v, r) in c.variants.iter().zip(runs) {
-        let mut vr = VariantResult {
-            variant: v.name.clone(),
-            scores: Vec::new(),
-            zero_velocity_share: 0.0,
-            error: None,
-            track_xy: Vec::new(),
-        };
-        match r {
-            Err(e) => vr.error = Some(e.to_string()),
-            Ok((traj, share)) => {
-                vr.zero_velocity_share = share;
-                let mut scores = Vec::new();
-                for &a in &c.alignments {
-                    match score_trajectory(&traj, &visits, a, path_length) {
-                        Ok(s) => scores.push(s),
-                        Err(e) => {
-                            vr.error = Some(e.to_string());
-                            break;
-                        }
-                    }
-                }
-                if vr.error.is_none() {
-                    if opts.tracks {
-                        let step = ((loaded.log.rate_hz() / opts.track_hz).round() as usize).max(1);
-                        let tf = &scores[0].transform;
-                        vr.track_xy = traj
-                            .states
-                            .iter()
-                            .step_by(step)
-                            .map(|s| {
-                                let q = tf.apply(&s.p);
-                                [q.x, q.y]
-                            })
-                            .collect();
-                    }
-                    vr.scores = scores;
-                }
-            }
-        }
-        variants.push(vr);
+    Ok((clock, mode, visits))
+}
+
+/// Scores and the transform of the kept track.
+type Scored = (Vec<TrialScore>, Option<LoopScore>, PlanarTransform);
+
+/// An external trajectory must cover the scored times (one second of slack, as the IMU
+/// recording): outside, its positions would be frozen at an end.
+fn check_covers(traj: &Trajectory, times: &[f64], file: Option<&Path>) -> Result<(), String> {
+    let (Some(file), Some(&t0), Some(&t1)) = (file, traj.t.first(), traj.t.last()) else {
+        return Ok(());
+    };
+    const SLACK_S: f64 = 1.0;
+    match times.iter().find(|&&x| !(x >= t0 - SLACK_S && x <= t1 + SLACK_S)) {
+        Some(x) => Err(format!(
+            "{}: the trajectory covers {t0:.2}-{t1:.2} s (IMU clock) but a scored time is {x:.2} s;              check the variant's clock and clock_offset_s",
+            file.display()
+        )),
+        None => Ok(()),
     }
-    Ok(TrialResult {
-        id: t.id.clone(),
-        subject: t.subject.clone(),
-        motion: t.motion,
-        samples: loaded.log.len(),
-        duration_s: loaded.log.duration_s(),
-        clock,
-        clock_mode: mode,
-        visits,
-        svm_accuracy: svm,
-        variants,
-        warnings: loaded.warnings.clone(),
-    })
+}
+
+fn score_marker_variant(
+    c: &Campaign,
+    traj: &Trajectory,
+    visits: &[Visit],
+    path_length: f64,
+    external: Option<&Path>,
+) -> Result<Scored, String> {
+    let times: Vec<f64> = visits.iter().map(|v| v.t_s).collect();
+    check_covers(traj, &times, external)?;
+    let mut scores = Vec::new();
+    for &a in &c.alignments {
+        scores.push(score_trajectory(traj, visits, a, path_length).map_err(|e| e.to_string())?);
+    }
+    let tf = scores[0].transform;
+    Ok((scores, None, tf))
+}
+
+fn score_loop_variant(
+    traj: &Trajectory,
+    w: &LoopWindow,
+    t: &TrialSpec,
+    external: Option<&Path>,
+) -> Result<Scored, String> {
+    check_covers(traj, &[w.t_start_s, w.t_end_s], external)?;
+    let s = score_loop(traj, w, t.route_length_m);
+    if !s.loop_closure_m.is_finite() {
+        return Err("the position at the start or end is not finite (the filter diverged)".into());
+    }
+    let tf = PlanarTransform {
+        yaw_rad: 0.0,
+        translation_m: -s.p_start.xy(),
+    };
+    Ok((Vec::new(), Some(s), tf))
 }
 
 fn mean(v: &[f64]) -> Option<f64> {
     (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
 }
 
-/// Table II for alignment number `a` of the campaign.
-fn table2(c: &Campaign, trials: &[TrialResult], a: usize) -> Table2 {
+/// Table II for alignment number `a` of the campaign (furthest-point errors), or with
+/// `None` the loop-closure errors of a loop campaign.
+fn table2(c: &Campaign, trials: &[TrialResult], a: Option<usize>) -> Table2 {
     let col = |name: &str| c.variants.iter().position(|v| v.name == name);
     let cols = [col("gamma_walk"), col("gamma_run"), col("gamma_adapt")];
     let block = |m: Motion| {
@@ -673,8 +944,13 @@ fn table2(c: &Campaign, trials: &[TrialResult], a: usize) -> Table2 {
                 let j = j?;
                 let v: Vec<f64> = ts
                     .iter()
-                    .filter_map(|t| t.variants[j].scores.get(a))
-                    .map(|s| s.furthest_point_error_m)
+                    .filter_map(|t| match a {
+                        Some(a) => t.variants[j]
+                            .scores
+                            .get(a)
+                            .map(|s| s.furthest_point_error_m),
+                        None => t.variants[j].loop_score.as_ref().map(|s| s.loop_closure_m),
+                    })
                     .collect();
                 mean(&v)
             };
@@ -691,11 +967,62 @@ fn table2(c: &Campaign, trials: &[TrialResult], a: usize) -> Table2 {
         Table2Block::from_rows(rows)
     };
     Table2 {
-        alignment: c.alignments[a].label().to_string(),
+        alignment: match a {
+            Some(a) => c.alignments[a].label().to_string(),
+            None => LOOP_ALIGNMENT.to_string(),
+        },
+        metric: match a {
+            Some(_) => Table2Metric::FurthestPoint,
+            None => Table2Metric::LoopClosure,
+        },
         walking: block(Motion::Walking),
         running: block(Motion::Running),
         run_walk: block(Motion::RunWalk),
     }
+}
+
+/// The "alignment" of loop-closure tables: none is needed.
+const LOOP_ALIGNMENT: &str = "none (the loop closure does not depend on the frame)";
+
+/// Loop-closure means per motion, subject (and `all`) and variant.
+fn loop_summary(c: &Campaign, trials: &[TrialResult]) -> Vec<LoopSummaryRow> {
+    let mut out = Vec::new();
+    for m in [Motion::Walking, Motion::Running, Motion::RunWalk] {
+        let mut subjects: Vec<Option<&String>> = c.subjects.keys().map(Some).collect();
+        subjects.push(None);
+        for s in subjects {
+            for (j, v) in c.variants.iter().enumerate() {
+                let sc: Vec<&LoopScore> = trials
+                    .iter()
+                    .filter(|t| t.motion == m && s.is_none_or(|s| &t.subject == s))
+                    .filter_map(|t| t.variants[j].loop_score.as_ref())
+                    .collect();
+                if sc.is_empty() {
+                    continue;
+                }
+                let f = |g: &dyn Fn(&LoopScore) -> f64| {
+                    mean(&sc.iter().map(|x| g(x)).collect::<Vec<_>>()).unwrap_or(f64::NAN)
+                };
+                let errs: Vec<f64> = sc.iter().filter_map(|x| x.path_length_error_m).collect();
+                out.push(LoopSummaryRow {
+                    motion: m,
+                    subject: s.cloned().unwrap_or_else(|| "all".into()),
+                    variant: v.name.clone(),
+                    trials: sc.len(),
+                    loop_closure_m: f(&|x| x.loop_closure_m),
+                    loop_closure_pct: f(&|x| x.loop_closure_pct),
+                    percent_of: if sc.iter().all(|x| x.percent_of == PercentOf::RouteLength) {
+                        PercentOf::RouteLength
+                    } else {
+                        PercentOf::EstimatedPathLength
+                    },
+                    estimated_path_length_m: f(&|x| x.estimated_path_length_m),
+                    path_length_error_m: mean(&errs),
+                });
+            }
+        }
+    }
+    out
 }
 
 fn summary(c: &Campaign, trials: &[TrialResult]) -> Vec<SummaryRow> {
@@ -770,19 +1097,40 @@ pub fn write_results(r: &CampaignResult, dir: &Path) -> Result<(), BenchError> {
     };
     let json = serde_json::to_vec_pretty(r).map_err(|e| BenchError::Input(e.to_string()))?;
     put("results.json", &json)?;
-    for (i, (t, a)) in r.table2_by_alignment.iter().zip(&r.alignments).enumerate() {
-        let stem = if i == 0 {
-            "table2".to_string()
-        } else {
-            match a {
-                FrameAlignment::Causal => "table2-causal".into(),
-                FrameAlignment::Umeyama2d => "table2-umeyama-2d".into(),
-            }
+    for (i, t) in r.table2_by_alignment.iter().enumerate() {
+        let stem = match (i, r.alignments.get(i)) {
+            (0, _) | (_, None) => "table2".to_string(),
+            (_, Some(a)) => format!("table2-{}", alignment_key(*a)),
         };
         put(&format!("{stem}.csv"), t.to_csv().as_bytes())?;
         put(&format!("{stem}.md"), t.to_markdown().as_bytes())?;
         put(&format!("{stem}.tex"), t.to_latex().as_bytes())?;
     }
+    put("trials.csv", trials_csv(r).as_bytes())?;
+    if r.trials.iter().any(|t| t.loop_window.is_some()) {
+        put("loops.csv", loops_csv(r).as_bytes())?;
+    }
+    Ok(())
+}
+
+/// `causal` or `umeyama-2d`, the manifest's spelling.
+fn alignment_key(a: FrameAlignment) -> &'static str {
+    match a {
+        FrameAlignment::Causal => "causal",
+        FrameAlignment::Umeyama2d => "umeyama-2d",
+    }
+}
+
+fn opt6(v: Option<f64>) -> String {
+    v.map(|x| format!("{x:.6}")).unwrap_or_default()
+}
+
+fn csv_text(s: &str) -> String {
+    format!("\"{}\"", s.replace('"', "\"\""))
+}
+
+/// One row per trial, variant and alignment (loop trials: one per variant, no alignment).
+fn trials_csv(r: &CampaignResult) -> String {
     let mut csv = String::from(
         "trial,subject,motion,variant,alignment,svm_accuracy_pct,furthest_point_error_m,rmse_m,loop_closure_m,loop_closure_pct,zero_velocity_share,error\n",
     );
@@ -792,38 +1140,69 @@ pub fn write_results(r: &CampaignResult, dir: &Path) -> Result<(), BenchError> {
                 .svm_accuracy
                 .map(|a| format!("{a:.4}"))
                 .unwrap_or_default();
-            if v.scores.is_empty() {
+            let head = format!("{},{},{},{}", t.id, t.subject, t.motion.name(), v.variant);
+            let zv = opt6(v.zero_velocity_share);
+            if let Some(l) = &v.loop_score {
                 csv.push_str(&format!(
-                    "{},{},{},{},,{},,,,,{:.6},\"{}\"\n",
-                    t.id,
-                    t.subject,
-                    t.motion.name(),
-                    v.variant,
-                    acc,
-                    v.zero_velocity_share,
-                    v.error.clone().unwrap_or_default().replace('"', "\"\"")
+                    "{head},,{acc},,,{:.6},{:.6},{zv},\n",
+                    l.loop_closure_m, l.loop_closure_pct
                 ));
+            } else if v.scores.is_empty() {
+                let e = csv_text(&v.error.clone().unwrap_or_default());
+                csv.push_str(&format!("{head},,{acc},,,,,{zv},{e}\n"));
             }
             for s in &v.scores {
                 csv.push_str(&format!(
-                    "{},{},{},{},{},{},{:.6},{:.6},{:.6},{:.6},{:.6},\n",
-                    t.id,
-                    t.subject,
-                    t.motion.name(),
-                    v.variant,
-                    match s.alignment {
-                        FrameAlignment::Causal => "causal",
-                        FrameAlignment::Umeyama2d => "umeyama-2d",
-                    },
-                    acc,
+                    "{head},{},{acc},{:.6},{:.6},{:.6},{:.6},{zv},\n",
+                    alignment_key(s.alignment),
                     s.furthest_point_error_m,
                     s.rmse_m,
                     s.loop_closure_m,
                     s.loop_closure_pct,
-                    v.zero_velocity_share
                 ));
             }
         }
     }
-    put("trials.csv", csv.as_bytes())
+    csv
+}
+
+/// Loop trials: one row per trial and variant with the window and every loop score.
+fn loops_csv(r: &CampaignResult) -> String {
+    let mut csv = String::from(
+        "trial,subject,motion,variant,t_start_s,t_end_s,loop_closure_m,loop_closure_3d_m,loop_closure_pct,percent_of,estimated_path_length_m,route_length_m,path_length_error_m,error\n",
+    );
+    for t in &r.trials {
+        let Some(w) = &t.loop_window else { continue };
+        for v in &t.variants {
+            let head = format!(
+                "{},{},{},{},{:.6},{:.6}",
+                t.id,
+                t.subject,
+                t.motion.name(),
+                v.variant,
+                w.t_start_s,
+                w.t_end_s
+            );
+            match &v.loop_score {
+                Some(l) => csv.push_str(&format!(
+                    "{head},{:.6},{:.6},{:.6},{},{:.6},{},{},\n",
+                    l.loop_closure_m,
+                    l.loop_closure_3d_m,
+                    l.loop_closure_pct,
+                    match l.percent_of {
+                        PercentOf::RouteLength => "route_length",
+                        PercentOf::EstimatedPathLength => "estimated_path_length",
+                    },
+                    l.estimated_path_length_m,
+                    opt6(l.route_length_m),
+                    opt6(l.path_length_error_m)
+                )),
+                None => csv.push_str(&format!(
+                    "{head},,,,,,,,{}\n",
+                    csv_text(&v.error.clone().unwrap_or_default())
+                )),
+            }
+        }
+    }
+    csv
 }

@@ -59,11 +59,39 @@ impl Table2Block {
     }
 }
 
+/// What the error cells of a Table II hold.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Table2Metric {
+    /// The paper's furthest-point 2D error [m] (marker campaigns).
+    #[default]
+    FurthestPoint,
+    /// The horizontal loop-closure error [m] (loop campaigns).
+    LoopClosure,
+}
+
+impl Table2Metric {
+    fn is_furthest_point(&self) -> bool {
+        *self == Table2Metric::FurthestPoint
+    }
+
+    /// The metric's name in captions.
+    fn caption(&self) -> &'static str {
+        match self {
+            Table2Metric::FurthestPoint => "furthest-point 2D error",
+            Table2Metric::LoopClosure => "loop-closure error",
+        }
+    }
+}
+
 /// Table II.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Table2 {
     /// The frame alignment of the errors (its label, see `FrameAlignment::label`).
     pub alignment: String,
+    /// What the error cells hold (absent in JSON for the furthest-point error).
+    #[serde(default, skip_serializing_if = "Table2Metric::is_furthest_point")]
+    pub metric: Table2Metric,
     /// Walking trials.
     pub walking: Table2Block,
     /// Running trials.
@@ -133,7 +161,8 @@ impl Table2 {
     /// the lowest error of each row in italics) with the alignment in the caption.
     pub fn to_markdown(&self) -> String {
         let mut s = format!(
-            "Table II: SVM accuracy and furthest-point 2D error [m]; frame alignment: {}.\n\n",
+            "Table II: SVM accuracy and {} [m]; frame alignment: {}.\n\n",
+            self.metric.caption(),
             self.alignment
         );
         s.push_str(
@@ -200,11 +229,19 @@ impl Table2 {
         s.push_str("\\begin{table}[]\n\\centering\n");
         let _ = writeln!(
             s,
-            "\\caption{{SVM classification accuracy and furthest-point 2D error (m) for walking, running and combined motion trials. Frame alignment: {}.}}",
+            "\\caption{{SVM classification accuracy and {} (m) for walking, running and combined motion trials. Frame alignment: {}.}}",
+            self.metric.caption(),
             latex_escape(&self.alignment)
         );
         s.push_str("\\label{tab:endRMSE}\n\\begin{tabular}{cccccc}\n\\toprule\n");
-        s.push_str("\\multirow{2}{*}{\\textbf{Trial}} & \\multirow{2}{*}{\\textbf{Subject}} & \\multirow{2}{*}{\\textbf{SVM Accuracy (\\%)}} & \\multicolumn{3}{c}{\\textbf{Furthest Point Error (m)}} \\\\ \\cline{4-6}\n");
+        let _ = writeln!(
+            s,
+            "\\multirow{{2}}{{*}}{{\\textbf{{Trial}}}} & \\multirow{{2}}{{*}}{{\\textbf{{Subject}}}} & \\multirow{{2}}{{*}}{{\\textbf{{SVM Accuracy (\\%)}}}} & \\multicolumn{{3}}{{c}}{{\\textbf{{{} (m)}}}} \\\\ \\cline{{4-6}}",
+            match self.metric {
+                Table2Metric::FurthestPoint => "Furthest Point Error",
+                Table2Metric::LoopClosure => "Loop Closure Error",
+            }
+        );
         s.push_str(
             " & & & $\\gamma_{walk}$ & $\\gamma_{run}$ & $\\gamma_{adapt}$ \\\\ \\midrule\n",
         );
@@ -310,6 +347,7 @@ mod tests {
         ]);
         Table2 {
             alignment: "causal (first marker, first-segment heading)".into(),
+            metric: Table2Metric::FurthestPoint,
             walking: b.clone(),
             running: b.clone(),
             run_walk: Table2Block::from_rows(vec![]),

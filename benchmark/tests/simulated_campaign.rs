@@ -1,7 +1,7 @@
 //! The simulated campaign end to end: simulate, tune, train, write the manifest, run
 //! every variant, and check what the paper found (measured, not assumed).
 
-use footmark_benchmark::campaign::{GammaChoice, Variant};
+use footmark_benchmark::campaign::{GammaChoice, VariantSource};
 use footmark_benchmark::run::run_loaded;
 use footmark_benchmark::triggers::ClockMode;
 use footmark_benchmark::{
@@ -9,12 +9,12 @@ use footmark_benchmark::{
 };
 
 fn with_oracle(mut c: Campaign) -> Campaign {
-    let base = c.variants[0].clone();
-    c.variants.push(Variant {
-        name: "gamma_oracle".into(),
-        gamma: GammaChoice::Oracle,
-        ..base
-    });
+    let mut oracle = c.variants[0].clone();
+    oracle.name = "gamma_oracle".into();
+    if let VariantSource::Ins(i) = &mut oracle.source {
+        i.gamma = GammaChoice::Oracle;
+    }
+    c.variants.push(oracle);
     c
 }
 
@@ -107,7 +107,7 @@ fn simulated_campaign_runs_scores_and_reports_findings() {
             Motion::Walking => assert_eq!(fp("gamma_oracle"), fp("gamma_walk")),
             Motion::Running => assert_eq!(fp("gamma_oracle"), fp("gamma_run")),
             Motion::RunWalk => {
-                let z = |name: &str| var(name).zero_velocity_share;
+                let z = |name: &str| var(name).zero_velocity_share.unwrap();
                 assert!(
                     z("gamma_walk") < z("gamma_oracle") && z("gamma_oracle") < z("gamma_run"),
                     "{} {} {}",
