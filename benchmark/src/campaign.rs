@@ -756,20 +756,20 @@ fn parse_trials(
                 format!("trial '{}' is defined twice", t.id),
             ));
         }
-        let spec = parse_trial(cx, i, t, &raw.defaults, markers, subjects)?;
-        if let Some(first) = trials
-            .first()
-            .filter(|f| f.ground_truth != spec.ground_truth)
-        {
+        let gt = t
+            .ground_truth
+            .or(raw.defaults.ground_truth)
+            .unwrap_or_default();
+        if let Some(first) = trials.first().filter(|f| f.ground_truth != gt) {
             return Err(cx.field(
                 format!("trials[{i}] ('{}').ground_truth", t.id),
                 format!(
-                    "a campaign scores all its trials one way; trial '{}' has {:?}, this one {:?}",
-                    first.id, first.ground_truth, spec.ground_truth
+                    "a campaign scores all its trials one way; trial '{}' has {:?}, this one {gt:?}",
+                    first.id, first.ground_truth
                 ),
             ));
         }
-        trials.push(spec);
+        trials.push(parse_trial(cx, i, t, &raw.defaults, markers, subjects)?);
     }
     if trials.is_empty() {
         return Err(cx.field("trials", "the campaign has no trials"));
@@ -1018,6 +1018,160 @@ mod tests {
                 "{good}\n[[variants]]\nname = \"x\"\ngamma = \"fast\"\n"
             ),
             "line 52, column 9: variants[0].gamma: expected \"walk\", \"run\", \"adapt\", \"oracle\" or a positive number, found \"fast\"",
+        );
+    }
+
+    #[test]
+    fn writer_output_is_stable() {
+        let mut w = writer();
+        w.markers.retain(|&id, _| id <= 2);
+        assert_eq!(
+            w.to_toml(),
+            "# footmark campaign manifest (docs/campaign.md)\nformat = \"footmark-campaign\"\nversion = 1\nname = \"test\"\n\n[defaults]\nvisits = [1, 2, 3, 4, 5, 6, 5, 4, 3, 2, 1]\nclock = \"estimate-offset\"\n\n[map]\nroute = [[0.0, 0.0], [50.0, 0.0], [50.0, -20.0]]\n\n[[map.markers]]\nid = 1\np_nav = [0.0, 0.0, 0.0]\n\n[[map.markers]]\nid = 2\np_nav = [15.0, 0.0, 0.0]\n\n[[subjects]]\nid = \"s1\"\ngamma_walk = 100000.0\ngamma_run = 600000.0\nmodel = \"m1.json\"\n\n[[trials]]\nid = \"t1\"\nsubject = \"s1\"\nmotion = \"run_walk\"\nimu = \"a.csv\"\ntriggers = \"a-trig.csv\"\n"
+        );
+    }
+
+    #[test]
+    fn unknown_keys_and_values_name_the_key() {
+        let (_d, p) = setup();
+        let good = writer().to_toml();
+        let err = |text: &str| Campaign::parse(text, &p).unwrap_err().to_string();
+        let e = err(&good.replace("clock = \"estimate-offset\"", "clock = \"sometimes\""));
+        assert!(
+            e.contains("defaults.clock: unknown variant `sometimes`"),
+            "{e}"
+        );
+        let e = err(&format!(
+            "{good}\n[[variants]]\nname = \"x\"\ngamma = \"walk\"\ngama = 3\n"
+        ));
+        assert!(e.contains("unknown field `gama`"), "{e}");
+        let e = err(&good.replace(
+            "[defaults]\n",
+            "[defaults]\nalignments = [\"causal\", \"best\"]\n",
+        ));
+        assert!(
+            e.contains("defaults.alignments: unknown variant `best`"),
+            "{e}"
+        );
+        let e = err(&good.replace("id = \"t1\"", "id = \"t1\"\nground_truth = \"loops\""));
+        assert!(
+            e.contains("trials[0].ground_truth: unknown variant `loops`"),
+            "{e}"
+        );
+        // the alignments' aliases and a positive integer gamma are accepted
+        let c = Campaign::parse(
+            &format!(
+                "{}\n[[variants]]\nname = \"g\"\ngamma = 200000\n",
+                good.replace(
+                    "[defaults]\n",
+                    "[defaults]\nalignments = [\"optimistic\"]\n"
+                )
+            ),
+            &p,
+        )
+        .unwrap();
+        assert_eq!(c.alignments, [FrameAlignment::Umeyama2d]);
+        assert_eq!(c.variants[0].gamma(), Some(GammaChoice::Fixed(2.0e5)));
+        let e = err(&format!("{good}\n[[variants]]\nname = \"g\"\ngamma = -3\n"));
+        assert!(e.contains("variants[0].gamma: expected \"walk\", \"run\", \"adapt\", \"oracle\" or a positive number, found -3"), "{e}");
+    }
+
+    #[test]
+    fn external_variants_are_checked() {
+        let (d, p) = setup();
+        let good = writer().to_toml();
+        let err = |extra: &str| {
+            Campaign::parse(&format!("{good}\n[[variants]]\nname = \"e\"\n{extra}"), &p)
+                .unwrap_err()
+                .to_string()
+        };
+        let e = err("trajectory = \"est/{trial}.tum\"\n");
+        assert!(
+            e.ends_with(&format!(
+                "variants[0] ('e').trajectory (trial 't1'): file not found: {}",
+                d.path().join("est/t1.tum").display()
+            )),
+            "{e}"
+        );
+        let e = err("trajectory = \"est/all.tum\"\n");
+        assert!(
+            e.contains("has no {trial}: one file per trial is needed"),
+            "{e}"
+        );
+        let e = err("trajectory = \"est/{trial}.dat\"\n");
+        assert!(
+            e.contains("variants[0] ('e').format: cannot tell the layout"),
+            "{e}"
+        );
+        let e = err("trajectory = \"est/{trial}.tum\"\ngamma = \"walk\"\n");
+        assert!(e.contains("not both"), "{e}");
+        let e = err("gamma = \"walk\"\nframe = \"z-down\"\n");
+        assert!(
+            e.contains("variants[0] ('e').frame: only for external trajectories"),
+            "{e}"
+        );
+        let e = err("trajectory = \"est/{trial}.tum\"\nekf = \"pyshoe\"\n");
+        assert!(
+            e.contains("variants[0] ('e').ekf: only for footmark's INS variants"),
+            "{e}"
+        );
+        let e = err("trajectory = \"est/{trial}.tum\"\nframe = \"z-sideways\"\n");
+        assert!(
+            e.contains("variants[0].frame: unknown variant `z-sideways`"),
+            "{e}"
+        );
+        let e = err(
+            "trajectory = \"est/{trial}.tum\"\nclock = \"estimate-offset\"\nclock_offset_s = 1.0\n",
+        );
+        assert!(e.contains("exclude each other"), "{e}");
+        let e = err("\n");
+        assert!(
+            e.contains("variants[0] ('e').gamma: missing: give `gamma`"),
+            "{e}"
+        );
+        std::fs::create_dir_all(d.path().join("est")).unwrap();
+        std::fs::write(d.path().join("est/t1.tum"), "0 0 0 0\n").unwrap();
+        let c = Campaign::parse(
+            &format!("{good}\n[[variants]]\nname = \"e\"\ntrajectory = \"est/{{trial}}.tum\"\nframe = \"z-down\"\nclock_offset_s = -0.5\n"),
+            &p,
+        )
+        .unwrap();
+        let x = c.variants[0].external().unwrap();
+        assert_eq!(x.path_for("t1"), d.path().join("est/t1.tum"));
+        assert_eq!(
+            (x.format, x.frame, x.clock_offset_s),
+            (TrajectoryFileFormat::Tum, ZAxis::ZDown, -0.5)
+        );
+        assert_eq!(c.clock_reference, "e");
+    }
+
+    #[test]
+    fn loop_trials_need_no_triggers_or_map() {
+        let (_d, p) = setup();
+        let text = "format = \"footmark-campaign\"\nversion = 1\n[defaults]\nground_truth = \"loop\"\n\n[[subjects]]\nid = \"s\"\ngamma_walk = 1e5\ngamma_run = 1e6\n\n[[trials]]\nid = \"a\"\nsubject = \"s\"\nmotion = \"walking\"\nimu = \"a.csv\"\nrate_hz = 100\nroute_length_m = 42.8\n";
+        let c = Campaign::parse(text, &p).unwrap();
+        let t = &c.trials[0];
+        assert_eq!(t.ground_truth, GroundTruth::Loop);
+        assert_eq!(
+            (t.rate_hz, t.route_length_m, t.triggers.clone()),
+            (Some(100.0), Some(42.8), None)
+        );
+        assert_eq!(c.ground_truth(), GroundTruth::Loop);
+        let err = |text: &str| Campaign::parse(text, &p).unwrap_err().to_string();
+        let e = err(&text.replace("rate_hz = 100", "triggers = \"a-trig.csv\""));
+        assert!(
+            e.contains("trials[0] ('a').triggers: not used with ground_truth = \"loop\""),
+            "{e}"
+        );
+        let e = err(&text.replace("rate_hz = 100", "rate_hz = 0"));
+        assert!(
+            e.contains("trials[0] ('a').rate_hz: must be a positive number, found 0"),
+            "{e}"
+        );
+        let e = err(&format!("{text}\n[[trials]]\nid = \"b\"\nsubject = \"s\"\nmotion = \"walking\"\nimu = \"a.csv\"\nground_truth = \"markers\"\ntriggers = \"a-trig.csv\"\nvisits = [1, 2]\n"));
+        assert!(
+            e.contains("trials[1] ('b').ground_truth: a campaign scores all its trials one way"),
+            "{e}"
         );
     }
 }

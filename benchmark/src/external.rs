@@ -188,8 +188,10 @@ fn check_times(t: &[f64], path: &Path) -> Result<(), BenchError> {
 const OFFSET_STEP_S: f64 = 0.01;
 /// Sampling step of the speed profiles [s].
 const PROFILE_STEP_S: f64 = 0.05;
-/// Half-width of the central difference giving the horizontal speed [s].
-const SPEED_HALF_S: f64 = 0.25;
+/// Half-width of the central difference giving the horizontal speed [s]: about a stride,
+/// so the profile is the speed envelope (stand-stills, turns, changes of pace) rather
+/// than the periodic swing of the foot, which would match at a shift of one stride too.
+const SPEED_HALF_S: f64 = 0.5;
 
 /// Horizontal speed [m/s] of `traj` at `t`, central difference over `SPEED_HALF_S`.
 fn speed_at(traj: &Trajectory, t: f64) -> f64 {
@@ -201,8 +203,7 @@ fn speed_at(traj: &Trajectory, t: f64) -> f64 {
 /// Estimates the clock offset [s] to add to `ext`'s times to put them on `reference`'s
 /// clock: the offset minimising the mean absolute difference between the two horizontal
 /// speed profiles, each divided by its mean (so a scale error does not matter), over
-/// their overlap (at least half of the shorter one). A 0.1 s grid over every such
-/// offset, then a 10 ms grid around the best.
+/// their overlap (at least half of the shorter one); a 10 ms grid over every such offset.
 pub fn estimate_offset(reference: &Trajectory, ext: &Trajectory) -> Result<f64, String> {
     let span = |t: &Trajectory| (t.t[0], t.t[t.t.len() - 1]);
     let ((r0, r1), (e0, e1)) = (span(reference), span(ext));
@@ -255,12 +256,11 @@ pub fn estimate_offset(reference: &Trajectory, ext: &Trajectory) -> Result<f64, 
                 |best, c| if c.0 < best.0 { c } else { best },
             )
     };
-    let (c, coarse) = search(r0 - e1, r1 - e0, 10.0 * OFFSET_STEP_S);
+    let (c, best) = search(r0 - e1, r1 - e0, OFFSET_STEP_S);
     if !c.is_finite() {
         return Err("the trajectory and the clock reference never overlap by half".into());
     }
-    let (_, fine) = search(coarse - 0.1, coarse + 0.1, OFFSET_STEP_S);
-    Ok(fine)
+    Ok(best)
 }
 
 #[cfg(test)]
