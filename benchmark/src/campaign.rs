@@ -10,6 +10,7 @@ use crate::manifest::{
     toml_message, RawDefaults, RawManifest, RawMap, RawSubject, RawTrial, RawVariant,
 };
 use crate::triggers::ClockMode;
+use footmark_ins::io::{TrajFrame, TrajInFormat};
 use nalgebra::Vector3;
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -185,31 +186,6 @@ impl Variant {
     }
 }
 
-/// File layout of an external trajectory.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum TrajectoryFileFormat {
-    /// TUM (as evo): `timestamp x y z [qx qy qz qw]`, whitespace separated, `#` comments.
-    Tum,
-    /// CSV with a header: footmark's trajectory CSV (`t,px,py,pz,...`) or any CSV naming
-    /// its position columns `x,y,z` (or `px,py,pz`, `p_x,...`, `pos_x,...`) and either a
-    /// time column (`t`, `time`, `timestamp`) or a rate (`rate_hz`).
-    Csv,
-}
-
-/// The vertical axis of an external trajectory's frame.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, Deserialize)]
-pub enum ZAxis {
-    /// z up (footmark's navigation frame): positions are used as they are.
-    #[default]
-    #[serde(rename = "z-up")]
-    ZUp,
-    /// z down (NED-like, pyshoe's navigation frame): `(x, y, z)` becomes `(x, -y, -z)`,
-    /// the 180-degree turn about x that keeps the frame right-handed.
-    #[serde(rename = "z-down")]
-    ZDown,
-}
-
 /// How an external trajectory's clock relates to the IMU's.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -229,10 +205,13 @@ pub struct ExternalTrajectory {
     /// Path pattern with `{trial}` standing for the trial id (resolved against the
     /// manifest's folder).
     pub trajectory: String,
-    /// File layout.
-    pub format: TrajectoryFileFormat,
-    /// Vertical axis of the file's frame.
-    pub frame: ZAxis,
+    /// File layout (`None`: detected per file by footmark-ins' trajectory reader: `.tum`,
+    /// `.csv`, `.mat`, else by the first data line).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub format: Option<TrajInFormat>,
+    /// The file's frame (`None`: z-up, except pyshoe `.mat` files: pyshoe's output frame).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub frame: Option<TrajFrame>,
     /// Clock relation.
     pub clock: TrajectoryClock,
     /// Given offset [s]: `t_imu = t_file + clock_offset_s` (with `clock = "same"`).
@@ -648,15 +627,6 @@ fn parse_external(
             format!("\"{pattern}\" has no {{trial}}: one file per trial is needed"),
         ));
     }
-    let format = match v.format {
-        Some(f) => f,
-        None => format_from_extension(pattern).ok_or_else(|| {
-            cx.field(
-                at("format"),
-                format!("cannot tell the layout of \"{pattern}\" from its extension: give format = \"tum\" or \"csv\""),
-            )
-        })?,
-    };
     let clock = v.clock.unwrap_or_default();
     if clock == TrajectoryClock::EstimateOffset && v.clock_offset_s.is_some() {
         return Err(cx.field(
@@ -672,25 +642,12 @@ fn parse_external(
             .resolve(Path::new(pattern))
             .to_string_lossy()
             .into_owned(),
-        format,
-        frame: v.frame.unwrap_or_default(),
+        format: v.format,
+        frame: v.frame,
         clock,
         clock_offset_s: v.clock_offset_s.unwrap_or(0.0),
         rate_hz: cx.positive(at("rate_hz"), v.rate_hz)?,
     })
-}
-
-/// `.tum` and `.txt` are TUM, `.csv` CSV.
-fn format_from_extension(pattern: &str) -> Option<TrajectoryFileFormat> {
-    let ext = Path::new(pattern)
-        .extension()?
-        .to_str()?
-        .to_ascii_lowercase();
-    match ext.as_str() {
-        "tum" | "txt" => Some(TrajectoryFileFormat::Tum),
-        "csv" => Some(TrajectoryFileFormat::Csv),
-        _ => None,
-    }
 }
 
 fn parse_alignments(cx: &Ctx, d: &RawDefaults) -> Result<Vec<FrameAlignment>, BenchError> {
@@ -1098,9 +1055,9 @@ mod tests {
             e.contains("has no {trial}: one file per trial is needed"),
             "{e}"
         );
-        let e = err("trajectory = \"est/{trial}.dat\"\n");
+        let e = err("trajectory = \"est/{trial}.tum\"\nformat = \"xml\"\n");
         assert!(
-            e.contains("variants[0] ('e').format: cannot tell the layout"),
+            e.contains("variants[0].format: unknown variant `xml`"),
             "{e}"
         );
         let e = err("trajectory = \"est/{trial}.tum\"\ngamma = \"walk\"\n");
@@ -1140,7 +1097,7 @@ mod tests {
         assert_eq!(x.path_for("t1"), d.path().join("est/t1.tum"));
         assert_eq!(
             (x.format, x.frame, x.clock_offset_s),
-            (TrajectoryFileFormat::Tum, ZAxis::ZDown, -0.5)
+            (None, Some(TrajFrame::ZDown), -0.5)
         );
         assert_eq!(c.clock_reference, "e");
     }

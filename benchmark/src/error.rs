@@ -41,13 +41,6 @@ pub enum BenchError {
         line: u64,
         msg: String,
     },
-    /// A line of an input file (an external trajectory) is malformed.
-    #[error("{path}: line {line}: {msg}")]
-    Line {
-        path: PathBuf,
-        line: u64,
-        msg: String,
-    },
     /// Trigger presses and the visit sequence disagree in number.
     #[error("{presses} trigger presses but the visit sequence has {visits} markers; most suspicious gap: {gap}")]
     CountMismatch {

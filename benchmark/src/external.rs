@@ -1,187 +1,31 @@
-//! External trajectories as campaign variants: reading one trial's file (TUM or CSV
-//! positions), putting it in footmark's z-up frame and on the IMU clock.
-//!
-//! The readers here are a minimal private copy until the project's trajectory reader
-//! (`footmark score`'s) lands; they read positions only (orientation is not scored).
+//! External trajectories as campaign variants: reading one trial's file with footmark-ins'
+//! trajectory reader (TUM, footmark's CSV, a CSV of positions, pyshoe `.mat` `gt`), in
+//! footmark's z-up frame, and putting it on the IMU clock (a given offset, or one
+//! estimated against a reference trajectory).
 
-use crate::campaign::{ExternalTrajectory, TrajectoryFileFormat, ZAxis};
+use crate::campaign::ExternalTrajectory;
 use crate::error::BenchError;
 use crate::score::position_at;
-use footmark_ins::{NavState, Trajectory};
-use nalgebra::Vector3;
-use std::path::Path;
+use footmark_ins::io::{read_trajectory, TrajReadOptions};
+use footmark_ins::Trajectory;
 
 /// Reads the external trajectory of trial `trial`: positions [m] in footmark's z-up
-/// frame, times [s] on the file's clock plus the given offset (`clock_offset_s`).
+/// frame, times [s] on the file's clock plus the given offset (`clock_offset_s`). Errors
+/// name the file, the line and the column.
 pub fn read_external(e: &ExternalTrajectory, trial: &str) -> Result<Trajectory, BenchError> {
     let path = e.path_for(trial);
-    let text = std::fs::read_to_string(&path).map_err(|err| BenchError::io(&path, err))?;
-    let (t, p) = match e.format {
-        TrajectoryFileFormat::Tum => parse_tum(&text, &path)?,
-        TrajectoryFileFormat::Csv => parse_position_csv(&text, &path, e.rate_hz)?,
+    let opts = TrajReadOptions {
+        format: e.format,
+        frame: e.frame,
+        rate_hz: e.rate_hz,
     };
-    check_times(&t, &path)?;
-    Ok(Trajectory {
-        t: t.iter().map(|&x| x + e.clock_offset_s).collect(),
-        states: p
-            .into_iter()
-            .map(|p| NavState {
-                p: match e.frame {
-                    ZAxis::ZUp => p,
-                    ZAxis::ZDown => Vector3::new(p.x, -p.y, -p.z),
-                },
-                ..NavState::default()
-            })
-            .collect(),
-    })
-}
-
-fn bad(path: &Path, line: usize, msg: String) -> BenchError {
-    BenchError::Line {
-        path: path.to_path_buf(),
-        line: line as u64,
-        msg,
+    let mut traj = read_trajectory(&path, &opts)
+        .map_err(|err| BenchError::Input(err.to_string()))?
+        .traj;
+    if e.clock_offset_s != 0.0 {
+        traj.t.iter_mut().for_each(|x| *x += e.clock_offset_s);
     }
-}
-
-type Rows = (Vec<f64>, Vec<Vector3<f64>>);
-
-/// TUM: `timestamp x y z [qx qy qz qw]` per line, whitespace separated; `#` comments.
-fn parse_tum(text: &str, path: &Path) -> Result<Rows, BenchError> {
-    let (mut t, mut p) = (Vec::new(), Vec::new());
-    for (i, line) in text.lines().enumerate() {
-        let line = line.trim();
-        if line.is_empty() || line.starts_with('#') {
-            continue;
-        }
-        let f: Vec<&str> = line.split_whitespace().collect();
-        if f.len() != 4 && f.len() != 8 {
-            return Err(bad(
-                path,
-                i + 1,
-                format!(
-                    "expected 8 (or 4) fields `timestamp x y z qx qy qz qw`, found {}",
-                    f.len()
-                ),
-            ));
-        }
-        let v = numbers(&f[..4], path, i + 1, &["timestamp", "x", "y", "z"])?;
-        t.push(v[0]);
-        p.push(Vector3::new(v[1], v[2], v[3]));
-    }
-    Ok((t, p))
-}
-
-/// CSV with a header naming the time (`t`, `time`, `timestamp`, ...; else `rate_hz`) and
-/// position columns (`x`, `px`, `p_x`, `pos_x`, `position_x`, ...).
-fn parse_position_csv(text: &str, path: &Path, rate_hz: Option<f64>) -> Result<Rows, BenchError> {
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
-    let Some((hline, header)) = lines.next() else {
-        return Err(bad(path, 1, "empty: no header line".into()));
-    };
-    let names: Vec<String> = header
-        .split(',')
-        .map(|h| h.trim().trim_matches('"').to_ascii_lowercase())
-        .collect();
-    let find = |cands: &[&str]| names.iter().position(|n| cands.contains(&n.as_str()));
-    let axis = |a: &str| {
-        let c = [
-            a.to_string(),
-            format!("p{a}"),
-            format!("p_{a}"),
-            format!("pos_{a}"),
-            format!("position_{a}"),
-            format!("{a}_m"),
-        ];
-        names.iter().position(|n| c.contains(n))
-    };
-    let cols = [axis("x"), axis("y"), axis("z")];
-    let [Some(cx), Some(cy), Some(cz)] = cols else {
-        return Err(bad(
-            path,
-            hline + 1,
-            format!(
-                "the header `{}` names no x, y, z position columns (x,y,z or px,py,pz)",
-                header.trim()
-            ),
-        ));
-    };
-    let ct = find(&["t", "time", "timestamp", "times", "ts", "time_s", "t_s"]);
-    let rate = match (ct, rate_hz) {
-        (Some(_), _) => None,
-        (None, Some(r)) => Some(r),
-        (None, None) => {
-            return Err(bad(
-                path,
-                hline + 1,
-                format!(
-                    "the header `{}` has no time column: give the variant's rate_hz",
-                    header.trim()
-                ),
-            ))
-        }
-    };
-    let (mut t, mut p) = (Vec::new(), Vec::new());
-    for (k, (i, line)) in lines.enumerate() {
-        let f: Vec<&str> = line.split(',').map(str::trim).collect();
-        if f.len() != names.len() {
-            return Err(bad(
-                path,
-                i + 1,
-                format!("{} fields, the header has {}", f.len(), names.len()),
-            ));
-        }
-        let picked: Vec<&str> = [cx, cy, cz].iter().map(|&c| f[c]).collect();
-        let v = numbers(&picked, path, i + 1, &[&names[cx], &names[cy], &names[cz]])?;
-        t.push(match (ct, rate) {
-            (Some(c), _) => numbers(&[f[c]], path, i + 1, &[&names[c]])?[0],
-            (None, Some(r)) => k as f64 / r,
-            (None, None) => unreachable!("checked above"),
-        });
-        p.push(Vector3::new(v[0], v[1], v[2]));
-    }
-    Ok((t, p))
-}
-
-fn numbers(f: &[&str], path: &Path, line: usize, names: &[&str]) -> Result<Vec<f64>, BenchError> {
-    f.iter()
-        .zip(names)
-        .map(|(s, name)| {
-            s.parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| {
-                    bad(
-                        path,
-                        line,
-                        format!("column `{name}`: not a finite number: \"{s}\""),
-                    )
-                })
-        })
-        .collect()
-}
-
-fn check_times(t: &[f64], path: &Path) -> Result<(), BenchError> {
-    if t.len() < 2 {
-        return Err(BenchError::Input(format!(
-            "{}: {} positions: a trajectory needs at least 2",
-            path.display(),
-            t.len()
-        )));
-    }
-    if let Some(k) = t.windows(2).position(|w| w[1] <= w[0]) {
-        return Err(BenchError::Input(format!(
-            "{}: time stamps must increase: row {} ({} s) follows {} s",
-            path.display(),
-            k + 2,
-            t[k + 1],
-            t[k]
-        )));
-    }
-    Ok(())
+    Ok(traj)
 }
 
 /// Grid step of the clock offset search [s].
@@ -267,20 +111,23 @@ pub fn estimate_offset(reference: &Trajectory, ext: &Trajectory) -> Result<f64, 
 mod tests {
     use super::*;
     use crate::campaign::TrajectoryClock;
+    use footmark_ins::io::TrajFrame;
+    use footmark_ins::NavState;
+    use nalgebra::Vector3;
 
-    fn ext(pattern: &str, format: TrajectoryFileFormat) -> ExternalTrajectory {
+    fn ext(pattern: &str) -> ExternalTrajectory {
         ExternalTrajectory {
             trajectory: pattern.into(),
-            format,
-            frame: ZAxis::ZDown,
+            format: None,
+            frame: Some(TrajFrame::ZDown),
             clock: TrajectoryClock::Same,
             clock_offset_s: 0.5,
-            rate_hz: Some(4.0),
+            rate_hz: None,
         }
     }
 
     #[test]
-    fn tum_and_csv_read_the_same_positions() {
+    fn tum_and_csv_read_the_same_positions_on_the_imu_clock() {
         let d = tempfile::tempdir().unwrap();
         std::fs::write(
             d.path().join("a.tum"),
@@ -294,10 +141,19 @@ mod tests {
                 .display()
                 .to_string()
         };
-        let a = read_external(&ext(&p("tum"), TrajectoryFileFormat::Tum), "a").unwrap();
-        let b = read_external(&ext(&p("csv"), TrajectoryFileFormat::Csv), "a").unwrap();
-        assert_eq!(a, b);
+        let a = read_external(&ext(&p("tum")), "a").unwrap();
+        let b = read_external(
+            &ExternalTrajectory {
+                rate_hz: Some(4.0),
+                ..ext(&p("csv"))
+            },
+            "a",
+        )
+        .unwrap();
+        let pos = |t: &Trajectory| t.states.iter().map(|s| s.p).collect::<Vec<_>>();
+        assert_eq!(pos(&a), pos(&b));
         assert_eq!(a.t, vec![0.5, 0.75]);
+        assert_eq!(b.t, a.t);
         assert_eq!(a.states[1].p, Vector3::new(1.5, -2.0, 3.0));
     }
 
@@ -307,24 +163,9 @@ mod tests {
         let f = d.path().join("a.csv");
         std::fs::write(&f, "t,x,y,z\n0,1,2,3\n0.1,1,oops,3\n").unwrap();
         let p = d.path().join("{trial}.csv").display().to_string();
-        let e = read_external(&ext(&p, TrajectoryFileFormat::Csv), "a")
-            .unwrap_err()
-            .to_string();
-        assert_eq!(
-            e,
-            format!(
-                "{}: line 3: column `y`: not a finite number: \"oops\"",
-                f.display()
-            )
-        );
-        std::fs::write(&f, "t,a,b\n0,1,2\n").unwrap();
-        let e = read_external(&ext(&p, TrajectoryFileFormat::Csv), "a")
-            .unwrap_err()
-            .to_string();
-        assert!(
-            e.contains("line 1: the header `t,a,b` names no x, y, z"),
-            "{e}"
-        );
+        let e = read_external(&ext(&p), "a").unwrap_err().to_string();
+        assert!(e.starts_with(&f.display().to_string()), "{e}");
+        assert!(e.contains("line 3") && e.contains("oops"), "{e}");
     }
 
     #[test]

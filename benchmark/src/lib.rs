@@ -7,6 +7,11 @@
 //! INS trajectory is aligned to the map ([`align`]) and scored ([`score`]); [`run`] does
 //! variants x trials in parallel and [`tables`] builds Table II.
 //!
+//! A variant is footmark's own EKF or an external trajectory ([`external`]: another
+//! estimator's files, on the IMU clock by a given or estimated offset), scored the same
+//! way. A campaign's ground truth is marker visits or loop closure ([`loops`]: the trial
+//! ends where it started; start and end are its leading and trailing stand-still).
+//!
 //! Units: SI (m, s, rad); navigation/map frame z-up; errors are horizontal (x-y) unless
 //! named otherwise.
 

@@ -6,9 +6,10 @@
 use crate::align::FrameAlignment;
 use crate::campaign::{
     DetectorChoice, EkfChoice, GammaChoice, GroundTruth, Layout, Motion, TrajectoryClock,
-    TrajectoryFileFormat, ZAxis, HALLWAY_VISITS, MANIFEST_FORMAT, MANIFEST_VERSION,
+    HALLWAY_VISITS, MANIFEST_FORMAT, MANIFEST_VERSION,
 };
 use crate::triggers::ClockMode;
+use footmark_ins::io::{TrajFrame, TrajInFormat};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -133,9 +134,9 @@ pub(crate) struct RawVariant {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub trajectory: Option<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub format: Option<TrajectoryFileFormat>,
+    pub format: Option<TrajInFormat>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub frame: Option<ZAxis>,
+    pub frame: Option<TrajFrame>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub clock: Option<TrajectoryClock>,
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -732,64 +732,25 @@ fn score_trial(
             .as_ref()
             .and_then(|s| svm_accuracy(&loaded.log, &w, t.motion, s))
     });
-    let route_m: Vec<Vector3<f64>> = loaded.visited.iter().map(|v| v.1).collect();
-    let path_length = route_distances(&route_m, c.route.as_deref())
+    let visited_p: Vec<Vector3<f64>> = loaded.visited.iter().map(|v| v.1).collect();
+    let path_length = route_distances(&visited_p, c.route.as_deref())
         .last()
         .copied()
         .unwrap_or(0.0);
+    let scoring = Scoring {
+        c,
+        t,
+        loop_window: p.loop_window.as_ref(),
+        visits: &visits,
+        path_length,
+        step,
+        tracks: opts.tracks,
+    };
     let variants = c
         .variants
         .iter()
         .zip(runs)
-        .map(|(v, r)| {
-            let mut vr = VariantResult {
-                variant: v.name.clone(),
-                scores: Vec::new(),
-                zero_velocity_share: None,
-                error: None,
-                track_xy: Vec::new(),
-                loop_score: None,
-                clock_offset_s: None,
-            };
-            match r {
-                Err(e) => vr.error = Some(e.to_string()),
-                Ok(run) => {
-                    vr.zero_velocity_share = run.share;
-                    vr.clock_offset_s = run.offset_s;
-                    let external = v.external().map(|e| e.path_for(&t.id));
-                    let scored = match &p.loop_window {
-                        Some(w) => score_loop_variant(&run.traj, w, t, external.as_deref()),
-                        None => score_marker_variant(
-                            c,
-                            &run.traj,
-                            &visits,
-                            path_length,
-                            external.as_deref(),
-                        ),
-                    };
-                    match scored {
-                        Err(e) => vr.error = Some(e),
-                        Ok((scores, loop_score, tf)) => {
-                            if opts.tracks {
-                                vr.track_xy = run
-                                    .traj
-                                    .states
-                                    .iter()
-                                    .step_by(step)
-                                    .map(|s| {
-                                        let q = tf.apply(&s.p);
-                                        [q.x, q.y]
-                                    })
-                                    .collect();
-                            }
-                            vr.scores = scores;
-                            vr.loop_score = loop_score;
-                        }
-                    }
-                }
-            }
-            vr
-        })
+        .map(|(v, r)| scoring.variant_result(v, r))
         .collect();
     Ok(TrialResult {
         id: t.id.clone(),
@@ -805,6 +766,74 @@ fn score_trial(
         warnings: loaded.warnings.clone(),
         loop_window: p.loop_window,
     })
+}
+
+/// What every variant of one trial is scored with.
+struct Scoring<'a> {
+    c: &'a Campaign,
+    t: &'a TrialSpec,
+    loop_window: Option<&'a LoopWindow>,
+    visits: &'a [Visit],
+    /// Route length between the first and last visit [m].
+    path_length: f64,
+    /// Decimation of the kept tracks [samples].
+    step: usize,
+    tracks: bool,
+}
+
+impl Scoring<'_> {
+    /// Scores one variant's run (or reports why it has none).
+    fn variant_result(&self, v: &Variant, r: Result<Run, BenchError>) -> VariantResult {
+        let mut vr = VariantResult {
+            variant: v.name.clone(),
+            scores: Vec::new(),
+            zero_velocity_share: None,
+            error: None,
+            track_xy: Vec::new(),
+            loop_score: None,
+            clock_offset_s: None,
+        };
+        let run = match r {
+            Ok(run) => run,
+            Err(e) => {
+                vr.error = Some(e.to_string());
+                return vr;
+            }
+        };
+        vr.zero_velocity_share = run.share;
+        vr.clock_offset_s = run.offset_s;
+        let external = v.external().map(|e| e.path_for(&self.t.id));
+        let scored = match self.loop_window {
+            Some(w) => score_loop_variant(&run.traj, w, self.t, external.as_deref()),
+            None => score_marker_variant(
+                self.c,
+                &run.traj,
+                self.visits,
+                self.path_length,
+                external.as_deref(),
+            ),
+        };
+        match scored {
+            Err(e) => vr.error = Some(e),
+            Ok((scores, loop_score, tf)) => {
+                if self.tracks {
+                    vr.track_xy = run
+                        .traj
+                        .states
+                        .iter()
+                        .step_by(self.step)
+                        .map(|s| {
+                            let q = tf.apply(&s.p);
+                            [q.x, q.y]
+                        })
+                        .collect();
+                }
+                vr.scores = scores;
+                vr.loop_score = loop_score;
+            }
+        }
+        vr
+    }
 }
 
 /// The span the SVM accuracy is measured on: the marker visits, or for pure loop trials
