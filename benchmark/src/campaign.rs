@@ -453,11 +453,10 @@ fn check_header(cx: &Ctx, raw: &RawManifest) -> Result<(), BenchError> {
 }
 
 type Markers = BTreeMap<u32, Vector3<f64>>;
+/// An xy polyline [m], map frame.
+type Route = Vec<[f64; 2]>;
 
-fn parse_map(
-    cx: &Ctx,
-    map: Option<&RawMap>,
-) -> Result<(Markers, Option<Vec<[f64; 2]>>), BenchError> {
+fn parse_map(cx: &Ctx, map: Option<&RawMap>) -> Result<(Markers, Option<Route>), BenchError> {
     let mut markers = BTreeMap::new();
     let Some(map) = map else {
         return Ok((markers, None));

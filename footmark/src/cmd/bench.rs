@@ -13,7 +13,8 @@ use std::path::PathBuf;
 pub struct Args {
     /// Campaign manifest (TOML, docs/campaign.md)
     pub campaign: PathBuf,
-    /// Output folder: results.json, table2.{csv,md,tex}, table2-umeyama-2d.*, trials.csv
+    /// Output folder: results.json, table2.{csv,md,tex}, table2-umeyama-2d.*, trials.csv,
+    /// loops.csv (loop-closure campaigns)
     #[arg(long)]
     pub out: PathBuf,
     /// Do not keep the decimated aligned tracks in results.json
