@@ -319,7 +319,7 @@ pub struct Campaign {
     /// The variant whose trajectory estimates unknown trigger clocks (and the clocks of
     /// external trajectories with `clock = "estimate-offset"`).
     pub clock_reference: String,
-    /// The default detector (`defaults.detector`): with a subject's `gamma_walk`, it finds
+    /// The default detector (`defaults.detector`): with a subject's larger threshold (`gamma_run`), it finds
     /// the leading and trailing stand-still of loop trials.
     pub detector: DetectorChoice,
 }

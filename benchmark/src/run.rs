@@ -390,7 +390,8 @@ fn prepare(
     let loop_window = match t.ground_truth {
         GroundTruth::Loop => {
             let stat = &statistics[detector_key(c.detector)];
-            let gamma = c.subjects[&t.subject].gamma_walk;
+            let sub = &c.subjects[&t.subject];
+            let gamma = sub.gamma_walk.max(sub.gamma_run);
             Some(find_loop_window(loaded.log.t(), stat, gamma).map_err(|e| {
                 BenchError::Alignment(format!("trial '{}': {}: {e}", t.id, t.imu.display()))
             })?)
