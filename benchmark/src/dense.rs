@@ -3,7 +3,7 @@
 //! know, absolute position errors and the drift over travelled distance.
 //!
 //! No file access: the caller reads both trajectories (e.g. with
-//! `footmark_ins::io::read_trajectory`) into footmark's navigation frame (z-up) first.
+//! `footmark_io::read_trajectory`) into footmark's navigation frame (z-up) first.
 //!
 //! # Time association
 //! The estimate's sample at `t` [s] is compared with the truth at `t + offset_s`, the
@@ -22,9 +22,9 @@
 //! the two xy displacements at the first sample 0.8 m from the start).
 
 use crate::error::BenchError;
+use footmark_core::geometry::Umeyama;
+use footmark_core::Trajectory;
 use footmark_ins::eval::{pyshoe_align, umeyama_2d};
-use footmark_ins::Trajectory;
-use footmark_survey::umeyama::Umeyama;
 use nalgebra::{Point3, UnitQuaternion, Vector3};
 
 /// How the estimate is put into the truth's frame before its errors are measured.
@@ -386,10 +386,10 @@ fn fit(
             let (e, t): (Vec<_>, Vec<_>) = pairs.iter().copied().unzip();
             let u = umeyama_2d(&e, &t).map_err(|e| err(e.to_string()))?;
             let dz = pairs.iter().map(|(e, t)| t.z - e.z).sum::<f64>() / pairs.len() as f64;
-            let q = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), u.angle_rad);
+            let q = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), u.yaw_rad);
             Ok(SimTransform::new(
                 q,
-                Vector3::new(u.translation.x, u.translation.y, dz),
+                Vector3::new(u.translation_m.x, u.translation_m.y, dz),
                 1.0,
             ))
         }
@@ -661,7 +661,7 @@ pub fn score_dense(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use footmark_ins::NavState;
+    use footmark_core::NavState;
 
     /// A wandering 3D track sampled at 100 Hz for 30 s.
     fn track(t: &[f64]) -> Trajectory {

@@ -6,8 +6,8 @@
 use crate::campaign::ExternalTrajectory;
 use crate::error::BenchError;
 use crate::score::position_at;
-use footmark_ins::io::{read_trajectory, TrajReadOptions};
-use footmark_ins::Trajectory;
+use footmark_core::Trajectory;
+use footmark_io::{read_trajectory, TrajReadOptions};
 
 /// Reads the external trajectory of trial `trial`: positions [m] in footmark's z-up
 /// frame, times [s] on the file's clock plus the given offset (`clock_offset_s`). Errors
@@ -111,8 +111,8 @@ pub fn estimate_offset(reference: &Trajectory, ext: &Trajectory) -> Result<f64, 
 mod tests {
     use super::*;
     use crate::campaign::TrajectoryClock;
-    use footmark_ins::io::TrajFrame;
-    use footmark_ins::NavState;
+    use footmark_core::NavState;
+    use footmark_io::TrajFrame;
     use nalgebra::Vector3;
 
     fn ext(pattern: &str) -> ExternalTrajectory {

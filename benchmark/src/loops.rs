@@ -6,7 +6,7 @@
 
 use crate::score::position_at;
 use crate::triggers::PathLength;
-use footmark_ins::Trajectory;
+use footmark_core::Trajectory;
 use nalgebra::Vector3;
 
 /// The shortest stand-still [s] taken as the start or end of a loop trial.
@@ -126,7 +126,7 @@ pub fn score_loop(traj: &Trajectory, w: &LoopWindow, route_length_m: Option<f64>
 #[cfg(test)]
 mod tests {
     use super::*;
-    use footmark_ins::NavState;
+    use footmark_core::NavState;
 
     #[test]
     fn window_is_between_the_first_and_last_long_stand_still() {

@@ -9,7 +9,7 @@ use crate::campaign::{
     HALLWAY_VISITS, MANIFEST_FORMAT, MANIFEST_VERSION,
 };
 use crate::triggers::ClockMode;
-use footmark_ins::io::{TrajFrame, TrajInFormat};
+use footmark_io::{TrajFrame, TrajInFormat};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;

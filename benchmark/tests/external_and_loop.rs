@@ -12,7 +12,7 @@ use footmark_benchmark::run::run_loaded;
 use footmark_benchmark::{write_results, Campaign, RunOptions, SimulatedCampaign, Table2Metric};
 use footmark_ins::detect::{decide, Detector, Threshold};
 use footmark_ins::ekf::{run as ekf_run, EkfConfig};
-use footmark_ins::io::{read_imu_checked, write_trajectory_csv, write_trajectory_tum, CsvOptions};
+use footmark_io::{read_imu_checked, write_trajectory_csv, write_trajectory_tum, CsvOptions};
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
@@ -39,7 +39,7 @@ fn opts() -> RunOptions {
 }
 
 /// footmark's INS with the paper's detector and EKF and a fixed threshold on `imu`.
-fn footmark_trajectory(imu: &Path, gamma: f64) -> footmark_ins::Trajectory {
+fn footmark_trajectory(imu: &Path, gamma: f64) -> footmark_core::Trajectory {
     let (log, _) = read_imu_checked(imu, &CsvOptions::default(), false).unwrap();
     let stat = Detector::paper().try_statistic(&log).unwrap();
     let zv = decide(&stat, &Threshold::Fixed(gamma)).unwrap();
