@@ -365,7 +365,7 @@ fn quaternion(
 ) -> Result<UnitQuaternion<f64>, ReadError> {
     let q = Quaternion::new(w, x, y, z);
     let n = q.norm();
-    if !(n > 1e-9) {
+    if n.is_nan() || n <= 1e-9 {
         return Err(cell_err(
             path,
             line,
