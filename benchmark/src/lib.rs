@@ -7,6 +7,11 @@
 //! INS trajectory is aligned to the map ([`align`]) and scored ([`score`]); [`run`] does
 //! variants x trials in parallel and [`tables`] builds Table II.
 //!
+//! A variant is footmark's own EKF or an external trajectory ([`external`]: another
+//! estimator's files, on the IMU clock by a given or estimated offset), scored the same
+//! way. A campaign's ground truth is marker visits or loop closure ([`loops`]: the trial
+//! ends where it started; start and end are its leading and trailing stand-still).
+//!
 //! Units: SI (m, s, rad); navigation/map frame z-up; errors are horizontal (x-y) unless
 //! named otherwise.
 
@@ -14,6 +19,9 @@ pub mod align;
 pub mod campaign;
 pub mod dense;
 pub mod error;
+pub mod external;
+pub mod loops;
+pub mod manifest;
 pub mod run;
 pub mod score;
 pub mod simulated;
@@ -27,4 +35,4 @@ pub use error::BenchError;
 pub use run::{run_campaign, write_results, CampaignResult, RunOptions};
 pub use score::{score_trajectory, TrialScore, Visit, VisitError};
 pub use simulated::SimulatedCampaign;
-pub use tables::{Table2, Table2Block, Table2Row};
+pub use tables::{Table2, Table2Block, Table2Metric, Table2Row};
