@@ -62,11 +62,70 @@ pub enum Severity {
     Warning,
 }
 
+/// What a [`Finding`] is about: the units of a channel (the check `--strict-units` makes
+/// an error) or the time stamps and the data as a whole.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FindingKind {
+    /// The median sample rate (time stamps in ms, us or ns read as s).
+    Rate,
+    /// An interval between samples.
+    Gap,
+    /// The specific-force unit (g or mg read as m/s^2), from the magnitude at rest.
+    AccelUnit,
+    /// The angular-rate unit (deg/s read as rad/s).
+    GyroUnit,
+    /// No accelerometer signal at all.
+    NoSignal,
+}
+
+impl FindingKind {
+    /// True for the unit checks (specific force at rest, angular rates).
+    pub fn is_unit(self) -> bool {
+        matches!(self, FindingKind::AccelUnit | FindingKind::GyroUnit)
+    }
+}
+
+/// Which plausibility warnings are errors: all of them (`--strict`), or the unit checks
+/// only (`--strict-units`). Errors are errors either way. `false`/`true` convert to
+/// "none"/"all".
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Strictness {
+    /// Every warning is an error (`--strict`).
+    pub all: bool,
+    /// The unit warnings ([`FindingKind::is_unit`]) are errors (`--strict-units`).
+    pub units: bool,
+}
+
+impl From<bool> for Strictness {
+    fn from(all: bool) -> Self {
+        Self { all, units: false }
+    }
+}
+
+impl Strictness {
+    /// Whether `f` stops the run under this strictness.
+    pub fn is_error(&self, f: &Finding) -> bool {
+        f.severity == Severity::Error || self.all || (self.units && f.kind.is_unit())
+    }
+
+    /// The flag that made the warning `f` an error, for its message.
+    pub fn flag_for(&self, f: &Finding) -> &'static str {
+        if self.units && f.kind.is_unit() {
+            "--strict-units"
+        } else {
+            "--strict"
+        }
+    }
+}
+
 /// One result of [`ImuLog::plausibility`]: a property of the data no IMU recording has
 /// (error) or that usually means a unit mistake (warning), with the sample it was found at.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Finding {
     pub severity: Severity,
+    /// What the finding is about (units, rate, gaps).
+    pub kind: FindingKind,
     /// 0-based sample index, when the finding is about one sample.
     pub sample: Option<usize>,
     /// The cause, with the remedy when there is one.
@@ -80,6 +139,19 @@ pub struct Gap {
     pub index: usize,
     /// Length of the interval [s].
     pub duration_s: f64,
+}
+
+/// The specific force of the still periods of a recording
+/// ([`ImuLog::specific_force_at_rest`]).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct RestForce {
+    /// Median magnitude of the specific force over the still samples, in the unit the
+    /// log holds (m/s^2 when the units were read right; about 1 when the file is in g).
+    pub magnitude: f64,
+    /// Number of still samples.
+    pub samples: usize,
+    /// First still sample (0-based).
+    pub first_sample: usize,
 }
 
 /// Inertial samples of one sensor, validated on construction.
@@ -232,18 +304,23 @@ impl ImuLog {
     /// - errors: a median rate outside [`RATE_RANGE_HZ`] (time stamps in ms or ns read as
     ///   s), an interval longer than [`MAX_GAP_S`], a specific force that is exactly zero
     ///   throughout (no accelerometer records that: gravity is always there);
-    /// - warnings (a unit mistake a user may still mean): a median specific-force
-    ///   magnitude near 1 (the unit is g) or far from 9.81 m/s^2 otherwise, angular rates
-    ///   above 35 rad/s (the unit is deg/s), intervals longer than 1 s.
+    /// - warnings (a unit mistake a user may still mean): a specific-force magnitude at
+    ///   rest ([`ImuLog::specific_force_at_rest`]; the median over all samples when no
+    ///   still period is found) near 1 (the unit is g), near 1000 (mg) or far from
+    ///   9.81 m/s^2 otherwise, angular rates above 35 rad/s (the unit is deg/s), intervals
+    ///   longer than 1 s. The unit warnings are errors under `--strict-units`
+    ///   ([`Strictness`]), all of them under `--strict`.
     pub fn plausibility(&self) -> Vec<Finding> {
         let mut out = Vec::new();
-        let err = |sample, message| Finding {
+        let err = |kind, sample, message| Finding {
             severity: Severity::Error,
+            kind,
             sample,
             message,
         };
-        let warn = |sample, message| Finding {
+        let warn = |kind, sample, message| Finding {
             severity: Severity::Warning,
+            kind,
             sample,
             message,
         };
@@ -260,6 +337,7 @@ impl ImuLog {
                 ""
             };
             out.push(err(
+                FindingKind::Rate,
                 None,
                 format!(
                     "median sample rate {rate:.6} Hz is outside the {lo}-{hi} Hz of an IMU{hint}"
@@ -278,6 +356,7 @@ impl ImuLog {
         if let Some((i, d)) = worst {
             if d > MAX_GAP_S {
                 out.push(err(
+                    FindingKind::Gap,
                     Some(i),
                     format!(
                         "a gap of {d} s in the time stamps (longer than {MAX_GAP_S} s): the \
@@ -286,6 +365,7 @@ impl ImuLog {
                 ));
             } else {
                 out.push(warn(
+                    FindingKind::Gap,
                     Some(i),
                     format!(
                         "a gap of {d:.3} s in the time stamps: the filter integrates across it"
@@ -295,30 +375,59 @@ impl ImuLog {
         }
         if self.accel.iter().all(|a| *a == Vector3::zeros()) {
             out.push(err(
+                FindingKind::NoSignal,
                 None,
                 "the specific force is zero in every sample: no accelerometer at rest or in \
                  motion reads that (gravity is always there)"
                     .into(),
             ));
         } else {
-            let mut m: Vec<f64> = self.accel.iter().map(|a| a.norm()).collect();
-            let mid = m.len() / 2;
-            let (_, med, _) = m.select_nth_unstable_by(mid, f64::total_cmp);
-            let med = *med;
+            let rest = self.specific_force_at_rest();
+            let (med, what) = match rest {
+                Some(r) => (
+                    r.magnitude,
+                    format!(
+                        "specific force at rest ({} still samples from sample {}) has magnitude {:.3}",
+                        r.samples, r.first_sample, r.magnitude
+                    ),
+                ),
+                None => {
+                    let mut m: Vec<f64> = self.accel.iter().map(|a| a.norm()).collect();
+                    let mid = m.len() / 2;
+                    let (_, med, _) = m.select_nth_unstable_by(mid, f64::total_cmp);
+                    let med = *med;
+                    (
+                        med,
+                        format!(
+                            "no still period found; the median specific-force magnitude is {med:.3}"
+                        ),
+                    )
+                }
+            };
             if (0.5..=2.0).contains(&med) {
                 out.push(warn(
+                    FindingKind::AccelUnit,
                     None,
                     format!(
-                        "median specific-force magnitude {med:.3} is near 1: the unit looks \
-                         like g, not m/s^2 (give --accel-unit g, or `ax [g]` in the header)"
+                        "{what}, near 1: the unit looks like g, not m/s^2 (give --accel-unit g, \
+                         or `ax [g]` in the header)"
+                    ),
+                ));
+            } else if (500.0..=2000.0).contains(&med) {
+                out.push(warn(
+                    FindingKind::AccelUnit,
+                    None,
+                    format!(
+                        "{what}, near 1000: the unit looks like mg (milli-g), not m/s^2: \
+                         convert the columns to g or m/s^2"
                     ),
                 ));
             } else if !(4.0..=25.0).contains(&med) {
                 out.push(warn(
+                    FindingKind::AccelUnit,
                     None,
                     format!(
-                        "median specific-force magnitude {med:.3} m/s^2 is far from gravity \
-                         (9.81 m/s^2): check the unit and the data"
+                        "{what} m/s^2, far from gravity (9.81 m/s^2): check the unit and the data"
                     ),
                 ));
             }
@@ -332,15 +441,68 @@ impl ImuLog {
         {
             if w > 35.0 {
                 out.push(warn(
+                    FindingKind::GyroUnit,
                     Some(i),
                     format!(
                         "angular rate {w:.1} rad/s is beyond a human foot (about 35 rad/s): \
-                         the unit looks like deg/s (give --gyro-unit deg, or `gx [deg/s]`)"
+                         the unit looks like deg/s (give --gyro-unit deg, or `gx [deg/s]`; \
+                         gaitmap files: --convention gaitmap)"
                     ),
                 ));
             }
         }
         out
+    }
+
+    /// The specific force while the sensor is still, for the unit check of
+    /// [`ImuLog::plausibility`]: the median magnitude [in the file's unit] over the
+    /// still windows, `None` when there is none.
+    ///
+    /// The recording is cut into windows of about 0.1 s (5 to 200 samples); a window is
+    /// still when its specific force varies by less than 2 % of its mean magnitude (the
+    /// RMS deviation from the window's mean vector; a ratio, so the test needs no unit)
+    /// and its mean angular-rate magnitude is at most the recording's median (a still
+    /// foot turns less than a typical sample). Foot-mounted recordings are still in
+    /// every stance phase.
+    pub fn specific_force_at_rest(&self) -> Option<RestForce> {
+        let rate = self.rate_hz();
+        let w = if rate.is_finite() {
+            ((0.1 * rate).round() as usize).clamp(5, 200)
+        } else {
+            5
+        };
+        if self.len() < w {
+            return None;
+        }
+        let mut gyro_norms: Vec<f64> = self.gyro.iter().map(|g| g.norm()).collect();
+        let mid = gyro_norms.len() / 2;
+        let (_, gmed, _) = gyro_norms.select_nth_unstable_by(mid, f64::total_cmp);
+        let gyro_median = *gmed;
+        let mut norms = Vec::new();
+        let mut first = None;
+        for (k, (acc, gyr)) in self
+            .accel
+            .chunks_exact(w)
+            .zip(self.gyro.chunks_exact(w))
+            .enumerate()
+        {
+            let mean: Vector3<f64> = acc.iter().sum::<Vector3<f64>>() / w as f64;
+            let m = mean.norm();
+            let var = acc.iter().map(|a| (a - mean).norm_squared()).sum::<f64>() / w as f64;
+            let turn = gyr.iter().map(|g| g.norm()).sum::<f64>() / w as f64;
+            if m > 0.0 && var.sqrt() < 0.02 * m && turn <= gyro_median {
+                first.get_or_insert(k * w);
+                norms.extend(acc.iter().map(|a| a.norm()));
+            }
+        }
+        let first_sample = first?;
+        let n = norms.len();
+        let (_, med, _) = norms.select_nth_unstable_by(n / 2, f64::total_cmp);
+        Some(RestForce {
+            magnitude: *med,
+            samples: n,
+            first_sample,
+        })
     }
 
     /// A copy of samples `range` (truth included), for windows and train/test splits.
@@ -507,6 +669,84 @@ mod tests {
         assert!(f
             .iter()
             .any(|(s, m)| *s == Severity::Error && m.contains("zero")));
+    }
+
+    /// Still stance phases (specific force `rest` exactly, no rotation) between swings
+    /// whose magnitude is `swing` (with a sway and a fast rotation): a foot at 200 Hz.
+    fn stance_and_swing(rest: f64, swing: f64, still_share: f64) -> ImuLog {
+        let n = 4000;
+        let period = 200; // 1 s strides
+        let still = (still_share * period as f64) as usize;
+        let (mut a, mut g) = (Vec::new(), Vec::new());
+        for i in 0..n {
+            if i % period < still {
+                a.push(Vector3::new(0.0, 0.0, rest));
+                g.push(Vector3::zeros());
+            } else {
+                let x = (i as f64 * 0.3).sin();
+                a.push(Vector3::new(swing * 0.6 + x, swing * 0.8, 0.3 * x));
+                g.push(Vector3::new(3.0 + x, 0.0, 0.0));
+            }
+        }
+        ImuLog::new((0..n).map(|i| i as f64 * 0.005).collect(), a, g, None).unwrap()
+    }
+
+    #[test]
+    fn the_specific_force_check_uses_the_still_periods() {
+        // a run: moving 75 % of the time with a large specific force; the median of all
+        // samples (about 30) is far from gravity, the stance phases read 9.81
+        let run = stance_and_swing(9.81, 30.0, 0.25);
+        let r = run.specific_force_at_rest().unwrap();
+        assert_eq!(r.magnitude, 9.81);
+        assert_eq!(r.first_sample, 0);
+        // whole windows of 20 samples inside the 50 still samples of each stride
+        assert_eq!(r.samples, 20 * 2 * 20);
+        assert!(run.plausibility().is_empty(), "{:?}", run.plausibility());
+        // the same run in g: the still periods read 1.0 though the median of all is 3
+        let in_g = stance_and_swing(1.0, 3.0, 0.25);
+        let f = in_g.plausibility();
+        assert_eq!(f.len(), 1, "{f:?}");
+        assert_eq!(f[0].kind, FindingKind::AccelUnit);
+        assert!(
+            f[0].message.contains("at rest (800 still samples from sample 0) has magnitude 1.000")
+                && f[0].message.contains("looks like g"),
+            "{}",
+            f[0].message
+        );
+        // in mg
+        let f = stance_and_swing(1000.0, 3000.0, 0.25).plausibility();
+        assert!(f[0].message.contains("looks like mg"), "{f:?}");
+        // no still period: the median of all samples, said so
+        let f = walk(400, 0.005, 1.0, 1.0).plausibility();
+        assert!(
+            f[0].message.starts_with("no still period found; the median specific-force magnitude is 1.00"),
+            "{f:?}"
+        );
+    }
+
+    #[test]
+    fn strict_units_makes_only_unit_warnings_errors() {
+        let unit = Finding {
+            severity: Severity::Warning,
+            kind: FindingKind::GyroUnit,
+            sample: Some(3),
+            message: String::new(),
+        };
+        let gap = Finding {
+            kind: FindingKind::Gap,
+            ..unit.clone()
+        };
+        let units = Strictness {
+            all: false,
+            units: true,
+        };
+        assert!(units.is_error(&unit) && !units.is_error(&gap));
+        assert_eq!(units.flag_for(&unit), "--strict-units");
+        let all = Strictness::from(true);
+        assert!(all.is_error(&unit) && all.is_error(&gap));
+        assert_eq!(all.flag_for(&gap), "--strict");
+        let none = Strictness::from(false);
+        assert!(!none.is_error(&unit) && !none.is_error(&gap));
     }
 
     #[test]

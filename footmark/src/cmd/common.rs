@@ -1,6 +1,7 @@
 //! Helpers shared by the subcommands: IMU input options and JSON output.
 
-use footmark_ins::io::{AccelUnit, CsvOptions, GyroUnit, TimeUnit};
+use footmark_ins::imu::Strictness;
+use footmark_ins::io::{AccelUnit, Convention, CsvOptions, GyroUnit, TimeUnit};
 use footmark_ins::ImuLog;
 use std::path::Path;
 
@@ -16,13 +17,26 @@ pub struct ImuInput {
     /// Time unit of CSV input: s, ms, us, ns (default: from the header, else s)
     #[arg(long, value_parser = parse_time_unit)]
     pub time_unit: Option<TimeUnit>,
-    /// Sample rate [Hz] for CSV files that have no time column
+    /// Sample rate [Hz] for CSV files that have no time column (Xsens: overrides the
+    /// preamble's rate line)
     #[arg(long = "rate", value_name = "HZ")]
     pub rate_hz: Option<f64>,
+    /// Column convention of CSV input when the file does not say: auto (Xsens MT Manager,
+    /// MicroStrain SensorConnect and gaitmap files are detected), footmark (rad/s unless
+    /// the header says otherwise), gaitmap (acc_* m/s^2, gyr_* deg/s, time in samples)
+    #[arg(long, value_parser = parse_convention, default_value = "auto")]
+    pub convention: Convention,
+    /// The sensor to read from a file of several (gaitmap's two-row header: left, right)
+    #[arg(long, value_name = "NAME")]
+    pub sensor: Option<String>,
     /// Treat plausibility warnings about the IMU data (specific force near 1 = g, rates
     /// above 35 rad/s = deg/s, gaps over 1 s) as errors
     #[arg(long)]
     pub strict: bool,
+    /// Treat the unit warnings only (specific force at rest near 1 = g or far from
+    /// 9.81 m/s^2, rates above 35 rad/s = deg/s) as errors
+    #[arg(long)]
+    pub strict_units: bool,
 }
 
 impl ImuInput {
@@ -32,16 +46,27 @@ impl ImuInput {
             gyro_unit: self.gyro_unit,
             time_unit: self.time_unit,
             rate_hz: self.rate_hz,
+            convention: self.convention,
+            sensor: self.sensor.clone(),
         }
     }
 
-    /// Reads an IMU file (.mat in pyshoe layout, else CSV), validated once here: data no
-    /// IMU records are errors; likely unit mistakes are warnings, printed on stderr and
-    /// added to the `--json` object ("warnings"), or errors under `--strict`. The error
+    /// Which plausibility warnings are errors (`--strict`, `--strict-units`).
+    pub fn strictness(&self) -> Strictness {
+        Strictness {
+            all: self.strict,
+            units: self.strict_units,
+        }
+    }
+
+    /// Reads an IMU file (.mat in pyshoe layout, else CSV: plain or a vendor's export),
+    /// validated once here: data no IMU records are errors; likely unit mistakes are
+    /// warnings, printed on stderr and added to the `--json` object ("warnings"), or
+    /// errors under `--strict` (the unit warnings also under `--strict-units`). The error
     /// names the file and the place itself (no added context: it would repeat the file).
     pub fn read(&self, path: &Path) -> anyhow::Result<ImuLog> {
         let (log, findings) =
-            footmark_ins::io::read_imu_checked(path, &self.csv_options(), self.strict)?;
+            footmark_ins::io::read_imu_checked(path, &self.csv_options(), self.strictness())?;
         warn_findings(path, &findings);
         Ok(log)
     }
@@ -90,6 +115,15 @@ fn parse_gyro_unit(s: &str) -> Result<GyroUnit, String> {
         "rad" | "rad/s" | "radps" => Ok(GyroUnit::RadPerSecond),
         "deg" | "deg/s" | "degps" | "dps" => Ok(GyroUnit::DegPerSecond),
         _ => Err(format!("'{s}': expected rad or deg")),
+    }
+}
+
+fn parse_convention(s: &str) -> Result<Convention, String> {
+    match s.to_ascii_lowercase().as_str() {
+        "auto" => Ok(Convention::Auto),
+        "footmark" | "plain" => Ok(Convention::Footmark),
+        "gaitmap" => Ok(Convention::Gaitmap),
+        _ => Err(format!("'{s}': expected auto, footmark or gaitmap")),
     }
 }
 

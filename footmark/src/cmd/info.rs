@@ -12,10 +12,11 @@ use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
 #[command(
-    after_help = "Example:\n  footmark info ../shared/data/pyshoe-vicon/2017-11-22-11-22-03.mat --json\n  footmark info walk.csv --accel-unit g --gyro-unit deg --rate 125"
+    after_help = "Example:\n  footmark info ../shared/data/pyshoe-vicon/2017-11-22-11-22-03.mat --json\n  footmark info walk.csv --accel-unit g --gyro-unit deg --rate 125\n  footmark info MT_012005D6-000.txt    (an Xsens MT Manager export, as it comes)"
 )]
 pub struct Args {
-    /// IMU file: pyshoe .mat, or CSV with a header (t, ax, ay, az, gx, gy, gz[, px, py, pz])
+    /// IMU file: pyshoe .mat, CSV with a header (t, ax, ay, az, gx, gy, gz[, px, py, pz]),
+    /// or a vendor's export (Xsens MT Manager, MicroStrain SensorConnect, gaitmap)
     pub file: PathBuf,
     #[command(flatten)]
     pub input: ImuInput,
@@ -43,8 +44,11 @@ fn summarise(a: &Args) -> anyhow::Result<Summary> {
         None
     } else {
         match CsvStream::open(&a.file, &a.input.csv_options()) {
-            // lines ending in CR alone: the file is read whole instead
-            Err(footmark_ins::io::ReadError::BareCr { .. }) => None,
+            // lines ending in CR alone, or a vendor's export: the file is read whole instead
+            Err(
+                footmark_ins::io::ReadError::BareCr { .. }
+                | footmark_ins::io::ReadError::VendorLayout { .. },
+            ) => None,
             r => Some(r?),
         }
     };
@@ -64,7 +68,13 @@ fn summarise(a: &Args) -> anyhow::Result<Summary> {
     let mut p = PeriodStats::new();
     let (mut prev, mut warnings) = (None, Vec::new());
     while let Some(b) = csv.next_block(4 << 20)? {
-        footmark_ins::stream::check_block(&a.file, prev, &b, a.input.strict, &mut warnings)?;
+        footmark_ins::stream::check_block(
+            &a.file,
+            prev,
+            &b,
+            a.input.strictness(),
+            &mut warnings,
+        )?;
         if let Some(i) = b.len().checked_sub(1) {
             prev = Some((b.t[i], b.accel[i], b.gyro[i]));
         }
@@ -86,9 +96,13 @@ fn summarise(a: &Args) -> anyhow::Result<Summary> {
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
+    // the layout first: a file that cannot be opened is named by the reader's error
+    let layout = footmark_ins::io::layout_of(&a.file, &a.input.csv_options()).ok();
     let s = summarise(&a)?;
+    let layout = layout.map_or("unknown", |l| l.name());
     let v = json!({
         "file": a.file.display().to_string(),
+        "layout": layout,
         "samples": s.samples,
         "duration_s": s.duration_s,
         "rate_hz": s.rate_hz,
@@ -99,6 +113,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         print_json(&v)
     } else {
         println!("{}", a.file.display());
+        println!("  layout           {layout}");
         println!("  samples          {}", s.samples);
         println!("  duration         {:.3} s", s.duration_s);
         println!("  rate (median)    {:.3} Hz", s.rate_hz);

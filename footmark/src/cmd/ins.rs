@@ -221,6 +221,8 @@ pub struct Plan {
     pub json: bool,
     /// Plausibility warnings are errors.
     pub strict: bool,
+    /// The unit warnings are errors (`--strict-units`).
+    pub strict_units: bool,
 }
 
 /// The classifier settings of the adaptive threshold for `model` (windows every K/5
@@ -288,6 +290,7 @@ impl Plan {
             mode,
             json: a.json,
             strict: a.input.strict,
+            strict_units: a.input.strict_units,
         };
         if plan.mode == Mode::Blocks && (a.in_memory || plan.batch_reason().is_some()) {
             plan.mode = Mode::Batch;
@@ -453,7 +456,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let outcome = match plan.mode {
         Mode::Batch => run_batch(&plan, &a.input, start)?,
         Mode::Blocks => match run_blocks(&plan, &a.input) {
-            // lines ending in CR alone: the file is read whole instead
+            // lines ending in CR alone, or a vendor's export: the file is read whole
             Err(e) if is_bare_cr(&e) => run_batch(&plan, &a.input, start)?,
             r => r?,
         },
@@ -569,6 +572,7 @@ fn run_blocks(plan: &Plan, input: &ImuInput) -> anyhow::Result<Outcome> {
     let opts = stream::CsvRun {
         csv: input.csv_options(),
         strict: plan.strict,
+        strict_units: plan.strict_units,
         ..stream::CsvRun::default()
     };
     let what = plan.file.display().to_string();
@@ -596,11 +600,15 @@ fn run_blocks(plan: &Plan, input: &ImuInput) -> anyhow::Result<Outcome> {
     })
 }
 
-/// Whether `e` is the streamed reader's refusal of a file with lines ending in CR alone.
+/// Whether `e` is the streamed reader's refusal of a file with lines ending in CR alone,
+/// or of a vendor's export (both are read whole instead).
 fn is_bare_cr(e: &anyhow::Error) -> bool {
     matches!(
         e.downcast_ref::<footmark_ins::io::ReadError>(),
-        Some(footmark_ins::io::ReadError::BareCr { .. })
+        Some(
+            footmark_ins::io::ReadError::BareCr { .. }
+                | footmark_ins::io::ReadError::VendorLayout { .. }
+        )
     )
 }
 

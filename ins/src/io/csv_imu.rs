@@ -48,7 +48,9 @@ impl TimeUnit {
     }
 }
 
-/// Options of [`read_csv`]. `None` units mean: from the header's unit annotation, else SI.
+/// Options of [`read_csv`]. `None` units mean: from the header's unit annotation, else
+/// the layout's documented units (SI for footmark's plain CSV; see
+/// [`super::vendor`]).
 #[derive(Debug, Clone, Default)]
 pub struct CsvOptions {
     pub accel_unit: Option<AccelUnit>,
@@ -56,6 +58,11 @@ pub struct CsvOptions {
     pub time_unit: Option<TimeUnit>,
     /// Sample rate [Hz] for files without a time column (required then).
     pub rate_hz: Option<f64>,
+    /// Column convention when the file does not say (`--convention`; vendor layouts are
+    /// detected from the file).
+    pub convention: super::Convention,
+    /// The sensor to read from a file of several (gaitmap's two-row header).
+    pub sensor: Option<String>,
 }
 
 /// Standard gravity [m/s^2] used for `g` units.
@@ -224,10 +231,15 @@ pub fn parse_csv_bytes(
     let lone_cr = text
         .match_indices('\r')
         .any(|(i, _)| text.as_bytes().get(i + 1) != Some(&b'\n'));
-    let log = if lone_cr {
-        parse_csv(path, &text.replace("\r\n", "\n").replace('\r', "\n"), opts)?
+    let text: std::borrow::Cow<str> = if lone_cr {
+        text.replace("\r\n", "\n").replace('\r', "\n").into()
     } else {
-        parse_csv(path, text, opts)?
+        text.into()
+    };
+    // a vendor's export (Xsens, MicroStrain, gaitmap) is read by its own reader
+    let log = match super::vendor::detect(&text, opts) {
+        super::Layout::Plain | super::Layout::PyshoeMat => parse_csv(path, &text, opts)?,
+        layout => super::vendor::read(path, &text, opts, layout)?,
     };
     Ok(super::check_plausible(path, log, false)?.0)
 }
@@ -672,7 +684,7 @@ pub(super) fn is_content(l: &str) -> bool {
 }
 
 /// Splits `line` at the ASCII byte `delim` into `cells` (which it appends to).
-fn split_into<'a>(line: &'a str, delim: u8, cells: &mut Vec<&'a str>) {
+pub(super) fn split_into<'a>(line: &'a str, delim: u8, cells: &mut Vec<&'a str>) {
     let mut start = 0;
     for (i, &b) in line.as_bytes().iter().enumerate() {
         if b == delim {
@@ -694,7 +706,7 @@ const POW10: [f64; 23] = [
 /// `m` <= 2^53 and one division by an exact power of ten <= 1e22, which IEEE rounds
 /// correctly, hence the same bits as any correct parser); anything else (exponents, long
 /// mantissas, `NaN`, `inf`, spaces) goes to `str::parse`.
-fn parse_number(cell: &str) -> Option<f64> {
+pub(super) fn parse_number(cell: &str) -> Option<f64> {
     parse_plain_decimal(cell.as_bytes()).or_else(|| cell.trim().parse().ok())
 }
 

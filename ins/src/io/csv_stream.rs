@@ -60,12 +60,22 @@ pub struct CsvStream<R> {
 }
 
 impl CsvStream<BufReader<std::fs::File>> {
-    /// Opens `path` and parses its header.
+    /// Opens `path` and parses its header. A vendor's export ([`super::Layout`]) is
+    /// refused ([`ReadError::VendorLayout`]): [`super::read_csv`] reads it whole.
     pub fn open(path: &Path, opts: &CsvOptions) -> Result<Self, ReadError> {
         if is_cr_only(path)? {
             return Err(ReadError::BareCr {
                 path: path.to_path_buf(),
             });
+        }
+        match super::layout_of(path, opts)? {
+            super::Layout::Plain => {}
+            layout => {
+                return Err(ReadError::VendorLayout {
+                    path: path.to_path_buf(),
+                    layout: layout.name(),
+                })
+            }
         }
         let f = std::fs::File::open(path).map_err(|e| ReadError::io(path, e))?;
         Self::new(path, BufReader::with_capacity(1 << 20, f), opts)

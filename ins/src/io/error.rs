@@ -54,6 +54,13 @@ pub enum ReadError {
         sample: Option<usize>,
         msg: String,
     },
+    /// A vendor's export (see [`crate::io::Layout`]): the streamed reader refuses it, the
+    /// whole-file reader ([`crate::io::read_csv`]) reads it.
+    #[error("{path}: a {layout} is read whole, not streamed (`footmark ins --in-memory`)")]
+    VendorLayout {
+        path: PathBuf,
+        layout: &'static str,
+    },
     /// A reading option is out of range (e.g. a sample rate that is not finite and positive).
     #[error("{path}: option {option}: {msg}")]
     Option {
@@ -69,28 +76,27 @@ pub enum ReadError {
 pub fn check_plausible(
     path: &std::path::Path,
     log: crate::ImuLog,
-    strict: bool,
+    strict: impl Into<crate::imu::Strictness>,
 ) -> Result<(crate::ImuLog, Vec<crate::imu::Finding>), ReadError> {
     let findings = check_findings(path, log.plausibility(), strict)?;
     Ok((log, findings))
 }
 
-/// The error of the first finding that is an error (every finding under `strict`), else
-/// the findings (warnings) unchanged: the one verdict of [`check_plausible`] and of the
-/// streamed readers, which check block by block.
+/// The error of the first finding that is an error (every finding under `--strict`, the
+/// unit findings under `--strict-units`: see [`crate::imu::Strictness`]; `true` is
+/// `--strict`), else the findings (warnings) unchanged: the one verdict of
+/// [`check_plausible`] and of the streamed readers, which check block by block.
 pub fn check_findings(
     path: &std::path::Path,
     findings: Vec<crate::imu::Finding>,
-    strict: bool,
+    strict: impl Into<crate::imu::Strictness>,
 ) -> Result<Vec<crate::imu::Finding>, ReadError> {
-    if let Some(f) = findings
-        .iter()
-        .find(|f| strict || f.severity == crate::imu::Severity::Error)
-    {
+    let strict = strict.into();
+    if let Some(f) = findings.iter().find(|f| strict.is_error(f)) {
         let strict_note = if f.severity == crate::imu::Severity::Warning {
-            " (a warning, an error under --strict)"
+            format!(" (a warning, an error under {})", strict.flag_for(f))
         } else {
-            ""
+            String::new()
         };
         return Err(ReadError::Implausible {
             path: path.to_path_buf(),
@@ -115,7 +121,7 @@ pub fn finding_text(path: &std::path::Path, f: &crate::imu::Finding) -> String {
 /// its plausibility warnings (errors under `strict`).
 pub fn read_pyshoe_mat_checked(
     path: &std::path::Path,
-    strict: bool,
+    strict: impl Into<crate::imu::Strictness>,
 ) -> Result<(crate::io::PyshoeTrial, Vec<crate::imu::Finding>), ReadError> {
     let mut trial = crate::io::read_pyshoe_mat(path)?;
     let (log, findings) = check_plausible(path, trial.log, strict)?;

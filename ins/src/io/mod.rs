@@ -1,4 +1,6 @@
-//! Readers and writers: pyshoe's MATLAB files, CSV, trajectories (CSV and TUM).
+//! Readers and writers: pyshoe's MATLAB files, CSV (footmark's plain layout and vendors'
+//! exports: Xsens MT Manager, MicroStrain SensorConnect, gaitmap), trajectories (CSV and
+//! TUM).
 //!
 //! Every reader names the file and the row, column or field of any defect; every writer
 //! writes atomically (a temporary file in the same folder, then a rename).
@@ -10,6 +12,7 @@ mod error;
 mod mat;
 mod traj_out;
 mod traj_stream;
+mod vendor;
 
 pub use atomic::write_atomic;
 pub use csv_imu::{parse_csv_bytes, read_csv, AccelUnit, CsvOptions, GyroUnit, TimeUnit};
@@ -23,11 +26,13 @@ pub use traj_out::{
     TrajectoryFormat,
 };
 pub use traj_stream::{write_trajectory_blocks, StateBlock, TrajectoryLines};
+pub use vendor::{detect as detect_layout, layout_of, Convention, Layout};
 
 use crate::ImuLog;
 use std::path::Path;
 
-/// Reads an IMU file by its extension: `.mat` (pyshoe layout) or anything else as CSV.
+/// Reads an IMU file by its extension: `.mat` (pyshoe layout) or anything else as CSV
+/// (footmark's plain layout or a vendor's export, detected: [`Layout`]).
 /// Both readers reject data no IMU records ([`crate::ImuLog::plausibility`] errors).
 pub fn read_imu(path: &Path, csv: &CsvOptions) -> Result<ImuLog, ReadError> {
     Ok(read_imu_checked(path, csv, false)?.0)
@@ -38,7 +43,7 @@ pub fn read_imu(path: &Path, csv: &CsvOptions) -> Result<ImuLog, ReadError> {
 pub fn read_imu_checked(
     path: &Path,
     csv: &CsvOptions,
-    strict: bool,
+    strict: impl Into<crate::imu::Strictness>,
 ) -> Result<(ImuLog, Vec<crate::imu::Finding>), ReadError> {
     let is_mat = path
         .extension()

@@ -435,6 +435,8 @@ pub struct CsvRun {
     /// Plausibility warnings are errors ([`crate::ImuLog::plausibility`], checked block
     /// by block).
     pub strict: bool,
+    /// The unit warnings are errors (`--strict-units`).
+    pub strict_units: bool,
 }
 
 impl Default for CsvRun {
@@ -443,6 +445,7 @@ impl Default for CsvRun {
             csv: CsvOptions::default(),
             block_bytes: 2 << 20,
             strict: false,
+            strict_units: false,
         }
     }
 }
@@ -469,7 +472,7 @@ pub fn check_block(
     path: &Path,
     prev: Option<(f64, Vector3<f64>, Vector3<f64>)>,
     b: &crate::io::SampleBlock,
-    strict: bool,
+    strict: impl Into<crate::imu::Strictness>,
     warnings: &mut Vec<crate::imu::Finding>,
 ) -> Result<(), StreamError> {
     let (mut t, mut a, mut w) = (Vec::new(), Vec::new(), Vec::new());
@@ -556,7 +559,11 @@ pub fn run_csv(
                 ended = true;
                 continue;
             };
-            check_block(path, prev, &b, opts.strict, &mut warnings)?;
+            let strict = crate::imu::Strictness {
+                all: opts.strict,
+                units: opts.strict_units,
+            };
+            check_block(path, prev, &b, strict, &mut warnings)?;
             if let Some(i) = b.len().checked_sub(1) {
                 prev = Some((b.t[i], b.accel[i], b.gyro[i]));
             }
