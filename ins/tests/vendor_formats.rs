@@ -492,3 +492,39 @@ fn the_streamed_reader_leaves_vendor_exports_to_the_whole_file_reader() {
     }
     assert!(CsvStream::open(&sample("xsens-plain.plain.csv"), &CsvOptions::default()).is_ok());
 }
+
+#[test]
+fn mangled_vendor_files_are_errors_never_panics() {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
+    let pieces: [&[u8]; 12] = [
+        b"\t", b",", b";", b"\n", b"\r", b"//", b"-", b".", b"", b"99999999999999999999",
+        b"4294967295", b"left_sensor",
+    ];
+    for name in [
+        "xsens-mtmanager.txt",
+        "microstrain-sensorconnect.csv",
+        "gaitmap-two-sensors.csv",
+        "gaitmap-one-sensor.csv",
+    ] {
+        let base = std::fs::read(sample(name)).unwrap();
+        for _ in 0..400 {
+            let mut b = base.clone();
+            for _ in 0..rng.gen_range(1..4) {
+                let at = rng.gen_range(0..b.len());
+                let end = (at + rng.gen_range(0..6)).min(b.len());
+                let piece = pieces[rng.gen_range(0..pieces.len())];
+                b.splice(at..end, piece.iter().copied());
+            }
+            if rng.gen_bool(0.1) {
+                b.truncate(rng.gen_range(0..b.len()));
+            }
+            for opts in [CsvOptions::default(), sensor("left_sensor"), with_rate(100.0)] {
+                // Ok or a named error; a panic fails the test
+                if let Err(e) = footmark_ins::io::parse_csv_bytes(Path::new(name), b.clone(), &opts) {
+                    assert!(e.to_string().starts_with(name), "{e}");
+                }
+            }
+        }
+    }
+}

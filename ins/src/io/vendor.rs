@@ -916,8 +916,14 @@ fn parse_rows(path: &Path, lines: &[(u64, &str)], plan: &Plan) -> Result<ImuLog,
                     }
                 };
                 ticks = Some((raw, offset));
+                let total = offset.checked_add(raw).ok_or_else(|| ReadError::Cell {
+                    path: p(),
+                    line,
+                    column: plan.names[*col].clone(),
+                    msg: format!("'{cell}' is beyond any counter"),
+                })?;
                 // an exact integer divided: the same bits as the decimal it stands for
-                ((offset + raw) as f64 / ticks_per_s, *col)
+                (total as f64 / ticks_per_s, *col)
             }
         };
         if let Some(&prev) = t.last() {
