@@ -45,9 +45,9 @@ fn xsens(dir: &Path, log: &ImuLog) -> Pair {
          PacketCounter\tSampleTimeFine\tAcc_X\tAcc_Y\tAcc_Z\tFreeAcc_X\tFreeAcc_Y\tFreeAcc_Z\tGyr_X\tGyr_Y\tGyr_Z\n",
     );
     let mut p = String::from("t,ax,ay,az,gx,gy,gz\n");
-    for i in 0..n {
+    for (i, tick) in ticks.iter().enumerate() {
         let (a, g) = (log.accel()[i], log.gyro()[i]);
-        let total = base + ticks[i];
+        let total = base + tick;
         let counter = (65536 - n as u64 / 2 + i as u64) % 65536;
         writeln!(
             v,
@@ -181,7 +181,10 @@ fn check_pair(pair: &Pair, layout: &str, extra: &[&str]) {
     // the human summary too
     let out = run_ok(footmark().arg("info").arg(&pair.vendor).args(extra));
     let text = String::from_utf8(out.stdout).unwrap();
-    assert!(text.contains(&format!("layout           {layout}")), "{text}");
+    assert!(
+        text.contains(&format!("layout           {layout}")),
+        "{text}"
+    );
     let (vj, vt) = ins(&pair.vendor, &dir.join("vendor-traj.csv"), extra);
     let (pj, pt) = ins(&pair.plain, &dir.join("plain-traj.csv"), &[]);
     assert!(vj.get("warnings").is_none(), "{vj}");
@@ -198,6 +201,16 @@ fn a_new_user_runs_info_and_ins_on_an_xsens_export_as_it_comes() {
     check_pair(&pair, "Xsens MT Manager export", &[]);
     let v = info_json(&pair.vendor, &[]);
     assert_eq!(v["samples"], log.len());
+    // --stream reads line by line: a vendor export says it is read whole instead
+    let err = run_err(footmark().arg("ins").arg(&pair.vendor).arg("--stream"));
+    assert_eq!(
+        err.trim_end(),
+        format!(
+            "footmark: error: {}: Xsens MT Manager export: not streamable, it is read whole \
+             (drop --stream)",
+            pair.vendor.display()
+        )
+    );
     assert!((v["rate_hz"].as_f64().unwrap() - 200.0).abs() < 0.5, "{v}");
 }
 
@@ -207,12 +220,11 @@ fn a_new_user_runs_info_and_ins_on_a_sensorconnect_csv_as_it_comes() {
     let pair = microstrain(dir.path(), &real_log());
     check_pair(&pair, "MicroStrain SensorConnect CSV", &[]);
     // read with the wrong unit on purpose: the check at rest says g
-    let err = run_err(
-        footmark()
-            .arg("info")
-            .arg(&pair.vendor)
-            .args(["--accel-unit", "mps2", "--strict-units"]),
-    );
+    let err = run_err(footmark().arg("info").arg(&pair.vendor).args([
+        "--accel-unit",
+        "mps2",
+        "--strict-units",
+    ]));
     assert!(
         err.contains("specific force at rest") && err.contains("looks like g"),
         "{err}"
@@ -285,8 +297,12 @@ fn units_are_checked_at_rest_warned_in_stderr_and_json_and_errors_under_strict_u
         assert!(err.contains(&format!("footmark: warning: {w}")), "{err}");
         let e = run_err(cmd_on(cmd, &g).arg("--strict-units"));
         assert!(
-            e.starts_with(&format!("footmark: error: {}: specific force at rest", g.display()))
-                && e.trim_end().ends_with("(a warning, an error under --strict-units)"),
+            e.starts_with(&format!(
+                "footmark: error: {}: specific force at rest",
+                g.display()
+            )) && e
+                .trim_end()
+                .ends_with("(a warning, an error under --strict-units)"),
             "{cmd}: {e}"
         );
     }
@@ -306,7 +322,10 @@ fn units_are_checked_at_rest_warned_in_stderr_and_json_and_errors_under_strict_u
     // a gap is not a unit: a warning under --strict-units, an error under --strict
     let gap = plain_csv(&dir.path().join("gap.csv"), &log, 1.0, 1.0, 2.0);
     let v = info_json(&gap, &["--strict-units"]);
-    assert!(v["warnings"][0].as_str().unwrap().contains("a gap of 2"), "{v}");
+    assert!(
+        v["warnings"][0].as_str().unwrap().contains("a gap of 2"),
+        "{v}"
+    );
     let e = run_err(footmark().arg("info").arg(&gap).arg("--strict"));
     assert!(e.contains("a gap of 2") && e.contains("--strict)"), "{e}");
     // the right units: nothing to say

@@ -708,7 +708,8 @@ mod tests {
         assert_eq!(f.len(), 1, "{f:?}");
         assert_eq!(f[0].kind, FindingKind::AccelUnit);
         assert!(
-            f[0].message.contains("at rest (800 still samples from sample 0) has magnitude 1.000")
+            f[0].message
+                .contains("at rest (800 still samples from sample 0) has magnitude 1.000")
                 && f[0].message.contains("looks like g"),
             "{}",
             f[0].message
@@ -719,7 +720,8 @@ mod tests {
         // no still period: the median of all samples, said so
         let f = walk(400, 0.005, 1.0, 1.0).plausibility();
         assert!(
-            f[0].message.starts_with("no still period found; the median specific-force magnitude is 1.00"),
+            f[0].message
+                .starts_with("no still period found; the median specific-force magnitude is 1.00"),
             "{f:?}"
         );
     }

@@ -4,8 +4,7 @@
 //! errors that name the file, the line and the column.
 
 use footmark_ins::io::{
-    layout_of, read_csv, AccelUnit, Convention, CsvOptions, CsvStream, GyroUnit, Layout,
-    ReadError,
+    layout_of, read_csv, AccelUnit, Convention, CsvOptions, CsvStream, GyroUnit, Layout, ReadError,
 };
 use footmark_ins::ImuLog;
 use std::path::{Path, PathBuf};
@@ -41,8 +40,16 @@ fn assert_same(a: &ImuLog, b: &ImuLog) {
     assert_eq!(bits(a.t()), bits(b.t()), "{:?}\n{:?}", a.t(), b.t());
     for i in 0..a.len() {
         for k in 0..3 {
-            assert_eq!(a.accel()[i][k].to_bits(), b.accel()[i][k].to_bits(), "accel {i} {k}");
-            assert_eq!(a.gyro()[i][k].to_bits(), b.gyro()[i][k].to_bits(), "gyro {i} {k}");
+            assert_eq!(
+                a.accel()[i][k].to_bits(),
+                b.accel()[i][k].to_bits(),
+                "accel {i} {k}"
+            );
+            assert_eq!(
+                a.gyro()[i][k].to_bits(),
+                b.gyro()[i][k].to_bits(),
+                "gyro {i} {k}"
+            );
         }
     }
 }
@@ -99,7 +106,10 @@ fn each_layout_is_detected_from_the_file() {
     let p = write(
         &dir,
         "g.csv",
-        &format!("# exported with gaitmap 2.5\n{}", text("gaitmap-one-sensor.csv")),
+        &format!(
+            "# exported with gaitmap 2.5\n{}",
+            text("gaitmap-one-sensor.csv")
+        ),
     );
     assert_eq!(layout_of(&p, &d).unwrap(), Layout::Gaitmap);
     // footmark's convention forces the plain reader
@@ -211,7 +221,11 @@ fn xsens_malformed_exports_name_file_line_and_column() {
         "{e}"
     );
     // a tick counter that jumps back (not a wrap): line 14 goes from 200 to 50
-    let bad = replace_line(&t, 14, &t.lines().nth(13).unwrap().replacen("\t300\t", "\t50\t", 1));
+    let bad = replace_line(
+        &t,
+        14,
+        &t.lines().nth(13).unwrap().replacen("\t300\t", "\t50\t", 1),
+    );
     let (p, e) = error_of("a.txt", &bad, &d);
     assert_eq!(
         e,
@@ -222,10 +236,16 @@ fn xsens_malformed_exports_name_file_line_and_column() {
         )
     );
     // a repeated tick
-    let bad = replace_line(&t, 14, &t.lines().nth(13).unwrap().replacen("\t300\t", "\t200\t", 1));
+    let bad = replace_line(
+        &t,
+        14,
+        &t.lines().nth(13).unwrap().replacen("\t300\t", "\t200\t", 1),
+    );
     let (_, e) = error_of("a.txt", &bad, &d);
     assert!(
-        e.ends_with("line 14, column 'SampleTimeFine': the counter repeats the previous row's value"),
+        e.ends_with(
+            "line 14, column 'SampleTimeFine': the counter repeats the previous row's value"
+        ),
         "{e}"
     );
     // a line with commas among tab-separated lines
@@ -263,10 +283,17 @@ fn xsens_malformed_exports_name_file_line_and_column() {
     let (p, e) = error_of("a.txt", &replace_line(&t, 11, &l11), &d);
     assert_eq!(
         e,
-        format!("{}: line 11, column 'Gyr_X': 'n/a' is not a number", p.display())
+        format!(
+            "{}: line 11, column 'Gyr_X': 'n/a' is not a number",
+            p.display()
+        )
     );
     // a tick count that is not a whole number
-    let l7 = t.lines().nth(6).unwrap().replacen("4294966896", "4294966896.5", 1);
+    let l7 = t
+        .lines()
+        .nth(6)
+        .unwrap()
+        .replacen("4294966896", "4294966896.5", 1);
     let (_, e) = error_of("a.txt", &replace_line(&t, 7, &l7), &d);
     assert!(
         e.ends_with("line 7, column 'SampleTimeFine': '4294966896.5' is not a whole count"),
@@ -279,7 +306,10 @@ fn xsens_style_plain_export_needs_the_rate_and_reads_as_its_plain_csv() {
     let e = read_csv(&sample("xsens-plain.csv"), &CsvOptions::default())
         .unwrap_err()
         .to_string();
-    assert!(e.contains("no time column") && e.contains("--rate HZ"), "{e}");
+    assert!(
+        e.contains("no time column") && e.contains("--rate HZ"),
+        "{e}"
+    );
     let x = read_csv(&sample("xsens-plain.csv"), &with_rate(100.0)).unwrap();
     let plain = read_csv(&sample("xsens-plain.plain.csv"), &CsvOptions::default()).unwrap();
     assert_same(&x, &plain);
@@ -296,12 +326,19 @@ fn xsens_style_plain_export_needs_the_rate_and_reads_as_its_plain_csv() {
     );
     let l3 = t.lines().nth(2).unwrap().replace(',', ";");
     let (p, e) = error_of("x.csv", &replace_line(&t, 3, &l3), &with_rate(100.0));
-    assert_eq!(e, format!("{}: line 3: 1 columns, the header has 6", p.display()));
+    assert_eq!(
+        e,
+        format!("{}: line 3: 1 columns, the header has 6", p.display())
+    );
 }
 
 #[test]
 fn microstrain_sensorconnect_csv_reads_as_its_plain_csv() {
-    let m = read_csv(&sample("microstrain-sensorconnect.csv"), &CsvOptions::default()).unwrap();
+    let m = read_csv(
+        &sample("microstrain-sensorconnect.csv"),
+        &CsvOptions::default(),
+    )
+    .unwrap();
     let plain = read_csv(
         &sample("microstrain-sensorconnect.plain.csv"),
         &CsvOptions::default(),
@@ -356,7 +393,11 @@ fn microstrain_malformed_files_name_file_line_and_column() {
             p.display()
         )
     );
-    let l6 = t.lines().nth(5).unwrap().replacen("2024-03-12 10:42:00.000", "12/03/2024", 1);
+    let l6 = t
+        .lines()
+        .nth(5)
+        .unwrap()
+        .replacen("2024-03-12 10:42:00.000", "12/03/2024", 1);
     let (p, e) = error_of("m.csv", &replace_line(&t, 6, &l6), &d);
     assert_eq!(
         e,
@@ -366,7 +407,11 @@ fn microstrain_malformed_files_name_file_line_and_column() {
         )
     );
     // time going back
-    let l6 = t.lines().nth(5).unwrap().replacen("10:42:00.000", "10:41:59.000", 1);
+    let l6 = t
+        .lines()
+        .nth(5)
+        .unwrap()
+        .replacen("10:42:00.000", "10:41:59.000", 1);
     let (_, e) = error_of("m.csv", &replace_line(&t, 6, &l6), &d);
     assert!(
         e.contains("line 6, column 'Time': time 59 s is not after the previous row's 59.995 s"),
@@ -385,7 +430,10 @@ fn gaitmap_files_read_as_their_plain_csv_in_deg_per_s() {
     assert_same(&left, &plain);
     let right = read_csv(&sample("gaitmap-two-sensors.csv"), &sensor("right_sensor")).unwrap();
     assert_eq!(right.accel()[0].y, -2.3986);
-    assert_eq!(right.gyro()[0].x, -0.3230f64 * (std::f64::consts::PI / 180.0));
+    assert_eq!(
+        right.gyro()[0].x,
+        -0.3230f64 * (std::f64::consts::PI / 180.0)
+    );
     // one sensor, time in samples: --convention gaitmap and the rate
     let one = CsvOptions {
         convention: Convention::Gaitmap,
@@ -400,7 +448,13 @@ fn gaitmap_files_read_as_their_plain_csv_in_deg_per_s() {
         accel_unit: Some(AccelUnit::MetersPerSecond2),
         ..one.clone()
     };
-    assert_eq!(read_csv(&sample("gaitmap-one-sensor.csv"), &si).unwrap().gyro()[0].x, -0.1124);
+    assert_eq!(
+        read_csv(&sample("gaitmap-one-sensor.csv"), &si)
+            .unwrap()
+            .gyro()[0]
+            .x,
+        -0.1124
+    );
 }
 
 #[test]
@@ -443,7 +497,9 @@ fn gaitmap_malformed_files_and_missing_choices_are_named() {
         .replace("acc_z", "acc_si");
     let (_, e) = error_of("g.csv", &body, &sensor("left_sensor"));
     assert!(
-        e.contains("column 'acc_pa' (line 2) is in gaitmap's foot body frame, which is not right-handed"),
+        e.contains(
+            "column 'acc_pa' (line 2) is in gaitmap's foot body frame, which is not right-handed"
+        ),
         "{e}"
     );
     // mixed delimiters
@@ -484,7 +540,10 @@ fn the_streamed_reader_leaves_vendor_exports_to_the_whole_file_reader() {
         let p = sample(name);
         match CsvStream::open(&p, &CsvOptions::default()) {
             Err(ReadError::VendorLayout { layout, .. }) => {
-                assert_eq!(layout, layout_of(&p, &CsvOptions::default()).unwrap().name())
+                assert_eq!(
+                    layout,
+                    layout_of(&p, &CsvOptions::default()).unwrap().name()
+                )
             }
             Err(e) => panic!("{name}: {e}"),
             Ok(_) => panic!("{name}: streamed"),
@@ -498,8 +557,18 @@ fn mangled_vendor_files_are_errors_never_panics() {
     use rand::{Rng, SeedableRng};
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
     let pieces: [&[u8]; 12] = [
-        b"\t", b",", b";", b"\n", b"\r", b"//", b"-", b".", b"", b"99999999999999999999",
-        b"4294967295", b"left_sensor",
+        b"\t",
+        b",",
+        b";",
+        b"\n",
+        b"\r",
+        b"//",
+        b"-",
+        b".",
+        b"",
+        b"99999999999999999999",
+        b"4294967295",
+        b"left_sensor",
     ];
     for name in [
         "xsens-mtmanager.txt",
@@ -519,9 +588,14 @@ fn mangled_vendor_files_are_errors_never_panics() {
             if rng.gen_bool(0.1) {
                 b.truncate(rng.gen_range(0..b.len()));
             }
-            for opts in [CsvOptions::default(), sensor("left_sensor"), with_rate(100.0)] {
+            for opts in [
+                CsvOptions::default(),
+                sensor("left_sensor"),
+                with_rate(100.0),
+            ] {
                 // Ok or a named error; a panic fails the test
-                if let Err(e) = footmark_ins::io::parse_csv_bytes(Path::new(name), b.clone(), &opts) {
+                if let Err(e) = footmark_ins::io::parse_csv_bytes(Path::new(name), b.clone(), &opts)
+                {
                     assert!(e.to_string().starts_with(name), "{e}");
                 }
             }

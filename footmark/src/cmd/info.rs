@@ -68,13 +68,7 @@ fn summarise(a: &Args) -> anyhow::Result<Summary> {
     let mut p = PeriodStats::new();
     let (mut prev, mut warnings) = (None, Vec::new());
     while let Some(b) = csv.next_block(4 << 20)? {
-        footmark_ins::stream::check_block(
-            &a.file,
-            prev,
-            &b,
-            a.input.strictness(),
-            &mut warnings,
-        )?;
+        footmark_ins::stream::check_block(&a.file, prev, &b, a.input.strictness(), &mut warnings)?;
         if let Some(i) = b.len().checked_sub(1) {
             prev = Some((b.t[i], b.accel[i], b.gyro[i]));
         }

@@ -114,6 +114,16 @@ impl<R: BufRead> CsvStream<R> {
                 break (line, l.to_string());
             }
         };
+        // a vendor's export told by its first line (the whole-file reader reads it)
+        match super::vendor::detect(&header, opts) {
+            super::Layout::Plain | super::Layout::PyshoeMat => {}
+            layout => {
+                return Err(ReadError::VendorLayout {
+                    path: path.to_path_buf(),
+                    layout: layout.name(),
+                })
+            }
+        }
         let header = parse_header(path, header_line, &header, opts)?;
         Ok(Self {
             path: path.to_path_buf(),

@@ -56,11 +56,8 @@ pub enum ReadError {
     },
     /// A vendor's export (see [`crate::io::Layout`]): the streamed reader refuses it, the
     /// whole-file reader ([`crate::io::read_csv`]) reads it.
-    #[error("{path}: a {layout} is read whole, not streamed (`footmark ins --in-memory`)")]
-    VendorLayout {
-        path: PathBuf,
-        layout: &'static str,
-    },
+    #[error("{path}: {layout}: not streamable, it is read whole (drop --stream)")]
+    VendorLayout { path: PathBuf, layout: &'static str },
     /// A reading option is out of range (e.g. a sample rate that is not finite and positive).
     #[error("{path}: option {option}: {msg}")]
     Option {

@@ -365,7 +365,9 @@ fn plan_xsens(path: &Path, lines: &[(u64, &str)], opts: &CsvOptions) -> Result<P
             let mut missing = a.err().unwrap_or_default();
             missing.extend(g.err().unwrap_or_default());
             let free = acc_missing && keys.iter().any(|k| k == "freeaccx");
-            let inc = keys.iter().any(|k| k.starts_with("velinc") || k.starts_with("dv"));
+            let inc = keys
+                .iter()
+                .any(|k| k.starts_with("velinc") || k.starts_with("dv"));
             let hint = if free {
                 "; FreeAcc_* is the acceleration in the earth frame without gravity, not the \
                  specific force the filter needs: export Acc_X..Z (\"Acceleration\") in MT Manager"
@@ -454,7 +456,15 @@ fn decimal_comma(lines: &[(u64, &str)], from: usize, delim: u8) -> bool {
 /// The column of a time in seconds among `names`/`keys` (footmark's time names; a unit
 /// in brackets or `--time-unit` honoured), if any.
 fn seconds_column(names: &[String], keys: &[String], opts: &CsvOptions) -> Option<(usize, f64)> {
-    const TIME: &[&str] = &["t", "time", "timestamp", "ts", "times", "timesec", "seconds"];
+    const TIME: &[&str] = &[
+        "t",
+        "time",
+        "timestamp",
+        "ts",
+        "times",
+        "timesec",
+        "seconds",
+    ];
     let col = keys.iter().position(|k| TIME.contains(&k.as_str()))?;
     let unit = names[col]
         .find('[')
@@ -639,9 +649,7 @@ fn plan_gaitmap(path: &Path, lines: &[(u64, &str)], opts: &CsvOptions) -> Result
             ))
         }
     };
-    let col = |name: &str| {
-        (0..lower.len()).find(|&j| lower[j] == name && sensors[j] == chosen)
-    };
+    let col = |name: &str| (0..lower.len()).find(|&j| lower[j] == name && sensors[j] == chosen);
     let mut idx = [0usize; 6];
     let mut missing = Vec::new();
     for (k, name) in GAITMAP_SF.iter().enumerate() {
@@ -886,9 +894,10 @@ fn parse_rows(path: &Path, lines: &[(u64, &str)], plan: &Plan) -> Result<ImuLog,
                     Some((prev, off)) if raw > prev => off,
                     Some((prev, off)) => {
                         // a counter that wraps: at one of the moduli, by a small step
-                        let wrap = moduli.iter().copied().find(|&m| {
-                            prev < m && raw < m && m - prev + raw <= *max_step
-                        });
+                        let wrap = moduli
+                            .iter()
+                            .copied()
+                            .find(|&m| prev < m && raw < m && m - prev + raw <= *max_step);
                         match wrap {
                             Some(m) => off + m,
                             None => {
