@@ -153,6 +153,16 @@ fn fuzz(name: &str, seeds: &[Vec<u8>], mut read: impl FnMut(&[u8]) -> bool) -> (
     (runs, accepted)
 }
 
+/// A hand-written vendor export of tests/data/vendor.
+fn vendor_sample(name: &str) -> Vec<u8> {
+    std::fs::read(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/data/vendor")
+            .join(name),
+    )
+    .unwrap()
+}
+
 /// A simulated CSV: `n` samples at 100 Hz of walking-like motion, with truth columns.
 fn simulated_csv(n: usize, header: &str) -> Vec<u8> {
     let mut s = format!("# simulated\n{header}\n");
@@ -184,6 +194,9 @@ fn fuzz_csv_reader() {
         .iter()
         .map(|&c| if c == b',' { b';' } else { c })
         .collect(),
+        // vendors' exports (ins/src/io/vendor.rs): Xsens MT Manager, MicroStrain
+        vendor_sample("xsens-mtmanager.txt"),
+        vendor_sample("microstrain-sensorconnect.csv"),
     ];
     let path = Path::new("fuzz.csv");
     let (runs, accepted) = fuzz("csv", &seeds, |b| {
