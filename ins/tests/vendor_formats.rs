@@ -602,3 +602,40 @@ fn mangled_vendor_files_are_errors_never_panics() {
         }
     }
 }
+
+#[test]
+fn xsens_dot_exports_count_sample_time_fine_in_microseconds() {
+    // Xsens DOT: PacketCounter, SampleTimeFine in µs (60 Hz: 16667 ticks), wrapping at
+    // 2^32 in the middle
+    let mut s = String::from("PacketCounter,SampleTimeFine,Acc_X,Acc_Y,Acc_Z,Gyr_X,Gyr_Y,Gyr_Z\n");
+    let start = (1u64 << 32) - 3 * 16_667;
+    let totals: Vec<u64> = (0..10).map(|k| start + k * 16_667).collect();
+    for (k, total) in totals.iter().enumerate() {
+        s.push_str(&format!(
+            "{k},{},0.1,0.2,9.8,0.01,0.02,0.03\n",
+            total % (1 << 32)
+        ));
+    }
+    let dir = tempfile::tempdir().unwrap();
+    for (name, text) in [
+        ("dot.csv", s.clone()),
+        ("dot-rate.csv", format!("// Update Rate: 60.0Hz\n{s}")),
+    ] {
+        let p = write(&dir, name, &text);
+        let l = read_csv(&p, &CsvOptions::default()).unwrap();
+        assert!((l.rate_hz() - 60.0).abs() < 0.01, "{name}: {}", l.rate_hz());
+        for (t, total) in l.t().iter().zip(&totals) {
+            assert_eq!(*t, *total as f64 / 1e6);
+        }
+    }
+    // --time-unit us says so explicitly, the same times
+    let p = write(&dir, "dot.csv", &s);
+    let us = CsvOptions {
+        time_unit: Some(footmark_ins::io::TimeUnit::Microseconds),
+        ..Default::default()
+    };
+    assert_eq!(
+        read_csv(&p, &us).unwrap().t(),
+        read_csv(&p, &CsvOptions::default()).unwrap().t()
+    );
+}

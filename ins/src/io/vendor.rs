@@ -213,8 +213,27 @@ struct Plan {
     acc_scale: f64,
     gyr_scale: f64,
     time: TimeBase,
+    /// Xsens `SampleTimeFine` read at 10 kHz by default: `Some(preamble rate)`, so that a
+    /// 1 MHz counter (Xsens DOT) is recognised from the steps (see [`microsecond_ticks`]).
+    fine_ticks: Option<Option<f64>>,
     /// Index in the numbered lines of the first data line.
     body_from: usize,
+}
+
+/// Whether `SampleTimeFine` steps of median `step` ticks are the 1 MHz ticks of an Xsens
+/// DOT rather than an MTi's 10 kHz ticks: with the preamble's `rate`, the 1 MHz reading
+/// matches it (within 10 %) and the 10 kHz one does not; without a rate, 10 kHz would
+/// give a rate below any IMU's (5 Hz) and 1 MHz one within 5 Hz-100 kHz.
+fn microsecond_ticks(step: f64, rate: Option<f64>) -> bool {
+    let (r10k, r1m) = (1e4 / step, 1e6 / step);
+    let (lo, hi) = crate::imu::RATE_RANGE_HZ;
+    match rate {
+        Some(r) => {
+            let close = |x: f64| ((x - r) / r).abs() < 0.1;
+            close(r1m) && !close(r10k)
+        }
+        None => r10k < lo && (lo..=hi).contains(&r1m),
+    }
 }
 
 /// Reads the vendor file `text` (named `path` in errors) of `layout` into a validated
@@ -386,6 +405,7 @@ fn plan_xsens(path: &Path, lines: &[(u64, &str)], opts: &CsvOptions) -> Result<P
             ));
         }
     };
+    let preamble = rate;
     let rate = opts.rate_hz.or(rate);
     let time = if let Some(col) = keys.iter().position(|k| k == "sampletimefine") {
         // 10 kHz ticks on an MTi (MT Manager); --time-unit us for a 1 MHz counter
@@ -429,8 +449,13 @@ fn plan_xsens(path: &Path, lines: &[(u64, &str)], opts: &CsvOptions) -> Result<P
             }
         }
     };
+    let fine_ticks = match (&time, opts.time_unit) {
+        (TimeBase::Ticks { ticks_per_s, .. }, None) if *ticks_per_s == 1e4 => Some(preamble),
+        _ => None,
+    };
     Ok(Plan {
         layout: Layout::Xsens,
+        fine_ticks,
         decimal_comma: decimal_comma(lines, h + 1, delim),
         names,
         delim,
@@ -547,6 +572,7 @@ fn plan_microstrain(
     };
     Ok(Plan {
         layout: Layout::Microstrain,
+        fine_ticks: None,
         decimal_comma: decimal_comma(lines, h + 1, delim),
         names,
         delim,
@@ -704,6 +730,7 @@ fn plan_gaitmap(path: &Path, lines: &[(u64, &str)], opts: &CsvOptions) -> Result
     };
     Ok(Plan {
         layout: Layout::Gaitmap,
+        fine_ticks: None,
         decimal_comma: decimal_comma(lines, body_from, delim),
         names,
         delim,
@@ -763,6 +790,7 @@ fn parse_rows(path: &Path, lines: &[(u64, &str)], plan: &Plan) -> Result<ImuLog,
     let mut ticks: Option<(u64, u64)> = None; // (last raw value, unwrapped offset)
     let mut first_date: Option<(i64, f64)> = None;
     let mut first_week: Option<f64> = None;
+    let mut totals: Vec<u64> = Vec::new();
     let mut buf = String::new();
     let mut row: Vec<&str> = Vec::with_capacity(n);
     for &(line, l) in &lines[plan.body_from.min(lines.len())..] {
@@ -931,6 +959,7 @@ fn parse_rows(path: &Path, lines: &[(u64, &str)], plan: &Plan) -> Result<ImuLog,
                     column: plan.names[*col].clone(),
                     msg: format!("'{cell}' is beyond any counter"),
                 })?;
+                totals.push(total);
                 // an exact integer divided: the same bits as the decimal it stands for
                 (total as f64 / ticks_per_s, *col)
             }
@@ -951,6 +980,16 @@ fn parse_rows(path: &Path, lines: &[(u64, &str)], plan: &Plan) -> Result<ImuLog,
     }
     if t.is_empty() {
         return Err(ReadError::Empty { path: p() });
+    }
+    if let (Some(rate), true) = (plan.fine_ticks, totals.len() == t.len() && t.len() > 1) {
+        let mut steps: Vec<u64> = totals.windows(2).map(|w| w[1] - w[0]).collect();
+        let mid = steps.len() / 2;
+        let step = *steps.select_nth_unstable(mid).1 as f64;
+        if microsecond_ticks(step, rate) {
+            for (ti, &k) in t.iter_mut().zip(&totals) {
+                *ti = k as f64 / 1e6;
+            }
+        }
     }
     let _ = plan.layout;
     ImuLog::new(t, acc, gyr, None).map_err(|cause| ReadError::Invalid { path: p(), cause })
@@ -998,6 +1037,19 @@ mod tests {
         );
         assert_eq!(parse_datetime("2024-13-01 00:00:00"), None);
         assert_eq!(parse_datetime("12.5"), None);
+    }
+
+    #[test]
+    fn xsens_dot_microsecond_ticks_are_told_from_mti_ticks() {
+        // an MTi at 100 Hz: 100 ticks of 10 kHz; a DOT at 60 Hz: 16667 ticks of 1 MHz
+        assert!(!microsecond_ticks(100.0, None));
+        assert!(!microsecond_ticks(100.0, Some(100.0)));
+        assert!(microsecond_ticks(16_667.0, None));
+        assert!(microsecond_ticks(16_667.0, Some(60.0)));
+        // an MTi at 1 Hz with its rate line: 10 kHz ticks
+        assert!(!microsecond_ticks(10_000.0, Some(1.0)));
+        // a DOT at 120 Hz with its rate line
+        assert!(microsecond_ticks(8_333.0, Some(120.0)));
     }
 
     #[test]
