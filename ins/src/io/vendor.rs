@@ -203,7 +203,6 @@ enum TimeBase {
 
 /// Everything the row parser needs, from the preamble and the header.
 struct Plan {
-    layout: Layout,
     names: Vec<String>,
     delim: u8,
     /// Decimal comma (`9,81`) in the cells (a `;` or tab delimiter and no `.` seen).
@@ -454,7 +453,6 @@ fn plan_xsens(path: &Path, lines: &[(u64, &str)], opts: &CsvOptions) -> Result<P
         _ => None,
     };
     Ok(Plan {
-        layout: Layout::Xsens,
         fine_ticks,
         decimal_comma: decimal_comma(lines, h + 1, delim),
         names,
@@ -571,7 +569,6 @@ fn plan_microstrain(
         ));
     };
     Ok(Plan {
-        layout: Layout::Microstrain,
         fine_ticks: None,
         decimal_comma: decimal_comma(lines, h + 1, delim),
         names,
@@ -729,7 +726,6 @@ fn plan_gaitmap(path: &Path, lines: &[(u64, &str)], opts: &CsvOptions) -> Result
         },
     };
     Ok(Plan {
-        layout: Layout::Gaitmap,
         fine_ticks: None,
         decimal_comma: decimal_comma(lines, body_from, delim),
         names,
@@ -991,7 +987,6 @@ fn parse_rows(path: &Path, lines: &[(u64, &str)], plan: &Plan) -> Result<ImuLog,
             }
         }
     }
-    let _ = plan.layout;
     ImuLog::new(t, acc, gyr, None).map_err(|cause| ReadError::Invalid { path: p(), cause })
 }
 
