@@ -8,13 +8,13 @@
 mod common;
 
 use common::{footmark, run_err, run_json, run_ok, trial};
-use footmark_ins::ImuLog;
+use footmark_core::ImuLog;
 use serde_json::Value;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 fn real_log() -> ImuLog {
-    footmark_ins::io::read_pyshoe_mat(&trial()).unwrap().log
+    footmark_io::read_pyshoe_mat(&trial()).unwrap().log
 }
 
 /// A vendor file and the plain CSV of the same samples.

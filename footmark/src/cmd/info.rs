@@ -5,8 +5,8 @@
 //! figures); a `.mat` file is read whole (the format is not streamable).
 
 use super::common::{print_json, ImuInput};
-use footmark_ins::io::CsvStream;
 use footmark_ins::stream::PeriodStats;
+use footmark_io::CsvStream;
 use serde_json::json;
 use std::path::PathBuf;
 
@@ -46,8 +46,7 @@ fn summarise(a: &Args) -> anyhow::Result<Summary> {
         match CsvStream::open(&a.file, &a.input.csv_options()) {
             // lines ending in CR alone, or a vendor's export: the file is read whole instead
             Err(
-                footmark_ins::io::ReadError::BareCr { .. }
-                | footmark_ins::io::ReadError::VendorLayout { .. },
+                footmark_io::ReadError::BareCr { .. } | footmark_io::ReadError::VendorLayout { .. },
             ) => None,
             r => Some(r?),
         }
@@ -91,7 +90,7 @@ fn summarise(a: &Args) -> anyhow::Result<Summary> {
 
 pub fn run(a: Args) -> anyhow::Result<()> {
     // the layout first: a file that cannot be opened is named by the reader's error
-    let layout = footmark_ins::io::layout_of(&a.file, &a.input.csv_options()).ok();
+    let layout = footmark_io::layout_of(&a.file, &a.input.csv_options()).ok();
     let s = summarise(&a)?;
     let layout = layout.map_or("unknown", |l| l.name());
     let v = json!({

@@ -3,8 +3,8 @@
 use super::common::print_json;
 use super::common::NameFile;
 use anyhow::Context;
-use footmark_ins::sim::{
-    self, classifier_session, hallway_campaign, mocap_options, mocap_session, MotionType,
+use footmark_sim::{
+    self as sim, classifier_session, hallway_campaign, mocap_options, mocap_session, MotionType,
     SensorModel, SimOptions, SimTrial, Subject,
 };
 use rayon::prelude::*;
@@ -63,15 +63,6 @@ fn sensor(a: &Args) -> SensorModel {
     }
 }
 
-fn progress(n: usize) -> indicatif::ProgressBar {
-    use std::io::IsTerminal;
-    if std::io::stderr().is_terminal() {
-        indicatif::ProgressBar::new(n as u64)
-    } else {
-        indicatif::ProgressBar::hidden()
-    }
-}
-
 /// Writes one trial's files into `dir` as `<stem>.csv`, `<stem>.mat`, `<stem>_motion.csv`,
 /// `<stem>_truth.csv` and (when it has markers) `<stem>_triggers.csv`; returns its index
 /// entry with paths relative to `root`.
@@ -86,7 +77,7 @@ fn write_trial(root: &Path, sub: &str, stem: &str, trial: &SimTrial) -> anyhow::
     let motion = dir.join(format!("{stem}_motion.csv"));
     sim::write_motion_csv(&motion, trial).name_file(&motion)?;
     let truth = dir.join(format!("{stem}_truth.csv"));
-    footmark_ins::io::write_trajectory_csv(&truth, &trial.truth).name_file(&truth)?;
+    footmark_io::write_trajectory_csv(&truth, &trial.truth).name_file(&truth)?;
     let mut v = json!({
         "imu_csv": rel(".csv"),
         "imu_mat": rel(".mat"),
@@ -113,7 +104,7 @@ fn vec3(p: &nalgebra::Vector3<f64>) -> Value {
 
 fn write_index(path: &Path, v: &Value) -> anyhow::Result<()> {
     let text = serde_json::to_string_pretty(v)?;
-    footmark_ins::io::write_atomic(path, |w| {
+    footmark_core::atomic::write_atomic(path, |w| {
         w.write_all(text.as_bytes())?;
         w.write_all(b"\n")
     })
@@ -138,7 +129,7 @@ type Job<'a> = (
 );
 
 fn run_jobs(root: &Path, jobs: Vec<Job<'_>>) -> anyhow::Result<Vec<Value>> {
-    let bar = progress(jobs.len());
+    let bar = footmark_core::progress::bar(Some(jobs.len()));
     let out: Vec<anyhow::Result<Value>> = jobs
         .par_iter()
         .map(|(sub, stem, extra, runner)| {
@@ -269,7 +260,7 @@ fn hallway(a: &Args, sensor: SensorModel) -> anyhow::Result<Value> {
     let markers: Vec<Value> = camp
         .markers
         .iter()
-        .zip(sim::HALLWAY_MARKER_YAW_RAD)
+        .zip(footmark_core::hallway::MARKER_YAW_RAD)
         .enumerate()
         .map(|(i, (p, yaw))| json!({ "id": i + 1, "position": vec3(p), "yaw_rad": yaw }))
         .collect();
@@ -280,7 +271,7 @@ fn hallway(a: &Args, sensor: SensorModel) -> anyhow::Result<Value> {
         "sensor": sensor,
         "frame": "navigation frame of marker 1, z-up, metres; truth = sensor position (8 cm above the floor at mid-stance)",
         "markers": markers,
-        "corner": vec3(&sim::HALLWAY_CORNER),
+        "corner": vec3(&footmark_core::hallway::CORNER),
         "visits": camp.visits,
         "path_length_m": sim::PathPlan::hallway(&sim::HallwayKind::Walk.segments(), 0.0, 0.0).length_m(),
         "subjects": camp.subjects.iter().map(subject_json).collect::<Vec<_>>(),
