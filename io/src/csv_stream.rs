@@ -60,12 +60,22 @@ pub struct CsvStream<R> {
 }
 
 impl CsvStream<BufReader<std::fs::File>> {
-    /// Opens `path` and parses its header.
+    /// Opens `path` and parses its header. A vendor's export ([`super::Layout`]) is
+    /// refused ([`ReadError::VendorLayout`]): [`super::read_csv`] reads it whole.
     pub fn open(path: &Path, opts: &CsvOptions) -> Result<Self, ReadError> {
         if is_cr_only(path)? {
             return Err(ReadError::BareCr {
                 path: path.to_path_buf(),
             });
+        }
+        match super::layout_of(path, opts)? {
+            super::Layout::Plain => {}
+            layout => {
+                return Err(ReadError::VendorLayout {
+                    path: path.to_path_buf(),
+                    layout: layout.name(),
+                })
+            }
         }
         let f = std::fs::File::open(path).map_err(|e| ReadError::io(path, e))?;
         Self::new(path, BufReader::with_capacity(1 << 20, f), opts)
@@ -104,6 +114,16 @@ impl<R: BufRead> CsvStream<R> {
                 break (line, l.to_string());
             }
         };
+        // a vendor's export told by its first line (the whole-file reader reads it)
+        match super::vendor::detect(&header, opts) {
+            super::Layout::Plain | super::Layout::PyshoeMat => {}
+            layout => {
+                return Err(ReadError::VendorLayout {
+                    path: path.to_path_buf(),
+                    layout: layout.name(),
+                })
+            }
+        }
         let header = parse_header(path, header_line, &header, opts)?;
         Ok(Self {
             path: path.to_path_buf(),

@@ -54,6 +54,10 @@ pub enum ReadError {
         sample: Option<usize>,
         msg: String,
     },
+    /// A vendor's export (see [`crate::Layout`]): the streamed reader refuses it, the
+    /// whole-file reader ([`crate::read_csv`]) reads it.
+    #[error("{path}: {layout}: not streamable, it is read whole (drop --stream)")]
+    VendorLayout { path: PathBuf, layout: &'static str },
     /// A reading option is out of range (e.g. a sample rate that is not finite and positive).
     #[error("{path}: option {option}: {msg}")]
     Option {
@@ -69,28 +73,27 @@ pub enum ReadError {
 pub fn check_plausible(
     path: &std::path::Path,
     log: footmark_core::ImuLog,
-    strict: bool,
+    strict: impl Into<footmark_core::imu::Strictness>,
 ) -> Result<(footmark_core::ImuLog, Vec<footmark_core::imu::Finding>), ReadError> {
     let findings = check_findings(path, log.plausibility(), strict)?;
     Ok((log, findings))
 }
 
-/// The error of the first finding that is an error (every finding under `strict`), else
-/// the findings (warnings) unchanged: the one verdict of [`check_plausible`] and of the
-/// streamed readers, which check block by block.
+/// The error of the first finding that is an error (every finding under `--strict`, the
+/// unit findings under `--strict-units`: see [`footmark_core::imu::Strictness`]; `true` is
+/// `--strict`), else the findings (warnings) unchanged: the one verdict of
+/// [`check_plausible`] and of the streamed readers, which check block by block.
 pub fn check_findings(
     path: &std::path::Path,
     findings: Vec<footmark_core::imu::Finding>,
-    strict: bool,
+    strict: impl Into<footmark_core::imu::Strictness>,
 ) -> Result<Vec<footmark_core::imu::Finding>, ReadError> {
-    if let Some(f) = findings
-        .iter()
-        .find(|f| strict || f.severity == footmark_core::imu::Severity::Error)
-    {
+    let strict = strict.into();
+    if let Some(f) = findings.iter().find(|f| strict.is_error(f)) {
         let strict_note = if f.severity == footmark_core::imu::Severity::Warning {
-            " (a warning, an error under --strict)"
+            format!(" (a warning, an error under {})", strict.flag_for(f))
         } else {
-            ""
+            String::new()
         };
         return Err(ReadError::Implausible {
             path: path.to_path_buf(),
@@ -115,7 +118,7 @@ pub fn finding_text(path: &std::path::Path, f: &footmark_core::imu::Finding) -> 
 /// its plausibility warnings (errors under `strict`).
 pub fn read_pyshoe_mat_checked(
     path: &std::path::Path,
-    strict: bool,
+    strict: impl Into<footmark_core::imu::Strictness>,
 ) -> Result<(crate::PyshoeTrial, Vec<footmark_core::imu::Finding>), ReadError> {
     let mut trial = crate::read_pyshoe_mat(path)?;
     let (log, findings) = check_plausible(path, trial.log, strict)?;

@@ -1,5 +1,6 @@
-//! footmark-io: readers and writers of the footmark suite: pyshoe's MATLAB files, IMU CSV
-//! (whole and streamed), trajectories (CSV and TUM).
+//! Readers and writers: pyshoe's MATLAB files, CSV (footmark's plain layout and vendors'
+//! exports: Xsens MT Manager, MicroStrain SensorConnect, gaitmap), trajectories (CSV and
+//! TUM).
 //!
 //! Every reader names the file and the row, column or field of any defect; every writer
 //! writes atomically (`footmark_core::atomic`: a temporary file in the same folder, then a
@@ -12,6 +13,7 @@ mod mat;
 mod traj_in;
 mod traj_out;
 mod traj_stream;
+mod vendor;
 
 pub use csv_imu::{parse_csv_bytes, read_csv, AccelUnit, CsvOptions, GyroUnit, TimeUnit};
 pub use csv_stream::{is_cr_only, CsvStream, SampleBlock};
@@ -27,11 +29,13 @@ pub use traj_out::{
     TrajectoryFormat,
 };
 pub use traj_stream::{write_trajectory_blocks, StateBlock, TrajectoryLines};
+pub use vendor::{detect as detect_layout, layout_of, Convention, Layout};
 
 use footmark_core::ImuLog;
 use std::path::Path;
 
-/// Reads an IMU file by its extension: `.mat` (pyshoe layout) or anything else as CSV.
+/// Reads an IMU file by its extension: `.mat` (pyshoe layout) or anything else as CSV
+/// (footmark's plain layout or a vendor's export, detected: [`Layout`]).
 /// Both readers reject data no IMU records ([`footmark_core::ImuLog::plausibility`] errors).
 pub fn read_imu(path: &Path, csv: &CsvOptions) -> Result<ImuLog, ReadError> {
     Ok(read_imu_checked(path, csv, false)?.0)
@@ -42,7 +46,7 @@ pub fn read_imu(path: &Path, csv: &CsvOptions) -> Result<ImuLog, ReadError> {
 pub fn read_imu_checked(
     path: &Path,
     csv: &CsvOptions,
-    strict: bool,
+    strict: impl Into<footmark_core::imu::Strictness>,
 ) -> Result<(ImuLog, Vec<footmark_core::imu::Finding>), ReadError> {
     let is_mat = path
         .extension()
