@@ -299,7 +299,7 @@ fn prepare(
         if !statistics.contains_key(key) {
             let det = detector_of(v.detector);
             let s = det
-                .try_statistic(&loaded.log)
+                .statistic(&loaded.log)
                 .map_err(|e| BenchError::Ins {
                     trial: t.id.clone(),
                     variant: v.name.clone(),

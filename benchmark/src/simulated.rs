@@ -60,7 +60,7 @@ fn tune_gamma(
         .and_then(|det| det.truth(&sim.log))
         .map_err(|e| err(format!("motion-capture truth of {}: {e}", session.name())))?;
     let stat = Detector::paper()
-        .try_statistic(&sim.log)
+        .statistic(&sim.log)
         .map_err(|e| err(format!("statistic of {}: {e}", session.name())))?;
     let sweep = Sweep::new(&stat, &truth.zv, d.beta2)
         .map_err(|e| err(format!("F-beta sweep of {}: {e}", session.name())))?;

@@ -40,7 +40,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (mut sum_stored, mut sum_oracle) = (0.0, 0.0);
     for f in &files {
         let trial = read_pyshoe_mat(f).map_err(|e| format!("{}: {e}", f.display()))?;
-        let stat = det.try_statistic(&trial.log)?;
+        let stat = det.statistic(&trial.log)?;
         let g0 = stored_gamma(&trial, &det)?;
         let e0 = evaluate_trial(&trial, &ZvSource::Detector(det, Threshold::Fixed(g0)), &cfg)?;
         sum_stored += e0.armse_2d;

@@ -66,7 +66,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let name = p.file_stem().unwrap().to_string_lossy().into_owned();
             T {
                 labelled: labels.contains_key(&name),
-                stat: det.try_statistic(&tr.log).unwrap(),
+                stat: det.statistic(&tr.log).unwrap(),
                 name,
                 log: tr.log,
             }
@@ -115,7 +115,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let e: Vec<f64> = trials
             .par_iter()
             .map(|t| {
-                let stat = Detector::paper().try_statistic(&t.log).unwrap();
+                let stat = Detector::paper().statistic(&t.log).unwrap();
                 let g = if auto {
                     Threshold::PerSample(
                         AutoThreshold::default()

@@ -5,7 +5,7 @@
 //! sample. Truth rows that are NaN (capture dropouts) are skipped everywhere: they
 //! contribute to no mean and are never chosen as an alignment origin or sample.
 
-use crate::detect::{decide, Detector, Threshold};
+use crate::detect::{Detector, Threshold};
 use crate::ekf::{self, EkfConfig, InsError};
 use crate::io::PyshoeTrial;
 use nalgebra::{Matrix2, Rotation2, Vector2, Vector3};
@@ -270,7 +270,7 @@ pub fn evaluate_trial_with(
             .get(name)
             .cloned()
             .ok_or_else(|| EvalError::MissingZv(name.clone()))?,
-        ZvSource::Detector(d, gamma) => decide(&d.try_statistic(&trial.log)?, gamma)?,
+        ZvSource::Detector(d, gamma) => d.detect(&trial.log, gamma)?.zv,
     };
     let traj = ekf::smoother::run_with(&trial.log, &flags, cfg, smoother)?;
     score(&traj.positions(), truth)
@@ -278,7 +278,7 @@ pub fn evaluate_trial_with(
 
 /// The stored threshold `G_<detector>_opt` of a trial.
 pub fn stored_gamma(trial: &PyshoeTrial, d: &Detector) -> Result<f64, EvalError> {
-    let name = format!("G_{}_opt", d.kind.name());
+    let name = format!("G_{}_opt", d.kind().name());
     trial
         .gammas
         .get(&name)

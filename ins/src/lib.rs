@@ -5,6 +5,8 @@
 //! - Navigation frame z-up, gravity along -z; body frame = the sensor's axes.
 //! - Hamilton quaternions; `q` rotates body-frame vectors into the navigation frame.
 
+#![warn(missing_docs)]
+
 pub mod adaptive;
 pub mod classify;
 pub mod detect;

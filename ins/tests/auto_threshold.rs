@@ -34,7 +34,7 @@ fn auto_threshold_is_near_the_oracle_at_every_rate() {
     for rate in [100.0, 125.0, 200.0, 400.0] {
         for motion in [MotionType::Walking, MotionType::Running] {
             let t = trial(rate, motion);
-            let stat = det.try_statistic(&t.log).unwrap();
+            let stat = det.statistic(&t.log).unwrap();
             let g = AutoThreshold::default()
                 .thresholds(&stat, t.log.rate_hz())
                 .unwrap();
@@ -61,7 +61,7 @@ fn auto_threshold_is_near_the_oracle_at_every_rate() {
 #[test]
 fn implausible_zero_velocity_shares_are_warned_about() {
     let t = trial(100.0, MotionType::Walking);
-    let stat = Detector::paper().try_statistic(&t.log).unwrap();
+    let stat = Detector::paper().statistic(&t.log).unwrap();
     let all = decide(&stat, &Threshold::Fixed(1e15)).unwrap();
     let w = ZvShare::measure(&stat, &all, 100.0).warning().unwrap();
     assert!(w.contains("too high"), "{w}");

@@ -46,7 +46,7 @@ fn sliding_statistics_equal_brute_force_windows() {
                 window: win,
                 ..Detector::paper()
             };
-            let s = d.try_statistic(&t.log).unwrap();
+            let s = d.statistic(&t.log).unwrap();
             assert_eq!(s.len(), n);
             for k in 0..n {
                 let start = k.min(n - win);
@@ -67,7 +67,7 @@ fn block_statistic_is_constant_per_block_and_zero_on_the_tail() {
     let t = trial();
     let log = t.log.slice(0..1003).unwrap();
     let d = Detector::pyshoe();
-    let s = d.try_statistic(&log).unwrap();
+    let s = d.statistic(&log).unwrap();
     let (a, w) = (log.accel(), log.gyro());
     for b in 0..200 {
         let v = brute(&d, &a[5 * b..5 * b + 5], &w[5 * b..5 * b + 5]);
@@ -87,7 +87,7 @@ fn sliding_mbgtd_equals_stored_zv_mbgtd_opt_on_full_windows_of_all_trials() {
     let d = Detector::paper().with_kind(DetectorKind::Mbgtd);
     for p in &trials {
         let t = read_pyshoe_mat(p).unwrap();
-        let s = d.try_statistic(&t.log).unwrap();
+        let s = d.statistic(&t.log).unwrap();
         let zv = decide(&s, &Threshold::Fixed(t.gammas["G_mbgtd_opt"])).unwrap();
         let full = t.log.len() - d.window + 1; // pyshoe leaves the last W-1 samples at 1
         assert_eq!(zv[..full], t.zv["zv_mbgtd_opt"][..full], "{}", p.display());
@@ -110,7 +110,7 @@ fn mbgtd_closed_forms() {
         ..Detector::paper()
     };
     // W = 2: one split, |a0 - a1| / ((1 - 0) (2 - 1 + 1)) = 5 / 2; constant windows give 0
-    assert_eq!(d.try_statistic(&log).unwrap(), vec![2.5, 0.0, 0.0, 0.0]);
+    assert_eq!(d.statistic(&log).unwrap(), vec![2.5, 0.0, 0.0, 0.0]);
 }
 
 #[test]
@@ -138,7 +138,7 @@ fn invalid_parameters_are_rejected_with_their_names() {
         ..Detector::paper()
     };
     assert_eq!(
-        d.try_statistic(&t.log).unwrap_err(),
+        d.statistic(&t.log).unwrap_err(),
         DetectError::BadWindow {
             window: 0,
             samples: 6490
@@ -149,7 +149,7 @@ fn invalid_parameters_are_rejected_with_their_names() {
         ..Detector::paper()
     };
     assert_eq!(
-        d.try_statistic(&t.log).unwrap_err().to_string(),
+        d.statistic(&t.log).unwrap_err().to_string(),
         "parameter sigma_a = -1 must be finite and positive"
     );
     assert_eq!(

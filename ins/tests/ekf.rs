@@ -275,7 +275,7 @@ fn ten_hours_in_constant_memory_with_spd_covariance_and_unit_quaternion() {
     let n = (10.0 * 3600.0 * rate) as usize;
     let t_ = trial();
     let det_zv = decide(
-        &Detector::pyshoe().try_statistic(&t_.log).unwrap(),
+        &Detector::pyshoe().statistic(&t_.log).unwrap(),
         &Threshold::Fixed(t_.gammas["G_shoe_opt"]),
     )
     .unwrap();

@@ -27,7 +27,7 @@ fn golden_rows(name: &str) -> Vec<Vec<f64>> {
 fn block_shoe_statistic_equals_pyshoe_golden() {
     let trial = read_pyshoe_mat(&shared_dir().join(GOLDEN_TRIAL)).expect("golden trial");
     let golden = golden_rows("pyshoe-2017-11-22-11-22-03-shoe-statistic-W5.csv");
-    let stat = Detector::pyshoe().try_statistic(&trial.log).unwrap();
+    let stat = Detector::pyshoe().statistic(&trial.log).unwrap();
     assert_eq!(stat.len(), golden.len());
     for (k, (s, g)) in stat.iter().zip(&golden).enumerate() {
         let g = g[0];
@@ -48,7 +48,7 @@ fn block_shoe_decisions_equal_stored_zv_shoe_opt_on_all_44_trials() {
         let t = read_pyshoe_mat(p).unwrap();
         let gamma = t.gammas["G_shoe_opt"];
         let zv = decide(
-            &det.try_statistic(&t.log).unwrap(),
+            &det.statistic(&t.log).unwrap(),
             &Threshold::Fixed(gamma),
         )
         .unwrap();
@@ -68,7 +68,7 @@ fn block_ared_and_amvd_decisions_equal_stored_flags_on_all_44_trials() {
             let t = read_pyshoe_mat(p).unwrap();
             let gamma = t.gammas[&format!("G_{}_opt", kind.name())];
             let zv = decide(
-                &det.try_statistic(&t.log).unwrap(),
+                &det.statistic(&t.log).unwrap(),
                 &Threshold::Fixed(gamma),
             )
             .unwrap();

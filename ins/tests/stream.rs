@@ -23,7 +23,7 @@ const WALK: &str = "2017-11-22-11-22-03";
 const RUN: &str = "2017-11-22-11-44-47";
 
 fn batch(log: &ImuLog, det: &Detector, gamma: &Threshold, cfg: &EkfConfig) -> Trajectory {
-    let zv = decide(&det.try_statistic(log).unwrap(), gamma).unwrap();
+    let zv = decide(&det.statistic(log).unwrap(), gamma).unwrap();
     ekf::run(log, &zv, cfg).unwrap()
 }
 
@@ -293,7 +293,7 @@ fn automatic_threshold_streamed_bit_for_bit_on_every_trial() {
             log.rate_hz()
         );
         for det in [Detector::paper(), Detector::pyshoe()] {
-            let stat = det.try_statistic(&log).unwrap();
+            let stat = det.statistic(&log).unwrap();
             let want = a.thresholds(&stat, rate).unwrap();
             let got = auto_streamed(&log, &stat);
             assert_eq!(got.len(), want.len(), "{name}");
@@ -313,7 +313,7 @@ fn automatic_threshold_ins_streamed_bit_for_bit() {
         // the whole trial, and a head shorter than the rate's periods (rate known only at
         // the end of the input)
         for log in [full.clone(), full.slice(0..700).unwrap()] {
-            let stat = det.try_statistic(&log).unwrap();
+            let stat = det.statistic(&log).unwrap();
             let gamma = AutoThreshold::default()
                 .thresholds(&stat, auto_rate_hz(log.t()))
                 .unwrap();

@@ -74,7 +74,7 @@ fn tune_part(input: &mut ReportInput, subjects: u32, seed: u64) -> anyhow::Resul
                 .truth(&sim.log)
                 .with_context(|| format!("motion-capture truth of {}", session.name()))?;
             let stat = det
-                .try_statistic(&sim.log)
+                .statistic(&sim.log)
                 .with_context(|| format!("SHOE statistic of {}", session.name()))?;
             let sweep = Sweep::new(&stat, &truth.zv, d.beta2)?;
             let pts = sweep.grid(&grid)?;

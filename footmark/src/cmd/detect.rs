@@ -2,8 +2,10 @@
 
 use super::common::NameFile;
 use super::common::{print_json, ImuInput};
-use anyhow::Context;
-use footmark_ins::detect::{decide, Detector, DetectorKind, Threshold, WindowMode};
+use anyhow::{bail, Context};
+use footmark_ins::detect::{
+    Detector, DetectorKind, ShoeNoise, Statistic, Threshold, Window, WindowMode,
+};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 
@@ -12,49 +14,68 @@ use std::path::{Path, PathBuf};
 #[derive(clap::Args, Debug, Clone, Default)]
 pub struct DetectorArgs {
     /// Detector: shoe, ared, amvd or mbgtd
-    #[arg(long, value_parser = parse_kind)]
+    #[arg(long, value_enum, ignore_case = true)]
     pub detector: Option<DetectorKind>,
     /// Window mode: sliding (every sample's window) or block (pyshoe's blocks)
-    #[arg(long, value_parser = parse_mode)]
+    #[arg(long, value_enum, ignore_case = true)]
     pub mode: Option<WindowMode>,
     /// Window length W [samples]
-    #[arg(long)]
+    #[arg(long, conflicts_with = "window_s")]
     pub window: Option<usize>,
-    /// Accelerometer noise std sigma_a [m/s^2] (SHOE)
+    /// Window length W [s] (converted at the recording's rate: round(s * rate) samples)
+    #[arg(long, value_name = "SECONDS", value_parser = super::common::parse_positive)]
+    pub window_s: Option<f64>,
+    /// Accelerometer noise std sigma_a [m/s^2] (SHOE only)
     #[arg(long)]
     pub sigma_a: Option<f64>,
-    /// Gyroscope noise std sigma_w [rad/s] (SHOE)
+    /// Gyroscope noise std sigma_w [rad/s] (SHOE only)
     #[arg(long)]
     pub sigma_w: Option<f64>,
-    /// Gravity magnitude g [m/s^2] (SHOE)
+    /// Gravity magnitude g [m/s^2] (SHOE only)
     #[arg(long)]
     pub gravity: Option<f64>,
 }
 
 impl DetectorArgs {
     /// The detector: `base` with the options that were given, validated for `samples`.
+    /// The noise figures (`--sigma-a`, `--sigma-w`, `--gravity`) are SHOE's: with another
+    /// detector they are an error, not silently ignored.
     pub fn build(&self, base: Detector, samples: usize) -> anyhow::Result<Detector> {
+        let kind = self.detector.unwrap_or(base.kind());
+        let noise = base.shoe_noise().unwrap_or(ShoeNoise::PAPER);
+        let statistic = if kind == DetectorKind::Shoe {
+            Statistic::Shoe(ShoeNoise {
+                sigma_a: self.sigma_a.unwrap_or(noise.sigma_a),
+                sigma_w: self.sigma_w.unwrap_or(noise.sigma_w),
+                gravity: self.gravity.unwrap_or(noise.gravity),
+            })
+        } else {
+            let given = [
+                ("--sigma-a", self.sigma_a),
+                ("--sigma-w", self.sigma_w),
+                ("--gravity", self.gravity),
+            ];
+            if let Some((flag, _)) = given.iter().find(|(_, v)| v.is_some()) {
+                bail!(
+                    "detector options: {flag} is a parameter of the shoe detector, not of {}",
+                    kind.name()
+                );
+            }
+            Statistic::of_kind(kind, noise)
+        };
+        let window = match (self.window, self.window_s) {
+            (Some(w), _) => Window::Samples(w),
+            (None, Some(seconds)) => Window::Seconds { seconds },
+            (None, None) => base.window,
+        };
         let d = Detector {
-            kind: self.detector.unwrap_or(base.kind),
+            statistic,
+            window,
             mode: self.mode.unwrap_or(base.mode),
-            window: self.window.unwrap_or(base.window),
-            sigma_a: self.sigma_a.unwrap_or(base.sigma_a),
-            sigma_w: self.sigma_w.unwrap_or(base.sigma_w),
-            gravity: self.gravity.unwrap_or(base.gravity),
         };
         d.validate(samples).context("detector options")?;
         Ok(d)
     }
-}
-
-fn parse_kind(s: &str) -> Result<DetectorKind, String> {
-    s.parse()
-        .map_err(|e: footmark_ins::detect::DetectError| e.to_string())
-}
-
-fn parse_mode(s: &str) -> Result<WindowMode, String> {
-    s.parse()
-        .map_err(|e: footmark_ins::detect::DetectError| e.to_string())
 }
 
 #[derive(clap::Args, Debug)]
@@ -94,9 +115,9 @@ pub fn write_zv_csv(path: &Path, t: &[f64], stat: &[f64], zv: &[bool]) -> anyhow
 pub fn run(a: Args) -> anyhow::Result<()> {
     let log = a.input.read(&a.file)?;
     let det = a.det.build(Detector::paper(), log.len())?;
-    let stat = det.try_statistic(&log)?;
-    let zv = decide(&stat, &Threshold::Fixed(a.gamma))?;
-    write_zv_csv(&a.out, log.t(), &stat, &zv)?;
+    let found = det.detect(&log, &Threshold::Fixed(a.gamma))?;
+    let (stat, zv) = (&found.statistic, &found.zv);
+    write_zv_csv(&a.out, log.t(), stat, zv)?;
     let stationary = zv.iter().filter(|&&z| z).count();
     if a.json {
         print_json(&json!({

@@ -20,8 +20,8 @@ use footmark_ins::adaptive::{
     auto_rate_hz, AdaptiveThreshold, AutoThreshold, MeanFilter, ZvShare, AUTO_RATE_PERIODS,
 };
 use footmark_ins::classify::Model;
-use footmark_ins::detect::{decide, Detector, Threshold};
-use footmark_ins::ekf::{self, BiasConfig, EkfConfig};
+use footmark_ins::detect::{decide, Detector, Threshold, Window};
+use footmark_ins::ekf::{self, BiasConfig, EkfConfig, EkfPreset};
 use footmark_ins::io::{StateBlock, TrajectoryFormat, TrajectoryLines};
 use footmark_ins::stream::{self, InsStream, InsSummary, StreamThreshold, ZvSource};
 use footmark_ins::{ImuLog, NavState};
@@ -35,8 +35,8 @@ use std::time::Instant;
 #[derive(clap::Args, Debug, Clone)]
 pub struct EkfArgs {
     /// EKF preset: footmark (tuned), paper (equation 2) or pyshoe (pyshoe's code)
-    #[arg(long, default_value = "footmark", value_parser = ["footmark", "paper", "pyshoe"])]
-    pub ekf: String,
+    #[arg(long, value_enum, default_value_t = EkfPreset::Footmark)]
+    pub ekf: EkfPreset,
     /// Accelerometer process noise std [m/s^2] (default: the preset's)
     #[arg(long)]
     pub sigma_acc: Option<f64>,
@@ -86,11 +86,7 @@ impl EkfArgs {
     }
 
     pub fn config(&self) -> anyhow::Result<EkfConfig> {
-        let mut c = match self.ekf.as_str() {
-            "paper" => EkfConfig::paper(),
-            "pyshoe" => EkfConfig::pyshoe(),
-            _ => EkfConfig::footmark(),
-        };
+        let mut c = self.ekf.config();
         if let Some(x) = self.sigma_acc {
             c.sigma_acc = x;
         }
@@ -314,8 +310,20 @@ impl Plan {
             Some("--smoother (a backward pass over the whole recording)")
         } else if self.ekf.dt == ekf::DtSource::NominalRate {
             Some("the pyshoe preset (its step is 1 / the whole file's nominal rate)")
+        } else if self.detector().is_some_and(|d| matches!(d.window, Window::Seconds { .. })) {
+            Some("--window-s (samples per window from the whole file's rate)")
         } else {
             None
+        }
+    }
+
+    /// The detector of the plan (none with `--zv`).
+    fn detector(&self) -> Option<&Detector> {
+        match &self.zv {
+            ZvPlan::File(_) => None,
+            ZvPlan::Fixed { detector, .. }
+            | ZvPlan::Auto { detector, .. }
+            | ZvPlan::Adaptive { detector, .. } => Some(detector),
         }
     }
 
@@ -508,7 +516,7 @@ fn run_batch(plan: &Plan, input: &ImuInput, start: Instant) -> anyhow::Result<Ou
         | ZvPlan::Auto { detector, .. }
         | ZvPlan::Adaptive { detector, .. } => {
             detector.validate(log.len()).context("detector options")?;
-            let stat = detector.try_statistic(&log)?;
+            let stat = detector.statistic(&log)?;
             let gamma = threshold(plan, &log, &stat)?;
             let zv = decide(&stat, &gamma)?;
             let share = ZvShare::measure(&stat, &zv, log.rate_hz());
@@ -767,7 +775,10 @@ fn run_live(plan: &Plan, input: &ImuInput, flush_every: usize) -> anyhow::Result
 
 /// Where the steady-state lag comes from, in words.
 fn lag_parts(plan: &Plan) -> String {
-    let det = |d: &Detector| format!("detector window W - 1 = {}", d.window - 1);
+    let det = |d: &Detector| match d.window {
+        Window::Samples(w) => format!("detector window W - 1 = {}", w - 1),
+        Window::Seconds { seconds } => format!("detector window W - 1 ({seconds} s at the rate)"),
+    };
     match &plan.zv {
         ZvPlan::Fixed { detector, .. } => det(detector),
         ZvPlan::Adaptive {

@@ -322,7 +322,7 @@ fn real_trial(
         .with_context(|| format!("{}: Vicon foot speed", path.display()))?;
     let stat = tune
         .detector
-        .try_statistic(log)
+        .statistic(log)
         .with_context(|| format!("{}: detector statistic", path.display()))?;
     let zv = decide(&stat, &Threshold::Fixed(gamma))?;
     let traj = footmark_ins::ekf::run(log, &zv, &footmark_ins::ekf::EkfConfig::footmark())

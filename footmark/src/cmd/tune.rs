@@ -153,7 +153,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         };
         files.push(FileScores {
             name,
-            statistic: det.statistic(&log),
+            statistic: det.statistic(&log)?,
             truth: truth.zv,
             motion,
             label_truth,
@@ -340,7 +340,7 @@ pub fn fscore_gammas(
             .with_context(|| format!("motion-capture truth of {}", f.display()))?;
         trials.push(TrialScores {
             name,
-            statistic: det.statistic(&trial.log),
+            statistic: det.statistic(&trial.log)?,
             truth: truth.zv,
         });
         motions.push(motion);

@@ -49,7 +49,7 @@ impl GammaChoice {
             GammaChoice::Stored => Ok(Threshold::Fixed(stored_gamma(trial, det)?)),
             GammaChoice::Value(g) => Ok(Threshold::Fixed(*g)),
             GammaChoice::Auto => {
-                let stat = det.try_statistic(&trial.log)?;
+                let stat = det.statistic(&trial.log)?;
                 Ok(Threshold::PerSample(
                     AutoThreshold::default().thresholds(&stat, auto_rate_hz(trial.log.t()))?,
                 ))

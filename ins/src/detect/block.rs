@@ -1,9 +1,9 @@
 //! pyshoe's non-overlapping blocks of W samples (same arithmetic order as pyshoe).
 
-use super::{mbgtd, Detector, DetectorKind};
+use super::{mbgtd, DetectorKind, Params};
 use nalgebra::Vector3;
 
-pub(super) fn statistic(d: &Detector, a: &[Vector3<f64>], w: &[Vector3<f64>]) -> Vec<f64> {
+pub(super) fn statistic(d: &Params, a: &[Vector3<f64>], w: &[Vector3<f64>]) -> Vec<f64> {
     let n = a.len();
     let win = d.window;
     let mut out = vec![0.0; n];
@@ -17,7 +17,7 @@ pub(super) fn statistic(d: &Detector, a: &[Vector3<f64>], w: &[Vector3<f64>]) ->
 }
 
 /// The statistic of one block (`ab`, `wb`: its W samples), written to all its samples.
-pub(super) fn block_value(d: &Detector, ab: &[Vector3<f64>], wb: &[Vector3<f64>]) -> f64 {
+pub(super) fn block_value(d: &Params, ab: &[Vector3<f64>], wb: &[Vector3<f64>]) -> f64 {
     let inv_a = 1.0 / (d.sigma_a * d.sigma_a);
     let inv_w = 1.0 / (d.sigma_w * d.sigma_w);
     let wf = ab.len() as f64;

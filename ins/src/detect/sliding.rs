@@ -1,6 +1,6 @@
 //! Sliding windows with running sums: O(1) work per sample.
 
-use super::{mbgtd, Detector, DetectorKind};
+use super::{mbgtd, DetectorKind, Params};
 use nalgebra::Vector3;
 
 /// Running sums over a window: Σa, Σ|a|^2, Σ|w|^2.
@@ -57,7 +57,7 @@ pub(super) struct Kernel {
 }
 
 impl Kernel {
-    pub(super) fn new(d: &Detector) -> Self {
+    pub(super) fn new(d: &Params) -> Self {
         let win = d.window;
         let g = d.gravity;
         Self {
@@ -107,7 +107,7 @@ fn for_each_window(
     }
 }
 
-pub(super) fn statistic(d: &Detector, a: &[Vector3<f64>], w: &[Vector3<f64>]) -> Vec<f64> {
+pub(super) fn statistic(d: &Params, a: &[Vector3<f64>], w: &[Vector3<f64>]) -> Vec<f64> {
     let n = a.len();
     let win = d.window;
     let mut out = Vec::with_capacity(n);

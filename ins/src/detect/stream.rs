@@ -10,13 +10,13 @@
 
 use super::block::block_value;
 use super::sliding::{Kernel, Sums, REFRESH};
-use super::{mbgtd, DetectError, Detector, DetectorKind, WindowMode};
+use super::{mbgtd, DetectError, Detector, DetectorKind, Params, WindowMode};
 use nalgebra::Vector3;
 use std::collections::VecDeque;
 
 /// Online form of [`Detector::statistic`] (see the module documentation).
 pub struct StreamingDetector {
-    d: Detector,
+    d: Params,
     kernel: Kernel,
     accel: VecDeque<Vector3<f64>>,
     gyro: VecDeque<Vector3<f64>>,
@@ -28,9 +28,14 @@ pub struct StreamingDetector {
 
 impl StreamingDetector {
     /// A detector `d` (its parameters are checked; the window against the length of the
-    /// input at [`StreamingDetector::finish`]).
+    /// input at [`StreamingDetector::finish`]). A window in seconds needs the rate first
+    /// ([`Detector::at_rate`]).
     pub fn new(d: Detector) -> Result<Self, DetectError> {
+        if let super::Window::Seconds { seconds } = d.window {
+            return Err(DetectError::WindowNeedsRate { seconds });
+        }
         d.validate(usize::MAX)?;
+        let d = Params::new(&d, None)?;
         Ok(Self {
             d,
             kernel: Kernel::new(&d),
@@ -160,15 +165,13 @@ mod tests {
             for mode in [WindowMode::Sliding, WindowMode::Block] {
                 for window in [2, 5, 7, 1024, 1025] {
                     let d = Detector {
-                        kind,
                         mode,
-                        window,
-                        ..Detector::paper()
+                        ..Detector::paper().with_kind(kind).with_window(window)
                     };
                     if kind == DetectorKind::Mbgtd && window > 7 {
                         continue;
                     }
-                    let want = d.try_statistic(&l).unwrap();
+                    let want = d.statistic(&l).unwrap();
                     let mut s = StreamingDetector::new(d).unwrap();
                     let mut got = Vec::new();
                     for (a, w) in l.accel().iter().zip(l.gyro()) {

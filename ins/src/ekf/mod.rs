@@ -264,6 +264,60 @@ impl EkfConfig {
     }
 }
 
+/// The EKF presets of the project, by name (clap and serde: `footmark`, `paper`,
+/// `pyshoe`; an unknown name is an error listing these).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
+#[serde(rename_all = "snake_case")]
+pub enum EkfPreset {
+    /// footmark's tuned filter ([`EkfConfig::footmark`], the default).
+    #[default]
+    Footmark,
+    /// The paper's equation 2 ([`EkfConfig::paper`]).
+    Paper,
+    /// pyshoe's code ([`EkfConfig::pyshoe`]).
+    Pyshoe,
+}
+
+impl EkfPreset {
+    /// Every preset, in the order the error messages list them.
+    pub const ALL: [EkfPreset; 3] = [Self::Footmark, Self::Paper, Self::Pyshoe];
+
+    /// The preset's configuration.
+    pub fn config(self) -> EkfConfig {
+        match self {
+            Self::Footmark => EkfConfig::footmark(),
+            Self::Paper => EkfConfig::paper(),
+            Self::Pyshoe => EkfConfig::pyshoe(),
+        }
+    }
+
+    /// The preset's name (`footmark`, `paper`, `pyshoe`), as serde and the flags spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Footmark => "footmark",
+            Self::Paper => "paper",
+            Self::Pyshoe => "pyshoe",
+        }
+    }
+}
+
+impl std::fmt::Display for EkfPreset {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for EkfPreset {
+    type Err = InsError;
+    fn from_str(s: &str) -> Result<Self, InsError> {
+        Self::ALL
+            .into_iter()
+            .find(|p| p.name() == s)
+            .ok_or_else(|| InsError::UnknownPreset(s.to_string()))
+    }
+}
+
 impl Default for EkfConfig {
     /// [`EkfConfig::footmark`].
     fn default() -> Self {
@@ -658,6 +712,68 @@ pub fn run(log: &ImuLog, zv: &[bool], cfg: &EkfConfig) -> Result<Trajectory, Ins
     })
 }
 
+/// What the filter estimated over a whole log ([`filter`]): the trajectory and, per
+/// sample, the error-state covariance diagonal and the biases when they are estimated.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FilterOutput {
+    /// One state per sample, at the log's time stamps (the states of [`run`]).
+    pub trajectory: Trajectory,
+    /// Per sample, the diagonal of the error-state covariance (9 values, or 15 with
+    /// biases): position [m^2], velocity [m^2/s^2], attitude [rad^2] (navigation frame),
+    /// then accelerometer bias [m^2/s^4] and gyroscope bias [rad^2/s^2].
+    pub covariance_diagonal: Vec<nalgebra::DVector<f64>>,
+    /// Per sample, the estimated accelerometer bias [m/s^2] and gyroscope bias [rad/s]
+    /// (body frame), when the configuration has bias states.
+    pub biases: Option<Vec<(Vector3<f64>, Vector3<f64>)>>,
+}
+
+/// [`run`] keeping what a library user may want besides the states: the covariance
+/// diagonal per sample and the biases when estimated ([`FilterOutput`]). The states are
+/// exactly those of [`run`].
+pub fn filter(log: &ImuLog, zv: &[bool], cfg: &EkfConfig) -> Result<FilterOutput, InsError> {
+    let mut out = FilterOutput {
+        trajectory: Trajectory {
+            t: log.t().to_vec(),
+            states: Vec::with_capacity(log.len()),
+        },
+        covariance_diagonal: Vec::with_capacity(log.len()),
+        biases: cfg.biases.map(|_| Vec::with_capacity(log.len())),
+    };
+    check_run(log, zv, cfg)?;
+    if log.is_empty() {
+        return Ok(out);
+    }
+    let mut record = |ekf: &Ekf| {
+        out.trajectory.states.push(ekf.state());
+        out.covariance_diagonal.push(ekf.covariance().diagonal());
+        if let Some(b) = out.biases.as_mut() {
+            b.push((ekf.accel_bias(), ekf.gyro_bias()));
+        }
+    };
+    let (a, w) = (log.accel(), log.gyro());
+    let mut ekf = Ekf::new(*cfg, initial_state(log, zv, cfg));
+    ekf.set_initial_sample(a[0], w[0]);
+    record(&ekf);
+    let dt = cfg.dt.periods(log);
+    for k in 1..log.len() {
+        ekf.push(dt(k), a[k], w[k], zv[k])?;
+        record(&ekf);
+    }
+    Ok(out)
+}
+
+/// The checks of [`run`] before the first sample: the configuration and the flags' length.
+fn check_run(log: &ImuLog, zv: &[bool], cfg: &EkfConfig) -> Result<(), InsError> {
+    cfg.validate()?;
+    if zv.len() != log.len() {
+        return Err(InsError::ZvLength {
+            expected: log.len(),
+            found: zv.len(),
+        });
+    }
+    Ok(())
+}
+
 /// [`run`] without keeping the trajectory: the states (one per sample, at the log's time
 /// stamps) are handed to `sink` in consecutive chunks of `chunk` states (the last may be
 /// shorter; `chunk` 0 counts as 1), so a caller can write them out while the filter goes
@@ -670,14 +786,7 @@ pub fn run_chunked<E: From<InsError>>(
     chunk: usize,
     mut sink: impl FnMut(Vec<NavState>) -> Result<(), E>,
 ) -> Result<(), E> {
-    cfg.validate()?;
-    if zv.len() != log.len() {
-        return Err(InsError::ZvLength {
-            expected: log.len(),
-            found: zv.len(),
-        }
-        .into());
-    }
+    check_run(log, zv, cfg)?;
     if log.is_empty() {
         return Ok(());
     }

@@ -273,7 +273,7 @@ fn prepare_one(
         })?;
     let starts: Vec<usize> = train.into_iter().chain(test).collect();
     let features = spec.extract(log, &starts);
-    let stat = o.detector.try_statistic(log)?;
+    let stat = o.detector.statistic(log)?;
     let tune_err = |source| LooError::Tune {
         trial: name.clone(),
         source,
