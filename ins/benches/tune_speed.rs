@@ -15,7 +15,7 @@ fn load() -> (Vec<f64>, Vec<Option<bool>>) {
     let (mut stat, mut truth) = (Vec::new(), Vec::new());
     for f in files {
         let trial = read_pyshoe_mat(&f).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
-        stat.extend(Detector::paper().statistic(&trial.log));
+        stat.extend(Detector::paper().statistic(&trial.log).unwrap());
         truth.extend(MocapDetector::walk().truth(&trial.log).unwrap().zv);
     }
     (stat, truth)

@@ -65,7 +65,7 @@ fn main() {
                 .simulate(&opts)
                 .unwrap();
             let truth = trial.truth.positions();
-            let stat = det.statistic(&trial.log);
+            let stat = det.statistic(&trial.log).unwrap();
             let g = auto.thresholds(&stat, trial.log.rate_hz()).unwrap();
             let zv = decide(&stat, &Threshold::PerSample(g)).unwrap();
             let share = zv.iter().filter(|&&z| z).count() as f64 / zv.len() as f64;

@@ -272,14 +272,20 @@ impl<'m> StreamingClassifier<'m> {
 /// Errors of [`AutoThreshold`].
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum AutoThresholdError {
+    /// A parameter outside its range.
     #[error("automatic threshold: parameter {name} = {value} is out of range ({range})")]
     BadParameter {
+        /// The parameter's name.
         name: &'static str,
+        /// Its value.
         value: f64,
+        /// The allowed range, in words.
         range: &'static str,
     },
+    /// A sample rate [Hz] that is not finite and positive.
     #[error("automatic threshold: sample rate {0} Hz is not finite and positive")]
     BadRate(f64),
+    /// A statistic with no positive finite value to take a log range of.
     #[error("automatic threshold: the statistic has no positive finite value")]
     NoStatistic,
 }

@@ -13,16 +13,27 @@ use nalgebra::{Matrix2, Rotation2, Vector2, Vector3};
 /// Errors of the evaluation.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum EvalError {
+    /// Estimate and truth of different lengths.
     #[error("estimate has {estimate} positions but truth has {truth}")]
-    Length { estimate: usize, truth: usize },
+    Length {
+        /// Positions of the estimate.
+        estimate: usize,
+        /// Positions of the truth.
+        truth: usize,
+    },
+    /// A truth track of dropouts only.
     #[error("no truth position is finite (every row is a dropout)")]
     NoTruth,
+    /// A pyshoe trial without the requested `zv_*` field.
     #[error("trial has no zero-velocity field '{0}'")]
     MissingZv(String),
+    /// A pyshoe trial without the requested `G_*_opt` field.
     #[error("trial has no threshold field '{0}'")]
     MissingGamma(String),
+    /// The detector failed.
     #[error(transparent)]
     Detect(#[from] crate::detect::DetectError),
+    /// The filter failed.
     #[error(transparent)]
     Ins(#[from] InsError),
 }
@@ -209,9 +220,13 @@ pub fn umeyama_2d(est: &[Vector3<f64>], truth: &[Vector3<f64>]) -> Result<Umeyam
 /// Errors of one trial [m], all after pyshoe's alignment except `rmse_2d_umeyama`.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct TrialErrors {
+    /// pyshoe's ARMSE [m] in the horizontal plane (mean over samples of the 2D error).
     pub armse_2d: f64,
+    /// pyshoe's ARMSE [m] in 3D.
     pub armse_3d: f64,
+    /// Root mean square 2D error [m].
     pub rmse_2d: f64,
+    /// Root mean square 3D error [m].
     pub rmse_3d: f64,
     /// 2D RMSE after a 2D Umeyama alignment instead (labelled alternative).
     pub rmse_2d_umeyama: f64,

@@ -4,6 +4,33 @@
 //! - SI units (m, s, rad, m/s^2); time stamps in seconds as `f64`.
 //! - Navigation frame z-up, gravity along -z; body frame = the sensor's axes.
 //! - Hamilton quaternions; `q` rotates body-frame vectors into the navigation frame.
+//!
+//! The shortest path, read a file, detect, filter, write:
+//!
+//! ```
+//! use footmark_ins::detect::{Detector, Threshold};
+//! use footmark_ins::{ekf, io};
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! # let shared = footmark_ins::shared::shared_dir();
+//! # let out = tempfile::tempdir()?;
+//! // a pyshoe .mat or a CSV (t, ax, ay, az [m/s^2], gx, gy, gz [rad/s], body frame)
+//! let file = shared.join("data/pyshoe-vicon/2017-11-22-11-22-03.mat");
+//! let log = io::read_imu(&file, &io::CsvOptions::default())?;
+//! // the paper's SHOE (W = 5 samples) against gamma = 1e7: statistic and flags per sample
+//! let found = Detector::paper().detect(&log, &Threshold::Fixed(1e7))?;
+//! // footmark's EKF with a zero-velocity update at every flagged sample
+//! let traj = ekf::run(&log, &found.zv, &ekf::EkfConfig::default())?;
+//! // t, position [m], velocity [m/s] (navigation frame, z-up), attitude quaternion
+//! io::write_trajectory(&out.path().join("traj.csv"), &traj)?;
+//! # assert_eq!(traj.len(), log.len());
+//! # let end = traj.states.last().unwrap().p;
+//! # assert!(end.xy().norm() < 5.0, "{end}"); // the walk ends near its start
+//! # Ok(())
+//! # }
+//! ```
+//!
+//! [`ekf::filter`] also returns the covariance diagonal and the biases per sample;
+//! [`stream`] does the same in constant memory, block by block.
 
 #![warn(missing_docs)]
 

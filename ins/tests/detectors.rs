@@ -2,7 +2,8 @@
 //! Detector statistics vs brute-force formulas, window end behaviour, thresholds.
 
 use footmark_ins::detect::{
-    decide, truth_speed, DetectError, Detector, DetectorKind, Threshold, WindowMode,
+    decide, truth_speed, DetectError, Detector, DetectorKind, ShoeNoise, Statistic, Threshold,
+    Window, WindowMode,
 };
 use footmark_ins::io::read_pyshoe_mat;
 use footmark_ins::shared::{pyshoe_vicon_trials, shared_dir};
@@ -18,18 +19,18 @@ fn trial() -> footmark_ins::io::PyshoeTrial {
 fn brute(d: &Detector, a: &[Vector3<f64>], w: &[Vector3<f64>]) -> f64 {
     let n = a.len() as f64;
     let mean = a.iter().sum::<Vector3<f64>>() / n;
-    let s: f64 = match d.kind {
-        DetectorKind::Shoe => a
+    let s: f64 = match d.statistic {
+        Statistic::Shoe(n) => a
             .iter()
             .zip(w)
             .map(|(a, w)| {
-                (a - d.gravity * mean / mean.norm()).norm_squared() / d.sigma_a.powi(2)
-                    + w.norm_squared() / d.sigma_w.powi(2)
+                (a - n.gravity * mean / mean.norm()).norm_squared() / n.sigma_a.powi(2)
+                    + w.norm_squared() / n.sigma_w.powi(2)
             })
             .sum(),
-        DetectorKind::Ared => w.iter().map(|w| w.norm_squared()).sum(),
-        DetectorKind::Amvd => a.iter().map(|a| (a - mean).norm_squared()).sum(),
-        DetectorKind::Mbgtd => unreachable!(),
+        Statistic::Ared => w.iter().map(|w| w.norm_squared()).sum(),
+        Statistic::Amvd => a.iter().map(|a| (a - mean).norm_squared()).sum(),
+        Statistic::Mbgtd => unreachable!(),
     };
     s / n
 }
@@ -41,11 +42,7 @@ fn sliding_statistics_equal_brute_force_windows() {
     let n = a.len();
     for kind in [DetectorKind::Shoe, DetectorKind::Ared, DetectorKind::Amvd] {
         for win in [1, 5, 12] {
-            let d = Detector {
-                kind,
-                window: win,
-                ..Detector::paper()
-            };
+            let d = Detector::paper().with_kind(kind).with_window(win);
             let s = d.statistic(&t.log).unwrap();
             assert_eq!(s.len(), n);
             for k in 0..n {
@@ -89,7 +86,7 @@ fn sliding_mbgtd_equals_stored_zv_mbgtd_opt_on_full_windows_of_all_trials() {
         let t = read_pyshoe_mat(p).unwrap();
         let s = d.statistic(&t.log).unwrap();
         let zv = decide(&s, &Threshold::Fixed(t.gammas["G_mbgtd_opt"])).unwrap();
-        let full = t.log.len() - d.window + 1; // pyshoe leaves the last W-1 samples at 1
+        let full = t.log.len() - 5 + 1; // pyshoe leaves the last W-1 samples at 1
         assert_eq!(zv[..full], t.zv["zv_mbgtd_opt"][..full], "{}", p.display());
     }
 }
@@ -104,11 +101,9 @@ fn mbgtd_closed_forms() {
         Vector3::new(3.0, 4.0, 9.8),
     ];
     let log = ImuLog::new(t, a, vec![Vector3::zeros(); 4], None).unwrap();
-    let d = Detector {
-        kind: DetectorKind::Mbgtd,
-        window: 2,
-        ..Detector::paper()
-    };
+    let d = Detector::paper()
+        .with_kind(DetectorKind::Mbgtd)
+        .with_window(2);
     // W = 2: one split, |a0 - a1| / ((1 - 0) (2 - 1 + 1)) = 5 / 2; constant windows give 0
     assert_eq!(d.statistic(&log).unwrap(), vec![2.5, 0.0, 0.0, 0.0]);
 }
@@ -133,10 +128,7 @@ fn decide_uses_strict_less_than_and_per_sample_thresholds() {
 #[test]
 fn invalid_parameters_are_rejected_with_their_names() {
     let t = trial();
-    let d = Detector {
-        window: 0,
-        ..Detector::paper()
-    };
+    let d = Detector::paper().with_window(0);
     assert_eq!(
         d.statistic(&t.log).unwrap_err(),
         DetectError::BadWindow {
@@ -145,7 +137,10 @@ fn invalid_parameters_are_rejected_with_their_names() {
         }
     );
     let d = Detector {
-        sigma_a: -1.0,
+        statistic: Statistic::Shoe(ShoeNoise {
+            sigma_a: -1.0,
+            ..ShoeNoise::PAPER
+        }),
         ..Detector::paper()
     };
     assert_eq!(
@@ -179,4 +174,93 @@ fn truth_speed_of_a_constant_velocity_track() {
     let v = truth_speed(&log, 1).unwrap();
     assert_eq!((v[19], v[20]), (f64::INFINITY, f64::INFINITY));
     assert!((v[21] - 1.0).abs() < 1e-9);
+}
+
+#[test]
+fn a_window_in_seconds_is_the_window_in_samples_at_the_logs_rate() {
+    let t = trial(); // 200 Hz (median period of the stamps)
+    let rate = t.log.rate_hz();
+    assert!((rate - 200.0).abs() < 1.0, "{rate}");
+    for (seconds, samples) in [(0.025, 5), (0.06, 12)] {
+        let by_s = Detector {
+            window: Window::Seconds { seconds },
+            ..Detector::paper()
+        };
+        let by_n = Detector::paper().with_window(samples);
+        let gamma = Threshold::Fixed(1e7);
+        let (a, b) = (
+            by_s.detect(&t.log, &gamma).unwrap(),
+            by_n.detect(&t.log, &gamma).unwrap(),
+        );
+        assert_eq!(a, b, "{seconds} s");
+        assert_eq!(a.window_samples, samples);
+        assert_eq!(by_s.at_rate(rate).unwrap(), by_n);
+    }
+    let tiny = Detector {
+        window: Window::Seconds { seconds: 1e-4 },
+        ..Detector::paper()
+    };
+    assert!(matches!(
+        tiny.statistic(&t.log).unwrap_err(),
+        DetectError::BadWindowSeconds { .. }
+    ));
+    let streaming = footmark_ins::detect::StreamingDetector::new(Detector {
+        window: Window::Seconds { seconds: 0.025 },
+        ..Detector::paper()
+    });
+    assert_eq!(
+        streaming.err().unwrap().to_string(),
+        "window 0.025 s needs the sample rate (give the window in samples, or the rate)"
+    );
+}
+
+#[test]
+fn detect_is_the_statistic_then_decide() {
+    let t = trial();
+    for d in [
+        Detector::paper(),
+        Detector::pyshoe(),
+        Detector::paper().with_kind(DetectorKind::Ared),
+    ] {
+        let gamma = Threshold::Fixed(if d.kind() == DetectorKind::Ared { 0.1 } else { 1e7 });
+        let found = d.detect(&t.log, &gamma).unwrap();
+        let stat = d.statistic(&t.log).unwrap();
+        assert_eq!(found.zv, decide(&stat, &gamma).unwrap());
+        assert_eq!(found.statistic, stat);
+        assert_eq!(found.window_samples, 5);
+        let share = found.zv_share();
+        assert!(share > 0.0 && share < 1.0, "{share}");
+    }
+}
+
+#[test]
+fn detectors_serialise_flat_with_their_own_parameters_only() {
+    let shoe = serde_json::to_string(&Detector::paper()).unwrap();
+    assert_eq!(
+        shoe,
+        r#"{"kind":"shoe","window":5,"sigma_a":0.01,"sigma_w":0.00174,"gravity":9.8029,"mode":"sliding"}"#
+    );
+    let ared = Detector::paper().with_kind(DetectorKind::Ared);
+    let text = serde_json::to_string(&ared).unwrap();
+    assert_eq!(text, r#"{"kind":"ared","window":5,"mode":"sliding"}"#);
+    for d in [Detector::paper(), Detector::pyshoe(), ared] {
+        let back: Detector = serde_json::from_str(&serde_json::to_string(&d).unwrap()).unwrap();
+        assert_eq!(back, d);
+    }
+    // older files wrote SHOE's figures for every kind: read, the figures ignored
+    let old = r#"{"kind":"ared","window":5,"sigma_a":0.01,"sigma_w":0.00174,"gravity":9.8029,"mode":"sliding"}"#;
+    assert_eq!(serde_json::from_str::<Detector>(old).unwrap(), ared);
+    let seconds = Detector {
+        window: Window::Seconds { seconds: 0.05 },
+        ..ared
+    };
+    let text = serde_json::to_string(&seconds).unwrap();
+    assert_eq!(text, r#"{"kind":"ared","window":{"seconds":0.05},"mode":"sliding"}"#);
+    assert_eq!(serde_json::from_str::<Detector>(&text).unwrap(), seconds);
+    let e = serde_json::from_str::<Detector>(r#"{"kind":"shoe","window":5,"mode":"block"}"#)
+        .unwrap_err();
+    assert!(e.to_string().contains("the shoe detector needs sigma_a"), "{e}");
+    let e = serde_json::from_str::<Detector>(r#"{"kind":"foo","window":5,"mode":"block"}"#)
+        .unwrap_err();
+    assert!(e.to_string().contains("unknown variant `foo`"), "{e}");
 }

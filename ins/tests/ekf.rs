@@ -337,3 +337,53 @@ fn a_diverging_state_stops_the_run_at_its_sample() {
         "{msg}"
     );
 }
+
+#[test]
+fn filter_keeps_the_states_of_run_with_covariance_and_biases() {
+    let t = trial();
+    let log = t.log.slice(0..2000).unwrap();
+    let zv = Detector::pyshoe()
+        .detect(&log, &Threshold::Fixed(t.gammas["G_shoe_opt"]))
+        .unwrap()
+        .zv;
+    let plain = EkfConfig::footmark();
+    let with_biases = EkfConfig {
+        biases: Some(BiasConfig {
+            accel_walk: 1e-3,
+            gyro_walk: 1e-4,
+            accel_init_std: 0.05,
+            gyro_init_std: 0.005,
+        }),
+        ..plain
+    };
+    for (cfg, dim) in [(plain, 9), (with_biases, 15)] {
+        let out = footmark_ins::ekf::filter(&log, &zv, &cfg).unwrap();
+        assert_eq!(out.trajectory, run(&log, &zv, &cfg).unwrap());
+        assert_eq!(out.covariance_diagonal.len(), log.len());
+        // the initial covariance is the configuration's, the rest positive
+        let d0 = &out.covariance_diagonal[0];
+        assert_eq!(d0.len(), dim);
+        assert_eq!(d0[0], cfg.init_std_p.powi(2));
+        assert_eq!(d0[8], cfg.init_std_att.powi(2));
+        assert!(out
+            .covariance_diagonal
+            .iter()
+            .all(|d| d.len() == dim && d.iter().all(|&x| x > 0.0)));
+        // the last sample equals the streaming filter's covariance there
+        let mut ekf = Ekf::new(cfg, footmark_ins::ekf::initial_state(&log, &zv, &cfg));
+        ekf.set_initial_sample(log.accel()[0], log.gyro()[0]);
+        let dt = cfg.dt.periods(&log);
+        for k in 1..log.len() {
+            ekf.push(dt(k), log.accel()[k], log.gyro()[k], zv[k]).unwrap();
+        }
+        assert_eq!(out.covariance_diagonal.last().unwrap(), &ekf.covariance().diagonal());
+        match &out.biases {
+            None => assert_eq!(dim, 9),
+            Some(b) => {
+                assert_eq!(b.len(), log.len());
+                assert_eq!(b[0], (Vector3::zeros(), Vector3::zeros()));
+                assert_eq!(*b.last().unwrap(), (ekf.accel_bias(), ekf.gyro_bias()));
+            }
+        }
+    }
+}

@@ -32,6 +32,7 @@ fn row(log: &ImuLog) -> [f64; 12] {
     let s = GaitStats::of(log).expect("truth positions");
     let shoe: Vec<f64> = Detector::paper()
         .statistic(log)
+        .unwrap()
         .iter()
         .map(|x| x.max(1e-12).log10())
         .collect();
@@ -198,7 +199,7 @@ const SWEEP: [f64; 7] = [1e4, 3e4, 1e5, 3e5, 1e6, 3e6, 1e7];
 fn sweep(log: &ImuLog, real: bool) -> Vec<f64> {
     use footmark_ins::detect::{decide, Threshold};
     use footmark_ins::eval::{rmse, score, umeyama_2d, Dims};
-    let stat = Detector::paper().statistic(log);
+    let stat = Detector::paper().statistic(log).unwrap();
     let truth = log.truth().expect("truth positions");
     SWEEP
         .iter()

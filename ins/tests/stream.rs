@@ -77,8 +77,9 @@ fn fixed_thresholds_every_detector_and_preset_bit_for_bit() {
         (
             Detector {
                 mode: WindowMode::Block,
-                window: 7,
-                ..Detector::paper().with_kind(DetectorKind::Amvd)
+                ..Detector::paper()
+                    .with_kind(DetectorKind::Amvd)
+                    .with_window(7)
             },
             0.5,
             EkfConfig::footmark(),

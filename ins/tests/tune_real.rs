@@ -21,7 +21,7 @@ fn stored_pyshoe_flags_are_one_point_of_the_exact_sweep() {
             .truth(&trial.log)
             .unwrap();
         assert!(truth.scored() > trial.log.len() * 9 / 10, "{name}");
-        let stat = Detector::pyshoe().statistic(&trial.log);
+        let stat = Detector::pyshoe().statistic(&trial.log).unwrap();
         let sweep = Sweep::new(&stat, &truth.zv, d.beta2).unwrap();
         // pyshoe's stored flags are `statistic < G_shoe_opt` of this very statistic.
         let stored = &trial.zv["zv_shoe_opt"];

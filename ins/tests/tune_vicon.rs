@@ -43,7 +43,7 @@ fn fscore_gammas_against_the_stored_error_optimal_gammas() {
         let name = f.file_stem().unwrap().to_string_lossy().into_owned();
         let trial = read_pyshoe_mat(f).unwrap();
         let label = labels.get(&name).copied();
-        let stat = det.statistic(&trial.log);
+        let stat = det.statistic(&trial.log).unwrap();
         let (g_walk, t_walk) = tuned(&stat, &trial.log, label.unwrap_or(Motion::Walk));
         let (g_run, _) = tuned(&stat, &trial.log, label.unwrap_or(Motion::Run));
         data.push(TrialScores {

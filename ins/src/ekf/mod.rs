@@ -137,8 +137,11 @@ pub struct EkfConfig {
     pub init_std_v: f64,
     /// Initial attitude standard deviation [rad] (each axis).
     pub init_std_att: f64,
+    /// How the initial roll and pitch are found.
     pub alignment: Alignment,
+    /// Where the sample period dt [s] comes from.
     pub dt: DtSource,
+    /// How the nominal state is integrated over a sample period.
     pub integration: Integration,
     /// Delay of the gyroscope samples behind the accelerometer samples [sample periods],
     /// in `[0, 1/2]`: gyroscope sample k holds the rate at `t_k - gyro_lag dt` (1/2 also
@@ -149,6 +152,7 @@ pub struct EkfConfig {
     pub gyro_lag: f64,
     /// Bias states (15-state filter) when `Some`; off by default, as in the paper.
     pub biases: Option<BiasConfig>,
+    /// Covariance arithmetic of the 9-state filter (blocks or dense).
     pub covariance: CovarianceMath,
     /// Zero-angular-rate updates during stances when `Some` (needs `biases`); off by
     /// default.

@@ -48,7 +48,9 @@ pub enum StreamThreshold<'m> {
     /// The adaptive threshold: a motion classifier and its gammas (batch schedule of
     /// [`crate::adaptive::AdaptiveSchedule::compute`], reproduced exactly).
     Adaptive {
+        /// The classifier.
         model: &'m Model,
+        /// Its gammas and mean filter.
         params: AdaptiveThreshold,
     },
     /// The automatic threshold from the recording's own statistic (the batch
@@ -62,7 +64,9 @@ pub enum StreamThreshold<'m> {
 pub enum ZvSource<'m> {
     /// A detector and its threshold.
     Detect {
+        /// The detector (window in samples).
         detector: Detector,
+        /// Its threshold.
         threshold: StreamThreshold<'m>,
     },
     /// The caller gives one flag per sample with [`InsStream::push`] (`true` = zero velocity).
@@ -72,22 +76,32 @@ pub enum ZvSource<'m> {
 /// Why the streamed INS stopped.
 #[derive(Debug, thiserror::Error)]
 pub enum StreamError {
+    /// Reading the input failed.
     #[error(transparent)]
     Read(#[from] ReadError),
+    /// The detector failed.
     #[error("detector: {0}")]
     Detect(#[from] DetectError),
+    /// The classifier failed.
     #[error("classifier: {0}")]
     Model(#[from] ModelError),
+    /// The automatic threshold failed.
     #[error(transparent)]
     Auto(#[from] AutoThresholdError),
+    /// The filter failed.
     #[error("EKF: {0}")]
     Ins(#[from] InsError),
+    /// [`ZvSource::Given`] without a flag for a sample.
     #[error("sample {index}: no zero-velocity flag given")]
-    MissingZv { index: usize },
+    MissingZv {
+        /// The sample index.
+        index: usize,
+    },
     /// The EKF takes its step from the whole file's nominal rate ([`DtSource::NominalRate`],
     /// the pyshoe preset), which a stream does not know in advance.
     #[error("the EKF's step from the file's nominal rate (the pyshoe preset) needs the whole recording: it cannot be streamed")]
     NeedsWholeRecording,
+    /// Writing the output failed.
     #[error("{0}")]
     Write(#[from] std::io::Error),
 }
@@ -450,6 +464,7 @@ impl Default for CsvRun {
 /// What [`run_csv`] returns besides the states.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct CsvRunSummary {
+    /// The streamed INS's summary.
     #[serde(flatten)]
     pub ins: InsSummary,
     /// Median sample rate of the file [Hz] (as [`crate::ImuLog::rate_hz`]).

@@ -17,16 +17,33 @@ pub enum TuneError {
     BadBeta2(f64),
     /// Statistic and truth of one trial differ in length.
     #[error("{statistic} decisions or statistic samples but {truth} truth samples")]
-    LengthMismatch { statistic: usize, truth: usize },
+    LengthMismatch {
+        /// Samples of the statistic (or decisions).
+        statistic: usize,
+        /// Samples of the truth.
+        truth: usize,
+    },
     /// A NaN in the detector statistic at a scored sample.
     #[error("detector statistic is NaN at sample {index} of trial {trial}")]
-    NanStatistic { trial: usize, index: usize },
+    NanStatistic {
+        /// The trial's index.
+        trial: usize,
+        /// The sample index.
+        index: usize,
+    },
     /// No sample has a known truth (everything is a dropout).
     #[error("no sample has a zero-velocity truth to score against")]
     NothingToScore,
     /// A log grid needs `0 < lo < hi`, finite, and at least 2 points.
     #[error("log grid needs 0 < lo < hi (finite) and >= 2 points, got lo={lo}, hi={hi}, points={points}")]
-    BadGrid { lo: f64, hi: f64, points: usize },
+    BadGrid {
+        /// Lowest gamma.
+        lo: f64,
+        /// Highest gamma.
+        hi: f64,
+        /// Points of the grid.
+        points: usize,
+    },
     /// A table row or file could not be written.
     #[error("writing table: {0}")]
     Write(String),

@@ -10,6 +10,7 @@ pub enum LabelsError {
     /// The file cannot be opened or read.
     #[error("{path}: {cause}")]
     Io {
+        /// The file.
         path: String,
         /// The I/O error (in the message, not repeated as a source).
         cause: std::io::Error,
@@ -17,8 +18,11 @@ pub enum LabelsError {
     /// A malformed row (1-based line number).
     #[error("{path}, line {line}: {message}")]
     Row {
+        /// The file.
         path: String,
+        /// The line (1-based).
         line: usize,
+        /// What is wrong.
         message: String,
     },
 }

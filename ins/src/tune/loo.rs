@@ -36,30 +36,43 @@ pub enum ClassGammaRule {
 /// Errors of the leave-one-out adaptive INS.
 #[derive(Debug, thiserror::Error)]
 pub enum LooError {
+    /// Tuning a trial's threshold failed.
     #[error("trial {trial}: {source}")]
     Tune {
+        /// The trial's name.
         trial: String,
+        /// The cause.
         #[source]
         source: TuneError,
     },
+    /// A trial too short for the classifier's windows.
     #[error("trial {trial}: {source}")]
     Window {
+        /// The trial's name.
         trial: String,
+        /// The cause.
         #[source]
         source: WindowError,
     },
+    /// Scoring a trial failed.
     #[error("trial {trial}: {source}")]
     Eval {
+        /// The trial's name.
         trial: String,
+        /// The cause.
         #[source]
         source: EvalError,
     },
+    /// Training or running the classifier failed.
     #[error(transparent)]
     Model(#[from] ModelError),
+    /// The detector failed.
     #[error(transparent)]
     Detect(#[from] DetectError),
+    /// The filter failed.
     #[error(transparent)]
     Ins(#[from] InsError),
+    /// The labelled trials are unusable (too few, one class only).
     #[error("labelled trials: {0}")]
     Labels(String),
 }
@@ -79,6 +92,7 @@ pub struct LooOptions {
     pub protocol: PaperProtocol,
     /// SVM parameters (`gamma` 0: 1 / number of features).
     pub svm: SvmParams,
+    /// How each class's gamma is chosen from the training trials.
     pub rule: ClassGammaRule,
     /// Candidate gammas of [`ClassGammaRule::ErrorOptimal`].
     pub grid: Vec<f64>,
@@ -115,7 +129,9 @@ impl Default for LooOptions {
 /// One labelled trial, prepared: its windows' features, its F-beta optimum and its error at
 /// every grid gamma.
 pub struct LabelledTrial {
+    /// The trial's name (file stem).
     pub name: String,
+    /// Its labelled motion.
     pub motion: Motion,
     features: FeatureMatrix,
     /// The trial's own F-beta-optimal gamma (used only for the *other* trials).
@@ -126,6 +142,7 @@ pub struct LabelledTrial {
 
 /// The labelled trials, prepared once.
 pub struct LabelledSet {
+    /// The trials, in the order given.
     pub trials: Vec<LabelledTrial>,
     spec: FeatureSpec,
     options: LooOptions,
@@ -133,8 +150,11 @@ pub struct LabelledSet {
 
 /// A classifier and per-class gammas fitted without some trial.
 pub struct FittedAdaptive {
+    /// The classifier.
     pub model: Model,
+    /// The walking class's gamma (units of the detector's statistic).
     pub gamma_walk: f64,
+    /// The other class's gamma.
     pub gamma_run: f64,
     /// Names of the trials it was fitted on.
     pub trained_on: Vec<String>,

@@ -15,7 +15,10 @@ pub enum Smoothing {
     /// Centred moving average over `window` samples (odd). It never reaches across a
     /// dropout or a time gap: near the edge of a contiguous run the window shrinks
     /// symmetrically, so it stays centred (a straight line is left unchanged).
-    MovingAverage { window: usize },
+    MovingAverage {
+        /// Window [samples], odd.
+        window: usize,
+    },
 }
 
 /// Ground-truth zero-velocity detector from motion capture (paper section IV-A): foot
