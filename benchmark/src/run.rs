@@ -298,13 +298,11 @@ fn prepare(
         let key = detector_key(v.detector);
         if !statistics.contains_key(key) {
             let det = detector_of(v.detector);
-            let s = det
-                .statistic(&loaded.log)
-                .map_err(|e| BenchError::Ins {
-                    trial: t.id.clone(),
-                    variant: v.name.clone(),
-                    msg: e.to_string(),
-                })?;
+            let s = det.statistic(&loaded.log).map_err(|e| BenchError::Ins {
+                trial: t.id.clone(),
+                variant: v.name.clone(),
+                msg: e.to_string(),
+            })?;
             statistics.insert(key, s);
         }
     }

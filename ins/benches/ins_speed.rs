@@ -53,7 +53,9 @@ fn bench(c: &mut Criterion) {
             mode,
             ..Detector::paper()
         };
-        g.bench_function(name, |b| b.iter(|| black_box(d.statistic(black_box(log)).unwrap())));
+        g.bench_function(name, |b| {
+            b.iter(|| black_box(d.statistic(black_box(log)).unwrap()))
+        });
     }
     for (name, cfg) in [
         ("ekf_pyshoe", EkfConfig::pyshoe()),

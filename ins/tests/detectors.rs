@@ -222,7 +222,11 @@ fn detect_is_the_statistic_then_decide() {
         Detector::pyshoe(),
         Detector::paper().with_kind(DetectorKind::Ared),
     ] {
-        let gamma = Threshold::Fixed(if d.kind() == DetectorKind::Ared { 0.1 } else { 1e7 });
+        let gamma = Threshold::Fixed(if d.kind() == DetectorKind::Ared {
+            0.1
+        } else {
+            1e7
+        });
         let found = d.detect(&t.log, &gamma).unwrap();
         let stat = d.statistic(&t.log).unwrap();
         assert_eq!(found.zv, decide(&stat, &gamma).unwrap());
@@ -255,11 +259,17 @@ fn detectors_serialise_flat_with_their_own_parameters_only() {
         ..ared
     };
     let text = serde_json::to_string(&seconds).unwrap();
-    assert_eq!(text, r#"{"kind":"ared","window":{"seconds":0.05},"mode":"sliding"}"#);
+    assert_eq!(
+        text,
+        r#"{"kind":"ared","window":{"seconds":0.05},"mode":"sliding"}"#
+    );
     assert_eq!(serde_json::from_str::<Detector>(&text).unwrap(), seconds);
     let e = serde_json::from_str::<Detector>(r#"{"kind":"shoe","window":5,"mode":"block"}"#)
         .unwrap_err();
-    assert!(e.to_string().contains("the shoe detector needs sigma_a"), "{e}");
+    assert!(
+        e.to_string().contains("the shoe detector needs sigma_a"),
+        "{e}"
+    );
     let e = serde_json::from_str::<Detector>(r#"{"kind":"foo","window":5,"mode":"block"}"#)
         .unwrap_err();
     assert!(e.to_string().contains("unknown variant `foo`"), "{e}");

@@ -374,9 +374,13 @@ fn filter_keeps_the_states_of_run_with_covariance_and_biases() {
         ekf.set_initial_sample(log.accel()[0], log.gyro()[0]);
         let dt = cfg.dt.periods(&log);
         for k in 1..log.len() {
-            ekf.push(dt(k), log.accel()[k], log.gyro()[k], zv[k]).unwrap();
+            ekf.push(dt(k), log.accel()[k], log.gyro()[k], zv[k])
+                .unwrap();
         }
-        assert_eq!(out.covariance_diagonal.last().unwrap(), &ekf.covariance().diagonal());
+        assert_eq!(
+            out.covariance_diagonal.last().unwrap(),
+            &ekf.covariance().diagonal()
+        );
         match &out.biases {
             None => assert_eq!(dim, 9),
             Some(b) => {

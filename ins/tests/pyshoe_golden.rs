@@ -47,11 +47,7 @@ fn block_shoe_decisions_equal_stored_zv_shoe_opt_on_all_44_trials() {
     for p in &trials {
         let t = read_pyshoe_mat(p).unwrap();
         let gamma = t.gammas["G_shoe_opt"];
-        let zv = decide(
-            &det.statistic(&t.log).unwrap(),
-            &Threshold::Fixed(gamma),
-        )
-        .unwrap();
+        let zv = decide(&det.statistic(&t.log).unwrap(), &Threshold::Fixed(gamma)).unwrap();
         let stored = &t.zv["zv_shoe_opt"];
         let first_diff = zv.iter().zip(stored).position(|(a, b)| a != b);
         assert_eq!(first_diff, None, "{}", p.display());
@@ -67,11 +63,7 @@ fn block_ared_and_amvd_decisions_equal_stored_flags_on_all_44_trials() {
         for p in &trials {
             let t = read_pyshoe_mat(p).unwrap();
             let gamma = t.gammas[&format!("G_{}_opt", kind.name())];
-            let zv = decide(
-                &det.statistic(&t.log).unwrap(),
-                &Threshold::Fixed(gamma),
-            )
-            .unwrap();
+            let zv = decide(&det.statistic(&t.log).unwrap(), &Threshold::Fixed(gamma)).unwrap();
             let stored = &t.zv[&format!("zv_{}_opt", kind.name())];
             if zv != *stored {
                 mismatched.push(p.display().to_string());

@@ -310,7 +310,10 @@ impl Plan {
             Some("--smoother (a backward pass over the whole recording)")
         } else if self.ekf.dt == ekf::DtSource::NominalRate {
             Some("the pyshoe preset (its step is 1 / the whole file's nominal rate)")
-        } else if self.detector().is_some_and(|d| matches!(d.window, Window::Seconds { .. })) {
+        } else if self
+            .detector()
+            .is_some_and(|d| matches!(d.window, Window::Seconds { .. }))
+        {
             Some("--window-s (samples per window from the whole file's rate)")
         } else {
             None

@@ -119,7 +119,8 @@ fn check_nonneg(name: &str, v: f64) -> anyhow::Result<()> {
     Ok(())
 }
 
-pub fn run(a: Args) -> anyhow::Result<()> {
+/// The flags' numbers, checked.
+fn check_args(a: &Args) -> anyhow::Result<()> {
     check_nonneg("tolerance-mm", a.tolerance_mm)?;
     check_nonneg("sigma-angle-arcsec", a.sigma_angle_arcsec)?;
     check_nonneg("sigma-distance-mm", a.sigma_distance_mm)?;
@@ -138,6 +139,19 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     if let Some(t) = a.repeat_tolerance_mm {
         check_nonneg("repeat-tolerance-mm", t)?;
     }
+    Ok(())
+}
+
+/// Every pass read, with the repeated and unmatched points labelled by pass.
+struct Passes {
+    forward: Survey,
+    backward: Option<Survey>,
+    extra: Vec<Survey>,
+    repeats: Vec<(String, Repeat)>,
+    unmatched: Vec<(String, String, Unmatched)>,
+}
+
+fn load_passes(a: &Args) -> anyhow::Result<Passes> {
     let opt = AssembleOptions {
         scheme: a.naming.scheme()?,
         allow_unmatched: a.skip_unmatched,
@@ -155,6 +169,17 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         let pass = format!("extra{}", k + 1);
         extra.push(load(p, &pass, &opt, &mut repeats, &mut unmatched)?);
     }
+    Ok(Passes {
+        forward,
+        backward,
+        extra,
+        repeats,
+        unmatched,
+    })
+}
+
+/// The flags turned into the library's surveyor (the one place they meet).
+fn surveyor(a: &Args) -> anyhow::Result<Surveyor> {
     let layout = match &a.layout {
         Some(p) => Layout::load(p)?,
         None => Layout {
@@ -181,8 +206,14 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             progress: true,
         });
     }
-    let result = surveyor
-        .run_all(&forward, backward.as_ref(), &extra)
+    Ok(surveyor)
+}
+
+pub fn run(a: Args) -> anyhow::Result<()> {
+    check_args(&a)?;
+    let passes = load_passes(&a)?;
+    let result = surveyor(&a)?
+        .run_all(&passes.forward, passes.backward.as_ref(), &passes.extra)
         .context("computing the survey")?;
     let map = &result.map;
     map.save(&a.out).name_file(&a.out)?;
@@ -190,23 +221,47 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         map.save_csv(c).name_file(c)?;
     }
     let truth_errors = match &a.truth {
-        Some(p) => {
-            let truth = MarkerMap::load(p)?;
-            let e = position_errors(map, &truth).context("comparing with the truth")?;
-            let ef =
-                position_errors(&result.forward_map, &truth).context("comparing with the truth")?;
-            let stats = |v: &[(u32, f64)]| {
-                let n = v.len().max(1) as f64;
-                json!({
-                    "mean_m": v.iter().map(|x| x.1).sum::<f64>() / n,
-                    "max_m": v.iter().map(|x| x.1).fold(0.0, f64::max),
-                    "per_marker_m": v.iter().map(|(id, x)| json!({"id": id, "error_m": x})).collect::<Vec<_>>(),
-                })
-            };
-            Some(json!({ "map": stats(&e), "forward_only": stats(&ef) }))
-        }
+        Some(p) => Some(truth_errors(
+            map,
+            &result.forward_map,
+            &MarkerMap::load(p)?,
+        )?),
         None => None,
     };
+    if a.json {
+        return print_json(&summary(&a, map, &passes, truth_errors));
+    }
+    print_text(&a, map, &passes, truth_errors.as_ref());
+    Ok(())
+}
+
+/// Position errors [m] of the map and of the forward pass alone against `truth`.
+fn truth_errors(
+    map: &MarkerMap,
+    forward: &MarkerMap,
+    truth: &MarkerMap,
+) -> anyhow::Result<serde_json::Value> {
+    let e = position_errors(map, truth).context("comparing with the truth")?;
+    let ef = position_errors(forward, truth).context("comparing with the truth")?;
+    let stats = |v: &[(u32, f64)]| {
+        let n = v.len().max(1) as f64;
+        json!({
+            "mean_m": v.iter().map(|x| x.1).sum::<f64>() / n,
+            "max_m": v.iter().map(|x| x.1).fold(0.0, f64::max),
+            "per_marker_m": v.iter().map(|(id, x)| json!({"id": id, "error_m": x})).collect::<Vec<_>>(),
+        })
+    };
+    Ok(json!({ "map": stats(&e), "forward_only": stats(&ef) }))
+}
+
+/// The `--json` object.
+fn summary(
+    a: &Args,
+    map: &MarkerMap,
+    passes: &Passes,
+    truth_errors: Option<serde_json::Value>,
+) -> serde_json::Value {
+    let (repeats, unmatched) = (&passes.repeats, &passes.unmatched);
     let lc = map.loop_closure;
     let largest = map.largest_residual();
     let flagged: Vec<_> = map
@@ -217,7 +272,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             json!({"station": r.station, "pass": r.pass, "marker": r.marker, "role": r.role, "norm_m": r.norm_m})
         })
         .collect();
-    let v = json!({
+    json!({
         "out": a.out.display().to_string(),
         "method": map.method,
         "markers": map.markers.iter().map(|m| {
@@ -236,10 +291,16 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         "truth_errors": truth_errors,
         "repeated_points": repeats.iter().map(|(pass, r)| json!({"pass": pass, "station": r.station, "marker": r.marker, "role": r.role, "shots": r.shots, "spread_m": r.spread_m, "flagged": r.flagged})).collect::<Vec<_>>(),
         "unmatched_points": unmatched.iter().map(|(pass, file, u)| json!({"pass": pass, "file": file, "line": u.line, "id": u.id, "reason": u.reason})).collect::<Vec<_>>(),
-    });
-    if a.json {
-        return print_json(&v);
-    }
+    })
+}
+
+/// The text report: the markers, then the loop closure and residuals.
+fn print_text(
+    a: &Args,
+    map: &MarkerMap,
+    passes: &Passes,
+    truth_errors: Option<&serde_json::Value>,
+) {
     println!("map ({:?}) written to {}", map.method, a.out.display());
     for m in &map.markers {
         let p = m.position();
@@ -255,13 +316,30 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             e.semi_minor_m * 1e3
         );
     }
-    if let Some(l) = lc {
+    print_checks(map, passes);
+    if let Some(c) = map.certificate {
+        println!(
+            "  relaxation: SDP {:.3e}, rounded {:.3e}, duality gap {:.2e}",
+            c.sdp_cost, c.rounded_cost, c.duality_gap
+        );
+    }
+    if let Some(t) = truth_errors {
+        println!(
+            "  vs truth: map mean {:.4} m, forward-only mean {:.4} m",
+            t["map"]["mean_m"], t["forward_only"]["mean_m"]
+        );
+    }
+}
+
+/// Loop closure, largest residual, flagged, repeated and skipped points, as text.
+fn print_checks(map: &MarkerMap, passes: &Passes) {
+    if let Some(l) = map.loop_closure {
         println!(
             "  loop closure {:.4} m, {:.3} deg over {:.1} m ({:.3} %)",
             l.translation_m, l.rotation_deg, l.path_length_m, l.percent
         );
     }
-    if let Some(r) = largest {
+    if let Some(r) = map.largest_residual() {
         println!(
             "  largest residual {:.2} mm (marker {} {} at {})",
             r.norm_m * 1e3,
@@ -280,7 +358,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             f.norm_m * 1e3
         );
     }
-    for (pass, r) in repeats.iter().filter(|(_, r)| r.flagged) {
+    for (pass, r) in passes.repeats.iter().filter(|(_, r)| r.flagged) {
         println!(
             "  REPEATS DISAGREE: marker {} {} at {} ({pass}): {} shots, spread {:.2} mm",
             r.marker,
@@ -290,26 +368,13 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             r.spread_m * 1e3
         );
     }
-    if !repeats.is_empty() {
+    if !passes.repeats.is_empty() {
         println!(
             "  {} point(s) measured more than once, averaged",
-            repeats.len()
+            passes.repeats.len()
         );
     }
-    for (pass, file, u) in &unmatched {
+    for (pass, file, u) in &passes.unmatched {
         println!("  SKIPPED ({pass}) {file}:{}: {}", u.line, u.reason);
     }
-    if let Some(c) = map.certificate {
-        println!(
-            "  relaxation: SDP {:.3e}, rounded {:.3e}, duality gap {:.2e}",
-            c.sdp_cost, c.rounded_cost, c.duality_gap
-        );
-    }
-    if let Some(t) = truth_errors {
-        println!(
-            "  vs truth: map mean {:.4} m, forward-only mean {:.4} m",
-            t["map"]["mean_m"], t["forward_only"]["mean_m"]
-        );
-    }
-    Ok(())
 }

@@ -5,7 +5,7 @@ use super::common::NameFile;
 use super::common::{print_json, ImuInput};
 use super::detect::DetectorArgs;
 use anyhow::{bail, Context};
-use footmark_ins::detect::Detector;
+use footmark_ins::detect::{Detector, DetectorPreset};
 use footmark_ins::tune::{
     read_labels, write_curve_csv, GammaTable, LogGrid, MocapDetector, Motion, OperatingPoint,
     Smoothing, SubjectGammas, Sweep,
@@ -41,8 +41,8 @@ pub struct Args {
     pub smoothing: Option<usize>,
     /// Detector settings preset: paper (sliding SHOE, sigma_a 0.01, sigma_w 0.00174) or
     /// pyshoe (block SHOE, sigma_a 0.00098, sigma_w 8.7e-5; the scale of G_shoe_opt)
-    #[arg(long, default_value = "paper", value_parser = ["paper", "pyshoe"])]
-    pub preset: String,
+    #[arg(long, value_enum, default_value_t = DetectorPreset::Paper)]
+    pub preset: DetectorPreset,
     #[command(flatten)]
     pub det: DetectorArgs,
     /// Search a log grid (--grid-lo .. --grid-hi) instead of every distinct threshold
@@ -122,11 +122,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         Some(p) => Some(read_labels(p)?), // the error names the file
         None => None,
     };
-    let base = if a.preset == "pyshoe" {
-        Detector::pyshoe()
-    } else {
-        Detector::paper()
-    };
+    let base = a.preset.detector();
     let bar = progress(a.files.len());
     let mut files = Vec::with_capacity(a.files.len());
     let mut detector_used = None;
