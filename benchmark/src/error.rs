@@ -8,44 +8,65 @@ pub enum BenchError {
     /// A file could not be read.
     #[error("{path}: cannot read")]
     Io {
+        /// The file at fault.
         path: PathBuf,
+        /// The I/O error.
         source: std::io::Error,
     },
     /// A file could not be written.
     #[error("{path}: cannot write")]
     Write {
+        /// The file at fault.
         path: PathBuf,
+        /// The I/O error.
         source: std::io::Error,
     },
     /// The manifest is not valid TOML or does not match the format.
     #[error("{path}: {msg}")]
-    Manifest { path: PathBuf, msg: String },
+    Manifest {
+        /// The manifest.
+        path: PathBuf,
+        /// What is wrong.
+        msg: String,
+    },
     /// A field of the manifest has a bad value.
     #[error("{path}: {field}: {msg}")]
     Field {
+        /// The file at fault.
         path: PathBuf,
+        /// The manifest field (e.g. `trials[2].imu`).
         field: String,
+        /// What is wrong.
         msg: String,
     },
     /// A file the manifest names does not exist.
     #[error("{path}: {field}: file not found: {file}")]
     MissingFile {
+        /// The file at fault.
         path: PathBuf,
+        /// The manifest field (e.g. `trials[2].imu`).
         field: String,
+        /// The file the field names.
         file: PathBuf,
     },
     /// A trigger file is malformed.
     #[error("{path}: line {line}: {msg}")]
     TriggerLine {
+        /// The file at fault.
         path: PathBuf,
+        /// The line (1-based).
         line: u64,
+        /// What is wrong.
         msg: String,
     },
     /// Trigger presses and the visit sequence disagree in number.
     #[error("{presses} trigger presses but the visit sequence has {visits} markers; most suspicious gap: {gap}")]
     CountMismatch {
+        /// Trigger presses found.
         presses: usize,
+        /// Markers of the visit sequence.
         visits: usize,
+        /// The most suspicious gap between presses, in words.
         gap: String,
     },
     /// The triggers or the trajectory do not fit the map.
@@ -57,13 +78,21 @@ pub enum BenchError {
     /// The navigation pipeline failed on a trial.
     #[error("trial '{trial}', variant '{variant}': {msg}")]
     Ins {
+        /// The trial id.
         trial: String,
+        /// The variant name.
         variant: String,
+        /// What is wrong.
         msg: String,
     },
     /// A marker id is not in the map.
     #[error("marker {id} is not in the map (map has {known})")]
-    UnknownMarker { id: u32, known: String },
+    UnknownMarker {
+        /// The marker id.
+        id: u32,
+        /// The map's ids, in words.
+        known: String,
+    },
 }
 
 impl BenchError {

@@ -10,6 +10,8 @@
 //! Units: SI (m, s, rad); navigation/map frame z-up; errors are horizontal (x-y) unless
 //! named otherwise.
 
+#![warn(missing_docs)]
+
 pub mod align;
 pub mod campaign;
 pub mod error;

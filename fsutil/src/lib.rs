@@ -16,6 +16,8 @@
 //! never opened, renamed or mistaken for output: new names are created with `O_EXCL` and
 //! include the writer's process id and a counter.
 
+#![warn(missing_docs)]
+
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::{Mutex, Once};

@@ -11,29 +11,47 @@ pub enum ImuError {
     /// The channel vectors have different lengths.
     #[error("channel '{channel}' has {found} samples, expected {expected}")]
     LengthMismatch {
+        /// The channel (`accel`, `gyro`, `truth`).
         channel: &'static str,
+        /// Samples of the time stamps.
         expected: usize,
+        /// Samples of the channel.
         found: usize,
     },
     /// A NaN or infinite value in a channel (truth positions may be NaN: capture dropout).
     #[error("sample {index}: {channel} is not finite ({value})")]
     NonFinite {
+        /// The sample index.
         index: usize,
+        /// The channel.
         channel: &'static str,
+        /// The value.
         value: f64,
     },
     /// Time stamps must be strictly increasing.
     #[error("sample {index}: time {t} s is not after the previous time {prev} s")]
-    NonIncreasingTime { index: usize, prev: f64, t: f64 },
+    NonIncreasingTime {
+        /// The sample index.
+        index: usize,
+        /// The previous sample's time [s].
+        prev: f64,
+        /// This sample's time [s].
+        t: f64,
+    },
     /// A value no sensor of its kind can produce (see [`ACCEL_LIMIT`], [`GYRO_LIMIT`]).
     #[error(
         "sample {index}: {channel} {value:e} {unit} is beyond any sensor (limit {limit:e} {unit})"
     )]
     Impossible {
+        /// The sample index.
         index: usize,
+        /// The channel.
         channel: &'static str,
+        /// The value (in `unit`).
         value: f64,
+        /// The channel's unit (`m/s^2`, `rad/s`).
         unit: &'static str,
+        /// The limit (in `unit`).
         limit: f64,
     },
 }
@@ -58,7 +76,9 @@ pub const MAX_GAP_S: f64 = 3600.0;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Severity {
+    /// No IMU recording has this property: the command stops.
     Error,
+    /// Usually a unit mistake: printed, an error under `--strict`.
     Warning,
 }
 
@@ -66,6 +86,7 @@ pub enum Severity {
 /// (error) or that usually means a unit mistake (warning), with the sample it was found at.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Finding {
+    /// Error or warning.
     pub severity: Severity,
     /// 0-based sample index, when the finding is about one sample.
     pub sample: Option<usize>,

@@ -30,18 +30,23 @@
 //! ```
 //!
 //! [`ekf::filter`] also returns the covariance diagonal and the biases per sample;
-//! [`stream`] does the same in constant memory, block by block.
+//! [`stream`] runs the same path in constant memory, block by block.
 
 #![warn(missing_docs)]
+// classify, io and sim leave ins for crates of their own (issue #15, the crate split);
+// their public items are documented there, not here.
 
 pub mod adaptive;
+#[allow(missing_docs)]
 pub mod classify;
 pub mod detect;
 pub mod ekf;
 pub mod eval;
 pub mod imu;
+#[allow(missing_docs)]
 pub mod io;
 pub mod shared;
+#[allow(missing_docs)]
 pub mod sim;
 pub mod stream;
 pub mod traj;

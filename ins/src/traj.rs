@@ -10,8 +10,11 @@ use nalgebra::{UnitQuaternion, Vector3};
 ///   navigation frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NavState {
+    /// Position [m], navigation frame (z-up).
     pub p: Vector3<f64>,
+    /// Velocity [m/s], navigation frame.
     pub v: Vector3<f64>,
+    /// Attitude: Hamilton unit quaternion, body to navigation frame.
     pub q: UnitQuaternion<f64>,
 }
 
@@ -28,7 +31,9 @@ impl Default for NavState {
 /// A time series of navigation states; `t[i]` [s] is the time of `states[i]`.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Trajectory {
+    /// Time stamps [s], increasing.
     pub t: Vec<f64>,
+    /// One state per time stamp.
     pub states: Vec<NavState>,
 }
 

@@ -9,6 +9,8 @@
 //! fonts mapped (so text survives as real, extractable text), and [`report`] writes the
 //! whole report directory.
 
+#![warn(missing_docs)]
+
 pub mod armse;
 pub mod classification;
 pub mod confusion;

@@ -12,6 +12,8 @@
 //! every marker has a frame with origin at the tag's bottom-left corner, x and y along
 //! its edges, z up; the navigation frame is the frame of the origin marker.
 
+#![warn(missing_docs)]
+
 pub mod atomic;
 pub mod chain;
 pub mod error;

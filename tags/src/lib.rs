@@ -13,6 +13,8 @@
 //! pkg-config and this crate's `build.rs` adds the second. OpenCV 4.6 through the
 //! `opencv` crate (modules core, calib3d, imgproc, imgcodecs, videoio).
 
+#![warn(missing_docs)]
+
 pub mod camera;
 pub mod detect;
 pub mod error;

@@ -540,27 +540,9 @@ pub fn run_csv(
     let mut ins = InsStream::new(cfg, zv, &what)?;
     let mut reader = CsvStream::open(path, &opts.csv)?;
     let block_bytes = opts.block_bytes.max(1);
-    type Msg = Result<Option<crate::io::SampleBlock>, ReadError>;
-    let (tx, rx) = std::sync::mpsc::sync_channel::<Msg>(2);
+    let (tx, rx) = std::sync::mpsc::sync_channel::<BlockMsg>(2);
     std::thread::scope(|scope| {
-        scope.spawn(move || loop {
-            match reader.next_block(block_bytes) {
-                Ok(Some(b)) => {
-                    if tx.send(Ok(Some(b))).is_err() {
-                        return;
-                    }
-                }
-                Ok(None) => {
-                    // None: the end of a well-formed input
-                    let _ = tx.send(reader.finish().map(|()| None));
-                    return;
-                }
-                Err(e) => {
-                    let _ = tx.send(Err(e));
-                    return;
-                }
-            }
-        });
+        scope.spawn(move || read_blocks(&mut reader, block_bytes, &tx));
         let mut periods = PeriodStats::new();
         let mut out = StateBlock::with_capacity(BLOCK_STATES);
         let mut ended = false;
@@ -605,6 +587,37 @@ pub fn run_csv(
             warnings,
         })
     })
+}
+
+/// What the reader thread of [`run_csv`] hands on: a block, the end of a well-formed
+/// input (`None`), or the error that stopped it.
+type BlockMsg = Result<Option<crate::io::SampleBlock>, ReadError>;
+
+/// Reads blocks of about `block_bytes` bytes and sends them until the end, an error, or
+/// a receiver that hung up.
+fn read_blocks<R: std::io::BufRead>(
+    reader: &mut CsvStream<R>,
+    block_bytes: usize,
+    tx: &std::sync::mpsc::SyncSender<BlockMsg>,
+) {
+    loop {
+        match reader.next_block(block_bytes) {
+            Ok(Some(b)) => {
+                if tx.send(Ok(Some(b))).is_err() {
+                    return;
+                }
+            }
+            Ok(None) => {
+                // None: the end of a well-formed input
+                let _ = tx.send(reader.finish().map(|()| None));
+                return;
+            }
+            Err(e) => {
+                let _ = tx.send(Err(e));
+                return;
+            }
+        }
+    }
 }
 
 /// The batch path's check of the rate `r` [Hz] against the model's (within 2 %), with
