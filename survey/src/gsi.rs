@@ -108,11 +108,6 @@ pub fn looks_like_gsi(text: &str) -> bool {
 /// file in errors. A leading UTF-8 byte-order mark is skipped.
 pub fn tokenize(text: &str, path: &Path) -> Result<(GsiFormat, Vec<Block>)> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let perr = |line: usize, message: String| SurveyError::Parse {
-        path: path.to_path_buf(),
-        line,
-        message,
-    };
     let mut format: Option<GsiFormat> = None;
     let mut blocks: Vec<Block> = Vec::new();
     for (i, raw) in split_lines(text).into_iter().enumerate() {
@@ -142,54 +137,8 @@ pub fn tokenize(text: &str, path: &Path) -> Result<(GsiFormat, Vec<Block>)> {
             if tok.is_empty() {
                 continue;
             }
-            let n = tok.chars().count();
-            let fmt = match format {
-                Some(f) => f,
-                None => {
-                    let f = match n {
-                        15 => GsiFormat::Gsi8,
-                        23 => GsiFormat::Gsi16,
-                        _ => {
-                            return Err(perr(
-                                line,
-                                format!("word '{tok}' (column {column}) has {n} characters: neither GSI-8 (15) nor GSI-16 (23)"),
-                            ))
-                        }
-                    };
-                    format = Some(f);
-                    f
-                }
-            };
-            let b = tok.as_bytes();
-            let wi_ok = b.len() >= 2 && b[0].is_ascii_digit() && b[1].is_ascii_digit();
-            if !wi_ok || !tok.is_ascii() {
-                return Err(perr(
-                    line,
-                    format!(
-                        "word '{tok}' (column {column}) does not start with a 2-digit word index"
-                    ),
-                ));
-            }
-            let wi: u8 = tok[0..2].parse().unwrap_or(0);
-            if n != fmt.word_len() {
-                return Err(perr(
-                    line,
-                    format!(
-                        "word {wi:02} (column {column}): {n} characters, a {} word has {} (index, 4 information characters, sign, {} data)",
-                        fmt.name(),
-                        fmt.word_len(),
-                        fmt.data_len()
-                    ),
-                ));
-            }
-            let word = Word {
-                wi,
-                column,
-                info: tok[2..6].to_string(),
-                unit: b[5] as char,
-                sign: b[6] as char,
-                data: tok[7..].to_string(),
-            };
+            let word = parse_word(tok, column, line, &mut format, path)?;
+            let wi = word.wi;
             let starts_block = wi == 11 || (wi == 41 && current.is_none());
             if starts_block {
                 if let Some(b) = current.take() {
@@ -224,6 +173,63 @@ pub fn tokenize(text: &str, path: &Path) -> Result<(GsiFormat, Vec<Block>)> {
             message: "empty file: no GSI blocks".to_string(),
         }),
     }
+}
+
+/// One word `tok` at `column` of `line`; the first word fixes the file's format (by its
+/// length), every other must match it.
+fn parse_word(
+    tok: &str,
+    column: usize,
+    line: usize,
+    format: &mut Option<GsiFormat>,
+    path: &Path,
+) -> Result<Word> {
+    let perr = |message: String| SurveyError::Parse {
+        path: path.to_path_buf(),
+        line,
+        message,
+    };
+    let n = tok.chars().count();
+    let fmt = match *format {
+        Some(f) => f,
+        None => {
+            let f = match n {
+                15 => GsiFormat::Gsi8,
+                23 => GsiFormat::Gsi16,
+                _ => {
+                    return Err(perr(
+                        format!("word '{tok}' (column {column}) has {n} characters: neither GSI-8 (15) nor GSI-16 (23)"),
+                    ))
+                }
+            };
+            *format = Some(f);
+            f
+        }
+    };
+    let b = tok.as_bytes();
+    let wi_ok = b.len() >= 2 && b[0].is_ascii_digit() && b[1].is_ascii_digit();
+    if !wi_ok || !tok.is_ascii() {
+        return Err(perr(format!(
+            "word '{tok}' (column {column}) does not start with a 2-digit word index"
+        )));
+    }
+    let wi: u8 = tok[0..2].parse().unwrap_or(0);
+    if n != fmt.word_len() {
+        return Err(perr(format!(
+            "word {wi:02} (column {column}): {n} characters, a {} word has {} (index, 4 information characters, sign, {} data)",
+            fmt.name(),
+            fmt.word_len(),
+            fmt.data_len()
+        )));
+    }
+    Ok(Word {
+        wi,
+        column,
+        info: tok[2..6].to_string(),
+        unit: b[5] as char,
+        sign: b[6] as char,
+        data: tok[7..].to_string(),
+    })
 }
 
 /// Metres per count of a length unit code, if `code` is one: `0` 1 mm, `1` 1/1000 ft,

@@ -95,19 +95,42 @@ impl Tag<'_> {
     }
 }
 
+/// Line numbers of byte offsets, and parse errors at them.
+struct Lines<'a> {
+    newlines: Vec<usize>,
+    path: &'a Path,
+}
+
+impl Lines<'_> {
+    /// The 1-based line of byte offset `off`.
+    fn line_of(&self, off: usize) -> usize {
+        self.newlines.partition_point(|&k| k < off) + 1
+    }
+
+    fn perr(&self, off: usize, message: String) -> SurveyError {
+        SurveyError::Parse {
+            path: self.path.to_path_buf(),
+            line: self.line_of(off),
+            message,
+        }
+    }
+}
+
+/// A point: (name, line, [E, N, H]).
+type PointRow = (String, usize, [f64; 3]);
+/// A set-up: (id, name, station point, instrument height, line).
+type SetupRow = (String, String, Option<String>, f64, usize);
+
 /// Parses LandXML text; `path` names the file in errors (which give the line).
 pub fn parse_landxml(text: &str, path: &Path) -> Result<PointFile> {
-    let newlines: Vec<usize> = text
-        .bytes()
-        .enumerate()
-        .filter(|(_, b)| *b == b'\n')
-        .map(|(k, _)| k)
-        .collect();
-    let line_of = |off: usize| newlines.partition_point(|&k| k < off) + 1;
-    let perr = |off: usize, message: String| SurveyError::Parse {
-        path: path.to_path_buf(),
-        line: line_of(off),
-        message,
+    let lines = Lines {
+        newlines: text
+            .bytes()
+            .enumerate()
+            .filter(|(_, b)| *b == b'\n')
+            .map(|(k, _)| k)
+            .collect(),
+        path,
     };
     if !text.contains("LandXML") {
         return Err(SurveyError::Content {
@@ -116,10 +139,8 @@ pub fn parse_landxml(text: &str, path: &Path) -> Result<PointFile> {
         });
     }
     let tags = tags(text);
-    // Points: (name, line, offset, [E, N, H]).
-    let mut points: Vec<(String, usize, [f64; 3])> = Vec::new();
-    // Set-ups: (id, name, station point, instrument height, line).
-    let mut setups: Vec<(String, String, Option<String>, f64, usize)> = Vec::new();
+    let mut points: Vec<PointRow> = Vec::new();
+    let mut setups: Vec<SetupRow> = Vec::new();
     // Target point -> set-up index.
     let mut observed: BTreeMap<String, usize> = BTreeMap::new();
     let mut current_setup: Option<usize> = None;
@@ -127,37 +148,7 @@ pub fn parse_landxml(text: &str, path: &Path) -> Result<PointFile> {
     for (k, t) in tags.iter().enumerate() {
         match (t.name, t.closing) {
             ("CgPoint", false) if !t.self_closing => {
-                let name = t
-                    .attr("name")
-                    .or_else(|| t.attr("oID"))
-                    .map(str::to_string)
-                    .ok_or_else(|| perr(t.start, "CgPoint without a name".to_string()))?;
-                let close = tags[k + 1..]
-                    .iter()
-                    .find(|c| c.name == "CgPoint" && c.closing)
-                    .ok_or_else(|| perr(t.start, format!("CgPoint '{name}' is not closed")))?;
-                let body = &text[t.end..close.start];
-                let v: Vec<&str> = body.split_whitespace().collect();
-                let nums: std::result::Result<Vec<f64>, _> =
-                    v.iter().map(|s| s.parse::<f64>()).collect();
-                let nums = match nums {
-                    Ok(n) if n.len() == 3 => n,
-                    _ => {
-                        return Err(perr(
-                            t.start,
-                            format!("CgPoint '{name}': '{}' is not three numbers (northing easting elevation)", body.trim()),
-                        ))
-                    }
-                };
-                for (what, x) in ["northing", "easting", "elevation"].iter().zip(&nums) {
-                    check_coordinate(what, *x)
-                        .map_err(|m| perr(t.start, format!("CgPoint '{name}': {m}")))?;
-                }
-                points.push((
-                    unescape(&name),
-                    line_of(t.start),
-                    [nums[1], nums[0], nums[2]],
-                ));
+                points.push(cg_point(text, &tags, k, &lines)?);
             }
             ("InstrumentSetup", false) => {
                 let id = t.attr("id").unwrap_or("").to_string();
@@ -165,16 +156,8 @@ pub fn parse_landxml(text: &str, path: &Path) -> Result<PointFile> {
                     .attr("stationName")
                     .map(str::to_string)
                     .unwrap_or_else(|| id.clone());
-                let hi = match t.attr("instrumentHeight") {
-                    Some(h) => h.parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| {
-                        perr(
-                            t.start,
-                            format!("InstrumentSetup '{id}': instrumentHeight '{h}' is not a number"),
-                        )
-                    })?,
-                    None => 0.0,
-                };
-                setups.push((id, name, None, hi, line_of(t.start)));
+                let hi = instrument_height(t, &id, &lines)?;
+                setups.push((id, name, None, hi, lines.line_of(t.start)));
                 current_setup = (!t.self_closing).then_some(setups.len() - 1);
             }
             ("InstrumentSetup", true) => current_setup = None,
@@ -200,6 +183,66 @@ pub fn parse_landxml(text: &str, path: &Path) -> Result<PointFile> {
             _ => {}
         }
     }
+    point_file(path, &setups, points, &observed)
+}
+
+/// The `CgPoint` element at `tags[k]`: its name and its coordinates (northing easting
+/// elevation in the file, returned as [E, N, H]).
+fn cg_point(text: &str, tags: &[Tag<'_>], k: usize, lines: &Lines<'_>) -> Result<PointRow> {
+    let t = &tags[k];
+    let name = t
+        .attr("name")
+        .or_else(|| t.attr("oID"))
+        .map(str::to_string)
+        .ok_or_else(|| lines.perr(t.start, "CgPoint without a name".to_string()))?;
+    let close = tags[k + 1..]
+        .iter()
+        .find(|c| c.name == "CgPoint" && c.closing)
+        .ok_or_else(|| lines.perr(t.start, format!("CgPoint '{name}' is not closed")))?;
+    let body = &text[t.end..close.start];
+    let v: Vec<&str> = body.split_whitespace().collect();
+    let nums: std::result::Result<Vec<f64>, _> = v.iter().map(|s| s.parse::<f64>()).collect();
+    let nums = match nums {
+        Ok(n) if n.len() == 3 => n,
+        _ => {
+            return Err(lines.perr(
+                t.start,
+                format!("CgPoint '{name}': '{}' is not three numbers (northing easting elevation)", body.trim()),
+            ))
+        }
+    };
+    for (what, x) in ["northing", "easting", "elevation"].iter().zip(&nums) {
+        check_coordinate(what, *x)
+            .map_err(|m| lines.perr(t.start, format!("CgPoint '{name}': {m}")))?;
+    }
+    Ok((
+        unescape(&name),
+        lines.line_of(t.start),
+        [nums[1], nums[0], nums[2]],
+    ))
+}
+
+/// An `InstrumentSetup`'s `instrumentHeight` [m] (0 when absent).
+fn instrument_height(t: &Tag<'_>, id: &str, lines: &Lines<'_>) -> Result<f64> {
+    match t.attr("instrumentHeight") {
+        Some(h) => h.parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| {
+            lines.perr(
+                t.start,
+                format!("InstrumentSetup '{id}': instrumentHeight '{h}' is not a number"),
+            )
+        }),
+        None => Ok(0.0),
+    }
+}
+
+/// The point file of the set-ups and points read: station points become the set-ups'
+/// coordinates, every other point a record (with the set-up that observed it).
+fn point_file(
+    path: &Path,
+    setups: &[SetupRow],
+    points: Vec<PointRow>,
+    observed: &BTreeMap<String, usize>,
+) -> Result<PointFile> {
     let mut pf = PointFile {
         path: path.to_path_buf(),
         format: "LandXML".to_string(),

@@ -251,16 +251,8 @@ pub fn parse_csv(text: &str, path: &Path) -> Result<Survey> {
 pub fn parse_csv_lines(text: &str, path: &Path) -> Result<(Survey, Vec<Vec<usize>>)> {
     let mut lines: Vec<Vec<usize>> = Vec::new();
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let perr = |line: usize, message: String| SurveyError::Parse {
-        path: path.to_path_buf(),
-        line,
-        message,
-    };
     let mut survey = Survey::default();
-    let mut header: Option<(usize, usize, usize, [usize; 3], CsvUnit)> = None;
-    // When both x_m.. and x_mm.. are present: the millimetre columns, checked against
-    // the metre ones.
-    let mut both: Option<[usize; 3]> = None;
+    let mut header: Option<CsvHeader> = None;
     for (i, raw) in crate::gsi::split_lines(text).into_iter().enumerate() {
         let line = i + 1;
         let l = raw.trim();
@@ -268,97 +260,12 @@ pub fn parse_csv_lines(text: &str, path: &Path) -> Result<(Survey, Vec<Vec<usize
             continue;
         }
         let cols: Vec<&str> = l.split(',').map(str::trim).collect();
-        let Some((ci_s, ci_m, ci_r, ci_xyz, unit)) = header else {
-            let find = |name: &str| cols.iter().position(|c| c.eq_ignore_ascii_case(name));
-            let need = |name: &str| {
-                find(name).ok_or_else(|| {
-                    perr(
-                        line,
-                        format!("header has no column '{name}' (expected station,marker,role,x_m,y_m,z_m)"),
-                    )
-                })
-            };
-            let (s, m, r) = (need("station")?, need("marker")?, need("role")?);
-            if let (Some(x), Some(y), Some(z)) = (find("x_mm"), find("y_mm"), find("z_mm")) {
-                both = Some([x, y, z]);
-            }
-            let (xyz, unit) = match (find("x_m"), find("y_m"), find("z_m")) {
-                (Some(x), Some(y), Some(z)) => ([x, y, z], CsvUnit::Metre),
-                _ => match (find("x_mm"), find("y_mm"), find("z_mm")) {
-                    (Some(x), Some(y), Some(z)) => ([x, y, z], CsvUnit::Millimetre),
-                    _ => {
-                        return Err(perr(
-                            line,
-                            "header needs coordinate columns x_m,y_m,z_m or x_mm,y_mm,z_mm"
-                                .to_string(),
-                        ))
-                    }
-                },
-            };
-            if unit == CsvUnit::Millimetre {
-                both = None;
-            }
-            header = Some((s, m, r, xyz, unit));
+        let Some(h) = &header else {
+            header = Some(CsvHeader::parse(&cols, line, path)?);
             continue;
         };
-        let width = 1 + [ci_s, ci_m, ci_r, ci_xyz[0], ci_xyz[1], ci_xyz[2]]
-            .into_iter()
-            .chain(both.iter().flatten().copied())
-            .max()
-            .unwrap_or(0);
-        if cols.len() < width {
-            return Err(perr(
-                line,
-                format!("expected at least {width} fields, found {}", cols.len()),
-            ));
-        }
-        let station = cols[ci_s];
-        if station.is_empty() {
-            return Err(perr(line, "empty station name".to_string()));
-        }
-        let marker: u32 = cols[ci_m].parse().map_err(|_| {
-            perr(
-                line,
-                format!("marker '{}' is not an integer id", cols[ci_m]),
-            )
-        })?;
-        let role: Role = cols[ci_r].parse().map_err(|e: String| perr(line, e))?;
-        let mut xyz = [0.0; 3];
-        for (k, axis) in ["x", "y", "z"].iter().enumerate() {
-            let s = cols[ci_xyz[k]];
-            let v: f64 = s
-                .parse()
-                .map_err(|_| perr(line, format!("{axis} '{s}' is not a number")))?;
-            if !v.is_finite() {
-                return Err(perr(line, format!("{axis} '{s}' is not finite")));
-            }
-            xyz[k] = match unit {
-                CsvUnit::Metre => v,
-                CsvUnit::Millimetre => v * 1e-3,
-            };
-            crate::points::check_coordinate(axis, xyz[k]).map_err(|m| perr(line, m))?;
-            if let Some(mm) = both {
-                let t = cols[mm[k]];
-                let w: f64 = t
-                    .parse()
-                    .map_err(|_| perr(line, format!("{axis}_mm '{t}' is not a number")))?;
-                if !(w * 1e-3 - xyz[k]).abs().le(&1e-6) {
-                    return Err(perr(
-                        line,
-                        format!("{axis}_m {s} and {axis}_mm {t} disagree (by {:.6} m): give one set of columns", (w * 1e-3 - xyz[k]).abs()),
-                    ));
-                }
-            }
-        }
-        survey.push(
-            station,
-            Observation {
-                marker,
-                role,
-                p_station: Point3::new(xyz[0], xyz[1], xyz[2]),
-                polar: None,
-            },
-        );
+        let (station, obs) = h.row(&cols, line, path)?;
+        survey.push(station, obs);
         let k = survey
             .stations
             .iter()
@@ -382,6 +289,146 @@ pub fn parse_csv_lines(text: &str, path: &Path) -> Result<(Survey, Vec<Vec<usize
         });
     }
     Ok((survey, lines))
+}
+
+fn csv_err(path: &Path, line: usize, message: String) -> SurveyError {
+    SurveyError::Parse {
+        path: path.to_path_buf(),
+        line,
+        message,
+    }
+}
+
+/// The columns of the observation CSV.
+struct CsvHeader {
+    station: usize,
+    marker: usize,
+    role: usize,
+    xyz: [usize; 3],
+    unit: CsvUnit,
+    /// When both x_m.. and x_mm.. are present: the millimetre columns, checked against
+    /// the metre ones.
+    both: Option<[usize; 3]>,
+}
+
+impl CsvHeader {
+    fn parse(cols: &[&str], line: usize, path: &Path) -> Result<Self> {
+        let find = |name: &str| cols.iter().position(|c| c.eq_ignore_ascii_case(name));
+        let need = |name: &str| {
+            find(name).ok_or_else(|| {
+                csv_err(
+                    path,
+                    line,
+                    format!("header has no column '{name}' (expected station,marker,role,x_m,y_m,z_m)"),
+                )
+            })
+        };
+        let (s, m, r) = (need("station")?, need("marker")?, need("role")?);
+        let mut both = None;
+        if let (Some(x), Some(y), Some(z)) = (find("x_mm"), find("y_mm"), find("z_mm")) {
+            both = Some([x, y, z]);
+        }
+        let (xyz, unit) = match (find("x_m"), find("y_m"), find("z_m")) {
+            (Some(x), Some(y), Some(z)) => ([x, y, z], CsvUnit::Metre),
+            _ => match (find("x_mm"), find("y_mm"), find("z_mm")) {
+                (Some(x), Some(y), Some(z)) => ([x, y, z], CsvUnit::Millimetre),
+                _ => {
+                    return Err(csv_err(
+                        path,
+                        line,
+                        "header needs coordinate columns x_m,y_m,z_m or x_mm,y_mm,z_mm"
+                            .to_string(),
+                    ))
+                }
+            },
+        };
+        if unit == CsvUnit::Millimetre {
+            both = None;
+        }
+        Ok(Self {
+            station: s,
+            marker: m,
+            role: r,
+            xyz,
+            unit,
+            both,
+        })
+    }
+
+    /// One point line: its station name and observation.
+    fn row<'c>(&self, cols: &[&'c str], line: usize, path: &Path) -> Result<(&'c str, Observation)> {
+        let perr = |message: String| csv_err(path, line, message);
+        let width = 1 + [self.station, self.marker, self.role, self.xyz[0], self.xyz[1], self.xyz[2]]
+            .into_iter()
+            .chain(self.both.iter().flatten().copied())
+            .max()
+            .unwrap_or(0);
+        if cols.len() < width {
+            return Err(perr(format!(
+                "expected at least {width} fields, found {}",
+                cols.len()
+            )));
+        }
+        let station = cols[self.station];
+        if station.is_empty() {
+            return Err(perr("empty station name".to_string()));
+        }
+        let marker: u32 = cols[self.marker].parse().map_err(|_| {
+            perr(format!(
+                "marker '{}' is not an integer id",
+                cols[self.marker]
+            ))
+        })?;
+        let role: Role = cols[self.role].parse().map_err(perr)?;
+        let mut xyz = [0.0; 3];
+        for (k, axis) in ["x", "y", "z"].iter().enumerate() {
+            xyz[k] = self.coordinate(cols, k, axis, &perr)?;
+        }
+        Ok((
+            station,
+            Observation {
+                marker,
+                role,
+                p_station: Point3::new(xyz[0], xyz[1], xyz[2]),
+                polar: None,
+            },
+        ))
+    }
+
+    /// Coordinate `k` ([m]) of a point line, checked against the millimetre column when
+    /// both are given.
+    fn coordinate(
+        &self,
+        cols: &[&str],
+        k: usize,
+        axis: &str,
+        perr: &dyn Fn(String) -> SurveyError,
+    ) -> Result<f64> {
+        let s = cols[self.xyz[k]];
+        let v: f64 = s
+            .parse()
+            .map_err(|_| perr(format!("{axis} '{s}' is not a number")))?;
+        if !v.is_finite() {
+            return Err(perr(format!("{axis} '{s}' is not finite")));
+        }
+        let x = match self.unit {
+            CsvUnit::Metre => v,
+            CsvUnit::Millimetre => v * 1e-3,
+        };
+        crate::points::check_coordinate(axis, x).map_err(perr)?;
+        if let Some(mm) = self.both {
+            let t = cols[mm[k]];
+            let w: f64 = t
+                .parse()
+                .map_err(|_| perr(format!("{axis}_mm '{t}' is not a number")))?;
+            if !(w * 1e-3 - x).abs().le(&1e-6) {
+                return Err(perr(
+                    format!("{axis}_m {s} and {axis}_mm {t} disagree (by {:.6} m): give one set of columns", (w * 1e-3 - x).abs()),
+                ));
+            }
+        }
+        Ok(x)
+    }
 }
 
 /// Writes observations as CSV (metres, 6 decimals = micrometres), atomically.

@@ -187,162 +187,48 @@ pub fn parse_gsi_points(text: &str, path: &Path) -> Result<PointFile> {
     let mut target_height = 0.0;
     let mut pending_attrs: Vec<(u8, String)> = Vec::new();
     for b in &blocks {
-        let mut id: Option<String> = None;
-        let mut raw = RawShot::default();
-        let mut target: [Option<f64>; 3] = [None; 3];
-        let mut station: [Option<f64>; 3] = [None; 3];
-        let mut hi: Option<f64> = None;
-        let mut attrs = Vec::new();
-        let mut seen = Vec::new();
-        for w in &b.words {
-            let v = gsi::decode_word(w).map_err(|m| pf.perr(b.line, m))?;
-            if !matches!(v, Value::Ignored) {
-                if seen.contains(&w.wi) {
-                    return Err(pf.perr(
-                        b.line,
-                        format!(
-                            "word {:02} (column {}): a second word {:02} in one block",
-                            w.wi, w.column, w.wi
-                        ),
-                    ));
-                }
-                seen.push(w.wi);
-            }
-            let len_checked = |what: &str, x: f64| -> Result<f64> {
-                check_coordinate(what, x).map(|()| x).map_err(|m| {
-                    pf.perr(
-                        b.line,
-                        format!("word {:02} (column {}): {m}", w.wi, w.column),
-                    )
-                })
-            };
-            match (w.wi, v) {
-                (11, Value::PointId(s)) => id = Some(s),
-                (21, Value::Angle(a)) => raw.hz_rad = Some(a),
-                (22, Value::Angle(a)) => raw.v_rad = Some(a),
-                (31, Value::Length(x)) => raw.sd_m = Some(len_checked("slope distance", x)?),
-                (32, Value::Length(x)) => raw.hd_m = Some(len_checked("horizontal distance", x)?),
-                (33, Value::Length(x)) => raw.dh_m = Some(len_checked("height difference", x)?),
-                (81..=83, Value::Length(x)) => {
-                    target[(w.wi - 81) as usize] = Some(len_checked("coordinate", x)?)
-                }
-                (84..=86, Value::Length(x)) => {
-                    station[(w.wi - 84) as usize] = Some(len_checked("station coordinate", x)?)
-                }
-                (87, Value::Length(x)) => target_height = len_checked("reflector height", x)?,
-                (88, Value::Length(x)) => hi = Some(len_checked("instrument height", x)?),
-                (wi, Value::Text(t)) => attrs.push((wi, t)),
-                (wi, _) => *pf.ignored_words.entry(wi).or_default() += 1,
-            }
-        }
-        raw.target_height_m = target_height;
-        let has_measurement = raw.hz_rad.is_some()
-            || raw.v_rad.is_some()
-            || raw.sd_m.is_some()
-            || raw.hd_m.is_some()
-            || target.iter().any(Option::is_some);
-        let has_station = station.iter().any(Option::is_some) || hi.is_some();
-        if id.is_none() && !has_measurement && !has_station {
+        let w = decode_block(&mut pf, b, &mut target_height)?;
+        let has_measurement = w.raw.hz_rad.is_some()
+            || w.raw.v_rad.is_some()
+            || w.raw.sd_m.is_some()
+            || w.raw.hd_m.is_some()
+            || w.target.iter().any(Option::is_some);
+        let has_station = w.station.iter().any(Option::is_some) || w.hi.is_some();
+        if w.id.is_none() && !has_measurement && !has_station {
             // A code block (41 ...): attributes of the point before it, or of the next.
             match pf.records.last_mut() {
-                Some(r) => r.attributes.extend(attrs),
-                None => pending_attrs.extend(attrs),
+                Some(r) => r.attributes.extend(w.attrs),
+                None => pending_attrs.extend(w.attrs),
             }
             continue;
         }
         if has_station {
-            if station.iter().any(Option::is_some) && station.iter().any(Option::is_none) {
-                let missing = (0..3).find(|k| station[*k].is_none()).unwrap_or(0);
-                return Err(pf.perr(
-                    b.line,
-                    format!("block at column {}: station coordinates need words 84, 85 and 86; word {} is missing", b.column, 84 + missing),
-                ));
-            }
-            let enh = [
-                station[0].unwrap_or(0.0),
-                station[1].unwrap_or(0.0),
-                station[2].unwrap_or(0.0),
-            ];
-            let known = station[0].is_some();
-            let hi = hi.unwrap_or(0.0);
-            let same = pf
-                .setups
-                .last()
-                .is_some_and(|s| has_measurement && s.enh_m == enh && s.instrument_height_m == hi);
-            if !same {
-                let name = if has_measurement {
-                    format!("S{}", pf.setups.len() + 1)
-                } else {
-                    id.clone()
-                        .unwrap_or_else(|| format!("S{}", pf.setups.len() + 1))
-                };
-                pf.setups.push(Setup {
-                    name,
-                    line: b.line,
-                    enh_m: enh,
-                    known,
-                    instrument_height_m: hi,
-                });
-            }
+            add_setup(&mut pf, b, &w, has_measurement)?;
             if !has_measurement {
                 continue;
             }
         }
-        let Some(id) = id else {
+        let Some(id) = w.id.clone() else {
             return Err(pf.perr(
                 b.line,
                 format!("block at column {}: no point id (word 11)", b.column),
             ));
         };
         let setup = pf.setups.len().checked_sub(1);
-        let face = raw
+        let face = w
+            .raw
             .v_rad
             .map(|v| if v.rem_euclid(2.0 * PI) > PI { 2 } else { 1 });
-        let (kind, enh, reduced) = if target.iter().any(Option::is_some) {
-            let names = ["81 (easting)", "82 (northing)", "83 (height)"];
-            let mut xyz = [0.0; 3];
-            for k in 0..3 {
-                xyz[k] = target[k].ok_or_else(|| {
-                    pf.perr(
-                        b.line,
-                        format!("block at column {}: no word {}", b.column, names[k]),
-                    )
-                })?;
-            }
-            (Kind::Point, Some(xyz), false)
-        } else {
-            match reduce(setup.map(|k| &pf.setups[k]), &raw) {
-                Some(Ok(xyz)) => {
-                    for (k, v) in xyz.iter().enumerate() {
-                        check_coordinate(["easting", "northing", "height"][k], *v).map_err(
-                            |m| {
-                                pf.perr(
-                                    b.line,
-                                    format!("block at column {}: reduced {m}", b.column),
-                                )
-                            },
-                        )?;
-                    }
-                    (Kind::Point, Some(xyz), true)
-                }
-                Some(Err(m)) => {
-                    return Err(pf.perr(b.line, format!("block at column {}: {m}", b.column)))
-                }
-                None if raw.hz_rad.is_some() || raw.v_rad.is_some() => {
-                    (Kind::Direction, None, false)
-                }
-                None => (Kind::Empty, None, false),
-            }
-        };
+        let (kind, enh, reduced) = locate(&pf, b, &w, setup)?;
         let mut attributes = std::mem::take(&mut pending_attrs);
-        attributes.extend(attrs);
+        attributes.extend(w.attrs);
         pf.records.push(Record {
             line: b.line,
             column: b.column,
             id,
             kind,
             setup,
-            raw,
+            raw: w.raw,
             enh_m: enh,
             reduced,
             face,
@@ -356,6 +242,158 @@ pub fn parse_gsi_points(text: &str, path: &Path) -> Result<PointFile> {
         });
     }
     Ok(pf)
+}
+
+/// The words of one GSI block, decoded.
+struct BlockWords {
+    id: Option<String>,
+    raw: RawShot,
+    target: [Option<f64>; 3],
+    station: [Option<f64>; 3],
+    hi: Option<f64>,
+    attrs: Vec<(u8, String)>,
+}
+
+/// Decodes the words of block `b`: a word index twice is an error; a reflector height
+/// (word 87) holds for the following blocks too (`target_height`); words footmark does
+/// not use are counted in `pf.ignored_words`.
+fn decode_block(pf: &mut PointFile, b: &gsi::Block, target_height: &mut f64) -> Result<BlockWords> {
+    let mut w = BlockWords {
+        id: None,
+        raw: RawShot::default(),
+        target: [None; 3],
+        station: [None; 3],
+        hi: None,
+        attrs: Vec::new(),
+    };
+    let mut seen = Vec::new();
+    for word in &b.words {
+        let v = gsi::decode_word(word).map_err(|m| pf.perr(b.line, m))?;
+        if !matches!(v, Value::Ignored) {
+            if seen.contains(&word.wi) {
+                return Err(pf.perr(
+                    b.line,
+                    format!(
+                        "word {:02} (column {}): a second word {:02} in one block",
+                        word.wi, word.column, word.wi
+                    ),
+                ));
+            }
+            seen.push(word.wi);
+        }
+        let len_checked = |what: &str, x: f64| -> Result<f64> {
+            check_coordinate(what, x).map(|()| x).map_err(|m| {
+                pf.perr(
+                    b.line,
+                    format!("word {:02} (column {}): {m}", word.wi, word.column),
+                )
+            })
+        };
+        match (word.wi, v) {
+            (11, Value::PointId(s)) => w.id = Some(s),
+            (21, Value::Angle(a)) => w.raw.hz_rad = Some(a),
+            (22, Value::Angle(a)) => w.raw.v_rad = Some(a),
+            (31, Value::Length(x)) => w.raw.sd_m = Some(len_checked("slope distance", x)?),
+            (32, Value::Length(x)) => w.raw.hd_m = Some(len_checked("horizontal distance", x)?),
+            (33, Value::Length(x)) => w.raw.dh_m = Some(len_checked("height difference", x)?),
+            (81..=83, Value::Length(x)) => {
+                w.target[(word.wi - 81) as usize] = Some(len_checked("coordinate", x)?)
+            }
+            (84..=86, Value::Length(x)) => {
+                w.station[(word.wi - 84) as usize] = Some(len_checked("station coordinate", x)?)
+            }
+            (87, Value::Length(x)) => *target_height = len_checked("reflector height", x)?,
+            (88, Value::Length(x)) => w.hi = Some(len_checked("instrument height", x)?),
+            (wi, Value::Text(t)) => w.attrs.push((wi, t)),
+            (wi, _) => *pf.ignored_words.entry(wi).or_default() += 1,
+        }
+    }
+    w.raw.target_height_m = *target_height;
+    Ok(w)
+}
+
+/// A block with station words (84-86, 88): a new setup unless it repeats the last one
+/// (a measurement block that restates its station).
+fn add_setup(
+    pf: &mut PointFile,
+    b: &gsi::Block,
+    w: &BlockWords,
+    has_measurement: bool,
+) -> Result<()> {
+    let station = &w.station;
+    if station.iter().any(Option::is_some) && station.iter().any(Option::is_none) {
+        let missing = (0..3).find(|k| station[*k].is_none()).unwrap_or(0);
+        return Err(pf.perr(
+            b.line,
+            format!("block at column {}: station coordinates need words 84, 85 and 86; word {} is missing", b.column, 84 + missing),
+        ));
+    }
+    let enh = [
+        station[0].unwrap_or(0.0),
+        station[1].unwrap_or(0.0),
+        station[2].unwrap_or(0.0),
+    ];
+    let known = station[0].is_some();
+    let hi = w.hi.unwrap_or(0.0);
+    let same = pf
+        .setups
+        .last()
+        .is_some_and(|s| has_measurement && s.enh_m == enh && s.instrument_height_m == hi);
+    if !same {
+        let name = if has_measurement {
+            format!("S{}", pf.setups.len() + 1)
+        } else {
+            w.id.clone()
+                .unwrap_or_else(|| format!("S{}", pf.setups.len() + 1))
+        };
+        pf.setups.push(Setup {
+            name,
+            line: b.line,
+            enh_m: enh,
+            known,
+            instrument_height_m: hi,
+        });
+    }
+    Ok(())
+}
+
+/// Where a measurement block's point is: given coordinates (81-83), reduced from the
+/// polar observation at `setup`, a direction only, or nothing.
+fn locate(
+    pf: &PointFile,
+    b: &gsi::Block,
+    w: &BlockWords,
+    setup: Option<usize>,
+) -> Result<(Kind, Option<[f64; 3]>, bool)> {
+    if w.target.iter().any(Option::is_some) {
+        let names = ["81 (easting)", "82 (northing)", "83 (height)"];
+        let mut xyz = [0.0; 3];
+        for k in 0..3 {
+            xyz[k] = w.target[k].ok_or_else(|| {
+                pf.perr(
+                    b.line,
+                    format!("block at column {}: no word {}", b.column, names[k]),
+                )
+            })?;
+        }
+        return Ok((Kind::Point, Some(xyz), false));
+    }
+    Ok(match reduce(setup.map(|k| &pf.setups[k]), &w.raw) {
+        Some(Ok(xyz)) => {
+            for (k, v) in xyz.iter().enumerate() {
+                check_coordinate(["easting", "northing", "height"][k], *v).map_err(|m| {
+                    pf.perr(
+                        b.line,
+                        format!("block at column {}: reduced {m}", b.column),
+                    )
+                })?;
+            }
+            (Kind::Point, Some(xyz), true)
+        }
+        Some(Err(m)) => return Err(pf.perr(b.line, format!("block at column {}: {m}", b.column))),
+        None if w.raw.hz_rad.is_some() || w.raw.v_rad.is_some() => (Kind::Direction, None, false),
+        None => (Kind::Empty, None, false),
+    })
 }
 
 /// How point ids become (station, marker, role).
@@ -800,6 +838,25 @@ pub fn assemble(pf: &PointFile, opt: &AssembleOptions) -> Result<Assembled> {
             ));
         }
     }
+    let (survey, repeats) = average_groups(groups, opt.repeat_tolerance_m);
+    if survey.is_empty() {
+        return Err(SurveyError::Content {
+            path: pf.path.clone(),
+            message: "no measured points".to_string(),
+        });
+    }
+    Ok(Assembled {
+        survey,
+        unmatched,
+        repeats,
+    })
+}
+
+/// The survey of the grouped shots: each (station, marker, role) the mean of its shots
+/// (and their mean polar observation when every shot has one), stations in order of first
+/// appearance; repeated shots reported with their spread [m], flagged beyond
+/// `tolerance_m`.
+fn average_groups(groups: Vec<(PointKey, Vec<Shot>)>, tolerance_m: f64) -> (Survey, Vec<Repeat>) {
     let mut survey = Survey::default();
     let mut station_index: BTreeMap<String, usize> = BTreeMap::new();
     let mut repeats = Vec::new();
@@ -822,7 +879,7 @@ pub fn assemble(pf: &PointFile, opt: &AssembleOptions) -> Result<Assembled> {
                 role,
                 shots: n,
                 spread_m: spread,
-                flagged: spread > opt.repeat_tolerance_m,
+                flagged: spread > tolerance_m,
             });
         }
         let obs = Observation {
@@ -842,17 +899,7 @@ pub fn assemble(pf: &PointFile, opt: &AssembleOptions) -> Result<Assembled> {
             }
         }
     }
-    if survey.is_empty() {
-        return Err(SurveyError::Content {
-            path: pf.path.clone(),
-            message: "no measured points".to_string(),
-        });
-    }
-    Ok(Assembled {
-        survey,
-        unmatched,
-        repeats,
-    })
+    (survey, repeats)
 }
 
 /// Reads any supported survey file into a [`PointFile`]: GSI-8 or GSI-16 (from the
