@@ -69,7 +69,7 @@ fn shoe_noise_figures_are_refused_for_another_detector() {
             .arg(&zv),
     );
     assert!(
-        err.contains("--sigma-a is a parameter of the shoe detector, not of ared"),
+        err.contains("detector options: sigma_a is a parameter of the shoe detector, not of ared"),
         "{err}"
     );
     // ARED's JSON carries ARED's parameters only

@@ -274,3 +274,55 @@ fn detectors_serialise_flat_with_their_own_parameters_only() {
         .unwrap_err();
     assert!(e.to_string().contains("unknown variant `foo`"), "{e}");
 }
+
+#[test]
+fn overrides_change_only_what_is_given_and_refuse_shoe_figures_elsewhere() {
+    use footmark_ins::detect::DetectorOverrides;
+    let none = DetectorOverrides::default();
+    assert_eq!(none.build(Detector::pyshoe(), 100).unwrap(), Detector::pyshoe());
+    let ared = DetectorOverrides {
+        kind: Some(DetectorKind::Ared),
+        window_s: Some(0.05),
+        ..none
+    };
+    let d = ared.build(Detector::pyshoe(), 100).unwrap();
+    assert_eq!(d.statistic, Statistic::Ared);
+    assert_eq!(d.window, Window::Seconds { seconds: 0.05 });
+    assert_eq!(d.mode, WindowMode::Block);
+    // back to SHOE from a non-SHOE base: the paper's figures, one of them overridden
+    let shoe = DetectorOverrides {
+        kind: Some(DetectorKind::Shoe),
+        sigma_w: Some(0.002),
+        window: Some(7),
+        window_s: Some(1.0), // samples win
+        ..none
+    };
+    let d = shoe.build(d, 100).unwrap();
+    assert_eq!(
+        d.statistic,
+        Statistic::Shoe(ShoeNoise {
+            sigma_w: 0.002,
+            ..ShoeNoise::PAPER
+        })
+    );
+    assert_eq!(d.window, Window::Samples(7));
+    let bad = DetectorOverrides {
+        gravity: Some(9.81),
+        ..ared
+    };
+    assert_eq!(
+        bad.build(Detector::paper(), 100).unwrap_err().to_string(),
+        "gravity is a parameter of the shoe detector, not of ared"
+    );
+    let long = DetectorOverrides {
+        window: Some(101),
+        ..none
+    };
+    assert_eq!(
+        long.build(Detector::paper(), 100).unwrap_err(),
+        DetectError::BadWindow {
+            window: 101,
+            samples: 100
+        }
+    );
+}

@@ -2,10 +2,8 @@
 
 use super::common::NameFile;
 use super::common::{print_json, ImuInput};
-use anyhow::{bail, Context};
-use footmark_ins::detect::{
-    Detector, DetectorKind, ShoeNoise, Statistic, Threshold, Window, WindowMode,
-};
+use anyhow::Context;
+use footmark_ins::detect::{Detector, DetectorKind, DetectorOverrides, Threshold, WindowMode};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 
@@ -37,44 +35,24 @@ pub struct DetectorArgs {
 }
 
 impl DetectorArgs {
+    /// The options as the library's overrides of a preset.
+    pub fn overrides(&self) -> DetectorOverrides {
+        DetectorOverrides {
+            kind: self.detector,
+            mode: self.mode,
+            window: self.window,
+            window_s: self.window_s,
+            sigma_a: self.sigma_a,
+            sigma_w: self.sigma_w,
+            gravity: self.gravity,
+        }
+    }
+
     /// The detector: `base` with the options that were given, validated for `samples`.
-    /// The noise figures (`--sigma-a`, `--sigma-w`, `--gravity`) are SHOE's: with another
-    /// detector they are an error, not silently ignored.
     pub fn build(&self, base: Detector, samples: usize) -> anyhow::Result<Detector> {
-        let kind = self.detector.unwrap_or(base.kind());
-        let noise = base.shoe_noise().unwrap_or(ShoeNoise::PAPER);
-        let statistic = if kind == DetectorKind::Shoe {
-            Statistic::Shoe(ShoeNoise {
-                sigma_a: self.sigma_a.unwrap_or(noise.sigma_a),
-                sigma_w: self.sigma_w.unwrap_or(noise.sigma_w),
-                gravity: self.gravity.unwrap_or(noise.gravity),
-            })
-        } else {
-            let given = [
-                ("--sigma-a", self.sigma_a),
-                ("--sigma-w", self.sigma_w),
-                ("--gravity", self.gravity),
-            ];
-            if let Some((flag, _)) = given.iter().find(|(_, v)| v.is_some()) {
-                bail!(
-                    "detector options: {flag} is a parameter of the shoe detector, not of {}",
-                    kind.name()
-                );
-            }
-            Statistic::of_kind(kind, noise)
-        };
-        let window = match (self.window, self.window_s) {
-            (Some(w), _) => Window::Samples(w),
-            (None, Some(seconds)) => Window::Seconds { seconds },
-            (None, None) => base.window,
-        };
-        let d = Detector {
-            statistic,
-            window,
-            mode: self.mode.unwrap_or(base.mode),
-        };
-        d.validate(samples).context("detector options")?;
-        Ok(d)
+        self.overrides()
+            .build(base, samples)
+            .context("detector options")
     }
 }
 

@@ -159,6 +159,14 @@ pub enum DetectError {
         /// The sample index (0 for a fixed threshold).
         index: usize,
     },
+    /// A SHOE parameter given for another statistic (which has no such parameter).
+    #[error("{name} is a parameter of the shoe detector, not of {kind}")]
+    NotShoe {
+        /// The parameter (`sigma_a`, `sigma_w`, `gravity`).
+        name: &'static str,
+        /// The statistic it was given for (`ared`, `amvd`, `mbgtd`).
+        kind: &'static str,
+    },
     /// The ground-truth detector on a log without truth positions.
     #[error("the log has no ground-truth positions (needed by the ground-truth detector)")]
     NoTruth,
@@ -455,6 +463,69 @@ impl Detector {
             zv,
             window_samples,
         })
+    }
+}
+
+/// Options a user gives on top of a preset detector (`None` keeps the preset's value):
+/// the one place where command-line style options become a [`Detector`].
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct DetectorOverrides {
+    /// The statistic.
+    pub kind: Option<DetectorKind>,
+    /// Sliding windows or blocks.
+    pub mode: Option<WindowMode>,
+    /// Window W [samples] (takes precedence over `window_s`).
+    pub window: Option<usize>,
+    /// Window W [s] (converted at the log's rate).
+    pub window_s: Option<f64>,
+    /// SHOE's accelerometer noise sigma_a [m/s^2].
+    pub sigma_a: Option<f64>,
+    /// SHOE's gyroscope noise sigma_w [rad/s].
+    pub sigma_w: Option<f64>,
+    /// SHOE's gravity g [m/s^2].
+    pub gravity: Option<f64>,
+}
+
+impl DetectorOverrides {
+    /// `base` with the options that were given, checked for a log of `samples` samples.
+    /// SHOE keeps `base`'s noise figures unless overridden (the paper's when `base` is
+    /// not SHOE); a noise figure given for another statistic is an error
+    /// ([`DetectError::NotShoe`]), not silently ignored.
+    pub fn build(&self, base: Detector, samples: usize) -> Result<Detector, DetectError> {
+        let kind = self.kind.unwrap_or(base.kind());
+        let noise = base.shoe_noise().unwrap_or(ShoeNoise::PAPER);
+        let statistic = if kind == DetectorKind::Shoe {
+            Statistic::Shoe(ShoeNoise {
+                sigma_a: self.sigma_a.unwrap_or(noise.sigma_a),
+                sigma_w: self.sigma_w.unwrap_or(noise.sigma_w),
+                gravity: self.gravity.unwrap_or(noise.gravity),
+            })
+        } else {
+            let given = [
+                ("sigma_a", self.sigma_a),
+                ("sigma_w", self.sigma_w),
+                ("gravity", self.gravity),
+            ];
+            if let Some((name, _)) = given.iter().find(|(_, v)| v.is_some()) {
+                return Err(DetectError::NotShoe {
+                    name,
+                    kind: kind.name(),
+                });
+            }
+            Statistic::of_kind(kind, noise)
+        };
+        let window = match (self.window, self.window_s) {
+            (Some(w), _) => Window::Samples(w),
+            (None, Some(seconds)) => Window::Seconds { seconds },
+            (None, None) => base.window,
+        };
+        let d = Detector {
+            statistic,
+            window,
+            mode: self.mode.unwrap_or(base.mode),
+        };
+        d.validate(samples)?;
+        Ok(d)
     }
 }
 
