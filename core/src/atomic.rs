@@ -16,7 +16,6 @@
 //! never opened, renamed or mistaken for output: new names are created with `O_EXCL` and
 //! include the writer's process id and a counter.
 
-
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::{Mutex, Once};

@@ -40,6 +40,7 @@ pub enum EvalError {
     /// The filter failed.
     #[error(transparent)]
     Ins(#[from] InsError),
+    /// The 2D Umeyama fit failed.
     #[error("2D Umeyama alignment: {0}")]
     Geometry(#[from] GeometryError),
 }

@@ -279,7 +279,10 @@ fn detectors_serialise_flat_with_their_own_parameters_only() {
 fn overrides_change_only_what_is_given_and_refuse_shoe_figures_elsewhere() {
     use footmark_ins::detect::DetectorOverrides;
     let none = DetectorOverrides::default();
-    assert_eq!(none.build(Detector::pyshoe(), 100).unwrap(), Detector::pyshoe());
+    assert_eq!(
+        none.build(Detector::pyshoe(), 100).unwrap(),
+        Detector::pyshoe()
+    );
     let ared = DetectorOverrides {
         kind: Some(DetectorKind::Ared),
         window_s: Some(0.05),

@@ -15,8 +15,6 @@
 //!
 //! Navigation frame z-up, gravity along -z, metres, seconds, radians.
 
-#![warn(missing_docs)]
-
 mod gait;
 mod jet;
 mod motion;

@@ -207,7 +207,10 @@ fn cg_point(text: &str, tags: &[Tag<'_>], k: usize, lines: &Lines<'_>) -> Result
         _ => {
             return Err(lines.perr(
                 t.start,
-                format!("CgPoint '{name}': '{}' is not three numbers (northing easting elevation)", body.trim()),
+                format!(
+                    "CgPoint '{name}': '{}' is not three numbers (northing easting elevation)",
+                    body.trim()
+                ),
             ))
         }
     };
@@ -225,12 +228,16 @@ fn cg_point(text: &str, tags: &[Tag<'_>], k: usize, lines: &Lines<'_>) -> Result
 /// An `InstrumentSetup`'s `instrumentHeight` [m] (0 when absent).
 fn instrument_height(t: &Tag<'_>, id: &str, lines: &Lines<'_>) -> Result<f64> {
     match t.attr("instrumentHeight") {
-        Some(h) => h.parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| {
-            lines.perr(
-                t.start,
-                format!("InstrumentSetup '{id}': instrumentHeight '{h}' is not a number"),
-            )
-        }),
+        Some(h) => h
+            .parse::<f64>()
+            .ok()
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| {
+                lines.perr(
+                    t.start,
+                    format!("InstrumentSetup '{id}': instrumentHeight '{h}' is not a number"),
+                )
+            }),
         None => Ok(0.0),
     }
 }

@@ -319,7 +319,9 @@ impl CsvHeader {
                 csv_err(
                     path,
                     line,
-                    format!("header has no column '{name}' (expected station,marker,role,x_m,y_m,z_m)"),
+                    format!(
+                        "header has no column '{name}' (expected station,marker,role,x_m,y_m,z_m)"
+                    ),
                 )
             })
         };
@@ -336,8 +338,7 @@ impl CsvHeader {
                     return Err(csv_err(
                         path,
                         line,
-                        "header needs coordinate columns x_m,y_m,z_m or x_mm,y_mm,z_mm"
-                            .to_string(),
+                        "header needs coordinate columns x_m,y_m,z_m or x_mm,y_mm,z_mm".to_string(),
                     ))
                 }
             },
@@ -356,13 +357,25 @@ impl CsvHeader {
     }
 
     /// One point line: its station name and observation.
-    fn row<'c>(&self, cols: &[&'c str], line: usize, path: &Path) -> Result<(&'c str, Observation)> {
+    fn row<'c>(
+        &self,
+        cols: &[&'c str],
+        line: usize,
+        path: &Path,
+    ) -> Result<(&'c str, Observation)> {
         let perr = |message: String| csv_err(path, line, message);
-        let width = 1 + [self.station, self.marker, self.role, self.xyz[0], self.xyz[1], self.xyz[2]]
-            .into_iter()
-            .chain(self.both.iter().flatten().copied())
-            .max()
-            .unwrap_or(0);
+        let width = 1 + [
+            self.station,
+            self.marker,
+            self.role,
+            self.xyz[0],
+            self.xyz[1],
+            self.xyz[2],
+        ]
+        .into_iter()
+        .chain(self.both.iter().flatten().copied())
+        .max()
+        .unwrap_or(0);
         if cols.len() < width {
             return Err(perr(format!(
                 "expected at least {width} fields, found {}",
@@ -422,9 +435,10 @@ impl CsvHeader {
                 .parse()
                 .map_err(|_| perr(format!("{axis}_mm '{t}' is not a number")))?;
             if !(w * 1e-3 - x).abs().le(&1e-6) {
-                return Err(perr(
-                    format!("{axis}_m {s} and {axis}_mm {t} disagree (by {:.6} m): give one set of columns", (w * 1e-3 - x).abs()),
-                ));
+                return Err(perr(format!(
+                    "{axis}_m {s} and {axis}_mm {t} disagree (by {:.6} m): give one set of columns",
+                    (w * 1e-3 - x).abs()
+                )));
             }
         }
         Ok(x)

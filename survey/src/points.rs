@@ -382,10 +382,7 @@ fn locate(
         Some(Ok(xyz)) => {
             for (k, v) in xyz.iter().enumerate() {
                 check_coordinate(["easting", "northing", "height"][k], *v).map_err(|m| {
-                    pf.perr(
-                        b.line,
-                        format!("block at column {}: reduced {m}", b.column),
-                    )
+                    pf.perr(b.line, format!("block at column {}: reduced {m}", b.column))
                 })?;
             }
             (Kind::Point, Some(xyz), true)
