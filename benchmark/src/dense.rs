@@ -107,7 +107,10 @@ pub enum TimeOffset {
     Given(f64),
     /// Estimated, within `max_abs_s` [s] of the initial guess (0 when the two time spans
     /// overlap, else the difference of their start times).
-    Estimate { max_abs_s: f64 },
+    Estimate {
+        /// The search half-width [s] around the initial guess.
+        max_abs_s: f64,
+    },
 }
 
 /// Options of [`score_dense`].

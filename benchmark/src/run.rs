@@ -378,7 +378,7 @@ fn prepare(
         let key = detector_key(d);
         if !statistics.contains_key(key) {
             let s = detector_of(d)
-                .try_statistic(&loaded.log)
+                .statistic(&loaded.log)
                 .map_err(|e| BenchError::Ins {
                     trial: t.id.clone(),
                     variant: name.to_string(),

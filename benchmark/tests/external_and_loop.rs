@@ -41,7 +41,7 @@ fn opts() -> RunOptions {
 /// footmark's INS with the paper's detector and EKF and a fixed threshold on `imu`.
 fn footmark_trajectory(imu: &Path, gamma: f64) -> footmark_core::Trajectory {
     let (log, _) = read_imu_checked(imu, &CsvOptions::default(), false).unwrap();
-    let stat = Detector::paper().try_statistic(&log).unwrap();
+    let stat = Detector::paper().statistic(&log).unwrap();
     let zv = decide(&stat, &Threshold::Fixed(gamma)).unwrap();
     ekf_run(&log, &zv, &EkfConfig::paper()).unwrap()
 }

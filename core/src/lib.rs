@@ -12,6 +12,8 @@
 //! - [`progress`]: the one progress helper (stderr, hidden off a terminal).
 //! - [`hallway`]: the paper's hallway (markers, corner, visit sequence; marker ids `u32`).
 
+#![warn(missing_docs)]
+
 pub mod atomic;
 pub mod geometry;
 pub mod hallway;

@@ -65,7 +65,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let name = p.file_stem().unwrap().to_string_lossy().into_owned();
             T {
                 labelled: labels.contains_key(&name),
-                stat: det.try_statistic(&tr.log).unwrap(),
+                stat: det.statistic(&tr.log).unwrap(),
                 name,
                 log: tr.log,
             }

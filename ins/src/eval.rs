@@ -17,18 +17,30 @@ use nalgebra::{Rotation2, Vector3};
 /// Errors of the evaluation.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum EvalError {
+    /// Estimate and truth of different lengths.
     #[error("estimate has {estimate} positions but truth has {truth}")]
-    Length { estimate: usize, truth: usize },
+    Length {
+        /// Positions of the estimate.
+        estimate: usize,
+        /// Positions of the truth.
+        truth: usize,
+    },
+    /// A truth track of dropouts only.
     #[error("no truth position is finite (every row is a dropout)")]
     NoTruth,
+    /// A pyshoe trial without the requested `zv_*` field.
     #[error("trial has no zero-velocity field '{0}'")]
     MissingZv(String),
+    /// A pyshoe trial without the requested `G_*_opt` field.
     #[error("trial has no threshold field '{0}'")]
     MissingGamma(String),
+    /// The detector failed.
     #[error(transparent)]
     Detect(#[from] crate::detect::DetectError),
+    /// The filter failed.
     #[error(transparent)]
     Ins(#[from] InsError),
+    /// The 2D Umeyama fit failed.
     #[error("2D Umeyama alignment: {0}")]
     Geometry(#[from] GeometryError),
 }
@@ -184,9 +196,13 @@ pub fn umeyama_2d(
 /// Errors of one trial [m], all after pyshoe's alignment except `rmse_2d_umeyama`.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct TrialErrors {
+    /// pyshoe's ARMSE [m] in the horizontal plane (mean over samples of the 2D error).
     pub armse_2d: f64,
+    /// pyshoe's ARMSE [m] in 3D.
     pub armse_3d: f64,
+    /// Root mean square 2D error [m].
     pub rmse_2d: f64,
+    /// Root mean square 3D error [m].
     pub rmse_3d: f64,
     /// 2D RMSE after a 2D Umeyama alignment instead (labelled alternative).
     pub rmse_2d_umeyama: f64,
@@ -247,9 +263,7 @@ pub fn evaluate_trial_with(
             .get(name)
             .cloned()
             .ok_or_else(|| EvalError::MissingZv(name.clone()))?,
-        ZvSource::Detector(d, gamma) => {
-            crate::detect::decide(&d.try_statistic(&trial.log)?, gamma)?
-        }
+        ZvSource::Detector(d, gamma) => d.detect(&trial.log, gamma)?.zv,
     };
     let traj = ekf::smoother::run_with(&trial.log, &flags, cfg, smoother)?;
     score(&traj.positions(), truth)
@@ -258,7 +272,7 @@ pub fn evaluate_trial_with(
 #[cfg(feature = "io")]
 /// The stored threshold `G_<detector>_opt` of a trial.
 pub fn stored_gamma(trial: &PyshoeTrial, d: &Detector) -> Result<f64, EvalError> {
-    let name = format!("G_{}_opt", d.kind.name());
+    let name = format!("G_{}_opt", d.kind().name());
     trial
         .gammas
         .get(&name)

@@ -34,7 +34,7 @@ fn auto_threshold_is_near_the_oracle_at_every_rate() {
     for rate in [100.0, 125.0, 200.0, 400.0] {
         for motion in [MotionType::Walking, MotionType::Running] {
             let t = trial(rate, motion);
-            let stat = det.try_statistic(&t.log).unwrap();
+            let stat = det.statistic(&t.log).unwrap();
             let g = AutoThreshold::default()
                 .thresholds(&stat, t.log.rate_hz())
                 .unwrap();
@@ -61,7 +61,7 @@ fn auto_threshold_is_near_the_oracle_at_every_rate() {
 #[test]
 fn implausible_zero_velocity_shares_are_warned_about() {
     let t = trial(100.0, MotionType::Walking);
-    let stat = Detector::paper().try_statistic(&t.log).unwrap();
+    let stat = Detector::paper().statistic(&t.log).unwrap();
     let all = decide(&stat, &Threshold::Fixed(1e15)).unwrap();
     let w = ZvShare::measure(&stat, &all, 100.0).warning().unwrap();
     assert!(w.contains("too high"), "{w}");
@@ -91,7 +91,7 @@ fn auto_threshold_on_the_real_trials_is_within_one_and_a_half_times_the_oracle()
     let mut day = Vec::new();
     for p in &paths {
         let t = read_pyshoe_mat(p).unwrap();
-        let stat = det.try_statistic(&t.log).unwrap();
+        let stat = det.statistic(&t.log).unwrap();
         let rate = footmark_ins::adaptive::auto_rate_hz(t.log.t());
         let score = |a: &AutoThreshold| {
             let g = a.thresholds(&stat, rate).unwrap();

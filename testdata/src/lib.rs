@@ -1,6 +1,8 @@
 //! Location of the shared real data (`../shared` beside the workspace), for tests,
 //! benchmarks and examples. `FOOTMARK_SHARED` overrides it.
 
+#![warn(missing_docs)]
+
 use std::path::PathBuf;
 
 /// The shared folder: `$FOOTMARK_SHARED`, else `../shared` next to the workspace root.

@@ -3,7 +3,7 @@
 use super::common::NameFile;
 use super::common::{print_json, ImuInput};
 use anyhow::Context;
-use footmark_ins::detect::{decide, Detector, DetectorKind, Threshold, WindowMode};
+use footmark_ins::detect::{Detector, DetectorKind, DetectorOverrides, Threshold, WindowMode};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 
@@ -12,49 +12,48 @@ use std::path::{Path, PathBuf};
 #[derive(clap::Args, Debug, Clone, Default)]
 pub struct DetectorArgs {
     /// Detector: shoe, ared, amvd or mbgtd
-    #[arg(long, value_parser = parse_kind)]
+    #[arg(long, value_enum, ignore_case = true)]
     pub detector: Option<DetectorKind>,
     /// Window mode: sliding (every sample's window) or block (pyshoe's blocks)
-    #[arg(long, value_parser = parse_mode)]
+    #[arg(long, value_enum, ignore_case = true)]
     pub mode: Option<WindowMode>,
     /// Window length W [samples]
-    #[arg(long)]
+    #[arg(long, conflicts_with = "window_s")]
     pub window: Option<usize>,
-    /// Accelerometer noise std sigma_a [m/s^2] (SHOE)
+    /// Window length W [s] (converted at the recording's rate: round(s * rate) samples)
+    #[arg(long, value_name = "SECONDS", value_parser = super::common::parse_positive)]
+    pub window_s: Option<f64>,
+    /// Accelerometer noise std sigma_a [m/s^2] (SHOE only)
     #[arg(long)]
     pub sigma_a: Option<f64>,
-    /// Gyroscope noise std sigma_w [rad/s] (SHOE)
+    /// Gyroscope noise std sigma_w [rad/s] (SHOE only)
     #[arg(long)]
     pub sigma_w: Option<f64>,
-    /// Gravity magnitude g [m/s^2] (SHOE)
+    /// Gravity magnitude g [m/s^2] (SHOE only)
     #[arg(long)]
     pub gravity: Option<f64>,
 }
 
 impl DetectorArgs {
+    /// The options as the library's overrides of a preset.
+    pub fn overrides(&self) -> DetectorOverrides {
+        DetectorOverrides {
+            kind: self.detector,
+            mode: self.mode,
+            window: self.window,
+            window_s: self.window_s,
+            sigma_a: self.sigma_a,
+            sigma_w: self.sigma_w,
+            gravity: self.gravity,
+        }
+    }
+
     /// The detector: `base` with the options that were given, validated for `samples`.
     pub fn build(&self, base: Detector, samples: usize) -> anyhow::Result<Detector> {
-        let d = Detector {
-            kind: self.detector.unwrap_or(base.kind),
-            mode: self.mode.unwrap_or(base.mode),
-            window: self.window.unwrap_or(base.window),
-            sigma_a: self.sigma_a.unwrap_or(base.sigma_a),
-            sigma_w: self.sigma_w.unwrap_or(base.sigma_w),
-            gravity: self.gravity.unwrap_or(base.gravity),
-        };
-        d.validate(samples).context("detector options")?;
-        Ok(d)
+        self.overrides()
+            .build(base, samples)
+            .context("detector options")
     }
-}
-
-fn parse_kind(s: &str) -> Result<DetectorKind, String> {
-    s.parse()
-        .map_err(|e: footmark_ins::detect::DetectError| e.to_string())
-}
-
-fn parse_mode(s: &str) -> Result<WindowMode, String> {
-    s.parse()
-        .map_err(|e: footmark_ins::detect::DetectError| e.to_string())
 }
 
 #[derive(clap::Args, Debug)]
@@ -94,9 +93,9 @@ pub fn write_zv_csv(path: &Path, t: &[f64], stat: &[f64], zv: &[bool]) -> anyhow
 pub fn run(a: Args) -> anyhow::Result<()> {
     let log = a.input.read(&a.file)?;
     let det = a.det.build(Detector::paper(), log.len())?;
-    let stat = det.try_statistic(&log)?;
-    let zv = decide(&stat, &Threshold::Fixed(a.gamma))?;
-    write_zv_csv(&a.out, log.t(), &stat, &zv)?;
+    let found = det.detect(&log, &Threshold::Fixed(a.gamma))?;
+    let (stat, zv) = (&found.statistic, &found.zv);
+    write_zv_csv(&a.out, log.t(), stat, zv)?;
     let stationary = zv.iter().filter(|&&z| z).count();
     if a.json {
         print_json(&json!({

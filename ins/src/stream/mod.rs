@@ -48,7 +48,9 @@ pub enum StreamThreshold<'m> {
     /// The adaptive threshold: a motion classifier and its gammas (batch schedule of
     /// [`crate::adaptive::AdaptiveSchedule::compute`], reproduced exactly).
     Adaptive {
+        /// The classifier.
         model: &'m Model,
+        /// Its gammas and mean filter.
         params: AdaptiveThreshold,
     },
     /// The automatic threshold from the recording's own statistic (the batch
@@ -62,7 +64,9 @@ pub enum StreamThreshold<'m> {
 pub enum ZvSource<'m> {
     /// A detector and its threshold.
     Detect {
+        /// The detector (window in samples).
         detector: Detector,
+        /// Its threshold.
         threshold: StreamThreshold<'m>,
     },
     /// The caller gives one flag per sample with [`InsStream::push`] (`true` = zero velocity).
@@ -72,22 +76,32 @@ pub enum ZvSource<'m> {
 /// Why the streamed INS stopped.
 #[derive(Debug, thiserror::Error)]
 pub enum StreamError {
+    /// Reading the input failed.
     #[error(transparent)]
     Read(#[from] ReadError),
+    /// The detector failed.
     #[error("detector: {0}")]
     Detect(#[from] DetectError),
+    /// The classifier failed.
     #[error("classifier: {0}")]
     Model(#[from] ModelError),
+    /// The automatic threshold failed.
     #[error(transparent)]
     Auto(#[from] AutoThresholdError),
+    /// The filter failed.
     #[error("EKF: {0}")]
     Ins(#[from] InsError),
+    /// [`ZvSource::Given`] without a flag for a sample.
     #[error("sample {index}: no zero-velocity flag given")]
-    MissingZv { index: usize },
+    MissingZv {
+        /// The sample index.
+        index: usize,
+    },
     /// The EKF takes its step from the whole file's nominal rate ([`DtSource::NominalRate`],
     /// the pyshoe preset), which a stream does not know in advance.
     #[error("the EKF's step from the file's nominal rate (the pyshoe preset) needs the whole recording: it cannot be streamed")]
     NeedsWholeRecording,
+    /// Writing the output failed.
     #[error("{0}")]
     Write(#[from] std::io::Error),
 }
@@ -453,6 +467,7 @@ impl Default for CsvRun {
 /// What [`run_csv`] returns besides the states.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct CsvRunSummary {
+    /// The streamed INS's summary.
     #[serde(flatten)]
     pub ins: InsSummary,
     /// Median sample rate of the file [Hz] (as [`crate::ImuLog::rate_hz`]).
@@ -528,27 +543,9 @@ pub fn run_csv(
     let mut ins = InsStream::new(cfg, zv, &what)?;
     let mut reader = CsvStream::open(path, &opts.csv)?;
     let block_bytes = opts.block_bytes.max(1);
-    type Msg = Result<Option<footmark_io::SampleBlock>, ReadError>;
-    let (tx, rx) = std::sync::mpsc::sync_channel::<Msg>(2);
+    let (tx, rx) = std::sync::mpsc::sync_channel::<BlockMsg>(2);
     std::thread::scope(|scope| {
-        scope.spawn(move || loop {
-            match reader.next_block(block_bytes) {
-                Ok(Some(b)) => {
-                    if tx.send(Ok(Some(b))).is_err() {
-                        return;
-                    }
-                }
-                Ok(None) => {
-                    // None: the end of a well-formed input
-                    let _ = tx.send(reader.finish().map(|()| None));
-                    return;
-                }
-                Err(e) => {
-                    let _ = tx.send(Err(e));
-                    return;
-                }
-            }
-        });
+        scope.spawn(move || read_blocks(&mut reader, block_bytes, &tx));
         let mut periods = PeriodStats::new();
         let mut out = StateBlock::with_capacity(BLOCK_STATES);
         let mut ended = false;
@@ -597,6 +594,37 @@ pub fn run_csv(
             warnings,
         })
     })
+}
+
+/// What the reader thread of [`run_csv`] hands on: a block, the end of a well-formed
+/// input (`None`), or the error that stopped it.
+type BlockMsg = Result<Option<footmark_io::SampleBlock>, ReadError>;
+
+/// Reads blocks of about `block_bytes` bytes and sends them until the end, an error, or
+/// a receiver that hung up.
+fn read_blocks<R: std::io::BufRead>(
+    reader: &mut CsvStream<R>,
+    block_bytes: usize,
+    tx: &std::sync::mpsc::SyncSender<BlockMsg>,
+) {
+    loop {
+        match reader.next_block(block_bytes) {
+            Ok(Some(b)) => {
+                if tx.send(Ok(Some(b))).is_err() {
+                    return;
+                }
+            }
+            Ok(None) => {
+                // None: the end of a well-formed input
+                let _ = tx.send(reader.finish().map(|()| None));
+                return;
+            }
+            Err(e) => {
+                let _ = tx.send(Err(e));
+                return;
+            }
+        }
+    }
 }
 
 /// The batch path's check of the rate `r` [Hz] against the model's (within 2 %), with
