@@ -129,9 +129,24 @@ pub struct Findings {
     pub walk_threshold_fails_on_running: bool,
 }
 
-/// The result of a campaign (serde; the JSON `footmark bench --json` prints).
+/// The `format` of a campaign's results.json.
+pub const RESULTS_FORMAT: &str = "footmark-bench-results";
+/// The results.json format version this library writes.
+pub const RESULTS_VERSION: u32 = 1;
+
+fn results_format() -> String {
+    RESULTS_FORMAT.to_string()
+}
+
+/// The result of a campaign (serde; results.json, format [`RESULTS_FORMAT`]).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CampaignResult {
+    /// [`RESULTS_FORMAT`].
+    #[serde(default = "results_format")]
+    pub format: String,
+    /// [`RESULTS_VERSION`].
+    #[serde(default)]
+    pub version: u32,
     /// Campaign name.
     pub name: String,
     /// Manifest file.
@@ -495,6 +510,8 @@ pub fn run_loaded(c: &Campaign, opts: &RunOptions) -> Result<CampaignResult, Ben
     let table2 = table2_by_alignment[0].clone();
     let findings = findings(&table2);
     Ok(CampaignResult {
+        format: RESULTS_FORMAT.to_string(),
+        version: RESULTS_VERSION,
         name: c.name.clone(),
         manifest: c.path.display().to_string(),
         variants: c.variants.clone(),

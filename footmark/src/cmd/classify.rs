@@ -3,7 +3,6 @@
 
 use super::common::NameFile;
 use super::common::{print_json, ImuInput};
-use anyhow::Context;
 use footmark_ins::adaptive::{AdaptiveSchedule, AdaptiveThreshold, MeanFilter};
 use footmark_ins::classify::Model;
 use serde_json::json;
@@ -132,19 +131,4 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     }
 }
 
-/// The adaptive threshold of `footmark ins --adaptive MODEL`: per-sample `gamma_walk` or
-/// `gamma_run` by the mean-filtered class of the model (batch form, hop K / 5, W_s = 15,
-/// filter threshold 0.2, walking class "walk").
-pub fn adaptive_threshold(
-    model_path: &std::path::Path,
-    log: &footmark_ins::ImuLog,
-    gamma_walk: f64,
-    gamma_run: f64,
-    what: &str,
-) -> anyhow::Result<footmark_ins::detect::Threshold> {
-    let model = Model::load(model_path)?;
-    let p = super::ins::adaptive_params(&model, gamma_walk, gamma_run);
-    let s = AdaptiveSchedule::compute(&model, log, &p, what)
-        .with_context(|| format!("classifying {what} with {}", model_path.display()))?;
-    Ok(footmark_ins::detect::Threshold::PerSample(s.gamma))
-}
+pub use footmark_study::adaptive::adaptive_threshold;

@@ -64,6 +64,16 @@ pub fn read_trial(path: &Path, strict: bool) -> anyhow::Result<footmark_ins::io:
     Ok(trial)
 }
 
+/// The pipelines read files the way the commands do (warnings on stderr and in the JSON).
+impl footmark_study::Inputs for ImuInput {
+    fn read_imu(&self, path: &Path) -> anyhow::Result<ImuLog> {
+        self.read(path)
+    }
+    fn read_trial(&self, path: &Path) -> anyhow::Result<footmark_ins::io::PyshoeTrial> {
+        read_trial(path, self.strict)
+    }
+}
+
 /// A clap parser for parameters that must be finite and > 0 (thresholds, rates).
 pub fn parse_positive(s: &str) -> Result<f64, String> {
     let v: f64 = s

@@ -2,7 +2,6 @@
 
 use super::common::NameFile;
 use super::common::{print_json, ImuInput};
-use anyhow::Context;
 use footmark_ins::detect::{decide, Detector, DetectorKind, Threshold, WindowMode};
 use serde_json::json;
 use std::path::{Path, PathBuf};
@@ -32,18 +31,21 @@ pub struct DetectorArgs {
 }
 
 impl DetectorArgs {
+    /// The options as the library's overrides of a preset.
+    pub fn overrides(&self) -> footmark_study::detector::DetectorOverrides {
+        footmark_study::detector::DetectorOverrides {
+            kind: self.detector,
+            mode: self.mode,
+            window: self.window,
+            sigma_a: self.sigma_a,
+            sigma_w: self.sigma_w,
+            gravity: self.gravity,
+        }
+    }
+
     /// The detector: `base` with the options that were given, validated for `samples`.
     pub fn build(&self, base: Detector, samples: usize) -> anyhow::Result<Detector> {
-        let d = Detector {
-            kind: self.detector.unwrap_or(base.kind),
-            mode: self.mode.unwrap_or(base.mode),
-            window: self.window.unwrap_or(base.window),
-            sigma_a: self.sigma_a.unwrap_or(base.sigma_a),
-            sigma_w: self.sigma_w.unwrap_or(base.sigma_w),
-            gravity: self.gravity.unwrap_or(base.gravity),
-        };
-        d.validate(samples).context("detector options")?;
-        Ok(d)
+        self.overrides().build(base, samples)
     }
 }
 

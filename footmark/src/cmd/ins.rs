@@ -17,7 +17,7 @@ use super::common::{print_json, ImuInput};
 use super::detect::DetectorArgs;
 use anyhow::{bail, Context};
 use footmark_ins::adaptive::{
-    auto_rate_hz, AdaptiveThreshold, AutoThreshold, MeanFilter, ZvShare, AUTO_RATE_PERIODS,
+    auto_rate_hz, AdaptiveThreshold, AutoThreshold, ZvShare, AUTO_RATE_PERIODS,
 };
 use footmark_ins::classify::Model;
 use footmark_ins::detect::{decide, Detector, Threshold};
@@ -223,18 +223,7 @@ pub struct Plan {
     pub strict: bool,
 }
 
-/// The classifier settings of the adaptive threshold for `model` (windows every K/5
-/// samples, the paper's mean filter, class `walk` walking, every other class running).
-pub fn adaptive_params(model: &Model, gamma_walk: f64, gamma_run: f64) -> AdaptiveThreshold {
-    let k = model.features.window.k;
-    AdaptiveThreshold {
-        gamma_walk,
-        gamma_run,
-        filter: MeanFilter::default(),
-        hop: (k / 5).max(1),
-        walk_class: "walk".to_string(),
-    }
-}
+pub use footmark_study::adaptive::adaptive_params;
 
 impl Plan {
     pub fn from_args(a: &Args) -> anyhow::Result<Self> {

@@ -1,18 +1,13 @@
 //! `footmark train`: train a motion classifier (RBF SVM) on labelled recordings with the
-//! paper's protocol, report held-out and cross-validated accuracy, save the model.
+//! paper's protocol, report held-out and cross-validated accuracy, save the model. The
+//! pipeline is `footmark_study::train::train`; this file turns the flags into its
+//! configuration.
 
-use super::common::NameFile;
 use super::common::{print_json, ImuInput};
 use anyhow::{bail, Context};
-use footmark_ins::classify::{
-    spaced_starts, ConfusionMatrix, FeatureKind, FeatureMatrix, FeatureSpec, GridSearch, Model,
-    PaperProtocol, SvmParams, WindowConfig,
-};
-use footmark_ins::io::MatValue;
-use footmark_ins::ImuLog;
-use serde_json::json;
-use std::path::{Path, PathBuf};
-use std::time::Instant;
+use footmark_ins::classify::{FeatureKind, PaperProtocol};
+use footmark_study::train::{train, ClassFiles, TrainConfig, TrainResult};
+use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
 #[command(
@@ -97,283 +92,83 @@ pub fn parse_class_arg(s: &str) -> anyhow::Result<(String, Vec<PathBuf>)> {
     Ok((name.to_string(), files))
 }
 
-struct Trial {
-    path: PathBuf,
-    class: usize,
-    log: ImuLog,
-}
-
-fn check_rate(log: &ImuLog, path: &Path, rate: f64) -> anyhow::Result<()> {
-    let r = log.rate_hz();
-    if (r - rate).abs() > 0.02 * rate {
-        bail!(
-            "{}: sampled at {r:.3} Hz, but the first recording is at {rate:.3} Hz (all must share one rate)",
-            path.display()
-        );
-    }
-    Ok(())
-}
-
-pub fn run(a: Args) -> anyhow::Result<()> {
-    let mut classes: Vec<String> = Vec::new();
-    let mut trials: Vec<Trial> = Vec::new();
+/// The `--class` and `--test-class` options as class file lists, checked.
+fn class_files(a: &Args) -> anyhow::Result<(Vec<ClassFiles>, Vec<ClassFiles>)> {
+    let mut classes: Vec<ClassFiles> = Vec::new();
     for arg in &a.class {
         let (name, files) = parse_class_arg(arg)?;
-        if classes.contains(&name) {
+        if classes.iter().any(|c| c.name == name) {
             bail!("--class '{name}' is given twice");
         }
-        classes.push(name);
-        for f in files {
-            let log = a.input.read(&f)?;
-            trials.push(Trial {
-                path: f,
-                class: classes.len() - 1,
-                log,
-            });
-        }
+        classes.push(ClassFiles { name, files });
     }
     if classes.len() < 2 {
         bail!("at least two --class options are needed");
     }
-    let mut test_trials: Vec<Trial> = Vec::new();
+    let mut tests = Vec::new();
     for arg in &a.test_class {
         let (name, files) = parse_class_arg(arg)?;
-        let class = classes
-            .iter()
-            .position(|c| *c == name)
-            .with_context(|| format!("--test-class '{name}' is not one of the --class names"))?;
-        for f in files {
-            let log = a.input.read(&f)?;
-            test_trials.push(Trial {
-                path: f,
-                class,
-                log,
-            });
+        if !classes.iter().any(|c| c.name == name) {
+            bail!("--test-class '{name}' is not one of the --class names");
         }
+        tests.push(ClassFiles { name, files });
     }
-    let rate = trials[0].log.rate_hz();
-    for t in trials.iter().chain(&test_trials) {
-        check_rate(&t.log, &t.path, rate)?;
-    }
-    let window = WindowConfig::from_rate(rate, a.window_s)?;
-    let spec = FeatureSpec {
-        kind: a.features,
-        window,
-    };
-    let protocol = PaperProtocol {
-        crop: a.crop,
-        windows_per_half: a.windows,
-    };
-    let dim = spec.dim();
-    let (mut xtr, mut xte) = (FeatureMatrix::new(dim), FeatureMatrix::new(dim));
-    let (mut ytr, mut yte, mut gtr) = (Vec::new(), Vec::new(), Vec::new());
-    for (ti, t) in trials.iter().enumerate() {
-        let what = t.path.display().to_string();
-        let (s_train, s_test) = protocol.split(t.log.len(), window.k, &what)?;
-        xtr.append(&spec.extract(&t.log, &s_train));
-        xte.append(&spec.extract(&t.log, &s_test));
-        ytr.extend(std::iter::repeat_n(t.class, s_train.len()));
-        gtr.extend(std::iter::repeat_n(ti, s_train.len()));
-        yte.extend(std::iter::repeat_n(t.class, s_test.len()));
-    }
-    let (mut xex, mut yex) = (FeatureMatrix::new(dim), Vec::new());
-    for t in &test_trials {
-        let begin = a.crop.min(t.log.len());
-        let end = t.log.len().saturating_sub(a.crop).max(begin);
-        let s = spaced_starts(
-            begin,
-            end,
-            window.k,
-            2 * a.windows,
-            &t.path.display().to_string(),
-        )?;
-        xex.append(&spec.extract(&t.log, &s));
-        yex.extend(std::iter::repeat_n(t.class, s.len()));
-    }
-    let gamma = a.gamma.unwrap_or(1.0 / dim as f64);
-    let mut params = SvmParams {
+    Ok((classes, tests))
+}
+
+/// The flags as the library configuration, in one place.
+pub fn config(a: &Args) -> anyhow::Result<TrainConfig> {
+    let (classes, test_classes) = class_files(a)?;
+    Ok(TrainConfig {
+        classes,
+        test_classes,
+        out: a.out.clone(),
+        features: a.features,
+        window_s: a.window_s,
         c: a.c,
-        gamma,
+        gamma: a.gamma,
+        grid_c: a.grid_c.clone(),
+        grid_gamma: a.grid_gamma.clone(),
+        folds: a.folds,
+        seed: a.seed,
+        protocol: PaperProtocol {
+            crop: a.crop,
+            windows_per_half: a.windows,
+        },
         cache_mib: a.cache_mib,
-        ..SvmParams::default()
-    };
-    // Cross-validation (and the grid search) on normalised training windows.
-    let norm = footmark_ins::classify::Normaliser::fit(spec.kind, window.k, &xtr);
-    let mut xtr_n = xtr.clone();
-    norm.apply(&mut xtr_n);
-    let mut grid_json = serde_json::Value::Null;
-    let mut cv_accuracy = None;
-    if a.folds >= 2 {
-        let grid = GridSearch {
-            c: if a.grid_c.is_empty() {
-                vec![params.c]
-            } else {
-                a.grid_c.clone()
-            },
-            gamma: if a.grid_gamma.is_empty() {
-                vec![params.gamma]
-            } else {
-                a.grid_gamma.clone()
-            },
-            folds: a.folds,
-            seed: a.seed,
-        };
-        eprintln!(
-            "cross-validating {} x {} grid cells with {} folds on {} windows",
-            grid.c.len(),
-            grid.gamma.len(),
-            grid.folds,
-            xtr_n.rows()
-        );
-        let r = grid.run(&xtr_n, &ytr, classes.len(), Some(&gtr), &params)?;
-        params.c = r.best.c;
-        params.gamma = r.best.gamma;
-        cv_accuracy = r.best.accuracy;
-        grid_json = serde_json::to_value(&r)?;
-    }
-    eprintln!(
-        "training on {} windows of {} features (C = {}, gamma = {})",
-        xtr.rows(),
-        dim,
-        params.c,
-        params.gamma
-    );
-    let t0 = Instant::now();
-    let model = Model::train(classes.clone(), spec, &xtr, &ytr, &params)?;
-    let train_s = t0.elapsed().as_secs_f64();
-    let t1 = Instant::now();
-    let pred = model.predict(&xte)?;
-    let predict_s = t1.elapsed().as_secs_f64();
-    let cm = ConfusionMatrix::new(classes.clone(), &yte, &pred);
-    let mut other_json = serde_json::Value::Null;
-    if !test_trials.is_empty() {
-        let p = model.predict(&xex)?;
-        let cm2 = ConfusionMatrix::new(classes.clone(), &yex, &p);
-        other_json = confusion_json(&cm2);
-    }
-    model.save(&a.out)?;
-    if let Some(path) = &a.export {
-        let mut xte_n = xte.clone();
-        model.normaliser.apply(&mut xte_n);
-        export_mat(
-            path,
-            &xtr_n_from(&model, &xtr),
-            &ytr,
-            &xte_n,
-            &yte,
-            &pred,
-            &params,
-        )
-        .name_file(path)?;
-    }
-    let count = |y: &[usize]| -> serde_json::Map<String, serde_json::Value> {
-        classes
-            .iter()
-            .enumerate()
-            .map(|(i, c)| (c.clone(), json!(y.iter().filter(|&&l| l == i).count())))
-            .collect()
-    };
-    let v = json!({
-        "model": a.out.display().to_string(),
-        "classes": classes,
-        "features": spec.kind.name(),
-        "k": window.k,
-        "rate_hz": rate,
-        "dim": dim,
-        "c": params.c,
-        "gamma": params.gamma,
-        "windows": { "train": count(&ytr), "test": count(&yte) },
-        "cv_accuracy": cv_accuracy,
-        "folds": a.folds,
-        "grid": grid_json,
-        "test": confusion_json(&cm),
-        "other_trials": other_json,
-        "n_support": model.svm.n_support(),
-        "train_s": train_s,
-        "predict_s_per_window": predict_s / xte.rows().max(1) as f64,
-    });
+        export: a.export.clone(),
+    })
+}
+
+pub fn run(a: Args) -> anyhow::Result<()> {
+    let config = config(&a)?;
+    let r = train(&config, &a.input)?;
     if a.json {
-        print_json(&v)
+        print_json(&serde_json::to_value(&r)?)
     } else {
-        println!(
-            "model {} ({} classes, {} support vectors)",
-            a.out.display(),
-            classes.len(),
-            model.svm.n_support()
-        );
-        println!("  training windows   {:?}", count(&ytr));
-        if let Some(cv) = cv_accuracy {
-            println!("  cross-validated    {:.2} %", 100.0 * cv);
-        }
-        println!(
-            "  test accuracy      {:.2} % (mean per class {:.2} %)",
-            100.0 * cm.accuracy(),
-            100.0 * cm.mean_accuracy()
-        );
-        println!("  training time      {train_s:.2} s");
+        print_summary(&r);
         Ok(())
     }
 }
 
-fn xtr_n_from(model: &Model, raw: &FeatureMatrix) -> FeatureMatrix {
-    let mut x = raw.clone();
-    model.normaliser.apply(&mut x);
-    x
-}
-
-fn confusion_json(cm: &ConfusionMatrix) -> serde_json::Value {
-    json!({
-        "accuracy": cm.accuracy(),
-        "mean_accuracy": cm.mean_accuracy(),
-        "per_class_accuracy": cm.per_class_accuracy(),
-        "confusion": cm.counts,
-    })
-}
-
-fn mat_matrix(x: &FeatureMatrix) -> MatValue {
-    // MATLAB is column-major: element (r, c) at c * rows + r.
-    let (rows, cols) = (x.rows(), x.dim());
-    let mut data = vec![0.0; rows * cols];
-    for r in 0..rows {
-        for (c, &v) in x.row(r).iter().enumerate() {
-            data[c * rows + r] = v;
-        }
+fn print_summary(r: &TrainResult) {
+    println!(
+        "model {} ({} classes, {} support vectors)",
+        r.model,
+        r.classes.len(),
+        r.n_support
+    );
+    let counts: serde_json::Map<String, serde_json::Value> = (r.windows.train.iter())
+        .map(|(c, n)| (c.clone(), serde_json::json!(n)))
+        .collect();
+    println!("  training windows   {counts:?}");
+    if let Some(cv) = r.cv_accuracy {
+        println!("  cross-validated    {:.2} %", 100.0 * cv);
     }
-    MatValue::Double { rows, cols, data }
-}
-
-fn mat_labels(y: &[usize]) -> MatValue {
-    MatValue::Int64 {
-        rows: y.len(),
-        cols: 1,
-        data: y.iter().map(|&v| v as i64).collect(),
-    }
-}
-
-fn export_mat(
-    path: &Path,
-    xtr: &FeatureMatrix,
-    ytr: &[usize],
-    xte: &FeatureMatrix,
-    yte: &[usize],
-    pred: &[usize],
-    p: &SvmParams,
-) -> std::io::Result<()> {
-    let scalar = |v: f64| MatValue::Double {
-        rows: 1,
-        cols: 1,
-        data: vec![v],
-    };
-    footmark_ins::io::write_mat(
-        path,
-        &[
-            ("train_x", mat_matrix(xtr)),
-            ("train_y", mat_labels(ytr)),
-            ("test_x", mat_matrix(xte)),
-            ("test_y", mat_labels(yte)),
-            ("footmark_pred", mat_labels(pred)),
-            ("C", scalar(p.c)),
-            ("gamma", scalar(p.gamma)),
-        ],
-    )
+    println!(
+        "  test accuracy      {:.2} % (mean per class {:.2} %)",
+        100.0 * r.test.accuracy,
+        100.0 * r.test.mean_accuracy
+    );
+    println!("  training time      {:.2} s", r.train_s);
 }

@@ -1,17 +1,14 @@
 //! `footmark tune`: the F-beta-optimal zero-velocity threshold `gamma` of a detector
-//! against motion-capture zero-velocity truth (paper section IV-A).
+//! against motion-capture zero-velocity truth (paper section IV-A). The pipeline is
+//! `footmark_study::tune::tune`; this file turns the flags into its configuration.
 
-use super::common::NameFile;
 use super::common::{print_json, ImuInput};
 use super::detect::DetectorArgs;
-use anyhow::{bail, Context};
+use anyhow::Context;
 use footmark_ins::detect::Detector;
-use footmark_ins::tune::{
-    read_labels, write_curve_csv, GammaTable, LogGrid, MocapDetector, Motion, OperatingPoint,
-    Smoothing, SubjectGammas, Sweep,
-};
-use serde_json::json;
-use std::path::{Path, PathBuf};
+use footmark_ins::tune::{LogGrid, MocapDetector, Motion, Smoothing};
+use footmark_study::tune::{tune, TuneConfig};
+use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
 #[command(after_help = "Examples:\n  \
@@ -71,42 +68,14 @@ pub struct Args {
     pub json: bool,
 }
 
-fn progress(n: usize) -> indicatif::ProgressBar {
-    use std::io::IsTerminal;
-    if std::io::stderr().is_terminal() {
-        indicatif::ProgressBar::new(n as u64)
-    } else {
-        indicatif::ProgressBar::hidden()
-    }
-}
-
-/// One file's statistic and truth, for both motions' speed thresholds when needed.
-struct FileScores {
-    name: String,
-    statistic: Vec<f64>,
-    truth: Vec<Option<bool>>,
-    motion: Option<Motion>,
-    /// Truth at the labelled motion's default speed threshold (for Table I).
-    label_truth: Option<Vec<Option<bool>>>,
-}
-
-fn point_json(p: &OperatingPoint) -> serde_json::Value {
-    json!({
-        "gamma": p.gamma,
-        "f_beta": p.f_beta,
-        "precision": p.precision,
-        "recall": p.recall,
-    })
-}
-
-pub fn run(a: Args) -> anyhow::Result<()> {
+/// The flags as the library configuration, in one place.
+pub fn config(a: &Args) -> anyhow::Result<TuneConfig> {
     let d = a.motion.defaults();
-    let speed = a.speed_threshold.unwrap_or(d.speed_threshold_mps);
-    let beta2 = a.beta2.unwrap_or(d.beta2);
     let smoothing = match a.smoothing {
         None => Smoothing::None,
         Some(window) => Smoothing::MovingAverage { window },
     };
+    let speed = a.speed_threshold.unwrap_or(d.speed_threshold_mps);
     let mocap = MocapDetector::new(speed)
         .context("--speed-threshold")?
         .with_smoothing(smoothing);
@@ -118,293 +87,37 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     if a.grid {
         grid.gammas().context("--grid-lo/--grid-hi/--grid-points")?;
     }
-    let labels = match &a.labels {
-        Some(p) => Some(read_labels(p)?), // the error names the file
-        None => None,
-    };
-    let base = if a.preset == "pyshoe" {
-        Detector::pyshoe()
-    } else {
-        Detector::paper()
-    };
-    let bar = progress(a.files.len());
-    let mut files = Vec::with_capacity(a.files.len());
-    let mut detector_used = None;
-    for f in &a.files {
-        let log = a.input.read(f)?;
-        let det = a
-            .det
-            .build(base, log.len())
-            .with_context(|| format!("detector for {}", f.display()))?;
-        detector_used = Some(det);
-        let truth = mocap
-            .truth(&log)
-            .with_context(|| format!("motion-capture truth of {}", f.display()))?;
-        let name = stem(f);
-        let motion = labels.as_ref().and_then(|l| l.get(&name).copied());
-        let label_truth = match motion {
-            Some(m) => Some(
-                MocapDetector::new(m.defaults().speed_threshold_mps)?
-                    .with_smoothing(smoothing)
-                    .truth(&log)?
-                    .zv,
-            ),
-            None => None,
-        };
-        files.push(FileScores {
-            name,
-            statistic: det.statistic(&log),
-            truth: truth.zv,
-            motion,
-            label_truth,
-        });
-        bar.inc(1);
-    }
-    bar.finish_and_clear();
-
-    let optimum = |s: &Sweep| -> anyhow::Result<OperatingPoint> {
-        Ok(if a.grid {
-            s.grid_optimum(&grid)?
+    Ok(TuneConfig {
+        files: a.files.clone(),
+        motion: a.motion,
+        mocap,
+        beta2: a.beta2.unwrap_or(d.beta2),
+        base: if a.preset == "pyshoe" {
+            Detector::pyshoe()
         } else {
-            s.optimum()
-        })
-    };
-    let pooled = Sweep::pooled(
-        files.iter().map(|f| (&f.statistic[..], &f.truth[..])),
-        beta2,
-    )
-    .context("pooling the trials")?;
-    let best = optimum(&pooled)?;
-    if let Some(path) = &a.curves {
-        let pts = if a.grid {
-            pooled.grid(&grid)?
-        } else {
-            pooled.exact()
-        };
-        write_curve_csv(path, &pts).name_file(path)?;
-    }
-    let mut per_file = Vec::new();
-    for f in &files {
-        let s = Sweep::new(&f.statistic, &f.truth, beta2)
-            .with_context(|| format!("scoring {}", f.name))?;
-        let p = optimum(&s)?;
-        let mut v = point_json(&p);
-        v["name"] = json!(f.name);
-        v["scored"] = json!(s.scored());
-        v["stationary"] = json!(s.stationary());
-        per_file.push(v);
-    }
-    let mut table_json = serde_json::Value::Null;
-    if let Some(path) = &a.table {
-        let mut t = GammaTable::default();
-        for f in &files {
-            let (Some(m), Some(lt)) = (f.motion, &f.label_truth) else {
-                eprintln!(
-                    "footmark tune: {} has no label; left out of the table",
-                    f.name
-                );
-                continue;
-            };
-            let s = Sweep::new(&f.statistic, lt, m.defaults().beta2)
-                .with_context(|| format!("scoring {}", f.name))?;
-            let g = optimum(&s)?.gamma;
-            t.subjects.push(SubjectGammas {
-                subject: f.name.clone(),
-                walk: (m == Motion::Walk).then_some(g),
-                run: (m == Motion::Run).then_some(g),
-            });
-        }
-        if t.subjects.is_empty() {
-            bail!(
-                "no file is labelled in {}",
-                a.labels
-                    .as_deref()
-                    .map(Path::display)
-                    .map(|d| d.to_string())
-                    .unwrap_or_default()
-            );
-        }
-        t.write(path).name_file(path)?;
-        table_json = t.to_json();
-    }
+            Detector::paper()
+        },
+        detector: a.det.overrides(),
+        grid: a.grid.then_some(grid),
+        curves: a.curves.clone(),
+        labels: a.labels.clone(),
+        table: a.table.clone(),
+    })
+}
 
-    let v = json!({
-        "files": files.len(),
-        "detector": detector_used,
-        "speed_threshold_mps": speed,
-        "smoothing": smoothing,
-        "beta2": beta2,
-        "search": if a.grid { json!({"grid": grid}) } else { json!("exact") },
-        "scored": pooled.scored(),
-        "stationary": pooled.stationary(),
-        "gamma": best.gamma,
-        "f_beta": best.f_beta,
-        "precision": best.precision,
-        "recall": best.recall,
-        "per_file": per_file,
-        "table": table_json,
-        "curves": a.curves.as_ref().map(|p| p.display().to_string()),
-    });
+pub fn run(a: Args) -> anyhow::Result<()> {
+    let config = config(&a)?;
+    let r = tune(&config, &a.input)?;
     if a.json {
-        print_json(&v)
-    } else {
-        println!(
-            "{} file(s), {} scored samples ({} stationary at < {speed} m/s), beta2 = {beta2}",
-            files.len(),
-            pooled.scored(),
-            pooled.stationary()
-        );
-        println!(
-            "optimal gamma {:.6e}: F_beta {:.4}, precision {:.4}, recall {:.4}",
-            best.gamma, best.f_beta, best.precision, best.recall
-        );
-        Ok(())
+        return print_json(&serde_json::to_value(&r)?);
     }
-}
-
-fn stem(p: &Path) -> String {
-    p.file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default()
-}
-
-/// How `vicon-eval --gamma fscore*` picks each trial's threshold.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum FscoreMode {
-    /// Each trial's own F-beta optimum against its own motion-capture truth.
-    PerTrial,
-    /// One gamma for all trials, pooled sample-wise.
-    Global,
-    /// Each trial gets the optimum of the other trials pooled (leave-one-out).
-    LeaveOneOut,
-}
-
-impl FscoreMode {
-    /// Name used in `--gamma` and the JSON: fscore, fscore-global, fscore-loo.
-    pub fn name(self) -> &'static str {
-        match self {
-            FscoreMode::PerTrial => "fscore",
-            FscoreMode::Global => "fscore-global",
-            FscoreMode::LeaveOneOut => "fscore-loo",
-        }
-    }
-}
-
-/// F-beta-tuned thresholds for pyshoe-vicon trials: per trial name, the gamma to use, and a
-/// JSON summary (motions used, which trials fell back to the walking defaults).
-pub struct FscoreGammas {
-    pub gammas: std::collections::BTreeMap<String, f64>,
-    pub summary: serde_json::Value,
-}
-
-/// Tunes `det`'s threshold on `files` (pyshoe .mat with per-sample truth). The motion of a
-/// trial comes from `labels.csv` in `dir` when it is listed there, otherwise the walking
-/// defaults apply (reported in `summary.unlabelled`). Each trial's truth uses its motion's
-/// speed threshold; per-trial tuning uses its motion's beta2, the pooled and leave-one-out
-/// modes pool all trials with the walking beta2 = 0.16 (most trials are walking or mixed).
-/// Each file is checked for plausibility (warnings; errors under `strict`).
-pub fn fscore_gammas(
-    dir: &Path,
-    files: &[PathBuf],
-    det_args: &DetectorArgs,
-    base: Detector,
-    mode: FscoreMode,
-    strict: bool,
-) -> anyhow::Result<FscoreGammas> {
-    use footmark_ins::tune::{leave_one_out, per_trial, pooled, Search, TrialScores};
-    let labels_path = dir.join("labels.csv");
-    let labels = if labels_path.is_file() {
-        read_labels(&labels_path)? // the error names the file
-    } else {
-        Default::default()
-    };
-    let bar = progress(files.len());
-    let mut trials = Vec::with_capacity(files.len());
-    let mut motions = Vec::with_capacity(files.len());
-    let mut unlabelled = Vec::new();
-    for f in files {
-        let name = stem(f);
-        let trial = super::common::read_trial(f, strict)?; // the error names the file
-        let motion = match labels.get(&name) {
-            Some(m) => *m,
-            None => {
-                unlabelled.push(name.clone());
-                Motion::Walk
-            }
-        };
-        let det = det_args
-            .build(base, trial.log.len())
-            .with_context(|| format!("detector for {}", f.display()))?;
-        let truth = MocapDetector::new(motion.defaults().speed_threshold_mps)?
-            .truth(&trial.log)
-            .with_context(|| format!("motion-capture truth of {}", f.display()))?;
-        trials.push(TrialScores {
-            name,
-            statistic: det.statistic(&trial.log),
-            truth: truth.zv,
-        });
-        motions.push(motion);
-        bar.inc(1);
-    }
-    bar.finish_and_clear();
-    if trials.is_empty() {
-        bail!("no trials to tune");
-    }
-    let walk_beta2 = Motion::Walk.defaults().beta2;
-    let points: Vec<OperatingPoint> = match mode {
-        FscoreMode::PerTrial => trials
-            .iter()
-            .zip(&motions)
-            .map(|(t, m)| {
-                per_trial(std::slice::from_ref(t), m.defaults().beta2, Search::Exact)
-                    .map(|v| v[0])
-                    .with_context(|| format!("tuning {}", t.name))
-            })
-            .collect::<anyhow::Result<_>>()?,
-        FscoreMode::Global => {
-            let p = pooled(&trials, walk_beta2, Search::Exact).context("pooled tuning")?;
-            vec![p; trials.len()]
-        }
-        FscoreMode::LeaveOneOut => {
-            if trials.len() < 2 {
-                bail!("leave-one-out tuning needs at least 2 trials");
-            }
-            leave_one_out(&trials, walk_beta2, Search::Exact).context("leave-one-out tuning")?
-        }
-    };
-    if !unlabelled.is_empty() {
-        eprintln!(
-            "footmark: {} of {} trials are not in {}: tuned with the walking defaults (0.1 m/s, beta2 0.16)",
-            unlabelled.len(),
-            trials.len(),
-            labels_path.display()
-        );
-    }
-    let gammas = trials
-        .iter()
-        .zip(&points)
-        .map(|(t, p)| (t.name.clone(), p.gamma))
-        .collect();
-    let per: Vec<_> = trials
-        .iter()
-        .zip(&points)
-        .zip(&motions)
-        .map(|((t, p), m)| {
-            let mut v = point_json(p);
-            v["name"] = json!(t.name);
-            v["motion"] = json!(m);
-            v
-        })
-        .collect();
-    let summary = json!({
-        "mode": mode.name(),
-        "labels": labels_path.display().to_string(),
-        "labelled": trials.len() - unlabelled.len(),
-        "unlabelled": unlabelled,
-        "unlabelled_defaults": "walk: speed threshold 0.1 m/s, beta2 0.16",
-        "pooled_beta2": (mode != FscoreMode::PerTrial).then_some(walk_beta2),
-        "global_gamma": (mode == FscoreMode::Global).then(|| points[0].gamma),
-        "per_trial": per,
-    });
-    Ok(FscoreGammas { gammas, summary })
+    println!(
+        "{} file(s), {} scored samples ({} stationary at < {} m/s), beta2 = {}",
+        r.files, r.scored, r.stationary, r.speed_threshold_mps, r.beta2
+    );
+    println!(
+        "optimal gamma {:.6e}: F_beta {:.4}, precision {:.4}, recall {:.4}",
+        r.gamma, r.f_beta, r.precision, r.recall
+    );
+    Ok(())
 }

@@ -32,5 +32,5 @@ pub use mocap::{MocapDetector, MocapTruth, Smoothing};
 pub use motion::{Motion, TuneDefaults};
 pub use score::{f_beta, Confusion, OperatingPoint};
 pub use sweep::{write_curve_csv, LogGrid, Sweep};
-pub use table::{GammaTable, SubjectGammas};
+pub use table::{GammaTable, SubjectGammas, TABLE1_FORMAT, TABLE1_VERSION};
 pub use trials::{leave_one_out, per_trial, pooled, Search, TrialScores};

@@ -5,6 +5,11 @@ use crate::io::write_atomic;
 use serde::Serialize;
 use std::path::Path;
 
+/// The `format` of a Table I JSON file ([`GammaTable::write`] to `*.json`).
+pub const TABLE1_FORMAT: &str = "footmark-table1";
+/// The Table I JSON format version.
+pub const TABLE1_VERSION: u32 = 1;
+
 /// The optimal thresholds of one subject (or one trial, when subjects are unknown).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SubjectGammas {
@@ -128,8 +133,12 @@ impl GammaTable {
             .and_then(|e| e.to_str())
             .map(|e| e.to_ascii_lowercase());
         let text = match ext.as_deref() {
-            Some("json") => serde_json::to_string_pretty(&self.to_json())
-                .map_err(|e| TuneError::Write(e.to_string()))?,
+            Some("json") => {
+                let mut v = self.to_json();
+                v["format"] = TABLE1_FORMAT.into();
+                v["version"] = TABLE1_VERSION.into();
+                serde_json::to_string_pretty(&v).map_err(|e| TuneError::Write(e.to_string()))?
+            }
             Some("csv") => self.to_csv(),
             _ => self.to_markdown(),
         };

@@ -1,0 +1,39 @@
+//! The adaptive threshold of a trained walk/run classifier, as `footmark ins --adaptive`
+//! and `footmark vicon-eval --adaptive MODEL` use it.
+
+use anyhow::Context;
+use footmark_ins::adaptive::{AdaptiveSchedule, AdaptiveThreshold, MeanFilter};
+use footmark_ins::classify::Model;
+use footmark_ins::detect::Threshold;
+use footmark_ins::ImuLog;
+use std::path::Path;
+
+/// The adaptive-threshold settings for `model`: `gamma_walk` while the mean-filtered class
+/// is `walk`, `gamma_run` otherwise (units of the detector statistic), windows every K/5
+/// samples.
+pub fn adaptive_params(model: &Model, gamma_walk: f64, gamma_run: f64) -> AdaptiveThreshold {
+    let k = model.features.window.k;
+    AdaptiveThreshold {
+        gamma_walk,
+        gamma_run,
+        filter: MeanFilter::default(),
+        hop: (k / 5).max(1),
+        walk_class: "walk".to_string(),
+    }
+}
+
+/// The per-sample threshold of `log` from the classifier at `model_path` (`what` names the
+/// recording in errors).
+pub fn adaptive_threshold(
+    model_path: &Path,
+    log: &ImuLog,
+    gamma_walk: f64,
+    gamma_run: f64,
+    what: &str,
+) -> anyhow::Result<Threshold> {
+    let model = Model::load(model_path)?;
+    let p = adaptive_params(&model, gamma_walk, gamma_run);
+    let s = AdaptiveSchedule::compute(&model, log, &p, what)
+        .with_context(|| format!("classifying {what} with {}", model_path.display()))?;
+    Ok(Threshold::PerSample(s.gamma))
+}

@@ -1,0 +1,54 @@
+//! The footmark study pipelines: what the `footmark` commands compute, as library
+//! functions over the navigation, survey, benchmark and report libraries.
+//!
+//! Each pipeline takes one configuration value (the commands build it from their flags in
+//! one place) and returns a typed result, which is also the JSON the command prints or
+//! writes. Every result file carries a `format` name and a `version` ([`results`]), and
+//! [`collect`] reads a folder of them back into a report input by those tags, never by
+//! sniffing fields or file names.
+//!
+//! - [`vicon`]: the INS on every pyshoe-vicon trial of a folder, pyshoe's ARMSE and RMSE.
+//! - [`fscore`]: F-beta-tuned thresholds of such trials (`vicon-eval --gamma fscore*`).
+//! - [`tune`]: the F-beta-optimal threshold of files with motion-capture truth (`tune`).
+//! - [`train`]: the paper's classifier training protocol (`train`, and the demo's).
+//! - [`table1`]: the simulated motion-capture Table I sweep (demo).
+//! - [`demo`]: the demo's steps (simulate, tune, survey, train, benchmark, report).
+//!
+//! Units are SI (m, s, rad, m/s^2), the navigation frame is z-up; time is in s.
+//! Errors are `anyhow` errors that name the file first, then the place, then the cause.
+
+pub mod adaptive;
+pub mod collect;
+pub mod demo;
+pub mod detector;
+pub mod fscore;
+pub mod inputs;
+mod progress;
+pub mod results;
+pub mod table1;
+pub mod train;
+pub mod tune;
+pub mod vicon;
+
+pub use inputs::Inputs;
+pub use results::{ResultFile, ResultFormat};
+
+/// Names a file in an error once, first: `path: cause`, unless the error already names it
+/// (the readers and writers of the libraries do).
+pub(crate) trait NameFile<T> {
+    fn name_file(self, path: &std::path::Path) -> anyhow::Result<T>;
+}
+
+impl<T, E: Into<anyhow::Error>> NameFile<T> for Result<T, E> {
+    fn name_file(self, path: &std::path::Path) -> anyhow::Result<T> {
+        self.map_err(|e| {
+            let e: anyhow::Error = e.into();
+            let name = path.display().to_string();
+            if format!("{e:#}").contains(&name) {
+                e
+            } else {
+                e.context(name)
+            }
+        })
+    }
+}

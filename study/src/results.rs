@@ -1,0 +1,109 @@
+//! Typed result files: every result a pipeline writes or prints is a serde struct whose
+//! JSON carries `format` (a name such as `footmark-vicon-eval`) and `version`, as the
+//! campaign manifest does; [`read_result`] reads a file back by those two fields.
+
+use crate::train::TrainResult;
+use crate::tune::{TuneResult, TuneTable};
+use crate::vicon::ViconEvalResult;
+use anyhow::{bail, Context};
+use footmark_benchmark::CampaignResult;
+use serde::de::DeserializeOwned;
+use serde::Serialize;
+use std::path::Path;
+
+/// A result type with its file format name and version.
+pub trait ResultFormat: Serialize + DeserializeOwned {
+    /// The value of the `format` field.
+    const FORMAT: &'static str;
+    /// The value of the `version` field this library writes and reads.
+    const VERSION: u32;
+}
+
+impl ResultFormat for ViconEvalResult {
+    const FORMAT: &'static str = "footmark-vicon-eval";
+    const VERSION: u32 = 1;
+}
+
+impl ResultFormat for TuneResult {
+    const FORMAT: &'static str = "footmark-tune";
+    const VERSION: u32 = 1;
+}
+
+impl ResultFormat for TuneTable {
+    const FORMAT: &'static str = footmark_ins::tune::TABLE1_FORMAT;
+    const VERSION: u32 = footmark_ins::tune::TABLE1_VERSION;
+}
+
+impl ResultFormat for TrainResult {
+    const FORMAT: &'static str = "footmark-train";
+    const VERSION: u32 = 1;
+}
+
+impl ResultFormat for CampaignResult {
+    const FORMAT: &'static str = footmark_benchmark::RESULTS_FORMAT;
+    const VERSION: u32 = footmark_benchmark::RESULTS_VERSION;
+}
+
+/// One result file, by its `format`.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ResultFile {
+    /// `footmark vicon-eval --json`.
+    ViconEval(ViconEvalResult),
+    /// `footmark tune --json`.
+    Tune(TuneResult),
+    /// `footmark tune --table FILE.json`.
+    Table1(TuneTable),
+    /// `footmark train --json`.
+    Train(TrainResult),
+    /// `footmark bench`'s results.json (and the demo's bench.json).
+    Bench(Box<CampaignResult>),
+}
+
+#[derive(serde::Deserialize)]
+struct Tag {
+    format: Option<String>,
+    version: Option<serde_json::Value>,
+}
+
+fn parse<T: ResultFormat>(text: &str, version: Option<&serde_json::Value>) -> anyhow::Result<T> {
+    match version.and_then(serde_json::Value::as_u64) {
+        Some(v) if v == u64::from(T::VERSION) => {}
+        Some(v) => bail!(
+            "`version`: {} version {v} is not supported (this footmark reads version {})",
+            T::FORMAT,
+            T::VERSION
+        ),
+        None => bail!("`version`: expected the {} version number", T::FORMAT),
+    }
+    serde_json::from_str(text).with_context(|| format!("not a valid {} file", T::FORMAT))
+}
+
+/// Reads the result file at `path`: `Ok(None)` when it is JSON without a known `format`.
+/// Errors name the file, then the field or line and column, then the cause.
+pub fn read_result(path: &Path) -> anyhow::Result<Option<ResultFile>> {
+    let text = std::fs::read_to_string(path).with_context(|| path.display().to_string())?;
+    let tag: Tag = match serde_json::from_str::<serde_json::Value>(&text) {
+        Ok(v) => serde_json::from_value(v).unwrap_or(Tag {
+            format: None,
+            version: None,
+        }),
+        Err(e) => {
+            return Err(anyhow::Error::new(e).context(format!("{}: not JSON", path.display())))
+        }
+    };
+    let v = tag.version.as_ref();
+    let r = match tag.format.as_deref() {
+        Some(ViconEvalResult::FORMAT) => parse(&text, v).map(ResultFile::ViconEval),
+        Some(TuneResult::FORMAT) => parse(&text, v).map(ResultFile::Tune),
+        Some(TuneTable::FORMAT) => parse(&text, v).map(ResultFile::Table1),
+        Some(TrainResult::FORMAT) => parse(&text, v).map(ResultFile::Train),
+        Some(CampaignResult::FORMAT) => parse(&text, v).map(|r| ResultFile::Bench(Box::new(r))),
+        _ => return Ok(None),
+    };
+    r.map(Some).with_context(|| path.display().to_string())
+}
+
+/// `value` as a JSON object (keys sorted), ready to print or write.
+pub fn to_json<T: ResultFormat>(value: &T) -> serde_json::Result<serde_json::Value> {
+    serde_json::to_value(value)
+}

@@ -1,0 +1,424 @@
+//! The paper's classifier training protocol (section III-B): per trial, 1000 samples
+//! dropped at each end, the first half of the rest for training and the second half for
+//! testing, evenly spaced windows of 1 s; an RBF SVM on normalised features, optionally
+//! cross-validated over a (C, gamma) grid with trials kept whole within a fold
+//! (`footmark train`, and the demo's six-class classifier).
+
+use crate::results::ResultFormat;
+use crate::{Inputs, NameFile};
+use anyhow::{bail, Context};
+use footmark_ins::classify::{
+    spaced_starts, ConfusionMatrix, FeatureKind, FeatureMatrix, FeatureSpec, GridSearch, Model,
+    Normaliser, PaperProtocol, SvmParams, WindowConfig,
+};
+use footmark_ins::io::MatValue;
+use footmark_ins::ImuLog;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Training and test windows of a set of trials under the paper's protocol.
+#[derive(Debug, Clone)]
+pub struct WindowSets {
+    /// The features of every window.
+    pub spec: FeatureSpec,
+    /// Raw training windows.
+    pub train: FeatureMatrix,
+    /// Their classes.
+    pub train_y: Vec<usize>,
+    /// Their trial index (cross-validation keeps trials whole).
+    pub train_trial: Vec<usize>,
+    /// Raw test windows.
+    pub test: FeatureMatrix,
+    /// Their classes.
+    pub test_y: Vec<usize>,
+    trials: usize,
+}
+
+impl WindowSets {
+    /// No windows yet.
+    pub fn new(spec: FeatureSpec) -> Self {
+        Self {
+            spec,
+            train: FeatureMatrix::new(spec.dim()),
+            train_y: Vec::new(),
+            train_trial: Vec::new(),
+            test: FeatureMatrix::new(spec.dim()),
+            test_y: Vec::new(),
+            trials: 0,
+        }
+    }
+
+    /// Adds the training and test windows of one trial of class `class` (`what` names it
+    /// in errors).
+    pub fn add(
+        &mut self,
+        log: &ImuLog,
+        class: usize,
+        protocol: &PaperProtocol,
+        what: &str,
+    ) -> anyhow::Result<()> {
+        let (s_train, s_test) = protocol.split(log.len(), self.spec.window.k, what)?;
+        self.train.append(&self.spec.extract(log, &s_train));
+        self.test.append(&self.spec.extract(log, &s_test));
+        self.train_y
+            .extend(std::iter::repeat_n(class, s_train.len()));
+        self.train_trial
+            .extend(std::iter::repeat_n(self.trials, s_train.len()));
+        self.test_y.extend(std::iter::repeat_n(class, s_test.len()));
+        self.trials += 1;
+        Ok(())
+    }
+}
+
+/// A class and its recordings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClassFiles {
+    /// Class name (the model's label).
+    pub name: String,
+    /// Its recordings.
+    pub files: Vec<PathBuf>,
+}
+
+/// A training run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrainConfig {
+    /// Classes and their recordings (at least two classes, names distinct).
+    pub classes: Vec<ClassFiles>,
+    /// Extra recordings used only for testing (whole trials), named by training class.
+    pub test_classes: Vec<ClassFiles>,
+    /// Where to write the model (JSON).
+    pub out: PathBuf,
+    /// Features.
+    pub features: FeatureKind,
+    /// Window length [s].
+    pub window_s: f64,
+    /// SVM parameters; `gamma` None = 1 / number of features.
+    pub c: f64,
+    /// RBF kernel width.
+    pub gamma: Option<f64>,
+    /// Grid of C values (empty = `c` alone).
+    pub grid_c: Vec<f64>,
+    /// Grid of gamma values (empty = `gamma` alone).
+    pub grid_gamma: Vec<f64>,
+    /// Cross-validation folds; below 2 skips it.
+    pub folds: usize,
+    /// Seed of the fold shuffle.
+    pub seed: u64,
+    /// Samples dropped at each end, windows per half trial.
+    pub protocol: PaperProtocol,
+    /// Kernel storage per binary problem [MiB].
+    pub cache_mib: usize,
+    /// Also write the normalised windows and test predictions to this MATLAB file.
+    pub export: Option<PathBuf>,
+}
+
+/// Accuracy and confusion counts (rows: truth, columns: prediction).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ConfusionSummary {
+    /// Share of windows classified right.
+    pub accuracy: f64,
+    /// Mean over classes of the per-class accuracy.
+    pub mean_accuracy: f64,
+    /// Per class (null: no window of the class).
+    pub per_class_accuracy: Vec<Option<f64>>,
+    /// Counts.
+    pub confusion: Vec<Vec<usize>>,
+}
+
+impl From<&ConfusionMatrix> for ConfusionSummary {
+    fn from(cm: &ConfusionMatrix) -> Self {
+        Self {
+            accuracy: cm.accuracy(),
+            mean_accuracy: cm.mean_accuracy(),
+            per_class_accuracy: cm.per_class_accuracy(),
+            confusion: cm.counts.clone(),
+        }
+    }
+}
+
+/// Windows per class name.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WindowCounts {
+    /// Training windows per class.
+    pub train: BTreeMap<String, usize>,
+    /// Test windows per class.
+    pub test: BTreeMap<String, usize>,
+}
+
+/// The result of a training run (`footmark train --json`), format `footmark-train`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrainResult {
+    /// `footmark-train`.
+    pub format: String,
+    /// Format version.
+    pub version: u32,
+    /// The model file.
+    pub model: String,
+    /// Class names.
+    pub classes: Vec<String>,
+    /// Feature kind name.
+    pub features: String,
+    /// Window length K [samples].
+    pub k: usize,
+    /// Sample rate [Hz].
+    pub rate_hz: f64,
+    /// Features per window.
+    pub dim: usize,
+    /// SVM C used.
+    pub c: f64,
+    /// RBF gamma used.
+    pub gamma: f64,
+    /// Windows per class.
+    pub windows: WindowCounts,
+    /// Cross-validated accuracy of the chosen cell.
+    pub cv_accuracy: Option<f64>,
+    /// Folds.
+    pub folds: usize,
+    /// The grid search (null when not run).
+    pub grid: serde_json::Value,
+    /// Test half of the training trials.
+    pub test: ConfusionSummary,
+    /// The test-only trials, when given.
+    pub other_trials: Option<ConfusionSummary>,
+    /// Support vectors.
+    pub n_support: usize,
+    /// Training time [s] (not deterministic).
+    pub train_s: f64,
+    /// Prediction time per window [s] (not deterministic).
+    pub predict_s_per_window: f64,
+}
+
+/// A recording read for training.
+struct Recording {
+    path: PathBuf,
+    class: usize,
+    log: ImuLog,
+}
+
+fn read_class_files(
+    sets: &[ClassFiles],
+    classes: &[String],
+    inputs: &dyn Inputs,
+) -> anyhow::Result<Vec<Recording>> {
+    let mut out = Vec::new();
+    for set in sets {
+        let class = (classes.iter().position(|c| *c == set.name))
+            .with_context(|| format!("class '{}' is not one of the training classes", set.name))?;
+        for f in &set.files {
+            let log = inputs.read_imu(f)?;
+            out.push(Recording {
+                path: f.clone(),
+                class,
+                log,
+            });
+        }
+    }
+    Ok(out)
+}
+
+fn check_rate(log: &ImuLog, path: &Path, rate: f64) -> anyhow::Result<()> {
+    let r = log.rate_hz();
+    if (r - rate).abs() > 0.02 * rate {
+        bail!(
+            "{}: sampled at {r:.3} Hz, but the first recording is at {rate:.3} Hz (all must share one rate)",
+            path.display()
+        );
+    }
+    Ok(())
+}
+
+/// Windows of whole test-only trials: `2 x windows_per_half` evenly spaced windows each.
+fn whole_trial_windows(
+    trials: &[Recording],
+    spec: FeatureSpec,
+    p: &PaperProtocol,
+) -> anyhow::Result<(FeatureMatrix, Vec<usize>)> {
+    let (mut x, mut y) = (FeatureMatrix::new(spec.dim()), Vec::new());
+    for t in trials {
+        let begin = p.crop.min(t.log.len());
+        let end = t.log.len().saturating_sub(p.crop).max(begin);
+        let what = t.path.display().to_string();
+        let s = spaced_starts(begin, end, spec.window.k, 2 * p.windows_per_half, &what)?;
+        x.append(&spec.extract(&t.log, &s));
+        y.extend(std::iter::repeat_n(t.class, s.len()));
+    }
+    Ok((x, y))
+}
+
+impl TrainConfig {
+    /// The grid search (or the single cell) on the normalised training windows: the
+    /// chosen parameters, the cross-validated accuracy and the grid as JSON.
+    fn cross_validate(
+        &self,
+        w: &WindowSets,
+        classes: usize,
+        params: &mut SvmParams,
+    ) -> anyhow::Result<(Option<f64>, serde_json::Value)> {
+        if self.folds < 2 {
+            return Ok((None, serde_json::Value::Null));
+        }
+        let norm = Normaliser::fit(w.spec.kind, w.spec.window.k, &w.train);
+        let mut x = w.train.clone();
+        norm.apply(&mut x);
+        let or = |v: &Vec<f64>, d: f64| if v.is_empty() { vec![d] } else { v.clone() };
+        let grid = GridSearch {
+            c: or(&self.grid_c, params.c),
+            gamma: or(&self.grid_gamma, params.gamma),
+            folds: self.folds,
+            seed: self.seed,
+        };
+        eprintln!(
+            "cross-validating {} x {} grid cells with {} folds on {} windows",
+            grid.c.len(),
+            grid.gamma.len(),
+            grid.folds,
+            x.rows()
+        );
+        let r = grid.run(&x, &w.train_y, classes, Some(&w.train_trial), params)?;
+        params.c = r.best.c;
+        params.gamma = r.best.gamma;
+        Ok((r.best.accuracy, serde_json::to_value(&r)?))
+    }
+}
+
+fn count(classes: &[String], y: &[usize]) -> BTreeMap<String, usize> {
+    (classes.iter().enumerate())
+        .map(|(i, c)| (c.clone(), y.iter().filter(|&&l| l == i).count()))
+        .collect()
+}
+
+/// Reads the recordings, trains, tests, saves the model (and the export) and returns the
+/// result.
+pub fn train(c: &TrainConfig, inputs: &dyn Inputs) -> anyhow::Result<TrainResult> {
+    let classes: Vec<String> = c.classes.iter().map(|s| s.name.clone()).collect();
+    if classes.len() < 2 {
+        bail!("at least two classes are needed");
+    }
+    let trials = read_class_files(&c.classes, &classes, inputs)?;
+    let tests = read_class_files(&c.test_classes, &classes, inputs)?;
+    let rate = trials[0].log.rate_hz();
+    for t in trials.iter().chain(&tests) {
+        check_rate(&t.log, &t.path, rate)?;
+    }
+    let window = WindowConfig::from_rate(rate, c.window_s)?;
+    let mut w = WindowSets::new(FeatureSpec {
+        kind: c.features,
+        window,
+    });
+    for t in &trials {
+        w.add(&t.log, t.class, &c.protocol, &t.path.display().to_string())?;
+    }
+    let (xex, yex) = whole_trial_windows(&tests, w.spec, &c.protocol)?;
+    let dim = w.spec.dim();
+    let mut params = SvmParams {
+        c: c.c,
+        gamma: c.gamma.unwrap_or(1.0 / dim as f64),
+        cache_mib: c.cache_mib,
+        ..SvmParams::default()
+    };
+    let (cv_accuracy, grid) = c.cross_validate(&w, classes.len(), &mut params)?;
+    eprintln!(
+        "training on {} windows of {} features (C = {}, gamma = {})",
+        w.train.rows(),
+        dim,
+        params.c,
+        params.gamma
+    );
+    let t0 = Instant::now();
+    let model = Model::train(classes.clone(), w.spec, &w.train, &w.train_y, &params)?;
+    let train_s = t0.elapsed().as_secs_f64();
+    let t1 = Instant::now();
+    let pred = model.predict(&w.test)?;
+    let predict_s = t1.elapsed().as_secs_f64();
+    let cm = ConfusionMatrix::new(classes.clone(), &w.test_y, &pred);
+    let other_trials = match tests.is_empty() {
+        true => None,
+        false => {
+            let p = model.predict(&xex)?;
+            Some((&ConfusionMatrix::new(classes.clone(), &yex, &p)).into())
+        }
+    };
+    model.save(&c.out)?;
+    if let Some(path) = &c.export {
+        export_mat(path, &model, &w, &pred, &params).name_file(path)?;
+    }
+    Ok(TrainResult {
+        format: TrainResult::FORMAT.into(),
+        version: TrainResult::VERSION,
+        model: c.out.display().to_string(),
+        windows: WindowCounts {
+            train: count(&classes, &w.train_y),
+            test: count(&classes, &w.test_y),
+        },
+        classes,
+        features: w.spec.kind.name().to_string(),
+        k: window.k,
+        rate_hz: rate,
+        dim,
+        c: params.c,
+        gamma: params.gamma,
+        cv_accuracy,
+        folds: c.folds,
+        grid,
+        test: (&cm).into(),
+        other_trials,
+        n_support: model.svm.n_support(),
+        train_s,
+        predict_s_per_window: predict_s / w.test.rows().max(1) as f64,
+    })
+}
+
+fn mat_matrix(x: &FeatureMatrix) -> MatValue {
+    // MATLAB is column-major: element (r, c) at c * rows + r.
+    let (rows, cols) = (x.rows(), x.dim());
+    let mut data = vec![0.0; rows * cols];
+    for r in 0..rows {
+        for (c, &v) in x.row(r).iter().enumerate() {
+            data[c * rows + r] = v;
+        }
+    }
+    MatValue::Double { rows, cols, data }
+}
+
+fn mat_labels(y: &[usize]) -> MatValue {
+    MatValue::Int64 {
+        rows: y.len(),
+        cols: 1,
+        data: y.iter().map(|&v| v as i64).collect(),
+    }
+}
+
+/// The normalised training and test windows, labels, footmark's test predictions and the
+/// SVM parameters as a MATLAB file (for the scikit-learn side-by-side).
+fn export_mat(
+    path: &Path,
+    model: &Model,
+    w: &WindowSets,
+    pred: &[usize],
+    p: &SvmParams,
+) -> std::io::Result<()> {
+    let normalised = |raw: &FeatureMatrix| {
+        let mut x = raw.clone();
+        model.normaliser.apply(&mut x);
+        x
+    };
+    let scalar = |v: f64| MatValue::Double {
+        rows: 1,
+        cols: 1,
+        data: vec![v],
+    };
+    footmark_ins::io::write_mat(
+        path,
+        &[
+            ("train_x", mat_matrix(&normalised(&w.train))),
+            ("train_y", mat_labels(&w.train_y)),
+            ("test_x", mat_matrix(&normalised(&w.test))),
+            ("test_y", mat_labels(&w.test_y)),
+            ("footmark_pred", mat_labels(pred)),
+            ("C", scalar(p.c)),
+            ("gamma", scalar(p.gamma)),
+        ],
+    )
+}

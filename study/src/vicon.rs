@@ -1,0 +1,466 @@
+//! The INS on every pyshoe-vicon trial of a folder, scored the way pyshoe scores it
+//! (heading alignment, ARMSE) and with the usual RMSE (`footmark vicon-eval`).
+
+use crate::detector::DetectorOverrides;
+use crate::fscore::{fscore_gammas, stem, FscoreGammas, FscoreMode};
+use crate::results::ResultFormat;
+use crate::Inputs;
+use anyhow::{bail, Context};
+use footmark_ins::adaptive::{auto_rate_hz, AutoThreshold, MeanFilter};
+use footmark_ins::detect::{Detector, Threshold};
+use footmark_ins::ekf::{EkfConfig, Smoother};
+use footmark_ins::eval::{evaluate_trial_with, stored_gamma, ZvSource};
+use footmark_ins::io::PyshoeTrial;
+use footmark_ins::tune::{read_labels, ClassGammaRule, FittedAdaptive, LabelledSet, LooOptions};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use serde_json::{json, Value};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// How a trial's detector threshold is chosen.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum GammaChoice {
+    /// The trial's stored `G_<detector>_opt` (pyshoe's per-trial grid search; uses the
+    /// trial's own truth: an oracle).
+    Stored,
+    /// One fixed gamma for every trial (units of the statistic).
+    Value(f64),
+    /// The automatic threshold from the recording itself
+    /// (`footmark_ins::adaptive::AutoThreshold::default()`, no truth, no training).
+    Auto,
+    /// F-beta-optimal gamma against the trials' own Vicon zero-velocity truth: per trial
+    /// (`fscore`), one pooled gamma (`fscore-global`) or leave-one-out (`fscore-loo`).
+    Fscore(FscoreMode),
+}
+
+impl GammaChoice {
+    /// Parses `stored`, `auto`, `fscore`, `fscore-global`, `fscore-loo` or a positive number.
+    pub fn parse(s: &str) -> Result<Self, String> {
+        match s {
+            "stored" => Ok(GammaChoice::Stored),
+            "fscore" => Ok(GammaChoice::Fscore(FscoreMode::PerTrial)),
+            "fscore-global" => Ok(GammaChoice::Fscore(FscoreMode::Global)),
+            "fscore-loo" => Ok(GammaChoice::Fscore(FscoreMode::LeaveOneOut)),
+            "auto" => Ok(GammaChoice::Auto),
+            _ => match s.parse::<f64>() {
+                Ok(g) if g.is_finite() && g > 0.0 => Ok(GammaChoice::Value(g)),
+                _ => Err(format!(
+                    "'{s}': expected a positive number, stored, auto, fscore, fscore-global or fscore-loo"
+                )),
+            },
+        }
+    }
+
+    /// The name recorded in the JSON output.
+    pub fn name(&self) -> Value {
+        match self {
+            GammaChoice::Stored => json!("stored"),
+            GammaChoice::Value(g) => json!(g),
+            GammaChoice::Auto => json!({ "auto": AutoThreshold::default() }),
+            GammaChoice::Fscore(m) => json!(m.name()),
+        }
+    }
+
+    /// The threshold for one trial.
+    pub fn threshold(&self, trial: &PyshoeTrial, det: &Detector) -> anyhow::Result<Threshold> {
+        match self {
+            GammaChoice::Stored => Ok(Threshold::Fixed(stored_gamma(trial, det)?)),
+            GammaChoice::Value(g) => Ok(Threshold::Fixed(*g)),
+            GammaChoice::Auto => {
+                let stat = det.try_statistic(&trial.log)?;
+                Ok(Threshold::PerSample(
+                    AutoThreshold::default().thresholds(&stat, auto_rate_hz(trial.log.t()))?,
+                ))
+            }
+            GammaChoice::Fscore(m) => bail!("--gamma {} is tuned over all trials first", m.name()),
+        }
+    }
+
+    fn source_name(&self) -> &'static str {
+        match self {
+            GammaChoice::Stored => "stored gamma (oracle)",
+            GammaChoice::Value(_) => "fixed",
+            GammaChoice::Auto => "auto",
+            GammaChoice::Fscore(_) => "fscore",
+        }
+    }
+}
+
+/// Where the zero-velocity flags of a run come from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ZvChoice {
+    /// Each trial's stored flags, a field of the .mat file such as `zv_shoe_opt` (oracle).
+    Stored(String),
+    /// The detector with a threshold choice.
+    Gamma(GammaChoice),
+    /// A motion classifier (`footmark train` model) picks gamma per sample.
+    Adaptive {
+        /// The model file.
+        model: PathBuf,
+        /// Threshold while walking.
+        gamma_walk: f64,
+        /// Threshold while running or any non-walk class.
+        gamma_run: f64,
+    },
+    /// A walk/run classifier and class gammas trained on `labels.csv`'s other trials.
+    Loo(ClassGammaRule),
+}
+
+/// A vicon evaluation: folder, zero-velocity source, detector, filter.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ViconEvalConfig {
+    /// Folder of pyshoe-vicon .mat trials (with labels.csv, reference-pyshoe.csv if any).
+    pub dir: PathBuf,
+    /// Zero-velocity flags.
+    pub zv: ZvChoice,
+    /// Detector options over the pyshoe preset (block SHOE), when a detector runs.
+    pub detector: DetectorOverrides,
+    /// The filter.
+    pub ekf: EkfConfig,
+    /// Smoother after the filter.
+    pub smoother: Smoother,
+}
+
+/// One trial's errors [m] after pyshoe's alignment (ARMSE) and the usual RMSE.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ViconTrial {
+    /// Trial name (file stem).
+    pub name: String,
+    /// pyshoe's 2D ARMSE [m].
+    pub armse_2d: f64,
+    /// pyshoe's 3D ARMSE [m].
+    pub armse_3d: f64,
+    /// 2D RMSE [m].
+    pub rmse_2d: f64,
+    /// 3D RMSE [m].
+    pub rmse_3d: f64,
+    /// 2D RMSE after a 2D Umeyama alignment [m].
+    pub rmse_2d_umeyama: f64,
+    /// pyshoe's own 2D ARMSE [m] from reference-pyshoe.csv, when present.
+    pub pyshoe_armse_2d: Option<f64>,
+}
+
+/// How the zero-velocity flags were chosen, as recorded in the result.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ZvUsed {
+    /// The stored field, for stored flags.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stored: Option<String>,
+    /// The detector, when one ran.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub detector: Option<Detector>,
+    /// The gamma choice ([`GammaChoice::name`], or `adaptive`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gamma: Option<Value>,
+    /// The F-beta tuning summary (`--gamma fscore*`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tuning: Option<Value>,
+    /// The adaptive settings (`--adaptive`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub adaptive: Option<Value>,
+    /// `stored flags (oracle)`, `fixed`, `auto`, `fscore`, `adaptive`, ...
+    pub threshold_source: String,
+}
+
+impl ZvUsed {
+    /// A short label: `stored zv_shoe_opt`, `shoe, γ fscore`, `γ 1e7`, or `None`.
+    pub fn label(&self) -> Option<String> {
+        if let Some(f) = &self.stored {
+            return Some(format!("stored {f}"));
+        }
+        let g = self.gamma.as_ref().and_then(Value::as_str)?;
+        Some(match &self.detector {
+            Some(d) => format!("{}, γ {g}", d.kind.name()),
+            None => format!("γ {g}"),
+        })
+    }
+}
+
+/// The result of a vicon evaluation (`footmark vicon-eval --json`), format
+/// `footmark-vicon-eval`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ViconEvalResult {
+    /// `footmark-vicon-eval`.
+    pub format: String,
+    /// Format version.
+    pub version: u32,
+    /// The trials' folder.
+    pub dir: String,
+    /// How the flags were chosen.
+    pub zero_velocity: ZvUsed,
+    /// The filter.
+    pub ekf: EkfConfig,
+    /// The smoother.
+    pub smoother: Smoother,
+    /// Per trial, sorted by file name.
+    pub trials: Vec<ViconTrial>,
+    /// Means over the trials [m].
+    pub mean_armse_2d: f64,
+    /// Mean 3D ARMSE [m].
+    pub mean_armse_3d: f64,
+    /// Mean 2D RMSE [m].
+    pub mean_rmse_2d: f64,
+    /// Mean 3D RMSE [m].
+    pub mean_rmse_3d: f64,
+    /// Mean Umeyama 2D RMSE [m].
+    pub mean_rmse_2d_umeyama: f64,
+    /// Mean of pyshoe's own 2D ARMSE [m], when every trial has one.
+    pub pyshoe_mean_armse_2d: Option<f64>,
+}
+
+/// pyshoe's own 2D ARMSE per trial (`pyshoe_process_armse2d`: pyshoe's pipeline as it is,
+/// scored against the translated truth) from `reference-pyshoe.csv` in `dir`, when present.
+fn reference(dir: &Path) -> BTreeMap<String, f64> {
+    let mut m = BTreeMap::new();
+    let Ok(text) = std::fs::read_to_string(dir.join("reference-pyshoe.csv")) else {
+        return m;
+    };
+    let mut lines = text.lines();
+    let Some(header) = lines.next() else {
+        return m;
+    };
+    let Some(col) = header
+        .split(',')
+        .position(|h| h == "pyshoe_process_armse2d")
+    else {
+        return m;
+    };
+    for l in lines {
+        let f: Vec<&str> = l.split(',').collect();
+        if let (Some(name), Some(v)) = (f.first(), f.get(col).and_then(|v| v.parse().ok())) {
+            m.insert(name.to_string(), v);
+        }
+    }
+    m
+}
+
+/// The .mat files of `dir`, sorted.
+fn mat_files(dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .with_context(|| dir.display().to_string())?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "mat"))
+        .collect();
+    files.sort();
+    if files.is_empty() {
+        bail!("{}: no .mat trials", dir.display());
+    }
+    Ok(files)
+}
+
+/// Leave-one-out fits over `dir/labels.csv`: one without each labelled trial, one on all.
+struct LooFits {
+    fits: Vec<(Option<String>, FittedAdaptive)>,
+    options: Value,
+    per_trial: Vec<Value>,
+}
+
+fn loo_fits(
+    c: &ViconEvalConfig,
+    rule: ClassGammaRule,
+    inputs: &dyn Inputs,
+) -> anyhow::Result<LooFits> {
+    let det = c.detector.build(Detector::pyshoe(), usize::MAX)?;
+    let labels_path = c.dir.join("labels.csv");
+    let labels = read_labels(&labels_path)?;
+    let mut trials = Vec::new();
+    for (name, motion) in &labels {
+        let t = inputs.read_trial(&c.dir.join(format!("{name}.mat")))?; // names the file
+        trials.push((name.clone(), *motion, t.log));
+    }
+    let o = LooOptions {
+        detector: det,
+        ekf: c.ekf,
+        rule,
+        ..LooOptions::default()
+    };
+    let set = LabelledSet::prepare(trials, o)
+        .with_context(|| format!("preparing {}", labels_path.display()))?;
+    let mut excl: Vec<Option<String>> = set.trials.iter().map(|t| Some(t.name.clone())).collect();
+    excl.push(None);
+    let fits = excl
+        .into_par_iter()
+        .map(|e| set.fit(e.as_deref()).map(|f| (e, f)))
+        .collect::<Result<_, _>>()?;
+    Ok(LooFits {
+        fits,
+        options: serde_json::to_value(set.options())?,
+        per_trial: Vec::new(),
+    })
+}
+
+/// What a run needs prepared before its trials: the tuned or leave-one-out thresholds.
+enum Prepared {
+    None,
+    Tuned(FscoreGammas),
+    Loo(LooFits),
+}
+
+impl Prepared {
+    /// The zero-velocity source of trial `name` read from `f`.
+    fn source(
+        &mut self,
+        c: &ViconEvalConfig,
+        f: &Path,
+        trial: &PyshoeTrial,
+    ) -> anyhow::Result<(ZvSource, Option<Detector>)> {
+        let det = || c.detector.build(Detector::pyshoe(), trial.log.len());
+        let (name, what) = (stem(f), f.display().to_string());
+        let g = match (&c.zv, self) {
+            (ZvChoice::Stored(field), _) => return Ok((ZvSource::Stored(field.clone()), None)),
+            (
+                ZvChoice::Adaptive {
+                    model,
+                    gamma_walk,
+                    gamma_run,
+                },
+                _,
+            ) => {
+                let d = det()?;
+                let g = crate::adaptive::adaptive_threshold(
+                    model,
+                    &trial.log,
+                    *gamma_walk,
+                    *gamma_run,
+                    &what,
+                )?;
+                return Ok((ZvSource::Detector(d, g), Some(d)));
+            }
+            (ZvChoice::Loo(_), Prepared::Loo(l)) => {
+                let d = det()?;
+                let fit = (l.fits.iter())
+                    .find(|(e, _)| e.as_deref() == Some(name.as_str()))
+                    .or_else(|| l.fits.iter().find(|(e, _)| e.is_none()))
+                    .map(|(_, f)| f)
+                    .context("no leave-one-out fit")?;
+                let g = fit.thresholds(&trial.log, MeanFilter::default(), &what)?;
+                l.per_trial.push(json!({
+                    "name": name, "gamma_walk": fit.gamma_walk, "gamma_run": fit.gamma_run,
+                    "trained_on": fit.trained_on.len(),
+                }));
+                return Ok((ZvSource::Detector(d, g), Some(d)));
+            }
+            (ZvChoice::Gamma(_), Prepared::Tuned(t)) => Threshold::Fixed(
+                *t.gammas
+                    .get(&name)
+                    .with_context(|| format!("no tuned gamma for {name}"))?,
+            ),
+            (ZvChoice::Gamma(choice), _) => choice.threshold(trial, &det()?)?,
+            (ZvChoice::Loo(_), _) => bail!("leave-one-out fits are missing"),
+        };
+        let d = det()?;
+        Ok((ZvSource::Detector(d, g), Some(d)))
+    }
+}
+
+/// How the flags were chosen, for the result.
+fn zv_used(c: &ViconEvalConfig, prepared: Prepared, detector: Option<Detector>) -> ZvUsed {
+    let mut u = ZvUsed {
+        stored: None,
+        detector,
+        gamma: Some(json!("adaptive")),
+        tuning: None,
+        adaptive: None,
+        threshold_source: String::new(),
+    };
+    match (&c.zv, prepared) {
+        (ZvChoice::Stored(f), _) => {
+            u.stored = Some(f.clone());
+            u.detector = None;
+            u.gamma = None;
+            u.threshold_source = "stored flags (oracle)".into();
+        }
+        (ZvChoice::Gamma(g), Prepared::Tuned(t)) => {
+            u.gamma = Some(g.name());
+            u.tuning = Some(t.summary);
+            u.threshold_source = "fscore".into();
+        }
+        (ZvChoice::Gamma(g), _) => {
+            u.gamma = Some(g.name());
+            u.threshold_source = g.source_name().into();
+        }
+        (
+            ZvChoice::Adaptive {
+                model,
+                gamma_walk,
+                gamma_run,
+            },
+            _,
+        ) => {
+            u.threshold_source = "adaptive".into();
+            u.adaptive = Some(json!({
+                "model": model.display().to_string(), "gamma_walk": gamma_walk, "gamma_run": gamma_run,
+            }));
+        }
+        (ZvChoice::Loo(rule), p) => {
+            let (options, per_trial) = match p {
+                Prepared::Loo(l) => (Some(l.options), l.per_trial),
+                _ => (None, Vec::new()),
+            };
+            u.threshold_source = "adaptive-loo".into();
+            u.adaptive = Some(json!({
+                "class_gamma": rule, "options": options, "per_trial": per_trial,
+            }));
+        }
+    }
+    u
+}
+
+/// Runs the INS on every .mat trial of `c.dir` (sorted by name) and scores it.
+pub fn evaluate(c: &ViconEvalConfig, inputs: &dyn Inputs) -> anyhow::Result<ViconEvalResult> {
+    let files = mat_files(&c.dir)?;
+    let mut prepared = match &c.zv {
+        ZvChoice::Loo(rule) => Prepared::Loo(loo_fits(c, *rule, inputs)?),
+        ZvChoice::Gamma(GammaChoice::Fscore(m)) => Prepared::Tuned(fscore_gammas(
+            &c.dir,
+            &files,
+            &c.detector,
+            Detector::pyshoe(),
+            *m,
+            inputs,
+        )?),
+        _ => Prepared::None,
+    };
+    let refs = reference(&c.dir);
+    let bar = crate::progress::bar(files.len());
+    let (mut trials, mut detector) = (Vec::new(), None);
+    for f in &files {
+        let trial = inputs.read_trial(f)?; // the error names the file
+        let (source, d) = prepared.source(c, f, &trial)?;
+        detector = d.or(detector);
+        let e = evaluate_trial_with(&trial, &source, &c.ekf, c.smoother)
+            .with_context(|| format!("evaluating {}", f.display()))?;
+        let name = stem(f);
+        trials.push(ViconTrial {
+            pyshoe_armse_2d: refs.get(&name).copied(),
+            name,
+            armse_2d: e.armse_2d,
+            armse_3d: e.armse_3d,
+            rmse_2d: e.rmse_2d,
+            rmse_3d: e.rmse_3d,
+            rmse_2d_umeyama: e.rmse_2d_umeyama,
+        });
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    let n = trials.len() as f64;
+    let mean = |g: fn(&ViconTrial) -> f64| trials.iter().map(g).sum::<f64>() / n;
+    let pyshoe_mean_armse_2d = (refs.len() == trials.len() && !refs.is_empty())
+        .then(|| trials.iter().filter_map(|t| refs.get(&t.name)).sum::<f64>() / n);
+    Ok(ViconEvalResult {
+        format: ViconEvalResult::FORMAT.into(),
+        version: ViconEvalResult::VERSION,
+        dir: c.dir.display().to_string(),
+        zero_velocity: zv_used(c, prepared, detector),
+        ekf: c.ekf,
+        smoother: c.smoother,
+        mean_armse_2d: mean(|e| e.armse_2d),
+        mean_armse_3d: mean(|e| e.armse_3d),
+        mean_rmse_2d: mean(|e| e.rmse_2d),
+        mean_rmse_3d: mean(|e| e.rmse_3d),
+        mean_rmse_2d_umeyama: mean(|e| e.rmse_2d_umeyama),
+        pyshoe_mean_armse_2d,
+        trials,
+    })
+}
