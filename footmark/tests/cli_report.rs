@@ -306,24 +306,74 @@ fn report_on_a_missing_or_garbled_results_dir_fails_naming_it_and_writes_nothing
         "{err}"
     );
 
+    // A file without `format` is not a result: ignored, so the folder has none.
     std::fs::write(
         &bad,
-        "{\"trials\": [{\"name\": \"a\", \"armse_2d\": \"x\", \"armse_3d\": 1, \"rmse_2d\": 1, \"rmse_3d\": 1}]}",
+        "{\"trials\": [{\"name\": \"a\", \"armse_2d\": 1, \"armse_3d\": 1, \"rmse_2d\": 1, \"rmse_3d\": 1}]}",
+    )
+    .unwrap();
+    let err = report_fails(&garbled);
+    assert!(
+        err.contains(&format!(
+            "{}: no known result in it, ignored",
+            bad.display()
+        )) && err.contains(&format!("{}: no known result files", garbled.display())),
+        "{err}"
+    );
+
+    std::fs::write(
+        &bad,
+        "{\"format\": \"footmark-vicon-eval\", \"version\": 1,\n \"trials\": [{\"name\": \"a\", \"armse_2d\": \"x\", \"armse_3d\": 1, \"rmse_2d\": 1, \"rmse_3d\": 1}]}",
     )
     .unwrap();
     let err = report_fails(&garbled);
     assert!(
         err.starts_with(&format!(
-            "footmark: error: {}: field `trials`",
+            "footmark: error: {}: not a valid footmark-vicon-eval file: invalid type: string \"x\", expected f64 at line 2 column",
             bad.display()
-        )) && err.contains("invalid type: string \"x\", expected f64"),
+        )),
         "{err}"
     );
 
+    std::fs::write(
+        &bad,
+        "{\"format\": \"footmark-vicon-eval\", \"version\": 7}",
+    )
+    .unwrap();
+    let err = report_fails(&garbled);
+    assert!(
+        err.starts_with(&format!(
+            "footmark: error: {}: `version`: footmark-vicon-eval version 7 is not supported (this footmark reads version 1)",
+            bad.display()
+        )),
+        "{err}"
+    );
+
+    // A curve CSV is read through the tune result that names it (walk or run from its
+    // --motion); one that no tune result names is ignored, whatever its file name says.
     std::fs::remove_file(&bad).unwrap();
+    std::fs::write(
+        garbled.join("curves-run.csv"),
+        "gamma,precision,recall,f_beta\n100,0.9,0.1,0.5\n",
+    )
+    .unwrap();
+    let err = report_fails(&garbled);
+    assert!(
+        err.contains("curves-run.csv: a curve CSV that no tune result in the folder names"),
+        "{err}"
+    );
     std::fs::write(
         garbled.join("curves-walk.csv"),
         "gamma,precision,recall,f_beta\n100,0.9,0.1,0.5\n200,0.8,nan?,0.6\n",
+    )
+    .unwrap();
+    std::fs::write(
+        garbled.join("tune.json"),
+        r#"{"format": "footmark-tune", "version": 1, "motion": "walk", "files": 1,
+            "detector": null, "speed_threshold_mps": 0.1, "smoothing": "none", "beta2": 0.16,
+            "search": "exact", "scored": 2, "stationary": 1, "gamma": 100.0, "f_beta": 0.5,
+            "precision": 0.9, "recall": 0.1, "per_file": [], "table": null,
+            "curves": "curves-walk.csv"}"#,
     )
     .unwrap();
     let err = report_fails(&garbled);

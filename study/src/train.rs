@@ -289,28 +289,62 @@ fn count(classes: &[String], y: &[usize]) -> BTreeMap<String, usize> {
         .collect()
 }
 
+/// The windows of a training run: training classes' halves and the test-only trials.
+struct Windows {
+    classes: Vec<String>,
+    rate_hz: f64,
+    sets: WindowSets,
+    /// Windows of the test-only trials and their classes (None: no such trials).
+    other: Option<(FeatureMatrix, Vec<usize>)>,
+}
+
+impl TrainConfig {
+    /// Reads the recordings (one rate for all) and cuts their windows.
+    fn windows(&self, inputs: &dyn Inputs) -> anyhow::Result<Windows> {
+        let classes: Vec<String> = self.classes.iter().map(|s| s.name.clone()).collect();
+        if classes.len() < 2 {
+            bail!("at least two classes are needed");
+        }
+        let trials = read_class_files(&self.classes, &classes, inputs)?;
+        let tests = read_class_files(&self.test_classes, &classes, inputs)?;
+        let rate_hz = trials[0].log.rate_hz();
+        for t in trials.iter().chain(&tests) {
+            check_rate(&t.log, &t.path, rate_hz)?;
+        }
+        let mut sets = WindowSets::new(FeatureSpec {
+            kind: self.features,
+            window: WindowConfig::from_rate(rate_hz, self.window_s)?,
+        });
+        for t in &trials {
+            sets.add(
+                &t.log,
+                t.class,
+                &self.protocol,
+                &t.path.display().to_string(),
+            )?;
+        }
+        let other = match tests.is_empty() {
+            true => None,
+            false => Some(whole_trial_windows(&tests, sets.spec, &self.protocol)?),
+        };
+        Ok(Windows {
+            classes,
+            rate_hz,
+            sets,
+            other,
+        })
+    }
+}
+
 /// Reads the recordings, trains, tests, saves the model (and the export) and returns the
 /// result.
 pub fn train(c: &TrainConfig, inputs: &dyn Inputs) -> anyhow::Result<TrainResult> {
-    let classes: Vec<String> = c.classes.iter().map(|s| s.name.clone()).collect();
-    if classes.len() < 2 {
-        bail!("at least two classes are needed");
-    }
-    let trials = read_class_files(&c.classes, &classes, inputs)?;
-    let tests = read_class_files(&c.test_classes, &classes, inputs)?;
-    let rate = trials[0].log.rate_hz();
-    for t in trials.iter().chain(&tests) {
-        check_rate(&t.log, &t.path, rate)?;
-    }
-    let window = WindowConfig::from_rate(rate, c.window_s)?;
-    let mut w = WindowSets::new(FeatureSpec {
-        kind: c.features,
-        window,
-    });
-    for t in &trials {
-        w.add(&t.log, t.class, &c.protocol, &t.path.display().to_string())?;
-    }
-    let (xex, yex) = whole_trial_windows(&tests, w.spec, &c.protocol)?;
+    let Windows {
+        classes,
+        rate_hz,
+        sets: w,
+        other,
+    } = c.windows(inputs)?;
     let dim = w.spec.dim();
     let mut params = SvmParams {
         c: c.c,
@@ -332,13 +366,12 @@ pub fn train(c: &TrainConfig, inputs: &dyn Inputs) -> anyhow::Result<TrainResult
     let t1 = Instant::now();
     let pred = model.predict(&w.test)?;
     let predict_s = t1.elapsed().as_secs_f64();
-    let cm = ConfusionMatrix::new(classes.clone(), &w.test_y, &pred);
-    let other_trials = match tests.is_empty() {
-        true => None,
-        false => {
-            let p = model.predict(&xex)?;
-            Some((&ConfusionMatrix::new(classes.clone(), &yex, &p)).into())
-        }
+    let confusion =
+        |y: &[usize], p: &[usize]| (&ConfusionMatrix::new(classes.clone(), y, p)).into();
+    let test = confusion(&w.test_y, &pred);
+    let other_trials = match &other {
+        Some((x, y)) => Some(confusion(y, &model.predict(x)?)),
+        None => None,
     };
     model.save(&c.out)?;
     if let Some(path) = &c.export {
@@ -352,21 +385,21 @@ pub fn train(c: &TrainConfig, inputs: &dyn Inputs) -> anyhow::Result<TrainResult
             train: count(&classes, &w.train_y),
             test: count(&classes, &w.test_y),
         },
-        classes,
         features: w.spec.kind.name().to_string(),
-        k: window.k,
-        rate_hz: rate,
+        k: w.spec.window.k,
+        rate_hz,
         dim,
         c: params.c,
         gamma: params.gamma,
         cv_accuracy,
         folds: c.folds,
         grid,
-        test: (&cm).into(),
+        test,
         other_trials,
         n_support: model.svm.n_support(),
         train_s,
         predict_s_per_window: predict_s / w.test.rows().max(1) as f64,
+        classes,
     })
 }
 
