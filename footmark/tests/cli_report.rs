@@ -180,6 +180,30 @@ fn demo_json_figures_and_table2_equal_the_bench_json() {
             );
         }
     }
+
+    // The campaign result alone, read back by its format: the same Table II.
+    let alone = d.path().join("bench-only");
+    std::fs::create_dir(&alone).unwrap();
+    std::fs::copy(
+        d.path().join("results/bench.json"),
+        alone.join("results.json"),
+    )
+    .unwrap();
+    assert_eq!(bench["format"], "footmark-bench-results");
+    let again = d.path().join("report-again");
+    run_json(
+        footmark()
+            .arg("report")
+            .arg(&alone)
+            .arg("--out")
+            .arg(&again)
+            .arg("--json"),
+    );
+    let table = "tables/table2_furthest_point_error.csv";
+    assert_eq!(
+        std::fs::read_to_string(again.join(table)).unwrap(),
+        std::fs::read_to_string(report.join(table)).unwrap()
+    );
 }
 
 #[test]

@@ -353,6 +353,8 @@ fn table_one_of_the_paper_and_its_writers() {
     assert_eq!(v["subjects"][3]["run"].as_f64(), t.subjects[3].run);
     assert!((t.subjects[3].run.unwrap() - 32.55e5).abs() < 1e-6);
     assert_eq!(v["mean"]["walk"].as_f64(), t.mean_walk());
+    assert_eq!(v["format"], "footmark-table1");
+    assert_eq!(v["version"], 1);
     // A subject without a running gamma: '-' and an empty CSV cell, excluded from the mean.
     let mut t2 = t.clone();
     t2.subjects[0].run = None;

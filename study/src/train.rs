@@ -72,6 +72,19 @@ impl WindowSets {
     }
 }
 
+/// The error of a training run with fewer than two classes (checked after the training
+/// recordings are read, so that a bad file is named first).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TooFewClasses;
+
+impl std::fmt::Display for TooFewClasses {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("at least two classes are needed")
+    }
+}
+
+impl std::error::Error for TooFewClasses {}
+
 /// A class and its recordings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ClassFiles {
@@ -302,10 +315,10 @@ impl TrainConfig {
     /// Reads the recordings (one rate for all) and cuts their windows.
     fn windows(&self, inputs: &dyn Inputs) -> anyhow::Result<Windows> {
         let classes: Vec<String> = self.classes.iter().map(|s| s.name.clone()).collect();
-        if classes.len() < 2 {
-            bail!("at least two classes are needed");
-        }
         let trials = read_class_files(&self.classes, &classes, inputs)?;
+        if classes.len() < 2 {
+            return Err(TooFewClasses.into());
+        }
         let tests = read_class_files(&self.test_classes, &classes, inputs)?;
         let rate_hz = trials[0].log.rate_hz();
         for t in trials.iter().chain(&tests) {

@@ -205,3 +205,17 @@ fn paper_protocol_windows_fall_in_the_halves_of_the_cropped_trial() {
         assert!((2500.0..=3900.0).contains(&s), "test start {s}");
     }
 }
+
+#[test]
+fn collect_reads_table_one_files_by_their_format() {
+    let tmp = tempfile::tempdir().unwrap();
+    let t = footmark_ins::tune::GammaTable::paper();
+    t.write(&tmp.path().join("t1.json")).unwrap();
+    let c = footmark_study::collect::collect(tmp.path()).unwrap();
+    assert_eq!(c.input.table1.len(), 5);
+    for (got, want) in c.input.table1.iter().zip(&t.subjects) {
+        assert_eq!(got.subject, want.subject);
+        assert_eq!(got.walk, want.walk);
+        assert_eq!(got.run, want.run);
+    }
+}

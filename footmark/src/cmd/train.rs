@@ -6,7 +6,7 @@
 use super::common::{print_json, ImuInput};
 use anyhow::{bail, Context};
 use footmark_ins::classify::{FeatureKind, PaperProtocol};
-use footmark_study::train::{train, ClassFiles, TrainConfig, TrainResult};
+use footmark_study::train::{train, ClassFiles, TooFewClasses, TrainConfig, TrainResult};
 use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
@@ -102,9 +102,6 @@ fn class_files(a: &Args) -> anyhow::Result<(Vec<ClassFiles>, Vec<ClassFiles>)> {
         }
         classes.push(ClassFiles { name, files });
     }
-    if classes.len() < 2 {
-        bail!("at least two --class options are needed");
-    }
     let mut tests = Vec::new();
     for arg in &a.test_class {
         let (name, files) = parse_class_arg(arg)?;
@@ -142,7 +139,10 @@ pub fn config(a: &Args) -> anyhow::Result<TrainConfig> {
 
 pub fn run(a: Args) -> anyhow::Result<()> {
     let config = config(&a)?;
-    let r = train(&config, &a.input)?;
+    let r = train(&config, &a.input).map_err(|e| match e.is::<TooFewClasses>() {
+        true => anyhow::anyhow!("at least two --class options are needed"),
+        false => e,
+    })?;
     if a.json {
         print_json(&serde_json::to_value(&r)?)
     } else {
