@@ -2,10 +2,10 @@
 //! and `footmark vicon-eval --adaptive MODEL` use it.
 
 use anyhow::Context;
+use footmark_classify::Model;
+use footmark_core::ImuLog;
 use footmark_ins::adaptive::{AdaptiveSchedule, AdaptiveThreshold, MeanFilter};
-use footmark_ins::classify::Model;
 use footmark_ins::detect::Threshold;
-use footmark_ins::ImuLog;
 use std::path::Path;
 
 /// The adaptive-threshold settings for `model`: `gamma_walk` while the mean-filtered class

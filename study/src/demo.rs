@@ -10,16 +10,16 @@ use crate::train::WindowSets;
 use crate::NameFile;
 use anyhow::Context;
 use footmark_benchmark::CampaignResult;
-use footmark_ins::classify::{
+use footmark_classify::{
     ConfusionMatrix, FeatureKind, FeatureSpec, Model, PaperProtocol, SvmParams, WindowConfig,
 };
-use footmark_ins::sim::{MotionType, SimOptions, Subject};
 use footmark_reports::classification::ClassificationFigure;
 use footmark_reports::confusion::ConfusionFigure;
 use footmark_reports::hallway::{HallwayFigure, MapMarker, VariantTrack};
 use footmark_reports::report::{write_report, ReportInput, ReportOutput};
 use footmark_reports::survey_map::{SurveyMapFigure, SurveyMarker};
 use footmark_reports::InsVariant;
+use footmark_sim::{MotionType, SimOptions, Subject};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -107,7 +107,7 @@ pub fn survey_step(input: &mut ReportInput, seed: u64) -> anyhow::Result<()> {
 /// dropped at each end, first half for training, second half for testing, 200 windows per
 /// half): Fig. 6. Returns the mean per-class accuracy.
 pub fn classifier_step(input: &mut ReportInput, subjects: u32, seed: u64) -> anyhow::Result<f64> {
-    use footmark_ins::sim::classifier_session;
+    use footmark_sim::classifier_session;
     let opts = SimOptions::default();
     let names: Vec<String> = MotionType::ALL
         .iter()
@@ -164,7 +164,7 @@ pub fn run_walk_classification(
     opts: &SimOptions,
 ) -> anyhow::Result<ClassificationFigure> {
     use footmark_ins::adaptive::MeanFilter;
-    use footmark_ins::sim::{hallway_campaign, HallwayKind};
+    use footmark_sim::{hallway_campaign, HallwayKind};
     let running = |m: MotionType| {
         matches!(
             m,
@@ -275,7 +275,7 @@ pub fn bench_step(
 /// Writes `v` as pretty JSON, atomically.
 pub fn write_json(path: &Path, v: &serde_json::Value) -> anyhow::Result<()> {
     let bytes = serde_json::to_vec_pretty(v)?;
-    footmark_ins::io::write_atomic(path, |w| w.write_all(&bytes)).name_file(path)
+    footmark_core::atomic::write_atomic(path, |w| w.write_all(&bytes)).name_file(path)
 }
 
 /// Runs every step, writes results/ and report/ under `c.out`; `on_step` hears each

@@ -102,7 +102,7 @@ pub fn fscore_gammas(
     } else {
         Default::default()
     };
-    let bar = crate::progress::bar(files.len());
+    let bar = footmark_core::progress::bar(Some(files.len()));
     let (mut trials, mut motions, mut unlabelled) = (Vec::new(), Vec::new(), Vec::new());
     for f in files {
         let motion = labels.get(&stem(f)).copied().unwrap_or_else(|| {

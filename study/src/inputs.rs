@@ -2,8 +2,8 @@
 //! print plausibility warnings and add them to its JSON output, and a library user can
 //! choose CSV units and strictness.
 
-use footmark_ins::io::{CsvOptions, PyshoeTrial};
-use footmark_ins::ImuLog;
+use footmark_core::ImuLog;
+use footmark_io::{CsvOptions, PyshoeTrial};
 use std::path::Path;
 
 /// Reads the files a pipeline needs. Errors name the file and the place themselves.
@@ -26,9 +26,9 @@ pub struct QuietInputs {
 
 impl Inputs for QuietInputs {
     fn read_imu(&self, path: &Path) -> anyhow::Result<ImuLog> {
-        Ok(footmark_ins::io::read_imu_checked(path, &self.csv, self.strict)?.0)
+        Ok(footmark_io::read_imu_checked(path, &self.csv, self.strict)?.0)
     }
     fn read_trial(&self, path: &Path) -> anyhow::Result<PyshoeTrial> {
-        Ok(footmark_ins::io::read_pyshoe_mat_checked(path, self.strict)?.0)
+        Ok(footmark_io::read_pyshoe_mat_checked(path, self.strict)?.0)
     }
 }

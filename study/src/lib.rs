@@ -23,7 +23,6 @@ pub mod demo;
 pub mod detector;
 pub mod fscore;
 pub mod inputs;
-mod progress;
 pub mod results;
 pub mod table1;
 pub mod train;

@@ -6,13 +6,13 @@
 
 use anyhow::Context;
 use footmark_ins::detect::{decide, Detector, Threshold};
-use footmark_ins::sim::{mocap_options, mocap_session, MotionType, SimTrial, Subject};
 use footmark_ins::tune::{LogGrid, MocapDetector, MocapTruth, Motion as TuneMotion, Sweep};
 use footmark_reports::fscore::ThresholdSweep;
 use footmark_reports::mocap::MocapFigure;
 use footmark_reports::speed::SpeedFigure;
 use footmark_reports::tables::SubjectGamma;
 use footmark_reports::{InsVariant, Motion};
+use footmark_sim::{mocap_options, mocap_session, MotionType, SimTrial, Subject};
 
 /// The sweep's settings.
 #[derive(Debug, Clone, Copy, PartialEq)]

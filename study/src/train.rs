@@ -7,12 +7,12 @@
 use crate::results::ResultFormat;
 use crate::{Inputs, NameFile};
 use anyhow::{bail, Context};
-use footmark_ins::classify::{
+use footmark_classify::{
     spaced_starts, ConfusionMatrix, FeatureKind, FeatureMatrix, FeatureSpec, GridSearch, Model,
     Normaliser, PaperProtocol, SvmParams, WindowConfig,
 };
-use footmark_ins::io::MatValue;
-use footmark_ins::ImuLog;
+use footmark_core::ImuLog;
+use footmark_io::MatValue;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -455,7 +455,7 @@ fn export_mat(
         cols: 1,
         data: vec![v],
     };
-    footmark_ins::io::write_mat(
+    footmark_io::write_mat(
         path,
         &[
             ("train_x", mat_matrix(&normalised(&w.train))),

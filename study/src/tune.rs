@@ -212,7 +212,7 @@ pub fn tune(c: &TuneConfig, inputs: &dyn Inputs) -> anyhow::Result<TuneResult> {
         Some(p) => Some(read_labels(p)?), // the error names the file
         None => None,
     };
-    let bar = crate::progress::bar(c.files.len());
+    let bar = footmark_core::progress::bar(Some(c.files.len()));
     let (mut files, mut detector) = (Vec::with_capacity(c.files.len()), None);
     for f in &c.files {
         let (s, d) = score_file(c, f, labels.as_ref(), inputs)?;

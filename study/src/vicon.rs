@@ -10,8 +10,8 @@ use footmark_ins::adaptive::{auto_rate_hz, AutoThreshold, MeanFilter};
 use footmark_ins::detect::{Detector, Threshold};
 use footmark_ins::ekf::{EkfConfig, Smoother};
 use footmark_ins::eval::{evaluate_trial_with, stored_gamma, ZvSource};
-use footmark_ins::io::PyshoeTrial;
 use footmark_ins::tune::{read_labels, ClassGammaRule, FittedAdaptive, LabelledSet, LooOptions};
+use footmark_io::PyshoeTrial;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
@@ -423,7 +423,7 @@ pub fn evaluate(c: &ViconEvalConfig, inputs: &dyn Inputs) -> anyhow::Result<Vico
         _ => Prepared::None,
     };
     let refs = reference(&c.dir);
-    let bar = crate::progress::bar(files.len());
+    let bar = footmark_core::progress::bar(Some(files.len()));
     let (mut trials, mut detector) = (Vec::new(), None);
     for f in &files {
         let trial = inputs.read_trial(f)?; // the error names the file

@@ -1,10 +1,10 @@
 //! The study pipelines against their peers (the libraries called directly), closed forms
 //! and round trips through the typed result files.
 
-use footmark_ins::classify::{FeatureKind, FeatureSpec, PaperProtocol, WindowConfig};
+use footmark_classify::{FeatureKind, FeatureSpec, PaperProtocol, WindowConfig};
+use footmark_core::ImuLog;
 use footmark_ins::ekf::{EkfConfig, Smoother};
 use footmark_ins::eval::{evaluate_trial_with, ZvSource};
-use footmark_ins::ImuLog;
 use footmark_study::inputs::QuietInputs;
 use footmark_study::results::{read_result, ResultFile};
 use footmark_study::train::WindowSets;
@@ -14,7 +14,7 @@ use nalgebra::Vector3;
 use std::path::{Path, PathBuf};
 
 fn vicon_dir() -> PathBuf {
-    let d = footmark_ins::shared::shared_dir().join("data/pyshoe-vicon");
+    let d = footmark_testdata::shared_dir().join("data/pyshoe-vicon");
     assert!(d.is_dir(), "{} missing (set FOOTMARK_SHARED)", d.display());
     d
 }
@@ -66,7 +66,7 @@ fn vicon_evaluation_equals_the_ins_library_per_trial_and_round_trips_as_a_result
     assert_eq!(got, names, "trials sorted by file name");
     for t in &r.trials {
         let trial =
-            footmark_ins::io::read_pyshoe_mat(&tmp.path().join(format!("{}.mat", t.name))).unwrap();
+            footmark_io::read_pyshoe_mat(&tmp.path().join(format!("{}.mat", t.name))).unwrap();
         let zv = ZvSource::Stored("zv_shoe_opt".into());
         let e = evaluate_trial_with(&trial, &zv, &c.ekf, c.smoother).unwrap();
         assert_eq!(t.armse_2d, e.armse_2d);
@@ -197,7 +197,7 @@ fn paper_protocol_windows_fall_in_the_halves_of_the_cropped_trial() {
     assert_eq!(w.test_y, [vec![1; 20], vec![0; 20]].concat());
     // the paper features start with a_x of the window's first sample = its start index:
     // trial a keeps [1000, 4000): training starts in [1000, 2500 - K], test in [2500, 4000 - K]
-    let first = |m: &footmark_ins::classify::FeatureMatrix, r: usize| m.row(r)[0];
+    let first = |m: &footmark_classify::FeatureMatrix, r: usize| m.row(r)[0];
     for r in 0..20 {
         let s = first(&w.train, r);
         assert!((1000.0..=2400.0).contains(&s), "train start {s}");

@@ -3,8 +3,8 @@
 
 use super::common::NameFile;
 use super::common::{print_json, ImuInput};
+use footmark_classify::Model;
 use footmark_ins::adaptive::{AdaptiveSchedule, AdaptiveThreshold, MeanFilter};
-use footmark_ins::classify::Model;
 use serde_json::json;
 use std::path::PathBuf;
 
@@ -85,7 +85,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         .collect();
     let filtered_run = sched.window_run.iter().filter(|&&b| b).count();
     if let Some(out) = &a.out {
-        footmark_ins::io::write_atomic(out, |w| {
+        footmark_core::atomic::write_atomic(out, |w| {
             writeln!(w, "t,raw,filtered")?;
             for ((t, &c), &r) in log
                 .t()

@@ -5,7 +5,7 @@
 
 use super::common::{print_json, ImuInput};
 use anyhow::{bail, Context};
-use footmark_ins::classify::{FeatureKind, PaperProtocol};
+use footmark_classify::{FeatureKind, PaperProtocol};
 use footmark_study::train::{train, ClassFiles, TooFewClasses, TrainConfig, TrainResult};
 use std::path::PathBuf;
 
