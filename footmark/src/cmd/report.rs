@@ -12,7 +12,8 @@ use std::path::PathBuf;
 #[command(
     after_help = "Reads RESULTS_DIR/report-input.json (the full report input, as `footmark demo` writes it)\n\
                   and every *.json result file by its `format`:\n  \
-                  footmark-vicon-eval (`vicon-eval --json`: per-trial error table and the ARMSE chart),\n  \
+                  footmark-vicon-eval (`vicon-eval --json`: per-trial error table, the ARMSE chart and,\n    \
+                  over all such runs, the real-data findings table real_thresholds),\n  \
                   footmark-tune (`tune --json`: Table I with --table, and the `--curves` CSV it names:\n    \
                   Fig. 5c, 5d, walk or run by the tune's --motion),\n  \
                   footmark-table1 (`tune --table FILE.json`: Table I),\n  \
