@@ -19,57 +19,11 @@ pub const MANIFEST_FORMAT: &str = "footmark-campaign";
 /// The paper's visit sequence on the hallway: out and back over six markers.
 pub use footmark_core::hallway::VISITS as HALLWAY_VISITS;
 
-/// The motion of a trial (the rows of the paper's Table II).
-#[derive(
-    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, Deserialize,
-)]
-#[serde(rename_all = "snake_case")]
-pub enum Motion {
-    /// Walking all the way.
-    #[serde(alias = "walk")]
-    Walking,
-    /// Running all the way.
-    #[serde(alias = "run")]
-    Running,
-    /// Walking and running alternating between consecutive markers, starting with
-    /// walking and ending with running (the paper's combined trials).
-    #[serde(alias = "run-walk", alias = "runwalk")]
-    RunWalk,
-}
-
-impl Motion {
-    /// `walking`, `running` or `run_walk`.
-    pub fn name(&self) -> &'static str {
-        match self {
-            Motion::Walking => "walking",
-            Motion::Running => "running",
-            Motion::RunWalk => "run_walk",
-        }
-    }
-
-    /// The true motion class (0 = walk, 1 = run) on the segment after visit `k`
-    /// (0-based) of `segments` segments: constant for pure trials; for run/walk,
-    /// alternating from walk and ending with run (the paper's instruction).
-    pub fn segment_class(&self, k: usize, segments: usize) -> u8 {
-        match self {
-            Motion::Walking => 0,
-            Motion::Running => 1,
-            Motion::RunWalk => {
-                // the last segment is run; alternate backwards
-                (segments - 1 - k.min(segments - 1)).is_multiple_of(2) as u8
-            }
-        }
-    }
-
-    /// The true motion class at time `t` [s] between marker visits at `visits_t` [s]
-    /// (increasing; segment k runs from visit k to visit k + 1). Before the first visit
-    /// the first segment's class, after the last visit the last segment's.
-    pub fn class_at(&self, visits_t: &[f64], t: f64) -> u8 {
-        let segments = visits_t.len().saturating_sub(1).max(1);
-        let k = visits_t.partition_point(|&v| v <= t).saturating_sub(1);
-        self.segment_class(k.min(segments - 1), segments)
-    }
-}
+/// The motion of a trial (the rows of the paper's Table II): the project's one
+/// [`Motion`](footmark_core::Motion); a trial is one of
+/// [`Motion::TRIALS`](footmark_core::Motion::TRIALS) (walking, running, run_walk), checked
+/// when the campaign runs.
+pub use footmark_core::motion::Motion;
 
 /// Which zero-velocity detector a variant uses (parameters in footmark-ins).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, Deserialize)]

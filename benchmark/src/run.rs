@@ -392,13 +392,28 @@ fn run_variant(
     Ok((traj, share))
 }
 
+/// Every trial's motion is a Table II trial kind ([`Motion::TRIALS`]): the gaits the
+/// simulator knows (jogging, ...) have no walk/run truth per marker segment.
+fn check_trial_motions(c: &Campaign) -> Result<(), BenchError> {
+    for (i, t) in c.trials.iter().enumerate() {
+        t.motion
+            .expect_one_of(&Motion::TRIALS, "a Table II trial")
+            .map_err(|e| BenchError::Field {
+                path: c.path.clone(),
+                field: format!("trials[{i}] ('{}').motion", t.id),
+                msg: e.to_string(),
+            })?;
+    }
+    Ok(())
+}
+
 /// Per-sample threshold from the true motion of the marker segment each time stamp `t`
 /// [s] falls in (segments start at the trigger `presses` [s], same clock; before the first
 /// press the first segment, after the last the last one).
 fn oracle_gamma(t: &[f64], presses: &[f64], motion: Motion, walk: f64, run: f64) -> Vec<f64> {
     t.iter()
         .map(|&ti| match motion.class_at(presses, ti) {
-            1 => run,
+            Some(1) => run,
             _ => walk,
         })
         .collect()
@@ -418,7 +433,7 @@ fn svm_accuracy(
         if ti < visits_t[0] || ti >= visits_t[segs] {
             continue;
         }
-        let truth = motion.class_at(visits_t, ti) == 1;
+        let truth = motion.class_at(visits_t, ti) == Some(1);
         total += 1;
         if schedule.sample_run.get(i) == Some(&truth) {
             right += 1;
@@ -444,6 +459,7 @@ pub fn run_campaign(manifest: &Path, opts: &RunOptions) -> Result<CampaignResult
 
 /// [`run_campaign`] on an already loaded campaign.
 pub fn run_loaded(c: &Campaign, opts: &RunOptions) -> Result<CampaignResult, BenchError> {
+    check_trial_motions(c)?;
     let mut models = BTreeMap::new();
     for s in c.subjects.values() {
         if let Some(m) = &s.model {

@@ -10,7 +10,7 @@ use crate::triggers::ClockMode;
 use footmark_classify::{sliding_starts, FeatureKind, FeatureMatrix, Model, SvmParams};
 use footmark_classify::{FeatureSpec, WindowConfig};
 use footmark_ins::detect::Detector;
-use footmark_ins::tune::{LogGrid, MocapDetector, Motion as TuneMotion, Sweep};
+use footmark_ins::tune::{LogGrid, MocapDetector, Sweep};
 use footmark_sim::{
     hallway_campaign, mocap_options, mocap_session, write_imu_csv, write_triggers_csv, HallwayKind,
     MotionType, SimOptions, Subject,
@@ -44,18 +44,14 @@ fn err(msg: String) -> BenchError {
     BenchError::Input(msg)
 }
 
-/// F-beta optimal gamma of a subject and motion from a simulated motion-capture session.
-fn tune_gamma(
-    subject: &Subject,
-    m: MotionType,
-    tm: TuneMotion,
-    seed: u64,
-) -> Result<f64, BenchError> {
+/// F-beta optimal gamma of a subject and motion (walking or running) from a simulated
+/// motion-capture session.
+fn tune_gamma(subject: &Subject, m: MotionType, seed: u64) -> Result<f64, BenchError> {
     let session = mocap_session(subject, m, seed);
     let sim = session
         .simulate(&mocap_options())
         .map_err(|e| err(format!("simulating {}: {e}", session.name())))?;
-    let d = tm.defaults();
+    let d = footmark_ins::tune::defaults(m).map_err(|e| err(e.to_string()))?;
     let truth = MocapDetector::new(d.speed_threshold_mps)
         .and_then(|det| det.truth(&sim.log))
         .map_err(|e| err(format!("motion-capture truth of {}: {e}", session.name())))?;
@@ -85,8 +81,8 @@ impl SimulatedCampaign {
             .subjects
             .par_iter()
             .map(|s| -> Result<_, BenchError> {
-                let gw = tune_gamma(s, MotionType::Walking, TuneMotion::Walk, self.seed)?;
-                let gr = tune_gamma(s, MotionType::Running, TuneMotion::Run, self.seed)?;
+                let gw = tune_gamma(s, MotionType::Walking, self.seed)?;
+                let gr = tune_gamma(s, MotionType::Running, self.seed)?;
                 let training: Vec<_> = camp
                     .training
                     .iter()

@@ -73,13 +73,24 @@ pub struct Table2 {
 }
 
 impl Table2 {
-    /// The block of a motion.
-    pub fn block(&self, m: Motion) -> &Table2Block {
+    /// The block of a trial kind; `None` for a motion that is not one of
+    /// [`Motion::TRIALS`].
+    pub fn block(&self, m: Motion) -> Option<&Table2Block> {
         match m {
-            Motion::Walking => &self.walking,
-            Motion::Running => &self.running,
-            Motion::RunWalk => &self.run_walk,
+            Motion::Walking => Some(&self.walking),
+            Motion::Running => Some(&self.running),
+            Motion::RunWalk => Some(&self.run_walk),
+            _ => None,
         }
+    }
+
+    /// The three blocks in the paper's row order.
+    fn blocks(&self) -> [(Motion, &Table2Block); 3] {
+        [
+            (Motion::Walking, &self.walking),
+            (Motion::Running, &self.running),
+            (Motion::RunWalk, &self.run_walk),
+        ]
     }
 
     fn title(m: Motion) -> &'static str {
@@ -87,10 +98,9 @@ impl Table2 {
             Motion::Walking => "Walking",
             Motion::Running => "Running",
             Motion::RunWalk => "Run/Walk",
+            other => other.name(),
         }
     }
-
-    const MOTIONS: [Motion; 3] = [Motion::Walking, Motion::Running, Motion::RunWalk];
 
     /// CSV: `motion,subject,trials,svm_accuracy_pct,gamma_walk_m,gamma_run_m,gamma_adapt_m`,
     /// one line per subject and a `mean` line per motion; empty cells for missing values.
@@ -99,8 +109,7 @@ impl Table2 {
             "motion,subject,trials,svm_accuracy_pct,gamma_walk_m,gamma_run_m,gamma_adapt_m\n",
         );
         let c = |v: Option<f64>| v.map(|x| format!("{x:.6}")).unwrap_or_default();
-        for m in Self::MOTIONS {
-            let b = self.block(m);
+        for (m, b) in self.blocks() {
             for r in &b.per_subject {
                 let _ = writeln!(
                     s,
@@ -150,8 +159,7 @@ impl Table2 {
                 (false, false) => t,
             }
         };
-        for m in Self::MOTIONS {
-            let b = self.block(m);
+        for (m, b) in self.blocks() {
             let mut rows: Vec<MdRow> = b
                 .per_subject
                 .iter()
@@ -208,12 +216,11 @@ impl Table2 {
         s.push_str(
             " & & & $\\gamma_{walk}$ & $\\gamma_{run}$ & $\\gamma_{adapt}$ \\\\ \\midrule\n",
         );
-        for (bi, m) in Self::MOTIONS.iter().enumerate() {
-            let b = self.block(*m);
+        for (bi, (m, b)) in self.blocks().into_iter().enumerate() {
             let n = b.per_subject.len() + 1;
             for (i, r) in b.per_subject.iter().enumerate() {
                 let first = if i == 0 {
-                    format!("\\multirow{{{n}}}{{*}}{{{}}}", Self::title(*m))
+                    format!("\\multirow{{{n}}}{{*}}{{{}}}", Self::title(m))
                 } else {
                     String::new()
                 };
@@ -228,7 +235,7 @@ impl Table2 {
                 );
             }
             let first = if b.per_subject.is_empty() {
-                Self::title(*m).to_string()
+                Self::title(m).to_string()
             } else {
                 String::new()
             };

@@ -116,8 +116,20 @@ fn simulated_campaign_runs_scores_and_reports_findings() {
                     z("gamma_run")
                 );
             }
+            other => panic!("trial {}: {other} is not a Table II trial kind", t.id),
         }
     }
+    // a gait that is not a Table II trial kind is rejected before any work, by name
+    let mut jog = Campaign::load(&manifest).unwrap();
+    jog.trials[0].motion = Motion::Jogging;
+    let e = run_loaded(&jog, &opts).unwrap_err().to_string();
+    assert!(
+        e.ends_with(&format!(
+            "trials[0] ('{}').motion: a Table II trial: motion 'jogging' is not allowed here: expected walking, running or run_walk",
+            jog.trials[0].id
+        )),
+        "{e}"
+    );
     // the trigger clock: shift one trial's presses by a known offset and estimate it back
     let c = Campaign::load(&manifest).unwrap();
     let t = &c.trials[2];

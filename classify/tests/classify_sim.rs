@@ -21,7 +21,7 @@ fn six_motion_classes_on_simulated_subjects() {
             trials.push((s.name(), s.motion.label(), t.log));
         }
     }
-    let names: Vec<String> = MotionType::ALL
+    let names: Vec<String> = MotionType::GAITS
         .iter()
         .map(|m| m.name().to_string())
         .collect();

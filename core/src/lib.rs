@@ -11,13 +11,17 @@
 //! - [`geometry`]: the one Umeyama fit (SE(3), Sim(3), planar) and [`geometry::PlanarTransform`].
 //! - [`progress`]: the one progress helper (stderr, hidden off a terminal).
 //! - [`hallway`]: the paper's hallway (markers, corner, visit sequence; marker ids `u32`).
+//! - [`Motion`] (module [`motion`]): the one motion-class enum (the six gaits of the
+//!   paper's Fig. 1b and the run/walk trial kind), with each format's spelling.
 
 pub mod atomic;
 pub mod geometry;
 pub mod hallway;
 pub mod imu;
+pub mod motion;
 pub mod progress;
 pub mod traj;
 
 pub use imu::{Gap, ImuError, ImuLog};
+pub use motion::{Motion, MotionNotAllowed, UnknownMotion};
 pub use traj::{NavState, Trajectory};

@@ -11,11 +11,14 @@ fn stored_pyshoe_flags_are_one_point_of_the_exact_sweep() {
     let dir = pyshoe_vicon_dir().unwrap_or_else(|e| panic!("{e}"));
     let labels = read_labels(&dir.join("labels.csv")).unwrap();
     assert_eq!(labels.len(), 9);
-    assert_eq!(labels.values().filter(|m| **m == Motion::Walk).count(), 4);
+    assert_eq!(
+        labels.values().filter(|m| **m == Motion::Walking).count(),
+        4
+    );
     for name in ["2017-11-22-11-22-03", "2017-11-27-11-11-24"] {
         let trial = read_pyshoe_mat(&dir.join(format!("{name}.mat"))).unwrap();
         let motion = labels[name];
-        let d = motion.defaults();
+        let d = footmark_ins::tune::defaults(motion).unwrap();
         let truth = MocapDetector::new(d.speed_threshold_mps)
             .unwrap()
             .truth(&trial.log)

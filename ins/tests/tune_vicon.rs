@@ -14,7 +14,7 @@ use footmark_io::read_pyshoe_mat;
 use footmark_testdata::{pyshoe_vicon_dir, pyshoe_vicon_trials};
 
 fn tuned(stat: &[f64], log: &footmark_ins::ImuLog, m: Motion) -> (f64, Vec<Option<bool>>) {
-    let d = m.defaults();
+    let d = footmark_ins::tune::defaults(m).unwrap();
     let truth = MocapDetector::new(d.speed_threshold_mps)
         .unwrap()
         .truth(log)
@@ -44,8 +44,8 @@ fn fscore_gammas_against_the_stored_error_optimal_gammas() {
         let trial = read_pyshoe_mat(f).unwrap();
         let label = labels.get(&name).copied();
         let stat = det.statistic(&trial.log);
-        let (g_walk, t_walk) = tuned(&stat, &trial.log, label.unwrap_or(Motion::Walk));
-        let (g_run, _) = tuned(&stat, &trial.log, label.unwrap_or(Motion::Run));
+        let (g_walk, t_walk) = tuned(&stat, &trial.log, label.unwrap_or(Motion::Walking));
+        let (g_run, _) = tuned(&stat, &trial.log, label.unwrap_or(Motion::Running));
         data.push(TrialScores {
             name: name.clone(),
             statistic: stat,

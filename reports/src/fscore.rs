@@ -17,7 +17,8 @@ use serde::{Deserialize, Serialize};
 pub struct ThresholdSweep {
     /// Subject label, e.g. `1`.
     pub subject: String,
-    /// Motion of the trials swept.
+    /// Motion of the trials swept: walking or running (spelled `walk`, `run`).
+    #[serde(with = "footmark_core::motion::short")]
     pub motion: Motion,
     /// beta^2 of the F_beta score.
     pub beta2: f64,
@@ -50,7 +51,10 @@ impl ThresholdSweep {
 
     /// Checks lengths and values; `figure` names the caller in errors.
     pub fn validate(&self, figure: &str) -> Result<(), ReportError> {
-        let id = format!("sweep {} {}", self.subject, self.motion.name());
+        let id = format!("sweep {} {}", self.subject, self.motion.short_name());
+        self.motion
+            .expect_one_of(&style::SWEPT, &id)
+            .map_err(|e| ReportError::invalid(figure, e.to_string()))?;
         require_len(figure, &format!("{id}: gamma"), self.gamma.len(), 1)?;
         for (name, len) in [
             ("precision", self.precision.len()),
@@ -80,9 +84,9 @@ impl ThresholdSweep {
     /// Legend label: `subject 1, walk` for a numbered subject, else `<subject>, walk`.
     pub fn label(&self) -> String {
         if !self.subject.is_empty() && self.subject.chars().all(|c| c.is_ascii_digit()) {
-            format!("subject {}, {}", self.subject, self.motion.name())
+            format!("subject {}, {}", self.subject, self.motion.short_name())
         } else {
-            format!("{}, {}", self.subject, self.motion.name())
+            format!("{}, {}", self.subject, self.motion.short_name())
         }
     }
 }
@@ -103,8 +107,9 @@ fn motion_marker<DB: DrawingBackend>(
     colour: RGBColor,
 ) -> DynElement<'static, DB, (f64, f64)> {
     match motion {
-        Motion::Walk => Circle::new(at, 6, colour.filled()).into_dyn(),
-        Motion::Run => TriangleMarker::new(at, 8, colour.filled()).into_dyn(),
+        // ThresholdSweep::validate admits walking and running only
+        Motion::Running => TriangleMarker::new(at, 8, colour.filled()).into_dyn(),
+        _ => Circle::new(at, 6, colour.filled()).into_dyn(),
     }
 }
 
@@ -139,8 +144,8 @@ where
             .filter(|(x, y)| x.is_finite() && y.is_finite())
             .collect();
         let anno = match s.motion {
-            Motion::Walk => chart.draw_series(LineSeries::new(pts, line)),
-            Motion::Run => chart.draw_series(DashedLineSeries::new(pts, 10, 6, line)),
+            Motion::Running => chart.draw_series(DashedLineSeries::new(pts, 10, 6, line)),
+            _ => chart.draw_series(LineSeries::new(pts, line)),
         };
         anno.map_err(|e| plot.err(e))?
             .label(s.label())

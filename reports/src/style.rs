@@ -72,25 +72,13 @@ impl InsVariant {
     }
 }
 
-/// Motion type of a threshold sweep (walk or run, as in the paper's Table I).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Motion {
-    /// Walking.
-    Walk,
-    /// Running.
-    Run,
-}
+/// Motion of a threshold sweep: the project's one [`Motion`](footmark_core::Motion);
+/// sweeps are of walking or running ([`SWEPT`], as in the paper's Table I), spelled `walk`
+/// and `run` in the report's inputs ([`Motion::short_name`]).
+pub use footmark_core::motion::Motion;
 
-impl Motion {
-    /// Lower-case name (`walk`, `run`).
-    pub fn name(self) -> &'static str {
-        match self {
-            Motion::Walk => "walk",
-            Motion::Run => "run",
-        }
-    }
-}
+/// The motions a threshold sweep may have.
+pub const SWEPT: [Motion; 2] = [Motion::Walking, Motion::Running];
 
 /// Colour of measured, non-INS data such as the motion-capture foot speed.
 pub const MEASURED: RGBColor = RGBColor(86, 180, 233);

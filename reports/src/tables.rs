@@ -218,8 +218,15 @@ pub fn table1_optimal_gamma(sweeps: &[ThresholdSweep]) -> Result<Table, ReportEr
             });
         let g = s.best_gamma();
         match s.motion {
-            Motion::Walk => e.walk = g,
-            Motion::Run => e.run = g,
+            Motion::Walking => e.walk = g,
+            Motion::Running => e.run = g,
+            // validate() admits walking and running only
+            other => {
+                return Err(ReportError::invalid(
+                    TABLE1,
+                    format!("sweep {}: motion {other} has no column", s.subject),
+                ))
+            }
         }
     }
     table1_from_gammas(&by_subject.into_values().collect::<Vec<_>>())

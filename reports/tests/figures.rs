@@ -195,7 +195,7 @@ fn curves_csv_round_trips_through_the_tune_writer() {
         })
         .collect();
     write_curve_csv(&p, &pts).unwrap();
-    let s = read_curves_csv(&p, "pooled", Motion::Run, 0.4).unwrap();
+    let s = read_curves_csv(&p, "pooled", Motion::Running, 0.4).unwrap();
     assert_eq!(s.gamma, pts.iter().map(|p| p.gamma).collect::<Vec<_>>());
     assert_eq!(s.f_beta, pts.iter().map(|p| p.f_beta).collect::<Vec<_>>());
     assert_eq!(s.recall, pts.iter().map(|p| p.recall).collect::<Vec<_>>());
@@ -210,13 +210,13 @@ fn curves_csv_round_trips_through_the_tune_writer() {
         "gamma,precision,recall,f_beta\n100,0.5,0.5,0.5\n200,0.5,x,0.5\n",
     )
     .unwrap();
-    let e = read_curves_csv(&p, "pooled", Motion::Run, 0.4).unwrap_err();
+    let e = read_curves_csv(&p, "pooled", Motion::Running, 0.4).unwrap_err();
     assert_eq!(
         e.to_string(),
         format!("{}: line 3: recall = 'x' is not a number", p.display())
     );
     std::fs::write(&p, "g,p,r,f\n1,1,1,1\n").unwrap();
-    let e = read_curves_csv(&p, "pooled", Motion::Run, 0.4).unwrap_err();
+    let e = read_curves_csv(&p, "pooled", Motion::Running, 0.4).unwrap_err();
     assert!(
         e.to_string()
             .contains("expected gamma,precision,recall,f_beta"),

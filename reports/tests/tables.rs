@@ -66,7 +66,7 @@ fn table1_finds_the_peak_of_each_sweep() {
     }
     let mean: f64 = rows[2][1].parse().unwrap();
     assert!((mean - 1.05).abs() < 1e-12);
-    assert_eq!(sweeps[0].motion, Motion::Walk);
+    assert_eq!(sweeps[0].motion, Motion::Walking);
 }
 
 #[test]

@@ -98,7 +98,7 @@ pub(crate) fn footprints(plan: &PathPlan, subject: &Subject) -> Result<Vec<Footp
             .collect();
         let total: f64 = lens.iter().sum();
         let motion = plan.legs[i].motion;
-        let gait = subject.gait(motion);
+        let gait = subject.gait(motion)?;
         gait.validate()?;
         let n = ((total / gait.stride_m).round() as usize).max(1);
         for s in 1..=n {
@@ -309,13 +309,13 @@ impl Timeline {
             let stance_start = t;
             let heel_dur = pending_heel.map_or(0.0, |(d, _)| d);
             let fp = fps[k];
-            let incoming = subject.gait(fp.motion);
+            let incoming = subject.gait(fp.motion)?;
             let outgoing_motion = if k + 1 < n {
                 fps[k + 1].motion
             } else {
                 fp.motion
             };
-            let out_g = subject.gait(outgoing_motion);
+            let out_g = subject.gait(outgoing_motion)?;
             // Heel rock (not at the first footprint).
             if let Some((dur, start)) = pending_heel.take() {
                 phases.push(Phase {
@@ -439,8 +439,9 @@ impl Timeline {
                 motion: next.motion,
             });
             t += swing_t;
-            if !in_place && subject.gait(next.motion).impact_m > 0.0 {
-                impacts.push((t, subject.gait(next.motion).impact_m));
+            let next_impact_m = subject.gait(next.motion)?.impact_m;
+            if !in_place && next_impact_m > 0.0 {
+                impacts.push((t, next_impact_m));
             }
             pending_heel = Some((heel_t, heel_start_pitch));
         }

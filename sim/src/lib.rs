@@ -26,7 +26,9 @@ mod trial;
 mod write;
 
 pub use gait::{HEEL_BEHIND_M, SENSOR_HEIGHT_M, TOE_AHEAD_M};
-pub use motion::{GaitParams, MotionType, Subject, UnknownMotion, WOBBLE_SPEED_EXPONENT};
+pub use motion::{
+    default_gait, GaitParams, MotionType, Subject, UnknownMotion, WOBBLE_SPEED_EXPONENT,
+};
 pub use path::{Leg, PathPlan, Waypoint};
 pub use scenario::{
     classifier_session, hallway_campaign, mocap_options, mocap_session, vicon_options,
@@ -51,6 +53,10 @@ pub enum SimError {
     /// A parameter out of its range.
     #[error("parameter {name} = {value} is out of range")]
     Parameter { name: &'static str, value: f64 },
+    /// A leg whose motion is not a gait ([`MotionType::RunWalk`] is a trial kind of
+    /// alternating walking and running legs).
+    #[error("motion '{0}' is not a gait: a simulated leg needs walking, jogging, running, sprinting, crouch_walking or ladder_climbing")]
+    NotAGait(MotionType),
     /// The generated samples failed validation (a bug or an extreme parameter).
     #[error("simulated samples are invalid: {0}")]
     Imu(#[from] footmark_core::ImuError),

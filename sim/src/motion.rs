@@ -4,106 +4,68 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-/// The six motion types of the paper's Fig. 1b, in the paper's label order (0..=5).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum MotionType {
-    Walking,
-    Jogging,
-    Running,
-    Sprinting,
-    CrouchWalking,
-    LadderClimbing,
-}
+/// The motion class of a simulated leg: the project's one [`Motion`](footmark_core::Motion)
+/// under the simulator's old name. A leg needs a gait (one of
+/// [`MotionType::GAITS`](footmark_core::Motion::GAITS)); [`Subject::gait`] rejects
+/// `run_walk`, a trial kind of alternating walking and running legs.
+pub use footmark_core::motion::{Motion as MotionType, UnknownMotion};
 
-/// A motion name that [`MotionType::from_str`](std::str::FromStr) does not know.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("unknown motion type '{0}': expected walking, jogging, running, sprinting, crouch_walking or ladder_climbing")]
-pub struct UnknownMotion(pub String);
-
-impl MotionType {
-    /// All six, in label order.
-    pub const ALL: [MotionType; 6] = [
-        MotionType::Walking,
-        MotionType::Jogging,
-        MotionType::Running,
-        MotionType::Sprinting,
-        MotionType::CrouchWalking,
-        MotionType::LadderClimbing,
-    ];
-
-    /// Stable lower-case name (`walking`, ..., `crouch_walking`, `ladder_climbing`).
-    pub fn name(self) -> &'static str {
-        match self {
-            MotionType::Walking => "walking",
-            MotionType::Jogging => "jogging",
-            MotionType::Running => "running",
-            MotionType::Sprinting => "sprinting",
-            MotionType::CrouchWalking => "crouch_walking",
-            MotionType::LadderClimbing => "ladder_climbing",
-        }
-    }
-
-    /// The paper's integer label (0 walking ... 5 ladder climbing).
-    pub fn label(self) -> usize {
-        self as usize
-    }
-
-    /// Population-mean gait of this motion (see [`GaitParams`] for units).
-    pub fn default_gait(self) -> GaitParams {
-        // cadence [steps/min], stride [m], stance fraction, mid-stance [s], swing height [m],
-        // toe-off pitch [deg], heel-strike pitch [deg], stance wobble [rad/s], impact [m],
-        // heel-rock share, mid-stance wobble share, swing wobble [rad/s] (walking only: its
-        // swing's pitch reversals at 0.5-1 m/s)
-        let (
-            cadence,
-            stride,
-            stance,
-            mid,
-            height,
-            toe,
-            heel,
-            wobble,
-            impact,
-            heel_share,
-            mid_share,
-            swing_wobble,
-        ) = match self {
-            MotionType::Walking => (
-                100.0, 1.2, 0.54, 0.25, 0.02, 43.0, 24.0, 3.0, 0.0015, 0.65, 0.06, 1.5,
-            ),
-            MotionType::Jogging => (
-                135.0, 1.4, 0.40, 0.12, 0.05, 38.0, 10.0, 0.8, 0.003, 0.3, 1.0, 0.0,
-            ),
-            MotionType::Running => (
-                150.0, 1.7, 0.32, 0.08, 0.06, 46.0, 15.0, 1.3, 0.004, 0.3, 1.0, 0.0,
-            ),
-            MotionType::Sprinting => (
-                180.0, 2.6, 0.25, 0.03, 0.10, 50.0, 5.0, 2.0, 0.006, 0.3, 1.0, 0.0,
-            ),
-            MotionType::CrouchWalking => (
-                80.0, 0.8, 0.60, 0.35, 0.04, 30.0, 10.0, 0.3, 0.001, 0.3, 1.0, 0.0,
-            ),
-            MotionType::LadderClimbing => (
-                70.0, 0.55, 0.62, 0.40, 0.04, 15.0, 5.0, 0.3, 0.001, 0.3, 1.0, 0.0,
-            ),
-        };
-        GaitParams {
-            cadence_spm: cadence,
-            stride_m: stride,
-            stance_fraction: stance,
-            mid_stance_s: mid,
-            swing_height_m: height,
-            toe_off_pitch_rad: f64::to_radians(toe),
-            heel_strike_pitch_rad: f64::to_radians(heel),
-            heel_rock_share: heel_share,
-            stride_time_jitter: 0.02,
-            stance_wobble_rad_s: wobble,
-            stance_wobble_mid_share: mid_share,
-            swing_wobble_rad_s: swing_wobble,
-            impact_m: impact,
-        }
-    }
+/// Population-mean gait of `motion` (see [`GaitParams`] for units), `None` for
+/// [`MotionType::RunWalk`], which is not a gait.
+pub fn default_gait(motion: MotionType) -> Option<GaitParams> {
+    // cadence [steps/min], stride [m], stance fraction, mid-stance [s], swing height [m],
+    // toe-off pitch [deg], heel-strike pitch [deg], stance wobble [rad/s], impact [m],
+    // heel-rock share, mid-stance wobble share, swing wobble [rad/s] (walking only: its
+    // swing's pitch reversals at 0.5-1 m/s)
+    let (
+        cadence,
+        stride,
+        stance,
+        mid,
+        height,
+        toe,
+        heel,
+        wobble,
+        impact,
+        heel_share,
+        mid_share,
+        swing_wobble,
+    ) = match motion {
+        MotionType::RunWalk => return None,
+        MotionType::Walking => (
+            100.0, 1.2, 0.54, 0.25, 0.02, 43.0, 24.0, 3.0, 0.0015, 0.65, 0.06, 1.5,
+        ),
+        MotionType::Jogging => (
+            135.0, 1.4, 0.40, 0.12, 0.05, 38.0, 10.0, 0.8, 0.003, 0.3, 1.0, 0.0,
+        ),
+        MotionType::Running => (
+            150.0, 1.7, 0.32, 0.08, 0.06, 46.0, 15.0, 1.3, 0.004, 0.3, 1.0, 0.0,
+        ),
+        MotionType::Sprinting => (
+            180.0, 2.6, 0.25, 0.03, 0.10, 50.0, 5.0, 2.0, 0.006, 0.3, 1.0, 0.0,
+        ),
+        MotionType::CrouchWalking => (
+            80.0, 0.8, 0.60, 0.35, 0.04, 30.0, 10.0, 0.3, 0.001, 0.3, 1.0, 0.0,
+        ),
+        MotionType::LadderClimbing => (
+            70.0, 0.55, 0.62, 0.40, 0.04, 15.0, 5.0, 0.3, 0.001, 0.3, 1.0, 0.0,
+        ),
+    };
+    Some(GaitParams {
+        cadence_spm: cadence,
+        stride_m: stride,
+        stance_fraction: stance,
+        mid_stance_s: mid,
+        swing_height_m: height,
+        toe_off_pitch_rad: f64::to_radians(toe),
+        heel_strike_pitch_rad: f64::to_radians(heel),
+        heel_rock_share: heel_share,
+        stride_time_jitter: 0.02,
+        stance_wobble_rad_s: wobble,
+        stance_wobble_mid_share: mid_share,
+        swing_wobble_rad_s: swing_wobble,
+        impact_m: impact,
+    })
 }
 
 /// Exponent of the speed in the stance wobble: [`Subject::gait`] multiplies
@@ -113,30 +75,6 @@ impl MotionType {
 /// runs (2.2 m/s), whose stances a walking threshold misses. The five real runs alone (1.5-2.2
 /// m/s) suggest a weaker growth (stance minima of SHOE ~ v^2.5, i.e. rate ~ v^1.25).
 pub const WOBBLE_SPEED_EXPONENT: f64 = 3.0;
-
-impl std::fmt::Display for MotionType {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl std::str::FromStr for MotionType {
-    type Err = UnknownMotion;
-    /// Accepts the names of [`MotionType::name`], case-insensitive, with `-`/space for `_`,
-    /// and the short forms `walk`, `jog`, `run`, `sprint`, `crouch`, `ladder`.
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        let k = s.trim().to_ascii_lowercase().replace(['-', ' '], "_");
-        Ok(match k.as_str() {
-            "walking" | "walk" => MotionType::Walking,
-            "jogging" | "jog" => MotionType::Jogging,
-            "running" | "run" => MotionType::Running,
-            "sprinting" | "sprint" => MotionType::Sprinting,
-            "crouch_walking" | "crouchwalking" | "crouch" => MotionType::CrouchWalking,
-            "ladder_climbing" | "ladderclimbing" | "ladder" => MotionType::LadderClimbing,
-            _ => return Err(UnknownMotion(s.to_string())),
-        })
-    }
-}
 
 /// Gait of one motion type for one subject.
 ///
@@ -333,8 +271,11 @@ impl Subject {
 
     /// This subject's gait for `motion`: the default gait scaled by this subject's factors,
     /// with the stance wobble scaled by `(speed / default speed)^`[`WOBBLE_SPEED_EXPONENT`].
-    pub fn gait(&self, motion: MotionType) -> GaitParams {
-        let g = motion.default_gait();
+    /// An error for [`MotionType::RunWalk`], which is not a gait.
+    pub fn gait(&self, motion: MotionType) -> Result<GaitParams, super::SimError> {
+        let Some(g) = default_gait(motion) else {
+            return Err(super::SimError::NotAGait(motion));
+        };
         let mut out = GaitParams {
             cadence_spm: g.cadence_spm * self.cadence_scale,
             stride_m: g.stride_m * self.stride_scale,
@@ -349,7 +290,7 @@ impl Subject {
             ..g
         };
         out.stance_wobble_rad_s *= (out.speed_mps() / g.speed_mps()).powf(WOBBLE_SPEED_EXPONENT);
-        out
+        Ok(out)
     }
 }
 

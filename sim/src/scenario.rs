@@ -142,7 +142,9 @@ pub fn hallway_campaign(subjects: usize, seed: u64) -> HallwayCampaign {
             .into_iter()
             .enumerate()
         {
-            let g = s.gait(motion);
+            let g = s
+                .gait(motion)
+                .expect("walking and running are gaits (a constant list)");
             let laps = ((60.0 * g.speed_mps()) / (std::f64::consts::TAU * CIRCLE_RADIUS_M))
                 .ceil()
                 .max(1.0) as usize;
@@ -212,7 +214,7 @@ pub fn mocap_session(subject: &Subject, motion: MotionType, seed: u64) -> Sessio
 
 /// The classifier's data of one subject: a [`mocap_session`] of each of the six motions.
 pub fn classifier_session(subject: &Subject, seed: u64) -> Vec<SessionTrial> {
-    MotionType::ALL
+    MotionType::GAITS
         .iter()
         .map(|&m| mocap_session(subject, m, seed))
         .collect()
@@ -251,7 +253,9 @@ pub const VICON_LATERAL_ACCEL_MPS2: f64 = 2.0;
 /// Run it with [`vicon_options`] (200 Hz IMU and capture, as the real data).
 pub fn vicon_session(subject: &Subject, motion: MotionType, seed: u64) -> SessionTrial {
     let v_max = (VICON_LATERAL_ACCEL_MPS2 * VICON_RADIUS_M).sqrt();
-    let speed = subject.gait(motion).speed_mps();
+    // run_walk is not a gait: the plan keeps it and its simulate() fails with
+    // SimError::NotAGait, so no speed is needed for it here
+    let speed = subject.gait(motion).map_or(v_max, |g| g.speed_mps());
     let subject = Subject {
         stride_scale: subject.stride_scale * (v_max / speed).min(1.0),
         ..*subject

@@ -335,7 +335,7 @@ fn gait_statistics_follow_parameters() {
         MotionType::CrouchWalking,
     ] {
         let s = Subject::seeded(4, 8);
-        let g = s.gait(motion);
+        let g = s.gait(motion).unwrap();
         let tr = mocap_session(&s, motion, 1)
             .simulate(&ideal(200.0))
             .unwrap();
@@ -382,7 +382,7 @@ fn classifier_session_has_six_labelled_motions() {
             "ladder_climbing"
         ]
     );
-    for (i, m) in MotionType::ALL.iter().enumerate() {
+    for (i, m) in MotionType::GAITS.iter().enumerate() {
         assert_eq!(m.label(), i);
         assert_eq!(m.name().parse::<MotionType>().unwrap(), *m);
     }
@@ -452,4 +452,20 @@ fn bad_inputs_give_named_errors() {
         e.to_string(),
         "parameter mocap.dropout_prob = 1 is out of range"
     );
+}
+
+#[test]
+fn run_walk_is_a_trial_kind_not_a_gait() {
+    let s = Subject::average(1);
+    let e = s.gait(MotionType::RunWalk).unwrap_err();
+    assert_eq!(e, SimError::NotAGait(MotionType::RunWalk));
+    assert_eq!(
+        e.to_string(),
+        "motion 'run_walk' is not a gait: a simulated leg needs walking, jogging, running, sprinting, crouch_walking or ladder_climbing"
+    );
+    assert!(default_gait(MotionType::RunWalk).is_none());
+    let e = vicon_session(&s, MotionType::RunWalk, 1)
+        .simulate(&ideal(200.0))
+        .unwrap_err();
+    assert_eq!(e, SimError::NotAGait(MotionType::RunWalk));
 }

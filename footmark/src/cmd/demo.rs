@@ -8,7 +8,7 @@ use super::common::NameFile;
 use super::report::output_json;
 use anyhow::Context;
 use footmark_ins::detect::Detector;
-use footmark_ins::tune::{LogGrid, MocapDetector, Motion as TuneMotion, Sweep};
+use footmark_ins::tune::{LogGrid, MocapDetector, Sweep};
 use footmark_reports::fscore::ThresholdSweep;
 use footmark_reports::mocap::MocapFigure;
 use footmark_reports::report::{write_report, ReportInput};
@@ -61,15 +61,12 @@ fn tune_part(input: &mut ReportInput, subjects: u32, seed: u64) -> anyhow::Resul
             walk: None,
             run: None,
         };
-        for (motion, tm, mt) in [
-            (Motion::Walk, TuneMotion::Walk, MotionType::Walking),
-            (Motion::Run, TuneMotion::Run, MotionType::Running),
-        ] {
-            let session = mocap_session(&subject, mt, seed);
+        for motion in [Motion::Walking, Motion::Running] {
+            let session = mocap_session(&subject, motion, seed);
             let sim = session
                 .simulate(&options)
                 .with_context(|| format!("simulating {}", session.name()))?;
-            let d = tm.defaults();
+            let d = footmark_ins::tune::defaults(motion)?;
             let truth = MocapDetector::new(d.speed_threshold_mps)?
                 .truth(&sim.log)
                 .with_context(|| format!("motion-capture truth of {}", session.name()))?;
@@ -79,9 +76,10 @@ fn tune_part(input: &mut ReportInput, subjects: u32, seed: u64) -> anyhow::Resul
             let sweep = Sweep::new(&stat, &truth.zv, d.beta2)?;
             let pts = sweep.grid(&grid)?;
             let best = sweep.grid_optimum(&grid)?;
-            match motion {
-                Motion::Walk => gammas.walk = Some(best.gamma),
-                Motion::Run => gammas.run = Some(best.gamma),
+            if motion == Motion::Running {
+                gammas.run = Some(best.gamma);
+            } else {
+                gammas.walk = Some(best.gamma);
             }
             input.sweeps.push(ThresholdSweep {
                 subject: id.to_string(),
@@ -92,7 +90,7 @@ fn tune_part(input: &mut ReportInput, subjects: u32, seed: u64) -> anyhow::Resul
                 recall: pts.iter().map(|p| p.recall).collect(),
                 f_beta: pts.iter().map(|p| p.f_beta).collect(),
             });
-            if id == 1 && motion == Motion::Walk {
+            if id == 1 && motion == Motion::Walking {
                 let t = sim.log.t();
                 let t0 = t.first().copied().unwrap_or(0.0);
                 let n = t.iter().take_while(|x| **x - t0 <= 8.0).count();
@@ -182,7 +180,7 @@ fn classifier_part(input: &mut ReportInput, subjects: u32, seed: u64) -> anyhow:
     use footmark_reports::confusion::ConfusionFigure;
     use footmark_sim::{classifier_session, SimOptions};
     let opts = SimOptions::default();
-    let names: Vec<String> = MotionType::ALL
+    let names: Vec<String> = MotionType::GAITS
         .iter()
         .map(|m| m.name().to_string())
         .collect();

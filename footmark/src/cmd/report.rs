@@ -3,6 +3,7 @@
 use super::common::print_json;
 use super::common::NameFile;
 use anyhow::{bail, Context};
+use footmark_ins::tune::defaults;
 use footmark_reports::fscore::{read_curves_csv, ThresholdSweep};
 use footmark_reports::report::{write_report, ReportInput, ReportOutput};
 use footmark_reports::tables::{SubjectGamma, Table2Row, ViconEvalRow, ViconEvalSet};
@@ -60,18 +61,14 @@ pub struct Collected {
 }
 
 /// The motion whose default speed threshold is nearest to `mps`.
-fn motion_of_speed(mps: f64) -> Motion {
-    let walk = footmark_ins::tune::Motion::Walk
-        .defaults()
-        .speed_threshold_mps;
-    let run = footmark_ins::tune::Motion::Run
-        .defaults()
-        .speed_threshold_mps;
-    if (mps - run).abs() < (mps - walk).abs() {
-        Motion::Run
+fn motion_of_speed(mps: f64) -> anyhow::Result<Motion> {
+    let walk = defaults(Motion::Walking)?.speed_threshold_mps;
+    let run = defaults(Motion::Running)?.speed_threshold_mps;
+    Ok(if (mps - run).abs() < (mps - walk).abs() {
+        Motion::Running
     } else {
-        Motion::Walk
-    }
+        Motion::Walking
+    })
 }
 
 fn file_stem(p: &Path) -> String {
@@ -145,19 +142,16 @@ pub fn collect(dir: &Path) -> anyhow::Result<Collected> {
         }
         let stem = file_stem(f);
         let motion = if stem.contains("run") {
-            Motion::Run
+            Motion::Running
         } else {
-            Motion::Walk
+            Motion::Walking
         };
-        let beta2 = match motion {
-            Motion::Walk => footmark_ins::tune::Motion::Walk.defaults().beta2,
-            Motion::Run => footmark_ins::tune::Motion::Run.defaults().beta2,
-        };
+        let beta2 = defaults(motion)?.beta2;
         input.sweeps.push(read_curves_csv(f, &stem, motion, beta2)?);
         input.inputs.push(format!(
             "{} (threshold sweep, {})",
             f.display(),
-            motion.name()
+            motion.short_name()
         ));
         known += 1;
     }
@@ -254,7 +248,7 @@ fn absorb(
                 .with_context(|| format!("field `{k}`: expected a number next to `curves`"))
         };
         let (speed, beta2) = (num("speed_threshold_mps")?, num("beta2")?);
-        let motion = motion_of_speed(speed);
+        let motion = motion_of_speed(speed)?;
         let given = PathBuf::from(c);
         let path = if given.is_file() {
             given
@@ -282,7 +276,7 @@ fn absorb(
             .map(serde_json::from_value::<footmark_ins::detect::Detector>)
             .transpose()
             .context("field `detector`")?;
-        if let (Motion::Walk, Some(detector), Ok(gamma)) = (motion, det, num("gamma")) {
+        if let (Motion::Walking, Some(detector), Ok(gamma)) = (motion, det, num("gamma")) {
             walk_tune.get_or_insert(TuneResult {
                 detector,
                 gamma,
@@ -352,7 +346,7 @@ fn real_trial(
     input.inputs.push(format!(
         "{} (Fig. 5a, 5b: {} detector, fixed γ_walk = {gamma:.6e}, footmark EKF)",
         path.display(),
-        tune.motion.name()
+        tune.motion.short_name()
     ));
     Ok(())
 }

@@ -111,13 +111,13 @@ fn write_index(path: &Path, v: &Value) -> anyhow::Result<()> {
     .name_file(path)
 }
 
-fn subject_json(s: &Subject) -> Value {
-    json!({
+fn subject_json(s: &Subject) -> Result<Value, sim::SimError> {
+    Ok(json!({
         "id": s.id,
-        "walking": s.gait(MotionType::Walking),
-        "running": s.gait(MotionType::Running),
+        "walking": s.gait(MotionType::Walking)?,
+        "running": s.gait(MotionType::Running)?,
         "trigger_delay_s": s.trigger_delay_s,
-    })
+    }))
 }
 
 /// A named job: (sub-folder, stem, index fields, runner).
@@ -274,7 +274,7 @@ fn hallway(a: &Args, sensor: SensorModel) -> anyhow::Result<Value> {
         "corner": vec3(&footmark_core::hallway::CORNER),
         "visits": camp.visits,
         "path_length_m": sim::PathPlan::hallway(&sim::HallwayKind::Walk.segments(), 0.0, 0.0).length_m(),
-        "subjects": camp.subjects.iter().map(subject_json).collect::<Vec<_>>(),
+        "subjects": camp.subjects.iter().map(subject_json).collect::<Result<Vec<_>, _>>()?,
         "trials": entries,
         "training": training,
         "campaign": campaign,
@@ -328,7 +328,7 @@ fn sessions(a: &Args, sensor: SensorModel, all_motions: bool) -> anyhow::Result<
         "mocap": opts.mocap,
         "circle_radius_m": sim::CIRCLE_RADIUS_M,
         "laps": sim::CIRCLE_LAPS,
-        "subjects": subjects.iter().map(subject_json).collect::<Vec<_>>(),
+        "subjects": subjects.iter().map(subject_json).collect::<Result<Vec<_>, _>>()?,
         "trials": entries,
     }))
 }

@@ -7,8 +7,8 @@ use super::detect::DetectorArgs;
 use anyhow::{bail, Context};
 use footmark_ins::detect::Detector;
 use footmark_ins::tune::{
-    read_labels, write_curve_csv, GammaTable, LogGrid, MocapDetector, Motion, OperatingPoint,
-    Smoothing, SubjectGammas, Sweep,
+    defaults, read_labels, write_curve_csv, GammaTable, LogGrid, MocapDetector, Motion,
+    OperatingPoint, Smoothing, SubjectGammas, Sweep,
 };
 use serde_json::json;
 use std::path::{Path, PathBuf};
@@ -27,7 +27,7 @@ pub struct Args {
     #[command(flatten)]
     pub input: ImuInput,
     /// Motion class whose defaults apply: walk (0.1 m/s, beta2 0.16) or run (0.25 m/s, 0.4)
-    #[arg(long, default_value = "walk")]
+    #[arg(long, default_value = "walk", value_parser = footmark_ins::tune::parse_motion)]
     pub motion: Motion,
     /// Foot speed [m/s] below which the motion capture says zero velocity (default: motion's)
     #[arg(long, value_name = "MPS")]
@@ -91,7 +91,7 @@ fn point_json(p: &OperatingPoint) -> serde_json::Value {
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
-    let d = a.motion.defaults();
+    let d = defaults(a.motion)?;
     let speed = a.speed_threshold.unwrap_or(d.speed_threshold_mps);
     let beta2 = a.beta2.unwrap_or(d.beta2);
     let smoothing = match a.smoothing {
@@ -135,7 +135,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         let motion = labels.as_ref().and_then(|l| l.get(&name).copied());
         let label_truth = match motion {
             Some(m) => Some(
-                MocapDetector::new(m.defaults().speed_threshold_mps)?
+                MocapDetector::new(defaults(m)?.speed_threshold_mps)?
                     .with_smoothing(smoothing)
                     .truth(&log)?
                     .zv,
@@ -196,13 +196,13 @@ pub fn run(a: Args) -> anyhow::Result<()> {
                 );
                 continue;
             };
-            let s = Sweep::new(&f.statistic, lt, m.defaults().beta2)
+            let s = Sweep::new(&f.statistic, lt, defaults(m)?.beta2)
                 .with_context(|| format!("scoring {}", f.name))?;
             let g = optimum(&s)?.gamma;
             t.subjects.push(SubjectGammas {
                 subject: f.name.clone(),
-                walk: (m == Motion::Walk).then_some(g),
-                run: (m == Motion::Run).then_some(g),
+                walk: (m == Motion::Walking).then_some(g),
+                run: (m == Motion::Running).then_some(g),
             });
         }
         if t.subjects.is_empty() {
@@ -320,13 +320,13 @@ pub fn fscore_gammas(
             Some(m) => *m,
             None => {
                 unlabelled.push(name.clone());
-                Motion::Walk
+                Motion::Walking
             }
         };
         let det = det_args
             .build(base, trial.log.len())
             .with_context(|| format!("detector for {}", f.display()))?;
-        let truth = MocapDetector::new(motion.defaults().speed_threshold_mps)?
+        let truth = MocapDetector::new(defaults(motion)?.speed_threshold_mps)?
             .truth(&trial.log)
             .with_context(|| format!("motion-capture truth of {}", f.display()))?;
         trials.push(TrialScores {
@@ -341,13 +341,13 @@ pub fn fscore_gammas(
     if trials.is_empty() {
         bail!("no trials to tune");
     }
-    let walk_beta2 = Motion::Walk.defaults().beta2;
+    let walk_beta2 = defaults(Motion::Walking)?.beta2;
     let points: Vec<OperatingPoint> = match mode {
         FscoreMode::PerTrial => trials
             .iter()
             .zip(&motions)
             .map(|(t, m)| {
-                per_trial(std::slice::from_ref(t), m.defaults().beta2, Search::Exact)
+                per_trial(std::slice::from_ref(t), defaults(*m)?.beta2, Search::Exact)
                     .map(|v| v[0])
                     .with_context(|| format!("tuning {}", t.name))
             })
@@ -383,7 +383,7 @@ pub fn fscore_gammas(
         .map(|((t, p), m)| {
             let mut v = point_json(p);
             v["name"] = json!(t.name);
-            v["motion"] = json!(m);
+            v["motion"] = json!(m.short_name());
             v
         })
         .collect();

@@ -64,7 +64,7 @@ pub fn parse_labels(text: &str, origin: &str) -> Result<BTreeMap<String, Motion>
                 format!("expected 'trial,motion', found '{}'", l.trim()),
             ));
         }
-        let m: Motion = f[1].parse().map_err(|e: String| row_err(i + 1, e))?;
+        let m: Motion = super::parse_motion(f[1]).map_err(|e| row_err(i + 1, e))?;
         if out.insert(f[0].to_string(), m).is_some() {
             return Err(row_err(
                 i + 1,

@@ -149,9 +149,15 @@ impl LabelledSet {
         let first = trials
             .first()
             .ok_or_else(|| LooError::Labels("no labelled trial".into()))?;
-        for m in [Motion::Walk, Motion::Run] {
+        for (name, m, _) in &trials {
+            super::tuned(*m).map_err(|e| LooError::Labels(format!("trial {name}: {e}")))?;
+        }
+        for m in super::TUNED {
             if !trials.iter().any(|t| t.1 == m) {
-                return Err(LooError::Labels(format!("no trial labelled {m}")));
+                return Err(LooError::Labels(format!(
+                    "no trial labelled {}",
+                    m.short_name()
+                )));
             }
         }
         let rate = first.2.rate_hz();
@@ -183,15 +189,15 @@ impl LabelledSet {
             .filter(|t| Some(t.name.as_str()) != exclude)
             .collect();
         let classes = vec![
-            Motion::Walk.name().to_string(),
-            Motion::Run.name().to_string(),
+            Motion::Walking.short_name().to_string(),
+            Motion::Running.short_name().to_string(),
         ];
         let mut x = FeatureMatrix::new(self.spec.dim());
         let mut y = Vec::new();
         for t in &used {
             x.append(&t.features);
             y.extend(std::iter::repeat_n(
-                usize::from(t.motion == Motion::Run),
+                usize::from(t.motion == Motion::Running),
                 t.features.rows(),
             ));
         }
@@ -204,7 +210,8 @@ impl LabelledSet {
             let of: Vec<&&LabelledTrial> = used.iter().filter(|t| t.motion == m).collect();
             if of.is_empty() {
                 return Err(LooError::Labels(format!(
-                    "no {m} trial left once {} is left out",
+                    "no {} trial left once {} is left out",
+                    m.short_name(),
                     exclude.unwrap_or("nothing")
                 )));
             }
@@ -223,8 +230,8 @@ impl LabelledSet {
         };
         Ok(FittedAdaptive {
             model,
-            gamma_walk: gamma_of(Motion::Walk)?,
-            gamma_run: gamma_of(Motion::Run)?,
+            gamma_walk: gamma_of(Motion::Walking)?,
+            gamma_run: gamma_of(Motion::Running)?,
             trained_on: used.iter().map(|t| t.name.clone()).collect(),
         })
     }
@@ -249,7 +256,7 @@ impl FittedAdaptive {
             gamma_run: self.gamma_run,
             filter,
             hop: (k / 5).max(1),
-            walk_class: Motion::Walk.name().to_string(),
+            walk_class: Motion::Walking.short_name().to_string(),
         };
         Ok(Threshold::PerSample(
             AdaptiveSchedule::compute(&self.model, log, &p, what)?.gamma,
@@ -278,7 +285,8 @@ fn prepare_one(
         trial: name.clone(),
         source,
     };
-    let d = motion.defaults();
+    // checked in LabelledSet::prepare
+    let d = super::defaults(motion).map_err(|e| LooError::Labels(format!("trial {name}: {e}")))?;
     let truth = MocapDetector::new(d.speed_threshold_mps)
         .and_then(|m| m.truth(log))
         .map_err(tune_err)?;

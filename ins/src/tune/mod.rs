@@ -29,7 +29,7 @@ pub use error::TuneError;
 pub use labels::{parse_labels, read_labels, LabelsError};
 pub use loo::{ClassGammaRule, FittedAdaptive, LabelledSet, LabelledTrial, LooError, LooOptions};
 pub use mocap::{MocapDetector, MocapTruth, Smoothing};
-pub use motion::{Motion, TuneDefaults};
+pub use motion::{defaults, parse_motion, tuned, Motion, TuneDefaults, TUNED};
 pub use score::{f_beta, Confusion, OperatingPoint};
 pub use sweep::{write_curve_csv, LogGrid, Sweep};
 pub use table::{GammaTable, SubjectGammas};

@@ -1,18 +1,15 @@
 //! Motion classes and the paper's tuning defaults per class.
+//!
+//! The class is the project's one [`Motion`] (footmark-core); tuning knows walking and
+//! running only ([`TUNED`]), spelled `walk` and `run` in its outputs
+//! ([`Motion::short_name`], serde adapter `footmark_core::motion::short`).
 
 use serde::Serialize;
-use std::fmt;
-use std::str::FromStr;
 
-/// A motion class for which the paper tunes its own threshold.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Motion {
-    /// Walking: speed threshold 0.1 m/s, beta^2 = 0.16.
-    Walk,
-    /// Running: speed threshold 0.25 m/s, beta^2 = 0.4.
-    Run,
-}
+pub use footmark_core::motion::{Motion, MotionNotAllowed};
+
+/// The motion classes for which the paper tunes its own threshold.
+pub const TUNED: [Motion; 2] = [Motion::Walking, Motion::Running];
 
 /// The tuning parameters of one motion class.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -23,45 +20,56 @@ pub struct TuneDefaults {
     pub beta2: f64,
 }
 
-impl Motion {
-    /// The paper's defaults (section IV-A): walk 0.1 m/s and beta^2 = 0.16, run 0.25 m/s
-    /// and beta^2 = 0.4.
-    pub fn defaults(self) -> TuneDefaults {
-        match self {
-            Motion::Walk => TuneDefaults {
-                speed_threshold_mps: 0.1,
-                beta2: 0.16,
-            },
-            Motion::Run => TuneDefaults {
-                speed_threshold_mps: 0.25,
-                beta2: 0.4,
-            },
-        }
-    }
-
-    /// Lower-case name: `walk` or `run`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Motion::Walk => "walk",
-            Motion::Run => "run",
-        }
-    }
+/// `motion` if tuning knows it (one of [`TUNED`]), else an error naming the allowed ones.
+pub fn tuned(motion: Motion) -> Result<Motion, MotionNotAllowed> {
+    motion.expect_one_of(&TUNED, "threshold tuning")
 }
 
-impl fmt::Display for Motion {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
+/// The paper's defaults (section IV-A): walking 0.1 m/s and beta^2 = 0.16, running
+/// 0.25 m/s and beta^2 = 0.4; an error for the other classes.
+pub fn defaults(motion: Motion) -> Result<TuneDefaults, MotionNotAllowed> {
+    Ok(match tuned(motion)? {
+        Motion::Running => TuneDefaults {
+            speed_threshold_mps: 0.25,
+            beta2: 0.4,
+        },
+        _ => TuneDefaults {
+            speed_threshold_mps: 0.1,
+            beta2: 0.16,
+        },
+    })
 }
 
-impl FromStr for Motion {
-    type Err = String;
-    /// Accepts `walk`/`walking` and `run`/`running` (any case).
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s.trim().to_ascii_lowercase().as_str() {
-            "walk" | "walking" => Ok(Motion::Walk),
-            "run" | "running" => Ok(Motion::Run),
-            _ => Err(format!("unknown motion '{s}': expected walk or run")),
-        }
+/// Parses a tuning motion: `walk`/`walking` or `run`/`running` (any case); any other
+/// class or name is an error that says so (for command-line flags and label files).
+pub fn parse_motion(s: &str) -> Result<Motion, String> {
+    let m: Motion = s
+        .parse()
+        .map_err(|_| format!("unknown motion '{s}': expected walk or run"))?;
+    tuned(m).map_err(|_| format!("motion '{s}' cannot be tuned: expected walk or run"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_and_subset() {
+        assert_eq!(defaults(Motion::Walking).unwrap().beta2, 0.16);
+        assert_eq!(defaults(Motion::Running).unwrap().speed_threshold_mps, 0.25);
+        assert_eq!(
+            defaults(Motion::Jogging).unwrap_err().to_string(),
+            "threshold tuning: motion 'jogging' is not allowed here: expected walking or running"
+        );
+        assert_eq!(parse_motion("Walk"), Ok(Motion::Walking));
+        assert_eq!(parse_motion("running"), Ok(Motion::Running));
+        assert_eq!(
+            parse_motion("hop").unwrap_err(),
+            "unknown motion 'hop': expected walk or run"
+        );
+        assert_eq!(
+            parse_motion("sprint").unwrap_err(),
+            "motion 'sprint' cannot be tuned: expected walk or run"
+        );
     }
 }

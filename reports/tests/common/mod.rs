@@ -134,10 +134,10 @@ pub fn input() -> ReportInput {
             speed_threshold_mps: 0.1,
         }),
         sweeps: vec![
-            sweep("1", Motion::Walk, 0.9e5),
-            sweep("1", Motion::Run, 5.96e5),
-            sweep("2", Motion::Walk, 1.2e5),
-            sweep("2", Motion::Run, 6.55e5),
+            sweep("1", Motion::Walking, 0.9e5),
+            sweep("1", Motion::Running, 5.96e5),
+            sweep("2", Motion::Walking, 1.2e5),
+            sweep("2", Motion::Running, 6.55e5),
         ],
         confusion: Some(ConfusionFigure {
             classes: vec!["walk".into(), "run".into(), "stairs".into()],
