@@ -3,6 +3,7 @@
 //! written as JSON, CSV, Markdown and LaTeX.
 
 use crate::campaign::Motion;
+use footmark_core::table::{csv_field, latex_escape, markdown_table, Align};
 use std::fmt::Write as _;
 
 /// One subject's row: means over that subject's trials of one motion.
@@ -145,10 +146,23 @@ impl Table2 {
             "Table II: SVM accuracy and furthest-point 2D error [m]; frame alignment: {}.\n\n",
             self.alignment
         );
-        s.push_str(
-            "| Trial | Subject | SVM accuracy (%) | gamma_walk | gamma_run | gamma_adapt |\n",
-        );
-        s.push_str("|---|---|---:|---:|---:|---:|\n");
+        let header = [
+            "Trial",
+            "Subject",
+            "SVM accuracy (%)",
+            "gamma_walk",
+            "gamma_run",
+            "gamma_adapt",
+        ];
+        let align = [
+            Align::Default,
+            Align::Default,
+            Align::Right,
+            Align::Right,
+            Align::Right,
+            Align::Right,
+        ];
+        let mut cells: Vec<Vec<String>> = Vec::new();
         let f = |v: Option<f64>| v.map(|x| format!("{x:.2}")).unwrap_or_else(|| "-".into());
         let fe = |v: Option<f64>, best: bool, bold: bool| -> String {
             let t = f(v);
@@ -185,18 +199,17 @@ impl Table2 {
                 } else {
                     f(*acc)
                 };
-                let _ = writeln!(
-                    s,
-                    "| {} | {} | {} | {} | {} | {} |",
-                    if i == 0 { Self::title(m) } else { "" },
-                    sub,
+                cells.push(vec![
+                    if i == 0 { Self::title(m) } else { "" }.to_string(),
+                    sub.clone(),
                     acc,
                     fe(e[0], best == Some(0), *bold),
                     fe(e[1], best == Some(1), *bold),
-                    fe(e[2], best == Some(2), *bold)
-                );
+                    fe(e[2], best == Some(2), *bold),
+                ]);
             }
         }
+        s.push_str(&markdown_table(&header, &align, &cells));
         s
     }
 
@@ -267,31 +280,6 @@ fn argmin_opt(v: &[Option<f64>; 3]) -> Option<usize> {
         }
     }
     best
-}
-
-fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
-}
-
-fn latex_escape(s: &str) -> String {
-    let mut o = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' | '%' | '$' | '#' | '_' | '{' | '}' => {
-                o.push('\\');
-                o.push(c);
-            }
-            '~' => o.push_str("\\textasciitilde{}"),
-            '^' => o.push_str("\\textasciicircum{}"),
-            '\\' => o.push_str("\\textbackslash{}"),
-            _ => o.push(c),
-        }
-    }
-    o
 }
 
 #[cfg(test)]

@@ -8,6 +8,7 @@ use crate::error::ReportError;
 use crate::fscore::ThresholdSweep;
 use crate::style::Motion;
 use crate::survey_map::SurveyMapFigure;
+use footmark_core::table::{csv_field, latex_escape, markdown_table, Align};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -68,28 +69,6 @@ pub struct Table {
     pub rows: Vec<Vec<Cell>>,
 }
 
-fn latex_escape(s: &str) -> String {
-    let mut out = String::new();
-    for ch in s.chars() {
-        match ch {
-            '\\' => out.push_str("\\textbackslash{}"),
-            '&' | '%' | '$' | '#' | '_' | '{' | '}' => {
-                out.push('\\');
-                out.push(ch);
-            }
-            '~' => out.push_str("\\textasciitilde{}"),
-            '^' => out.push_str("\\textasciicircum{}"),
-            'γ' => out.push_str("$\\gamma$"),
-            'σ' => out.push_str("$\\sigma$"),
-            'β' => out.push_str("$\\beta$"),
-            '×' => out.push_str("$\\times$"),
-            '–' => out.push_str("--"),
-            _ => out.push(ch),
-        }
-    }
-    out
-}
-
 /// The items joined by `sep`.
 fn join(items: impl Iterator<Item = String>, sep: &str) -> String {
     items.collect::<Vec<_>>().join(sep)
@@ -104,35 +83,25 @@ fn xml_escape(s: &str) -> String {
 impl Table {
     /// GitHub-flavoured Markdown, caption as a leading bold line.
     pub fn to_markdown(&self) -> String {
-        let mut s = format!("**{}**\n\n", self.caption);
-        s.push_str(&format!("| {} |\n", self.header.join(" | ")));
-        s.push_str(&format!(
-            "|{}\n",
-            self.header.iter().map(|_| "---|").collect::<String>()
-        ));
-        for row in &self.rows {
-            let cells: Vec<String> = row
-                .iter()
-                .map(|c| c.display().replace('|', "\\|"))
-                .collect();
-            s.push_str(&format!("| {} |\n", cells.join(" | ")));
-        }
-        s
+        let rows: Vec<Vec<String>> = self
+            .rows
+            .iter()
+            .map(|row| row.iter().map(Cell::display).collect())
+            .collect();
+        let align = vec![Align::Default; self.header.len()];
+        format!(
+            "**{}**\n\n{}",
+            self.caption,
+            markdown_table(&self.header, &align, &rows)
+        )
     }
 
     /// CSV with a header row; numbers at full precision.
     pub fn to_csv(&self) -> String {
-        fn field(s: &str) -> String {
-            if s.contains([',', '"', '\n']) {
-                format!("\"{}\"", s.replace('"', "\"\""))
-            } else {
-                s.to_string()
-            }
-        }
-        let mut s = join(self.header.iter().map(|h| field(h)), ",");
+        let mut s = join(self.header.iter().map(|h| csv_field(h)), ",");
         s.push('\n');
         for row in &self.rows {
-            s.push_str(&join(row.iter().map(|c| field(&c.exact())), ","));
+            s.push_str(&join(row.iter().map(|c| csv_field(&c.exact())), ","));
             s.push('\n');
         }
         s

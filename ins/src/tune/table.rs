@@ -2,6 +2,7 @@
 
 use super::TuneError;
 use footmark_core::atomic::write_atomic;
+use footmark_core::table::{csv_field, markdown_table, Align};
 use serde::Serialize;
 use std::path::Path;
 
@@ -88,36 +89,36 @@ impl GammaTable {
     /// values in units of 1e5 with 2 decimals (the mean in bold); `-` = not tuned.
     pub fn to_markdown(&self) -> String {
         let cell = |x: Option<f64>| x.map(|v| format!("{:.2}", v / 1e5));
-        let mut s = String::from("| Optimal gamma (x 1e5) |");
-        for r in &self.subjects {
-            s.push_str(&format!(" {} |", r.subject.replace('|', "\\|")));
-        }
-        s.push_str(" Mean |\n|---|");
-        for _ in &self.subjects {
-            s.push_str("---:|");
-        }
-        s.push_str("---:|\n");
-        for (name, get, m) in [
+        let mut header = vec!["Optimal gamma (x 1e5)".to_string()];
+        header.extend(self.subjects.iter().map(|r| r.subject.clone()));
+        header.push("Mean".into());
+        let mut align = vec![Align::Default];
+        align.extend(std::iter::repeat_n(Align::Right, self.subjects.len() + 1));
+        let rows: Vec<Vec<String>> = [
             (
                 "Walk",
                 (|r: &SubjectGammas| r.walk) as fn(&SubjectGammas) -> Option<f64>,
                 self.mean_walk(),
             ),
             ("Run", |r: &SubjectGammas| r.run, self.mean_run()),
-        ] {
-            s.push_str(&format!("| {name} |"));
-            for r in &self.subjects {
-                s.push_str(&format!(
-                    " {} |",
-                    cell(get(r)).unwrap_or_else(|| "-".into())
-                ));
-            }
-            let mean = cell(m)
-                .map(|v| format!("**{v}**"))
-                .unwrap_or_else(|| "-".into());
-            s.push_str(&format!(" {mean} |\n"));
-        }
-        s
+        ]
+        .into_iter()
+        .map(|(name, get, m)| {
+            let mut row = vec![name.to_string()];
+            row.extend(
+                self.subjects
+                    .iter()
+                    .map(|r| cell(get(r)).unwrap_or_else(|| "-".into())),
+            );
+            row.push(
+                cell(m)
+                    .map(|v| format!("**{v}**"))
+                    .unwrap_or_else(|| "-".into()),
+            );
+            row
+        })
+        .collect();
+        markdown_table(&header, &align, &rows)
     }
 
     /// Writes the table atomically; the format follows the extension: `.json`, `.csv`,
@@ -135,13 +136,5 @@ impl GammaTable {
         };
         write_atomic(path, |w| w.write_all(text.as_bytes()))
             .map_err(|e| TuneError::Write(format!("{}: {e}", path.display())))
-    }
-}
-
-fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
     }
 }
