@@ -10,6 +10,7 @@
 //!   0666 less the umask).
 //! - [`geometry`]: the one Umeyama fit (SE(3), Sim(3), planar) and [`geometry::PlanarTransform`].
 //! - [`progress`]: the one progress helper (stderr, hidden off a terminal).
+//! - [`units`]: constants shared by several crates (standard and pyshoe gravity).
 //! - [`table`]: the one table writer (CSV fields, Markdown tables, LaTeX escaping).
 //! - [`hallway`]: the paper's hallway (markers, corner, visit sequence; marker ids `u32`).
 //! - [`Motion`] (module [`motion`]): the one motion-class enum (the six gaits of the
@@ -23,6 +24,7 @@ pub mod motion;
 pub mod progress;
 pub mod table;
 pub mod traj;
+pub mod units;
 
 pub use imu::{Gap, ImuError, ImuLog};
 pub use motion::{Motion, MotionNotAllowed, UnknownMotion};

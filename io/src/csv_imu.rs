@@ -58,8 +58,9 @@ pub struct CsvOptions {
     pub rate_hz: Option<f64>,
 }
 
-/// Standard gravity [m/s^2] used for `g` units.
-pub const STANDARD_GRAVITY: f64 = 9.80665;
+/// Standard gravity [m/s^2] used for `g` units (footmark-core's
+/// [`footmark_core::units::STANDARD_GRAVITY`]).
+pub use footmark_core::units::STANDARD_GRAVITY;
 
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
 enum Col {

@@ -69,11 +69,11 @@ impl Default for SensorModel {
             vibration_rectification: 0.5,
             vibration_knee_g: 1.0,
             misalignment_rad: 0.1f64.to_radians(),
-            accel_range: 16.0 * 9.80665,
+            accel_range: 16.0 * footmark_core::units::STANDARD_GRAVITY,
             gyro_range: 2000f64.to_radians(),
             time_jitter_s: 1e-4,
             mounting: UnitQuaternion::identity(),
-            gravity_mps2: 9.8029,
+            gravity_mps2: footmark_core::units::PYSHOE_GRAVITY,
         }
     }
 }

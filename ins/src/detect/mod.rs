@@ -133,8 +133,9 @@ pub struct Detector {
     pub mode: WindowMode,
 }
 
-/// pyshoe's value of gravity [m/s^2], used by every preset here.
-pub const PYSHOE_GRAVITY: f64 = 9.8029;
+/// pyshoe's value of gravity [m/s^2], used by every preset here (footmark-core's
+/// [`footmark_core::units::PYSHOE_GRAVITY`]).
+pub use footmark_core::units::PYSHOE_GRAVITY;
 
 impl Detector {
     /// The paper's SHOE: W = 5, sigma_a = 0.01 m/s^2, sigma_w = 0.00174 rad/s (0.1 deg/s),
