@@ -3,6 +3,7 @@
 //! written as JSON, CSV, Markdown and LaTeX.
 
 use crate::campaign::Motion;
+use footmark_core::table::{csv_field, latex_escape, markdown_table, Align};
 use std::fmt::Write as _;
 
 /// One subject's row: means over that subject's trials of one motion.
@@ -101,13 +102,24 @@ pub struct Table2 {
 }
 
 impl Table2 {
-    /// The block of a motion.
-    pub fn block(&self, m: Motion) -> &Table2Block {
+    /// The block of a trial kind; `None` for a motion that is not one of
+    /// [`Motion::TRIALS`].
+    pub fn block(&self, m: Motion) -> Option<&Table2Block> {
         match m {
-            Motion::Walking => &self.walking,
-            Motion::Running => &self.running,
-            Motion::RunWalk => &self.run_walk,
+            Motion::Walking => Some(&self.walking),
+            Motion::Running => Some(&self.running),
+            Motion::RunWalk => Some(&self.run_walk),
+            _ => None,
         }
+    }
+
+    /// The three blocks in the paper's row order.
+    fn blocks(&self) -> [(Motion, &Table2Block); 3] {
+        [
+            (Motion::Walking, &self.walking),
+            (Motion::Running, &self.running),
+            (Motion::RunWalk, &self.run_walk),
+        ]
     }
 
     fn title(m: Motion) -> &'static str {
@@ -115,10 +127,9 @@ impl Table2 {
             Motion::Walking => "Walking",
             Motion::Running => "Running",
             Motion::RunWalk => "Run/Walk",
+            other => other.name(),
         }
     }
-
-    const MOTIONS: [Motion; 3] = [Motion::Walking, Motion::Running, Motion::RunWalk];
 
     /// CSV: `motion,subject,trials,svm_accuracy_pct,gamma_walk_m,gamma_run_m,gamma_adapt_m`,
     /// one line per subject and a `mean` line per motion; empty cells for missing values.
@@ -127,8 +138,7 @@ impl Table2 {
             "motion,subject,trials,svm_accuracy_pct,gamma_walk_m,gamma_run_m,gamma_adapt_m\n",
         );
         let c = |v: Option<f64>| v.map(|x| format!("{x:.6}")).unwrap_or_default();
-        for m in Self::MOTIONS {
-            let b = self.block(m);
+        for (m, b) in self.blocks() {
             for r in &b.per_subject {
                 let _ = writeln!(
                     s,
@@ -165,10 +175,23 @@ impl Table2 {
             self.metric.caption(),
             self.alignment
         );
-        s.push_str(
-            "| Trial | Subject | SVM accuracy (%) | gamma_walk | gamma_run | gamma_adapt |\n",
-        );
-        s.push_str("|---|---|---:|---:|---:|---:|\n");
+        let header = [
+            "Trial",
+            "Subject",
+            "SVM accuracy (%)",
+            "gamma_walk",
+            "gamma_run",
+            "gamma_adapt",
+        ];
+        let align = [
+            Align::Default,
+            Align::Default,
+            Align::Right,
+            Align::Right,
+            Align::Right,
+            Align::Right,
+        ];
+        let mut cells: Vec<Vec<String>> = Vec::new();
         let f = |v: Option<f64>| v.map(|x| format!("{x:.2}")).unwrap_or_else(|| "-".into());
         let fe = |v: Option<f64>, best: bool, bold: bool| -> String {
             let t = f(v);
@@ -179,8 +202,7 @@ impl Table2 {
                 (false, false) => t,
             }
         };
-        for m in Self::MOTIONS {
-            let b = self.block(m);
+        for (m, b) in self.blocks() {
             let mut rows: Vec<MdRow> = b
                 .per_subject
                 .iter()
@@ -206,18 +228,17 @@ impl Table2 {
                 } else {
                     f(*acc)
                 };
-                let _ = writeln!(
-                    s,
-                    "| {} | {} | {} | {} | {} | {} |",
-                    if i == 0 { Self::title(m) } else { "" },
-                    sub,
+                cells.push(vec![
+                    if i == 0 { Self::title(m) } else { "" }.to_string(),
+                    sub.clone(),
                     acc,
                     fe(e[0], best == Some(0), *bold),
                     fe(e[1], best == Some(1), *bold),
-                    fe(e[2], best == Some(2), *bold)
-                );
+                    fe(e[2], best == Some(2), *bold),
+                ]);
             }
         }
+        s.push_str(&markdown_table(&header, &align, &cells));
         s
     }
 
@@ -245,12 +266,11 @@ impl Table2 {
         s.push_str(
             " & & & $\\gamma_{walk}$ & $\\gamma_{run}$ & $\\gamma_{adapt}$ \\\\ \\midrule\n",
         );
-        for (bi, m) in Self::MOTIONS.iter().enumerate() {
-            let b = self.block(*m);
+        for (bi, (m, b)) in self.blocks().into_iter().enumerate() {
             let n = b.per_subject.len() + 1;
             for (i, r) in b.per_subject.iter().enumerate() {
                 let first = if i == 0 {
-                    format!("\\multirow{{{n}}}{{*}}{{{}}}", Self::title(*m))
+                    format!("\\multirow{{{n}}}{{*}}{{{}}}", Self::title(m))
                 } else {
                     String::new()
                 };
@@ -265,7 +285,7 @@ impl Table2 {
                 );
             }
             let first = if b.per_subject.is_empty() {
-                Self::title(*m).to_string()
+                Self::title(m).to_string()
             } else {
                 String::new()
             };
@@ -297,31 +317,6 @@ fn argmin_opt(v: &[Option<f64>; 3]) -> Option<usize> {
         }
     }
     best
-}
-
-fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
-}
-
-fn latex_escape(s: &str) -> String {
-    let mut o = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' | '%' | '$' | '#' | '_' | '{' | '}' => {
-                o.push('\\');
-                o.push(c);
-            }
-            '~' => o.push_str("\\textasciitilde{}"),
-            '^' => o.push_str("\\textasciicircum{}"),
-            '\\' => o.push_str("\\textbackslash{}"),
-            _ => o.push(c),
-        }
-    }
-    o
 }
 
 #[cfg(test)]

@@ -65,8 +65,9 @@ pub struct CsvOptions {
     pub sensor: Option<String>,
 }
 
-/// Standard gravity [m/s^2] used for `g` units.
-pub const STANDARD_GRAVITY: f64 = 9.80665;
+/// Standard gravity [m/s^2] used for `g` units (footmark-core's
+/// [`footmark_core::units::STANDARD_GRAVITY`]).
+pub use footmark_core::units::STANDARD_GRAVITY;
 
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
 enum Col {

@@ -151,7 +151,7 @@ impl Gathered {
         (self.input.sweeps).push(read_curves_csv(&path, &subject, r.motion, r.beta2)?);
         self.used_csv.push(path);
         used.push("threshold sweep (curves)");
-        if let (Motion::Walk, Some(detector)) = (r.motion, r.detector) {
+        if let (Motion::Walking, Some(detector)) = (r.motion, r.detector) {
             self.walk_tune.get_or_insert(TrialTune {
                 detector,
                 gamma: r.gamma,
@@ -315,7 +315,7 @@ pub fn real_trial(
     input.inputs.push(format!(
         "{} (Fig. 5a, 5b: {} detector, fixed γ_walk = {gamma:.6e}, footmark EKF)",
         path.display(),
-        tune.motion.name()
+        tune.motion.short_name()
     ));
     Ok(())
 }

@@ -109,7 +109,7 @@ pub fn survey_step(input: &mut ReportInput, seed: u64) -> anyhow::Result<()> {
 pub fn classifier_step(input: &mut ReportInput, subjects: u32, seed: u64) -> anyhow::Result<f64> {
     use footmark_sim::classifier_session;
     let opts = SimOptions::default();
-    let names: Vec<String> = MotionType::ALL
+    let names: Vec<String> = MotionType::GAITS
         .iter()
         .map(|m| m.name().to_string())
         .collect();

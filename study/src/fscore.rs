@@ -73,7 +73,7 @@ fn score_trial(
     let det = det
         .build(base, trial.log.len())
         .with_context(|| format!("detector for {}", f.display()))?;
-    let truth = MocapDetector::new(motion.defaults().speed_threshold_mps)?
+    let truth = MocapDetector::new(footmark_ins::tune::defaults(motion)?.speed_threshold_mps)?
         .truth(&trial.log)
         .with_context(|| format!("motion-capture truth of {}", f.display()))?;
     Ok(TrialScores {
@@ -107,7 +107,7 @@ pub fn fscore_gammas(
     for f in files {
         let motion = labels.get(&stem(f)).copied().unwrap_or_else(|| {
             unlabelled.push(stem(f));
-            Motion::Walk
+            Motion::Walking
         });
         trials.push(score_trial(f, motion, det, base, inputs)?);
         motions.push(motion);
@@ -139,7 +139,7 @@ pub fn fscore_gammas(
             v
         })
         .collect();
-    let walk_beta2 = Motion::Walk.defaults().beta2;
+    let walk_beta2 = footmark_ins::tune::defaults(Motion::Walking)?.beta2;
     let summary = json!({
         "mode": mode.name(),
         "labels": labels_path.display().to_string(),
@@ -159,13 +159,13 @@ fn tune_points(
     motions: &[Motion],
     mode: FscoreMode,
 ) -> anyhow::Result<Vec<OperatingPoint>> {
-    let walk_beta2 = Motion::Walk.defaults().beta2;
+    let walk_beta2 = footmark_ins::tune::defaults(Motion::Walking)?.beta2;
     Ok(match mode {
         FscoreMode::PerTrial => trials
             .iter()
             .zip(motions)
             .map(|(t, m)| {
-                per_trial(std::slice::from_ref(t), m.defaults().beta2, Search::Exact)
+                per_trial(std::slice::from_ref(t), footmark_ins::tune::defaults(*m)?.beta2, Search::Exact)
                     .map(|v| v[0])
                     .with_context(|| format!("tuning {}", t.name))
             })

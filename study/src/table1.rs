@@ -64,21 +64,22 @@ pub fn table1_sweep(c: &Table1Config) -> anyhow::Result<Table1Study> {
             run: None,
         };
         for (motion, tm, mt) in [
-            (Motion::Walk, TuneMotion::Walk, MotionType::Walking),
-            (Motion::Run, TuneMotion::Run, MotionType::Running),
+            (Motion::Walking, TuneMotion::Walking, MotionType::Walking),
+            (Motion::Running, TuneMotion::Running, MotionType::Running),
         ] {
             let session = mocap_session(&subject, mt, c.seed);
             let sim = (session.simulate(&options))
                 .with_context(|| format!("simulating {}", session.name()))?;
             let what = session.name();
             let (sweep, truth, stat, gamma) = session_sweep(c, &sim, id, motion, tm, &what)?;
-            match motion {
-                Motion::Walk => gammas.walk = Some(gamma),
-                Motion::Run => gammas.run = Some(gamma),
+            if motion == Motion::Running {
+                gammas.run = Some(gamma);
+            } else {
+                gammas.walk = Some(gamma);
             }
             out.sweeps.push(sweep);
-            if id == 1 && motion == Motion::Walk {
-                let d = tm.defaults();
+            if id == 1 && motion == Motion::Walking {
+                let d = footmark_ins::tune::defaults(tm)?;
                 out.speed = Some(speed_figure(&sim, &truth, d.speed_threshold_mps, id));
                 out.mocap = Some(mocap_figure(&sim, &stat, gamma, id)?);
             }
@@ -97,7 +98,7 @@ fn session_sweep(
     tm: TuneMotion,
     what: &str,
 ) -> anyhow::Result<(ThresholdSweep, MocapTruth, Vec<f64>, f64)> {
-    let d = tm.defaults();
+    let d = footmark_ins::tune::defaults(tm)?;
     let truth = MocapDetector::new(d.speed_threshold_mps)?
         .truth(&sim.log)
         .with_context(|| format!("motion-capture truth of {what}"))?;

@@ -79,6 +79,7 @@ pub struct TuneResult {
     /// Format version.
     pub version: u32,
     /// The motion whose defaults were asked for (`walk` or `run`).
+    #[serde(with = "footmark_core::motion::short")]
     pub motion: footmark_reports::Motion,
     /// Number of files.
     pub files: usize,
@@ -137,7 +138,7 @@ fn score_file(
     let motion = labels.and_then(|l| l.get(&name).copied());
     let label_truth = match motion {
         Some(m) => Some(
-            MocapDetector::new(m.defaults().speed_threshold_mps)?
+            MocapDetector::new(footmark_ins::tune::defaults(m)?.speed_threshold_mps)?
                 .with_smoothing(c.mocap.smoothing)
                 .truth(&log)?
                 .zv,
@@ -173,13 +174,13 @@ impl TuneConfig {
                 );
                 continue;
             };
-            let s = Sweep::new(&f.statistic, lt, m.defaults().beta2)
+            let s = Sweep::new(&f.statistic, lt, footmark_ins::tune::defaults(m)?.beta2)
                 .with_context(|| format!("scoring {}", f.name))?;
             let g = self.optimum(&s)?.gamma;
             t.subjects.push(SubjectGammas {
                 subject: f.name.clone(),
-                walk: (m == Motion::Walk).then_some(g),
-                run: (m == Motion::Run).then_some(g),
+                walk: (m == Motion::Walking).then_some(g),
+                run: (m == Motion::Running).then_some(g),
             });
         }
         if t.subjects.is_empty() {
@@ -247,10 +248,7 @@ pub fn tune(c: &TuneConfig, inputs: &dyn Inputs) -> anyhow::Result<TuneResult> {
     Ok(TuneResult {
         format: TuneResult::FORMAT.into(),
         version: TuneResult::VERSION,
-        motion: match c.motion {
-            Motion::Walk => footmark_reports::Motion::Walk,
-            Motion::Run => footmark_reports::Motion::Run,
-        },
+        motion: c.motion,
         files: files.len(),
         detector,
         speed_threshold_mps: c.mocap.speed_threshold_mps,

@@ -459,7 +459,7 @@ pub fn evaluate(c: &ViconEvalConfig, inputs: &dyn Inputs) -> anyhow::Result<Vico
         let name = stem(f);
         trials.push(ViconTrial {
             pyshoe_armse_2d: refs.get(&name).copied(),
-            motion: motions.get(&name).map(|m| m.name().to_string()),
+            motion: motions.get(&name).map(|m| m.short_name().to_string()),
             name,
             armse_2d: e.armse_2d,
             armse_3d: e.armse_3d,

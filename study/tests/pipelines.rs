@@ -157,7 +157,7 @@ fn collect_takes_a_curve_motion_from_its_tune_result_not_from_the_file_name() {
     let c = footmark_study::collect::collect(d).unwrap();
     assert_eq!(c.input.sweeps.len(), 1);
     let s = &c.input.sweeps[0];
-    assert_eq!(s.motion, footmark_reports::Motion::Run);
+    assert_eq!(s.motion, footmark_reports::Motion::Running);
     assert_eq!(s.beta2, 0.4);
     assert_eq!(s.subject, "tune (3 trials)");
     assert_eq!(s.gamma, vec![100.0, 200.0]);

@@ -24,7 +24,7 @@ pub struct Args {
     #[command(flatten)]
     pub input: ImuInput,
     /// Motion class whose defaults apply: walk (0.1 m/s, beta2 0.16) or run (0.25 m/s, 0.4)
-    #[arg(long, default_value = "walk")]
+    #[arg(long, default_value = "walk", value_parser = footmark_ins::tune::parse_motion)]
     pub motion: Motion,
     /// Foot speed [m/s] below which the motion capture says zero velocity (default: motion's)
     #[arg(long, value_name = "MPS")]
@@ -70,7 +70,7 @@ pub struct Args {
 
 /// The flags as the library configuration, in one place.
 pub fn config(a: &Args) -> anyhow::Result<TuneConfig> {
-    let d = a.motion.defaults();
+    let d = footmark_ins::tune::defaults(a.motion)?;
     let smoothing = match a.smoothing {
         None => Smoothing::None,
         Some(window) => Smoothing::MovingAverage { window },

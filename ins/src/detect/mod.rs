@@ -313,8 +313,9 @@ pub struct Detector {
     pub mode: WindowMode,
 }
 
-/// pyshoe's value of gravity [m/s^2], used by every preset here.
-pub const PYSHOE_GRAVITY: f64 = 9.8029;
+/// pyshoe's value of gravity [m/s^2], used by every preset here (footmark-core's
+/// [`footmark_core::units::PYSHOE_GRAVITY`]).
+pub use footmark_core::units::PYSHOE_GRAVITY;
 
 /// The detector presets of the project, by name (clap and serde: `paper`, `pyshoe`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
