@@ -165,9 +165,13 @@ fn tune_points(
             .iter()
             .zip(motions)
             .map(|(t, m)| {
-                per_trial(std::slice::from_ref(t), footmark_ins::tune::defaults(*m)?.beta2, Search::Exact)
-                    .map(|v| v[0])
-                    .with_context(|| format!("tuning {}", t.name))
+                per_trial(
+                    std::slice::from_ref(t),
+                    footmark_ins::tune::defaults(*m)?.beta2,
+                    Search::Exact,
+                )
+                .map(|v| v[0])
+                .with_context(|| format!("tuning {}", t.name))
             })
             .collect::<anyhow::Result<_>>()?,
         FscoreMode::Global => {

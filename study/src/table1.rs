@@ -102,8 +102,8 @@ fn session_sweep(
     let truth = MocapDetector::new(d.speed_threshold_mps)?
         .truth(&sim.log)
         .with_context(|| format!("motion-capture truth of {what}"))?;
-    let stat = (c.detector.statistic(&sim.log))
-        .with_context(|| format!("SHOE statistic of {what}"))?;
+    let stat =
+        (c.detector.statistic(&sim.log)).with_context(|| format!("SHOE statistic of {what}"))?;
     let sweep = Sweep::new(&stat, &truth.zv, d.beta2)?;
     let pts = sweep.grid(&c.grid)?;
     let best = sweep.grid_optimum(&c.grid)?;
