@@ -264,10 +264,13 @@ fn computing_commands(d: &Path) -> Vec<(Vec<OsString>, bool)> {
     let vicon = d.join("vicon");
     std::fs::create_dir(&vicon).unwrap();
     std::fs::copy(trial(), vicon.join("2017-11-22-11-22-03.mat")).unwrap();
+    let est = d.join("est.tum");
+    run_ok(footmark().arg("ins").arg(trial()).arg("--out").arg(&est));
     let o = |s: &str| OsString::from(s);
     let p = |p: PathBuf| p.into_os_string();
     vec![
         (vec![o("info"), p(csv.clone())], false),
+        (vec![o("score"), p(est), o("--truth"), p(trial())], false),
         (
             vec![
                 o("survey"),
