@@ -7,6 +7,8 @@
 //! features; [`train`] fits the normaliser and the SVM; [`Model::classify_log`] labels
 //! sliding windows of a new recording.
 
+#![warn(missing_docs)]
+
 mod eval;
 mod features;
 mod matrix;

@@ -20,20 +20,29 @@ pub enum ModelError {
     /// Reading or writing the model file failed.
     #[error("{path}: {cause}")]
     Io {
+        /// The model file, as given.
         path: PathBuf,
         /// The I/O error (in the message, not repeated as a source).
         cause: std::io::Error,
     },
     /// The file is not JSON or lacks a field.
     #[error("{path}: not a footmark classifier model: {msg}")]
-    Parse { path: PathBuf, msg: String },
+    Parse {
+        /// The model file, as given.
+        path: PathBuf,
+        /// The JSON parser's message (position and missing or malformed field).
+        msg: String,
+    },
     /// A model of another version.
     #[error(
         "{path}: model version {found} is not supported (this build reads version {expected})"
     )]
     Version {
+        /// The model file, as given.
         path: PathBuf,
+        /// The `version` the file declares.
         found: u64,
+        /// The version this build reads ([`MODEL_VERSION`]).
         expected: u32,
     },
     /// The model's features do not fit its SVM, or the data do not fit the model.
@@ -48,8 +57,11 @@ pub enum ModelError {
     /// A model file whose content is broken (a field out of range or inconsistent).
     #[error("{path}: {field}: {msg}")]
     Invalid {
+        /// The model file, as given.
         path: PathBuf,
+        /// The offending field of the model (e.g. `classes`).
         field: String,
+        /// What is out of range or inconsistent.
         msg: String,
     },
 }

@@ -43,23 +43,41 @@ impl Default for SvmParams {
 pub enum SvmError {
     /// `C`, `gamma` or `tol` not finite and positive.
     #[error("SVM parameter {name} = {value} must be finite and > 0")]
-    BadParam { name: &'static str, value: f64 },
+    BadParam {
+        /// The parameter's name (`C`, `gamma` or `tol`).
+        name: &'static str,
+        /// The refused value.
+        value: f64,
+    },
     /// Fewer than two classes have training samples.
     #[error("training needs samples of at least 2 classes, found {0}")]
     TooFewClasses(usize),
     /// A label outside `0..n_classes` or a length mismatch.
     #[error("label {label} at row {row} is not below the number of classes {n_classes}")]
     BadLabel {
+        /// The training row (0-based) carrying the label.
         row: usize,
+        /// The refused label.
         label: usize,
+        /// The number of classes; labels must be below it.
         n_classes: usize,
     },
     /// Labels and rows differ in number.
     #[error("{rows} feature rows but {labels} labels")]
-    LengthMismatch { rows: usize, labels: usize },
+    LengthMismatch {
+        /// Number of feature rows.
+        rows: usize,
+        /// Number of labels.
+        labels: usize,
+    },
     /// A feature vector of the wrong length at prediction.
     #[error("feature vector has {found} values, the model expects {expected}")]
-    DimensionMismatch { expected: usize, found: usize },
+    DimensionMismatch {
+        /// Feature count the model was trained with.
+        expected: usize,
+        /// Feature count of the vector given.
+        found: usize,
+    },
     /// A class has no training sample.
     #[error("class {0} has no training sample")]
     EmptyClass(usize),

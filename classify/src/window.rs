@@ -18,10 +18,22 @@ pub struct WindowConfig {
 pub enum WindowError {
     /// Rate or duration not finite and positive, or K < 2.
     #[error("window of {window_s} s at {rate_hz} Hz gives fewer than 2 samples")]
-    TooShort { rate_hz: f64, window_s: f64 },
+    TooShort {
+        /// Sample rate [Hz].
+        rate_hz: f64,
+        /// Window duration [s].
+        window_s: f64,
+    },
     /// A segment shorter than one window.
     #[error("{what}: {len} samples is shorter than one window of {k} samples")]
-    SegmentTooShort { what: String, len: usize, k: usize },
+    SegmentTooShort {
+        /// Which segment, for the message (e.g. a trial's name and `(test half)`).
+        what: String,
+        /// The segment's length [samples].
+        len: usize,
+        /// The window length K [samples].
+        k: usize,
+    },
 }
 
 impl WindowConfig {

@@ -24,16 +24,22 @@ pub enum AccelUnit {
 /// Unit of the angular-rate columns.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum GyroUnit {
+    /// radians per second
     RadPerSecond,
+    /// degrees per second (converted to rad/s on reading)
     DegPerSecond,
 }
 
 /// Unit of the time column.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum TimeUnit {
+    /// seconds [s]
     Seconds,
+    /// milliseconds (1e-3 s)
     Milliseconds,
+    /// microseconds (1e-6 s)
     Microseconds,
+    /// nanoseconds (1e-9 s)
     Nanoseconds,
 }
 
@@ -53,8 +59,11 @@ impl TimeUnit {
 /// [`super::vendor`]).
 #[derive(Debug, Clone, Default)]
 pub struct CsvOptions {
+    /// Unit of the specific-force columns; `None`: from the header, else the layout's.
     pub accel_unit: Option<AccelUnit>,
+    /// Unit of the angular-rate columns; `None`: from the header, else the layout's.
     pub gyro_unit: Option<GyroUnit>,
+    /// Unit of the time column; `None`: from the header, else the layout's.
     pub time_unit: Option<TimeUnit>,
     /// Sample rate [Hz] for files without a time column (required then).
     pub rate_hz: Option<f64>,

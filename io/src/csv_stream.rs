@@ -19,8 +19,11 @@ use std::path::{Path, PathBuf};
 pub struct SampleBlock {
     /// Index of the first sample in the whole stream (0-based).
     pub first_index: usize,
+    /// Sample times [s], one per sample.
     pub t: Vec<f64>,
+    /// Specific force [m/s^2] in the body frame (sensor axes), one per sample.
     pub accel: Vec<Vector3<f64>>,
+    /// Angular rate [rad/s] in the body frame (sensor axes), one per sample.
     pub gyro: Vec<Vector3<f64>>,
     /// Truth positions [m] when the file has them (NaN rows: dropouts), else empty.
     pub truth: Vec<Vector3<f64>>,

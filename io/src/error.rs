@@ -5,43 +5,80 @@ use std::path::PathBuf;
 /// lines of the file as a text editor shows them.
 #[derive(Debug, thiserror::Error)]
 pub enum ReadError {
+    /// The file could not be opened or read (missing, permissions, an I/O failure).
     #[error("{path}: cannot read: {cause}")]
     Io {
+        /// The file that could not be read, as given.
         path: PathBuf,
         /// The I/O error (in the message, not repeated as a source).
         cause: std::io::Error,
     },
+    /// The file has no content at all (zero bytes, or no data rows after the header).
     #[error("{path}: the file is empty")]
-    Empty { path: PathBuf },
+    Empty {
+        /// The empty file, as given.
+        path: PathBuf,
+    },
     /// Some lines end in CR alone: the streamed reader (lines end at LF) refuses the file,
     /// which [`crate::read_csv`] reads whole.
     #[error("{path}: some lines end in CR alone (classic Mac text, or mixed line ends): read the file whole (`footmark ins --in-memory`) or convert it")]
-    BareCr { path: PathBuf },
+    BareCr {
+        /// The file with CR-only line ends, as given.
+        path: PathBuf,
+    },
+    /// A line of a text file is malformed as a whole (e.g. the wrong number of cells).
     #[error("{path}: line {line}: {msg}")]
     Line {
+        /// The file, as given.
         path: PathBuf,
+        /// The offending line (1-based, as a text editor shows it).
         line: u64,
+        /// What is wrong with the line.
         msg: String,
     },
+    /// One cell of a text file is unreadable (e.g. not a number, or not finite).
     #[error("{path}: line {line}, column '{column}': {msg}")]
     Cell {
+        /// The file, as given.
         path: PathBuf,
+        /// The line of the cell (1-based, as a text editor shows it).
         line: u64,
+        /// The column of the cell, by its header name.
         column: String,
+        /// What is wrong with the cell.
         msg: String,
     },
+    /// The header row is unusable: a required column is missing, duplicated or unknown.
     #[error("{path}: header: {msg}")]
-    Header { path: PathBuf, msg: String },
+    Header {
+        /// The file, as given.
+        path: PathBuf,
+        /// What is wrong with the header.
+        msg: String,
+    },
+    /// A named field of a MATLAB file (a variable, e.g. `gt`) is missing or has the wrong
+    /// shape or type.
     #[error("{path}: field '{field}': {msg}")]
     Field {
+        /// The file, as given.
         path: PathBuf,
+        /// The field's name as stored in the file.
         field: String,
+        /// What is wrong with the field.
         msg: String,
     },
     #[error("{path}: not a readable MATLAB level-5 file (truncated or malformed): {msg}")]
-    Mat { path: PathBuf, msg: String },
+    /// The file is not a readable MATLAB level-5 file (truncated or malformed).
+    Mat {
+        /// The file, as given.
+        path: PathBuf,
+        /// Where the MATLAB structure broke off or what is malformed in it.
+        msg: String,
+    },
+    /// The samples were read but do not form a valid IMU log (see [`ImuError`]).
     #[error("{path}: {cause}")]
     Invalid {
+        /// The file, as given.
         path: PathBuf,
         /// Why the samples are invalid (in the message, not repeated as a source).
         cause: ImuError,
@@ -50,19 +87,30 @@ pub enum ReadError {
     /// [`footmark_core::ImuLog::plausibility`]), or a warning under `--strict`.
     #[error("{path}: {}{msg}", sample.map(|i| format!("sample {i}: ")).unwrap_or_default())]
     Implausible {
+        /// The file, as given.
         path: PathBuf,
+        /// The first offending sample (0-based), when the finding is about one sample.
         sample: Option<usize>,
+        /// The plausibility finding.
         msg: String,
     },
     /// A vendor's export (see [`crate::Layout`]): the streamed reader refuses it, the
     /// whole-file reader ([`crate::read_csv`]) reads it.
     #[error("{path}: {layout}: not streamable, it is read whole (drop --stream)")]
-    VendorLayout { path: PathBuf, layout: &'static str },
+    VendorLayout {
+        /// The file, as given.
+        path: PathBuf,
+        /// The detected vendor layout's name.
+        layout: &'static str,
+    },
     /// A reading option is out of range (e.g. a sample rate that is not finite and positive).
     #[error("{path}: option {option}: {msg}")]
     Option {
+        /// The file the option was given for.
         path: PathBuf,
+        /// The option's name.
         option: &'static str,
+        /// Why the option's value is refused.
         msg: String,
     },
 }

@@ -6,6 +6,8 @@
 //! writes atomically (`footmark_core::atomic`: a temporary file in the same folder, then a
 //! rename). Units SI (m/s^2, rad/s, s, m) once read; frames as in `footmark-core`.
 
+#![warn(missing_docs)]
+
 mod csv_imu;
 mod csv_stream;
 mod error;

@@ -26,14 +26,22 @@ pub struct PyshoeTrial {
 /// A numeric array of a level-5 file for [`write_mat`]; data in column-major order.
 #[derive(Debug, Clone)]
 pub enum MatValue {
+    /// A `double` matrix (MATLAB's default numeric class).
     Double {
+        /// Number of rows.
         rows: usize,
+        /// Number of columns.
         cols: usize,
+        /// The `rows * cols` values, column-major.
         data: Vec<f64>,
     },
+    /// An `int64` matrix (e.g. sample indices).
     Int64 {
+        /// Number of rows.
         rows: usize,
+        /// Number of columns.
         cols: usize,
+        /// The `rows * cols` values, column-major.
         data: Vec<i64>,
     },
 }

@@ -15,7 +15,10 @@ use std::path::Path;
 /// Consecutive states and their times [s] (navigation frame z-up; see [`NavState`]).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct StateBlock {
+    /// State times [s], one per state.
     pub t: Vec<f64>,
+    /// Navigation states (position [m], velocity [m/s], attitude; navigation frame z-up,
+    /// gravity along -z), one per time.
     pub states: Vec<NavState>,
 }
 

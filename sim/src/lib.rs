@@ -15,6 +15,8 @@
 //!
 //! Navigation frame z-up, gravity along -z, metres, seconds, radians.
 
+#![warn(missing_docs)]
+
 mod gait;
 mod jet;
 mod motion;
@@ -52,7 +54,12 @@ pub enum SimError {
     Plan(String),
     /// A parameter out of its range.
     #[error("parameter {name} = {value} is out of range")]
-    Parameter { name: &'static str, value: f64 },
+    Parameter {
+        /// The parameter's name.
+        name: &'static str,
+        /// The refused value (in the parameter's documented unit).
+        value: f64,
+    },
     /// A leg whose motion is not a gait ([`MotionType::RunWalk`] is a trial kind of
     /// alternating walking and running legs).
     #[error("motion '{0}' is not a gait: a simulated leg needs walking, jogging, running, sprinting, crouch_walking or ladder_climbing")]

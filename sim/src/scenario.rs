@@ -13,7 +13,9 @@ use serde::Serialize;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum HallwayKind {
+    /// Walking the whole trial.
     Walk,
+    /// Running the whole trial.
     Run,
     /// Alternating per marker segment, starting with walking and ending with running.
     RunWalk,
@@ -52,12 +54,15 @@ pub const HALLWAY_TURN_PAUSE_S: f64 = 2.0;
 /// One hallway trial to simulate.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct HallwayTrialSpec {
+    /// The simulated subject (gait variation, id used in the file name).
     pub subject: Subject,
+    /// The trial's motion: walk, run or alternating.
     pub kind: HallwayKind,
     /// Trial number for this subject and kind (1-based).
     pub number: usize,
     /// Seed of this trial (derived from the campaign seed).
     pub seed: u64,
+    /// The path to follow: [`PathPlan::hallway`] with this trial's motion per leg.
     pub plan: PathPlan,
 }
 
@@ -76,9 +81,14 @@ impl HallwayTrialSpec {
 /// One circle (or ladder) session of one subject and motion.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SessionTrial {
+    /// The simulated subject (gait variation, id used in the file name).
     pub subject: Subject,
+    /// The motion of the whole session.
     pub motion: MotionType,
+    /// Seed of this session's sensor noise and gait variation (derived from the
+    /// campaign's or session's seed).
     pub seed: u64,
+    /// The path to follow (circle laps or a ladder), navigation frame z-up [m].
     pub plan: PathPlan,
 }
 
@@ -99,9 +109,13 @@ impl SessionTrial {
 /// the 3 m circle (classifier training data).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct HallwayCampaign {
+    /// The campaign seed every subject's and trial's seed derives from.
     pub seed: u64,
+    /// The subjects, ids 1..=n.
     pub subjects: Vec<Subject>,
+    /// The hallway trials: per subject, 3 each of walk, run and run/walk.
     pub trials: Vec<HallwayTrialSpec>,
+    /// Classifier training sessions on the 3 m circle (walking and running per subject).
     pub training: Vec<SessionTrial>,
     /// True marker positions M1..M6 [m], navigation frame.
     pub markers: Vec<Vector3<f64>>,

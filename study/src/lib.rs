@@ -17,6 +17,8 @@
 //! Units are SI (m, s, rad, m/s^2), the navigation frame is z-up; time is in s.
 //! Errors are `anyhow` errors that name the file first, then the place, then the cause.
 
+#![warn(missing_docs)]
+
 pub mod adaptive;
 pub mod collect;
 pub mod demo;
