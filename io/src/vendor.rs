@@ -87,6 +87,16 @@ fn key(name: &str) -> String {
         .collect()
 }
 
+/// A header line's delimiter and its column names, trimmed.
+fn header_names(header: &str) -> (u8, Vec<String>) {
+    let delim = delimiter(header);
+    let names = cells(header, delim)
+        .iter()
+        .map(|s| s.trim().to_string())
+        .collect();
+    (delim, names)
+}
+
 /// The delimiter of a header line: the most frequent of `,` `;` tab.
 fn delimiter(header: &str) -> u8 {
     [b'\t', b';', b',']
@@ -367,11 +377,7 @@ fn plan_xsens(path: &Path, lines: &[(u64, &str)], opts: &CsvOptions) -> Result<P
         });
     };
     let (header_line, header) = lines[h];
-    let delim = delimiter(header);
-    let names: Vec<String> = cells(header, delim)
-        .iter()
-        .map(|s| s.trim().to_string())
-        .collect();
+    let (delim, names) = header_names(header);
     let keys: Vec<String> = names.iter().map(|n| key(n)).collect();
     let acc = find3(&keys, ["accx", "accy", "accz"]);
     let gyr = find3(&keys, ["gyrx", "gyry", "gyrz"]);
@@ -518,11 +524,7 @@ fn plan_microstrain(
         });
     };
     let (header_line, header) = lines[h];
-    let delim = delimiter(header);
-    let names: Vec<String> = cells(header, delim)
-        .iter()
-        .map(|s| s.trim().to_string())
-        .collect();
+    let (delim, names) = header_names(header);
     let keys: Vec<String> = names.iter().map(|n| key(n)).collect();
     let acc = find3(&keys, ["scaledaccelx", "scaledaccely", "scaledaccelz"]);
     let gyr = find3(&keys, ["scaledgyrox", "scaledgyroy", "scaledgyroz"]);
@@ -609,12 +611,8 @@ fn plan_gaitmap(path: &Path, lines: &[(u64, &str)], opts: &CsvOptions) -> Result
     };
     let h = content[pos];
     let (header_line, header) = lines[h];
-    let delim = delimiter(header);
+    let (delim, names) = header_names(header);
     let lower = lower_cells(h);
-    let names: Vec<String> = cells(header, delim)
-        .iter()
-        .map(|s| s.trim().to_string())
-        .collect();
     if let Some(bf) = lower.iter().find(|c| GAITMAP_BF.contains(&c.as_str())) {
         return Err(header_err(
             path,
