@@ -16,6 +16,7 @@
 //!   700 samples = 3.5 s); the paper notes the K-sample part ("classification requires
 //!   1 second of data"). A smaller `hop` shortens it.
 
+use crate::window_feed::WindowFeed;
 use crate::ImuLog;
 use footmark_classify::{Model, ModelError, WindowClasses};
 use nalgebra::Vector3;
@@ -185,44 +186,30 @@ pub struct StreamStep {
 /// (the last `w_s + 1` window classes) gives the current run flag and threshold. Lag:
 /// see the module documentation.
 pub struct StreamingClassifier<'m> {
-    model: &'m Model,
+    feed: WindowFeed<'m>,
     params: AdaptiveThreshold,
-    is_run: Vec<bool>,
-    accel: VecDeque<Vector3<f64>>,
-    gyro: VecDeque<Vector3<f64>>,
-    seen: usize,
     recent: VecDeque<bool>,
     run: bool,
-    scratch_a: Vec<Vector3<f64>>,
-    scratch_w: Vec<Vector3<f64>>,
 }
 
 impl<'m> StreamingClassifier<'m> {
     /// A classifier using `model` (its class `p.walk_class` is walking).
     pub fn new(model: &'m Model, p: AdaptiveThreshold) -> Result<Self, ModelError> {
         let is_run = run_classes(model, &p.walk_class)?;
-        let k = model.features.window.k;
         Ok(Self {
-            model,
+            feed: WindowFeed::new(model, is_run, p.hop),
             params: AdaptiveThreshold {
                 hop: p.hop.max(1),
                 ..p
             },
-            is_run,
-            accel: VecDeque::with_capacity(k),
-            gyro: VecDeque::with_capacity(k),
-            seen: 0,
             recent: VecDeque::new(),
             run: false,
-            scratch_a: Vec::with_capacity(k),
-            scratch_w: Vec::with_capacity(k),
         })
     }
 
     /// Lag of the filtered output behind the window centres [samples]: `K/2 + w_s hop`.
     pub fn lag_samples(&self) -> f64 {
-        self.model.features.window.k as f64 / 2.0
-            + (self.params.filter.w_s * self.params.hop) as f64
+        self.feed.k() as f64 / 2.0 + (self.params.filter.w_s * self.params.hop) as f64
     }
 
     /// Feeds one sample: specific force [m/s^2] and angular rate [rad/s], sensor frame,
@@ -232,25 +219,9 @@ impl<'m> StreamingClassifier<'m> {
         accel: Vector3<f64>,
         gyro: Vector3<f64>,
     ) -> Result<StreamStep, ModelError> {
-        let k = self.model.features.window.k;
-        if self.accel.len() == k {
-            self.accel.pop_front();
-            self.gyro.pop_front();
-        }
-        self.accel.push_back(accel);
-        self.gyro.push_back(gyro);
-        self.seen += 1;
-        let mut window_class = None;
-        if self.seen >= k && (self.seen - k).is_multiple_of(self.params.hop) {
-            self.scratch_a.clear();
-            self.scratch_a.extend(self.accel.iter());
-            self.scratch_w.clear();
-            self.scratch_w.extend(self.gyro.iter());
-            let c = self
-                .model
-                .predict_window(&self.scratch_a, &self.scratch_w)?;
-            window_class = Some(c);
-            self.recent.push_back(self.is_run[c]);
+        let window = self.feed.push(accel, gyro)?;
+        if let Some(w) = &window {
+            self.recent.push_back(w.is_run);
             if self.recent.len() > self.params.filter.w_s + 1 {
                 self.recent.pop_front();
             }
@@ -258,7 +229,7 @@ impl<'m> StreamingClassifier<'m> {
             self.run = runs as f64 >= self.params.filter.threshold * self.recent.len() as f64;
         }
         Ok(StreamStep {
-            window_class,
+            window_class: window.map(|w| w.class),
             run: self.run,
             gamma: if self.run {
                 self.params.gamma_run
@@ -427,16 +398,7 @@ impl AutoThreshold {
         if !(rate_hz.is_finite() && rate_hz > 0.0) {
             return Err(AutoThresholdError::BadRate(rate_hz));
         }
-        let logs: Vec<f64> = statistic
-            .iter()
-            .map(|&s| {
-                if s.is_finite() && s > 0.0 {
-                    s.log10()
-                } else {
-                    f64::NAN
-                }
-            })
-            .collect();
+        let logs: Vec<f64> = statistic.iter().map(|&s| log10_or_nan(s)).collect();
         if logs.iter().all(|x| x.is_nan()) {
             return Err(AutoThresholdError::NoStatistic);
         }
@@ -642,16 +604,7 @@ impl ZvShare {
     pub fn measure(statistic: &[f64], zv: &[bool], rate_hz: f64) -> Self {
         let n = zv.len().min(statistic.len());
         let flagged = zv.iter().take(n).filter(|&&z| z).count();
-        let logs: Vec<f64> = statistic[..n]
-            .iter()
-            .map(|&s| {
-                if s.is_finite() && s > 0.0 {
-                    s.log10()
-                } else {
-                    f64::NAN
-                }
-            })
-            .collect();
+        let logs: Vec<f64> = statistic[..n].iter().map(|&s| log10_or_nan(s)).collect();
         let w = if rate_hz.is_finite() && rate_hz > 0.0 {
             (rate_hz.round() as usize).max(1)
         } else {
@@ -743,6 +696,15 @@ fn sliding_extreme(
         out.push(q.front().map(|&i| x[i]));
     }
     out
+}
+
+/// `log10 s` of a positive finite statistic value, NaN for any other (ignored downstream).
+fn log10_or_nan(s: f64) -> f64 {
+    if s.is_finite() && s > 0.0 {
+        s.log10()
+    } else {
+        f64::NAN
+    }
 }
 
 fn fill_nan_nearest(v: &mut [f64]) {

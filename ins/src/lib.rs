@@ -50,5 +50,6 @@ pub mod eval;
 pub mod stream;
 #[cfg(feature = "adaptive")]
 pub mod tune;
+mod window_feed;
 
 pub use footmark_core::{Gap, ImuError, ImuLog, NavState, Trajectory};

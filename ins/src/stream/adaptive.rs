@@ -12,20 +12,16 @@
 //! what exists, as the batch filter does.
 
 use crate::adaptive::{run_classes, AdaptiveThreshold};
+use crate::window_feed::WindowFeed;
 use footmark_classify::{Model, ModelError};
 use nalgebra::Vector3;
 use std::collections::VecDeque;
 
 /// Online form of the batch adaptive schedule (see the module documentation).
 pub struct StreamingSchedule<'m> {
-    model: &'m Model,
+    feed: WindowFeed<'m>,
     p: AdaptiveThreshold,
-    is_run: Vec<bool>,
     k: usize,
-    accel: VecDeque<Vector3<f64>>,
-    gyro: VecDeque<Vector3<f64>>,
-    scratch_a: Vec<Vector3<f64>>,
-    scratch_w: Vec<Vector3<f64>>,
     /// Samples pushed.
     seen: usize,
     /// Windows classified.
@@ -47,19 +43,14 @@ impl<'m> StreamingSchedule<'m> {
     /// A schedule with `model` (its class `p.walk_class` is walking; `hop` 0 counts as 1).
     pub fn new(model: &'m Model, p: &AdaptiveThreshold) -> Result<Self, ModelError> {
         let is_run = run_classes(model, &p.walk_class)?;
-        let k = model.features.window.k;
+        let feed = WindowFeed::new(model, is_run, p.hop);
         Ok(Self {
-            model,
+            k: feed.k(),
+            feed,
             p: AdaptiveThreshold {
                 hop: p.hop.max(1),
                 ..p.clone()
             },
-            is_run,
-            k,
-            accel: VecDeque::with_capacity(k),
-            gyro: VecDeque::with_capacity(k),
-            scratch_a: Vec::with_capacity(k),
-            scratch_w: Vec::with_capacity(k),
             seen: 0,
             windows: 0,
             raw: VecDeque::new(),
@@ -93,25 +84,9 @@ impl<'m> StreamingSchedule<'m> {
         w: Vector3<f64>,
         out: &mut impl Extend<f64>,
     ) -> Result<(), ModelError> {
-        if self.accel.len() == self.k {
-            self.accel.pop_front();
-            self.gyro.pop_front();
-        }
-        self.accel.push_back(a);
-        self.gyro.push_back(w);
         self.seen += 1;
-        if self.seen >= self.k && (self.seen - self.k).is_multiple_of(self.p.hop) {
-            self.scratch_a.clear();
-            self.scratch_a.extend(self.accel.iter());
-            self.scratch_w.clear();
-            self.scratch_w.extend(self.gyro.iter());
-            let c = self
-                .model
-                .predict_window(&self.scratch_a, &self.scratch_w)?;
-            let is_run = self.is_run.get(c).copied().ok_or_else(|| {
-                ModelError::Classes(format!("the model predicted class {c}, which it has not"))
-            })?;
-            self.raw.push_back(is_run);
+        if let Some(window) = self.feed.push(a, w)? {
+            self.raw.push_back(window.is_run);
             self.windows += 1;
             self.filter_ready();
         }
