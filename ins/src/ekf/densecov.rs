@@ -2,7 +2,7 @@
 //! version and the bias filter.
 
 use super::{BiasConfig, Correction, Step};
-use nalgebra::{DMatrix, Matrix3, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
 fn put(m: &mut DMatrix<f64>, r: usize, c: usize, b: &Matrix3<f64>) {
     m.fixed_view_mut::<3, 3>(r, c).copy_from(b);
@@ -93,22 +93,25 @@ pub(crate) fn update(
     let s = &h * &*p * h.transpose() + &r;
     let s_inv = s.cholesky()?.inverse();
     let k = &*p * h.transpose() * &s_inv;
-    let dx = &k * nalgebra::DVector::from_column_slice(z.as_slice());
+    let dx = &k * DVector::from_column_slice(z.as_slice());
     let ikh = DMatrix::identity(n, n) - &k * &h;
     let mut np = &ikh * &*p * ikh.transpose() + &k * r * k.transpose();
     np = (&np + np.transpose()) * 0.5;
     *p = np;
-    let v3 = |i: usize| Vector3::new(dx[i], dx[i + 1], dx[i + 2]);
     let s_inv = Matrix3::from_iterator(s_inv.iter().copied());
-    Some((
-        Correction {
-            p: v3(0),
-            v: v3(3),
-            att: v3(6),
-            biases: (n == 15).then(|| (v3(9), v3(12))),
-        },
-        DenseGain { k, s_inv },
-    ))
+    Some((correction(&dx), DenseGain { k, s_inv }))
+}
+
+/// The error-state correction `dx` (9 or 15 entries: position [m], velocity [m/s],
+/// attitude [rad], and with 15 the accelerometer [m/s^2] and gyro [rad/s] biases).
+fn correction(dx: &DVector<f64>) -> Correction {
+    let v3 = |i: usize| Vector3::new(dx[i], dx[i + 1], dx[i + 2]);
+    Correction {
+        p: v3(0),
+        v: v3(3),
+        att: v3(6),
+        biases: (dx.len() == 15).then(|| (v3(9), v3(12))),
+    }
 }
 
 /// Joseph-form scalar update of the position height with innovation `y` [m] and noise
@@ -132,18 +135,12 @@ pub(crate) fn update_height(
     let mut np = &ikh * &*p * ikh.transpose() + &k * k.transpose() * r2;
     np = (&np + np.transpose()) * 0.5;
     *p = np;
-    let v3 = |i: usize| Vector3::new(dx[i], dx[i + 1], dx[i + 2]);
     let mut k3 = DMatrix::zeros(n, 3);
     k3.column_mut(0).copy_from(&k);
     let mut s_inv = Matrix3::zeros();
     s_inv[(0, 0)] = 1.0 / s;
     Some((
-        Correction {
-            p: v3(0),
-            v: v3(3),
-            att: v3(6),
-            biases: (n == 15).then(|| (v3(9), v3(12))),
-        },
+        correction(&dx),
         (Vector3::new(y, 0.0, 0.0), DenseGain { k: k3, s_inv }),
     ))
 }
