@@ -5,13 +5,14 @@
 
 use crate::align::FrameAlignment;
 use crate::error::BenchError;
+use crate::loops::{EndPoint, END_AGREEMENT_M};
 pub use crate::manifest::ManifestWriter;
 use crate::manifest::{
     toml_message, RawDefaults, RawManifest, RawMap, RawSubject, RawTrial, RawVariant,
 };
 use crate::triggers::ClockMode;
 use footmark_io::{TrajFrame, TrajInFormat};
-use nalgebra::Vector3;
+use nalgebra::{Vector2, Vector3};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -191,6 +192,26 @@ pub enum GroundTruth {
     /// The trial ends where it started: start and end are the leading and trailing stand
     /// still; no triggers, no map.
     Loop,
+    /// The trial ends at a second known point, given by its distance from the start
+    /// (`end_distance_m`) and/or its offset in the start's frame (`end_offset_m`); start
+    /// and end as for `Loop`.
+    EndPoint,
+}
+
+impl GroundTruth {
+    /// The manifest's spelling: `markers`, `loop`, `end-point`.
+    pub fn name(self) -> &'static str {
+        match self {
+            GroundTruth::Markers => "markers",
+            GroundTruth::Loop => "loop",
+            GroundTruth::EndPoint => "end-point",
+        }
+    }
+
+    /// Start and end are the leading and trailing stand-still (`Loop`, `EndPoint`).
+    pub fn stand_still(self) -> bool {
+        self != GroundTruth::Markers
+    }
 }
 /// A subject: thresholds and the optional classifier model.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -239,9 +260,12 @@ pub struct TrialSpec {
     /// What the trial is scored against.
     #[serde(skip_serializing_if = "is_markers")]
     pub ground_truth: GroundTruth,
-    /// Length of the walked route [m] (loop ground truth), when known.
+    /// Length of the walked route [m] (loop and end-point ground truth), when known.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub route_length_m: Option<f64>,
+    /// The known end point (end-point ground truth).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub end_point: Option<EndPoint>,
     /// IMU sample rate [Hz] for an IMU file without a time column.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub rate_hz: Option<f64>,
@@ -713,9 +737,10 @@ fn parse_trial(
         .clone()
         .or_else(|| d.visits.clone())
         .unwrap_or_else(|| HALLWAY_VISITS.to_vec());
+    let end_point = parse_end_point(cx, t, d, ground_truth, &at)?;
     let triggers = match (ground_truth, t.layout) {
-        (GroundTruth::Loop, _) => {
-            check_loop_trial(cx, t, &at)?;
+        (GroundTruth::Loop | GroundTruth::EndPoint, _) => {
+            check_loop_trial(cx, t, ground_truth, &at)?;
             None
         }
         (GroundTruth::Markers, Layout::Footmark) => {
@@ -726,7 +751,21 @@ fn parse_trial(
     let route_length_m =
         cx.positive(at("route_length_m"), t.route_length_m.or(d.route_length_m))?;
     if ground_truth == GroundTruth::Markers && t.route_length_m.is_some() {
-        return Err(cx.field(at("route_length_m"), "only for ground_truth = \"loop\""));
+        return Err(cx.field(
+            at("route_length_m"),
+            "only for ground_truth = \"loop\" or \"end-point\"",
+        ));
+    }
+    if let (Some(r), Some(e)) = (route_length_m, &end_point) {
+        if r < e.distance_m {
+            return Err(cx.field(
+                at("route_length_m"),
+                format!(
+                    "{r} m is shorter than the straight-line distance to the end point ({} m)",
+                    e.distance_m
+                ),
+            ));
+        }
     }
     Ok(TrialSpec {
         id: t.id.clone(),
@@ -738,13 +777,93 @@ fn parse_trial(
         visits,
         clock: t.clock.or(d.clock).unwrap_or(ClockMode::Same),
         ground_truth,
-        route_length_m: route_length_m.filter(|_| ground_truth == GroundTruth::Loop),
+        route_length_m: route_length_m.filter(|_| ground_truth.stand_still()),
+        end_point,
         rate_hz: cx.positive(at("rate_hz"), t.rate_hz.or(d.rate_hz))?,
     })
 }
 
-/// A loop trial has no triggers, visits, trigger clock or pyshoe layout.
-fn check_loop_trial(cx: &Ctx, t: &RawTrial, at: &dyn Fn(&str) -> String) -> Result<(), BenchError> {
+/// The end point of an end-point trial (`end_distance_m` and/or `end_offset_m`, the
+/// trial's or the defaults'); other ground truths must not give one.
+fn parse_end_point(
+    cx: &Ctx,
+    t: &RawTrial,
+    d: &RawDefaults,
+    gt: GroundTruth,
+    at: &dyn Fn(&str) -> String,
+) -> Result<Option<EndPoint>, BenchError> {
+    let field = |k: &str, own: bool| {
+        if own {
+            at(k)
+        } else {
+            format!("defaults.{k}")
+        }
+    };
+    let dist = t.end_distance_m.or(d.end_distance_m);
+    let dist_field = field("end_distance_m", t.end_distance_m.is_some());
+    let offset = t.end_offset_m.or(d.end_offset_m);
+    let offset_field = field("end_offset_m", t.end_offset_m.is_some());
+    if gt != GroundTruth::EndPoint {
+        let why = match gt {
+            GroundTruth::Loop => "contradicts ground_truth = \"loop\" (a loop ends where it started); a trial ending at a second known point is ground_truth = \"end-point\"",
+            _ => "only for ground_truth = \"end-point\"",
+        };
+        return match (dist, offset) {
+            (Some(_), _) => Err(cx.field(dist_field, why)),
+            (None, Some(_)) => Err(cx.field(offset_field, why)),
+            (None, None) => Ok(None),
+        };
+    }
+    let zero = "(a trial that ends where it started is ground_truth = \"loop\")";
+    if let Some(x) = dist.filter(|x| !(x.is_finite() && *x > 0.0)) {
+        return Err(cx.field(
+            dist_field,
+            format!("must be a positive distance [m], found {x} {zero}"),
+        ));
+    }
+    if let Some(r) = offset {
+        let n = Vector2::from(r).norm();
+        if !n.is_finite() || n == 0.0 {
+            return Err(cx.field(
+                offset_field,
+                format!("must be a finite, non-zero [x, y] [m], found [{}, {}] {zero}", r[0], r[1]),
+            ));
+        }
+        if let Some(x) = dist.filter(|x| (x - n).abs() > END_AGREEMENT_M) {
+            return Err(cx.field(
+                offset_field,
+                format!(
+                    "[{}, {}] is {n:.3} m from the start, but end_distance_m is {x} m \
+                     (give one of them, or both agreeing within {END_AGREEMENT_M} m)",
+                    r[0], r[1]
+                ),
+            ));
+        }
+    }
+    match (dist, offset) {
+        (None, None) => Err(cx.field(
+            at("end_distance_m"),
+            "missing: ground_truth = \"end-point\" needs end_distance_m (distance [m] from the \
+             start to the end point) and/or end_offset_m ([x, y] [m] in the start's frame)",
+        )),
+        (Some(x), r) => Ok(Some(EndPoint {
+            distance_m: x,
+            offset_m: r,
+        })),
+        (None, Some(r)) => Ok(Some(EndPoint {
+            distance_m: Vector2::from(r).norm(),
+            offset_m: Some(r),
+        })),
+    }
+}
+
+/// A loop or end-point trial has no triggers, visits, trigger clock or pyshoe layout.
+fn check_loop_trial(
+    cx: &Ctx,
+    t: &RawTrial,
+    gt: GroundTruth,
+    at: &dyn Fn(&str) -> String,
+) -> Result<(), BenchError> {
     let unused = [
         ("triggers", t.triggers.is_some()),
         ("visits", t.visits.is_some()),
@@ -754,7 +873,10 @@ fn check_loop_trial(cx: &Ctx, t: &RawTrial, at: &dyn Fn(&str) -> String) -> Resu
     match unused.iter().find(|(_, set)| *set) {
         Some((k, _)) => Err(cx.field(
             at(k),
-            "not used with ground_truth = \"loop\" (start and end are the stand-stills)",
+            format!(
+                "not used with ground_truth = \"{}\" (start and end are the stand-stills)",
+                gt.name()
+            ),
         )),
         None => Ok(()),
     }
@@ -1081,6 +1203,93 @@ mod tests {
         let e = err(&format!("{text}\n[[trials]]\nid = \"b\"\nsubject = \"s\"\nmotion = \"walking\"\nimu = \"a.csv\"\nground_truth = \"markers\"\ntriggers = \"a-trig.csv\"\nvisits = [1, 2]\n"));
         assert!(
             e.contains("trials[1] ('b').ground_truth: a campaign scores all its trials one way"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn end_point_trials_are_checked() {
+        let (_d, p) = setup();
+        let head = "format = \"footmark-campaign\"\nversion = 1\n[defaults]\nground_truth = \"end-point\"\n\n[[subjects]]\nid = \"s\"\ngamma_walk = 1e5\ngamma_run = 1e6\n\n[[trials]]\nid = \"a\"\nsubject = \"s\"\nmotion = \"walking\"\nimu = \"a.csv\"\nrate_hz = 100\n";
+        let ok = |extra: &str| {
+            Campaign::parse(&format!("{head}{extra}"), &p)
+                .unwrap()
+                .trials
+                .remove(0)
+        };
+        let t = ok("end_distance_m = 42.8\n");
+        assert_eq!(t.ground_truth, GroundTruth::EndPoint);
+        assert_eq!(
+            t.end_point,
+            Some(EndPoint {
+                distance_m: 42.8,
+                offset_m: None
+            })
+        );
+        // the offset alone gives the distance; both agreeing are accepted
+        let t = ok("end_offset_m = [3.0, 4.0]\n");
+        assert_eq!(t.end_point.unwrap().distance_m, 5.0);
+        let t = ok("end_offset_m = [3.0, 4.0]\nend_distance_m = 5.005\nroute_length_m = 7.0\n");
+        assert_eq!(
+            t.end_point,
+            Some(EndPoint {
+                distance_m: 5.005,
+                offset_m: Some([3.0, 4.0])
+            })
+        );
+        assert_eq!(t.route_length_m, Some(7.0));
+        let err = |text: &str| {
+            let e = Campaign::parse(text, &p).unwrap_err().to_string();
+            assert!(e.starts_with(&p.display().to_string()), "{e}");
+            e
+        };
+        let e = err(&format!("{head}end_distance_m = -3.0\n"));
+        assert!(
+            e.contains("trials[0] ('a').end_distance_m: must be a positive distance [m], found -3"),
+            "{e}"
+        );
+        let e = err(&format!("{head}end_distance_m = 0.0\n"));
+        assert!(e.contains("is ground_truth = \"loop\""), "{e}");
+        let e = err(&format!("{head}end_offset_m = [3.0, 4.0]\nend_distance_m = 6.0\n"));
+        assert!(
+            e.contains("trials[0] ('a').end_offset_m: [3, 4] is 5.000 m from the start, but end_distance_m is 6 m"),
+            "{e}"
+        );
+        let e = err(&format!("{head}end_offset_m = [0.0, 0.0]\n"));
+        assert!(e.contains("trials[0] ('a').end_offset_m: must be a finite, non-zero"), "{e}");
+        let e = err(head);
+        assert!(
+            e.contains("trials[0] ('a').end_distance_m: missing: ground_truth = \"end-point\" needs"),
+            "{e}"
+        );
+        let e = err(&format!("{head}end_distance_m = 42.8\nroute_length_m = 40.0\n"));
+        assert!(
+            e.contains("trials[0] ('a').route_length_m: 40 m is shorter than the straight-line distance to the end point (42.8 m)"),
+            "{e}"
+        );
+        // loop and end-point fields contradict each other, in the trial or the defaults
+        let looped = head.replace("\"end-point\"", "\"loop\"");
+        let e = err(&format!("{looped}end_distance_m = 42.8\n"));
+        assert!(
+            e.contains("trials[0] ('a').end_distance_m: contradicts ground_truth = \"loop\" (a loop ends where it started)"),
+            "{e}"
+        );
+        let e = err(&looped.replace("[defaults]\n", "[defaults]\nend_offset_m = [1.0, 2.0]\n"));
+        assert!(
+            e.contains("defaults.end_offset_m: contradicts ground_truth = \"loop\""),
+            "{e}"
+        );
+        let e = err(&format!(
+            "{}end_distance_m = 4.0\n",
+            head.replace("\"end-point\"", "\"markers\"")
+        ));
+        assert!(
+            e.contains("trials[0] ('a').end_distance_m: only for ground_truth = \"end-point\""),
+            "{e}"
+        );
+        let e = err(&format!("{head}end_distance_m = 4.0\ntriggers = \"a-trig.csv\"\n"));
+        assert!(
+            e.contains("trials[0] ('a').triggers: not used with ground_truth = \"end-point\""),
             "{e}"
         );
     }

@@ -1,13 +1,21 @@
-//! Loop-closure ground truth: a trial that ends where it started. Start and end are the
-//! leading and trailing stand-still of the recording (found from the IMU, the same for
-//! every variant); the scores are the horizontal distance between the estimated
-//! positions there, that distance in % of the route length (given, else the estimated
-//! path length, labelled so), and the estimated path length against the route.
+//! Loop-closure ground truth: a trial that ends where it started, or at a second known
+//! point (end-point ground truth). Start and end are the leading and trailing
+//! stand-still of the recording (found from the IMU, the same for every variant); the
+//! scores are the horizontal distance between the estimated positions there (for a
+//! loop, its closure error), that distance in % of the route length (given, else the
+//! estimated path length, labelled so), and the estimated path length against the
+//! route. An end point known only by its distance `d` from the start gives the lower
+//! bound `| |p_end - p_start| - d |` of the end-point error; known by its offset `r` in
+//! the start's frame (x along the initial heading, y to its left), the error
+//! `|R(-psi) (p_end - p_start) - r|` with the heading `psi` of the estimated
+//! displacement over the first [`HEADING_PATH_M`] of path (docs/campaign.md).
 
+use crate::campaign::TrialSpec;
 use crate::score::position_at;
+use crate::tables::Table2Metric;
 use crate::triggers::PathLength;
 use footmark_core::Trajectory;
-use nalgebra::Vector3;
+use nalgebra::{Rotation2, Vector2, Vector3};
 
 /// The shortest stand-still [s] taken as the start or end of a loop trial.
 pub const MIN_STAND_STILL_S: f64 = 1.0;
@@ -92,6 +100,193 @@ pub struct LoopScore {
     pub percent_of: PercentOf,
     /// Estimated path length minus the route length [m], when the route length is given.
     pub path_length_error_m: Option<f64>,
+    /// End-point scores (end-point ground truth; absent for loops).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub end_point: Option<EndPointScore>,
+}
+
+/// The estimated path length [m] over which the initial heading of a trajectory is
+/// measured (end points given by their offset): about two strides.
+pub const HEADING_PATH_M: f64 = 3.0;
+
+/// How far [m] the length of `end_offset_m` and `end_distance_m` may differ when a
+/// manifest gives both.
+pub const END_AGREEMENT_M: f64 = 0.01;
+
+/// A trial's known end point relative to its start (end-point ground truth).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct EndPoint {
+    /// Horizontal straight-line distance `d` [m] from the start to the end point, > 0.
+    pub distance_m: f64,
+    /// The end point `r` [m] in the start's frame when known: x along the initial
+    /// heading (the direction of the first steps), y to its left (z-up); `|r| = d`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub offset_m: Option<[f64; 2]>,
+}
+
+/// End-point scores of one trajectory (horizontal, metres).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct EndPointScore {
+    /// The given straight-line distance `d` [m] from start to end.
+    pub end_distance_m: f64,
+    /// The estimated straight-line distance `|p_end - p_start|` [m] (horizontal).
+    pub estimated_distance_m: f64,
+    /// `| |p_end - p_start| - d |` [m]: a lower bound of the end-point error (the only
+    /// error the distance alone shows; a wrong heading does not change it).
+    pub end_error_lower_bound_m: f64,
+    /// [`EndPointScore::end_error_lower_bound_m`] in % of the route length, or of the
+    /// estimated path length (the loop score's `percent_of`).
+    pub end_error_lower_bound_pct: f64,
+    /// The given end point `r` [m] in the start's frame, when known.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub end_offset_m: Option<[f64; 2]>,
+    /// The estimated initial heading `psi` [rad] (trajectory frame, counter-clockwise
+    /// from x): direction of the displacement from the start to the first point
+    /// [`HEADING_PATH_M`] of path later; with `end_offset_m` only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial_heading_rad: Option<f64>,
+    /// The estimated end point `R(-psi) (p_end - p_start)` [m] in the start's frame.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub estimated_offset_m: Option<[f64; 2]>,
+    /// End-point error `|R(-psi) (p_end - p_start) - r|` [m], with `end_offset_m` only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub end_error_m: Option<f64>,
+    /// [`EndPointScore::end_error_m`] in % (same base as the lower bound's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub end_error_pct: Option<f64>,
+}
+
+impl LoopScore {
+    /// The value a Table II cell averages for this trajectory: the loop closure, the
+    /// end-point error or its lower bound (None when this score has no such value).
+    pub fn table2_value(&self, metric: Table2Metric) -> Option<f64> {
+        match metric {
+            Table2Metric::FurthestPoint => None,
+            Table2Metric::LoopClosure => self.end_point.is_none().then_some(self.loop_closure_m),
+            Table2Metric::EndPoint => self.end_point.as_ref().and_then(|e| e.end_error_m),
+            Table2Metric::EndDistance => {
+                self.end_point.as_ref().map(|e| e.end_error_lower_bound_m)
+            }
+        }
+    }
+}
+
+/// The Table II metric of a campaign whose trials start and end standing still:
+/// loop closure for loops; for end points, the end-point error when every trial gives
+/// its offset, else the lower bound from the distance (for every trial, so that a
+/// mean never mixes the two).
+pub fn table2_metric(trials: &[TrialSpec]) -> Table2Metric {
+    let ends: Vec<&EndPoint> = trials.iter().filter_map(|t| t.end_point.as_ref()).collect();
+    if ends.is_empty() {
+        Table2Metric::LoopClosure
+    } else if ends.iter().all(|e| e.offset_m.is_some()) && ends.len() == trials.len() {
+        Table2Metric::EndPoint
+    } else {
+        Table2Metric::EndDistance
+    }
+}
+
+/// The "alignment" label of a stand-still Table II.
+pub fn table2_alignment(metric: Table2Metric) -> &'static str {
+    match metric {
+        Table2Metric::EndPoint => {
+            "initial heading (the displacement over the first 3 m of each trajectory)"
+        }
+        Table2Metric::EndDistance => {
+            "none (the end distance does not depend on the frame; a lower bound of the end-point error)"
+        }
+        _ => "none (the loop closure does not depend on the frame)",
+    }
+}
+
+/// Scores `traj` on the window of trial `t`: the loop scores, and the end-point scores
+/// when the trial has an end point. Errors say why a score cannot be computed.
+pub fn score_window(traj: &Trajectory, w: &LoopWindow, t: &TrialSpec) -> Result<LoopScore, String> {
+    let mut s = score_loop(traj, w, t.route_length_m);
+    if let Some(end) = &t.end_point {
+        s.end_point = Some(score_end_point(traj, &s, end)?);
+    }
+    Ok(s)
+}
+
+/// End-point scores of `traj` given its loop scores `s` (window, start and end
+/// positions, percentage base).
+fn score_end_point(traj: &Trajectory, s: &LoopScore, end: &EndPoint) -> Result<EndPointScore, String> {
+    let disp: Vector2<f64> = s.p_end.xy() - s.p_start.xy();
+    let est = disp.norm();
+    let lower = (est - end.distance_m).abs();
+    let base = match s.route_length_m {
+        Some(r) => r,
+        None => s.estimated_path_length_m,
+    };
+    let pct = |x: f64| if base > 0.0 { 100.0 * x / base } else { f64::NAN };
+    let mut e = EndPointScore {
+        end_distance_m: end.distance_m,
+        estimated_distance_m: est,
+        end_error_lower_bound_m: lower,
+        end_error_lower_bound_pct: pct(lower),
+        end_offset_m: end.offset_m,
+        initial_heading_rad: None,
+        estimated_offset_m: None,
+        end_error_m: None,
+        end_error_pct: None,
+    };
+    let Some(r) = end.offset_m else {
+        return Ok(e);
+    };
+    let psi = initial_heading(traj, &s.window, s.p_start)?;
+    let local = Rotation2::new(-psi) * disp;
+    let err = (local - Vector2::from(r)).norm();
+    e.initial_heading_rad = Some(psi);
+    e.estimated_offset_m = Some([local.x, local.y]);
+    e.end_error_m = Some(err);
+    e.end_error_pct = Some(pct(err));
+    Ok(e)
+}
+
+/// The end-point columns of loops.csv (each followed by a comma).
+pub(crate) const END_POINT_CSV_HEADER: &str = "end_distance_m,estimated_distance_m,end_error_lower_bound_m,end_error_lower_bound_pct,end_offset_x_m,end_offset_y_m,initial_heading_rad,estimated_offset_x_m,estimated_offset_y_m,end_error_m,end_error_pct,";
+/// The end-point cells of a loops.csv row without scores.
+pub(crate) const END_POINT_CSV_BLANK: &str = ",,,,,,,,,,,";
+
+/// The end-point cells of one loops.csv row (each followed by a comma; empty when
+/// unknown).
+pub(crate) fn end_point_csv(e: Option<&EndPointScore>) -> String {
+    let Some(e) = e else {
+        return END_POINT_CSV_BLANK.to_string();
+    };
+    let f = |v: Option<f64>| v.map(|x| format!("{x:.6}")).unwrap_or_default();
+    let cells = [
+        Some(e.end_distance_m),
+        Some(e.estimated_distance_m),
+        Some(e.end_error_lower_bound_m),
+        Some(e.end_error_lower_bound_pct),
+        e.end_offset_m.map(|r| r[0]),
+        e.end_offset_m.map(|r| r[1]),
+        e.initial_heading_rad,
+        e.estimated_offset_m.map(|r| r[0]),
+        e.estimated_offset_m.map(|r| r[1]),
+        e.end_error_m,
+        e.end_error_pct,
+    ];
+    cells.iter().map(|c| format!("{},", f(*c))).collect()
+}
+
+/// Heading [rad] of the horizontal displacement from `p_start` to the position
+/// [`HEADING_PATH_M`] of estimated path after the window's start.
+fn initial_heading(traj: &Trajectory, w: &LoopWindow, p_start: Vector3<f64>) -> Result<f64, String> {
+    let path = PathLength::new(&traj.t, &traj.positions());
+    let s0 = path.at(w.t_start_s);
+    let walked = path.at(w.t_end_s) - s0;
+    if !(walked >= HEADING_PATH_M) {
+        return Err(format!(
+            "the estimated path between start and end is {walked:.2} m, shorter than the {HEADING_PATH_M} m \
+             that give the initial heading end_offset_m is relative to"
+        ));
+    }
+    let th = path.time_at(s0 + HEADING_PATH_M);
+    let d = position_at(traj, th).xy() - p_start.xy();
+    Ok(d.y.atan2(d.x))
 }
 
 /// Scores `traj` (positions [m], z-up, IMU clock) on the loop window.
@@ -120,6 +315,7 @@ pub fn score_loop(traj: &Trajectory, w: &LoopWindow, route_length_m: Option<f64>
         },
         percent_of,
         path_length_error_m: route_length_m.map(|r| est - r),
+        end_point: None,
     }
 }
 

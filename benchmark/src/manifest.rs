@@ -76,6 +76,10 @@ pub(crate) struct RawDefaults {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub route_length_m: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub end_distance_m: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub end_offset_m: Option<[f64; 2]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rate_hz: Option<f64>,
 }
 
@@ -110,6 +114,10 @@ pub(crate) struct RawTrial {
     pub ground_truth: Option<GroundTruth>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub route_length_m: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub end_distance_m: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub end_offset_m: Option<[f64; 2]>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rate_hz: Option<f64>,
 }
@@ -292,6 +300,8 @@ fn raw_trial(t: &(String, String, Motion, PathBuf, PathBuf)) -> RawTrial {
         layout: Layout::Footmark,
         ground_truth: None,
         route_length_m: None,
+        end_distance_m: None,
+        end_offset_m: None,
         rate_hz: None,
     }
 }

@@ -3,12 +3,15 @@
 //! estimation, frame alignment, scoring and the tables.
 
 use crate::campaign::{
-    Campaign, DetectorChoice, EkfChoice, GammaChoice, GroundTruth, InsVariant, Layout, Motion,
+    Campaign, DetectorChoice, EkfChoice, GammaChoice, InsVariant, Layout, Motion,
     TrajectoryClock, TrialSpec, Variant, VariantSource,
 };
 use crate::error::BenchError;
 use crate::external::{estimate_offset, read_external};
-use crate::loops::{find_loop_window, score_loop, LoopScore, LoopWindow, PercentOf};
+use crate::loops::{
+    find_loop_window, score_window, table2_alignment, table2_metric, LoopScore, LoopWindow,
+    PercentOf,
+};
 use crate::score::{score_trajectory, TrialScore, Visit};
 use crate::tables::{Table2, Table2Block, Table2Metric, Table2Row};
 use crate::triggers::{
@@ -105,6 +108,11 @@ pub struct TrialResult {
     /// The start and end of a loop trial (loop ground truth).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub loop_window: Option<LoopWindow>,
+    /// Why the trial could not be scored at all (e.g. a loop or end-point trial without
+    /// a leading or trailing stand-still), when it could not: its variants then carry the
+    /// same reason and it counts in no table.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
 }
 
 /// Mean loop-closure scores of one variant over the loop trials of one subject and motion.
@@ -131,6 +139,13 @@ pub struct LoopSummaryRow {
     /// Mean estimated path length minus route length [m], over the trials with a route
     /// length.
     pub path_length_error_m: Option<f64>,
+    /// Mean end-point error [m], over the end-point trials giving their end offset.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub end_error_m: Option<f64>,
+    /// Mean lower bound of the end-point error [m] (`| |p_end - p_start| - d |`), over
+    /// the end-point trials.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub end_error_lower_bound_m: Option<f64>,
 }
 
 /// Mean scores of one variant over the trials of one subject and motion.
@@ -229,6 +244,8 @@ struct Prepared {
     schedule: Option<AdaptiveSchedule>,
     /// Start and end of a loop trial.
     loop_window: Option<LoopWindow>,
+    /// Why the trial cannot be scored (no stand-still at the start or end).
+    failed: Option<String>,
 }
 
 /// A variant's trajectory on one trial.
@@ -277,7 +294,7 @@ fn load_trial(c: &Campaign, t: &TrialSpec, strict: bool) -> Result<Loaded, Bench
         ..CsvOptions::default()
     };
     match t.layout {
-        Layout::Footmark if t.ground_truth == GroundTruth::Loop => {
+        Layout::Footmark if t.ground_truth.stand_still() => {
             let (log, findings) = read_imu_checked(&t.imu, &csv, strict)
                 .map_err(|e| BenchError::Input(format!("{e} (trial '{}')", t.id)))?;
             Ok(Loaded {
@@ -385,7 +402,7 @@ fn prepare(
             VariantSource::External(_) => None,
         })
         .collect();
-    if t.ground_truth == GroundTruth::Loop {
+    if t.ground_truth.stand_still() {
         detectors.push((c.detector, "(stand-still detection)"));
     }
     let mut statistics = BTreeMap::new();
@@ -402,16 +419,16 @@ fn prepare(
             statistics.insert(key, s);
         }
     }
-    let loop_window = match t.ground_truth {
-        GroundTruth::Loop => {
-            let stat = &statistics[detector_key(c.detector)];
-            let sub = &c.subjects[&t.subject];
-            let gamma = sub.gamma_walk.max(sub.gamma_run);
-            Some(find_loop_window(loaded.log.t(), stat, gamma).map_err(|e| {
-                BenchError::Alignment(format!("trial '{}': {}: {e}", t.id, t.imu.display()))
-            })?)
+    let (loop_window, failed) = if t.ground_truth.stand_still() {
+        let stat = &statistics[detector_key(c.detector)];
+        let sub = &c.subjects[&t.subject];
+        let gamma = sub.gamma_walk.max(sub.gamma_run);
+        match find_loop_window(loaded.log.t(), stat, gamma) {
+            Ok(w) => (Some(w), None),
+            Err(e) => (None, Some(format!("{}: {e}", t.imu.display()))),
         }
-        GroundTruth::Markers => None,
+    } else {
+        (None, None)
     };
     let schedule = schedule(c, t, &loaded, models)?;
     Ok(Prepared {
@@ -419,6 +436,7 @@ fn prepare(
         statistics,
         schedule,
         loop_window,
+        failed,
     })
 }
 
@@ -468,6 +486,9 @@ fn schedule(
 /// The trajectory of one variant on one prepared trial: footmark's INS, or the external
 /// file (its clock offset applied when given; estimated ones come later).
 fn run_variant(c: &Campaign, t: &TrialSpec, p: &Prepared, v: &Variant) -> Result<Run, BenchError> {
+    if let Some(why) = &p.failed {
+        return Err(BenchError::Input(why.clone()));
+    }
     match &v.source {
         VariantSource::Ins(ins) => run_ins(c, t, p, &v.name, ins),
         VariantSource::External(e) => Ok(Run {
@@ -497,7 +518,7 @@ fn run_ins(
         GammaChoice::Run => Threshold::Fixed(sub.gamma_run),
         GammaChoice::Fixed(g) => Threshold::Fixed(g),
         GammaChoice::Oracle => {
-            if t.ground_truth == GroundTruth::Loop && t.motion == Motion::RunWalk {
+            if t.ground_truth.stand_still() && t.motion == Motion::RunWalk {
                 return Err(err(
                     "gamma \"oracle\" needs marker segments: a run/walk loop trial has none".into(),
                 ));
@@ -680,12 +701,14 @@ pub fn run_loaded(c: &Campaign, opts: &RunOptions) -> Result<CampaignResult, Ben
         estimate_external_clocks(c, t, &mut per);
         trials.push(score_trial(c, t, &prepared[i], per, opts)?);
     }
-    let loops = c.ground_truth() == GroundTruth::Loop;
+    let loops = c.ground_truth().stand_still();
+    // a trial that could not be scored at all counts in no table
+    let scored: Vec<TrialResult> = trials.iter().filter(|t| t.error.is_none()).cloned().collect();
     let table2_by_alignment: Vec<Table2> = if loops {
-        vec![table2(c, &trials, None)]
+        vec![table2(c, &scored, None)]
     } else {
         (0..c.alignments.len())
-            .map(|a| table2(c, &trials, Some(a)))
+            .map(|a| table2(c, &scored, Some(a)))
             .collect()
     };
     let table2 = table2_by_alignment[0].clone();
@@ -751,6 +774,9 @@ fn score_trial(
     opts: &RunOptions,
 ) -> Result<TrialResult, BenchError> {
     let loaded = &p.loaded;
+    if let Some(why) = &p.failed {
+        return Ok(failed_trial(c, t, loaded, why));
+    }
     let (clock, mode, visits) = match p.loop_window {
         Some(_) => (ClockModel::identity(), ClockMode::Same, Vec::new()),
         None => marker_visits(c, t, loaded, &runs)?,
@@ -794,7 +820,40 @@ fn score_trial(
         variants,
         warnings: loaded.warnings.clone(),
         loop_window: p.loop_window,
+        error: None,
     })
+}
+
+/// A trial that cannot be scored (`why`): every variant carries the reason.
+fn failed_trial(c: &Campaign, t: &TrialSpec, loaded: &Loaded, why: &str) -> TrialResult {
+    let variants = c
+        .variants
+        .iter()
+        .map(|v| VariantResult {
+            variant: v.name.clone(),
+            scores: Vec::new(),
+            zero_velocity_share: None,
+            error: Some(why.to_string()),
+            track_xy: Vec::new(),
+            loop_score: None,
+            clock_offset_s: None,
+        })
+        .collect();
+    TrialResult {
+        id: t.id.clone(),
+        subject: t.subject.clone(),
+        motion: t.motion,
+        samples: loaded.log.len(),
+        duration_s: loaded.log.duration_s(),
+        clock: ClockModel::identity(),
+        clock_mode: ClockMode::Same,
+        visits: Vec::new(),
+        svm_accuracy: None,
+        variants,
+        warnings: loaded.warnings.clone(),
+        loop_window: None,
+        error: Some(why.to_string()),
+    }
 }
 
 /// What every variant of one trial is scored with.
@@ -968,7 +1027,7 @@ fn score_loop_variant(
     external: Option<&Path>,
 ) -> Result<Scored, String> {
     check_covers(traj, &[w.t_start_s, w.t_end_s], external)?;
-    let s = score_loop(traj, w, t.route_length_m);
+    let s = score_window(traj, w, t)?;
     if !s.loop_closure_m.is_finite() {
         return Err("the position at the start or end is not finite (the filter diverged)".into());
     }
@@ -987,6 +1046,7 @@ fn mean(v: &[f64]) -> Option<f64> {
 /// `None` the loop-closure errors of a loop campaign.
 fn table2(c: &Campaign, trials: &[TrialResult], a: Option<usize>) -> Table2 {
     let col = |name: &str| c.variants.iter().position(|v| v.name == name);
+    let loop_metric = table2_metric(&c.trials);
     let cols = [col("gamma_walk"), col("gamma_run"), col("gamma_adapt")];
     let block = |m: Motion| {
         let mut rows = Vec::new();
@@ -1007,7 +1067,10 @@ fn table2(c: &Campaign, trials: &[TrialResult], a: Option<usize>) -> Table2 {
                             .scores
                             .get(a)
                             .map(|s| s.furthest_point_error_m),
-                        None => t.variants[j].loop_score.as_ref().map(|s| s.loop_closure_m),
+                        None => t.variants[j]
+                            .loop_score
+                            .as_ref()
+                            .and_then(|s| s.table2_value(loop_metric)),
                     })
                     .collect();
                 mean(&v)
@@ -1027,20 +1090,17 @@ fn table2(c: &Campaign, trials: &[TrialResult], a: Option<usize>) -> Table2 {
     Table2 {
         alignment: match a {
             Some(a) => c.alignments[a].label().to_string(),
-            None => LOOP_ALIGNMENT.to_string(),
+            None => table2_alignment(loop_metric).to_string(),
         },
         metric: match a {
             Some(_) => Table2Metric::FurthestPoint,
-            None => Table2Metric::LoopClosure,
+            None => loop_metric,
         },
         walking: block(Motion::Walking),
         running: block(Motion::Running),
         run_walk: block(Motion::RunWalk),
     }
 }
-
-/// The "alignment" of loop-closure tables: none is needed.
-const LOOP_ALIGNMENT: &str = "none (the loop closure does not depend on the frame)";
 
 /// Loop-closure means per motion, subject (and `all`) and variant.
 fn loop_summary(c: &Campaign, trials: &[TrialResult]) -> Vec<LoopSummaryRow> {
@@ -1062,6 +1122,9 @@ fn loop_summary(c: &Campaign, trials: &[TrialResult]) -> Vec<LoopSummaryRow> {
                     mean(&sc.iter().map(|x| g(x)).collect::<Vec<_>>()).unwrap_or(f64::NAN)
                 };
                 let errs: Vec<f64> = sc.iter().filter_map(|x| x.path_length_error_m).collect();
+                let ends: Vec<_> = sc.iter().filter_map(|x| x.end_point.as_ref()).collect();
+                let end_m: Vec<f64> = ends.iter().filter_map(|e| e.end_error_m).collect();
+                let end_lb: Vec<f64> = ends.iter().map(|e| e.end_error_lower_bound_m).collect();
                 out.push(LoopSummaryRow {
                     motion: m,
                     subject: s.cloned().unwrap_or_else(|| "all".into()),
@@ -1076,6 +1139,8 @@ fn loop_summary(c: &Campaign, trials: &[TrialResult]) -> Vec<LoopSummaryRow> {
                     },
                     estimated_path_length_m: f(&|x| x.estimated_path_length_m),
                     path_length_error_m: mean(&errs),
+                    end_error_m: mean(&end_m),
+                    end_error_lower_bound_m: mean(&end_lb),
                 });
             }
         }
@@ -1165,7 +1230,7 @@ pub fn write_results(r: &CampaignResult, dir: &Path) -> Result<(), BenchError> {
         put(&format!("{stem}.tex"), t.to_latex().as_bytes())?;
     }
     put("trials.csv", trials_csv(r).as_bytes())?;
-    if r.trials.iter().any(|t| t.loop_window.is_some()) {
+    if r.table2.metric != Table2Metric::FurthestPoint || r.trials.iter().any(|t| t.loop_window.is_some()) {
         put("loops.csv", loops_csv(r).as_bytes())?;
     }
     Ok(())
@@ -1200,7 +1265,10 @@ fn trials_csv(r: &CampaignResult) -> String {
                 .unwrap_or_default();
             let head = format!("{},{},{},{}", t.id, t.subject, t.motion.name(), v.variant);
             let zv = opt6(v.zero_velocity_share);
-            if let Some(l) = &v.loop_score {
+            if v.loop_score.as_ref().is_some_and(|l| l.end_point.is_some()) {
+                // an end-point trial has no loop closure: its scores are in loops.csv
+                csv.push_str(&format!("{head},,{acc},,,,,{zv},\n"));
+            } else if let Some(l) = &v.loop_score {
                 csv.push_str(&format!(
                     "{head},,{acc},,,{:.6},{:.6},{zv},\n",
                     l.loop_closure_m, l.loop_closure_pct
@@ -1224,41 +1292,59 @@ fn trials_csv(r: &CampaignResult) -> String {
     csv
 }
 
-/// Loop trials: one row per trial and variant with the window and every loop score.
+/// Loop trials: one row per trial and variant with the window and every loop score
+/// (end-point campaigns: and the end-point scores, before `error`).
 fn loops_csv(r: &CampaignResult) -> String {
+    let ends = r.trials.iter().any(|t| {
+        t.variants
+            .iter()
+            .any(|v| v.loop_score.as_ref().is_some_and(|l| l.end_point.is_some()))
+    });
     let mut csv = String::from(
-        "trial,subject,motion,variant,t_start_s,t_end_s,loop_closure_m,loop_closure_3d_m,loop_closure_pct,percent_of,estimated_path_length_m,route_length_m,path_length_error_m,error\n",
+        "trial,subject,motion,variant,t_start_s,t_end_s,loop_closure_m,loop_closure_3d_m,loop_closure_pct,percent_of,estimated_path_length_m,route_length_m,path_length_error_m,",
     );
+    if ends {
+        csv.push_str(crate::loops::END_POINT_CSV_HEADER);
+    }
+    csv.push_str("error\n");
     for t in &r.trials {
-        let Some(w) = &t.loop_window else { continue };
         for v in &t.variants {
             let head = format!(
-                "{},{},{},{},{:.6},{:.6}",
+                "{},{},{},{},{},{}",
                 t.id,
                 t.subject,
                 t.motion.name(),
                 v.variant,
-                w.t_start_s,
-                w.t_end_s
+                opt6(t.loop_window.map(|w| w.t_start_s)),
+                opt6(t.loop_window.map(|w| w.t_end_s))
             );
             match &v.loop_score {
-                Some(l) => csv.push_str(&format!(
-                    "{head},{:.6},{:.6},{:.6},{},{:.6},{},{},\n",
-                    l.loop_closure_m,
-                    l.loop_closure_3d_m,
-                    l.loop_closure_pct,
-                    match l.percent_of {
-                        PercentOf::RouteLength => "route_length",
-                        PercentOf::EstimatedPathLength => "estimated_path_length",
-                    },
-                    l.estimated_path_length_m,
-                    opt6(l.route_length_m),
-                    opt6(l.path_length_error_m)
-                )),
-                None => csv.push_str(&format!(
-                    "{head},,,,,,,,{}\n",
-                    csv_text(&v.error.clone().unwrap_or_default())
-                )),
+                Some(l) => {
+                    csv.push_str(&format!(
+                        "{head},{:.6},{:.6},{:.6},{},{:.6},{},{},",
+                        l.loop_closure_m,
+                        l.loop_closure_3d_m,
+                        l.loop_closure_pct,
+                        match l.percent_of {
+                            PercentOf::RouteLength => "route_length",
+                            PercentOf::EstimatedPathLength => "estimated_path_length",
+                        },
+                        l.estimated_path_length_m,
+                        opt6(l.route_length_m),
+                        opt6(l.path_length_error_m)
+                    ));
+                    if ends {
+                        csv.push_str(&crate::loops::end_point_csv(l.end_point.as_ref()));
+                    }
+                    csv.push('\n');
+                }
+                None => {
+                    let blank = if ends { crate::loops::END_POINT_CSV_BLANK } else { "" };
+                    csv.push_str(&format!(
+                        "{head},,,,,,,,{blank}{}\n",
+                        csv_text(&v.error.clone().unwrap_or_default())
+                    ));
+                }
             }
         }
     }

@@ -69,6 +69,12 @@ pub enum Table2Metric {
     FurthestPoint,
     /// The horizontal loop-closure error [m] (loop campaigns).
     LoopClosure,
+    /// The horizontal end-point error [m] (end-point campaigns giving every end point's
+    /// offset from the start).
+    EndPoint,
+    /// The end-distance error [m], a lower bound of the end-point error (end-point
+    /// campaigns giving only the distance of some end points from the start).
+    EndDistance,
 }
 
 impl Table2Metric {
@@ -81,6 +87,8 @@ impl Table2Metric {
         match self {
             Table2Metric::FurthestPoint => "furthest-point 2D error",
             Table2Metric::LoopClosure => "loop-closure error",
+            Table2Metric::EndPoint => "end-point error",
+            Table2Metric::EndDistance => "end-distance error (a lower bound of the end-point error)",
         }
     }
 }
@@ -261,6 +269,8 @@ impl Table2 {
             match self.metric {
                 Table2Metric::FurthestPoint => "Furthest Point Error",
                 Table2Metric::LoopClosure => "Loop Closure Error",
+                Table2Metric::EndPoint => "End Point Error",
+                Table2Metric::EndDistance => "End Distance Error",
             }
         );
         s.push_str(

@@ -9,7 +9,9 @@
 
 use footmark_benchmark::loops::PercentOf;
 use footmark_benchmark::run::run_loaded;
-use footmark_benchmark::{write_results, Campaign, RunOptions, SimulatedCampaign, Table2Metric};
+use footmark_benchmark::{
+    write_results, Campaign, Motion, RunOptions, SimulatedCampaign, Table2Metric,
+};
 use footmark_ins::detect::{decide, Detector, Threshold};
 use footmark_ins::ekf::{run as ekf_run, EkfConfig};
 use footmark_io::{read_imu_checked, write_trajectory_csv, write_trajectory_tum, CsvOptions};
@@ -364,4 +366,251 @@ fn loop_closure_campaign_on_simulated_out_and_back_trials() {
         .unwrap();
     assert_eq!(sum.trials, 1);
     assert!(sum.path_length_error_m.unwrap().abs() < 3.0);
+}
+
+/// One simulated trial of subject 1 of the simulated campaign along `plan` (the
+/// campaign's simulator options), its IMU CSV written to `imu`; returns the trial.
+fn simulate_plan(plan: &footmark_sim::PathPlan, seed: u64, imu: &Path) -> footmark_sim::SimTrial {
+    let subject = footmark_sim::hallway_campaign(1, 2017).subjects[0];
+    let opts = footmark_sim::SimOptions {
+        mocap: None,
+        ..footmark_sim::mocap_options()
+    };
+    let sim = footmark_sim::simulate(plan, &subject, &opts, seed).unwrap();
+    footmark_sim::write_imu_csv(imu, &sim).unwrap();
+    sim
+}
+
+/// Standing 5 s, 8 m at 30 degrees from the navigation x axis, a left turn, 6 m, standing
+/// 5 s: the true end is about (8, 6) m from the start in the start's frame.
+fn l_walk(motion: footmark_sim::MotionType) -> footmark_sim::PathPlan {
+    let h = 30f64.to_radians();
+    let a = nalgebra::Vector3::new(8.0 * h.cos(), 8.0 * h.sin(), 0.0);
+    let b = a + nalgebra::Vector3::new(-6.0 * h.sin(), 6.0 * h.cos(), 0.0);
+    footmark_sim::PathPlan::new(nalgebra::Vector3::zeros())
+        .pause(5.0)
+        .to(a, motion)
+        .to(b, motion)
+        .pause(5.0)
+}
+
+/// The subject block of the simulated campaign's subject 1 (thresholds and classifier).
+fn subject_block(c: &Campaign) -> String {
+    let s = &c.subjects["1"];
+    format!(
+        "\n[[subjects]]\nid = \"1\"\ngamma_walk = {:?}\ngamma_run = {:?}\nmodel = \"{}\"\n",
+        s.gamma_walk,
+        s.gamma_run,
+        s.model.as_ref().unwrap().display()
+    )
+}
+
+/// footmark trajectory CSV `t,x,y,z` of the simulator's true sensor positions (on the
+/// IMU's time stamps), plus `jump` [m] from sample `from` on.
+fn write_truth(sim: &footmark_sim::SimTrial, dst: &Path, from: usize, jump: [f64; 2]) {
+    let mut out = String::from("t,x,y,z\n");
+    let p = sim.log.truth().unwrap();
+    for (k, t) in sim.log.t().iter().enumerate() {
+        let j = if k >= from { jump } else { [0.0, 0.0] };
+        out.push_str(&format!(
+            "{t},{},{},{}\n",
+            p[k].x + j[0],
+            p[k].y + j[1],
+            p[k].z
+        ));
+    }
+    std::fs::write(dst, out).unwrap();
+}
+
+#[test]
+fn end_point_campaign_on_simulated_walks_scores_against_the_truth() {
+    use footmark_benchmark::loops::EndPointScore;
+    use footmark_sim::MotionType;
+    let (_, manifest) = simulated();
+    let c = Campaign::load(manifest).unwrap();
+    let d = tempfile::tempdir().unwrap();
+    std::fs::create_dir_all(d.path().join("est")).unwrap();
+    const JUMP: [f64; 2] = [0.3, -0.4];
+    let mut truth_offsets = Vec::new();
+    let mut ids = Vec::new();
+    for (id, motion, m, seed) in [
+        ("walk", MotionType::Walking, "walking", 31),
+        ("run", MotionType::Running, "running", 32),
+    ] {
+        let sim = simulate_plan(&l_walk(motion), seed, &d.path().join(format!("{id}.csv")));
+        let n = sim.log.len();
+        write_truth(&sim, &d.path().join(format!("est/truth-{id}.csv")), n, [0.0, 0.0]);
+        write_truth(&sim, &d.path().join(format!("est/jump-{id}.csv")), n / 2, JUMP);
+        // the true end in the start's frame: the sensor standing still 1 s after the
+        // recording starts and 1 s before it ends, turned by the first leg's heading
+        let p = sim.log.truth().unwrap();
+        let k1 = sim.log.t().iter().position(|&t| t >= 1.0).unwrap();
+        let k2 = sim.log.t().iter().rposition(|&t| t <= sim.log.t()[n - 1] - 1.0).unwrap();
+        let disp = (p[k2] - p[k1]).xy();
+        let r = nalgebra::Rotation2::new(-30f64.to_radians()) * disp;
+        truth_offsets.push((disp, r));
+        ids.push((id, m));
+    }
+    // the trials, with the end point given by `end(r)` (r: the true end, start's frame)
+    let trials = |end: &dyn Fn(nalgebra::Vector2<f64>) -> String| -> String {
+        ids.iter()
+            .zip(&truth_offsets)
+            .map(|((id, m), (_, r))| {
+                format!(
+                    "\n[[trials]]\nid = \"{id}\"\nsubject = \"1\"\nmotion = \"{m}\"\nimu = \"{id}.csv\"\n{}\n",
+                    end(*r)
+                )
+            })
+            .collect()
+    };
+    let variants = "\n[[variants]]\nname = \"gamma_walk\"\ngamma = \"walk\"\n\n[[variants]]\nname = \"gamma_run\"\ngamma = \"run\"\n\n[[variants]]\nname = \"truth\"\ntrajectory = \"est/truth-{trial}.csv\"\n\n[[variants]]\nname = \"jump\"\ntrajectory = \"est/jump-{trial}.csv\"\n";
+    let head = "format = \"footmark-campaign\"\nversion = 1\nname = \"end points\"\n\n[defaults]\nground_truth = \"end-point\"\n";
+    let m = d.path().join("ends.toml");
+    let with_offsets = trials(&|r| format!("end_offset_m = [{:?}, {:?}]", r.x, r.y));
+    std::fs::write(&m, format!("{head}{}{with_offsets}{variants}", subject_block(&c))).unwrap();
+    let r = footmark_benchmark::run_campaign(&m, &opts()).unwrap();
+    assert_eq!(r.table2.metric, Table2Metric::EndPoint);
+    let end = |t: &footmark_benchmark::run::TrialResult, n: &str| -> EndPointScore {
+        let v = t.variants.iter().find(|v| v.variant == n).unwrap();
+        assert!(v.error.is_none(), "{} {n}: {:?}", t.id, v.error);
+        v.loop_score.as_ref().unwrap().end_point.clone().unwrap()
+    };
+    for (k, t) in r.trials.iter().enumerate() {
+        assert!(t.error.is_none());
+        let (disp, r_true) = truth_offsets[k];
+        // the truth: it ends at the known point, its first steps head 30 degrees off x
+        let truth = end(t, "truth");
+        let e_truth = truth.end_error_m.unwrap();
+        assert!(e_truth < 0.05, "{} truth end error {e_truth}", t.id);
+        let psi = truth.initial_heading_rad.unwrap().to_degrees();
+        assert!((psi - 30.0).abs() < 1.0, "{} heading {psi}", t.id);
+        assert!((truth.estimated_distance_m - disp.norm()).abs() < 0.02);
+        assert!((truth.end_distance_m - r_true.norm()).abs() < 1e-12);
+        // a position jump of |JUMP| = 0.5 m halfway: the end error is the jump, the lower
+        // bound the closed form from the truth's displacement
+        let jump = end(t, "jump");
+        let e = jump.end_error_m.unwrap();
+        assert!((e - 0.5).abs() < e_truth + 0.01, "{} jump end error {e}", t.id);
+        let ts = t.variants.iter().find(|v| v.variant == "truth").unwrap();
+        let ls = ts.loop_score.as_ref().unwrap();
+        let moved = ls.p_end.xy() - ls.p_start.xy() + nalgebra::Vector2::from(JUMP);
+        let lb = (moved.norm() - r_true.norm()).abs();
+        assert!((jump.end_error_lower_bound_m - lb).abs() < 1e-9, "{} {lb}", t.id);
+        // every variant: the distance gives a lower bound of the end-point error
+        for v in &t.variants {
+            let s = v.loop_score.as_ref().unwrap().end_point.clone().unwrap();
+            assert!(
+                s.end_error_lower_bound_m <= s.end_error_m.unwrap() + 1e-9,
+                "{} {}",
+                t.id,
+                v.variant
+            );
+            assert!(s.end_error_m.unwrap().is_finite());
+        }
+    }
+    let walk = &r.trials[0];
+    assert_eq!(
+        r.table2.walking.gamma_walk,
+        end(walk, "gamma_walk").end_error_m
+    );
+    let out = d.path().join("out");
+    write_results(&r, &out).unwrap();
+    let md = std::fs::read_to_string(out.join("table2.md")).unwrap();
+    assert!(
+        md.starts_with("Table II: SVM accuracy and end-point error [m]; frame alignment: initial heading"),
+        "{md}"
+    );
+    let loops = std::fs::read_to_string(out.join("loops.csv")).unwrap();
+    let header = loops.lines().next().unwrap();
+    assert!(header.contains(",end_error_lower_bound_m,") && header.ends_with(",end_error_m,end_error_pct,error"));
+    assert_eq!(loops.lines().count(), 1 + 2 * 4);
+    let trials_csv = std::fs::read_to_string(out.join("trials.csv")).unwrap();
+    assert!(trials_csv.lines().nth(1).unwrap().contains(",,,,,"), "{trials_csv}");
+    let sum = r
+        .loop_summary
+        .iter()
+        .find(|s| s.subject == "all" && s.variant == "jump" && s.motion == Motion::Walking)
+        .unwrap();
+    assert_eq!(sum.end_error_m, end(walk, "jump").end_error_m);
+
+    // the distance only: Table II holds the lower bound, labelled so
+    let with_distances = trials(&|r| format!("end_distance_m = {:?}", r.norm()));
+    std::fs::write(&m, format!("{head}{}{with_distances}{variants}", subject_block(&c))).unwrap();
+    let r2 = footmark_benchmark::run_campaign(&m, &opts()).unwrap();
+    assert_eq!(r2.table2.metric, Table2Metric::EndDistance);
+    let walk2 = &r2.trials[0];
+    let lb = end(walk2, "gamma_walk");
+    assert_eq!(lb.end_error_m, None);
+    assert_eq!(lb.end_error_lower_bound_m, end(walk, "gamma_walk").end_error_lower_bound_m);
+    assert_eq!(r2.table2.walking.gamma_walk, Some(lb.end_error_lower_bound_m));
+    assert!(end(walk2, "truth").end_error_lower_bound_m < 0.02);
+    write_results(&r2, &out).unwrap();
+    let md = std::fs::read_to_string(out.join("table2.md")).unwrap();
+    assert!(
+        md.starts_with("Table II: SVM accuracy and end-distance error (a lower bound of the end-point error) [m]"),
+        "{md}"
+    );
+}
+
+#[test]
+fn a_trial_without_a_stand_still_fails_alone() {
+    use footmark_sim::MotionType;
+    let (_, manifest) = simulated();
+    let c = Campaign::load(manifest).unwrap();
+    let d = tempfile::tempdir().unwrap();
+    let good = d.path().join("good.csv");
+    simulate_plan(&l_walk(MotionType::Walking), 41, &good);
+    // the same kind of walk without its first 6 s: it starts walking
+    let cut = d.path().join("cut.csv");
+    simulate_plan(&l_walk(MotionType::Walking), 42, &cut);
+    let text = std::fs::read_to_string(&cut).unwrap();
+    let kept: Vec<&str> = text
+        .lines()
+        .enumerate()
+        .filter(|(i, l)| *i == 0 || l.split(',').next().unwrap().parse::<f64>().unwrap() >= 6.0)
+        .map(|(_, l)| l)
+        .collect();
+    std::fs::write(&cut, kept.join("\n") + "\n").unwrap();
+    let mut text = String::from(
+        "format = \"footmark-campaign\"\nversion = 1\n\n[defaults]\nground_truth = \"loop\"\n",
+    );
+    text.push_str(&subject_block(&c));
+    for id in ["good", "cut"] {
+        text.push_str(&format!(
+            "\n[[trials]]\nid = \"{id}\"\nsubject = \"1\"\nmotion = \"walking\"\nimu = \"{id}.csv\"\n"
+        ));
+    }
+    let m = d.path().join("loops.toml");
+    std::fs::write(&m, &text).unwrap();
+    let r = footmark_benchmark::run_campaign(&m, &opts()).unwrap();
+    let (ok, bad) = (&r.trials[0], &r.trials[1]);
+    assert!(ok.error.is_none() && ok.loop_window.is_some());
+    assert!(ok.variants.iter().all(|v| v.loop_score.is_some()));
+    let why = bad.error.clone().unwrap();
+    assert!(
+        why.starts_with(&format!("{}: one stand-still only (", cut.display())),
+        "{why}"
+    );
+    assert!(why.contains("a loop trial must start and end with the foot still"), "{why}");
+    assert_eq!(bad.loop_window, None);
+    assert!(bad.samples > 0);
+    for v in &bad.variants {
+        assert_eq!(v.error.as_deref(), Some(why.as_str()));
+        assert!(v.loop_score.is_none());
+    }
+    // the failed trial counts in no table
+    assert_eq!(r.table2.walking.per_subject[0].trials, 1);
+    assert_eq!(
+        r.table2.walking.gamma_walk,
+        Some(ok.variants[0].loop_score.as_ref().unwrap().loop_closure_m)
+    );
+    let out = d.path().join("out");
+    write_results(&r, &out).unwrap();
+    let loops = std::fs::read_to_string(out.join("loops.csv")).unwrap();
+    let bad_rows: Vec<&str> = loops.lines().filter(|l| l.starts_with("cut,")).collect();
+    assert_eq!(bad_rows.len(), r.variants.len());
+    assert!(bad_rows.iter().all(|l| l.contains("one stand-still only")), "{loops}");
+    let back: footmark_benchmark::CampaignResult =
+        serde_json::from_slice(&std::fs::read(out.join("results.json")).unwrap()).unwrap();
+    assert_eq!(back.trials[1].error.as_deref(), Some(why.as_str()));
 }

@@ -44,11 +44,14 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         .trials
         .iter()
         .flat_map(|t| {
-            t.variants.iter().filter_map(move |v| {
+            // a trial that could not be scored at all: once, not once per variant
+            let whole = t.error.as_ref().map(|e| format!("{}: {e}", t.id));
+            let each = t.variants.iter().filter(move |_| t.error.is_none());
+            whole.into_iter().chain(each.filter_map(move |v| {
                 v.error
                     .as_ref()
                     .map(|e| format!("{} {}: {e}", t.id, v.variant))
-            })
+            }))
         })
         .collect();
     if a.json {
