@@ -826,7 +826,10 @@ fn parse_end_point(
         if !n.is_finite() || n == 0.0 {
             return Err(cx.field(
                 offset_field,
-                format!("must be a finite, non-zero [x, y] [m], found [{}, {}] {zero}", r[0], r[1]),
+                format!(
+                    "must be a finite, non-zero [x, y] [m], found [{}, {}] {zero}",
+                    r[0], r[1]
+                ),
             ));
         }
         if let Some(x) = dist.filter(|x| (x - n).abs() > END_AGREEMENT_M) {
@@ -1250,19 +1253,28 @@ mod tests {
         );
         let e = err(&format!("{head}end_distance_m = 0.0\n"));
         assert!(e.contains("is ground_truth = \"loop\""), "{e}");
-        let e = err(&format!("{head}end_offset_m = [3.0, 4.0]\nend_distance_m = 6.0\n"));
+        let e = err(&format!(
+            "{head}end_offset_m = [3.0, 4.0]\nend_distance_m = 6.0\n"
+        ));
         assert!(
             e.contains("trials[0] ('a').end_offset_m: [3, 4] is 5.000 m from the start, but end_distance_m is 6 m"),
             "{e}"
         );
         let e = err(&format!("{head}end_offset_m = [0.0, 0.0]\n"));
-        assert!(e.contains("trials[0] ('a').end_offset_m: must be a finite, non-zero"), "{e}");
-        let e = err(head);
         assert!(
-            e.contains("trials[0] ('a').end_distance_m: missing: ground_truth = \"end-point\" needs"),
+            e.contains("trials[0] ('a').end_offset_m: must be a finite, non-zero"),
             "{e}"
         );
-        let e = err(&format!("{head}end_distance_m = 42.8\nroute_length_m = 40.0\n"));
+        let e = err(head);
+        assert!(
+            e.contains(
+                "trials[0] ('a').end_distance_m: missing: ground_truth = \"end-point\" needs"
+            ),
+            "{e}"
+        );
+        let e = err(&format!(
+            "{head}end_distance_m = 42.8\nroute_length_m = 40.0\n"
+        ));
         assert!(
             e.contains("trials[0] ('a').route_length_m: 40 m is shorter than the straight-line distance to the end point (42.8 m)"),
             "{e}"
@@ -1287,7 +1299,9 @@ mod tests {
             e.contains("trials[0] ('a').end_distance_m: only for ground_truth = \"end-point\""),
             "{e}"
         );
-        let e = err(&format!("{head}end_distance_m = 4.0\ntriggers = \"a-trig.csv\"\n"));
+        let e = err(&format!(
+            "{head}end_distance_m = 4.0\ntriggers = \"a-trig.csv\"\n"
+        ));
         assert!(
             e.contains("trials[0] ('a').triggers: not used with ground_truth = \"end-point\""),
             "{e}"

@@ -164,9 +164,7 @@ impl LoopScore {
             Table2Metric::FurthestPoint => None,
             Table2Metric::LoopClosure => self.end_point.is_none().then_some(self.loop_closure_m),
             Table2Metric::EndPoint => self.end_point.as_ref().and_then(|e| e.end_error_m),
-            Table2Metric::EndDistance => {
-                self.end_point.as_ref().map(|e| e.end_error_lower_bound_m)
-            }
+            Table2Metric::EndDistance => self.end_point.as_ref().map(|e| e.end_error_lower_bound_m),
         }
     }
 }
@@ -211,7 +209,11 @@ pub fn score_window(traj: &Trajectory, w: &LoopWindow, t: &TrialSpec) -> Result<
 
 /// End-point scores of `traj` given its loop scores `s` (window, start and end
 /// positions, percentage base).
-fn score_end_point(traj: &Trajectory, s: &LoopScore, end: &EndPoint) -> Result<EndPointScore, String> {
+fn score_end_point(
+    traj: &Trajectory,
+    s: &LoopScore,
+    end: &EndPoint,
+) -> Result<EndPointScore, String> {
     let disp: Vector2<f64> = s.p_end.xy() - s.p_start.xy();
     let est = disp.norm();
     let lower = (est - end.distance_m).abs();
@@ -219,7 +221,13 @@ fn score_end_point(traj: &Trajectory, s: &LoopScore, end: &EndPoint) -> Result<E
         Some(r) => r,
         None => s.estimated_path_length_m,
     };
-    let pct = |x: f64| if base > 0.0 { 100.0 * x / base } else { f64::NAN };
+    let pct = |x: f64| {
+        if base > 0.0 {
+            100.0 * x / base
+        } else {
+            f64::NAN
+        }
+    };
     let mut e = EndPointScore {
         end_distance_m: end.distance_m,
         estimated_distance_m: est,
@@ -274,7 +282,11 @@ pub(crate) fn end_point_csv(e: Option<&EndPointScore>) -> String {
 
 /// Heading [rad] of the horizontal displacement from `p_start` to the position
 /// [`HEADING_PATH_M`] of estimated path after the window's start.
-fn initial_heading(traj: &Trajectory, w: &LoopWindow, p_start: Vector3<f64>) -> Result<f64, String> {
+fn initial_heading(
+    traj: &Trajectory,
+    w: &LoopWindow,
+    p_start: Vector3<f64>,
+) -> Result<f64, String> {
     let path = PathLength::new(&traj.t, &traj.positions());
     let s0 = path.at(w.t_start_s);
     let walked = path.at(w.t_end_s) - s0;
@@ -373,5 +385,65 @@ mod tests {
         assert_eq!(s.percent_of, PercentOf::EstimatedPathLength);
         assert!((s.loop_closure_pct - 100.0 * 0.4 / 6.4).abs() < 1e-12);
         assert_eq!(s.path_length_error_m, None);
+    }
+
+    #[test]
+    fn end_point_scores_match_the_closed_form() {
+        // out 4 m at 60 degrees from x, a left turn, 3 m: the end is (4, 3) m in the start's
+        // frame; the estimate ends 0.2 m short along the second leg
+        let h = 60f64.to_radians();
+        let (u, v) = (
+            Vector2::new(h.cos(), h.sin()),
+            Vector2::new(-h.sin(), h.cos()),
+        );
+        let pts = [Vector2::zeros(), 4.0 * u, 4.0 * u + 2.8 * v];
+        let traj = Trajectory {
+            t: vec![0.0, 1.0, 2.0],
+            states: pts
+                .iter()
+                .map(|p| NavState {
+                    p: Vector3::new(p.x, p.y, 0.0),
+                    ..NavState::default()
+                })
+                .collect(),
+        };
+        let w = LoopWindow {
+            t_start_s: 0.0,
+            t_end_s: 2.0,
+        };
+        let s = score_loop(&traj, &w, Some(10.0));
+        let end = EndPoint {
+            distance_m: 5.0,
+            offset_m: Some([4.0, 3.0]),
+        };
+        let e = score_end_point(&traj, &s, &end).unwrap();
+        assert!((e.initial_heading_rad.unwrap() - h).abs() < 1e-12);
+        assert!((e.end_error_m.unwrap() - 0.2).abs() < 1e-12);
+        assert!((e.end_error_pct.unwrap() - 2.0).abs() < 1e-10);
+        let est = (16.0f64 + 2.8 * 2.8).sqrt();
+        assert!((e.estimated_distance_m - est).abs() < 1e-12);
+        assert!((e.end_error_lower_bound_m - (5.0 - est)).abs() < 1e-12);
+        let off = e.estimated_offset_m.unwrap();
+        assert!((off[0] - 4.0).abs() < 1e-12 && (off[1] - 2.8).abs() < 1e-12);
+        // the distance alone: only the lower bound
+        let e = score_end_point(
+            &traj,
+            &s,
+            &EndPoint {
+                offset_m: None,
+                ..end
+            },
+        )
+        .unwrap();
+        assert_eq!((e.end_error_m, e.initial_heading_rad), (None, None));
+        assert!(s.table2_value(Table2Metric::LoopClosure).is_some());
+        // a path shorter than the heading's 3 m has no initial heading
+        let short = LoopWindow {
+            t_start_s: 0.0,
+            t_end_s: 0.5,
+        };
+        let s = score_loop(&traj, &short, None);
+        let err = score_end_point(&traj, &s, &end).unwrap_err();
+        assert!(err.contains("shorter than the 3 m"), "{err}");
     }
 }

@@ -3,8 +3,8 @@
 //! estimation, frame alignment, scoring and the tables.
 
 use crate::campaign::{
-    Campaign, DetectorChoice, EkfChoice, GammaChoice, InsVariant, Layout, Motion,
-    TrajectoryClock, TrialSpec, Variant, VariantSource,
+    Campaign, DetectorChoice, EkfChoice, GammaChoice, InsVariant, Layout, Motion, TrajectoryClock,
+    TrialSpec, Variant, VariantSource,
 };
 use crate::error::BenchError;
 use crate::external::{estimate_offset, read_external};
@@ -703,7 +703,11 @@ pub fn run_loaded(c: &Campaign, opts: &RunOptions) -> Result<CampaignResult, Ben
     }
     let loops = c.ground_truth().stand_still();
     // a trial that could not be scored at all counts in no table
-    let scored: Vec<TrialResult> = trials.iter().filter(|t| t.error.is_none()).cloned().collect();
+    let scored: Vec<TrialResult> = trials
+        .iter()
+        .filter(|t| t.error.is_none())
+        .cloned()
+        .collect();
     let table2_by_alignment: Vec<Table2> = if loops {
         vec![table2(c, &scored, None)]
     } else {
@@ -1230,7 +1234,9 @@ pub fn write_results(r: &CampaignResult, dir: &Path) -> Result<(), BenchError> {
         put(&format!("{stem}.tex"), t.to_latex().as_bytes())?;
     }
     put("trials.csv", trials_csv(r).as_bytes())?;
-    if r.table2.metric != Table2Metric::FurthestPoint || r.trials.iter().any(|t| t.loop_window.is_some()) {
+    if r.table2.metric != Table2Metric::FurthestPoint
+        || r.trials.iter().any(|t| t.loop_window.is_some())
+    {
         put("loops.csv", loops_csv(r).as_bytes())?;
     }
     Ok(())
@@ -1339,7 +1345,11 @@ fn loops_csv(r: &CampaignResult) -> String {
                     csv.push('\n');
                 }
                 None => {
-                    let blank = if ends { crate::loops::END_POINT_CSV_BLANK } else { "" };
+                    let blank = if ends {
+                        crate::loops::END_POINT_CSV_BLANK
+                    } else {
+                        ""
+                    };
                     csv.push_str(&format!(
                         "{head},,,,,,,,{blank}{}\n",
                         csv_text(&v.error.clone().unwrap_or_default())

@@ -88,7 +88,9 @@ impl Table2Metric {
             Table2Metric::FurthestPoint => "furthest-point 2D error",
             Table2Metric::LoopClosure => "loop-closure error",
             Table2Metric::EndPoint => "end-point error",
-            Table2Metric::EndDistance => "end-distance error (a lower bound of the end-point error)",
+            Table2Metric::EndDistance => {
+                "end-distance error (a lower bound of the end-point error)"
+            }
         }
     }
 }

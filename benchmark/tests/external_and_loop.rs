@@ -439,13 +439,28 @@ fn end_point_campaign_on_simulated_walks_scores_against_the_truth() {
     ] {
         let sim = simulate_plan(&l_walk(motion), seed, &d.path().join(format!("{id}.csv")));
         let n = sim.log.len();
-        write_truth(&sim, &d.path().join(format!("est/truth-{id}.csv")), n, [0.0, 0.0]);
-        write_truth(&sim, &d.path().join(format!("est/jump-{id}.csv")), n / 2, JUMP);
+        write_truth(
+            &sim,
+            &d.path().join(format!("est/truth-{id}.csv")),
+            n,
+            [0.0, 0.0],
+        );
+        write_truth(
+            &sim,
+            &d.path().join(format!("est/jump-{id}.csv")),
+            n / 2,
+            JUMP,
+        );
         // the true end in the start's frame: the sensor standing still 1 s after the
         // recording starts and 1 s before it ends, turned by the first leg's heading
         let p = sim.log.truth().unwrap();
         let k1 = sim.log.t().iter().position(|&t| t >= 1.0).unwrap();
-        let k2 = sim.log.t().iter().rposition(|&t| t <= sim.log.t()[n - 1] - 1.0).unwrap();
+        let k2 = sim
+            .log
+            .t()
+            .iter()
+            .rposition(|&t| t <= sim.log.t()[n - 1] - 1.0)
+            .unwrap();
         let disp = (p[k2] - p[k1]).xy();
         let r = nalgebra::Rotation2::new(-30f64.to_radians()) * disp;
         truth_offsets.push((disp, r));
@@ -467,7 +482,11 @@ fn end_point_campaign_on_simulated_walks_scores_against_the_truth() {
     let head = "format = \"footmark-campaign\"\nversion = 1\nname = \"end points\"\n\n[defaults]\nground_truth = \"end-point\"\n";
     let m = d.path().join("ends.toml");
     let with_offsets = trials(&|r| format!("end_offset_m = [{:?}, {:?}]", r.x, r.y));
-    std::fs::write(&m, format!("{head}{}{with_offsets}{variants}", subject_block(&c))).unwrap();
+    std::fs::write(
+        &m,
+        format!("{head}{}{with_offsets}{variants}", subject_block(&c)),
+    )
+    .unwrap();
     let r = footmark_benchmark::run_campaign(&m, &opts()).unwrap();
     assert_eq!(r.table2.metric, Table2Metric::EndPoint);
     let end = |t: &footmark_benchmark::run::TrialResult, n: &str| -> EndPointScore {
@@ -490,12 +509,20 @@ fn end_point_campaign_on_simulated_walks_scores_against_the_truth() {
         // bound the closed form from the truth's displacement
         let jump = end(t, "jump");
         let e = jump.end_error_m.unwrap();
-        assert!((e - 0.5).abs() < e_truth + 0.01, "{} jump end error {e}", t.id);
+        assert!(
+            (e - 0.5).abs() < e_truth + 0.01,
+            "{} jump end error {e}",
+            t.id
+        );
         let ts = t.variants.iter().find(|v| v.variant == "truth").unwrap();
         let ls = ts.loop_score.as_ref().unwrap();
         let moved = ls.p_end.xy() - ls.p_start.xy() + nalgebra::Vector2::from(JUMP);
         let lb = (moved.norm() - r_true.norm()).abs();
-        assert!((jump.end_error_lower_bound_m - lb).abs() < 1e-9, "{} {lb}", t.id);
+        assert!(
+            (jump.end_error_lower_bound_m - lb).abs() < 1e-9,
+            "{} {lb}",
+            t.id
+        );
         // every variant: the distance gives a lower bound of the end-point error
         for v in &t.variants {
             let s = v.loop_score.as_ref().unwrap().end_point.clone().unwrap();
@@ -517,15 +544,23 @@ fn end_point_campaign_on_simulated_walks_scores_against_the_truth() {
     write_results(&r, &out).unwrap();
     let md = std::fs::read_to_string(out.join("table2.md")).unwrap();
     assert!(
-        md.starts_with("Table II: SVM accuracy and end-point error [m]; frame alignment: initial heading"),
+        md.starts_with(
+            "Table II: SVM accuracy and end-point error [m]; frame alignment: initial heading"
+        ),
         "{md}"
     );
     let loops = std::fs::read_to_string(out.join("loops.csv")).unwrap();
     let header = loops.lines().next().unwrap();
-    assert!(header.contains(",end_error_lower_bound_m,") && header.ends_with(",end_error_m,end_error_pct,error"));
+    assert!(
+        header.contains(",end_error_lower_bound_m,")
+            && header.ends_with(",end_error_m,end_error_pct,error")
+    );
     assert_eq!(loops.lines().count(), 1 + 2 * 4);
     let trials_csv = std::fs::read_to_string(out.join("trials.csv")).unwrap();
-    assert!(trials_csv.lines().nth(1).unwrap().contains(",,,,,"), "{trials_csv}");
+    assert!(
+        trials_csv.lines().nth(1).unwrap().contains(",,,,,"),
+        "{trials_csv}"
+    );
     let sum = r
         .loop_summary
         .iter()
@@ -535,14 +570,24 @@ fn end_point_campaign_on_simulated_walks_scores_against_the_truth() {
 
     // the distance only: Table II holds the lower bound, labelled so
     let with_distances = trials(&|r| format!("end_distance_m = {:?}", r.norm()));
-    std::fs::write(&m, format!("{head}{}{with_distances}{variants}", subject_block(&c))).unwrap();
+    std::fs::write(
+        &m,
+        format!("{head}{}{with_distances}{variants}", subject_block(&c)),
+    )
+    .unwrap();
     let r2 = footmark_benchmark::run_campaign(&m, &opts()).unwrap();
     assert_eq!(r2.table2.metric, Table2Metric::EndDistance);
     let walk2 = &r2.trials[0];
     let lb = end(walk2, "gamma_walk");
     assert_eq!(lb.end_error_m, None);
-    assert_eq!(lb.end_error_lower_bound_m, end(walk, "gamma_walk").end_error_lower_bound_m);
-    assert_eq!(r2.table2.walking.gamma_walk, Some(lb.end_error_lower_bound_m));
+    assert_eq!(
+        lb.end_error_lower_bound_m,
+        end(walk, "gamma_walk").end_error_lower_bound_m
+    );
+    assert_eq!(
+        r2.table2.walking.gamma_walk,
+        Some(lb.end_error_lower_bound_m)
+    );
     assert!(end(walk2, "truth").end_error_lower_bound_m < 0.02);
     write_results(&r2, &out).unwrap();
     let md = std::fs::read_to_string(out.join("table2.md")).unwrap();
@@ -591,7 +636,10 @@ fn a_trial_without_a_stand_still_fails_alone() {
         why.starts_with(&format!("{}: one stand-still only (", cut.display())),
         "{why}"
     );
-    assert!(why.contains("a loop trial must start and end with the foot still"), "{why}");
+    assert!(
+        why.contains("a loop trial must start and end with the foot still"),
+        "{why}"
+    );
     assert_eq!(bad.loop_window, None);
     assert!(bad.samples > 0);
     for v in &bad.variants {
@@ -609,7 +657,10 @@ fn a_trial_without_a_stand_still_fails_alone() {
     let loops = std::fs::read_to_string(out.join("loops.csv")).unwrap();
     let bad_rows: Vec<&str> = loops.lines().filter(|l| l.starts_with("cut,")).collect();
     assert_eq!(bad_rows.len(), r.variants.len());
-    assert!(bad_rows.iter().all(|l| l.contains("one stand-still only")), "{loops}");
+    assert!(
+        bad_rows.iter().all(|l| l.contains("one stand-still only")),
+        "{loops}"
+    );
     let back: footmark_benchmark::CampaignResult =
         serde_json::from_slice(&std::fs::read(out.join("results.json")).unwrap()).unwrap();
     assert_eq!(back.trials[1].error.as_deref(), Some(why.as_str()));
