@@ -290,7 +290,7 @@ fn initial_heading(
     let path = PathLength::new(&traj.t, &traj.positions());
     let s0 = path.at(w.t_start_s);
     let walked = path.at(w.t_end_s) - s0;
-    if !(walked >= HEADING_PATH_M) {
+    if walked.is_nan() || walked < HEADING_PATH_M {
         return Err(format!(
             "the estimated path between start and end is {walked:.2} m, shorter than the {HEADING_PATH_M} m \
              that give the initial heading end_offset_m is relative to"

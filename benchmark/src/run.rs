@@ -1301,11 +1301,10 @@ fn trials_csv(r: &CampaignResult) -> String {
 /// Loop trials: one row per trial and variant with the window and every loop score
 /// (end-point campaigns: and the end-point scores, before `error`).
 fn loops_csv(r: &CampaignResult) -> String {
-    let ends = r.trials.iter().any(|t| {
-        t.variants
-            .iter()
-            .any(|v| v.loop_score.as_ref().is_some_and(|l| l.end_point.is_some()))
-    });
+    let ends = matches!(
+        r.table2.metric,
+        Table2Metric::EndPoint | Table2Metric::EndDistance
+    );
     let mut csv = String::from(
         "trial,subject,motion,variant,t_start_s,t_end_s,loop_closure_m,loop_closure_3d_m,loop_closure_pct,percent_of,estimated_path_length_m,route_length_m,path_length_error_m,",
     );
