@@ -537,87 +537,140 @@ fn estimate_offset(
     max_abs: f64,
     alignment: DenseAlignment,
 ) -> Result<f64, BenchError> {
-    let alignment = match alignment {
-        DenseAlignment::FirstPose | DenseAlignment::Pyshoe => DenseAlignment::Se3,
-        a => a,
-    };
-    let dt = median_period(&est.t);
-    if !(dt.is_finite() && dt > 0.0) {
-        return Err(BenchError::Input(
-            "estimating a time offset needs at least two estimate samples".into(),
-        ));
+    let search = OffsetSearch::new(est, truth, alignment)?;
+    let (best, most) = search.grid_best(guess, max_abs)?;
+    Ok(search.golden(best, most))
+}
+
+/// Costs of candidate offsets [s]: (offset, RMS 3D error and associated samples).
+type OffsetGrid = Vec<(f64, Option<(f64, usize)>)>;
+
+/// A time-offset search of [`estimate_offset`]: both trajectories, the alignment whose
+/// RMS error it minimises and the grid step (the estimate's median period [s]).
+struct OffsetSearch<'a> {
+    est: &'a Trajectory,
+    truth: &'a Trajectory,
+    alignment: DenseAlignment,
+    dt: f64,
+}
+
+impl<'a> OffsetSearch<'a> {
+    /// `se3` stands in for the alignments anchored on one or two samples; an error when
+    /// the estimate has no sample period.
+    fn new(
+        est: &'a Trajectory,
+        truth: &'a Trajectory,
+        alignment: DenseAlignment,
+    ) -> Result<Self, BenchError> {
+        let alignment = match alignment {
+            DenseAlignment::FirstPose | DenseAlignment::Pyshoe => DenseAlignment::Se3,
+            a => a,
+        };
+        let dt = median_period(&est.t);
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(BenchError::Input(
+                "estimating a time offset needs at least two estimate samples".into(),
+            ));
+        }
+        Ok(Self {
+            est,
+            truth,
+            alignment,
+            dt,
+        })
     }
-    // coarse: every grid step (one estimate period) on at most COARSE_SAMPLES samples
-    const COARSE_SAMPLES: usize = 600;
-    let every = est.len().div_ceil(COARSE_SAMPLES).max(1);
-    let coarse = Trajectory {
-        t: est.t.iter().step_by(every).copied().collect(),
-        states: est.states.iter().step_by(every).copied().collect(),
-    };
-    let steps = (max_abs / dt).ceil() as i64;
-    let grid_cost = |traj: &Trajectory, offsets: &mut dyn Iterator<Item = f64>| {
+
+    /// The cost of every offset of `offsets` with `traj` as the estimate.
+    fn grid(&self, traj: &Trajectory, offsets: impl Iterator<Item = f64>) -> OffsetGrid {
         offsets
-            .map(|off| (off, offset_cost(traj, truth, off, alignment)))
-            .collect::<Vec<_>>()
-    };
-    let pick = |grid: &[(f64, Option<(f64, usize)>)]| -> Option<(f64, usize)> {
-        let most = grid.iter().filter_map(|(_, c)| c.map(|c| c.1)).max()?;
-        grid.iter()
-            .filter_map(|(o, c)| c.filter(|c| 2 * c.1 >= most).map(|c| (*o, c.0)))
-            .fold(None, |b: Option<(f64, f64)>, (o, c)| match b {
-                Some((_, bc)) if bc <= c => b,
-                _ => Some((o, c)),
-            })
-            .map(|(o, _)| (o, most))
-    };
-    let at = |k: i64| guess + (k as f64 * dt).clamp(-max_abs, max_abs);
-    let g = grid_cost(&coarse, &mut (-steps..=steps).map(at));
-    let (coarse_best, _) = pick(&g).ok_or_else(|| {
-        BenchError::Alignment(format!(
-            "no time offset within {guess} +- {max_abs} s associates the estimate with the truth"
-        ))
-    })?;
-    // fine: the full estimate, 3 periods either side of the coarse optimum
-    let g = grid_cost(est, &mut (-3..=3).map(|k| coarse_best + k as f64 * dt));
-    let (best, most) = pick(&g).ok_or_else(|| {
-        BenchError::Alignment("the time offset search found no associated samples".into())
-    })?;
-    if most < 3 {
-        return Err(BenchError::Alignment(format!(
-            "no time offset within {guess} +- {max_abs} s associates 3 estimate samples with the truth"
-        )));
+            .map(|off| (off, offset_cost(traj, self.truth, off, self.alignment)))
+            .collect()
     }
-    let cost = |o: f64| {
-        offset_cost(est, truth, o, alignment)
+
+    /// The best grid offset and the most samples any grid offset associates: coarse over
+    /// `guess +- max_abs` on at most `COARSE_SAMPLES` samples, then fine on all samples
+    /// within 3 periods of the coarse optimum.
+    fn grid_best(&self, guess: f64, max_abs: f64) -> Result<(f64, usize), BenchError> {
+        let (est, dt) = (self.est, self.dt);
+        // coarse: every grid step (one estimate period) on at most COARSE_SAMPLES samples
+        const COARSE_SAMPLES: usize = 600;
+        let every = est.len().div_ceil(COARSE_SAMPLES).max(1);
+        let coarse = Trajectory {
+            t: est.t.iter().step_by(every).copied().collect(),
+            states: est.states.iter().step_by(every).copied().collect(),
+        };
+        let steps = (max_abs / dt).ceil() as i64;
+        let at = |k: i64| guess + (k as f64 * dt).clamp(-max_abs, max_abs);
+        let g = self.grid(&coarse, (-steps..=steps).map(at));
+        let (coarse_best, _) = pick_offset(&g).ok_or_else(|| {
+            BenchError::Alignment(format!(
+                "no time offset within {guess} +- {max_abs} s associates the estimate with the truth"
+            ))
+        })?;
+        // fine: the full estimate, 3 periods either side of the coarse optimum
+        let g = self.grid(est, (-3..=3).map(|k| coarse_best + k as f64 * dt));
+        let (best, most) = pick_offset(&g).ok_or_else(|| {
+            BenchError::Alignment("the time offset search found no associated samples".into())
+        })?;
+        if most < 3 {
+            return Err(BenchError::Alignment(format!(
+                "no time offset within {guess} +- {max_abs} s associates 3 estimate samples with the truth"
+            )));
+        }
+        Ok((best, most))
+    }
+
+    /// RMS 3D error at offset `o` [s]; infinite when it associates fewer than half of
+    /// `most` samples.
+    fn cost(&self, o: f64, most: usize) -> f64 {
+        offset_cost(self.est, self.truth, o, self.alignment)
             .filter(|c| 2 * c.1 >= most)
             .map_or(f64::INFINITY, |c| c.0)
-    };
-    // golden section on [best - dt, best + dt]
-    let (mut lo, mut hi) = (best - dt, best + dt);
-    let r = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut x1, mut x2) = (hi - r * (hi - lo), lo + r * (hi - lo));
-    let (mut f1, mut f2) = (cost(x1), cost(x2));
-    for _ in 0..40 {
-        if f1 <= f2 {
-            hi = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = hi - r * (hi - lo);
-            f1 = cost(x1);
+    }
+
+    /// Golden-section refinement on `[best - dt, best + dt]`; `best` when the refined
+    /// offset is worse.
+    fn golden(&self, best: f64, most: usize) -> f64 {
+        let cost = |o: f64| self.cost(o, most);
+        let (mut lo, mut hi) = (best - self.dt, best + self.dt);
+        let r = 0.5 * (5f64.sqrt() - 1.0);
+        let (mut x1, mut x2) = (hi - r * (hi - lo), lo + r * (hi - lo));
+        let (mut f1, mut f2) = (cost(x1), cost(x2));
+        for _ in 0..40 {
+            if f1 <= f2 {
+                hi = x2;
+                x2 = x1;
+                f2 = f1;
+                x1 = hi - r * (hi - lo);
+                f1 = cost(x1);
+            } else {
+                lo = x1;
+                x1 = x2;
+                f1 = f2;
+                x2 = lo + r * (hi - lo);
+                f2 = cost(x2);
+            }
+        }
+        let refined = 0.5 * (lo + hi);
+        if cost(refined) <= cost(best) {
+            refined
         } else {
-            lo = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = lo + r * (hi - lo);
-            f2 = cost(x2);
+            best
         }
     }
-    let refined = 0.5 * (lo + hi);
-    Ok(if cost(refined) <= cost(best) {
-        refined
-    } else {
-        best
-    })
+}
+
+/// The grid offset of least cost among those associating at least half as many samples
+/// as the best-covered one, with that largest count.
+fn pick_offset(grid: &[(f64, Option<(f64, usize)>)]) -> Option<(f64, usize)> {
+    let most = grid.iter().filter_map(|(_, c)| c.map(|c| c.1)).max()?;
+    grid.iter()
+        .filter_map(|(o, c)| c.filter(|c| 2 * c.1 >= most).map(|c| (*o, c.0)))
+        .fold(None, |b: Option<(f64, f64)>, (o, c)| match b {
+            Some((_, bc)) if bc <= c => b,
+            _ => Some((o, c)),
+        })
+        .map(|(o, _)| (o, most))
 }
 
 /// Scores `est` against `truth` (both in footmark's navigation frame, z-up; times [s] on
@@ -630,6 +683,61 @@ pub fn score_dense(
     truth_attitude: bool,
     opts: &DenseOptions,
 ) -> Result<DenseScore, BenchError> {
+    check_dense_inputs(est, truth, opts)?;
+    let clock = clock_offset(est, truth, opts)?;
+    let offset = clock.offset_s;
+    let a = associate(est, truth, offset);
+    if a.idx.is_empty() {
+        let (e0, e1) = (est.t[0], est.t[est.len() - 1]);
+        let (g0, g1) = (truth.t[0], truth.t[truth.len() - 1]);
+        return Err(BenchError::Input(format!(
+            "no estimate time (from {e0} to {e1} s, offset {offset} s) falls within the truth's \
+             times ({g0} to {g1} s): give the clock offset, or have it estimated"
+        )));
+    }
+    let e = est_at(est, &a.idx);
+    let first_att = (opts.alignment == DenseAlignment::FirstPose && est_attitude && truth_attitude)
+        .then(|| {
+            let k = a.p.iter().position(finite).unwrap_or(0);
+            (est.states[a.idx[k]].q, a.q[k])
+        });
+    let transform = fit(opts.alignment, &e, &a.p, first_att)?;
+    let aligned: Vec<Vector3<f64>> = e.iter().map(|p| transform.apply(p)).collect();
+    let ape = Ape::of(&aligned, &a.p);
+    let n = ape.d3.len() as f64;
+    let rpe = relative_error(&aligned, &a.p, opts.rpe_delta_m);
+    let tl = path_length(&a.p).last().copied().unwrap_or(0.0);
+    let el = path_length(&aligned).last().copied().unwrap_or(0.0);
+    Ok(DenseScore {
+        alignment: opts.alignment,
+        alignment_label: opts.alignment.label(),
+        transform,
+        time: TimeAssociation {
+            associated: a.idx.len(),
+            truth_dropouts: a.idx.len() - ape.d3.len(),
+            outside: est.len() - a.idx.len(),
+            ..clock
+        },
+        ape_3d: ErrorStats::of(&ape.d3),
+        ape_2d: ErrorStats::of(&ape.d2),
+        armse_2d_m: ape.arm2 / n,
+        armse_3d_m: ape.arm3 / n,
+        rpe,
+        truth_path_length_m: tl,
+        estimate_path_length_m: el,
+        t: a.idx.iter().map(|&i| est.t[i]).collect(),
+        estimate: aligned,
+        truth: a.p,
+    })
+}
+
+/// Refuses an empty trajectory, a diverged estimate and a relative-error segment that
+/// is not a positive length.
+fn check_dense_inputs(
+    est: &Trajectory,
+    truth: &Trajectory,
+    opts: &DenseOptions,
+) -> Result<(), BenchError> {
     if est.is_empty() || truth.is_empty() {
         return Err(BenchError::Input(format!(
             "the {} has no samples",
@@ -648,9 +756,20 @@ pub fn score_dense(
             opts.rpe_delta_m
         )));
     }
+    Ok(())
+}
+
+/// The clock offset of `opts` (given, or estimated around 0 when the time spans overlap,
+/// else around the difference of the start times); the counts of the returned
+/// association are 0, to be filled in.
+fn clock_offset(
+    est: &Trajectory,
+    truth: &Trajectory,
+    opts: &DenseOptions,
+) -> Result<TimeAssociation, BenchError> {
     let (e0, e1) = (est.t[0], est.t[est.len() - 1]);
     let (g0, g1) = (truth.t[0], truth.t[truth.len() - 1]);
-    let (offset, estimated, search) = match opts.time_offset {
+    let (offset_s, estimated, search_s) = match opts.time_offset {
         TimeOffset::Given(o) => (o, false, None),
         TimeOffset::Estimate { max_abs_s } => {
             if !(max_abs_s.is_finite() && max_abs_s >= 0.0) {
@@ -663,58 +782,40 @@ pub fn score_dense(
             (o, true, Some([guess - max_abs_s, guess + max_abs_s]))
         }
     };
-    let a = associate(est, truth, offset);
-    if a.idx.is_empty() {
-        return Err(BenchError::Input(format!(
-            "no estimate time (from {e0} to {e1} s, offset {offset} s) falls within the truth's \
-             times ({g0} to {g1} s): give the clock offset, or have it estimated"
-        )));
-    }
-    let e = est_at(est, &a.idx);
-    let first_att = (opts.alignment == DenseAlignment::FirstPose && est_attitude && truth_attitude)
-        .then(|| {
-            let k = a.p.iter().position(finite).unwrap_or(0);
-            (est.states[a.idx[k]].q, a.q[k])
-        });
-    let transform = fit(opts.alignment, &e, &a.p, first_att)?;
-    let aligned: Vec<Vector3<f64>> = e.iter().map(|p| transform.apply(p)).collect();
-    let (mut d3, mut d2) = (Vec::new(), Vec::new());
-    let (mut arm2, mut arm3) = (0.0, 0.0);
-    for (p, g) in aligned.iter().zip(&a.p).filter(|(_, g)| finite(g)) {
-        let d = p - g;
-        let (s2, s3) = (d.x * d.x + d.y * d.y, d.norm_squared());
-        d2.push(s2.sqrt());
-        d3.push(s3.sqrt());
-        arm2 += (s2 / 2.0).sqrt();
-        arm3 += (s3 / 3.0).sqrt();
-    }
-    let n = d3.len() as f64;
-    let rpe = relative_error(&aligned, &a.p, opts.rpe_delta_m);
-    let tl = path_length(&a.p).last().copied().unwrap_or(0.0);
-    let el = path_length(&aligned).last().copied().unwrap_or(0.0);
-    Ok(DenseScore {
-        alignment: opts.alignment,
-        alignment_label: opts.alignment.label(),
-        transform,
-        time: TimeAssociation {
-            offset_s: offset,
-            estimated,
-            search_s: search,
-            associated: a.idx.len(),
-            truth_dropouts: a.idx.len() - d3.len(),
-            outside: est.len() - a.idx.len(),
-        },
-        ape_3d: ErrorStats::of(&d3),
-        ape_2d: ErrorStats::of(&d2),
-        armse_2d_m: arm2 / n,
-        armse_3d_m: arm3 / n,
-        rpe,
-        truth_path_length_m: tl,
-        estimate_path_length_m: el,
-        t: a.idx.iter().map(|&i| est.t[i]).collect(),
-        estimate: aligned,
-        truth: a.p,
+    Ok(TimeAssociation {
+        offset_s,
+        estimated,
+        search_s,
+        associated: 0,
+        truth_dropouts: 0,
+        outside: 0,
     })
+}
+
+/// Absolute position errors of aligned estimate positions against their truth (NaN
+/// truth rows left out): per sample 3D and 2D [m], and the sums of pyshoe's per-sample
+/// RMS over the axes (2D and 3D) [m].
+struct Ape {
+    d3: Vec<f64>,
+    d2: Vec<f64>,
+    arm2: f64,
+    arm3: f64,
+}
+
+impl Ape {
+    fn of(aligned: &[Vector3<f64>], truth: &[Vector3<f64>]) -> Self {
+        let (mut d3, mut d2) = (Vec::new(), Vec::new());
+        let (mut arm2, mut arm3) = (0.0, 0.0);
+        for (p, g) in aligned.iter().zip(truth).filter(|(_, g)| finite(g)) {
+            let d = p - g;
+            let (s2, s3) = (d.x * d.x + d.y * d.y, d.norm_squared());
+            d2.push(s2.sqrt());
+            d3.push(s3.sqrt());
+            arm2 += (s2 / 2.0).sqrt();
+            arm3 += (s3 / 3.0).sqrt();
+        }
+        Self { d3, d2, arm2, arm3 }
+    }
 }
 
 #[cfg(test)]

@@ -12,8 +12,8 @@ use footmark_classify::{FeatureSpec, WindowConfig};
 use footmark_ins::detect::Detector;
 use footmark_ins::tune::{LogGrid, MocapDetector, Sweep};
 use footmark_sim::{
-    hallway_campaign, mocap_options, mocap_session, write_imu_csv, write_triggers_csv, HallwayKind,
-    MotionType, SimOptions, Subject,
+    hallway_campaign, mocap_options, mocap_session, write_imu_csv, write_triggers_csv,
+    HallwayCampaign, HallwayKind, HallwayTrialSpec, MotionType, SimOptions, Subject,
 };
 use rayon::prelude::*;
 use std::collections::BTreeMap;
@@ -66,6 +66,11 @@ fn tune_gamma(subject: &Subject, m: MotionType, seed: u64) -> Result<f64, BenchE
     Ok(best.gamma)
 }
 
+/// A manifest row of a subject: (id, gamma walking, gamma running, model file).
+type SubjectRow = (String, f64, f64, Option<PathBuf>);
+/// A manifest row of a trial: (id, subject, motion, IMU file, trigger file).
+type TrialRow = (String, String, Motion, PathBuf, PathBuf);
+
 impl SimulatedCampaign {
     /// Simulates, tunes, trains and writes everything into `dir`; returns the manifest
     /// path (`dir/campaign.toml`). Deterministic for a given value of `self`.
@@ -77,65 +82,10 @@ impl SimulatedCampaign {
             ..mocap_options()
         };
         // thresholds and classifiers per subject
-        let subjects: Vec<(String, f64, f64, Option<PathBuf>)> = camp
+        let subjects: Vec<SubjectRow> = camp
             .subjects
             .par_iter()
-            .map(|s| -> Result<_, BenchError> {
-                let gw = tune_gamma(s, MotionType::Walking, self.seed)?;
-                let gr = tune_gamma(s, MotionType::Running, self.seed)?;
-                let training: Vec<_> = camp
-                    .training
-                    .iter()
-                    .filter(|t| t.subject.id == s.id)
-                    .collect();
-                let mut logs = Vec::new();
-                for t in &training {
-                    let sim = t
-                        .simulate(&opts)
-                        .map_err(|e| err(format!("simulating {}: {e}", t.name())))?;
-                    let class = usize::from(t.motion != MotionType::Walking);
-                    logs.push((sim.log, sim.stance, class));
-                }
-                let rate = logs.first().map(|l| l.0.rate_hz()).unwrap_or(125.0);
-                let window = WindowConfig::paper(rate)
-                    .map_err(|e| err(format!("classifier window: {e}")))?;
-                let spec = FeatureSpec {
-                    kind: FeatureKind::Paper,
-                    window,
-                };
-                let mut x = FeatureMatrix::new(spec.dim());
-                let mut y = Vec::new();
-                for (log, still, class) in &logs {
-                    let starts = sliding_starts(log.len(), window.k, window.k / 2);
-                    x.append(&spec.extract(log, &starts));
-                    // Standing (a window with the foot still throughout) is walking's
-                    // class in both sessions: either threshold detects it, and one label
-                    // keeps the classes apart.
-                    y.extend(starts.iter().map(|&s| {
-                        if still[s..s + window.k].iter().all(|&z| z) {
-                            0
-                        } else {
-                            *class
-                        }
-                    }));
-                }
-                let params = SvmParams {
-                    gamma: 1.0 / spec.dim() as f64,
-                    ..SvmParams::default()
-                };
-                let model = Model::train(vec!["walk".into(), "run".into()], spec, &x, &y, &params)
-                    .map_err(|e| {
-                        err(format!("training the classifier of subject {}: {e}", s.id))
-                    })?;
-                let rel = PathBuf::from(format!("models/subject{}.json", s.id));
-                let path = dir.join(&rel);
-                std::fs::create_dir_all(dir.join("models"))
-                    .map_err(|e| BenchError::write(&dir.join("models"), e))?;
-                model
-                    .save(&path)
-                    .map_err(|e| err(format!("{}: {e}", path.display())))?;
-                Ok((format!("{}", s.id), gw, gr, Some(rel)))
-            })
+            .map(|s| self.subject_row(&camp, s, &opts, dir))
             .collect::<Result<_, _>>()?;
         // hallway trials
         let specs: Vec<_> = camp
@@ -145,27 +95,47 @@ impl SimulatedCampaign {
             .collect();
         std::fs::create_dir_all(dir.join("trials"))
             .map_err(|e| BenchError::write(&dir.join("trials"), e))?;
-        let trials: Vec<(String, String, Motion, PathBuf, PathBuf)> = specs
+        let trials: Vec<TrialRow> = specs
             .par_iter()
-            .map(|spec| -> Result<_, BenchError> {
-                let sim = spec
-                    .simulate(&opts)
-                    .map_err(|e| err(format!("simulating {}: {e}", spec.name())))?;
-                let name = spec.name();
-                let imu = PathBuf::from(format!("trials/{name}.csv"));
-                let trig = PathBuf::from(format!("trials/{name}-triggers.csv"));
-                write_imu_csv(&dir.join(&imu), &sim)
-                    .map_err(|e| BenchError::write(&dir.join(&imu), e))?;
-                write_triggers_csv(&dir.join(&trig), &sim)
-                    .map_err(|e| BenchError::write(&dir.join(&trig), e))?;
-                let motion = match spec.kind {
-                    HallwayKind::Walk => Motion::Walking,
-                    HallwayKind::Run => Motion::Running,
-                    HallwayKind::RunWalk => Motion::RunWalk,
-                };
-                Ok((name, format!("{}", spec.subject.id), motion, imu, trig))
-            })
+            .map(|spec| write_trial(spec, &opts, dir))
             .collect::<Result<_, _>>()?;
+        let w = self.manifest(&camp, subjects, trials);
+        let path = dir.join("campaign.toml");
+        let text = w.to_toml();
+        footmark_core::atomic::write_atomic(&path, |f| f.write_all(text.as_bytes()))
+            .map_err(|e| BenchError::write(&path, e))?;
+        Ok(path)
+    }
+
+    /// Tunes subject `s`'s thresholds, trains its walk/run classifier on its training
+    /// sessions and saves it as `dir/models/subject<id>.json`.
+    fn subject_row(
+        &self,
+        camp: &HallwayCampaign,
+        s: &Subject,
+        opts: &SimOptions,
+        dir: &Path,
+    ) -> Result<SubjectRow, BenchError> {
+        let gw = tune_gamma(s, MotionType::Walking, self.seed)?;
+        let gr = tune_gamma(s, MotionType::Running, self.seed)?;
+        let model = train_walk_run(camp, s, opts)?;
+        let rel = PathBuf::from(format!("models/subject{}.json", s.id));
+        let path = dir.join(&rel);
+        std::fs::create_dir_all(dir.join("models"))
+            .map_err(|e| BenchError::write(&dir.join("models"), e))?;
+        model
+            .save(&path)
+            .map_err(|e| err(format!("{}: {e}", path.display())))?;
+        Ok((format!("{}", s.id), gw, gr, Some(rel)))
+    }
+
+    /// The manifest: inline markers, the route through the corner, the rows.
+    fn manifest(
+        &self,
+        camp: &HallwayCampaign,
+        subjects: Vec<SubjectRow>,
+        trials: Vec<TrialRow>,
+    ) -> ManifestWriter {
         let markers: BTreeMap<u32, _> = camp
             .markers
             .iter()
@@ -178,7 +148,7 @@ impl SimulatedCampaign {
             .flatten()
             .map(|p| [p.x, p.y])
             .collect();
-        let w = ManifestWriter {
+        ManifestWriter {
             name: format!(
                 "simulated hallway ({} subjects, seed {})",
                 self.subjects, self.seed
@@ -189,11 +159,74 @@ impl SimulatedCampaign {
             subjects,
             trials,
             clock: ClockMode::Same,
-        };
-        let path = dir.join("campaign.toml");
-        let text = w.to_toml();
-        footmark_core::atomic::write_atomic(&path, |f| f.write_all(text.as_bytes()))
-            .map_err(|e| BenchError::write(&path, e))?;
-        Ok(path)
+        }
     }
+}
+
+/// Subject `s`'s walk (class 0) / run (class 1) classifier on the paper's features,
+/// trained on its training sessions of `camp`.
+fn train_walk_run(
+    camp: &HallwayCampaign,
+    s: &Subject,
+    opts: &SimOptions,
+) -> Result<Model, BenchError> {
+    let mut logs = Vec::new();
+    for t in camp.training.iter().filter(|t| t.subject.id == s.id) {
+        let sim = t
+            .simulate(opts)
+            .map_err(|e| err(format!("simulating {}: {e}", t.name())))?;
+        let class = usize::from(t.motion != MotionType::Walking);
+        logs.push((sim.log, sim.stance, class));
+    }
+    let rate = logs.first().map(|l| l.0.rate_hz()).unwrap_or(125.0);
+    let window = WindowConfig::paper(rate).map_err(|e| err(format!("classifier window: {e}")))?;
+    let spec = FeatureSpec {
+        kind: FeatureKind::Paper,
+        window,
+    };
+    let mut x = FeatureMatrix::new(spec.dim());
+    let mut y = Vec::new();
+    for (log, still, class) in &logs {
+        let starts = sliding_starts(log.len(), window.k, window.k / 2);
+        x.append(&spec.extract(log, &starts));
+        // Standing (a window with the foot still throughout) is walking's class in both
+        // sessions: either threshold detects it, and one label keeps the classes apart.
+        y.extend(starts.iter().map(|&s| {
+            if still[s..s + window.k].iter().all(|&z| z) {
+                0
+            } else {
+                *class
+            }
+        }));
+    }
+    let params = SvmParams {
+        gamma: 1.0 / spec.dim() as f64,
+        ..SvmParams::default()
+    };
+    Model::train(vec!["walk".into(), "run".into()], spec, &x, &y, &params)
+        .map_err(|e| err(format!("training the classifier of subject {}: {e}", s.id)))
+}
+
+/// Simulates hallway trial `spec` and writes its IMU and trigger files under
+/// `dir/trials/`.
+fn write_trial(
+    spec: &HallwayTrialSpec,
+    opts: &SimOptions,
+    dir: &Path,
+) -> Result<TrialRow, BenchError> {
+    let sim = spec
+        .simulate(opts)
+        .map_err(|e| err(format!("simulating {}: {e}", spec.name())))?;
+    let name = spec.name();
+    let imu = PathBuf::from(format!("trials/{name}.csv"));
+    let trig = PathBuf::from(format!("trials/{name}-triggers.csv"));
+    write_imu_csv(&dir.join(&imu), &sim).map_err(|e| BenchError::write(&dir.join(&imu), e))?;
+    write_triggers_csv(&dir.join(&trig), &sim)
+        .map_err(|e| BenchError::write(&dir.join(&trig), e))?;
+    let motion = match spec.kind {
+        HallwayKind::Walk => Motion::Walking,
+        HallwayKind::Run => Motion::Running,
+        HallwayKind::RunWalk => Motion::RunWalk,
+    };
+    Ok((name, format!("{}", spec.subject.id), motion, imu, trig))
 }

@@ -258,97 +258,162 @@ pub fn estimate_clock(
     if mode == ClockMode::Same {
         return Ok(ClockModel::identity());
     }
-    check_count(presses, route_m.len())?;
-    let n = presses.len();
-    if n < 3 {
-        return Err(BenchError::Alignment(format!(
-            "estimating the trigger clock needs at least 3 presses, found {n}"
-        )));
+    let fit = ClockFit::new(presses, route_m, path)?;
+    let best = fit.grid_offset()?;
+    let mut model = if mode == ClockMode::EstimateDrift {
+        fit.with_drift(best)
+    } else {
+        fit.with_offset(best)
+    };
+    model.residual_s = fit.residual(&model);
+    Ok(model)
+}
+
+/// The presses, the reference path and the visits' route fractions of a clock estimate,
+/// with the offsets [s] that keep every press inside the log.
+struct ClockFit<'a> {
+    /// Press times [s, trigger clock], at least 3.
+    presses: &'a [f64],
+    path: &'a PathLength,
+    /// Route distance of each visit as a fraction of the last one's.
+    frac: Vec<f64>,
+    /// Smallest and largest offset [s] keeping the first and last press in the log.
+    lo: f64,
+    hi: f64,
+}
+
+impl<'a> ClockFit<'a> {
+    /// Checks the inputs: one press per visit, at least 3, a route that covers distance and
+    /// presses that fit into the log.
+    fn new(presses: &'a [f64], route_m: &[f64], path: &'a PathLength) -> Result<Self, BenchError> {
+        check_count(presses, route_m.len())?;
+        let n = presses.len();
+        if n < 3 {
+            return Err(BenchError::Alignment(format!(
+                "estimating the trigger clock needs at least 3 presses, found {n}"
+            )));
+        }
+        let total = route_m[n - 1];
+        if total <= 0.0 {
+            return Err(BenchError::Alignment(
+                "the visited markers cover no distance: cannot estimate the trigger clock".into(),
+            ));
+        }
+        let frac: Vec<f64> = route_m.iter().map(|d| d / total).collect();
+        let (t0, t1) = path.span();
+        let lo = t0 - presses[0];
+        let hi = t1 - presses[n - 1];
+        if hi < lo {
+            return Err(BenchError::Alignment(format!(
+                "the presses span {:.3} s but the log only {:.3} s",
+                presses[n - 1] - presses[0],
+                t1 - t0
+            )));
+        }
+        Ok(Self {
+            presses,
+            path,
+            frac,
+            lo,
+            hi,
+        })
     }
-    let total = route_m[n - 1];
-    if total <= 0.0 {
-        return Err(BenchError::Alignment(
-            "the visited markers cover no distance: cannot estimate the trigger clock".into(),
-        ));
-    }
-    let frac: Vec<f64> = route_m.iter().map(|d| d / total).collect();
-    let (t0, t1) = path.span();
-    let lo = t0 - presses[0];
-    let hi = t1 - presses[n - 1];
-    if hi < lo {
-        return Err(BenchError::Alignment(format!(
-            "the presses span {:.3} s but the log only {:.3} s",
-            presses[n - 1] - presses[0],
-            t1 - t0
-        )));
-    }
-    let cost = |model: &ClockModel| -> f64 {
-        let s: Vec<f64> = presses.iter().map(|&t| path.at(model.apply(t))).collect();
+
+    /// Median absolute difference between travelled and route fractions under `model`
+    /// (infinite when the path does not move between the first and last press).
+    fn cost(&self, model: &ClockModel) -> f64 {
+        let n = self.presses.len();
+        let s: Vec<f64> = self
+            .presses
+            .iter()
+            .map(|&t| self.path.at(model.apply(t)))
+            .collect();
         let span = s[n - 1] - s[0];
         if span <= 0.0 {
             return f64::INFINITY;
         }
         let r: Vec<f64> = (0..n)
-            .map(|k| ((s[k] - s[0]) / span - frac[k]).abs())
+            .map(|k| ((s[k] - s[0]) / span - self.frac[k]).abs())
             .collect();
         median(&r)
-    };
-    let step = 0.01;
-    let steps = ((hi - lo) / step).ceil() as usize;
-    let mut best = ClockModel {
-        offset_s: lo,
-        drift: 0.0,
-        residual_s: 0.0,
-    };
-    let mut best_cost = f64::INFINITY;
-    for i in 0..=steps {
-        let m = ClockModel {
-            offset_s: (lo + i as f64 * step).min(hi),
+    }
+
+    /// The offset of least [`Self::cost`] on a 10 ms grid over `lo..=hi` (no drift).
+    fn grid_offset(&self) -> Result<ClockModel, BenchError> {
+        let (lo, hi) = (self.lo, self.hi);
+        let step = 0.01;
+        let steps = ((hi - lo) / step).ceil() as usize;
+        let mut best = ClockModel {
+            offset_s: lo,
             drift: 0.0,
             residual_s: 0.0,
         };
-        let c = cost(&m);
-        if c < best_cost {
-            best_cost = c;
-            best = m;
+        let mut best_cost = f64::INFINITY;
+        for i in 0..=steps {
+            let m = ClockModel {
+                offset_s: (lo + i as f64 * step).min(hi),
+                drift: 0.0,
+                residual_s: 0.0,
+            };
+            let c = self.cost(&m);
+            if c < best_cost {
+                best_cost = c;
+                best = m;
+            }
         }
+        if !best_cost.is_finite() {
+            return Err(BenchError::Alignment(
+                "the reference trajectory does not move between the first and last press".into(),
+            ));
+        }
+        Ok(best)
     }
-    if !best_cost.is_finite() {
-        return Err(BenchError::Alignment(
-            "the reference trajectory does not move between the first and last press".into(),
-        ));
-    }
-    let matched = |m: &ClockModel| -> Vec<f64> {
-        let s0 = path.at(m.apply(presses[0]));
-        let s1 = path.at(m.apply(presses[n - 1]));
-        frac.iter()
-            .map(|f| path.time_at(s0 + f * (s1 - s0)))
+
+    /// Per press, the IMU time [s] at which the path under `m` has covered the press's
+    /// route fraction of its length between the first and the last press.
+    fn matched(&self, m: &ClockModel) -> Vec<f64> {
+        let n = self.presses.len();
+        let s0 = self.path.at(m.apply(self.presses[0]));
+        let s1 = self.path.at(m.apply(self.presses[n - 1]));
+        self.frac
+            .iter()
+            .map(|f| self.path.time_at(s0 + f * (s1 - s0)))
             .collect()
-    };
-    let mut model = best;
-    if mode == ClockMode::EstimateDrift {
+    }
+
+    /// Offset and drift: two rounds of a Theil-Sen line through the matched times.
+    fn with_drift(&self, mut model: ClockModel) -> ClockModel {
         for _ in 0..2 {
-            let tau = matched(&model);
-            let (a, b) = theil_sen(presses, &tau);
+            let tau = self.matched(&model);
+            let (a, b) = theil_sen(self.presses, &tau);
             model = ClockModel {
                 offset_s: a,
                 drift: b - 1.0,
                 residual_s: 0.0,
             };
         }
-    } else {
-        let tau = matched(&model);
-        let d: Vec<f64> = presses.iter().zip(&tau).map(|(t, u)| u - t).collect();
-        model.offset_s = median(&d);
+        model
     }
-    let tau = matched(&model);
-    let res: Vec<f64> = presses
-        .iter()
-        .zip(&tau)
-        .map(|(&t, &u)| (model.apply(t) - u).abs())
-        .collect();
-    model.residual_s = median(&res);
-    Ok(model)
+
+    /// Offset only: the median difference between matched and press times.
+    fn with_offset(&self, mut model: ClockModel) -> ClockModel {
+        let tau = self.matched(&model);
+        let d: Vec<f64> = self.presses.iter().zip(&tau).map(|(t, u)| u - t).collect();
+        model.offset_s = median(&d);
+        model
+    }
+
+    /// Median absolute difference [s] between mapped presses and matched times.
+    fn residual(&self, model: &ClockModel) -> f64 {
+        let tau = self.matched(model);
+        let res: Vec<f64> = self
+            .presses
+            .iter()
+            .zip(&tau)
+            .map(|(&t, &u)| (model.apply(t) - u).abs())
+            .collect();
+        median(&res)
+    }
 }
 
 /// Theil-Sen fit `y = a + b x`: b the median pairwise slope, a the median of y - b x.

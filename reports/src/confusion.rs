@@ -1,8 +1,10 @@
 //! Paper Fig. 6: the confusion matrix of the SVM motion classifier.
 
 use crate::error::ReportError;
-use crate::figure::{Figure, Frame, Plot};
+use crate::figure::{Area, Chart, Figure, Frame, Plot};
 use crate::style;
+use plotters::coord::ranged1d::SegmentedCoord;
+use plotters::coord::types::RangedCoordi32;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use serde::{Deserialize, Serialize};
@@ -79,8 +81,6 @@ impl ConfusionFigure {
     /// row-normalised rate in percent.
     pub fn render(&self) -> Result<Figure, ReportError> {
         self.validate()?;
-        let n = self.classes.len();
-        let rates = self.rates();
         let plot = Plot::new(
             NAME,
             format!(
@@ -90,71 +90,12 @@ impl ConfusionFigure {
             "predicted motion",
             "true motion",
         );
-        let ni = n as i32;
-        // Segment k of the y axis (counted from the bottom) shows true class n-1-k, so the
-        // first class is the top row.
-        let name = |k: &SegmentValue<i32>, from_top: bool| -> String {
-            match k {
-                SegmentValue::CenterOf(k) if (0..ni).contains(k) => {
-                    let k = if from_top { ni - 1 - *k } else { *k };
-                    self.classes[k as usize].clone()
-                }
-                _ => String::new(),
-            }
-        };
-        let (label_x, label_y) = (|k: &_| name(k, false), |k: &_| name(k, true));
         let side = style::HEIGHT + 60;
         // Room for the longest class names: on the y axis at the left, and one name per
         // column on the x axis.
         let y_area = 130;
         let svg = plot.draw((side + y_area + 220, side), false, |root| {
-            let frame = Frame {
-                x_area: 50,
-                y_area,
-                ..Frame::titled(&plot.title)
-            };
-            // `a..b` segmented has one segment per value of a..=b: n classes need 0..n-1.
-            let axis = || (0..ni - 1).into_segmented();
-            let mut chart = plot.chart(root, frame, axis(), axis())?;
-            plot.mesh(&mut chart)
-                .disable_mesh()
-                .x_labels(n)
-                .y_labels(n)
-                .x_label_formatter(&label_x)
-                .y_label_formatter(&label_y)
-                .draw()
-                .map_err(|e| plot.err(e))?;
-            for (i, row) in rates.iter().enumerate() {
-                for (j, &r) in row.iter().enumerate() {
-                    let (x, y) = (j as i32, ni - 1 - i as i32);
-                    let fill = RGBColor(
-                        (255.0 * (1.0 - 0.75 * r)) as u8,
-                        (255.0 * (1.0 - 0.45 * r)) as u8,
-                        255,
-                    );
-                    let cell = [
-                        (SegmentValue::Exact(x), SegmentValue::Exact(y)),
-                        (SegmentValue::Exact(x + 1), SegmentValue::Exact(y + 1)),
-                    ];
-                    let text_colour = if r > 0.6 { WHITE } else { BLACK };
-                    let font = (style::FONT, style::TICK_SIZE)
-                        .into_font()
-                        .color(&text_colour)
-                        .pos(Pos::new(HPos::Center, VPos::Center));
-                    let centre = (SegmentValue::CenterOf(x), SegmentValue::CenterOf(y));
-                    chart
-                        .draw_series(std::iter::once(Rectangle::new(cell, fill.filled())))
-                        .map_err(|e| plot.err(e))?;
-                    chart
-                        .draw_series(std::iter::once(Text::new(
-                            format!("{:.1}", 100.0 * r),
-                            centre,
-                            font,
-                        )))
-                        .map_err(|e| plot.err(e))?;
-                }
-            }
-            Ok(())
+            self.draw(&plot, root, y_area)
         })?;
         let caption = "Confusion matrix of the SVM motion classifier on the test windows: each row is a \
                        true motion, each cell the percentage of its windows given each predicted motion \
@@ -162,4 +103,87 @@ impl ConfusionFigure {
             .to_string();
         Ok(plot.finish(caption, svg))
     }
+
+    /// The class name at axis segment `k` (empty off the classes). Segment k of the y axis
+    /// (counted from the bottom, `from_top` false) shows true class n-1-k, so the first
+    /// class is the top row.
+    fn class_label(&self, k: &SegmentValue<i32>, from_top: bool) -> String {
+        let ni = self.classes.len() as i32;
+        match k {
+            SegmentValue::CenterOf(k) if (0..ni).contains(k) => {
+                let k = if from_top { ni - 1 - *k } else { *k };
+                self.classes[k as usize].clone()
+            }
+            _ => String::new(),
+        }
+    }
+
+    /// Draws the axes with the class names and every cell, the y axis labels `y_area`
+    /// wide [SVG units].
+    fn draw(&self, plot: &Plot, root: &Area<'_>, y_area: u32) -> Result<(), ReportError> {
+        let n = self.classes.len();
+        let ni = n as i32;
+        let rates = self.rates();
+        let (label_x, label_y) = (
+            |k: &SegmentValue<i32>| self.class_label(k, false),
+            |k: &SegmentValue<i32>| self.class_label(k, true),
+        );
+        let frame = Frame {
+            x_area: 50,
+            y_area,
+            ..Frame::titled(&plot.title)
+        };
+        // `a..b` segmented has one segment per value of a..=b: n classes need 0..n-1.
+        let axis = || (0..ni - 1).into_segmented();
+        let mut chart = plot.chart(root, frame, axis(), axis())?;
+        plot.mesh(&mut chart)
+            .disable_mesh()
+            .x_labels(n)
+            .y_labels(n)
+            .x_label_formatter(&label_x)
+            .y_label_formatter(&label_y)
+            .draw()
+            .map_err(|e| plot.err(e))?;
+        for (i, row) in rates.iter().enumerate() {
+            for (j, &r) in row.iter().enumerate() {
+                draw_cell(plot, &mut chart, (j as i32, ni - 1 - i as i32), r)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// One cell at segment (x, y), shaded by the rate `r` (0..=1) and labelled in percent.
+fn draw_cell(
+    plot: &Plot,
+    chart: &mut Chart<'_, SegmentedCoord<RangedCoordi32>, SegmentedCoord<RangedCoordi32>>,
+    (x, y): (i32, i32),
+    r: f64,
+) -> Result<(), ReportError> {
+    let fill = RGBColor(
+        (255.0 * (1.0 - 0.75 * r)) as u8,
+        (255.0 * (1.0 - 0.45 * r)) as u8,
+        255,
+    );
+    let cell = [
+        (SegmentValue::Exact(x), SegmentValue::Exact(y)),
+        (SegmentValue::Exact(x + 1), SegmentValue::Exact(y + 1)),
+    ];
+    let text_colour = if r > 0.6 { WHITE } else { BLACK };
+    let font = (style::FONT, style::TICK_SIZE)
+        .into_font()
+        .color(&text_colour)
+        .pos(Pos::new(HPos::Center, VPos::Center));
+    let centre = (SegmentValue::CenterOf(x), SegmentValue::CenterOf(y));
+    chart
+        .draw_series(std::iter::once(Rectangle::new(cell, fill.filled())))
+        .map_err(|e| plot.err(e))?;
+    chart
+        .draw_series(std::iter::once(Text::new(
+            format!("{:.1}", 100.0 * r),
+            centre,
+            font,
+        )))
+        .map_err(|e| plot.err(e))?;
+    Ok(())
 }

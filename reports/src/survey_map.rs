@@ -2,9 +2,10 @@
 //! and the loop-closure error of the forward/backward chains.
 
 use crate::error::ReportError;
-use crate::figure::{finite_runs, Bounds, Figure, Frame, Plot, PointShape};
+use crate::figure::{finite_runs, Area, Bounds, Chart, Figure, Frame, Plot, PointShape};
 use crate::style;
 use nalgebra::{Matrix2, SymmetricEigen, Vector3};
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -102,6 +103,23 @@ impl SurveyMapFigure {
 
     /// Draws the map.
     pub fn render(&self) -> Result<Figure, ReportError> {
+        let b = self.bounds()?;
+        let span = (b.x1 - b.x0).max(b.y1 - b.y0).max(1.0);
+        let scale = self.ellipse_scale(span);
+        let (w, h) = (style::WIDTH, style::HEIGHT);
+        let view = b.map_view(0.08, 1.0, (w, h), (90, 110));
+        let plot = Plot::map(NAME, format!("Survey map, {}", self.campaign));
+        let ellipses = self.ellipses(scale)?;
+        let labels = self.labels(scale);
+        let svg = plot.draw((w, h), false, |root| {
+            self.draw(&plot, root, view, ellipses, &labels)
+        })?;
+        Ok(plot.finish(self.caption(scale), svg))
+    }
+
+    /// Horizontal bounds [m] of the forward and backward markers; an error when there is
+    /// no marker or no finite position.
+    fn bounds(&self) -> Result<Bounds, ReportError> {
         if self.markers.is_empty() {
             return Err(ReportError::invalid(NAME, "markers is empty"));
         }
@@ -111,11 +129,11 @@ impl SurveyMapFigure {
         if b.is_empty() {
             return Err(ReportError::invalid(NAME, "no finite marker position"));
         }
-        let span = (b.x1 - b.x0).max(b.y1 - b.y0).max(1.0);
-        let scale = self.ellipse_scale(span);
-        let (w, h) = (style::WIDTH, style::HEIGHT);
-        let b = b.map_view(0.08, 1.0, (w, h), (90, 110));
-        let plot = Plot::map(NAME, format!("Survey map, {}", self.campaign));
+        Ok(b)
+    }
+
+    /// The 1-sigma ellipse of every marker [m], exaggerated `scale` times.
+    fn ellipses(&self, scale: f64) -> Result<Vec<Vec<(f64, f64)>>, ReportError> {
         let mut ellipses = Vec::with_capacity(self.markers.len());
         for m in &self.markers {
             let pts =
@@ -130,7 +148,12 @@ impl SurveyMapFigure {
                 })?;
             ellipses.push(pts);
         }
-        let ellipse_label = if scale > 1.0 {
+        Ok(ellipses)
+    }
+
+    /// The legend entry of the ellipses and the loop-closure note.
+    fn labels(&self, scale: f64) -> MapLabels {
+        let ellipse = if scale > 1.0 {
             format!("1σ ellipse (×{scale:.0})")
         } else {
             "1σ ellipse".to_string()
@@ -144,45 +167,72 @@ impl SurveyMapFigure {
             "loop closure {:.3} m over {:.1} m ({:.2} %)",
             self.loop_closure_error_m, self.path_length_m, pct
         );
-        let svg = plot.draw((w, h), false, |root| {
-            let frame = Frame {
-                margin: 10,
-                ..Frame::titled(&plot.title)
-            };
-            let mut chart = plot.chart(root, frame, b.x0..b.x1, b.y0..b.y1)?;
-            plot.axes(&mut chart)?;
-            let path = self.markers.iter().map(|m| (m.p_nav.x, m.p_nav.y));
-            let path = finite_runs(path);
-            plot.lines(&mut chart, path, style::REFERENCE.stroke_width(1), None)?;
-            let ell = style::HIGHLIGHT.stroke_width(2);
-            plot.lines(&mut chart, ellipses, ell, Some(&ellipse_label))?;
-            let markers = self.markers.iter().map(|m| (m.id, m.p_nav));
-            plot.labelled_points(
-                &mut chart,
-                markers,
-                PointShape::Dot,
-                "marker (forward chain)",
-            )?;
-            if !self.backward.is_empty() {
-                let hollow = style::REFERENCE.stroke_width(2);
-                let pts = self
-                    .backward
-                    .iter()
-                    .filter(|p| p.x.is_finite() && p.y.is_finite());
-                chart
-                    .draw_series(pts.map(|p| Circle::new((p.x, p.y), 6, hollow)))
-                    .map_err(|e| plot.err(e))?
-                    .label("marker (backward chain)")
-                    .legend(move |(x, y)| Circle::new((x + 10, y), 6, hollow));
-            }
-            let at = (b.x0 + 0.03 * (b.x1 - b.x0), b.y1 - 0.04 * (b.y1 - b.y0));
-            let font = (style::FONT, style::TICK_SIZE).into_font();
-            chart
-                .draw_series(std::iter::once(Text::new(note.clone(), at, font)))
-                .map_err(|e| plot.err(e))?;
-            plot.legend(&mut chart, SeriesLabelPosition::LowerRight, false)
-        })?;
-        let caption = format!(
+        MapLabels { ellipse, note }
+    }
+
+    /// Draws the chained path, the ellipses, the markers of both chains, the note and the
+    /// legend in `view` [m].
+    fn draw(
+        &self,
+        plot: &Plot,
+        root: &Area<'_>,
+        view: Bounds,
+        ellipses: Vec<Vec<(f64, f64)>>,
+        labels: &MapLabels,
+    ) -> Result<(), ReportError> {
+        let b = view;
+        let frame = Frame {
+            margin: 10,
+            ..Frame::titled(&plot.title)
+        };
+        let mut chart = plot.chart(root, frame, b.x0..b.x1, b.y0..b.y1)?;
+        plot.axes(&mut chart)?;
+        let path = self.markers.iter().map(|m| (m.p_nav.x, m.p_nav.y));
+        let path = finite_runs(path);
+        plot.lines(&mut chart, path, style::REFERENCE.stroke_width(1), None)?;
+        let ell = style::HIGHLIGHT.stroke_width(2);
+        plot.lines(&mut chart, ellipses, ell, Some(&labels.ellipse))?;
+        let markers = self.markers.iter().map(|m| (m.id, m.p_nav));
+        plot.labelled_points(
+            &mut chart,
+            markers,
+            PointShape::Dot,
+            "marker (forward chain)",
+        )?;
+        self.draw_backward(plot, &mut chart)?;
+        let at = (b.x0 + 0.03 * (b.x1 - b.x0), b.y1 - 0.04 * (b.y1 - b.y0));
+        let font = (style::FONT, style::TICK_SIZE).into_font();
+        chart
+            .draw_series(std::iter::once(Text::new(labels.note.clone(), at, font)))
+            .map_err(|e| plot.err(e))?;
+        plot.legend(&mut chart, SeriesLabelPosition::LowerRight, false)
+    }
+
+    /// The backward chain's markers as hollow circles (nothing when it is empty).
+    fn draw_backward(
+        &self,
+        plot: &Plot,
+        chart: &mut Chart<'_, RangedCoordf64, RangedCoordf64>,
+    ) -> Result<(), ReportError> {
+        if self.backward.is_empty() {
+            return Ok(());
+        }
+        let hollow = style::REFERENCE.stroke_width(2);
+        let pts = self
+            .backward
+            .iter()
+            .filter(|p| p.x.is_finite() && p.y.is_finite());
+        chart
+            .draw_series(pts.map(|p| Circle::new((p.x, p.y), 6, hollow)))
+            .map_err(|e| plot.err(e))?
+            .label("marker (backward chain)")
+            .legend(move |(x, y)| Circle::new((x + 10, y), 6, hollow));
+        Ok(())
+    }
+
+    /// The figure's caption.
+    fn caption(&self, scale: f64) -> String {
+        format!(
             "Surveyed marker map of {} with 1-sigma horizontal uncertainty ellipses{}; the loop-closure \
              error of the chained transforms is {:.3} m over a {:.1} m path.",
             self.campaign,
@@ -193,7 +243,14 @@ impl SurveyMapFigure {
             },
             self.loop_closure_error_m,
             self.path_length_m
-        );
-        Ok(plot.finish(caption, svg))
+        )
     }
+}
+
+/// Text of the survey map besides its axes.
+struct MapLabels {
+    /// Legend entry of the ellipses.
+    ellipse: String,
+    /// The loop-closure note drawn in the upper left.
+    note: String,
 }

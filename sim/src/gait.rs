@@ -7,7 +7,7 @@
 //! position and attitude, so specific force and angular rate follow exactly.
 
 use super::jet::{bump, bump4, hermite5, unit_time, Jet};
-use super::{MotionType, PathPlan, SimError, Subject};
+use super::{GaitParams, MotionType, PathPlan, SimError, Subject};
 use nalgebra::{Matrix3, Vector3};
 use rand::Rng;
 use rand_distr::StandardNormal;
@@ -48,40 +48,50 @@ fn wrap(a: f64) -> f64 {
     x
 }
 
-/// Footprints along `plan` for `subject`.
-pub(crate) fn footprints(plan: &PathPlan, subject: &Subject) -> Result<Vec<Footprint>, SimError> {
-    plan.validate()?;
-    let up = Vector3::new(0.0, 0.0, SENSOR_HEIGHT_M);
+/// Heading [rad] of leg `i` of `plan`: its facing yaw, else its direction (0 for a
+/// vertical or empty leg).
+fn leg_yaw(plan: &PathPlan, i: usize) -> f64 {
+    let leg = &plan.legs[i];
+    leg.facing_yaw_rad.unwrap_or_else(|| {
+        let d = plan.point(i + 1) - plan.point(i);
+        if d.xy().norm() < 1e-9 {
+            0.0
+        } else {
+            d.y.atan2(d.x)
+        }
+    })
+}
+
+/// Knots: waypoints that get a footprint exactly (the ends, markers, pauses, changes of
+/// motion or facing, turns over 45 degrees). `yaws`: [`leg_yaw`] of every leg.
+fn knots(plan: &PathPlan, yaws: &[f64]) -> Vec<bool> {
     let nlegs = plan.legs.len();
-    let leg_yaw = |i: usize| {
-        let leg = &plan.legs[i];
-        leg.facing_yaw_rad.unwrap_or_else(|| {
-            let d = plan.point(i + 1) - plan.point(i);
-            if d.xy().norm() < 1e-9 {
-                0.0
-            } else {
-                d.y.atan2(d.x)
-            }
-        })
-    };
-    // Knots: waypoints that get a footprint exactly.
     let mut knot = vec![false; nlegs + 1];
     knot[0] = true;
     knot[nlegs] = true;
     #[allow(clippy::needless_range_loop)]
     for i in 1..nlegs {
         let w = &plan.waypoints[i];
-        let turn = wrap(leg_yaw(i) - leg_yaw(i - 1)).abs();
+        let turn = wrap(yaws[i] - yaws[i - 1]).abs();
         knot[i] = w.marker.is_some()
             || w.pause_s > 0.0
             || plan.legs[i].motion != plan.legs[i - 1].motion
             || plan.legs[i].facing_yaw_rad != plan.legs[i - 1].facing_yaw_rad
             || turn > std::f64::consts::FRAC_PI_4;
     }
+    knot
+}
+
+/// Footprints along `plan` for `subject`.
+pub(crate) fn footprints(plan: &PathPlan, subject: &Subject) -> Result<Vec<Footprint>, SimError> {
+    plan.validate()?;
+    let nlegs = plan.legs.len();
+    let yaws: Vec<f64> = (0..nlegs).map(|i| leg_yaw(plan, i)).collect();
+    let knot = knots(plan, &yaws);
     let w0 = &plan.waypoints[0];
     let mut out = vec![Footprint {
-        p: plan.start + up,
-        yaw: leg_yaw(0),
+        p: plan.start + Vector3::new(0.0, 0.0, SENSOR_HEIGHT_M),
+        yaw: yaws[0],
         motion: plan.legs[0].motion,
         pause_s: w0.pause_s,
         marker: w0.marker,
@@ -93,49 +103,81 @@ pub(crate) fn footprints(plan: &PathPlan, subject: &Subject) -> Result<Vec<Footp
         while !knot[j] {
             j += 1;
         }
+        let section = Section::new(plan, &yaws, i, j);
+        section.push_footprints(subject, &mut out)?;
+        i = j;
+    }
+    Ok(out)
+}
+
+/// The legs `i..j` of a plan between two knots, walked with strides of equal length.
+struct Section<'a> {
+    plan: &'a PathPlan,
+    /// [`leg_yaw`] of every leg of the plan.
+    yaws: &'a [f64],
+    i: usize,
+    j: usize,
+    /// Length [m] of each leg of the section.
+    lens: Vec<f64>,
+    /// Their sum [m].
+    total: f64,
+}
+
+impl<'a> Section<'a> {
+    fn new(plan: &'a PathPlan, yaws: &'a [f64], i: usize, j: usize) -> Self {
         let lens: Vec<f64> = (i..j)
             .map(|k| (plan.point(k + 1) - plan.point(k)).norm())
             .collect();
         let total: f64 = lens.iter().sum();
-        let motion = plan.legs[i].motion;
+        Self {
+            plan,
+            yaws,
+            i,
+            j,
+            lens,
+            total,
+        }
+    }
+
+    /// Sensor position [m] at arc length `target` [m] along the section, with the index
+    /// (in the plan) of the leg holding it.
+    fn at(&self, target: f64) -> (Vector3<f64>, usize) {
+        // Locate the leg containing arc length `target`.
+        let lens = &self.lens;
+        let mut acc = 0.0;
+        let mut k = 0;
+        while k + 1 < lens.len() && acc + lens[k] < target - 1e-9 {
+            acc += lens[k];
+            k += 1;
+        }
+        let a = self.plan.point(self.i + k);
+        let b = self.plan.point(self.i + k + 1);
+        let f = ((target - acc) / lens[k]).clamp(0.0, 1.0);
+        let up = Vector3::new(0.0, 0.0, SENSOR_HEIGHT_M);
+        (a + (b - a) * f + up, self.i + k)
+    }
+
+    /// Appends the section's footprints to `out` (the last one carries knot `j`'s pause
+    /// and marker), with turns on the spot before sharp heading reversals.
+    fn push_footprints(&self, subject: &Subject, out: &mut Vec<Footprint>) -> Result<(), SimError> {
+        let plan = self.plan;
+        let motion = plan.legs[self.i].motion;
         let gait = subject.gait(motion)?;
         gait.validate()?;
-        let n = ((total / gait.stride_m).round() as usize).max(1);
+        let n = ((self.total / gait.stride_m).round() as usize).max(1);
         for s in 1..=n {
-            let target = total * s as f64 / n as f64;
-            // Locate the leg containing arc length `target`.
-            let mut acc = 0.0;
-            let mut k = 0;
-            while k + 1 < lens.len() && acc + lens[k] < target - 1e-9 {
-                acc += lens[k];
-                k += 1;
-            }
-            let a = plan.point(i + k);
-            let b = plan.point(i + k + 1);
-            let f = ((target - acc) / lens[k]).clamp(0.0, 1.0);
-            let p = a + (b - a) * f + up;
-            let yaw = leg_yaw(i + k);
+            let target = self.total * s as f64 / n as f64;
+            let (p, leg) = self.at(target);
+            let yaw = self.yaws[leg];
             let (pause_s, marker) = if s == n {
-                (plan.waypoints[j].pause_s, plan.waypoints[j].marker)
+                (
+                    plan.waypoints[self.j].pause_s,
+                    plan.waypoints[self.j].marker,
+                )
             } else {
                 (0.0, None)
             };
-            // Sharp heading reversals: turn on the spot first, at most 90 degrees a step.
-            if let Some(prev) = out.last().copied() {
-                let d = wrap(yaw - prev.yaw);
-                let steps = (d.abs() / std::f64::consts::FRAC_PI_2 - 1e-9).ceil() as usize;
-                if d.abs() > 1.75 && steps >= 2 {
-                    for q in 1..steps {
-                        out.push(Footprint {
-                            yaw: prev.yaw + d * q as f64 / steps as f64,
-                            motion,
-                            pause_s: 0.0,
-                            marker: None,
-                            ..prev
-                        });
-                    }
-                }
-            }
+            turn_on_the_spot(out, yaw, motion);
             out.push(Footprint {
                 p,
                 yaw,
@@ -144,9 +186,28 @@ pub(crate) fn footprints(plan: &PathPlan, subject: &Subject) -> Result<Vec<Footp
                 marker,
             });
         }
-        i = j;
+        Ok(())
     }
-    Ok(out)
+}
+
+/// Sharp heading reversals: turn on the spot first, at most 90 degrees a step, from the
+/// last footprint of `out` towards `yaw` [rad].
+fn turn_on_the_spot(out: &mut Vec<Footprint>, yaw: f64, motion: MotionType) {
+    if let Some(prev) = out.last().copied() {
+        let d = wrap(yaw - prev.yaw);
+        let steps = (d.abs() / std::f64::consts::FRAC_PI_2 - 1e-9).ceil() as usize;
+        if d.abs() > 1.75 && steps >= 2 {
+            for q in 1..steps {
+                out.push(Footprint {
+                    yaw: prev.yaw + d * q as f64 / steps as f64,
+                    motion,
+                    pause_s: 0.0,
+                    marker: None,
+                    ..prev
+                });
+            }
+        }
+    }
 }
 
 /// A piece of the foot's motion on `[t0, t0 + dur)`.
@@ -296,155 +357,31 @@ impl Timeline {
     ) -> Result<Self, SimError> {
         let fps = footprints(plan, subject)?;
         let n = fps.len();
-        let mut phases: Vec<Phase> = Vec::with_capacity(4 * n);
-        let mut t = 0.0;
-        let heel_off = Vector3::new(-HEEL_BEHIND_M, 0.0, -SENSOR_HEIGHT_M);
-        let toe_off = Vector3::new(TOE_AHEAD_M, 0.0, -SENSOR_HEIGHT_M);
+        let mut b = TimelineBuilder {
+            fps: &fps,
+            subject,
+            t: 0.0,
+            phases: Vec::with_capacity(4 * n),
+            wobbles: vec![None; n],
+            swing_wobbles: vec![None; n],
+            impacts: Vec::new(),
+            pending_heel: None,
+        };
         // Timing of every stride (jittered), drawn in order for determinism.
-        let mut pending_heel: Option<(f64, Jet)> = None; // (duration, start pitch jet) for stance k
-        let mut wobbles = vec![None; n];
-        let mut swing_wobbles = vec![None; n];
-        let mut impacts = Vec::new();
         for k in 0..n {
-            let stance_start = t;
-            let heel_dur = pending_heel.map_or(0.0, |(d, _)| d);
-            let fp = fps[k];
-            let incoming = subject.gait(fp.motion)?;
-            let outgoing_motion = if k + 1 < n {
-                fps[k + 1].motion
-            } else {
-                fp.motion
-            };
-            let out_g = subject.gait(outgoing_motion)?;
-            // Heel rock (not at the first footprint).
-            if let Some((dur, start)) = pending_heel.take() {
-                phases.push(Phase {
-                    t0: t,
-                    dur,
-                    kind: Kind::Rock {
-                        fp: k,
-                        contact: fp.p + rot(fp.yaw, 0.0) * heel_off,
-                        a: start,
-                        b: Jet::constant(0.0),
-                    },
-                    motion: fp.motion,
-                });
-                t += dur;
-            }
-            // Mid-stance (plus any pause), split at its middle between the two motions.
-            let mid = if k == 0 || k + 1 == n {
-                0.5 * (incoming.mid_stance_s + out_g.mid_stance_s).max(0.2)
-            } else {
-                0.5 * (incoming.mid_stance_s + out_g.mid_stance_s)
-            } + fp.pause_s;
-            let mid = mid.max(1e-3);
-            phases.push(Phase {
-                t0: t,
-                dur: 0.5 * mid,
-                kind: Kind::Still { fp: k },
-                motion: fp.motion,
-            });
-            phases.push(Phase {
-                t0: t + 0.5 * mid,
-                dur: 0.5 * mid,
-                kind: Kind::Still { fp: k },
-                motion: outgoing_motion,
-            });
-            t += mid;
+            let stance = b.push_stance(k)?;
             if k + 1 == n {
                 break;
             }
-            let next = fps[k + 1];
-            let g = out_g;
-            let jitter: f64 = rng.sample::<f64, _>(StandardNormal).clamp(-3.0, 3.0);
-            let stride_t = g.stride_time_s() * (1.0 + g.stride_time_jitter * jitter);
-            let stance_t = g.stance_fraction * stride_t;
-            let rock_t = (stance_t - g.mid_stance_s).max(0.02);
-            let heel_t = g.heel_rock_share * rock_t;
-            let toe_t = rock_t - heel_t;
-            let swing_t = stride_t - stance_t;
-            let in_place = (next.p - fp.p).norm() < 1e-6;
-            let scale = if in_place { 0.4 } else { 1.0 };
-            let th_to = g.toe_off_pitch_rad * scale;
-            let th_hs = g.heel_strike_pitch_rad * scale;
-            let w_to = TOE_OFF_RATE_FACTOR * th_to / toe_t;
-            let w_hs = HEEL_STRIKE_RATE_FACTOR * th_hs / heel_t;
-            // Toe rock.
-            let toe_start = t;
-            let toe_end_pitch = Jet::new(th_to, w_to, -w_to / PITCH_REVERSAL_S);
-            let toe_phase = Phase {
-                t0: toe_start,
-                dur: toe_t,
-                kind: Kind::Rock {
-                    fp: k,
-                    contact: fp.p + rot(fp.yaw, 0.0) * toe_off,
-                    a: Jet::constant(0.0),
-                    b: toe_end_pitch,
-                },
-                motion: outgoing_motion,
-            };
-            phases.push(toe_phase);
-            t += toe_t;
-            if k > 0 && fp.pause_s == 0.0 && incoming.stance_wobble_rad_s > 0.0 {
-                let axes = Wobble::draw_axes(rng, incoming.stance_wobble_rad_s, 3.0..8.0);
-                wobbles[k] = Some(Wobble {
-                    t0: stance_start,
-                    t1: t,
-                    ramp_in: heel_dur.max(1e-3),
-                    ramp_out: toe_t,
-                    axes,
-                    mid_share: incoming.stance_wobble_mid_share,
-                });
-            }
-            let pa = eval_phase(&toe_phase, &fps, toe_start + toe_t).p;
-            // Heel strike pose at the next footprint.
-            let heel_start_pitch = Jet::new(-th_hs, w_hs, w_hs / PITCH_REVERSAL_S);
-            let heel_phase = Phase {
-                t0: 0.0,
-                dur: heel_t,
-                kind: Kind::Rock {
-                    fp: k + 1,
-                    contact: next.p + rot(next.yaw, 0.0) * heel_off,
-                    a: heel_start_pitch,
-                    b: Jet::constant(0.0),
-                },
-                motion: next.motion,
-            };
-            let pb = eval_phase(&heel_phase, &fps, 0.0).p;
-            let height = g.swing_height_m * if in_place { 0.3 } else { 1.0 };
-            if !in_place && g.swing_wobble_rad_s > 0.0 {
-                let axes = Wobble::draw_axes(rng, g.swing_wobble_rad_s, 3.0..6.0);
-                swing_wobbles[k] = Some(Wobble {
-                    t0: t,
-                    t1: t + swing_t,
-                    ramp_in: SWING_WOBBLE_RAMP * swing_t,
-                    ramp_out: SWING_WOBBLE_RAMP * swing_t,
-                    axes,
-                    mid_share: 1.0,
-                });
-            }
-            phases.push(Phase {
-                t0: t,
-                dur: swing_t,
-                kind: Kind::Swing {
-                    pa,
-                    pb,
-                    tha: toe_end_pitch,
-                    thb: heel_start_pitch,
-                    yaw_a: fp.yaw,
-                    dyaw: wrap(next.yaw - fp.yaw),
-                    height,
-                    from: k,
-                },
-                motion: next.motion,
-            });
-            t += swing_t;
-            let next_impact_m = subject.gait(next.motion)?.impact_m;
-            if !in_place && next_impact_m > 0.0 {
-                impacts.push((t, next_impact_m));
-            }
-            pending_heel = Some((heel_t, heel_start_pitch));
+            b.push_stride(k, &stance, rng)?;
         }
+        let TimelineBuilder {
+            phases,
+            wobbles,
+            swing_wobbles,
+            impacts,
+            ..
+        } = b;
         Ok(Self {
             fps,
             phases,
@@ -483,6 +420,247 @@ impl Timeline {
     /// End time [s] of the motion.
     pub fn duration_s(&self) -> f64 {
         self.phases.last().map_or(0.0, |p| p.t0 + p.dur)
+    }
+}
+
+/// Heel contact relative to the sensor of a flat foot (foot frame) [m].
+const HEEL_OFFSET: Vector3<f64> = Vector3::new(-HEEL_BEHIND_M, 0.0, -SENSOR_HEIGHT_M);
+/// Toe contact relative to the sensor of a flat foot (foot frame) [m].
+const TOE_OFFSET: Vector3<f64> = Vector3::new(TOE_AHEAD_M, 0.0, -SENSOR_HEIGHT_M);
+
+/// [`Timeline::build`] in progress: the phases so far, ending at time `t` [s].
+struct TimelineBuilder<'a> {
+    fps: &'a [Footprint],
+    subject: &'a Subject,
+    /// End of the last phase [s].
+    t: f64,
+    phases: Vec<Phase>,
+    wobbles: Vec<Option<Wobble>>,
+    swing_wobbles: Vec<Option<Wobble>>,
+    impacts: Vec<(f64, f64)>,
+    /// Heel rock of the next stance: (duration [s], start pitch jet).
+    pending_heel: Option<(f64, Jet)>,
+}
+
+/// What the stride leaving a footprint needs of its stance.
+struct Stance {
+    /// Start of the stance (of its heel rock) [s].
+    start: f64,
+    /// Duration of its heel rock [s] (0 at the first footprint).
+    heel_dur: f64,
+    /// Gait of the motion arriving at the footprint.
+    incoming: GaitParams,
+    /// Motion and gait of the stride leaving it.
+    outgoing_motion: MotionType,
+    out_g: GaitParams,
+}
+
+/// Durations [s], pitches [rad] and pitch rates [rad/s] of one stride (toe rock, swing,
+/// and the heel rock at the next footprint).
+struct StrideTiming {
+    toe_t: f64,
+    heel_t: f64,
+    swing_t: f64,
+    th_to: f64,
+    th_hs: f64,
+    w_to: f64,
+    w_hs: f64,
+}
+
+impl StrideTiming {
+    /// The stride of gait `g`, its time jittered by one standard normal draw of `rng`;
+    /// pitches reduced for a step on the spot (`in_place`).
+    fn draw<R: Rng>(g: &GaitParams, in_place: bool, rng: &mut R) -> Self {
+        let jitter: f64 = rng.sample::<f64, _>(StandardNormal).clamp(-3.0, 3.0);
+        let stride_t = g.stride_time_s() * (1.0 + g.stride_time_jitter * jitter);
+        let stance_t = g.stance_fraction * stride_t;
+        let rock_t = (stance_t - g.mid_stance_s).max(0.02);
+        let heel_t = g.heel_rock_share * rock_t;
+        let toe_t = rock_t - heel_t;
+        let swing_t = stride_t - stance_t;
+        let scale = if in_place { 0.4 } else { 1.0 };
+        let th_to = g.toe_off_pitch_rad * scale;
+        let th_hs = g.heel_strike_pitch_rad * scale;
+        Self {
+            toe_t,
+            heel_t,
+            swing_t,
+            th_to,
+            th_hs,
+            w_to: TOE_OFF_RATE_FACTOR * th_to / toe_t,
+            w_hs: HEEL_STRIKE_RATE_FACTOR * th_hs / heel_t,
+        }
+    }
+}
+
+impl TimelineBuilder<'_> {
+    /// The stance at footprint `k`: the heel rock (not at the first footprint) and the
+    /// mid-stance (plus any pause), split at its middle between the two motions.
+    fn push_stance(&mut self, k: usize) -> Result<Stance, SimError> {
+        let (fps, n) = (self.fps, self.fps.len());
+        let start = self.t;
+        let heel_dur = self.pending_heel.map_or(0.0, |(d, _)| d);
+        let fp = fps[k];
+        let incoming = self.subject.gait(fp.motion)?;
+        let outgoing_motion = if k + 1 < n {
+            fps[k + 1].motion
+        } else {
+            fp.motion
+        };
+        let out_g = self.subject.gait(outgoing_motion)?;
+        if let Some((dur, start_pitch)) = self.pending_heel.take() {
+            self.phases.push(Phase {
+                t0: self.t,
+                dur,
+                kind: Kind::Rock {
+                    fp: k,
+                    contact: fp.p + rot(fp.yaw, 0.0) * HEEL_OFFSET,
+                    a: start_pitch,
+                    b: Jet::constant(0.0),
+                },
+                motion: fp.motion,
+            });
+            self.t += dur;
+        }
+        let mid = if k == 0 || k + 1 == n {
+            0.5 * (incoming.mid_stance_s + out_g.mid_stance_s).max(0.2)
+        } else {
+            0.5 * (incoming.mid_stance_s + out_g.mid_stance_s)
+        } + fp.pause_s;
+        let mid = mid.max(1e-3);
+        let t = self.t;
+        for (t0, motion) in [(t, fp.motion), (t + 0.5 * mid, outgoing_motion)] {
+            self.phases.push(Phase {
+                t0,
+                dur: 0.5 * mid,
+                kind: Kind::Still { fp: k },
+                motion,
+            });
+        }
+        self.t += mid;
+        Ok(Stance {
+            start,
+            heel_dur,
+            incoming,
+            outgoing_motion,
+            out_g,
+        })
+    }
+
+    /// The stride from footprint `k` to `k + 1`: toe rock (with the stance wobble of `k`
+    /// drawn once it ends), swing (with its wobble) and the impact at heel strike; leaves
+    /// the heel rock pending for the next stance.
+    fn push_stride<R: Rng>(
+        &mut self,
+        k: usize,
+        stance: &Stance,
+        rng: &mut R,
+    ) -> Result<(), SimError> {
+        let (fp, next) = (self.fps[k], self.fps[k + 1]);
+        let g = stance.out_g;
+        let in_place = (next.p - fp.p).norm() < 1e-6;
+        let st = StrideTiming::draw(&g, in_place, rng);
+        // Toe rock.
+        let toe_start = self.t;
+        let toe_end_pitch = Jet::new(st.th_to, st.w_to, -st.w_to / PITCH_REVERSAL_S);
+        let toe_phase = Phase {
+            t0: toe_start,
+            dur: st.toe_t,
+            kind: Kind::Rock {
+                fp: k,
+                contact: fp.p + rot(fp.yaw, 0.0) * TOE_OFFSET,
+                a: Jet::constant(0.0),
+                b: toe_end_pitch,
+            },
+            motion: stance.outgoing_motion,
+        };
+        self.phases.push(toe_phase);
+        self.t += st.toe_t;
+        let inc = &stance.incoming;
+        if k > 0 && fp.pause_s == 0.0 && inc.stance_wobble_rad_s > 0.0 {
+            let axes = Wobble::draw_axes(rng, inc.stance_wobble_rad_s, 3.0..8.0);
+            self.wobbles[k] = Some(Wobble {
+                t0: stance.start,
+                t1: self.t,
+                ramp_in: stance.heel_dur.max(1e-3),
+                ramp_out: st.toe_t,
+                axes,
+                mid_share: inc.stance_wobble_mid_share,
+            });
+        }
+        let pa = eval_phase(&toe_phase, self.fps, toe_start + st.toe_t).p;
+        self.push_swing(k, &g, &st, pa, toe_end_pitch, rng)?;
+        Ok(())
+    }
+
+    /// Pitch and position jets of the heel strike at footprint `k` (the start of its
+    /// heel rock).
+    fn heel_strike(&self, k: usize, st: &StrideTiming) -> (Jet, [Jet; 3]) {
+        let fp = self.fps[k];
+        let heel_start_pitch = Jet::new(-st.th_hs, st.w_hs, st.w_hs / PITCH_REVERSAL_S);
+        let heel_phase = Phase {
+            t0: 0.0,
+            dur: st.heel_t,
+            kind: Kind::Rock {
+                fp: k,
+                contact: fp.p + rot(fp.yaw, 0.0) * HEEL_OFFSET,
+                a: heel_start_pitch,
+                b: Jet::constant(0.0),
+            },
+            motion: fp.motion,
+        };
+        (heel_start_pitch, eval_phase(&heel_phase, self.fps, 0.0).p)
+    }
+
+    /// The swing from footprint `k` (leaving at position jets `pa` and pitch `tha`) to
+    /// the heel strike at `k + 1`, its wobble and impact; the heel rock left pending.
+    fn push_swing<R: Rng>(
+        &mut self,
+        k: usize,
+        g: &GaitParams,
+        st: &StrideTiming,
+        pa: [Jet; 3],
+        tha: Jet,
+        rng: &mut R,
+    ) -> Result<(), SimError> {
+        let (fp, next) = (self.fps[k], self.fps[k + 1]);
+        let in_place = (next.p - fp.p).norm() < 1e-6;
+        let (heel_start_pitch, pb) = self.heel_strike(k + 1, st);
+        let height = g.swing_height_m * if in_place { 0.3 } else { 1.0 };
+        let (t, swing_t) = (self.t, st.swing_t);
+        if !in_place && g.swing_wobble_rad_s > 0.0 {
+            let axes = Wobble::draw_axes(rng, g.swing_wobble_rad_s, 3.0..6.0);
+            self.swing_wobbles[k] = Some(Wobble {
+                t0: t,
+                t1: t + swing_t,
+                ramp_in: SWING_WOBBLE_RAMP * swing_t,
+                ramp_out: SWING_WOBBLE_RAMP * swing_t,
+                axes,
+                mid_share: 1.0,
+            });
+        }
+        self.phases.push(Phase {
+            t0: t,
+            dur: swing_t,
+            kind: Kind::Swing {
+                pa,
+                pb,
+                tha,
+                thb: heel_start_pitch,
+                yaw_a: fp.yaw,
+                dyaw: wrap(next.yaw - fp.yaw),
+                height,
+                from: k,
+            },
+            motion: next.motion,
+        });
+        self.t += swing_t;
+        let next_impact_m = self.subject.gait(next.motion)?.impact_m;
+        if !in_place && next_impact_m > 0.0 {
+            self.impacts.push((self.t, next_impact_m));
+        }
+        self.pending_heel = Some((st.heel_t, heel_start_pitch));
+        Ok(())
     }
 }
 

@@ -73,30 +73,106 @@ pub fn simulate(
         return Err(SimError::Plan(format!("the motion lasts only {total} s")));
     }
     let errs = draw_errors(sensor, &mut rng_err);
-    let mount = sensor.mounting;
-    let r_mount = mount.to_rotation_matrix().into_inner();
-    let g = sensor.gravity_mps2;
+    let s = sample(&tl, sensor, &errs, n, &mut rng_noise);
+    let truth_pos: Vec<Vector3<f64>> = match &options.mocap {
+        None => s.states.iter().map(|s| s.p).collect(),
+        Some(m) => mocap_positions(&tl, m, &s.t_true, &mut rng_mocap),
+    };
+    let trig = triggers(&tl, subject, s.t_log[n - 1], &mut rng_trig);
+    let log = ImuLog::new(s.t_log, s.accel, s.gyro, Some(truth_pos))?;
+    Ok(SimTrial {
+        log,
+        truth: Trajectory {
+            t: s.t_true,
+            states: s.states,
+        },
+        stance: s.stance,
+        motion: s.motion,
+        triggers: trig.presses,
+        marker_visits: trig.visits,
+        marker_pass_s: trig.pass_s,
+    })
+}
 
-    let mut t_true = Vec::with_capacity(n);
-    let mut t_log = Vec::with_capacity(n);
-    let mut accel = Vec::with_capacity(n);
-    let mut gyro = Vec::with_capacity(n);
-    let mut states = Vec::with_capacity(n);
-    let mut stance = Vec::with_capacity(n);
-    let mut motion = Vec::with_capacity(n);
-    let mut b_a = errs.b_accel;
-    let mut b_w = errs.b_gyro;
-    let walk_a = sensor.accel_bias_walk * dt.sqrt();
-    let walk_w = sensor.gyro_bias_walk * dt.sqrt();
+/// Per IMU sample: the true instant and state, the measurements and the labels.
+struct Samples {
+    t_true: Vec<f64>,
+    /// Log time stamps [s] (jittered, strictly increasing).
+    t_log: Vec<f64>,
+    accel: Vec<Vector3<f64>>,
+    gyro: Vec<Vector3<f64>>,
+    states: Vec<NavState>,
+    stance: Vec<bool>,
+    motion: Vec<MotionType>,
+}
+
+/// The `n` samples of `tl` at the sensor's rate, measured with `errs` and noise of `rng`.
+fn sample<R: Rng>(
+    tl: &Timeline,
+    sensor: &SensorModel,
+    errs: &SensorErrors,
+    n: usize,
+    rng: &mut R,
+) -> Samples {
+    let dt = 1.0 / sensor.sample_rate_hz;
+    let mut out = Samples {
+        t_true: Vec::with_capacity(n),
+        t_log: Vec::with_capacity(n),
+        accel: Vec::with_capacity(n),
+        gyro: Vec::with_capacity(n),
+        states: Vec::with_capacity(n),
+        stance: Vec::with_capacity(n),
+        motion: Vec::with_capacity(n),
+    };
+    let mut imu = ImuState::new(sensor, errs);
+    let mount = Mount::of(sensor);
     let mut k = 0usize;
-    let mut prev_stamp = f64::NEG_INFINITY;
-    let mut vib = 0.0;
     for i in 0..n {
         let t = i as f64 * dt;
         while k + 1 < tl.phases.len() && tl.phases[k].t0 + tl.phases[k].dur <= t {
             k += 1;
         }
         let ph = &tl.phases[k];
+        let (state, f_s, w_s) = mount.kinematics(tl, k, t);
+        out.states.push(state);
+        out.stance.push(matches!(ph.kind, Kind::Still { .. }));
+        out.motion.push(ph.motion);
+        let (am, wm, stamp) = imu.measure(&f_s, &w_s, t, rng);
+        out.accel.push(am);
+        out.gyro.push(wm);
+        out.t_log.push(stamp);
+        out.t_true.push(t);
+    }
+    out
+}
+
+/// The sensor's mounting on the foot and the site's gravity.
+struct Mount {
+    /// Sensor -> foot frame, as a quaternion and a matrix.
+    q: UnitQuaternion<f64>,
+    r: Matrix3<f64>,
+    /// Gravity [m/s^2].
+    g: f64,
+}
+
+impl Mount {
+    fn of(sensor: &SensorModel) -> Self {
+        let q = sensor.mounting;
+        Self {
+            q,
+            r: q.to_rotation_matrix().into_inner(),
+            g: sensor.gravity_mps2,
+        }
+    }
+
+    /// The true state of the sensor at time `t` [s] in phase `k` of `tl`, with its
+    /// specific force [m/s^2] and angular rate [rad/s] in the sensor frame (error-free).
+    fn kinematics(
+        &self,
+        tl: &Timeline,
+        k: usize,
+        t: f64,
+    ) -> (NavState, Vector3<f64>, Vector3<f64>) {
         let pose = tl.pose(k, t);
         let (yaw, pitch, roll) = (pose.yaw, pose.pitch, pose.roll);
         let q_foot = UnitQuaternion::from_euler_angles(roll.v, pitch.v, yaw.v);
@@ -110,48 +186,101 @@ pub fn simulate(
             pitch.d * cr + cp * sr * yaw.d,
             -pitch.d * sr + cp * cr * yaw.d,
         );
-        let w_s = r_mount.transpose() * w_foot;
-        let q = q_foot * mount;
-        let a_nav = Vector3::new(pose.p[0].dd, pose.p[1].dd, pose.p[2].dd + g);
+        let w_s = self.r.transpose() * w_foot;
+        let q = q_foot * self.q;
+        let a_nav = Vector3::new(pose.p[0].dd, pose.p[1].dd, pose.p[2].dd + self.g);
         let f_s = q.inverse_transform_vector(&a_nav);
         let p = Vector3::new(pose.p[0].v, pose.p[1].v, pose.p[2].v);
         let v = Vector3::new(pose.p[0].d, pose.p[1].d, pose.p[2].d);
-        states.push(NavState { p, v, q });
-        stance.push(matches!(ph.kind, Kind::Still { .. }));
-        motion.push(ph.motion);
-        // Sensor model.
-        let na = gauss3(&mut rng_noise);
-        let nw = gauss3(&mut rng_noise);
-        let ra = gauss3(&mut rng_noise);
-        let rw = gauss3(&mut rng_noise);
-        let jitter: f64 = rng_noise.sample(StandardNormal);
+        (NavState { p, v, q }, f_s, w_s)
+    }
+}
+
+/// The sensor model's state along a trial: biases (random walk), vibration level and
+/// the last time stamp.
+struct ImuState<'a> {
+    sensor: &'a SensorModel,
+    errs: &'a SensorErrors,
+    dt: f64,
+    /// Bias random-walk steps per sample (accelerometer [m/s^2], gyroscope [rad/s]).
+    walk_a: f64,
+    walk_w: f64,
+    b_a: Vector3<f64>,
+    b_w: Vector3<f64>,
+    vib: f64,
+    prev_stamp: f64,
+}
+
+impl<'a> ImuState<'a> {
+    fn new(sensor: &'a SensorModel, errs: &'a SensorErrors) -> Self {
+        let dt = 1.0 / sensor.sample_rate_hz;
+        Self {
+            sensor,
+            errs,
+            dt,
+            walk_a: sensor.accel_bias_walk * dt.sqrt(),
+            walk_w: sensor.gyro_bias_walk * dt.sqrt(),
+            b_a: errs.b_accel,
+            b_w: errs.b_gyro,
+            vib: 0.0,
+            prev_stamp: f64::NEG_INFINITY,
+        }
+    }
+
+    /// Measures true specific force `f_s` and rate `w_s` at true time `t` [s]: the
+    /// accelerometer and gyroscope readings (clamped to their ranges) and the log stamp.
+    fn measure<R: Rng>(
+        &mut self,
+        f_s: &Vector3<f64>,
+        w_s: &Vector3<f64>,
+        t: f64,
+        rng: &mut R,
+    ) -> (Vector3<f64>, Vector3<f64>, f64) {
+        let (sensor, errs, dt) = (self.sensor, self.errs, self.dt);
+        let g = sensor.gravity_mps2;
+        let na = gauss3(rng);
+        let nw = gauss3(rng);
+        let ra = gauss3(rng);
+        let rw = gauss3(rng);
+        let jitter: f64 = rng.sample(StandardNormal);
         let x = (((f_s.norm() - g) / g).abs() - sensor.vibration_knee_g)
             .max(0.0)
             .powi(2);
-        vib += (x - vib) * (dt / VRE_TIME_CONSTANT_S).min(1.0);
-        let b_vre = errs.u_vre * (sensor.vibration_rectification * vib);
-        let am = errs.m_accel * f_s + b_a + b_vre + na * sensor.sigma_a;
-        let wm = errs.m_gyro * w_s + b_w + nw * sensor.sigma_w;
-        b_a += ra * walk_a;
-        b_w += rw * walk_w;
-        accel.push(am.map(|x| x.clamp(-sensor.accel_range, sensor.accel_range)));
-        gyro.push(wm.map(|x| x.clamp(-sensor.gyro_range, sensor.gyro_range)));
+        self.vib += (x - self.vib) * (dt / VRE_TIME_CONSTANT_S).min(1.0);
+        let b_vre = errs.u_vre * (sensor.vibration_rectification * self.vib);
+        let am = errs.m_accel * f_s + self.b_a + b_vre + na * sensor.sigma_a;
+        let wm = errs.m_gyro * w_s + self.b_w + nw * sensor.sigma_w;
+        self.b_a += ra * self.walk_a;
+        self.b_w += rw * self.walk_w;
         let j = (jitter * sensor.time_jitter_s).clamp(-0.4 * dt, 0.4 * dt);
-        let stamp = (t + j).max(prev_stamp + 0.1 * dt);
-        prev_stamp = stamp;
-        t_log.push(stamp);
-        t_true.push(t);
+        let stamp = (t + j).max(self.prev_stamp + 0.1 * dt);
+        self.prev_stamp = stamp;
+        (
+            am.map(|x| x.clamp(-sensor.accel_range, sensor.accel_range)),
+            wm.map(|x| x.clamp(-sensor.gyro_range, sensor.gyro_range)),
+            stamp,
+        )
     }
+}
 
-    let truth_pos: Vec<Vector3<f64>> = match &options.mocap {
-        None => states.iter().map(|s| s.p).collect(),
-        Some(m) => mocap_positions(&tl, m, &t_true, &mut rng_mocap),
+/// Trigger presses at the marker footprints, in time order.
+struct Triggers {
+    /// Press times [s] (log time base).
+    presses: Vec<f64>,
+    /// The marker of each press.
+    visits: Vec<footmark_core::hallway::MarkerId>,
+    /// True pass time [s] of each press's marker.
+    pass_s: Vec<f64>,
+}
+
+/// The presses of `subject` at the marker footprints of `tl` (press = pass + delay +
+/// jitter from `rng`, within `0..=t_end` [s]).
+fn triggers<R: Rng>(tl: &Timeline, subject: &Subject, t_end: f64, rng: &mut R) -> Triggers {
+    let mut out = Triggers {
+        presses: Vec::new(),
+        visits: Vec::new(),
+        pass_s: Vec::new(),
     };
-
-    // Triggers at marker footprints.
-    let mut triggers = Vec::new();
-    let mut marker_visits = Vec::new();
-    let mut marker_pass_s = Vec::new();
     for (fi, fp) in tl.fps.iter().enumerate() {
         let Some(id) = fp.marker else { continue };
         let still: Vec<_> = tl
@@ -169,24 +298,14 @@ pub fn simulate(
         } else {
             start + 0.5 * (end - start).min(0.3)
         };
-        let jit: f64 = rng_trig.sample(StandardNormal);
+        let jit: f64 = rng.sample(StandardNormal);
         let press = (pass + subject.trigger_delay_s + TRIGGER_JITTER_S * jit.clamp(-3.0, 3.0))
-            .clamp(0.0, t_log[n - 1]);
-        marker_pass_s.push(pass);
-        triggers.push(press);
-        marker_visits.push(id);
+            .clamp(0.0, t_end);
+        out.pass_s.push(pass);
+        out.presses.push(press);
+        out.visits.push(id);
     }
-
-    let log = ImuLog::new(t_log, accel, gyro, Some(truth_pos))?;
-    Ok(SimTrial {
-        log,
-        truth: Trajectory { t: t_true, states },
-        stance,
-        motion,
-        triggers,
-        marker_visits,
-        marker_pass_s,
-    })
+    out
 }
 
 /// Time constant [s] of the vibration level behind the rectification bias.

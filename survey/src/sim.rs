@@ -46,7 +46,40 @@ pub struct SurveySim {
 /// random heading of each station frame.
 pub fn simulate_hallway_survey(seed: u64, spec: &InstrumentSpec) -> SurveySim {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let layout = Layout::default();
+    let markers = perturbed_markers(&mut rng);
+    let mut passes = PassSim {
+        markers: &markers,
+        layout: Layout::default(),
+        spec,
+        stations: Vec::new(),
+    };
+    let fwd_pairs: Vec<(usize, usize)> = (0..5).map(|i| (i, i + 1)).collect();
+    let bwd_pairs: Vec<(usize, usize)> = (0..5).rev().map(|i| (i + 1, i)).collect();
+    let forward = passes.pass(&fwd_pairs, 1, 1.0, &mut rng);
+    let backward = passes.pass(&bwd_pairs, 6, -1.0, &mut rng);
+    let PassSim {
+        layout, stations, ..
+    } = passes;
+    SurveySim {
+        forward,
+        backward,
+        layout,
+        truth: MarkerMap {
+            origin: 1,
+            method: MapMethod::Truth,
+            markers,
+            loop_closure: None,
+            residuals: Vec::new(),
+            certificate: None,
+        },
+        stations,
+        route_length_m: HALLWAY_ROUTE_LENGTH_M,
+    }
+}
+
+/// The hallway's markers, perturbed from nominal by up to 3.5 mm in x and y and 2 deg
+/// of yaw (marker 1 exact: it defines the frame).
+fn perturbed_markers(rng: &mut ChaCha8Rng) -> Vec<Marker> {
     let mut markers = Vec::new();
     for (id, p, yaw) in hallway_markers() {
         let (dp, dyaw) = if id == 1 {
@@ -70,67 +103,87 @@ pub fn simulate_hallway_survey(seed: u64, spec: &InstrumentSpec) -> SurveySim {
             covariance: Matrix3::zeros(),
         });
     }
-    let mut stations = Vec::new();
-    let mut make_pass =
-        |pairs: &[(usize, usize)], first: usize, side: f64, rng: &mut ChaCha8Rng| {
-            let mut survey = Survey::default();
-            for (k, &(a, b)) in pairs.iter().enumerate() {
-                let pa = markers[a].t_nav_marker.translation.vector;
-                let pb = markers[b].t_nav_marker.translation.vector;
-                let along = (pb - pa).normalize();
-                let left = Vector3::new(-along.y, along.x, 0.0);
-                let pos = (pa + pb) / 2.0
-                    + left * side * rng.gen_range(0.7..1.3)
-                    + along * rng.gen_range(-0.5..0.5)
-                    + Vector3::new(0.0, 0.0, 1.5 + rng.gen_range(-0.1..0.1));
-                let heading = rng.gen_range(0.0..std::f64::consts::TAU);
-                let t_nav_station = Isometry3::from_parts(
-                    Translation3::from(pos),
-                    UnitQuaternion::from_axis_angle(&Vector3::z_axis(), heading),
-                );
-                let name = format!("S{}", first + k);
-                let inv = t_nav_station.inverse();
-                let mut points = Vec::new();
-                for m in [a, b] {
-                    for role in Role::ALL {
-                        let nominal = layout
-                            .nominal(markers[m].id, role)
-                            .unwrap_or_else(Point3::origin);
-                        let p_station = inv * (markers[m].t_nav_marker * nominal);
-                        points.push(Observation {
-                            marker: markers[m].id,
-                            role,
-                            p_station: spec.measure(&p_station, rng),
-                            polar: None,
-                        });
-                    }
-                }
-                survey.stations.push(Station {
-                    name: name.clone(),
-                    points,
-                });
-                stations.push((name, t_nav_station));
+    markers
+}
+
+/// What the survey passes share: the true markers, the point layout, the instrument and
+/// the true station poses so far (by name, in survey order).
+struct PassSim<'a> {
+    markers: &'a [Marker],
+    layout: Layout,
+    spec: &'a InstrumentSpec,
+    stations: Vec<(String, Isometry3<f64>)>,
+}
+
+impl PassSim<'_> {
+    /// One pass: a station beside each pair of `pairs` (marker indices), named from
+    /// `S<first>`, `side` 1 on the left of the pair's direction, -1 on its right.
+    fn pass(
+        &mut self,
+        pairs: &[(usize, usize)],
+        first: usize,
+        side: f64,
+        rng: &mut ChaCha8Rng,
+    ) -> Survey {
+        let mut survey = Survey::default();
+        for (k, &(a, b)) in pairs.iter().enumerate() {
+            let t_nav_station = self.station_pose(a, b, side, rng);
+            let name = format!("S{}", first + k);
+            let inv = t_nav_station.inverse();
+            let mut points = Vec::new();
+            for m in [a, b] {
+                self.observe(m, &inv, rng, &mut points);
             }
-            survey
-        };
-    let fwd_pairs: Vec<(usize, usize)> = (0..5).map(|i| (i, i + 1)).collect();
-    let bwd_pairs: Vec<(usize, usize)> = (0..5).rev().map(|i| (i + 1, i)).collect();
-    let forward = make_pass(&fwd_pairs, 1, 1.0, &mut rng);
-    let backward = make_pass(&bwd_pairs, 6, -1.0, &mut rng);
-    SurveySim {
-        forward,
-        backward,
-        layout,
-        truth: MarkerMap {
-            origin: 1,
-            method: MapMethod::Truth,
-            markers,
-            loop_closure: None,
-            residuals: Vec::new(),
-            certificate: None,
-        },
-        stations,
-        route_length_m: HALLWAY_ROUTE_LENGTH_M,
+            survey.stations.push(Station {
+                name: name.clone(),
+                points,
+            });
+            self.stations.push((name, t_nav_station));
+        }
+        survey
+    }
+
+    /// A station about 1 m to the `side` of the midpoint of markers `a` and `b`,
+    /// instrument 1.5 m high, random heading (station frame -> navigation frame).
+    fn station_pose(&self, a: usize, b: usize, side: f64, rng: &mut ChaCha8Rng) -> Isometry3<f64> {
+        let pa = self.markers[a].t_nav_marker.translation.vector;
+        let pb = self.markers[b].t_nav_marker.translation.vector;
+        let along = (pb - pa).normalize();
+        let left = Vector3::new(-along.y, along.x, 0.0);
+        let pos = (pa + pb) / 2.0
+            + left * side * rng.gen_range(0.7..1.3)
+            + along * rng.gen_range(-0.5..0.5)
+            + Vector3::new(0.0, 0.0, 1.5 + rng.gen_range(-0.1..0.1));
+        let heading = rng.gen_range(0.0..std::f64::consts::TAU);
+        Isometry3::from_parts(
+            Translation3::from(pos),
+            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), heading),
+        )
+    }
+
+    /// Measures every role's point of marker `m` from the station `inv` (navigation ->
+    /// station frame) into `points`.
+    fn observe(
+        &self,
+        m: usize,
+        inv: &Isometry3<f64>,
+        rng: &mut ChaCha8Rng,
+        points: &mut Vec<Observation>,
+    ) {
+        let marker = &self.markers[m];
+        for role in Role::ALL {
+            let nominal = self
+                .layout
+                .nominal(marker.id, role)
+                .unwrap_or_else(Point3::origin);
+            let p_station = inv * (marker.t_nav_marker * nominal);
+            points.push(Observation {
+                marker: marker.id,
+                role,
+                p_station: self.spec.measure(&p_station, rng),
+                polar: None,
+            });
+        }
     }
 }
 

@@ -112,49 +112,9 @@ impl CameraIntrinsics {
     }
 
     fn read_opencv(path: &Path) -> Result<Self> {
-        let bad = |reason: String| TagsError::BadIntrinsics {
-            path: path.to_path_buf(),
-            reason,
-        };
-        // FileStorage aborts loudly on some malformed input; check readability first.
-        let text = std::fs::read(path).map_err(|e| bad(e.to_string()))?;
-        if text.is_empty() {
-            return Err(bad("file is empty".into()));
-        }
-        let name = path
-            .to_str()
-            .ok_or_else(|| bad("path is not valid UTF-8".into()))?;
-        let fs = FileStorage::new_def(name, opencv::core::FileStorage_Mode::READ as i32)
-            .map_err(|e| bad(format!("not OpenCV FileStorage: {e}")))?;
-        if !fs.is_opened().unwrap_or(false) {
-            return Err(bad("OpenCV cannot open it as FileStorage".into()));
-        }
-        let mat = |keys: &[&str]| -> Result<Option<Mat>> {
-            for k in keys {
-                let node = cv(fs.get(k), "reading intrinsics")?;
-                if !node.empty().unwrap_or(true) {
-                    let m = node.mat().map_err(|e| bad(format!("{k}: {e}")))?;
-                    return Ok(Some(m));
-                }
-            }
-            Ok(None)
-        };
-        let values = |m: &Mat, key: &str| -> Result<Vec<f64>> {
-            let mut f = Mat::default();
-            m.convert_to_def(&mut f, opencv::core::CV_64F)
-                .map_err(|e| bad(format!("{key}: {e}")))?;
-            let mut out = Vec::new();
-            for r in 0..f.rows() {
-                for c in 0..f.cols() {
-                    out.push(
-                        *f.at_2d::<f64>(r, c)
-                            .map_err(|e| bad(format!("{key}: {e}")))?,
-                    );
-                }
-            }
-            Ok(out)
-        };
-        let k = mat(&["camera_matrix", "cameraMatrix", "K"])?
+        let bad = |reason: String| bad_intrinsics(path, reason);
+        let fs = open_storage(path)?;
+        let k = storage_mat(&fs, path, &["camera_matrix", "cameraMatrix", "K"])?
             .ok_or_else(|| bad("no camera_matrix".into()))?;
         if k.rows() != 3 || k.cols() != 3 {
             return Err(bad(format!(
@@ -163,19 +123,11 @@ impl CameraIntrinsics {
                 k.cols()
             )));
         }
-        let kv = values(&k, "camera_matrix")?;
-        let distortion = match mat(&["distortion_coefficients", "dist_coeffs", "distCoeffs", "D"])?
-        {
-            Some(d) => values(&d, "distortion_coefficients")?,
+        let kv = mat_values(&k, path, "camera_matrix")?;
+        let keys = ["distortion_coefficients", "dist_coeffs", "distCoeffs", "D"];
+        let distortion = match storage_mat(&fs, path, &keys)? {
+            Some(d) => mat_values(&d, path, "distortion_coefficients")?,
             None => Vec::new(),
-        };
-        let int = |key: &str| -> Option<u32> {
-            let node = fs.get(key).ok()?;
-            if node.empty().unwrap_or(true) {
-                return None;
-            }
-            let v = node.to_i32().ok()?;
-            u32::try_from(v).ok()
         };
         if kv[1].abs() > 1e-9
             || kv[3].abs() > 1e-12
@@ -193,8 +145,74 @@ impl CameraIntrinsics {
             cx: kv[2],
             cy: kv[5],
             distortion,
-            width: int("image_width"),
-            height: int("image_height"),
+            width: storage_u32(&fs, "image_width"),
+            height: storage_u32(&fs, "image_height"),
         })
     }
+}
+
+/// [`TagsError::BadIntrinsics`] of the file `path`.
+fn bad_intrinsics(path: &Path, reason: String) -> TagsError {
+    TagsError::BadIntrinsics {
+        path: path.to_path_buf(),
+        reason,
+    }
+}
+
+/// Opens `path` as OpenCV FileStorage, checking first that it is readable and not empty.
+fn open_storage(path: &Path) -> Result<FileStorage> {
+    let bad = |reason: String| bad_intrinsics(path, reason);
+    // FileStorage aborts loudly on some malformed input; check readability first.
+    let text = std::fs::read(path).map_err(|e| bad(e.to_string()))?;
+    if text.is_empty() {
+        return Err(bad("file is empty".into()));
+    }
+    let name = path
+        .to_str()
+        .ok_or_else(|| bad("path is not valid UTF-8".into()))?;
+    let fs = FileStorage::new_def(name, opencv::core::FileStorage_Mode::READ as i32)
+        .map_err(|e| bad(format!("not OpenCV FileStorage: {e}")))?;
+    if !fs.is_opened().unwrap_or(false) {
+        return Err(bad("OpenCV cannot open it as FileStorage".into()));
+    }
+    Ok(fs)
+}
+
+/// The matrix under the first of `keys` that `fs` holds (`path` names the file in errors).
+fn storage_mat(fs: &FileStorage, path: &Path, keys: &[&str]) -> Result<Option<Mat>> {
+    for k in keys {
+        let node = cv(fs.get(k), "reading intrinsics")?;
+        if !node.empty().unwrap_or(true) {
+            let m = node
+                .mat()
+                .map_err(|e| bad_intrinsics(path, format!("{k}: {e}")))?;
+            return Ok(Some(m));
+        }
+    }
+    Ok(None)
+}
+
+/// The entries of `m` as f64, row by row (`key` and `path` name it in errors).
+fn mat_values(m: &Mat, path: &Path, key: &str) -> Result<Vec<f64>> {
+    let bad = |e: opencv::Error| bad_intrinsics(path, format!("{key}: {e}"));
+    let mut f = Mat::default();
+    m.convert_to_def(&mut f, opencv::core::CV_64F)
+        .map_err(bad)?;
+    let mut out = Vec::new();
+    for r in 0..f.rows() {
+        for c in 0..f.cols() {
+            out.push(*f.at_2d::<f64>(r, c).map_err(bad)?);
+        }
+    }
+    Ok(out)
+}
+
+/// The non-negative integer under `key`, if `fs` holds one.
+fn storage_u32(fs: &FileStorage, key: &str) -> Option<u32> {
+    let node = fs.get(key).ok()?;
+    if node.empty().unwrap_or(true) {
+        return None;
+    }
+    let v = node.to_i32().ok()?;
+    u32::try_from(v).ok()
 }

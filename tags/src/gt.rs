@@ -75,6 +75,37 @@ impl CameraGroundTruth {
         detections: &[TagDetection],
         intr: &CameraIntrinsics,
     ) -> Result<CameraPose> {
+        let mapped = self.mapped_detections(label, detections)?;
+        let c = self.correspondences(label, &mapped, intr)?;
+        let (t_cam_nav, rms) = self.refined_pose(label, &c, mapped.len(), intr)?;
+        if rms.is_nan() || rms > self.max_reprojection_px {
+            return Err(TagsError::PoseFailed {
+                frame: label.to_string(),
+                reason: format!(
+                    "reprojection RMS {rms:.2} px exceeds {:.2} px (wrong map, size or intrinsics?)",
+                    self.max_reprojection_px
+                ),
+            });
+        }
+        let mut ids: Vec<u32> = mapped.iter().map(|(d, _)| d.id).collect();
+        ids.sort_unstable();
+        ids.dedup();
+        Ok(CameraPose {
+            t,
+            label: label.to_string(),
+            t_nav_cam: t_cam_nav.inverse(),
+            ids,
+            reprojection_rms_px: rms,
+        })
+    }
+
+    /// The detections of frame `label` seen once and held by the map, each with its
+    /// marker -> navigation transform; an error when there are none.
+    fn mapped_detections<'a>(
+        &'a self,
+        label: &str,
+        detections: &'a [TagDetection],
+    ) -> Result<Vec<(&'a TagDetection, &'a Isometry3<f64>)>> {
         if detections.is_empty() {
             return Err(TagsError::NoTagFound {
                 frame: label.to_string(),
@@ -109,18 +140,25 @@ impl CameraGroundTruth {
                 map_ids: self.t_nav_marker.keys().copied().collect(),
             });
         }
-        let with_frame = |e: TagsError| match e {
-            TagsError::PoseFailed { reason, .. } => TagsError::PoseFailed {
-                frame: label.to_string(),
-                reason,
-            },
-            e => e,
-        };
+        Ok(mapped)
+    }
+
+    /// Every mapped corner in the navigation frame with its pixel, and the camera pose of
+    /// the single-marker (IPPE) pose with the smallest reprojection error.
+    fn correspondences(
+        &self,
+        label: &str,
+        mapped: &[(&TagDetection, &Isometry3<f64>)],
+        intr: &CameraIntrinsics,
+    ) -> Result<Correspondences> {
         let mut best: Option<(f64, Isometry3<f64>)> = None;
         let mut points: Vec<Point3<f64>> = Vec::new();
         let mut pixels: Vec<Point2<f64>> = Vec::new();
-        for (d, t_nav_marker) in &mapped {
-            let mp = self.estimator.marker_pose(d, intr).map_err(with_frame)?;
+        for (d, t_nav_marker) in mapped {
+            let mp = self
+                .estimator
+                .marker_pose(d, intr)
+                .map_err(with_frame(label))?;
             let t_cam_nav = mp.t_cam_marker * t_nav_marker.inverse();
             let better = match &best {
                 None => true,
@@ -137,41 +175,40 @@ impl CameraGroundTruth {
                 pixels.push(*px);
             }
         }
-        let (_, mut t_cam_nav) = best.ok_or_else(|| TagsError::PoseFailed {
+        let (_, t_cam_nav) = best.ok_or_else(|| TagsError::PoseFailed {
             frame: label.to_string(),
             reason: "no marker pose".into(),
         })?;
-        let mut rms = reprojection_rms(&points, &pixels, &t_cam_nav, intr)?;
-        if mapped.len() > 1 {
+        Ok(Correspondences {
+            points,
+            pixels,
+            t_cam_nav,
+        })
+    }
+
+    /// The best single-marker pose, refined jointly over all corners when `markers` > 1
+    /// and the refinement lowers the reprojection RMS; with that RMS [px].
+    fn refined_pose(
+        &self,
+        label: &str,
+        c: &Correspondences,
+        markers: usize,
+        intr: &CameraIntrinsics,
+    ) -> Result<(Isometry3<f64>, f64)> {
+        let mut t_cam_nav = c.t_cam_nav;
+        let mut rms = reprojection_rms(&c.points, &c.pixels, &t_cam_nav, intr)?;
+        if markers > 1 {
             let refined = self
                 .estimator
-                .refine(&points, &pixels, &t_cam_nav, intr)
-                .map_err(with_frame)?;
-            let r = reprojection_rms(&points, &pixels, &refined, intr)?;
+                .refine(&c.points, &c.pixels, &t_cam_nav, intr)
+                .map_err(with_frame(label))?;
+            let r = reprojection_rms(&c.points, &c.pixels, &refined, intr)?;
             if r <= rms {
                 t_cam_nav = refined;
                 rms = r;
             }
         }
-        if rms.is_nan() || rms > self.max_reprojection_px {
-            return Err(TagsError::PoseFailed {
-                frame: label.to_string(),
-                reason: format!(
-                    "reprojection RMS {rms:.2} px exceeds {:.2} px (wrong map, size or intrinsics?)",
-                    self.max_reprojection_px
-                ),
-            });
-        }
-        let mut ids: Vec<u32> = mapped.iter().map(|(d, _)| d.id).collect();
-        ids.sort_unstable();
-        ids.dedup();
-        Ok(CameraPose {
-            t,
-            label: label.to_string(),
-            t_nav_cam: t_cam_nav.inverse(),
-            ids,
-            reprojection_rms_px: rms,
-        })
+        Ok((t_cam_nav, rms))
     }
 
     /// Run over every frame of `source`. Frames without tags are skipped and listed;
@@ -249,6 +286,27 @@ impl CameraGroundTruth {
         }
         out.poses.sort_by(|a, b| a.t.total_cmp(&b.t));
         Ok(out)
+    }
+}
+
+/// The mapped corners of one frame and the starting camera pose of their refinement.
+struct Correspondences {
+    /// Corners in the navigation frame [m].
+    points: Vec<Point3<f64>>,
+    /// Their pixels [px] (OpenCV corner order).
+    pixels: Vec<Point2<f64>>,
+    /// Navigation -> camera frame of the best single-marker pose [m].
+    t_cam_nav: Isometry3<f64>,
+}
+
+/// Names frame `label` in a pose failure (other errors pass unchanged).
+fn with_frame(label: &str) -> impl Fn(TagsError) -> TagsError + '_ {
+    move |e| match e {
+        TagsError::PoseFailed { reason, .. } => TagsError::PoseFailed {
+            frame: label.to_string(),
+            reason,
+        },
+        e => e,
     }
 }
 

@@ -32,6 +32,23 @@ pub fn render_tag_view(
             reason: "rendering supports distortion-free cameras only",
         });
     }
+    let tex = texture(id)?;
+    let h = homography(size_m, intr, t_cam_marker);
+    let hm = cv(
+        Mat::from_slice_2d(&[
+            [h[(0, 0)], h[(0, 1)], h[(0, 2)]],
+            [h[(1, 0)], h[(1, 1)], h[(1, 2)]],
+            [h[(2, 0)], h[(2, 1)], h[(2, 2)]],
+        ]),
+        "homography",
+    )?;
+    let small = warp_area_averaged(&tex, &hm, width, height)?;
+    GrayImage::from_mat(&small)
+}
+
+/// The pattern of tag `id` as a texture of `PPC` pixels per cell (white quiet border
+/// included; 255 white, 0 black).
+fn texture(id: u32) -> Result<Mat> {
     let pattern = tag36h11_pattern(id)?;
     let n = TOTAL_CELLS * PPC;
     let mut tex = vec![255u8; n * n];
@@ -44,12 +61,17 @@ pub fn render_tag_view(
             }
         }
     }
-    let tex = GrayImage {
+    GrayImage {
         width: n,
         height: n,
         data: tex,
     }
-    .to_mat()?;
+    .to_mat()
+}
+
+/// Texture pixel -> supersampled image pixel for a tag of black-square edge `size_m` [m]
+/// at `t_cam_marker` in the pinhole camera `intr`.
+fn homography(size_m: f64, intr: &CameraIntrinsics, t_cam_marker: &Isometry3<f64>) -> Matrix3<f64> {
     // texture pixel (u, v) (centres at integers) -> marker (x, y, 1) [m]
     let k = size_m / (BLACK_CELLS * PPC) as f64;
     let u0 = PPC as f64 - 0.5;
@@ -61,22 +83,19 @@ pub fn render_tag_view(
     // supersampled pixel centres: u_ss = SS * u + (SS - 1) / 2
     let o = (SS - 1.0) / 2.0;
     let s = Matrix3::new(SS, 0.0, o, 0.0, SS, o, 0.0, 0.0, 1.0);
-    let h = s * intr.k() * rt * a;
-    let hm = cv(
-        Mat::from_slice_2d(&[
-            [h[(0, 0)], h[(0, 1)], h[(0, 2)]],
-            [h[(1, 0)], h[(1, 1)], h[(1, 2)]],
-            [h[(2, 0)], h[(2, 1)], h[(2, 2)]],
-        ]),
-        "homography",
-    )?;
+    s * intr.k() * rt * a
+}
+
+/// `tex` warped by `hm` into an image `SS` times `width` x `height` on mid grey, then
+/// area-averaged down to `width` x `height` px.
+fn warp_area_averaged(tex: &Mat, hm: &Mat, width: usize, height: usize) -> Result<Mat> {
     let mut big = Mat::default();
     let big_size = Size::new((width as f64 * SS) as i32, (height as f64 * SS) as i32);
     cv(
         imgproc::warp_perspective(
-            &tex,
+            tex,
             &mut big,
-            &hm,
+            hm,
             big_size,
             imgproc::INTER_LINEAR,
             BORDER_CONSTANT,
@@ -97,5 +116,5 @@ pub fn render_tag_view(
         "resize",
     )?;
     let _ = CV_8U;
-    GrayImage::from_mat(&small)
+    Ok(small)
 }

@@ -387,65 +387,20 @@ fn backward(mut rec: Record, t: &[f64], cfg: &EkfConfig, opts: &SmootherOptions)
     let n = rec.n;
     let mut states = std::mem::take(&mut rec.states);
     let mut biases = std::mem::take(&mut rec.biases);
-    let Record {
-        post_block,
-        post,
-        steps,
-        rots,
-        updates,
-        gains_block,
-        gains,
-        ..
-    } = &rec;
-    let block = !post_block.is_empty();
-    let has_biases = cfg.biases.is_some();
-    let integration_pyshoe = cfg.integration == super::Integration::Pyshoe;
-    let m = packed_len(n);
+    let pass = BackwardPass::new(&rec, cfg);
     let mut lam = [0.0f64; 15];
     let mut dx = [0.0f64; 15];
     let mut big = opts.covariance.then(|| DMatrix::<f64>::zeros(n, n));
     let mut covs = Vec::with_capacity(if opts.covariance { states.len() } else { 0 });
-    let mut u = updates.len();
+    let mut u = rec.updates.len();
     for k in (0..states.len()).rev() {
         if lam[..n].iter().any(|&x| x != 0.0) {
-            if block {
-                let b = &post_block[k];
-                let (lp, lv, la) = (v3_of(&lam, 0), v3_of(&lam, 3), v3_of(&lam, 6));
-                set_v3(&mut dx, 0, &(b.pp * lp + b.pv * lv + b.pa * la));
-                set_v3(&mut dx, 3, &(b.pv.tr_mul(&lp) + b.vv * lv + b.va * la));
-                set_v3(
-                    &mut dx,
-                    6,
-                    &(b.pa.tr_mul(&lp) + b.va.tr_mul(&lv) + b.aa * la),
-                );
+            let b = if pass.has_biases {
+                Some(&mut biases[k])
             } else {
-                packed_mul(&post[k * m..(k + 1) * m], n, &lam, &mut dx);
-            }
-            let v3 = |i: usize| -Vector3::new(dx[i], dx[i + 1], dx[i + 2]);
-            let s = &mut states[k];
-            s.p += v3(0);
-            s.v += v3(3);
-            let dtheta = v3(6);
-            let dtheta = if integration_pyshoe {
-                let r = dtheta.norm();
-                if r > 0.0 {
-                    dtheta * (r.atan() / r)
-                } else {
-                    dtheta
-                }
-            } else {
-                dtheta
+                None
             };
-            s.q = UnitQuaternion::new_unchecked(
-                (UnitQuaternion::from_scaled_axis(dtheta) * s.q)
-                    .into_inner()
-                    .normalize(),
-            );
-            if has_biases {
-                let b = &mut biases[k];
-                b.0 += v3(9);
-                b.1 += v3(12);
-            }
+            pass.correct(k, &lam, &mut dx, &mut states[k], b);
         }
         if let Some(l) = &big {
             let pk = rec.posterior(k);
@@ -454,54 +409,11 @@ fn backward(mut rec: Record, t: &[f64], cfg: &EkfConfig, opts: &SmootherOptions)
         if k == 0 {
             break;
         }
-        while u > 0 && updates[u - 1].index == k {
+        while u > 0 && rec.updates[u - 1].index == k {
             u -= 1;
-            let up = &updates[u];
-            let (col, sign) = up.what.column_sign();
-            // c = S^-1 y + K^T λ
-            let mut c = up.s_inv * up.y;
-            if block {
-                let g = &gains_block[u];
-                let (lp, lv, la) = (v3_of(&lam, 0), v3_of(&lam, 3), v3_of(&lam, 6));
-                c += g.kp.tr_mul(&lp) + g.kv.tr_mul(&lv) + g.ka.tr_mul(&la);
-            } else {
-                let g = &gains[u * 3 * n..(u + 1) * 3 * n];
-                for i in 0..n {
-                    for j in 0..3 {
-                        c[j] += g[3 * i + j] * lam[i];
-                    }
-                }
-            }
-            for j in 0..3 {
-                lam[col + j] -= sign * c[j];
-            }
-            if let Some(l) = &mut big {
-                let kmat = rec.gain(u);
-                let mut h = DMatrix::zeros(3, n);
-                h.fixed_view_mut::<3, 3>(0, col)
-                    .copy_from(&Matrix3::from_diagonal_element(sign));
-                let ckh = DMatrix::identity(n, n) - &kmat * &h;
-                let s_inv = DMatrix::from_iterator(3, 3, up.s_inv.iter().copied());
-                *l = h.transpose() * s_inv * &h + ckh.transpose() * &*l * &ckh;
-            }
+            pass.through_update(u, &mut lam, big.as_mut());
         }
-        let st = &steps[k - 1];
-        let (lp, lv, la) = (v3_of(&lam, 0), v3_of(&lam, 3), v3_of(&lam, 6));
-        let new_v = lv + lp * st.dt;
-        let new_a = la + st.f_nav.cross(&lv) * st.dt;
-        set_v3(&mut lam, 3, &new_v);
-        set_v3(&mut lam, 6, &new_a);
-        if has_biases {
-            let r = &rots[k - 1];
-            let ba = v3_of(&lam, 9) - r.transpose() * lv * st.dt;
-            let bg = v3_of(&lam, 12) - r.transpose() * la * st.dt;
-            set_v3(&mut lam, 9, &ba);
-            set_v3(&mut lam, 12, &bg);
-        }
-        if let Some(l) = &mut big {
-            let f = transition(n, st, has_biases.then(|| &rots[k - 1]));
-            *l = f.transpose() * &*l * &f;
-        }
+        pass.through_step(k, &mut lam, big.as_mut());
     }
     covs.reverse();
     Smoothed {
@@ -509,8 +421,138 @@ fn backward(mut rec: Record, t: &[f64], cfg: &EkfConfig, opts: &SmootherOptions)
             t: t.to_vec(),
             states,
         },
-        biases: has_biases.then_some(biases),
+        biases: cfg.biases.is_some().then_some(biases),
         covariance: opts.covariance.then_some(covs),
+    }
+}
+
+/// The backward pass's view of the forward record (its states and biases taken out):
+/// the adjoint recursions through updates and steps, and the state corrections.
+struct BackwardPass<'a> {
+    rec: &'a Record,
+    /// Error-state dimension (9 or 15).
+    n: usize,
+    /// The 9-state block filter's record (else the dense one's).
+    block: bool,
+    has_biases: bool,
+    /// pyshoe's attitude update (`atan` of the rotation angle).
+    integration_pyshoe: bool,
+}
+
+impl<'a> BackwardPass<'a> {
+    fn new(rec: &'a Record, cfg: &EkfConfig) -> Self {
+        Self {
+            rec,
+            n: rec.n,
+            block: !rec.post_block.is_empty(),
+            has_biases: cfg.biases.is_some(),
+            integration_pyshoe: cfg.integration == super::Integration::Pyshoe,
+        }
+    }
+
+    /// Adds the smoothed error state `δx_k = -P_k|k λ̂_k` of sample `k` (scratch `dx`) to
+    /// the forward state `s` and, with bias states, to its biases `b`.
+    #[inline]
+    fn correct(
+        &self,
+        k: usize,
+        lam: &[f64; 15],
+        dx: &mut [f64; 15],
+        s: &mut NavState,
+        b: Option<&mut (Vector3<f64>, Vector3<f64>)>,
+    ) {
+        let n = self.n;
+        if self.block {
+            let b = &self.rec.post_block[k];
+            let (lp, lv, la) = (v3_of(lam, 0), v3_of(lam, 3), v3_of(lam, 6));
+            set_v3(dx, 0, &(b.pp * lp + b.pv * lv + b.pa * la));
+            set_v3(dx, 3, &(b.pv.tr_mul(&lp) + b.vv * lv + b.va * la));
+            set_v3(dx, 6, &(b.pa.tr_mul(&lp) + b.va.tr_mul(&lv) + b.aa * la));
+        } else {
+            let m = packed_len(n);
+            packed_mul(&self.rec.post[k * m..(k + 1) * m], n, lam, dx);
+        }
+        let v3 = |i: usize| -Vector3::new(dx[i], dx[i + 1], dx[i + 2]);
+        s.p += v3(0);
+        s.v += v3(3);
+        let dtheta = v3(6);
+        let dtheta = if self.integration_pyshoe {
+            let r = dtheta.norm();
+            if r > 0.0 {
+                dtheta * (r.atan() / r)
+            } else {
+                dtheta
+            }
+        } else {
+            dtheta
+        };
+        s.q = UnitQuaternion::new_unchecked(
+            (UnitQuaternion::from_scaled_axis(dtheta) * s.q)
+                .into_inner()
+                .normalize(),
+        );
+        if let Some(b) = b {
+            b.0 += v3(9);
+            b.1 += v3(12);
+        }
+    }
+
+    /// `λ ← (I - K H)^T λ - H^T S^{-1} y` through update `u` (and the matrix adjoint
+    /// `big`, when kept).
+    #[inline]
+    fn through_update(&self, u: usize, lam: &mut [f64; 15], big: Option<&mut DMatrix<f64>>) {
+        let n = self.n;
+        let up = &self.rec.updates[u];
+        let (col, sign) = up.what.column_sign();
+        // c = S^-1 y + K^T λ
+        let mut c = up.s_inv * up.y;
+        if self.block {
+            let g = &self.rec.gains_block[u];
+            let (lp, lv, la) = (v3_of(lam, 0), v3_of(lam, 3), v3_of(lam, 6));
+            c += g.kp.tr_mul(&lp) + g.kv.tr_mul(&lv) + g.ka.tr_mul(&la);
+        } else {
+            let g = &self.rec.gains[u * 3 * n..(u + 1) * 3 * n];
+            for i in 0..n {
+                for j in 0..3 {
+                    c[j] += g[3 * i + j] * lam[i];
+                }
+            }
+        }
+        for j in 0..3 {
+            lam[col + j] -= sign * c[j];
+        }
+        if let Some(l) = big {
+            let kmat = self.rec.gain(u);
+            let mut h = DMatrix::zeros(3, n);
+            h.fixed_view_mut::<3, 3>(0, col)
+                .copy_from(&Matrix3::from_diagonal_element(sign));
+            let ckh = DMatrix::identity(n, n) - &kmat * &h;
+            let s_inv = DMatrix::from_iterator(3, 3, up.s_inv.iter().copied());
+            *l = h.transpose() * s_inv * &h + ckh.transpose() * &*l * &ckh;
+        }
+    }
+
+    /// `λ̂_{k-1} = F_k^T λ` through the filter's step `k` (and `Λ ← F^T Λ F`).
+    #[inline]
+    fn through_step(&self, k: usize, lam: &mut [f64; 15], big: Option<&mut DMatrix<f64>>) {
+        let st = &self.rec.steps[k - 1];
+        let (lp, lv, la) = (v3_of(lam, 0), v3_of(lam, 3), v3_of(lam, 6));
+        let new_v = lv + lp * st.dt;
+        let new_a = la + st.f_nav.cross(&lv) * st.dt;
+        set_v3(lam, 3, &new_v);
+        set_v3(lam, 6, &new_a);
+        if self.has_biases {
+            let r = &self.rec.rots[k - 1];
+            let ba = v3_of(lam, 9) - r.transpose() * lv * st.dt;
+            let bg = v3_of(lam, 12) - r.transpose() * la * st.dt;
+            set_v3(lam, 9, &ba);
+            set_v3(lam, 12, &bg);
+        }
+        if let Some(l) = big {
+            let rot = self.has_biases.then(|| &self.rec.rots[k - 1]);
+            let f = transition(self.n, st, rot);
+            *l = f.transpose() * &*l * &f;
+        }
     }
 }
 

@@ -319,47 +319,73 @@ fn run_smartcore(p: &Problem) -> Result<Measured> {
     })
 }
 
-fn main() -> Result<()> {
-    let mut args = std::env::args().skip(1);
-    let mut path = None;
-    let mut which = String::from("footmark");
-    let (mut train_stride, mut test_stride, mut n_single, mut threads) = (1, 1, 200, 1);
-    let mut shrinking = true;
-    while let Some(a) = args.next() {
-        let mut value = |name: &str| -> Result<String> {
-            args.next().with_context(|| format!("{name} needs a value"))
-        };
-        let num = |name: &str, v: String| -> Result<usize> {
-            v.parse()
-                .with_context(|| format!("{name}: '{v}' is not a whole number"))
-        };
-        match a.as_str() {
-            "--impl" => which = value("--impl")?,
-            "--train-stride" => train_stride = num("--train-stride", value("--train-stride")?)?,
-            "--test-stride" => test_stride = num("--test-stride", value("--test-stride")?)?,
-            "--single" => n_single = num("--single", value("--single")?)?,
-            "--threads" => threads = num("--threads", value("--threads")?)?,
-            "--no-shrinking" => shrinking = false,
-            s if s.starts_with("--") => bail!("unknown option {s}"),
-            _ => path = Some(PathBuf::from(a)),
+/// Command-line options (see the crate docs).
+struct Args {
+    path: PathBuf,
+    which: String,
+    train_stride: usize,
+    test_stride: usize,
+    n_single: usize,
+    threads: usize,
+    shrinking: bool,
+}
+
+impl Args {
+    fn parse() -> Result<Self> {
+        let mut args = std::env::args().skip(1);
+        let mut path = None;
+        let mut which = String::from("footmark");
+        let (mut train_stride, mut test_stride, mut n_single, mut threads) = (1, 1, 200, 1);
+        let mut shrinking = true;
+        while let Some(a) = args.next() {
+            let mut value = |name: &str| -> Result<String> {
+                args.next().with_context(|| format!("{name} needs a value"))
+            };
+            let num = |name: &str, v: String| -> Result<usize> {
+                v.parse()
+                    .with_context(|| format!("{name}: '{v}' is not a whole number"))
+            };
+            match a.as_str() {
+                "--impl" => which = value("--impl")?,
+                "--train-stride" => train_stride = num("--train-stride", value("--train-stride")?)?,
+                "--test-stride" => test_stride = num("--test-stride", value("--test-stride")?)?,
+                "--single" => n_single = num("--single", value("--single")?)?,
+                "--threads" => threads = num("--threads", value("--threads")?)?,
+                "--no-shrinking" => shrinking = false,
+                s if s.starts_with("--") => bail!("unknown option {s}"),
+                _ => path = Some(PathBuf::from(a)),
+            }
         }
+        let path = path.context("usage: footmark-peer-rust-svm WINDOWS.mat --impl NAME")?;
+        if train_stride == 0 || test_stride == 0 || threads == 0 {
+            bail!("--train-stride, --test-stride and --threads must be >= 1");
+        }
+        Ok(Self {
+            path,
+            which,
+            train_stride,
+            test_stride,
+            n_single,
+            threads,
+            shrinking,
+        })
     }
-    let path = path.context("usage: footmark-peer-rust-svm WINDOWS.mat --impl NAME")?;
-    if train_stride == 0 || test_stride == 0 || threads == 0 {
-        bail!("--train-stride, --test-stride and --threads must be >= 1");
-    }
+}
+
+fn main() -> Result<()> {
+    let a = Args::parse()?;
     rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
+        .num_threads(a.threads)
         .build_global()
         .context("rayon pool")?;
-    let w = read_windows(&path)?;
-    let (xtr, ytr) = strided(&w.train_x, &w.train_y, w.dim, train_stride);
-    let (xte, yte) = strided(&w.test_x, &w.test_y, w.dim, test_stride);
+    let w = read_windows(&a.path)?;
+    let (xtr, ytr) = strided(&w.train_x, &w.train_y, w.dim, a.train_stride);
+    let (xte, yte) = strided(&w.test_x, &w.test_y, w.dim, a.test_stride);
     let fpred: Vec<usize> = w
         .footmark_pred
         .iter()
         .copied()
-        .step_by(test_stride)
+        .step_by(a.test_stride)
         .collect();
     let p = Problem {
         dim: w.dim,
@@ -370,37 +396,46 @@ fn main() -> Result<()> {
         c: w.c,
         gamma: w.gamma,
         tol: 1e-3,
-        n_single,
-        shrinking,
+        n_single: a.n_single,
+        shrinking: a.shrinking,
     };
     eprintln!(
-        "{which}: training on {} windows of {} features, testing on {} (C = {}, gamma = {})",
+        "{}: training on {} windows of {} features, testing on {} (C = {}, gamma = {})",
+        a.which,
         ytr.len(),
         w.dim,
         yte.len(),
         w.c,
         w.gamma
     );
-    let m = match which.as_str() {
+    let m = match a.which.as_str() {
         "footmark" => run_footmark(&p)?,
         "linfa" => run_linfa(&p)?,
         "smartcore" => run_smartcore(&p)?,
         other => bail!("--impl {other}: expected footmark, linfa or smartcore"),
     };
-    let correct = m.pred.iter().zip(&yte).filter(|(a, b)| a == b).count();
-    let agree = m.pred.iter().zip(&fpred).filter(|(a, b)| a == b).count();
+    let out = report(&a, &p, m, &yte, &fpred);
+    println!("{}", serde_json::to_string_pretty(&out)?);
+    Ok(())
+}
+
+/// The JSON report of measurement `m` of problem `p`: `yte` the test labels, `fpred`
+/// footmark's exported predictions of the same windows.
+fn report(a: &Args, p: &Problem, m: Measured, yte: &[usize], fpred: &[usize]) -> serde_json::Value {
+    let correct = m.pred.iter().zip(yte).filter(|(a, b)| a == b).count();
+    let agree = m.pred.iter().zip(fpred).filter(|(a, b)| a == b).count();
     let nte = yte.len().max(1) as f64;
-    let out = serde_json::json!({
-        "impl": which,
+    serde_json::json!({
+        "impl": a.which,
         "version": m.version,
         "notes": m.notes,
-        "threads": threads,
-        "train_windows": ytr.len(),
-        "train_stride": train_stride,
+        "threads": a.threads,
+        "train_windows": p.ytr.len(),
+        "train_stride": a.train_stride,
         "test_windows": yte.len(),
-        "features": w.dim,
-        "C": w.c,
-        "gamma": w.gamma,
+        "features": p.dim,
+        "C": p.c,
+        "gamma": p.gamma,
         "tol": p.tol,
         "fit_s": m.fit_s,
         "fit_cpu_s": m.fit_cpu_s,
@@ -409,8 +444,6 @@ fn main() -> Result<()> {
         "predict_batch_cpu_s_per_window": m.batch_cpu_s / nte,
         "predict_single_median_s": median(m.single_s),
         "test_accuracy": correct as f64 / nte,
-        "agreement_with_footmark_export": (train_stride == 1).then(|| agree as f64 / nte),
-    });
-    println!("{}", serde_json::to_string_pretty(&out)?);
-    Ok(())
+        "agreement_with_footmark_export": (a.train_stride == 1).then(|| agree as f64 / nte),
+    })
 }
