@@ -233,16 +233,24 @@ pub(crate) enum Kind {
         b: Jet,
     },
     Swing {
-        pa: [Jet; 3],
-        pb: [Jet; 3],
-        tha: Jet,
-        thb: Jet,
-        yaw_a: f64,
-        dyaw: f64,
-        height: f64,
+        path: SwingPath,
         /// Footprint the swing leaves.
         from: usize,
     },
+}
+
+/// The foot's path through a swing: quintic Hermite position and pitch between the
+/// toe-off jets (`pa` [m], `tha` [rad]) and the heel-strike jets (`pb`, `thb`), yaw from
+/// `yaw_a` turning by `dyaw` [rad], plus a height bump of `height` [m].
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct SwingPath {
+    pub pa: [Jet; 3],
+    pub pb: [Jet; 3],
+    pub tha: Jet,
+    pub thb: Jet,
+    pub yaw_a: f64,
+    pub dyaw: f64,
+    pub height: f64,
 }
 
 /// Foot pose jets: position [m] of the sensor, yaw, pitch and roll [rad] of the foot
@@ -643,13 +651,15 @@ impl TimelineBuilder<'_> {
             t0: t,
             dur: swing_t,
             kind: Kind::Swing {
-                pa,
-                pb,
-                tha,
-                thb: heel_start_pitch,
-                yaw_a: fp.yaw,
-                dyaw: wrap(next.yaw - fp.yaw),
-                height,
+                path: SwingPath {
+                    pa,
+                    pb,
+                    tha,
+                    thb: heel_start_pitch,
+                    yaw_a: fp.yaw,
+                    dyaw: wrap(next.yaw - fp.yaw),
+                    height,
+                },
                 from: k,
             },
             motion: next.motion,
@@ -682,55 +692,62 @@ pub(crate) fn eval_phase(phase: &Phase, fps: &[Footprint], t: f64) -> Pose {
             }
         }
         Kind::Rock { fp, contact, a, b } => {
-            let f = &fps[fp];
             let u = unit_time(tt, phase.t0, phase.dur);
-            let th = hermite5(a, b, u, phase.dur);
-            // Sensor relative to the contact, foot frame, flat foot.
-            let r = f.p - contact;
-            let rz = rot(f.yaw, 0.0);
-            let r_flat = rz.transpose() * r;
-            let (s, c) = (th.sin(), th.cos());
-            // Ry(th) * r_flat (r_flat.y is 0 up to rounding; kept).
-            let bx = c.scale(r_flat.x) + s.scale(r_flat.z);
-            let by = Jet::constant(r_flat.y);
-            let bz = c.scale(r_flat.z) - s.scale(r_flat.x);
-            let p = [
-                Jet::constant(contact.x) + bx.scale(rz[(0, 0)]) + by.scale(rz[(0, 1)]),
-                Jet::constant(contact.y) + bx.scale(rz[(1, 0)]) + by.scale(rz[(1, 1)]),
-                Jet::constant(contact.z) + bz,
-            ];
-            Pose {
-                p,
-                yaw: Jet::constant(f.yaw),
-                pitch: th,
-                roll: Jet::default(),
-            }
+            rock_pose(&fps[fp], &contact, hermite5(a, b, u, phase.dur))
         }
-        Kind::Swing {
-            pa,
-            pb,
-            tha,
-            thb,
-            yaw_a,
-            dyaw,
-            height,
-            ..
-        } => {
-            let u = unit_time(tt, phase.t0, phase.dur);
-            let d = phase.dur;
-            let mut p = [
-                hermite5(pa[0], pb[0], u, d),
-                hermite5(pa[1], pb[1], u, d),
-                hermite5(pa[2], pb[2], u, d),
-            ];
-            p[2] = p[2] + bump(u).scale(height);
-            let s = hermite5(Jet::constant(0.0), Jet::constant(1.0), u, d);
-            Pose {
-                p,
-                yaw: Jet::constant(yaw_a) + s.scale(dyaw),
-                pitch: hermite5(tha, thb, u, d),
-                roll: Jet::default(),
-            }
-        }
+        Kind::Swing { path, .. } => swing_pose(&path, phase, tt),
+    }
+}
+
+/// Pose of footprint `f`'s foot rotated by pitch `th` about the contact point `contact`
+/// [m].
+fn rock_pose(f: &Footprint, contact: &Vector3<f64>, th: Jet) -> Pose {
+    // Sensor relative to the contact, foot frame, flat foot.
+    let r = f.p - contact;
+    let rz = rot(f.yaw, 0.0);
+    let r_flat = rz.transpose() * r;
+    let (s, c) = (th.sin(), th.cos());
+    // Ry(th) * r_flat (r_flat.y is 0 up to rounding; kept).
+    let bx = c.scale(r_flat.x) + s.scale(r_flat.z);
+    let by = Jet::constant(r_flat.y);
+    let bz = c.scale(r_flat.z) - s.scale(r_flat.x);
+    let p = [
+        Jet::constant(contact.x) + bx.scale(rz[(0, 0)]) + by.scale(rz[(0, 1)]),
+        Jet::constant(contact.y) + bx.scale(rz[(1, 0)]) + by.scale(rz[(1, 1)]),
+        Jet::constant(contact.z) + bz,
+    ];
+    Pose {
+        p,
+        yaw: Jet::constant(f.yaw),
+        pitch: th,
+        roll: Jet::default(),
+    }
+}
+
+/// Pose on the swing `path` of `phase` at time `tt` [s] (inside the phase).
+fn swing_pose(path: &SwingPath, phase: &Phase, tt: f64) -> Pose {
+    let SwingPath {
+        pa,
+        pb,
+        tha,
+        thb,
+        yaw_a,
+        dyaw,
+        height,
+    } = *path;
+    let u = unit_time(tt, phase.t0, phase.dur);
+    let d = phase.dur;
+    let mut p = [
+        hermite5(pa[0], pb[0], u, d),
+        hermite5(pa[1], pb[1], u, d),
+        hermite5(pa[2], pb[2], u, d),
+    ];
+    p[2] = p[2] + bump(u).scale(height);
+    let s = hermite5(Jet::constant(0.0), Jet::constant(1.0), u, d);
+    Pose {
+        p,
+        yaw: Jet::constant(yaw_a) + s.scale(dyaw),
+        pitch: hermite5(tha, thb, u, d),
+        roll: Jet::default(),
     }
 }

@@ -245,48 +245,73 @@ impl CameraGroundTruth {
             };
             last_label.clone_from(&frame.label);
             let dets = detector.detect(&frame.image)?;
-            for d in &dets {
-                if !self.t_nav_marker.contains_key(&d.id) {
-                    out.unmapped_ids.insert(d.id);
-                }
-            }
-            if dets.is_empty() {
-                out.frames_without_tags.push(frame.label);
-            } else {
-                match self.frame_pose(frame.t, &frame.label, &dets, intr) {
-                    Ok(p) => out.poses.push(p),
-                    Err(TagsError::PoseFailed { frame, reason }) => {
-                        out.rejected_frames.push(format!("{frame}: {reason}"))
-                    }
-                    Err(e) => return Err(e),
-                }
-            }
+            self.add_frame(&mut out, frame.t, frame.label, &dets, intr)?;
             progress(out.frames);
             Ok(())
         })?;
-        if out.unreadable_frames.len() == out.frames {
-            if let Some(e) = first_bad {
-                return Err(e);
+        finish(out, first_bad, last_label)
+    }
+
+    /// Adds one read frame's detections to `out`: its unmapped ids, then its pose, its
+    /// rejection (pose failures) or its label among the frames without tags.
+    fn add_frame(
+        &self,
+        out: &mut CameraTrajectory,
+        t: f64,
+        label: String,
+        dets: &[TagDetection],
+        intr: &CameraIntrinsics,
+    ) -> Result<()> {
+        for d in dets {
+            if !self.t_nav_marker.contains_key(&d.id) {
+                out.unmapped_ids.insert(d.id);
             }
         }
-        if out.poses.is_empty() && !out.rejected_frames.is_empty() {
-            return Err(TagsError::PoseFailed {
-                frame: format!("all {} frames", out.frames),
-                reason: out.rejected_frames.join("; "),
-            });
+        if dets.is_empty() {
+            out.frames_without_tags.push(label);
+        } else {
+            match self.frame_pose(t, &label, dets, intr) {
+                Ok(p) => out.poses.push(p),
+                Err(TagsError::PoseFailed { frame, reason }) => {
+                    out.rejected_frames.push(format!("{frame}: {reason}"))
+                }
+                Err(e) => return Err(e),
+            }
         }
-        if out.poses.is_empty() {
-            return Err(TagsError::NoTagFound {
-                frame: if out.frames == 1 {
-                    last_label
-                } else {
-                    format!("any of the {} frames", out.frames)
-                },
-            });
-        }
-        out.poses.sort_by(|a, b| a.t.total_cmp(&b.t));
-        Ok(out)
+        Ok(())
     }
+}
+
+/// The run's result once every frame is read: the first read error when no frame could
+/// be read, an error when no frame gave a pose (the rejections, or `last_label`'s lack of
+/// tags), else the poses in time order.
+fn finish(
+    mut out: CameraTrajectory,
+    first_bad: Option<TagsError>,
+    last_label: String,
+) -> Result<CameraTrajectory> {
+    if out.unreadable_frames.len() == out.frames {
+        if let Some(e) = first_bad {
+            return Err(e);
+        }
+    }
+    if out.poses.is_empty() && !out.rejected_frames.is_empty() {
+        return Err(TagsError::PoseFailed {
+            frame: format!("all {} frames", out.frames),
+            reason: out.rejected_frames.join("; "),
+        });
+    }
+    if out.poses.is_empty() {
+        return Err(TagsError::NoTagFound {
+            frame: if out.frames == 1 {
+                last_label
+            } else {
+                format!("any of the {} frames", out.frames)
+            },
+        });
+    }
+    out.poses.sort_by(|a, b| a.t.total_cmp(&b.t));
+    Ok(out)
 }
 
 /// The mapped corners of one frame and the starting camera pose of their refinement.
