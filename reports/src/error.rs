@@ -61,6 +61,14 @@ pub enum ReportError {
         #[source]
         source: std::io::Error,
     },
+    /// A result file is of another format or format version (names the field).
+    #[error("{}: {message}", path.display())]
+    Format {
+        /// The file.
+        path: PathBuf,
+        /// Which field is wrong, and how.
+        message: String,
+    },
     /// A JSON file could not be parsed.
     #[error("{}: {source}", path.display())]
     Json {

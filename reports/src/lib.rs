@@ -18,6 +18,7 @@ pub mod error;
 pub mod figure;
 pub mod fscore;
 pub mod hallway;
+pub mod input_file;
 pub mod mocap;
 pub mod pdf;
 pub mod precision_recall;

@@ -547,14 +547,8 @@ pub fn write_report(
     Ok(output)
 }
 
-/// Reads a [`ReportInput`] JSON file.
+/// Reads a [`ReportInput`] JSON file (`report-input.json`: format `footmark-report-input`
+/// version 1, or a file without `format` from older versions; see [`crate::input_file`]).
 pub fn read_input(path: &Path) -> Result<ReportInput, ReportError> {
-    let text = std::fs::read_to_string(path).map_err(|source| ReportError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    serde_json::from_str(&text).map_err(|source| ReportError::Json {
-        path: path.to_path_buf(),
-        source,
-    })
+    crate::input_file::read_input_file(path)
 }

@@ -306,7 +306,8 @@ pub fn run_demo(
     let bench = bench_step(&mut input, c.subjects, c.trials, c.seed, &results)?;
     on_step("simulate + tune + train + bench", start);
     let input_path = results.join("report-input.json");
-    write_json(&input_path, &serde_json::to_value(&input)?)?;
+    let file = footmark_reports::input_file::ReportInputFile::new(&input);
+    write_json(&input_path, &serde_json::to_value(file)?)?;
     let report_dir = c.out.join("report");
     let report = write_report(&input, &report_dir, c.png_scale).name_file(&report_dir)?;
     on_step("report", start);

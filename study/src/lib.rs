@@ -13,6 +13,9 @@
 //! - [`train`]: the paper's classifier training protocol (`train`, and the demo's).
 //! - [`table1`]: the simulated motion-capture Table I sweep (demo).
 //! - [`demo`]: the demo's steps (simulate, tune, survey, train, benchmark, report).
+//! - [`classify_run`]: a recording's windows labelled by a trained classifier (`classify`).
+//! - [`summaries`]: the typed `--json` objects of `info`, `detect`, `ins`, `classify` and
+//!   `simulate`.
 //!
 //! Units are SI (m, s, rad, m/s^2), the navigation frame is z-up; time is in s.
 //! Errors are `anyhow` errors that name the file first, then the place, then the cause.
@@ -20,12 +23,14 @@
 #![warn(missing_docs)]
 
 pub mod adaptive;
+pub mod classify_run;
 pub mod collect;
 pub mod demo;
 pub mod detector;
 pub mod fscore;
 pub mod inputs;
 pub mod results;
+pub mod summaries;
 pub mod table1;
 pub mod train;
 pub mod tune;

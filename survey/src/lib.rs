@@ -24,10 +24,12 @@ pub mod layout;
 pub mod map;
 pub mod obs;
 pub mod pipeline;
+pub mod point_report;
 pub mod points;
 pub mod relax;
 pub mod role;
 pub mod sim;
+pub mod summary;
 pub mod uncertainty;
 
 pub use error::{Result, SurveyError};

@@ -1,8 +1,11 @@
 //! The marker map: every marker's pose in the navigation frame, with its uncertainty,
-//! the loop closure and the per-point residuals; JSON (schema version 1) and CSV.
+//! the loop closure and the per-point residuals; JSON (format `footmark-map`, version 1)
+//! and CSV.
 //!
 //! The navigation frame is the frame of the origin marker (marker 1 by default): z up,
-//! metres. See docs/survey.md for the JSON schema.
+//! metres. See docs/survey.md for the JSON schema. A map file without `format` (written
+//! by footmark before the typed result files) is read as version 0: the same content,
+//! identified by `schema_version` 1 alone.
 
 use crate::atomic::write_atomic;
 use crate::error::{Result, SurveyError};
@@ -11,8 +14,16 @@ use nalgebra::{Isometry3, Matrix3, Point3, Quaternion, Translation3, UnitQuatern
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-/// Version of the map JSON schema written by [`MarkerMap::save`].
+/// Version of the map JSON schema written by [`MarkerMap::save`] (the `schema_version`
+/// field, still written so that older footmark versions read new maps).
 pub const SCHEMA_VERSION: u32 = 1;
+
+/// The `format` field of a map JSON file.
+pub const MAP_FORMAT: &str = "footmark-map";
+
+/// The `version` field of the map JSON files this library writes and reads (files without
+/// `format`, from older footmark versions, are version 0 and read as well).
+pub const MAP_VERSION: u32 = 1;
 
 /// One marker of the map.
 #[derive(Debug, Clone, PartialEq)]
@@ -137,7 +148,15 @@ struct MarkerJson {
 
 #[derive(Serialize, Deserialize)]
 struct MapJson {
-    schema_version: u32,
+    /// [`MAP_FORMAT`]; absent in files of older versions.
+    #[serde(default)]
+    format: Option<String>,
+    /// [`MAP_VERSION`]; absent in files of older versions.
+    #[serde(default)]
+    version: Option<u32>,
+    /// [`SCHEMA_VERSION`]: required in files without `format`.
+    #[serde(default)]
+    schema_version: Option<u32>,
     #[serde(default)]
     frame: Option<String>,
     origin_marker: u32,
@@ -151,6 +170,49 @@ struct MapJson {
     residuals: Vec<PointResidual>,
     #[serde(default)]
     certificate: Option<RelaxCertificate>,
+}
+
+/// The identifying fields of a map file, read before the rest.
+#[derive(Deserialize)]
+struct MapTag {
+    #[serde(default)]
+    format: Option<serde_json::Value>,
+    #[serde(default)]
+    version: Option<serde_json::Value>,
+    #[serde(default)]
+    schema_version: Option<serde_json::Value>,
+}
+
+/// Checks the `format`, `version` and `schema_version` of a map file; the message names
+/// the field.
+fn check_tag(tag: &MapTag) -> std::result::Result<(), String> {
+    use serde_json::Value;
+    let schema = || match &tag.schema_version {
+        None | Some(Value::Null) => Ok(()),
+        Some(v) if v.as_u64() == Some(u64::from(SCHEMA_VERSION)) => Ok(()),
+        Some(v) => Err(format!(
+            "unsupported schema_version {v} (this program reads {SCHEMA_VERSION})"
+        )),
+    };
+    match &tag.format {
+        None | Some(Value::Null) => match &tag.schema_version {
+            // version 0: older footmark versions wrote schema_version alone
+            None | Some(Value::Null) => Err(format!(
+                "not a marker map: no `format` (expected \"{MAP_FORMAT}\") and no `schema_version`"
+            )),
+            Some(_) => schema(),
+        },
+        Some(Value::String(f)) if f == MAP_FORMAT => match &tag.version {
+            Some(v) if v.as_u64() == Some(u64::from(MAP_VERSION)) => schema(),
+            Some(v) => Err(format!(
+                "`version`: {MAP_FORMAT} version {v} is not supported (this program reads version {MAP_VERSION})"
+            )),
+            None => Err(format!("`version`: expected the {MAP_FORMAT} version number")),
+        },
+        Some(f) => Err(format!(
+            "`format`: {f} is not a marker map (expected \"{MAP_FORMAT}\")"
+        )),
+    }
 }
 
 impl MarkerMap {
@@ -192,7 +254,9 @@ impl MarkerMap {
     /// The JSON text of the map (schema version [`SCHEMA_VERSION`]).
     pub fn to_json_string(&self) -> String {
         let j = MapJson {
-            schema_version: SCHEMA_VERSION,
+            format: Some(MAP_FORMAT.into()),
+            version: Some(MAP_VERSION),
+            schema_version: Some(SCHEMA_VERSION),
             frame: Some(format!(
                 "navigation frame = frame of marker {}: z up, metres",
                 self.origin
@@ -234,22 +298,23 @@ impl MarkerMap {
         serde_json::to_string_pretty(&j).unwrap_or_else(|_| String::from("{}"))
     }
 
-    /// Parses a map from JSON text; `path` names the source in errors.
+    /// Parses a map from JSON text; `path` names the source in errors. The text must be
+    /// a `footmark-map` of version [`MAP_VERSION`], or a map without `format` (version 0,
+    /// older footmark versions) with `schema_version` [`SCHEMA_VERSION`]; any other
+    /// format or version is an error naming the file and the field.
     pub fn from_json_str(text: &str, path: &Path) -> Result<MarkerMap> {
-        let j: MapJson = serde_json::from_str(text).map_err(|source| SurveyError::Json {
+        let json_error = |source| SurveyError::Json {
             path: path.to_path_buf(),
             source,
-        })?;
+        };
         let content = |message: String| SurveyError::Content {
             path: path.to_path_buf(),
             message,
         };
-        if j.schema_version != SCHEMA_VERSION {
-            return Err(content(format!(
-                "unsupported schema_version {} (this program reads {})",
-                j.schema_version, SCHEMA_VERSION
-            )));
-        }
+        // The tag first: another result file given as a map is named as such.
+        let tag: MapTag = serde_json::from_str(text).map_err(json_error)?;
+        check_tag(&tag).map_err(content)?;
+        let j: MapJson = serde_json::from_str(text).map_err(json_error)?;
         let mut markers = Vec::with_capacity(j.markers.len());
         for m in j.markers {
             let q = Quaternion::new(m.rotation.w, m.rotation.x, m.rotation.y, m.rotation.z);
@@ -287,7 +352,7 @@ impl MarkerMap {
         })
     }
 
-    /// Reads a map JSON file.
+    /// Reads a map JSON file (see [`MarkerMap::from_json_str`] for the versions read).
     pub fn load(path: &Path) -> Result<MarkerMap> {
         let text = std::fs::read_to_string(path).map_err(|source| SurveyError::Io {
             path: path.to_path_buf(),

@@ -4,7 +4,7 @@ use super::common::NameFile;
 use super::common::{print_json, ImuInput};
 use anyhow::Context;
 use footmark_ins::detect::{Detector, DetectorKind, DetectorOverrides, Threshold, WindowMode};
-use serde_json::json;
+use footmark_study::summaries::DetectSummary;
 use std::path::{Path, PathBuf};
 
 /// Detector options shared by `detect`, `ins` and `vicon-eval`. Unset values take the
@@ -98,15 +98,18 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     write_zv_csv(&a.out, log.t(), stat, zv)?;
     let stationary = zv.iter().filter(|&&z| z).count();
     if a.json {
-        print_json(&json!({
-            "file": a.file.display().to_string(),
-            "out": a.out.display().to_string(),
-            "detector": det,
-            "gamma": a.gamma,
-            "samples": log.len(),
-            "zero_velocity_samples": stationary,
-            "zero_velocity_fraction": stationary as f64 / log.len() as f64,
-        }))
+        let v = DetectSummary {
+            format: DetectSummary::format(),
+            version: DetectSummary::version(),
+            file: a.file.display().to_string(),
+            out: a.out.display().to_string(),
+            detector: det,
+            gamma: a.gamma,
+            samples: log.len(),
+            zero_velocity_samples: stationary,
+            zero_velocity_fraction: stationary as f64 / log.len() as f64,
+        };
+        print_json(&serde_json::to_value(&v)?)
     } else {
         eprintln!(
             "{}: {} of {} samples stationary ({:.1} %), written to {}",

@@ -7,7 +7,7 @@
 use super::common::{print_json, ImuInput};
 use footmark_ins::stream::PeriodStats;
 use footmark_io::CsvStream;
-use serde_json::json;
+use footmark_study::summaries::{Gaps, InfoSummary};
 use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
@@ -93,17 +93,22 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let layout = footmark_io::layout_of(&a.file, &a.input.csv_options()).ok();
     let s = summarise(&a)?;
     let layout = layout.map_or("unknown", |l| l.name());
-    let v = json!({
-        "file": a.file.display().to_string(),
-        "layout": layout,
-        "samples": s.samples,
-        "duration_s": s.duration_s,
-        "rate_hz": s.rate_hz,
-        "gaps": { "count": s.gaps, "largest_s": s.largest_gap_s },
-        "has_ground_truth": s.has_ground_truth,
-    });
+    let v = InfoSummary {
+        format: InfoSummary::format(),
+        version: InfoSummary::version(),
+        file: a.file.display().to_string(),
+        layout: layout.to_string(),
+        samples: s.samples,
+        duration_s: s.duration_s,
+        rate_hz: s.rate_hz,
+        gaps: Gaps {
+            count: s.gaps,
+            largest_s: s.largest_gap_s,
+        },
+        has_ground_truth: s.has_ground_truth,
+    };
     if a.json {
-        print_json(&v)
+        print_json(&serde_json::to_value(&v)?)
     } else {
         println!("{}", a.file.display());
         println!("  layout           {layout}");

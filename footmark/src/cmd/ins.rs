@@ -26,7 +26,9 @@ use footmark_ins::ekf::{self, BiasConfig, EkfConfig, EkfPreset};
 use footmark_ins::stream::{self, InsStream, InsSummary, StreamThreshold, ZvSource};
 use footmark_io::{StateBlock, TrajectoryFormat, TrajectoryLines};
 use nalgebra::Vector3;
-use serde_json::{json, Value};
+use footmark_study::summaries::{
+    AdaptiveSummary, AutoGamma, InsLag, InsPhases, InsRunSummary, ZeroVelocitySummary,
+};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -356,30 +358,35 @@ impl Plan {
     }
 
     /// The `zero_velocity` object of the JSON output.
-    fn zv_json(&self) -> Value {
+    fn zv_summary(&self) -> ZeroVelocitySummary {
         match &self.zv {
-            ZvPlan::File(p) => json!({ "file": p.display().to_string() }),
-            ZvPlan::Fixed { detector, gamma } => json!({ "detector": detector, "gamma": gamma }),
-            ZvPlan::Auto { detector, params } => json!({
-                "detector": detector,
-                "gamma": { "auto": params },
-            }),
+            ZvPlan::File(p) => ZeroVelocitySummary::File {
+                file: p.display().to_string(),
+            },
+            ZvPlan::Fixed { detector, gamma } => ZeroVelocitySummary::Fixed {
+                detector: *detector,
+                gamma: *gamma,
+            },
+            ZvPlan::Auto { detector, params } => ZeroVelocitySummary::Auto {
+                detector: *detector,
+                gamma: AutoGamma { auto: *params },
+            },
             ZvPlan::Adaptive {
                 detector,
                 model_path,
                 params,
                 ..
-            } => json!({
-                "detector": detector,
-                "gamma": "per-sample",
-                "adaptive": {
-                    "model": model_path.display().to_string(),
-                    "gamma_walk": params.gamma_walk,
-                    "gamma_run": params.gamma_run,
-                    "hop": params.hop,
-                    "filter": params.filter,
+            } => ZeroVelocitySummary::Adaptive {
+                detector: *detector,
+                gamma: "per-sample".into(),
+                adaptive: AdaptiveSummary {
+                    model: model_path.display().to_string(),
+                    gamma_walk: params.gamma_walk,
+                    gamma_run: params.gamma_run,
+                    hop: params.hop,
+                    filter: params.filter,
                 },
-            }),
+            },
         }
     }
 }
@@ -447,7 +454,7 @@ struct Outcome {
     zv_share: Option<ZvShare>,
     rate_hz: f64,
     nominal_lag_samples: Option<usize>,
-    phases: Value,
+    phases: Option<InsPhases>,
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
@@ -560,10 +567,10 @@ fn run_batch(plan: &Plan, input: &ImuInput, start: Instant) -> anyhow::Result<Ou
         zv_share,
         rate_hz: log.rate_hz(),
         nominal_lag_samples: None,
-        phases: json!({
-            "read": t_read,
-            "zero_velocity": t_zv - t_read,
-            "ekf_and_write": elapsed - t_zv,
+        phases: Some(InsPhases {
+            read: t_read,
+            zero_velocity: t_zv - t_read,
+            ekf_and_write: elapsed - t_zv,
         }),
     })
 }
@@ -596,7 +603,7 @@ fn run_blocks(plan: &Plan, input: &ImuInput) -> anyhow::Result<Outcome> {
         zv_share: Some(share),
         rate_hz: s.rate_hz,
         nominal_lag_samples: Some(s.nominal_lag_samples),
-        phases: Value::Null,
+        phases: None,
     })
 }
 
@@ -766,7 +773,7 @@ fn run_live(plan: &Plan, input: &ImuInput, flush_every: usize) -> anyhow::Result
         rate_hz: rate,
         // the automatic threshold's part is known once its rate is
         nominal_lag_samples: Some(ins.nominal_lag_samples().max(lag)),
-        phases: Value::Null,
+        phases: None,
     })
 }
 
@@ -800,47 +807,47 @@ fn lag_parts(plan: &Plan) -> String {
     }
 }
 
+/// The `--json` object of a run that took `elapsed` seconds.
+fn summary(plan: &Plan, o: &Outcome, elapsed: f64) -> InsRunSummary {
+    let s = &o.summary;
+    let rate = o.rate_hz;
+    InsRunSummary {
+        format: InsRunSummary::format(),
+        version: InsRunSummary::version(),
+        file: plan.file.display().to_string(),
+        out: plan.out_name(),
+        mode: o.mode.into(),
+        samples: s.samples,
+        zero_velocity: plan.zv_summary(),
+        zero_velocity_fraction: s.zero_velocity_samples as f64 / s.samples.max(1) as f64,
+        ekf: plan.ekf,
+        smoother: plan.smoother,
+        final_position_m: s.final_position_m,
+        path_length_m: s.path_length_m,
+        elapsed_s: elapsed,
+        samples_per_s: s.samples as f64 / elapsed,
+        rate_hz: rate,
+        peak_rss_bytes: peak_rss_bytes(),
+        zero_velocity_share: o.zv_share,
+        phases_s: o.phases,
+        lag: o.nominal_lag_samples.map(|lag| InsLag {
+            nominal_samples: lag,
+            nominal_s: lag as f64 / rate,
+            max_samples: s.lag_max_samples,
+            max_s: s.lag_max_s,
+            mean_samples: s.lag_mean_samples,
+            mean_s: s.lag_mean_samples / rate,
+            max_live_samples: s.lag_max_live_samples,
+            live_states: s.live_states,
+        }),
+    }
+}
+
 /// Prints the result: one JSON object (stdout; stderr when the states went to stdout)
 /// or one line on stderr.
 fn report(plan: &Plan, o: &Outcome, elapsed: f64) -> anyhow::Result<()> {
-    let s = &o.summary;
-    let [x, y, z] = s.final_position_m;
     if plan.json {
-        let rate = o.rate_hz;
-        let mut v = json!({
-            "file": plan.file.display().to_string(),
-            "out": plan.out_name(),
-            "mode": o.mode,
-            "samples": s.samples,
-            "zero_velocity": plan.zv_json(),
-            "zero_velocity_fraction": s.zero_velocity_samples as f64 / s.samples.max(1) as f64,
-            "ekf": plan.ekf,
-            "smoother": plan.smoother,
-            "final_position_m": [x, y, z],
-            "path_length_m": s.path_length_m,
-            "elapsed_s": elapsed,
-            "samples_per_s": s.samples as f64 / elapsed,
-            "rate_hz": rate,
-            "peak_rss_bytes": peak_rss_bytes(),
-        });
-        if let Some(share) = &o.zv_share {
-            v["zero_velocity_share"] = json!(share);
-        }
-        if !o.phases.is_null() {
-            v["phases_s"] = o.phases.clone();
-        }
-        if let Some(lag) = o.nominal_lag_samples {
-            v["lag"] = json!({
-                "nominal_samples": lag,
-                "nominal_s": lag as f64 / rate,
-                "max_samples": s.lag_max_samples,
-                "max_s": s.lag_max_s,
-                "mean_samples": s.lag_mean_samples,
-                "mean_s": s.lag_mean_samples / rate,
-                "max_live_samples": s.lag_max_live_samples,
-                "live_states": s.live_states,
-            });
-        }
+        let v = serde_json::to_value(summary(plan, o, elapsed))?;
         if plan.out.is_none() {
             // the states are on stdout: keep it one CSV
             eprintln!("{}", serde_json::to_string(&v)?);
@@ -849,6 +856,8 @@ fn report(plan: &Plan, o: &Outcome, elapsed: f64) -> anyhow::Result<()> {
             print_json(&v)
         }
     } else {
+        let s = &o.summary;
+        let [x, y, z] = s.final_position_m;
         eprintln!(
             "{}: {} samples, path {:.2} m, end ({:.3}, {:.3}, {:.3}) m, written to {}",
             plan.file.display(),

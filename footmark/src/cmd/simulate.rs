@@ -7,6 +7,7 @@ use footmark_sim::{
     self as sim, classifier_session, hallway_campaign, mocap_options, mocap_session, MotionType,
     SensorModel, SimOptions, SimTrial, Subject,
 };
+use footmark_study::summaries::SimulateSummary;
 use rayon::prelude::*;
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
@@ -180,18 +181,20 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         .flatten()
         .filter_map(|t| t["samples"].as_u64())
         .sum();
-    let summary = json!({
-        "scenario": index["scenario"],
-        "seed": a.seed,
-        "subjects": a.subjects,
-        "out": a.out.display().to_string(),
-        "index": index_path.display().to_string(),
-        "trials": trials,
-        "samples": samples,
-        "elapsed_s": started.elapsed().as_secs_f64(),
-    });
+    let summary = SimulateSummary {
+        format: SimulateSummary::format(),
+        version: SimulateSummary::version(),
+        scenario: index["scenario"].as_str().unwrap_or_default().to_string(),
+        seed: a.seed,
+        subjects: a.subjects,
+        out: a.out.display().to_string(),
+        index: index_path.display().to_string(),
+        trials,
+        samples,
+        elapsed_s: started.elapsed().as_secs_f64(),
+    };
     if a.json {
-        print_json(&summary)
+        print_json(&serde_json::to_value(&summary)?)
     } else {
         let what = match index["files"].as_array() {
             // a survey writes files, no IMU trials

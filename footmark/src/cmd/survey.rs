@@ -5,15 +5,15 @@
 use super::common::print_json;
 use super::common::NameFile;
 use anyhow::Context;
-use footmark_survey::chain::{position_errors, MarkerFitter};
+use footmark_survey::chain::MarkerFitter;
 use footmark_survey::instrument::{InstrumentSpec, ARC_SECOND_RAD};
 use footmark_survey::layout::{Layout, MarkerLayout};
 use footmark_survey::obs::Survey;
 use footmark_survey::pipeline::Surveyor;
-use footmark_survey::points::{load_survey, AssembleOptions, Repeat, Unmatched};
+use footmark_survey::points::{load_survey, AssembleOptions};
+use footmark_survey::summary::{RepeatedPoint, SurveySummary, TruthErrors, UnmatchedPoint};
 use footmark_survey::uncertainty::{Ellipse, MonteCarlo};
 use footmark_survey::MarkerMap;
-use serde_json::json;
 use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
@@ -95,19 +95,22 @@ fn load(
     path: &std::path::Path,
     pass: &str,
     opt: &AssembleOptions,
-    repeats: &mut Vec<(String, Repeat)>,
-    unmatched: &mut Vec<(String, String, Unmatched)>,
+    repeats: &mut Vec<RepeatedPoint>,
+    unmatched: &mut Vec<UnmatchedPoint>,
 ) -> anyhow::Result<Survey> {
     let a = load_survey(path, opt)?;
     a.survey
         .check_links()
         .map_err(|m| anyhow::anyhow!("{}: {m}", path.display()))?;
-    repeats.extend(a.repeats.into_iter().map(|r| (pass.to_string(), r)));
-    unmatched.extend(
-        a.unmatched
-            .into_iter()
-            .map(|u| (pass.to_string(), path.display().to_string(), u)),
-    );
+    repeats.extend(a.repeats.into_iter().map(|repeat| RepeatedPoint {
+        pass: pass.to_string(),
+        repeat,
+    }));
+    unmatched.extend(a.unmatched.into_iter().map(|point| UnmatchedPoint {
+        pass: pass.to_string(),
+        file: path.display().to_string(),
+        point,
+    }));
     Ok(a.survey)
 }
 
@@ -147,8 +150,8 @@ struct Passes {
     forward: Survey,
     backward: Option<Survey>,
     extra: Vec<Survey>,
-    repeats: Vec<(String, Repeat)>,
-    unmatched: Vec<(String, String, Unmatched)>,
+    repeats: Vec<RepeatedPoint>,
+    unmatched: Vec<UnmatchedPoint>,
 }
 
 fn load_passes(a: &Args) -> anyhow::Result<Passes> {
@@ -221,77 +224,24 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         map.save_csv(c).name_file(c)?;
     }
     let truth_errors = match &a.truth {
-        Some(p) => Some(truth_errors(
-            map,
-            &result.forward_map,
-            &MarkerMap::load(p)?,
-        )?),
+        Some(p) => Some(
+            TruthErrors::compare(map, &result.forward_map, &MarkerMap::load(p)?)
+                .context("comparing with the truth")?,
+        ),
         None => None,
     };
     if a.json {
-        return print_json(&summary(&a, map, &passes, truth_errors));
+        let s = SurveySummary::new(
+            a.out.display().to_string(),
+            map,
+            passes.repeats,
+            passes.unmatched,
+            truth_errors,
+        );
+        return print_json(&serde_json::to_value(&s)?);
     }
     print_text(&a, map, &passes, truth_errors.as_ref());
     Ok(())
-}
-
-/// Position errors [m] of the map and of the forward pass alone against `truth`.
-fn truth_errors(
-    map: &MarkerMap,
-    forward: &MarkerMap,
-    truth: &MarkerMap,
-) -> anyhow::Result<serde_json::Value> {
-    let e = position_errors(map, truth).context("comparing with the truth")?;
-    let ef = position_errors(forward, truth).context("comparing with the truth")?;
-    let stats = |v: &[(u32, f64)]| {
-        let n = v.len().max(1) as f64;
-        json!({
-            "mean_m": v.iter().map(|x| x.1).sum::<f64>() / n,
-            "max_m": v.iter().map(|x| x.1).fold(0.0, f64::max),
-            "per_marker_m": v.iter().map(|(id, x)| json!({"id": id, "error_m": x})).collect::<Vec<_>>(),
-        })
-    };
-    Ok(json!({ "map": stats(&e), "forward_only": stats(&ef) }))
-}
-
-/// The `--json` object.
-fn summary(
-    a: &Args,
-    map: &MarkerMap,
-    passes: &Passes,
-    truth_errors: Option<serde_json::Value>,
-) -> serde_json::Value {
-    let (repeats, unmatched) = (&passes.repeats, &passes.unmatched);
-    let lc = map.loop_closure;
-    let largest = map.largest_residual();
-    let flagged: Vec<_> = map
-        .residuals
-        .iter()
-        .filter(|r| r.flagged)
-        .map(|r| {
-            json!({"station": r.station, "pass": r.pass, "marker": r.marker, "role": r.role, "norm_m": r.norm_m})
-        })
-        .collect();
-    json!({
-        "out": a.out.display().to_string(),
-        "method": map.method,
-        "markers": map.markers.iter().map(|m| {
-            let p = m.position();
-            json!({"id": m.id, "position": [p.x, p.y, p.z], "yaw_deg": m.yaw().to_degrees(),
-                   "sigma_ellipse": Ellipse::from_covariance(&m.covariance)})
-        }).collect::<Vec<_>>(),
-        "loop_closure_m": lc.map(|l| l.translation_m),
-        "loop_closure_deg": lc.map(|l| l.rotation_deg),
-        "loop_closure_percent": lc.map(|l| l.percent),
-        "path_length_m": lc.map(|l| l.path_length_m),
-        "largest_residual_m": largest.map(|r| r.norm_m),
-        "largest_residual": largest.map(|r| json!({"station": r.station, "pass": r.pass, "marker": r.marker, "role": r.role})),
-        "flagged_points": flagged,
-        "certificate": map.certificate,
-        "truth_errors": truth_errors,
-        "repeated_points": repeats.iter().map(|(pass, r)| json!({"pass": pass, "station": r.station, "marker": r.marker, "role": r.role, "shots": r.shots, "spread_m": r.spread_m, "flagged": r.flagged})).collect::<Vec<_>>(),
-        "unmatched_points": unmatched.iter().map(|(pass, file, u)| json!({"pass": pass, "file": file, "line": u.line, "id": u.id, "reason": u.reason})).collect::<Vec<_>>(),
-    })
 }
 
 /// The text report: the markers, then the loop closure and residuals.
@@ -299,7 +249,7 @@ fn print_text(
     a: &Args,
     map: &MarkerMap,
     passes: &Passes,
-    truth_errors: Option<&serde_json::Value>,
+    truth_errors: Option<&TruthErrors>,
 ) {
     println!("map ({:?}) written to {}", map.method, a.out.display());
     for m in &map.markers {
@@ -326,7 +276,7 @@ fn print_text(
     if let Some(t) = truth_errors {
         println!(
             "  vs truth: map mean {:.4} m, forward-only mean {:.4} m",
-            t["map"]["mean_m"], t["forward_only"]["mean_m"]
+            t.map.mean_m, t.forward_only.mean_m
         );
     }
 }
@@ -358,7 +308,7 @@ fn print_checks(map: &MarkerMap, passes: &Passes) {
             f.norm_m * 1e3
         );
     }
-    for (pass, r) in passes.repeats.iter().filter(|(_, r)| r.flagged) {
+    for RepeatedPoint { pass, repeat: r } in passes.repeats.iter().filter(|r| r.repeat.flagged) {
         println!(
             "  REPEATS DISAGREE: marker {} {} at {} ({pass}): {} shots, spread {:.2} mm",
             r.marker,
@@ -374,7 +324,7 @@ fn print_checks(map: &MarkerMap, passes: &Passes) {
             passes.repeats.len()
         );
     }
-    for (pass, file, u) in &passes.unmatched {
+    for UnmatchedPoint { pass, file, point: u } in &passes.unmatched {
         println!("  SKIPPED ({pass}) {file}:{}: {}", u.line, u.reason);
     }
 }
