@@ -23,6 +23,7 @@ use footmark_ins::adaptive::{
 };
 use footmark_ins::detect::{decide, Detector, Threshold, Window};
 use footmark_ins::ekf::{self, BiasConfig, EkfConfig, EkfPreset};
+use footmark_ins::stream::live::LiveRun;
 use footmark_ins::stream::{self, InsStream, InsSummary, StreamThreshold, ZvSource};
 use footmark_io::{StateBlock, TrajectoryFormat, TrajectoryLines};
 use nalgebra::Vector3;
@@ -630,6 +631,55 @@ fn stream_error(plan: &Plan, e: stream::StreamError, what: &str) -> anyhow::Erro
     }
 }
 
+/// A library error of the live path: a write error as it is, others as [`stream_error`].
+fn live_error(plan: &Plan, e: stream::StreamError, what: &str) -> anyhow::Error {
+    match e {
+        stream::StreamError::Write(e) => e.into(),
+        e => stream_error(plan, e, what),
+    }
+}
+
+/// The states of the live run of `go` written to `plan.out` (atomically) or standard
+/// output, flushed every `flush_every` states.
+fn write_live(
+    plan: &Plan,
+    flush_every: usize,
+    go: &mut dyn FnMut(&mut dyn FnMut(&StateBlock) -> std::io::Result<()>) -> anyhow::Result<LiveRun>,
+) -> anyhow::Result<LiveRun> {
+    let format = (plan.out.as_deref()).map_or(TrajectoryFormat::Csv, TrajectoryFormat::from_path);
+    let Some(p) = &plan.out else {
+        let mut w = TrajectoryLines::new(std::io::stdout().lock(), format, flush_every)?;
+        let r = go(&mut |b: &StateBlock| push_states(&mut w, b))?;
+        drop(w.finish()?);
+        return Ok(r);
+    };
+    let mut result = None;
+    footmark_core::atomic::write_atomic(p, |w: &mut dyn Write| {
+        let mut w = TrajectoryLines::new(w, format, flush_every)?;
+        let r = go(&mut |b: &StateBlock| push_states(&mut w, b));
+        w.finish()?;
+        let failed = r.as_ref().err().map(|e| std::io::Error::other(format!("{e:#}")));
+        result = Some(r);
+        failed.map_or(Ok(()), Err)
+    })
+    .or_else(|e| match &result {
+        Some(Err(_)) => Ok(()),
+        _ => Err(e),
+    })
+    .with_context(|| format!("writing {}", p.display()))?;
+    match result {
+        Some(r) => r,
+        None => bail!("writing {}: nothing was written", p.display()),
+    }
+}
+
+fn push_states<W: Write>(w: &mut TrajectoryLines<W>, b: &StateBlock) -> std::io::Result<()> {
+    for (t, s) in b.t.iter().zip(&b.states) {
+        w.push(*t, s)?;
+    }
+    Ok(())
+}
+
 fn run_live(plan: &Plan, input: &ImuInput, flush_every: usize) -> anyhow::Result<Outcome> {
     let stdin = plan.file.as_os_str() == "-";
     let what = if stdin {
@@ -637,7 +687,6 @@ fn run_live(plan: &Plan, input: &ImuInput, flush_every: usize) -> anyhow::Result
     } else {
         plan.file.display().to_string()
     };
-    let name = PathBuf::from(&what);
     let reader: Box<dyn std::io::Read + Send> = if stdin {
         Box::new(std::io::stdin())
     } else {
@@ -645,8 +694,8 @@ fn run_live(plan: &Plan, input: &ImuInput, flush_every: usize) -> anyhow::Result
             std::fs::File::open(&plan.file).with_context(|| format!("reading IMU file {what}"))?,
         )
     };
-    let opts = input.csv_options();
-    let mut csv = footmark_io::CsvStream::from_reader(&name, reader, &opts)
+    let name = PathBuf::from(&what);
+    let mut csv = footmark_io::CsvStream::from_reader(&name, reader, &input.csv_options())
         .map_err(|e| stream_error(plan, e.into(), &what))?;
     let mut ins = InsStream::new(plan.ekf, plan.zv_source(), &what)
         .map_err(|e| stream_error(plan, e, &what))?;
@@ -663,99 +712,11 @@ fn run_live(plan: &Plan, input: &ImuInput, flush_every: usize) -> anyhow::Result
         ZvPlan::Adaptive { model, .. } => Some(model.as_ref()),
         _ => None,
     };
-    let mut periods = stream::PeriodStats::new();
-    let mut rate_checked = false;
-    let mut go =
-        |lines: &mut dyn FnMut(&StateBlock) -> std::io::Result<()>| -> anyhow::Result<InsSummary> {
-            let mut out = StateBlock::default();
-            loop {
-                let b = csv
-                    .next_line()
-                    .map_err(|e| stream_error(plan, e.into(), &what))?;
-                let Some(b) = b else { break };
-                for i in 0..b.len() {
-                    periods.push(b.t[i]);
-                    ins.push(b.t[i], b.accel[i], b.gyro[i], None, &mut out)
-                        .map_err(|e| stream_error(plan, e, &what))?;
-                }
-                // fail fast on a model made for another rate (checked again at the end)
-                if let (Some(m), false) = (model, rate_checked) {
-                    if periods.samples() as usize > m.features.window.k {
-                        stream::check_rate(m, periods.rate_hz(), &what)
-                            .map_err(|e| stream_error(plan, e.into(), &what))?;
-                        rate_checked = true;
-                    }
-                }
-                if !out.is_empty() {
-                    lines(&out)?;
-                    out.t.clear();
-                    out.states.clear();
-                }
-            }
-            csv.finish()
-                .map_err(|e| stream_error(plan, e.into(), &what))?;
-            if let Some(m) = model {
-                stream::check_rate(m, periods.rate_hz(), &what)
-                    .map_err(|e| stream_error(plan, e.into(), &what))?;
-            }
-            let s = ins
-                .finish(&mut out)
-                .map_err(|e| stream_error(plan, e, &what))?;
-            lines(&out)?;
-            Ok(s)
-        };
-    let format = plan
-        .out
-        .as_deref()
-        .map_or(TrajectoryFormat::Csv, TrajectoryFormat::from_path);
-    let summary = match &plan.out {
-        None => {
-            let stdout = std::io::stdout().lock();
-            let mut w = TrajectoryLines::new(stdout, format, flush_every)?;
-            let s = go(&mut |b: &StateBlock| {
-                for (t, s) in b.t.iter().zip(&b.states) {
-                    w.push(*t, s)?;
-                }
-                Ok(())
-            })?;
-            drop(w.finish()?);
-            s
-        }
-        Some(p) => {
-            let mut result = None;
-            footmark_core::atomic::write_atomic(p, |w: &mut dyn Write| {
-                let mut w = TrajectoryLines::new(w, format, flush_every)?;
-                let r = go(&mut |b: &StateBlock| {
-                    for (t, s) in b.t.iter().zip(&b.states) {
-                        w.push(*t, s)?;
-                    }
-                    Ok(())
-                });
-                w.finish()?;
-                match r {
-                    Ok(s) => {
-                        result = Some(Ok(s));
-                        Ok(())
-                    }
-                    Err(e) => {
-                        let msg = format!("{e:#}");
-                        result = Some(Err(e));
-                        Err(std::io::Error::other(msg))
-                    }
-                }
-            })
-            .or_else(|e| match &result {
-                Some(Err(_)) => Ok(()),
-                _ => Err(e),
-            })
-            .with_context(|| format!("writing {}", p.display()))?;
-            match result {
-                Some(r) => r?,
-                None => bail!("writing {}: nothing was written", p.display()),
-            }
-        }
-    };
-    let rate = periods.rate_hz();
+    let run = write_live(plan, flush_every, &mut |sink| {
+        stream::live::run_live(&mut csv, &mut ins, model, &what, sink)
+            .map_err(|e| live_error(plan, e, &what))
+    })?;
+    let (summary, rate) = (run.summary, run.periods.rate_hz());
     eprintln!(
         "{what}: lag of the states behind the input: at most {} samples ({:.3} s), mean {:.1} samples ({:.3} s at {:.1} Hz); {} of {} states came out before the input ended",
         summary.lag_max_samples,

@@ -24,6 +24,7 @@
 
 pub mod adaptive;
 pub mod auto;
+pub mod live;
 pub mod period;
 
 pub use adaptive::StreamingSchedule;
