@@ -7,8 +7,8 @@
 use crate::atomic::write_atomic;
 use crate::error::Result;
 use crate::points::{
-    assemble, station_name, AssembleOptions, Kind, NameScheme, PointFile, RawShot, Record,
-    Repeat, Setup,
+    assemble, station_name, AssembleOptions, Kind, NameScheme, PointFile, RawShot, Record, Repeat,
+    Setup,
 };
 use serde::Serialize;
 use std::path::Path;

@@ -26,10 +26,10 @@ use footmark_ins::ekf::{self, BiasConfig, EkfConfig, EkfPreset};
 use footmark_ins::stream::live::LiveRun;
 use footmark_ins::stream::{self, InsStream, InsSummary, StreamThreshold, ZvSource};
 use footmark_io::{StateBlock, TrajectoryFormat, TrajectoryLines};
-use nalgebra::Vector3;
 use footmark_study::summaries::{
     AdaptiveSummary, AutoGamma, InsLag, InsPhases, InsRunSummary, ZeroVelocitySummary,
 };
+use nalgebra::Vector3;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -226,34 +226,38 @@ pub struct Plan {
 
 pub use footmark_study::adaptive::adaptive_params;
 
+/// Where the zero-velocity flags come from, by the flags.
+fn zv_plan(a: &Args) -> anyhow::Result<ZvPlan> {
+    if let Some(p) = &a.zv {
+        return Ok(ZvPlan::File(p.clone()));
+    }
+    // the window is checked against the recording's length when it is known
+    let detector = a.det.build(Detector::paper(), usize::MAX)?;
+    Ok(match (&a.adaptive, a.gamma_walk, a.gamma_run) {
+        (Some(m), Some(gw), Some(gr)) => {
+            let model = Model::load(m)?;
+            let params = adaptive_params(&model, gw, gr);
+            ZvPlan::Adaptive {
+                detector,
+                model_path: m.clone(),
+                model: Box::new(model),
+                params,
+            }
+        }
+        _ => match a.gamma {
+            Some(gamma) => ZvPlan::Fixed { detector, gamma },
+            None => ZvPlan::Auto {
+                detector,
+                params: AutoThreshold::default(),
+            },
+        },
+    })
+}
+
 impl Plan {
     pub fn from_args(a: &Args) -> anyhow::Result<Self> {
         let ekf = a.ekf.config()?;
-        let zv = if let Some(p) = &a.zv {
-            ZvPlan::File(p.clone())
-        } else {
-            // the window is checked against the recording's length when it is known
-            let detector = a.det.build(Detector::paper(), usize::MAX)?;
-            match (&a.adaptive, a.gamma_walk, a.gamma_run) {
-                (Some(m), Some(gw), Some(gr)) => {
-                    let model = Model::load(m)?;
-                    let params = adaptive_params(&model, gw, gr);
-                    ZvPlan::Adaptive {
-                        detector,
-                        model_path: m.clone(),
-                        model: Box::new(model),
-                        params,
-                    }
-                }
-                _ => match a.gamma {
-                    Some(gamma) => ZvPlan::Fixed { detector, gamma },
-                    None => ZvPlan::Auto {
-                        detector,
-                        params: AutoThreshold::default(),
-                    },
-                },
-            }
-        };
+        let zv = zv_plan(a)?;
         let stdin = a.file.as_os_str() == "-";
         let mode = if a.stream {
             Mode::Live {
@@ -498,11 +502,10 @@ fn write_blocks<T>(
     }
 }
 
-fn run_batch(plan: &Plan, input: &ImuInput, start: Instant) -> anyhow::Result<Outcome> {
-    let log = input.read(&plan.file)?;
-    let mut zv_share = None;
-    let t_read = start.elapsed().as_secs_f64();
-    let zv = match &plan.zv {
+/// The zero-velocity flags of `log` (batch path): read from `--zv`, or detected, with the
+/// detected share (a warning when it is implausible).
+fn batch_flags(plan: &Plan, log: &ImuLog) -> anyhow::Result<(Vec<bool>, Option<ZvShare>)> {
+    match &plan.zv {
         ZvPlan::File(p) => {
             let zv = read_zv_csv(p)?;
             if zv.len() != log.len() {
@@ -513,25 +516,27 @@ fn run_batch(plan: &Plan, input: &ImuInput, start: Instant) -> anyhow::Result<Ou
                     log.len()
                 );
             }
-            zv
+            Ok((zv, None))
         }
         ZvPlan::Fixed { detector, .. }
         | ZvPlan::Auto { detector, .. }
         | ZvPlan::Adaptive { detector, .. } => {
             detector.validate(log.len()).context("detector options")?;
-            let stat = detector.statistic(&log)?;
-            let gamma = threshold(plan, &log, &stat)?;
+            let stat = detector.statistic(log)?;
+            let gamma = threshold(plan, log, &stat)?;
             let zv = decide(&stat, &gamma)?;
             let share = ZvShare::measure(&stat, &zv, log.rate_hz());
             if let Some(w) = share.warning() {
                 crate::json_out::warn(format!("{}: {w}", plan.file.display()));
             }
-            zv_share = Some(share);
-            zv
+            Ok((zv, Some(share)))
         }
-    };
-    let t_zv = start.elapsed().as_secs_f64();
-    // The EKF runs on this thread while a second one formats and writes finished chunks.
+    }
+}
+
+/// The filter (or smoother) over `log` with the flags `zv`, its states written as they
+/// are finished (the EKF runs on this thread while a second one formats and writes).
+fn batch_filter(plan: &Plan, log: &ImuLog, zv: &[bool]) -> anyhow::Result<InsSummary> {
     let mut summary = InsSummary {
         samples: log.len(),
         zero_velocity_samples: zv.iter().filter(|&&z| z).count(),
@@ -556,11 +561,20 @@ fn run_batch(plan: &Plan, input: &ImuInput, start: Instant) -> anyhow::Result<Ou
             done += n;
             sink(b).map_err(anyhow::Error::from)
         };
-        ekf::smoother::run_chunked_with(&log, &zv, &plan.ekf, plan.smoother, 1 << 16, f)
+        ekf::smoother::run_chunked_with(log, zv, &plan.ekf, plan.smoother, 1 << 16, f)
             .with_context(|| format!("EKF on {}", plan.file.display()))
     })?;
     let last = prev.unwrap_or_default();
     summary.final_position_m = [last.x, last.y, last.z];
+    Ok(summary)
+}
+
+fn run_batch(plan: &Plan, input: &ImuInput, start: Instant) -> anyhow::Result<Outcome> {
+    let log = input.read(&plan.file)?;
+    let t_read = start.elapsed().as_secs_f64();
+    let (zv, zv_share) = batch_flags(plan, &log)?;
+    let t_zv = start.elapsed().as_secs_f64();
+    let summary = batch_filter(plan, &log, &zv)?;
     let elapsed = start.elapsed().as_secs_f64();
     Ok(Outcome {
         summary,
@@ -644,7 +658,9 @@ fn live_error(plan: &Plan, e: stream::StreamError, what: &str) -> anyhow::Error 
 fn write_live(
     plan: &Plan,
     flush_every: usize,
-    go: &mut dyn FnMut(&mut dyn FnMut(&StateBlock) -> std::io::Result<()>) -> anyhow::Result<LiveRun>,
+    go: &mut dyn FnMut(
+        &mut dyn FnMut(&StateBlock) -> std::io::Result<()>,
+    ) -> anyhow::Result<LiveRun>,
 ) -> anyhow::Result<LiveRun> {
     let format = (plan.out.as_deref()).map_or(TrajectoryFormat::Csv, TrajectoryFormat::from_path);
     let Some(p) = &plan.out else {
@@ -658,7 +674,10 @@ fn write_live(
         let mut w = TrajectoryLines::new(w, format, flush_every)?;
         let r = go(&mut |b: &StateBlock| push_states(&mut w, b));
         w.finish()?;
-        let failed = r.as_ref().err().map(|e| std::io::Error::other(format!("{e:#}")));
+        let failed = r
+            .as_ref()
+            .err()
+            .map(|e| std::io::Error::other(format!("{e:#}")));
         result = Some(r);
         failed.map_or(Ok(()), Err)
     })

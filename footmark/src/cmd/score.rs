@@ -10,6 +10,7 @@ use footmark_benchmark::single::{
 use footmark_benchmark::triggers::{read_triggers, ClockMode};
 use footmark_benchmark::FrameAlignment;
 use footmark_io::{read_trajectory, ExternalTrajectory, TrajFrame, TrajInFormat, TrajReadOptions};
+use footmark_reports::score_track::ScoreTrackFigure;
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args, Debug)]
@@ -193,51 +194,9 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         marker_score: None,
         plot: None,
     };
-    let figure = if let Some(tp) = &a.truth {
-        let opts = dense_options(&a)?;
-        let truth = read(tp, a.truth_format, a.truth_frame, a.truth_rate)?;
-        report.truth = Some(source(tp, &truth));
-        let s = score_dense(
-            &est.traj,
-            est.has_attitude,
-            &truth.traj,
-            truth.has_attitude,
-            &opts,
-        )
-        .with_context(|| format!("scoring {} against {}", a.estimate.display(), tp.display()))?;
-        let fig = footmark_reports::score_track::ScoreTrackFigure {
-            title: file_name(&a.estimate),
-            alignment: s.alignment.name().into(),
-            truth: s.truth.clone(),
-            estimate: s.estimate.clone(),
-            markers: Vec::new(),
-        };
-        report.dense = Some(s);
-        fig
-    } else {
-        let alignment = marker_alignment(&a)?;
-        let m = marker_inputs(&a)?;
-        let s = score_markers(
-            &est.traj,
-            &m.presses,
-            &m.visited,
-            m.route.as_deref(),
-            m.clock,
-            alignment,
-        )
-        .with_context(|| format!("scoring {} at {}", a.estimate.display(), m.source.triggers))?;
-        let visited = m.visited;
-        report.markers = Some(m.source);
-        let tr = s.score.transform;
-        let fig = footmark_reports::score_track::ScoreTrackFigure {
-            title: file_name(&a.estimate),
-            alignment: alignment.label().into(),
-            truth: Vec::new(),
-            estimate: est.traj.states.iter().map(|st| tr.apply(&st.p)).collect(),
-            markers: visited,
-        };
-        report.marker_score = Some(s);
-        fig
+    let figure = match &a.truth {
+        Some(tp) => score_against_truth(&a, tp, &est, &mut report)?,
+        None => score_at_markers(&a, &est, &mut report)?,
     };
     if let Some(p) = &a.plot {
         write_plot(p, &figure)?;
@@ -250,6 +209,66 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Scores `est` against the dense truth at `tp`; returns the plot.
+fn score_against_truth(
+    a: &Args,
+    tp: &Path,
+    est: &ExternalTrajectory,
+    report: &mut ScoreReport,
+) -> anyhow::Result<ScoreTrackFigure> {
+    let opts = dense_options(a)?;
+    let truth = read(tp, a.truth_format, a.truth_frame, a.truth_rate)?;
+    report.truth = Some(source(tp, &truth));
+    let s = score_dense(
+        &est.traj,
+        est.has_attitude,
+        &truth.traj,
+        truth.has_attitude,
+        &opts,
+    )
+    .with_context(|| format!("scoring {} against {}", a.estimate.display(), tp.display()))?;
+    let fig = ScoreTrackFigure {
+        title: file_name(&a.estimate),
+        alignment: s.alignment.name().into(),
+        truth: s.truth.clone(),
+        estimate: s.estimate.clone(),
+        markers: Vec::new(),
+    };
+    report.dense = Some(s);
+    Ok(fig)
+}
+
+/// Scores `est` at the markers of the flags (map and triggers, or a campaign's trial);
+/// returns the plot.
+fn score_at_markers(
+    a: &Args,
+    est: &ExternalTrajectory,
+    report: &mut ScoreReport,
+) -> anyhow::Result<ScoreTrackFigure> {
+    let alignment = marker_alignment(a)?;
+    let m = marker_inputs(a)?;
+    let s = score_markers(
+        &est.traj,
+        &m.presses,
+        &m.visited,
+        m.route.as_deref(),
+        m.clock,
+        alignment,
+    )
+    .with_context(|| format!("scoring {} at {}", a.estimate.display(), m.source.triggers))?;
+    report.markers = Some(m.source);
+    let tr = s.score.transform;
+    let fig = ScoreTrackFigure {
+        title: file_name(&a.estimate),
+        alignment: alignment.label().into(),
+        truth: Vec::new(),
+        estimate: est.traj.states.iter().map(|st| tr.apply(&st.p)).collect(),
+        markers: m.visited,
+    };
+    report.marker_score = Some(s);
+    Ok(fig)
+}
+
 /// What marker scoring needs, from the flags or from a campaign's trial.
 struct MarkerInputs {
     source: MarkerSource,
@@ -259,32 +278,46 @@ struct MarkerInputs {
     clock: ClockMode,
 }
 
+/// The markers, trigger file, visits, route, clock and map name of trial `id` of the
+/// campaign at `cp`.
+/// Markers [m] by id, trigger file, visits, route, clock and the map's name.
+type MarkerPlan = (
+    std::collections::BTreeMap<u32, nalgebra::Vector3<f64>>,
+    PathBuf,
+    Vec<u32>,
+    Option<Vec<[f64; 2]>>,
+    ClockMode,
+    String,
+);
+
+fn campaign_markers(cp: &Path, id: &str) -> anyhow::Result<MarkerPlan> {
+    let c = footmark_benchmark::Campaign::load(cp)?; // names the file
+    let t = c.trials.iter().find(|t| &t.id == id).with_context(|| {
+        let ids: Vec<&str> = c.trials.iter().map(|t| t.id.as_str()).collect();
+        format!(
+            "{}: no trial '{id}' (trials: {})",
+            cp.display(),
+            ids.join(", ")
+        )
+    })?;
+    let trig = t
+        .triggers
+        .clone()
+        .with_context(|| format!("{}: trial '{id}' has no trigger file", cp.display()))?;
+    let map_name = format!("{} (trial {id})", cp.display());
+    Ok((
+        c.markers.clone(),
+        trig,
+        t.visits.clone(),
+        c.route.clone(),
+        t.clock,
+        map_name,
+    ))
+}
+
 fn marker_inputs(a: &Args) -> anyhow::Result<MarkerInputs> {
     let (markers, trig, visits, route, clock, map_name) = match (&a.campaign, &a.trial) {
-        (Some(cp), Some(id)) => {
-            let c = footmark_benchmark::Campaign::load(cp)?; // names the file
-            let t = c.trials.iter().find(|t| &t.id == id).with_context(|| {
-                let ids: Vec<&str> = c.trials.iter().map(|t| t.id.as_str()).collect();
-                format!(
-                    "{}: no trial '{id}' (trials: {})",
-                    cp.display(),
-                    ids.join(", ")
-                )
-            })?;
-            let trig = t
-                .triggers
-                .clone()
-                .with_context(|| format!("{}: trial '{id}' has no trigger file", cp.display()))?;
-            let map_name = format!("{} (trial {id})", cp.display());
-            (
-                c.markers.clone(),
-                trig,
-                t.visits.clone(),
-                c.route.clone(),
-                t.clock,
-                map_name,
-            )
-        }
+        (Some(cp), Some(id)) => campaign_markers(cp, id)?,
         _ => {
             let (Some(map), Some(trig)) = (&a.map, &a.triggers) else {
                 bail!("give --truth FILE, --map with --triggers and --visits, or --campaign with --trial");
@@ -334,10 +367,7 @@ fn file_name(p: &Path) -> String {
 }
 
 /// Writes the figure as SVG or PDF (by extension), atomically.
-fn write_plot(
-    path: &Path,
-    fig: &footmark_reports::score_track::ScoreTrackFigure,
-) -> anyhow::Result<()> {
+fn write_plot(path: &Path, fig: &ScoreTrackFigure) -> anyhow::Result<()> {
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
@@ -359,73 +389,83 @@ fn print_text(r: &ScoreReport) {
         r.estimate.path, r.estimate.format, r.estimate.frame, r.estimate.samples
     );
     if let (Some(t), Some(s)) = (&r.truth, &r.dense) {
-        println!(
-            "truth:    {} ({}, {} frame, {} samples)",
-            t.path, t.format, t.frame, t.samples
-        );
-        println!(
-            "time:     offset {:.4} s ({}), {} samples associated, {} outside the truth, {} truth dropouts",
-            s.time.offset_s,
-            if s.time.estimated { "estimated" } else { "given" },
-            s.time.associated,
-            s.time.outside,
-            s.time.truth_dropouts
-        );
-        println!("align:    {}", s.alignment_label);
-        println!(
-            "          yaw {:.3} deg, translation ({:.3}, {:.3}, {:.3}) m, scale {:.6}",
-            s.transform.yaw_deg,
-            s.transform.translation_m.x,
-            s.transform.translation_m.y,
-            s.transform.translation_m.z,
-            s.transform.scale
-        );
-        println!(
-            "{:<10} {:>9} {:>9} {:>9} {:>9}",
-            "APE [m]", "rmse", "mean", "median", "max"
-        );
-        for (name, e) in [("3D", &s.ape_3d), ("2D", &s.ape_2d)] {
-            println!(
-                "{name:<10} {:>9.4} {:>9.4} {:>9.4} {:>9.4}",
-                e.rmse_m, e.mean_m, e.median_m, e.max_m
-            );
-        }
-        println!(
-            "ARMSE (pyshoe's definition) [m]: 2D {:.4}, 3D {:.4}",
-            s.armse_2d_m, s.armse_3d_m
-        );
-        match &s.rpe {
-            Some(r) => println!(
-                "drift per {} m: mean {:.4} m ({:.2} %), median {:.4} m, max {:.4} m, {} segments",
-                r.delta_m, r.stats.mean_m, r.drift_pct, r.stats.median_m, r.stats.max_m, r.stats.n
-            ),
-            None => println!(
-                "drift: the truth travels {:.2} m, less than one segment",
-                s.truth_path_length_m
-            ),
-        }
-        println!(
-            "path length: truth {:.3} m, estimate {:.3} m",
-            s.truth_path_length_m, s.estimate_path_length_m
-        );
+        print_dense(t, s);
     }
     if let Some(m) = &r.marker_score {
-        let s = &m.score;
-        println!(
-            "clock:    offset {:.3} s, drift {:.2e} ({:?})",
-            m.clock.offset_s, m.clock.drift, m.clock_mode
-        );
-        println!("align:    {}", s.alignment.label());
-        println!(
-            "furthest-point error {:.3} m (marker {}), rmse {:.3} m, mean {:.3} m, max {:.3} m",
-            s.furthest_point_error_m, s.furthest_marker, s.rmse_m, s.mean_error_m, s.max_error_m
-        );
-        println!(
-            "loop closure {:.3} m ({:.2} % of {:.1} m)",
-            s.loop_closure_m, s.loop_closure_pct, s.path_length_m
-        );
+        print_markers(m);
     }
     if let Some(p) = &r.plot {
         println!("plot:     {p}");
     }
+}
+
+/// The dense score against the truth `t`, as text.
+fn print_dense(t: &TrajectorySource, s: &footmark_benchmark::dense::DenseScore) {
+    println!(
+        "truth:    {} ({}, {} frame, {} samples)",
+        t.path, t.format, t.frame, t.samples
+    );
+    println!(
+        "time:     offset {:.4} s ({}), {} samples associated, {} outside the truth, {} truth dropouts",
+        s.time.offset_s,
+        if s.time.estimated { "estimated" } else { "given" },
+        s.time.associated,
+        s.time.outside,
+        s.time.truth_dropouts
+    );
+    println!("align:    {}", s.alignment_label);
+    println!(
+        "          yaw {:.3} deg, translation ({:.3}, {:.3}, {:.3}) m, scale {:.6}",
+        s.transform.yaw_deg,
+        s.transform.translation_m.x,
+        s.transform.translation_m.y,
+        s.transform.translation_m.z,
+        s.transform.scale
+    );
+    println!(
+        "{:<10} {:>9} {:>9} {:>9} {:>9}",
+        "APE [m]", "rmse", "mean", "median", "max"
+    );
+    for (name, e) in [("3D", &s.ape_3d), ("2D", &s.ape_2d)] {
+        println!(
+            "{name:<10} {:>9.4} {:>9.4} {:>9.4} {:>9.4}",
+            e.rmse_m, e.mean_m, e.median_m, e.max_m
+        );
+    }
+    println!(
+        "ARMSE (pyshoe's definition) [m]: 2D {:.4}, 3D {:.4}",
+        s.armse_2d_m, s.armse_3d_m
+    );
+    match &s.rpe {
+        Some(r) => println!(
+            "drift per {} m: mean {:.4} m ({:.2} %), median {:.4} m, max {:.4} m, {} segments",
+            r.delta_m, r.stats.mean_m, r.drift_pct, r.stats.median_m, r.stats.max_m, r.stats.n
+        ),
+        None => println!(
+            "drift: the truth travels {:.2} m, less than one segment",
+            s.truth_path_length_m
+        ),
+    }
+    println!(
+        "path length: truth {:.3} m, estimate {:.3} m",
+        s.truth_path_length_m, s.estimate_path_length_m
+    );
+}
+
+/// The marker score, as text.
+fn print_markers(m: &footmark_benchmark::single::MarkerScore) {
+    let s = &m.score;
+    println!(
+        "clock:    offset {:.3} s, drift {:.2e} ({:?})",
+        m.clock.offset_s, m.clock.drift, m.clock_mode
+    );
+    println!("align:    {}", s.alignment.label());
+    println!(
+        "furthest-point error {:.3} m (marker {}), rmse {:.3} m, mean {:.3} m, max {:.3} m",
+        s.furthest_point_error_m, s.furthest_marker, s.rmse_m, s.mean_error_m, s.max_error_m
+    );
+    println!(
+        "loop closure {:.3} m ({:.2} % of {:.1} m)",
+        s.loop_closure_m, s.loop_closure_pct, s.path_length_m
+    );
 }

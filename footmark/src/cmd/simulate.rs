@@ -244,36 +244,15 @@ fn hallway(a: &Args, sensor: SensorModel) -> anyhow::Result<Value> {
     }
     let n_trials = camp.trials.len();
     let mut entries = run_jobs(&a.out, jobs)?;
-    // The benchmark campaign (thresholds tuned on simulated motion capture, classifiers
-    // trained, manifest for `footmark bench`), on the default sensor the tuning assumes.
-    let campaign = if sensor == SensorModel::default() {
-        let dir = a.out.join("campaign");
-        let manifest = footmark_benchmark::SimulatedCampaign {
-            subjects: a.subjects,
-            trials_per_kind: sim::HALLWAY_TRIALS_PER_KIND,
-            seed: a.seed,
-        }
-        .write(&dir)
-        .name_file(&dir)?;
-        json!(manifest.display().to_string())
-    } else {
-        json!(null)
-    };
+    let campaign = write_campaign(a, sensor)?;
     let training = entries.split_off(n_trials);
-    let markers: Vec<Value> = camp
-        .markers
-        .iter()
-        .zip(footmark_core::hallway::MARKER_YAW_RAD)
-        .enumerate()
-        .map(|(i, (p, yaw))| json!({ "id": i + 1, "position": vec3(p), "yaw_rad": yaw }))
-        .collect();
     Ok(json!({
         "scenario": "hallway",
         "seed": a.seed,
         "rate_hz": sensor.sample_rate_hz,
         "sensor": sensor,
         "frame": "navigation frame of marker 1, z-up, metres; truth = sensor position (8 cm above the floor at mid-stance)",
-        "markers": markers,
+        "markers": hallway_markers(&camp.markers),
         "corner": vec3(&footmark_core::hallway::CORNER),
         "visits": camp.visits,
         "path_length_m": sim::PathPlan::hallway(&sim::HallwayKind::Walk.segments(), 0.0, 0.0).length_m(),
@@ -282,6 +261,34 @@ fn hallway(a: &Args, sensor: SensorModel) -> anyhow::Result<Value> {
         "training": training,
         "campaign": campaign,
     }))
+}
+
+/// The benchmark campaign (thresholds tuned on simulated motion capture, classifiers
+/// trained, manifest for `footmark bench`) on the default sensor the tuning assumes: the
+/// manifest's path, or null for another sensor.
+fn write_campaign(a: &Args, sensor: SensorModel) -> anyhow::Result<Value> {
+    if sensor != SensorModel::default() {
+        return Ok(json!(null));
+    }
+    let dir = a.out.join("campaign");
+    let manifest = footmark_benchmark::SimulatedCampaign {
+        subjects: a.subjects,
+        trials_per_kind: sim::HALLWAY_TRIALS_PER_KIND,
+        seed: a.seed,
+    }
+    .write(&dir)
+    .name_file(&dir)?;
+    Ok(json!(manifest.display().to_string()))
+}
+
+/// The hallway markers (ids from 1) with their positions [m] and yaws [rad].
+fn hallway_markers(markers: &[nalgebra::Vector3<f64>]) -> Vec<Value> {
+    (markers
+        .iter()
+        .zip(footmark_core::hallway::MARKER_YAW_RAD)
+        .enumerate())
+    .map(|(i, (p, yaw))| json!({ "id": i + 1, "position": vec3(p), "yaw_rad": yaw }))
+    .collect()
 }
 
 fn sessions(a: &Args, sensor: SensorModel, all_motions: bool) -> anyhow::Result<Value> {

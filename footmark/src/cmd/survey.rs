@@ -245,12 +245,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
 }
 
 /// The text report: the markers, then the loop closure and residuals.
-fn print_text(
-    a: &Args,
-    map: &MarkerMap,
-    passes: &Passes,
-    truth_errors: Option<&TruthErrors>,
-) {
+fn print_text(a: &Args, map: &MarkerMap, passes: &Passes, truth_errors: Option<&TruthErrors>) {
     println!("map ({:?}) written to {}", map.method, a.out.display());
     for m in &map.markers {
         let p = m.position();
@@ -324,7 +319,12 @@ fn print_checks(map: &MarkerMap, passes: &Passes) {
             passes.repeats.len()
         );
     }
-    for UnmatchedPoint { pass, file, point: u } in &passes.unmatched {
+    for UnmatchedPoint {
+        pass,
+        file,
+        point: u,
+    } in &passes.unmatched
+    {
         println!("  SKIPPED ({pass}) {file}:{}: {}", u.line, u.reason);
     }
 }
