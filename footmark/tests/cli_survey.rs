@@ -93,7 +93,8 @@ fn simulated_gsi16_polar_job_gives_the_csv_survey_and_points_lists_it() {
             .arg(&csv)
             .arg("--json"),
     );
-    assert_eq!(p["format"], "GSI-16");
+    assert_eq!(p["format"], "footmark-points");
+    assert_eq!(p["file_format"], "GSI-16");
     assert_eq!(p["stations"].as_array().unwrap().len(), 5);
     assert_eq!(p["points"], 50);
     assert_eq!(p["records"][0]["station"], "S1");
@@ -226,6 +227,6 @@ fn a_named_gsi8_job_needs_its_naming_scheme() {
     assert_eq!(m.len(), 2);
     assert!((m[1]["position"][0].as_f64().unwrap() - 2.0).abs() < 1e-9);
     let p = run_json(footmark().arg("points").arg(&job).args(["--json"]));
-    assert_eq!(p["format"], "GSI-8");
+    assert_eq!(p["file_format"], "GSI-8");
     assert_eq!(p["unmatched"].as_array().unwrap().len(), 6);
 }

@@ -146,6 +146,23 @@ fn row(pf: &PointFile, r: &Record, m: Option<(String, u32, String)>) -> PointRow
     }
 }
 
+/// The repeats and the problem `footmark survey` will meet in `pf` (GSI and LandXML; a
+/// CSV is checked by the survey itself).
+fn survey_check(pf: &PointFile, scheme: &NameScheme) -> (Vec<Repeat>, Option<String>) {
+    if pf.format == "CSV" {
+        return (Vec::new(), None);
+    }
+    let opt = AssembleOptions {
+        scheme: scheme.clone(),
+        allow_unmatched: true,
+        ..AssembleOptions::default()
+    };
+    match assemble(pf, &opt) {
+        Ok(x) => (x.repeats, None),
+        Err(e) => (Vec::new(), Some(e.to_string())),
+    }
+}
+
 impl PointReport {
     /// The report of the file `pf` read with the naming `scheme` (`file` names it);
     /// `out` is the CSV to be written, if any.
@@ -161,19 +178,7 @@ impl PointReport {
                 reason: scheme.resolve(&r.id).err(),
             })
             .collect();
-        // repeats and station checks, as `footmark survey` will see them
-        let opt = AssembleOptions {
-            scheme: scheme.clone(),
-            allow_unmatched: true,
-            ..AssembleOptions::default()
-        };
-        let (repeated_points, survey_problem) = match pf.format.as_str() {
-            "CSV" => (Vec::new(), None),
-            _ => match assemble(pf, &opt) {
-                Ok(x) => (x.repeats, None),
-                Err(e) => (Vec::new(), Some(e.to_string())),
-            },
-        };
+        let (repeated_points, survey_problem) = survey_check(pf, scheme);
         let count = |k: Kind| pf.records.iter().filter(|r| r.kind == k).count();
         Self {
             format: POINTS_FORMAT.into(),

@@ -48,8 +48,9 @@ fn a_map_without_format_is_read_as_version_0() {
     let back = MarkerMap::from_json_str(&legacy, Path::new("old.json")).unwrap();
     let now = MarkerMap::from_json_str(&text, Path::new("new.json")).unwrap();
     assert_eq!(back, now);
-    // and written again, it is the current text
-    assert_eq!(back.to_json_string(), text);
+    // and written again, it is a current map
+    assert_eq!(back.to_json_string(), now.to_json_string());
+    assert!(back.to_json_string().contains("\"format\": \"footmark-map\""));
 }
 
 #[test]

@@ -653,14 +653,15 @@ fn live_error(plan: &Plan, e: stream::StreamError, what: &str) -> anyhow::Error 
     }
 }
 
+/// Where finished states go.
+type StateSink<'a> = dyn FnMut(&StateBlock) -> std::io::Result<()> + 'a;
+
 /// The states of the live run of `go` written to `plan.out` (atomically) or standard
 /// output, flushed every `flush_every` states.
 fn write_live(
     plan: &Plan,
     flush_every: usize,
-    go: &mut dyn FnMut(
-        &mut dyn FnMut(&StateBlock) -> std::io::Result<()>,
-    ) -> anyhow::Result<LiveRun>,
+    go: &mut dyn FnMut(&mut StateSink<'_>) -> anyhow::Result<LiveRun>,
 ) -> anyhow::Result<LiveRun> {
     let format = (plan.out.as_deref()).map_or(TrajectoryFormat::Csv, TrajectoryFormat::from_path);
     let Some(p) = &plan.out else {
