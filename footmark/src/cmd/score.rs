@@ -292,7 +292,7 @@ type MarkerPlan = (
 
 fn campaign_markers(cp: &Path, id: &str) -> anyhow::Result<MarkerPlan> {
     let c = footmark_benchmark::Campaign::load(cp)?; // names the file
-    let t = c.trials.iter().find(|t| &t.id == id).with_context(|| {
+    let t = c.trials.iter().find(|t| t.id == id).with_context(|| {
         let ids: Vec<&str> = c.trials.iter().map(|t| t.id.as_str()).collect();
         format!(
             "{}: no trial '{id}' (trials: {})",
