@@ -134,8 +134,7 @@ fn info_detect_and_ins_on_a_real_trial_are_typed() {
     assert_eq!(ins["mode"], "batch");
     assert_eq!(ins["zero_velocity"]["file"], zv.display().to_string());
     assert_eq!(
-        ins["zero_velocity_fraction"],
-        det["zero_velocity_fraction"],
+        ins["zero_velocity_fraction"], det["zero_velocity_fraction"],
         "the flags of detect, used by ins"
     );
 }

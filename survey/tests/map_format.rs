@@ -50,7 +50,9 @@ fn a_map_without_format_is_read_as_version_0() {
     assert_eq!(back, now);
     // and written again, it is a current map
     assert_eq!(back.to_json_string(), now.to_json_string());
-    assert!(back.to_json_string().contains("\"format\": \"footmark-map\""));
+    assert!(back
+        .to_json_string()
+        .contains("\"format\": \"footmark-map\""));
 }
 
 #[test]
