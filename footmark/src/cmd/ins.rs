@@ -23,10 +23,13 @@ use footmark_ins::adaptive::{
 };
 use footmark_ins::detect::{decide, Detector, Threshold, Window};
 use footmark_ins::ekf::{self, BiasConfig, EkfConfig, EkfPreset};
+use footmark_ins::stream::live::LiveRun;
 use footmark_ins::stream::{self, InsStream, InsSummary, StreamThreshold, ZvSource};
 use footmark_io::{StateBlock, TrajectoryFormat, TrajectoryLines};
+use footmark_study::summaries::{
+    AdaptiveSummary, AutoGamma, InsLag, InsPhases, InsRunSummary, ZeroVelocitySummary,
+};
 use nalgebra::Vector3;
-use serde_json::{json, Value};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -223,34 +226,38 @@ pub struct Plan {
 
 pub use footmark_study::adaptive::adaptive_params;
 
+/// Where the zero-velocity flags come from, by the flags.
+fn zv_plan(a: &Args) -> anyhow::Result<ZvPlan> {
+    if let Some(p) = &a.zv {
+        return Ok(ZvPlan::File(p.clone()));
+    }
+    // the window is checked against the recording's length when it is known
+    let detector = a.det.build(Detector::paper(), usize::MAX)?;
+    Ok(match (&a.adaptive, a.gamma_walk, a.gamma_run) {
+        (Some(m), Some(gw), Some(gr)) => {
+            let model = Model::load(m)?;
+            let params = adaptive_params(&model, gw, gr);
+            ZvPlan::Adaptive {
+                detector,
+                model_path: m.clone(),
+                model: Box::new(model),
+                params,
+            }
+        }
+        _ => match a.gamma {
+            Some(gamma) => ZvPlan::Fixed { detector, gamma },
+            None => ZvPlan::Auto {
+                detector,
+                params: AutoThreshold::default(),
+            },
+        },
+    })
+}
+
 impl Plan {
     pub fn from_args(a: &Args) -> anyhow::Result<Self> {
         let ekf = a.ekf.config()?;
-        let zv = if let Some(p) = &a.zv {
-            ZvPlan::File(p.clone())
-        } else {
-            // the window is checked against the recording's length when it is known
-            let detector = a.det.build(Detector::paper(), usize::MAX)?;
-            match (&a.adaptive, a.gamma_walk, a.gamma_run) {
-                (Some(m), Some(gw), Some(gr)) => {
-                    let model = Model::load(m)?;
-                    let params = adaptive_params(&model, gw, gr);
-                    ZvPlan::Adaptive {
-                        detector,
-                        model_path: m.clone(),
-                        model: Box::new(model),
-                        params,
-                    }
-                }
-                _ => match a.gamma {
-                    Some(gamma) => ZvPlan::Fixed { detector, gamma },
-                    None => ZvPlan::Auto {
-                        detector,
-                        params: AutoThreshold::default(),
-                    },
-                },
-            }
-        };
+        let zv = zv_plan(a)?;
         let stdin = a.file.as_os_str() == "-";
         let mode = if a.stream {
             Mode::Live {
@@ -356,30 +363,35 @@ impl Plan {
     }
 
     /// The `zero_velocity` object of the JSON output.
-    fn zv_json(&self) -> Value {
+    fn zv_summary(&self) -> ZeroVelocitySummary {
         match &self.zv {
-            ZvPlan::File(p) => json!({ "file": p.display().to_string() }),
-            ZvPlan::Fixed { detector, gamma } => json!({ "detector": detector, "gamma": gamma }),
-            ZvPlan::Auto { detector, params } => json!({
-                "detector": detector,
-                "gamma": { "auto": params },
-            }),
+            ZvPlan::File(p) => ZeroVelocitySummary::File {
+                file: p.display().to_string(),
+            },
+            ZvPlan::Fixed { detector, gamma } => ZeroVelocitySummary::Fixed {
+                detector: *detector,
+                gamma: *gamma,
+            },
+            ZvPlan::Auto { detector, params } => ZeroVelocitySummary::Auto {
+                detector: *detector,
+                gamma: AutoGamma { auto: *params },
+            },
             ZvPlan::Adaptive {
                 detector,
                 model_path,
                 params,
                 ..
-            } => json!({
-                "detector": detector,
-                "gamma": "per-sample",
-                "adaptive": {
-                    "model": model_path.display().to_string(),
-                    "gamma_walk": params.gamma_walk,
-                    "gamma_run": params.gamma_run,
-                    "hop": params.hop,
-                    "filter": params.filter,
+            } => ZeroVelocitySummary::Adaptive {
+                detector: *detector,
+                gamma: "per-sample".into(),
+                adaptive: AdaptiveSummary {
+                    model: model_path.display().to_string(),
+                    gamma_walk: params.gamma_walk,
+                    gamma_run: params.gamma_run,
+                    hop: params.hop,
+                    filter: params.filter,
                 },
-            }),
+            },
         }
     }
 }
@@ -447,7 +459,7 @@ struct Outcome {
     zv_share: Option<ZvShare>,
     rate_hz: f64,
     nominal_lag_samples: Option<usize>,
-    phases: Value,
+    phases: Option<InsPhases>,
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
@@ -490,11 +502,10 @@ fn write_blocks<T>(
     }
 }
 
-fn run_batch(plan: &Plan, input: &ImuInput, start: Instant) -> anyhow::Result<Outcome> {
-    let log = input.read(&plan.file)?;
-    let mut zv_share = None;
-    let t_read = start.elapsed().as_secs_f64();
-    let zv = match &plan.zv {
+/// The zero-velocity flags of `log` (batch path): read from `--zv`, or detected, with the
+/// detected share (a warning when it is implausible).
+fn batch_flags(plan: &Plan, log: &ImuLog) -> anyhow::Result<(Vec<bool>, Option<ZvShare>)> {
+    match &plan.zv {
         ZvPlan::File(p) => {
             let zv = read_zv_csv(p)?;
             if zv.len() != log.len() {
@@ -505,25 +516,27 @@ fn run_batch(plan: &Plan, input: &ImuInput, start: Instant) -> anyhow::Result<Ou
                     log.len()
                 );
             }
-            zv
+            Ok((zv, None))
         }
         ZvPlan::Fixed { detector, .. }
         | ZvPlan::Auto { detector, .. }
         | ZvPlan::Adaptive { detector, .. } => {
             detector.validate(log.len()).context("detector options")?;
-            let stat = detector.statistic(&log)?;
-            let gamma = threshold(plan, &log, &stat)?;
+            let stat = detector.statistic(log)?;
+            let gamma = threshold(plan, log, &stat)?;
             let zv = decide(&stat, &gamma)?;
             let share = ZvShare::measure(&stat, &zv, log.rate_hz());
             if let Some(w) = share.warning() {
                 crate::json_out::warn(format!("{}: {w}", plan.file.display()));
             }
-            zv_share = Some(share);
-            zv
+            Ok((zv, Some(share)))
         }
-    };
-    let t_zv = start.elapsed().as_secs_f64();
-    // The EKF runs on this thread while a second one formats and writes finished chunks.
+    }
+}
+
+/// The filter (or smoother) over `log` with the flags `zv`, its states written as they
+/// are finished (the EKF runs on this thread while a second one formats and writes).
+fn batch_filter(plan: &Plan, log: &ImuLog, zv: &[bool]) -> anyhow::Result<InsSummary> {
     let mut summary = InsSummary {
         samples: log.len(),
         zero_velocity_samples: zv.iter().filter(|&&z| z).count(),
@@ -548,11 +561,20 @@ fn run_batch(plan: &Plan, input: &ImuInput, start: Instant) -> anyhow::Result<Ou
             done += n;
             sink(b).map_err(anyhow::Error::from)
         };
-        ekf::smoother::run_chunked_with(&log, &zv, &plan.ekf, plan.smoother, 1 << 16, f)
+        ekf::smoother::run_chunked_with(log, zv, &plan.ekf, plan.smoother, 1 << 16, f)
             .with_context(|| format!("EKF on {}", plan.file.display()))
     })?;
     let last = prev.unwrap_or_default();
     summary.final_position_m = [last.x, last.y, last.z];
+    Ok(summary)
+}
+
+fn run_batch(plan: &Plan, input: &ImuInput, start: Instant) -> anyhow::Result<Outcome> {
+    let log = input.read(&plan.file)?;
+    let t_read = start.elapsed().as_secs_f64();
+    let (zv, zv_share) = batch_flags(plan, &log)?;
+    let t_zv = start.elapsed().as_secs_f64();
+    let summary = batch_filter(plan, &log, &zv)?;
     let elapsed = start.elapsed().as_secs_f64();
     Ok(Outcome {
         summary,
@@ -560,10 +582,10 @@ fn run_batch(plan: &Plan, input: &ImuInput, start: Instant) -> anyhow::Result<Ou
         zv_share,
         rate_hz: log.rate_hz(),
         nominal_lag_samples: None,
-        phases: json!({
-            "read": t_read,
-            "zero_velocity": t_zv - t_read,
-            "ekf_and_write": elapsed - t_zv,
+        phases: Some(InsPhases {
+            read: t_read,
+            zero_velocity: t_zv - t_read,
+            ekf_and_write: elapsed - t_zv,
         }),
     })
 }
@@ -596,7 +618,7 @@ fn run_blocks(plan: &Plan, input: &ImuInput) -> anyhow::Result<Outcome> {
         zv_share: Some(share),
         rate_hz: s.rate_hz,
         nominal_lag_samples: Some(s.nominal_lag_samples),
-        phases: Value::Null,
+        phases: None,
     })
 }
 
@@ -623,6 +645,61 @@ fn stream_error(plan: &Plan, e: stream::StreamError, what: &str) -> anyhow::Erro
     }
 }
 
+/// A library error of the live path: a write error as it is, others as [`stream_error`].
+fn live_error(plan: &Plan, e: stream::StreamError, what: &str) -> anyhow::Error {
+    match e {
+        stream::StreamError::Write(e) => e.into(),
+        e => stream_error(plan, e, what),
+    }
+}
+
+/// Where finished states go.
+type StateSink<'a> = dyn FnMut(&StateBlock) -> std::io::Result<()> + 'a;
+
+/// The states of the live run of `go` written to `plan.out` (atomically) or standard
+/// output, flushed every `flush_every` states.
+fn write_live(
+    plan: &Plan,
+    flush_every: usize,
+    go: &mut dyn FnMut(&mut StateSink<'_>) -> anyhow::Result<LiveRun>,
+) -> anyhow::Result<LiveRun> {
+    let format = (plan.out.as_deref()).map_or(TrajectoryFormat::Csv, TrajectoryFormat::from_path);
+    let Some(p) = &plan.out else {
+        let mut w = TrajectoryLines::new(std::io::stdout().lock(), format, flush_every)?;
+        let r = go(&mut |b: &StateBlock| push_states(&mut w, b))?;
+        drop(w.finish()?);
+        return Ok(r);
+    };
+    let mut result = None;
+    footmark_core::atomic::write_atomic(p, |w: &mut dyn Write| {
+        let mut w = TrajectoryLines::new(w, format, flush_every)?;
+        let r = go(&mut |b: &StateBlock| push_states(&mut w, b));
+        w.finish()?;
+        let failed = r
+            .as_ref()
+            .err()
+            .map(|e| std::io::Error::other(format!("{e:#}")));
+        result = Some(r);
+        failed.map_or(Ok(()), Err)
+    })
+    .or_else(|e| match &result {
+        Some(Err(_)) => Ok(()),
+        _ => Err(e),
+    })
+    .with_context(|| format!("writing {}", p.display()))?;
+    match result {
+        Some(r) => r,
+        None => bail!("writing {}: nothing was written", p.display()),
+    }
+}
+
+fn push_states<W: Write>(w: &mut TrajectoryLines<W>, b: &StateBlock) -> std::io::Result<()> {
+    for (t, s) in b.t.iter().zip(&b.states) {
+        w.push(*t, s)?;
+    }
+    Ok(())
+}
+
 fn run_live(plan: &Plan, input: &ImuInput, flush_every: usize) -> anyhow::Result<Outcome> {
     let stdin = plan.file.as_os_str() == "-";
     let what = if stdin {
@@ -630,7 +707,6 @@ fn run_live(plan: &Plan, input: &ImuInput, flush_every: usize) -> anyhow::Result
     } else {
         plan.file.display().to_string()
     };
-    let name = PathBuf::from(&what);
     let reader: Box<dyn std::io::Read + Send> = if stdin {
         Box::new(std::io::stdin())
     } else {
@@ -638,8 +714,8 @@ fn run_live(plan: &Plan, input: &ImuInput, flush_every: usize) -> anyhow::Result
             std::fs::File::open(&plan.file).with_context(|| format!("reading IMU file {what}"))?,
         )
     };
-    let opts = input.csv_options();
-    let mut csv = footmark_io::CsvStream::from_reader(&name, reader, &opts)
+    let name = PathBuf::from(&what);
+    let mut csv = footmark_io::CsvStream::from_reader(&name, reader, &input.csv_options())
         .map_err(|e| stream_error(plan, e.into(), &what))?;
     let mut ins = InsStream::new(plan.ekf, plan.zv_source(), &what)
         .map_err(|e| stream_error(plan, e, &what))?;
@@ -656,99 +732,11 @@ fn run_live(plan: &Plan, input: &ImuInput, flush_every: usize) -> anyhow::Result
         ZvPlan::Adaptive { model, .. } => Some(model.as_ref()),
         _ => None,
     };
-    let mut periods = stream::PeriodStats::new();
-    let mut rate_checked = false;
-    let mut go =
-        |lines: &mut dyn FnMut(&StateBlock) -> std::io::Result<()>| -> anyhow::Result<InsSummary> {
-            let mut out = StateBlock::default();
-            loop {
-                let b = csv
-                    .next_line()
-                    .map_err(|e| stream_error(plan, e.into(), &what))?;
-                let Some(b) = b else { break };
-                for i in 0..b.len() {
-                    periods.push(b.t[i]);
-                    ins.push(b.t[i], b.accel[i], b.gyro[i], None, &mut out)
-                        .map_err(|e| stream_error(plan, e, &what))?;
-                }
-                // fail fast on a model made for another rate (checked again at the end)
-                if let (Some(m), false) = (model, rate_checked) {
-                    if periods.samples() as usize > m.features.window.k {
-                        stream::check_rate(m, periods.rate_hz(), &what)
-                            .map_err(|e| stream_error(plan, e.into(), &what))?;
-                        rate_checked = true;
-                    }
-                }
-                if !out.is_empty() {
-                    lines(&out)?;
-                    out.t.clear();
-                    out.states.clear();
-                }
-            }
-            csv.finish()
-                .map_err(|e| stream_error(plan, e.into(), &what))?;
-            if let Some(m) = model {
-                stream::check_rate(m, periods.rate_hz(), &what)
-                    .map_err(|e| stream_error(plan, e.into(), &what))?;
-            }
-            let s = ins
-                .finish(&mut out)
-                .map_err(|e| stream_error(plan, e, &what))?;
-            lines(&out)?;
-            Ok(s)
-        };
-    let format = plan
-        .out
-        .as_deref()
-        .map_or(TrajectoryFormat::Csv, TrajectoryFormat::from_path);
-    let summary = match &plan.out {
-        None => {
-            let stdout = std::io::stdout().lock();
-            let mut w = TrajectoryLines::new(stdout, format, flush_every)?;
-            let s = go(&mut |b: &StateBlock| {
-                for (t, s) in b.t.iter().zip(&b.states) {
-                    w.push(*t, s)?;
-                }
-                Ok(())
-            })?;
-            drop(w.finish()?);
-            s
-        }
-        Some(p) => {
-            let mut result = None;
-            footmark_core::atomic::write_atomic(p, |w: &mut dyn Write| {
-                let mut w = TrajectoryLines::new(w, format, flush_every)?;
-                let r = go(&mut |b: &StateBlock| {
-                    for (t, s) in b.t.iter().zip(&b.states) {
-                        w.push(*t, s)?;
-                    }
-                    Ok(())
-                });
-                w.finish()?;
-                match r {
-                    Ok(s) => {
-                        result = Some(Ok(s));
-                        Ok(())
-                    }
-                    Err(e) => {
-                        let msg = format!("{e:#}");
-                        result = Some(Err(e));
-                        Err(std::io::Error::other(msg))
-                    }
-                }
-            })
-            .or_else(|e| match &result {
-                Some(Err(_)) => Ok(()),
-                _ => Err(e),
-            })
-            .with_context(|| format!("writing {}", p.display()))?;
-            match result {
-                Some(r) => r?,
-                None => bail!("writing {}: nothing was written", p.display()),
-            }
-        }
-    };
-    let rate = periods.rate_hz();
+    let run = write_live(plan, flush_every, &mut |sink| {
+        stream::live::run_live(&mut csv, &mut ins, model, &what, sink)
+            .map_err(|e| live_error(plan, e, &what))
+    })?;
+    let (summary, rate) = (run.summary, run.periods.rate_hz());
     eprintln!(
         "{what}: lag of the states behind the input: at most {} samples ({:.3} s), mean {:.1} samples ({:.3} s at {:.1} Hz); {} of {} states came out before the input ended",
         summary.lag_max_samples,
@@ -766,7 +754,7 @@ fn run_live(plan: &Plan, input: &ImuInput, flush_every: usize) -> anyhow::Result
         rate_hz: rate,
         // the automatic threshold's part is known once its rate is
         nominal_lag_samples: Some(ins.nominal_lag_samples().max(lag)),
-        phases: Value::Null,
+        phases: None,
     })
 }
 
@@ -800,47 +788,47 @@ fn lag_parts(plan: &Plan) -> String {
     }
 }
 
+/// The `--json` object of a run that took `elapsed` seconds.
+fn summary(plan: &Plan, o: &Outcome, elapsed: f64) -> InsRunSummary {
+    let s = &o.summary;
+    let rate = o.rate_hz;
+    InsRunSummary {
+        format: InsRunSummary::format(),
+        version: InsRunSummary::version(),
+        file: plan.file.display().to_string(),
+        out: plan.out_name(),
+        mode: o.mode.into(),
+        samples: s.samples,
+        zero_velocity: plan.zv_summary(),
+        zero_velocity_fraction: s.zero_velocity_samples as f64 / s.samples.max(1) as f64,
+        ekf: plan.ekf,
+        smoother: plan.smoother,
+        final_position_m: s.final_position_m,
+        path_length_m: s.path_length_m,
+        elapsed_s: elapsed,
+        samples_per_s: s.samples as f64 / elapsed,
+        rate_hz: rate,
+        peak_rss_bytes: peak_rss_bytes(),
+        zero_velocity_share: o.zv_share,
+        phases_s: o.phases,
+        lag: o.nominal_lag_samples.map(|lag| InsLag {
+            nominal_samples: lag,
+            nominal_s: lag as f64 / rate,
+            max_samples: s.lag_max_samples,
+            max_s: s.lag_max_s,
+            mean_samples: s.lag_mean_samples,
+            mean_s: s.lag_mean_samples / rate,
+            max_live_samples: s.lag_max_live_samples,
+            live_states: s.live_states,
+        }),
+    }
+}
+
 /// Prints the result: one JSON object (stdout; stderr when the states went to stdout)
 /// or one line on stderr.
 fn report(plan: &Plan, o: &Outcome, elapsed: f64) -> anyhow::Result<()> {
-    let s = &o.summary;
-    let [x, y, z] = s.final_position_m;
     if plan.json {
-        let rate = o.rate_hz;
-        let mut v = json!({
-            "file": plan.file.display().to_string(),
-            "out": plan.out_name(),
-            "mode": o.mode,
-            "samples": s.samples,
-            "zero_velocity": plan.zv_json(),
-            "zero_velocity_fraction": s.zero_velocity_samples as f64 / s.samples.max(1) as f64,
-            "ekf": plan.ekf,
-            "smoother": plan.smoother,
-            "final_position_m": [x, y, z],
-            "path_length_m": s.path_length_m,
-            "elapsed_s": elapsed,
-            "samples_per_s": s.samples as f64 / elapsed,
-            "rate_hz": rate,
-            "peak_rss_bytes": peak_rss_bytes(),
-        });
-        if let Some(share) = &o.zv_share {
-            v["zero_velocity_share"] = json!(share);
-        }
-        if !o.phases.is_null() {
-            v["phases_s"] = o.phases.clone();
-        }
-        if let Some(lag) = o.nominal_lag_samples {
-            v["lag"] = json!({
-                "nominal_samples": lag,
-                "nominal_s": lag as f64 / rate,
-                "max_samples": s.lag_max_samples,
-                "max_s": s.lag_max_s,
-                "mean_samples": s.lag_mean_samples,
-                "mean_s": s.lag_mean_samples / rate,
-                "max_live_samples": s.lag_max_live_samples,
-                "live_states": s.live_states,
-            });
-        }
+        let v = serde_json::to_value(summary(plan, o, elapsed))?;
         if plan.out.is_none() {
             // the states are on stdout: keep it one CSV
             eprintln!("{}", serde_json::to_string(&v)?);
@@ -849,6 +837,8 @@ fn report(plan: &Plan, o: &Outcome, elapsed: f64) -> anyhow::Result<()> {
             print_json(&v)
         }
     } else {
+        let s = &o.summary;
+        let [x, y, z] = s.final_position_m;
         eprintln!(
             "{}: {} samples, path {:.2} m, end ({:.3}, {:.3}, {:.3}) m, written to {}",
             plan.file.display(),
