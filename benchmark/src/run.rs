@@ -156,7 +156,10 @@ pub struct SummaryRow {
     pub loop_closure_pct: f64,
 }
 
-/// What the campaign shows, measured from its Table II (first alignment).
+/// What the campaign shows, measured from its Table II (first alignment): the columns of
+/// footmark's INS with the subjects' gamma_walk, gamma_run and the adaptive threshold
+/// (the first variant of each threshold rule in manifest order; by default the variants
+/// `gamma_walk`, `gamma_run`, `gamma_adapt`).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Findings {
     /// Mean furthest-point error [m] on run/walk: (gamma_walk, gamma_run, gamma_adapt).
@@ -171,8 +174,10 @@ pub struct Findings {
 
 /// The `format` of a campaign's results.json.
 pub const RESULTS_FORMAT: &str = "footmark-bench-results";
-/// The results.json format version this library writes.
-pub const RESULTS_VERSION: u32 = 1;
+/// The results.json format version this library writes. Version 2: Table II has one
+/// error column per variant (`variants`, `errors_m`); version 1 had the three fixed
+/// fields `gamma_walk`, `gamma_run`, `gamma_adapt` (footmark-study reads both).
+pub const RESULTS_VERSION: u32 = 2;
 
 fn results_format() -> String {
     RESULTS_FORMAT.to_string()
@@ -689,7 +694,7 @@ pub fn run_loaded(c: &Campaign, opts: &RunOptions) -> Result<CampaignResult, Ben
             .collect()
     };
     let table2 = table2_by_alignment[0].clone();
-    let findings = findings(&table2);
+    let findings = findings(c, &table2);
     Ok(CampaignResult {
         format: RESULTS_FORMAT.to_string(),
         version: RESULTS_VERSION,
@@ -984,10 +989,10 @@ fn mean(v: &[f64]) -> Option<f64> {
 }
 
 /// Table II for alignment number `a` of the campaign (furthest-point errors), or with
-/// `None` the loop-closure errors of a loop campaign.
+/// `None` the loop-closure errors of a loop campaign: one column per variant of the
+/// campaign, in manifest order.
 fn table2(c: &Campaign, trials: &[TrialResult], a: Option<usize>) -> Table2 {
-    let col = |name: &str| c.variants.iter().position(|v| v.name == name);
-    let cols = [col("gamma_walk"), col("gamma_run"), col("gamma_adapt")];
+    let n = c.variants.len();
     let block = |m: Motion| {
         let mut rows = Vec::new();
         for s in c.subjects.keys() {
@@ -998,16 +1003,15 @@ fn table2(c: &Campaign, trials: &[TrialResult], a: Option<usize>) -> Table2 {
             if ts.is_empty() {
                 continue;
             }
-            let err = |j: Option<usize>| -> Option<f64> {
-                let j = j?;
+            let err = |j: usize| -> Option<f64> {
                 let v: Vec<f64> = ts
                     .iter()
-                    .filter_map(|t| match a {
-                        Some(a) => t.variants[j]
-                            .scores
-                            .get(a)
-                            .map(|s| s.furthest_point_error_m),
-                        None => t.variants[j].loop_score.as_ref().map(|s| s.loop_closure_m),
+                    .filter_map(|t| {
+                        let v = t.variants.get(j)?;
+                        match a {
+                            Some(a) => v.scores.get(a).map(|s| s.furthest_point_error_m),
+                            None => v.loop_score.as_ref().map(|s| s.loop_closure_m),
+                        }
                     })
                     .collect();
                 mean(&v)
@@ -1017,12 +1021,10 @@ fn table2(c: &Campaign, trials: &[TrialResult], a: Option<usize>) -> Table2 {
                 subject: s.clone(),
                 trials: ts.len(),
                 svm_accuracy: mean(&acc),
-                gamma_walk: err(cols[0]),
-                gamma_run: err(cols[1]),
-                gamma_adapt: err(cols[2]),
+                errors_m: (0..n).map(err).collect(),
             });
         }
-        Table2Block::from_rows(rows)
+        Table2Block::from_rows(rows, n)
     };
     Table2 {
         alignment: match a {
@@ -1033,6 +1035,7 @@ fn table2(c: &Campaign, trials: &[TrialResult], a: Option<usize>) -> Table2 {
             Some(_) => Table2Metric::FurthestPoint,
             None => Table2Metric::LoopClosure,
         },
+        variants: c.variants.iter().map(|v| v.name.clone()).collect(),
         walking: block(Motion::Walking),
         running: block(Motion::Running),
         run_walk: block(Motion::RunWalk),
@@ -1120,17 +1123,25 @@ fn summary(c: &Campaign, trials: &[TrialResult]) -> Vec<SummaryRow> {
     out
 }
 
-fn findings(t: &Table2) -> Findings {
-    let rw = [
-        t.run_walk.gamma_walk,
-        t.run_walk.gamma_run,
-        t.run_walk.gamma_adapt,
-    ];
+/// The findings from Table II's columns of footmark's INS with the subjects' walking,
+/// running and adaptive thresholds (the first variant of each threshold rule, in manifest
+/// order; the default variants `gamma_walk`, `gamma_run`, `gamma_adapt`).
+fn findings(c: &Campaign, t: &Table2) -> Findings {
+    let col = |g: GammaChoice| {
+        let j = c.variants.iter().position(|v| v.gamma() == Some(g));
+        move |b: &Table2Block| j.and_then(|j| b.errors_m.get(j).copied().flatten())
+    };
+    let (walk, run, adapt) = (
+        col(GammaChoice::Walk),
+        col(GammaChoice::Run),
+        col(GammaChoice::Adapt),
+    );
+    let rw = [walk(&t.run_walk), run(&t.run_walk), adapt(&t.run_walk)];
     let beats = match rw {
         [Some(w), Some(r), Some(a)] => a < w && a < r,
         _ => false,
     };
-    let run = [t.running.gamma_walk, t.running.gamma_run];
+    let run = [walk(&t.running), run(&t.running)];
     let fails = match run {
         [Some(w), Some(r)] => w >= 3.0 * r,
         _ => false,

@@ -109,6 +109,36 @@ fn footmark_trajectory_fed_back_scores_bit_for_bit() {
         };
         assert_eq!(s(ext), s("gamma_walk"));
     }
+    // Table II has one column per variant, in manifest order: the external ones too, with
+    // the numbers of the built-in column they copy, in every block, row and file
+    let t2 = &r.table2;
+    assert_eq!(
+        t2.variants,
+        ["gamma_walk", "gamma_run", "gamma_adapt", "ext_csv", "ext_tum"]
+    );
+    for (_, b) in t2.blocks() {
+        assert_eq!(b.errors_m[3], b.errors_m[0]);
+        assert_eq!(b.errors_m[4], b.errors_m[0]);
+        for row in &b.per_subject {
+            assert!(row.errors_m[0].is_some());
+            assert_eq!(row.errors_m[3..], [row.errors_m[0], row.errors_m[0]]);
+        }
+    }
+    let o = d.path().join("out-ext");
+    write_results(&r, &o).unwrap();
+    let csv = std::fs::read_to_string(o.join("table2.csv")).unwrap();
+    let md = std::fs::read_to_string(o.join("table2.md")).unwrap();
+    let tex = std::fs::read_to_string(o.join("table2.tex")).unwrap();
+    assert!(csv.starts_with(
+        "motion,subject,trials,svm_accuracy_pct,gamma_walk_m,gamma_run_m,gamma_adapt_m,ext_csv_m,ext_tum_m\n"
+    ));
+    for line in csv.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        assert_eq!((f.len(), f[7], f[8]), (9, f[4], f[4]), "{line}");
+    }
+    assert!(md.contains("| gamma_walk | gamma_run | gamma_adapt | ext_csv | ext_tum |\n"));
+    assert!(tex.contains("\\begin{tabular}{cccccccc}\n"), "{tex}");
+    assert!(tex.contains(" & & & $\\gamma_{walk}$ & $\\gamma_{run}$ & $\\gamma_{adapt}$ & ext\\_csv & ext\\_tum \\\\ \\midrule\n"), "{tex}");
     // Table II reads its columns by name: the external trajectory named gamma_walk gives
     // the same table (and the same files) as footmark's own gamma_walk
     let d2 = d.path().join("swapped");
@@ -117,7 +147,7 @@ fn footmark_trajectory_fed_back_scores_bit_for_bit() {
         let e = e.unwrap();
         std::fs::copy(e.path(), d2.join("estimates").join(e.file_name())).unwrap();
     }
-    let extra2 = "\n[[variants]]\nname = \"gamma_walk\"\ntrajectory = \"estimates/{trial}.csv\"\n\n[[variants]]\nname = \"gamma_run\"\ngamma = \"run\"\n\n[[variants]]\nname = \"gamma_adapt\"\ngamma = \"adapt\"\n";
+    let extra2 = "\n[[variants]]\nname = \"gamma_walk\"\ntrajectory = \"estimates/{trial}.csv\"\n\n[[variants]]\nname = \"gamma_run\"\ngamma = \"run\"\n\n[[variants]]\nname = \"gamma_adapt\"\ngamma = \"adapt\"\n\n[[variants]]\nname = \"ext_csv\"\ngamma = \"walk\"\n\n[[variants]]\nname = \"ext_tum\"\ntrajectory = \"estimates/{trial}.tum\"\n";
     let m2 = with_manifest(&d2, extra2);
     let r2 = run_loaded(&Campaign::load(&m2).unwrap(), &opts()).unwrap();
     assert_eq!(r2.table2, r.table2);
@@ -340,7 +370,14 @@ fn loop_closure_campaign_on_simulated_out_and_back_trials() {
         .find(|t| t.motion == footmark_benchmark::Motion::Walking)
         .unwrap();
     let lc = walk.variants[0].loop_score.as_ref().unwrap().loop_closure_m;
-    assert_eq!(r.table2.walking.gamma_walk, Some(lc));
+    assert_eq!(r.table2.walking.errors_m[0], Some(lc));
+    // loop campaigns: the same layout, one column per variant
+    assert_eq!(
+        r.table2.variants,
+        ["gamma_walk", "gamma_run", "gamma_adapt", "truth", "drift"]
+    );
+    let truth = walk.variants[3].loop_score.as_ref().unwrap().loop_closure_m;
+    assert_eq!(r.table2.walking.errors_m[3], Some(truth));
     assert!(r.table2.walking.svm_accuracy.unwrap() > 90.0);
     assert_eq!(r.table2.run_walk.svm_accuracy, None);
     let out = d.path().join("out");

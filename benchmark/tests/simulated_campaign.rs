@@ -46,19 +46,20 @@ fn simulated_campaign_runs_scores_and_reports_findings() {
     assert!(t2.walking.svm_accuracy.unwrap() > 90.0, "{:?}", t2.walking);
     assert!(t2.running.svm_accuracy.unwrap() > 90.0, "{:?}", t2.running);
     // the findings are what the table says (whether the paper's hold is reported, not assumed)
+    let col = |name: &str| t2.column(name).unwrap();
     let rw = &t2.run_walk;
     let (w, run, a) = (
-        rw.gamma_walk.unwrap(),
-        rw.gamma_run.unwrap(),
-        rw.gamma_adapt.unwrap(),
+        rw.errors_m[col("gamma_walk")].unwrap(),
+        rw.errors_m[col("gamma_run")].unwrap(),
+        rw.errors_m[col("gamma_adapt")].unwrap(),
     );
     assert_eq!(
         r.findings.adaptive_beats_fixed_on_run_walk,
         a < w && a < run
     );
     let (w, run) = (
-        t2.running.gamma_walk.unwrap(),
-        t2.running.gamma_run.unwrap(),
+        t2.running.errors_m[col("gamma_walk")].unwrap(),
+        t2.running.errors_m[col("gamma_run")].unwrap(),
     );
     assert_eq!(r.findings.walk_threshold_fails_on_running, w >= 3.0 * run);
     // per-subject means equal the per-trial scores they came from (one trial each)
@@ -68,7 +69,10 @@ fn simulated_campaign_runs_scores_and_reports_findings() {
         .filter(|t| t.motion == footmark_benchmark::Motion::RunWalk)
         .map(|t| t.variants[0].scores[0].furthest_point_error_m)
         .collect();
-    assert_eq!(t2.run_walk.per_subject[0].gamma_walk, Some(fp[0]));
+    assert_eq!(t2.run_walk.per_subject[0].errors_m[0], Some(fp[0]));
+    // one column per variant, in manifest order
+    let names: Vec<&str> = r.variants.iter().map(|v| v.name.as_str()).collect();
+    assert_eq!(t2.variants, names);
     let walk = &r.trials[0].variants[0].scores[0];
     assert!(walk.loop_closure_m.is_finite() && walk.rmse_m <= walk.max_error_m);
     // outputs
@@ -86,16 +90,14 @@ fn simulated_campaign_runs_scores_and_reports_findings() {
     }
     let j: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("results.json")).unwrap()).unwrap();
+    assert_eq!(j["version"], 2);
+    assert_eq!(j["table2"]["variants"], serde_json::json!(names));
     for k in ["walking", "running", "run_walk"] {
-        for f in [
-            "svm_accuracy",
-            "gamma_walk",
-            "gamma_run",
-            "gamma_adapt",
-            "per_subject",
-        ] {
+        for f in ["svm_accuracy", "errors_m", "per_subject"] {
             assert!(j["table2"][k].get(f).is_some(), "table2.{k}.{f}");
         }
+        let e = j["table2"][k]["errors_m"].as_array().unwrap();
+        assert_eq!(e.len(), names.len(), "table2.{k}.errors_m");
     }
     // the oracle threshold (true motion per segment) is gamma_walk on walking, gamma_run on
     // running, and in between on run/walk (decisions are monotone in the threshold)

@@ -11,7 +11,10 @@
 //! - [`geometry`]: the one Umeyama fit (SE(3), Sim(3), planar) and [`geometry::PlanarTransform`].
 //! - [`progress`]: the one progress helper (stderr, hidden off a terminal).
 //! - [`units`]: constants shared by several crates (standard and pyshoe gravity).
-//! - [`table`]: the one table writer (CSV fields, Markdown tables, LaTeX escaping).
+//! - [`table`]: the one table writer (CSV fields, Markdown tables, LaTeX escaping, the
+//!   one LaTeX table layout).
+//! - [`table2`]: the paper's Table II (one error column per INS variant), written by the
+//!   benchmark and read by the report.
 //! - [`hallway`]: the paper's hallway (markers, corner, visit sequence; marker ids `u32`).
 //! - [`Motion`] (module [`motion`]): the one motion-class enum (the six gaits of the
 //!   paper's Fig. 1b and the run/walk trial kind), with each format's spelling.
@@ -25,6 +28,7 @@ pub mod imu;
 pub mod motion;
 pub mod progress;
 pub mod table;
+pub mod table2;
 pub mod traj;
 pub mod units;
 

@@ -1,5 +1,6 @@
-//! The one table writer: CSV fields, Markdown tables and LaTeX escaping shared by the
-//! tuning table (Table I), the campaign's Table II and the report's tables.
+//! The one table writer: CSV fields, Markdown tables, LaTeX escaping and the one LaTeX
+//! table layout ([`LatexTable`]) shared by the tuning table (Table I), the campaign's
+//! Table II and the report's tables.
 //!
 //! Cells are text formatted by the caller (numbers, emphasis); this module only lays them
 //! out and escapes them for the target format.
@@ -87,6 +88,84 @@ pub fn latex_escape(s: &str) -> String {
     out
 }
 
+/// A LaTeX `table` in the project's one layout: `\begin{table}[placement]`,
+/// `\centering`, caption, label, a `tabular` with booktabs rules (`\toprule`, the
+/// header lines, `\midrule` between groups of rows, `\bottomrule` after the last row,
+/// each rule on the line of the row it follows), then `\end{table}`.
+///
+/// Every text is LaTeX already (escape user text with [`latex_escape`]).
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct LatexTable {
+    /// Float placement, e.g. `t` (empty: `[]`).
+    pub placement: String,
+    /// Caption (LaTeX).
+    pub caption: String,
+    /// Label, e.g. `tab:endRMSE`.
+    pub label: String,
+    /// `tabular` column specification, e.g. `lrr`.
+    pub columns: String,
+    /// Header lines: the line's LaTeX (cells joined by `&`, without the closing `\\`) and
+    /// the rule written after its `\\` (`\midrule` for the last one, `\cline{4-6}`, ...).
+    pub header: Vec<(String, String)>,
+    /// The body, in groups separated by `\midrule`.
+    pub groups: Vec<LatexGroup>,
+}
+
+/// A group of body rows of a [`LatexTable`].
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct LatexGroup {
+    /// The group's title, written as an extra first column: on the first row, spanning
+    /// the group's rows with `\multirow` when it has more than one; empty on the others.
+    /// `None`: the rows have no such column.
+    pub title: Option<String>,
+    /// Rows of cells (LaTeX), joined by ` & `.
+    pub rows: Vec<Vec<String>>,
+}
+
+impl LatexTable {
+    /// The table as LaTeX text (one line per header line and row, ending in `\n`).
+    pub fn render(&self) -> String {
+        let mut s = format!(
+            "\\begin{{table}}[{}]\n\\centering\n\\caption{{{}}}\n\\label{{{}}}\n\\begin{{tabular}}{{{}}}\n\\toprule\n",
+            self.placement, self.caption, self.label, self.columns
+        );
+        for (line, rule) in &self.header {
+            s.push_str(&format!("{line} \\\\ {rule}\n"));
+        }
+        let groups: Vec<&LatexGroup> = self.groups.iter().filter(|g| !g.rows.is_empty()).collect();
+        let n = groups.len();
+        for (gi, g) in groups.into_iter().enumerate() {
+            let span = g.rows.len();
+            for (i, row) in g.rows.iter().enumerate() {
+                let mut cells: Vec<String> = Vec::with_capacity(row.len() + 1);
+                if let Some(t) = &g.title {
+                    cells.push(match (i, span) {
+                        (0, 1) => t.clone(),
+                        (0, _) => format!("\\multirow{{{span}}}{{*}}{{{t}}}"),
+                        _ => String::new(),
+                    });
+                }
+                cells.extend(row.iter().cloned());
+                s.push_str(&cells.join(" & "));
+                s.push_str(" \\\\");
+                if i + 1 == span {
+                    s.push_str(if gi + 1 == n {
+                        " \\bottomrule"
+                    } else {
+                        " \\midrule"
+                    });
+                }
+                s.push('\n');
+            }
+        }
+        if n == 0 {
+            s.push_str("\\bottomrule\n");
+        }
+        s.push_str("\\end{tabular}\n\\end{table}\n");
+        s
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -123,5 +202,45 @@ mod tests {
             latex_escape("γ × 10^5 – σ, β"),
             "$\\gamma$ $\\times$ 10\\textasciicircum{}5 -- $\\sigma$, $\\beta$"
         );
+    }
+
+    #[test]
+    fn latex_layout_rules_groups_and_multirow() {
+        let t = LatexTable {
+            placement: "t".into(),
+            caption: "Cap".into(),
+            label: "tab:x".into(),
+            columns: "ccc".into(),
+            header: vec![("A & B & C".into(), "\\midrule".into())],
+            groups: vec![
+                LatexGroup {
+                    title: Some("G1".into()),
+                    rows: vec![vec!["1".into(), "2".into()], vec!["3".into(), "4".into()]],
+                },
+                LatexGroup {
+                    title: Some("G2".into()),
+                    rows: vec![vec!["5".into(), "6".into()]],
+                },
+            ],
+        };
+        assert_eq!(
+            t.render(),
+            "\\begin{table}[t]\n\\centering\n\\caption{Cap}\n\\label{tab:x}\n\\begin{tabular}{ccc}\n\\toprule\n\
+             A & B & C \\\\ \\midrule\n\\multirow{2}{*}{G1} & 1 & 2 \\\\\n & 3 & 4 \\\\ \\midrule\n\
+             G2 & 5 & 6 \\\\ \\bottomrule\n\\end{tabular}\n\\end{table}\n"
+        );
+        let plain = LatexTable {
+            groups: vec![LatexGroup {
+                title: None,
+                rows: vec![vec!["a".into(), "b".into()]],
+            }],
+            ..t.clone()
+        };
+        assert!(plain.render().contains("\\midrule\na & b \\\\ \\bottomrule\n"));
+        let empty = LatexTable {
+            groups: Vec::new(),
+            ..t
+        };
+        assert!(empty.render().contains("\\midrule\n\\bottomrule\n\\end{tabular}"));
     }
 }

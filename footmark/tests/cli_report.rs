@@ -115,14 +115,17 @@ fn demo_json_figures_and_table2_equal_the_bench_json() {
             .args(["demo", "--subjects", "1", "--json", "--out"])
             .arg(d.path()),
     );
+    assert_eq!(
+        v["table2"]["variants"],
+        serde_json::json!(["gamma_walk", "gamma_run", "gamma_adapt"])
+    );
     for block in ["walking", "running", "run_walk"] {
         let b = &v["table2"][block];
-        for key in ["svm_accuracy", "gamma_walk", "gamma_run", "gamma_adapt"] {
-            assert!(b.get(key).is_some(), "table2.{block}.{key} missing");
-        }
+        assert!(b.get("svm_accuracy").is_some(), "table2.{block}.svm_accuracy missing");
+        assert_eq!(b["errors_m"].as_array().map(Vec::len), Some(3), "table2.{block}.errors_m");
         let per = b["per_subject"].as_array().unwrap();
         assert_eq!(per.len(), 1, "table2.{block}.per_subject");
-        assert!(per[0]["gamma_adapt"].as_f64().unwrap() > 0.0);
+        assert!(per[0]["errors_m"][2].as_f64().unwrap() > 0.0);
     }
     let report = d.path().join("report");
     assert_eq!(
@@ -141,11 +144,12 @@ fn demo_json_figures_and_table2_equal_the_bench_json() {
     let (header, rows) = csv_rows(&report.join("tables/table2_furthest_point_error.csv"));
     assert_eq!(header[0], "Trial");
     assert_eq!(rows.len(), 3 * 2);
-    let cols = [
-        (2, "svm_accuracy"),
-        (3, "gamma_walk"),
-        (4, "gamma_run"),
-        (5, "gamma_adapt"),
+    // (CSV column, the JSON value's path in a row or block)
+    let cols: [(usize, &dyn Fn(&Value) -> f64); 4] = [
+        (2, &|x| x["svm_accuracy"].as_f64().unwrap()),
+        (3, &|x| x["errors_m"][0].as_f64().unwrap()),
+        (4, &|x| x["errors_m"][1].as_f64().unwrap()),
+        (5, &|x| x["errors_m"][2].as_f64().unwrap()),
     ];
     for (trial, block) in [
         ("walking", "walking"),
@@ -160,11 +164,7 @@ fn demo_json_figures_and_table2_equal_the_bench_json() {
                 .find(|r| r[0] == trial && r[1] == subject)
                 .unwrap_or_else(|| panic!("no CSV row {trial} {subject}"));
             for (c, key) in cols {
-                assert_eq!(
-                    num(&row[c]),
-                    s[key].as_f64().unwrap(),
-                    "{trial} {subject} {key}"
-                );
+                assert_eq!(num(&row[c]), key(s), "{trial} {subject} column {c}");
             }
         }
         let mean = rows
@@ -172,10 +172,10 @@ fn demo_json_figures_and_table2_equal_the_bench_json() {
             .find(|r| r[0] == trial && r[1] == "Mean")
             .unwrap();
         for (c, key) in cols {
-            let want = b[key].as_f64().unwrap();
+            let want = key(b);
             assert!(
                 (num(&mean[c]) - want).abs() <= 1e-12 * want.abs(),
-                "{trial} mean {key}: {} vs {want}",
+                "{trial} mean column {c}: {} vs {want}",
                 mean[c]
             );
         }

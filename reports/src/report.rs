@@ -14,7 +14,8 @@ use crate::pdf::{Page, Placed, Renderer};
 use crate::precision_recall::PrecisionRecallFigure;
 use crate::speed::SpeedFigure;
 use crate::survey_map::SurveyMapFigure;
-use crate::tables::{self, SubjectGamma, Table, Table2Row, ViconEvalSet};
+use crate::tables::{self, SubjectGamma, Table, ViconEvalSet};
+use footmark_core::table2::Table2;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -50,11 +51,33 @@ pub struct ReportInput {
     pub classification: Option<ClassificationFigure>,
     /// Survey map and summary table.
     pub survey: Option<SurveyMapFigure>,
-    /// Table II rows.
-    pub table2: Vec<Table2Row>,
+    /// Table II of each benchmark campaign (the benchmark's own [`Table2`], one error
+    /// column per variant). Rows of the layout before footmark's results.json version 2
+    /// (`trial`, `error_walk_m`, ...) are an error saying how to regenerate the file.
+    #[serde(deserialize_with = "table2_tables")]
+    pub table2: Vec<Table2>,
     /// Motion-capture evaluations (`footmark vicon-eval` runs), per trial: their tables
     /// and the per-trial ARMSE figure.
     pub vicon_eval: Vec<ViconEvalSet>,
+}
+
+/// Reads `table2`: a list of [`Table2`]; a row of the former layout is named as such.
+fn table2_tables<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<Table2>, D::Error> {
+    use serde::de::Error;
+    let values = Vec::<serde_json::Value>::deserialize(d)?;
+    (values.into_iter().enumerate())
+        .map(|(i, v)| {
+            if v.get("trial").is_some() && v.get("error_walk_m").is_some() {
+                return Err(D::Error::custom(format!(
+                    "table2[{i}]: a Table II row of the layout before footmark's bench results \
+                     version 2 (`trial`, `error_walk_m`, ...); Table II is now the benchmark's \
+                     table with one column per variant: regenerate this file with `footmark demo`, \
+                     or run `footmark report` on the folder of the campaign's results.json"
+                )));
+            }
+            serde_json::from_value(v).map_err(|e| D::Error::custom(format!("table2[{i}]: {e}")))
+        })
+        .collect()
 }
 
 /// Files written for one figure.
@@ -165,7 +188,14 @@ pub fn render_all(input: &ReportInput) -> Result<Rendered, ReportError> {
     if input.table2.is_empty() {
         missing.push("Table II (benchmark)".into());
     } else {
-        tabs.push(tables::table2_errors(&input.table2)?);
+        for t in &input.table2 {
+            let mut tab = tables::table2_errors(t)?;
+            let same = tabs.iter().filter(|x| x.name.starts_with(&tab.name)).count();
+            if same > 0 {
+                tab.name = format!("{}_{}", tab.name, same + 1);
+            }
+            tabs.push(tab);
+        }
     }
     if !input.vicon_eval.is_empty() {
         figs.push(

@@ -8,7 +8,8 @@ use crate::error::ReportError;
 use crate::fscore::ThresholdSweep;
 use crate::style::Motion;
 use crate::survey_map::SurveyMapFigure;
-use footmark_core::table::{csv_field, latex_escape, markdown_table, Align};
+use footmark_core::table::{csv_field, latex_escape, markdown_table, Align, LatexGroup, LatexTable};
+use footmark_core::table2::{Table2, Table2Metric};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -107,23 +108,30 @@ impl Table {
         s
     }
 
-    /// A LaTeX `table` with booktabs rules.
+    /// A LaTeX `table` in the one layout ([`LatexTable`]): placement `t`, label
+    /// `tab:<name>`, the first column left-aligned and the others right-aligned.
     pub fn to_latex(&self) -> String {
-        let mut s = String::from("\\begin{table}[t]\n\\centering\n");
-        s.push_str(&format!("\\caption{{{}}}\n", latex_escape(&self.caption)));
-        s.push_str(&format!("\\label{{tab:{}}}\n", self.name));
-        s.push_str(&format!(
-            "\\begin{{tabular}}{{l{}}}\n\\toprule\n",
-            "r".repeat(self.header.len().saturating_sub(1))
-        ));
-        s.push_str(&join(self.header.iter().map(|h| latex_escape(h)), " & "));
-        s.push_str(" \\\\\n\\midrule\n");
-        for row in &self.rows {
-            s.push_str(&join(row.iter().map(|c| latex_escape(&c.display())), " & "));
-            s.push_str(" \\\\\n");
+        let esc = |cells: Vec<String>| cells.iter().map(|c| latex_escape(c)).collect();
+        LatexTable {
+            placement: "t".into(),
+            caption: latex_escape(&self.caption),
+            label: format!("tab:{}", self.name),
+            columns: format!(
+                "l{}",
+                "r".repeat(self.header.len().saturating_sub(1))
+            ),
+            header: vec![(
+                join(self.header.iter().map(|h| latex_escape(h)), " & "),
+                "\\midrule".into(),
+            )],
+            groups: vec![LatexGroup {
+                title: None,
+                rows: (self.rows.iter())
+                    .map(|r| esc(r.iter().map(Cell::display).collect()))
+                    .collect(),
+            }],
         }
-        s.push_str("\\bottomrule\n\\end{tabular}\n\\end{table}\n");
-        s
+        .render()
     }
 
     /// The table drawn as an SVG of `width` user units (pt), for the report PDF.
@@ -201,74 +209,99 @@ pub fn table1_optimal_gamma(sweeps: &[ThresholdSweep]) -> Result<Table, ReportEr
     table1_from_gammas(&by_subject.into_values().collect::<Vec<_>>())
 }
 
-/// One row of Table II: a trial's classifier accuracy and the furthest-point error of
-/// each INS variant.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Table2Row {
-    /// Trial type: `walking`, `running` or `run/walk`.
-    pub trial: String,
-    /// Subject label.
-    pub subject: String,
-    /// SVM accuracy on the trial [%], if classified.
-    pub svm_accuracy_pct: Option<f64>,
-    /// Furthest-point error with fixed gamma_walk [m].
-    pub error_walk_m: Option<f64>,
-    /// Furthest-point error with fixed gamma_run [m].
-    pub error_run_m: Option<f64>,
-    /// Furthest-point error with the adaptive gamma [m].
-    pub error_adaptive_m: Option<f64>,
+/// The name of a Table II in the report: `table2_furthest_point_error` (marker campaigns)
+/// or `table2_loop_closure_error` (loop campaigns).
+pub fn table2_name(t: &Table2) -> &'static str {
+    match t.metric {
+        Table2Metric::FurthestPoint => "table2_furthest_point_error",
+        Table2Metric::LoopClosure => "table2_loop_closure_error",
+    }
 }
 
-/// Table II: per trial type, one row per subject and a mean row.
-pub fn table2_errors(rows: &[Table2Row]) -> Result<Table, ReportError> {
-    const NAME: &str = "table2_furthest_point_error";
-    if rows.is_empty() {
-        return Err(ReportError::invalid(NAME, "no rows"));
+/// A variant's short label: `γ_walk`, `γ_run`, `γ_adapt` for the paper's variants
+/// ([`PAPER_VARIANTS`](footmark_core::table2::PAPER_VARIANTS)), else its name.
+fn variant_label(name: &str) -> String {
+    match Table2::symbol(name) {
+        Some(s) => format!("γ_{s}"),
+        None => name.to_string(),
     }
-    let mut groups: Vec<(String, Vec<&Table2Row>)> = Vec::new();
-    for r in rows {
-        match groups.iter_mut().find(|(t, _)| *t == r.trial) {
-            Some((_, g)) => g.push(r),
-            None => groups.push((r.trial.clone(), vec![r])),
-        }
+}
+
+/// A variant in the caption's list: `fixed γ_walk`, `fixed γ_run`, `adaptive γ` for the
+/// paper's variants, else its name.
+fn variant_phrase(name: &str) -> String {
+    match Table2::symbol(name) {
+        Some("adapt") => "adaptive γ".into(),
+        Some(s) => format!("fixed γ_{s}"),
+        None => name.to_string(),
+    }
+}
+
+/// `a`, `a and b`, `a, b and c`.
+fn and_list(items: &[String]) -> String {
+    match items {
+        [] => String::new(),
+        [one] => one.clone(),
+        [init @ .., last] => format!("{} and {last}", init.join(", ")),
+    }
+}
+
+/// Table II (the benchmark's [`Table2`]): per trial type, one row per subject and the
+/// mean row, with the accuracy and one error column per variant (in the table's order);
+/// trial types without trials are left out.
+pub fn table2_errors(t: &Table2) -> Result<Table, ReportError> {
+    let name = table2_name(t);
+    t.validate().map_err(|e| ReportError::invalid(name, e))?;
+    if t.variants.is_empty() {
+        return Err(ReportError::invalid(name, "variants is empty"));
     }
     let mut out = Vec::new();
-    for (trial, g) in &groups {
-        for r in g {
-            out.push(vec![
-                Cell::Text(trial.clone()),
-                Cell::Text(r.subject.clone()),
-                Cell::opt(r.svm_accuracy_pct, 2),
-                Cell::opt(r.error_walk_m, 2),
-                Cell::opt(r.error_run_m, 2),
-                Cell::opt(r.error_adaptive_m, 2),
-            ]);
+    for (m, b) in t.blocks() {
+        if b.per_subject.is_empty() {
+            continue;
         }
-        let col = |f: fn(&Table2Row) -> Option<f64>| {
-            mean(&g.iter().filter_map(|r| f(r)).collect::<Vec<_>>())
+        let trial = match m {
+            Motion::RunWalk => "run/walk",
+            other => other.name(),
         };
-        out.push(vec![
-            Cell::Text(trial.clone()),
-            Cell::Text("Mean".into()),
-            Cell::opt(col(|r| r.svm_accuracy_pct), 2),
-            Cell::opt(col(|r| r.error_walk_m), 2),
-            Cell::opt(col(|r| r.error_run_m), 2),
-            Cell::opt(col(|r| r.error_adaptive_m), 2),
-        ]);
+        let row = |subject: &str, acc: Option<f64>, e: &[Option<f64>]| {
+            let mut r = vec![
+                Cell::Text(trial.into()),
+                Cell::Text(subject.into()),
+                Cell::opt(acc, 2),
+            ];
+            r.extend(e.iter().map(|v| Cell::opt(*v, 2)));
+            r
+        };
+        for r in &b.per_subject {
+            out.push(row(&r.subject, r.svm_accuracy, &r.errors_m));
+        }
+        out.push(row("Mean", b.svm_accuracy, &b.errors_m));
     }
+    if out.is_empty() {
+        return Err(ReportError::invalid(name, "no rows"));
+    }
+    let (what, unit) = match t.metric {
+        Table2Metric::FurthestPoint => ("furthest-point position error", "error"),
+        Table2Metric::LoopClosure => ("loop-closure error", "loop closure"),
+    };
+    let phrases: Vec<String> = t.variants.iter().map(|v| variant_phrase(v)).collect();
+    let mut header: Vec<String> = vec![
+        "Trial".into(),
+        "Subject".into(),
+        "SVM accuracy [%]".into(),
+    ];
+    header.extend(
+        (t.variants.iter()).map(|v| format!("{unit} {} [m]", variant_label(v))),
+    );
     Ok(Table {
-        name: NAME.into(),
-        caption: "Table II. SVM classification accuracy and furthest-point position error for walking, \
-                  running and combined trials, for the INS with fixed γ_walk, fixed γ_run and adaptive γ."
-            .into(),
-        header: vec![
-            "Trial".into(),
-            "Subject".into(),
-            "SVM accuracy [%]".into(),
-            "error γ_walk [m]".into(),
-            "error γ_run [m]".into(),
-            "error γ_adapt [m]".into(),
-        ],
+        name: name.into(),
+        caption: format!(
+            "Table II. SVM classification accuracy and {what} for walking, running and combined \
+             trials, for the INS with {}.",
+            and_list(&phrases)
+        ),
+        header,
         rows: out,
     })
 }

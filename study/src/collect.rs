@@ -8,11 +8,10 @@ use crate::tune::{TuneResult, TuneTable};
 use crate::vicon::ViconEvalResult;
 use crate::NameFile;
 use anyhow::{bail, Context};
-use footmark_benchmark::CampaignResult;
 use footmark_ins::detect::Detector;
 use footmark_reports::fscore::read_curves_csv;
 use footmark_reports::report::{ReportInput, ReportOutput};
-use footmark_reports::tables::{Table2Row, ViconEvalRow, ViconEvalSet};
+use footmark_reports::tables::{ViconEvalRow, ViconEvalSet};
 use footmark_reports::{InsVariant, Motion};
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
@@ -49,28 +48,6 @@ fn same_file(a: &Path, b: &Path) -> bool {
         (Ok(a), Ok(b)) => a == b,
         _ => a == b,
     }
-}
-
-/// Table II rows of a campaign result: walking, running, run/walk blocks, per subject.
-pub fn table2_rows(res: &CampaignResult) -> Vec<Table2Row> {
-    let mut rows = Vec::new();
-    for (name, block) in [
-        ("walking", &res.table2.walking),
-        ("running", &res.table2.running),
-        ("run/walk", &res.table2.run_walk),
-    ] {
-        for r in &block.per_subject {
-            rows.push(Table2Row {
-                trial: name.into(),
-                subject: r.subject.clone(),
-                svm_accuracy_pct: r.svm_accuracy,
-                error_walk_m: r.gamma_walk,
-                error_run_m: r.gamma_run,
-                error_adaptive_m: r.gamma_adapt,
-            });
-        }
-    }
-    rows
 }
 
 /// What a folder's files gave so far.
@@ -174,7 +151,10 @@ impl Gathered {
             ResultFile::Tune(r) => self.tune(r, file, dir)?,
             ResultFile::Table1(t) => self.table1(t),
             ResultFile::Bench(r) => {
-                self.input.table2.extend(table2_rows(&r));
+                // the demo's results folder holds Table II in report-input.json and bench.json
+                if !self.input.table2.contains(&r.table2) {
+                    self.input.table2.push(r.table2);
+                }
                 vec!["Table II"]
             }
             ResultFile::Train(_) => Vec::new(),

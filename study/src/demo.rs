@@ -4,7 +4,6 @@
 //! is a function over a [`ReportInput`] that it fills; results are seeded and
 //! deterministic.
 
-use crate::collect::table2_rows;
 use crate::table1::{table1_sweep, Table1Config};
 use crate::train::WindowSets;
 use crate::NameFile;
@@ -15,10 +14,9 @@ use footmark_classify::{
 };
 use footmark_reports::classification::ClassificationFigure;
 use footmark_reports::confusion::ConfusionFigure;
-use footmark_reports::hallway::{HallwayFigure, MapMarker, VariantTrack};
+use footmark_reports::hallway::{HallwayFigure, MapMarker, TrackVariant, VariantTrack};
 use footmark_reports::report::{write_report, ReportInput, ReportOutput};
 use footmark_reports::survey_map::{SurveyMapFigure, SurveyMarker};
-use footmark_reports::InsVariant;
 use footmark_sim::{MotionType, SimOptions, Subject};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -197,8 +195,9 @@ pub fn run_walk_classification(
     })
 }
 
-/// Fig. 4b-d: the tracks of one trial (the first run/walk one) with the campaign's map.
-fn hallway_figure(
+/// Fig. 4b-d: the tracks of one trial (the first run/walk one) with the campaign's map:
+/// one panel per variant of the campaign (manifest order).
+pub fn hallway_figure(
     res: &CampaignResult,
     loaded: &footmark_benchmark::Campaign,
 ) -> Option<HallwayFigure> {
@@ -206,17 +205,11 @@ fn hallway_figure(
         .find(|t| t.motion == footmark_benchmark::Motion::RunWalk)
         .or(res.trials.first())?;
     let tracks = (t.variants.iter())
-        .filter_map(|v| {
-            let variant = match v.variant.as_str() {
-                "gamma_walk" => InsVariant::Walk,
-                "gamma_run" => InsVariant::Run,
-                "gamma_adapt" => InsVariant::Adaptive,
-                _ => return None,
-            };
-            let positions = (v.track_xy.iter())
+        .map(|v| VariantTrack {
+            variant: TrackVariant::of_variant(&v.variant),
+            positions: (v.track_xy.iter())
                 .map(|p| nalgebra::Vector3::new(p[0], p[1], 0.0))
-                .collect();
-            Some(VariantTrack { variant, positions })
+                .collect(),
         })
         .collect();
     Some(HallwayFigure {
@@ -248,7 +241,7 @@ pub fn bench_step(
     let opts = footmark_benchmark::RunOptions::default();
     let res = footmark_benchmark::run_campaign(&manifest, &opts)
         .with_context(|| format!("benchmark of {}", manifest.display()))?;
-    input.table2.extend(table2_rows(&res));
+    input.table2.push(res.table2.clone());
     let loaded = footmark_benchmark::Campaign::load(&manifest)?;
     let model_path = (loaded.subjects.get("1").and_then(|s| s.model.clone()))
         .context("the simulated campaign has no classifier for subject 1")?;

@@ -55,7 +55,8 @@ pub enum ResultFile {
     Table1(TuneTable),
     /// `footmark train --json`.
     Train(TrainResult),
-    /// `footmark bench`'s results.json (and the demo's bench.json).
+    /// `footmark bench`'s results.json (and the demo's bench.json); version 1 files are
+    /// read too (their Table II columns: `gamma_walk`, `gamma_run`, `gamma_adapt`).
     Bench(Box<CampaignResult>),
 }
 
@@ -78,6 +79,33 @@ fn parse<T: ResultFormat>(text: &str, version: Option<&serde_json::Value>) -> an
     serde_json::from_str(text).with_context(|| format!("not a valid {} file", T::FORMAT))
 }
 
+/// A campaign result: the current version, or version 1 (Table II with the three fixed
+/// columns `gamma_walk`, `gamma_run`, `gamma_adapt`), read as the current version with
+/// those three variants as its columns.
+fn parse_bench(text: &str, version: Option<&serde_json::Value>) -> anyhow::Result<CampaignResult> {
+    if version.and_then(serde_json::Value::as_u64) != Some(1) {
+        return parse(text, version);
+    }
+    let what = || format!("not a valid {} version 1 file", CampaignResult::FORMAT);
+    let mut v: serde_json::Value = serde_json::from_str(text).with_context(what)?;
+    let upgrade = |t: &mut serde_json::Value, field: &str| -> anyhow::Result<()> {
+        let old: footmark_core::table2::Table2V1 =
+            serde_json::from_value(t.take()).with_context(|| format!("`{field}`"))?;
+        *t = serde_json::to_value(footmark_core::table2::Table2::from(old))?;
+        Ok(())
+    };
+    if let Some(t) = v.get_mut("table2") {
+        upgrade(t, "table2")?;
+    }
+    if let Some(serde_json::Value::Array(ts)) = v.get_mut("table2_by_alignment") {
+        for (i, t) in ts.iter_mut().enumerate() {
+            upgrade(t, &format!("table2_by_alignment[{i}]"))?;
+        }
+    }
+    v["version"] = CampaignResult::VERSION.into();
+    serde_json::from_value(v).with_context(what)
+}
+
 /// Reads the result file at `path`: `Ok(None)` when it is JSON without a known `format`.
 /// Errors name the file, then the field or line and column, then the cause.
 pub fn read_result(path: &Path) -> anyhow::Result<Option<ResultFile>> {
@@ -97,7 +125,7 @@ pub fn read_result(path: &Path) -> anyhow::Result<Option<ResultFile>> {
         Some(TuneResult::FORMAT) => parse(&text, v).map(ResultFile::Tune),
         Some(TuneTable::FORMAT) => parse(&text, v).map(ResultFile::Table1),
         Some(TrainResult::FORMAT) => parse(&text, v).map(ResultFile::Train),
-        Some(CampaignResult::FORMAT) => parse(&text, v).map(|r| ResultFile::Bench(Box::new(r))),
+        Some(CampaignResult::FORMAT) => parse_bench(&text, v).map(|r| ResultFile::Bench(Box::new(r))),
         _ => return Ok(None),
     };
     r.map(Some).with_context(|| path.display().to_string())

@@ -4,12 +4,13 @@
 use footmark_reports::classification::ClassificationFigure;
 use footmark_reports::confusion::ConfusionFigure;
 use footmark_reports::fscore::ThresholdSweep;
-use footmark_reports::hallway::{HallwayFigure, MapMarker, VariantTrack};
+use footmark_core::table2::{Table2, Table2Block, Table2Metric, Table2Row};
+use footmark_reports::hallway::{HallwayFigure, MapMarker, TrackVariant, VariantTrack};
 use footmark_reports::mocap::MocapFigure;
 use footmark_reports::report::ReportInput;
 use footmark_reports::speed::SpeedFigure;
 use footmark_reports::survey_map::{SurveyMapFigure, SurveyMarker};
-use footmark_reports::tables::{Table2Row, ViconEvalRow, ViconEvalSet};
+use footmark_reports::tables::{ViconEvalRow, ViconEvalSet};
 use footmark_reports::{InsVariant, Motion};
 use nalgebra::{Matrix2, Vector3};
 
@@ -116,7 +117,7 @@ pub fn input() -> ReportInput {
                 .iter()
                 .enumerate()
                 .map(|(i, v)| VariantTrack {
-                    variant: *v,
+                    variant: TrackVariant::Paper(*v),
                     positions: hallway_path(500, 1.0 - 0.02 * i as f64),
                 })
                 .collect(),
@@ -152,32 +153,7 @@ pub fn input() -> ReportInput {
             truth: truth_c,
         }),
         survey: Some(survey()),
-        table2: vec![
-            Table2Row {
-                trial: "walking".into(),
-                subject: "1".into(),
-                svm_accuracy_pct: Some(99.01),
-                error_walk_m: Some(2.17),
-                error_run_m: Some(3.68),
-                error_adaptive_m: Some(2.24),
-            },
-            Table2Row {
-                trial: "walking".into(),
-                subject: "2".into(),
-                svm_accuracy_pct: Some(97.93),
-                error_walk_m: Some(1.33),
-                error_run_m: Some(2.32),
-                error_adaptive_m: Some(1.26),
-            },
-            Table2Row {
-                trial: "running".into(),
-                subject: "1".into(),
-                svm_accuracy_pct: Some(95.56),
-                error_walk_m: Some(18.37),
-                error_run_m: Some(3.93),
-                error_adaptive_m: Some(3.541_234_567),
-            },
-        ],
+        table2: vec![table2()],
     }
 }
 
@@ -207,4 +183,29 @@ pub fn vicon_sets() -> Vec<ViconEvalSet> {
             oracle: false,
         },
     ]
+}
+
+/// Table II of two subjects (the paper's numbers for walking; running for subject 1 only;
+/// no run/walk trial) with the paper's three variants.
+pub fn table2() -> Table2 {
+    let row = |s: &str, acc: f64, e: [f64; 3]| Table2Row {
+        subject: s.into(),
+        trials: 3,
+        svm_accuracy: Some(acc),
+        errors_m: e.iter().map(|x| Some(*x)).collect(),
+    };
+    Table2 {
+        alignment: "causal (first marker, first-segment heading)".into(),
+        metric: Table2Metric::FurthestPoint,
+        variants: vec!["gamma_walk".into(), "gamma_run".into(), "gamma_adapt".into()],
+        walking: Table2Block::from_rows(
+            vec![
+                row("1", 99.01, [2.17, 3.68, 2.24]),
+                row("2", 97.93, [1.33, 2.32, 1.26]),
+            ],
+            3,
+        ),
+        running: Table2Block::from_rows(vec![row("1", 95.56, [18.37, 3.93, 3.541_234_567])], 3),
+        run_walk: Table2Block::from_rows(Vec::new(), 3),
+    }
 }
