@@ -111,7 +111,7 @@ impl Table {
     /// A LaTeX `table` in the one layout ([`LatexTable`]): placement `t`, label
     /// `tab:<name>`, the first column left-aligned and the others right-aligned.
     pub fn to_latex(&self) -> String {
-        let esc = |cells: Vec<String>| cells.iter().map(|c| latex_escape(c)).collect();
+        let esc = |cells: Vec<String>| -> Vec<String> { cells.iter().map(|c| latex_escape(c)).collect() };
         LatexTable {
             placement: "t".into(),
             caption: latex_escape(&self.caption),

@@ -83,8 +83,14 @@ fn parse<T: ResultFormat>(text: &str, version: Option<&serde_json::Value>) -> an
 /// columns `gamma_walk`, `gamma_run`, `gamma_adapt`), read as the current version with
 /// those three variants as its columns.
 fn parse_bench(text: &str, version: Option<&serde_json::Value>) -> anyhow::Result<CampaignResult> {
-    if version.and_then(serde_json::Value::as_u64) != Some(1) {
-        return parse(text, version);
+    match version.and_then(serde_json::Value::as_u64) {
+        Some(1) => {}
+        Some(v) if v != u64::from(CampaignResult::VERSION) => bail!(
+            "`version`: {} version {v} is not supported (this footmark reads versions 1 and {})",
+            CampaignResult::FORMAT,
+            CampaignResult::VERSION
+        ),
+        _ => return parse(text, version),
     }
     let what = || format!("not a valid {} version 1 file", CampaignResult::FORMAT);
     let mut v: serde_json::Value = serde_json::from_str(text).with_context(what)?;
