@@ -114,7 +114,13 @@ fn footmark_trajectory_fed_back_scores_bit_for_bit() {
     let t2 = &r.table2;
     assert_eq!(
         t2.variants,
-        ["gamma_walk", "gamma_run", "gamma_adapt", "ext_csv", "ext_tum"]
+        [
+            "gamma_walk",
+            "gamma_run",
+            "gamma_adapt",
+            "ext_csv",
+            "ext_tum"
+        ]
     );
     for (_, b) in t2.blocks() {
         assert_eq!(b.errors_m[3], b.errors_m[0]);

@@ -236,11 +236,15 @@ mod tests {
             }],
             ..t.clone()
         };
-        assert!(plain.render().contains("\\midrule\na & b \\\\ \\bottomrule\n"));
+        assert!(plain
+            .render()
+            .contains("\\midrule\na & b \\\\ \\bottomrule\n"));
         let empty = LatexTable {
             groups: Vec::new(),
             ..t
         };
-        assert!(empty.render().contains("\\midrule\n\\bottomrule\n\\end{tabular}"));
+        assert!(empty
+            .render()
+            .contains("\\midrule\n\\bottomrule\n\\end{tabular}"));
     }
 }

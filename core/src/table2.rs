@@ -57,7 +57,13 @@ impl Table2Block {
     /// that have a value).
     pub fn from_rows(per_subject: Vec<Table2Row>, columns: usize) -> Self {
         let errors_m = (0..columns)
-            .map(|j| mean_of(per_subject.iter().map(|r| r.errors_m.get(j).copied().flatten())))
+            .map(|j| {
+                mean_of(
+                    per_subject
+                        .iter()
+                        .map(|r| r.errors_m.get(j).copied().flatten()),
+                )
+            })
             .collect();
         Self {
             svm_accuracy: mean_of(per_subject.iter().map(|r| r.svm_accuracy)),
@@ -256,7 +262,14 @@ impl Table2 {
         for (m, b) in self.blocks() {
             let mut rows: Vec<(&str, Option<f64>, Vec<Option<f64>>, bool)> = (b.per_subject)
                 .iter()
-                .map(|r| (r.subject.as_str(), r.svm_accuracy, self.cells(&r.errors_m), false))
+                .map(|r| {
+                    (
+                        r.subject.as_str(),
+                        r.svm_accuracy,
+                        self.cells(&r.errors_m),
+                        false,
+                    )
+                })
                 .collect();
             rows.push(("Mean", b.svm_accuracy, self.cells(&b.errors_m), true));
             for (i, (sub, acc, e, bold)) in rows.into_iter().enumerate() {
@@ -300,7 +313,11 @@ impl Table2 {
     pub fn to_latex(&self) -> String {
         let f = |v: Option<f64>| v.map(|x| format!("{x:.2}")).unwrap_or_else(|| "--".into());
         let n = self.variants.len();
-        let headings: Vec<String> = self.variants.iter().map(|v| Self::latex_heading(v)).collect();
+        let headings: Vec<String> = self
+            .variants
+            .iter()
+            .map(|v| Self::latex_heading(v))
+            .collect();
         let header = vec![
             (
                 format!(
@@ -323,8 +340,13 @@ impl Table2 {
                         row
                     })
                     .collect();
-                let mut mean = vec!["Mean".to_string(), format!("\\textbf{{{}}}", f(b.svm_accuracy))];
-                mean.extend((self.cells(&b.errors_m).into_iter()).map(|v| format!("\\textbf{{{}}}", f(v))));
+                let mut mean = vec![
+                    "Mean".to_string(),
+                    format!("\\textbf{{{}}}", f(b.svm_accuracy)),
+                ];
+                mean.extend(
+                    (self.cells(&b.errors_m).into_iter()).map(|v| format!("\\textbf{{{}}}", f(v))),
+                );
                 rows.push(mean);
                 LatexGroup {
                     title: Some(Self::title(m).to_string()),
@@ -512,15 +534,22 @@ mod tests {
             md.contains("| Walking | 1 | 99.01 | *2.17* | 3.68 | 2.24 |"),
             "{md}"
         );
-        assert!(md.contains("|  | 2 | 97.93 | 1.33 | 2.32 | *1.26* |"), "{md}");
+        assert!(
+            md.contains("|  | 2 | 97.93 | 1.33 | 2.32 | *1.26* |"),
+            "{md}"
+        );
         assert!(
             md.contains("| Run/Walk | Mean | **-** | **-** | **-** | **-** |"),
             "{md}"
         );
         let tex = t.to_latex();
         assert!(tex.contains("\\begin{tabular}{cccccc}\n"), "{tex}");
-        assert!(tex.contains("\\multicolumn{3}{c}{\\textbf{Furthest Point Error (m)}} \\\\ \\cline{4-6}\n"));
-        assert!(tex.contains("\n & & & $\\gamma_{walk}$ & $\\gamma_{run}$ & $\\gamma_{adapt}$ \\\\ \\midrule\n"));
+        assert!(tex.contains(
+            "\\multicolumn{3}{c}{\\textbf{Furthest Point Error (m)}} \\\\ \\cline{4-6}\n"
+        ));
+        assert!(tex.contains(
+            "\n & & & $\\gamma_{walk}$ & $\\gamma_{run}$ & $\\gamma_{adapt}$ \\\\ \\midrule\n"
+        ));
         assert!(tex.contains("\\multirow{3}{*}{Walking} & 1 & 99.01 & 2.17 & 3.68 & 2.24 \\\\"));
         assert!(tex.contains("& Mean & \\textbf{98.47} & \\textbf{1.75} & \\textbf{3.00} & \\textbf{1.75} \\\\ \\midrule"));
         assert!(tex.contains("\nRun/Walk & Mean & \\textbf{--} & \\textbf{--} & \\textbf{--} & \\textbf{--} \\\\ \\bottomrule\n"));
@@ -546,11 +575,16 @@ mod tests {
         assert!(csv.starts_with("motion,subject,trials,svm_accuracy_pct,gamma_adapt_m,my_filter_m\nwalking,1,3,90.000000,2.000000,1.500000\n"), "{csv}");
         let md = t.to_markdown();
         assert!(md.contains("| Trial | Subject | SVM accuracy (%) | gamma_adapt | my_filter |\n|---|---|---:|---:|---:|\n"), "{md}");
-        assert!(md.contains("| Walking | 1 | 90.00 | 2.00 | *1.50* |"), "{md}");
+        assert!(
+            md.contains("| Walking | 1 | 90.00 | 2.00 | *1.50* |"),
+            "{md}"
+        );
         assert!(md.contains("loop-closure error"));
         let tex = t.to_latex();
         assert!(tex.contains("\\begin{tabular}{ccccc}\n"), "{tex}");
-        assert!(tex.contains("\\multicolumn{2}{c}{\\textbf{Loop Closure Error (m)}} \\\\ \\cline{4-5}"));
+        assert!(
+            tex.contains("\\multicolumn{2}{c}{\\textbf{Loop Closure Error (m)}} \\\\ \\cline{4-5}")
+        );
         assert!(tex.contains(" & & & $\\gamma_{adapt}$ & my\\_filter \\\\ \\midrule"));
         assert!(tex.contains("\\multirow{2}{*}{Walking} & 1 & 90.00 & 2.00 & 1.50 \\\\"));
     }

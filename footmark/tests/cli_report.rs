@@ -121,8 +121,15 @@ fn demo_json_figures_and_table2_equal_the_bench_json() {
     );
     for block in ["walking", "running", "run_walk"] {
         let b = &v["table2"][block];
-        assert!(b.get("svm_accuracy").is_some(), "table2.{block}.svm_accuracy missing");
-        assert_eq!(b["errors_m"].as_array().map(Vec::len), Some(3), "table2.{block}.errors_m");
+        assert!(
+            b.get("svm_accuracy").is_some(),
+            "table2.{block}.svm_accuracy missing"
+        );
+        assert_eq!(
+            b["errors_m"].as_array().map(Vec::len),
+            Some(3),
+            "table2.{block}.errors_m"
+        );
         let per = b["per_subject"].as_array().unwrap();
         assert_eq!(per.len(), 1, "table2.{block}.per_subject");
         assert!(per[0]["errors_m"][2].as_f64().unwrap() > 0.0);

@@ -135,6 +135,24 @@ pub struct Rendered {
     pub missing: Vec<String>,
 }
 
+/// The report's Table II of each campaign; a second one of the same metric is named
+/// `<name>_2`, and so on.
+fn render_table2(t2: &[Table2]) -> Result<Vec<Table>, ReportError> {
+    let mut tabs: Vec<Table> = Vec::new();
+    for t in t2 {
+        let mut tab = tables::table2_errors(t)?;
+        let same = tabs
+            .iter()
+            .filter(|x| x.name.starts_with(&tab.name))
+            .count();
+        if same > 0 {
+            tab.name = format!("{}_{}", tab.name, same + 1);
+        }
+        tabs.push(tab);
+    }
+    Ok(tabs)
+}
+
 /// Renders every figure and table present in `input`; also lists the absent parts.
 pub fn render_all(input: &ReportInput) -> Result<Rendered, ReportError> {
     let mut figs = Vec::new();
@@ -188,14 +206,7 @@ pub fn render_all(input: &ReportInput) -> Result<Rendered, ReportError> {
     if input.table2.is_empty() {
         missing.push("Table II (benchmark)".into());
     } else {
-        for t in &input.table2 {
-            let mut tab = tables::table2_errors(t)?;
-            let same = tabs.iter().filter(|x| x.name.starts_with(&tab.name)).count();
-            if same > 0 {
-                tab.name = format!("{}_{}", tab.name, same + 1);
-            }
-            tabs.push(tab);
-        }
+        tabs.extend(render_table2(&input.table2)?);
     }
     if !input.vicon_eval.is_empty() {
         figs.push(

@@ -8,7 +8,9 @@ use crate::error::ReportError;
 use crate::fscore::ThresholdSweep;
 use crate::style::Motion;
 use crate::survey_map::SurveyMapFigure;
-use footmark_core::table::{csv_field, latex_escape, markdown_table, Align, LatexGroup, LatexTable};
+use footmark_core::table::{
+    csv_field, latex_escape, markdown_table, Align, LatexGroup, LatexTable,
+};
 use footmark_core::table2::{Table2, Table2Metric};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -111,15 +113,13 @@ impl Table {
     /// A LaTeX `table` in the one layout ([`LatexTable`]): placement `t`, label
     /// `tab:<name>`, the first column left-aligned and the others right-aligned.
     pub fn to_latex(&self) -> String {
-        let esc = |cells: Vec<String>| -> Vec<String> { cells.iter().map(|c| latex_escape(c)).collect() };
+        let esc =
+            |cells: Vec<String>| -> Vec<String> { cells.iter().map(|c| latex_escape(c)).collect() };
         LatexTable {
             placement: "t".into(),
             caption: latex_escape(&self.caption),
             label: format!("tab:{}", self.name),
-            columns: format!(
-                "l{}",
-                "r".repeat(self.header.len().saturating_sub(1))
-            ),
+            columns: format!("l{}", "r".repeat(self.header.len().saturating_sub(1))),
             header: vec![(
                 join(self.header.iter().map(|h| latex_escape(h)), " & "),
                 "\\midrule".into(),
@@ -286,14 +286,8 @@ pub fn table2_errors(t: &Table2) -> Result<Table, ReportError> {
         Table2Metric::LoopClosure => ("loop-closure error", "loop closure"),
     };
     let phrases: Vec<String> = t.variants.iter().map(|v| variant_phrase(v)).collect();
-    let mut header: Vec<String> = vec![
-        "Trial".into(),
-        "Subject".into(),
-        "SVM accuracy [%]".into(),
-    ];
-    header.extend(
-        (t.variants.iter()).map(|v| format!("{unit} {} [m]", variant_label(v))),
-    );
+    let mut header: Vec<String> = vec!["Trial".into(), "Subject".into(), "SVM accuracy [%]".into()];
+    header.extend((t.variants.iter()).map(|v| format!("{unit} {} [m]", variant_label(v))));
     Ok(Table {
         name: name.into(),
         caption: format!(

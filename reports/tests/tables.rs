@@ -34,7 +34,9 @@ fn table2_csv_numbers_equal_the_json_they_came_from() {
             "error γ_adapt [m]"
         ]
     );
-    assert!(t.caption.ends_with("for the INS with fixed γ_walk, fixed γ_run and adaptive γ."));
+    assert!(t
+        .caption
+        .ends_with("for the INS with fixed γ_walk, fixed γ_run and adaptive γ."));
     let rows = csv_rows(&t);
     let subject_rows: Vec<&Vec<String>> = rows.iter().filter(|r| r[1] != "Mean").collect();
     let src = &raw["table2"][0];
@@ -84,19 +86,32 @@ fn table2_shows_every_variant() {
     t.run_walk.errors_m.push(None);
     let tab = table2_errors(&t).unwrap();
     assert_eq!(tab.header[6], "error my_filter [m]");
-    assert!(tab.caption.contains("fixed γ_walk, fixed γ_run, adaptive γ and my_filter."));
+    assert!(tab
+        .caption
+        .contains("fixed γ_walk, fixed γ_run, adaptive γ and my_filter."));
     for r in csv_rows(&tab) {
         assert_eq!(r[6], r[3]);
     }
-    assert!(tab.to_markdown().contains("| walking | 1 | 99.01 | 2.17 | 3.68 | 2.24 | 2.17 |"));
+    assert!(tab
+        .to_markdown()
+        .contains("| walking | 1 | 99.01 | 2.17 | 3.68 | 2.24 | 2.17 |"));
     let tex = tab.to_latex();
     assert!(tex.contains("\\begin{tabular}{lrrrrrr}\n"), "{tex}");
-    assert!(tex.contains(" & error my\\_filter [m] \\\\ \\midrule\n"), "{tex}");
-    assert!(tex.contains("running & Mean & 95.56 & 18.37 & 3.93 & 3.54 & 18.37 \\\\ \\bottomrule\n"), "{tex}");
+    assert!(
+        tex.contains(" & error my\\_filter [m] \\\\ \\midrule\n"),
+        "{tex}"
+    );
+    assert!(
+        tex.contains("running & Mean & 95.56 & 18.37 & 3.93 & 3.54 & 18.37 \\\\ \\bottomrule\n"),
+        "{tex}"
+    );
     // a row short of a column is an error naming it
     t.walking.per_subject[1].errors_m.pop();
     let e = table2_errors(&t).unwrap_err().to_string();
-    assert!(e.contains("walking subject '2': errors_m has 3 values for 4 variants"), "{e}");
+    assert!(
+        e.contains("walking subject '2': errors_m has 3 values for 4 variants"),
+        "{e}"
+    );
 }
 
 /// report-input.json with Table II rows of the former layout: an error saying what to do.
@@ -104,9 +119,17 @@ fn table2_shows_every_variant() {
 fn table2_rows_of_the_former_layout_are_an_error_saying_how_to_regenerate() {
     let old = r#"{"table2": [{"trial": "walking", "subject": "1", "svm_accuracy_pct": 95.0,
         "error_walk_m": 1.0, "error_run_m": 2.0, "error_adaptive_m": 1.5}]}"#;
-    let e = serde_json::from_str::<ReportInput>(old).unwrap_err().to_string();
-    assert!(e.contains("table2[0]: a Table II row of the layout before"), "{e}");
-    assert!(e.contains("regenerate this file with `footmark demo`"), "{e}");
+    let e = serde_json::from_str::<ReportInput>(old)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("table2[0]: a Table II row of the layout before"),
+        "{e}"
+    );
+    assert!(
+        e.contains("regenerate this file with `footmark demo`"),
+        "{e}"
+    );
 }
 
 #[test]

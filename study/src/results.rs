@@ -131,7 +131,9 @@ pub fn read_result(path: &Path) -> anyhow::Result<Option<ResultFile>> {
         Some(TuneResult::FORMAT) => parse(&text, v).map(ResultFile::Tune),
         Some(TuneTable::FORMAT) => parse(&text, v).map(ResultFile::Table1),
         Some(TrainResult::FORMAT) => parse(&text, v).map(ResultFile::Train),
-        Some(CampaignResult::FORMAT) => parse_bench(&text, v).map(|r| ResultFile::Bench(Box::new(r))),
+        Some(CampaignResult::FORMAT) => {
+            parse_bench(&text, v).map(|r| ResultFile::Bench(Box::new(r)))
+        }
         _ => return Ok(None),
     };
     r.map(Some).with_context(|| path.display().to_string())

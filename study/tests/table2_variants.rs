@@ -53,7 +53,10 @@ fn table2_v1(t: &Value) -> Value {
         for k in keep {
             o.insert(k.to_string(), x[*k].clone());
         }
-        for (i, k) in ["gamma_walk", "gamma_run", "gamma_adapt"].iter().enumerate() {
+        for (i, k) in ["gamma_walk", "gamma_run", "gamma_adapt"]
+            .iter()
+            .enumerate()
+        {
             o.insert(k.to_string(), x["errors_m"][i].clone());
         }
         o
@@ -101,7 +104,10 @@ fn an_external_variant_is_a_column_of_every_table_ii_and_a_panel_of_the_figure()
         assert_eq!(f[7], f[4], "{line}");
     }
     let md = std::fs::read_to_string(out.join("table2.md")).unwrap();
-    assert!(md.contains("| gamma_walk | gamma_run | gamma_adapt | theirs |\n"), "{md}");
+    assert!(
+        md.contains("| gamma_walk | gamma_run | gamma_adapt | theirs |\n"),
+        "{md}"
+    );
     let tex = std::fs::read_to_string(out.join("table2.tex")).unwrap();
     assert!(
         tex.contains("$\\gamma_{adapt}$ & theirs \\\\ \\midrule\n"),
@@ -121,7 +127,9 @@ fn an_external_variant_is_a_column_of_every_table_ii_and_a_panel_of_the_figure()
     for row in &tab.rows {
         assert_eq!(row[6].exact(), row[3].exact());
     }
-    assert!(tab.to_latex().contains(" & error theirs [m] \\\\ \\midrule\n"));
+    assert!(tab
+        .to_latex()
+        .contains(" & error theirs [m] \\\\ \\midrule\n"));
 
     // the hallway figure: a `theirs` panel with gamma_walk's track
     let h = input.hallway.as_ref().unwrap();
@@ -137,7 +145,13 @@ fn an_external_variant_is_a_column_of_every_table_ii_and_a_panel_of_the_figure()
     let fig = (rendered.figures.iter())
         .find(|f| f.name == "fig4_hallway_trajectories")
         .unwrap();
-    assert!(fig.svg.contains(">theirs<"), "no `theirs` label in the figure");
+    // the panel's title and its legend entry
+    assert_eq!(
+        fig.svg.matches(">\ntheirs\n</text>").count(),
+        2,
+        "{}",
+        fig.svg
+    );
     assert!(fig.svg.contains("INS, fixed γ_walk"));
 
     // results.json of version 1 (three fixed columns) is read as those three columns
@@ -169,5 +183,8 @@ fn an_external_variant_is_a_column_of_every_table_ii_and_a_panel_of_the_figure()
     v["version"] = 7.into();
     std::fs::write(&old, serde_json::to_vec(&v).unwrap()).unwrap();
     let e = format!("{:#}", read_result(&old).unwrap_err());
-    assert!(e.contains("version 7 is not supported (this footmark reads versions 1 and 2)"), "{e}");
+    assert!(
+        e.contains("version 7 is not supported (this footmark reads versions 1 and 2)"),
+        "{e}"
+    );
 }

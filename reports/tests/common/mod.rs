@@ -1,10 +1,10 @@
 //! Synthetic inputs with known closed forms, shared by the report tests.
 #![allow(dead_code)]
 
+use footmark_core::table2::{Table2, Table2Block, Table2Metric, Table2Row};
 use footmark_reports::classification::ClassificationFigure;
 use footmark_reports::confusion::ConfusionFigure;
 use footmark_reports::fscore::ThresholdSweep;
-use footmark_core::table2::{Table2, Table2Block, Table2Metric, Table2Row};
 use footmark_reports::hallway::{HallwayFigure, MapMarker, TrackVariant, VariantTrack};
 use footmark_reports::mocap::MocapFigure;
 use footmark_reports::report::ReportInput;
@@ -197,7 +197,11 @@ pub fn table2() -> Table2 {
     Table2 {
         alignment: "causal (first marker, first-segment heading)".into(),
         metric: Table2Metric::FurthestPoint,
-        variants: vec!["gamma_walk".into(), "gamma_run".into(), "gamma_adapt".into()],
+        variants: vec![
+            "gamma_walk".into(),
+            "gamma_run".into(),
+            "gamma_adapt".into(),
+        ],
         walking: Table2Block::from_rows(
             vec![
                 row("1", 99.01, [2.17, 3.68, 2.24]),
