@@ -35,10 +35,14 @@ fn hallway_scenario_writes_a_campaign_that_bench_scores() {
             .arg(d.path().join("bench"))
             .arg("--json"),
     );
+    assert_eq!(
+        v["table2"]["variants"],
+        serde_json::json!(["gamma_walk", "gamma_run", "gamma_adapt"])
+    );
     for kind in ["walking", "running", "run_walk"] {
-        for col in ["gamma_walk", "gamma_run", "gamma_adapt"] {
-            let e = v["table2"][kind][col].as_f64().unwrap();
-            assert!(e.is_finite() && e > 0.0, "{kind} {col}: {e}");
+        for col in 0..3 {
+            let e = v["table2"][kind]["errors_m"][col].as_f64().unwrap();
+            assert!(e.is_finite() && e > 0.0, "{kind} column {col}: {e}");
         }
     }
 }
