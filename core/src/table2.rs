@@ -260,7 +260,7 @@ impl Table2 {
         };
         let mut cells: Vec<Vec<String>> = Vec::new();
         for (m, b) in self.blocks() {
-            let mut rows: Vec<(&str, Option<f64>, Vec<Option<f64>>, bool)> = (b.per_subject)
+            let mut rows: Vec<MdRow> = (b.per_subject)
                 .iter()
                 .map(|r| {
                     (
@@ -369,6 +369,9 @@ impl Table2 {
         .render()
     }
 }
+
+/// (subject, accuracy, errors, is the mean row)
+type MdRow<'a> = (&'a str, Option<f64>, Vec<Option<f64>>, bool);
 
 fn argmin_opt(v: &[Option<f64>]) -> Option<usize> {
     let mut best: Option<usize> = None;

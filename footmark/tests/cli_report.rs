@@ -151,13 +151,12 @@ fn demo_json_figures_and_table2_equal_the_bench_json() {
     let (header, rows) = csv_rows(&report.join("tables/table2_furthest_point_error.csv"));
     assert_eq!(header[0], "Trial");
     assert_eq!(rows.len(), 3 * 2);
-    // (CSV column, the JSON value's path in a row or block)
-    let cols: [(usize, &dyn Fn(&Value) -> f64); 4] = [
-        (2, &|x| x["svm_accuracy"].as_f64().unwrap()),
-        (3, &|x| x["errors_m"][0].as_f64().unwrap()),
-        (4, &|x| x["errors_m"][1].as_f64().unwrap()),
-        (5, &|x| x["errors_m"][2].as_f64().unwrap()),
-    ];
+    // CSV column c holds the JSON's svm_accuracy (c = 2) or errors_m[c - 3] of a row or block
+    let key = |x: &Value, c: usize| match c {
+        2 => x["svm_accuracy"].as_f64().unwrap(),
+        _ => x["errors_m"][c - 3].as_f64().unwrap(),
+    };
+    let cols = [2, 3, 4, 5];
     for (trial, block) in [
         ("walking", "walking"),
         ("running", "running"),
@@ -170,16 +169,16 @@ fn demo_json_figures_and_table2_equal_the_bench_json() {
                 .iter()
                 .find(|r| r[0] == trial && r[1] == subject)
                 .unwrap_or_else(|| panic!("no CSV row {trial} {subject}"));
-            for (c, key) in cols {
-                assert_eq!(num(&row[c]), key(s), "{trial} {subject} column {c}");
+            for c in cols {
+                assert_eq!(num(&row[c]), key(s, c), "{trial} {subject} column {c}");
             }
         }
         let mean = rows
             .iter()
             .find(|r| r[0] == trial && r[1] == "Mean")
             .unwrap();
-        for (c, key) in cols {
-            let want = key(b);
+        for c in cols {
+            let want = key(b, c);
             assert!(
                 (num(&mean[c]) - want).abs() <= 1e-12 * want.abs(),
                 "{trial} mean column {c}: {} vs {want}",

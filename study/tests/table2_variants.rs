@@ -116,7 +116,7 @@ fn an_external_variant_is_a_column_of_every_table_ii_and_a_panel_of_the_figure()
 
     // the report read from the results folder: Table II with the `theirs` column
     let mut input = footmark_study::collect::collect(&out).unwrap().input;
-    assert_eq!(input.table2, [r.table2.clone()]);
+    assert_eq!(input.table2, std::slice::from_ref(&r.table2));
     input.hallway = footmark_study::demo::hallway_figure(&r, &c);
     let rendered = render_all(&input).unwrap();
     let tab = (rendered.tables.iter())
