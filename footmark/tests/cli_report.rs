@@ -115,14 +115,24 @@ fn demo_json_figures_and_table2_equal_the_bench_json() {
             .args(["demo", "--subjects", "1", "--json", "--out"])
             .arg(d.path()),
     );
+    assert_eq!(
+        v["table2"]["variants"],
+        serde_json::json!(["gamma_walk", "gamma_run", "gamma_adapt"])
+    );
     for block in ["walking", "running", "run_walk"] {
         let b = &v["table2"][block];
-        for key in ["svm_accuracy", "gamma_walk", "gamma_run", "gamma_adapt"] {
-            assert!(b.get(key).is_some(), "table2.{block}.{key} missing");
-        }
+        assert!(
+            b.get("svm_accuracy").is_some(),
+            "table2.{block}.svm_accuracy missing"
+        );
+        assert_eq!(
+            b["errors_m"].as_array().map(Vec::len),
+            Some(3),
+            "table2.{block}.errors_m"
+        );
         let per = b["per_subject"].as_array().unwrap();
         assert_eq!(per.len(), 1, "table2.{block}.per_subject");
-        assert!(per[0]["gamma_adapt"].as_f64().unwrap() > 0.0);
+        assert!(per[0]["errors_m"][2].as_f64().unwrap() > 0.0);
     }
     let report = d.path().join("report");
     assert_eq!(
@@ -141,12 +151,12 @@ fn demo_json_figures_and_table2_equal_the_bench_json() {
     let (header, rows) = csv_rows(&report.join("tables/table2_furthest_point_error.csv"));
     assert_eq!(header[0], "Trial");
     assert_eq!(rows.len(), 3 * 2);
-    let cols = [
-        (2, "svm_accuracy"),
-        (3, "gamma_walk"),
-        (4, "gamma_run"),
-        (5, "gamma_adapt"),
-    ];
+    // CSV column c holds the JSON's svm_accuracy (c = 2) or errors_m[c - 3] of a row or block
+    let key = |x: &Value, c: usize| match c {
+        2 => x["svm_accuracy"].as_f64().unwrap(),
+        _ => x["errors_m"][c - 3].as_f64().unwrap(),
+    };
+    let cols = [2, 3, 4, 5];
     for (trial, block) in [
         ("walking", "walking"),
         ("running", "running"),
@@ -159,23 +169,19 @@ fn demo_json_figures_and_table2_equal_the_bench_json() {
                 .iter()
                 .find(|r| r[0] == trial && r[1] == subject)
                 .unwrap_or_else(|| panic!("no CSV row {trial} {subject}"));
-            for (c, key) in cols {
-                assert_eq!(
-                    num(&row[c]),
-                    s[key].as_f64().unwrap(),
-                    "{trial} {subject} {key}"
-                );
+            for c in cols {
+                assert_eq!(num(&row[c]), key(s, c), "{trial} {subject} column {c}");
             }
         }
         let mean = rows
             .iter()
             .find(|r| r[0] == trial && r[1] == "Mean")
             .unwrap();
-        for (c, key) in cols {
-            let want = b[key].as_f64().unwrap();
+        for c in cols {
+            let want = key(b, c);
             assert!(
                 (num(&mean[c]) - want).abs() <= 1e-12 * want.abs(),
-                "{trial} mean {key}: {} vs {want}",
+                "{trial} mean column {c}: {} vs {want}",
                 mean[c]
             );
         }
