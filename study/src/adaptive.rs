@@ -1,7 +1,7 @@
 //! The adaptive threshold of a trained walk/run classifier, as `footmark ins --adaptive`
 //! and `footmark vicon-eval --adaptive MODEL` use it.
 
-use anyhow::Context;
+use crate::{Result, StudyError};
 use footmark_classify::Model;
 use footmark_core::ImuLog;
 use footmark_ins::adaptive::{AdaptiveSchedule, AdaptiveThreshold, MeanFilter};
@@ -30,10 +30,15 @@ pub fn adaptive_threshold(
     gamma_walk: f64,
     gamma_run: f64,
     what: &str,
-) -> anyhow::Result<Threshold> {
+) -> Result<Threshold> {
     let model = Model::load(model_path)?;
     let p = adaptive_params(&model, gamma_walk, gamma_run);
-    let s = AdaptiveSchedule::compute(&model, log, &p, what)
-        .with_context(|| format!("classifying {what} with {}", model_path.display()))?;
+    let s = AdaptiveSchedule::compute(&model, log, &p, what).map_err(|source| {
+        StudyError::Classifying {
+            what: what.to_string(),
+            model: model_path.to_path_buf(),
+            source,
+        }
+    })?;
     Ok(Threshold::PerSample(s.gamma))
 }

@@ -3,11 +3,11 @@
 //! curve CSVs are read when a tune result names them (its motion and beta2 are the
 //! curve's).
 
+use crate::error::NameFile;
 use crate::results::{read_result, ResultFile};
 use crate::tune::{TuneResult, TuneTable};
 use crate::vicon::ViconEvalResult;
-use crate::NameFile;
-use anyhow::{bail, Context};
+use crate::{Result, StudyError};
 use footmark_benchmark::CampaignResult;
 use footmark_ins::detect::Detector;
 use footmark_reports::fscore::read_curves_csv;
@@ -120,12 +120,7 @@ impl Gathered {
         vec!["Table I"]
     }
 
-    fn tune(
-        &mut self,
-        r: TuneResult,
-        file: &Path,
-        dir: &Path,
-    ) -> anyhow::Result<Vec<&'static str>> {
+    fn tune(&mut self, r: TuneResult, file: &Path, dir: &Path) -> Result<Vec<&'static str>> {
         let mut used = match r.table.clone() {
             Some(t) => self.table1(t),
             None => Vec::new(),
@@ -139,11 +134,7 @@ impl Gathered {
         } else {
             let beside = dir.join(given.file_name().unwrap_or_default());
             if !beside.is_file() {
-                bail!(
-                    "field `curves`: {} not found (nor {})",
-                    given.display(),
-                    beside.display()
-                );
+                return Err(StudyError::CurvesNotFound { given, beside });
             }
             beside
         };
@@ -163,12 +154,7 @@ impl Gathered {
     }
 
     /// Takes what the report shows from one result file; returns what it took.
-    fn absorb(
-        &mut self,
-        r: ResultFile,
-        file: &Path,
-        dir: &Path,
-    ) -> anyhow::Result<Vec<&'static str>> {
+    fn absorb(&mut self, r: ResultFile, file: &Path, dir: &Path) -> Result<Vec<&'static str>> {
         Ok(match r {
             ResultFile::ViconEval(r) => self.vicon(r, file),
             ResultFile::Tune(r) => self.tune(r, file, dir)?,
@@ -194,7 +180,7 @@ fn is_curve_csv(p: &Path) -> bool {
 }
 
 /// The `report-input.json` of `dir` (as `footmark demo` writes it) or an empty input.
-fn base_input(base: &Path, dir: &Path) -> anyhow::Result<ReportInput> {
+fn base_input(base: &Path, dir: &Path) -> Result<ReportInput> {
     let mut input = if base.is_file() {
         footmark_reports::report::read_input(base)?
     } else {
@@ -213,9 +199,9 @@ fn base_input(base: &Path, dir: &Path) -> anyhow::Result<ReportInput> {
 /// not depend on directory order): `report-input.json`, then every result JSON by its
 /// `format`; JSON of no known format is ignored with a note on stderr, and so is a curve
 /// CSV that no tune result names (its motion would be unknown).
-pub fn collect(dir: &Path) -> anyhow::Result<Collected> {
+pub fn collect(dir: &Path) -> Result<Collected> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-        .with_context(|| dir.display().to_string())?
+        .map_err(StudyError::read_path(dir))?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|x| x == "json" || x == "csv"))
         .collect();
@@ -257,10 +243,9 @@ pub fn collect(dir: &Path) -> anyhow::Result<Collected> {
         }
     }
     if known == 0 {
-        bail!(
-            "{}: no known result files (report-input.json, vicon-eval, tune or benchmark JSON)",
-            dir.display()
-        );
+        return Err(StudyError::NoResultFiles {
+            dir: dir.to_path_buf(),
+        });
     }
     Ok(Collected {
         input: g.input,
@@ -276,7 +261,7 @@ pub fn real_trial(
     path: &Path,
     tune: &TrialTune,
     gamma: f64,
-) -> anyhow::Result<()> {
+) -> Result<()> {
     use footmark_ins::detect::{decide, Threshold};
     use footmark_reports::mocap::MocapFigure;
     use footmark_reports::speed::SpeedFigure;
@@ -285,18 +270,20 @@ pub fn real_trial(
     let name = file_stem(path);
     let truth = footmark_ins::tune::MocapDetector::new(tune.speed_threshold_mps)?
         .truth(log)
-        .with_context(|| format!("{}: Vicon foot speed", path.display()))?;
+        .map_err(StudyError::trial_step(path, "Vicon foot speed"))?;
     let stat = (tune.detector.statistic(log))
-        .with_context(|| format!("{}: detector statistic", path.display()))?;
+        .map_err(StudyError::trial_step(path, "detector statistic"))?;
     let zv = decide(&stat, &Threshold::Fixed(gamma))?;
     let traj = footmark_ins::ekf::run(log, &zv, &footmark_ins::ekf::EkfConfig::footmark())
-        .with_context(|| format!("{}: INS", path.display()))?;
+        .map_err(StudyError::trial_step(path, "INS"))?;
     let est: Vec<_> = traj.states.iter().map(|s| s.p).collect();
     let truth_p = (log.truth())
-        .with_context(|| format!("{} has no Vicon positions", path.display()))?
+        .ok_or_else(|| StudyError::NoViconPositions {
+            path: path.to_path_buf(),
+        })?
         .to_vec();
     let al = footmark_ins::eval::pyshoe_align(&est, &truth_p)
-        .with_context(|| format!("{}: aligning to the Vicon truth", path.display()))?;
+        .map_err(StudyError::trial_step(path, "aligning to the Vicon truth"))?;
     input.mocap = Some(MocapFigure {
         trial: name.clone(),
         truth: al.truth,

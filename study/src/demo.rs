@@ -5,10 +5,10 @@
 //! deterministic.
 
 use crate::collect::table2_rows;
+use crate::error::{NameFile, NameWrite};
 use crate::table1::{table1_sweep, Table1Config};
 use crate::train::WindowSets;
-use crate::NameFile;
-use anyhow::Context;
+use crate::{Result, StudyError};
 use footmark_benchmark::CampaignResult;
 use footmark_classify::{
     ConfusionMatrix, FeatureKind, FeatureSpec, Model, PaperProtocol, SvmParams, WindowConfig,
@@ -55,7 +55,7 @@ pub struct DemoOutput {
 }
 
 /// Motion-capture sessions per subject: Table I, Fig. 5a-d ([`crate::table1`]).
-pub fn tune_step(input: &mut ReportInput, subjects: u32, seed: u64) -> anyhow::Result<()> {
+pub fn tune_step(input: &mut ReportInput, subjects: u32, seed: u64) -> Result<()> {
     let s = table1_sweep(&Table1Config::paper(subjects as usize, seed))?;
     input.sweeps.extend(s.sweeps);
     input.table1.extend(s.table1);
@@ -66,7 +66,7 @@ pub fn tune_step(input: &mut ReportInput, subjects: u32, seed: u64) -> anyhow::R
 
 /// The simulated hallway survey (forward and backward passes, MS50 noise): marker map
 /// with Monte Carlo 1-sigma ellipses and the loop closure (survey map, summary table).
-pub fn survey_step(input: &mut ReportInput, seed: u64) -> anyhow::Result<()> {
+pub fn survey_step(input: &mut ReportInput, seed: u64) -> Result<()> {
     use footmark_survey::chain::MarkerFitter;
     use footmark_survey::instrument::InstrumentSpec;
     use footmark_survey::pipeline::Surveyor;
@@ -82,8 +82,8 @@ pub fn survey_step(input: &mut ReportInput, seed: u64) -> anyhow::Result<()> {
         progress: false,
     });
     let res = (surveyor.run(&sim.forward, Some(&sim.backward)))
-        .context("survey of the simulated hallway")?;
-    let lc = (res.map.loop_closure.as_ref()).context("the survey gave no loop closure")?;
+        .map_err(|source| StudyError::SimulatedSurvey { source })?;
+    let lc = (res.map.loop_closure.as_ref()).ok_or(StudyError::NoLoopClosure)?;
     input.survey = Some(SurveyMapFigure {
         campaign: "simulated UTIAS hallway".into(),
         markers: (res.map.markers.iter())
@@ -106,7 +106,7 @@ pub fn survey_step(input: &mut ReportInput, seed: u64) -> anyhow::Result<()> {
 /// The six-class classifier on simulated subjects with the paper's protocol (1000 samples
 /// dropped at each end, first half for training, second half for testing, 200 windows per
 /// half): Fig. 6. Returns the mean per-class accuracy.
-pub fn classifier_step(input: &mut ReportInput, subjects: u32, seed: u64) -> anyhow::Result<f64> {
+pub fn classifier_step(input: &mut ReportInput, subjects: u32, seed: u64) -> Result<f64> {
     use footmark_sim::classifier_session;
     let opts = SimOptions::default();
     let names: Vec<String> = MotionType::GAITS
@@ -121,7 +121,7 @@ pub fn classifier_step(input: &mut ReportInput, subjects: u32, seed: u64) -> any
     for id in 1..=subjects as usize {
         let subject = Subject::seeded(id, seed);
         for s in classifier_session(&subject, seed) {
-            let t = (s.simulate(&opts)).with_context(|| format!("simulating {}", s.name()))?;
+            let t = (s.simulate(&opts)).map_err(StudyError::simulating(s.name()))?;
             let w = match &mut sets {
                 Some(w) => w,
                 None => sets.insert(WindowSets::new(FeatureSpec {
@@ -132,7 +132,7 @@ pub fn classifier_step(input: &mut ReportInput, subjects: u32, seed: u64) -> any
             w.add(&t.log, s.motion.label(), &protocol, &s.name())?;
         }
     }
-    let w = sets.context("no classifier sessions were simulated")?;
+    let w = sets.ok_or(StudyError::NoClassifierSessions)?;
     let params = SvmParams {
         gamma: 1.0 / w.spec.dim() as f64,
         c: 10.0,
@@ -162,7 +162,7 @@ pub fn run_walk_classification(
     model: &Model,
     seed: u64,
     opts: &SimOptions,
-) -> anyhow::Result<ClassificationFigure> {
+) -> Result<ClassificationFigure> {
     use footmark_ins::adaptive::MeanFilter;
     use footmark_sim::{hallway_campaign, HallwayKind};
     let running = |m: MotionType| {
@@ -173,8 +173,8 @@ pub fn run_walk_classification(
     };
     let spec = (hallway_campaign(1, seed).trials.into_iter())
         .find(|t| t.kind == HallwayKind::RunWalk)
-        .context("the simulated campaign has no run/walk trial")?;
-    let trial = (spec.simulate(opts)).with_context(|| format!("simulating {}", spec.name()))?;
+        .ok_or(StudyError::NoRunWalkTrial)?;
+    let trial = (spec.simulate(opts)).map_err(StudyError::simulating(spec.name()))?;
     let is_run: Vec<bool> = model.classes.iter().map(|c| c == "run").collect();
     let hop = (model.features.window.k / 5).max(1);
     let w = model.classify_log(&trial.log, hop, &spec.name())?;
@@ -237,25 +237,32 @@ pub fn bench_step(
     trials: u32,
     seed: u64,
     dir: &Path,
-) -> anyhow::Result<CampaignResult> {
+) -> Result<CampaignResult> {
     let campaign = footmark_benchmark::SimulatedCampaign {
         subjects: subjects as usize,
         seed,
         trials_per_kind: trials as usize,
     };
-    let manifest =
-        (campaign.write(&dir.join("campaign"))).context("simulating the hallway campaign")?;
+    let manifest = (campaign.write(&dir.join("campaign")))
+        .map_err(|source| StudyError::SimulatedCampaign { source })?;
     let opts = footmark_benchmark::RunOptions::default();
-    let res = footmark_benchmark::run_campaign(&manifest, &opts)
-        .with_context(|| format!("benchmark of {}", manifest.display()))?;
+    let res = footmark_benchmark::run_campaign(&manifest, &opts).map_err(|source| {
+        StudyError::Benchmark {
+            manifest: manifest.clone(),
+            source,
+        }
+    })?;
     input.table2.extend(table2_rows(&res));
     let loaded = footmark_benchmark::Campaign::load(&manifest)?;
     let model_path = (loaded.subjects.get("1").and_then(|s| s.model.clone()))
-        .context("the simulated campaign has no classifier for subject 1")?;
+        .ok_or(StudyError::NoSubjectModel)?;
     let model = Model::load(&model_path)?; // names the file
     input.classification = Some(
-        run_walk_classification(&model, seed, &SimOptions::default())
-            .context("Fig. 3: classifying the simulated run/walk trial")?,
+        run_walk_classification(&model, seed, &SimOptions::default()).map_err(|e| {
+            StudyError::Fig3 {
+                source: Box::new(e),
+            }
+        })?,
     );
     input.inputs.push(
         "simulated: subject 1 run/walk hallway trial, the campaign's walk/run classifier of subject 1 and the paper's mean filter (Fig. 3)"
@@ -273,20 +280,20 @@ pub fn bench_step(
 }
 
 /// Writes `v` as pretty JSON, atomically.
-pub fn write_json(path: &Path, v: &serde_json::Value) -> anyhow::Result<()> {
+pub fn write_json(path: &Path, v: &serde_json::Value) -> Result<()> {
     let bytes = serde_json::to_vec_pretty(v)?;
-    footmark_core::atomic::write_atomic(path, |w| w.write_all(&bytes)).name_file(path)
+    footmark_core::atomic::write_atomic(path, |w| w.write_all(&bytes)).name_write(path)
 }
 
 /// Runs every step, writes results/ and report/ under `c.out`; `on_step` hears each
 /// step's name when it is done.
-pub fn run_demo(
-    c: &DemoConfig,
-    on_step: &mut dyn FnMut(&str, Instant),
-) -> anyhow::Result<DemoOutput> {
+pub fn run_demo(c: &DemoConfig, on_step: &mut dyn FnMut(&str, Instant)) -> Result<DemoOutput> {
     let start = Instant::now();
     let results = c.out.join("results");
-    std::fs::create_dir_all(&results).with_context(|| format!("creating {}", results.display()))?;
+    std::fs::create_dir_all(&results).map_err(|source| StudyError::CreateDir {
+        path: results.clone(),
+        source,
+    })?;
     let mut input = ReportInput {
         title: "footmark demo (simulated data)".into(),
         version: env!("CARGO_PKG_VERSION").into(),

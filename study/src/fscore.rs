@@ -2,8 +2,7 @@
 //! truth (`footmark vicon-eval --gamma fscore | fscore-global | fscore-loo`).
 
 use crate::detector::DetectorOverrides;
-use crate::Inputs;
-use anyhow::{bail, Context};
+use crate::{Inputs, Result, StudyError};
 use footmark_ins::detect::Detector;
 use footmark_ins::tune::{
     leave_one_out, per_trial, pooled, read_labels, MocapDetector, Motion, OperatingPoint, Search,
@@ -68,14 +67,12 @@ fn score_trial(
     det: &DetectorOverrides,
     base: Detector,
     inputs: &dyn Inputs,
-) -> anyhow::Result<TrialScores> {
+) -> Result<TrialScores> {
     let trial = inputs.read_trial(f)?; // the error names the file
-    let det = det
-        .build(base, trial.log.len())
-        .with_context(|| format!("detector for {}", f.display()))?;
+    let det = (det.build(base, trial.log.len())).map_err(StudyError::detector_for(f))?;
     let truth = MocapDetector::new(footmark_ins::tune::defaults(motion)?.speed_threshold_mps)?
         .truth(&trial.log)
-        .with_context(|| format!("motion-capture truth of {}", f.display()))?;
+        .map_err(StudyError::mocap_truth(f.display()))?;
     Ok(TrialScores {
         name: stem(f),
         statistic: det.statistic(&trial.log)?,
@@ -95,7 +92,7 @@ pub fn fscore_gammas(
     base: Detector,
     mode: FscoreMode,
     inputs: &dyn Inputs,
-) -> anyhow::Result<FscoreGammas> {
+) -> Result<FscoreGammas> {
     let labels_path = dir.join("labels.csv");
     let labels = if labels_path.is_file() {
         read_labels(&labels_path)? // the error names the file
@@ -115,7 +112,7 @@ pub fn fscore_gammas(
     }
     bar.finish_and_clear();
     if trials.is_empty() {
-        bail!("no trials to tune");
+        return Err(StudyError::NoTrials);
     }
     let points = tune_points(&trials, &motions, mode)?;
     if !unlabelled.is_empty() {
@@ -158,7 +155,7 @@ fn tune_points(
     trials: &[TrialScores],
     motions: &[Motion],
     mode: FscoreMode,
-) -> anyhow::Result<Vec<OperatingPoint>> {
+) -> Result<Vec<OperatingPoint>> {
     let walk_beta2 = footmark_ins::tune::defaults(Motion::Walking)?.beta2;
     Ok(match mode {
         FscoreMode::PerTrial => trials
@@ -171,18 +168,20 @@ fn tune_points(
                     Search::Exact,
                 )
                 .map(|v| v[0])
-                .with_context(|| format!("tuning {}", t.name))
+                .map_err(StudyError::fscore(format!("tuning {}", t.name)))
             })
-            .collect::<anyhow::Result<_>>()?,
+            .collect::<Result<_>>()?,
         FscoreMode::Global => {
-            let p = pooled(trials, walk_beta2, Search::Exact).context("pooled tuning")?;
+            let p = pooled(trials, walk_beta2, Search::Exact)
+                .map_err(StudyError::fscore("pooled tuning"))?;
             vec![p; trials.len()]
         }
         FscoreMode::LeaveOneOut => {
             if trials.len() < 2 {
-                bail!("leave-one-out tuning needs at least 2 trials");
+                return Err(StudyError::TooFewTrials);
             }
-            leave_one_out(trials, walk_beta2, Search::Exact).context("leave-one-out tuning")?
+            leave_one_out(trials, walk_beta2, Search::Exact)
+                .map_err(StudyError::fscore("leave-one-out tuning"))?
         }
     })
 }

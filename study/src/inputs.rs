@@ -3,15 +3,15 @@
 //! choose CSV units and strictness.
 
 use footmark_core::ImuLog;
-use footmark_io::{CsvOptions, PyshoeTrial};
+use footmark_io::{CsvOptions, PyshoeTrial, ReadError};
 use std::path::Path;
 
 /// Reads the files a pipeline needs. Errors name the file and the place themselves.
 pub trait Inputs: Sync {
     /// Reads an IMU file (pyshoe .mat or CSV), validated.
-    fn read_imu(&self, path: &Path) -> anyhow::Result<ImuLog>;
+    fn read_imu(&self, path: &Path) -> Result<ImuLog, ReadError>;
     /// Reads a pyshoe .mat trial (IMU, Vicon truth, stored flags and thresholds), validated.
-    fn read_trial(&self, path: &Path) -> anyhow::Result<PyshoeTrial>;
+    fn read_trial(&self, path: &Path) -> Result<PyshoeTrial, ReadError>;
 }
 
 /// The plain reader: validation findings that are warnings are dropped (errors under
@@ -25,10 +25,10 @@ pub struct QuietInputs {
 }
 
 impl Inputs for QuietInputs {
-    fn read_imu(&self, path: &Path) -> anyhow::Result<ImuLog> {
+    fn read_imu(&self, path: &Path) -> Result<ImuLog, ReadError> {
         Ok(footmark_io::read_imu_checked(path, &self.csv, self.strict)?.0)
     }
-    fn read_trial(&self, path: &Path) -> anyhow::Result<PyshoeTrial> {
+    fn read_trial(&self, path: &Path) -> Result<PyshoeTrial, ReadError> {
         Ok(footmark_io::read_pyshoe_mat_checked(path, self.strict)?.0)
     }
 }

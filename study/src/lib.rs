@@ -15,7 +15,8 @@
 //! - [`demo`]: the demo's steps (simulate, tune, survey, train, benchmark, report).
 //!
 //! Units are SI (m, s, rad, m/s^2), the navigation frame is z-up; time is in s.
-//! Errors are `anyhow` errors that name the file first, then the place, then the cause.
+//! Errors are [`StudyError`] values that name the file first, then the place, then the
+//! cause ([`error`]).
 
 #![warn(missing_docs)]
 
@@ -23,6 +24,7 @@ pub mod adaptive;
 pub mod collect;
 pub mod demo;
 pub mod detector;
+pub mod error;
 pub mod fscore;
 pub mod inputs;
 pub mod results;
@@ -31,25 +33,6 @@ pub mod train;
 pub mod tune;
 pub mod vicon;
 
+pub use error::{Result, StudyError};
 pub use inputs::Inputs;
 pub use results::{ResultFile, ResultFormat};
-
-/// Names a file in an error once, first: `path: cause`, unless the error already names it
-/// (the readers and writers of the libraries do).
-pub(crate) trait NameFile<T> {
-    fn name_file(self, path: &std::path::Path) -> anyhow::Result<T>;
-}
-
-impl<T, E: Into<anyhow::Error>> NameFile<T> for Result<T, E> {
-    fn name_file(self, path: &std::path::Path) -> anyhow::Result<T> {
-        self.map_err(|e| {
-            let e: anyhow::Error = e.into();
-            let name = path.display().to_string();
-            if format!("{e:#}").contains(&name) {
-                e
-            } else {
-                e.context(name)
-            }
-        })
-    }
-}

@@ -5,7 +5,7 @@
 use crate::train::TrainResult;
 use crate::tune::{TuneResult, TuneTable};
 use crate::vicon::ViconEvalResult;
-use anyhow::{bail, Context};
+use crate::{Result, StudyError};
 use footmark_benchmark::CampaignResult;
 use serde::de::DeserializeOwned;
 use serde::Serialize;
@@ -65,42 +65,63 @@ struct Tag {
     version: Option<serde_json::Value>,
 }
 
-fn parse<T: ResultFormat>(text: &str, version: Option<&serde_json::Value>) -> anyhow::Result<T> {
+fn parse<T: ResultFormat>(
+    path: &Path,
+    text: &str,
+    version: Option<&serde_json::Value>,
+) -> Result<T> {
     match version.and_then(serde_json::Value::as_u64) {
         Some(v) if v == u64::from(T::VERSION) => {}
-        Some(v) => bail!(
-            "`version`: {} version {v} is not supported (this footmark reads version {})",
-            T::FORMAT,
-            T::VERSION
-        ),
-        None => bail!("`version`: expected the {} version number", T::FORMAT),
+        Some(version) => {
+            return Err(StudyError::UnsupportedVersion {
+                path: path.to_path_buf(),
+                format: T::FORMAT,
+                version,
+                supported: T::VERSION,
+            })
+        }
+        None => {
+            return Err(StudyError::MissingVersion {
+                path: path.to_path_buf(),
+                format: T::FORMAT,
+            })
+        }
     }
-    serde_json::from_str(text).with_context(|| format!("not a valid {} file", T::FORMAT))
+    serde_json::from_str(text).map_err(|source| StudyError::InvalidResult {
+        path: path.to_path_buf(),
+        format: T::FORMAT,
+        source,
+    })
 }
 
 /// Reads the result file at `path`: `Ok(None)` when it is JSON without a known `format`.
 /// Errors name the file, then the field or line and column, then the cause.
-pub fn read_result(path: &Path) -> anyhow::Result<Option<ResultFile>> {
-    let text = std::fs::read_to_string(path).with_context(|| path.display().to_string())?;
+pub fn read_result(path: &Path) -> Result<Option<ResultFile>> {
+    let text = std::fs::read_to_string(path).map_err(StudyError::read_path(path))?;
     let tag: Tag = match serde_json::from_str::<serde_json::Value>(&text) {
         Ok(v) => serde_json::from_value(v).unwrap_or(Tag {
             format: None,
             version: None,
         }),
-        Err(e) => {
-            return Err(anyhow::Error::new(e).context(format!("{}: not JSON", path.display())))
+        Err(source) => {
+            return Err(StudyError::NotJson {
+                path: path.to_path_buf(),
+                source,
+            })
         }
     };
     let v = tag.version.as_ref();
     let r = match tag.format.as_deref() {
-        Some(ViconEvalResult::FORMAT) => parse(&text, v).map(ResultFile::ViconEval),
-        Some(TuneResult::FORMAT) => parse(&text, v).map(ResultFile::Tune),
-        Some(TuneTable::FORMAT) => parse(&text, v).map(ResultFile::Table1),
-        Some(TrainResult::FORMAT) => parse(&text, v).map(ResultFile::Train),
-        Some(CampaignResult::FORMAT) => parse(&text, v).map(|r| ResultFile::Bench(Box::new(r))),
+        Some(ViconEvalResult::FORMAT) => parse(path, &text, v).map(ResultFile::ViconEval),
+        Some(TuneResult::FORMAT) => parse(path, &text, v).map(ResultFile::Tune),
+        Some(TuneTable::FORMAT) => parse(path, &text, v).map(ResultFile::Table1),
+        Some(TrainResult::FORMAT) => parse(path, &text, v).map(ResultFile::Train),
+        Some(CampaignResult::FORMAT) => {
+            parse(path, &text, v).map(|r| ResultFile::Bench(Box::new(r)))
+        }
         _ => return Ok(None),
     };
-    r.map(Some).with_context(|| path.display().to_string())
+    r.map(Some)
 }
 
 /// `value` as a JSON object (keys sorted), ready to print or write.

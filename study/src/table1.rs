@@ -4,7 +4,7 @@
 //! (Table I); for subject 1 walking, also the foot speed (Fig. 5b) and the INS against
 //! the truth (Fig. 5a).
 
-use anyhow::Context;
+use crate::{Result, StudyError};
 use footmark_ins::detect::{decide, Detector, Threshold};
 use footmark_ins::tune::{LogGrid, MocapDetector, MocapTruth, Motion as TuneMotion, Sweep};
 use footmark_reports::fscore::ThresholdSweep;
@@ -53,7 +53,7 @@ pub struct Table1Study {
 }
 
 /// Runs the sweep.
-pub fn table1_sweep(c: &Table1Config) -> anyhow::Result<Table1Study> {
+pub fn table1_sweep(c: &Table1Config) -> Result<Table1Study> {
     let mut out = Table1Study::default();
     let options = mocap_options();
     for id in 1..=c.subjects {
@@ -68,8 +68,8 @@ pub fn table1_sweep(c: &Table1Config) -> anyhow::Result<Table1Study> {
             (Motion::Running, TuneMotion::Running, MotionType::Running),
         ] {
             let session = mocap_session(&subject, mt, c.seed);
-            let sim = (session.simulate(&options))
-                .with_context(|| format!("simulating {}", session.name()))?;
+            let sim =
+                (session.simulate(&options)).map_err(StudyError::simulating(session.name()))?;
             let what = session.name();
             let (sweep, truth, stat, gamma) = session_sweep(c, &sim, id, motion, tm, &what)?;
             if motion == Motion::Running {
@@ -97,13 +97,15 @@ fn session_sweep(
     motion: Motion,
     tm: TuneMotion,
     what: &str,
-) -> anyhow::Result<(ThresholdSweep, MocapTruth, Vec<f64>, f64)> {
+) -> Result<(ThresholdSweep, MocapTruth, Vec<f64>, f64)> {
     let d = footmark_ins::tune::defaults(tm)?;
     let truth = MocapDetector::new(d.speed_threshold_mps)?
         .truth(&sim.log)
-        .with_context(|| format!("motion-capture truth of {what}"))?;
-    let stat =
-        (c.detector.statistic(&sim.log)).with_context(|| format!("SHOE statistic of {what}"))?;
+        .map_err(StudyError::mocap_truth(what))?;
+    let stat = (c.detector.statistic(&sim.log)).map_err(|source| StudyError::SessionStatistic {
+        what: what.to_string(),
+        source,
+    })?;
     let sweep = Sweep::new(&stat, &truth.zv, d.beta2)?;
     let pts = sweep.grid(&c.grid)?;
     let best = sweep.grid_optimum(&c.grid)?;
@@ -131,15 +133,10 @@ fn speed_figure(sim: &SimTrial, truth: &MocapTruth, threshold: f64, id: usize) -
     }
 }
 
-fn mocap_figure(
-    sim: &SimTrial,
-    stat: &[f64],
-    gamma: f64,
-    id: usize,
-) -> anyhow::Result<MocapFigure> {
+fn mocap_figure(sim: &SimTrial, stat: &[f64], gamma: f64, id: usize) -> Result<MocapFigure> {
     let zv = decide(stat, &Threshold::Fixed(gamma))?;
     let traj = footmark_ins::ekf::run(&sim.log, &zv, &footmark_ins::ekf::EkfConfig::paper())
-        .context("INS on the motion-capture walk")?;
+        .map_err(|source| StudyError::MocapIns { source })?;
     let est: Vec<_> = traj.states.iter().map(|s| s.p).collect();
     let truth_p = sim.log.truth().map(|p| p.to_vec()).unwrap_or_default();
     let al = footmark_ins::eval::pyshoe_align(&est, &truth_p)?;

@@ -4,9 +4,9 @@
 //! cross-validated over a (C, gamma) grid with trials kept whole within a fold
 //! (`footmark train`, and the demo's six-class classifier).
 
+use crate::error::NameWrite;
 use crate::results::ResultFormat;
-use crate::{Inputs, NameFile};
-use anyhow::{bail, Context};
+use crate::{Inputs, Result, StudyError};
 use footmark_classify::{
     spaced_starts, ConfusionMatrix, FeatureKind, FeatureMatrix, FeatureSpec, GridSearch, Model,
     Normaliser, PaperProtocol, SvmParams, WindowConfig,
@@ -58,7 +58,7 @@ impl WindowSets {
         class: usize,
         protocol: &PaperProtocol,
         what: &str,
-    ) -> anyhow::Result<()> {
+    ) -> Result<()> {
         let (s_train, s_test) = protocol.split(log.len(), self.spec.window.k, what)?;
         self.train.append(&self.spec.extract(log, &s_train));
         self.test.append(&self.spec.extract(log, &s_test));
@@ -71,19 +71,6 @@ impl WindowSets {
         Ok(())
     }
 }
-
-/// The error of a training run with fewer than two classes (checked after the training
-/// recordings are read, so that a bad file is named first).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct TooFewClasses;
-
-impl std::fmt::Display for TooFewClasses {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str("at least two classes are needed")
-    }
-}
-
-impl std::error::Error for TooFewClasses {}
 
 /// A class and its recordings.
 #[derive(Debug, Clone, PartialEq)]
@@ -214,11 +201,14 @@ fn read_class_files(
     sets: &[ClassFiles],
     classes: &[String],
     inputs: &dyn Inputs,
-) -> anyhow::Result<Vec<Recording>> {
+) -> Result<Vec<Recording>> {
     let mut out = Vec::new();
     for set in sets {
-        let class = (classes.iter().position(|c| *c == set.name))
-            .with_context(|| format!("class '{}' is not one of the training classes", set.name))?;
+        let class = (classes.iter().position(|c| *c == set.name)).ok_or_else(|| {
+            StudyError::UnknownClass {
+                class: set.name.clone(),
+            }
+        })?;
         for f in &set.files {
             let log = inputs.read_imu(f)?;
             out.push(Recording {
@@ -231,13 +221,14 @@ fn read_class_files(
     Ok(out)
 }
 
-fn check_rate(log: &ImuLog, path: &Path, rate: f64) -> anyhow::Result<()> {
+fn check_rate(log: &ImuLog, path: &Path, rate: f64) -> Result<()> {
     let r = log.rate_hz();
     if (r - rate).abs() > 0.02 * rate {
-        bail!(
-            "{}: sampled at {r:.3} Hz, but the first recording is at {rate:.3} Hz (all must share one rate)",
-            path.display()
-        );
+        return Err(StudyError::RateMismatch {
+            path: path.to_path_buf(),
+            rate_hz: r,
+            first_hz: rate,
+        });
     }
     Ok(())
 }
@@ -247,7 +238,7 @@ fn whole_trial_windows(
     trials: &[Recording],
     spec: FeatureSpec,
     p: &PaperProtocol,
-) -> anyhow::Result<(FeatureMatrix, Vec<usize>)> {
+) -> Result<(FeatureMatrix, Vec<usize>)> {
     let (mut x, mut y) = (FeatureMatrix::new(spec.dim()), Vec::new());
     for t in trials {
         let begin = p.crop.min(t.log.len());
@@ -268,7 +259,7 @@ impl TrainConfig {
         w: &WindowSets,
         classes: usize,
         params: &mut SvmParams,
-    ) -> anyhow::Result<(Option<f64>, serde_json::Value)> {
+    ) -> Result<(Option<f64>, serde_json::Value)> {
         if self.folds < 2 {
             return Ok((None, serde_json::Value::Null));
         }
@@ -313,11 +304,11 @@ struct Windows {
 
 impl TrainConfig {
     /// Reads the recordings (one rate for all) and cuts their windows.
-    fn windows(&self, inputs: &dyn Inputs) -> anyhow::Result<Windows> {
+    fn windows(&self, inputs: &dyn Inputs) -> Result<Windows> {
         let classes: Vec<String> = self.classes.iter().map(|s| s.name.clone()).collect();
         let trials = read_class_files(&self.classes, &classes, inputs)?;
         if classes.len() < 2 {
-            return Err(TooFewClasses.into());
+            return Err(StudyError::TooFewClasses);
         }
         let tests = read_class_files(&self.test_classes, &classes, inputs)?;
         let rate_hz = trials[0].log.rate_hz();
@@ -351,7 +342,7 @@ impl TrainConfig {
 
 /// Reads the recordings, trains, tests, saves the model (and the export) and returns the
 /// result.
-pub fn train(c: &TrainConfig, inputs: &dyn Inputs) -> anyhow::Result<TrainResult> {
+pub fn train(c: &TrainConfig, inputs: &dyn Inputs) -> Result<TrainResult> {
     let Windows {
         classes,
         rate_hz,
@@ -388,7 +379,7 @@ pub fn train(c: &TrainConfig, inputs: &dyn Inputs) -> anyhow::Result<TrainResult
     };
     model.save(&c.out)?;
     if let Some(path) = &c.export {
-        export_mat(path, &model, &w, &pred, &params).name_file(path)?;
+        export_mat(path, &model, &w, &pred, &params).name_write(path)?;
     }
     Ok(TrainResult {
         format: TrainResult::FORMAT.into(),

@@ -3,10 +3,10 @@
 //! of the labelled files.
 
 use crate::detector::DetectorOverrides;
+use crate::error::{NameFile, NameWrite};
 use crate::fscore::stem;
 use crate::results::ResultFormat;
-use crate::{Inputs, NameFile};
-use anyhow::{bail, Context};
+use crate::{Inputs, Result, StudyError};
 use footmark_ins::detect::Detector;
 use footmark_ins::tune::{
     read_labels, write_curve_csv, GammaTable, LogGrid, MocapDetector, Motion, OperatingPoint,
@@ -128,12 +128,10 @@ fn score_file(
     f: &Path,
     labels: Option<&BTreeMap<String, Motion>>,
     inputs: &dyn Inputs,
-) -> anyhow::Result<(FileScores, Detector)> {
+) -> Result<(FileScores, Detector)> {
     let log = inputs.read_imu(f)?;
-    let det = (c.detector.build(c.base, log.len()))
-        .with_context(|| format!("detector for {}", f.display()))?;
-    let truth = (c.mocap.truth(&log))
-        .with_context(|| format!("motion-capture truth of {}", f.display()))?;
+    let det = (c.detector.build(c.base, log.len())).map_err(StudyError::detector_for(f))?;
+    let truth = (c.mocap.truth(&log)).map_err(StudyError::mocap_truth(f.display()))?;
     let name = stem(f);
     let motion = labels.and_then(|l| l.get(&name).copied());
     let label_truth = match motion {
@@ -156,7 +154,7 @@ fn score_file(
 }
 
 impl TuneConfig {
-    fn optimum(&self, s: &Sweep) -> anyhow::Result<OperatingPoint> {
+    fn optimum(&self, s: &Sweep) -> Result<OperatingPoint> {
         Ok(match &self.grid {
             Some(g) => s.grid_optimum(g)?,
             None => s.optimum(),
@@ -164,7 +162,7 @@ impl TuneConfig {
     }
 
     /// Table I of the labelled files, written to `path`.
-    fn table(&self, path: &Path, files: &[FileScores]) -> anyhow::Result<TuneTable> {
+    fn table(&self, path: &Path, files: &[FileScores]) -> Result<TuneTable> {
         let mut t = GammaTable::default();
         for f in files {
             let (Some(m), Some(lt)) = (f.motion, &f.label_truth) else {
@@ -175,7 +173,7 @@ impl TuneConfig {
                 continue;
             };
             let s = Sweep::new(&f.statistic, lt, footmark_ins::tune::defaults(m)?.beta2)
-                .with_context(|| format!("scoring {}", f.name))?;
+                .map_err(StudyError::scoring(&f.name))?;
             let g = self.optimum(&s)?.gamma;
             t.subjects.push(SubjectGammas {
                 subject: f.name.clone(),
@@ -185,10 +183,9 @@ impl TuneConfig {
         }
         if t.subjects.is_empty() {
             let labels = self.labels.as_deref().map(Path::display);
-            bail!(
-                "no file is labelled in {}",
-                labels.map(|d| d.to_string()).unwrap_or_default()
-            );
+            return Err(StudyError::NoLabelledFile {
+                labels: labels.map(|d| d.to_string()).unwrap_or_default(),
+            });
         }
         t.write(path).name_file(path)?;
         Ok(serde_json::from_value(t.to_json())?)
@@ -208,7 +205,7 @@ fn tuned_file(name: &str, p: &OperatingPoint, s: &Sweep) -> TunedFile {
 }
 
 /// Runs the tuning of `c`, writing the curve and the table files it names.
-pub fn tune(c: &TuneConfig, inputs: &dyn Inputs) -> anyhow::Result<TuneResult> {
+pub fn tune(c: &TuneConfig, inputs: &dyn Inputs) -> Result<TuneResult> {
     let labels = match &c.labels {
         Some(p) => Some(read_labels(p)?), // the error names the file
         None => None,
@@ -226,19 +223,19 @@ pub fn tune(c: &TuneConfig, inputs: &dyn Inputs) -> anyhow::Result<TuneResult> {
         files.iter().map(|f| (&f.statistic[..], &f.truth[..])),
         c.beta2,
     )
-    .context("pooling the trials")?;
+    .map_err(|source| StudyError::Pooling { source })?;
     let best = c.optimum(&pooled)?;
     if let Some(path) = &c.curves {
         let pts = match &c.grid {
             Some(g) => pooled.grid(g)?,
             None => pooled.exact(),
         };
-        write_curve_csv(path, &pts).name_file(path)?;
+        write_curve_csv(path, &pts).name_write(path)?;
     }
     let mut per_file = Vec::new();
     for f in &files {
-        let s = Sweep::new(&f.statistic, &f.truth, c.beta2)
-            .with_context(|| format!("scoring {}", f.name))?;
+        let s =
+            Sweep::new(&f.statistic, &f.truth, c.beta2).map_err(StudyError::scoring(&f.name))?;
         per_file.push(tuned_file(&f.name, &c.optimum(&s)?, &s));
     }
     let table = match &c.table {

@@ -4,8 +4,7 @@
 use crate::detector::DetectorOverrides;
 use crate::fscore::{fscore_gammas, stem, FscoreGammas, FscoreMode};
 use crate::results::ResultFormat;
-use crate::Inputs;
-use anyhow::{bail, Context};
+use crate::{Inputs, Result, StudyError};
 use footmark_ins::adaptive::{auto_rate_hz, AutoThreshold, MeanFilter};
 use footmark_ins::detect::{Detector, Threshold};
 use footmark_ins::ekf::{EkfConfig, Smoother};
@@ -63,7 +62,7 @@ impl GammaChoice {
     }
 
     /// The threshold for one trial.
-    pub fn threshold(&self, trial: &PyshoeTrial, det: &Detector) -> anyhow::Result<Threshold> {
+    pub fn threshold(&self, trial: &PyshoeTrial, det: &Detector) -> Result<Threshold> {
         match self {
             GammaChoice::Stored => Ok(Threshold::Fixed(stored_gamma(trial, det)?)),
             GammaChoice::Value(g) => Ok(Threshold::Fixed(*g)),
@@ -73,7 +72,7 @@ impl GammaChoice {
                     AutoThreshold::default().thresholds(&stat, auto_rate_hz(trial.log.t()))?,
                 ))
             }
-            GammaChoice::Fscore(m) => bail!("--gamma {} is tuned over all trials first", m.name()),
+            GammaChoice::Fscore(m) => Err(StudyError::GammaNeedsAllTrials { choice: m.name() }),
         }
     }
 
@@ -249,15 +248,17 @@ fn reference(dir: &Path) -> BTreeMap<String, f64> {
 }
 
 /// The .mat files of `dir`, sorted.
-fn mat_files(dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
+fn mat_files(dir: &Path) -> Result<Vec<PathBuf>> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-        .with_context(|| dir.display().to_string())?
+        .map_err(StudyError::read_path(dir))?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|x| x == "mat"))
         .collect();
     files.sort();
     if files.is_empty() {
-        bail!("{}: no .mat trials", dir.display());
+        return Err(StudyError::NoMatTrials {
+            dir: dir.to_path_buf(),
+        });
     }
     Ok(files)
 }
@@ -269,11 +270,7 @@ struct LooFits {
     per_trial: Vec<Value>,
 }
 
-fn loo_fits(
-    c: &ViconEvalConfig,
-    rule: ClassGammaRule,
-    inputs: &dyn Inputs,
-) -> anyhow::Result<LooFits> {
+fn loo_fits(c: &ViconEvalConfig, rule: ClassGammaRule, inputs: &dyn Inputs) -> Result<LooFits> {
     let det = c.detector.build(Detector::pyshoe(), usize::MAX)?;
     let labels_path = c.dir.join("labels.csv");
     let labels = read_labels(&labels_path)?;
@@ -288,8 +285,10 @@ fn loo_fits(
         rule,
         ..LooOptions::default()
     };
-    let set = LabelledSet::prepare(trials, o)
-        .with_context(|| format!("preparing {}", labels_path.display()))?;
+    let set = LabelledSet::prepare(trials, o).map_err(|source| StudyError::PreparingLabels {
+        path: labels_path.clone(),
+        source,
+    })?;
     let mut excl: Vec<Option<String>> = set.trials.iter().map(|t| Some(t.name.clone())).collect();
     excl.push(None);
     let fits = excl
@@ -317,7 +316,7 @@ impl Prepared {
         c: &ViconEvalConfig,
         f: &Path,
         trial: &PyshoeTrial,
-    ) -> anyhow::Result<(ZvSource, Option<Detector>)> {
+    ) -> Result<(ZvSource, Option<Detector>)> {
         let det = || c.detector.build(Detector::pyshoe(), trial.log.len());
         let (name, what) = (stem(f), f.display().to_string());
         let g = match (&c.zv, self) {
@@ -346,7 +345,7 @@ impl Prepared {
                     .find(|(e, _)| e.as_deref() == Some(name.as_str()))
                     .or_else(|| l.fits.iter().find(|(e, _)| e.is_none()))
                     .map(|(_, f)| f)
-                    .context("no leave-one-out fit")?;
+                    .ok_or(StudyError::NoLooFit)?;
                 let g = fit.thresholds(&trial.log, MeanFilter::default(), &what)?;
                 l.per_trial.push(json!({
                     "name": name, "gamma_walk": fit.gamma_walk, "gamma_run": fit.gamma_run,
@@ -357,10 +356,10 @@ impl Prepared {
             (ZvChoice::Gamma(_), Prepared::Tuned(t)) => Threshold::Fixed(
                 *t.gammas
                     .get(&name)
-                    .with_context(|| format!("no tuned gamma for {name}"))?,
+                    .ok_or_else(|| StudyError::NoTunedGamma { name: name.clone() })?,
             ),
             (ZvChoice::Gamma(choice), _) => choice.threshold(trial, &det()?)?,
-            (ZvChoice::Loo(_), _) => bail!("leave-one-out fits are missing"),
+            (ZvChoice::Loo(_), _) => return Err(StudyError::LooFitsMissing),
         };
         let d = det()?;
         Ok((ZvSource::Detector(d, g), Some(d)))
@@ -426,7 +425,7 @@ fn zv_used(c: &ViconEvalConfig, prepared: Prepared, detector: Option<Detector>) 
 }
 
 /// Runs the INS on every .mat trial of `c.dir` (sorted by name) and scores it.
-pub fn evaluate(c: &ViconEvalConfig, inputs: &dyn Inputs) -> anyhow::Result<ViconEvalResult> {
+pub fn evaluate(c: &ViconEvalConfig, inputs: &dyn Inputs) -> Result<ViconEvalResult> {
     let files = mat_files(&c.dir)?;
     let mut prepared = match &c.zv {
         ZvChoice::Loo(rule) => Prepared::Loo(loo_fits(c, *rule, inputs)?),
@@ -454,8 +453,12 @@ pub fn evaluate(c: &ViconEvalConfig, inputs: &dyn Inputs) -> anyhow::Result<Vico
         let trial = inputs.read_trial(f)?; // the error names the file
         let (source, d) = prepared.source(c, f, &trial)?;
         detector = d.or(detector);
-        let e = evaluate_trial_with(&trial, &source, &c.ekf, c.smoother)
-            .with_context(|| format!("evaluating {}", f.display()))?;
+        let e = evaluate_trial_with(&trial, &source, &c.ekf, c.smoother).map_err(|source| {
+            StudyError::Evaluating {
+                path: f.clone(),
+                source,
+            }
+        })?;
         let name = stem(f);
         trials.push(ViconTrial {
             pyshoe_armse_2d: refs.get(&name).copied(),

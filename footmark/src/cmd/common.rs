@@ -64,7 +64,7 @@ impl ImuInput {
     /// warnings, printed on stderr and added to the `--json` object ("warnings"), or
     /// errors under `--strict` (the unit warnings also under `--strict-units`). The error
     /// names the file and the place itself (no added context: it would repeat the file).
-    pub fn read(&self, path: &Path) -> anyhow::Result<ImuLog> {
+    pub fn read(&self, path: &Path) -> Result<ImuLog, footmark_io::ReadError> {
         let (log, findings) =
             footmark_io::read_imu_checked(path, &self.csv_options(), self.strictness())?;
         warn_findings(path, &findings);
@@ -83,7 +83,10 @@ pub fn warn_findings(path: &Path, findings: &[footmark_core::imu::Finding]) {
 /// Reads a pyshoe .mat trial, validated like [`ImuInput::read`]: implausible data are
 /// errors, likely unit mistakes warnings (errors under `strict`). The error names the file
 /// and the place itself.
-pub fn read_trial(path: &Path, strict: bool) -> anyhow::Result<footmark_io::PyshoeTrial> {
+pub fn read_trial(
+    path: &Path,
+    strict: bool,
+) -> Result<footmark_io::PyshoeTrial, footmark_io::ReadError> {
     let (trial, findings) = footmark_io::read_pyshoe_mat_checked(path, strict)?;
     warn_findings(path, &findings);
     Ok(trial)
@@ -91,10 +94,10 @@ pub fn read_trial(path: &Path, strict: bool) -> anyhow::Result<footmark_io::Pysh
 
 /// The pipelines read files the way the commands do (warnings on stderr and in the JSON).
 impl footmark_study::Inputs for ImuInput {
-    fn read_imu(&self, path: &Path) -> anyhow::Result<ImuLog> {
+    fn read_imu(&self, path: &Path) -> Result<ImuLog, footmark_io::ReadError> {
         self.read(path)
     }
-    fn read_trial(&self, path: &Path) -> anyhow::Result<footmark_io::PyshoeTrial> {
+    fn read_trial(&self, path: &Path) -> Result<footmark_io::PyshoeTrial, footmark_io::ReadError> {
         read_trial(path, self.strict)
     }
 }

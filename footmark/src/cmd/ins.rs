@@ -396,13 +396,13 @@ pub fn threshold(plan: &Plan, log: &ImuLog, statistic: &[f64]) -> anyhow::Result
         )),
         ZvPlan::Adaptive {
             model_path, params, ..
-        } => super::classify::adaptive_threshold(
+        } => Ok(super::classify::adaptive_threshold(
             model_path,
             log,
             params.gamma_walk,
             params.gamma_run,
             &what,
-        ),
+        )?),
         ZvPlan::File(_) => bail!("no detector with --zv"),
     }
 }

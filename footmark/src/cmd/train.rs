@@ -6,7 +6,8 @@
 use super::common::{print_json, ImuInput};
 use anyhow::{bail, Context};
 use footmark_classify::{FeatureKind, PaperProtocol};
-use footmark_study::train::{train, ClassFiles, TooFewClasses, TrainConfig, TrainResult};
+use footmark_study::train::{train, ClassFiles, TrainConfig, TrainResult};
+use footmark_study::StudyError;
 use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
@@ -139,9 +140,9 @@ pub fn config(a: &Args) -> anyhow::Result<TrainConfig> {
 
 pub fn run(a: Args) -> anyhow::Result<()> {
     let config = config(&a)?;
-    let r = train(&config, &a.input).map_err(|e| match e.is::<TooFewClasses>() {
-        true => anyhow::anyhow!("at least two --class options are needed"),
-        false => e,
+    let r = train(&config, &a.input).map_err(|e| match e {
+        StudyError::TooFewClasses => anyhow::anyhow!("at least two --class options are needed"),
+        e => e.into(),
     })?;
     if a.json {
         print_json(&serde_json::to_value(&r)?)
