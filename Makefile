@@ -13,6 +13,7 @@ demo: deps
 test: deps
 	$(CARGO) fmt --all --check
 	$(CARGO) clippy --workspace --all-targets --all-features -- -D warnings
+	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --workspace --no-deps --all-features
 	# the EKF alone (no readers, classifier, rand or rayon) keeps building
 	$(CARGO) clippy -p footmark-ins --no-default-features --lib -- -D warnings
 	$(CARGO) test --workspace --all-features

@@ -44,8 +44,8 @@ impl FrameAlignment {
     }
 }
 
-/// Finds the transform of `alignment` from INS positions at the visits (`ins`, [m]) to
-/// the visited markers' map positions (`map`, [m]); both in visit order.
+/// Finds the transform of `alignment` from INS positions at the visits (`ins`, \[m\]) to
+/// the visited markers' map positions (`map`, \[m\]); both in visit order.
 pub fn align(
     alignment: FrameAlignment,
     ins: &[Vector3<f64>],

@@ -25,7 +25,7 @@ pub const MANIFEST_FORMAT: &str = "footmark-campaign";
 pub use footmark_core::hallway::VISITS as HALLWAY_VISITS;
 
 /// The motion of a trial (the rows of the paper's Table II): the project's one
-/// [`Motion`](footmark_core::Motion); a trial is one of
+/// [`Motion`]; a trial is one of
 /// [`Motion::TRIALS`](footmark_core::Motion::TRIALS) (walking, running, run_walk), checked
 /// when the campaign runs.
 pub use footmark_core::motion::Motion;
@@ -168,9 +168,9 @@ pub struct ExternalTrajectory {
     pub frame: Option<TrajFrame>,
     /// Clock relation.
     pub clock: TrajectoryClock,
-    /// Given offset [s]: `t_imu = t_file + clock_offset_s` (with `clock = "same"`).
+    /// Given offset \[s\]: `t_imu = t_file + clock_offset_s` (with `clock = "same"`).
     pub clock_offset_s: f64,
-    /// Sample rate [Hz] for CSV files without a time column (time 0 at the first row).
+    /// Sample rate \[Hz\] for CSV files without a time column (time 0 at the first row).
     pub rate_hz: Option<f64>,
 }
 
@@ -212,7 +212,7 @@ pub enum Layout {
     /// The project's layout: an IMU file (CSV or .mat) and a trigger file.
     #[default]
     Footmark,
-    /// pyshoe's hallway `processed_data.mat`: `imu`, `ts`, `gt` (marker positions [m])
+    /// pyshoe's hallway `processed_data.mat`: `imu`, `ts`, `gt` (marker positions \[m\])
     /// and `gt_idx` (the sample index of each marker visit); no trigger file, no map.
     PyshoeHallway,
 }
@@ -239,10 +239,10 @@ pub struct TrialSpec {
     /// What the trial is scored against.
     #[serde(skip_serializing_if = "is_markers")]
     pub ground_truth: GroundTruth,
-    /// Length of the walked route [m] (loop ground truth), when known.
+    /// Length of the walked route \[m\] (loop ground truth), when known.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub route_length_m: Option<f64>,
-    /// IMU sample rate [Hz] for an IMU file without a time column.
+    /// IMU sample rate \[Hz\] for an IMU file without a time column.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub rate_hz: Option<f64>,
 }
@@ -258,9 +258,9 @@ pub struct Campaign {
     pub path: PathBuf,
     /// Campaign name.
     pub name: String,
-    /// Marker positions [m] in the map (navigation) frame, z-up, by id.
+    /// Marker positions \[m\] in the map (navigation) frame, z-up, by id.
     pub markers: BTreeMap<u32, Vector3<f64>>,
-    /// The route the subjects follow, as an xy polyline [m] in the map frame.
+    /// The route the subjects follow, as an xy polyline \[m\] in the map frame.
     pub route: Option<Vec<[f64; 2]>>,
     /// Subjects by id.
     pub subjects: BTreeMap<String, Subject>,
@@ -278,7 +278,7 @@ pub struct Campaign {
     pub detector: DetectorChoice,
 }
 
-/// Reads marker positions [m] (navigation frame, z-up) from a footmark-survey
+/// Reads marker positions \[m\] (navigation frame, z-up) from a footmark-survey
 /// `MarkerMap` JSON file: the translation of each marker's `t_nav_marker`.
 pub fn read_map_json(path: &Path) -> Result<BTreeMap<u32, Vector3<f64>>, BenchError> {
     let map = footmark_survey::MarkerMap::load(path).map_err(|e| BenchError::Manifest {

@@ -6,7 +6,7 @@
 //! `footmark_io::read_trajectory`) into footmark's navigation frame (z-up) first.
 //!
 //! # Time association
-//! The estimate's sample at `t` [s] is compared with the truth at `t + offset_s`, the
+//! The estimate's sample at `t` \[s\] is compared with the truth at `t + offset_s`, the
 //! truth linearly interpolated between its two neighbouring samples (a sample whose time
 //! equals a truth time takes that truth sample as it is). Estimate samples outside the
 //! truth's time span are left out; samples whose truth neighbours are NaN (capture
@@ -103,12 +103,12 @@ impl DenseAlignment {
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum TimeOffset {
-    /// A known offset [s] (0: the same clock).
+    /// A known offset \[s\] (0: the same clock).
     Given(f64),
-    /// Estimated, within `max_abs_s` [s] of the initial guess (0 when the two time spans
+    /// Estimated, within `max_abs_s` \[s\] of the initial guess (0 when the two time spans
     /// overlap, else the difference of their start times).
     Estimate {
-        /// The search half-width [s] around the initial guess.
+        /// The search half-width \[s\] around the initial guess.
         max_abs_s: f64,
     },
 }
@@ -120,7 +120,7 @@ pub struct DenseOptions {
     pub alignment: DenseAlignment,
     /// The clock relation.
     pub time_offset: TimeOffset,
-    /// The travelled distance [m] of the relative-error segments (evo's RPE by distance).
+    /// The travelled distance \[m\] of the relative-error segments (evo's RPE by distance).
     pub rpe_delta_m: f64,
 }
 
@@ -140,9 +140,9 @@ impl Default for DenseOptions {
 pub struct SimTransform {
     /// The rotation as a Hamilton unit quaternion (w, x, y, z).
     pub rotation_wxyz: [f64; 4],
-    /// Rotation about z of the rotation's heading [deg] (the yaw of a planar alignment).
+    /// Rotation about z of the rotation's heading \[deg\] (the yaw of a planar alignment).
     pub yaw_deg: f64,
-    /// Translation [m], truth frame.
+    /// Translation \[m\], truth frame.
     pub translation_m: Vector3<f64>,
     /// Scale (1 except Sim(3)).
     pub scale: f64,
@@ -174,22 +174,22 @@ impl SimTransform {
         self.q
     }
 
-    /// Applies the transform to a position [m].
+    /// Applies the transform to a position \[m\].
     pub fn apply(&self, p: &Vector3<f64>) -> Vector3<f64> {
         self.q * (p * self.scale) + self.translation_m
     }
 }
 
-/// Statistics of error magnitudes [m].
+/// Statistics of error magnitudes \[m\].
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct ErrorStats {
-    /// Root mean square [m].
+    /// Root mean square \[m\].
     pub rmse_m: f64,
-    /// Mean [m].
+    /// Mean \[m\].
     pub mean_m: f64,
-    /// Median [m] (mean of the two middle values for an even count).
+    /// Median \[m\] (mean of the two middle values for an even count).
     pub median_m: f64,
-    /// Largest [m].
+    /// Largest \[m\].
     pub max_m: f64,
     /// Number of values.
     pub n: usize,
@@ -231,7 +231,7 @@ impl ErrorStats {
 /// `|(a_j - a_i) - (g_j - g_i)|` with `a` the aligned estimate and `g` the truth.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct RelativeError {
-    /// The segment length [m] (travelled distance of the truth).
+    /// The segment length \[m\] (travelled distance of the truth).
     pub delta_m: f64,
     /// The error statistics over the segments [m per `delta_m`].
     pub stats: ErrorStats,
@@ -242,11 +242,11 @@ pub struct RelativeError {
 /// How the estimate's clock was related to the truth's.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct TimeAssociation {
-    /// `t_truth = t_estimate + offset_s` [s].
+    /// `t_truth = t_estimate + offset_s` \[s\].
     pub offset_s: f64,
     /// The offset was estimated (else given).
     pub estimated: bool,
-    /// The search range [s] around the initial guess when estimated.
+    /// The search range \[s\] around the initial guess when estimated.
     pub search_s: Option<[f64; 2]>,
     /// Estimate samples associated with a truth time.
     pub associated: usize,
@@ -267,29 +267,29 @@ pub struct DenseScore {
     pub transform: SimTransform,
     /// The time association.
     pub time: TimeAssociation,
-    /// Absolute position error, 3D Euclidean [m].
+    /// Absolute position error, 3D Euclidean \[m\].
     pub ape_3d: ErrorStats,
-    /// Absolute position error, horizontal (x, y) [m].
+    /// Absolute position error, horizontal (x, y) \[m\].
     pub ape_2d: ErrorStats,
-    /// pyshoe's "ARMSE" in 2D [m]: mean over samples of sqrt(mean over x, y of the squared
+    /// pyshoe's "ARMSE" in 2D \[m\]: mean over samples of sqrt(mean over x, y of the squared
     /// error), i.e. the mean 2D error / sqrt(2). Not an RMSE.
     pub armse_2d_m: f64,
-    /// pyshoe's "ARMSE" in 3D [m]: the mean 3D error / sqrt(3).
+    /// pyshoe's "ARMSE" in 3D \[m\]: the mean 3D error / sqrt(3).
     pub armse_3d_m: f64,
     /// Relative error per travelled distance; `None` when the truth travels less than
     /// one segment.
     pub rpe: Option<RelativeError>,
-    /// 3D path length of the truth over the associated samples [m].
+    /// 3D path length of the truth over the associated samples \[m\].
     pub truth_path_length_m: f64,
-    /// 3D path length of the aligned estimate over the same samples [m].
+    /// 3D path length of the aligned estimate over the same samples \[m\].
     pub estimate_path_length_m: f64,
-    /// Times [s] of the associated samples (estimate clock), for plots.
+    /// Times \[s\] of the associated samples (estimate clock), for plots.
     #[serde(skip)]
     pub t: Vec<f64>,
-    /// The aligned estimate at the associated samples [m], truth frame, for plots.
+    /// The aligned estimate at the associated samples \[m\], truth frame, for plots.
     #[serde(skip)]
     pub estimate: Vec<Vector3<f64>>,
-    /// The truth at the associated samples [m] (NaN rows: dropouts), for plots.
+    /// The truth at the associated samples \[m\] (NaN rows: dropouts), for plots.
     #[serde(skip)]
     pub truth: Vec<Vector3<f64>>,
 }
@@ -620,7 +620,7 @@ fn estimate_offset(
     })
 }
 
-/// Scores `est` against `truth` (both in footmark's navigation frame, z-up; times [s] on
+/// Scores `est` against `truth` (both in footmark's navigation frame, z-up; times \[s\] on
 /// their own clocks). `est_attitude` / `truth_attitude`: whether their attitudes are data
 /// (used by the first-pose alignment only).
 pub fn score_dense(

@@ -9,8 +9,8 @@ use crate::score::position_at;
 use footmark_core::Trajectory;
 use footmark_io::{read_trajectory, TrajReadOptions};
 
-/// Reads the external trajectory of trial `trial`: positions [m] in footmark's z-up
-/// frame, times [s] on the file's clock plus the given offset (`clock_offset_s`). Errors
+/// Reads the external trajectory of trial `trial`: positions \[m\] in footmark's z-up
+/// frame, times \[s\] on the file's clock plus the given offset (`clock_offset_s`). Errors
 /// name the file, the line and the column.
 pub fn read_external(e: &ExternalTrajectory, trial: &str) -> Result<Trajectory, BenchError> {
     let path = e.path_for(trial);
@@ -44,7 +44,7 @@ fn speed_at(traj: &Trajectory, t: f64) -> f64 {
     (b.xy() - a.xy()).norm() / (2.0 * SPEED_HALF_S)
 }
 
-/// Estimates the clock offset [s] to add to `ext`'s times to put them on `reference`'s
+/// Estimates the clock offset \[s\] to add to `ext`'s times to put them on `reference`'s
 /// clock: the offset minimising the mean absolute difference between the two horizontal
 /// speed profiles, each divided by its mean (so a scale error does not matter), over
 /// their overlap (at least half of the shorter one); a 10 ms grid over every such offset.

@@ -9,15 +9,15 @@ use crate::triggers::PathLength;
 use footmark_core::Trajectory;
 use nalgebra::Vector3;
 
-/// The shortest stand-still [s] taken as the start or end of a loop trial.
+/// The shortest stand-still \[s\] taken as the start or end of a loop trial.
 pub const MIN_STAND_STILL_S: f64 = 1.0;
 
 /// The loop window: the end of the leading stand-still and the start of the trailing one.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LoopWindow {
-    /// Last sample time [s] (IMU clock) of the leading stand-still: the start.
+    /// Last sample time \[s\] (IMU clock) of the leading stand-still: the start.
     pub t_start_s: f64,
-    /// First sample time [s] (IMU clock) of the trailing stand-still: the end.
+    /// First sample time \[s\] (IMU clock) of the trailing stand-still: the end.
     pub t_end_s: f64,
 }
 
@@ -74,27 +74,27 @@ pub enum PercentOf {
 pub struct LoopScore {
     /// The window scored.
     pub window: LoopWindow,
-    /// Estimated position [m] at the start, the trajectory's frame (z-up).
+    /// Estimated position \[m\] at the start, the trajectory's frame (z-up).
     pub p_start: Vector3<f64>,
-    /// Estimated position [m] at the end.
+    /// Estimated position \[m\] at the end.
     pub p_end: Vector3<f64>,
-    /// Loop-closure error [m]: horizontal distance between end and start.
+    /// Loop-closure error \[m\]: horizontal distance between end and start.
     pub loop_closure_m: f64,
-    /// Loop-closure error [m] in 3D.
+    /// Loop-closure error \[m\] in 3D.
     pub loop_closure_3d_m: f64,
-    /// Estimated horizontal path length [m] from start to end.
+    /// Estimated horizontal path length \[m\] from start to end.
     pub estimated_path_length_m: f64,
-    /// The route length [m] from the manifest, when given.
+    /// The route length \[m\] from the manifest, when given.
     pub route_length_m: Option<f64>,
     /// Loop closure in % of [`LoopScore::percent_of`].
     pub loop_closure_pct: f64,
     /// The length the percentage is of.
     pub percent_of: PercentOf,
-    /// Estimated path length minus the route length [m], when the route length is given.
+    /// Estimated path length minus the route length \[m\], when the route length is given.
     pub path_length_error_m: Option<f64>,
 }
 
-/// Scores `traj` (positions [m], z-up, IMU clock) on the loop window.
+/// Scores `traj` (positions \[m\], z-up, IMU clock) on the loop window.
 pub fn score_loop(traj: &Trajectory, w: &LoopWindow, route_length_m: Option<f64>) -> LoopScore {
     let p_start = position_at(traj, w.t_start_s);
     let p_end = position_at(traj, w.t_end_s);

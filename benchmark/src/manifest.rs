@@ -220,9 +220,9 @@ pub struct ManifestWriter {
     pub name: String,
     /// Map file (relative to the manifest) or inline markers.
     pub map_file: Option<PathBuf>,
-    /// Inline markers [m] by id, map frame (z-up).
+    /// Inline markers \[m\] by id, map frame (z-up).
     pub markers: BTreeMap<u32, Vector3<f64>>,
-    /// Route polyline [m], map frame xy.
+    /// Route polyline \[m\], map frame xy.
     pub route: Option<Vec<[f64; 2]>>,
     /// (id, gamma_walk, gamma_run, model file).
     pub subjects: Vec<(String, f64, f64, Option<PathBuf>)>,

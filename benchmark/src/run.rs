@@ -33,7 +33,7 @@ pub struct RunOptions {
     pub progress: bool,
     /// Keep the aligned horizontal track of every variant (decimated to `track_hz`).
     pub tracks: bool,
-    /// Rate of the kept tracks [Hz].
+    /// Rate of the kept tracks \[Hz\].
     pub track_hz: f64,
     /// Treat plausibility warnings about a trial's IMU data (likely unit mistakes, see
     /// [`footmark_core::ImuLog::plausibility`]) as errors.
@@ -63,13 +63,13 @@ pub struct VariantResult {
     pub zero_velocity_share: Option<f64>,
     /// Why the variant could not be scored, when it could not.
     pub error: Option<String>,
-    /// Aligned (first alignment) horizontal positions [m], map frame, decimated; for loop
+    /// Aligned (first alignment) horizontal positions \[m\], map frame, decimated; for loop
     /// trials the trajectory's own frame translated to start at the origin.
     pub track_xy: Vec<[f64; 2]>,
     /// Loop-closure scores (loop ground truth).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub loop_score: Option<LoopScore>,
-    /// The clock offset [s] added to an external trajectory's times (given or estimated).
+    /// The clock offset \[s\] added to an external trajectory's times (given or estimated).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub clock_offset_s: Option<f64>,
 }
@@ -83,9 +83,9 @@ pub struct TrialResult {
     pub subject: String,
     /// Motion.
     pub motion: Motion,
-    /// Samples and duration [s].
+    /// Samples and duration \[s\].
     pub samples: usize,
-    /// Duration [s].
+    /// Duration \[s\].
     pub duration_s: f64,
     /// The trigger clock model used (identity for the same clock).
     pub clock: ClockModel,
@@ -118,7 +118,7 @@ pub struct LoopSummaryRow {
     pub variant: String,
     /// Trials scored.
     pub trials: usize,
-    /// Mean loop-closure error [m] (horizontal).
+    /// Mean loop-closure error \[m\] (horizontal).
     pub loop_closure_m: f64,
     /// Mean loop-closure error [%] of the route length, or of the estimated path length
     /// when a trial gives no route length (see `percent_of`).
@@ -126,9 +126,9 @@ pub struct LoopSummaryRow {
     /// `route_length` when every trial gave its route length, else
     /// `estimated_path_length` (some or all percentages are of the estimate).
     pub percent_of: PercentOf,
-    /// Mean estimated path length [m].
+    /// Mean estimated path length \[m\].
     pub estimated_path_length_m: f64,
-    /// Mean estimated path length minus route length [m], over the trials with a route
+    /// Mean estimated path length minus route length \[m\], over the trials with a route
     /// length.
     pub path_length_error_m: Option<f64>,
 }
@@ -146,11 +146,11 @@ pub struct SummaryRow {
     pub alignment: FrameAlignment,
     /// Trials scored.
     pub trials: usize,
-    /// Mean furthest-point 2D error [m].
+    /// Mean furthest-point 2D error \[m\].
     pub furthest_point_error_m: f64,
-    /// Mean RMSE over the markers [m].
+    /// Mean RMSE over the markers \[m\].
     pub rmse_m: f64,
-    /// Mean loop closure [m].
+    /// Mean loop closure \[m\].
     pub loop_closure_m: f64,
     /// Mean loop closure [% of path length].
     pub loop_closure_pct: f64,
@@ -159,11 +159,11 @@ pub struct SummaryRow {
 /// What the campaign shows, measured from its Table II (first alignment).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Findings {
-    /// Mean furthest-point error [m] on run/walk: (gamma_walk, gamma_run, gamma_adapt).
+    /// Mean furthest-point error \[m\] on run/walk: (gamma_walk, gamma_run, gamma_adapt).
     pub run_walk_m: [Option<f64>; 3],
     /// gamma_adapt's mean is below both fixed thresholds' on run/walk trials.
     pub adaptive_beats_fixed_on_run_walk: bool,
-    /// Mean furthest-point error [m] on running: (gamma_walk, gamma_run).
+    /// Mean furthest-point error \[m\] on running: (gamma_walk, gamma_run).
     pub running_m: [Option<f64>; 2],
     /// gamma_walk fails on running: its mean error is at least 3 times gamma_run's.
     pub walk_threshold_fails_on_running: bool,

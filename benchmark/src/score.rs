@@ -12,9 +12,9 @@ use nalgebra::Vector3;
 pub struct Visit {
     /// Marker id in the map.
     pub marker: u32,
-    /// Time of the visit [s], IMU clock.
+    /// Time of the visit \[s\], IMU clock.
     pub t_s: f64,
-    /// Marker position [m], map (navigation) frame, z-up.
+    /// Marker position \[m\], map (navigation) frame, z-up.
     pub p_map: Vector3<f64>,
 }
 
@@ -23,11 +23,11 @@ pub struct Visit {
 pub struct VisitError {
     /// Marker id.
     pub marker: u32,
-    /// Time of the visit [s], IMU clock.
+    /// Time of the visit \[s\], IMU clock.
     pub t_s: f64,
-    /// Aligned INS position at the visit [m], map frame.
+    /// Aligned INS position at the visit \[m\], map frame.
     pub p_ins: Vector3<f64>,
-    /// Horizontal (x-y) Euclidean error [m].
+    /// Horizontal (x-y) Euclidean error \[m\].
     pub error_m: f64,
 }
 
@@ -38,21 +38,21 @@ pub struct TrialScore {
     pub alignment: FrameAlignment,
     /// The INS-to-map transform found.
     pub transform: PlanarTransform,
-    /// The paper's metric: the 2D error [m] at the visit of the marker furthest (in the
+    /// The paper's metric: the 2D error \[m\] at the visit of the marker furthest (in the
     /// map's xy plane) from the first visited marker.
     pub furthest_point_error_m: f64,
     /// The marker id of the furthest point.
     pub furthest_marker: u32,
-    /// Root mean square of the 2D errors over all visits [m].
+    /// Root mean square of the 2D errors over all visits \[m\].
     pub rmse_m: f64,
-    /// Mean of the 2D errors over all visits [m].
+    /// Mean of the 2D errors over all visits \[m\].
     pub mean_error_m: f64,
-    /// Largest 2D error over the visits [m].
+    /// Largest 2D error over the visits \[m\].
     pub max_error_m: f64,
-    /// Loop closure [m]: the horizontal distance between the INS displacement from the
+    /// Loop closure \[m\]: the horizontal distance between the INS displacement from the
     /// first to the last visit and the map's (0 for a closed loop); frame-independent.
     pub loop_closure_m: f64,
-    /// Route length between the first and last visit [m].
+    /// Route length between the first and last visit \[m\].
     pub path_length_m: f64,
     /// Loop closure as a percentage of the path length.
     pub loop_closure_pct: f64,
@@ -60,7 +60,7 @@ pub struct TrialScore {
     pub visits: Vec<VisitError>,
 }
 
-/// Navigation-frame position [m] of `traj` at time `t` [s], linearly interpolated
+/// Navigation-frame position \[m\] of `traj` at time `t` \[s\], linearly interpolated
 /// (clamped to the first and last state).
 pub fn position_at(traj: &Trajectory, t: f64) -> Vector3<f64> {
     let xs: Vec<f64> = traj.states.iter().map(|s| s.p.x).collect();
@@ -73,7 +73,7 @@ pub fn position_at(traj: &Trajectory, t: f64) -> Vector3<f64> {
     )
 }
 
-/// Positions [m] of `traj` at several increasing or arbitrary times [s].
+/// Positions \[m\] of `traj` at several increasing or arbitrary times \[s\].
 pub fn positions_at(traj: &Trajectory, t: &[f64]) -> Vec<Vector3<f64>> {
     t.iter().map(|&ti| position_at(traj, ti)).collect()
 }

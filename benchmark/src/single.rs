@@ -31,9 +31,9 @@ pub struct MarkerScore {
 }
 
 /// Scores `traj` (navigation frame z-up, its own clock) at the marker visits: `presses`
-/// [s] on the trigger clock, one per visited marker (`visited`: id and map position [m],
+/// \[s\] on the trigger clock, one per visited marker (`visited`: id and map position \[m\],
 /// z-up, in visit order). The route length is the straight lines between consecutive
-/// visited markers, or along `route` (an xy polyline [m]) when given. With
+/// visited markers, or along `route` (an xy polyline \[m\]) when given. With
 /// `clock != Same` the trigger clock is estimated from the trajectory itself
 /// ([`estimate_clock`]). Every visit must fall within the trajectory's time span (1 s
 /// slack).
@@ -105,7 +105,7 @@ pub struct TrajectorySource {
     pub samples: usize,
     /// Where its times came from (a column, `ts`, or a rate).
     pub time_source: String,
-    /// First and last time [s], its own clock.
+    /// First and last time \[s\], its own clock.
     pub span_s: [f64; 2],
 }
 

@@ -15,11 +15,11 @@ pub struct Table2Row {
     pub trials: usize,
     /// SVM classification accuracy [%] (None without a classifier).
     pub svm_accuracy: Option<f64>,
-    /// Mean furthest-point 2D error [m] with the subject's gamma_walk.
+    /// Mean furthest-point 2D error \[m\] with the subject's gamma_walk.
     pub gamma_walk: Option<f64>,
-    /// Mean furthest-point 2D error [m] with the subject's gamma_run.
+    /// Mean furthest-point 2D error \[m\] with the subject's gamma_run.
     pub gamma_run: Option<f64>,
-    /// Mean furthest-point 2D error [m] with the adaptive threshold.
+    /// Mean furthest-point 2D error \[m\] with the adaptive threshold.
     pub gamma_adapt: Option<f64>,
 }
 
@@ -29,11 +29,11 @@ pub struct Table2Row {
 pub struct Table2Block {
     /// Mean SVM accuracy [%].
     pub svm_accuracy: Option<f64>,
-    /// Mean furthest-point error [m], gamma_walk.
+    /// Mean furthest-point error \[m\], gamma_walk.
     pub gamma_walk: Option<f64>,
-    /// Mean furthest-point error [m], gamma_run.
+    /// Mean furthest-point error \[m\], gamma_run.
     pub gamma_run: Option<f64>,
-    /// Mean furthest-point error [m], gamma_adapt.
+    /// Mean furthest-point error \[m\], gamma_adapt.
     pub gamma_adapt: Option<f64>,
     /// Per subject, sorted by id.
     pub per_subject: Vec<Table2Row>,
@@ -64,10 +64,10 @@ impl Table2Block {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Table2Metric {
-    /// The paper's furthest-point 2D error [m] (marker campaigns).
+    /// The paper's furthest-point 2D error \[m\] (marker campaigns).
     #[default]
     FurthestPoint,
-    /// The horizontal loop-closure error [m] (loop campaigns).
+    /// The horizontal loop-closure error \[m\] (loop campaigns).
     LoopClosure,
 }
 
@@ -167,7 +167,7 @@ impl Table2 {
         s
     }
 
-    /// Markdown table (accuracy to 2 decimals [%], errors to 2 decimals [m]; means bold,
+    /// Markdown table (accuracy to 2 decimals [%], errors to 2 decimals \[m\]; means bold,
     /// the lowest error of each row in italics) with the alignment in the caption.
     pub fn to_markdown(&self) -> String {
         let mut s = format!(

@@ -1,7 +1,7 @@
 //! Trigger presses: reading them, checking them against the marker visit sequence, and
 //! mapping them from the trigger's clock onto the IMU clock.
 //!
-//! The clock model is `t_imu = offset_s + (1 + drift) * t_trigger` [s]. When the clocks
+//! The clock model is `t_imu = offset_s + (1 + drift) * t_trigger` \[s\]. When the clocks
 //! differ and the offset (and drift) are unknown, they are estimated robustly from the
 //! INS trajectory without using its frame: the horizontal distance the foot travelled
 //! between presses, as a fraction of the distance between the first and the last press,
@@ -13,7 +13,7 @@ use crate::error::BenchError;
 use nalgebra::Vector3;
 use std::path::Path;
 
-/// Reads a trigger file: one press time [s] per line, in the first column of a CSV with
+/// Reads a trigger file: one press time \[s\] per line, in the first column of a CSV with
 /// an optional header (`t`); blank lines and lines starting with `#` are ignored.
 /// Times must be finite and strictly increasing.
 pub fn read_triggers(path: &Path) -> Result<Vec<f64>, BenchError> {
@@ -22,7 +22,7 @@ pub fn read_triggers(path: &Path) -> Result<Vec<f64>, BenchError> {
 }
 
 /// [`read_triggers`] on the text of a file (`path` only names it in errors; for fuzzing
-/// and in-memory data). Press times [s] on the trigger clock.
+/// and in-memory data). Press times \[s\] on the trigger clock.
 pub fn parse_triggers(text: &str, path: &Path) -> Result<Vec<f64>, BenchError> {
     let mut out: Vec<f64> = Vec::new();
     let mut seen_data = false;
@@ -123,15 +123,15 @@ pub enum ClockMode {
     EstimateDrift,
 }
 
-/// A clock model `t_imu = offset_s + (1 + drift) * t_trigger` [s]; `drift` is a
+/// A clock model `t_imu = offset_s + (1 + drift) * t_trigger` \[s\]; `drift` is a
 /// dimensionless rate error (1e-6 = 1 ppm).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ClockModel {
-    /// Offset [s].
+    /// Offset \[s\].
     pub offset_s: f64,
     /// Rate error (dimensionless).
     pub drift: f64,
-    /// Median absolute residual of the fit [s] (0 when not estimated).
+    /// Median absolute residual of the fit \[s\] (0 when not estimated).
     pub residual_s: f64,
 }
 
@@ -145,13 +145,13 @@ impl ClockModel {
         }
     }
 
-    /// Maps a trigger time [s] to the IMU clock [s].
+    /// Maps a trigger time \[s\] to the IMU clock \[s\].
     pub fn apply(&self, t_trigger: f64) -> f64 {
         self.offset_s + (1.0 + self.drift) * t_trigger
     }
 }
 
-/// Cumulative route distance [m] at each visit: the visited markers' positions projected
+/// Cumulative route distance \[m\] at each visit: the visited markers' positions projected
 /// onto `route` (a polyline in the map's xy plane) when given, else straight lines
 /// between consecutive visited markers. Starts at 0 and never decreases.
 pub fn route_distances(visited: &[Vector3<f64>], route: Option<&[[f64; 2]]>) -> Vec<f64> {
@@ -195,7 +195,7 @@ fn arc_length_on(route: &[[f64; 2]], p: &Vector3<f64>) -> f64 {
     best.1
 }
 
-/// Cumulative horizontal path length [m] of positions sampled at `t` [s].
+/// Cumulative horizontal path length \[m\] of positions sampled at `t` \[s\].
 #[derive(Debug, Clone)]
 pub struct PathLength {
     t: Vec<f64>,
@@ -203,7 +203,7 @@ pub struct PathLength {
 }
 
 impl PathLength {
-    /// Builds the curve from times [s] and navigation-frame positions [m] (only x, y are
+    /// Builds the curve from times \[s\] and navigation-frame positions \[m\] (only x, y are
     /// used). Non-finite positions add no length.
     pub fn new(t: &[f64], p: &[Vector3<f64>]) -> Self {
         let mut s = Vec::with_capacity(t.len());
@@ -223,12 +223,12 @@ impl PathLength {
         }
     }
 
-    /// Path length [m] at time `t` [s], linearly interpolated, clamped at the ends.
+    /// Path length \[m\] at time `t` \[s\], linearly interpolated, clamped at the ends.
     pub fn at(&self, t: f64) -> f64 {
         interp(&self.t, &self.s, t)
     }
 
-    /// The first time [s] at which the path length reaches `s` [m] (clamped).
+    /// The first time \[s\] at which the path length reaches `s` \[m\] (clamped).
     pub fn time_at(&self, s: f64) -> f64 {
         interp_inverse(&self.t, &self.s, s)
     }

@@ -24,7 +24,7 @@ pub enum FeatureKind {
     Stats,
 }
 
-/// Frequency bands [Hz] whose share of the spectral energy [`FeatureKind::Stats`] reports.
+/// Frequency bands \[Hz\] whose share of the spectral energy [`FeatureKind::Stats`] reports.
 pub const STATS_BANDS_HZ: [(f64, f64); 6] = [
     (0.5, 1.5),
     (1.5, 2.5),

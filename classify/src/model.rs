@@ -71,7 +71,7 @@ pub enum ModelError {
 pub struct FeatureSpec {
     /// Feature kind.
     pub kind: FeatureKind,
-    /// Window length K [samples] and the rate [Hz] it was derived for.
+    /// Window length K \[samples\] and the rate \[Hz\] it was derived for.
     pub window: WindowConfig,
 }
 
@@ -127,7 +127,7 @@ pub struct Model {
 /// Classes of sliding windows over a log.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct WindowClasses {
-    /// Window length K [samples].
+    /// Window length K \[samples\].
     pub k: usize,
     /// Samples between window starts.
     pub hop: usize,

@@ -18,7 +18,7 @@ pub struct SvmParams {
     pub gamma: f64,
     /// Stopping tolerance on the maximal KKT violation (libsvm's `eps`, default 1e-3).
     pub tol: f64,
-    /// Kernel storage [MiB] per binary problem (scikit-learn's default is 200; ours is
+    /// Kernel storage \[MiB\] per binary problem (scikit-learn's default is 200; ours is
     /// 1024 so that 16 000 windows get the whole kernel matrix at once).
     pub cache_mib: usize,
     /// Iteration limit of one binary problem (0: no limit but libsvm's `max(10^7, 100 n)`).

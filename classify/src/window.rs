@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 pub struct WindowConfig {
     /// Samples per window (K).
     pub k: usize,
-    /// Sample rate [Hz] the window was derived for.
+    /// Sample rate \[Hz\] the window was derived for.
     pub rate_hz: f64,
 }
 
@@ -19,9 +19,9 @@ pub enum WindowError {
     /// Rate or duration not finite and positive, or K < 2.
     #[error("window of {window_s} s at {rate_hz} Hz gives fewer than 2 samples")]
     TooShort {
-        /// Sample rate [Hz].
+        /// Sample rate \[Hz\].
         rate_hz: f64,
-        /// Window duration [s].
+        /// Window duration \[s\].
         window_s: f64,
     },
     /// A segment shorter than one window.
@@ -29,9 +29,9 @@ pub enum WindowError {
     SegmentTooShort {
         /// Which segment, for the message (e.g. a trial's name and `(test half)`).
         what: String,
-        /// The segment's length [samples].
+        /// The segment's length \[samples\].
         len: usize,
-        /// The window length K [samples].
+        /// The window length K \[samples\].
         k: usize,
     },
 }
@@ -54,7 +54,7 @@ impl WindowConfig {
         Self::from_rate(rate_hz, 1.0)
     }
 
-    /// Window length [s].
+    /// Window length \[s\].
     pub fn duration_s(&self) -> f64 {
         self.k as f64 / self.rate_hz
     }

@@ -32,9 +32,9 @@ pub enum GeometryError {
 pub struct Umeyama {
     /// Estimate a scale too (Sim(3)); otherwise the scale is 1 (SE(3)).
     pub with_scale: bool,
-    /// Points closer than this are duplicates [m].
+    /// Points closer than this are duplicates \[m\].
     pub duplicate_tol_m: f64,
-    /// Point sets whose second principal extent is below this are collinear [m].
+    /// Point sets whose second principal extent is below this are collinear \[m\].
     pub collinear_tol_m: f64,
 }
 
@@ -52,22 +52,22 @@ impl Default for Umeyama {
 /// Result of a 3D alignment.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Alignment {
-    /// Rigid part: maps `src` coordinates into the `dst` frame (after scaling) [m].
+    /// Rigid part: maps `src` coordinates into the `dst` frame (after scaling) \[m\].
     pub transform: Isometry3<f64>,
     /// Scale factor (1 for SE(3)).
     pub scale: f64,
-    /// Per point, `dst - (scale * R * src + t)` [m], dst frame.
+    /// Per point, `dst - (scale * R * src + t)` \[m\], dst frame.
     pub residuals: Vec<Vector3<f64>>,
 }
 
 impl Alignment {
-    /// Root-mean-square residual norm [m].
+    /// Root-mean-square residual norm \[m\].
     pub fn rms_m(&self) -> f64 {
         let n = self.residuals.len().max(1) as f64;
         (self.residuals.iter().map(|r| r.norm_squared()).sum::<f64>() / n).sqrt()
     }
 
-    /// Applies the alignment to a point [m].
+    /// Applies the alignment to a point \[m\].
     pub fn apply(&self, p: &Point3<f64>) -> Point3<f64> {
         Point3::from(
             self.transform.rotation * (p.coords * self.scale) + self.transform.translation.vector,
@@ -75,9 +75,9 @@ impl Alignment {
     }
 }
 
-/// Checks a point set [m] for the degenerate cases: fewer than 3 points, duplicates
-/// (closer than `dup_tol` [m]), collinear points (second principal standard deviation at
-/// most `col_tol` [m]). `what` names the set in the message.
+/// Checks a point set \[m\] for the degenerate cases: fewer than 3 points, duplicates
+/// (closer than `dup_tol` \[m\]), collinear points (second principal standard deviation at
+/// most `col_tol` \[m\]). `what` names the set in the message.
 pub fn check_geometry(
     points: &[Point3<f64>],
     dup_tol: f64,
@@ -114,7 +114,7 @@ pub fn check_geometry(
 }
 
 impl Umeyama {
-    /// Aligns `src` onto `dst` (same length, corresponding order) [m].
+    /// Aligns `src` onto `dst` (same length, corresponding order) \[m\].
     pub fn align(
         &self,
         src: &[Point3<f64>],
@@ -188,27 +188,27 @@ impl Umeyama {
 /// z unchanged.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PlanarTransform {
-    /// Rotation about z [rad], counter-clockwise positive (z-up).
+    /// Rotation about z \[rad\], counter-clockwise positive (z-up).
     pub yaw_rad: f64,
-    /// Translation [m] in the xy plane.
+    /// Translation \[m\] in the xy plane.
     pub translation_m: Vector2<f64>,
 }
 
 impl PlanarTransform {
-    /// Applies the transform to a position [m].
+    /// Applies the transform to a position \[m\].
     pub fn apply(&self, p: &Vector3<f64>) -> Vector3<f64> {
         let q = Rotation2::new(self.yaw_rad) * p.xy() + self.translation_m;
         Vector3::new(q.x, q.y, p.z)
     }
 
-    /// Applies the transform to every position [m].
+    /// Applies the transform to every position \[m\].
     pub fn apply_all(&self, p: &[Vector3<f64>]) -> Vec<Vector3<f64>> {
         p.iter().map(|p| self.apply(p)).collect()
     }
 }
 
 /// The planar Umeyama fit (no scale): the rotation about z and the xy translation that
-/// take `src` onto `dst` (same length, corresponding order, positions [m]) in the
+/// take `src` onto `dst` (same length, corresponding order, positions \[m\]) in the
 /// least-squares sense; z is ignored. The optimal yaw is
 /// `atan2(sum a_i x b_i, sum a_i . b_i)` over the centred xy points `a_i` (src) and
 /// `b_i` (dst). An error when the lengths differ, the sets are empty, or the centred
@@ -249,7 +249,7 @@ pub fn umeyama_planar(
     })
 }
 
-/// An angle [rad] wrapped into `(-pi, pi]`.
+/// An angle \[rad\] wrapped into `(-pi, pi]`.
 pub fn wrap_angle(a: f64) -> f64 {
     let t = std::f64::consts::TAU;
     let r = a.rem_euclid(t);

@@ -1,7 +1,7 @@
 //! The paper's hallway (Wagstaff et al. 2017, Fig. 4): six floor markers M1..M6 along a
 //! corridor with one 90-degree right turn, walked out and back.
 //!
-//! Positions [m] in the navigation frame of marker M1 (z-up, x along the corridor);
+//! Positions \[m\] in the navigation frame of marker M1 (z-up, x along the corridor);
 //! marker ids are `u32` (1-based, as the survey, the triggers and the campaign name them).
 
 use nalgebra::Vector3;
@@ -9,7 +9,7 @@ use nalgebra::Vector3;
 /// A marker id (1-based; M1 = 1).
 pub type MarkerId = u32;
 
-/// The six floor markers M1..M6 [m], navigation frame of M1 (z-up).
+/// The six floor markers M1..M6 \[m\], navigation frame of M1 (z-up).
 pub const MARKERS: [Vector3<f64>; 6] = [
     Vector3::new(0.0, 0.0, 0.0),
     Vector3::new(15.0, 0.0, 0.0),
@@ -19,7 +19,7 @@ pub const MARKERS: [Vector3<f64>; 6] = [
     Vector3::new(50.0, -20.0, 0.0),
 ];
 
-/// Marker yaw [rad] of M1..M6 (marker x axis: +x for M1..M4, -y for M5, M6).
+/// Marker yaw \[rad\] of M1..M6 (marker x axis: +x for M1..M4, -y for M5, M6).
 pub const MARKER_YAW_RAD: [f64; 6] = [
     0.0,
     0.0,
@@ -29,22 +29,22 @@ pub const MARKER_YAW_RAD: [f64; 6] = [
     -std::f64::consts::FRAC_PI_2,
 ];
 
-/// The corner [m] (the 90-degree right turn between M4 and M5).
+/// The corner \[m\] (the 90-degree right turn between M4 and M5).
 pub const CORNER: Vector3<f64> = Vector3::new(50.0, 0.0, 0.0);
 
 /// The visit sequence out and back (11 trigger presses), marker ids.
 pub const VISITS: [MarkerId; 11] = [1, 2, 3, 4, 5, 6, 5, 4, 3, 2, 1];
 
-/// Route length [m] out and back through the corner.
+/// Route length \[m\] out and back through the corner.
 pub const ROUTE_LENGTH_M: f64 = 140.0;
 
-/// The position [m] of marker `id` (1..=6), or `None` for another id.
+/// The position \[m\] of marker `id` (1..=6), or `None` for another id.
 pub fn marker(id: MarkerId) -> Option<Vector3<f64>> {
     let i = usize::try_from(id).ok()?.checked_sub(1)?;
     MARKERS.get(i).copied()
 }
 
-/// (id, position [m], yaw [rad]) of M1..M6.
+/// (id, position \[m\], yaw \[rad\]) of M1..M6.
 pub fn markers() -> [(MarkerId, Vector3<f64>, f64); 6] {
     std::array::from_fn(|i| (i as MarkerId + 1, MARKERS[i], MARKER_YAW_RAD[i]))
 }

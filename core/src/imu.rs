@@ -33,9 +33,9 @@ pub enum ImuError {
     NonIncreasingTime {
         /// The sample index.
         index: usize,
-        /// The previous sample's time [s].
+        /// The previous sample's time \[s\].
         prev: f64,
-        /// This sample's time [s].
+        /// This sample's time \[s\].
         t: f64,
     },
     /// A value no sensor of its kind can produce (see [`ACCEL_LIMIT`], [`GYRO_LIMIT`]).
@@ -64,10 +64,10 @@ pub const ACCEL_LIMIT: f64 = 1e4;
 /// 70 rad/s; this leaves room for deg/s read as rad/s, which is flagged as a warning).
 pub const GYRO_LIMIT: f64 = 1e4;
 
-/// Lowest and highest plausible sample rates of an IMU recording [Hz].
+/// Lowest and highest plausible sample rates of an IMU recording \[Hz\].
 pub const RATE_RANGE_HZ: (f64, f64) = (5.0, 1e5);
 
-/// Longest interval between two samples accepted in a recording [s]: across a longer
+/// Longest interval between two samples accepted in a recording \[s\]: across a longer
 /// one the filter would integrate the last reading for hours.
 pub const MAX_GAP_S: f64 = 3600.0;
 
@@ -158,7 +158,7 @@ pub struct Finding {
 pub struct Gap {
     /// Index of the sample after the gap.
     pub index: usize,
-    /// Length of the interval [s].
+    /// Length of the interval \[s\].
     pub duration_s: f64,
 }
 
@@ -177,10 +177,10 @@ pub struct RestForce {
 
 /// Inertial samples of one sensor, validated on construction.
 ///
-/// - `t`: time stamps [s], strictly increasing, finite.
+/// - `t`: time stamps \[s\], strictly increasing, finite.
 /// - `accel`: specific force [m/s^2] in the sensor (body) frame, finite.
 /// - `gyro`: angular rate [rad/s] in the sensor (body) frame, finite.
-/// - `truth`: optional motion-capture positions [m] of the foot, one per sample, in the
+/// - `truth`: optional motion-capture positions \[m\] of the foot, one per sample, in the
 ///   capture system's frame; a NaN row marks a capture dropout (never infinite).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ImuLog {
@@ -259,7 +259,7 @@ impl ImuLog {
         false
     }
 
-    /// Time stamps [s].
+    /// Time stamps \[s\].
     pub fn t(&self) -> &[f64] {
         &self.t
     }
@@ -274,17 +274,17 @@ impl ImuLog {
         &self.gyro
     }
 
-    /// Motion-capture foot positions [m] (capture frame), NaN rows for dropouts.
+    /// Motion-capture foot positions \[m\] (capture frame), NaN rows for dropouts.
     pub fn truth(&self) -> Option<&[Vector3<f64>]> {
         self.truth.as_deref()
     }
 
-    /// Duration from the first to the last time stamp [s].
+    /// Duration from the first to the last time stamp \[s\].
     pub fn duration_s(&self) -> f64 {
         self.t[self.t.len() - 1] - self.t[0]
     }
 
-    /// Median sample period [s].
+    /// Median sample period \[s\].
     pub fn median_period_s(&self) -> f64 {
         let mut dt: Vec<f64> = self.t.windows(2).map(|w| w[1] - w[0]).collect();
         let mid = dt.len() / 2;
@@ -298,7 +298,7 @@ impl ImuLog {
         }
     }
 
-    /// Sample-rate estimate [Hz]: the inverse of the median period.
+    /// Sample-rate estimate \[Hz\]: the inverse of the median period.
     pub fn rate_hz(&self) -> f64 {
         1.0 / self.median_period_s()
     }

@@ -5,7 +5,7 @@
 //! `ladder_climbing`, `run_walk`), the spelling of the simulator's truth files and the
 //! campaign manifest and results; [`Motion::short_name`] and the serde adapter [`short`]
 //! give the short spelling (`walk`, `run`, ...) of the tuning outputs and the report
-//! inputs. [`FromStr`](std::str::FromStr) and deserialisation accept both.
+//! inputs. [`FromStr`] and deserialisation accept both.
 //!
 //! A context that allows only some classes (a simulated leg needs a gait, a Table II trial
 //! is walking, running or run/walk, a threshold is tuned for walking or running) checks its
@@ -167,7 +167,7 @@ impl Motion {
         }
     }
 
-    /// The walk/run class at time `t` [s] between marker visits at `visits_t` [s]
+    /// The walk/run class at time `t` \[s\] between marker visits at `visits_t` \[s\]
     /// (increasing; segment k runs from visit k to visit k + 1). Before the first visit the
     /// first segment's class, after the last visit the last segment's. `None` as
     /// [`Motion::segment_class`].

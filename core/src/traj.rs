@@ -4,13 +4,13 @@ use nalgebra::{UnitQuaternion, Vector3};
 
 /// One navigation state of the foot-mounted IMU.
 ///
-/// - `p`: position [m] in the navigation frame (z-up).
+/// - `p`: position \[m\] in the navigation frame (z-up).
 /// - `v`: velocity [m/s] in the navigation frame.
 /// - `q`: attitude, a Hamilton unit quaternion rotating body (sensor) vectors into the
 ///   navigation frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NavState {
-    /// Position [m], navigation frame (z-up).
+    /// Position \[m\], navigation frame (z-up).
     pub p: Vector3<f64>,
     /// Velocity [m/s], navigation frame.
     pub v: Vector3<f64>,
@@ -28,10 +28,10 @@ impl Default for NavState {
     }
 }
 
-/// A time series of navigation states; `t[i]` [s] is the time of `states[i]`.
+/// A time series of navigation states; `t[i]` \[s\] is the time of `states[i]`.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Trajectory {
-    /// Time stamps [s], increasing.
+    /// Time stamps \[s\], increasing.
     pub t: Vec<f64>,
     /// One state per time stamp.
     pub states: Vec<NavState>,
@@ -48,7 +48,7 @@ impl Trajectory {
         self.t.is_empty()
     }
 
-    /// Positions [m], navigation frame.
+    /// Positions \[m\], navigation frame.
     pub fn positions(&self) -> Vec<Vector3<f64>> {
         self.states.iter().map(|s| s.p).collect()
     }

@@ -1,6 +1,10 @@
 //! `footmark`: the command-line program. `main` only parses arguments and dispatches to
 //! one module per subcommand under `cmd/`, each a thin shell over the libraries.
 
+// The doc comments of the commands' options are clap's --help text: units in brackets
+// (`[m]`, `[Hz]`) and `G_<detector>_opt` are what a user reads there, not links or HTML.
+#![allow(rustdoc::broken_intra_doc_links, rustdoc::invalid_html_tags)]
+
 mod cmd;
 mod json_out;
 mod vision;

@@ -219,7 +219,7 @@ impl<'m> StreamingClassifier<'m> {
         })
     }
 
-    /// Lag of the filtered output behind the window centres [samples]: `K/2 + w_s hop`.
+    /// Lag of the filtered output behind the window centres \[samples\]: `K/2 + w_s hop`.
     pub fn lag_samples(&self) -> f64 {
         self.model.features.window.k as f64 / 2.0
             + (self.params.filter.w_s * self.params.hop) as f64
@@ -282,7 +282,7 @@ pub enum AutoThresholdError {
         /// The allowed range, in words.
         range: &'static str,
     },
-    /// A sample rate [Hz] that is not finite and positive.
+    /// A sample rate \[Hz\] that is not finite and positive.
     #[error("automatic threshold: sample rate {0} Hz is not finite and positive")]
     BadRate(f64),
     /// A statistic with no positive finite value to take a log range of.
@@ -318,7 +318,7 @@ pub enum AutoWindow {
 /// floor and ceiling.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct AutoThreshold {
-    /// Length of the local window [s] (> 0).
+    /// Length of the local window \[s\] (> 0).
     pub window_s: f64,
     /// Position of the threshold between floor and ceiling in log space (0 to 1).
     pub fraction: f64,
@@ -348,7 +348,7 @@ pub struct GentleCap {
     /// Ceiling-above-standing range below which the motion counts as gentle [decades of
     /// the statistic] (> 0).
     pub range_dec: f64,
-    /// Largest threshold above the standing level while gentle [decades] (>= 0).
+    /// Largest threshold above the standing level while gentle \[decades\] (>= 0).
     pub cap_dec: f64,
 }
 
@@ -414,7 +414,7 @@ impl AutoThreshold {
         ((self.window_s * rate_hz).round() as usize).max(1)
     }
 
-    /// The per-sample threshold for `statistic` sampled at `rate_hz` [Hz] (units of the
+    /// The per-sample threshold for `statistic` sampled at `rate_hz` \[Hz\] (units of the
     /// statistic). Linear time (monotonic queues). `footmark ins` and `vicon-eval` pass
     /// [`auto_rate_hz`] of the time stamps, which a stream knows early
     /// ([`AutoThresholdCentredStream`] gives the same values sample by sample).
@@ -467,8 +467,8 @@ impl AutoThreshold {
 /// it after `AUTO_RATE_PERIODS + 1` samples and the batch path computes the same value.
 pub const AUTO_RATE_PERIODS: usize = 1024;
 
-/// The sample rate [Hz] that sizes [`AutoThreshold`]'s window, from the time stamps `t`
-/// [s] (strictly increasing): the inverse of the median of the first [`AUTO_RATE_PERIODS`]
+/// The sample rate \[Hz\] that sizes [`AutoThreshold`]'s window, from the time stamps `t`
+/// \[s\] (strictly increasing): the inverse of the median of the first [`AUTO_RATE_PERIODS`]
 /// periods (all of them when there are fewer; the mean of the two middle ones for an even
 /// count, as [`crate::ImuLog::median_period_s`]). NaN with fewer than two time stamps. The
 /// batch path ([`AutoThreshold::thresholds`] with this rate) and the stream
@@ -521,7 +521,7 @@ pub struct AutoThresholdCentredStream {
 }
 
 impl AutoThresholdCentredStream {
-    /// A stream for a statistic sampled at `rate_hz` [Hz] (use [`auto_rate_hz`] to match
+    /// A stream for a statistic sampled at `rate_hz` \[Hz\] (use [`auto_rate_hz`] to match
     /// the command's batch path).
     pub fn new(p: AutoThreshold, rate_hz: f64) -> Result<Self, AutoThresholdError> {
         p.validate()?;
@@ -547,7 +547,7 @@ impl AutoThresholdCentredStream {
         })
     }
 
-    /// Lag of a threshold behind the newest statistic [samples].
+    /// Lag of a threshold behind the newest statistic \[samples\].
     pub fn lag_samples(&self) -> usize {
         self.ahead
     }
@@ -629,7 +629,7 @@ pub struct ZvShare {
     pub moving_samples: usize,
 }
 
-/// Floor-to-ceiling range [decades] of the statistic over 1 s above which the foot counts
+/// Floor-to-ceiling range \[decades\] of the statistic over 1 s above which the foot counts
 /// as moving in [`ZvShare`] (a stride spans 3 to 6 decades of SHOE; standing, under 1).
 pub const MOVING_RANGE_DEC: f64 = 2.0;
 /// Below this overall share of zero-velocity flags [`ZvShare::warning`] warns.
@@ -638,7 +638,7 @@ pub const ZV_SHARE_MIN: f64 = 0.05;
 pub const ZV_SHARE_MAX_MOVING: f64 = 0.70;
 
 impl ZvShare {
-    /// The shares of `zv` (one flag per sample) for a statistic sampled at `rate_hz` [Hz].
+    /// The shares of `zv` (one flag per sample) for a statistic sampled at `rate_hz` \[Hz\].
     pub fn measure(statistic: &[f64], zv: &[bool], rate_hz: f64) -> Self {
         let n = zv.len().min(statistic.len());
         let flagged = zv.iter().take(n).filter(|&&z| z).count();

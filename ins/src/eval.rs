@@ -1,7 +1,7 @@
 //! Evaluation against motion capture: pyshoe's heading alignment and error ("ARMSE"),
 //! the usual RMSE, and a 2D Umeyama alignment as a labelled alternative.
 //!
-//! All functions take positions [m] as `&[Vector3<f64>]`, estimate and truth one per
+//! All functions take positions \[m\] as `&[Vector3<f64>]`, estimate and truth one per
 //! sample. Truth rows that are NaN (capture dropouts) are skipped everywhere: they
 //! contribute to no mean and are never chosen as an alignment origin or sample.
 
@@ -65,13 +65,13 @@ fn check(est: &[Vector3<f64>], truth: &[Vector3<f64>]) -> Result<(), EvalError> 
 /// The result of [`pyshoe_align`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Aligned {
-    /// The estimate, translated to start at the origin and rotated about z [m].
+    /// The estimate, translated to start at the origin and rotated about z \[m\].
     pub estimate: Vec<Vector3<f64>>,
-    /// The truth, translated to start at the origin [m] (NaN rows kept).
+    /// The truth, translated to start at the origin \[m\] (NaN rows kept).
     pub truth: Vec<Vector3<f64>>,
     /// The sample whose xy displacement defined the rotation.
     pub align_index: usize,
-    /// The rotation about z applied to the estimate [rad].
+    /// The rotation about z applied to the estimate \[rad\].
     pub angle_rad: f64,
 }
 
@@ -151,7 +151,7 @@ impl Dims {
     }
 }
 
-/// pyshoe's error ("ARMSE", `compute_error`) [m]: the mean over samples of
+/// pyshoe's error ("ARMSE", `compute_error`) \[m\]: the mean over samples of
 /// `sqrt(mean over the d axes of the squared error)`, i.e. the mean Euclidean error
 /// divided by `sqrt(d)`. Unrounded (pyshoe rounds to 3 decimals). Not the usual RMSE.
 pub fn armse(est: &[Vector3<f64>], truth: &[Vector3<f64>], dims: Dims) -> Result<f64, EvalError> {
@@ -164,7 +164,7 @@ pub fn armse(est: &[Vector3<f64>], truth: &[Vector3<f64>], dims: Dims) -> Result
     Ok(s / n as f64)
 }
 
-/// The usual root-mean-square position error [m]: `sqrt(mean over samples of |e|^2)`,
+/// The usual root-mean-square position error \[m\]: `sqrt(mean over samples of |e|^2)`,
 /// `|e|` the 2D (xy) or 3D Euclidean error.
 pub fn rmse(est: &[Vector3<f64>], truth: &[Vector3<f64>], dims: Dims) -> Result<f64, EvalError> {
     check(est, truth)?;
@@ -177,7 +177,7 @@ pub fn rmse(est: &[Vector3<f64>], truth: &[Vector3<f64>], dims: Dims) -> Result<
 }
 
 /// The least-squares rotation about z and xy translation (Umeyama 1991, no scale) taking
-/// the estimate onto the truth [m], over samples with finite truth
+/// the estimate onto the truth \[m\], over samples with finite truth
 /// ([`footmark_core::geometry::umeyama_planar`]).
 pub fn umeyama_2d(
     est: &[Vector3<f64>],
@@ -193,16 +193,16 @@ pub fn umeyama_2d(
     Ok(umeyama_planar(&e, &t)?)
 }
 
-/// Errors of one trial [m], all after pyshoe's alignment except `rmse_2d_umeyama`.
+/// Errors of one trial \[m\], all after pyshoe's alignment except `rmse_2d_umeyama`.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct TrialErrors {
-    /// pyshoe's ARMSE [m] in the horizontal plane (mean over samples of the 2D error).
+    /// pyshoe's ARMSE \[m\] in the horizontal plane (mean over samples of the 2D error).
     pub armse_2d: f64,
-    /// pyshoe's ARMSE [m] in 3D.
+    /// pyshoe's ARMSE \[m\] in 3D.
     pub armse_3d: f64,
-    /// Root mean square 2D error [m].
+    /// Root mean square 2D error \[m\].
     pub rmse_2d: f64,
-    /// Root mean square 3D error [m].
+    /// Root mean square 3D error \[m\].
     pub rmse_3d: f64,
     /// 2D RMSE after a 2D Umeyama alignment instead (labelled alternative).
     pub rmse_2d_umeyama: f64,

@@ -33,7 +33,7 @@ pub enum GyroUnit {
 /// Unit of the time column.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum TimeUnit {
-    /// seconds [s]
+    /// seconds \[s\]
     Seconds,
     /// milliseconds (1e-3 s)
     Milliseconds,
@@ -55,8 +55,7 @@ impl TimeUnit {
 }
 
 /// Options of [`read_csv`]. `None` units mean: from the header's unit annotation, else
-/// the layout's documented units (SI for footmark's plain CSV; see
-/// [`super::vendor`]).
+/// the layout's documented units (SI for footmark's plain CSV; see [`crate::Layout`]).
 #[derive(Debug, Clone, Default)]
 pub struct CsvOptions {
     /// Unit of the specific-force columns; `None`: from the header, else the layout's.
@@ -65,7 +64,7 @@ pub struct CsvOptions {
     pub gyro_unit: Option<GyroUnit>,
     /// Unit of the time column; `None`: from the header, else the layout's.
     pub time_unit: Option<TimeUnit>,
-    /// Sample rate [Hz] for files without a time column (required then).
+    /// Sample rate \[Hz\] for files without a time column (required then).
     pub rate_hz: Option<f64>,
     /// Column convention when the file does not say (`--convention`; vendor layouts are
     /// detected from the file).
@@ -75,7 +74,7 @@ pub struct CsvOptions {
 }
 
 /// Standard gravity [m/s^2] used for `g` units (footmark-core's
-/// [`footmark_core::units::STANDARD_GRAVITY`]).
+/// `footmark_core::units::STANDARD_GRAVITY`, re-exported).
 pub use footmark_core::units::STANDARD_GRAVITY;
 
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]

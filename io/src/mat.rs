@@ -10,16 +10,16 @@ use std::path::Path;
 /// A pyshoe trial file: the IMU log and whatever pyshoe stored beside it.
 #[derive(Debug, Clone)]
 pub struct PyshoeTrial {
-    /// IMU samples; truth = `gt` [m] when `gt` has one row per sample.
+    /// IMU samples; truth = `gt` \[m\] when `gt` has one row per sample.
     pub log: ImuLog,
     /// Stored zero-velocity flags per field name (`zv_shoe_opt`, ...), one per sample.
     pub zv: BTreeMap<String, Vec<bool>>,
     /// Stored scalar thresholds per field name (`G_shoe_opt`, ...).
     pub gammas: BTreeMap<String, f64>,
-    /// `trial_error` (pyshoe's stored 2D RMSE per detector [m]) when present.
+    /// `trial_error` (pyshoe's stored 2D RMSE per detector \[m\]) when present.
     pub trial_error: Option<Vec<f64>>,
     /// Sparse ground truth (pyshoe hallway layout): `gt_idx` sample indices (0-based)
-    /// and the `gt` positions [m] at them, when `gt` does not have one row per sample.
+    /// and the `gt` positions \[m\] at them, when `gt` does not have one row per sample.
     pub sparse_truth: Option<(Vec<usize>, Vec<Vector3<f64>>)>,
 }
 
@@ -98,7 +98,7 @@ impl Arrays<'_> {
 }
 
 /// Reads a pyshoe trial: `imu` (N x 6: specific force [m/s^2] then angular rate [rad/s],
-/// sensor frame), `ts` (1 x N or N x 1 [s]), optional `gt` (N x 3 [m]; or M x 3 with
+/// sensor frame), `ts` (1 x N or N x 1 \[s\]), optional `gt` (N x 3 \[m\]; or M x 3 with
 /// `gt_idx`), `zv_*` flags, `G_*` thresholds and `trial_error`.
 pub fn read_pyshoe_mat(path: &Path) -> Result<PyshoeTrial, ReadError> {
     let bytes = std::fs::read(path).map_err(|e| ReadError::io(path, e))?;

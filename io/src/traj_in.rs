@@ -160,7 +160,7 @@ pub struct TrajReadOptions {
     pub format: Option<TrajInFormat>,
     /// The file's frame; `None` means z-up, except pyshoe's `.mat` (its output frame).
     pub frame: Option<TrajFrame>,
-    /// Sample rate [Hz] of a CSV without a time column (`t_i = i / rate_hz`). An error
+    /// Sample rate \[Hz\] of a CSV without a time column (`t_i = i / rate_hz`). An error
     /// for files that have a time column.
     pub rate_hz: Option<f64>,
 }
@@ -168,7 +168,7 @@ pub struct TrajReadOptions {
 /// A trajectory read from a file, in footmark's navigation frame (z-up).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ExternalTrajectory {
-    /// Times [s] (file clock) and states: positions [m]; velocities [m/s] (zero when the
+    /// Times \[s\] (file clock) and states: positions \[m\]; velocities [m/s] (zero when the
     /// file has none); attitudes body to navigation (identity when the file has none).
     pub traj: Trajectory,
     /// The layout read.

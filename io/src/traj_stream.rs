@@ -12,12 +12,12 @@ use footmark_core::NavState;
 use std::io::{Error, Write};
 use std::path::Path;
 
-/// Consecutive states and their times [s] (navigation frame z-up; see [`NavState`]).
+/// Consecutive states and their times \[s\] (navigation frame z-up; see [`NavState`]).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct StateBlock {
-    /// State times [s], one per state.
+    /// State times \[s\], one per state.
     pub t: Vec<f64>,
-    /// Navigation states (position [m], velocity [m/s], attitude; navigation frame z-up,
+    /// Navigation states (position \[m\], velocity [m/s], attitude; navigation frame z-up,
     /// gravity along -z), one per time.
     pub states: Vec<NavState>,
 }
@@ -127,7 +127,7 @@ impl<W: Write> TrajectoryLines<W> {
         })
     }
 
-    /// Writes one state at time `t` [s].
+    /// Writes one state at time `t` \[s\].
     pub fn push(&mut self, t: f64, s: &NavState) -> std::io::Result<()> {
         let row = format_rows(self.format, &[t], std::slice::from_ref(s));
         self.w.write_all(&row)?;

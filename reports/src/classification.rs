@@ -16,7 +16,7 @@ pub struct ClassificationFigure {
     pub trial: String,
     /// Class names in index order.
     pub classes: Vec<String>,
-    /// Time of each window [s].
+    /// Time of each window \[s\].
     pub t: Vec<f64>,
     /// True class of each window.
     pub truth: Vec<usize>,

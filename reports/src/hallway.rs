@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 pub struct MapMarker {
     /// Marker (tag) id.
     pub id: u32,
-    /// Marker position [m] in the navigation frame.
+    /// Marker position \[m\] in the navigation frame.
     pub p_nav: Vector3<f64>,
 }
 
@@ -22,7 +22,7 @@ pub struct MapMarker {
 pub struct VariantTrack {
     /// Which INS variant produced it.
     pub variant: InsVariant,
-    /// Positions [m] in the navigation frame, in time order (NaN rows are skipped).
+    /// Positions \[m\] in the navigation frame, in time order (NaN rows are skipped).
     pub positions: Vec<Vector3<f64>>,
 }
 

@@ -8,14 +8,14 @@ use plotters::prelude::{RGBColor, SeriesLabelPosition};
 use serde::{Deserialize, Serialize};
 
 /// Input of Fig. 5a: ground truth and one INS estimate of the same trial, both in the
-/// same (aligned) navigation frame [m].
+/// same (aligned) navigation frame \[m\].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MocapFigure {
     /// Trial shown, e.g. the pyshoe trial name.
     pub trial: String,
-    /// Motion-capture positions [m] (NaN rows = capture dropouts, skipped).
+    /// Motion-capture positions \[m\] (NaN rows = capture dropouts, skipped).
     pub truth: Vec<Vector3<f64>>,
-    /// INS positions [m], aligned to the truth.
+    /// INS positions \[m\], aligned to the truth.
     pub estimate: Vec<Vector3<f64>>,
     /// Which INS variant produced the estimate (sets its colour).
     pub variant: InsVariant,

@@ -17,7 +17,7 @@ pub struct Renderer {
     font_dir: PathBuf,
 }
 
-/// An SVG placed on a PDF page: top-left corner and size [pt], measured from the top
+/// An SVG placed on a PDF page: top-left corner and size \[pt\], measured from the top
 /// left of the page.
 #[derive(Debug, Clone)]
 pub struct Placed {
@@ -25,22 +25,22 @@ pub struct Placed {
     pub name: String,
     /// The SVG document.
     pub svg: String,
-    /// Left edge [pt].
+    /// Left edge \[pt\].
     pub x_pt: f64,
-    /// Top edge [pt] from the top of the page.
+    /// Top edge \[pt\] from the top of the page.
     pub y_pt: f64,
-    /// Width [pt].
+    /// Width \[pt\].
     pub width_pt: f64,
-    /// Height [pt].
+    /// Height \[pt\].
     pub height_pt: f64,
 }
 
-/// One PDF page [pt].
+/// One PDF page \[pt\].
 #[derive(Debug, Clone)]
 pub struct Page {
-    /// Page width [pt].
+    /// Page width \[pt\].
     pub width_pt: f64,
-    /// Page height [pt].
+    /// Page height \[pt\].
     pub height_pt: f64,
     /// What is drawn on it.
     pub items: Vec<Placed>,

@@ -1,5 +1,5 @@
 //! What the real motion-capture trials show about zero-velocity thresholds: one table
-//! row per `footmark vicon-eval` run (its threshold source), with the mean 2D ARMSE [m]
+//! row per `footmark vicon-eval` run (its threshold source), with the mean 2D ARMSE \[m\]
 //! over all its trials, the labelled and the unlabelled ones, each recording day, and
 //! the ratios to the best oracle run and to pyshoe's own pipeline; the caption states the
 //! findings (the best threshold source that does not use a trial's own truth, how far it
@@ -48,7 +48,7 @@ pub struct RunSummary {
     pub oracle: bool,
     /// Trials.
     pub trials: usize,
-    /// Mean 2D ARMSE [m] over all trials.
+    /// Mean 2D ARMSE \[m\] over all trials.
     pub mean: f64,
     /// Over the trials with a labelled motion, when there are some.
     pub labelled: Option<f64>,

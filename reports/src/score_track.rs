@@ -8,18 +8,18 @@ use nalgebra::Vector3;
 use plotters::prelude::SeriesLabelPosition;
 use serde::{Deserialize, Serialize};
 
-/// Input of the figure: positions [m] in the truth's frame (z-up), the estimate aligned.
+/// Input of the figure: positions \[m\] in the truth's frame (z-up), the estimate aligned.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ScoreTrackFigure {
     /// What is shown, e.g. the estimate's file name (in the title).
     pub title: String,
     /// How the estimate was aligned (in the caption).
     pub alignment: String,
-    /// The dense truth [m] (empty when scored against markers; NaN rows skipped).
+    /// The dense truth \[m\] (empty when scored against markers; NaN rows skipped).
     pub truth: Vec<Vector3<f64>>,
-    /// The aligned estimate [m] (NaN rows skipped).
+    /// The aligned estimate \[m\] (NaN rows skipped).
     pub estimate: Vec<Vector3<f64>>,
-    /// Markers (id, position [m]) scored against, when any.
+    /// Markers (id, position \[m\]) scored against, when any.
     pub markers: Vec<(u32, Vector3<f64>)>,
 }
 

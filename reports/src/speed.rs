@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 pub struct SpeedFigure {
     /// Trial shown.
     pub trial: String,
-    /// Sample times [s].
+    /// Sample times \[s\].
     pub t: Vec<f64>,
     /// Foot speed [m/s] (NaN = no truth at that sample).
     pub speed_mps: Vec<f64>,

@@ -72,7 +72,7 @@ impl InsVariant {
     }
 }
 
-/// Motion of a threshold sweep: the project's one [`Motion`](footmark_core::Motion);
+/// Motion of a threshold sweep: the project's one [`Motion`];
 /// sweeps are of walking or running ([`SWEPT`], as in the paper's Table I), spelled `walk`
 /// and `run` in the report's inputs ([`Motion::short_name`]).
 pub use footmark_core::motion::Motion;

@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 pub struct SurveyMarker {
     /// Marker id.
     pub id: u32,
-    /// Position [m] in the map (navigation) frame.
+    /// Position \[m\] in the map (navigation) frame.
     pub p_nav: Vector3<f64>,
     /// Covariance of the horizontal (x, y) position [m^2].
     pub cov_xy: Matrix2<f64>,
@@ -26,18 +26,18 @@ pub struct SurveyMapFigure {
     pub campaign: String,
     /// Markers of the final map (forward chain or relaxed graph), in visiting order.
     pub markers: Vec<SurveyMarker>,
-    /// The same markers from the backward chain [m], if computed (drawn hollow).
+    /// The same markers from the backward chain \[m\], if computed (drawn hollow).
     #[serde(default)]
     pub backward: Vec<Vector3<f64>>,
-    /// Distance between the start marker and its position after chaining around the loop [m].
+    /// Distance between the start marker and its position after chaining around the loop \[m\].
     pub loop_closure_error_m: f64,
-    /// Length of the chained path [m].
+    /// Length of the chained path \[m\].
     pub path_length_m: f64,
 }
 
 const NAME: &str = "survey_map";
 
-/// Points [m] of the 1-sigma ellipse of `cov` around (cx, cy), scaled by `scale`.
+/// Points \[m\] of the 1-sigma ellipse of `cov` around (cx, cy), scaled by `scale`.
 /// Returns `None` when `cov` is not a finite symmetric positive semi-definite matrix.
 pub fn ellipse_points(
     cx: f64,
@@ -71,7 +71,7 @@ pub fn ellipse_points(
     )
 }
 
-/// Largest 1-sigma semi-axis [m] of `cov` (0 if it is not a valid covariance).
+/// Largest 1-sigma semi-axis \[m\] of `cov` (0 if it is not a valid covariance).
 pub fn max_sigma(cov: &Matrix2<f64>) -> f64 {
     let eig = SymmetricEigen::new(*cov);
     eig.eigenvalues

@@ -211,11 +211,11 @@ pub struct Table2Row {
     pub subject: String,
     /// SVM accuracy on the trial [%], if classified.
     pub svm_accuracy_pct: Option<f64>,
-    /// Furthest-point error with fixed gamma_walk [m].
+    /// Furthest-point error with fixed gamma_walk \[m\].
     pub error_walk_m: Option<f64>,
-    /// Furthest-point error with fixed gamma_run [m].
+    /// Furthest-point error with fixed gamma_run \[m\].
     pub error_run_m: Option<f64>,
-    /// Furthest-point error with the adaptive gamma [m].
+    /// Furthest-point error with the adaptive gamma \[m\].
     pub error_adaptive_m: Option<f64>,
 }
 
@@ -322,20 +322,20 @@ pub fn survey_summary(map: &SurveyMapFigure) -> Result<Table, ReportError> {
 }
 
 /// One trial of a motion-capture evaluation (the `trials` entries of
-/// `footmark vicon-eval --json`): errors [m] after pyshoe's alignment.
+/// `footmark vicon-eval --json`): errors \[m\] after pyshoe's alignment.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ViconEvalRow {
     /// Trial name.
     pub name: String,
-    /// pyshoe's 2D ARMSE [m] (mean over samples of the RMS over x, y).
+    /// pyshoe's 2D ARMSE \[m\] (mean over samples of the RMS over x, y).
     pub armse_2d: f64,
-    /// pyshoe's 3D ARMSE [m].
+    /// pyshoe's 3D ARMSE \[m\].
     pub armse_3d: f64,
-    /// Usual 2D RMSE [m].
+    /// Usual 2D RMSE \[m\].
     pub rmse_2d: f64,
-    /// Usual 3D RMSE [m].
+    /// Usual 3D RMSE \[m\].
     pub rmse_3d: f64,
-    /// pyshoe's own 2D ARMSE [m] of the same trial, when known: `footmark vicon-eval`
+    /// pyshoe's own 2D ARMSE \[m\] of the same trial, when known: `footmark vicon-eval`
     /// takes it from column `pyshoe_process_armse2d` of reference-pyshoe.csv (pyshoe's
     /// pipeline as it is, against the translated truth; mean 0.0558 m over the 44 trials).
     #[serde(default)]

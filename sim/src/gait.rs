@@ -12,11 +12,11 @@ use nalgebra::{Matrix3, Vector3};
 use rand::Rng;
 use rand_distr::StandardNormal;
 
-/// Sensor height [m] above the floor when the foot is flat.
+/// Sensor height \[m\] above the floor when the foot is flat.
 pub const SENSOR_HEIGHT_M: f64 = 0.08;
-/// Heel contact [m] behind the sensor (foot frame x).
+/// Heel contact \[m\] behind the sensor (foot frame x).
 pub const HEEL_BEHIND_M: f64 = 0.14;
-/// Toe (ball of the foot) contact [m] ahead of the sensor.
+/// Toe (ball of the foot) contact \[m\] ahead of the sensor.
 pub const TOE_AHEAD_M: f64 = 0.12;
 /// Pitch rate at toe-off as a multiple of the mean rate of the toe rock.
 const TOE_OFF_RATE_FACTOR: f64 = 1.0;

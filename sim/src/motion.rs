@@ -82,19 +82,19 @@ pub const WOBBLE_SPEED_EXPONENT: f64 = 3.0;
 /// mid-stance flat and truly still, toe rock about the toe) then swing.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct GaitParams {
-    /// Cadence [steps/min, both feet]; the instrumented foot's stride time is 120 / cadence [s].
+    /// Cadence [steps/min, both feet]; the instrumented foot's stride time is 120 / cadence \[s\].
     pub cadence_spm: f64,
-    /// Stride length [m]: distance between consecutive footprints of the same foot.
+    /// Stride length \[m\]: distance between consecutive footprints of the same foot.
     pub stride_m: f64,
     /// Fraction of the stride time the foot is on the ground (0..1).
     pub stance_fraction: f64,
-    /// Duration [s] of the truly still, foot-flat part of stance.
+    /// Duration \[s\] of the truly still, foot-flat part of stance.
     pub mid_stance_s: f64,
-    /// Extra rise [m] of the sensor at mid-swing above the straight toe-off to heel-strike path.
+    /// Extra rise \[m\] of the sensor at mid-swing above the straight toe-off to heel-strike path.
     pub swing_height_m: f64,
-    /// Foot pitch at toe-off [rad], toe down (heel raised).
+    /// Foot pitch at toe-off \[rad\], toe down (heel raised).
     pub toe_off_pitch_rad: f64,
-    /// Foot pitch at heel strike [rad], toe up.
+    /// Foot pitch at heel strike \[rad\], toe up.
     pub heel_strike_pitch_rad: f64,
     /// Share of the non-still stance spent rocking on the heel (the rest on the toe).
     pub heel_rock_share: f64,
@@ -106,7 +106,7 @@ pub struct GaitParams {
     /// ratio, [`WOBBLE_SPEED_EXPONENT`]); 0 = a truly still stance.
     #[serde(default)]
     pub stance_wobble_rad_s: f64,
-    /// Heel-strike impact [m]: height of a short vertical C3 bounce of the sensor centred
+    /// Heel-strike impact \[m\]: height of a short vertical C3 bounce of the sensor centred
     /// on heel strike (30 ms wide, peak deceleration 32 h / (30 ms)^2, i.e. ~14 g for 4 mm),
     /// the shock a real shoe-mounted IMU sees at every foot strike; 0 = none.
     #[serde(default)]
@@ -127,7 +127,7 @@ pub struct GaitParams {
 }
 
 impl GaitParams {
-    /// Stride time [s].
+    /// Stride time \[s\].
     pub fn stride_time_s(&self) -> f64 {
         120.0 / self.cadence_spm
     }
@@ -201,7 +201,7 @@ pub struct Subject {
     pub swing_height_scale: f64,
     /// Multiplier of toe-off and heel-strike pitch.
     pub pitch_scale: f64,
-    /// Reaction time [s] of the handheld trigger after passing a marker (mean).
+    /// Reaction time \[s\] of the handheld trigger after passing a marker (mean).
     pub trigger_delay_s: f64,
     /// Multiplier of the stance and swing wobble (0 = a truly still stance, a planar swing).
     #[serde(default = "one")]

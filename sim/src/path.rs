@@ -8,11 +8,11 @@ use serde::Serialize;
 /// One leg of a [`PathPlan`]: a straight line from the previous waypoint to `to`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Leg {
-    /// End point [m], navigation frame (z-up), on the floor (or a ladder rung).
+    /// End point \[m\], navigation frame (z-up), on the floor (or a ladder rung).
     pub to: Vector3<f64>,
     /// Motion performed along this leg.
     pub motion: MotionType,
-    /// Foot yaw [rad] (x forward, counter-clockwise about +z) held along the leg, for
+    /// Foot yaw \[rad\] (x forward, counter-clockwise about +z) held along the leg, for
     /// motions that do not face the way they go (ladder climbing: facing the ladder);
     /// `None`: the leg's horizontal direction.
     pub facing_yaw_rad: Option<f64>,
@@ -23,7 +23,7 @@ pub struct Leg {
 pub struct Waypoint {
     /// Marker number (1-based) whose trigger is pressed when the foot is on this waypoint.
     pub marker: Option<MarkerId>,
-    /// Time [s] standing still on this waypoint (at least one mid-stance otherwise).
+    /// Time \[s\] standing still on this waypoint (at least one mid-stance otherwise).
     pub pause_s: f64,
 }
 
@@ -32,7 +32,7 @@ pub struct Waypoint {
 /// pauses and turns sharper than 45 degrees get a footprint exactly on the waypoint.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PathPlan {
-    /// Start point [m], navigation frame.
+    /// Start point \[m\], navigation frame.
     pub start: Vector3<f64>,
     /// Legs in order.
     pub legs: Vec<Leg>,
@@ -41,7 +41,7 @@ pub struct PathPlan {
 }
 
 impl PathPlan {
-    /// A route starting at `start` [m] with no legs yet.
+    /// A route starting at `start` \[m\] with no legs yet.
     pub fn new(start: Vector3<f64>) -> Self {
         Self {
             start,
@@ -50,7 +50,7 @@ impl PathPlan {
         }
     }
 
-    /// Adds a straight leg to `to` [m] performed with `motion`.
+    /// Adds a straight leg to `to` \[m\] performed with `motion`.
     pub fn to(mut self, to: Vector3<f64>, motion: MotionType) -> Self {
         self.legs.push(Leg {
             to,
@@ -61,7 +61,7 @@ impl PathPlan {
         self
     }
 
-    /// Adds a leg to `to` [m] with the foot held at yaw `facing_yaw_rad` [rad].
+    /// Adds a leg to `to` \[m\] with the foot held at yaw `facing_yaw_rad` \[rad\].
     pub fn to_facing(mut self, to: Vector3<f64>, motion: MotionType, facing_yaw_rad: f64) -> Self {
         self.legs.push(Leg {
             to,
@@ -80,7 +80,7 @@ impl PathPlan {
         self
     }
 
-    /// Makes the subject stand still for `seconds` [s] on the last waypoint.
+    /// Makes the subject stand still for `seconds` \[s\] on the last waypoint.
     pub fn pause(mut self, seconds: f64) -> Self {
         if let Some(w) = self.waypoints.last_mut() {
             w.pause_s = seconds;
@@ -88,7 +88,7 @@ impl PathPlan {
         self
     }
 
-    /// Point `i` [m]: 0 is the start, `i` the end of leg `i - 1`.
+    /// Point `i` \[m\]: 0 is the start, `i` the end of leg `i - 1`.
     pub fn point(&self, i: usize) -> Vector3<f64> {
         if i == 0 {
             self.start
@@ -97,7 +97,7 @@ impl PathPlan {
         }
     }
 
-    /// Length [m] of the route along its legs.
+    /// Length \[m\] of the route along its legs.
     pub fn length_m(&self) -> f64 {
         (0..self.legs.len())
             .map(|i| (self.point(i + 1) - self.point(i)).norm())
@@ -163,9 +163,9 @@ impl PathPlan {
         plan.pause(end_pause_s)
     }
 
-    /// A circle of `radius_m` [m] about `center`, counter-clockwise, `laps` times,
+    /// A circle of `radius_m` \[m\] about `center`, counter-clockwise, `laps` times,
     /// approximated by 72 chords per lap, starting and ending at the east point with
-    /// `pause_s` [s] standing there.
+    /// `pause_s` \[s\] standing there.
     pub fn circle(
         center: Vector3<f64>,
         radius_m: f64,
@@ -185,8 +185,8 @@ impl PathPlan {
         plan.pause(pause_s)
     }
 
-    /// Climbing a step ladder at `base` [m] facing +x: up `height_m` [m] (0.3 m forward over
-    /// the climb) and down again, `times` times, pausing `pause_s` [s] at the start and end.
+    /// Climbing a step ladder at `base` \[m\] facing +x: up `height_m` \[m\] (0.3 m forward over
+    /// the climb) and down again, `times` times, pausing `pause_s` \[s\] at the start and end.
     pub fn ladder(base: Vector3<f64>, height_m: f64, times: usize, pause_s: f64) -> Self {
         let top = base + Vector3::new(0.3, 0.0, height_m);
         let mut plan = PathPlan::new(base).pause(pause_s);

@@ -46,9 +46,9 @@ impl HallwayKind {
     }
 }
 
-/// Standing time [s] at M1 at the start and the end of a hallway trial.
+/// Standing time \[s\] at M1 at the start and the end of a hallway trial.
 pub const HALLWAY_END_PAUSE_S: f64 = 5.0;
-/// Standing time [s] at the furthest marker M6 before turning back.
+/// Standing time \[s\] at the furthest marker M6 before turning back.
 pub const HALLWAY_TURN_PAUSE_S: f64 = 2.0;
 
 /// One hallway trial to simulate.
@@ -88,7 +88,7 @@ pub struct SessionTrial {
     /// Seed of this session's sensor noise and gait variation (derived from the
     /// campaign's or session's seed).
     pub seed: u64,
-    /// The path to follow (circle laps or a ladder), navigation frame z-up [m].
+    /// The path to follow (circle laps or a ladder), navigation frame z-up \[m\].
     pub plan: PathPlan,
 }
 
@@ -117,7 +117,7 @@ pub struct HallwayCampaign {
     pub trials: Vec<HallwayTrialSpec>,
     /// Classifier training sessions on the 3 m circle (walking and running per subject).
     pub training: Vec<SessionTrial>,
-    /// True marker positions M1..M6 [m], navigation frame.
+    /// True marker positions M1..M6 \[m\], navigation frame.
     pub markers: Vec<Vector3<f64>>,
     /// Marker visit sequence of every trial.
     pub visits: Vec<MarkerId>,
@@ -198,11 +198,11 @@ fn training_plan(laps: usize, motion: MotionType) -> PathPlan {
         .pause(3.0)
 }
 
-/// Radius [m] of the motion-capture circle (the paper's section IV-A: about 3 m).
+/// Radius \[m\] of the motion-capture circle (the paper's section IV-A: about 3 m).
 pub const CIRCLE_RADIUS_M: f64 = 3.0;
 /// Laps per motion-capture session (the paper's 10).
 pub const CIRCLE_LAPS: usize = 10;
-/// Height [m] of the step ladder of the ladder-climbing sessions.
+/// Height \[m\] of the step ladder of the ladder-climbing sessions.
 pub const LADDER_HEIGHT_M: f64 = 1.0;
 
 /// A motion-capture session: `subject` performing `motion` for 10 laps of the 3 m circle
@@ -242,15 +242,15 @@ pub fn mocap_options() -> SimOptions {
     }
 }
 
-/// Radius [m] of the loop of a [`vicon_session`] (inside a ~3 x 3 m capture volume).
+/// Radius \[m\] of the loop of a [`vicon_session`] (inside a ~3 x 3 m capture volume).
 pub const VICON_RADIUS_M: f64 = 1.2;
-/// Moving time [s] of a [`vicon_session`] of walking: the real pyshoe-vicon walks last
+/// Moving time \[s\] of a [`vicon_session`] of walking: the real pyshoe-vicon walks last
 /// 27-51 s in all, standing included.
 pub const VICON_MOVING_WALK_S: f64 = 30.0;
-/// Moving time [s] of a [`vicon_session`] of any other motion: the real runs last 21-28 s
+/// Moving time \[s\] of a [`vicon_session`] of any other motion: the real runs last 21-28 s
 /// in all, standing included.
 pub const VICON_MOVING_RUN_S: f64 = 18.0;
-/// Standing time [s] at the start and the end of a [`vicon_session`]: the real trials
+/// Standing time \[s\] at the start and the end of a [`vicon_session`]: the real trials
 /// stand still for 4.9-8.9 s in all (truth speed below 0.1 m/s for more than 0.5 s).
 pub const VICON_STAND_S: f64 = 3.0;
 /// Largest lateral (centripetal) acceleration [m/s^2] a subject holds on the loop of a
@@ -315,7 +315,8 @@ pub const VICON_GYRO_BIAS: f64 = 0.05 * std::f64::consts::PI / 180.0;
 /// white noise and constant biases of the real recordings' sensor, and a 200 Hz capture.
 /// The noise is measured on the real trials' standing periods (first differences / sqrt 2,
 /// per axis): 0.02-0.04 m/s^2 and 0.0075-0.009 rad/s per sample, about 3 and 5 times the
-/// paper's detector noise. The biases: [`VICON_ACCEL_BIAS`], [`VICON_GYRO_BIAS`].
+/// paper's detector noise. The biases: `VICON_ACCEL_BIAS` (0.01 m/s^2) and `VICON_GYRO_BIAS`
+/// (0.05 deg/s) of this module.
 pub fn vicon_options() -> SimOptions {
     SimOptions {
         sensor: super::SensorModel {

@@ -15,7 +15,7 @@ use serde::Serialize;
 /// 6 s without zero-velocity updates drift as on the real walks and runs.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SensorModel {
-    /// Sample rate [Hz].
+    /// Sample rate \[Hz\].
     pub sample_rate_hz: f64,
     /// White noise standard deviation of specific force per sample [m/s^2].
     pub sigma_a: f64,
@@ -39,15 +39,15 @@ pub struct SensorModel {
     /// absorb it into the attitude; without them it drifts as the real running trials do
     /// (docs/realism.md).
     pub vibration_rectification: f64,
-    /// Specific-force excursion [g] below which motion does not count as vibration.
+    /// Specific-force excursion \[g\] below which motion does not count as vibration.
     pub vibration_knee_g: f64,
-    /// Standard deviation of each axis misalignment angle [rad] (both sensors).
+    /// Standard deviation of each axis misalignment angle \[rad\] (both sensors).
     pub misalignment_rad: f64,
     /// Accelerometer range [m/s^2] per axis (readings saturate there).
     pub accel_range: f64,
     /// Gyroscope range [rad/s] per axis.
     pub gyro_range: f64,
-    /// Standard deviation of the time-stamp jitter [s] (stamps stay increasing).
+    /// Standard deviation of the time-stamp jitter \[s\] (stamps stay increasing).
     pub time_jitter_s: f64,
     /// Mounting: rotation from sensor axes to foot axes (foot x forward, z up).
     pub mounting: UnitQuaternion<f64>,
@@ -140,13 +140,13 @@ impl SensorModel {
 /// Error model of a motion-capture system tracking a marker on the sensor.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct MocapModel {
-    /// Capture rate [Hz]; positions are interpolated linearly to the IMU time stamps.
+    /// Capture rate \[Hz\]; positions are interpolated linearly to the IMU time stamps.
     pub rate_hz: f64,
-    /// Standard deviation of the position noise per axis [m].
+    /// Standard deviation of the position noise per axis \[m\].
     pub noise_std_m: f64,
     /// Probability per capture frame that a dropout starts.
     pub dropout_prob: f64,
-    /// Mean dropout length [s] (exponential).
+    /// Mean dropout length \[s\] (exponential).
     pub dropout_mean_s: f64,
 }
 

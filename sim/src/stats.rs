@@ -10,7 +10,7 @@ pub const PERCENTILES: [f64; 5] = [5.0, 25.0, 50.0, 75.0, 95.0];
 /// Statistics of one trial.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct GaitStats {
-    /// Steps per minute (both feet): 120 / median interval [s] between stance onsets of
+    /// Steps per minute (both feet): 120 / median interval \[s\] between stance onsets of
     /// the instrumented foot.
     pub cadence_spm: f64,
     /// Fraction of samples whose truth speed is below `speed_threshold_mps`.
@@ -28,11 +28,11 @@ pub struct GaitStats {
 
 /// Speed threshold [m/s] that defines stance from truth positions.
 pub const STANCE_SPEED_MPS: f64 = 0.1;
-/// Half width [s] of the central difference giving speed from truth positions.
+/// Half width \[s\] of the central difference giving speed from truth positions.
 pub const SPEED_HALF_WINDOW_S: f64 = 0.025;
-/// Minimum duration [s] of a stance for cadence counting.
+/// Minimum duration \[s\] of a stance for cadence counting.
 pub const MIN_STANCE_S: f64 = 0.03;
-/// Minimum duration [s] of a swing for cadence counting.
+/// Minimum duration \[s\] of a swing for cadence counting.
 pub const MIN_SWING_S: f64 = 0.15;
 
 /// The `p`-th percentile (linear interpolation between order statistics) of `v`; NaN when empty.
@@ -134,7 +134,7 @@ impl GaitStats {
     }
 }
 
-/// Drift [m] of a zero-velocity-aided INS when its updates stop: for gaps of `gap_s`
+/// Drift \[m\] of a zero-velocity-aided INS when its updates stop: for gaps of `gap_s`
 /// seconds starting every 3 s, from 4 s after the first sample to 3 s before the last,
 /// the horizontal distance at the gap's end between the filter run without the updates
 /// of the gap and the same filter with all of `zv`. One value per gap, in time order

@@ -25,25 +25,25 @@ pub struct SimOptions {
 #[derive(Debug, Clone)]
 pub struct SimTrial {
     /// IMU samples (sensor frame, with the sensor model's errors); `truth`: sensor positions
-    /// [m] in the navigation frame at each sample (exact, or from the motion-capture model).
+    /// \[m\] in the navigation frame at each sample (exact, or from the motion-capture model).
     pub log: ImuLog,
-    /// True state at each IMU sample: `t` the true sample instants [s] (the log's stamps
-    /// carry jitter), `p` [m] and `v` [m/s] of the sensor, `q` sensor -> navigation frame.
+    /// True state at each IMU sample: `t` the true sample instants \[s\] (the log's stamps
+    /// carry jitter), `p` \[m\] and `v` [m/s] of the sensor, `q` sensor -> navigation frame.
     pub truth: Trajectory,
     /// Per sample: the foot is truly still (mid-stance or standing).
     pub stance: Vec<bool>,
     /// Per sample: the motion being performed.
     pub motion: Vec<MotionType>,
-    /// Trigger press times [s] (log time base): marker pass plus human delay and jitter.
+    /// Trigger press times \[s\] (log time base): marker pass plus human delay and jitter.
     pub triggers: Vec<f64>,
     /// Marker numbers (1-based) in the order of `triggers`.
     pub marker_visits: Vec<footmark_core::hallway::MarkerId>,
-    /// True times [s] the foot stands on each visited marker (arrival; at the start marker,
+    /// True times \[s\] the foot stands on each visited marker (arrival; at the start marker,
     /// shortly before leaving): the instant a perfect trigger would fire.
     pub marker_pass_s: Vec<f64>,
 }
 
-/// Standard deviation [s] of the handheld trigger's press time around the subject's delay.
+/// Standard deviation \[s\] of the handheld trigger's press time around the subject's delay.
 pub const TRIGGER_JITTER_S: f64 = 0.05;
 
 /// Simulates `subject` following `plan` with `options`; the same inputs and `seed` give the

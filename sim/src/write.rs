@@ -104,7 +104,7 @@ pub fn write_triggers_csv(path: &Path, trial: &SimTrial) -> std::io::Result<()> 
     })
 }
 
-/// Per-sample truth labels: `t,motion,label,stance` (log time [s], motion name, the
+/// Per-sample truth labels: `t,motion,label,stance` (log time \[s\], motion name, the
 /// paper's integer label 0..5, 1 when the foot is truly still).
 pub fn write_motion_csv(path: &Path, trial: &SimTrial) -> std::io::Result<()> {
     write_atomic(path, |w| {

@@ -50,7 +50,7 @@ pub struct DemoOutput {
     pub bench: CampaignResult,
     /// Mean per-class accuracy of the six-class classifier.
     pub six_class_mean_accuracy: f64,
-    /// Wall time [s] (not deterministic).
+    /// Wall time \[s\] (not deterministic).
     pub elapsed_s: f64,
 }
 

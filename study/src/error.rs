@@ -215,9 +215,9 @@ pub enum StudyError {
     RateMismatch {
         /// The recording.
         path: PathBuf,
-        /// Its rate [Hz].
+        /// Its rate \[Hz\].
         rate_hz: f64,
-        /// The first recording's rate [Hz].
+        /// The first recording's rate \[Hz\].
         first_hz: f64,
     },
 

@@ -92,7 +92,7 @@ pub struct TrainConfig {
     pub out: PathBuf,
     /// Features.
     pub features: FeatureKind,
-    /// Window length [s].
+    /// Window length \[s\].
     pub window_s: f64,
     /// SVM parameters; `gamma` None = 1 / number of features.
     pub c: f64,
@@ -108,7 +108,7 @@ pub struct TrainConfig {
     pub seed: u64,
     /// Samples dropped at each end, windows per half trial.
     pub protocol: PaperProtocol,
-    /// Kernel storage per binary problem [MiB].
+    /// Kernel storage per binary problem \[MiB\].
     pub cache_mib: usize,
     /// Also write the normalised windows and test predictions to this MATLAB file.
     pub export: Option<PathBuf>,
@@ -160,9 +160,9 @@ pub struct TrainResult {
     pub classes: Vec<String>,
     /// Feature kind name.
     pub features: String,
-    /// Window length K [samples].
+    /// Window length K \[samples\].
     pub k: usize,
-    /// Sample rate [Hz].
+    /// Sample rate \[Hz\].
     pub rate_hz: f64,
     /// Features per window.
     pub dim: usize,
@@ -184,9 +184,9 @@ pub struct TrainResult {
     pub other_trials: Option<ConfusionSummary>,
     /// Support vectors.
     pub n_support: usize,
-    /// Training time [s] (not deterministic).
+    /// Training time \[s\] (not deterministic).
     pub train_s: f64,
-    /// Prediction time per window [s] (not deterministic).
+    /// Prediction time per window \[s\] (not deterministic).
     pub predict_s_per_window: f64,
 }
 

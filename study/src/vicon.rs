@@ -121,22 +121,22 @@ pub struct ViconEvalConfig {
     pub smoother: Smoother,
 }
 
-/// One trial's errors [m] after pyshoe's alignment (ARMSE) and the usual RMSE.
+/// One trial's errors \[m\] after pyshoe's alignment (ARMSE) and the usual RMSE.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ViconTrial {
     /// Trial name (file stem).
     pub name: String,
-    /// pyshoe's 2D ARMSE [m].
+    /// pyshoe's 2D ARMSE \[m\].
     pub armse_2d: f64,
-    /// pyshoe's 3D ARMSE [m].
+    /// pyshoe's 3D ARMSE \[m\].
     pub armse_3d: f64,
-    /// 2D RMSE [m].
+    /// 2D RMSE \[m\].
     pub rmse_2d: f64,
-    /// 3D RMSE [m].
+    /// 3D RMSE \[m\].
     pub rmse_3d: f64,
-    /// 2D RMSE after a 2D Umeyama alignment [m].
+    /// 2D RMSE after a 2D Umeyama alignment \[m\].
     pub rmse_2d_umeyama: f64,
-    /// pyshoe's own 2D ARMSE [m] from reference-pyshoe.csv, when present.
+    /// pyshoe's own 2D ARMSE \[m\] from reference-pyshoe.csv, when present.
     pub pyshoe_armse_2d: Option<f64>,
     /// The trial's labelled motion (`walk`, `run`) when the folder's labels.csv names it.
     #[serde(default)]
@@ -207,17 +207,17 @@ pub struct ViconEvalResult {
     pub smoother: Smoother,
     /// Per trial, sorted by file name.
     pub trials: Vec<ViconTrial>,
-    /// Means over the trials [m].
+    /// Means over the trials \[m\].
     pub mean_armse_2d: f64,
-    /// Mean 3D ARMSE [m].
+    /// Mean 3D ARMSE \[m\].
     pub mean_armse_3d: f64,
-    /// Mean 2D RMSE [m].
+    /// Mean 2D RMSE \[m\].
     pub mean_rmse_2d: f64,
-    /// Mean 3D RMSE [m].
+    /// Mean 3D RMSE \[m\].
     pub mean_rmse_3d: f64,
-    /// Mean Umeyama 2D RMSE [m].
+    /// Mean Umeyama 2D RMSE \[m\].
     pub mean_rmse_2d_umeyama: f64,
-    /// Mean of pyshoe's own 2D ARMSE [m], when every trial has one.
+    /// Mean of pyshoe's own 2D ARMSE \[m\], when every trial has one.
     pub pyshoe_mean_armse_2d: Option<f64>,
 }
 

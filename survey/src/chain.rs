@@ -10,7 +10,7 @@ use footmark_core::geometry::Umeyama;
 use nalgebra::{Isometry3, Matrix3, Point3};
 use std::collections::BTreeMap;
 
-/// Default residual tolerance above which a point is flagged [m].
+/// Default residual tolerance above which a point is flagged \[m\].
 pub const DEFAULT_TOLERANCE_M: f64 = 0.003;
 
 /// The pose of one marker seen from one station.
@@ -20,11 +20,11 @@ pub struct MarkerFit {
     pub station: String,
     /// Marker id.
     pub marker: u32,
-    /// Pose of the marker frame in the station frame (marker -> station coordinates) [m].
+    /// Pose of the marker frame in the station frame (marker -> station coordinates) \[m\].
     pub t_station_marker: Isometry3<f64>,
     /// Scale of the fit (1 unless Sim(3) was asked for).
     pub scale: f64,
-    /// Per point: its role, residual [m] in the station frame.
+    /// Per point: its role, residual \[m\] in the station frame.
     pub residuals: Vec<(Role, nalgebra::Vector3<f64>)>,
 }
 
@@ -35,7 +35,7 @@ pub struct Edge {
     pub from: u32,
     /// Marker whose pose is given.
     pub to: u32,
-    /// Pose of `to` in the frame of `from`: T_from_to = T_station_from^-1 T_station_to [m].
+    /// Pose of `to` in the frame of `from`: T_from_to = T_station_from^-1 T_station_to \[m\].
     pub t_from_to: Isometry3<f64>,
     /// Station that measured it.
     pub station: String,
@@ -48,7 +48,7 @@ pub struct MarkerFitter {
     pub layout: Layout,
     /// The alignment (SE(3) by default, Sim(3) when `with_scale`).
     pub umeyama: Umeyama,
-    /// Residual norm above which a point is flagged [m] (default 3 mm).
+    /// Residual norm above which a point is flagged \[m\] (default 3 mm).
     pub tolerance_m: f64,
 }
 
@@ -210,7 +210,7 @@ pub fn compound(edges: &[Edge], origin: u32) -> Result<Chain> {
     })
 }
 
-/// Length of the polyline through the chain's markers in their order [m].
+/// Length of the polyline through the chain's markers in their order \[m\].
 pub fn polyline_length(chain: &Chain) -> f64 {
     chain
         .order
@@ -281,7 +281,7 @@ pub fn chain_to_map(chain: &Chain, method: MapMethod) -> MarkerMap {
     }
 }
 
-/// Position error of `map` against `truth` per common marker [m], ascending id
+/// Position error of `map` against `truth` per common marker \[m\], ascending id
 /// (after expressing both in the frame of `map.origin`).
 pub fn position_errors(map: &MarkerMap, truth: &MarkerMap) -> Result<Vec<(u32, f64)>> {
     let truth = truth.rebased(map.origin)?;

@@ -246,7 +246,7 @@ pub fn length_scale(code: char) -> Option<f64> {
     }
 }
 
-/// The angle [rad] of `counts` in angle unit `code`: `2` 400 gon (last digit 0.00001
+/// The angle \[rad\] of `counts` in angle unit `code`: `2` 400 gon (last digit 0.00001
 /// gon), `3` 360 degrees decimal (0.00001 deg), `4` 360 degrees sexagesimal ddd.mmsss
 /// (last digit 0.1 arc second), `5` 6400 mil (0.0001 mil). `None` when `code` is not an
 /// angle unit; `Err` when sexagesimal minutes or seconds are 60 or more.
@@ -278,9 +278,9 @@ pub fn angle_rad(code: char, counts: u64) -> Option<std::result::Result<f64, Str
 pub enum Value {
     /// Word 11: point id (leading zeros removed; `0` for all zeros).
     PointId(String),
-    /// Words 21, 22: an angle [rad].
+    /// Words 21, 22: an angle \[rad\].
     Angle(f64),
-    /// Words 31-33, 81-88: a length [m] (signed).
+    /// Words 31-33, 81-88: a length \[m\] (signed).
     Length(f64),
     /// Words 41-49, 71-79: text kept as an attribute.
     Text(String),
@@ -346,31 +346,31 @@ pub fn decode_word(w: &Word) -> std::result::Result<Value, String> {
     }
 }
 
-/// One polar observation to write: point id, horizontal direction and zenith angle [rad],
-/// slope distance [m] (0 for a direction only), reflector height [m].
+/// One polar observation to write: point id, horizontal direction and zenith angle \[rad\],
+/// slope distance \[m\] (0 for a direction only), reflector height \[m\].
 #[derive(Debug, Clone, PartialEq)]
 pub struct PolarShot {
     /// Point id (at most 8 characters in GSI-8).
     pub id: String,
-    /// Horizontal direction, clockwise from the instrument's zero (north) [rad].
+    /// Horizontal direction, clockwise from the instrument's zero (north) \[rad\].
     pub hz_rad: f64,
-    /// Zenith angle [rad] (face II: above pi).
+    /// Zenith angle \[rad\] (face II: above pi).
     pub v_rad: f64,
-    /// Slope distance [m].
+    /// Slope distance \[m\].
     pub sd_m: f64,
-    /// Reflector height [m].
+    /// Reflector height \[m\].
     pub target_height_m: f64,
 }
 
-/// One set-up to write: station name, station coordinates E, N, H [m], instrument
-/// height [m], and its shots.
+/// One set-up to write: station name, station coordinates E, N, H \[m\], instrument
+/// height \[m\], and its shots.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PolarSetup {
     /// Station name (word 11 of the station block).
     pub name: String,
-    /// Station easting, northing, height [m] (words 84-86).
+    /// Station easting, northing, height \[m\] (words 84-86).
     pub enh_m: [f64; 3],
-    /// Instrument height [m] (word 88).
+    /// Instrument height \[m\] (word 88).
     pub instrument_height_m: f64,
     /// The shots.
     pub shots: Vec<PolarShot>,

@@ -6,15 +6,15 @@ use nalgebra::Point3;
 use rand::Rng;
 use rand_distr::StandardNormal;
 
-/// One arc second [rad].
+/// One arc second \[rad\].
 pub const ARC_SECOND_RAD: f64 = std::f64::consts::PI / (180.0 * 3600.0);
 
 /// The instrument's accuracy specification (1 sigma).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct InstrumentSpec {
-    /// Angle accuracy, horizontal direction and zenith angle [rad].
+    /// Angle accuracy, horizontal direction and zenith angle \[rad\].
     pub sigma_angle_rad: f64,
-    /// Constant part of the distance accuracy [m].
+    /// Constant part of the distance accuracy \[m\].
     pub sigma_distance_m: f64,
     /// Distance-proportional part of the distance accuracy [parts per million].
     pub sigma_distance_ppm: f64,
@@ -39,13 +39,13 @@ impl InstrumentSpec {
         }
     }
 
-    /// Distance accuracy at range `d_m` [m].
+    /// Distance accuracy at range `d_m` \[m\].
     pub fn sigma_distance_at(&self, d_m: f64) -> f64 {
         self.sigma_distance_m + self.sigma_distance_ppm * 1e-6 * d_m
     }
 
     /// A noisy measurement of the point `p` (station frame, instrument at the origin)
-    /// [m]: distance, direction and zenith angle each perturbed by their sigma.
+    /// \[m\]: distance, direction and zenith angle each perturbed by their sigma.
     pub fn measure<R: Rng>(&self, p: &Point3<f64>, rng: &mut R) -> Point3<f64> {
         let d = p.coords.norm();
         if d == 0.0 {
@@ -85,7 +85,7 @@ impl InstrumentSpec {
         q
     }
 
-    /// A noisy copy of an observed point [m], station frame: from its raw polar
+    /// A noisy copy of an observed point \[m\], station frame: from its raw polar
     /// observation when it has one (the instrument wherever the file put it, e.g. on a
     /// known point), else by [`InstrumentSpec::measure`] about the station-frame origin.
     pub fn perturb_observation<R: Rng>(&self, o: &Observation, rng: &mut R) -> Point3<f64> {

@@ -1,5 +1,5 @@
 //! LandXML as written by field software: named points (`<CgPoint name="..">N E H</CgPoint>`,
-//! northing, easting, elevation [m]) and, where present, instrument set-ups
+//! northing, easting, elevation \[m\]) and, where present, instrument set-ups
 //! (`<InstrumentSetup id=".." stationName=".." instrumentHeight="..">` with an
 //! `<InstrumentPoint pntRef=".."/>` and `<RawObservation>` elements whose
 //! `<TargetPoint pntRef=".."/>` names the point measured from it). A point is assigned

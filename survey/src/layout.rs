@@ -1,4 +1,4 @@
-//! Nominal coordinates of each marker's five surveyed points in the marker frame [m].
+//! Nominal coordinates of each marker's five surveyed points in the marker frame \[m\].
 //!
 //! Default: a 28 cm tag, origin at its bottom-left corner, x along the bottom edge, y
 //! along the left edge, z up; x1 at (0.14, 0, 0) (middle of the bottom edge), x2 at
@@ -13,15 +13,15 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::Path;
 
-/// Side length of the paper's AprilTags [m].
+/// Side length of the paper's AprilTags \[m\].
 pub const PAPER_TAG_SIZE_M: f64 = 0.28;
 
-/// Nominal point coordinates of one marker, marker frame [m], keyed by role.
+/// Nominal point coordinates of one marker, marker frame \[m\], keyed by role.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MarkerLayout(pub BTreeMap<Role, [f64; 3]>);
 
 impl MarkerLayout {
-    /// The layout of a square tag of side `size_m` [m]: origin corner, edge midpoints
+    /// The layout of a square tag of side `size_m` \[m\]: origin corner, edge midpoints
     /// (x1, y1) and the two far corners along the edges (x2, y2).
     pub fn square_tag(size_m: f64) -> MarkerLayout {
         let h = size_m / 2.0;
@@ -34,7 +34,7 @@ impl MarkerLayout {
         ]))
     }
 
-    /// Nominal position of `role` [m], marker frame.
+    /// Nominal position of `role` \[m\], marker frame.
     pub fn point(&self, role: Role) -> Option<Point3<f64>> {
         self.0.get(&role).map(|p| Point3::new(p[0], p[1], p[2]))
     }
@@ -67,7 +67,7 @@ impl Layout {
         self.markers.get(&id).unwrap_or(&self.default)
     }
 
-    /// Nominal position [m] of point `role` of marker `id`, marker frame.
+    /// Nominal position \[m\] of point `role` of marker `id`, marker frame.
     pub fn nominal(&self, id: u32, role: Role) -> Option<Point3<f64>> {
         self.marker(id).point(role)
     }

@@ -19,20 +19,20 @@ pub const SCHEMA_VERSION: u32 = 1;
 pub struct Marker {
     /// Marker (AprilTag) id.
     pub id: u32,
-    /// Pose of the marker frame in the navigation frame (maps marker coordinates [m] to
-    /// navigation coordinates [m]). Its translation is the marker's position.
+    /// Pose of the marker frame in the navigation frame (maps marker coordinates \[m\] to
+    /// navigation coordinates \[m\]). Its translation is the marker's position.
     pub t_nav_marker: Isometry3<f64>,
     /// 1-sigma covariance of the position [m^2], navigation frame (zero when unknown).
     pub covariance: Matrix3<f64>,
 }
 
 impl Marker {
-    /// Position of the marker origin in the navigation frame [m].
+    /// Position of the marker origin in the navigation frame \[m\].
     pub fn position(&self) -> Point3<f64> {
         Point3::from(self.t_nav_marker.translation.vector)
     }
 
-    /// Heading of the marker x axis about nav z [rad], counter-clockwise from +x.
+    /// Heading of the marker x axis about nav z \[rad\], counter-clockwise from +x.
     pub fn yaw(&self) -> f64 {
         let x = self.t_nav_marker.rotation * Vector3::x();
         x.y.atan2(x.x)
@@ -42,11 +42,11 @@ impl Marker {
 /// Loop closure of a forward and a backward chain.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct LoopClosure {
-    /// Position discrepancy of the loop [m].
+    /// Position discrepancy of the loop \[m\].
     pub translation_m: f64,
-    /// Rotation discrepancy of the loop (angle of the relative rotation) [deg].
+    /// Rotation discrepancy of the loop (angle of the relative rotation) \[deg\].
     pub rotation_deg: f64,
-    /// Path length along the route out and back [m].
+    /// Path length along the route out and back \[m\].
     pub path_length_m: f64,
     /// `translation_m / path_length_m * 100` [%].
     pub percent: f64,
@@ -63,9 +63,9 @@ pub struct PointResidual {
     pub marker: u32,
     /// Which point of the marker.
     pub role: Role,
-    /// Measured minus fitted position, station frame [m].
+    /// Measured minus fitted position, station frame \[m\].
     pub residual_m: [f64; 3],
-    /// Norm of the residual [m].
+    /// Norm of the residual \[m\].
     pub norm_m: f64,
     /// True when the norm exceeds the tolerance of the fit.
     pub flagged: bool,
@@ -159,12 +159,12 @@ impl MarkerMap {
         self.markers.iter().find(|m| m.id == id)
     }
 
-    /// Position [m] of marker `id` in the navigation frame.
+    /// Position \[m\] of marker `id` in the navigation frame.
     pub fn position(&self, id: u32) -> Option<Point3<f64>> {
         self.marker(id).map(Marker::position)
     }
 
-    /// Largest residual norm over all points [m] (0 when there are none).
+    /// Largest residual norm over all points \[m\] (0 when there are none).
     pub fn largest_residual(&self) -> Option<&PointResidual> {
         self.residuals
             .iter()

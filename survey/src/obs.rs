@@ -1,5 +1,5 @@
 //! Total-station observations: stations, each with the surveyed points of the markers it
-//! sees, in the station frame [m]. Readers and writers for the documented CSV and for
+//! sees, in the station frame \[m\]. Readers and writers for the documented CSV and for
 //! Leica GSI (see docs/survey.md; GSI-8, polar observations, naming schemes and LandXML
 //! are read by [`crate::points`]).
 
@@ -18,7 +18,7 @@ pub struct Observation {
     pub marker: u32,
     /// Which of the marker's points.
     pub role: Role,
-    /// Measured coordinates in the station frame [m] (x = easting, y = northing, z = height).
+    /// Measured coordinates in the station frame \[m\] (x = easting, y = northing, z = height).
     pub p_station: Point3<f64>,
     /// The raw polar observation the coordinates were reduced from, when the file had one
     /// (the Monte Carlo then perturbs it instead of the coordinates).
@@ -29,19 +29,19 @@ pub struct Observation {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum PolarDistance {
-    /// Slope distance [m] and zenith angle [rad].
+    /// Slope distance \[m\] and zenith angle \[rad\].
     Slope {
-        /// Slope distance [m].
+        /// Slope distance \[m\].
         sd_m: f64,
-        /// Zenith angle [rad] (face II: above pi).
+        /// Zenith angle \[rad\] (face II: above pi).
         v_rad: f64,
     },
-    /// Horizontal distance [m] and height difference from the instrument's tilting axis
-    /// to the reflector [m].
+    /// Horizontal distance \[m\] and height difference from the instrument's tilting axis
+    /// to the reflector \[m\].
     Horizontal {
-        /// Horizontal distance [m].
+        /// Horizontal distance \[m\].
         hd_m: f64,
-        /// Height difference [m].
+        /// Height difference \[m\].
         dh_m: f64,
     },
 }
@@ -50,7 +50,7 @@ pub enum PolarDistance {
 /// instrument's zero direction, which is the station frame's +y = north) and a distance.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Polar {
-    /// Horizontal direction [rad].
+    /// Horizontal direction \[rad\].
     pub hz_rad: f64,
     /// The distance and its vertical part.
     pub distance: PolarDistance,
@@ -60,7 +60,7 @@ pub struct Polar {
 
 impl Polar {
     /// The reflector's offset from the instrument's tilting axis, station frame
-    /// (easting, northing, height) [m].
+    /// (easting, northing, height) \[m\].
     pub fn offset(&self) -> Vector3<f64> {
         let (s, c) = self.hz_rad.sin_cos();
         match self.distance {

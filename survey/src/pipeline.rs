@@ -18,7 +18,7 @@ pub struct Surveyor {
     /// Combine all measurements by SDP pose-graph relaxation instead of using the
     /// forward chain.
     pub relax: bool,
-    /// Route length out and back for the loop-closure percentage [m]; `None`: twice the
+    /// Route length out and back for the loop-closure percentage \[m\]; `None`: twice the
     /// polyline through the forward chain's markers.
     pub path_length_m: Option<f64>,
     /// Monte Carlo uncertainty of marker positions; `None`: zero covariances.

@@ -3,7 +3,7 @@
 //! words; the naming schemes that turn point ids into (station, marker, role); and the
 //! assembly of a [`Survey`] with repeated measurements averaged.
 //!
-//! Frames: a station frame has x = easting, y = northing, z = height [m]. When the file
+//! Frames: a station frame has x = easting, y = northing, z = height \[m\]. When the file
 //! gives the station's coordinates (words 84-86) they are its origin's coordinates;
 //! otherwise the station point is at the origin. Polar reduction (angles in rad):
 //! `E = E0 + SD sin V sin Hz`, `N = N0 + SD sin V cos Hz`, `H = H0 + hi + SD cos V - ht`
@@ -21,7 +21,7 @@ use std::collections::BTreeMap;
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
-/// Largest plausible coordinate magnitude [m]: beyond it a value is an input error (a
+/// Largest plausible coordinate magnitude \[m\]: beyond it a value is an input error (a
 /// northing on Earth is below 1e7 m).
 pub const MAX_COORDINATE_M: f64 = 1e8;
 
@@ -32,28 +32,28 @@ pub struct Setup {
     pub name: String,
     /// 1-based line of the set-up block.
     pub line: usize,
-    /// Station point coordinates E0, N0, H0 [m] (zero when not given).
+    /// Station point coordinates E0, N0, H0 \[m\] (zero when not given).
     pub enh_m: [f64; 3],
     /// True when the file gave the station's coordinates (a set-up on a known point).
     pub known: bool,
-    /// Instrument height above the station point [m] (word 88; 0 when not given).
+    /// Instrument height above the station point \[m\] (word 88; 0 when not given).
     pub instrument_height_m: f64,
 }
 
-/// Raw observations of one shot, as read (angles [rad], lengths [m]).
+/// Raw observations of one shot, as read (angles \[rad\], lengths \[m\]).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
 pub struct RawShot {
-    /// Horizontal direction [rad] (word 21).
+    /// Horizontal direction \[rad\] (word 21).
     pub hz_rad: Option<f64>,
-    /// Zenith angle [rad] (word 22).
+    /// Zenith angle \[rad\] (word 22).
     pub v_rad: Option<f64>,
-    /// Slope distance [m] (word 31).
+    /// Slope distance \[m\] (word 31).
     pub sd_m: Option<f64>,
-    /// Horizontal distance [m] (word 32).
+    /// Horizontal distance \[m\] (word 32).
     pub hd_m: Option<f64>,
-    /// Height difference from the instrument's tilting axis to the reflector [m] (word 33).
+    /// Height difference from the instrument's tilting axis to the reflector \[m\] (word 33).
     pub dh_m: Option<f64>,
-    /// Reflector height [m] (word 87, kept from block to block until changed).
+    /// Reflector height \[m\] (word 87, kept from block to block until changed).
     pub target_height_m: f64,
 }
 
@@ -84,7 +84,7 @@ pub struct Record {
     pub setup: Option<usize>,
     /// Raw observations.
     pub raw: RawShot,
-    /// Coordinates in the station frame [m]: given (words 81-83) or reduced; `None` for
+    /// Coordinates in the station frame \[m\]: given (words 81-83) or reduced; `None` for
     /// directions.
     pub enh_m: Option<[f64; 3]>,
     /// True when the coordinates were reduced from angles and distances.
@@ -120,7 +120,7 @@ impl PointFile {
     }
 }
 
-/// The polar reduction of one shot from a set-up, station frame [m]; `None` for a
+/// The polar reduction of one shot from a set-up, station frame \[m\]; `None` for a
 /// direction only (no distance or a distance of 0).
 pub fn reduce(
     setup: Option<&Setup>,
@@ -680,7 +680,7 @@ pub struct Repeat {
     pub role: Role,
     /// Number of shots averaged.
     pub shots: usize,
-    /// Largest distance of a shot from the mean [m].
+    /// Largest distance of a shot from the mean \[m\].
     pub spread_m: f64,
     /// True when the spread exceeds the tolerance.
     pub flagged: bool,
@@ -704,7 +704,7 @@ pub struct AssembleOptions {
     pub scheme: NameScheme,
     /// List unmatched points instead of failing on the first.
     pub allow_unmatched: bool,
-    /// Spread of repeated shots above which they are flagged [m].
+    /// Spread of repeated shots above which they are flagged \[m\].
     pub repeat_tolerance_m: f64,
 }
 

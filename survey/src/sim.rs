@@ -15,11 +15,11 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::path::Path;
 
-/// Nominal marker positions of the canonical hallway, nav frame of marker 1 [m]:
-/// (id, position, yaw [rad]) ([`footmark_core::hallway::markers`]).
+/// Nominal marker positions of the canonical hallway, nav frame of marker 1 \[m\]:
+/// (id, position, yaw \[rad\]) ([`footmark_core::hallway::markers`]).
 pub use footmark_core::hallway::markers as hallway_markers;
 
-/// Route length of the canonical hallway out and back through the corner (50, 0, 0) [m]
+/// Route length of the canonical hallway out and back through the corner (50, 0, 0) \[m\]
 /// ([`footmark_core::hallway::ROUTE_LENGTH_M`]).
 pub use footmark_core::hallway::ROUTE_LENGTH_M as HALLWAY_ROUTE_LENGTH_M;
 
@@ -36,7 +36,7 @@ pub struct SurveySim {
     pub truth: MarkerMap,
     /// True pose of every station frame in the nav frame, by station name.
     pub stations: Vec<(String, Isometry3<f64>)>,
-    /// Route length out and back [m].
+    /// Route length out and back \[m\].
     pub route_length_m: f64,
 }
 

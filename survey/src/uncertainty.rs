@@ -28,11 +28,11 @@ pub struct MonteCarlo {
 /// A 1-sigma horizontal error ellipse (nav x-y plane).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Ellipse {
-    /// Semi-major axis [m].
+    /// Semi-major axis \[m\].
     pub semi_major_m: f64,
-    /// Semi-minor axis [m].
+    /// Semi-minor axis \[m\].
     pub semi_minor_m: f64,
-    /// Direction of the major axis, counter-clockwise from nav +x [deg], in (-90, 90].
+    /// Direction of the major axis, counter-clockwise from nav +x \[deg\], in (-90, 90].
     pub orientation_deg: f64,
 }
 

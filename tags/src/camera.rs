@@ -8,25 +8,25 @@ use opencv::core::{FileNodeTraitConst, FileStorage, FileStorageTraitConst, Mat, 
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-/// Pinhole intrinsics [px] with OpenCV's distortion model (k1, k2, p1, p2[, k3[, k4, k5, k6 ...]]).
+/// Pinhole intrinsics \[px\] with OpenCV's distortion model (k1, k2, p1, p2[, k3[, k4, k5, k6 ...]]).
 /// Camera frame: OpenCV's, x right, y down, z along the optical axis.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CameraIntrinsics {
-    /// Focal length along x [px].
+    /// Focal length along x \[px\].
     pub fx: f64,
-    /// Focal length along y [px].
+    /// Focal length along y \[px\].
     pub fy: f64,
-    /// Principal point x [px].
+    /// Principal point x \[px\].
     pub cx: f64,
-    /// Principal point y [px].
+    /// Principal point y \[px\].
     pub cy: f64,
     /// Distortion coefficients (0, 4, 5, 8, 12 or 14 of them), dimensionless.
     #[serde(default)]
     pub distortion: Vec<f64>,
-    /// Image width [px], if known.
+    /// Image width \[px\], if known.
     #[serde(default)]
     pub width: Option<u32>,
-    /// Image height [px], if known.
+    /// Image height \[px\], if known.
     #[serde(default)]
     pub height: Option<u32>,
 }
@@ -45,7 +45,7 @@ impl CameraIntrinsics {
         }
     }
 
-    /// The camera matrix K [px].
+    /// The camera matrix K \[px\].
     pub fn k(&self) -> Matrix3<f64> {
         Matrix3::new(self.fx, 0.0, self.cx, 0.0, self.fy, self.cy, 0.0, 0.0, 1.0)
     }

@@ -15,7 +15,7 @@ pub struct DetectorConfig {
     /// it biases corners by up to 0.4 px on rendered views (see docs/tags.md); turn it on
     /// with decimation > 1.
     pub refine_edges: bool,
-    /// Gaussian blur sigma [px] before quad detection (`quad_sigma`). Default 0.
+    /// Gaussian blur sigma \[px\] before quad detection (`quad_sigma`). Default 0.
     pub sigma: f32,
     /// Sharpening of the decoded samples (`decode_sharpening`). Default 0.25.
     pub sharpening: f64,
@@ -47,10 +47,10 @@ impl Default for DetectorConfig {
 pub struct TagDetection {
     /// Tag id in tag36h11.
     pub id: u32,
-    /// Corners [px] in the AprilTag library's order: for the upright tag, bottom-left,
+    /// Corners \[px\] in the AprilTag library's order: for the upright tag, bottom-left,
     /// bottom-right, top-right, top-left (counter-clockwise on screen). Serialised `[x, y]`.
     pub corners: [Point2<f64>; 4],
-    /// Centre [px].
+    /// Centre \[px\].
     pub center: Point2<f64>,
     /// Decision margin of the decoder (larger = more confident).
     pub decision_margin: f32,

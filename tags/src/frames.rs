@@ -17,10 +17,10 @@ fn is_image(p: &Path) -> bool {
         .unwrap_or(false)
 }
 
-/// One frame: its time [s], a label for messages, and the grey pixels.
+/// One frame: its time \[s\], a label for messages, and the grey pixels.
 #[derive(Debug, Clone)]
 pub struct Frame {
-    /// Time stamp [s]: the file stem when every stem of a folder is a number (seconds),
+    /// Time stamp \[s\]: the file stem when every stem of a folder is a number (seconds),
     /// else index / fps; for a video, frame index / the container's frame rate.
     pub t: f64,
     /// `file.jpg` or `video.mp4 frame 12`.
@@ -32,7 +32,7 @@ pub struct Frame {
 /// Where the frames come from.
 #[derive(Debug)]
 pub enum FrameSource {
-    /// Still images in time order, with their time stamps [s].
+    /// Still images in time order, with their time stamps \[s\].
     Images(Vec<(f64, PathBuf)>),
     /// A video file.
     Video {
@@ -57,7 +57,7 @@ pub struct BadFrame {
 }
 
 impl FrameSource {
-    /// Open `path`: a folder of JPEG/PNG images, one image, or a video. `fps` [Hz] times
+    /// Open `path`: a folder of JPEG/PNG images, one image, or a video. `fps` \[Hz\] times
     /// image folders whose names are not numbers.
     pub fn open(path: &Path, fps: f64) -> Result<Self> {
         let bad = |reason: String| TagsError::BadInput {

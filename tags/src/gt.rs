@@ -12,21 +12,21 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write as _;
 use std::path::Path;
 
-/// Default largest accepted RMS reprojection error of a frame [px].
+/// Default largest accepted RMS reprojection error of a frame \[px\].
 pub const DEFAULT_MAX_REPROJECTION_PX: f64 = 5.0;
 
 /// Camera pose of one frame.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CameraPose {
-    /// Time [s].
+    /// Time \[s\].
     pub t: f64,
     /// Frame label (file name or `video frame k`).
     pub label: String,
-    /// Camera frame (OpenCV: x right, y down, z forward) -> navigation frame [m].
+    /// Camera frame (OpenCV: x right, y down, z forward) -> navigation frame \[m\].
     pub t_nav_cam: Isometry3<f64>,
     /// Mapped tag ids used.
     pub ids: Vec<u32>,
-    /// RMS reprojection error of all used corners [px].
+    /// RMS reprojection error of all used corners \[px\].
     pub reprojection_rms_px: f64,
 }
 
@@ -53,9 +53,9 @@ pub struct CameraTrajectory {
 pub struct CameraGroundTruth {
     /// Per-marker pose estimator (tag size).
     pub estimator: PoseEstimator,
-    /// Marker frame -> navigation frame, per tag id [m].
+    /// Marker frame -> navigation frame, per tag id \[m\].
     pub t_nav_marker: BTreeMap<u32, Isometry3<f64>>,
-    /// Largest accepted RMS reprojection error of a frame's corners [px].
+    /// Largest accepted RMS reprojection error of a frame's corners \[px\].
     pub max_reprojection_px: f64,
     /// Pixel budget of one frame (width x height); larger frames are skipped unread.
     pub max_pixels: u64,
@@ -276,7 +276,7 @@ impl CameraTrajectory {
 }
 
 impl CameraGroundTruth {
-    /// From a surveyed marker map (footmark-survey) and the tag size [m].
+    /// From a surveyed marker map (footmark-survey) and the tag size \[m\].
     pub fn from_map(map: &footmark_survey::MarkerMap, size_m: f64) -> Result<Self> {
         Ok(Self {
             estimator: PoseEstimator::new(size_m)?,

@@ -6,18 +6,18 @@ use opencv::{imgcodecs, imgproc};
 use std::path::Path;
 
 /// A grey image, row-major, one byte per pixel, `data.len() == width * height`.
-/// Pixel (x, y) has its centre at (x, y) in image coordinates [px], x right, y down.
+/// Pixel (x, y) has its centre at (x, y) in image coordinates \[px\], x right, y down.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct GrayImage {
-    /// Width [px].
+    /// Width \[px\].
     pub width: usize,
-    /// Height [px].
+    /// Height \[px\].
     pub height: usize,
     /// Pixels, `data[y * width + x]`.
     pub data: Vec<u8>,
 }
 
-/// Smallest width and height of a frame that can hold a tag36h11 marker [px]: its
+/// Smallest width and height of a frame that can hold a tag36h11 marker \[px\]: its
 /// 8 x 8 cells (black border included) need at least one pixel each. Smaller frames are
 /// refused (the AprilTag library crashes on images 2 px high or less).
 pub const MIN_FRAME_PX: usize = 8;

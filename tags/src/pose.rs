@@ -13,7 +13,7 @@ use nalgebra::{Isometry3, Point2, Point3, Translation3, UnitQuaternion, Vector3}
 use opencv::calib3d;
 use opencv::core::{Mat, MatTraitConst, Point2d, Point3d, Vector};
 
-/// The corners of the black square in the marker frame [m], in the detector's order
+/// The corners of the black square in the marker frame \[m\], in the detector's order
 /// (bottom-left, bottom-right, top-right, top-left).
 pub fn marker_corners(size_m: f64) -> [Point3<f64>; 4] {
     [
@@ -29,16 +29,16 @@ pub fn marker_corners(size_m: f64) -> [Point3<f64>; 4] {
 pub struct MarkerPose {
     /// Tag id.
     pub id: u32,
-    /// Marker frame -> camera frame (`p_cam = t_cam_marker * p_marker`) [m].
+    /// Marker frame -> camera frame (`p_cam = t_cam_marker * p_marker`) \[m\].
     pub t_cam_marker: Isometry3<f64>,
-    /// RMS reprojection error of the four corners [px].
+    /// RMS reprojection error of the four corners \[px\].
     pub reprojection_rms_px: f64,
 }
 
 /// Pose estimation: one value (tag size) with one call per use.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PoseEstimator {
-    /// Edge of the black square [m].
+    /// Edge of the black square \[m\].
     pub size_m: f64,
 }
 
@@ -85,7 +85,7 @@ fn rt_from_iso(t: &Isometry3<f64>) -> Result<(Mat, Mat)> {
     Ok((rv, tv))
 }
 
-/// RMS reprojection error [px] of `points` (world) seen at `pixels` with `t_cam_world`.
+/// RMS reprojection error \[px\] of `points` (world) seen at `pixels` with `t_cam_world`.
 pub fn reprojection_rms(
     points: &[Point3<f64>],
     pixels: &[Point2<f64>],
@@ -110,7 +110,7 @@ pub fn reprojection_rms(
 }
 
 impl PoseEstimator {
-    /// Estimator for tags whose black square has edge `size_m` [m].
+    /// Estimator for tags whose black square has edge `size_m` \[m\].
     pub fn new(size_m: f64) -> Result<Self> {
         if !(size_m.is_finite() && size_m > 0.0 && size_m <= 10.0) {
             return Err(TagsError::BadParameter {

@@ -15,7 +15,7 @@ const PPC: usize = 64;
 /// Supersampling factor.
 const SS: f64 = 4.0;
 
-/// Render tag `id` (black square edge `size_m` [m]) seen by a distortion-free camera
+/// Render tag `id` (black square edge `size_m` \[m\]) seen by a distortion-free camera
 /// `intr` at `t_cam_marker` (marker frame -> camera frame), `width` x `height` px.
 pub fn render_tag_view(
     id: u32,

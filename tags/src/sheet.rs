@@ -23,18 +23,18 @@ pub const FONT_FAMILY: &str = "DejaVu Sans";
 pub struct SurveyPoint {
     /// Label printed next to it (`O`, `X1`, ...).
     pub label: String,
-    /// Position in the marker frame [m] (z = 0, on the sheet plane).
+    /// Position in the marker frame \[m\] (z = 0, on the sheet plane).
     pub p_marker: Vector2<f64>,
 }
 
 /// How sheets are drawn: one value, one call ([`SheetSpec::svg`], [`SheetSpec::write`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SheetSpec {
-    /// Edge of the tag's black square [m] (what AprilTag calls the tag size). Default 0.28.
+    /// Edge of the tag's black square \[m\] (what AprilTag calls the tag size). Default 0.28.
     pub size_m: f64,
-    /// White margin around the tag's quiet border [m]. Default 0.02.
+    /// White margin around the tag's quiet border \[m\]. Default 0.02.
     pub margin_m: f64,
-    /// Length of the scale bar [m]. Default 0.1.
+    /// Length of the scale bar \[m\]. Default 0.1.
     pub scale_bar_m: f64,
     /// Survey points in the marker frame; default: footmark-survey's default layout (origin
     /// corner O, x1 and y1 at the edge midpoints, x2 and y2 at the far corners).
@@ -59,7 +59,7 @@ pub struct SheetFiles {
 }
 
 impl SheetSpec {
-    /// The default sheet for a tag of black-square edge `size_m` [m], with the survey
+    /// The default sheet for a tag of black-square edge `size_m` \[m\], with the survey
     /// points of footmark-survey's default layout for that size.
     pub fn with_size(size_m: f64) -> Self {
         Self::with_layout(
@@ -69,7 +69,7 @@ impl SheetSpec {
     }
 
     /// A sheet whose survey points are those of a footmark-survey marker layout (the
-    /// x and y of each role's nominal point, marker frame [m]; labels O, X1, X2, Y1, Y2).
+    /// x and y of each role's nominal point, marker frame \[m\]; labels O, X1, X2, Y1, Y2).
     pub fn with_layout(size_m: f64, layout: &footmark_survey::layout::MarkerLayout) -> Self {
         use footmark_survey::Role;
         let survey_points = Role::ALL
@@ -110,7 +110,7 @@ impl SheetSpec {
         Ok(())
     }
 
-    /// Page size [mm] (width, height).
+    /// Page size \[mm\] (width, height).
     pub fn page_mm(&self) -> (f64, f64) {
         let (w, _, footer) = self.layout_mm();
         (w, w + footer)

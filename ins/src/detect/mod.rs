@@ -55,7 +55,7 @@ impl DetectorKind {
         }
     }
 
-    /// Smallest window [samples] the statistic is defined for (MBGTD splits its window).
+    /// Smallest window \[samples\] the statistic is defined for (MBGTD splits its window).
     pub fn min_window(self) -> usize {
         if self == Self::Mbgtd {
             2
@@ -113,10 +113,10 @@ pub enum DetectError {
     /// A window mode name that is not one of [`WindowMode`]'s.
     #[error("unknown window mode '{0}' (expected sliding or block)")]
     UnknownMode(String),
-    /// A window [samples] outside `[1, samples]` (`[2, samples]` for MBGTD).
+    /// A window \[samples\] outside `[1, samples]` (`[2, samples]` for MBGTD).
     #[error("window W = {window} is invalid for {samples} samples (need 1 <= W <= samples; MBGTD needs W >= 2)")]
     BadWindow {
-        /// The window [samples].
+        /// The window \[samples\].
         window: usize,
         /// The number of samples of the log.
         samples: usize,
@@ -125,16 +125,16 @@ pub enum DetectError {
     /// than one sample at the log's rate.
     #[error("window {seconds} s is invalid at {rate_hz} Hz (need a finite positive length of at least one sample)")]
     BadWindowSeconds {
-        /// The window [s].
+        /// The window \[s\].
         seconds: f64,
-        /// The sample rate [Hz] it was converted at (NaN when no rate was known).
+        /// The sample rate \[Hz\] it was converted at (NaN when no rate was known).
         rate_hz: f64,
     },
     /// A window in seconds where no sample rate is known (streaming: call
     /// [`Detector::at_rate`] first).
     #[error("window {seconds} s needs the sample rate (give the window in samples, or the rate)")]
     WindowNeedsRate {
-        /// The window [s].
+        /// The window \[s\].
         seconds: f64,
     },
     /// A noise figure or gravity that is not finite and positive.
@@ -266,15 +266,15 @@ impl Statistic {
 pub enum Window {
     /// W samples (serialised as a bare integer).
     Samples(usize),
-    /// A duration [s] (serialised as `{"seconds": s}`).
+    /// A duration \[s\] (serialised as `{"seconds": s}`).
     Seconds {
-        /// The window's length [s].
+        /// The window's length \[s\].
         seconds: f64,
     },
 }
 
 impl Window {
-    /// The window in samples at `rate_hz` [Hz] (`None`: unknown rate, only a window in
+    /// The window in samples at `rate_hz` \[Hz\] (`None`: unknown rate, only a window in
     /// samples converts). The count is not checked against a log's length here.
     pub fn samples(self, rate_hz: Option<f64>) -> Result<usize, DetectError> {
         match self {
@@ -391,14 +391,14 @@ impl Detector {
         }
     }
 
-    /// The same detector with its window converted to samples at `rate_hz` [Hz] (a
+    /// The same detector with its window converted to samples at `rate_hz` \[Hz\] (a
     /// window in samples is unchanged). The streaming detector needs it for a window in
     /// seconds.
     pub fn at_rate(self, rate_hz: f64) -> Result<Self, DetectError> {
         Ok(self.with_window(self.window.samples(Some(rate_hz))?))
     }
 
-    /// Checks the parameters against a log of `samples` samples at `rate_hz` [Hz]
+    /// Checks the parameters against a log of `samples` samples at `rate_hz` \[Hz\]
     /// (`None` when unknown: a window in seconds is then checked for its sign only).
     pub fn validate_at(&self, samples: usize, rate_hz: Option<f64>) -> Result<(), DetectError> {
         if let Some(n) = self.shoe_noise() {
@@ -475,9 +475,9 @@ pub struct DetectorOverrides {
     pub kind: Option<DetectorKind>,
     /// Sliding windows or blocks.
     pub mode: Option<WindowMode>,
-    /// Window W [samples] (takes precedence over `window_s`).
+    /// Window W \[samples\] (takes precedence over `window_s`).
     pub window: Option<usize>,
-    /// Window W [s] (converted at the log's rate).
+    /// Window W \[s\] (converted at the log's rate).
     pub window_s: Option<f64>,
     /// SHOE's accelerometer noise sigma_a [m/s^2].
     pub sigma_a: Option<f64>,
@@ -537,7 +537,7 @@ pub struct Detection {
     pub statistic: Vec<f64>,
     /// `true` = zero velocity (`statistic < gamma`).
     pub zv: Vec<bool>,
-    /// The window W [samples] used (a window in seconds converted at the log's rate).
+    /// The window W \[samples\] used (a window in seconds converted at the log's rate).
     pub window_samples: usize,
 }
 

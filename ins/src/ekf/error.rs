@@ -11,12 +11,12 @@ pub enum InsError {
         /// The offending value.
         value: f64,
     },
-    /// A time step [s] that is not finite and positive.
+    /// A time step \[s\] that is not finite and positive.
     #[error("sample {index}: time step {dt} s is not positive and finite")]
     BadDt {
         /// The sample index.
         index: usize,
-        /// The time step [s].
+        /// The time step \[s\].
         dt: f64,
     },
     /// Zero-velocity flags of another length than the log.

@@ -1,8 +1,8 @@
 //! Error-state extended Kalman filter with zero-velocity updates (the paper's section III-A).
 //!
-//! Nominal state: position `p` [m], velocity `v` [m/s] (navigation frame, z-up, gravity
+//! Nominal state: position `p` \[m\], velocity `v` [m/s] (navigation frame, z-up, gravity
 //! along -z) and attitude `q` (Hamilton, body to navigation). Error state (9, or 15 with
-//! biases): position, velocity and a navigation-frame small attitude angle `δθ` [rad]
+//! biases): position, velocity and a navigation-frame small attitude angle `δθ` \[rad\]
 //! with `R_true = (I + [δθ]×) R̂` (pyshoe's convention), then optionally the accelerometer
 //! bias [m/s^2] and gyroscope bias [rad/s].
 //!
@@ -50,12 +50,12 @@ pub enum Integration {
     Midpoint,
 }
 
-/// Where the sample period `dt` [s] comes from in [`run`].
+/// Where the sample period `dt` \[s\] comes from in [`run`].
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum DtSource {
     /// `t[k] - t[k-1]` from the log's time stamps.
     Timestamps,
-    /// A fixed period [s] (pyshoe's code uses 1/200 s, the vicon data's rate).
+    /// A fixed period \[s\] (pyshoe's code uses 1/200 s, the vicon data's rate).
     Fixed(f64),
     /// One constant period for the whole log, `1 / f` with `f` the log's nominal rate: its
     /// median-step rate ([`ImuLog::rate_hz`]) rounded to a whole Hz (sensors run at whole
@@ -101,13 +101,13 @@ pub struct ZaruConfig {
 }
 
 /// Level-floor height update during stances: the pseudo-measurement `z_0 = p_z + n`,
-/// `n ~ N(0, sigma^2)` [m], at every zero-velocity sample, `z_0` the initial height
+/// `n ~ N(0, sigma^2)` \[m\], at every zero-velocity sample, `z_0` the initial height
 /// (gaitmap's `level_walking`). It assumes every stance is on the floor the recording
 /// starts on: wrong on stairs, ramps or steps; off by default.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LevelConfig {
-    /// Standard deviation of the stance height about the initial height [m].
+    /// Standard deviation of the stance height about the initial height \[m\].
     pub sigma: f64,
 }
 
@@ -131,15 +131,15 @@ pub struct EkfConfig {
     pub sigma_zupt: f64,
     /// Magnitude of gravity [m/s^2] (gravity vector `-g e_z` in the navigation frame).
     pub gravity: f64,
-    /// Initial position standard deviation [m].
+    /// Initial position standard deviation \[m\].
     pub init_std_p: f64,
     /// Initial velocity standard deviation [m/s].
     pub init_std_v: f64,
-    /// Initial attitude standard deviation [rad] (each axis).
+    /// Initial attitude standard deviation \[rad\] (each axis).
     pub init_std_att: f64,
     /// How the initial roll and pitch are found.
     pub alignment: Alignment,
-    /// Where the sample period dt [s] comes from.
+    /// Where the sample period dt \[s\] comes from.
     pub dt: DtSource,
     /// How the nominal state is integrated over a sample period.
     pub integration: Integration,
@@ -421,8 +421,8 @@ impl Ekf {
         self.next_index
     }
 
-    /// Error-state covariance (9x9, or 15x15 with biases): order position [m], velocity
-    /// [m/s], attitude [rad], accelerometer bias [m/s^2], gyroscope bias [rad/s].
+    /// Error-state covariance (9x9, or 15x15 with biases): order position \[m\], velocity
+    /// [m/s], attitude \[rad\], accelerometer bias [m/s^2], gyroscope bias [rad/s].
     pub fn covariance(&self) -> DMatrix<f64> {
         match &self.cov {
             Cov::Block(b) => b.to_dense(),
@@ -430,7 +430,7 @@ impl Ekf {
         }
     }
 
-    /// Propagates by `dt` [s] with one IMU sample (specific force [m/s^2], angular rate
+    /// Propagates by `dt` \[s\] with one IMU sample (specific force [m/s^2], angular rate
     /// [rad/s], body frame), then applies a zero-velocity update when `zv`.
     /// Errors (non-finite input, `dt <= 0`) name the sample index and leave the state as
     /// it was.
@@ -667,7 +667,7 @@ fn renorm(q: UnitQuaternion<f64>) -> UnitQuaternion<f64> {
     UnitQuaternion::new_unchecked(q.into_inner().normalize())
 }
 
-/// The period [s] of [`DtSource::NominalRate`]: `1 / round(rate)` (the median-step rate
+/// The period \[s\] of [`DtSource::NominalRate`]: `1 / round(rate)` (the median-step rate
 /// when it rounds to 0 Hz, i.e. below 0.5 Hz). The log needs at least 2 samples.
 pub fn nominal_period_s(log: &ImuLog) -> f64 {
     let r = log.rate_hz();
@@ -680,7 +680,7 @@ pub fn nominal_period_s(log: &ImuLog) -> f64 {
 }
 
 impl DtSource {
-    /// The period [s] of step `k - 1 -> k` (`k >= 1`) of `log`, as a function of `k`.
+    /// The period \[s\] of step `k - 1 -> k` (`k >= 1`) of `log`, as a function of `k`.
     pub fn periods(self, log: &ImuLog) -> impl Fn(usize) -> f64 + '_ {
         let nominal = match self {
             DtSource::NominalRate if log.len() >= 2 => nominal_period_s(log),

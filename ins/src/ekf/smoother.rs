@@ -63,8 +63,8 @@ pub struct Smoothed {
     /// Smoothed accelerometer [m/s^2] and gyroscope [rad/s] biases (body frame) per
     /// sample, with bias states.
     pub biases: Option<Vec<(Vector3<f64>, Vector3<f64>)>>,
-    /// Smoothed error-state covariance per sample (order position [m], velocity [m/s],
-    /// attitude [rad], then accelerometer [m/s^2] and gyroscope [rad/s] biases), when
+    /// Smoothed error-state covariance per sample (order position \[m\], velocity [m/s],
+    /// attitude \[rad\], then accelerometer [m/s^2] and gyroscope [rad/s] biases), when
     /// asked for.
     pub covariance: Option<Vec<DMatrix<f64>>>,
 }
@@ -296,7 +296,7 @@ pub fn memory_bytes(
     s * per_sample + updates * per_update
 }
 
-/// Memory the system can still give [bytes] (Linux: `MemAvailable` of /proc/meminfo);
+/// Memory the system can still give \[bytes\] (Linux: `MemAvailable` of /proc/meminfo);
 /// `None` when unknown.
 pub fn available_memory_bytes() -> Option<u64> {
     let text = std::fs::read_to_string("/proc/meminfo").ok()?;

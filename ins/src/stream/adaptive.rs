@@ -72,7 +72,7 @@ impl<'m> StreamingSchedule<'m> {
         })
     }
 
-    /// Window length K [samples].
+    /// Window length K \[samples\].
     pub fn window_samples(&self) -> usize {
         self.k
     }

@@ -1,6 +1,6 @@
 //! The automatic threshold ([`AutoThreshold`], `footmark ins`'s default) in a stream: the
 //! rate that sizes its window is [`auto_rate_hz`] of the first
-//! [`AUTO_RATE_PERIODS`](crate::adaptive::AUTO_RATE_PERIODS) periods, known after that many
+//! [`AUTO_RATE_PERIODS`] periods, known after that many
 //! samples plus one (or at the end of a shorter input); until then the statistic is held,
 //! then [`AutoThresholdCentredStream`] gives the batch thresholds bit for bit with a lag of
 //! `w - 1 - w/2` samples.
@@ -45,12 +45,12 @@ impl AutoStream {
         Ok(())
     }
 
-    /// Lag of a threshold behind the newest statistic [samples], once the rate is known.
+    /// Lag of a threshold behind the newest statistic \[samples\], once the rate is known.
     pub fn lag_samples(&self) -> Option<usize> {
         self.inner.as_ref().map(|s| s.lag_samples())
     }
 
-    /// The time stamp [s] of the next sample (one call per sample, in order).
+    /// The time stamp \[s\] of the next sample (one call per sample, in order).
     pub fn push_time(
         &mut self,
         t: f64,

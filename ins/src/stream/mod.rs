@@ -12,7 +12,7 @@
 //! window (the first [`crate::adaptive::AUTO_RATE_PERIODS`] + 1 samples) (the leading stance, up to 400 samples with footmark's preset, or the
 //! first 20 with pyshoe's). [`InsStream::nominal_lag_samples`] is the steady-state figure;
 //! [`InsSummary`] reports the lag measured on every output (samples between a state and the
-//! newest input sample when it came out, and the time between them [s]).
+//! newest input sample when it came out, and the time between them \[s\]).
 //!
 //! # Memory
 //! Only the samples inside the lag are held, plus the detector's, classifier's and
@@ -113,18 +113,18 @@ pub struct InsSummary {
     pub samples: usize,
     /// Samples flagged as zero velocity.
     pub zero_velocity_samples: usize,
-    /// Sum of the distances between consecutive positions [m].
+    /// Sum of the distances between consecutive positions \[m\].
     pub path_length_m: f64,
-    /// Last position [m], navigation frame z-up.
+    /// Last position \[m\], navigation frame z-up.
     pub final_position_m: [f64; 3],
-    /// Largest lag of a state behind the newest input when it came out [samples].
+    /// Largest lag of a state behind the newest input when it came out \[samples\].
     pub lag_max_samples: usize,
-    /// Mean of that lag [samples].
+    /// Mean of that lag \[samples\].
     pub lag_mean_samples: f64,
-    /// Largest lag in time (newest input time stamp minus the state's) [s].
+    /// Largest lag in time (newest input time stamp minus the state's) \[s\].
     pub lag_max_s: f64,
     /// The same lag for the states output before the end of the input only (the ones a
-    /// live user sees while the sensor runs) [samples]; 0 when none was.
+    /// live user sees while the sensor runs) \[samples\]; 0 when none was.
     pub lag_max_live_samples: usize,
     /// States output before the end of the input.
     pub live_states: usize,
@@ -218,7 +218,7 @@ impl<'m> InsStream<'m> {
         })
     }
 
-    /// Steady-state lag of a state behind the input [samples]: the detector's window and
+    /// Steady-state lag of a state behind the input \[samples\]: the detector's window and
     /// the adaptive classifier's window and filter (the alignment delays the first state
     /// only); with the automatic threshold, the detector's window plus the threshold's
     /// `w - 1 - w/2` samples, that part counted once its rate is known (after
@@ -243,7 +243,7 @@ impl<'m> InsStream<'m> {
         self.t.len()
     }
 
-    /// Feeds the next sample: time [s] (after the previous one), specific force [m/s^2],
+    /// Feeds the next sample: time \[s\] (after the previous one), specific force [m/s^2],
     /// angular rate [rad/s] (sensor frame), and its zero-velocity flag with
     /// [`ZvSource::Given`] (ignored otherwise). Appends the states that became known to
     /// `out` (in sample order, one per sample).
@@ -470,9 +470,9 @@ pub struct CsvRunSummary {
     /// The streamed INS's summary.
     #[serde(flatten)]
     pub ins: InsSummary,
-    /// Median sample rate of the file [Hz] (as [`crate::ImuLog::rate_hz`]).
+    /// Median sample rate of the file \[Hz\] (as [`crate::ImuLog::rate_hz`]).
     pub rate_hz: f64,
-    /// Steady-state lag [samples] (see [`InsStream::nominal_lag_samples`]).
+    /// Steady-state lag \[samples\] (see [`InsStream::nominal_lag_samples`]).
     pub nominal_lag_samples: usize,
     /// Plausibility warnings of the data (one per kind, the first found; sample indices
     /// in the whole file).
@@ -627,7 +627,7 @@ fn read_blocks<R: std::io::BufRead>(
     }
 }
 
-/// The batch path's check of the rate `r` [Hz] against the model's (within 2 %), with
+/// The batch path's check of the rate `r` \[Hz\] against the model's (within 2 %), with
 /// its message.
 pub fn check_rate(model: &Model, r: f64, what: &str) -> Result<(), ModelError> {
     let w = model.features.window;

@@ -10,8 +10,8 @@
 
 use std::collections::BTreeMap;
 
-/// Counts of the sample periods `t[i] - t[i-1]` [s] of a stream of strictly increasing
-/// time stamps [s].
+/// Counts of the sample periods `t[i] - t[i-1]` \[s\] of a stream of strictly increasing
+/// time stamps \[s\].
 #[derive(Debug, Clone, Default)]
 pub struct PeriodStats {
     /// Period (as its bits: positive floats order as their bits) -> count.
@@ -30,7 +30,7 @@ impl PeriodStats {
         Self::default()
     }
 
-    /// Adds the next time stamp [s] (after the previous one).
+    /// Adds the next time stamp \[s\] (after the previous one).
     pub fn push(&mut self, t: f64) {
         if let Some(p) = self.prev {
             let bits = (t - p).to_bits();
@@ -72,7 +72,7 @@ impl PeriodStats {
         }
     }
 
-    /// Last minus first time stamp [s] (0 before two samples).
+    /// Last minus first time stamp \[s\] (0 before two samples).
     pub fn duration_s(&self) -> f64 {
         match (self.first, self.prev) {
             (Some(a), Some(b)) => b - a,
@@ -92,7 +92,7 @@ impl PeriodStats {
         f64::NAN
     }
 
-    /// Median period [s], as [`crate::ImuLog::median_period_s`] (the mean of the two
+    /// Median period \[s\], as [`crate::ImuLog::median_period_s`] (the mean of the two
     /// middle periods for an even count); NaN before two samples.
     pub fn median_period_s(&self) -> f64 {
         let m = self.n.saturating_sub(1);
@@ -109,13 +109,13 @@ impl PeriodStats {
         }
     }
 
-    /// Sample-rate estimate [Hz]: the inverse of the median period.
+    /// Sample-rate estimate \[Hz\]: the inverse of the median period.
     pub fn rate_hz(&self) -> f64 {
         1.0 / self.median_period_s()
     }
 
     /// Number of gaps (periods longer than 1.5 median periods) and the longest of them
-    /// [s] (0 when there is none), as [`crate::ImuLog::gaps`] finds them.
+    /// \[s\] (0 when there is none), as [`crate::ImuLog::gaps`] finds them.
     pub fn gaps(&self) -> (usize, f64) {
         let limit = 1.5 * self.median_period_s();
         let mut count = 0;

@@ -86,7 +86,7 @@ pub struct LooOptions {
     pub ekf: EkfConfig,
     /// Classifier features.
     pub features: FeatureKind,
-    /// Classifier window [s] (paper: 1 s).
+    /// Classifier window \[s\] (paper: 1 s).
     pub window_s: f64,
     /// Training windows per trial: both halves of the paper's protocol.
     pub protocol: PaperProtocol,
@@ -136,7 +136,7 @@ pub struct LabelledTrial {
     features: FeatureMatrix,
     /// The trial's own F-beta-optimal gamma (used only for the *other* trials).
     pub fscore_gamma: f64,
-    /// 2D ARMSE [m] at each gamma of [`LooOptions::grid`].
+    /// 2D ARMSE \[m\] at each gamma of [`LooOptions::grid`].
     pub grid_armse: Vec<f64>,
 }
 

@@ -16,7 +16,7 @@ pub enum Smoothing {
     /// dropout or a time gap: near the edge of a contiguous run the window shrinks
     /// symmetrically, so it stays centred (a straight line is left unchanged).
     MovingAverage {
-        /// Window [samples], odd.
+        /// Window \[samples\], odd.
         window: usize,
     },
 }
@@ -127,7 +127,7 @@ impl MocapDetector {
         Ok(self.truth(log)?.flags(false))
     }
 
-    /// Truth from time stamps `t` [s], positions `p` [m] (NaN rows = dropouts) and the
+    /// Truth from time stamps `t` \[s\], positions `p` \[m\] (NaN rows = dropouts) and the
     /// indices of samples that follow a time gap (`gap_after`, sorted, as in
     /// [`ImuLog::gaps`]). `t` and `p` must have equal lengths.
     pub fn truth_from_positions(

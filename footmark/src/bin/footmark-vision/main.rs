@@ -2,6 +2,10 @@
 //! truth). A program of its own because it links OpenCV, whose start-up cost every other
 //! command would otherwise pay; `footmark tags|detect-tags|camera-gt ...` runs it.
 
+// The doc comments of the commands' options are clap's --help text: units in brackets
+// (`[m]`, `[Hz]`) and `G_<detector>_opt` are what a user reads there, not links or HTML.
+#![allow(rustdoc::broken_intra_doc_links, rustdoc::invalid_html_tags)]
+
 mod camera_gt;
 mod detect_tags;
 #[path = "../../json_out.rs"]
