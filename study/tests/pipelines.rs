@@ -96,6 +96,17 @@ fn vicon_evaluation_equals_the_ins_library_per_trial_and_round_trips_as_a_result
     }
 }
 
+/// An error and its sources, `outer: inner: ...`, as the command line prints it.
+fn chain(e: &dyn std::error::Error) -> String {
+    let mut text = e.to_string();
+    let mut next = e.source();
+    while let Some(s) = next {
+        text = format!("{text}: {s}");
+        next = s.source();
+    }
+    text
+}
+
 #[test]
 fn result_files_are_told_apart_by_format_and_version_only() {
     let tmp = tempfile::tempdir().unwrap();
@@ -106,7 +117,7 @@ fn result_files_are_told_apart_by_format_and_version_only() {
     std::fs::write(&f, r#"{"format": "somebody-else", "version": 1}"#).unwrap();
     assert_eq!(read_result(&f).unwrap(), None);
     std::fs::write(&f, r#"{"format": "footmark-tune", "version": 2}"#).unwrap();
-    let e = format!("{:#}", read_result(&f).unwrap_err());
+    let e = chain(&read_result(&f).unwrap_err());
     assert_eq!(
         e,
         format!(
@@ -119,7 +130,7 @@ fn result_files_are_told_apart_by_format_and_version_only() {
         "{\"format\": \"footmark-tune\", \"version\": 1,\n\"files\": \"two\"}",
     )
     .unwrap();
-    let e = format!("{:#}", read_result(&f).unwrap_err());
+    let e = chain(&read_result(&f).unwrap_err());
     assert!(
         e.starts_with(&format!(
             "{}: not a valid footmark-tune file: invalid type: string \"two\", expected usize at line 2",
