@@ -2,9 +2,9 @@
 //! classifier, mean-filtered to walk / not walk, optionally written per sample (CSV: t [s],
 //! raw class, filtered class). The result is [`ClassifySummary`] (format `footmark-classify`).
 
+use crate::error::NameWrite;
 use crate::summaries::ClassifySummary;
-use crate::{Inputs, NameFile};
-use anyhow::bail;
+use crate::{Inputs, Result, StudyError};
 use footmark_classify::Model;
 use footmark_core::ImuLog;
 use footmark_ins::adaptive::{AdaptiveSchedule, AdaptiveThreshold, MeanFilter};
@@ -50,7 +50,7 @@ fn write_classes(
     model: &Model,
     sched: &AdaptiveSchedule,
     run_name: &str,
-) -> anyhow::Result<()> {
+) -> Result<()> {
     footmark_core::atomic::write_atomic(out, |w| {
         writeln!(w, "t,raw,filtered")?;
         let samples = log.t().iter().zip(&sched.sample_class);
@@ -60,21 +60,24 @@ fn write_classes(
         }
         Ok(())
     })
-    .name_file(out)
+    .name_write(out)
 }
 
 /// Classifies the recording of `c` (read through `inputs`), writes the per-sample CSV when
 /// asked, and returns the summary.
-pub fn classify(c: &ClassifyConfig, inputs: &dyn Inputs) -> anyhow::Result<ClassifySummary> {
+pub fn classify(c: &ClassifyConfig, inputs: &dyn Inputs) -> Result<ClassifySummary> {
     let model = Model::load(&c.model)?;
     let log = inputs.read_imu(&c.file)?;
     if !(c.threshold.is_finite() && (0.0..=1.0).contains(&c.threshold)) {
-        bail!("--threshold {} must be within [0, 1]", c.threshold);
+        return Err(StudyError::InvalidOption(format!(
+            "--threshold {} must be within [0, 1]",
+            c.threshold
+        )));
     }
     let k = model.features.window.k;
     let hop = c.hop.unwrap_or((k / 5).max(1));
     if hop == 0 {
-        bail!("--hop must be at least 1");
+        return Err(StudyError::InvalidOption("--hop must be at least 1".into()));
     }
     let p = AdaptiveThreshold {
         gamma_walk: 0.0,

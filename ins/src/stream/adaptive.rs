@@ -63,7 +63,7 @@ impl<'m> StreamingSchedule<'m> {
         })
     }
 
-    /// Window length K [samples].
+    /// Window length K \[samples\].
     pub fn window_samples(&self) -> usize {
         self.k
     }
