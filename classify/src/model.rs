@@ -310,6 +310,14 @@ impl Model {
     /// Internal consistency of a deserialised model.
     fn check(&self) -> Result<(), ModelError> {
         check_classes(&self.classes)?;
+        self.check_shapes()?;
+        self.check_numbers()?;
+        self.check_machines()
+    }
+
+    /// The SVM's dimension and classes match the features and names, and the support
+    /// vectors, coefficients and normaliser have consistent sizes.
+    fn check_shapes(&self) -> Result<(), ModelError> {
         let dim = self.features.dim();
         let svm = &self.svm;
         if svm.dim != dim {
@@ -343,11 +351,12 @@ impl Model {
                 "support vectors, coefficients or normaliser have inconsistent sizes".to_string(),
             ));
         }
-        let invalid = |field: &str, msg: String| ModelError::Invalid {
-            path: PathBuf::new(),
-            field: field.to_string(),
-            msg,
-        };
+        Ok(())
+    }
+
+    /// The kernel width, C and the normaliser are finite (and positive where they must be).
+    fn check_numbers(&self) -> Result<(), ModelError> {
+        let svm = &self.svm;
         if !(svm.gamma.is_finite() && svm.gamma > 0.0) {
             return Err(invalid(
                 "svm.gamma",
@@ -381,6 +390,13 @@ impl Model {
                 format!("element {i} is not finite"),
             ));
         }
+        Ok(())
+    }
+
+    /// Every support vector has a class of the model, every class pair a machine, every
+    /// machine finite coefficients, every support vector finite values.
+    fn check_machines(&self) -> Result<(), ModelError> {
+        let svm = &self.svm;
         if let Some(i) = svm.sv_class.iter().position(|&c| c >= svm.n_classes) {
             return Err(invalid(
                 "svm.sv_class",
@@ -421,6 +437,15 @@ impl Model {
             ));
         }
         Ok(())
+    }
+}
+
+/// The error of a model field `field` that holds a bad value.
+fn invalid(field: &str, msg: String) -> ModelError {
+    ModelError::Invalid {
+        path: PathBuf::new(),
+        field: field.to_string(),
+        msg,
     }
 }
 

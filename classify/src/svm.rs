@@ -309,187 +309,276 @@ pub(crate) fn solve_binary(
     y: &[i8],
     p: &SvmParams,
 ) -> BinarySolution {
-    let n = rows.len();
-    let c = p.c;
-    let mut alpha = vec![0.0f64; n];
-    let mut g = vec![-1.0f64; n];
-    let yf: Vec<f64> = y.iter().map(|&v| f64::from(v)).collect();
-    let mut cache = KernelCache::new(x, rows, p.gamma, p.cache_mib);
-    // K(x, x) = 1 for the RBF kernel.
-    let qd = 1.0f64;
-    const TAU: f64 = 1e-12;
+    let mut smo = Smo::new(x, rows, y, p);
     let max_iter = if p.max_iter > 0 {
         p.max_iter
     } else {
-        (100 * n).max(10_000_000)
+        (100 * rows.len()).max(10_000_000)
     };
-    let upper = |a: f64| a >= c;
-    let lower = |a: f64| a <= 0.0;
     let mut iter = 0;
     while iter < max_iter {
-        // Working set selection (WSS 3 of Fan, Chen and Lin).
+        let Some((i, gmax)) = smo.select_first() else {
+            break;
+        };
+        let Some(j) = smo.select_second(i, gmax, p.tol) else {
+            break;
+        };
+        iter += 1;
+        smo.step(i, j);
+    }
+    smo.solution(rows, iter)
+}
+
+/// `K(x, x)` of the RBF kernel.
+const QD: f64 = 1.0;
+/// libsvm's floor of a non-positive curvature.
+const TAU: f64 = 1e-12;
+
+/// The state of libsvm's SMO on one binary problem: multipliers `alpha`, gradient `g`
+/// of the dual objective, labels (+1 / -1) and the kernel columns.
+struct Smo<'a> {
+    c: f64,
+    y: &'a [i8],
+    yf: Vec<f64>,
+    alpha: Vec<f64>,
+    g: Vec<f64>,
+    cache: KernelCache<'a>,
+}
+
+impl<'a> Smo<'a> {
+    fn new(x: &'a FeatureMatrix, rows: &'a [usize], y: &'a [i8], p: &SvmParams) -> Self {
+        let n = rows.len();
+        Self {
+            c: p.c,
+            y,
+            yf: y.iter().map(|&v| f64::from(v)).collect(),
+            alpha: vec![0.0f64; n],
+            g: vec![-1.0f64; n],
+            cache: KernelCache::new(x, rows, p.gamma, p.cache_mib),
+        }
+    }
+
+    #[inline]
+    fn upper(&self, t: usize) -> bool {
+        self.alpha[t] >= self.c
+    }
+
+    #[inline]
+    fn lower(&self, t: usize) -> bool {
+        self.alpha[t] <= 0.0
+    }
+
+    /// The first index of the working set (WSS 3 of Fan, Chen and Lin) and its
+    /// `-y_i g_i`, `None` when no multiplier can grow.
+    fn select_first(&self) -> Option<(usize, f64)> {
         let mut gmax = f64::NEG_INFINITY;
         let mut imax = usize::MAX;
-        for t in 0..n {
-            let v = -yf[t] * g[t];
-            let in_up = if y[t] > 0 {
-                !upper(alpha[t])
+        for t in 0..self.alpha.len() {
+            let v = -self.yf[t] * self.g[t];
+            let in_up = if self.y[t] > 0 {
+                !self.upper(t)
             } else {
-                !lower(alpha[t])
+                !self.lower(t)
             };
             if in_up && v >= gmax {
                 gmax = v;
                 imax = t;
             }
         }
-        if imax == usize::MAX {
-            break;
-        }
-        let i = imax;
-        cache.ensure(i);
+        (imax != usize::MAX).then_some((imax, gmax))
+    }
+
+    /// The second index of the working set for `i` (second-order gain), `None` when
+    /// the optimality gap is below `tol` (or no index qualifies).
+    fn select_second(&mut self, i: usize, gmax: f64, tol: f64) -> Option<usize> {
+        self.cache.ensure(i);
         let mut gmax2 = f64::NEG_INFINITY;
         let mut jmin = usize::MAX;
         let mut obj_min = f64::INFINITY;
-        {
-            let ki = cache.col(i);
-            for t in 0..n {
-                let in_low = if y[t] > 0 {
-                    !lower(alpha[t])
-                } else {
-                    !upper(alpha[t])
-                };
-                if !in_low {
-                    continue;
-                }
-                let v = yf[t] * g[t];
-                if v >= gmax2 {
-                    gmax2 = v;
-                }
-                let grad_diff = gmax + v;
-                if grad_diff > 0.0 {
-                    // quad = K_ii + K_tt - 2 K_it
-                    let quad = qd + qd - 2.0 * f64::from(ki[t]);
-                    let quad = if quad > 0.0 { quad } else { TAU };
-                    let obj = -(grad_diff * grad_diff) / quad;
-                    if obj <= obj_min {
-                        obj_min = obj;
-                        jmin = t;
-                    }
+        let ki = self.cache.col(i);
+        for t in 0..self.alpha.len() {
+            let in_low = if self.y[t] > 0 {
+                !self.lower(t)
+            } else {
+                !self.upper(t)
+            };
+            if !in_low {
+                continue;
+            }
+            let v = self.yf[t] * self.g[t];
+            if v >= gmax2 {
+                gmax2 = v;
+            }
+            let grad_diff = gmax + v;
+            if grad_diff > 0.0 {
+                // quad = K_ii + K_tt - 2 K_it
+                let quad = QD + QD - 2.0 * f64::from(ki[t]);
+                let quad = if quad > 0.0 { quad } else { TAU };
+                let obj = -(grad_diff * grad_diff) / quad;
+                if obj <= obj_min {
+                    obj_min = obj;
+                    jmin = t;
                 }
             }
         }
-        if gmax + gmax2 < p.tol || jmin == usize::MAX {
-            break;
+        if gmax + gmax2 < tol || jmin == usize::MAX {
+            None
+        } else {
+            Some(jmin)
         }
-        let j = jmin;
-        iter += 1;
-        cache.ensure(j);
-        cache.ensure(i);
-        let kij = f64::from(cache.col(i)[j]);
-        let (old_ai, old_aj) = (alpha[i], alpha[j]);
+    }
+
+    /// Optimises the pair `(i, j)` analytically and updates the gradient.
+    fn step(&mut self, i: usize, j: usize) {
+        self.cache.ensure(j);
+        self.cache.ensure(i);
+        let kij = f64::from(self.cache.col(i)[j]);
+        let (old_ai, old_aj) = (self.alpha[i], self.alpha[j]);
         // Q_ij = y_i y_j K_ij
-        let qij = yf[i] * yf[j] * kij;
-        if y[i] != y[j] {
-            let quad = qd + qd + 2.0 * qij;
-            let quad = if quad > 0.0 { quad } else { TAU };
-            let delta = (-g[i] - g[j]) / quad;
-            let diff = alpha[i] - alpha[j];
-            alpha[i] += delta;
-            alpha[j] += delta;
-            if diff > 0.0 {
-                if alpha[j] < 0.0 {
-                    alpha[j] = 0.0;
-                    alpha[i] = diff;
-                }
-            } else if alpha[i] < 0.0 {
-                alpha[i] = 0.0;
-                alpha[j] = -diff;
-            }
-            if diff > 0.0 {
-                if alpha[i] > c {
-                    alpha[i] = c;
-                    alpha[j] = c - diff;
-                }
-            } else if alpha[j] > c {
-                alpha[j] = c;
-                alpha[i] = c + diff;
-            }
+        let qij = self.yf[i] * self.yf[j] * kij;
+        let pair = Pair {
+            ai: old_ai,
+            aj: old_aj,
+            gi: self.g[i],
+            gj: self.g[j],
+            qij,
+        };
+        let (ai, aj) = if self.y[i] != self.y[j] {
+            pair.opposite(self.c)
         } else {
-            let quad = qd + qd - 2.0 * qij;
-            let quad = if quad > 0.0 { quad } else { TAU };
-            let delta = (g[i] - g[j]) / quad;
-            let sum = alpha[i] + alpha[j];
-            alpha[i] -= delta;
-            alpha[j] += delta;
-            if sum > c {
-                if alpha[i] > c {
-                    alpha[i] = c;
-                    alpha[j] = sum - c;
-                }
-            } else if alpha[j] < 0.0 {
-                alpha[j] = 0.0;
-                alpha[i] = sum;
-            }
-            if sum > c {
-                if alpha[j] > c {
-                    alpha[j] = c;
-                    alpha[i] = sum - c;
-                }
-            } else if alpha[i] < 0.0 {
-                alpha[i] = 0.0;
-                alpha[j] = sum;
-            }
-        }
-        let dai = alpha[i] - old_ai;
-        let daj = alpha[j] - old_aj;
+            pair.same(self.c)
+        };
+        self.alpha[i] = ai;
+        self.alpha[j] = aj;
+        let dai = ai - old_ai;
+        let daj = aj - old_aj;
         // G_t += Q_ti dA_i + Q_tj dA_j, with Q_ti = y_t y_i K_ti.
-        let si = yf[i] * dai;
-        let sj = yf[j] * daj;
-        let (ki, kj) = (cache.col(i), cache.col(j));
-        for t in 0..n {
-            g[t] += yf[t] * (si * f64::from(ki[t]) + sj * f64::from(kj[t]));
+        let si = self.yf[i] * dai;
+        let sj = self.yf[j] * daj;
+        let (ki, kj) = (self.cache.col(i), self.cache.col(j));
+        for t in 0..self.g.len() {
+            self.g[t] += self.yf[t] * (si * f64::from(ki[t]) + sj * f64::from(kj[t]));
         }
     }
-    // Offset rho (libsvm's calculate_rho).
-    let (mut ub, mut lb) = (f64::INFINITY, f64::NEG_INFINITY);
-    let (mut nfree, mut sfree) = (0usize, 0.0f64);
-    for t in 0..n {
-        let yg = yf[t] * g[t];
-        if upper(alpha[t]) {
-            if y[t] < 0 {
-                ub = ub.min(yg);
+
+    /// The offset rho (libsvm's calculate_rho).
+    fn rho(&self) -> f64 {
+        let (mut ub, mut lb) = (f64::INFINITY, f64::NEG_INFINITY);
+        let (mut nfree, mut sfree) = (0usize, 0.0f64);
+        for t in 0..self.alpha.len() {
+            let yg = self.yf[t] * self.g[t];
+            if self.upper(t) {
+                if self.y[t] < 0 {
+                    ub = ub.min(yg);
+                } else {
+                    lb = lb.max(yg);
+                }
+            } else if self.lower(t) {
+                if self.y[t] > 0 {
+                    ub = ub.min(yg);
+                } else {
+                    lb = lb.max(yg);
+                }
             } else {
-                lb = lb.max(yg);
+                nfree += 1;
+                sfree += yg;
             }
-        } else if lower(alpha[t]) {
-            if y[t] > 0 {
-                ub = ub.min(yg);
-            } else {
-                lb = lb.max(yg);
-            }
+        }
+        if nfree > 0 {
+            sfree / nfree as f64
         } else {
-            nfree += 1;
-            sfree += yg;
+            (ub + lb) / 2.0
         }
     }
-    let rho = if nfree > 0 {
-        sfree / nfree as f64
-    } else {
-        (ub + lb) / 2.0
-    };
-    let mut sv_rows = Vec::new();
-    let mut coef = Vec::new();
-    for t in 0..n {
-        if alpha[t] > 0.0 {
-            sv_rows.push(rows[t]);
-            coef.push(alpha[t] * yf[t]);
+
+    /// The support vectors (as indices into the training `rows`), their coefficients
+    /// and rho, after `iterations` steps.
+    fn solution(&self, rows: &[usize], iterations: usize) -> BinarySolution {
+        let mut sv_rows = Vec::new();
+        let mut coef = Vec::new();
+        for (t, &a) in self.alpha.iter().enumerate() {
+            if a > 0.0 {
+                sv_rows.push(rows[t]);
+                coef.push(a * self.yf[t]);
+            }
+        }
+        BinarySolution {
+            sv_rows,
+            coef,
+            rho: self.rho(),
+            iterations,
         }
     }
-    BinarySolution {
-        sv_rows,
-        coef,
-        rho,
-        iterations: iter,
+}
+
+/// The working pair of one SMO step before it: multipliers, gradients and
+/// `qij = y_i y_j K_ij`.
+#[derive(Clone, Copy)]
+struct Pair {
+    ai: f64,
+    aj: f64,
+    gi: f64,
+    gj: f64,
+    qij: f64,
+}
+
+impl Pair {
+    /// The new `(alpha_i, alpha_j)` of opposite labels (`alpha_i - alpha_j` kept),
+    /// clipped to the box `[0, c]`.
+    fn opposite(self, c: f64) -> (f64, f64) {
+        let quad = QD + QD + 2.0 * self.qij;
+        let quad = if quad > 0.0 { quad } else { TAU };
+        let delta = (-self.gi - self.gj) / quad;
+        let diff = self.ai - self.aj;
+        let (mut ai, mut aj) = (self.ai + delta, self.aj + delta);
+        if diff > 0.0 {
+            if aj < 0.0 {
+                aj = 0.0;
+                ai = diff;
+            }
+        } else if ai < 0.0 {
+            ai = 0.0;
+            aj = -diff;
+        }
+        if diff > 0.0 {
+            if ai > c {
+                ai = c;
+                aj = c - diff;
+            }
+        } else if aj > c {
+            aj = c;
+            ai = c + diff;
+        }
+        (ai, aj)
+    }
+
+    /// The new `(alpha_i, alpha_j)` of equal labels (`alpha_i + alpha_j` kept), clipped
+    /// to the box `[0, c]`.
+    fn same(self, c: f64) -> (f64, f64) {
+        let quad = QD + QD - 2.0 * self.qij;
+        let quad = if quad > 0.0 { quad } else { TAU };
+        let delta = (self.gi - self.gj) / quad;
+        let sum = self.ai + self.aj;
+        let (mut ai, mut aj) = (self.ai - delta, self.aj + delta);
+        if sum > c {
+            if ai > c {
+                ai = c;
+                aj = sum - c;
+            }
+        } else if aj < 0.0 {
+            aj = 0.0;
+            ai = sum;
+        }
+        if sum > c {
+            if aj > c {
+                aj = c;
+                ai = sum - c;
+            }
+        } else if ai < 0.0 {
+            ai = 0.0;
+            aj = sum;
+        }
+        (ai, aj)
     }
 }
 
@@ -530,6 +619,89 @@ pub struct PairMachine {
     pub iterations: usize,
 }
 
+/// Refuses parameters that are not finite and positive, and labels that do not match
+/// the rows of `x` or lie outside `0..n_classes`.
+fn check_training(
+    x: &FeatureMatrix,
+    y: &[usize],
+    n_classes: usize,
+    p: &SvmParams,
+) -> Result<(), SvmError> {
+    for (name, value) in [("C", p.c), ("gamma", p.gamma), ("tol", p.tol)] {
+        if !(value.is_finite() && value > 0.0) {
+            return Err(SvmError::BadParam { name, value });
+        }
+    }
+    if x.rows() != y.len() {
+        return Err(SvmError::LengthMismatch {
+            rows: x.rows(),
+            labels: y.len(),
+        });
+    }
+    if let Some((row, &label)) = y.iter().enumerate().find(|(_, &l)| l >= n_classes) {
+        return Err(SvmError::BadLabel {
+            row,
+            label,
+            n_classes,
+        });
+    }
+    Ok(())
+}
+
+/// The training rows of each class, in row order; every class must have rows.
+fn rows_by_class(y: &[usize], n_classes: usize) -> Result<Vec<Vec<usize>>, SvmError> {
+    let mut by_class: Vec<Vec<usize>> = vec![Vec::new(); n_classes];
+    for (r, &l) in y.iter().enumerate() {
+        by_class[l].push(r);
+    }
+    let present = by_class.iter().filter(|v| !v.is_empty()).count();
+    if present < 2 {
+        return Err(SvmError::TooFewClasses(present));
+    }
+    if let Some(k) = by_class.iter().position(|v| v.is_empty()) {
+        return Err(SvmError::EmptyClass(k));
+    }
+    Ok(by_class)
+}
+
+/// The distinct support vectors of all binary machines, in training-row order.
+struct SupportSet {
+    /// Index into `sv_class` of each training row that is a support vector.
+    index_of: Vec<usize>,
+    /// Row-major `n_sv x dim`, single precision.
+    support: Vec<f32>,
+    sv_class: Vec<usize>,
+    sv_norm2: Vec<f64>,
+}
+
+impl SupportSet {
+    fn of(x: &FeatureMatrix, y: &[usize], sols: &[BinarySolution]) -> Self {
+        let mut is_sv = vec![false; x.rows()];
+        for s in sols {
+            for &r in &s.sv_rows {
+                is_sv[r] = true;
+            }
+        }
+        let mut set = Self {
+            index_of: vec![usize::MAX; x.rows()],
+            support: Vec::new(),
+            sv_class: Vec::new(),
+            sv_norm2: Vec::new(),
+        };
+        for r in 0..x.rows() {
+            if is_sv[r] {
+                set.index_of[r] = set.sv_class.len();
+                let v = x.row(r);
+                set.support.extend(v.iter().map(|&e| e as f32));
+                set.sv_class.push(y[r]);
+                let v32: Vec<f32> = v.iter().map(|&e| e as f32).collect();
+                set.sv_norm2.push(dot32(&v32, &v32));
+            }
+        }
+        set
+    }
+}
+
 impl Svm {
     /// Trains a one-vs-one C-SVC on the rows of `x` with labels `y` in `0..n_classes`.
     /// Class pairs are solved in parallel (rayon); the result does not depend on the
@@ -540,35 +712,8 @@ impl Svm {
         n_classes: usize,
         p: &SvmParams,
     ) -> Result<Self, SvmError> {
-        for (name, value) in [("C", p.c), ("gamma", p.gamma), ("tol", p.tol)] {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(SvmError::BadParam { name, value });
-            }
-        }
-        if x.rows() != y.len() {
-            return Err(SvmError::LengthMismatch {
-                rows: x.rows(),
-                labels: y.len(),
-            });
-        }
-        if let Some((row, &label)) = y.iter().enumerate().find(|(_, &l)| l >= n_classes) {
-            return Err(SvmError::BadLabel {
-                row,
-                label,
-                n_classes,
-            });
-        }
-        let mut by_class: Vec<Vec<usize>> = vec![Vec::new(); n_classes];
-        for (r, &l) in y.iter().enumerate() {
-            by_class[l].push(r);
-        }
-        let present = by_class.iter().filter(|v| !v.is_empty()).count();
-        if present < 2 {
-            return Err(SvmError::TooFewClasses(present));
-        }
-        if let Some(k) = by_class.iter().position(|v| v.is_empty()) {
-            return Err(SvmError::EmptyClass(k));
-        }
+        check_training(x, y, n_classes, p)?;
+        let by_class = rows_by_class(y, n_classes)?;
         let pairs: Vec<(usize, usize)> = (0..n_classes)
             .flat_map(|a| (a + 1..n_classes).map(move |b| (a, b)))
             .collect();
@@ -584,34 +729,14 @@ impl Svm {
                 solve_binary(x, &rows, &yy, p)
             })
             .collect();
-        // Unique support vectors, in training-row order.
-        let mut is_sv = vec![false; x.rows()];
-        for s in &sols {
-            for &r in &s.sv_rows {
-                is_sv[r] = true;
-            }
-        }
-        let mut index_of = vec![usize::MAX; x.rows()];
-        let mut support = Vec::new();
-        let mut sv_class = Vec::new();
-        let mut sv_norm2 = Vec::new();
-        for r in 0..x.rows() {
-            if is_sv[r] {
-                index_of[r] = sv_class.len();
-                let v = x.row(r);
-                support.extend(v.iter().map(|&e| e as f32));
-                sv_class.push(y[r]);
-                let v32: Vec<f32> = v.iter().map(|&e| e as f32).collect();
-                sv_norm2.push(dot32(&v32, &v32));
-            }
-        }
+        let set = SupportSet::of(x, y, &sols);
         let pairs = pairs
             .iter()
             .zip(sols)
             .map(|(&(a, b), s)| PairMachine {
                 a,
                 b,
-                sv: s.sv_rows.iter().map(|&r| index_of[r]).collect(),
+                sv: s.sv_rows.iter().map(|&r| set.index_of[r]).collect(),
                 coef: s.coef,
                 rho: s.rho,
                 iterations: s.iterations,
@@ -621,9 +746,9 @@ impl Svm {
             n_classes,
             gamma: p.gamma,
             dim: x.dim(),
-            support,
-            sv_class,
-            sv_norm2,
+            support: set.support,
+            sv_class: set.sv_class,
+            sv_norm2: set.sv_norm2,
             pairs,
         })
     }

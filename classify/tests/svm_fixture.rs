@@ -40,10 +40,17 @@ fn check(name: &str, x: &FeatureMatrix, y: &[usize], p: &SvmParams) {
     }
     let want = std::fs::read_to_string(&path)
         .unwrap_or_else(|e| panic!("{}: {e} (FOOTMARK_BLESS=1 writes it)", path.display()));
-    assert!(json == want, "{name}: the trained model differs from {}", path.display());
+    assert!(
+        json == want,
+        "{name}: the trained model differs from {}",
+        path.display()
+    );
     // the fixture has bounded and free support vectors in every machine, so the test
     // reaches both clipping branches and rho from free vectors
-    assert!(svm.pairs.iter().all(|m| m.iterations > 10 && m.coef.len() > 5));
+    assert!(svm
+        .pairs
+        .iter()
+        .all(|m| m.iterations > 10 && m.coef.len() > 5));
 }
 
 /// Short feature vectors: kernel columns computed on demand, with the least recently

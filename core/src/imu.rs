@@ -153,6 +153,26 @@ pub struct Finding {
     pub message: String,
 }
 
+impl Finding {
+    fn error(kind: FindingKind, sample: Option<usize>, message: String) -> Self {
+        Self {
+            severity: Severity::Error,
+            kind,
+            sample,
+            message,
+        }
+    }
+
+    fn warning(kind: FindingKind, sample: Option<usize>, message: String) -> Self {
+        Self {
+            severity: Severity::Warning,
+            kind,
+            sample,
+            message,
+        }
+    }
+}
+
 /// A gap in the time stamps: an interval longer than 1.5 times the median sample period.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Gap {
@@ -332,39 +352,43 @@ impl ImuLog {
     ///   longer than 1 s. The unit warnings are errors under `--strict-units`
     ///   ([`Strictness`]), all of them under `--strict`.
     pub fn plausibility(&self) -> Vec<Finding> {
-        let mut out = Vec::new();
-        let err = |kind, sample, message| Finding {
-            severity: Severity::Error,
-            kind,
-            sample,
-            message,
-        };
-        let warn = |kind, sample, message| Finding {
-            severity: Severity::Warning,
-            kind,
-            sample,
-            message,
-        };
+        [
+            self.rate_finding(),
+            self.gap_finding(),
+            self.accel_unit_finding(),
+            self.gyro_unit_finding(),
+        ]
+        .into_iter()
+        .flatten()
+        .collect()
+    }
+
+    /// The error of a median rate outside [`RATE_RANGE_HZ`], with a hint when the time
+    /// stamps look like ms, us or ns read as s.
+    fn rate_finding(&self) -> Option<Finding> {
         let rate = self.rate_hz();
         let (lo, hi) = RATE_RANGE_HZ;
-        if !(lo..=hi).contains(&rate) {
-            let hint = if rate < lo && (lo..=hi).contains(&(rate * 1e3)) {
-                " (time stamps in ms? CSV: give --time-unit ms or `time [ms]` in the header; .mat: store ts in s)"
-            } else if rate < lo && (lo..=hi).contains(&(rate * 1e6)) {
-                " (time stamps in us? CSV: give --time-unit us; .mat: store ts in s)"
-            } else if rate < lo && (lo..=hi).contains(&(rate * 1e9)) {
-                " (time stamps in ns? CSV: give --time-unit ns; .mat: store ts in s)"
-            } else {
-                ""
-            };
-            out.push(err(
-                FindingKind::Rate,
-                None,
-                format!(
-                    "median sample rate {rate:.6} Hz is outside the {lo}-{hi} Hz of an IMU{hint}"
-                ),
-            ));
+        if (lo..=hi).contains(&rate) {
+            return None;
         }
+        let hint = if rate < lo && (lo..=hi).contains(&(rate * 1e3)) {
+            " (time stamps in ms? CSV: give --time-unit ms or `time [ms]` in the header; .mat: store ts in s)"
+        } else if rate < lo && (lo..=hi).contains(&(rate * 1e6)) {
+            " (time stamps in us? CSV: give --time-unit us; .mat: store ts in s)"
+        } else if rate < lo && (lo..=hi).contains(&(rate * 1e9)) {
+            " (time stamps in ns? CSV: give --time-unit ns; .mat: store ts in s)"
+        } else {
+            ""
+        };
+        Some(Finding::error(
+            FindingKind::Rate,
+            None,
+            format!("median sample rate {rate:.6} Hz is outside the {lo}-{hi} Hz of an IMU{hint}"),
+        ))
+    }
+
+    /// The longest interval over 1 s: an error beyond [`MAX_GAP_S`], else a warning.
+    fn gap_finding(&self) -> Option<Finding> {
         let mut worst: Option<(usize, f64)> = None;
         let mut longest = 1.0;
         for (i, w) in self.t.windows(2).enumerate() {
@@ -374,105 +398,101 @@ impl ImuLog {
                 worst = Some((i + 1, d));
             }
         }
-        if let Some((i, d)) = worst {
-            if d > MAX_GAP_S {
-                out.push(err(
-                    FindingKind::Gap,
-                    Some(i),
-                    format!(
-                        "a gap of {d} s in the time stamps (longer than {MAX_GAP_S} s): the \
-                         filter would integrate across it; split the recording"
-                    ),
-                ));
-            } else {
-                out.push(warn(
-                    FindingKind::Gap,
-                    Some(i),
-                    format!(
-                        "a gap of {d:.3} s in the time stamps: the filter integrates across it"
-                    ),
-                ));
-            }
-        }
+        let (i, d) = worst?;
+        Some(if d > MAX_GAP_S {
+            Finding::error(
+                FindingKind::Gap,
+                Some(i),
+                format!(
+                    "a gap of {d} s in the time stamps (longer than {MAX_GAP_S} s): the \
+                     filter would integrate across it; split the recording"
+                ),
+            )
+        } else {
+            Finding::warning(
+                FindingKind::Gap,
+                Some(i),
+                format!("a gap of {d:.3} s in the time stamps: the filter integrates across it"),
+            )
+        })
+    }
+
+    /// The error of a specific force zero throughout, or the warning of a magnitude at
+    /// rest that looks like g, mg or no unit of gravity.
+    fn accel_unit_finding(&self) -> Option<Finding> {
         if self.accel.iter().all(|a| *a == Vector3::zeros()) {
-            out.push(err(
+            return Some(Finding::error(
                 FindingKind::NoSignal,
                 None,
                 "the specific force is zero in every sample: no accelerometer at rest or in \
                  motion reads that (gravity is always there)"
                     .into(),
             ));
+        }
+        let (med, what) = self.rest_magnitude();
+        let message = if (0.5..=2.0).contains(&med) {
+            format!(
+                "{what}, near 1: the unit looks like g, not m/s^2 (give --accel-unit g, \
+                 or `ax [g]` in the header)"
+            )
+        } else if (500.0..=2000.0).contains(&med) {
+            format!(
+                "{what}, near 1000: the unit looks like mg (milli-g), not m/s^2: \
+                 convert the columns to g or m/s^2"
+            )
+        } else if !(4.0..=25.0).contains(&med) {
+            format!("{what} m/s^2, far from gravity (9.81 m/s^2): check the unit and the data")
         } else {
-            let rest = self.specific_force_at_rest();
-            let (med, what) = match rest {
-                Some(r) => (
-                    r.magnitude,
-                    format!(
-                        "specific force at rest ({} still samples from sample {}) has magnitude {:.3}",
-                        r.samples, r.first_sample, r.magnitude
-                    ),
+            return None;
+        };
+        Some(Finding::warning(FindingKind::AccelUnit, None, message))
+    }
+
+    /// The specific-force magnitude the unit check judges [file's unit] and how it was
+    /// found, for the message: at rest, else the median over all samples.
+    fn rest_magnitude(&self) -> (f64, String) {
+        match self.specific_force_at_rest() {
+            Some(r) => (
+                r.magnitude,
+                format!(
+                    "specific force at rest ({} still samples from sample {}) has magnitude {:.3}",
+                    r.samples, r.first_sample, r.magnitude
                 ),
-                None => {
-                    let mut m: Vec<f64> = self.accel.iter().map(|a| a.norm()).collect();
-                    let mid = m.len() / 2;
-                    let (_, med, _) = m.select_nth_unstable_by(mid, f64::total_cmp);
-                    let med = *med;
-                    (
-                        med,
-                        format!(
-                            "no still period found; the median specific-force magnitude is {med:.3}"
-                        ),
-                    )
-                }
-            };
-            if (0.5..=2.0).contains(&med) {
-                out.push(warn(
-                    FindingKind::AccelUnit,
-                    None,
+            ),
+            None => {
+                let mut m: Vec<f64> = self.accel.iter().map(|a| a.norm()).collect();
+                let mid = m.len() / 2;
+                let (_, med, _) = m.select_nth_unstable_by(mid, f64::total_cmp);
+                let med = *med;
+                (
+                    med,
                     format!(
-                        "{what}, near 1: the unit looks like g, not m/s^2 (give --accel-unit g, \
-                         or `ax [g]` in the header)"
+                        "no still period found; the median specific-force magnitude is {med:.3}"
                     ),
-                ));
-            } else if (500.0..=2000.0).contains(&med) {
-                out.push(warn(
-                    FindingKind::AccelUnit,
-                    None,
-                    format!(
-                        "{what}, near 1000: the unit looks like mg (milli-g), not m/s^2: \
-                         convert the columns to g or m/s^2"
-                    ),
-                ));
-            } else if !(4.0..=25.0).contains(&med) {
-                out.push(warn(
-                    FindingKind::AccelUnit,
-                    None,
-                    format!(
-                        "{what} m/s^2, far from gravity (9.81 m/s^2): check the unit and the data"
-                    ),
-                ));
+                )
             }
         }
-        if let Some((i, w)) = self
+    }
+
+    /// The warning of an angular rate beyond a human foot (deg/s read as rad/s).
+    fn gyro_unit_finding(&self) -> Option<Finding> {
+        let (i, w) = self
             .gyro
             .iter()
             .enumerate()
             .map(|(i, g)| (i, g.amax()))
-            .max_by(|a, b| a.1.total_cmp(&b.1))
-        {
-            if w > 35.0 {
-                out.push(warn(
-                    FindingKind::GyroUnit,
-                    Some(i),
-                    format!(
-                        "angular rate {w:.1} rad/s is beyond a human foot (about 35 rad/s): \
-                         the unit looks like deg/s (give --gyro-unit deg, or `gx [deg/s]`; \
-                         gaitmap files: --convention gaitmap)"
-                    ),
-                ));
-            }
-        }
-        out
+            .max_by(|a, b| a.1.total_cmp(&b.1))?;
+        (w > 35.0).then(|| {
+            Finding::warning(
+                FindingKind::GyroUnit,
+                Some(i),
+                format!(
+                    "angular rate {w:.1} rad/s is beyond a human foot (about 35 rad/s): \
+                     the unit looks like deg/s (give --gyro-unit deg, or `gx [deg/s]`; \
+                     gaitmap files: --convention gaitmap)"
+                ),
+            )
+        })
     }
 
     /// The specific force while the sensor is still, for the unit check of

@@ -43,8 +43,29 @@ pub enum TimeUnit {
     Nanoseconds,
 }
 
+impl AccelUnit {
+    /// Metres per second squared in one unit.
+    pub(super) fn to_si(self) -> f64 {
+        match self {
+            AccelUnit::G => STANDARD_GRAVITY,
+            AccelUnit::MetersPerSecond2 => 1.0,
+        }
+    }
+}
+
+impl GyroUnit {
+    /// Radians per second in one unit.
+    pub(super) fn to_si(self) -> f64 {
+        match self {
+            GyroUnit::DegPerSecond => std::f64::consts::PI / 180.0,
+            GyroUnit::RadPerSecond => 1.0,
+        }
+    }
+}
+
 impl TimeUnit {
-    fn to_seconds(self) -> f64 {
+    /// Seconds in one unit.
+    pub(super) fn to_seconds(self) -> f64 {
         match self {
             TimeUnit::Seconds => 1.0,
             TimeUnit::Milliseconds => 1e-3,
@@ -316,131 +337,22 @@ pub(super) fn parse_header(
     header: &str,
     opts: &CsvOptions,
 ) -> Result<Header, ReadError> {
-    let p = || path.to_path_buf();
     let delim = [',', ';', '\t']
         .into_iter()
         .max_by_key(|d| header.matches(*d).count())
         .unwrap_or(',');
     let names: Vec<&str> = header.split(delim).collect();
-    let mut cols: Vec<Option<Col>> = Vec::with_capacity(names.len());
-    let mut slot: [Option<usize>; 10] = [None; 10];
-    let mut units: [Option<String>; 3] = [None, None, None];
-    for (j, raw) in names.iter().enumerate() {
-        let (key, unit) = normalise(raw);
-        let c = classify(&key);
-        if let Some(c) = c {
-            let (s, kind) = match c {
-                Col::T => (0, 0),
-                Col::A(a) => (1 + a, 1),
-                Col::G(a) => (4 + a, 2),
-                Col::P(a) => (7 + a, 3),
-            };
-            if let Some(prev) = slot[s] {
-                return Err(ReadError::Header {
-                    path: p(),
-                    msg: format!(
-                        "columns '{}' and '{}' both name the same quantity",
-                        names[prev].trim(),
-                        raw.trim()
-                    ),
-                });
-            }
-            slot[s] = Some(j);
-            if kind < 3 && unit.is_some() {
-                units[kind] = unit;
-            }
-        }
-        cols.push(c);
-    }
-    let required = [
-        (1, "ax"),
-        (2, "ay"),
-        (3, "az"),
-        (4, "gx"),
-        (5, "gy"),
-        (6, "gz"),
-    ];
-    let missing: Vec<&str> = required
-        .iter()
-        .filter(|(s, _)| slot[*s].is_none())
-        .map(|(_, n)| *n)
-        .collect();
-    if !missing.is_empty() {
-        return Err(ReadError::Header {
-            path: p(),
-            msg: format!(
-                "missing column(s) {} (line {header_line}: '{}'); expected t, ax, ay, az, gx, gy, gz and optional px, py, pz",
-                missing.join(", "),
-                header.trim()
-            ),
-        });
-    }
-    let npos = (7..10).filter(|&s| slot[s].is_some()).count();
-    if npos != 0 && npos != 3 {
-        return Err(ReadError::Header {
-            path: p(),
-            msg: "truth position needs all of px, py, pz".into(),
-        });
-    }
-    let has_time = slot[0].is_some();
+    let cols = HeaderColumns::of(path, &names)?;
+    cols.check_complete(path, header_line, header)?;
+    let has_time = cols.slot[0].is_some();
     if !has_time {
-        match opts.rate_hz {
-            Some(r) if r.is_finite() && r > 0.0 => {}
-            Some(r) => {
-                return Err(ReadError::Header {
-                    path: p(),
-                    msg: format!("no time column, and the sample rate {r} Hz is not positive"),
-                })
-            }
-            None => {
-                return Err(ReadError::Header {
-                    path: p(),
-                    msg: "no time column (t, time, timestamp); give the sample rate with --rate HZ"
-                        .into(),
-                })
-            }
-        }
+        check_rate_without_time(path, opts)?;
     }
-    let unit_err = |what: &str, u: &str| ReadError::Header {
-        path: p(),
-        msg: format!("unknown {what} unit '{u}' in the header"),
-    };
-    let accel_scale = match opts.accel_unit {
-        Some(u) => u,
-        None => match &units[1] {
-            Some(u) => accel_unit_from(u).ok_or_else(|| unit_err("specific-force", u))?,
-            None => AccelUnit::MetersPerSecond2,
-        },
-    };
-    let accel_scale = if accel_scale == AccelUnit::G {
-        STANDARD_GRAVITY
-    } else {
-        1.0
-    };
-    let gyro_scale = match opts.gyro_unit {
-        Some(u) => u,
-        None => match &units[2] {
-            Some(u) => gyro_unit_from(u).ok_or_else(|| unit_err("angular-rate", u))?,
-            None => GyroUnit::RadPerSecond,
-        },
-    };
-    let gyro_scale = if gyro_scale == GyroUnit::DegPerSecond {
-        std::f64::consts::PI / 180.0
-    } else {
-        1.0
-    };
-    let time_scale = match opts.time_unit {
-        Some(u) => u,
-        None => match &units[0] {
-            Some(u) => time_unit_from(u).ok_or_else(|| unit_err("time", u))?,
-            None => TimeUnit::Seconds,
-        },
-    }
-    .to_seconds();
-
+    let (time_scale, accel_scale, gyro_scale) = cols.scales(path, opts)?;
     Ok(Header {
         names: names.iter().map(|s| s.to_string()).collect(),
-        used: slot
+        used: cols
+            .slot
             .iter()
             .enumerate()
             .filter_map(|(s, j)| j.map(|j| (s, j)))
@@ -450,8 +362,126 @@ pub(super) fn parse_header(
         time_scale,
         accel_scale,
         gyro_scale,
-        truth: npos == 3,
-        time_column: slot[0].unwrap_or(0),
+        truth: cols.truth(),
+        time_column: cols.slot[0].unwrap_or(0),
+    })
+}
+
+/// What the names of a header row say: the column of each quantity and the units
+/// written in brackets.
+struct HeaderColumns {
+    /// The column of each slot: 0 time, 1-3 accel, 4-6 gyro, 7-9 truth.
+    slot: [Option<usize>; 10],
+    /// The units of the time, specific-force and angular-rate columns, lowercase.
+    units: [Option<String>; 3],
+}
+
+impl HeaderColumns {
+    /// The columns of `names`; two columns of one quantity are an error.
+    fn of(path: &Path, names: &[&str]) -> Result<Self, ReadError> {
+        let mut cols = Self {
+            slot: [None; 10],
+            units: [None, None, None],
+        };
+        for (j, raw) in names.iter().enumerate() {
+            let (key, unit) = normalise(raw);
+            let Some(c) = classify(&key) else {
+                continue;
+            };
+            let (s, kind) = match c {
+                Col::T => (0, 0),
+                Col::A(a) => (1 + a, 1),
+                Col::G(a) => (4 + a, 2),
+                Col::P(a) => (7 + a, 3),
+            };
+            if let Some(prev) = cols.slot[s] {
+                return Err(ReadError::Header {
+                    path: path.to_path_buf(),
+                    msg: format!(
+                        "columns '{}' and '{}' both name the same quantity",
+                        names[prev].trim(),
+                        raw.trim()
+                    ),
+                });
+            }
+            cols.slot[s] = Some(j);
+            if kind < 3 && unit.is_some() {
+                cols.units[kind] = unit;
+            }
+        }
+        Ok(cols)
+    }
+
+    /// Whether the truth columns px, py, pz are present.
+    fn truth(&self) -> bool {
+        self.slot[7..10].iter().all(Option::is_some)
+    }
+
+    /// The six sensor columns are all there, and the truth columns all or none.
+    fn check_complete(&self, path: &Path, header_line: u64, header: &str) -> Result<(), ReadError> {
+        let required = ["ax", "ay", "az", "gx", "gy", "gz"];
+        let missing: Vec<&str> = required
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| self.slot[1 + k].is_none())
+            .map(|(_, n)| *n)
+            .collect();
+        if !missing.is_empty() {
+            return Err(ReadError::Header {
+                path: path.to_path_buf(),
+                msg: format!(
+                    "missing column(s) {} (line {header_line}: '{}'); expected t, ax, ay, az, gx, gy, gz and optional px, py, pz",
+                    missing.join(", "),
+                    header.trim()
+                ),
+            });
+        }
+        let npos = (7..10).filter(|&s| self.slot[s].is_some()).count();
+        if npos != 0 && npos != 3 {
+            return Err(ReadError::Header {
+                path: path.to_path_buf(),
+                msg: "truth position needs all of px, py, pz".into(),
+            });
+        }
+        Ok(())
+    }
+
+    /// Seconds, m/s^2 and rad/s in one unit of the time, specific-force and
+    /// angular-rate columns: the option's unit, else the header's, else SI.
+    fn scales(&self, path: &Path, opts: &CsvOptions) -> Result<(f64, f64, f64), ReadError> {
+        let unit_err = |what: &str, u: &str| ReadError::Header {
+            path: path.to_path_buf(),
+            msg: format!("unknown {what} unit '{u}' in the header"),
+        };
+        let accel = match (opts.accel_unit, &self.units[1]) {
+            (Some(u), _) => u,
+            (None, Some(u)) => accel_unit_from(u).ok_or_else(|| unit_err("specific-force", u))?,
+            (None, None) => AccelUnit::MetersPerSecond2,
+        };
+        let gyro = match (opts.gyro_unit, &self.units[2]) {
+            (Some(u), _) => u,
+            (None, Some(u)) => gyro_unit_from(u).ok_or_else(|| unit_err("angular-rate", u))?,
+            (None, None) => GyroUnit::RadPerSecond,
+        };
+        let time = match (opts.time_unit, &self.units[0]) {
+            (Some(u), _) => u,
+            (None, Some(u)) => time_unit_from(u).ok_or_else(|| unit_err("time", u))?,
+            (None, None) => TimeUnit::Seconds,
+        };
+        Ok((time.to_seconds(), accel.to_si(), gyro.to_si()))
+    }
+}
+
+/// A header without a time column needs a positive `--rate`.
+fn check_rate_without_time(path: &Path, opts: &CsvOptions) -> Result<(), ReadError> {
+    let msg = match opts.rate_hz {
+        Some(r) if r.is_finite() && r > 0.0 => return Ok(()),
+        Some(r) => format!("no time column, and the sample rate {r} Hz is not positive"),
+        None => "no time column (t, time, timestamp); give the sample rate with --rate HZ".into(),
+    };
+    Err(ReadError::Header {
+        path: path.to_path_buf(),
+        msg,
     })
 }
 
@@ -485,27 +515,13 @@ fn parse_csv(path: &Path, text: &str, opts: &CsvOptions) -> Result<ImuLog, ReadE
             .map(|&(text, first_line)| ctx.parse_rows(text, first_line))
             .collect()
     };
-    let rows: usize = parsed.iter().map(|c| c.t.len()).sum();
-    let mut t = Vec::with_capacity(rows);
-    let mut acc = Vec::with_capacity(rows);
-    let mut gyr = Vec::with_capacity(rows);
-    let mut pos = Vec::with_capacity(if ctx.truth { rows } else { 0 });
-    for c in parsed {
-        if let (Some(&prev), Some(&first)) = (t.last(), c.t.first()) {
-            if ctx.has_time && first <= prev {
-                return Err(ctx.time_error(c.first_row_line, first, prev));
-            }
-        }
-        // (a defect in the chunk's first row leaves `c.t` empty: it comes first, as the
-        // cells are checked before the time; any other defect is on a later line)
-        if let Some(e) = c.error {
-            return Err(e);
-        }
-        t.extend_from_slice(&c.t);
-        acc.extend_from_slice(&c.acc);
-        gyr.extend_from_slice(&c.gyr);
-        pos.extend_from_slice(&c.pos);
-    }
+    let Chunk {
+        mut t,
+        acc,
+        gyr,
+        pos,
+        ..
+    } = ctx.join(parsed)?;
     if !has_time {
         let rate = opts.rate_hz.unwrap_or(1.0);
         for (i, ti) in t.iter_mut().enumerate() {
@@ -571,6 +587,41 @@ fn split_chunks(body: &str, first_line: u64) -> Vec<(&str, u64)> {
 }
 
 impl RowContext<'_> {
+    /// The rows of the chunks joined in order into one chunk, or the first defect in
+    /// file order (a time that steps back at a chunk's first row included).
+    fn join(&self, parsed: Vec<Chunk>) -> Result<Chunk, ReadError> {
+        let rows: usize = parsed.iter().map(|c| c.t.len()).sum();
+        let mut t = Vec::with_capacity(rows);
+        let mut acc = Vec::with_capacity(rows);
+        let mut gyr = Vec::with_capacity(rows);
+        let mut pos = Vec::with_capacity(if self.truth { rows } else { 0 });
+        let first_row_line = parsed.first().map_or(0, |c| c.first_row_line);
+        for c in parsed {
+            if let (Some(&prev), Some(&first)) = (t.last(), c.t.first()) {
+                if self.has_time && first <= prev {
+                    return Err(self.time_error(c.first_row_line, first, prev));
+                }
+            }
+            // (a defect in the chunk's first row leaves `c.t` empty: it comes first, as the
+            // cells are checked before the time; any other defect is on a later line)
+            if let Some(e) = c.error {
+                return Err(e);
+            }
+            t.extend_from_slice(&c.t);
+            acc.extend_from_slice(&c.acc);
+            gyr.extend_from_slice(&c.gyr);
+            pos.extend_from_slice(&c.pos);
+        }
+        Ok(Chunk {
+            t,
+            acc,
+            gyr,
+            pos,
+            first_row_line,
+            error: None,
+        })
+    }
+
     pub(super) fn time_error(&self, line: u64, ti: f64, prev: f64) -> ReadError {
         ReadError::Cell {
             path: self.path.to_path_buf(),
@@ -598,6 +649,35 @@ impl RowContext<'_> {
         c
     }
 
+    /// The number in `cell` (column `j`, line `line`) for slot `s` (0 time, 1-3 accel,
+    /// 4-6 gyro, 7-9 truth), as written: finite (truth may be NaN) and, once scaled,
+    /// within the sensor's limits.
+    #[inline]
+    fn cell_value(&self, s: usize, cell: &str, j: usize, line: u64) -> Result<f64, ReadError> {
+        let err = |msg: String| ReadError::Cell {
+            path: self.path.to_path_buf(),
+            line,
+            column: self.names[j].trim().to_string(),
+            msg,
+        };
+        let v =
+            parse_number(cell).ok_or_else(|| err(format!("'{}' is not a number", cell.trim())))?;
+        // Truth may be NaN (capture dropout); everything else must be finite.
+        let nan_ok = s >= 7 && v.is_nan();
+        if !v.is_finite() && !nan_ok {
+            return Err(err(format!("'{}' is not finite", cell.trim())));
+        }
+        let (scale, limit, unit) = match s {
+            1..=3 => (self.accel_scale, footmark_core::imu::ACCEL_LIMIT, "m/s^2"),
+            4..=6 => (self.gyro_scale, footmark_core::imu::GYRO_LIMIT, "rad/s"),
+            _ => (1.0, f64::INFINITY, ""),
+        };
+        if (v * scale).abs() > limit {
+            return Err(err(beyond_sensor(cell, limit, unit)));
+        }
+        Ok(v)
+    }
+
     fn parse_into(&self, text: &str, first_line: u64, c: &mut Chunk) -> Result<(), ReadError> {
         let p = || self.path.to_path_buf();
         let names = self.names;
@@ -623,40 +703,7 @@ impl RowContext<'_> {
                 });
             }
             for &(s, j) in &self.used {
-                let cell = cells[j];
-                let v = parse_number(cell).ok_or_else(|| ReadError::Cell {
-                    path: p(),
-                    line,
-                    column: names[j].trim().to_string(),
-                    msg: format!("'{}' is not a number", cell.trim()),
-                })?;
-                // Truth may be NaN (capture dropout); everything else must be finite.
-                let nan_ok = s >= 7 && v.is_nan();
-                if !v.is_finite() && !nan_ok {
-                    return Err(ReadError::Cell {
-                        path: p(),
-                        line,
-                        column: names[j].trim().to_string(),
-                        msg: format!("'{}' is not finite", cell.trim()),
-                    });
-                }
-                let (scale, limit, unit) = match s {
-                    1..=3 => (self.accel_scale, footmark_core::imu::ACCEL_LIMIT, "m/s^2"),
-                    4..=6 => (self.gyro_scale, footmark_core::imu::GYRO_LIMIT, "rad/s"),
-                    _ => (1.0, f64::INFINITY, ""),
-                };
-                if (v * scale).abs() > limit {
-                    return Err(ReadError::Cell {
-                        path: p(),
-                        line,
-                        column: names[j].trim().to_string(),
-                        msg: format!(
-                            "'{}' is beyond any sensor (|value| above {limit} {unit})",
-                            cell.trim()
-                        ),
-                    });
-                }
-                row[s] = v;
+                row[s] = self.cell_value(s, cells[j], j, line)?;
             }
             let ti = if self.has_time {
                 row[0] * self.time_scale
@@ -679,6 +726,14 @@ impl RowContext<'_> {
         }
         Ok(())
     }
+}
+
+/// The message of a cell whose value is beyond any sensor's range (`limit` in `unit`).
+pub(super) fn beyond_sensor(cell: &str, limit: f64, unit: &str) -> String {
+    format!(
+        "'{}' is beyond any sensor (|value| above {limit} {unit})",
+        cell.trim()
+    )
 }
 
 /// A line that holds data: not blank and not a `#` comment.

@@ -108,64 +108,9 @@ pub fn read_pyshoe_mat(path: &Path) -> Result<PyshoeTrial, ReadError> {
 /// [`read_pyshoe_mat`] on the bytes of a file (`path` only names it in errors; for
 /// fuzzing and in-memory data).
 pub fn parse_pyshoe_mat(path: &Path, bytes: &[u8]) -> Result<PyshoeTrial, ReadError> {
-    if bytes.is_empty() {
-        return Err(ReadError::Empty {
-            path: path.to_path_buf(),
-        });
-    }
-    if bytes.starts_with(b"MATLAB 7.3") || bytes.get(512..516) == Some(b"\x89HDF") {
-        return Err(ReadError::Mat {
-            path: path.to_path_buf(),
-            msg: "a MATLAB v7.3 file (HDF5), which footmark does not read: re-save it as \
-                  level 5 with `save(FILE, '-v7')` in MATLAB (or scipy.io.savemat)"
-                .into(),
-        });
-    }
-    if bytes.len() < 128 || !bytes[..116].is_ascii() || !bytes.starts_with(b"MATLAB 5.0") {
-        return Err(ReadError::Mat {
-            path: path.to_path_buf(),
-            msg: "no MATLAB 5.0 header".into(),
-        });
-    }
-    let big_endian = match &bytes[126..128] {
-        b"IM" => false,
-        b"MI" => true,
-        _ => {
-            return Err(ReadError::Mat {
-                path: path.to_path_buf(),
-                msg: "bytes 126-127 are neither 'IM' nor 'MI' (endianness indicator)".into(),
-            })
-        }
-    };
+    let big_endian = byte_order(path, bytes)?;
     let classes = check_elements(path, bytes, big_endian)?;
-    for field in ["imu", "ts", "gt", "gt_idx"] {
-        if let Some(&(class, complex)) = classes.get(field) {
-            let what = match class {
-                1 => Some("a cell array"),
-                2 => Some("a struct"),
-                3 => Some("an object"),
-                4 => Some("a character array (text)"),
-                5 => Some("a sparse matrix"),
-                12 => Some("an int32 array (store it as double: `double(x)`)"),
-                6..=15 => None,
-                _ => Some("an array of unknown class"),
-            };
-            if let Some(what) = what {
-                return Err(ReadError::Field {
-                    path: path.to_path_buf(),
-                    field: field.into(),
-                    msg: format!("is {what}; expected a real numeric (double) matrix"),
-                });
-            }
-            if complex {
-                return Err(ReadError::Field {
-                    path: path.to_path_buf(),
-                    field: field.into(),
-                    msg: "is complex-valued; expected a real matrix".into(),
-                });
-            }
-        }
-    }
+    check_classes(path, &classes)?;
     let file = matfile::MatFile::parse(bytes).map_err(|e| ReadError::Mat {
         path: path.to_path_buf(),
         msg: match e {
@@ -176,97 +121,15 @@ pub fn parse_pyshoe_mat(path: &Path, bytes: &[u8]) -> Result<PyshoeTrial, ReadEr
         },
     })?;
     let arrays = Arrays { path, file };
-    let (r, c, imu) = arrays.require("imu")?;
-    if c != 6 {
-        return Err(arrays.field("imu", format!("expected N x 6, found {r} x {c}")));
-    }
-    let n = r;
-    let (tr, tc, ts) = arrays.require("ts")?;
-    if !(tr == 1 || tc == 1) || ts.len() != n {
-        return Err(arrays.field(
-            "ts",
-            format!("expected 1 x {n} (one time per imu row), found {tr} x {tc}"),
-        ));
-    }
-    let col = |j: usize, i: usize| imu[j * n + i];
-    let accel = (0..n)
-        .map(|i| Vector3::new(col(0, i), col(1, i), col(2, i)))
-        .collect();
-    let gyro = (0..n)
-        .map(|i| Vector3::new(col(3, i), col(4, i), col(5, i)))
-        .collect();
-    let mut truth = None;
-    let mut sparse_truth = None;
-    if let Some((gr, gc, gt)) = arrays.get("gt")? {
-        if gc != 3 {
-            return Err(arrays.field("gt", format!("expected N x 3, found {gr} x {gc}")));
-        }
-        let pts: Vec<Vector3<f64>> = (0..gr)
-            .map(|i| Vector3::new(gt[i], gt[gr + i], gt[2 * gr + i]))
-            .collect();
-        if let Some((_, _, idx)) = arrays.get("gt_idx")? {
-            if idx.len() != gr {
-                return Err(
-                    arrays.field("gt_idx", format!("{} indices for {gr} gt rows", idx.len()))
-                );
-            }
-            let mut out = Vec::with_capacity(idx.len());
-            for &k in &idx {
-                if !(k >= 0.0 && k.fract() == 0.0 && (k as usize) < n) {
-                    return Err(arrays.field(
-                        "gt_idx",
-                        format!("index {k} is not a sample index below {n}"),
-                    ));
-                }
-                out.push(k as usize);
-            }
-            sparse_truth = Some((out, pts));
-        } else if gr == n {
-            truth = Some(pts);
-        } else {
-            return Err(arrays.field(
-                "gt",
-                format!(
-                    "expected {n} x 3 (one row per imu sample), found {gr} x {gc}, and no gt_idx"
-                ),
-            ));
-        }
-    }
+    let (ts, accel, gyro) = arrays.imu()?;
+    let n = ts.len();
+    let (truth, sparse_truth) = arrays.truth(n)?;
     let log = ImuLog::new(ts, accel, gyro, truth).map_err(|cause| ReadError::Invalid {
         path: path.to_path_buf(),
         cause,
     })?;
     let (log, _warnings) = super::check_plausible(path, log, false)?;
-    let mut zv = BTreeMap::new();
-    let mut gammas = BTreeMap::new();
-    for a in arrays.file.arrays() {
-        let name = a.name();
-        if name.starts_with("zv_") {
-            let (_, _, v) = arrays.require(name)?;
-            if v.len() != n {
-                return Err(arrays.field(name, format!("{} flags for {n} samples", v.len())));
-            }
-            if let Some(bad) = v.iter().position(|&x| x != 0.0 && x != 1.0) {
-                return Err(arrays.field(name, format!("element {bad} is {}, not 0 or 1", v[bad])));
-            }
-            zv.insert(name.to_string(), v.iter().map(|&x| x == 1.0).collect());
-        } else if name.starts_with("G_") {
-            let (_, _, v) = arrays.require(name)?;
-            if v.len() != 1 || !v[0].is_finite() {
-                return Err(arrays.field(name, "expected one finite number".into()));
-            }
-            if v[0] <= 0.0 {
-                return Err(arrays.field(
-                    name,
-                    format!(
-                        "threshold {} is not positive (a detector threshold is > 0)",
-                        v[0]
-                    ),
-                ));
-            }
-            gammas.insert(name.to_string(), v[0]);
-        }
-    }
+    let (zv, gammas) = arrays.stored(n)?;
     let trial_error = arrays.get("trial_error")?.map(|(_, _, v)| v);
     Ok(PyshoeTrial {
         log,
@@ -274,6 +137,204 @@ pub fn parse_pyshoe_mat(path: &Path, bytes: &[u8]) -> Result<PyshoeTrial, ReadEr
         gammas,
         trial_error,
         sparse_truth,
+    })
+}
+
+/// Whether a level-5 file is big-endian, from its 128-byte header; an empty file, a
+/// v7.3 (HDF5) file or another header is an error.
+fn byte_order(path: &Path, bytes: &[u8]) -> Result<bool, ReadError> {
+    let bad = |msg: &str| ReadError::Mat {
+        path: path.to_path_buf(),
+        msg: msg.into(),
+    };
+    if bytes.is_empty() {
+        return Err(ReadError::Empty {
+            path: path.to_path_buf(),
+        });
+    }
+    if bytes.starts_with(b"MATLAB 7.3") || bytes.get(512..516) == Some(b"\x89HDF") {
+        return Err(bad(
+            "a MATLAB v7.3 file (HDF5), which footmark does not read: re-save it as \
+             level 5 with `save(FILE, '-v7')` in MATLAB (or scipy.io.savemat)",
+        ));
+    }
+    if bytes.len() < 128 || !bytes[..116].is_ascii() || !bytes.starts_with(b"MATLAB 5.0") {
+        return Err(bad("no MATLAB 5.0 header"));
+    }
+    match &bytes[126..128] {
+        b"IM" => Ok(false),
+        b"MI" => Ok(true),
+        _ => Err(bad(
+            "bytes 126-127 are neither 'IM' nor 'MI' (endianness indicator)",
+        )),
+    }
+}
+
+/// Refuses `imu`, `ts`, `gt` and `gt_idx` stored as anything but a real numeric matrix
+/// (`classes`: class and complex flag of each named array).
+fn check_classes(path: &Path, classes: &BTreeMap<String, (u8, bool)>) -> Result<(), ReadError> {
+    for field in ["imu", "ts", "gt", "gt_idx"] {
+        let Some(&(class, complex)) = classes.get(field) else {
+            continue;
+        };
+        let what = match class {
+            1 => Some("a cell array"),
+            2 => Some("a struct"),
+            3 => Some("an object"),
+            4 => Some("a character array (text)"),
+            5 => Some("a sparse matrix"),
+            12 => Some("an int32 array (store it as double: `double(x)`)"),
+            6..=15 => None,
+            _ => Some("an array of unknown class"),
+        };
+        let msg = match (what, complex) {
+            (Some(what), _) => format!("is {what}; expected a real numeric (double) matrix"),
+            (None, true) => "is complex-valued; expected a real matrix".into(),
+            (None, false) => continue,
+        };
+        return Err(ReadError::Field {
+            path: path.to_path_buf(),
+            field: field.into(),
+            msg,
+        });
+    }
+    Ok(())
+}
+
+impl Arrays<'_> {
+    /// `ts` [s], specific force [m/s^2] and angular rate [rad/s] of `imu` (N x 6).
+    #[allow(clippy::type_complexity)]
+    fn imu(&self) -> Result<(Vec<f64>, Vec<Vector3<f64>>, Vec<Vector3<f64>>), ReadError> {
+        let (r, c, imu) = self.require("imu")?;
+        if c != 6 {
+            return Err(self.field("imu", format!("expected N x 6, found {r} x {c}")));
+        }
+        let n = r;
+        let (tr, tc, ts) = self.require("ts")?;
+        if !(tr == 1 || tc == 1) || ts.len() != n {
+            return Err(self.field(
+                "ts",
+                format!("expected 1 x {n} (one time per imu row), found {tr} x {tc}"),
+            ));
+        }
+        let col = |j: usize, i: usize| imu[j * n + i];
+        let accel = (0..n)
+            .map(|i| Vector3::new(col(0, i), col(1, i), col(2, i)))
+            .collect();
+        let gyro = (0..n)
+            .map(|i| Vector3::new(col(3, i), col(4, i), col(5, i)))
+            .collect();
+        Ok((ts, accel, gyro))
+    }
+
+    /// `gt` [m] for `n` samples: dense (one row per sample) or sparse (with `gt_idx`).
+    #[allow(clippy::type_complexity)]
+    fn truth(
+        &self,
+        n: usize,
+    ) -> Result<(Option<Vec<Vector3<f64>>>, Option<SparseTruth>), ReadError> {
+        let Some((gr, gc, gt)) = self.get("gt")? else {
+            return Ok((None, None));
+        };
+        if gc != 3 {
+            return Err(self.field("gt", format!("expected N x 3, found {gr} x {gc}")));
+        }
+        let pts: Vec<Vector3<f64>> = (0..gr)
+            .map(|i| Vector3::new(gt[i], gt[gr + i], gt[2 * gr + i]))
+            .collect();
+        if let Some((_, _, idx)) = self.get("gt_idx")? {
+            return Ok((None, Some((self.sample_indices(&idx, gr, n)?, pts))));
+        }
+        if gr == n {
+            return Ok((Some(pts), None));
+        }
+        Err(self.field(
+            "gt",
+            format!("expected {n} x 3 (one row per imu sample), found {gr} x {gc}, and no gt_idx"),
+        ))
+    }
+
+    /// `gt_idx` as 0-based sample indices below `n`, one per `gt` row (`rows`).
+    fn sample_indices(&self, idx: &[f64], rows: usize, n: usize) -> Result<Vec<usize>, ReadError> {
+        if idx.len() != rows {
+            return Err(self.field(
+                "gt_idx",
+                format!("{} indices for {rows} gt rows", idx.len()),
+            ));
+        }
+        let mut out = Vec::with_capacity(idx.len());
+        for &k in idx {
+            if !(k >= 0.0 && k.fract() == 0.0 && (k as usize) < n) {
+                return Err(self.field(
+                    "gt_idx",
+                    format!("index {k} is not a sample index below {n}"),
+                ));
+            }
+            out.push(k as usize);
+        }
+        Ok(out)
+    }
+
+    /// The stored `zv_*` flags (one per sample of `n`) and `G_*` thresholds.
+    #[allow(clippy::type_complexity)]
+    fn stored(
+        &self,
+        n: usize,
+    ) -> Result<(BTreeMap<String, Vec<bool>>, BTreeMap<String, f64>), ReadError> {
+        let mut zv = BTreeMap::new();
+        let mut gammas = BTreeMap::new();
+        for a in self.file.arrays() {
+            let name = a.name();
+            if name.starts_with("zv_") {
+                zv.insert(name.to_string(), self.flags(name, n)?);
+            } else if name.starts_with("G_") {
+                gammas.insert(name.to_string(), self.threshold(name)?);
+            }
+        }
+        Ok((zv, gammas))
+    }
+
+    /// The zero-velocity flags `name`: `n` values each 0 or 1.
+    fn flags(&self, name: &str, n: usize) -> Result<Vec<bool>, ReadError> {
+        let (_, _, v) = self.require(name)?;
+        if v.len() != n {
+            return Err(self.field(name, format!("{} flags for {n} samples", v.len())));
+        }
+        if let Some(bad) = v.iter().position(|&x| x != 0.0 && x != 1.0) {
+            return Err(self.field(name, format!("element {bad} is {}, not 0 or 1", v[bad])));
+        }
+        Ok(v.iter().map(|&x| x == 1.0).collect())
+    }
+
+    /// The detector threshold `name`: one finite number above 0.
+    fn threshold(&self, name: &str) -> Result<f64, ReadError> {
+        let (_, _, v) = self.require(name)?;
+        if v.len() != 1 || !v[0].is_finite() {
+            return Err(self.field(name, "expected one finite number".into()));
+        }
+        if v[0] <= 0.0 {
+            return Err(self.field(
+                name,
+                format!(
+                    "threshold {} is not positive (a detector threshold is > 0)",
+                    v[0]
+                ),
+            ));
+        }
+        Ok(v[0])
+    }
+}
+
+/// Sparse ground truth: 0-based sample indices and the positions [m] at them.
+type SparseTruth = (Vec<usize>, Vec<Vector3<f64>>);
+
+/// The 32-bit word at byte `at` of `b` in the file's byte order, if `b` holds it.
+fn u32_in(b: &[u8], at: usize, big_endian: bool) -> Option<u32> {
+    let w: [u8; 4] = b.get(at..at + 4)?.try_into().ok()?;
+    Some(if big_endian {
+        u32::from_be_bytes(w)
+    } else {
+        u32::from_le_bytes(w)
     })
 }
 
@@ -290,18 +351,13 @@ fn check_elements(
         path: path.to_path_buf(),
         msg,
     };
-    let u32_at = |b: &[u8], at: usize| -> Option<u32> {
-        let w: [u8; 4] = b.get(at..at + 4)?.try_into().ok()?;
-        Some(if big_endian {
-            u32::from_be_bytes(w)
-        } else {
-            u32::from_le_bytes(w)
-        })
-    };
     let mut classes = BTreeMap::new();
     let mut at = 128usize;
     while at < bytes.len() {
-        let (Some(dtype), Some(n)) = (u32_at(bytes, at), u32_at(bytes, at + 4)) else {
+        let (Some(dtype), Some(n)) = (
+            u32_in(bytes, at, big_endian),
+            u32_in(bytes, at + 4, big_endian),
+        ) else {
             return Err(bad(format!(
                 "truncated: a partial element tag at byte {at}"
             )));
@@ -314,47 +370,14 @@ fn check_elements(
                 bytes.len() - at - 8
             )));
         }
-        let body = &bytes[at + 8..end];
-        let info = match dtype {
-            14 => matrix_info(body, big_endian),
-            15 => {
-                use std::io::Read;
-                let mut inner = Vec::new();
-                let inflated =
-                    libflate::zlib::Decoder::new(body).and_then(|mut d| d.read_to_end(&mut inner));
-                if inflated.is_err() {
-                    return Err(bad(format!(
-                        "the compressed element at byte {at} is corrupt (it does not inflate)"
-                    )));
-                }
-                match (u32_at(&inner, 0), u32_at(&inner, 4)) {
-                    (Some(14), Some(m)) if 8 + m as usize <= inner.len() => {
-                        matrix_info(&inner[8..8 + m as usize], big_endian)
-                    }
-                    _ => {
-                        return Err(bad(format!(
-                            "the compressed element at byte {at} does not hold a matrix"
-                        )))
-                    }
-                }
-            }
-            _ => {
-                return Err(bad(format!(
-                    "the element at byte {at} has data type {dtype}, not a matrix (14) or \
-                     compressed (15)"
-                )))
-            }
+        let info = element_info(dtype, &bytes[at + 8..end], big_endian, at)
+            .map_err(|why| bad(format!("the {why}")))?;
+        let Some((name, class, complex)) = info else {
+            return Err(bad(format!(
+                "the array at byte {at} has a malformed header (flags, dimensions or name)"
+            )));
         };
-        match info {
-            Some((name, class, complex)) => {
-                classes.insert(name, (class, complex));
-            }
-            None => {
-                return Err(bad(format!(
-                    "the array at byte {at} has a malformed header (flags, dimensions or name)"
-                )))
-            }
-        }
+        classes.insert(name, (class, complex));
         // Uncompressed elements are padded to 8 bytes; compressed ones are not.
         at = if dtype == 15 {
             end
@@ -365,16 +388,45 @@ fn check_elements(
     Ok(classes)
 }
 
+/// (name, class, complex) of the array in an element of data type `dtype` with `body`
+/// (`None`: a malformed array header); `Err` says what is wrong with the element.
+fn element_info(
+    dtype: u32,
+    body: &[u8],
+    big_endian: bool,
+    at: usize,
+) -> Result<Option<(String, u8, bool)>, String> {
+    match dtype {
+        14 => Ok(matrix_info(body, big_endian)),
+        15 => {
+            use std::io::Read;
+            let mut inner = Vec::new();
+            let inflated =
+                libflate::zlib::Decoder::new(body).and_then(|mut d| d.read_to_end(&mut inner));
+            if inflated.is_err() {
+                return Err(format!(
+                    "compressed element at byte {at} is corrupt (it does not inflate)"
+                ));
+            }
+            match (u32_in(&inner, 0, big_endian), u32_in(&inner, 4, big_endian)) {
+                (Some(14), Some(m)) if 8 + m as usize <= inner.len() => {
+                    Ok(matrix_info(&inner[8..8 + m as usize], big_endian))
+                }
+                _ => Err(format!(
+                    "compressed element at byte {at} does not hold a matrix"
+                )),
+            }
+        }
+        _ => Err(format!(
+            "element at byte {at} has data type {dtype}, not a matrix (14) or \
+             compressed (15)"
+        )),
+    }
+}
+
 /// (name, class, complex) of a miMATRIX element body: array flags, dimensions, name.
 fn matrix_info(body: &[u8], big_endian: bool) -> Option<(String, u8, bool)> {
-    let u32_at = |at: usize| -> Option<u32> {
-        let w: [u8; 4] = body.get(at..at + 4)?.try_into().ok()?;
-        Some(if big_endian {
-            u32::from_be_bytes(w)
-        } else {
-            u32::from_le_bytes(w)
-        })
-    };
+    let u32_at = |at: usize| u32_in(body, at, big_endian);
     // Flags sub-element: tag (miUINT32, 8 bytes), then flags and nzmax.
     let flags = u32_at(8)?;
     let class = (flags & 0xFF) as u8;

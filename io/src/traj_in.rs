@@ -354,14 +354,12 @@ fn push_time(
     Ok(())
 }
 
+/// The attitude of `[w, x, y, z]` read in `column` of `line`.
 fn quaternion(
     path: &Path,
     line: u64,
     column: &str,
-    w: f64,
-    x: f64,
-    y: f64,
-    z: f64,
+    [w, x, y, z]: [f64; 4],
 ) -> Result<UnitQuaternion<f64>, ReadError> {
     let q = Quaternion::new(w, x, y, z);
     let n = q.norm();
@@ -410,7 +408,7 @@ fn parse_tum(path: &Path, text: &str) -> Result<ExternalTrajectory, ReadError> {
             v[k] = number(path, line, TUM_COLUMNS[k], c)?;
         }
         push_time(path, line, "timestamp", &mut traj.t, v[0])?;
-        let q = quaternion(path, line, "qw", v[7], v[4], v[5], v[6])?;
+        let q = quaternion(path, line, "qw", [v[7], v[4], v[5], v[6]])?;
         traj.states.push(NavState {
             p: Vector3::new(v[1], v[2], v[3]),
             v: Vector3::zeros(),
@@ -453,106 +451,22 @@ fn parse_csv(
     rate_hz: Option<f64>,
 ) -> Result<ExternalTrajectory, ReadError> {
     let mut lines = text.lines().enumerate().map(|(i, l)| (i as u64 + 1, l));
-    let (header_line, header) = loop {
-        match lines.next() {
-            None => {
-                return Err(ReadError::Empty {
-                    path: path.to_path_buf(),
-                })
-            }
-            Some((_, l)) if l.trim().is_empty() || l.trim_start().starts_with('#') => continue,
-            Some((n, l)) => break (n, l),
-        }
-    };
-    let names: Vec<String> = header
-        .split(',')
-        .map(|h| h.trim().trim_start_matches('\u{feff}').to_string())
-        .collect();
-    if names.iter().any(|n| n.parse::<f64>().is_ok()) {
-        return Err(ReadError::Header {
+    let Some((header_line, header)) = lines
+        .by_ref()
+        .find(|(_, l)| !(l.trim().is_empty() || l.trim_start().starts_with('#')))
+    else {
+        return Err(ReadError::Empty {
             path: path.to_path_buf(),
-            msg: format!(
-                "line {header_line} is data, not a header: a CSV trajectory needs a header naming x,y,z (and t, or give a rate)"
-            ),
         });
-    }
-    let pos = find3(&names, &["", "p", "t", "pos_", "p_", "position_"]).ok_or_else(|| {
-        ReadError::Header {
-            path: path.to_path_buf(),
-            msg: format!(
-                "no position columns x,y,z (or px,py,pz, tx,ty,tz, pos_x,...) in '{}'",
-                header.trim()
-            ),
-        }
-    })?;
-    let time = find(&names, &["t", "time", "timestamp", "ts", "time_s", "t_s"]);
-    if let (Some(k), Some(_)) = (time, rate_hz) {
-        return Err(rate_with_times(path, &names[k]));
-    }
-    let clock = match (time, rate_hz) {
-        (Some(k), _) => Clock::Column(k),
-        (None, Some(r)) => Clock::Rate(r),
-        (None, None) => {
-            return Err(ReadError::Header {
-                path: path.to_path_buf(),
-                msg: format!(
-                    "no time column (t, time, timestamp) in '{}': give the sample rate",
-                    header.trim()
-                ),
-            })
-        }
     };
-    let vel = find3(&names, &["v", "vel_", "v_", "velocity_"]);
-    let quat = (|| {
-        Some([
-            find(&names, &["qw", "q_w"])?,
-            find(&names, &["qx", "q_x"])?,
-            find(&names, &["qy", "q_y"])?,
-            find(&names, &["qz", "q_z"])?,
-        ])
-    })();
+    let cols = CsvColumns::find(path, header_line, header, rate_hz)?;
     let mut traj = Trajectory::default();
     for (line, raw) in lines {
         let l = raw.trim();
         if l.is_empty() || l.starts_with('#') {
             continue;
         }
-        let cells: Vec<&str> = l.split(',').collect();
-        if cells.len() != names.len() {
-            return Err(ReadError::Line {
-                path: path.to_path_buf(),
-                line,
-                msg: format!(
-                    "{} fields, but the header (line {header_line}) names {}",
-                    cells.len(),
-                    names.len()
-                ),
-            });
-        }
-        let get = |k: usize| number(path, line, &names[k], cells[k]);
-        let (t, tcol) = match clock {
-            Clock::Column(k) => (get(k)?, names[k].as_str()),
-            Clock::Rate(r) => (traj.t.len() as f64 / r, "t"),
-        };
-        push_time(path, line, tcol, &mut traj.t, t)?;
-        let p = Vector3::new(get(pos[0])?, get(pos[1])?, get(pos[2])?);
-        let v = match vel {
-            Some(c) => Vector3::new(get(c[0])?, get(c[1])?, get(c[2])?),
-            None => Vector3::zeros(),
-        };
-        let q = match quat {
-            Some(c) => quaternion(
-                path,
-                line,
-                &names[c[0]],
-                get(c[0])?,
-                get(c[1])?,
-                get(c[2])?,
-                get(c[3])?,
-            )?,
-            None => UnitQuaternion::identity(),
-        };
-        traj.states.push(NavState { p, v, q });
+        cols.push_row(path, line, l, &mut traj)?;
     }
     if traj.is_empty() {
         return Err(ReadError::Line {
@@ -565,13 +479,130 @@ fn parse_csv(
         traj,
         format: TrajInFormat::Csv,
         frame: TrajFrame::ZUp,
-        has_attitude: quat.is_some(),
-        has_velocity: vel.is_some(),
-        time_source: match clock {
-            Clock::Column(k) => names[k].clone(),
+        has_attitude: cols.quat.is_some(),
+        has_velocity: cols.vel.is_some(),
+        time_source: match cols.clock {
+            Clock::Column(k) => cols.names[k].clone(),
             Clock::Rate(r) => format!("rate {r} Hz"),
         },
     })
+}
+
+/// The columns of a CSV trajectory, from its header.
+struct CsvColumns {
+    /// The header's names, trimmed.
+    names: Vec<String>,
+    /// Line of the header (1-based).
+    header_line: u64,
+    pos: [usize; 3],
+    clock: Clock,
+    vel: Option<[usize; 3]>,
+    /// w, x, y, z.
+    quat: Option<[usize; 4]>,
+}
+
+impl CsvColumns {
+    /// The columns named by `header` (line `header_line`); `rate_hz` stands for a time
+    /// column, and is refused beside one.
+    fn find(
+        path: &Path,
+        header_line: u64,
+        header: &str,
+        rate_hz: Option<f64>,
+    ) -> Result<Self, ReadError> {
+        let header_err = |msg: String| ReadError::Header {
+            path: path.to_path_buf(),
+            msg,
+        };
+        let names: Vec<String> = header
+            .split(',')
+            .map(|h| h.trim().trim_start_matches('\u{feff}').to_string())
+            .collect();
+        if names.iter().any(|n| n.parse::<f64>().is_ok()) {
+            return Err(header_err(format!(
+                "line {header_line} is data, not a header: a CSV trajectory needs a header naming x,y,z (and t, or give a rate)"
+            )));
+        }
+        let pos = find3(&names, &["", "p", "t", "pos_", "p_", "position_"]).ok_or_else(|| {
+            header_err(format!(
+                "no position columns x,y,z (or px,py,pz, tx,ty,tz, pos_x,...) in '{}'",
+                header.trim()
+            ))
+        })?;
+        let time = find(&names, &["t", "time", "timestamp", "ts", "time_s", "t_s"]);
+        let clock = match (time, rate_hz) {
+            (Some(k), Some(_)) => return Err(rate_with_times(path, &names[k])),
+            (Some(k), None) => Clock::Column(k),
+            (None, Some(r)) => Clock::Rate(r),
+            (None, None) => {
+                return Err(header_err(format!(
+                    "no time column (t, time, timestamp) in '{}': give the sample rate",
+                    header.trim()
+                )))
+            }
+        };
+        let vel = find3(&names, &["v", "vel_", "v_", "velocity_"]);
+        let quat = (|| {
+            Some([
+                find(&names, &["qw", "q_w"])?,
+                find(&names, &["qx", "q_x"])?,
+                find(&names, &["qy", "q_y"])?,
+                find(&names, &["qz", "q_z"])?,
+            ])
+        })();
+        Ok(Self {
+            names,
+            header_line,
+            pos,
+            clock,
+            vel,
+            quat,
+        })
+    }
+
+    /// Appends the time and state of the data line `l` (line `line`) to `traj`.
+    fn push_row(
+        &self,
+        path: &Path,
+        line: u64,
+        l: &str,
+        traj: &mut Trajectory,
+    ) -> Result<(), ReadError> {
+        let names = &self.names;
+        let cells: Vec<&str> = l.split(',').collect();
+        if cells.len() != names.len() {
+            return Err(ReadError::Line {
+                path: path.to_path_buf(),
+                line,
+                msg: format!(
+                    "{} fields, but the header (line {}) names {}",
+                    cells.len(),
+                    self.header_line,
+                    names.len()
+                ),
+            });
+        }
+        let get = |k: usize| number(path, line, &names[k], cells[k]);
+        let (t, tcol) = match self.clock {
+            Clock::Column(k) => (get(k)?, names[k].as_str()),
+            Clock::Rate(r) => (traj.t.len() as f64 / r, "t"),
+        };
+        push_time(path, line, tcol, &mut traj.t, t)?;
+        let p = Vector3::new(get(self.pos[0])?, get(self.pos[1])?, get(self.pos[2])?);
+        let v = match self.vel {
+            Some(c) => Vector3::new(get(c[0])?, get(c[1])?, get(c[2])?),
+            None => Vector3::zeros(),
+        };
+        let q = match self.quat {
+            Some(c) => {
+                let wxyz = [get(c[0])?, get(c[1])?, get(c[2])?, get(c[3])?];
+                quaternion(path, line, &names[c[0]], wxyz)?
+            }
+            None => UnitQuaternion::identity(),
+        };
+        traj.states.push(NavState { p, v, q });
+        Ok(())
+    }
 }
 
 /// Where the times of a CSV come from.

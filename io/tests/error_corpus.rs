@@ -65,8 +65,12 @@ impl Corpus {
                     )
                 );
                 for f in log.plausibility() {
-                    write!(s, "\n    {:?} {:?} {:?}: {}", f.severity, f.kind, f.sample, f.message)
-                        .unwrap();
+                    write!(
+                        s,
+                        "\n    {:?} {:?} {:?}: {}",
+                        f.severity, f.kind, f.sample, f.message
+                    )
+                    .unwrap();
                 }
                 s
             }
@@ -102,9 +106,18 @@ impl Corpus {
                 "ok {:?} {} states digest {:016x} attitude {} velocity {} time '{}'",
                 r.format,
                 r.traj.states.len(),
-                digest(r.traj.t.iter().copied().chain(r.traj.states.iter().flat_map(|s| {
-                    [s.p.x, s.p.y, s.p.z, s.v.x, s.v.y, s.v.z, s.q.w, s.q.i, s.q.j, s.q.k]
-                }))),
+                digest(
+                    r.traj
+                        .t
+                        .iter()
+                        .copied()
+                        .chain(r.traj.states.iter().flat_map(|s| {
+                            [
+                                s.p.x, s.p.y, s.p.z, s.v.x, s.v.y, s.v.z, s.q.w, s.q.i, s.q.j,
+                                s.q.k,
+                            ]
+                        }))
+                ),
                 r.has_attitude,
                 r.has_velocity,
                 r.time_source
@@ -120,17 +133,31 @@ const XS_HEAD: &str = "// General information:\n//  MT Manager version: 2022.0.0
 fn xsens(c: &mut Corpus) {
     let d = CsvOptions::default();
     let fine = |start: u64, step: u64| {
-        move |i: usize| format!("{i}\t{}\t{}", start + step * i as u64, sensor(i, "\t", 1.0, 1.0))
+        move |i: usize| {
+            format!(
+                "{i}\t{}\t{}",
+                start + step * i as u64,
+                sensor(i, "\t", 1.0, 1.0)
+            )
+        }
     };
     c.imu("xsens_ok", &rows(XS_HEAD, 300, fine(1000, 100)), &d);
     let dot = "PacketCounter\tSampleTimeFine\tAcc_X\tAcc_Y\tAcc_Z\tGyr_X\tGyr_Y\tGyr_Z\n";
     c.imu("xsens_dot_1mhz", &rows(dot, 300, fine(5, 16_667)), &d);
-    c.imu("xsens_wrap_2_32", &rows(XS_HEAD, 300, fine(4_294_967_296 - 15_000, 100)), &d);
+    c.imu(
+        "xsens_wrap_2_32",
+        &rows(XS_HEAD, 300, fine(4_294_967_296 - 15_000, 100)),
+        &d,
+    );
     let us = CsvOptions {
         time_unit: Some(TimeUnit::Microseconds),
         ..CsvOptions::default()
     };
-    c.imu("xsens_time_unit_us", &rows(XS_HEAD, 300, fine(0, 10_000)), &us);
+    c.imu(
+        "xsens_time_unit_us",
+        &rows(XS_HEAD, 300, fine(0, 10_000)),
+        &us,
+    );
     let mut t = rows(XS_HEAD, 5, fine(1000, 100));
     t.push_str(&format!("5\t1400\t{}\n", sensor(5, "\t", 1.0, 1.0)));
     c.imu("xsens_repeat", &t, &d);
@@ -155,7 +182,8 @@ fn xsens(c: &mut Corpus) {
         ..CsvOptions::default()
     };
     c.imu("xsens_no_time_rate_option", &rows(no_time, 300, plain), &r);
-    let free = "// x\nPacketCounter,FreeAcc_X,FreeAcc_Y,FreeAcc_Z,Gyr_X,Gyr_Y,Gyr_Z\n1,0,0,0,0,0,0\n";
+    let free =
+        "// x\nPacketCounter,FreeAcc_X,FreeAcc_Y,FreeAcc_Z,Gyr_X,Gyr_Y,Gyr_Z\n1,0,0,0,0,0,0\n";
     c.imu("xsens_free_acc", free, &d);
     let inc = "// x\nPacketCounter,VelInc_X,VelInc_Y,VelInc_Z,OriInc_q0,OriInc_q1\n1,0,0,0,0,0\n";
     c.imu("xsens_increments", inc, &d);
@@ -174,17 +202,29 @@ fn xsens(c: &mut Corpus) {
         ("xsens_beyond_accel", "3,0,0,20000,0,0,0"),
         ("xsens_beyond_gyro", "3,0,0,9.8,0,0,-12000"),
     ] {
-        c.imu(name, &format!("{head}1,0,0,9.8,0,0,0\n2,0,0,9.8,0,0,0\n{row}\n"), &d);
+        c.imu(
+            name,
+            &format!("{head}1,0,0,9.8,0,0,0\n2,0,0,9.8,0,0,0\n{row}\n"),
+            &d,
+        );
     }
     let comma = "// Update Rate: 100.0Hz\nPacketCounter;Acc_X;Acc_Y;Acc_Z;Gyr_X;Gyr_Y;Gyr_Z\n";
-    let decimal = |i: usize| format!("{i};0,01;0;9,81;0,001;0;-0,002").replace("0,0", &format!("0,0{}", i % 7));
+    let decimal = |i: usize| {
+        format!("{i};0,01;0;9,81;0,001;0;-0,002").replace("0,0", &format!("0,0{}", i % 7))
+    };
     c.imu("xsens_decimal_comma", &rows(comma, 300, decimal), &d);
 }
 
 fn microstrain(c: &mut Corpus) {
     let d = CsvOptions::default();
     let head = "DATA_START\nTime,scaledAccelX,scaledAccelY,scaledAccelZ,scaledGyroX,scaledGyroY,scaledGyroZ\n";
-    let secs = |i: usize| format!("{:.3},{}", 10.0 + i as f64 * 0.01, sensor(i, ",", 1.0 / 9.81, 1.0));
+    let secs = |i: usize| {
+        format!(
+            "{:.3},{}",
+            10.0 + i as f64 * 0.01,
+            sensor(i, ",", 1.0 / 9.81, 1.0)
+        )
+    };
     c.imu("ms_seconds", &rows(head, 300, secs), &d);
     let date = |i: usize| {
         format!(
@@ -200,7 +240,11 @@ fn microstrain(c: &mut Corpus) {
     let tow_head = "gpsCorrelTimestampTow,gpsCorrelTimestampWeekNum,node:scaledAccelX,node:scaledAccelY,node:scaledAccelZ,node:scaledGyroX,node:scaledGyroY,node:scaledGyroZ\n";
     let tow = |i: usize| {
         let s = 604_799.0 + i as f64 * 0.01;
-        let (w, s) = if s >= 604_800.0 { (2301, s - 604_800.0) } else { (2300, s) };
+        let (w, s) = if s >= 604_800.0 {
+            (2301, s - 604_800.0)
+        } else {
+            (2300, s)
+        };
         format!("{s:.3},{w},{}", sensor(i, ",", 1.0 / 9.81, 1.0))
     };
     c.imu("ms_time_of_week", &rows(tow_head, 300, tow), &d);
@@ -237,9 +281,18 @@ fn gaitmap(c: &mut Corpus) {
     let bf = "# gaitmap\nacc_pa,acc_ml,acc_si,gyr_pa,gyr_ml,gyr_si\n0,0,9.8,0,0,0\n";
     c.imu("gm_body_frame", bf, &d);
     let two = "sensor,left,left,left,left,left,left,right,right,right,right,right,right\n,acc_x,acc_y,acc_z,gyr_x,gyr_y,gyr_z,acc_x,acc_y,acc_z,gyr_x,gyr_y,gyr_z\nsamples,,,,,,,,,,,,\n";
-    let row2 = |i: usize| format!("{i},{},{}", sensor(i, ",", 1.0, 57.0), sensor(i + 1, ",", 1.0, 57.0));
+    let row2 = |i: usize| {
+        format!(
+            "{i},{},{}",
+            sensor(i, ",", 1.0, 57.0),
+            sensor(i + 1, ",", 1.0, 57.0)
+        )
+    };
     c.imu("gm_two_sensors", &rows(two, 300, row2), &d);
-    for (name, want) in [("gm_sensor_right", "right"), ("gm_sensor_unknown", "middle")] {
+    for (name, want) in [
+        ("gm_sensor_right", "right"),
+        ("gm_sensor_unknown", "middle"),
+    ] {
         let o = CsvOptions {
             sensor: Some(want.into()),
             rate_hz: Some(100.0),
@@ -265,34 +318,75 @@ fn plain(c: &mut Corpus) {
     let head = "t,ax,ay,az,gx,gy,gz\n";
     c.imu("csv_ok", &rows(head, 300, row), &d);
     c.imu("csv_duplicate", "t,ax,acc_x,ay,az,gx,gy,gz\n", &d);
-    c.imu("csv_truth_partial", "t,ax,ay,az,gx,gy,gz,px\n0,0,0,9.8,0,0,0,1\n", &d);
+    c.imu(
+        "csv_truth_partial",
+        "t,ax,ay,az,gx,gy,gz,px\n0,0,0,9.8,0,0,0,1\n",
+        &d,
+    );
     c.imu("csv_missing", "t,ax,ay,gx,gy\n0,0,0,0,0\n", &d);
     c.imu("csv_no_time", "ax,ay,az,gx,gy,gz\n0,0,9.8,0,0,0\n", &d);
-    c.imu("csv_unknown_gyro_unit", "t,ax,ay,az,gx [rpm],gy,gz\n0,0,0,9.8,0,0,0\n", &d);
-    c.imu("csv_unknown_time_unit", "t [h],ax,ay,az,gx,gy,gz\n0,0,0,9.8,0,0,0\n", &d);
-    c.imu("csv_unknown_accel_unit", "t,ax [ft/s^2],ay,az,gx,gy,gz\n0,0,0,9.8,0,0,0\n", &d);
-    let units = "time [ms];acc_x [g];acc_y [g];acc_z [g];gyr_x (deg/s);gyr_y (deg/s);gyr_z (deg/s)\n";
+    c.imu(
+        "csv_unknown_gyro_unit",
+        "t,ax,ay,az,gx [rpm],gy,gz\n0,0,0,9.8,0,0,0\n",
+        &d,
+    );
+    c.imu(
+        "csv_unknown_time_unit",
+        "t [h],ax,ay,az,gx,gy,gz\n0,0,0,9.8,0,0,0\n",
+        &d,
+    );
+    c.imu(
+        "csv_unknown_accel_unit",
+        "t,ax [ft/s^2],ay,az,gx,gy,gz\n0,0,0,9.8,0,0,0\n",
+        &d,
+    );
+    let units =
+        "time [ms];acc_x [g];acc_y [g];acc_z [g];gyr_x (deg/s);gyr_y (deg/s);gyr_z (deg/s)\n";
     let urow = |i: usize| format!("{};{}", i * 10, sensor(i, ";", 1.0 / 9.81, 57.0));
     c.imu("csv_units", &rows(units, 300, urow), &d);
     let truth = "t,ax,ay,az,gx,gy,gz,px,py,pz\n";
     let trow = |i: usize| {
-        let p = if i == 7 { "NaN,NaN,NaN".to_string() } else { format!("{i},0,1") };
+        let p = if i == 7 {
+            "NaN,NaN,NaN".to_string()
+        } else {
+            format!("{i},0,1")
+        };
         format!("{:.3},{},{p}", i as f64 * 0.01, sensor(i, ",", 1.0, 1.0))
     };
     c.imu("csv_truth_nan", &rows(truth, 300, trow), &d);
-    c.imu("csv_fast_gyro", &format!("{head}0,0,0,9.8,0,0,0\n0.01,0,0,9.8,0,0,99\n"), &d);
-    c.imu("csv_beyond", &format!("{head}0,0,0,9.8,0,0,0\n0.01,0,0,9.8,0,0,1e5\n"), &d);
+    c.imu(
+        "csv_fast_gyro",
+        &format!("{head}0,0,0,9.8,0,0,0\n0.01,0,0,9.8,0,0,99\n"),
+        &d,
+    );
+    c.imu(
+        "csv_beyond",
+        &format!("{head}0,0,0,9.8,0,0,0\n0.01,0,0,9.8,0,0,1e5\n"),
+        &d,
+    );
     let g = CsvOptions {
         accel_unit: Some(footmark_io::AccelUnit::G),
         ..CsvOptions::default()
     };
-    c.imu("csv_beyond_scaled", &format!("{head}0,0,0,1,0,0,0\n0.01,0,0,2000,0,0,0\n"), &g);
-    c.imu("csv_nan", &format!("{head}0,0,0,9.8,0,0,0\n0.01,0,0,NaN,0,0,0\n"), &d);
+    c.imu(
+        "csv_beyond_scaled",
+        &format!("{head}0,0,0,1,0,0,0\n0.01,0,0,2000,0,0,0\n"),
+        &g,
+    );
+    c.imu(
+        "csv_nan",
+        &format!("{head}0,0,0,9.8,0,0,0\n0.01,0,0,NaN,0,0,0\n"),
+        &d,
+    );
     let r = CsvOptions {
         rate_hz: Some(100.0),
         ..CsvOptions::default()
     };
-    c.imu("csv_rate_without_time", &rows("ax,ay,az,gx,gy,gz\n", 300, |i| sensor(i, ",", 1.0, 1.0)), &r);
+    c.imu(
+        "csv_rate_without_time",
+        &rows("ax,ay,az,gx,gy,gz\n", 300, |i| sensor(i, ",", 1.0, 1.0)),
+        &r,
+    );
     c.imu("csv_rate_with_time", &rows(head, 300, row), &r);
 }
 
@@ -306,7 +400,13 @@ fn plausibility(c: &mut Corpus) {
         ("pl_too_fast", 1e-6),
         ("pl_too_slow", 1e3 * 5e6),
     ] {
-        c.imu(name, &rows(head, 300, |i| format!("{},{}", i as f64 * dt, sensor(i, ",", 1.0, 1.0))), &d);
+        c.imu(
+            name,
+            &rows(head, 300, |i| {
+                format!("{},{}", i as f64 * dt, sensor(i, ",", 1.0, 1.0))
+            }),
+            &d,
+        );
     }
     let gap = |len: f64| {
         move |i: usize| {
@@ -317,16 +417,42 @@ fn plausibility(c: &mut Corpus) {
     c.imu("pl_gap_warning", &rows(head, 300, gap(1.5)), &d);
     c.imu("pl_gap_long", &rows(head, 300, gap(100.0)), &d);
     c.imu("pl_gap_error", &rows(head, 300, gap(4000.0)), &d);
-    c.imu("pl_zero_accel", &rows(head, 300, |i| format!("{:.2},0,0,0,0,0,0", i as f64 * 0.01)), &d);
-    for (name, a) in [("pl_accel_g", 1.0 / 9.81), ("pl_accel_mg", 1000.0 / 9.81), ("pl_accel_far", 3.0)] {
-        c.imu(name, &rows(head, 300, |i| format!("{:.2},{}", i as f64 * 0.01, sensor(i, ",", a, 1.0))), &d);
+    c.imu(
+        "pl_zero_accel",
+        &rows(head, 300, |i| format!("{:.2},0,0,0,0,0,0", i as f64 * 0.01)),
+        &d,
+    );
+    for (name, a) in [
+        ("pl_accel_g", 1.0 / 9.81),
+        ("pl_accel_mg", 1000.0 / 9.81),
+        ("pl_accel_far", 3.0),
+    ] {
+        c.imu(
+            name,
+            &rows(head, 300, |i| {
+                format!("{:.2},{}", i as f64 * 0.01, sensor(i, ",", a, 1.0))
+            }),
+            &d,
+        );
     }
     let moving = |i: usize| {
         let x = (i as f64 * 1.3).sin();
-        format!("{:.2},{:.4},{:.4},{:.4},0,0,0", i as f64 * 0.01, 3.0 * x, 2.0 - x, 9.0 + 4.0 * x)
+        format!(
+            "{:.2},{:.4},{:.4},{:.4},0,0,0",
+            i as f64 * 0.01,
+            3.0 * x,
+            2.0 - x,
+            9.0 + 4.0 * x
+        )
     };
     c.imu("pl_no_still_period", &rows(head, 300, moving), &d);
-    c.imu("pl_gyro_deg", &rows(head, 300, |i| format!("{:.2},{}", i as f64 * 0.01, sensor(i, ",", 1.0, 9000.0))), &d);
+    c.imu(
+        "pl_gyro_deg",
+        &rows(head, 300, |i| {
+            format!("{:.2},{}", i as f64 * 0.01, sensor(i, ",", 1.0, 9000.0))
+        }),
+        &d,
+    );
 }
 
 fn mat_bytes(arrays: &[(&str, MatValue)]) -> Vec<u8> {
@@ -348,7 +474,12 @@ fn mat(c: &mut Corpus) {
         imu[3 * n + i] = 0.01 * (i as f64).cos();
     }
     let ts: Vec<f64> = (0..n).map(|i| i as f64 * 0.005).collect();
-    let base = || vec![("imu", double(n, 6, imu.clone())), ("ts", double(1, n, ts.clone()))];
+    let base = || {
+        vec![
+            ("imu", double(n, 6, imu.clone())),
+            ("ts", double(1, n, ts.clone())),
+        ]
+    };
     let with = |extra: Vec<(&'static str, MatValue)>| {
         let mut v = base();
         v.extend(extra);
@@ -372,27 +503,77 @@ fn mat(c: &mut Corpus) {
             ("gt_idx", double(2, 1, vec![0.0, 299.0])),
         ]),
     );
-    let sparse = |idx: Vec<f64>| with(vec![("gt", double(2, 3, vec![0.0; 6])), ("gt_idx", double(idx.len(), 1, idx))]);
+    let sparse = |idx: Vec<f64>| {
+        with(vec![
+            ("gt", double(2, 3, vec![0.0; 6])),
+            ("gt_idx", double(idx.len(), 1, idx)),
+        ])
+    };
     c.mat("mat_gt_idx_count", &sparse(vec![1.0]));
     c.mat("mat_gt_idx_range", &sparse(vec![1.0, 300.0]));
     c.mat("mat_gt_idx_fraction", &sparse(vec![1.0, 2.5]));
-    c.mat("mat_gt_rows", &with(vec![("gt", double(5, 3, vec![0.0; 15]))]));
-    c.mat("mat_gt_cols", &with(vec![("gt", double(n, 2, vec![0.0; 2 * n]))]));
-    c.mat("mat_zv_count", &with(vec![("zv_x", double(1, 3, vec![0.0; 3]))]));
-    c.mat("mat_zv_values", &with(vec![("zv_x", double(1, n, vec![0.5; n]))]));
-    c.mat("mat_g_two", &with(vec![("G_x", double(1, 2, vec![1.0, 2.0]))]));
-    c.mat("mat_g_nan", &with(vec![("G_x", double(1, 1, vec![f64::NAN]))]));
-    c.mat("mat_g_negative", &with(vec![("G_x", double(1, 1, vec![-1.0]))]));
-    c.mat("mat_imu_cols", &mat_bytes(&[("imu", double(n, 5, vec![0.0; 5 * n])), ("ts", double(1, n, ts.clone()))]));
-    c.mat("mat_ts_len", &mat_bytes(&[("imu", double(n, 6, imu.clone())), ("ts", double(1, 3, vec![0.0; 3]))]));
-    c.mat("mat_ts_matrix", &mat_bytes(&[("imu", double(2, 6, vec![0.0; 12])), ("ts", double(2, 2, vec![0.0; 4]))]));
-    c.mat("mat_no_ts", &mat_bytes(&[("imu", double(n, 6, imu.clone()))]));
+    c.mat(
+        "mat_gt_rows",
+        &with(vec![("gt", double(5, 3, vec![0.0; 15]))]),
+    );
+    c.mat(
+        "mat_gt_cols",
+        &with(vec![("gt", double(n, 2, vec![0.0; 2 * n]))]),
+    );
+    c.mat(
+        "mat_zv_count",
+        &with(vec![("zv_x", double(1, 3, vec![0.0; 3]))]),
+    );
+    c.mat(
+        "mat_zv_values",
+        &with(vec![("zv_x", double(1, n, vec![0.5; n]))]),
+    );
+    c.mat(
+        "mat_g_two",
+        &with(vec![("G_x", double(1, 2, vec![1.0, 2.0]))]),
+    );
+    c.mat(
+        "mat_g_nan",
+        &with(vec![("G_x", double(1, 1, vec![f64::NAN]))]),
+    );
+    c.mat(
+        "mat_g_negative",
+        &with(vec![("G_x", double(1, 1, vec![-1.0]))]),
+    );
+    c.mat(
+        "mat_imu_cols",
+        &mat_bytes(&[
+            ("imu", double(n, 5, vec![0.0; 5 * n])),
+            ("ts", double(1, n, ts.clone())),
+        ]),
+    );
+    c.mat(
+        "mat_ts_len",
+        &mat_bytes(&[
+            ("imu", double(n, 6, imu.clone())),
+            ("ts", double(1, 3, vec![0.0; 3])),
+        ]),
+    );
+    c.mat(
+        "mat_ts_matrix",
+        &mat_bytes(&[
+            ("imu", double(2, 6, vec![0.0; 12])),
+            ("ts", double(2, 2, vec![0.0; 4])),
+        ]),
+    );
+    c.mat(
+        "mat_no_ts",
+        &mat_bytes(&[("imu", double(n, 6, imu.clone()))]),
+    );
     let good = with(vec![]);
     c.mat("mat_empty", &[]);
     let mut v73 = good.clone();
     v73[..10].copy_from_slice(b"MATLAB 7.3");
     c.mat("mat_v73", &v73);
-    c.mat("mat_no_header", b"hello world, this is not a MATLAB file at all");
+    c.mat(
+        "mat_no_header",
+        b"hello world, this is not a MATLAB file at all",
+    );
     let mut endian = good.clone();
     endian[126..128].copy_from_slice(b"XX");
     c.mat("mat_endianness", &endian);
@@ -434,20 +615,40 @@ fn trajectories(c: &mut Corpus) {
     c.traj("tum_ok", "a.txt", &format!("# tum\n{tum}"), None);
     c.traj("tum_commas", "a.txt", "1,2,3\n", None);
     c.traj("tum_rate", "a.txt", &tum, Some(10.0));
-    c.traj("tum_back", "a.txt", "2 0 0 0 0 0 0 1\n1 0 0 0 0 0 0 1\n", None);
+    c.traj(
+        "tum_back",
+        "a.txt",
+        "2 0 0 0 0 0 0 1\n1 0 0 0 0 0 0 1\n",
+        None,
+    );
     c.traj("tum_zero_q", "a.txt", "2 0 0 0 0 0 0 0\n", None);
     c.traj("tum_inf", "a.txt", "2 0 inf 0 0 0 0 1\n", None);
     let csv = "\u{feff}t,px,py,pz,vx,vy,vz,qw,qx,qy,qz\n0,1,2,3,0.1,0.2,0.3,1,0,0,0\n0.1,1,2,3,0,0,0,2,0,0,0\n";
     c.traj("csv_full", "a.csv", csv, None);
-    c.traj("csv_bom_comment", "a.csv", "\u{feff}# traj\nt,x,y,z\n1,2,3,4\n", None);
+    c.traj(
+        "csv_bom_comment",
+        "a.csv",
+        "\u{feff}# traj\nt,x,y,z\n1,2,3,4\n",
+        None,
+    );
     c.traj("csv_rate", "a.csv", "x,y,z\n1,2,3\n4,5,6\n", Some(4.0));
-    c.traj("csv_rate_with_time", "a.csv", "time,x,y,z\n1,2,3,4\n", Some(4.0));
+    c.traj(
+        "csv_rate_with_time",
+        "a.csv",
+        "time,x,y,z\n1,2,3,4\n",
+        Some(4.0),
+    );
     c.traj("csv_no_time", "a.csv", "x,y,z\n1,2,3\n", None);
     c.traj("csv_data_header", "a.csv", "1,2,3\n", None);
     c.traj("csv_no_pos", "a.csv", "t,a,b\n1,2,3\n", None);
     c.traj("csv_fields", "a.csv", "t,x,y,z\n1,2,3\n", None);
     c.traj("csv_no_rows", "a.csv", "t,x,y,z\n# only a comment\n", None);
-    c.traj("csv_zero_q", "a.csv", "t,x,y,z,q_w,q_x,q_y,q_z\n1,2,3,4,0,0,0,0\n", None);
+    c.traj(
+        "csv_zero_q",
+        "a.csv",
+        "t,x,y,z,q_w,q_x,q_y,q_z\n1,2,3,4,0,0,0,0\n",
+        None,
+    );
     c.traj("csv_nan", "a.csv", "t,x,y,z\n1,2,nan,4\n", None);
     c.traj("csv_back", "a.csv", "t,x,y,z\n1,2,3,4\n1,2,3,4\n", None);
     c.traj("csv_only_comments", "a.csv", "# a\n\n# b\n", None);
