@@ -390,6 +390,7 @@ impl<'a> Smo<'a> {
 
     /// The second index of the working set for `i` (second-order gain), `None` when
     /// the optimality gap is below `tol` (or no index qualifies).
+    #[allow(clippy::needless_range_loop)] // one index into five arrays, as libsvm's loop
     fn select_second(&mut self, i: usize, gmax: f64, tol: f64) -> Option<usize> {
         self.cache.ensure(i);
         let mut gmax2 = f64::NEG_INFINITY;
