@@ -550,6 +550,14 @@ pub(super) struct RowContext<'a> {
     time_column: &'a str,
 }
 
+/// What is wrong with a data cell (the message is made by `RowContext::cell_error`).
+#[derive(Clone, Copy)]
+enum Defect {
+    NotNumber,
+    NotFinite,
+    Beyond,
+}
+
 /// The rows of one chunk of lines, up to its first defect.
 pub(super) struct Chunk {
     pub(super) t: Vec<f64>,
@@ -649,33 +657,50 @@ impl RowContext<'_> {
         c
     }
 
-    /// The number in `cell` (column `j`, line `line`) for slot `s` (0 time, 1-3 accel,
-    /// 4-6 gyro, 7-9 truth), as written: finite (truth may be NaN) and, once scaled,
-    /// within the sensor's limits.
+    /// The scale, limit and unit of slot `s` (0 time, 1-3 accel, 4-6 gyro, 7-9 truth).
     #[inline]
-    fn cell_value(&self, s: usize, cell: &str, j: usize, line: u64) -> Result<f64, ReadError> {
-        let err = |msg: String| ReadError::Cell {
+    fn limits(&self, s: usize) -> (f64, f64, &'static str) {
+        match s {
+            1..=3 => (self.accel_scale, footmark_core::imu::ACCEL_LIMIT, "m/s^2"),
+            4..=6 => (self.gyro_scale, footmark_core::imu::GYRO_LIMIT, "rad/s"),
+            _ => (1.0, f64::INFINITY, ""),
+        }
+    }
+
+    /// The number in `cell` for slot `s`, as written: finite (truth may be NaN) and,
+    /// once scaled, within the sensor's limits; else what is wrong with it.
+    #[inline]
+    fn cell_value(&self, s: usize, cell: &str) -> Result<f64, Defect> {
+        let v = parse_number(cell).ok_or(Defect::NotNumber)?;
+        // Truth may be NaN (capture dropout); everything else must be finite.
+        let nan_ok = s >= 7 && v.is_nan();
+        if !v.is_finite() && !nan_ok {
+            return Err(Defect::NotFinite);
+        }
+        let (scale, limit, _) = self.limits(s);
+        if (v * scale).abs() > limit {
+            return Err(Defect::Beyond);
+        }
+        Ok(v)
+    }
+
+    /// The error of the `defect` of `cell` (slot `s`, column `j`, line `line`).
+    #[cold]
+    fn cell_error(&self, defect: Defect, s: usize, cell: &str, j: usize, line: u64) -> ReadError {
+        let msg = match defect {
+            Defect::NotNumber => format!("'{}' is not a number", cell.trim()),
+            Defect::NotFinite => format!("'{}' is not finite", cell.trim()),
+            Defect::Beyond => {
+                let (_, limit, unit) = self.limits(s);
+                beyond_sensor(cell, limit, unit)
+            }
+        };
+        ReadError::Cell {
             path: self.path.to_path_buf(),
             line,
             column: self.names[j].trim().to_string(),
             msg,
-        };
-        let v =
-            parse_number(cell).ok_or_else(|| err(format!("'{}' is not a number", cell.trim())))?;
-        // Truth may be NaN (capture dropout); everything else must be finite.
-        let nan_ok = s >= 7 && v.is_nan();
-        if !v.is_finite() && !nan_ok {
-            return Err(err(format!("'{}' is not finite", cell.trim())));
         }
-        let (scale, limit, unit) = match s {
-            1..=3 => (self.accel_scale, footmark_core::imu::ACCEL_LIMIT, "m/s^2"),
-            4..=6 => (self.gyro_scale, footmark_core::imu::GYRO_LIMIT, "rad/s"),
-            _ => (1.0, f64::INFINITY, ""),
-        };
-        if (v * scale).abs() > limit {
-            return Err(err(beyond_sensor(cell, limit, unit)));
-        }
-        Ok(v)
     }
 
     fn parse_into(&self, text: &str, first_line: u64, c: &mut Chunk) -> Result<(), ReadError> {
@@ -703,7 +728,9 @@ impl RowContext<'_> {
                 });
             }
             for &(s, j) in &self.used {
-                row[s] = self.cell_value(s, cells[j], j, line)?;
+                row[s] = self
+                    .cell_value(s, cells[j])
+                    .map_err(|d| self.cell_error(d, s, cells[j], j, line))?;
             }
             let ti = if self.has_time {
                 row[0] * self.time_scale
