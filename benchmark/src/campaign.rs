@@ -431,7 +431,7 @@ fn check_header(cx: &Ctx, raw: &RawManifest) -> Result<(), BenchError> {
 }
 
 type Markers = BTreeMap<u32, Vector3<f64>>;
-/// An xy polyline [m], map frame.
+/// An xy polyline \[m\], map frame.
 type Route = Vec<[f64; 2]>;
 
 fn parse_map(cx: &Ctx, map: Option<&RawMap>) -> Result<(Markers, Option<Route>), BenchError> {

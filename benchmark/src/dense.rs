@@ -235,7 +235,7 @@ pub struct RelativeError {
     pub delta_m: f64,
     /// The error statistics over the segments [m per `delta_m`].
     pub stats: ErrorStats,
-    /// The mean error as a percentage of the segment length (drift [%]).
+    /// The mean error as a percentage of the segment length (drift \[%\]).
     pub drift_pct: f64,
 }
 
@@ -445,7 +445,7 @@ fn umeyama_3d(
     Ok(SimTransform::new(q, mu_d - q * (mu_s * scale), scale))
 }
 
-/// Cumulative 3D path length [m] of `p`, NaN rows adding nothing.
+/// Cumulative 3D path length \[m\] of `p`, NaN rows adding nothing.
 fn path_length(p: &[Vector3<f64>]) -> Vec<f64> {
     let mut s = Vec::with_capacity(p.len());
     let mut acc = 0.0;
@@ -490,7 +490,7 @@ fn relative_error(a: &[Vector3<f64>], g: &[Vector3<f64>], delta: f64) -> Option<
     })
 }
 
-/// The estimate's median sample period [s].
+/// The estimate's median sample period \[s\].
 fn median_period(t: &[f64]) -> f64 {
     let mut d: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
     if d.is_empty() {
@@ -524,7 +524,7 @@ fn offset_cost(
     (n > 0).then(|| ((s / n as f64).sqrt(), n))
 }
 
-/// Estimates the offset [s] minimising the RMS 3D error after `alignment` (`se3` for
+/// Estimates the offset \[s\] minimising the RMS 3D error after `alignment` (`se3` for
 /// the alignments anchored on one or two samples): a grid at the estimate's median
 /// sample period over `guess +- max_abs` on at most 600 of the estimate's samples, among
 /// offsets associating at least half as many samples as the best-covered offset; then
@@ -542,11 +542,11 @@ fn estimate_offset(
     Ok(search.golden(best, most))
 }
 
-/// Costs of candidate offsets [s]: (offset, RMS 3D error and associated samples).
+/// Costs of candidate offsets \[s\]: (offset, RMS 3D error and associated samples).
 type OffsetGrid = Vec<(f64, Option<(f64, usize)>)>;
 
 /// A time-offset search of [`estimate_offset`]: both trajectories, the alignment whose
-/// RMS error it minimises and the grid step (the estimate's median period [s]).
+/// RMS error it minimises and the grid step (the estimate's median period \[s\]).
 struct OffsetSearch<'a> {
     est: &'a Trajectory,
     truth: &'a Trajectory,
@@ -620,7 +620,7 @@ impl<'a> OffsetSearch<'a> {
         Ok((best, most))
     }
 
-    /// RMS 3D error at offset `o` [s]; infinite when it associates fewer than half of
+    /// RMS 3D error at offset `o` \[s\]; infinite when it associates fewer than half of
     /// `most` samples.
     fn cost(&self, o: f64, most: usize) -> f64 {
         offset_cost(self.est, self.truth, o, self.alignment)
@@ -793,8 +793,8 @@ fn clock_offset(
 }
 
 /// Absolute position errors of aligned estimate positions against their truth (NaN
-/// truth rows left out): per sample 3D and 2D [m], and the sums of pyshoe's per-sample
-/// RMS over the axes (2D and 3D) [m].
+/// truth rows left out): per sample 3D and 2D \[m\], and the sums of pyshoe's per-sample
+/// RMS over the axes (2D and 3D) \[m\].
 struct Ape {
     d3: Vec<f64>,
     d2: Vec<f64>,

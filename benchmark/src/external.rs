@@ -28,16 +28,16 @@ pub fn read_external(e: &ExternalTrajectory, trial: &str) -> Result<Trajectory, 
     Ok(traj)
 }
 
-/// Grid step of the clock offset search [s].
+/// Grid step of the clock offset search \[s\].
 const OFFSET_STEP_S: f64 = 0.01;
-/// Sampling step of the speed profiles [s].
+/// Sampling step of the speed profiles \[s\].
 const PROFILE_STEP_S: f64 = 0.05;
-/// Half-width of the central difference giving the horizontal speed [s]: about a stride,
+/// Half-width of the central difference giving the horizontal speed \[s\]: about a stride,
 /// so the profile is the speed envelope (stand-stills, turns, changes of pace) rather
 /// than the periodic swing of the foot, which would match at a shift of one stride too.
 const SPEED_HALF_S: f64 = 0.5;
 
-/// Horizontal speed [m/s] of `traj` at `t`, central difference over `SPEED_HALF_S`.
+/// Horizontal speed \[m/s\] of `traj` at `t`, central difference over `SPEED_HALF_S`.
 fn speed_at(traj: &Trajectory, t: f64) -> f64 {
     let a = position_at(traj, t - SPEED_HALF_S);
     let b = position_at(traj, t + SPEED_HALF_S);

@@ -105,20 +105,20 @@ pub struct LoopScore {
     pub end_point: Option<EndPointScore>,
 }
 
-/// The estimated path length [m] over which the initial heading of a trajectory is
+/// The estimated path length \[m\] over which the initial heading of a trajectory is
 /// measured (end points given by their offset): about two strides.
 pub const HEADING_PATH_M: f64 = 3.0;
 
-/// How far [m] the length of `end_offset_m` and `end_distance_m` may differ when a
+/// How far \[m\] the length of `end_offset_m` and `end_distance_m` may differ when a
 /// manifest gives both.
 pub const END_AGREEMENT_M: f64 = 0.01;
 
 /// A trial's known end point relative to its start (end-point ground truth).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct EndPoint {
-    /// Horizontal straight-line distance `d` [m] from the start to the end point, > 0.
+    /// Horizontal straight-line distance `d` \[m\] from the start to the end point, > 0.
     pub distance_m: f64,
-    /// The end point `r` [m] in the start's frame when known: x along the initial
+    /// The end point `r` \[m\] in the start's frame when known: x along the initial
     /// heading (the direction of the first steps), y to its left (z-up); `|r| = d`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub offset_m: Option<[f64; 2]>,
@@ -127,28 +127,28 @@ pub struct EndPoint {
 /// End-point scores of one trajectory (horizontal, metres).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct EndPointScore {
-    /// The given straight-line distance `d` [m] from start to end.
+    /// The given straight-line distance `d` \[m\] from start to end.
     pub end_distance_m: f64,
-    /// The estimated straight-line distance `|p_end - p_start|` [m] (horizontal).
+    /// The estimated straight-line distance `|p_end - p_start|` \[m\] (horizontal).
     pub estimated_distance_m: f64,
-    /// `| |p_end - p_start| - d |` [m]: a lower bound of the end-point error (the only
+    /// `| |p_end - p_start| - d |` \[m\]: a lower bound of the end-point error (the only
     /// error the distance alone shows; a wrong heading does not change it).
     pub end_error_lower_bound_m: f64,
     /// [`EndPointScore::end_error_lower_bound_m`] in % of the route length, or of the
     /// estimated path length (the loop score's `percent_of`).
     pub end_error_lower_bound_pct: f64,
-    /// The given end point `r` [m] in the start's frame, when known.
+    /// The given end point `r` \[m\] in the start's frame, when known.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub end_offset_m: Option<[f64; 2]>,
-    /// The estimated initial heading `psi` [rad] (trajectory frame, counter-clockwise
+    /// The estimated initial heading `psi` \[rad\] (trajectory frame, counter-clockwise
     /// from x): direction of the displacement from the start to the first point
     /// [`HEADING_PATH_M`] of path later; with `end_offset_m` only.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub initial_heading_rad: Option<f64>,
-    /// The estimated end point `R(-psi) (p_end - p_start)` [m] in the start's frame.
+    /// The estimated end point `R(-psi) (p_end - p_start)` \[m\] in the start's frame.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub estimated_offset_m: Option<[f64; 2]>,
-    /// End-point error `|R(-psi) (p_end - p_start) - r|` [m], with `end_offset_m` only.
+    /// End-point error `|R(-psi) (p_end - p_start) - r|` \[m\], with `end_offset_m` only.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub end_error_m: Option<f64>,
     /// [`EndPointScore::end_error_m`] in % (same base as the lower bound's).
@@ -280,7 +280,7 @@ pub(crate) fn end_point_csv(e: Option<&EndPointScore>) -> String {
     cells.iter().map(|c| format!("{},", f(*c))).collect()
 }
 
-/// Heading [rad] of the horizontal displacement from `p_start` to the position
+/// Heading \[rad\] of the horizontal displacement from `p_start` to the position
 /// [`HEADING_PATH_M`] of estimated path after the window's start.
 fn initial_heading(
     traj: &Trajectory,

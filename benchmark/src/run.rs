@@ -96,7 +96,7 @@ pub struct TrialResult {
     pub clock_mode: ClockMode,
     /// The marker visits on the IMU clock.
     pub visits: Vec<Visit>,
-    /// SVM accuracy [%] of the filtered walk/run output against the trial's true motion
+    /// SVM accuracy \[%\] of the filtered walk/run output against the trial's true motion
     /// per marker segment (between the first and last visit), when a model was given.
     pub svm_accuracy: Option<f64>,
     /// Per variant, in campaign order.
@@ -128,7 +128,7 @@ pub struct LoopSummaryRow {
     pub trials: usize,
     /// Mean loop-closure error \[m\] (horizontal).
     pub loop_closure_m: f64,
-    /// Mean loop-closure error [%] of the route length, or of the estimated path length
+    /// Mean loop-closure error \[%\] of the route length, or of the estimated path length
     /// when a trial gives no route length (see `percent_of`).
     pub loop_closure_pct: f64,
     /// `route_length` when every trial gave its route length, else
@@ -139,10 +139,10 @@ pub struct LoopSummaryRow {
     /// Mean estimated path length minus route length \[m\], over the trials with a route
     /// length.
     pub path_length_error_m: Option<f64>,
-    /// Mean end-point error [m], over the end-point trials giving their end offset.
+    /// Mean end-point error \[m\], over the end-point trials giving their end offset.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub end_error_m: Option<f64>,
-    /// Mean lower bound of the end-point error [m] (`| |p_end - p_start| - d |`), over
+    /// Mean lower bound of the end-point error \[m\] (`| |p_end - p_start| - d |`), over
     /// the end-point trials.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub end_error_lower_bound_m: Option<f64>,
@@ -258,7 +258,7 @@ struct Run {
     traj: Trajectory,
     /// Share of zero-velocity samples (footmark's INS).
     share: Option<f64>,
-    /// Offset added to an external trajectory's clock [s].
+    /// Offset added to an external trajectory's clock \[s\].
     offset_s: Option<f64>,
 }
 
@@ -614,7 +614,7 @@ fn check_trial_motions(c: &Campaign) -> Result<(), BenchError> {
 }
 
 /// Per-sample threshold from the true motion of the marker segment each time stamp `t`
-/// [s] falls in (segments start at the trigger `presses` [s], same clock; before the first
+/// \[s\] falls in (segments start at the trigger `presses` \[s\], same clock; before the first
 /// press the first segment, after the last the last one).
 fn oracle_gamma(t: &[f64], presses: &[f64], motion: Motion, walk: f64, run: f64) -> Vec<f64> {
     t.iter()
@@ -625,7 +625,7 @@ fn oracle_gamma(t: &[f64], presses: &[f64], motion: Motion, walk: f64, run: f64)
         .collect()
 }
 
-/// SVM accuracy [%]: the filtered run flag of each sample between the first and last
+/// SVM accuracy \[%\]: the filtered run flag of each sample between the first and last
 /// visit against the true class of its marker segment.
 fn svm_accuracy(
     log: &ImuLog,
@@ -871,9 +871,9 @@ struct Scoring<'a> {
     t: &'a TrialSpec,
     loop_window: Option<&'a LoopWindow>,
     visits: &'a [Visit],
-    /// Route length between the first and last visit [m].
+    /// Route length between the first and last visit \[m\].
     path_length: f64,
-    /// Decimation of the kept tracks [samples].
+    /// Decimation of the kept tracks \[samples\].
     step: usize,
     tracks: bool,
 }

@@ -171,7 +171,7 @@ pub fn route_distances(visited: &[Vector3<f64>], route: Option<&[[f64; 2]]>) -> 
     d
 }
 
-/// Arc length [m] along the polyline of the point of the polyline nearest to `p` (xy).
+/// Arc length \[m\] along the polyline of the point of the polyline nearest to `p` (xy).
 fn arc_length_on(route: &[[f64; 2]], p: &Vector3<f64>) -> f64 {
     let mut best = (f64::INFINITY, 0.0);
     let mut s0 = 0.0;
@@ -270,14 +270,14 @@ pub fn estimate_clock(
 }
 
 /// The presses, the reference path and the visits' route fractions of a clock estimate,
-/// with the offsets [s] that keep every press inside the log.
+/// with the offsets \[s\] that keep every press inside the log.
 struct ClockFit<'a> {
     /// Press times [s, trigger clock], at least 3.
     presses: &'a [f64],
     path: &'a PathLength,
     /// Route distance of each visit as a fraction of the last one's.
     frac: Vec<f64>,
-    /// Smallest and largest offset [s] keeping the first and last press in the log.
+    /// Smallest and largest offset \[s\] keeping the first and last press in the log.
     lo: f64,
     hi: f64,
 }
@@ -369,7 +369,7 @@ impl<'a> ClockFit<'a> {
         Ok(best)
     }
 
-    /// Per press, the IMU time [s] at which the path under `m` has covered the press's
+    /// Per press, the IMU time \[s\] at which the path under `m` has covered the press's
     /// route fraction of its length between the first and the last press.
     fn matched(&self, m: &ClockModel) -> Vec<f64> {
         let n = self.presses.len();
@@ -403,7 +403,7 @@ impl<'a> ClockFit<'a> {
         model
     }
 
-    /// Median absolute difference [s] between mapped presses and matched times.
+    /// Median absolute difference \[s\] between mapped presses and matched times.
     fn residual(&self, model: &ClockModel) -> f64 {
         let tau = self.matched(model);
         let res: Vec<f64> = self

@@ -233,7 +233,7 @@ fn external_clock_offset_is_estimated() {
     assert!(e.contains("check the variant's clock"), "{e}");
 }
 
-/// IMU CSV without its time column (`ax..gz` only) and the rate [Hz] of its samples.
+/// IMU CSV without its time column (`ax..gz` only) and the rate \[Hz\] of its samples.
 fn strip_time(src: &Path, dst: &Path) -> f64 {
     let text = std::fs::read_to_string(src).unwrap();
     let mut out = String::from("ax,ay,az,gx,gy,gz\n");
@@ -449,7 +449,7 @@ fn subject_block(c: &Campaign) -> String {
 }
 
 /// footmark trajectory CSV `t,x,y,z` of the simulator's true sensor positions (on the
-/// IMU's time stamps), plus `jump` [m] from sample `from` on.
+/// IMU's time stamps), plus `jump` \[m\] from sample `from` on.
 fn write_truth(sim: &footmark_sim::SimTrial, dst: &Path, from: usize, jump: [f64; 2]) {
     let mut out = String::from("t,x,y,z\n");
     let p = sim.log.truth().unwrap();

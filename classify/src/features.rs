@@ -1,12 +1,12 @@
 //! Features of one window and their normalisation.
 //!
 //! - [`FeatureKind::Paper`]: the paper's `d_i = [a_k, w_k, ..., a_(k+K-1), w_(k+K-1)]`
-//!   (specific force [m/s^2] then angular rate [rad/s], sensor frame), 6K values, each
+//!   (specific force \[m/s^2\] then angular rate \[rad/s\], sensor frame), 6K values, each
 //!   channel z-scored by a [`Normaliser`] fitted on the training windows.
 //! - [`FeatureKind::UnitVectors`]: pyshoe's variant: each 3-vector a_k and w_k scaled to
 //!   unit length (dimensionless), 6K values, no further normalisation.
 //! - [`FeatureKind::Stats`]: rotation-invariant statistics and spectral band energies of
-//!   |a| [m/s^2] and |w| [rad/s] (independent of how the sensor is mounted), z-scored.
+//!   |a| \[m/s^2\] and |w| \[rad/s\] (independent of how the sensor is mounted), z-scored.
 
 use super::matrix::FeatureMatrix;
 use nalgebra::Vector3;
@@ -157,7 +157,7 @@ impl FeatureKind {
 }
 
 /// Mean, std, min, max, 10/50/90th percentiles, mean |difference| [unit/sample], RMS,
-/// dominant frequency [Hz], and the share of the (mean-removed) spectral energy in each
+/// dominant frequency \[Hz\], and the share of the (mean-removed) spectral energy in each
 /// of [`STATS_BANDS_HZ`] (plain DFT).
 fn series_stats(x: &[f64], rate_hz: f64, out: &mut Vec<f64>) {
     let n = x.len();

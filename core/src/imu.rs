@@ -56,11 +56,11 @@ pub enum ImuError {
     },
 }
 
-/// Largest specific-force component any accelerometer reports [m/s^2] (about 1,000 g;
+/// Largest specific-force component any accelerometer reports \[m/s^2\] (about 1,000 g;
 /// shock sensors aside, MEMS ranges end at 400 g). Larger values are rejected.
 pub const ACCEL_LIMIT: f64 = 1e4;
 
-/// Largest angular-rate component any gyroscope reports [rad/s] (MEMS ranges end near
+/// Largest angular-rate component any gyroscope reports \[rad/s\] (MEMS ranges end near
 /// 70 rad/s; this leaves room for deg/s read as rad/s, which is flagged as a warning).
 pub const GYRO_LIMIT: f64 = 1e4;
 
@@ -198,8 +198,8 @@ pub struct RestForce {
 /// Inertial samples of one sensor, validated on construction.
 ///
 /// - `t`: time stamps \[s\], strictly increasing, finite.
-/// - `accel`: specific force [m/s^2] in the sensor (body) frame, finite.
-/// - `gyro`: angular rate [rad/s] in the sensor (body) frame, finite.
+/// - `accel`: specific force \[m/s^2\] in the sensor (body) frame, finite.
+/// - `gyro`: angular rate \[rad/s\] in the sensor (body) frame, finite.
 /// - `truth`: optional motion-capture positions \[m\] of the foot, one per sample, in the
 ///   capture system's frame; a NaN row marks a capture dropout (never infinite).
 #[derive(Debug, Clone, PartialEq)]
@@ -284,12 +284,12 @@ impl ImuLog {
         &self.t
     }
 
-    /// Specific force [m/s^2], sensor frame.
+    /// Specific force \[m/s^2\], sensor frame.
     pub fn accel(&self) -> &[Vector3<f64>] {
         &self.accel
     }
 
-    /// Angular rate [rad/s], sensor frame.
+    /// Angular rate \[rad/s\], sensor frame.
     pub fn gyro(&self) -> &[Vector3<f64>] {
         &self.gyro
     }

@@ -27,9 +27,9 @@ pub struct Table2Row {
     pub subject: String,
     /// Number of trials averaged.
     pub trials: usize,
-    /// SVM classification accuracy [%] (None without a classifier).
+    /// SVM classification accuracy \[%\] (None without a classifier).
     pub svm_accuracy: Option<f64>,
-    /// Mean error [m] of each variant ([`Table2::variants`] order; None where no trial of
+    /// Mean error \[m\] of each variant ([`Table2::variants`] order; None where no trial of
     /// the subject was scored).
     pub errors_m: Vec<Option<f64>>,
 }
@@ -38,9 +38,9 @@ pub struct Table2Row {
 /// mean over subjects of the per-subject means).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Table2Block {
-    /// Mean SVM accuracy [%].
+    /// Mean SVM accuracy \[%\].
     pub svm_accuracy: Option<f64>,
-    /// Mean error [m] of each variant ([`Table2::variants`] order).
+    /// Mean error \[m\] of each variant ([`Table2::variants`] order).
     pub errors_m: Vec<Option<f64>>,
     /// Per subject, sorted by id.
     pub per_subject: Vec<Table2Row>,
@@ -77,15 +77,15 @@ impl Table2Block {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Table2Metric {
-    /// The paper's furthest-point 2D error [m] (marker campaigns).
+    /// The paper's furthest-point 2D error \[m\] (marker campaigns).
     #[default]
     FurthestPoint,
-    /// The horizontal loop-closure error [m] (loop campaigns).
+    /// The horizontal loop-closure error \[m\] (loop campaigns).
     LoopClosure,
-    /// The horizontal end-point error [m] (end-point campaigns giving every end point's
+    /// The horizontal end-point error \[m\] (end-point campaigns giving every end point's
     /// offset from the start).
     EndPoint,
-    /// The end-distance error [m], a lower bound of the end-point error (end-point
+    /// The end-distance error \[m\], a lower bound of the end-point error (end-point
     /// campaigns giving only the distance of some end points from the start).
     EndDistance,
 }
@@ -248,7 +248,7 @@ impl Table2 {
         s
     }
 
-    /// Markdown table (accuracy to 2 decimals [%], errors to 2 decimals [m]; means bold,
+    /// Markdown table (accuracy to 2 decimals \[%\], errors to 2 decimals \[m\]; means bold,
     /// the lowest error of each row in italics) with the alignment in the caption.
     pub fn to_markdown(&self) -> String {
         let mut s = format!(
@@ -418,13 +418,13 @@ pub struct Table2V1 {
 /// A block of [`Table2V1`].
 #[derive(Debug, Clone, PartialEq, serde::Deserialize)]
 pub struct Table2BlockV1 {
-    /// Mean SVM accuracy [%].
+    /// Mean SVM accuracy \[%\].
     pub svm_accuracy: Option<f64>,
-    /// Mean error [m], gamma_walk.
+    /// Mean error \[m\], gamma_walk.
     pub gamma_walk: Option<f64>,
-    /// Mean error [m], gamma_run.
+    /// Mean error \[m\], gamma_run.
     pub gamma_run: Option<f64>,
-    /// Mean error [m], gamma_adapt.
+    /// Mean error \[m\], gamma_adapt.
     pub gamma_adapt: Option<f64>,
     /// Per subject.
     pub per_subject: Vec<Table2RowV1>,
@@ -437,13 +437,13 @@ pub struct Table2RowV1 {
     pub subject: String,
     /// Number of trials averaged.
     pub trials: usize,
-    /// SVM classification accuracy [%].
+    /// SVM classification accuracy \[%\].
     pub svm_accuracy: Option<f64>,
-    /// Mean error [m], gamma_walk.
+    /// Mean error \[m\], gamma_walk.
     pub gamma_walk: Option<f64>,
-    /// Mean error [m], gamma_run.
+    /// Mean error \[m\], gamma_run.
     pub gamma_run: Option<f64>,
-    /// Mean error [m], gamma_adapt.
+    /// Mean error \[m\], gamma_adapt.
     pub gamma_adapt: Option<f64>,
 }
 

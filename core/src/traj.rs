@@ -5,14 +5,14 @@ use nalgebra::{UnitQuaternion, Vector3};
 /// One navigation state of the foot-mounted IMU.
 ///
 /// - `p`: position \[m\] in the navigation frame (z-up).
-/// - `v`: velocity [m/s] in the navigation frame.
+/// - `v`: velocity \[m/s\] in the navigation frame.
 /// - `q`: attitude, a Hamilton unit quaternion rotating body (sensor) vectors into the
 ///   navigation frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NavState {
     /// Position \[m\], navigation frame (z-up).
     pub p: Vector3<f64>,
-    /// Velocity [m/s], navigation frame.
+    /// Velocity \[m/s\], navigation frame.
     pub v: Vector3<f64>,
     /// Attitude: Hamilton unit quaternion, body to navigation frame.
     pub q: UnitQuaternion<f64>,

@@ -8,7 +8,7 @@ use serde_json::Value;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-/// A wandering foot-like track [m] at time `t` [s]: forward motion with a step rhythm.
+/// A wandering foot-like track \[m\] at time `t` \[s\]: forward motion with a step rhythm.
 fn truth_at(t: f64) -> Vector3<f64> {
     let step = 0.3 * (t * 2.0 * std::f64::consts::PI * 0.9).sin();
     Vector3::new(

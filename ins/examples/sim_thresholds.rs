@@ -16,7 +16,7 @@ use footmark_ins::eval::{armse, pyshoe_align, Dims};
 use footmark_sim::{vicon_session, MotionType, SensorModel, SimOptions, Subject};
 use rayon::prelude::*;
 
-/// (name, sigma_a [m/s^2], sigma_w [rad/s], accel bias [m/s^2], gyro bias [rad/s]).
+/// (name, sigma_a \[m/s^2\], sigma_w \[rad/s\], accel bias \[m/s^2\], gyro bias \[rad/s\]).
 const GRADES: [(&str, f64, f64, f64, f64); 4] = [
     ("tactical", 0.001, 0.0001, 0.002, 0.0002),
     ("industrial", 0.005, 0.0005, 0.01, 0.001),

@@ -5,14 +5,14 @@
 //! - the forward and RTS 2D ARMSE;
 //! - the heading error per stride: for consecutive stance midpoints whose true xy
 //!   displacement is at least 0.2 m, the signed angle from the estimated to the true
-//!   displacement; its least-squares line against time (drift rate [deg/s]);
+//!   displacement; its least-squares line against time (drift rate \[deg/s\]);
 //! - two diagnostic tracks that use the truth (labelled oracle, never a setting): the
 //!   estimate rebuilt stride by stride with each stride's heading error removed
 //!   ("heading oracle"), and with only the fitted linear heading drift removed
 //!   ("linear-drift oracle");
-//! - the leading stance (samples, s) and its mean angular rate along gravity [deg/s],
+//! - the leading stance (samples, s) and its mean angular rate along gravity \[deg/s\],
 //!   what an initial-stand-still gyro bias would remove; the net and total yaw turned
-//!   [deg]; the error on stance and on swing samples;
+//!   \[deg\]; the error on stance and on swing samples;
 //! - oracles (truth used, diagnostics only): the best constant rotation of the aligned
 //!   track, the least-squares rotation + scale about the start and scale alone (the
 //!   per-trial alignment angle, extra rotation and scale on stderr).

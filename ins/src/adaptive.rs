@@ -212,7 +212,7 @@ impl<'m> StreamingClassifier<'m> {
         self.feed.k() as f64 / 2.0 + (self.params.filter.w_s * self.params.hop) as f64
     }
 
-    /// Feeds one sample: specific force [m/s^2] and angular rate [rad/s], sensor frame,
+    /// Feeds one sample: specific force \[m/s^2\] and angular rate \[rad/s\], sensor frame,
     /// at the model's rate.
     pub fn push(
         &mut self,

@@ -20,14 +20,14 @@
 //! # fn main() -> Result<(), Box<dyn std::error::Error>> {
 //! # let shared = footmark_testdata::shared_dir();
 //! # let out = tempfile::tempdir()?;
-//! // a pyshoe .mat or a CSV (t, ax, ay, az [m/s^2], gx, gy, gz [rad/s], body frame)
+//! // a pyshoe .mat or a CSV (t, ax, ay, az \[m/s^2\], gx, gy, gz \[rad/s\], body frame)
 //! let file = shared.join("data/pyshoe-vicon/2017-11-22-11-22-03.mat");
 //! let log = footmark_io::read_imu(&file, &footmark_io::CsvOptions::default())?;
 //! // the paper's SHOE (W = 5 samples) against gamma = 1e7: statistic and flags per sample
 //! let found = Detector::paper().detect(&log, &Threshold::Fixed(1e7))?;
 //! // footmark's EKF with a zero-velocity update at every flagged sample
 //! let traj = ekf::run(&log, &found.zv, &ekf::EkfConfig::default())?;
-//! // t, position [m], velocity [m/s] (navigation frame, z-up), attitude quaternion
+//! // t, position \[m\], velocity \[m/s\] (navigation frame, z-up), attitude quaternion
 //! footmark_io::write_trajectory(&out.path().join("traj.csv"), &traj)?;
 //! # assert_eq!(traj.len(), log.len());
 //! # let end = traj.states.last().unwrap().p;

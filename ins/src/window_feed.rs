@@ -6,7 +6,7 @@ use footmark_classify::{Model, ModelError};
 use nalgebra::Vector3;
 use std::collections::VecDeque;
 
-/// The last K samples of specific force [m/s^2] and angular rate [rad/s] (sensor frame),
+/// The last K samples of specific force \[m/s^2\] and angular rate \[rad/s\] (sensor frame),
 /// and which of the model's classes count as running.
 pub(crate) struct WindowFeed<'m> {
     model: &'m Model,
@@ -45,7 +45,7 @@ impl<'m> WindowFeed<'m> {
         }
     }
 
-    /// Window length K [samples].
+    /// Window length K \[samples\].
     pub fn k(&self) -> usize {
         self.k
     }

@@ -6,7 +6,7 @@ use footmark_ins::eval::{armse, pyshoe_align, Dims};
 use footmark_sim::{vicon_session, MotionType, SensorModel, SimOptions, Subject};
 use nalgebra::Vector3;
 
-/// Length [m] of the polyline through every 10th position (0.1 s at 100 Hz), so the small
+/// Length \[m\] of the polyline through every 10th position (0.1 s at 100 Hz), so the small
 /// jumps of the zero-velocity updates do not count.
 fn path_length(p: &[Vector3<f64>]) -> f64 {
     let d: Vec<_> = p.iter().step_by(10).collect();

@@ -62,7 +62,7 @@ fn simulated_walk(seed: u64) -> (ImuLog, Vec<bool>, Vec<Vector3<f64>>, f64, Vec<
     )
 }
 
-/// Mean 3D position error [m] and mean absolute height error [m] against the truth, both
+/// Mean 3D position error \[m\] and mean absolute height error \[m\] against the truth, both
 /// tracks taken relative to their first sample.
 fn errors(est: &[NavState], truth: &[Vector3<f64>]) -> (f64, f64) {
     let (p0, t0) = (est[0].p, truth[0]);
@@ -78,7 +78,7 @@ fn errors(est: &[NavState], truth: &[Vector3<f64>]) -> (f64, f64) {
     )
 }
 
-/// Mean 3D and height error [m] of each sample relative to the error at the last
+/// Mean 3D and height error \[m\] of each sample relative to the error at the last
 /// zero-velocity sample before it (the drift between stances).
 fn swing_drift(est: &[NavState], truth: &[Vector3<f64>], zv: &[bool]) -> (f64, f64) {
     let mut anchor = est[0].p - truth[0];
@@ -96,7 +96,7 @@ fn swing_drift(est: &[NavState], truth: &[Vector3<f64>], zv: &[bool]) -> (f64, f
     (s3 / n, sz / n)
 }
 
-/// Mean velocity error [m/s], tilt (roll/pitch) error [rad] and yaw error [rad] against
+/// Mean velocity error \[m/s\], tilt (roll/pitch) error \[rad\] and yaw error \[rad\] against
 /// the true states.
 fn state_errors(est: &[NavState], truth: &[NavState]) -> (f64, f64, f64) {
     let n = est.len() as f64;

@@ -94,7 +94,7 @@ pub struct CsvOptions {
     pub sensor: Option<String>,
 }
 
-/// Standard gravity [m/s^2] used for `g` units (footmark-core's
+/// Standard gravity \[m/s^2\] used for `g` units (footmark-core's
 /// `footmark_core::units::STANDARD_GRAVITY`, re-exported).
 pub use footmark_core::units::STANDARD_GRAVITY;
 
@@ -154,7 +154,7 @@ const POS_PREFIX: &[&str] = &[
     "p", "pos", "position", "gt", "gtpos", "truth", "mocap", "vicon",
 ];
 
-/// Splits "acc_x [m/s^2]" into ("accx", Some("m/s^2")).
+/// Splits "acc_x \[m/s^2\]" into ("accx", Some("m/s^2")).
 fn normalise(h: &str) -> (String, Option<String>) {
     let mut unit = None;
     let mut name = h.trim().to_string();

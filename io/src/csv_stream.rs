@@ -13,17 +13,17 @@ use nalgebra::Vector3;
 use std::io::{BufRead, BufReader, Read};
 use std::path::{Path, PathBuf};
 
-/// Consecutive samples of a [`CsvStream`]: time \[s\], specific force [m/s^2] and angular
-/// rate [rad/s] in the sensor frame, SI units after the header's or the options' units.
+/// Consecutive samples of a [`CsvStream`]: time \[s\], specific force \[m/s^2\] and angular
+/// rate \[rad/s\] in the sensor frame, SI units after the header's or the options' units.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct SampleBlock {
     /// Index of the first sample in the whole stream (0-based).
     pub first_index: usize,
     /// Sample times \[s\], one per sample.
     pub t: Vec<f64>,
-    /// Specific force [m/s^2] in the body frame (sensor axes), one per sample.
+    /// Specific force \[m/s^2\] in the body frame (sensor axes), one per sample.
     pub accel: Vec<Vector3<f64>>,
-    /// Angular rate [rad/s] in the body frame (sensor axes), one per sample.
+    /// Angular rate \[rad/s\] in the body frame (sensor axes), one per sample.
     pub gyro: Vec<Vector3<f64>>,
     /// Truth positions \[m\] when the file has them (NaN rows: dropouts), else empty.
     pub truth: Vec<Vector3<f64>>,

@@ -97,7 +97,7 @@ impl Arrays<'_> {
     }
 }
 
-/// Reads a pyshoe trial: `imu` (N x 6: specific force [m/s^2] then angular rate [rad/s],
+/// Reads a pyshoe trial: `imu` (N x 6: specific force \[m/s^2\] then angular rate \[rad/s\],
 /// sensor frame), `ts` (1 x N or N x 1 \[s\]), optional `gt` (N x 3 \[m\]; or M x 3 with
 /// `gt_idx`), `zv_*` flags, `G_*` thresholds and `trial_error`.
 pub fn read_pyshoe_mat(path: &Path) -> Result<PyshoeTrial, ReadError> {
@@ -202,7 +202,7 @@ fn check_classes(path: &Path, classes: &BTreeMap<String, (u8, bool)>) -> Result<
 }
 
 impl Arrays<'_> {
-    /// `ts` [s], specific force [m/s^2] and angular rate [rad/s] of `imu` (N x 6).
+    /// `ts` \[s\], specific force \[m/s^2\] and angular rate \[rad/s\] of `imu` (N x 6).
     #[allow(clippy::type_complexity)]
     fn imu(&self) -> Result<(Vec<f64>, Vec<Vector3<f64>>, Vec<Vector3<f64>>), ReadError> {
         let (r, c, imu) = self.require("imu")?;
@@ -227,7 +227,7 @@ impl Arrays<'_> {
         Ok((ts, accel, gyro))
     }
 
-    /// `gt` [m] for `n` samples: dense (one row per sample) or sparse (with `gt_idx`).
+    /// `gt` \[m\] for `n` samples: dense (one row per sample) or sparse (with `gt_idx`).
     #[allow(clippy::type_complexity)]
     fn truth(
         &self,
@@ -325,7 +325,7 @@ impl Arrays<'_> {
     }
 }
 
-/// Sparse ground truth: 0-based sample indices and the positions [m] at them.
+/// Sparse ground truth: 0-based sample indices and the positions \[m\] at them.
 type SparseTruth = (Vec<usize>, Vec<Vector3<f64>>);
 
 /// The 32-bit word at byte `at` of `b` in the file's byte order, if `b` holds it.

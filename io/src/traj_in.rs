@@ -4,17 +4,17 @@
 //!
 //! # Formats
 //! - **TUM** (`.tum`, `.txt`, or any file whose first data line has 8 fields separated by
-//!   white space): `timestamp tx ty tz qx qy qz qw`, time [s], position [m], unit
+//!   white space): `timestamp tx ty tz qx qy qz qw`, time \[s\], position \[m\], unit
 //!   quaternion body to navigation (Hamilton, scalar last as TUM writes it). Lines
 //!   starting with `#` and blank lines are skipped.
 //! - **CSV with a header** (`.csv` and anything else): a header line naming the columns,
 //!   comma separated. Positions from `x,y,z` (also `px,py,pz`, `tx,ty,tz`, `pos_x,...`,
-//!   `p_x,...`), time [s] from `t` (also `time`, `timestamp`, `ts`, `time_s`) when there
+//!   `p_x,...`), time \[s\] from `t` (also `time`, `timestamp`, `ts`, `time_s`) when there
 //!   is one, else from [`TrajReadOptions::rate_hz`] (`t_i = i / rate`). Velocity `vx,vy,vz`
-//!   [m/s] and attitude `qw,qx,qy,qz` are read when all their columns are present; other
+//!   \[m/s\] and attitude `qw,qx,qy,qz` are read when all their columns are present; other
 //!   columns are ignored. footmark's own CSV (`t,px,py,pz,vx,vy,vz,qw,qx,qy,qz`) is this
 //!   layout. Lines starting with `#` before the header and blank lines are skipped.
-//! - **pyshoe `.mat`**: `gt` (N x 3 [m], one row per IMU sample) at the times `ts` [s].
+//! - **pyshoe `.mat`**: `gt` (N x 3 \[m\], one row per IMU sample) at the times `ts` \[s\].
 //!   Rows that are NaN (capture dropouts) are kept as NaN positions; scorers skip them.
 //!
 //! # Frames
@@ -168,7 +168,7 @@ pub struct TrajReadOptions {
 /// A trajectory read from a file, in footmark's navigation frame (z-up).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ExternalTrajectory {
-    /// Times \[s\] (file clock) and states: positions \[m\]; velocities [m/s] (zero when the
+    /// Times \[s\] (file clock) and states: positions \[m\]; velocities \[m/s\] (zero when the
     /// file has none); attitudes body to navigation (identity when the file has none).
     pub traj: Trajectory,
     /// The layout read.
@@ -610,7 +610,7 @@ impl CsvColumns {
 enum Clock {
     /// A column (its index).
     Column(usize),
-    /// A sample rate [Hz]: `t_i = i / rate`.
+    /// A sample rate \[Hz\]: `t_i = i / rate`.
     Rate(f64),
 }
 

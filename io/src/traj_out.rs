@@ -35,7 +35,7 @@ pub fn write_trajectory(path: &Path, traj: &Trajectory) -> std::io::Result<()> {
     write_as(path, TrajectoryFormat::from_path(path), traj)
 }
 
-/// Writes `t,px,py,pz,vx,vy,vz,qw,qx,qy,qz` rows (time \[s\], position \[m\], velocity [m/s],
+/// Writes `t,px,py,pz,vx,vy,vz,qw,qx,qy,qz` rows (time \[s\], position \[m\], velocity \[m/s\],
 /// navigation frame z-up; quaternion body to navigation, Hamilton), atomically, numbers in
 /// shortest round-trip form.
 pub fn write_trajectory_csv(path: &Path, traj: &Trajectory) -> std::io::Result<()> {

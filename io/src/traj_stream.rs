@@ -17,7 +17,7 @@ use std::path::Path;
 pub struct StateBlock {
     /// State times \[s\], one per state.
     pub t: Vec<f64>,
-    /// Navigation states (position \[m\], velocity [m/s], attitude; navigation frame z-up,
+    /// Navigation states (position \[m\], velocity \[m/s\], attitude; navigation frame z-up,
     /// gravity along -z), one per time.
     pub states: Vec<NavState>,
 }

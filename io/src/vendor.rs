@@ -30,7 +30,7 @@ pub enum Convention {
     /// footmark's plain CSV (angular rate in rad/s unless the header says otherwise),
     /// whatever the file looks like.
     Footmark,
-    /// gaitmap's: `acc_x..z` [m/s^2], `gyr_x..z` [deg/s] (no unit in the names), time
+    /// gaitmap's: `acc_x..z` \[m/s^2\], `gyr_x..z` \[deg/s\] (no unit in the names), time
     /// in samples (so a rate is needed unless a time column in s is present).
     Gaitmap,
 }
@@ -324,7 +324,7 @@ fn gyro_scale(opts: &CsvOptions, default: GyroUnit) -> f64 {
     opts.gyro_unit.unwrap_or(default).to_si()
 }
 
-/// The rate [Hz] of an Xsens preamble line such as `// Update Rate: 100.0Hz`.
+/// The rate \[Hz\] of an Xsens preamble line such as `// Update Rate: 100.0Hz`.
 fn preamble_rate(line: &str) -> Option<f64> {
     let l = line.trim_start_matches('/').trim().to_ascii_lowercase();
     let rest = ["update rate", "sample rate", "output rate", "sampling rate"]
@@ -370,7 +370,7 @@ fn plan_xsens(path: &Path, lines: &[(u64, &str)], opts: &CsvOptions) -> Result<P
     })
 }
 
-/// The rate [Hz] of the `//` preamble (and blank lines) of an Xsens export, if it
+/// The rate \[Hz\] of the `//` preamble (and blank lines) of an Xsens export, if it
 /// names one, and the index of the first line after it.
 fn xsens_preamble(lines: &[(u64, &str)]) -> (Option<f64>, usize) {
     let mut rate = None;

@@ -354,7 +354,7 @@ impl Bounds {
         }
     }
 
-    /// The view of a top-down map: padded by `frac` (at least `min_pad` [m]) and widened
+    /// The view of a top-down map: padded by `frac` (at least `min_pad` \[m\]) and widened
     /// to equal aspect in a `size` canvas less the axis areas and title.
     pub fn map_view(self, frac: f64, min_pad: f64, size: (u32, u32), axes: (u32, u32)) -> Self {
         let (w, h) = (size.0.saturating_sub(axes.0), size.1.saturating_sub(axes.1));
@@ -464,7 +464,7 @@ impl PointShape {
 }
 
 impl Plot {
-    /// Draws a black point of `shape` at each finite `(x, y)` [m] with its id beside it;
+    /// Draws a black point of `shape` at each finite `(x, y)` \[m\] with its id beside it;
     /// one legend entry `label`.
     pub fn labelled_points<X, Y>(
         &self,

@@ -16,9 +16,9 @@ pub struct SpeedFigure {
     pub trial: String,
     /// Sample times \[s\].
     pub t: Vec<f64>,
-    /// Foot speed [m/s] (NaN = no truth at that sample).
+    /// Foot speed \[m/s\] (NaN = no truth at that sample).
     pub speed_mps: Vec<f64>,
-    /// Zero-velocity (midstance) threshold [m/s]: below it the foot is stationary.
+    /// Zero-velocity (midstance) threshold \[m/s\]: below it the foot is stationary.
     pub speed_threshold_mps: f64,
 }
 

@@ -16,7 +16,7 @@ pub struct SurveyMarker {
     pub id: u32,
     /// Position \[m\] in the map (navigation) frame.
     pub p_nav: Vector3<f64>,
-    /// Covariance of the horizontal (x, y) position [m^2].
+    /// Covariance of the horizontal (x, y) position \[m^2\].
     pub cov_xy: Matrix2<f64>,
 }
 
@@ -117,7 +117,7 @@ impl SurveyMapFigure {
         Ok(plot.finish(self.caption(scale), svg))
     }
 
-    /// Horizontal bounds [m] of the forward and backward markers; an error when there is
+    /// Horizontal bounds \[m\] of the forward and backward markers; an error when there is
     /// no marker or no finite position.
     fn bounds(&self) -> Result<Bounds, ReportError> {
         if self.markers.is_empty() {
@@ -132,7 +132,7 @@ impl SurveyMapFigure {
         Ok(b)
     }
 
-    /// The 1-sigma ellipse of every marker [m], exaggerated `scale` times.
+    /// The 1-sigma ellipse of every marker \[m\], exaggerated `scale` times.
     fn ellipses(&self, scale: f64) -> Result<Vec<Vec<(f64, f64)>>, ReportError> {
         let mut ellipses = Vec::with_capacity(self.markers.len());
         for m in &self.markers {
@@ -171,7 +171,7 @@ impl SurveyMapFigure {
     }
 
     /// Draws the chained path, the ellipses, the markers of both chains, the note and the
-    /// legend in `view` [m].
+    /// legend in `view` \[m\].
     fn draw(
         &self,
         plot: &Plot,

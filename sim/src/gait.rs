@@ -22,7 +22,7 @@ pub const TOE_AHEAD_M: f64 = 0.12;
 const TOE_OFF_RATE_FACTOR: f64 = 1.0;
 /// Pitch rate at heel strike as a multiple of the mean rate of the heel rock.
 const HEEL_STRIKE_RATE_FACTOR: f64 = 1.0;
-/// Time [s] in which the foot's pitch rate would reverse after toe-off (and before heel
+/// Time \[s\] in which the foot's pitch rate would reverse after toe-off (and before heel
 /// strike) at the angular acceleration it has there: the real foot's sagittal rate
 /// crosses zero soon after toe-off and shortly before heel strike, while the foot is
 /// still slow, rather than in mid-swing.
@@ -30,7 +30,7 @@ const PITCH_REVERSAL_S: f64 = 0.05;
 
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Footprint {
-    /// Sensor position at mid-stance [m].
+    /// Sensor position at mid-stance \[m\].
     pub p: Vector3<f64>,
     pub yaw: f64,
     /// Motion of the swing arriving here (the first: of the first leg).
@@ -48,7 +48,7 @@ fn wrap(a: f64) -> f64 {
     x
 }
 
-/// Heading [rad] of leg `i` of `plan`: its facing yaw, else its direction (0 for a
+/// Heading \[rad\] of leg `i` of `plan`: its facing yaw, else its direction (0 for a
 /// vertical or empty leg).
 fn leg_yaw(plan: &PathPlan, i: usize) -> f64 {
     let leg = &plan.legs[i];
@@ -117,9 +117,9 @@ struct Section<'a> {
     yaws: &'a [f64],
     i: usize,
     j: usize,
-    /// Length [m] of each leg of the section.
+    /// Length \[m\] of each leg of the section.
     lens: Vec<f64>,
-    /// Their sum [m].
+    /// Their sum \[m\].
     total: f64,
 }
 
@@ -139,7 +139,7 @@ impl<'a> Section<'a> {
         }
     }
 
-    /// Sensor position [m] at arc length `target` [m] along the section, with the index
+    /// Sensor position \[m\] at arc length `target` \[m\] along the section, with the index
     /// (in the plan) of the leg holding it.
     fn at(&self, target: f64) -> (Vector3<f64>, usize) {
         // Locate the leg containing arc length `target`.
@@ -191,7 +191,7 @@ impl<'a> Section<'a> {
 }
 
 /// Sharp heading reversals: turn on the spot first, at most 90 degrees a step, from the
-/// last footprint of `out` towards `yaw` [rad].
+/// last footprint of `out` towards `yaw` \[rad\].
 fn turn_on_the_spot(out: &mut Vec<Footprint>, yaw: f64, motion: MotionType) {
     if let Some(prev) = out.last().copied() {
         let d = wrap(yaw - prev.yaw);
@@ -240,8 +240,8 @@ pub(crate) enum Kind {
 }
 
 /// The foot's path through a swing: quintic Hermite position and pitch between the
-/// toe-off jets (`pa` [m], `tha` [rad]) and the heel-strike jets (`pb`, `thb`), yaw from
-/// `yaw_a` turning by `dyaw` [rad], plus a height bump of `height` [m].
+/// toe-off jets (`pa` \[m\], `tha` \[rad\]) and the heel-strike jets (`pb`, `thb`), yaw from
+/// `yaw_a` turning by `dyaw` \[rad\], plus a height bump of `height` \[m\].
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct SwingPath {
     pub pa: [Jet; 3],
@@ -253,7 +253,7 @@ pub(crate) struct SwingPath {
     pub height: f64,
 }
 
-/// Foot pose jets: position [m] of the sensor, yaw, pitch and roll [rad] of the foot
+/// Foot pose jets: position \[m\] of the sensor, yaw, pitch and roll \[rad\] of the foot
 /// (`Rz(yaw) Ry(pitch) Rx(roll)`, body -> nav).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Pose {
@@ -274,13 +274,13 @@ pub(crate) struct Pose {
 /// ([`super::GaitParams::swing_wobble_rad_s`]).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Wobble {
-    /// Start and end [s]: of the heel rock and the toe rock (stance), or of the swing.
+    /// Start and end \[s\]: of the heel rock and the toe rock (stance), or of the swing.
     pub t0: f64,
     pub t1: f64,
-    /// Ramp-in and ramp-out durations [s].
+    /// Ramp-in and ramp-out durations \[s\].
     pub ramp_in: f64,
     pub ramp_out: f64,
-    /// Per axis (roll, pitch): angle amplitude [rad], angular frequency [rad/s], phase [rad].
+    /// Per axis (roll, pitch): angle amplitude \[rad\], angular frequency \[rad/s\], phase \[rad\].
     pub axes: [(f64, f64, f64); 2],
     /// Envelope in the middle of `t0..t1` as a share of the envelope at its ends.
     pub mid_share: f64,
@@ -294,8 +294,8 @@ fn smoothstep(u: Jet) -> Jet {
 }
 
 impl Wobble {
-    /// Roll and pitch sinusoids of rate amplitude `rms` [rad/s] each (angle amplitude
-    /// rms / omega), frequencies drawn in `hz` [Hz], phases uniform.
+    /// Roll and pitch sinusoids of rate amplitude `rms` \[rad/s\] each (angle amplitude
+    /// rms / omega), frequencies drawn in `hz` \[Hz\], phases uniform.
     fn draw_axes<R: Rng>(rng: &mut R, rms: f64, hz: std::ops::Range<f64>) -> [(f64, f64, f64); 2] {
         let mut axis = || {
             let om = std::f64::consts::TAU * rng.gen_range(hz.clone());
@@ -305,7 +305,7 @@ impl Wobble {
         [axis(), axis()]
     }
 
-    /// Roll and pitch offsets [rad] at time `t` [s] (zero outside `t0..t1`).
+    /// Roll and pitch offsets \[rad\] at time `t` \[s\] (zero outside `t0..t1`).
     pub fn eval(&self, t: f64) -> (Jet, Jet) {
         if !(t > self.t0 && t < self.t1) {
             return (Jet::default(), Jet::default());
@@ -346,7 +346,7 @@ pub(crate) struct Timeline {
     pub wobbles: Vec<Option<Wobble>>,
     /// Swing wobble per footprint the swing leaves (none for steps on the spot).
     pub swing_wobbles: Vec<Option<Wobble>>,
-    /// Heel-strike impacts: (time of heel strike [s], height [m]), in time order.
+    /// Heel-strike impacts: (time of heel strike \[s\], height \[m\]), in time order.
     pub impacts: Vec<(f64, f64)>,
 }
 
@@ -354,7 +354,7 @@ pub(crate) struct Timeline {
 /// (before heel strike), with C2 quintic ramps.
 pub const SWING_WOBBLE_RAMP: f64 = 0.15;
 
-/// Half width [s] of the heel-strike impact bounce.
+/// Half width \[s\] of the heel-strike impact bounce.
 pub const IMPACT_HALF_WIDTH_S: f64 = 0.015;
 
 impl Timeline {
@@ -399,7 +399,7 @@ impl Timeline {
         })
     }
 
-    /// Pose of phase `k` at time `t` [s], with the stance wobble of its footprint or the
+    /// Pose of phase `k` at time `t` \[s\], with the stance wobble of its footprint or the
     /// swing wobble of its swing.
     pub fn pose(&self, k: usize, t: f64) -> Pose {
         let ph = &self.phases[k];
@@ -425,36 +425,36 @@ impl Timeline {
         pose
     }
 
-    /// End time [s] of the motion.
+    /// End time \[s\] of the motion.
     pub fn duration_s(&self) -> f64 {
         self.phases.last().map_or(0.0, |p| p.t0 + p.dur)
     }
 }
 
-/// Heel contact relative to the sensor of a flat foot (foot frame) [m].
+/// Heel contact relative to the sensor of a flat foot (foot frame) \[m\].
 const HEEL_OFFSET: Vector3<f64> = Vector3::new(-HEEL_BEHIND_M, 0.0, -SENSOR_HEIGHT_M);
-/// Toe contact relative to the sensor of a flat foot (foot frame) [m].
+/// Toe contact relative to the sensor of a flat foot (foot frame) \[m\].
 const TOE_OFFSET: Vector3<f64> = Vector3::new(TOE_AHEAD_M, 0.0, -SENSOR_HEIGHT_M);
 
-/// [`Timeline::build`] in progress: the phases so far, ending at time `t` [s].
+/// [`Timeline::build`] in progress: the phases so far, ending at time `t` \[s\].
 struct TimelineBuilder<'a> {
     fps: &'a [Footprint],
     subject: &'a Subject,
-    /// End of the last phase [s].
+    /// End of the last phase \[s\].
     t: f64,
     phases: Vec<Phase>,
     wobbles: Vec<Option<Wobble>>,
     swing_wobbles: Vec<Option<Wobble>>,
     impacts: Vec<(f64, f64)>,
-    /// Heel rock of the next stance: (duration [s], start pitch jet).
+    /// Heel rock of the next stance: (duration \[s\], start pitch jet).
     pending_heel: Option<(f64, Jet)>,
 }
 
 /// What the stride leaving a footprint needs of its stance.
 struct Stance {
-    /// Start of the stance (of its heel rock) [s].
+    /// Start of the stance (of its heel rock) \[s\].
     start: f64,
-    /// Duration of its heel rock [s] (0 at the first footprint).
+    /// Duration of its heel rock \[s\] (0 at the first footprint).
     heel_dur: f64,
     /// Gait of the motion arriving at the footprint.
     incoming: GaitParams,
@@ -463,7 +463,7 @@ struct Stance {
     out_g: GaitParams,
 }
 
-/// Durations [s], pitches [rad] and pitch rates [rad/s] of one stride (toe rock, swing,
+/// Durations \[s\], pitches \[rad\] and pitch rates \[rad/s\] of one stride (toe rock, swing,
 /// and the heel rock at the next footprint).
 struct StrideTiming {
     toe_t: f64,
@@ -674,7 +674,7 @@ impl TimelineBuilder<'_> {
     }
 }
 
-/// Pose jets of `phase` at time `t` [s] (clamped into the phase).
+/// Pose jets of `phase` at time `t` \[s\] (clamped into the phase).
 pub(crate) fn eval_phase(phase: &Phase, fps: &[Footprint], t: f64) -> Pose {
     let tt = t.clamp(phase.t0, phase.t0 + phase.dur);
     match phase.kind {
@@ -700,7 +700,7 @@ pub(crate) fn eval_phase(phase: &Phase, fps: &[Footprint], t: f64) -> Pose {
 }
 
 /// Pose of footprint `f`'s foot rotated by pitch `th` about the contact point `contact`
-/// [m].
+/// \[m\].
 fn rock_pose(f: &Footprint, contact: &Vector3<f64>, th: Jet) -> Pose {
     // Sensor relative to the contact, foot frame, flat foot.
     let r = f.p - contact;
@@ -724,7 +724,7 @@ fn rock_pose(f: &Footprint, contact: &Vector3<f64>, th: Jet) -> Pose {
     }
 }
 
-/// Pose on the swing `path` of `phase` at time `tt` [s] (inside the phase).
+/// Pose on the swing `path` of `phase` at time `tt` \[s\] (inside the phase).
 fn swing_pose(path: &SwingPath, phase: &Phase, tt: f64) -> Pose {
     let SwingPath {
         pa,

@@ -75,7 +75,7 @@ impl Mul for Jet {
     }
 }
 
-/// Quintic Hermite interpolation on `u` in [0, 1] over a segment of `duration` [s]:
+/// Quintic Hermite interpolation on `u` in [0, 1] over a segment of `duration` \[s\]:
 /// start value/rate/acceleration `a`, end `b` (rates per second). The result is C2 at
 /// both ends and its jet is with respect to time.
 pub(crate) fn hermite5(a: Jet, b: Jet, u: Jet, duration: f64) -> Jet {
@@ -116,7 +116,7 @@ pub(crate) fn bump4(u: Jet) -> Jet {
     (x2 * x2).scale(256.0)
 }
 
-/// The normalised time jet of `t` [s] on a segment starting at `t0` of `duration` [s].
+/// The normalised time jet of `t` \[s\] on a segment starting at `t0` of `duration` \[s\].
 pub(crate) fn unit_time(t: f64, t0: f64, duration: f64) -> Jet {
     Jet::new((t - t0) / duration, 1.0 / duration, 0.0)
 }

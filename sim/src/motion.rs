@@ -100,7 +100,7 @@ pub struct GaitParams {
     pub heel_rock_share: f64,
     /// Relative standard deviation of the stride time from stride to stride.
     pub stride_time_jitter: f64,
-    /// RMS angular rate [rad/s] of the foot's residual rotation in stance (roll and pitch
+    /// RMS angular rate \[rad/s\] of the foot's residual rotation in stance (roll and pitch
     /// about the sensor, so the sensor's position stays still) at the ends of the stance,
     /// for the motion's default speed ([`Subject::gait`] scales it by the cube of the speed
     /// ratio, [`WOBBLE_SPEED_EXPONENT`]); 0 = a truly still stance.
@@ -118,7 +118,7 @@ pub struct GaitParams {
     /// 0.66-0.72 rad/s).
     #[serde(default = "one")]
     pub stance_wobble_mid_share: f64,
-    /// RMS angular rate [rad/s] of the foot's rotation in swing besides its pitch (roll and
+    /// RMS angular rate \[rad/s\] of the foot's rotation in swing besides its pitch (roll and
     /// pitch oscillations about the sensor, 3-6 Hz, faded in after toe-off and out before
     /// heel strike): the real foot's sagittal rate reverses after toe-off and before heel
     /// strike while the other axes keep turning; 0 = a planar swing.
@@ -132,7 +132,7 @@ impl GaitParams {
         120.0 / self.cadence_spm
     }
 
-    /// Mean speed [m/s].
+    /// Mean speed \[m/s\].
     pub fn speed_mps(&self) -> f64 {
         self.stride_m / self.stride_time_s()
     }

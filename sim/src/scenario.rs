@@ -253,7 +253,7 @@ pub const VICON_MOVING_RUN_S: f64 = 18.0;
 /// Standing time \[s\] at the start and the end of a [`vicon_session`]: the real trials
 /// stand still for 4.9-8.9 s in all (truth speed below 0.1 m/s for more than 0.5 s).
 pub const VICON_STAND_S: f64 = 3.0;
-/// Largest lateral (centripetal) acceleration [m/s^2] a subject holds on the loop of a
+/// Largest lateral (centripetal) acceleration \[m/s^2\] a subject holds on the loop of a
 /// [`vicon_session`]: the speed is capped at `sqrt(a R)` (1.55 m/s on the 1.2 m loop) by
 /// shortening the stride at the subject's cadence. The real runs in the capture volume move
 /// at 1.46-2.17 m/s while off the ground (mean 1.85 m/s,

@@ -17,13 +17,13 @@ use serde::Serialize;
 pub struct SensorModel {
     /// Sample rate \[Hz\].
     pub sample_rate_hz: f64,
-    /// White noise standard deviation of specific force per sample [m/s^2].
+    /// White noise standard deviation of specific force per sample \[m/s^2\].
     pub sigma_a: f64,
-    /// White noise standard deviation of angular rate per sample [rad/s].
+    /// White noise standard deviation of angular rate per sample \[rad/s\].
     pub sigma_w: f64,
-    /// Standard deviation of the constant (turn-on) accelerometer bias per axis [m/s^2].
+    /// Standard deviation of the constant (turn-on) accelerometer bias per axis \[m/s^2\].
     pub accel_bias: f64,
-    /// Standard deviation of the constant gyroscope bias per axis [rad/s].
+    /// Standard deviation of the constant gyroscope bias per axis \[rad/s\].
     pub gyro_bias: f64,
     /// Accelerometer bias random walk [m/s^2 / sqrt(s)].
     pub accel_bias_walk: f64,
@@ -43,15 +43,15 @@ pub struct SensorModel {
     pub vibration_knee_g: f64,
     /// Standard deviation of each axis misalignment angle \[rad\] (both sensors).
     pub misalignment_rad: f64,
-    /// Accelerometer range [m/s^2] per axis (readings saturate there).
+    /// Accelerometer range \[m/s^2\] per axis (readings saturate there).
     pub accel_range: f64,
-    /// Gyroscope range [rad/s] per axis.
+    /// Gyroscope range \[rad/s\] per axis.
     pub gyro_range: f64,
     /// Standard deviation of the time-stamp jitter \[s\] (stamps stay increasing).
     pub time_jitter_s: f64,
     /// Mounting: rotation from sensor axes to foot axes (foot x forward, z up).
     pub mounting: UnitQuaternion<f64>,
-    /// Magnitude of gravity [m/s^2] (the simulated site's; Toronto's, pyshoe's value).
+    /// Magnitude of gravity \[m/s^2\] (the simulated site's; Toronto's, pyshoe's value).
     pub gravity_mps2: f64,
 }
 

@@ -15,18 +15,18 @@ pub struct GaitStats {
     pub cadence_spm: f64,
     /// Fraction of samples whose truth speed is below `speed_threshold_mps`.
     pub stance_fraction: f64,
-    /// [`PERCENTILES`] of |specific force| [m/s^2].
+    /// [`PERCENTILES`] of |specific force| \[m/s^2\].
     pub accel_norm: [f64; 5],
-    /// [`PERCENTILES`] of |angular rate| [rad/s].
+    /// [`PERCENTILES`] of |angular rate| \[rad/s\].
     pub gyro_norm: [f64; 5],
-    /// Mean truth speed [m/s] over the samples that are not still.
+    /// Mean truth speed \[m/s\] over the samples that are not still.
     pub moving_speed_mps: f64,
     /// Per sample: truth speed below the threshold (the stance used here).
     #[serde(skip)]
     pub still: Vec<bool>,
 }
 
-/// Speed threshold [m/s] that defines stance from truth positions.
+/// Speed threshold \[m/s\] that defines stance from truth positions.
 pub const STANCE_SPEED_MPS: f64 = 0.1;
 /// Half width \[s\] of the central difference giving speed from truth positions.
 pub const SPEED_HALF_WINDOW_S: f64 = 0.025;

@@ -28,7 +28,7 @@ pub struct SimTrial {
     /// \[m\] in the navigation frame at each sample (exact, or from the motion-capture model).
     pub log: ImuLog,
     /// True state at each IMU sample: `t` the true sample instants \[s\] (the log's stamps
-    /// carry jitter), `p` \[m\] and `v` [m/s] of the sensor, `q` sensor -> navigation frame.
+    /// carry jitter), `p` \[m\] and `v` \[m/s\] of the sensor, `q` sensor -> navigation frame.
     pub truth: Trajectory,
     /// Per sample: the foot is truly still (mid-stance or standing).
     pub stance: Vec<bool>,
@@ -97,7 +97,7 @@ pub fn simulate(
 /// Per IMU sample: the true instant and state, the measurements and the labels.
 struct Samples {
     t_true: Vec<f64>,
-    /// Log time stamps [s] (jittered, strictly increasing).
+    /// Log time stamps \[s\] (jittered, strictly increasing).
     t_log: Vec<f64>,
     accel: Vec<Vector3<f64>>,
     gyro: Vec<Vector3<f64>>,
@@ -151,7 +151,7 @@ struct Mount {
     /// Sensor -> foot frame, as a quaternion and a matrix.
     q: UnitQuaternion<f64>,
     r: Matrix3<f64>,
-    /// Gravity [m/s^2].
+    /// Gravity \[m/s^2\].
     g: f64,
 }
 
@@ -165,8 +165,8 @@ impl Mount {
         }
     }
 
-    /// The true state of the sensor at time `t` [s] in phase `k` of `tl`, with its
-    /// specific force [m/s^2] and angular rate [rad/s] in the sensor frame (error-free).
+    /// The true state of the sensor at time `t` \[s\] in phase `k` of `tl`, with its
+    /// specific force \[m/s^2\] and angular rate \[rad/s\] in the sensor frame (error-free).
     fn kinematics(
         &self,
         tl: &Timeline,
@@ -202,7 +202,7 @@ struct ImuState<'a> {
     sensor: &'a SensorModel,
     errs: &'a SensorErrors,
     dt: f64,
-    /// Bias random-walk steps per sample (accelerometer [m/s^2], gyroscope [rad/s]).
+    /// Bias random-walk steps per sample (accelerometer \[m/s^2\], gyroscope \[rad/s\]).
     walk_a: f64,
     walk_w: f64,
     b_a: Vector3<f64>,
@@ -227,7 +227,7 @@ impl<'a> ImuState<'a> {
         }
     }
 
-    /// Measures true specific force `f_s` and rate `w_s` at true time `t` [s]: the
+    /// Measures true specific force `f_s` and rate `w_s` at true time `t` \[s\]: the
     /// accelerometer and gyroscope readings (clamped to their ranges) and the log stamp.
     fn measure<R: Rng>(
         &mut self,
@@ -265,16 +265,16 @@ impl<'a> ImuState<'a> {
 
 /// Trigger presses at the marker footprints, in time order.
 struct Triggers {
-    /// Press times [s] (log time base).
+    /// Press times \[s\] (log time base).
     presses: Vec<f64>,
     /// The marker of each press.
     visits: Vec<footmark_core::hallway::MarkerId>,
-    /// True pass time [s] of each press's marker.
+    /// True pass time \[s\] of each press's marker.
     pass_s: Vec<f64>,
 }
 
 /// The presses of `subject` at the marker footprints of `tl` (press = pass + delay +
-/// jitter from `rng`, within `0..=t_end` [s]).
+/// jitter from `rng`, within `0..=t_end` \[s\]).
 fn triggers<R: Rng>(tl: &Timeline, subject: &Subject, t_end: f64, rng: &mut R) -> Triggers {
     let mut out = Triggers {
         presses: Vec::new(),
@@ -308,7 +308,7 @@ fn triggers<R: Rng>(tl: &Timeline, subject: &Subject, t_end: f64, rng: &mut R) -
     out
 }
 
-/// Time constant [s] of the vibration level behind the rectification bias.
+/// Time constant \[s\] of the vibration level behind the rectification bias.
 const VRE_TIME_CONSTANT_S: f64 = 0.5;
 
 fn gauss3<R: Rng>(r: &mut R) -> Vector3<f64> {

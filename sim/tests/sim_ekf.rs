@@ -39,7 +39,7 @@ fn simulate_loop(rate: f64) -> (SimTrial, f64) {
     (tr, opts.sensor.gravity_mps2)
 }
 
-/// Loop-closure error [m] and the largest position error along the way [m] of the EKF on
+/// Loop-closure error \[m\] and the largest position error along the way \[m\] of the EKF on
 /// `log` with the stance flags `stance`, against the true positions `truth`.
 fn errors(log: &ImuLog, stance: &[bool], truth: &[Vector3<f64>], cfg: &EkfConfig) -> (f64, f64) {
     let est = ekf::run(log, stance, cfg).unwrap();

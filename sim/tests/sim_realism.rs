@@ -193,7 +193,7 @@ fn drift_without_zero_velocity_updates_falls_inside_the_real_range() {
 /// Thresholds of the sweep in [`error_against_the_threshold_follows_the_real_trials`].
 const SWEEP: [f64; 7] = [1e4, 3e4, 1e5, 3e5, 1e6, 3e6, 1e7];
 
-/// 2D RMSE [m] after the best 2D rigid alignment of the paper's EKF with the paper's SHOE
+/// 2D RMSE \[m\] after the best 2D rigid alignment of the paper's EKF with the paper's SHOE
 /// at each threshold of [`SWEEP`]. Real trials are scored in pyshoe's output frame
 /// ([`footmark_ins::eval::score`]), simulated ones in their own z-up frame.
 fn sweep(log: &ImuLog, real: bool) -> Vec<f64> {

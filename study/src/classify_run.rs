@@ -1,5 +1,5 @@
 //! `footmark classify`: the windows of one recording labelled by a trained motion
-//! classifier, mean-filtered to walk / not walk, optionally written per sample (CSV: t [s],
+//! classifier, mean-filtered to walk / not walk, optionally written per sample (CSV: t \[s\],
 //! raw class, filtered class). The result is [`ClassifySummary`] (format `footmark-classify`).
 
 use crate::error::NameWrite;
@@ -20,7 +20,7 @@ pub struct ClassifyConfig {
     pub file: PathBuf,
     /// Samples between window starts (default: K / 5).
     pub hop: Option<usize>,
-    /// Mean filter look-ahead W_s [windows].
+    /// Mean filter look-ahead W_s \[windows\].
     pub w_s: usize,
     /// Mean filter threshold: share of non-walk windows that makes the output non-walk.
     pub threshold: f64,

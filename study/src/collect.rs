@@ -23,7 +23,7 @@ pub struct TrialTune {
     pub detector: Detector,
     /// Its threshold (units of the statistic).
     pub gamma: f64,
-    /// Foot speed threshold of the truth [m/s].
+    /// Foot speed threshold of the truth \[m/s\].
     pub speed_threshold_mps: f64,
     /// The tune result's motion.
     pub motion: Motion,

@@ -43,7 +43,7 @@ macro_rules! summary_format {
 pub struct Gaps {
     /// Number of gaps (periods over 1.5 times the median).
     pub count: usize,
-    /// Longest gap [s].
+    /// Longest gap \[s\].
     pub largest_s: f64,
 }
 
@@ -60,9 +60,9 @@ pub struct InfoSummary {
     pub layout: String,
     /// Samples.
     pub samples: usize,
-    /// Duration [s].
+    /// Duration \[s\].
     pub duration_s: f64,
-    /// Median sample rate [Hz].
+    /// Median sample rate \[Hz\].
     pub rate_hz: f64,
     /// Time gaps.
     pub gaps: Gaps,
@@ -151,7 +151,7 @@ pub enum ZeroVelocitySummary {
     },
 }
 
-/// Times of the phases of a batch INS run [s].
+/// Times of the phases of a batch INS run \[s\].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct InsPhases {
     /// Reading the file.
@@ -165,19 +165,19 @@ pub struct InsPhases {
 /// Lag of the written states behind their samples (streamed and live runs).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct InsLag {
-    /// Steady-state lag [samples].
+    /// Steady-state lag \[samples\].
     pub nominal_samples: usize,
-    /// Steady-state lag [s].
+    /// Steady-state lag \[s\].
     pub nominal_s: f64,
-    /// Largest lag [samples].
+    /// Largest lag \[samples\].
     pub max_samples: usize,
-    /// Largest lag [s].
+    /// Largest lag \[s\].
     pub max_s: f64,
-    /// Mean lag [samples].
+    /// Mean lag \[samples\].
     pub mean_samples: f64,
-    /// Mean lag [s].
+    /// Mean lag \[s\].
     pub mean_s: f64,
-    /// Largest lag of the states written before the input ended [samples].
+    /// Largest lag of the states written before the input ended \[samples\].
     pub max_live_samples: usize,
     /// States written before the input ended.
     pub live_states: usize,
@@ -206,17 +206,17 @@ pub struct InsRunSummary {
     pub ekf: EkfConfig,
     /// Forward filter or RTS smoother.
     pub smoother: Smoother,
-    /// Last position [m], navigation frame.
+    /// Last position \[m\], navigation frame.
     pub final_position_m: [f64; 3],
-    /// Length of the estimated path [m].
+    /// Length of the estimated path \[m\].
     pub path_length_m: f64,
-    /// Wall time of the run [s].
+    /// Wall time of the run \[s\].
     pub elapsed_s: f64,
     /// Samples per second of wall time.
     pub samples_per_s: f64,
-    /// Sample rate [Hz].
+    /// Sample rate \[Hz\].
     pub rate_hz: f64,
-    /// Peak resident memory [bytes] (Linux).
+    /// Peak resident memory \[bytes\] (Linux).
     pub peak_rss_bytes: Option<u64>,
     /// Zero-velocity share overall and while moving (runs with a detector).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -243,7 +243,7 @@ pub struct ClassifySummary {
     pub model: String,
     /// The model's classes.
     pub classes: Vec<String>,
-    /// Window length K [samples].
+    /// Window length K \[samples\].
     pub k: usize,
     /// Samples between window starts.
     pub hop: usize,
@@ -253,7 +253,7 @@ pub struct ClassifySummary {
     pub counts: BTreeMap<String, usize>,
     /// Windows per class after the mean filter (walk and the other class).
     pub filtered_counts: BTreeMap<String, usize>,
-    /// Lag of the filtered class [s]: K/2 + w_s hops.
+    /// Lag of the filtered class \[s\]: K/2 + w_s hops.
     pub lag_s: f64,
     /// The per-sample CSV written, if any.
     pub out: Option<String>,
@@ -281,7 +281,7 @@ pub struct SimulateSummary {
     pub trials: usize,
     /// Their samples.
     pub samples: u64,
-    /// Wall time [s].
+    /// Wall time \[s\].
     pub elapsed_s: f64,
 }
 summary_format!(SimulateSummary, "footmark-simulate");

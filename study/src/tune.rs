@@ -25,7 +25,7 @@ pub struct TuneConfig {
     pub files: Vec<PathBuf>,
     /// The motion class whose defaults were asked for (recorded in the result).
     pub motion: Motion,
-    /// Motion-capture truth: foot speed threshold [m/s] and position smoothing.
+    /// Motion-capture truth: foot speed threshold \[m/s\] and position smoothing.
     pub mocap: MocapDetector,
     /// beta^2 of the F-beta score (below 1 favours precision).
     pub beta2: f64,
@@ -85,7 +85,7 @@ pub struct TuneResult {
     pub files: usize,
     /// The detector (of the last file).
     pub detector: Option<Detector>,
-    /// Foot speed threshold of the truth [m/s].
+    /// Foot speed threshold of the truth \[m/s\].
     pub speed_threshold_mps: f64,
     /// Position smoothing of the truth.
     pub smoothing: Value,

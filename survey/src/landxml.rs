@@ -225,7 +225,7 @@ fn cg_point(text: &str, tags: &[Tag<'_>], k: usize, lines: &Lines<'_>) -> Result
     ))
 }
 
-/// An `InstrumentSetup`'s `instrumentHeight` [m] (0 when absent).
+/// An `InstrumentSetup`'s `instrumentHeight` \[m\] (0 when absent).
 fn instrument_height(t: &Tag<'_>, id: &str, lines: &Lines<'_>) -> Result<f64> {
     match t.attr("instrumentHeight") {
         Some(h) => h

@@ -33,7 +33,7 @@ pub struct Marker {
     /// Pose of the marker frame in the navigation frame (maps marker coordinates \[m\] to
     /// navigation coordinates \[m\]). Its translation is the marker's position.
     pub t_nav_marker: Isometry3<f64>,
-    /// 1-sigma covariance of the position [m^2], navigation frame (zero when unknown).
+    /// 1-sigma covariance of the position \[m^2\], navigation frame (zero when unknown).
     pub covariance: Matrix3<f64>,
 }
 
@@ -59,7 +59,7 @@ pub struct LoopClosure {
     pub rotation_deg: f64,
     /// Path length along the route out and back \[m\].
     pub path_length_m: f64,
-    /// `translation_m / path_length_m * 100` [%].
+    /// `translation_m / path_length_m * 100` \[%\].
     pub percent: f64,
 }
 

@@ -408,7 +408,7 @@ impl CsvHeader {
         ))
     }
 
-    /// Coordinate `k` ([m]) of a point line, checked against the millimetre column when
+    /// Coordinate `k` (\[m\]) of a point line, checked against the millimetre column when
     /// both are given.
     fn coordinate(
         &self,

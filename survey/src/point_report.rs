@@ -2,7 +2,7 @@
 //! id, station, reduced coordinates, raw observations, marker and role by the naming
 //! scheme, words ignored, and the repeats and problems `footmark survey` will meet.
 //!
-//! Coordinates are easting, northing, height [m] in the file's frame; angles [rad].
+//! Coordinates are easting, northing, height \[m\] in the file's frame; angles \[rad\].
 
 use crate::atomic::write_atomic;
 use crate::error::Result;
@@ -43,7 +43,7 @@ pub struct PointRow {
     pub marker: Option<u32>,
     /// Role (by the scheme).
     pub role: Option<String>,
-    /// Easting, northing, height [m].
+    /// Easting, northing, height \[m\].
     pub enh_m: Option<[f64; 3]>,
     /// True when reduced from polar observations.
     pub reduced: bool,

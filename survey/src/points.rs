@@ -779,7 +779,7 @@ pub fn station_name(
 
 /// (station, marker, role) of an assembled point.
 type PointKey = (String, u32, Role);
-/// One shot of a point: coordinates [m] and its polar observation.
+/// One shot of a point: coordinates \[m\] and its polar observation.
 type Shot = (Point3<f64>, Option<Polar>);
 
 /// Builds a survey pass from a file's point records: names resolved by the scheme,
@@ -851,7 +851,7 @@ pub fn assemble(pf: &PointFile, opt: &AssembleOptions) -> Result<Assembled> {
 
 /// The survey of the grouped shots: each (station, marker, role) the mean of its shots
 /// (and their mean polar observation when every shot has one), stations in order of first
-/// appearance; repeated shots reported with their spread [m], flagged beyond
+/// appearance; repeated shots reported with their spread \[m\], flagged beyond
 /// `tolerance_m`.
 fn average_groups(groups: Vec<(PointKey, Vec<Shot>)>, tolerance_m: f64) -> (Survey, Vec<Repeat>) {
     let mut survey = Survey::default();

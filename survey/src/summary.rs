@@ -2,7 +2,7 @@
 //! markers with their 1-sigma ellipses, the loop closure, flagged, repeated and skipped
 //! points, and the errors against a simulated truth.
 //!
-//! Positions [m] in the navigation frame of the map (z up), angles in degrees where the
+//! Positions \[m\] in the navigation frame of the map (z up), angles in degrees where the
 //! field name says so.
 
 use crate::chain::position_errors;
@@ -24,9 +24,9 @@ pub const SUMMARY_VERSION: u32 = 1;
 pub struct MarkerSummary {
     /// Marker id.
     pub id: u32,
-    /// Position [m], navigation frame.
+    /// Position \[m\], navigation frame.
     pub position: [f64; 3],
-    /// Heading of the marker x axis about nav z [deg].
+    /// Heading of the marker x axis about nav z \[deg\].
     pub yaw_deg: f64,
     /// Horizontal 1-sigma ellipse of the position.
     pub sigma_ellipse: Ellipse,
@@ -51,7 +51,7 @@ pub struct FlaggedPoint {
     /// Where it is.
     #[serde(flatten)]
     pub place: PointPlace,
-    /// Norm of its residual [m].
+    /// Norm of its residual \[m\].
     pub norm_m: f64,
 }
 
@@ -77,21 +77,21 @@ pub struct UnmatchedPoint {
     pub point: Unmatched,
 }
 
-/// The position error of one marker against the truth [m].
+/// The position error of one marker against the truth \[m\].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct MarkerError {
     /// Marker id.
     pub id: u32,
-    /// Distance from the true position [m].
+    /// Distance from the true position \[m\].
     pub error_m: f64,
 }
 
-/// Position errors of a map against the truth [m].
+/// Position errors of a map against the truth \[m\].
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ErrorStats {
-    /// Mean over the markers [m].
+    /// Mean over the markers \[m\].
     pub mean_m: f64,
-    /// Largest [m].
+    /// Largest \[m\].
     pub max_m: f64,
     /// Per marker.
     pub per_marker_m: Vec<MarkerError>,
@@ -112,7 +112,7 @@ impl ErrorStats {
     }
 }
 
-/// Errors of the map and of the forward pass alone against a truth map [m].
+/// Errors of the map and of the forward pass alone against a truth map \[m\].
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TruthErrors {
     /// The map.
@@ -122,7 +122,7 @@ pub struct TruthErrors {
 }
 
 impl TruthErrors {
-    /// Position errors [m] of `map` and of `forward` against `truth`.
+    /// Position errors \[m\] of `map` and of `forward` against `truth`.
     pub fn compare(map: &MarkerMap, forward: &MarkerMap, truth: &MarkerMap) -> Result<Self> {
         Ok(Self {
             map: ErrorStats::of(&position_errors(map, truth)?),
@@ -144,15 +144,15 @@ pub struct SurveySummary {
     pub method: MapMethod,
     /// The markers.
     pub markers: Vec<MarkerSummary>,
-    /// Loop closure, position [m].
+    /// Loop closure, position \[m\].
     pub loop_closure_m: Option<f64>,
-    /// Loop closure, rotation [deg].
+    /// Loop closure, rotation \[deg\].
     pub loop_closure_deg: Option<f64>,
     /// Loop closure [% of the path length].
     pub loop_closure_percent: Option<f64>,
-    /// Path length out and back [m].
+    /// Path length out and back \[m\].
     pub path_length_m: Option<f64>,
-    /// Largest residual norm [m].
+    /// Largest residual norm \[m\].
     pub largest_residual_m: Option<f64>,
     /// Where the largest residual is.
     pub largest_residual: Option<PointPlace>,

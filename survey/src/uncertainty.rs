@@ -37,7 +37,7 @@ pub struct Ellipse {
 }
 
 impl Ellipse {
-    /// The 1-sigma ellipse of the x-y block of a position covariance [m^2].
+    /// The 1-sigma ellipse of the x-y block of a position covariance \[m^2\].
     pub fn from_covariance(c: &Matrix3<f64>) -> Ellipse {
         let m = Matrix2::new(c[(0, 0)], c[(0, 1)], c[(1, 0)], c[(1, 1)]);
         let e = m.symmetric_eigen();
@@ -63,7 +63,7 @@ impl Ellipse {
 
 impl MonteCarlo {
     /// Propagates: `pipeline` maps perturbed copies of `passes` to a map; returns the
-    /// position covariance [m^2] (nav frame) of every marker of the maps.
+    /// position covariance \[m^2\] (nav frame) of every marker of the maps.
     pub fn propagate<F>(
         &self,
         passes: &[Survey],

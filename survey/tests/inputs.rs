@@ -22,7 +22,7 @@ fn err(r: Result<impl std::fmt::Debug, SurveyError>) -> String {
 }
 
 /// The five nominal points of the default layout, as CSV lines of `marker` at `station`,
-/// translated by `dx` [m].
+/// translated by `dx` \[m\].
 fn marker_lines(station: &str, marker: u32, dx: f64) -> String {
     let l = Layout::default();
     Role::ALL

@@ -187,7 +187,7 @@ impl CameraGroundTruth {
     }
 
     /// The best single-marker pose, refined jointly over all corners when `markers` > 1
-    /// and the refinement lowers the reprojection RMS; with that RMS [px].
+    /// and the refinement lowers the reprojection RMS; with that RMS \[px\].
     fn refined_pose(
         &self,
         label: &str,
@@ -316,11 +316,11 @@ fn finish(
 
 /// The mapped corners of one frame and the starting camera pose of their refinement.
 struct Correspondences {
-    /// Corners in the navigation frame [m].
+    /// Corners in the navigation frame \[m\].
     points: Vec<Point3<f64>>,
-    /// Their pixels [px] (OpenCV corner order).
+    /// Their pixels \[px\] (OpenCV corner order).
     pixels: Vec<Point2<f64>>,
-    /// Navigation -> camera frame of the best single-marker pose [m].
+    /// Navigation -> camera frame of the best single-marker pose \[m\].
     t_cam_nav: Isometry3<f64>,
 }
 

@@ -69,7 +69,7 @@ fn texture(id: u32) -> Result<Mat> {
     .to_mat()
 }
 
-/// Texture pixel -> supersampled image pixel for a tag of black-square edge `size_m` [m]
+/// Texture pixel -> supersampled image pixel for a tag of black-square edge `size_m` \[m\]
 /// at `t_cam_marker` in the pinhole camera `intr`.
 fn homography(size_m: f64, intr: &CameraIntrinsics, t_cam_marker: &Isometry3<f64>) -> Matrix3<f64> {
     // texture pixel (u, v) (centres at integers) -> marker (x, y, 1) [m]

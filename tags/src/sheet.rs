@@ -116,7 +116,7 @@ impl SheetSpec {
         (w, w + footer)
     }
 
-    /// (page width, offset of the black square's top-left corner from the page corner, footer height) [mm].
+    /// (page width, offset of the black square's top-left corner from the page corner, footer height) \[mm\].
     fn layout_mm(&self) -> (f64, f64, f64) {
         let s = self.size_m * 1000.0;
         let cell = s / BLACK_CELLS as f64;
@@ -140,7 +140,7 @@ impl SheetSpec {
         Ok(o)
     }
 
-    /// Where things go on the page [mm].
+    /// Where things go on the page \[mm\].
     fn geometry(&self) -> SheetGeometry {
         let s = self.size_m * 1000.0;
         let cell = s / BLACK_CELLS as f64;
@@ -208,7 +208,7 @@ impl SheetSpec {
     }
 }
 
-/// Page geometry of one sheet [mm], page y down: what the SVG's parts share.
+/// Page geometry of one sheet \[mm\], page y down: what the SVG's parts share.
 struct SheetGeometry {
     /// Edge of the black square.
     s: f64,
@@ -224,12 +224,12 @@ struct SheetGeometry {
 }
 
 impl SheetGeometry {
-    /// Marker frame [m] -> page [mm, y down].
+    /// Marker frame \[m\] -> page [mm, y down].
     fn page(&self, p: &Vector2<f64>) -> (f64, f64) {
         (self.off + p.x * 1000.0, self.off + self.s - p.y * 1000.0)
     }
 
-    /// Top-left corner of the white quiet ring [mm] (x and y alike).
+    /// Top-left corner of the white quiet ring \[mm\] (x and y alike).
     fn q0(&self) -> f64 {
         self.off - self.cell
     }
@@ -359,7 +359,7 @@ impl SheetGeometry {
         );
     }
 
-    /// Footer: id, size, scale bar of `sb` [mm]; closes the document.
+    /// Footer: id, size, scale bar of `sb` \[mm\]; closes the document.
     fn write_footer(&self, o: &mut String, id: u32, sb: f64) {
         let (off, s) = (self.off, self.s);
         let fy = self.w + 6.0;

@@ -17,7 +17,7 @@ pub struct Args {
     /// Samples between window starts (default: K / 5)
     #[arg(long)]
     pub hop: Option<usize>,
-    /// Mean filter look-ahead W_s [windows]
+    /// Mean filter look-ahead W_s \[windows\]
     #[arg(long, default_value_t = 15)]
     pub w_s: usize,
     /// Mean filter threshold (share of non-walk windows that makes the output non-walk)

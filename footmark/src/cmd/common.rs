@@ -17,7 +17,7 @@ pub struct ImuInput {
     /// Time unit of CSV input: s, ms, us, ns (default: from the header, else s)
     #[arg(long, value_parser = parse_time_unit)]
     pub time_unit: Option<TimeUnit>,
-    /// Sample rate [Hz] for CSV files that have no time column (Xsens: overrides the
+    /// Sample rate \[Hz\] for CSV files that have no time column (Xsens: overrides the
     /// preamble's rate line)
     #[arg(long = "rate", value_name = "HZ")]
     pub rate_hz: Option<f64>,

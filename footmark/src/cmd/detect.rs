@@ -17,19 +17,19 @@ pub struct DetectorArgs {
     /// Window mode: sliding (every sample's window) or block (pyshoe's blocks)
     #[arg(long, value_enum, ignore_case = true)]
     pub mode: Option<WindowMode>,
-    /// Window length W [samples]
+    /// Window length W \[samples\]
     #[arg(long, conflicts_with = "window_s")]
     pub window: Option<usize>,
-    /// Window length W [s] (converted at the recording's rate: round(s * rate) samples)
+    /// Window length W \[s\] (converted at the recording's rate: round(s * rate) samples)
     #[arg(long, value_name = "SECONDS", value_parser = super::common::parse_positive)]
     pub window_s: Option<f64>,
-    /// Accelerometer noise std sigma_a [m/s^2] (SHOE only)
+    /// Accelerometer noise std sigma_a \[m/s^2\] (SHOE only)
     #[arg(long)]
     pub sigma_a: Option<f64>,
-    /// Gyroscope noise std sigma_w [rad/s] (SHOE only)
+    /// Gyroscope noise std sigma_w \[rad/s\] (SHOE only)
     #[arg(long)]
     pub sigma_w: Option<f64>,
-    /// Gravity magnitude g [m/s^2] (SHOE only)
+    /// Gravity magnitude g \[m/s^2\] (SHOE only)
     #[arg(long)]
     pub gravity: Option<f64>,
 }

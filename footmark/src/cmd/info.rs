@@ -25,7 +25,7 @@ pub struct Args {
     pub json: bool,
 }
 
-/// What `info` reports (time [s], rate [Hz]).
+/// What `info` reports (time \[s\], rate \[Hz\]).
 struct Summary {
     samples: usize,
     duration_s: f64,

@@ -40,13 +40,13 @@ pub struct EkfArgs {
     /// EKF preset: footmark (tuned), paper (equation 2) or pyshoe (pyshoe's code)
     #[arg(long, value_enum, default_value_t = EkfPreset::Footmark)]
     pub ekf: EkfPreset,
-    /// Accelerometer process noise std [m/s^2] (default: the preset's)
+    /// Accelerometer process noise std \[m/s^2\] (default: the preset's)
     #[arg(long)]
     pub sigma_acc: Option<f64>,
-    /// Gyroscope process noise std [rad/s] (default: the preset's)
+    /// Gyroscope process noise std \[rad/s\] (default: the preset's)
     #[arg(long)]
     pub sigma_gyro: Option<f64>,
-    /// Zero-velocity measurement noise std [m/s] (default: the preset's)
+    /// Zero-velocity measurement noise std \[m/s\] (default: the preset's)
     #[arg(long)]
     pub sigma_zupt: Option<f64>,
     /// Gyroscope lag behind the accelerometer [sample periods, 0 to 0.5] for the midpoint
@@ -57,10 +57,10 @@ pub struct EkfArgs {
     /// Add accelerometer and gyroscope bias states (15-state filter)
     #[arg(long)]
     pub biases: bool,
-    /// Zero-angular-rate updates during stances with this noise std [rad/s] (needs --biases)
+    /// Zero-angular-rate updates during stances with this noise std \[rad/s\] (needs --biases)
     #[arg(long, value_name = "RAD_PER_S", requires = "biases")]
     pub zaru_sigma: Option<f64>,
-    /// Level-floor height updates during stances with this noise std [m]: assumes every
+    /// Level-floor height updates during stances with this noise std \[m\]: assumes every
     /// stance is at the starting height (flat floor; wrong on stairs or ramps)
     #[arg(long, value_name = "M")]
     pub level_sigma: Option<f64>,
@@ -853,7 +853,7 @@ fn report(plan: &Plan, o: &Outcome, elapsed: f64) -> anyhow::Result<()> {
     }
 }
 
-/// Peak resident memory of this process [bytes] (Linux: VmHWM of /proc/self/status).
+/// Peak resident memory of this process \[bytes\] (Linux: VmHWM of /proc/self/status).
 pub fn peak_rss_bytes() -> Option<u64> {
     let text = std::fs::read_to_string("/proc/self/status").ok()?;
     let line = text.lines().find(|l| l.starts_with("VmHWM:"))?;

@@ -34,7 +34,7 @@ pub struct Args {
     /// Frame of the estimate: z-up, z-down (NED) or pyshoe (default: z-up; .mat: pyshoe)
     #[arg(long, value_parser = parse_frame)]
     pub frame: Option<TrajFrame>,
-    /// Sample rate [Hz] of an estimate CSV without a time column
+    /// Sample rate \[Hz\] of an estimate CSV without a time column
     #[arg(long, value_name = "HZ", value_parser = super::common::parse_positive)]
     pub rate: Option<f64>,
     /// Dense ground truth: TUM, CSV or a pyshoe .mat (gt)
@@ -46,13 +46,13 @@ pub struct Args {
     /// Frame of the truth: z-up, z-down (NED) or pyshoe (default: z-up; .mat: pyshoe)
     #[arg(long, value_parser = parse_frame, requires = "truth")]
     pub truth_frame: Option<TrajFrame>,
-    /// Sample rate [Hz] of a truth CSV without a time column
+    /// Sample rate \[Hz\] of a truth CSV without a time column
     #[arg(long, value_name = "HZ", value_parser = super::common::parse_positive, requires = "truth")]
     pub truth_rate: Option<f64>,
     /// Marker map (footmark survey's map.json)
     #[arg(long, requires_all = ["triggers", "visits"], conflicts_with = "campaign")]
     pub map: Option<PathBuf>,
-    /// Trigger presses, one time [s] per line (trigger clock)
+    /// Trigger presses, one time \[s\] per line (trigger clock)
     #[arg(long, requires = "map")]
     pub triggers: Option<PathBuf>,
     /// Visited marker ids in order, one per press (e.g. 1,2,3,2,1)
@@ -72,7 +72,7 @@ pub struct Args {
     /// Markers: causal (default) or umeyama-2d
     #[arg(long)]
     pub align: Option<String>,
-    /// Clock offset [s] of the truth against the estimate (t_truth = t_estimate + offset),
+    /// Clock offset \[s\] of the truth against the estimate (t_truth = t_estimate + offset),
     /// or `estimate` (default 0: the same clock)
     #[arg(
         long,
@@ -81,11 +81,11 @@ pub struct Args {
         allow_hyphen_values = true
     )]
     pub time_offset: String,
-    /// Search range [s] of --time-offset estimate, around 0 (or around the difference of
+    /// Search range \[s\] of --time-offset estimate, around 0 (or around the difference of
     /// the start times when the two time spans do not overlap)
     #[arg(long, value_name = "S", default_value_t = 5.0)]
     pub max_offset: f64,
-    /// Segment length [m] of the relative error (drift per travelled distance)
+    /// Segment length \[m\] of the relative error (drift per travelled distance)
     #[arg(long, value_name = "M", default_value_t = 10.0, value_parser = super::common::parse_positive)]
     pub rpe_delta: f64,
     /// Plot of the aligned tracks, top-down: FILE.svg or FILE.pdf
@@ -280,7 +280,7 @@ struct MarkerInputs {
 
 /// The markers, trigger file, visits, route, clock and map name of trial `id` of the
 /// campaign at `cp`.
-/// Markers [m] by id, trigger file, visits, route, clock and the map's name.
+/// Markers \[m\] by id, trigger file, visits, route, clock and the map's name.
 type MarkerPlan = (
     std::collections::BTreeMap<u32, nalgebra::Vector3<f64>>,
     PathBuf,

@@ -45,7 +45,7 @@ pub struct Args {
     /// Noise-free sensor (no noise, bias, scale, misalignment, jitter or saturation)
     #[arg(long)]
     pub ideal: bool,
-    /// IMU sample rate [Hz]
+    /// IMU sample rate \[Hz\]
     #[arg(long, value_name = "HZ", default_value_t = 125.0)]
     pub rate: f64,
     /// Print one JSON object on stdout
@@ -281,7 +281,7 @@ fn write_campaign(a: &Args, sensor: SensorModel) -> anyhow::Result<Value> {
     Ok(json!(manifest.display().to_string()))
 }
 
-/// The hallway markers (ids from 1) with their positions [m] and yaws [rad].
+/// The hallway markers (ids from 1) with their positions \[m\] and yaws \[rad\].
 fn hallway_markers(markers: &[nalgebra::Vector3<f64>]) -> Vec<Value> {
     (markers
         .iter()

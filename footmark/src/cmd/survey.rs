@@ -33,7 +33,7 @@ pub struct Args {
     /// Layout JSON of the nominal marker points (default: 28 cm tag, see docs/survey.md)
     #[arg(long)]
     pub layout: Option<PathBuf>,
-    /// Tag side [m] of the default layout when no --layout is given
+    /// Tag side \[m\] of the default layout when no --layout is given
     #[arg(long, default_value_t = 0.28, value_name = "M")]
     pub tag_size_m: f64,
     /// Combine all measurements by SDP pose-graph relaxation (else: forward chain)
@@ -45,10 +45,10 @@ pub struct Args {
     /// Marker whose frame is the navigation frame
     #[arg(long, default_value_t = 1)]
     pub origin: u32,
-    /// Residual tolerance [mm] above which a point is flagged
+    /// Residual tolerance \[mm\] above which a point is flagged
     #[arg(long, default_value_t = 3.0, value_name = "MM")]
     pub tolerance_mm: f64,
-    /// Route length out and back [m] for the loop-closure percentage (default: twice the
+    /// Route length out and back \[m\] for the loop-closure percentage (default: twice the
     /// polyline through the forward chain's markers)
     #[arg(long, value_name = "M")]
     pub path_length_m: Option<f64>,
@@ -61,7 +61,7 @@ pub struct Args {
     /// Instrument angle accuracy [arc seconds] (Leica MS50: 1)
     #[arg(long, default_value_t = 1.0, value_name = "ARCSEC")]
     pub sigma_angle_arcsec: f64,
-    /// Instrument distance accuracy, constant part [mm] (MS50: 1)
+    /// Instrument distance accuracy, constant part \[mm\] (MS50: 1)
     #[arg(long, default_value_t = 1.0, value_name = "MM")]
     pub sigma_distance_mm: f64,
     /// Instrument distance accuracy, proportional part [ppm] (MS50: 1.5)
@@ -81,7 +81,7 @@ pub struct Args {
     /// List points that match no naming scheme and go on without them (else an error)
     #[arg(long)]
     pub skip_unmatched: bool,
-    /// Spread [mm] of repeated shots of one point above which they are flagged
+    /// Spread \[mm\] of repeated shots of one point above which they are flagged
     /// (default: --tolerance-mm)
     #[arg(long, value_name = "MM")]
     pub repeat_tolerance_mm: Option<f64>,

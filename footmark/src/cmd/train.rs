@@ -27,7 +27,7 @@ pub struct Args {
     /// Features: paper (flattened [a, omega], z-scored), unit_vectors (pyshoe), stats
     #[arg(long, default_value = "paper", value_parser = parse_kind)]
     pub features: FeatureKind,
-    /// Window length [s] (K = rate x this; paper: 1 s)
+    /// Window length \[s\] (K = rate x this; paper: 1 s)
     #[arg(long, default_value_t = 1.0)]
     pub window_s: f64,
     /// SVM box constraint C

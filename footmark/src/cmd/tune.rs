@@ -26,7 +26,7 @@ pub struct Args {
     /// Motion class whose defaults apply: walk (0.1 m/s, beta2 0.16) or run (0.25 m/s, 0.4)
     #[arg(long, default_value = "walk", value_parser = footmark_ins::tune::parse_motion)]
     pub motion: Motion,
-    /// Foot speed [m/s] below which the motion capture says zero velocity (default: motion's)
+    /// Foot speed \[m/s\] below which the motion capture says zero velocity (default: motion's)
     #[arg(long, value_name = "MPS")]
     pub speed_threshold: Option<f64>,
     /// beta^2 of the F-beta score, below 1 favours precision (default: motion's)

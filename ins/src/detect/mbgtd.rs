@@ -2,7 +2,7 @@
 
 use nalgebra::Vector3;
 
-/// The largest, over splits `s < t` of the window, of the sum of distances [m/s^2]
+/// The largest, over splits `s < t` of the window, of the sum of distances \[m/s^2\]
 /// between `a[0..=s]` and `a[t..W]`, divided by `(t - s) (W - t + 1)` (pyshoe's
 /// normalisation). 0 for a constant window.
 pub(super) fn window_statistic(a: &[Vector3<f64>]) -> f64 {

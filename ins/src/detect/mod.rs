@@ -5,14 +5,14 @@
 //! [`decide`] compares it with a threshold `gamma` ([`Threshold`], one number or one per
 //! sample): `true` = zero velocity, when `statistic < gamma`.
 //!
-//! Statistics (window of `W` samples `i`, specific force `a_i` [m/s^2], angular rate
-//! `w_i` [rad/s], window mean `ā`):
+//! Statistics (window of `W` samples `i`, specific force `a_i` \[m/s^2\], angular rate
+//! `w_i` \[rad/s\], window mean `ā`):
 //! - SHOE (Skog et al., the paper's equation 1): `1/W Σ ( |a_i - g ā/|ā||^2 / sigma_a^2
 //!   + |w_i|^2 / sigma_w^2 )` (dimensionless).
 //! - ARED, as pyshoe: `1/W Σ |w_i|^2` [rad^2/s^2] (no `sigma_w` scaling, so pyshoe's
 //!   stored `G_ared_opt` apply).
 //! - AMVD, as pyshoe: `1/W Σ |a_i - ā|^2` [m^2/s^4].
-//! - MBGTD, as pyshoe: the largest mean distance [m/s^2] between the specific forces on the
+//! - MBGTD, as pyshoe: the largest mean distance \[m/s^2\] between the specific forces on the
 //!   two sides of any split of the window (pyshoe's normalisation).
 
 mod block;
@@ -185,11 +185,11 @@ pub enum Threshold {
 /// window).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ShoeNoise {
-    /// Accelerometer noise standard deviation sigma_a [m/s^2].
+    /// Accelerometer noise standard deviation sigma_a \[m/s^2\].
     pub sigma_a: f64,
-    /// Gyroscope noise standard deviation sigma_w [rad/s].
+    /// Gyroscope noise standard deviation sigma_w \[rad/s\].
     pub sigma_w: f64,
-    /// Magnitude of gravity g [m/s^2].
+    /// Magnitude of gravity g \[m/s^2\].
     pub gravity: f64,
 }
 
@@ -313,7 +313,7 @@ pub struct Detector {
     pub mode: WindowMode,
 }
 
-/// pyshoe's value of gravity [m/s^2], used by every preset here (footmark-core's
+/// pyshoe's value of gravity \[m/s^2\], used by every preset here (footmark-core's
 /// [`footmark_core::units::PYSHOE_GRAVITY`]).
 pub use footmark_core::units::PYSHOE_GRAVITY;
 
@@ -479,11 +479,11 @@ pub struct DetectorOverrides {
     pub window: Option<usize>,
     /// Window W \[s\] (converted at the log's rate).
     pub window_s: Option<f64>,
-    /// SHOE's accelerometer noise sigma_a [m/s^2].
+    /// SHOE's accelerometer noise sigma_a \[m/s^2\].
     pub sigma_a: Option<f64>,
-    /// SHOE's gyroscope noise sigma_w [rad/s].
+    /// SHOE's gyroscope noise sigma_w \[rad/s\].
     pub sigma_w: Option<f64>,
-    /// SHOE's gravity g [m/s^2].
+    /// SHOE's gravity g \[m/s^2\].
     pub gravity: Option<f64>,
 }
 

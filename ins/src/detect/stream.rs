@@ -57,7 +57,7 @@ impl StreamingDetector {
         self.seen
     }
 
-    /// Feeds sample `n` (specific force [m/s^2], angular rate [rad/s], sensor frame) and
+    /// Feeds sample `n` (specific force \[m/s^2\], angular rate \[rad/s\], sensor frame) and
     /// appends to `out` the statistics that became known, in sample order.
     pub fn push(&mut self, a: Vector3<f64>, w: Vector3<f64>, out: &mut impl Extend<f64>) {
         let win = self.d.window;

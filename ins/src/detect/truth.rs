@@ -3,7 +3,7 @@
 use super::DetectError;
 use crate::ImuLog;
 
-/// Speed [m/s] of the truth positions smoothed by a centred moving average of `window`
+/// Speed \[m/s\] of the truth positions smoothed by a centred moving average of `window`
 /// samples (shrunk symmetrically at the ends), by forward differences over the time stamps; the last
 /// sample repeats the previous speed. A sample next to a dropout (NaN truth row) gets
 /// `+inf` (never stationary). Compare with a threshold in m/s.

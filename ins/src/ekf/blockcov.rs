@@ -82,7 +82,7 @@ impl BlockCov {
         self.aa = sym(self.aa + Matrix3::from_diagonal_element(qg));
     }
 
-    /// Velocity pseudo-measurement with innovation `z` [m/s] and noise variance `r2`:
+    /// Velocity pseudo-measurement with innovation `z` \[m/s\] and noise variance `r2`:
     /// Joseph-form update; `None` when the innovation covariance is not positive definite.
     pub fn zupt(&mut self, z: &Vector3<f64>, r2: f64) -> Option<(Correction, BlockGain)> {
         let s = self.vv + Matrix3::from_diagonal_element(r2);
@@ -117,7 +117,7 @@ impl BlockCov {
 }
 
 impl BlockCov {
-    /// Scalar measurement of the position height (`H = e_z^T`) with innovation `y` [m] and
+    /// Scalar measurement of the position height (`H = e_z^T`) with innovation `y` \[m\] and
     /// noise variance `r2`: `K = P e_z / S`, `P ← P - S K K^T` (the optimal-gain form,
     /// equal to the Joseph form for this gain); the gain as the first column of 3x3
     /// blocks. `None` when `S` is not positive.

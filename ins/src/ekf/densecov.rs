@@ -102,8 +102,8 @@ pub(crate) fn update(
     Some((correction(&dx), DenseGain { k, s_inv }))
 }
 
-/// The error-state correction `dx` (9 or 15 entries: position [m], velocity [m/s],
-/// attitude [rad], and with 15 the accelerometer [m/s^2] and gyro [rad/s] biases).
+/// The error-state correction `dx` (9 or 15 entries: position \[m\], velocity \[m/s\],
+/// attitude \[rad\], and with 15 the accelerometer \[m/s^2\] and gyro \[rad/s\] biases).
 fn correction(dx: &DVector<f64>) -> Correction {
     let v3 = |i: usize| Vector3::new(dx[i], dx[i + 1], dx[i + 2]);
     Correction {
@@ -114,7 +114,7 @@ fn correction(dx: &DVector<f64>) -> Correction {
     }
 }
 
-/// Joseph-form scalar update of the position height with innovation `y` [m] and noise
+/// Joseph-form scalar update of the position height with innovation `y` \[m\] and noise
 /// variance `r2`; the gain and inverse innovation covariance in the 3-row form of
 /// [`Observed::Height`]. `None` when the innovation variance is not positive.
 pub(crate) fn update_height(

@@ -1,10 +1,10 @@
 //! Error-state extended Kalman filter with zero-velocity updates (the paper's section III-A).
 //!
-//! Nominal state: position `p` \[m\], velocity `v` [m/s] (navigation frame, z-up, gravity
+//! Nominal state: position `p` \[m\], velocity `v` \[m/s\] (navigation frame, z-up, gravity
 //! along -z) and attitude `q` (Hamilton, body to navigation). Error state (9, or 15 with
 //! biases): position, velocity and a navigation-frame small attitude angle `δθ` \[rad\]
 //! with `R_true = (I + [δθ]×) R̂` (pyshoe's convention), then optionally the accelerometer
-//! bias [m/s^2] and gyroscope bias [rad/s].
+//! bias \[m/s^2\] and gyroscope bias \[rad/s\].
 //!
 //! - Propagation: the paper's equation 2 (or a variant, [`Integration`]), process noise
 //!   from white accelerometer and gyroscope noise (`sigma_acc`, `sigma_gyro`).
@@ -82,20 +82,20 @@ pub struct BiasConfig {
     pub accel_walk: f64,
     /// Gyroscope bias random walk [rad/s / sqrt(s)].
     pub gyro_walk: f64,
-    /// Initial accelerometer bias standard deviation [m/s^2].
+    /// Initial accelerometer bias standard deviation \[m/s^2\].
     pub accel_init_std: f64,
-    /// Initial gyroscope bias standard deviation [rad/s].
+    /// Initial gyroscope bias standard deviation \[rad/s\].
     pub gyro_init_std: f64,
 }
 
 /// Zero-angular-rate update (ZARU) during detected stances: the pseudo-measurement
-/// `0 = ω_meas - b_g + n`, `n ~ N(0, sigma^2 I)` [rad/s], applied after the ZUPT of every
+/// `0 = ω_meas - b_g + n`, `n ~ N(0, sigma^2 I)` \[rad/s\], applied after the ZUPT of every
 /// zero-velocity sample. It observes the gyroscope bias only, so it needs the bias states
 /// ([`EkfConfig::biases`]); off by default.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ZaruConfig {
-    /// Standard deviation of the foot's angular rate during a stance [rad/s] (the
+    /// Standard deviation of the foot's angular rate during a stance \[rad/s\] (the
     /// measurement noise of the ZARU).
     pub sigma: f64,
 }
@@ -123,17 +123,17 @@ pub enum CovarianceMath {
 /// Parameters of the EKF.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct EkfConfig {
-    /// Accelerometer white noise standard deviation [m/s^2] (process noise).
+    /// Accelerometer white noise standard deviation \[m/s^2\] (process noise).
     pub sigma_acc: f64,
-    /// Gyroscope white noise standard deviation [rad/s] (process noise).
+    /// Gyroscope white noise standard deviation \[rad/s\] (process noise).
     pub sigma_gyro: f64,
-    /// Zero-velocity pseudo-measurement noise standard deviation [m/s].
+    /// Zero-velocity pseudo-measurement noise standard deviation \[m/s\].
     pub sigma_zupt: f64,
-    /// Magnitude of gravity [m/s^2] (gravity vector `-g e_z` in the navigation frame).
+    /// Magnitude of gravity \[m/s^2\] (gravity vector `-g e_z` in the navigation frame).
     pub gravity: f64,
     /// Initial position standard deviation \[m\].
     pub init_std_p: f64,
-    /// Initial velocity standard deviation [m/s].
+    /// Initial velocity standard deviation \[m/s\].
     pub init_std_v: f64,
     /// Initial attitude standard deviation \[rad\] (each axis).
     pub init_std_att: f64,
@@ -343,14 +343,14 @@ pub struct Ekf {
     cov: Cov,
     prev: Option<(Vector3<f64>, Vector3<f64>)>,
     next_index: usize,
-    /// Height of the initial state [m] (the level-floor reference).
+    /// Height of the initial state \[m\] (the level-floor reference).
     floor_z: f64,
 }
 
 /// What one propagation step hands to the covariance update.
 pub(crate) struct Step {
     pub dt: f64,
-    /// Navigation-frame specific force [m/s^2] in the velocity-attitude block.
+    /// Navigation-frame specific force \[m/s^2\] in the velocity-attitude block.
     pub f_nav: Vector3<f64>,
     /// Body-to-navigation rotation for the bias blocks.
     pub rot: Matrix3<f64>,
@@ -406,12 +406,12 @@ impl Ekf {
         self.state
     }
 
-    /// Estimated accelerometer bias [m/s^2] (zero without bias states).
+    /// Estimated accelerometer bias \[m/s^2\] (zero without bias states).
     pub fn accel_bias(&self) -> Vector3<f64> {
         self.accel_bias
     }
 
-    /// Estimated gyroscope bias [rad/s] (zero without bias states).
+    /// Estimated gyroscope bias \[rad/s\] (zero without bias states).
     pub fn gyro_bias(&self) -> Vector3<f64> {
         self.gyro_bias
     }
@@ -422,7 +422,7 @@ impl Ekf {
     }
 
     /// Error-state covariance (9x9, or 15x15 with biases): order position \[m\], velocity
-    /// [m/s], attitude \[rad\], accelerometer bias [m/s^2], gyroscope bias [rad/s].
+    /// \[m/s\], attitude \[rad\], accelerometer bias \[m/s^2\], gyroscope bias \[rad/s\].
     pub fn covariance(&self) -> DMatrix<f64> {
         match &self.cov {
             Cov::Block(b) => b.to_dense(),
@@ -430,8 +430,8 @@ impl Ekf {
         }
     }
 
-    /// Propagates by `dt` \[s\] with one IMU sample (specific force [m/s^2], angular rate
-    /// [rad/s], body frame), then applies a zero-velocity update when `zv`.
+    /// Propagates by `dt` \[s\] with one IMU sample (specific force \[m/s^2\], angular rate
+    /// \[rad/s\], body frame), then applies a zero-velocity update when `zv`.
     /// Errors (non-finite input, `dt <= 0`) name the sample index and leave the state as
     /// it was.
     pub fn push(
@@ -579,7 +579,7 @@ impl Ekf {
         Ok(())
     }
 
-    /// Zero-angular-rate update with the raw gyroscope sample `gyro` [rad/s].
+    /// Zero-angular-rate update with the raw gyroscope sample `gyro` \[rad/s\].
     fn zaru(
         &mut self,
         index: usize,
@@ -723,10 +723,10 @@ pub struct FilterOutput {
     /// One state per sample, at the log's time stamps (the states of [`run`]).
     pub trajectory: Trajectory,
     /// Per sample, the diagonal of the error-state covariance (9 values, or 15 with
-    /// biases): position [m^2], velocity [m^2/s^2], attitude [rad^2] (navigation frame),
+    /// biases): position \[m^2\], velocity [m^2/s^2], attitude [rad^2] (navigation frame),
     /// then accelerometer bias [m^2/s^4] and gyroscope bias [rad^2/s^2].
     pub covariance_diagonal: Vec<nalgebra::DVector<f64>>,
-    /// Per sample, the estimated accelerometer bias [m/s^2] and gyroscope bias [rad/s]
+    /// Per sample, the estimated accelerometer bias \[m/s^2\] and gyroscope bias \[rad/s\]
     /// (body frame), when the configuration has bias states.
     pub biases: Option<Vec<(Vector3<f64>, Vector3<f64>)>>,
 }

@@ -60,11 +60,11 @@ pub struct SmootherOptions {
 pub struct Smoothed {
     /// Smoothed states (navigation frame z-up; one per sample, at the log's time stamps).
     pub trajectory: Trajectory,
-    /// Smoothed accelerometer [m/s^2] and gyroscope [rad/s] biases (body frame) per
+    /// Smoothed accelerometer \[m/s^2\] and gyroscope \[rad/s\] biases (body frame) per
     /// sample, with bias states.
     pub biases: Option<Vec<(Vector3<f64>, Vector3<f64>)>>,
-    /// Smoothed error-state covariance per sample (order position \[m\], velocity [m/s],
-    /// attitude \[rad\], then accelerometer [m/s^2] and gyroscope [rad/s] biases), when
+    /// Smoothed error-state covariance per sample (order position \[m\], velocity \[m/s\],
+    /// attitude \[rad\], then accelerometer \[m/s^2\] and gyroscope \[rad/s\] biases), when
     /// asked for.
     pub covariance: Option<Vec<DMatrix<f64>>>,
 }

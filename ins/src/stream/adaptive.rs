@@ -75,7 +75,7 @@ impl<'m> StreamingSchedule<'m> {
         self.k.div_ceil(2) + self.p.filter.w_s * hop + hop.div_ceil(2)
     }
 
-    /// Feeds one sample (specific force [m/s^2], angular rate [rad/s], sensor frame) and
+    /// Feeds one sample (specific force \[m/s^2\], angular rate \[rad/s\], sensor frame) and
     /// appends to `out` the thresholds (units of the detector's statistic) that became
     /// known, in sample order.
     pub fn push(

@@ -13,7 +13,7 @@ use crate::adaptive::{
 #[derive(Debug, Clone)]
 pub struct AutoStream {
     p: AutoThreshold,
-    /// The first `AUTO_RATE_PERIODS + 1` time stamps [s] (emptied once the rate is known).
+    /// The first `AUTO_RATE_PERIODS + 1` time stamps \[s\] (emptied once the rate is known).
     times: Vec<f64>,
     /// Statistic values pushed before the rate was known.
     held: Vec<f64>,
@@ -32,7 +32,7 @@ impl AutoStream {
         })
     }
 
-    /// The window's rate [Hz] once known ([`auto_rate_hz`]).
+    /// The window's rate \[Hz\] once known ([`auto_rate_hz`]).
     fn start(&mut self, out: &mut impl Extend<f64>) -> Result<(), AutoThresholdError> {
         let rate = auto_rate_hz(&self.times);
         let mut s = AutoThresholdCentredStream::new(self.p, rate)?;

@@ -12,12 +12,12 @@ use std::io::BufRead;
 pub struct LiveRun {
     /// The filter's summary (samples, path, lag).
     pub summary: InsSummary,
-    /// The periods of the time stamps read (median rate [Hz], gaps).
+    /// The periods of the time stamps read (median rate \[Hz\], gaps).
     pub periods: PeriodStats,
 }
 
 /// Filters every sample of `csv` through `ins` as its line arrives and hands the finished
-/// states to `sink` (times [s], states in the navigation frame, z-up). With an adaptive
+/// states to `sink` (times \[s\], states in the navigation frame, z-up). With an adaptive
 /// threshold, `model` is checked against the input's rate as soon as one window of samples
 /// is in (a model made for another rate fails fast) and again at the end; `what` names
 /// the input in errors. A `sink` error is [`StreamError::Write`].

@@ -244,8 +244,8 @@ impl<'m> InsStream<'m> {
         self.t.len()
     }
 
-    /// Feeds the next sample: time \[s\] (after the previous one), specific force [m/s^2],
-    /// angular rate [rad/s] (sensor frame), and its zero-velocity flag with
+    /// Feeds the next sample: time \[s\] (after the previous one), specific force \[m/s^2\],
+    /// angular rate \[rad/s\] (sensor frame), and its zero-velocity flag with
     /// [`ZvSource::Given`] (ignored otherwise). Appends the states that became known to
     /// `out` (in sample order, one per sample).
     pub fn push(

@@ -6,7 +6,7 @@ pub enum TuneError {
     /// The log has no motion-capture positions to derive a zero-velocity truth from.
     #[error("the log has no motion-capture ground truth (positions)")]
     NoTruth,
-    /// A speed threshold that is not a positive finite number [m/s].
+    /// A speed threshold that is not a positive finite number \[m/s\].
     #[error("speed threshold must be a positive finite speed in m/s, got {0}")]
     BadSpeedThreshold(f64),
     /// A smoothing window that is not an odd number of samples >= 1.

@@ -32,7 +32,7 @@ pub enum Smoothing {
 /// single sample, have no truth (`None`) and are left out of any scoring.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct MocapDetector {
-    /// Foot-speed threshold [m/s]: 0.1 for walking, 0.25 for running in the paper.
+    /// Foot-speed threshold \[m/s\]: 0.1 for walking, 0.25 for running in the paper.
     pub speed_threshold_mps: f64,
     /// Smoothing of the positions before differentiation.
     pub smoothing: Smoothing,
@@ -41,7 +41,7 @@ pub struct MocapDetector {
 /// Per-sample motion-capture truth: foot speed and zero-velocity flag.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MocapTruth {
-    /// Foot speed [m/s] per sample; NaN where unknown (dropout).
+    /// Foot speed \[m/s\] per sample; NaN where unknown (dropout).
     pub speed_mps: Vec<f64>,
     /// `Some(true)` = zero velocity (stationary), `Some(false)` = moving, `None` = no
     /// truth (dropout), excluded from scoring.
@@ -68,7 +68,7 @@ impl MocapTruth {
 
 impl MocapDetector {
     /// A detector with raw positions (no smoothing). Fails on a threshold that is not a
-    /// positive finite speed [m/s].
+    /// positive finite speed \[m/s\].
     pub fn new(speed_threshold_mps: f64) -> Result<Self, TuneError> {
         let d = Self {
             speed_threshold_mps,

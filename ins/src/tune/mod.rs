@@ -2,7 +2,7 @@
 //! (paper section IV-A).
 //!
 //! - [`MocapDetector`]: zero-velocity ground truth from motion-capture foot speed
-//!   (central differences of positions, optional smoothing, a speed threshold [m/s]).
+//!   (central differences of positions, optional smoothing, a speed threshold \[m/s\]).
 //!   Capture dropouts and time gaps are left out of the scoring (`None`), never guessed.
 //! - [`Confusion`], [`f_beta`]: precision, recall and F-beta of detector decisions against
 //!   that truth, sample by sample. Positive = zero velocity (stationary).

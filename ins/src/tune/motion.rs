@@ -14,7 +14,7 @@ pub const TUNED: [Motion; 2] = [Motion::Walking, Motion::Running];
 /// The tuning parameters of one motion class.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct TuneDefaults {
-    /// Foot speed [m/s] below which the motion-capture truth declares zero velocity.
+    /// Foot speed \[m/s\] below which the motion-capture truth declares zero velocity.
     pub speed_threshold_mps: f64,
     /// `beta^2` of the F-beta score (below 1 favours precision).
     pub beta2: f64,

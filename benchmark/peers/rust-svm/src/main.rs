@@ -13,8 +13,8 @@
 //! - `--threads T`: rayon threads (default 1; linfa and smartcore are single-threaded,
 //!   as scikit-learn's libsvm is, so one thread compares like with like).
 //!
-//! Prints one JSON object on stdout: fit time [s], support vectors, per-window batch and
-//! single prediction times [s], test accuracy, and the agreement with footmark's exported
+//! Prints one JSON object on stdout: fit time \[s\], support vectors, per-window batch and
+//! single prediction times \[s\], test accuracy, and the agreement with footmark's exported
 //! test predictions (only when trained on the whole training set).
 
 use anyhow::{bail, Context, Result};
@@ -121,7 +121,7 @@ fn strided(x: &[f64], y: &[usize], dim: usize, m: usize) -> (Vec<f64>, Vec<usize
     (xs, ys)
 }
 
-/// CPU time of this process (all threads) [s]: less sensitive than wall time to other
+/// CPU time of this process (all threads) \[s\]: less sensitive than wall time to other
 /// work on a shared machine.
 fn cpu_s() -> f64 {
     let mut ts = libc::timespec {
@@ -137,7 +137,7 @@ fn cpu_s() -> f64 {
     }
 }
 
-/// Wall and CPU time of `f` [s].
+/// Wall and CPU time of `f` \[s\].
 fn timed<T>(f: impl FnOnce() -> T) -> (T, f64, f64) {
     let (c0, t0) = (cpu_s(), Instant::now());
     let v = f();

@@ -26,13 +26,13 @@ pub struct Args {
     /// Output TUM trajectory
     #[arg(long)]
     pub out: PathBuf,
-    /// Edge of the tags' black square [m]
+    /// Edge of the tags' black square \[m\]
     #[arg(long, default_value_t = 0.28)]
     pub size: f64,
-    /// Largest accepted RMS reprojection error of a frame [px]; worse frames are rejected
+    /// Largest accepted RMS reprojection error of a frame \[px\]; worse frames are rejected
     #[arg(long, default_value_t = footmark_tags::gt::DEFAULT_MAX_REPROJECTION_PX)]
     pub max_reprojection: f64,
-    /// Frame rate [Hz] for image folders whose file names are not times
+    /// Frame rate \[Hz\] for image folders whose file names are not times
     #[arg(long, default_value_t = 30.0)]
     pub fps: f64,
     #[command(flatten)]

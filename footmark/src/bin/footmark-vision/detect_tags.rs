@@ -15,7 +15,7 @@ pub struct DetectorArgs {
     /// Snap quad edges to image gradients (AprilTag `refine_edges`; useful with decimation > 1)
     #[arg(long)]
     pub refine_edges: bool,
-    /// Gaussian blur sigma [px] before quad detection
+    /// Gaussian blur sigma \[px\] before quad detection
     #[arg(long, default_value_t = 0.0)]
     pub sigma: f32,
     /// Refine corners with OpenCV cornerSubPix after the library's fit (camera-gt: on by default)

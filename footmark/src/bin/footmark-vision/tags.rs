@@ -15,7 +15,7 @@ pub struct Args {
     /// Tag ids: a list of numbers and ranges, e.g. `0-5` or `0-2,7`
     #[arg(long, default_value = "0")]
     pub ids: String,
-    /// Edge of the tag's black square [m]
+    /// Edge of the tag's black square \[m\]
     #[arg(long, default_value_t = 0.28)]
     pub size: f64,
     /// Output folder (created if needed)
