@@ -50,6 +50,7 @@ pub mod eval;
 pub mod stream;
 #[cfg(feature = "adaptive")]
 pub mod tune;
+#[cfg(feature = "adaptive")]
 mod window_feed;
 
 pub use footmark_core::{Gap, ImuError, ImuLog, NavState, Trajectory};
