@@ -1,7 +1,7 @@
 //! Sensor and motion-capture error models.
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Error model of a MEMS foot IMU. Angles in rad, rates in rad/s, specific force in m/s^2.
 ///
@@ -13,7 +13,7 @@ use serde::Serialize;
 /// time-stamp jitter (Bluetooth packets are re-stamped by the sensor's own clock), and a
 /// vibration-rectification bias (0.5 m/s^2 per g^2 above a 1 g knee) calibrated so that
 /// 6 s without zero-velocity updates drift as on the real walks and runs.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SensorModel {
     /// Sample rate [Hz].
     pub sample_rate_hz: f64,
@@ -138,7 +138,7 @@ impl SensorModel {
 }
 
 /// Error model of a motion-capture system tracking a marker on the sensor.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct MocapModel {
     /// Capture rate [Hz]; positions are interpolated linearly to the IMU time stamps.
     pub rate_hz: f64,

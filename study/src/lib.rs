@@ -14,6 +14,7 @@
 //! - [`table1`]: the simulated motion-capture Table I sweep (demo).
 //! - [`demo`]: the demo's steps (simulate, tune, survey, train, benchmark, report).
 //! - [`classify_run`]: a recording's windows labelled by a trained classifier (`classify`).
+//! - [`simulate`]: `footmark simulate`'s campaigns and their typed index files.
 //! - [`summaries`]: the typed `--json` objects of `info`, `detect`, `ins`, `classify` and
 //!   `simulate`.
 //!
@@ -30,6 +31,7 @@ pub mod detector;
 pub mod fscore;
 pub mod inputs;
 pub mod results;
+pub mod simulate;
 pub mod summaries;
 pub mod table1;
 pub mod train;
