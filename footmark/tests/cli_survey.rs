@@ -20,16 +20,11 @@ fn simulated_gsi16_polar_job_gives_the_csv_survey_and_points_lists_it() {
             ])
             .arg(dir),
     );
-    let index: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("survey.json")).unwrap()).unwrap();
-    assert!(
-        index["files"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .any(|f| f == "forward.gsi"),
-        "{index}"
-    );
+    let index = footmark_study::simulate::read_index(&dir.join("survey.json")).unwrap();
+    let footmark_study::simulate::SimIndex::Survey(index) = index else {
+        panic!("survey.json is not a survey index: {index:?}")
+    };
+    assert!(index.files.iter().any(|f| f == "forward.gsi"), "{index:?}");
     let survey = |f: &str, b: &str, out: &str, mc: &[&str]| {
         run_json(
             footmark()

@@ -77,6 +77,24 @@ fn sorted<T: Serialize, S: Serializer>(v: &T, s: S) -> Result<S::Ok, S::Error> {
         .serialize(s)
 }
 
+/// Reads a [`SensorModel`] as [`sorted`] wrote it: JSON has no infinity, so an unlimited
+/// range (`accel_range`, `gyro_range` of a noise-free sensor) was written as `null`.
+fn sensor_from_json<'de, D: serde::Deserializer<'de>>(d: D) -> Result<SensorModel, D::Error> {
+    let mut v = serde_json::Value::deserialize(d)?;
+    for key in ["accel_range", "gyro_range"] {
+        if let Some(x) = v.get_mut(key).filter(|x| x.is_null()) {
+            *x = serde_json::json!(f64::MAX);
+        }
+    }
+    let mut sensor: SensorModel = serde_json::from_value(v).map_err(serde::de::Error::custom)?;
+    for range in [&mut sensor.accel_range, &mut sensor.gyro_range] {
+        if *range == f64::MAX {
+            *range = f64::INFINITY;
+        }
+    }
+    Ok(sensor)
+}
+
 /// One simulated IMU recording of an index: its files (relative to the index's folder)
 /// and what it holds. Fields in the order of the file (alphabetical).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -197,8 +215,8 @@ pub struct HallwayIndex {
     pub scenario: String,
     /// Campaign seed.
     pub seed: u64,
-    /// The IMU error model.
-    #[serde(serialize_with = "sorted")]
+    /// The IMU error model (an unlimited range is written as `null`).
+    #[serde(serialize_with = "sorted", deserialize_with = "sensor_from_json")]
     pub sensor: SensorModel,
     /// The subjects.
     pub subjects: Vec<SubjectEntry>,
@@ -231,8 +249,8 @@ pub struct CircleIndex {
     pub scenario: String,
     /// Seed.
     pub seed: u64,
-    /// The IMU error model.
-    #[serde(serialize_with = "sorted")]
+    /// The IMU error model (an unlimited range is written as `null`).
+    #[serde(serialize_with = "sorted", deserialize_with = "sensor_from_json")]
     pub sensor: SensorModel,
     /// The subjects.
     pub subjects: Vec<SubjectEntry>,
