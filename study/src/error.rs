@@ -54,6 +54,9 @@ pub enum StudyError {
     /// A benchmark campaign could not be loaded or run.
     #[error(transparent)]
     Bench(#[from] footmark_benchmark::BenchError),
+    /// From the survey crate.
+    #[error(transparent)]
+    Survey(#[from] footmark_survey::SurveyError),
     /// A report could not be read or written.
     #[error(transparent)]
     Report(#[from] footmark_reports::ReportError),
@@ -314,6 +317,31 @@ pub enum StudyError {
     /// A leave-one-out run was not prepared.
     #[error("leave-one-out fits are missing")]
     LooFitsMissing,
+
+    // --- simulation (`footmark simulate`) ---
+    /// The output folder could not be created.
+    #[error("creating output folder {}", path.display())]
+    CreateOutputDir {
+        /// The folder.
+        path: PathBuf,
+        /// The I/O error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The sensor model (its rate, noise or ranges) is not valid.
+    #[error("--rate")]
+    BadSensor(#[source] footmark_sim::SimError),
+    /// A simulation index file that is not one (`what` names the field and the cause).
+    #[error("{}: {what}", path.display())]
+    BadIndex {
+        /// The index file.
+        path: PathBuf,
+        /// The field and what is wrong with it.
+        what: String,
+        /// The parser's error, when there is one.
+        #[source]
+        source: Option<serde_json::Error>,
+    },
 
     // --- classifiers ---
     /// An option out of its range (the message names the option, e.g. `--hop must be at
