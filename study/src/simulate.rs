@@ -686,11 +686,21 @@ mod tests {
 
     #[test]
     fn an_index_of_another_format_or_version_is_refused() {
-        let e = parse_index(r#"{"format":"footmark-map","version":1}"#).unwrap_err();
-        assert!(format!("{e:#}").contains("footmark-map is not a footmark simulate index"));
-        let e = parse_index(r#"{"format":"footmark-sim-survey","version":2}"#).unwrap_err();
-        assert!(format!("{e:#}").contains("`version`"), "{e:#}");
-        let e = parse_index(r#"{"scenario":"survey"}"#).unwrap_err();
-        assert!(format!("{e:#}").contains("`format`: missing"), "{e:#}");
+        let what = |text: &str| parse_index(text).unwrap_err().0;
+        assert_eq!(
+            what(r#"{"format":"footmark-map","version":1}"#),
+            "`format`: footmark-map is not a footmark simulate index"
+        );
+        assert_eq!(
+            what(r#"{"format":"footmark-sim-survey","version":2}"#),
+            "`version`: footmark-sim-survey version 1 expected"
+        );
+        assert_eq!(
+            what(r#"{"scenario":"survey"}"#),
+            "`format`: missing (not a footmark simulate index)"
+        );
+        let (what, source) = parse_index("[").unwrap_err();
+        assert_eq!(what, "not a JSON object");
+        assert!(source.is_some());
     }
 }
