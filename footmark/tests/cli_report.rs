@@ -115,6 +115,8 @@ fn demo_json_figures_and_table2_equal_the_bench_json() {
             .args(["demo", "--subjects", "1", "--json", "--out"])
             .arg(d.path()),
     );
+    assert_eq!(v["format"], "footmark-demo");
+    assert_eq!(v["version"], 1);
     assert_eq!(
         v["table2"]["variants"],
         serde_json::json!(["gamma_walk", "gamma_run", "gamma_adapt"])
@@ -197,13 +199,19 @@ fn demo_json_figures_and_table2_equal_the_bench_json() {
     .unwrap();
     assert_eq!(bench["format"], "footmark-bench-results");
     let again = d.path().join("report-again");
-    run_json(
+    let r = run_json(
         footmark()
             .arg("report")
             .arg(&alone)
             .arg("--out")
             .arg(&again)
             .arg("--json"),
+    );
+    assert_eq!(r["format"], "footmark-report");
+    assert_eq!(r["version"], 1);
+    assert_eq!(
+        PathBuf::from(r["report_pdf"].as_str().unwrap()),
+        again.join("report.pdf")
     );
     let table = "tables/table2_furthest_point_error.csv";
     assert_eq!(

@@ -49,6 +49,13 @@ fn hallway_scenario_writes_a_campaign_that_bench_scores() {
             .arg(d.path().join("bench"))
             .arg("--json"),
     );
+    assert_eq!(v["format"], "footmark-bench");
+    assert_eq!(v["version"], 1);
+    assert_eq!(
+        std::path::PathBuf::from(v["results"].as_str().unwrap()),
+        d.path().join("bench").join("results.json")
+    );
+    assert_eq!(v["failed"], serde_json::json!([]));
     assert_eq!(
         v["table2"]["variants"],
         serde_json::json!(["gamma_walk", "gamma_run", "gamma_adapt"])

@@ -10,10 +10,9 @@ use crate::vicon::ViconEvalResult;
 use crate::{Result, StudyError};
 use footmark_ins::detect::Detector;
 use footmark_reports::fscore::read_curves_csv;
-use footmark_reports::report::{ReportInput, ReportOutput};
+use footmark_reports::report::ReportInput;
 use footmark_reports::tables::{ViconEvalRow, ViconEvalSet};
 use footmark_reports::{InsVariant, Motion};
-use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 
 /// A tune result's detector, threshold and truth settings (for Fig. 5a, 5b of a trial).
@@ -285,22 +284,4 @@ pub fn real_trial(
         tune.motion.short_name()
     ));
     Ok(())
-}
-
-/// The JSON object describing a written report.
-pub fn report_json(out: &ReportOutput) -> Value {
-    json!({
-        "report_pdf": out.pdf.display().to_string(),
-        "index_html": out.index_html.display().to_string(),
-        "pages": out.pages,
-        "figures": out.figures.iter().map(|f| json!({
-            "name": f.figure.name, "title": f.figure.title,
-            "svg": f.svg.display().to_string(), "pdf": f.pdf.display().to_string(), "png": f.png.display().to_string(),
-        })).collect::<Vec<_>>(),
-        "tables": out.tables.iter().map(|t| json!({
-            "name": t.name, "markdown": t.markdown.display().to_string(),
-            "csv": t.csv.display().to_string(), "latex": t.latex.display().to_string(),
-        })).collect::<Vec<_>>(),
-        "missing": out.missing,
-    })
 }

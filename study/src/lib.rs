@@ -33,6 +33,7 @@ pub mod error;
 pub mod fscore;
 pub mod inputs;
 pub mod results;
+pub mod run_summaries;
 pub mod simulate;
 pub mod summaries;
 pub mod table1;

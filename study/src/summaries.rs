@@ -37,6 +37,7 @@ macro_rules! summary_format {
         }
     };
 }
+pub(crate) use summary_format;
 
 /// Time gaps of a recording.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]

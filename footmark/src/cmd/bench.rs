@@ -3,7 +3,7 @@
 use super::common::print_json;
 use super::common::NameFile;
 use footmark_benchmark::{run_campaign, write_results, RunOptions};
-use serde_json::json;
+use footmark_study::run_summaries::BenchSummary;
 use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
@@ -40,34 +40,10 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         crate::json_out::warn(w.clone());
     }
     write_results(&r, &a.out).name_file(&a.out)?;
-    let failed: Vec<String> = r
-        .trials
-        .iter()
-        .flat_map(|t| {
-            // a trial that could not be scored at all: once, not once per variant
-            let whole = t.error.as_ref().map(|e| format!("{}: {e}", t.id));
-            let each = t.variants.iter().filter(move |_| t.error.is_none());
-            whole.into_iter().chain(each.filter_map(move |v| {
-                v.error
-                    .as_ref()
-                    .map(|e| format!("{} {}: {e}", t.id, v.variant))
-            }))
-        })
-        .collect();
+    let summary = BenchSummary::of(&r, &a.out);
+    let failed = &summary.failed;
     if a.json {
-        print_json(&json!({
-            "campaign": r.name,
-            "manifest": r.manifest,
-            "out": a.out.display().to_string(),
-            "results": a.out.join("results.json").display().to_string(),
-            "trials": r.trials.len(),
-            "variants": r.variants.iter().map(|v| v.name.clone()).collect::<Vec<_>>(),
-            "alignment": r.table2.alignment,
-            "table2": r.table2,
-            "table2_by_alignment": r.table2_by_alignment,
-            "findings": r.findings,
-            "failed": failed,
-        }))
+        print_json(&serde_json::to_value(&summary)?)
     } else {
         print!("{}", r.table2.to_markdown());
         println!();
@@ -79,7 +55,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             "fixed walking threshold fails on running:        {}",
             r.findings.walk_threshold_fails_on_running
         );
-        for f in &failed {
+        for f in failed {
             eprintln!("footmark bench: {f}");
         }
         println!("results: {}", a.out.join("results.json").display());

@@ -4,9 +4,8 @@
 //! are `footmark_study::demo`'s; results are seeded and deterministic.
 
 use super::common::print_json;
-use footmark_study::collect::report_json;
 use footmark_study::demo::{run_demo, DemoConfig};
-use serde_json::json;
+use footmark_study::run_summaries::{DemoSummary, ReportFiles};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -49,14 +48,18 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     };
     let d = run_demo(&config(&a), &mut step)?;
     if a.json {
-        let mut v = report_json(&d.report);
-        v["results"] = json!(d.input_path.display().to_string());
-        v["elapsed_s"] = json!(d.elapsed_s);
-        v["table1"] = serde_json::to_value(&d.input.table1)?;
-        v["table2"] = serde_json::to_value(&d.bench.table2)?;
-        v["findings"] = serde_json::to_value(&d.bench.findings)?;
-        v["six_class_mean_accuracy"] = json!(d.six_class_mean_accuracy);
-        print_json(&v)
+        let summary = DemoSummary {
+            format: DemoSummary::format(),
+            version: DemoSummary::version(),
+            files: ReportFiles::of(&d.report),
+            results: d.input_path.display().to_string(),
+            elapsed_s: d.elapsed_s,
+            table1: d.input.table1.clone(),
+            table2: d.bench.table2.clone(),
+            findings: d.bench.findings.clone(),
+            six_class_mean_accuracy: d.six_class_mean_accuracy,
+        };
+        print_json(&serde_json::to_value(&summary)?)
     } else {
         println!(
             "report: {} ({} pages)",

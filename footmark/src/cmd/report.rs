@@ -5,7 +5,8 @@ use super::common::print_json;
 use super::common::NameFile;
 use anyhow::Context;
 use footmark_reports::report::write_report;
-use footmark_study::collect::{collect, real_trial, report_json, Collected};
+use footmark_study::collect::{collect, real_trial, Collected};
+use footmark_study::run_summaries::ReportSummary;
 use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
@@ -61,7 +62,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     }
     let out = write_report(&input, &a.out, a.png_scale).name_file(&a.out)?;
     if a.json {
-        return print_json(&report_json(&out));
+        return print_json(&serde_json::to_value(ReportSummary::of(&out))?);
     }
     for f in &out.figures {
         eprintln!("figure  {}", f.svg.display());
