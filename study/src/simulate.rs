@@ -65,7 +65,7 @@ pub struct SimulateConfig {
     pub seed: u64,
     /// Output folder (created if missing).
     pub out: PathBuf,
-    /// The IMU error model (and its sample rate [Hz]).
+    /// The IMU error model (and its sample rate \[Hz\]).
     pub sensor: SensorModel,
 }
 
@@ -99,7 +99,7 @@ fn sensor_from_json<'de, D: serde::Deserializer<'de>>(d: D) -> Result<SensorMode
 /// and what it holds. Fields in the order of the file (alphabetical).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TrialEntry {
-    /// Recording length [s].
+    /// Recording length \[s\].
     pub duration_s: f64,
     /// The IMU CSV.
     pub imu_csv: String,
@@ -108,7 +108,7 @@ pub struct TrialEntry {
     /// Motion class label (circle scenarios).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub label: Option<usize>,
-    /// True times [s] the foot passed each visited marker (trials with markers).
+    /// True times \[s\] the foot passed each visited marker (trials with markers).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub marker_pass_s: Option<Vec<f64>>,
     /// Motion (`walking`, ...) or hallway trial kind (`walk`, `run`, `run_walk`).
@@ -134,7 +134,7 @@ pub struct TrialEntry {
     /// The trigger CSV (trials with markers).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub triggers: Option<String>,
-    /// Trigger press times [s] on the IMU clock.
+    /// Trigger press times \[s\] on the IMU clock.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub triggers_s: Option<Vec<f64>>,
     /// The truth trajectory CSV (sensor position, navigation frame).
@@ -163,7 +163,7 @@ pub struct SubjectEntry {
     /// Running gait.
     #[serde(serialize_with = "sorted")]
     pub running: GaitParams,
-    /// Delay of the subject's trigger presses [s].
+    /// Delay of the subject's trigger presses \[s\].
     pub trigger_delay_s: f64,
     /// Walking gait.
     #[serde(serialize_with = "sorted")]
@@ -186,9 +186,9 @@ impl SubjectEntry {
 pub struct MarkerEntry {
     /// Marker id (from 1).
     pub id: footmark_core::hallway::MarkerId,
-    /// Position [m], navigation frame.
+    /// Position \[m\], navigation frame.
     pub position: Vector3<f64>,
-    /// Yaw [rad] of the marker about z.
+    /// Yaw \[rad\] of the marker about z.
     pub yaw_rad: f64,
 }
 
@@ -201,15 +201,15 @@ pub struct HallwayIndex {
     pub version: u32,
     /// The benchmark campaign manifest's path (default sensor only, else null).
     pub campaign: Option<String>,
-    /// Corner of the hallway [m], navigation frame.
+    /// Corner of the hallway \[m\], navigation frame.
     pub corner: Vector3<f64>,
     /// The frame of positions, in words.
     pub frame: String,
     /// The markers.
     pub markers: Vec<MarkerEntry>,
-    /// Length of a walk trial's path [m].
+    /// Length of a walk trial's path \[m\].
     pub path_length_m: f64,
-    /// IMU sample rate [Hz].
+    /// IMU sample rate \[Hz\].
     pub rate_hz: f64,
     /// `hallway`.
     pub scenario: String,
@@ -236,14 +236,14 @@ pub struct CircleIndex {
     pub format: String,
     /// Format version (1).
     pub version: u32,
-    /// Circle radius [m].
+    /// Circle radius \[m\].
     pub circle_radius_m: f64,
     /// Laps per session.
     pub laps: usize,
     /// The motion-capture error model (null: exact truth).
     #[serde(serialize_with = "sorted")]
     pub mocap: Option<MocapModel>,
-    /// IMU sample rate [Hz].
+    /// IMU sample rate \[Hz\].
     pub rate_hz: f64,
     /// `mocap` or `classifier`.
     pub scenario: String,
@@ -269,7 +269,7 @@ pub struct SurveyIndex {
     pub files: Vec<String>,
     /// The simulated instrument, in words.
     pub instrument: String,
-    /// Length of the survey route [m].
+    /// Length of the survey route \[m\].
     pub route_length_m: f64,
     /// `survey`.
     pub scenario: String,
@@ -581,7 +581,7 @@ fn write_campaign(cfg: &SimulateConfig) -> Result<Option<String>> {
     Ok(Some(manifest.display().to_string()))
 }
 
-/// The hallway markers (ids from 1) with their positions [m] and yaws [rad].
+/// The hallway markers (ids from 1) with their positions \[m\] and yaws \[rad\].
 fn hallway_markers(markers: &[Vector3<f64>]) -> Vec<MarkerEntry> {
     (1..)
         .zip(markers.iter().zip(footmark_core::hallway::MARKER_YAW_RAD))

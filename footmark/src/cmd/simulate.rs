@@ -38,7 +38,7 @@ pub struct Args {
     /// Noise-free sensor (no noise, bias, scale, misalignment, jitter or saturation)
     #[arg(long)]
     pub ideal: bool,
-    /// IMU sample rate [Hz]
+    /// IMU sample rate \[Hz\]
     #[arg(long, value_name = "HZ", default_value_t = 125.0)]
     pub rate: f64,
     /// Print one JSON object on stdout
