@@ -305,10 +305,7 @@ pub struct Campaign {
 /// Reads marker positions \[m\] (navigation frame, z-up) from a footmark-survey
 /// `MarkerMap` JSON file: the translation of each marker's `t_nav_marker`.
 pub fn read_map_json(path: &Path) -> Result<BTreeMap<u32, Vector3<f64>>, BenchError> {
-    let map = footmark_survey::MarkerMap::load(path).map_err(|e| BenchError::Manifest {
-        path: path.to_path_buf(),
-        msg: format!("not a marker map: {e}"),
-    })?;
+    let map = footmark_survey::MarkerMap::load(path)?;
     Ok(map
         .markers
         .iter()
@@ -951,6 +948,36 @@ pub(crate) fn known(markers: &BTreeMap<u32, Vector3<f64>>) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The whole chain of an error, as the command line prints it (`{:#}` of anyhow).
+    fn chain(e: &dyn std::error::Error) -> String {
+        let mut s = e.to_string();
+        let mut cur = e.source();
+        while let Some(c) = cur {
+            s.push_str(": ");
+            s.push_str(&c.to_string());
+            cur = c.source();
+        }
+        s
+    }
+
+    #[test]
+    fn a_map_file_that_is_no_map_is_named_once() {
+        let d = tempfile::tempdir().unwrap();
+        let p = d.path().join("tune.json");
+        std::fs::write(&p, r#"{"format": "footmark-tune", "version": 1}"#).unwrap();
+        let e = chain(&read_map_json(&p).unwrap_err());
+        assert_eq!(
+            e,
+            format!(
+                "{}: `format`: \"footmark-tune\" is not a marker map (expected \"footmark-map\")",
+                p.display()
+            )
+        );
+        std::fs::write(&p, "{").unwrap();
+        let e = chain(&read_map_json(&p).unwrap_err());
+        assert_eq!(e.matches(&p.display().to_string()).count(), 1, "{e}");
+    }
 
     fn setup() -> (tempfile::TempDir, PathBuf) {
         let d = tempfile::tempdir().unwrap();

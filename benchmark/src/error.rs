@@ -21,6 +21,9 @@ pub enum BenchError {
         /// The I/O error.
         source: std::io::Error,
     },
+    /// A marker map (`map.file`) could not be read (the survey error names the file).
+    #[error(transparent)]
+    Map(#[from] footmark_survey::SurveyError),
     /// The manifest is not valid TOML or does not match the format.
     #[error("{path}: {msg}")]
     Manifest {

@@ -69,8 +69,9 @@ pub enum ReportError {
         /// Which field is wrong, and how.
         message: String,
     },
-    /// A JSON file could not be parsed.
-    #[error("{}: {source}", path.display())]
+    /// A JSON file could not be parsed (or written); the parser's error, with line and
+    /// column, is the source.
+    #[error("{}", path.display())]
     Json {
         /// The file.
         path: PathBuf,

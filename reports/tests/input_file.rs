@@ -61,7 +61,16 @@ fn another_format_or_version_is_an_error_naming_the_file_and_the_field() {
             p.display()
         )
     );
+    // the parser's error is the source: the chain (as the command line prints it) names
+    // the file once, then the line and column
     std::fs::write(&p, "{\"format\": ").unwrap();
-    let e = read_input(&p).unwrap_err().to_string();
+    let err = read_input(&p).unwrap_err();
+    let mut e = err.to_string();
+    let mut cur = std::error::Error::source(&err);
+    while let Some(c) = cur {
+        e.push_str(&format!(": {c}"));
+        cur = c.source();
+    }
     assert!(e.starts_with(&format!("{}: EOF", p.display())), "{e}");
+    assert_eq!(e.matches(&p.display().to_string()).count(), 1, "{e}");
 }
