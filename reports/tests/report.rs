@@ -120,7 +120,9 @@ fn absent_parts_are_listed_and_input_json_errors_name_the_file() {
 
     let bad = d.path().join("report-input.json");
     std::fs::write(&bad, "{\"sweeps\": 3}").unwrap();
-    let e = read_input(&bad).unwrap_err().to_string();
+    // as the command line prints it: the file, then the parser's error (the source)
+    let err = read_input(&bad).unwrap_err();
+    let e = format!("{err}: {}", std::error::Error::source(&err).unwrap());
     assert!(
         e.starts_with(&format!(
             "{}: invalid type: integer `3`, expected a sequence",
