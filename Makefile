@@ -12,6 +12,9 @@ demo: deps
 
 test: deps
 	$(CARGO) fmt --all --check
+	# dependency policy, offline: crates.io sources only, permissive licences (listed in
+	# docs/dependencies.md), no crate twice without a reason
+	python3 scripts/check_deps.py
 	$(CARGO) clippy --workspace --all-targets --all-features -- -D warnings
 	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --workspace --no-deps --all-features
 	# the EKF alone (no readers, classifier, rand or rayon) keeps building

@@ -6,7 +6,7 @@ PKGS=(
   pkg-config clang libclang-dev
   libapriltag-dev libapriltag3
   libopencv-dev
-  libopenblas-dev gfortran
+  libopenblas-dev
   fonts-dejavu-core
   python3-venv
 )

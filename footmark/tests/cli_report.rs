@@ -68,7 +68,7 @@ fn check_figures(report_dir: &Path, names: &[&str]) {
             pdf_path.display()
         );
         let svg_t = squash(&svg_text(&svg));
-        let pdf_t = squash(&footmark_reports::pdf::extract_text(name, &pdf).unwrap());
+        let pdf_t = squash(&common::pdf_text(name, &pdf));
         for n in &needles {
             assert!(
                 svg_t.contains(&squash(n)),

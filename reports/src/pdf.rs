@@ -46,16 +46,6 @@ pub struct Page {
     pub items: Vec<Placed>,
 }
 
-/// The text of a PDF as a reader extracts it (pdf-extract): the check that the fonts were
-/// mapped, since svg2pdf drops unmapped text without an error. `name` names the PDF in
-/// errors.
-pub fn extract_text(name: &str, pdf: &[u8]) -> Result<String, ReportError> {
-    pdf_extract::extract_text_from_mem(pdf).map_err(|e| ReportError::Pdf {
-        name: name.to_string(),
-        message: format!("text extraction failed: {e}"),
-    })
-}
-
 /// Size [SVG user units] of an SVG document as usvg reads it.
 pub fn svg_size(r: &Renderer, name: &str, svg: &str) -> Result<(f64, f64), ReportError> {
     let t = r.parse(name, svg)?;

@@ -17,7 +17,7 @@ fn squash(s: &str) -> String {
 }
 
 fn pdf_text(pdf: &[u8]) -> String {
-    footmark_reports::pdf::extract_text("figure", pdf).expect("PDF text extraction")
+    common::pdf_text("figure", pdf)
 }
 
 fn svg_text(svg: &str) -> String {

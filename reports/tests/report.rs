@@ -39,7 +39,7 @@ fn report_directory_is_complete_and_deterministic() {
 
     // The PDF has one page per part; its text holds the header and every caption start.
     let pdf = std::fs::read(&out.pdf).unwrap();
-    let text = squash(&footmark_reports::pdf::extract_text("report", &pdf).unwrap());
+    let text = squash(&common::pdf_text("report", &pdf));
     for needle in [
         "footmarksyntheticreport",
         "footmarkversion0.1.0",
@@ -114,7 +114,7 @@ fn absent_parts_are_listed_and_input_json_errors_name_the_file() {
         ["Fig. 6 (confusion matrix)", "Table II (benchmark)"]
     );
     let text = squash(
-        &footmark_reports::pdf::extract_text("report", &std::fs::read(&out.pdf).unwrap()).unwrap(),
+        &common::pdf_text("report", &std::fs::read(&out.pdf).unwrap()),
     );
     assert!(text.contains("Notintheseresults"));
 

@@ -17,9 +17,6 @@ use nalgebra::{
     DMatrix, DVector, Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3,
 };
 
-// Ensure the system OpenBLAS is linked (clarabel's dense PSD-cone linear algebra).
-use openblas_src as _;
-
 /// The relaxation method: its origin (the marker fixed at the identity) and solver
 /// tolerance.
 #[derive(Debug, Clone, Copy, PartialEq)]

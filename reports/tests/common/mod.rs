@@ -213,3 +213,10 @@ pub fn table2() -> Table2 {
         run_walk: Table2Block::from_rows(Vec::new(), 3),
     }
 }
+
+/// The text of a PDF as a reader extracts it (pdf-extract, a dev-dependency): the check
+/// that the fonts were mapped, since svg2pdf drops unmapped text without an error.
+pub fn pdf_text(name: &str, pdf: &[u8]) -> String {
+    pdf_extract::extract_text_from_mem(pdf)
+        .unwrap_or_else(|e| panic!("{name}: PDF text extraction failed: {e}"))
+}
