@@ -113,9 +113,10 @@ fn absent_parts_are_listed_and_input_json_errors_name_the_file() {
         out.missing,
         ["Fig. 6 (confusion matrix)", "Table II (benchmark)"]
     );
-    let text = squash(
-        &common::pdf_text("report", &std::fs::read(&out.pdf).unwrap()),
-    );
+    let text = squash(&common::pdf_text(
+        "report",
+        &std::fs::read(&out.pdf).unwrap(),
+    ));
     assert!(text.contains("Notintheseresults"));
 
     let bad = d.path().join("report-input.json");
