@@ -284,6 +284,9 @@ pub enum Value {
     Length(f64),
     /// Words 41-49, 71-79: text kept as an attribute.
     Text(String),
+    /// A numeric word whose data ends in dashes (`83..10+00000000000-----`): the
+    /// instrument had no value (common after a smart-station conversion).
+    Missing,
     /// Any other word: ignored (counted).
     Ignored,
 }
@@ -316,6 +319,9 @@ pub fn decode_word(w: &Word) -> std::result::Result<Value, String> {
                 '-' => -1.0,
                 s => return Err(at(format!("sign '{s}' is not + or -"))),
             };
+            if is_missing(&w.data) {
+                return Ok(Value::Missing);
+            }
             if !w.data.bytes().all(|b| b.is_ascii_digit()) {
                 return Err(at(format!("data '{}' is not all digits", w.data)));
             }
@@ -344,6 +350,13 @@ pub fn decode_word(w: &Word) -> std::result::Result<Value, String> {
         }
         _ => Ok(Value::Ignored),
     }
+}
+
+/// True when numeric data is digits followed by at least one dash (or dashes only): the
+/// instrument's mark of a value it did not have.
+fn is_missing(data: &str) -> bool {
+    let digits = data.trim_end_matches('-');
+    digits.len() < data.len() && digits.bytes().all(|b| b.is_ascii_digit())
 }
 
 /// One polar observation to write: point id, horizontal direction and zenith angle \[rad\],

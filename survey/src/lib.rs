@@ -17,6 +17,7 @@
 pub mod atomic;
 pub mod chain;
 pub mod error;
+pub mod formats;
 pub mod gsi;
 pub mod instrument;
 pub mod landxml;

@@ -75,6 +75,15 @@ pub struct IgnoredWord {
     pub count: usize,
 }
 
+/// How often a record type was not used.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct UnknownRecord {
+    /// Record type as written.
+    pub record: String,
+    /// Occurrences.
+    pub count: usize,
+}
+
 /// `footmark points --json` (format [`POINTS_FORMAT`], version [`POINTS_VERSION`]).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PointReport {
@@ -84,7 +93,8 @@ pub struct PointReport {
     pub version: u32,
     /// The survey file.
     pub file: String,
-    /// Its format: `GSI-8`, `GSI-16`, `LandXML` or `CSV`.
+    /// Its format: `GSI-8`, `GSI-16`, `LandXML`, `CSV`, `SDR33`, `SDR2x`, `RW5` or
+    /// `Nikon RAW`.
     pub file_format: String,
     /// Set-ups in file order.
     pub stations: Vec<Setup>,
@@ -100,6 +110,12 @@ pub struct PointReport {
     pub repeated_points: Vec<Repeat>,
     /// Words ignored, with their counts.
     pub ignored_words: Vec<IgnoredWord>,
+    /// Words whose value was missing (dashes), with their counts.
+    pub missing_words: Vec<IgnoredWord>,
+    /// Record types the reader does not use, with their counts (record-based formats).
+    pub unknown_records: Vec<UnknownRecord>,
+    /// What the reader assumed (units the file does not state).
+    pub warnings: Vec<String>,
     /// Why `footmark survey` would refuse the file, if it would.
     pub survey_problem: Option<String>,
     /// The CSV written, if any.
@@ -194,6 +210,16 @@ impl PointReport {
             ignored_words: (pf.ignored_words.iter())
                 .map(|(&word, &count)| IgnoredWord { word, count })
                 .collect(),
+            missing_words: (pf.missing_words.iter())
+                .map(|(&word, &count)| IgnoredWord { word, count })
+                .collect(),
+            unknown_records: (pf.unknown_records.iter())
+                .map(|(record, &count)| UnknownRecord {
+                    record: record.clone(),
+                    count,
+                })
+                .collect(),
+            warnings: pf.warnings.clone(),
             survey_problem,
             out,
         }
@@ -213,7 +239,8 @@ impl PointReport {
 }
 
 fn opt_num(v: Option<f64>) -> String {
-    v.map_or(String::new(), |x| format!("{x:.9}"))
+    v.filter(|x| x.is_finite())
+        .map_or(String::new(), |x| format!("{x:.9}"))
 }
 
 fn csv_row(r: &PointRow) -> String {

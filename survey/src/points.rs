@@ -85,7 +85,8 @@ pub struct Record {
     /// Raw observations.
     pub raw: RawShot,
     /// Coordinates in the station frame \[m\]: given (words 81-83) or reduced; `None` for
-    /// directions.
+    /// directions. The height is NaN (`null` in JSON) when the file had no value for it
+    /// (a point in plan only: see [`Value::Missing`]).
     pub enh_m: Option<[f64; 3]>,
     /// True when the coordinates were reduced from angles and distances.
     pub reduced: bool,
@@ -100,7 +101,7 @@ pub struct Record {
 pub struct PointFile {
     /// The file.
     pub path: PathBuf,
-    /// `GSI-8`, `GSI-16`, `LandXML` or `CSV`.
+    /// `GSI-8`, `GSI-16`, `LandXML`, `CSV`, or one of [`crate::formats`]' names.
     pub format: String,
     /// Set-ups in file order.
     pub setups: Vec<Setup>,
@@ -108,9 +109,29 @@ pub struct PointFile {
     pub records: Vec<Record>,
     /// Word indices that were ignored, with their counts.
     pub ignored_words: BTreeMap<u8, usize>,
+    /// Word indices whose value was missing (data ending in dashes), with their counts.
+    pub missing_words: BTreeMap<u8, usize>,
+    /// Record types that the reader does not use (counted), for the record-based formats.
+    pub unknown_records: BTreeMap<String, usize>,
+    /// What the reader assumed (e.g. a unit the file does not state).
+    pub warnings: Vec<String>,
 }
 
 impl PointFile {
+    /// An empty point file of `format` read from `path`.
+    pub fn new(path: &Path, format: &str) -> PointFile {
+        PointFile {
+            path: path.to_path_buf(),
+            format: format.to_string(),
+            setups: Vec::new(),
+            records: Vec::new(),
+            ignored_words: BTreeMap::new(),
+            missing_words: BTreeMap::new(),
+            unknown_records: BTreeMap::new(),
+            warnings: Vec::new(),
+        }
+    }
+
     fn perr(&self, line: usize, message: String) -> SurveyError {
         SurveyError::Parse {
             path: self.path.clone(),
@@ -177,16 +198,16 @@ pub fn check_coordinate(what: &str, v: f64) -> std::result::Result<(), String> {
 /// errors, which give the line and the word.
 pub fn parse_gsi_points(text: &str, path: &Path) -> Result<PointFile> {
     let (format, blocks) = gsi::tokenize(text, path)?;
-    let mut pf = PointFile {
-        path: path.to_path_buf(),
-        format: format.name().to_string(),
-        setups: Vec::new(),
-        records: Vec::new(),
-        ignored_words: BTreeMap::new(),
-    };
+    let mut pf = PointFile::new(path, format.name());
     let mut target_height = 0.0;
     let mut pending_attrs: Vec<(u8, String)> = Vec::new();
+    // A set-up opened by a station code block, before any of its points: a station block
+    // (84-86, 88) right after it completes it instead of opening another.
+    let mut code_setup: Option<usize> = None;
     for b in &blocks {
+        if code_block(&mut pf, b, &mut target_height, &mut code_setup)? {
+            continue;
+        }
         let w = decode_block(&mut pf, b, &mut target_height)?;
         let has_measurement = w.raw.hz_rad.is_some()
             || w.raw.v_rad.is_some()
@@ -203,11 +224,15 @@ pub fn parse_gsi_points(text: &str, path: &Path) -> Result<PointFile> {
             continue;
         }
         if has_station {
-            add_setup(&mut pf, b, &w, has_measurement)?;
+            match code_setup.take().filter(|_| !has_measurement) {
+                Some(k) => complete_setup(&mut pf, b, &w, k)?,
+                None => add_setup(&mut pf, b, &w, has_measurement)?,
+            }
             if !has_measurement {
                 continue;
             }
         }
+        code_setup = None;
         let Some(id) = w.id.clone() else {
             return Err(pf.perr(
                 b.line,
@@ -281,6 +306,18 @@ fn decode_block(pf: &mut PointFile, b: &gsi::Block, target_height: &mut f64) -> 
             }
             seen.push(word.wi);
         }
+        if matches!(v, Value::Missing) {
+            *pf.missing_words.entry(word.wi).or_default() += 1;
+            match word.wi {
+                81..=83 => w.target[(word.wi - 81) as usize] = Some(f64::NAN),
+                84..=86 => w.station[(word.wi - 84) as usize] = Some(f64::NAN),
+                87 => *target_height = f64::NAN,
+                88 => w.hi = Some(f64::NAN),
+                // A missing angle or distance is no observation.
+                _ => {}
+            }
+            continue;
+        }
         let len_checked = |what: &str, x: f64| -> Result<f64> {
             check_coordinate(what, x).map(|()| x).map_err(|m| {
                 pf.perr(
@@ -328,6 +365,7 @@ fn add_setup(
             format!("block at column {}: station coordinates need words 84, 85 and 86; word {} is missing", b.column, 84 + missing),
         ));
     }
+    check_station_plan(pf, b, station)?;
     let enh = [
         station[0].unwrap_or(0.0),
         station[1].unwrap_or(0.0),
@@ -357,6 +395,116 @@ fn add_setup(
     Ok(())
 }
 
+/// The GSI codes of a station code block (word 41): `2` (`21` on MS50/MS60 firmware), with
+/// word 42 the station name and 43 the instrument height.
+pub const GSI_STATION_CODES: [&str; 2] = ["2", "21"];
+
+/// The GSI code of a target-height code block (word 41), with word 42 the new reflector
+/// height.
+pub const GSI_TARGET_HEIGHT_CODE: &str = "3";
+
+/// A height written in a code-block information word \[m\]: with a decimal point in
+/// metres (`1.500`), without one in millimetres (`1500`, as instruments write it).
+fn code_height(text: &str) -> Option<f64> {
+    let v: f64 = text.parse().ok().filter(|x: &f64| x.is_finite())?;
+    let m = if text.contains('.') { v } else { v * 1e-3 };
+    (m.abs() <= 1e3).then_some(m)
+}
+
+/// A code block (word 41 first, no word 11) that opens a set-up (codes
+/// [`GSI_STATION_CODES`]) or sets the reflector height ([`GSI_TARGET_HEIGHT_CODE`]);
+/// `Ok(false)` for any other block.
+fn code_block(
+    pf: &mut PointFile,
+    b: &gsi::Block,
+    target_height: &mut f64,
+    code_setup: &mut Option<usize>,
+) -> Result<bool> {
+    let Some(first) = b.words.first().filter(|w| w.wi == 41) else {
+        return Ok(false);
+    };
+    let Ok(Value::Text(code)) = gsi::decode_word(first) else {
+        return Ok(false);
+    };
+    let info = |wi: u8| -> Result<Option<(String, usize)>> {
+        match b.words.iter().find(|w| w.wi == wi) {
+            Some(w) => match gsi::decode_word(w).map_err(|m| pf.perr(b.line, m))? {
+                Value::Text(t) => Ok(Some((t, w.column))),
+                _ => Ok(None),
+            },
+            None => Ok(None),
+        }
+    };
+    let height = |wi: u8, what: &str| -> Result<Option<f64>> {
+        match info(wi)? {
+            Some((t, column)) => code_height(&t).map(Some).ok_or_else(|| {
+                pf.perr(
+                    b.line,
+                    format!("word {wi:02} (column {column}): {what} '{t}' is not a height (metres with a decimal point, else millimetres)"),
+                )
+            }),
+            None => Ok(None),
+        }
+    };
+    if GSI_STATION_CODES.contains(&code.as_str()) {
+        let name = info(42)?.map(|(t, _)| t);
+        let hi = height(43, "instrument height")?;
+        let name = name.unwrap_or_else(|| format!("S{}", pf.setups.len() + 1));
+        pf.setups.push(Setup {
+            name,
+            line: b.line,
+            enh_m: [0.0; 3],
+            known: false,
+            instrument_height_m: hi.unwrap_or(0.0),
+        });
+        *code_setup = Some(pf.setups.len() - 1);
+        return Ok(true);
+    }
+    if code == GSI_TARGET_HEIGHT_CODE {
+        if let Some(h) = height(42, "target height")? {
+            *target_height = h;
+        }
+        return Ok(true);
+    }
+    Ok(false)
+}
+
+/// Checks that a station block's easting and northing are not missing values.
+fn check_station_plan(pf: &PointFile, b: &gsi::Block, station: &[Option<f64>; 3]) -> Result<()> {
+    for (k, what) in [(0, "easting (word 84)"), (1, "northing (word 85)")] {
+        if station[k].is_some_and(f64::is_nan) {
+            return Err(pf.perr(
+                b.line,
+                format!("block at column {}: station {what} is missing (dashes): the set-up's points cannot be placed", b.column),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// A station block (84-86, 88) right after the station code block that opened set-up
+/// `k`: its coordinates and instrument height complete that set-up.
+fn complete_setup(pf: &mut PointFile, b: &gsi::Block, w: &BlockWords, k: usize) -> Result<()> {
+    let station = &w.station;
+    if station.iter().any(Option::is_some) && station.iter().any(Option::is_none) {
+        let missing = (0..3).find(|k| station[*k].is_none()).unwrap_or(0);
+        return Err(pf.perr(
+            b.line,
+            format!("block at column {}: station coordinates need words 84, 85 and 86; word {} is missing", b.column, 84 + missing),
+        ));
+    }
+    check_station_plan(pf, b, station)?;
+    let s = &mut pf.setups[k];
+    if let [Some(e), Some(n), Some(h)] = *station {
+        s.enh_m = [e, n, h];
+        s.known = true;
+    }
+    if let Some(hi) = w.hi {
+        s.instrument_height_m = hi;
+    }
+    Ok(())
+}
+
 /// Where a measurement block's point is: given coordinates (81-83), reduced from the
 /// polar observation at `setup`, a direction only, or nothing.
 fn locate(
@@ -376,19 +524,39 @@ fn locate(
                 )
             })?;
         }
+        if xyz[0].is_nan() || xyz[1].is_nan() {
+            // No position in plan: kept for its attributes, never a point.
+            return Ok((Kind::Empty, None, false));
+        }
         return Ok((Kind::Point, Some(xyz), false));
     }
-    Ok(match reduce(setup.map(|k| &pf.setups[k]), &w.raw) {
+    polar_kind(setup.map(|k| &pf.setups[k]), &w.raw)
+        .map_err(|m| pf.perr(b.line, format!("block at column {}: {m}", b.column)))
+}
+
+/// What a shot with raw observations `raw` from `setup` is: a point reduced by [`reduce`]
+/// (its coordinates checked; a height NaN when a height it needs is missing), a direction
+/// (angles, no distance) or nothing. Shared by every reader.
+pub fn polar_kind(
+    setup: Option<&Setup>,
+    raw: &RawShot,
+) -> std::result::Result<(Kind, Option<[f64; 3]>, bool), String> {
+    Ok(match reduce(setup, raw) {
         Some(Ok(xyz)) => {
             for (k, v) in xyz.iter().enumerate() {
-                check_coordinate(["easting", "northing", "height"][k], *v).map_err(|m| {
-                    pf.perr(b.line, format!("block at column {}: reduced {m}", b.column))
-                })?;
+                if k == 2 && v.is_nan() {
+                    continue;
+                }
+                check_coordinate(["easting", "northing", "height"][k], *v)
+                    .map_err(|m| format!("reduced {m}"))?;
+            }
+            if xyz[0].is_nan() || xyz[1].is_nan() {
+                return Ok((Kind::Empty, None, false));
             }
             (Kind::Point, Some(xyz), true)
         }
-        Some(Err(m)) => return Err(pf.perr(b.line, format!("block at column {}: {m}", b.column))),
-        None if w.raw.hz_rad.is_some() || w.raw.v_rad.is_some() => (Kind::Direction, None, false),
+        Some(Err(m)) => return Err(m),
+        None if raw.hz_rad.is_some() || raw.v_rad.is_some() => (Kind::Direction, None, false),
         None => (Kind::Empty, None, false),
     })
 }
@@ -695,6 +863,9 @@ pub struct Assembled {
     pub unmatched: Vec<Unmatched>,
     /// Points measured more than once.
     pub repeats: Vec<Repeat>,
+    /// What the reader assumed (units the file does not state), see
+    /// [`PointFile::warnings`].
+    pub warnings: Vec<String>,
 }
 
 /// Options of [`assemble`].
@@ -792,6 +963,10 @@ pub fn assemble(pf: &PointFile, opt: &AssembleOptions) -> Result<Assembled> {
     let mut groups: Vec<(PointKey, Vec<Shot>)> = Vec::new();
     let mut index: BTreeMap<PointKey, usize> = BTreeMap::new();
     let mut used_setups = vec![false; pf.setups.len()];
+    // Station name -> the set-up its first point was measured from.
+    let mut frames: BTreeMap<String, Option<usize>> = BTreeMap::new();
+    // Polar shots reduced with no set-up: key -> (line, point) of its first shot.
+    let mut unframed: BTreeMap<PointKey, (usize, Point3<f64>)> = BTreeMap::new();
     for r in &pf.records {
         let Some(enh) = r.enh_m else { continue };
         match opt.scheme.resolve(&r.id) {
@@ -799,9 +974,31 @@ pub fn assemble(pf: &PointFile, opt: &AssembleOptions) -> Result<Assembled> {
                 if let Some(k) = r.setup {
                     used_setups[k] = true;
                 }
+                let by_scheme = st.is_some();
                 let key = (station_name(pf, r, st, &opt.scheme), marker, role);
+                let first = *frames.entry(key.0.clone()).or_insert(r.setup);
+                if first != r.setup {
+                    return Err(pf.perr(r.line, mixed_frames(pf, r, &key.0, first, by_scheme)));
+                }
+                if enh[2].is_nan() {
+                    return Err(pf.perr(
+                        r.line,
+                        format!(
+                            "point '{}' (station {}, marker {marker}, role {role}) has no height: the file has no value for it (dashes, e.g. after a smart-station conversion), and a marker frame needs the height of each of its points",
+                            r.id, key.0
+                        ),
+                    ));
+                }
                 let setup = r.setup.map(|k| &pf.setups[k]);
-                let shot = (Point3::new(enh[0], enh[1], enh[2]), polar_of(r, setup));
+                let p = Point3::new(enh[0], enh[1], enh[2]);
+                if r.reduced && r.setup.is_none() {
+                    if let Some((l0, p0)) = unframed.get(&key) {
+                        check_one_frame(pf, r, *l0, (p - p0).norm())?;
+                    } else {
+                        unframed.insert(key.clone(), (r.line, p));
+                    }
+                }
+                let shot = (p, polar_of(r, setup));
                 match index.get(&key) {
                     Some(&k) => groups[k].1.push(shot),
                     None => {
@@ -846,7 +1043,57 @@ pub fn assemble(pf: &PointFile, opt: &AssembleOptions) -> Result<Assembled> {
         survey,
         unmatched,
         repeats,
+        warnings: pf.warnings.clone(),
     })
+}
+
+/// Spread of repeated polar shots of one point, with no set-up in the file before them,
+/// beyond which they are taken to come from different set-ups \[m\] (two faces or
+/// repeated shots of one set-up agree to millimetres).
+pub const SETUP_SPLIT_SPREAD_M: f64 = 0.5;
+
+/// Refuses a repeated polar shot of a point `d_m` from its first shot (line `first_line`)
+/// when no set-up in the file tells their frames apart.
+fn check_one_frame(pf: &PointFile, r: &Record, first_line: usize, d_m: f64) -> Result<()> {
+    if d_m > SETUP_SPLIT_SPREAD_M {
+        return Err(pf.perr(
+            r.line,
+            format!(
+                "point '{}' was measured at line {first_line} and again here {d_m:.3} m away, with no station information before either: polar observations from several set-ups are never reduced into one frame (add a station block, words 84-86/88, or a station code block, word 41 code 2, before each set-up's shots)",
+                r.id
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Why point `r` cannot join station `station`, whose first point was measured from
+/// set-up `first` (`None`: before any set-up).
+fn mixed_frames(
+    pf: &PointFile,
+    r: &Record,
+    station: &str,
+    first: Option<usize>,
+    by_scheme: bool,
+) -> String {
+    let describe = |k: Option<usize>| match k {
+        Some(k) => format!(
+            "set-up '{}' (line {})",
+            pf.setups[k].name, pf.setups[k].line
+        ),
+        None => "no set-up (before the first station)".to_string(),
+    };
+    let how = if by_scheme {
+        "by the naming scheme"
+    } else {
+        "by its set-up's name"
+    };
+    format!(
+        "point '{}' is station '{station}' {how}, but was measured from {} while earlier points of '{station}' were measured from {}: every set-up has its own frame, so their points are never reduced into one (give the set-ups distinct names, or name the points without a station)",
+        r.id,
+        describe(r.setup),
+        describe(first)
+    )
 }
 
 /// The survey of the grouped shots: each (station, marker, role) the mean of its shots
@@ -900,7 +1147,8 @@ fn average_groups(groups: Vec<(PointKey, Vec<Shot>)>, tolerance_m: f64) -> (Surv
 }
 
 /// Reads any supported survey file into a [`PointFile`]: GSI-8 or GSI-16 (from the
-/// content), LandXML (text starting with `<`), else the observation CSV (each row a point
+/// content), LandXML (text starting with `<`), the formats of [`crate::formats`] (from
+/// the content), else the observation CSV (each row a point
 /// whose id is `<marker>.<role>`, coordinates given).
 pub fn read_point_file(path: &Path) -> Result<PointFile> {
     let text = read_text(path)?;
@@ -925,8 +1173,8 @@ pub fn parse_point_text(text: &str, path: &Path) -> Result<PointFile> {
     match sniff(body) {
         "landxml" => crate::landxml::parse_landxml(body, path),
         "gsi" => parse_gsi_points(body, path),
-        _ if is_gsi_path(path) => parse_gsi_points(body, path),
-        _ => {
+        "csv" if is_gsi_path(path) => parse_gsi_points(body, path),
+        "csv" => {
             let (s, lines) = crate::obs::parse_csv_lines(body, path)?;
             let mut pf = from_survey(&s, path, "CSV");
             let flat = lines.iter().flatten();
@@ -935,18 +1183,13 @@ pub fn parse_point_text(text: &str, path: &Path) -> Result<PointFile> {
             }
             Ok(pf)
         }
+        other => crate::formats::parse(other, body, path),
     }
 }
 
 /// A [`PointFile`] view of an already assembled survey (ids `<marker>.<role>`, lines 0).
 pub fn from_survey(s: &Survey, path: &Path, format: &str) -> PointFile {
-    let mut pf = PointFile {
-        path: path.to_path_buf(),
-        format: format.to_string(),
-        setups: Vec::new(),
-        records: Vec::new(),
-        ignored_words: BTreeMap::new(),
-    };
+    let mut pf = PointFile::new(path, format);
     for st in &s.stations {
         pf.setups.push(Setup {
             name: st.name.clone(),
@@ -973,11 +1216,14 @@ pub fn from_survey(s: &Survey, path: &Path, format: &str) -> PointFile {
     pf
 }
 
-/// The format of a file's content: `gsi`, `landxml` or `csv`.
+/// The format of a file's content: `gsi`, `landxml`, one of [`crate::formats::detect`]'s
+/// names (`SDR33`, `SDR2x`, `RW5`, `Nikon RAW`) or `csv`.
 pub fn sniff(text: &str) -> &'static str {
     let body = text.strip_prefix('\u{feff}').unwrap_or(text);
     if body.trim_start().starts_with('<') {
         "landxml"
+    } else if let Some(f) = crate::formats::detect(body) {
+        f
     } else if gsi::looks_like_gsi(body) {
         "gsi"
     } else {
@@ -997,6 +1243,7 @@ pub fn load_survey(path: &Path, opt: &AssembleOptions) -> Result<Assembled> {
             survey,
             unmatched: Vec::new(),
             repeats,
+            warnings: Vec::new(),
         });
     }
     assemble(&parse_point_text(body, path)?, opt)

@@ -495,12 +495,32 @@ fn landxml_cgpoints_and_instrument_setups() {
     assert_eq!(f.setups[0].name, "STN1");
     assert!(f.setups[0].known);
     assert_eq!(f.setups[0].enh_m, [2000.0, 1000.0, 10.0]);
-    assert_eq!(f.records.len(), 3, "the station point is not a record");
+    assert_eq!(
+        f.records.len(),
+        3,
+        "the station point is not a record; M1-O is its raw observation"
+    );
     // Northing easting elevation -> E, N, H.
-    assert_eq!(f.records[1].enh_m, Some([2001.14, 1001.0, 10.0]));
-    assert_eq!(f.records[1].line, 6);
-    assert_eq!(f.records[0].setup, Some(0));
-    assert_eq!(f.records[2].setup, None);
+    assert_eq!(f.records[0].enh_m, Some([2001.14, 1001.0, 10.0]));
+    assert_eq!(f.records[0].line, 6);
+    assert_eq!(f.records[0].setup, Some(0), "observed from IS1");
+    assert_eq!(f.records[1].setup, None);
+    // The raw observation of M1-O, reduced from the station (decimal degrees, metres:
+    // no <Units>, so a warning says so).
+    let o = &f.records[2];
+    assert_eq!((o.id.as_str(), o.line, o.setup), ("M1-O", 12, Some(0)));
+    assert!(o.reduced);
+    let (hz, v) = (45f64.to_radians(), 95f64.to_radians());
+    let want = [
+        2000.0 + 1.5 * v.sin() * hz.sin(),
+        1000.0 + 1.5 * v.sin() * hz.cos(),
+        10.0 + 1.55 + 1.5 * v.cos(),
+    ];
+    close(o.enh_m.unwrap(), want, 1e-9);
+    assert_eq!(
+        f.warnings,
+        ["no <Units> element: lengths read as metres, angles as decimal degrees"]
+    );
     // Points of a set-up on a known point carry the polar observation from the
     // instrument (station + 1.55 m), for the Monte Carlo.
     let opt = AssembleOptions {
@@ -510,12 +530,15 @@ fn landxml_cgpoints_and_instrument_setups() {
     let a = assemble(&f, &opt).unwrap();
     let stn = &a.survey.stations[0];
     assert_eq!(stn.name, "STN1");
-    let o = stn.points[0];
-    let off = o.polar.unwrap().offset();
+    let x1 = stn.points[0];
+    let off = x1.polar.unwrap().offset();
     assert!(
-        (off - nalgebra::Vector3::new(1.0, 1.0, -1.55)).norm() < 1e-12,
+        (off - nalgebra::Vector3::new(1.14, 1.0, -1.55)).norm() < 1e-12,
         "{off}"
     );
+    let off = stn.points[1].polar.unwrap().offset();
+    let raw = nalgebra::Vector3::new(want[0] - 2000.0, want[1] - 1000.0, want[2] - 11.55);
+    assert!((off - raw).norm() < 1e-12, "{off}");
     assert!(a.survey.stations[1].points[0].polar.is_none());
     let bad = xml.replace("1001.140 2001.000 10.000", "1001.140 1e308 10.000");
     assert_eq!(

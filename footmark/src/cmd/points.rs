@@ -44,7 +44,8 @@ impl Naming {
     after_help = "Example:\n  footmark points job.gsi --names 'M{marker}-{role}' --roles O,X1,X2,Y1,Y2 --out points.csv --json"
 )]
 pub struct Args {
-    /// Survey file: GSI-8 or GSI-16 (from the content), LandXML, or observation CSV
+    /// Survey file: GSI-8 or GSI-16, LandXML, Sokkia SDR33/SDR2x, Carlson RW5, Nikon RAW
+    /// (each from the content), or observation CSV
     pub file: PathBuf,
     #[command(flatten)]
     pub naming: Naming,
@@ -73,14 +74,19 @@ pub fn run(a: Args) -> anyhow::Result<()> {
 
 /// The text report: one line per record, then what `footmark survey` will meet.
 fn print_text(r: &PointReport) {
+    let unknown: usize = r.unknown_records.iter().map(|u| u.count).sum();
     println!(
-        "{}: {}, {} station(s), {} point(s), {} direction(s)",
+        "{}: {}, {} station(s), {} point(s), {} direction(s), {} unknown record(s)",
         r.file,
         r.file_format,
         r.stations.len(),
         r.points,
-        r.directions
+        r.directions,
+        unknown
     );
+    for w in &r.warnings {
+        println!("  warning: {w}");
+    }
     for row in &r.records {
         println!("{}", record_line(row));
     }
@@ -89,6 +95,18 @@ fn print_text(r: &PointReport) {
             .map(|w| format!("{:02} x{}", w.word, w.count))
             .collect();
         println!("  ignored words: {}", list.join(", "));
+    }
+    if !r.missing_words.is_empty() {
+        let list: Vec<String> = (r.missing_words.iter())
+            .map(|w| format!("{:02} x{}", w.word, w.count))
+            .collect();
+        println!("  missing values (dashes): {}", list.join(", "));
+    }
+    if !r.unknown_records.is_empty() {
+        let list: Vec<String> = (r.unknown_records.iter())
+            .map(|u| format!("{} x{}", u.record, u.count))
+            .collect();
+        println!("  unknown records: {}", list.join(", "));
     }
     if !r.unmatched.is_empty() {
         println!("  {} point(s) match no naming scheme", r.unmatched.len());
@@ -107,12 +125,16 @@ fn record_line(r: &footmark_survey::point_report::PointRow) -> String {
     };
     match r.enh_m {
         Some(p) => format!(
-            "  line {:>4}  {:<16} ({:.4}, {:.4}, {:.4}) m{}{}  {who}",
+            "  line {:>4}  {:<16} ({:.4}, {:.4}, {}) m{}{}  {who}",
             r.line,
             r.id,
             p[0],
             p[1],
-            p[2],
+            if p[2].is_nan() {
+                "no height".to_string()
+            } else {
+                format!("{:.4}", p[2])
+            },
             if r.reduced { " reduced" } else { "" },
             if r.face == Some(2) { " face II" } else { "" },
         ),

@@ -22,7 +22,8 @@ use std::path::PathBuf;
 )]
 pub struct Args {
     /// Forward-pass observations: CSV (station,marker,role,x_m,y_m,z_m), Leica GSI-8 or
-    /// GSI-16 (coordinates or polar observations), or LandXML
+    /// GSI-16 (coordinates or polar observations), LandXML, Sokkia SDR33/SDR2x, Carlson
+    /// RW5 or Nikon RAW (each from the content)
     pub forward: PathBuf,
     /// Backward-pass observations (same formats); enables the loop closure
     #[arg(long)]
@@ -99,6 +100,9 @@ fn load(
     unmatched: &mut Vec<UnmatchedPoint>,
 ) -> anyhow::Result<Survey> {
     let a = load_survey(path, opt)?;
+    for w in &a.warnings {
+        eprintln!("warning: {}: {w}", path.display());
+    }
     a.survey
         .check_links()
         .map_err(|m| anyhow::anyhow!("{}: {m}", path.display()))?;

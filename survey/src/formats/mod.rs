@@ -1,0 +1,370 @@
+//! The exchange formats that total stations and field software write besides GSI and
+//! LandXML, each in its own module and each detected from the content ([`detect`]):
+//! Sokkia SDR33/SDR2x ([`sdr`]), Carlson SurvCE RW5 ([`rw5`]) and Nikon RAW v2.00
+//! ([`nikon`]). Every reader fills the same [`PointFile`] through a [`Builder`]: set-ups,
+//! reflector heights, shots (raw angles and distances, reduced by
+//! [`crate::points::reduce`] exactly as GSI's are) and given coordinates. Units come from
+//! the file where it states them, else a documented default and a warning in
+//! [`PointFile::warnings`]. See docs/survey.md for each format's records.
+
+pub mod nikon;
+pub mod rw5;
+pub mod sdr;
+
+use crate::error::{Result, SurveyError};
+use crate::points::{check_coordinate, polar_kind, Kind, PointFile, RawShot, Record, Setup};
+use std::f64::consts::PI;
+use std::path::Path;
+
+/// The international foot \[m\].
+pub const FOOT_M: f64 = 0.3048;
+
+/// The US survey foot \[m\] (1200/3937).
+pub const US_SURVEY_FOOT_M: f64 = 1200.0 / 3937.0;
+
+/// How a file writes angles.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AngleUnit {
+    /// Decimal degrees (`45.5` = 45° 30′).
+    Degrees,
+    /// Sexagesimal degrees written `ddd.mmss` with any further digits fractions of a
+    /// second (`45.3015` = 45° 30′ 15″, `45.301525` = 45° 30′ 15.25″).
+    Dms,
+    /// Gon (400 per turn).
+    Gon,
+    /// Mil (6400 per turn).
+    Mil,
+    /// Radians.
+    Radian,
+}
+
+impl AngleUnit {
+    /// The unit's name as docs/survey.md and warnings give it.
+    pub fn name(self) -> &'static str {
+        match self {
+            AngleUnit::Degrees => "decimal degrees",
+            AngleUnit::Dms => "degrees ddd.mmss",
+            AngleUnit::Gon => "gon",
+            AngleUnit::Mil => "mil",
+            AngleUnit::Radian => "radians",
+        }
+    }
+
+    /// The angle \[rad\] of `text` in this unit, or why it is not one.
+    pub fn parse(self, text: &str) -> std::result::Result<f64, String> {
+        let t = text.trim();
+        if self == AngleUnit::Dms {
+            return parse_dms(t);
+        }
+        let v = number(t)?;
+        Ok(match self {
+            AngleUnit::Degrees => v.to_radians(),
+            AngleUnit::Gon => v * PI / 200.0,
+            AngleUnit::Mil => v * PI / 3200.0,
+            AngleUnit::Radian => v,
+            AngleUnit::Dms => unreachable!("handled above"),
+        })
+    }
+}
+
+/// A finite number, or why `text` is not one.
+pub fn number(text: &str) -> std::result::Result<f64, String> {
+    let t = text.trim();
+    match t.parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        _ => Err(format!("'{t}' is not a number")),
+    }
+}
+
+/// An angle written `ddd.mmss[fraction of seconds]` \[rad\], read digit by digit (no
+/// floating-point splitting): minutes and seconds must be below 60.
+pub fn parse_dms(text: &str) -> std::result::Result<f64, String> {
+    let t = text.trim();
+    let (neg, body) = match t.strip_prefix('-') {
+        Some(b) => (true, b),
+        None => (false, t.strip_prefix('+').unwrap_or(t)),
+    };
+    let (d, f) = body.split_once('.').unwrap_or((body, ""));
+    let ok = |s: &str| s.bytes().all(|b| b.is_ascii_digit());
+    if (d.is_empty() && f.is_empty()) || !ok(d) || !ok(f) || d.len() > 6 {
+        return Err(format!("'{t}' is not an angle ddd.mmss"));
+    }
+    let deg: f64 = if d.is_empty() {
+        0.0
+    } else {
+        d.parse().unwrap_or(0.0)
+    };
+    let digits = format!("{f:0<4}");
+    let min: u32 = digits[0..2].parse().unwrap_or(0);
+    let sec: u32 = digits[2..4].parse().unwrap_or(0);
+    let frac = &digits[4..];
+    let frac_sec: f64 = if frac.is_empty() {
+        0.0
+    } else {
+        format!("0.{frac}").parse().unwrap_or(0.0)
+    };
+    if min >= 60 || sec >= 60 {
+        return Err(format!(
+            "'{t}' (ddd.mmss) has minutes or seconds of 60 or more"
+        ));
+    }
+    let a = (deg + min as f64 / 60.0 + (sec as f64 + frac_sec) / 3600.0).to_radians();
+    Ok(if neg { -a } else { a })
+}
+
+/// The format of a file's content among this module's, if it is one: `SDR33`/`SDR2x`
+/// (a first line starting `00NM`), `RW5` (comma-separated two-letter records with RW5's
+/// record types), `Nikon RAW` (a `CO,` line naming the Nikon RAW format).
+pub fn detect(text: &str) -> Option<&'static str> {
+    let body = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let first = crate::gsi::split_lines(body)
+        .into_iter()
+        .map(str::trim)
+        .find(|l| !l.is_empty())?;
+    if first.starts_with("00NM") {
+        return Some(if sdr::is_sdr2x(first) {
+            "SDR2x"
+        } else {
+            "SDR33"
+        });
+    }
+    if nikon::looks_like_nikon(body) {
+        return Some("Nikon RAW");
+    }
+    if rw5::looks_like_rw5(body) {
+        return Some("RW5");
+    }
+    None
+}
+
+/// Reads `text` (a format [`detect`] named) into a point file; `path` names it in errors.
+pub fn parse(format: &str, text: &str, path: &Path) -> Result<PointFile> {
+    let body = text.strip_prefix('\u{feff}').unwrap_or(text);
+    match format {
+        "SDR33" | "SDR2x" => sdr::parse_sdr(body, path),
+        "Nikon RAW" => nikon::parse_nikon(body, path),
+        "RW5" => rw5::parse_rw5(body, path),
+        other => Err(SurveyError::Content {
+            path: path.to_path_buf(),
+            message: format!("unknown survey format '{other}'"),
+        }),
+    }
+}
+
+/// Builds a [`PointFile`] record by record: the one place where the record-based readers
+/// turn set-ups and shots into the crate's data model.
+#[derive(Debug)]
+pub struct Builder {
+    pf: PointFile,
+    target_height_m: f64,
+}
+
+impl Builder {
+    /// An empty file of `format` read from `path`.
+    pub fn new(path: &Path, format: &str) -> Builder {
+        Builder {
+            pf: PointFile::new(path, format),
+            target_height_m: 0.0,
+        }
+    }
+
+    /// The error at `line` of the file.
+    pub fn err(&self, line: usize, message: String) -> SurveyError {
+        SurveyError::Parse {
+            path: self.pf.path.clone(),
+            line,
+            message,
+        }
+    }
+
+    /// A warning (a unit assumed, a record skipped).
+    pub fn warn(&mut self, message: String) {
+        if !self.pf.warnings.contains(&message) {
+            self.pf.warnings.push(message);
+        }
+    }
+
+    /// Counts a record type the reader does not use.
+    pub fn unknown(&mut self, record: &str) {
+        *self
+            .pf
+            .unknown_records
+            .entry(record.to_string())
+            .or_default() += 1;
+    }
+
+    /// Opens a set-up: station `name` at `enh_m` (E, N, H \[m\]; `None`: unknown, the
+    /// station point is its frame's origin) with the instrument `hi_m` above it. The
+    /// reflector height stays as it was.
+    pub fn setup(
+        &mut self,
+        name: &str,
+        line: usize,
+        enh_m: Option<[f64; 3]>,
+        hi_m: f64,
+    ) -> Result<()> {
+        if let Some(p) = enh_m {
+            for (what, v) in ["station easting", "station northing", "station height"]
+                .iter()
+                .zip(p)
+            {
+                check_coordinate(what, v).map_err(|m| self.err(line, m))?;
+            }
+        }
+        check_coordinate("instrument height", hi_m).map_err(|m| self.err(line, m))?;
+        let name = if name.is_empty() {
+            format!("S{}", self.pf.setups.len() + 1)
+        } else {
+            name.to_string()
+        };
+        self.pf.setups.push(Setup {
+            name,
+            line,
+            enh_m: enh_m.unwrap_or([0.0; 3]),
+            known: enh_m.is_some(),
+            instrument_height_m: hi_m,
+        });
+        Ok(())
+    }
+
+    /// The current set-up's instrument height \[m\] (a record that gives it after the
+    /// station record); an error before any set-up.
+    pub fn instrument_height(&mut self, line: usize, hi_m: f64) -> Result<()> {
+        check_coordinate("instrument height", hi_m).map_err(|m| self.err(line, m))?;
+        match self.pf.setups.last_mut() {
+            Some(s) => {
+                s.instrument_height_m = hi_m;
+                Ok(())
+            }
+            None => Err(self.err(
+                line,
+                "an instrument height before any station record".to_string(),
+            )),
+        }
+    }
+
+    /// The name of the current set-up, if any.
+    pub fn current_setup(&self) -> Option<&str> {
+        self.pf.setups.last().map(|s| s.name.as_str())
+    }
+
+    /// The reflector height \[m\] for the following shots.
+    pub fn target_height(&mut self, line: usize, ht_m: f64) -> Result<()> {
+        check_coordinate("target height", ht_m).map_err(|m| self.err(line, m))?;
+        self.target_height_m = ht_m;
+        Ok(())
+    }
+
+    /// A shot at `line` to point `id` from the current set-up: `raw` (its
+    /// `target_height_m` replaced by the current one when `own_height` is `None`),
+    /// reduced as GSI's shots are; a shot without distance is a direction.
+    pub fn shot(
+        &mut self,
+        line: usize,
+        id: &str,
+        mut raw: RawShot,
+        own_height: Option<f64>,
+        face_two: Option<bool>,
+        code: Option<&str>,
+    ) -> Result<()> {
+        if id.is_empty() {
+            return Err(self.err(line, "observation without a point name".to_string()));
+        }
+        if let Some(h) = own_height {
+            check_coordinate("target height", h).map_err(|m| self.err(line, m))?;
+        }
+        raw.target_height_m = own_height.unwrap_or(self.target_height_m);
+        for (what, v) in [
+            ("slope distance", raw.sd_m),
+            ("horizontal distance", raw.hd_m),
+            ("height difference", raw.dh_m),
+        ] {
+            if let Some(v) = v {
+                check_coordinate(what, v).map_err(|m| self.err(line, m))?;
+                if what != "height difference" && v < 0.0 {
+                    return Err(self.err(line, format!("{what} {v} m is negative")));
+                }
+            }
+        }
+        let setup = self.pf.setups.len().checked_sub(1);
+        let (kind, enh, reduced) = polar_kind(setup.map(|k| &self.pf.setups[k]), &raw)
+            .map_err(|m| self.err(line, format!("point '{id}': {m}")))?;
+        let face = match (face_two, raw.v_rad) {
+            (Some(true), _) => Some(2),
+            (Some(false), _) => Some(1),
+            (None, Some(v)) => Some(if v.rem_euclid(2.0 * PI) > PI { 2 } else { 1 }),
+            (None, None) => None,
+        };
+        self.pf.records.push(Record {
+            line,
+            column: 1,
+            id: id.to_string(),
+            kind,
+            setup,
+            raw,
+            enh_m: enh,
+            reduced,
+            face,
+            attributes: code
+                .filter(|c| !c.is_empty())
+                .map(|c| vec![(71, c.to_string())])
+                .unwrap_or_default(),
+        });
+        Ok(())
+    }
+
+    /// A point given by its coordinates E, N, H \[m\] at `line`, in the frame of the
+    /// current set-up (or of the file when there is none); a NaN height is a height the
+    /// file does not give (a point in plan only).
+    pub fn coordinates(
+        &mut self,
+        line: usize,
+        id: &str,
+        enh_m: [f64; 3],
+        code: Option<&str>,
+    ) -> Result<()> {
+        if id.is_empty() {
+            return Err(self.err(line, "coordinates without a point name".to_string()));
+        }
+        for (what, v) in ["easting", "northing", "height"].iter().zip(enh_m) {
+            if *what == "height" && v.is_nan() {
+                continue;
+            }
+            check_coordinate(what, v).map_err(|m| self.err(line, format!("point '{id}': {m}")))?;
+        }
+        self.pf.records.push(Record {
+            line,
+            column: 1,
+            id: id.to_string(),
+            kind: Kind::Point,
+            setup: self.pf.setups.len().checked_sub(1),
+            raw: RawShot::default(),
+            enh_m: Some(enh_m),
+            reduced: false,
+            face: None,
+            attributes: code
+                .filter(|c| !c.is_empty())
+                .map(|c| vec![(71, c.to_string())])
+                .unwrap_or_default(),
+        });
+        Ok(())
+    }
+
+    /// The point file; an error when it has no set-up and no record.
+    pub fn finish(self) -> Result<PointFile> {
+        if self.pf.records.is_empty() && self.pf.setups.is_empty() {
+            return Err(SurveyError::Content {
+                path: self.pf.path.clone(),
+                message: format!("no {} station or point records", self.pf.format),
+            });
+        }
+        Ok(self.pf)
+    }
+}
+
+/// One field of a fixed-width or delimited record, trimmed.
+pub fn field(s: &str, range: std::ops::Range<usize>) -> &str {
+    let end = range.end.min(s.len());
+    let start = range.start.min(end);
+    s.get(start..end).unwrap_or("").trim()
+}

@@ -1,0 +1,201 @@
+//! Writers of one simulated job in every survey format the readers take, shared by the
+//! format and fuzz tests.
+#![allow(dead_code)]
+
+use footmark_survey::gsi::{PolarSetup, PolarShot};
+use std::f64::consts::PI;
+use std::fmt::Write as _;
+
+/// Writes set-ups as LandXML (decimal degrees, metres) with raw observations.
+pub fn landxml(setups: &[PolarSetup], unit: &str, length_m: f64) -> String {
+    let mut s = String::from("<?xml version=\"1.0\"?>\n<LandXML version=\"1.2\">\n");
+    let au = match unit {
+        "grads" => 200.0 / PI,
+        "radians" => 1.0,
+        _ => 180.0 / PI,
+    };
+    let linear = if length_m == 1.0 { "meter" } else { "foot" };
+    let _ = writeln!(
+        s,
+        "<Units><Metric linearUnit=\"{linear}\" angularUnit=\"{unit}\"/></Units>"
+    );
+    s += "<CgPoints>\n";
+    for st in setups {
+        let _ = writeln!(
+            s,
+            "<CgPoint name=\"{}\">{:.9} {:.9} {:.9}</CgPoint>",
+            st.name,
+            st.enh_m[1] / length_m,
+            st.enh_m[0] / length_m,
+            st.enh_m[2] / length_m
+        );
+    }
+    s += "</CgPoints>\n<Survey>\n";
+    for (k, st) in setups.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "<InstrumentSetup id=\"IS{k}\" stationName=\"{}\" instrumentHeight=\"{:.9}\"><InstrumentPoint pntRef=\"{}\"/>",
+            st.name,
+            st.instrument_height_m / length_m,
+            st.name
+        );
+        for p in &st.shots {
+            let _ = writeln!(
+                s,
+                "<RawObservation horizAngle=\"{:.12}\" zenithAngle=\"{:.12}\" slopeDistance=\"{:.9}\" targetHeight=\"{:.9}\"><TargetPoint pntRef=\"{}\"/></RawObservation>",
+                p.hz_rad * au,
+                p.v_rad * au,
+                p.sd_m / length_m,
+                p.target_height_m / length_m,
+                p.id
+            );
+        }
+        s += "</InstrumentSetup>\n";
+    }
+    s += "</Survey>\n</LandXML>\n";
+    s
+}
+
+/// GSI's rounding of a shot (0.1 mgon, 0.1 mm), so that every format carries the same
+/// values as the GSI-16 export.
+pub fn rounded(setups: &[PolarSetup]) -> Vec<PolarSetup> {
+    let gon = |a: f64| {
+        let g = a.rem_euclid(2.0 * PI) * 200.0 / PI;
+        ((g * 1e4).round() % 4e6) / 1e4 * PI / 200.0
+    };
+    let mm = |d: f64| (d * 1e4).round() / 1e4;
+    setups
+        .iter()
+        .map(|s| PolarSetup {
+            name: s.name.clone(),
+            enh_m: s.enh_m.map(mm),
+            instrument_height_m: mm(s.instrument_height_m),
+            shots: s
+                .shots
+                .iter()
+                .map(|p| PolarShot {
+                    id: p.id.clone(),
+                    hz_rad: gon(p.hz_rad),
+                    v_rad: gon(p.v_rad),
+                    sd_m: mm(p.sd_m),
+                    target_height_m: mm(p.target_height_m),
+                })
+                .collect(),
+        })
+        .collect()
+}
+
+/// An SDR33 header with the unit digits `units` at columns 41-46.
+pub fn sdr_header(units: &str) -> String {
+    format!(
+        "00NM{:<16}{:4}{:<16}{units}\n",
+        "SDR33 V04-01.02", "", "01-Jan-26 00:00"
+    )
+}
+
+/// Sokkia SDR33 in decimal degrees and metres (16-character fields).
+pub fn sdr33(setups: &[PolarSetup]) -> String {
+    let mut s = sdr_header("111111");
+    let _ = writeln!(
+        s,
+        "01KI1{:<16}{:<6}{:<16}{:<6}11",
+        "SET3X", "123456", "SET3X", "123456"
+    );
+    for st in setups {
+        let _ = writeln!(
+            s,
+            "02TP{:<16}{:>16.6}{:>16.6}{:>16.6}{:>16.6}",
+            st.name, st.enh_m[1], st.enh_m[0], st.enh_m[2], st.instrument_height_m
+        );
+        let mut ht = f64::NAN;
+        for p in &st.shots {
+            if p.target_height_m != ht {
+                ht = p.target_height_m;
+                let _ = writeln!(s, "03NM{ht:>16.6}");
+            }
+            let face = if p.v_rad > PI { "F2" } else { "F1" };
+            let _ = writeln!(
+                s,
+                "09{face}{:<16}{:<16}{:>16.6}{:>16.10}{:>16.10}",
+                st.name,
+                p.id,
+                p.sd_m,
+                p.v_rad.to_degrees(),
+                p.hz_rad.to_degrees()
+            );
+        }
+    }
+    s
+}
+
+/// An angle as ddd.mmss with six further digits of the second.
+pub fn dms(a: f64) -> String {
+    let micro = (a.to_degrees() * 3600.0 * 1e6).round() as u64;
+    let (d, rest) = (micro / 3_600_000_000, micro % 3_600_000_000);
+    let (m, us) = (rest / 60_000_000, rest % 60_000_000);
+    format!("{d}.{m:02}{:02}{:06}", us / 1_000_000, us % 1_000_000)
+}
+
+/// Carlson RW5 in metres and ddd.mmss, faces as FD/FR angle-set records.
+pub fn rw5(setups: &[PolarSetup]) -> String {
+    let mut s =
+        String::from("JB,NMSIM,DT01-01-2026,TM00:00:00\nMO,AD0,UN1,SF1.00000000,EC0,EO0.0,AU0\n");
+    for st in setups {
+        let _ = writeln!(
+            s,
+            "OC,OP{},N {:.6},E {:.6},EL{:.6},--station",
+            st.name, st.enh_m[1], st.enh_m[0], st.enh_m[2]
+        );
+        let _ = writeln!(s, "BK,OP{},BP0,BS0.0000,BC0.0000", st.name);
+        let mut ht = f64::NAN;
+        for (k, p) in st.shots.iter().enumerate() {
+            if k == 0 || p.target_height_m != ht {
+                ht = p.target_height_m;
+                if k == 0 {
+                    let _ = writeln!(s, "LS,HI{:.6},HR{ht:.6}", st.instrument_height_m);
+                } else {
+                    let _ = writeln!(s, "LS,HR{ht:.6}");
+                }
+            }
+            let kind = if p.v_rad > PI { "FR" } else { "FD" };
+            let _ = writeln!(
+                s,
+                "{kind},OP{},FP{},AR{},ZE{},SD{:.6},--tag",
+                st.name,
+                p.id,
+                dms(p.hz_rad),
+                dms(p.v_rad),
+                p.sd_m
+            );
+        }
+    }
+    s
+}
+
+/// Nikon RAW v2.00 in feet and gon.
+pub fn nikon(setups: &[PolarSetup]) -> String {
+    let ft = 0.3048;
+    let mut s = String::from(
+        "CO,Nikon RAW data format V2.00\nCO,SIM\nCO,Dist Units: Feet, Angle Units: Gons\n",
+    );
+    for st in setups {
+        let _ = writeln!(
+            s,
+            "ST,{},,BS,,{:.9},0.0000,0.0000",
+            st.name,
+            st.instrument_height_m / ft
+        );
+        for p in &st.shots {
+            let _ = writeln!(
+                s,
+                "SS,{},{:.9},{:.9},{:.10},{:.10},00:00:00,TAG",
+                p.id,
+                p.target_height_m / ft,
+                p.sd_m / ft,
+                p.hz_rad * 200.0 / PI,
+                p.v_rad * 200.0 / PI
+            );
+        }
+    }
+    s
+}

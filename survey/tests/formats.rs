@@ -1,0 +1,541 @@
+//! Survey files from every instrument: GSI station code blocks and missing values,
+//! LandXML raw observations, Sokkia SDR33, Carlson RW5 and Nikon RAW, each reduced as
+//! GSI's polar observations are; one simulated job written in every format gives the
+//! same marker map as its GSI-16 export.
+
+use footmark_survey::chain::MarkerFitter;
+use footmark_survey::gsi::{write_polar, GsiFormat, PolarSetup};
+use footmark_survey::instrument::InstrumentSpec;
+use footmark_survey::layout::Layout;
+use footmark_survey::obs::Survey;
+use footmark_survey::pipeline::Surveyor;
+use footmark_survey::points::{
+    assemble, load_survey, parse_point_text, AssembleOptions, Kind, NamePattern, NameScheme,
+    PointFile,
+};
+use footmark_survey::sim::{polar_setups, simulate_hallway_survey};
+use footmark_survey::MarkerMap;
+use std::f64::consts::PI;
+use std::fmt::Write as _;
+use std::path::Path;
+
+mod common;
+use common::{landxml, nikon, rounded, rw5, sdr33, sdr_header};
+
+fn read(text: &str, name: &str) -> PointFile {
+    parse_point_text(text, Path::new(name)).unwrap()
+}
+
+fn err<T: std::fmt::Debug>(r: Result<T, footmark_survey::SurveyError>) -> String {
+    match r {
+        Ok(v) => panic!("expected an error, got {v:?}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+fn close(a: [f64; 3], b: [f64; 3], tol: f64) {
+    for k in 0..3 {
+        assert!((a[k] - b[k]).abs() <= tol, "{a:?} vs {b:?} (axis {k})");
+    }
+}
+
+/// A GSI-16 numeric word.
+fn w16(wi: u8, unit: char, v: i64) -> String {
+    let sign = if v < 0 { '-' } else { '+' };
+    format!("{wi:02}..1{unit}{sign}{:016}", v.unsigned_abs())
+}
+
+/// A GSI-16 text word (point id, code-block information).
+fn t16(wi: u8, info: &str, text: &str) -> String {
+    format!("{wi:02}{info}+{text:0>16}")
+}
+
+/// A GSI-16 polar shot block: Hz, V in gon, SD in mm.
+fn shot16(block: u32, id: &str, hz_gon: f64, v_gon: f64, sd_mm: i64) -> String {
+    format!(
+        "*{} {} {} {}\n",
+        t16(11, &format!("{block:04}"), id),
+        w16(21, '2', (hz_gon * 1e5).round() as i64),
+        w16(22, '2', (v_gon * 1e5).round() as i64),
+        w16(31, '0', sd_mm)
+    )
+}
+
+#[test]
+fn gsi_station_code_blocks_split_polar_shots_into_set_ups() {
+    // Set-up ST1 by code 2 (hi 1500 = 1.5 m), a target height of 1.300 m by code 3, one
+    // shot; then set-up ST2 by the MS60's code 21 (hi 1.62 m) and the same point.
+    let mut text = String::new();
+    text += &format!(
+        "*{} {} {}\n",
+        t16(41, "0001", "2"),
+        t16(42, "....", "ST1"),
+        t16(43, "....", "1500")
+    );
+    text += &format!("*{} {}\n", t16(41, "0002", "3"), t16(42, "....", "1.300"));
+    text += &shot16(3, "10", 50.0, 100.0, 10_000);
+    text += &format!(
+        "*{} {} {}\n",
+        t16(41, "0004", "21"),
+        t16(42, "....", "ST2"),
+        t16(43, "....", "1.62")
+    );
+    text += &shot16(5, "10", 150.0, 90.0, 5_000);
+    let f = read(&text, "net.gsi");
+    assert_eq!(f.setups.len(), 2);
+    assert_eq!(f.setups[0].name, "ST1");
+    assert_eq!(f.setups[0].instrument_height_m, 1.5);
+    assert_eq!(f.setups[1].name, "ST2");
+    assert!((f.setups[1].instrument_height_m - 1.62).abs() < 1e-12);
+    assert_eq!(f.records.len(), 2);
+    assert_eq!(f.records[0].setup, Some(0));
+    assert_eq!(f.records[1].setup, Some(1));
+    // ST1: Hz 45 deg, horizontal, 10 m: E = N = 7.0710678, H = 1.5 + 0 - 1.3 = 0.2.
+    let h = 10.0 * (PI / 4.0).sin();
+    close(f.records[0].enh_m.unwrap(), [h, h, 0.2], 1e-9);
+    // ST2: Hz 135 deg, V 81 deg, 5 m; the target height 1.3 m holds on.
+    let (hz, v) = (135f64.to_radians(), 81f64.to_radians());
+    close(
+        f.records[1].enh_m.unwrap(),
+        [
+            5.0 * v.sin() * hz.sin(),
+            5.0 * v.sin() * hz.cos(),
+            1.62 + 5.0 * v.cos() - 1.3,
+        ],
+        1e-9,
+    );
+    let a = assemble(&f, &AssembleOptions::default()).unwrap();
+    let names: Vec<&str> = a.survey.stations.iter().map(|s| s.name.as_str()).collect();
+    assert_eq!(names, ["ST1", "ST2"], "one station per set-up");
+    assert!(a.repeats.is_empty(), "not one point measured twice");
+    // A station block right after the code block completes the same set-up.
+    let with_coords = text.replacen(
+        "*410002",
+        &format!(
+            "*{} {} {} {}\n*410002",
+            t16(11, "0099", "ST1"),
+            w16(84, '0', 100_000),
+            w16(85, '0', 200_000),
+            w16(86, '0', 10_000)
+        ),
+        1,
+    );
+    let g = read(&with_coords, "net.gsi");
+    assert_eq!(g.setups.len(), 2);
+    assert!(g.setups[0].known);
+    assert_eq!(g.setups[0].instrument_height_m, 1.5);
+    close(
+        g.records[0].enh_m.unwrap(),
+        [100.0 + h, 200.0 + h, 10.2],
+        1e-9,
+    );
+    // A height that is no number is named with its word and column.
+    let bad = text.replacen(&t16(43, "....", "1500"), &t16(43, "....", "1X00"), 1);
+    assert_eq!(
+        err(parse_point_text(&bad, Path::new("net.gsi"))),
+        "net.gsi:1: word 43 (column 50): instrument height '1X00' is not a height (metres with a decimal point, else millimetres)"
+    );
+}
+
+#[test]
+fn polar_shots_of_several_set_ups_are_never_reduced_into_one_frame() {
+    // The same point from two instrument positions with no station information: refused.
+    let text = shot16(1, "10", 50.0, 100.0, 10_000) + &shot16(2, "10", 250.0, 100.0, 4_000);
+    let f = read(&text, "j.gsi");
+    assert_eq!(
+        err(assemble(&f, &AssembleOptions::default())),
+        "j.gsi:2: point '10' was measured at line 1 and again here 14.000 m away, with no station information before either: polar observations from several set-ups are never reduced into one frame (add a station block, words 84-86/88, or a station code block, word 41 code 2, before each set-up's shots)"
+    );
+    // Two set-ups that a naming scheme puts into one station: refused as well.
+    let two = format!(
+        "*{} {}\n{}*{} {}\n{}",
+        t16(41, "0001", "2"),
+        t16(42, "....", "A"),
+        shot16(2, "S1.M10", 0.0, 100.0, 3_000),
+        t16(41, "0003", "2"),
+        t16(42, "....", "B"),
+        shot16(4, "S1.M20", 0.0, 100.0, 3_000),
+    );
+    let opt = AssembleOptions {
+        scheme: NameScheme::Pattern(
+            NamePattern::new("{station}.M{marker}{role}", "0,1,2,3,4").unwrap(),
+        ),
+        ..AssembleOptions::default()
+    };
+    assert_eq!(
+        err(assemble(&read(&two, "j.gsi"), &opt)),
+        "j.gsi:4: point 'S1.M20' is station 'S1' by the naming scheme, but was measured from set-up 'B' (line 3) while earlier points of 'S1' were measured from set-up 'A' (line 1): every set-up has its own frame, so their points are never reduced into one (give the set-ups distinct names, or name the points without a station)"
+    );
+}
+
+#[test]
+fn dashed_gsi_words_are_missing_values() {
+    // A coordinate block whose height is dashes: a point in plan.
+    let text = format!(
+        "*{} {} {} 83..10+00000000000-----\n*{} {} {} {}\n*{} 81..10+----------------  {} {}\n",
+        t16(11, "0001", "10"),
+        w16(81, '0', 1_000),
+        w16(82, '0', 2_000),
+        t16(11, "0002", "11"),
+        w16(81, '0', 1_100),
+        w16(82, '0', 2_000),
+        w16(83, '0', 0),
+        t16(11, "0003", "12"),
+        w16(82, '0', 2_000),
+        w16(83, '0', 0),
+    );
+    let f = read(&text, "s.gsi");
+    assert_eq!(f.records[0].kind, Kind::Point);
+    let p = f.records[0].enh_m.unwrap();
+    assert_eq!((p[0], p[1]), (1.0, 2.0));
+    assert!(p[2].is_nan(), "a missing height is carried as missing");
+    assert_eq!(f.records[2].kind, Kind::Empty, "no easting: not a point");
+    assert_eq!(f.missing_words.get(&83), Some(&1));
+    assert_eq!(f.missing_words.get(&81), Some(&1));
+    // JSON carries it as null.
+    let json = serde_json::to_string(&f.records[0]).unwrap();
+    assert!(json.contains("\"enh_m\":[1.0,2.0,null]"), "{json}");
+    // A marker frame needs the height: the survey says so.
+    assert_eq!(
+        err(assemble(&f, &AssembleOptions::default())),
+        "s.gsi:1: point '10' (station S0, marker 1, role origin) has no height: the file has no value for it (dashes, e.g. after a smart-station conversion), and a marker frame needs the height of each of its points"
+    );
+    // A missing reflector height makes the reduced height missing, not the plan.
+    let g = read(
+        &(format!("*{} 87..10+----------------\n", t16(11, "0001", "ST"))
+            + &shot16(2, "10", 100.0, 100.0, 2_000)),
+        "t.gsi",
+    );
+    let q = g.records[1].enh_m.unwrap();
+    assert!((q[0] - 2.0).abs() < 1e-12 && q[1].abs() < 1e-9 && q[2].is_nan());
+}
+
+#[test]
+fn landxml_raw_observations_are_reduced_as_gsi_shots() {
+    // Station at E 100, N 200, H 10 (a CgPoint), hi 1.5; Hz 50 gon, V 100 gon, 10 m, ht 1.2;
+    // the same point in face II (250 gon, 300 gon); a direction-only backsight.
+    let one = PolarSetup {
+        name: "STN".to_string(),
+        enh_m: [100.0, 200.0, 10.0],
+        instrument_height_m: 1.5,
+        shots: vec![
+            footmark_survey::gsi::PolarShot {
+                id: "P1".into(),
+                hz_rad: 50.0 * PI / 200.0,
+                v_rad: PI / 2.0,
+                sd_m: 10.0,
+                target_height_m: 1.2,
+            },
+            footmark_survey::gsi::PolarShot {
+                id: "P1".into(),
+                hz_rad: 250.0 * PI / 200.0,
+                v_rad: 300.0 * PI / 200.0,
+                sd_m: 10.0,
+                target_height_m: 1.2,
+            },
+        ],
+    };
+    let h = 10.0 * (PI / 4.0).sin();
+    for (unit, length) in [
+        ("grads", 1.0),
+        ("decimal degrees", 0.3048),
+        ("radians", 1.0),
+    ] {
+        let xml = landxml(std::slice::from_ref(&one), unit, length);
+        let xml = xml.replace(
+            "</InstrumentSetup>",
+            "<RawObservation horizAngle=\"0\" purpose=\"backsight\"><TargetPoint pntRef=\"BS\"/></RawObservation></InstrumentSetup>",
+        );
+        let f = read(&xml, "job.xml");
+        assert!(f.warnings.is_empty(), "{:?}", f.warnings);
+        assert_eq!(f.setups.len(), 1);
+        assert!(f.setups[0].known);
+        assert_eq!(f.records.len(), 3, "{unit}: {:?}", f.records);
+        for r in &f.records[..2] {
+            assert!(r.reduced);
+            close(r.enh_m.unwrap(), [100.0 + h, 200.0 + h, 10.3], 1e-7);
+        }
+        assert_eq!(f.records[0].face, Some(1));
+        assert_eq!(f.records[1].face, Some(2));
+        assert_eq!(f.records[2].kind, Kind::Direction);
+    }
+    // No <Units>: metres and decimal degrees, with a warning.
+    let bare = landxml(std::slice::from_ref(&one), "decimal degrees", 1.0).replace(
+        "<Units><Metric linearUnit=\"meter\" angularUnit=\"decimal degrees\"/></Units>\n",
+        "",
+    );
+    assert_eq!(
+        read(&bare, "job.xml").warnings,
+        ["no <Units> element: lengths read as metres, angles as decimal degrees"]
+    );
+    let bad = bare.replacen("slopeDistance=\"10.000000000\"", "slopeDistance=\"ten\"", 1);
+    assert_eq!(
+        err(parse_point_text(&bad, Path::new("job.xml"))),
+        "job.xml:8: RawObservation slopeDistance: 'ten' is not a number"
+    );
+    let unit = landxml(std::slice::from_ref(&one), "gradians", 1.0);
+    assert_eq!(
+        err(parse_point_text(&unit, Path::new("job.xml"))),
+        "job.xml:3: Metric angularUnit 'gradians': not radians, grads, decimal degrees or decimal dd.mm.ss"
+    );
+}
+
+fn run(forward: &Survey, backward: &Survey) -> MarkerMap {
+    Surveyor::new(MarkerFitter::new(Layout::default()))
+        .run(forward, Some(backward))
+        .unwrap()
+        .map
+}
+
+#[test]
+fn one_job_in_every_format_gives_the_gsi16_marker_map() {
+    let sim = simulate_hallway_survey(11, &InstrumentSpec::ms50());
+    let dir = tempfile::tempdir().unwrap();
+    let mut passes = Vec::new();
+    for (pass, name) in [(&sim.forward, "forward"), (&sim.backward, "backward")] {
+        let setups = rounded(&polar_setups(&sim, pass, true).unwrap());
+        let gsi = dir.path().join(format!("{name}.gsi"));
+        write_polar(&setups, GsiFormat::Gsi16, &gsi).unwrap();
+        let mut files = vec![("GSI-16", gsi)];
+        let writers: [(&str, &str, String); 5] = [
+            ("SDR33", "sdr", sdr33(&setups)),
+            ("RW5", "rw5", rw5(&setups)),
+            ("Nikon RAW", "raw", nikon(&setups)),
+            ("LandXML", "xml", landxml(&setups, "grads", 1.0)),
+            (
+                "LandXML",
+                "ft.xml",
+                landxml(&setups, "decimal degrees", 0.3048),
+            ),
+        ];
+        for (format, ext, text) in writers {
+            let p = dir.path().join(format!("{name}.{ext}"));
+            std::fs::write(&p, text).unwrap();
+            let pf = footmark_survey::points::read_point_file(&p).unwrap();
+            assert_eq!(pf.format, format);
+            assert!(pf.warnings.is_empty(), "{format}: {:?}", pf.warnings);
+            assert_eq!(pf.setups.len(), 5, "{format}");
+            assert_eq!(pf.records.len(), 100, "{format}: 50 points in two faces");
+            assert_eq!(
+                pf.records.iter().filter(|r| r.face == Some(2)).count(),
+                50,
+                "{format}"
+            );
+            files.push((format, p));
+        }
+        passes.push(files);
+    }
+    let load = |p: &Path| load_survey(p, &AssembleOptions::default()).unwrap().survey;
+    let reference = run(&load(&passes[0][0].1), &load(&passes[1][0].1));
+    for (fw, bw) in passes[0].iter().zip(&passes[1]).skip(1) {
+        let (f, b) = (load(&fw.1), load(&bw.1));
+        assert_eq!(f.stations.len(), 5);
+        assert_eq!(f.len(), 50, "two faces averaged");
+        assert!(f.stations[0]
+            .points
+            .iter()
+            .all(|p| p.polar.unwrap().shots == 2));
+        let map = run(&f, &b);
+        assert_eq!(map.markers.len(), reference.markers.len());
+        for (m, r) in map.markers.iter().zip(&reference.markers) {
+            let d = (m.position() - r.position()).norm();
+            assert!(
+                d < 1e-4,
+                "{}: marker {} differs from GSI-16 by {d} m",
+                fw.0,
+                m.id
+            );
+        }
+        let lc = map.loop_closure.unwrap().translation_m;
+        let lr = reference.loop_closure.unwrap().translation_m;
+        assert!((lc - lr).abs() < 1e-4, "{}", fw.0);
+    }
+}
+
+#[test]
+fn multi_station_gsi_network_with_code_block_set_ups_reduces_each_in_its_own_frame() {
+    // The simulated forward pass written with station code blocks (41 code 2, 42 name,
+    // 43 hi in metres) instead of station blocks, point ids without station digits.
+    let sim = simulate_hallway_survey(4, &InstrumentSpec::ms50());
+    let setups = rounded(&polar_setups(&sim, &sim.forward, false).unwrap());
+    let mut text = String::new();
+    let mut block = 1;
+    for st in &setups {
+        let _ = writeln!(
+            text,
+            "*{} {} {}",
+            t16(41, &format!("{block:04}"), "2"),
+            t16(42, "....", &st.name),
+            t16(43, "....", &format!("{:.4}", st.instrument_height_m))
+        );
+        block += 1;
+        for p in &st.shots {
+            let id = (p.id.parse::<u64>().unwrap() % 100_000).to_string();
+            let _ = writeln!(
+                text,
+                "*{} {} {} {}",
+                t16(11, &format!("{block:04}"), &id),
+                w16(21, '2', (p.hz_rad * 200.0 / PI * 1e5).round() as i64),
+                w16(22, '2', (p.v_rad * 200.0 / PI * 1e5).round() as i64),
+                w16(31, '6', (p.sd_m * 1e4).round() as i64)
+            );
+            block += 1;
+        }
+    }
+    let f = read(&text, "net.gsi");
+    assert_eq!(f.setups.len(), 5);
+    let a = assemble(&f, &AssembleOptions::default()).unwrap();
+    let names: Vec<&str> = a.survey.stations.iter().map(|s| s.name.as_str()).collect();
+    assert_eq!(names, ["S1", "S2", "S3", "S4", "S5"]);
+    assert!(a.repeats.is_empty());
+    // Each station's points agree with the simulated station-frame points (instrument
+    // height below the instrument: the points are relative to the station point).
+    for (st, sim_st) in a.survey.stations.iter().zip(&sim.forward.stations) {
+        let hi = setups
+            .iter()
+            .find(|s| s.name == st.name)
+            .unwrap()
+            .instrument_height_m;
+        for (p, q) in st.points.iter().zip(&sim_st.points) {
+            let want = q.p_station.coords + nalgebra::Vector3::new(0.0, 0.0, hi);
+            assert!((p.p_station.coords - want).norm() < 2e-4, "{}", st.name);
+        }
+    }
+    // Without its code blocks the same file is refused, not reduced into one frame.
+    let stripped: String = text
+        .lines()
+        .filter(|l| !l.starts_with("*41"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let e = err(assemble(
+        &read(&stripped, "net.gsi"),
+        &AssembleOptions::default(),
+    ));
+    assert!(
+        e.contains("polar observations from several set-ups are never reduced into one frame"),
+        "{e}"
+    );
+}
+
+#[test]
+fn sdr_rw5_and_nikon_reduce_by_hand_and_name_malformed_fields() {
+    // One station (hi 1.5 m), target 1.2 m, a shot Hz 45 deg, V 90 deg, 10 m:
+    // E = N = 7.0710678, H = 1.5 - 1.2 = 0.3 (station at the origin).
+    let h = 10.0 * (PI / 4.0).sin();
+    let body = |va: &str, hz: &str| {
+        format!(
+            "02TP{:<16}{:>16}{:>16}{:>16}{:>16}\n03NM{:>16}\n09F1{:<16}{:<16}{:>16}{:>16}{:>16}\n10NMJOB1\n",
+            "ST1", "0.000", "0.000", "0.000", "1.500", "1.200", "ST1", "P1", "10.000", va, hz
+        )
+    };
+    let sdr = &(sdr_header("111111") + &body("90.000", "45.000"));
+    let f = read(sdr, "j.sdr");
+    assert_eq!(f.format, "SDR33");
+    close(f.records[0].enh_m.unwrap(), [h, h, 0.3], 1e-9);
+    assert_eq!(f.unknown_records.get("10"), Some(&1));
+    // Gon and feet from the header.
+    let g = read(
+        &(sdr_header("221111") + &body("100.000", "50.000")),
+        "j.sdr",
+    );
+    close(
+        g.records[0].enh_m.unwrap(),
+        [h * 0.3048, h * 0.3048, 0.3 * 0.3048],
+        1e-9,
+    );
+    assert_eq!(
+        err(parse_point_text(
+            &sdr.replace("45.000", "45.0x0"),
+            Path::new("j.sdr")
+        )),
+        "j.sdr:4: 09F1 record, horizontal angle (columns 69-84): '45.0x0' is not a number"
+    );
+    assert_eq!(
+        err(parse_point_text(
+            &sdr.replace("111111", "311111"),
+            Path::new("j.sdr")
+        )),
+        "j.sdr:1: 00 header, angle unit (column 41): '3' is not 1 (degrees), 2 (gon) or 4 (mil)"
+    );
+    assert_eq!(
+        err(parse_point_text(
+            &sdr.replace("09F1ST1 ", "09F1ST9 "),
+            Path::new("j.sdr")
+        )),
+        "j.sdr:4: 09F1 record, from station (columns 5-20): 'ST9' is not the current station 'ST1'"
+    );
+
+    let rw = "JB,NMJOB\nMO,AD0,UN1,SF1.0,EC0,EO0.0,AU0\nOC,OPST1,N 0.0,E 0.0,EL0.0\nLS,HI1.500,HR1.200\nBK,OPST1,BP9,BS0.0000,BC0.0000\nSS,OPST1,FP1,AR45.0000,ZE90.0000,SD10.0000,--tag\nGPS,PN5\n";
+    let f = read(rw, "j.rw5");
+    assert_eq!(f.format, "RW5");
+    assert!(f.setups[0].known);
+    close(f.records[0].enh_m.unwrap(), [h, h, 0.3], 1e-9);
+    assert_eq!(f.records[0].attributes, vec![(71, "tag".to_string())]);
+    assert_eq!(f.unknown_records.get("GPS"), Some(&1));
+    // A back circle of 30 deg turns the circle readings: AR 15 deg is Hz 45 deg.
+    let turned = read(
+        &rw.replace("BC0.0000", "BC30.0000")
+            .replace("AR45.0000", "AR15.0000"),
+        "j.rw5",
+    );
+    close(turned.records[0].enh_m.unwrap(), [h, h, 0.3], 1e-9);
+    // 45 deg 30' 36" in ddd.mmss.
+    let dms = read(&rw.replace("AR45.0000", "AR45.3036"), "j.rw5");
+    let hz = (45.0f64 + 30.0 / 60.0 + 36.0 / 3600.0).to_radians();
+    close(
+        dms.records[0].enh_m.unwrap(),
+        [10.0 * hz.sin(), 10.0 * hz.cos(), 0.3],
+        1e-9,
+    );
+    assert_eq!(
+        err(parse_point_text(
+            &rw.replace("AR45.0000", "AR45.6000"),
+            Path::new("j.rw5")
+        )),
+        "j.rw5:6: SS record, field AR: '45.6000' (ddd.mmss) has minutes or seconds of 60 or more"
+    );
+    assert_eq!(
+        err(parse_point_text(
+            &rw.replace("SD10.0000", "SD1e999"),
+            Path::new("j.rw5")
+        )),
+        "j.rw5:6: SS record, field SD: '1e999' is not a number"
+    );
+    assert_eq!(
+        read(&rw.replace("MO,AD0,UN1,SF1.0,EC0,EO0.0,AU0\n", ""), "j.rw5").warnings,
+        ["no MO record: distances read as metres, angles as degrees ddd.mmss"]
+    );
+
+    let nk = "CO,Nikon RAW data format V2.00\nCO,Dist Units: Metres, Angle Units: DDDMMSS\nST,ST1,,BS1,,1.500,0.0000,0.0000\nSS,P1,1.200,10.000,45.0000,90.0000,10:00:00,TAG\nSS,P2,1.200,,45.0000,90.0000,10:00:05,BS\nXX,1\n";
+    let f = read(nk, "j.raw");
+    assert_eq!(f.format, "Nikon RAW");
+    close(f.records[0].enh_m.unwrap(), [h, h, 0.3], 1e-9);
+    assert_eq!(f.records[1].kind, Kind::Direction);
+    assert_eq!(f.unknown_records.get("XX"), Some(&1));
+    assert!(f.warnings.is_empty());
+    assert_eq!(
+        read(
+            &nk.replace("CO,Dist Units: Metres, Angle Units: DDDMMSS\n", ""),
+            "j.raw"
+        )
+        .warnings,
+        [
+            "no comment names the distance unit: distances read as metres",
+            "no comment names the angle unit: angles read as degrees ddd.mmss"
+        ]
+    );
+    assert_eq!(
+        err(parse_point_text(
+            &nk.replace("1.200,10.000", "1.200,-10.0"),
+            Path::new("j.raw")
+        )),
+        "j.raw:4: slope distance -10 m is negative"
+    );
+    assert_eq!(
+        err(parse_point_text(
+            &nk.replace(",90.0000,10:00:00", ",9O.0000,10:00:00"),
+            Path::new("j.raw")
+        )),
+        "j.raw:4: SS record, field 6 (zenith angle): '9O.0000' is not an angle ddd.mmss"
+    );
+}
