@@ -19,16 +19,16 @@ use std::path::Path;
 
 /// One start tag: name, attributes, byte offset of `<`, offset after `>`, self-closing.
 #[derive(Debug)]
-struct Tag<'a> {
-    name: &'a str,
+pub(crate) struct Tag<'a> {
+    pub(crate) name: &'a str,
     attrs: Vec<(&'a str, String)>,
-    start: usize,
-    end: usize,
-    closing: bool,
-    self_closing: bool,
+    pub(crate) start: usize,
+    pub(crate) end: usize,
+    pub(crate) closing: bool,
+    pub(crate) self_closing: bool,
 }
 
-fn unescape(s: &str) -> String {
+pub(crate) fn unescape(s: &str) -> String {
     s.replace("&lt;", "<")
         .replace("&gt;", ">")
         .replace("&quot;", "\"")
@@ -37,7 +37,7 @@ fn unescape(s: &str) -> String {
 }
 
 /// All tags of the text, in order (comments, declarations and CDATA skipped).
-fn tags(text: &str) -> Vec<Tag<'_>> {
+pub(crate) fn tags(text: &str) -> Vec<Tag<'_>> {
     let mut out = Vec::new();
     let mut pos = 0;
     while let Some(off) = text[pos..].find('<') {
@@ -93,7 +93,7 @@ fn tags(text: &str) -> Vec<Tag<'_>> {
 }
 
 impl Tag<'_> {
-    fn attr(&self, key: &str) -> Option<&str> {
+    pub(crate) fn attr(&self, key: &str) -> Option<&str> {
         self.attrs
             .iter()
             .find(|(k, _)| *k == key)
@@ -102,18 +102,18 @@ impl Tag<'_> {
 }
 
 /// Line numbers of byte offsets, and parse errors at them.
-struct Lines<'a> {
-    newlines: Vec<usize>,
-    path: &'a Path,
+pub(crate) struct Lines<'a> {
+    pub(crate) newlines: Vec<usize>,
+    pub(crate) path: &'a Path,
 }
 
 impl Lines<'_> {
     /// The 1-based line of byte offset `off`.
-    fn line_of(&self, off: usize) -> usize {
+    pub(crate) fn line_of(&self, off: usize) -> usize {
         self.newlines.partition_point(|&k| k < off) + 1
     }
 
-    fn perr(&self, off: usize, message: String) -> SurveyError {
+    pub(crate) fn perr(&self, off: usize, message: String) -> SurveyError {
         SurveyError::Parse {
             path: self.path.to_path_buf(),
             line: self.line_of(off),

@@ -93,8 +93,8 @@ pub struct PointReport {
     pub version: u32,
     /// The survey file.
     pub file: String,
-    /// Its format: `GSI-8`, `GSI-16`, `LandXML`, `CSV`, `SDR33`, `SDR2x`, `RW5` or
-    /// `Nikon RAW`.
+    /// Its format: `GSI-8`, `GSI-16`, `LandXML`, `CSV`, `SDR33`, `SDR2x`, `RW5`,
+    /// `Nikon RAW` or `JobXML`.
     pub file_format: String,
     /// Set-ups in file order.
     pub stations: Vec<Setup>,

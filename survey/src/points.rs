@@ -1217,13 +1217,13 @@ pub fn from_survey(s: &Survey, path: &Path, format: &str) -> PointFile {
 }
 
 /// The format of a file's content: `gsi`, `landxml`, one of [`crate::formats::detect`]'s
-/// names (`SDR33`, `SDR2x`, `RW5`, `Nikon RAW`) or `csv`.
+/// names (`SDR33`, `SDR2x`, `RW5`, `Nikon RAW`, `JobXML`) or `csv`.
 pub fn sniff(text: &str) -> &'static str {
     let body = text.strip_prefix('\u{feff}').unwrap_or(text);
-    if body.trim_start().starts_with('<') {
-        "landxml"
-    } else if let Some(f) = crate::formats::detect(body) {
+    if let Some(f) = crate::formats::detect(body) {
         f
+    } else if body.trim_start().starts_with('<') {
+        "landxml"
     } else if gsi::looks_like_gsi(body) {
         "gsi"
     } else {

@@ -20,7 +20,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 mod common;
-use common::{landxml, nikon, rounded, rw5, sdr33, sdr_header};
+use common::{jobxml, landxml, nikon, rounded, rw5, sdr33, sdr_header};
 
 fn read(text: &str, name: &str) -> PointFile {
     parse_point_text(text, Path::new(name)).unwrap()
@@ -297,7 +297,7 @@ fn one_job_in_every_format_gives_the_gsi16_marker_map() {
         let gsi = dir.path().join(format!("{name}.gsi"));
         write_polar(&setups, GsiFormat::Gsi16, &gsi).unwrap();
         let mut files = vec![("GSI-16", gsi)];
-        let writers: [(&str, &str, String); 5] = [
+        let writers: [(&str, &str, String); 6] = [
             ("SDR33", "sdr", sdr33(&setups)),
             ("RW5", "rw5", rw5(&setups)),
             ("Nikon RAW", "raw", nikon(&setups)),
@@ -307,6 +307,7 @@ fn one_job_in_every_format_gives_the_gsi16_marker_map() {
                 "ft.xml",
                 landxml(&setups, "decimal degrees", 0.3048),
             ),
+            ("JobXML", "jxl", jobxml(&setups)),
         ];
         for (format, ext, text) in writers {
             let p = dir.path().join(format!("{name}.{ext}"));
@@ -536,6 +537,65 @@ fn sdr_rw5_and_nikon_reduce_by_hand_and_name_malformed_fields() {
             &nk.replace(",90.0000,10:00:00", ",9O.0000,10:00:00"),
             Path::new("j.raw")
         )),
-        "j.raw:4: SS record, field 6 (zenith angle): '9O.0000' is not an angle ddd.mmss"
+        "j.raw:4: SS record, field 6 (vertical angle): '9O.0000' is not an angle ddd.mmss"
+    );
+}
+
+#[test]
+fn jobxml_shots_from_a_known_station_reduce_by_hand() {
+    // Station point S (E 100, N 200, H 10), hi 1.5, target 1.2, Hz 45 deg, V 90 deg,
+    // 10 m: E = 100 + 7.0710678, N = 200 + 7.0710678, H = 10 + 1.5 - 1.2 = 10.3.
+    let xml = r#"<?xml version="1.0"?>
+<JOBFile jobName="J" version="5.6">
+<FieldBook>
+<PointRecord ID="1"><Name>S</Name><Grid><North>200</North><East>100</East><Elevation>10</Elevation></Grid></PointRecord>
+<StationRecord ID="2"><StationName>S</StationName><TheodoliteHeight>1.5</TheodoliteHeight></StationRecord>
+<TargetRecord ID="3"><TargetHeight>1.2</TargetHeight></TargetRecord>
+<PointRecord ID="4"><Name>P1</Name><StationID>2</StationID><TargetID>3</TargetID><Circle><HorizontalCircle>45</HorizontalCircle><VerticalCircle>90</VerticalCircle><EDMDistance>10</EDMDistance><Face>Face1</Face></Circle></PointRecord>
+<PointRecord ID="5"><Name>P1</Name><Deleted>true</Deleted><StationID>2</StationID><Circle><HorizontalCircle>0</HorizontalCircle></Circle></PointRecord>
+<PointRecord ID="6"><Name>BS</Name><StationID>2</StationID><Circle><HorizontalCircle>10</HorizontalCircle><VerticalCircle>90</VerticalCircle></Circle></PointRecord>
+<PointRecord ID="7"><Name>C1</Name><Grid><North>201</North><East>101</East></Grid></PointRecord>
+<NoteRecord ID="8"><Notes>x</Notes></NoteRecord>
+</FieldBook>
+</JOBFile>
+"#;
+    let f = read(xml, "j.jxl");
+    assert_eq!(f.format, "JobXML");
+    assert_eq!(f.setups.len(), 1);
+    assert!(f.setups[0].known);
+    assert_eq!(f.setups[0].enh_m, [100.0, 200.0, 10.0]);
+    assert_eq!(
+        f.records.len(),
+        3,
+        "deleted record and station point skipped"
+    );
+    let h = 10.0 * (PI / 4.0).sin();
+    close(
+        f.records[0].enh_m.unwrap(),
+        [100.0 + h, 200.0 + h, 10.3],
+        1e-9,
+    );
+    assert_eq!(f.records[0].line, 7);
+    assert_eq!(f.records[1].kind, Kind::Direction);
+    let c = f.records[2].enh_m.unwrap();
+    assert_eq!((c[0], c[1]), (101.0, 201.0));
+    assert!(c[2].is_nan(), "no elevation: a point in plan");
+    assert_eq!(f.unknown_records.get("NoteRecord"), Some(&1));
+    assert_eq!(
+        err(parse_point_text(
+            &xml.replace(
+                "<StationID>2</StationID><TargetID>",
+                "<StationID>9</StationID><TargetID>"
+            ),
+            Path::new("j.jxl")
+        )),
+        "j.jxl:7: PointRecord 'P1' StationID: '9' names no StationRecord before it"
+    );
+    assert_eq!(
+        err(parse_point_text(
+            &xml.replace("<EDMDistance>10<", "<EDMDistance>1O<"),
+            Path::new("j.jxl")
+        )),
+        "j.jxl:7: PointRecord 'P1' EDMDistance: '1O' is not a number"
     );
 }

@@ -1,7 +1,7 @@
 //! Stable-Rust fuzzing of the survey readers (run by `make test` through `cargo test`),
 //! as io/tests/fuzz_readers.rs does for the IMU readers: seeded random mutations of a
 //! simulated job written in every survey format (GSI-8, GSI-16 with station code blocks
-//! and dashed values, LandXML, SDR33, RW5, Nikon RAW, observation CSV), each reader for a
+//! and dashed values, LandXML, SDR33, RW5, Nikon RAW, JobXML, observation CSV), each reader for a
 //! bounded time (`FOOTMARK_FUZZ_SECONDS`, default 3 s per format). A reader must never
 //! panic; what it accepts must be finite and plausible, and assembling it into a survey
 //! must not panic either.
@@ -187,6 +187,11 @@ fn fuzz_rw5_reader() {
 #[test]
 fn fuzz_nikon_reader() {
     fuzz("nikon", "j.raw", common::nikon(&job()).as_bytes());
+}
+
+#[test]
+fn fuzz_jobxml_reader() {
+    fuzz("jobxml", "j.jxl", common::jobxml(&job()).as_bytes());
 }
 
 #[test]

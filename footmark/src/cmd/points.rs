@@ -44,8 +44,8 @@ impl Naming {
     after_help = "Example:\n  footmark points job.gsi --names 'M{marker}-{role}' --roles O,X1,X2,Y1,Y2 --out points.csv --json"
 )]
 pub struct Args {
-    /// Survey file: GSI-8 or GSI-16, LandXML, Sokkia SDR33/SDR2x, Carlson RW5, Nikon RAW
-    /// (each from the content), or observation CSV
+    /// Survey file: GSI-8 or GSI-16, LandXML, Sokkia SDR33/SDR2x, Carlson RW5, Nikon RAW,
+    /// Trimble JobXML (each from the content), or observation CSV
     pub file: PathBuf,
     #[command(flatten)]
     pub naming: Naming,

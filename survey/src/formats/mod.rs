@@ -1,12 +1,13 @@
 //! The exchange formats that total stations and field software write besides GSI and
 //! LandXML, each in its own module and each detected from the content ([`detect`]):
-//! Sokkia SDR33/SDR2x ([`sdr`]), Carlson SurvCE RW5 ([`rw5`]) and Nikon RAW v2.00
-//! ([`nikon`]). Every reader fills the same [`PointFile`] through a [`Builder`]: set-ups,
+//! Sokkia SDR33/SDR2x ([`sdr`]), Carlson SurvCE RW5 ([`rw5`]), Nikon RAW v2.00
+//! ([`nikon`]) and Trimble JobXML ([`jobxml`]). Every reader fills the same [`PointFile`] through a [`Builder`]: set-ups,
 //! reflector heights, shots (raw angles and distances, reduced by
 //! [`crate::points::reduce`] exactly as GSI's are) and given coordinates. Units come from
 //! the file where it states them, else a documented default and a warning in
 //! [`PointFile::warnings`]. See docs/survey.md for each format's records.
 
+pub mod jobxml;
 pub mod nikon;
 pub mod rw5;
 pub mod sdr;
@@ -121,6 +122,9 @@ pub fn detect(text: &str) -> Option<&'static str> {
         .into_iter()
         .map(str::trim)
         .find(|l| !l.is_empty())?;
+    if first.starts_with('<') {
+        return jobxml::looks_like_jobxml(body).then_some("JobXML");
+    }
     if first.starts_with("00NM") {
         return Some(if sdr::is_sdr2x(first) {
             "SDR2x"
@@ -144,6 +148,7 @@ pub fn parse(format: &str, text: &str, path: &Path) -> Result<PointFile> {
         "SDR33" | "SDR2x" => sdr::parse_sdr(body, path),
         "Nikon RAW" => nikon::parse_nikon(body, path),
         "RW5" => rw5::parse_rw5(body, path),
+        "JobXML" => jobxml::parse_jobxml(body, path),
         other => Err(SurveyError::Content {
             path: path.to_path_buf(),
             message: format!("unknown survey format '{other}'"),
@@ -157,6 +162,9 @@ pub fn parse(format: &str, text: &str, path: &Path) -> Result<PointFile> {
 pub struct Builder {
     pf: PointFile,
     target_height_m: f64,
+    /// The set-up that shots and coordinates belong to: the last opened, or the one
+    /// chosen by [`Builder::use_setup`].
+    current: Option<usize>,
 }
 
 impl Builder {
@@ -165,6 +173,7 @@ impl Builder {
         Builder {
             pf: PointFile::new(path, format),
             target_height_m: 0.0,
+            current: None,
         }
     }
 
@@ -224,14 +233,28 @@ impl Builder {
             known: enh_m.is_some(),
             instrument_height_m: hi_m,
         });
+        self.current = Some(self.pf.setups.len() - 1);
         Ok(())
+    }
+
+    /// Makes set-up `k` (0-based, in the order opened) the one the following shots and
+    /// coordinates belong to (formats whose shots name their set-up).
+    pub fn use_setup(&mut self, k: usize) {
+        if k < self.pf.setups.len() {
+            self.current = Some(k);
+        }
+    }
+
+    /// The number of set-ups opened so far.
+    pub fn setups(&self) -> usize {
+        self.pf.setups.len()
     }
 
     /// The current set-up's instrument height \[m\] (a record that gives it after the
     /// station record); an error before any set-up.
     pub fn instrument_height(&mut self, line: usize, hi_m: f64) -> Result<()> {
         check_coordinate("instrument height", hi_m).map_err(|m| self.err(line, m))?;
-        match self.pf.setups.last_mut() {
+        match self.current.map(|k| &mut self.pf.setups[k]) {
             Some(s) => {
                 s.instrument_height_m = hi_m;
                 Ok(())
@@ -245,7 +268,7 @@ impl Builder {
 
     /// The name of the current set-up, if any.
     pub fn current_setup(&self) -> Option<&str> {
-        self.pf.setups.last().map(|s| s.name.as_str())
+        self.current.map(|k| self.pf.setups[k].name.as_str())
     }
 
     /// The reflector height \[m\] for the following shots.
@@ -286,7 +309,7 @@ impl Builder {
                 }
             }
         }
-        let setup = self.pf.setups.len().checked_sub(1);
+        let setup = self.current;
         let (kind, enh, reduced) = polar_kind(setup.map(|k| &self.pf.setups[k]), &raw)
             .map_err(|m| self.err(line, format!("point '{id}': {m}")))?;
         let face = match (face_two, raw.v_rad) {
@@ -337,7 +360,7 @@ impl Builder {
             column: 1,
             id: id.to_string(),
             kind: Kind::Point,
-            setup: self.pf.setups.len().checked_sub(1),
+            setup: self.current,
             raw: RawShot::default(),
             enh_m: Some(enh_m),
             reduced: false,

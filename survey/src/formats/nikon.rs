@@ -3,10 +3,12 @@
 //! distances `Metres`/`Meters`, `Feet`, `US Feet`; angles `DDDMMSS`/`DMS`, `Degrees`,
 //! `Gons`/`Grads`, `Mils`), `ST` station (station point, name, backsight point, name,
 //! instrument height, backsight azimuth, backsight circle), observations `SS`
-//! (sideshot), `SO` (stake-out), `BS`, `F1`, `F2` (backsight and face-I/II shots), all
-//! `TYPE,point,target height,slope distance,horizontal angle,zenith angle[,time,code]`
-//! (`F2` is face II), and coordinates `CP`, `UP`, `CC`
-//! (`TYPE,point,,northing,easting,elevation[,code]`). Other records are counted.
+//! (sideshot), `BS` (backsight), `F1`, `F2` (face-I/II shots), all
+//! `TYPE,point,target height,slope distance,horizontal angle,vertical angle[,time,code]`,
+//! and `SO` (stake-out), `CP` (control point) with a second point name after the point
+//! (`TYPE,point,(id),target height,...`); the vertical angle is a zenith angle; `F2` is
+//! face II. Coordinates `UP`, `MP`, `CC`, `RE`
+//! (`TYPE,point,(id),northing,easting,elevation[,code]`). Other records are counted.
 
 use super::{number, AngleUnit, Builder, FOOT_M, US_SURVEY_FOOT_M};
 use crate::error::Result;
@@ -122,19 +124,21 @@ pub fn parse_nikon(text: &str, path: &Path) -> Result<PointFile> {
                 let hi = num(&b, 5, "instrument height")?.unwrap_or(0.0);
                 b.setup(get(1), line, None, hi * lm)?;
             }
-            "SS" | "SO" | "BS" | "F1" | "F2" => {
-                let ht = num(&b, 2, "target height")?.map(|h| h * lm);
-                let sd = num(&b, 3, "slope distance")?.map(|d| d * lm);
-                let hz = ang(&b, 4, "horizontal angle")?;
-                let v = ang(&b, 5, "zenith angle")?;
+            "SS" | "SO" | "BS" | "CP" | "F1" | "F2" => {
+                // SO and CP have a second point name before the target height.
+                let o = usize::from(matches!(kind.as_str(), "SO" | "CP"));
+                let ht = num(&b, 2 + o, "target height")?.map(|h| h * lm);
+                let sd = num(&b, 3 + o, "slope distance")?.map(|d| d * lm);
+                let hz = ang(&b, 4 + o, "horizontal angle")?;
+                let v = ang(&b, 5 + o, "vertical angle")?;
                 if hz.is_none() {
                     return Err(b.err(
                         line,
-                        format!("{kind} record, field 5 (horizontal angle): missing"),
+                        format!("{kind} record, field {} (horizontal angle): missing", 5 + o),
                     ));
                 }
                 if sd.is_some() && v.is_none() {
-                    return Err(b.err(line, format!("{kind} record, field 6 (zenith angle): missing, a slope distance needs it")));
+                    return Err(b.err(line, format!("{kind} record, field {} (vertical angle): missing, a slope distance needs it", 6 + o)));
                 }
                 if let Some(h) = ht {
                     b.target_height(line, h)?;
@@ -150,10 +154,10 @@ pub fn parse_nikon(text: &str, path: &Path) -> Result<PointFile> {
                     "F2" => Some(true),
                     _ => None,
                 };
-                let code = get(7);
+                let code = get(7 + o);
                 b.shot(line, get(1), raw, None, face, Some(code))?;
             }
-            "CP" | "UP" | "CC" => {
+            "UP" | "MP" | "CC" | "RE" => {
                 let (Some(n), Some(e)) = (num(&b, 3, "northing")?, num(&b, 4, "easting")?) else {
                     return Err(b.err(
                         line,

@@ -199,3 +199,52 @@ pub fn nikon(setups: &[PolarSetup]) -> String {
     }
     s
 }
+
+/// Trimble JobXML: station points as grid PointRecords, StationRecords, TargetRecords and
+/// shots with a Circle (decimal degrees, metres).
+pub fn jobxml(setups: &[PolarSetup]) -> String {
+    let mut s = String::from(
+        "<?xml version=\"1.0\"?>\n<JOBFile jobName=\"SIM\" version=\"5.6\">\n<FieldBook>\n",
+    );
+    let mut id = 1;
+    for st in setups {
+        let _ = writeln!(
+            s,
+            "<PointRecord ID=\"{id:08}\"><Name>{}</Name><Grid><North>{:.9}</North><East>{:.9}</East><Elevation>{:.9}</Elevation></Grid></PointRecord>",
+            st.name, st.enh_m[1], st.enh_m[0], st.enh_m[2]
+        );
+        id += 1;
+        let station = id;
+        let _ = writeln!(
+            s,
+            "<StationRecord ID=\"{station:08}\"><StationName>{}</StationName><TheodoliteHeight>{:.9}</TheodoliteHeight><StationType>StationSetup</StationType></StationRecord>",
+            st.name, st.instrument_height_m
+        );
+        id += 1;
+        let mut target = 0;
+        let mut ht = f64::NAN;
+        for p in &st.shots {
+            if p.target_height_m != ht {
+                ht = p.target_height_m;
+                target = id;
+                let _ = writeln!(
+                    s,
+                    "<TargetRecord ID=\"{target:08}\"><TargetHeight>{ht:.9}</TargetHeight></TargetRecord>"
+                );
+                id += 1;
+            }
+            let face = if p.v_rad > PI { "Face2" } else { "Face1" };
+            let _ = writeln!(
+                s,
+                "<PointRecord ID=\"{id:08}\"><Name>{}</Name><Code>tag</Code><StationID>{station:08}</StationID><TargetID>{target:08}</TargetID><Circle><HorizontalCircle>{:.12}</HorizontalCircle><VerticalCircle>{:.12}</VerticalCircle><EDMDistance>{:.9}</EDMDistance><Face>{face}</Face></Circle></PointRecord>",
+                p.id,
+                p.hz_rad.to_degrees(),
+                p.v_rad.to_degrees(),
+                p.sd_m
+            );
+            id += 1;
+        }
+    }
+    s += "</FieldBook>\n</JOBFile>\n";
+    s
+}
