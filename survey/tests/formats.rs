@@ -14,6 +14,7 @@ use footmark_survey::points::{
     PointFile,
 };
 use footmark_survey::sim::{polar_setups, simulate_hallway_survey};
+use footmark_survey::uncertainty::MonteCarlo;
 use footmark_survey::MarkerMap;
 use std::f64::consts::PI;
 use std::fmt::Write as _;
@@ -287,6 +288,19 @@ fn run(forward: &Survey, backward: &Survey) -> MarkerMap {
         .map
 }
 
+/// The map with a Monte Carlo of the MS50's specification (20 samples, seed 5): the raw
+/// observations of the file are perturbed.
+fn run_mc(forward: &Survey, backward: &Survey) -> MarkerMap {
+    let mut s = Surveyor::new(MarkerFitter::new(Layout::default()));
+    s.monte_carlo = Some(MonteCarlo {
+        spec: InstrumentSpec::ms50(),
+        samples: 20,
+        seed: 5,
+        progress: false,
+    });
+    s.run(forward, Some(backward)).unwrap().map
+}
+
 #[test]
 fn one_job_in_every_format_gives_the_gsi16_marker_map() {
     let sim = simulate_hallway_survey(11, &InstrumentSpec::ms50());
@@ -328,6 +342,7 @@ fn one_job_in_every_format_gives_the_gsi16_marker_map() {
     }
     let load = |p: &Path| load_survey(p, &AssembleOptions::default()).unwrap().survey;
     let reference = run(&load(&passes[0][0].1), &load(&passes[1][0].1));
+    let reference_mc = run_mc(&load(&passes[0][0].1), &load(&passes[1][0].1));
     for (fw, bw) in passes[0].iter().zip(&passes[1]).skip(1) {
         let (f, b) = (load(&fw.1), load(&bw.1));
         assert_eq!(f.stations.len(), 5);
@@ -350,6 +365,18 @@ fn one_job_in_every_format_gives_the_gsi16_marker_map() {
         let lc = map.loop_closure.unwrap().translation_m;
         let lr = reference.loop_closure.unwrap().translation_m;
         assert!((lc - lr).abs() < 1e-4, "{}", fw.0);
+        // The Monte Carlo perturbs this format's raw observations as it does GSI's: the
+        // same draws give the same covariances.
+        let mc = run_mc(&f, &b);
+        for (m, r) in mc.markers.iter().zip(&reference_mc.markers) {
+            let (s, t) = (m.covariance.trace().sqrt(), r.covariance.trace().sqrt());
+            assert!(
+                (s - t).abs() <= 1e-6 + 1e-3 * t && (m.id == 1 || s > 1e-5),
+                "{}: marker {} sigma {s} m, GSI-16 {t} m",
+                fw.0,
+                m.id
+            );
+        }
     }
 }
 
