@@ -225,3 +225,105 @@ fn a_named_gsi8_job_needs_its_naming_scheme() {
     assert_eq!(p["file_format"], "GSI-8");
     assert_eq!(p["unmatched"].as_array().unwrap().len(), 6);
 }
+
+/// The GSI-16 polar job of `footmark simulate --scenario survey` rewritten as Carlson RW5
+/// (gon, metres): a station block becomes OC + LS, a shot an SS record.
+fn gsi_to_rw5(gsi: &str) -> String {
+    let mut out = String::from("JB,NMSIM\nMO,AD0,UN1,SF1.0,EC0,EO0.0,AU1\n");
+    let mut station = String::new();
+    for line in gsi.lines() {
+        let words: Vec<&str> = line.trim_start_matches('*').split_whitespace().collect();
+        let get = |wi: &str| words.iter().find(|w| w.starts_with(wi)).copied();
+        let val = |w: &str| {
+            let v: f64 = w[7..].parse().unwrap();
+            if &w[6..7] == "-" {
+                -v
+            } else {
+                v
+            }
+        };
+        let id = get("11").unwrap()[7..].trim_start_matches('0').to_string();
+        if let Some(hi) = get("88") {
+            station = id;
+            out += &format!(
+                "OC,OP{station},N 0.0,E 0.0,EL0.0\nLS,HI{:.4},HR0.0\n",
+                val(hi) * 1e-4
+            );
+        } else {
+            out += &format!(
+                "SS,OP{station},FP{id},AR{:.5},ZE{:.5},SD{:.4},--tag\n",
+                val(get("21").unwrap()) * 1e-5,
+                val(get("22").unwrap()) * 1e-5,
+                val(get("31").unwrap()) * 1e-4
+            );
+        }
+    }
+    out
+}
+
+#[test]
+fn an_rw5_export_of_the_job_gives_the_gsi_map_points_and_monte_carlo() {
+    let d = tempfile::tempdir().unwrap();
+    let dir = d.path();
+    run_json(
+        footmark()
+            .args([
+                "simulate",
+                "--scenario",
+                "survey",
+                "--seed",
+                "6",
+                "--json",
+                "--out",
+            ])
+            .arg(dir),
+    );
+    for pass in ["forward", "backward"] {
+        let gsi = std::fs::read_to_string(dir.join(format!("{pass}.gsi"))).unwrap();
+        std::fs::write(dir.join(format!("{pass}.rw5")), gsi_to_rw5(&gsi)).unwrap();
+    }
+    let p = run_json(
+        footmark()
+            .arg("points")
+            .arg(dir.join("forward.rw5"))
+            .arg("--json"),
+    );
+    assert_eq!(p["file_format"], "RW5");
+    assert_eq!(p["stations"].as_array().unwrap().len(), 5);
+    assert_eq!(p["points"], 50);
+    assert_eq!(p["unknown_records"][0]["record"], "JB");
+    assert_eq!(p["warnings"].as_array().unwrap().len(), 0);
+    let survey = |ext: &str| {
+        run_json(
+            footmark()
+                .arg("survey")
+                .arg(dir.join(format!("forward.{ext}")))
+                .arg("--backward")
+                .arg(dir.join(format!("backward.{ext}")))
+                .args(["--mc-samples", "20", "--json", "--out"])
+                .arg(dir.join(format!("map-{ext}.json"))),
+        )
+    };
+    let (g, r) = (survey("gsi"), survey("rw5"));
+    let (gm, rm) = (
+        g["markers"].as_array().unwrap(),
+        r["markers"].as_array().unwrap(),
+    );
+    assert_eq!(gm.len(), 6);
+    for (a, b) in gm.iter().zip(rm) {
+        for k in 0..3 {
+            let (x, y) = (
+                a["position"][k].as_f64().unwrap(),
+                b["position"][k].as_f64().unwrap(),
+            );
+            assert!((x - y).abs() < 1e-6, "marker {}: {x} vs {y}", a["id"]);
+        }
+        let sa = a["sigma_ellipse"]["semi_major_m"].as_f64().unwrap();
+        let sb = b["sigma_ellipse"]["semi_major_m"].as_f64().unwrap();
+        assert!(
+            (sa - sb).abs() <= 1e-6 + 1e-3 * sa,
+            "marker {}: {sa} vs {sb}",
+            a["id"]
+        );
+    }
+}

@@ -626,3 +626,28 @@ fn jobxml_shots_from_a_known_station_reduce_by_hand() {
         "j.jxl:7: PointRecord 'P1' EDMDistance: '1O' is not a number"
     );
 }
+
+#[test]
+fn sdr2x_has_four_character_names_and_ten_character_numbers() {
+    // SDR2x: station 0001 (hi 1.5), target 1.2, a face-II shot of point 0010:
+    // Hz 225 deg, V 270 deg, 10 m is the face-I Hz 45 deg, V 90 deg: E = N = 7.0710678.
+    let text = format!(
+        "00NM{:<16}{:4}{:<16}111111\n02TP{:<4}{:>10}{:>10}{:>10}{:>10}\n03NM{:>10}\n09F2{:<4}{:<4}{:>10}{:>10}{:>10}\n",
+        "SDR20V03-05", "", "01-Jan-26 00:00", "0001", "0.0", "0.0", "0.0", "1.5", "1.2", "0001",
+        "0010", "10.0", "270.0", "225.0"
+    );
+    let f = read(&text, "j.sdr");
+    assert_eq!(f.format, "SDR2x");
+    assert_eq!(f.setups[0].name, "0001");
+    assert_eq!(f.records[0].id, "0010");
+    assert_eq!(f.records[0].face, Some(2));
+    let h = 10.0 * (PI / 4.0).sin();
+    close(f.records[0].enh_m.unwrap(), [h, h, 0.3], 1e-9);
+    assert_eq!(
+        err(parse_point_text(
+            &text.replace("     270.0", "     27x.0"),
+            Path::new("j.sdr")
+        )),
+        "j.sdr:4: 09F2 record, vertical angle (columns 23-32): '27x.0' is not a number"
+    );
+}
