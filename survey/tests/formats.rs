@@ -651,3 +651,42 @@ fn sdr2x_has_four_character_names_and_ten_character_numbers() {
         "j.sdr:4: 09F2 record, vertical angle (columns 23-32): '27x.0' is not a number"
     );
 }
+
+#[test]
+fn landxml_horizontal_distances_and_observation_groups() {
+    // A set-up at the origin (no station point), hi 1.6; an ObservationGroup naming it;
+    // Hz 100 grads, HD 4 m, dH 0.5 m, ht 1.1: E = 4, N = 0, H = 1.6 + 0.5 - 1.1 = 1.0.
+    let xml = r#"<LandXML version="1.2">
+<Units><Metric linearUnit="meter" angularUnit="grads"/></Units>
+<Survey>
+<InstrumentSetup id="A" stationName="ST" instrumentHeight="1.6"/>
+<ObservationGroup id="G" setupID="A">
+<RawObservation horizAngle="100" horizDistance="4" vertDistance="0.5" targetHeight="1.1"><TargetPoint pntRef="P"/></RawObservation>
+</ObservationGroup>
+</Survey>
+</LandXML>
+"#;
+    let f = read(xml, "j.xml");
+    assert_eq!(f.setups[0].name, "ST");
+    assert!(!f.setups[0].known);
+    assert_eq!(f.records.len(), 1);
+    assert_eq!(f.records[0].setup, Some(0));
+    close(f.records[0].enh_m.unwrap(), [4.0, 0.0, 1.0], 1e-12);
+    assert_eq!(
+        err(parse_point_text(
+            &xml.replace(" vertDistance=\"0.5\"", ""),
+            Path::new("j.xml")
+        )),
+        "j.xml:6: RawObservation: a horizDistance needs a horizAngle and a vertDistance"
+    );
+    assert_eq!(
+        err(parse_point_text(
+            &xml.replace(
+                "<RawObservation horizAngle",
+                "<RawObservation setupID=\"B\" horizAngle"
+            ),
+            Path::new("j.xml")
+        )),
+        "j.xml:6: RawObservation setupID 'B': no InstrumentSetup with that id before it"
+    );
+}
