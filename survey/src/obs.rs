@@ -1,7 +1,7 @@
 //! Total-station observations: stations, each with the surveyed points of the markers it
 //! sees, in the station frame \[m\]. Readers and writers for the documented CSV and for
-//! Leica GSI (see docs/survey.md; GSI-8, polar observations, naming schemes and LandXML
-//! are read by [`crate::points`]).
+//! Leica GSI (see docs/survey.md; GSI-8, polar observations, naming schemes, LandXML and
+//! the other instrument formats are read by [`crate::points`] and [`crate::formats`]).
 
 use crate::atomic::write_atomic;
 use crate::error::{Result, SurveyError};
@@ -221,7 +221,8 @@ enum CsvUnit {
 }
 
 /// Reads observations from a file with the numeric point-id convention: GSI-8 or GSI-16
-/// (from the content, or the `.gsi` extension), LandXML, else CSV. Repeated points of
+/// (from the content, or the `.gsi` extension), LandXML, the formats of
+/// [`crate::formats`] (from the content), else CSV. Repeated points of
 /// GSI and LandXML files are averaged; CSV rows are kept as they are. For naming schemes
 /// and the spread of repeats use [`crate::points::load_survey`].
 pub fn read_observations(path: &Path) -> Result<Survey> {

@@ -115,7 +115,8 @@ pub fn parse_dms(text: &str) -> std::result::Result<f64, String> {
 
 /// The format of a file's content among this module's, if it is one: `SDR33`/`SDR2x`
 /// (a first line starting `00NM`), `RW5` (comma-separated two-letter records with RW5's
-/// record types), `Nikon RAW` (a `CO,` line naming the Nikon RAW format).
+/// record types), `Nikon RAW` (a `CO,` line naming the Nikon RAW format), `JobXML` (XML
+/// with a `<JOBFile` element).
 pub fn detect(text: &str) -> Option<&'static str> {
     let body = text.strip_prefix('\u{feff}').unwrap_or(text);
     let first = crate::gsi::split_lines(body)
