@@ -21,7 +21,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 mod common;
-use common::{jobxml, landxml, nikon, rounded, rw5, sdr33, sdr_header};
+use common::{jobxml, landxml, nikon, rounded, rw5, sdr33, sdr_header, topcon};
 
 fn read(text: &str, name: &str) -> PointFile {
     parse_point_text(text, Path::new(name)).unwrap()
@@ -311,7 +311,7 @@ fn one_job_in_every_format_gives_the_gsi16_marker_map() {
         let gsi = dir.path().join(format!("{name}.gsi"));
         write_polar(&setups, GsiFormat::Gsi16, &gsi).unwrap();
         let mut files = vec![("GSI-16", gsi)];
-        let writers: [(&str, &str, String); 6] = [
+        let writers: [(&str, &str, String); 8] = [
             ("SDR33", "sdr", sdr33(&setups)),
             ("RW5", "rw5", rw5(&setups)),
             ("Nikon RAW", "raw", nikon(&setups)),
@@ -322,6 +322,8 @@ fn one_job_in_every_format_gives_the_gsi16_marker_map() {
                 landxml(&setups, "decimal degrees", 0.3048),
             ),
             ("JobXML", "jxl", jobxml(&setups)),
+            ("Topcon GTS-7", "gt7", topcon(&setups, false)),
+            ("Topcon GTS-7", "ft.gt7", topcon(&setups, true)),
         ];
         for (format, ext, text) in writers {
             let p = dir.path().join(format!("{name}.{ext}"));
@@ -688,5 +690,142 @@ fn landxml_horizontal_distances_and_observation_groups() {
             Path::new("j.xml")
         )),
         "j.xml:6: RawObservation setupID 'B': no InstrumentSetup with that id before it"
+    );
+}
+
+#[test]
+fn topcon_gts7_reduces_by_hand_and_names_malformed_fields() {
+    let text = "GTS-700 v1.0\nUNITS   M,D\nSTN     ST1,1.500,pier\nBKB     B1,0.0000,0.0000\nSS      P1,1.200,tag\nSD      30.0000,80.0000,10.000\nFS      P2,1.300\nHV      120.3000,95.0000\nSS      P3,1.200\nHD      30.0000,5.000,0.500\nSTN     ST2,1.600\nXYZ     100.000,200.000,10.000\nSS      P1,1.200,tag\nSD      210.0000,280.0000,10.000\nNOTE    free text\nFOO     x\n";
+    let f = read(text, "j.gt7");
+    assert_eq!(f.format, "Topcon GTS-7");
+    assert!(f.warnings.is_empty(), "{:?}", f.warnings);
+    assert_eq!(f.setups.len(), 2);
+    assert!(!f.setups[0].known);
+    assert_eq!(f.setups[0].instrument_height_m, 1.5);
+    assert!(f.setups[1].known);
+    assert_eq!(f.setups[1].enh_m, [100.0, 200.0, 10.0]);
+    assert_eq!(f.unknown_records.get("FOO"), Some(&1));
+    assert_eq!(f.unknown_records.len(), 1, "{:?}", f.unknown_records);
+    assert_eq!(f.records.len(), 4);
+    // SD Hz 30 deg, zenith 80 deg, 10 m, hi 1.5, ht 1.2:
+    // E = 10 sin 80 sin 30 = 4.92403877, N = 10 sin 80 cos 30 = 8.52868532,
+    // H = 1.5 + 10 cos 80 - 1.2 = 2.03648178.
+    let (e, n, h) = (4.924_038_765, 8.528_685_320, 2.036_481_776);
+    close(f.records[0].enh_m.unwrap(), [e, n, h], 1e-8);
+    assert_eq!(f.records[0].face, Some(1));
+    assert_eq!(f.records[0].attributes, vec![(71, "tag".to_string())]);
+    // HV: a direction with its own target height; Hz 120 deg 30'.
+    assert_eq!(f.records[1].kind, Kind::Direction);
+    assert_eq!(f.records[1].raw.target_height_m, 1.3);
+    assert!((f.records[1].raw.hz_rad.unwrap() - 120.5f64.to_radians()).abs() < 1e-12);
+    // HD: E = 5 sin 30, N = 5 cos 30, H = 1.5 + 0.5 - 1.2.
+    close(f.records[2].enh_m.unwrap(), [2.5, 4.330_127_019, 0.8], 1e-8);
+    // Face II from the known station ST2 (100, 200, 10), hi 1.6: Hz 210, zenith 280.
+    close(
+        f.records[3].enh_m.unwrap(),
+        [
+            100.0 + e,
+            200.0 + n,
+            10.0 + 1.6 + 10.0 * 80f64.to_radians().cos() - 1.2,
+        ],
+        1e-8,
+    );
+    assert_eq!(f.records[3].face, Some(2));
+    assert_eq!(f.records[3].setup, Some(1));
+
+    // Gon and feet from UNITS: Hz 50 gon, zenith 100 gon, 10 ft.
+    let g = read(
+        "JOB     J\nUNITS   F,G\nSTN     1,1.500\nSS      2,1.200\nSD      50.0000,100.0000,10.000\n",
+        "j.gt7",
+    );
+    let q = 10.0 * (PI / 4.0).sin() * 0.3048;
+    close(g.records[0].enh_m.unwrap(), [q, q, 0.3 * 0.3048], 1e-9);
+    // No UNITS record: metres and ddd.mmss, with a warning.
+    let w = read(
+        "JOB     J\nSTN     1,1.500\nSS      2,1.200\nSD      45.0000,90.0000,10.000\n",
+        "j.gt7",
+    );
+    assert_eq!(
+        w.warnings,
+        vec!["no UNITS record before the first station or observation: distances read as metres, angles as degrees ddd.mmss".to_string()]
+    );
+    let h2 = 10.0 * (PI / 4.0).sin();
+    close(w.records[0].enh_m.unwrap(), [h2, h2, 0.3], 1e-9);
+
+    let bad = |from: &str, to: &str| {
+        err(parse_point_text(
+            &text.replace(from, to),
+            Path::new("j.gt7"),
+        ))
+    };
+    assert_eq!(
+        bad("30.0000,80", "30.0x00,80"),
+        "j.gt7:6: SD record, field 1 (horizontal angle): '30.0x00' is not an angle ddd.mmss"
+    );
+    assert_eq!(
+        bad("80.0000,10.000", "80.6000,10.000"),
+        "j.gt7:6: SD record, field 2 (vertical angle): '80.6000' (ddd.mmss) has minutes or seconds of 60 or more"
+    );
+    assert_eq!(
+        bad("80.0000,10.000", "80.0000,"),
+        "j.gt7:6: SD record, field 3 (slope distance): missing"
+    );
+    assert_eq!(
+        bad("80.0000,10.000", "80.0000,1O"),
+        "j.gt7:6: SD record, field 3 (slope distance): '1O' is not a number"
+    );
+    assert_eq!(
+        bad("M,D", "X,D"),
+        "j.gt7:2: UNITS record, field 1 (distance unit): 'X' is not M (metres) or F (feet)"
+    );
+    assert_eq!(
+        bad("M,D", "M,R"),
+        "j.gt7:2: UNITS record, field 2 (angle unit): 'R' is not D (degrees) or G (gon)"
+    );
+    assert_eq!(
+        bad("ST1,1.500,pier", "ST1,1.5x,pier"),
+        "j.gt7:3: STN record, field 2 (instrument height): '1.5x' is not a number"
+    );
+    assert_eq!(
+        bad(
+            "SS      P1,1.200,tag\nSD",
+            "SS      P1,1.200,tag\nHV      1,2\nSD"
+        ),
+        "j.gt7:7: SD record: a second observation for the SS record of point 'P1' at line 5"
+    );
+    assert_eq!(
+        bad("FS      P2,1.300\n", ""),
+        "j.gt7:7: HV record: a second observation for the SS record of point 'P1' at line 5"
+    );
+    assert_eq!(
+        bad(
+            "XYZ     100.000,200.000,10.000",
+            "XYZ     100.000,2x0,10.000"
+        ),
+        "j.gt7:12: XYZ record, field 2 (northing): '2x0' is not a number"
+    );
+    assert_eq!(
+        err(parse_point_text(
+            "UNITS   M,D\nSTN     1,1.5\nHV      1,2\n",
+            Path::new("j.gt7")
+        )),
+        "j.gt7:3: HV record without a BS, FS or SS record before it"
+    );
+    assert_eq!(
+        err(parse_point_text(
+            "UNITS   M,D\nXYZ     1,2,3\nSTN     1,1.5\n",
+            Path::new("j.gt7")
+        )),
+        "j.gt7:2: XYZ record without a STN record or an observed point before it"
+    );
+    // A header without its observation is skipped with a warning.
+    let s = read(&text.replace("HV      120.3000,95.0000\n", ""), "j.gt7");
+    assert_eq!(s.records.len(), 3);
+    assert_eq!(
+        s.warnings,
+        vec![
+            "1 BS/FS/SS record(s) without an HV, SD or HD observation after them: skipped"
+                .to_string()
+        ]
     );
 }

@@ -1,7 +1,7 @@
 //! Stable-Rust fuzzing of the survey readers (run by `make test` through `cargo test`),
 //! as io/tests/fuzz_readers.rs does for the IMU readers: seeded random mutations of a
 //! simulated job written in every survey format (GSI-8, GSI-16 with station code blocks
-//! and dashed values, LandXML, SDR33, RW5, Nikon RAW, JobXML, observation CSV), each reader for a
+//! and dashed values, LandXML, SDR33, RW5, Nikon RAW, Topcon GTS-7, JobXML, observation CSV), each reader for a
 //! bounded time (`FOOTMARK_FUZZ_SECONDS`, default 3 s per format). A reader must never
 //! panic; what it accepts must be finite and plausible, and assembling it into a survey
 //! must not panic either.
@@ -50,6 +50,9 @@ const TOKENS: &[&[u8]] = &[
     b"09F2",
     b"OC,OP",
     b"SS,",
+    b"STN     ",
+    b"\nSD      ",
+    b"UNITS   F,G\n",
     b"CO,Nikon RAW data format V2.00\n",
     b"<RawObservation horizAngle=\"1\">",
     b"59.6060",
@@ -204,4 +207,14 @@ fn fuzz_csv_reader() {
         );
     }
     fuzz("csv", "j.csv", csv.as_bytes());
+}
+
+#[test]
+fn fuzz_topcon_reader() {
+    fuzz("topcon", "j.gt7", common::topcon(&job(), false).as_bytes());
+    fuzz(
+        "topcon-ft",
+        "j.gt7",
+        common::topcon(&job(), true).as_bytes(),
+    );
 }

@@ -1,7 +1,7 @@
 //! The exchange formats that total stations and field software write besides GSI and
 //! LandXML, each in its own module and each detected from the content ([`detect`]):
 //! Sokkia SDR33/SDR2x ([`sdr`]), Carlson SurvCE RW5 ([`rw5`]), Nikon RAW v2.00
-//! ([`nikon`]) and Trimble JobXML ([`jobxml`]). Every reader fills the same [`PointFile`] through a [`Builder`]: set-ups,
+//! ([`nikon`]), Topcon GTS-7 text ([`topcon`]) and Trimble JobXML ([`jobxml`]). Every reader fills the same [`PointFile`] through a [`Builder`]: set-ups,
 //! reflector heights, shots (raw angles and distances, reduced by
 //! [`crate::points::reduce`] exactly as GSI's are) and given coordinates. Units come from
 //! the file where it states them, else a documented default and a warning in
@@ -11,6 +11,7 @@ pub mod jobxml;
 pub mod nikon;
 pub mod rw5;
 pub mod sdr;
+pub mod topcon;
 
 use crate::error::{Result, SurveyError};
 use crate::points::{check_coordinate, polar_kind, Kind, PointFile, RawShot, Record, Setup};
@@ -115,8 +116,9 @@ pub fn parse_dms(text: &str) -> std::result::Result<f64, String> {
 
 /// The format of a file's content among this module's, if it is one: `SDR33`/`SDR2x`
 /// (a first line starting `00NM`), `RW5` (comma-separated two-letter records with RW5's
-/// record types), `Nikon RAW` (a `CO,` line naming the Nikon RAW format), `JobXML` (XML
-/// with a `<JOBFile` element).
+/// record types), `Nikon RAW` (a `CO,` line naming the Nikon RAW format), `Topcon GTS-7`
+/// (a first record `GTS-7..`, `JOB`, `UNITS`, `STN` ... and a `STN` record), `JobXML`
+/// (XML with a `<JOBFile` element).
 pub fn detect(text: &str) -> Option<&'static str> {
     let body = text.strip_prefix('\u{feff}').unwrap_or(text);
     let first = crate::gsi::split_lines(body)
@@ -136,6 +138,9 @@ pub fn detect(text: &str) -> Option<&'static str> {
     if nikon::looks_like_nikon(body) {
         return Some("Nikon RAW");
     }
+    if topcon::looks_like_topcon(body) {
+        return Some("Topcon GTS-7");
+    }
     if rw5::looks_like_rw5(body) {
         return Some("RW5");
     }
@@ -149,6 +154,7 @@ pub fn parse(format: &str, text: &str, path: &Path) -> Result<PointFile> {
         "SDR33" | "SDR2x" => sdr::parse_sdr(body, path),
         "Nikon RAW" => nikon::parse_nikon(body, path),
         "RW5" => rw5::parse_rw5(body, path),
+        "Topcon GTS-7" => topcon::parse_topcon(body, path),
         "JobXML" => jobxml::parse_jobxml(body, path),
         other => Err(SurveyError::Content {
             path: path.to_path_buf(),

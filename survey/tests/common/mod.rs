@@ -248,3 +248,43 @@ pub fn jobxml(setups: &[PolarSetup]) -> String {
     s += "</FieldBook>\n</JOBFile>\n";
     s
 }
+
+/// Topcon GTS-7 text: `UNITS F,D` (feet, degrees ddd.mmss) when `feet`, else `UNITS M,G`
+/// (metres, gon); stations with `XYZ`, a `BKB`, shots as `SS` + `SD`.
+pub fn topcon(setups: &[PolarSetup], feet: bool) -> String {
+    let l = if feet { 0.3048 } else { 1.0 };
+    let a = |x: f64| {
+        if feet {
+            dms(x)
+        } else {
+            format!("{:.10}", x * 200.0 / PI)
+        }
+    };
+    let mut s = format!(
+        "GTS-700 v1.0\nJOB     SIM,simulated hallway\nINST    GTS-7\nUNITS   {}\n",
+        if feet { "F,D" } else { "M,G" }
+    );
+    for st in setups {
+        let _ = writeln!(
+            s,
+            "STN     {},{:.9},station\nXYZ     {:.9},{:.9},{:.9}\nBKB     BS,0.0000,0.0000",
+            st.name,
+            st.instrument_height_m / l,
+            st.enh_m[0] / l,
+            st.enh_m[1] / l,
+            st.enh_m[2] / l
+        );
+        for p in &st.shots {
+            let _ = writeln!(
+                s,
+                "SS      {},{:.9},TAG\nSD      {},{},{:.9}",
+                p.id,
+                p.target_height_m / l,
+                a(p.hz_rad),
+                a(p.v_rad),
+                p.sd_m / l
+            );
+        }
+    }
+    s
+}
