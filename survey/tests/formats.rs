@@ -829,3 +829,70 @@ fn topcon_gts7_reduces_by_hand_and_names_malformed_fields() {
         ]
     );
 }
+
+/// A Leica IDEX export in feet: three POINTS rows (one without height, one without
+/// coordinates) and a THEODOLITE block that is not read.
+const IDEX: &str = "HEADER\n  VERSION 1.20\n  UNITS\n    ANGULAR DMS\n    LINEAR  FEET\n  END UNITS\nEND HEADER\nDATABASE\n  POINTS(PointNo, PointID, East, North, Elevation, Code, CLASS)\n    1, \"ST1\", 10.0, 20.0, 1.5, \"pier\", MEAS;\n    2, \"A,1\", 11.0, 21.0, , \"\", MEAS;\n    3, \"OR1\", , , , \"\", MEAS;\n  END POINTS\nEND DATABASE\nTHEODOLITE\n  SETUP\n    STN_ID \"ST1\"\n    SLOPE(a, b)\n      1, 2;\n    END SLOPE\n  END SETUP\nEND THEODOLITE\n";
+
+#[test]
+fn leica_idex_coordinates_are_read_by_their_column_names() {
+    let f = read(IDEX, "j.idx");
+    assert_eq!(f.format, "Leica IDEX");
+    assert_eq!(f.records.len(), 2);
+    assert_eq!(f.records[0].id, "ST1");
+    close(f.records[0].enh_m.unwrap(), [3.048, 6.096, 0.4572], 1e-12);
+    assert_eq!(f.records[0].attributes, vec![(71, "pier".to_string())]);
+    assert_eq!(f.records[1].id, "A,1");
+    let p = f.records[1].enh_m.unwrap();
+    assert!((p[0] - 11.0 * 0.3048).abs() < 1e-12 && p[2].is_nan());
+    assert!(f.setups.is_empty());
+    assert_eq!(
+        f.warnings,
+        vec![
+            "lines 15-22: the THEODOLITE block (set-ups and raw observations) is not read; only the DATABASE coordinates are".to_string(),
+            "1 POINTS row(s) without East and North: skipped".to_string(),
+        ]
+    );
+    // Columns found by name, not position.
+    let swapped = IDEX
+        .replace("PointID, East, North", "PointID, North, East")
+        .replace("\"ST1\", 10.0, 20.0", "\"ST1\", 20.0, 10.0");
+    close(
+        read(&swapped, "j.idx").records[0].enh_m.unwrap(),
+        [3.048, 6.096, 0.4572],
+        1e-12,
+    );
+    // No UNITS LINEAR: metres, with a warning.
+    let m = read(&IDEX.replace("    LINEAR  FEET\n", ""), "j.idx");
+    close(m.records[0].enh_m.unwrap(), [10.0, 20.0, 1.5], 1e-12);
+    assert!(m
+        .warnings
+        .contains(&"no UNITS LINEAR in the HEADER: coordinates read as metres".to_string()));
+
+    let bad = |from: &str, to: &str| {
+        err(parse_point_text(
+            &IDEX.replace(from, to),
+            Path::new("j.idx"),
+        ))
+    };
+    assert_eq!(
+        bad("10.0, 20.0", "10.0x, 20.0"),
+        "j.idx:10: POINTS row, column 3 (East): '10.0x' is not a number"
+    );
+    assert_eq!(
+        bad("LINEAR  FEET", "LINEAR  FURLONG"),
+        "j.idx:5: UNITS LINEAR: 'FURLONG' is not METRE or FEET"
+    );
+    assert_eq!(
+        bad("  END POINTS\n", ""),
+        "j.idx:13: 'END DATABASE' closes no open block (open: POINTS)"
+    );
+    assert_eq!(
+        bad("East, North,", "East, Nord,"),
+        "j.idx:9: POINTS table: no column North (columns: PointNo, PointID, East, Nord, Elevation, Code, CLASS)"
+    );
+    assert_eq!(
+        bad("END THEODOLITE\n", ""),
+        "j.idx:21: the THEODOLITE block is not closed (END THEODOLITE missing)"
+    );
+}

@@ -1,7 +1,7 @@
 //! Stable-Rust fuzzing of the survey readers (run by `make test` through `cargo test`),
 //! as io/tests/fuzz_readers.rs does for the IMU readers: seeded random mutations of a
 //! simulated job written in every survey format (GSI-8, GSI-16 with station code blocks
-//! and dashed values, LandXML, SDR33, RW5, Nikon RAW, Topcon GTS-7, JobXML, observation CSV), each reader for a
+//! and dashed values, LandXML, SDR33, RW5, Nikon RAW, Topcon GTS-7, Leica IDEX, JobXML, observation CSV), each reader for a
 //! bounded time (`FOOTMARK_FUZZ_SECONDS`, default 3 s per format). A reader must never
 //! panic; what it accepts must be finite and plausible, and assembling it into a survey
 //! must not panic either.
@@ -12,6 +12,7 @@ use footmark_survey::points::{assemble, parse_point_text, AssembleOptions, MAX_C
 use footmark_survey::sim::{polar_setups, simulate_hallway_survey};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use std::fmt::Write as _;
 use std::panic::AssertUnwindSafe;
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -51,6 +52,8 @@ const TOKENS: &[&[u8]] = &[
     b"OC,OP",
     b"SS,",
     b"STN     ",
+    b"END POINTS\n",
+    b"DATABASE\n",
     b"\nSD      ",
     b"UNITS   F,G\n",
     b"CO,Nikon RAW data format V2.00\n",
@@ -217,4 +220,18 @@ fn fuzz_topcon_reader() {
         "j.gt7",
         common::topcon(&job(), true).as_bytes(),
     );
+}
+
+#[test]
+fn fuzz_idex_reader() {
+    let mut s = String::from("HEADER\n UNITS\n  LINEAR METRE\n END UNITS\nEND HEADER\nDATABASE\n POINTS(PointNo, PointID, East, North, Elevation, Code)\n");
+    for (k, st) in job().iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "  {k}, \"{}\", {:.6}, {:.6}, {:.6}, \"stn\";",
+            st.name, st.enh_m[0], st.enh_m[1], st.enh_m[2]
+        );
+    }
+    s += " END POINTS\nEND DATABASE\nTHEODOLITE\n SETUP\n END SETUP\nEND THEODOLITE\n";
+    fuzz("idex", "j.idx", s.as_bytes());
 }

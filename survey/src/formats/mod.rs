@@ -1,12 +1,14 @@
 //! The exchange formats that total stations and field software write besides GSI and
 //! LandXML, each in its own module and each detected from the content ([`detect`]):
 //! Sokkia SDR33/SDR2x ([`sdr`]), Carlson SurvCE RW5 ([`rw5`]), Nikon RAW v2.00
-//! ([`nikon`]), Topcon GTS-7 text ([`topcon`]) and Trimble JobXML ([`jobxml`]). Every reader fills the same [`PointFile`] through a [`Builder`]: set-ups,
+//! ([`nikon`]), Topcon GTS-7 text ([`topcon`]), Trimble JobXML ([`jobxml`]) and the
+//! coordinates of Leica IDEX exports ([`idex`]). Every reader fills the same [`PointFile`] through a [`Builder`]: set-ups,
 //! reflector heights, shots (raw angles and distances, reduced by
 //! [`crate::points::reduce`] exactly as GSI's are) and given coordinates. Units come from
 //! the file where it states them, else a documented default and a warning in
 //! [`PointFile::warnings`]. See docs/survey.md for each format's records.
 
+pub mod idex;
 pub mod jobxml;
 pub mod nikon;
 pub mod rw5;
@@ -118,7 +120,8 @@ pub fn parse_dms(text: &str) -> std::result::Result<f64, String> {
 /// (a first line starting `00NM`), `RW5` (comma-separated two-letter records with RW5's
 /// record types), `Nikon RAW` (a `CO,` line naming the Nikon RAW format), `Topcon GTS-7`
 /// (a first record `GTS-7..`, `JOB`, `UNITS`, `STN` ... and a `STN` record), `JobXML`
-/// (XML with a `<JOBFile` element).
+/// (XML with a `<JOBFile` element), `Leica IDEX` (a first line `HEADER` and a `DATABASE`
+/// block; coordinates only).
 pub fn detect(text: &str) -> Option<&'static str> {
     let body = text.strip_prefix('\u{feff}').unwrap_or(text);
     let first = crate::gsi::split_lines(body)
@@ -138,6 +141,9 @@ pub fn detect(text: &str) -> Option<&'static str> {
     if nikon::looks_like_nikon(body) {
         return Some("Nikon RAW");
     }
+    if idex::looks_like_idex(body) {
+        return Some("Leica IDEX");
+    }
     if topcon::looks_like_topcon(body) {
         return Some("Topcon GTS-7");
     }
@@ -155,6 +161,7 @@ pub fn parse(format: &str, text: &str, path: &Path) -> Result<PointFile> {
         "Nikon RAW" => nikon::parse_nikon(body, path),
         "RW5" => rw5::parse_rw5(body, path),
         "Topcon GTS-7" => topcon::parse_topcon(body, path),
+        "Leica IDEX" => idex::parse_idex(body, path),
         "JobXML" => jobxml::parse_jobxml(body, path),
         other => Err(SurveyError::Content {
             path: path.to_path_buf(),
