@@ -261,6 +261,32 @@ fn gsi_to_rw5(gsi: &str) -> String {
     out
 }
 
+/// The simulated GSI (gon, 1e-5 gon and 0.1 mm units) as Topcon GTS-7 text in metres and
+/// gon: `STN` per station block, `SS` + `SD` per shot.
+fn gsi_to_topcon(gsi: &str) -> String {
+    let rw5 = gsi_to_rw5(gsi);
+    let mut out = String::from("GTS-700 v1.0\nJOB     SIM\nUNITS   M,G\n");
+    for line in rw5.lines() {
+        let f: Vec<&str> = line.split(',').collect();
+        let get = |p: &str| f.iter().find_map(|x| x.strip_prefix(p)).unwrap();
+        match f[0] {
+            "OC" => out += &format!("STN     {}", get("OP")),
+            "LS" => out += &format!(",{}\n", get("HI")),
+            "SS" => {
+                out += &format!(
+                    "SS      {},0.0,tag\nSD      {},{},{}\n",
+                    get("FP"),
+                    get("AR"),
+                    get("ZE"),
+                    get("SD")
+                )
+            }
+            _ => {}
+        }
+    }
+    out
+}
+
 #[test]
 fn an_rw5_export_of_the_job_gives_the_gsi_map_points_and_monte_carlo() {
     let d = tempfile::tempdir().unwrap();
@@ -281,7 +307,19 @@ fn an_rw5_export_of_the_job_gives_the_gsi_map_points_and_monte_carlo() {
     for pass in ["forward", "backward"] {
         let gsi = std::fs::read_to_string(dir.join(format!("{pass}.gsi"))).unwrap();
         std::fs::write(dir.join(format!("{pass}.rw5")), gsi_to_rw5(&gsi)).unwrap();
+        std::fs::write(dir.join(format!("{pass}.gt7")), gsi_to_topcon(&gsi)).unwrap();
     }
+    let t = run_json(
+        footmark()
+            .arg("points")
+            .arg(dir.join("forward.gt7"))
+            .arg("--json"),
+    );
+    assert_eq!(t["file_format"], "Topcon GTS-7");
+    assert_eq!(t["stations"].as_array().unwrap().len(), 5);
+    assert_eq!(t["points"], 50);
+    assert_eq!(t["unknown_records"].as_array().unwrap().len(), 0);
+    assert_eq!(t["warnings"].as_array().unwrap().len(), 0);
     let p = run_json(
         footmark()
             .arg("points")
@@ -304,7 +342,8 @@ fn an_rw5_export_of_the_job_gives_the_gsi_map_points_and_monte_carlo() {
                 .arg(dir.join(format!("map-{ext}.json"))),
         )
     };
-    let (g, r) = (survey("gsi"), survey("rw5"));
+    let (g, r, tg) = (survey("gsi"), survey("rw5"), survey("gt7"));
+    assert_eq!(r["markers"], tg["markers"], "Topcon GTS-7 gives RW5's map");
     let (gm, rm) = (
         g["markers"].as_array().unwrap(),
         r["markers"].as_array().unwrap(),
