@@ -896,3 +896,30 @@ fn leica_idex_coordinates_are_read_by_their_column_names() {
         "j.idx:21: the THEODOLITE block is not closed (END THEODOLITE missing)"
     );
 }
+
+#[test]
+fn topcon_offsets_warn_and_an_undocumented_leica_ascii_layout_is_refused() {
+    let f = read(
+        "UNITS   M,D\nSTN     1,1.5\nSS      2,1.2\nSD      45.0000,90.0000,10.000\nOFFSET  0.5,0,0\n",
+        "j.gt7",
+    );
+    assert_eq!(
+        f.warnings,
+        vec![
+            "line 5: OFFSET record not applied (the shot before it is reduced without it)"
+                .to_string()
+        ]
+    );
+    // A TCR 705-style user-defined line "Pt, Hz, V, SD, hr" is no format footmark reads.
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("tcr705.txt");
+    std::fs::write(&p, "1001, 123.4520, 89.5930, 12.345, 1.500\n").unwrap();
+    let e = err(load_survey(&p, &AssembleOptions::default()));
+    assert_eq!(
+        e,
+        format!(
+            "{}:1: header has no column 'station' (expected station,marker,role,x_m,y_m,z_m)",
+            p.display()
+        )
+    );
+}

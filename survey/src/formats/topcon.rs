@@ -12,9 +12,10 @@
 //!   each followed by one observation: `HV hz,v` (a direction), `SD hz,v,slope distance`
 //!   or `HD hz,horizontal distance,vertical distance`; the vertical angle is a zenith
 //!   angle; an `XYZ` after a header's observation gives that point's coordinates;
-//! - `JOB`, `DATE`, `NAME`, `INST`, `SCALE`, `ATMOS`, `CTL`, `NOTE`, `OFFSET`, `PTL_OFF`,
-//!   `MLM`, `RES_OBS` and the `GTS-7...` version line are known and not used; other
-//!   records are counted as unknown.
+//! - `JOB`, `DATE`, `NAME`, `INST`, `SCALE`, `ATMOS`, `CTL`, `NOTE`, `MLM` and the
+//!   `GTS-7...` version line are known and not used; `OFFSET`, `PTL_OFF` and `RES_OBS`
+//!   are not applied, each with a warning naming its line; other records are counted as
+//!   unknown.
 //!
 //! See docs/survey.md ("Topcon GTS-7 text") for the sources and the assumptions.
 
@@ -24,9 +25,8 @@ use crate::points::{PointFile, RawShot};
 use std::path::Path;
 
 /// Records that are part of the format and carry nothing this reader uses.
-const KNOWN_UNUSED: [&str; 12] = [
-    "JOB", "DATE", "NAME", "INST", "SCALE", "ATMOS", "CTL", "NOTE", "OFFSET", "PTL_OFF", "MLM",
-    "RES_OBS",
+const KNOWN_UNUSED: [&str; 9] = [
+    "JOB", "DATE", "NAME", "INST", "SCALE", "ATMOS", "CTL", "NOTE", "MLM",
 ];
 
 /// Splits a line into its record name (upper case) and its comma-separated fields.
@@ -294,6 +294,9 @@ pub fn parse_topcon(text: &str, path: &Path) -> Result<PointFile> {
                 }
                 b.shot(line, &point, raw, None, None, Some(&code))?;
             }
+            "OFFSET" | "PTL_OFF" | "RES_OBS" => b.warn(format!(
+                "line {line}: {kind} record not applied (the shot before it is reduced without it)"
+            )),
             k if k.starts_with("GTS-7") || KNOWN_UNUSED.contains(&k) => {}
             other => b.unknown(other),
         }
