@@ -366,3 +366,25 @@ fn an_rw5_export_of_the_job_gives_the_gsi_map_points_and_monte_carlo() {
         );
     }
 }
+
+#[test]
+fn points_lists_leica_idex_coordinates_and_says_the_theodolite_block_is_not_read() {
+    let d = tempfile::tempdir().unwrap();
+    let p = d.path().join("job.idx");
+    std::fs::write(
+        &p,
+        "HEADER\n UNITS\n  LINEAR METRE\n END UNITS\nEND HEADER\nDATABASE\n POINTS(PointNo, PointID, East, North, Elevation, Code)\n  1, \"ST1\", 10.5, 20.25, 1.5, \"pier\";\n  2, \"OR1\", , , , \"\";\n END POINTS\nEND DATABASE\nTHEODOLITE\n SETUP\n END SETUP\nEND THEODOLITE\n",
+    )
+    .unwrap();
+    let j = run_json(footmark().arg("points").arg(&p).arg("--json"));
+    assert_eq!(j["file_format"], "Leica IDEX");
+    assert_eq!(j["points"], 1);
+    assert_eq!(j["stations"].as_array().unwrap().len(), 0);
+    assert_eq!(
+        j["warnings"],
+        serde_json::json!([
+            "lines 12-15: the THEODOLITE block (set-ups and raw observations) is not read; only the DATABASE coordinates are",
+            "1 POINTS row(s) without East and North: skipped"
+        ])
+    );
+}
