@@ -705,6 +705,24 @@ fn parse_trials(
     if trials.is_empty() {
         return Err(cx.field("trials", "the campaign has no trials"));
     }
+    let gt = trials[0].ground_truth;
+    if gt.stand_still() {
+        // what only marker trials use is an error in the defaults and the map too
+        let unused = [
+            ("defaults.visits", raw.defaults.visits.is_some()),
+            ("defaults.clock", raw.defaults.clock.is_some()),
+            ("map", raw.map.is_some()),
+        ];
+        if let Some((k, _)) = unused.iter().find(|(_, set)| *set) {
+            return Err(cx.field(
+                k.to_string(),
+                format!(
+                    "not used with ground_truth = \"{}\" (no markers: start and end are the stand-stills)",
+                    gt.name()
+                ),
+            ));
+        }
+    }
     Ok(trials)
 }
 
@@ -1233,6 +1251,29 @@ mod tests {
         let e = err(&format!("{text}\n[[trials]]\nid = \"b\"\nsubject = \"s\"\nmotion = \"walking\"\nimu = \"a.csv\"\nground_truth = \"markers\"\ntriggers = \"a-trig.csv\"\nvisits = [1, 2]\n"));
         assert!(
             e.contains("trials[1] ('b').ground_truth: a campaign scores all its trials one way"),
+            "{e}"
+        );
+        // what only marker trials use is an error in the defaults and as a map too
+        for (extra, field) in [
+            ("visits = [1, 2]\n", "defaults.visits"),
+            ("clock = \"estimate-offset\"\n", "defaults.clock"),
+        ] {
+            let e = err(&text.replace(
+                "ground_truth = \"loop\"\n",
+                &format!("ground_truth = \"loop\"\n{extra}"),
+            ));
+            assert!(
+                e.ends_with(&format!(
+                    "{field}: not used with ground_truth = \"loop\" (no markers: start and end are the stand-stills)"
+                )),
+                "{e}"
+            );
+        }
+        let e = err(&format!(
+            "{text}\n[map]\nmarkers = [{{ id = 1, p_nav = [0.0, 0.0, 0.0] }}]\n"
+        ));
+        assert!(
+            e.ends_with("map: not used with ground_truth = \"loop\" (no markers: start and end are the stand-stills)"),
             "{e}"
         );
     }

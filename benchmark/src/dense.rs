@@ -254,7 +254,20 @@ pub struct TimeAssociation {
     pub truth_dropouts: usize,
     /// Estimate samples outside the truth's time span (left out).
     pub outside: usize,
+    /// Share of the estimate's samples associated with a finite truth (0 to 1): below
+    /// [`MIN_COVERAGE`] the score describes a part of the estimate only (see
+    /// [`DenseScore::coverage_warning`]).
+    pub coverage: f64,
 }
+
+/// The smallest share of the estimate's samples associated with a finite truth that
+/// scores the estimate as a whole ([`TimeAssociation::coverage`]); below it a warning
+/// ([`DenseScore::coverage_warning`]), an error under `footmark score --strict`.
+pub const MIN_COVERAGE: f64 = 0.5;
+
+/// The fewest associated samples with a finite truth a score is computed from: fewer
+/// are an error (a mean over 2 samples is no trajectory error).
+pub const MIN_ASSOCIATED: usize = 10;
 
 /// The scores of one trajectory against a dense truth.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -525,11 +538,13 @@ fn offset_cost(
 }
 
 /// Estimates the offset \[s\] minimising the RMS 3D error after `alignment` (`se3` for
-/// the alignments anchored on one or two samples): a grid at the estimate's median
-/// sample period over `guess +- max_abs` on at most 600 of the estimate's samples, among
-/// offsets associating at least half as many samples as the best-covered offset; then
-/// that grid on all samples within 3 periods of the best; then a golden-section
-/// refinement within one period of the best grid point.
+/// the alignments anchored on one or two samples): a grid over `guess +- max_abs`
+/// (clipped to where the time spans overlap) of at most 2000 points on at most 600 of
+/// the estimate's samples, among offsets associating at least half as many samples as
+/// the best-covered offset, refined tenfold a level around the best point down to the
+/// estimate's median sample period; then that period's grid on all samples within 3
+/// periods of the best; then a golden-section refinement within one period of the best
+/// grid point. Time and memory do not grow with `max_abs`.
 fn estimate_offset(
     est: &Trajectory,
     truth: &Trajectory,
@@ -588,25 +603,52 @@ impl<'a> OffsetSearch<'a> {
     }
 
     /// The best grid offset and the most samples any grid offset associates: coarse over
-    /// `guess +- max_abs` on at most `COARSE_SAMPLES` samples, then fine on all samples
-    /// within 3 periods of the coarse optimum.
+    /// `guess +- max_abs` (clipped to the offsets at which the two time spans overlap at
+    /// all) on at most `COARSE_SAMPLES` samples, at most `COARSE_POINTS` grid points a
+    /// level, the step shrinking tenfold a level around the best point until it is one
+    /// estimate period; then fine on all samples within 3 periods of the coarse optimum.
+    /// Memory and time are bounded whatever the range: at most
+    /// `COARSE_POINTS + 21 * levels` costs on the subsampled estimate.
     fn grid_best(&self, guess: f64, max_abs: f64) -> Result<(f64, usize), BenchError> {
         let (est, dt) = (self.est, self.dt);
-        // coarse: every grid step (one estimate period) on at most COARSE_SAMPLES samples
         const COARSE_SAMPLES: usize = 600;
+        /// Grid points of the first level; the grid step is the range / this, or one
+        /// estimate period when that is larger.
+        const COARSE_POINTS: f64 = 2000.0;
         let every = est.len().div_ceil(COARSE_SAMPLES).max(1);
         let coarse = Trajectory {
             t: est.t.iter().step_by(every).copied().collect(),
             states: est.states.iter().step_by(every).copied().collect(),
         };
-        let steps = (max_abs / dt).ceil() as i64;
-        let at = |k: i64| guess + (k as f64 * dt).clamp(-max_abs, max_abs);
-        let g = self.grid(&coarse, (-steps..=steps).map(at));
-        let (coarse_best, _) = pick_offset(&g).ok_or_else(|| {
+        let none = || {
             BenchError::Alignment(format!(
                 "no time offset within {guess} +- {max_abs} s associates the estimate with the truth"
             ))
-        })?;
+        };
+        // offsets outside [g0 - e1, g1 - e0] associate no sample at all
+        let (e0, e1) = (est.t[0], est.t[est.len() - 1]);
+        let (g0, g1) = (self.truth.t[0], self.truth.t[self.truth.len() - 1]);
+        let lo = (guess - max_abs).max(g0 - e1);
+        let hi = (guess + max_abs).min(g1 - e0);
+        if lo > hi {
+            return Err(none());
+        }
+        let mut step = ((hi - lo) / COARSE_POINTS).max(dt);
+        let n = ((hi - lo) / step).ceil() as i64;
+        let at = |k: i64| (lo + k as f64 * step).min(hi);
+        let g = self.grid(&coarse, (0..=n).map(at));
+        let (mut coarse_best, _) = pick_offset(&g).ok_or_else(none)?;
+        while step > dt {
+            let s = (step / 10.0).max(dt);
+            let g = self.grid(
+                &coarse,
+                (-10..=10).map(|k| (coarse_best + k as f64 * s).clamp(lo, hi)),
+            );
+            if let Some((b, _)) = pick_offset(&g) {
+                coarse_best = b;
+            }
+            step = s;
+        }
         // fine: the full estimate, 3 periods either side of the coarse optimum
         let g = self.grid(est, (-3..=3).map(|k| coarse_best + k as f64 * dt));
         let (best, most) = pick_offset(&g).ok_or_else(|| {
@@ -695,6 +737,14 @@ pub fn score_dense(
              times ({g0} to {g1} s): give the clock offset, or have it estimated"
         )));
     }
+    let with_truth = a.p.iter().filter(|p| finite(p)).count();
+    if with_truth < MIN_ASSOCIATED {
+        return Err(BenchError::Input(format!(
+            "only {with_truth} of the estimate's {} samples fall on a finite truth (offset {offset} s): \
+             at least {MIN_ASSOCIATED} are needed to score (times in another unit? too short?)",
+            est.len()
+        )));
+    }
     let e = est_at(est, &a.idx);
     let first_att = (opts.alignment == DenseAlignment::FirstPose && est_attitude && truth_attitude)
         .then(|| {
@@ -716,6 +766,7 @@ pub fn score_dense(
             associated: a.idx.len(),
             truth_dropouts: a.idx.len() - ape.d3.len(),
             outside: est.len() - a.idx.len(),
+            coverage: ape.d3.len() as f64 / est.len() as f64,
             ..clock
         },
         ape_3d: ErrorStats::of(&ape.d3),
@@ -789,7 +840,26 @@ fn clock_offset(
         associated: 0,
         truth_dropouts: 0,
         outside: 0,
+        coverage: 0.0,
     })
+}
+
+impl DenseScore {
+    /// The warning of a coverage below [`MIN_COVERAGE`]: the share of the estimate that
+    /// was scored, and what the rest was.
+    pub fn coverage_warning(&self) -> Option<String> {
+        let t = &self.time;
+        (t.coverage < MIN_COVERAGE).then(|| {
+            format!(
+                "only {:.1} % of the estimate's samples were scored ({} associated, {} outside the truth's times, {} on truth dropouts), below the {:.0} % that score a whole trajectory",
+                100.0 * t.coverage,
+                t.associated - t.truth_dropouts,
+                t.outside,
+                t.truth_dropouts,
+                100.0 * MIN_COVERAGE
+            )
+        })
+    }
 }
 
 /// Absolute position errors of aligned estimate positions against their truth (NaN

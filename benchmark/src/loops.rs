@@ -29,17 +29,35 @@ pub struct LoopWindow {
     pub t_end_s: f64,
 }
 
+/// The most time \[s\] the recording may run before its leading stand-still begins, and
+/// after its trailing stand-still ends: a recording that starts (or ends) walking has its
+/// first (last) long stand-still mid-trial, which is no start (end) of the loop.
+pub const MAX_EDGE_S: f64 = 3.0;
+
+/// What [`find_loop_window`] is told a sample is still by, for its messages.
+pub const STAND_STILL_RULE: &str =
+    "the campaign detector's statistic below its automatic threshold (footmark ins --gamma auto)";
+
 /// Finds the leading and trailing stand-still: the first and the last run of consecutive
-/// samples with `stat < gamma` (a zero-velocity detector statistic and threshold) lasting
-/// at least [`MIN_STAND_STILL_S`]. Errors say which one is missing.
-pub fn find_loop_window(t: &[f64], stat: &[f64], gamma: f64) -> Result<LoopWindow, String> {
-    let n = t.len().min(stat.len());
+/// samples with `stat < threshold` (a zero-velocity detector statistic and its per-sample
+/// threshold) lasting at least [`MIN_STAND_STILL_S`]; the first must begin within
+/// [`MAX_EDGE_S`] of the first sample, the last end within [`MAX_EDGE_S`] of the last
+/// sample. `rule` says how the threshold was found, for the messages. Errors say which
+/// stand-still is missing.
+pub fn find_loop_window(
+    t: &[f64],
+    stat: &[f64],
+    threshold: &[f64],
+    rule: &str,
+) -> Result<LoopWindow, String> {
+    let n = t.len().min(stat.len()).min(threshold.len());
+    let still = |i: usize| stat[i] < threshold[i];
     let mut runs: Vec<(usize, usize)> = Vec::new();
     let mut i = 0;
     while i < n {
-        if stat[i] < gamma {
+        if still(i) {
             let s = i;
-            while i < n && stat[i] < gamma {
+            while i < n && still(i) {
                 i += 1;
             }
             if t[i - 1] - t[s] >= MIN_STAND_STILL_S {
@@ -51,14 +69,35 @@ pub fn find_loop_window(t: &[f64], stat: &[f64], gamma: f64) -> Result<LoopWindo
     }
     let (Some(&first), Some(&last)) = (runs.first(), runs.last()) else {
         return Err(format!(
-            "no stand-still of at least {MIN_STAND_STILL_S} s (detector statistic below {gamma}): \
+            "no stand-still of at least {MIN_STAND_STILL_S} s ({rule}): \
              a loop trial must start and end with the foot still"
         ));
     };
     if runs.len() < 2 {
         return Err(format!(
-            "one stand-still only ({:.2}-{:.2} s): a loop trial must start and end with the foot still",
+            "one stand-still only ({:.2}-{:.2} s; {rule}): a loop trial must start and end with the foot still",
             t[first.0], t[first.1]
+        ));
+    }
+    let (t0, t1) = (t[0], t[n - 1]);
+    if t[first.0] - t0 > MAX_EDGE_S {
+        return Err(format!(
+            "no leading stand-still: the recording moves for {:.2} s before its first stand-still \
+             ({:.2}-{:.2} s; {rule}), more than {MAX_EDGE_S} s (does it start walking?): \
+             a loop trial must start with the foot still",
+            t[first.0] - t0,
+            t[first.0],
+            t[first.1]
+        ));
+    }
+    if t1 - t[last.1] > MAX_EDGE_S {
+        return Err(format!(
+            "no trailing stand-still: the recording moves for {:.2} s after its last stand-still \
+             ({:.2}-{:.2} s; {rule}), more than {MAX_EDGE_S} s (is its end cut?): \
+             a loop trial must end with the foot still",
+            t1 - t[last.1],
+            t[last.0],
+            t[last.1]
         ));
     }
     Ok(LoopWindow {
@@ -350,11 +389,45 @@ mod tests {
                 }
             })
             .collect();
-        let w = find_loop_window(&t, &stat, 0.5).unwrap();
+        let g = vec![0.5; 1000];
+        let w = find_loop_window(&t, &stat, &g, "test").unwrap();
         assert_eq!(w.t_start_s, t[199]);
         assert_eq!(w.t_end_s, t[800]);
-        let e = find_loop_window(&t, &vec![1.0; 1000], 0.5).unwrap_err();
-        assert!(e.contains("no stand-still of at least 1 s"), "{e}");
+        let e = find_loop_window(&t, &vec![1.0; 1000], &g, "test").unwrap_err();
+        assert!(e.contains("no stand-still of at least 1 s (test)"), "{e}");
+        // starts walking: the first long stand-still (4-6 s) begins 4 s in, its last
+        // (8-10 s) is trailing
+        let walk_first: Vec<f64> = t
+            .iter()
+            .map(|&x| {
+                if (4.0..6.0).contains(&x) || x >= 8.0 {
+                    0.0
+                } else {
+                    1.0
+                }
+            })
+            .collect();
+        let e = find_loop_window(&t, &walk_first, &g, "test").unwrap_err();
+        assert!(
+            e.starts_with("no leading stand-still: the recording moves for 4.00 s before its first stand-still (4.00-5.99 s; test)"),
+            "{e}"
+        );
+        // the end cut: still 0-2 s and 3-5 s, moving from 5 s to the end at 9.99 s
+        let end_cut: Vec<f64> = t
+            .iter()
+            .map(|&x| {
+                if x < 2.0 || (3.0..5.0).contains(&x) {
+                    0.0
+                } else {
+                    1.0
+                }
+            })
+            .collect();
+        let e = find_loop_window(&t, &end_cut, &g, "test").unwrap_err();
+        assert!(
+            e.starts_with("no trailing stand-still: the recording moves for 5.00 s after its last stand-still (3.00-4.99 s; test)"),
+            "{e}"
+        );
     }
 
     #[test]

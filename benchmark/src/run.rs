@@ -10,7 +10,7 @@ use crate::error::BenchError;
 use crate::external::{estimate_offset, read_external};
 use crate::loops::{
     find_loop_window, score_window, table2_alignment, table2_metric, LoopScore, LoopWindow,
-    PercentOf,
+    PercentOf, STAND_STILL_RULE,
 };
 use crate::score::{score_trajectory, TrialScore, Visit};
 use crate::tables::{Table2, Table2Block, Table2Metric, Table2Row};
@@ -185,6 +185,35 @@ pub struct Findings {
     pub running_m: [Option<f64>; 2],
     /// gamma_walk fails on running: its mean error is at least 3 times gamma_run's.
     pub walk_threshold_fails_on_running: bool,
+}
+
+impl Findings {
+    /// `adaptive_beats_fixed_on_run_walk`, or `None` when it was not measured (a mean of
+    /// the three run/walk columns is missing: no trial, or no such variant); the flag is
+    /// then `false`, which is no finding.
+    pub fn adaptive_beats(&self) -> Option<bool> {
+        self.run_walk_m
+            .iter()
+            .all(Option::is_some)
+            .then_some(self.adaptive_beats_fixed_on_run_walk)
+    }
+
+    /// `walk_threshold_fails_on_running`, or `None` when it was not measured (see
+    /// [`Findings::adaptive_beats`]).
+    pub fn walk_fails(&self) -> Option<bool> {
+        self.running_m
+            .iter()
+            .all(Option::is_some)
+            .then_some(self.walk_threshold_fails_on_running)
+    }
+}
+
+/// A finding as text: `true`, `false`, or `not measured (WHY)`.
+pub fn verdict_text(f: Option<bool>, why: &str) -> String {
+    match f {
+        Some(b) => b.to_string(),
+        None => format!("not measured ({why})"),
+    }
 }
 
 /// The `format` of a campaign's results.json.
@@ -425,10 +454,14 @@ fn prepare(
         }
     }
     let (loop_window, failed) = if t.ground_truth.stand_still() {
+        // no guessed threshold: the automatic one, from the recording itself
         let stat = &statistics[detector_key(c.detector)];
-        let sub = &c.subjects[&t.subject];
-        let gamma = sub.gamma_walk.max(sub.gamma_run);
-        match find_loop_window(loaded.log.t(), stat, gamma) {
+        let tt = loaded.log.t();
+        let found = footmark_ins::adaptive::AutoThreshold::default()
+            .thresholds(stat, footmark_ins::adaptive::auto_rate_hz(tt))
+            .map_err(|e| e.to_string())
+            .and_then(|thr| find_loop_window(tt, stat, &thr, STAND_STILL_RULE));
+        match found {
             Ok(w) => (Some(w), None),
             Err(e) => (None, Some(format!("{}: {e}", t.imu.display()))),
         }

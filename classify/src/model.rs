@@ -428,6 +428,24 @@ impl Model {
                     format!("pair {k} ({} vs {}) is degenerate or not finite", q.a, q.b),
                 ));
             }
+            // The decision sum(coef_i K) - rho with 0 < K <= 1 is within sum|coef| of
+            // -rho; a trained machine's support vectors on the margin (decision +-1) put
+            // |rho| within sum|coef| + 1. Beyond that one class wins for every input.
+            let reach: f64 = q.coef.iter().map(|c| c.abs()).sum();
+            if q.rho.abs() > reach + 1.0 {
+                return Err(invalid(
+                    "svm.pairs",
+                    format!(
+                        "pair {k} ({} vs {}): rho = {:e} is beyond what its coefficients reach \
+                         (|rho| <= sum |coef| + 1 = {}): it would decide class {} for every input",
+                        q.a,
+                        q.b,
+                        q.rho,
+                        reach + 1.0,
+                        if q.rho > 0.0 { q.b } else { q.a }
+                    ),
+                ));
+            }
         }
         if svm.support.iter().any(|x| !x.is_finite()) || svm.sv_norm2.iter().any(|x| !x.is_finite())
         {

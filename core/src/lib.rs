@@ -6,7 +6,7 @@
 //!   z-up, gravity along -z; Hamilton quaternions rotating body vectors into the
 //!   navigation frame.
 //! - [`atomic`]: the one atomic file writer (temporary file beside the target, then a
-//!   rename; removed on failure, panic, SIGINT, SIGTERM and SIGHUP; ordinary file mode,
+//!   rename; removed on failure, panic and every terminating signal (ignored ones stay ignored); ordinary file mode,
 //!   0666 less the umask).
 //! - [`geometry`]: the one Umeyama fit (SE(3), Sim(3), planar) and [`geometry::PlanarTransform`].
 //! - [`progress`]: the one progress helper (stderr, hidden off a terminal).

@@ -5,8 +5,9 @@
 // (`[m]`, `[Hz]`) and `G_<detector>_opt` are what a user reads there, not links or HTML.
 #![allow(rustdoc::broken_intra_doc_links, rustdoc::invalid_html_tags)]
 
-mod cmd;
+#[macro_use]
 mod json_out;
+mod cmd;
 mod vision;
 
 use clap::{Parser, Subcommand};
@@ -94,7 +95,10 @@ fn main() -> ExitCode {
 /// The exit code of a command, its error (if any) printed on stderr.
 fn exit(result: anyhow::Result<ExitCode>) -> ExitCode {
     result.unwrap_or_else(|e| {
-        eprintln!("footmark: error: {e:#}");
+        errln!(
+            "footmark: error: {}",
+            json_out::printable(&format!("{e:#}"))
+        );
         ExitCode::FAILURE
     })
 }

@@ -28,6 +28,9 @@ pub enum EvalError {
     /// A truth track of dropouts only.
     #[error("no truth position is finite (every row is a dropout)")]
     NoTruth,
+    /// A pyshoe trial without a truth field `gt` at all.
+    #[error("trial has no truth field 'gt' (a pyshoe-vicon trial stores gt, N x 3 [m])")]
+    MissingTruth,
     /// A pyshoe trial without the requested `zv_*` field.
     #[error("trial has no zero-velocity field '{0}'")]
     MissingZv(String),
@@ -256,7 +259,7 @@ pub fn evaluate_trial_with(
     cfg: &EkfConfig,
     smoother: ekf::Smoother,
 ) -> Result<TrialErrors, EvalError> {
-    let truth = trial.log.truth().ok_or(EvalError::NoTruth)?;
+    let truth = trial.log.truth().ok_or(EvalError::MissingTruth)?;
     let flags = match zv {
         ZvSource::Stored(name) => trial
             .zv

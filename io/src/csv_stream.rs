@@ -44,6 +44,78 @@ impl SampleBlock {
 /// Bytes of text parsed by one task of [`CsvStream::next_block`].
 const TASK_BYTES: usize = 1 << 18;
 
+/// The longest line \[bytes\] the streamed reader accepts: far beyond any CSV row of
+/// IMU samples (a few hundred bytes), so that an input without line ends (or a runaway
+/// writer) is an error naming its line instead of unbounded memory.
+pub const MAX_LINE_BYTES: usize = 1 << 16;
+
+fn too_long(path: &Path, line: u64) -> ReadError {
+    ReadError::Line {
+        path: path.to_path_buf(),
+        line,
+        msg: format!(
+            "longer than {MAX_LINE_BYTES} bytes without a line end: not a row of IMU samples"
+        ),
+    }
+}
+
+/// Reads one line into `buf` (cleared first), without its end: LF, CR LF or CR alone
+/// (classic Mac text), as [`super::read_csv`] reads them. `Ok(false)` at the end of the
+/// input; a line over [`MAX_LINE_BYTES`] is [`too_long`] (`line`: its number). After a
+/// CR the next byte is looked at (a CR LF is one line end), which on a live stream waits
+/// for that byte.
+fn read_line_any<R: BufRead>(
+    reader: &mut R,
+    buf: &mut Vec<u8>,
+    path: &Path,
+    line: u64,
+) -> Result<bool, ReadError> {
+    buf.clear();
+    let mut any = false;
+    loop {
+        let avail = match reader.fill_buf() {
+            Ok(a) => a,
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(ReadError::io(path, e)),
+        };
+        if avail.is_empty() {
+            return Ok(any);
+        }
+        any = true;
+        match avail.iter().position(|&b| b == b'\n' || b == b'\r') {
+            Some(p) => {
+                let cr = avail[p] == b'\r';
+                buf.extend_from_slice(&avail[..p]);
+                reader.consume(p + 1);
+                if buf.len() > MAX_LINE_BYTES {
+                    return Err(too_long(path, line));
+                }
+                if cr {
+                    let next = loop {
+                        match reader.fill_buf() {
+                            Ok(a) => break a.first().copied(),
+                            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+                            Err(e) => return Err(ReadError::io(path, e)),
+                        }
+                    };
+                    if next == Some(b'\n') {
+                        reader.consume(1);
+                    }
+                }
+                return Ok(true);
+            }
+            None => {
+                let n = avail.len();
+                buf.extend_from_slice(avail);
+                reader.consume(n);
+                if buf.len() > MAX_LINE_BYTES {
+                    return Err(too_long(path, line));
+                }
+            }
+        }
+    }
+}
+
 /// A CSV of IMU samples read piece by piece (see the module documentation).
 pub struct CsvStream<R> {
     path: PathBuf,
@@ -93,26 +165,18 @@ impl<R: BufRead> CsvStream<R> {
         let mut bytes = Vec::new();
         let mut line = 0u64;
         let (header_line, header) = loop {
-            bytes.clear();
-            let n = reader
-                .read_until(b'\n', &mut bytes)
-                .map_err(|e| ReadError::io(path, e))?;
-            if n == 0 {
+            if !read_line_any(&mut reader, &mut bytes, path, line + 1)? {
                 return Err(ReadError::Empty {
                     path: path.to_path_buf(),
                 });
             }
             line += 1;
-            let text = utf8(path, &bytes)?;
-            let text = if line == 1 {
+            let text = utf8(path, line, &bytes)?;
+            let l = if line == 1 {
                 text.strip_prefix('\u{feff}').unwrap_or(text)
             } else {
                 text
             };
-            let l = text
-                .strip_suffix('\n')
-                .unwrap_or(text)
-                .trim_end_matches('\r');
             if is_content(l) {
                 break (line, l.to_string());
             }
@@ -183,7 +247,14 @@ impl<R: BufRead> CsvStream<R> {
                 self.eof = true;
                 break;
             }
-            if text.len() >= bytes && text.contains(&b'\n') {
+            let last_end = text.iter().rposition(|&b| b == b'\n');
+            let tail = last_end.map_or(text.len(), |i| text.len() - i - 1);
+            if tail > MAX_LINE_BYTES {
+                let head = last_end.map_or(0, |i| i + 1);
+                let ends = text[..head].iter().filter(|&&b| b == b'\n').count() as u64;
+                return Err(too_long(&self.path, self.next_line + ends));
+            }
+            if text.len() >= bytes && last_end.is_some() {
                 break;
             }
         }
@@ -194,7 +265,20 @@ impl<R: BufRead> CsvStream<R> {
         if text.is_empty() {
             return Ok(None);
         }
-        let text = String::from_utf8(text).map_err(|_| utf8_error(&self.path))?;
+        let text = match String::from_utf8(text) {
+            Ok(t) => t,
+            Err(e) => {
+                let bad = e.utf8_error().valid_up_to();
+                let b = e.as_bytes();
+                let ends = b[..bad].iter().filter(|&&c| c == b'\n').count() as u64;
+                let col = bad
+                    - b[..bad]
+                        .iter()
+                        .rposition(|&c| c == b'\n')
+                        .map_or(0, |i| i + 1);
+                return Err(utf8_error(&self.path, self.next_line + ends, col));
+            }
+        };
         let pieces = split_lines(&text, TASK_BYTES, self.next_line);
         self.next_line += text.bytes().filter(|&b| b == b'\n').count() as u64;
         let ctx = self.header.rows(&self.path);
@@ -225,21 +309,16 @@ impl<R: BufRead> CsvStream<R> {
             if self.eof {
                 return Ok(None);
             }
-            self.bytes.clear();
-            let n = self
-                .reader
-                .read_until(b'\n', &mut self.bytes)
-                .map_err(|e| ReadError::io(&self.path, e))?;
-            if n == 0 {
+            let line = self.next_line;
+            if !read_line_any(&mut self.reader, &mut self.bytes, &self.path, line)? {
                 self.eof = true;
                 return Ok(None);
             }
-            let line = self.next_line;
             self.next_line += 1;
             let bytes = std::mem::take(&mut self.bytes);
-            let text = utf8(&self.path, &bytes)?;
-            let l = text.strip_suffix('\n').unwrap_or(text);
-            if !is_content(l.trim_end_matches('\r')) {
+            let text = utf8(&self.path, line, &bytes)?;
+            let l = text;
+            if !is_content(l) {
                 self.bytes = bytes;
                 continue;
             }
@@ -362,18 +441,17 @@ pub fn is_cr_only(path: &Path) -> Result<bool, ReadError> {
     }
 }
 
-fn utf8_error(path: &Path) -> ReadError {
-    ReadError::io(
-        path,
-        std::io::Error::new(
-            std::io::ErrorKind::InvalidData,
-            "stream did not contain valid UTF-8",
-        ),
-    )
+/// Invalid UTF-8 at byte `col` (0-based) of line `line`.
+fn utf8_error(path: &Path, line: u64, col: usize) -> ReadError {
+    ReadError::Line {
+        path: path.to_path_buf(),
+        line,
+        msg: format!("byte {}: not valid UTF-8 text", col + 1),
+    }
 }
 
-fn utf8<'a>(path: &Path, b: &'a [u8]) -> Result<&'a str, ReadError> {
-    std::str::from_utf8(b).map_err(|_| utf8_error(path))
+fn utf8<'a>(path: &Path, line: u64, b: &'a [u8]) -> Result<&'a str, ReadError> {
+    std::str::from_utf8(b).map_err(|e| utf8_error(path, line, e.valid_up_to()))
 }
 
 /// `text` (whole lines) cut after newlines into pieces of about `size` bytes, each with

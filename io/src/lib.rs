@@ -18,13 +18,14 @@ mod traj_stream;
 mod vendor;
 
 pub use csv_imu::{parse_csv_bytes, read_csv, AccelUnit, CsvOptions, GyroUnit, TimeUnit};
-pub use csv_stream::{is_cr_only, CsvStream, SampleBlock};
+pub use csv_stream::{is_cr_only, CsvStream, SampleBlock, MAX_LINE_BYTES};
 pub use error::{
     check_findings, check_plausible, finding_text, read_pyshoe_mat_checked, ReadError,
 };
 pub use mat::{parse_pyshoe_mat, read_pyshoe_mat, write_mat, MatValue, PyshoeTrial};
 pub use traj_in::{
-    parse_trajectory, read_trajectory, ExternalTrajectory, TrajFrame, TrajInFormat, TrajReadOptions,
+    parse_trajectory, read_trajectory, ExternalTrajectory, TrajFrame, TrajInFormat,
+    TrajReadOptions, TRAJ_MAX_COORD_M, TRAJ_MAX_GAP_S, TRAJ_RATE_RANGE_HZ,
 };
 pub use traj_out::{
     write_trajectory, write_trajectory_csv, write_trajectory_streamed, write_trajectory_tum,

@@ -49,12 +49,23 @@ pub enum MatValue {
 struct Arrays<'a> {
     path: &'a Path,
     file: matfile::MatFile,
+    /// The arrays the element walk found (by name), read or not by matfile.
+    classes: BTreeMap<String, (u8, bool)>,
 }
 
 impl Arrays<'_> {
     /// A real numeric field as (rows, cols, column-major f64 data).
     fn get(&self, field: &str) -> Result<Option<(usize, usize, Vec<f64>)>, ReadError> {
         let Some(a) = self.file.find_by_name(field) else {
+            if self.classes.contains_key(field) {
+                // the element is there, but its contents did not parse
+                return Err(ReadError::Mat {
+                    path: self.path.to_path_buf(),
+                    msg: format!(
+                        "the array '{field}' is there but its contents are malformed (a corrupt length or data type)"
+                    ),
+                });
+            }
             return Ok(None);
         };
         let size = a.size();
@@ -120,7 +131,11 @@ pub fn parse_pyshoe_mat(path: &Path, bytes: &[u8]) -> Result<PyshoeTrial, ReadEr
             _ => "an array element is malformed".into(),
         },
     })?;
-    let arrays = Arrays { path, file };
+    let arrays = Arrays {
+        path,
+        file,
+        classes,
+    };
     let (ts, accel, gyro) = arrays.imu()?;
     let n = ts.len();
     let (truth, sparse_truth) = arrays.truth(n)?;
@@ -177,13 +192,32 @@ fn check_classes(path: &Path, classes: &BTreeMap<String, (u8, bool)>) -> Result<
         let Some(&(class, complex)) = classes.get(field) else {
             continue;
         };
+        const INTS: [&str; 8] = [
+            "int8", "uint8", "int16", "uint16", "int32", "uint32", "int64", "uint64",
+        ];
+        let int_name = (8..=15).contains(&class).then(|| INTS[class as usize - 8]);
+        let int_text;
         let what = match class {
             1 => Some("a cell array"),
             2 => Some("a struct"),
             3 => Some("an object"),
             4 => Some("a character array (text)"),
             5 => Some("a sparse matrix"),
-            12 => Some("an int32 array (store it as double: `double(x)`)"),
+            12 if field == "gt_idx" => Some("an int32 array (store it as double: `double(x)`)"),
+            // integers are raw counts (or whole seconds), not SI values: never guessed
+            8..=15 if field != "gt_idx" => {
+                int_text = format!(
+                    "an {} array (raw sensor counts are not SI units: store {field} as double, \
+                     converted to {})",
+                    int_name.unwrap_or("integer"),
+                    match field {
+                        "imu" => "m/s^2 and rad/s",
+                        "ts" => "s",
+                        _ => "m",
+                    }
+                );
+                Some(int_text.as_str())
+            }
             6..=15 => None,
             _ => Some("an array of unknown class"),
         };

@@ -252,6 +252,7 @@ pub fn parse_trajectory(
     text: &str,
     opts: &TrajReadOptions,
 ) -> Result<ExternalTrajectory, ReadError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let format = opts
         .format
         .unwrap_or_else(|| TrajInFormat::detect(path, Some(text)));
@@ -363,7 +364,15 @@ fn quaternion(
 ) -> Result<UnitQuaternion<f64>, ReadError> {
     let q = Quaternion::new(w, x, y, z);
     let n = q.norm();
-    if n.is_nan() || n <= 1e-9 {
+    if !n.is_finite() {
+        return Err(cell_err(
+            path,
+            line,
+            column,
+            format!("the quaternion ({w}, {x}, {y}, {z}) (w, x, y, z) has an infinite norm: no attitude"),
+        ));
+    }
+    if n <= 1e-9 {
         return Err(cell_err(
             path,
             line,
@@ -379,9 +388,109 @@ fn quaternion(
     }
 }
 
+/// The lines of `text`, ended by LF, CR LF or CR alone (classic Mac text).
+fn lines_any(text: &str) -> impl Iterator<Item = &str> {
+    let mut rest = Some(text);
+    std::iter::from_fn(move || {
+        let r = rest?;
+        match r.find(['\n', '\r']) {
+            Some(i) => {
+                let skip = if r[i..].starts_with("\r\n") { 2 } else { 1 };
+                rest = Some(&r[i + skip..]).filter(|t| !t.is_empty());
+                Some(&r[..i])
+            }
+            None => {
+                rest = None;
+                Some(r)
+            }
+        }
+    })
+}
+
+/// Fastest and slowest median sample rates of a trajectory file \[Hz\]: a median period
+/// over a second (times in ms read as s give 0.001 of the true rate) or under 10 us is no
+/// dense trajectory.
+pub const TRAJ_RATE_RANGE_HZ: (f64, f64) = (1.0, 1e5);
+
+/// The shortest interval between two rows \[s\] that is an error as a gap (and only when
+/// it is also over 100 median periods): scoring would interpolate across it.
+pub const TRAJ_MAX_GAP_S: f64 = 10.0;
+
+/// The largest position coordinate \[m\] a trajectory file may hold: beyond the Earth's
+/// size (ECEF coordinates are about 6.4e6 m), no walk; also what keeps squared errors
+/// finite.
+pub const TRAJ_MAX_COORD_M: f64 = 1e7;
+
+/// The batch IMU reader's time checks for a trajectory ([`TRAJ_RATE_RANGE_HZ`],
+/// [`TRAJ_MAX_GAP_S`]) and the position bound ([`TRAJ_MAX_COORD_M`]); `lines`: the line of
+/// each row.
+fn check_rows(
+    path: &Path,
+    traj: &Trajectory,
+    lines: &[u64],
+    time_col: &str,
+) -> Result<(), ReadError> {
+    let axes = ["x", "y", "z"];
+    for (k, s) in traj.states.iter().enumerate() {
+        if let Some(a) = (0..3).find(|&a| s.p[a].abs() > TRAJ_MAX_COORD_M) {
+            return Err(cell_err(
+                path,
+                lines[k],
+                axes[a],
+                format!(
+                    "position {:e} m is beyond {TRAJ_MAX_COORD_M:e} m (larger than the Earth): no walk",
+                    s.p[a]
+                ),
+            ));
+        }
+    }
+    if traj.t.len() < 3 {
+        return Ok(());
+    }
+    let mut d: Vec<f64> = traj.t.windows(2).map(|w| w[1] - w[0]).collect();
+    let worst = (0..d.len())
+        .max_by(|&a, &b| d[a].total_cmp(&d[b]))
+        .unwrap_or(0);
+    let gap = d[worst];
+    let mid = d.len() / 2;
+    let period = *d.select_nth_unstable_by(mid, f64::total_cmp).1;
+    let rate = 1.0 / period;
+    let (lo, hi) = TRAJ_RATE_RANGE_HZ;
+    if !(lo..=hi).contains(&rate) {
+        let hint = if rate < lo && (lo..=hi).contains(&(rate * 1e3)) {
+            " (time stamps in ms? store them in s)"
+        } else if rate < lo && (lo..=hi).contains(&(rate * 1e6)) {
+            " (time stamps in us? store them in s)"
+        } else if rate < lo && (lo..=hi).contains(&(rate * 1e9)) {
+            " (time stamps in ns? store them in s)"
+        } else {
+            ""
+        };
+        return Err(ReadError::Implausible {
+            path: path.to_path_buf(),
+            sample: None,
+            msg: format!(
+                "column '{time_col}': median sample period {period} s ({rate:.6} Hz) is outside the {lo}-{hi} Hz of a dense trajectory{hint}"
+            ),
+        });
+    }
+    if gap > TRAJ_MAX_GAP_S && gap > 100.0 * period {
+        return Err(ReadError::Line {
+            path: path.to_path_buf(),
+            line: lines[worst + 1],
+            msg: format!(
+                "column '{time_col}': a gap of {gap} s after line {} (the median period is {period} s): scoring would interpolate across it; split the file",
+                lines[worst]
+            ),
+        });
+    }
+    Ok(())
+}
+
 fn parse_tum(path: &Path, text: &str) -> Result<ExternalTrajectory, ReadError> {
     let mut traj = Trajectory::default();
-    for (i, raw) in text.lines().enumerate() {
+    let mut rows = Vec::new();
+    for (i, raw) in lines_any(text).enumerate() {
         let line = i as u64 + 1;
         let l = raw.trim();
         if l.is_empty() || l.starts_with('#') {
@@ -414,12 +523,14 @@ fn parse_tum(path: &Path, text: &str) -> Result<ExternalTrajectory, ReadError> {
             v: Vector3::zeros(),
             q,
         });
+        rows.push(line);
     }
     if traj.is_empty() {
         return Err(ReadError::Empty {
             path: path.to_path_buf(),
         });
     }
+    check_rows(path, &traj, &rows, "timestamp")?;
     Ok(ExternalTrajectory {
         traj,
         format: TrajInFormat::Tum,
@@ -450,7 +561,7 @@ fn parse_csv(
     text: &str,
     rate_hz: Option<f64>,
 ) -> Result<ExternalTrajectory, ReadError> {
-    let mut lines = text.lines().enumerate().map(|(i, l)| (i as u64 + 1, l));
+    let mut lines = lines_any(text).enumerate().map(|(i, l)| (i as u64 + 1, l));
     let Some((header_line, header)) = lines
         .by_ref()
         .find(|(_, l)| !(l.trim().is_empty() || l.trim_start().starts_with('#')))
@@ -461,12 +572,14 @@ fn parse_csv(
     };
     let cols = CsvColumns::find(path, header_line, header, rate_hz)?;
     let mut traj = Trajectory::default();
+    let mut rows = Vec::new();
     for (line, raw) in lines {
         let l = raw.trim();
         if l.is_empty() || l.starts_with('#') {
             continue;
         }
         cols.push_row(path, line, l, &mut traj)?;
+        rows.push(line);
     }
     if traj.is_empty() {
         return Err(ReadError::Line {
@@ -475,6 +588,11 @@ fn parse_csv(
             msg: "a header but no rows".into(),
         });
     }
+    let time_col = match cols.clock {
+        Clock::Column(k) => cols.names[k].as_str(),
+        Clock::Rate(_) => "t",
+    };
+    check_rows(path, &traj, &rows, time_col)?;
     Ok(ExternalTrajectory {
         traj,
         format: TrajInFormat::Csv,

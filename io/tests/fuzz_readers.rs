@@ -362,3 +362,156 @@ fn fuzz_model_reader() {
     });
     assert!(runs >= 50);
 }
+
+/// A footmark trajectory as TUM (`tum`) or footmark CSV text: a 200 Hz walk of `n` samples.
+fn trajectory_text(n: usize, tum: bool) -> Vec<u8> {
+    let mut s = String::from(if tum {
+        "# timestamp tx ty tz qx qy qz qw\n"
+    } else {
+        "t,px,py,pz,vx,vy,vz,qw,qx,qy,qz\n"
+    });
+    for i in 0..n {
+        let t = 10.0 + i as f64 * 0.005;
+        let (x, y) = (1.2 * t, 0.3 * (t * 2.0).sin());
+        let h = 0.5 * (t * 0.1).sin();
+        let (qw, qz) = (h.cos(), h.sin());
+        if tum {
+            s.push_str(&format!("{t} {x:.4} {y:.4} 0.01 0 0 {qz:.6} {qw:.6}\n"));
+        } else {
+            s.push_str(&format!(
+                "{t},{x:.4},{y:.4},0.01,1.2,0,0,{qw:.6},0,0,{qz:.6}\n"
+            ));
+        }
+    }
+    s.into_bytes()
+}
+
+#[test]
+fn fuzz_trajectory_readers() {
+    use footmark_io::{parse_trajectory, TrajReadOptions, TRAJ_MAX_COORD_M};
+    for (name, file, tum) in [("tum", "fuzz.tum", true), ("traj-csv", "fuzz.csv", false)] {
+        let seeds = vec![trajectory_text(300, tum), trajectory_text(40, tum)];
+        let path = Path::new(file);
+        let (runs, accepted) = fuzz(name, &seeds, |b| {
+            let Ok(text) = std::str::from_utf8(b) else {
+                return false; // read_trajectory's own UTF-8 error
+            };
+            match parse_trajectory(path, text, &TrajReadOptions::default()) {
+                Ok(r) => {
+                    let t = &r.traj;
+                    assert!(!t.is_empty() && t.t.len() == t.states.len(), "{name}");
+                    assert!(
+                        t.t.windows(2).all(|w| w[1] > w[0]) && t.t.iter().all(|x| x.is_finite()),
+                        "{name}: times not finite and increasing"
+                    );
+                    for s in &t.states {
+                        assert!(
+                            s.p.iter()
+                                .all(|x| x.is_finite() && x.abs() <= TRAJ_MAX_COORD_M),
+                            "{name}: position {:?} accepted",
+                            s.p
+                        );
+                        assert!((s.q.norm() - 1.0).abs() < 1e-9, "{name}: not unit");
+                    }
+                    true
+                }
+                Err(e) => {
+                    let msg = e.to_string();
+                    assert!(
+                        msg.starts_with(&format!("{file}: ")),
+                        "error does not name the file: {msg}"
+                    );
+                    assert!(!msg.contains(&format!("{file}: {file}")), "repeated: {msg}");
+                    false
+                }
+            }
+        });
+        assert!(runs >= 50 && accepted > 0 && accepted < runs, "{name}");
+    }
+}
+
+#[test]
+fn fuzz_streamed_csv_reader() {
+    use footmark_io::CsvStream;
+    let seeds = vec![
+        simulated_csv(300, "t,ax,ay,az,gx,gy,gz,px,py,pz"),
+        simulated_csv(
+            200,
+            "time [ms],acc_x,acc_y,acc_z,gyr_x,gyr_y,gyr_z,px,py,pz",
+        ),
+    ];
+    let path = Path::new("fuzz.csv");
+    let mut k = 0usize;
+    let (runs, accepted) = fuzz("csv-stream", &seeds, |b| {
+        // alternate line by line (live) and blocks of a few sizes
+        k += 1;
+        let block = [None, Some(1), Some(97), Some(4096)][k % 4];
+        let r: Box<dyn std::io::Read + Send> = Box::new(std::io::Cursor::new(b.to_vec()));
+        let run = || -> Result<usize, footmark_io::ReadError> {
+            let mut s = CsvStream::from_reader(path, r, &CsvOptions::default())?;
+            let mut n = 0;
+            let mut last = f64::NEG_INFINITY;
+            loop {
+                let got = match block {
+                    Some(bytes) => s.next_block(bytes)?,
+                    None => s.next_line()?,
+                };
+                let Some(got) = got else { break };
+                assert_eq!(got.first_index, n, "blocks out of order");
+                for i in 0..got.len() {
+                    assert!(got.t[i].is_finite() && got.t[i] > last, "time order");
+                    last = got.t[i];
+                    assert!(
+                        got.accel[i]
+                            .iter()
+                            .chain(got.gyro[i].iter())
+                            .all(|x| x.is_finite()),
+                        "non-finite sample accepted"
+                    );
+                }
+                n += got.len();
+            }
+            s.finish()?;
+            Ok(n)
+        };
+        match run() {
+            Ok(n) => {
+                assert!(n >= 2);
+                true
+            }
+            Err(e) => {
+                let msg = e.to_string();
+                assert!(
+                    msg.starts_with("fuzz.csv: "),
+                    "error does not name the file: {msg}"
+                );
+                assert!(!msg.contains("fuzz.csv: fuzz.csv"), "repeated: {msg}");
+                false
+            }
+        }
+    });
+    assert!(runs >= 50 && accepted > 0 && accepted < runs);
+    // a line without end: an error naming its line, in bounded memory
+    let mut long = b"t,ax,ay,az,gx,gy,gz\n0,0,0,9.81,0,0,0\n".to_vec();
+    long.extend(std::iter::repeat_n(b'1', 3 * footmark_io::MAX_LINE_BYTES));
+    for block in [None, Some(1 << 20)] {
+        let r: Box<dyn std::io::Read + Send> = Box::new(std::io::Cursor::new(long.clone()));
+        let mut s = CsvStream::from_reader(path, r, &CsvOptions::default()).unwrap();
+        let e = loop {
+            let got = match block {
+                Some(bytes) => s.next_block(bytes),
+                None => s.next_line(),
+            };
+            match got {
+                Ok(Some(_)) => continue,
+                Ok(None) => panic!("the endless line was accepted"),
+                Err(e) => break e,
+            }
+        };
+        assert_eq!(
+            e.to_string(),
+            "fuzz.csv: line 3: longer than 65536 bytes without a line end: not a row of IMU samples",
+            "{block:?}"
+        );
+    }
+}

@@ -201,10 +201,10 @@ pub fn collect(dir: &Path) -> Result<Collected> {
             None => Vec::new(),
         };
         if used.is_empty() {
-            eprintln!(
+            crate::log_line(format_args!(
                 "footmark report: {}: no known result in it, ignored",
                 f.display()
-            );
+            ));
         } else {
             known += 1;
             (g.input.inputs).push(format!("{} ({})", f.display(), used.join(", ")));
@@ -215,10 +215,10 @@ pub fn collect(dir: &Path) -> Result<Collected> {
         .filter(|f| f.extension().is_some_and(|x| x == "csv"))
     {
         if !g.used_csv.iter().any(|u| same_file(u, f)) && is_curve_csv(f) {
-            eprintln!(
+            crate::log_line(format_args!(
                 "footmark report: {}: a curve CSV that no tune result in the folder names (its motion is unknown), ignored",
                 f.display()
-            );
+            ));
         }
     }
     if known == 0 {

@@ -318,6 +318,25 @@ pub enum StudyError {
     #[error("leave-one-out fits are missing")]
     LooFitsMissing,
 
+    /// A vicon folder's `reference-pyshoe.csv` is unreadable.
+    #[error("{}: line {line}: {msg}", path.display())]
+    BadReference {
+        /// The file.
+        path: PathBuf,
+        /// The line (1-based).
+        line: usize,
+        /// What is wrong.
+        msg: String,
+    },
+    /// No trial of a vicon folder could be scored.
+    #[error("{}: no trial could be scored ({failed})", dir.display())]
+    NoScorableTrials {
+        /// The folder.
+        dir: PathBuf,
+        /// Each trial and why it failed.
+        failed: String,
+    },
+
     // --- simulation (`footmark simulate`) ---
     /// The output folder could not be created.
     #[error("creating output folder {}", path.display())]
@@ -561,6 +580,20 @@ impl<T> NameWrite<T> for std::io::Result<T> {
             },
         })
     }
+}
+
+/// `s` with control characters (NUL, CR, ...) shown escaped, for messages that quote a
+/// file's text.
+pub(crate) fn printable(s: &str) -> String {
+    s.chars()
+        .flat_map(|c| {
+            if c.is_control() {
+                c.escape_default().collect::<Vec<_>>()
+            } else {
+                vec![c]
+            }
+        })
+        .collect()
 }
 
 #[cfg(test)]

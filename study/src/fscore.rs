@@ -116,12 +116,12 @@ pub fn fscore_gammas(
     }
     let points = tune_points(&trials, &motions, mode)?;
     if !unlabelled.is_empty() {
-        eprintln!(
+        crate::log_line(format_args!(
             "footmark: {} of {} trials are not in {}: tuned with the walking defaults (0.1 m/s, beta2 0.16)",
             unlabelled.len(),
             trials.len(),
             labels_path.display()
-        );
+        ));
     }
     let gammas = trials
         .iter()

@@ -44,3 +44,11 @@ pub mod vicon;
 pub use error::{Result, StudyError};
 pub use inputs::Inputs;
 pub use results::{ResultFile, ResultFormat};
+
+/// Writes one log line on stderr. A failing stderr (closed, a full disk) drops the line:
+/// a log is never worth a panic (`eprintln!` panics), and the run's outputs are unharmed.
+pub(crate) fn log_line(args: std::fmt::Arguments<'_>) {
+    use std::io::Write;
+    let mut err = std::io::stderr().lock();
+    let _ = writeln!(err, "{args}").and_then(|()| err.flush());
+}

@@ -4,6 +4,9 @@
 //! [`simulate`] writes one scenario's files into a folder and its index: `hallway.json`
 //! ([`HallwayIndex`]), `mocap.json` or `classifier.json` ([`CircleIndex`]) or
 //! `survey.json` ([`SurveyIndex`]); [`read_index`] reads an index back by its `format`.
+//! The index is removed before the first recording is written and written again after
+//! the last one: the files of a folder belong together when, and only when, its index
+//! lists them, and an interrupted run leaves no index (only files to be overwritten).
 //! Paths in an index are relative to its folder, except the campaign manifest's. Units
 //! are SI (m, s, rad, Hz); positions are in the navigation frame of marker 1, z-up.
 
@@ -406,13 +409,20 @@ pub fn simulate(cfg: &SimulateConfig) -> Result<SimulateOutput> {
         source,
     })?;
     cfg.sensor.validate().map_err(StudyError::BadSensor)?;
+    // The index is what says which files belong together: the old one goes before the
+    // first file is replaced, the new one comes after the last file is written, so an
+    // interrupted run leaves no index over a mix of old and new files.
+    let index_path = cfg.out.join(cfg.scenario.index_file());
+    match std::fs::remove_file(&index_path) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+        r => r.name_write(&index_path)?,
+    }
     let index = match cfg.scenario {
         Scenario::Hallway => SimIndex::Hallway(hallway(cfg)?),
         Scenario::Mocap => SimIndex::Circle(sessions(cfg, false)?),
         Scenario::Classifier => SimIndex::Circle(sessions(cfg, true)?),
         Scenario::Survey => SimIndex::Survey(survey(cfg)?),
     };
-    let index_path = cfg.out.join(cfg.scenario.index_file());
     index.write(&index_path)?;
     Ok(SimulateOutput { index_path, index })
 }

@@ -273,13 +273,13 @@ impl TrainConfig {
             folds: self.folds,
             seed: self.seed,
         };
-        eprintln!(
+        crate::log_line(format_args!(
             "cross-validating {} x {} grid cells with {} folds on {} windows",
             grid.c.len(),
             grid.gamma.len(),
             grid.folds,
             x.rows()
-        );
+        ));
         let r = grid.run(&x, &w.train_y, classes, Some(&w.train_trial), params)?;
         params.c = r.best.c;
         params.gamma = r.best.gamma;
@@ -357,13 +357,13 @@ pub fn train(c: &TrainConfig, inputs: &dyn Inputs) -> Result<TrainResult> {
         ..SvmParams::default()
     };
     let (cv_accuracy, grid) = c.cross_validate(&w, classes.len(), &mut params)?;
-    eprintln!(
+    crate::log_line(format_args!(
         "training on {} windows of {} features (C = {}, gamma = {})",
         w.train.rows(),
         dim,
         params.c,
         params.gamma
-    );
+    ));
     let t0 = Instant::now();
     let model = Model::train(classes.clone(), w.spec, &w.train, &w.train_y, &params)?;
     let train_s = t0.elapsed().as_secs_f64();

@@ -166,10 +166,10 @@ impl TuneConfig {
         let mut t = GammaTable::default();
         for f in files {
             let (Some(m), Some(lt)) = (f.motion, &f.label_truth) else {
-                eprintln!(
+                crate::log_line(format_args!(
                     "footmark tune: {} has no label; left out of the table",
                     f.name
-                );
+                ));
                 continue;
             };
             let s = Sweep::new(&f.statistic, lt, footmark_ins::tune::defaults(m)?.beta2)

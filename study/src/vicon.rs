@@ -219,32 +219,122 @@ pub struct ViconEvalResult {
     pub mean_rmse_2d_umeyama: f64,
     /// Mean of pyshoe's own 2D ARMSE \[m\], when every trial has one.
     pub pyshoe_mean_armse_2d: Option<f64>,
+    /// The trials that could not be scored (in no mean), with the reason.
+    #[serde(default)]
+    pub failed: Vec<FailedViconTrial>,
+}
+
+/// A trial of the folder that could not be scored: shorter than the detector's window,
+/// or a truth that never moves far enough for pyshoe's heading alignment.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FailedViconTrial {
+    /// Trial name (file stem).
+    pub name: String,
+    /// Why it was not scored.
+    pub reason: String,
+}
+
+/// The distance \[m\] from the start pyshoe's heading alignment looks for (in the
+/// estimate, and which the truth must reach for a heading to exist).
+const ALIGN_DISTANCE_M: f64 = 0.8;
+
+/// Why `trial` cannot be scored with the detector `d` (none: stored flags), if so.
+fn unscorable(trial: &PyshoeTrial, d: Option<&Detector>) -> Option<String> {
+    let n = trial.log.len();
+    if let Some(d) = d {
+        if let Ok(w) = d.window.samples(Some(trial.log.rate_hz())) {
+            if n < w {
+                return Some(format!(
+                    "{n} samples, shorter than the detector's window of {w} samples"
+                ));
+            }
+        }
+    }
+    let truth = trial.log.truth()?;
+    let finite = |p: &&nalgebra::Vector3<f64>| p.iter().all(|x| x.is_finite());
+    let Some(t0) = truth.iter().find(finite) else {
+        return Some("the truth (gt) is a dropout in every sample".into());
+    };
+    let reach = truth
+        .iter()
+        .filter(finite)
+        .map(|p| (p - t0).xy().norm())
+        .fold(0.0, f64::max);
+    (reach < ALIGN_DISTANCE_M).then(|| {
+        format!(
+            "{n} samples whose truth moves {reach:.3} m from its start, less than the \
+             {ALIGN_DISTANCE_M} m pyshoe's heading alignment needs"
+        )
+    })
 }
 
 /// pyshoe's own 2D ARMSE per trial (`pyshoe_process_armse2d`: pyshoe's pipeline as it is,
-/// scored against the translated truth) from `reference-pyshoe.csv` in `dir`, when present.
-fn reference(dir: &Path) -> BTreeMap<String, f64> {
+/// scored against the translated truth) from `reference-pyshoe.csv` in `dir`, when
+/// present. A file that is there but unreadable (not text, no `pyshoe_process_armse2d`
+/// column, a value that is not a finite number >= 0) is an error naming the file and line,
+/// never silently ignored.
+fn reference(dir: &Path) -> Result<BTreeMap<String, f64>> {
     let mut m = BTreeMap::new();
-    let Ok(text) = std::fs::read_to_string(dir.join("reference-pyshoe.csv")) else {
-        return m;
+    let path = dir.join("reference-pyshoe.csv");
+    let bytes = match std::fs::read(&path) {
+        Ok(b) => b,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(m),
+        Err(e) => return Err(StudyError::read_path(&path)(e)),
     };
-    let mut lines = text.lines();
-    let Some(header) = lines.next() else {
-        return m;
+    let bad = |line: usize, msg: String| StudyError::BadReference {
+        path: path.clone(),
+        line,
+        msg,
     };
-    let Some(col) = header
-        .split(',')
-        .position(|h| h == "pyshoe_process_armse2d")
-    else {
-        return m;
+    let text = std::str::from_utf8(&bytes).map_err(|e| {
+        let at = e.valid_up_to();
+        let line = bytes[..at].iter().filter(|&&b| b == b'\n').count() + 1;
+        bad(line, "not UTF-8 text".into())
+    })?;
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l.trim_end_matches('\r')));
+    let Some((_, header)) = lines.next() else {
+        return Err(bad(
+            1,
+            "empty: expected a header naming pyshoe_process_armse2d".into(),
+        ));
     };
-    for l in lines {
-        let f: Vec<&str> = l.split(',').collect();
-        if let (Some(name), Some(v)) = (f.first(), f.get(col).and_then(|v| v.parse().ok())) {
-            m.insert(name.to_string(), v);
+    let names: Vec<&str> = header.split(',').map(str::trim).collect();
+    let Some(col) = names.iter().position(|h| *h == "pyshoe_process_armse2d") else {
+        return Err(bad(
+            1,
+            "the header names no pyshoe_process_armse2d column".into(),
+        ));
+    };
+    for (line, l) in lines {
+        if l.trim().is_empty() {
+            continue;
         }
+        let f: Vec<&str> = l.split(',').map(str::trim).collect();
+        let (Some(name), Some(cell)) = (f.first(), f.get(col)) else {
+            return Err(bad(
+                line,
+                format!("{} fields, the header names {}", f.len(), names.len()),
+            ));
+        };
+        let v: f64 = match cell.parse() {
+            Ok(v) if f64::is_finite(v) && v >= 0.0 => v,
+            _ => {
+                return Err(bad(
+                    line,
+                    format!(
+                        "column 'pyshoe_process_armse2d': '{}' is not an error in m (a finite number >= 0)",
+                        crate::error::printable(cell)
+                    ),
+                ))
+            }
+        };
+        m.insert(name.to_string(), v);
     }
-    m
+    Ok(m)
 }
 
 /// The .mat files of `dir`, sorted.
@@ -439,7 +529,7 @@ pub fn evaluate(c: &ViconEvalConfig, inputs: &dyn Inputs) -> Result<ViconEvalRes
         )?),
         _ => Prepared::None,
     };
-    let refs = reference(&c.dir);
+    let refs = reference(&c.dir)?;
     // the labelled motions, when the folder has labels.csv (recorded per trial)
     let labels_path = c.dir.join("labels.csv");
     let motions = if labels_path.is_file() {
@@ -448,10 +538,30 @@ pub fn evaluate(c: &ViconEvalConfig, inputs: &dyn Inputs) -> Result<ViconEvalRes
         BTreeMap::new()
     };
     let bar = footmark_core::progress::bar(Some(files.len()));
-    let (mut trials, mut detector) = (Vec::new(), None);
+    let (mut trials, mut detector, mut failed) = (Vec::new(), None, Vec::new());
     for f in &files {
         let trial = inputs.read_trial(f)?; // the error names the file
-        let (source, d) = prepared.source(c, f, &trial)?;
+                                           // a trial too short for the detector's window fails before the detector is built
+        let window_of = (!matches!(c.zv, ZvChoice::Stored(_)))
+            .then(|| c.detector.build(Detector::pyshoe(), usize::MAX))
+            .transpose()
+            .map_err(footmark_ins::eval::EvalError::from)?;
+        if let Some(reason) = unscorable(&trial, window_of.as_ref()) {
+            failed.push(FailedViconTrial {
+                name: stem(f),
+                reason,
+            });
+            bar.inc(1);
+            continue;
+        }
+        let (source, d) = prepared.source(c, f, &trial).map_err(|e| match e {
+            // the stored threshold's absence is about this trial's file
+            StudyError::Eval(e) => StudyError::Evaluating {
+                path: f.clone(),
+                source: e,
+            },
+            e => e,
+        })?;
         detector = d.or(detector);
         let e = evaluate_trial_with(&trial, &source, &c.ekf, c.smoother).map_err(|source| {
             StudyError::Evaluating {
@@ -473,10 +583,22 @@ pub fn evaluate(c: &ViconEvalConfig, inputs: &dyn Inputs) -> Result<ViconEvalRes
         bar.inc(1);
     }
     bar.finish_and_clear();
+    if trials.is_empty() {
+        return Err(StudyError::NoScorableTrials {
+            dir: c.dir.clone(),
+            failed: failed
+                .iter()
+                .map(|f| format!("{}: {}", f.name, f.reason))
+                .collect::<Vec<_>>()
+                .join("; "),
+        });
+    }
     let n = trials.len() as f64;
     let mean = |g: fn(&ViconTrial) -> f64| trials.iter().map(g).sum::<f64>() / n;
-    let pyshoe_mean_armse_2d = (refs.len() == trials.len() && !refs.is_empty())
-        .then(|| trials.iter().filter_map(|t| refs.get(&t.name)).sum::<f64>() / n);
+    let pyshoe_mean_armse_2d = trials
+        .iter()
+        .all(|t| t.pyshoe_armse_2d.is_some())
+        .then(|| trials.iter().filter_map(|t| t.pyshoe_armse_2d).sum::<f64>() / n);
     Ok(ViconEvalResult {
         format: ViconEvalResult::FORMAT.into(),
         version: ViconEvalResult::VERSION,
@@ -491,5 +613,6 @@ pub fn evaluate(c: &ViconEvalConfig, inputs: &dyn Inputs) -> Result<ViconEvalRes
         mean_rmse_2d_umeyama: mean(|e| e.rmse_2d_umeyama),
         pyshoe_mean_armse_2d,
         trials,
+        failed,
     })
 }

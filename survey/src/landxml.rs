@@ -135,7 +135,7 @@ pub fn parse_landxml(text: &str, path: &Path) -> Result<PointFile> {
     if !text.contains("LandXML") {
         return Err(SurveyError::Content {
             path: path.to_path_buf(),
-            message: "an XML file without a LandXML element".to_string(),
+            message: "starts with '<' but has no LandXML element: not a survey file (GSI, LandXML or CSV)".to_string(),
         });
     }
     let tags = tags(text);

@@ -907,10 +907,28 @@ pub fn read_point_file(path: &Path) -> Result<PointFile> {
     parse_point_text(&text, path)
 }
 
+/// The text of `path`; bytes that are not UTF-8 are an error naming the line and byte.
 fn read_text(path: &Path) -> Result<String> {
-    std::fs::read_to_string(path).map_err(|source| SurveyError::Io {
+    let bytes = std::fs::read(path).map_err(|source| SurveyError::Io {
         path: path.to_path_buf(),
         source,
+    })?;
+    String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let b = e.as_bytes();
+        let line_start = b[..at]
+            .iter()
+            .rposition(|&c| c == b'\n')
+            .map_or(0, |i| i + 1);
+        SurveyError::Parse {
+            path: path.to_path_buf(),
+            line: b[..at].iter().filter(|&&c| c == b'\n').count() + 1,
+            message: format!(
+                "byte {} (0x{:02x}): not UTF-8 text (a survey file is GSI, LandXML or CSV text)",
+                at - line_start + 1,
+                b[at]
+            ),
+        }
     })
 }
 

@@ -48,6 +48,31 @@ pub fn check_frame_size(
     Ok(())
 }
 
+/// Why a file with a readable header does not decode, from its last bytes: a JPEG
+/// without its end-of-image marker (FF D9) or a PNG without its IEND chunk is truncated.
+fn truncation(path: &Path) -> &'static str {
+    let Ok(b) = std::fs::read(path) else {
+        return "unreadable";
+    };
+    let tail = &b[b.len().saturating_sub(16)..];
+    let has = |pat: &[u8]| tail.windows(pat.len()).any(|w| w == pat);
+    if b.starts_with(&[0xFF, 0xD8]) {
+        if has(&[0xFF, 0xD9]) {
+            "corrupt JPEG data"
+        } else {
+            "truncated: the JPEG has no end-of-image marker"
+        }
+    } else if b.starts_with(b"\x89PNG") {
+        if has(b"IEND") {
+            "corrupt PNG data"
+        } else {
+            "truncated: the PNG has no IEND chunk"
+        }
+    } else {
+        "corrupt image data"
+    }
+}
+
 impl GrayImage {
     /// Read a JPEG or PNG file (anything OpenCV's imgcodecs decodes) as grey, within the
     /// default pixel budget ([`DEFAULT_MAX_PIXELS`]).
@@ -76,7 +101,14 @@ impl GrayImage {
         let mat =
             imgcodecs::imread(name, imgcodecs::IMREAD_GRAYSCALE).map_err(|e| bad(e.to_string()))?;
         if mat.empty() {
-            return Err(bad("not a decodable image (JPEG or PNG expected)".into()));
+            // the header was read: the image data are what is broken
+            return Err(bad(format!(
+                "its header says {} x {} px, but the image data do not decode ({}; {} bytes)",
+                dims.width,
+                dims.height,
+                truncation(path),
+                meta.len()
+            )));
         }
         let img = Self::from_mat(&mat).map_err(|e| bad(e.to_string()))?;
         check_frame_size(img.width as u64, img.height as u64, max_pixels).map_err(bad)?;

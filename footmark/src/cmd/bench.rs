@@ -45,20 +45,27 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     if a.json {
         print_json(&serde_json::to_value(&summary)?)
     } else {
-        print!("{}", r.table2.to_markdown());
-        println!();
-        println!(
+        crate::json_out::out_text(format_args!("{}", r.table2.to_markdown()))?;
+        outln!()?;
+        use footmark_benchmark::run::verdict_text;
+        outln!(
             "adaptive beats both fixed thresholds on run/walk: {}",
-            r.findings.adaptive_beats_fixed_on_run_walk
-        );
-        println!(
+            verdict_text(
+                r.findings.adaptive_beats(),
+                "no run/walk mean of gamma_walk, gamma_run and gamma_adapt"
+            )
+        )?;
+        outln!(
             "fixed walking threshold fails on running:        {}",
-            r.findings.walk_threshold_fails_on_running
-        );
+            verdict_text(
+                r.findings.walk_fails(),
+                "no running mean of gamma_walk and gamma_run"
+            )
+        )?;
         for f in failed {
-            eprintln!("footmark bench: {f}");
+            errln!("footmark bench: {f}");
         }
-        println!("results: {}", a.out.join("results.json").display());
+        outln!("results: {}", a.out.join("results.json").display())?;
         Ok(())
     }
 }

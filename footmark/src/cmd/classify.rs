@@ -54,12 +54,15 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     if a.json {
         return print_json(&serde_json::to_value(&r)?);
     }
-    println!(
+    outln!(
         "{}: {} windows of {} samples every {}",
-        r.file, r.windows, r.k, r.hop
-    );
+        r.file,
+        r.windows,
+        r.k,
+        r.hop
+    )?;
     for (c, n) in &r.counts {
-        println!("  {c:<12} {n}");
+        outln!("  {c:<12} {n}")?;
     }
     Ok(())
 }

@@ -44,7 +44,7 @@ pub fn config(a: &Args) -> DemoConfig {
 
 pub fn run(a: Args) -> anyhow::Result<()> {
     let mut step = |name: &str, t0: Instant| {
-        eprintln!("demo: {name} done ({:.1} s)", t0.elapsed().as_secs_f64());
+        errln!("demo: {name} done ({:.1} s)", t0.elapsed().as_secs_f64());
     };
     let d = run_demo(&config(&a), &mut step)?;
     if a.json {
@@ -61,13 +61,13 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         };
         print_json(&serde_json::to_value(&summary)?)
     } else {
-        println!(
+        outln!(
             "report: {} ({} pages)",
             d.report.pdf.display(),
             d.report.pages
-        );
-        println!("index:  {}", d.report.index_html.display());
-        println!("demo took {:.1} s", d.elapsed_s);
+        )?;
+        outln!("index:  {}", d.report.index_html.display())?;
+        outln!("demo took {:.1} s", d.elapsed_s)?;
         Ok(())
     }
 }

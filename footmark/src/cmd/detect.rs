@@ -111,7 +111,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         };
         print_json(&serde_json::to_value(&v)?)
     } else {
-        eprintln!(
+        errln!(
             "{}: {} of {} samples stationary ({:.1} %), written to {}",
             a.file.display(),
             stationary,

@@ -110,19 +110,20 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     if a.json {
         print_json(&serde_json::to_value(&v)?)
     } else {
-        println!("{}", a.file.display());
-        println!("  layout           {layout}");
-        println!("  samples          {}", s.samples);
-        println!("  duration         {:.3} s", s.duration_s);
-        println!("  rate (median)    {:.3} Hz", s.rate_hz);
-        println!(
+        outln!("{}", a.file.display())?;
+        outln!("  layout           {layout}")?;
+        outln!("  samples          {}", s.samples)?;
+        outln!("  duration         {:.3} s", s.duration_s)?;
+        outln!("  rate (median)    {:.3} Hz", s.rate_hz)?;
+        outln!(
             "  gaps (>1.5 T)    {} (largest {:.4} s)",
-            s.gaps, s.largest_gap_s
-        );
-        println!(
+            s.gaps,
+            s.largest_gap_s
+        )?;
+        outln!(
             "  ground truth     {}",
             if s.has_ground_truth { "yes" } else { "no" }
-        );
+        )?;
         Ok(())
     }
 }

@@ -724,7 +724,7 @@ fn run_live(plan: &Plan, input: &ImuInput, flush_every: usize) -> anyhow::Result
         ZvPlan::Auto { .. } => format!("{lag} + (w - 1 - w/2)"),
         _ => lag.to_string(),
     };
-    eprintln!(
+    errln!(
         "{what}: streaming; each state comes out {lag_words} samples after its sample ({}), the first after the alignment",
         lag_parts(plan)
     );
@@ -733,11 +733,16 @@ fn run_live(plan: &Plan, input: &ImuInput, flush_every: usize) -> anyhow::Result
         _ => None,
     };
     let run = write_live(plan, flush_every, &mut |sink| {
-        stream::live::run_live(&mut csv, &mut ins, model, &what, sink)
+        let strict = footmark_core::imu::Strictness {
+            all: plan.strict,
+            units: plan.strict_units,
+        };
+        stream::live::run_live(&mut csv, &mut ins, model, &what, strict, sink)
             .map_err(|e| live_error(plan, e, &what))
     })?;
+    super::common::warn_findings(&name, &run.warnings);
     let (summary, rate) = (run.summary, run.periods.rate_hz());
-    eprintln!(
+    errln!(
         "{what}: lag of the states behind the input: at most {} samples ({:.3} s), mean {:.1} samples ({:.3} s at {:.1} Hz); {} of {} states came out before the input ended",
         summary.lag_max_samples,
         summary.lag_max_s,
@@ -831,7 +836,7 @@ fn report(plan: &Plan, o: &Outcome, elapsed: f64) -> anyhow::Result<()> {
         let v = serde_json::to_value(summary(plan, o, elapsed))?;
         if plan.out.is_none() {
             // the states are on stdout: keep it one CSV
-            eprintln!("{}", serde_json::to_string(&v)?);
+            errln!("{}", serde_json::to_string(&v)?);
             Ok(())
         } else {
             print_json(&v)
@@ -839,7 +844,7 @@ fn report(plan: &Plan, o: &Outcome, elapsed: f64) -> anyhow::Result<()> {
     } else {
         let s = &o.summary;
         let [x, y, z] = s.final_position_m;
-        eprintln!(
+        errln!(
             "{}: {} samples, path {:.2} m, end ({:.3}, {:.3}, {:.3}) m, written to {}",
             plan.file.display(),
             s.samples,

@@ -67,35 +67,36 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     if a.json {
         return print_json(&serde_json::to_value(&report)?);
     }
-    print_text(&report);
+    print_text(&report)?;
     Ok(())
 }
 
 /// The text report: one line per record, then what `footmark survey` will meet.
-fn print_text(r: &PointReport) {
-    println!(
+fn print_text(r: &PointReport) -> anyhow::Result<()> {
+    outln!(
         "{}: {}, {} station(s), {} point(s), {} direction(s)",
         r.file,
         r.file_format,
         r.stations.len(),
         r.points,
         r.directions
-    );
+    )?;
     for row in &r.records {
-        println!("{}", record_line(row));
+        outln!("{}", record_line(row))?;
     }
     if !r.ignored_words.is_empty() {
         let list: Vec<String> = (r.ignored_words.iter())
             .map(|w| format!("{:02} x{}", w.word, w.count))
             .collect();
-        println!("  ignored words: {}", list.join(", "));
+        outln!("  ignored words: {}", list.join(", "))?;
     }
     if !r.unmatched.is_empty() {
-        println!("  {} point(s) match no naming scheme", r.unmatched.len());
+        outln!("  {} point(s) match no naming scheme", r.unmatched.len())?;
     }
     if let Some(p) = &r.survey_problem {
-        println!("  survey problem: {p}");
+        outln!("  survey problem: {p}")?;
     }
+    Ok(())
 }
 
 /// One record as a line of the text report.

@@ -65,15 +65,15 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         return print_json(&serde_json::to_value(ReportSummary::of(&out))?);
     }
     for f in &out.figures {
-        eprintln!("figure  {}", f.svg.display());
+        errln!("figure  {}", f.svg.display());
     }
     for t in &out.tables {
-        eprintln!("table   {}", t.markdown.display());
+        errln!("table   {}", t.markdown.display());
     }
     for m in &out.missing {
-        eprintln!("absent  {m}");
+        errln!("absent  {m}");
     }
-    println!("report: {} ({} pages)", out.pdf.display(), out.pages);
-    println!("index:  {}", out.index_html.display());
+    outln!("report: {} ({} pages)", out.pdf.display(), out.pages)?;
+    outln!("index:  {}", out.index_html.display())?;
     Ok(())
 }

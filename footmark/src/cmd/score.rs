@@ -91,6 +91,10 @@ pub struct Args {
     /// Plot of the aligned tracks, top-down: FILE.svg or FILE.pdf
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
+    /// A dense score that covers less than half of the estimate's samples is an error
+    /// (else a warning, in the JSON's "warnings" too)
+    #[arg(long)]
+    pub strict: bool,
     /// Print one JSON object on stdout
     #[arg(long)]
     pub json: bool,
@@ -205,8 +209,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     if a.json {
         return print_json(&serde_json::to_value(&report)?);
     }
-    print_text(&report);
-    Ok(())
+    print_text(&report)
 }
 
 /// Scores `est` against the dense truth at `tp`; returns the plot.
@@ -227,6 +230,13 @@ fn score_against_truth(
         &opts,
     )
     .with_context(|| format!("scoring {} against {}", a.estimate.display(), tp.display()))?;
+    if let Some(w) = s.coverage_warning() {
+        let w = format!("{} against {}: {w}", a.estimate.display(), tp.display());
+        if a.strict {
+            bail!("{w} (an error under --strict)");
+        }
+        crate::json_out::warn(w);
+    }
     let fig = ScoreTrackFigure {
         title: file_name(&a.estimate),
         alignment: s.alignment.name().into(),
@@ -383,89 +393,124 @@ fn write_plot(path: &Path, fig: &ScoreTrackFigure) -> anyhow::Result<()> {
     footmark_core::atomic::write_atomic(path, |w| w.write_all(&bytes)).name_file(path)
 }
 
-fn print_text(r: &ScoreReport) {
-    println!(
+fn print_text(r: &ScoreReport) -> anyhow::Result<()> {
+    outln!(
         "estimate: {} ({}, {} frame, {} samples)",
-        r.estimate.path, r.estimate.format, r.estimate.frame, r.estimate.samples
-    );
+        r.estimate.path,
+        r.estimate.format,
+        r.estimate.frame,
+        r.estimate.samples
+    )?;
     if let (Some(t), Some(s)) = (&r.truth, &r.dense) {
-        print_dense(t, s);
+        print_dense(t, s)?;
     }
     if let Some(m) = &r.marker_score {
-        print_markers(m);
+        print_markers(m)?;
     }
     if let Some(p) = &r.plot {
-        println!("plot:     {p}");
+        outln!("plot:     {p}")?;
     }
+    Ok(())
 }
 
 /// The dense score against the truth `t`, as text.
-fn print_dense(t: &TrajectorySource, s: &footmark_benchmark::dense::DenseScore) {
-    println!(
+fn print_dense(
+    t: &TrajectorySource,
+    s: &footmark_benchmark::dense::DenseScore,
+) -> anyhow::Result<()> {
+    outln!(
         "truth:    {} ({}, {} frame, {} samples)",
-        t.path, t.format, t.frame, t.samples
-    );
-    println!(
-        "time:     offset {:.4} s ({}), {} samples associated, {} outside the truth, {} truth dropouts",
+        t.path,
+        t.format,
+        t.frame,
+        t.samples
+    )?;
+    outln!(
+        "time:     offset {:.4} s ({}), {} samples associated, {} outside the truth, {} truth dropouts ({:.1} % of the estimate scored)",
         s.time.offset_s,
         if s.time.estimated { "estimated" } else { "given" },
         s.time.associated,
         s.time.outside,
-        s.time.truth_dropouts
-    );
-    println!("align:    {}", s.alignment_label);
-    println!(
+        s.time.truth_dropouts,
+        100.0 * s.time.coverage
+    )?;
+    outln!("align:    {}", s.alignment_label)?;
+    outln!(
         "          yaw {:.3} deg, translation ({:.3}, {:.3}, {:.3}) m, scale {:.6}",
         s.transform.yaw_deg,
         s.transform.translation_m.x,
         s.transform.translation_m.y,
         s.transform.translation_m.z,
         s.transform.scale
-    );
-    println!(
+    )?;
+    outln!(
         "{:<10} {:>9} {:>9} {:>9} {:>9}",
-        "APE [m]", "rmse", "mean", "median", "max"
-    );
+        "APE [m]",
+        "rmse",
+        "mean",
+        "median",
+        "max"
+    )?;
     for (name, e) in [("3D", &s.ape_3d), ("2D", &s.ape_2d)] {
-        println!(
+        outln!(
             "{name:<10} {:>9.4} {:>9.4} {:>9.4} {:>9.4}",
-            e.rmse_m, e.mean_m, e.median_m, e.max_m
-        );
+            e.rmse_m,
+            e.mean_m,
+            e.median_m,
+            e.max_m
+        )?;
     }
-    println!(
+    outln!(
         "ARMSE (pyshoe's definition) [m]: 2D {:.4}, 3D {:.4}",
-        s.armse_2d_m, s.armse_3d_m
-    );
+        s.armse_2d_m,
+        s.armse_3d_m
+    )?;
     match &s.rpe {
-        Some(r) => println!(
+        Some(r) => outln!(
             "drift per {} m: mean {:.4} m ({:.2} %), median {:.4} m, max {:.4} m, {} segments",
-            r.delta_m, r.stats.mean_m, r.drift_pct, r.stats.median_m, r.stats.max_m, r.stats.n
-        ),
-        None => println!(
+            r.delta_m,
+            r.stats.mean_m,
+            r.drift_pct,
+            r.stats.median_m,
+            r.stats.max_m,
+            r.stats.n
+        )?,
+        None => outln!(
             "drift: the truth travels {:.2} m, less than one segment",
             s.truth_path_length_m
-        ),
+        )?,
     }
-    println!(
+    outln!(
         "path length: truth {:.3} m, estimate {:.3} m",
-        s.truth_path_length_m, s.estimate_path_length_m
-    );
+        s.truth_path_length_m,
+        s.estimate_path_length_m
+    )?;
+    Ok(())
 }
 
 /// The marker score, as text.
-fn print_markers(m: &footmark_benchmark::single::MarkerScore) {
+fn print_markers(m: &footmark_benchmark::single::MarkerScore) -> anyhow::Result<()> {
     let s = &m.score;
-    println!(
+    outln!(
         "clock:    offset {:.3} s, drift {:.2e} ({:?})",
-        m.clock.offset_s, m.clock.drift, m.clock_mode
-    );
-    println!("align:    {}", s.alignment.label());
-    println!(
+        m.clock.offset_s,
+        m.clock.drift,
+        m.clock_mode
+    )?;
+    outln!("align:    {}", s.alignment.label())?;
+    outln!(
         "furthest-point error {:.3} m (marker {}), rmse {:.3} m, mean {:.3} m, max {:.3} m",
-        s.furthest_point_error_m, s.furthest_marker, s.rmse_m, s.mean_error_m, s.max_error_m
-    );
-    println!(
+        s.furthest_point_error_m,
+        s.furthest_marker,
+        s.rmse_m,
+        s.mean_error_m,
+        s.max_error_m
+    )?;
+    outln!(
         "loop closure {:.3} m ({:.2} % of {:.1} m)",
-        s.loop_closure_m, s.loop_closure_pct, s.path_length_m
-    );
+        s.loop_closure_m,
+        s.loop_closure_pct,
+        s.path_length_m
+    )?;
+    Ok(())
 }

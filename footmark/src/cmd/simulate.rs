@@ -100,6 +100,6 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         _ => format!("{trials} trials, {samples} samples"),
     };
     let elapsed = started.elapsed().as_secs_f64();
-    println!("{scenario}: {what}, index {index_path} ({elapsed:.1} s)");
+    outln!("{scenario}: {what}, index {index_path} ({elapsed:.1} s)")?;
     Ok(())
 }

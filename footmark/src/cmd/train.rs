@@ -147,29 +147,30 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     if a.json {
         print_json(&serde_json::to_value(&r)?)
     } else {
-        print_summary(&r);
+        print_summary(&r)?;
         Ok(())
     }
 }
 
-fn print_summary(r: &TrainResult) {
-    println!(
+fn print_summary(r: &TrainResult) -> anyhow::Result<()> {
+    outln!(
         "model {} ({} classes, {} support vectors)",
         r.model,
         r.classes.len(),
         r.n_support
-    );
+    )?;
     let counts: serde_json::Map<String, serde_json::Value> = (r.windows.train.iter())
         .map(|(c, n)| (c.clone(), serde_json::json!(n)))
         .collect();
-    println!("  training windows   {counts:?}");
+    outln!("  training windows   {counts:?}")?;
     if let Some(cv) = r.cv_accuracy {
-        println!("  cross-validated    {:.2} %", 100.0 * cv);
+        outln!("  cross-validated    {:.2} %", 100.0 * cv)?;
     }
-    println!(
+    outln!(
         "  test accuracy      {:.2} % (mean per class {:.2} %)",
         100.0 * r.test.accuracy,
         100.0 * r.test.mean_accuracy
-    );
-    println!("  training time      {:.2} s", r.train_s);
+    )?;
+    outln!("  training time      {:.2} s", r.train_s)?;
+    Ok(())
 }

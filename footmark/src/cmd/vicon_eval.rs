@@ -122,27 +122,33 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     if a.json {
         print_json(&serde_json::to_value(&r)?)
     } else {
-        print_table(&r);
-        Ok(())
+        print_table(&r)
     }
 }
 
-fn print_table(r: &ViconEvalResult) {
-    println!(
+fn print_table(r: &ViconEvalResult) -> anyhow::Result<()> {
+    outln!(
         "{:<24} {:>9} {:>9} {:>9} {:>9}",
-        "trial", "armse2d", "armse3d", "rmse2d", "pyshoe2d"
-    );
+        "trial",
+        "armse2d",
+        "armse3d",
+        "rmse2d",
+        "pyshoe2d"
+    )?;
     for t in &r.trials {
         let p = t
             .pyshoe_armse_2d
             .map(|x| format!("{x:.3}"))
             .unwrap_or_default();
-        println!(
+        outln!(
             "{:<24} {:>9.4} {:>9.4} {:>9.4} {p:>9}",
-            t.name, t.armse_2d, t.armse_3d, t.rmse_2d
-        );
+            t.name,
+            t.armse_2d,
+            t.armse_3d,
+            t.rmse_2d
+        )?;
     }
-    println!(
+    outln!(
         "{:<24} {:>9.4} {:>9.4} {:>9.4} {:>9}",
         "mean",
         r.mean_armse_2d,
@@ -151,5 +157,9 @@ fn print_table(r: &ViconEvalResult) {
         r.pyshoe_mean_armse_2d
             .map(|x| format!("{x:.4}"))
             .unwrap_or_default()
-    );
+    )?;
+    for f in &r.failed {
+        outln!("{:<24} FAILED: {}", f.name, f.reason)?;
+    }
+    Ok(())
 }

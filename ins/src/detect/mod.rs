@@ -104,6 +104,17 @@ impl std::str::FromStr for WindowMode {
     }
 }
 
+/// The message of [`DetectError::BadWindow`].
+fn bad_window_text(window: usize, samples: usize) -> String {
+    if samples == usize::MAX {
+        format!("window W = {window} samples is invalid (need W >= 1; MBGTD needs W >= 2)")
+    } else {
+        format!(
+            "window W = {window} is invalid for {samples} samples (need 1 <= W <= samples; MBGTD needs W >= 2)"
+        )
+    }
+}
+
 /// Errors of the detectors and of [`decide`].
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum DetectError {
@@ -113,8 +124,10 @@ pub enum DetectError {
     /// A window mode name that is not one of [`WindowMode`]'s.
     #[error("unknown window mode '{0}' (expected sliding or block)")]
     UnknownMode(String),
-    /// A window \[samples\] outside `[1, samples]` (`[2, samples]` for MBGTD).
-    #[error("window W = {window} is invalid for {samples} samples (need 1 <= W <= samples; MBGTD needs W >= 2)")]
+    /// A window \[samples\] outside `[1, samples]` (`[2, samples]` for MBGTD);
+    /// `samples` is `usize::MAX` when the window is checked before the log's length is
+    /// known (streaming, option parsing), and the message then leaves it out.
+    #[error("{}", bad_window_text(*window, *samples))]
     BadWindow {
         /// The window \[samples\].
         window: usize,

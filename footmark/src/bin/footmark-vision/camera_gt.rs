@@ -61,13 +61,13 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let median = rms.get(rms.len() / 2).copied().unwrap_or(f64::NAN);
     let max = rms.last().copied().unwrap_or(f64::NAN);
     for r in &traj.rejected_frames {
-        eprintln!("footmark: warning: frame rejected: {r}");
+        errln!("footmark: warning: frame rejected: {r}");
     }
     for r in &traj.unreadable_frames {
-        eprintln!("footmark: warning: frame skipped: {r}");
+        errln!("footmark: warning: frame skipped: {r}");
     }
     if !traj.unmapped_ids.is_empty() {
-        eprintln!(
+        errln!(
             "footmark: warning: tag ids not in the map were ignored: {:?}",
             traj.unmapped_ids
         );
@@ -85,14 +85,14 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             "reprojection_rms_px": { "median": median, "max": max },
         }))
     } else {
-        println!(
+        outln!(
             "{}: {} poses from {} frames ({} without tags, {} unreadable), reprojection RMS median {median:.3} px, max {max:.3} px",
             a.out.display(),
             traj.poses.len(),
             traj.frames,
             traj.frames_without_tags.len(),
             traj.unreadable_frames.len()
-        );
+        )?;
         Ok(())
     }
 }

@@ -104,20 +104,20 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             "detections": dets,
         }))
     } else {
-        println!("{}: {} tag(s)", a.image.display(), found.len());
+        outln!("{}: {} tag(s)", a.image.display(), found.len())?;
         for d in &found {
             let c: Vec<String> = d
                 .corners
                 .iter()
                 .map(|p| format!("({:.2}, {:.2})", p.x, p.y))
                 .collect();
-            println!(
+            outln!(
                 "  id {:>3}  margin {:>6.1}  hamming {}  corners {}",
                 d.id,
                 d.decision_margin,
                 d.hamming,
                 c.join(" ")
-            );
+            )?;
         }
         Ok(())
     }

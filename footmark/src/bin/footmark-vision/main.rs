@@ -6,10 +6,11 @@
 // (`[m]`, `[Hz]`) and `G_<detector>_opt` are what a user reads there, not links or HTML.
 #![allow(rustdoc::broken_intra_doc_links, rustdoc::invalid_html_tags)]
 
+#[path = "../../json_out.rs"]
+#[macro_use]
+mod json_out;
 mod camera_gt;
 mod detect_tags;
-#[path = "../../json_out.rs"]
-mod json_out;
 mod tags;
 
 use clap::{Parser, Subcommand};
@@ -49,7 +50,10 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("footmark: error: {e:#}");
+            errln!(
+                "footmark: error: {}",
+                json_out::printable(&format!("{e:#}"))
+            );
             ExitCode::FAILURE
         }
     }

@@ -42,12 +42,12 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         }))
     } else {
         for f in &files {
-            println!("tag {:>3}: {}  {}", f.id, f.svg.display(), f.pdf.display());
+            outln!("tag {:>3}: {}  {}", f.id, f.svg.display(), f.pdf.display())?;
         }
-        println!(
+        outln!(
             "page {w:.1} x {h:.1} mm, black square {:.1} mm",
             a.size * 1000.0
-        );
+        )?;
         Ok(())
     }
 }
