@@ -459,7 +459,7 @@ fn vicon_eval_lists_short_trials_as_failed_and_refuses_a_garbage_reference() {
             .args(["--gamma", "1e7"]),
     );
     assert!(
-        err.contains("line 2: column 'pyshoe_process_armse2d': 'abc\\0' is not an error in m"),
+        err.contains("line 2: column 'pyshoe_process_armse2d': 'abc\\u{0}' is not an error in m"),
         "{err}"
     );
 }
@@ -735,7 +735,8 @@ fn bom_and_cr_line_ends_in_score_and_streamed_ins() {
         ("crlf", csv.replace('\n', "\r\n")),
     ] {
         let out = Command::new(env!("CARGO_BIN_EXE_footmark"))
-            .args(["ins", "-", "--stream", "--json"])
+            .args(["ins", "-", "--stream", "--json", "--out"])
+            .arg(d.path().join(format!("{name}.csv")))
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
@@ -951,7 +952,10 @@ fn a_corrupt_mat_array_is_not_called_missing() {
     let err = run_err(footmark().arg("info").arg(&p));
     assert!(!err.contains("missing"), "{err}");
     assert!(
-        err.contains(&p.display().to_string()) && err.contains("'imu'"),
+        err.contains(&format!(
+            "{}: not a readable MATLAB level-5 file (truncated or malformed)",
+            p.display()
+        )),
         "{err}"
     );
 }
@@ -962,21 +966,12 @@ fn a_model_with_an_impossible_rho_is_refused() {
     let d = tempfile::tempdir().unwrap();
     let sim = d.path().join("sim");
     common::simulate_hallway(&sim);
-    let model = std::fs::read_dir(&sim)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .chain(
-            std::fs::read_dir(&sim)
-                .unwrap()
-                .map(|e| e.unwrap().path())
-                .filter(|p| p.is_dir())
-                .flat_map(|p| std::fs::read_dir(p).unwrap().map(|e| e.unwrap().path())),
-        )
-        .find(|p| {
-            p.extension().is_some_and(|e| e == "json")
-                && std::fs::read_to_string(p).is_ok_and(|t| t.contains("\"rho\""))
-        })
-        .expect("a classifier model in the simulated campaign");
+    let model = sim.join("campaign/models/subject1.json");
+    assert!(
+        std::fs::read_to_string(&model).unwrap().contains("\"rho\""),
+        "no classifier model at {}",
+        model.display()
+    );
     let mut v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&model).unwrap()).unwrap();
     fn set_rho(v: &mut serde_json::Value) -> bool {
