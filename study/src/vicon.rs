@@ -225,7 +225,8 @@ pub struct ViconEvalResult {
 }
 
 /// A trial of the folder that could not be scored: shorter than the detector's window,
-/// or a truth that never moves far enough for pyshoe's heading alignment.
+/// or with fewer than 2 finite truth positions (no displacement for pyshoe's heading
+/// alignment).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FailedViconTrial {
     /// Trial name (file stem).
@@ -233,10 +234,6 @@ pub struct FailedViconTrial {
     /// Why it was not scored.
     pub reason: String,
 }
-
-/// The distance \[m\] from the start pyshoe's heading alignment looks for (in the
-/// estimate, and which the truth must reach for a heading to exist).
-const ALIGN_DISTANCE_M: f64 = 0.8;
 
 /// Why `trial` cannot be scored with the detector `d` (none: stored flags), if so.
 fn unscorable(trial: &PyshoeTrial, d: Option<&Detector>) -> Option<String> {
@@ -251,19 +248,14 @@ fn unscorable(trial: &PyshoeTrial, d: Option<&Detector>) -> Option<String> {
         }
     }
     let truth = trial.log.truth()?;
-    let finite = |p: &&nalgebra::Vector3<f64>| p.iter().all(|x| x.is_finite());
-    let Some(t0) = truth.iter().find(finite) else {
-        return Some("the truth (gt) is a dropout in every sample".into());
-    };
-    let reach = truth
+    let finite = truth
         .iter()
-        .filter(finite)
-        .map(|p| (p - t0).xy().norm())
-        .fold(0.0, f64::max);
-    (reach < ALIGN_DISTANCE_M).then(|| {
+        .filter(|p| p.iter().all(|x| x.is_finite()))
+        .count();
+    (finite < 2).then(|| {
         format!(
-            "{n} samples whose truth moves {reach:.3} m from its start, less than the \
-             {ALIGN_DISTANCE_M} m pyshoe's heading alignment needs"
+            "{n} samples with {finite} finite truth position(s): pyshoe's heading alignment \
+             needs a truth displacement (2 or more)"
         )
     })
 }
