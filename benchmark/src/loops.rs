@@ -34,6 +34,10 @@ pub struct LoopWindow {
 /// first (last) long stand-still mid-trial, which is no start (end) of the loop.
 pub const MAX_EDGE_S: f64 = 3.0;
 
+/// The longest run of moving samples \[s\] inside a stand-still that does not end it: a
+/// sensor's noise crosses a threshold for a few samples, a step's swing lasts 0.3 s or more.
+pub const BRIDGE_S: f64 = 0.2;
+
 /// What [`find_loop_window`] is told a sample is still by, for its messages.
 pub const STAND_STILL_RULE: &str =
     "the campaign detector's statistic below its automatic threshold (footmark ins --gamma auto)";
@@ -57,12 +61,28 @@ pub fn find_loop_window(
     while i < n {
         if still(i) {
             let s = i;
-            while i < n && still(i) {
-                i += 1;
+            let mut end = i; // last still sample of the run
+            while i < n {
+                if still(i) {
+                    end = i;
+                    i += 1;
+                    continue;
+                }
+                // a blip of motion shorter than BRIDGE_S inside a stand-still is noise
+                let mut j = i;
+                while j < n && !still(j) && t[j] - t[end] < BRIDGE_S {
+                    j += 1;
+                }
+                if j < n && still(j) && t[j] - t[end] < BRIDGE_S {
+                    i = j;
+                } else {
+                    break;
+                }
             }
-            if t[i - 1] - t[s] >= MIN_STAND_STILL_S {
-                runs.push((s, i - 1));
+            if t[end] - t[s] >= MIN_STAND_STILL_S {
+                runs.push((s, end));
             }
+            i = end + 1;
         } else {
             i += 1;
         }
