@@ -69,14 +69,14 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     if a.json {
         return print_json(&serde_json::to_value(&report)?);
     }
-    print_text(&report);
+    print_text(&report)?;
     Ok(())
 }
 
 /// The text report: one line per record, then what `footmark survey` will meet.
-fn print_text(r: &PointReport) {
+fn print_text(r: &PointReport) -> anyhow::Result<()> {
     let unknown: usize = r.unknown_records.iter().map(|u| u.count).sum();
-    println!(
+    outln!(
         "{}: {}, {} station(s), {} point(s), {} direction(s), {} unknown record(s)",
         r.file,
         r.file_format,
@@ -84,37 +84,38 @@ fn print_text(r: &PointReport) {
         r.points,
         r.directions,
         unknown
-    );
+    )?;
     for w in &r.warnings {
-        println!("  warning: {w}");
+        outln!("  warning: {w}")?;
     }
     for row in &r.records {
-        println!("{}", record_line(row));
+        outln!("{}", record_line(row))?;
     }
     if !r.ignored_words.is_empty() {
         let list: Vec<String> = (r.ignored_words.iter())
             .map(|w| format!("{:02} x{}", w.word, w.count))
             .collect();
-        println!("  ignored words: {}", list.join(", "));
+        outln!("  ignored words: {}", list.join(", "))?;
     }
     if !r.missing_words.is_empty() {
         let list: Vec<String> = (r.missing_words.iter())
             .map(|w| format!("{:02} x{}", w.word, w.count))
             .collect();
-        println!("  missing values (dashes): {}", list.join(", "));
+        outln!("  missing values (dashes): {}", list.join(", "))?;
     }
     if !r.unknown_records.is_empty() {
         let list: Vec<String> = (r.unknown_records.iter())
             .map(|u| format!("{} x{}", u.record, u.count))
             .collect();
-        println!("  unknown records: {}", list.join(", "));
+        outln!("  unknown records: {}", list.join(", "))?;
     }
     if !r.unmatched.is_empty() {
-        println!("  {} point(s) match no naming scheme", r.unmatched.len());
+        outln!("  {} point(s) match no naming scheme", r.unmatched.len())?;
     }
     if let Some(p) = &r.survey_problem {
-        println!("  survey problem: {p}");
+        outln!("  survey problem: {p}")?;
     }
+    Ok(())
 }
 
 /// One record as a line of the text report.
