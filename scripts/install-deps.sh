@@ -9,6 +9,7 @@ PKGS=(
   libopenblas-dev gfortran
   fonts-dejavu-core
   python3-venv
+  libsqlite3-dev
 )
 missing=()
 for p in "${PKGS[@]}"; do

@@ -97,6 +97,11 @@ pub enum FindingKind {
     GyroUnit,
     /// No accelerometer signal at all.
     NoSignal,
+    /// A recording's two clocks disagree (a bag's log times and header stamps).
+    Clock,
+    /// How the file was read (which of its channels, when it has several families of
+    /// them): a note, never an error, not even under `--strict`.
+    Source,
 }
 
 impl FindingKind {
@@ -126,7 +131,9 @@ impl From<bool> for Strictness {
 impl Strictness {
     /// Whether `f` stops the run under this strictness.
     pub fn is_error(&self, f: &Finding) -> bool {
-        f.severity == Severity::Error || self.all || (self.units && f.kind.is_unit())
+        f.severity == Severity::Error
+            || (self.all && f.kind != FindingKind::Source)
+            || (self.units && f.kind.is_unit())
     }
 
     /// The flag that made the warning `f` an error, for its message.
@@ -154,7 +161,8 @@ pub struct Finding {
 }
 
 impl Finding {
-    fn error(kind: FindingKind, sample: Option<usize>, message: String) -> Self {
+    /// An error finding (the command stops).
+    pub fn error(kind: FindingKind, sample: Option<usize>, message: String) -> Self {
         Self {
             severity: Severity::Error,
             kind,
@@ -163,7 +171,9 @@ impl Finding {
         }
     }
 
-    fn warning(kind: FindingKind, sample: Option<usize>, message: String) -> Self {
+    /// A warning finding (printed; an error under `--strict`, unless of kind
+    /// [`FindingKind::Source`]).
+    pub fn warning(kind: FindingKind, sample: Option<usize>, message: String) -> Self {
         Self {
             severity: Severity::Warning,
             kind,

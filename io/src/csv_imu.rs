@@ -92,6 +92,10 @@ pub struct CsvOptions {
     pub convention: super::Convention,
     /// The sensor to read from a file of several (gaitmap's two-row header).
     pub sensor: Option<String>,
+    /// The Imu topic of a ROS bag (`--topic`; `None`: the only one).
+    pub topic: Option<String>,
+    /// The clock of a ROS bag's samples (`--time`).
+    pub bag_time: crate::BagTime,
 }
 
 /// Standard gravity \[m/s^2\] used for `g` units (footmark-core's
@@ -241,6 +245,26 @@ pub fn parse_csv_bytes(
     bytes: Vec<u8>,
     opts: &CsvOptions,
 ) -> Result<ImuLog, ReadError> {
+    Ok(parse_csv_bytes_noted(path, bytes, opts)?.0)
+}
+
+/// [`read_csv`], with the findings of the reading beside the log (a vendor reader's:
+/// rows left out, the channels chosen; see `vendor::read`).
+pub(crate) fn read_csv_noted(
+    path: &Path,
+    opts: &CsvOptions,
+) -> Result<(ImuLog, Vec<footmark_core::imu::Finding>), ReadError> {
+    check_rate_option(path, opts)?;
+    let bytes = std::fs::read(path).map_err(|e| ReadError::io(path, e))?;
+    parse_csv_bytes_noted(path, bytes, opts)
+}
+
+/// [`parse_csv_bytes`], with the findings of the reading beside the log.
+fn parse_csv_bytes_noted(
+    path: &Path,
+    bytes: Vec<u8>,
+    opts: &CsvOptions,
+) -> Result<(ImuLog, Vec<footmark_core::imu::Finding>), ReadError> {
     check_rate_option(path, opts)?;
     let text = match String::from_utf8(bytes) {
         Ok(t) => t,
@@ -267,11 +291,11 @@ pub fn parse_csv_bytes(
         text.into()
     };
     // a vendor's export (Xsens, MicroStrain, gaitmap) is read by its own reader
-    let log = match super::vendor::detect(&text, opts) {
-        super::Layout::Plain | super::Layout::PyshoeMat => parse_csv(path, &text, opts)?,
+    let (log, notes) = match super::vendor::detect(&text, opts) {
+        super::Layout::Plain | super::Layout::PyshoeMat => (parse_csv(path, &text, opts)?, vec![]),
         layout => super::vendor::read(path, &text, opts, layout)?,
     };
-    Ok(super::check_plausible(path, log, false)?.0)
+    Ok((super::check_plausible(path, log, false)?.0, notes))
 }
 
 /// `--rate`, when given, must be a finite rate within [`footmark_core::imu::RATE_RANGE_HZ`].

@@ -66,6 +66,12 @@ impl CsvStream<BufReader<std::fs::File>> {
     /// Opens `path` and parses its header. A vendor's export ([`super::Layout`]) is
     /// refused ([`ReadError::VendorLayout`]): [`super::read_csv`] reads it whole.
     pub fn open(path: &Path, opts: &CsvOptions) -> Result<Self, ReadError> {
+        if let Some(kind) = super::bag_kind(path) {
+            return Err(ReadError::VendorLayout {
+                path: path.to_path_buf(),
+                layout: kind.name(),
+            });
+        }
         if is_cr_only(path)? {
             return Err(ReadError::BareCr {
                 path: path.to_path_buf(),

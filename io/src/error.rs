@@ -103,6 +103,18 @@ pub enum ReadError {
         /// The detected vendor layout's name.
         layout: &'static str,
     },
+    /// A ROS bag is malformed, or holds no readable Imu topic: `place` names the topic
+    /// and the message (`topic '/imu', message 3: `), or where the container broke off.
+    #[error("{path}: {place}{msg}")]
+    Bag {
+        /// The bag, as given.
+        path: PathBuf,
+        /// The topic and the message (0-based index within the topic), or the point
+        /// reached in the file, ending in `: `; empty for the bag as a whole.
+        place: String,
+        /// What is wrong.
+        msg: String,
+    },
     /// A reading option is out of range (e.g. a sample rate that is not finite and positive).
     #[error("{path}: option {option}: {msg}")]
     Option {

@@ -8,6 +8,7 @@
 
 #![warn(missing_docs)]
 
+mod bag;
 mod csv_imu;
 mod csv_stream;
 mod error;
@@ -17,6 +18,10 @@ mod traj_out;
 mod traj_stream;
 mod vendor;
 
+pub use bag::{
+    bag_kind, bag_seconds, bag_topics, read_bag_imu, write_imu_mcap, BagKind, BagReport, BagTime,
+    PoseMcap, TopicInfo, CLOCK_SPREAD_S, POSE_FRAME, POSE_TOPIC,
+};
 pub use csv_imu::{parse_csv_bytes, read_csv, AccelUnit, CsvOptions, GyroUnit, TimeUnit};
 pub use csv_stream::{is_cr_only, CsvStream, SampleBlock};
 pub use error::{
@@ -36,8 +41,9 @@ pub use vendor::{detect as detect_layout, layout_of, Convention, Layout};
 use footmark_core::ImuLog;
 use std::path::Path;
 
-/// Reads an IMU file by its extension: `.mat` (pyshoe layout) or anything else as CSV
-/// (footmark's plain layout or a vendor's export, detected: [`Layout`]).
+/// Reads an IMU file by its extension: `.mat` (pyshoe layout), a ROS bag ([`bag_kind`]:
+/// its Imu topic, [`read_bag_imu`]) or anything else as CSV (footmark's plain layout or
+/// a vendor's export, detected: [`Layout`]).
 /// Both readers reject data no IMU records ([`footmark_core::ImuLog::plausibility`] errors).
 pub fn read_imu(path: &Path, csv: &CsvOptions) -> Result<ImuLog, ReadError> {
     Ok(read_imu_checked(path, csv, false)?.0)
@@ -53,10 +59,17 @@ pub fn read_imu_checked(
     let is_mat = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("mat"));
-    let log = if is_mat {
-        read_pyshoe_mat(path)?.log
+    let (log, notes) = if is_mat {
+        (read_pyshoe_mat(path)?.log, Vec::new())
+    } else if bag_kind(path).is_some() {
+        let (log, _, notes) = read_bag_imu(path, csv.topic.as_deref(), csv.bag_time)?;
+        (log, notes)
     } else {
-        read_csv(path, csv)?
+        csv_imu::read_csv_noted(path, csv)?
     };
-    check_plausible(path, log, strict)
+    // the reader's findings (rows left out, channels chosen) first, then the data's
+    let mut findings = notes;
+    findings.extend(log.plausibility());
+    let findings = check_findings(path, findings, strict)?;
+    Ok((log, findings))
 }

@@ -47,6 +47,9 @@ pub enum TrajInFormat {
     Csv,
     /// pyshoe's `.mat` trial: `gt` at `ts`.
     PyshoeMat,
+    /// A ROS bag (MCAP): its `geometry_msgs/PoseStamped`, `nav_msgs/Odometry` or
+    /// `nav_msgs/Path` topic (see docs/bags.md).
+    Bag,
 }
 
 impl TrajInFormat {
@@ -56,6 +59,7 @@ impl TrajInFormat {
             Self::Tum => "tum",
             Self::Csv => "csv",
             Self::PyshoeMat => "pyshoe-mat",
+            Self::Bag => "bag",
         }
     }
 
@@ -65,6 +69,7 @@ impl TrajInFormat {
             "tum" => Some(Self::Tum),
             "csv" => Some(Self::Csv),
             "mat" | "pyshoe-mat" | "pyshoe" => Some(Self::PyshoeMat),
+            "bag" | "mcap" => Some(Self::Bag),
             _ => None,
         }
     }
@@ -76,6 +81,9 @@ impl TrajInFormat {
             .extension()
             .and_then(|e| e.to_str())
             .map(|e| e.to_ascii_lowercase());
+        if crate::bag_kind(path).is_some() {
+            return Self::Bag;
+        }
         match ext.as_deref() {
             Some("mat") => return Self::PyshoeMat,
             Some("tum") => return Self::Tum,
@@ -200,6 +208,14 @@ pub fn read_trajectory(
             });
         }
     }
+    let is_bag = matches!(opts.format, Some(TrajInFormat::Bag))
+        || (opts.format.is_none() && crate::bag_kind(path).is_some());
+    if is_bag {
+        if opts.rate_hz.is_some() {
+            return Err(rate_with_times(path, "header.stamp"));
+        }
+        return crate::bag::read_trajectory_bag(path, opts.frame.unwrap_or(TrajFrame::ZUp));
+    }
     let is_mat = matches!(opts.format, Some(TrajInFormat::PyshoeMat))
         || (opts.format.is_none() && TrajInFormat::detect(path, None) == TrajInFormat::PyshoeMat);
     if is_mat {
@@ -275,6 +291,9 @@ pub fn parse_trajectory(
                 msg: "a pyshoe .mat file is binary: read it with read_trajectory".into(),
             })
         }
+        TrajInFormat::Bag => {
+            return Err(bag_err_text(path));
+        }
     };
     for s in &mut r.traj.states {
         s.p = frame.vector_to_z_up(s.p);
@@ -283,6 +302,14 @@ pub fn parse_trajectory(
     }
     r.frame = frame;
     Ok(r)
+}
+
+fn bag_err_text(path: &Path) -> ReadError {
+    crate::bag::bag_err(
+        path,
+        String::new(),
+        "a ROS bag is binary: read it with read_trajectory",
+    )
 }
 
 fn rate_with_times(path: &Path, col: &str) -> ReadError {

@@ -18,13 +18,18 @@ pub enum TrajectoryFormat {
     Csv,
     /// TUM: `t x y z qx qy qz qw`, space separated, as evo reads it.
     Tum,
+    /// A ROS 2 bag in MCAP storage: `geometry_msgs/msg/PoseStamped` on `/footmark/pose`,
+    /// frame `map` (the navigation frame, z up), as Foxglove and RViz show it
+    /// ([`crate::PoseMcap`]).
+    Mcap,
 }
 
 impl TrajectoryFormat {
-    /// `.tum` (or `.txt`) means TUM; anything else CSV.
+    /// `.tum` (or `.txt`) means TUM, `.mcap` MCAP; anything else CSV.
     pub fn from_path(path: &Path) -> Self {
         match path.extension().and_then(|e| e.to_str()) {
             Some(e) if e.eq_ignore_ascii_case("tum") || e.eq_ignore_ascii_case("txt") => Self::Tum,
+            Some(e) if e.eq_ignore_ascii_case("mcap") => Self::Mcap,
             _ => Self::Csv,
         }
     }
@@ -68,7 +73,7 @@ where
     std::thread::scope(|scope| {
         let writer = scope.spawn(move || {
             write_atomic(path, |w| {
-                write_header(w, format)?;
+                let mut out = TrajSink::new(w, format)?;
                 let mut done = 0;
                 for states in rx {
                     let end = done + states.len();
@@ -78,7 +83,7 @@ where
                             format!("{end} states for {} time stamps", t.len()),
                         ));
                     };
-                    write_block(w, format, times, &states)?;
+                    out.block(times, &states)?;
                     done = end;
                 }
                 if done != t.len() {
@@ -87,7 +92,7 @@ where
                         t.len()
                     )));
                 }
-                Ok(())
+                out.finish()
             })
         });
         let mut sink_failed = false;
@@ -120,22 +125,72 @@ const PIECES_PER_ROUND: usize = 8;
 /// Header line of the CSV layout.
 const CSV_HEADER: &str = "t,px,py,pz,vx,vy,vz,qw,qx,qy,qz";
 
-/// Writes the header line of `format`.
+/// Writes the header line of a text `format` (MCAP: an error, it has no lines).
 pub(super) fn write_header(w: &mut dyn Write, format: TrajectoryFormat) -> std::io::Result<()> {
     let header = match format {
         TrajectoryFormat::Csv => CSV_HEADER,
         TrajectoryFormat::Tum => {
             "# timestamp tx ty tz qx qy qz qw (footmark; navigation frame z-up)"
         }
+        TrajectoryFormat::Mcap => {
+            return Err(std::io::Error::new(
+                std::io::ErrorKind::InvalidInput,
+                "an MCAP trajectory is written to a file (--out NAME.mcap), not line by line",
+            ))
+        }
     };
     writeln!(w, "{header}")
+}
+
+/// A trajectory being written in one format: text rows, or MCAP messages.
+pub(super) enum TrajSink<'a> {
+    /// CSV or TUM rows.
+    Text(&'a mut dyn Write, TrajectoryFormat),
+    /// PoseStamped messages.
+    Mcap(crate::PoseMcap<&'a mut dyn Write>),
+}
+
+impl<'a> TrajSink<'a> {
+    /// Starts the trajectory (a header line, or the MCAP header, schema and channel).
+    pub(super) fn new(w: &'a mut dyn Write, format: TrajectoryFormat) -> std::io::Result<Self> {
+        match format {
+            TrajectoryFormat::Mcap => Ok(Self::Mcap(crate::PoseMcap::new(w, 0)?)),
+            f => {
+                write_header(w, f)?;
+                Ok(Self::Text(w, f))
+            }
+        }
+    }
+
+    /// Writes the states of `t` and `states` (same length).
+    pub(super) fn block(&mut self, t: &[f64], states: &[NavState]) -> std::io::Result<()> {
+        match self {
+            Self::Text(w, f) => write_block(*w, *f, t, states),
+            Self::Mcap(m) => {
+                for (&t, s) in t.iter().zip(states) {
+                    let q = s.q.quaternion();
+                    m.push(t, [s.p.x, s.p.y, s.p.z], [q.w, q.i, q.j, q.k])?;
+                }
+                Ok(())
+            }
+        }
+    }
+
+    /// Ends the trajectory (the MCAP summary and footer).
+    pub(super) fn finish(self) -> std::io::Result<()> {
+        match self {
+            Self::Text(..) => Ok(()),
+            Self::Mcap(m) => m.finish().map(drop),
+        }
+    }
 }
 
 fn write_as(path: &Path, format: TrajectoryFormat, traj: &Trajectory) -> std::io::Result<()> {
     let n = traj.t.len().min(traj.states.len());
     write_atomic(path, |w| {
-        write_header(w, format)?;
-        write_block(w, format, &traj.t[..n], &traj.states[..n])
+        let mut out = TrajSink::new(w, format)?;
+        out.block(&traj.t[..n], &traj.states[..n])?;
+        out.finish()
     })
 }
 
@@ -187,6 +242,8 @@ pub(super) fn format_rows(format: TrajectoryFormat, t: &[f64], states: &[NavStat
                 b' ',
                 [t, s.p.x, s.p.y, s.p.z, q.i, q.j, q.k, q.w],
             ),
+            // no rows: TrajSink writes MCAP messages, TrajectoryLines refuses MCAP
+            TrajectoryFormat::Mcap => {}
         }
     }
     out

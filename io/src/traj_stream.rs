@@ -5,7 +5,7 @@
 //! The bytes are those of [`super::write_trajectory`] for the same states: each row is
 //! formatted on its own, so how the states are cut into blocks does not change them.
 
-use super::traj_out::{format_rows, write_block, write_header};
+use super::traj_out::{format_rows, write_header, TrajSink};
 use super::TrajectoryFormat;
 use footmark_core::atomic::write_atomic;
 use footmark_core::NavState;
@@ -63,16 +63,16 @@ where
         let writer = scope.spawn(move || {
             let mut rows = 0usize;
             write_atomic(path, |w| {
-                write_header(w, format)?;
+                let mut out = TrajSink::new(w, format)?;
                 for b in rx {
-                    write_block(w, format, &b.t, &b.states)?;
+                    out.block(&b.t, &b.states)?;
                     rows += b.len();
                 }
                 if failed.load(std::sync::atomic::Ordering::SeqCst) {
                     // the producer failed: no file
                     return Err(Error::other("the trajectory was not completed"));
                 }
-                Ok(())
+                out.finish()
             })
             .map(|()| rows)
         });

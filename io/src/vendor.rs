@@ -16,6 +16,7 @@ mod rows;
 
 use super::csv_imu::{parse_number, split_into, GyroUnit};
 use super::{AccelUnit, CsvOptions, ReadError};
+use footmark_core::imu::{Finding, FindingKind};
 use footmark_core::ImuLog;
 use rows::{parse_datetime, parse_rows, Counter, Plan, TimeBase};
 use std::path::Path;
@@ -49,6 +50,8 @@ pub enum Layout {
     Microstrain,
     /// gaitmap-style CSV (`acc_*` m/s^2, `gyr_*` deg/s, one or more sensors).
     Gaitmap,
+    /// A ROS bag (its Imu topic: [`crate::read_bag_imu`]).
+    Bag(crate::BagKind),
 }
 
 impl Layout {
@@ -60,6 +63,7 @@ impl Layout {
             Layout::Xsens => "Xsens MT Manager export",
             Layout::Microstrain => "MicroStrain SensorConnect CSV",
             Layout::Gaitmap => "gaitmap-style CSV",
+            Layout::Bag(kind) => kind.name(),
         }
     }
 }
@@ -76,9 +80,18 @@ fn numbered(text: &str) -> impl Iterator<Item = (u64, &str)> {
 
 /// The lowercase letters and digits of a column name, after any `node:` prefix (the way
 /// MicroStrain names channels of a node) and without a bracketed unit.
+/// A MicroStrain validity flag (`node:channel:valid`) keeps its channel: the key of
+/// `channel` with `valid` after it.
 fn key(name: &str) -> String {
     let n = name.trim();
-    let n = n.rsplit(':').next().unwrap_or(n);
+    let mut parts = n.rsplit(':');
+    let last = parts.next().unwrap_or(n);
+    if last.trim().eq_ignore_ascii_case("valid") {
+        if let Some(channel) = parts.next() {
+            return key(channel) + "valid";
+        }
+    }
+    let n = last;
     let n = match (n.find('['), n.rfind(']')) {
         (Some(a), Some(b)) if b > a => format!("{}{}", &n[..a], &n[b + 1..]),
         _ => n.to_string(),
@@ -168,6 +181,16 @@ fn cells(line: &str, delim: u8) -> Vec<&str> {
     v
 }
 
+/// Channel names (lowercase) that mark a MicroStrain SensorConnect header: the scaled
+/// (raw) sensor channels and the estimation filter's.
+const MICROSTRAIN_MARKS: [&str; 5] = [
+    "scaledaccel",
+    "scaledgyro",
+    "estcompensatedaccel",
+    "estangularrate",
+    "estlinearaccel",
+];
+
 const GAITMAP_SF: [&str; 6] = ["acc_x", "acc_y", "acc_z", "gyr_x", "gyr_y", "gyr_z"];
 const GAITMAP_BF: [&str; 6] = ["acc_pa", "acc_ml", "acc_si", "gyr_pa", "gyr_ml", "gyr_si"];
 
@@ -181,7 +204,7 @@ pub fn detect(text: &str, opts: &CsvOptions) -> Layout {
     if numbered(text).take(SNIFF_LINES).any(|(_, l)| {
         !l.trim_start().starts_with('#') && {
             let lower = l.to_ascii_lowercase();
-            lower.contains("scaledaccelx") || lower.contains("scaledgyrox")
+            MICROSTRAIN_MARKS.iter().any(|m| lower.contains(m))
         }
     }) {
         return Layout::Microstrain;
@@ -242,18 +265,22 @@ fn is_sensor_row(line: &str, n: usize) -> bool {
 /// Reads the vendor file `text` (named `path` in errors) of `layout` into a validated
 /// log (SI units, the file's sensor frame). The plausibility errors are checked by the
 /// caller.
+///
+/// Beside the log: how the file was read, as findings (rows the estimation filter flags
+/// invalid, left out: [`FindingKind::Gap`] warnings; the channel family chosen when a
+/// file has two: [`FindingKind::Source`] notes).
 pub(super) fn read(
     path: &Path,
     text: &str,
     opts: &CsvOptions,
     layout: Layout,
-) -> Result<ImuLog, ReadError> {
+) -> Result<(ImuLog, Vec<Finding>), ReadError> {
     let lines: Vec<(u64, &str)> = numbered(text).collect();
     let plan = match layout {
         Layout::Xsens => plan_xsens(path, &lines, opts)?,
         Layout::Microstrain => plan_microstrain(path, &lines, opts)?,
         Layout::Gaitmap => plan_gaitmap(path, &lines, opts)?,
-        Layout::Plain | Layout::PyshoeMat => {
+        Layout::Plain | Layout::PyshoeMat | Layout::Bag(_) => {
             return Err(ReadError::Header {
                 path: path.to_path_buf(),
                 msg: format!("not a vendor layout: {}", layout.name()),
@@ -312,6 +339,12 @@ fn spelled(k: &str) -> &'static str {
         "scaledgyrox" => "scaledGyroX",
         "scaledgyroy" => "scaledGyroY",
         "scaledgyroz" => "scaledGyroZ",
+        "estcompensatedaccelx" => "estCompensatedAccelX",
+        "estcompensatedaccely" => "estCompensatedAccelY",
+        "estcompensatedaccelz" => "estCompensatedAccelZ",
+        "estangularratex" => "estAngularRateX",
+        "estangularratey" => "estAngularRateY",
+        "estangularratez" => "estAngularRateZ",
         _ => "?",
     }
 }
@@ -367,6 +400,8 @@ fn plan_xsens(path: &Path, lines: &[(u64, &str)], opts: &CsvOptions) -> Result<P
         gyr_scale: gyro_scale(opts, GyroUnit::RadPerSecond),
         time,
         body_from: h + 1,
+        valid: Vec::new(),
+        notes: Vec::new(),
     })
 }
 
@@ -497,27 +532,76 @@ fn plan_microstrain(
     lines: &[(u64, &str)],
     opts: &CsvOptions,
 ) -> Result<Plan, ReadError> {
-    // the header is the first line naming a scaled channel; what comes before it
-    // (`DATA_START`, device information) is preamble
+    // the header is the first line naming a scaled or filter channel; what comes before
+    // it (`DATA_START`, device information) is preamble
     let Some(h) = lines.iter().take(SNIFF_LINES).position(|(_, l)| {
         let lower = l.to_ascii_lowercase();
-        lower.contains("scaledaccel") || lower.contains("scaledgyro")
+        MICROSTRAIN_MARKS.iter().any(|m| lower.contains(m))
     }) else {
         return Err(ReadError::Empty {
             path: path.to_path_buf(),
         });
     };
     let hdr = HeaderRow::at(lines, h);
-    let (acc, gyr) = hdr
-        .sensor_columns(
-            ["scaledaccelx", "scaledaccely", "scaledaccelz"],
-            ["scaledgyrox", "scaledgyroy", "scaledgyroz"],
-        )
-        .map_err(|(_, missing)| {
+    let scaled = hdr.sensor_columns(
+        ["scaledaccelx", "scaledaccely", "scaledaccelz"],
+        ["scaledgyrox", "scaledgyroy", "scaledgyroz"],
+    );
+    let filter = hdr.sensor_columns(
+        [
+            "estcompensatedaccelx",
+            "estcompensatedaccely",
+            "estcompensatedaccelz",
+        ],
+        ["estangularratex", "estangularratey", "estangularratez"],
+    );
+    let has = |prefix: &str| hdr.keys.iter().any(|k| k.starts_with(prefix));
+    let mut notes = Vec::new();
+    let (acc, gyr, acc_unit, family) = match (scaled, filter) {
+        (Ok((a, g)), filter) => {
+            if filter.is_ok() {
+                notes.push(Finding::warning(
+                    FindingKind::Source,
+                    None,
+                    "the file holds the scaled (raw) channels and the estimation filter's                      (estCompensatedAccel, estAngularRate): the scaled channels are read"
+                        .into(),
+                ));
+            }
+            (a, g, AccelUnit::G, None)
+        }
+        (Err(_), Ok((a, g))) => (a, g, AccelUnit::MetersPerSecond2, Some(())),
+        (Err(_), Err((acc_missing, filter_missing)))
+            if has("estcompensatedaccel") || has("estangularrate") || has("estlinearaccel") =>
+        {
+            let hint = if acc_missing && has("estlinearaccel") {
+                "; estLinearAccel* is the acceleration with gravity removed, not the \
+                 specific force the filter needs: export estCompensatedAccelX..Z (or the \
+                 scaled channels scaledAccelX..Z, scaledGyroX..Z)"
+            } else {
+                "; SensorConnect exports either the scaled channels of the inertial node \
+                 (scaledAccel*, scaledGyro*) or the estimation filter's (estCompensatedAccel*, \
+                 estAngularRate*)"
+            };
+            return Err(hdr.missing(path, &filter_missing, "", hint));
+        }
+        (Err((_, missing)), Err(_)) => {
             let hint = "; SensorConnect exports the scaled accelerometer and gyroscope \
                         channels of the inertial node";
-            hdr.missing(path, &missing, "", hint)
-        })?;
+            return Err(hdr.missing(path, &missing, "", hint));
+        }
+    };
+    // the filter flags each channel of each row valid (1) or not (0)
+    let valid = match family {
+        Some(()) => acc
+            .iter()
+            .chain(&gyr)
+            .filter_map(|&j| {
+                let want = format!("{}valid", hdr.keys[j]);
+                hdr.keys.iter().position(|k| *k == want)
+            })
+            .collect(),
+        None => Vec::new(),
+    };
     let time = microstrain_time(path, lines, h, &hdr, opts)?;
     Ok(Plan {
         fine_ticks: None,
@@ -526,10 +610,12 @@ fn plan_microstrain(
         names: hdr.names,
         acc,
         gyr,
-        acc_scale: accel_scale(opts, AccelUnit::G),
+        acc_scale: accel_scale(opts, acc_unit),
         gyr_scale: gyro_scale(opts, GyroUnit::RadPerSecond),
         time,
         body_from: h + 1,
+        valid,
+        notes,
     })
 }
 
@@ -630,6 +716,8 @@ fn plan_gaitmap(path: &Path, lines: &[(u64, &str)], opts: &CsvOptions) -> Result
         gyr_scale: gyro_scale(opts, GyroUnit::DegPerSecond),
         time,
         body_from,
+        valid: Vec::new(),
+        notes: Vec::new(),
     })
 }
 
@@ -768,8 +856,12 @@ fn index_name_row(lines: &[(u64, &str)], from: usize, hdr: &mut HeaderRow) -> us
     from
 }
 
-/// The layout of the file at `path` from its first 64 KiB (`.mat`: pyshoe's).
+/// The layout of the file at `path` from its first 64 KiB (`.mat`: pyshoe's; a ROS bag
+/// by [`crate::bag_kind`]).
 pub fn layout_of(path: &Path, opts: &CsvOptions) -> Result<Layout, ReadError> {
+    if let Some(kind) = crate::bag_kind(path) {
+        return Ok(Layout::Bag(kind));
+    }
     if path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("mat"))

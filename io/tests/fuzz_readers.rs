@@ -362,3 +362,59 @@ fn fuzz_model_reader() {
     });
     assert!(runs >= 50);
 }
+
+#[test]
+fn fuzz_bag_readers() {
+    // a real trial's first 2 s as a ROS 2 bag (MCAP, zstd chunks), and a footmark
+    // trajectory bag (uncompressed chunks)
+    let real =
+        footmark_io::read_pyshoe_mat(&shared().join("data/pyshoe-vicon/2017-11-22-11-22-03.mat"))
+            .unwrap()
+            .log;
+    let imu = footmark_io::write_imu_mcap(
+        Vec::new(),
+        &real.slice(0..400).unwrap(),
+        "/imu",
+        "imu_link",
+        1_700_000_000,
+    )
+    .unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let traj_seed = dir.path().join("seed.mcap");
+    let states = footmark_core::Trajectory {
+        t: real.t()[..300].to_vec(),
+        states: vec![footmark_core::NavState::default(); 300],
+    };
+    footmark_io::write_trajectory(&traj_seed, &states).unwrap();
+    let traj = std::fs::read(&traj_seed).unwrap();
+    let p = dir.path().join("fuzz.mcap");
+    let name = p.display().to_string();
+    let (runs, accepted) = fuzz("bag", &[imu, traj], |b| {
+        std::fs::write(&p, b).unwrap();
+        let imu = footmark_io::read_imu_checked(&p, &CsvOptions::default(), false);
+        let tr = footmark_io::read_trajectory(&p, &Default::default());
+        for e in [imu.as_ref().err(), tr.as_ref().err()]
+            .into_iter()
+            .flatten()
+        {
+            let msg = e.to_string();
+            assert!(
+                msg.starts_with(&format!("{name}: ")),
+                "error does not name the file: {msg}"
+            );
+            assert!(!msg.contains(&format!("{name}: {name}")), "repeated: {msg}");
+        }
+        if let Ok((log, _)) = &imu {
+            check_log(log, "bag");
+        }
+        if let Ok(t) = &tr {
+            assert!(
+                t.traj.t.windows(2).all(|w| w[1] > w[0]),
+                "bag trajectory times"
+            );
+        }
+        // each seed is read by one of the two readers
+        imu.is_ok() || tr.is_ok()
+    });
+    assert!(runs >= 50 && accepted > 0 && accepted < runs);
+}

@@ -638,3 +638,140 @@ fn xsens_dot_exports_count_sample_time_fine_in_microseconds() {
         read_csv(&p, &CsvOptions::default()).unwrap().t()
     );
 }
+
+/// The warnings of reading the file at `p` (not strict), as messages.
+fn findings_of(p: &Path) -> Vec<(footmark_core::imu::FindingKind, Option<usize>, String)> {
+    let (_, f) = footmark_io::read_imu_checked(p, &CsvOptions::default(), false).unwrap();
+    f.into_iter()
+        .map(|f| (f.kind, f.sample, f.message))
+        .collect()
+}
+
+#[test]
+fn microstrain_estimation_filter_channels_read_as_their_plain_csv_without_invalid_rows() {
+    use footmark_core::imu::FindingKind;
+    let p = sample("microstrain-estfilter.csv");
+    assert_eq!(
+        layout_of(&p, &CsvOptions::default()).unwrap(),
+        Layout::Microstrain
+    );
+    let m = read_csv(&p, &CsvOptions::default()).unwrap();
+    let plain = read_csv(
+        &sample("microstrain-estfilter.plain.csv"),
+        &CsvOptions::default(),
+    )
+    .unwrap();
+    // estCompensatedAccel in m/s^2, estAngularRate in rad/s; lines 9-10 (':valid' 0)
+    // are left out: 12 rows, 10 samples
+    assert_same(&m, &plain);
+    assert_eq!(m.len(), 10);
+    assert_eq!(m.accel()[0].z, 9.8046);
+    // 250 Hz kept; the two rows left out are one gap of 3 periods before sample 6
+    assert!((m.rate_hz() - 250.0).abs() < 1e-6, "{}", m.rate_hz());
+    let gaps = m.gaps();
+    assert_eq!(gaps.len(), 1);
+    assert_eq!(gaps[0].index, 6);
+    assert!((gaps[0].duration_s - 0.012).abs() < 1e-9);
+    assert_eq!(
+        findings_of(&p),
+        vec![(
+            FindingKind::Gap,
+            Some(6),
+            "2 row(s) flagged invalid by the estimation filter (':valid' 0; line(s) 9-10) \
+             are left out, never integrated: 1 gap(s) in the samples"
+                .to_string()
+        )]
+    );
+    // a gap: an error under --strict, naming the file and the sample
+    let e = footmark_io::read_imu_checked(&p, &CsvOptions::default(), true)
+        .unwrap_err()
+        .to_string();
+    assert_eq!(
+        e,
+        format!(
+            "{}: sample 6: 2 row(s) flagged invalid by the estimation filter (':valid' 0; \
+             line(s) 9-10) are left out, never integrated: 1 gap(s) in the samples (a \
+             warning, an error under --strict)",
+            p.display()
+        )
+    );
+}
+
+#[test]
+fn microstrain_with_scaled_and_filter_channels_reads_the_scaled_ones_and_says_so() {
+    use footmark_core::imu::FindingKind;
+    let t = text("microstrain-estfilter.csv");
+    let both: String = t
+        .lines()
+        .enumerate()
+        .map(|(i, l)| match i {
+            0 => l.to_string(),
+            1 => format!(
+                "{l},scaledAccelX,scaledAccelY,scaledAccelZ,scaledGyroX,scaledGyroY,scaledGyroZ"
+            ),
+            _ => format!("{l},0.5,0.25,1,0.125,0.0625,0.03125"),
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(&dir, "both.csv", &both);
+    let (log, f) = footmark_io::read_imu_checked(&p, &CsvOptions::default(), true).unwrap();
+    // the scaled channels (g, rad/s): every row, the filter's validity flags not consulted
+    assert_eq!(log.len(), 12);
+    assert_eq!(log.accel()[7].x, 0.5 * 9.80665);
+    assert_eq!(log.gyro()[7].z, 0.03125);
+    assert_eq!(f.len(), 1, "{f:?}");
+    assert_eq!(f[0].kind, FindingKind::Source);
+    assert_eq!(
+        f[0].message,
+        "the file holds the scaled (raw) channels and the estimation filter's \
+         (estCompensatedAccel, estAngularRate): the scaled channels are read"
+    );
+}
+
+#[test]
+fn microstrain_filter_files_without_specific_force_or_with_bad_flags_are_named_errors() {
+    let t = text("microstrain-estfilter.csv");
+    let d = CsvOptions::default();
+    // estLinearAccel alone: gravity removed, not the specific force
+    let lin = t.replace(":estCompensatedAccel", ":estOtherAccel");
+    let (p, e) = error_of("m.csv", &lin, &d);
+    assert!(
+        e.starts_with(&format!(
+            "{}: header: missing column(s) estCompensatedAccelX, estCompensatedAccelY, \
+             estCompensatedAccelZ (line 2: 'Time,",
+            p.display()
+        )),
+        "{e}"
+    );
+    assert!(
+        e.ends_with(
+            "'); estLinearAccel* is the acceleration with gravity removed, not the \
+             specific force the filter needs: export estCompensatedAccelX..Z (or the \
+             scaled channels scaledAccelX..Z, scaledGyroX..Z)"
+        ),
+        "{e}"
+    );
+    // a validity flag that is not a number
+    let l4 = t.lines().nth(3).unwrap().replacen(",1,", ",yes,", 1);
+    let (p, e) = error_of("m.csv", &replace_line(&t, 4, &l4), &d);
+    assert_eq!(
+        e,
+        format!(
+            "{}: line 4, column 'inertial-6253.76535:estCompensatedAccelX:valid': 'yes' is \
+             not a validity flag (0 or 1)",
+            p.display()
+        )
+    );
+    // every row invalid: no samples
+    let none = t.replace(",1,", ",0,").replace(",1,", ",0,");
+    let (p, e) = error_of("m.csv", &none, &d);
+    assert_eq!(
+        e,
+        format!(
+            "{}: line 3: every data row (12) is flagged invalid by the estimation filter \
+             (':valid' 0): no samples to read",
+            p.display()
+        )
+    );
+}

@@ -69,6 +69,9 @@ pub struct InfoSummary {
     pub gaps: Gaps,
     /// Whether the file has a ground-truth position.
     pub has_ground_truth: bool,
+    /// A ROS bag's topics and what was read from it (absent for other files).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bag: Option<footmark_io::BagReport>,
 }
 summary_format!(InfoSummary, "footmark-info");
 

@@ -29,6 +29,12 @@ pub struct ImuInput {
     /// The sensor to read from a file of several (gaitmap's two-row header: left, right)
     #[arg(long, value_name = "NAME")]
     pub sensor: Option<String>,
+    /// The sensor_msgs/Imu topic of a ROS bag (default: the bag's only Imu topic)
+    #[arg(long, value_name = "NAME")]
+    pub topic: Option<String>,
+    /// The clock of a ROS bag's samples: stamp (header.stamp) or log (the recorder's log time)
+    #[arg(long = "time", value_parser = parse_bag_time, default_value = "stamp")]
+    pub bag_time: footmark_io::BagTime,
     /// Treat plausibility warnings about the IMU data (specific force near 1 = g, rates
     /// above 35 rad/s = deg/s, gaps over 1 s) as errors
     #[arg(long)]
@@ -48,6 +54,8 @@ impl ImuInput {
             rate_hz: self.rate_hz,
             convention: self.convention,
             sensor: self.sensor.clone(),
+            topic: self.topic.clone(),
+            bag_time: self.bag_time,
         }
     }
 
@@ -137,6 +145,14 @@ fn parse_convention(s: &str) -> Result<Convention, String> {
         "footmark" | "plain" => Ok(Convention::Footmark),
         "gaitmap" => Ok(Convention::Gaitmap),
         _ => Err(format!("'{s}': expected auto, footmark or gaitmap")),
+    }
+}
+
+fn parse_bag_time(s: &str) -> Result<footmark_io::BagTime, String> {
+    match s {
+        "stamp" => Ok(footmark_io::BagTime::Stamp),
+        "log" => Ok(footmark_io::BagTime::Log),
+        _ => Err(format!("'{s}': expected stamp or log")),
     }
 }
 

@@ -16,7 +16,8 @@ use std::path::PathBuf;
 )]
 pub struct Args {
     /// IMU file: pyshoe .mat, CSV with a header (t, ax, ay, az, gx, gy, gz[, px, py, pz]),
-    /// or a vendor's export (Xsens MT Manager, MicroStrain SensorConnect, gaitmap)
+    /// a vendor's export (Xsens MT Manager, MicroStrain SensorConnect, gaitmap), or a ROS
+    /// bag (MCAP): its topics are listed, its sensor_msgs/Imu topic read
     pub file: PathBuf,
     #[command(flatten)]
     pub input: ImuInput,
@@ -33,6 +34,37 @@ struct Summary {
     gaps: usize,
     largest_gap_s: f64,
     has_ground_truth: bool,
+}
+
+/// The summary of a ROS bag's Imu topic (read whole), validated as every IMU file is.
+fn summarise_bag(a: &Args) -> anyhow::Result<(Summary, footmark_io::BagReport)> {
+    let (log, report, notes) =
+        footmark_io::read_bag_imu(&a.file, a.input.topic.as_deref(), a.input.bag_time)?;
+    let mut findings = notes;
+    findings.extend(log.plausibility());
+    let findings = footmark_io::check_findings(&a.file, findings, a.input.strictness())?;
+    super::common::warn_findings(&a.file, &findings);
+    let gaps = log.gaps();
+    let s = Summary {
+        samples: log.len(),
+        duration_s: log.duration_s(),
+        rate_hz: log.rate_hz(),
+        gaps: gaps.len(),
+        largest_gap_s: gaps.iter().map(|g| g.duration_s).fold(0.0, f64::max),
+        has_ground_truth: false,
+    };
+    Ok((s, report))
+}
+
+/// Prints the topics of the bag at `a.file` (type, count, rate, span).
+fn print_topics(topics: &[footmark_io::TopicInfo]) {
+    println!("  topics");
+    for t in topics {
+        println!(
+            "    {:<28} {:<32} {:>8} msgs  {:>9.3} Hz  {:>9.3} s",
+            t.topic, t.type_name, t.count, t.rate_hz, t.span_s
+        );
+    }
 }
 
 fn summarise(a: &Args) -> anyhow::Result<Summary> {
@@ -91,7 +123,17 @@ fn summarise(a: &Args) -> anyhow::Result<Summary> {
 pub fn run(a: Args) -> anyhow::Result<()> {
     // the layout first: a file that cannot be opened is named by the reader's error
     let layout = footmark_io::layout_of(&a.file, &a.input.csv_options()).ok();
-    let s = summarise(&a)?;
+    let (s, bag) = if matches!(layout, Some(footmark_io::Layout::Bag(_))) {
+        if !a.json {
+            // the topics first: they tell what --topic to give when the reading fails
+            println!("{}", a.file.display());
+            print_topics(&footmark_io::bag_topics(&a.file)?);
+        }
+        let (s, r) = summarise_bag(&a)?;
+        (s, Some(r))
+    } else {
+        (summarise(&a)?, None)
+    };
     let layout = layout.map_or("unknown", |l| l.name());
     let v = InfoSummary {
         format: InfoSummary::format(),
@@ -106,11 +148,28 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             largest_s: s.largest_gap_s,
         },
         has_ground_truth: s.has_ground_truth,
+        bag,
     };
     if a.json {
         print_json(&serde_json::to_value(&v)?)
     } else {
-        println!("{}", a.file.display());
+        match &v.bag {
+            Some(b) => {
+                println!("  reads topic      {} (frame '{}')", b.topic, b.frame_id);
+                println!(
+                    "  time             {} (from {} s since 1970; log - stamp {:.6} to {:.6} s)",
+                    match b.time {
+                        footmark_io::BagTime::Stamp => "header.stamp",
+                        footmark_io::BagTime::Log => "log time",
+                    },
+                    b.time_origin_s,
+                    b.log_minus_stamp_s[0],
+                    b.log_minus_stamp_s[1]
+                );
+                println!("  not read         {}", b.ignored);
+            }
+            None => println!("{}", a.file.display()),
+        }
         println!("  layout           {layout}");
         println!("  samples          {}", s.samples);
         println!("  duration         {:.3} s", s.duration_s);

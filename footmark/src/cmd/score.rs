@@ -97,7 +97,7 @@ pub struct Args {
 }
 
 fn parse_format(s: &str) -> Result<TrajInFormat, String> {
-    TrajInFormat::parse(s).ok_or_else(|| format!("'{s}': expected tum, csv or mat"))
+    TrajInFormat::parse(s).ok_or_else(|| format!("'{s}': expected tum, csv, mat or bag"))
 }
 
 fn parse_frame(s: &str) -> Result<TrajFrame, String> {
