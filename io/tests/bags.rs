@@ -846,7 +846,11 @@ fn write_ros1_raw(path: &Path, topic: &str, ty: &str, data: &[(u64, Vec<u8>)]) -
     let mut chunk = Vec::new();
     ros1_record(
         &mut chunk,
-        &[("op", &[0x07]), ("conn", &7u32.to_le_bytes()), ("topic", topic.as_bytes())],
+        &[
+            ("op", &[0x07]),
+            ("conn", &7u32.to_le_bytes()),
+            ("topic", topic.as_bytes()),
+        ],
         &conn,
     );
     for (log, d) in data {
@@ -857,13 +861,21 @@ fn write_ros1_raw(path: &Path, topic: &str, ty: &str, data: &[(u64, Vec<u8>)]) -
         .concat();
         ros1_record(
             &mut chunk,
-            &[("op", &[0x02]), ("conn", &7u32.to_le_bytes()), ("time", &time)],
+            &[
+                ("op", &[0x02]),
+                ("conn", &7u32.to_le_bytes()),
+                ("time", &time),
+            ],
             d,
         );
     }
     ros1_record(
         &mut out,
-        &[("op", &[0x05]), ("compression", b"none"), ("size", &(chunk.len() as u32).to_le_bytes())],
+        &[
+            ("op", &[0x05]),
+            ("compression", b"none"),
+            ("size", &(chunk.len() as u32).to_le_bytes()),
+        ],
         &chunk,
     );
     std::fs::write(path, &out).unwrap();
@@ -887,7 +899,10 @@ fn ros1_odometry_and_path_bags_read_as_trajectories() {
     let dir = tempfile::tempdir().unwrap();
     let pose = |k: usize| {
         let a = k as f64 * 0.1;
-        ([k as f64, -0.5 * k as f64, 0.25], [0.0, 0.0, (a / 2.0).sin(), (a / 2.0).cos()])
+        (
+            [k as f64, -0.5 * k as f64, 0.25],
+            [0.0, 0.0, (a / 2.0).sin(), (a / 2.0).cos()],
+        )
     };
     // Odometry: header, child_frame_id, pose (then its covariance and the twist)
     let odom: Vec<(u64, Vec<u8>)> = (0..20)
@@ -905,17 +920,25 @@ fn ros1_odometry_and_path_bags_read_as_trajectories() {
             for v in p.into_iter().chain(q) {
                 b.extend_from_slice(&v.to_le_bytes());
             }
-            b.extend(std::iter::repeat(0u8).take(8 * (36 + 6 + 36)));
+            b.extend_from_slice(&[0u8; 8 * (36 + 6 + 36)]);
             (k as u64 * 100_000_000, b)
         })
         .collect();
-    let p = write_ros1_raw(&dir.path().join("odom.bag"), "/odom", "nav_msgs/Odometry", &odom);
+    let p = write_ros1_raw(
+        &dir.path().join("odom.bag"),
+        "/odom",
+        "nav_msgs/Odometry",
+        &odom,
+    );
     let t = footmark_io::read_trajectory(&p, &Default::default()).unwrap();
     assert_eq!(t.format, footmark_io::TrajInFormat::Bag);
     assert_eq!(t.time_source, "header.stamp of /odom (nav_msgs/Odometry)");
     assert_eq!(t.traj.t.len(), 20);
     assert!((t.traj.t[13] - 101.3).abs() < 1e-12);
-    assert_eq!(t.traj.states[13].p, nalgebra::Vector3::new(13.0, -6.5, 0.25));
+    assert_eq!(
+        t.traj.states[13].p,
+        nalgebra::Vector3::new(13.0, -6.5, 0.25)
+    );
     let (_, q) = pose(13);
     assert_eq!(t.traj.states[13].q.quaternion().coords.as_slice(), &q);
     // Path: its last message holds the trajectory (earlier ones are its beginnings)
@@ -931,18 +954,31 @@ fn ros1_odometry_and_path_bags_read_as_trajectories() {
         b
     };
     let msgs = vec![(1, path_msg(3)), (2, path_msg(12))];
-    let p = write_ros1_raw(&dir.path().join("path.bag"), "/path", "nav_msgs/Path", &msgs);
+    let p = write_ros1_raw(
+        &dir.path().join("path.bag"),
+        "/path",
+        "nav_msgs/Path",
+        &msgs,
+    );
     let t = footmark_io::read_trajectory(&p, &Default::default()).unwrap();
     assert_eq!(t.traj.t.len(), 12);
     assert!((t.traj.t[11] - 50.11).abs() < 1e-12);
-    assert_eq!(t.traj.states[11].p, nalgebra::Vector3::new(11.0, -5.5, 0.25));
+    assert_eq!(
+        t.traj.states[11].p,
+        nalgebra::Vector3::new(11.0, -5.5, 0.25)
+    );
     // a pose going back in time: named by message and pose
     let mut bad = path_msg(5);
     let n = bad.len();
     // the last pose's stamp (nsec) set to 0, before pose 3's
     let at = n - 7 * 8 - 3 - 4 - 4;
     bad[at..at + 4].copy_from_slice(&0u32.to_le_bytes());
-    let p = write_ros1_raw(&dir.path().join("bad.bag"), "/path", "nav_msgs/Path", &[(1, bad)]);
+    let p = write_ros1_raw(
+        &dir.path().join("bad.bag"),
+        "/path",
+        "nav_msgs/Path",
+        &[(1, bad)],
+    );
     assert_eq!(
         footmark_io::read_trajectory(&p, &Default::default())
             .unwrap_err()

@@ -97,7 +97,7 @@ def footmark(exe, *args):
 def main():
     trial, exe = sys.argv[1], sys.argv[2]
     ts, imu = load(trial)
-    out = {"trial": Path(trial).name, "samples": len(ts), "rosbags": __import__("rosbags").__version__}
+    out = {"trial": Path(trial).name, "samples": len(ts), "rosbags": __import__("importlib.metadata").metadata.version("rosbags")}
     ins = ["--detector", "shoe", "--gamma", "1e7", "--json"]
     with tempfile.TemporaryDirectory() as d:
         d = Path(d)
@@ -119,12 +119,22 @@ def main():
             "info_samples": info["samples"],
             "trajectory_bytes_equal_to_csv_run": (d / "mcap.csv").read_bytes() == want,
         }
-        # the containers footmark does not read yet: what it says
+        # ROS 2, SQLite storage (the bag folder) and a ROS 1 bag
         write_ros2(d / "sqlite_bag", StoragePlugin.SQLITE3, ts, imu)
         write_ros1(d / "trial.bag", ts, imu)
-        for key, p in [("ros2_sqlite", d / "sqlite_bag"), ("ros1", d / "trial.bag")]:
-            code, _, err = footmark(exe, "info", p)
-            out[key] = {"exit": code, "stderr": err.splitlines()[-1] if err else ""}
+        for key, p in [("ros2_sqlite_folder", d / "sqlite_bag"), ("ros1", d / "trial.bag")]:
+            code, info, err = footmark(exe, "info", p, "--json")
+            assert code == 0, err
+            info = json.loads(info)
+            code, _, err = footmark(exe, "ins", p, *ins, "--out", d / f"{key}.csv")
+            assert code == 0, err
+            out[key] = {
+                "info_layout": info["layout"],
+                "info_topic": info["bag"]["topic"],
+                "info_type": info["bag"]["topics"][0]["type"],
+                "info_samples": info["samples"],
+                "trajectory_bytes_equal_to_csv_run": (d / f"{key}.csv").read_bytes() == want,
+            }
         # footmark's trajectory bag read back by rosbags
         code, _, err = footmark(exe, "ins", d / "trial.csv", *ins, "--out", d / "traj.mcap")
         assert code == 0, err

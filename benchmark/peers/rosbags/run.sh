@@ -1,10 +1,9 @@
 #!/usr/bin/env bash
 # Peer check of footmark's ROS bag support against Python's `rosbags` (a pure-Python
 # reader and writer of ROS 1 and ROS 2 bags, independent of footmark and of the `mcap`
-# crate): check.py writes a shared Vicon trial as a ROS 2 bag with rosbags (MCAP storage,
-# and SQLite storage and a ROS 1 bag for the containers footmark does not read yet),
-# runs footmark on it and on the CSV of the same samples (the trajectories must be the
-# same bytes), then reads footmark's trajectory bag (`ins --out traj.mcap`) back with
+# crate): check.py writes a shared Vicon trial with rosbags as a ROS 2 bag in MCAP
+# storage, one in SQLite storage (a bag folder) and a ROS 1 bag, runs footmark on each
+# and on the CSV of the same samples (the trajectories must be the same bytes), then reads footmark's trajectory bag (`ins --out traj.mcap`) back with
 # rosbags and compares every pose with footmark's CSV trajectory. Prints one JSON object.
 #
 # Makes a virtual environment (default /tmp/footmark-rosbags-venv, override with

@@ -25,6 +25,9 @@ const MAX_RECORD: u32 = 1 << 30;
 /// Why the file stopped being readable, and where.
 struct Broken(String);
 
+/// A record: its header fields (name -> value bytes) and its data.
+type Record = (HashMap<String, Vec<u8>>, Vec<u8>);
+
 /// The fields of a record header (name -> value bytes).
 fn fields(header: &[u8]) -> Result<HashMap<String, Vec<u8>>, Broken> {
     let mut out = HashMap::new();
