@@ -199,6 +199,10 @@ impl TopicDef {
     }
 }
 
+/// What is called on each message of a bag: its topic, its index in the topic, its log
+/// time \[ns since 1970\] and its bytes.
+pub(crate) type OnMessage<'a> = dyn FnMut(&TopicDef, u64, u64, &[u8]) -> Result<(), ReadError> + 'a;
+
 /// The error `msg` at `place` (`topic '/imu', message 3: `) of the bag at `path`.
 pub(crate) fn bag_err(path: &Path, place: String, msg: impl Into<String>) -> ReadError {
     ReadError::Bag {
@@ -219,7 +223,7 @@ fn at_message(topic: &str, i: u64) -> String {
 pub(crate) fn for_each_message(
     path: &Path,
     kind: BagKind,
-    f: &mut dyn FnMut(&TopicDef, u64, u64, &[u8]) -> Result<(), ReadError>,
+    f: &mut OnMessage<'_>,
 ) -> Result<Vec<TopicDef>, ReadError> {
     if path.is_dir() {
         let dir = folder::folder(path)?;
@@ -238,18 +242,14 @@ pub(crate) fn for_each_message(
 }
 
 /// The reading function of one storage file.
-type PerFile<'a> = dyn FnMut(
-        &Path,
-        &mut dyn FnMut(&TopicDef, u64, u64, &[u8]) -> Result<(), ReadError>,
-    ) -> Result<Vec<TopicDef>, ReadError>
-    + 'a;
+type PerFile<'a> = dyn FnMut(&Path, &mut OnMessage<'_>) -> Result<Vec<TopicDef>, ReadError> + 'a;
 
 /// [`for_each_message`] over the storage `files` of a bag folder, one after the other
 /// (each read by `one`): a topic's messages are numbered across the files, its counts
 /// and spans summed.
 fn merged(
     files: &[std::path::PathBuf],
-    f: &mut dyn FnMut(&TopicDef, u64, u64, &[u8]) -> Result<(), ReadError>,
+    f: &mut OnMessage<'_>,
     one: &mut PerFile<'_>,
 ) -> Result<Vec<TopicDef>, ReadError> {
     let mut all: Vec<TopicDef> = Vec::new();

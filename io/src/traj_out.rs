@@ -147,14 +147,14 @@ pub(super) enum TrajSink<'a> {
     /// CSV or TUM rows.
     Text(&'a mut dyn Write, TrajectoryFormat),
     /// PoseStamped messages.
-    Mcap(crate::PoseMcap<&'a mut dyn Write>),
+    Mcap(Box<crate::PoseMcap<&'a mut dyn Write>>),
 }
 
 impl<'a> TrajSink<'a> {
     /// Starts the trajectory (a header line, or the MCAP header, schema and channel).
     pub(super) fn new(w: &'a mut dyn Write, format: TrajectoryFormat) -> std::io::Result<Self> {
         match format {
-            TrajectoryFormat::Mcap => Ok(Self::Mcap(crate::PoseMcap::new(w, 0)?)),
+            TrajectoryFormat::Mcap => Ok(Self::Mcap(Box::new(crate::PoseMcap::new(w, 0)?))),
             f => {
                 write_header(w, f)?;
                 Ok(Self::Text(w, f))

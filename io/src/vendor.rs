@@ -563,7 +563,8 @@ fn plan_microstrain(
                 notes.push(Finding::warning(
                     FindingKind::Source,
                     None,
-                    "the file holds the scaled (raw) channels and the estimation filter's                      (estCompensatedAccel, estAngularRate): the scaled channels are read"
+                    "the file holds the scaled (raw) channels and the estimation filter's \
+                     (estCompensatedAccel, estAngularRate): the scaled channels are read"
                         .into(),
                 ));
             }

@@ -8,7 +8,7 @@
 //! data)`; messages are read in `timestamp` order (then `id`), as `ros2 bag play`
 //! plays them, one row at a time.
 
-use super::{container_err, TopicDef};
+use super::{container_err, OnMessage, TopicDef};
 use crate::ReadError;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -66,7 +66,7 @@ pub(super) fn folder(dir: &Path) -> Result<Folder, ReadError> {
 pub(super) fn for_each_sqlite(
     path: &Path,
     files: &[PathBuf],
-    f: &mut dyn FnMut(&TopicDef, u64, u64, &[u8]) -> Result<(), ReadError>,
+    f: &mut OnMessage<'_>,
 ) -> Result<Vec<TopicDef>, ReadError> {
     let mut topics: Vec<TopicDef> = Vec::new();
     let mut by_name: HashMap<String, usize> = HashMap::new();

@@ -4,7 +4,7 @@
 use super::cdr::{
     encode_imu, encode_pose_stamped, ImuMsg, PoseMsg, IMU_ROS2MSG, POSE_STAMPED_ROS2MSG,
 };
-use super::{container_err, TopicDef};
+use super::{container_err, OnMessage, TopicDef};
 use crate::ReadError;
 use mcap::records::Record;
 use mcap::sans_io::linear_reader::{LinearReadEvent, LinearReader, LinearReaderOptions};
@@ -20,7 +20,7 @@ const MAX_RECORD: usize = 256 << 20;
 /// [`super::for_each_message`]).
 pub(super) fn for_each_message(
     path: &Path,
-    f: &mut dyn FnMut(&TopicDef, u64, u64, &[u8]) -> Result<(), ReadError>,
+    f: &mut OnMessage<'_>,
 ) -> Result<Vec<TopicDef>, ReadError> {
     let mut file = std::fs::File::open(path).map_err(|e| ReadError::io(path, e))?;
     let mut reader = LinearReader::new_with_options(

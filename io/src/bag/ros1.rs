@@ -9,7 +9,7 @@
 //! data and 0x06 chunk info (skipped). The file is read front to back, one chunk in
 //! memory at a time.
 
-use super::{container_err, TopicDef};
+use super::{container_err, OnMessage, TopicDef};
 use crate::ReadError;
 use std::collections::HashMap;
 use std::io::Read;
@@ -62,7 +62,7 @@ fn u32_field(f: &HashMap<String, Vec<u8>>, name: &str) -> Result<u32, Broken> {
 }
 
 /// One record read from `r`: its header fields and data, or `None` at a clean end.
-fn record<R: Read>(r: &mut R) -> Result<Option<(HashMap<String, Vec<u8>>, Vec<u8>)>, Broken> {
+fn record<R: Read>(r: &mut R) -> Result<Option<Record>, Broken> {
     let mut len = [0u8; 4];
     match read_full(r, &mut len)? {
         0 => return Ok(None),
@@ -125,7 +125,7 @@ struct State<'f> {
     conns: HashMap<u32, usize>,
     topics: Vec<TopicDef>,
     last: Option<(String, u64)>,
-    f: &'f mut dyn FnMut(&TopicDef, u64, u64, &[u8]) -> Result<(), ReadError>,
+    f: &'f mut OnMessage<'f>,
 }
 
 impl State<'_> {
@@ -256,7 +256,7 @@ impl State<'_> {
 /// [`super::for_each_message`]).
 pub(super) fn for_each_message(
     path: &Path,
-    f: &mut dyn FnMut(&TopicDef, u64, u64, &[u8]) -> Result<(), ReadError>,
+    f: &mut OnMessage<'_>,
 ) -> Result<Vec<TopicDef>, ReadError> {
     let file = std::fs::File::open(path).map_err(|e| ReadError::io(path, e))?;
     let mut r = std::io::BufReader::with_capacity(1 << 20, file);
