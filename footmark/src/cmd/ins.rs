@@ -152,8 +152,9 @@ pub struct Args {
     pub gamma_run: Option<f64>,
     #[command(flatten)]
     pub ekf: EkfArgs,
-    /// Output trajectory: .csv (t,p,v,q) or .tum (for evo); `-` for standard output
-    /// (the default with --stream)
+    /// Output trajectory: .csv (t,p,v,q), .tum (for evo) or .mcap (a ROS 2 bag of
+    /// geometry_msgs/msg/PoseStamped on /footmark/pose, frame map); `-` for standard
+    /// output (the default with --stream)
     #[arg(long, required_unless_present = "stream")]
     pub out: Option<PathBuf>,
     /// Real time: read samples line by line as a sensor driver writes them (FILE `-`:
