@@ -9,6 +9,7 @@ PKGS=(
   libopenblas-dev
   fonts-dejavu-core
   python3-venv
+  libsqlite3-dev
 )
 missing=()
 for p in "${PKGS[@]}"; do
