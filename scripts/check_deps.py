@@ -46,6 +46,9 @@ DUPLICATES = {
     "kurbo": "svgtypes 0.15 (usvg) is on 0.11; the font stack on 0.13",
     "miniz_oxide": "png 0.17 (tiny-skia) is on 0.8; flate2 on 0.9",
     "nom": "matfile 0.5 is on nom 7; pdf-extract's lopdf (tests only) on 8",
+    "darling": "clarabel's derive_builder 0.11 is on darling 0.14; mcap's enumset_derive on 0.21",
+    "darling_core": "as darling",
+    "darling_macro": "as darling",
     "strsim": "darling 0.14 (clarabel's derive_builder) is on 0.10; clap on 0.11",
 }
 
