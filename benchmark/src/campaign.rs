@@ -196,21 +196,25 @@ pub enum GroundTruth {
     /// (`end_distance_m`) and/or its offset in the start's frame (`end_offset_m`); start
     /// and end as for `Loop`.
     EndPoint,
+    /// Footprints: where the foot stood at every stride, with the stance's time on the
+    /// IMU clock (a `footprints` CSV per trial, [`crate::footprints`]).
+    Footprints,
 }
 
 impl GroundTruth {
-    /// The manifest's spelling: `markers`, `loop`, `end-point`.
+    /// The manifest's spelling: `markers`, `loop`, `end-point`, `footprints`.
     pub fn name(self) -> &'static str {
         match self {
             GroundTruth::Markers => "markers",
             GroundTruth::Loop => "loop",
             GroundTruth::EndPoint => "end-point",
+            GroundTruth::Footprints => "footprints",
         }
     }
 
     /// Start and end are the leading and trailing stand-still (`Loop`, `EndPoint`).
     pub fn stand_still(self) -> bool {
-        self != GroundTruth::Markers
+        matches!(self, GroundTruth::Loop | GroundTruth::EndPoint)
     }
 }
 /// A subject: thresholds and the optional classifier model.
@@ -269,6 +273,13 @@ pub struct TrialSpec {
     /// IMU sample rate \[Hz\] for an IMU file without a time column.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub rate_hz: Option<f64>,
+    /// The footprint file (resolved; footprint ground truth).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub footprints: Option<PathBuf>,
+    /// Footprint ground truth: the causal alignment's heading runs from footprint 0 to
+    /// this footprint (default [`crate::footprints::DEFAULT_ALIGN_FOOTPRINT`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub align_footprint: Option<usize>,
 }
 
 fn is_markers(g: &GroundTruth) -> bool {
@@ -735,8 +746,9 @@ fn parse_trial(
         .or_else(|| d.visits.clone())
         .unwrap_or_else(|| HALLWAY_VISITS.to_vec());
     let end_point = parse_end_point(cx, t, d, ground_truth, &at)?;
+    let (footprints, align_footprint) = parse_footprint_fields(cx, t, d, ground_truth, &at)?;
     let triggers = match (ground_truth, t.layout) {
-        (GroundTruth::Loop | GroundTruth::EndPoint, _) => {
+        (GroundTruth::Loop | GroundTruth::EndPoint | GroundTruth::Footprints, _) => {
             check_loop_trial(cx, t, ground_truth, &at)?;
             None
         }
@@ -747,7 +759,7 @@ fn parse_trial(
     };
     let route_length_m =
         cx.positive(at("route_length_m"), t.route_length_m.or(d.route_length_m))?;
-    if ground_truth == GroundTruth::Markers && t.route_length_m.is_some() {
+    if !ground_truth.stand_still() && t.route_length_m.is_some() {
         return Err(cx.field(
             at("route_length_m"),
             "only for ground_truth = \"loop\" or \"end-point\"",
@@ -777,7 +789,53 @@ fn parse_trial(
         route_length_m: route_length_m.filter(|_| ground_truth.stand_still()),
         end_point,
         rate_hz: cx.positive(at("rate_hz"), t.rate_hz.or(d.rate_hz))?,
+        footprints,
+        align_footprint,
     })
+}
+
+/// The footprint file and heading footprint of a footprint trial; other ground truths
+/// must give neither.
+fn parse_footprint_fields(
+    cx: &Ctx,
+    t: &RawTrial,
+    d: &RawDefaults,
+    gt: GroundTruth,
+    at: &dyn Fn(&str) -> String,
+) -> Result<(Option<PathBuf>, Option<usize>), BenchError> {
+    let align = t.align_footprint.or(d.align_footprint);
+    let align_field = if t.align_footprint.is_some() {
+        at("align_footprint")
+    } else {
+        "defaults.align_footprint".into()
+    };
+    if gt != GroundTruth::Footprints {
+        let why = "only for ground_truth = \"footprints\"";
+        if t.footprints.is_some() {
+            return Err(cx.field(at("footprints"), why));
+        }
+        if align.is_some() {
+            return Err(cx.field(align_field, why));
+        }
+        return Ok((None, None));
+    }
+    let Some(f) = &t.footprints else {
+        return Err(cx.field(
+            at("footprints"),
+            "missing: ground_truth = \"footprints\" needs a footprint CSV (t,x,y[,z]) per trial",
+        ));
+    };
+    if align == Some(0) {
+        return Err(cx.field(
+            align_field,
+            "must be at least 1 (the heading runs from footprint 0 to this footprint)",
+        ));
+    }
+    let file = cx.must_exist(at("footprints"), f)?;
+    Ok((
+        Some(file),
+        Some(align.unwrap_or(crate::footprints::DEFAULT_ALIGN_FOOTPRINT)),
+    ))
 }
 
 /// The end point of an end-point trial (`end_distance_m` and/or `end_offset_m`, the
@@ -874,8 +932,13 @@ fn check_loop_trial(
         Some((k, _)) => Err(cx.field(
             at(k),
             format!(
-                "not used with ground_truth = \"{}\" (start and end are the stand-stills)",
-                gt.name()
+                "not used with ground_truth = \"{}\" ({})",
+                gt.name(),
+                if gt == GroundTruth::Footprints {
+                    "the footprints' times are on the IMU clock"
+                } else {
+                    "start and end are the stand-stills"
+                }
             ),
         )),
         None => Ok(()),

@@ -22,6 +22,7 @@ pub mod campaign;
 pub mod dense;
 pub mod error;
 pub mod external;
+pub mod footprints;
 pub mod loops;
 pub mod manifest;
 pub mod run;

@@ -161,7 +161,7 @@ impl LoopScore {
     /// end-point error or its lower bound (None when this score has no such value).
     pub fn table2_value(&self, metric: Table2Metric) -> Option<f64> {
         match metric {
-            Table2Metric::FurthestPoint => None,
+            Table2Metric::FurthestPoint | Table2Metric::FootprintMean => None,
             Table2Metric::LoopClosure => self.end_point.is_none().then_some(self.loop_closure_m),
             Table2Metric::EndPoint => self.end_point.as_ref().and_then(|e| e.end_error_m),
             Table2Metric::EndDistance => self.end_point.as_ref().map(|e| e.end_error_lower_bound_m),

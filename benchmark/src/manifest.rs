@@ -81,6 +81,8 @@ pub(crate) struct RawDefaults {
     pub end_offset_m: Option<[f64; 2]>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rate_hz: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub align_footprint: Option<usize>,
 }
 
 /// `[[subjects]]`.
@@ -120,6 +122,10 @@ pub(crate) struct RawTrial {
     pub end_offset_m: Option<[f64; 2]>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rate_hz: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub footprints: Option<PathBuf>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub align_footprint: Option<usize>,
 }
 
 /// `[[variants]]`: footmark's own INS (`gamma`, `detector`, `ekf`) or an external
@@ -303,6 +309,8 @@ fn raw_trial(t: &(String, String, Motion, PathBuf, PathBuf)) -> RawTrial {
         end_distance_m: None,
         end_offset_m: None,
         rate_hz: None,
+        footprints: None,
+        align_footprint: None,
     }
 }
 

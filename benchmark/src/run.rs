@@ -3,11 +3,14 @@
 //! estimation, frame alignment, scoring and the tables.
 
 use crate::campaign::{
-    Campaign, DetectorChoice, EkfChoice, GammaChoice, InsVariant, Layout, Motion, TrajectoryClock,
-    TrialSpec, Variant, VariantSource,
+    Campaign, DetectorChoice, EkfChoice, GammaChoice, GroundTruth, InsVariant, Layout, Motion,
+    TrajectoryClock, TrialSpec, Variant, VariantSource,
 };
 use crate::error::BenchError;
 use crate::external::{estimate_offset, read_external};
+use crate::footprints::{
+    read_footprints, score_footprints, stances, Footprint, FootprintScore, Stance,
+};
 use crate::loops::{
     find_loop_window, score_window, table2_alignment, table2_metric, LoopScore, LoopWindow,
     PercentOf,
@@ -75,6 +78,9 @@ pub struct VariantResult {
     /// The clock offset \[s\] added to an external trajectory's times (given or estimated).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub clock_offset_s: Option<f64>,
+    /// Footprint scores (footprint ground truth), one per frame alignment of the campaign.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub footprint_scores: Vec<FootprintScore>,
 }
 
 /// One trial's results.
@@ -189,10 +195,12 @@ pub struct Findings {
 
 /// The `format` of a campaign's results.json.
 pub const RESULTS_FORMAT: &str = "footmark-bench-results";
-/// The results.json format version this library writes. Version 2: Table II has one
-/// error column per variant (`variants`, `errors_m`); version 1 had the three fixed
-/// fields `gamma_walk`, `gamma_run`, `gamma_adapt` (footmark-study reads both).
-pub const RESULTS_VERSION: u32 = 2;
+/// The results.json format version this library writes. Version 3: footprint ground
+/// truth (each variant's `footprint_scores`, Table II `metric = "footprint_mean"`; a
+/// version-2 file is a version-3 file without them). Version 2: Table II has one error
+/// column per variant (`variants`, `errors_m`); version 1 had the three fixed fields
+/// `gamma_walk`, `gamma_run`, `gamma_adapt` (footmark-study reads all three).
+pub const RESULTS_VERSION: u32 = 3;
 
 fn results_format() -> String {
     RESULTS_FORMAT.to_string()
@@ -239,6 +247,8 @@ struct Loaded {
     presses: Vec<f64>,
     /// Visited marker ids and positions (map frame).
     visited: Vec<(u32, Vector3<f64>)>,
+    /// The footprints (footprint ground truth).
+    footprints: Vec<Footprint>,
 }
 
 /// Per-trial data shared by its variants.
@@ -251,6 +261,9 @@ struct Prepared {
     loop_window: Option<LoopWindow>,
     /// Why the trial cannot be scored (no stand-still at the start or end).
     failed: Option<String>,
+    /// Footprint trials: the stances of the campaign's detector with the subject's
+    /// gamma_walk (the stances external trajectories are scored in).
+    stances: Vec<Stance>,
 }
 
 /// A variant's trajectory on one trial.
@@ -260,6 +273,8 @@ struct Run {
     share: Option<f64>,
     /// Offset added to an external trajectory's clock \[s\].
     offset_s: Option<f64>,
+    /// Stances of footmark's INS (its zero-velocity runs, IMU clock).
+    stances: Option<Vec<Stance>>,
 }
 
 fn detector_of(c: DetectorChoice) -> Detector {
@@ -299,14 +314,20 @@ fn load_trial(c: &Campaign, t: &TrialSpec, strict: bool) -> Result<Loaded, Bench
         ..CsvOptions::default()
     };
     match t.layout {
-        Layout::Footmark if t.ground_truth.stand_still() => {
+        Layout::Footmark if t.ground_truth != GroundTruth::Markers => {
             let (log, findings) = read_imu_checked(&t.imu, &csv, strict)
                 .map_err(|e| BenchError::Input(format!("{e} (trial '{}')", t.id)))?;
+            let footprints = match &t.footprints {
+                Some(f) => read_footprints(f)
+                    .map_err(|e| BenchError::Input(format!("{e} (trial '{}')", t.id)))?,
+                None => Vec::new(),
+            };
             Ok(Loaded {
                 log,
                 warnings: text(findings),
                 presses: Vec::new(),
                 visited: Vec::new(),
+                footprints,
             })
         }
         Layout::Footmark => {
@@ -336,6 +357,7 @@ fn load_trial(c: &Campaign, t: &TrialSpec, strict: bool) -> Result<Loaded, Bench
                 warnings: text(findings),
                 presses,
                 visited,
+                footprints: Vec::new(),
             })
         }
         Layout::PyshoeHallway => {
@@ -362,6 +384,7 @@ fn load_trial(c: &Campaign, t: &TrialSpec, strict: bool) -> Result<Loaded, Bench
                 warnings: text(findings),
                 presses,
                 visited,
+                footprints: Vec::new(),
             })
         }
     }
@@ -407,8 +430,8 @@ fn prepare(
             VariantSource::External(_) => None,
         })
         .collect();
-    if t.ground_truth.stand_still() {
-        detectors.push((c.detector, "(stand-still detection)"));
+    if t.ground_truth != GroundTruth::Markers {
+        detectors.push((c.detector, "(stance detection)"));
     }
     let mut statistics = BTreeMap::new();
     for (d, name) in detectors {
@@ -435,6 +458,18 @@ fn prepare(
     } else {
         (None, None)
     };
+    let stances = if t.ground_truth == GroundTruth::Footprints {
+        let stat = &statistics[detector_key(c.detector)];
+        let g = Threshold::Fixed(c.subjects[&t.subject].gamma_walk);
+        let zv = decide(stat, &g).map_err(|e| BenchError::Ins {
+            trial: t.id.clone(),
+            variant: "(stance detection)".into(),
+            msg: e.to_string(),
+        })?;
+        stances(loaded.log.t(), &zv)
+    } else {
+        Vec::new()
+    };
     let schedule = schedule(c, t, &loaded, models)?;
     Ok(Prepared {
         loaded,
@@ -442,6 +477,7 @@ fn prepare(
         schedule,
         loop_window,
         failed,
+        stances,
     })
 }
 
@@ -500,6 +536,7 @@ fn run_variant(c: &Campaign, t: &TrialSpec, p: &Prepared, v: &Variant) -> Result
             traj: read_external(e, &t.id)?,
             share: None,
             offset_s: Some(e.clock_offset_s),
+            stances: None,
         }),
     }
 }
@@ -523,10 +560,14 @@ fn run_ins(
         GammaChoice::Run => Threshold::Fixed(sub.gamma_run),
         GammaChoice::Fixed(g) => Threshold::Fixed(g),
         GammaChoice::Oracle => {
-            if t.ground_truth.stand_still() && t.motion == Motion::RunWalk {
-                return Err(err(
-                    "gamma \"oracle\" needs marker segments: a run/walk loop trial has none".into(),
-                ));
+            if t.ground_truth != GroundTruth::Markers && t.motion == Motion::RunWalk {
+                return Err(err(format!(
+                    "gamma \"oracle\" needs marker segments: a run/walk {} trial has none",
+                    match t.ground_truth {
+                        GroundTruth::Footprints => "footprint",
+                        _ => "loop",
+                    }
+                )));
             }
             if t.layout != Layout::PyshoeHallway && t.clock != ClockMode::Same {
                 return Err(err(
@@ -554,10 +595,13 @@ fn run_ins(
     let zv = decide(stat, &gamma).map_err(|e| err(e.to_string()))?;
     let share = zv.iter().filter(|&&z| z).count() as f64 / zv.len().max(1) as f64;
     let traj = ekf_run(&p.loaded.log, &zv, &ekf_of(v.ekf)).map_err(|e| err(e.to_string()))?;
+    let stances =
+        (t.ground_truth == GroundTruth::Footprints).then(|| stances(p.loaded.log.t(), &zv));
     Ok(Run {
         traj,
         share: Some(share),
         offset_s: None,
+        stances,
     })
 }
 
@@ -707,6 +751,7 @@ pub fn run_loaded(c: &Campaign, opts: &RunOptions) -> Result<CampaignResult, Ben
         trials.push(score_trial(c, t, &prepared[i], per, opts)?);
     }
     let loops = c.ground_truth().stand_still();
+    let feet = c.ground_truth() == GroundTruth::Footprints;
     // a trial that could not be scored at all counts in no table
     let scored: Vec<TrialResult> = trials
         .iter()
@@ -715,6 +760,10 @@ pub fn run_loaded(c: &Campaign, opts: &RunOptions) -> Result<CampaignResult, Ben
         .collect();
     let table2_by_alignment: Vec<Table2> = if loops {
         vec![table2(c, &scored, None)]
+    } else if feet {
+        (0..c.alignments.len())
+            .map(|a| footprint_table2(c, &scored, a))
+            .collect()
     } else {
         (0..c.alignments.len())
             .map(|a| table2(c, &scored, Some(a)))
@@ -788,10 +837,13 @@ fn score_trial(
     }
     let (clock, mode, visits) = match p.loop_window {
         Some(_) => (ClockModel::identity(), ClockMode::Same, Vec::new()),
+        None if t.ground_truth == GroundTruth::Footprints => {
+            (ClockModel::identity(), ClockMode::Same, Vec::new())
+        }
         None => marker_visits(c, t, loaded, &runs)?,
     };
     let step = ((loaded.log.rate_hz() / opts.track_hz).round() as usize).max(1);
-    let svm = svm_window(t, &visits, p.loop_window.as_ref()).and_then(|w| {
+    let svm = svm_window(t, &visits, p.loop_window.as_ref(), &loaded.footprints).and_then(|w| {
         p.schedule
             .as_ref()
             .and_then(|s| svm_accuracy(&loaded.log, &w, t.motion, s))
@@ -809,6 +861,8 @@ fn score_trial(
         path_length,
         step,
         tracks: opts.tracks,
+        footprints: &loaded.footprints,
+        stances: &p.stances,
     };
     let variants = c
         .variants
@@ -846,6 +900,7 @@ fn failed_trial(c: &Campaign, t: &TrialSpec, loaded: &Loaded, why: &str) -> Tria
             track_xy: Vec::new(),
             loop_score: None,
             clock_offset_s: None,
+            footprint_scores: Vec::new(),
         })
         .collect();
     TrialResult {
@@ -876,6 +931,10 @@ struct Scoring<'a> {
     /// Decimation of the kept tracks \[samples\].
     step: usize,
     tracks: bool,
+    /// The footprints (footprint ground truth).
+    footprints: &'a [Footprint],
+    /// The stances external trajectories are scored in (footprint ground truth).
+    stances: &'a [Stance],
 }
 
 impl Scoring<'_> {
@@ -889,6 +948,7 @@ impl Scoring<'_> {
             track_xy: Vec::new(),
             loop_score: None,
             clock_offset_s: None,
+            footprint_scores: Vec::new(),
         };
         let run = match r {
             Ok(run) => run,
@@ -902,6 +962,22 @@ impl Scoring<'_> {
         let external = v.external().map(|e| e.path_for(&self.t.id));
         let scored = match self.loop_window {
             Some(w) => score_loop_variant(&run.traj, w, self.t, external.as_deref()),
+            None if self.t.ground_truth == GroundTruth::Footprints => {
+                match score_footprint_variant(
+                    self.c,
+                    self.t,
+                    &run.traj,
+                    run.stances.as_deref().unwrap_or(self.stances),
+                    self.footprints,
+                    external.as_deref(),
+                ) {
+                    Ok((f, tf)) => {
+                        vr.footprint_scores = f;
+                        Ok((Vec::new(), None, tf))
+                    }
+                    Err(e) => Err(e),
+                }
+            }
             None => score_marker_variant(
                 self.c,
                 &run.traj,
@@ -935,7 +1011,19 @@ impl Scoring<'_> {
 
 /// The span the SVM accuracy is measured on: the marker visits, or for pure loop trials
 /// the loop window (a run/walk loop trial has no segments to compare with).
-fn svm_window(t: &TrialSpec, visits: &[Visit], w: Option<&LoopWindow>) -> Option<Vec<f64>> {
+fn svm_window(
+    t: &TrialSpec,
+    visits: &[Visit],
+    w: Option<&LoopWindow>,
+    fps: &[Footprint],
+) -> Option<Vec<f64>> {
+    if t.ground_truth == GroundTruth::Footprints {
+        return match (t.motion, fps.first(), fps.last()) {
+            (Motion::RunWalk, _, _) => None,
+            (_, Some(a), Some(b)) => Some(vec![a.t_s, b.t_s]),
+            _ => None,
+        };
+    }
     match w {
         None => Some(visits.iter().map(|v| v.t_s).collect()),
         Some(_) if t.motion == Motion::RunWalk => None,
@@ -1029,6 +1117,29 @@ fn score_marker_variant(
     Ok((scores, None, tf))
 }
 
+/// Scores a trajectory at the footprints with every alignment of the campaign; the
+/// transform of the kept track is the first alignment's.
+fn score_footprint_variant(
+    c: &Campaign,
+    t: &TrialSpec,
+    traj: &Trajectory,
+    stances: &[Stance],
+    fps: &[Footprint],
+    external: Option<&Path>,
+) -> Result<(Vec<FootprintScore>, PlanarTransform), String> {
+    let times: Vec<f64> = fps.iter().map(|f| f.t_s).collect();
+    check_covers(traj, &times, external)?;
+    let k = t
+        .align_footprint
+        .unwrap_or(crate::footprints::DEFAULT_ALIGN_FOOTPRINT);
+    let mut out = Vec::new();
+    for &a in &c.alignments {
+        out.push(score_footprints(traj, stances, fps, a, k)?);
+    }
+    let tf = out[0].transform;
+    Ok((out, tf))
+}
+
 fn score_loop_variant(
     traj: &Trajectory,
     w: &LoopWindow,
@@ -1102,6 +1213,62 @@ fn table2(c: &Campaign, trials: &[TrialResult], a: Option<usize>) -> Table2 {
             Some(_) => Table2Metric::FurthestPoint,
             None => loop_metric,
         },
+        variants: c.variants.iter().map(|v| v.name.clone()).collect(),
+        walking: block(Motion::Walking),
+        running: block(Motion::Running),
+        run_walk: block(Motion::RunWalk),
+    }
+}
+
+/// Table II of a footprint campaign with alignment number `a`: the mean over trials of
+/// each trial's mean footprint error.
+fn footprint_table2(c: &Campaign, trials: &[TrialResult], a: usize) -> Table2 {
+    let n = c.variants.len();
+    let block = |m: Motion| {
+        let mut rows = Vec::new();
+        for s in c.subjects.keys() {
+            let ts: Vec<&TrialResult> = trials
+                .iter()
+                .filter(|t| t.motion == m && &t.subject == s)
+                .collect();
+            if ts.is_empty() {
+                continue;
+            }
+            let err = |j: usize| -> Option<f64> {
+                let v: Vec<f64> = ts
+                    .iter()
+                    .filter_map(|t| {
+                        let v = t.variants.get(j)?;
+                        v.footprint_scores.get(a).map(|s| s.mean_error_m)
+                    })
+                    .collect();
+                mean(&v)
+            };
+            let acc: Vec<f64> = ts.iter().filter_map(|t| t.svm_accuracy).collect();
+            rows.push(Table2Row {
+                subject: s.clone(),
+                trials: ts.len(),
+                svm_accuracy: mean(&acc),
+                errors_m: (0..n).map(err).collect(),
+            });
+        }
+        Table2Block::from_rows(rows, n)
+    };
+    let k = c
+        .trials
+        .first()
+        .and_then(|t| t.align_footprint)
+        .unwrap_or(crate::footprints::DEFAULT_ALIGN_FOOTPRINT);
+    let same_k = c.trials.iter().all(|t| t.align_footprint == Some(k));
+    let label = crate::footprints::alignment_label(c.alignments[a], k);
+    Table2 {
+        alignment: if same_k || c.alignments[a] != FrameAlignment::Causal {
+            label
+        } else {
+            "causal (footprint 0 on the first position, heading to each trial's align_footprint)"
+                .into()
+        },
+        metric: Table2Metric::FootprintMean,
         variants: c.variants.iter().map(|v| v.name.clone()).collect(),
         walking: block(Motion::Walking),
         running: block(Motion::Running),
@@ -1244,7 +1411,12 @@ pub fn write_results(r: &CampaignResult, dir: &Path) -> Result<(), BenchError> {
         put(&format!("{stem}.md"), t.to_markdown().as_bytes())?;
         put(&format!("{stem}.tex"), t.to_latex().as_bytes())?;
     }
-    put("trials.csv", trials_csv(r).as_bytes())?;
+    if r.table2.metric == Table2Metric::FootprintMean {
+        put("trials.csv", footprint_trials_csv(r).as_bytes())?;
+        put("footprints.csv", footprints_csv(r).as_bytes())?;
+    } else {
+        put("trials.csv", trials_csv(r).as_bytes())?;
+    }
     if r.table2.metric != Table2Metric::FurthestPoint
         || r.trials.iter().any(|t| t.loop_window.is_some())
     {
@@ -1303,6 +1475,78 @@ fn trials_csv(r: &CampaignResult) -> String {
                     s.loop_closure_m,
                     s.loop_closure_pct,
                 ));
+            }
+        }
+    }
+    csv
+}
+
+/// The columns footprint campaigns add to trials.csv (before `error`).
+pub const FOOTPRINT_TRIALS_COLUMNS: &str = "footprint_mean_m,footprint_rmse_m,footprint_max_m,footprint_final_m,distance_walked_m,footprint_final_pct,footprints,footprints_in_no_stance,extra_stances,";
+
+/// Footprint campaigns: trials.csv with one row per trial, variant and alignment, the
+/// columns of [`trials_csv`] (marker scores empty) and [`FOOTPRINT_TRIALS_COLUMNS`].
+fn footprint_trials_csv(r: &CampaignResult) -> String {
+    let mut csv = format!(
+        "trial,subject,motion,variant,alignment,svm_accuracy_pct,furthest_point_error_m,rmse_m,loop_closure_m,loop_closure_pct,zero_velocity_share,{FOOTPRINT_TRIALS_COLUMNS}error\n"
+    );
+    for t in &r.trials {
+        for v in &t.variants {
+            let acc = t
+                .svm_accuracy
+                .map(|a| format!("{a:.4}"))
+                .unwrap_or_default();
+            let head = format!("{},{},{},{}", t.id, t.subject, t.motion.name(), v.variant);
+            let zv = opt6(v.zero_velocity_share);
+            if v.footprint_scores.is_empty() {
+                let e = csv_text(&v.error.clone().unwrap_or_default());
+                csv.push_str(&format!("{head},,{acc},,,,,{zv},,,,,,,,,,{e}\n"));
+            }
+            for s in &v.footprint_scores {
+                csv.push_str(&format!(
+                    "{head},{},{acc},,,,,{zv},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{},{},{},\n",
+                    alignment_key(s.alignment),
+                    s.mean_error_m,
+                    s.rmse_m,
+                    s.max_error_m,
+                    s.final_error_m,
+                    s.distance_walked_m,
+                    s.final_error_pct,
+                    s.footprints.len(),
+                    s.missed_footprints,
+                    s.extra_stances,
+                ));
+            }
+        }
+    }
+    csv
+}
+
+/// Footprint campaigns: one row per trial, variant, alignment and footprint.
+fn footprints_csv(r: &CampaignResult) -> String {
+    let mut csv = String::from(
+        "trial,variant,alignment,footprint,t_s,x_m,y_m,ins_x_m,ins_y_m,error_m,distance_m,in_stance\n",
+    );
+    for t in &r.trials {
+        for v in &t.variants {
+            for s in &v.footprint_scores {
+                for f in &s.footprints {
+                    csv.push_str(&format!(
+                        "{},{},{},{},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{}\n",
+                        t.id,
+                        v.variant,
+                        alignment_key(s.alignment),
+                        f.index,
+                        f.t_s,
+                        f.p_truth.x,
+                        f.p_truth.y,
+                        f.p_ins.x,
+                        f.p_ins.y,
+                        f.error_m,
+                        f.distance_m,
+                        f.in_stance
+                    ));
+                }
             }
         }
     }

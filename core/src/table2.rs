@@ -88,6 +88,8 @@ pub enum Table2Metric {
     /// The end-distance error \[m\], a lower bound of the end-point error (end-point
     /// campaigns giving only the distance of some end points from the start).
     EndDistance,
+    /// The mean horizontal error \[m\] over a trial's footprints (footprint campaigns).
+    FootprintMean,
 }
 
 impl Table2Metric {
@@ -104,6 +106,7 @@ impl Table2Metric {
             Table2Metric::EndDistance => {
                 "end-distance error (a lower bound of the end-point error)"
             }
+            Table2Metric::FootprintMean => "mean error at the footprints",
         }
     }
 
@@ -114,6 +117,7 @@ impl Table2Metric {
             Table2Metric::LoopClosure => "Loop Closure Error",
             Table2Metric::EndPoint => "End Point Error",
             Table2Metric::EndDistance => "End Distance Error",
+            Table2Metric::FootprintMean => "Mean Footprint Error",
         }
     }
 }
