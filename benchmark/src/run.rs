@@ -119,6 +119,10 @@ pub struct TrialResult {
     /// same reason and it counts in no table.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub error: Option<String>,
+    /// The trial's footprints (footprint ground truth; results.json version 3), also when
+    /// no variant could be scored at them.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub footprints: Vec<Footprint>,
 }
 
 /// Mean loop-closure scores of one variant over the loop trials of one subject and motion.
@@ -884,6 +888,7 @@ fn score_trial(
         warnings: loaded.warnings.clone(),
         loop_window: p.loop_window,
         error: None,
+        footprints: loaded.footprints.clone(),
     })
 }
 
@@ -917,6 +922,7 @@ fn failed_trial(c: &Campaign, t: &TrialSpec, loaded: &Loaded, why: &str) -> Tria
         warnings: loaded.warnings.clone(),
         loop_window: None,
         error: Some(why.to_string()),
+        footprints: loaded.footprints.clone(),
     }
 }
 

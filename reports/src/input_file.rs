@@ -14,9 +14,13 @@ use std::path::Path;
 /// The `format` field of `report-input.json`.
 pub const INPUT_FORMAT: &str = "footmark-report-input";
 
-/// The `format_version` field of the `report-input.json` files this library writes and
-/// reads (files without `format` are version 0 and read as well).
-pub const INPUT_VERSION: u32 = 1;
+/// The `format_version` field of the `report-input.json` files this library writes
+/// (version 2 added `campaigns`); it reads this version, version 1 (the same fields
+/// without `campaigns`) and files without `format` (version 0).
+pub const INPUT_VERSION: u32 = 2;
+
+/// The format versions read.
+pub const INPUT_VERSIONS_READ: [u32; 2] = [1, 2];
 
 /// `report-input.json` as written: the input, its format name and format version.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -57,10 +61,12 @@ pub fn input_version(text: &str) -> Result<u32, String> {
     match (tag.format, tag.format_version) {
         (None | Some(serde_json::Value::Null), _) => Ok(0),
         (Some(serde_json::Value::String(f)), v) if f == INPUT_FORMAT => match v {
-            Some(v) if v.as_u64() == Some(u64::from(INPUT_VERSION)) => Ok(INPUT_VERSION),
-            Some(v) => Err(format!(
-                "`format_version`: {INPUT_FORMAT} version {v} is not supported (this footmark reads version {INPUT_VERSION})"
-            )),
+            Some(v) => match v.as_u64().and_then(|v| u32::try_from(v).ok()) {
+                Some(n) if INPUT_VERSIONS_READ.contains(&n) => Ok(n),
+                _ => Err(format!(
+                    "`format_version`: {INPUT_FORMAT} version {v} is not supported (this footmark reads versions 1 and {INPUT_VERSION})"
+                )),
+            },
             None => Err(format!(
                 "`format_version`: expected the {INPUT_FORMAT} version number"
             )),

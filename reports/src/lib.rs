@@ -12,6 +12,7 @@
 #![warn(missing_docs)]
 
 pub mod armse;
+pub mod campaign;
 pub mod classification;
 pub mod confusion;
 pub mod error;

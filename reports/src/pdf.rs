@@ -341,3 +341,148 @@ fn sort_entry_runs(text: &[u8], out: &mut Vec<u8>) {
         }
     }
 }
+
+/// One character of a PDF page as a reader places it: its page (1-based), text, start
+/// and end x and baseline y \[pt, PDF user space, origin bottom left\] and font size \[pt\].
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlacedChar {
+    /// Page number, 1-based.
+    pub page: u32,
+    /// The character.
+    pub text: String,
+    /// Start of the glyph \[pt\].
+    pub x0: f64,
+    /// End of the glyph (start plus its advance) \[pt\].
+    pub x1: f64,
+    /// Baseline \[pt\].
+    pub y: f64,
+    /// Font size in user space \[pt\].
+    pub size: f64,
+}
+
+/// A page's media box \[pt\]: (left, bottom, right, top).
+pub type MediaBox = (f64, f64, f64, f64);
+
+struct Collect {
+    page: u32,
+    boxes: Vec<(u32, MediaBox)>,
+    chars: Vec<PlacedChar>,
+}
+
+impl pdf_extract::OutputDev for Collect {
+    fn begin_page(
+        &mut self,
+        page_num: u32,
+        media_box: &pdf_extract::MediaBox,
+        _art_box: Option<(f64, f64, f64, f64)>,
+    ) -> Result<(), pdf_extract::OutputError> {
+        self.page = page_num;
+        let b = media_box;
+        self.boxes.push((page_num, (b.llx, b.lly, b.urx, b.ury)));
+        Ok(())
+    }
+    fn end_page(&mut self) -> Result<(), pdf_extract::OutputError> {
+        Ok(())
+    }
+    fn output_character(
+        &mut self,
+        trm: &pdf_extract::Transform,
+        width: f64,
+        _spacing: f64,
+        font_size: f64,
+        char: &str,
+    ) -> Result<(), pdf_extract::OutputError> {
+        let scale = (trm.m11 * trm.m22 - trm.m12 * trm.m21).abs().sqrt();
+        self.chars.push(PlacedChar {
+            page: self.page,
+            text: char.to_string(),
+            x0: trm.m31,
+            x1: trm.m31 + width * font_size * trm.m11,
+            y: trm.m32,
+            size: font_size * scale,
+        });
+        Ok(())
+    }
+    fn begin_word(&mut self) -> Result<(), pdf_extract::OutputError> {
+        Ok(())
+    }
+    fn end_word(&mut self) -> Result<(), pdf_extract::OutputError> {
+        Ok(())
+    }
+    fn end_line(&mut self) -> Result<(), pdf_extract::OutputError> {
+        Ok(())
+    }
+}
+
+/// Every character of a PDF with its position, and each page's media box: what a test
+/// checks to show that no text runs off its page or over other text. `name` names the PDF
+/// in errors.
+pub fn text_positions(
+    name: &str,
+    pdf: &[u8],
+) -> Result<(Vec<(u32, MediaBox)>, Vec<PlacedChar>), ReportError> {
+    let fail = |e: String| ReportError::Pdf {
+        name: name.to_string(),
+        message: format!("reading text positions failed: {e}"),
+    };
+    let doc = pdf_extract::Document::load_mem(pdf).map_err(|e| fail(e.to_string()))?;
+    let mut c = Collect {
+        page: 0,
+        boxes: Vec::new(),
+        chars: Vec::new(),
+    };
+    pdf_extract::output_doc(&doc, &mut c).map_err(|e| fail(e.to_string()))?;
+    Ok((c.boxes, c.chars))
+}
+
+/// The characters of `chars` that lie (partly) outside their page's media box, and the
+/// pairs of characters on one baseline of one page whose glyphs overlap by more than
+/// `tolerance_pt` (text drawn over text), as messages.
+pub fn text_layout_faults(
+    boxes: &[(u32, MediaBox)],
+    chars: &[PlacedChar],
+    tolerance_pt: f64,
+) -> Vec<String> {
+    let mut out = Vec::new();
+    for c in chars.iter().filter(|c| !c.text.trim().is_empty()) {
+        let Some((_, b)) = boxes.iter().find(|(p, _)| *p == c.page) else {
+            out.push(format!(
+                "page {}: '{}' on a page without a media box",
+                c.page, c.text
+            ));
+            continue;
+        };
+        let (lo, hi) = (c.x0.min(c.x1), c.x0.max(c.x1));
+        if lo < b.0 - 0.01 || hi > b.2 + 0.01 || c.y < b.1 || c.y + c.size * 0.75 > b.3 {
+            out.push(format!(
+                "page {}: '{}' at ({:.1}, {:.1}) is outside the page ({:.0} x {:.0} pt)",
+                c.page,
+                c.text,
+                c.x0,
+                c.y,
+                b.2 - b.0,
+                b.3 - b.1
+            ));
+        }
+    }
+    let mut lines: std::collections::BTreeMap<(u32, i64), Vec<&PlacedChar>> =
+        std::collections::BTreeMap::new();
+    for c in chars.iter().filter(|c| !c.text.trim().is_empty()) {
+        lines
+            .entry((c.page, (c.y * 10.0).round() as i64))
+            .or_default()
+            .push(c);
+    }
+    for ((page, _), mut cs) in lines {
+        cs.sort_by(|a, b| a.x0.total_cmp(&b.x0));
+        for w in cs.windows(2) {
+            if w[1].x0 < w[0].x1 - tolerance_pt {
+                out.push(format!(
+                    "page {page}: '{}' at x = {:.1} overlaps '{}' ending at x = {:.1} (y = {:.1})",
+                    w[1].text, w[1].x0, w[0].text, w[0].x1, w[0].y
+                ));
+            }
+        }
+    }
+    out
+}

@@ -59,6 +59,10 @@ pub struct ReportInput {
     /// Motion-capture evaluations (`footmark vicon-eval` runs), per trial: their tables
     /// and the per-trial ARMSE figure.
     pub vicon_eval: Vec<ViconEvalSet>,
+    /// Real studies (benchmark campaigns of every ground truth, dense scorings): per-trial
+    /// track figures, error growth, error CDF, closure bars, per-trial tables and findings
+    /// (added in report-input format version 2).
+    pub campaigns: Vec<crate::campaign::CampaignFigures>,
 }
 
 /// Reads `table2`: a list of [`Table2`]; a row of the former layout is named as such.
@@ -222,6 +226,13 @@ pub fn render_all(input: &ReportInput) -> Result<Rendered, ReportError> {
     for set in &input.vicon_eval {
         tabs.push(tables::vicon_eval_table(set)?);
     }
+    for c in &input.campaigns {
+        let (f, m) = c.render()?;
+        figs.extend(f);
+        missing.extend(m);
+        tabs.push(c.trials_table()?);
+        tabs.extend(c.findings_table());
+    }
     Ok(Rendered {
         figures: figs,
         tables: tabs,
@@ -245,23 +256,10 @@ fn xml(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-/// Wraps `text` into lines of at most `width` characters (words kept whole).
+/// Wraps `text` into lines of at most `width` characters (broken at spaces; a word
+/// longer than a line is broken inside, so that no line runs off the page).
 fn wrap(text: &str, width: usize) -> Vec<String> {
-    let mut lines = Vec::new();
-    let mut cur = String::new();
-    for word in text.split_whitespace() {
-        if !cur.is_empty() && cur.chars().count() + 1 + word.chars().count() > width {
-            lines.push(std::mem::take(&mut cur));
-        }
-        if !cur.is_empty() {
-            cur.push(' ');
-        }
-        cur.push_str(word);
-    }
-    if !cur.is_empty() {
-        lines.push(cur);
-    }
-    lines
+    crate::tables::wrap_chars(text, width)
 }
 
 /// An SVG text block of `width` pt: lines (text, font size, heading), returns (svg, height).
@@ -292,7 +290,7 @@ const PAGE_H: f64 = 842.0;
 const MARGIN: f64 = 48.0;
 const CAPTION_SIZE: f64 = 10.0;
 /// Characters per caption line at [`CAPTION_SIZE`] across the text width.
-const CAPTION_CHARS: usize = 92;
+const CAPTION_CHARS: usize = 82;
 
 fn caption_lines(label: &str, caption: &str) -> Vec<(String, f64, bool)> {
     wrap(&format!("{label}. {caption}"), CAPTION_CHARS)
@@ -301,7 +299,12 @@ fn caption_lines(label: &str, caption: &str) -> Vec<(String, f64, bool)> {
         .collect()
 }
 
-fn header_page(input: &ReportInput, figs: &[Figure], tabs: &[Table], missing: &[String]) -> Page {
+fn header_pages(
+    input: &ReportInput,
+    figs: &[Figure],
+    tabs: &[Table],
+    missing: &[String],
+) -> Vec<Page> {
     let text_w = PAGE_W - 2.0 * MARGIN;
     let mut lines: Vec<(String, f64, bool)> = vec![
         (
@@ -353,19 +356,44 @@ fn header_page(input: &ReportInput, figs: &[Figure], tabs: &[Table], missing: &[
             }
         }
     }
-    let (svg, h) = text_block(text_w, &lines);
-    Page {
-        width_pt: PAGE_W,
-        height_pt: PAGE_H,
-        items: vec![Placed {
-            name: "header".into(),
-            svg,
-            x_pt: MARGIN,
-            y_pt: MARGIN,
-            width_pt: text_w,
-            height_pt: h,
-        }],
+    // as many pages as the lines need
+    let room = PAGE_H - 2.0 * MARGIN;
+    let mut pages = Vec::new();
+    let mut chunk: Vec<(String, f64, bool)> = Vec::new();
+    let mut h = 6.0;
+    for l in lines {
+        let lh = l.1 * 1.35;
+        if h + lh > room && !chunk.is_empty() {
+            pages.push(std::mem::take(&mut chunk));
+            h = 6.0;
+        }
+        h += lh;
+        chunk.push(l);
     }
+    pages.push(chunk);
+    pages
+        .iter()
+        .enumerate()
+        .map(|(k, lines)| {
+            let (svg, h) = text_block(text_w, lines);
+            Page {
+                width_pt: PAGE_W,
+                height_pt: PAGE_H,
+                items: vec![Placed {
+                    name: if k == 0 {
+                        "header".into()
+                    } else {
+                        format!("header part {}", k + 1)
+                    },
+                    svg,
+                    x_pt: MARGIN,
+                    y_pt: MARGIN,
+                    width_pt: text_w,
+                    height_pt: h,
+                }],
+            }
+        })
+        .collect()
 }
 
 /// Lays out the report pages: header, then one page per figure (figure then caption),
@@ -378,7 +406,7 @@ pub fn report_pages(
     missing: &[String],
 ) -> Result<Vec<Page>, ReportError> {
     let text_w = PAGE_W - 2.0 * MARGIN;
-    let mut pages = vec![header_page(input, figs, tabs, missing)];
+    let mut pages = header_pages(input, figs, tabs, missing);
     for (i, f) in figs.iter().enumerate() {
         let (w, h) = crate::pdf::svg_size(r, &f.name, &f.svg)?;
         let scale = (text_w / w).min(560.0 / h);
@@ -412,30 +440,45 @@ pub fn report_pages(
     }
     for t in tabs {
         let (cap, ch) = text_block(text_w, &caption_lines(&t.name, &t.caption));
-        let (tsvg, th) = t.to_svg(text_w);
-        let scale = ((PAGE_H - 2.0 * MARGIN - ch - 10.0) / th).min(1.0);
-        pages.push(Page {
-            width_pt: PAGE_W,
-            height_pt: PAGE_H,
-            items: vec![
-                Placed {
-                    name: format!("{} caption", t.name),
-                    svg: cap,
-                    x_pt: MARGIN,
-                    y_pt: MARGIN,
-                    width_pt: text_w,
-                    height_pt: ch,
-                },
-                Placed {
-                    name: t.name.clone(),
-                    svg: tsvg,
-                    x_pt: MARGIN,
-                    y_pt: MARGIN + ch + 10.0,
-                    width_pt: text_w * scale,
-                    height_pt: th * scale,
-                },
-            ],
-        });
+        let room = PAGE_H - 2.0 * MARGIN - ch - 10.0;
+        let parts = t.to_svg_pages(text_w, room);
+        let n = parts.len();
+        for (k, (tsvg, th)) in parts.into_iter().enumerate() {
+            let (cap, ch) = if k == 0 {
+                (cap.clone(), ch)
+            } else {
+                text_block(
+                    text_w,
+                    &caption_lines(&t.name, &format!("(continued, part {} of {n})", k + 1)),
+                )
+            };
+            pages.push(Page {
+                width_pt: PAGE_W,
+                height_pt: PAGE_H,
+                items: vec![
+                    Placed {
+                        name: format!("{} caption", t.name),
+                        svg: cap,
+                        x_pt: MARGIN,
+                        y_pt: MARGIN,
+                        width_pt: text_w,
+                        height_pt: ch,
+                    },
+                    Placed {
+                        name: if k == 0 {
+                            t.name.clone()
+                        } else {
+                            format!("{} part {}", t.name, k + 1)
+                        },
+                        svg: tsvg,
+                        x_pt: MARGIN,
+                        y_pt: MARGIN + ch + 10.0,
+                        width_pt: text_w,
+                        height_pt: th,
+                    },
+                ],
+            });
+        }
     }
     Ok(pages)
 }

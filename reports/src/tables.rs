@@ -135,39 +135,185 @@ impl Table {
     }
 
     /// The table drawn as an SVG of `width` user units (pt), for the report PDF.
-    /// Returns the SVG and its height.
+    /// Returns the SVG and its height. See [`Table::to_svg_pages`].
     pub fn to_svg(&self, width: f64) -> (String, f64) {
+        self.to_svg_pages(width, f64::INFINITY)
+            .into_iter()
+            .next()
+            .unwrap_or_default()
+    }
+
+    /// The table drawn as SVGs of `width` user units (pt), each at most `max_height` tall
+    /// (the rows split between them, the header repeated): column widths follow their
+    /// content, long headers and cells wrap at word boundaries (a word too long for its
+    /// column is broken), and the font shrinks (to 5 pt at least) only when the columns'
+    /// longest words do not fit the width. Text widths are estimated at 0.62 em per
+    /// character (wider than DejaVu Sans' letters and digits), so no text overlaps its
+    /// neighbour or runs off the table. Returns each part and its height.
+    pub fn to_svg_pages(&self, width: f64, max_height: f64) -> Vec<(String, f64)> {
         let ncol = self.header.len().max(1);
-        let row_h = 18.0;
-        let font = 11.0;
-        let h = row_h * (self.rows.len() + 1) as f64 + 12.0;
-        let colw = width / ncol as f64;
-        let mut s = format!(
-            "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{width}\" height=\"{h}\" viewBox=\"0 0 {width} {h}\">\n<rect width=\"{width}\" height=\"{h}\" fill=\"white\"/>\n"
-        );
+        let cells: Vec<Vec<String>> = self
+            .rows
+            .iter()
+            .map(|r| r.iter().map(Cell::display).collect())
+            .collect();
+        let chars = |t: &str| t.chars().count();
+        let longest_word = |t: &str| t.split_whitespace().map(chars).max().unwrap_or(0);
+        // natural (one line) and least (longest word) widths per column, in characters
+        let mut natural = vec![1usize; ncol];
+        let mut least = vec![1usize; ncol];
+        for j in 0..ncol {
+            let h = self.header.get(j).map(String::as_str).unwrap_or("");
+            natural[j] = natural[j].max(chars(h));
+            least[j] = least[j].max(longest_word(h).min(14));
+            for r in &cells {
+                let c = r.get(j).map(String::as_str).unwrap_or("");
+                natural[j] = natural[j].max(chars(c));
+                least[j] = least[j].max(longest_word(c).min(40));
+            }
+        }
+        const EM: f64 = 0.62;
+        const PAD: f64 = 8.0;
+        let mut font = 10.0f64;
+        let need = |f: f64, w: &[usize]| w.iter().map(|&c| c as f64 * EM * f + PAD).sum::<f64>();
+        if need(font, &least) > width {
+            font = ((width - PAD * ncol as f64) / (least.iter().sum::<usize>() as f64 * EM))
+                .clamp(5.0, font);
+        }
+        let nat_w = need(font, &natural);
+        let least_w = need(font, &least);
+        let colw: Vec<f64> = (0..ncol)
+            .map(|j| {
+                let n = natural[j] as f64 * EM * font + PAD;
+                let l = least[j] as f64 * EM * font + PAD;
+                if nat_w <= width {
+                    n * width / nat_w
+                } else if nat_w > least_w {
+                    l + (n - l) * ((width - least_w).max(0.0) / (nat_w - least_w))
+                } else {
+                    l
+                }
+            })
+            .collect();
+        let fit = |t: &str, w: f64| -> Vec<String> {
+            let max = (((w - PAD) / (EM * font)).floor() as usize).max(1);
+            wrap_chars(t, max)
+        };
+        let line_h = font * 1.3;
+        let head: Vec<Vec<String>> = (0..ncol)
+            .map(|j| {
+                fit(
+                    self.header.get(j).map(String::as_str).unwrap_or(""),
+                    colw[j],
+                )
+            })
+            .collect();
+        let head_h = head.iter().map(Vec::len).max().unwrap_or(1) as f64 * line_h + 6.0;
+        let body: Vec<Vec<Vec<String>>> = cells
+            .iter()
+            .map(|r| {
+                (0..ncol)
+                    .map(|j| fit(r.get(j).map(String::as_str).unwrap_or(""), colw[j]))
+                    .collect()
+            })
+            .collect();
+        let row_hs: Vec<f64> = body
+            .iter()
+            .map(|r| r.iter().map(Vec::len).max().unwrap_or(1) as f64 * line_h + 3.0)
+            .collect();
+        // split the rows into parts that fit max_height
+        let mut parts: Vec<(usize, usize)> = Vec::new();
+        let mut a = 0;
+        while a < body.len() || parts.is_empty() {
+            let mut h = head_h + 6.0;
+            let mut b = a;
+            while b < body.len() && (b == a || h + row_hs[b] <= max_height) {
+                h += row_hs[b];
+                b += 1;
+            }
+            parts.push((a, b));
+            if b == a {
+                break;
+            }
+            a = b;
+        }
+        let x0: Vec<f64> = colw
+            .iter()
+            .scan(0.0, |x, w| {
+                let here = *x;
+                *x += w;
+                Some(here)
+            })
+            .collect();
         let text = |s: &mut String, x: f64, y: f64, t: &str, bold: bool| {
             s.push_str(&format!(
-                "<text x=\"{x:.1}\" y=\"{y:.1}\" font-family=\"sans-serif\" font-size=\"{font}\"{}>{}</text>\n",
+                "<text x=\"{x:.1}\" y=\"{y:.1}\" font-family=\"sans-serif\" font-size=\"{font:.2}\"{}>{}</text>\n",
                 if bold { " fill=\"#1f3a68\"" } else { "" },
                 xml_escape(t)
             ));
         };
-        for (j, hd) in self.header.iter().enumerate() {
-            text(&mut s, 4.0 + colw * j as f64, row_h - 4.0, hd, true);
-        }
-        s.push_str(&format!(
-            "<line x1=\"0\" y1=\"{y:.1}\" x2=\"{width}\" y2=\"{y:.1}\" stroke=\"black\" stroke-width=\"0.8\"/>\n",
-            y = row_h + 1.0
-        ));
-        for (i, row) in self.rows.iter().enumerate() {
-            let y = row_h * (i + 2) as f64 - 2.0;
-            for (j, c) in row.iter().enumerate() {
-                text(&mut s, 4.0 + colw * j as f64, y, &c.display(), false);
-            }
-        }
-        s.push_str("</svg>\n");
-        (s, h)
+        parts
+            .into_iter()
+            .map(|(a, b)| {
+                let h = head_h + 6.0 + row_hs[a..b].iter().sum::<f64>();
+                let mut s = format!(
+                    "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{width}\" height=\"{h:.1}\" viewBox=\"0 0 {width} {h:.1}\">\n<rect width=\"{width}\" height=\"{h:.1}\" fill=\"white\"/>\n"
+                );
+                for (j, lines) in head.iter().enumerate() {
+                    for (k, l) in lines.iter().enumerate() {
+                        text(&mut s, x0[j] + PAD / 2.0, line_h * (k + 1) as f64, l, true);
+                    }
+                }
+                s.push_str(&format!(
+                    "<line x1=\"0\" y1=\"{y:.1}\" x2=\"{width}\" y2=\"{y:.1}\" stroke=\"black\" stroke-width=\"0.8\"/>\n",
+                    y = head_h
+                ));
+                let mut y = head_h;
+                for i in a..b {
+                    for (j, lines) in body[i].iter().enumerate() {
+                        for (k, l) in lines.iter().enumerate() {
+                            text(&mut s, x0[j] + PAD / 2.0, y + line_h * (k + 1) as f64, l, false);
+                        }
+                    }
+                    y += row_hs[i];
+                }
+                s.push_str("</svg>\n");
+                (s, h)
+            })
+            .collect()
     }
+}
+
+/// `text` in lines of at most `max` characters, broken at spaces; a word longer than
+/// `max` is broken inside.
+pub(crate) fn wrap_chars(text: &str, max: usize) -> Vec<String> {
+    let mut lines = Vec::new();
+    let mut cur = String::new();
+    for word in text.split_whitespace() {
+        let mut w: Vec<char> = word.chars().collect();
+        while w.len() > max {
+            if !cur.is_empty() {
+                lines.push(std::mem::take(&mut cur));
+            }
+            lines.push(w[..max].iter().collect());
+            w.drain(..max);
+        }
+        let w: String = w.into_iter().collect();
+        if w.is_empty() {
+            continue;
+        }
+        if !cur.is_empty() && cur.chars().count() + 1 + w.chars().count() > max {
+            lines.push(std::mem::take(&mut cur));
+        }
+        if !cur.is_empty() {
+            cur.push(' ');
+        }
+        cur.push_str(&w);
+    }
+    if !cur.is_empty() || lines.is_empty() {
+        lines.push(cur);
+    }
+    lines
 }
 
 fn mean(v: &[f64]) -> Option<f64> {
@@ -217,6 +363,7 @@ pub fn table2_name(t: &Table2) -> &'static str {
         Table2Metric::LoopClosure => "table2_loop_closure_error",
         Table2Metric::EndPoint => "table2_end_point_error",
         Table2Metric::EndDistance => "table2_end_distance_error",
+        Table2Metric::FootprintMean => "table2_footprint_mean_error",
     }
 }
 
@@ -291,6 +438,7 @@ pub fn table2_errors(t: &Table2) -> Result<Table, ReportError> {
             "end-distance error (a lower bound of the end-point error)",
             "end-distance error",
         ),
+        Table2Metric::FootprintMean => ("mean error at the footprints", "footprint error"),
     };
     let phrases: Vec<String> = t.variants.iter().map(|v| variant_phrase(v)).collect();
     let mut header: Vec<String> = vec!["Trial".into(), "Subject".into(), "SVM accuracy [%]".into()];

@@ -52,12 +52,16 @@ fn another_format_or_version_is_an_error_naming_the_file_and_the_field() {
         )
     );
     v["format"] = INPUT_FORMAT.into();
-    v["format_version"] = 2.into();
+    // version 1 (before `campaigns`) is still read
+    v["format_version"] = 1.into();
+    std::fs::write(&p, v.to_string()).unwrap();
+    assert!(read_input(&p).unwrap().campaigns.is_empty());
+    v["format_version"] = 3.into();
     std::fs::write(&p, v.to_string()).unwrap();
     assert_eq!(
         read_input(&p).unwrap_err().to_string(),
         format!(
-            "{}: `format_version`: footmark-report-input version 2 is not supported (this footmark reads version 1)",
+            "{}: `format_version`: footmark-report-input version 3 is not supported (this footmark reads versions 1 and 2)",
             p.display()
         )
     );

@@ -138,9 +138,18 @@ impl Gathered {
             ResultFile::Bench(r) => {
                 // the demo's results folder holds Table II in report-input.json and bench.json
                 if !self.input.table2.contains(&r.table2) {
-                    self.input.table2.push(r.table2);
+                    self.input.table2.push(r.table2.clone());
                 }
-                vec!["Table II"]
+                let figs = crate::study_figures::campaign_figures(&r);
+                if self.input.campaigns.iter().any(|c| c == &figs) {
+                    vec!["Table II"]
+                } else {
+                    self.input.campaigns.push(figs);
+                    vec![
+                        "Table II",
+                        "campaign figures, per-trial scores and findings",
+                    ]
+                }
             }
             ResultFile::Train(_) => Vec::new(),
         })

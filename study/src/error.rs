@@ -128,8 +128,8 @@ pub enum StudyError {
         supported: u32,
     },
     /// A campaign result file (`footmark-bench-results`) of a version this library does
-    /// not read (it reads version 1, upgraded on reading, and `newest`).
-    #[error("{}: `version`: {format} version {version} is not supported (this footmark reads versions 1 and {newest})", path.display())]
+    /// not read (it reads version 1, upgraded on reading, version 2 and `newest`).
+    #[error("{}: `version`: {format} version {version} is not supported (this footmark reads versions 1 to {newest})", path.display())]
     UnsupportedBenchVersion {
         /// The file.
         path: PathBuf,

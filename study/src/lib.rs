@@ -35,6 +35,7 @@ pub mod inputs;
 pub mod results;
 pub mod run_summaries;
 pub mod simulate;
+pub mod study_figures;
 pub mod summaries;
 pub mod table1;
 pub mod train;

@@ -95,7 +95,8 @@ fn parse<T: ResultFormat>(
     })
 }
 
-/// A campaign result: the current version, or version 1 (Table II with the three fixed
+/// A campaign result: the current version, version 2 (the same fields without footprint
+/// scores), or version 1 (Table II with the three fixed
 /// columns `gamma_walk`, `gamma_run`, `gamma_adapt`), read as the current version with
 /// those three variants as its columns.
 fn parse_bench(
@@ -106,6 +107,14 @@ fn parse_bench(
     const FORMAT: &str = CampaignResult::FORMAT;
     match version.and_then(serde_json::Value::as_u64) {
         Some(1) => {}
+        // version 3 added optional fields only (footprint ground truth)
+        Some(2) => {
+            return serde_json::from_str(text).map_err(|source| StudyError::InvalidResult {
+                path: path.to_path_buf(),
+                format: FORMAT,
+                source,
+            })
+        }
         Some(v) if v != u64::from(CampaignResult::VERSION) => {
             return Err(StudyError::UnsupportedBenchVersion {
                 path: path.to_path_buf(),

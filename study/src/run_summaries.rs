@@ -207,3 +207,30 @@ pub fn failed(r: &CampaignResult) -> Vec<String> {
         })
         .collect()
 }
+
+/// `footmark footprints --json` (format `footmark-footprints`): the footprints found in a
+/// dense truth, one per stance of the truth's own foot speed.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FootprintsSummary {
+    /// `footmark-footprints`.
+    pub format: String,
+    /// Format version.
+    pub version: u32,
+    /// The dense truth read.
+    pub truth: String,
+    /// The footprint CSV written (`t,x,y,z`).
+    pub out: String,
+    /// Truth samples read.
+    pub samples: usize,
+    /// Footprints found.
+    pub footprints: usize,
+    /// Foot-speed threshold of a stance \[m/s\].
+    pub speed_threshold_mps: f64,
+    /// Shortest stance kept \[s\].
+    pub min_stance_s: f64,
+    /// Median interval between footprints \[s\] (None with fewer than 2).
+    pub median_interval_s: Option<f64>,
+    /// Horizontal distance walked along the footprints \[m\].
+    pub distance_walked_m: f64,
+}
+crate::summaries::summary_format!(FootprintsSummary, "footmark-footprints");

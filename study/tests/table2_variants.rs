@@ -157,7 +157,7 @@ fn an_external_variant_is_a_column_of_every_table_ii_and_a_panel_of_the_figure()
     // results.json of version 1 (three fixed columns) is read as those three columns
     let mut v: Value =
         serde_json::from_slice(&std::fs::read(out.join("results.json")).unwrap()).unwrap();
-    assert_eq!(v["version"], 2);
+    assert_eq!(v["version"], 3);
     v["version"] = 1.into();
     v["table2"] = table2_v1(&v["table2"]);
     let by: Vec<Value> = (v["table2_by_alignment"].as_array().unwrap().iter())
@@ -169,7 +169,7 @@ fn an_external_variant_is_a_column_of_every_table_ii_and_a_panel_of_the_figure()
     let Some(ResultFile::Bench(back)) = read_result(&old).unwrap() else {
         panic!("version 1 not read as a campaign result");
     };
-    assert_eq!(back.version, 2);
+    assert_eq!(back.version, 3);
     let t = &back.table2;
     assert_eq!(t.variants, ["gamma_walk", "gamma_run", "gamma_adapt"]);
     for ((_, a), (_, b)) in t.blocks().into_iter().zip(r.table2.blocks()) {
@@ -184,7 +184,7 @@ fn an_external_variant_is_a_column_of_every_table_ii_and_a_panel_of_the_figure()
     std::fs::write(&old, serde_json::to_vec(&v).unwrap()).unwrap();
     let e = format!("{:#}", read_result(&old).unwrap_err());
     assert!(
-        e.contains("version 7 is not supported (this footmark reads versions 1 and 2)"),
+        e.contains("version 7 is not supported (this footmark reads versions 1 to 3)"),
         "{e}"
     );
 }

@@ -110,6 +110,7 @@ pub fn input() -> ReportInput {
         notes: vec![],
         table1: vec![],
         vicon_eval: vicon_sets(),
+        campaigns: Vec::new(),
         hallway: Some(HallwayFigure {
             trial: "subject 1, run/walk".into(),
             markers: markers(),
