@@ -53,6 +53,8 @@ enum Command {
     Demo(cmd::demo::Args),
     /// One trajectory (TUM, CSV, pyshoe .mat) against a dense truth or a marker map: APE, ARMSE, drift per 10 m
     Score(cmd::score::Args),
+    /// Footprints (one per stance of the foot) from a dense truth: the footprint CSV of a campaign
+    Footprints(cmd::footprints::Args),
     /// Hallway benchmark of a campaign manifest: trigger and frame alignment, furthest-point error, Table II
     Bench(cmd::bench::Args),
     /// Printable AprilTag (tag36h11) sheets, SVG and PDF at true size (runs footmark-vision)
@@ -87,6 +89,7 @@ fn main() -> ExitCode {
         Command::Demo(a) => cmd::demo::run(a),
         Command::Bench(a) => cmd::bench::run(a),
         Command::Score(a) => cmd::score::run(a),
+        Command::Footprints(a) => cmd::footprints::run(a),
     };
     exit(result.map(|()| ExitCode::SUCCESS))
 }

@@ -5,6 +5,7 @@ pub mod classify;
 pub mod common;
 pub mod demo;
 pub mod detect;
+pub mod footprints;
 pub mod info;
 pub mod ins;
 pub mod points;

@@ -96,11 +96,11 @@ pub struct Args {
     pub json: bool,
 }
 
-fn parse_format(s: &str) -> Result<TrajInFormat, String> {
+pub(crate) fn parse_format(s: &str) -> Result<TrajInFormat, String> {
     TrajInFormat::parse(s).ok_or_else(|| format!("'{s}': expected tum, csv or mat"))
 }
 
-fn parse_frame(s: &str) -> Result<TrajFrame, String> {
+pub(crate) fn parse_frame(s: &str) -> Result<TrajFrame, String> {
     TrajFrame::parse(s).ok_or_else(|| format!("'{s}': expected z-up, z-down or pyshoe"))
 }
 
