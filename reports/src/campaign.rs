@@ -105,6 +105,9 @@ fn colour(names: &[String], j: usize) -> RGBColor {
     }
 }
 
+/// One trial's closure bars: its id and, per variant, the value (None: not scored).
+pub type BarRow = (String, Vec<Option<f64>>);
+
 /// A file-name-safe form of `s`: letters, digits, `-` and `_`; others become `_`.
 pub fn slug(s: &str) -> String {
     s.chars()
@@ -365,7 +368,7 @@ impl CampaignFigures {
 
     /// The closure bars' values: per trial with a closure, per variant, the value (% of
     /// the route when every closure has one, else metres) and whether it is a percentage.
-    pub fn bar_data(&self) -> (Vec<(String, Vec<Option<f64>>)>, bool) {
+    pub fn bar_data(&self) -> (Vec<BarRow>, bool) {
         let rows: Vec<&StudyTrial> = self
             .trials
             .iter()

@@ -363,6 +363,9 @@ pub struct PlacedChar {
 /// A page's media box \[pt\]: (left, bottom, right, top).
 pub type MediaBox = (f64, f64, f64, f64);
 
+/// The media box of each page (by page number) and every placed character of a PDF.
+pub type PdfText = (Vec<(u32, MediaBox)>, Vec<PlacedChar>);
+
 struct Collect {
     page: u32,
     boxes: Vec<(u32, MediaBox)>,
@@ -417,10 +420,7 @@ impl pdf_extract::OutputDev for Collect {
 /// Every character of a PDF with its position, and each page's media box: what a test
 /// checks to show that no text runs off its page or over other text. `name` names the PDF
 /// in errors.
-pub fn text_positions(
-    name: &str,
-    pdf: &[u8],
-) -> Result<(Vec<(u32, MediaBox)>, Vec<PlacedChar>), ReportError> {
+pub fn text_positions(name: &str, pdf: &[u8]) -> Result<PdfText, ReportError> {
     let fail = |e: String| ReportError::Pdf {
         name: name.to_string(),
         message: format!("reading text positions failed: {e}"),
