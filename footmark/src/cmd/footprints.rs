@@ -86,13 +86,13 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     if a.json {
         print_json(&serde_json::to_value(&s)?)
     } else {
-        println!(
+        outln!(
             "{} footprints over {:.1} m walked (median interval {:.2} s): {}",
             s.footprints,
             s.distance_walked_m,
             s.median_interval_s.unwrap_or(f64::NAN),
             a.out.display()
-        );
+        )?;
         Ok(())
     }
 }
