@@ -356,12 +356,14 @@ pub type MediaBox = (f64, f64, f64, f64);
 /// The media box of each page (by page number) and every placed character of a PDF.
 pub type PdfText = (Vec<(u32, MediaBox)>, Vec<PlacedChar>);
 
+#[cfg(feature = "pdf-text")]
 struct Collect {
     page: u32,
     boxes: Vec<(u32, MediaBox)>,
     chars: Vec<PlacedChar>,
 }
 
+#[cfg(feature = "pdf-text")]
 impl pdf_extract::OutputDev for Collect {
     fn begin_page(
         &mut self,
@@ -409,7 +411,8 @@ impl pdf_extract::OutputDev for Collect {
 
 /// Every character of a PDF with its position, and each page's media box: what a test
 /// checks to show that no text runs off its page or over other text. `name` names the PDF
-/// in errors.
+/// in errors. Feature `pdf-text` (pdf-extract; off in the release build, on for tests).
+#[cfg(feature = "pdf-text")]
 pub fn text_positions(name: &str, pdf: &[u8]) -> Result<PdfText, ReportError> {
     let fail = |e: String| ReportError::Pdf {
         name: name.to_string(),
