@@ -1403,3 +1403,33 @@ fn loops_csv(r: &CampaignResult) -> String {
     }
     csv
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A finding computed from no data is "not measured", never `false`.
+    #[test]
+    fn findings_without_data_are_not_measured() {
+        let none = Findings {
+            run_walk_m: [Some(1.0), None, Some(0.5)],
+            adaptive_beats_fixed_on_run_walk: false,
+            running_m: [None, None],
+            walk_threshold_fails_on_running: false,
+        };
+        assert_eq!(none.adaptive_beats(), None);
+        assert_eq!(none.walk_fails(), None);
+        assert_eq!(
+            verdict_text(none.adaptive_beats(), "no data"),
+            "not measured (no data)"
+        );
+        let some = Findings {
+            run_walk_m: [Some(1.0), Some(2.0), Some(0.5)],
+            adaptive_beats_fixed_on_run_walk: true,
+            running_m: [Some(3.0), Some(1.0)],
+            walk_threshold_fails_on_running: true,
+        };
+        assert_eq!(some.adaptive_beats(), Some(true));
+        assert_eq!(verdict_text(some.walk_fails(), "no data"), "true");
+    }
+}
