@@ -587,10 +587,10 @@ pub fn evaluate(c: &ViconEvalConfig, inputs: &dyn Inputs) -> Result<ViconEvalRes
     }
     let n = trials.len() as f64;
     let mean = |g: fn(&ViconTrial) -> f64| trials.iter().map(g).sum::<f64>() / n;
-    let pyshoe_mean_armse_2d = trials
-        .iter()
-        .all(|t| t.pyshoe_armse_2d.is_some())
-        .then(|| trials.iter().filter_map(|t| t.pyshoe_armse_2d).sum::<f64>() / n);
+    // only when the reference lists exactly the folder's scored trials (not a larger set)
+    let pyshoe_mean_armse_2d = (refs.len() == trials.len()
+        && trials.iter().all(|t| t.pyshoe_armse_2d.is_some()))
+    .then(|| trials.iter().filter_map(|t| t.pyshoe_armse_2d).sum::<f64>() / n);
     Ok(ViconEvalResult {
         format: ViconEvalResult::FORMAT.into(),
         version: ViconEvalResult::VERSION,
