@@ -514,6 +514,8 @@ fn fuzz_streamed_csv_reader() {
             "{block:?}"
         );
     }
+}
+
 #[test]
 fn fuzz_bag_readers() {
     // a real trial's first 2 s as a ROS 2 bag (MCAP, zstd chunks), and a footmark

@@ -62,7 +62,11 @@ fn print_topics(topics: &[footmark_io::TopicInfo]) -> anyhow::Result<()> {
     for t in topics {
         outln!(
             "    {:<28} {:<32} {:>8} msgs  {:>9.3} Hz  {:>9.3} s",
-            t.topic, t.type_name, t.count, t.rate_hz, t.span_s
+            t.topic,
+            t.type_name,
+            t.count,
+            t.rate_hz,
+            t.span_s
         )?;
     }
     Ok(())
