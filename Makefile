@@ -12,10 +12,10 @@ demo: deps
 
 test: deps
 	$(CARGO) fmt --all --check
-	# dependency policy, offline: crates.io sources only, permissive licences (listed in
-	# docs/dependencies.md), no crate twice without a reason
-	python3 scripts/check_deps.py
 	$(CARGO) clippy --workspace --all-targets --all-features -- -D warnings
+	# dependency policy, offline (after clippy has fetched every crate): crates.io sources
+	# only, permissive licences (listed in docs/dependencies.md), no crate twice without a reason
+	python3 scripts/check_deps.py
 	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --workspace --no-deps --all-features
 	# the EKF alone (no readers, classifier, rand or rayon) keeps building
 	$(CARGO) clippy -p footmark-ins --no-default-features --lib -- -D warnings
