@@ -116,20 +116,32 @@ def host_triple():
     sys.exit(2)
 
 
+def cargo(args, what):
+    """`cargo ARGS --offline`; when a crate is not on this machine yet (a fresh machine that
+    has not built everything), the same without --offline, said on stderr."""
+    for extra in (["--offline"], []):
+        try:
+            return subprocess.run(["cargo", *args, *extra], cwd=ROOT, check=True,
+                                  capture_output=True, text=True).stdout
+        except OSError as e:
+            print(f"check_deps: {what} failed: {e}", file=sys.stderr)
+            sys.exit(2)
+        except subprocess.CalledProcessError as e:
+            if extra and ("offline" in e.stderr or "download" in e.stderr):
+                print(f"check_deps: {what}: crates missing offline, fetching them",
+                      file=sys.stderr)
+                continue
+            print(f"check_deps: {what} failed: {e.stderr.strip()}", file=sys.stderr)
+            sys.exit(2)
+    sys.exit(2)
+
+
 def built_packages():
     """(name, version) of every crate this machine compiles for the workspace with all
     features, tests and benches: cargo tree resolves features as a build does (cargo
     metadata's resolve also holds optional dependencies no feature turns on)."""
-    try:
-        out = subprocess.run(
-            ["cargo", "tree", "--workspace", "--all-features", "--offline",
-             "-e", "normal,build,dev", "--prefix", "none", "--format", "{p}"],
-            cwd=ROOT, check=True, capture_output=True, text=True,
-        ).stdout
-    except (OSError, subprocess.CalledProcessError) as e:
-        err = getattr(e, "stderr", "") or str(e)
-        print(f"check_deps: cargo tree failed: {err.strip()}", file=sys.stderr)
-        sys.exit(2)
+    out = cargo(["tree", "--workspace", "--all-features", "-e", "normal,build,dev",
+                 "--prefix", "none", "--format", "{p}"], "cargo tree")
     built = set()
     for line in out.splitlines():
         parts = line.split()
@@ -139,16 +151,8 @@ def built_packages():
 
 
 def metadata():
-    try:
-        out = subprocess.run(
-            ["cargo", "metadata", "--format-version", "1", "--all-features", "--offline",
-             "--filter-platform", host_triple()],
-            cwd=ROOT, check=True, capture_output=True, text=True,
-        ).stdout
-    except (OSError, subprocess.CalledProcessError) as e:
-        err = getattr(e, "stderr", "") or str(e)
-        print(f"check_deps: cargo metadata failed: {err.strip()}", file=sys.stderr)
-        sys.exit(2)
+    out = cargo(["metadata", "--format-version", "1", "--all-features",
+                 "--filter-platform", host_triple()], "cargo metadata")
     return json.loads(out)
 
 
