@@ -998,3 +998,281 @@ fn a_model_with_an_impossible_rho_is_refused() {
     );
     let _ = shared();
 }
+
+// ---- gaps closed (notes/30.md) -------------------------------------------------------
+
+fn photo() -> PathBuf {
+    shared().join("data/apriltag-photos/33369213973_9d9bb4cc96_c.jpg")
+}
+
+/// The simulated hallway campaign cut to its first trial (s1_walk_1): no running and no
+/// run/walk trial. Returns the manifest.
+fn one_walk_campaign(dir: &Path) -> PathBuf {
+    common::simulate_hallway(dir);
+    let manifest = dir.join("campaign/campaign.toml");
+    let text = std::fs::read_to_string(&manifest).unwrap();
+    let first = text.find("[[trials]]").unwrap();
+    let second = text[first + 1..]
+        .find("[[trials]]")
+        .map_or(text.len(), |k| first + 1 + k);
+    std::fs::write(&manifest, &text[..second]).unwrap();
+    manifest
+}
+
+/// Output onto /dev/full of `cmd`: rc 1, the stdout error, no panic.
+fn full_disk(name: &str, cmd: &mut Command) {
+    let full = std::fs::OpenOptions::new()
+        .write(true)
+        .open("/dev/full")
+        .unwrap();
+    let out = cmd.stdout(full).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{name}: {:?} {err}", out.status);
+    assert!(!err.contains("panicked"), "{name}: {err}");
+    assert!(
+        err.contains("footmark: error: writing to stdout: No space left on device"),
+        "{name}: {err}"
+    );
+}
+
+/// The text commands not in `text_output_to_a_full_disk_is_an_error_not_a_panic`:
+/// train, classify, vicon-eval, bench, report and detect-tags.
+#[test]
+fn the_other_text_commands_on_a_full_disk_are_an_error_not_a_panic() {
+    let d = tempfile::tempdir().unwrap();
+    let sim = d.path().join("sim");
+    let manifest = one_walk_campaign(&sim);
+    let trials = sim.join("campaign/trials");
+    full_disk(
+        "train",
+        footmark()
+            .args(["train", "--folds", "0", "--windows", "60"])
+            .arg("--class")
+            .arg(format!("walk={}", trials.join("s1_walk_1.csv").display()))
+            .arg("--class")
+            .arg(format!("run={}", trials.join("s1_run_1.csv").display()))
+            .arg("--out")
+            .arg(d.path().join("m.json")),
+    );
+    full_disk(
+        "classify",
+        footmark()
+            .arg("classify")
+            .arg(sim.join("campaign/models/subject1.json"))
+            .arg(trials.join("s1_walk_1.csv")),
+    );
+    let vicon = d.path().join("vicon");
+    std::fs::create_dir(&vicon).unwrap();
+    std::fs::copy(trial(), vicon.join("2017-11-22-11-22-03.mat")).unwrap();
+    full_disk(
+        "vicon-eval",
+        footmark()
+            .arg("vicon-eval")
+            .arg(&vicon)
+            .args(["--zv", "stored"]),
+    );
+    let bench = d.path().join("bench");
+    full_disk(
+        "bench",
+        footmark()
+            .arg("bench")
+            .arg(&manifest)
+            .arg("--out")
+            .arg(&bench),
+    );
+    // bench wrote its results before its text: report reads them
+    full_disk(
+        "report",
+        footmark()
+            .arg("report")
+            .arg(&bench)
+            .arg("--out")
+            .arg(d.path().join("report")),
+    );
+    full_disk(
+        "detect-tags",
+        footmark_vision().arg("detect-tags").arg(photo()),
+    );
+}
+
+/// bench on a campaign with no running and no run/walk trial: both findings are "not
+/// measured", never "false".
+#[test]
+fn bench_text_without_run_or_run_walk_trials_says_not_measured() {
+    let d = tempfile::tempdir().unwrap();
+    let manifest = one_walk_campaign(&d.path().join("sim"));
+    let out = run_ok(
+        footmark()
+            .arg("bench")
+            .arg(&manifest)
+            .arg("--out")
+            .arg(d.path().join("bench")),
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        text.contains("adaptive beats both fixed thresholds on run/walk: not measured (no run/walk mean of gamma_walk, gamma_run and gamma_adapt)"),
+        "{text}"
+    );
+    assert!(
+        text.contains("fixed walking threshold fails on running:        not measured (no running mean of gamma_walk and gamma_run)"),
+        "{text}"
+    );
+    assert!(!text.contains("false"), "{text}");
+}
+
+/// bench with an external trajectory in ms, or with a 55 s gap inside: the variant
+/// fails with the reader's message naming the file, and Table II has no number for it.
+#[test]
+fn bench_refuses_an_external_trajectory_in_ms_or_with_a_long_gap() {
+    let d = tempfile::tempdir().unwrap();
+    let manifest = one_walk_campaign(&d.path().join("sim"));
+    let camp = manifest.parent().unwrap().to_path_buf();
+    let est = camp.join("est");
+    std::fs::create_dir(&est).unwrap();
+    let good = est.join("good.csv");
+    run_ok(
+        footmark()
+            .arg("ins")
+            .arg(camp.join("trials/s1_walk_1.csv"))
+            .arg("--out")
+            .arg(&good),
+    );
+    let text = std::fs::read_to_string(&good).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap();
+    let rows: Vec<&str> = lines.collect();
+    let n = rows.len();
+    let retime = |name: &str, f: &dyn Fn(usize, f64) -> f64| {
+        let mut s = format!("{header}\n");
+        for (i, r) in rows.iter().enumerate() {
+            let (t, rest) = r.split_once(',').unwrap();
+            s.push_str(&format!("{},{rest}\n", f(i, t.parse().unwrap())));
+        }
+        std::fs::write(est.join(name), s).unwrap();
+    };
+    retime("s1_walk_1-ms.csv", &|_, t| t * 1000.0);
+    retime("s1_walk_1-gap.csv", &|i, t| {
+        if i > n / 2 {
+            t + 55.0
+        } else {
+            t
+        }
+    });
+    let base = std::fs::read_to_string(&manifest).unwrap();
+    for (kind, want) in [
+        (
+            "ms",
+            "s1_walk_1-ms.csv: column 't': median sample period 7.99",
+        ),
+        (
+            "gap",
+            "s1_walk_1-gap.csv: line 9508: column 't': a gap of 55.0",
+        ),
+    ] {
+        let m = camp.join(format!("{kind}.toml"));
+        std::fs::write(
+            &m,
+            format!(
+                "{base}\n[[variants]]\nname = \"gamma_walk\"\ngamma = \"walk\"\n\n[[variants]]\nname = \"ext\"\ntrajectory = \"est/{{trial}}-{kind}.csv\"\n"
+            ),
+        )
+        .unwrap();
+        let out = run_ok(
+            footmark()
+                .arg("bench")
+                .arg(&m)
+                .arg("--out")
+                .arg(d.path().join(format!("bench-{kind}"))),
+        );
+        let stdout = String::from_utf8(out.stdout).unwrap();
+        let stderr = String::from_utf8(out.stderr).unwrap();
+        assert!(
+            stderr.contains("footmark bench: s1_walk_1 ext: ") && stderr.contains(want),
+            "{kind}: {stderr}"
+        );
+        if kind == "ms" {
+            assert!(
+                stderr.contains("(time stamps in ms? store them in s)"),
+                "{stderr}"
+            );
+        } else {
+            assert!(stderr.contains("split the file"), "{stderr}");
+        }
+        // Table II: gamma_walk scored, the external column has no number
+        assert!(
+            stdout.contains("| Trial | Subject | SVM accuracy (%) | gamma_walk | ext |"),
+            "{stdout}"
+        );
+        let walking = stdout
+            .lines()
+            .find(|l| l.starts_with("| Walking | 1 |"))
+            .unwrap();
+        assert!(walking.ends_with("| - |"), "{kind}: {walking}");
+        assert!(
+            stdout.contains("|  | Mean |") && stdout.contains("| **-** |"),
+            "{stdout}"
+        );
+    }
+}
+
+/// An int16 `imu` (hand-written level-5 file: write_mat has no int16) is refused.
+#[test]
+fn int16_imu_in_a_mat_is_refused() {
+    fn sub(out: &mut Vec<u8>, dtype: u32, data: &[u8]) {
+        out.extend_from_slice(&dtype.to_le_bytes());
+        out.extend_from_slice(&(data.len() as u32).to_le_bytes());
+        out.extend_from_slice(data);
+        while !out.len().is_multiple_of(8) {
+            out.push(0);
+        }
+    }
+    fn array(
+        buf: &mut Vec<u8>,
+        name: &str,
+        class: u32,
+        rows: i32,
+        cols: i32,
+        dtype: u32,
+        payload: &[u8],
+    ) {
+        let mut body = Vec::new();
+        sub(
+            &mut body,
+            6,
+            &[class.to_le_bytes(), 0u32.to_le_bytes()].concat(),
+        );
+        sub(
+            &mut body,
+            5,
+            &[rows.to_le_bytes(), cols.to_le_bytes()].concat(),
+        );
+        sub(&mut body, 1, name.as_bytes());
+        sub(&mut body, dtype, payload);
+        buf.extend_from_slice(&14u32.to_le_bytes());
+        buf.extend_from_slice(&(body.len() as u32).to_le_bytes());
+        buf.extend_from_slice(&body);
+    }
+    let n = 400usize;
+    let mut buf = b"MATLAB 5.0 MAT-file, Platform: test".to_vec();
+    buf.resize(116, b' ');
+    buf.extend_from_slice(&[0u8; 8]);
+    buf.extend_from_slice(&0x0100u16.to_le_bytes());
+    buf.extend_from_slice(b"IM");
+    let imu: Vec<u8> = (0..6 * n)
+        .flat_map(|k| (if k / n == 2 { -981i16 } else { 1 }).to_le_bytes())
+        .collect();
+    // mxINT16_CLASS = 10, miINT16 = 3
+    array(&mut buf, "imu", 10, n as i32, 6, 3, &imu);
+    let ts: Vec<u8> = (0..n)
+        .flat_map(|i| (i as f64 * 0.005).to_le_bytes())
+        .collect();
+    array(&mut buf, "ts", 6, 1, n as i32, 9, &ts);
+    let d = tempfile::tempdir().unwrap();
+    let p = d.path().join("int16.mat");
+    std::fs::write(&p, buf).unwrap();
+    let err = run_err(footmark().arg("info").arg(&p));
+    assert!(
+        err.contains(&format!("{}: field 'imu': is an int16 array (raw sensor counts are not SI units: store imu as double, converted to m/s^2 and rad/s)", p.display())),
+        "{err}"
+    );
+}
