@@ -1276,3 +1276,27 @@ fn int16_imu_in_a_mat_is_refused() {
         "{err}"
     );
 }
+
+/// A photo cut short is refused as truncated, naming its size, before the decoder fills
+/// the missing part with grey (libjpeg only warns), and no raw decoder warning is printed.
+#[test]
+fn a_truncated_photo_is_named_as_truncated() {
+    let d = tempfile::tempdir().unwrap();
+    let whole = std::fs::read(photo()).unwrap();
+    let cut = d.path().join("cut.jpg");
+    std::fs::write(&cut, &whole[..whole.len() / 2]).unwrap();
+    let out = footmark_vision()
+        .arg("detect-tags")
+        .arg(&cut)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        err.contains(&format!("{}: cannot read the image: its header says", cut.display()))
+            && err.contains("but the file ends early (truncated: the JPEG has no end-of-image marker after its last scan;"),
+        "{err}"
+    );
+    assert!(!err.contains("Premature end of JPEG"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+}

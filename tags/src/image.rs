@@ -48,29 +48,39 @@ pub fn check_frame_size(
     Ok(())
 }
 
-/// Why a file with a readable header does not decode, from its last bytes: a JPEG
-/// without its end-of-image marker (FF D9) or a PNG without its IEND chunk is truncated.
-fn truncation(path: &Path) -> &'static str {
-    let Ok(b) = std::fs::read(path) else {
-        return "unreadable";
-    };
-    let tail = &b[b.len().saturating_sub(16)..];
-    let has = |pat: &[u8]| tail.windows(pat.len()).any(|w| w == pat);
-    if b.starts_with(&[0xFF, 0xD8]) {
-        if has(&[0xFF, 0xD9]) {
-            "corrupt JPEG data"
-        } else {
-            "truncated: the JPEG has no end-of-image marker"
+/// Why a file with a readable header does not decode, from its bytes: a JPEG whose last
+/// scan (the last SOS marker, FF DA) is followed by no end-of-image marker (FF D9) or a PNG
+/// without its IEND chunk is truncated. Entropy-coded data never hold FF DA or FF D9 (an FF
+/// there is stuffed as FF 00), and an EXIF thumbnail's markers come before the main scan,
+/// so bytes a camera appends after the end-of-image marker do not count as truncation.
+fn truncation(bytes: &[u8]) -> Option<&'static str> {
+    let find_last = |pat: &[u8]| bytes.windows(pat.len()).rposition(|w| w == pat);
+    if bytes.starts_with(&[0xFF, 0xD8]) {
+        let scan = find_last(&[0xFF, 0xDA]).unwrap_or(0);
+        let eoi = find_last(&[0xFF, 0xD9]);
+        match eoi {
+            Some(e) if e > scan => None,
+            _ => Some("truncated: the JPEG has no end-of-image marker after its last scan"),
         }
-    } else if b.starts_with(b"\x89PNG") {
-        if has(b"IEND") {
-            "corrupt PNG data"
-        } else {
-            "truncated: the PNG has no IEND chunk"
+    } else if bytes.starts_with(b"\x89PNG") {
+        match find_last(b"IEND") {
+            Some(_) => None,
+            None => Some("truncated: the PNG has no IEND chunk"),
         }
     } else {
-        "corrupt image data"
+        None
     }
+}
+
+/// [`truncation`] or, for a file that is whole, why its data may not decode.
+fn undecodable(bytes: &[u8]) -> &'static str {
+    truncation(bytes).unwrap_or(if bytes.starts_with(&[0xFF, 0xD8]) {
+        "corrupt JPEG data"
+    } else if bytes.starts_with(b"\x89PNG") {
+        "corrupt PNG data"
+    } else {
+        "corrupt image data"
+    })
 }
 
 impl GrayImage {
@@ -98,6 +108,17 @@ impl GrayImage {
         let name = path
             .to_str()
             .ok_or_else(|| bad("path is not valid UTF-8".into()))?;
+        // a cut file is refused before the decoder sees it: libjpeg decodes what is there,
+        // fills the rest with grey and only warns
+        let bytes = std::fs::read(path).map_err(|e| bad(e.to_string()))?;
+        if let Some(why) = truncation(&bytes) {
+            return Err(bad(format!(
+                "its header says {} x {} px, but the file ends early ({why}; {} bytes)",
+                dims.width,
+                dims.height,
+                bytes.len()
+            )));
+        }
         let mat =
             imgcodecs::imread(name, imgcodecs::IMREAD_GRAYSCALE).map_err(|e| bad(e.to_string()))?;
         if mat.empty() {
@@ -106,7 +127,7 @@ impl GrayImage {
                 "its header says {} x {} px, but the image data do not decode ({}; {} bytes)",
                 dims.width,
                 dims.height,
-                truncation(path),
+                undecodable(&bytes),
                 meta.len()
             )));
         }

@@ -34,6 +34,37 @@ fn unreadable_images() {
     );
 }
 
+#[test]
+fn a_cut_photo_is_refused_as_truncated_and_a_trailer_is_not() {
+    let whole = std::fs::read(photo()).unwrap();
+    let (w, h) = {
+        let img = GrayImage::read(&photo()).unwrap();
+        (img.width, img.height)
+    };
+    let dir = tempfile::tempdir().unwrap();
+    for cut in [whole.len() / 2, 1500] {
+        let f = dir.path().join(format!("cut{cut}.jpg"));
+        std::fs::write(&f, &whole[..cut]).unwrap();
+        let e = GrayImage::read(&f).unwrap_err().to_string();
+        assert_eq!(
+            e,
+            format!(
+                "{}: cannot read the image: its header says {w} x {h} px, but the file ends \
+                 early (truncated: the JPEG has no end-of-image marker after its last scan; \
+                 {cut} bytes)",
+                f.display()
+            )
+        );
+    }
+    // bytes a camera appends after the end-of-image marker: still a whole photo
+    let mut trailer = whole.clone();
+    trailer.extend_from_slice(b"SEFHtrailer data\x00\x01");
+    let f = dir.path().join("trailer.jpg");
+    std::fs::write(&f, &trailer).unwrap();
+    let img = GrayImage::read(&f).unwrap();
+    assert_eq!((img.width, img.height), (w, h));
+}
+
 fn gt_for(ids: &[u32]) -> CameraGroundTruth {
     CameraGroundTruth {
         estimator: PoseEstimator::new(0.28).unwrap(),
