@@ -308,6 +308,25 @@ fn loop_closure_campaign_on_simulated_out_and_back_trials() {
     std::fs::write(&m, &text).unwrap();
     let r = footmark_benchmark::run_campaign(&m, &opts()).unwrap();
     assert_eq!(r.table2.metric, Table2Metric::LoopClosure);
+    // the stand-stills that bound a loop do not depend on the subject's guessed threshold
+    // (issue #30: gamma_run = 1e8 once made the whole trial "one stand-still only")
+    let huge = text.replace(
+        &format!("\ngamma_run = {:?}\n", s.gamma_run),
+        "\ngamma_run = 100000000.0\n",
+    );
+    assert!(huge.contains("\ngamma_run = 100000000.0\n"));
+    let m8 = d.path().join("loops-1e8.toml");
+    std::fs::write(&m8, &huge).unwrap();
+    let r8 = footmark_benchmark::run_campaign(&m8, &opts()).unwrap();
+    for (a, b) in r.trials.iter().zip(&r8.trials) {
+        let (wa, wb) = (a.loop_window.unwrap(), b.loop_window.unwrap());
+        assert_eq!(
+            (wa.t_start_s, wa.t_end_s),
+            (wb.t_start_s, wb.t_end_s),
+            "{}",
+            a.id
+        );
+    }
     assert!(r.summary.is_empty() && r.alignments.is_empty());
     for (k, t) in r.trials.iter().enumerate() {
         let w = t.loop_window.unwrap();
