@@ -1205,44 +1205,15 @@ fn mean(v: &[f64]) -> Option<f64> {
 /// `None` the loop-closure errors of a loop campaign: one column per variant of the
 /// campaign, in manifest order.
 fn table2(c: &Campaign, trials: &[TrialResult], a: Option<usize>) -> Table2 {
-    let n = c.variants.len();
     let loop_metric = table2_metric(&c.trials);
-    let block = |m: Motion| {
-        let mut rows = Vec::new();
-        for s in c.subjects.keys() {
-            let ts: Vec<&TrialResult> = trials
-                .iter()
-                .filter(|t| t.motion == m && &t.subject == s)
-                .collect();
-            if ts.is_empty() {
-                continue;
-            }
-            let err = |j: usize| -> Option<f64> {
-                let v: Vec<f64> = ts
-                    .iter()
-                    .filter_map(|t| {
-                        let v = t.variants.get(j)?;
-                        match a {
-                            Some(a) => v.scores.get(a).map(|s| s.furthest_point_error_m),
-                            None => v
-                                .loop_score
-                                .as_ref()
-                                .and_then(|s| s.table2_value(loop_metric)),
-                        }
-                    })
-                    .collect();
-                mean(&v)
-            };
-            let acc: Vec<f64> = ts.iter().filter_map(|t| t.svm_accuracy).collect();
-            rows.push(Table2Row {
-                subject: s.clone(),
-                trials: ts.len(),
-                svm_accuracy: mean(&acc),
-                errors_m: (0..n).map(err).collect(),
-            });
-        }
-        Table2Block::from_rows(rows, n)
+    let value = |v: &VariantResult| match a {
+        Some(a) => v.scores.get(a).map(|s| s.furthest_point_error_m),
+        None => v
+            .loop_score
+            .as_ref()
+            .and_then(|s| s.table2_value(loop_metric)),
     };
+    let [walking, running, run_walk] = table2_blocks(c, trials, value);
     Table2 {
         alignment: match a {
             Some(a) => c.alignments[a].label().to_string(),
@@ -1253,15 +1224,20 @@ fn table2(c: &Campaign, trials: &[TrialResult], a: Option<usize>) -> Table2 {
             None => loop_metric,
         },
         variants: c.variants.iter().map(|v| v.name.clone()).collect(),
-        walking: block(Motion::Walking),
-        running: block(Motion::Running),
-        run_walk: block(Motion::RunWalk),
+        walking,
+        running,
+        run_walk,
     }
 }
 
-/// Table II of a footprint campaign with alignment number `a`: the mean over trials of
-/// each trial's mean footprint error.
-fn footprint_table2(c: &Campaign, trials: &[TrialResult], a: usize) -> Table2 {
+/// Table II's walking, running and run/walk blocks: per subject, the mean over its trials
+/// of `value` of each variant (one column per variant, in manifest order) and of the SVM
+/// accuracy.
+fn table2_blocks(
+    c: &Campaign,
+    trials: &[TrialResult],
+    value: impl Fn(&VariantResult) -> Option<f64>,
+) -> [Table2Block; 3] {
     let n = c.variants.len();
     let block = |m: Motion| {
         let mut rows = Vec::new();
@@ -1276,10 +1252,7 @@ fn footprint_table2(c: &Campaign, trials: &[TrialResult], a: usize) -> Table2 {
             let err = |j: usize| -> Option<f64> {
                 let v: Vec<f64> = ts
                     .iter()
-                    .filter_map(|t| {
-                        let v = t.variants.get(j)?;
-                        v.footprint_scores.get(a).map(|s| s.mean_error_m)
-                    })
+                    .filter_map(|t| t.variants.get(j).and_then(&value))
                     .collect();
                 mean(&v)
             };
@@ -1293,6 +1266,19 @@ fn footprint_table2(c: &Campaign, trials: &[TrialResult], a: usize) -> Table2 {
         }
         Table2Block::from_rows(rows, n)
     };
+    [
+        block(Motion::Walking),
+        block(Motion::Running),
+        block(Motion::RunWalk),
+    ]
+}
+
+/// Table II of a footprint campaign with alignment number `a`: the mean over trials of
+/// each trial's mean footprint error.
+fn footprint_table2(c: &Campaign, trials: &[TrialResult], a: usize) -> Table2 {
+    let [walking, running, run_walk] = table2_blocks(c, trials, |v: &VariantResult| {
+        v.footprint_scores.get(a).map(|s| s.mean_error_m)
+    });
     let k = c
         .trials
         .first()
@@ -1309,9 +1295,9 @@ fn footprint_table2(c: &Campaign, trials: &[TrialResult], a: usize) -> Table2 {
         },
         metric: Table2Metric::FootprintMean,
         variants: c.variants.iter().map(|v| v.name.clone()).collect(),
-        walking: block(Motion::Walking),
-        running: block(Motion::Running),
-        run_walk: block(Motion::RunWalk),
+        walking,
+        running,
+        run_walk,
     }
 }
 
