@@ -2,7 +2,7 @@
 //!
 //! `cargo run --release -p footmark-benchmark --example simulated_campaign -- DIR [SUBJECTS] [TRIALS_PER_KIND] [SEED]`
 
-use footmark_benchmark::campaign::{GammaChoice, VariantSource};
+use footmark_benchmark::campaign::{ThresholdSpec, VariantSource};
 use footmark_benchmark::run::run_loaded;
 use footmark_benchmark::{write_results, Campaign, Motion, RunOptions, SimulatedCampaign};
 use std::path::PathBuf;
@@ -37,7 +37,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut oracle = c.variants[0].clone();
     oracle.name = "gamma_oracle".into();
     if let VariantSource::Ins(i) = &mut oracle.source {
-        i.gamma = GammaChoice::Oracle;
+        i.threshold = ThresholdSpec::Oracle;
     }
     c.variants.push(oracle);
     let r = run_loaded(&c, &RunOptions::default())?;

@@ -11,6 +11,8 @@ use crate::manifest::{
     toml_message, RawDefaults, RawManifest, RawMap, RawSubject, RawTrial, RawVariant,
 };
 use crate::triggers::ClockMode;
+use footmark_ins::detect::Detector;
+use footmark_ins::ekf::EkfPreset;
 use footmark_io::{TrajFrame, TrajInFormat};
 use nalgebra::{Vector2, Vector3};
 use serde::Deserialize;
@@ -31,56 +33,13 @@ pub use footmark_core::hallway::VISITS as HALLWAY_VISITS;
 /// when the campaign runs.
 pub use footmark_core::motion::Motion;
 
-/// Which zero-velocity detector a variant uses (parameters in footmark-ins).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum DetectorChoice {
-    /// SHOE with the paper's parameters (W = 5, sigma_a = 0.01, sigma_w = 0.00174).
-    Paper,
-    /// pyshoe's block SHOE settings.
-    Pyshoe,
-    /// ARED with the paper's window and noise values.
-    Ared,
-    /// AMVD with the paper's window and noise values.
-    Amvd,
-    /// MBGTD with the paper's window and noise values.
-    Mbgtd,
-}
+/// footmark's own INS in a campaign: the one INS specification of footmark-ins
+/// ([`InsSpec`]; `gamma` spells its threshold, `detector`, `ekf`, `smoother` the rest).
+pub use footmark_ins::spec::{EkfSpec, InsSpec, ThresholdSpec};
 
-/// Which EKF settings a variant uses (from footmark-ins).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum EkfChoice {
-    /// `EkfConfig::paper()`.
-    #[default]
-    Paper,
-    /// `EkfConfig::pyshoe()`.
-    Pyshoe,
-}
-
-/// The threshold of a variant.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum GammaChoice {
-    /// The subject's `gamma_walk`.
-    Walk,
-    /// The subject's `gamma_run`.
-    Run,
-    /// The adaptive threshold: the subject's classifier picks `gamma_walk` or `gamma_run`
-    /// per sample (mean filter w_s, threshold 0.2 as the paper).
-    Adapt,
-    /// The true motion of each marker segment picks `gamma_walk` or `gamma_run` (segments
-    /// between trigger presses): the adaptive threshold with a perfect classifier, a
-    /// diagnostic bound for `gamma_adapt`. Needs the triggers on the IMU clock
-    /// (`clock = "same"`).
-    Oracle,
-    /// One fixed threshold for every subject (dimensionless detector statistic).
-    Fixed(f64),
-}
-
-/// An INS variant: footmark's own EKF run (a detector, a threshold rule and EKF settings)
-/// or an external trajectory read from files. Serialises flat: `name` and the source's
-/// fields.
+/// An INS variant: footmark's own EKF run (an [`InsSpec`]) or an external trajectory read
+/// from files. Serialises flat: `name` and the source's fields (an INS variant as the
+/// manifest spells it, `detector`, `gamma`, `ekf`, `smoother`, plus the full `spec`).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Variant {
     /// Column name (`gamma_walk`, `gamma_run`, `gamma_adapt` for Table II).
@@ -95,41 +54,31 @@ pub struct Variant {
 #[serde(untagged)]
 pub enum VariantSource {
     /// footmark's zero-velocity-aided EKF on the trial's IMU file.
-    Ins(InsVariant),
+    Ins(#[serde(with = "crate::manifest::ins_variant")] InsSpec),
     /// Another estimator's trajectory, one file per trial.
     External(ExternalTrajectory),
 }
 
-/// footmark's own INS: detector, threshold and EKF settings.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct InsVariant {
-    /// Detector.
-    pub detector: DetectorChoice,
-    /// Threshold.
-    pub gamma: GammaChoice,
-    /// EKF settings.
-    pub ekf: EkfChoice,
-}
-
 impl Variant {
     /// A footmark INS variant.
-    pub fn ins(name: &str, detector: DetectorChoice, gamma: GammaChoice, ekf: EkfChoice) -> Self {
+    pub fn ins(name: &str, spec: InsSpec) -> Self {
         Self {
             name: name.into(),
-            source: VariantSource::Ins(InsVariant {
-                detector,
-                gamma,
-                ekf,
-            }),
+            source: VariantSource::Ins(spec),
+        }
+    }
+
+    /// The INS specification of a footmark INS variant (None for external trajectories).
+    pub fn spec(&self) -> Option<&InsSpec> {
+        match &self.source {
+            VariantSource::Ins(s) => Some(s),
+            VariantSource::External(_) => None,
         }
     }
 
     /// The threshold rule of a footmark INS variant (None for external trajectories).
-    pub fn gamma(&self) -> Option<GammaChoice> {
-        match &self.source {
-            VariantSource::Ins(i) => Some(i.gamma),
-            VariantSource::External(_) => None,
-        }
+    pub fn gamma(&self) -> Option<&ThresholdSpec> {
+        self.spec().map(|s| &s.threshold)
     }
 
     /// The external trajectory, when the variant is one.
@@ -308,9 +257,9 @@ pub struct Campaign {
     /// The variant whose trajectory estimates unknown trigger clocks (and the clocks of
     /// external trajectories with `clock = "estimate-offset"`).
     pub clock_reference: String,
-    /// The default detector (`defaults.detector`): with a subject's larger threshold (`gamma_run`), it finds
-    /// the leading and trailing stand-still of loop trials.
-    pub detector: DetectorChoice,
+    /// The default detector (`defaults.detector`): it finds the leading and trailing
+    /// stand-still of loop trials and the stances of footprint trials.
+    pub detector: Detector,
 }
 
 /// Reads marker positions \[m\] (navigation frame, z-up) from a footmark-survey
@@ -406,7 +355,7 @@ impl Campaign {
             variants,
             alignments,
             clock_reference,
-            detector: raw.defaults.detector.unwrap_or(DetectorChoice::Paper),
+            detector: raw.defaults.detector.unwrap_or_else(Detector::paper),
         })
     }
 
@@ -495,20 +444,30 @@ fn parse_subjects(cx: &Ctx, raw: &[RawSubject]) -> Result<BTreeMap<String, Subje
     Ok(subjects)
 }
 
-/// The default variants when the manifest names none: gamma_walk, gamma_run and, when
-/// every subject has a classifier, gamma_adapt.
+/// The default variants when the manifest names none: the paper's gamma_walk, gamma_run
+/// and, when every subject has a classifier, gamma_adapt, with the paper's filter
+/// (`ekf = "paper"`) unless `[defaults]` names another.
 fn default_variants(d: &RawDefaults, subjects: &BTreeMap<String, Subject>) -> Vec<Variant> {
-    let det = d.detector.unwrap_or(DetectorChoice::Paper);
-    let ekf = d.ekf.unwrap_or_default();
     let all_models = subjects.values().all(|s| s.model.is_some());
     [
-        ("gamma_walk", GammaChoice::Walk),
-        ("gamma_run", GammaChoice::Run),
-        ("gamma_adapt", GammaChoice::Adapt),
+        ("gamma_walk", "walk"),
+        ("gamma_run", "run"),
+        ("gamma_adapt", "adapt"),
     ]
     .into_iter()
-    .filter(|(_, g)| *g != GammaChoice::Adapt || all_models)
-    .map(|(name, g)| Variant::ins(name, det, g, ekf))
+    .filter(|(_, g)| *g != "adapt" || all_models)
+    .filter_map(|(name, g)| {
+        let threshold = ThresholdSpec::parse(g).ok()?;
+        Some(Variant::ins(
+            name,
+            InsSpec {
+                detector: d.detector.unwrap_or_else(Detector::paper),
+                threshold,
+                ekf: d.ekf.unwrap_or(EkfSpec::preset(EkfPreset::Paper)),
+                smoother: d.smoother.unwrap_or_default(),
+            },
+        ))
+    })
     .collect()
 }
 
@@ -532,7 +491,9 @@ fn parse_variants(
             ));
         }
         let source = match (&v.gamma, &v.trajectory) {
-            (Some(g), None) => VariantSource::Ins(parse_ins_variant(cx, d, v, *g, &at, subjects)?),
+            (Some(g), None) => {
+                VariantSource::Ins(parse_ins_variant(cx, d, v, g.clone(), &at, subjects)?)
+            }
             (None, Some(pattern)) => VariantSource::External(parse_external(cx, v, pattern, &at)?),
             (Some(_), Some(_)) => {
                 return Err(cx.field(
@@ -562,10 +523,10 @@ fn parse_ins_variant(
     cx: &Ctx,
     d: &RawDefaults,
     v: &RawVariant,
-    gamma: GammaChoice,
+    gamma: ThresholdSpec,
     at: &dyn Fn(&str) -> String,
     subjects: &BTreeMap<String, Subject>,
-) -> Result<InsVariant, BenchError> {
+) -> Result<InsSpec, BenchError> {
     let external_keys = [
         ("format", v.format.is_some()),
         ("frame", v.frame.is_some()),
@@ -576,22 +537,41 @@ fn parse_ins_variant(
     if let Some((k, _)) = external_keys.iter().find(|(_, set)| *set) {
         return Err(cx.field(at(k), "only for external trajectories (`trajectory = ...`)"));
     }
-    if gamma == GammaChoice::Adapt {
-        if let Some(s) = subjects.values().find(|s| s.model.is_none()) {
+    match &gamma {
+        ThresholdSpec::Adaptive(a) if a.model.is_none() => {
+            if let Some(s) = subjects.values().find(|s| s.model.is_none()) {
+                return Err(cx.field(
+                    at("gamma"),
+                    format!(
+                        "\"adapt\" needs a classifier model for every subject; subject '{}' has none",
+                        s.id
+                    ),
+                ));
+            }
+        }
+        ThresholdSpec::Adaptive(_) => {
             return Err(cx.field(
                 at("gamma"),
-                format!(
-                    "\"adapt\" needs a classifier model for every subject; subject '{}' has none",
-                    s.id
-                ),
-            ));
+                "a campaign's adaptive threshold is the subjects' (`gamma = \"adapt\"`, models and gammas in [[subjects]])",
+            ))
         }
+        ThresholdSpec::Flags(_) | ThresholdSpec::StoredFlags(_) | ThresholdSpec::StoredGamma => {
+            return Err(cx.field(
+                at("gamma"),
+                "given or stored flags and stored thresholds are per-recording settings, not a campaign variant's",
+            ))
+        }
+        _ => {}
     }
-    Ok(InsVariant {
-        detector: v.detector.or(d.detector).unwrap_or(DetectorChoice::Paper),
-        gamma,
+    let spec = InsSpec {
+        detector: v.detector.or(d.detector).unwrap_or_else(Detector::paper),
+        threshold: gamma,
         ekf: v.ekf.or(d.ekf).unwrap_or_default(),
-    })
+        smoother: v.smoother.or(d.smoother).unwrap_or_default(),
+    };
+    spec.ekf_config()
+        .map_err(|e| cx.field(at("ekf"), e.to_string()))?;
+    Ok(spec)
 }
 
 fn parse_external(
@@ -600,9 +580,13 @@ fn parse_external(
     pattern: &str,
     at: &dyn Fn(&str) -> String,
 ) -> Result<ExternalTrajectory, BenchError> {
-    if let Some(k) = [("detector", v.detector.is_some()), ("ekf", v.ekf.is_some())]
-        .iter()
-        .find(|(_, set)| *set)
+    if let Some(k) = [
+        ("detector", v.detector.is_some()),
+        ("ekf", v.ekf.is_some()),
+        ("smoother", v.smoother.is_some()),
+    ]
+    .iter()
+    .find(|(_, set)| *set)
     {
         return Err(cx.field(at(k.0), "only for footmark's INS variants (`gamma = ...`)"));
     }
@@ -668,7 +652,7 @@ fn parse_clock_reference(
         })?,
         None => variants
             .iter()
-            .find(|v| v.gamma() == Some(GammaChoice::Adapt))
+            .find(|v| v.gamma().is_some_and(ThresholdSpec::is_subject_adaptive))
             .or_else(|| variants.iter().find(|v| v.gamma().is_some()))
             .unwrap_or(&variants[0]),
     };
@@ -1160,7 +1144,7 @@ mod tests {
             &format!(
                 "{good}\n[[variants]]\nname = \"x\"\ngamma = \"fast\"\n"
             ),
-            "line 52, column 9: variants[0].gamma: expected \"walk\", \"run\", \"adapt\", \"oracle\" or a positive number, found \"fast\"",
+            "line 52, column 9: variants[0].gamma: expected a positive number, \"auto\", \"walk\", \"run\", \"adapt\", \"oracle\", \"stored\", or a table {auto | adaptive | flags | stored_flags = ...}, found \"fast\"",
         );
     }
 
@@ -1214,9 +1198,70 @@ mod tests {
         )
         .unwrap();
         assert_eq!(c.alignments, [FrameAlignment::Umeyama2d]);
-        assert_eq!(c.variants[0].gamma(), Some(GammaChoice::Fixed(2.0e5)));
+        assert_eq!(c.variants[0].gamma(), Some(&ThresholdSpec::Fixed(2.0e5)));
         let e = err(&format!("{good}\n[[variants]]\nname = \"g\"\ngamma = -3\n"));
-        assert!(e.contains("variants[0].gamma: expected \"walk\", \"run\", \"adapt\", \"oracle\" or a positive number, found -3"), "{e}");
+        assert!(e.contains("variants[0].gamma: expected a positive number, \"auto\", \"walk\", \"run\", \"adapt\", \"oracle\", \"stored\", or a table {auto | adaptive | flags | stored_flags = ...}, found -3"), "{e}");
+    }
+
+    #[test]
+    fn variants_are_ins_specifications() {
+        use footmark_ins::ekf::{EkfPreset, Smoother};
+        let (_d, p) = setup();
+        let good = writer().to_toml();
+        let text = format!(
+            "{good}\n[[variants]]\nname = \"auto\"\ngamma = \"auto\"\nekf = \"footmark\"\n\
+             [[variants]]\nname = \"auto_rts\"\ngamma = \"auto\"\nsmoother = \"rts\"\n\
+             [[variants]]\nname = \"walk_pyshoe\"\ngamma = \"walk\"\ndetector = \"pyshoe\"\nekf = {{ preset = \"paper\", sigma_zupt = 0.02 }}\n"
+        );
+        let c = Campaign::parse(&text, &p).unwrap();
+        let auto = c.variants[0].spec().unwrap();
+        // `gamma = "auto"` with the default EKF is exactly what `footmark ins FILE` runs
+        assert_eq!(auto, &InsSpec::default());
+        let rts = c.variants[1].spec().unwrap();
+        assert_eq!(rts.smoother, Smoother::Rts);
+        assert_eq!(rts.ekf.preset, EkfPreset::Footmark);
+        let w = c.variants[2].spec().unwrap();
+        assert_eq!(w.threshold, ThresholdSpec::SubjectWalk);
+        assert_eq!(w.detector, footmark_ins::detect::Detector::pyshoe());
+        assert_eq!(w.ekf_config().unwrap().sigma_zupt, 0.02);
+        // no variants listed: the paper's three, with the paper's filter
+        let d = Campaign::parse(&good, &p).unwrap();
+        let names: Vec<_> = d.variants.iter().map(|v| v.name.as_str()).collect();
+        assert_eq!(names, ["gamma_walk", "gamma_run", "gamma_adapt"]);
+        for v in &d.variants {
+            assert_eq!(v.spec().unwrap().ekf, EkfSpec::preset(EkfPreset::Paper));
+        }
+        // the variants as results.json writes and reads them
+        let json = serde_json::to_value(&c.variants).unwrap();
+        assert_eq!(json[0]["gamma"]["auto"]["window_s"], 1.0);
+        assert_eq!(json[0]["ekf"], "footmark");
+        assert_eq!(json[1]["smoother"], "rts");
+        assert_eq!(json[2]["detector"], "pyshoe");
+        assert_eq!(json[2]["ekf"]["sigma_zupt"], 0.02);
+        let back: Vec<Variant> = serde_json::from_value(json).unwrap();
+        assert_eq!(back, c.variants);
+        // a version-3 results.json variant (no `spec`, the paper's filter by default)
+        let old: Variant =
+            serde_json::from_str(r#"{"name":"gamma_walk","detector":"paper","gamma":"walk"}"#)
+                .unwrap();
+        assert_eq!(old.spec().unwrap().ekf, EkfSpec::preset(EkfPreset::Paper));
+        let e = Campaign::parse(
+            &format!("{good}\n[[variants]]\nname = \"f\"\ngamma = {{ flags = \"zv.csv\" }}\n"),
+            &p,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("variants[0] ('f').gamma: given or stored flags"),
+            "{e}"
+        );
+        let e = Campaign::parse(
+            &format!("{good}\n[[variants]]\nname = \"e\"\ngamma = 3e6\nekf = \"kalman\"\n"),
+            &p,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("unknown EKF preset 'kalman'"), "{e}");
     }
 
     #[test]

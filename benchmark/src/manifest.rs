@@ -5,10 +5,14 @@
 
 use crate::align::FrameAlignment;
 use crate::campaign::{
-    DetectorChoice, EkfChoice, GammaChoice, GroundTruth, Layout, Motion, TrajectoryClock,
-    HALLWAY_VISITS, MANIFEST_FORMAT, MANIFEST_VERSION,
+    GroundTruth, Layout, Motion, TrajectoryClock, HALLWAY_VISITS, MANIFEST_FORMAT, MANIFEST_VERSION,
 };
 use crate::triggers::ClockMode;
+use footmark_ins::detect::Detector;
+use footmark_ins::ekf::Smoother;
+use footmark_ins::spec::{
+    detector_opt_de, detector_preset_name, ekf_spec_opt_de, EkfSpec, ThresholdSpec,
+};
 use footmark_io::{TrajFrame, TrajInFormat};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -65,10 +69,22 @@ pub(crate) struct RawDefaults {
     pub clock: Option<ClockMode>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub alignments: Option<Vec<FrameAlignment>>,
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "detector_opt_de",
+        serialize_with = "detector_opt_ser"
+    )]
+    pub detector: Option<Detector>,
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "ekf_spec_opt_de",
+        serialize_with = "ekf_opt_ser"
+    )]
+    pub ekf: Option<EkfSpec>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub detector: Option<DetectorChoice>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub ekf: Option<EkfChoice>,
+    pub smoother: Option<Smoother>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub clock_reference: Option<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -128,23 +144,31 @@ pub(crate) struct RawTrial {
     pub align_footprint: Option<usize>,
 }
 
-/// `[[variants]]`: footmark's own INS (`gamma`, `detector`, `ekf`) or an external
-/// trajectory (`trajectory`, `format`, `frame`, `clock`, `clock_offset_s`, `rate_hz`).
+/// `[[variants]]`: footmark's own INS (`gamma`, `detector`, `ekf`, `smoother`: an
+/// [`footmark_ins::spec::InsSpec`]) or an external trajectory (`trajectory`, `format`,
+/// `frame`, `clock`, `clock_offset_s`, `rate_hz`).
 #[derive(Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawVariant {
     pub name: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gamma: Option<ThresholdSpec>,
     #[serde(
         default,
         skip_serializing_if = "Option::is_none",
-        deserialize_with = "gamma_de",
-        serialize_with = "gamma_ser"
+        deserialize_with = "detector_opt_de",
+        serialize_with = "detector_opt_ser"
     )]
-    pub gamma: Option<GammaChoice>,
+    pub detector: Option<Detector>,
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "ekf_spec_opt_de",
+        serialize_with = "ekf_opt_ser"
+    )]
+    pub ekf: Option<EkfSpec>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub detector: Option<DetectorChoice>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub ekf: Option<EkfChoice>,
+    pub smoother: Option<Smoother>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub trajectory: Option<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -159,71 +183,106 @@ pub(crate) struct RawVariant {
     pub rate_hz: Option<f64>,
 }
 
-fn is_default<T: Default + PartialEq>(v: &T) -> bool {
-    *v == T::default()
+/// A detector as its preset name when it is one, else its table.
+fn detector_ser<S: serde::Serializer>(d: &Detector, s: S) -> Result<S::Ok, S::Error> {
+    match detector_preset_name(d) {
+        Some(n) => s.serialize_str(n),
+        None => d.serialize(s),
+    }
 }
 
-/// The manifest's spelling of a gamma choice: `"walk"`, `"run"`, `"adapt"`, `"oracle"` or
-/// a positive number.
-const GAMMA_EXPECTED: &str = "\"walk\", \"run\", \"adapt\", \"oracle\" or a positive number";
-
-fn gamma_de<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<GammaChoice>, D::Error> {
-    d.deserialize_any(GammaVisitor).map(Some)
-}
-
-fn gamma_ser<S: serde::Serializer>(g: &Option<GammaChoice>, s: S) -> Result<S::Ok, S::Error> {
-    match g {
-        Some(GammaChoice::Walk) => s.serialize_str("walk"),
-        Some(GammaChoice::Run) => s.serialize_str("run"),
-        Some(GammaChoice::Adapt) => s.serialize_str("adapt"),
-        Some(GammaChoice::Oracle) => s.serialize_str("oracle"),
-        Some(GammaChoice::Fixed(g)) => s.serialize_f64(*g),
+fn detector_opt_ser<S: serde::Serializer>(d: &Option<Detector>, s: S) -> Result<S::Ok, S::Error> {
+    match d {
+        Some(d) => detector_ser(d, s),
         None => s.serialize_none(),
     }
 }
 
-struct GammaVisitor;
-
-impl GammaVisitor {
-    fn number<E: serde::de::Error>(
-        g: f64,
-        shown: &dyn std::fmt::Display,
-    ) -> Result<GammaChoice, E> {
-        if g.is_finite() && g > 0.0 {
-            Ok(GammaChoice::Fixed(g))
-        } else {
-            Err(E::custom(format!(
-                "expected {GAMMA_EXPECTED}, found {shown}"
-            )))
-        }
+/// An EKF as its preset name when nothing overrides it, else its table.
+fn ekf_ser<S: serde::Serializer>(e: &EkfSpec, s: S) -> Result<S::Ok, S::Error> {
+    if e.is_bare_preset() {
+        s.serialize_str(e.preset.name())
+    } else {
+        e.serialize(s)
     }
 }
 
-impl serde::de::Visitor<'_> for GammaVisitor {
-    type Value = GammaChoice;
-    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-        f.write_str(GAMMA_EXPECTED)
+fn ekf_opt_ser<S: serde::Serializer>(e: &Option<EkfSpec>, s: S) -> Result<S::Ok, S::Error> {
+    match e {
+        Some(e) => ekf_ser(e, s),
+        None => s.serialize_none(),
     }
-    fn visit_str<E: serde::de::Error>(self, s: &str) -> Result<GammaChoice, E> {
-        match s {
-            "walk" => Ok(GammaChoice::Walk),
-            "run" => Ok(GammaChoice::Run),
-            "adapt" => Ok(GammaChoice::Adapt),
-            "oracle" => Ok(GammaChoice::Oracle),
-            _ => Err(E::custom(format!(
-                "expected {GAMMA_EXPECTED}, found \"{s}\""
-            ))),
+}
+
+/// How a campaign result writes and reads an INS variant: as the manifest spells it
+/// (`detector`, `gamma`, `ekf`, and `smoother` when not `none`), then the full `spec`
+/// (every number). Reading prefers `spec`; files without it (results.json versions 1 to
+/// 3) are read from the short fields, a missing `ekf` being the paper's filter (their
+/// default).
+pub(crate) mod ins_variant {
+    use super::*;
+    use footmark_ins::spec::{ekf_spec_de, InsSpec};
+
+    #[derive(Serialize)]
+    struct Out<'a> {
+        #[serde(serialize_with = "detector_ser")]
+        detector: &'a Detector,
+        gamma: &'a ThresholdSpec,
+        #[serde(serialize_with = "ekf_ser")]
+        ekf: &'a EkfSpec,
+        #[serde(skip_serializing_if = "is_none_smoother")]
+        smoother: Smoother,
+        spec: &'a InsSpec,
+    }
+
+    fn is_none_smoother(s: &Smoother) -> bool {
+        *s == Smoother::None
+    }
+
+    fn paper_ekf() -> EkfSpec {
+        EkfSpec::preset(footmark_ins::ekf::EkfPreset::Paper)
+    }
+
+    #[derive(Deserialize)]
+    struct In {
+        #[serde(
+            default = "Detector::paper",
+            deserialize_with = "footmark_ins::spec::detector_de"
+        )]
+        detector: Detector,
+        gamma: ThresholdSpec,
+        #[serde(default = "paper_ekf", deserialize_with = "ekf_spec_de")]
+        ekf: EkfSpec,
+        #[serde(default)]
+        smoother: Smoother,
+        #[serde(default)]
+        spec: Option<InsSpec>,
+    }
+
+    pub fn serialize<S: serde::Serializer>(spec: &InsSpec, s: S) -> Result<S::Ok, S::Error> {
+        Out {
+            detector: &spec.detector,
+            gamma: &spec.threshold,
+            ekf: &spec.ekf,
+            smoother: spec.smoother,
+            spec,
         }
+        .serialize(s)
     }
-    fn visit_f64<E: serde::de::Error>(self, g: f64) -> Result<GammaChoice, E> {
-        Self::number(g, &g)
+
+    pub fn deserialize<'de, D: serde::Deserializer<'de>>(d: D) -> Result<InsSpec, D::Error> {
+        let i = In::deserialize(d)?;
+        Ok(i.spec.unwrap_or(InsSpec {
+            detector: i.detector,
+            threshold: i.gamma,
+            ekf: i.ekf,
+            smoother: i.smoother,
+        }))
     }
-    fn visit_i64<E: serde::de::Error>(self, g: i64) -> Result<GammaChoice, E> {
-        Self::number(g as f64, &g)
-    }
-    fn visit_u64<E: serde::de::Error>(self, g: u64) -> Result<GammaChoice, E> {
-        Self::number(g as f64, &g)
-    }
+}
+
+fn is_default<T: Default + PartialEq>(v: &T) -> bool {
+    *v == T::default()
 }
 
 /// Writes a manifest for the simulated hallway layout written by `footmark simulate

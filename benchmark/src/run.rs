@@ -3,8 +3,8 @@
 //! estimation, frame alignment, scoring and the tables.
 
 use crate::campaign::{
-    Campaign, DetectorChoice, EkfChoice, GammaChoice, GroundTruth, InsVariant, Layout, Motion,
-    TrajectoryClock, TrialSpec, Variant, VariantSource,
+    Campaign, GroundTruth, InsSpec, Layout, Motion, ThresholdSpec, TrajectoryClock, TrialSpec,
+    Variant, VariantSource,
 };
 use crate::error::BenchError;
 use crate::external::{estimate_offset, read_external};
@@ -23,9 +23,9 @@ use crate::triggers::{
 use crate::{FrameAlignment, PlanarTransform};
 use footmark_classify::Model;
 use footmark_core::{ImuLog, Trajectory};
+use footmark_ins::adaptive::{auto_rate_hz, AutoThreshold};
 use footmark_ins::adaptive::{AdaptiveSchedule, AdaptiveThreshold, MeanFilter};
-use footmark_ins::detect::{decide, Detector, DetectorKind, Threshold};
-use footmark_ins::ekf::{run as ekf_run, EkfConfig};
+use footmark_ins::detect::{decide, Detector, Threshold};
 use footmark_io::{finding_text, read_imu_checked, read_pyshoe_mat_checked, CsvOptions};
 use nalgebra::Vector3;
 use rayon::prelude::*;
@@ -287,8 +287,8 @@ struct Loaded {
 /// Per-trial data shared by its variants.
 struct Prepared {
     loaded: Loaded,
-    /// Statistic per detector choice.
-    statistics: BTreeMap<&'static str, Vec<f64>>,
+    /// Statistic per detector (each distinct detector of the variants once).
+    statistics: Vec<(Detector, Vec<f64>)>,
     schedule: Option<AdaptiveSchedule>,
     /// Start and end of a loop trial.
     loop_window: Option<LoopWindow>,
@@ -310,31 +310,12 @@ struct Run {
     stances: Option<Vec<Stance>>,
 }
 
-fn detector_of(c: DetectorChoice) -> Detector {
-    match c {
-        DetectorChoice::Paper => Detector::paper(),
-        DetectorChoice::Pyshoe => Detector::pyshoe(),
-        DetectorChoice::Ared => Detector::paper().with_kind(DetectorKind::Ared),
-        DetectorChoice::Amvd => Detector::paper().with_kind(DetectorKind::Amvd),
-        DetectorChoice::Mbgtd => Detector::paper().with_kind(DetectorKind::Mbgtd),
-    }
-}
-
-fn detector_key(c: DetectorChoice) -> &'static str {
-    match c {
-        DetectorChoice::Paper => "paper",
-        DetectorChoice::Pyshoe => "pyshoe",
-        DetectorChoice::Ared => "ared",
-        DetectorChoice::Amvd => "amvd",
-        DetectorChoice::Mbgtd => "mbgtd",
-    }
-}
-
-fn ekf_of(c: EkfChoice) -> EkfConfig {
-    match c {
-        EkfChoice::Paper => EkfConfig::paper(),
-        EkfChoice::Pyshoe => EkfConfig::pyshoe(),
-    }
+/// The statistic of `d` among a trial's statistics.
+fn statistic_of<'a>(stats: &'a [(Detector, Vec<f64>)], d: &Detector) -> Option<&'a [f64]> {
+    stats
+        .iter()
+        .find(|(x, _)| x == d)
+        .map(|(_, s)| s.as_slice())
 }
 
 /// Reads a trial's IMU file and marker visits (presses on the trigger clock).
@@ -455,37 +436,32 @@ fn prepare(
     strict: bool,
 ) -> Result<Prepared, BenchError> {
     let loaded = load_trial(c, t, strict)?;
-    let mut detectors: Vec<(DetectorChoice, &str)> = c
+    let mut detectors: Vec<(Detector, &str)> = c
         .variants
         .iter()
-        .filter_map(|v| match &v.source {
-            VariantSource::Ins(i) => Some((i.detector, v.name.as_str())),
-            VariantSource::External(_) => None,
-        })
+        .filter_map(|v| v.spec().map(|s| (s.detector, v.name.as_str())))
         .collect();
     if t.ground_truth != GroundTruth::Markers {
         detectors.push((c.detector, "(stance detection)"));
     }
-    let mut statistics = BTreeMap::new();
+    let mut statistics: Vec<(Detector, Vec<f64>)> = Vec::new();
     for (d, name) in detectors {
-        let key = detector_key(d);
-        if !statistics.contains_key(key) {
-            let s = detector_of(d)
-                .statistic(&loaded.log)
-                .map_err(|e| BenchError::Ins {
-                    trial: t.id.clone(),
-                    variant: name.to_string(),
-                    msg: e.to_string(),
-                })?;
-            statistics.insert(key, s);
+        if statistic_of(&statistics, &d).is_none() {
+            let s = d.statistic(&loaded.log).map_err(|e| BenchError::Ins {
+                trial: t.id.clone(),
+                variant: name.to_string(),
+                msg: e.to_string(),
+            })?;
+            statistics.push((d, s));
         }
     }
+    let campaign_stat = statistic_of(&statistics, &c.detector).unwrap_or(&[]);
     let (loop_window, failed) = if t.ground_truth.stand_still() {
         // no guessed threshold: the automatic one, from the recording itself
-        let stat = &statistics[detector_key(c.detector)];
+        let stat = campaign_stat;
         let tt = loaded.log.t();
-        let found = footmark_ins::adaptive::AutoThreshold::default()
-            .thresholds(stat, footmark_ins::adaptive::auto_rate_hz(tt))
+        let found = AutoThreshold::default()
+            .thresholds(stat, auto_rate_hz(tt))
             .map_err(|e| e.to_string())
             .and_then(|thr| find_loop_window(tt, stat, &thr, STAND_STILL_RULE));
         match found {
@@ -496,7 +472,7 @@ fn prepare(
         (None, None)
     };
     let stances = if t.ground_truth == GroundTruth::Footprints {
-        let stat = &statistics[detector_key(c.detector)];
+        let stat = campaign_stat;
         let g = Threshold::Fixed(c.subjects[&t.subject].gamma_walk);
         let zv = decide(stat, &g).map_err(|e| BenchError::Ins {
             trial: t.id.clone(),
@@ -529,7 +505,7 @@ fn schedule(
     let adapt = c
         .variants
         .iter()
-        .any(|v| v.gamma() == Some(GammaChoice::Adapt));
+        .any(|v| v.gamma().is_some_and(ThresholdSpec::is_subject_adaptive));
     let needs_schedule = adapt || models.contains_key(&t.subject);
     Ok(match (needs_schedule, models.get(&t.subject)) {
         (true, Some(model)) => {
@@ -568,7 +544,7 @@ fn run_variant(c: &Campaign, t: &TrialSpec, p: &Prepared, v: &Variant) -> Result
         return Err(BenchError::Input(why.clone()));
     }
     match &v.source {
-        VariantSource::Ins(ins) => run_ins(c, t, p, &v.name, ins),
+        VariantSource::Ins(spec) => run_ins(c, t, p, &v.name, spec),
         VariantSource::External(e) => Ok(Run {
             traj: read_external(e, &t.id)?,
             share: None,
@@ -578,13 +554,15 @@ fn run_variant(c: &Campaign, t: &TrialSpec, p: &Prepared, v: &Variant) -> Result
     }
 }
 
-/// Zero-velocity flags and trajectory of footmark's INS on one prepared trial.
+/// Zero-velocity flags and trajectory of footmark's INS on one prepared trial: the
+/// detector's statistic, the variant's threshold, then [`InsSpec::trajectory`] (the same
+/// filter and smoother as `footmark ins`).
 fn run_ins(
     c: &Campaign,
     t: &TrialSpec,
     p: &Prepared,
     name: &str,
-    v: &InsVariant,
+    spec: &InsSpec,
 ) -> Result<Run, BenchError> {
     let err = |msg: String| BenchError::Ins {
         trial: t.id.clone(),
@@ -592,11 +570,17 @@ fn run_ins(
         msg,
     };
     let sub = &c.subjects[&t.subject];
-    let gamma = match v.gamma {
-        GammaChoice::Walk => Threshold::Fixed(sub.gamma_walk),
-        GammaChoice::Run => Threshold::Fixed(sub.gamma_run),
-        GammaChoice::Fixed(g) => Threshold::Fixed(g),
-        GammaChoice::Oracle => {
+    let stat = statistic_of(&p.statistics, &spec.detector)
+        .ok_or_else(|| err("detector statistic missing".into()))?;
+    let gamma = match &spec.threshold {
+        ThresholdSpec::SubjectWalk => Threshold::Fixed(sub.gamma_walk),
+        ThresholdSpec::SubjectRun => Threshold::Fixed(sub.gamma_run),
+        ThresholdSpec::Fixed(g) => Threshold::Fixed(*g),
+        ThresholdSpec::Auto(a) => Threshold::PerSample(
+            a.thresholds(stat, auto_rate_hz(p.loaded.log.t()))
+                .map_err(|e| err(e.to_string()))?,
+        ),
+        ThresholdSpec::Oracle => {
             if t.ground_truth != GroundTruth::Markers && t.motion == Motion::RunWalk {
                 return Err(err(format!(
                     "gamma \"oracle\" needs marker segments: a run/walk {} trial has none",
@@ -620,18 +604,24 @@ fn run_ins(
                 sub.gamma_run,
             ))
         }
-        GammaChoice::Adapt => match &p.schedule {
-            Some(s) => Threshold::PerSample(s.gamma.clone()),
-            None => return Err(err("no adaptive schedule (no classifier model)".into())),
-        },
+        ThresholdSpec::Adaptive(a) if spec.threshold.is_subject_adaptive() || a.model.is_none() => {
+            match &p.schedule {
+                Some(s) => Threshold::PerSample(s.gamma.clone()),
+                None => return Err(err("no adaptive schedule (no classifier model)".into())),
+            }
+        }
+        other => {
+            return Err(err(format!(
+                "threshold {} is not a campaign variant's",
+                serde_json::to_string(other).unwrap_or_default()
+            )))
+        }
     };
-    let stat = p
-        .statistics
-        .get(detector_key(v.detector))
-        .ok_or_else(|| err("detector statistic missing".into()))?;
     let zv = decide(stat, &gamma).map_err(|e| err(e.to_string()))?;
     let share = zv.iter().filter(|&&z| z).count() as f64 / zv.len().max(1) as f64;
-    let traj = ekf_run(&p.loaded.log, &zv, &ekf_of(v.ekf)).map_err(|e| err(e.to_string()))?;
+    let traj = spec
+        .trajectory(&p.loaded.log, &zv)
+        .map_err(|e| err(e.to_string()))?;
     let stances =
         (t.ground_truth == GroundTruth::Footprints).then(|| stances(p.loaded.log.t(), &zv));
     Ok(Run {
@@ -1388,15 +1378,12 @@ fn summary(c: &Campaign, trials: &[TrialResult]) -> Vec<SummaryRow> {
 /// running and adaptive thresholds (the first variant of each threshold rule, in manifest
 /// order; the default variants `gamma_walk`, `gamma_run`, `gamma_adapt`).
 fn findings(c: &Campaign, t: &Table2) -> Findings {
-    let col = |g: GammaChoice| {
-        let j = c.variants.iter().position(|v| v.gamma() == Some(g));
+    let col = |g: &str| {
+        let g = ThresholdSpec::parse(g).ok();
+        let j = c.variants.iter().position(|v| v.gamma() == g.as_ref());
         move |b: &Table2Block| j.and_then(|j| b.errors_m.get(j).copied().flatten())
     };
-    let (walk, run, adapt) = (
-        col(GammaChoice::Walk),
-        col(GammaChoice::Run),
-        col(GammaChoice::Adapt),
-    );
+    let (walk, run, adapt) = (col("walk"), col("run"), col("adapt"));
     let rw = [walk(&t.run_walk), run(&t.run_walk), adapt(&t.run_walk)];
     let beats = match rw {
         [Some(w), Some(r), Some(a)] => a < w && a < r,

@@ -1,7 +1,7 @@
 //! The simulated campaign end to end: simulate, tune, train, write the manifest, run
 //! every variant, and check what the paper found (measured, not assumed).
 
-use footmark_benchmark::campaign::{GammaChoice, VariantSource};
+use footmark_benchmark::campaign::{ThresholdSpec, VariantSource};
 use footmark_benchmark::run::run_loaded;
 use footmark_benchmark::triggers::ClockMode;
 use footmark_benchmark::{
@@ -12,7 +12,7 @@ fn with_oracle(mut c: Campaign) -> Campaign {
     let mut oracle = c.variants[0].clone();
     oracle.name = "gamma_oracle".into();
     if let VariantSource::Ins(i) = &mut oracle.source {
-        i.gamma = GammaChoice::Oracle;
+        i.threshold = ThresholdSpec::Oracle;
     }
     c.variants.push(oracle);
     c
