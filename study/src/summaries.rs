@@ -204,6 +204,9 @@ pub struct InsRunSummary {
     pub samples: usize,
     /// Where the zero-velocity flags came from.
     pub zero_velocity: ZeroVelocitySummary,
+    /// The INS specification the run followed (`footmark ins --spec` runs it again).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spec: Option<footmark_ins::spec::InsSpec>,
     /// Share of the samples flagged stationary.
     pub zero_velocity_fraction: f64,
     /// The filter's configuration.

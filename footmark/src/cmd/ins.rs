@@ -22,7 +22,8 @@ use footmark_ins::adaptive::{
     auto_rate_hz, AdaptiveThreshold, AutoThreshold, ZvShare, AUTO_RATE_PERIODS,
 };
 use footmark_ins::detect::{decide, Detector, Threshold, Window};
-use footmark_ins::ekf::{self, BiasConfig, EkfConfig, EkfPreset};
+use footmark_ins::ekf::{self, EkfConfig, EkfPreset};
+use footmark_ins::spec::{AdaptiveSpec, EkfSpec, InsSpec, ThresholdSpec, DEFAULT_BIASES};
 use footmark_ins::stream::live::LiveRun;
 use footmark_ins::stream::{self, InsStream, InsSummary, StreamThreshold, ZvSource};
 use footmark_io::{StateBlock, TrajectoryFormat, TrajectoryLines};
@@ -38,8 +39,9 @@ use std::time::Instant;
 #[derive(clap::Args, Debug, Clone)]
 pub struct EkfArgs {
     /// EKF preset: footmark (tuned), paper (equation 2) or pyshoe (pyshoe's code)
-    #[arg(long, value_enum, default_value_t = EkfPreset::Footmark)]
-    pub ekf: EkfPreset,
+    /// (default: footmark, or the --spec file's)
+    #[arg(long, value_enum)]
+    pub ekf: Option<EkfPreset>,
     /// Accelerometer process noise std \[m/s^2\] (default: the preset's)
     #[arg(long)]
     pub sigma_acc: Option<f64>,
@@ -65,9 +67,10 @@ pub struct EkfArgs {
     #[arg(long, value_name = "M")]
     pub level_sigma: Option<f64>,
     /// Estimate: none (forward filter, streaming) or rts (fixed-interval RTS smoother, batch:
-    /// the whole recording in memory, checked up front)
-    #[arg(long, value_enum, default_value_t = SmootherArg::None)]
-    pub smoother: SmootherArg,
+    /// the whole recording in memory, checked up front) (default: none, or the --spec
+    /// file's)
+    #[arg(long, value_enum)]
+    pub smoother: Option<SmootherArg>,
 }
 
 /// `--smoother` values.
@@ -80,45 +83,58 @@ pub enum SmootherArg {
 }
 
 impl EkfArgs {
-    /// The library's smoother choice.
-    pub fn smoother(&self) -> ekf::Smoother {
+    /// The EKF of the specification: `base` with the flags that were given (a preset flag
+    /// replaces `base` and its overrides).
+    pub fn spec(&self, base: EkfSpec) -> EkfSpec {
+        let mut e = match self.ekf {
+            Some(p) => EkfSpec::preset(p),
+            None => base,
+        };
+        e.sigma_acc = self.sigma_acc.or(e.sigma_acc);
+        e.sigma_gyro = self.sigma_gyro.or(e.sigma_gyro);
+        e.sigma_zupt = self.sigma_zupt.or(e.sigma_zupt);
+        e.gyro_lag = self.gyro_lag.or(e.gyro_lag);
+        if self.biases {
+            e.biases = Some(DEFAULT_BIASES);
+        }
+        if let Some(sigma) = self.zaru_sigma {
+            e.zaru = Some(ekf::ZaruConfig { sigma });
+        }
+        if let Some(sigma) = self.level_sigma {
+            e.level = Some(ekf::LevelConfig { sigma });
+        }
+        e
+    }
+
+    /// The smoother: the flag's, else `base`.
+    pub fn smoother(&self, base: ekf::Smoother) -> ekf::Smoother {
         match self.smoother {
-            SmootherArg::None => ekf::Smoother::None,
-            SmootherArg::Rts => ekf::Smoother::Rts,
+            None => base,
+            Some(SmootherArg::None) => ekf::Smoother::None,
+            Some(SmootherArg::Rts) => ekf::Smoother::Rts,
         }
     }
 
+    /// The filter's configuration over the default preset (footmark).
     pub fn config(&self) -> anyhow::Result<EkfConfig> {
-        let mut c = self.ekf.config();
-        if let Some(x) = self.sigma_acc {
-            c.sigma_acc = x;
-        }
-        if let Some(x) = self.sigma_gyro {
-            c.sigma_gyro = x;
-        }
-        if let Some(x) = self.sigma_zupt {
-            c.sigma_zupt = x;
-        }
-        if let Some(x) = self.gyro_lag {
-            c.gyro_lag = x;
-        }
-        if self.biases {
-            c.biases = Some(BiasConfig {
-                accel_walk: 1e-3,
-                gyro_walk: 1e-4,
-                accel_init_std: 0.05,
-                gyro_init_std: 0.005,
-            });
-        }
-        if let Some(sigma) = self.zaru_sigma {
-            c.zaru = Some(ekf::ZaruConfig { sigma });
-        }
-        if let Some(sigma) = self.level_sigma {
-            c.level = Some(ekf::LevelConfig { sigma });
-        }
-        c.validate().context("EKF options")?;
-        Ok(c)
+        self.spec(EkfSpec::default())
+            .config()
+            .context("EKF options")
     }
+}
+
+/// Reads an INS specification (JSON: the `spec` object of a result, or a file of its own).
+pub fn read_spec(path: &Path) -> anyhow::Result<InsSpec> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| anyhow::anyhow!("{}: cannot read: {e}", path.display()))?;
+    let v: serde_json::Value = serde_json::from_str(&text)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    // a result file that records its specification, or the specification itself
+    let spec = match v.get("spec") {
+        Some(s) if v.get("format").is_some() => s.clone(),
+        _ => v,
+    };
+    serde_json::from_value(spec).map_err(|e| anyhow::anyhow!("{}: INS specification: {e}", path.display()))
 }
 
 #[derive(clap::Args, Debug)]
@@ -131,6 +147,11 @@ pub struct Args {
     pub file: PathBuf,
     #[command(flatten)]
     pub input: ImuInput,
+    /// The INS specification to run (JSON, footmark_ins::spec::InsSpec: the `spec` object
+    /// of an earlier run's `--json` output or of a campaign's results.json variant); the
+    /// other INS flags override its fields. Default: footmark's default specification
+    #[arg(long, value_name = "FILE")]
+    pub spec: Option<PathBuf>,
     /// Zero-velocity flags: a CSV with a `zv` column (0/1), one row per sample (as `detect` writes)
     #[arg(long, conflicts_with_all = ["detector", "gamma"])]
     pub zv: Option<PathBuf>,
@@ -211,6 +232,8 @@ pub enum Mode {
 /// Everything the run needs, from the flags, in one place.
 pub struct Plan {
     pub file: PathBuf,
+    /// The specification the run follows (recorded in the `--json` output).
+    pub spec: InsSpec,
     /// `None`: standard output.
     pub out: Option<PathBuf>,
     pub ekf: EkfConfig,
@@ -227,17 +250,56 @@ pub struct Plan {
 
 pub use footmark_study::adaptive::adaptive_params;
 
-/// Where the zero-velocity flags come from, by the flags.
-fn zv_plan(a: &Args) -> anyhow::Result<ZvPlan> {
-    if let Some(p) = &a.zv {
-        return Ok(ZvPlan::File(p.clone()));
-    }
+/// The INS specification of the flags: the `--spec` file (or the default), with every
+/// INS flag given on top. The one place where `ins`'s flags become a specification.
+pub fn spec_from_args(a: &Args) -> anyhow::Result<InsSpec> {
+    let base = match &a.spec {
+        Some(p) => read_spec(p)?,
+        None => InsSpec::default(),
+    };
     // the window is checked against the recording's length when it is known
-    let detector = a.det.build(Detector::paper(), usize::MAX)?;
-    Ok(match (&a.adaptive, a.gamma_walk, a.gamma_run) {
-        (Some(m), Some(gw), Some(gr)) => {
+    let detector = a.det.build(base.detector, usize::MAX)?;
+    let threshold = if let Some(p) = &a.zv {
+        ThresholdSpec::Flags(p.clone())
+    } else if let (Some(m), Some(gw), Some(gr)) = (&a.adaptive, a.gamma_walk, a.gamma_run) {
+        ThresholdSpec::Adaptive(AdaptiveSpec {
+            model: Some(m.clone()),
+            gamma_walk: Some(gw),
+            gamma_run: Some(gr),
+        })
+    } else if let Some(g) = a.gamma {
+        ThresholdSpec::Fixed(g)
+    } else {
+        base.threshold
+    };
+    Ok(InsSpec {
+        detector,
+        threshold,
+        ekf: a.ekf.spec(base.ekf),
+        smoother: a.ekf.smoother(base.smoother),
+    })
+}
+
+/// Where the zero-velocity flags come from, by the specification (its model loaded).
+fn zv_plan(spec: &InsSpec) -> anyhow::Result<ZvPlan> {
+    let detector = spec.detector;
+    Ok(match &spec.threshold {
+        ThresholdSpec::Flags(p) => ZvPlan::File(p.clone()),
+        ThresholdSpec::Fixed(gamma) => ZvPlan::Fixed {
+            detector,
+            gamma: *gamma,
+        },
+        ThresholdSpec::Auto(params) => ZvPlan::Auto {
+            detector,
+            params: *params,
+        },
+        ThresholdSpec::Adaptive(AdaptiveSpec {
+            model: Some(m),
+            gamma_walk: Some(gw),
+            gamma_run: Some(gr),
+        }) => {
             let model = Model::load(m)?;
-            let params = adaptive_params(&model, gw, gr);
+            let params = adaptive_params(&model, *gw, *gr);
             ZvPlan::Adaptive {
                 detector,
                 model_path: m.clone(),
@@ -245,20 +307,18 @@ fn zv_plan(a: &Args) -> anyhow::Result<ZvPlan> {
                 params,
             }
         }
-        _ => match a.gamma {
-            Some(gamma) => ZvPlan::Fixed { detector, gamma },
-            None => ZvPlan::Auto {
-                detector,
-                params: AutoThreshold::default(),
-            },
-        },
+        other => bail!(
+            "INS specification: threshold {} needs a campaign or a pyshoe trial folder (`footmark bench`, `footmark vicon-eval`); `footmark ins` takes a number, auto, {{adaptive = {{model, gamma_walk, gamma_run}}}} or {{flags = FILE}}",
+            serde_json::to_string(other)?
+        ),
     })
 }
 
 impl Plan {
     pub fn from_args(a: &Args) -> anyhow::Result<Self> {
-        let ekf = a.ekf.config()?;
-        let zv = zv_plan(a)?;
+        let spec = spec_from_args(a)?;
+        let ekf = spec.ekf_config().context("EKF options")?;
+        let zv = zv_plan(&spec)?;
         let stdin = a.file.as_os_str() == "-";
         let mode = if a.stream {
             Mode::Live {
@@ -279,7 +339,8 @@ impl Plan {
             out,
             ekf,
             zv,
-            smoother: a.ekf.smoother(),
+            smoother: spec.smoother,
+            spec,
             mode,
             json: a.json,
             strict: a.input.strict,
@@ -806,6 +867,7 @@ fn summary(plan: &Plan, o: &Outcome, elapsed: f64) -> InsRunSummary {
         mode: o.mode.into(),
         samples: s.samples,
         zero_velocity: plan.zv_summary(),
+        spec: Some(plan.spec.clone()),
         zero_velocity_fraction: s.zero_velocity_samples as f64 / s.samples.max(1) as f64,
         ekf: plan.ekf,
         smoother: plan.smoother,

@@ -108,7 +108,7 @@ pub fn config(a: &Args) -> anyhow::Result<ViconEvalConfig> {
         dir: a.dir.clone(),
         zv: zv_choice(a)?,
         detector: a.det.overrides(),
-        smoother: a.ekf.smoother(),
+        smoother: a.ekf.smoother(footmark_ins::ekf::Smoother::None),
     })
 }
 
