@@ -734,9 +734,8 @@ pub fn run_campaign(manifest: &Path, opts: &RunOptions) -> Result<CampaignResult
     run_loaded(&c, opts)
 }
 
-/// [`run_campaign`] on an already loaded campaign.
-pub fn run_loaded(c: &Campaign, opts: &RunOptions) -> Result<CampaignResult, BenchError> {
-    check_trial_motions(c)?;
+/// The subjects' classifier models by subject id.
+fn load_models(c: &Campaign) -> Result<BTreeMap<String, Model>, BenchError> {
     let mut models = BTreeMap::new();
     for s in c.subjects.values() {
         if let Some(m) = &s.model {
@@ -745,6 +744,30 @@ pub fn run_loaded(c: &Campaign, opts: &RunOptions) -> Result<CampaignResult, Ben
             models.insert(s.id.clone(), model);
         }
     }
+    Ok(models)
+}
+
+/// The whole trajectory (IMU clock, navigation frame, before any alignment) of the
+/// variant named `variant` on the trial `trial`, as the campaign runs it: for an INS
+/// variant the same states `footmark ins` writes with the same specification.
+pub fn variant_trajectory(
+    c: &Campaign,
+    trial: &str,
+    variant: &str,
+    strict: bool,
+) -> Result<Trajectory, BenchError> {
+    let t = (c.trials.iter().find(|t| t.id == trial))
+        .ok_or_else(|| BenchError::Input(format!("no trial '{trial}'")))?;
+    let v = (c.variants.iter().find(|v| v.name == variant))
+        .ok_or_else(|| BenchError::Input(format!("no variant '{variant}'")))?;
+    let p = prepare(c, t, &load_models(c)?, strict)?;
+    Ok(run_variant(c, t, &p, v)?.traj)
+}
+
+/// [`run_campaign`] on an already loaded campaign.
+pub fn run_loaded(c: &Campaign, opts: &RunOptions) -> Result<CampaignResult, BenchError> {
+    check_trial_motions(c)?;
+    let models = load_models(c)?;
     let jobs = c.trials.len() * (c.variants.len() + 1);
     let pb = progress_bar(jobs, opts.progress);
     pb.set_message("reading and classifying");

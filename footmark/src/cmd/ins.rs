@@ -127,14 +127,15 @@ impl EkfArgs {
 pub fn read_spec(path: &Path) -> anyhow::Result<InsSpec> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| anyhow::anyhow!("{}: cannot read: {e}", path.display()))?;
-    let v: serde_json::Value = serde_json::from_str(&text)
-        .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    let v: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
     // a result file that records its specification, or the specification itself
     let spec = match v.get("spec") {
         Some(s) if v.get("format").is_some() => s.clone(),
         _ => v,
     };
-    serde_json::from_value(spec).map_err(|e| anyhow::anyhow!("{}: INS specification: {e}", path.display()))
+    serde_json::from_value(spec)
+        .map_err(|e| anyhow::anyhow!("{}: INS specification: {e}", path.display()))
 }
 
 #[derive(clap::Args, Debug)]

@@ -1,0 +1,188 @@
+//! One INS specification for `footmark ins` and a campaign's variants (issue #25): the
+//! same specification gives the same trajectory, bit for bit, on a shared real trial
+//! (FOOTMARK_SHARED; fails when the data are missing).
+
+mod common;
+use common::{footmark, run_err, run_json, run_ok, shared};
+use footmark_benchmark::campaign::Campaign;
+use std::path::Path;
+
+/// The states of a trajectory CSV written by `footmark ins` (t, p, v, q), as bits.
+fn csv_states(path: &Path) -> Vec<[u64; 11]> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("t,px,py,pz,vx,vy,vz,qw,qx,qy,qz"));
+    lines
+        .map(|l| {
+            let v: Vec<u64> = l
+                .split(',')
+                .map(|x| x.parse::<f64>().unwrap().to_bits())
+                .collect();
+            v.try_into().unwrap()
+        })
+        .collect()
+}
+
+fn traj_states(t: &footmark_core::Trajectory) -> Vec<[u64; 11]> {
+    t.t.iter()
+        .zip(&t.states)
+        .map(|(t, s)| {
+            let q = s.q.quaternion();
+            [
+                t, &s.p.x, &s.p.y, &s.p.z, &s.v.x, &s.v.y, &s.v.z, &q.w, &q.i, &q.j, &q.k,
+            ]
+            .map(|x| x.to_bits())
+        })
+        .collect()
+}
+
+#[test]
+fn the_same_specification_gives_the_same_trajectory_in_ins_and_in_a_campaign() {
+    let d = tempfile::tempdir().unwrap();
+    let id = "2017-11-22-11-22-03";
+    let mat = shared().join(format!("data/pyshoe-vicon/{id}.mat"));
+    let fp = d.path().join("fp.csv");
+    run_ok(footmark().arg("footprints").arg(&mat).arg("--out").arg(&fp));
+    let manifest = d.path().join("campaign.toml");
+    std::fs::write(
+        &manifest,
+        format!(
+            "format = \"footmark-campaign\"\nversion = 1\nname = \"spec\"\n[defaults]\nground_truth = \"footprints\"\n\
+             [[subjects]]\nid = \"s\"\ngamma_walk = 3e6\ngamma_run = 1e7\n\
+             [[trials]]\nid = \"{id}\"\nsubject = \"s\"\nmotion = \"walking\"\nimu = \"{}\"\nfootprints = \"fp.csv\"\n\
+             [[variants]]\nname = \"auto\"\ngamma = \"auto\"\nekf = \"footmark\"\n\
+             [[variants]]\nname = \"auto_rts\"\ngamma = \"auto\"\nsmoother = \"rts\"\n\
+             [[variants]]\nname = \"walk_pyshoe\"\ngamma = \"walk\"\ndetector = \"pyshoe\"\nekf = {{ preset = \"paper\", sigma_zupt = 0.02 }}\n",
+            mat.display()
+        ),
+    )
+    .unwrap();
+    let c = Campaign::load(&manifest).unwrap();
+    let traj = |v: &str| footmark_benchmark::run::variant_trajectory(&c, id, v, false).unwrap();
+
+    // `gamma = "auto"` is `footmark ins FILE` with no flag
+    let out = d.path().join("auto.csv");
+    let j = run_json(
+        footmark()
+            .arg("ins")
+            .arg(&mat)
+            .arg("--out")
+            .arg(&out)
+            .arg("--json"),
+    );
+    let auto = traj("auto");
+    assert!(auto.len() > 6000);
+    assert_eq!(csv_states(&out), traj_states(&auto), "auto");
+    assert_eq!(
+        j["spec"],
+        serde_json::to_value(c.variants[0].spec().unwrap()).unwrap(),
+        "the run records the campaign variant's specification"
+    );
+
+    // the smoother, by flag
+    let out = d.path().join("rts.csv");
+    run_ok(
+        footmark()
+            .arg("ins")
+            .arg(&mat)
+            .arg("--smoother")
+            .arg("rts")
+            .arg("--out")
+            .arg(&out),
+    );
+    let rts = traj("auto_rts");
+    assert_eq!(csv_states(&out), traj_states(&rts), "auto_rts");
+    assert_ne!(traj_states(&rts), traj_states(&auto));
+
+    // a subject's threshold, another detector and EKF overrides: the campaign's results.json
+    // records the spec with the subject's gamma resolved by the campaign; `footmark ins
+    // --spec` runs the same specification with that number
+    let bench = d.path().join("bench");
+    run_ok(
+        footmark()
+            .arg("bench")
+            .arg(&manifest)
+            .arg("--out")
+            .arg(&bench),
+    );
+    let results: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(bench.join("results.json")).unwrap())
+            .unwrap();
+    let recorded = &results["variants"][2]["spec"];
+    assert_eq!(recorded["threshold"], "walk");
+    assert_eq!(recorded["detector"]["mode"], "block");
+    assert_eq!(recorded["ekf"]["sigma_zupt"], 0.02);
+    let mut spec = recorded.clone();
+    spec["threshold"] = serde_json::json!(3e6);
+    let spec_file = d.path().join("spec.json");
+    std::fs::write(&spec_file, spec.to_string()).unwrap();
+    let out = d.path().join("walk.csv");
+    run_ok(
+        footmark()
+            .arg("ins")
+            .arg(&mat)
+            .arg("--spec")
+            .arg(&spec_file)
+            .arg("--out")
+            .arg(&out),
+    );
+    assert_eq!(
+        csv_states(&out),
+        traj_states(&traj("walk_pyshoe")),
+        "walk_pyshoe"
+    );
+
+    // a result file with a recorded spec is itself a --spec input
+    let out2 = d.path().join("again.csv");
+    let rec = d.path().join("auto.json");
+    std::fs::write(&rec, j.to_string()).unwrap();
+    run_ok(
+        footmark()
+            .arg("ins")
+            .arg(&mat)
+            .arg("--spec")
+            .arg(&rec)
+            .arg("--out")
+            .arg(&out2),
+    );
+    assert_eq!(
+        std::fs::read(&out2).unwrap(),
+        std::fs::read(d.path().join("auto.csv")).unwrap()
+    );
+}
+
+#[test]
+fn a_bad_specification_is_named_with_its_file_and_cause() {
+    let d = tempfile::tempdir().unwrap();
+    let mat = shared().join("data/pyshoe-vicon/2017-11-22-11-22-03.mat");
+    let spec = d.path().join("spec.json");
+    let out = d.path().join("x.csv");
+    let err = |text: &str| {
+        std::fs::write(&spec, text).unwrap();
+        run_err(
+            footmark()
+                .arg("ins")
+                .arg(&mat)
+                .arg("--spec")
+                .arg(&spec)
+                .arg("--out")
+                .arg(&out),
+        )
+    };
+    let e = err(r#"{"gama": 3}"#);
+    assert!(
+        e.contains(&format!(
+            "{}: INS specification: unknown field `gama`",
+            spec.display()
+        )),
+        "{e}"
+    );
+    let e = err(r#"{"threshold": "walk"}"#);
+    assert!(
+        e.contains("INS specification: threshold \"walk\" needs a campaign"),
+        "{e}"
+    );
+    let e = err(r#"{"ekf": "kalman"}"#);
+    assert!(e.contains("unknown EKF preset 'kalman'"), "{e}");
+    assert!(!out.exists(), "nothing written");
+}
