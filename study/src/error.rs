@@ -24,6 +24,9 @@ pub enum StudyError {
     /// A motion class has no tuning defaults.
     #[error(transparent)]
     Motion(#[from] footmark_core::motion::MotionNotAllowed),
+    /// A threshold of the INS specification that this pipeline cannot resolve.
+    #[error("{0}")]
+    ThresholdNotHere(String),
     /// A labels file is malformed (names the file and the line).
     #[error(transparent)]
     Labels(#[from] footmark_ins::tune::LabelsError),

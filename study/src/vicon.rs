@@ -1,11 +1,12 @@
 //! The INS on every pyshoe-vicon trial of a folder, scored the way pyshoe scores it
 //! (heading alignment, ARMSE) and with the usual RMSE (`footmark vicon-eval`).
 
-use crate::detector::DetectorOverrides;
+use footmark_ins::detect::DetectorOverrides;
+use footmark_ins::spec::{AdaptiveSpec, InsSpec, ThresholdSpec};
 use crate::fscore::{fscore_gammas, stem, FscoreGammas, FscoreMode};
 use crate::results::ResultFormat;
 use crate::{Inputs, Result, StudyError};
-use footmark_ins::adaptive::{auto_rate_hz, AutoThreshold, MeanFilter};
+use footmark_ins::adaptive::{auto_rate_hz, MeanFilter};
 use footmark_ins::detect::{Detector, Threshold};
 use footmark_ins::ekf::{EkfConfig, Smoother};
 use footmark_ins::eval::{evaluate_trial_with, stored_gamma, ZvSource};
@@ -17,108 +18,73 @@ use serde_json::{json, Value};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-/// How a trial's detector threshold is chosen.
+/// A threshold tuned over the folder's trials (replacing the specification's per trial).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum GammaChoice {
-    /// The trial's stored `G_<detector>_opt` (pyshoe's per-trial grid search; uses the
-    /// trial's own truth: an oracle).
-    Stored,
-    /// One fixed gamma for every trial (units of the statistic).
-    Value(f64),
-    /// The automatic threshold from the recording itself
-    /// (`footmark_ins::adaptive::AutoThreshold::default()`, no truth, no training).
-    Auto,
+pub enum Tuning {
     /// F-beta-optimal gamma against the trials' own Vicon zero-velocity truth: per trial
     /// (`fscore`), one pooled gamma (`fscore-global`) or leave-one-out (`fscore-loo`).
     Fscore(FscoreMode),
-}
-
-impl GammaChoice {
-    /// Parses `stored`, `auto`, `fscore`, `fscore-global`, `fscore-loo` or a positive number.
-    pub fn parse(s: &str) -> Result<Self, String> {
-        match s {
-            "stored" => Ok(GammaChoice::Stored),
-            "fscore" => Ok(GammaChoice::Fscore(FscoreMode::PerTrial)),
-            "fscore-global" => Ok(GammaChoice::Fscore(FscoreMode::Global)),
-            "fscore-loo" => Ok(GammaChoice::Fscore(FscoreMode::LeaveOneOut)),
-            "auto" => Ok(GammaChoice::Auto),
-            _ => match s.parse::<f64>() {
-                Ok(g) if g.is_finite() && g > 0.0 => Ok(GammaChoice::Value(g)),
-                _ => Err(format!(
-                    "'{s}': expected a positive number, stored, auto, fscore, fscore-global or fscore-loo"
-                )),
-            },
-        }
-    }
-
-    /// The name recorded in the JSON output.
-    pub fn name(&self) -> Value {
-        match self {
-            GammaChoice::Stored => json!("stored"),
-            GammaChoice::Value(g) => json!(g),
-            GammaChoice::Auto => json!({ "auto": AutoThreshold::default() }),
-            GammaChoice::Fscore(m) => json!(m.name()),
-        }
-    }
-
-    /// The threshold for one trial.
-    pub fn threshold(&self, trial: &PyshoeTrial, det: &Detector) -> Result<Threshold> {
-        match self {
-            GammaChoice::Stored => Ok(Threshold::Fixed(stored_gamma(trial, det)?)),
-            GammaChoice::Value(g) => Ok(Threshold::Fixed(*g)),
-            GammaChoice::Auto => {
-                let stat = det.statistic(&trial.log)?;
-                Ok(Threshold::PerSample(
-                    AutoThreshold::default().thresholds(&stat, auto_rate_hz(trial.log.t()))?,
-                ))
-            }
-            GammaChoice::Fscore(m) => Err(StudyError::GammaNeedsAllTrials { choice: m.name() }),
-        }
-    }
-
-    fn source_name(&self) -> &'static str {
-        match self {
-            GammaChoice::Stored => "stored gamma (oracle)",
-            GammaChoice::Value(_) => "fixed",
-            GammaChoice::Auto => "auto",
-            GammaChoice::Fscore(_) => "fscore",
-        }
-    }
-}
-
-/// Where the zero-velocity flags of a run come from.
-#[derive(Debug, Clone, PartialEq)]
-pub enum ZvChoice {
-    /// Each trial's stored flags, a field of the .mat file such as `zv_shoe_opt` (oracle).
-    Stored(String),
-    /// The detector with a threshold choice.
-    Gamma(GammaChoice),
-    /// A motion classifier (`footmark train` model) picks gamma per sample.
-    Adaptive {
-        /// The model file.
-        model: PathBuf,
-        /// Threshold while walking.
-        gamma_walk: f64,
-        /// Threshold while running or any non-walk class.
-        gamma_run: f64,
-    },
     /// A walk/run classifier and class gammas trained on `labels.csv`'s other trials.
     Loo(ClassGammaRule),
 }
 
-/// A vicon evaluation: folder, zero-velocity source, detector, filter.
+/// A vicon evaluation: the folder, the INS specification run on every trial (its
+/// threshold may be a trial's stored one, `stored`, or its stored flags), and optionally a
+/// threshold tuned over the folder instead.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ViconEvalConfig {
     /// Folder of pyshoe-vicon .mat trials (with labels.csv, reference-pyshoe.csv if any).
     pub dir: PathBuf,
-    /// Zero-velocity flags.
-    pub zv: ZvChoice,
-    /// Detector options over the pyshoe preset (block SHOE), when a detector runs.
-    pub detector: DetectorOverrides,
-    /// The filter.
-    pub ekf: EkfConfig,
-    /// Smoother after the filter.
-    pub smoother: Smoother,
+    /// The INS (detector, threshold, EKF, smoother).
+    pub spec: InsSpec,
+    /// A threshold tuned over the folder's trials (then `spec.threshold` is not used).
+    pub tuning: Option<Tuning>,
+}
+
+impl ViconEvalConfig {
+    /// The detector, when one runs (none with stored flags).
+    fn detector(&self) -> Option<Detector> {
+        (self.tuning.is_some() || self.spec.threshold.runs_detector())
+            .then_some(self.spec.detector)
+    }
+}
+
+/// The name of a threshold in the result's `zero_velocity.gamma` (as footmark has written
+/// it: a number, `"stored"`, `{"auto": {...}}`).
+fn gamma_name(t: &ThresholdSpec) -> Value {
+    match t {
+        ThresholdSpec::Fixed(g) => json!(g),
+        ThresholdSpec::Auto(p) => json!({ "auto": p }),
+        other => serde_json::to_value(other).unwrap_or(Value::Null),
+    }
+}
+
+/// The threshold of one trial for the specification's threshold.
+fn threshold_of(
+    t: &ThresholdSpec,
+    trial: &PyshoeTrial,
+    det: &Detector,
+    what: &str,
+) -> Result<Threshold> {
+    Ok(match t {
+        ThresholdSpec::StoredGamma => Threshold::Fixed(stored_gamma(trial, det)?),
+        ThresholdSpec::Fixed(g) => Threshold::Fixed(*g),
+        ThresholdSpec::Auto(p) => {
+            let stat = det.statistic(&trial.log)?;
+            Threshold::PerSample(p.thresholds(&stat, auto_rate_hz(trial.log.t()))?)
+        }
+        ThresholdSpec::Adaptive(AdaptiveSpec {
+            model: Some(model),
+            gamma_walk: Some(gw),
+            gamma_run: Some(gr),
+        }) => crate::adaptive::adaptive_threshold(model, &trial.log, *gw, *gr, what)?,
+        other => {
+            return Err(StudyError::ThresholdNotHere(format!(
+                "threshold {} is a campaign's (footmark bench), not vicon-eval's",
+                serde_json::to_string(other).unwrap_or_default()
+            )))
+        }
+    })
 }
 
 /// One trial's errors \[m\] after pyshoe's alignment (ARMSE) and the usual RMSE.
@@ -205,6 +171,11 @@ pub struct ViconEvalResult {
     pub ekf: EkfConfig,
     /// The smoother.
     pub smoother: Smoother,
+    /// The INS specification run on every trial (`footmark ins --spec` runs it on one);
+    /// absent when the threshold was tuned over the folder (`zero_velocity.tuning`,
+    /// `zero_velocity.adaptive`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spec: Option<InsSpec>,
     /// Per trial, sorted by file name.
     pub trials: Vec<ViconTrial>,
     /// Means over the trials \[m\].
@@ -353,7 +324,7 @@ struct LooFits {
 }
 
 fn loo_fits(c: &ViconEvalConfig, rule: ClassGammaRule, inputs: &dyn Inputs) -> Result<LooFits> {
-    let det = c.detector.build(Detector::pyshoe(), usize::MAX)?;
+    let det = c.spec.detector;
     let labels_path = c.dir.join("labels.csv");
     let labels = read_labels(&labels_path)?;
     let mut trials = Vec::new();
@@ -363,7 +334,7 @@ fn loo_fits(c: &ViconEvalConfig, rule: ClassGammaRule, inputs: &dyn Inputs) -> R
     }
     let o = LooOptions {
         detector: det,
-        ekf: c.ekf,
+        ekf: c.spec.ekf_config()?,
         rule,
         ..LooOptions::default()
     };
@@ -399,30 +370,19 @@ impl Prepared {
         f: &Path,
         trial: &PyshoeTrial,
     ) -> Result<(ZvSource, Option<Detector>)> {
-        let det = || c.detector.build(Detector::pyshoe(), trial.log.len());
+        let det = || -> Result<Detector> {
+            c.spec.detector.validate(trial.log.len())?;
+            Ok(c.spec.detector)
+        };
         let (name, what) = (stem(f), f.display().to_string());
-        let g = match (&c.zv, self) {
-            (ZvChoice::Stored(field), _) => return Ok((ZvSource::Stored(field.clone()), None)),
-            (
-                ZvChoice::Adaptive {
-                    model,
-                    gamma_walk,
-                    gamma_run,
-                },
-                _,
-            ) => {
-                let d = det()?;
-                let g = crate::adaptive::adaptive_threshold(
-                    model,
-                    &trial.log,
-                    *gamma_walk,
-                    *gamma_run,
-                    &what,
-                )?;
-                return Ok((ZvSource::Detector(d, g), Some(d)));
-            }
-            (ZvChoice::Loo(_), Prepared::Loo(l)) => {
-                let d = det()?;
+        let g = match (&c.tuning, self) {
+            (None, _) => match &c.spec.threshold {
+                ThresholdSpec::StoredFlags(field) => {
+                    return Ok((ZvSource::Stored(field.clone()), None))
+                }
+                t => threshold_of(t, trial, &det()?, &what)?,
+            },
+            (Some(Tuning::Loo(_)), Prepared::Loo(l)) => {
                 let fit = (l.fits.iter())
                     .find(|(e, _)| e.as_deref() == Some(name.as_str()))
                     .or_else(|| l.fits.iter().find(|(e, _)| e.is_none()))
@@ -433,15 +393,14 @@ impl Prepared {
                     "name": name, "gamma_walk": fit.gamma_walk, "gamma_run": fit.gamma_run,
                     "trained_on": fit.trained_on.len(),
                 }));
-                return Ok((ZvSource::Detector(d, g), Some(d)));
+                g
             }
-            (ZvChoice::Gamma(_), Prepared::Tuned(t)) => Threshold::Fixed(
+            (Some(Tuning::Fscore(_)), Prepared::Tuned(t)) => Threshold::Fixed(
                 *t.gammas
                     .get(&name)
                     .ok_or_else(|| StudyError::NoTunedGamma { name: name.clone() })?,
             ),
-            (ZvChoice::Gamma(choice), _) => choice.threshold(trial, &det()?)?,
-            (ZvChoice::Loo(_), _) => return Err(StudyError::LooFitsMissing),
+            (Some(_), _) => return Err(StudyError::LooFitsMissing),
         };
         let d = det()?;
         Ok((ZvSource::Detector(d, g), Some(d)))
@@ -459,40 +418,15 @@ fn zv_used(c: &ViconEvalConfig, prepared: Prepared, detector: Option<Detector>) 
         threshold_source: String::new(),
         oracle: false,
     };
-    match (&c.zv, prepared) {
-        (ZvChoice::Stored(f), _) => {
-            u.stored = Some(f.clone());
-            u.detector = None;
-            u.gamma = None;
-            u.threshold_source = "stored flags (oracle)".into();
-            u.oracle = true;
-        }
-        (ZvChoice::Gamma(g), Prepared::Tuned(t)) => {
-            u.gamma = Some(g.name());
+    match (&c.tuning, prepared) {
+        (Some(Tuning::Fscore(m)), Prepared::Tuned(t)) => {
+            u.gamma = Some(json!(m.name()));
             u.tuning = Some(t.summary);
             u.threshold_source = "fscore".into();
             // per trial and pooled over all trials, each trial's own truth is used
-            u.oracle = !matches!(g, GammaChoice::Fscore(FscoreMode::LeaveOneOut));
+            u.oracle = *m != FscoreMode::LeaveOneOut;
         }
-        (ZvChoice::Gamma(g), _) => {
-            u.gamma = Some(g.name());
-            u.threshold_source = g.source_name().into();
-            u.oracle = matches!(g, GammaChoice::Stored);
-        }
-        (
-            ZvChoice::Adaptive {
-                model,
-                gamma_walk,
-                gamma_run,
-            },
-            _,
-        ) => {
-            u.threshold_source = "adaptive".into();
-            u.adaptive = Some(json!({
-                "model": model.display().to_string(), "gamma_walk": gamma_walk, "gamma_run": gamma_run,
-            }));
-        }
-        (ZvChoice::Loo(rule), p) => {
+        (Some(Tuning::Loo(rule)), p) => {
             let (options, per_trial) = match p {
                 Prepared::Loo(l) => (Some(l.options), l.per_trial),
                 _ => (None, Vec::new()),
@@ -502,6 +436,36 @@ fn zv_used(c: &ViconEvalConfig, prepared: Prepared, detector: Option<Detector>) 
                 "class_gamma": rule, "options": options, "per_trial": per_trial,
             }));
         }
+        (Some(Tuning::Fscore(m)), _) => {
+            u.gamma = Some(json!(m.name()));
+            u.threshold_source = "fscore".into();
+        }
+        (None, _) => match &c.spec.threshold {
+            ThresholdSpec::StoredFlags(f) => {
+                u.stored = Some(f.clone());
+                u.detector = None;
+                u.gamma = None;
+                u.threshold_source = "stored flags (oracle)".into();
+                u.oracle = true;
+            }
+            ThresholdSpec::Adaptive(a) => {
+                u.threshold_source = "adaptive".into();
+                u.adaptive = Some(json!({
+                    "model": a.model.as_ref().map(|m| m.display().to_string()),
+                    "gamma_walk": a.gamma_walk, "gamma_run": a.gamma_run,
+                }));
+            }
+            t => {
+                u.gamma = Some(gamma_name(t));
+                u.threshold_source = match t {
+                    ThresholdSpec::StoredGamma => "stored gamma (oracle)",
+                    ThresholdSpec::Auto(_) => "auto",
+                    _ => "fixed",
+                }
+                .into();
+                u.oracle = t.is_oracle();
+            }
+        },
     }
     u
 }
@@ -509,18 +473,19 @@ fn zv_used(c: &ViconEvalConfig, prepared: Prepared, detector: Option<Detector>) 
 /// Runs the INS on every .mat trial of `c.dir` (sorted by name) and scores it.
 pub fn evaluate(c: &ViconEvalConfig, inputs: &dyn Inputs) -> Result<ViconEvalResult> {
     let files = mat_files(&c.dir)?;
-    let mut prepared = match &c.zv {
-        ZvChoice::Loo(rule) => Prepared::Loo(loo_fits(c, *rule, inputs)?),
-        ZvChoice::Gamma(GammaChoice::Fscore(m)) => Prepared::Tuned(fscore_gammas(
+    let mut prepared = match &c.tuning {
+        Some(Tuning::Loo(rule)) => Prepared::Loo(loo_fits(c, *rule, inputs)?),
+        Some(Tuning::Fscore(m)) => Prepared::Tuned(fscore_gammas(
             &c.dir,
             &files,
-            &c.detector,
-            Detector::pyshoe(),
+            &DetectorOverrides::default(),
+            c.spec.detector,
             *m,
             inputs,
         )?),
-        _ => Prepared::None,
+        None => Prepared::None,
     };
+    let ekf = c.spec.ekf_config()?;
     let refs = reference(&c.dir)?;
     // the labelled motions, when the folder has labels.csv (recorded per trial)
     let labels_path = c.dir.join("labels.csv");
@@ -534,11 +499,7 @@ pub fn evaluate(c: &ViconEvalConfig, inputs: &dyn Inputs) -> Result<ViconEvalRes
     for f in &files {
         let trial = inputs.read_trial(f)?; // the error names the file
                                            // a trial too short for the detector's window fails before the detector is built
-        let window_of = (!matches!(c.zv, ZvChoice::Stored(_)))
-            .then(|| c.detector.build(Detector::pyshoe(), usize::MAX))
-            .transpose()
-            .map_err(footmark_ins::eval::EvalError::from)?;
-        if let Some(reason) = unscorable(&trial, window_of.as_ref()) {
+        if let Some(reason) = unscorable(&trial, c.detector().as_ref()) {
             failed.push(FailedViconTrial {
                 name: stem(f),
                 reason,
@@ -555,7 +516,7 @@ pub fn evaluate(c: &ViconEvalConfig, inputs: &dyn Inputs) -> Result<ViconEvalRes
             e => e,
         })?;
         detector = d.or(detector);
-        let e = evaluate_trial_with(&trial, &source, &c.ekf, c.smoother).map_err(|source| {
+        let e = evaluate_trial_with(&trial, &source, &ekf, c.spec.smoother).map_err(|source| {
             StudyError::Evaluating {
                 path: f.clone(),
                 source,
@@ -596,8 +557,9 @@ pub fn evaluate(c: &ViconEvalConfig, inputs: &dyn Inputs) -> Result<ViconEvalRes
         version: ViconEvalResult::VERSION,
         dir: c.dir.display().to_string(),
         zero_velocity: zv_used(c, prepared, detector),
-        ekf: c.ekf,
-        smoother: c.smoother,
+        ekf,
+        smoother: c.spec.smoother,
+        spec: c.tuning.is_none().then(|| c.spec.clone()),
         mean_armse_2d: mean(|e| e.armse_2d),
         mean_armse_3d: mean(|e| e.armse_3d),
         mean_rmse_2d: mean(|e| e.rmse_2d),

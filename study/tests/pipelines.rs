@@ -8,7 +8,7 @@ use footmark_ins::eval::{evaluate_trial_with, ZvSource};
 use footmark_study::inputs::QuietInputs;
 use footmark_study::results::{read_result, ResultFile};
 use footmark_study::train::WindowSets;
-use footmark_study::vicon::{evaluate, ViconEvalConfig, ZvChoice};
+use footmark_study::vicon::{evaluate, ViconEvalConfig};
 use footmark_study::ResultFormat;
 use nalgebra::Vector3;
 use std::path::{Path, PathBuf};
@@ -54,11 +54,14 @@ fn vicon_evaluation_equals_the_ins_library_per_trial_and_round_trips_as_a_result
     names.sort();
     let c = ViconEvalConfig {
         dir: tmp.path().to_path_buf(),
-        zv: ZvChoice::Stored("zv_shoe_opt".into()),
-        detector: Default::default(),
-        ekf: EkfConfig::footmark(),
-        smoother: Smoother::None,
+        spec: footmark_ins::spec::InsSpec {
+            detector: footmark_ins::detect::Detector::pyshoe(),
+            threshold: footmark_ins::spec::ThresholdSpec::StoredFlags("zv_shoe_opt".into()),
+            ..Default::default()
+        },
+        tuning: None,
     };
+    let ekf = EkfConfig::footmark();
     let r = evaluate(&c, &QuietInputs::default()).unwrap();
     assert_eq!(r.format, "footmark-vicon-eval");
     assert_eq!(r.version, 1);
@@ -68,7 +71,7 @@ fn vicon_evaluation_equals_the_ins_library_per_trial_and_round_trips_as_a_result
         let trial =
             footmark_io::read_pyshoe_mat(&tmp.path().join(format!("{}.mat", t.name))).unwrap();
         let zv = ZvSource::Stored("zv_shoe_opt".into());
-        let e = evaluate_trial_with(&trial, &zv, &c.ekf, c.smoother).unwrap();
+        let e = evaluate_trial_with(&trial, &zv, &ekf, Smoother::None).unwrap();
         assert_eq!(t.armse_2d, e.armse_2d);
         assert_eq!(t.armse_3d, e.armse_3d);
         assert_eq!(t.rmse_2d, e.rmse_2d);

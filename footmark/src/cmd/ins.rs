@@ -114,13 +114,6 @@ impl EkfArgs {
             Some(SmootherArg::Rts) => ekf::Smoother::Rts,
         }
     }
-
-    /// The filter's configuration over the default preset (footmark).
-    pub fn config(&self) -> anyhow::Result<EkfConfig> {
-        self.spec(EkfSpec::default())
-            .config()
-            .context("EKF options")
-    }
 }
 
 /// Reads an INS specification (JSON: the `spec` object of a result, or a file of its own).

@@ -7,10 +7,40 @@ use super::detect::DetectorArgs;
 use super::ins::EkfArgs;
 use anyhow::bail;
 use footmark_ins::tune::ClassGammaRule;
-use footmark_study::vicon::{evaluate, ViconEvalConfig, ViconEvalResult, ZvChoice};
+use footmark_ins::detect::Detector;
+use footmark_ins::spec::{AdaptiveSpec, InsSpec, ThresholdSpec};
+use footmark_study::fscore::FscoreMode;
+use footmark_study::vicon::{evaluate, Tuning, ViconEvalConfig, ViconEvalResult};
 use std::path::PathBuf;
 
-pub use footmark_study::vicon::GammaChoice;
+/// `--gamma`: a threshold of the specification, or one tuned over the folder.
+#[derive(Debug, Clone, PartialEq)]
+pub enum GammaArg {
+    /// A number, `auto` or `stored`.
+    Spec(ThresholdSpec),
+    /// `fscore`, `fscore-global`, `fscore-loo`.
+    Tuned(FscoreMode),
+}
+
+impl GammaArg {
+    /// Parses `stored`, `auto`, `fscore`, `fscore-global`, `fscore-loo` or a positive number.
+    pub fn parse(s: &str) -> Result<Self, String> {
+        let expected = || {
+            format!("'{s}': expected a positive number, stored, auto, fscore, fscore-global or fscore-loo")
+        };
+        match s {
+            "fscore" => Ok(Self::Tuned(FscoreMode::PerTrial)),
+            "fscore-global" => Ok(Self::Tuned(FscoreMode::Global)),
+            "fscore-loo" => Ok(Self::Tuned(FscoreMode::LeaveOneOut)),
+            _ => match ThresholdSpec::parse(s) {
+                Ok(t @ (ThresholdSpec::Fixed(_) | ThresholdSpec::Auto(_) | ThresholdSpec::StoredGamma)) => {
+                    Ok(Self::Spec(t))
+                }
+                _ => Err(expected()),
+            },
+        }
+    }
+}
 
 #[derive(clap::Args, Debug)]
 #[command(
@@ -29,8 +59,8 @@ pub struct Args {
     /// (G_<detector>_opt, an oracle), fscore (each trial's F-beta optimum vs its Vicon
     /// truth), fscore-global (one pooled gamma) or fscore-loo (tuned on the other trials);
     /// motions from DIR/labels.csv, else walking
-    #[arg(long, value_parser = GammaChoice::parse, conflicts_with = "adaptive")]
-    pub gamma: Option<GammaChoice>,
+    #[arg(long, value_parser = GammaArg::parse, conflicts_with = "adaptive")]
+    pub gamma: Option<GammaArg>,
     /// Adaptive threshold: a motion classifier (`footmark train`) picks gamma per sample
     /// (with --gamma-walk and --gamma-run, as `footmark ins --adaptive`); or `loo`: a
     /// walk/run classifier trained on DIR/labels.csv's trials and each class's gamma from
@@ -76,39 +106,45 @@ impl From<ClassGammaArg> for ClassGammaRule {
     }
 }
 
-/// The zero-velocity source named by the flags.
-fn zv_choice(a: &Args) -> anyhow::Result<ZvChoice> {
-    let gamma = match (&a.adaptive, a.gamma_walk, a.gamma_run) {
+/// The flags as the library configuration, in one place: the INS specification (pyshoe's
+/// block SHOE with the detector flags over it, the threshold, the EKF flags over footmark's
+/// preset) and the tuning, if any.
+pub fn config(a: &Args) -> anyhow::Result<ViconEvalConfig> {
+    let (threshold, tuning) = match (&a.adaptive, a.gamma_walk, a.gamma_run) {
         (Some(m), None, None) if m.as_os_str() == "loo" => {
-            Some(ZvChoice::Loo(a.class_gamma.into()))
+            (ThresholdSpec::default(), Some(Tuning::Loo(a.class_gamma.into())))
         }
         (Some(m), _, _) if m.as_os_str() == "loo" => {
             bail!("--adaptive loo takes its gammas from the labelled trials: drop --gamma-walk and --gamma-run")
         }
-        (Some(m), Some(gw), Some(gr)) => Some(ZvChoice::Adaptive {
-            model: m.clone(),
-            gamma_walk: gw,
-            gamma_run: gr,
-        }),
+        (Some(m), Some(gw), Some(gr)) => (
+            ThresholdSpec::Adaptive(AdaptiveSpec {
+                model: Some(m.clone()),
+                gamma_walk: Some(gw),
+                gamma_run: Some(gr),
+            }),
+            None,
+        ),
         (Some(_), _, _) => bail!("--adaptive MODEL needs --gamma-walk and --gamma-run"),
-        _ => a.gamma.map(ZvChoice::Gamma),
+        _ => match (&a.zv, &a.gamma) {
+            (Some(z), _) if z == "stored" => (ThresholdSpec::StoredFlags("zv_shoe_opt".into()), None),
+            (Some(z), _) => (ThresholdSpec::StoredFlags(z.clone()), None),
+            (None, Some(GammaArg::Spec(t))) => (t.clone(), None),
+            (None, Some(GammaArg::Tuned(m))) => (ThresholdSpec::default(), Some(Tuning::Fscore(*m))),
+            (None, None) => bail!("give --zv stored, --gamma CHOICE or --adaptive MODEL"),
+        },
     };
-    match (&a.zv, gamma) {
-        (Some(z), _) if z == "stored" => Ok(ZvChoice::Stored("zv_shoe_opt".to_string())),
-        (Some(z), _) => Ok(ZvChoice::Stored(z.clone())),
-        (None, Some(g)) => Ok(g),
-        (None, None) => bail!("give --zv stored, --gamma CHOICE or --adaptive MODEL"),
-    }
-}
-
-/// The flags as the library configuration, in one place.
-pub fn config(a: &Args) -> anyhow::Result<ViconEvalConfig> {
-    Ok(ViconEvalConfig {
-        ekf: a.ekf.config()?,
-        dir: a.dir.clone(),
-        zv: zv_choice(a)?,
-        detector: a.det.overrides(),
+    let spec = InsSpec {
+        detector: a.det.build(Detector::pyshoe(), usize::MAX)?,
+        threshold,
+        ekf: a.ekf.spec(Default::default()),
         smoother: a.ekf.smoother(footmark_ins::ekf::Smoother::None),
+    };
+    spec.ekf_config().map_err(anyhow::Error::from).map_err(|e| e.context("EKF options"))?;
+    Ok(ViconEvalConfig {
+        dir: a.dir.clone(),
+        spec,
+        tuning,
     })
 }
 
