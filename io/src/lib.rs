@@ -17,6 +17,7 @@ mod traj_in;
 mod traj_out;
 mod traj_stream;
 mod vendor;
+mod zv_flags;
 
 pub use bag::{
     bag_kind, bag_seconds, bag_topics, read_bag_imu, write_imu_mcap, BagKind, BagReport, BagTime,
@@ -38,6 +39,7 @@ pub use traj_out::{
 };
 pub use traj_stream::{write_trajectory_blocks, StateBlock, TrajectoryLines};
 pub use vendor::{detect as detect_layout, layout_of, Convention, Layout};
+pub use zv_flags::{read_zv_flags, write_zv_flags};
 
 use footmark_core::ImuLog;
 use std::path::Path;

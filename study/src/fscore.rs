@@ -1,9 +1,9 @@
 //! F-beta-tuned thresholds of pyshoe-vicon trials against their own Vicon zero-velocity
 //! truth (`footmark vicon-eval --gamma fscore | fscore-global | fscore-loo`).
 
-use crate::detector::DetectorOverrides;
 use crate::{Inputs, Result, StudyError};
 use footmark_ins::detect::Detector;
+use footmark_ins::detect::DetectorOverrides;
 use footmark_ins::tune::{
     leave_one_out, per_trial, pooled, read_labels, MocapDetector, Motion, OperatingPoint, Search,
     TrialScores,

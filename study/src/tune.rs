@@ -2,12 +2,12 @@
 //! (paper section IV-A; `footmark tune`): all files pooled, each file alone, and Table I
 //! of the labelled files.
 
-use crate::detector::DetectorOverrides;
 use crate::error::{NameFile, NameWrite};
 use crate::fscore::stem;
 use crate::results::ResultFormat;
 use crate::{Inputs, Result, StudyError};
 use footmark_ins::detect::Detector;
+use footmark_ins::detect::DetectorOverrides;
 use footmark_ins::tune::{
     read_labels, write_curve_csv, GammaTable, LogGrid, MocapDetector, Motion, OperatingPoint,
     SubjectGammas, Sweep,

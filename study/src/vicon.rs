@@ -1,15 +1,15 @@
 //! The INS on every pyshoe-vicon trial of a folder, scored the way pyshoe scores it
 //! (heading alignment, ARMSE) and with the usual RMSE (`footmark vicon-eval`).
 
-use footmark_ins::detect::DetectorOverrides;
-use footmark_ins::spec::{AdaptiveSpec, InsSpec, ThresholdSpec};
 use crate::fscore::{fscore_gammas, stem, FscoreGammas, FscoreMode};
 use crate::results::ResultFormat;
 use crate::{Inputs, Result, StudyError};
 use footmark_ins::adaptive::{auto_rate_hz, MeanFilter};
+use footmark_ins::detect::DetectorOverrides;
 use footmark_ins::detect::{Detector, Threshold};
 use footmark_ins::ekf::{EkfConfig, Smoother};
 use footmark_ins::eval::{evaluate_trial_with, stored_gamma, ZvSource};
+use footmark_ins::spec::{AdaptiveSpec, InsSpec, ThresholdSpec};
 use footmark_ins::tune::{read_labels, ClassGammaRule, FittedAdaptive, LabelledSet, LooOptions};
 use footmark_io::PyshoeTrial;
 use rayon::prelude::*;
@@ -44,8 +44,7 @@ pub struct ViconEvalConfig {
 impl ViconEvalConfig {
     /// The detector, when one runs (none with stored flags).
     fn detector(&self) -> Option<Detector> {
-        (self.tuning.is_some() || self.spec.threshold.runs_detector())
-            .then_some(self.spec.detector)
+        (self.tuning.is_some() || self.spec.threshold.runs_detector()).then_some(self.spec.detector)
     }
 }
 

@@ -66,5 +66,3 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     }
     Ok(())
 }
-
-pub use footmark_study::adaptive::adaptive_threshold;

@@ -5,7 +5,7 @@ use super::common::{print_json, ImuInput};
 use anyhow::Context;
 use footmark_ins::detect::{Detector, DetectorKind, DetectorOverrides, Threshold, WindowMode};
 use footmark_study::summaries::DetectSummary;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Detector options shared by `detect`, `ins` and `vicon-eval`. Unset values take the
 /// command's preset (the paper's sliding SHOE, or pyshoe's block SHOE for stored thresholds).
@@ -78,24 +78,12 @@ pub struct Args {
     pub json: bool,
 }
 
-/// Writes `t,statistic,zv` rows atomically.
-pub fn write_zv_csv(path: &Path, t: &[f64], stat: &[f64], zv: &[bool]) -> anyhow::Result<()> {
-    footmark_core::atomic::write_atomic(path, |w| {
-        writeln!(w, "t,statistic,zv")?;
-        for ((t, s), z) in t.iter().zip(stat).zip(zv) {
-            writeln!(w, "{t},{s},{}", u8::from(*z))?;
-        }
-        Ok(())
-    })
-    .name_file(path)
-}
-
 pub fn run(a: Args) -> anyhow::Result<()> {
     let log = a.input.read(&a.file)?;
     let det = a.det.build(Detector::paper(), log.len())?;
     let found = det.detect(&log, &Threshold::Fixed(a.gamma))?;
     let (stat, zv) = (&found.statistic, &found.zv);
-    write_zv_csv(&a.out, log.t(), stat, zv)?;
+    footmark_io::write_zv_flags(&a.out, log.t(), stat, zv).name_file(&a.out)?;
     let stationary = zv.iter().filter(|&&z| z).count();
     if a.json {
         let v = DetectSummary {

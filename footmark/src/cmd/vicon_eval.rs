@@ -6,9 +6,9 @@ use super::common::{print_json, ImuInput};
 use super::detect::DetectorArgs;
 use super::ins::EkfArgs;
 use anyhow::bail;
-use footmark_ins::tune::ClassGammaRule;
 use footmark_ins::detect::Detector;
 use footmark_ins::spec::{AdaptiveSpec, InsSpec, ThresholdSpec};
+use footmark_ins::tune::ClassGammaRule;
 use footmark_study::fscore::FscoreMode;
 use footmark_study::vicon::{evaluate, Tuning, ViconEvalConfig, ViconEvalResult};
 use std::path::PathBuf;
@@ -33,9 +33,11 @@ impl GammaArg {
             "fscore-global" => Ok(Self::Tuned(FscoreMode::Global)),
             "fscore-loo" => Ok(Self::Tuned(FscoreMode::LeaveOneOut)),
             _ => match ThresholdSpec::parse(s) {
-                Ok(t @ (ThresholdSpec::Fixed(_) | ThresholdSpec::Auto(_) | ThresholdSpec::StoredGamma)) => {
-                    Ok(Self::Spec(t))
-                }
+                Ok(
+                    t @ (ThresholdSpec::Fixed(_)
+                    | ThresholdSpec::Auto(_)
+                    | ThresholdSpec::StoredGamma),
+                ) => Ok(Self::Spec(t)),
                 _ => Err(expected()),
             },
         }
@@ -111,9 +113,10 @@ impl From<ClassGammaArg> for ClassGammaRule {
 /// preset) and the tuning, if any.
 pub fn config(a: &Args) -> anyhow::Result<ViconEvalConfig> {
     let (threshold, tuning) = match (&a.adaptive, a.gamma_walk, a.gamma_run) {
-        (Some(m), None, None) if m.as_os_str() == "loo" => {
-            (ThresholdSpec::default(), Some(Tuning::Loo(a.class_gamma.into())))
-        }
+        (Some(m), None, None) if m.as_os_str() == "loo" => (
+            ThresholdSpec::default(),
+            Some(Tuning::Loo(a.class_gamma.into())),
+        ),
         (Some(m), _, _) if m.as_os_str() == "loo" => {
             bail!("--adaptive loo takes its gammas from the labelled trials: drop --gamma-walk and --gamma-run")
         }
@@ -127,10 +130,14 @@ pub fn config(a: &Args) -> anyhow::Result<ViconEvalConfig> {
         ),
         (Some(_), _, _) => bail!("--adaptive MODEL needs --gamma-walk and --gamma-run"),
         _ => match (&a.zv, &a.gamma) {
-            (Some(z), _) if z == "stored" => (ThresholdSpec::StoredFlags("zv_shoe_opt".into()), None),
+            (Some(z), _) if z == "stored" => {
+                (ThresholdSpec::StoredFlags("zv_shoe_opt".into()), None)
+            }
             (Some(z), _) => (ThresholdSpec::StoredFlags(z.clone()), None),
             (None, Some(GammaArg::Spec(t))) => (t.clone(), None),
-            (None, Some(GammaArg::Tuned(m))) => (ThresholdSpec::default(), Some(Tuning::Fscore(*m))),
+            (None, Some(GammaArg::Tuned(m))) => {
+                (ThresholdSpec::default(), Some(Tuning::Fscore(*m)))
+            }
             (None, None) => bail!("give --zv stored, --gamma CHOICE or --adaptive MODEL"),
         },
     };
@@ -140,7 +147,9 @@ pub fn config(a: &Args) -> anyhow::Result<ViconEvalConfig> {
         ekf: a.ekf.spec(Default::default()),
         smoother: a.ekf.smoother(footmark_ins::ekf::Smoother::None),
     };
-    spec.ekf_config().map_err(anyhow::Error::from).map_err(|e| e.context("EKF options"))?;
+    spec.ekf_config()
+        .map_err(anyhow::Error::from)
+        .map_err(|e| e.context("EKF options"))?;
     Ok(ViconEvalConfig {
         dir: a.dir.clone(),
         spec,
