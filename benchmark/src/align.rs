@@ -21,7 +21,7 @@ pub enum FrameAlignment {
     /// Optimistic: the 2D rigid transform (Umeyama, no scale) that best fits the positions
     /// at every visit to their markers in the least-squares sense. Uses the answers, so it
     /// understates the error a user would see.
-    #[serde(alias = "umeyama", alias = "optimistic")]
+    #[serde(alias = "umeyama-2d", alias = "umeyama", alias = "optimistic")]
     Umeyama2d,
 }
 

@@ -27,6 +27,7 @@ pub mod loops;
 pub mod manifest;
 pub mod run;
 pub mod score;
+pub mod score_inputs;
 pub mod simulated;
 pub mod single;
 pub mod tables;

@@ -218,3 +218,97 @@ mod tests {
         assert!(e.to_string().contains("10"), "{e}");
     }
 }
+
+impl ScoreReport {
+    /// The report as the text `footmark score` prints (one line per fact, no trailing
+    /// newline).
+    pub fn text(&self) -> String {
+        let e = &self.estimate;
+        let mut out = vec![format!(
+            "estimate: {} ({}, {} frame, {} samples)",
+            e.path, e.format, e.frame, e.samples
+        )];
+        if let (Some(t), Some(s)) = (&self.truth, &self.dense) {
+            dense_text(&mut out, t, s);
+        }
+        if let Some(m) = &self.marker_score {
+            markers_text(&mut out, m);
+        }
+        if let Some(p) = &self.plot {
+            out.push(format!("plot:     {p}"));
+        }
+        out.join("\n")
+    }
+}
+
+/// The dense score against the truth `t`, as text lines.
+fn dense_text(out: &mut Vec<String>, t: &TrajectorySource, s: &DenseScore) {
+    out.push(format!(
+        "truth:    {} ({}, {} frame, {} samples)",
+        t.path, t.format, t.frame, t.samples
+    ));
+    out.push(format!(
+        "time:     offset {:.4} s ({}), {} samples associated, {} outside the truth, {} truth dropouts ({:.1} % of the estimate scored)",
+        s.time.offset_s,
+        if s.time.estimated { "estimated" } else { "given" },
+        s.time.associated,
+        s.time.outside,
+        s.time.truth_dropouts,
+        100.0 * s.time.coverage
+    ));
+    out.push(format!("align:    {}", s.alignment_label));
+    out.push(format!(
+        "          yaw {:.3} deg, translation ({:.3}, {:.3}, {:.3}) m, scale {:.6}",
+        s.transform.yaw_deg,
+        s.transform.translation_m.x,
+        s.transform.translation_m.y,
+        s.transform.translation_m.z,
+        s.transform.scale
+    ));
+    out.push(format!(
+        "{:<10} {:>9} {:>9} {:>9} {:>9}",
+        "APE [m]", "rmse", "mean", "median", "max"
+    ));
+    for (name, e) in [("3D", &s.ape_3d), ("2D", &s.ape_2d)] {
+        out.push(format!(
+            "{name:<10} {:>9.4} {:>9.4} {:>9.4} {:>9.4}",
+            e.rmse_m, e.mean_m, e.median_m, e.max_m
+        ));
+    }
+    out.push(format!(
+        "ARMSE (pyshoe's definition) [m]: 2D {:.4}, 3D {:.4}",
+        s.armse_2d_m, s.armse_3d_m
+    ));
+    out.push(match &s.rpe {
+        Some(r) => format!(
+            "drift per {} m: mean {:.4} m ({:.2} %), median {:.4} m, max {:.4} m, {} segments",
+            r.delta_m, r.stats.mean_m, r.drift_pct, r.stats.median_m, r.stats.max_m, r.stats.n
+        ),
+        None => format!(
+            "drift: the truth travels {:.2} m, less than one segment",
+            s.truth_path_length_m
+        ),
+    });
+    out.push(format!(
+        "path length: truth {:.3} m, estimate {:.3} m",
+        s.truth_path_length_m, s.estimate_path_length_m
+    ));
+}
+
+/// The marker score, as text lines.
+fn markers_text(out: &mut Vec<String>, m: &MarkerScore) {
+    let s = &m.score;
+    out.push(format!(
+        "clock:    offset {:.3} s, drift {:.2e} ({:?})",
+        m.clock.offset_s, m.clock.drift, m.clock_mode
+    ));
+    out.push(format!("align:    {}", s.alignment.label()));
+    out.push(format!(
+        "furthest-point error {:.3} m (marker {}), rmse {:.3} m, mean {:.3} m, max {:.3} m",
+        s.furthest_point_error_m, s.furthest_marker, s.rmse_m, s.mean_error_m, s.max_error_m
+    ));
+    out.push(format!(
+        "loop closure {:.3} m ({:.2} % of {:.1} m)",
+        s.loop_closure_m, s.loop_closure_pct, s.path_length_m
+    ));
+}

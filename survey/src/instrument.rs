@@ -22,12 +22,15 @@ pub struct InstrumentSpec {
 
 impl InstrumentSpec {
     /// Leica Nova MS50: 1 arc second, 1 mm + 1.5 ppm (prism mode).
+    pub const MS50: InstrumentSpec = InstrumentSpec {
+        sigma_angle_rad: ARC_SECOND_RAD,
+        sigma_distance_m: 0.001,
+        sigma_distance_ppm: 1.5,
+    };
+
+    /// Leica Nova MS50: [`Self::MS50`].
     pub fn ms50() -> Self {
-        InstrumentSpec {
-            sigma_angle_rad: ARC_SECOND_RAD,
-            sigma_distance_m: 0.001,
-            sigma_distance_ppm: 1.5,
-        }
+        Self::MS50
     }
 
     /// A perfect instrument (no noise).

@@ -4,10 +4,11 @@
 use super::common::{print_json, NameFile};
 use anyhow::{bail, Context};
 use footmark_benchmark::dense::{score_dense, DenseAlignment, DenseOptions, TimeOffset};
+use footmark_benchmark::score_inputs::MarkerInputs;
 use footmark_benchmark::single::{
-    score_markers, MarkerSource, ScoreReport, TrajectorySource, SCORE_FORMAT, SCORE_VERSION,
+    score_markers, ScoreReport, TrajectorySource, SCORE_FORMAT, SCORE_VERSION,
 };
-use footmark_benchmark::triggers::{read_triggers, ClockMode};
+use footmark_benchmark::triggers::ClockMode;
 use footmark_benchmark::FrameAlignment;
 use footmark_io::{read_trajectory, ExternalTrajectory, TrajFrame, TrajInFormat, TrajReadOptions};
 use footmark_reports::score_track::ScoreTrackFigure;
@@ -70,17 +71,18 @@ pub struct Args {
     pub clock: Option<ClockMode>,
     /// Alignment. Dense truth: none, first-pose, se3, sim3, planar (default) or pyshoe.
     /// Markers: causal (default) or umeyama-2d
-    #[arg(long)]
-    pub align: Option<String>,
+    #[arg(long, value_parser = AlignArg::parse)]
+    pub align: Option<AlignArg>,
     /// Clock offset \[s\] of the truth against the estimate (t_truth = t_estimate + offset),
     /// or `estimate` (default 0: the same clock)
     #[arg(
         long,
         value_name = "S|estimate",
         default_value = "0",
-        allow_hyphen_values = true
+        allow_hyphen_values = true,
+        value_parser = parse_offset
     )]
-    pub time_offset: String,
+    pub time_offset: OffsetArg,
     /// Search range \[s\] of --time-offset estimate, around 0 (or around the difference of
     /// the start times when the two time spans do not overlap)
     #[arg(long, value_name = "S", default_value_t = 5.0)]
@@ -98,6 +100,50 @@ pub struct Args {
     /// Print one JSON object on stdout
     #[arg(long)]
     pub json: bool,
+}
+
+/// `--align`: the alignment against a dense truth, against markers, or both (`umeyama`
+/// names one of each).
+#[derive(Debug, Clone, PartialEq)]
+pub struct AlignArg {
+    text: String,
+    dense: Option<DenseAlignment>,
+    markers: Option<FrameAlignment>,
+}
+
+impl AlignArg {
+    fn parse(s: &str) -> Result<Self, String> {
+        let a = Self {
+            text: s.to_string(),
+            dense: DenseAlignment::parse(s),
+            markers: FrameAlignment::parse(s),
+        };
+        if a.dense.is_none() && a.markers.is_none() {
+            return Err(format!(
+                "'{s}': expected none, first-pose, se3, sim3, planar or pyshoe (dense truth), causal or umeyama-2d (markers)"
+            ));
+        }
+        Ok(a)
+    }
+}
+
+/// `--time-offset`: seconds, or `estimate`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum OffsetArg {
+    /// t_truth = t_estimate + this \[s\].
+    Given(f64),
+    /// Estimated within --max-offset.
+    Estimate,
+}
+
+fn parse_offset(s: &str) -> Result<OffsetArg, String> {
+    match s {
+        "estimate" => Ok(OffsetArg::Estimate),
+        _ => match s.parse::<f64>() {
+            Ok(v) if v.is_finite() => Ok(OffsetArg::Given(v)),
+            _ => Err(format!("'{s}': expected seconds or `estimate`")),
+        },
+    }
 }
 
 pub(crate) fn parse_format(s: &str) -> Result<TrajInFormat, String> {
@@ -119,18 +165,6 @@ fn parse_clock(s: &str) -> Result<ClockMode, String> {
     }
 }
 
-fn source(path: &Path, r: &ExternalTrajectory) -> TrajectorySource {
-    let t = &r.traj.t;
-    TrajectorySource {
-        path: path.display().to_string(),
-        format: r.format.name().into(),
-        frame: r.frame.name().into(),
-        samples: r.traj.len(),
-        time_source: r.time_source.clone(),
-        span_s: [t[0], t[t.len() - 1]],
-    }
-}
-
 fn read(
     path: &Path,
     format: Option<TrajInFormat>,
@@ -149,12 +183,14 @@ fn read(
 fn dense_options(a: &Args) -> anyhow::Result<DenseOptions> {
     let alignment = match &a.align {
         None => DenseAlignment::default(),
-        Some(s) => DenseAlignment::parse(s).with_context(|| {
-            format!("--align {s}: expected none, first-pose, se3, sim3, planar or pyshoe")
-        })?,
+        Some(AlignArg { dense: Some(d), .. }) => *d,
+        Some(x) => bail!(
+            "--align {}: against a dense truth, expected none, first-pose, se3, sim3, planar or pyshoe",
+            x.text
+        ),
     };
-    let time_offset = match a.time_offset.as_str() {
-        "estimate" => {
+    let time_offset = match a.time_offset {
+        OffsetArg::Estimate => {
             if !(a.max_offset.is_finite() && a.max_offset >= 0.0) {
                 bail!(
                     "--max-offset {}: expected a finite number >= 0",
@@ -165,10 +201,7 @@ fn dense_options(a: &Args) -> anyhow::Result<DenseOptions> {
                 max_abs_s: a.max_offset,
             }
         }
-        s => match s.parse::<f64>() {
-            Ok(v) if v.is_finite() => TimeOffset::Given(v),
-            _ => bail!("--time-offset {s}: expected seconds or `estimate`"),
-        },
+        OffsetArg::Given(v) => TimeOffset::Given(v),
     };
     Ok(DenseOptions {
         alignment,
@@ -180,9 +213,13 @@ fn dense_options(a: &Args) -> anyhow::Result<DenseOptions> {
 fn marker_alignment(a: &Args) -> anyhow::Result<FrameAlignment> {
     match &a.align {
         None => Ok(FrameAlignment::default()),
-        Some(s) => FrameAlignment::parse(s).with_context(|| {
-            format!("--align {s}: against markers, expected causal or umeyama-2d")
-        }),
+        Some(AlignArg {
+            markers: Some(m), ..
+        }) => Ok(*m),
+        Some(x) => bail!(
+            "--align {}: against markers, expected causal or umeyama-2d",
+            x.text
+        ),
     }
 }
 
@@ -191,7 +228,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let mut report = ScoreReport {
         format: SCORE_FORMAT,
         version: SCORE_VERSION,
-        estimate: source(&a.estimate, &est),
+        estimate: TrajectorySource::of(&a.estimate, &est),
         truth: None,
         markers: None,
         dense: None,
@@ -221,7 +258,7 @@ fn score_against_truth(
 ) -> anyhow::Result<ScoreTrackFigure> {
     let opts = dense_options(a)?;
     let truth = read(tp, a.truth_format, a.truth_frame, a.truth_rate)?;
-    report.truth = Some(source(tp, &truth));
+    report.truth = Some(TrajectorySource::of(tp, &truth));
     let s = score_dense(
         &est.traj,
         est.has_attitude,
@@ -279,95 +316,17 @@ fn score_at_markers(
     Ok(fig)
 }
 
-/// What marker scoring needs, from the flags or from a campaign's trial.
-struct MarkerInputs {
-    source: MarkerSource,
-    presses: Vec<f64>,
-    visited: Vec<(u32, nalgebra::Vector3<f64>)>,
-    route: Option<Vec<[f64; 2]>>,
-    clock: ClockMode,
-}
-
-/// The markers, trigger file, visits, route, clock and map name of trial `id` of the
-/// campaign at `cp`.
-/// Markers \[m\] by id, trigger file, visits, route, clock and the map's name.
-type MarkerPlan = (
-    std::collections::BTreeMap<u32, nalgebra::Vector3<f64>>,
-    PathBuf,
-    Vec<u32>,
-    Option<Vec<[f64; 2]>>,
-    ClockMode,
-    String,
-);
-
-fn campaign_markers(cp: &Path, id: &str) -> anyhow::Result<MarkerPlan> {
-    let c = footmark_benchmark::Campaign::load(cp)?; // names the file
-    let t = c.trials.iter().find(|t| t.id == id).with_context(|| {
-        let ids: Vec<&str> = c.trials.iter().map(|t| t.id.as_str()).collect();
-        format!(
-            "{}: no trial '{id}' (trials: {})",
-            cp.display(),
-            ids.join(", ")
-        )
-    })?;
-    let trig = t
-        .triggers
-        .clone()
-        .with_context(|| format!("{}: trial '{id}' has no trigger file", cp.display()))?;
-    let map_name = format!("{} (trial {id})", cp.display());
-    Ok((
-        c.markers.clone(),
-        trig,
-        t.visits.clone(),
-        c.route.clone(),
-        t.clock,
-        map_name,
-    ))
-}
-
+/// The markers of the flags: a campaign's trial, or a map with triggers and visits.
 fn marker_inputs(a: &Args) -> anyhow::Result<MarkerInputs> {
-    let (markers, trig, visits, route, clock, map_name) = match (&a.campaign, &a.trial) {
-        (Some(cp), Some(id)) => campaign_markers(cp, id)?,
-        _ => {
-            let (Some(map), Some(trig)) = (&a.map, &a.triggers) else {
-                bail!("give --truth FILE, --map with --triggers and --visits, or --campaign with --trial");
-            };
-            let markers = footmark_benchmark::campaign::read_map_json(map)?; // names the file
-            let name = map.display().to_string();
-            (
-                markers,
-                trig.clone(),
-                a.visits.clone(),
-                None,
-                ClockMode::Same,
-                name,
-            )
-        }
+    let mut m = match (&a.campaign, &a.trial, &a.map, &a.triggers) {
+        (Some(cp), Some(id), _, _) => MarkerInputs::from_campaign(cp, id)?,
+        (_, _, Some(map), Some(trig)) => MarkerInputs::from_map(map, trig, &a.visits)?,
+        _ => bail!(
+            "give --truth FILE, --map with --triggers and --visits, or --campaign with --trial"
+        ),
     };
-    let presses = read_triggers(&trig)?; // names the file
-    let visited = visits
-        .iter()
-        .map(|id| {
-            markers.get(id).map(|p| (*id, *p)).with_context(|| {
-                let known: Vec<String> = markers.keys().map(|k| k.to_string()).collect();
-                format!(
-                    "visits: marker {id} is not in {map_name} (markers {})",
-                    known.join(", ")
-                )
-            })
-        })
-        .collect::<anyhow::Result<Vec<_>>>()?;
-    Ok(MarkerInputs {
-        source: MarkerSource {
-            map: map_name,
-            triggers: trig.display().to_string(),
-            visits,
-        },
-        presses,
-        visited,
-        route,
-        clock: a.clock.unwrap_or(clock),
-    })
+    m.clock = a.clock.unwrap_or(m.clock);
+    Ok(m)
 }
 
 fn file_name(p: &Path) -> String {
@@ -394,123 +353,5 @@ fn write_plot(path: &Path, fig: &ScoreTrackFigure) -> anyhow::Result<()> {
 }
 
 fn print_text(r: &ScoreReport) -> anyhow::Result<()> {
-    outln!(
-        "estimate: {} ({}, {} frame, {} samples)",
-        r.estimate.path,
-        r.estimate.format,
-        r.estimate.frame,
-        r.estimate.samples
-    )?;
-    if let (Some(t), Some(s)) = (&r.truth, &r.dense) {
-        print_dense(t, s)?;
-    }
-    if let Some(m) = &r.marker_score {
-        print_markers(m)?;
-    }
-    if let Some(p) = &r.plot {
-        outln!("plot:     {p}")?;
-    }
-    Ok(())
-}
-
-/// The dense score against the truth `t`, as text.
-fn print_dense(
-    t: &TrajectorySource,
-    s: &footmark_benchmark::dense::DenseScore,
-) -> anyhow::Result<()> {
-    outln!(
-        "truth:    {} ({}, {} frame, {} samples)",
-        t.path,
-        t.format,
-        t.frame,
-        t.samples
-    )?;
-    outln!(
-        "time:     offset {:.4} s ({}), {} samples associated, {} outside the truth, {} truth dropouts ({:.1} % of the estimate scored)",
-        s.time.offset_s,
-        if s.time.estimated { "estimated" } else { "given" },
-        s.time.associated,
-        s.time.outside,
-        s.time.truth_dropouts,
-        100.0 * s.time.coverage
-    )?;
-    outln!("align:    {}", s.alignment_label)?;
-    outln!(
-        "          yaw {:.3} deg, translation ({:.3}, {:.3}, {:.3}) m, scale {:.6}",
-        s.transform.yaw_deg,
-        s.transform.translation_m.x,
-        s.transform.translation_m.y,
-        s.transform.translation_m.z,
-        s.transform.scale
-    )?;
-    outln!(
-        "{:<10} {:>9} {:>9} {:>9} {:>9}",
-        "APE [m]",
-        "rmse",
-        "mean",
-        "median",
-        "max"
-    )?;
-    for (name, e) in [("3D", &s.ape_3d), ("2D", &s.ape_2d)] {
-        outln!(
-            "{name:<10} {:>9.4} {:>9.4} {:>9.4} {:>9.4}",
-            e.rmse_m,
-            e.mean_m,
-            e.median_m,
-            e.max_m
-        )?;
-    }
-    outln!(
-        "ARMSE (pyshoe's definition) [m]: 2D {:.4}, 3D {:.4}",
-        s.armse_2d_m,
-        s.armse_3d_m
-    )?;
-    match &s.rpe {
-        Some(r) => outln!(
-            "drift per {} m: mean {:.4} m ({:.2} %), median {:.4} m, max {:.4} m, {} segments",
-            r.delta_m,
-            r.stats.mean_m,
-            r.drift_pct,
-            r.stats.median_m,
-            r.stats.max_m,
-            r.stats.n
-        )?,
-        None => outln!(
-            "drift: the truth travels {:.2} m, less than one segment",
-            s.truth_path_length_m
-        )?,
-    }
-    outln!(
-        "path length: truth {:.3} m, estimate {:.3} m",
-        s.truth_path_length_m,
-        s.estimate_path_length_m
-    )?;
-    Ok(())
-}
-
-/// The marker score, as text.
-fn print_markers(m: &footmark_benchmark::single::MarkerScore) -> anyhow::Result<()> {
-    let s = &m.score;
-    outln!(
-        "clock:    offset {:.3} s, drift {:.2e} ({:?})",
-        m.clock.offset_s,
-        m.clock.drift,
-        m.clock_mode
-    )?;
-    outln!("align:    {}", s.alignment.label())?;
-    outln!(
-        "furthest-point error {:.3} m (marker {}), rmse {:.3} m, mean {:.3} m, max {:.3} m",
-        s.furthest_point_error_m,
-        s.furthest_marker,
-        s.rmse_m,
-        s.mean_error_m,
-        s.max_error_m
-    )?;
-    outln!(
-        "loop closure {:.3} m ({:.2} % of {:.1} m)",
-        s.loop_closure_m,
-        s.loop_closure_pct,
-        s.path_length_m
-    )?;
-    Ok(())
+    outln!("{}", r.text())
 }

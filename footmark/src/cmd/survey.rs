@@ -16,6 +16,8 @@ use footmark_survey::uncertainty::{Ellipse, MonteCarlo};
 use footmark_survey::MarkerMap;
 use std::path::PathBuf;
 
+const MS50: InstrumentSpec = InstrumentSpec::MS50;
+
 #[derive(clap::Args, Debug)]
 #[command(
     after_help = "Example:\n  footmark simulate --scenario survey --seed 1 --out sim/\n  footmark survey sim/forward.csv --backward sim/backward.csv --layout sim/layout.json --relax --out map.json --truth sim/truth.json --json"
@@ -36,7 +38,7 @@ pub struct Args {
     #[arg(long)]
     pub layout: Option<PathBuf>,
     /// Tag side \[m\] of the default layout when no --layout is given
-    #[arg(long, default_value_t = 0.28, value_name = "M")]
+    #[arg(long, default_value_t = footmark_survey::layout::PAPER_TAG_SIZE_M, value_name = "M")]
     pub tag_size_m: f64,
     /// Combine all measurements by SDP pose-graph relaxation (else: forward chain)
     #[arg(long)]
@@ -48,7 +50,7 @@ pub struct Args {
     #[arg(long, default_value_t = 1)]
     pub origin: u32,
     /// Residual tolerance \[mm\] above which a point is flagged
-    #[arg(long, default_value_t = 3.0, value_name = "MM")]
+    #[arg(long, default_value_t = footmark_survey::chain::DEFAULT_TOLERANCE_M * 1e3, value_name = "MM")]
     pub tolerance_mm: f64,
     /// Route length out and back \[m\] for the loop-closure percentage (default: twice the
     /// polyline through the forward chain's markers)
@@ -61,13 +63,13 @@ pub struct Args {
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
     /// Instrument angle accuracy [arc seconds] (Leica MS50: 1)
-    #[arg(long, default_value_t = 1.0, value_name = "ARCSEC")]
+    #[arg(long, default_value_t = MS50.sigma_angle_rad / ARC_SECOND_RAD, value_name = "ARCSEC")]
     pub sigma_angle_arcsec: f64,
     /// Instrument distance accuracy, constant part \[mm\] (MS50: 1)
-    #[arg(long, default_value_t = 1.0, value_name = "MM")]
+    #[arg(long, default_value_t = MS50.sigma_distance_m * 1e3, value_name = "MM")]
     pub sigma_distance_mm: f64,
     /// Instrument distance accuracy, proportional part [ppm] (MS50: 1.5)
-    #[arg(long, default_value_t = 1.5, value_name = "PPM")]
+    #[arg(long, default_value_t = MS50.sigma_distance_ppm, value_name = "PPM")]
     pub sigma_ppm: f64,
     /// True map (JSON) to report position errors of the map and of the forward chain
     #[arg(long)]
