@@ -13,6 +13,7 @@ mod csv_imu;
 mod csv_stream;
 mod error;
 mod mat;
+mod spellings;
 mod traj_in;
 mod traj_out;
 mod traj_stream;

@@ -24,7 +24,8 @@ pub enum StudyError {
     /// A motion class has no tuning defaults.
     #[error(transparent)]
     Motion(#[from] footmark_core::motion::MotionNotAllowed),
-    /// A threshold of the INS specification that this pipeline cannot resolve.
+    /// An input this pipeline cannot use as it is (a threshold of the INS specification it
+    /// cannot resolve, a truth without footprints), with the reason.
     #[error("{0}")]
     ThresholdNotHere(String),
     /// A labels file is malformed (names the file and the line).

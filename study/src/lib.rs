@@ -29,6 +29,7 @@ pub mod classify_run;
 pub mod collect;
 pub mod demo;
 pub mod error;
+pub mod footprints_run;
 pub mod fscore;
 pub mod inputs;
 pub mod ins_run;

@@ -459,3 +459,32 @@ fn export_mat(
         ],
     )
 }
+
+impl TrainResult {
+    /// The summary `footmark train` prints: model, classes, support vectors, training
+    /// windows per class, accuracies \[%\] and training time \[s\] (no trailing newline).
+    pub fn text(&self) -> String {
+        let counts: serde_json::Map<String, serde_json::Value> = (self.windows.train.iter())
+            .map(|(c, n)| (c.clone(), serde_json::json!(n)))
+            .collect();
+        let mut t = vec![
+            format!(
+                "model {} ({} classes, {} support vectors)",
+                self.model,
+                self.classes.len(),
+                self.n_support
+            ),
+            format!("  training windows   {counts:?}"),
+        ];
+        if let Some(cv) = self.cv_accuracy {
+            t.push(format!("  cross-validated    {:.2} %", 100.0 * cv));
+        }
+        t.push(format!(
+            "  test accuracy      {:.2} % (mean per class {:.2} %)",
+            100.0 * self.test.accuracy,
+            100.0 * self.test.mean_accuracy
+        ));
+        t.push(format!("  training time      {:.2} s", self.train_s));
+        t.join("\n")
+    }
+}

@@ -266,3 +266,22 @@ pub fn tune(c: &TuneConfig, inputs: &dyn Inputs) -> Result<TuneResult> {
         curves: c.curves.as_ref().map(|p| p.display().to_string()),
     })
 }
+
+impl TuneResult {
+    /// The two lines `footmark tune` prints: the data scored, then the optimal threshold
+    /// with its F-beta, precision and recall.
+    pub fn text(&self) -> String {
+        format!(
+            "{} file(s), {} scored samples ({} stationary at < {} m/s), beta2 = {}\noptimal gamma {:.6e}: F_beta {:.4}, precision {:.4}, recall {:.4}",
+            self.files,
+            self.scored,
+            self.stationary,
+            self.speed_threshold_mps,
+            self.beta2,
+            self.gamma,
+            self.f_beta,
+            self.precision,
+            self.recall
+        )
+    }
+}

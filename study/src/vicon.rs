@@ -569,3 +569,69 @@ pub fn evaluate(c: &ViconEvalConfig, inputs: &dyn Inputs) -> Result<ViconEvalRes
         failed,
     })
 }
+
+impl ViconEvalResult {
+    /// The per-trial table `footmark vicon-eval` prints: ARMSE 2D/3D, RMSE 2D and pyshoe's
+    /// own 2D ARMSE \[m\] per trial, the means, then the failed trials (no trailing
+    /// newline).
+    pub fn table_text(&self) -> String {
+        let mut t = vec![format!(
+            "{:<24} {:>9} {:>9} {:>9} {:>9}",
+            "trial", "armse2d", "armse3d", "rmse2d", "pyshoe2d"
+        )];
+        for x in &self.trials {
+            let p = (x.pyshoe_armse_2d)
+                .map(|v| format!("{v:.3}"))
+                .unwrap_or_default();
+            t.push(format!(
+                "{:<24} {:>9.4} {:>9.4} {:>9.4} {p:>9}",
+                x.name, x.armse_2d, x.armse_3d, x.rmse_2d
+            ));
+        }
+        t.push(format!(
+            "{:<24} {:>9.4} {:>9.4} {:>9.4} {:>9}",
+            "mean",
+            self.mean_armse_2d,
+            self.mean_armse_3d,
+            self.mean_rmse_2d,
+            (self.pyshoe_mean_armse_2d)
+                .map(|v| format!("{v:.4}"))
+                .unwrap_or_default()
+        ));
+        for f in &self.failed {
+            t.push(format!("{:<24} FAILED: {}", f.name, f.reason));
+        }
+        t.join("\n")
+    }
+}
+
+/// A threshold as `vicon-eval --gamma` spells it: one of the specification's, or one
+/// tuned over the folder.
+#[derive(Debug, Clone, PartialEq)]
+pub enum GammaArg {
+    /// A number, `auto` or `stored`.
+    Spec(ThresholdSpec),
+    /// `fscore`, `fscore-global`, `fscore-loo`.
+    Tuned(FscoreMode),
+}
+
+impl GammaArg {
+    /// Parses `stored`, `auto`, `fscore`, `fscore-global`, `fscore-loo` or a positive number.
+    pub fn parse(s: &str) -> std::result::Result<Self, String> {
+        match s {
+            "fscore" => Ok(Self::Tuned(FscoreMode::PerTrial)),
+            "fscore-global" => Ok(Self::Tuned(FscoreMode::Global)),
+            "fscore-loo" => Ok(Self::Tuned(FscoreMode::LeaveOneOut)),
+            _ => match ThresholdSpec::parse(s) {
+                Ok(
+                    t @ (ThresholdSpec::Fixed(_)
+                    | ThresholdSpec::Auto(_)
+                    | ThresholdSpec::StoredGamma),
+                ) => Ok(Self::Spec(t)),
+                _ => Err(format!(
+                    "'{s}': expected a positive number, stored, auto, fscore, fscore-global or fscore-loo"
+                )),
+            },
+        }
+    }
+}

@@ -31,6 +31,7 @@ pub mod relax;
 pub mod role;
 pub mod sim;
 pub mod summary;
+pub mod survey_text;
 pub mod uncertainty;
 
 pub use error::{Result, SurveyError};

@@ -270,3 +270,90 @@ fn csv_row(r: &PointRow) -> String {
         r.raw.target_height_m
     )
 }
+
+impl PointReport {
+    /// The text report of `footmark points`: one line per record, then what `footmark
+    /// survey` will meet (no trailing newline).
+    pub fn text(&self) -> String {
+        let r = self;
+        let mut t: Vec<String> = Vec::new();
+        let unknown: usize = r.unknown_records.iter().map(|u| u.count).sum();
+        t.push(format!(
+            "{}: {}, {} station(s), {} point(s), {} direction(s), {} unknown record(s)",
+            r.file,
+            r.file_format,
+            r.stations.len(),
+            r.points,
+            r.directions,
+            unknown
+        ));
+        for w in &r.warnings {
+            t.push(format!("  warning: {w}"));
+        }
+        for row in &r.records {
+            t.push(record_line(row));
+        }
+        if !r.ignored_words.is_empty() {
+            let list: Vec<String> = (r.ignored_words.iter())
+                .map(|w| format!("{:02} x{}", w.word, w.count))
+                .collect();
+            t.push(format!("  ignored words: {}", list.join(", ")));
+        }
+        if !r.missing_words.is_empty() {
+            let list: Vec<String> = (r.missing_words.iter())
+                .map(|w| format!("{:02} x{}", w.word, w.count))
+                .collect();
+            t.push(format!("  missing values (dashes): {}", list.join(", ")));
+        }
+        if !r.unknown_records.is_empty() {
+            let list: Vec<String> = (r.unknown_records.iter())
+                .map(|u| format!("{} x{}", u.record, u.count))
+                .collect();
+            t.push(format!("  unknown records: {}", list.join(", ")));
+        }
+        if !r.unmatched.is_empty() {
+            t.push(format!(
+                "  {} point(s) match no naming scheme",
+                r.unmatched.len()
+            ));
+        }
+        if let Some(p) = &r.survey_problem {
+            t.push(format!("  survey problem: {p}"));
+        }
+        t.join("\n")
+    }
+}
+
+/// One record as a line of the text report.
+fn record_line(r: &PointRow) -> String {
+    let who = match (&r.station, r.marker, &r.role) {
+        (Some(st), Some(mk), Some(role)) => format!("{st} marker {mk} {role}"),
+        _ if r.kind == Kind::Point => "UNMATCHED".to_string(),
+        _ => String::new(),
+    };
+    match r.enh_m {
+        Some(p) => format!(
+            "  line {:>4}  {:<16} ({:.4}, {:.4}, {}) m{}{}  {who}",
+            r.line,
+            r.id,
+            p[0],
+            p[1],
+            if p[2].is_nan() {
+                "no height".to_string()
+            } else {
+                format!("{:.4}", p[2])
+            },
+            if r.reduced { " reduced" } else { "" },
+            if r.face == Some(2) { " face II" } else { "" },
+        ),
+        None => format!(
+            "  line {:>4}  {:<16} {} (kept, not a point)",
+            r.line,
+            r.id,
+            match r.kind {
+                Kind::Direction => "direction only",
+                _ => "no observation",
+            }
+        ),
+    }
+}

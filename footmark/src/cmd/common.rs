@@ -4,18 +4,19 @@ use footmark_core::imu::Strictness;
 use footmark_core::ImuLog;
 use footmark_io::{AccelUnit, Convention, CsvOptions, GyroUnit, TimeUnit};
 use std::path::Path;
+use std::str::FromStr;
 
 /// Options for reading an IMU file (CSV units; .mat files ignore them).
 #[derive(clap::Args, Debug, Clone, Default)]
 pub struct ImuInput {
     /// Specific-force unit of CSV input: `mps2` or `g` (default: from the header, else m/s^2)
-    #[arg(long, value_parser = parse_accel_unit)]
+    #[arg(long, value_parser = AccelUnit::from_str)]
     pub accel_unit: Option<AccelUnit>,
     /// Angular-rate unit of CSV input: `rad` (rad/s) or `deg` (deg/s) (default: from the header, else rad/s)
-    #[arg(long, value_parser = parse_gyro_unit)]
+    #[arg(long, value_parser = GyroUnit::from_str)]
     pub gyro_unit: Option<GyroUnit>,
     /// Time unit of CSV input: s, ms, us, ns (default: from the header, else s)
-    #[arg(long, value_parser = parse_time_unit)]
+    #[arg(long, value_parser = TimeUnit::from_str)]
     pub time_unit: Option<TimeUnit>,
     /// Sample rate \[Hz\] for CSV files that have no time column (Xsens: overrides the
     /// preamble's rate line)
@@ -24,7 +25,7 @@ pub struct ImuInput {
     /// Column convention of CSV input when the file does not say: auto (Xsens MT Manager,
     /// MicroStrain SensorConnect and gaitmap files are detected), footmark (rad/s unless
     /// the header says otherwise), gaitmap (acc_* m/s^2, gyr_* deg/s, time in samples)
-    #[arg(long, value_parser = parse_convention, default_value = "auto")]
+    #[arg(long, value_parser = Convention::from_str, default_value = "auto")]
     pub convention: Convention,
     /// The sensor to read from a file of several (gaitmap's two-row header: left, right)
     #[arg(long, value_name = "NAME")]
@@ -33,7 +34,7 @@ pub struct ImuInput {
     #[arg(long, value_name = "NAME")]
     pub topic: Option<String>,
     /// The clock of a ROS bag's samples: stamp (header.stamp) or log (the recorder's log time)
-    #[arg(long = "time", value_parser = parse_bag_time, default_value = "stamp")]
+    #[arg(long = "time", value_parser = footmark_io::BagTime::from_str, default_value = "stamp")]
     pub bag_time: footmark_io::BagTime,
     /// Treat plausibility warnings about the IMU data (specific force near 1 = g, rates
     /// above 35 rad/s = deg/s, gaps over 1 s) as errors
@@ -120,49 +121,6 @@ pub fn parse_positive(s: &str) -> Result<f64, String> {
         Ok(v)
     } else {
         Err(format!("{v} is not a finite number above 0"))
-    }
-}
-
-fn parse_accel_unit(s: &str) -> Result<AccelUnit, String> {
-    match s.to_ascii_lowercase().as_str() {
-        "mps2" | "m/s^2" | "m/s2" | "si" => Ok(AccelUnit::MetersPerSecond2),
-        "g" => Ok(AccelUnit::G),
-        _ => Err(format!("'{s}': expected mps2 or g")),
-    }
-}
-
-fn parse_gyro_unit(s: &str) -> Result<GyroUnit, String> {
-    match s.to_ascii_lowercase().as_str() {
-        "rad" | "rad/s" | "radps" => Ok(GyroUnit::RadPerSecond),
-        "deg" | "deg/s" | "degps" | "dps" => Ok(GyroUnit::DegPerSecond),
-        _ => Err(format!("'{s}': expected rad or deg")),
-    }
-}
-
-fn parse_convention(s: &str) -> Result<Convention, String> {
-    match s.to_ascii_lowercase().as_str() {
-        "auto" => Ok(Convention::Auto),
-        "footmark" | "plain" => Ok(Convention::Footmark),
-        "gaitmap" => Ok(Convention::Gaitmap),
-        _ => Err(format!("'{s}': expected auto, footmark or gaitmap")),
-    }
-}
-
-fn parse_bag_time(s: &str) -> Result<footmark_io::BagTime, String> {
-    match s {
-        "stamp" => Ok(footmark_io::BagTime::Stamp),
-        "log" => Ok(footmark_io::BagTime::Log),
-        _ => Err(format!("'{s}': expected stamp or log")),
-    }
-}
-
-fn parse_time_unit(s: &str) -> Result<TimeUnit, String> {
-    match s {
-        "s" => Ok(TimeUnit::Seconds),
-        "ms" => Ok(TimeUnit::Milliseconds),
-        "us" => Ok(TimeUnit::Microseconds),
-        "ns" => Ok(TimeUnit::Nanoseconds),
-        _ => Err(format!("'{s}': expected s, ms, us or ns")),
     }
 }
 

@@ -1,11 +1,11 @@
 //! `footmark footprints`: footprints (one per stance of the foot) from a dense truth, as
 //! the footprint CSV a campaign with `ground_truth = "footprints"` reads.
 
-use super::common::{print_json, NameFile};
+use super::common::print_json;
 use super::score::{parse_format, parse_frame};
-use footmark_benchmark::footprints::{footprints_csv, footprints_from_truth, TruthStanceOptions};
-use footmark_io::{read_trajectory, TrajFrame, TrajInFormat, TrajReadOptions};
-use footmark_study::run_summaries::FootprintsSummary;
+use footmark_benchmark::footprints::TruthStanceOptions;
+use footmark_io::{TrajFrame, TrajInFormat, TrajReadOptions};
+use footmark_study::footprints_run::footprints_file;
 use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
@@ -39,50 +39,17 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
-    let o = TrajReadOptions {
+    let read = TrajReadOptions {
         format: a.format,
         frame: a.frame,
         rate_hz: a.rate,
     };
-    let truth = read_trajectory(&a.truth, &o)?; // the error names the file
     let opts = TruthStanceOptions {
         speed_threshold_mps: a.speed_threshold,
         min_stance_s: a.min_stance,
         ..TruthStanceOptions::default()
     };
-    let t = &truth.traj.t;
-    let fps = footprints_from_truth(t, &truth.traj.positions(), &opts);
-    if fps.len() < 2 {
-        anyhow::bail!(
-            "{}: {} stance(s) of at least {} s with a foot speed below {} m/s in {} samples; a footprint campaign needs at least 2 (is this the foot's trajectory?)",
-            a.truth.display(),
-            fps.len(),
-            opts.min_stance_s,
-            opts.speed_threshold_mps,
-            t.len()
-        );
-    }
-    let text = footprints_csv(&fps);
-    footmark_core::atomic::write_atomic(&a.out, |w| w.write_all(text.as_bytes()))
-        .name_file(&a.out)?;
-    let mut gaps: Vec<f64> = fps.windows(2).map(|w| w[1].t_s - w[0].t_s).collect();
-    gaps.sort_by(f64::total_cmp);
-    let distance: f64 = fps
-        .windows(2)
-        .map(|w| (w[1].p.xy() - w[0].p.xy()).norm())
-        .sum();
-    let s = FootprintsSummary {
-        format: FootprintsSummary::format(),
-        version: FootprintsSummary::version(),
-        truth: a.truth.display().to_string(),
-        out: a.out.display().to_string(),
-        samples: t.len(),
-        footprints: fps.len(),
-        speed_threshold_mps: opts.speed_threshold_mps,
-        min_stance_s: opts.min_stance_s,
-        median_interval_s: gaps.get(gaps.len() / 2).copied(),
-        distance_walked_m: distance,
-    };
+    let s = footprints_file(&a.truth, &read, &opts, &a.out)?;
     if a.json {
         print_json(&serde_json::to_value(&s)?)
     } else {

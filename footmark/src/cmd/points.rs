@@ -6,9 +6,7 @@
 use super::common::print_json;
 use super::common::NameFile;
 use footmark_survey::point_report::PointReport;
-use footmark_survey::points::{
-    read_point_file, Kind, NamePattern, NameScheme, DEFAULT_ROLE_SPELLINGS,
-};
+use footmark_survey::points::{read_point_file, NamePattern, NameScheme, DEFAULT_ROLE_SPELLINGS};
 use std::path::PathBuf;
 
 /// How point ids become station, marker and role (GSI and LandXML files).
@@ -69,85 +67,5 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     if a.json {
         return print_json(&serde_json::to_value(&report)?);
     }
-    print_text(&report)?;
-    Ok(())
-}
-
-/// The text report: one line per record, then what `footmark survey` will meet.
-fn print_text(r: &PointReport) -> anyhow::Result<()> {
-    let unknown: usize = r.unknown_records.iter().map(|u| u.count).sum();
-    outln!(
-        "{}: {}, {} station(s), {} point(s), {} direction(s), {} unknown record(s)",
-        r.file,
-        r.file_format,
-        r.stations.len(),
-        r.points,
-        r.directions,
-        unknown
-    )?;
-    for w in &r.warnings {
-        outln!("  warning: {w}")?;
-    }
-    for row in &r.records {
-        outln!("{}", record_line(row))?;
-    }
-    if !r.ignored_words.is_empty() {
-        let list: Vec<String> = (r.ignored_words.iter())
-            .map(|w| format!("{:02} x{}", w.word, w.count))
-            .collect();
-        outln!("  ignored words: {}", list.join(", "))?;
-    }
-    if !r.missing_words.is_empty() {
-        let list: Vec<String> = (r.missing_words.iter())
-            .map(|w| format!("{:02} x{}", w.word, w.count))
-            .collect();
-        outln!("  missing values (dashes): {}", list.join(", "))?;
-    }
-    if !r.unknown_records.is_empty() {
-        let list: Vec<String> = (r.unknown_records.iter())
-            .map(|u| format!("{} x{}", u.record, u.count))
-            .collect();
-        outln!("  unknown records: {}", list.join(", "))?;
-    }
-    if !r.unmatched.is_empty() {
-        outln!("  {} point(s) match no naming scheme", r.unmatched.len())?;
-    }
-    if let Some(p) = &r.survey_problem {
-        outln!("  survey problem: {p}")?;
-    }
-    Ok(())
-}
-
-/// One record as a line of the text report.
-fn record_line(r: &footmark_survey::point_report::PointRow) -> String {
-    let who = match (&r.station, r.marker, &r.role) {
-        (Some(st), Some(mk), Some(role)) => format!("{st} marker {mk} {role}"),
-        _ if r.kind == Kind::Point => "UNMATCHED".to_string(),
-        _ => String::new(),
-    };
-    match r.enh_m {
-        Some(p) => format!(
-            "  line {:>4}  {:<16} ({:.4}, {:.4}, {}) m{}{}  {who}",
-            r.line,
-            r.id,
-            p[0],
-            p[1],
-            if p[2].is_nan() {
-                "no height".to_string()
-            } else {
-                format!("{:.4}", p[2])
-            },
-            if r.reduced { " reduced" } else { "" },
-            if r.face == Some(2) { " face II" } else { "" },
-        ),
-        None => format!(
-            "  line {:>4}  {:<16} {} (kept, not a point)",
-            r.line,
-            r.id,
-            match r.kind {
-                Kind::Direction => "direction only",
-                _ => "no observation",
-            }
-        ),
-    }
+    outln!("{}", report.text())
 }

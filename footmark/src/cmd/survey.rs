@@ -12,7 +12,8 @@ use footmark_survey::obs::Survey;
 use footmark_survey::pipeline::Surveyor;
 use footmark_survey::points::{load_survey, AssembleOptions};
 use footmark_survey::summary::{RepeatedPoint, SurveySummary, TruthErrors, UnmatchedPoint};
-use footmark_survey::uncertainty::{Ellipse, MonteCarlo};
+use footmark_survey::survey_text::survey_text;
+use footmark_survey::uncertainty::MonteCarlo;
 use footmark_survey::MarkerMap;
 use std::path::PathBuf;
 
@@ -247,103 +248,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         );
         return print_json(&serde_json::to_value(&s)?);
     }
-    print_text(&a, map, &passes, truth_errors.as_ref())
-}
-
-/// The text report: the markers, then the loop closure and residuals.
-fn print_text(
-    a: &Args,
-    map: &MarkerMap,
-    passes: &Passes,
-    truth_errors: Option<&TruthErrors>,
-) -> anyhow::Result<()> {
-    outln!("map ({:?}) written to {}", map.method, a.out.display())?;
-    for m in &map.markers {
-        let p = m.position();
-        let e = Ellipse::from_covariance(&m.covariance);
-        outln!(
-            "  marker {:>3}  ({:9.4}, {:9.4}, {:7.4}) m  yaw {:8.3} deg  1-sigma {:.1} x {:.1} mm",
-            m.id,
-            p.x,
-            p.y,
-            p.z,
-            m.yaw().to_degrees(),
-            e.semi_major_m * 1e3,
-            e.semi_minor_m * 1e3
-        )?;
-    }
-    print_checks(map, passes)?;
-    if let Some(c) = map.certificate {
-        outln!(
-            "  relaxation: SDP {:.3e}, rounded {:.3e}, duality gap {:.2e}",
-            c.sdp_cost,
-            c.rounded_cost,
-            c.duality_gap
-        )?;
-    }
-    if let Some(t) = truth_errors {
-        outln!(
-            "  vs truth: map mean {:.4} m, forward-only mean {:.4} m",
-            t.map.mean_m,
-            t.forward_only.mean_m
-        )?;
-    }
-    Ok(())
-}
-
-/// Loop closure, largest residual, flagged, repeated and skipped points, as text.
-fn print_checks(map: &MarkerMap, passes: &Passes) -> anyhow::Result<()> {
-    if let Some(l) = map.loop_closure {
-        outln!(
-            "  loop closure {:.4} m, {:.3} deg over {:.1} m ({:.3} %)",
-            l.translation_m,
-            l.rotation_deg,
-            l.path_length_m,
-            l.percent
-        )?;
-    }
-    if let Some(r) = map.largest_residual() {
-        outln!(
-            "  largest residual {:.2} mm (marker {} {} at {})",
-            r.norm_m * 1e3,
-            r.marker,
-            r.role,
-            r.station
-        )?;
-    }
-    for f in map.residuals.iter().filter(|r| r.flagged) {
-        outln!(
-            "  FLAGGED: marker {} {} at {} ({}): {:.2} mm",
-            f.marker,
-            f.role,
-            f.station,
-            f.pass,
-            f.norm_m * 1e3
-        )?;
-    }
-    for RepeatedPoint { pass, repeat: r } in passes.repeats.iter().filter(|r| r.repeat.flagged) {
-        outln!(
-            "  REPEATS DISAGREE: marker {} {} at {} ({pass}): {} shots, spread {:.2} mm",
-            r.marker,
-            r.role,
-            r.station,
-            r.shots,
-            r.spread_m * 1e3
-        )?;
-    }
-    if !passes.repeats.is_empty() {
-        outln!(
-            "  {} point(s) measured more than once, averaged",
-            passes.repeats.len()
-        )?;
-    }
-    for UnmatchedPoint {
-        pass,
-        file,
-        point: u,
-    } in &passes.unmatched
-    {
-        outln!("  SKIPPED ({pass}) {file}:{}: {}", u.line, u.reason)?;
-    }
-    Ok(())
+    let out = a.out.display().to_string();
+    let (r, u) = (&passes.repeats, &passes.unmatched);
+    outln!("{}", survey_text(&out, map, r, u, truth_errors.as_ref()))
 }

@@ -6,7 +6,7 @@
 use super::common::{print_json, ImuInput};
 use anyhow::{bail, Context};
 use footmark_classify::{FeatureKind, PaperProtocol};
-use footmark_study::train::{train, ClassFiles, TrainConfig, TrainResult};
+use footmark_study::train::{train, ClassFiles, TrainConfig};
 use footmark_study::StudyError;
 use std::path::PathBuf;
 
@@ -147,30 +147,6 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     if a.json {
         print_json(&serde_json::to_value(&r)?)
     } else {
-        print_summary(&r)?;
-        Ok(())
+        outln!("{}", r.text())
     }
-}
-
-fn print_summary(r: &TrainResult) -> anyhow::Result<()> {
-    outln!(
-        "model {} ({} classes, {} support vectors)",
-        r.model,
-        r.classes.len(),
-        r.n_support
-    )?;
-    let counts: serde_json::Map<String, serde_json::Value> = (r.windows.train.iter())
-        .map(|(c, n)| (c.clone(), serde_json::json!(n)))
-        .collect();
-    outln!("  training windows   {counts:?}")?;
-    if let Some(cv) = r.cv_accuracy {
-        outln!("  cross-validated    {:.2} %", 100.0 * cv)?;
-    }
-    outln!(
-        "  test accuracy      {:.2} % (mean per class {:.2} %)",
-        100.0 * r.test.accuracy,
-        100.0 * r.test.mean_accuracy
-    )?;
-    outln!("  training time      {:.2} s", r.train_s)?;
-    Ok(())
 }

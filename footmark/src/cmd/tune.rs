@@ -107,20 +107,5 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     if a.json {
         return print_json(&serde_json::to_value(&r)?);
     }
-    outln!(
-        "{} file(s), {} scored samples ({} stationary at < {} m/s), beta2 = {}",
-        r.files,
-        r.scored,
-        r.stationary,
-        r.speed_threshold_mps,
-        r.beta2
-    )?;
-    outln!(
-        "optimal gamma {:.6e}: F_beta {:.4}, precision {:.4}, recall {:.4}",
-        r.gamma,
-        r.f_beta,
-        r.precision,
-        r.recall
-    )?;
-    Ok(())
+    outln!("{}", r.text())
 }

@@ -9,40 +9,8 @@ use anyhow::bail;
 use footmark_ins::detect::Detector;
 use footmark_ins::spec::{AdaptiveSpec, InsSpec, ThresholdSpec};
 use footmark_ins::tune::ClassGammaRule;
-use footmark_study::fscore::FscoreMode;
-use footmark_study::vicon::{evaluate, Tuning, ViconEvalConfig, ViconEvalResult};
+use footmark_study::vicon::{evaluate, GammaArg, Tuning, ViconEvalConfig};
 use std::path::PathBuf;
-
-/// `--gamma`: a threshold of the specification, or one tuned over the folder.
-#[derive(Debug, Clone, PartialEq)]
-pub enum GammaArg {
-    /// A number, `auto` or `stored`.
-    Spec(ThresholdSpec),
-    /// `fscore`, `fscore-global`, `fscore-loo`.
-    Tuned(FscoreMode),
-}
-
-impl GammaArg {
-    /// Parses `stored`, `auto`, `fscore`, `fscore-global`, `fscore-loo` or a positive number.
-    pub fn parse(s: &str) -> Result<Self, String> {
-        let expected = || {
-            format!("'{s}': expected a positive number, stored, auto, fscore, fscore-global or fscore-loo")
-        };
-        match s {
-            "fscore" => Ok(Self::Tuned(FscoreMode::PerTrial)),
-            "fscore-global" => Ok(Self::Tuned(FscoreMode::Global)),
-            "fscore-loo" => Ok(Self::Tuned(FscoreMode::LeaveOneOut)),
-            _ => match ThresholdSpec::parse(s) {
-                Ok(
-                    t @ (ThresholdSpec::Fixed(_)
-                    | ThresholdSpec::Auto(_)
-                    | ThresholdSpec::StoredGamma),
-                ) => Ok(Self::Spec(t)),
-                _ => Err(expected()),
-            },
-        }
-    }
-}
 
 #[derive(clap::Args, Debug)]
 #[command(
@@ -167,44 +135,6 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     if a.json {
         print_json(&serde_json::to_value(&r)?)
     } else {
-        print_table(&r)
+        outln!("{}", r.table_text())
     }
-}
-
-fn print_table(r: &ViconEvalResult) -> anyhow::Result<()> {
-    outln!(
-        "{:<24} {:>9} {:>9} {:>9} {:>9}",
-        "trial",
-        "armse2d",
-        "armse3d",
-        "rmse2d",
-        "pyshoe2d"
-    )?;
-    for t in &r.trials {
-        let p = t
-            .pyshoe_armse_2d
-            .map(|x| format!("{x:.3}"))
-            .unwrap_or_default();
-        outln!(
-            "{:<24} {:>9.4} {:>9.4} {:>9.4} {p:>9}",
-            t.name,
-            t.armse_2d,
-            t.armse_3d,
-            t.rmse_2d
-        )?;
-    }
-    outln!(
-        "{:<24} {:>9.4} {:>9.4} {:>9.4} {:>9}",
-        "mean",
-        r.mean_armse_2d,
-        r.mean_armse_3d,
-        r.mean_rmse_2d,
-        r.pyshoe_mean_armse_2d
-            .map(|x| format!("{x:.4}"))
-            .unwrap_or_default()
-    )?;
-    for f in &r.failed {
-        outln!("{:<24} FAILED: {}", f.name, f.reason)?;
-    }
-    Ok(())
 }
