@@ -5,24 +5,19 @@
 
 use crate::align::FrameAlignment;
 use crate::error::BenchError;
-use crate::loops::{EndPoint, END_AGREEMENT_M};
-pub use crate::manifest::ManifestWriter;
 use crate::manifest::{
     toml_message, RawDefaults, RawManifest, RawMap, RawSubject, RawTrial, RawVariant,
+};
+pub use crate::manifest::{
+    GroundTruth, Layout, ManifestWriter, TrajectoryClock, MANIFEST_FORMAT, MANIFEST_VERSION,
 };
 use crate::triggers::ClockMode;
 use footmark_ins::detect::Detector;
 use footmark_ins::ekf::EkfPreset;
 use footmark_io::{TrajFrame, TrajInFormat};
 use nalgebra::{Vector2, Vector3};
-use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-
-/// The manifest format version this library reads.
-pub const MANIFEST_VERSION: u32 = 1;
-/// The value of the manifest's `format` key.
-pub const MANIFEST_FORMAT: &str = "footmark-campaign";
 
 /// The paper's visit sequence on the hallway: out and back over six markers.
 pub use footmark_core::hallway::VISITS as HALLWAY_VISITS;
@@ -90,19 +85,6 @@ impl Variant {
     }
 }
 
-/// How an external trajectory's clock relates to the IMU's.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum TrajectoryClock {
-    /// The file's times plus `clock_offset_s` (default 0: the same clock) are IMU times.
-    #[default]
-    Same,
-    /// The offset is estimated by matching the trajectory's horizontal speed profile to the
-    /// clock reference variant's (grid search, 10 ms), as trigger clocks are estimated
-    /// from a reference trajectory.
-    EstimateOffset,
-}
-
 /// An external trajectory variant: one file per trial.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ExternalTrajectory {
@@ -131,41 +113,21 @@ impl ExternalTrajectory {
     }
 }
 
-/// What a trial is scored against.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum GroundTruth {
-    /// Surveyed markers visited at trigger presses (the paper's hallway).
-    #[default]
-    Markers,
-    /// The trial ends where it started: start and end are the leading and trailing stand
-    /// still; no triggers, no map.
-    Loop,
-    /// The trial ends at a second known point, given by its distance from the start
-    /// (`end_distance_m`) and/or its offset in the start's frame (`end_offset_m`); start
-    /// and end as for `Loop`.
-    EndPoint,
-    /// Footprints: where the foot stood at every stride, with the stance's time on the
-    /// IMU clock (a `footprints` CSV per trial, [`crate::footprints`]).
-    Footprints,
+/// How far \[m\] the length of `end_offset_m` and `end_distance_m` may differ when a
+/// manifest gives both.
+pub const END_AGREEMENT_M: f64 = 0.01;
+
+/// A trial's known end point relative to its start (end-point ground truth).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct EndPoint {
+    /// Horizontal straight-line distance `d` \[m\] from the start to the end point, > 0.
+    pub distance_m: f64,
+    /// The end point `r` \[m\] in the start's frame when known: x along the initial
+    /// heading (the direction of the first steps), y to its left (z-up); `|r| = d`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub offset_m: Option<[f64; 2]>,
 }
 
-impl GroundTruth {
-    /// The manifest's spelling: `markers`, `loop`, `end-point`, `footprints`.
-    pub fn name(self) -> &'static str {
-        match self {
-            GroundTruth::Markers => "markers",
-            GroundTruth::Loop => "loop",
-            GroundTruth::EndPoint => "end-point",
-            GroundTruth::Footprints => "footprints",
-        }
-    }
-
-    /// Start and end are the leading and trailing stand-still (`Loop`, `EndPoint`).
-    pub fn stand_still(self) -> bool {
-        matches!(self, GroundTruth::Loop | GroundTruth::EndPoint)
-    }
-}
 /// A subject: thresholds and the optional classifier model.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Subject {
@@ -177,18 +139,6 @@ pub struct Subject {
     pub gamma_run: f64,
     /// Classifier model file (footmark-ins `classify::Model` JSON), needed by `adapt`.
     pub model: Option<PathBuf>,
-}
-
-/// Where a trial's marker times come from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Layout {
-    /// The project's layout: an IMU file (CSV or .mat) and a trigger file.
-    #[default]
-    Footmark,
-    /// pyshoe's hallway `processed_data.mat`: `imu`, `ts`, `gt` (marker positions \[m\])
-    /// and `gt_idx` (the sample index of each marker visit); no trigger file, no map.
-    PyshoeHallway,
 }
 
 /// One trial of the campaign.

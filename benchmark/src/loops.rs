@@ -10,7 +10,7 @@
 //! `|R(-psi) (p_end - p_start) - r|` with the heading `psi` of the estimated
 //! displacement over the first [`HEADING_PATH_M`] of path (docs/campaign.md).
 
-use crate::campaign::TrialSpec;
+use crate::campaign::{EndPoint, TrialSpec};
 use crate::score::position_at;
 use crate::tables::Table2Metric;
 use crate::triggers::PathLength;
@@ -167,21 +167,6 @@ pub struct LoopScore {
 /// The estimated path length \[m\] over which the initial heading of a trajectory is
 /// measured (end points given by their offset): about two strides.
 pub const HEADING_PATH_M: f64 = 3.0;
-
-/// How far \[m\] the length of `end_offset_m` and `end_distance_m` may differ when a
-/// manifest gives both.
-pub const END_AGREEMENT_M: f64 = 0.01;
-
-/// A trial's known end point relative to its start (end-point ground truth).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct EndPoint {
-    /// Horizontal straight-line distance `d` \[m\] from the start to the end point, > 0.
-    pub distance_m: f64,
-    /// The end point `r` \[m\] in the start's frame when known: x along the initial
-    /// heading (the direction of the first steps), y to its left (z-up); `|r| = d`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub offset_m: Option<[f64; 2]>,
-}
 
 /// End-point scores of one trajectory (horizontal, metres).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]

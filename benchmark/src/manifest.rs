@@ -1,13 +1,12 @@
 //! The campaign manifest's TOML layout as serde types: what [`crate::campaign::Campaign`]
 //! deserialises (unknown keys and values are errors) and what [`ManifestWriter`]
-//! serialises. Validation and path resolution live in `campaign`; docs/campaign.md
+//! serialises, with the value types of its keys (ground truth, layout, clocks). Validation and path resolution live in `campaign`; docs/campaign.md
 //! documents every key.
 
 use crate::align::FrameAlignment;
-use crate::campaign::{
-    GroundTruth, Layout, Motion, TrajectoryClock, HALLWAY_VISITS, MANIFEST_FORMAT, MANIFEST_VERSION,
-};
 use crate::triggers::ClockMode;
+use footmark_core::hallway::VISITS as HALLWAY_VISITS;
+use footmark_core::motion::Motion;
 use footmark_ins::detect::Detector;
 use footmark_ins::ekf::Smoother;
 use footmark_ins::spec::{
@@ -18,6 +17,71 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
+
+/// The manifest format version this library reads.
+pub const MANIFEST_VERSION: u32 = 1;
+/// The value of the manifest's `format` key.
+pub const MANIFEST_FORMAT: &str = "footmark-campaign";
+
+/// How an external trajectory's clock relates to the IMU's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TrajectoryClock {
+    /// The file's times plus `clock_offset_s` (default 0: the same clock) are IMU times.
+    #[default]
+    Same,
+    /// The offset is estimated by matching the trajectory's horizontal speed profile to the
+    /// clock reference variant's (grid search, 10 ms), as trigger clocks are estimated
+    /// from a reference trajectory.
+    EstimateOffset,
+}
+
+/// What a trial is scored against.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum GroundTruth {
+    /// Surveyed markers visited at trigger presses (the paper's hallway).
+    #[default]
+    Markers,
+    /// The trial ends where it started: start and end are the leading and trailing stand
+    /// still; no triggers, no map.
+    Loop,
+    /// The trial ends at a second known point, given by its distance from the start
+    /// (`end_distance_m`) and/or its offset in the start's frame (`end_offset_m`); start
+    /// and end as for `Loop`.
+    EndPoint,
+    /// Footprints: where the foot stood at every stride, with the stance's time on the
+    /// IMU clock (a `footprints` CSV per trial, [`crate::footprints`]).
+    Footprints,
+}
+
+impl GroundTruth {
+    /// The manifest's spelling: `markers`, `loop`, `end-point`, `footprints`.
+    pub fn name(self) -> &'static str {
+        match self {
+            GroundTruth::Markers => "markers",
+            GroundTruth::Loop => "loop",
+            GroundTruth::EndPoint => "end-point",
+            GroundTruth::Footprints => "footprints",
+        }
+    }
+
+    /// Start and end are the leading and trailing stand-still (`Loop`, `EndPoint`).
+    pub fn stand_still(self) -> bool {
+        matches!(self, GroundTruth::Loop | GroundTruth::EndPoint)
+    }
+}
+/// Where a trial's marker times come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Layout {
+    /// The project's layout: an IMU file (CSV or .mat) and a trigger file.
+    #[default]
+    Footmark,
+    /// pyshoe's hallway `processed_data.mat`: `imu`, `ts`, `gt` (marker positions \[m\])
+    /// and `gt_idx` (the sample index of each marker visit); no trigger file, no map.
+    PyshoeHallway,
+}
 
 /// The whole manifest (field order is the written order).
 #[derive(Deserialize, Serialize)]

@@ -228,15 +228,23 @@ pub fn verdict_text(f: Option<bool>, why: &str) -> String {
 
 /// The `format` of a campaign's results.json.
 pub const RESULTS_FORMAT: &str = "footmark-bench-results";
-/// The results.json format version this library writes. Version 3: footprint ground
+/// The results.json format version this library writes. Version 4: every footmark INS
+/// variant also records its full INS specification (`spec`, [`crate::campaign::InsSpec`]),
+/// and may be any specification (`gamma = "auto"`, `smoother`, EKF overrides); a version-3
+/// file is a version-4 file whose variants are read from their short fields. Version 3: footprint ground
 /// truth (each variant's `footprint_scores`, Table II `metric = "footprint_mean"`; a
 /// version-2 file is a version-3 file without them). Version 2: Table II has one error
 /// column per variant (`variants`, `errors_m`); version 1 had the three fixed fields
 /// `gamma_walk`, `gamma_run`, `gamma_adapt` (footmark-study reads all three).
-pub const RESULTS_VERSION: u32 = 3;
+pub const RESULTS_VERSION: u32 = 4;
 
 fn results_format() -> String {
     RESULTS_FORMAT.to_string()
+}
+
+impl footmark_core::format::Format for CampaignResult {
+    const FORMAT: &'static str = RESULTS_FORMAT;
+    const VERSION: u32 = RESULTS_VERSION;
 }
 
 /// The result of a campaign (serde; results.json, format [`RESULTS_FORMAT`]).

@@ -90,7 +90,7 @@ fn simulated_campaign_runs_scores_and_reports_findings() {
     }
     let j: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("results.json")).unwrap()).unwrap();
-    assert_eq!(j["version"], 3);
+    assert_eq!(j["version"], 4);
     assert_eq!(j["table2"]["variants"], serde_json::json!(names));
     for k in ["walking", "running", "run_walk"] {
         for f in ["svm_accuracy", "errors_m", "per_subject"] {

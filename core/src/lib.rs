@@ -22,6 +22,7 @@
 #![warn(missing_docs)]
 
 pub mod atomic;
+pub mod format;
 pub mod geometry;
 pub mod hallway;
 pub mod imu;

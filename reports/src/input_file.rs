@@ -79,7 +79,7 @@ pub fn input_version(text: &str) -> Result<u32, String> {
 
 /// Reads `report-input.json` at `path` (current format version, or version 0): errors
 /// name the file, then the field or line and column, then the cause.
-pub fn read_input_file(path: &Path) -> Result<ReportInput, ReportError> {
+pub fn read_input(path: &Path) -> Result<ReportInput, ReportError> {
     let text = std::fs::read_to_string(path).map_err(|source| ReportError::Io {
         path: path.to_path_buf(),
         source,

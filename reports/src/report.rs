@@ -630,9 +630,3 @@ pub fn write_report(
     write_file(&manifest, &json)?;
     Ok(output)
 }
-
-/// Reads a [`ReportInput`] JSON file (`report-input.json`: format `footmark-report-input`
-/// version 1, or a file without `format` from older versions; see [`crate::input_file`]).
-pub fn read_input(path: &Path) -> Result<ReportInput, ReportError> {
-    crate::input_file::read_input_file(path)
-}

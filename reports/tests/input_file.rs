@@ -1,8 +1,9 @@
 //! `report-input.json` names its format and format version; a file of an older version
 //! (no `format`) still reads, another format or version is an error naming the file.
 
+use footmark_reports::input_file::read_input;
 use footmark_reports::input_file::{ReportInputFile, INPUT_FORMAT, INPUT_VERSION};
-use footmark_reports::report::{read_input, ReportInput};
+use footmark_reports::report::ReportInput;
 
 fn input() -> ReportInput {
     ReportInput {

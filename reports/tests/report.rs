@@ -3,7 +3,8 @@
 
 mod common;
 
-use footmark_reports::report::{read_input, write_report};
+use footmark_reports::input_file::read_input;
+use footmark_reports::report::write_report;
 
 /// Text without whitespace, typographic ligatures (which the PDF font may use) spelled out.
 fn squash(s: &str) -> String {

@@ -170,7 +170,7 @@ fn is_curve_csv(p: &Path) -> bool {
 /// The `report-input.json` of `dir` (as `footmark demo` writes it) or an empty input.
 fn base_input(base: &Path, dir: &Path) -> Result<ReportInput> {
     let mut input = if base.is_file() {
-        footmark_reports::report::read_input(base)?
+        footmark_reports::input_file::read_input(base)?
     } else {
         ReportInput {
             title: format!("footmark report: {}", dir.display()),

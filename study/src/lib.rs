@@ -45,7 +45,7 @@ pub mod vicon;
 
 pub use error::{Result, StudyError};
 pub use inputs::Inputs;
-pub use results::{ResultFile, ResultFormat};
+pub use results::ResultFile;
 
 /// Writes one log line on stderr. A failing stderr (closed, a full disk) drops the line:
 /// a log is never worth a panic (`eprintln!` panics), and the run's outputs are unharmed.

@@ -7,42 +7,10 @@ use crate::tune::{TuneResult, TuneTable};
 use crate::vicon::ViconEvalResult;
 use crate::{Result, StudyError};
 use footmark_benchmark::CampaignResult;
+use footmark_core::format::Format;
 use serde::de::DeserializeOwned;
 use serde::Serialize;
 use std::path::Path;
-
-/// A result type with its file format name and version.
-pub trait ResultFormat: Serialize + DeserializeOwned {
-    /// The value of the `format` field.
-    const FORMAT: &'static str;
-    /// The value of the `version` field this library writes and reads.
-    const VERSION: u32;
-}
-
-impl ResultFormat for ViconEvalResult {
-    const FORMAT: &'static str = "footmark-vicon-eval";
-    const VERSION: u32 = 1;
-}
-
-impl ResultFormat for TuneResult {
-    const FORMAT: &'static str = "footmark-tune";
-    const VERSION: u32 = 1;
-}
-
-impl ResultFormat for TuneTable {
-    const FORMAT: &'static str = footmark_ins::tune::TABLE1_FORMAT;
-    const VERSION: u32 = footmark_ins::tune::TABLE1_VERSION;
-}
-
-impl ResultFormat for TrainResult {
-    const FORMAT: &'static str = "footmark-train";
-    const VERSION: u32 = 1;
-}
-
-impl ResultFormat for CampaignResult {
-    const FORMAT: &'static str = footmark_benchmark::RESULTS_FORMAT;
-    const VERSION: u32 = footmark_benchmark::RESULTS_VERSION;
-}
 
 /// One result file, by its `format`.
 #[derive(Debug, Clone, PartialEq)]
@@ -66,7 +34,7 @@ struct Tag {
     version: Option<serde_json::Value>,
 }
 
-fn parse<T: ResultFormat>(
+fn parse<T: Format + DeserializeOwned>(
     path: &Path,
     text: &str,
     version: Option<&serde_json::Value>,
@@ -95,8 +63,8 @@ fn parse<T: ResultFormat>(
     })
 }
 
-/// A campaign result: the current version, version 2 (the same fields without footprint
-/// scores), or version 1 (Table II with the three fixed
+/// A campaign result: the current version, version 3 (variants without their `spec`),
+/// version 2 (also without footprint scores), or version 1 (Table II with the three fixed
 /// columns `gamma_walk`, `gamma_run`, `gamma_adapt`), read as the current version with
 /// those three variants as its columns.
 fn parse_bench(
@@ -107,8 +75,9 @@ fn parse_bench(
     const FORMAT: &str = CampaignResult::FORMAT;
     match version.and_then(serde_json::Value::as_u64) {
         Some(1) => {}
-        // version 3 added optional fields only (footprint ground truth)
-        Some(2) => {
+        // version 3 added optional fields only (footprint ground truth), version 4 each
+        // variant's `spec` (read from the short fields when absent)
+        Some(2) | Some(3) => {
             return serde_json::from_str(text).map_err(|source| StudyError::InvalidResult {
                 path: path.to_path_buf(),
                 format: FORMAT,
@@ -185,6 +154,6 @@ pub fn read_result(path: &Path) -> Result<Option<ResultFile>> {
 }
 
 /// `value` as a JSON object (keys sorted), ready to print or write.
-pub fn to_json<T: ResultFormat>(value: &T) -> serde_json::Result<serde_json::Value> {
+pub fn to_json<T: Format + Serialize>(value: &T) -> serde_json::Result<serde_json::Value> {
     serde_json::to_value(value)
 }

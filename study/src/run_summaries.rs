@@ -4,7 +4,6 @@
 //! through `serde_json::to_value`, so keys are sorted. Paths are as given on the command
 //! line (or joined to it).
 
-use crate::summaries::Summary;
 use footmark_benchmark::run::Findings;
 use footmark_benchmark::CampaignResult;
 use footmark_core::table2::Table2;

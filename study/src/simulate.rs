@@ -11,8 +11,8 @@
 //! are SI (m, s, rad, Hz); positions are in the navigation frame of marker 1, z-up.
 
 use crate::error::{NameFile, NameWrite};
-use crate::results::ResultFormat;
 use crate::{Result, StudyError};
+use footmark_core::format::Format;
 use footmark_sim::{
     self as sim, classifier_session, hallway_campaign, mocap_options, mocap_session, GaitParams,
     MocapModel, MotionType, SensorModel, SimOptions, SimTrial, Subject,
@@ -280,12 +280,12 @@ pub struct SurveyIndex {
     pub seed: u64,
 }
 
-impl ResultFormat for HallwayIndex {
+impl Format for HallwayIndex {
     const FORMAT: &'static str = "footmark-sim-hallway";
     const VERSION: u32 = 1;
 }
 
-impl ResultFormat for SurveyIndex {
+impl Format for SurveyIndex {
     const FORMAT: &'static str = "footmark-sim-survey";
     const VERSION: u32 = 1;
 }

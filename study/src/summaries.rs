@@ -11,28 +11,20 @@ use footmark_ins::ekf::{EkfConfig, Smoother};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
-/// The format name and version of a command's `--json` object.
-pub trait Summary: Serialize {
-    /// The value of the `format` field.
-    const FORMAT: &'static str;
-    /// The value of the `version` field.
-    const VERSION: u32;
-}
-
 macro_rules! summary_format {
     ($t:ty, $name:literal) => {
-        impl Summary for $t {
+        impl footmark_core::format::Format for $t {
             const FORMAT: &'static str = $name;
             const VERSION: u32 = 1;
         }
         impl $t {
             /// The `format` field of this type.
             pub fn format() -> String {
-                <$t as Summary>::FORMAT.to_string()
+                <$t as footmark_core::format::Format>::FORMAT.to_string()
             }
             /// The `version` field of this type.
             pub fn version() -> u32 {
-                <$t as Summary>::VERSION
+                <$t as footmark_core::format::Format>::VERSION
             }
         }
     };

@@ -5,12 +5,12 @@
 //! (`footmark train`, and the demo's six-class classifier).
 
 use crate::error::NameWrite;
-use crate::results::ResultFormat;
 use crate::{Inputs, Result, StudyError};
 use footmark_classify::{
     spaced_starts, ConfusionMatrix, FeatureKind, FeatureMatrix, FeatureSpec, GridSearch, Model,
     Normaliser, PaperProtocol, SvmParams, WindowConfig,
 };
+use footmark_core::format::Format;
 use footmark_core::ImuLog;
 use footmark_io::MatValue;
 use serde::{Deserialize, Serialize};
@@ -487,4 +487,9 @@ impl TrainResult {
         t.push(format!("  training time      {:.2} s", self.train_s));
         t.join("\n")
     }
+}
+
+impl Format for TrainResult {
+    const FORMAT: &'static str = "footmark-train";
+    const VERSION: u32 = 1;
 }

@@ -4,8 +4,8 @@
 
 use crate::error::{NameFile, NameWrite};
 use crate::fscore::stem;
-use crate::results::ResultFormat;
 use crate::{Inputs, Result, StudyError};
+use footmark_core::format::Format;
 use footmark_ins::detect::Detector;
 use footmark_ins::detect::DetectorOverrides;
 use footmark_ins::tune::{
@@ -284,4 +284,14 @@ impl TuneResult {
             self.recall
         )
     }
+}
+
+impl Format for TuneResult {
+    const FORMAT: &'static str = "footmark-tune";
+    const VERSION: u32 = 1;
+}
+
+impl Format for TuneTable {
+    const FORMAT: &'static str = footmark_ins::tune::TABLE1_FORMAT;
+    const VERSION: u32 = footmark_ins::tune::TABLE1_VERSION;
 }

@@ -2,8 +2,8 @@
 //! (heading alignment, ARMSE) and with the usual RMSE (`footmark vicon-eval`).
 
 use crate::fscore::{fscore_gammas, stem, FscoreGammas, FscoreMode};
-use crate::results::ResultFormat;
 use crate::{Inputs, Result, StudyError};
+use footmark_core::format::Format;
 use footmark_ins::adaptive::{auto_rate_hz, MeanFilter};
 use footmark_ins::detect::DetectorOverrides;
 use footmark_ins::detect::{Detector, Threshold};
@@ -634,4 +634,9 @@ impl GammaArg {
             },
         }
     }
+}
+
+impl Format for ViconEvalResult {
+    const FORMAT: &'static str = "footmark-vicon-eval";
+    const VERSION: u32 = 1;
 }

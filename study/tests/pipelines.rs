@@ -2,6 +2,7 @@
 //! and round trips through the typed result files.
 
 use footmark_classify::{FeatureKind, FeatureSpec, PaperProtocol, WindowConfig};
+use footmark_core::format::Format;
 use footmark_core::ImuLog;
 use footmark_ins::ekf::{EkfConfig, Smoother};
 use footmark_ins::eval::{evaluate_trial_with, ZvSource};
@@ -9,7 +10,6 @@ use footmark_study::inputs::QuietInputs;
 use footmark_study::results::{read_result, ResultFile};
 use footmark_study::train::WindowSets;
 use footmark_study::vicon::{evaluate, ViconEvalConfig};
-use footmark_study::ResultFormat;
 use nalgebra::Vector3;
 use std::path::{Path, PathBuf};
 

@@ -157,7 +157,23 @@ fn an_external_variant_is_a_column_of_every_table_ii_and_a_panel_of_the_figure()
     // results.json of version 1 (three fixed columns) is read as those three columns
     let mut v: Value =
         serde_json::from_slice(&std::fs::read(out.join("results.json")).unwrap()).unwrap();
-    assert_eq!(v["version"], 3);
+    assert_eq!(v["version"], 4);
+    // version 3: variants without their `spec`, read from the short fields
+    let mut v3 = v.clone();
+    v3["version"] = 3.into();
+    for var in v3["variants"].as_array_mut().unwrap() {
+        assert!(
+            var["spec"].is_object(),
+            "version 4 records every INS variant's spec"
+        );
+        var.as_object_mut().unwrap().remove("spec");
+    }
+    let p3 = d.path().join("v3.json");
+    std::fs::write(&p3, serde_json::to_vec_pretty(&v3).unwrap()).unwrap();
+    let Some(ResultFile::Bench(back3)) = read_result(&p3).unwrap() else {
+        panic!("version 3 not read as a campaign result");
+    };
+    assert_eq!(back3.variants, r.variants);
     v["version"] = 1.into();
     v["table2"] = table2_v1(&v["table2"]);
     let by: Vec<Value> = (v["table2_by_alignment"].as_array().unwrap().iter())
@@ -169,7 +185,7 @@ fn an_external_variant_is_a_column_of_every_table_ii_and_a_panel_of_the_figure()
     let Some(ResultFile::Bench(back)) = read_result(&old).unwrap() else {
         panic!("version 1 not read as a campaign result");
     };
-    assert_eq!(back.version, 3);
+    assert_eq!(back.version, 4);
     let t = &back.table2;
     assert_eq!(t.variants, ["gamma_walk", "gamma_run", "gamma_adapt"]);
     for ((_, a), (_, b)) in t.blocks().into_iter().zip(r.table2.blocks()) {
