@@ -40,7 +40,9 @@ fn opts() -> RunOptions {
     }
 }
 
-/// footmark's INS with the paper's detector and EKF and a fixed threshold on `imu`.
+/// footmark's INS with the paper's detector and EKF and a fixed threshold on `imu` (the
+/// variants it is compared with name `ekf = "paper"`: a listed variant's default EKF is
+/// footmark's).
 fn footmark_trajectory(imu: &Path, gamma: f64) -> footmark_core::Trajectory {
     let (log, _) = read_imu_checked(imu, &CsvOptions::default(), false).unwrap();
     let stat = Detector::paper().statistic(&log).unwrap();
@@ -76,7 +78,7 @@ fn footmark_trajectory_fed_back_scores_bit_for_bit() {
         write_trajectory_csv(&est.join(format!("{}.csv", t.id)), &traj).unwrap();
         write_trajectory_tum(&est.join(format!("{}.tum", t.id)), &traj).unwrap();
     }
-    let extra = "\n[[variants]]\nname = \"gamma_walk\"\ngamma = \"walk\"\n\n[[variants]]\nname = \"gamma_run\"\ngamma = \"run\"\n\n[[variants]]\nname = \"gamma_adapt\"\ngamma = \"adapt\"\n\n[[variants]]\nname = \"ext_csv\"\ntrajectory = \"estimates/{trial}.csv\"\n\n[[variants]]\nname = \"ext_tum\"\ntrajectory = \"estimates/{trial}.tum\"\nframe = \"z-up\"\nclock = \"same\"\n";
+    let extra = "\n[[variants]]\nname = \"gamma_walk\"\ngamma = \"walk\"\nekf = \"paper\"\n\n[[variants]]\nname = \"gamma_run\"\ngamma = \"run\"\nekf = \"paper\"\n\n[[variants]]\nname = \"gamma_adapt\"\ngamma = \"adapt\"\nekf = \"paper\"\n\n[[variants]]\nname = \"ext_csv\"\ntrajectory = \"estimates/{trial}.csv\"\n\n[[variants]]\nname = \"ext_tum\"\ntrajectory = \"estimates/{trial}.tum\"\nframe = \"z-up\"\nclock = \"same\"\n";
     let m = with_manifest(d.path(), extra);
     let r = run_loaded(&Campaign::load(&m).unwrap(), &opts()).unwrap();
     for t in &r.trials {
@@ -155,7 +157,7 @@ fn footmark_trajectory_fed_back_scores_bit_for_bit() {
         let e = e.unwrap();
         std::fs::copy(e.path(), d2.join("estimates").join(e.file_name())).unwrap();
     }
-    let extra2 = "\n[[variants]]\nname = \"gamma_walk\"\ntrajectory = \"estimates/{trial}.csv\"\n\n[[variants]]\nname = \"gamma_run\"\ngamma = \"run\"\n\n[[variants]]\nname = \"gamma_adapt\"\ngamma = \"adapt\"\n\n[[variants]]\nname = \"ext_csv\"\ngamma = \"walk\"\n\n[[variants]]\nname = \"ext_tum\"\ntrajectory = \"estimates/{trial}.tum\"\n";
+    let extra2 = "\n[[variants]]\nname = \"gamma_walk\"\ntrajectory = \"estimates/{trial}.csv\"\n\n[[variants]]\nname = \"gamma_run\"\ngamma = \"run\"\nekf = \"paper\"\n\n[[variants]]\nname = \"gamma_adapt\"\ngamma = \"adapt\"\nekf = \"paper\"\n\n[[variants]]\nname = \"ext_csv\"\ngamma = \"walk\"\nekf = \"paper\"\n\n[[variants]]\nname = \"ext_tum\"\ntrajectory = \"estimates/{trial}.tum\"\n";
     let m2 = with_manifest(&d2, extra2);
     let r2 = run_loaded(&Campaign::load(&m2).unwrap(), &opts()).unwrap();
     assert_eq!(r2.table2, r.table2);
@@ -192,7 +194,7 @@ fn external_clock_offset_is_estimated() {
         write_trajectory_csv(&est.join(format!("{}.csv", tr.id)), &traj).unwrap();
     }
     let extra = format!(
-        "\n[[variants]]\nname = \"gamma_walk\"\ngamma = \"walk\"\n\n[[variants]]\nname = \"shifted\"\ntrajectory = \"estimates/{{trial}}.csv\"\nclock = \"estimate-offset\"\n\n[[variants]]\nname = \"given\"\ntrajectory = \"estimates/{{trial}}.csv\"\nclock_offset_s = {OFFSET}\n"
+        "\n[[variants]]\nname = \"gamma_walk\"\ngamma = \"walk\"\nekf = \"paper\"\n\n[[variants]]\nname = \"shifted\"\ntrajectory = \"estimates/{{trial}}.csv\"\nclock = \"estimate-offset\"\n\n[[variants]]\nname = \"given\"\ntrajectory = \"estimates/{{trial}}.csv\"\nclock_offset_s = {OFFSET}\n"
     );
     // one trial only (the shifted file is trial 0's)
     let m = with_manifest(d.path(), &extra);

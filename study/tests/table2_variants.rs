@@ -40,7 +40,7 @@ fn campaign_with_theirs(dir: &Path) -> Campaign {
         .replace("imu = \"", &format!("imu = \"{}/", src.display()))
         .replace("triggers = \"", &format!("triggers = \"{}/", src.display()))
         .replace("model = \"", &format!("model = \"{}/", src.display()));
-    let extra = "\n[[variants]]\nname = \"gamma_walk\"\ngamma = \"walk\"\n\n[[variants]]\nname = \"gamma_run\"\ngamma = \"run\"\n\n[[variants]]\nname = \"gamma_adapt\"\ngamma = \"adapt\"\n\n[[variants]]\nname = \"theirs\"\ntrajectory = \"estimates/{trial}.csv\"\n";
+    let extra = "\n[[variants]]\nname = \"gamma_walk\"\ngamma = \"walk\"\nekf = \"paper\"\n\n[[variants]]\nname = \"gamma_run\"\ngamma = \"run\"\nekf = \"paper\"\n\n[[variants]]\nname = \"gamma_adapt\"\ngamma = \"adapt\"\nekf = \"paper\"\n\n[[variants]]\nname = \"theirs\"\ntrajectory = \"estimates/{trial}.csv\"\n";
     let p = dir.join("campaign.toml");
     std::fs::write(&p, format!("{text}{extra}")).unwrap();
     Campaign::load(&p).unwrap()
