@@ -162,10 +162,8 @@ fn an_external_variant_is_a_column_of_every_table_ii_and_a_panel_of_the_figure()
     let mut v3 = v.clone();
     v3["version"] = 3.into();
     for var in v3["variants"].as_array_mut().unwrap() {
-        assert!(
-            var["spec"].is_object(),
-            "version 4 records every INS variant's spec"
-        );
+        // every INS variant records its spec, no external one has one
+        assert_eq!(var["spec"].is_object(), var.get("gamma").is_some(), "{var}");
         var.as_object_mut().unwrap().remove("spec");
     }
     let p3 = d.path().join("v3.json");
