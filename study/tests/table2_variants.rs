@@ -198,7 +198,7 @@ fn an_external_variant_is_a_column_of_every_table_ii_and_a_panel_of_the_figure()
     std::fs::write(&old, serde_json::to_vec(&v).unwrap()).unwrap();
     let e = format!("{:#}", read_result(&old).unwrap_err());
     assert!(
-        e.contains("version 7 is not supported (this footmark reads versions 1 to 3)"),
+        e.contains("version 7 is not supported (this footmark reads versions 1 to 4)"),
         "{e}"
     );
 }
