@@ -21,7 +21,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 mod common;
-use common::{jobxml, landxml, nikon, rounded, rw5, sdr33, sdr_header, topcon};
+use common::{idex, jobxml, landxml, nikon, rounded, rw5, sdr33, sdr_header, topcon};
 
 fn read(text: &str, name: &str) -> PointFile {
     parse_point_text(text, Path::new(name)).unwrap()
@@ -311,7 +311,7 @@ fn one_job_in_every_format_gives_the_gsi16_marker_map() {
         let gsi = dir.path().join(format!("{name}.gsi"));
         write_polar(&setups, GsiFormat::Gsi16, &gsi).unwrap();
         let mut files = vec![("GSI-16", gsi)];
-        let writers: [(&str, &str, String); 8] = [
+        let writers: [(&str, &str, String); 10] = [
             ("SDR33", "sdr", sdr33(&setups)),
             ("RW5", "rw5", rw5(&setups)),
             ("Nikon RAW", "raw", nikon(&setups)),
@@ -324,6 +324,8 @@ fn one_job_in_every_format_gives_the_gsi16_marker_map() {
             ("JobXML", "jxl", jobxml(&setups)),
             ("Topcon GTS-7", "gt7", topcon(&setups, false)),
             ("Topcon GTS-7", "ft.gt7", topcon(&setups, true)),
+            ("Leica IDEX", "idx", idex(&setups, false)),
+            ("Leica IDEX", "ft.idx", idex(&setups, true)),
         ];
         for (format, ext, text) in writers {
             let p = dir.path().join(format!("{name}.{ext}"));
@@ -830,9 +832,9 @@ fn topcon_gts7_reduces_by_hand_and_names_malformed_fields() {
     );
 }
 
-/// A Leica IDEX export in feet: three POINTS rows (one without height, one without
-/// coordinates) and a THEODOLITE block that is not read.
-const IDEX: &str = "HEADER\n  VERSION 1.20\n  UNITS\n    ANGULAR DMS\n    LINEAR  FEET\n  END UNITS\nEND HEADER\nDATABASE\n  POINTS(PointNo, PointID, East, North, Elevation, Code, CLASS)\n    1, \"ST1\", 10.0, 20.0, 1.5, \"pier\", MEAS;\n    2, \"A,1\", 11.0, 21.0, , \"\", MEAS;\n    3, \"OR1\", , , , \"\", MEAS;\n  END POINTS\nEND DATABASE\nTHEODOLITE\n  SETUP\n    STN_ID \"ST1\"\n    SLOPE(a, b)\n      1, 2;\n    END SLOPE\n  END SETUP\nEND THEODOLITE\n";
+/// A Leica IDEX export in feet, coordinates only: three POINTS rows (one without height,
+/// one without coordinates) and an empty THEMINFO table inside the POINTS block.
+const IDEX: &str = "HEADER\n  VERSION 1.20\n  UNITS\n    ANGULAR DMS\n    LINEAR  FEET\n  END UNITS\nEND HEADER\nDATABASE\n  POINTS(PointNo, PointID, East, North, Elevation, Code, CLASS)\n    1, \"ST1\", 10.0, 20.0, 1.5, \"pier\", MEAS;\n    2, \"A,1\", 11.0, 21.0, , \"\", MEAS;\n    3, \"OR1\", , , , \"\", MEAS;\n    THEMINFO(PointNo, PointID, Attribute, Value)\n    END THEMINFO\n  END POINTS\nEND DATABASE\n";
 
 #[test]
 fn leica_idex_coordinates_are_read_by_their_column_names() {
@@ -848,10 +850,7 @@ fn leica_idex_coordinates_are_read_by_their_column_names() {
     assert!(f.setups.is_empty());
     assert_eq!(
         f.warnings,
-        vec![
-            "lines 15-22: the THEODOLITE block (set-ups and raw observations) is not read; only the DATABASE coordinates are".to_string(),
-            "1 POINTS row(s) without East and North: skipped".to_string(),
-        ]
+        vec!["1 POINTS row(s) without East and North: skipped".to_string()]
     );
     // Columns found by name, not position.
     let swapped = IDEX
@@ -865,9 +864,9 @@ fn leica_idex_coordinates_are_read_by_their_column_names() {
     // No UNITS LINEAR: metres, with a warning.
     let m = read(&IDEX.replace("    LINEAR  FEET\n", ""), "j.idx");
     close(m.records[0].enh_m.unwrap(), [10.0, 20.0, 1.5], 1e-12);
-    assert!(m
-        .warnings
-        .contains(&"no UNITS LINEAR in the HEADER: coordinates read as metres".to_string()));
+    assert!(m.warnings.contains(
+        &"no UNITS LINEAR in the HEADER: coordinates and distances read as metres".to_string()
+    ));
 
     let bad = |from: &str, to: &str| {
         err(parse_point_text(
@@ -885,15 +884,145 @@ fn leica_idex_coordinates_are_read_by_their_column_names() {
     );
     assert_eq!(
         bad("  END POINTS\n", ""),
-        "j.idx:13: 'END DATABASE' closes no open block (open: POINTS)"
+        "j.idx:15: 'END DATABASE' closes no open block (open: POINTS)"
     );
     assert_eq!(
         bad("East, North,", "East, Nord,"),
         "j.idx:9: POINTS table: no column North (columns: PointNo, PointID, East, Nord, Elevation, Code, CLASS)"
     );
     assert_eq!(
-        bad("END THEODOLITE\n", ""),
-        "j.idx:21: the THEODOLITE block is not closed (END THEODOLITE missing)"
+        bad("END DATABASE\n", ""),
+        "j.idx:15: the DATABASE block is not closed (END DATABASE missing)"
+    );
+}
+
+/// A Leica IDEX export with raw observations (metres, DMS): set-up ST1 on the known point
+/// 1 (E 100, N 200, H 10) with the instrument 1.5 m above it, P1 shot in both faces
+/// (POINTS row 2 holds the coordinates the instrument computed; the reduction replaces
+/// it), OR1 as a direction (SDist 0); set-up ST2 on a point without coordinates (the
+/// origin of its own frame) shooting P2; CP9 a point given only by coordinates.
+const IDEX_OBS: &str = "HEADER\n\tUNITS\n\t\tANGULAR DMS\n\t\tLINEAR  METRE\n\tEND UNITS\nEND HEADER\nDATABASE\n\tPOINTS(PointNo, PointID, East, North, Elevation, Code, Date, CLASS)\n\t\t1,\t\"ST1\",\t100.0,\t200.0,\t10.0,\t\"\",\t01-01-2026/08:00:00.0,\tFIX;\n\t\t2,\t\"P1\",\t104.924039,\t208.528685,\t12.036482,\t\"wall\",\t01-01-2026/08:01:00.0,\tMEAS;\n\t\t3,\t\"OR1\", , , ,\"\",\t01-01-2026/08:02:00.0,\tMEAS;\n\t\t9,\t\"CP9\",\t50.0,\t60.0,\t70.0,\t\"\",\t01-01-2026/08:03:00.0,\tFIX;\n\t\t10,\t\"ST2\", , , ,\"\",\t01-01-2026/09:00:00.0,\tFIX;\n\tEND POINTS\nEND DATABASE\nTHEODOLITE\n\tINSTRUMENTS(Name, TheoNo, EDMNo, V_TYPE)\n\t\t\"TS16\",\t1,\t0,\tZENITH;\n\tEND INSTRUMENTS\n\tSETUP\n\t\tSTN_NO\t1\n\t\tSTN_ID\t\"ST1\"\n\t\tINST_HT\t1.500000;\n\tEND SETUP\n\tSLOPE(TgtNo, TgtID, CfgNo, Hz, Vz, SDist, RefHt, Date, Ppm, ApplType, Flags)\n\t\t2,\t\"P1\",\t1,\t30.000000,\t80.000000,\t10.000000,\t1.200000,\t01-01-2026/08:01:00.0,\t0.0,\t107,\t00001100;\n\t\t2,\t\"P1\",\t1,\t210.000000,\t280.000000,\t10.000000,\t1.200000,\t01-01-2026/08:01:30.0,\t0.0,\t107,\t00001101;\n\t\t3,\t\"OR1\",\t1,\t90.301500,\t91.000000,\t0.000000,\t0.000000,\t01-01-2026/08:02:00.0,\t0.0,\t107,\t00001100;\n\tEND SLOPE\n\tSETUP\n\t\tSTN_NO\t10\n\t\tINST_HT\t0.000000;\n\tEND SETUP\n\tSLOPE(TgtNo, TgtID, CfgNo, Hz, Vz, SDist, RefHt, Date, Ppm, ApplType, Flags)\n\t\t11,\t\"P2\",\t1,\t0.000000,\t90.000000,\t5.000000,\t0.000000,\t01-01-2026/09:01:00.0,\t0.0,\t107,\t00001100;\n\tEND SLOPE\nEND THEODOLITE\n";
+
+#[test]
+fn leica_idex_setups_and_slope_observations_reduce_by_hand() {
+    let f = read(IDEX_OBS, "j.idx");
+    assert_eq!(f.format, "Leica IDEX");
+    assert!(f.warnings.is_empty(), "{:?}", f.warnings);
+    assert_eq!(f.setups.len(), 2);
+    let (s1, s2) = (&f.setups[0], &f.setups[1]);
+    assert_eq!((s1.name.as_str(), s1.known), ("ST1", true));
+    close(s1.enh_m, [100.0, 200.0, 10.0], 1e-12);
+    assert_eq!(s1.instrument_height_m, 1.5);
+    assert_eq!((s2.name.as_str(), s2.known), ("ST2", false));
+    assert_eq!(s2.instrument_height_m, 0.0);
+    let ids: Vec<&str> = f.records.iter().map(|r| r.id.as_str()).collect();
+    assert_eq!(ids, ["CP9", "P1", "P1", "OR1", "P2"]);
+    // CP9: given coordinates, in no set-up's frame.
+    let cp = &f.records[0];
+    assert!(!cp.reduced && cp.setup.is_none());
+    close(cp.enh_m.unwrap(), [50.0, 60.0, 70.0], 1e-12);
+    // P1 by hand: Hz 30°, zenith 80°, 10 m, hi 1.5, ht 1.2:
+    // E = 100 + 10 sin80 sin30 = 104.92403877, N = 200 + 10 sin80 cos30 = 208.52868532,
+    // H = 10 + 1.5 + 10 cos80 - 1.2 = 12.03648178; face II (210°, 280°) the same.
+    for (r, face) in [(&f.records[1], 1), (&f.records[2], 2)] {
+        assert!(r.reduced && r.kind == Kind::Point);
+        assert_eq!((r.setup, r.face), (Some(0), Some(face)));
+        close(
+            r.enh_m.unwrap(),
+            [104.92403877, 208.52868532, 12.03648178],
+            1e-8,
+        );
+        assert_eq!(r.raw.target_height_m, 1.2);
+        assert_eq!(r.attributes, vec![(71, "wall".to_string())]);
+    }
+    // OR1: a direction (slope distance 0), Hz 90°30'15".
+    let or1 = &f.records[3];
+    assert_eq!(or1.kind, Kind::Direction);
+    let want = (90.0 + 30.0 / 60.0 + 15.0 / 3600.0_f64).to_radians();
+    assert!((or1.raw.hz_rad.unwrap() - want).abs() < 1e-12);
+    // P2 from ST2, the origin of its own frame: Hz 0, zenith 90°, 5 m.
+    let p2 = &f.records[4];
+    assert_eq!(p2.setup, Some(1));
+    close(p2.enh_m.unwrap(), [0.0, 5.0, 0.0], 1e-12);
+
+    // Feet: every length scaled by 0.3048 m.
+    let ft = read(&IDEX_OBS.replace("LINEAR  METRE", "LINEAR  FEET"), "j.idx");
+    close(ft.setups[0].enh_m, [30.48, 60.96, 3.048], 1e-9);
+    assert!((ft.setups[0].instrument_height_m - 1.5 * 0.3048).abs() < 1e-12);
+    let e = 0.3048 * (100.0 + 10.0 * 80f64.to_radians().sin() * 0.5);
+    assert!((ft.records[1].enh_m.unwrap()[0] - e).abs() < 1e-9);
+    // Decimal degrees and gon.
+    let deg = read(&IDEX_OBS.replace("ANGULAR DMS", "ANGULAR DEG"), "j.idx");
+    assert!((deg.records[3].raw.hz_rad.unwrap() - 90.3015f64.to_radians()).abs() < 1e-12);
+    let gon = read(&IDEX_OBS.replace("ANGULAR DMS", "ANGULAR GON"), "j.idx");
+    assert!((gon.records[1].raw.hz_rad.unwrap() - 30.0 * PI / 200.0).abs() < 1e-12);
+    // No ANGULAR: ddd.mmss with a warning.
+    let none = read(&IDEX_OBS.replace("\t\tANGULAR DMS\n", ""), "j.idx");
+    assert!((none.records[3].raw.hz_rad.unwrap() - want).abs() < 1e-12);
+    assert_eq!(
+        none.warnings,
+        vec!["no UNITS ANGULAR in the HEADER: angles read as degrees ddd.mmss (DMS)".to_string()]
+    );
+    let bad = |from: &str, to: &str| {
+        err(parse_point_text(
+            &IDEX_OBS.replacen(from, to, 1),
+            Path::new("j.idx"),
+        ))
+    };
+    assert_eq!(
+        bad("30.000000", "30.0x0000"),
+        "j.idx:26: SLOPE row, column 4 (Hz): '30.0x0000' is not an angle ddd.mmss"
+    );
+    assert_eq!(
+        bad("80.000000", "80.600000"),
+        "j.idx:26: SLOPE row, column 5 (Vz): '80.600000' (ddd.mmss) has minutes or seconds of 60 or more"
+    );
+    assert_eq!(
+        bad("\t80.000000,", "\t,"),
+        "j.idx:26: SLOPE row, column 5 (Vz): missing"
+    );
+    assert_eq!(
+        bad("10.000000", "ten"),
+        "j.idx:26: SLOPE row, column 6 (SDist): 'ten' is not a number"
+    );
+    assert_eq!(
+        bad("10.000000", "-10.000000"),
+        "j.idx:26: slope distance -10 m is negative"
+    );
+    assert_eq!(
+        bad("1.200000", "1.2m"),
+        "j.idx:26: SLOPE row, column 7 (RefHt): '1.2m' is not a number"
+    );
+    assert_eq!(
+        bad("INST_HT\t1.500000", "INST_HT\t1.5x"),
+        "j.idx:23: SETUP INST_HT: '1.5x' is not a number"
+    );
+    assert_eq!(
+        bad("CfgNo, Hz, Vz,", "CfgNo, Hz, V,"),
+        "j.idx:25: SLOPE table: no column Vz (columns: TgtNo, TgtID, CfgNo, Hz, V, SDist, RefHt, Date, Ppm, ApplType, Flags)"
+    );
+    assert_eq!(
+        bad("ANGULAR DMS", "ANGULAR MIL"),
+        "j.idx:3: UNITS ANGULAR: 'MIL' is not DMS, GON or DEG"
+    );
+    assert_eq!(
+        bad("ZENITH", "HORIZON"),
+        "j.idx:18: INSTRUMENTS row, column 4 (V_TYPE): 'HORIZON': only ZENITH vertical angles are read"
+    );
+    assert_eq!(
+        bad("200.0,\t10.0,", "200.0,\t,"),
+        "j.idx:9: POINTS row of station 'ST1': no Elevation (a set-up's station point needs it)"
+    );
+    assert_eq!(
+        bad(
+            "\tSETUP\n\t\tSTN_NO\t1\n\t\tSTN_ID\t\"ST1\"\n\t\tINST_HT\t1.500000;\n\tEND SETUP\n",
+            ""
+        ),
+        "j.idx:20: SLOPE table before any SETUP block (its observations have no station)"
+    );
+    assert_eq!(
+        bad("\tEND SLOPE\n", ""),
+        "j.idx:32: 'END SETUP' closes no open block (open: SLOPE)"
     );
 }
 

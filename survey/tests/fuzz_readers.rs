@@ -54,6 +54,9 @@ const TOKENS: &[&[u8]] = &[
     b"STN     ",
     b"END POINTS\n",
     b"DATABASE\n",
+    b"\tEND SETUP\n",
+    b"SLOPE(TgtNo, Hz, Vz)\n",
+    b"STN_NO\t",
     b"\nSD      ",
     b"UNITS   F,G\n",
     b"CO,Nikon RAW data format V2.00\n",
@@ -224,6 +227,9 @@ fn fuzz_topcon_reader() {
 
 #[test]
 fn fuzz_idex_reader() {
+    // Set-ups and SLOPE observations (metres; feet), and a coordinates-only export.
+    fuzz("idex", "j.idx", common::idex(&job(), false).as_bytes());
+    fuzz("idex-ft", "j.idx", common::idex(&job(), true).as_bytes());
     let mut s = String::from("HEADER\n UNITS\n  LINEAR METRE\n END UNITS\nEND HEADER\nDATABASE\n POINTS(PointNo, PointID, East, North, Elevation, Code)\n");
     for (k, st) in job().iter().enumerate() {
         let _ = writeln!(
@@ -232,6 +238,6 @@ fn fuzz_idex_reader() {
             st.name, st.enh_m[0], st.enh_m[1], st.enh_m[2]
         );
     }
-    s += " END POINTS\nEND DATABASE\nTHEODOLITE\n SETUP\n END SETUP\nEND THEODOLITE\n";
-    fuzz("idex", "j.idx", s.as_bytes());
+    s += " END POINTS\nEND DATABASE\n";
+    fuzz("idex-points", "j.idx", s.as_bytes());
 }

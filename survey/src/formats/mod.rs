@@ -1,8 +1,8 @@
 //! The exchange formats that total stations and field software write besides GSI and
 //! LandXML, each in its own module and each detected from the content ([`detect`]):
 //! Sokkia SDR33/SDR2x ([`sdr`]), Carlson SurvCE RW5 ([`rw5`]), Nikon RAW v2.00
-//! ([`nikon`]), Topcon GTS-7 text ([`topcon`]), Trimble JobXML ([`jobxml`]) and the
-//! coordinates of Leica IDEX exports ([`idex`]). Every reader fills the same [`PointFile`] through a [`Builder`]: set-ups,
+//! ([`nikon`]), Topcon GTS-7 text ([`topcon`]), Trimble JobXML ([`jobxml`]) and Leica
+//! IDEX exports (set-ups, raw observations and coordinates, [`idex`]). Every reader fills the same [`PointFile`] through a [`Builder`]: set-ups,
 //! reflector heights, shots (raw angles and distances, reduced by
 //! [`crate::points::reduce`] exactly as GSI's are) and given coordinates. Units come from
 //! the file where it states them, else a documented default and a warning in
@@ -121,7 +121,7 @@ pub fn parse_dms(text: &str) -> std::result::Result<f64, String> {
 /// record types), `Nikon RAW` (a `CO,` line naming the Nikon RAW format), `Topcon GTS-7`
 /// (a first record `GTS-7..`, `JOB`, `UNITS`, `STN` ... and a `STN` record), `JobXML`
 /// (XML with a `<JOBFile` element), `Leica IDEX` (a first line `HEADER` and a `DATABASE`
-/// block; coordinates only).
+/// block).
 pub fn detect(text: &str) -> Option<&'static str> {
     let body = text.strip_prefix('\u{feff}').unwrap_or(text);
     let first = crate::gsi::split_lines(body)
@@ -257,6 +257,11 @@ impl Builder {
         if k < self.pf.setups.len() {
             self.current = Some(k);
         }
+    }
+
+    /// Makes the following coordinates belong to no set-up (the file's own frame).
+    pub fn clear_setup(&mut self) {
+        self.current = None;
     }
 
     /// The number of set-ups opened so far.

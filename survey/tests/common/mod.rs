@@ -288,3 +288,60 @@ pub fn topcon(setups: &[PolarSetup], feet: bool) -> String {
     }
     s
 }
+
+/// Leica IDEX (as LGO and the TPS1200 export it): `UNITS` `ANGULAR DMS` and `LINEAR FEET`
+/// when `feet`, else `METRE`; the station points as `FIX` rows of `POINTS` (each target's
+/// row without coordinates, as the instruments write a measured point before LGO
+/// computes it), then per set-up a `SETUP` block and a `SLOPE` table.
+pub fn idex(setups: &[PolarSetup], feet: bool) -> String {
+    let l = if feet { 0.3048 } else { 1.0 };
+    let mut s = format!(
+        "HEADER\n\tVERSION 1.20\n\tUNITS\n\t\tANGULAR DMS\n\t\tLINEAR  {}\n\tEND UNITS\nEND HEADER\nDATABASE\n\tPOINTS(PointNo, PointID, East, North, Elevation, Code, CLASS)\n",
+        if feet { "FEET" } else { "METRE" }
+    );
+    let mut no = 1000;
+    let mut numbers = Vec::new();
+    for st in setups {
+        no += 1;
+        let station = no;
+        let _ = writeln!(
+            s,
+            "\t\t{station},\t\"{}\",\t{:.9},\t{:.9},\t{:.9},\t\"\",\tFIX;",
+            st.name,
+            st.enh_m[0] / l,
+            st.enh_m[1] / l,
+            st.enh_m[2] / l
+        );
+        let mut targets = Vec::new();
+        for p in &st.shots {
+            no += 1;
+            let _ = writeln!(s, "\t\t{no},\t\"{}\", , , ,\"tag\",\tMEAS;", p.id);
+            targets.push(no);
+        }
+        numbers.push((station, targets));
+    }
+    s += "\tEND POINTS\nEND DATABASE\nTHEODOLITE\n\tINSTRUMENTS(Name, TheoNo, EDMNo, V_TYPE)\n\t\t\"MS50\",\t1,\t0,\tZENITH;\n\tEND INSTRUMENTS\n";
+    for (st, (station, targets)) in setups.iter().zip(&numbers) {
+        let _ = write!(
+            s,
+            "\tSETUP\n\t\tSTN_NO\t{station}\n\t\tSTN_ID\t\"{}\"\n\t\tINST_HT\t{:.9};\n\tEND SETUP\n\tSLOPE(TgtNo, TgtID, CfgNo, Hz, Vz, SDist, RefHt, Date, Ppm, ApplType, Flags)\n",
+            st.name,
+            st.instrument_height_m / l
+        );
+        for (p, no) in st.shots.iter().zip(targets) {
+            let _ = writeln!(
+                s,
+                "\t\t{no},\t\"{}\",\t1,\t{},\t{},\t{:.9},\t{:.9},\t01-01-2026/00:00:00.0,\t0.000000,\t107,\t0000110{};",
+                p.id,
+                dms(p.hz_rad),
+                dms(p.v_rad),
+                p.sd_m / l,
+                p.target_height_m / l,
+                u8::from(p.v_rad > PI)
+            );
+        }
+        s += "\tEND SLOPE\n";
+    }
+    s += "END THEODOLITE\n";
+    s
+}
