@@ -287,6 +287,53 @@ fn gsi_to_topcon(gsi: &str) -> String {
     out
 }
 
+/// An angle in gon as IDEX `DMS` (ddd.mmss with six further digits of the second).
+fn gon_to_dms(gon: f64) -> String {
+    let micro = (gon * 0.9 * 3600.0 * 1e6).round() as u64;
+    let (d, rest) = (micro / 3_600_000_000, micro % 3_600_000_000);
+    let (m, us) = (rest / 60_000_000, rest % 60_000_000);
+    format!("{d}.{m:02}{:02}{:06}", us / 1_000_000, us % 1_000_000)
+}
+
+/// The simulated GSI as a Leica IDEX export (metres, DMS): an empty `POINTS` table, then
+/// per station block a `SETUP` (station name, instrument height; no coordinates: the
+/// origin of its own frame) and a `SLOPE` table of its shots.
+fn gsi_to_idex(gsi: &str) -> String {
+    let rw5 = gsi_to_rw5(gsi);
+    let mut out = String::from("HEADER\n UNITS\n  ANGULAR DMS\n  LINEAR METRE\n END UNITS\nEND HEADER\nDATABASE\n POINTS(PointNo, PointID, East, North, Elevation, Code)\n END POINTS\nEND DATABASE\nTHEODOLITE\n");
+    let mut open = false;
+    for line in rw5.lines() {
+        let f: Vec<&str> = line.split(',').collect();
+        let get = |p: &str| f.iter().find_map(|x| x.strip_prefix(p)).unwrap();
+        match f[0] {
+            "OC" => {
+                if open {
+                    out += " END SLOPE\n";
+                }
+                out += &format!(" SETUP\n  STN_ID \"{}\"\n", get("OP"));
+            }
+            "LS" => {
+                out += &format!(
+                    "  INST_HT {};\n END SETUP\n SLOPE(TgtID, Hz, Vz, SDist, RefHt)\n",
+                    get("HI")
+                );
+                open = true;
+            }
+            "SS" => {
+                out += &format!(
+                    "  \"{}\", {}, {}, {}, 0.0;\n",
+                    get("FP"),
+                    gon_to_dms(get("AR").parse().unwrap()),
+                    gon_to_dms(get("ZE").parse().unwrap()),
+                    get("SD")
+                )
+            }
+            _ => {}
+        }
+    }
+    out + " END SLOPE\nEND THEODOLITE\n"
+}
+
 #[test]
 fn an_rw5_export_of_the_job_gives_the_gsi_map_points_and_monte_carlo() {
     let d = tempfile::tempdir().unwrap();
@@ -308,7 +355,19 @@ fn an_rw5_export_of_the_job_gives_the_gsi_map_points_and_monte_carlo() {
         let gsi = std::fs::read_to_string(dir.join(format!("{pass}.gsi"))).unwrap();
         std::fs::write(dir.join(format!("{pass}.rw5")), gsi_to_rw5(&gsi)).unwrap();
         std::fs::write(dir.join(format!("{pass}.gt7")), gsi_to_topcon(&gsi)).unwrap();
+        std::fs::write(dir.join(format!("{pass}.idx")), gsi_to_idex(&gsi)).unwrap();
     }
+    let x = run_json(
+        footmark()
+            .arg("points")
+            .arg(dir.join("forward.idx"))
+            .arg("--json"),
+    );
+    assert_eq!(x["file_format"], "Leica IDEX");
+    assert_eq!(x["stations"].as_array().unwrap().len(), 5);
+    assert_eq!(x["points"], 50);
+    assert_eq!(x["unknown_records"].as_array().unwrap().len(), 0);
+    assert_eq!(x["warnings"].as_array().unwrap().len(), 0);
     let t = run_json(
         footmark()
             .arg("points")
@@ -344,6 +403,31 @@ fn an_rw5_export_of_the_job_gives_the_gsi_map_points_and_monte_carlo() {
     };
     let (g, r, tg) = (survey("gsi"), survey("rw5"), survey("gt7"));
     assert_eq!(r["markers"], tg["markers"], "Topcon GTS-7 gives RW5's map");
+    // Leica IDEX (angles rewritten as ddd.mmss to 1e-6 arc seconds) gives RW5's map.
+    let ix = survey("idx");
+    for (a, b) in r["markers"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(ix["markers"].as_array().unwrap())
+    {
+        for k in 0..3 {
+            let (x, y) = (
+                a["position"][k].as_f64().unwrap(),
+                b["position"][k].as_f64().unwrap(),
+            );
+            assert!((x - y).abs() < 1e-6, "IDEX marker {}: {x} vs {y}", a["id"]);
+        }
+        let (sa, sb) = (
+            a["sigma_ellipse"]["semi_major_m"].as_f64().unwrap(),
+            b["sigma_ellipse"]["semi_major_m"].as_f64().unwrap(),
+        );
+        assert!(
+            (sa - sb).abs() <= 1e-6 + 1e-3 * sa,
+            "IDEX marker {}: {sa} vs {sb}",
+            a["id"]
+        );
+    }
     let (gm, rm) = (
         g["markers"].as_array().unwrap(),
         r["markers"].as_array().unwrap(),
@@ -368,23 +452,22 @@ fn an_rw5_export_of_the_job_gives_the_gsi_map_points_and_monte_carlo() {
 }
 
 #[test]
-fn points_lists_leica_idex_coordinates_and_says_the_theodolite_block_is_not_read() {
+fn points_lists_leica_idex_setups_observations_and_coordinates() {
     let d = tempfile::tempdir().unwrap();
     let p = d.path().join("job.idx");
     std::fs::write(
         &p,
-        "HEADER\n UNITS\n  LINEAR METRE\n END UNITS\nEND HEADER\nDATABASE\n POINTS(PointNo, PointID, East, North, Elevation, Code)\n  1, \"ST1\", 10.5, 20.25, 1.5, \"pier\";\n  2, \"OR1\", , , , \"\";\n END POINTS\nEND DATABASE\nTHEODOLITE\n SETUP\n END SETUP\nEND THEODOLITE\n",
+        "HEADER\n UNITS\n  ANGULAR DMS\n  LINEAR METRE\n END UNITS\nEND HEADER\nDATABASE\n POINTS(PointNo, PointID, East, North, Elevation, Code)\n  1, \"ST1\", 10.5, 20.25, 1.5, \"pier\";\n  2, \"OR1\", , , , \"\";\n  3, \"CP\", 1.0, 2.0, 3.0, \"\";\n  4, \"LOST\", , , , \"\";\n END POINTS\nEND DATABASE\nTHEODOLITE\n SETUP\n  STN_NO 1\n  STN_ID \"ST1\"\n  INST_HT 1.6;\n END SETUP\n SLOPE(TgtNo, TgtID, Hz, Vz, SDist, RefHt)\n  2, \"OR1\", 0.0000, 90.0000, 0.0, 0.0;\n  5, \"P1\", 90.0000, 90.0000, 4.0, 1.6;\n END SLOPE\nEND THEODOLITE\n",
     )
     .unwrap();
     let j = run_json(footmark().arg("points").arg(&p).arg("--json"));
     assert_eq!(j["file_format"], "Leica IDEX");
-    assert_eq!(j["points"], 1);
-    assert_eq!(j["stations"].as_array().unwrap().len(), 0);
+    // CP (given) and P1 (reduced: E 10.5 + 4, N 20.25, H 1.5 + 1.6 - 1.6); OR1 a direction.
+    assert_eq!(j["points"], 2);
+    assert_eq!(j["directions"], 1);
+    assert_eq!(j["stations"].as_array().unwrap().len(), 1);
     assert_eq!(
         j["warnings"],
-        serde_json::json!([
-            "lines 12-15: the THEODOLITE block (set-ups and raw observations) is not read; only the DATABASE coordinates are",
-            "1 POINTS row(s) without East and North: skipped"
-        ])
+        serde_json::json!(["1 POINTS row(s) without East and North: skipped"])
     );
 }
