@@ -399,9 +399,14 @@ fn add_setup(
 /// word 42 the station name and 43 the instrument height.
 pub const GSI_STATION_CODES: [&str; 2] = ["2", "21"];
 
-/// The GSI code of a target-height code block (word 41), with word 42 the new reflector
-/// height.
+/// The GSI code of a target-height code block (word 41): word 42 the new reflector
+/// height, as the MS60 jobs write it; when the block also has a word 43, the
+/// WildSoft layout ("FS to traverse point": 42 the point id, 43 the target height) and 43
+/// is the height.
 pub const GSI_TARGET_HEIGHT_CODE: &str = "3";
+
+/// The WildSoft "Target Height" code (word 41), with word 42 the new reflector height.
+pub const GSI_WILDSOFT_TARGET_HEIGHT_CODE: &str = "13";
 
 /// A height written in a code-block information word \[m\]: with a decimal point in
 /// metres (`1.500`), without one in millimetres (`1500`, as instruments write it).
@@ -412,7 +417,8 @@ fn code_height(text: &str) -> Option<f64> {
 }
 
 /// A code block (word 41 first, no word 11) that opens a set-up (codes
-/// [`GSI_STATION_CODES`]) or sets the reflector height ([`GSI_TARGET_HEIGHT_CODE`]);
+/// [`GSI_STATION_CODES`]) or sets the reflector height ([`GSI_TARGET_HEIGHT_CODE`],
+/// [`GSI_WILDSOFT_TARGET_HEIGHT_CODE`]);
 /// `Ok(false)` for any other block.
 fn code_block(
     pf: &mut PointFile,
@@ -460,8 +466,13 @@ fn code_block(
         *code_setup = Some(pf.setups.len() - 1);
         return Ok(true);
     }
-    if code == GSI_TARGET_HEIGHT_CODE {
-        if let Some(h) = height(42, "target height")? {
+    if code == GSI_TARGET_HEIGHT_CODE || code == GSI_WILDSOFT_TARGET_HEIGHT_CODE {
+        let wi = if code == GSI_TARGET_HEIGHT_CODE && info(43)?.is_some() {
+            43
+        } else {
+            42
+        };
+        if let Some(h) = height(wi, "target height")? {
             *target_height = h;
         }
         return Ok(true);

@@ -130,6 +130,27 @@ fn gsi_station_code_blocks_split_polar_shots_into_set_ups() {
         [100.0 + h, 200.0 + h, 10.2],
         1e-9,
     );
+    // WildSoft's code 3 (42 the point id, 43 the target height) and code 13 (42 the
+    // target height) set the same 1.3 m.
+    for block in [
+        format!(
+            "*{} {} {}\n",
+            t16(41, "0002", "3"),
+            t16(42, "....", "10"),
+            t16(43, "....", "1300")
+        ),
+        format!("*{} {}\n", t16(41, "0002", "13"), t16(42, "....", "1.3")),
+    ] {
+        let w = read(
+            &text.replacen(
+                &format!("*{} {}\n", t16(41, "0002", "3"), t16(42, "....", "1.300")),
+                &block,
+                1,
+            ),
+            "net.gsi",
+        );
+        close(w.records[0].enh_m.unwrap(), [h, h, 0.2], 1e-9);
+    }
     // A height that is no number is named with its word and column.
     let bad = text.replacen(&t16(43, "....", "1500"), &t16(43, "....", "1X00"), 1);
     assert_eq!(
@@ -344,43 +365,120 @@ fn one_job_in_every_format_gives_the_gsi16_marker_map() {
         }
         passes.push(files);
     }
-    let load = |p: &Path| load_survey(p, &AssembleOptions::default()).unwrap().survey;
-    let reference = run(&load(&passes[0][0].1), &load(&passes[1][0].1));
-    let reference_mc = run_mc(&load(&passes[0][0].1), &load(&passes[1][0].1));
     for (fw, bw) in passes[0].iter().zip(&passes[1]).skip(1) {
-        let (f, b) = (load(&fw.1), load(&bw.1));
-        assert_eq!(f.stations.len(), 5);
-        assert_eq!(f.len(), 50, "two faces averaged");
-        assert!(f.stations[0]
-            .points
-            .iter()
-            .all(|p| p.polar.unwrap().shots == 2));
-        let map = run(&f, &b);
-        assert_eq!(map.markers.len(), reference.markers.len());
-        for (m, r) in map.markers.iter().zip(&reference.markers) {
-            let d = (m.position() - r.position()).norm();
-            assert!(
-                d < 1e-4,
-                "{}: marker {} differs from GSI-16 by {d} m",
-                fw.0,
-                m.id
-            );
+        same_map_as_gsi16(fw.0, (&passes[0][0].1, &passes[1][0].1), (&fw.1, &bw.1));
+    }
+    // Topcon GTS-2xx records carry millimetres and 1e-4 gon or whole arc seconds: the job
+    // at that resolution, exported as GSI-16 and as GTS-2xx, gives the same map.
+    for gon in [true, false] {
+        let mut files = Vec::new();
+        for (pass, name) in [(&sim.forward, "forward"), (&sim.backward, "backward")] {
+            let setups =
+                common::gts2xx_rounded(&rounded(&polar_setups(&sim, pass, true).unwrap()), gon);
+            let gsi = dir.path().join(format!("{name}-{gon}.gsi"));
+            if gon {
+                write_polar(&setups, GsiFormat::Gsi16, &gsi).unwrap();
+            } else {
+                // The arc-second job in GSI-16's sexagesimal unit (code 4, 0.1"): exact.
+                std::fs::write(&gsi, gsi16_dms(&setups)).unwrap();
+            }
+            let p = dir.path().join(format!("{name}-{gon}.210"));
+            std::fs::write(&p, common::gts2xx(&setups, gon)).unwrap();
+            let pf = footmark_survey::points::read_point_file(&p).unwrap();
+            assert_eq!(pf.format, "Topcon GTS-2xx");
+            assert!(pf.warnings.is_empty(), "{:?}", pf.warnings);
+            assert_eq!(pf.setups.len(), 5);
+            assert_eq!(pf.records.len(), 100);
+            assert_eq!(pf.records.iter().filter(|r| r.face == Some(2)).count(), 50);
+            files.push((gsi, p));
         }
-        let lc = map.loop_closure.unwrap().translation_m;
-        let lr = reference.loop_closure.unwrap().translation_m;
-        assert!((lc - lr).abs() < 1e-4, "{}", fw.0);
-        // The Monte Carlo perturbs this format's raw observations as it does GSI's: the
-        // same draws give the same covariances.
-        let mc = run_mc(&f, &b);
-        for (m, r) in mc.markers.iter().zip(&reference_mc.markers) {
-            let (s, t) = (m.covariance.trace().sqrt(), r.covariance.trace().sqrt());
-            assert!(
-                (s - t).abs() <= 1e-6 + 1e-3 * t && (m.id == 1 || s > 1e-5),
-                "{}: marker {} sigma {s} m, GSI-16 {t} m",
-                fw.0,
-                m.id
+        same_map_as_gsi16(
+            if gon {
+                "Topcon GTS-2xx (gon)"
+            } else {
+                "Topcon GTS-2xx (dddmmss)"
+            },
+            (&files[0].0, &files[1].0),
+            (&files[0].1, &files[1].1),
+        );
+    }
+}
+
+/// Set-ups as GSI-16 with sexagesimal angles (unit code 4, ddd mm ss and tenths of a
+/// second) and lengths in 0.1 mm (unit code 6).
+fn gsi16_dms(setups: &[PolarSetup]) -> String {
+    let dms = |a: f64| {
+        let t = (a.to_degrees() * 36_000.0).round() as i64;
+        (t / 36_000) * 100_000 + (t % 36_000 / 600) * 1000 + t % 600
+    };
+    let mm = |v: f64| (v * 1e4).round() as i64;
+    let mut text = String::new();
+    let mut block = 1;
+    for st in setups {
+        let _ = writeln!(
+            text,
+            "*{} {} {} {} {}",
+            t16(11, &format!("{block:04}"), &st.name),
+            w16(84, '6', mm(st.enh_m[0])),
+            w16(85, '6', mm(st.enh_m[1])),
+            w16(86, '6', mm(st.enh_m[2])),
+            w16(88, '6', mm(st.instrument_height_m))
+        );
+        block += 1;
+        for p in &st.shots {
+            let _ = writeln!(
+                text,
+                "*{} {} {} {} {}",
+                t16(11, &format!("{block:04}"), &p.id),
+                w16(21, '4', dms(p.hz_rad)),
+                w16(22, '4', dms(p.v_rad)),
+                w16(31, '6', mm(p.sd_m)),
+                w16(87, '6', mm(p.target_height_m))
             );
+            block += 1;
         }
+    }
+    text
+}
+
+/// Asserts that the forward/backward pair `this` (format `name`) gives the marker map of
+/// the GSI-16 pair `gsi` to 0.1 mm (markers and loop closure) and the same MS50 Monte
+/// Carlo sigmas.
+fn same_map_as_gsi16(name: &str, gsi: (&Path, &Path), this: (&Path, &Path)) {
+    let load = |p: &Path| load_survey(p, &AssembleOptions::default()).unwrap().survey;
+    let (g0, g1) = (load(gsi.0), load(gsi.1));
+    let reference = run(&g0, &g1);
+    let reference_mc = run_mc(&g0, &g1);
+    let (f, b) = (load(this.0), load(this.1));
+    assert_eq!(f.stations.len(), 5, "{name}");
+    assert_eq!(f.len(), 50, "{name}: two faces averaged");
+    assert!(f.stations[0]
+        .points
+        .iter()
+        .all(|p| p.polar.unwrap().shots == 2));
+    let map = run(&f, &b);
+    assert_eq!(map.markers.len(), reference.markers.len());
+    for (m, r) in map.markers.iter().zip(&reference.markers) {
+        let d = (m.position() - r.position()).norm();
+        assert!(
+            d < 1e-4,
+            "{name}: marker {} differs from GSI-16 by {d} m",
+            m.id
+        );
+    }
+    let lc = map.loop_closure.unwrap().translation_m;
+    let lr = reference.loop_closure.unwrap().translation_m;
+    assert!((lc - lr).abs() < 1e-4, "{name}");
+    // The Monte Carlo perturbs this format's raw observations as it does GSI's: the
+    // same draws give the same covariances.
+    let mc = run_mc(&f, &b);
+    for (m, r) in mc.markers.iter().zip(&reference_mc.markers) {
+        let (s, t) = (m.covariance.trace().sqrt(), r.covariance.trace().sqrt());
+        assert!(
+            (s - t).abs() <= 1e-6 + 1e-3 * t && (m.id == 1 || s > 1e-5),
+            "{name}: marker {} sigma {s} m, GSI-16 {t} m",
+            m.id
+        );
     }
 }
 
@@ -1023,6 +1121,100 @@ fn leica_idex_setups_and_slope_observations_reduce_by_hand() {
     assert_eq!(
         bad("\tEND SLOPE\n", ""),
         "j.idx:32: 'END SETUP' closes no open block (open: SLOPE)"
+    );
+}
+
+/// A Topcon GTS-2xx stream: set-up ST1 (instrument 1.5 m above it) shooting P1 in both
+/// faces (dddmmss angles), an angles-only record, set-up ST2 shooting P2.
+const GTS2XX: &str = "_'ST1_(PIER_)1.500\n_+P1_ ?+00010000m0800000+0300000d+00009848t60+00+00100_*WALL_,1.200\n_+P1_ ?+00010000m2800000+2100000d+00009848t60+00+00100_*WALL_,1.200\n_+OR_ <0900000+0000000+0000000d0000000_*_,0.000\n_'ST2_(_)0.000\n_+P2_ ?+00005000m0900000+0000000d+00005000t60+00+00100_*_,0.000\n";
+
+#[test]
+fn topcon_gts2xx_reduces_by_hand_and_names_malformed_fields() {
+    let f = read(GTS2XX, "j.210");
+    assert_eq!(f.format, "Topcon GTS-2xx");
+    assert_eq!(f.setups.len(), 2);
+    assert_eq!(
+        (
+            f.setups[0].name.as_str(),
+            f.setups[0].known,
+            f.setups[0].instrument_height_m
+        ),
+        ("ST1", false, 1.5)
+    );
+    assert_eq!(f.setups[1].name, "ST2");
+    let ids: Vec<&str> = f.records.iter().map(|r| r.id.as_str()).collect();
+    assert_eq!(ids, ["P1", "P1", "P2"]);
+    // P1 by hand: Hz 30°, zenith 80°, 10 m, hi 1.5, ht 1.2 from the station at the origin:
+    // E = 10 sin80 sin30 = 4.92403877, N = 10 sin80 cos30 = 8.52868532,
+    // H = 1.5 + 10 cos80 - 1.2 = 2.03648178; face II (210°, 280°) the same.
+    for (r, face) in [(&f.records[0], 1), (&f.records[1], 2)] {
+        assert_eq!(
+            (r.setup, r.face, r.kind),
+            (Some(0), Some(face), Kind::Point)
+        );
+        close(r.enh_m.unwrap(), [4.92403877, 8.52868532, 2.03648178], 1e-8);
+        assert_eq!(r.raw.target_height_m, 1.2);
+        assert_eq!(r.attributes, vec![(71, "WALL".to_string())]);
+    }
+    assert_eq!(f.records[2].setup, Some(1));
+    close(f.records[2].enh_m.unwrap(), [0.0, 5.0, 0.0], 1e-12);
+    assert_eq!(f.unknown_records.get("target '<'"), Some(&1));
+    assert_eq!(
+        f.warnings,
+        vec!["1 target record(s) without a slope distance record ('<' angles only, 'W' with coordinates, coordinate records) not read".to_string()]
+    );
+    // Gon (unit letter g): Hz 100 gon, zenith 100 gon, 2 m: E 2, N 0, H 0.
+    let g = read(
+        "_'S_(_)0\n_+Q_ ?+00002000m1000000+1000000g+00002000t60+00+00100_*_,0\n",
+        "j.210",
+    );
+    close(g.records[0].enh_m.unwrap(), [2.0, 0.0, 0.0], 1e-12);
+    // Line breaks carry no meaning: two records on one line.
+    let joined = GTS2XX.replacen("1.500\n", "1.500", 1);
+    assert_eq!(read(&joined, "j.210").records.len(), 3);
+
+    let bad = |text: &str| err(parse_point_text(text, Path::new("j.210")));
+    let one = |from: &str, to: &str| bad(&GTS2XX.replacen(from, to, 1));
+    assert_eq!(
+        one("0800000", "08000x0"),
+        "j.210:2: column 1: target record 'P1', zenith angle: '08000x0' is not 7 digits"
+    );
+    assert_eq!(
+        one("0300000d", "0306000d"),
+        "j.210:2: column 1: target record 'P1', horizontal angle: '30.6000' (ddd.mmss) has minutes or seconds of 60 or more"
+    );
+    assert_eq!(
+        one("d+00009848", "x+00009848"),
+        "j.210:2: column 1: target record 'P1', angle unit: 'x' is not d (dddmmss) or g (gon)"
+    );
+    assert_eq!(
+        one("00010000m", "00010000f"),
+        "j.210:2: column 1: target record 'P1', slope distance: unit 'f' is not m (metres)"
+    );
+    assert_eq!(
+        one("1.200", "1.2x"),
+        "j.210:2: column 1: target record 'P1', reflector height: '1.2x' is not a number"
+    );
+    assert_eq!(
+        one("_*WALL_,1.200", ""),
+        "j.210:2: column 1: target record 'P1', code and reflector height: missing (expected '_*code_,height' at the end of the record)"
+    );
+    assert_eq!(
+        one("1.500", "1.5x"),
+        "j.210:1: column 1: station record 'ST1', instrument height: '1.5x' is not a number"
+    );
+    assert_eq!(
+        bad(&joined.replacen("0800000", "08000x0", 1)),
+        "j.210:1: column 19: target record 'P1', zenith angle: '08000x0' is not 7 digits"
+    );
+    assert_eq!(
+        bad(&GTS2XX.replacen("_'ST1_(PIER_)1.500\n", "", 1)),
+        "j.210:1: column 1: target record 'P1' before any station record (_')"
+    );
+    let framed = GTS2XX.replacen("1.200\n", "1.200\u{3}\n", 1);
+    assert_eq!(
+        bad(&framed),
+        "j.210:2: column 68: control character '\\u{3}': serial framing (STX/ETX records with checksums) is not read; save the download as plain text"
     );
 }
 

@@ -1,7 +1,7 @@
 //! Stable-Rust fuzzing of the survey readers (run by `make test` through `cargo test`),
 //! as io/tests/fuzz_readers.rs does for the IMU readers: seeded random mutations of a
 //! simulated job written in every survey format (GSI-8, GSI-16 with station code blocks
-//! and dashed values, LandXML, SDR33, RW5, Nikon RAW, Topcon GTS-7, Leica IDEX, JobXML, observation CSV), each reader for a
+//! and dashed values, LandXML, SDR33, RW5, Nikon RAW, Topcon GTS-7, Topcon GTS-2xx, Leica IDEX, JobXML, observation CSV), each reader for a
 //! bounded time (`FOOTMARK_FUZZ_SECONDS`, default 3 s per format). A reader must never
 //! panic; what it accepts must be finite and plausible, and assembling it into a survey
 //! must not panic either.
@@ -57,6 +57,10 @@ const TOKENS: &[&[u8]] = &[
     b"\tEND SETUP\n",
     b"SLOPE(TgtNo, Hz, Vz)\n",
     b"STN_NO\t",
+    b"_+",
+    b"_'",
+    b"_ ?+",
+    b"_*",
     b"\nSD      ",
     b"UNITS   F,G\n",
     b"CO,Nikon RAW data format V2.00\n",
@@ -240,4 +244,16 @@ fn fuzz_idex_reader() {
     }
     s += " END POINTS\nEND DATABASE\n";
     fuzz("idex-points", "j.idx", s.as_bytes());
+}
+
+#[test]
+fn fuzz_gts2xx_reader() {
+    for gon in [true, false] {
+        let text = common::gts2xx(&common::gts2xx_rounded(&job(), gon), gon);
+        fuzz(
+            if gon { "gts2xx-gon" } else { "gts2xx-dms" },
+            "j.210",
+            text.as_bytes(),
+        );
+    }
 }

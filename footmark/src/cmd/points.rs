@@ -45,8 +45,8 @@ impl Naming {
 )]
 pub struct Args {
     /// Survey file: GSI-8 or GSI-16, LandXML, Sokkia SDR33/SDR2x, Carlson RW5, Nikon RAW,
-    /// Topcon GTS-7 text, Trimble JobXML, Leica IDEX coordinates (each from the content),
-    /// or observation CSV
+    /// Topcon GTS-7 text or GTS-2xx raw data, Trimble JobXML, Leica IDEX (each from the
+    /// content), or observation CSV
     pub file: PathBuf,
     #[command(flatten)]
     pub naming: Naming,

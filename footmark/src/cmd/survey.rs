@@ -23,8 +23,8 @@ use std::path::PathBuf;
 pub struct Args {
     /// Forward-pass observations: CSV (station,marker,role,x_m,y_m,z_m), Leica GSI-8 or
     /// GSI-16 (coordinates or polar observations), LandXML, Sokkia SDR33/SDR2x, Carlson
-    /// RW5, Nikon RAW, Topcon GTS-7 text, Trimble JobXML or Leica IDEX coordinates (each
-    /// from the content)
+    /// RW5, Nikon RAW, Topcon GTS-7 text or GTS-2xx raw data, Trimble JobXML or Leica
+    /// IDEX (each from the content)
     pub forward: PathBuf,
     /// Backward-pass observations (same formats); enables the loop closure
     #[arg(long)]

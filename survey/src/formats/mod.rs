@@ -1,13 +1,14 @@
 //! The exchange formats that total stations and field software write besides GSI and
 //! LandXML, each in its own module and each detected from the content ([`detect`]):
 //! Sokkia SDR33/SDR2x ([`sdr`]), Carlson SurvCE RW5 ([`rw5`]), Nikon RAW v2.00
-//! ([`nikon`]), Topcon GTS-7 text ([`topcon`]), Trimble JobXML ([`jobxml`]) and Leica
+//! ([`nikon`]), Topcon GTS-7 text ([`topcon`]), Topcon GTS-2xx raw data ([`gts2xx`]), Trimble JobXML ([`jobxml`]) and Leica
 //! IDEX exports (set-ups, raw observations and coordinates, [`idex`]). Every reader fills the same [`PointFile`] through a [`Builder`]: set-ups,
 //! reflector heights, shots (raw angles and distances, reduced by
 //! [`crate::points::reduce`] exactly as GSI's are) and given coordinates. Units come from
 //! the file where it states them, else a documented default and a warning in
 //! [`PointFile::warnings`]. See docs/survey.md for each format's records.
 
+pub mod gts2xx;
 pub mod idex;
 pub mod jobxml;
 pub mod nikon;
@@ -119,7 +120,8 @@ pub fn parse_dms(text: &str) -> std::result::Result<f64, String> {
 /// The format of a file's content among this module's, if it is one: `SDR33`/`SDR2x`
 /// (a first line starting `00NM`), `RW5` (comma-separated two-letter records with RW5's
 /// record types), `Nikon RAW` (a `CO,` line naming the Nikon RAW format), `Topcon GTS-7`
-/// (a first record `GTS-7..`, `JOB`, `UNITS`, `STN` ... and a `STN` record), `JobXML`
+/// (a first record `GTS-7..`, `JOB`, `UNITS`, `STN` ... and a `STN` record), `Topcon
+/// GTS-2xx` (a stream starting `_'` or `_+` with a `_ ?+` slope-distance record), `JobXML`
 /// (XML with a `<JOBFile` element), `Leica IDEX` (a first line `HEADER` and a `DATABASE`
 /// block).
 pub fn detect(text: &str) -> Option<&'static str> {
@@ -144,6 +146,9 @@ pub fn detect(text: &str) -> Option<&'static str> {
     if idex::looks_like_idex(body) {
         return Some("Leica IDEX");
     }
+    if gts2xx::looks_like_gts2xx(body) {
+        return Some("Topcon GTS-2xx");
+    }
     if topcon::looks_like_topcon(body) {
         return Some("Topcon GTS-7");
     }
@@ -161,6 +166,7 @@ pub fn parse(format: &str, text: &str, path: &Path) -> Result<PointFile> {
         "Nikon RAW" => nikon::parse_nikon(body, path),
         "RW5" => rw5::parse_rw5(body, path),
         "Topcon GTS-7" => topcon::parse_topcon(body, path),
+        "Topcon GTS-2xx" => gts2xx::parse_gts2xx(body, path),
         "Leica IDEX" => idex::parse_idex(body, path),
         "JobXML" => jobxml::parse_jobxml(body, path),
         other => Err(SurveyError::Content {

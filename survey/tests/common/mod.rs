@@ -345,3 +345,66 @@ pub fn idex(setups: &[PolarSetup], feet: bool) -> String {
     s += "END THEODOLITE\n";
     s
 }
+
+/// The set-ups at the resolution of a Topcon GTS-2xx record: lengths to the millimetre,
+/// angles to 1e-4 gon (`gon`) or to the arc second.
+pub fn gts2xx_rounded(setups: &[PolarSetup], gon: bool) -> Vec<PolarSetup> {
+    let step = if gon {
+        1e-4 * PI / 200.0
+    } else {
+        PI / 648_000.0
+    };
+    let a = |x: f64| (x / step).round() * step;
+    let mm = |d: f64| (d * 1e3).round() / 1e3;
+    setups
+        .iter()
+        .map(|s| PolarSetup {
+            name: s.name.clone(),
+            enh_m: s.enh_m,
+            instrument_height_m: mm(s.instrument_height_m),
+            shots: s
+                .shots
+                .iter()
+                .map(|p| PolarShot {
+                    id: p.id.clone(),
+                    hz_rad: a(p.hz_rad),
+                    v_rad: a(p.v_rad),
+                    sd_m: mm(p.sd_m),
+                    target_height_m: mm(p.target_height_m),
+                })
+                .collect(),
+        })
+        .collect()
+}
+
+/// Topcon GTS-2xx raw data (one record a line): `_'` station records, `_+ ... ?` slope
+/// distance records with the angles in 1e-4 gon (`gon`, unit letter `g`) or dddmmss
+/// (`d`); values as [`gts2xx_rounded`] leaves them.
+pub fn gts2xx(setups: &[PolarSetup], gon: bool) -> String {
+    let angle = |x: f64| {
+        if gon {
+            format!("{:07}", (x * 200.0 / PI * 1e4).round() as u64)
+        } else {
+            let s = (x.to_degrees() * 3600.0).round() as u64;
+            format!("{:03}{:02}{:02}", s / 3600, s % 3600 / 60, s % 60)
+        }
+    };
+    let mut s = String::new();
+    for st in setups {
+        let _ = writeln!(s, "_'{}_(STN_){:.3}", st.name, st.instrument_height_m);
+        for p in &st.shots {
+            let _ = writeln!(
+                s,
+                "_+{}_ ?+{:08}m{}+{}{}+{:08}t60+00+00100_*TAG_,{:.3}",
+                p.id,
+                (p.sd_m * 1e3).round() as u64,
+                angle(p.v_rad),
+                angle(p.hz_rad),
+                if gon { 'g' } else { 'd' },
+                (p.sd_m * p.v_rad.sin().abs() * 1e3).round() as u64,
+                p.target_height_m
+            );
+        }
+    }
+    s
+}
