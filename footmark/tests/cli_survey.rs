@@ -334,6 +334,36 @@ fn gsi_to_idex(gsi: &str) -> String {
     out + " END SLOPE\nEND THEODOLITE\n"
 }
 
+/// The simulated GSI as Topcon GTS-2xx raw data (gon, unit letter `g`; the format's
+/// resolution: 1e-4 gon and millimetres): `_'` per station block, `_+ ... ?` per shot.
+fn gsi_to_gts2xx(gsi: &str) -> String {
+    let rw5 = gsi_to_rw5(gsi);
+    let mut out = String::new();
+    let mut station = String::new();
+    for line in rw5.lines() {
+        let f: Vec<&str> = line.split(',').collect();
+        let get = |p: &str| f.iter().find_map(|x| x.strip_prefix(p)).unwrap();
+        let num = |p: &str| get(p).parse::<f64>().unwrap();
+        match f[0] {
+            "OC" => station = get("OP").to_string(),
+            "LS" => out += &format!("_'{station}_(STN_){:.3}\n", num("HI")),
+            "SS" => {
+                let sd = num("SD");
+                out += &format!(
+                    "_+{}_ ?+{:08}m{:07}+{:07}g+{:08}t60+00+00100_*tag_,0.000\n",
+                    get("FP"),
+                    (sd * 1e3).round() as u64,
+                    (num("ZE") * 1e4).round() as u64,
+                    (num("AR") * 1e4).round() as u64,
+                    (sd * 1e3).round() as u64
+                )
+            }
+            _ => {}
+        }
+    }
+    out
+}
+
 #[test]
 fn an_rw5_export_of_the_job_gives_the_gsi_map_points_and_monte_carlo() {
     let d = tempfile::tempdir().unwrap();
@@ -356,7 +386,19 @@ fn an_rw5_export_of_the_job_gives_the_gsi_map_points_and_monte_carlo() {
         std::fs::write(dir.join(format!("{pass}.rw5")), gsi_to_rw5(&gsi)).unwrap();
         std::fs::write(dir.join(format!("{pass}.gt7")), gsi_to_topcon(&gsi)).unwrap();
         std::fs::write(dir.join(format!("{pass}.idx")), gsi_to_idex(&gsi)).unwrap();
+        std::fs::write(dir.join(format!("{pass}.210")), gsi_to_gts2xx(&gsi)).unwrap();
     }
+    let t2 = run_json(
+        footmark()
+            .arg("points")
+            .arg(dir.join("forward.210"))
+            .arg("--json"),
+    );
+    assert_eq!(t2["file_format"], "Topcon GTS-2xx");
+    assert_eq!(t2["stations"].as_array().unwrap().len(), 5);
+    assert_eq!(t2["points"], 50);
+    assert_eq!(t2["unknown_records"].as_array().unwrap().len(), 0);
+    assert_eq!(t2["warnings"].as_array().unwrap().len(), 0);
     let x = run_json(
         footmark()
             .arg("points")
@@ -403,6 +445,33 @@ fn an_rw5_export_of_the_job_gives_the_gsi_map_points_and_monte_carlo() {
     };
     let (g, r, tg) = (survey("gsi"), survey("rw5"), survey("gt7"));
     assert_eq!(r["markers"], tg["markers"], "Topcon GTS-7 gives RW5's map");
+    // Topcon GTS-2xx carries 1e-4 gon and millimetres (RW5 here 1e-5 gon and 0.1 mm).
+    // Millimetre rounding on the 28 cm tags tilts each marker frame, and the chain
+    // carries that along: on this job the markers move 14-29 mm, inside their 1-sigma
+    // ellipses (35-171 mm); a wrong unit or angle would move them by metres.
+    let tx = survey("210");
+    for (a, b) in r["markers"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(tx["markers"].as_array().unwrap())
+    {
+        let d: f64 = (0..3)
+            .map(|k| a["position"][k].as_f64().unwrap() - b["position"][k].as_f64().unwrap())
+            .map(|x| x * x)
+            .sum::<f64>()
+            .sqrt();
+        let sigma = a["sigma_ellipse"]["semi_major_m"].as_f64().unwrap();
+        eprintln!(
+            "GTS-2xx marker {}: {d:.6} m from RW5, 1-sigma {sigma:.6} m",
+            a["id"]
+        );
+        assert!(
+            d <= sigma && (a["id"] != 1 || d < 1e-9),
+            "GTS-2xx marker {}: {d} m from RW5, 1-sigma {sigma} m",
+            a["id"]
+        );
+    }
     // Leica IDEX (angles rewritten as ddd.mmss to 1e-6 arc seconds) gives RW5's map.
     let ix = survey("idx");
     for (a, b) in r["markers"]
