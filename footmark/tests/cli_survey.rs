@@ -287,6 +287,83 @@ fn gsi_to_topcon(gsi: &str) -> String {
     out
 }
 
+/// An angle in gon as IDEX `DMS` (ddd.mmss with six further digits of the second).
+fn gon_to_dms(gon: f64) -> String {
+    let micro = (gon * 0.9 * 3600.0 * 1e6).round() as u64;
+    let (d, rest) = (micro / 3_600_000_000, micro % 3_600_000_000);
+    let (m, us) = (rest / 60_000_000, rest % 60_000_000);
+    format!("{d}.{m:02}{:02}{:06}", us / 1_000_000, us % 1_000_000)
+}
+
+/// The simulated GSI as a Leica IDEX export (metres, DMS): an empty `POINTS` table, then
+/// per station block a `SETUP` (station name, instrument height; no coordinates: the
+/// origin of its own frame) and a `SLOPE` table of its shots.
+fn gsi_to_idex(gsi: &str) -> String {
+    let rw5 = gsi_to_rw5(gsi);
+    let mut out = String::from("HEADER\n UNITS\n  ANGULAR DMS\n  LINEAR METRE\n END UNITS\nEND HEADER\nDATABASE\n POINTS(PointNo, PointID, East, North, Elevation, Code)\n END POINTS\nEND DATABASE\nTHEODOLITE\n");
+    let mut open = false;
+    for line in rw5.lines() {
+        let f: Vec<&str> = line.split(',').collect();
+        let get = |p: &str| f.iter().find_map(|x| x.strip_prefix(p)).unwrap();
+        match f[0] {
+            "OC" => {
+                if open {
+                    out += " END SLOPE\n";
+                }
+                out += &format!(" SETUP\n  STN_ID \"{}\"\n", get("OP"));
+            }
+            "LS" => {
+                out += &format!(
+                    "  INST_HT {};\n END SETUP\n SLOPE(TgtID, Hz, Vz, SDist, RefHt)\n",
+                    get("HI")
+                );
+                open = true;
+            }
+            "SS" => {
+                out += &format!(
+                    "  \"{}\", {}, {}, {}, 0.0;\n",
+                    get("FP"),
+                    gon_to_dms(get("AR").parse().unwrap()),
+                    gon_to_dms(get("ZE").parse().unwrap()),
+                    get("SD")
+                )
+            }
+            _ => {}
+        }
+    }
+    out + " END SLOPE\nEND THEODOLITE\n"
+}
+
+/// The simulated GSI as Topcon GTS-2xx raw data (gon, unit letter `g`; the format's
+/// resolution: 1e-4 gon and millimetres): `_'` per station block, `_+ ... ?` per shot.
+fn gsi_to_gts2xx(gsi: &str) -> String {
+    let rw5 = gsi_to_rw5(gsi);
+    let mut out = String::new();
+    let mut station = String::new();
+    for line in rw5.lines() {
+        let f: Vec<&str> = line.split(',').collect();
+        let get = |p: &str| f.iter().find_map(|x| x.strip_prefix(p)).unwrap();
+        let num = |p: &str| get(p).parse::<f64>().unwrap();
+        match f[0] {
+            "OC" => station = get("OP").to_string(),
+            "LS" => out += &format!("_'{station}_(STN_){:.3}\n", num("HI")),
+            "SS" => {
+                let sd = num("SD");
+                out += &format!(
+                    "_+{}_ ?+{:08}m{:07}+{:07}g+{:08}t60+00+00100_*tag_,0.000\n",
+                    get("FP"),
+                    (sd * 1e3).round() as u64,
+                    (num("ZE") * 1e4).round() as u64,
+                    (num("AR") * 1e4).round() as u64,
+                    (sd * 1e3).round() as u64
+                )
+            }
+            _ => {}
+        }
+    }
+    out
+}
+
 #[test]
 fn an_rw5_export_of_the_job_gives_the_gsi_map_points_and_monte_carlo() {
     let d = tempfile::tempdir().unwrap();
@@ -308,7 +385,31 @@ fn an_rw5_export_of_the_job_gives_the_gsi_map_points_and_monte_carlo() {
         let gsi = std::fs::read_to_string(dir.join(format!("{pass}.gsi"))).unwrap();
         std::fs::write(dir.join(format!("{pass}.rw5")), gsi_to_rw5(&gsi)).unwrap();
         std::fs::write(dir.join(format!("{pass}.gt7")), gsi_to_topcon(&gsi)).unwrap();
+        std::fs::write(dir.join(format!("{pass}.idx")), gsi_to_idex(&gsi)).unwrap();
+        std::fs::write(dir.join(format!("{pass}.210")), gsi_to_gts2xx(&gsi)).unwrap();
     }
+    let t2 = run_json(
+        footmark()
+            .arg("points")
+            .arg(dir.join("forward.210"))
+            .arg("--json"),
+    );
+    assert_eq!(t2["file_format"], "Topcon GTS-2xx");
+    assert_eq!(t2["stations"].as_array().unwrap().len(), 5);
+    assert_eq!(t2["points"], 50);
+    assert_eq!(t2["unknown_records"].as_array().unwrap().len(), 0);
+    assert_eq!(t2["warnings"].as_array().unwrap().len(), 0);
+    let x = run_json(
+        footmark()
+            .arg("points")
+            .arg(dir.join("forward.idx"))
+            .arg("--json"),
+    );
+    assert_eq!(x["file_format"], "Leica IDEX");
+    assert_eq!(x["stations"].as_array().unwrap().len(), 5);
+    assert_eq!(x["points"], 50);
+    assert_eq!(x["unknown_records"].as_array().unwrap().len(), 0);
+    assert_eq!(x["warnings"].as_array().unwrap().len(), 0);
     let t = run_json(
         footmark()
             .arg("points")
@@ -344,6 +445,58 @@ fn an_rw5_export_of_the_job_gives_the_gsi_map_points_and_monte_carlo() {
     };
     let (g, r, tg) = (survey("gsi"), survey("rw5"), survey("gt7"));
     assert_eq!(r["markers"], tg["markers"], "Topcon GTS-7 gives RW5's map");
+    // Topcon GTS-2xx carries 1e-4 gon and millimetres (RW5 here 1e-5 gon and 0.1 mm).
+    // Millimetre rounding on the 28 cm tags tilts each marker frame, and the chain
+    // carries that along: on this job the markers move 14-29 mm, inside their 1-sigma
+    // ellipses (35-171 mm); a wrong unit or angle would move them by metres.
+    let tx = survey("210");
+    for (a, b) in r["markers"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(tx["markers"].as_array().unwrap())
+    {
+        let d: f64 = (0..3)
+            .map(|k| a["position"][k].as_f64().unwrap() - b["position"][k].as_f64().unwrap())
+            .map(|x| x * x)
+            .sum::<f64>()
+            .sqrt();
+        let sigma = a["sigma_ellipse"]["semi_major_m"].as_f64().unwrap();
+        eprintln!(
+            "GTS-2xx marker {}: {d:.6} m from RW5, 1-sigma {sigma:.6} m",
+            a["id"]
+        );
+        assert!(
+            d <= sigma && (a["id"] != 1 || d < 1e-9),
+            "GTS-2xx marker {}: {d} m from RW5, 1-sigma {sigma} m",
+            a["id"]
+        );
+    }
+    // Leica IDEX (angles rewritten as ddd.mmss to 1e-6 arc seconds) gives RW5's map.
+    let ix = survey("idx");
+    for (a, b) in r["markers"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(ix["markers"].as_array().unwrap())
+    {
+        for k in 0..3 {
+            let (x, y) = (
+                a["position"][k].as_f64().unwrap(),
+                b["position"][k].as_f64().unwrap(),
+            );
+            assert!((x - y).abs() < 1e-6, "IDEX marker {}: {x} vs {y}", a["id"]);
+        }
+        let (sa, sb) = (
+            a["sigma_ellipse"]["semi_major_m"].as_f64().unwrap(),
+            b["sigma_ellipse"]["semi_major_m"].as_f64().unwrap(),
+        );
+        assert!(
+            (sa - sb).abs() <= 1e-6 + 1e-3 * sa,
+            "IDEX marker {}: {sa} vs {sb}",
+            a["id"]
+        );
+    }
     let (gm, rm) = (
         g["markers"].as_array().unwrap(),
         r["markers"].as_array().unwrap(),
@@ -368,23 +521,22 @@ fn an_rw5_export_of_the_job_gives_the_gsi_map_points_and_monte_carlo() {
 }
 
 #[test]
-fn points_lists_leica_idex_coordinates_and_says_the_theodolite_block_is_not_read() {
+fn points_lists_leica_idex_setups_observations_and_coordinates() {
     let d = tempfile::tempdir().unwrap();
     let p = d.path().join("job.idx");
     std::fs::write(
         &p,
-        "HEADER\n UNITS\n  LINEAR METRE\n END UNITS\nEND HEADER\nDATABASE\n POINTS(PointNo, PointID, East, North, Elevation, Code)\n  1, \"ST1\", 10.5, 20.25, 1.5, \"pier\";\n  2, \"OR1\", , , , \"\";\n END POINTS\nEND DATABASE\nTHEODOLITE\n SETUP\n END SETUP\nEND THEODOLITE\n",
+        "HEADER\n UNITS\n  ANGULAR DMS\n  LINEAR METRE\n END UNITS\nEND HEADER\nDATABASE\n POINTS(PointNo, PointID, East, North, Elevation, Code)\n  1, \"ST1\", 10.5, 20.25, 1.5, \"pier\";\n  2, \"OR1\", , , , \"\";\n  3, \"CP\", 1.0, 2.0, 3.0, \"\";\n  4, \"LOST\", , , , \"\";\n END POINTS\nEND DATABASE\nTHEODOLITE\n SETUP\n  STN_NO 1\n  STN_ID \"ST1\"\n  INST_HT 1.6;\n END SETUP\n SLOPE(TgtNo, TgtID, Hz, Vz, SDist, RefHt)\n  2, \"OR1\", 0.0000, 90.0000, 0.0, 0.0;\n  5, \"P1\", 90.0000, 90.0000, 4.0, 1.6;\n END SLOPE\nEND THEODOLITE\n",
     )
     .unwrap();
     let j = run_json(footmark().arg("points").arg(&p).arg("--json"));
     assert_eq!(j["file_format"], "Leica IDEX");
-    assert_eq!(j["points"], 1);
-    assert_eq!(j["stations"].as_array().unwrap().len(), 0);
+    // CP (given) and P1 (reduced: E 10.5 + 4, N 20.25, H 1.5 + 1.6 - 1.6); OR1 a direction.
+    assert_eq!(j["points"], 2);
+    assert_eq!(j["directions"], 1);
+    assert_eq!(j["stations"].as_array().unwrap().len(), 1);
     assert_eq!(
         j["warnings"],
-        serde_json::json!([
-            "lines 12-15: the THEODOLITE block (set-ups and raw observations) is not read; only the DATABASE coordinates are",
-            "1 POINTS row(s) without East and North: skipped"
-        ])
+        serde_json::json!(["1 POINTS row(s) without East and North: skipped"])
     );
 }

@@ -21,7 +21,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 mod common;
-use common::{jobxml, landxml, nikon, rounded, rw5, sdr33, sdr_header, topcon};
+use common::{idex, jobxml, landxml, nikon, rounded, rw5, sdr33, sdr_header, topcon};
 
 fn read(text: &str, name: &str) -> PointFile {
     parse_point_text(text, Path::new(name)).unwrap()
@@ -130,6 +130,27 @@ fn gsi_station_code_blocks_split_polar_shots_into_set_ups() {
         [100.0 + h, 200.0 + h, 10.2],
         1e-9,
     );
+    // WildSoft's code 3 (42 the point id, 43 the target height) and code 13 (42 the
+    // target height) set the same 1.3 m.
+    for block in [
+        format!(
+            "*{} {} {}\n",
+            t16(41, "0002", "3"),
+            t16(42, "....", "10"),
+            t16(43, "....", "1300")
+        ),
+        format!("*{} {}\n", t16(41, "0002", "13"), t16(42, "....", "1.3")),
+    ] {
+        let w = read(
+            &text.replacen(
+                &format!("*{} {}\n", t16(41, "0002", "3"), t16(42, "....", "1.300")),
+                &block,
+                1,
+            ),
+            "net.gsi",
+        );
+        close(w.records[0].enh_m.unwrap(), [h, h, 0.2], 1e-9);
+    }
     // A height that is no number is named with its word and column.
     let bad = text.replacen(&t16(43, "....", "1500"), &t16(43, "....", "1X00"), 1);
     assert_eq!(
@@ -311,7 +332,7 @@ fn one_job_in_every_format_gives_the_gsi16_marker_map() {
         let gsi = dir.path().join(format!("{name}.gsi"));
         write_polar(&setups, GsiFormat::Gsi16, &gsi).unwrap();
         let mut files = vec![("GSI-16", gsi)];
-        let writers: [(&str, &str, String); 8] = [
+        let writers: [(&str, &str, String); 10] = [
             ("SDR33", "sdr", sdr33(&setups)),
             ("RW5", "rw5", rw5(&setups)),
             ("Nikon RAW", "raw", nikon(&setups)),
@@ -324,6 +345,8 @@ fn one_job_in_every_format_gives_the_gsi16_marker_map() {
             ("JobXML", "jxl", jobxml(&setups)),
             ("Topcon GTS-7", "gt7", topcon(&setups, false)),
             ("Topcon GTS-7", "ft.gt7", topcon(&setups, true)),
+            ("Leica IDEX", "idx", idex(&setups, false)),
+            ("Leica IDEX", "ft.idx", idex(&setups, true)),
         ];
         for (format, ext, text) in writers {
             let p = dir.path().join(format!("{name}.{ext}"));
@@ -342,43 +365,120 @@ fn one_job_in_every_format_gives_the_gsi16_marker_map() {
         }
         passes.push(files);
     }
-    let load = |p: &Path| load_survey(p, &AssembleOptions::default()).unwrap().survey;
-    let reference = run(&load(&passes[0][0].1), &load(&passes[1][0].1));
-    let reference_mc = run_mc(&load(&passes[0][0].1), &load(&passes[1][0].1));
     for (fw, bw) in passes[0].iter().zip(&passes[1]).skip(1) {
-        let (f, b) = (load(&fw.1), load(&bw.1));
-        assert_eq!(f.stations.len(), 5);
-        assert_eq!(f.len(), 50, "two faces averaged");
-        assert!(f.stations[0]
-            .points
-            .iter()
-            .all(|p| p.polar.unwrap().shots == 2));
-        let map = run(&f, &b);
-        assert_eq!(map.markers.len(), reference.markers.len());
-        for (m, r) in map.markers.iter().zip(&reference.markers) {
-            let d = (m.position() - r.position()).norm();
-            assert!(
-                d < 1e-4,
-                "{}: marker {} differs from GSI-16 by {d} m",
-                fw.0,
-                m.id
-            );
+        same_map_as_gsi16(fw.0, (&passes[0][0].1, &passes[1][0].1), (&fw.1, &bw.1));
+    }
+    // Topcon GTS-2xx records carry millimetres and 1e-4 gon or whole arc seconds: the job
+    // at that resolution, exported as GSI-16 and as GTS-2xx, gives the same map.
+    for gon in [true, false] {
+        let mut files = Vec::new();
+        for (pass, name) in [(&sim.forward, "forward"), (&sim.backward, "backward")] {
+            let setups =
+                common::gts2xx_rounded(&rounded(&polar_setups(&sim, pass, true).unwrap()), gon);
+            let gsi = dir.path().join(format!("{name}-{gon}.gsi"));
+            if gon {
+                write_polar(&setups, GsiFormat::Gsi16, &gsi).unwrap();
+            } else {
+                // The arc-second job in GSI-16's sexagesimal unit (code 4, 0.1"): exact.
+                std::fs::write(&gsi, gsi16_dms(&setups)).unwrap();
+            }
+            let p = dir.path().join(format!("{name}-{gon}.210"));
+            std::fs::write(&p, common::gts2xx(&setups, gon)).unwrap();
+            let pf = footmark_survey::points::read_point_file(&p).unwrap();
+            assert_eq!(pf.format, "Topcon GTS-2xx");
+            assert!(pf.warnings.is_empty(), "{:?}", pf.warnings);
+            assert_eq!(pf.setups.len(), 5);
+            assert_eq!(pf.records.len(), 100);
+            assert_eq!(pf.records.iter().filter(|r| r.face == Some(2)).count(), 50);
+            files.push((gsi, p));
         }
-        let lc = map.loop_closure.unwrap().translation_m;
-        let lr = reference.loop_closure.unwrap().translation_m;
-        assert!((lc - lr).abs() < 1e-4, "{}", fw.0);
-        // The Monte Carlo perturbs this format's raw observations as it does GSI's: the
-        // same draws give the same covariances.
-        let mc = run_mc(&f, &b);
-        for (m, r) in mc.markers.iter().zip(&reference_mc.markers) {
-            let (s, t) = (m.covariance.trace().sqrt(), r.covariance.trace().sqrt());
-            assert!(
-                (s - t).abs() <= 1e-6 + 1e-3 * t && (m.id == 1 || s > 1e-5),
-                "{}: marker {} sigma {s} m, GSI-16 {t} m",
-                fw.0,
-                m.id
+        same_map_as_gsi16(
+            if gon {
+                "Topcon GTS-2xx (gon)"
+            } else {
+                "Topcon GTS-2xx (dddmmss)"
+            },
+            (&files[0].0, &files[1].0),
+            (&files[0].1, &files[1].1),
+        );
+    }
+}
+
+/// Set-ups as GSI-16 with sexagesimal angles (unit code 4, ddd mm ss and tenths of a
+/// second) and lengths in 0.1 mm (unit code 6).
+fn gsi16_dms(setups: &[PolarSetup]) -> String {
+    let dms = |a: f64| {
+        let t = (a.to_degrees() * 36_000.0).round() as i64;
+        (t / 36_000) * 100_000 + (t % 36_000 / 600) * 1000 + t % 600
+    };
+    let mm = |v: f64| (v * 1e4).round() as i64;
+    let mut text = String::new();
+    let mut block = 1;
+    for st in setups {
+        let _ = writeln!(
+            text,
+            "*{} {} {} {} {}",
+            t16(11, &format!("{block:04}"), &st.name),
+            w16(84, '6', mm(st.enh_m[0])),
+            w16(85, '6', mm(st.enh_m[1])),
+            w16(86, '6', mm(st.enh_m[2])),
+            w16(88, '6', mm(st.instrument_height_m))
+        );
+        block += 1;
+        for p in &st.shots {
+            let _ = writeln!(
+                text,
+                "*{} {} {} {} {}",
+                t16(11, &format!("{block:04}"), &p.id),
+                w16(21, '4', dms(p.hz_rad)),
+                w16(22, '4', dms(p.v_rad)),
+                w16(31, '6', mm(p.sd_m)),
+                w16(87, '6', mm(p.target_height_m))
             );
+            block += 1;
         }
+    }
+    text
+}
+
+/// Asserts that the forward/backward pair `this` (format `name`) gives the marker map of
+/// the GSI-16 pair `gsi` to 0.1 mm (markers and loop closure) and the same MS50 Monte
+/// Carlo sigmas.
+fn same_map_as_gsi16(name: &str, gsi: (&Path, &Path), this: (&Path, &Path)) {
+    let load = |p: &Path| load_survey(p, &AssembleOptions::default()).unwrap().survey;
+    let (g0, g1) = (load(gsi.0), load(gsi.1));
+    let reference = run(&g0, &g1);
+    let reference_mc = run_mc(&g0, &g1);
+    let (f, b) = (load(this.0), load(this.1));
+    assert_eq!(f.stations.len(), 5, "{name}");
+    assert_eq!(f.len(), 50, "{name}: two faces averaged");
+    assert!(f.stations[0]
+        .points
+        .iter()
+        .all(|p| p.polar.unwrap().shots == 2));
+    let map = run(&f, &b);
+    assert_eq!(map.markers.len(), reference.markers.len());
+    for (m, r) in map.markers.iter().zip(&reference.markers) {
+        let d = (m.position() - r.position()).norm();
+        assert!(
+            d < 1e-4,
+            "{name}: marker {} differs from GSI-16 by {d} m",
+            m.id
+        );
+    }
+    let lc = map.loop_closure.unwrap().translation_m;
+    let lr = reference.loop_closure.unwrap().translation_m;
+    assert!((lc - lr).abs() < 1e-4, "{name}");
+    // The Monte Carlo perturbs this format's raw observations as it does GSI's: the
+    // same draws give the same covariances.
+    let mc = run_mc(&f, &b);
+    for (m, r) in mc.markers.iter().zip(&reference_mc.markers) {
+        let (s, t) = (m.covariance.trace().sqrt(), r.covariance.trace().sqrt());
+        assert!(
+            (s - t).abs() <= 1e-6 + 1e-3 * t && (m.id == 1 || s > 1e-5),
+            "{name}: marker {} sigma {s} m, GSI-16 {t} m",
+            m.id
+        );
     }
 }
 
@@ -830,9 +930,9 @@ fn topcon_gts7_reduces_by_hand_and_names_malformed_fields() {
     );
 }
 
-/// A Leica IDEX export in feet: three POINTS rows (one without height, one without
-/// coordinates) and a THEODOLITE block that is not read.
-const IDEX: &str = "HEADER\n  VERSION 1.20\n  UNITS\n    ANGULAR DMS\n    LINEAR  FEET\n  END UNITS\nEND HEADER\nDATABASE\n  POINTS(PointNo, PointID, East, North, Elevation, Code, CLASS)\n    1, \"ST1\", 10.0, 20.0, 1.5, \"pier\", MEAS;\n    2, \"A,1\", 11.0, 21.0, , \"\", MEAS;\n    3, \"OR1\", , , , \"\", MEAS;\n  END POINTS\nEND DATABASE\nTHEODOLITE\n  SETUP\n    STN_ID \"ST1\"\n    SLOPE(a, b)\n      1, 2;\n    END SLOPE\n  END SETUP\nEND THEODOLITE\n";
+/// A Leica IDEX export in feet, coordinates only: three POINTS rows (one without height,
+/// one without coordinates) and an empty THEMINFO table inside the POINTS block.
+const IDEX: &str = "HEADER\n  VERSION 1.20\n  UNITS\n    ANGULAR DMS\n    LINEAR  FEET\n  END UNITS\nEND HEADER\nDATABASE\n  POINTS(PointNo, PointID, East, North, Elevation, Code, CLASS)\n    1, \"ST1\", 10.0, 20.0, 1.5, \"pier\", MEAS;\n    2, \"A,1\", 11.0, 21.0, , \"\", MEAS;\n    3, \"OR1\", , , , \"\", MEAS;\n    THEMINFO(PointNo, PointID, Attribute, Value)\n    END THEMINFO\n  END POINTS\nEND DATABASE\n";
 
 #[test]
 fn leica_idex_coordinates_are_read_by_their_column_names() {
@@ -848,10 +948,7 @@ fn leica_idex_coordinates_are_read_by_their_column_names() {
     assert!(f.setups.is_empty());
     assert_eq!(
         f.warnings,
-        vec![
-            "lines 15-22: the THEODOLITE block (set-ups and raw observations) is not read; only the DATABASE coordinates are".to_string(),
-            "1 POINTS row(s) without East and North: skipped".to_string(),
-        ]
+        vec!["1 POINTS row(s) without East and North: skipped".to_string()]
     );
     // Columns found by name, not position.
     let swapped = IDEX
@@ -865,9 +962,9 @@ fn leica_idex_coordinates_are_read_by_their_column_names() {
     // No UNITS LINEAR: metres, with a warning.
     let m = read(&IDEX.replace("    LINEAR  FEET\n", ""), "j.idx");
     close(m.records[0].enh_m.unwrap(), [10.0, 20.0, 1.5], 1e-12);
-    assert!(m
-        .warnings
-        .contains(&"no UNITS LINEAR in the HEADER: coordinates read as metres".to_string()));
+    assert!(m.warnings.contains(
+        &"no UNITS LINEAR in the HEADER: coordinates and distances read as metres".to_string()
+    ));
 
     let bad = |from: &str, to: &str| {
         err(parse_point_text(
@@ -885,15 +982,239 @@ fn leica_idex_coordinates_are_read_by_their_column_names() {
     );
     assert_eq!(
         bad("  END POINTS\n", ""),
-        "j.idx:13: 'END DATABASE' closes no open block (open: POINTS)"
+        "j.idx:15: 'END DATABASE' closes no open block (open: POINTS)"
     );
     assert_eq!(
         bad("East, North,", "East, Nord,"),
         "j.idx:9: POINTS table: no column North (columns: PointNo, PointID, East, Nord, Elevation, Code, CLASS)"
     );
     assert_eq!(
-        bad("END THEODOLITE\n", ""),
-        "j.idx:21: the THEODOLITE block is not closed (END THEODOLITE missing)"
+        bad("END DATABASE\n", ""),
+        "j.idx:15: the DATABASE block is not closed (END DATABASE missing)"
+    );
+}
+
+/// A Leica IDEX export with raw observations (metres, DMS): set-up ST1 on the known point
+/// 1 (E 100, N 200, H 10) with the instrument 1.5 m above it, P1 shot in both faces
+/// (POINTS row 2 holds the coordinates the instrument computed; the reduction replaces
+/// it), OR1 as a direction (SDist 0); set-up ST2 on a point without coordinates (the
+/// origin of its own frame) shooting P2; CP9 a point given only by coordinates.
+const IDEX_OBS: &str = "HEADER\n\tUNITS\n\t\tANGULAR DMS\n\t\tLINEAR  METRE\n\tEND UNITS\nEND HEADER\nDATABASE\n\tPOINTS(PointNo, PointID, East, North, Elevation, Code, Date, CLASS)\n\t\t1,\t\"ST1\",\t100.0,\t200.0,\t10.0,\t\"\",\t01-01-2026/08:00:00.0,\tFIX;\n\t\t2,\t\"P1\",\t104.924039,\t208.528685,\t12.036482,\t\"wall\",\t01-01-2026/08:01:00.0,\tMEAS;\n\t\t3,\t\"OR1\", , , ,\"\",\t01-01-2026/08:02:00.0,\tMEAS;\n\t\t9,\t\"CP9\",\t50.0,\t60.0,\t70.0,\t\"\",\t01-01-2026/08:03:00.0,\tFIX;\n\t\t10,\t\"ST2\", , , ,\"\",\t01-01-2026/09:00:00.0,\tFIX;\n\tEND POINTS\nEND DATABASE\nTHEODOLITE\n\tINSTRUMENTS(Name, TheoNo, EDMNo, V_TYPE)\n\t\t\"TS16\",\t1,\t0,\tZENITH;\n\tEND INSTRUMENTS\n\tSETUP\n\t\tSTN_NO\t1\n\t\tSTN_ID\t\"ST1\"\n\t\tINST_HT\t1.500000;\n\tEND SETUP\n\tSLOPE(TgtNo, TgtID, CfgNo, Hz, Vz, SDist, RefHt, Date, Ppm, ApplType, Flags)\n\t\t2,\t\"P1\",\t1,\t30.000000,\t80.000000,\t10.000000,\t1.200000,\t01-01-2026/08:01:00.0,\t0.0,\t107,\t00001100;\n\t\t2,\t\"P1\",\t1,\t210.000000,\t280.000000,\t10.000000,\t1.200000,\t01-01-2026/08:01:30.0,\t0.0,\t107,\t00001101;\n\t\t3,\t\"OR1\",\t1,\t90.301500,\t91.000000,\t0.000000,\t0.000000,\t01-01-2026/08:02:00.0,\t0.0,\t107,\t00001100;\n\tEND SLOPE\n\tSETUP\n\t\tSTN_NO\t10\n\t\tINST_HT\t0.000000;\n\tEND SETUP\n\tSLOPE(TgtNo, TgtID, CfgNo, Hz, Vz, SDist, RefHt, Date, Ppm, ApplType, Flags)\n\t\t11,\t\"P2\",\t1,\t0.000000,\t90.000000,\t5.000000,\t0.000000,\t01-01-2026/09:01:00.0,\t0.0,\t107,\t00001100;\n\tEND SLOPE\nEND THEODOLITE\n";
+
+#[test]
+fn leica_idex_setups_and_slope_observations_reduce_by_hand() {
+    let f = read(IDEX_OBS, "j.idx");
+    assert_eq!(f.format, "Leica IDEX");
+    assert!(f.warnings.is_empty(), "{:?}", f.warnings);
+    assert_eq!(f.setups.len(), 2);
+    let (s1, s2) = (&f.setups[0], &f.setups[1]);
+    assert_eq!((s1.name.as_str(), s1.known), ("ST1", true));
+    close(s1.enh_m, [100.0, 200.0, 10.0], 1e-12);
+    assert_eq!(s1.instrument_height_m, 1.5);
+    assert_eq!((s2.name.as_str(), s2.known), ("ST2", false));
+    assert_eq!(s2.instrument_height_m, 0.0);
+    let ids: Vec<&str> = f.records.iter().map(|r| r.id.as_str()).collect();
+    assert_eq!(ids, ["CP9", "P1", "P1", "OR1", "P2"]);
+    // CP9: given coordinates, in no set-up's frame.
+    let cp = &f.records[0];
+    assert!(!cp.reduced && cp.setup.is_none());
+    close(cp.enh_m.unwrap(), [50.0, 60.0, 70.0], 1e-12);
+    // P1 by hand: Hz 30°, zenith 80°, 10 m, hi 1.5, ht 1.2:
+    // E = 100 + 10 sin80 sin30 = 104.92403877, N = 200 + 10 sin80 cos30 = 208.52868532,
+    // H = 10 + 1.5 + 10 cos80 - 1.2 = 12.03648178; face II (210°, 280°) the same.
+    for (r, face) in [(&f.records[1], 1), (&f.records[2], 2)] {
+        assert!(r.reduced && r.kind == Kind::Point);
+        assert_eq!((r.setup, r.face), (Some(0), Some(face)));
+        close(
+            r.enh_m.unwrap(),
+            [104.92403877, 208.52868532, 12.03648178],
+            1e-8,
+        );
+        assert_eq!(r.raw.target_height_m, 1.2);
+        assert_eq!(r.attributes, vec![(71, "wall".to_string())]);
+    }
+    // OR1: a direction (slope distance 0), Hz 90°30'15".
+    let or1 = &f.records[3];
+    assert_eq!(or1.kind, Kind::Direction);
+    let want = (90.0 + 30.0 / 60.0 + 15.0 / 3600.0_f64).to_radians();
+    assert!((or1.raw.hz_rad.unwrap() - want).abs() < 1e-12);
+    // P2 from ST2, the origin of its own frame: Hz 0, zenith 90°, 5 m.
+    let p2 = &f.records[4];
+    assert_eq!(p2.setup, Some(1));
+    close(p2.enh_m.unwrap(), [0.0, 5.0, 0.0], 1e-12);
+
+    // Feet: every length scaled by 0.3048 m.
+    let ft = read(&IDEX_OBS.replace("LINEAR  METRE", "LINEAR  FEET"), "j.idx");
+    close(ft.setups[0].enh_m, [30.48, 60.96, 3.048], 1e-9);
+    assert!((ft.setups[0].instrument_height_m - 1.5 * 0.3048).abs() < 1e-12);
+    let e = 0.3048 * (100.0 + 10.0 * 80f64.to_radians().sin() * 0.5);
+    assert!((ft.records[1].enh_m.unwrap()[0] - e).abs() < 1e-9);
+    // Decimal degrees and gon.
+    let deg = read(&IDEX_OBS.replace("ANGULAR DMS", "ANGULAR DEG"), "j.idx");
+    assert!((deg.records[3].raw.hz_rad.unwrap() - 90.3015f64.to_radians()).abs() < 1e-12);
+    let gon = read(&IDEX_OBS.replace("ANGULAR DMS", "ANGULAR GON"), "j.idx");
+    assert!((gon.records[1].raw.hz_rad.unwrap() - 30.0 * PI / 200.0).abs() < 1e-12);
+    // No ANGULAR: ddd.mmss with a warning.
+    let none = read(&IDEX_OBS.replace("\t\tANGULAR DMS\n", ""), "j.idx");
+    assert!((none.records[3].raw.hz_rad.unwrap() - want).abs() < 1e-12);
+    assert_eq!(
+        none.warnings,
+        vec!["no UNITS ANGULAR in the HEADER: angles read as degrees ddd.mmss (DMS)".to_string()]
+    );
+    let bad = |from: &str, to: &str| {
+        err(parse_point_text(
+            &IDEX_OBS.replacen(from, to, 1),
+            Path::new("j.idx"),
+        ))
+    };
+    assert_eq!(
+        bad("30.000000", "30.0x0000"),
+        "j.idx:26: SLOPE row, column 4 (Hz): '30.0x0000' is not an angle ddd.mmss"
+    );
+    assert_eq!(
+        bad("80.000000", "80.600000"),
+        "j.idx:26: SLOPE row, column 5 (Vz): '80.600000' (ddd.mmss) has minutes or seconds of 60 or more"
+    );
+    assert_eq!(
+        bad("\t80.000000,", "\t,"),
+        "j.idx:26: SLOPE row, column 5 (Vz): missing"
+    );
+    assert_eq!(
+        bad("10.000000", "ten"),
+        "j.idx:26: SLOPE row, column 6 (SDist): 'ten' is not a number"
+    );
+    assert_eq!(
+        bad("10.000000", "-10.000000"),
+        "j.idx:26: slope distance -10 m is negative"
+    );
+    assert_eq!(
+        bad("1.200000", "1.2m"),
+        "j.idx:26: SLOPE row, column 7 (RefHt): '1.2m' is not a number"
+    );
+    assert_eq!(
+        bad("INST_HT\t1.500000", "INST_HT\t1.5x"),
+        "j.idx:23: SETUP INST_HT: '1.5x' is not a number"
+    );
+    assert_eq!(
+        bad("CfgNo, Hz, Vz,", "CfgNo, Hz, V,"),
+        "j.idx:25: SLOPE table: no column Vz (columns: TgtNo, TgtID, CfgNo, Hz, V, SDist, RefHt, Date, Ppm, ApplType, Flags)"
+    );
+    assert_eq!(
+        bad("ANGULAR DMS", "ANGULAR MIL"),
+        "j.idx:3: UNITS ANGULAR: 'MIL' is not DMS, GON or DEG"
+    );
+    assert_eq!(
+        bad("ZENITH", "HORIZON"),
+        "j.idx:18: INSTRUMENTS row, column 4 (V_TYPE): 'HORIZON': only ZENITH vertical angles are read"
+    );
+    assert_eq!(
+        bad("200.0,\t10.0,", "200.0,\t,"),
+        "j.idx:9: POINTS row of station 'ST1': no Elevation (a set-up's station point needs it)"
+    );
+    assert_eq!(
+        bad(
+            "\tSETUP\n\t\tSTN_NO\t1\n\t\tSTN_ID\t\"ST1\"\n\t\tINST_HT\t1.500000;\n\tEND SETUP\n",
+            ""
+        ),
+        "j.idx:20: SLOPE table before any SETUP block (its observations have no station)"
+    );
+    assert_eq!(
+        bad("\tEND SLOPE\n", ""),
+        "j.idx:32: 'END SETUP' closes no open block (open: SLOPE)"
+    );
+}
+
+/// A Topcon GTS-2xx stream: set-up ST1 (instrument 1.5 m above it) shooting P1 in both
+/// faces (dddmmss angles), an angles-only record, set-up ST2 shooting P2.
+const GTS2XX: &str = "_'ST1_(PIER_)1.500\n_+P1_ ?+00010000m0800000+0300000d+00009848t60+00+00100_*WALL_,1.200\n_+P1_ ?+00010000m2800000+2100000d+00009848t60+00+00100_*WALL_,1.200\n_+OR_ <0900000+0000000+0000000d0000000_*_,0.000\n_'ST2_(_)0.000\n_+P2_ ?+00005000m0900000+0000000d+00005000t60+00+00100_*_,0.000\n";
+
+#[test]
+fn topcon_gts2xx_reduces_by_hand_and_names_malformed_fields() {
+    let f = read(GTS2XX, "j.210");
+    assert_eq!(f.format, "Topcon GTS-2xx");
+    assert_eq!(f.setups.len(), 2);
+    assert_eq!(
+        (
+            f.setups[0].name.as_str(),
+            f.setups[0].known,
+            f.setups[0].instrument_height_m
+        ),
+        ("ST1", false, 1.5)
+    );
+    assert_eq!(f.setups[1].name, "ST2");
+    let ids: Vec<&str> = f.records.iter().map(|r| r.id.as_str()).collect();
+    assert_eq!(ids, ["P1", "P1", "P2"]);
+    // P1 by hand: Hz 30°, zenith 80°, 10 m, hi 1.5, ht 1.2 from the station at the origin:
+    // E = 10 sin80 sin30 = 4.92403877, N = 10 sin80 cos30 = 8.52868532,
+    // H = 1.5 + 10 cos80 - 1.2 = 2.03648178; face II (210°, 280°) the same.
+    for (r, face) in [(&f.records[0], 1), (&f.records[1], 2)] {
+        assert_eq!(
+            (r.setup, r.face, r.kind),
+            (Some(0), Some(face), Kind::Point)
+        );
+        close(r.enh_m.unwrap(), [4.92403877, 8.52868532, 2.03648178], 1e-8);
+        assert_eq!(r.raw.target_height_m, 1.2);
+        assert_eq!(r.attributes, vec![(71, "WALL".to_string())]);
+    }
+    assert_eq!(f.records[2].setup, Some(1));
+    close(f.records[2].enh_m.unwrap(), [0.0, 5.0, 0.0], 1e-12);
+    assert_eq!(f.unknown_records.get("target '<'"), Some(&1));
+    assert_eq!(
+        f.warnings,
+        vec!["1 target record(s) without a slope distance record ('<' angles only, 'W' with coordinates, coordinate records) not read".to_string()]
+    );
+    // Gon (unit letter g): Hz 100 gon, zenith 100 gon, 2 m: E 2, N 0, H 0.
+    let g = read(
+        "_'S_(_)0\n_+Q_ ?+00002000m1000000+1000000g+00002000t60+00+00100_*_,0\n",
+        "j.210",
+    );
+    close(g.records[0].enh_m.unwrap(), [2.0, 0.0, 0.0], 1e-12);
+    // Line breaks carry no meaning: two records on one line.
+    let joined = GTS2XX.replacen("1.500\n", "1.500", 1);
+    assert_eq!(read(&joined, "j.210").records.len(), 3);
+
+    let bad = |text: &str| err(parse_point_text(text, Path::new("j.210")));
+    let one = |from: &str, to: &str| bad(&GTS2XX.replacen(from, to, 1));
+    assert_eq!(
+        one("0800000", "08000x0"),
+        "j.210:2: column 1: target record 'P1', zenith angle: '08000x0' is not 7 digits"
+    );
+    assert_eq!(
+        one("0300000d", "0306000d"),
+        "j.210:2: column 1: target record 'P1', horizontal angle: '30.6000' (ddd.mmss) has minutes or seconds of 60 or more"
+    );
+    assert_eq!(
+        one("d+00009848", "x+00009848"),
+        "j.210:2: column 1: target record 'P1', angle unit: 'x' is not d (dddmmss) or g (gon)"
+    );
+    assert_eq!(
+        one("00010000m", "00010000f"),
+        "j.210:2: column 1: target record 'P1', slope distance: unit 'f' is not m (metres)"
+    );
+    assert_eq!(
+        one("1.200", "1.2x"),
+        "j.210:2: column 1: target record 'P1', reflector height: '1.2x' is not a number"
+    );
+    assert_eq!(
+        one("_*WALL_,1.200", ""),
+        "j.210:2: column 1: target record 'P1', code and reflector height: missing (expected '_*code_,height' at the end of the record)"
+    );
+    assert_eq!(
+        one("1.500", "1.5x"),
+        "j.210:1: column 1: station record 'ST1', instrument height: '1.5x' is not a number"
+    );
+    assert_eq!(
+        bad(&joined.replacen("0800000", "08000x0", 1)),
+        "j.210:1: column 19: target record 'P1', zenith angle: '08000x0' is not 7 digits"
+    );
+    assert_eq!(
+        bad(&GTS2XX.replacen("_'ST1_(PIER_)1.500\n", "", 1)),
+        "j.210:1: column 1: target record 'P1' before any station record (_')"
+    );
+    let framed = GTS2XX.replacen("1.200\n", "1.200\u{3}\n", 1);
+    assert_eq!(
+        bad(&framed),
+        "j.210:2: column 68: control character '\\u{3}': serial framing (STX/ETX records with checksums) is not read; save the download as plain text"
     );
 }
 

@@ -1,7 +1,7 @@
 //! Stable-Rust fuzzing of the survey readers (run by `make test` through `cargo test`),
 //! as io/tests/fuzz_readers.rs does for the IMU readers: seeded random mutations of a
 //! simulated job written in every survey format (GSI-8, GSI-16 with station code blocks
-//! and dashed values, LandXML, SDR33, RW5, Nikon RAW, Topcon GTS-7, Leica IDEX, JobXML, observation CSV), each reader for a
+//! and dashed values, LandXML, SDR33, RW5, Nikon RAW, Topcon GTS-7, Topcon GTS-2xx, Leica IDEX, JobXML, observation CSV), each reader for a
 //! bounded time (`FOOTMARK_FUZZ_SECONDS`, default 3 s per format). A reader must never
 //! panic; what it accepts must be finite and plausible, and assembling it into a survey
 //! must not panic either.
@@ -54,6 +54,13 @@ const TOKENS: &[&[u8]] = &[
     b"STN     ",
     b"END POINTS\n",
     b"DATABASE\n",
+    b"\tEND SETUP\n",
+    b"SLOPE(TgtNo, Hz, Vz)\n",
+    b"STN_NO\t",
+    b"_+",
+    b"_'",
+    b"_ ?+",
+    b"_*",
     b"\nSD      ",
     b"UNITS   F,G\n",
     b"CO,Nikon RAW data format V2.00\n",
@@ -224,6 +231,9 @@ fn fuzz_topcon_reader() {
 
 #[test]
 fn fuzz_idex_reader() {
+    // Set-ups and SLOPE observations (metres; feet), and a coordinates-only export.
+    fuzz("idex", "j.idx", common::idex(&job(), false).as_bytes());
+    fuzz("idex-ft", "j.idx", common::idex(&job(), true).as_bytes());
     let mut s = String::from("HEADER\n UNITS\n  LINEAR METRE\n END UNITS\nEND HEADER\nDATABASE\n POINTS(PointNo, PointID, East, North, Elevation, Code)\n");
     for (k, st) in job().iter().enumerate() {
         let _ = writeln!(
@@ -232,6 +242,18 @@ fn fuzz_idex_reader() {
             st.name, st.enh_m[0], st.enh_m[1], st.enh_m[2]
         );
     }
-    s += " END POINTS\nEND DATABASE\nTHEODOLITE\n SETUP\n END SETUP\nEND THEODOLITE\n";
-    fuzz("idex", "j.idx", s.as_bytes());
+    s += " END POINTS\nEND DATABASE\n";
+    fuzz("idex-points", "j.idx", s.as_bytes());
+}
+
+#[test]
+fn fuzz_gts2xx_reader() {
+    for gon in [true, false] {
+        let text = common::gts2xx(&common::gts2xx_rounded(&job(), gon), gon);
+        fuzz(
+            if gon { "gts2xx-gon" } else { "gts2xx-dms" },
+            "j.210",
+            text.as_bytes(),
+        );
+    }
 }

@@ -288,3 +288,123 @@ pub fn topcon(setups: &[PolarSetup], feet: bool) -> String {
     }
     s
 }
+
+/// Leica IDEX (as LGO and the TPS1200 export it): `UNITS` `ANGULAR DMS` and `LINEAR FEET`
+/// when `feet`, else `METRE`; the station points as `FIX` rows of `POINTS` (each target's
+/// row without coordinates, as the instruments write a measured point before LGO
+/// computes it), then per set-up a `SETUP` block and a `SLOPE` table.
+pub fn idex(setups: &[PolarSetup], feet: bool) -> String {
+    let l = if feet { 0.3048 } else { 1.0 };
+    let mut s = format!(
+        "HEADER\n\tVERSION 1.20\n\tUNITS\n\t\tANGULAR DMS\n\t\tLINEAR  {}\n\tEND UNITS\nEND HEADER\nDATABASE\n\tPOINTS(PointNo, PointID, East, North, Elevation, Code, CLASS)\n",
+        if feet { "FEET" } else { "METRE" }
+    );
+    let mut no = 1000;
+    let mut numbers = Vec::new();
+    for st in setups {
+        no += 1;
+        let station = no;
+        let _ = writeln!(
+            s,
+            "\t\t{station},\t\"{}\",\t{:.9},\t{:.9},\t{:.9},\t\"\",\tFIX;",
+            st.name,
+            st.enh_m[0] / l,
+            st.enh_m[1] / l,
+            st.enh_m[2] / l
+        );
+        let mut targets = Vec::new();
+        for p in &st.shots {
+            no += 1;
+            let _ = writeln!(s, "\t\t{no},\t\"{}\", , , ,\"tag\",\tMEAS;", p.id);
+            targets.push(no);
+        }
+        numbers.push((station, targets));
+    }
+    s += "\tEND POINTS\nEND DATABASE\nTHEODOLITE\n\tINSTRUMENTS(Name, TheoNo, EDMNo, V_TYPE)\n\t\t\"MS50\",\t1,\t0,\tZENITH;\n\tEND INSTRUMENTS\n";
+    for (st, (station, targets)) in setups.iter().zip(&numbers) {
+        let _ = write!(
+            s,
+            "\tSETUP\n\t\tSTN_NO\t{station}\n\t\tSTN_ID\t\"{}\"\n\t\tINST_HT\t{:.9};\n\tEND SETUP\n\tSLOPE(TgtNo, TgtID, CfgNo, Hz, Vz, SDist, RefHt, Date, Ppm, ApplType, Flags)\n",
+            st.name,
+            st.instrument_height_m / l
+        );
+        for (p, no) in st.shots.iter().zip(targets) {
+            let _ = writeln!(
+                s,
+                "\t\t{no},\t\"{}\",\t1,\t{},\t{},\t{:.9},\t{:.9},\t01-01-2026/00:00:00.0,\t0.000000,\t107,\t0000110{};",
+                p.id,
+                dms(p.hz_rad),
+                dms(p.v_rad),
+                p.sd_m / l,
+                p.target_height_m / l,
+                u8::from(p.v_rad > PI)
+            );
+        }
+        s += "\tEND SLOPE\n";
+    }
+    s += "END THEODOLITE\n";
+    s
+}
+
+/// The set-ups at the resolution of a Topcon GTS-2xx record: lengths to the millimetre,
+/// angles to 1e-4 gon (`gon`) or to the arc second.
+pub fn gts2xx_rounded(setups: &[PolarSetup], gon: bool) -> Vec<PolarSetup> {
+    let step = if gon {
+        1e-4 * PI / 200.0
+    } else {
+        PI / 648_000.0
+    };
+    let a = |x: f64| (x / step).round() * step;
+    let mm = |d: f64| (d * 1e3).round() / 1e3;
+    setups
+        .iter()
+        .map(|s| PolarSetup {
+            name: s.name.clone(),
+            enh_m: s.enh_m,
+            instrument_height_m: mm(s.instrument_height_m),
+            shots: s
+                .shots
+                .iter()
+                .map(|p| PolarShot {
+                    id: p.id.clone(),
+                    hz_rad: a(p.hz_rad),
+                    v_rad: a(p.v_rad),
+                    sd_m: mm(p.sd_m),
+                    target_height_m: mm(p.target_height_m),
+                })
+                .collect(),
+        })
+        .collect()
+}
+
+/// Topcon GTS-2xx raw data (one record a line): `_'` station records, `_+ ... ?` slope
+/// distance records with the angles in 1e-4 gon (`gon`, unit letter `g`) or dddmmss
+/// (`d`); values as [`gts2xx_rounded`] leaves them.
+pub fn gts2xx(setups: &[PolarSetup], gon: bool) -> String {
+    let angle = |x: f64| {
+        if gon {
+            format!("{:07}", (x * 200.0 / PI * 1e4).round() as u64)
+        } else {
+            let s = (x.to_degrees() * 3600.0).round() as u64;
+            format!("{:03}{:02}{:02}", s / 3600, s % 3600 / 60, s % 60)
+        }
+    };
+    let mut s = String::new();
+    for st in setups {
+        let _ = writeln!(s, "_'{}_(STN_){:.3}", st.name, st.instrument_height_m);
+        for p in &st.shots {
+            let _ = writeln!(
+                s,
+                "_+{}_ ?+{:08}m{}+{}{}+{:08}t60+00+00100_*TAG_,{:.3}",
+                p.id,
+                (p.sd_m * 1e3).round() as u64,
+                angle(p.v_rad),
+                angle(p.hz_rad),
+                if gon { 'g' } else { 'd' },
+                (p.sd_m * p.v_rad.sin().abs() * 1e3).round() as u64,
+                p.target_height_m
+            );
+        }
+    }
+    s
+}
