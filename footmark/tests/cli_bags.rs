@@ -2,6 +2,8 @@
 //! trajectory of the CSV of its samples, bit for bit; `info` lists the topics; the
 //! trajectory bag written by `ins --out traj.mcap` is scored like any trajectory.
 
+#[path = "../../io/tests/bag_writers/mod.rs"]
+mod bag_writers;
 mod common;
 use common::{footmark, run_json, shared};
 use std::path::{Path, PathBuf};
@@ -38,31 +40,65 @@ fn trial_as_bag_and_csv(dir: &Path) -> (PathBuf, PathBuf) {
     (bag, p)
 }
 
+/// `footmark ins FILE --detector shoe --gamma 1e7 --json --out OUT`: the JSON and the
+/// bytes of the trajectory.
+fn ins(file: &Path, out: &Path, extra: &[&str]) -> (serde_json::Value, Vec<u8>) {
+    let v = run_json(
+        footmark()
+            .args(["ins"])
+            .arg(file)
+            .args(["--detector", "shoe", "--gamma", "1e7", "--json", "--out"])
+            .arg(out)
+            .args(extra),
+    );
+    (v, std::fs::read(out).unwrap())
+}
+
 #[test]
 fn a_vicon_trial_bag_gives_the_csv_trajectory_bit_for_bit() {
     let d = tempfile::tempdir().unwrap();
     let (bag, csv) = trial_as_bag_and_csv(d.path());
-    let (a, b) = (d.path().join("bag.csv"), d.path().join("csv.csv"));
-    let va = run_json(
-        footmark()
-            .args(["ins"])
-            .arg(&bag)
-            .args(["--detector", "shoe", "--gamma", "1e7", "--json", "--out"])
-            .arg(&a),
-    );
-    let vb = run_json(
-        footmark()
-            .args(["ins"])
-            .arg(&csv)
-            .args(["--detector", "shoe", "--gamma", "1e7", "--json", "--out"])
-            .arg(&b),
-    );
-    assert_eq!(va["mode"], "batch");
+    let (va, ta) = ins(&bag, &d.path().join("bag.csv"), &[]);
+    let (vb, tb) = ins(&csv, &d.path().join("csv.csv"), &[]);
+    // both streamed in constant memory; the whole-file path gives the same bytes
+    assert_eq!(va["mode"], "streamed");
     assert_eq!(vb["mode"], "streamed");
-    let (ta, tb) = (std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
     assert!(ta.len() > 100_000);
     assert!(ta == tb, "the trajectories differ");
     assert_eq!(va["final_position_m"], vb["final_position_m"]);
+    let (vc, tc) = ins(&bag, &d.path().join("batch.csv"), &["--in-memory"]);
+    assert_eq!(vc["mode"], "batch");
+    assert!(tc == tb, "the batch trajectory differs");
+}
+
+#[test]
+fn the_trial_as_ros1_and_sqlite_bags_streams_to_the_csv_trajectory() {
+    // the trial's messages (stamps from 1 700 000 000 s, log 2 ms later) as a ROS 1 bag,
+    // a rosbag2 SQLite folder, its .db3 alone, and the CSV of the same samples
+    let d = tempfile::tempdir().unwrap();
+    let (msgs, text) = bag_writers::vicon_messages();
+    let csv = d.path().join("trial.csv");
+    std::fs::write(&csv, text).unwrap();
+    let ros1 = bag_writers::write_ros1(&d.path().join("t.bag"), &msgs, "sensor_msgs/Imu", 500);
+    let folder = bag_writers::write_sqlite_folder(&d.path().join("rosbag2_t"), &msgs);
+    let mcap = bag_writers::write_mcap(
+        &d.path().join("t.mcap"),
+        &[bag_writers::Topic::imu("/imu/data", &msgs)],
+        1 << 16,
+        Some(mcap::Compression::Lz4),
+    );
+    let (vc, want) = ins(&csv, &d.path().join("csv.csv"), &[]);
+    assert_eq!(vc["mode"], "streamed");
+    assert!(want.len() > 100_000);
+    for (i, bag) in [ros1, folder.clone(), folder.join("bag_0.db3"), mcap]
+        .iter()
+        .enumerate()
+    {
+        let (v, got) = ins(bag, &d.path().join(format!("{i}.csv")), &[]);
+        assert_eq!(v["mode"], "streamed", "{}", bag.display());
+        assert_eq!(v["samples"], vc["samples"]);
+        assert!(got == want, "{}: the trajectory differs", bag.display());
+    }
 }
 
 #[test]
@@ -132,4 +168,69 @@ fn the_trajectory_bag_is_scored_like_its_csv() {
         // stamps to the nanosecond: the same score to 1e-6 m
         assert!((a.unwrap() - b.unwrap()).abs() < 1e-6, "{k}: {a:?} {b:?}");
     }
+}
+
+/// The stamps \[ns since 1970\] and log times of the PoseStamped messages of the
+/// trajectory bag `bytes` (CDR: 4 bytes of encapsulation, then `int32 sec`, `uint32
+/// nanosec`).
+fn pose_stamps(bytes: &[u8]) -> Vec<(i128, u64)> {
+    mcap::MessageStream::new(bytes)
+        .unwrap()
+        .map(|m| {
+            let m = m.unwrap();
+            assert_eq!(m.channel.topic, "/footmark/pose");
+            let d = &m.data;
+            let sec = i32::from_le_bytes(d[4..8].try_into().unwrap());
+            let nsec = u32::from_le_bytes(d[8..12].try_into().unwrap());
+            (sec as i128 * 1_000_000_000 + nsec as i128, m.log_time)
+        })
+        .collect()
+}
+
+#[test]
+fn the_trajectory_bag_of_a_bag_is_stamped_on_its_clock() {
+    // the trial as a ROS 1 bag stamped from 1 700 000 000 s (log times 2 ms later): the
+    // poses footmark writes carry the input's stamps (s since 1970), to 1 ns
+    let d = tempfile::tempdir().unwrap();
+    let (msgs, text) = bag_writers::vicon_messages();
+    let bag = bag_writers::write_ros1(&d.path().join("t.bag"), &msgs, "sensor_msgs/Imu", 500);
+    let (v, bytes) = ins(&bag, &d.path().join("traj.mcap"), &[]);
+    assert_eq!(v["mode"], "streamed");
+    assert_eq!(v["time_origin_s"], 1_700_000_000);
+    let got = pose_stamps(&bytes);
+    assert_eq!(got.len(), msgs.len());
+    for (k, ((stamp, log), m)) in got.iter().zip(&msgs).enumerate() {
+        let want = m.sec as i128 * 1_000_000_000 + m.nsec as i128;
+        assert!(
+            (stamp - want).abs() <= 1,
+            "pose {k}: {stamp} ns, input {want} ns"
+        );
+        assert_eq!(*log as i128, *stamp);
+    }
+    // on the log clock (--time log): the log times, 2 ms after the stamps
+    let (v, bytes) = ins(&bag, &d.path().join("log.mcap"), &["--time", "log"]);
+    assert_eq!(v["time_origin_s"], 1_700_000_000);
+    let got = pose_stamps(&bytes);
+    for (k, ((stamp, _), m)) in got.iter().zip(&msgs).enumerate() {
+        assert!((stamp - m.log_ns as i128).abs() <= 1, "pose {k}");
+    }
+    // batch (in memory) the same bytes
+    let (vb, batch) = ins(&bag, &d.path().join("batch.mcap"), &["--in-memory"]);
+    assert_eq!(vb["mode"], "batch");
+    assert_eq!(vb["time_origin_s"], 1_700_000_000);
+    let streamed = std::fs::read(d.path().join("traj.mcap")).unwrap();
+    assert!(
+        batch == streamed,
+        "batch and streamed trajectory bags differ"
+    );
+    // read back as a trajectory: the poses at the input's times since 1970
+    let t = footmark_io::read_trajectory(&d.path().join("traj.mcap"), &Default::default()).unwrap();
+    assert!((t.traj.t[0] - (msgs[0].sec as f64 + msgs[0].nsec as f64 * 1e-9)).abs() < 1e-6);
+    // a CSV's trajectory: its own times, no origin
+    let csv = d.path().join("t.csv");
+    std::fs::write(&csv, text).unwrap();
+    let (vc, bytes) = ins(&csv, &d.path().join("csv.mcap"), &[]);
+    assert!(vc.get("time_origin_s").is_none(), "{vc}");
+    let first = pose_stamps(&bytes)[0].0;
+    assert!(first < 1_000_000_000, "{first}");
 }

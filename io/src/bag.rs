@@ -5,8 +5,9 @@
 //! The container is read by the maintained `mcap` crate, streamed (one chunk in memory
 //! at a time); the messages footmark needs are decoded by hand (`cdr`). The reader
 //! passes over the file twice: once to list the topics (type, count, rate, span), once
-//! to decode the chosen Imu topic into an [`ImuLog`] (the samples are held, as a vendor
-//! export's are: a bag is read whole, not streamed block by block).
+//! to decode the chosen Imu topic: into an [`ImuLog`] ([`read_bag_imu`], the samples
+//! held), or block by block in constant memory ([`BagStream`], what `footmark ins`
+//! streams, through [`crate::CsvStream::open`]).
 //!
 //! Time: `header.stamp` by default ([`BagTime::Stamp`]) or the bag's log time
 //! ([`BagTime::Log`]), in s relative to the first message's whole second (so that an
@@ -26,7 +27,10 @@ use crate::ReadError;
 use footmark_core::imu::{Finding, FindingKind};
 use footmark_core::ImuLog;
 use nalgebra::Vector3;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
+use std::sync::Arc;
 
 /// Which clock a bag's samples are timed by (`--time`).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
@@ -389,7 +393,8 @@ pub const CLOCK_SPREAD_S: f64 = 0.1;
 /// Reads the Imu topic of the bag at `path` (`topic`: `--topic`; `time`: the clock)
 /// into a validated log (m/s^2, rad/s, the message's frame), with what was read and the
 /// findings of the reading (the clocks' disagreement). The plausibility of the data is
-/// checked by the caller ([`crate::read_imu_checked`]).
+/// checked by the caller ([`crate::read_imu_checked`]). The samples are held whole:
+/// [`BagStream`] reads them block by block in constant memory.
 pub fn read_bag_imu(
     path: &Path,
     topic: Option<&str>,
@@ -410,42 +415,394 @@ pub fn read_bag_imu(
         let m = cdr::decode_imu(data, wire).map_err(|e| bag_err(path, at_message(&name, i), e))?;
         acc.push(path, &name, i, &m, log_ns, time)
     })?;
-    let n = acc.t.len();
-    let origin = acc.origin.unwrap_or(0);
+    let end = acc.end();
     let log = ImuLog::new(acc.t, acc.accel, acc.gyro, None)
         .map_err(|cause| bag_err(path, format!("topic '{name}', "), cause.to_string()))?;
-    let (lo, hi) = (acc.offset_min as f64 * 1e-9, acc.offset_max as f64 * 1e-9);
-    let mut findings = Vec::new();
-    if hi - lo > CLOCK_SPREAD_S {
-        findings.push(Finding::warning(
-            FindingKind::Clock,
-            None,
-            format!(
-                "topic '{name}': the log time minus header.stamp ranges from {lo:.6} s to \
-                 {hi:.6} s over the {n} messages (more than {CLOCK_SPREAD_S} s apart): the \
-                 two clocks disagree; the samples are timed by {} (--time {} for the other)",
-                match time {
-                    BagTime::Stamp => "header.stamp",
-                    BagTime::Log => "the log time",
-                },
-                match time {
-                    BagTime::Stamp => "log",
-                    BagTime::Log => "stamp",
-                }
-            ),
-        ));
-    }
-    let report = BagReport {
-        container: kind.name().to_string(),
-        topics: topics.iter().map(TopicDef::info).collect(),
-        topic: name,
-        frame_id: acc.frame_id.unwrap_or_default(),
-        time,
-        time_origin_s: origin,
-        log_minus_stamp_s: [lo, hi],
-        ignored: "orientation and the three covariance matrices",
-    };
+    let infos = topics.iter().map(TopicDef::info).collect();
+    let (report, findings) = end.report(kind, infos, name, time);
     Ok((log, report, findings))
+}
+
+/// What is known of an Imu topic once all its messages are read.
+#[derive(Debug, Clone)]
+struct End {
+    /// Messages read.
+    n: u64,
+    frame_id: String,
+    /// The whole second of the first message on the clock read.
+    origin: i64,
+    /// Smallest and largest log time minus stamp \[ns\].
+    offset_min: i128,
+    offset_max: i128,
+}
+
+impl End {
+    /// The report of the topic `name` of a bag of `kind` and the clocks' finding.
+    fn report(
+        &self,
+        kind: BagKind,
+        topics: Vec<TopicInfo>,
+        name: String,
+        time: BagTime,
+    ) -> (BagReport, Vec<Finding>) {
+        let (lo, hi) = (self.offset_min as f64 * 1e-9, self.offset_max as f64 * 1e-9);
+        let n = self.n;
+        let mut findings = Vec::new();
+        if hi - lo > CLOCK_SPREAD_S {
+            findings.push(Finding::warning(
+                FindingKind::Clock,
+                None,
+                format!(
+                    "topic '{name}': the log time minus header.stamp ranges from {lo:.6} s to \
+                     {hi:.6} s over the {n} messages (more than {CLOCK_SPREAD_S} s apart): the \
+                     two clocks disagree; the samples are timed by {} (--time {} for the other)",
+                    match time {
+                        BagTime::Stamp => "header.stamp",
+                        BagTime::Log => "the log time",
+                    },
+                    match time {
+                        BagTime::Stamp => "log",
+                        BagTime::Log => "stamp",
+                    }
+                ),
+            ));
+        }
+        let report = BagReport {
+            container: kind.name().to_string(),
+            topics,
+            topic: name,
+            frame_id: self.frame_id.clone(),
+            time,
+            time_origin_s: self.origin,
+            log_minus_stamp_s: [lo, hi],
+            ignored: "orientation and the three covariance matrices",
+        };
+        (report, findings)
+    }
+}
+
+/// The topics of the bag at `path` (one pass, nothing decoded), with the first message
+/// (log time \[ns\], bytes) of each Imu topic.
+type FirstMessages = std::collections::HashMap<String, (u64, Vec<u8>)>;
+
+fn list_topics(path: &Path, kind: BagKind) -> Result<(Vec<TopicDef>, FirstMessages), ReadError> {
+    let mut first = FirstMessages::new();
+    let topics = for_each_message(path, kind, &mut |t, i, log_ns, data| {
+        if i == 0 && is_imu_type(&t.type_name) {
+            first
+                .entry(t.name.clone())
+                .or_insert_with(|| (log_ns, data.to_vec()));
+        }
+        Ok(())
+    })?;
+    Ok((topics, first))
+}
+
+/// The whole second \[s since 1970\] of the first message of `topic` on the clock
+/// `time`: what the times of its samples count from.
+fn origin_of(
+    path: &Path,
+    first: &FirstMessages,
+    topic: &str,
+    wire: cdr::Wire,
+    time: BagTime,
+) -> Result<i64, ReadError> {
+    let Some((log_ns, data)) = first.get(topic) else {
+        return Err(bag_err(
+            path,
+            format!("topic '{topic}': "),
+            "no messages (declared, never published)",
+        ));
+    };
+    let m = cdr::decode_imu(data, wire).map_err(|e| bag_err(path, at_message(topic, 0), e))?;
+    let ns = match time {
+        BagTime::Stamp => m.sec as i128 * 1_000_000_000 + m.nsec as i128,
+        BagTime::Log => *log_ns as i128,
+    };
+    Ok(ns.div_euclid(1_000_000_000) as i64)
+}
+
+/// The whole second \[s since 1970, on the clock `opts.bag_time`\] the times of the Imu
+/// topic of a bag count from ([`BagReport::time_origin_s`]), found by one pass over the
+/// bag that decodes only the first message; `None` for a file that is not a bag (its
+/// times are its own). An output trajectory stamped with it added lines up with the bag
+/// ([`crate::write_trajectory_blocks_at`]).
+pub fn imu_time_origin(path: &Path, opts: &crate::CsvOptions) -> Result<Option<i64>, ReadError> {
+    let Some(kind) = bag_kind(path) else {
+        return Ok(None);
+    };
+    let (topics, first) = list_topics(path, kind)?;
+    let chosen = choose(path, &topics, opts.topic.as_deref())?;
+    let wire = chosen
+        .wire()
+        .map_err(|m| bag_err(path, format!("topic '{}': ", chosen.name), m))?;
+    origin_of(path, &first, &chosen.name, wire, opts.bag_time).map(Some)
+}
+
+/// Samples per block of a [`BagStream`].
+pub const BAG_BLOCK_SAMPLES: usize = 4096;
+
+/// What the reading thread of a [`BagStream`] hands on.
+enum Piece {
+    Block(crate::SampleBlock),
+    End(End),
+}
+
+/// Samples decoded by the reading thread and not yet handed to the caller: now and at
+/// most.
+#[derive(Default)]
+struct Buffered {
+    now: AtomicUsize,
+    peak: AtomicUsize,
+}
+
+/// The Imu topic of a bag read in constant memory: a second thread decodes the messages
+/// (one container chunk or SQLite row at a time) into blocks of [`BAG_BLOCK_SAMPLES`]
+/// samples, at most two blocks ahead of the caller. The samples are those of
+/// [`read_bag_imu`], bit for bit, with the same checks (decoding, unsorted or repeated
+/// stamps, non-finite or impossible values) named by file, topic and message index; the
+/// first defect in file order is reported. Times: s since the whole second of the first
+/// message on the clock read ([`BagStream::report`], `time_origin_s`).
+pub struct BagStream {
+    path: PathBuf,
+    kind: BagKind,
+    topics: Vec<TopicInfo>,
+    topic: String,
+    time: BagTime,
+    /// The whole second the times count from \[s since 1970\].
+    origin: i64,
+    rx: Receiver<Result<Piece, ReadError>>,
+    buffered: Arc<Buffered>,
+    samples: usize,
+    end: Option<End>,
+    eof: bool,
+}
+
+impl BagStream {
+    /// Lists the topics of the bag at `path` (one pass over it, no sample held), chooses
+    /// the Imu topic (`topic`: `--topic`, else the only one) and starts decoding it on
+    /// `time`'s clock.
+    pub fn open(path: &Path, topic: Option<&str>, time: BagTime) -> Result<Self, ReadError> {
+        let kind = bag_kind(path).ok_or_else(|| bag_err(path, String::new(), "not a ROS bag"))?;
+        let (topics, first) = list_topics(path, kind)?;
+        let chosen = choose(path, &topics, topic)?;
+        let name = chosen.name.clone();
+        let wire = chosen
+            .wire()
+            .map_err(|m| bag_err(path, format!("topic '{name}': "), m))?;
+        let origin = origin_of(path, &first, &name, wire, time)?;
+        let (tx, rx) = sync_channel(1);
+        let buffered = Arc::new(Buffered::default());
+        let (p, n, b) = (path.to_path_buf(), name.clone(), buffered.clone());
+        std::thread::Builder::new()
+            .name("footmark bag reader".into())
+            .spawn(move || produce(&p, kind, &n, wire, time, &b, &tx))
+            .map_err(|e| ReadError::io(path, e))?;
+        Ok(Self {
+            path: path.to_path_buf(),
+            kind,
+            topics: topics.iter().map(TopicDef::info).collect(),
+            topic: name,
+            time,
+            origin,
+            rx,
+            buffered,
+            samples: 0,
+            end: None,
+            eof: false,
+        })
+    }
+
+    /// The bag, as given.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The Imu topic read.
+    pub fn topic(&self) -> &str {
+        &self.topic
+    }
+
+    /// Samples handed on so far.
+    pub fn samples(&self) -> usize {
+        self.samples
+    }
+
+    /// The whole second \[s since 1970, on the clock read\] the times count from (known
+    /// from the start: the first message's).
+    pub fn time_origin_s(&self) -> i64 {
+        self.origin
+    }
+
+    /// The next block of samples (at most [`BAG_BLOCK_SAMPLES`]), or `None` once every
+    /// message of the topic is read; then call [`BagStream::finish`].
+    pub fn next_block(&mut self) -> Result<Option<crate::SampleBlock>, ReadError> {
+        if self.eof {
+            return Ok(None);
+        }
+        match self.rx.recv() {
+            Ok(Ok(Piece::Block(b))) => {
+                self.samples += b.len();
+                self.buffered.now.fetch_sub(b.len(), Ordering::SeqCst);
+                Ok(Some(b))
+            }
+            Ok(Ok(Piece::End(e))) => {
+                self.end = Some(e);
+                self.eof = true;
+                Ok(None)
+            }
+            Ok(Err(e)) => {
+                self.eof = true;
+                Err(e)
+            }
+            Err(_) => {
+                self.eof = true;
+                Err(bag_err(
+                    &self.path,
+                    format!("topic '{}': ", self.topic),
+                    "the reading thread stopped",
+                ))
+            }
+        }
+    }
+
+    /// Checks the end as [`read_bag_imu`] checks the whole topic: a single sample is too
+    /// few.
+    pub fn finish(&self) -> Result<(), ReadError> {
+        match self.samples {
+            0 | 1 => Err(bag_err(
+                &self.path,
+                format!("topic '{}', ", self.topic),
+                footmark_core::ImuError::TooFewSamples(self.samples).to_string(),
+            )),
+            _ => Ok(()),
+        }
+    }
+
+    /// What was read ([`read_bag_imu`]'s report), once the end is reached.
+    pub fn report(&self) -> Option<BagReport> {
+        let e = self.end.as_ref()?;
+        Some(
+            e.report(
+                self.kind,
+                self.topics.clone(),
+                self.topic.clone(),
+                self.time,
+            )
+            .0,
+        )
+    }
+
+    /// The findings of the reading (the clocks' disagreement, as [`read_bag_imu`] gives
+    /// them), once the end is reached; none before.
+    pub fn findings(&self) -> Vec<Finding> {
+        self.end.as_ref().map_or_else(Vec::new, |e| {
+            e.report(
+                self.kind,
+                self.topics.clone(),
+                self.topic.clone(),
+                self.time,
+            )
+            .1
+        })
+    }
+
+    /// Samples decoded and not yet handed to the caller, now.
+    pub fn buffered(&self) -> usize {
+        self.buffered.now.load(Ordering::SeqCst)
+    }
+
+    /// The most samples ever decoded and not yet handed to the caller: at most three
+    /// blocks ([`BAG_BLOCK_SAMPLES`]) whatever the length of the bag.
+    pub fn buffered_peak(&self) -> usize {
+        self.buffered.peak.load(Ordering::SeqCst)
+    }
+}
+
+/// The reading thread of a [`BagStream`]: decodes the messages of `topic`, sends them in
+/// blocks, then the end (or the first error); stops when the receiver hangs up.
+fn produce(
+    path: &Path,
+    kind: BagKind,
+    topic: &str,
+    wire: cdr::Wire,
+    time: BagTime,
+    buffered: &Buffered,
+    tx: &SyncSender<Result<Piece, ReadError>>,
+) {
+    let mut acc = Samples::default();
+    let mut first = 0usize;
+    let mut hung_up = false;
+    let r = for_each_message(path, kind, &mut |t, i, log_ns, data| {
+        if t.name != topic {
+            return Ok(());
+        }
+        let m = cdr::decode_imu(data, wire).map_err(|e| bag_err(path, at_message(topic, i), e))?;
+        acc.push(path, topic, i, &m, log_ns, time)?;
+        let k = acc.t.len() - 1;
+        check_sample(i as usize, &acc.accel[k], &acc.gyro[k])
+            .map_err(|cause| bag_err(path, format!("topic '{topic}', "), cause.to_string()))?;
+        let now = buffered.now.fetch_add(1, Ordering::SeqCst) + 1;
+        buffered.peak.fetch_max(now, Ordering::SeqCst);
+        if acc.t.len() >= BAG_BLOCK_SAMPLES {
+            let b = acc.take_block(&mut first);
+            if tx.send(Ok(Piece::Block(b))).is_err() {
+                hung_up = true;
+                return Err(bag_err(path, String::new(), "the reader hung up"));
+            }
+        }
+        Ok(())
+    });
+    if hung_up {
+        return;
+    }
+    let last = match r {
+        Err(e) => Err(e),
+        Ok(_) => {
+            let b = acc.take_block(&mut first);
+            if !b.is_empty() && tx.send(Ok(Piece::Block(b))).is_err() {
+                return;
+            }
+            Ok(Piece::End(acc.end()))
+        }
+    };
+    let _ = tx.send(last);
+}
+
+/// The checks [`ImuLog::new`] makes of the values of sample `index` (finite, within
+/// [`footmark_core::imu::ACCEL_LIMIT`] and [`footmark_core::imu::GYRO_LIMIT`]), with its
+/// errors.
+fn check_sample(
+    index: usize,
+    accel: &Vector3<f64>,
+    gyro: &Vector3<f64>,
+) -> Result<(), footmark_core::ImuError> {
+    use footmark_core::imu::{ACCEL_LIMIT, GYRO_LIMIT};
+    use footmark_core::ImuError;
+    for (v, channel) in [(accel, "accel"), (gyro, "gyro")] {
+        if let Some(&value) = v.iter().find(|c| !c.is_finite()) {
+            return Err(ImuError::NonFinite {
+                index,
+                channel,
+                value,
+            });
+        }
+    }
+    for (v, channel, unit, limit) in [
+        (accel, "accel", "m/s^2", ACCEL_LIMIT),
+        (gyro, "gyro", "rad/s", GYRO_LIMIT),
+    ] {
+        if let Some(&value) = v.iter().find(|c| c.abs() > limit) {
+            return Err(ImuError::Impossible {
+                index,
+                channel,
+                value,
+                unit,
+                limit,
+            });
+        }
+    }
+    Ok(())
 }
 
 /// The samples of one Imu topic read so far.
@@ -454,6 +811,8 @@ struct Samples {
     t: Vec<f64>,
     accel: Vec<Vector3<f64>>,
     gyro: Vec<Vector3<f64>>,
+    /// Messages read (the samples may have been handed on in blocks).
+    n: u64,
     /// The whole second of the first message on the clock read.
     origin: Option<i64>,
     frame_id: Option<String>,
@@ -477,7 +836,7 @@ impl Samples {
         let stamp_ns = m.sec as i128 * 1_000_000_000 + m.nsec as i128;
         let log = log_ns as i128;
         let offset = log - stamp_ns;
-        if self.t.is_empty() {
+        if self.n == 0 {
             self.offset_min = offset;
             self.offset_max = offset;
         }
@@ -516,6 +875,7 @@ impl Samples {
             }
         }
         self.prev_ns = Some(ns);
+        self.n += 1;
         let sec = ns.div_euclid(1_000_000_000) as i64;
         let nsec = ns.rem_euclid(1_000_000_000) as u32;
         let origin = *self.origin.get_or_insert(sec);
@@ -524,6 +884,30 @@ impl Samples {
         self.accel.push(Vector3::from(m.accel));
         self.gyro.push(Vector3::from(m.gyro));
         Ok(())
+    }
+
+    /// The samples held, as a block starting at sample `*first` (advanced past them).
+    fn take_block(&mut self, first: &mut usize) -> crate::SampleBlock {
+        let b = crate::SampleBlock {
+            first_index: *first,
+            t: std::mem::take(&mut self.t),
+            accel: std::mem::take(&mut self.accel),
+            gyro: std::mem::take(&mut self.gyro),
+            truth: Vec::new(),
+        };
+        *first += b.len();
+        b
+    }
+
+    /// What is known at the end.
+    fn end(&self) -> End {
+        End {
+            n: self.n,
+            frame_id: self.frame_id.clone().unwrap_or_default(),
+            origin: self.origin.unwrap_or(0),
+            offset_min: self.offset_min,
+            offset_max: self.offset_max,
+        }
     }
 }
 

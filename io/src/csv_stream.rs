@@ -116,8 +116,8 @@ fn read_line_any<R: BufRead>(
     }
 }
 
-/// A CSV of IMU samples read piece by piece (see the module documentation).
-pub struct CsvStream<R> {
+/// A CSV of IMU samples read piece by piece: the text behind a [`CsvStream`].
+struct TextStream<R> {
     path: PathBuf,
     reader: R,
     header: Header,
@@ -134,16 +134,8 @@ pub struct CsvStream<R> {
     eof: bool,
 }
 
-impl CsvStream<BufReader<std::fs::File>> {
-    /// Opens `path` and parses its header. A vendor's export ([`super::Layout`]) is
-    /// refused ([`ReadError::VendorLayout`]): [`super::read_csv`] reads it whole.
-    pub fn open(path: &Path, opts: &CsvOptions) -> Result<Self, ReadError> {
-        if let Some(kind) = super::bag_kind(path) {
-            return Err(ReadError::VendorLayout {
-                path: path.to_path_buf(),
-                layout: kind.name(),
-            });
-        }
+impl TextStream<BufReader<std::fs::File>> {
+    fn open(path: &Path, opts: &CsvOptions) -> Result<Self, ReadError> {
         if is_cr_only(path)? {
             return Err(ReadError::BareCr {
                 path: path.to_path_buf(),
@@ -163,10 +155,8 @@ impl CsvStream<BufReader<std::fs::File>> {
     }
 }
 
-impl<R: BufRead> CsvStream<R> {
-    /// A stream over `reader`, named `path` in errors (`-` or `<stdin>` for standard
-    /// input); reads up to and including the header line.
-    pub fn new(path: &Path, mut reader: R, opts: &CsvOptions) -> Result<Self, ReadError> {
+impl<R: BufRead> TextStream<R> {
+    fn new(path: &Path, mut reader: R, opts: &CsvOptions) -> Result<Self, ReadError> {
         super::csv_imu::check_rate_option(path, opts)?;
         let mut bytes = Vec::new();
         let mut line = 0u64;
@@ -406,6 +396,36 @@ impl<R: BufRead> CsvStream<R> {
     }
 }
 
+/// IMU samples read piece by piece, in constant memory (see the module documentation):
+/// the rows of a CSV, or the Imu messages of a ROS bag ([`crate::BagStream`]).
+pub struct CsvStream<R> {
+    src: Src<R>,
+}
+
+/// What a [`CsvStream`] reads.
+enum Src<R> {
+    Text(TextStream<R>),
+    Bag(Box<crate::BagStream>),
+}
+
+impl CsvStream<BufReader<std::fs::File>> {
+    /// Opens `path` and parses its header. A ROS bag ([`crate::bag_kind`]) is streamed
+    /// message by message ([`crate::BagStream`], its topic and clock from `opts.topic` and
+    /// `opts.bag_time`). A vendor's export ([`super::Layout`]) is refused
+    /// ([`ReadError::VendorLayout`]): [`super::read_csv`] reads it whole.
+    pub fn open(path: &Path, opts: &CsvOptions) -> Result<Self, ReadError> {
+        if super::bag_kind(path).is_some() {
+            let b = crate::BagStream::open(path, opts.topic.as_deref(), opts.bag_time)?;
+            return Ok(Self {
+                src: Src::Bag(Box::new(b)),
+            });
+        }
+        Ok(Self {
+            src: Src::Text(TextStream::open(path, opts)?),
+        })
+    }
+}
+
 impl CsvStream<BufReader<Box<dyn Read + Send>>> {
     /// A stream over any reader (standard input: `Box::new(std::io::stdin())`), with a
     /// small buffer so that lines are parsed as they arrive.
@@ -415,6 +435,107 @@ impl CsvStream<BufReader<Box<dyn Read + Send>>> {
         opts: &CsvOptions,
     ) -> Result<Self, ReadError> {
         Self::new(path, BufReader::with_capacity(1 << 16, reader), opts)
+    }
+}
+
+impl<R: BufRead> CsvStream<R> {
+    /// A CSV stream over `reader`, named `path` in errors (`-` or `<stdin>` for standard
+    /// input); reads up to and including the header line.
+    pub fn new(path: &Path, reader: R, opts: &CsvOptions) -> Result<Self, ReadError> {
+        Ok(Self {
+            src: Src::Text(TextStream::new(path, reader, opts)?),
+        })
+    }
+
+    /// The file's name as errors give it.
+    pub fn path(&self) -> &Path {
+        match &self.src {
+            Src::Text(s) => s.path(),
+            Src::Bag(b) => b.path(),
+        }
+    }
+
+    /// True when the file has truth positions (px, py, pz); never for a bag.
+    pub fn has_truth(&self) -> bool {
+        match &self.src {
+            Src::Text(s) => s.has_truth(),
+            Src::Bag(_) => false,
+        }
+    }
+
+    /// Samples returned so far.
+    pub fn samples(&self) -> usize {
+        match &self.src {
+            Src::Text(s) => s.samples(),
+            Src::Bag(b) => b.samples(),
+        }
+    }
+
+    /// The next block of about `bytes` bytes of text (do not mix with
+    /// [`CsvStream::next_line`] on one stream) (whole lines; parsed on rayon's
+    /// threads in pieces of 256 KiB), or `None` at the end of the input. A block may hold
+    /// no sample (comment lines only). The first defect in file order is reported, as
+    /// [`super::read_csv`] reports it. After the end, call [`CsvStream::finish`]. A bag's
+    /// blocks are of [`crate::BAG_BLOCK_SAMPLES`] samples, whatever `bytes`.
+    pub fn next_block(&mut self, bytes: usize) -> Result<Option<SampleBlock>, ReadError> {
+        match &mut self.src {
+            Src::Text(s) => s.next_block(bytes),
+            Src::Bag(b) => b.next_block(),
+        }
+    }
+
+    /// The next sample, read line by line (comment and blank lines skipped), or `None`
+    /// at the end of the input: for a live sensor stream, where a block would wait for
+    /// more lines than have been written. A bag gives its blocks
+    /// ([`CsvStream::next_block`]).
+    pub fn next_line(&mut self) -> Result<Option<SampleBlock>, ReadError> {
+        match &mut self.src {
+            Src::Text(s) => s.next_line(),
+            Src::Bag(b) => b.next_block(),
+        }
+    }
+
+    /// Checks the end of the input as [`super::read_csv`] checks a whole file: no data
+    /// row is [`ReadError::Empty`], a single one too few samples.
+    pub fn finish(&self) -> Result<(), ReadError> {
+        match &self.src {
+            Src::Text(s) => s.finish(),
+            Src::Bag(b) => b.finish(),
+        }
+    }
+
+    /// The findings of the reading once the end is reached (a bag's clocks that
+    /// disagree: [`crate::read_bag_imu`]'s findings); none for a CSV.
+    pub fn findings(&self) -> Vec<footmark_core::imu::Finding> {
+        match &self.src {
+            Src::Text(_) => Vec::new(),
+            Src::Bag(b) => b.findings(),
+        }
+    }
+
+    /// What was read of a bag ([`crate::BagStream::report`]), once its end is reached.
+    pub fn bag_report(&self) -> Option<crate::BagReport> {
+        match &self.src {
+            Src::Text(_) => None,
+            Src::Bag(b) => b.report(),
+        }
+    }
+
+    /// A bag's time origin ([`crate::BagStream::time_origin_s`]); `None` for a CSV.
+    pub fn time_origin_s(&self) -> Option<i64> {
+        match &self.src {
+            Src::Text(_) => None,
+            Src::Bag(b) => Some(b.time_origin_s()),
+        }
+    }
+
+    /// The most samples decoded ahead of the caller (a bag: at most three blocks of
+    /// [`crate::BAG_BLOCK_SAMPLES`]); 0 for a CSV, whose rows are parsed when asked for.
+    pub fn buffered_peak(&self) -> usize {
+        match &self.src {
+            Src::Text(_) => 0,
+            Src::Bag(b) => b.buffered_peak(),
+        }
     }
 }
 

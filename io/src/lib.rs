@@ -19,8 +19,9 @@ mod traj_stream;
 mod vendor;
 
 pub use bag::{
-    bag_kind, bag_seconds, bag_topics, read_bag_imu, write_imu_mcap, BagKind, BagReport, BagTime,
-    PoseMcap, TopicInfo, CLOCK_SPREAD_S, POSE_FRAME, POSE_TOPIC,
+    bag_kind, bag_seconds, bag_topics, imu_time_origin, read_bag_imu, write_imu_mcap, BagKind,
+    BagReport, BagStream, BagTime, PoseMcap, TopicInfo, BAG_BLOCK_SAMPLES, CLOCK_SPREAD_S,
+    POSE_FRAME, POSE_TOPIC,
 };
 pub use csv_imu::{parse_csv_bytes, read_csv, AccelUnit, CsvOptions, GyroUnit, TimeUnit};
 pub use csv_stream::{is_cr_only, CsvStream, SampleBlock, MAX_LINE_BYTES};
@@ -36,7 +37,9 @@ pub use traj_out::{
     write_trajectory, write_trajectory_csv, write_trajectory_streamed, write_trajectory_tum,
     TrajectoryFormat,
 };
-pub use traj_stream::{write_trajectory_blocks, StateBlock, TrajectoryLines};
+pub use traj_stream::{
+    write_trajectory_blocks, write_trajectory_blocks_at, StateBlock, TrajectoryLines,
+};
 pub use vendor::{detect as detect_layout, layout_of, Convention, Layout};
 
 use footmark_core::ImuLog;

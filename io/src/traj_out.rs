@@ -73,7 +73,7 @@ where
     std::thread::scope(|scope| {
         let writer = scope.spawn(move || {
             write_atomic(path, |w| {
-                let mut out = TrajSink::new(w, format)?;
+                let mut out = TrajSink::new(w, format, 0)?;
                 let mut done = 0;
                 for states in rx {
                     let end = done + states.len();
@@ -151,10 +151,15 @@ pub(super) enum TrajSink<'a> {
 }
 
 impl<'a> TrajSink<'a> {
-    /// Starts the trajectory (a header line, or the MCAP header, schema and channel).
-    pub(super) fn new(w: &'a mut dyn Write, format: TrajectoryFormat) -> std::io::Result<Self> {
+    /// Starts the trajectory (a header line, or the MCAP header, schema and channel; its
+    /// stamps `origin_s` whole seconds after the times).
+    pub(super) fn new(
+        w: &'a mut dyn Write,
+        format: TrajectoryFormat,
+        origin_s: i64,
+    ) -> std::io::Result<Self> {
         match format {
-            TrajectoryFormat::Mcap => Ok(Self::Mcap(Box::new(crate::PoseMcap::new(w, 0)?))),
+            TrajectoryFormat::Mcap => Ok(Self::Mcap(Box::new(crate::PoseMcap::new(w, origin_s)?))),
             f => {
                 write_header(w, f)?;
                 Ok(Self::Text(w, f))
@@ -188,7 +193,7 @@ impl<'a> TrajSink<'a> {
 fn write_as(path: &Path, format: TrajectoryFormat, traj: &Trajectory) -> std::io::Result<()> {
     let n = traj.t.len().min(traj.states.len());
     write_atomic(path, |w| {
-        let mut out = TrajSink::new(w, format)?;
+        let mut out = TrajSink::new(w, format, 0)?;
         out.block(&traj.t[..n], &traj.states[..n])?;
         out.finish()
     })

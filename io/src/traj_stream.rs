@@ -55,6 +55,24 @@ where
     E: From<std::io::Error>,
     P: FnOnce(&mut dyn FnMut(StateBlock) -> std::io::Result<()>) -> Result<T, E>,
 {
+    write_trajectory_blocks_at(path, None, produce)
+}
+
+/// [`write_trajectory_blocks`] with the clock of the input: an MCAP trajectory's
+/// `header.stamp`s are `origin_s` whole seconds (since 1970) plus each state's time, to
+/// the nearest nanosecond, so that the trajectory lines up with the bag it was computed
+/// from ([`crate::imu_time_origin`]); `None` (or a CSV/TUM file, whose rows keep the
+/// run's times): the times as they are.
+pub fn write_trajectory_blocks_at<T, E, P>(
+    path: &Path,
+    origin_s: Option<i64>,
+    produce: P,
+) -> Result<(T, usize), E>
+where
+    E: From<std::io::Error>,
+    P: FnOnce(&mut dyn FnMut(StateBlock) -> std::io::Result<()>) -> Result<T, E>,
+{
+    let origin_s = origin_s.unwrap_or(0);
     let format = TrajectoryFormat::from_path(path);
     let (tx, rx) = std::sync::mpsc::sync_channel::<StateBlock>(2);
     let failed = std::sync::atomic::AtomicBool::new(false);
@@ -63,7 +81,7 @@ where
         let writer = scope.spawn(move || {
             let mut rows = 0usize;
             write_atomic(path, |w| {
-                let mut out = TrajSink::new(w, format)?;
+                let mut out = TrajSink::new(w, format, origin_s)?;
                 for b in rx {
                     out.block(&b.t, &b.states)?;
                     rows += b.len();

@@ -6,163 +6,14 @@
 use footmark_core::imu::FindingKind;
 use footmark_core::ImuLog;
 use footmark_io::{
-    bag_seconds, bag_topics, read_bag_imu, read_imu_checked, BagTime, CsvOptions, Layout, ReadError,
+    bag_seconds, bag_topics, read_bag_imu, read_imu_checked, BagTime, CsvOptions, CsvStream,
+    Layout, ReadError, BAG_BLOCK_SAMPLES,
 };
+mod bag_writers;
+use bag_writers::*;
+use std::fs::File;
+use std::io::BufReader;
 use std::path::{Path, PathBuf};
-
-/// One Imu message: stamp (s, ns), log time \[ns\], frame, specific force, angular rate.
-#[derive(Clone)]
-struct Imu {
-    sec: i32,
-    nsec: u32,
-    log_ns: u64,
-    accel: [f64; 3],
-    gyro: [f64; 3],
-}
-
-/// `sensor_msgs/msg/Imu` in little-endian CDR, frame `imu_link` (8 bytes + NUL: the
-/// doubles after it need 4 bytes of padding).
-fn imu_cdr(m: &Imu) -> Vec<u8> {
-    let mut b = vec![0u8, 1, 0, 0];
-    b.extend_from_slice(&m.sec.to_le_bytes());
-    b.extend_from_slice(&m.nsec.to_le_bytes());
-    let frame = b"imu_link\0";
-    b.extend_from_slice(&(frame.len() as u32).to_le_bytes());
-    b.extend_from_slice(frame);
-    while (b.len() - 4) % 8 != 0 {
-        b.push(0);
-    }
-    let mut d = |v: f64| b.extend_from_slice(&v.to_le_bytes());
-    for v in [0.0, 0.0, 0.0, 1.0] {
-        d(v);
-    }
-    d(-1.0);
-    for _ in 0..8 {
-        d(0.0);
-    }
-    for v in m.gyro {
-        d(v);
-    }
-    for _ in 0..9 {
-        d(0.01);
-    }
-    for v in m.accel {
-        d(v);
-    }
-    for _ in 0..9 {
-        d(0.02);
-    }
-    b
-}
-
-const IMU_MSG: &str = "std_msgs/Header header\ngeometry_msgs/Quaternion orientation\nfloat64[9] orientation_covariance\ngeometry_msgs/Vector3 angular_velocity\nfloat64[9] angular_velocity_covariance\ngeometry_msgs/Vector3 linear_acceleration\nfloat64[9] linear_acceleration_covariance\n";
-
-/// A topic to write: name, type, schema encoding, message encoding, messages.
-struct Topic<'a> {
-    name: &'a str,
-    type_name: &'a str,
-    schema_encoding: &'a str,
-    message_encoding: &'a str,
-    messages: Vec<Vec<u8>>,
-    log_ns: Vec<u64>,
-}
-
-impl<'a> Topic<'a> {
-    fn imu(name: &'a str, msgs: &[Imu]) -> Self {
-        Self {
-            name,
-            type_name: "sensor_msgs/msg/Imu",
-            schema_encoding: "ros2msg",
-            message_encoding: "cdr",
-            messages: msgs.iter().map(imu_cdr).collect(),
-            log_ns: msgs.iter().map(|m| m.log_ns).collect(),
-        }
-    }
-}
-
-/// Writes the `topics` as an MCAP file (messages interleaved in turn, chunks of
-/// `chunk` bytes, `compression`).
-fn write_mcap(
-    path: &Path,
-    topics: &[Topic],
-    chunk: u64,
-    compression: Option<mcap::Compression>,
-) -> PathBuf {
-    let f = std::io::BufWriter::new(std::fs::File::create(path).unwrap());
-    let mut w = mcap::WriteOptions::new()
-        .profile("ros2")
-        .chunk_size(Some(chunk))
-        .compression(compression)
-        .create(f)
-        .unwrap();
-    let mut ids = Vec::new();
-    for t in topics {
-        let s = w
-            .add_schema(t.type_name, t.schema_encoding, IMU_MSG.as_bytes())
-            .unwrap();
-        let c = w
-            .add_channel(s, t.name, t.message_encoding, &Default::default())
-            .unwrap();
-        ids.push(c);
-    }
-    let most = topics.iter().map(|t| t.messages.len()).max().unwrap_or(0);
-    for i in 0..most {
-        for (t, &c) in topics.iter().zip(&ids) {
-            if let Some(m) = t.messages.get(i) {
-                let h = mcap::records::MessageHeader {
-                    channel_id: c,
-                    sequence: i as u32,
-                    log_time: t.log_ns[i],
-                    publish_time: t.log_ns[i],
-                };
-                w.write_to_known_channel(&h, m).unwrap();
-            }
-        }
-    }
-    w.finish().unwrap();
-    drop(w);
-    path.to_path_buf()
-}
-
-/// The first shared Vicon trial's samples as Imu messages stamped from
-/// 1 700 000 000 s (log time 2 ms later), and the CSV of the same samples (times as
-/// footmark computes them from the stamps).
-fn vicon_messages() -> (Vec<Imu>, String) {
-    let trials = footmark_testdata::pyshoe_vicon_trials().expect("shared data");
-    let trial = footmark_io::read_pyshoe_mat(&trials[0]).unwrap();
-    let log = trial.log;
-    let origin: i64 = 1_700_000_000;
-    let mut msgs = Vec::new();
-    let mut csv = String::from("t,ax,ay,az,gx,gy,gz\n");
-    for i in 0..log.len() {
-        let ns = (log.t()[i] * 1e9).round() as i64;
-        let (sec, nsec) = (
-            origin + ns.div_euclid(1_000_000_000),
-            ns.rem_euclid(1_000_000_000),
-        );
-        let a = log.accel()[i];
-        let g = log.gyro()[i];
-        msgs.push(Imu {
-            sec: sec as i32,
-            nsec: nsec as u32,
-            log_ns: (sec * 1_000_000_000 + nsec + 2_000_000) as u64,
-            accel: [a.x, a.y, a.z],
-            gyro: [g.x, g.y, g.z],
-        });
-        let t0 = (origin + (log.t()[0] * 1e9).round() as i64 / 1_000_000_000) as i64;
-        csv += &format!(
-            "{},{},{},{},{},{},{}\n",
-            bag_seconds(sec, nsec as u32, t0),
-            a.x,
-            a.y,
-            a.z,
-            g.x,
-            g.y,
-            g.z
-        );
-    }
-    (msgs, csv)
-}
 
 /// The same samples, bit for bit.
 fn assert_same(a: &ImuLog, b: &ImuLog) {
@@ -202,6 +53,37 @@ fn opts(topic: Option<&str>, time: BagTime) -> CsvOptions {
     }
 }
 
+/// The samples of the bag at `p` streamed ([`CsvStream::open`]) block by block, as a log,
+/// with the stream at its end (`finish` checked; blocks numbered in order).
+fn streamed(p: &Path, o: &CsvOptions) -> Result<(ImuLog, CsvStream<BufReader<File>>), ReadError> {
+    let mut s = CsvStream::open(p, o)?;
+    let (mut t, mut a, mut g) = (Vec::new(), Vec::new(), Vec::new());
+    while let Some(b) = s.next_block(1 << 20)? {
+        assert_eq!(b.first_index, t.len());
+        assert!(b.len() <= BAG_BLOCK_SAMPLES);
+        assert!(b.truth.is_empty());
+        t.extend(b.t);
+        a.extend(b.accel);
+        g.extend(b.gyro);
+    }
+    assert_eq!(s.next_block(1 << 20)?, None);
+    s.finish()?;
+    assert_eq!(s.samples(), t.len());
+    assert!(!s.has_truth());
+    Ok((ImuLog::new(t, a, g, None).unwrap(), s))
+}
+
+/// The bag at `p` streamed gives `want` bit for bit, with the whole reader's report and
+/// findings, holding at most three blocks.
+fn assert_streams_as(p: &Path, o: &CsvOptions, want: &ImuLog) {
+    let (log, s) = streamed(p, o).unwrap();
+    assert_same(&log, want);
+    let (_, report, findings) = read_bag_imu(p, o.topic.as_deref(), o.bag_time).unwrap();
+    assert_eq!(s.bag_report(), Some(report));
+    assert_eq!(s.findings(), findings);
+    assert!(s.buffered_peak() <= 3 * BAG_BLOCK_SAMPLES);
+}
+
 #[test]
 fn a_vicon_trial_as_an_mcap_bag_reads_as_the_csv_of_its_samples() {
     let (msgs, csv) = vicon_messages();
@@ -227,6 +109,7 @@ fn a_vicon_trial_as_an_mcap_bag_reads_as_the_csv_of_its_samples() {
         let (log, findings) = read_imu_checked(&p, &CsvOptions::default(), true).unwrap();
         assert!(findings.is_empty(), "{findings:?}");
         assert_same(&log, &want);
+        assert_streams_as(&p, &CsvOptions::default(), &want);
         let (_, report, _) = read_bag_imu(&p, None, BagTime::Stamp).unwrap();
         assert_eq!(report.topic, "/imu/data");
         assert_eq!(report.frame_id, "imu_link");
@@ -250,6 +133,7 @@ fn the_log_clock_and_its_disagreement_with_the_stamps() {
     );
     let (by_log, _, f) = read_bag_imu(&p, None, BagTime::Log).unwrap();
     assert!(f.is_empty());
+    assert_streams_as(&p, &opts(None, BagTime::Log), &by_log);
     // log times 1 ms after the stamps: the same samples 1 ms later
     assert_eq!(by_log.t()[0], 0.001);
     assert_eq!(by_log.t()[299], bag_seconds(2, 991_000_000, 0));
@@ -262,7 +146,9 @@ fn the_log_clock_and_its_disagreement_with_the_stamps() {
         4096,
         None,
     );
-    let (_, report, f) = read_bag_imu(&p, None, BagTime::Stamp).unwrap();
+    let (whole, report, f) = read_bag_imu(&p, None, BagTime::Stamp).unwrap();
+    // streamed: the same samples, report and warning (given at the end)
+    assert_streams_as(&p, &opts(None, BagTime::Stamp), &whole);
     assert_eq!(report.log_minus_stamp_s, [0.001, 0.251]);
     assert_eq!(f.len(), 1);
     assert_eq!(f[0].kind, FindingKind::Clock);
@@ -363,13 +249,20 @@ fn topics_are_listed_and_the_imu_topic_chosen() {
     );
 }
 
-/// The error of reading the bag at `p` with the default options.
+/// The error of reading the bag at `p` with the default options: the same whole
+/// ([`read_imu_checked`]) and streamed ([`CsvStream`]).
 fn err(p: &Path) -> String {
-    match read_imu_checked(p, &CsvOptions::default(), false) {
+    let batch = match read_imu_checked(p, &CsvOptions::default(), false) {
         Err(e @ ReadError::Bag { .. }) => e.to_string(),
         Err(e) => panic!("not a bag error: {e:?}"),
         Ok(_) => panic!("{} read", p.display()),
+    };
+    match streamed(p, &CsvOptions::default()) {
+        Err(e @ ReadError::Bag { .. }) => assert_eq!(e.to_string(), batch, "streamed"),
+        Err(e) => panic!("streamed: not a bag error: {e:?}"),
+        Ok(_) => panic!("{} streamed", p.display()),
     }
+    batch
 }
 
 #[test]
@@ -487,6 +380,100 @@ fn malformed_bags_are_named_by_file_topic_and_message() {
     );
 }
 
+/// `n` samples at 1 kHz from 1 700 000 000 s, slowly turning (log time = stamp).
+fn long(n: usize) -> Vec<Imu> {
+    (0..n)
+        .map(|i| {
+            let ns = i as u64 * 1_000_000;
+            let x = (i as f64 * 1e-3).sin();
+            Imu {
+                sec: 1_700_000_000 + (ns / 1_000_000_000) as i32,
+                nsec: (ns % 1_000_000_000) as u32,
+                log_ns: 1_700_000_000_000_000_000 + ns,
+                accel: [0.1 * x, -0.2, 9.81],
+                gyro: [0.01 * x, 0.0, 0.002],
+            }
+        })
+        .collect()
+}
+
+#[test]
+fn a_long_bag_streams_in_constant_memory() {
+    // 120 000 samples (about 29 blocks) as MCAP, ROS 1 and SQLite bags: the stream holds
+    // at most three blocks whatever the length (the whole reader holds all of them)
+    let n = 120_000;
+    let msgs = long(n);
+    let dir = tempfile::tempdir().unwrap();
+    let bags = [
+        write_mcap(
+            &dir.path().join("long.mcap"),
+            &[Topic::imu("/imu/data", &msgs)],
+            1 << 20,
+            Some(mcap::Compression::Zstd),
+        ),
+        write_ros1(&dir.path().join("long.bag"), &msgs, "sensor_msgs/Imu", 2000),
+        write_sqlite_folder(&dir.path().join("long_sqlite"), &msgs),
+    ];
+    for p in &bags {
+        let mut s = CsvStream::open(p, &CsvOptions::default()).unwrap();
+        let first = s.next_block(1 << 20).unwrap().unwrap();
+        assert_eq!(first.len(), BAG_BLOCK_SAMPLES);
+        // give the reading thread every chance to run ahead of a slow consumer
+        std::thread::sleep(std::time::Duration::from_millis(300));
+        let mut count = first.len();
+        let mut last_t = *first.t.last().unwrap();
+        while let Some(b) = s.next_block(1 << 20).unwrap() {
+            assert_eq!(b.first_index, count);
+            assert!(b.t[0] > last_t);
+            last_t = *b.t.last().unwrap();
+            count += b.len();
+        }
+        s.finish().unwrap();
+        assert_eq!(count, n, "{}", p.display());
+        assert_eq!(last_t, bag_seconds(119, 999_000_000, 0));
+        let peak = s.buffered_peak();
+        assert!(
+            (BAG_BLOCK_SAMPLES..=3 * BAG_BLOCK_SAMPLES).contains(&peak),
+            "{}: {peak} samples held at most",
+            p.display()
+        );
+        assert!(peak * 10 < n);
+    }
+}
+
+#[test]
+fn a_stream_dropped_early_stops_its_reader() {
+    // the consumer gives up after one block: the reading thread stops at its next block
+    // (the receiver gone) instead of decoding the rest; nothing hangs or panics
+    let dir = tempfile::tempdir().unwrap();
+    let p = write_mcap(
+        &dir.path().join("drop.mcap"),
+        &[Topic::imu("/imu/data", &long(40_000))],
+        1 << 20,
+        None,
+    );
+    for _ in 0..3 {
+        let mut s = CsvStream::open(&p, &CsvOptions::default()).unwrap();
+        assert_eq!(s.next_block(1).unwrap().unwrap().len(), BAG_BLOCK_SAMPLES);
+        assert!(s.bag_report().is_none());
+        drop(s);
+    }
+    // a topic of one message: too few, as the whole reader says
+    let one = write_mcap(
+        &dir.path().join("one.mcap"),
+        &[Topic::imu("/imu", &still(1))],
+        4096,
+        None,
+    );
+    assert_eq!(
+        err(&one),
+        format!(
+            "{}: topic '/imu', at least 2 samples are needed, found 1",
+            one.display()
+        )
+    );
+}
+
 #[test]
 fn the_trajectory_bag_round_trips() {
     use footmark_core::{NavState, Trajectory};
@@ -522,120 +509,6 @@ fn the_trajectory_bag_round_trips() {
     }
 }
 
-/// A ROS 1 record: header fields, then data.
-fn ros1_record(out: &mut Vec<u8>, fields: &[(&str, &[u8])], data: &[u8]) {
-    let mut h = Vec::new();
-    for (k, v) in fields {
-        h.extend_from_slice(&((k.len() + 1 + v.len()) as u32).to_le_bytes());
-        h.extend_from_slice(k.as_bytes());
-        h.push(b'=');
-        h.extend_from_slice(v);
-    }
-    out.extend_from_slice(&(h.len() as u32).to_le_bytes());
-    out.extend_from_slice(&h);
-    out.extend_from_slice(&(data.len() as u32).to_le_bytes());
-    out.extend_from_slice(data);
-}
-
-/// `sensor_msgs/Imu` in ROS 1 serialization (packed, little-endian, `seq` first).
-fn imu_ros1(m: &Imu, seq: u32) -> Vec<u8> {
-    let mut b = Vec::new();
-    b.extend_from_slice(&seq.to_le_bytes());
-    b.extend_from_slice(&(m.sec as u32).to_le_bytes());
-    b.extend_from_slice(&m.nsec.to_le_bytes());
-    b.extend_from_slice(&8u32.to_le_bytes());
-    b.extend_from_slice(b"imu_link");
-    let mut d = |v: f64| b.extend_from_slice(&v.to_le_bytes());
-    for v in [0.0, 0.0, 0.0, 1.0] {
-        d(v);
-    }
-    for _ in 0..9 {
-        d(-1.0);
-    }
-    for v in m.gyro {
-        d(v);
-    }
-    for _ in 0..9 {
-        d(0.0);
-    }
-    for v in m.accel {
-        d(v);
-    }
-    for _ in 0..9 {
-        d(0.0);
-    }
-    b
-}
-
-/// A ROS 1 bag of `msgs` on `/imu` (type `ty`), in uncompressed chunks of `per_chunk`
-/// messages, each chunk with its connection record (as rosbag writes it).
-fn write_ros1(path: &Path, msgs: &[Imu], ty: &str, per_chunk: usize) -> PathBuf {
-    let mut out = b"#ROSBAG V2.0\n".to_vec();
-    ros1_record(
-        &mut out,
-        &[
-            ("op", &[0x03]),
-            ("index_pos", &0u64.to_le_bytes()),
-            ("conn_count", &1u32.to_le_bytes()),
-            ("chunk_count", &1u32.to_le_bytes()),
-        ],
-        &[b' '; 4000],
-    );
-    let conn_header = {
-        let mut c = Vec::new();
-        for (k, v) in [
-            ("topic", "/imu"),
-            ("type", ty),
-            ("md5sum", "6a62c6daae103f4ff57a132d6f95cec2"),
-        ] {
-            c.extend_from_slice(&((k.len() + 1 + v.len()) as u32).to_le_bytes());
-            c.extend_from_slice(k.as_bytes());
-            c.push(b'=');
-            c.extend_from_slice(v.as_bytes());
-        }
-        c
-    };
-    for (k, part) in msgs.chunks(per_chunk.max(1)).enumerate() {
-        let mut chunk = Vec::new();
-        ros1_record(
-            &mut chunk,
-            &[
-                ("op", &[0x07]),
-                ("conn", &0u32.to_le_bytes()),
-                ("topic", b"/imu"),
-            ],
-            &conn_header,
-        );
-        for (j, m) in part.iter().enumerate() {
-            let time = [
-                ((m.log_ns / 1_000_000_000) as u32).to_le_bytes(),
-                ((m.log_ns % 1_000_000_000) as u32).to_le_bytes(),
-            ]
-            .concat();
-            ros1_record(
-                &mut chunk,
-                &[
-                    ("op", &[0x02]),
-                    ("conn", &0u32.to_le_bytes()),
-                    ("time", &time),
-                ],
-                &imu_ros1(m, (k * per_chunk + j) as u32),
-            );
-        }
-        ros1_record(
-            &mut out,
-            &[
-                ("op", &[0x05]),
-                ("compression", b"none"),
-                ("size", &(chunk.len() as u32).to_le_bytes()),
-            ],
-            &chunk,
-        );
-    }
-    std::fs::write(path, &out).unwrap();
-    path.to_path_buf()
-}
-
 #[test]
 fn a_vicon_trial_as_a_ros1_bag_reads_as_the_csv_of_its_samples() {
     let (msgs, csv) = vicon_messages();
@@ -651,6 +524,7 @@ fn a_vicon_trial_as_a_ros1_bag_reads_as_the_csv_of_its_samples() {
     let (log, findings) = read_imu_checked(&p, &CsvOptions::default(), true).unwrap();
     assert!(findings.is_empty(), "{findings:?}");
     assert_same(&log, &want);
+    assert_streams_as(&p, &CsvOptions::default(), &want);
     let (_, report, _) = read_bag_imu(&p, None, BagTime::Stamp).unwrap();
     assert_eq!(report.container, "ROS 1 bag (format 2.0)");
     assert_eq!(report.frame_id, "imu_link");
@@ -731,41 +605,6 @@ fn malformed_ros1_bags_are_named_by_file_topic_and_message() {
     );
 }
 
-/// A rosbag2 folder in SQLite storage (`metadata.yaml` and one `.db3`, the tables as
-/// rosbag2 creates them) holding `msgs` on `/imu/data`.
-fn write_sqlite_folder(dir: &Path, msgs: &[Imu]) -> PathBuf {
-    std::fs::create_dir_all(dir).unwrap();
-    let db = rusqlite::Connection::open(dir.join("bag_0.db3")).unwrap();
-    db.execute_batch(
-        "CREATE TABLE schema(schema_version INTEGER PRIMARY KEY, ros_distro TEXT NOT NULL);
-         INSERT INTO schema VALUES (3, 'humble');
-         CREATE TABLE topics(id INTEGER PRIMARY KEY, name TEXT NOT NULL, type TEXT NOT NULL,
-           serialization_format TEXT NOT NULL, offered_qos_profiles TEXT NOT NULL);
-         CREATE TABLE messages(id INTEGER PRIMARY KEY, topic_id INTEGER NOT NULL,
-           timestamp INTEGER NOT NULL, data BLOB NOT NULL);
-         INSERT INTO topics VALUES (1, '/imu/data', 'sensor_msgs/msg/Imu', 'cdr', '');",
-    )
-    .unwrap();
-    let tx = db.unchecked_transaction().unwrap();
-    {
-        let mut st = tx
-            .prepare("INSERT INTO messages (topic_id, timestamp, data) VALUES (1, ?1, ?2)")
-            .unwrap();
-        for m in msgs {
-            st.execute(rusqlite::params![m.log_ns as i64, imu_cdr(m)])
-                .unwrap();
-        }
-    }
-    tx.commit().unwrap();
-    std::fs::write(
-        dir.join("metadata.yaml"),
-        "rosbag2_bagfile_information:\n  version: 5\n  storage_identifier: sqlite3\n  \
-         relative_file_paths:\n    - bag_0.db3\n  duration:\n    nanoseconds: 0\n",
-    )
-    .unwrap();
-    dir.to_path_buf()
-}
-
 #[test]
 fn a_vicon_trial_as_a_sqlite_bag_folder_reads_as_the_csv_of_its_samples() {
     let (msgs, csv) = vicon_messages();
@@ -784,6 +623,7 @@ fn a_vicon_trial_as_a_sqlite_bag_folder_reads_as_the_csv_of_its_samples() {
         let (log, findings) = read_imu_checked(&p, &CsvOptions::default(), true).unwrap();
         assert!(findings.is_empty(), "{findings:?}");
         assert_same(&log, &want);
+        assert_streams_as(&p, &CsvOptions::default(), &want);
     }
     let (_, report, _) = read_bag_imu(&bag, None, BagTime::Stamp).unwrap();
     assert_eq!(report.container, "ROS 2 bag (SQLite)");
@@ -813,6 +653,7 @@ fn a_vicon_trial_as_a_sqlite_bag_folder_reads_as_the_csv_of_its_samples() {
     .unwrap();
     let (log, _) = read_imu_checked(&mdir, &CsvOptions::default(), true).unwrap();
     assert_same(&log, &want);
+    assert_streams_as(&mdir, &CsvOptions::default(), &want);
     // a malformed message is named by its index across the files
     let mut bad = msgs[half..half + 20].to_vec();
     bad[5].accel[0] = f64::INFINITY;
@@ -828,6 +669,168 @@ fn a_vicon_trial_as_a_sqlite_bag_folder_reads_as_the_csv_of_its_samples() {
             "{}: topic '/imu/data', sample {}: accel is not finite (inf)",
             mdir.display(),
             half + 5
+        )
+    );
+}
+
+/// A `.db3` made by the SQL `script` (the tables as a test wants them).
+fn db3(path: &Path, script: &str) -> PathBuf {
+    let db = rusqlite::Connection::open(path).unwrap();
+    db.execute_batch(script).unwrap();
+    drop(db);
+    path.to_path_buf()
+}
+
+#[test]
+fn corrupt_sqlite_bags_are_named_by_file_and_cause() {
+    let dir = tempfile::tempdir().unwrap();
+    let msgs = still(300);
+    let folder = write_sqlite_folder(&dir.path().join("good"), &msgs);
+    let bytes = std::fs::read(folder.join("bag_0.db3")).unwrap();
+    // truncated: the second half of its pages gone
+    let p = dir.path().join("cut.db3");
+    std::fs::write(&p, &bytes[..bytes.len() / 2]).unwrap();
+    assert_eq!(
+        err(&p),
+        format!(
+            "{}: before the first message: SQLite: the database is truncated or corrupt \
+             (database disk image is malformed)",
+            p.display()
+        )
+    );
+    // garbage in the header
+    let mut g = bytes.clone();
+    g[..16].copy_from_slice(b"garbage garbage!");
+    let p = dir.path().join("garbage.db3");
+    std::fs::write(&p, &g).unwrap();
+    assert_eq!(
+        err(&p),
+        format!(
+            "{}: before the first message: SQLite: not an SQLite database: its header is not \
+             SQLite's (file is not a database)",
+            p.display()
+        )
+    );
+    // the same file in a bag folder: the folder named first, then its storage file
+    let gdir = dir.path().join("garbage_folder");
+    std::fs::create_dir_all(&gdir).unwrap();
+    std::fs::write(gdir.join("bag_0.db3"), &g).unwrap();
+    std::fs::copy(folder.join("metadata.yaml"), gdir.join("metadata.yaml")).unwrap();
+    assert_eq!(
+        err(&gdir),
+        format!(
+            "{}: before the first message: SQLite storage {}: not an SQLite database: its \
+             header is not SQLite's (file is not a database)",
+            gdir.display(),
+            gdir.join("bag_0.db3").display()
+        )
+    );
+    // a messages table without its data column
+    let rosbag2_topics = "CREATE TABLE topics(id INTEGER PRIMARY KEY, name TEXT NOT NULL, \
+         type TEXT NOT NULL, serialization_format TEXT NOT NULL, offered_qos_profiles TEXT);";
+    let p = db3(
+        &dir.path().join("nodata.db3"),
+        &format!(
+            "{rosbag2_topics}
+             CREATE TABLE messages(id INTEGER PRIMARY KEY, topic_id INTEGER, timestamp INTEGER);
+             INSERT INTO topics VALUES (1, '/imu', 'sensor_msgs/msg/Imu', 'cdr', '');
+             INSERT INTO messages VALUES (1, 1, 5);"
+        ),
+    );
+    assert_eq!(
+        err(&p),
+        format!(
+            "{}: before the first message: SQLite: the table 'messages' has no column 'data' \
+             (it has id, topic_id, timestamp; rosbag2 writes topic_id, timestamp, data, id)",
+            p.display()
+        )
+    );
+    // no messages table at all
+    let p = db3(&dir.path().join("notable.db3"), rosbag2_topics);
+    assert_eq!(
+        err(&p),
+        format!(
+            "{}: before the first message: SQLite: no table 'messages' (a rosbag2 SQLite bag \
+             has the tables topics and messages)",
+            p.display()
+        )
+    );
+    // a topic of a type footmark does not read: listed, with its count and rate
+    let mut script = format!(
+        "{rosbag2_topics}
+         CREATE TABLE messages(id INTEGER PRIMARY KEY, topic_id INTEGER, timestamp INTEGER, \
+           data BLOB);
+         INSERT INTO topics VALUES (1, '/odd', 'my_msgs/msg/Odd', 'cdr', '');"
+    );
+    for k in 0..3 {
+        script += &format!(
+            "INSERT INTO messages (topic_id, timestamp, data) VALUES (1, {}, x'00010000');",
+            1_700_000_000_000_000_000u64 + k * 500_000_000
+        );
+    }
+    let p = db3(&dir.path().join("odd.db3"), &script);
+    assert_eq!(
+        err(&p),
+        format!(
+            "{}: no sensor_msgs/Imu topic in the bag (topics: '/odd' (my_msgs/msg/Odd, 3 \
+             messages, 2.0 Hz))",
+            p.display()
+        )
+    );
+    let e = read_imu_checked(&p, &opts(Some("/odd"), BagTime::Stamp), false)
+        .unwrap_err()
+        .to_string();
+    assert_eq!(
+        e,
+        format!(
+            "{}: option --topic: topic '/odd' holds my_msgs/msg/Odd, not sensor_msgs/Imu (Imu \
+             topics: none)",
+            p.display()
+        )
+    );
+    // an Imu topic serialized other than in CDR
+    let p = db3(
+        &dir.path().join("json.db3"),
+        &script.replace("'my_msgs/msg/Odd', 'cdr'", "'sensor_msgs/msg/Imu', 'json'"),
+    );
+    assert_eq!(
+        err(&p),
+        format!(
+            "{}: topic '/odd': schema encoding '', message encoding 'json': footmark reads ROS \
+             2 CDR messages (schema ros2msg or ros2idl, messages cdr) and ROS 1 messages",
+            p.display()
+        )
+    );
+    // a message whose data is not a BLOB: named by topic and message index
+    let mut rows = String::new();
+    for (k, m) in msgs[..10].iter().enumerate() {
+        let hex: String = imu_cdr(m).iter().map(|b| format!("{b:02x}")).collect();
+        let data = if k == 4 {
+            "NULL".to_string()
+        } else {
+            format!("x'{hex}'")
+        };
+        rows += &format!(
+            "INSERT INTO messages (topic_id, timestamp, data) VALUES (1, {}, {data});",
+            m.log_ns
+        );
+    }
+    let p = db3(
+        &dir.path().join("null.db3"),
+        &format!(
+            "{rosbag2_topics}
+             CREATE TABLE messages(id INTEGER PRIMARY KEY, topic_id INTEGER, timestamp INTEGER, \
+               data BLOB);
+             INSERT INTO topics VALUES (1, '/imu', 'sensor_msgs/msg/Imu', 'cdr', '');
+             {rows}"
+        ),
+    );
+    assert_eq!(
+        err(&p),
+        format!(
+            "{}: topic '/imu', message 4: SQLite: the data column holds NULL, not the \
+             message's bytes (a BLOB)",
+            p.display()
         )
     );
 }

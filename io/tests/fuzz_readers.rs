@@ -14,6 +14,8 @@ use std::panic::AssertUnwindSafe;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
+mod bag_writers;
+
 fn budget() -> Duration {
     let s: f64 = std::env::var("FOOTMARK_FUZZ_SECONDS")
         .ok()
@@ -570,4 +572,101 @@ fn fuzz_bag_readers() {
         imu.is_ok() || tr.is_ok()
     });
     assert!(runs >= 50 && accepted > 0 && accepted < runs);
+}
+
+/// The errors of the whole and the streamed IMU readers and of the trajectory reader on
+/// the bag at `p` (named `name`): each names the file first, once; what is read is a
+/// plausible log. True when some reader accepted the bag.
+fn read_bag_everyway(p: &Path, name: &str) -> bool {
+    let imu = footmark_io::read_imu_checked(p, &CsvOptions::default(), false);
+    let streamed = (|| {
+        let mut s = footmark_io::CsvStream::open(p, &CsvOptions::default())?;
+        let mut n = 0;
+        while let Some(b) = s.next_block(1 << 16)? {
+            assert_eq!(b.first_index, n);
+            assert!(
+                b.accel
+                    .iter()
+                    .chain(&b.gyro)
+                    .all(|v| v.iter().all(|x| x.is_finite())),
+                "bag stream: non-finite sample"
+            );
+            n += b.len();
+        }
+        s.finish().map(|()| n)
+    })();
+    let tr = footmark_io::read_trajectory(p, &Default::default());
+    for e in [
+        imu.as_ref().err(),
+        streamed.as_ref().err(),
+        tr.as_ref().err(),
+    ]
+    .into_iter()
+    .flatten()
+    {
+        let msg = e.to_string();
+        assert!(
+            msg.starts_with(&format!("{name}: ")),
+            "error does not name the file: {msg}"
+        );
+        assert!(!msg.contains(&format!("{name}: {name}")), "repeated: {msg}");
+        assert_eq!(msg.matches(name).count(), 1, "the file named twice: {msg}");
+    }
+    if let Ok((log, _)) = &imu {
+        check_log(log, "bag");
+        // the stream reads what the whole reader reads
+        assert_eq!(streamed.as_ref().ok(), Some(&log.len()), "bag stream");
+    }
+    if let Ok(t) = &tr {
+        assert!(
+            t.traj.t.windows(2).all(|w| w[1] > w[0]),
+            "bag trajectory times"
+        );
+    }
+    imu.is_ok() || tr.is_ok()
+}
+
+/// A still recording of `n` samples at 100 Hz from 1 700 000 000 s.
+fn still_messages(n: usize) -> Vec<bag_writers::Imu> {
+    (0..n)
+        .map(|i| {
+            let ns = i as u64 * 10_000_000;
+            bag_writers::Imu {
+                sec: 1_700_000_000 + (ns / 1_000_000_000) as i32,
+                nsec: (ns % 1_000_000_000) as u32,
+                log_ns: 1_700_000_000_000_000_000 + ns + 1_000_000,
+                accel: [0.01 * (i % 3) as f64, -0.02, 9.81],
+                gyro: [0.001, 0.0, -0.001 * (i % 2) as f64],
+            }
+        })
+        .collect()
+}
+
+#[test]
+fn fuzz_ros1_and_sqlite_bag_readers() {
+    // seeds written by the tests' bag writers: a ROS 1 bag in three chunks, and the .db3
+    // of a rosbag2 SQLite folder; each mutated, read whole, streamed and as a trajectory
+    let dir = tempfile::tempdir().unwrap();
+    let msgs = still_messages(240);
+    let ros1 = std::fs::read(bag_writers::write_ros1(
+        &dir.path().join("seed.bag"),
+        &msgs,
+        "sensor_msgs/Imu",
+        80,
+    ))
+    .unwrap();
+    let folder = bag_writers::write_sqlite_folder(&dir.path().join("seed_sqlite"), &msgs[..120]);
+    let db3 = std::fs::read(folder.join("bag_0.db3")).unwrap();
+    for (ext, seed) in [("bag", ros1), ("db3", db3)] {
+        let p = dir.path().join(format!("fuzz.{ext}"));
+        let name = p.display().to_string();
+        let (runs, accepted) = fuzz(ext, &[seed], |b| {
+            std::fs::write(&p, b).unwrap();
+            read_bag_everyway(&p, &name)
+        });
+        assert!(
+            runs >= 50 && accepted < runs,
+            "{ext}: {runs} runs, {accepted} accepted"
+        );
+    }
 }

@@ -200,6 +200,10 @@ pub struct InsRunSummary {
     pub out: String,
     /// `batch`, `streamed` or `live`.
     pub mode: String,
+    /// A ROS bag's time origin: the whole second (since 1970, on the clock read) its
+    /// times count from; an MCAP trajectory's stamps are this plus each state's time.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub time_origin_s: Option<i64>,
     /// Samples.
     pub samples: usize,
     /// Where the zero-velocity flags came from.

@@ -223,6 +223,8 @@ pub struct Plan {
     pub strict: bool,
     /// The unit warnings are errors (`--strict-units`).
     pub strict_units: bool,
+    /// A bag's time origin \[s since 1970\]: an MCAP trajectory is stamped on its clock.
+    pub time_origin_s: Option<i64>,
 }
 
 pub use footmark_study::adaptive::adaptive_params;
@@ -284,6 +286,7 @@ impl Plan {
             json: a.json,
             strict: a.input.strict,
             strict_units: a.input.strict_units,
+            time_origin_s: footmark_io::imu_time_origin(&a.file, &a.input.csv_options())?,
         };
         if plan.mode == Mode::Blocks && (a.in_memory || plan.batch_reason().is_some()) {
             plan.mode = Mode::Batch;
@@ -485,7 +488,7 @@ fn write_blocks<T>(
     produce: impl FnOnce(&mut dyn FnMut(StateBlock) -> std::io::Result<()>) -> anyhow::Result<T>,
 ) -> anyhow::Result<T> {
     match &plan.out {
-        Some(p) => Ok(footmark_io::write_trajectory_blocks(p, produce)?.0),
+        Some(p) => Ok(footmark_io::write_trajectory_blocks_at(p, plan.time_origin_s, produce)?.0),
         None => {
             let stdout = std::io::stdout().lock();
             let w = std::io::BufWriter::with_capacity(1 << 16, stdout);
@@ -804,6 +807,7 @@ fn summary(plan: &Plan, o: &Outcome, elapsed: f64) -> InsRunSummary {
         file: plan.file.display().to_string(),
         out: plan.out_name(),
         mode: o.mode.into(),
+        time_origin_s: plan.time_origin_s,
         samples: s.samples,
         zero_velocity: plan.zv_summary(),
         zero_velocity_fraction: s.zero_velocity_samples as f64 / s.samples.max(1) as f64,

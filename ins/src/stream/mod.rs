@@ -522,7 +522,7 @@ pub fn check_block(
     Ok(())
 }
 
-/// Streams the IMU CSV `path` through the INS and hands the states to `sink` in blocks:
+/// Streams the IMU CSV or ROS bag `path` through the INS and hands the states to `sink` in blocks:
 /// the file is read by a second thread while the filter runs. With an adaptive
 /// threshold, the file's median rate is checked against the model's at the end (a
 /// mismatch fails the run, as it fails the batch path before it starts).
@@ -545,8 +545,9 @@ pub fn run_csv(
     let mut reader = CsvStream::open(path, &opts.csv)?;
     let block_bytes = opts.block_bytes.max(1);
     let (tx, rx) = std::sync::mpsc::sync_channel::<BlockMsg>(2);
-    std::thread::scope(|scope| {
-        scope.spawn(move || read_blocks(&mut reader, block_bytes, &tx));
+    let r = &mut reader;
+    let mut s = std::thread::scope(|scope| {
+        scope.spawn(move || read_blocks(r, block_bytes, &tx));
         let mut periods = PeriodStats::new();
         let mut out = StateBlock::with_capacity(BLOCK_STATES);
         let mut ended = false;
@@ -594,7 +595,18 @@ pub fn run_csv(
             nominal_lag_samples: ins.nominal_lag_samples(),
             warnings,
         })
-    })
+    })?;
+    // the reader's own findings at the end (a bag's clocks), as the batch reader's
+    let strict = footmark_core::imu::Strictness {
+        all: opts.strict,
+        units: opts.strict_units,
+    };
+    s.warnings.extend(footmark_io::check_findings(
+        path,
+        reader.findings(),
+        strict,
+    )?);
+    Ok(s)
 }
 
 /// What the reader thread of [`run_csv`] hands on: a block, the end of a well-formed

@@ -77,6 +77,49 @@ pub(super) fn for_each_sqlite(
             rusqlite::OpenFlags::SQLITE_OPEN_READ_ONLY | rusqlite::OpenFlags::SQLITE_OPEN_NO_MUTEX,
         )
         .map_err(|e| sql(path, &last, file, e))?;
+        // the tables rosbag2 makes, with the columns read: named when missing
+        for (table, cols) in [
+            (
+                "topics",
+                &["id", "name", "type", "serialization_format"][..],
+            ),
+            ("messages", &["topic_id", "timestamp", "data", "id"][..]),
+        ] {
+            let have = columns(&db, table).map_err(|e| sql(path, &last, file, e))?;
+            if have.is_empty() {
+                return Err(container_err(
+                    path,
+                    &last,
+                    format!(
+                        "{}no table '{table}' (a rosbag2 SQLite bag has the tables topics and \
+                         messages)",
+                        storage(path, file)
+                    ),
+                ));
+            }
+            let missing: Vec<&str> = cols
+                .iter()
+                .copied()
+                .filter(|c| !have.iter().any(|h| h.eq_ignore_ascii_case(c)))
+                .collect();
+            if !missing.is_empty() {
+                return Err(container_err(
+                    path,
+                    &last,
+                    format!(
+                        "{}the table '{table}' has no column {} (it has {}; rosbag2 writes {})",
+                        storage(path, file),
+                        missing
+                            .iter()
+                            .map(|c| format!("'{c}'"))
+                            .collect::<Vec<_>>()
+                            .join(", "),
+                        have.join(", "),
+                        cols.join(", ")
+                    ),
+                ));
+            }
+        }
         // topic id of this file -> index in `topics`
         let mut ids: HashMap<i64, usize> = HashMap::new();
         {
@@ -117,18 +160,31 @@ pub(super) fn for_each_sqlite(
                     path,
                     &last,
                     format!(
-                        "SQLite storage {}: a message of topic id {id}, which its topics table \
-                         does not define",
-                        file.display()
+                        "{}a message of topic id {id}, which its topics table does not define",
+                        storage(path, file)
                     ),
                 ));
             };
-            let data = data
-                .as_blob()
-                .map_err(|e| sql(path, &last, file, e.into()))?;
+            let i = topics[k].count;
+            let rusqlite::types::ValueRef::Blob(data) = data else {
+                return Err(super::bag_err(
+                    path,
+                    format!("topic '{}', message {i}: ", topics[k].name),
+                    format!(
+                        "{}the data column holds {}, not the message's bytes (a BLOB)",
+                        storage(path, file),
+                        match data.data_type() {
+                            rusqlite::types::Type::Null => "NULL",
+                            rusqlite::types::Type::Integer => "an integer",
+                            rusqlite::types::Type::Real => "a real number",
+                            rusqlite::types::Type::Text => "text",
+                            rusqlite::types::Type::Blob => "a BLOB",
+                        }
+                    ),
+                ));
+            };
             let log_ns = ts.max(0) as u64;
             let t = &mut topics[k];
-            let i = t.count;
             if i == 0 {
                 t.first_log_ns = log_ns;
             }
@@ -142,11 +198,32 @@ pub(super) fn for_each_sqlite(
     Ok(topics)
 }
 
+/// `SQLite: `, or `SQLite storage FILE: ` for a storage file of a bag folder (the bag
+/// `path` is named first by every error).
+fn storage(path: &Path, file: &Path) -> String {
+    if path == file {
+        "SQLite: ".to_string()
+    } else {
+        format!("SQLite storage {}: ", file.display())
+    }
+}
+
+/// The columns of `table` (none: no such table).
+fn columns(db: &rusqlite::Connection, table: &str) -> Result<Vec<String>, rusqlite::Error> {
+    let mut st = db.prepare(&format!("PRAGMA table_info({table})"))?;
+    let names = st.query_map([], |r| r.get::<_, String>(1))?;
+    names.collect()
+}
+
 /// The error of SQLite on the storage `file` of the bag at `path`.
 fn sql(path: &Path, last: &Option<(String, u64)>, file: &Path, e: rusqlite::Error) -> ReadError {
-    container_err(
-        path,
-        last,
-        format!("SQLite storage {}: {e}", file.display()),
-    )
+    use rusqlite::ErrorCode as C;
+    let what = match e.sqlite_error_code() {
+        Some(C::DatabaseCorrupt) => format!("the database is truncated or corrupt ({e})"),
+        Some(C::NotADatabase) => {
+            format!("not an SQLite database: its header is not SQLite's ({e})")
+        }
+        _ => e.to_string(),
+    };
+    container_err(path, last, format!("{}{what}", storage(path, file)))
 }
