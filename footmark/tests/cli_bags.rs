@@ -5,7 +5,7 @@
 #[path = "../../io/tests/bag_writers/mod.rs"]
 mod bag_writers;
 mod common;
-use common::{footmark, run_json, shared};
+use common::{footmark, run_err, run_json, shared};
 use std::path::{Path, PathBuf};
 
 /// The first Vicon trial written as an MCAP bag (stamped from 1 700 000 000 s) and as
@@ -233,4 +233,67 @@ fn the_trajectory_bag_of_a_bag_is_stamped_on_its_clock() {
     assert!(vc.get("time_origin_s").is_none(), "{vc}");
     let first = pose_stamps(&bytes)[0].0;
     assert!(first < 1_000_000_000, "{first}");
+}
+
+#[test]
+fn score_reads_the_trajectory_topic_given_with_topic() {
+    // footmark's trajectory bag of the trial, its poses copied onto two topics (/a: all,
+    // /b: the first 1000): without --topic an error listing both, with it that topic
+    let d = tempfile::tempdir().unwrap();
+    let mat = shared().join("data/pyshoe-vicon/2017-11-22-11-22-03.mat");
+    let one = d.path().join("one.mcap");
+    ins(&mat, &one, &[]);
+    let bytes = std::fs::read(&one).unwrap();
+    let (mut data, mut log) = (Vec::new(), Vec::new());
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let m = m.unwrap();
+        data.push(m.data.to_vec());
+        log.push(m.log_time);
+    }
+    let n = data.len();
+    let pose = |name, k: usize| bag_writers::Topic {
+        name,
+        type_name: "geometry_msgs/msg/PoseStamped",
+        schema_encoding: "ros2msg",
+        message_encoding: "cdr",
+        messages: data[..k].to_vec(),
+        log_ns: log[..k].to_vec(),
+    };
+    let two = bag_writers::write_mcap(
+        &d.path().join("two.mcap"),
+        &[pose("/a", n), pose("/b", 1000)],
+        1 << 20,
+        None,
+    );
+    let score = |est: &Path, extra: &[&str]| {
+        let mut c = footmark();
+        c.arg("score")
+            .arg(est)
+            .arg("--truth")
+            .arg(&mat)
+            .arg("--json")
+            .args(extra);
+        c
+    };
+    let e = run_err(&mut score(&two, &[]));
+    assert!(
+        e.contains(&format!(
+            "{}: 2 trajectory topics: '/a' (geometry_msgs/msg/PoseStamped, {n} messages",
+            two.display()
+        )) && e.contains("choose one with --topic NAME"),
+        "{e}"
+    );
+    let (want, got) = (
+        run_json(&mut score(&one, &[])),
+        run_json(&mut score(&two, &["--topic", "/a"])),
+    );
+    assert_eq!(got["estimate"]["samples"], n);
+    assert_eq!(got["dense"], want["dense"]);
+    let b = run_json(&mut score(&two, &["--topic", "/b"]));
+    assert_eq!(b["estimate"]["samples"], 1000);
+    let e = run_err(&mut score(&two, &["--topic", "/c"]));
+    assert!(
+        e.contains("option --topic: no topic '/c' in the bag"),
+        "{e}"
+    );
 }

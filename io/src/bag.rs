@@ -948,13 +948,15 @@ const TRAJ_TYPES: [&str; 6] = [
     "nav_msgs/Path",
 ];
 
-/// Reads the trajectory topic of the bag at `path` (its only `PoseStamped`,
-/// `Odometry` or `Path` topic; a `Path` topic's last message holds the trajectory),
-/// positions \[m\] and attitudes converted from `frame` to footmark's z-up frame. Times:
-/// `header.stamp` of each pose, in s since 1970 (an f64: about 0.2 us of resolution).
+/// Reads the trajectory topic of the bag at `path` (`topic`: `--topic`, else its only
+/// `PoseStamped`, `Odometry` or `Path` topic; a `Path` topic's last message holds the
+/// trajectory), positions \[m\] and attitudes converted from `frame` to footmark's z-up
+/// frame. Times: `header.stamp` of each pose, in s since 1970 (an f64: about 0.2 us of
+/// resolution).
 pub(crate) fn read_trajectory_bag(
     path: &Path,
     frame: crate::TrajFrame,
+    topic: Option<&str>,
 ) -> Result<crate::ExternalTrajectory, ReadError> {
     use footmark_core::{NavState, Trajectory};
     use nalgebra::{Quaternion, UnitQuaternion};
@@ -964,9 +966,39 @@ pub(crate) fn read_trajectory_bag(
         .iter()
         .filter(|t| TRAJ_TYPES.contains(&t.type_name.as_str()))
         .collect();
-    let chosen = match traj.as_slice() {
-        [one] => *one,
-        [] => {
+    let listed = |v: &[&TopicDef]| {
+        if v.is_empty() {
+            "none".to_string()
+        } else {
+            list(v)
+        }
+    };
+    let chosen = match (topic, traj.as_slice()) {
+        (Some(w), _) => match topics.iter().find(|t| t.name == w) {
+            Some(t) if TRAJ_TYPES.contains(&t.type_name.as_str()) => t,
+            Some(t) => {
+                return Err(ReadError::Option {
+                    path: path.to_path_buf(),
+                    option: "--topic",
+                    msg: format!(
+                        "topic '{w}' holds {}, not geometry_msgs/PoseStamped, nav_msgs/Odometry \
+                         or nav_msgs/Path (trajectory topics: {})",
+                        t.type_name,
+                        listed(&traj)
+                    ),
+                })
+            }
+            None => {
+                let all: Vec<&TopicDef> = topics.iter().collect();
+                return Err(ReadError::Option {
+                    path: path.to_path_buf(),
+                    option: "--topic",
+                    msg: format!("no topic '{w}' in the bag (topics: {})", listed(&all)),
+                });
+            }
+        },
+        (None, [one]) => *one,
+        (None, []) => {
             let all: Vec<&TopicDef> = topics.iter().collect();
             return Err(bag_err(
                 path,
@@ -974,20 +1006,16 @@ pub(crate) fn read_trajectory_bag(
                 format!(
                     "no geometry_msgs/PoseStamped, nav_msgs/Odometry or nav_msgs/Path topic \
                      in the bag (topics: {})",
-                    if all.is_empty() {
-                        "none".to_string()
-                    } else {
-                        list(&all)
-                    }
+                    listed(&all)
                 ),
             ));
         }
-        many => {
+        (None, many) => {
             return Err(bag_err(
                 path,
                 String::new(),
                 format!(
-                    "{} trajectory topics: {}; keep one in the bag",
+                    "{} trajectory topics: {}; choose one with --topic NAME",
                     many.len(),
                     list(many)
                 ),

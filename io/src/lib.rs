@@ -30,8 +30,8 @@ pub use error::{
 };
 pub use mat::{parse_pyshoe_mat, read_pyshoe_mat, write_mat, MatValue, PyshoeTrial};
 pub use traj_in::{
-    parse_trajectory, read_trajectory, ExternalTrajectory, TrajFrame, TrajInFormat,
-    TrajReadOptions, TRAJ_MAX_COORD_M, TRAJ_MAX_GAP_S, TRAJ_RATE_RANGE_HZ,
+    parse_trajectory, read_trajectory, read_trajectory_topic, ExternalTrajectory, TrajFrame,
+    TrajInFormat, TrajReadOptions, TRAJ_MAX_COORD_M, TRAJ_MAX_GAP_S, TRAJ_RATE_RANGE_HZ,
 };
 pub use traj_out::{
     write_trajectory, write_trajectory_csv, write_trajectory_streamed, write_trajectory_tum,

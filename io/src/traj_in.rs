@@ -199,6 +199,17 @@ pub fn read_trajectory(
     path: &Path,
     opts: &TrajReadOptions,
 ) -> Result<ExternalTrajectory, ReadError> {
+    read_trajectory_topic(path, opts, None)
+}
+
+/// [`read_trajectory`] with the topic of a bag to read (`--topic`; `None`: the bag's
+/// only `PoseStamped`, `Odometry` or `Path` topic). A topic given for a file that is not
+/// a bag is an error.
+pub fn read_trajectory_topic(
+    path: &Path,
+    opts: &TrajReadOptions,
+    topic: Option<&str>,
+) -> Result<ExternalTrajectory, ReadError> {
     if let Some(r) = opts.rate_hz {
         if !(r.is_finite() && r > 0.0) {
             return Err(ReadError::Option {
@@ -214,7 +225,14 @@ pub fn read_trajectory(
         if opts.rate_hz.is_some() {
             return Err(rate_with_times(path, "header.stamp"));
         }
-        return crate::bag::read_trajectory_bag(path, opts.frame.unwrap_or(TrajFrame::ZUp));
+        return crate::bag::read_trajectory_bag(path, opts.frame.unwrap_or(TrajFrame::ZUp), topic);
+    }
+    if let Some(t) = topic {
+        return Err(ReadError::Option {
+            path: path.to_path_buf(),
+            option: "--topic",
+            msg: format!("'{t}': only a ROS bag has topics"),
+        });
     }
     let is_mat = matches!(opts.format, Some(TrajInFormat::PyshoeMat))
         || (opts.format.is_none() && TrajInFormat::detect(path, None) == TrajInFormat::PyshoeMat);

@@ -475,6 +475,109 @@ fn a_stream_dropped_early_stops_its_reader() {
 }
 
 #[test]
+fn a_trajectory_topic_is_chosen_with_topic() {
+    use footmark_core::{NavState, Trajectory};
+    use footmark_io::{read_trajectory, read_trajectory_topic, TrajReadOptions};
+    use nalgebra::{UnitQuaternion, Vector3};
+    // footmark's own trajectory bag, its messages copied onto two PoseStamped topics (/a:
+    // all 200 poses, /b: the first 80) beside an Imu topic, at 100 Hz from 3 s
+    let traj = Trajectory {
+        t: (0..200).map(|k| 3.0 + k as f64 * 0.01).collect(),
+        states: (0..200)
+            .map(|k| NavState {
+                p: Vector3::new(k as f64 * 0.01, 0.5, 0.0),
+                v: Vector3::zeros(),
+                q: UnitQuaternion::from_euler_angles(0.0, 0.0, k as f64 * 1e-3),
+            })
+            .collect(),
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let one = dir.path().join("one.mcap");
+    footmark_io::write_trajectory(&one, &traj).unwrap();
+    let bytes = std::fs::read(&one).unwrap();
+    let (mut data, mut log) = (Vec::new(), Vec::new());
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let m = m.unwrap();
+        data.push(m.data.to_vec());
+        log.push(m.log_time);
+    }
+    let pose = |name, n: usize| Topic {
+        name,
+        type_name: "geometry_msgs/msg/PoseStamped",
+        schema_encoding: "ros2msg",
+        message_encoding: "cdr",
+        messages: data[..n].to_vec(),
+        log_ns: log[..n].to_vec(),
+    };
+    let p = write_mcap(
+        &dir.path().join("two.mcap"),
+        &[
+            pose("/a", 200),
+            pose("/b", 80),
+            Topic::imu("/imu", &still(10)),
+        ],
+        1 << 16,
+        None,
+    );
+    let o = TrajReadOptions::default();
+    assert_eq!(
+        read_trajectory(&p, &o).unwrap_err().to_string(),
+        format!(
+            "{}: 2 trajectory topics: '/a' (geometry_msgs/msg/PoseStamped, 200 messages, \
+             100.0 Hz), '/b' (geometry_msgs/msg/PoseStamped, 80 messages, 100.0 Hz); choose \
+             one with --topic NAME",
+            p.display()
+        )
+    );
+    for (topic, n) in [("/a", 200), ("/b", 80)] {
+        let back = read_trajectory_topic(&p, &o, Some(topic)).unwrap();
+        assert_eq!(back.traj.t.len(), n);
+        assert_eq!(
+            back.time_source,
+            format!("header.stamp of {topic} (geometry_msgs/msg/PoseStamped)")
+        );
+        for k in 0..n {
+            assert!((back.traj.t[k] - traj.t[k]).abs() < 1e-9, "{k}");
+            assert_eq!(back.traj.states[k].p, traj.states[k].p, "{k}");
+        }
+    }
+    assert_eq!(
+        read_trajectory_topic(&p, &o, Some("/imu"))
+            .unwrap_err()
+            .to_string(),
+        format!(
+            "{}: option --topic: topic '/imu' holds sensor_msgs/msg/Imu, not \
+             geometry_msgs/PoseStamped, nav_msgs/Odometry or nav_msgs/Path (trajectory \
+             topics: '/a' (geometry_msgs/msg/PoseStamped, 200 messages, 100.0 Hz), '/b' \
+             (geometry_msgs/msg/PoseStamped, 80 messages, 100.0 Hz))",
+            p.display()
+        )
+    );
+    let e = read_trajectory_topic(&p, &o, Some("/c"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with(&format!(
+            "{}: option --topic: no topic '/c' in the bag (topics: '/a' (",
+            p.display()
+        )),
+        "{e}"
+    );
+    // a topic for a file without topics
+    let csv = dir.path().join("t.csv");
+    footmark_io::write_trajectory(&csv, &traj).unwrap();
+    assert_eq!(
+        read_trajectory_topic(&csv, &o, Some("/a"))
+            .unwrap_err()
+            .to_string(),
+        format!(
+            "{}: option --topic: '/a': only a ROS bag has topics",
+            csv.display()
+        )
+    );
+}
+
+#[test]
 fn the_trajectory_bag_round_trips() {
     use footmark_core::{NavState, Trajectory};
     use nalgebra::{UnitQuaternion, Vector3};

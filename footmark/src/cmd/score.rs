@@ -9,7 +9,9 @@ use footmark_benchmark::single::{
 };
 use footmark_benchmark::triggers::{read_triggers, ClockMode};
 use footmark_benchmark::FrameAlignment;
-use footmark_io::{read_trajectory, ExternalTrajectory, TrajFrame, TrajInFormat, TrajReadOptions};
+use footmark_io::{
+    read_trajectory_topic, ExternalTrajectory, TrajFrame, TrajInFormat, TrajReadOptions,
+};
 use footmark_reports::score_track::ScoreTrackFigure;
 use std::path::{Path, PathBuf};
 
@@ -37,6 +39,10 @@ pub struct Args {
     /// Sample rate \[Hz\] of an estimate CSV without a time column
     #[arg(long, value_name = "HZ", value_parser = super::common::parse_positive)]
     pub rate: Option<f64>,
+    /// The trajectory topic of an estimate bag (PoseStamped, Odometry or Path; default:
+    /// the bag's only one)
+    #[arg(long, value_name = "NAME")]
+    pub topic: Option<String>,
     /// Dense ground truth: TUM, CSV or a pyshoe .mat (gt)
     #[arg(long, conflicts_with_all = ["map", "triggers", "visits", "campaign"], required_unless_present_any = ["map", "campaign"])]
     pub truth: Option<PathBuf>,
@@ -49,6 +55,9 @@ pub struct Args {
     /// Sample rate \[Hz\] of a truth CSV without a time column
     #[arg(long, value_name = "HZ", value_parser = super::common::parse_positive, requires = "truth")]
     pub truth_rate: Option<f64>,
+    /// The trajectory topic of a truth bag (default: the bag's only one)
+    #[arg(long, value_name = "NAME", requires = "truth")]
+    pub truth_topic: Option<String>,
     /// Marker map (footmark survey's map.json)
     #[arg(long, requires_all = ["triggers", "visits"], conflicts_with = "campaign")]
     pub map: Option<PathBuf>,
@@ -136,13 +145,14 @@ fn read(
     format: Option<TrajInFormat>,
     frame: Option<TrajFrame>,
     rate_hz: Option<f64>,
+    topic: Option<&str>,
 ) -> anyhow::Result<ExternalTrajectory> {
     let o = TrajReadOptions {
         format,
         frame,
         rate_hz,
     };
-    Ok(read_trajectory(path, &o)?) // the error names the file
+    Ok(read_trajectory_topic(path, &o, topic)?) // the error names the file
 }
 
 /// The library configuration of the flags, in one place.
@@ -187,7 +197,7 @@ fn marker_alignment(a: &Args) -> anyhow::Result<FrameAlignment> {
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
-    let est = read(&a.estimate, a.format, a.frame, a.rate)?;
+    let est = read(&a.estimate, a.format, a.frame, a.rate, a.topic.as_deref())?;
     let mut report = ScoreReport {
         format: SCORE_FORMAT,
         version: SCORE_VERSION,
@@ -220,7 +230,13 @@ fn score_against_truth(
     report: &mut ScoreReport,
 ) -> anyhow::Result<ScoreTrackFigure> {
     let opts = dense_options(a)?;
-    let truth = read(tp, a.truth_format, a.truth_frame, a.truth_rate)?;
+    let truth = read(
+        tp,
+        a.truth_format,
+        a.truth_frame,
+        a.truth_rate,
+        a.truth_topic.as_deref(),
+    )?;
     report.truth = Some(source(tp, &truth));
     let s = score_dense(
         &est.traj,
