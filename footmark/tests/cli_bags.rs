@@ -104,9 +104,20 @@ fn the_trial_as_ros1_and_sqlite_bags_streams_to_the_csv_trajectory() {
 #[test]
 fn info_lists_the_topics_and_what_it_reads() {
     let d = tempfile::tempdir().unwrap();
-    let (bag, _) = trial_as_bag_and_csv(d.path());
+    let (bag, csv) = trial_as_bag_and_csv(d.path());
     let v = run_json(footmark().arg("info").arg(&bag).arg("--json"));
     assert_eq!(v["layout"], "ROS 2 bag (MCAP)");
+    // streamed like the CSV of the same samples: the same figures
+    let vc = run_json(footmark().arg("info").arg(&csv).arg("--json"));
+    for k in [
+        "samples",
+        "duration_s",
+        "rate_hz",
+        "gaps",
+        "has_ground_truth",
+    ] {
+        assert_eq!(v[k], vc[k], "{k}");
+    }
     let b = &v["bag"];
     assert_eq!(b["topic"], "/foot/imu");
     assert_eq!(b["frame_id"], "foot_link");

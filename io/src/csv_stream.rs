@@ -405,7 +405,7 @@ pub struct CsvStream<R> {
 /// What a [`CsvStream`] reads.
 enum Src<R> {
     Text(TextStream<R>),
-    Bag(Box<crate::BagStream>),
+    Bag(crate::BagStream),
 }
 
 impl CsvStream<BufReader<std::fs::File>> {
@@ -417,7 +417,7 @@ impl CsvStream<BufReader<std::fs::File>> {
         if super::bag_kind(path).is_some() {
             let b = crate::BagStream::open(path, opts.topic.as_deref(), opts.bag_time)?;
             return Ok(Self {
-                src: Src::Bag(Box::new(b)),
+                src: Src::Bag(b),
             });
         }
         Ok(Self {

@@ -111,9 +111,10 @@ def main():
         code, info, err = footmark(exe, "info", mcap_file, "--json")
         assert code == 0, err
         info = json.loads(info)
-        code, _, err = footmark(exe, "ins", mcap_file, *ins, "--out", d / "mcap.csv")
+        code, res, err = footmark(exe, "ins", mcap_file, *ins, "--out", d / "mcap.csv")
         assert code == 0, err
         out["ros2_mcap"] = {
+            "ins_mode": json.loads(res)["mode"],
             "info_topic": info["bag"]["topic"],
             "info_frame_id": info["bag"]["frame_id"],
             "info_samples": info["samples"],
@@ -126,9 +127,10 @@ def main():
             code, info, err = footmark(exe, "info", p, "--json")
             assert code == 0, err
             info = json.loads(info)
-            code, _, err = footmark(exe, "ins", p, *ins, "--out", d / f"{key}.csv")
+            code, res, err = footmark(exe, "ins", p, *ins, "--out", d / f"{key}.csv")
             assert code == 0, err
             out[key] = {
+                "ins_mode": json.loads(res)["mode"],
                 "info_layout": info["layout"],
                 "info_topic": info["bag"]["topic"],
                 "info_type": info["bag"]["topics"][0]["type"],
@@ -161,6 +163,27 @@ def main():
             "positions_bit_equal": same_p,
             "orientations_bit_equal": same_q,
             "max_stamp_minus_csv_time_s": max_dt,
+        }
+        # the trajectory bag of a bag input, read by rosbags: stamped on the input's clock
+        # (its seconds since 1970), each pose's stamp its IMU sample's to 1 ns
+        code, res, err = footmark(exe, "ins", mcap_file, *ins, "--out", d / "bag_traj.mcap")
+        assert code == 0, err
+        res = json.loads(res)
+        want_ns = [sec * 1_000_000_000 + nsec for sec, nsec in stamps(ts)]
+        with Reader(d / "bag_traj.mcap") as r:
+            got_ns = [
+                (lambda m: m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec)(
+                    store.deserialize_cdr(raw, c.msgtype)
+                )
+                for c, t_log, raw in r.messages()
+            ]
+        out["trajectory_bag_of_a_bag_input"] = {
+            "mode": res["mode"],
+            "time_origin_s": res.get("time_origin_s"),
+            "messages": len(got_ns),
+            "max_abs_stamp_minus_input_stamp_ns": max(
+                abs(g - w) for g, w in zip(got_ns, want_ns)
+            ),
         }
     print(json.dumps(out, indent=1))
 

@@ -1,8 +1,8 @@
 //! `footmark info`: a summary of an IMU file.
 //!
-//! A CSV is read in blocks in constant memory (the median period and the gaps from a count
-//! of the distinct periods, `footmark_ins::stream::PeriodStats`, equal to the in-memory
-//! figures); a `.mat` file is read whole (the format is not streamable).
+//! A CSV or a ROS bag is read in blocks in constant memory (the median period and the
+//! gaps from a count of the distinct periods, `footmark_ins::stream::PeriodStats`, equal
+//! to the in-memory figures); a `.mat` file is read whole (the format is not streamable).
 
 use super::common::{print_json, ImuInput};
 use footmark_ins::stream::PeriodStats;
@@ -36,23 +36,17 @@ struct Summary {
     has_ground_truth: bool,
 }
 
-/// The summary of a ROS bag's Imu topic (read whole), validated as every IMU file is.
+/// The summary of a ROS bag's Imu topic, streamed in constant memory
+/// ([`footmark_io::BagStream`]), validated as every IMU file is: the plausibility block
+/// by block, then the reader's own findings (the clocks) at the end.
 fn summarise_bag(a: &Args) -> anyhow::Result<(Summary, footmark_io::BagReport)> {
-    let (log, report, notes) =
-        footmark_io::read_bag_imu(&a.file, a.input.topic.as_deref(), a.input.bag_time)?;
-    let mut findings = notes;
-    findings.extend(log.plausibility());
-    let findings = footmark_io::check_findings(&a.file, findings, a.input.strictness())?;
+    let mut bag = CsvStream::open(&a.file, &a.input.csv_options())?;
+    let s = summarise_stream(a, &mut bag)?;
+    let findings = footmark_io::check_findings(&a.file, bag.findings(), a.input.strictness())?;
     super::common::warn_findings(&a.file, &findings);
-    let gaps = log.gaps();
-    let s = Summary {
-        samples: log.len(),
-        duration_s: log.duration_s(),
-        rate_hz: log.rate_hz(),
-        gaps: gaps.len(),
-        largest_gap_s: gaps.iter().map(|g| g.duration_s).fold(0.0, f64::max),
-        has_ground_truth: false,
-    };
+    let report = bag
+        .bag_report()
+        .ok_or_else(|| anyhow::anyhow!("{}: the bag was not read to its end", a.file.display()))?;
     Ok((s, report))
 }
 
@@ -100,7 +94,15 @@ fn summarise(a: &Args) -> anyhow::Result<Summary> {
             has_ground_truth: log.truth().is_some(),
         });
     };
-    // the errors name the file and the place themselves
+    summarise_stream(a, &mut csv)
+}
+
+/// The summary of the samples of `csv`, read block by block to its end (the errors name
+/// the file and the place themselves).
+fn summarise_stream<R: std::io::BufRead>(
+    a: &Args,
+    csv: &mut CsvStream<R>,
+) -> anyhow::Result<Summary> {
     let mut p = PeriodStats::new();
     let (mut prev, mut warnings) = (None, Vec::new());
     while let Some(b) = csv.next_block(4 << 20)? {
