@@ -112,6 +112,20 @@ pub fn bag_kind(path: &Path) -> Option<BagKind> {
     }
 }
 
+/// The kind of bag whose first line (up to its first CR or LF, without it) is `line`:
+/// what a text reader sees of a bag given as a stream.
+pub(crate) fn kind_of_first_line(line: &[u8]) -> Option<BagKind> {
+    if line.starts_with(&MCAP_MAGIC[..6]) {
+        Some(BagKind::Mcap)
+    } else if line.starts_with(b"#ROSBAG V") {
+        Some(BagKind::Ros1)
+    } else if line.starts_with(b"SQLite format 3\0") {
+        Some(BagKind::Sqlite)
+    } else {
+        None
+    }
+}
+
 /// A topic of a bag as `footmark info` lists it. Times are the bag's log times.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct TopicInfo {

@@ -167,6 +167,19 @@ impl<R: BufRead> TextStream<R> {
                 });
             }
             line += 1;
+            if line == 1 {
+                if let Some(kind) = crate::bag::kind_of_first_line(&bytes) {
+                    return Err(crate::bag::bag_err(
+                        path,
+                        String::new(),
+                        format!(
+                            "a {} is not CSV text: it is not read line by line (--stream); \
+                             given as a file without --stream, it is streamed in blocks",
+                            kind.name()
+                        ),
+                    ));
+                }
+            }
             let text = utf8(path, line, &bytes)?;
             let l = if line == 1 {
                 text.strip_prefix('\u{feff}').unwrap_or(text)
@@ -416,9 +429,7 @@ impl CsvStream<BufReader<std::fs::File>> {
     pub fn open(path: &Path, opts: &CsvOptions) -> Result<Self, ReadError> {
         if super::bag_kind(path).is_some() {
             let b = crate::BagStream::open(path, opts.topic.as_deref(), opts.bag_time)?;
-            return Ok(Self {
-                src: Src::Bag(b),
-            });
+            return Ok(Self { src: Src::Bag(b) });
         }
         Ok(Self {
             src: Src::Text(TextStream::open(path, opts)?),

@@ -442,6 +442,46 @@ fn a_long_bag_streams_in_constant_memory() {
 }
 
 #[test]
+fn a_bag_piped_to_the_line_reader_is_named_as_a_bag() {
+    // `footmark ins bag --stream` (or a bag on standard input): the text reader sees its
+    // first line and says what it is instead of failing on its bytes
+    let dir = tempfile::tempdir().unwrap();
+    let msgs = still(20);
+    let bags = [
+        (
+            write_mcap(
+                &dir.path().join("a.mcap"),
+                &[Topic::imu("/imu", &msgs)],
+                4096,
+                None,
+            ),
+            "ROS 2 bag (MCAP)",
+        ),
+        (
+            write_ros1(&dir.path().join("a.bag"), &msgs, "sensor_msgs/Imu", 10),
+            "ROS 1 bag (format 2.0)",
+        ),
+        (
+            write_sqlite_folder(&dir.path().join("s"), &msgs).join("bag_0.db3"),
+            "ROS 2 bag (SQLite)",
+        ),
+    ];
+    for (p, kind) in bags {
+        let r: Box<dyn std::io::Read + Send> = Box::new(File::open(&p).unwrap());
+        let e = CsvStream::from_reader(Path::new("<stdin>"), r, &CsvOptions::default())
+            .err()
+            .unwrap();
+        assert_eq!(
+            e.to_string(),
+            format!(
+                "<stdin>: a {kind} is not CSV text: it is not read line by line (--stream); \
+                 given as a file without --stream, it is streamed in blocks"
+            )
+        );
+    }
+}
+
+#[test]
 fn a_stream_dropped_early_stops_its_reader() {
     // the consumer gives up after one block: the reading thread stops at its next block
     // (the receiver gone) instead of decoding the rest; nothing hangs or panics
