@@ -308,3 +308,49 @@ fn score_reads_the_trajectory_topic_given_with_topic() {
         "{e}"
     );
 }
+
+#[test]
+fn a_streamed_bag_whose_clocks_disagree_is_warned_about() {
+    // the trial as an MCAP bag whose recorder logged the second half 0.3 s late: the
+    // streamed run warns once at the end (as the batch reader does), --strict refuses it
+    let d = tempfile::tempdir().unwrap();
+    let (mut msgs, _) = bag_writers::vicon_messages();
+    let half = msgs.len() / 2;
+    for m in &mut msgs[half..] {
+        m.log_ns += 300_000_000;
+    }
+    let bag = bag_writers::write_mcap(
+        &d.path().join("late.mcap"),
+        &[bag_writers::Topic::imu("/imu/data", &msgs)],
+        1 << 16,
+        None,
+    );
+    let out = footmark()
+        .arg("ins")
+        .arg(&bag)
+        .args(["--detector", "shoe", "--gamma", "1e7", "--json", "--out"])
+        .arg(d.path().join("t.csv"))
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["mode"], "streamed");
+    let err = String::from_utf8_lossy(&out.stderr);
+    let want = format!(
+        "{}: topic '/imu/data': the log time minus header.stamp ranges from 0.002000 s to \
+         0.302000 s over the {} messages (more than 0.1 s apart): the two clocks disagree; \
+         the samples are timed by header.stamp (--time log for the other)",
+        bag.display(),
+        msgs.len()
+    );
+    assert_eq!(err.matches(&want).count(), 1, "{err}");
+    let e = run_err(
+        footmark()
+            .arg("ins")
+            .arg(&bag)
+            .args(["--detector", "shoe", "--gamma", "1e7", "--strict", "--out"])
+            .arg(d.path().join("strict.csv")),
+    );
+    assert!(e.contains(&want), "{e}");
+    assert!(!d.path().join("strict.csv").exists());
+}
