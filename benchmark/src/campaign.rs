@@ -173,6 +173,10 @@ pub struct ExternalTrajectory {
     pub clock_offset_s: f64,
     /// Sample rate \[Hz\] for CSV files without a time column (time 0 at the first row).
     pub rate_hz: Option<f64>,
+    /// The trajectory topic of a ROS bag (`None`: its only PoseStamped, Odometry or Path
+    /// topic).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub topic: Option<String>,
 }
 
 impl ExternalTrajectory {
@@ -572,6 +576,7 @@ fn parse_ins_variant(
         ("clock", v.clock.is_some()),
         ("clock_offset_s", v.clock_offset_s.is_some()),
         ("rate_hz", v.rate_hz.is_some()),
+        ("topic", v.topic.is_some()),
     ];
     if let Some((k, _)) = external_keys.iter().find(|(_, set)| *set) {
         return Err(cx.field(at(k), "only for external trajectories (`trajectory = ...`)"));
@@ -632,6 +637,7 @@ fn parse_external(
         clock,
         clock_offset_s: v.clock_offset_s.unwrap_or(0.0),
         rate_hz: cx.positive(at("rate_hz"), v.rate_hz)?,
+        topic: v.topic.clone(),
     })
 }
 
@@ -1253,6 +1259,11 @@ mod tests {
             e.contains("variants[0] ('e').frame: only for external trajectories"),
             "{e}"
         );
+        let e = err("gamma = \"walk\"\ntopic = \"/pose\"\n");
+        assert!(
+            e.contains("variants[0] ('e').topic: only for external trajectories"),
+            "{e}"
+        );
         let e = err("trajectory = \"est/{trial}.tum\"\nekf = \"pyshoe\"\n");
         assert!(
             e.contains("variants[0] ('e').ekf: only for footmark's INS variants"),
@@ -1285,7 +1296,18 @@ mod tests {
             (x.format, x.frame, x.clock_offset_s),
             (None, Some(TrajFrame::ZDown), -0.5)
         );
+        assert_eq!(x.topic, None);
         assert_eq!(c.clock_reference, "e");
+        std::fs::write(d.path().join("est/t1.mcap"), b"").unwrap();
+        let c = Campaign::parse(
+            &format!("{good}\n[[variants]]\nname = \"b\"\ntrajectory = \"est/{{trial}}.mcap\"\ntopic = \"/slam/pose\"\n"),
+            &p,
+        )
+        .unwrap();
+        assert_eq!(
+            c.variants[0].external().unwrap().topic.as_deref(),
+            Some("/slam/pose")
+        );
     }
 
     #[test]

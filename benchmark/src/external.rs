@@ -7,10 +7,11 @@ use crate::campaign::ExternalTrajectory;
 use crate::error::BenchError;
 use crate::score::position_at;
 use footmark_core::Trajectory;
-use footmark_io::{read_trajectory, TrajReadOptions};
+use footmark_io::{read_trajectory_topic, TrajReadOptions};
 
 /// Reads the external trajectory of trial `trial`: positions \[m\] in footmark's z-up
-/// frame, times \[s\] on the file's clock plus the given offset (`clock_offset_s`). Errors
+/// frame, times \[s\] on the file's clock plus the given offset (`clock_offset_s`); of a
+/// ROS bag, the variant's `topic` (or its only trajectory topic). Errors
 /// name the file, the line and the column.
 pub fn read_external(e: &ExternalTrajectory, trial: &str) -> Result<Trajectory, BenchError> {
     let path = e.path_for(trial);
@@ -19,7 +20,7 @@ pub fn read_external(e: &ExternalTrajectory, trial: &str) -> Result<Trajectory, 
         frame: e.frame,
         rate_hz: e.rate_hz,
     };
-    let mut traj = read_trajectory(&path, &opts)
+    let mut traj = read_trajectory_topic(&path, &opts, e.topic.as_deref())
         .map_err(|err| BenchError::Input(err.to_string()))?
         .traj;
     if e.clock_offset_s != 0.0 {
@@ -123,7 +124,47 @@ mod tests {
             clock: TrajectoryClock::Same,
             clock_offset_s: 0.5,
             rate_hz: None,
+            topic: None,
         }
+    }
+
+    #[test]
+    fn a_bag_is_read_at_its_topic() {
+        // footmark's trajectory bag (one PoseStamped topic) of trial "a": read at the
+        // variant's topic, on the IMU clock; another topic is an error naming the file
+        let d = tempfile::tempdir().unwrap();
+        let traj = Trajectory {
+            t: vec![0.0, 0.25],
+            states: vec![
+                NavState::default(),
+                NavState {
+                    p: Vector3::new(1.0, 2.0, 3.0),
+                    ..NavState::default()
+                },
+            ],
+        };
+        let f = d.path().join("a.mcap");
+        footmark_io::write_trajectory(&f, &traj).unwrap();
+        let pattern = d.path().join("{trial}.mcap").display().to_string();
+        let with = |topic: &str| ExternalTrajectory {
+            frame: None,
+            topic: Some(topic.into()),
+            ..ext(&pattern)
+        };
+        let a = read_external(&with("/footmark/pose"), "a").unwrap();
+        assert_eq!(a.t, vec![0.5, 0.75]);
+        assert_eq!(a.states[1].p, Vector3::new(1.0, 2.0, 3.0));
+        let e = read_external(&with("/slam/pose"), "a")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains(&format!(
+                "{}: option --topic: no topic '/slam/pose' in the bag (topics: \
+                 '/footmark/pose' (geometry_msgs/msg/PoseStamped, 2 messages, 4.0 Hz))",
+                f.display()
+            )),
+            "{e}"
+        );
     }
 
     #[test]

@@ -129,7 +129,8 @@ pub(crate) struct RawTrial {
 }
 
 /// `[[variants]]`: footmark's own INS (`gamma`, `detector`, `ekf`) or an external
-/// trajectory (`trajectory`, `format`, `frame`, `clock`, `clock_offset_s`, `rate_hz`).
+/// trajectory (`trajectory`, `format`, `frame`, `clock`, `clock_offset_s`, `rate_hz`,
+/// `topic`).
 #[derive(Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawVariant {
@@ -157,6 +158,8 @@ pub(crate) struct RawVariant {
     pub clock_offset_s: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rate_hz: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub topic: Option<String>,
 }
 
 fn is_default<T: Default + PartialEq>(v: &T) -> bool {
