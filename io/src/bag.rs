@@ -537,20 +537,33 @@ fn origin_of(
 }
 
 /// The whole second \[s since 1970, on the clock `opts.bag_time`\] the times of the Imu
-/// topic of a bag count from ([`BagReport::time_origin_s`]), found by one pass over the
-/// bag that decodes only the first message; `None` for a file that is not a bag (its
-/// times are its own). An output trajectory stamped with it added lines up with the bag
-/// ([`crate::write_trajectory_blocks_at`]).
-pub fn imu_time_origin(path: &Path, opts: &crate::CsvOptions) -> Result<Option<i64>, ReadError> {
-    let Some(kind) = bag_kind(path) else {
-        return Ok(None);
-    };
-    let (topics, first) = list_topics(path, kind)?;
-    let chosen = choose(path, &topics, opts.topic.as_deref())?;
-    let wire = chosen
-        .wire()
-        .map_err(|m| bag_err(path, format!("topic '{}': ", chosen.name), m))?;
-    origin_of(path, &first, &chosen.name, wire, opts.bag_time).map(Some)
+/// topic of a bag count from ([`BagReport::time_origin_s`]). The bag is read only up to
+/// the first message of the topic (`opts.topic`, else the first Imu topic with a message:
+/// in a bag the readers accept, the only one), which alone is decoded. `None` for a file
+/// that is not a bag (its times are its own), or a bag whose first Imu message cannot be
+/// found or decoded: the readers refuse it and say why. An output trajectory stamped with
+/// it added lines up with the bag ([`crate::write_trajectory_blocks_at`]).
+pub fn imu_time_origin(path: &Path, opts: &crate::CsvOptions) -> Option<i64> {
+    let kind = bag_kind(path)?;
+    let want = opts.topic.as_deref();
+    let mut found: Option<(TopicDef, u64, Vec<u8>)> = None;
+    // stopped by an error at the first message wanted: nothing after it is needed
+    let _ = for_each_message(path, kind, &mut |t, i, log_ns, data| {
+        let wanted = match want {
+            Some(w) => t.name == w,
+            None => is_imu_type(&t.type_name),
+        };
+        if wanted && i == 0 {
+            found = Some((t.clone(), log_ns, data.to_vec()));
+            return Err(bag_err(path, String::new(), "stop"));
+        }
+        Ok(())
+    });
+    let (topic, log_ns, data) = found.filter(|f| is_imu_type(&f.0.type_name))?;
+    let wire = topic.wire().ok()?;
+    let mut first = FirstMessages::new();
+    first.insert(topic.name.clone(), (log_ns, data));
+    origin_of(path, &first, &topic.name, wire, opts.bag_time).ok()
 }
 
 /// Samples per block of a [`BagStream`].

@@ -110,6 +110,10 @@ fn a_vicon_trial_as_an_mcap_bag_reads_as_the_csv_of_its_samples() {
         assert!(findings.is_empty(), "{findings:?}");
         assert_same(&log, &want);
         assert_streams_as(&p, &CsvOptions::default(), &want);
+        assert_eq!(
+            footmark_io::imu_time_origin(&p, &CsvOptions::default()),
+            Some(1_700_000_000)
+        );
         let (_, report, _) = read_bag_imu(&p, None, BagTime::Stamp).unwrap();
         assert_eq!(report.topic, "/imu/data");
         assert_eq!(report.frame_id, "imu_link");
@@ -287,6 +291,15 @@ fn malformed_bags_are_named_by_file_topic_and_message() {
     assert!(
         e.ends_with("MCAP: the file ends in the middle of a record (truncated)"),
         "{e}"
+    );
+    // the origin is read from the first message alone, before the cut
+    assert_eq!(
+        footmark_io::imu_time_origin(&p, &CsvOptions::default()),
+        Some(1_700_000_000)
+    );
+    assert_eq!(
+        footmark_io::imu_time_origin(&p, &opts(Some("/nope"), BagTime::Stamp)),
+        None
     );
     // a flipped byte in a chunk: its CRC fails before any of its messages is used
     let mut bad = bytes.clone();

@@ -286,7 +286,7 @@ impl Plan {
             json: a.json,
             strict: a.input.strict,
             strict_units: a.input.strict_units,
-            time_origin_s: footmark_io::imu_time_origin(&a.file, &a.input.csv_options())?,
+            time_origin_s: footmark_io::imu_time_origin(&a.file, &a.input.csv_options()),
         };
         if plan.mode == Mode::Blocks && (a.in_memory || plan.batch_reason().is_some()) {
             plan.mode = Mode::Batch;
