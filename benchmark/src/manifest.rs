@@ -210,7 +210,7 @@ pub(crate) struct RawTrial {
 
 /// `[[variants]]`: footmark's own INS (`gamma`, `detector`, `ekf`, `smoother`: an
 /// [`footmark_ins::spec::InsSpec`]) or an external trajectory (`trajectory`, `format`,
-/// `frame`, `clock`, `clock_offset_s`, `rate_hz`).
+/// `frame`, `clock`, `clock_offset_s`, `rate_hz`, `topic`).
 #[derive(Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawVariant {
@@ -245,6 +245,8 @@ pub(crate) struct RawVariant {
     pub clock_offset_s: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rate_hz: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub topic: Option<String>,
 }
 
 /// A detector as its preset name when it is one, else its table.

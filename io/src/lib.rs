@@ -21,8 +21,9 @@ mod vendor;
 mod zv_flags;
 
 pub use bag::{
-    bag_kind, bag_seconds, bag_topics, read_bag_imu, write_imu_mcap, BagKind, BagReport, BagTime,
-    PoseMcap, TopicInfo, CLOCK_SPREAD_S, POSE_FRAME, POSE_TOPIC,
+    bag_kind, bag_seconds, bag_topics, imu_time_origin, read_bag_imu, write_imu_mcap, BagKind,
+    BagReport, BagStream, BagTime, PoseMcap, TopicInfo, BAG_BLOCK_SAMPLES, CLOCK_SPREAD_S,
+    POSE_FRAME, POSE_TOPIC,
 };
 pub use csv_imu::{parse_csv_bytes, read_csv, AccelUnit, CsvOptions, GyroUnit, TimeUnit};
 pub use csv_stream::{is_cr_only, CsvStream, SampleBlock, MAX_LINE_BYTES};
@@ -31,14 +32,16 @@ pub use error::{
 };
 pub use mat::{parse_pyshoe_mat, read_pyshoe_mat, write_mat, MatValue, PyshoeTrial};
 pub use traj_in::{
-    parse_trajectory, read_trajectory, ExternalTrajectory, TrajFrame, TrajInFormat,
-    TrajReadOptions, TRAJ_MAX_COORD_M, TRAJ_MAX_GAP_S, TRAJ_RATE_RANGE_HZ,
+    parse_trajectory, read_trajectory, read_trajectory_topic, ExternalTrajectory, TrajFrame,
+    TrajInFormat, TrajReadOptions, TRAJ_MAX_COORD_M, TRAJ_MAX_GAP_S, TRAJ_RATE_RANGE_HZ,
 };
 pub use traj_out::{
     write_trajectory, write_trajectory_csv, write_trajectory_streamed, write_trajectory_tum,
     TrajectoryFormat,
 };
-pub use traj_stream::{write_trajectory_blocks, StateBlock, TrajectoryLines};
+pub use traj_stream::{
+    write_trajectory_blocks, write_trajectory_blocks_at, StateBlock, TrajectoryLines,
+};
 pub use vendor::{detect as detect_layout, layout_of, Convention, Layout};
 pub use zv_flags::{read_zv_flags, write_zv_flags};
 

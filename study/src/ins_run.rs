@@ -238,6 +238,8 @@ pub struct InsRun {
     pub csv: CsvOptions,
     /// Which plausibility warnings are errors.
     pub strictness: Strictness,
+    /// A bag's time origin \[s since 1970\]: an MCAP trajectory is stamped on its clock.
+    pub time_origin_s: Option<i64>,
 }
 
 impl InsRun {
@@ -261,7 +263,9 @@ impl InsRun {
                 "reading standard input (`-`) needs --stream".into(),
             ));
         }
+        let time_origin_s = footmark_io::imu_time_origin(&file, &csv);
         let mut run = Self {
+            time_origin_s,
             file,
             out,
             spec,
@@ -476,7 +480,9 @@ impl InsRun {
         ) -> Result<T, InsRunError>,
     ) -> Result<T, InsRunError> {
         match &self.out {
-            Some(p) => Ok(footmark_io::write_trajectory_blocks(p, produce)?.0),
+            Some(p) => {
+                Ok(footmark_io::write_trajectory_blocks_at(p, self.time_origin_s, produce)?.0)
+            }
             None => {
                 let stdout = std::io::stdout().lock();
                 let w = std::io::BufWriter::with_capacity(1 << 16, stdout);
@@ -665,6 +671,19 @@ impl InsRun {
     fn run_live(&self, msgs: &mut dyn RunLog, flush_every: usize) -> Result<Outcome, InsRunError> {
         let stdin = self.file.as_os_str() == "-";
         let what = self.what();
+        if let Some(kind) = (!stdin)
+            .then(|| footmark_io::bag_kind(&self.file))
+            .flatten()
+        {
+            // a bag folder or file: not text lines
+            return Err(InsRunError::Input {
+                what,
+                msg: format!(
+                    "a {} is not CSV text: it is not read line by line (--stream); given as a file without --stream, it is streamed in blocks",
+                    kind.name()
+                ),
+            });
+        }
         let reader: Box<dyn std::io::Read + Send> = if stdin {
             Box::new(std::io::stdin())
         } else {
@@ -766,6 +785,7 @@ impl InsRun {
             file: self.file.display().to_string(),
             out: self.out_name(),
             mode: o.mode.into(),
+            time_origin_s: self.time_origin_s,
             samples: s.samples,
             zero_velocity: self.zv_summary(),
             spec: Some(self.spec.clone()),
