@@ -150,6 +150,25 @@ pub struct SimTransform {
     q: UnitQuaternion<f64>,
 }
 
+/// The serialised fields of [`SimTransform`] (its rotation is rebuilt from them).
+#[derive(serde::Deserialize)]
+struct SimTransformFields {
+    rotation_wxyz: [f64; 4],
+    translation_m: Vector3<f64>,
+    scale: f64,
+}
+
+impl<'de> serde::Deserialize<'de> for SimTransform {
+    /// Reads the fields [`SimTransform`] writes; the rotation (and its yaw) come from
+    /// `rotation_wxyz`, renormalised.
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let f = SimTransformFields::deserialize(d)?;
+        let [w, x, y, z] = f.rotation_wxyz;
+        let q = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w, x, y, z));
+        Ok(Self::new(q, f.translation_m, f.scale))
+    }
+}
+
 impl SimTransform {
     /// `rotation * (scale * p) + translation`.
     pub fn new(q: UnitQuaternion<f64>, translation_m: Vector3<f64>, scale: f64) -> Self {
@@ -181,7 +200,7 @@ impl SimTransform {
 }
 
 /// Statistics of error magnitudes \[m\].
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ErrorStats {
     /// Root mean square \[m\].
     pub rmse_m: f64,
@@ -229,7 +248,7 @@ impl ErrorStats {
 /// positions): for every associated sample `i`, `j` is the first later sample at which
 /// the truth's 3D path length from `i` reaches `delta_m`, and the error is
 /// `|(a_j - a_i) - (g_j - g_i)|` with `a` the aligned estimate and `g` the truth.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RelativeError {
     /// The segment length \[m\] (travelled distance of the truth).
     pub delta_m: f64,
@@ -240,7 +259,7 @@ pub struct RelativeError {
 }
 
 /// How the estimate's clock was related to the truth's.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TimeAssociation {
     /// `t_truth = t_estimate + offset_s` \[s\].
     pub offset_s: f64,
@@ -270,12 +289,12 @@ pub const MIN_COVERAGE: f64 = 0.5;
 pub const MIN_ASSOCIATED: usize = 10;
 
 /// The scores of one trajectory against a dense truth.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct DenseScore {
     /// The alignment used.
     pub alignment: DenseAlignment,
     /// What it does.
-    pub alignment_label: &'static str,
+    pub alignment_label: String,
     /// The estimate-to-truth transform found.
     pub transform: SimTransform,
     /// The time association.
@@ -760,7 +779,7 @@ pub fn score_dense(
     let el = path_length(&aligned).last().copied().unwrap_or(0.0);
     Ok(DenseScore {
         alignment: opts.alignment,
-        alignment_label: opts.alignment.label(),
+        alignment_label: opts.alignment.label().to_string(),
         transform,
         time: TimeAssociation {
             associated: a.idx.len(),

@@ -163,6 +163,10 @@ pub struct TruthStanceOptions {
     pub min_stance_s: f64,
     /// Half-width of the central difference the speed is taken over \[s\].
     pub half_window_s: f64,
+    /// Still runs separated by a shorter movement than this \[s\] are one stance (a foot
+    /// rolling or a marker jittering above the speed threshold mid-stance; a real swing
+    /// takes 0.25 s or more when walking or running).
+    pub min_swing_s: f64,
 }
 
 impl Default for TruthStanceOptions {
@@ -171,6 +175,7 @@ impl Default for TruthStanceOptions {
             speed_threshold_mps: 0.2,
             min_stance_s: 0.08,
             half_window_s: 0.02,
+            min_swing_s: 0.15,
         }
     }
 }
@@ -206,9 +211,11 @@ pub fn truth_speed(t: &[f64], p: &[Vector3<f64>], half_window_s: f64) -> Vec<f64
 }
 
 /// One footprint per stance of a dense truth's own foot: the runs of samples whose
-/// horizontal speed ([`truth_speed`]) is below the threshold and that last at least
-/// `min_stance_s`. The footprint is the mean position of the run's samples, at the time
-/// of its middle sample. Runs with a NaN position are broken there.
+/// horizontal speed ([`truth_speed`]) is below the threshold, runs separated by less
+/// than `min_swing_s` of movement joined, that last at least `min_stance_s`. The
+/// footprint is the mean position of the still samples, at the time of the stance's
+/// middle sample. Runs are broken at a NaN position (and joined again across a short
+/// one).
 pub fn footprints_from_truth(
     t: &[f64],
     p: &[Vector3<f64>],
@@ -220,7 +227,8 @@ pub fn footprints_from_truth(
         .zip(p)
         .map(|(s, q)| *s < o.speed_threshold_mps && q.iter().all(|v| v.is_finite()))
         .collect();
-    let mut out = Vec::new();
+    // the still runs, as (first, last) sample, joined across short movements
+    let mut runs: Vec<(usize, usize)> = Vec::new();
     let mut i = 0;
     while i < still.len() {
         if !still[i] {
@@ -232,13 +240,23 @@ pub fn footprints_from_truth(
             i += 1;
         }
         let b = i - 1;
-        if t[b] - t[a] >= o.min_stance_s {
-            let mean = p[a..=b].iter().sum::<Vector3<f64>>() / (b - a + 1) as f64;
-            out.push(Footprint {
-                t_s: t[(a + b) / 2],
-                p: mean,
-            });
+        match runs.last_mut() {
+            Some(last) if t[a] - t[last.1] < o.min_swing_s => last.1 = b,
+            _ => runs.push((a, b)),
         }
+    }
+    let mut out = Vec::new();
+    for (a, b) in runs {
+        if t[b] - t[a] < o.min_stance_s {
+            continue;
+        }
+        let (sum, n) = (a..=b)
+            .filter(|&k| still[k])
+            .fold((Vector3::zeros(), 0usize), |(s, n), k| (s + p[k], n + 1));
+        out.push(Footprint {
+            t_s: t[(a + b) / 2],
+            p: sum / n as f64,
+        });
     }
     out
 }
@@ -533,6 +551,37 @@ mod tests {
         assert_eq!(s.len(), 2);
         assert!((s[0].0 - 0.0).abs() < 1e-12 && (s[0].1 - 0.4).abs() < 1e-12);
         assert!((s[1].0 - 0.8).abs() < 1e-12 && (s[1].1 - 1.1).abs() < 1e-12);
+    }
+
+    /// A foot that rolls 2 cm mid-stance (0.05 s at 0.4 m/s, above the speed threshold)
+    /// stands once: one footprint between its two still places, not two; a real swing
+    /// (0.4 s) still separates two footprints. Without the joining, three.
+    #[test]
+    fn a_roll_mid_stance_is_one_footprint() {
+        let (mut t, mut p) = (Vec::new(), Vec::new());
+        for i in 0..=200 {
+            let ti = i as f64 * 0.01;
+            let x = match ti {
+                x if x <= 0.5 => 0.0,
+                x if x <= 0.55 => 0.4 * (x - 0.5),
+                x if x <= 1.0 => 0.02,
+                x if x <= 1.4 => 0.02 + (x - 1.0) / 0.4 * 0.98,
+                _ => 1.0,
+            };
+            t.push(ti);
+            p.push(Vector3::new(x, 0.0, 0.0));
+        }
+        let o = TruthStanceOptions::default();
+        let f = footprints_from_truth(&t, &p, &o);
+        assert_eq!(f.len(), 2, "{f:?}");
+        assert!(f[0].p.x > 0.005 && f[0].p.x < 0.015, "{f:?}");
+        assert!(f[0].t_s > 0.4 && f[0].t_s < 0.6, "{f:?}");
+        assert!((f[1].p.x - 1.0).abs() < 1e-12, "{f:?}");
+        let split = TruthStanceOptions {
+            min_swing_s: 0.0,
+            ..o
+        };
+        assert_eq!(footprints_from_truth(&t, &p, &split).len(), 3);
     }
 
     #[test]

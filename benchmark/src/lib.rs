@@ -30,6 +30,7 @@ pub mod score;
 pub mod simulated;
 pub mod single;
 pub mod tables;
+pub mod track;
 pub mod triggers;
 
 pub use align::{FrameAlignment, PlanarTransform};

@@ -8,6 +8,7 @@ use crate::align::FrameAlignment;
 use crate::dense::DenseScore;
 use crate::error::BenchError;
 use crate::score::{score_trajectory, TrialScore, Visit};
+use crate::track::{DensePoint, DenseTrack};
 use crate::triggers::{
     check_count, estimate_clock, route_distances, ClockMode, ClockModel, PathLength,
 };
@@ -16,11 +17,12 @@ use nalgebra::Vector3;
 
 /// The `format` of [`ScoreReport`].
 pub const SCORE_FORMAT: &str = "footmark-score";
-/// The `version` of [`ScoreReport`]'s layout.
-pub const SCORE_VERSION: u32 = 1;
+/// The `version` of [`ScoreReport`]'s layout (2: with [`ScoreReport::track`]; version 1
+/// files have the same fields without it).
+pub const SCORE_VERSION: u32 = 2;
 
 /// A trajectory scored against surveyed markers.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MarkerScore {
     /// How the trigger clock was related to the trajectory's clock.
     pub clock_mode: ClockMode,
@@ -93,7 +95,7 @@ pub fn score_markers(
 }
 
 /// Where a scored trajectory came from.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TrajectorySource {
     /// The file.
     pub path: String,
@@ -110,7 +112,7 @@ pub struct TrajectorySource {
 }
 
 /// The markers and presses scored against.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MarkerSource {
     /// The marker map file.
     pub map: String,
@@ -121,10 +123,10 @@ pub struct MarkerSource {
 }
 
 /// The result of `footmark score`: one JSON object, `format` and `version` first.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ScoreReport {
     /// Always [`SCORE_FORMAT`].
-    pub format: &'static str,
+    pub format: String,
     /// Always [`SCORE_VERSION`].
     pub version: u32,
     /// The scored trajectory.
@@ -139,6 +141,70 @@ pub struct ScoreReport {
     pub marker_score: Option<MarkerScore>,
     /// The plot written, when one was asked for.
     pub plot: Option<String>,
+    /// The aligned estimate and the truth for the report's figures: against a dense
+    /// truth, both tracks and the error every [`crate::track::STEP_M`] of the truth's path;
+    /// against markers, the aligned estimate's track and the error at every visit (the
+    /// visited markers as the truth track). Set by [`ScoreReport::set_dense`] and
+    /// [`ScoreReport::set_markers`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub track: Option<DenseTrack>,
+}
+
+impl ScoreReport {
+    /// An empty report of `estimate` (format and version set).
+    pub fn new(estimate: TrajectorySource) -> Self {
+        Self {
+            format: SCORE_FORMAT.into(),
+            version: SCORE_VERSION,
+            estimate,
+            truth: None,
+            markers: None,
+            dense: None,
+            marker_score: None,
+            plot: None,
+            track: None,
+        }
+    }
+
+    /// Records the score against the dense truth `truth` and its track
+    /// ([`DenseTrack::new`] of the score's aligned estimate and truth).
+    pub fn set_dense(&mut self, truth: TrajectorySource, score: DenseScore) {
+        self.track = Some(DenseTrack::new(&score.estimate, &score.truth));
+        self.truth = Some(truth);
+        self.dense = Some(score);
+    }
+
+    /// Records the score at the markers of `markers` and its track: `traj` under the
+    /// score's transform, and one point per visit at the route distance of the visit
+    /// (`visited`: the map positions in visit order; `route`: as given to
+    /// [`score_markers`]).
+    pub fn set_markers(
+        &mut self,
+        markers: MarkerSource,
+        score: MarkerScore,
+        traj: &Trajectory,
+        visited: &[(u32, Vector3<f64>)],
+        route: Option<&[[f64; 2]]>,
+    ) {
+        let tr = score.score.transform;
+        let aligned: Vec<Vector3<f64>> = traj.states.iter().map(|s| tr.apply(&s.p)).collect();
+        let map: Vec<Vector3<f64>> = visited.iter().map(|v| v.1).collect();
+        let route_m = route_distances(&map, route);
+        let mut track = DenseTrack::new(&aligned, &aligned);
+        track.truth_xy = map.iter().map(|p| [p.x, p.y]).collect();
+        track.step_m = 0.0;
+        track.points = (score.score.visits.iter().zip(&map).zip(&route_m))
+            .map(|((v, m), d)| DensePoint {
+                distance_m: *d,
+                estimate: [v.p_ins.x, v.p_ins.y],
+                truth: [m.x, m.y],
+                error_m: v.error_m,
+            })
+            .collect();
+        self.track = Some(track);
+        self.markers = Some(markers);
+        self.marker_score = Some(score);
+    }
 }
 
 #[cfg(test)]

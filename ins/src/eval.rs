@@ -259,6 +259,19 @@ pub fn evaluate_trial_with(
     cfg: &EkfConfig,
     smoother: ekf::Smoother,
 ) -> Result<TrialErrors, EvalError> {
+    evaluate_trial_aligned(trial, zv, cfg, smoother).map(|(e, _)| e)
+}
+
+#[cfg(feature = "io")]
+/// [`evaluate_trial_with`], also returning the estimate and truth after pyshoe's
+/// alignment (pyshoe's output frame, as [`score`] aligns them; the ARMSE is computed
+/// from them).
+pub fn evaluate_trial_aligned(
+    trial: &PyshoeTrial,
+    zv: &ZvSource,
+    cfg: &EkfConfig,
+    smoother: ekf::Smoother,
+) -> Result<(TrialErrors, Aligned), EvalError> {
     let truth = trial.log.truth().ok_or(EvalError::MissingTruth)?;
     let flags = match zv {
         ZvSource::Stored(name) => trial
@@ -269,7 +282,10 @@ pub fn evaluate_trial_with(
         ZvSource::Detector(d, gamma) => d.detect(&trial.log, gamma)?.zv,
     };
     let traj = ekf::smoother::run_with(&trial.log, &flags, cfg, smoother)?;
-    score(&traj.positions(), truth)
+    let est = traj.positions();
+    let errors = score(&est, truth)?;
+    let aligned = pyshoe_align(&to_pyshoe_output_frame(&est), truth)?;
+    Ok((errors, aligned))
 }
 
 #[cfg(feature = "io")]

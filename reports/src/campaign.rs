@@ -63,8 +63,13 @@ pub struct StudyTrial {
     pub motion: String,
     /// Truth points to draw \[m\], map frame x-y (markers, footprints, start and end).
     pub truth: Vec<[f64; 2]>,
-    /// What the truth points are (`surveyed markers`, `footprints`, ...).
+    /// What the truth points are (`surveyed markers`, `footprints`, ...), or the dense
+    /// truth's name when `truth_track` is drawn.
     pub truth_label: String,
+    /// A dense truth's horizontal track \[m\], map frame x-y (drawn as a black line),
+    /// empty when the truth is points only.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub truth_track: Vec<[f64; 2]>,
     /// Per variant, in the study's order.
     pub variants: Vec<TrialVariant>,
     /// Why the trial was not scored.
@@ -88,6 +93,10 @@ pub struct CampaignFigures {
     /// Findings stated in words (from the result rows).
     #[serde(default)]
     pub findings: Vec<String>,
+    /// Figures the result files hold no data for (old file versions), with the reason;
+    /// listed among the report's absent parts.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub absent: Vec<String>,
 }
 
 /// The colour of variant `j` of `names` (the paper's variants keep theirs).
@@ -138,9 +147,12 @@ impl CampaignFigures {
             return Err(ReportError::invalid(TRACK, "variants is empty"));
         }
         let mut figs = Vec::new();
-        let mut missing = Vec::new();
+        let mut missing = self.absent.clone();
         for t in &self.trials {
-            if t.variants.iter().any(|v| !v.track_xy.is_empty()) || !t.truth.is_empty() {
+            if t.variants.iter().any(|v| !v.track_xy.is_empty())
+                || !t.truth.is_empty()
+                || !t.truth_track.is_empty()
+            {
                 figs.push(self.trial_figure(t)?);
             }
         }
@@ -170,7 +182,7 @@ impl CampaignFigures {
     fn trial_figure(&self, t: &StudyTrial) -> Result<Figure, ReportError> {
         let mut xs = Vec::new();
         let mut ys = Vec::new();
-        for p in &t.truth {
+        for p in t.truth.iter().chain(&t.truth_track) {
             xs.push(p[0]);
             ys.push(p[1]);
         }
@@ -201,6 +213,11 @@ impl CampaignFigures {
                 (cy - hy)..(cy + hy),
             )?;
             plot.axes(&mut chart)?;
+            if !t.truth_track.is_empty() {
+                let runs = finite_runs(t.truth_track.iter().map(|p| (p[0], p[1])));
+                let truth_line = style::TRUTH.stroke_width(style::LINE_WIDTH);
+                plot.lines(&mut chart, runs, truth_line, Some(t.truth_label.as_str()))?;
+            }
             for (j, v) in t.variants.iter().enumerate() {
                 let c = colour(names, j.min(names.len() - 1));
                 let seg = c.mix(0.55).stroke_width(1);
@@ -254,9 +271,16 @@ impl CampaignFigures {
             plot.legend(&mut chart, SeriesLabelPosition::UpperRight, true)
         })?;
         let caption = format!(
-            "Trial {} of {} seen from above: every variant's aligned track, the {} (black dots) and, \
+            "Trial {} of {} seen from above: every variant's aligned track, the {} ({}) and, \
              for each scored point, a thin segment from the variant's position to its truth.",
-            t.id, self.name, t.truth_label
+            t.id,
+            self.name,
+            t.truth_label,
+            if t.truth_track.is_empty() {
+                "black dots"
+            } else {
+                "black line"
+            }
         );
         let mut f = plot.finish(caption, svg);
         f.name = format!("{}_trial_{}", self.prefix(), slug(&t.id));
@@ -587,6 +611,7 @@ mod tests {
                 motion: "walking".into(),
                 truth: vec![[0.0, 0.0]],
                 truth_label: "start".into(),
+                truth_track: Vec::new(),
                 variants: vec![
                     v("gamma_walk", 1.0),
                     v("a very long external variant name", 2.0),
@@ -594,6 +619,7 @@ mod tests {
                 error: None,
             }],
             findings: vec!["gamma_walk is best.".into()],
+            absent: Vec::new(),
         }
     }
 

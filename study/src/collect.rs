@@ -8,6 +8,7 @@ use crate::results::{read_result, ResultFile};
 use crate::tune::{TuneResult, TuneTable};
 use crate::vicon::ViconEvalResult;
 use crate::{Result, StudyError};
+use footmark_benchmark::single::ScoreReport;
 use footmark_ins::detect::Detector;
 use footmark_reports::fscore::read_curves_csv;
 use footmark_reports::report::ReportInput;
@@ -54,6 +55,10 @@ struct Gathered {
     input: ReportInput,
     used_csv: Vec<PathBuf>,
     walk_tune: Option<TrialTune>,
+    /// The vicon-eval runs read so far (label, result), for their study figures.
+    vicon_runs: Vec<(String, ViconEvalResult)>,
+    /// The `footmark score` results read so far.
+    scores: Vec<ScoreReport>,
 }
 
 impl Gathered {
@@ -66,6 +71,7 @@ impl Gathered {
         if self.input.vicon_eval.iter().any(|s| s.label == label) {
             label = format!("{label} ({})", file_stem(file));
         }
+        self.vicon_runs.push((label.clone(), r.clone()));
         let trials = (r.trials.into_iter())
             .map(|t| ViconEvalRow {
                 name: t.name,
@@ -151,6 +157,10 @@ impl Gathered {
                     ]
                 }
             }
+            ResultFile::Score(r) => {
+                self.scores.push(*r);
+                vec!["score: trial figures, per-trial scores and findings"]
+            }
             ResultFile::Train(_) => Vec::new(),
         })
     }
@@ -199,6 +209,8 @@ pub fn collect(dir: &Path) -> Result<Collected> {
         input: base_input(&base, dir)?,
         used_csv: Vec::new(),
         walk_tune: None,
+        vicon_runs: Vec::new(),
+        scores: Vec::new(),
     };
     let mut known = usize::from(base.is_file());
     let json = files
@@ -235,6 +247,11 @@ pub fn collect(dir: &Path) -> Result<Collected> {
             dir: dir.to_path_buf(),
         });
     }
+    let runs: Vec<(String, &ViconEvalResult)> =
+        g.vicon_runs.iter().map(|(l, r)| (l.clone(), r)).collect();
+    (g.input.campaigns).extend(crate::study_figures::vicon_figures(&runs));
+    let scores: Vec<&ScoreReport> = g.scores.iter().collect();
+    (g.input.campaigns).extend(crate::study_figures::score_figures(&scores));
     Ok(Collected {
         input: g.input,
         walk_tune: g.walk_tune,

@@ -6,6 +6,7 @@ use crate::train::TrainResult;
 use crate::tune::{TuneResult, TuneTable};
 use crate::vicon::ViconEvalResult;
 use crate::{Result, StudyError};
+use footmark_benchmark::single::ScoreReport;
 use footmark_benchmark::CampaignResult;
 use serde::de::DeserializeOwned;
 use serde::Serialize;
@@ -21,7 +22,15 @@ pub trait ResultFormat: Serialize + DeserializeOwned {
 
 impl ResultFormat for ViconEvalResult {
     const FORMAT: &'static str = "footmark-vicon-eval";
-    const VERSION: u32 = 1;
+    /// 2: per trial the aligned tracks ([`crate::vicon::ViconTrial::track`]); version 1
+    /// files (without them) are read too.
+    const VERSION: u32 = 2;
+}
+
+impl ResultFormat for ScoreReport {
+    const FORMAT: &'static str = footmark_benchmark::single::SCORE_FORMAT;
+    /// 2: with [`ScoreReport::track`]; version 1 files (without it) are read too.
+    const VERSION: u32 = footmark_benchmark::single::SCORE_VERSION;
 }
 
 impl ResultFormat for TuneResult {
@@ -55,6 +64,8 @@ pub enum ResultFile {
     Table1(TuneTable),
     /// `footmark train --json`.
     Train(TrainResult),
+    /// `footmark score --json` (version 1 files too, without tracks).
+    Score(Box<ScoreReport>),
     /// `footmark bench`'s results.json (and the demo's bench.json); version 1 files are
     /// read too (their Table II columns: `gamma_walk`, `gamma_run`, `gamma_adapt`).
     Bench(Box<CampaignResult>),
@@ -64,6 +75,26 @@ pub enum ResultFile {
 struct Tag {
     format: Option<String>,
     version: Option<serde_json::Value>,
+}
+
+/// [`parse`], also accepting versions `older` (whose fields are a subset of the
+/// current version's, the new ones optional).
+fn parse_since<T: ResultFormat>(
+    path: &Path,
+    text: &str,
+    version: Option<&serde_json::Value>,
+    older: &[u64],
+) -> Result<T> {
+    match version.and_then(serde_json::Value::as_u64) {
+        Some(v) if older.contains(&v) => {
+            serde_json::from_str(text).map_err(|source| StudyError::InvalidResult {
+                path: path.to_path_buf(),
+                format: T::FORMAT,
+                source,
+            })
+        }
+        _ => parse(path, text, version),
+    }
 }
 
 fn parse<T: ResultFormat>(
@@ -172,7 +203,12 @@ pub fn read_result(path: &Path) -> Result<Option<ResultFile>> {
     };
     let v = tag.version.as_ref();
     let r = match tag.format.as_deref() {
-        Some(ViconEvalResult::FORMAT) => parse(path, &text, v).map(ResultFile::ViconEval),
+        Some(ViconEvalResult::FORMAT) => {
+            parse_since(path, &text, v, &[1]).map(ResultFile::ViconEval)
+        }
+        Some(ScoreReport::FORMAT) => {
+            parse_since(path, &text, v, &[1]).map(|r| ResultFile::Score(Box::new(r)))
+        }
         Some(TuneResult::FORMAT) => parse(path, &text, v).map(ResultFile::Tune),
         Some(TuneTable::FORMAT) => parse(path, &text, v).map(ResultFile::Table1),
         Some(TrainResult::FORMAT) => parse(path, &text, v).map(ResultFile::Train),

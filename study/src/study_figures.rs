@@ -4,10 +4,14 @@
 //! truth and the distance travelled to it, closures, per-trial scores, and the findings
 //! stated in words from the rows.
 
+use crate::vicon::ViconEvalResult;
 use footmark_benchmark::loops::PercentOf;
 use footmark_benchmark::run::{CampaignResult, TrialResult, VariantResult};
+use footmark_benchmark::single::ScoreReport;
+use footmark_benchmark::track::DenseTrack;
 use footmark_benchmark::Table2Metric;
 use footmark_reports::campaign::{CampaignFigures, ScoredPoint, StudyTrial, TrialVariant};
+use nalgebra::Vector3;
 
 /// The report data of campaign result `r`.
 pub fn campaign_figures(r: &CampaignResult) -> CampaignFigures {
@@ -30,6 +34,7 @@ pub fn campaign_figures(r: &CampaignResult) -> CampaignFigures {
         variants: r.variants.iter().map(|v| v.name.clone()).collect(),
         trials,
         findings: findings(r),
+        absent: Vec::new(),
     }
 }
 
@@ -71,6 +76,7 @@ fn trial(t: &TrialResult, metric: Table2Metric) -> StudyTrial {
         motion: t.motion.name().to_string(),
         truth,
         truth_label: truth_label.into(),
+        truth_track: Vec::new(),
         variants: t.variants.iter().map(|v| variant(t, v, metric)).collect(),
         error: t.error.clone(),
     }
@@ -299,4 +305,435 @@ pub fn findings(r: &CampaignResult) -> Vec<String> {
         }
     }
     out
+}
+
+/// The report track of a trial aligned as pyshoe aligns it (estimate and truth in
+/// pyshoe's output frame, [`footmark_ins::eval::Aligned`]), in footmark's z-up frame
+/// (y mirrored back).
+pub fn vicon_track(al: &footmark_ins::eval::Aligned) -> DenseTrack {
+    let z_up = |p: &[Vector3<f64>]| -> Vec<Vector3<f64>> {
+        p.iter().map(|p| Vector3::new(p.x, -p.y, p.z)).collect()
+    };
+    DenseTrack::new(&z_up(&al.estimate), &z_up(&al.truth))
+}
+
+fn dense_points(t: &DenseTrack) -> Vec<ScoredPoint> {
+    t.points
+        .iter()
+        .map(|p| ScoredPoint {
+            estimate: p.estimate,
+            truth: p.truth,
+            error_m: p.error_m,
+            distance_m: p.distance_m,
+        })
+        .collect()
+}
+
+/// One variant's value per trial of a group (None: not scored), for [`best_by_group`].
+struct Rows<'a> {
+    /// Variant names.
+    variants: &'a [String],
+    /// Per trial: its group (motion or trial id) and per variant the value.
+    trials: Vec<(String, Vec<Option<f64>>)>,
+}
+
+/// Per group (in first-seen order): over the trials every variant scored, the variant of
+/// the lowest mean `what` and its margin over the next.
+fn best_by_group(rows: &Rows, what: &str) -> Vec<String> {
+    let mut groups: Vec<&str> = Vec::new();
+    for (g, _) in &rows.trials {
+        if !groups.contains(&g.as_str()) {
+            groups.push(g);
+        }
+    }
+    let mut out = Vec::new();
+    for g in groups {
+        let full: Vec<&Vec<Option<f64>>> = rows
+            .trials
+            .iter()
+            .filter(|(tg, v)| tg == g && v.iter().all(|x| x.is_some_and(f64::is_finite)))
+            .map(|(_, v)| v)
+            .collect();
+        let all = rows.trials.iter().filter(|(tg, _)| tg == g).count();
+        if full.is_empty() {
+            out.push(format!(
+                "{g}: none of its {all} trials was scored by every variant."
+            ));
+            continue;
+        }
+        let n = full.len() as f64;
+        let mut means: Vec<(usize, f64)> = (0..rows.variants.len())
+            .map(|j| (j, full.iter().map(|v| v[j].unwrap_or(0.0)).sum::<f64>() / n))
+            .collect();
+        means.sort_by(|a, b| a.1.total_cmp(&b.1));
+        let trials = if full.len() == all {
+            format!("{all} trials")
+        } else {
+            format!("{} of {all} trials, those every variant scored", full.len())
+        };
+        let (j, best) = means[0];
+        out.push(match means.get(1) {
+            Some(&(k, next)) => format!(
+                "{g} ({trials}): {} has the lowest mean {what}, {best:.3} m, {:.3} m ({:.0} %) below {} ({next:.3} m).",
+                rows.variants[j],
+                next - best,
+                if next > 0.0 { 100.0 * (next - best) / next } else { 0.0 },
+                rows.variants[k]
+            ),
+            None => format!("{g} ({trials}): {} has a mean {what} of {best:.3} m.", rows.variants[j]),
+        });
+    }
+    out
+}
+
+/// The report data of the `footmark vicon-eval` results `runs` (label, result), one
+/// study per trial folder (`dir`), each run a variant: per trial the Vicon truth and
+/// every run's track after pyshoe's alignment with the 2D error every
+/// [`footmark_benchmark::track::STEP_M`] of the truth's path, the per-trial scores, and
+/// the findings (per labelled motion the run of the lowest mean 2D ARMSE and its margin;
+/// the trials a run could not score and why).
+pub fn vicon_figures(runs: &[(String, &ViconEvalResult)]) -> Vec<CampaignFigures> {
+    let mut dirs: Vec<&str> = Vec::new();
+    for (_, r) in runs {
+        if !dirs.contains(&r.dir.as_str()) {
+            dirs.push(&r.dir);
+        }
+    }
+    let mut out: Vec<CampaignFigures> = Vec::new();
+    for dir in dirs {
+        let mine: Vec<&(String, &ViconEvalResult)> =
+            runs.iter().filter(|(_, r)| r.dir == dir).collect();
+        let base = std::path::Path::new(dir)
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_else(|| dir.to_string());
+        let mut name = format!("vicon-eval {base}");
+        if out.iter().any(|c| c.name == name) {
+            name = format!("{name} ({})", out.len() + 1);
+        }
+        out.push(vicon_study(name, dir, &mine));
+    }
+    out
+}
+
+fn vicon_study(name: String, dir: &str, runs: &[&(String, &ViconEvalResult)]) -> CampaignFigures {
+    let variants: Vec<String> = runs.iter().map(|(l, _)| l.clone()).collect();
+    let mut ids: Vec<String> = Vec::new();
+    for (_, r) in runs {
+        for n in r
+            .trials
+            .iter()
+            .map(|t| &t.name)
+            .chain(r.failed.iter().map(|f| &f.name))
+        {
+            if !ids.contains(n) {
+                ids.push(n.clone());
+            }
+        }
+    }
+    ids.sort();
+    let motion_of = |id: &str| -> String {
+        let m = runs.iter().find_map(|(_, r)| {
+            r.trials
+                .iter()
+                .find(|t| t.name == id)
+                .and_then(|t| t.motion.clone())
+        });
+        match m.as_deref() {
+            Some("walk") => "walking".into(),
+            Some("run") => "running".into(),
+            Some(other) => other.into(),
+            None => "unlabelled".into(),
+        }
+    };
+    let mut trials = Vec::new();
+    let mut rows = Rows {
+        variants: &variants,
+        trials: Vec::new(),
+    };
+    let mut without_track = 0usize;
+    for id in &ids {
+        let motion = motion_of(id);
+        let mut truth_track = Vec::new();
+        let mut vs = Vec::new();
+        let mut vals = Vec::new();
+        for (label, r) in runs {
+            let mut v = TrialVariant {
+                variant: label.clone(),
+                track_xy: Vec::new(),
+                points: Vec::new(),
+                closure_m: None,
+                closure_pct: None,
+                scores: Vec::new(),
+                error: None,
+            };
+            match r.trials.iter().find(|t| &t.name == id) {
+                Some(t) => {
+                    if let Some(tr) = &t.track {
+                        if truth_track.is_empty() {
+                            truth_track = tr.truth_xy.clone();
+                        }
+                        v.track_xy = tr.estimate_xy.clone();
+                        v.points = dense_points(tr);
+                    } else {
+                        without_track += 1;
+                    }
+                    v.scores = vec![
+                        ("ARMSE 2D [m]".into(), t.armse_2d),
+                        ("ARMSE 3D [m]".into(), t.armse_3d),
+                        ("RMSE 2D [m]".into(), t.rmse_2d),
+                        ("RMSE 3D [m]".into(), t.rmse_3d),
+                        ("Umeyama RMSE 2D [m]".into(), t.rmse_2d_umeyama),
+                    ];
+                    if let Some(p) = t.pyshoe_armse_2d {
+                        v.scores.push(("pyshoe ARMSE 2D [m]".into(), p));
+                    }
+                    vals.push(Some(t.armse_2d));
+                }
+                None => {
+                    v.error = Some(match r.failed.iter().find(|f| &f.name == id) {
+                        Some(f) => f.reason.clone(),
+                        None => "not in this run".into(),
+                    });
+                    vals.push(None);
+                }
+            }
+            vs.push(v);
+        }
+        rows.trials.push((motion.clone(), vals));
+        trials.push(StudyTrial {
+            id: id.clone(),
+            motion,
+            truth: Vec::new(),
+            truth_label: "Vicon truth".into(),
+            truth_track,
+            variants: vs,
+            error: None,
+        });
+    }
+    let mut findings = best_by_group(&rows, "2D ARMSE (pyshoe's alignment)");
+    for (label, r) in runs {
+        if r.failed.is_empty() {
+            continue;
+        }
+        findings.push(format!(
+            "{label}: {} of {} trials could not be scored.",
+            r.failed.len(),
+            r.failed.len() + r.trials.len()
+        ));
+        for f in r.failed.iter().take(12) {
+            findings.push(format!("Failed: {label} {}: {}", f.name, f.reason));
+        }
+    }
+    if runs.iter().all(|(_, r)| r.failed.is_empty()) {
+        findings.push(format!(
+            "Every run scored all {} trials of {dir}.",
+            ids.len()
+        ));
+    }
+    let absent = if without_track > 0 {
+        vec![format!(
+            "tracks of {without_track} trial runs of {name} (vicon-eval version 1 results hold no tracks: re-run footmark vicon-eval for their figures)"
+        )]
+    } else {
+        Vec::new()
+    };
+    CampaignFigures {
+        name,
+        ground_truth: "dense".into(),
+        distance_label: "distance travelled along the Vicon truth [m]".into(),
+        variants,
+        trials,
+        findings,
+        absent,
+    }
+}
+
+fn file_name(p: &str) -> String {
+    std::path::Path::new(p)
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| p.to_string())
+}
+
+/// The report data of the `footmark score` results `reports`: one study of those scored
+/// against a dense truth and one of those scored at markers. A trial is a truth file (or
+/// trigger file), a variant an estimate file; per trial the truth, every estimate's
+/// aligned track, the errors (every [`footmark_benchmark::track::STEP_M`] of the truth's
+/// path, or at every visit), the per-trial scores and the findings (per trial the
+/// estimate of the lowest error and its margin; estimates scored over less than
+/// [`footmark_benchmark::dense::MIN_COVERAGE`] of their samples).
+pub fn score_figures(reports: &[&ScoreReport]) -> Vec<CampaignFigures> {
+    let dense: Vec<&ScoreReport> = reports
+        .iter()
+        .copied()
+        .filter(|r| r.dense.is_some())
+        .collect();
+    let markers: Vec<&ScoreReport> = (reports.iter().copied())
+        .filter(|r| r.marker_score.is_some())
+        .collect();
+    let mut out = Vec::new();
+    if !dense.is_empty() {
+        out.push(score_study(&dense, true));
+    }
+    if !markers.is_empty() {
+        out.push(score_study(&markers, false));
+    }
+    out
+}
+
+fn score_study(reports: &[&ScoreReport], dense: bool) -> CampaignFigures {
+    let trial_of = |r: &ScoreReport| -> String {
+        match (dense, &r.truth, &r.markers) {
+            (true, Some(t), _) => file_name(&t.path),
+            (false, _, Some(m)) => file_name(&m.triggers),
+            _ => "?".into(),
+        }
+    };
+    let mut variants: Vec<String> = Vec::new();
+    let mut ids: Vec<String> = Vec::new();
+    for r in reports {
+        let v = file_name(&r.estimate.path);
+        if !variants.contains(&v) {
+            variants.push(v);
+        }
+        let id = trial_of(r);
+        if !ids.contains(&id) {
+            ids.push(id);
+        }
+    }
+    let mut rows = Rows {
+        variants: &variants,
+        trials: Vec::new(),
+    };
+    let mut trials = Vec::new();
+    let mut findings = Vec::new();
+    let mut without_track = 0usize;
+    for id in &ids {
+        let mine: Vec<&ScoreReport> = reports
+            .iter()
+            .copied()
+            .filter(|r| &trial_of(r) == id)
+            .collect();
+        let mut truth_track = Vec::new();
+        let mut truth = Vec::new();
+        let mut vs = Vec::new();
+        let mut vals = vec![None; variants.len()];
+        for r in &mine {
+            let name = file_name(&r.estimate.path);
+            let mut v = TrialVariant {
+                variant: name.clone(),
+                track_xy: Vec::new(),
+                points: Vec::new(),
+                closure_m: None,
+                closure_pct: None,
+                scores: Vec::new(),
+                error: None,
+            };
+            match &r.track {
+                Some(tr) => {
+                    if dense && truth_track.is_empty() {
+                        truth_track = tr.truth_xy.clone();
+                    }
+                    if !dense && truth.is_empty() {
+                        truth = tr.truth_xy.clone();
+                    }
+                    v.track_xy = tr.estimate_xy.clone();
+                    v.points = dense_points(tr);
+                }
+                None => without_track += 1,
+            }
+            let j = variants.iter().position(|n| n == &name).unwrap_or(0);
+            if let Some(s) = &r.dense {
+                v.scores = vec![
+                    ("APE 2D RMSE [m]".into(), s.ape_2d.rmse_m),
+                    ("APE 2D mean [m]".into(), s.ape_2d.mean_m),
+                    ("APE 2D max [m]".into(), s.ape_2d.max_m),
+                    ("APE 3D RMSE [m]".into(), s.ape_3d.rmse_m),
+                    ("ARMSE 2D [m]".into(), s.armse_2d_m),
+                    ("scored [% of samples]".into(), 100.0 * s.time.coverage),
+                ];
+                if let Some(rpe) = &s.rpe {
+                    v.scores
+                        .push((format!("drift per {} m [%]", rpe.delta_m), rpe.drift_pct));
+                }
+                vals[j] = Some(s.ape_2d.rmse_m);
+                if s.time.coverage < footmark_benchmark::dense::MIN_COVERAGE {
+                    findings.push(format!(
+                        "{id} {name}: only {:.1} % of the estimate's samples were scored (truth dropouts or a shorter truth).",
+                        100.0 * s.time.coverage
+                    ));
+                }
+            }
+            if let Some(m) = &r.marker_score {
+                let s = &m.score;
+                v.scores = vec![
+                    ("furthest-point error [m]".into(), s.furthest_point_error_m),
+                    ("RMSE [m]".into(), s.rmse_m),
+                    ("mean [m]".into(), s.mean_error_m),
+                    ("max [m]".into(), s.max_error_m),
+                    ("loop closure [m]".into(), s.loop_closure_m),
+                ];
+                v.closure_m = Some(s.loop_closure_m);
+                v.closure_pct = s.loop_closure_pct.is_finite().then_some(s.loop_closure_pct);
+                vals[j] = Some(s.rmse_m);
+            }
+            vs.push(v);
+        }
+        rows.trials.push((format!("trial {id}"), vals));
+        trials.push(StudyTrial {
+            id: id.clone(),
+            motion: if dense { "dense truth" } else { "markers" }.into(),
+            truth,
+            truth_label: if dense { "truth" } else { "visited markers" }.into(),
+            truth_track,
+            variants: vs,
+            error: None,
+        });
+    }
+    // per trial, over the estimates scored against it
+    let mut best = Vec::new();
+    for (g, vals) in &rows.trials {
+        let scored: Vec<(usize, f64)> = vals
+            .iter()
+            .enumerate()
+            .filter_map(|(j, v)| v.filter(|x| x.is_finite()).map(|x| (j, x)))
+            .collect();
+        let sub: Vec<String> = scored.iter().map(|(j, _)| variants[*j].clone()).collect();
+        let r = Rows {
+            variants: &sub,
+            trials: vec![(g.clone(), scored.iter().map(|x| Some(x.1)).collect())],
+        };
+        best.extend(best_by_group(
+            &r,
+            if dense {
+                "2D APE RMSE"
+            } else {
+                "RMSE at the markers"
+            },
+        ));
+    }
+    best.extend(findings);
+    let name = "footmark score".to_string();
+    let absent = if without_track > 0 {
+        vec![format!(
+            "tracks of {without_track} score results (footmark score version 1 results hold no tracks: re-run footmark score for their figures)"
+        )]
+    } else {
+        Vec::new()
+    };
+    CampaignFigures {
+        name,
+        ground_truth: if dense { "dense" } else { "markers" }.into(),
+        distance_label: if dense {
+            "distance travelled along the truth [m]"
+        } else {
+            "route distance between the visited markers [m]"
+        }
+        .into(),
+        variants,
+        trials,
+        findings: best,
+        absent,
+    }
 }

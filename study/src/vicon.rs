@@ -8,7 +8,7 @@ use crate::{Inputs, Result, StudyError};
 use footmark_ins::adaptive::{auto_rate_hz, AutoThreshold, MeanFilter};
 use footmark_ins::detect::{Detector, Threshold};
 use footmark_ins::ekf::{EkfConfig, Smoother};
-use footmark_ins::eval::{evaluate_trial_with, stored_gamma, ZvSource};
+use footmark_ins::eval::{evaluate_trial_aligned, stored_gamma, ZvSource};
 use footmark_ins::tune::{read_labels, ClassGammaRule, FittedAdaptive, LabelledSet, LooOptions};
 use footmark_io::PyshoeTrial;
 use rayon::prelude::*;
@@ -141,6 +141,11 @@ pub struct ViconTrial {
     /// The trial's labelled motion (`walk`, `run`) when the folder's labels.csv names it.
     #[serde(default)]
     pub motion: Option<String>,
+    /// The estimate and the Vicon truth after pyshoe's alignment, for the report's
+    /// figures (footmark's z-up frame: pyshoe's output frame with y mirrored back; the
+    /// errors are the 2D errors the ARMSE averages). Version 2; absent in version 1 files.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub track: Option<footmark_benchmark::track::DenseTrack>,
 }
 
 /// How the zero-velocity flags were chosen, as recorded in the result.
@@ -555,12 +560,13 @@ pub fn evaluate(c: &ViconEvalConfig, inputs: &dyn Inputs) -> Result<ViconEvalRes
             e => e,
         })?;
         detector = d.or(detector);
-        let e = evaluate_trial_with(&trial, &source, &c.ekf, c.smoother).map_err(|source| {
-            StudyError::Evaluating {
-                path: f.clone(),
-                source,
-            }
-        })?;
+        let (e, al) =
+            evaluate_trial_aligned(&trial, &source, &c.ekf, c.smoother).map_err(|source| {
+                StudyError::Evaluating {
+                    path: f.clone(),
+                    source,
+                }
+            })?;
         let name = stem(f);
         trials.push(ViconTrial {
             pyshoe_armse_2d: refs.get(&name).copied(),
@@ -571,6 +577,7 @@ pub fn evaluate(c: &ViconEvalConfig, inputs: &dyn Inputs) -> Result<ViconEvalRes
             rmse_2d: e.rmse_2d,
             rmse_3d: e.rmse_3d,
             rmse_2d_umeyama: e.rmse_2d_umeyama,
+            track: Some(crate::study_figures::vicon_track(&al)),
         });
         bar.inc(1);
     }

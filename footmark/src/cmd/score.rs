@@ -4,9 +4,7 @@
 use super::common::{print_json, NameFile};
 use anyhow::{bail, Context};
 use footmark_benchmark::dense::{score_dense, DenseAlignment, DenseOptions, TimeOffset};
-use footmark_benchmark::single::{
-    score_markers, MarkerSource, ScoreReport, TrajectorySource, SCORE_FORMAT, SCORE_VERSION,
-};
+use footmark_benchmark::single::{score_markers, MarkerSource, ScoreReport, TrajectorySource};
 use footmark_benchmark::triggers::{read_triggers, ClockMode};
 use footmark_benchmark::FrameAlignment;
 use footmark_io::{read_trajectory, ExternalTrajectory, TrajFrame, TrajInFormat, TrajReadOptions};
@@ -188,16 +186,7 @@ fn marker_alignment(a: &Args) -> anyhow::Result<FrameAlignment> {
 
 pub fn run(a: Args) -> anyhow::Result<()> {
     let est = read(&a.estimate, a.format, a.frame, a.rate)?;
-    let mut report = ScoreReport {
-        format: SCORE_FORMAT,
-        version: SCORE_VERSION,
-        estimate: source(&a.estimate, &est),
-        truth: None,
-        markers: None,
-        dense: None,
-        marker_score: None,
-        plot: None,
-    };
+    let mut report = ScoreReport::new(source(&a.estimate, &est));
     let figure = match &a.truth {
         Some(tp) => score_against_truth(&a, tp, &est, &mut report)?,
         None => score_at_markers(&a, &est, &mut report)?,
@@ -221,7 +210,6 @@ fn score_against_truth(
 ) -> anyhow::Result<ScoreTrackFigure> {
     let opts = dense_options(a)?;
     let truth = read(tp, a.truth_format, a.truth_frame, a.truth_rate)?;
-    report.truth = Some(source(tp, &truth));
     let s = score_dense(
         &est.traj,
         est.has_attitude,
@@ -244,7 +232,7 @@ fn score_against_truth(
         estimate: s.estimate.clone(),
         markers: Vec::new(),
     };
-    report.dense = Some(s);
+    report.set_dense(source(tp, &truth), s);
     Ok(fig)
 }
 
@@ -266,8 +254,8 @@ fn score_at_markers(
         alignment,
     )
     .with_context(|| format!("scoring {} at {}", a.estimate.display(), m.source.triggers))?;
-    report.markers = Some(m.source);
     let tr = s.score.transform;
+    report.set_markers(m.source, s, &est.traj, &m.visited, m.route.as_deref());
     let fig = ScoreTrackFigure {
         title: file_name(&a.estimate),
         alignment: alignment.label().into(),
@@ -275,7 +263,6 @@ fn score_at_markers(
         estimate: est.traj.states.iter().map(|st| tr.apply(&st.p)).collect(),
         markers: m.visited,
     };
-    report.marker_score = Some(s);
     Ok(fig)
 }
 
