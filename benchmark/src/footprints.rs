@@ -157,7 +157,7 @@ pub fn stances(t: &[f64], zv: &[bool]) -> Vec<Stance> {
 /// Options of [`footprints_from_truth`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TruthStanceOptions {
-    /// The foot is standing while its horizontal speed is below this \[m/s\].
+    /// The foot is standing while its speed (3D, [`truth_speed`]) is below this \[m/s\].
     pub speed_threshold_mps: f64,
     /// Shortest stance kept \[s\].
     pub min_stance_s: f64,
@@ -180,9 +180,11 @@ impl Default for TruthStanceOptions {
     }
 }
 
-/// The horizontal foot speed \[m/s\] of a dense truth at each sample: the central
-/// difference over `half_window_s` either side (one-sided at the ends); NaN where a
-/// position it needs is NaN (a capture dropout).
+/// The foot speed \[m/s\] of a dense truth at each sample, in 3D (a foot going up or
+/// down a stair, or lifting in place, moves though its horizontal position does not; the
+/// motion-capture zero-velocity truth, `footmark_ins::detect::truth_speed`, is 3D too):
+/// the central difference over `half_window_s` either side (one-sided at the ends); NaN
+/// where a position it needs is NaN (a capture dropout).
 pub fn truth_speed(t: &[f64], p: &[Vector3<f64>], half_window_s: f64) -> Vec<f64> {
     let n = t.len().min(p.len());
     let mut out = vec![f64::NAN; n];
@@ -204,14 +206,14 @@ pub fn truth_speed(t: &[f64], p: &[Vector3<f64>], half_window_s: f64) -> Vec<f64
         };
         let dt = t[b] - t[a];
         if dt > 0.0 {
-            out[i] = (p[b].xy() - p[a].xy()).norm() / dt;
+            out[i] = (p[b] - p[a]).norm() / dt;
         }
     }
     out
 }
 
 /// One footprint per stance of a dense truth's own foot: the runs of samples whose
-/// horizontal speed ([`truth_speed`]) is below the threshold, runs separated by less
+/// speed ([`truth_speed`], 3D) is below the threshold, runs separated by less
 /// than `min_swing_s` of movement joined, that last at least `min_stance_s`. The
 /// footprint is the mean position of the still samples, at the time of the stance's
 /// middle sample. Runs are broken at a NaN position (and joined again across a short

@@ -276,8 +276,29 @@ fn real_data_report_draws_curves_armse_and_a_trial() {
         "fig5d_precision_recall",
         "vicon_armse_per_trial",
     ];
-    assert_eq!(names, want);
+    let (study, others): (Vec<&str>, Vec<&str>) =
+        (names.iter()).partition(|n| n.starts_with("dense_vicon-eval_pyshoe-vicon_"));
+    assert_eq!(others, want);
     check_figures(&report, &want);
+    // the vicon-eval run's study figures: a top-down figure per trial, error against
+    // distance along the truth, error CDF
+    let n = ve["trials"].as_array().unwrap().len();
+    assert_eq!(study.len(), n + 2, "{study:?}");
+    for t in ve["trials"].as_array().unwrap() {
+        let name = format!(
+            "dense_vicon-eval_pyshoe-vicon_trial_{}",
+            t["name"].as_str().unwrap()
+        );
+        assert!(study.contains(&name.as_str()), "{name}");
+        assert!(t["track"]["points"].as_array().unwrap().len() > 10);
+    }
+    check_figures(
+        &report,
+        &[
+            "dense_vicon-eval_pyshoe-vicon_error_vs_distance",
+            "dense_vicon-eval_pyshoe-vicon_error_cdf",
+        ],
+    );
 
     // The per-trial table = the vicon-eval JSON; Table I's gamma = the tune optimum.
     let (_, rows) = csv_rows(&report.join("tables/vicon_eval_errors_stored_zv_shoe_opt.csv"));
@@ -381,7 +402,7 @@ fn report_on_a_missing_or_garbled_results_dir_fails_naming_it_and_writes_nothing
     let err = report_fails(&garbled);
     assert!(
         err.starts_with(&format!(
-            "footmark: error: {}: `version`: footmark-vicon-eval version 7 is not supported (this footmark reads version 1)",
+            "footmark: error: {}: `version`: footmark-vicon-eval version 7 is not supported (this footmark reads version 2)",
             bad.display()
         )),
         "{err}"

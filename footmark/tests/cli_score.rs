@@ -99,7 +99,7 @@ fn simulated_offset_and_transform_recovered_by_each_alignment() {
                 .args(["--align", align, "--time-offset", "estimate", "--json"]),
         );
         assert_eq!(v["format"], "footmark-score");
-        assert_eq!(v["version"], 1);
+        assert_eq!(v["version"], 2);
         let s = &v["dense"];
         assert_eq!(s["alignment"], align);
         let off = f(&s["time"]["offset_s"]);
@@ -424,4 +424,115 @@ fn markers_score_as_the_campaign_does() {
             .args(["--visits", "1,99"]),
     );
     assert!(err.contains("visits: marker 99 is not in"), "{err}");
+}
+
+/// `footmark report` on a folder of `footmark score --json` results (two estimates of a
+/// Vicon trial against its truth, one simulated hallway trial at its markers) draws each
+/// study's figures from the files alone: per trial the aligned tracks against the truth,
+/// the error against distance, the CDF, and the markers study's loop-closure bars.
+#[test]
+fn report_of_score_results() {
+    let d = tempfile::tempdir().unwrap();
+    let res = d.path().join("scores");
+    std::fs::create_dir(&res).unwrap();
+    let mat = trial();
+    for g in ["2e7", "1e8"] {
+        let est = d.path().join(format!("ins_{g}.csv"));
+        run_ok(
+            footmark()
+                .arg("ins")
+                .arg(&mat)
+                .args(["--gamma", g, "--out"])
+                .arg(&est),
+        );
+        let out = run_ok(
+            footmark()
+                .arg("score")
+                .arg(&est)
+                .arg("--truth")
+                .arg(&mat)
+                .arg("--json"),
+        );
+        let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert!(v["track"]["points"].as_array().unwrap().len() > 10, "{g}");
+        std::fs::write(res.join(format!("dense_{g}.json")), &out.stdout).unwrap();
+    }
+    simulate_hallway(d.path());
+    let manifest = d.path().join("campaign/campaign.toml");
+    let c = footmark_benchmark::Campaign::load(&manifest).unwrap();
+    let t = &c.trials[0];
+    let est = d.path().join("hallway_est.csv");
+    run_ok(
+        footmark()
+            .arg("ins")
+            .arg(&t.imu)
+            .args([
+                "--gamma",
+                &c.subjects[&t.subject].gamma_walk.to_string(),
+                "--out",
+            ])
+            .arg(&est),
+    );
+    let out = run_ok(
+        footmark()
+            .arg("score")
+            .arg(&est)
+            .arg("--campaign")
+            .arg(&manifest)
+            .args(["--trial", &t.id, "--json"]),
+    );
+    let m: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(
+        m["track"]["points"].as_array().unwrap().len(),
+        t.visits.len()
+    );
+    std::fs::write(res.join("markers.json"), &out.stdout).unwrap();
+    let v = run_json(
+        footmark()
+            .arg("report")
+            .arg(&res)
+            .arg("--out")
+            .arg(d.path().join("report"))
+            .arg("--json"),
+    );
+    let names: Vec<&str> = v["figures"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f["name"].as_str().unwrap())
+        .collect();
+    let stem = mat.file_name().unwrap().to_string_lossy().replace('.', "_");
+    let trig = t.triggers.as_ref().unwrap();
+    let trig = trig
+        .file_name()
+        .unwrap()
+        .to_string_lossy()
+        .replace('.', "_");
+    for want in [
+        format!("dense_footmark_score_trial_{stem}"),
+        "dense_footmark_score_error_vs_distance".into(),
+        "dense_footmark_score_error_cdf".into(),
+        format!("markers_footmark_score_trial_{trig}"),
+        "markers_footmark_score_error_vs_distance".into(),
+        "markers_footmark_score_error_cdf".into(),
+        "markers_footmark_score_closures".into(),
+    ] {
+        assert!(names.contains(&want.as_str()), "{want} not in {names:?}");
+    }
+    let svg = std::fs::read_to_string(d.path().join(format!(
+        "report/figures/dense_footmark_score_trial_{stem}.svg"
+    )))
+    .unwrap();
+    for l in ["ins_2e7.csv", "ins_1e8.csv", "truth"] {
+        assert!(svg.contains(l), "legend lacks {l}");
+    }
+    let findings = std::fs::read_to_string(
+        d.path()
+            .join("report/tables/dense_footmark_score_findings.csv"),
+    )
+    .unwrap();
+    assert!(
+        findings.contains("has the lowest mean 2D APE RMSE"),
+        "{findings}"
+    );
 }

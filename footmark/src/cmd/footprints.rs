@@ -10,7 +10,7 @@ use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
 #[command(
-    after_help = "One footprint per stance of the truth's own foot: the runs of samples whose horizontal\nspeed is below --speed-threshold for at least --min-stance; the footprint is their mean\nposition, at the time of the middle sample (the truth's clock).\n\nExample:\n  footmark footprints ../shared/data/pyshoe-vicon/2017-11-22-11-22-03.mat --out footprints/t1.csv"
+    after_help = "One footprint per stance of the truth's own foot: the runs of samples whose speed (3D)\nis below --speed-threshold, joined across movements shorter than 0.15 s, lasting at least\n--min-stance; the footprint is the mean still position, at the time of the middle sample\n(the truth's clock).\n\nExample:\n  footmark footprints ../shared/data/pyshoe-vicon/2017-11-22-11-22-03.mat --out footprints/t1.csv"
 )]
 pub struct Args {
     /// Dense truth with the foot's position: a pyshoe .mat (gt), TUM or CSV (x,y,z and t)
@@ -27,7 +27,7 @@ pub struct Args {
     /// Sample rate \[Hz\] of a truth CSV without a time column
     #[arg(long, value_name = "HZ", value_parser = super::common::parse_positive)]
     pub rate: Option<f64>,
-    /// The foot stands while its horizontal speed is below this \[m/s\]
+    /// The foot stands while its speed (3D) is below this \[m/s\]
     #[arg(long, value_name = "M/S", default_value_t = TruthStanceOptions::default().speed_threshold_mps, value_parser = super::common::parse_positive)]
     pub speed_threshold: f64,
     /// Shortest stance kept \[s\]
