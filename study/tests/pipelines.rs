@@ -61,7 +61,7 @@ fn vicon_evaluation_equals_the_ins_library_per_trial_and_round_trips_as_a_result
     };
     let r = evaluate(&c, &QuietInputs::default()).unwrap();
     assert_eq!(r.format, "footmark-vicon-eval");
-    assert_eq!(r.version, 1);
+    assert_eq!(r.version, 2);
     let got: Vec<&str> = r.trials.iter().map(|t| t.name.as_str()).collect();
     assert_eq!(got, names, "trials sorted by file name");
     for t in &r.trials {
@@ -92,6 +92,20 @@ fn vicon_evaluation_equals_the_ins_library_per_trial_and_round_trips_as_a_result
     std::fs::write(&file, serde_json::to_vec_pretty(&r).unwrap()).unwrap();
     match read_result(&file).unwrap() {
         Some(ResultFile::ViconEval(back)) => assert_eq!(back, r),
+        other => panic!("read back as {other:?}"),
+    }
+    // a version-1 file (no tracks) still reads, as the same result without them
+    let mut v1 = serde_json::to_value(&r).unwrap();
+    v1["version"] = 1.into();
+    for t in v1["trials"].as_array_mut().unwrap() {
+        t.as_object_mut().unwrap().remove("track").unwrap();
+    }
+    std::fs::write(&file, serde_json::to_vec_pretty(&v1).unwrap()).unwrap();
+    let mut want = r.clone();
+    want.version = 1;
+    want.trials.iter_mut().for_each(|t| t.track = None);
+    match read_result(&file).unwrap() {
+        Some(ResultFile::ViconEval(back)) => assert_eq!(back, want),
         other => panic!("read back as {other:?}"),
     }
 }
