@@ -290,7 +290,8 @@ fn real_data_report_draws_curves_armse_and_a_trial() {
             t["name"].as_str().unwrap()
         );
         assert!(study.contains(&name.as_str()), "{name}");
-        assert!(t["track"]["points"].as_array().unwrap().len() > 10);
+        // every trial has points (one at the start; trials in place travel < 1 m)
+        assert_eq!(t["track"]["points"][0]["distance_m"], 0.0, "{name}");
     }
     check_figures(
         &report,
