@@ -619,4 +619,23 @@ fn report_of_score_results_and_vicon_eval_in_one_folder() {
     }
     assert_eq!(runs.len(), 2);
     check_pdf_text(&out);
+
+    // a version-1 score file (no track) still reads: its scores and findings, and its
+    // figures listed absent with the reason
+    let old = d.path().join("old");
+    std::fs::create_dir(&old).unwrap();
+    let mut v1 = serde_json::to_value(&written[0].1).unwrap();
+    v1["version"] = 1.into();
+    v1.as_object_mut().unwrap().remove("track").unwrap();
+    std::fs::write(old.join("score.json"), v1.to_string()).unwrap();
+    let c = collect(&old).unwrap().input;
+    assert_eq!(c.campaigns.len(), 1);
+    assert_eq!(
+        c.campaigns[0].absent,
+        ["tracks of 1 score results (footmark score version 1 results hold no tracks: re-run footmark score for their figures)"]
+    );
+    let (figs, missing) = c.campaigns[0].render().unwrap();
+    assert!(figs.is_empty());
+    assert_eq!(missing.len(), 2, "{missing:?}");
+    assert_eq!(c.campaigns[0].trials_table().unwrap().rows.len(), 1);
 }
