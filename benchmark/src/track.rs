@@ -62,7 +62,7 @@ fn decimate(p: &[Vector3<f64>]) -> Vec<[f64; 2]> {
     let k = f.len().div_ceil(MAX_TRACK_SAMPLES).max(1);
     let mut out: Vec<[f64; 2]> = f.iter().step_by(k).map(|p| xy(p)).collect();
     if let Some(last) = f.last() {
-        if (f.len() - 1) % k != 0 {
+        if !(f.len() - 1).is_multiple_of(k) {
             out.push(xy(last));
         }
     }
