@@ -160,11 +160,17 @@ struct SimTransformFields {
 
 impl<'de> serde::Deserialize<'de> for SimTransform {
     /// Reads the fields [`SimTransform`] writes; the rotation (and its yaw) come from
-    /// `rotation_wxyz`, renormalised.
+    /// `rotation_wxyz` (normalised when it is not a unit quaternion).
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         let f = SimTransformFields::deserialize(d)?;
         let [w, x, y, z] = f.rotation_wxyz;
-        let q = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w, x, y, z));
+        let raw = nalgebra::Quaternion::new(w, x, y, z);
+        // a written unit quaternion reads back bit for bit; another one is normalised
+        let q = if (raw.norm() - 1.0).abs() < 1e-12 {
+            UnitQuaternion::new_unchecked(raw)
+        } else {
+            UnitQuaternion::from_quaternion(raw)
+        };
         Ok(Self::new(q, f.translation_m, f.scale))
     }
 }

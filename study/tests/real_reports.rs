@@ -557,6 +557,14 @@ fn report_of_score_results_and_vicon_eval_in_one_folder() {
         match read_result(f).unwrap() {
             Some(ResultFile::Score(b)) => {
                 assert_eq!(b.track, r.track);
+                // every serialised field reads back equal (the plot-only vectors are not
+                // written)
+                let (bd, rd) = (b.dense.as_ref().unwrap(), r.dense.as_ref().unwrap());
+                assert_eq!(bd.transform, rd.transform);
+                assert_eq!(bd.transform.rotation(), rd.transform.rotation());
+                assert_eq!((bd.time, bd.rpe, bd.ape_3d), (rd.time, rd.rpe, rd.ape_3d));
+                assert_eq!(bd.alignment_label, rd.alignment_label);
+                assert_eq!((&b.estimate, &b.truth), (&r.estimate, &r.truth));
                 assert_eq!(
                     b.dense.as_ref().unwrap().ape_2d,
                     r.dense.as_ref().unwrap().ape_2d
