@@ -337,6 +337,9 @@ fn report_of_vicon_eval_runs_has_every_figure() {
     let (trials, picked) = vicon_subset(d.path());
     let results = d.path().join("results");
     let runs = vicon_eval_runs(&trials, &results);
+    // a bench folder's results too: one folder of several kinds of results
+    let loops = run_loaded(&Campaign::load(&loop_manifest(d.path())).unwrap(), &opts()).unwrap();
+    write_results(&loops, &results).unwrap();
     let out = write_report(
         &collect(&results).unwrap().input,
         &d.path().join("report"),
@@ -358,6 +361,10 @@ fn report_of_vicon_eval_runs_has_every_figure() {
     }
     figure(&out, &format!("{prefix}_error_vs_distance"));
     figure(&out, &format!("{prefix}_error_cdf"));
+    for t in &loops.trials {
+        figure(&out, &format!("loop_simulated_loops_trial_{}", t.id));
+    }
+    figure(&out, "loop_simulated_loops_closures");
     // absent: only the closure bars (no loop or end point in a dense study) and the parts
     // of other kinds of study
     assert!(
