@@ -31,6 +31,7 @@ pub mod score_inputs;
 pub mod simulated;
 pub mod single;
 pub mod tables;
+pub mod track;
 pub mod triggers;
 
 pub use align::{FrameAlignment, PlanarTransform};

@@ -6,6 +6,7 @@ use crate::train::TrainResult;
 use crate::tune::{TuneResult, TuneTable};
 use crate::vicon::ViconEvalResult;
 use crate::{Result, StudyError};
+use footmark_benchmark::single::ScoreReport;
 use footmark_benchmark::CampaignResult;
 use footmark_core::format::Format;
 use serde::de::DeserializeOwned;
@@ -23,6 +24,8 @@ pub enum ResultFile {
     Table1(TuneTable),
     /// `footmark train --json`.
     Train(TrainResult),
+    /// `footmark score --json` (version 1 files too, without tracks).
+    Score(Box<ScoreReport>),
     /// `footmark bench`'s results.json (and the demo's bench.json); version 1 files are
     /// read too (their Table II columns: `gamma_walk`, `gamma_run`, `gamma_adapt`).
     Bench(Box<CampaignResult>),
@@ -32,6 +35,26 @@ pub enum ResultFile {
 struct Tag {
     format: Option<String>,
     version: Option<serde_json::Value>,
+}
+
+/// [`parse`], also accepting versions `older` (whose fields are a subset of the
+/// current version's, the new ones optional).
+fn parse_since<T: Format + DeserializeOwned>(
+    path: &Path,
+    text: &str,
+    version: Option<&serde_json::Value>,
+    older: &[u64],
+) -> Result<T> {
+    match version.and_then(serde_json::Value::as_u64) {
+        Some(v) if older.contains(&v) => {
+            serde_json::from_str(text).map_err(|source| StudyError::InvalidResult {
+                path: path.to_path_buf(),
+                format: T::FORMAT,
+                source,
+            })
+        }
+        _ => parse(path, text, version),
+    }
 }
 
 fn parse<T: Format + DeserializeOwned>(
@@ -141,7 +164,12 @@ pub fn read_result(path: &Path) -> Result<Option<ResultFile>> {
     };
     let v = tag.version.as_ref();
     let r = match tag.format.as_deref() {
-        Some(ViconEvalResult::FORMAT) => parse(path, &text, v).map(ResultFile::ViconEval),
+        Some(ViconEvalResult::FORMAT) => {
+            parse_since(path, &text, v, &[1]).map(ResultFile::ViconEval)
+        }
+        Some(ScoreReport::FORMAT) => {
+            parse_since(path, &text, v, &[1]).map(|r| ResultFile::Score(Box::new(r)))
+        }
         Some(TuneResult::FORMAT) => parse(path, &text, v).map(ResultFile::Tune),
         Some(TuneTable::FORMAT) => parse(path, &text, v).map(ResultFile::Table1),
         Some(TrainResult::FORMAT) => parse(path, &text, v).map(ResultFile::Train),

@@ -5,9 +5,7 @@ use super::common::{print_json, NameFile};
 use anyhow::{bail, Context};
 use footmark_benchmark::dense::{score_dense, DenseAlignment, DenseOptions, TimeOffset};
 use footmark_benchmark::score_inputs::MarkerInputs;
-use footmark_benchmark::single::{
-    score_markers, ScoreReport, TrajectorySource, SCORE_FORMAT, SCORE_VERSION,
-};
+use footmark_benchmark::single::{score_markers, ScoreReport, TrajectorySource};
 use footmark_benchmark::triggers::ClockMode;
 use footmark_benchmark::FrameAlignment;
 use footmark_io::{
@@ -235,16 +233,7 @@ fn marker_alignment(a: &Args) -> anyhow::Result<FrameAlignment> {
 
 pub fn run(a: Args) -> anyhow::Result<()> {
     let est = read(&a.estimate, a.format, a.frame, a.rate, a.topic.as_deref())?;
-    let mut report = ScoreReport {
-        format: SCORE_FORMAT,
-        version: SCORE_VERSION,
-        estimate: TrajectorySource::of(&a.estimate, &est),
-        truth: None,
-        markers: None,
-        dense: None,
-        marker_score: None,
-        plot: None,
-    };
+    let mut report = ScoreReport::new(TrajectorySource::of(&a.estimate, &est));
     let figure = match &a.truth {
         Some(tp) => score_against_truth(&a, tp, &est, &mut report)?,
         None => score_at_markers(&a, &est, &mut report)?,
@@ -274,7 +263,6 @@ fn score_against_truth(
         a.truth_rate,
         a.truth_topic.as_deref(),
     )?;
-    report.truth = Some(TrajectorySource::of(tp, &truth));
     let s = score_dense(
         &est.traj,
         est.has_attitude,
@@ -297,7 +285,7 @@ fn score_against_truth(
         estimate: s.estimate.clone(),
         markers: Vec::new(),
     };
-    report.dense = Some(s);
+    report.set_dense(TrajectorySource::of(tp, &truth), s);
     Ok(fig)
 }
 
@@ -319,8 +307,8 @@ fn score_at_markers(
         alignment,
     )
     .with_context(|| format!("scoring {} at {}", a.estimate.display(), m.source.triggers))?;
-    report.markers = Some(m.source);
     let tr = s.score.transform;
+    report.set_markers(m.source, s, &est.traj, &m.visited, m.route.as_deref());
     let fig = ScoreTrackFigure {
         title: file_name(&a.estimate),
         alignment: alignment.label().into(),
@@ -328,7 +316,6 @@ fn score_at_markers(
         estimate: est.traj.states.iter().map(|st| tr.apply(&st.p)).collect(),
         markers: m.visited,
     };
-    report.marker_score = Some(s);
     Ok(fig)
 }
 
