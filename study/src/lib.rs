@@ -31,6 +31,7 @@ pub mod demo;
 pub mod error;
 pub mod footprints_run;
 pub mod fscore;
+pub mod info_run;
 pub mod inputs;
 pub mod ins_run;
 pub mod results;

@@ -11,7 +11,6 @@ use footmark_benchmark::single::ScoreReport;
 use footmark_benchmark::track::DenseTrack;
 use footmark_benchmark::Table2Metric;
 use footmark_reports::campaign::{CampaignFigures, ScoredPoint, StudyTrial, TrialVariant};
-use nalgebra::Vector3;
 
 /// The report data of campaign result `r`.
 pub fn campaign_figures(r: &CampaignResult) -> CampaignFigures {
@@ -305,16 +304,6 @@ pub fn findings(r: &CampaignResult) -> Vec<String> {
         }
     }
     out
-}
-
-/// The report track of a trial aligned as pyshoe aligns it (estimate and truth in
-/// pyshoe's output frame, [`footmark_ins::eval::Aligned`]), in footmark's z-up frame
-/// (y mirrored back).
-pub fn vicon_track(al: &footmark_ins::eval::Aligned) -> DenseTrack {
-    let z_up = |p: &[Vector3<f64>]| -> Vec<Vector3<f64>> {
-        p.iter().map(|p| Vector3::new(p.x, -p.y, p.z)).collect()
-    };
-    DenseTrack::new(&z_up(&al.estimate), &z_up(&al.truth))
 }
 
 fn dense_points(t: &DenseTrack) -> Vec<ScoredPoint> {

@@ -537,7 +537,7 @@ pub fn evaluate(c: &ViconEvalConfig, inputs: &dyn Inputs) -> Result<ViconEvalRes
             rmse_2d: e.rmse_2d,
             rmse_3d: e.rmse_3d,
             rmse_2d_umeyama: e.rmse_2d_umeyama,
-            track: Some(crate::study_figures::vicon_track(&al)),
+            track: Some(vicon_track(&al)),
         });
         bar.inc(1);
     }
@@ -648,4 +648,16 @@ impl Format for ViconEvalResult {
     /// 2: per trial the aligned tracks ([`ViconTrial::track`]); version 1 files (without
     /// them) are read too.
     const VERSION: u32 = 2;
+}
+
+/// The report track of a trial aligned as pyshoe aligns it (estimate and truth in
+/// pyshoe's output frame, [`footmark_ins::eval::Aligned`]), in footmark's z-up frame
+/// (y mirrored back).
+pub fn vicon_track(al: &footmark_ins::eval::Aligned) -> footmark_benchmark::track::DenseTrack {
+    let z_up = |p: &[nalgebra::Vector3<f64>]| -> Vec<nalgebra::Vector3<f64>> {
+        p.iter()
+            .map(|p| nalgebra::Vector3::new(p.x, -p.y, p.z))
+            .collect()
+    };
+    footmark_benchmark::track::DenseTrack::new(&z_up(&al.estimate), &z_up(&al.truth))
 }

@@ -197,7 +197,7 @@ pub fn spec_from_args(a: &Args) -> anyhow::Result<InsSpec> {
 }
 
 /// Where a run's warnings and notes go: stderr, and the warnings into the `--json` object.
-struct Stderr;
+pub struct Stderr;
 
 impl RunLog for Stderr {
     fn warn(&mut self, msg: String) {
