@@ -12,8 +12,8 @@ use footmark_classify::{FeatureSpec, WindowConfig};
 use footmark_ins::detect::Detector;
 use footmark_ins::tune::{LogGrid, MocapDetector, Sweep};
 use footmark_sim::{
-    hallway_campaign, mocap_options, mocap_session, write_imu_csv, write_triggers_csv,
-    HallwayCampaign, HallwayKind, HallwayTrialSpec, MotionType, SimOptions, Subject,
+    hallway_campaign, mocap_options, mocap_session, write_triggers_csv, HallwayCampaign,
+    HallwayKind, HallwayTrialSpec, MotionType, SimOptions, Subject,
 };
 use rayon::prelude::*;
 use std::collections::BTreeMap;
@@ -220,7 +220,8 @@ fn write_trial(
     let name = spec.name();
     let imu = PathBuf::from(format!("trials/{name}.csv"));
     let trig = PathBuf::from(format!("trials/{name}-triggers.csv"));
-    write_imu_csv(&dir.join(&imu), &sim).map_err(|e| BenchError::write(&dir.join(&imu), e))?;
+    footmark_io::write_imu_csv(&dir.join(&imu), &sim.log)
+        .map_err(|e| BenchError::write(&dir.join(&imu), e))?;
     write_triggers_csv(&dir.join(&trig), &sim)
         .map_err(|e| BenchError::write(&dir.join(&trig), e))?;
     let motion = match spec.kind {

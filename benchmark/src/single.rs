@@ -213,84 +213,6 @@ impl ScoreReport {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use footmark_core::NavState;
-    use nalgebra::Rotation2;
-
-    /// A trajectory along the hallway markers in an INS frame turned by 0.5 rad, on a clock
-    /// 3 s ahead of the triggers: scored exactly with the clock estimated, refused with the
-    /// same clock assumed when presses fall outside.
-    #[test]
-    fn markers_with_an_estimated_clock() {
-        let m = footmark_core::hallway::MARKERS;
-        let seq = [0usize, 1, 2, 3, 4, 5, 4, 3, 2, 1, 0];
-        let visited: Vec<(u32, Vector3<f64>)> = seq.iter().map(|&i| (i as u32 + 1, m[i])).collect();
-        // walk at 1 m/s along straight lines, 200 Hz
-        let mut traj = Trajectory::default();
-        let mut presses = Vec::new();
-        let r = Rotation2::new(-0.5);
-        let mut t = 3.0;
-        for w in visited.windows(2) {
-            let (a, b) = (w[0].1, w[1].1);
-            let len = (b - a).xy().norm();
-            presses.push(t - 3.0);
-            let n = (len * 200.0).round() as usize;
-            for k in 0..n {
-                let p = a + (b - a) * (k as f64 / n as f64);
-                let q = r * p.xy();
-                traj.t.push(t + k as f64 / 200.0);
-                traj.states.push(NavState {
-                    p: Vector3::new(q.x, q.y, 0.0),
-                    ..NavState::default()
-                });
-            }
-            t += n as f64 / 200.0;
-        }
-        presses.push(t - 3.0);
-        let q = r * visited[10].1.xy();
-        traj.t.push(t);
-        traj.states.push(NavState {
-            p: Vector3::new(q.x, q.y, 0.0),
-            ..NavState::default()
-        });
-        let s = score_markers(
-            &traj,
-            &presses,
-            &visited,
-            None,
-            ClockMode::EstimateOffset,
-            FrameAlignment::Causal,
-        )
-        .unwrap();
-        assert!((s.clock.offset_s - 3.0).abs() < 0.011, "{:?}", s.clock);
-        assert!(s.score.rmse_m < 0.02, "{:?}", s.score);
-        assert!((s.score.transform.yaw_rad - 0.5).abs() < 1e-3);
-        let e = score_markers(
-            &traj,
-            &presses,
-            &visited,
-            None,
-            ClockMode::Same,
-            FrameAlignment::Causal,
-        );
-        // the last press falls 3 s before the end: inside; the first at 0 s, 3 s early
-        let e = e.unwrap_err().to_string();
-        assert!(e.contains("press 1 (marker 1) falls at 0.000 s"), "{e}");
-        let e = score_markers(
-            &traj,
-            &presses[1..],
-            &visited,
-            None,
-            ClockMode::Same,
-            FrameAlignment::Causal,
-        )
-        .unwrap_err();
-        assert!(e.to_string().contains("10"), "{e}");
-    }
-}
-
 impl ScoreReport {
     /// The report as the text `footmark score` prints (one line per fact, no trailing
     /// newline).
@@ -383,4 +305,82 @@ fn markers_text(out: &mut Vec<String>, m: &MarkerScore) {
         "loop closure {:.3} m ({:.2} % of {:.1} m)",
         s.loop_closure_m, s.loop_closure_pct, s.path_length_m
     ));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use footmark_core::NavState;
+    use nalgebra::Rotation2;
+
+    /// A trajectory along the hallway markers in an INS frame turned by 0.5 rad, on a clock
+    /// 3 s ahead of the triggers: scored exactly with the clock estimated, refused with the
+    /// same clock assumed when presses fall outside.
+    #[test]
+    fn markers_with_an_estimated_clock() {
+        let m = footmark_core::hallway::MARKERS;
+        let seq = [0usize, 1, 2, 3, 4, 5, 4, 3, 2, 1, 0];
+        let visited: Vec<(u32, Vector3<f64>)> = seq.iter().map(|&i| (i as u32 + 1, m[i])).collect();
+        // walk at 1 m/s along straight lines, 200 Hz
+        let mut traj = Trajectory::default();
+        let mut presses = Vec::new();
+        let r = Rotation2::new(-0.5);
+        let mut t = 3.0;
+        for w in visited.windows(2) {
+            let (a, b) = (w[0].1, w[1].1);
+            let len = (b - a).xy().norm();
+            presses.push(t - 3.0);
+            let n = (len * 200.0).round() as usize;
+            for k in 0..n {
+                let p = a + (b - a) * (k as f64 / n as f64);
+                let q = r * p.xy();
+                traj.t.push(t + k as f64 / 200.0);
+                traj.states.push(NavState {
+                    p: Vector3::new(q.x, q.y, 0.0),
+                    ..NavState::default()
+                });
+            }
+            t += n as f64 / 200.0;
+        }
+        presses.push(t - 3.0);
+        let q = r * visited[10].1.xy();
+        traj.t.push(t);
+        traj.states.push(NavState {
+            p: Vector3::new(q.x, q.y, 0.0),
+            ..NavState::default()
+        });
+        let s = score_markers(
+            &traj,
+            &presses,
+            &visited,
+            None,
+            ClockMode::EstimateOffset,
+            FrameAlignment::Causal,
+        )
+        .unwrap();
+        assert!((s.clock.offset_s - 3.0).abs() < 0.011, "{:?}", s.clock);
+        assert!(s.score.rmse_m < 0.02, "{:?}", s.score);
+        assert!((s.score.transform.yaw_rad - 0.5).abs() < 1e-3);
+        let e = score_markers(
+            &traj,
+            &presses,
+            &visited,
+            None,
+            ClockMode::Same,
+            FrameAlignment::Causal,
+        );
+        // the last press falls 3 s before the end: inside; the first at 0 s, 3 s early
+        let e = e.unwrap_err().to_string();
+        assert!(e.contains("press 1 (marker 1) falls at 0.000 s"), "{e}");
+        let e = score_markers(
+            &traj,
+            &presses[1..],
+            &visited,
+            None,
+            ClockMode::Same,
+            FrameAlignment::Causal,
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("10"), "{e}");
+    }
 }

@@ -441,7 +441,7 @@ fn simulate_plan(plan: &footmark_sim::PathPlan, seed: u64, imu: &Path) -> footma
         ..footmark_sim::mocap_options()
     };
     let sim = footmark_sim::simulate(plan, &subject, &opts, seed).unwrap();
-    footmark_sim::write_imu_csv(imu, &sim).unwrap();
+    footmark_io::write_imu_csv(imu, &sim.log).unwrap();
     sim
 }
 

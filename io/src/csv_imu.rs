@@ -10,6 +10,7 @@
 use super::ReadError;
 use footmark_core::ImuLog;
 use nalgebra::Vector3;
+use std::io::Write;
 use std::path::Path;
 
 /// Unit of the specific-force columns.
@@ -530,7 +531,7 @@ fn parse_csv(path: &Path, text: &str, opts: &CsvOptions) -> Result<ImuLog, ReadE
         .map_or(text.len(), |i| header_end + i + 1);
     let body = &text[body_start..];
     let ctx = h.rows(path);
-    let chunks = split_chunks(body, header_line + 1);
+    let chunks = split_lines(body, CHUNK_BYTES, header_line + 1);
     let parsed: Vec<Chunk> = {
         use rayon::prelude::*;
         chunks
@@ -595,19 +596,20 @@ pub(super) struct Chunk {
 /// Bytes per chunk of lines parsed by one task.
 const CHUNK_BYTES: usize = 1 << 20;
 
-/// `body` cut after newlines into pieces of about [`CHUNK_BYTES`], each with the line
-/// number of its first line.
-fn split_chunks(body: &str, first_line: u64) -> Vec<(&str, u64)> {
+/// `text` cut into pieces of about `size` bytes at line ends, each with the file line of
+/// its first line (`first_line` for the first): the one line splitter of the CSV readers
+/// (whole files here, blocks of the stream in [`crate::csv_stream`]).
+pub(crate) fn split_lines(text: &str, size: usize, first_line: u64) -> Vec<(&str, u64)> {
     let mut out = Vec::new();
-    let (mut rest, mut line) = (body, first_line);
+    let (mut rest, mut line) = (text, first_line);
     while !rest.is_empty() {
-        let cut = if rest.len() <= CHUNK_BYTES {
+        let cut = if rest.len() <= size {
             rest.len()
         } else {
-            rest.as_bytes()[CHUNK_BYTES..]
+            rest.as_bytes()[size..]
                 .iter()
                 .position(|&b| b == b'\n')
-                .map_or(rest.len(), |i| CHUNK_BYTES + i + 1)
+                .map_or(rest.len(), |i| size + i + 1)
         };
         let (piece, tail) = rest.split_at(cut);
         out.push((piece, line));
@@ -852,6 +854,37 @@ fn parse_plain_decimal(b: &[u8]) -> Option<f64> {
     Some(if neg { -v } else { v })
 }
 
+/// Writes `log` atomically as the project's IMU CSV, readable by [`read_csv`]:
+/// `t,ax,ay,az,gx,gy,gz,px,py,pz` (s, m/s^2 sensor frame, rad/s sensor frame, m
+/// navigation frame; `NaN` truth where the log has none or a capture dropout), numbers in
+/// Rust's shortest round-trip form (identical logs give identical bytes).
+pub fn write_imu_csv(path: &Path, log: &ImuLog) -> std::io::Result<()> {
+    let truth = log.truth();
+    footmark_core::atomic::write_atomic(path, |w| {
+        let mut w = std::io::BufWriter::new(w);
+        writeln!(w, "t,ax,ay,az,gx,gy,gz,px,py,pz")?;
+        for i in 0..log.len() {
+            let (a, g) = (log.accel()[i], log.gyro()[i]);
+            write!(
+                w,
+                "{},{},{},{},{},{},{}",
+                log.t()[i],
+                a.x,
+                a.y,
+                a.z,
+                g.x,
+                g.y,
+                g.z
+            )?;
+            match truth {
+                Some(p) => writeln!(w, ",{},{},{}", p[i].x, p[i].y, p[i].z)?,
+                None => writeln!(w, ",NaN,NaN,NaN")?,
+            }
+        }
+        w.flush()
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -887,7 +920,11 @@ mod tests {
     fn chunked_parse_keeps_rows_in_order_and_reports_the_first_defect() {
         let n = 60_000;
         let (text, lines) = many_rows(n);
-        assert!(split_chunks(&text, 1).len() >= 3, "{} bytes", text.len());
+        assert!(
+            split_lines(&text, CHUNK_BYTES, 1).len() >= 3,
+            "{} bytes",
+            text.len()
+        );
         let l = parse(&text, &CsvOptions::default()).unwrap();
         assert_eq!(l.len(), n);
         for k in [0, 1, 12_345, n - 1] {
@@ -899,7 +936,7 @@ mod tests {
         // a bad cell in a late chunk and a time step back at a chunk's first row: the
         // earlier one in the file is reported, with its line
         let rows: Vec<&str> = text.split_inclusive('\n').collect();
-        let boundary_chunk = split_chunks(&text, 1)[1];
+        let boundary_chunk = split_lines(&text, CHUNK_BYTES, 1)[1];
         let boundary_line = lines
             .iter()
             .copied()

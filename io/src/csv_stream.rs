@@ -288,7 +288,7 @@ impl<R: BufRead> TextStream<R> {
                 return Err(utf8_error(&self.path, self.next_line + ends, col));
             }
         };
-        let pieces = split_lines(&text, TASK_BYTES, self.next_line);
+        let pieces = crate::csv_imu::split_lines(&text, TASK_BYTES, self.next_line);
         self.next_line += text.bytes().filter(|&b| b == b'\n').count() as u64;
         let ctx = self.header.rows(&self.path);
         let parsed: Vec<Chunk> = if pieces.len() == 1 {
@@ -590,28 +590,6 @@ fn utf8_error(path: &Path, line: u64, col: usize) -> ReadError {
 
 fn utf8<'a>(path: &Path, line: u64, b: &'a [u8]) -> Result<&'a str, ReadError> {
     std::str::from_utf8(b).map_err(|e| utf8_error(path, line, e.valid_up_to()))
-}
-
-/// `text` (whole lines) cut after newlines into pieces of about `size` bytes, each with
-/// the line number of its first line.
-fn split_lines(text: &str, size: usize, first_line: u64) -> Vec<(&str, u64)> {
-    let mut out = Vec::new();
-    let (mut rest, mut line) = (text, first_line);
-    while !rest.is_empty() {
-        let cut = if rest.len() <= size {
-            rest.len()
-        } else {
-            rest.as_bytes()[size..]
-                .iter()
-                .position(|&b| b == b'\n')
-                .map_or(rest.len(), |i| size + i + 1)
-        };
-        let (piece, tail) = rest.split_at(cut);
-        out.push((piece, line));
-        line += piece.bytes().filter(|&b| b == b'\n').count() as u64;
-        rest = tail;
-    }
-    out
 }
 
 #[cfg(test)]

@@ -11,6 +11,7 @@
 mod bag;
 mod csv_imu;
 mod csv_stream;
+mod curves;
 mod error;
 mod mat;
 mod spellings;
@@ -25,8 +26,11 @@ pub use bag::{
     BagReport, BagStream, BagTime, PoseMcap, TopicInfo, BAG_BLOCK_SAMPLES, CLOCK_SPREAD_S,
     POSE_FRAME, POSE_TOPIC,
 };
-pub use csv_imu::{parse_csv_bytes, read_csv, AccelUnit, CsvOptions, GyroUnit, TimeUnit};
+pub use csv_imu::{
+    parse_csv_bytes, read_csv, write_imu_csv, AccelUnit, CsvOptions, GyroUnit, TimeUnit,
+};
 pub use csv_stream::{is_cr_only, CsvStream, SampleBlock, MAX_LINE_BYTES};
+pub use curves::{read_curves_csv, write_curves_csv, CurvePoint, CURVES_HEADER};
 pub use error::{
     check_findings, check_plausible, finding_text, read_pyshoe_mat_checked, ReadError,
 };

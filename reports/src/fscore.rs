@@ -205,31 +205,16 @@ impl FscoreFigure {
     }
 }
 
-/// Reads a threshold-sweep curve as `footmark tune --curves` writes it (CSV with the
-/// header `gamma,precision,recall,f_beta`, one operating point per line). Errors name the
-/// file and the line.
-pub fn read_curves_csv(
-    path: &std::path::Path,
+/// A threshold-sweep curve from its operating points (as `footmark tune --curves` writes
+/// them, read by `footmark_io::read_curves_csv`): `points` are (gamma, precision, recall,
+/// f_beta); `what` names the file in errors.
+pub fn sweep_of_points(
+    what: &str,
     subject: &str,
     motion: Motion,
     beta2: f64,
+    points: impl IntoIterator<Item = [f64; 4]>,
 ) -> Result<ThresholdSweep, ReportError> {
-    let what = path.display().to_string();
-    let bad = |message: String| ReportError::invalid(&what, message);
-    let mut r = csv::Reader::from_path(path).map_err(|e| bad(e.to_string()))?;
-    let header: Vec<String> = r
-        .headers()
-        .map_err(|e| bad(e.to_string()))?
-        .iter()
-        .map(str::to_string)
-        .collect();
-    const WANT: [&str; 4] = ["gamma", "precision", "recall", "f_beta"];
-    if header != WANT {
-        return Err(bad(format!(
-            "header is {:?}, expected gamma,precision,recall,f_beta",
-            header.join(",")
-        )));
-    }
     let mut s = ThresholdSweep {
         subject: subject.to_string(),
         motion,
@@ -239,24 +224,12 @@ pub fn read_curves_csv(
         recall: Vec::new(),
         f_beta: Vec::new(),
     };
-    for (i, rec) in r.records().enumerate() {
-        let line = i + 2;
-        let rec = rec.map_err(|e| bad(format!("line {line}: {e}")))?;
-        let mut v = [0.0; 4];
-        for (k, x) in v.iter_mut().enumerate() {
-            let cell = rec.get(k).unwrap_or("");
-            *x = cell.trim().parse().map_err(|_| {
-                bad(format!(
-                    "line {line}: {} = '{cell}' is not a number",
-                    WANT[k]
-                ))
-            })?;
-        }
-        s.gamma.push(v[0]);
-        s.precision.push(v[1]);
-        s.recall.push(v[2]);
-        s.f_beta.push(v[3]);
+    for [g, p, r, f] in points {
+        s.gamma.push(g);
+        s.precision.push(p);
+        s.recall.push(r);
+        s.f_beta.push(f);
     }
-    s.validate(&what)?;
+    s.validate(what)?;
     Ok(s)
 }

@@ -177,7 +177,7 @@ fn armse_figure_orders_trials_by_pyshoe_and_draws_every_point() {
 #[test]
 fn curves_csv_round_trips_through_the_tune_writer() {
     use footmark_ins::tune::{write_curve_csv, OperatingPoint};
-    use footmark_reports::fscore::read_curves_csv;
+    use footmark_reports::fscore::sweep_of_points;
     use footmark_reports::Motion;
     let d = tempfile::tempdir().unwrap();
     let p = d.path().join("curves-run.csv");
@@ -195,7 +195,11 @@ fn curves_csv_round_trips_through_the_tune_writer() {
         })
         .collect();
     write_curve_csv(&p, &pts).unwrap();
-    let s = read_curves_csv(&p, "pooled", Motion::Running, 0.4).unwrap();
+    let read = footmark_io::read_curves_csv(&p).unwrap();
+    let rows = read
+        .iter()
+        .map(|c| [c.gamma, c.precision, c.recall, c.f_beta]);
+    let s = sweep_of_points("curves-run.csv", "pooled", Motion::Running, 0.4, rows).unwrap();
     assert_eq!(s.gamma, pts.iter().map(|p| p.gamma).collect::<Vec<_>>());
     assert_eq!(s.f_beta, pts.iter().map(|p| p.f_beta).collect::<Vec<_>>());
     assert_eq!(s.recall, pts.iter().map(|p| p.recall).collect::<Vec<_>>());
@@ -204,24 +208,6 @@ fn curves_csv_round_trips_through_the_tune_writer() {
         .unwrap();
     assert_eq!(s.best_gamma(), Some(pts[best].gamma));
     assert_eq!(s.label(), "pooled, run");
-
-    std::fs::write(
-        &p,
-        "gamma,precision,recall,f_beta\n100,0.5,0.5,0.5\n200,0.5,x,0.5\n",
-    )
-    .unwrap();
-    let e = read_curves_csv(&p, "pooled", Motion::Running, 0.4).unwrap_err();
-    assert_eq!(
-        e.to_string(),
-        format!("{}: line 3: recall = 'x' is not a number", p.display())
-    );
-    std::fs::write(&p, "g,p,r,f\n1,1,1,1\n").unwrap();
-    let e = read_curves_csv(&p, "pooled", Motion::Running, 0.4).unwrap_err();
-    assert!(
-        e.to_string()
-            .contains("expected gamma,precision,recall,f_beta"),
-        "{e}"
-    );
 }
 
 #[test]

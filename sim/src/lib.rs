@@ -41,7 +41,7 @@ pub use scenario::{
 };
 pub use sensor::{MocapModel, SensorModel};
 pub use trial::{simulate, SimOptions, SimTrial, TRIGGER_JITTER_S};
-pub use write::{write_imu_csv, write_motion_csv, write_pyshoe_mat, write_triggers_csv};
+pub use write::{write_motion_csv, write_pyshoe_mat, write_triggers_csv};
 
 /// Why a simulation could not run.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

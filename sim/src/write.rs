@@ -1,42 +1,11 @@
-//! Writing simulated trials: the project's IMU CSV, pyshoe's .mat layout, triggers and
-//! per-sample motion labels. All writes are atomic; numbers use Rust's shortest
+//! Writing simulated trials: pyshoe's .mat layout, triggers and per-sample motion labels
+//! (the project's IMU CSV is `footmark_io::write_imu_csv` of the trial's log). All writes are atomic; numbers use Rust's shortest
 //! round-trip formatting, so files are byte-identical for identical trials.
 
 use super::SimTrial;
 use footmark_core::atomic::write_atomic;
 use footmark_io::{write_mat, MatValue};
 use std::path::Path;
-
-/// IMU CSV with truth columns: `t,ax,ay,az,gx,gy,gz,px,py,pz` (s, m/s^2 sensor frame,
-/// rad/s sensor frame, m navigation frame; `NaN` truth rows are capture dropouts).
-/// Readable by [`footmark_io::read_csv`].
-pub fn write_imu_csv(path: &Path, trial: &SimTrial) -> std::io::Result<()> {
-    let log = &trial.log;
-    let truth = log.truth();
-    write_atomic(path, |w| {
-        writeln!(w, "t,ax,ay,az,gx,gy,gz,px,py,pz")?;
-        for i in 0..log.len() {
-            let a = log.accel()[i];
-            let g = log.gyro()[i];
-            write!(
-                w,
-                "{},{},{},{},{},{},{}",
-                log.t()[i],
-                a.x,
-                a.y,
-                a.z,
-                g.x,
-                g.y,
-                g.z
-            )?;
-            match truth {
-                Some(p) => writeln!(w, ",{},{},{}", p[i].x, p[i].y, p[i].z)?,
-                None => writeln!(w, ",NaN,NaN,NaN")?,
-            }
-        }
-        Ok(())
-    })
-}
 
 /// pyshoe's layout: `imu` (N x 6), `ts` (1 x N), `gt` (N x 3) and `zv_truth` (1 x N
 /// int64, the true stillness), readable by [`footmark_io::read_pyshoe_mat`].

@@ -120,8 +120,8 @@ fn same_seed_same_bytes_other_seed_differs() {
     let a = spec.simulate(&SimOptions::default()).unwrap();
     let b = spec.simulate(&SimOptions::default()).unwrap();
     let (pa, pb) = (d.path().join("a.csv"), d.path().join("b.csv"));
-    write_imu_csv(&pa, &a).unwrap();
-    write_imu_csv(&pb, &b).unwrap();
+    footmark_io::write_imu_csv(&pa, &a.log).unwrap();
+    footmark_io::write_imu_csv(&pb, &b.log).unwrap();
     assert_eq!(std::fs::read(&pa).unwrap(), std::fs::read(&pb).unwrap());
     let (ma, mb) = (d.path().join("a.mat"), d.path().join("b.mat"));
     write_pyshoe_mat(&ma, &a).unwrap();
@@ -198,7 +198,7 @@ fn csv_and_mat_round_trip() {
     assert!(truth.iter().any(|p| p.x.is_nan()), "dropouts expected");
     let d = tempfile::tempdir().unwrap();
     let csv = d.path().join("x.csv");
-    write_imu_csv(&csv, &tr).unwrap();
+    footmark_io::write_imu_csv(&csv, &tr.log).unwrap();
     let back = read_csv(&csv, &CsvOptions::default()).unwrap();
     assert_eq!(back.t(), tr.log.t());
     assert_eq!(back.accel(), tr.log.accel());

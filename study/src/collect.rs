@@ -10,7 +10,7 @@ use crate::vicon::ViconEvalResult;
 use crate::{Result, StudyError};
 use footmark_benchmark::single::ScoreReport;
 use footmark_ins::detect::Detector;
-use footmark_reports::fscore::read_curves_csv;
+use footmark_reports::fscore::sweep_of_points;
 use footmark_reports::report::ReportInput;
 use footmark_reports::tables::{ViconEvalRow, ViconEvalSet};
 use footmark_reports::{InsVariant, Motion};
@@ -121,7 +121,12 @@ impl Gathered {
             beside
         };
         let subject = format!("{} ({} trials)", file_stem(file), r.files);
-        (self.input.sweeps).push(read_curves_csv(&path, &subject, r.motion, r.beta2)?);
+        let points = footmark_io::read_curves_csv(&path)?;
+        let what = path.display().to_string();
+        let points = points
+            .iter()
+            .map(|p| [p.gamma, p.precision, p.recall, p.f_beta]);
+        (self.input.sweeps).push(sweep_of_points(&what, &subject, r.motion, r.beta2, points)?);
         self.used_csv.push(path);
         used.push("threshold sweep (curves)");
         if let (Motion::Walking, Some(detector)) = (r.motion, r.detector) {
@@ -138,7 +143,7 @@ impl Gathered {
     /// Takes what the report shows from one result file; returns what it took.
     fn absorb(&mut self, r: ResultFile, file: &Path, dir: &Path) -> Result<Vec<&'static str>> {
         Ok(match r {
-            ResultFile::ViconEval(r) => self.vicon(r, file),
+            ResultFile::ViconEval(r) => self.vicon(*r, file),
             ResultFile::Tune(r) => self.tune(r, file, dir)?,
             ResultFile::Table1(t) => self.table1(t),
             ResultFile::Bench(r) => {

@@ -17,7 +17,7 @@ use std::path::Path;
 #[derive(Debug, Clone, PartialEq)]
 pub enum ResultFile {
     /// `footmark vicon-eval --json`.
-    ViconEval(ViconEvalResult),
+    ViconEval(Box<ViconEvalResult>),
     /// `footmark tune --json`.
     Tune(TuneResult),
     /// `footmark tune --table FILE.json`.
@@ -165,7 +165,7 @@ pub fn read_result(path: &Path) -> Result<Option<ResultFile>> {
     let v = tag.version.as_ref();
     let r = match tag.format.as_deref() {
         Some(ViconEvalResult::FORMAT) => {
-            parse_since(path, &text, v, &[1]).map(ResultFile::ViconEval)
+            parse_since(path, &text, v, &[1]).map(|r| ResultFile::ViconEval(Box::new(r)))
         }
         Some(ScoreReport::FORMAT) => {
             parse_since(path, &text, v, &[1]).map(|r| ResultFile::Score(Box::new(r)))

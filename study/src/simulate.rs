@@ -445,7 +445,7 @@ fn write_trial(
     let rel = |suffix: &str| format!("{sub}/{stem}{suffix}");
     let file = |suffix: &str| dir.join(format!("{stem}{suffix}"));
     let csv = file(".csv");
-    sim::write_imu_csv(&csv, trial).name_write(&csv)?;
+    footmark_io::write_imu_csv(&csv, &trial.log).name_write(&csv)?;
     let mat = file(".mat");
     sim::write_pyshoe_mat(&mat, trial).name_write(&mat)?;
     let motion = file("_motion.csv");

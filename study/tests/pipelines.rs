@@ -94,7 +94,7 @@ fn vicon_evaluation_equals_the_ins_library_per_trial_and_round_trips_as_a_result
     let file = tmp.path().join("vicon.json");
     std::fs::write(&file, serde_json::to_vec_pretty(&r).unwrap()).unwrap();
     match read_result(&file).unwrap() {
-        Some(ResultFile::ViconEval(back)) => assert_eq!(back, r),
+        Some(ResultFile::ViconEval(back)) => assert_eq!(*back, r),
         other => panic!("read back as {other:?}"),
     }
     // a version-1 file (no tracks) still reads, as the same result without them
@@ -108,7 +108,7 @@ fn vicon_evaluation_equals_the_ins_library_per_trial_and_round_trips_as_a_result
     want.version = 1;
     want.trials.iter_mut().for_each(|t| t.track = None);
     match read_result(&file).unwrap() {
-        Some(ResultFile::ViconEval(back)) => assert_eq!(back, want),
+        Some(ResultFile::ViconEval(back)) => assert_eq!(*back, want),
         other => panic!("read back as {other:?}"),
     }
 }

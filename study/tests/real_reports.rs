@@ -383,7 +383,7 @@ fn report_of_vicon_eval_runs_has_every_figure() {
     let mut back = Vec::new();
     for f in ["a_stored.json", "b_fixed.json"] {
         match read_result(&results.join(f)).unwrap() {
-            Some(ResultFile::ViconEval(r)) => back.push(r),
+            Some(ResultFile::ViconEval(r)) => back.push(*r),
             other => panic!("{f}: {other:?}"),
         }
     }

@@ -215,16 +215,19 @@ impl Sweep {
     }
 }
 
-/// Writes a curve atomically as CSV `gamma,precision,recall,f_beta` (one row per point,
-/// full precision), for the precision-recall and F-beta plots.
+/// Writes a curve atomically as the curves CSV of [`footmark_io::write_curves_csv`]
+/// (`gamma,precision,recall,f_beta`, one row per point, full precision), for the
+/// precision-recall and F-beta plots.
 pub fn write_curve_csv(path: &std::path::Path, points: &[OperatingPoint]) -> std::io::Result<()> {
-    footmark_core::atomic::write_atomic(path, |w| {
-        writeln!(w, "gamma,precision,recall,f_beta")?;
-        for p in points {
-            writeln!(w, "{},{},{},{}", p.gamma, p.precision, p.recall, p.f_beta)?;
-        }
-        Ok(())
-    })
+    footmark_io::write_curves_csv(
+        path,
+        points.iter().map(|p| footmark_io::CurvePoint {
+            gamma: p.gamma,
+            precision: p.precision,
+            recall: p.recall,
+            f_beta: p.f_beta,
+        }),
+    )
 }
 
 /// The smallest float greater than a finite `x`.
