@@ -22,10 +22,10 @@
 //! the two xy displacements at the first sample 0.8 m from the start).
 
 use crate::error::BenchError;
-use footmark_core::geometry::umeyama_planar;
+use footmark_core::geometry::{umeyama_planar, Umeyama};
 use footmark_core::Trajectory;
-use footmark_ins::eval::pyshoe_align;
-use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
+use footmark_ins::eval::{armse, pyshoe_align, Dims};
+use nalgebra::{Point3, UnitQuaternion, Vector3};
 
 /// How the estimate is put into the truth's frame before its errors are measured.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -408,54 +408,29 @@ fn fit(
     }
 }
 
-/// Umeyama's closed form (1991) taking the first of each pair onto the second, with scale
-/// for Sim(3). The same algebra as `footmark_core::geometry::Umeyama::align`, without its
-/// pairwise duplicate check: that check is quadratic in the number of points (a 20,000
-/// sample trial: 2e8 distances per fit, and the offset search fits dozens of times) and
-/// refuses coinciding points, which a foot standing still produces by the hundred.
+/// Umeyama's fit ([`Umeyama::fit`], the suite's one) taking the first of each pair onto
+/// the second, with scale for Sim(3). Its degeneracy test is linear in the number of
+/// samples and accepts coinciding samples (a foot standing still produces them by the
+/// hundred) as long as each track spreads beyond a line.
 fn umeyama_3d(
     pairs: &[(Vector3<f64>, Vector3<f64>)],
     with_scale: bool,
 ) -> Result<SimTransform, String> {
-    let n = pairs.len() as f64;
-    if pairs.len() < 3 {
-        return Err(format!("{} sample(s), at least 3 needed", pairs.len()));
-    }
-    let mu_s = pairs.iter().map(|p| p.0).sum::<Vector3<f64>>() / n;
-    let mu_d = pairs.iter().map(|p| p.1).sum::<Vector3<f64>>() / n;
-    let var_s = pairs
+    let (src, dst): (Vec<Point3<f64>>, Vec<Point3<f64>>) = pairs
         .iter()
-        .map(|p| (p.0 - mu_s).norm_squared())
-        .sum::<f64>()
-        / n;
-    let sigma = pairs
-        .iter()
-        .map(|(s, d)| (d - mu_d) * (s - mu_s).transpose())
-        .sum::<Matrix3<f64>>()
-        / n;
-    let svd = sigma.svd(true, true);
-    let (Some(u), Some(v_t)) = (svd.u, svd.v_t) else {
-        return Err("the SVD of the cross-covariance failed".into());
+        .map(|(e, t)| (Point3::from(*e), Point3::from(*t)))
+        .unzip();
+    let u = Umeyama {
+        with_scale,
+        ..Umeyama::default()
     };
-    // the second singular value vanishes when either track is a line (or a point)
-    let sv = svd.singular_values;
-    let mut order: Vec<f64> = sv.iter().copied().collect();
-    order.sort_by(|a, b| b.total_cmp(a));
-    if order[1].is_nan() || order[1] <= 1e-12 * order[0].max(1e-300) || var_s <= 0.0 {
-        return Err("the tracks are collinear or do not move: the rotation is undetermined".into());
-    }
-    let mut d = Matrix3::identity();
-    if u.determinant() * v_t.determinant() < 0.0 {
-        d[(2, 2)] = -1.0;
-    }
-    let r = u * d * v_t;
-    let scale = if with_scale {
-        (sv[0] * d[(0, 0)] + sv[1] * d[(1, 1)] + sv[2] * d[(2, 2)]) / var_s
-    } else {
-        1.0
-    };
-    let q = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r));
-    Ok(SimTransform::new(q, mu_d - q * (mu_s * scale), scale))
+    let f = u.fit(&src, &dst).map_err(|e| e.to_string())?;
+    let q = f.rotation;
+    Ok(SimTransform::new(
+        q,
+        f.dst_mean - q * (f.src_mean * f.scale),
+        f.scale,
+    ))
 }
 
 /// Cumulative 3D path length \[m\] of `p`, NaN rows adding nothing.
@@ -754,7 +729,12 @@ pub fn score_dense(
     let transform = fit(opts.alignment, &e, &a.p, first_att)?;
     let aligned: Vec<Vector3<f64>> = e.iter().map(|p| transform.apply(p)).collect();
     let ape = Ape::of(&aligned, &a.p);
-    let n = ape.d3.len() as f64;
+    // pyshoe's ARMSE, the one of footmark_ins::eval (the reference checked against
+    // pyshoe's numbers); `with_truth` > 0 samples have a finite truth, so it is defined
+    let armse = |dims| {
+        armse(&aligned, &a.p, dims).map_err(|e| BenchError::Alignment(format!("ARMSE: {e}")))
+    };
+    let (armse_2d_m, armse_3d_m) = (armse(Dims::Two)?, armse(Dims::Three)?);
     let rpe = relative_error(&aligned, &a.p, opts.rpe_delta_m);
     let tl = path_length(&a.p).last().copied().unwrap_or(0.0);
     let el = path_length(&aligned).last().copied().unwrap_or(0.0);
@@ -771,8 +751,8 @@ pub fn score_dense(
         },
         ape_3d: ErrorStats::of(&ape.d3),
         ape_2d: ErrorStats::of(&ape.d2),
-        armse_2d_m: ape.arm2 / n,
-        armse_3d_m: ape.arm3 / n,
+        armse_2d_m,
+        armse_3d_m,
         rpe,
         truth_path_length_m: tl,
         estimate_path_length_m: el,
@@ -868,23 +848,17 @@ impl DenseScore {
 struct Ape {
     d3: Vec<f64>,
     d2: Vec<f64>,
-    arm2: f64,
-    arm3: f64,
 }
 
 impl Ape {
     fn of(aligned: &[Vector3<f64>], truth: &[Vector3<f64>]) -> Self {
         let (mut d3, mut d2) = (Vec::new(), Vec::new());
-        let (mut arm2, mut arm3) = (0.0, 0.0);
         for (p, g) in aligned.iter().zip(truth).filter(|(_, g)| finite(g)) {
             let d = p - g;
-            let (s2, s3) = (d.x * d.x + d.y * d.y, d.norm_squared());
-            d2.push(s2.sqrt());
-            d3.push(s3.sqrt());
-            arm2 += (s2 / 2.0).sqrt();
-            arm3 += (s3 / 3.0).sqrt();
+            d2.push((d.x * d.x + d.y * d.y).sqrt());
+            d3.push(d.norm_squared().sqrt());
         }
-        Self { d3, d2, arm2, arm3 }
+        Self { d3, d2 }
     }
 }
 

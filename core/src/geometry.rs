@@ -32,7 +32,7 @@ pub enum GeometryError {
 pub struct Umeyama {
     /// Estimate a scale too (Sim(3)); otherwise the scale is 1 (SE(3)).
     pub with_scale: bool,
-    /// Points closer than this are duplicates \[m\].
+    /// Points closer than this count as one point when a set is judged degenerate \[m\].
     pub duplicate_tol_m: f64,
     /// Point sets whose second principal extent is below this are collinear \[m\].
     pub collinear_tol_m: f64,
@@ -75,9 +75,15 @@ impl Alignment {
     }
 }
 
-/// Checks a point set \[m\] for the degenerate cases: fewer than 3 points, duplicates
-/// (closer than `dup_tol` \[m\]), collinear points (second principal standard deviation at
-/// most `col_tol` \[m\]). `what` names the set in the message.
+/// Checks a point set \[m\] for the cases where a 3D rotation is not determined, in
+/// time linear in the number of points: fewer than 3 points; the centred set's second
+/// principal standard deviation at most `col_tol` \[m\] (all points within `col_tol` of
+/// one line, or of one point). Such a set is reported as coincident points when it has
+/// fewer than 3 distinct points (points within `dup_tol` \[m\] of each other count as
+/// one; the message names the first coinciding pair, 1-based, smallest first index),
+/// and as collinear otherwise. Coinciding points in a set that spreads in a plane are
+/// accepted (a foot standing still, a point measured twice): they do not leave the
+/// rotation undetermined. `what` names the set in the message.
 pub fn check_geometry(
     points: &[Point3<f64>],
     dup_tol: f64,
@@ -90,13 +96,6 @@ pub fn check_geometry(
             points.len()
         ));
     }
-    for i in 0..points.len() {
-        for j in i + 1..points.len() {
-            if (points[i] - points[j]).norm() <= dup_tol {
-                return Err(format!("{what}: points {} and {} coincide", i + 1, j + 1));
-            }
-        }
-    }
     let n = points.len() as f64;
     let mean = points.iter().map(|p| p.coords).sum::<Vector3<f64>>() / n;
     let cov = points
@@ -107,19 +106,67 @@ pub fn check_geometry(
     let mut ev: Vec<f64> = cov.symmetric_eigenvalues().iter().copied().collect();
     ev.sort_by(|a, b| b.total_cmp(a));
     // Second principal standard deviation: zero when all points lie on one line.
-    if ev[1].max(0.0).sqrt() <= col_tol {
-        return Err(format!("{what}: points are collinear"));
+    if ev[1].max(0.0).sqrt() > col_tol {
+        return Ok(());
     }
-    Ok(())
+    match coinciding_pair(points, dup_tol) {
+        Some((i, j)) => Err(format!("{what}: points {} and {} coincide", i + 1, j + 1)),
+        None => Err(format!("{what}: points are collinear")),
+    }
+}
+
+/// For a set of points on one line: when it has at most 2 distinct points (within
+/// `tol` \[m\] of the first point of a cluster), the first pair (0-based, smallest first
+/// index) of coinciding points; `None` when a third distinct point exists. One pass.
+fn coinciding_pair(points: &[Point3<f64>], tol: f64) -> Option<(usize, usize)> {
+    let near = |a: usize, b: usize| (points[a] - points[b]).norm() <= tol;
+    // first index and second member (if any) of each of at most two clusters
+    let mut a = (0usize, None::<usize>);
+    let mut b: Option<(usize, Option<usize>)> = None;
+    for j in 1..points.len() {
+        if near(a.0, j) {
+            a.1 = a.1.or(Some(j));
+        } else {
+            match &mut b {
+                None => b = Some((j, None)),
+                Some(c) if near(c.0, j) => c.1 = c.1.or(Some(j)),
+                Some(_) => return None,
+            }
+        }
+    }
+    match (a, b) {
+        ((i, Some(j)), _) => Some((i, j)),
+        (_, Some((i, Some(j)))) => Some((i, j)),
+        // 3+ points in at most two clusters always has a pair
+        _ => None,
+    }
+}
+
+/// The closed-form part of Umeyama's fit: `dst ~ scale * rotation * (src - src_mean) +
+/// dst_mean` in the least-squares sense (points \[m\]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UmeyamaFit {
+    /// The rotation matrix `R` (a proper rotation: the reflection is corrected).
+    pub rotation_matrix: Matrix3<f64>,
+    /// The same rotation as a unit quaternion.
+    pub rotation: UnitQuaternion<f64>,
+    /// Scale factor (1 for SE(3)).
+    pub scale: f64,
+    /// Centroid of the source points \[m\], source frame.
+    pub src_mean: Vector3<f64>,
+    /// Centroid of the destination points \[m\], destination frame.
+    pub dst_mean: Vector3<f64>,
 }
 
 impl Umeyama {
-    /// Aligns `src` onto `dst` (same length, corresponding order) \[m\].
-    pub fn align(
+    /// The fit of `src` onto `dst` (same length, corresponding order) \[m\] after the
+    /// degeneracy checks of [`check_geometry`] on both sets; linear in the number of
+    /// points. [`Umeyama::align`] composes it into a transform with residuals.
+    pub fn fit(
         &self,
         src: &[Point3<f64>],
         dst: &[Point3<f64>],
-    ) -> Result<Alignment, GeometryError> {
+    ) -> Result<UmeyamaFit, GeometryError> {
         if src.len() != dst.len() {
             return Err(GeometryError::Length {
                 src: src.len(),
@@ -168,8 +215,24 @@ impl Umeyama {
         } else {
             1.0
         };
-        let t = mu_d - scale * r * mu_s;
-        let rot = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r));
+        Ok(UmeyamaFit {
+            rotation_matrix: r,
+            rotation: UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r)),
+            scale,
+            src_mean: mu_s,
+            dst_mean: mu_d,
+        })
+    }
+
+    /// Aligns `src` onto `dst` (same length, corresponding order) \[m\].
+    pub fn align(
+        &self,
+        src: &[Point3<f64>],
+        dst: &[Point3<f64>],
+    ) -> Result<Alignment, GeometryError> {
+        let f = self.fit(src, dst)?;
+        let (rot, scale) = (f.rotation, f.scale);
+        let t = f.dst_mean - scale * f.rotation_matrix * f.src_mean;
         let transform = Isometry3::from_parts(Translation3::from(t), rot);
         let residuals = src
             .iter()
@@ -370,6 +433,73 @@ mod tests {
         assert_eq!(e.to_string(), "source: points are collinear");
         let e = Umeyama::default().align(&line[..3], &line).unwrap_err();
         assert_eq!(e.to_string(), "3 source points but 4 destination points");
+    }
+
+    /// The linear-time degeneracy test: coincident sets, collinear sets (with and
+    /// without repeated points) and a planar set with repeated points.
+    #[test]
+    fn degeneracy_test_names_the_cause() {
+        let p = |v: &[[f64; 3]]| -> Vec<Point3<f64>> {
+            v.iter().map(|a| Point3::new(a[0], a[1], a[2])).collect()
+        };
+        let check = |v: &[[f64; 3]]| check_geometry(&p(v), 1e-6, 1e-6, "set");
+        // all points coincide: the first pair is named
+        let same = [[1.0, 2.0, 3.0]; 5];
+        assert_eq!(check(&same).unwrap_err(), "set: points 1 and 2 coincide");
+        // within the tolerance counts as coinciding
+        let near = [[0.0, 0.0, 0.0], [4e-7, 0.0, 0.0], [0.0, 3e-7, 0.0]];
+        assert_eq!(check(&near).unwrap_err(), "set: points 1 and 2 coincide");
+        // two distinct points, repeated: the first coinciding pair (smallest first index)
+        let two = [[0.0; 3], [1.0, 0.0, 0.0], [0.0; 3], [1.0, 0.0, 0.0]];
+        assert_eq!(check(&two).unwrap_err(), "set: points 1 and 3 coincide");
+        let two = [[0.0; 3], [1.0, 0.0, 0.0], [1.0, 0.0, 0.0]];
+        assert_eq!(check(&two).unwrap_err(), "set: points 2 and 3 coincide");
+        // three distinct points on a line, with or without repeats: collinear
+        let line = [[0.0; 3], [1.0, 1.0, 1.0], [1.0, 1.0, 1.0], [2.0, 2.0, 2.0]];
+        assert_eq!(check(&line).unwrap_err(), "set: points are collinear");
+        let off = [[0.0; 3], [1.0, 0.0, 5e-7], [2.0, 0.0, 0.0]];
+        assert_eq!(check(&off).unwrap_err(), "set: points are collinear");
+        // a set spreading in a plane is accepted, repeated points included
+        let plane = [[0.0; 3], [1.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
+        assert_eq!(check(&plane), Ok(()));
+        let off = [[0.0; 3], [1.0, 0.0, 1e-5], [2.0, 0.0, 0.0]];
+        assert_eq!(check(&off), Ok(()));
+        assert_eq!(
+            check(&same[..2]).unwrap_err(),
+            "set: 2 point(s), at least 3 needed"
+        );
+        // a fit over a set with repeated points is the fit over its distinct points
+        // weighted by multiplicity: an exact motion is recovered
+        let src = p(&plane);
+        let rot = UnitQuaternion::from_euler_angles(0.1, 0.2, 0.3);
+        let dst: Vec<_> = src.iter().map(|q| Point3::from(rot * q.coords)).collect();
+        let a = Umeyama::default().align(&src, &dst).unwrap();
+        assert!(a.transform.rotation.angle_to(&rot) < 1e-12);
+        assert!(a.rms_m() < 1e-12);
+    }
+
+    /// In the plane, collinear points determine the yaw (a 3D fit refuses them); only
+    /// points that do not spread in xy are an error.
+    #[test]
+    fn planar_fit_of_collinear_points() {
+        let src: Vec<Vector3<f64>> = (0..5).map(|i| Vector3::new(i as f64, 0.0, 0.0)).collect();
+        let yaw = 0.7;
+        let dst: Vec<_> = src
+            .iter()
+            .map(|p| {
+                let q = Rotation2::new(yaw) * p.xy() + Vector2::new(3.0, -1.0);
+                Vector3::new(q.x, q.y, 0.0)
+            })
+            .collect();
+        let fit = umeyama_planar(&src, &dst).unwrap();
+        assert!((fit.yaw_rad - yaw).abs() < 1e-12);
+        assert!((fit.translation_m - Vector2::new(3.0, -1.0)).norm() < 1e-12);
+        // points stacked vertically do not spread in xy
+        let column: Vec<Vector3<f64>> = (0..4).map(|i| Vector3::new(1.0, 1.0, i as f64)).collect();
+        assert_eq!(
+            umeyama_planar(&column, &column).unwrap_err().to_string(),
+            "the points do not spread (no unique rotation)"
+        );
     }
 
     #[test]
