@@ -15,6 +15,7 @@
 use crate::align::{align, FrameAlignment, PlanarTransform};
 use crate::error::BenchError;
 use footmark_core::Trajectory;
+use footmark_ins::tune::{foot_speed, FootSpeed, Smoothing};
 use nalgebra::Vector3;
 use std::path::Path;
 
@@ -175,38 +176,9 @@ impl Default for TruthStanceOptions {
     }
 }
 
-/// The horizontal foot speed \[m/s\] of a dense truth at each sample: the central
-/// difference over `half_window_s` either side (one-sided at the ends); NaN where a
-/// position it needs is NaN (a capture dropout).
-pub fn truth_speed(t: &[f64], p: &[Vector3<f64>], half_window_s: f64) -> Vec<f64> {
-    let n = t.len().min(p.len());
-    let mut out = vec![f64::NAN; n];
-    if n < 2 {
-        return out;
-    }
-    let (mut lo, mut hi) = (0usize, 0usize);
-    for i in 0..n {
-        while t[i] - t[lo] > half_window_s && lo < i {
-            lo += 1;
-        }
-        while hi + 1 < n && t[hi + 1] - t[i] <= half_window_s {
-            hi += 1;
-        }
-        let (a, b) = if lo == hi {
-            (i.saturating_sub(1), (i + 1).min(n - 1))
-        } else {
-            (lo, hi)
-        };
-        let dt = t[b] - t[a];
-        if dt > 0.0 {
-            out[i] = (p[b].xy() - p[a].xy()).norm() / dt;
-        }
-    }
-    out
-}
-
 /// One footprint per stance of a dense truth's own foot: the runs of samples whose
-/// horizontal speed ([`truth_speed`]) is below the threshold and that last at least
+/// horizontal speed (the suite's one [`foot_speed`], over `half_window_s` either side,
+/// never across a dropout) is below the threshold and that last at least
 /// `min_stance_s`. The footprint is the mean position of the run's samples, at the time
 /// of its middle sample. Runs with a NaN position are broken there.
 pub fn footprints_from_truth(
@@ -214,7 +186,16 @@ pub fn footprints_from_truth(
     p: &[Vector3<f64>],
     o: &TruthStanceOptions,
 ) -> Vec<Footprint> {
-    let speed = truth_speed(t, p, o.half_window_s);
+    let speed = foot_speed(
+        t,
+        p,
+        &[],
+        &FootSpeed {
+            horizontal: true,
+            half_window_s: o.half_window_s,
+            smoothing: Smoothing::None,
+        },
+    );
     let still: Vec<bool> = speed
         .iter()
         .zip(p)

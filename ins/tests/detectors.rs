@@ -172,8 +172,9 @@ fn truth_speed_of_a_constant_velocity_track() {
     }
     let log = ImuLog::new(t, z.clone(), z, Some(truth_gap)).unwrap();
     let v = truth_speed(&log, 1).unwrap();
-    assert_eq!((v[19], v[20]), (f64::INFINITY, f64::INFINITY));
-    assert!((v[21] - 1.0).abs() < 1e-9);
+    // the dropout is unknown (NaN); its neighbours take the difference on their side
+    assert!(v[20].is_nan());
+    assert!((v[19] - 1.0).abs() < 1e-9 && (v[21] - 1.0).abs() < 1e-9);
 }
 
 #[test]

@@ -22,7 +22,7 @@ mod stream;
 mod truth;
 
 pub use stream::StreamingDetector;
-pub use truth::truth_speed;
+pub use truth::{foot_speed, truth_speed, FootSpeed, Smoothing};
 
 use crate::ImuLog;
 

@@ -1,25 +1,10 @@
 //! Zero-velocity ground truth from motion-capture foot speed.
 
 use super::TuneError;
+use crate::detect::{foot_speed, FootSpeed, Smoothing};
 use crate::ImuLog;
 use nalgebra::Vector3;
 use serde::Serialize;
-
-/// Optional smoothing of the motion-capture positions before differentiation.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
-pub enum Smoothing {
-    /// Raw positions (the paper's choice).
-    #[default]
-    None,
-    /// Centred moving average over `window` samples (odd). It never reaches across a
-    /// dropout or a time gap: near the edge of a contiguous run the window shrinks
-    /// symmetrically, so it stays centred (a straight line is left unchanged).
-    MovingAverage {
-        /// Window \[samples\], odd.
-        window: usize,
-    },
-}
 
 /// Ground-truth zero-velocity detector from motion capture (paper section IV-A): foot
 /// speed from numerical differentiation of the capture positions, declared stationary
@@ -143,27 +128,16 @@ impl MocapDetector {
                 truth: p.len(),
             });
         }
-        let n = t.len();
-        let mut speed = vec![f64::NAN; n];
-        let valid = |i: usize| p[i].iter().all(|c| c.is_finite());
-        let mut gi = 0;
-        let mut i = 0;
-        while i < n {
-            if !valid(i) {
-                i += 1;
-                continue;
-            }
-            // A contiguous run [i, j): valid rows, no gap between consecutive samples.
-            let mut j = i + 1;
-            while gi < gap_after.len() && gap_after[gi] <= i {
-                gi += 1;
-            }
-            while j < n && valid(j) && !(gi < gap_after.len() && gap_after[gi] == j) {
-                j += 1;
-            }
-            run_speed(&t[i..j], &p[i..j], self.smoothing, &mut speed[i..j]);
-            i = j;
-        }
+        let speed = foot_speed(
+            t,
+            p,
+            gap_after,
+            &FootSpeed {
+                horizontal: false,
+                half_window_s: 0.0,
+                smoothing: self.smoothing,
+            },
+        );
         let zv = speed
             .iter()
             .map(|&s| (!s.is_nan()).then_some(s < self.speed_threshold_mps))
@@ -172,43 +146,6 @@ impl MocapDetector {
             speed_mps: speed,
             zv,
         })
-    }
-}
-
-/// Speeds of one contiguous run (left NaN when the run has a single sample).
-fn run_speed(t: &[f64], p: &[Vector3<f64>], smoothing: Smoothing, out: &mut [f64]) {
-    let m = t.len();
-    if m < 2 {
-        return;
-    }
-    let smoothed: Vec<Vector3<f64>> = match smoothing {
-        Smoothing::None => p.to_vec(),
-        Smoothing::MovingAverage { window } => {
-            let half = window / 2;
-            // Prefix sums for O(m) averaging.
-            let mut pre = Vec::with_capacity(m + 1);
-            pre.push(Vector3::zeros());
-            for (k, x) in p.iter().enumerate() {
-                let next = pre[k] + x;
-                pre.push(next);
-            }
-            (0..m)
-                .map(|k| {
-                    let h = half.min(k).min(m - 1 - k);
-                    (pre[k + h + 1] - pre[k - h]) / (2 * h + 1) as f64
-                })
-                .collect()
-        }
-    };
-    for (k, o) in out.iter_mut().enumerate().take(m) {
-        let (a, b) = if k == 0 {
-            (0, 1)
-        } else if k == m - 1 {
-            (m - 2, m - 1)
-        } else {
-            (k - 1, k + 1)
-        };
-        *o = (smoothed[b] - smoothed[a]).norm() / (t[b] - t[a]);
     }
 }
 

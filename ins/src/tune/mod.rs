@@ -25,10 +25,11 @@ mod sweep;
 mod table;
 mod trials;
 
+pub use crate::detect::{foot_speed, FootSpeed, Smoothing};
 pub use error::TuneError;
 pub use labels::{parse_labels, read_labels, LabelsError};
 pub use loo::{ClassGammaRule, FittedAdaptive, LabelledSet, LabelledTrial, LooError, LooOptions};
-pub use mocap::{MocapDetector, MocapTruth, Smoothing};
+pub use mocap::{MocapDetector, MocapTruth};
 pub use motion::{defaults, parse_motion, tuned, Motion, TuneDefaults, TUNED};
 pub use score::{f_beta, Confusion, OperatingPoint};
 pub use sweep::{write_curve_csv, LogGrid, Sweep};
