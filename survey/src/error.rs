@@ -70,5 +70,16 @@ pub enum SurveyError {
     Solver(String),
 }
 
+impl SurveyError {
+    /// The [`SurveyError::Io`] of an operation on `path`, for `map_err` (e.g. around
+    /// `footmark_core::atomic::write_atomic`).
+    pub fn io(path: &std::path::Path) -> impl FnOnce(std::io::Error) -> SurveyError + '_ {
+        move |source| SurveyError::Io {
+            path: path.to_path_buf(),
+            source,
+        }
+    }
+}
+
 /// Result alias of this crate.
 pub type Result<T> = std::result::Result<T, SurveyError>;

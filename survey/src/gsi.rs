@@ -8,8 +8,8 @@
 //! usually tagged with a leading `*`. Old instruments write several blocks on one line.
 //! See docs/survey.md for the word and unit table.
 
-use crate::atomic::write_atomic;
 use crate::error::{Result, SurveyError};
+use footmark_core::atomic::write_atomic;
 use std::path::Path;
 
 /// The two GSI word lengths.
@@ -472,4 +472,5 @@ pub fn write_polar(setups: &[PolarSetup], format: GsiFormat, path: &Path) -> Res
         }
         Ok(())
     })
+    .map_err(SurveyError::io(path))
 }

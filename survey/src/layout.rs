@@ -5,9 +5,9 @@
 //! (0.28, 0, 0) (bottom-right corner), y1 at (0, 0.14, 0), y2 at (0, 0.28, 0)
 //! (top-left corner). A layout file may override the default and any single marker.
 
-use crate::atomic::write_atomic;
 use crate::error::{Result, SurveyError};
 use crate::role::Role;
+use footmark_core::atomic::write_atomic;
 use nalgebra::Point3;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -118,6 +118,6 @@ impl Layout {
             path: path.to_path_buf(),
             source,
         })?;
-        write_atomic(path, |w| writeln!(w, "{text}"))
+        write_atomic(path, |w| writeln!(w, "{text}")).map_err(SurveyError::io(path))
     }
 }

@@ -14,7 +14,6 @@
 
 #![warn(missing_docs)]
 
-pub mod atomic;
 pub mod chain;
 pub mod error;
 pub mod formats;

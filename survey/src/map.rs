@@ -7,9 +7,9 @@
 //! by footmark before the typed result files) is read as version 0: the same content,
 //! identified by `schema_version` 1 alone.
 
-use crate::atomic::write_atomic;
 use crate::error::{Result, SurveyError};
 use crate::role::Role;
+use footmark_core::atomic::write_atomic;
 use nalgebra::{Isometry3, Matrix3, Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -368,6 +368,7 @@ impl MarkerMap {
             w.write_all(text.as_bytes())?;
             w.write_all(b"\n")
         })
+        .map_err(SurveyError::io(path))
     }
 
     /// Writes the markers as CSV, atomically: `id,x_m,y_m,z_m,qw,qx,qy,qz,yaw_deg,
@@ -401,5 +402,6 @@ impl MarkerMap {
             }
             Ok(())
         })
+        .map_err(SurveyError::io(path))
     }
 }

@@ -3,9 +3,9 @@
 //! Leica GSI (see docs/survey.md; GSI-8, polar observations, naming schemes, LandXML and
 //! the other instrument formats are read by [`crate::points`] and [`crate::formats`]).
 
-use crate::atomic::write_atomic;
 use crate::error::{Result, SurveyError};
 use crate::role::Role;
+use footmark_core::atomic::write_atomic;
 use nalgebra::{Point3, Vector3};
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -465,6 +465,7 @@ pub fn write_csv(survey: &Survey, path: &Path) -> Result<()> {
         }
         Ok(())
     })
+    .map_err(SurveyError::io(path))
 }
 
 /// Splits a GSI point id into (station number, marker id, role): the id read as a
@@ -552,4 +553,5 @@ pub fn write_gsi(survey: &Survey, path: &Path) -> Result<()> {
         }
         Ok(())
     })
+    .map_err(SurveyError::io(path))
 }

@@ -4,12 +4,12 @@
 //!
 //! Coordinates are easting, northing, height \[m\] in the file's frame; angles \[rad\].
 
-use crate::atomic::write_atomic;
-use crate::error::Result;
+use crate::error::{Result, SurveyError};
 use crate::points::{
     assemble, station_name, AssembleOptions, Kind, NameScheme, PointFile, RawShot, Record, Repeat,
     Setup,
 };
+use footmark_core::atomic::write_atomic;
 use serde::Serialize;
 use std::path::Path;
 
@@ -235,6 +235,7 @@ impl PointReport {
             }
             Ok(())
         })
+        .map_err(SurveyError::io(path))
     }
 }
 

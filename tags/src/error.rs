@@ -110,6 +110,17 @@ pub enum TagsError {
     },
 }
 
+impl TagsError {
+    /// The [`TagsError::Write`] of an output `path`, for `map_err` (e.g. around
+    /// `footmark_core::atomic::write_bytes_atomic`).
+    pub fn write(path: &std::path::Path) -> impl FnOnce(std::io::Error) -> TagsError + '_ {
+        move |cause| TagsError::Write {
+            path: path.to_path_buf(),
+            cause,
+        }
+    }
+}
+
 /// Result alias of this crate.
 pub type Result<T> = std::result::Result<T, TagsError>;
 

@@ -6,6 +6,7 @@ use crate::detect::{TagDetection, TagDetector};
 use crate::error::{Result, TagsError};
 use crate::frames::FrameSource;
 use crate::pose::{marker_corners, reprojection_rms, PoseEstimator};
+use footmark_core::atomic::write_bytes_atomic;
 use nalgebra::{Isometry3, Point2, Point3};
 use serde::Serialize;
 use std::collections::{BTreeMap, BTreeSet};
@@ -354,7 +355,7 @@ impl CameraTrajectory {
 
     /// Write [`Self::to_tum`] atomically.
     pub fn write_tum(&self, path: &Path) -> Result<()> {
-        crate::io::write_atomic(path, self.to_tum().as_bytes())
+        write_bytes_atomic(path, self.to_tum().as_bytes()).map_err(TagsError::write(path))
     }
 }
 

@@ -22,9 +22,7 @@ pub mod family;
 pub mod frames;
 pub mod gt;
 pub mod image;
-pub mod io;
 pub mod pose;
-pub mod progress;
 pub mod render;
 pub mod sheet;
 

@@ -8,6 +8,7 @@
 
 use crate::error::{Result, TagsError};
 use crate::family::{tag36h11_pattern, BLACK_CELLS, TOTAL_CELLS};
+use footmark_core::atomic::write_bytes_atomic;
 use nalgebra::Vector2;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -196,8 +197,9 @@ impl SheetSpec {
         for &id in ids {
             let svg_path = dir.join(format!("tag36h11-{id}.svg"));
             let pdf_path = dir.join(format!("tag36h11-{id}.pdf"));
-            crate::io::write_atomic(&svg_path, self.svg(id)?.as_bytes())?;
-            crate::io::write_atomic(&pdf_path, &self.pdf(id)?)?;
+            write_bytes_atomic(&svg_path, self.svg(id)?.as_bytes())
+                .map_err(TagsError::write(&svg_path))?;
+            write_bytes_atomic(&pdf_path, &self.pdf(id)?).map_err(TagsError::write(&pdf_path))?;
             files.push(SheetFiles {
                 id,
                 svg: svg_path,

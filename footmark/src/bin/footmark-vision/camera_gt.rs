@@ -50,7 +50,11 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     gt.max_pixels = a.detector.max_pixels;
     let mut det = a.detector.build(true)?;
     let mut src = FrameSource::open(&a.input, a.fps)?;
-    let bar = footmark_tags::progress::bar(src.len_hint(), "camera-gt");
+    let bar = footmark_core::progress::with_template(
+        footmark_core::progress::bar(src.len_hint()),
+        "{msg} [{bar:40}] {pos}/{len} ({eta})",
+    );
+    bar.set_message("camera-gt");
     let traj = gt
         .run(&mut src, &mut det, &intr, |n| bar.set_position(n as u64))
         .with_context(|| format!("camera poses from {}", a.input.display()))?;
