@@ -1042,4 +1042,49 @@ mod tests {
             );
         }
     }
+
+    /// The SE(3)/Sim(3) fit is core's: samples standing still (coinciding positions by
+    /// the hundred) are accepted and the transform recovered; a track that is a line
+    /// leaves the rotation undetermined and is refused with core's message.
+    #[test]
+    fn se3_accepts_standing_still_and_refuses_a_line() {
+        let t = times(3000, 0.01, 0.0);
+        let mut e = track(&t);
+        let still = e.states[0].p;
+        for s in &mut e.states[..500] {
+            s.p = still;
+        }
+        let r = UnitQuaternion::from_euler_angles(0.4, -0.25, 2.1);
+        let tr = Vector3::new(12.0, -3.5, 0.7);
+        let mut g = e.clone();
+        for s in &mut g.states {
+            s.p = r * s.p + tr;
+        }
+        let o = DenseOptions {
+            alignment: DenseAlignment::Se3,
+            ..DenseOptions::default()
+        };
+        let s = score_dense(&e, false, &g, false, &o).unwrap();
+        assert!(s.transform.rotation().angle_to(&r) < 1e-9);
+        assert!((s.transform.translation_m - tr).norm() < 1e-8);
+        assert!(s.ape_3d.max_m < 1e-8);
+        for s in e.states.iter_mut().chain(g.states.iter_mut()) {
+            s.p = Vector3::new(s.p.x, 0.0, 0.0);
+        }
+        for a in [DenseAlignment::Se3, DenseAlignment::Sim3] {
+            let o = DenseOptions {
+                alignment: a,
+                ..DenseOptions::default()
+            };
+            assert_eq!(
+                score_dense(&e, false, &g, false, &o)
+                    .unwrap_err()
+                    .to_string(),
+                format!(
+                    "alignment: {} alignment: source: points are collinear",
+                    a.name()
+                )
+            );
+        }
+    }
 }
