@@ -15,6 +15,7 @@
 use crate::align::{align, FrameAlignment, PlanarTransform};
 use crate::error::BenchError;
 use footmark_core::Trajectory;
+use footmark_ins::tune::{foot_speed, FootSpeed, Smoothing};
 use nalgebra::Vector3;
 use std::path::Path;
 
@@ -157,7 +158,7 @@ pub fn stances(t: &[f64], zv: &[bool]) -> Vec<Stance> {
 /// Options of [`footprints_from_truth`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TruthStanceOptions {
-    /// The foot is standing while its speed (3D, [`truth_speed`]) is below this \[m/s\].
+    /// The foot is standing while its speed (3D, [`foot_speed`]) is below this \[m/s\].
     pub speed_threshold_mps: f64,
     /// Shortest stance kept \[s\].
     pub min_stance_s: f64,
@@ -180,50 +181,28 @@ impl Default for TruthStanceOptions {
     }
 }
 
-/// The foot speed \[m/s\] of a dense truth at each sample, in 3D (a foot going up or
-/// down a stair, or lifting in place, moves though its horizontal position does not; the
-/// motion-capture zero-velocity truth, `footmark_ins::detect::truth_speed`, is 3D too):
-/// the central difference over `half_window_s` either side (one-sided at the ends); NaN
-/// where a position it needs is NaN (a capture dropout).
-pub fn truth_speed(t: &[f64], p: &[Vector3<f64>], half_window_s: f64) -> Vec<f64> {
-    let n = t.len().min(p.len());
-    let mut out = vec![f64::NAN; n];
-    if n < 2 {
-        return out;
-    }
-    let (mut lo, mut hi) = (0usize, 0usize);
-    for i in 0..n {
-        while t[i] - t[lo] > half_window_s && lo < i {
-            lo += 1;
-        }
-        while hi + 1 < n && t[hi + 1] - t[i] <= half_window_s {
-            hi += 1;
-        }
-        let (a, b) = if lo == hi {
-            (i.saturating_sub(1), (i + 1).min(n - 1))
-        } else {
-            (lo, hi)
-        };
-        let dt = t[b] - t[a];
-        if dt > 0.0 {
-            out[i] = (p[b] - p[a]).norm() / dt;
-        }
-    }
-    out
-}
-
 /// One footprint per stance of a dense truth's own foot: the runs of samples whose
-/// speed ([`truth_speed`], 3D) is below the threshold, runs separated by less
-/// than `min_swing_s` of movement joined, that last at least `min_stance_s`. The
-/// footprint is the mean position of the still samples, at the time of the stance's
-/// middle sample. Runs are broken at a NaN position (and joined again across a short
-/// one).
+/// speed (the suite's one [`foot_speed`], 3D: a foot going up or down a stair, or lifting
+/// in place, moves though its horizontal position does not; over `half_window_s` either
+/// side, never across a dropout) is below the threshold, runs separated by less than
+/// `min_swing_s` of movement joined, that last at least `min_stance_s`. The footprint is
+/// the mean position of the still samples, at the time of the stance's middle sample.
+/// Runs are broken at a NaN position (and joined again across a short one).
 pub fn footprints_from_truth(
     t: &[f64],
     p: &[Vector3<f64>],
     o: &TruthStanceOptions,
 ) -> Vec<Footprint> {
-    let speed = truth_speed(t, p, o.half_window_s);
+    let speed = foot_speed(
+        t,
+        p,
+        &[],
+        &FootSpeed {
+            horizontal: false,
+            half_window_s: o.half_window_s,
+            smoothing: Smoothing::None,
+        },
+    );
     let still: Vec<bool> = speed
         .iter()
         .zip(p)
