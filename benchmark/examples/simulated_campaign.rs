@@ -4,7 +4,8 @@
 
 use footmark_benchmark::campaign::{ThresholdSpec, VariantSource};
 use footmark_benchmark::run::run_loaded;
-use footmark_benchmark::{write_results, Campaign, Motion, RunOptions, SimulatedCampaign};
+use footmark_benchmark::{write_results, Campaign, Motion, RunOptions};
+use footmark_study::simulated_campaign::SimulatedCampaign;
 use std::path::PathBuf;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

@@ -105,7 +105,8 @@ impl BenchError {
             source,
         }
     }
-    pub(crate) fn write(path: &std::path::Path, source: std::io::Error) -> Self {
+    /// A file that could not be written: `path` and the I/O error.
+    pub fn write(path: &std::path::Path, source: std::io::Error) -> Self {
         Self::Write {
             path: path.to_path_buf(),
             source,

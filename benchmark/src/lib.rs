@@ -28,7 +28,6 @@ pub mod manifest;
 pub mod run;
 pub mod score;
 pub mod score_inputs;
-pub mod simulated;
 pub mod single;
 pub mod tables;
 pub mod track;
@@ -41,5 +40,4 @@ pub use run::{
     run_campaign, write_results, CampaignResult, RunOptions, RESULTS_FORMAT, RESULTS_VERSION,
 };
 pub use score::{score_trajectory, TrialScore, Visit, VisitError};
-pub use simulated::SimulatedCampaign;
 pub use tables::{Table2, Table2Block, Table2Metric, Table2Row};

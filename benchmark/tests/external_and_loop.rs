@@ -9,12 +9,11 @@
 
 use footmark_benchmark::loops::PercentOf;
 use footmark_benchmark::run::run_loaded;
-use footmark_benchmark::{
-    write_results, Campaign, Motion, RunOptions, SimulatedCampaign, Table2Metric,
-};
+use footmark_benchmark::{write_results, Campaign, Motion, RunOptions, Table2Metric};
 use footmark_ins::detect::{decide, Detector, Threshold};
 use footmark_ins::ekf::{run as ekf_run, EkfConfig};
 use footmark_io::{read_imu_checked, write_trajectory_csv, write_trajectory_tum, CsvOptions};
+use footmark_study::simulated_campaign::SimulatedCampaign;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 

@@ -2,10 +2,11 @@
 //! project's own layout: a simulated walking trial written in both.
 
 use footmark_benchmark::campaign::HALLWAY_VISITS;
-use footmark_benchmark::{run_campaign, RunOptions, SimulatedCampaign};
+use footmark_benchmark::{run_campaign, RunOptions};
 use footmark_core::hallway::MARKERS as HALLWAY_MARKERS;
 use footmark_io::{write_mat, MatValue};
 use footmark_sim::{hallway_campaign, mocap_options, SimOptions};
+use footmark_study::simulated_campaign::SimulatedCampaign;
 
 #[test]
 fn pyshoe_hallway_layout_scores_like_triggers() {

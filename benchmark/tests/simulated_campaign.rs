@@ -4,9 +4,8 @@
 use footmark_benchmark::campaign::{ThresholdSpec, VariantSource};
 use footmark_benchmark::run::run_loaded;
 use footmark_benchmark::triggers::ClockMode;
-use footmark_benchmark::{
-    run_campaign, write_results, Campaign, Motion, RunOptions, SimulatedCampaign,
-};
+use footmark_benchmark::{run_campaign, write_results, Campaign, Motion, RunOptions};
+use footmark_study::simulated_campaign::SimulatedCampaign;
 
 fn with_oracle(mut c: Campaign) -> Campaign {
     let mut oracle = c.variants[0].clone();

@@ -231,7 +231,7 @@ pub fn bench_step(
     seed: u64,
     dir: &Path,
 ) -> Result<CampaignResult> {
-    let campaign = footmark_benchmark::SimulatedCampaign {
+    let campaign = crate::simulated_campaign::SimulatedCampaign {
         subjects: subjects as usize,
         seed,
         trials_per_kind: trials as usize,

@@ -37,6 +37,7 @@ pub mod ins_run;
 pub mod results;
 pub mod run_summaries;
 pub mod simulate;
+pub mod simulated_campaign;
 pub mod study_figures;
 pub mod summaries;
 pub mod table1;

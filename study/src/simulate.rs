@@ -581,7 +581,7 @@ fn write_campaign(cfg: &SimulateConfig) -> Result<Option<String>> {
         return Ok(None);
     }
     let dir = cfg.out.join("campaign");
-    let manifest = footmark_benchmark::SimulatedCampaign {
+    let manifest = crate::simulated_campaign::SimulatedCampaign {
         subjects: cfg.subjects,
         trials_per_kind: sim::HALLWAY_TRIALS_PER_KIND,
         seed: cfg.seed,

@@ -9,11 +9,11 @@
 use footmark_benchmark::campaign::Campaign;
 use footmark_benchmark::footprints::{footprints_csv, footprints_from_truth, TruthStanceOptions};
 use footmark_benchmark::run::{run_loaded, write_results, CampaignResult, RunOptions};
-use footmark_benchmark::SimulatedCampaign;
 use footmark_io::{read_trajectory, TrajReadOptions};
 use footmark_reports::pdf::{text_layout_faults, text_positions};
 use footmark_reports::report::{write_report, ReportOutput};
 use footmark_study::collect::collect;
+use footmark_study::simulated_campaign::SimulatedCampaign;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 

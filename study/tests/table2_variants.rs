@@ -5,13 +5,14 @@
 //! results.json of version 1 is still read.
 
 use footmark_benchmark::run::run_loaded;
-use footmark_benchmark::{write_results, Campaign, RunOptions, SimulatedCampaign};
+use footmark_benchmark::{write_results, Campaign, RunOptions};
 use footmark_ins::detect::{decide, Detector, Threshold};
 use footmark_ins::ekf::{run as ekf_run, EkfConfig};
 use footmark_io::{read_imu_checked, write_trajectory_csv, CsvOptions};
 use footmark_reports::hallway::TrackVariant;
 use footmark_reports::report::render_all;
 use footmark_study::results::{read_result, ResultFile};
+use footmark_study::simulated_campaign::SimulatedCampaign;
 use serde_json::{json, Value};
 use std::path::Path;
 

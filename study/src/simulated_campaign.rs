@@ -4,9 +4,9 @@
 //! motion-capture sessions (footmark-ins `tune`), and per-subject walk/run classifiers
 //! trained on the campaign's training sessions (footmark-ins `classify`).
 
-use crate::campaign::{ManifestWriter, Motion};
-use crate::error::BenchError;
-use crate::triggers::ClockMode;
+use footmark_benchmark::campaign::{ManifestWriter, Motion};
+use footmark_benchmark::triggers::ClockMode;
+use footmark_benchmark::BenchError;
 use footmark_classify::{sliding_starts, FeatureKind, FeatureMatrix, Model, SvmParams};
 use footmark_classify::{FeatureSpec, WindowConfig};
 use footmark_ins::detect::Detector;
