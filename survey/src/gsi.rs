@@ -9,7 +9,10 @@
 //! See docs/survey.md for the word and unit table.
 
 use crate::error::{Result, SurveyError};
+use crate::obs::Survey;
+use crate::role::Role;
 use footmark_core::atomic::write_atomic;
+use std::collections::BTreeMap;
 use std::path::Path;
 
 /// The two GSI word lengths.
@@ -462,6 +465,85 @@ pub fn write_polar(setups: &[PolarSetup], format: GsiFormat, path: &Path) -> Res
             l.push_str(&length_word(format, 31, p.sd_m)?);
             l.push(' ');
             l.push_str(&length_word(format, 87, p.target_height_m)?);
+            lines.push(l);
+            block += 1;
+        }
+    }
+    write_atomic(path, |w| {
+        for l in &lines {
+            writeln!(w, "{l}")?;
+        }
+        Ok(())
+    })
+    .map_err(SurveyError::io(path))
+}
+
+/// Splits a GSI point id into (station number, marker id, role): the id read as a
+/// decimal number is `station * 100000 + marker * 10 + role` (last digit the role 0..4,
+/// the four digits before it the marker id, any leading digits the station number).
+pub fn decode_point_id(id: &str) -> std::result::Result<(u32, u32, Role), String> {
+    let digits = id.trim_start_matches('0');
+    if id.is_empty() || !id.chars().all(|c| c.is_ascii_digit()) {
+        return Err(format!(
+            "point id '{id}' is not numeric (expected station*100000 + marker*10 + role)"
+        ));
+    }
+    let n: u64 = if digits.is_empty() {
+        0
+    } else {
+        digits
+            .parse()
+            .map_err(|_| format!("point id '{id}' is too large"))?
+    };
+    let role_code = (n % 10) as u32;
+    let role = Role::from_code(role_code)
+        .ok_or_else(|| format!("point id '{id}': role digit {role_code} is not 0..4"))?;
+    let marker = ((n / 10) % 10_000) as u32;
+    let station = u32::try_from(n / 100_000)
+        .map_err(|_| format!("point id '{id}': station number too large"))?;
+    Ok((station, marker, role))
+}
+
+/// Encodes (station number, marker id, role) as a GSI point id (see [`decode_point_id`]).
+pub fn encode_point_id(station: u32, marker: u32, role: Role) -> Option<u64> {
+    (marker < 10_000).then(|| station as u64 * 100_000 + marker as u64 * 10 + role.code() as u64)
+}
+
+/// Writes observations as GSI-16 with unit code 8 (1/100 mm), atomically. Station names
+/// must be `S<number>` (or a plain number); stations are numbered in order otherwise.
+pub fn write_gsi(survey: &Survey, path: &Path) -> Result<()> {
+    let mut numbers = BTreeMap::new();
+    for (k, s) in survey.stations.iter().enumerate() {
+        let n = s
+            .name
+            .trim_start_matches('S')
+            .parse::<u32>()
+            .unwrap_or(k as u32 + 1);
+        numbers.insert(s.name.clone(), n);
+    }
+    let mut lines = Vec::new();
+    let mut block = 1u32;
+    for s in &survey.stations {
+        let n = numbers.get(&s.name).copied().unwrap_or(0);
+        for p in &s.points {
+            let id =
+                encode_point_id(n, p.marker, p.role).ok_or_else(|| SurveyError::Parameter {
+                    name: "marker",
+                    reason: format!(
+                        "marker id {} does not fit the 4-digit GSI convention",
+                        p.marker
+                    ),
+                })?;
+            let mut l = format!("*11{:04}+{:016}", block % 10_000, id);
+            for (wi, v) in [
+                (81, p.p_station.x),
+                (82, p.p_station.y),
+                (83, p.p_station.z),
+            ] {
+                let counts = (v * 1e5).round() as i64;
+                let sign = if counts < 0 { '-' } else { '+' };
+                l.push_str(&format!(" {wi}..18{sign}{:016}", counts.unsigned_abs()));
+            }
             lines.push(l);
             block += 1;
         }

@@ -12,8 +12,8 @@
 //! is read; this is not a general XML parser.
 
 use crate::error::{Result, SurveyError};
-use crate::formats::{AngleUnit, FOOT_M, US_SURVEY_FOOT_M};
-use crate::points::{check_coordinate, polar_kind, Kind, PointFile, RawShot, Record, Setup};
+use crate::records::{check_coordinate, polar_kind, Kind, PointFile, RawShot, Record, Setup};
+use crate::records::{AngleUnit, FOOT_M, US_SURVEY_FOOT_M};
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -210,7 +210,7 @@ fn raw_observation(t: &Tag<'_>, u: Units, lines: &Lines<'_>) -> Result<RawShot> 
         let x = if angle {
             u.angle.parse(v)
         } else {
-            crate::formats::number(v).map(|x| x * u.length_m)
+            crate::records::number(v).map(|x| x * u.length_m)
         };
         x.map(Some)
             .map_err(|m| lines.perr(t.start, format!("RawObservation {key}: {m}")))

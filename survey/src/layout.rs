@@ -91,7 +91,7 @@ impl Layout {
             }
             for (role, p) in &ml.0 {
                 for v in p {
-                    crate::points::check_coordinate(&format!("{name} {role}"), *v).map_err(
+                    crate::records::check_coordinate(&format!("{name} {role}"), *v).map_err(
                         |message| SurveyError::Content {
                             path: path.to_path_buf(),
                             message,

@@ -26,6 +26,7 @@ pub mod obs;
 pub mod pipeline;
 pub mod point_report;
 pub mod points;
+pub mod records;
 pub mod relax;
 pub mod role;
 pub mod sim;

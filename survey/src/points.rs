@@ -14,185 +14,15 @@
 use crate::error::{Result, SurveyError};
 use crate::gsi::{self, Value};
 use crate::obs::{Observation, Polar, PolarDistance, Station, Survey};
+pub use crate::records::{
+    check_coordinate, polar_kind, reduce, Kind, PointFile, RawShot, Record, Setup, MAX_COORDINATE_M,
+};
 use crate::role::Role;
 use nalgebra::{Point3, Vector3};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
-use std::path::{Path, PathBuf};
-
-/// Largest plausible coordinate magnitude \[m\]: beyond it a value is an input error (a
-/// northing on Earth is below 1e7 m).
-pub const MAX_COORDINATE_M: f64 = 1e8;
-
-/// One instrument set-up read from a file.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Setup {
-    /// Station name: the set-up block's point id, or `S<k>` (k-th set-up).
-    pub name: String,
-    /// 1-based line of the set-up block.
-    pub line: usize,
-    /// Station point coordinates E0, N0, H0 \[m\] (zero when not given).
-    pub enh_m: [f64; 3],
-    /// True when the file gave the station's coordinates (a set-up on a known point).
-    pub known: bool,
-    /// Instrument height above the station point \[m\] (word 88; 0 when not given).
-    pub instrument_height_m: f64,
-}
-
-/// Raw observations of one shot, as read (angles \[rad\], lengths \[m\]).
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
-pub struct RawShot {
-    /// Horizontal direction \[rad\] (word 21).
-    pub hz_rad: Option<f64>,
-    /// Zenith angle \[rad\] (word 22).
-    pub v_rad: Option<f64>,
-    /// Slope distance \[m\] (word 31).
-    pub sd_m: Option<f64>,
-    /// Horizontal distance \[m\] (word 32).
-    pub hd_m: Option<f64>,
-    /// Height difference from the instrument's tilting axis to the reflector \[m\] (word 33).
-    pub dh_m: Option<f64>,
-    /// Reflector height \[m\] (word 87, kept from block to block until changed).
-    pub target_height_m: f64,
-}
-
-/// What a record is.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Kind {
-    /// A point with coordinates (given by words 81-83, or reduced from polar observations).
-    Point,
-    /// A direction only (no distance, or a distance of 0: backsight, orientation shot).
-    Direction,
-    /// A block with neither coordinates nor angles (kept for its attributes).
-    Empty,
-}
-
-/// One point block of a file.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Record {
-    /// 1-based line.
-    pub line: usize,
-    /// 1-based column of the block's first word.
-    pub column: usize,
-    /// Point id as written (leading zeros removed).
-    pub id: String,
-    /// What the record is.
-    pub kind: Kind,
-    /// Index into [`PointFile::setups`] of the set-up in effect, if any.
-    pub setup: Option<usize>,
-    /// Raw observations.
-    pub raw: RawShot,
-    /// Coordinates in the station frame \[m\]: given (words 81-83) or reduced; `None` for
-    /// directions. The height is NaN (`null` in JSON) when the file had no value for it
-    /// (a point in plan only: see [`Value::Missing`]).
-    pub enh_m: Option<[f64; 3]>,
-    /// True when the coordinates were reduced from angles and distances.
-    pub reduced: bool,
-    /// Telescope face: 1, or 2 when the zenith angle exceeds 180 degrees.
-    pub face: Option<u8>,
-    /// Code (41-49) and remark (71-79) words: (word index, text).
-    pub attributes: Vec<(u8, String)>,
-}
-
-/// Everything read from one survey file.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct PointFile {
-    /// The file.
-    pub path: PathBuf,
-    /// `GSI-8`, `GSI-16`, `LandXML`, `CSV`, or one of [`crate::formats`]' names.
-    pub format: String,
-    /// Set-ups in file order.
-    pub setups: Vec<Setup>,
-    /// Point, direction and empty records in file order.
-    pub records: Vec<Record>,
-    /// Word indices that were ignored, with their counts.
-    pub ignored_words: BTreeMap<u8, usize>,
-    /// Word indices whose value was missing (data ending in dashes), with their counts.
-    pub missing_words: BTreeMap<u8, usize>,
-    /// Record types that the reader does not use (counted), for the record-based formats.
-    pub unknown_records: BTreeMap<String, usize>,
-    /// What the reader assumed (e.g. a unit the file does not state).
-    pub warnings: Vec<String>,
-}
-
-impl PointFile {
-    /// An empty point file of `format` read from `path`.
-    pub fn new(path: &Path, format: &str) -> PointFile {
-        PointFile {
-            path: path.to_path_buf(),
-            format: format.to_string(),
-            setups: Vec::new(),
-            records: Vec::new(),
-            ignored_words: BTreeMap::new(),
-            missing_words: BTreeMap::new(),
-            unknown_records: BTreeMap::new(),
-            warnings: Vec::new(),
-        }
-    }
-
-    fn perr(&self, line: usize, message: String) -> SurveyError {
-        SurveyError::Parse {
-            path: self.path.clone(),
-            line,
-            message,
-        }
-    }
-}
-
-/// The polar reduction of one shot from a set-up, station frame \[m\]; `None` for a
-/// direction only (no distance or a distance of 0).
-pub fn reduce(
-    setup: Option<&Setup>,
-    raw: &RawShot,
-) -> Option<std::result::Result<[f64; 3], String>> {
-    let (e0, n0, h0, hi) = match setup {
-        Some(s) => (s.enh_m[0], s.enh_m[1], s.enh_m[2], s.instrument_height_m),
-        None => (0.0, 0.0, 0.0, 0.0),
-    };
-    let ht = raw.target_height_m;
-    if let Some(sd) = raw.sd_m.filter(|d| *d != 0.0) {
-        let (Some(hz), Some(v)) = (raw.hz_rad, raw.v_rad) else {
-            return Some(Err(
-                "slope distance (word 31) needs a horizontal direction (21) and a zenith angle (22)"
-                    .to_string(),
-            ));
-        };
-        return Some(Ok([
-            e0 + sd * v.sin() * hz.sin(),
-            n0 + sd * v.sin() * hz.cos(),
-            h0 + hi + sd * v.cos() - ht,
-        ]));
-    }
-    if let Some(hd) = raw.hd_m.filter(|d| *d != 0.0) {
-        let (Some(hz), Some(dh)) = (raw.hz_rad, raw.dh_m) else {
-            return Some(Err(
-                "horizontal distance (word 32) needs a horizontal direction (21) and a height difference (33)"
-                    .to_string(),
-            ));
-        };
-        return Some(Ok([
-            e0 + hd * hz.sin(),
-            n0 + hd * hz.cos(),
-            h0 + hi + dh - ht,
-        ]));
-    }
-    None
-}
-
-/// Checks that a coordinate is finite and plausible; `what` names it.
-pub fn check_coordinate(what: &str, v: f64) -> std::result::Result<(), String> {
-    if !v.is_finite() {
-        return Err(format!("{what} {v} is not finite"));
-    }
-    if v.abs() > MAX_COORDINATE_M {
-        return Err(format!(
-            "{what} {v:e} m is beyond +-{MAX_COORDINATE_M:e} m: not a survey coordinate"
-        ));
-    }
-    Ok(())
-}
+use std::path::Path;
 
 /// Reads a GSI-8 or GSI-16 file's text (format from the content); `path` names it in
 /// errors, which give the line and the word.
@@ -545,38 +375,11 @@ fn locate(
         .map_err(|m| pf.perr(b.line, format!("block at column {}: {m}", b.column)))
 }
 
-/// What a shot with raw observations `raw` from `setup` is: a point reduced by [`reduce`]
-/// (its coordinates checked; a height NaN when a height it needs is missing), a direction
-/// (angles, no distance) or nothing. Shared by every reader.
-pub fn polar_kind(
-    setup: Option<&Setup>,
-    raw: &RawShot,
-) -> std::result::Result<(Kind, Option<[f64; 3]>, bool), String> {
-    Ok(match reduce(setup, raw) {
-        Some(Ok(xyz)) => {
-            for (k, v) in xyz.iter().enumerate() {
-                if k == 2 && v.is_nan() {
-                    continue;
-                }
-                check_coordinate(["easting", "northing", "height"][k], *v)
-                    .map_err(|m| format!("reduced {m}"))?;
-            }
-            if xyz[0].is_nan() || xyz[1].is_nan() {
-                return Ok((Kind::Empty, None, false));
-            }
-            (Kind::Point, Some(xyz), true)
-        }
-        Some(Err(m)) => return Err(m),
-        None if raw.hz_rad.is_some() || raw.v_rad.is_some() => (Kind::Direction, None, false),
-        None => (Kind::Empty, None, false),
-    })
-}
-
 /// How point ids become (station, marker, role).
 #[derive(Debug, Clone, PartialEq)]
 pub enum NameScheme {
     /// The numeric convention: id = station * 100000 + marker * 10 + role digit (see
-    /// [`crate::obs::decode_point_id`]).
+    /// [`crate::gsi::decode_point_id`]).
     Numeric,
     /// A pattern such as `M{marker}-{role}` or `{station}.{marker}{role}`.
     Pattern(NamePattern),
@@ -819,7 +622,7 @@ impl NameScheme {
     pub fn resolve(&self, id: &str) -> std::result::Result<(Option<String>, u32, Role), String> {
         match self {
             NameScheme::Numeric => {
-                let (s, m, r) = crate::obs::decode_point_id(id)?;
+                let (s, m, r) = crate::gsi::decode_point_id(id)?;
                 Ok(((s > 0).then(|| format!("S{s}")), m, r))
             }
             NameScheme::Pattern(p) => p.matches(id).ok_or_else(|| {
@@ -1204,7 +1007,7 @@ pub fn parse_point_text(text: &str, path: &Path) -> Result<PointFile> {
         "gsi" => parse_gsi_points(body, path),
         "csv" if is_gsi_path(path) => parse_gsi_points(body, path),
         "csv" => {
-            let (s, lines) = crate::obs::parse_csv_lines(body, path)?;
+            let (s, lines) = crate::formats::csv::parse_csv_lines(body, path)?;
             let mut pf = from_survey(&s, path, "CSV");
             let flat = lines.iter().flatten();
             for (r, l) in pf.records.iter_mut().zip(flat) {
@@ -1266,7 +1069,7 @@ pub fn load_survey(path: &Path, opt: &AssembleOptions) -> Result<Assembled> {
     let text = read_text(path)?;
     let body = text.strip_prefix('\u{feff}').unwrap_or(&text);
     if sniff(body) == "csv" && !is_gsi_path(path) {
-        let s = crate::obs::parse_csv(body, path)?;
+        let s = crate::formats::csv::parse_csv(body, path)?;
         let (survey, repeats) = average_repeats(&s, opt.repeat_tolerance_m);
         return Ok(Assembled {
             survey,
@@ -1339,4 +1142,35 @@ pub fn average_repeats(s: &Survey, tolerance_m: f64) -> (Survey, Vec<Repeat>) {
         });
     }
     (out, repeats)
+}
+
+/// Reads observations from a file with the numeric point-id convention: GSI-8 or GSI-16
+/// (from the content, or the `.gsi` extension), LandXML, the formats of
+/// [`crate::formats`] (from the content), else CSV. Repeated points of
+/// GSI and LandXML files are averaged; CSV rows are kept as they are. For naming schemes
+/// and the spread of repeats use [`load_survey`].
+pub fn read_observations(path: &Path) -> Result<Survey> {
+    let text = std::fs::read_to_string(path).map_err(|source| SurveyError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let body = text.strip_prefix('\u{feff}').unwrap_or(&text);
+    let gsi_ext = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("gsi"));
+    if sniff(body) == "csv" && !gsi_ext {
+        crate::formats::csv::parse_csv(body, path)
+    } else {
+        let pf = parse_point_text(body, path)?;
+        Ok(assemble(&pf, &AssembleOptions::default())?.survey)
+    }
+}
+
+/// Parses Leica GSI-8 or GSI-16 text (format from the content) with the numeric point-id
+/// convention (see [`crate::gsi::decode_point_id`]): coordinates from words 81-83, or reduced from
+/// polar observations (see [`crate::points`]); stations `S<station number>`, or from
+/// station blocks. Repeated points are averaged.
+pub fn parse_gsi(text: &str, path: &Path) -> Result<Survey> {
+    let pf = parse_gsi_points(text, path)?;
+    Ok(assemble(&pf, &AssembleOptions::default())?.survey)
 }

@@ -4,11 +4,13 @@
 //! specification.
 
 use crate::error::{Result, SurveyError};
+use crate::formats::csv::write_csv;
+use crate::gsi::encode_point_id;
 use crate::gsi::{write_polar, GsiFormat, PolarSetup, PolarShot};
 use crate::instrument::InstrumentSpec;
 use crate::layout::Layout;
 use crate::map::{MapMethod, Marker, MarkerMap};
-use crate::obs::{encode_point_id, write_csv, Observation, Station, Survey};
+use crate::obs::{Observation, Station, Survey};
 use crate::role::Role;
 use nalgebra::{Isometry3, Matrix3, Point3, Translation3, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};

@@ -5,7 +5,7 @@ use footmark_survey::chain::MarkerFitter;
 use footmark_survey::gsi::{angle_rad, write_polar, GsiFormat};
 use footmark_survey::instrument::InstrumentSpec;
 use footmark_survey::layout::Layout;
-use footmark_survey::obs::{self, Survey};
+use footmark_survey::obs::Survey;
 use footmark_survey::pipeline::Surveyor;
 use footmark_survey::points::{
     assemble, parse_gsi_points, parse_point_text, AssembleOptions, Kind, NamePattern, NameScheme,
@@ -244,7 +244,7 @@ fn hallway_job(format: GsiFormat, both_faces: bool) -> (Survey, Survey) {
     let read = |pass: &Survey, name: &str| {
         let p = dir.path().join(name);
         write_polar(&polar_setups(&sim, pass, both_faces).unwrap(), format, &p).unwrap();
-        obs::read_observations(&p).unwrap()
+        footmark_survey::points::read_observations(&p).unwrap()
     };
     (read(&sim.forward, "f.gsi"), read(&sim.backward, "b.gsi"))
 }
@@ -274,8 +274,8 @@ fn simulated_polar_gsi_agrees_with_the_coordinate_csv_within_the_rounding() {
         let dir = tempfile::tempdir().unwrap();
         footmark_survey::sim::write_survey_gsi(&sim, dir.path()).unwrap();
         (
-            obs::read_observations(&dir.path().join("forward.gsi")).unwrap(),
-            obs::read_observations(&dir.path().join("backward.gsi")).unwrap(),
+            footmark_survey::points::read_observations(&dir.path().join("forward.gsi")).unwrap(),
+            footmark_survey::points::read_observations(&dir.path().join("backward.gsi")).unwrap(),
         )
     };
     let mut s = Surveyor::new(MarkerFitter::new(Layout::default()));

@@ -1,17 +1,20 @@
 //! Observation formats (CSV, GSI-16), layout and map files, and every bad-input case.
 
 use footmark_survey::chain::{self, MarkerFitter};
+use footmark_survey::formats::csv;
+use footmark_survey::gsi::{decode_point_id, write_gsi};
 use footmark_survey::instrument::InstrumentSpec;
 use footmark_survey::layout::Layout;
 use footmark_survey::map::MarkerMap;
-use footmark_survey::obs::{self, decode_point_id, read_observations, write_gsi, Survey};
+use footmark_survey::obs::Survey;
 use footmark_survey::pipeline::Surveyor;
+use footmark_survey::points::{parse_gsi, read_observations};
 use footmark_survey::sim::{simulate_hallway_survey, write_survey_sim};
 use footmark_survey::{Role, SurveyError};
 use std::path::Path;
 
 fn csv(text: &str) -> Result<Survey, SurveyError> {
-    obs::parse_csv(text, Path::new("obs.csv"))
+    csv::parse_csv(text, Path::new("obs.csv"))
 }
 
 fn err(r: Result<impl std::fmt::Debug, SurveyError>) -> String {
@@ -85,7 +88,7 @@ fn csv_errors_name_the_line_and_field() {
 fn gsi16_reads_words_81_to_83_with_unit_codes() {
     // Station 3, marker 12, role y1 (3): id 3*100000 + 12*10 + 3 = 300123.
     let text = "*110001+0000000000300123 81..10+0000000000012345 82..16-0000000000012345 83..18+0000000000012345\n";
-    let s = obs::parse_gsi(text, Path::new("a.gsi")).unwrap();
+    let s = parse_gsi(text, Path::new("a.gsi")).unwrap();
     let p = s.stations[0].points[0];
     assert_eq!(s.stations[0].name, "S3");
     assert_eq!((p.marker, p.role), (12, Role::Y1));
@@ -106,12 +109,12 @@ fn gsi16_reads_words_81_to_83_with_unit_codes() {
 fn gsi_errors() {
     // GSI-8 (no '*') is read now; the errors name the file, the line and the word.
     let p = Path::new("a.gsi");
-    let e = |t: &str| err(obs::parse_gsi(t, p));
+    let e = |t: &str| err(parse_gsi(t, p));
     assert_eq!(
         e("110001+00000010 81..10+00012345\n"),
         "a.gsi:1: block at column 1: no word 82 (northing)"
     );
-    let g8 = obs::parse_gsi(
+    let g8 = parse_gsi(
         "110001+00300123 81..10+00012345 82..10+00012345 83..10+00012345\n",
         p,
     )

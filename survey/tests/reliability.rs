@@ -2,9 +2,10 @@
 //! inconsistent unit columns, unknown layout keys, absurd coordinates.
 
 use footmark_survey::chain::MarkerFitter;
+use footmark_survey::formats::csv::parse_csv;
 use footmark_survey::layout::Layout;
-use footmark_survey::obs::{parse_csv, read_observations};
 use footmark_survey::pipeline::Surveyor;
+use footmark_survey::points::read_observations;
 use footmark_survey::points::{load_survey, AssembleOptions};
 use footmark_survey::{Role, SurveyError};
 use std::path::Path;

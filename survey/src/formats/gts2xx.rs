@@ -17,7 +17,7 @@
 
 use super::{number, parse_dms, Builder};
 use crate::error::Result;
-use crate::points::{PointFile, RawShot};
+use crate::records::{PointFile, RawShot};
 use std::f64::consts::PI;
 use std::path::Path;
 

@@ -22,7 +22,7 @@
 
 use super::{number, AngleUnit, Builder, FOOT_M};
 use crate::error::Result;
-use crate::points::{PointFile, RawShot};
+use crate::records::{PointFile, RawShot};
 use std::path::Path;
 
 /// True when the first line is `HEADER` (or `FORMAT IDEX`) and a `DATABASE` block

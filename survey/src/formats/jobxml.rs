@@ -12,7 +12,7 @@
 use super::{number, AngleUnit, Builder};
 use crate::error::Result;
 use crate::landxml::{tags, unescape, Lines, Tag};
-use crate::points::{PointFile, RawShot};
+use crate::records::{PointFile, RawShot};
 use std::collections::BTreeMap;
 use std::path::Path;
 

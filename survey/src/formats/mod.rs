@@ -8,6 +8,7 @@
 //! the file where it states them, else a documented default and a warning in
 //! [`PointFile::warnings`]. See docs/survey.md for each format's records.
 
+pub mod csv;
 pub mod gts2xx;
 pub mod idex;
 pub mod jobxml;
@@ -17,105 +18,10 @@ pub mod sdr;
 pub mod topcon;
 
 use crate::error::{Result, SurveyError};
-use crate::points::{check_coordinate, polar_kind, Kind, PointFile, RawShot, Record, Setup};
+use crate::records::{check_coordinate, polar_kind, Kind, PointFile, RawShot, Record, Setup};
+pub use crate::records::{number, parse_dms, AngleUnit, FOOT_M, US_SURVEY_FOOT_M};
 use std::f64::consts::PI;
 use std::path::Path;
-
-/// The international foot \[m\].
-pub const FOOT_M: f64 = 0.3048;
-
-/// The US survey foot \[m\] (1200/3937).
-pub const US_SURVEY_FOOT_M: f64 = 1200.0 / 3937.0;
-
-/// How a file writes angles.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum AngleUnit {
-    /// Decimal degrees (`45.5` = 45° 30′).
-    Degrees,
-    /// Sexagesimal degrees written `ddd.mmss` with any further digits fractions of a
-    /// second (`45.3015` = 45° 30′ 15″, `45.301525` = 45° 30′ 15.25″).
-    Dms,
-    /// Gon (400 per turn).
-    Gon,
-    /// Mil (6400 per turn).
-    Mil,
-    /// Radians.
-    Radian,
-}
-
-impl AngleUnit {
-    /// The unit's name as docs/survey.md and warnings give it.
-    pub fn name(self) -> &'static str {
-        match self {
-            AngleUnit::Degrees => "decimal degrees",
-            AngleUnit::Dms => "degrees ddd.mmss",
-            AngleUnit::Gon => "gon",
-            AngleUnit::Mil => "mil",
-            AngleUnit::Radian => "radians",
-        }
-    }
-
-    /// The angle \[rad\] of `text` in this unit, or why it is not one.
-    pub fn parse(self, text: &str) -> std::result::Result<f64, String> {
-        let t = text.trim();
-        if self == AngleUnit::Dms {
-            return parse_dms(t);
-        }
-        let v = number(t)?;
-        Ok(match self {
-            AngleUnit::Degrees => v.to_radians(),
-            AngleUnit::Gon => v * PI / 200.0,
-            AngleUnit::Mil => v * PI / 3200.0,
-            AngleUnit::Radian => v,
-            AngleUnit::Dms => unreachable!("handled above"),
-        })
-    }
-}
-
-/// A finite number, or why `text` is not one.
-pub fn number(text: &str) -> std::result::Result<f64, String> {
-    let t = text.trim();
-    match t.parse::<f64>() {
-        Ok(v) if v.is_finite() => Ok(v),
-        _ => Err(format!("'{t}' is not a number")),
-    }
-}
-
-/// An angle written `ddd.mmss[fraction of seconds]` \[rad\], read digit by digit (no
-/// floating-point splitting): minutes and seconds must be below 60.
-pub fn parse_dms(text: &str) -> std::result::Result<f64, String> {
-    let t = text.trim();
-    let (neg, body) = match t.strip_prefix('-') {
-        Some(b) => (true, b),
-        None => (false, t.strip_prefix('+').unwrap_or(t)),
-    };
-    let (d, f) = body.split_once('.').unwrap_or((body, ""));
-    let ok = |s: &str| s.bytes().all(|b| b.is_ascii_digit());
-    if (d.is_empty() && f.is_empty()) || !ok(d) || !ok(f) || d.len() > 6 {
-        return Err(format!("'{t}' is not an angle ddd.mmss"));
-    }
-    let deg: f64 = if d.is_empty() {
-        0.0
-    } else {
-        d.parse().unwrap_or(0.0)
-    };
-    let digits = format!("{f:0<4}");
-    let min: u32 = digits[0..2].parse().unwrap_or(0);
-    let sec: u32 = digits[2..4].parse().unwrap_or(0);
-    let frac = &digits[4..];
-    let frac_sec: f64 = if frac.is_empty() {
-        0.0
-    } else {
-        format!("0.{frac}").parse().unwrap_or(0.0)
-    };
-    if min >= 60 || sec >= 60 {
-        return Err(format!(
-            "'{t}' (ddd.mmss) has minutes or seconds of 60 or more"
-        ));
-    }
-    let a = (deg + min as f64 / 60.0 + (sec as f64 + frac_sec) / 3600.0).to_radians();
-    Ok(if neg { -a } else { a })
-}
 
 /// The format of a file's content among this module's, if it is one: `SDR33`/`SDR2x`
 /// (a first line starting `00NM`), `RW5` (comma-separated two-letter records with RW5's

@@ -12,7 +12,7 @@
 
 use super::{number, AngleUnit, Builder, FOOT_M, US_SURVEY_FOOT_M};
 use crate::error::Result;
-use crate::points::{PointFile, RawShot};
+use crate::records::{PointFile, RawShot};
 use std::path::Path;
 
 /// True when one of the first comment lines names the Nikon RAW format.

@@ -13,7 +13,7 @@
 
 use super::{number, AngleUnit, Builder, FOOT_M, US_SURVEY_FOOT_M};
 use crate::error::Result;
-use crate::points::{PointFile, RawShot};
+use crate::records::{PointFile, RawShot};
 use std::collections::BTreeMap;
 use std::path::Path;
 

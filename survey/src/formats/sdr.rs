@@ -12,7 +12,7 @@
 
 use super::{field, number, AngleUnit, Builder, FOOT_M};
 use crate::error::Result;
-use crate::points::{PointFile, RawShot};
+use crate::records::{PointFile, RawShot};
 use std::path::Path;
 
 /// True when a header line names an SDR2x download (version `SDR2...` at columns 5-20).

@@ -21,7 +21,7 @@
 
 use super::{number, AngleUnit, Builder, FOOT_M};
 use crate::error::Result;
-use crate::points::{PointFile, RawShot};
+use crate::records::{PointFile, RawShot};
 use std::path::Path;
 
 /// Records that are part of the format and carry nothing this reader uses.
