@@ -186,3 +186,50 @@ fn a_bad_specification_is_named_with_its_file_and_cause() {
     assert!(e.contains("unknown EKF preset 'kalman'"), "{e}");
     assert!(!out.exists(), "nothing written");
 }
+
+#[test]
+fn detect_runs_the_specifications_detector_and_threshold() {
+    let d = tempfile::tempdir().unwrap();
+    let mat = shared().join("data/pyshoe-vicon/2017-11-22-11-22-03.mat");
+    let (zv, a, b) = (
+        d.path().join("zv.csv"),
+        d.path().join("a.csv"),
+        d.path().join("b.csv"),
+    );
+    // no --gamma: the automatic threshold, as footmark ins; its flags fed back give the
+    // default trajectory byte for byte
+    let j = run_json(
+        footmark()
+            .arg("detect")
+            .arg(&mat)
+            .arg("--out")
+            .arg(&zv)
+            .arg("--json"),
+    );
+    assert!(j.get("gamma").is_none(), "{j}");
+    assert!(j["spec"]["threshold"]["auto"].is_object(), "{j}");
+    let share = j["zero_velocity_fraction"].as_f64().unwrap();
+    assert!(share > 0.1 && share < 0.8, "{share}");
+    run_ok(
+        footmark()
+            .arg("ins")
+            .arg(&mat)
+            .arg("--zv")
+            .arg(&zv)
+            .arg("--out")
+            .arg(&a),
+    );
+    run_ok(footmark().arg("ins").arg(&mat).arg("--out").arg(&b));
+    assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+    // a fixed gamma is recorded as before, and in the spec
+    let j = run_json(
+        footmark()
+            .arg("detect")
+            .arg(&mat)
+            .args(["--gamma", "3e6", "--out"])
+            .arg(&zv)
+            .arg("--json"),
+    );
+    assert_eq!(j["gamma"], 3e6);
+    assert_eq!(j["spec"]["threshold"], 3e6);
+}

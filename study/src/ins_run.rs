@@ -451,17 +451,8 @@ impl InsRun {
                 }
                 Ok((zv, None))
             }
-            ZvPlan::Fixed { detector, .. }
-            | ZvPlan::Auto { detector, .. }
-            | ZvPlan::Adaptive { detector, .. } => {
-                detector
-                    .validate(log.len())
-                    .map_err(|e| InsRunError::Detector(chain(&e)))?;
-                let stat = detector
-                    .statistic(log)
-                    .map_err(|e| InsRunError::Plan(chain(&e)))?;
-                let gamma = self.threshold(log, &stat)?;
-                let zv = decide(&stat, &gamma).map_err(|e| InsRunError::Plan(chain(&e)))?;
+            _ => {
+                let (stat, zv) = self.detect(log)?;
                 let share = ZvShare::measure(&stat, &zv, log.rate_hz());
                 if let Some(w) = share.warning() {
                     msgs.warn(format!("{}: {w}", self.file.display()));
@@ -469,6 +460,23 @@ impl InsRun {
                 Ok((zv, Some(share)))
             }
         }
+    }
+
+    /// The detector statistic and zero-velocity flags of `log` (a detector runs: not with
+    /// given flags).
+    pub fn detect(&self, log: &ImuLog) -> Result<(Vec<f64>, Vec<bool>), InsRunError> {
+        let Some(detector) = self.zv.detector() else {
+            return Err(InsRunError::Plan("no detector with --zv".into()));
+        };
+        detector
+            .validate(log.len())
+            .map_err(|e| InsRunError::Detector(chain(&e)))?;
+        let stat = detector
+            .statistic(log)
+            .map_err(|e| InsRunError::Plan(chain(&e)))?;
+        let gamma = self.threshold(log, &stat)?;
+        let zv = decide(&stat, &gamma).map_err(|e| InsRunError::Plan(chain(&e)))?;
+        Ok((stat, zv))
     }
 
     /// Writes the trajectory to `out` (atomically) or standard output while `produce`

@@ -80,8 +80,12 @@ pub struct DetectSummary {
     pub out: String,
     /// The detector.
     pub detector: Detector,
-    /// The threshold (units of the statistic).
-    pub gamma: f64,
+    /// The fixed threshold (units of the statistic), when one was given.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gamma: Option<f64>,
+    /// The specification whose detector and threshold ran.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spec: Option<footmark_ins::spec::InsSpec>,
     /// Samples.
     pub samples: usize,
     /// Samples detected stationary.

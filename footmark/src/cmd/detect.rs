@@ -3,7 +3,9 @@
 use super::common::NameFile;
 use super::common::{print_json, ImuInput};
 use anyhow::Context;
-use footmark_ins::detect::{Detector, DetectorKind, DetectorOverrides, Threshold, WindowMode};
+use footmark_ins::detect::{Detector, DetectorKind, DetectorOverrides, WindowMode};
+use footmark_ins::spec::{InsSpec, ThresholdSpec};
+use footmark_study::ins_run::{InsRun, Mode};
 use footmark_study::summaries::DetectSummary;
 use std::path::PathBuf;
 
@@ -58,7 +60,7 @@ impl DetectorArgs {
 
 #[derive(clap::Args, Debug)]
 #[command(
-    after_help = "Example:\n  footmark detect ../shared/data/pyshoe-vicon/2017-11-22-11-22-03.mat --detector shoe \\\n    --mode block --sigma-a 0.00098 --sigma-w 8.7266463e-5 --gamma 2.75e6 --out zv.csv --json"
+    after_help = "Example:\n  footmark detect ../shared/data/pyshoe-vicon/2017-11-22-11-22-03.mat --detector shoe \\\n    --mode block --sigma-a 0.00098 --sigma-w 8.7266463e-5 --gamma 2.75e6 --out zv.csv --json\n  footmark detect walk.csv --out zv.csv    (the automatic threshold, as footmark ins)"
 )]
 pub struct Args {
     /// IMU file: pyshoe .mat, or CSV with a header (t, ax, ay, az, gx, gy, gz[, px, py, pz])
@@ -67,9 +69,14 @@ pub struct Args {
     pub input: ImuInput,
     #[command(flatten)]
     pub det: DetectorArgs,
-    /// Threshold gamma (units of the statistic; paper's SHOE walking value 1e7 is a start)
+    /// Threshold gamma (units of the statistic). Default: the --spec file's threshold, else
+    /// the automatic one, as `footmark ins` (chosen from the recording itself)
     #[arg(long, value_parser = super::common::parse_positive)]
-    pub gamma: f64,
+    pub gamma: Option<f64>,
+    /// The INS specification whose detector and threshold to run (JSON, as `footmark ins
+    /// --spec`); the detector flags and --gamma override it
+    #[arg(long, value_name = "FILE")]
+    pub spec: Option<PathBuf>,
     /// Output CSV: t,statistic,zv (one row per sample, zv 0 or 1)
     #[arg(long)]
     pub out: PathBuf,
@@ -79,10 +86,26 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
+    let base = match &a.spec {
+        Some(p) => super::ins::read_spec(p)?,
+        None => InsSpec::default(),
+    };
+    let spec = InsSpec {
+        detector: a.det.build(base.detector, usize::MAX)?,
+        threshold: a.gamma.map_or(base.threshold, ThresholdSpec::Fixed),
+        ..base
+    };
     let log = a.input.read(&a.file)?;
-    let det = a.det.build(Detector::paper(), log.len())?;
-    let found = det.detect(&log, &Threshold::Fixed(a.gamma))?;
-    let (stat, zv) = (&found.statistic, &found.zv);
+    let run = InsRun::plan(
+        a.file.clone(),
+        None,
+        spec,
+        a.input.csv_options(),
+        a.input.strictness(),
+        Mode::Batch,
+    )?;
+    let (stat, zv) = run.detect(&log)?;
+    let (stat, zv, det) = (&stat, &zv, run.spec.detector);
     footmark_io::write_zv_flags(&a.out, log.t(), stat, zv).name_file(&a.out)?;
     let stationary = zv.iter().filter(|&&z| z).count();
     if a.json {
@@ -93,6 +116,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             out: a.out.display().to_string(),
             detector: det,
             gamma: a.gamma,
+            spec: Some(run.spec.clone()),
             samples: log.len(),
             zero_velocity_samples: stationary,
             zero_velocity_fraction: stationary as f64 / log.len() as f64,
