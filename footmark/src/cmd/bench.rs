@@ -20,10 +20,8 @@ pub struct Args {
     /// Do not keep the decimated aligned tracks in results.json
     #[arg(long)]
     pub no_tracks: bool,
-    /// Treat plausibility warnings about a trial's IMU data (specific force near 1 = g,
-    /// rates above 35 rad/s = deg/s, gaps over 1 s) as errors
-    #[arg(long)]
-    pub strict: bool,
+    #[command(flatten)]
+    pub plausibility: super::common::Strict,
     /// Print one JSON object on stdout
     #[arg(long)]
     pub json: bool,
@@ -32,7 +30,7 @@ pub struct Args {
 pub fn run(a: Args) -> anyhow::Result<()> {
     let opts = RunOptions {
         tracks: !a.no_tracks,
-        strict: a.strict,
+        strict: a.plausibility.strict,
         ..RunOptions::default()
     };
     let r = run_campaign(&a.campaign, &opts)?; // the errors name the file

@@ -36,14 +36,33 @@ pub struct ImuInput {
     /// The clock of a ROS bag's samples: stamp (header.stamp) or log (the recorder's log time)
     #[arg(long = "time", value_parser = footmark_io::BagTime::from_str, default_value = "stamp")]
     pub bag_time: footmark_io::BagTime,
-    /// Treat plausibility warnings about the IMU data (specific force near 1 = g, rates
-    /// above 35 rad/s = deg/s, gaps over 1 s) as errors
-    #[arg(long)]
-    pub strict: bool,
+    #[command(flatten)]
+    pub plausibility: Strict,
     /// Treat the unit warnings only (specific force at rest near 1 = g or far from
     /// 9.81 m/s^2, rates above 35 rad/s = deg/s) as errors
     #[arg(long)]
     pub strict_units: bool,
+}
+
+/// `--strict`: the one definition of the flag that makes plausibility warnings errors.
+#[derive(clap::Args, Debug, Clone, Copy, Default)]
+pub struct Strict {
+    /// Treat plausibility warnings about the IMU data (specific force near 1 = g, rates
+    /// above 35 rad/s = deg/s, gaps over 1 s) as errors
+    #[arg(long)]
+    pub strict: bool,
+}
+
+/// `--gamma-walk` and `--gamma-run`: the thresholds a classifier picks between (with
+/// `--adaptive`), defined once for `ins` and `vicon-eval`.
+#[derive(clap::Args, Debug, Clone, Copy, Default)]
+pub struct ClassGammas {
+    /// Threshold while walking (with --adaptive)
+    #[arg(long, requires = "adaptive", value_parser = parse_positive)]
+    pub gamma_walk: Option<f64>,
+    /// Threshold while running or any non-walk class (with --adaptive)
+    #[arg(long, requires = "adaptive", value_parser = parse_positive)]
+    pub gamma_run: Option<f64>,
 }
 
 impl ImuInput {
@@ -63,7 +82,7 @@ impl ImuInput {
     /// Which plausibility warnings are errors (`--strict`, `--strict-units`).
     pub fn strictness(&self) -> Strictness {
         Strictness {
-            all: self.strict,
+            all: self.plausibility.strict,
             units: self.strict_units,
         }
     }
@@ -107,7 +126,7 @@ impl footmark_study::Inputs for ImuInput {
         self.read(path)
     }
     fn read_trial(&self, path: &Path) -> Result<footmark_io::PyshoeTrial, footmark_io::ReadError> {
-        read_trial(path, self.strict)
+        read_trial(path, self.plausibility.strict)
     }
 }
 

@@ -135,12 +135,8 @@ pub struct Args {
     /// Adaptive threshold: a motion classifier (`footmark train`) picks gamma per sample
     #[arg(long, value_name = "MODEL", requires_all = ["gamma_walk", "gamma_run"], conflicts_with = "gamma")]
     pub adaptive: Option<PathBuf>,
-    /// Threshold while walking (with --adaptive)
-    #[arg(long, requires = "adaptive", value_parser = super::common::parse_positive)]
-    pub gamma_walk: Option<f64>,
-    /// Threshold while running or any non-walk class (with --adaptive)
-    #[arg(long, requires = "adaptive", value_parser = super::common::parse_positive)]
-    pub gamma_run: Option<f64>,
+    #[command(flatten)]
+    pub class_gammas: super::common::ClassGammas,
     #[command(flatten)]
     pub ekf: EkfArgs,
     /// Output trajectory: .csv (t,p,v,q), .tum (for evo) or .mcap (a ROS 2 bag of
@@ -177,7 +173,11 @@ pub fn spec_from_args(a: &Args) -> anyhow::Result<InsSpec> {
     let detector = a.det.build(base.detector, usize::MAX)?;
     let threshold = if let Some(p) = &a.zv {
         ThresholdSpec::Flags(p.clone())
-    } else if let (Some(m), Some(gw), Some(gr)) = (&a.adaptive, a.gamma_walk, a.gamma_run) {
+    } else if let (Some(m), Some(gw), Some(gr)) = (
+        &a.adaptive,
+        a.class_gammas.gamma_walk,
+        a.class_gammas.gamma_run,
+    ) {
         ThresholdSpec::Adaptive(AdaptiveSpec {
             model: Some(m.clone()),
             gamma_walk: Some(gw),

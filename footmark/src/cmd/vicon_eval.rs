@@ -20,8 +20,8 @@ pub struct Args {
     /// Folder of pyshoe-vicon .mat trials
     pub dir: PathBuf,
     /// Use each trial's stored flags: `stored` = zv_shoe_opt, or a field name (zv_ared_opt, ...)
-    #[arg(long, conflicts_with = "gamma")]
-    pub zv: Option<String>,
+    #[arg(long, conflicts_with = "gamma", value_parser = parse_stored_flags)]
+    pub zv: Option<ThresholdSpec>,
     #[command(flatten)]
     pub det: DetectorArgs,
     /// Threshold choice when recomputing the detector: a number (one gamma for every
@@ -35,24 +35,18 @@ pub struct Args {
     /// (with --gamma-walk and --gamma-run, as `footmark ins --adaptive`); or `loo`: a
     /// walk/run classifier trained on DIR/labels.csv's trials and each class's gamma from
     /// that class's labelled trials (--class-gamma), leaving the scored trial out
-    #[arg(long, value_name = "MODEL|loo", conflicts_with = "zv")]
-    pub adaptive: Option<PathBuf>,
+    #[arg(long, value_name = "MODEL|loo", conflicts_with = "zv", value_parser = parse_adaptive)]
+    pub adaptive: Option<AdaptiveArg>,
     /// With --adaptive loo: each class's gamma from its labelled trials, fscore (mean of
     /// their F-beta optima, the paper's Table I) or error-optimal (least mean 2D ARMSE)
     #[arg(long, value_enum, default_value = "fscore")]
     pub class_gamma: ClassGammaArg,
-    /// Threshold while walking (with --adaptive)
-    #[arg(long, requires = "adaptive", value_parser = super::common::parse_positive)]
-    pub gamma_walk: Option<f64>,
-    /// Threshold while running or any non-walk class (with --adaptive)
-    #[arg(long, requires = "adaptive", value_parser = super::common::parse_positive)]
-    pub gamma_run: Option<f64>,
+    #[command(flatten)]
+    pub class_gammas: super::common::ClassGammas,
     #[command(flatten)]
     pub ekf: EkfArgs,
-    /// Treat plausibility warnings about the IMU data (specific force near 1 = g, rates
-    /// above 35 rad/s = deg/s, gaps over 1 s) as errors
-    #[arg(long)]
-    pub strict: bool,
+    #[command(flatten)]
+    pub plausibility: super::common::Strict,
     /// Print one JSON object on stdout
     #[arg(long)]
     pub json: bool,
@@ -76,19 +70,51 @@ impl From<ClassGammaArg> for ClassGammaRule {
     }
 }
 
+/// `--adaptive`: a classifier model file, or `loo` (trained on the folder's other trials).
+#[derive(Debug, Clone, PartialEq)]
+pub enum AdaptiveArg {
+    /// Leave-one-out over DIR/labels.csv.
+    Loo,
+    /// A `footmark train` model.
+    Model(PathBuf),
+}
+
+fn parse_adaptive(s: &str) -> Result<AdaptiveArg, String> {
+    Ok(match s {
+        "loo" => AdaptiveArg::Loo,
+        "" => return Err("expected a model file or loo".into()),
+        _ => AdaptiveArg::Model(PathBuf::from(s)),
+    })
+}
+
+/// `--zv`: `stored` (zv_shoe_opt) or a stored field name (zv_ared_opt, ...).
+fn parse_stored_flags(s: &str) -> Result<ThresholdSpec, String> {
+    match s {
+        "stored" => Ok(ThresholdSpec::StoredFlags("zv_shoe_opt".into())),
+        _ if s.starts_with("zv_") => Ok(ThresholdSpec::StoredFlags(s.to_string())),
+        _ => Err(format!(
+            "'{s}': expected stored or a stored field name (zv_shoe_opt, zv_ared_opt, ...)"
+        )),
+    }
+}
+
 /// The flags as the library configuration, in one place: the INS specification (pyshoe's
 /// block SHOE with the detector flags over it, the threshold, the EKF flags over footmark's
 /// preset) and the tuning, if any.
 pub fn config(a: &Args) -> anyhow::Result<ViconEvalConfig> {
-    let (threshold, tuning) = match (&a.adaptive, a.gamma_walk, a.gamma_run) {
-        (Some(m), None, None) if m.as_os_str() == "loo" => (
+    let (threshold, tuning) = match (
+        &a.adaptive,
+        a.class_gammas.gamma_walk,
+        a.class_gammas.gamma_run,
+    ) {
+        (Some(AdaptiveArg::Loo), None, None) => (
             ThresholdSpec::default(),
             Some(Tuning::Loo(a.class_gamma.into())),
         ),
-        (Some(m), _, _) if m.as_os_str() == "loo" => {
+        (Some(AdaptiveArg::Loo), _, _) => {
             bail!("--adaptive loo takes its gammas from the labelled trials: drop --gamma-walk and --gamma-run")
         }
-        (Some(m), Some(gw), Some(gr)) => (
+        (Some(AdaptiveArg::Model(m)), Some(gw), Some(gr)) => (
             ThresholdSpec::Adaptive(AdaptiveSpec {
                 model: Some(m.clone()),
                 gamma_walk: Some(gw),
@@ -98,10 +124,7 @@ pub fn config(a: &Args) -> anyhow::Result<ViconEvalConfig> {
         ),
         (Some(_), _, _) => bail!("--adaptive MODEL needs --gamma-walk and --gamma-run"),
         _ => match (&a.zv, &a.gamma) {
-            (Some(z), _) if z == "stored" => {
-                (ThresholdSpec::StoredFlags("zv_shoe_opt".into()), None)
-            }
-            (Some(z), _) => (ThresholdSpec::StoredFlags(z.clone()), None),
+            (Some(z), _) => (z.clone(), None),
             (None, Some(GammaArg::Spec(t))) => (t.clone(), None),
             (None, Some(GammaArg::Tuned(m))) => {
                 (ThresholdSpec::default(), Some(Tuning::Fscore(*m)))
@@ -128,7 +151,7 @@ pub fn config(a: &Args) -> anyhow::Result<ViconEvalConfig> {
 pub fn run(a: Args) -> anyhow::Result<()> {
     let config = config(&a)?;
     let inputs = ImuInput {
-        strict: a.strict,
+        plausibility: a.plausibility,
         ..ImuInput::default()
     };
     let r = evaluate(&config, &inputs)?;
