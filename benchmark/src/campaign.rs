@@ -8,9 +8,7 @@ use crate::error::BenchError;
 use crate::manifest::{
     toml_message, RawDefaults, RawManifest, RawMap, RawSubject, RawTrial, RawVariant,
 };
-pub use crate::manifest::{
-    GroundTruth, Layout, ManifestWriter, TrajectoryClock, MANIFEST_FORMAT, MANIFEST_VERSION,
-};
+pub use crate::manifest::{GroundTruth, Layout, ManifestWriter, TrajectoryClock};
 use crate::triggers::ClockMode;
 use footmark_ins::detect::Detector;
 use footmark_ins::ekf::EkfPreset;
@@ -31,6 +29,13 @@ pub use footmark_core::motion::Motion;
 /// footmark's own INS in a campaign: the one INS specification of footmark-ins
 /// ([`InsSpec`]; `gamma` spells its threshold, `detector`, `ekf`, `smoother` the rest).
 pub use footmark_ins::spec::{EkfSpec, InsSpec, ThresholdSpec};
+
+/// [`Campaign`]'s format tag, for messages.
+const CAMPAIGN_TAG_FORMAT: &str =
+    <crate::campaign::Campaign as footmark_core::format::Format>::FORMAT;
+/// [`Campaign`]'s format tag, for messages.
+const CAMPAIGN_TAG_VERSION: u32 =
+    <crate::campaign::Campaign as footmark_core::format::Format>::VERSION;
 
 /// An INS variant: footmark's own EKF run (an [`InsSpec`]) or an external trajectory read
 /// from files. Serialises flat: `name` and the source's fields (an INS variant as the
@@ -323,17 +328,20 @@ impl Campaign {
 }
 
 fn check_header(cx: &Ctx, raw: &RawManifest) -> Result<(), BenchError> {
-    if raw.format != MANIFEST_FORMAT {
+    if raw.format != <crate::campaign::Campaign as footmark_core::format::Format>::FORMAT {
         return Err(cx.field(
             "format",
-            format!("expected \"{MANIFEST_FORMAT}\", found \"{}\"", raw.format),
+            format!(
+                "expected \"{CAMPAIGN_TAG_FORMAT}\", found \"{}\"",
+                raw.format
+            ),
         ));
     }
-    if raw.version != MANIFEST_VERSION {
+    if raw.version != <crate::campaign::Campaign as footmark_core::format::Format>::VERSION {
         return Err(cx.field(
             "version",
             format!(
-                "version {} is not supported (this footmark reads version {MANIFEST_VERSION})",
+                "version {} is not supported (this footmark reads version {CAMPAIGN_TAG_VERSION})",
                 raw.version
             ),
         ));
@@ -964,6 +972,12 @@ pub(crate) fn known(markers: &BTreeMap<u32, Vector3<f64>>) -> String {
             .collect::<Vec<_>>()
             .join(", ")
     }
+}
+
+/// The format tag of [`Campaign`] files (`format`, `version`).
+impl footmark_core::format::Format for Campaign {
+    const FORMAT: &'static str = "footmark-campaign";
+    const VERSION: u32 = 1;
 }
 
 #[cfg(test)]

@@ -36,8 +36,6 @@ pub mod triggers;
 pub use align::{FrameAlignment, PlanarTransform};
 pub use campaign::{Campaign, Motion};
 pub use error::BenchError;
-pub use run::{
-    run_campaign, write_results, CampaignResult, RunOptions, RESULTS_FORMAT, RESULTS_VERSION,
-};
+pub use run::{run_campaign, write_results, CampaignResult, RunOptions};
 pub use score::{score_trajectory, TrialScore, Visit, VisitError};
 pub use tables::{Table2, Table2Block, Table2Metric, Table2Row};

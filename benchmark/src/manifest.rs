@@ -18,11 +18,6 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
-/// The manifest format version this library reads.
-pub const MANIFEST_VERSION: u32 = 1;
-/// The value of the manifest's `format` key.
-pub const MANIFEST_FORMAT: &str = "footmark-campaign";
-
 /// How an external trajectory's clock relates to the IMU's.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -382,8 +377,8 @@ impl ManifestWriter {
 
     fn raw(&self) -> RawManifest {
         RawManifest {
-            format: MANIFEST_FORMAT.into(),
-            version: MANIFEST_VERSION,
+            format: <crate::campaign::Campaign as footmark_core::format::Format>::FORMAT.into(),
+            version: <crate::campaign::Campaign as footmark_core::format::Format>::VERSION,
             name: Some(self.name.clone()),
             defaults: RawDefaults {
                 visits: Some(HALLWAY_VISITS.to_vec()),

@@ -226,34 +226,17 @@ pub fn verdict_text(f: Option<bool>, why: &str) -> String {
     }
 }
 
-/// The `format` of a campaign's results.json.
-pub const RESULTS_FORMAT: &str = "footmark-bench-results";
-/// The results.json format version this library writes. Version 4: every footmark INS
-/// variant also records its full INS specification (`spec`, [`crate::campaign::InsSpec`]),
-/// and may be any specification (`gamma = "auto"`, `smoother`, EKF overrides); a version-3
-/// file is a version-4 file whose variants are read from their short fields. Version 3: footprint ground
-/// truth (each variant's `footprint_scores`, Table II `metric = "footprint_mean"`; a
-/// version-2 file is a version-3 file without them). Version 2: Table II has one error
-/// column per variant (`variants`, `errors_m`); version 1 had the three fixed fields
-/// `gamma_walk`, `gamma_run`, `gamma_adapt` (footmark-study reads all three).
-pub const RESULTS_VERSION: u32 = 4;
-
 fn results_format() -> String {
-    RESULTS_FORMAT.to_string()
+    <crate::run::CampaignResult as footmark_core::format::Format>::FORMAT.to_string()
 }
 
-impl footmark_core::format::Format for CampaignResult {
-    const FORMAT: &'static str = RESULTS_FORMAT;
-    const VERSION: u32 = RESULTS_VERSION;
-}
-
-/// The result of a campaign (serde; results.json, format [`RESULTS_FORMAT`]).
+/// The result of a campaign (serde; results.json, format `footmark-bench-results`).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CampaignResult {
-    /// [`RESULTS_FORMAT`].
+    /// `footmark-bench-results`.
     #[serde(default = "results_format")]
     pub format: String,
-    /// [`RESULTS_VERSION`].
+    /// `4`.
     #[serde(default)]
     pub version: u32,
     /// Campaign name.
@@ -830,8 +813,8 @@ pub fn run_loaded(c: &Campaign, opts: &RunOptions) -> Result<CampaignResult, Ben
     let table2 = table2_by_alignment[0].clone();
     let findings = findings(c, &table2);
     Ok(CampaignResult {
-        format: RESULTS_FORMAT.to_string(),
-        version: RESULTS_VERSION,
+        format: <crate::run::CampaignResult as footmark_core::format::Format>::FORMAT.to_string(),
+        version: <crate::run::CampaignResult as footmark_core::format::Format>::VERSION,
         name: c.name.clone(),
         manifest: c.path.display().to_string(),
         variants: c.variants.clone(),
@@ -1656,6 +1639,12 @@ fn loops_csv(r: &CampaignResult) -> String {
         }
     }
     csv
+}
+
+/// The format tag of [`CampaignResult`] files (`format`, `version`).
+impl footmark_core::format::Format for CampaignResult {
+    const FORMAT: &'static str = "footmark-bench-results";
+    const VERSION: u32 = 4;
 }
 
 #[cfg(test)]

@@ -15,12 +15,6 @@ use crate::triggers::{
 use footmark_core::Trajectory;
 use nalgebra::Vector3;
 
-/// The `format` of [`ScoreReport`].
-pub const SCORE_FORMAT: &str = "footmark-score";
-/// The `version` of [`ScoreReport`]'s layout (2: with [`ScoreReport::track`]; version 1
-/// files have the same fields without it).
-pub const SCORE_VERSION: u32 = 2;
-
 /// A trajectory scored against surveyed markers.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MarkerScore {
@@ -122,18 +116,12 @@ pub struct MarkerSource {
     pub visits: Vec<u32>,
 }
 
-impl footmark_core::format::Format for ScoreReport {
-    const FORMAT: &'static str = SCORE_FORMAT;
-    /// 2: with [`ScoreReport::track`]; version 1 files (without it) are read too.
-    const VERSION: u32 = SCORE_VERSION;
-}
-
 /// The result of `footmark score`: one JSON object, `format` and `version` first.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ScoreReport {
-    /// Always [`SCORE_FORMAT`].
+    /// Always `footmark-score`.
     pub format: String,
-    /// Always [`SCORE_VERSION`].
+    /// Always `2`.
     pub version: u32,
     /// The scored trajectory.
     pub estimate: TrajectorySource,
@@ -160,8 +148,8 @@ impl ScoreReport {
     /// An empty report of `estimate` (format and version set).
     pub fn new(estimate: TrajectorySource) -> Self {
         Self {
-            format: SCORE_FORMAT.into(),
-            version: SCORE_VERSION,
+            format: <crate::single::ScoreReport as footmark_core::format::Format>::FORMAT.into(),
+            version: <crate::single::ScoreReport as footmark_core::format::Format>::VERSION,
             estimate,
             truth: None,
             markers: None,
@@ -305,6 +293,12 @@ fn markers_text(out: &mut Vec<String>, m: &MarkerScore) {
         "loop closure {:.3} m ({:.2} % of {:.1} m)",
         s.loop_closure_m, s.loop_closure_pct, s.path_length_m
     ));
+}
+
+/// The format tag of [`ScoreReport`] files (`format`, `version`).
+impl footmark_core::format::Format for ScoreReport {
+    const FORMAT: &'static str = "footmark-score";
+    const VERSION: u32 = 2;
 }
 
 #[cfg(test)]

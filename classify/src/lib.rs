@@ -21,8 +21,6 @@ pub use eval::{
 };
 pub use features::{FeatureKind, Normaliser, STATS_BANDS_HZ};
 pub use matrix::FeatureMatrix;
-pub use model::{
-    predict, train, FeatureSpec, Model, ModelError, WindowClasses, MODEL_FORMAT, MODEL_VERSION,
-};
+pub use model::{predict, train, FeatureSpec, Model, ModelError, WindowClasses};
 pub use svm::{PairMachine, Svm, SvmError, SvmParams};
 pub use window::{sliding_starts, spaced_starts, PaperProtocol, WindowConfig, WindowError};

@@ -9,10 +9,8 @@ use footmark_core::ImuLog;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-/// The `format` field of every model file.
-pub const MODEL_FORMAT: &str = "footmark-classifier";
-/// The model-file version this build writes and reads.
-pub const MODEL_VERSION: u32 = 1;
+/// [`Model`]'s format tag, for messages.
+const MODEL_TAG_FORMAT: &str = <crate::model::Model as footmark_core::format::Format>::FORMAT;
 
 /// Why a model cannot be trained, saved, loaded or applied.
 #[derive(Debug, thiserror::Error)]
@@ -42,7 +40,7 @@ pub enum ModelError {
         path: PathBuf,
         /// The `version` the file declares.
         found: u64,
-        /// The version this build reads ([`MODEL_VERSION`]).
+        /// The version this build reads (`1`).
         expected: u32,
     },
     /// The model's features do not fit its SVM, or the data do not fit the model.
@@ -108,9 +106,9 @@ impl FeatureSpec {
 /// A trained motion classifier. Serialised as JSON with `format` and `version` fields.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Model {
-    /// Always [`MODEL_FORMAT`].
+    /// Always `footmark-classifier`.
     pub format: String,
-    /// Model-file version ([`MODEL_VERSION`]).
+    /// Model-file version (`1`).
     pub version: u32,
     /// Class names; label `i` is `classes[i]`.
     pub classes: Vec<String>,
@@ -162,8 +160,8 @@ impl Model {
         normaliser.apply(&mut x);
         let svm = Svm::train(&x, y, classes.len(), params)?;
         Ok(Self {
-            format: MODEL_FORMAT.to_string(),
-            version: MODEL_VERSION,
+            format: <crate::model::Model as footmark_core::format::Format>::FORMAT.to_string(),
+            version: <crate::model::Model as footmark_core::format::Format>::VERSION,
             classes,
             features: spec,
             normaliser,
@@ -268,10 +266,10 @@ impl Model {
         };
         let v: serde_json::Value = serde_json::from_str(text).map_err(|e| parse(e.to_string()))?;
         match v.get("format").and_then(|f| f.as_str()) {
-            Some(MODEL_FORMAT) => {}
+            Some(<crate::model::Model as footmark_core::format::Format>::FORMAT) => {}
             Some(other) => {
                 return Err(parse(format!(
-                    "format is '{other}', expected '{MODEL_FORMAT}'"
+                    "format is '{other}', expected '{MODEL_TAG_FORMAT}'"
                 )))
             }
             None => return Err(parse("no 'format' field".to_string())),
@@ -280,11 +278,11 @@ impl Model {
             .get("version")
             .and_then(|x| x.as_u64())
             .ok_or_else(|| parse("no integer 'version' field".to_string()))?;
-        if version != u64::from(MODEL_VERSION) {
+        if version != u64::from(<crate::model::Model as footmark_core::format::Format>::VERSION) {
             return Err(ModelError::Version {
                 path: path.to_path_buf(),
                 found: version,
-                expected: MODEL_VERSION,
+                expected: <crate::model::Model as footmark_core::format::Format>::VERSION,
             });
         }
         let m: Model = serde_json::from_value(v).map_err(|e| parse(e.to_string()))?;
@@ -499,4 +497,10 @@ pub fn train(
 /// Predicts labels of raw feature rows with `model` (see [`Model::predict`]).
 pub fn predict(model: &Model, raw: &FeatureMatrix) -> Result<Vec<usize>, ModelError> {
     model.predict(raw)
+}
+
+/// The format tag of [`Model`] files (`format`, `version`).
+impl footmark_core::format::Format for Model {
+    const FORMAT: &'static str = "footmark-classifier";
+    const VERSION: u32 = 1;
 }

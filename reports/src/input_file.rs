@@ -1,5 +1,5 @@
 //! The file form of a [`ReportInput`] (`report-input.json`): the input with its format name
-//! and version, `format` = [`INPUT_FORMAT`] and `format_version` = [`INPUT_VERSION`]
+//! and version, `format` = `footmark-report-input` and `format_version` = `2`
 //! (`version` is the input's own field: the software version that produced the results).
 //!
 //! A file without `format` (written by footmark before the typed result files) is read as
@@ -11,13 +11,12 @@ use crate::report::ReportInput;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-/// The `format` field of `report-input.json`.
-pub const INPUT_FORMAT: &str = "footmark-report-input";
-
-/// The `format_version` field of the `report-input.json` files this library writes
-/// (version 2 added `campaigns`); it reads this version, version 1 (the same fields
-/// without `campaigns`) and files without `format` (version 0).
-pub const INPUT_VERSION: u32 = 2;
+/// [`ReportInput`]'s format tag, for messages.
+const REPORTINPUT_TAG_FORMAT: &str =
+    <crate::report::ReportInput as footmark_core::format::Format>::FORMAT;
+/// [`ReportInput`]'s format tag, for messages.
+const REPORTINPUT_TAG_VERSION: u32 =
+    <crate::report::ReportInput as footmark_core::format::Format>::VERSION;
 
 /// The format versions read.
 pub const INPUT_VERSIONS_READ: [u32; 2] = [1, 2];
@@ -25,9 +24,9 @@ pub const INPUT_VERSIONS_READ: [u32; 2] = [1, 2];
 /// `report-input.json` as written: the input, its format name and format version.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ReportInputFile<'a> {
-    /// [`INPUT_FORMAT`].
+    /// `footmark-report-input`.
     pub format: &'static str,
-    /// [`INPUT_VERSION`].
+    /// `2`.
     pub format_version: u32,
     /// The report input (its fields at the top level of the file).
     #[serde(flatten)]
@@ -38,8 +37,8 @@ impl<'a> ReportInputFile<'a> {
     /// The file form of `input`, at the current format version.
     pub fn new(input: &'a ReportInput) -> Self {
         Self {
-            format: INPUT_FORMAT,
-            format_version: INPUT_VERSION,
+            format: <crate::report::ReportInput as footmark_core::format::Format>::FORMAT,
+            format_version: <crate::report::ReportInput as footmark_core::format::Format>::VERSION,
             input,
         }
     }
@@ -60,19 +59,19 @@ pub fn input_version(text: &str) -> Result<u32, String> {
     let tag: Tag = serde_json::from_str(text).map_err(|e| e.to_string())?;
     match (tag.format, tag.format_version) {
         (None | Some(serde_json::Value::Null), _) => Ok(0),
-        (Some(serde_json::Value::String(f)), v) if f == INPUT_FORMAT => match v {
+        (Some(serde_json::Value::String(f)), v) if f == <crate::report::ReportInput as footmark_core::format::Format>::FORMAT => match v {
             Some(v) => match v.as_u64().and_then(|v| u32::try_from(v).ok()) {
                 Some(n) if INPUT_VERSIONS_READ.contains(&n) => Ok(n),
                 _ => Err(format!(
-                    "`format_version`: {INPUT_FORMAT} version {v} is not supported (this footmark reads versions 1 and {INPUT_VERSION})"
+                    "`format_version`: {REPORTINPUT_TAG_FORMAT} version {v} is not supported (this footmark reads versions 1 and {REPORTINPUT_TAG_VERSION})"
                 )),
             },
             None => Err(format!(
-                "`format_version`: expected the {INPUT_FORMAT} version number"
+                "`format_version`: expected the {REPORTINPUT_TAG_FORMAT} version number"
             )),
         },
         (Some(f), _) => Err(format!(
-            "`format`: {f} is not a report input (expected \"{INPUT_FORMAT}\")"
+            "`format`: {f} is not a report input (expected \"{REPORTINPUT_TAG_FORMAT}\")"
         )),
     }
 }

@@ -630,3 +630,9 @@ pub fn write_report(
     write_file(&manifest, &json)?;
     Ok(output)
 }
+
+/// The format tag of [`ReportInput`] files (`format`, `version`).
+impl footmark_core::format::Format for ReportInput {
+    const FORMAT: &'static str = "footmark-report-input";
+    const VERSION: u32 = 2;
+}

@@ -2,7 +2,7 @@
 //! (no `format`) still reads, another format or version is an error naming the file.
 
 use footmark_reports::input_file::read_input;
-use footmark_reports::input_file::{ReportInputFile, INPUT_FORMAT, INPUT_VERSION};
+use footmark_reports::input_file::ReportInputFile;
 use footmark_reports::report::ReportInput;
 
 fn input() -> ReportInput {
@@ -22,8 +22,14 @@ fn the_file_names_its_format_and_reads_back() {
     let p = d.path().join("report-input.json");
     let v = serde_json::to_value(ReportInputFile::new(&input())).unwrap();
     assert_eq!(v["format"], "footmark-report-input");
-    assert_eq!(INPUT_FORMAT, "footmark-report-input");
-    assert_eq!(v["format_version"], INPUT_VERSION);
+    assert_eq!(
+        <footmark_reports::report::ReportInput as footmark_core::format::Format>::FORMAT,
+        "footmark-report-input"
+    );
+    assert_eq!(
+        v["format_version"],
+        <footmark_reports::report::ReportInput as footmark_core::format::Format>::VERSION
+    );
     // the software version keeps its field
     assert_eq!(v["version"], "0.1.0");
     std::fs::write(&p, serde_json::to_vec_pretty(&v).unwrap()).unwrap();
@@ -52,7 +58,8 @@ fn another_format_or_version_is_an_error_naming_the_file_and_the_field() {
             p.display()
         )
     );
-    v["format"] = INPUT_FORMAT.into();
+    v["format"] =
+        <footmark_reports::report::ReportInput as footmark_core::format::Format>::FORMAT.into();
     // version 1 (before `campaigns`) is still read
     v["format_version"] = 1.into();
     std::fs::write(&p, v.to_string()).unwrap();

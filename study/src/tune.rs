@@ -292,6 +292,7 @@ impl Format for TuneResult {
 }
 
 impl Format for TuneTable {
-    const FORMAT: &'static str = footmark_ins::tune::TABLE1_FORMAT;
-    const VERSION: u32 = footmark_ins::tune::TABLE1_VERSION;
+    const FORMAT: &'static str =
+        <footmark_ins::tune::GammaTable as footmark_core::format::Format>::FORMAT;
+    const VERSION: u32 = <footmark_ins::tune::GammaTable as footmark_core::format::Format>::VERSION;
 }

@@ -14,16 +14,15 @@ use nalgebra::{Isometry3, Matrix3, Point3, Quaternion, Translation3, UnitQuatern
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
+/// [`MarkerMap`]'s format tag, for messages.
+const MARKERMAP_TAG_FORMAT: &str = <crate::map::MarkerMap as footmark_core::format::Format>::FORMAT;
+/// [`MarkerMap`]'s format tag, for messages.
+const MARKERMAP_TAG_VERSION: u32 =
+    <crate::map::MarkerMap as footmark_core::format::Format>::VERSION;
+
 /// Version of the map JSON schema written by [`MarkerMap::save`] (the `schema_version`
 /// field, still written so that older footmark versions read new maps).
 pub const SCHEMA_VERSION: u32 = 1;
-
-/// The `format` field of a map JSON file.
-pub const MAP_FORMAT: &str = "footmark-map";
-
-/// The `version` field of the map JSON files this library writes and reads (files without
-/// `format`, from older footmark versions, are version 0 and read as well).
-pub const MAP_VERSION: u32 = 1;
 
 /// One marker of the map.
 #[derive(Debug, Clone, PartialEq)]
@@ -148,10 +147,10 @@ struct MarkerJson {
 
 #[derive(Serialize, Deserialize)]
 struct MapJson {
-    /// [`MAP_FORMAT`]; absent in files of older versions.
+    /// `footmark-map`; absent in files of older versions.
     #[serde(default)]
     format: Option<String>,
-    /// [`MAP_VERSION`]; absent in files of older versions.
+    /// `1`; absent in files of older versions.
     #[serde(default)]
     version: Option<u32>,
     /// [`SCHEMA_VERSION`]: required in files without `format`.
@@ -198,19 +197,19 @@ fn check_tag(tag: &MapTag) -> std::result::Result<(), String> {
         None | Some(Value::Null) => match &tag.schema_version {
             // version 0: older footmark versions wrote schema_version alone
             None | Some(Value::Null) => Err(format!(
-                "not a marker map: no `format` (expected \"{MAP_FORMAT}\") and no `schema_version`"
+                "not a marker map: no `format` (expected \"{MARKERMAP_TAG_FORMAT}\") and no `schema_version`"
             )),
             Some(_) => schema(),
         },
-        Some(Value::String(f)) if f == MAP_FORMAT => match &tag.version {
-            Some(v) if v.as_u64() == Some(u64::from(MAP_VERSION)) => schema(),
+        Some(Value::String(f)) if f == <crate::map::MarkerMap as footmark_core::format::Format>::FORMAT => match &tag.version {
+            Some(v) if v.as_u64() == Some(u64::from(<crate::map::MarkerMap as footmark_core::format::Format>::VERSION)) => schema(),
             Some(v) => Err(format!(
-                "`version`: {MAP_FORMAT} version {v} is not supported (this program reads version {MAP_VERSION})"
+                "`version`: {MARKERMAP_TAG_FORMAT} version {v} is not supported (this program reads version {MARKERMAP_TAG_VERSION})"
             )),
-            None => Err(format!("`version`: expected the {MAP_FORMAT} version number")),
+            None => Err(format!("`version`: expected the {MARKERMAP_TAG_FORMAT} version number")),
         },
         Some(f) => Err(format!(
-            "`format`: {f} is not a marker map (expected \"{MAP_FORMAT}\")"
+            "`format`: {f} is not a marker map (expected \"{MARKERMAP_TAG_FORMAT}\")"
         )),
     }
 }
@@ -254,8 +253,8 @@ impl MarkerMap {
     /// The JSON text of the map (schema version [`SCHEMA_VERSION`]).
     pub fn to_json_string(&self) -> String {
         let j = MapJson {
-            format: Some(MAP_FORMAT.into()),
-            version: Some(MAP_VERSION),
+            format: Some(<crate::map::MarkerMap as footmark_core::format::Format>::FORMAT.into()),
+            version: Some(<crate::map::MarkerMap as footmark_core::format::Format>::VERSION),
             schema_version: Some(SCHEMA_VERSION),
             frame: Some(format!(
                 "navigation frame = frame of marker {}: z up, metres",
@@ -299,7 +298,7 @@ impl MarkerMap {
     }
 
     /// Parses a map from JSON text; `path` names the source in errors. The text must be
-    /// a `footmark-map` of version [`MAP_VERSION`], or a map without `format` (version 0,
+    /// a `footmark-map` of version `1`, or a map without `format` (version 0,
     /// older footmark versions) with `schema_version` [`SCHEMA_VERSION`]; any other
     /// format or version is an error naming the file and the field.
     pub fn from_json_str(text: &str, path: &Path) -> Result<MarkerMap> {
@@ -404,4 +403,10 @@ impl MarkerMap {
         })
         .map_err(SurveyError::io(path))
     }
+}
+
+/// The format tag of [`MarkerMap`] files (`format`, `version`).
+impl footmark_core::format::Format for MarkerMap {
+    const FORMAT: &'static str = "footmark-map";
+    const VERSION: u32 = 1;
 }

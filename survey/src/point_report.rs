@@ -13,12 +13,6 @@ use footmark_core::atomic::write_atomic;
 use serde::Serialize;
 use std::path::Path;
 
-/// The `format` field of [`PointReport`].
-pub const POINTS_FORMAT: &str = "footmark-points";
-
-/// The `version` field of [`PointReport`].
-pub const POINTS_VERSION: u32 = 1;
-
 /// A word of a record kept as text.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Attribute {
@@ -84,12 +78,12 @@ pub struct UnknownRecord {
     pub count: usize,
 }
 
-/// `footmark points --json` (format [`POINTS_FORMAT`], version [`POINTS_VERSION`]).
+/// `footmark points --json` (format `footmark-points`, version `1`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PointReport {
-    /// [`POINTS_FORMAT`].
+    /// `footmark-points`.
     pub format: String,
-    /// [`POINTS_VERSION`].
+    /// `1`.
     pub version: u32,
     /// The survey file.
     pub file: String,
@@ -197,8 +191,9 @@ impl PointReport {
         let (repeated_points, survey_problem) = survey_check(pf, scheme);
         let count = |k: Kind| pf.records.iter().filter(|r| r.kind == k).count();
         Self {
-            format: POINTS_FORMAT.into(),
-            version: POINTS_VERSION,
+            format: <crate::point_report::PointReport as footmark_core::format::Format>::FORMAT
+                .into(),
+            version: <crate::point_report::PointReport as footmark_core::format::Format>::VERSION,
             file,
             file_format: pf.format.clone(),
             stations: pf.setups.clone(),
@@ -357,4 +352,10 @@ fn record_line(r: &PointRow) -> String {
             }
         ),
     }
+}
+
+/// The format tag of [`PointReport`] files (`format`, `version`).
+impl footmark_core::format::Format for PointReport {
+    const FORMAT: &'static str = "footmark-points";
+    const VERSION: u32 = 1;
 }

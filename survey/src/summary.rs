@@ -13,12 +13,6 @@ use crate::role::Role;
 use crate::uncertainty::Ellipse;
 use serde::Serialize;
 
-/// The `format` field of [`SurveySummary`].
-pub const SUMMARY_FORMAT: &str = "footmark-survey";
-
-/// The `version` field of [`SurveySummary`].
-pub const SUMMARY_VERSION: u32 = 1;
-
 /// One marker of the summary.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MarkerSummary {
@@ -131,12 +125,12 @@ impl TruthErrors {
     }
 }
 
-/// `footmark survey --json` (format [`SUMMARY_FORMAT`], version [`SUMMARY_VERSION`]).
+/// `footmark survey --json` (format `footmark-survey`, version `1`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SurveySummary {
-    /// [`SUMMARY_FORMAT`].
+    /// `footmark-survey`.
     pub format: String,
-    /// [`SUMMARY_VERSION`].
+    /// `1`.
     pub version: u32,
     /// The map file written.
     pub out: String,
@@ -186,8 +180,8 @@ impl SurveySummary {
         };
         let largest = map.largest_residual();
         Self {
-            format: SUMMARY_FORMAT.into(),
-            version: SUMMARY_VERSION,
+            format: <crate::summary::SurveySummary as footmark_core::format::Format>::FORMAT.into(),
+            version: <crate::summary::SurveySummary as footmark_core::format::Format>::VERSION,
             out,
             method: map.method,
             markers: (map.markers.iter())
@@ -219,4 +213,10 @@ impl SurveySummary {
             unmatched_points,
         }
     }
+}
+
+/// The format tag of [`SurveySummary`] files (`format`, `version`).
+impl footmark_core::format::Format for SurveySummary {
+    const FORMAT: &'static str = "footmark-survey";
+    const VERSION: u32 = 1;
 }

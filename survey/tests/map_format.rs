@@ -4,7 +4,7 @@
 use footmark_survey::chain::MarkerFitter;
 use footmark_survey::instrument::InstrumentSpec;
 use footmark_survey::layout::Layout;
-use footmark_survey::map::{MarkerMap, MAP_FORMAT, MAP_VERSION, SCHEMA_VERSION};
+use footmark_survey::map::{MarkerMap, SCHEMA_VERSION};
 use footmark_survey::pipeline::Surveyor;
 use footmark_survey::sim::simulate_hallway_survey;
 use std::path::Path;
@@ -29,8 +29,14 @@ fn a_map_names_its_format_and_version_and_keeps_schema_version() {
     let text = simulated_map().to_json_string();
     let v: serde_json::Value = serde_json::from_str(&text).unwrap();
     assert_eq!(v["format"], "footmark-map");
-    assert_eq!(MAP_FORMAT, "footmark-map");
-    assert_eq!(v["version"], MAP_VERSION);
+    assert_eq!(
+        <footmark_survey::map::MarkerMap as footmark_core::format::Format>::FORMAT,
+        "footmark-map"
+    );
+    assert_eq!(
+        v["version"],
+        <footmark_survey::map::MarkerMap as footmark_core::format::Format>::VERSION
+    );
     // older footmark versions read maps by schema_version alone: still written
     assert_eq!(v["schema_version"], SCHEMA_VERSION);
 }

@@ -33,5 +33,5 @@ pub use mocap::{MocapDetector, MocapTruth};
 pub use motion::{defaults, parse_motion, tuned, Motion, TuneDefaults, TUNED};
 pub use score::{f_beta, Confusion, OperatingPoint};
 pub use sweep::{write_curve_csv, LogGrid, Sweep};
-pub use table::{GammaTable, SubjectGammas, TABLE1_FORMAT, TABLE1_VERSION};
+pub use table::{GammaTable, SubjectGammas};
 pub use trials::{leave_one_out, per_trial, pooled, Search, TrialScores};

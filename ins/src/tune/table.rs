@@ -6,11 +6,6 @@ use footmark_core::table::{csv_field, markdown_table, Align};
 use serde::Serialize;
 use std::path::Path;
 
-/// The `format` of a Table I JSON file ([`GammaTable::write`] to `*.json`).
-pub const TABLE1_FORMAT: &str = "footmark-table1";
-/// The Table I JSON format version.
-pub const TABLE1_VERSION: u32 = 1;
-
 /// The optimal thresholds of one subject (or one trial, when subjects are unknown).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SubjectGammas {
@@ -136,8 +131,12 @@ impl GammaTable {
         let text = match ext.as_deref() {
             Some("json") => {
                 let mut v = self.to_json();
-                v["format"] = TABLE1_FORMAT.into();
-                v["version"] = TABLE1_VERSION.into();
+                v["format"] =
+                    <crate::tune::table::GammaTable as footmark_core::format::Format>::FORMAT
+                        .into();
+                v["version"] =
+                    <crate::tune::table::GammaTable as footmark_core::format::Format>::VERSION
+                        .into();
                 serde_json::to_string_pretty(&v).map_err(|e| TuneError::Write(e.to_string()))?
             }
             Some("csv") => self.to_csv(),
@@ -146,4 +145,10 @@ impl GammaTable {
         write_atomic(path, |w| w.write_all(text.as_bytes()))
             .map_err(|e| TuneError::Write(format!("{}: {e}", path.display())))
     }
+}
+
+/// The format tag of [`GammaTable`] files (`format`, `version`).
+impl footmark_core::format::Format for GammaTable {
+    const FORMAT: &'static str = "footmark-table1";
+    const VERSION: u32 = 1;
 }
