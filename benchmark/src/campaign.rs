@@ -32,10 +32,10 @@ pub use footmark_ins::spec::{EkfSpec, InsSpec, ThresholdSpec};
 
 /// [`Campaign`]'s format tag, for messages.
 const CAMPAIGN_TAG_FORMAT: &str =
-    <crate::campaign::Campaign as footmark_core::format::Format>::FORMAT;
+    <crate::manifest::RawManifest as footmark_core::format::Format>::FORMAT;
 /// [`Campaign`]'s format tag, for messages.
 const CAMPAIGN_TAG_VERSION: u32 =
-    <crate::campaign::Campaign as footmark_core::format::Format>::VERSION;
+    <crate::manifest::RawManifest as footmark_core::format::Format>::VERSION;
 
 /// An INS variant: footmark's own EKF run (an [`InsSpec`]) or an external trajectory read
 /// from files. Serialises flat: `name` and the source's fields (an INS variant as the
@@ -328,7 +328,7 @@ impl Campaign {
 }
 
 fn check_header(cx: &Ctx, raw: &RawManifest) -> Result<(), BenchError> {
-    if raw.format != <crate::campaign::Campaign as footmark_core::format::Format>::FORMAT {
+    if raw.format != <crate::manifest::RawManifest as footmark_core::format::Format>::FORMAT {
         return Err(cx.field(
             "format",
             format!(
@@ -337,7 +337,7 @@ fn check_header(cx: &Ctx, raw: &RawManifest) -> Result<(), BenchError> {
             ),
         ));
     }
-    if raw.version != <crate::campaign::Campaign as footmark_core::format::Format>::VERSION {
+    if raw.version != <crate::manifest::RawManifest as footmark_core::format::Format>::VERSION {
         return Err(cx.field(
             "version",
             format!(
@@ -972,12 +972,6 @@ pub(crate) fn known(markers: &BTreeMap<u32, Vector3<f64>>) -> String {
             .collect::<Vec<_>>()
             .join(", ")
     }
-}
-
-/// The format tag of [`Campaign`] files (`format`, `version`).
-impl footmark_core::format::Format for Campaign {
-    const FORMAT: &'static str = "footmark-campaign";
-    const VERSION: u32 = 1;
 }
 
 #[cfg(test)]

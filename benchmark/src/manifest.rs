@@ -78,6 +78,12 @@ pub enum Layout {
     PyshoeHallway,
 }
 
+/// The format tag of a campaign manifest (`format = "footmark-campaign"`, `version = 1`).
+impl footmark_core::format::Format for RawManifest {
+    const FORMAT: &'static str = "footmark-campaign";
+    const VERSION: u32 = 1;
+}
+
 /// The whole manifest (field order is the written order).
 #[derive(Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
@@ -377,8 +383,8 @@ impl ManifestWriter {
 
     fn raw(&self) -> RawManifest {
         RawManifest {
-            format: <crate::campaign::Campaign as footmark_core::format::Format>::FORMAT.into(),
-            version: <crate::campaign::Campaign as footmark_core::format::Format>::VERSION,
+            format: <RawManifest as footmark_core::format::Format>::FORMAT.into(),
+            version: <RawManifest as footmark_core::format::Format>::VERSION,
             name: Some(self.name.clone()),
             defaults: RawDefaults {
                 visits: Some(HALLWAY_VISITS.to_vec()),
