@@ -501,7 +501,7 @@ fn parse_ins_variant(
         return Err(cx.field(at(k), "only for external trajectories (`trajectory = ...`)"));
     }
     match &gamma {
-        ThresholdSpec::Adaptive(a) if a.model.is_none() => {
+        t if t.is_subject_adaptive() => {
             if let Some(s) = subjects.values().find(|s| s.model.is_none()) {
                 return Err(cx.field(
                     at("gamma"),
@@ -1217,6 +1217,17 @@ mod tests {
         .to_string();
         assert!(
             e.contains("variants[0] ('f').gamma: given or stored flags"),
+            "{e}"
+        );
+        // an adaptive threshold with its own gammas would silently run the subjects': refused
+        let e = Campaign::parse(
+            &format!("{good}\n[[variants]]\nname = \"a\"\ngamma = {{ adaptive = {{ gamma_walk = 1e6 }} }}\n"),
+            &p,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("variants[0] ('a').gamma: a campaign's adaptive threshold is the subjects'"),
             "{e}"
         );
         let e = Campaign::parse(

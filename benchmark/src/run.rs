@@ -595,12 +595,10 @@ fn run_ins(
                 sub.gamma_run,
             ))
         }
-        ThresholdSpec::Adaptive(a) if spec.threshold.is_subject_adaptive() || a.model.is_none() => {
-            match &p.schedule {
-                Some(s) => Threshold::PerSample(s.gamma.clone()),
-                None => return Err(err("no adaptive schedule (no classifier model)".into())),
-            }
-        }
+        t if t.is_subject_adaptive() => match &p.schedule {
+            Some(s) => Threshold::PerSample(s.gamma.clone()),
+            None => return Err(err("no adaptive schedule (no classifier model)".into())),
+        },
         other => {
             return Err(err(format!(
                 "threshold {} is not a campaign variant's",

@@ -237,22 +237,6 @@ impl ThresholdSpec {
             Err(format!("expected {THRESHOLD_EXPECTED}, found {g}"))
         }
     }
-
-    /// The short spelling when there is one (a number, or a name), else `None`.
-    fn short(&self) -> Option<&'static str> {
-        match self {
-            Self::SubjectWalk => Some("walk"),
-            Self::SubjectRun => Some("run"),
-            Self::Oracle => Some("oracle"),
-            Self::StoredGamma => Some("stored"),
-            Self::Adaptive(a)
-                if a.model.is_none() && a.gamma_walk.is_none() && a.gamma_run.is_none() =>
-            {
-                Some("adapt")
-            }
-            _ => None,
-        }
-    }
 }
 
 /// The table spellings of [`ThresholdSpec`].
@@ -269,23 +253,19 @@ impl Serialize for ThresholdSpec {
     /// Numbers and names as themselves; the automatic threshold always with its parameters
     /// (`{"auto": {...}}`), so that a record names every number it ran.
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        if let Some(name) = self.short() {
-            return s.serialize_str(name);
-        }
         match self {
             Self::Fixed(g) => s.serialize_f64(*g),
             Self::Auto(p) => ThresholdTable::Auto(*p).serialize(s),
+            Self::Adaptive(_) if self.is_subject_adaptive() => s.serialize_str("adapt"),
             Self::Adaptive(a) => ThresholdTable::Adaptive(a.clone()).serialize(s),
+            Self::SubjectWalk => s.serialize_str("walk"),
+            Self::SubjectRun => s.serialize_str("run"),
+            Self::Oracle => s.serialize_str("oracle"),
+            Self::StoredGamma => s.serialize_str("stored"),
             Self::Flags(p) => ThresholdTable::Flags(p.clone()).serialize(s),
             Self::StoredFlags(f) => ThresholdTable::StoredFlags(f.clone()).serialize(s),
-            _ => unreachable_short(s),
         }
     }
-}
-
-/// [`ThresholdSpec::short`] covers the remaining variants; kept as an error, not a panic.
-fn unreachable_short<S: Serializer>(_s: S) -> Result<S::Ok, S::Error> {
-    Err(serde::ser::Error::custom("threshold without a spelling"))
 }
 
 impl<'de> Deserialize<'de> for ThresholdSpec {

@@ -249,16 +249,12 @@ impl AngleUnit {
     /// The angle \[rad\] of `text` in this unit, or why it is not one.
     pub fn parse(self, text: &str) -> std::result::Result<f64, String> {
         let t = text.trim();
-        if self == AngleUnit::Dms {
-            return parse_dms(t);
-        }
-        let v = number(t)?;
         Ok(match self {
-            AngleUnit::Degrees => v.to_radians(),
-            AngleUnit::Gon => v * PI / 200.0,
-            AngleUnit::Mil => v * PI / 3200.0,
-            AngleUnit::Radian => v,
-            AngleUnit::Dms => unreachable!("handled above"),
+            AngleUnit::Dms => parse_dms(t)?,
+            AngleUnit::Degrees => number(t)?.to_radians(),
+            AngleUnit::Gon => number(t)? * PI / 200.0,
+            AngleUnit::Mil => number(t)? * PI / 3200.0,
+            AngleUnit::Radian => number(t)?,
         })
     }
 }
