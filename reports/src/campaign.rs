@@ -506,6 +506,19 @@ impl CampaignFigures {
                 }
             }
         }
+        // a column without a unit whose values are all whole numbers is a count
+        let decimals: Vec<usize> = (cols.iter())
+            .map(|c| {
+                let whole = (self.trials.iter().flat_map(|t| &t.variants))
+                    .flat_map(|v| v.scores.iter().filter(|s| &s.0 == c))
+                    .all(|(_, x)| !x.is_finite() || x.fract() == 0.0);
+                if whole && !c.contains('[') {
+                    0
+                } else {
+                    3
+                }
+            })
+            .collect();
         let mut header = vec!["Trial".to_string(), "Motion".into(), "Variant".into()];
         header.extend(cols.iter().cloned());
         header.push("Error".into());
@@ -517,11 +530,11 @@ impl CampaignFigures {
                     Cell::Text(t.motion.clone()),
                     Cell::Text(v.variant.clone()),
                 ];
-                for c in &cols {
+                for (c, &decimals) in cols.iter().zip(&decimals) {
                     r.push(match v.scores.iter().find(|s| &s.0 == c) {
                         Some((_, x)) if x.is_finite() => Cell::Num {
                             value: *x,
-                            decimals: 3,
+                            decimals,
                         },
                         _ => Cell::Empty,
                     });
@@ -620,6 +633,29 @@ mod tests {
             }],
             findings: vec!["gamma_walk is best.".into()],
             absent: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn count_columns_have_no_decimals() {
+        let mut c = study();
+        for (k, v) in c.trials[0].variants.iter_mut().enumerate() {
+            v.scores.push(("footprints".into(), 24.0 + k as f64));
+        }
+        let t = c.trials_table().unwrap();
+        let col = |name: &str| t.header.iter().position(|h| h == name).unwrap();
+        let (fp, mean) = (col("footprints"), col("mean [m]"));
+        for r in &t.rows {
+            assert!(
+                matches!(r[fp], Cell::Num { decimals: 0, .. }),
+                "{:?}",
+                r[fp]
+            );
+            assert!(
+                matches!(r[mean], Cell::Num { decimals: 3, .. }),
+                "{:?}",
+                r[mean]
+            );
         }
     }
 
