@@ -44,6 +44,8 @@ enum Command {
     Tune(cmd::tune::Args),
     /// Train a motion classifier (RBF SVM) on labelled recordings
     Train(cmd::train::Args),
+    /// Train the learned zero-velocity detector (LSTM) on pyshoe-vicon trials, days held out
+    TrainZv(cmd::train_zv::Args),
     /// Classify the motion of a recording with a trained model
     Classify(cmd::classify::Args),
     /// Simulated campaigns with known truth: hallway, mocap circle, classifier, survey
@@ -84,6 +86,7 @@ fn main() -> ExitCode {
         Command::ViconEval(a) => cmd::vicon_eval::run(a),
         Command::Tune(a) => cmd::tune::run(a),
         Command::Train(a) => cmd::train::run(a),
+        Command::TrainZv(a) => cmd::train_zv::run(a),
         Command::Classify(a) => cmd::classify::run(a),
         Command::Simulate(a) => cmd::simulate::run(a),
         Command::Report(a) => cmd::report::run(a),

@@ -239,6 +239,8 @@ pub enum ZvSource {
     Stored(String),
     /// A detector run on the trial's IMU data with a threshold.
     Detector(Detector, Threshold),
+    /// Flags computed elsewhere (the learned detector), one per sample.
+    Flags(Vec<bool>),
 }
 
 #[cfg(feature = "io")]
@@ -280,6 +282,7 @@ pub fn evaluate_trial_aligned(
             .cloned()
             .ok_or_else(|| EvalError::MissingZv(name.clone()))?,
         ZvSource::Detector(d, gamma) => d.detect(&trial.log, gamma)?.zv,
+        ZvSource::Flags(f) => f.clone(),
     };
     let traj = ekf::smoother::run_with(&trial.log, &flags, cfg, smoother)?;
     let est = traj.positions();

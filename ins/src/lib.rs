@@ -47,6 +47,8 @@ pub mod detect;
 pub mod ekf;
 pub mod eval;
 #[cfg(feature = "adaptive")]
+pub mod learned;
+#[cfg(feature = "adaptive")]
 pub mod spec;
 #[cfg(feature = "adaptive")]
 pub mod stream;

@@ -160,6 +160,40 @@ pub enum ThresholdSpec {
     Flags(PathBuf),
     /// A pyshoe trial's stored flags, a field such as `zv_shoe_opt` (an oracle).
     StoredFlags(String),
+    /// The learned zero-velocity detector ([`crate::learned::ZvModel`]): no statistic,
+    /// no threshold; the specification's `detector` is not used.
+    Learned(LearnedSpec),
+}
+
+/// The learned detector of a specification: a model file (`None`: the model shipped
+/// with footmark, [`crate::learned::ZvModel::embedded`]) and the probability above which
+/// a sample is a stance (`None`: the model's own).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LearnedSpec {
+    /// The model file (`footmark train-zv`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model: Option<PathBuf>,
+    /// Zero velocity where the net's probability exceeds this (0..1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub probability: Option<f64>,
+}
+
+impl LearnedSpec {
+    /// The model (loaded, or the shipped one) with this specification's probability.
+    pub fn model(&self) -> Result<crate::learned::ZvModel, crate::learned::ZvModelError> {
+        let mut m = match &self.model {
+            Some(p) => crate::learned::ZvModel::load(p)?,
+            None => crate::learned::ZvModel::embedded(),
+        };
+        if let Some(p) = self.probability {
+            if !(p > 0.0 && p < 1.0) {
+                return Err(crate::learned::ZvModelError::Probability(p));
+            }
+            m.probability = p;
+        }
+        Ok(m)
+    }
 }
 
 impl Default for ThresholdSpec {
@@ -187,7 +221,7 @@ pub struct AdaptiveSpec {
 }
 
 /// What [`ThresholdSpec`]'s spellings are, for error messages.
-pub const THRESHOLD_EXPECTED: &str = "a positive number, \"auto\", \"walk\", \"run\", \"adapt\", \"oracle\", \"stored\", or a table {auto | adaptive | flags | stored_flags = ...}";
+pub const THRESHOLD_EXPECTED: &str = "a positive number, \"auto\", \"learned\", \"walk\", \"run\", \"adapt\", \"oracle\", \"stored\", or a table {auto | learned | adaptive | flags | stored_flags = ...}";
 
 impl ThresholdSpec {
     /// Whether the threshold uses the scored trial's own truth (an oracle).
@@ -204,9 +238,13 @@ impl ThresholdSpec {
         matches!(self, Self::Adaptive(a) if a.model.is_none() && a.gamma_walk.is_none() && a.gamma_run.is_none())
     }
 
-    /// Whether a detector runs (false for given or stored flags).
+    /// Whether the specification's detector runs (false for given or stored flags and
+    /// the learned detector).
     pub fn runs_detector(&self) -> bool {
-        !matches!(self, Self::Flags(_) | Self::StoredFlags(_))
+        !matches!(
+            self,
+            Self::Flags(_) | Self::StoredFlags(_) | Self::Learned(_)
+        )
     }
 
     /// Parses the string spellings (`auto`, `walk`, `run`, `adapt`, `oracle`, `stored`, a
@@ -214,6 +252,7 @@ impl ThresholdSpec {
     pub fn parse(s: &str) -> Result<Self, String> {
         Ok(match s {
             "auto" => Self::default(),
+            "learned" => Self::Learned(LearnedSpec::default()),
             "walk" => Self::SubjectWalk,
             "run" => Self::SubjectRun,
             "adapt" => Self::Adaptive(AdaptiveSpec {
@@ -247,6 +286,7 @@ enum ThresholdTable {
     Adaptive(AdaptiveSpec),
     Flags(PathBuf),
     StoredFlags(String),
+    Learned(LearnedSpec),
 }
 
 impl Serialize for ThresholdSpec {
@@ -264,6 +304,8 @@ impl Serialize for ThresholdSpec {
             Self::StoredGamma => s.serialize_str("stored"),
             Self::Flags(p) => ThresholdTable::Flags(p.clone()).serialize(s),
             Self::StoredFlags(f) => ThresholdTable::StoredFlags(f.clone()).serialize(s),
+            Self::Learned(l) if *l == LearnedSpec::default() => s.serialize_str("learned"),
+            Self::Learned(l) => ThresholdTable::Learned(l.clone()).serialize(s),
         }
     }
 }
@@ -298,6 +340,7 @@ impl<'de> Deserialize<'de> for ThresholdSpec {
                     ThresholdTable::Adaptive(a) => ThresholdSpec::Adaptive(a),
                     ThresholdTable::Flags(p) => ThresholdSpec::Flags(p),
                     ThresholdTable::StoredFlags(f) => ThresholdSpec::StoredFlags(f),
+                    ThresholdTable::Learned(l) => ThresholdSpec::Learned(l),
                 })
             }
         }

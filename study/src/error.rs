@@ -37,6 +37,9 @@ pub enum StudyError {
     /// A trial could not be evaluated or aligned.
     #[error(transparent)]
     Eval(#[from] footmark_ins::eval::EvalError),
+    /// The learned zero-velocity detector (its model file, the recording's rate).
+    #[error(transparent)]
+    ZvModel(#[from] footmark_ins::learned::ZvModelError),
     /// The automatic threshold failed.
     #[error(transparent)]
     AutoThreshold(#[from] footmark_ins::adaptive::AutoThresholdError),

@@ -35,7 +35,8 @@ use footmark_ins::adaptive::{
 };
 use footmark_ins::detect::{decide, Detector, Threshold, Window};
 use footmark_ins::ekf::{self, EkfConfig};
-use footmark_ins::spec::{AdaptiveSpec, InsSpec, ThresholdSpec};
+use footmark_ins::learned::ZvModel;
+use footmark_ins::spec::{AdaptiveSpec, InsSpec, LearnedSpec, ThresholdSpec};
 use footmark_ins::stream::live::LiveRun;
 use footmark_ins::stream::{self, InsStream, InsSummary, StreamThreshold, ZvSource};
 use footmark_io::{CsvOptions, ReadError, StateBlock, TrajectoryFormat, TrajectoryLines};
@@ -144,6 +145,14 @@ pub enum ZvPlan {
         /// The automatic threshold's parameters.
         params: AutoThreshold,
     },
+    /// The learned detector (batch only here; [`footmark_ins::learned::ZvStream`] streams
+    /// it in the library).
+    Learned {
+        /// How it was asked for (model file or the shipped one, probability).
+        spec: LearnedSpec,
+        /// The model.
+        model: Box<ZvModel>,
+    },
     /// A detector and the adaptive threshold of a classifier.
     Adaptive {
         /// The detector.
@@ -163,6 +172,10 @@ impl ZvPlan {
         let detector = spec.detector;
         Ok(match &spec.threshold {
             ThresholdSpec::Flags(p) => ZvPlan::File(p.clone()),
+            ThresholdSpec::Learned(l) => ZvPlan::Learned {
+                spec: l.clone(),
+                model: Box::new(l.model().map_err(|e| InsRunError::Plan(chain(&e)))?),
+            },
             ThresholdSpec::Fixed(gamma) => ZvPlan::Fixed {
                 detector,
                 gamma: *gamma,
@@ -197,7 +210,7 @@ impl ZvPlan {
     /// The detector (none with given flags).
     fn detector(&self) -> Option<&Detector> {
         match self {
-            ZvPlan::File(_) => None,
+            ZvPlan::File(_) | ZvPlan::Learned { .. } => None,
             ZvPlan::Fixed { detector, .. }
             | ZvPlan::Auto { detector, .. }
             | ZvPlan::Adaptive { detector, .. } => Some(detector),
@@ -298,6 +311,8 @@ impl InsRun {
             Some("a .mat file (MATLAB files are not streamable)")
         } else if matches!(self.zv, ZvPlan::File(_)) {
             Some("--zv")
+        } else if matches!(self.zv, ZvPlan::Learned { .. }) {
+            Some("the learned detector (streamed by the library's ZvStream, not yet by `footmark ins`)")
         } else if self.spec.smoother != ekf::Smoother::None {
             Some("--smoother (a backward pass over the whole recording)")
         } else if self.ekf.dt == ekf::DtSource::NominalRate {
@@ -365,7 +380,8 @@ impl InsRun {
                 detector: *detector,
                 threshold: StreamThreshold::Auto(*params),
             },
-            ZvPlan::File(_) => ZvSource::Given,
+            // never streamed: batch_reason sends the learned detector to the batch path
+            ZvPlan::File(_) | ZvPlan::Learned { .. } => ZvSource::Given,
         }
     }
 
@@ -374,6 +390,15 @@ impl InsRun {
         match &self.zv {
             ZvPlan::File(p) => ZeroVelocitySummary::File {
                 file: p.display().to_string(),
+            },
+            ZvPlan::Learned { spec, model } => ZeroVelocitySummary::Learned {
+                model: spec.model.as_ref().map_or_else(
+                    || "shipped (data/zv-lstm.json)".to_string(),
+                    |p| p.display().to_string(),
+                ),
+                probability: model.probability,
+                lag_samples: model.lag_samples,
+                rate_hz: model.rate_hz,
             },
             ZvPlan::Fixed { detector, gamma } => ZeroVelocitySummary::Fixed {
                 detector: *detector,
@@ -426,6 +451,9 @@ impl InsRun {
                 &what,
             )?),
             ZvPlan::File(_) => Err(InsRunError::Plan("no detector with --zv".into())),
+            ZvPlan::Learned { .. } => Err(InsRunError::Plan(
+                "no threshold with the learned detector".into(),
+            )),
         }
     }
 
@@ -451,6 +479,7 @@ impl InsRun {
                 }
                 Ok((zv, None))
             }
+            ZvPlan::Learned { .. } => Ok((self.detect(log)?.1, None)),
             _ => {
                 let (stat, zv) = self.detect(log)?;
                 let share = ZvShare::measure(&stat, &zv, log.rate_hz());
@@ -464,7 +493,16 @@ impl InsRun {
 
     /// The detector statistic and zero-velocity flags of `log` (a detector runs: not with
     /// given flags).
+    /// With the learned detector, the "statistic" is its probability of zero velocity.
     pub fn detect(&self, log: &ImuLog) -> Result<(Vec<f64>, Vec<bool>), InsRunError> {
+        if let ZvPlan::Learned { model, .. } = &self.zv {
+            let p = model.probabilities(log).map_err(|e| InsRunError::Input {
+                what: self.what(),
+                msg: chain(&e),
+            })?;
+            let zv = p.iter().map(|p| *p as f64 > model.probability).collect();
+            return Ok((p.iter().map(|p| *p as f64).collect(), zv));
+        }
         let Some(detector) = self.zv.detector() else {
             return Err(InsRunError::Plan("no detector with --zv".into()));
         };
@@ -780,6 +818,10 @@ impl InsRun {
                 AUTO_RATE_PERIODS + 1
             ),
             ZvPlan::File(_) => "given flags".into(),
+            ZvPlan::Learned { model, .. } => format!(
+                "learned detector: SHOE window W - 1 = 4 and the net's look-ahead {}",
+                model.lag_samples
+            ),
         }
     }
 

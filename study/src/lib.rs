@@ -11,6 +11,8 @@
 //! - [`fscore`]: F-beta-tuned thresholds of such trials (`vicon-eval --gamma fscore*`).
 //! - [`tune`]: the F-beta-optimal threshold of files with motion-capture truth (`tune`).
 //! - [`train`]: the paper's classifier training protocol (`train`, and the demo's).
+//! - [`train_zv`]: the learned zero-velocity detector, trained with its held-out scores
+//!   (`train-zv`).
 //! - [`table1`]: the simulated motion-capture Table I sweep (demo).
 //! - [`demo`]: the demo's steps (simulate, tune, survey, train, benchmark, report).
 //! - [`classify_run`]: a recording's windows labelled by a trained classifier (`classify`).
@@ -42,6 +44,7 @@ pub mod study_figures;
 pub mod summaries;
 pub mod table1;
 pub mod train;
+pub mod train_zv;
 pub mod tune;
 pub mod vicon;
 

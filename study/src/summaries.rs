@@ -140,6 +140,17 @@ pub enum ZeroVelocitySummary {
         /// The automatic threshold's parameters.
         gamma: AutoGamma,
     },
+    /// The learned detector.
+    Learned {
+        /// The model file, or `shipped (data/zv-lstm.json)`.
+        model: String,
+        /// Zero velocity where the net's probability exceeds this.
+        probability: f64,
+        /// The net's look-ahead \[samples\].
+        lag_samples: usize,
+        /// The model's sample rate \[Hz\].
+        rate_hz: f64,
+    },
     /// A detector and the adaptive threshold of a classifier.
     Adaptive {
         /// The detector.

@@ -305,7 +305,7 @@ fn reference(dir: &Path) -> Result<BTreeMap<String, f64>> {
 }
 
 /// The .mat files of `dir`, sorted.
-fn mat_files(dir: &Path) -> Result<Vec<PathBuf>> {
+pub(crate) fn mat_files(dir: &Path) -> Result<Vec<PathBuf>> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
         .map_err(StudyError::read_path(dir))?
         .filter_map(|e| e.ok().map(|e| e.path()))
@@ -384,6 +384,10 @@ impl Prepared {
                 ThresholdSpec::StoredFlags(field) => {
                     return Ok((ZvSource::Stored(field.clone()), None))
                 }
+                ThresholdSpec::Learned(l) => {
+                    let zv = l.model()?.detect(&trial.log)?;
+                    return Ok((ZvSource::Flags(zv), None));
+                }
                 t => threshold_of(t, trial, &det()?, &what)?,
             },
             (Some(Tuning::Loo(_)), Prepared::Loo(l)) => {
@@ -451,6 +455,14 @@ fn zv_used(c: &ViconEvalConfig, prepared: Prepared, detector: Option<Detector>) 
                 u.gamma = None;
                 u.threshold_source = "stored flags (oracle)".into();
                 u.oracle = true;
+            }
+            ThresholdSpec::Learned(l) => {
+                u.detector = None;
+                u.gamma = None;
+                u.threshold_source = match &l.model {
+                    Some(m) => format!("learned ({})", m.display()),
+                    None => "learned (the shipped model data/zv-lstm.json)".into(),
+                };
             }
             ThresholdSpec::Adaptive(a) => {
                 u.threshold_source = "adaptive".into();

@@ -7,7 +7,9 @@
 use super::common::{print_json, ImuInput};
 use super::detect::DetectorArgs;
 use footmark_ins::ekf::{self, EkfPreset};
-use footmark_ins::spec::{AdaptiveSpec, EkfSpec, InsSpec, ThresholdSpec, DEFAULT_BIASES};
+use footmark_ins::spec::{
+    AdaptiveSpec, EkfSpec, InsSpec, LearnedSpec, ThresholdSpec, DEFAULT_BIASES,
+};
 use footmark_study::ins_run::{InsRun, Mode, RunLog};
 use std::path::{Path, PathBuf};
 
@@ -135,6 +137,11 @@ pub struct Args {
     /// Adaptive threshold: a motion classifier (`footmark train`) picks gamma per sample
     #[arg(long, value_name = "MODEL", requires_all = ["gamma_walk", "gamma_run"], conflicts_with = "gamma")]
     pub adaptive: Option<PathBuf>,
+    /// The learned zero-velocity detector (an LSTM, `footmark train-zv`) instead of a
+    /// detector and threshold: MODEL, or the model shipped with footmark when none is given
+    #[arg(long, value_name = "MODEL", num_args = 0..=1, default_missing_value = "",
+          conflicts_with_all = ["zv", "gamma", "adaptive"])]
+    pub learned: Option<PathBuf>,
     #[command(flatten)]
     pub class_gammas: super::common::ClassGammas,
     #[command(flatten)]
@@ -185,6 +192,8 @@ pub fn spec_from_args(a: &Args) -> anyhow::Result<InsSpec> {
         })
     } else if let Some(g) = a.gamma {
         ThresholdSpec::Fixed(g)
+    } else if let Some(m) = &a.learned {
+        ThresholdSpec::Learned(learned_spec(m))
     } else {
         base.threshold
     };
@@ -194,6 +203,14 @@ pub fn spec_from_args(a: &Args) -> anyhow::Result<InsSpec> {
         ekf: a.ekf.spec(base.ekf),
         smoother: a.ekf.smoother(base.smoother),
     })
+}
+
+/// `--learned [MODEL]`: the model file, or the shipped model for an empty value.
+pub fn learned_spec(m: &Path) -> LearnedSpec {
+    LearnedSpec {
+        model: (!m.as_os_str().is_empty()).then(|| m.to_path_buf()),
+        probability: None,
+    }
 }
 
 /// Where a run's warnings and notes go: stderr, and the warnings into the `--json` object.

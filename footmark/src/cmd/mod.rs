@@ -14,5 +14,6 @@ pub mod score;
 pub mod simulate;
 pub mod survey;
 pub mod train;
+pub mod train_zv;
 pub mod tune;
 pub mod vicon_eval;

@@ -37,6 +37,12 @@ pub struct Args {
     /// that class's labelled trials (--class-gamma), leaving the scored trial out
     #[arg(long, value_name = "MODEL|loo", conflicts_with = "zv", value_parser = parse_adaptive)]
     pub adaptive: Option<AdaptiveArg>,
+    /// The learned zero-velocity detector (`footmark train-zv`): MODEL, or the shipped
+    /// model when none is given (trained on these trials: in-sample here; `train-zv`
+    /// reports the days held out)
+    #[arg(long, value_name = "MODEL", num_args = 0..=1, default_missing_value = "",
+          conflicts_with_all = ["zv", "gamma", "adaptive"])]
+    pub learned: Option<PathBuf>,
     /// With --adaptive loo: each class's gamma from its labelled trials, fscore (mean of
     /// their F-beta optima, the paper's Table I) or error-optimal (least mean 2D ARMSE)
     #[arg(long, value_enum, default_value = "fscore")]
@@ -124,12 +130,22 @@ pub fn config(a: &Args) -> anyhow::Result<ViconEvalConfig> {
         ),
         (Some(_), _, _) => bail!("--adaptive MODEL needs --gamma-walk and --gamma-run"),
         _ => match (&a.zv, &a.gamma) {
+            _ if a.learned.is_some() => (
+                ThresholdSpec::Learned(super::ins::learned_spec(
+                    a.learned
+                        .as_deref()
+                        .unwrap_or_else(|| std::path::Path::new("")),
+                )),
+                None,
+            ),
             (Some(z), _) => (z.clone(), None),
             (None, Some(GammaArg::Spec(t))) => (t.clone(), None),
             (None, Some(GammaArg::Tuned(m))) => {
                 (ThresholdSpec::default(), Some(Tuning::Fscore(*m)))
             }
-            (None, None) => bail!("give --zv stored, --gamma CHOICE or --adaptive MODEL"),
+            (None, None) => {
+                bail!("give --zv stored, --gamma CHOICE, --adaptive MODEL or --learned [MODEL]")
+            }
         },
     };
     let spec = InsSpec {
