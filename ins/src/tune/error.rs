@@ -12,6 +12,14 @@ pub enum TuneError {
     /// A smoothing window that is not an odd number of samples >= 1.
     #[error("smoothing window must be an odd number of samples >= 1, got {0}")]
     BadSmoothingWindow(usize),
+    /// A stance-recall option (a duration in s) that is not a finite number >= 0.
+    #[error("stance recall: {name} must be a finite number of seconds >= 0, got {value}")]
+    BadStanceOption {
+        /// The option's name (a field of `StanceRecallOptions`).
+        name: &'static str,
+        /// Its value.
+        value: f64,
+    },
     /// `beta^2` must be positive and finite.
     #[error("beta2 must be a positive finite number, got {0}")]
     BadBeta2(f64),

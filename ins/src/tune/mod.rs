@@ -9,6 +9,8 @@
 //! - [`Sweep`]: detector statistic and truth of one or several trials (pooled sample-wise),
 //!   sorted once; precision and recall at every distinct threshold ([`Sweep::exact`]) or on a
 //!   log grid ([`Sweep::grid`], [`LogGrid`]) and the F-beta-optimal `gamma` ([`Sweep::optimum`]).
+//! - [`stance_recall`]: per trial, the motion capture's stances a detector's flags miss or
+//!   split, and its flagged runs that stand nowhere ([`StanceRecallOptions`]: the definition).
 //! - [`GammaTable`]: Table I of the paper (optimal gamma per subject for walking and running,
 //!   and their means) with JSON, CSV and Markdown writers.
 //!
@@ -20,6 +22,7 @@ mod labels;
 mod loo;
 mod mocap;
 mod motion;
+mod recall;
 mod score;
 mod sweep;
 mod table;
@@ -31,6 +34,10 @@ pub use labels::{parse_labels, read_labels, LabelsError};
 pub use loo::{ClassGammaRule, FittedAdaptive, LabelledSet, LabelledTrial, LooError, LooOptions};
 pub use mocap::{MocapDetector, MocapTruth};
 pub use motion::{defaults, parse_motion, tuned, Motion, TuneDefaults, TUNED};
+pub use recall::{
+    stance_recall, stance_recall_of_log, stance_speed, truth_stances, StanceRecall,
+    StanceRecallOptions,
+};
 pub use score::{f_beta, Confusion, OperatingPoint};
 pub use sweep::{write_curve_csv, LogGrid, Sweep};
 pub use table::{GammaTable, SubjectGammas};
