@@ -403,7 +403,7 @@ fn report_on_a_missing_or_garbled_results_dir_fails_naming_it_and_writes_nothing
     let err = report_fails(&garbled);
     assert!(
         err.starts_with(&format!(
-            "footmark: error: {}: `version`: footmark-vicon-eval version 7 is not supported (this footmark reads version 2)",
+            "footmark: error: {}: `version`: footmark-vicon-eval version 7 is not supported (this footmark reads version 3)",
             bad.display()
         )),
         "{err}"

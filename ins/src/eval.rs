@@ -272,16 +272,32 @@ pub fn evaluate_trial_aligned(
     cfg: &EkfConfig,
     smoother: ekf::Smoother,
 ) -> Result<(TrialErrors, Aligned), EvalError> {
-    let truth = trial.log.truth().ok_or(EvalError::MissingTruth)?;
-    let flags = match zv {
+    evaluate_flags_aligned(trial, &trial_flags(trial, zv)?, cfg, smoother)
+}
+
+#[cfg(feature = "io")]
+/// The zero-velocity flags of `trial` from `zv` (one per sample).
+pub fn trial_flags(trial: &PyshoeTrial, zv: &ZvSource) -> Result<Vec<bool>, EvalError> {
+    Ok(match zv {
         ZvSource::Stored(name) => trial
             .zv
             .get(name)
             .cloned()
             .ok_or_else(|| EvalError::MissingZv(name.clone()))?,
         ZvSource::Detector(d, gamma) => d.detect(&trial.log, gamma)?.zv,
-    };
-    let traj = ekf::smoother::run_with(&trial.log, &flags, cfg, smoother)?;
+    })
+}
+
+#[cfg(feature = "io")]
+/// [`evaluate_trial_aligned`] with the flags given (one per sample, [`trial_flags`]).
+pub fn evaluate_flags_aligned(
+    trial: &PyshoeTrial,
+    flags: &[bool],
+    cfg: &EkfConfig,
+    smoother: ekf::Smoother,
+) -> Result<(TrialErrors, Aligned), EvalError> {
+    let truth = trial.log.truth().ok_or(EvalError::MissingTruth)?;
+    let traj = ekf::smoother::run_with(&trial.log, flags, cfg, smoother)?;
     let est = traj.positions();
     let errors = score(&est, truth)?;
     let aligned = pyshoe_align(&to_pyshoe_output_frame(&est), truth)?;

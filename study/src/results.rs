@@ -165,7 +165,7 @@ pub fn read_result(path: &Path) -> Result<Option<ResultFile>> {
     let v = tag.version.as_ref();
     let r = match tag.format.as_deref() {
         Some(ViconEvalResult::FORMAT) => {
-            parse_since(path, &text, v, &[1]).map(|r| ResultFile::ViconEval(Box::new(r)))
+            parse_since(path, &text, v, &[1, 2]).map(|r| ResultFile::ViconEval(Box::new(r)))
         }
         Some(ScoreReport::FORMAT) => {
             parse_since(path, &text, v, &[1]).map(|r| ResultFile::Score(Box::new(r)))

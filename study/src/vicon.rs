@@ -8,9 +8,12 @@ use footmark_ins::adaptive::{auto_rate_hz, MeanFilter};
 use footmark_ins::detect::DetectorOverrides;
 use footmark_ins::detect::{Detector, Threshold};
 use footmark_ins::ekf::{EkfConfig, Smoother};
-use footmark_ins::eval::{evaluate_trial_aligned, stored_gamma, ZvSource};
+use footmark_ins::eval::{evaluate_flags_aligned, stored_gamma, trial_flags, ZvSource};
 use footmark_ins::spec::{AdaptiveSpec, InsSpec, ThresholdSpec};
-use footmark_ins::tune::{read_labels, ClassGammaRule, FittedAdaptive, LabelledSet, LooOptions};
+use footmark_ins::tune::{
+    read_labels, stance_recall_of_log, ClassGammaRule, FittedAdaptive, LabelledSet, LooOptions,
+    StanceRecall, StanceRecallOptions,
+};
 use footmark_io::PyshoeTrial;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -111,6 +114,23 @@ pub struct ViconTrial {
     /// errors are the 2D errors the ARMSE averages). Version 2; absent in version 1 files.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub track: Option<footmark_benchmark::track::DenseTrack>,
+    /// The motion capture's stances the flags missed or split, and the flagged runs that
+    /// stand nowhere ([`footmark_ins::tune::stance_recall`], with the result's
+    /// [`ViconEvalResult::stance_recall`] options). Version 3; absent in older files.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stance: Option<StanceRecall>,
+}
+
+/// The stance recall of a whole evaluation: the definition used and the counts summed over
+/// the scored trials.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StanceRecallTotal {
+    /// The definition of a truth stance and of a missed one.
+    pub options: StanceRecallOptions,
+    /// Counts over every scored trial (`missed_at_s` left empty: see each trial's).
+    pub total: StanceRecall,
+    /// Trials with at least one missed stance.
+    pub trials_with_missed: usize,
 }
 
 /// How the zero-velocity flags were chosen, as recorded in the result.
@@ -197,6 +217,9 @@ pub struct ViconEvalResult {
     /// The trials that could not be scored (in no mean), with the reason.
     #[serde(default)]
     pub failed: Vec<FailedViconTrial>,
+    /// Stance recall over the scored trials (version 3; absent in older files).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stance_recall: Option<StanceRecallTotal>,
 }
 
 /// A trial of the folder that could not be scored: shorter than the detector's window,
@@ -498,6 +521,7 @@ pub fn evaluate(c: &ViconEvalConfig, inputs: &dyn Inputs) -> Result<ViconEvalRes
     } else {
         BTreeMap::new()
     };
+    let recall = StanceRecallOptions::default();
     let bar = footmark_core::progress::bar(Some(files.len()));
     let (mut trials, mut detector, mut failed) = (Vec::new(), None, Vec::new());
     for f in &files {
@@ -520,13 +544,15 @@ pub fn evaluate(c: &ViconEvalConfig, inputs: &dyn Inputs) -> Result<ViconEvalRes
             e => e,
         })?;
         detector = d.or(detector);
+        let evaluating = |source| StudyError::Evaluating {
+            path: f.clone(),
+            source,
+        };
+        let flags = trial_flags(&trial, &source).map_err(evaluating)?;
         let (e, al) =
-            evaluate_trial_aligned(&trial, &source, &ekf, c.spec.smoother).map_err(|source| {
-                StudyError::Evaluating {
-                    path: f.clone(),
-                    source,
-                }
-            })?;
+            evaluate_flags_aligned(&trial, &flags, &ekf, c.spec.smoother).map_err(evaluating)?;
+        let stance = stance_recall_of_log(&trial.log, &flags, &recall)
+            .map_err(StudyError::mocap_truth(f.display()))?;
         let name = stem(f);
         trials.push(ViconTrial {
             pyshoe_armse_2d: refs.get(&name).copied(),
@@ -538,6 +564,7 @@ pub fn evaluate(c: &ViconEvalConfig, inputs: &dyn Inputs) -> Result<ViconEvalRes
             rmse_3d: e.rmse_3d,
             rmse_2d_umeyama: e.rmse_2d_umeyama,
             track: Some(vicon_track(&al)),
+            stance: Some(stance),
         });
         bar.inc(1);
     }
@@ -553,6 +580,18 @@ pub fn evaluate(c: &ViconEvalConfig, inputs: &dyn Inputs) -> Result<ViconEvalRes
         });
     }
     let n = trials.len() as f64;
+    let mut total = StanceRecall::default();
+    for s in trials.iter().filter_map(|t| t.stance.as_ref()) {
+        total.add(s);
+    }
+    total.missed_at_s.clear();
+    let stance_recall = Some(StanceRecallTotal {
+        options: recall,
+        total,
+        trials_with_missed: (trials.iter())
+            .filter(|t| t.stance.as_ref().is_some_and(|s| s.missed > 0))
+            .count(),
+    });
     let mean = |g: fn(&ViconTrial) -> f64| trials.iter().map(g).sum::<f64>() / n;
     // only when the reference lists exactly the folder's scored trials (not a larger set)
     let pyshoe_mean_armse_2d = (refs.len() == trials.len()
@@ -574,36 +613,50 @@ pub fn evaluate(c: &ViconEvalConfig, inputs: &dyn Inputs) -> Result<ViconEvalRes
         pyshoe_mean_armse_2d,
         trials,
         failed,
+        stance_recall,
     })
 }
 
 impl ViconEvalResult {
     /// The per-trial table `footmark vicon-eval` prints: ARMSE 2D/3D, RMSE 2D and pyshoe's
-    /// own 2D ARMSE \[m\] per trial, the means, then the failed trials (no trailing
-    /// newline).
+    /// own 2D ARMSE \[m\] per trial, then its stance recall (truth stances, missed, split,
+    /// false stances), the means (the stance counts: totals), then the failed trials (no
+    /// trailing newline).
     pub fn table_text(&self) -> String {
         let mut t = vec![format!(
-            "{:<24} {:>9} {:>9} {:>9} {:>9}",
-            "trial", "armse2d", "armse3d", "rmse2d", "pyshoe2d"
+            "{:<24} {:>9} {:>9} {:>9} {:>9} {:>8} {:>6} {:>6} {:>6}",
+            "trial", "armse2d", "armse3d", "rmse2d", "pyshoe2d", "stances", "missed", "split", "false"
         )];
+        let counts = |s: Option<&StanceRecall>| match s {
+            Some(s) => format!(
+                "{:>8} {:>6} {:>6} {:>6}",
+                s.stances, s.missed, s.split, s.false_stances
+            ),
+            None => String::new(),
+        };
         for x in &self.trials {
             let p = (x.pyshoe_armse_2d)
                 .map(|v| format!("{v:.3}"))
                 .unwrap_or_default();
             t.push(format!(
-                "{:<24} {:>9.4} {:>9.4} {:>9.4} {p:>9}",
-                x.name, x.armse_2d, x.armse_3d, x.rmse_2d
+                "{:<24} {:>9.4} {:>9.4} {:>9.4} {p:>9} {}",
+                x.name,
+                x.armse_2d,
+                x.armse_3d,
+                x.rmse_2d,
+                counts(x.stance.as_ref())
             ));
         }
         t.push(format!(
-            "{:<24} {:>9.4} {:>9.4} {:>9.4} {:>9}",
+            "{:<24} {:>9.4} {:>9.4} {:>9.4} {:>9} {}",
             "mean",
             self.mean_armse_2d,
             self.mean_armse_3d,
             self.mean_rmse_2d,
             (self.pyshoe_mean_armse_2d)
                 .map(|v| format!("{v:.4}"))
-                .unwrap_or_default()
+                .unwrap_or_default(),
+            counts(self.stance_recall.as_ref().map(|s| &s.total))
         ));
         for f in &self.failed {
             t.push(format!("{:<24} FAILED: {}", f.name, f.reason));
@@ -645,9 +698,10 @@ impl GammaArg {
 
 impl Format for ViconEvalResult {
     const FORMAT: &'static str = "footmark-vicon-eval";
-    /// 2: per trial the aligned tracks ([`ViconTrial::track`]); version 1 files (without
-    /// them) are read too.
-    const VERSION: u32 = 2;
+    /// 2: per trial the aligned tracks ([`ViconTrial::track`]); 3: the stance recall
+    /// ([`ViconTrial::stance`], [`ViconEvalResult::stance_recall`]); version 1 and 2 files
+    /// (without them) are read too.
+    const VERSION: u32 = 3;
 }
 
 /// The report track of a trial aligned as pyshoe aligns it (estimate and truth in

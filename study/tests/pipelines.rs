@@ -64,7 +64,7 @@ fn vicon_evaluation_equals_the_ins_library_per_trial_and_round_trips_as_a_result
     let ekf = EkfConfig::footmark();
     let r = evaluate(&c, &QuietInputs::default()).unwrap();
     assert_eq!(r.format, "footmark-vicon-eval");
-    assert_eq!(r.version, 2);
+    assert_eq!(r.version, 3);
     let got: Vec<&str> = r.trials.iter().map(|t| t.name.as_str()).collect();
     assert_eq!(got, names, "trials sorted by file name");
     for t in &r.trials {
@@ -97,20 +97,87 @@ fn vicon_evaluation_equals_the_ins_library_per_trial_and_round_trips_as_a_result
         Some(ResultFile::ViconEval(back)) => assert_eq!(*back, r),
         other => panic!("read back as {other:?}"),
     }
-    // a version-1 file (no tracks) still reads, as the same result without them
-    let mut v1 = serde_json::to_value(&r).unwrap();
-    v1["version"] = 1.into();
-    for t in v1["trials"].as_array_mut().unwrap() {
-        t.as_object_mut().unwrap().remove("track").unwrap();
-    }
-    std::fs::write(&file, serde_json::to_vec_pretty(&v1).unwrap()).unwrap();
+    // a version-2 file (no stance recall) still reads, as the same result without it; a
+    // version-1 file (no tracks either) too
+    let mut old = serde_json::to_value(&r).unwrap();
+    old.as_object_mut().unwrap().remove("stance_recall").unwrap();
     let mut want = r.clone();
-    want.version = 1;
-    want.trials.iter_mut().for_each(|t| t.track = None);
-    match read_result(&file).unwrap() {
-        Some(ResultFile::ViconEval(back)) => assert_eq!(*back, want),
-        other => panic!("read back as {other:?}"),
+    want.stance_recall = None;
+    for version in [2, 1] {
+        old["version"] = version.into();
+        for t in old["trials"].as_array_mut().unwrap() {
+            let t = t.as_object_mut().unwrap();
+            t.remove("stance");
+            if version == 1 {
+                t.remove("track").unwrap();
+            }
+        }
+        std::fs::write(&file, serde_json::to_vec_pretty(&old).unwrap()).unwrap();
+        want.version = version;
+        for t in &mut want.trials {
+            t.stance = None;
+            if version == 1 {
+                t.track = None;
+            }
+        }
+        match read_result(&file).unwrap() {
+            Some(ResultFile::ViconEval(back)) => assert_eq!(*back, want),
+            other => panic!("read back as {other:?}"),
+        }
     }
+}
+
+/// The stance recall of the stored oracle flags (zv_shoe_opt) on two shared trials, against
+/// counts made independently by `scripts/stance_recall.py` (scipy reads the .mat file,
+/// numpy differentiates the positions and counts with the definition of
+/// `footmark_ins::tune::recall`; it agrees with `vicon-eval --zv stored --json` on all 44
+/// trials): 2017-11-22-11-22-03 has 24 truth stances, 1 missed (its flags skip it), 12
+/// split, no false stance; 2017-11-22-11-22-46 has 22, none missed, 2 split, none false.
+#[test]
+fn stance_recall_of_the_stored_flags_matches_an_independent_count() {
+    let tmp = tempfile::tempdir().unwrap();
+    two_trials(tmp.path());
+    let c = ViconEvalConfig {
+        dir: tmp.path().to_path_buf(),
+        spec: footmark_ins::spec::InsSpec {
+            threshold: footmark_ins::spec::ThresholdSpec::StoredFlags("zv_shoe_opt".into()),
+            ..Default::default()
+        },
+        tuning: None,
+    };
+    let r = evaluate(&c, &QuietInputs::default()).unwrap();
+    let counts: Vec<(&str, [usize; 4])> = (r.trials.iter())
+        .map(|t| {
+            let s = t.stance.as_ref().unwrap();
+            (
+                t.name.as_str(),
+                [s.stances, s.missed, s.split, s.false_stances],
+            )
+        })
+        .collect();
+    assert_eq!(
+        counts,
+        vec![
+            ("2017-11-22-11-22-03", [24, 1, 12, 0]),
+            ("2017-11-22-11-22-46", [22, 0, 2, 0]),
+        ]
+    );
+    let total = r.stance_recall.clone().unwrap();
+    assert_eq!(
+        (total.total.stances, total.total.missed, total.total.split),
+        (46, 1, 14)
+    );
+    assert_eq!(total.trials_with_missed, 1);
+    assert_eq!(r.trials[0].stance.as_ref().unwrap().missed_at_s.len(), 1);
+    let table = r.table_text();
+    assert!(
+        table.lines().next().unwrap().ends_with("stances missed  split  false"),
+        "{table}"
+    );
+    assert!(
+        table.lines().nth(3).unwrap().ends_with("      46      1     14      0"),
+        "{table}"
+    );
 }
 
 /// An error and its sources, `outer: inner: ...`, as the command line prints it.
