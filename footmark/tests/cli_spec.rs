@@ -1,6 +1,8 @@
 //! One INS specification for `footmark ins` and a campaign's variants (issue #25): the
 //! same specification gives the same trajectory, bit for bit, on a shared real trial
-//! (FOOTMARK_SHARED; fails when the data are missing).
+//! (FOOTMARK_SHARED; fails when the data are missing). `footmark ins FILE` with no flag
+//! smooths a recording it reads whole (issue #28): it is the variant with
+//! `smoother = "rts"`; `--causal` is the variant without a smoother.
 
 mod common;
 use common::{footmark, run_err, run_json, run_ok, shared};
@@ -60,7 +62,8 @@ fn the_same_specification_gives_the_same_trajectory_in_ins_and_in_a_campaign() {
     let c = Campaign::load(&manifest).unwrap();
     let traj = |v: &str| footmark_benchmark::run::variant_trajectory(&c, id, v, false).unwrap();
 
-    // `gamma = "auto"` is `footmark ins FILE` with no flag
+    // `gamma = "auto"`, `smoother = "rts"` is `footmark ins FILE` with no flag (a .mat
+    // file is read whole: the offline default smooths it)
     let out = d.path().join("auto.csv");
     let j = run_json(
         footmark()
@@ -70,33 +73,61 @@ fn the_same_specification_gives_the_same_trajectory_in_ins_and_in_a_campaign() {
             .arg(&out)
             .arg("--json"),
     );
-    let auto = traj("auto");
-    assert!(auto.len() > 6000);
-    assert_eq!(csv_states(&out), traj_states(&auto), "auto");
+    let rts = traj("auto_rts");
+    assert!(rts.len() > 6000);
+    assert_eq!(csv_states(&out), traj_states(&rts), "auto_rts");
     assert_eq!(
         j["spec"],
-        serde_json::to_value(c.variants[0].spec().unwrap()).unwrap(),
+        serde_json::to_value(c.variants[1].spec().unwrap()).unwrap(),
         "the run records the campaign variant's specification"
     );
+    assert_eq!((&j["smoother"], &j["mode"]), (&"rts".into(), &"batch".into()));
+    assert_eq!(j["smoother_reason"], "whole_recording");
 
-    // the smoother, by flag
-    let out = d.path().join("rts.csv");
-    run_ok(
+    // `--causal` is the variant without a smoother (the forward filter); `--smoother rts`
+    // the smoothed one, named by the flag
+    let causal = d.path().join("causal.csv");
+    let jc = run_json(
+        footmark()
+            .arg("ins")
+            .arg(&mat)
+            .arg("--causal")
+            .arg("--out")
+            .arg(&causal)
+            .arg("--json"),
+    );
+    let auto = traj("auto");
+    assert_eq!(csv_states(&causal), traj_states(&auto), "auto");
+    assert_ne!(traj_states(&rts), traj_states(&auto));
+    assert_eq!(jc["smoother"], "none");
+    assert_eq!(jc["spec"]["smoother"], "none");
+    assert_eq!(jc["smoother_reason"], "causal_requested");
+    let flag = d.path().join("rts.csv");
+    let jr = run_json(
         footmark()
             .arg("ins")
             .arg(&mat)
             .arg("--smoother")
             .arg("rts")
             .arg("--out")
-            .arg(&out),
+            .arg(&flag)
+            .arg("--json"),
     );
-    let rts = traj("auto_rts");
-    assert_eq!(csv_states(&out), traj_states(&rts), "auto_rts");
-    assert_ne!(traj_states(&rts), traj_states(&auto));
+    assert_eq!(csv_states(&flag), traj_states(&rts), "--smoother rts");
+    assert_eq!(jr["smoother_reason"], "specified");
+    let e = run_err(
+        footmark()
+            .arg("ins")
+            .arg(&mat)
+            .args(["--causal", "--smoother", "rts", "--out"])
+            .arg(&flag),
+    );
+    assert!(e.contains("'--causal' cannot be used with '--smoother"), "{e}");
 
     // a subject's threshold, another detector and EKF overrides: the campaign's results.json
     // records the spec with the subject's gamma resolved by the campaign; `footmark ins
-    // --spec` runs the same specification with that number
+    // --spec` runs the same specification with that number (its `smoother = "none"`
+    // followed: the offline default is for runs that name no smoother)
     let bench = d.path().join("bench");
     run_ok(
         footmark()
@@ -112,6 +143,7 @@ fn the_same_specification_gives_the_same_trajectory_in_ins_and_in_a_campaign() {
     assert_eq!(recorded["threshold"], "walk");
     assert_eq!(recorded["detector"]["mode"], "block");
     assert_eq!(recorded["ekf"]["sigma_zupt"], 0.02);
+    assert_eq!(recorded["smoother"], "none");
     let mut spec = recorded.clone();
     spec["threshold"] = serde_json::json!(3e6);
     let spec_file = d.path().join("spec.json");
@@ -149,6 +181,59 @@ fn the_same_specification_gives_the_same_trajectory_in_ins_and_in_a_campaign() {
         std::fs::read(&out2).unwrap(),
         std::fs::read(d.path().join("auto.csv")).unwrap()
     );
+}
+
+/// A CSV read in blocks (streamed, constant memory) is not smoothed by default; read whole
+/// (`--in-memory`) it is; live (`--stream`) it is not, and `--smoother rts` is refused
+/// there. The JSON says which ran and why.
+#[test]
+fn the_offline_default_smooths_only_a_recording_read_whole() {
+    let d = tempfile::tempdir().unwrap();
+    let mat = shared().join("data/pyshoe-vicon/2017-11-22-11-22-03.mat");
+    let csv = d.path().join("walk.csv");
+    let log = footmark_io::read_pyshoe_mat(&mat).unwrap().log;
+    footmark_io::write_imu_csv(&csv, &log).unwrap();
+    let out = d.path().join("x.csv");
+    let run = |extra: &[&str]| {
+        run_json(
+            footmark()
+                .arg("ins")
+                .arg(&csv)
+                .args(extra)
+                .arg("--out")
+                .arg(&out)
+                .arg("--json"),
+        )
+    };
+    let j = run(&[]);
+    assert_eq!(
+        (&j["mode"], &j["smoother"], &j["smoother_reason"]),
+        (&"streamed".into(), &"none".into(), &"streamed_input".into())
+    );
+    let streamed = std::fs::read(&out).unwrap();
+    let j = run(&["--in-memory"]);
+    assert_eq!(
+        (&j["mode"], &j["smoother"], &j["smoother_reason"]),
+        (&"batch".into(), &"rts".into(), &"whole_recording".into())
+    );
+    assert_eq!(j["spec"]["smoother"], "rts");
+    assert_ne!(std::fs::read(&out).unwrap(), streamed);
+    let j = run(&["--in-memory", "--causal"]);
+    assert_eq!(j["smoother_reason"], "causal_requested");
+    assert_eq!(std::fs::read(&out).unwrap(), streamed, "causal = streamed");
+    let j = run(&["--stream"]);
+    assert_eq!(
+        (&j["mode"], &j["smoother"], &j["smoother_reason"]),
+        (&"live".into(), &"none".into(), &"streamed_input".into())
+    );
+    let e = run_err(
+        footmark()
+            .arg("ins")
+            .arg(&csv)
+            .args(["--stream", "--smoother", "rts", "--out"])
+            .arg(&out),
+    );
+    assert!(e.contains("--stream cannot be used with --smoother"), "{e}");
 }
 
 #[test]

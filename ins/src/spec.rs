@@ -47,13 +47,17 @@ pub struct InsSpec {
     /// also a bare preset name.
     #[serde(default, deserialize_with = "ekf_spec_de")]
     pub ekf: EkfSpec,
-    /// The estimate: the forward filter or the RTS smoother over it. Default: none.
+    /// The estimate: the forward filter or the RTS smoother over it. Default: none (the
+    /// causal filter, as a campaign variant and the streamed paths run it); `footmark ins`
+    /// on a whole recording read in memory, with no smoother named, runs `rts` and records
+    /// it here (`footmark_study::ins_run::InsRun::with_default_smoother`).
     #[serde(default)]
     pub smoother: Smoother,
 }
 
 impl Default for InsSpec {
-    /// What `footmark ins FILE` runs with no flag.
+    /// What `footmark ins FILE` runs with no flag, but for the smoother: the run adds the
+    /// RTS smoother when it reads the whole recording (see [`InsSpec::smoother`]).
     fn default() -> Self {
         Self {
             detector: Detector::paper(),

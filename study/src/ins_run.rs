@@ -25,7 +25,8 @@
 
 use crate::adaptive::{adaptive_params, adaptive_threshold};
 use crate::summaries::{
-    AdaptiveSummary, AutoGamma, InsLag, InsPhases, InsRunSummary, ZeroVelocitySummary,
+    AdaptiveSummary, AutoGamma, InsLag, InsPhases, InsRunSummary, SmootherReason,
+    ZeroVelocitySummary,
 };
 use footmark_classify::Model;
 use footmark_core::imu::Strictness;
@@ -240,6 +241,8 @@ pub struct InsRun {
     pub strictness: Strictness,
     /// A bag's time origin \[s since 1970\]: an MCAP trajectory is stamped on its clock.
     pub time_origin_s: Option<i64>,
+    /// Why `spec.smoother` is what it is (recorded in the summary).
+    pub smoother_reason: SmootherReason,
 }
 
 impl InsRun {
@@ -274,6 +277,7 @@ impl InsRun {
             mode,
             csv,
             strictness,
+            smoother_reason: SmootherReason::Specified,
         };
         if run.mode == Mode::Blocks && run.batch_reason().is_some() {
             run.mode = Mode::Batch;
@@ -286,6 +290,22 @@ impl InsRun {
             }
         }
         Ok(run)
+    }
+
+    /// `footmark ins`'s offline default, for a run whose specification names no smoother:
+    /// the RTS smoother when the whole recording is read ([`Mode::Batch`]: a `.mat` file,
+    /// given flags, `--in-memory`, ...), the forward filter when the input is streamed (a CSV
+    /// in blocks, or live) or when `causal` (the real-time path) is asked for. The choice
+    /// and its reason are recorded in the summary (`smoother`, `smoother_reason`, `spec`).
+    pub fn with_default_smoother(mut self, causal: bool) -> Self {
+        (self.spec.smoother, self.smoother_reason) = if causal {
+            (ekf::Smoother::None, SmootherReason::CausalRequested)
+        } else if self.mode == Mode::Batch {
+            (ekf::Smoother::Rts, SmootherReason::WholeRecording)
+        } else {
+            (ekf::Smoother::None, SmootherReason::StreamedInput)
+        };
+        self
     }
 
     /// Why this run needs the whole recording in memory, if it does.
@@ -800,6 +820,7 @@ impl InsRun {
             zero_velocity_fraction: s.zero_velocity_samples as f64 / s.samples.max(1) as f64,
             ekf: self.ekf,
             smoother: self.spec.smoother,
+            smoother_reason: self.smoother_reason,
             final_position_m: s.final_position_m,
             path_length_m: s.path_length_m,
             elapsed_s: elapsed,

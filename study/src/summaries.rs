@@ -183,6 +183,23 @@ pub struct InsLag {
     pub live_states: usize,
 }
 
+/// Why a run's estimate is the forward filter's or the RTS smoother's (`footmark ins
+/// --json`'s `smoother_reason`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SmootherReason {
+    /// The specification names it (`--smoother`, or the `--spec` file's `smoother`).
+    Specified,
+    /// No smoother named and the whole recording is read (batch): the RTS smoother, the
+    /// offline default.
+    WholeRecording,
+    /// `--causal`: the real-time (forward) filter was asked for.
+    CausalRequested,
+    /// No smoother named and the input is streamed (a CSV read in blocks in constant
+    /// memory, or live): no backward pass, the forward filter.
+    StreamedInput,
+}
+
 /// `footmark ins --json`: one INS run (format `footmark-ins`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct InsRunSummary {
@@ -211,8 +228,10 @@ pub struct InsRunSummary {
     pub zero_velocity_fraction: f64,
     /// The filter's configuration.
     pub ekf: EkfConfig,
-    /// Forward filter or RTS smoother.
+    /// Forward filter (`none`) or RTS smoother (`rts`).
     pub smoother: Smoother,
+    /// Why that estimate ran.
+    pub smoother_reason: SmootherReason,
     /// Last position \[m\], navigation frame.
     pub final_position_m: [f64; 3],
     /// Length of the estimated path \[m\].

@@ -43,8 +43,9 @@ pub struct EkfArgs {
     #[arg(long, value_name = "M")]
     pub level_sigma: Option<f64>,
     /// Estimate: none (forward filter, streaming) or rts (fixed-interval RTS smoother, batch:
-    /// the whole recording in memory, checked up front) (default: none, or the --spec
-    /// file's)
+    /// the whole recording in memory, checked up front) (default: the --spec file's; else,
+    /// for `ins`, rts when the whole recording is read and none when it is streamed or with
+    /// --causal; for `vicon-eval`, none)
     #[arg(long, value_enum)]
     pub smoother: Option<SmootherArg>,
 }
@@ -94,17 +95,21 @@ impl EkfArgs {
 
 /// Reads an INS specification (JSON: the `spec` object of a result, or a file of its own).
 pub fn read_spec(path: &Path) -> anyhow::Result<InsSpec> {
+    serde_json::from_value(read_spec_json(path)?)
+        .map_err(|e| anyhow::anyhow!("{}: INS specification: {e}", path.display()))
+}
+
+/// The JSON of the specification in `path` (the `spec` object of a result, or the file).
+fn read_spec_json(path: &Path) -> anyhow::Result<serde_json::Value> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| anyhow::anyhow!("{}: cannot read: {e}", path.display()))?;
     let v: serde_json::Value =
         serde_json::from_str(&text).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
     // a result file that records its specification, or the specification itself
-    let spec = match v.get("spec") {
+    Ok(match v.get("spec") {
         Some(s) if v.get("format").is_some() => s.clone(),
         _ => v,
-    };
-    serde_json::from_value(spec)
-        .map_err(|e| anyhow::anyhow!("{}: INS specification: {e}", path.display()))
+    })
 }
 
 #[derive(clap::Args, Debug)]
@@ -157,9 +162,25 @@ pub struct Args {
     /// and --zv); by default a CSV is streamed in constant memory with the same output
     #[arg(long)]
     pub in_memory: bool,
+    /// The real-time path: the forward (causal) filter only, no smoother, even when the whole
+    /// recording is read (by default a recording read whole is smoothed, --smoother rts)
+    #[arg(long, conflicts_with = "smoother")]
+    pub causal: bool,
     /// Print one JSON object on stdout
     #[arg(long)]
     pub json: bool,
+}
+
+/// Whether the flags or the `--spec` file name the smoother (else `footmark ins`'s offline
+/// default applies: [`InsRun::with_default_smoother`]).
+fn smoother_named(a: &Args) -> anyhow::Result<bool> {
+    if a.ekf.smoother.is_some() {
+        return Ok(true);
+    }
+    match &a.spec {
+        Some(p) => Ok(read_spec_json(p)?.get("smoother").is_some()),
+        None => Ok(false),
+    }
 }
 
 /// The INS specification of the flags: the `--spec` file (or the default), with every
@@ -192,7 +213,10 @@ pub fn spec_from_args(a: &Args) -> anyhow::Result<InsSpec> {
         detector,
         threshold,
         ekf: a.ekf.spec(base.ekf),
-        smoother: a.ekf.smoother(base.smoother),
+        smoother: match a.causal {
+            true => ekf::Smoother::None,
+            false => a.ekf.smoother(base.smoother),
+        },
     })
 }
 
@@ -220,14 +244,19 @@ pub fn plan(a: &Args) -> anyhow::Result<InsRun> {
         Mode::Blocks
     };
     let out = a.out.clone().filter(|p| p.as_os_str() != "-");
-    Ok(InsRun::plan(
+    let run = InsRun::plan(
         a.file.clone(),
         out,
         spec_from_args(a)?,
         a.input.csv_options(),
         a.input.strictness(),
         mode,
-    )?)
+    )?;
+    // no smoother named: rts on a whole recording, the filter when streamed or --causal
+    Ok(match a.causal || !smoother_named(a)? {
+        true => run.with_default_smoother(a.causal),
+        false => run,
+    })
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
