@@ -66,7 +66,12 @@ fn a_vicon_trial_bag_gives_the_csv_trajectory_bit_for_bit() {
     assert!(ta.len() > 100_000);
     assert!(ta == tb, "the trajectories differ");
     assert_eq!(va["final_position_m"], vb["final_position_m"]);
-    let (vc, tc) = ins(&bag, &d.path().join("batch.csv"), &["--in-memory"]);
+    // read whole, the causal filter (the default there is the smoother)
+    let (vc, tc) = ins(
+        &bag,
+        &d.path().join("batch.csv"),
+        &["--in-memory", "--causal"],
+    );
     assert_eq!(vc["mode"], "batch");
     assert!(tc == tb, "the batch trajectory differs");
 }
@@ -226,7 +231,11 @@ fn the_trajectory_bag_of_a_bag_is_stamped_on_its_clock() {
         assert!((stamp - m.log_ns as i128).abs() <= 1, "pose {k}");
     }
     // batch (in memory) the same bytes
-    let (vb, batch) = ins(&bag, &d.path().join("batch.mcap"), &["--in-memory"]);
+    let (vb, batch) = ins(
+        &bag,
+        &d.path().join("batch.mcap"),
+        &["--in-memory", "--causal"],
+    );
     assert_eq!(vb["mode"], "batch");
     assert_eq!(vb["time_origin_s"], 1_700_000_000);
     let streamed = std::fs::read(d.path().join("traj.mcap")).unwrap();

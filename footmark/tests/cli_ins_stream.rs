@@ -86,7 +86,13 @@ fn streamed_csv_writes_the_batch_bytes() {
         ),
     ] {
         let batch = d.path().join(format!("batch.{ext}"));
-        let b = ins(&trial_path(WALK), &batch, &extra);
+        // the batch references are the causal filter (a recording read whole is smoothed by
+        // default, a streamed one never)
+        let b = ins(
+            &trial_path(WALK),
+            &batch,
+            &[extra.clone(), vec!["--causal"]].concat(),
+        );
         assert_eq!(b["mode"], "batch");
         let streamed = d.path().join(format!("streamed.{ext}"));
         let s = ins(&csv, &streamed, &extra);
@@ -98,7 +104,11 @@ fn streamed_csv_writes_the_batch_bytes() {
             "{extra:?}"
         );
         let mem = d.path().join(format!("mem.{ext}"));
-        let m = ins(&csv, &mem, &[extra.clone(), vec!["--in-memory"]].concat());
+        let m = ins(
+            &csv,
+            &mem,
+            &[extra.clone(), vec!["--in-memory", "--causal"]].concat(),
+        );
         assert_eq!(m["mode"], "batch");
         let want = std::fs::read(&batch).unwrap();
         assert!(std::fs::read(&streamed).unwrap() == want, "{extra:?}");
@@ -130,10 +140,11 @@ fn default_threshold_streams_with_the_batch_bytes() {
     assert!(s["zero_velocity"]["gamma"]["auto"].is_object(), "{s}");
     assert_eq!(s["lag"]["nominal_samples"], 4 + 99);
     let mem = d.path().join("mem.csv");
-    let m = ins(&csv, &mem, &["--in-memory"]);
+    // read whole, the causal filter (the default there is the smoother)
+    let m = ins(&csv, &mem, &["--in-memory", "--causal"]);
     assert_eq!(m["mode"], "batch");
     let mat = d.path().join("mat.csv");
-    ins(&trial_path(RUN), &mat, &[]);
+    ins(&trial_path(RUN), &mat, &["--causal"]);
     let want = std::fs::read(&mem).unwrap();
     assert!(
         std::fs::read(&streamed).unwrap() == want,
@@ -197,7 +208,7 @@ fn adaptive_streamed_and_piped_equal_the_batch_run() {
     ];
     let csv = trial_csv(RUN, d.path());
     let batch = d.path().join("batch.csv");
-    let b = ins(&trial_path(RUN), &batch, &extra);
+    let b = ins(&trial_path(RUN), &batch, &[&extra[..], &["--causal"]].concat());
     let streamed = d.path().join("streamed.csv");
     let s = ins(&csv, &streamed, &extra);
     let want = std::fs::read(&batch).unwrap();
@@ -274,7 +285,7 @@ fn live_states_come_out_before_the_input_ends() {
     assert!(child.wait().unwrap().success());
     // the same states as the batch run
     let batch = d.path().join("batch.csv");
-    ins(&trial_path(WALK), &batch, &["--gamma", "1e7"]);
+    ins(&trial_path(WALK), &batch, &["--gamma", "1e7", "--causal"]);
     let want = std::fs::read_to_string(&batch).unwrap();
     assert_eq!(got.len(), want.lines().count());
     assert!(got.iter().map(String::as_str).eq(want.lines()));

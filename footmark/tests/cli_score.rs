@@ -180,11 +180,13 @@ fn round_trip_reproduces_vicon_eval_armse() {
         "--ekf",
         "pyshoe",
     ];
+    // the forward filter, as vicon-eval runs by default (`ins` smooths a .mat by default)
     run_ok(
         footmark()
             .arg("ins")
             .arg(&mat)
             .args(flags)
+            .arg("--causal")
             .arg("--out")
             .arg(&est),
     );

@@ -48,7 +48,8 @@ fn folder() -> tempfile::TempDir {
     d
 }
 
-/// 2D ARMSE of `footmark ins FILE ARGS`'s trajectory against the trial's truth.
+/// 2D ARMSE of `footmark ins FILE ARGS --causal`'s trajectory against the trial's truth
+/// (the forward filter, as `vicon-eval` runs by default; `ins` smooths a .mat by default).
 fn ins_armse(name: &str, args: &[&str], tmp: &Path) -> f64 {
     let out = tmp.join(format!("{name}.csv"));
     run_json(
@@ -56,6 +57,7 @@ fn ins_armse(name: &str, args: &[&str], tmp: &Path) -> f64 {
             .arg("ins")
             .arg(trial_path(name))
             .args(args)
+            .arg("--causal")
             .arg("--out")
             .arg(&out)
             .arg("--json"),
