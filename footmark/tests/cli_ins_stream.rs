@@ -208,7 +208,11 @@ fn adaptive_streamed_and_piped_equal_the_batch_run() {
     ];
     let csv = trial_csv(RUN, d.path());
     let batch = d.path().join("batch.csv");
-    let b = ins(&trial_path(RUN), &batch, &[&extra[..], &["--causal"]].concat());
+    let b = ins(
+        &trial_path(RUN),
+        &batch,
+        &[&extra[..], &["--causal"]].concat(),
+    );
     let streamed = d.path().join("streamed.csv");
     let s = ins(&csv, &streamed, &extra);
     let want = std::fs::read(&batch).unwrap();

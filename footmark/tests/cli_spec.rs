@@ -81,7 +81,10 @@ fn the_same_specification_gives_the_same_trajectory_in_ins_and_in_a_campaign() {
         serde_json::to_value(c.variants[1].spec().unwrap()).unwrap(),
         "the run records the campaign variant's specification"
     );
-    assert_eq!((&j["smoother"], &j["mode"]), (&"rts".into(), &"batch".into()));
+    assert_eq!(
+        (&j["smoother"], &j["mode"]),
+        (&"rts".into(), &"batch".into())
+    );
     assert_eq!(j["smoother_reason"], "whole_recording");
 
     // `--causal` is the variant without a smoother (the forward filter); `--smoother rts`
@@ -122,7 +125,10 @@ fn the_same_specification_gives_the_same_trajectory_in_ins_and_in_a_campaign() {
             .args(["--causal", "--smoother", "rts", "--out"])
             .arg(&flag),
     );
-    assert!(e.contains("'--causal' cannot be used with '--smoother"), "{e}");
+    assert!(
+        e.contains("'--causal' cannot be used with '--smoother"),
+        "{e}"
+    );
 
     // a subject's threshold, another detector and EKF overrides: the campaign's results.json
     // records the spec with the subject's gamma resolved by the campaign; `footmark ins

@@ -625,7 +625,15 @@ impl ViconEvalResult {
     pub fn table_text(&self) -> String {
         let mut t = vec![format!(
             "{:<24} {:>9} {:>9} {:>9} {:>9} {:>8} {:>6} {:>6} {:>6}",
-            "trial", "armse2d", "armse3d", "rmse2d", "pyshoe2d", "stances", "missed", "split", "false"
+            "trial",
+            "armse2d",
+            "armse3d",
+            "rmse2d",
+            "pyshoe2d",
+            "stances",
+            "missed",
+            "split",
+            "false"
         )];
         let counts = |s: Option<&StanceRecall>| match s {
             Some(s) => format!(

@@ -100,7 +100,10 @@ fn vicon_evaluation_equals_the_ins_library_per_trial_and_round_trips_as_a_result
     // a version-2 file (no stance recall) still reads, as the same result without it; a
     // version-1 file (no tracks either) too
     let mut old = serde_json::to_value(&r).unwrap();
-    old.as_object_mut().unwrap().remove("stance_recall").unwrap();
+    old.as_object_mut()
+        .unwrap()
+        .remove("stance_recall")
+        .unwrap();
     let mut want = r.clone();
     want.stance_recall = None;
     for version in [2, 1] {
@@ -171,11 +174,19 @@ fn stance_recall_of_the_stored_flags_matches_an_independent_count() {
     assert_eq!(r.trials[0].stance.as_ref().unwrap().missed_at_s.len(), 1);
     let table = r.table_text();
     assert!(
-        table.lines().next().unwrap().ends_with("stances missed  split  false"),
+        table
+            .lines()
+            .next()
+            .unwrap()
+            .ends_with("stances missed  split  false"),
         "{table}"
     );
     assert!(
-        table.lines().nth(3).unwrap().ends_with("      46      1     14      0"),
+        table
+            .lines()
+            .nth(3)
+            .unwrap()
+            .ends_with("      46      1     14      0"),
         "{table}"
     );
 }

@@ -157,7 +157,11 @@ pub fn truth_stances(t: &[f64], speed: &[f64], o: &StanceRecallOptions) -> Vec<(
 
 /// Median of the positive time steps of `t` \[s\] (0 with none).
 fn median_period(t: &[f64]) -> f64 {
-    let mut dt: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).filter(|d| *d > 0.0).collect();
+    let mut dt: Vec<f64> = t
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .filter(|d| *d > 0.0)
+        .collect();
     if dt.is_empty() {
         return 0.0;
     }
@@ -397,7 +401,10 @@ mod tests {
         assert_eq!(total.missed_at_s, vec![0.0, 102.0 * dt]);
         let all = vec![true; tt.len()];
         let r = stance_recall(&tt, &sp, &all, &o).unwrap();
-        assert_eq!((r.stances, r.missed, r.split, r.false_stances), (2, 0, 0, 0));
+        assert_eq!(
+            (r.stances, r.missed, r.split, r.false_stances),
+            (2, 0, 0, 0)
+        );
         // 3 flagged samples (0.0234 s) find a stance, 2 (0.0156 s) do not
         let mut few = none.clone();
         few[10..13].iter_mut().for_each(|z| *z = true);
@@ -423,7 +430,12 @@ mod tests {
             })
         );
         assert_eq!(
-            stance_recall(&[0.0, 0.1], &[0.0], &[true, true], &StanceRecallOptions::default()),
+            stance_recall(
+                &[0.0, 0.1],
+                &[0.0],
+                &[true, true],
+                &StanceRecallOptions::default()
+            ),
             Err(TuneError::LengthMismatch {
                 statistic: 1,
                 truth: 2
