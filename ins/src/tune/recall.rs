@@ -256,18 +256,18 @@ mod tests {
         (0..n).map(|i| i as f64 * 0.01).collect()
     }
 
-    /// Still (0.0) for `still` samples, moving (1.0) for `moving`, repeated.
+    /// A speed per sample \[m/s\] from `(value, samples)` parts, in order.
     fn speed_of(parts: &[(f64, usize)]) -> Vec<f64> {
         parts
             .iter()
-            .flat_map(|&(v, n)| std::iter::repeat(v).take(n))
+            .flat_map(|&(v, n)| std::iter::repeat_n(v, n))
             .collect()
     }
 
     fn flags_of(parts: &[(bool, usize)]) -> Vec<bool> {
         parts
             .iter()
-            .flat_map(|&(v, n)| std::iter::repeat(v).take(n))
+            .flat_map(|&(v, n)| std::iter::repeat_n(v, n))
             .collect()
     }
 
