@@ -240,6 +240,30 @@ fn the_offline_default_smooths_only_a_recording_read_whole() {
             .arg(&out),
     );
     assert!(e.contains("--stream cannot be used with --smoother"), "{e}");
+    // a --spec file that names no smoother takes the offline default; one that names
+    // `none` is followed
+    let spec = d.path().join("spec.json");
+    for (text, smoother, reason) in [
+        (r#"{"detector": "pyshoe"}"#, "rts", "whole_recording"),
+        (r#"{"smoother": "none"}"#, "none", "specified"),
+    ] {
+        std::fs::write(&spec, text).unwrap();
+        let j = run_json(
+            footmark()
+                .arg("ins")
+                .arg(&mat)
+                .arg("--spec")
+                .arg(&spec)
+                .arg("--out")
+                .arg(&out)
+                .arg("--json"),
+        );
+        assert_eq!(
+            (&j["smoother"], &j["smoother_reason"]),
+            (&smoother.into(), &reason.into()),
+            "{text}"
+        );
+    }
 }
 
 #[test]

@@ -114,7 +114,7 @@ fn read_spec_json(path: &Path) -> anyhow::Result<serde_json::Value> {
 
 #[derive(clap::Args, Debug)]
 #[command(
-    after_help = "Examples:\n  footmark ins ../shared/data/pyshoe-vicon/2017-11-22-11-22-03.mat --detector shoe --gamma 1e7 --out traj.csv --json\n  footmark detect walk.mat --gamma 1e7 --out zv.csv && footmark ins walk.mat --zv zv.csv --out traj.tum\n  sensor-driver | footmark ins - --stream --rate 200 > states.csv"
+    after_help = "Examples:\n  footmark ins ../shared/data/pyshoe-vicon/2017-11-22-11-22-03.mat --detector shoe --gamma 1e7 --out traj.csv --json\n  footmark ins walk.mat --out smoothed.csv            # read whole: RTS-smoothed\n  footmark ins walk.mat --causal --out filtered.csv   # the real-time (forward) filter\n  footmark detect walk.mat --gamma 1e7 --out zv.csv && footmark ins walk.mat --zv zv.csv --out traj.tum\n  sensor-driver | footmark ins - --stream --rate 200 > states.csv"
 )]
 pub struct Args {
     /// IMU file: pyshoe .mat, or CSV with a header (t, ax, ay, az, gx, gy, gz[, px, py, pz]);
