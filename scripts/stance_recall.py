@@ -6,6 +6,7 @@ positions itself (numpy) and counts, per trial, the truth stances and the stance
 stored flags (default zv_shoe_opt) miss or split, and the flagged runs that stand nowhere,
 with the definition documented in ins/src/tune/recall.rs:
 
+  holds: runs of bit-identical positions lasting >= 0.05 s are unknown (NaN), as dropouts;
   speed: 3D, central difference between the first and last samples within +-0.02 s
          (between the two neighbours when that is the sample itself), never across a
          NaN row; still: speed < 0.1 m/s; still runs joined across movements shorter
@@ -26,7 +27,21 @@ import scipy.io as sio
 
 # STANCE_SPEED (m/s) replaces the speed threshold, for comparing definitions
 THR = float(os.environ.get("STANCE_SPEED", "0.1"))
-HW, MIN_STANCE, MIN_SWING, MIN_OVERLAP = 0.02, 0.08, 0.15, 0.02
+HW, MIN_STANCE, MIN_SWING, MIN_OVERLAP, HOLD = 0.02, 0.08, 0.15, 0.02, 0.05
+
+
+def drop_holds(t, p):
+    """Positions held bit for bit for HOLD seconds or more become NaN (a capture hold)."""
+    p = p.copy()
+    n, a = len(t), 0
+    while a < n:
+        b = a
+        while b + 1 < n and np.all(np.isfinite(p[a])) and np.array_equal(p[b + 1], p[a]):
+            b += 1
+        if b > a and t[b] - t[a] >= HOLD:
+            p[a : b + 1] = np.nan
+        a = b + 1
+    return p
 
 
 def speed(t, p):
@@ -94,7 +109,7 @@ def main():
         m = sio.loadmat(f)
         t, p = m["ts"].ravel().astype(float), m["gt"].astype(float)
         zv = m[field].ravel().astype(bool)
-        c = recall(t, speed(t, p), zv)
+        c = recall(t, speed(t, drop_holds(t, p)), zv)
         total += c
         print(os.path.basename(f)[:-4], *c)
     print("total", *total)

@@ -130,16 +130,25 @@ fn vicon_evaluation_equals_the_ins_library_per_trial_and_round_trips_as_a_result
     }
 }
 
-/// The stance recall of the stored oracle flags (zv_shoe_opt) on two shared trials, against
-/// counts made independently by `scripts/stance_recall.py` (scipy reads the .mat file,
-/// numpy differentiates the positions and counts with the definition of
-/// `footmark_ins::tune::recall`; it agrees with `vicon-eval --zv stored --json` on all 44
-/// trials): 2017-11-22-11-22-03 has 24 truth stances, 1 missed (its flags skip it), 12
-/// split, no false stance; 2017-11-22-11-22-46 has 22, none missed, 2 split, none false.
+/// The stance recall of the stored oracle flags (zv_shoe_opt) on three shared trials,
+/// against counts made independently by `scripts/stance_recall.py` (scipy reads the .mat
+/// files, numpy finds the capture holds, differentiates the positions and counts with the
+/// definition of `footmark_ins::tune::recall`; it agrees with `vicon-eval --zv stored
+/// --json` on all 44 trials): 2017-11-22-11-22-03 has 23 truth stances, none missed, 12
+/// split, no false stance; 2017-11-22-11-28-39 30, 8 missed (the oracle's flags skip
+/// them), 6 split, none false; 2017-11-27-11-12-44 20, 4 missed, 1 split, 1 false.
 #[test]
 fn stance_recall_of_the_stored_flags_matches_an_independent_count() {
     let tmp = tempfile::tempdir().unwrap();
-    two_trials(tmp.path());
+    let names = [
+        "2017-11-22-11-22-03",
+        "2017-11-22-11-28-39",
+        "2017-11-27-11-12-44",
+    ];
+    for n in names {
+        let f = format!("{n}.mat");
+        std::os::unix::fs::symlink(vicon_dir().join(&f), tmp.path().join(&f)).unwrap();
+    }
     let c = ViconEvalConfig {
         dir: tmp.path().to_path_buf(),
         spec: footmark_ins::spec::InsSpec {
@@ -161,32 +170,33 @@ fn stance_recall_of_the_stored_flags_matches_an_independent_count() {
     assert_eq!(
         counts,
         vec![
-            ("2017-11-22-11-22-03", [24, 1, 12, 0]),
-            ("2017-11-22-11-22-46", [22, 0, 2, 0]),
+            (names[0], [23, 0, 12, 0]),
+            (names[1], [30, 8, 6, 0]),
+            (names[2], [20, 4, 1, 1]),
         ]
     );
     let total = r.stance_recall.clone().unwrap();
     assert_eq!(
-        (total.total.stances, total.total.missed, total.total.split),
-        (46, 1, 14)
+        (
+            total.total.stances,
+            total.total.missed,
+            total.total.split,
+            total.total.false_stances
+        ),
+        (73, 12, 19, 1)
     );
-    assert_eq!(total.trials_with_missed, 1);
-    assert_eq!(r.trials[0].stance.as_ref().unwrap().missed_at_s.len(), 1);
+    assert_eq!(total.trials_with_missed, 2);
+    assert_eq!(total.options.hold_s, Some(0.05));
+    let missed_at = &r.trials[1].stance.as_ref().unwrap().missed_at_s;
+    assert_eq!(missed_at.len(), 8);
+    assert!(missed_at.windows(2).all(|w| w[0] < w[1]), "{missed_at:?}");
     let table = r.table_text();
     assert!(
-        table
-            .lines()
-            .next()
-            .unwrap()
-            .ends_with("stances missed  split  false"),
+        (table.lines().next().unwrap()).ends_with("stances missed  split  false"),
         "{table}"
     );
     assert!(
-        table
-            .lines()
-            .nth(3)
-            .unwrap()
-            .ends_with("      46      1     14      0"),
+        (table.lines().nth(4).unwrap()).ends_with("      73     12     19      1"),
         "{table}"
     );
 }

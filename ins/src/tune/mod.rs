@@ -35,7 +35,7 @@ pub use loo::{ClassGammaRule, FittedAdaptive, LabelledSet, LabelledTrial, LooErr
 pub use mocap::{MocapDetector, MocapTruth};
 pub use motion::{defaults, parse_motion, tuned, Motion, TuneDefaults, TUNED};
 pub use recall::{
-    stance_recall, stance_recall_of_log, stance_speed, truth_stances, StanceRecall,
+    capture_holds, stance_recall, stance_recall_of_log, stance_speed, truth_stances, StanceRecall,
     StanceRecallOptions,
 };
 pub use score::{f_beta, Confusion, OperatingPoint};

@@ -4,7 +4,9 @@
 //! **A truth stance** ([`truth_stances`]) is a span of samples in which the foot stands,
 //! from the motion capture's own foot speed ([`foot_speed`], 3D, a central difference over
 //! [`StanceRecallOptions::half_window_s`] either side, never across a dropout or a time
-//! gap):
+//! gap). A capture *hold* (the same position, bit for bit, for at least
+//! [`StanceRecallOptions::hold_s`]: the capture repeating its last value while it lost the
+//! marker; a real marker at rest jitters) counts as a dropout: unknown speed. Then:
 //! 1. a sample is *still* when its speed is known and strictly below
 //!    [`StanceRecallOptions::speed_threshold_mps`] \[m/s\];
 //! 2. maximal runs of still samples are joined when the movement between them (from the
@@ -45,12 +47,19 @@ pub struct StanceRecallOptions {
     /// A stance with less flagged time than this inside it is missed \[s\] (flagged samples
     /// x the median sample period).
     pub min_overlap_s: f64,
+    /// Bit-identical positions lasting at least this long (first to last sample) are a
+    /// capture hold, unknown speed \[s\]; `None`: no hold is recognised.
+    #[serde(default)]
+    pub hold_s: Option<f64>,
 }
 
 impl Default for StanceRecallOptions {
     /// 0.1 m/s (the paper's walking truth speed), over +-0.02 s, stances of at least 0.08 s
     /// joined across movements shorter than 0.15 s (as `footmark footprints`), and a stance
-    /// is found when at least 0.02 s of it is flagged (4 samples at 200 Hz).
+    /// is found when at least 0.02 s of it is flagged (4 samples at 200 Hz); a position held
+    /// for 0.05 s or more is a capture hold (the shared Vicon trials repeat a value for 1
+    /// to 4 samples where 100 Hz capture meets 200 Hz, and for 0.3 s and more when the
+    /// marker was lost).
     fn default() -> Self {
         Self {
             speed_threshold_mps: 0.1,
@@ -58,6 +67,7 @@ impl Default for StanceRecallOptions {
             min_stance_s: 0.08,
             min_swing_s: 0.15,
             min_overlap_s: 0.02,
+            hold_s: Some(0.05),
         }
     }
 }
@@ -72,6 +82,7 @@ impl StanceRecallOptions {
             ("min_stance_s", self.min_stance_s),
             ("min_swing_s", self.min_swing_s),
             ("min_overlap_s", self.min_overlap_s),
+            ("hold_s", self.hold_s.unwrap_or(0.0)),
         ] {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(TuneError::BadStanceOption { name, value: v });
@@ -213,15 +224,46 @@ pub fn stance_recall(
     Ok(r)
 }
 
+/// The samples of `p` in a capture hold: maximal runs of bit-identical positions that last
+/// at least `hold_s` \[s\] (first to last sample at times `t`).
+pub fn capture_holds(t: &[f64], p: &[Vector3<f64>], hold_s: f64) -> Vec<bool> {
+    let n = t.len().min(p.len());
+    let mut held = vec![false; n];
+    let mut a = 0;
+    while a < n {
+        let mut b = a;
+        while b + 1 < n && p[b + 1] == p[a] && p[a].iter().all(|x| x.is_finite()) {
+            b += 1;
+        }
+        if b > a && t[b] - t[a] >= hold_s {
+            held[a..=b].iter_mut().for_each(|h| *h = true);
+        }
+        a = b + 1;
+    }
+    held
+}
+
 /// The foot speed [`stance_recall`] uses: [`foot_speed`] of positions `p` \[m\] at times
-/// `t` \[s\] (3D, over `o.half_window_s`, runs cut at NaN rows and at the samples listed
-/// in `gap_after`, as [`ImuLog::gaps`] gives them).
+/// `t` \[s\] (3D, over `o.half_window_s`, runs cut at NaN rows, at capture holds
+/// ([`capture_holds`] with `o.hold_s`) and at the samples listed in `gap_after`, as
+/// [`ImuLog::gaps`] gives them). Held samples have an unknown (NaN) speed.
 pub fn stance_speed(
     t: &[f64],
     p: &[Vector3<f64>],
     gap_after: &[usize],
     o: &StanceRecallOptions,
 ) -> Vec<f64> {
+    let held: Vec<Vector3<f64>>;
+    let p = match o.hold_s {
+        Some(h) => {
+            let mask = capture_holds(t, p, h);
+            held = (p.iter().zip(&mask))
+                .map(|(q, m)| if *m { Vector3::repeat(f64::NAN) } else { *q })
+                .collect();
+            &held[..]
+        }
+        None => p,
+    };
     foot_speed(
         t,
         p,
@@ -383,8 +425,10 @@ mod tests {
             .iter()
             .map(|&s| Vector3::new((s - 40.0 * dt).clamp(0.0, 60.0 * dt), 0.0, 0.0))
             .collect();
+        // a simulated foot at rest is exact: no capture hold recognised
         let o = StanceRecallOptions {
             half_window_s: 2.0 * dt,
+            hold_s: None,
             ..StanceRecallOptions::default()
         };
         let sp = stance_speed(&tt, &p, &[], &o);
@@ -414,6 +458,49 @@ mod tests {
         total.add(&r);
         assert_eq!((total.stances, total.missed), (4, 2));
         assert_eq!(total.recall(), 0.5);
+    }
+
+    /// A position held bit for bit for 0.078 s (>= 0.05 s) is a capture hold: unknown speed,
+    /// no stance there, and a flag run over it is not false; a repeat of 2 samples (0.008 s)
+    /// is not a hold. Without hold detection the held span is a stance of speed 0.
+    #[test]
+    fn a_capture_hold_is_unknown_not_a_stance() {
+        let dt = 1.0 / 128.0;
+        let tt: Vec<f64> = (0..60).map(|i| i as f64 * dt).collect();
+        // moving at 1 m/s, except: x held at sample 20's for samples 20..=30 (10 steps) and
+        // repeated once at 45..=46
+        let mut p: Vec<Vector3<f64>> = tt.iter().map(|&s| Vector3::new(s, 0.0, 0.0)).collect();
+        for k in 21..=30 {
+            p[k] = p[20];
+        }
+        p[46] = p[45];
+        let held = capture_holds(&tt, &p, 0.05);
+        let held_at: Vec<usize> = (0..tt.len()).filter(|&k| held[k]).collect();
+        assert_eq!(held_at, (20..=30).collect::<Vec<_>>());
+        let o = StanceRecallOptions {
+            half_window_s: 0.0,
+            ..StanceRecallOptions::default()
+        };
+        let sp = stance_speed(&tt, &p, &[], &o);
+        assert!(sp[20..=30].iter().all(|s| s.is_nan()));
+        // the neighbours take the difference on their own side: 1 m/s
+        assert_eq!((sp[19], sp[31]), (1.0, 1.0));
+        assert_eq!(truth_stances(&tt, &sp, &o), vec![]);
+        let mut zv = vec![false; tt.len()];
+        zv[22..28].iter_mut().for_each(|z| *z = true);
+        let r = stance_recall(&tt, &sp, &zv, &o).unwrap();
+        assert_eq!((r.stances, r.false_stances), (0, 0));
+        // not recognised, the hold's inside (21..=29: speed 0; 20 and 30 see the motion
+        // beside them) is a stance of 8 steps (0.0625 s): one, found, with a 0.05 s minimum
+        let o2 = StanceRecallOptions {
+            hold_s: None,
+            min_stance_s: 0.05,
+            ..o
+        };
+        let sp2 = stance_speed(&tt, &p, &[], &o2);
+        assert_eq!(truth_stances(&tt, &sp2, &o2), vec![(21, 29)]);
+        let r2 = stance_recall(&tt, &sp2, &zv, &o2).unwrap();
+        assert_eq!((r2.stances, r2.missed, r2.false_stances), (1, 0, 0));
     }
 
     #[test]
