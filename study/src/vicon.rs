@@ -121,6 +121,72 @@ pub struct ViconTrial {
     pub stance: Option<StanceRecall>,
 }
 
+/// The means and stance-recall totals over the trials of one recording day (the trial
+/// names of pyshoe-vicon start with the day, `YYYY-MM-DD`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ViconDay {
+    /// The day, `YYYY-MM-DD`.
+    pub day: String,
+    /// Scored trials of that day.
+    pub trials: usize,
+    /// Mean pyshoe 2D ARMSE \[m\].
+    pub mean_armse_2d: f64,
+    /// Mean pyshoe 3D ARMSE \[m\].
+    pub mean_armse_3d: f64,
+    /// Mean 2D RMSE \[m\].
+    pub mean_rmse_2d: f64,
+    /// Mean of pyshoe's own 2D ARMSE \[m\], when every trial of the day has one.
+    pub pyshoe_mean_armse_2d: Option<f64>,
+    /// Stance recall summed over the day's trials (`missed_at_s` left empty).
+    pub stance: StanceRecall,
+    /// Trials of the day with at least one missed stance.
+    pub trials_with_missed: usize,
+}
+
+/// The recording day a trial's name starts with (`YYYY-MM-DD`), if it does.
+fn recording_day(name: &str) -> Option<&str> {
+    let d = name.get(..10)?;
+    let b = d.as_bytes();
+    let digits = |r: std::ops::Range<usize>| b[r].iter().all(u8::is_ascii_digit);
+    (digits(0..4) && b[4] == b'-' && digits(5..7) && b[7] == b'-' && digits(8..10)).then_some(d)
+}
+
+/// The per-day summaries of `trials`, by day in order (trials whose name starts with no
+/// day are in none).
+fn by_day(trials: &[ViconTrial]) -> Vec<ViconDay> {
+    let mut days: BTreeMap<&str, Vec<&ViconTrial>> = BTreeMap::new();
+    for t in trials {
+        if let Some(d) = recording_day(&t.name) {
+            days.entry(d).or_default().push(t);
+        }
+    }
+    days.into_iter()
+        .map(|(day, ts)| {
+            let n = ts.len() as f64;
+            let mean = |g: fn(&ViconTrial) -> f64| ts.iter().map(|t| g(t)).sum::<f64>() / n;
+            let mut stance = StanceRecall::default();
+            for s in ts.iter().filter_map(|t| t.stance.as_ref()) {
+                stance.add(s);
+            }
+            stance.missed_at_s.clear();
+            ViconDay {
+                day: day.to_string(),
+                trials: ts.len(),
+                mean_armse_2d: mean(|t| t.armse_2d),
+                mean_armse_3d: mean(|t| t.armse_3d),
+                mean_rmse_2d: mean(|t| t.rmse_2d),
+                pyshoe_mean_armse_2d: (ts.iter().map(|t| t.pyshoe_armse_2d))
+                    .sum::<Option<f64>>()
+                    .map(|s| s / n),
+                stance,
+                trials_with_missed: (ts.iter())
+                    .filter(|t| t.stance.as_ref().is_some_and(|s| s.missed > 0))
+                    .count(),
+            }
+        })
+        .collect()
+}
+
 /// The stance recall of a whole evaluation: the definition used and the counts summed over
 /// the scored trials.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -220,6 +286,9 @@ pub struct ViconEvalResult {
     /// Stance recall over the scored trials (version 3; absent in older files).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stance_recall: Option<StanceRecallTotal>,
+    /// Means and stance recall per recording day (version 3; empty in older files).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub by_day: Vec<ViconDay>,
 }
 
 /// A trial of the folder that could not be scored: shorter than the detector's window,
@@ -611,6 +680,7 @@ pub fn evaluate(c: &ViconEvalConfig, inputs: &dyn Inputs) -> Result<ViconEvalRes
         mean_rmse_3d: mean(|e| e.rmse_3d),
         mean_rmse_2d_umeyama: mean(|e| e.rmse_2d_umeyama),
         pyshoe_mean_armse_2d,
+        by_day: by_day(&trials),
         trials,
         failed,
         stance_recall,
@@ -620,8 +690,8 @@ pub fn evaluate(c: &ViconEvalConfig, inputs: &dyn Inputs) -> Result<ViconEvalRes
 impl ViconEvalResult {
     /// The per-trial table `footmark vicon-eval` prints: ARMSE 2D/3D, RMSE 2D and pyshoe's
     /// own 2D ARMSE \[m\] per trial, then its stance recall (truth stances, missed, split,
-    /// false stances), the means (the stance counts: totals), then the failed trials (no
-    /// trailing newline).
+    /// false stances), the means (the stance counts: totals), the same per recording day,
+    /// then the failed trials (no trailing newline).
     pub fn table_text(&self) -> String {
         let mut t = vec![format!(
             "{:<24} {:>9} {:>9} {:>9} {:>9} {:>8} {:>6} {:>6} {:>6}",
@@ -666,6 +736,19 @@ impl ViconEvalResult {
                 .unwrap_or_default(),
             counts(self.stance_recall.as_ref().map(|s| &s.total))
         ));
+        for d in &self.by_day {
+            t.push(format!(
+                "{:<24} {:>9.4} {:>9.4} {:>9.4} {:>9} {}",
+                format!("{} ({})", d.day, d.trials),
+                d.mean_armse_2d,
+                d.mean_armse_3d,
+                d.mean_rmse_2d,
+                (d.pyshoe_mean_armse_2d)
+                    .map(|v| format!("{v:.4}"))
+                    .unwrap_or_default(),
+                counts(Some(&d.stance))
+            ));
+        }
         for f in &self.failed {
             t.push(format!("{:<24} FAILED: {}", f.name, f.reason));
         }
@@ -707,8 +790,9 @@ impl GammaArg {
 impl Format for ViconEvalResult {
     const FORMAT: &'static str = "footmark-vicon-eval";
     /// 2: per trial the aligned tracks ([`ViconTrial::track`]); 3: the stance recall
-    /// ([`ViconTrial::stance`], [`ViconEvalResult::stance_recall`]); version 1 and 2 files
-    /// (without them) are read too.
+    /// ([`ViconTrial::stance`], [`ViconEvalResult::stance_recall`]) and the per-day
+    /// summaries ([`ViconEvalResult::by_day`]); version 1 and 2 files (without them) are
+    /// read too.
     const VERSION: u32 = 3;
 }
 

@@ -100,12 +100,12 @@ fn vicon_evaluation_equals_the_ins_library_per_trial_and_round_trips_as_a_result
     // a version-2 file (no stance recall) still reads, as the same result without it; a
     // version-1 file (no tracks either) too
     let mut old = serde_json::to_value(&r).unwrap();
-    old.as_object_mut()
-        .unwrap()
-        .remove("stance_recall")
-        .unwrap();
+    let o = old.as_object_mut().unwrap();
+    o.remove("stance_recall").unwrap();
+    o.remove("by_day").unwrap();
     let mut want = r.clone();
     want.stance_recall = None;
+    want.by_day.clear();
     for version in [2, 1] {
         old["version"] = version.into();
         for t in old["trials"].as_array_mut().unwrap() {
@@ -190,13 +190,42 @@ fn stance_recall_of_the_stored_flags_matches_an_independent_count() {
     let missed_at = &r.trials[1].stance.as_ref().unwrap().missed_at_s;
     assert_eq!(missed_at.len(), 8);
     assert!(missed_at.windows(2).all(|w| w[0] < w[1]), "{missed_at:?}");
+    // per day: 2017-11-22 (two trials) and 2017-11-27 (one)
+    let days: Vec<(&str, usize, usize, usize)> = (r.by_day.iter())
+        .map(|d| {
+            (
+                d.day.as_str(),
+                d.trials,
+                d.stance.missed,
+                d.trials_with_missed,
+            )
+        })
+        .collect();
+    assert_eq!(days, vec![("2017-11-22", 2, 8, 1), ("2017-11-27", 1, 4, 1)]);
+    let d0 = &r.by_day[0];
+    assert_eq!(
+        d0.mean_armse_2d,
+        (r.trials[0].armse_2d + r.trials[1].armse_2d) / 2.0
+    );
+    assert_eq!(r.by_day[1].mean_armse_3d, r.trials[2].armse_3d);
     let table = r.table_text();
+    let lines: Vec<&str> = table.lines().collect();
     assert!(
-        (table.lines().next().unwrap()).ends_with("stances missed  split  false"),
+        lines[0].ends_with("stances missed  split  false"),
+        "{table}"
+    );
+    assert!(lines[4].starts_with("mean "), "{table}");
+    assert!(
+        lines[4].ends_with("      73     12     19      1"),
+        "{table}"
+    );
+    assert!(lines[5].starts_with("2017-11-22 (2) "), "{table}");
+    assert!(
+        lines[5].ends_with("      53      8     18      0"),
         "{table}"
     );
     assert!(
-        (table.lines().nth(4).unwrap()).ends_with("      73     12     19      1"),
+        lines[6].ends_with("      20      4      1      1"),
         "{table}"
     );
 }
