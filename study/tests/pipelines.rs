@@ -64,7 +64,7 @@ fn vicon_evaluation_equals_the_ins_library_per_trial_and_round_trips_as_a_result
     let ekf = EkfConfig::footmark();
     let r = evaluate(&c, &QuietInputs::default()).unwrap();
     assert_eq!(r.format, "footmark-vicon-eval");
-    assert_eq!(r.version, 2);
+    assert_eq!(r.version, 3);
     let got: Vec<&str> = r.trials.iter().map(|t| t.name.as_str()).collect();
     assert_eq!(got, names, "trials sorted by file name");
     for t in &r.trials {
@@ -97,20 +97,137 @@ fn vicon_evaluation_equals_the_ins_library_per_trial_and_round_trips_as_a_result
         Some(ResultFile::ViconEval(back)) => assert_eq!(*back, r),
         other => panic!("read back as {other:?}"),
     }
-    // a version-1 file (no tracks) still reads, as the same result without them
-    let mut v1 = serde_json::to_value(&r).unwrap();
-    v1["version"] = 1.into();
-    for t in v1["trials"].as_array_mut().unwrap() {
-        t.as_object_mut().unwrap().remove("track").unwrap();
-    }
-    std::fs::write(&file, serde_json::to_vec_pretty(&v1).unwrap()).unwrap();
+    // a version-2 file (no stance recall) still reads, as the same result without it; a
+    // version-1 file (no tracks either) too
+    let mut old = serde_json::to_value(&r).unwrap();
+    let o = old.as_object_mut().unwrap();
+    o.remove("stance_recall").unwrap();
+    o.remove("by_day").unwrap();
     let mut want = r.clone();
-    want.version = 1;
-    want.trials.iter_mut().for_each(|t| t.track = None);
-    match read_result(&file).unwrap() {
-        Some(ResultFile::ViconEval(back)) => assert_eq!(*back, want),
-        other => panic!("read back as {other:?}"),
+    want.stance_recall = None;
+    want.by_day.clear();
+    for version in [2, 1] {
+        old["version"] = version.into();
+        for t in old["trials"].as_array_mut().unwrap() {
+            let t = t.as_object_mut().unwrap();
+            t.remove("stance");
+            if version == 1 {
+                t.remove("track").unwrap();
+            }
+        }
+        std::fs::write(&file, serde_json::to_vec_pretty(&old).unwrap()).unwrap();
+        want.version = version;
+        for t in &mut want.trials {
+            t.stance = None;
+            if version == 1 {
+                t.track = None;
+            }
+        }
+        match read_result(&file).unwrap() {
+            Some(ResultFile::ViconEval(back)) => assert_eq!(*back, want),
+            other => panic!("read back as {other:?}"),
+        }
     }
+}
+
+/// The stance recall of the stored oracle flags (zv_shoe_opt) on three shared trials,
+/// against counts made independently by `scripts/stance_recall.py` (scipy reads the .mat
+/// files, numpy finds the capture holds, differentiates the positions and counts with the
+/// definition of `footmark_ins::tune::recall`; it agrees with `vicon-eval --zv stored
+/// --json` on all 44 trials): 2017-11-22-11-22-03 has 23 truth stances, none missed, 12
+/// split, no false stance; 2017-11-22-11-28-39 30, 8 missed (the oracle's flags skip
+/// them), 6 split, none false; 2017-11-27-11-12-44 20, 4 missed, 1 split, 1 false.
+#[test]
+fn stance_recall_of_the_stored_flags_matches_an_independent_count() {
+    let tmp = tempfile::tempdir().unwrap();
+    let names = [
+        "2017-11-22-11-22-03",
+        "2017-11-22-11-28-39",
+        "2017-11-27-11-12-44",
+    ];
+    for n in names {
+        let f = format!("{n}.mat");
+        std::os::unix::fs::symlink(vicon_dir().join(&f), tmp.path().join(&f)).unwrap();
+    }
+    let c = ViconEvalConfig {
+        dir: tmp.path().to_path_buf(),
+        spec: footmark_ins::spec::InsSpec {
+            threshold: footmark_ins::spec::ThresholdSpec::StoredFlags("zv_shoe_opt".into()),
+            ..Default::default()
+        },
+        tuning: None,
+    };
+    let r = evaluate(&c, &QuietInputs::default()).unwrap();
+    let counts: Vec<(&str, [usize; 4])> = (r.trials.iter())
+        .map(|t| {
+            let s = t.stance.as_ref().unwrap();
+            (
+                t.name.as_str(),
+                [s.stances, s.missed, s.split, s.false_stances],
+            )
+        })
+        .collect();
+    assert_eq!(
+        counts,
+        vec![
+            (names[0], [23, 0, 12, 0]),
+            (names[1], [30, 8, 6, 0]),
+            (names[2], [20, 4, 1, 1]),
+        ]
+    );
+    let total = r.stance_recall.clone().unwrap();
+    assert_eq!(
+        (
+            total.total.stances,
+            total.total.missed,
+            total.total.split,
+            total.total.false_stances
+        ),
+        (73, 12, 19, 1)
+    );
+    assert_eq!(total.trials_with_missed, 2);
+    assert_eq!(total.options.hold_s, Some(0.05));
+    let missed_at = &r.trials[1].stance.as_ref().unwrap().missed_at_s;
+    assert_eq!(missed_at.len(), 8);
+    assert!(missed_at.windows(2).all(|w| w[0] < w[1]), "{missed_at:?}");
+    // per day: 2017-11-22 (two trials) and 2017-11-27 (one)
+    let days: Vec<(&str, usize, usize, usize)> = (r.by_day.iter())
+        .map(|d| {
+            (
+                d.day.as_str(),
+                d.trials,
+                d.stance.missed,
+                d.trials_with_missed,
+            )
+        })
+        .collect();
+    assert_eq!(days, vec![("2017-11-22", 2, 8, 1), ("2017-11-27", 1, 4, 1)]);
+    let d0 = &r.by_day[0];
+    assert_eq!(
+        d0.mean_armse_2d,
+        (r.trials[0].armse_2d + r.trials[1].armse_2d) / 2.0
+    );
+    assert_eq!(r.by_day[1].mean_armse_3d, r.trials[2].armse_3d);
+    let table = r.table_text();
+    let lines: Vec<&str> = table.lines().collect();
+    assert!(
+        lines[0].ends_with("stances missed  split  false"),
+        "{table}"
+    );
+    assert!(lines[4].starts_with("mean "), "{table}");
+    assert!(
+        lines[4].ends_with("      73     12     19      1"),
+        "{table}"
+    );
+    assert!(lines[5].starts_with("2017-11-22 (2) "), "{table}");
+    assert!(
+        lines[5].ends_with("      53      8     18      0"),
+        "{table}"
+    );
+    assert!(
+        lines[6].ends_with("      20      4      1      1"),
+        "{table}"
+    );
 }
 
 /// An error and its sources, `outer: inner: ...`, as the command line prints it.
