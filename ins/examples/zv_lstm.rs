@@ -17,6 +17,9 @@ use footmark_io::read_pyshoe_mat;
 use footmark_testdata::pyshoe_vicon_trials;
 use rayon::prelude::*;
 
+/// Day index, trial name, (2D, 3D) ARMSE per rule.
+type Row = (usize, String, Vec<(f64, f64)>);
+
 const DAYS: [&str; 3] = ["2017-11-22", "2017-11-27", "2018-02-09"];
 
 struct T {
@@ -111,7 +114,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "net&auto rts",
         "confident net else auto rts",
     ];
-    let rows: Vec<(usize, String, Vec<(f64, f64)>)> = trials
+    let rows: Vec<Row> = trials
         .par_iter()
         .map(|t| {
             let d = DAYS.iter().position(|d| t.name.starts_with(d)).unwrap();

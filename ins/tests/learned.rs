@@ -171,7 +171,7 @@ fn stream_equals_batch() {
         for (k, (a, w)) in t.log.accel().iter().zip(t.log.gyro()).enumerate() {
             s.push(*a, *w, &mut out);
             assert!(
-                out.len() + lag >= k + 1,
+                out.len() + lag > k,
                 "{inputs:?}: sample {k}: only {} flags",
                 out.len()
             );

@@ -114,7 +114,7 @@ impl LstmNet {
             let h_n = layer.hidden();
             let z = &mut st.z.as_mut_slice()[..4 * h_n];
             z.copy_from_slice(layer.b.as_slice());
-            let input: &[f32] = if l == 0 { x } else { &st.x.as_slice()[..] };
+            let input: &[f32] = if l == 0 { x } else { st.x.as_slice() };
             let n_in = layer.inputs();
             let w = layer.w.as_slice(); // column-major: column j = weights of input j
             for (j, &xj) in input[..n_in].iter().enumerate() {
@@ -225,7 +225,7 @@ impl LstmNet {
             // BCE from the logit, stable: log(1 + e^z) - t z
             let l = z.max(0.0) - z * t + (-z.abs()).exp().ln_1p();
             loss += (w * l) as f64;
-            dy[k] = ((sigmoid(z) - t) * w / norm as f32) as f32;
+            dy[k] = (sigmoid(z) - t) * w / norm as f32;
         }
         let loss = loss / norm;
         let Some(g) = grads else {
