@@ -136,7 +136,7 @@ fn bad_files_and_rates_are_refused_by_name() {
     let m = ZvModel::embedded();
     assert!(matches!(
         m.check_rate(100.0),
-        Err(ZvModelError::Rate { model_hz, log_hz }) if model_hz == 200.0 && log_hz == 100.0
+        Err(ZvModelError::Rate { model_hz, log_hz }) if (model_hz - 200.0).abs() < 0.5 && log_hz == 100.0
     ));
     assert!(m.check_rate(205.0).is_ok());
 }
@@ -181,12 +181,13 @@ fn stream_equals_batch() {
     }
 }
 
-/// The shipped model reads, was trained at 200 Hz on the pyshoe-vicon trials, and
+/// The shipped model reads, was trained at about 200 Hz on the pyshoe-vicon trials, and
 /// records its command, data split and held-out scores.
 #[test]
 fn the_shipped_model_reads_and_records_its_training() {
     let m = ZvModel::embedded();
-    assert_eq!(m.rate_hz, 200.0);
+    // the trials' median rate from their time stamps
+    assert!((m.rate_hz - 200.0).abs() < 0.5, "{}", m.rate_hz);
     assert_eq!(m.inputs, InputSet::Relative);
     let t = &m.training;
     assert!(t["command"].as_str().unwrap().contains("train-zv"), "{t}");
