@@ -143,8 +143,8 @@ pub struct Args {
     #[arg(long, value_name = "MODEL", requires_all = ["gamma_walk", "gamma_run"], conflicts_with = "gamma")]
     pub adaptive: Option<PathBuf>,
     /// The learned zero-velocity detector (an LSTM, `footmark train-zv`) instead of a
-    /// detector and threshold: MODEL, or the model shipped with footmark when none is given
-    #[arg(long, value_name = "MODEL", num_args = 0..=1, default_missing_value = "",
+    /// detector and threshold: MODEL, or the model shipped with footmark (data/zv-lstm.json) when none is given or `shipped`
+    #[arg(long, value_name = "MODEL", num_args = 0..=1, default_missing_value = "shipped",
           conflicts_with_all = ["zv", "gamma", "adaptive"])]
     pub learned: Option<PathBuf>,
     #[command(flatten)]
@@ -229,10 +229,11 @@ pub fn spec_from_args(a: &Args) -> anyhow::Result<InsSpec> {
     })
 }
 
-/// `--learned [MODEL]`: the model file, or the shipped model for an empty value.
+/// `--learned [MODEL]`: the model file, or the shipped model for `shipped` (the value
+/// of a bare `--learned`).
 pub fn learned_spec(m: &Path) -> LearnedSpec {
     LearnedSpec {
-        model: (!m.as_os_str().is_empty()).then(|| m.to_path_buf()),
+        model: (m.as_os_str() != "shipped").then(|| m.to_path_buf()),
         probability: None,
     }
 }

@@ -38,9 +38,9 @@ pub struct Args {
     #[arg(long, value_name = "MODEL|loo", conflicts_with = "zv", value_parser = parse_adaptive)]
     pub adaptive: Option<AdaptiveArg>,
     /// The learned zero-velocity detector (`footmark train-zv`): MODEL, or the shipped
-    /// model when none is given (trained on these trials: in-sample here; `train-zv`
+    /// model when none is given or `shipped` (trained on these trials: in-sample here; `train-zv`
     /// reports the days held out)
-    #[arg(long, value_name = "MODEL", num_args = 0..=1, default_missing_value = "",
+    #[arg(long, value_name = "MODEL", num_args = 0..=1, default_missing_value = "shipped",
           conflicts_with_all = ["zv", "gamma", "adaptive"])]
     pub learned: Option<PathBuf>,
     /// With --adaptive loo: each class's gamma from its labelled trials, fscore (mean of
