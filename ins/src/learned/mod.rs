@@ -7,7 +7,7 @@
 //! - [`features`]: the inputs per sample and their normaliser;
 //! - [`net`]: the recurrent net (inference step, training pass);
 //! - [`model`]: [`ZvModel`], the trained detector and its versioned file;
-//! - [`train`]: training (seeded, deterministic).
+//! - [`mod@train`]: training (seeded, deterministic).
 
 pub mod features;
 pub mod model;
