@@ -1108,7 +1108,7 @@ mod tests {
             &format!(
                 "{good}\n[[variants]]\nname = \"x\"\ngamma = \"fast\"\n"
             ),
-            "line 52, column 9: variants[0].gamma: expected a positive number, \"auto\", \"walk\", \"run\", \"adapt\", \"oracle\", \"stored\", or a table {auto | adaptive | flags | stored_flags = ...}, found \"fast\"",
+            "line 52, column 9: variants[0].gamma: expected a positive number, \"auto\", \"learned\", \"walk\", \"run\", \"adapt\", \"oracle\", \"stored\", or a table {auto | learned | adaptive | flags | stored_flags = ...}, found \"fast\"",
         );
     }
 
@@ -1164,7 +1164,7 @@ mod tests {
         assert_eq!(c.alignments, [FrameAlignment::Umeyama2d]);
         assert_eq!(c.variants[0].gamma(), Some(&ThresholdSpec::Fixed(2.0e5)));
         let e = err(&format!("{good}\n[[variants]]\nname = \"g\"\ngamma = -3\n"));
-        assert!(e.contains("variants[0].gamma: expected a positive number, \"auto\", \"walk\", \"run\", \"adapt\", \"oracle\", \"stored\", or a table {auto | adaptive | flags | stored_flags = ...}, found -3"), "{e}");
+        assert!(e.contains("variants[0].gamma: expected a positive number, \"auto\", \"learned\", \"walk\", \"run\", \"adapt\", \"oracle\", \"stored\", or a table {auto | learned | adaptive | flags | stored_flags = ...}, found -3"), "{e}");
     }
 
     #[test]

@@ -561,6 +561,12 @@ fn run_ins(
         msg,
     };
     let sub = &c.subjects[&t.subject];
+    if let ThresholdSpec::Learned(l) = &spec.threshold {
+        // the learned detector: flags from its model, no statistic or threshold
+        let zv =
+            (l.model().and_then(|m| m.detect(&p.loaded.log))).map_err(|e| err(e.to_string()))?;
+        return ins_run_of(t, p, spec, zv).map_err(err);
+    }
     let stat = statistic_of(&p.statistics, &spec.detector)
         .ok_or_else(|| err("detector statistic missing".into()))?;
     let gamma = match &spec.threshold {
@@ -607,10 +613,15 @@ fn run_ins(
         }
     };
     let zv = decide(stat, &gamma).map_err(|e| err(e.to_string()))?;
+    ins_run_of(t, p, spec, zv).map_err(err)
+}
+
+/// The run of `spec`'s filter and smoother over the flags `zv` of one prepared trial.
+fn ins_run_of(t: &TrialSpec, p: &Prepared, spec: &InsSpec, zv: Vec<bool>) -> Result<Run, String> {
     let share = zv.iter().filter(|&&z| z).count() as f64 / zv.len().max(1) as f64;
     let traj = spec
         .trajectory(&p.loaded.log, &zv)
-        .map_err(|e| err(e.to_string()))?;
+        .map_err(|e| e.to_string())?;
     let stances =
         (t.ground_truth == GroundTruth::Footprints).then(|| stances(p.loaded.log.t(), &zv));
     Ok(Run {

@@ -130,3 +130,56 @@ fn a_bad_model_is_named() {
     );
     assert!(!d.path().join("t.csv").exists());
 }
+
+/// The trajectory CSV's positions, as bits.
+fn csv_positions(path: &std::path::Path) -> Vec<[u64; 3]> {
+    let text = std::fs::read_to_string(path).unwrap();
+    (text.lines().skip(1))
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+            [v[1], v[2], v[3]].map(f64::to_bits)
+        })
+        .collect()
+}
+
+/// A campaign variant `gamma = "learned"` runs the same INS as `footmark ins --learned
+/// --causal` (the same specification, bit for bit).
+#[test]
+fn a_campaign_variant_runs_the_learned_detector() {
+    let d = tempfile::tempdir().unwrap();
+    let fp = d.path().join("fp.csv");
+    run_ok(
+        footmark()
+            .arg("footprints")
+            .arg(mat(DAY1))
+            .arg("--out")
+            .arg(&fp),
+    );
+    let manifest = d.path().join("campaign.toml");
+    std::fs::write(
+        &manifest,
+        format!(
+            "format = \"footmark-campaign\"\nversion = 1\nname = \"learned\"\n[defaults]\nground_truth = \"footprints\"\n\
+             [[subjects]]\nid = \"s\"\ngamma_walk = 3e6\ngamma_run = 1e7\n\
+             [[trials]]\nid = \"{DAY1}\"\nsubject = \"s\"\nmotion = \"walking\"\nimu = \"{}\"\nfootprints = \"fp.csv\"\n\
+             [[variants]]\nname = \"learned\"\ngamma = \"learned\"\n",
+            mat(DAY1).display()
+        ),
+    )
+    .unwrap();
+    let c = footmark_benchmark::campaign::Campaign::load(&manifest).unwrap();
+    let traj = footmark_benchmark::run::variant_trajectory(&c, DAY1, "learned", false).unwrap();
+    let out = d.path().join("l.csv");
+    run_ok(
+        footmark()
+            .arg("ins")
+            .arg(mat(DAY1))
+            .args(["--learned", "--causal", "--out"])
+            .arg(&out),
+    );
+    let expected: Vec<[u64; 3]> = (traj.states.iter())
+        .map(|s| [s.p.x, s.p.y, s.p.z].map(f64::to_bits))
+        .collect();
+    assert!(expected.len() > 6000);
+    assert_eq!(csv_positions(&out), expected);
+}
