@@ -14,7 +14,7 @@ use footmark_ins::ImuLog;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// What to train on and how.
 #[derive(Debug, Clone)]
@@ -113,14 +113,6 @@ struct Trial {
     target: Vec<bool>,
 }
 
-/// The recording day of a trial: its `YYYY-MM-DD` name prefix.
-pub fn day_of(name: &str) -> Option<&str> {
-    let d = name.get(..10)?;
-    let b = d.as_bytes();
-    let digits = |r: std::ops::Range<usize>| b[r].iter().all(u8::is_ascii_digit);
-    (digits(0..4) && b[4] == b'-' && digits(5..7) && b[7] == b'-' && digits(8..10)).then_some(d)
-}
-
 fn held_out_trial(t: &Trial, m: &ZvModel, ekf: &EkfConfig) -> Result<HeldOutTrial> {
     let zv = m.detect(&t.log)?;
     let both = zv.iter().zip(&t.target);
@@ -199,7 +191,7 @@ pub fn train_zv(
                 c.target
             ))
         })?;
-        let day = match day_of(&name) {
+        let day = match crate::vicon::recording_day(&name) {
             Some(d) => d.to_string(),
             None if !c.hold_out_days => String::new(),
             None => {
@@ -310,9 +302,4 @@ pub fn train_zv(
         );
     }
     Ok((model, result))
-}
-
-/// Where `train-zv` writes its model by default.
-pub fn default_model_path() -> &'static Path {
-    Path::new("zv-model.json")
 }

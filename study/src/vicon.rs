@@ -144,7 +144,7 @@ pub struct ViconDay {
 }
 
 /// The recording day a trial's name starts with (`YYYY-MM-DD`), if it does.
-fn recording_day(name: &str) -> Option<&str> {
+pub fn recording_day(name: &str) -> Option<&str> {
     let d = name.get(..10)?;
     let b = d.as_bytes();
     let digits = |r: std::ops::Range<usize>| b[r].iter().all(u8::is_ascii_digit);
