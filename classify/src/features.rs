@@ -7,6 +7,9 @@
 //!   unit length (dimensionless), 6K values, no further normalisation.
 //! - [`FeatureKind::Stats`]: rotation-invariant statistics and spectral band energies of
 //!   |a| \[m/s^2\] and |w| \[rad/s\] (independent of how the sensor is mounted), z-scored.
+//! - [`FeatureKind::Gait`]: three walk/run cues of the gait, rotation-invariant and z-scored
+//!   (see [`GAIT_FEATURES`]): the impact (largest |a|), the swing time (how long the foot
+//!   turns between two stances) and how fast |w| changes.
 
 use super::matrix::FeatureMatrix;
 use nalgebra::Vector3;
@@ -22,7 +25,29 @@ pub enum FeatureKind {
     UnitVectors,
     /// Rotation-invariant statistics and band energies of |a| and |omega|.
     Stats,
+    /// Three gait cues: log peak |a|, median swing time, log mean rate of change of |omega|.
+    Gait,
 }
+
+/// Names of [`FeatureKind::Gait`]'s features, in order:
+/// - `ln_peak_accel`: `ln max |a|` over the window (|a| in m/s^2; running lands harder);
+/// - `swing_s`: the median duration \[s\] of the window's complete swings (see
+///   [`gait_swings`]); without a complete swing, the longest moving stretch (0 when the
+///   foot never moves): running swings are shorter;
+/// - `ln_gyro_change`: `ln` of the mean `|d|omega|/dt|` (rad/s^2) over the window.
+///
+/// Logarithms of values below 1e-6 take `ln 1e-6`.
+pub const GAIT_FEATURES: [&str; 3] = ["ln_peak_accel", "swing_s", "ln_gyro_change"];
+
+/// |omega| \[rad/s\] below which the (smoothed) foot counts as in stance for
+/// [`gait_swings`].
+pub const GAIT_STILL_RAD_S: f64 = 1.0;
+
+/// Width \[s\] of the centred moving average of |omega| in [`gait_swings`].
+pub const GAIT_SMOOTHING_S: f64 = 0.05;
+
+/// Stances shorter than this \[s\] are taken as part of the swing in [`gait_swings`].
+pub const GAIT_MIN_STANCE_S: f64 = 0.05;
 
 /// Frequency bands \[Hz\] whose share of the spectral energy [`FeatureKind::Stats`] reports.
 pub const STATS_BANDS_HZ: [(f64, f64); 6] = [
@@ -44,6 +69,7 @@ impl FeatureKind {
             Self::Paper => "paper",
             Self::UnitVectors => "unit_vectors",
             Self::Stats => "stats",
+            Self::Gait => "gait",
         }
     }
 
@@ -53,6 +79,7 @@ impl FeatureKind {
             "paper" => Some(Self::Paper),
             "unit_vectors" | "unit-vectors" => Some(Self::UnitVectors),
             "stats" => Some(Self::Stats),
+            "gait" => Some(Self::Gait),
             _ => None,
         }
     }
@@ -62,6 +89,7 @@ impl FeatureKind {
         match self {
             Self::Paper | Self::UnitVectors => 6 * k,
             Self::Stats => 2 * STATS_PER_SERIES + 2,
+            Self::Gait => GAIT_FEATURES.len(),
         }
     }
 
@@ -70,7 +98,7 @@ impl FeatureKind {
     fn norm_period(self, k: usize) -> usize {
         match self {
             Self::Paper | Self::UnitVectors => 6,
-            Self::Stats => self.dim(k),
+            Self::Stats | Self::Gait => self.dim(k),
         }
     }
 
@@ -134,6 +162,7 @@ impl FeatureKind {
                 out.push(ang);
                 out.push(still);
             }
+            Self::Gait => gait_features(accel, gyro, rate_hz, out),
         }
     }
 
@@ -153,6 +182,95 @@ impl FeatureKind {
             self.extract_into(&accel[s..e], &gyro[s..e], rate_hz, &mut data);
         }
         FeatureMatrix::from_data(dim, data).unwrap_or_else(|| FeatureMatrix::new(dim))
+    }
+}
+
+/// `ln max(x, 1e-6)`.
+fn ln_floor(x: f64) -> f64 {
+    x.max(1e-6).ln()
+}
+
+/// Appends [`GAIT_FEATURES`] of one window.
+fn gait_features(accel: &[Vector3<f64>], gyro: &[Vector3<f64>], rate_hz: f64, out: &mut Vec<f64>) {
+    let peak = accel.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    let wm: Vec<f64> = gyro.iter().map(|v| v.norm()).collect();
+    let swings = gait_swings(&wm, rate_hz);
+    let swing_s = if swings.complete_s.is_empty() {
+        swings.longest_moving_s
+    } else {
+        median(&swings.complete_s)
+    };
+    let change = if wm.len() > 1 {
+        wm.windows(2).map(|w| (w[1] - w[0]).abs()).sum::<f64>() / (wm.len() - 1) as f64 * rate_hz
+    } else {
+        0.0
+    };
+    out.extend_from_slice(&[ln_floor(peak), swing_s, ln_floor(change)]);
+}
+
+/// Median of a non-empty slice (mean of the middle two for an even count).
+fn median(v: &[f64]) -> f64 {
+    let mut s = v.to_vec();
+    s.sort_by(f64::total_cmp);
+    let n = s.len();
+    if n % 2 == 1 {
+        s[n / 2]
+    } else {
+        0.5 * (s[n / 2 - 1] + s[n / 2])
+    }
+}
+
+/// The swings of a window, from its |omega| series.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GaitSwings {
+    /// Durations \[s\] of the swings that start and end inside the window.
+    pub complete_s: Vec<f64>,
+    /// Duration \[s\] of the longest moving stretch, complete or cut by the window's ends
+    /// (0 when the foot never moves).
+    pub longest_moving_s: f64,
+}
+
+/// Swings in `wm` (|omega| \[rad/s\] at `rate_hz`): |omega| is smoothed by a centred
+/// moving average `2 round(GAIT_SMOOTHING_S rate / 2) + 1` samples wide (shortened at the
+/// ends); a sample is in stance while the average is below [`GAIT_STILL_RAD_S`]; stances of
+/// fewer than `round(GAIT_MIN_STANCE_S rate)` samples join the swing around them. A
+/// swing is a maximal moving stretch; it is complete when it neither starts at the
+/// window's first sample nor ends at its last. Durations are sample counts / rate.
+pub fn gait_swings(wm: &[f64], rate_hz: f64) -> GaitSwings {
+    let n = wm.len();
+    let h = (GAIT_SMOOTHING_S * rate_hz / 2.0).round() as usize;
+    let min_stance = (GAIT_MIN_STANCE_S * rate_hz).round() as usize;
+    let mut prefix = Vec::with_capacity(n + 1);
+    prefix.push(0.0);
+    for v in wm {
+        prefix.push(prefix.last().copied().unwrap_or(0.0) + v);
+    }
+    let still: Vec<bool> = (0..n)
+        .map(|i| {
+            let (lo, hi) = (i.saturating_sub(h), (i + h + 1).min(n));
+            (prefix[hi] - prefix[lo]) / ((hi - lo) as f64) < GAIT_STILL_RAD_S
+        })
+        .collect();
+    // Maximal runs (still, begin, end), short stances turned into motion, neighbours merged.
+    let mut runs: Vec<(bool, usize, usize)> = Vec::new();
+    let mut begin = 0;
+    for i in 1..=n {
+        if i == n || still[i] != still[begin] {
+            let s = still[begin] && i - begin >= min_stance;
+            match runs.last_mut() {
+                Some(last) if last.0 == s => last.2 = i,
+                _ => runs.push((s, begin, i)),
+            }
+            begin = i;
+        }
+    }
+    let dur = |r: &(bool, usize, usize)| (r.2 - r.1) as f64 / rate_hz;
+    GaitSwings {
+        complete_s: (runs.iter())
+            .filter(|r| !r.0 && r.1 > 0 && r.2 < n)
+            .map(dur)
+            .collect(),
+        longest_moving_s: runs.iter().filter(|r| !r.0).map(dur).fold(0.0, f64::max),
     }
 }
 
@@ -305,5 +423,101 @@ impl Normaliser {
         for r in 0..x.rows() {
             self.apply_row(x.row_mut(r));
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// |omega| of `(value, samples)` pieces.
+    fn series(pieces: &[(f64, usize)]) -> Vec<f64> {
+        pieces
+            .iter()
+            .flat_map(|&(v, n)| std::iter::repeat_n(v, n))
+            .collect()
+    }
+
+    #[test]
+    fn swings_by_hand() {
+        // 200 Hz: an 11-sample moving average (5 either side), stances of >= 10 samples.
+        // Stance 40, swing 60 (samples 40..100), stance 40, swing 60, stance 40. Near a
+        // step from 0 to 5 rad/s the average is 5 m / 11 with m swing samples in the
+        // window: below 1 for m <= 2, so each swing reads from 3 samples before its first
+        // sample to 3 after its last: 37..=102, 66 samples = 0.33 s.
+        let w = series(&[(0.0, 40), (5.0, 60), (0.0, 40), (5.0, 60), (0.0, 40)]);
+        let s = gait_swings(&w, 200.0);
+        assert_eq!(s.complete_s.len(), 2);
+        for d in &s.complete_s {
+            assert!((d - 0.33).abs() < 1e-12, "{d}");
+        }
+        assert!((s.longest_moving_s - 0.33).abs() < 1e-12);
+        // A 14-sample pause inside a swing reads still for only 8 samples (m <= 2 from 3
+        // into the pause to 3 before its end): shorter than 10, so it joins the swing.
+        let w = series(&[(0.0, 40), (5.0, 30), (0.0, 14), (5.0, 30), (0.0, 40)]);
+        let s = gait_swings(&w, 200.0);
+        assert_eq!(s.complete_s.len(), 1);
+        // 37 ..= 116: the 60 moving samples and the pause, plus 3 before and 3 after.
+        assert!((s.complete_s[0] - 0.4).abs() < 1e-12, "{:?}", s.complete_s);
+        // A window that starts in a swing: that swing is not complete.
+        let w = series(&[(5.0, 50), (0.0, 40), (5.0, 30), (0.0, 40)]);
+        let s = gait_swings(&w, 200.0);
+        assert_eq!(s.complete_s.len(), 1);
+        // 87 ..= 122: 30 samples and 3 either side.
+        assert!((s.complete_s[0] - 0.18).abs() < 1e-12, "{:?}", s.complete_s);
+        // 0 ..= 52 (the first 50 samples and 3 after): 53 samples.
+        assert!((s.longest_moving_s - 0.265).abs() < 1e-12);
+        // Standing: no swing at all.
+        let s = gait_swings(&vec![0.01; 400], 200.0);
+        assert!(s.complete_s.is_empty());
+        assert_eq!(s.longest_moving_s, 0.0);
+    }
+
+    #[test]
+    fn gait_features_by_hand() {
+        // |a| = 9.81 except one sample of norm 20; |omega| alternates 0, 1 rad/s (a swing
+        // never completes: the smoothed |omega| stays near 0.5 < 1, so the whole window
+        // is stance and the swing time is 0).
+        let n = 400;
+        let rate = 200.0;
+        let mut accel = vec![Vector3::new(0.0, 0.0, 9.81); n];
+        accel[123] = Vector3::new(12.0, 0.0, 16.0);
+        let gyro: Vec<Vector3<f64>> = (0..n)
+            .map(|i| Vector3::new(0.0, (i % 2) as f64, 0.0))
+            .collect();
+        let mut out = Vec::new();
+        FeatureKind::Gait.extract_into(&accel, &gyro, rate, &mut out);
+        assert_eq!(out.len(), FeatureKind::Gait.dim(n));
+        assert!((out[0] - 20f64.ln()).abs() < 1e-12, "{}", out[0]);
+        assert_eq!(out[1], 0.0);
+        // mean |d|omega|/dt| = 1 rad/s per sample x 200 Hz.
+        assert!((out[2] - 200f64.ln()).abs() < 1e-12, "{}", out[2]);
+        // Still sensor: the logarithms floor at ln 1e-6.
+        let mut out = Vec::new();
+        FeatureKind::Gait.extract_into(
+            &vec![Vector3::zeros(); 10],
+            &vec![Vector3::zeros(); 10],
+            rate,
+            &mut out,
+        );
+        assert_eq!(out, vec![1e-6f64.ln(), 0.0, 1e-6f64.ln()]);
+        // Rotation-invariant: the same window in another sensor frame.
+        let r = nalgebra::Rotation3::from_euler_angles(0.3, -1.1, 2.0);
+        let ra: Vec<_> = accel.iter().map(|v| r * v).collect();
+        let rg: Vec<_> = gyro.iter().map(|v| r * v).collect();
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        FeatureKind::Gait.extract_into(&accel, &gyro, rate, &mut a);
+        FeatureKind::Gait.extract_into(&ra, &rg, rate, &mut b);
+        for (x, y) in a.iter().zip(&b) {
+            assert!((x - y).abs() < 1e-9);
+        }
+        assert_eq!(FeatureKind::from_name("gait"), Some(FeatureKind::Gait));
+        assert_eq!(FeatureKind::Gait.name(), "gait");
+    }
+
+    #[test]
+    fn median_of_even_and_odd_counts() {
+        assert_eq!(median(&[3.0, 1.0, 2.0]), 2.0);
+        assert_eq!(median(&[4.0, 1.0, 3.0, 2.0]), 2.5);
     }
 }

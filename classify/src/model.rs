@@ -33,14 +33,14 @@ pub enum ModelError {
     },
     /// A model of another version.
     #[error(
-        "{path}: model version {found} is not supported (this build reads version {expected})"
+        "{path}: model version {found} is not supported (this build reads versions 1 to {expected})"
     )]
     Version {
         /// The model file, as given.
         path: PathBuf,
         /// The `version` the file declares.
         found: u64,
-        /// The version this build reads (`1`).
+        /// The newest version this build reads ([`Model`]'s `VERSION`, 2).
         expected: u32,
     },
     /// The model's features do not fit its SVM, or the data do not fit the model.
@@ -104,11 +104,15 @@ impl FeatureSpec {
 }
 
 /// A trained motion classifier. Serialised as JSON with `format` and `version` fields.
+///
+/// Versions: 1, the paper, unit-vector and statistics features; 2 (this build writes it)
+/// adds the `gait` features and the `stand` class ([`crate::STAND_CLASS`], a class the
+/// adaptive threshold treats as walking). Both read; a version-1 file never holds either.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Model {
     /// Always `footmark-classifier`.
     pub format: String,
-    /// Model-file version (`1`).
+    /// Model-file version (`2`; files of version `1` are read as well).
     pub version: u32,
     /// Class names; label `i` is `classes[i]`.
     pub classes: Vec<String>,
@@ -232,6 +236,16 @@ impl Model {
         })
     }
 
+    /// Whether class `class` is the standing class ([`crate::STAND_CLASS`]) of a model of
+    /// version 2 or later (in a version-1 file a class of that name is an ordinary one).
+    pub fn is_stand_class(&self, class: usize) -> bool {
+        self.version >= 2
+            && self
+                .classes
+                .get(class)
+                .is_some_and(|c| c == crate::STAND_CLASS)
+    }
+
     /// Label of a class name.
     pub fn class_index(&self, name: &str) -> Option<usize> {
         self.classes.iter().position(|c| c == name)
@@ -278,7 +292,9 @@ impl Model {
             .get("version")
             .and_then(|x| x.as_u64())
             .ok_or_else(|| parse("no integer 'version' field".to_string()))?;
-        if version != u64::from(<crate::model::Model as footmark_core::format::Format>::VERSION) {
+        if !(1..=u64::from(<crate::model::Model as footmark_core::format::Format>::VERSION))
+            .contains(&version)
+        {
             return Err(ModelError::Version {
                 path: path.to_path_buf(),
                 found: version,
@@ -286,6 +302,13 @@ impl Model {
             });
         }
         let m: Model = serde_json::from_value(v).map_err(|e| parse(e.to_string()))?;
+        if m.version < 2 && m.features.kind == FeatureKind::Gait {
+            return Err(ModelError::Invalid {
+                path: path.to_path_buf(),
+                field: "features.kind".into(),
+                msg: "gait features need model version 2 (the file says 1)".into(),
+            });
+        }
         m.check().map_err(|e| match e {
             ModelError::FeatureMismatch(s) => {
                 ModelError::FeatureMismatch(format!("{}: {s}", path.display()))
@@ -502,5 +525,5 @@ pub fn predict(model: &Model, raw: &FeatureMatrix) -> Result<Vec<usize>, ModelEr
 /// The format tag of [`Model`] files (`format`, `version`).
 impl footmark_core::format::Format for Model {
     const FORMAT: &'static str = "footmark-classifier";
-    const VERSION: u32 = 1;
+    const VERSION: u32 = 2;
 }

@@ -3,6 +3,9 @@
 
 use serde::{Deserialize, Serialize};
 
+/// Time \[s\] between the starts of sliding classifier windows ([`WindowConfig::default_hop`]).
+pub const DEFAULT_HOP_S: f64 = 0.2;
+
 /// Length of one classifier window. The paper uses K = 125 samples = 1 s at 125 Hz; K is
 /// derived from the rate so that a window always spans `window_s` seconds.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -57,6 +60,13 @@ impl WindowConfig {
     /// Window length \[s\].
     pub fn duration_s(&self) -> f64 {
         self.k as f64 / self.rate_hz
+    }
+
+    /// Samples between the starts of sliding windows: [`DEFAULT_HOP_S`] at the window's
+    /// rate (K / 5 for the paper's 1 s windows, the same 0.2 s for longer ones, so that
+    /// the mean filter's look-ahead of `w_s` windows stays `w_s` x 0.2 s), at least 1.
+    pub fn default_hop(&self) -> usize {
+        ((DEFAULT_HOP_S * self.rate_hz).round() as usize).max(1)
     }
 }
 

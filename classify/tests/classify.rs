@@ -4,8 +4,9 @@
 //! labelled trials.
 
 use footmark_classify::{
-    fold_assignment, sliding_starts, spaced_starts, ConfusionMatrix, FeatureKind, FeatureMatrix,
-    FeatureSpec, Model, ModelError, Normaliser, PaperProtocol, Svm, SvmParams, WindowConfig,
+    fold_assignment, leave_one_trial_out, sliding_starts, spaced_starts, ConfusionMatrix,
+    FeatureKind, FeatureMatrix, FeatureSpec, Model, ModelError, Normaliser, PaperProtocol,
+    StandRule, Svm, SvmParams, TrialWindows, WindowConfig, STAND_CLASS,
 };
 use footmark_core::ImuLog;
 use footmark_ins::adaptive::{
@@ -365,7 +366,7 @@ fn model_file_round_trip_and_clear_errors() {
     assert_eq!(
         e.to_string(),
         format!(
-            "{}: model version 7 is not supported (this build reads version 1)",
+            "{}: model version 7 is not supported (this build reads versions 1 to 2)",
             bad.display()
         )
     );
@@ -396,6 +397,144 @@ fn model_file_round_trip_and_clear_errors() {
             "{}: not a footmark classifier model: format is 'other', expected 'footmark-classifier'",
             bad.display()
         )
+    );
+}
+
+/// `log` with truth positions: still for `still` samples at each end, moving at `v` m/s
+/// along x in between.
+fn with_walk_truth(log: ImuLog, still: usize, v: f64) -> ImuLog {
+    let n = log.len();
+    let t = log.t().to_vec();
+    let mut x = 0.0;
+    let p: Vec<Vector3<f64>> = (0..n)
+        .map(|i| {
+            if i > 0 && i >= still && i < n - still {
+                x += v * (t[i] - t[i - 1]);
+            }
+            Vector3::new(x, 0.0, 0.0)
+        })
+        .collect();
+    log.with_truth(Some(p)).unwrap()
+}
+
+#[test]
+fn standing_windows_are_labelled_from_the_truth() {
+    let log = with_walk_truth(synthetic_log(100.0, &[(1000, 1.0)], 3), 300, 1.0);
+    let rule = StandRule::default();
+    assert_eq!(rule.max_mean_speed_mps, 0.2);
+    // Windows of 100 samples (1 s): wholly in the first 300 samples are standing; one
+    // with 30 moving samples has a mean speed of 0.3 m/s (moving); 10 samples, 0.1 m/s.
+    assert_eq!(rule.is_standing(&log, 0, 100), Some(true));
+    assert_eq!(rule.is_standing(&log, 210, 100), Some(true));
+    assert_eq!(rule.is_standing(&log, 230, 100), Some(false));
+    assert_eq!(rule.is_standing(&log, 500, 100), Some(false));
+    assert_eq!(rule.is_standing(&log, 900, 100), Some(true));
+    assert_eq!(rule.labels(&log, &[0, 500, 900], 100, 1, 2), vec![2, 1, 2]);
+    // No truth: no standing label.
+    let bare = log.clone().with_truth(None).unwrap();
+    assert_eq!(rule.is_standing(&bare, 0, 100), None);
+    assert_eq!(rule.labels(&bare, &[0, 500], 100, 1, 2), vec![1, 1]);
+}
+
+#[test]
+fn leave_one_trial_out_never_trains_on_the_scored_trial() {
+    // Two walks and two runs, each with a twin of its class: every trial held out is
+    // classified right. A fifth trial labelled "walk" that moves like the runs is called
+    // run when held out: its own label never reaches its model.
+    let rate = 100.0;
+    let spec = FeatureSpec {
+        kind: FeatureKind::Paper,
+        window: WindowConfig::paper(rate).unwrap(),
+    };
+    let trial = |f: f64, seed: u64, class: usize, name: &str| {
+        let log = synthetic_log(rate, &[(1500, f)], seed);
+        let starts = sliding_starts(log.len(), spec.window.k, 50);
+        TrialWindows {
+            name: name.into(),
+            x: spec.extract(&log, &starts),
+            y: vec![class; starts.len()],
+        }
+    };
+    let sets = vec![
+        trial(1.0, 1, 0, "w1"),
+        trial(1.0, 2, 0, "w2"),
+        trial(2.8, 3, 1, "r1"),
+        trial(2.8, 4, 1, "r2"),
+        trial(2.8, 5, 0, "odd walk"),
+    ];
+    let classes = vec!["walk".to_string(), "run".to_string()];
+    let p = SvmParams {
+        gamma: 1.0 / spec.dim() as f64,
+        ..SvmParams::default()
+    };
+    let four = leave_one_trial_out(&classes, spec, &sets[..4], &p).unwrap();
+    for t in &four.trials {
+        assert!(
+            t.confusion.accuracy() > 0.9,
+            "{}: {:?}",
+            t.name,
+            t.confusion
+        );
+    }
+    let r = leave_one_trial_out(&classes, spec, &sets, &p).unwrap();
+    assert_eq!(r.trials.len(), 5);
+    assert_eq!(r.trials[4].name, "odd walk");
+    assert!(r.trials[4].confusion.accuracy() < 0.1, "{:?}", r.trials[4]);
+    let pooled: usize = r.pooled.counts.iter().flatten().sum();
+    assert_eq!(pooled, sets.iter().map(|s| s.y.len()).sum::<usize>());
+    let mean = r.trials.iter().map(|t| t.confusion.accuracy()).sum::<f64>() / 5.0;
+    assert!((r.mean_trial_accuracy() - mean).abs() < 1e-15);
+    // A training set without one of the classes is an error, not a silent model.
+    let e = leave_one_trial_out(&classes, spec, &sets[2..4], &p).unwrap_err();
+    assert!(matches!(e, ModelError::Svm(_)), "{e}");
+}
+
+#[test]
+fn gait_models_are_version_2_and_older_files_still_read() {
+    let (paper, walk, _) = small_model(FeatureKind::Paper);
+    let (gait, _, _) = small_model(FeatureKind::Gait);
+    assert_eq!(gait.version, 2);
+    let d = tempfile::tempdir().unwrap();
+    let path = d.path().join("g.json");
+    gait.save(&path).unwrap();
+    assert!(Model::load(&path).unwrap() == gait);
+    // A version-1 file (the paper's features) reads, and classifies as before.
+    let mut v = serde_json::to_value(&paper).unwrap();
+    v["version"] = serde_json::json!(1);
+    let old = d.path().join("v1.json");
+    std::fs::write(&old, v.to_string()).unwrap();
+    let back = Model::load(&old).unwrap();
+    assert_eq!(back.version, 1);
+    assert_eq!(
+        back.classify_log(&walk, 50, "walk").unwrap(),
+        paper.classify_log(&walk, 50, "walk").unwrap()
+    );
+    // ... but gait features in a version-1 file cannot be: refused by name.
+    let mut v = serde_json::to_value(&gait).unwrap();
+    v["version"] = serde_json::json!(1);
+    std::fs::write(&old, v.to_string()).unwrap();
+    let e = Model::load(&old).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        format!(
+            "{}: features.kind: gait features need model version 2 (the file says 1)",
+            old.display()
+        )
+    );
+    // The standing class counts as such from version 2 on only: it takes the walking
+    // threshold in the adaptive INS; in a version-1 file it would be one more "run".
+    let mut m = paper.clone();
+    m.classes = vec!["walk".into(), STAND_CLASS.into()];
+    assert!(m.is_stand_class(1) && !m.is_stand_class(0));
+    assert_eq!(
+        footmark_ins::adaptive::run_classes(&m, "walk").unwrap(),
+        [false, false]
+    );
+    m.version = 1;
+    assert!(!m.is_stand_class(1));
+    assert_eq!(
+        footmark_ins::adaptive::run_classes(&m, "walk").unwrap(),
+        [false, true]
     );
 }
 

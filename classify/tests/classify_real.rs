@@ -1,12 +1,14 @@
 #![allow(clippy::needless_range_loop)] // index loops read as the maths in these tests
 //! The paper's protocol on the real labelled pyshoe trials (labels.csv: 4 walk, 5 run):
 //! held-out accuracy against the labels, for the paper's features and the rotation-
-//! invariant statistics, on the second halves of the trials and on whole unseen trials.
-//! Fails (never skips) when the shared data are missing.
+//! invariant statistics, on the second halves of the trials and on whole unseen trials;
+//! and the walk/run/stand classifier of issue #28 across trials (leave-one-trial-out,
+//! every window of every trial, standing included). Fails (never skips) when the shared
+//! data are missing.
 
 use footmark_classify::{
-    ConfusionMatrix, FeatureKind, FeatureMatrix, FeatureSpec, Model, PaperProtocol, SvmParams,
-    WindowConfig,
+    leave_one_trial_out, sliding_starts, ConfusionMatrix, FeatureKind, FeatureMatrix, FeatureSpec,
+    Model, PaperProtocol, StandRule, SvmParams, TrialWindows, WindowConfig,
 };
 use footmark_core::ImuLog;
 use footmark_ins::adaptive::{AdaptiveSchedule, AdaptiveThreshold, MeanFilter};
@@ -133,4 +135,64 @@ fn unseen_trials_are_classified_and_the_schedule_follows() {
             assert_eq!(*g, if r { gr } else { gw });
         }
     }
+}
+
+/// Leave-one-trial-out pooled accuracy and moving-window accuracy of `kind` with windows of
+/// `window_s`, sliding every 0.2 s over the whole of each labelled trial, standing windows
+/// labelled `stand` (class 2) from the motion capture.
+fn across_trials(kind: FeatureKind, window_s: f64) -> (f64, f64, Vec<(String, f64)>) {
+    let trials = labelled();
+    let rate = trials[0].1.rate_hz();
+    let spec = FeatureSpec {
+        kind,
+        window: WindowConfig::from_rate(rate, window_s).unwrap(),
+    };
+    let k = spec.window.k;
+    let sets: Vec<TrialWindows> = trials
+        .iter()
+        .map(|(name, log, c)| {
+            let starts = sliding_starts(log.len(), k, spec.window.default_hop());
+            TrialWindows {
+                name: name.clone(),
+                x: spec.extract(log, &starts),
+                y: StandRule::default().labels(log, &starts, k, *c, 2),
+            }
+        })
+        .collect();
+    let classes = vec!["walk".into(), "run".into(), "stand".into()];
+    let params = SvmParams {
+        gamma: 1.0 / spec.dim() as f64,
+        ..SvmParams::default()
+    };
+    let r = leave_one_trial_out(&classes, spec, &sets, &params).unwrap();
+    let cm = &r.pooled.counts;
+    let moving: usize = cm.iter().take(2).flatten().sum();
+    let per = r
+        .trials
+        .iter()
+        .map(|t| (t.name.clone(), t.confusion.accuracy()))
+        .collect();
+    (
+        r.pooled.accuracy(),
+        (cm[0][0] + cm[1][1]) as f64 / moving as f64,
+        per,
+    )
+}
+
+#[test]
+fn gait_classifier_reaches_95_percent_across_trials() {
+    // docs/results/real-thresholds.md, "The paper's classifier across trials": 95.02 %
+    // of 1224 windows (1163), moving windows 94.68 %; the paper's features 87.2 %.
+    let (all, moving, per) = across_trials(FeatureKind::Gait, 2.0);
+    eprintln!("gait 2 s: all {all:.4} moving {moving:.4} {per:?}");
+    assert!(
+        all >= 0.95,
+        "leave-one-trial-out accuracy {all} < 0.95 ({per:?})"
+    );
+    assert!(moving >= 0.94, "moving windows {moving}");
+    // The slow jog 2017-11-22-11-44-47 (a fast walk's cadence) holds most of the errors.
+    let worst = per.iter().min_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
+    assert_eq!(worst.0, "2017-11-22-11-44-47");
+    let (paper, _, _) = across_trials(FeatureKind::Paper, 1.0);
+    assert!(paper < 0.9, "paper features {paper}");
 }

@@ -102,7 +102,9 @@ pub fn window_of_sample(starts: &[usize], k: usize, n_samples: usize) -> Vec<usi
     out
 }
 
-/// Which of a model's classes count as "run" (every class but `walk_class`).
+/// Which of a model's classes count as "run": every class but `walk_class` and the
+/// standing class (`stand` of a version-2 model, [`Model::is_stand_class`]: standing
+/// takes the walking threshold, below which a still foot's statistic lies anyway).
 pub fn run_classes(model: &Model, walk_class: &str) -> Result<Vec<bool>, ModelError> {
     let walk = model.class_index(walk_class).ok_or_else(|| {
         ModelError::Classes(format!(
@@ -110,7 +112,9 @@ pub fn run_classes(model: &Model, walk_class: &str) -> Result<Vec<bool>, ModelEr
             model.classes.join(", ")
         ))
     })?;
-    Ok((0..model.classes.len()).map(|c| c != walk).collect())
+    Ok((0..model.classes.len())
+        .map(|c| c != walk && !model.is_stand_class(c))
+        .collect())
 }
 
 /// Per-window and per-sample classes of a recording and the resulting thresholds.

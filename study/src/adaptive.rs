@@ -9,15 +9,14 @@ use footmark_ins::detect::Threshold;
 use std::path::Path;
 
 /// The adaptive-threshold settings for `model`: `gamma_walk` while the mean-filtered class
-/// is `walk`, `gamma_run` otherwise (units of the detector statistic), windows every K/5
-/// samples.
+/// is `walk` (or `stand`), `gamma_run` otherwise (units of the detector statistic), windows
+/// every 0.2 s ([`footmark_classify::WindowConfig::default_hop`]: K/5 of a 1 s window).
 pub fn adaptive_params(model: &Model, gamma_walk: f64, gamma_run: f64) -> AdaptiveThreshold {
-    let k = model.features.window.k;
     AdaptiveThreshold {
         gamma_walk,
         gamma_run,
         filter: MeanFilter::default(),
-        hop: (k / 5).max(1),
+        hop: model.features.window.default_hop(),
         walk_class: "walk".to_string(),
     }
 }

@@ -18,27 +18,29 @@ pub struct ClassifyConfig {
     pub model: PathBuf,
     /// IMU file.
     pub file: PathBuf,
-    /// Samples between window starts (default: K / 5).
+    /// Samples between window starts (default: 0.2 s, K / 5 of a 1 s window).
     pub hop: Option<usize>,
     /// Mean filter look-ahead W_s \[windows\].
     pub w_s: usize,
     /// Mean filter threshold: share of non-walk windows that makes the output non-walk.
     pub threshold: f64,
-    /// Name of the walking class (every other class counts as run for the filter).
+    /// Name of the walking class (every other class but `stand` counts as run for the
+    /// filter).
     pub walk_class: String,
     /// Per-sample classes CSV to write, if any.
     pub out: Option<PathBuf>,
 }
 
-/// The name of the filter's non-walk class: the other class of a two-class model, else
-/// `not_walk`.
+/// The name of the filter's non-walk class: the one class of the model that is neither
+/// walking nor standing ([`Model::is_stand_class`]) when there is one, else `not_walk`.
 fn run_name(model: &Model, walk_class: &str) -> String {
-    if model.classes.len() == 2 {
-        (model.classes.iter().find(|c| **c != walk_class))
-            .cloned()
-            .unwrap_or_else(|| "run".to_string())
-    } else {
-        "not_walk".to_string()
+    let others: Vec<&String> = (model.classes.iter().enumerate())
+        .filter(|&(i, c)| c != walk_class && !model.is_stand_class(i))
+        .map(|(_, c)| c)
+        .collect();
+    match others.as_slice() {
+        [one] => (*one).clone(),
+        _ => "not_walk".to_string(),
     }
 }
 
@@ -75,7 +77,7 @@ pub fn classify(c: &ClassifyConfig, inputs: &dyn Inputs) -> Result<ClassifySumma
         )));
     }
     let k = model.features.window.k;
-    let hop = c.hop.unwrap_or((k / 5).max(1));
+    let hop = c.hop.unwrap_or(model.features.window.default_hop());
     if hop == 0 {
         return Err(StudyError::InvalidOption("--hop must be at least 1".into()));
     }

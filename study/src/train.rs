@@ -3,12 +3,19 @@
 //! testing, evenly spaced windows of 1 s; an RBF SVM on normalised features, optionally
 //! cross-validated over a (C, gamma) grid with trials kept whole within a fold
 //! (`footmark train`, and the demo's six-class classifier).
+//!
+//! Two additions for classifying whole recordings (issue #28): a standing class
+//! ([`StandRule`]: windows in which the motion capture's foot hardly moves are labelled
+//! `stand`, whatever the trial's class), and a leave-one-trial-out score: every trial
+//! classified, over all of it (standing included, nothing cropped), by a model trained on
+//! the other trials only.
 
 use crate::error::NameWrite;
 use crate::{Inputs, Result, StudyError};
 use footmark_classify::{
-    spaced_starts, ConfusionMatrix, FeatureKind, FeatureMatrix, FeatureSpec, GridSearch, Model,
-    Normaliser, PaperProtocol, SvmParams, WindowConfig,
+    leave_one_trial_out, sliding_starts, spaced_starts, ConfusionMatrix, FeatureKind,
+    FeatureMatrix, FeatureSpec, GridSearch, LotoResult, Model, Normaliser, PaperProtocol,
+    StandRule, SvmParams, TrialWindows, WindowConfig, STAND_CLASS,
 };
 use footmark_core::format::Format;
 use footmark_core::ImuLog;
@@ -59,14 +66,31 @@ impl WindowSets {
         protocol: &PaperProtocol,
         what: &str,
     ) -> Result<()> {
-        let (s_train, s_test) = protocol.split(log.len(), self.spec.window.k, what)?;
+        self.add_labelled(log, class, None, protocol, what)
+    }
+
+    /// [`WindowSets::add`], with the windows in which the foot stands (by `stand`'s rule,
+    /// from `log`'s truth) labelled with the class `stand.1` instead.
+    pub fn add_labelled(
+        &mut self,
+        log: &ImuLog,
+        class: usize,
+        stand: Option<(StandRule, usize)>,
+        protocol: &PaperProtocol,
+        what: &str,
+    ) -> Result<()> {
+        let k = self.spec.window.k;
+        let (s_train, s_test) = protocol.split(log.len(), k, what)?;
+        let labels = |starts: &[usize]| match stand {
+            Some((rule, sc)) => rule.labels(log, starts, k, class, sc),
+            None => vec![class; starts.len()],
+        };
         self.train.append(&self.spec.extract(log, &s_train));
         self.test.append(&self.spec.extract(log, &s_test));
-        self.train_y
-            .extend(std::iter::repeat_n(class, s_train.len()));
+        self.train_y.extend(labels(&s_train));
         self.train_trial
             .extend(std::iter::repeat_n(self.trials, s_train.len()));
-        self.test_y.extend(std::iter::repeat_n(class, s_test.len()));
+        self.test_y.extend(labels(&s_test));
         self.trials += 1;
         Ok(())
     }
@@ -112,6 +136,11 @@ pub struct TrainConfig {
     pub cache_mib: usize,
     /// Also write the normalised windows and test predictions to this MATLAB file.
     pub export: Option<PathBuf>,
+    /// Label standing windows (from each recording's motion-capture truth) as a class
+    /// `stand` of their own.
+    pub stand: Option<StandRule>,
+    /// Also score the classifier leave-one-trial-out ([`LotoSummary`]).
+    pub leave_one_trial_out: bool,
 }
 
 /// Accuracy and confusion counts (rows: truth, columns: prediction).
@@ -188,6 +217,47 @@ pub struct TrainResult {
     pub train_s: f64,
     /// Prediction time per window \[s\] (not deterministic).
     pub predict_s_per_window: f64,
+    /// The leave-one-trial-out score, when asked for (absent otherwise).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub leave_one_trial_out: Option<Box<LotoSummary>>,
+}
+
+/// One trial's leave-one-trial-out score.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LotoTrialSummary {
+    /// The recording.
+    pub trial: String,
+    /// Its class.
+    pub class: String,
+    /// Its windows.
+    pub windows: usize,
+    /// Share of its windows classified right.
+    pub accuracy: f64,
+    /// Counts (rows: truth, columns: prediction).
+    pub confusion: Vec<Vec<usize>>,
+}
+
+/// The leave-one-trial-out score (`--leave-one-trial-out`): each recording's sliding
+/// windows (every `hop` samples over the whole recording: nothing cropped, standing
+/// included) classified by a model trained, with the run's features and SVM parameters,
+/// on the sliding windows of all the other recordings. With a standing class, a window's
+/// truth is `stand` where the foot stands ([`StandRule`]) and the recording's class
+/// elsewhere; without one, always the recording's class.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LotoSummary {
+    /// Samples between window starts.
+    pub hop: usize,
+    /// The standing rule, when there is a standing class.
+    pub stand: Option<StandRule>,
+    /// All windows of all recordings pooled.
+    pub pooled: ConfusionSummary,
+    /// Windows whose truth is not `stand`: the share classified as their recording's
+    /// class (the walk/run accuracy of the moving windows).
+    pub motion_accuracy: f64,
+    /// Mean over recordings of each recording's accuracy.
+    pub mean_trial_accuracy: f64,
+    /// Per recording, in the order given.
+    pub trials: Vec<LotoTrialSummary>,
 }
 
 /// A recording read for training.
@@ -233,11 +303,13 @@ fn check_rate(log: &ImuLog, path: &Path, rate: f64) -> Result<()> {
     Ok(())
 }
 
-/// Windows of whole test-only trials: `2 x windows_per_half` evenly spaced windows each.
+/// Windows of whole test-only trials: `2 x windows_per_half` evenly spaced windows each
+/// (standing windows labelled by `stand` when given).
 fn whole_trial_windows(
     trials: &[Recording],
     spec: FeatureSpec,
     p: &PaperProtocol,
+    stand: Option<(StandRule, usize)>,
 ) -> Result<(FeatureMatrix, Vec<usize>)> {
     let (mut x, mut y) = (FeatureMatrix::new(spec.dim()), Vec::new());
     for t in trials {
@@ -246,7 +318,10 @@ fn whole_trial_windows(
         let what = t.path.display().to_string();
         let s = spaced_starts(begin, end, spec.window.k, 2 * p.windows_per_half, &what)?;
         x.append(&spec.extract(&t.log, &s));
-        y.extend(std::iter::repeat_n(t.class, s.len()));
+        match stand {
+            Some((rule, sc)) => y.extend(rule.labels(&t.log, &s, spec.window.k, t.class, sc)),
+            None => y.extend(std::iter::repeat_n(t.class, s.len())),
+        }
     }
     Ok((x, y))
 }
@@ -300,17 +375,43 @@ struct Windows {
     sets: WindowSets,
     /// Windows of the test-only trials and their classes (None: no such trials).
     other: Option<(FeatureMatrix, Vec<usize>)>,
+    /// The training recordings.
+    trials: Vec<Recording>,
+    /// The standing rule and the standing class's label, when there is one.
+    stand: Option<(StandRule, usize)>,
 }
 
 impl TrainConfig {
     /// Reads the recordings (one rate for all) and cuts their windows.
     fn windows(&self, inputs: &dyn Inputs) -> Result<Windows> {
-        let classes: Vec<String> = self.classes.iter().map(|s| s.name.clone()).collect();
+        let mut classes: Vec<String> = self.classes.iter().map(|s| s.name.clone()).collect();
         let trials = read_class_files(&self.classes, &classes, inputs)?;
         if classes.len() < 2 {
             return Err(StudyError::TooFewClasses);
         }
         let tests = read_class_files(&self.test_classes, &classes, inputs)?;
+        let stand = match self.stand {
+            Some(rule) => {
+                if classes.iter().any(|c| c == STAND_CLASS) {
+                    return Err(StudyError::InvalidOption(format!(
+                        "--stand-speed adds the class '{STAND_CLASS}': a --class of that name is not allowed with it"
+                    )));
+                }
+                if let Some(t) = trials
+                    .iter()
+                    .chain(&tests)
+                    .find(|t| t.log.truth().is_none())
+                {
+                    return Err(StudyError::InvalidOption(format!(
+                        "--stand-speed labels standing from motion-capture positions, and {} has none",
+                        t.path.display()
+                    )));
+                }
+                classes.push(STAND_CLASS.to_string());
+                Some((rule, classes.len() - 1))
+            }
+            None => None,
+        };
         let rate_hz = trials[0].log.rate_hz();
         for t in trials.iter().chain(&tests) {
             check_rate(&t.log, &t.path, rate_hz)?;
@@ -320,24 +421,99 @@ impl TrainConfig {
             window: WindowConfig::from_rate(rate_hz, self.window_s)?,
         });
         for t in &trials {
-            sets.add(
-                &t.log,
-                t.class,
-                &self.protocol,
-                &t.path.display().to_string(),
-            )?;
+            let what = t.path.display().to_string();
+            sets.add_labelled(&t.log, t.class, stand, &self.protocol, &what)?;
         }
         let other = match tests.is_empty() {
             true => None,
-            false => Some(whole_trial_windows(&tests, sets.spec, &self.protocol)?),
+            false => Some(whole_trial_windows(
+                &tests,
+                sets.spec,
+                &self.protocol,
+                stand,
+            )?),
         };
         Ok(Windows {
             classes,
             rate_hz,
             sets,
             other,
+            trials,
+            stand,
         })
     }
+}
+
+/// The leave-one-trial-out score of `trials` (see [`LotoSummary`]).
+fn loto(
+    trials: &[Recording],
+    classes: &[String],
+    spec: FeatureSpec,
+    stand: Option<(StandRule, usize)>,
+    params: &SvmParams,
+) -> Result<LotoSummary> {
+    let k = spec.window.k;
+    let hop = spec.window.default_hop();
+    let mut sets = Vec::with_capacity(trials.len());
+    for t in trials {
+        let starts = sliding_starts(t.log.len(), k, hop);
+        if starts.is_empty() {
+            return Err(footmark_classify::WindowError::SegmentTooShort {
+                what: t.path.display().to_string(),
+                len: t.log.len(),
+                k,
+            }
+            .into());
+        }
+        let y = match stand {
+            Some((rule, sc)) => rule.labels(&t.log, &starts, k, t.class, sc),
+            None => vec![t.class; starts.len()],
+        };
+        sets.push(TrialWindows {
+            name: t.path.display().to_string(),
+            x: spec.extract(&t.log, &starts),
+            y,
+        });
+    }
+    crate::log_line(format_args!(
+        "leave-one-trial-out: {} models on {} windows",
+        trials.len(),
+        sets.iter().map(|s| s.y.len()).sum::<usize>()
+    ));
+    let r: LotoResult = leave_one_trial_out(classes, spec, &sets, params)?;
+    let stand_class = stand.map(|(_, sc)| sc);
+    let motion_rows: Vec<&Vec<usize>> = (r.pooled.counts.iter().enumerate())
+        .filter(|&(i, _)| Some(i) != stand_class)
+        .map(|(_, row)| row)
+        .collect();
+    let moving: usize = motion_rows
+        .iter()
+        .map(|row| row.iter().sum::<usize>())
+        .sum();
+    let right: usize = (r.pooled.counts.iter().enumerate())
+        .filter(|&(i, _)| Some(i) != stand_class)
+        .map(|(i, row)| row[i])
+        .sum();
+    Ok(LotoSummary {
+        hop,
+        stand: stand.map(|(rule, _)| rule),
+        pooled: (&r.pooled).into(),
+        motion_accuracy: if moving == 0 {
+            0.0
+        } else {
+            right as f64 / moving as f64
+        },
+        mean_trial_accuracy: r.mean_trial_accuracy(),
+        trials: (r.trials.iter().zip(trials))
+            .map(|(lt, t)| LotoTrialSummary {
+                trial: lt.name.clone(),
+                class: classes[t.class].clone(),
+                windows: lt.confusion.counts.iter().flatten().sum(),
+                accuracy: lt.confusion.accuracy(),
+                confusion: lt.confusion.counts.clone(),
+            })
+            .collect(),
+    })
 }
 
 /// Reads the recordings, trains, tests, saves the model (and the export) and returns the
@@ -348,6 +524,8 @@ pub fn train(c: &TrainConfig, inputs: &dyn Inputs) -> Result<TrainResult> {
         rate_hz,
         sets: w,
         other,
+        trials,
+        stand,
     } = c.windows(inputs)?;
     let dim = w.spec.dim();
     let mut params = SvmParams {
@@ -377,6 +555,10 @@ pub fn train(c: &TrainConfig, inputs: &dyn Inputs) -> Result<TrainResult> {
         Some((x, y)) => Some(confusion(y, &model.predict(x)?)),
         None => None,
     };
+    let leave_one_trial_out = match c.leave_one_trial_out {
+        true => Some(Box::new(loto(&trials, &classes, w.spec, stand, &params)?)),
+        false => None,
+    };
     model.save(&c.out)?;
     if let Some(path) = &c.export {
         export_mat(path, &model, &w, &pred, &params).name_write(path)?;
@@ -403,6 +585,7 @@ pub fn train(c: &TrainConfig, inputs: &dyn Inputs) -> Result<TrainResult> {
         n_support: model.svm.n_support(),
         train_s,
         predict_s_per_window: predict_s / w.test.rows().max(1) as f64,
+        leave_one_trial_out,
         classes,
     })
 }
@@ -484,6 +667,23 @@ impl TrainResult {
             100.0 * self.test.accuracy,
             100.0 * self.test.mean_accuracy
         ));
+        if let Some(l) = &self.leave_one_trial_out {
+            t.push(format!(
+                "  leave-one-trial-out {:.2} % of {} windows (moving windows {:.2} %, mean per trial {:.2} %)",
+                100.0 * l.pooled.accuracy,
+                l.pooled.confusion.iter().flatten().sum::<usize>(),
+                100.0 * l.motion_accuracy,
+                100.0 * l.mean_trial_accuracy
+            ));
+            for tr in &l.trials {
+                t.push(format!(
+                    "    {:<6} {:6.2} %  {}",
+                    tr.class,
+                    100.0 * tr.accuracy,
+                    tr.trial
+                ));
+            }
+        }
         t.push(format!("  training time      {:.2} s", self.train_s));
         t.join("\n")
     }

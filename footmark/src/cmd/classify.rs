@@ -14,7 +14,7 @@ pub struct Args {
     pub model: PathBuf,
     /// IMU file: pyshoe .mat, or CSV with a header
     pub file: PathBuf,
-    /// Samples between window starts (default: K / 5)
+    /// Samples between window starts (default: 0.2 s, i.e. K / 5 of a 1 s window)
     #[arg(long)]
     pub hop: Option<usize>,
     /// Mean filter look-ahead W_s \[windows\]
@@ -23,7 +23,7 @@ pub struct Args {
     /// Mean filter threshold (share of non-walk windows that makes the output non-walk)
     #[arg(long, default_value_t = 0.2)]
     pub threshold: f64,
-    /// Name of the walking class (every other class counts as run for the filter)
+    /// Name of the walking class (every other class but `stand` counts as run for the filter)
     #[arg(long, default_value = "walk")]
     pub walk_class: String,
     /// Write per-sample classes here (CSV: t, raw, filtered)

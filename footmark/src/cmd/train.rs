@@ -5,14 +5,14 @@
 
 use super::common::{print_json, ImuInput};
 use anyhow::{bail, Context};
-use footmark_classify::{FeatureKind, PaperProtocol};
+use footmark_classify::{FeatureKind, PaperProtocol, StandRule};
 use footmark_study::train::{train, ClassFiles, TrainConfig};
 use footmark_study::StudyError;
 use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
 #[command(
-    after_help = "Example:\n  D=../shared/data/pyshoe-vicon\n  footmark train --class walk=$D/2017-11-22-11-22-03.mat,$D/2017-11-22-11-22-46.mat \\\n    --class run=$D/2017-11-22-11-44-47.mat,$D/2017-11-27-11-11-24.mat --out model.json --json"
+    after_help = "Example:\n  D=../shared/data/pyshoe-vicon\n  footmark train --class walk=$D/2017-11-22-11-22-03.mat,$D/2017-11-22-11-22-46.mat \\\n    --class run=$D/2017-11-22-11-44-47.mat,$D/2017-11-27-11-11-24.mat --out model.json --json\n  footmark train --class walk=... --class run=... --features gait --window-s 2 --stand-speed 0.2 \\\n    --crop 0 --leave-one-trial-out --out model.json"
 )]
 pub struct Args {
     /// A class and its recordings: NAME=FILE[,FILE...] (repeat for each class)
@@ -24,7 +24,8 @@ pub struct Args {
     /// Where to write the model (JSON)
     #[arg(long)]
     pub out: PathBuf,
-    /// Features: paper (flattened [a, omega], z-scored), unit_vectors (pyshoe), stats
+    /// Features: paper (flattened [a, omega], z-scored), unit_vectors (pyshoe), stats,
+    /// gait (peak |a|, swing time, |omega| rate of change; use with --window-s 2)
     #[arg(long, default_value = "paper", value_parser = parse_kind)]
     pub features: FeatureKind,
     /// Window length \[s\] (K = rate x this; paper: 1 s)
@@ -61,6 +62,14 @@ pub struct Args {
     /// predictions) to this MATLAB file, for the scikit-learn side-by-side
     #[arg(long, value_name = "FILE.mat")]
     pub export: Option<PathBuf>,
+    /// Add a class `stand`: windows in which the recording's motion-capture foot moves at
+    /// less than this mean speed [m/s] (0.2 is the documented choice; needs truth)
+    #[arg(long, value_name = "MPS")]
+    pub stand_speed: Option<f64>,
+    /// Also score the classifier leave-one-trial-out: each recording's sliding windows
+    /// (every 0.2 s, nothing cropped) by a model trained on the other recordings
+    #[arg(long)]
+    pub leave_one_trial_out: bool,
     #[command(flatten)]
     pub input: ImuInput,
     /// Print one JSON object on stdout
@@ -69,7 +78,8 @@ pub struct Args {
 }
 
 fn parse_kind(s: &str) -> Result<FeatureKind, String> {
-    FeatureKind::from_name(s).ok_or_else(|| format!("'{s}': expected paper, unit_vectors or stats"))
+    FeatureKind::from_name(s)
+        .ok_or_else(|| format!("'{s}': expected paper, unit_vectors, stats or gait"))
 }
 
 /// Parses `NAME=FILE[,FILE...]`.
@@ -135,6 +145,14 @@ pub fn config(a: &Args) -> anyhow::Result<TrainConfig> {
         },
         cache_mib: a.cache_mib,
         export: a.export.clone(),
+        stand: match a.stand_speed {
+            Some(v) if v.is_finite() && v > 0.0 => Some(StandRule {
+                max_mean_speed_mps: v,
+            }),
+            Some(v) => bail!("--stand-speed {v}: expected a speed > 0 [m/s]"),
+            None => None,
+        },
+        leave_one_trial_out: a.leave_one_trial_out,
     })
 }
 

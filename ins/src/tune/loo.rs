@@ -3,6 +3,12 @@
 //! threshold taken from that class's labelled trials, leaving the scored trial out when
 //! it is one of them. No trial's own truth is used for its own thresholds.
 //!
+//! The classifier (issue #28): the gait features ([`FeatureKind::Gait`]) of 2 s windows,
+//! sliding every 0.2 s over each whole trial, with a third class `stand` for the windows in
+//! which the capture's foot stands ([`StandRule`]; the adaptive threshold gives standing
+//! the walking gamma). Held out trial by trial it classifies 95 % of the 9 labelled
+//! trials' windows right, standing included (docs/results/real-thresholds.md).
+//!
 //! Per-class gammas ([`ClassGammaRule`]):
 //! - [`ClassGammaRule::Fscore`]: the mean over the class's trials of each trial's
 //!   F-beta-optimal gamma against its motion-capture zero-velocity truth, with the paper's
@@ -17,8 +23,8 @@ use crate::ekf::{self, EkfConfig, InsError};
 use crate::eval::{score, EvalError};
 use crate::ImuLog;
 use footmark_classify::{
-    FeatureKind, FeatureMatrix, FeatureSpec, Model, ModelError, PaperProtocol, SvmParams,
-    WindowConfig, WindowError,
+    sliding_starts, FeatureKind, FeatureMatrix, FeatureSpec, Model, ModelError, PaperProtocol,
+    StandRule, SvmParams, WindowConfig, WindowError, STAND_CLASS,
 };
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -88,8 +94,12 @@ pub struct LooOptions {
     pub features: FeatureKind,
     /// Classifier window \[s\] (paper: 1 s).
     pub window_s: f64,
-    /// Training windows per trial: both halves of the paper's protocol.
-    pub protocol: PaperProtocol,
+    /// Training windows per trial: both halves of the paper's protocol; `None`: sliding
+    /// windows over the whole trial every 0.2 s ([`WindowConfig::default_hop`]).
+    pub protocol: Option<PaperProtocol>,
+    /// The standing class: windows in which the capture's foot stands are labelled
+    /// `stand` (`None`: every window takes its trial's class).
+    pub stand: Option<StandRule>,
     /// SVM parameters (`gamma` 0: 1 / number of features).
     pub svm: SvmParams,
     /// How each class's gamma is chosen from the training trials.
@@ -101,19 +111,18 @@ pub struct LooOptions {
 }
 
 impl Default for LooOptions {
-    /// pyshoe's block SHOE, footmark's EKF, the paper's features and 1 s window, 100
-    /// windows per half trial (fast; the classes of these trials separate easily), the
-    /// paper's mean filter, Table I's rule, and a grid of 1e6 .. 1e9 at 4 points per decade.
+    /// pyshoe's block SHOE, footmark's EKF, the gait features of 2 s windows sliding over
+    /// the whole trials with a standing class (issue #28; before: the paper's features,
+    /// 1 s, 100 windows per half of the paper's protocol, no standing class), the paper's
+    /// mean filter, Table I's rule, and a grid of 1e6 .. 1e9 at 4 points per decade.
     fn default() -> Self {
         Self {
             detector: Detector::pyshoe(),
             ekf: EkfConfig::footmark(),
-            features: FeatureKind::Paper,
-            window_s: 1.0,
-            protocol: PaperProtocol {
-                crop: 1000,
-                windows_per_half: 100,
-            },
+            features: FeatureKind::Gait,
+            window_s: 2.0,
+            protocol: None,
+            stand: Some(StandRule::default()),
             svm: SvmParams {
                 c: 1.0,
                 gamma: 0.0,
@@ -134,6 +143,8 @@ pub struct LabelledTrial {
     /// Its labelled motion.
     pub motion: Motion,
     features: FeatureMatrix,
+    /// Class of each window of `features` (walk 0, run 1, stand 2).
+    labels: Vec<usize>,
     /// The trial's own F-beta-optimal gamma (used only for the *other* trials).
     pub fscore_gamma: f64,
     /// 2D ARMSE \[m\] at each gamma of [`LooOptions::grid`].
@@ -203,23 +214,46 @@ impl LabelledSet {
 
     /// Fits the classifier and the per-class gammas on every labelled trial but `exclude`.
     pub fn fit(&self, exclude: Option<&str>) -> Result<FittedAdaptive, LooError> {
+        self.fit_without(exclude.as_slice())
+    }
+
+    /// Fits the classifier and the per-class gammas on every labelled trial not named in
+    /// `exclude` (e.g. all trials of one recording day). Fails when a class has no trial
+    /// left.
+    pub fn fit_without(&self, exclude: &[&str]) -> Result<FittedAdaptive, LooError> {
         let used: Vec<&LabelledTrial> = self
             .trials
             .iter()
-            .filter(|t| Some(t.name.as_str()) != exclude)
+            .filter(|t| !exclude.contains(&t.name.as_str()))
             .collect();
-        let classes = vec![
+        let mut classes = vec![
             Motion::Walking.short_name().to_string(),
             Motion::Running.short_name().to_string(),
         ];
+        if self.options.stand.is_some() {
+            classes.push(STAND_CLASS.to_string());
+        }
         let mut x = FeatureMatrix::new(self.spec.dim());
         let mut y = Vec::new();
         for t in &used {
             x.append(&t.features);
-            y.extend(std::iter::repeat_n(
-                usize::from(t.motion == Motion::Running),
-                t.features.rows(),
-            ));
+            y.extend_from_slice(&t.labels);
+        }
+        if classes.len() > 2 && !y.contains(&2) {
+            classes.pop(); // no standing window to learn from
+        }
+        for m in super::TUNED {
+            if !used.iter().any(|t| t.motion == m) {
+                return Err(LooError::Labels(format!(
+                    "no {} trial left once {} are left out",
+                    m.short_name(),
+                    if exclude.is_empty() {
+                        "none".to_string()
+                    } else {
+                        exclude.join(", ")
+                    }
+                )));
+            }
         }
         let mut params = self.options.svm;
         if params.gamma <= 0.0 {
@@ -230,9 +264,9 @@ impl LabelledSet {
             let of: Vec<&&LabelledTrial> = used.iter().filter(|t| t.motion == m).collect();
             if of.is_empty() {
                 return Err(LooError::Labels(format!(
-                    "no {} trial left once {} is left out",
+                    "no {} trial left once {} are left out",
                     m.short_name(),
-                    exclude.unwrap_or("nothing")
+                    exclude.join(", ")
                 )));
             }
             Ok(match self.options.rule {
@@ -263,24 +297,34 @@ impl LabelledSet {
 }
 
 impl FittedAdaptive {
-    /// The per-sample threshold of `log` (batch schedule, hop K / 5, walking class "walk").
+    /// The per-sample threshold of `log` (batch schedule, windows every 0.2 s, walking
+    /// class "walk"; standing takes the walking gamma).
     pub fn thresholds(
         &self,
         log: &ImuLog,
         filter: MeanFilter,
         what: &str,
     ) -> Result<Threshold, ModelError> {
-        let k = self.model.features.window.k;
+        Ok(Threshold::PerSample(
+            self.schedule(log, filter, what)?.gamma,
+        ))
+    }
+
+    /// The batch adaptive schedule of `log` with this fit's classifier and gammas.
+    pub fn schedule(
+        &self,
+        log: &ImuLog,
+        filter: MeanFilter,
+        what: &str,
+    ) -> Result<AdaptiveSchedule, ModelError> {
         let p = AdaptiveThreshold {
             gamma_walk: self.gamma_walk,
             gamma_run: self.gamma_run,
             filter,
-            hop: (k / 5).max(1),
+            hop: self.model.features.window.default_hop(),
             walk_class: Motion::Walking.short_name().to_string(),
         };
-        Ok(Threshold::PerSample(
-            AdaptiveSchedule::compute(&self.model, log, &p, what)?.gamma,
-        ))
+        AdaptiveSchedule::compute(&self.model, log, &p, what)
     }
 }
 
@@ -291,15 +335,35 @@ fn prepare_one(
     spec: &FeatureSpec,
     o: &LooOptions,
 ) -> Result<LabelledTrial, LooError> {
-    let (train, test) = o
-        .protocol
-        .split(log.len(), spec.window.k, &name)
-        .map_err(|source| LooError::Window {
+    let k = spec.window.k;
+    let starts: Vec<usize> = match &o.protocol {
+        Some(p) => {
+            let (train, test) =
+                p.split(log.len(), k, &name)
+                    .map_err(|source| LooError::Window {
+                        trial: name.clone(),
+                        source,
+                    })?;
+            train.into_iter().chain(test).collect()
+        }
+        None => sliding_starts(log.len(), k, spec.window.default_hop()),
+    };
+    if starts.is_empty() {
+        return Err(LooError::Window {
             trial: name.clone(),
-            source,
-        })?;
-    let starts: Vec<usize> = train.into_iter().chain(test).collect();
+            source: WindowError::SegmentTooShort {
+                what: name.clone(),
+                len: log.len(),
+                k,
+            },
+        });
+    }
     let features = spec.extract(log, &starts);
+    let class = usize::from(motion == Motion::Running);
+    let labels = match o.stand {
+        Some(rule) => rule.labels(log, &starts, k, class, 2),
+        None => vec![class; starts.len()],
+    };
     let stat = o.detector.statistic(log)?;
     let tune_err = |source| LooError::Tune {
         trial: name.clone(),
@@ -336,6 +400,7 @@ fn prepare_one(
         name,
         motion,
         features,
+        labels,
         fscore_gamma,
         grid_armse,
     })
