@@ -25,7 +25,13 @@ const GRADES: [(&str, f64, f64, f64, f64); 4] = [
 ];
 
 fn err(log: &footmark_ins::ImuLog, truth: &[nalgebra::Vector3<f64>], zv: &[bool]) -> f64 {
-    let traj = ekf::run(log, zv, &EkfConfig::footmark()).unwrap();
+    // SIM_SMOOTHER=rts: the RTS smoother over the filter (`footmark ins`'s offline default)
+    let smoother = if std::env::var("SIM_SMOOTHER").is_ok_and(|v| v == "rts") {
+        ekf::Smoother::Rts
+    } else {
+        ekf::Smoother::None
+    };
+    let traj = ekf::smoother::run_with(log, zv, &EkfConfig::footmark(), smoother).unwrap();
     let a = pyshoe_align(&traj.positions(), truth).unwrap();
     armse(&a.estimate, &a.truth, Dims::Two).unwrap()
 }
