@@ -4,10 +4,11 @@
 //! variants of `bench` all take it, and every result that ran an INS records the
 //! specification it ran, so that a reader can run it again.
 //!
-//! [`InsSpec::default`] is exactly what `footmark ins FILE` runs with no flag: the paper's
-//! sliding SHOE detector (W = 5), the automatic threshold
+//! [`InsSpec::default`] is what `footmark ins FILE --causal` runs (and `footmark ins` on a
+//! CSV it streams): the paper's sliding SHOE detector (W = 5), the automatic threshold
 //! ([`AutoThreshold::default`]), footmark's tuned EKF ([`EkfPreset::Footmark`]) and no
-//! smoother.
+//! smoother. On a recording it reads whole, `footmark ins FILE` with no flag runs the
+//! same with `smoother` = [`Smoother::Rts`] (offline smoothing by default).
 //!
 //! Serialised (JSON, TOML) with every field optional on input (a missing field keeps the
 //! default) and unknown keys refused:
