@@ -130,6 +130,16 @@ fn bad_files_and_rates_are_refused_by_name() {
     let mut bad = v.clone();
     bad["layers"][0]["b"] = serde_json::json!([0.0]);
     assert!(err(&bad.to_string()).starts_with("m.json: layers[0]: weights do not fit"));
+    let mut bad = v.clone();
+    bad["normaliser"]["scale"][0] = serde_json::json!(0.0);
+    assert_eq!(
+        err(&bad.to_string()),
+        "m.json: normaliser: means must be finite and scales positive"
+    );
+    let mut bad = v.clone();
+    bad["lag_samples"] = serde_json::json!(1u64 << 40);
+    assert!(err(&bad.to_string())
+        .starts_with("m.json: lag_samples: 1099511627776 samples is more than 10 s"));
     let mut bad = v;
     bad["gama"] = serde_json::json!(1);
     assert!(err(&bad.to_string()).contains("unknown field `gama`"));

@@ -28,6 +28,10 @@ pub enum StudyError {
     /// cannot resolve, a truth without footprints), with the reason.
     #[error("{0}")]
     ThresholdNotHere(String),
+    /// Trials that the learned detector cannot be trained on (a missing target field, no
+    /// recording day, another rate), with the file and the reason.
+    #[error("{0}")]
+    TrainingData(String),
     /// A labels file is malformed (names the file and the line).
     #[error(transparent)]
     Labels(#[from] footmark_ins::tune::LabelsError),

@@ -120,7 +120,7 @@ fn held_out_trial(t: &Trial, m: &ZvModel, ekf: &EkfConfig) -> Result<HeldOutTria
     let tp = both.clone().filter(|(a, b)| **a && **b).count();
     let ratio = |a: usize, b: usize| if b == 0 { 1.0 } else { a as f64 / b as f64 };
     let truth = t.log.truth().ok_or_else(|| {
-        StudyError::ThresholdNotHere(format!(
+        StudyError::TrainingData(format!(
             "{}: no motion-capture truth to score against",
             t.name
         ))
@@ -185,7 +185,7 @@ pub fn train_zv(
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default();
         let target = tr.zv.get(&c.target).cloned().ok_or_else(|| {
-            StudyError::ThresholdNotHere(format!(
+            StudyError::TrainingData(format!(
                 "{}: no stored flag field '{}' to train on",
                 f.display(),
                 c.target
@@ -195,7 +195,7 @@ pub fn train_zv(
             Some(d) => d.to_string(),
             None if !c.hold_out_days => String::new(),
             None => {
-                return Err(StudyError::ThresholdNotHere(format!(
+                return Err(StudyError::TrainingData(format!(
                     "{}: the name has no YYYY-MM-DD prefix, so its recording day is unknown (train without the day split: --no-hold-out)",
                     f.display()
                 )))
@@ -210,7 +210,7 @@ pub fn train_zv(
         .into_iter()
         .map(|(name, day, log, target)| -> Result<Trial> {
             if (log.rate_hz() - rate_hz).abs() > footmark_ins::learned::model::RATE_TOLERANCE * rate_hz {
-                return Err(StudyError::ThresholdNotHere(format!(
+                return Err(StudyError::TrainingData(format!(
                     "{name}: sampled at {:.1} Hz, the other trials at {rate_hz:.1} Hz: one model has one rate",
                     log.rate_hz()
                 )));
@@ -234,7 +234,7 @@ pub fn train_zv(
     let mut jobs: Vec<Option<String>> = Vec::new();
     if c.hold_out_days {
         if days.len() < 2 {
-            return Err(StudyError::ThresholdNotHere(format!(
+            return Err(StudyError::TrainingData(format!(
                 "{}: all trials are of one recording day: nothing to hold out (--no-hold-out)",
                 c.dir.display()
             )));

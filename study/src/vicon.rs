@@ -454,6 +454,8 @@ fn loo_fits(c: &ViconEvalConfig, rule: ClassGammaRule, inputs: &dyn Inputs) -> R
 /// What a run needs prepared before its trials: the tuned or leave-one-out thresholds.
 enum Prepared {
     None,
+    /// The learned detector's model, read once for every trial.
+    Learned(Box<footmark_ins::learned::ZvModel>),
     Tuned(FscoreGammas),
     Loo(LooFits),
 }
@@ -472,13 +474,12 @@ impl Prepared {
         };
         let (name, what) = (stem(f), f.display().to_string());
         let g = match (&c.tuning, self) {
+            (None, Prepared::Learned(m)) => {
+                return Ok((ZvSource::Flags(m.detect(&trial.log)?), None))
+            }
             (None, _) => match &c.spec.threshold {
                 ThresholdSpec::StoredFlags(field) => {
                     return Ok((ZvSource::Stored(field.clone()), None))
-                }
-                ThresholdSpec::Learned(l) => {
-                    let zv = l.model()?.detect(&trial.log)?;
-                    return Ok((ZvSource::Flags(zv), None));
                 }
                 t => threshold_of(t, trial, &det()?, &what)?,
             },
@@ -591,7 +592,10 @@ pub fn evaluate(c: &ViconEvalConfig, inputs: &dyn Inputs) -> Result<ViconEvalRes
             *m,
             inputs,
         )?),
-        None => Prepared::None,
+        None => match &c.spec.threshold {
+            ThresholdSpec::Learned(l) => Prepared::Learned(Box::new(l.model()?)),
+            _ => Prepared::None,
+        },
     };
     let ekf = c.spec.ekf_config()?;
     let refs = reference(&c.dir)?;

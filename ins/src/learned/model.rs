@@ -12,6 +12,9 @@ use std::path::{Path, PathBuf};
 /// How far (relative) a recording's sample rate may be from the model's training rate.
 pub const RATE_TOLERANCE: f64 = 0.05;
 
+/// The longest look-ahead a model file may state \[s\].
+pub const MAX_LAG_S: f64 = 10.0;
+
 /// Why a model cannot be read, written or applied.
 #[derive(Debug, thiserror::Error)]
 pub enum ZvModelError {
@@ -190,6 +193,25 @@ impl ZvModel {
         if f.normaliser.mean.len() != n_in || f.normaliser.scale.len() != n_in {
             return Err(bad("normaliser", format!("expected {n_in} inputs")));
         }
+        let n = &f.normaliser;
+        if !(n.mean.iter().all(|m| m.is_finite())
+            && n.scale.iter().all(|s| s.is_finite() && *s > 0.0))
+        {
+            return Err(bad(
+                "normaliser",
+                "means must be finite and scales positive".into(),
+            ));
+        }
+        // the look-ahead is a fraction of a second: more than 10 s is not a model's
+        if f.lag_samples as f64 > MAX_LAG_S * f.rate_hz {
+            return Err(bad(
+                "lag_samples",
+                format!(
+                    "{} samples is more than {MAX_LAG_S} s at {} Hz",
+                    f.lag_samples, f.rate_hz
+                ),
+            ));
+        }
         if f.layers.is_empty() {
             return Err(bad("layers", "no layer".into()));
         }
@@ -299,10 +321,13 @@ impl ZvModel {
         let mut x = raw.to_vec();
         self.normaliser.apply(&mut x);
         let n = x.len() / n_in;
+        if n == 0 {
+            return Vec::new();
+        }
         let mut st = self.net.state();
         let mut out = Vec::with_capacity(n);
         for k in 0..n + self.lag_samples {
-            let j = k.min(n.saturating_sub(1));
+            let j = k.min(n - 1);
             let p = self.net.step(&x[j * n_in..(j + 1) * n_in], &mut st);
             if k >= self.lag_samples {
                 out.push(p);
